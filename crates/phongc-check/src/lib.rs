@@ -1,0 +1,144 @@
+//! The checker of phongc: resolves names and checks every property of a parsed program,
+//! producing a [`Program`] in which every value is a typed, in-range constant.
+//!
+//! Like the parser, it reports every problem it finds (as [`Diagnostic`]s) rather than
+//! stopping at the first, and does not cascade: a material that failed to resolve is
+//! silently skipped where it is used.
+
+mod library;
+mod materials;
+mod mesh;
+pub mod program;
+mod props;
+mod scenes;
+mod shaders;
+mod value;
+
+pub use library::{LIBRARY_NAME, LIBRARY_SOURCE};
+pub use program::*;
+
+use phongc_front::ast::{Block, File};
+use phongc_front::{Code, Diagnostic, FileId, closest_match};
+use std::path::Path;
+
+/// The most lights one shader or scene may have.
+pub const MAX_LIGHTS: usize = 8;
+
+/// One parsed file to check.
+pub struct SourceFile<'a> {
+    /// Its id in the source map, for spans.
+    pub file: FileId,
+    /// Its syntax tree.
+    pub ast: &'a File,
+    /// The directory that relative paths in it (OBJ meshes) resolve against.
+    pub dir: &'a Path,
+    /// Whether it is the built-in material library.
+    pub builtin: bool,
+}
+
+/// Checks a whole program made of `files` (the built-in library among them).
+///
+/// Returns the checked program and every diagnostic; the program is only meaningful when
+/// no diagnostic is an error.
+pub fn check(files: &[SourceFile<'_>]) -> (Program, Vec<Diagnostic>) {
+    let mut diagnostics = Vec::new();
+    let mut material_blocks = Vec::new();
+    let mut shader_blocks = Vec::new();
+    let mut scene_blocks = Vec::new();
+    for source in files {
+        for block in &source.ast.blocks {
+            let Some(name) = top_level_name(block, &mut diagnostics) else {
+                continue;
+            };
+            match block.keyword.name.as_str() {
+                "material" => material_blocks.push(materials::MaterialBlock {
+                    block,
+                    name,
+                    builtin: source.builtin,
+                }),
+                "shader" => shader_blocks.push((block, name)),
+                "scene" => scene_blocks.push((block, name, source.dir)),
+                other => diagnostics.push(
+                    Diagnostic::new(
+                        Code::UnknownBlock,
+                        format!("unknown block `{other}`"),
+                        block.keyword.span,
+                        "expected `material`, `shader` or `scene`",
+                    )
+                    .with_optional_help(
+                        closest_match(other, ["material", "shader", "scene"])
+                            .map(|s| format!("did you mean `{s}`?")),
+                    ),
+                ),
+            }
+        }
+    }
+
+    let materials = materials::resolve(&material_blocks, &mut diagnostics);
+    let mut shaders = shaders::check_all(&shader_blocks, &materials, &mut diagnostics);
+    let scenes = scenes::check_all(&scene_blocks, &materials, &mut diagnostics);
+    for scene in &scenes {
+        shaders.extend(scenes::object_shaders(scene));
+    }
+    let program = Program {
+        materials: materials.into_resolved(),
+        shaders,
+        scenes,
+    };
+    (program, diagnostics)
+}
+
+/// The name of a top-level block; reports a missing one, or a parent on a non-material.
+fn top_level_name<'a>(
+    block: &'a Block,
+    diagnostics: &mut Vec<Diagnostic>,
+) -> Option<&'a phongc_front::ast::Ident> {
+    if let Some(parent) = &block.parent
+        && block.keyword.name != "material"
+    {
+        diagnostics.push(Diagnostic::new(
+            Code::Syntax,
+            format!("a `{}` cannot inherit", block.keyword.name),
+            parent.span,
+            "only materials inherit",
+        ));
+    }
+    match &block.name {
+        Some(name) => Some(name),
+        None => {
+            diagnostics.push(Diagnostic::new(
+                Code::Syntax,
+                format!("expected a name after `{}`", block.keyword.name),
+                block.keyword.span,
+                "this block needs a name",
+            ));
+            None
+        }
+    }
+}
+
+/// Reports `name` as defined twice, if it is in `seen`; otherwise records it.
+fn check_unique<'a>(
+    seen: &mut Vec<&'a phongc_front::ast::Ident>,
+    name: &'a phongc_front::ast::Ident,
+    what: &str,
+    diagnostics: &mut Vec<Diagnostic>,
+) -> bool {
+    if let Some(first) = seen.iter().find(|n| n.name == name.name) {
+        diagnostics.push(
+            Diagnostic::new(
+                Code::DuplicateDefinition,
+                format!("{what} `{}` is defined twice", name.name),
+                name.span,
+                "defined again here",
+            )
+            .with_label(first.span, "first defined here"),
+        );
+        return false;
+    }
+    seen.push(name);
+    true
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,295 @@
+//! The checked program: every name resolved, every value typed, in range and folded to a
+//! constant. Later stages never see syntax or report user errors.
+
+use phongc_front::Span;
+use std::path::PathBuf;
+
+/// A linear RGB triple; components are ≥ 0 (they may exceed 1 for bright lights).
+pub type Rgb = [f64; 3];
+
+/// A 3-component vector (positions, directions).
+pub type Vec3 = [f64; 3];
+
+/// Everything a set of `.phong` files defines, with the built-in library.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Program {
+    /// Every material, built-in ones first, each with inheritance applied.
+    pub materials: Vec<Material>,
+    /// Every shader to generate: `shader` blocks, then one per scene object.
+    pub shaders: Vec<Shader>,
+    /// Every scene.
+    pub scenes: Vec<Scene>,
+}
+
+impl Program {
+    /// The material called `name`.
+    pub fn material(&self, name: &str) -> Option<&Material> {
+        self.materials.iter().find(|m| m.name == name)
+    }
+
+    /// The scene called `name`.
+    pub fn scene(&self, name: &str) -> Option<&Scene> {
+        self.scenes.iter().find(|s| s.name == name)
+    }
+}
+
+/// A material's coefficients, inheritance applied.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Material {
+    /// Its name.
+    pub name: String,
+    /// Whether it comes from the built-in library.
+    pub builtin: bool,
+    /// ke.
+    pub emissive: Rgb,
+    /// ka.
+    pub ambient: Coefficient,
+    /// kd.
+    pub diffuse: Coefficient,
+    /// ks.
+    pub specular: Rgb,
+    /// n, ≥ 0.
+    pub shininess: f64,
+}
+
+/// A colour coefficient that may come from the mesh's per-vertex colour.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Coefficient {
+    /// A constant colour.
+    Constant(Rgb),
+    /// The vertex colour times a constant colour.
+    VertexColor(Rgb),
+}
+
+/// The lighting models of SPEC §2.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Model {
+    /// Once per triangle, at the provoking vertex.
+    Flat,
+    /// Once per vertex, colours interpolated.
+    Gouraud,
+    /// Once per pixel, normals interpolated.
+    Phong,
+    /// Phong with the halfway vector by default.
+    Blinn,
+    /// Emissive plus diffuse, no lights.
+    Unlit,
+}
+
+/// How the specular term is formed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum SpecularForm {
+    /// max(0, R·V)^n.
+    Reflect,
+    /// max(0, N·H)^n.
+    Halfway,
+}
+
+/// The kinds of light a shader handles.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum LightKind {
+    /// The same direction everywhere.
+    Directional,
+    /// At a position, attenuated with distance.
+    Point,
+}
+
+/// Where the viewer is for V.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Viewer {
+    /// V = normalize(eye − P).
+    Local,
+    /// V = normalize(eye − target), the same everywhere.
+    Infinite,
+}
+
+/// Why a shader exists.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ShaderOrigin {
+    /// A `shader` block.
+    Declared,
+    /// An object of a scene.
+    SceneObject {
+        /// The scene's name.
+        scene: String,
+        /// The object's name.
+        object: String,
+    },
+}
+
+/// One shader to generate.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Shader {
+    /// Its output name: the `shader` block's name, or `<scene>.<object>`.
+    pub name: String,
+    /// Where it comes from.
+    pub origin: ShaderOrigin,
+    /// The baked material, or `None` for coefficients from a uniform buffer.
+    pub material: Option<Material>,
+    /// The lighting model.
+    pub model: Model,
+    /// The specular form (meaningless for `unlit`).
+    pub specular: SpecularForm,
+    /// The light kinds it handles, in order; at most 8.
+    pub lights: Vec<LightKind>,
+    /// The viewer.
+    pub viewer: Viewer,
+    /// Where it is defined.
+    pub span: Span,
+}
+
+/// A scene to render.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scene {
+    /// Its name.
+    pub name: String,
+    /// The ambient colour.
+    pub ambient: Rgb,
+    /// The background colour.
+    pub background: Rgb,
+    /// The viewer mode of every object's shader.
+    pub viewer: Viewer,
+    /// The camera.
+    pub camera: Camera,
+    /// The lights, in order; at most 8.
+    pub lights: Vec<Light>,
+    /// The objects, in order.
+    pub objects: Vec<Object>,
+    /// Where it is defined.
+    pub span: Span,
+}
+
+/// A perspective camera.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Camera {
+    /// Where the eye is.
+    pub eye: Vec3,
+    /// The point looked at.
+    pub target: Vec3,
+    /// Which way is up; not parallel to the view direction.
+    pub up: Vec3,
+    /// Vertical field of view in degrees, in (0, 180).
+    pub fov_degrees: f64,
+    /// Near plane distance, > 0.
+    pub near: f64,
+    /// Far plane distance, > near.
+    pub far: f64,
+}
+
+impl Default for Camera {
+    fn default() -> Self {
+        Camera {
+            eye: [0.0, 0.0, 3.0],
+            target: [0.0; 3],
+            up: [0.0, 1.0, 0.0],
+            fov_degrees: 45.0,
+            near: 0.1,
+            far: 100.0,
+        }
+    }
+}
+
+/// A light of a scene.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Light {
+    /// Its name.
+    pub name: String,
+    /// Its colour.
+    pub color: Rgb,
+    /// What kind of light it is, with its geometry.
+    pub source: LightSource,
+}
+
+impl Light {
+    /// The kind, for the shaders that handle this light.
+    pub fn kind(&self) -> LightKind {
+        match self.source {
+            LightSource::Directional { .. } => LightKind::Directional,
+            LightSource::Point { .. } => LightKind::Point,
+        }
+    }
+}
+
+/// A light's geometry.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum LightSource {
+    /// Shines along `direction` (non-zero) everywhere.
+    Directional {
+        /// The direction the light travels.
+        direction: Vec3,
+    },
+    /// Shines from `position`, attenuated by 1 / (c + l·d + q·d²).
+    Point {
+        /// Where it is.
+        position: Vec3,
+        /// (c, l, q), each ≥ 0, not all zero.
+        attenuation: Vec3,
+    },
+}
+
+/// An object of a scene.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Object {
+    /// Its name.
+    pub name: String,
+    /// Its geometry.
+    pub mesh: Mesh,
+    /// Its material.
+    pub material: Material,
+    /// Its lighting model.
+    pub model: Model,
+    /// Its specular form.
+    pub specular: SpecularForm,
+    /// Its placement.
+    pub transform: Transform,
+}
+
+/// Scale, then rotate about X, Y, Z (degrees), then translate.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Transform {
+    /// Translation.
+    pub translate: Vec3,
+    /// Rotation in degrees about X, then Y, then Z.
+    pub rotate_degrees: Vec3,
+    /// Per-axis scale, non-zero.
+    pub scale: Vec3,
+}
+
+impl Default for Transform {
+    fn default() -> Self {
+        Transform {
+            translate: [0.0; 3],
+            rotate_degrees: [0.0; 3],
+            scale: [1.0; 3],
+        }
+    }
+}
+
+/// An object's geometry.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Mesh {
+    /// A unit sphere at the origin, poles on ±Y.
+    Sphere {
+        /// Divisions around Y, ≥ 3.
+        slices: u32,
+        /// Divisions from pole to pole, ≥ 2.
+        stacks: u32,
+    },
+    /// A torus around the Y axis.
+    Torus {
+        /// Divisions around Y, ≥ 3.
+        segments: u32,
+        /// Divisions around the tube, ≥ 3.
+        sides: u32,
+        /// Distance from the centre to the tube's centre, > 0.
+        major_radius: f64,
+        /// The tube's radius, > 0.
+        minor_radius: f64,
+    },
+    /// A cube of side 2, centred, one normal per face.
+    Cube,
+    /// A 2 × 2 square in the XZ plane, normal +Y.
+    Plane,
+    /// A Wavefront OBJ file, resolved relative to the `.phong` file.
+    Obj(PathBuf),
+}

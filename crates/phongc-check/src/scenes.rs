@@ -1,0 +1,458 @@
+//! `scene` blocks with their camera, lights and objects.
+
+use crate::materials::Materials;
+use crate::program::{
+    Camera, Light, LightSource, Model, Object, Scene, Shader, ShaderOrigin, Transform, Vec3, Viewer,
+};
+use crate::props::Props;
+use crate::shaders::{
+    MODELS, SPECULAR_FORMS, VIEWERS, default_specular, no_effect, too_many_lights,
+};
+use crate::value::Evaluator;
+use phongc_front::ast::{Block, Expr, Ident};
+use phongc_front::{Code, Diagnostic, Span};
+use std::path::Path;
+
+const SCENE_PROPERTIES: &[&str] = &["ambient", "background", "viewer"];
+const SCENE_BLOCKS: &[&str] = &["camera", "light", "object"];
+const CAMERA_PROPERTIES: &[&str] = &["eye", "target", "up", "fov", "near", "far"];
+const LIGHT_PROPERTIES: &[&str] = &["direction", "position", "color", "attenuation"];
+const OBJECT_PROPERTIES: &[&str] = &[
+    "mesh",
+    "material",
+    "model",
+    "specular",
+    "translate",
+    "rotate",
+    "scale",
+];
+
+pub(crate) fn check_all(
+    blocks: &[(&Block, &Ident, &Path)],
+    materials: &Materials,
+    diagnostics: &mut Vec<Diagnostic>,
+) -> Vec<Scene> {
+    let mut seen = Vec::new();
+    let mut scenes = Vec::new();
+    for &(block, name, dir) in blocks {
+        if crate::check_unique(&mut seen, name, "scene", diagnostics)
+            && let Some(scene) = check_one(block, name, dir, materials, diagnostics)
+        {
+            scenes.push(scene);
+        }
+    }
+    scenes
+}
+
+/// The shaders a scene needs: one per object, named `<scene>.<object>`.
+pub(crate) fn object_shaders(scene: &Scene) -> impl Iterator<Item = Shader> + '_ {
+    scene.objects.iter().map(move |object| Shader {
+        name: format!("{}.{}", scene.name, object.name),
+        origin: ShaderOrigin::SceneObject {
+            scene: scene.name.clone(),
+            object: object.name.clone(),
+        },
+        material: Some(object.material.clone()),
+        model: object.model,
+        specular: object.specular,
+        lights: scene.lights.iter().map(Light::kind).collect(),
+        viewer: scene.viewer,
+        span: scene.span,
+    })
+}
+
+fn check_one(
+    block: &Block,
+    name: &Ident,
+    dir: &Path,
+    materials: &Materials,
+    diagnostics: &mut Vec<Diagnostic>,
+) -> Option<Scene> {
+    let props = Props::collect(block, "scene", SCENE_PROPERTIES, SCENE_BLOCKS, diagnostics);
+    let mut eval = Evaluator { diagnostics };
+    let ambient = props.get("ambient").map(|e| eval.color(e));
+    let background = props.get("background").map(|e| eval.color(e));
+    let viewer = props.get("viewer").map(|e| eval.choice(e, VIEWERS));
+
+    let mut ok = true;
+    let mut camera = None;
+    let mut first_camera: Option<Span> = None;
+    let mut light_names = Vec::new();
+    let mut object_names = Vec::new();
+    let mut lights = Vec::new();
+    let mut objects = Vec::new();
+    for nested in &props.blocks {
+        let named = |eval: &mut Evaluator<'_>| match &nested.name {
+            Some(n) => Some(n),
+            None => {
+                eval.diagnostics.push(Diagnostic::new(
+                    Code::Syntax,
+                    format!("expected a name after `{}`", nested.keyword.name),
+                    nested.keyword.span,
+                    "this block needs a name",
+                ));
+                None
+            }
+        };
+        match nested.keyword.name.as_str() {
+            "camera" => {
+                if let Some(first) = first_camera {
+                    eval.diagnostics.push(
+                        Diagnostic::new(
+                            Code::DuplicateProperty,
+                            "the camera is set twice",
+                            nested.keyword.span,
+                            "second camera",
+                        )
+                        .with_label(first, "first camera"),
+                    );
+                    ok = false;
+                    continue;
+                }
+                first_camera = Some(nested.keyword.span);
+                camera = check_camera(nested, &mut eval);
+                ok &= camera.is_some();
+            }
+            "light" => {
+                let Some(light_name) = named(&mut eval) else {
+                    ok = false;
+                    continue;
+                };
+                let unique =
+                    crate::check_unique(&mut light_names, light_name, "light", eval.diagnostics);
+                match check_light(nested, light_name, &mut eval) {
+                    Some(light) if unique => lights.push((light, nested.span)),
+                    _ => ok = false,
+                }
+            }
+            _ => {
+                let Some(object_name) = named(&mut eval) else {
+                    ok = false;
+                    continue;
+                };
+                let unique =
+                    crate::check_unique(&mut object_names, object_name, "object", eval.diagnostics);
+                match check_object(nested, object_name, dir, materials, &mut eval) {
+                    Some(object) if unique => objects.push(object),
+                    _ => ok = false,
+                }
+            }
+        }
+    }
+    if let Some((_, span)) = lights.get(crate::MAX_LIGHTS) {
+        eval.diagnostics.push(too_many_lights(*span, lights.len()));
+        ok = false;
+    }
+    let camera = if first_camera.is_some() {
+        camera
+    } else {
+        Some(Camera::default())
+    };
+    if !ok {
+        return None;
+    }
+    Some(Scene {
+        name: name.name.clone(),
+        ambient: ambient.unwrap_or(Some([0.0; 3]))?,
+        background: background.unwrap_or(Some([0.0; 3]))?,
+        viewer: viewer.unwrap_or(Some(Viewer::Local))?,
+        camera: camera?,
+        lights: lights.into_iter().map(|(l, _)| l).collect(),
+        objects,
+        span: block.span,
+    })
+}
+
+fn out_of_range(eval: &mut Evaluator<'_>, expr: &Expr, message: String, help: &str) {
+    eval.diagnostics.push(
+        Diagnostic::new(Code::OutOfRange, message, expr.span, "out of range").with_help(help),
+    );
+}
+
+fn check_camera(block: &Block, eval: &mut Evaluator<'_>) -> Option<Camera> {
+    let props = Props::collect(block, "camera", CAMERA_PROPERTIES, &[], eval.diagnostics);
+    let defaults = Camera::default();
+    let mut ok = true;
+    let mut vector = |eval: &mut Evaluator<'_>, name: &str, default: Vec3| match props.get(name) {
+        Some(e) => eval.vector(e).unwrap_or_else(|| {
+            ok = false;
+            default
+        }),
+        None => default,
+    };
+    let eye = vector(eval, "eye", defaults.eye);
+    let target = vector(eval, "target", defaults.target);
+    let up = vector(eval, "up", defaults.up);
+    let mut number = |eval: &mut Evaluator<'_>, name: &str, default: f64| match props.get(name) {
+        Some(e) => eval.number(e).map(|n| (n, Some(e))).unwrap_or_else(|| {
+            ok = false;
+            (default, None)
+        }),
+        None => (default, None),
+    };
+    let (fov, fov_expr) = number(eval, "fov", defaults.fov_degrees);
+    let (near, near_expr) = number(eval, "near", defaults.near);
+    let (far, far_expr) = number(eval, "far", defaults.far);
+    if let Some(e) = fov_expr.filter(|_| !(fov > 0.0 && fov < 180.0)) {
+        out_of_range(
+            eval,
+            e,
+            format!("fov must be between 0 and 180 degrees, found {fov}"),
+            "fov is the vertical field of view in degrees, e.g. 45",
+        );
+        ok = false;
+    }
+    if let Some(e) = near_expr.filter(|_| near <= 0.0) {
+        out_of_range(
+            eval,
+            e,
+            format!("near must be > 0, found {near}"),
+            "e.g. near = 0.1",
+        );
+        ok = false;
+    }
+    if far <= near {
+        let e = far_expr.or(near_expr);
+        if let Some(e) = e {
+            out_of_range(
+                eval,
+                e,
+                format!("far ({far}) must be greater than near ({near})"),
+                "e.g. near = 0.1; far = 100",
+            );
+        }
+        ok = false;
+    }
+    let forward = sub(target, eye);
+    let span = props.get("target").or(props.get("eye")).or(props.get("up"));
+    if ok && let Some(e) = span {
+        if dot(forward, forward) == 0.0 {
+            out_of_range(
+                eval,
+                e,
+                "eye and target are the same point".into(),
+                "the camera needs a direction to look in",
+            );
+            ok = false;
+        } else {
+            let c = cross(forward, up);
+            if dot(c, c) <= 1e-12 * dot(forward, forward) * dot(up, up) {
+                out_of_range(
+                    eval,
+                    props.get("up").unwrap_or(e),
+                    "`up` is parallel to the view direction".into(),
+                    "choose an up vector that is not along eye → target",
+                );
+                ok = false;
+            }
+        }
+    }
+    ok.then_some(Camera {
+        eye,
+        target,
+        up,
+        fov_degrees: fov,
+        near,
+        far,
+    })
+}
+
+fn sub(a: Vec3, b: Vec3) -> Vec3 {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+fn dot(a: Vec3, b: Vec3) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+fn cross(a: Vec3, b: Vec3) -> Vec3 {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+fn check_light(block: &Block, name: &Ident, eval: &mut Evaluator<'_>) -> Option<Light> {
+    let props = Props::collect(block, "light", LIGHT_PROPERTIES, &[], eval.diagnostics);
+    let color = match props.get("color") {
+        Some(e) => eval.color(e),
+        None => Some([1.0; 3]),
+    };
+    let direction = props.get("direction").map(|e| (eval.vector(e), e));
+    let position = props.get("position").map(|e| eval.vector(e));
+    let attenuation = props.get("attenuation").map(|e| (eval.vector(e), e));
+    let source = match (direction, position) {
+        (Some(_), Some(_)) => {
+            let (d, p) = (props.property("direction")?, props.property("position")?);
+            eval.diagnostics.push(
+                Diagnostic::new(
+                    Code::ConflictingProperties,
+                    format!("light `{}` has both `position` and `direction`", name.name),
+                    p.name.span,
+                    "a point light",
+                )
+                .with_label(d.name.span, "a directional light")
+                .with_help(
+                    "keep `direction` for a directional light, `position` for a point light",
+                ),
+            );
+            return None;
+        }
+        (None, None) => {
+            eval.diagnostics.push(
+                Diagnostic::new(
+                    Code::MissingProperty,
+                    format!(
+                        "light `{}` has neither `position` nor `direction`",
+                        name.name
+                    ),
+                    name.span,
+                    "no position or direction",
+                )
+                .with_help("add `direction = (x, y, z)` or `position = (x, y, z)`"),
+            );
+            return None;
+        }
+        (Some((direction, expr)), None) => {
+            if let Some(p) = props.property("attenuation") {
+                eval.diagnostics.push(
+                    Diagnostic::new(
+                        Code::ConflictingProperties,
+                        "a directional light cannot be attenuated",
+                        p.name.span,
+                        "attenuation needs a distance",
+                    )
+                    .with_label(
+                        props.property("direction")?.name.span,
+                        "this makes it directional",
+                    )
+                    .with_help("use `position` for an attenuated point light"),
+                );
+                return None;
+            }
+            let direction = direction?;
+            if dot(direction, direction) == 0.0 {
+                out_of_range(
+                    eval,
+                    expr,
+                    "a light's direction must not be zero".into(),
+                    "e.g. direction = (-1, -1, -1)",
+                );
+                return None;
+            }
+            LightSource::Directional { direction }
+        }
+        (None, Some(position)) => {
+            let attenuation = match attenuation {
+                None => [1.0, 0.0, 0.0],
+                Some((value, expr)) => {
+                    let a = value?;
+                    if a.iter().any(|c| *c < 0.0) || a.iter().all(|c| *c == 0.0) {
+                        out_of_range(
+                            eval,
+                            expr,
+                            format!(
+                                "attenuation ({}, {}, {}) must be ≥ 0 and not all zero",
+                                a[0], a[1], a[2]
+                            ),
+                            "attenuation = (constant, linear, quadratic), e.g. (1, 0.1, 0)",
+                        );
+                        return None;
+                    }
+                    a
+                }
+            };
+            LightSource::Point {
+                position: position?,
+                attenuation,
+            }
+        }
+    };
+    Some(Light {
+        name: name.name.clone(),
+        color: color?,
+        source,
+    })
+}
+
+fn check_object(
+    block: &Block,
+    name: &Ident,
+    dir: &Path,
+    materials: &Materials,
+    eval: &mut Evaluator<'_>,
+) -> Option<Object> {
+    let props = Props::collect(block, "object", OBJECT_PROPERTIES, &[], eval.diagnostics);
+    fn missing<T>(eval: &mut Evaluator<'_>, name: &Ident, property: &str, help: &str) -> Option<T> {
+        eval.diagnostics.push(
+            Diagnostic::new(
+                Code::MissingProperty,
+                format!("object `{}` has no `{property}`", name.name),
+                name.span,
+                format!("`{property}` is required"),
+            )
+            .with_help(help.to_string()),
+        );
+        None
+    }
+    let mesh = match props.get("mesh") {
+        Some(e) => crate::mesh::mesh(eval, e, dir),
+        None => missing(eval, name, "mesh", "add `mesh = sphere(32, 16)`"),
+    };
+    let material = match props.get("material") {
+        Some(e) => eval
+            .name(e, "a material name")
+            .and_then(|ident| materials.reference(&ident, eval.diagnostics)),
+        None => missing(
+            eval,
+            name,
+            "material",
+            "add `material = ruby` (see `phongc materials`)",
+        ),
+    };
+    let model = match props.get("model") {
+        Some(e) => eval.choice(e, MODELS),
+        None => Some(Model::Phong),
+    };
+    let specular = props
+        .get("specular")
+        .map(|e| eval.choice(e, SPECULAR_FORMS));
+    if model == Some(Model::Unlit)
+        && let Some(p) = props.property("specular")
+    {
+        eval.diagnostics
+            .push(no_effect(p.name.span, "specular", "an unlit object"));
+    }
+    let defaults = Transform::default();
+    let translate = props.get("translate").map(|e| eval.vector(e));
+    let rotate = props.get("rotate").map(|e| eval.vector(e));
+    let scale = match props.get("scale") {
+        Some(e) => match eval.number_or_vector(e) {
+            Some(s) if s.contains(&0.0) => {
+                out_of_range(
+                    eval,
+                    e,
+                    "scale must not be zero".into(),
+                    "a zero scale flattens the object; remove it",
+                );
+                None
+            }
+            s => s,
+        },
+        None => Some(defaults.scale),
+    };
+    let model = model?;
+    Some(Object {
+        name: name.name.clone(),
+        mesh: mesh?,
+        material: material?,
+        model,
+        specular: specular.unwrap_or(Some(default_specular(model)))?,
+        transform: Transform {
+            translate: translate.unwrap_or(Some(defaults.translate))?,
+            rotate_degrees: rotate.unwrap_or(Some(defaults.rotate_degrees))?,
+            scale: scale?,
+        },
+    })
+}

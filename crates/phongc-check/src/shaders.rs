@@ -1,0 +1,150 @@
+//! `shader` blocks.
+
+use crate::materials::Materials;
+use crate::program::{LightKind, Model, Shader, ShaderOrigin, SpecularForm, Viewer};
+use crate::props::Props;
+use crate::value::Evaluator;
+use phongc_front::ast::{Block, Ident};
+use phongc_front::{Code, Diagnostic};
+
+const PROPERTIES: &[&str] = &["material", "model", "specular", "lights", "viewer"];
+
+/// The `model` options.
+pub(crate) const MODELS: &[(&str, Model)] = &[
+    ("flat", Model::Flat),
+    ("gouraud", Model::Gouraud),
+    ("phong", Model::Phong),
+    ("blinn", Model::Blinn),
+    ("unlit", Model::Unlit),
+];
+
+/// The `specular` options.
+pub(crate) const SPECULAR_FORMS: &[(&str, SpecularForm)] = &[
+    ("reflect", SpecularForm::Reflect),
+    ("halfway", SpecularForm::Halfway),
+];
+
+/// The `viewer` options.
+pub(crate) const VIEWERS: &[(&str, Viewer)] =
+    &[("local", Viewer::Local), ("infinite", Viewer::Infinite)];
+
+const LIGHT_KINDS: &[(&str, LightKind)] = &[
+    ("directional", LightKind::Directional),
+    ("point", LightKind::Point),
+];
+
+/// SPEC §2: halfway for `blinn`, reflect for the others.
+pub(crate) fn default_specular(model: Model) -> SpecularForm {
+    match model {
+        Model::Blinn => SpecularForm::Halfway,
+        _ => SpecularForm::Reflect,
+    }
+}
+
+pub(crate) fn check_all(
+    blocks: &[(&Block, &Ident)],
+    materials: &Materials,
+    diagnostics: &mut Vec<Diagnostic>,
+) -> Vec<Shader> {
+    let mut seen = Vec::new();
+    let mut shaders = Vec::new();
+    for &(block, name) in blocks {
+        if crate::check_unique(&mut seen, name, "shader", diagnostics)
+            && let Some(shader) = check_one(block, name, materials, diagnostics)
+        {
+            shaders.push(shader);
+        }
+    }
+    shaders
+}
+
+fn check_one(
+    block: &Block,
+    name: &Ident,
+    materials: &Materials,
+    diagnostics: &mut Vec<Diagnostic>,
+) -> Option<Shader> {
+    let props = Props::collect(block, "shader", PROPERTIES, &[], diagnostics);
+    let mut eval = Evaluator { diagnostics };
+    let model = match props.get("model") {
+        Some(e) => eval.choice(e, MODELS),
+        None => {
+            eval.diagnostics.push(
+                Diagnostic::new(
+                    Code::MissingProperty,
+                    format!("shader `{}` has no `model`", name.name),
+                    name.span,
+                    "`model` is required",
+                )
+                .with_help("add `model = phong` (one of flat, gouraud, phong, blinn, unlit)"),
+            );
+            None
+        }
+    };
+    let specular = props
+        .get("specular")
+        .map(|e| eval.choice(e, SPECULAR_FORMS));
+    let viewer = props.get("viewer").map(|e| eval.choice(e, VIEWERS));
+    let lights = props.get("lights").map(|e| light_list(&mut eval, e));
+    let material = match props.get("material") {
+        Some(e) => match eval.name(e, "a material name") {
+            Some(ident) => Some(materials.reference(&ident, eval.diagnostics)?),
+            None => return None,
+        },
+        None => None,
+    };
+    let model = model?;
+    if model == Model::Unlit {
+        for unused in ["specular", "lights", "viewer"] {
+            if let Some(p) = props.property(unused) {
+                eval.diagnostics
+                    .push(no_effect(p.name.span, unused, "an unlit shader"));
+            }
+        }
+    }
+    Some(Shader {
+        name: name.name.clone(),
+        origin: ShaderOrigin::Declared,
+        material,
+        model,
+        specular: specular.unwrap_or(Some(default_specular(model)))?,
+        lights: lights.unwrap_or(Some(Vec::new()))?,
+        viewer: viewer.unwrap_or(Some(Viewer::Local))?,
+        span: block.span,
+    })
+}
+
+/// A W0002 warning for `property`, which does nothing in `context`.
+pub(crate) fn no_effect(span: phongc_front::Span, property: &str, context: &str) -> Diagnostic {
+    Diagnostic::new(
+        Code::NoEffect,
+        format!("`{property}` has no effect on {context}"),
+        span,
+        "ignored",
+    )
+    .with_help(format!("remove `{property}`"))
+}
+
+fn light_list(eval: &mut Evaluator<'_>, expr: &phongc_front::ast::Expr) -> Option<Vec<LightKind>> {
+    let list = eval.choice_list(expr, LIGHT_KINDS)?;
+    if let Some((_, extra)) = list.get(crate::MAX_LIGHTS) {
+        eval.diagnostics
+            .push(too_many_lights(extra.span, list.len()));
+        return None;
+    }
+    Some(list.into_iter().map(|(k, _)| k).collect())
+}
+
+/// An E0014 error at the first light past the limit.
+pub(crate) fn too_many_lights(span: phongc_front::Span, count: usize) -> Diagnostic {
+    Diagnostic::new(
+        Code::TooManyLights,
+        format!(
+            "{count} lights, but at most {} are supported",
+            crate::MAX_LIGHTS
+        ),
+        span,
+        format!("light {} of {count}", crate::MAX_LIGHTS + 1),
+    )
+    .with_help("split the lights across passes or merge similar ones")
+}

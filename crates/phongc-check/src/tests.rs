@@ -1,0 +1,66 @@
+use super::*;
+use phongc_front::parse;
+
+fn check_text(text: &str) -> (Program, Vec<Diagnostic>) {
+    let mut diagnostics = Vec::new();
+    let library = parse(0, LIBRARY_SOURCE, &mut diagnostics);
+    let user = parse(1, text, &mut diagnostics);
+    assert!(diagnostics.is_empty(), "{diagnostics:?}");
+    let dir = Path::new(".");
+    check(&[
+        SourceFile {
+            file: 0,
+            ast: &library,
+            dir,
+            builtin: true,
+        },
+        SourceFile {
+            file: 1,
+            ast: &user,
+            dir,
+            builtin: false,
+        },
+    ])
+}
+
+#[test]
+fn library_has_the_24_teapot_materials_with_the_source_values() {
+    let (program, diagnostics) = check_text("");
+    assert!(diagnostics.is_empty(), "{diagnostics:?}");
+    assert_eq!(program.materials.len(), 24);
+    let copper = program.material("copper").unwrap();
+    assert_eq!(copper.specular, [0.256777, 0.137622, 0.086014]);
+    assert_eq!(program.material("red_plastic").unwrap().shininess, 32.0);
+    assert_eq!(program.material("white_rubber").unwrap().shininess, 10.0);
+    assert!((program.material("ruby").unwrap().shininess - 76.8).abs() < 1e-12);
+}
+
+#[test]
+fn inheritance_overrides_only_what_it_sets() {
+    let (program, diagnostics) = check_text(
+        "material glowing_ruby : ruby { emissive = rgb(0.1, 0, 0) }\n\
+         material dim : glowing_ruby { diffuse = 0.5 * rgb(1, 1, 1) }",
+    );
+    assert!(diagnostics.is_empty(), "{diagnostics:?}");
+    let ruby = program.material("ruby").unwrap().clone();
+    let dim = program.material("dim").unwrap();
+    assert_eq!(dim.emissive, [0.1, 0.0, 0.0]);
+    assert_eq!(dim.diffuse, Coefficient::Constant([0.5; 3]));
+    assert_eq!(dim.specular, ruby.specular);
+    assert_eq!(dim.shininess, ruby.shininess);
+}
+
+#[test]
+fn scene_objects_become_shaders_with_the_scene_lights() {
+    let (program, diagnostics) = check_text(
+        "scene demo {\n light sun { direction = (-1, -1, -1) }\n\
+         light lamp { position = (2, 2, 2); attenuation = (1, 0.1, 0) }\n\
+         object ball { mesh = sphere(32, 16); material = ruby; model = gouraud }\n}",
+    );
+    assert!(diagnostics.is_empty(), "{diagnostics:?}");
+    let shader = &program.shaders[0];
+    assert_eq!(shader.name, "demo.ball");
+    assert_eq!(shader.lights, [LightKind::Directional, LightKind::Point]);
+    assert_eq!(shader.model, Model::Gouraud);
+    assert_eq!(shader.specular, SpecularForm::Reflect);
+}

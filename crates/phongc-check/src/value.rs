@@ -1,0 +1,363 @@
+//! Folding of value expressions to typed constants.
+
+use crate::program::{Coefficient, Rgb, Vec3};
+use phongc_front::ast::{BinaryOp, Expr, ExprKind, Ident};
+use phongc_front::{Code, Diagnostic, closest_match};
+
+/// A folded arithmetic value.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Value {
+    Number(f64),
+    Color(Rgb),
+    Vector(Vec3),
+    /// The mesh's vertex colour times a constant colour.
+    VertexColor(Rgb),
+}
+
+impl Value {
+    fn describe(&self) -> &'static str {
+        match self {
+            Value::Number(_) => "a number",
+            Value::Color(_) => "a colour",
+            Value::Vector(_) => "a vector",
+            Value::VertexColor(_) => "the vertex colour",
+        }
+    }
+}
+
+/// Evaluates expressions, pushing diagnostics for what cannot be evaluated.
+pub(crate) struct Evaluator<'d> {
+    pub diagnostics: &'d mut Vec<Diagnostic>,
+}
+
+fn zip(a: [f64; 3], b: [f64; 3], f: impl Fn(f64, f64) -> f64) -> [f64; 3] {
+    [f(a[0], b[0]), f(a[1], b[1]), f(a[2], b[2])]
+}
+
+fn scale(a: [f64; 3], s: f64) -> [f64; 3] {
+    a.map(|c| c * s)
+}
+
+impl Evaluator<'_> {
+    fn push(&mut self, diagnostic: Diagnostic) -> Option<Value> {
+        self.diagnostics.push(diagnostic);
+        None
+    }
+
+    fn type_error(&mut self, expected: &str, found: &str, expr: &Expr) -> Diagnostic {
+        Diagnostic::new(
+            Code::TypeMismatch,
+            format!("expected {expected}, found {found}"),
+            expr.span,
+            format!("this is {found}"),
+        )
+    }
+
+    /// Folds an arithmetic expression.
+    pub fn value(&mut self, expr: &Expr) -> Option<Value> {
+        match &expr.kind {
+            ExprKind::Number(n) => Some(Value::Number(*n)),
+            ExprKind::Name(name) if name == "vertex_color" => Some(Value::VertexColor([1.0; 3])),
+            ExprKind::Name(name) => {
+                let d = Diagnostic::new(
+                    Code::TypeMismatch,
+                    format!("expected a value, found the name `{name}`"),
+                    expr.span,
+                    "a name is not a value here",
+                )
+                .with_optional_help(
+                    closest_match(name, ["vertex_color"]).map(|s| format!("did you mean `{s}`?")),
+                );
+                self.push(d)
+            }
+            ExprKind::Str(_) => {
+                let d = self.type_error("a value", "a string", expr);
+                self.push(d)
+            }
+            ExprKind::List(_) => {
+                let d = self.type_error("a value", "a list", expr);
+                self.push(d)
+            }
+            ExprKind::Tuple(items) => {
+                if items.len() != 3 {
+                    let d = Diagnostic::new(
+                        Code::TypeMismatch,
+                        format!("a vector has 3 components, this one has {}", items.len()),
+                        expr.span,
+                        "expected (x, y, z)",
+                    );
+                    return self.push(d);
+                }
+                let [x, y, z] = [&items[0], &items[1], &items[2]].map(|e| self.number(e));
+                Some(Value::Vector([x?, y?, z?]))
+            }
+            ExprKind::Call { callee, args } => self.call(callee, args, expr),
+            ExprKind::Negate(operand) => Some(match self.value(operand)? {
+                Value::Number(n) => Value::Number(-n),
+                Value::Color(c) => Value::Color(scale(c, -1.0)),
+                Value::Vector(v) => Value::Vector(scale(v, -1.0)),
+                Value::VertexColor(c) => Value::VertexColor(scale(c, -1.0)),
+            }),
+            ExprKind::Binary { op, lhs, rhs } => {
+                let (l, r) = (self.value(lhs), self.value(rhs));
+                self.binary(*op, l?, r?, expr, rhs)
+            }
+        }
+    }
+
+    fn call(&mut self, callee: &Ident, args: &[Expr], expr: &Expr) -> Option<Value> {
+        if callee.name != "rgb" {
+            let d = if crate::mesh::MESH_CONSTRUCTORS.contains(&callee.name.as_str()) {
+                self.type_error("a value", "a mesh", expr)
+            } else {
+                Diagnostic::new(
+                    Code::UnknownFunction,
+                    format!("unknown constructor `{}`", callee.name),
+                    callee.span,
+                    "not a constructor",
+                )
+                .with_optional_help(
+                    closest_match(&callee.name, ["rgb"]).map(|s| format!("did you mean `{s}`?")),
+                )
+            };
+            return self.push(d);
+        }
+        if args.len() != 3 {
+            let d = Diagnostic::new(
+                Code::WrongArgumentCount,
+                format!("`rgb` takes 3 arguments, {} given", args.len()),
+                expr.span,
+                "expected rgb(r, g, b)",
+            );
+            return self.push(d);
+        }
+        let [r, g, b] = [&args[0], &args[1], &args[2]].map(|e| self.number(e));
+        Some(Value::Color([r?, g?, b?]))
+    }
+
+    fn binary(
+        &mut self,
+        op: BinaryOp,
+        l: Value,
+        r: Value,
+        expr: &Expr,
+        rhs: &Expr,
+    ) -> Option<Value> {
+        use BinaryOp::*;
+        use Value::*;
+        let result = match (op, l, r) {
+            (Div, _, Number(d)) if d == 0.0 => {
+                let d = Diagnostic::new(
+                    Code::ArithmeticError,
+                    "division by zero",
+                    rhs.span,
+                    "this is zero",
+                );
+                return self.push(d);
+            }
+            (Add, Number(a), Number(b)) => Number(a + b),
+            (Sub, Number(a), Number(b)) => Number(a - b),
+            (Mul, Number(a), Number(b)) => Number(a * b),
+            (Div, Number(a), Number(b)) => Number(a / b),
+            (Mul, Number(s), Color(c)) | (Mul, Color(c), Number(s)) => Color(scale(c, s)),
+            (Mul, Number(s), Vector(v)) | (Mul, Vector(v), Number(s)) => Vector(scale(v, s)),
+            (Mul, Number(s), VertexColor(c)) | (Mul, VertexColor(c), Number(s)) => {
+                VertexColor(scale(c, s))
+            }
+            (Mul, Color(a), VertexColor(b)) | (Mul, VertexColor(b), Color(a)) => {
+                VertexColor(zip(a, b, |x, y| x * y))
+            }
+            (Div, Color(c), Number(s)) => Color(scale(c, 1.0 / s)),
+            (Div, Vector(v), Number(s)) => Vector(scale(v, 1.0 / s)),
+            (Div, VertexColor(c), Number(s)) => VertexColor(scale(c, 1.0 / s)),
+            (Mul, Color(a), Color(b)) => Color(zip(a, b, |x, y| x * y)),
+            (Add, Color(a), Color(b)) => Color(zip(a, b, |x, y| x + y)),
+            (Sub, Color(a), Color(b)) => Color(zip(a, b, |x, y| x - y)),
+            (Add, Vector(a), Vector(b)) => Vector(zip(a, b, |x, y| x + y)),
+            (Sub, Vector(a), Vector(b)) => Vector(zip(a, b, |x, y| x - y)),
+            _ => {
+                let d = Diagnostic::new(
+                    Code::TypeMismatch,
+                    format!(
+                        "cannot apply `{}` to {} and {}",
+                        op.symbol(),
+                        l.describe(),
+                        r.describe()
+                    ),
+                    expr.span,
+                    "unsupported operation",
+                );
+                return self.push(d);
+            }
+        };
+        let finite = match result {
+            Number(n) => n.is_finite(),
+            Color(c) | Vector(c) | VertexColor(c) => c.iter().all(|x| x.is_finite()),
+        };
+        if !finite {
+            let d = Diagnostic::new(
+                Code::ArithmeticError,
+                "constant expression overflows",
+                expr.span,
+                "the result is not a finite number",
+            );
+            return self.push(d);
+        }
+        Some(result)
+    }
+
+    /// A number.
+    pub fn number(&mut self, expr: &Expr) -> Option<f64> {
+        match self.value(expr)? {
+            Value::Number(n) => Some(n),
+            other => {
+                let d = self.type_error("a number", other.describe(), expr);
+                self.push(d);
+                None
+            }
+        }
+    }
+
+    /// A colour (`rgb(…)`, possibly scaled); components must be ≥ 0.
+    pub fn color(&mut self, expr: &Expr) -> Option<Rgb> {
+        match self.value(expr)? {
+            Value::Color(c) => self.non_negative(c, expr),
+            Value::Vector(v) => {
+                let d = self
+                    .type_error("a colour", "a vector", expr)
+                    .with_help(format!(
+                        "write a colour as rgb({}, {}, {})",
+                        v[0], v[1], v[2]
+                    ));
+                self.push(d);
+                None
+            }
+            other => {
+                let d = self.type_error("a colour", other.describe(), expr);
+                self.push(d);
+                None
+            }
+        }
+    }
+
+    /// A colour or the vertex colour times a colour.
+    pub fn coefficient(&mut self, expr: &Expr) -> Option<Coefficient> {
+        match self.value(expr)? {
+            Value::VertexColor(c) => self.non_negative(c, expr).map(Coefficient::VertexColor),
+            Value::Color(c) => self.non_negative(c, expr).map(Coefficient::Constant),
+            other => {
+                let d = self.type_error("a colour or `vertex_color`", other.describe(), expr);
+                self.push(d);
+                None
+            }
+        }
+    }
+
+    fn non_negative(&mut self, c: Rgb, expr: &Expr) -> Option<Rgb> {
+        if c.iter().any(|x| *x < 0.0) {
+            let d = Diagnostic::new(
+                Code::OutOfRange,
+                "colour components must be ≥ 0",
+                expr.span,
+                format!("this is rgb({}, {}, {})", c[0], c[1], c[2]),
+            );
+            self.push(d);
+            return None;
+        }
+        Some(c)
+    }
+
+    /// A vector `(x, y, z)`.
+    pub fn vector(&mut self, expr: &Expr) -> Option<Vec3> {
+        match self.value(expr)? {
+            Value::Vector(v) => Some(v),
+            other => {
+                let d = self.type_error("a vector (x, y, z)", other.describe(), expr);
+                self.push(d);
+                None
+            }
+        }
+    }
+
+    /// A number, or a vector for per-axis values such as `scale`.
+    pub fn number_or_vector(&mut self, expr: &Expr) -> Option<Vec3> {
+        match self.value(expr)? {
+            Value::Vector(v) => Some(v),
+            Value::Number(n) => Some([n; 3]),
+            other => {
+                let d = self.type_error("a number or a vector", other.describe(), expr);
+                self.push(d);
+                None
+            }
+        }
+    }
+
+    /// A bare name.
+    pub fn name(&mut self, expr: &Expr, what: &str) -> Option<Ident> {
+        match &expr.kind {
+            ExprKind::Name(name) => Some(Ident {
+                name: name.clone(),
+                span: expr.span,
+            }),
+            _ => {
+                let d = Diagnostic::new(
+                    Code::TypeMismatch,
+                    format!("expected {what}"),
+                    expr.span,
+                    format!("expected {what}"),
+                );
+                self.push(d);
+                None
+            }
+        }
+    }
+
+    /// One of a fixed set of named options.
+    pub fn choice<T: Copy>(&mut self, expr: &Expr, options: &[(&str, T)]) -> Option<T> {
+        let listing = options
+            .iter()
+            .map(|(n, _)| format!("`{n}`"))
+            .collect::<Vec<_>>()
+            .join(", ");
+        let ident = self.name(expr, &format!("one of {listing}"))?;
+        if let Some((_, value)) = options.iter().find(|(n, _)| *n == ident.name) {
+            return Some(*value);
+        }
+        let help = closest_match(&ident.name, options.iter().map(|(n, _)| *n))
+            .map(|s| format!("did you mean `{s}`?"))
+            .unwrap_or_else(|| format!("expected one of {listing}"));
+        self.diagnostics.push(
+            Diagnostic::new(
+                Code::UnknownOption,
+                format!("unknown option `{}`", ident.name),
+                ident.span,
+                "not an option here",
+            )
+            .with_help(help),
+        );
+        None
+    }
+
+    /// A list `[a, b, …]` of options.
+    pub fn choice_list<T: Copy>(
+        &mut self,
+        expr: &Expr,
+        options: &[(&str, T)],
+    ) -> Option<Vec<(T, Expr)>> {
+        let ExprKind::List(items) = &expr.kind else {
+            let d = Diagnostic::new(
+                Code::TypeMismatch,
+                "expected a list `[…]`",
+                expr.span,
+                "not a list",
+            );
+            self.push(d);
+            return None;
+        };
+        let chosen: Vec<_> = items
+            .iter()
+            .map(|item| self.choice(item, options).map(|v| (v, item.clone())))
+            .collect();
+        chosen.into_iter().collect()
+    }
+}

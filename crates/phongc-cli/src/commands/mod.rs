@@ -1,0 +1,46 @@
+//! One module per subcommand.
+
+pub mod build;
+pub mod check;
+pub mod materials;
+
+use crate::cli::InputArgs;
+use crate::report;
+use phongc::Compilation;
+use std::process::ExitCode;
+
+/// How a command ended, when it did not fail outright.
+pub enum Outcome {
+    /// Everything worked.
+    Success,
+    /// The program has errors (already reported).
+    ProgramErrors,
+}
+
+impl Outcome {
+    pub fn exit_code(self) -> ExitCode {
+        match self {
+            Outcome::Success => ExitCode::SUCCESS,
+            Outcome::ProgramErrors => ExitCode::from(1),
+        }
+    }
+}
+
+/// Loads and checks the inputs, printing diagnostics; `None` if the program must not be
+/// compiled further (errors, or warnings under `--deny-warnings`).
+pub fn compile_inputs(input: &InputArgs) -> Result<Option<Compilation>, phongc::Error> {
+    let sources = phongc::load_sources(&input.paths())?;
+    let compilation = phongc::compile(sources);
+    report::diagnostics(&compilation);
+    let (errors, warnings) = (compilation.error_count(), compilation.warning_count());
+    if errors > 0 || (input.deny_warnings && warnings > 0) {
+        let denied = if errors == 0 {
+            " (warnings denied)"
+        } else {
+            ""
+        };
+        eprintln!("error: {errors} error(s), {warnings} warning(s){denied}; nothing generated");
+        return Ok(None);
+    }
+    Ok(Some(compilation))
+}

@@ -1,0 +1,75 @@
+use super::*;
+use phongc_check::{
+    Coefficient as C, LightKind, Material, Model, Shader, ShaderOrigin, SpecularForm, Viewer,
+};
+
+pub(crate) fn ruby() -> Material {
+    Material {
+        name: "ruby".into(),
+        builtin: true,
+        emissive: [0.0; 3],
+        ambient: C::Constant([0.1745, 0.01175, 0.01175]),
+        diffuse: C::Constant([0.61424, 0.04136, 0.04136]),
+        specular: [0.727811, 0.626959, 0.626959],
+        shininess: 76.8,
+    }
+}
+
+fn shader(
+    model: Model,
+    specular: SpecularForm,
+    material: Option<Material>,
+    lights: Vec<LightKind>,
+    viewer: Viewer,
+) -> Shader {
+    Shader {
+        name: "s".into(),
+        origin: ShaderOrigin::Declared,
+        material,
+        model,
+        specular,
+        lights,
+        viewer,
+        span: phongc_front::Span::new(0, 0, 0),
+    }
+}
+
+fn validated(s: &Shader) -> Validated {
+    let plan = phongc_plan::plan(s);
+    match validate(phongc_lower::lower(&plan)) {
+        Ok(v) => v,
+        Err(e) => panic!("{e}: {:?}", e),
+    }
+}
+
+#[test]
+fn every_model_validates_and_writes_every_target() {
+    use LightKind::*;
+    for model in [
+        Model::Flat,
+        Model::Gouraud,
+        Model::Phong,
+        Model::Blinn,
+        Model::Unlit,
+    ] {
+        for material in [Some(ruby()), None] {
+            let s = shader(
+                model,
+                SpecularForm::Reflect,
+                material,
+                vec![Directional, Point],
+                Viewer::Local,
+            );
+            let v = validated(&s);
+            let wgsl = write_wgsl(&v).unwrap();
+            for version in [GlslVersion::V450, GlslVersion::V330, GlslVersion::Es300] {
+                write_glsl(&v, version).unwrap();
+            }
+            let words = write_spirv(&v).unwrap();
+            assert_eq!(words[0], 0x0723_0203, "SPIR-V magic");
+            if std::env::var_os("PHONGC_PRINT").is_some() {
+                println!("// {model:?}\n{wgsl}");
+            }
+        }
+    }
+}

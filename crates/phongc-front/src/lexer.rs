@@ -1,0 +1,252 @@
+use crate::{Code, Diagnostic, FileId, Span, Token, TokenKind};
+
+/// Splits `text` into tokens, ending with [`TokenKind::Eof`].
+///
+/// Lexical errors are pushed to `diagnostics` and the offending characters skipped, so the
+/// parser still sees the rest of the file. Line breaks inside `(…)` and `[…]` are dropped:
+/// a vector or a light list may span lines without ending the property.
+pub fn lex(file: FileId, text: &str, diagnostics: &mut Vec<Diagnostic>) -> Vec<Token> {
+    Lexer {
+        file,
+        bytes: text.as_bytes(),
+        text,
+        pos: 0,
+        nesting: 0,
+        tokens: Vec::new(),
+        diagnostics,
+    }
+    .run()
+}
+
+struct Lexer<'a, 'd> {
+    file: FileId,
+    bytes: &'a [u8],
+    text: &'a str,
+    pos: usize,
+    nesting: usize,
+    tokens: Vec<Token>,
+    diagnostics: &'d mut Vec<Diagnostic>,
+}
+
+impl Lexer<'_, '_> {
+    fn run(mut self) -> Vec<Token> {
+        while let Some(&byte) = self.bytes.get(self.pos) {
+            let start = self.pos;
+            match byte {
+                b'\n' => {
+                    self.pos += 1;
+                    if self.nesting == 0 {
+                        self.push(TokenKind::Newline, start);
+                    }
+                }
+                b' ' | b'\t' | b'\r' => self.pos += 1,
+                b'/' if self.bytes.get(start + 1) == Some(&b'/') => self.line_comment(),
+                b'/' if self.bytes.get(start + 1) == Some(&b'*') => self.block_comment(),
+                b'"' => self.string(),
+                b'0'..=b'9' | b'.' => self.number(),
+                b'a'..=b'z' | b'A'..=b'Z' | b'_' => {
+                    while matches!(self.bytes.get(self.pos), Some(b) if b.is_ascii_alphanumeric() || *b == b'_')
+                    {
+                        self.pos += 1;
+                    }
+                    self.push(TokenKind::Ident, start);
+                }
+                _ => self.punctuation(byte, start),
+            }
+        }
+        let end = self.text.len();
+        self.push(TokenKind::Eof, end);
+        self.tokens
+    }
+
+    fn push(&mut self, kind: TokenKind, start: usize) {
+        self.tokens.push(Token {
+            kind,
+            span: Span::new(self.file, start, self.pos),
+        });
+    }
+
+    fn punctuation(&mut self, byte: u8, start: usize) {
+        let kind = match byte {
+            b'{' => TokenKind::LBrace,
+            b'}' => TokenKind::RBrace,
+            b'(' => TokenKind::LParen,
+            b')' => TokenKind::RParen,
+            b'[' => TokenKind::LBracket,
+            b']' => TokenKind::RBracket,
+            b',' => TokenKind::Comma,
+            b';' => TokenKind::Semi,
+            b':' => TokenKind::Colon,
+            b'=' => TokenKind::Eq,
+            b'+' => TokenKind::Plus,
+            b'-' => TokenKind::Minus,
+            b'*' => TokenKind::Star,
+            b'/' => TokenKind::Slash,
+            _ => {
+                let ch = self.text[start..].chars().next().unwrap_or('\u{fffd}');
+                self.pos += ch.len_utf8();
+                self.diagnostics.push(Diagnostic::new(
+                    Code::UnexpectedCharacter,
+                    format!("unexpected character `{}`", ch.escape_debug()),
+                    Span::new(self.file, start, self.pos),
+                    "not part of the language",
+                ));
+                return;
+            }
+        };
+        self.pos += 1;
+        match kind {
+            TokenKind::LParen | TokenKind::LBracket => self.nesting += 1,
+            TokenKind::RParen | TokenKind::RBracket => {
+                self.nesting = self.nesting.saturating_sub(1)
+            }
+            // A stray `}` must not leave line breaks swallowed for the rest of the file.
+            TokenKind::LBrace | TokenKind::RBrace => self.nesting = 0,
+            _ => {}
+        }
+        self.push(kind, start);
+    }
+
+    fn line_comment(&mut self) {
+        while matches!(self.bytes.get(self.pos), Some(b) if *b != b'\n') {
+            self.pos += 1;
+        }
+    }
+
+    fn block_comment(&mut self) {
+        let start = self.pos;
+        match self.text[start + 2..].find("*/") {
+            Some(offset) => self.pos = start + 2 + offset + 2,
+            None => {
+                self.pos = self.bytes.len();
+                self.diagnostics.push(
+                    Diagnostic::new(
+                        Code::Unterminated,
+                        "unterminated block comment",
+                        Span::new(self.file, start, start + 2),
+                        "this comment is never closed",
+                    )
+                    .with_help("close it with `*/`"),
+                );
+            }
+        }
+    }
+
+    fn string(&mut self) {
+        let start = self.pos;
+        self.pos += 1;
+        while let Some(&b) = self.bytes.get(self.pos) {
+            self.pos += 1;
+            match b {
+                b'"' => {
+                    self.push(TokenKind::Str, start);
+                    return;
+                }
+                b'\n' => break,
+                _ => {}
+            }
+        }
+        let end = self.pos;
+        self.diagnostics.push(
+            Diagnostic::new(
+                Code::Unterminated,
+                "unterminated string",
+                Span::new(self.file, start, end),
+                "this string is never closed",
+            )
+            .with_help("strings end with `\"` on the same line"),
+        );
+    }
+
+    fn number(&mut self) {
+        let start = self.pos;
+        let digits = |lexer: &mut Self| {
+            while matches!(lexer.bytes.get(lexer.pos), Some(b) if b.is_ascii_digit()) {
+                lexer.pos += 1;
+            }
+        };
+        digits(self);
+        if self.bytes.get(self.pos) == Some(&b'.') {
+            self.pos += 1;
+            digits(self);
+        }
+        if matches!(self.bytes.get(self.pos), Some(b'e' | b'E')) {
+            let mark = self.pos;
+            self.pos += 1;
+            if matches!(self.bytes.get(self.pos), Some(b'+' | b'-')) {
+                self.pos += 1;
+            }
+            let exponent_start = self.pos;
+            digits(self);
+            if self.pos == exponent_start {
+                self.pos = mark;
+            }
+        }
+        // `2x`, `1.2.3`: one malformed literal, not several tokens.
+        let mut malformed = false;
+        while matches!(self.bytes.get(self.pos), Some(b) if b.is_ascii_alphanumeric() || *b == b'_' || *b == b'.')
+        {
+            self.pos += 1;
+            malformed = true;
+        }
+        let span = Span::new(self.file, start, self.pos);
+        let lexeme = &self.text[start..self.pos];
+        match lexeme.parse::<f64>() {
+            Ok(value) if !malformed && value.is_finite() => self.push(TokenKind::Number, start),
+            Ok(_) if !malformed => self.diagnostics.push(
+                Diagnostic::new(
+                    Code::InvalidNumber,
+                    format!("number `{lexeme}` is out of range"),
+                    span,
+                    "not a finite number",
+                )
+                .with_help("numbers must be finite 64-bit floats"),
+            ),
+            _ => self.diagnostics.push(Diagnostic::new(
+                Code::InvalidNumber,
+                format!("invalid number `{lexeme}`"),
+                span,
+                "not a number",
+            )),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn kinds(text: &str) -> (Vec<TokenKind>, Vec<Diagnostic>) {
+        let mut diagnostics = Vec::new();
+        let tokens = lex(0, text, &mut diagnostics);
+        (tokens.into_iter().map(|t| t.kind).collect(), diagnostics)
+    }
+
+    #[test]
+    fn line_breaks_inside_parentheses_do_not_separate() {
+        use TokenKind::*;
+        let (tokens, diagnostics) = kinds("a = (1,\n 2)\nb");
+        assert!(diagnostics.is_empty());
+        assert_eq!(
+            tokens,
+            [
+                Ident, Eq, LParen, Number, Comma, Number, RParen, Newline, Ident, Eof
+            ]
+        );
+    }
+
+    #[test]
+    fn comments_are_skipped() {
+        use TokenKind::*;
+        let (tokens, _) = kinds("a /* x\n y */ b // c\n");
+        assert_eq!(tokens, [Ident, Ident, Newline, Eof]);
+    }
+
+    #[test]
+    fn overflowing_literal_is_rejected() {
+        let (tokens, diagnostics) = kinds("1e400");
+        assert_eq!(tokens, [TokenKind::Eof]);
+        assert_eq!(diagnostics[0].code, Code::InvalidNumber);
+        assert_eq!(diagnostics[0].primary.span.range(), 0..5);
+    }
+}

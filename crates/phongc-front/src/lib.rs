@@ -1,0 +1,21 @@
+//! The front end of phongc: turns `.phong` source text into an [`ast::File`].
+//!
+//! This crate knows the language's *syntax* only. What a name means, whether a property
+//! exists or a value is in range is decided later, by `phongc-check`. Everything here
+//! reports problems as [`Diagnostic`]s with byte spans and keeps going after an error,
+//! so one run shows every syntax error in a file.
+
+pub mod ast;
+mod diagnostic;
+mod lexer;
+mod parser;
+mod source;
+mod suggest;
+mod token;
+
+pub use diagnostic::{Code, Diagnostic, Label, Severity};
+pub use lexer::lex;
+pub use parser::parse;
+pub use source::{FileId, SourceMap, Span};
+pub use suggest::closest_match;
+pub use token::{Token, TokenKind};

@@ -1,0 +1,190 @@
+//! `vs_main` and `fs_main`.
+
+use crate::builder::FunctionBuilder;
+use crate::module::ModuleContext;
+use crate::shade::ShadeSignature;
+use crate::{FRAGMENT_ENTRY, VERTEX_ENTRY};
+use naga::{
+    Binding, BuiltIn, EntryPoint, Expression, Handle, Interpolation, Sampling, ShaderStage, Span,
+    StructMember, Type, TypeInner,
+};
+use phongc_plan::{LightingPlan, Stage, VaryingInterpolation};
+
+fn location(location: u32, interpolation: Option<VaryingInterpolation>) -> Binding {
+    let (interpolation, sampling) = match interpolation {
+        None => (None, None),
+        Some(VaryingInterpolation::Perspective) => {
+            (Some(Interpolation::Perspective), Some(Sampling::Center))
+        }
+        // No sampling: WGSL's `@interpolate(flat)` takes the first (provoking) vertex.
+        Some(VaryingInterpolation::Flat) => (Some(Interpolation::Flat), None),
+    };
+    Binding::Location {
+        location,
+        interpolation,
+        sampling,
+        blend_src: None,
+        per_primitive: false,
+    }
+}
+
+/// The `VertexOutput` struct: clip position, then the plan's varyings in order.
+fn vertex_output(cx: &mut ModuleContext, plan: &LightingPlan) -> Handle<Type> {
+    let t = cx.types;
+    let mut members = vec![StructMember {
+        name: Some("clip_position".into()),
+        ty: t.vec4,
+        binding: Some(Binding::BuiltIn(BuiltIn::Position { invariant: false })),
+        offset: 0,
+    }];
+    for (i, varying) in plan.interface.varyings.iter().enumerate() {
+        members.push(StructMember {
+            name: Some(varying.name.into()),
+            ty: t.vec3,
+            binding: Some(location(varying.location, Some(varying.interpolation))),
+            offset: 16 + 16 * i as u32,
+        });
+    }
+    let span = 16 * members.len() as u32;
+    cx.module.types.insert(
+        Type {
+            name: Some("VertexOutput".into()),
+            inner: TypeInner::Struct { members, span },
+        },
+        Span::UNDEFINED,
+    )
+}
+
+fn add_entry(cx: &mut ModuleContext, name: &str, stage: ShaderStage, function: naga::Function) {
+    cx.module.entry_points.push(EntryPoint {
+        name: name.into(),
+        stage,
+        early_depth_test: None,
+        workgroup_size: [0; 3],
+        workgroup_size_overrides: None,
+        function,
+        mesh_info: None,
+        task_payload: None,
+        incoming_ray_payload: None,
+    });
+}
+
+pub(crate) fn vertex(cx: &mut ModuleContext, plan: &LightingPlan, shade: ShadeSignature) {
+    let t = cx.types;
+    let output = vertex_output(cx, plan);
+    let mut f = FunctionBuilder::new(VERTEX_ENTRY);
+    let input = |f: &mut FunctionBuilder, name: &str| {
+        plan.interface
+            .vertex_inputs
+            .iter()
+            .find(|v| v.name == name)
+            .map(|v| f.argument(v.name, t.vec3, Some(location(v.location, None))))
+    };
+    let position = input(&mut f, "position");
+    let normal = input(&mut f, "normal");
+    let color = input(&mut f, "color");
+    f.set_result(output, None);
+    let Some(position) = position else {
+        unreachable!("every plan reads the position")
+    };
+    let camera = cx.camera.global;
+    let one = f.float(1.0);
+    let local = f.compose(t.vec4, vec![position, one]);
+    let model = f.load_member(camera, cx.camera.index("model"));
+    let world = f.mul(model, local);
+    let world = f.name(world, "world");
+    let view_proj = f.load_member(camera, cx.camera.index("view_proj"));
+    let clip = f.mul(view_proj, world);
+    let world_position = plan.needs_position().then(|| {
+        let p = f.xyz(world);
+        f.name(p, "world_position")
+    });
+    let world_normal = normal.map(|normal| {
+        let matrix = f.load_member(camera, cx.camera.index("normal_matrix"));
+        let n = f.mul(matrix, normal);
+        f.name(n, "world_normal")
+    });
+    let mut fields = vec![clip];
+    match plan.stage {
+        Stage::Vertex => {
+            let arguments = shade_arguments(shade, world_position, world_normal, color);
+            let c = f.call(shade.function, arguments);
+            fields.push(c);
+        }
+        Stage::Fragment => {
+            for varying in &plan.interface.varyings {
+                let value = match varying.name {
+                    "world_position" => world_position,
+                    "world_normal" => world_normal,
+                    "vertex_color" => color,
+                    _ => None,
+                };
+                let Some(value) = value else {
+                    unreachable!("varying `{}` has no source", varying.name)
+                };
+                fields.push(value);
+            }
+        }
+    }
+    let out = f.compose(output, fields);
+    let function = f.finish_returning(out);
+    add_entry(cx, VERTEX_ENTRY, ShaderStage::Vertex, function);
+}
+
+fn shade_arguments(
+    shade: ShadeSignature,
+    world_position: Option<Handle<Expression>>,
+    world_normal: Option<Handle<Expression>>,
+    vertex_color: Option<Handle<Expression>>,
+) -> Vec<Handle<Expression>> {
+    [
+        (shade.world_position, world_position),
+        (shade.world_normal, world_normal),
+        (shade.vertex_color, vertex_color),
+    ]
+    .into_iter()
+    .filter(|(wanted, _)| *wanted)
+    .map(|(_, value)| match value {
+        Some(v) => v,
+        None => unreachable!("shade takes an argument the stage does not have"),
+    })
+    .collect()
+}
+
+pub(crate) fn fragment(cx: &mut ModuleContext, plan: &LightingPlan, shade: ShadeSignature) {
+    let t = cx.types;
+    let output = match cx
+        .module
+        .types
+        .iter()
+        .find(|(_, ty)| ty.name.as_deref() == Some("VertexOutput"))
+    {
+        Some((h, _)) => h,
+        None => unreachable!("the vertex stage declares VertexOutput"),
+    };
+    let mut f = FunctionBuilder::new(FRAGMENT_ENTRY);
+    let input = f.argument("input", output, None);
+    f.set_result(t.vec4, Some(location(0, None)));
+    let varying = |f: &mut FunctionBuilder, name: &str| {
+        plan.interface
+            .varying(name)
+            .map(|v| f.component(input, v.location + 1))
+    };
+    let color = match plan.stage {
+        Stage::Vertex => match varying(&mut f, "color") {
+            Some(c) => c,
+            None => unreachable!("a vertex-stage plan passes the colour"),
+        },
+        Stage::Fragment => {
+            let p = varying(&mut f, "world_position");
+            let n = varying(&mut f, "world_normal");
+            let c = varying(&mut f, "vertex_color");
+            let arguments = shade_arguments(shade, p, n, c);
+            f.call(shade.function, arguments)
+        }
+    };
+    let one = f.float(1.0);
+    let rgba = f.compose(t.vec4, vec![color, one]);
+    let function = f.finish_returning(rgba);
+    add_entry(cx, FRAGMENT_ENTRY, ShaderStage::Fragment, function);
+}

@@ -1,0 +1,33 @@
+//! The code generator of phongc: lowers a [`LightingPlan`] to a `naga::Module` directly,
+//! without writing and re-parsing shader text.
+//!
+//! The module has one helper per job (`safe_normalize`, `shade`) and the two entry points
+//! `vs_main` and `fs_main`. It emits only what the plan asks for: a term the plan dropped
+//! has no code, an input it does not list is not declared.
+//!
+//! Degenerate input is handled here, as SPEC §2 requires; see [`guards`] for the defined
+//! results.
+
+mod builder;
+mod entry;
+pub mod guards;
+mod module;
+mod shade;
+mod types;
+
+use phongc_plan::LightingPlan;
+
+/// The vertex entry point's name.
+pub const VERTEX_ENTRY: &str = "vs_main";
+/// The fragment entry point's name.
+pub const FRAGMENT_ENTRY: &str = "fs_main";
+
+/// Generates the naga module for `plan`. The result is unvalidated; `phongc-emit`
+/// validates it.
+pub fn lower(plan: &LightingPlan) -> naga::Module {
+    let mut cx = module::ModuleContext::new(plan);
+    let shade = shade::build(&mut cx, plan);
+    entry::vertex(&mut cx, plan, shade);
+    entry::fragment(&mut cx, plan, shade);
+    cx.module
+}

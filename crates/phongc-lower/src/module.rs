@@ -1,0 +1,180 @@
+//! The module being built: its types, uniform globals, named constants and helpers.
+
+use crate::builder::FunctionBuilder;
+use crate::guards;
+use crate::types::Types;
+use naga::{
+    AddressSpace, Constant, Expression, Function, GlobalVariable, Handle, Literal,
+    MemoryDecorations, Module, ResourceBinding, Span,
+};
+use phongc_plan::{Binding, LightingPlan};
+
+/// A uniform global with its layout, so members can be found by name.
+pub(crate) struct Uniform {
+    pub global: Handle<GlobalVariable>,
+    pub binding: Binding,
+}
+
+impl Uniform {
+    /// The index of member `name`; the plan guarantees the members the lowering asks for.
+    pub fn index(&self, name: &str) -> u32 {
+        match self.binding.layout.member(name) {
+            Some((index, _)) => index,
+            None => unreachable!("the plan's `{}` uniform has no `{name}`", self.binding.name),
+        }
+    }
+}
+
+pub(crate) struct ModuleContext {
+    pub module: Module,
+    pub types: Types,
+    pub camera: Uniform,
+    pub lights: Option<Uniform>,
+    pub material: Option<Uniform>,
+    pub safe_normalize: Handle<Function>,
+}
+
+impl ModuleContext {
+    pub fn new(plan: &LightingPlan) -> Self {
+        let mut module = Module::default();
+        let types = Types::new(&mut module.types);
+        let mut declare = |binding: &Binding| {
+            let ty = types.uniform_struct(&mut module.types, &binding.layout);
+            let global = module.global_variables.append(
+                GlobalVariable {
+                    name: Some(binding.name.to_string()),
+                    space: AddressSpace::Uniform,
+                    binding: Some(ResourceBinding {
+                        group: binding.group,
+                        binding: binding.binding,
+                    }),
+                    ty,
+                    init: None,
+                    memory_decorations: MemoryDecorations::empty(),
+                },
+                Span::UNDEFINED,
+            );
+            Uniform {
+                global,
+                binding: binding.clone(),
+            }
+        };
+        let interface = &plan.interface;
+        let camera = match interface.binding(phongc_plan::CAMERA_BINDING) {
+            Some(b) => declare(b),
+            None => unreachable!("every plan has a camera binding"),
+        };
+        let lights = interface
+            .binding(phongc_plan::LIGHTS_BINDING)
+            .map(&mut declare);
+        let material = interface
+            .binding(phongc_plan::MATERIAL_BINDING)
+            .map(&mut declare);
+        let safe_normalize = build_safe_normalize(&mut module, types);
+        ModuleContext {
+            module,
+            types,
+            camera,
+            lights,
+            material,
+            safe_normalize,
+        }
+    }
+
+    /// A named module-scope `f32` constant.
+    pub fn scalar_constant(&mut self, name: &str, value: f32) -> Handle<Constant> {
+        scalar_constant(&mut self.module, self.types, name, value)
+    }
+
+    /// A named module-scope `vec3<f32>` constant.
+    pub fn vec3_constant(&mut self, name: &str, value: [f32; 3]) -> Handle<Constant> {
+        if let Some(h) = existing(&self.module, name) {
+            return h;
+        }
+        let components = value
+            .iter()
+            .map(|&v| literal(&mut self.module, v))
+            .collect();
+        let init = self.module.global_expressions.append(
+            Expression::Compose {
+                ty: self.types.vec3,
+                components,
+            },
+            Span::UNDEFINED,
+        );
+        self.module.constants.append(
+            Constant {
+                name: Some(name.to_string()),
+                ty: self.types.vec3,
+                init,
+            },
+            Span::UNDEFINED,
+        )
+    }
+}
+
+fn literal(module: &mut Module, value: f32) -> Handle<Expression> {
+    module
+        .global_expressions
+        .append(Expression::Literal(Literal::F32(value)), Span::UNDEFINED)
+}
+
+fn existing(module: &Module, name: &str) -> Option<Handle<Constant>> {
+    module
+        .constants
+        .iter()
+        .find(|(_, c)| c.name.as_deref() == Some(name))
+        .map(|(h, _)| h)
+}
+
+/// A named `f32` constant, declared once per module however often it is asked for.
+fn scalar_constant(module: &mut Module, types: Types, name: &str, value: f32) -> Handle<Constant> {
+    if let Some(h) = existing(module, name) {
+        return h;
+    }
+    let init = literal(module, value);
+    module.constants.append(
+        Constant {
+            name: Some(name.to_string()),
+            ty: types.f32,
+            init,
+        },
+        Span::UNDEFINED,
+    )
+}
+
+/// `fn safe_normalize(v: vec3<f32>) -> vec3<f32>`: see [`guards`].
+fn build_safe_normalize(module: &mut Module, t: Types) -> Handle<Function> {
+    use naga::BinaryOperator as Op;
+    use naga::MathFunction as M;
+    let min = scalar_constant(module, t, "MIN_COMPONENT", guards::MIN_COMPONENT);
+    let max = scalar_constant(module, t, "MAX_FINITE", guards::MAX_COMPONENT);
+    let mut f = FunctionBuilder::new("safe_normalize");
+    let v = f.argument("v", t.vec3, None);
+    f.set_result(t.vec3, None);
+    let a = f.math1(M::Abs, v);
+    let (ax, ay, az) = (f.component(a, 0), f.component(a, 1), f.component(a, 2));
+    let m = f.math2(M::Max, ax, ay);
+    let m = f.math2(M::Max, m, az);
+    let m = f.name(m, "largest");
+    let (min, max) = (f.constant(min), f.constant(max));
+    let above = f.binary(Op::GreaterEqual, m, min);
+    let below = f.binary(Op::LessEqual, m, max);
+    // Comparisons with NaN are false, so a NaN component makes the vector unusable.
+    let usable = f.binary(Op::LogicalAnd, above, below);
+    let usable = f.name(usable, "usable");
+    let one = f.float(1.0);
+    let divisor = f.select(usable, m, one);
+    let one = f.float(1.0);
+    let inverse = f.div(one, divisor);
+    let scaled = f.mul(v, inverse);
+    let scaled = f.name(scaled, "scaled");
+    let length2 = f.dot(scaled, scaled);
+    let inverse_length = f.math1(M::InverseSqrt, length2);
+    let unit = f.mul(scaled, inverse_length);
+    let zero = f.float(0.0);
+    let zero = f.splat3(zero);
+    let result = f.select(usable, unit, zero);
+    let function = f.finish_returning(result);
+    module.functions.append(function, Span::UNDEFINED)
+}

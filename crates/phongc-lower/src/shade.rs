@@ -1,0 +1,333 @@
+//! `fn shade(…) -> vec3<f32>`: SPEC §2's equation for the terms the plan keeps.
+
+use crate::builder::FunctionBuilder;
+use crate::guards;
+use crate::module::ModuleContext;
+use naga::{BinaryOperator as Op, Expression, Function, Handle, MathFunction as M, Span};
+use phongc_plan::{
+    Coefficient, Exponent, LightKind, LightingPlan, SpecularForm, SpecularTerm, Viewer,
+    light_member,
+};
+
+type Expr = Handle<Expression>;
+
+/// The arguments `shade` takes, each present only when the plan needs it.
+#[derive(Clone, Copy)]
+pub(crate) struct ShadeSignature {
+    pub function: Handle<Function>,
+    pub world_position: bool,
+    pub world_normal: bool,
+    pub vertex_color: bool,
+}
+
+struct Shade<'a> {
+    cx: &'a mut ModuleContext,
+    f: FunctionBuilder,
+    vertex_color: Option<Expr>,
+}
+
+impl Shade<'_> {
+    /// The value of a coefficient; `name` names its constant.
+    fn coefficient(&mut self, c: Coefficient, name: &str) -> Expr {
+        match c {
+            Coefficient::Constant(v) => {
+                let constant = self.cx.vec3_constant(name, v);
+                self.f.constant(constant)
+            }
+            Coefficient::Uniform(member) => {
+                let Some(material) = &self.cx.material else {
+                    unreachable!("a uniform coefficient implies the material binding")
+                };
+                let (global, index) = (material.global, material.index(member.name()));
+                self.f.load_member(global, index)
+            }
+            Coefficient::VertexColor(scale) => {
+                let Some(color) = self.vertex_color else {
+                    unreachable!("a vertex-colour coefficient implies the vertex colour")
+                };
+                if scale == [1.0; 3] {
+                    color
+                } else {
+                    let constant = self.cx.vec3_constant(&format!("{name}_SCALE"), scale);
+                    let scale = self.f.constant(constant);
+                    self.f.mul(color, scale)
+                }
+            }
+        }
+    }
+
+    fn light(&mut self, index: usize, field: &str) -> Expr {
+        let Some(lights) = &self.cx.lights else {
+            unreachable!("a lit plan has the lights binding")
+        };
+        let (global, member) = (lights.global, lights.index(&light_member(index, field)));
+        self.f.load_member(global, member)
+    }
+
+    fn camera(&mut self, field: &str) -> Expr {
+        let (global, member) = (self.cx.camera.global, self.cx.camera.index(field));
+        self.f.load_member(global, member)
+    }
+
+    fn normalize(&mut self, v: Expr) -> Expr {
+        let function = self.cx.safe_normalize;
+        self.f.call(function, vec![v])
+    }
+
+    fn saturate(&mut self, x: Expr) -> Expr {
+        self.f.math1(M::Saturate, x)
+    }
+
+    /// 1 / max(c + l·d + q·d², MIN), or 0 where the denominator is not finite and ≥ 0.
+    fn attenuation(&mut self, index: usize, to_light: Expr) -> Expr {
+        let f = &mut self.f;
+        let coefficients = {
+            let lights = self
+                .cx
+                .lights
+                .as_ref()
+                .map(|l| (l.global, l.index(&light_member(index, "attenuation"))));
+            let Some((global, member)) = lights else {
+                unreachable!("a lit plan has the lights binding")
+            };
+            f.load_member(global, member)
+        };
+        let d2 = f.dot(to_light, to_light);
+        let d = f.math1(M::Sqrt, d2);
+        let (c, l, q) = (
+            f.component(coefficients, 0),
+            f.component(coefficients, 1),
+            f.component(coefficients, 2),
+        );
+        let ld = f.mul(l, d);
+        let qd2 = f.mul(q, d2);
+        let sum = f.add(c, ld);
+        let denominator = f.add(sum, qd2);
+        let denominator = f.name(denominator, &format!("light{index}_denominator"));
+        let min = self.cx.scalar_constant(
+            "MIN_ATTENUATION_DENOMINATOR",
+            guards::MIN_ATTENUATION_DENOMINATOR,
+        );
+        let max = self.cx.scalar_constant("MAX_FINITE", guards::MAX_COMPONENT);
+        let f = &mut self.f;
+        let (min, max) = (f.constant(min), f.constant(max));
+        let raised = f.math2(M::Max, denominator, min);
+        let one = f.float(1.0);
+        let inverse = f.div(one, raised);
+        let zero = f.float(0.0);
+        let non_negative = f.binary(Op::GreaterEqual, denominator, zero);
+        let finite = f.binary(Op::LessEqual, denominator, max);
+        let valid = f.binary(Op::LogicalAnd, non_negative, finite);
+        let zero = f.float(0.0);
+        let attenuation = f.select(valid, inverse, zero);
+        f.name(attenuation, &format!("light{index}_attenuation"))
+    }
+
+    /// max(0, R·V)^n or max(0, N·H)^n, zero where N·L <= 0.
+    fn highlight(
+        &mut self,
+        index: usize,
+        s: SpecularTerm,
+        n: Expr,
+        l: Expr,
+        v: Expr,
+        n_dot_l: Expr,
+    ) -> Expr {
+        let cosine = match s.form {
+            SpecularForm::Reflect => {
+                let minus_l = self.f.negate(l);
+                let r = self.f.math2(M::Reflect, minus_l, n);
+                let r = self.f.name(r, &format!("light{index}_reflected"));
+                let r_dot_v = self.f.dot(r, v);
+                self.saturate(r_dot_v)
+            }
+            SpecularForm::Halfway => {
+                let l_plus_v = self.f.add(l, v);
+                let h = self.normalize(l_plus_v);
+                let h = self.f.name(h, &format!("light{index}_halfway"));
+                let n_dot_h = self.f.dot(n, h);
+                self.saturate(n_dot_h)
+            }
+        };
+        let cosine = self
+            .f
+            .name(cosine, &format!("light{index}_specular_cosine"));
+        let f = &mut self.f;
+        let zero = f.float(0.0);
+        let lit = f.binary(Op::Greater, n_dot_l, zero);
+        let highlight = match s.exponent {
+            Exponent::Zero => {
+                let (one, zero) = (f.float(1.0), f.float(0.0));
+                f.select(lit, one, zero)
+            }
+            Exponent::Constant(value) => {
+                let exponent = f.float(value);
+                let power = f.math2(M::Pow, cosine, exponent);
+                // `pow` only sees a strictly positive base, and only where N·L > 0.
+                let smaller = f.math2(M::Min, n_dot_l, cosine);
+                let zero = f.float(0.0);
+                let positive = f.binary(Op::Greater, smaller, zero);
+                let zero = f.float(0.0);
+                f.select(positive, power, zero)
+            }
+            Exponent::Uniform => {
+                let Some(material) = &self.cx.material else {
+                    unreachable!("a uniform exponent implies the material binding")
+                };
+                let (global, member) = (material.global, material.index("shininess"));
+                let exponent = f.load_member(global, member);
+                let power = f.math2(M::Pow, cosine, exponent);
+                let zero = f.float(0.0);
+                let positive = f.binary(Op::Greater, cosine, zero);
+                let zero = f.float(0.0);
+                let guarded = f.select(positive, power, zero);
+                let zero = f.float(0.0);
+                let matte = f.binary(Op::LessEqual, exponent, zero);
+                let one = f.float(1.0);
+                let raised = f.select(matte, one, guarded);
+                let zero = f.float(0.0);
+                f.select(lit, raised, zero)
+            }
+        };
+        f.name(highlight, &format!("light{index}_highlight"))
+    }
+}
+
+fn accumulate(f: &mut FunctionBuilder, total: &mut Option<Expr>, term: Expr) {
+    *total = Some(match *total {
+        None => term,
+        Some(sum) => f.add(sum, term),
+    });
+}
+
+pub(crate) fn build(cx: &mut ModuleContext, plan: &LightingPlan) -> ShadeSignature {
+    let t = cx.types;
+    let lit = plan.is_lit();
+    let signature_flags = (plan.needs_position(), lit, plan.needs_vertex_color());
+    let mut f = FunctionBuilder::new("shade");
+    let world_position = signature_flags
+        .0
+        .then(|| f.argument("world_position", t.vec3, None));
+    let world_normal = signature_flags
+        .1
+        .then(|| f.argument("world_normal", t.vec3, None));
+    let vertex_color = signature_flags
+        .2
+        .then(|| f.argument("vertex_color", t.vec3, None));
+    f.set_result(t.vec3, None);
+    let mut s = Shade {
+        cx,
+        f,
+        vertex_color,
+    };
+
+    let mut total = None;
+    if let Some(c) = plan.emissive {
+        let ke = s.coefficient(c, "EMISSIVE");
+        accumulate(&mut s.f, &mut total, ke);
+    }
+    if let Some(c) = plan.ambient {
+        let ka = s.coefficient(c, "AMBIENT");
+        let Some(lights) = &s.cx.lights else {
+            unreachable!("an ambient term implies the lights binding")
+        };
+        let (global, member) = (lights.global, lights.index("ambient"));
+        let ambient = s.f.load_member(global, member);
+        let term = s.f.mul(ka, ambient);
+        let term = s.f.name(term, "ambient_term");
+        accumulate(&mut s.f, &mut total, term);
+    }
+    if let Some(c) = plan.unlit {
+        let color = s.coefficient(c, "UNLIT_COLOR");
+        accumulate(&mut s.f, &mut total, color);
+    }
+    if let Some(normal) = world_normal {
+        let n = s.normalize(normal);
+        let n = s.f.name(n, "n");
+        let v = plan.specular.map(|spec| {
+            let towards_viewer = match spec.viewer {
+                Viewer::Local => {
+                    let Some(p) = world_position else {
+                        unreachable!("a local viewer implies the world position")
+                    };
+                    let eye = s.camera("eye_position");
+                    s.f.sub(eye, p)
+                }
+                Viewer::Infinite => s.camera("view_vector"),
+            };
+            let v = s.normalize(towards_viewer);
+            s.f.name(v, "v")
+        });
+        let kd = plan.diffuse.map(|c| {
+            let kd = s.coefficient(c, "DIFFUSE");
+            s.f.name(kd, "kd")
+        });
+        let ks = plan.specular.map(|spec| {
+            let ks = s.coefficient(spec.coefficient, "SPECULAR");
+            s.f.name(ks, "ks")
+        });
+        for (i, kind) in plan.lights.iter().enumerate() {
+            let (l, attenuation) = match kind {
+                LightKind::Directional => {
+                    let direction = s.light(i, "direction");
+                    let towards_light = s.f.negate(direction);
+                    (s.normalize(towards_light), None)
+                }
+                LightKind::Point => {
+                    let Some(p) = world_position else {
+                        unreachable!("a point light implies the world position")
+                    };
+                    let position = s.light(i, "position");
+                    let to_light = s.f.sub(position, p);
+                    let to_light = s.f.name(to_light, &format!("light{i}_to_light"));
+                    let l = s.normalize(to_light);
+                    (l, Some(s.attenuation(i, to_light)))
+                }
+            };
+            let l = s.f.name(l, &format!("light{i}_l"));
+            let n_dot_l = s.f.dot(n, l);
+            let n_dot_l = s.saturate(n_dot_l);
+            let n_dot_l = s.f.name(n_dot_l, &format!("light{i}_n_dot_l"));
+            let mut reflectance = None;
+            if let Some(kd) = kd {
+                let term = s.f.mul(kd, n_dot_l);
+                accumulate(&mut s.f, &mut reflectance, term);
+            }
+            if let (Some(ks), Some(spec), Some(v)) = (ks, plan.specular, v) {
+                let highlight = s.highlight(i, spec, n, l, v, n_dot_l);
+                let term = s.f.mul(ks, highlight);
+                accumulate(&mut s.f, &mut reflectance, term);
+            }
+            let Some(reflectance) = reflectance else {
+                unreachable!("a lit plan has a diffuse or a specular term")
+            };
+            let mut radiance = s.light(i, "color");
+            if let Some(attenuation) = attenuation {
+                radiance = s.f.mul(radiance, attenuation);
+            }
+            let term = s.f.mul(radiance, reflectance);
+            let term = s.f.name(term, &format!("light{i}_term"));
+            accumulate(&mut s.f, &mut total, term);
+        }
+    }
+    let total = match total {
+        Some(sum) => sum,
+        None => {
+            let zero = s.f.float(0.0);
+            s.f.splat3(zero)
+        }
+    };
+    let zero = s.f.float(0.0);
+    let zero = s.f.splat3(zero);
+    let one = s.f.float(1.0);
+    let one = s.f.splat3(one);
+    let clamped = s.f.math(M::Clamp, total, Some(zero), Some(one));
+    let function = s.f.finish_returning(clamped);
+    let handle = s.cx.module.functions.append(function, Span::UNDEFINED);
+    ShadeSignature {
+        function: handle,
+        world_position: signature_flags.0,
+        world_normal: signature_flags.1,
+        vertex_color: signature_flags.2,
+    }
+}

@@ -1,0 +1,85 @@
+//! The handful of types every generated module uses.
+
+use naga::{Handle, Scalar, Span, StructMember, Type, TypeInner, UniqueArena, VectorSize};
+use phongc_plan::{MemberType, StructLayout};
+
+/// Handles of the basic types, inserted once per module.
+#[derive(Clone, Copy)]
+pub(crate) struct Types {
+    pub f32: Handle<Type>,
+    pub vec3: Handle<Type>,
+    pub vec4: Handle<Type>,
+    pub mat3: Handle<Type>,
+    pub mat4: Handle<Type>,
+}
+
+fn insert(types: &mut UniqueArena<Type>, inner: TypeInner) -> Handle<Type> {
+    types.insert(Type { name: None, inner }, Span::UNDEFINED)
+}
+
+impl Types {
+    pub fn new(types: &mut UniqueArena<Type>) -> Self {
+        let matrix = |size| TypeInner::Matrix {
+            columns: size,
+            rows: size,
+            scalar: Scalar::F32,
+        };
+        Types {
+            f32: insert(types, TypeInner::Scalar(Scalar::F32)),
+            vec3: insert(
+                types,
+                TypeInner::Vector {
+                    size: VectorSize::Tri,
+                    scalar: Scalar::F32,
+                },
+            ),
+            vec4: insert(
+                types,
+                TypeInner::Vector {
+                    size: VectorSize::Quad,
+                    scalar: Scalar::F32,
+                },
+            ),
+            mat3: insert(types, matrix(VectorSize::Tri)),
+            mat4: insert(types, matrix(VectorSize::Quad)),
+        }
+    }
+
+    pub fn member(&self, ty: MemberType) -> Handle<Type> {
+        match ty {
+            MemberType::F32 => self.f32,
+            MemberType::Vec3 => self.vec3,
+            MemberType::Vec4 => self.vec4,
+            MemberType::Mat3x3 => self.mat3,
+            MemberType::Mat4x4 => self.mat4,
+        }
+    }
+
+    /// The struct type of a uniform, with the plan's offsets.
+    pub fn uniform_struct(
+        &self,
+        types: &mut UniqueArena<Type>,
+        layout: &StructLayout,
+    ) -> Handle<Type> {
+        let members = layout
+            .members
+            .iter()
+            .map(|m| StructMember {
+                name: Some(m.name.clone()),
+                ty: self.member(m.ty),
+                binding: None,
+                offset: m.offset,
+            })
+            .collect();
+        types.insert(
+            Type {
+                name: Some(layout.type_name.clone()),
+                inner: TypeInner::Struct {
+                    members,
+                    span: layout.size,
+                },
+            },
+            Span::UNDEFINED,
+        )
+    }
+}

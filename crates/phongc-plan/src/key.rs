@@ -1,0 +1,61 @@
+//! The variant key: a canonical description of everything that changes the generated code.
+//!
+//! Every field of [`LightingPlan`] except its name is written out, so two plans with the
+//! same key generate the same code. Floats are written as their bit patterns: two
+//! materials that print alike but differ in the last bit are different variants.
+
+use crate::{Coefficient, Exponent, LightingPlan};
+use std::fmt::Write;
+
+fn coefficient(out: &mut String, label: &str, c: Option<Coefficient>) {
+    let _ = match c {
+        None => write!(out, "{label}=0;"),
+        Some(Coefficient::Constant(v)) => write!(out, "{label}=c{};", bits(v)),
+        Some(Coefficient::VertexColor(v)) => write!(out, "{label}=vc{};", bits(v)),
+        Some(Coefficient::Uniform(m)) => write!(out, "{label}=u.{};", m.name()),
+    };
+}
+
+fn bits(v: [f32; 3]) -> String {
+    format!(
+        "{:08x}.{:08x}.{:08x}",
+        v[0].to_bits(),
+        v[1].to_bits(),
+        v[2].to_bits()
+    )
+}
+
+pub(crate) fn variant_key(plan: &LightingPlan) -> String {
+    let mut out = String::from("v1;");
+    let _ = write!(
+        out,
+        "stage={:?}/{:?};",
+        plan.stage, plan.color_interpolation
+    );
+    coefficient(&mut out, "ke", plan.emissive);
+    coefficient(&mut out, "ka", plan.ambient);
+    coefficient(&mut out, "unlit", plan.unlit);
+    coefficient(&mut out, "kd", plan.diffuse);
+    match &plan.specular {
+        None => out.push_str("ks=0;"),
+        Some(s) => {
+            coefficient(&mut out, "ks", Some(s.coefficient));
+            let exponent = match s.exponent {
+                Exponent::Zero => "0".to_string(),
+                Exponent::Constant(n) => format!("{:08x}", n.to_bits()),
+                Exponent::Uniform => "u".to_string(),
+            };
+            let _ = write!(out, "spec={:?}/{:?}/n={exponent};", s.form, s.viewer);
+        }
+    }
+    let lights: Vec<&str> = plan
+        .lights
+        .iter()
+        .map(|k| match k {
+            crate::LightKind::Directional => "D",
+            crate::LightKind::Point => "P",
+        })
+        .collect();
+    let _ = write!(out, "lights={}", lights.join(","));
+    out
+}

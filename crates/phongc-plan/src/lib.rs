@@ -1,0 +1,237 @@
+//! The lighting plan of phongc: for one checked shader, exactly which terms of SPEC §2's
+//! equation it evaluates, where (vertex or fragment stage), with which inputs, varyings and
+//! uniform bindings. Zero terms are dropped here, so the code generator never emits them.
+//!
+//! The plan is plain data: code generation (`phongc-lower`) reads it and nothing else, and
+//! reflection (`manifest.json`) is written from its [`Interface`].
+
+mod interface;
+mod key;
+pub mod layout;
+
+pub use interface::{
+    Binding, BindingKind, CAMERA_BINDING, GROUP, Interface, LIGHTS_BINDING, MATERIAL_BINDING,
+    Varying, VaryingInterpolation, VertexFormat, VertexInput, light_member,
+};
+pub use layout::{Member, MemberType, StructLayout};
+
+use phongc_check::{Coefficient as CheckedCoefficient, Model, Shader};
+pub use phongc_check::{LightKind, SpecularForm, Viewer};
+
+/// Where a coefficient's value comes from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Coefficient {
+    /// A constant folded into the code.
+    Constant([f32; 3]),
+    /// A member of the material uniform.
+    Uniform(MaterialMember),
+    /// The interpolated vertex colour times a constant.
+    VertexColor([f32; 3]),
+}
+
+/// The members of the material uniform (for shaders without a baked material).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum MaterialMember {
+    /// ke
+    Emissive,
+    /// ka
+    Ambient,
+    /// kd
+    Diffuse,
+    /// ks
+    Specular,
+}
+
+impl MaterialMember {
+    /// The member's name in the uniform struct.
+    pub fn name(self) -> &'static str {
+        match self {
+            MaterialMember::Emissive => "emissive",
+            MaterialMember::Ambient => "ambient",
+            MaterialMember::Diffuse => "diffuse",
+            MaterialMember::Specular => "specular",
+        }
+    }
+}
+
+/// The specular exponent n.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Exponent {
+    /// n = 0: the highlight is 1 wherever N·L > 0 (SPEC §2), so no `pow` is emitted.
+    Zero,
+    /// A constant n > 0.
+    Constant(f32),
+    /// The material uniform's `shininess`, decided at run time.
+    Uniform,
+}
+
+/// The specular term, when the shader has one.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SpecularTerm {
+    /// ks.
+    pub coefficient: Coefficient,
+    /// Reflect (R·V) or halfway (N·H).
+    pub form: SpecularForm,
+    /// n.
+    pub exponent: Exponent,
+    /// Where V comes from.
+    pub viewer: Viewer,
+}
+
+/// The stage in which the lighting equation is evaluated.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Stage {
+    /// Per vertex (flat, Gouraud); the colour is passed to the fragment stage.
+    Vertex,
+    /// Per fragment (Phong, Blinn, unlit).
+    Fragment,
+}
+
+/// Everything needed to generate one shader.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LightingPlan {
+    /// The output name.
+    pub name: String,
+    /// Where the equation is evaluated.
+    pub stage: Stage,
+    /// How the vertex-stage colour is interpolated (flat takes the provoking vertex).
+    pub color_interpolation: VaryingInterpolation,
+    /// ke, if non-zero.
+    pub emissive: Option<Coefficient>,
+    /// ka (times the scene's ambient colour), if non-zero.
+    pub ambient: Option<Coefficient>,
+    /// The unlit model's solid colour kd, added as is.
+    pub unlit: Option<Coefficient>,
+    /// kd, if non-zero and there are lights.
+    pub diffuse: Option<Coefficient>,
+    /// The specular term, if ks is non-zero and there are lights.
+    pub specular: Option<SpecularTerm>,
+    /// The lights the equation sums over, in order; empty when no lit term remains.
+    pub lights: Vec<LightKind>,
+    /// Inputs, varyings and bindings.
+    pub interface: Interface,
+}
+
+impl LightingPlan {
+    /// Whether any per-light term is evaluated (so normals are needed).
+    pub fn is_lit(&self) -> bool {
+        !self.lights.is_empty()
+    }
+
+    /// Whether the world-space position is needed by the equation.
+    pub fn needs_position(&self) -> bool {
+        self.lights.contains(&LightKind::Point)
+            || self.specular.is_some_and(|s| s.viewer == Viewer::Local)
+    }
+
+    /// Whether the mesh's vertex colour is read.
+    pub fn needs_vertex_color(&self) -> bool {
+        [
+            self.emissive,
+            self.ambient,
+            self.unlit,
+            self.diffuse,
+            self.specular.map(|s| s.coefficient),
+        ]
+        .iter()
+        .any(|c| matches!(c, Some(Coefficient::VertexColor(_))))
+    }
+
+    /// Whether the material uniform is read.
+    pub fn needs_material_uniform(&self) -> bool {
+        [
+            self.emissive,
+            self.ambient,
+            self.unlit,
+            self.diffuse,
+            self.specular.map(|s| s.coefficient),
+        ]
+        .iter()
+        .any(|c| matches!(c, Some(Coefficient::Uniform(_))))
+            || self
+                .specular
+                .is_some_and(|s| s.exponent == Exponent::Uniform)
+    }
+
+    /// A key that is equal for two plans exactly when they generate the same code.
+    pub fn variant_key(&self) -> String {
+        key::variant_key(self)
+    }
+}
+
+fn to_f32(c: [f64; 3]) -> [f32; 3] {
+    c.map(|x| x as f32)
+}
+
+fn baked(c: CheckedCoefficient) -> Option<Coefficient> {
+    match c {
+        CheckedCoefficient::Constant(rgb) if rgb == [0.0; 3] => None,
+        CheckedCoefficient::VertexColor(rgb) if rgb == [0.0; 3] => None,
+        CheckedCoefficient::Constant(rgb) => Some(Coefficient::Constant(to_f32(rgb))),
+        CheckedCoefficient::VertexColor(rgb) => Some(Coefficient::VertexColor(to_f32(rgb))),
+    }
+}
+
+/// Plans a checked shader.
+pub fn plan(shader: &Shader) -> LightingPlan {
+    let has_lights = !shader.lights.is_empty() && shader.model != Model::Unlit;
+    let (emissive, ambient, diffuse, specular_coefficient, exponent) = match &shader.material {
+        Some(m) => (
+            baked(CheckedCoefficient::Constant(m.emissive)),
+            baked(m.ambient),
+            baked(m.diffuse),
+            baked(CheckedCoefficient::Constant(m.specular)),
+            if m.shininess == 0.0 {
+                Exponent::Zero
+            } else {
+                Exponent::Constant(m.shininess as f32)
+            },
+        ),
+        None => (
+            Some(Coefficient::Uniform(MaterialMember::Emissive)),
+            Some(Coefficient::Uniform(MaterialMember::Ambient)),
+            Some(Coefficient::Uniform(MaterialMember::Diffuse)),
+            Some(Coefficient::Uniform(MaterialMember::Specular)),
+            Exponent::Uniform,
+        ),
+    };
+    let unlit = shader.model == Model::Unlit;
+    let diffuse_term = if has_lights { diffuse } else { None };
+    let specular = specular_coefficient
+        .filter(|_| has_lights)
+        .map(|coefficient| SpecularTerm {
+            coefficient,
+            form: shader.specular,
+            exponent,
+            viewer: shader.viewer,
+        });
+    let lights = if diffuse_term.is_some() || specular.is_some() {
+        shader.lights.clone()
+    } else {
+        Vec::new()
+    };
+    let mut plan = LightingPlan {
+        name: shader.name.clone(),
+        stage: match shader.model {
+            Model::Flat | Model::Gouraud => Stage::Vertex,
+            Model::Phong | Model::Blinn | Model::Unlit => Stage::Fragment,
+        },
+        color_interpolation: if shader.model == Model::Flat {
+            VaryingInterpolation::Flat
+        } else {
+            VaryingInterpolation::Perspective
+        },
+        emissive,
+        ambient: if unlit { None } else { ambient },
+        unlit: if unlit { diffuse } else { None },
+        diffuse: diffuse_term,
+        specular,
+        lights,
+        interface: Interface::default(),
+    };
+    plan.interface = interface::build(&plan);
+    plan
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,102 @@
+use super::*;
+use phongc_check::{Coefficient as C, LightKind, Material, Model, Shader, ShaderOrigin};
+use phongc_front::Span;
+
+fn shader(
+    model: Model,
+    material: Option<Material>,
+    lights: Vec<LightKind>,
+    viewer: Viewer,
+) -> Shader {
+    Shader {
+        name: "s".into(),
+        origin: ShaderOrigin::Declared,
+        material,
+        model,
+        specular: SpecularForm::Reflect,
+        lights,
+        viewer,
+        span: Span::new(0, 0, 0),
+    }
+}
+
+fn matte() -> Material {
+    Material {
+        name: "matte".into(),
+        builtin: false,
+        emissive: [0.0; 3],
+        ambient: C::Constant([0.0; 3]),
+        diffuse: C::Constant([0.5; 3]),
+        specular: [0.0; 3],
+        shininess: 0.0,
+    }
+}
+
+#[test]
+fn diffuse_only_directional_needs_no_view_vector_or_position() {
+    let plan = plan(&shader(
+        Model::Phong,
+        Some(matte()),
+        vec![LightKind::Directional],
+        Viewer::Local,
+    ));
+    assert!(plan.specular.is_none() && plan.ambient.is_none() && plan.emissive.is_none());
+    assert!(!plan.needs_position());
+    let camera = &plan.interface.binding(CAMERA_BINDING).unwrap().layout;
+    assert!(camera.member("eye_position").is_none());
+    assert!(plan.interface.varying("world_position").is_none());
+    assert!(plan.interface.binding(MATERIAL_BINDING).is_none());
+}
+
+#[test]
+fn unlit_reads_no_normal_and_no_lights() {
+    let plan = plan(&shader(
+        Model::Unlit,
+        Some(matte()),
+        vec![LightKind::Point],
+        Viewer::Local,
+    ));
+    assert!(!plan.interface.has_input("normal"));
+    assert!(plan.interface.binding(LIGHTS_BINDING).is_none());
+    assert_eq!(plan.unlit, Some(Coefficient::Constant([0.5; 3])));
+}
+
+#[test]
+fn uniform_material_declares_the_material_binding_and_shininess() {
+    let plan = plan(&shader(
+        Model::Gouraud,
+        None,
+        vec![LightKind::Point],
+        Viewer::Infinite,
+    ));
+    let material = &plan.interface.binding(MATERIAL_BINDING).unwrap().layout;
+    assert_eq!(material.member("shininess").unwrap().1.offset, 60);
+    assert_eq!(material.size, 64);
+    let camera = &plan.interface.binding(CAMERA_BINDING).unwrap().layout;
+    assert!(camera.member("view_vector").is_some());
+}
+
+#[test]
+fn variant_key_separates_what_changes_code_and_ignores_names() {
+    let a = plan(&shader(
+        Model::Phong,
+        Some(matte()),
+        vec![LightKind::Point],
+        Viewer::Local,
+    ));
+    let mut renamed = shader(
+        Model::Phong,
+        Some(matte()),
+        vec![LightKind::Point],
+        Viewer::Local,
+    );
+    renamed.name = "other".into();
+    assert_eq!(a.variant_key(), plan(&renamed).variant_key());
+    let b = plan(&shader(
+        Model::Gouraud,
+        Some(matte()),
+        vec![LightKind::Point],
+        Viewer::Local,
+    ));
+    assert_ne!(a.variant_key(), b.variant_key());
+}

@@ -1,0 +1,180 @@
+use crate::Error;
+use phongc_check::{LIBRARY_NAME, LIBRARY_SOURCE, Program, SourceFile};
+use phongc_emit::{GlslVersion, Validated};
+use phongc_front::{Diagnostic, Severity, SourceMap};
+use phongc_plan::LightingPlan;
+use std::path::PathBuf;
+
+/// One `.phong` source to compile.
+#[derive(Clone, Debug)]
+pub struct Source {
+    /// The name diagnostics print (usually the path).
+    pub name: String,
+    /// The text.
+    pub text: String,
+    /// The directory relative paths inside it resolve against.
+    pub dir: PathBuf,
+}
+
+/// The result of checking a program: its diagnostics and, if it has no errors, the program.
+pub struct Compilation {
+    /// Every source file, the built-in library included, for rendering diagnostics.
+    pub sources: SourceMap,
+    /// Every error and warning, in source order.
+    pub diagnostics: Vec<Diagnostic>,
+    program: Program,
+}
+
+/// Parses and checks `sources` together with the built-in material library.
+///
+/// A source whose text is exactly the built-in library (`shaders/materials.phong` in a
+/// checkout) is the library itself and is not loaded a second time.
+pub fn compile(sources: Vec<Source>) -> Compilation {
+    let mut map = SourceMap::new();
+    let mut diagnostics = Vec::new();
+    let library_id = map.add(LIBRARY_NAME, LIBRARY_SOURCE);
+    let library = phongc_front::parse(library_id, LIBRARY_SOURCE, &mut diagnostics);
+    let parsed: Vec<_> = sources
+        .into_iter()
+        .filter(|source| source.text != LIBRARY_SOURCE)
+        .map(|source| {
+            let id = map.add(source.name, source.text);
+            let ast = phongc_front::parse(id, map.text(id), &mut diagnostics);
+            (id, ast, source.dir)
+        })
+        .collect();
+    let builtin_dir = PathBuf::new();
+    let mut files = vec![SourceFile {
+        file: library_id,
+        ast: &library,
+        dir: &builtin_dir,
+        builtin: true,
+    }];
+    files.extend(parsed.iter().map(|(id, ast, dir)| SourceFile {
+        file: *id,
+        ast,
+        dir,
+        builtin: false,
+    }));
+    let (program, checked) = phongc_check::check(&files);
+    diagnostics.extend(checked);
+    diagnostics.sort_by_key(|d| (d.primary.span.file, d.primary.span.start));
+    Compilation {
+        sources: map,
+        diagnostics,
+        program,
+    }
+}
+
+/// Compiles one source held in memory; relative paths resolve against the current directory.
+pub fn compile_str(name: &str, text: &str) -> Compilation {
+    compile(vec![Source {
+        name: name.to_string(),
+        text: text.to_string(),
+        dir: PathBuf::from("."),
+    }])
+}
+
+impl Compilation {
+    /// Whether any diagnostic is an error.
+    pub fn has_errors(&self) -> bool {
+        self.error_count() > 0
+    }
+
+    /// How many diagnostics are errors.
+    pub fn error_count(&self) -> usize {
+        self.count(Severity::Error)
+    }
+
+    /// How many diagnostics are warnings.
+    pub fn warning_count(&self) -> usize {
+        self.count(Severity::Warning)
+    }
+
+    fn count(&self, severity: Severity) -> usize {
+        self.diagnostics
+            .iter()
+            .filter(|d| d.severity() == severity)
+            .count()
+    }
+
+    /// The checked program, or `None` if it has errors.
+    pub fn program(&self) -> Option<&Program> {
+        (!self.has_errors()).then_some(&self.program)
+    }
+
+    /// Every diagnostic rendered rustc-style, without colour.
+    pub fn render_diagnostics(&self) -> String {
+        let config = codespan_reporting::term::Config::default();
+        let mut out = String::new();
+        for d in &self.diagnostics {
+            // Rendering only fails for spans outside their file, which the parser never makes.
+            let _ = codespan_reporting::term::emit_to_string(
+                &mut out,
+                &config,
+                &self.sources,
+                &d.to_codespan(),
+            );
+        }
+        out
+    }
+
+    /// Plans, generates and validates every shader of the program, in program order.
+    pub fn shaders(&self) -> Result<Vec<CompiledShader>, Error> {
+        let program = self.program().ok_or(Error::ProgramHasErrors {
+            count: self.error_count(),
+        })?;
+        program
+            .shaders
+            .iter()
+            .map(|shader| CompiledShader::new(phongc_plan::plan(shader)))
+            .collect()
+    }
+}
+
+/// One generated, validated shader.
+pub struct CompiledShader {
+    /// What it computes and what it needs from the host.
+    pub plan: LightingPlan,
+    /// The naga module and its analysis, ready for `wgpu::ShaderSource::Naga`.
+    pub validated: Validated,
+}
+
+impl CompiledShader {
+    /// Lowers and validates a plan.
+    pub fn new(plan: LightingPlan) -> Result<Self, Error> {
+        let module = phongc_lower::lower(&plan);
+        let validated = phongc_emit::validate(module).map_err(|source| Error::Internal {
+            shader: plan.name.clone(),
+            source,
+        })?;
+        Ok(CompiledShader { plan, validated })
+    }
+
+    /// Its output name.
+    pub fn name(&self) -> &str {
+        &self.plan.name
+    }
+
+    fn internal(&self, source: phongc_emit::EmitError) -> Error {
+        Error::Internal {
+            shader: self.plan.name.clone(),
+            source,
+        }
+    }
+
+    /// WGSL source.
+    pub fn wgsl(&self) -> Result<String, Error> {
+        phongc_emit::write_wgsl(&self.validated).map_err(|e| self.internal(e))
+    }
+
+    /// GLSL vertex and fragment shader sources.
+    pub fn glsl(&self, version: GlslVersion) -> Result<(String, String), Error> {
+        phongc_emit::write_glsl(&self.validated, version).map_err(|e| self.internal(e))
+    }
+
+    /// SPIR-V 1.0 words.
+    pub fn spirv(&self) -> Result<Vec<u32>, Error> {
+        phongc_emit::write_spirv(&self.validated).map_err(|e| self.internal(e))
+    }
+}

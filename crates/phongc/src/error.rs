@@ -1,0 +1,52 @@
+use std::path::PathBuf;
+
+/// What can go wrong around the compiler: reading inputs, writing outputs, or (a bug) a
+/// generated module that naga rejects. Errors in the user's program are [`crate::Diagnostic`]s.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// An input or output path could not be read or written.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The path involved.
+        path: PathBuf,
+        /// The OS error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// An input file is not UTF-8 text.
+    #[error("{}: not UTF-8 text", path.display())]
+    NotUtf8 {
+        /// The file.
+        path: PathBuf,
+    },
+    /// A directory given as input holds no `.phong` file.
+    #[error("{}: no .phong files found", path.display())]
+    NoInputs {
+        /// The directory.
+        path: PathBuf,
+    },
+    /// The program has errors; nothing was generated.
+    #[error("the program has {count} error(s)")]
+    ProgramHasErrors {
+        /// How many.
+        count: usize,
+    },
+    /// A generated shader failed validation or writing: a bug in phongc.
+    #[error("internal error in shader `{shader}` (please report it): {source}")]
+    Internal {
+        /// The shader's name.
+        shader: String,
+        /// What failed.
+        #[source]
+        source: phongc_emit::EmitError,
+    },
+}
+
+impl Error {
+    pub(crate) fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
+        Error::Io {
+            path: path.into(),
+            source,
+        }
+    }
+}

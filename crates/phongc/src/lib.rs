@@ -1,0 +1,35 @@
+//! phongc as a library: compile `.phong` programs into validated lighting shaders.
+//!
+//! The pipeline is `phongc-front` (parse) → `phongc-check` (resolve and check) →
+//! `phongc-plan` (what each shader needs) → `phongc-lower` (naga module) → `phongc-emit`
+//! (validate, write WGSL / GLSL / SPIR-V). This crate drives it and handles what a build
+//! needs around it: reading inputs, rendering diagnostics, the manifest, atomic writes.
+//!
+//! ```
+//! let compilation = phongc::compile_str("demo.phong", "shader s { material = ruby; model = blinn; lights = [point] }");
+//! assert!(!compilation.has_errors());
+//! let shaders = compilation.shaders().unwrap();
+//! let wgsl = shaders[0].wgsl().unwrap();
+//! assert!(wgsl.contains("fn fs_main"));
+//! ```
+
+mod compile;
+mod error;
+mod inputs;
+mod manifest;
+mod outputs;
+mod write;
+
+pub use compile::{Compilation, CompiledShader, Source, compile, compile_str};
+pub use error::Error;
+pub use inputs::{load_sources, phong_files};
+pub use manifest::manifest_json;
+pub use outputs::{OutputFile, Target, Targets, build_outputs};
+pub use write::{write_atomically, write_outputs};
+
+/// The checked program's types: materials, shaders, scenes.
+pub use phongc_check::program;
+pub use phongc_check::{LIBRARY_NAME, LIBRARY_SOURCE, MAX_LIGHTS, Program};
+pub use phongc_emit::{GlslVersion, Validated};
+pub use phongc_front::{Code, Diagnostic, Severity, SourceMap};
+pub use phongc_plan::LightingPlan;

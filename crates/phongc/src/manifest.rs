@@ -1,0 +1,178 @@
+//! `manifest.json`: what each generated shader needs from the host, for engines and tools.
+
+use crate::CompiledShader;
+use phongc_emit::GlslVersion;
+use phongc_plan::{Binding, BindingKind, StructLayout};
+use serde::Serialize;
+use sha2::{Digest, Sha256};
+
+#[derive(Serialize)]
+struct Manifest {
+    generator: String,
+    glsl_version: &'static str,
+    shaders: Vec<Entry>,
+}
+
+/// One shader's record.
+#[derive(Serialize)]
+pub(crate) struct Entry {
+    name: String,
+    variant_key: String,
+    /// SHA-256 of the shader's generated WGSL, its canonical source.
+    source_hash: String,
+    files: Vec<FileRecord>,
+    entry_points: Vec<EntryPoint>,
+    vertex_inputs: Vec<VertexInput>,
+    bindings: Vec<BindingRecord>,
+    uniform_layouts: Vec<Layout>,
+}
+
+#[derive(Serialize)]
+struct FileRecord {
+    name: String,
+    sha256: String,
+}
+
+#[derive(Serialize)]
+struct EntryPoint {
+    name: &'static str,
+    stage: &'static str,
+}
+
+#[derive(Serialize)]
+struct VertexInput {
+    location: u32,
+    name: &'static str,
+    format: &'static str,
+}
+
+#[derive(Serialize)]
+struct BindingRecord {
+    group: u32,
+    binding: u32,
+    name: &'static str,
+    kind: &'static str,
+    #[serde(rename = "type")]
+    type_name: String,
+    size: u32,
+}
+
+#[derive(Serialize)]
+struct Layout {
+    name: String,
+    size: u32,
+    align: u32,
+    fields: Vec<Field>,
+}
+
+#[derive(Serialize)]
+struct Field {
+    name: String,
+    #[serde(rename = "type")]
+    ty: &'static str,
+    offset: u32,
+    size: u32,
+}
+
+fn sha256(bytes: &[u8]) -> String {
+    Sha256::digest(bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
+
+fn layout(l: &StructLayout) -> Layout {
+    Layout {
+        name: l.type_name.clone(),
+        size: l.size,
+        align: l.align,
+        fields: l
+            .members
+            .iter()
+            .map(|m| Field {
+                name: m.name.clone(),
+                ty: m.ty.wgsl(),
+                offset: m.offset,
+                size: m.ty.size(),
+            })
+            .collect(),
+    }
+}
+
+fn binding(b: &Binding) -> BindingRecord {
+    BindingRecord {
+        group: b.group,
+        binding: b.binding,
+        name: b.name,
+        kind: match b.kind {
+            BindingKind::Uniform => "uniform",
+        },
+        type_name: b.layout.type_name.clone(),
+        size: b.layout.size,
+    }
+}
+
+pub(crate) fn entry(shader: &CompiledShader, wgsl: &str, files: &[(String, Vec<u8>)]) -> Entry {
+    let interface = &shader.plan.interface;
+    Entry {
+        name: shader.name().to_string(),
+        variant_key: shader.plan.variant_key(),
+        source_hash: sha256(wgsl.as_bytes()),
+        files: files
+            .iter()
+            .map(|(name, bytes)| FileRecord {
+                name: name.clone(),
+                sha256: sha256(bytes),
+            })
+            .collect(),
+        entry_points: vec![
+            EntryPoint {
+                name: phongc_emit::VERTEX_ENTRY,
+                stage: "vertex",
+            },
+            EntryPoint {
+                name: phongc_emit::FRAGMENT_ENTRY,
+                stage: "fragment",
+            },
+        ],
+        vertex_inputs: interface
+            .vertex_inputs
+            .iter()
+            .map(|v| VertexInput {
+                location: v.location,
+                name: v.name,
+                format: v.format.name(),
+            })
+            .collect(),
+        bindings: interface.bindings.iter().map(binding).collect(),
+        uniform_layouts: interface
+            .bindings
+            .iter()
+            .map(|b| layout(&b.layout))
+            .collect(),
+    }
+}
+
+pub(crate) fn document(shaders: Vec<Entry>, glsl_version: GlslVersion) -> String {
+    let manifest = Manifest {
+        generator: format!("phongc {}", env!("CARGO_PKG_VERSION")),
+        glsl_version: glsl_version.name(),
+        shaders,
+    };
+    // Serialising plain structs of strings and integers cannot fail.
+    let mut text = serde_json::to_string_pretty(&manifest).unwrap_or_default();
+    text.push('\n');
+    text
+}
+
+/// The manifest `phongc build` would write for `shaders`, as JSON text.
+pub fn manifest_json(
+    shaders: &[CompiledShader],
+    glsl_version: GlslVersion,
+) -> Result<String, crate::Error> {
+    let entries = shaders
+        .iter()
+        .map(|s| Ok(entry(s, &s.wgsl()?, &[])))
+        .collect::<Result<Vec<_>, crate::Error>>()?;
+    Ok(document(entries, glsl_version))
+}

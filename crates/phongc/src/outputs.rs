@@ -1,0 +1,111 @@
+use crate::{CompiledShader, Error, manifest};
+use phongc_emit::GlslVersion;
+
+/// A kind of output file.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Target {
+    /// `<name>.wgsl`
+    Wgsl,
+    /// `<name>.vert` and `<name>.frag`
+    Glsl,
+    /// `<name>.spv`
+    Spirv,
+}
+
+impl Target {
+    /// Every target, in output order.
+    pub const ALL: [Target; 3] = [Target::Wgsl, Target::Glsl, Target::Spirv];
+
+    /// As written on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Target::Wgsl => "wgsl",
+            Target::Glsl => "glsl",
+            Target::Spirv => "spirv",
+        }
+    }
+
+    /// The target called `name` on the command line.
+    pub fn from_name(name: &str) -> Option<Target> {
+        Target::ALL.into_iter().find(|t| t.name() == name)
+    }
+}
+
+/// Which targets a build writes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Targets {
+    /// Write WGSL.
+    pub wgsl: bool,
+    /// Write GLSL.
+    pub glsl: bool,
+    /// Write SPIR-V.
+    pub spirv: bool,
+}
+
+impl Targets {
+    /// All three.
+    pub const ALL: Targets = Targets {
+        wgsl: true,
+        glsl: true,
+        spirv: true,
+    };
+
+    /// Exactly the given targets.
+    pub fn only(targets: &[Target]) -> Targets {
+        Targets {
+            wgsl: targets.contains(&Target::Wgsl),
+            glsl: targets.contains(&Target::Glsl),
+            spirv: targets.contains(&Target::Spirv),
+        }
+    }
+}
+
+/// A file a build writes, relative to the output directory.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct OutputFile {
+    /// File name, e.g. `ruby_blinn.wgsl`.
+    pub name: String,
+    /// Its exact contents.
+    pub bytes: Vec<u8>,
+}
+
+/// Generates every requested file for `shaders`, then `manifest.json`, all in memory, so
+/// that nothing is written unless everything succeeded.
+pub fn build_outputs(
+    shaders: &[CompiledShader],
+    targets: Targets,
+    glsl_version: GlslVersion,
+) -> Result<Vec<OutputFile>, Error> {
+    let mut files = Vec::new();
+    let mut entries = Vec::new();
+    for shader in shaders {
+        let name = shader.name();
+        let wgsl = shader.wgsl()?;
+        let mut written = Vec::new();
+        if targets.wgsl {
+            written.push((format!("{name}.wgsl"), wgsl.clone().into_bytes()));
+        }
+        if targets.glsl {
+            let (vert, frag) = shader.glsl(glsl_version)?;
+            written.push((format!("{name}.vert"), vert.into_bytes()));
+            written.push((format!("{name}.frag"), frag.into_bytes()));
+        }
+        if targets.spirv {
+            written.push((
+                format!("{name}.spv"),
+                phongc_emit::spirv_bytes(&shader.spirv()?),
+            ));
+        }
+        entries.push(manifest::entry(shader, &wgsl, &written));
+        files.extend(
+            written
+                .into_iter()
+                .map(|(name, bytes)| OutputFile { name, bytes }),
+        );
+    }
+    files.push(OutputFile {
+        name: "manifest.json".into(),
+        bytes: manifest::document(entries, glsl_version).into_bytes(),
+    });
+    Ok(files)
+}
