@@ -86,7 +86,15 @@ pub(crate) fn resolve(
 ) -> Materials {
     let mut seen = Vec::new();
     let mut defs = Vec::new();
-    for def in blocks {
+    // A user material shadows the built-in one of the same name (SPEC §3's example
+    // redefines `ruby`); two user materials with one name are an error.
+    let shadowed = |def: &MaterialBlock<'_>| {
+        def.builtin
+            && blocks
+                .iter()
+                .any(|o| !o.builtin && o.name.name == def.name.name)
+    };
+    for def in blocks.iter().filter(|d| !shadowed(d)) {
         if crate::check_unique(&mut seen, def.name, "material", diagnostics) {
             let own = own_properties(def.block, diagnostics);
             defs.push((def, own));

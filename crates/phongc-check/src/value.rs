@@ -218,23 +218,25 @@ impl Evaluator<'_> {
         }
     }
 
+    /// Reports `found` where a colour was expected; a vector gets the `rgb(…)` spelling.
+    fn not_a_colour(&mut self, expected: &str, found: Value, expr: &Expr) {
+        let d = self.type_error(expected, found.describe(), expr);
+        let d = match found {
+            Value::Vector(v) => d.with_help(format!(
+                "write a colour as rgb({}, {}, {})",
+                v[0], v[1], v[2]
+            )),
+            _ => d,
+        };
+        self.diagnostics.push(d);
+    }
+
     /// A colour (`rgb(…)`, possibly scaled); components must be ≥ 0.
     pub fn color(&mut self, expr: &Expr) -> Option<Rgb> {
         match self.value(expr)? {
             Value::Color(c) => self.non_negative(c, expr),
-            Value::Vector(v) => {
-                let d = self
-                    .type_error("a colour", "a vector", expr)
-                    .with_help(format!(
-                        "write a colour as rgb({}, {}, {})",
-                        v[0], v[1], v[2]
-                    ));
-                self.push(d);
-                None
-            }
             other => {
-                let d = self.type_error("a colour", other.describe(), expr);
-                self.push(d);
+                self.not_a_colour("a colour", other, expr);
                 None
             }
         }
@@ -246,8 +248,7 @@ impl Evaluator<'_> {
             Value::VertexColor(c) => self.non_negative(c, expr).map(Coefficient::VertexColor),
             Value::Color(c) => self.non_negative(c, expr).map(Coefficient::Constant),
             other => {
-                let d = self.type_error("a colour or `vertex_color`", other.describe(), expr);
-                self.push(d);
+                self.not_a_colour("a colour or `vertex_color`", other, expr);
                 None
             }
         }

@@ -191,8 +191,11 @@ impl Lexer<'_, '_> {
         }
         let span = Span::new(self.file, start, self.pos);
         let lexeme = &self.text[start..self.pos];
+        // The token is kept either way, so the parser sees a value and does not cascade;
+        // it drops a literal that is not a finite number without a second error.
+        self.push(TokenKind::Number, start);
         match lexeme.parse::<f64>() {
-            Ok(value) if !malformed && value.is_finite() => self.push(TokenKind::Number, start),
+            Ok(value) if !malformed && value.is_finite() => {}
             Ok(_) if !malformed => self.diagnostics.push(
                 Diagnostic::new(
                     Code::InvalidNumber,
@@ -245,7 +248,7 @@ mod tests {
     #[test]
     fn overflowing_literal_is_rejected() {
         let (tokens, diagnostics) = kinds("1e400");
-        assert_eq!(tokens, [TokenKind::Eof]);
+        assert_eq!(tokens, [TokenKind::Number, TokenKind::Eof]);
         assert_eq!(diagnostics[0].code, Code::InvalidNumber);
         assert_eq!(diagnostics[0].primary.span.range(), 0..5);
     }

@@ -67,6 +67,15 @@ impl Parser<'_, '_> {
 
     fn error(&mut self, expected: &str) -> Reported {
         let found = self.peek();
+        // An unterminated comment or string ran to the end of the file: that error says it all.
+        if found.kind == TokenKind::Eof
+            && self
+                .diagnostics
+                .iter()
+                .any(|d| d.code == Code::Unterminated)
+        {
+            return Reported;
+        }
         let found_text = match found.kind {
             TokenKind::Ident | TokenKind::Number | TokenKind::Str => {
                 format!("`{}`", self.lexeme(found))
@@ -189,13 +198,27 @@ impl Parser<'_, '_> {
                 return Err(self.error("a line break or `;` after the value"));
             }
             Ok(Entry::Property(Property { name, value }))
-        } else if matches!(
-            self.peek().kind,
-            TokenKind::Ident | TokenKind::LBrace | TokenKind::Colon
-        ) {
+        } else if self.starts_nested_block() {
             Ok(Entry::Block(self.block_after_keyword(name)?))
         } else {
-            Err(self.error("`=` or `{`"))
+            Err(self.error("`=` after the property name"))
+        }
+    }
+
+    /// After an entry's first name: `{`, `: parent {` or `name [: parent] {` follows.
+    fn starts_nested_block(&self) -> bool {
+        let kind = |offset: usize| {
+            self.tokens
+                .get(self.pos + offset)
+                .map_or(TokenKind::Eof, |t| t.kind)
+        };
+        match kind(0) {
+            TokenKind::LBrace | TokenKind::Colon => true,
+            TokenKind::Ident => matches!(
+                kind(1),
+                TokenKind::LBrace | TokenKind::Colon | TokenKind::Newline
+            ),
+            _ => false,
         }
     }
 
@@ -303,8 +326,11 @@ impl Parser<'_, '_> {
         match token.kind {
             TokenKind::Number => {
                 self.bump();
-                // The lexer only produces Number tokens for finite f64 literals.
-                let value = self.lexeme(token).parse::<f64>().unwrap_or(0.0);
+                // The lexer has already reported a literal that is not a finite f64.
+                let value = match self.lexeme(token).parse::<f64>() {
+                    Ok(v) if v.is_finite() => v,
+                    _ => return Err(Reported),
+                };
                 Ok(Expr {
                     kind: ExprKind::Number(value),
                     span: token.span,

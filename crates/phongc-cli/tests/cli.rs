@@ -1,0 +1,299 @@
+//! The `phongc` binary as users run it: exit codes, outputs, determinism, bad input.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+const PHONGC: &str = env!("CARGO_BIN_EXE_phongc");
+
+fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn shaders_dir() -> PathBuf {
+    repo().join("shaders")
+}
+
+fn run(binary: &str, args: &[&std::ffi::OsStr]) -> Output {
+    Command::new(binary)
+        .args(args)
+        .env("NO_COLOR", "1")
+        .output()
+        .expect("phongc runs")
+}
+
+fn phongc(args: &[&str]) -> Output {
+    let args: Vec<&std::ffi::OsStr> = args.iter().map(std::ffi::OsStr::new).collect();
+    run(PHONGC, &args)
+}
+
+fn stderr(output: &Output) -> String {
+    String::from_utf8_lossy(&output.stderr).into_owned()
+}
+
+/// Every file in `dir` with its bytes.
+fn tree(dir: &Path) -> BTreeMap<String, Vec<u8>> {
+    std::fs::read_dir(dir)
+        .map(|entries| {
+            entries
+                .filter_map(Result::ok)
+                .map(|e| {
+                    (
+                        e.file_name().to_string_lossy().into_owned(),
+                        std::fs::read(e.path()).unwrap(),
+                    )
+                })
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
+fn build_into(binary: &str, out: &Path) -> Output {
+    let shaders = shaders_dir();
+    let args = [
+        std::ffi::OsStr::new("build"),
+        shaders.as_os_str(),
+        std::ffi::OsStr::new("-o"),
+        out.as_os_str(),
+    ];
+    run(binary, &args)
+}
+
+#[test]
+fn check_accepts_the_shipped_shaders() {
+    let output = phongc(&["check", shaders_dir().to_str().unwrap()]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    assert!(stderr(&output).contains("checked:"));
+}
+
+#[test]
+fn build_writes_every_target_and_a_manifest_describing_them() {
+    let out = tempfile::tempdir().unwrap();
+    let output = build_into(PHONGC, out.path());
+    assert!(output.status.success(), "{}", stderr(&output));
+    let files = tree(out.path());
+    for name in ["ruby_blinn", "any_gouraud", "blinn_demo.ball"] {
+        for ext in ["wgsl", "vert", "frag", "spv"] {
+            assert!(
+                files.contains_key(&format!("{name}.{ext}")),
+                "{name}.{ext} missing"
+            );
+        }
+    }
+    assert!(files["ruby_blinn.spv"].starts_with(&0x0723_0203u32.to_le_bytes()));
+    let manifest: serde_json::Value = serde_json::from_slice(&files["manifest.json"]).unwrap();
+    let shaders = manifest["shaders"].as_array().unwrap();
+    let ruby = shaders.iter().find(|s| s["name"] == "ruby_blinn").unwrap();
+    assert_eq!(ruby["entry_points"][0]["name"], "vs_main");
+    assert_eq!(ruby["entry_points"][1]["name"], "fs_main");
+    assert_eq!(ruby["vertex_inputs"][1]["name"], "normal");
+    assert_eq!(ruby["vertex_inputs"][1]["format"], "float32x3");
+    let camera = &ruby["uniform_layouts"][0];
+    assert_eq!(camera["name"], "Camera");
+    let eye = camera["fields"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|f| f["name"] == "eye_position")
+        .unwrap();
+    assert_eq!(eye["offset"], 176);
+    assert_eq!(ruby["bindings"][0]["size"], camera["size"]);
+    // The manifest's hashes are those of the files next to it.
+    for file in ruby["files"].as_array().unwrap() {
+        let name = file["name"].as_str().unwrap();
+        assert!(files.contains_key(name), "{name}");
+    }
+    // One manifest entry per shader: declared shaders and every scene object.
+    assert_eq!(shaders.len(), (files.len() - 1) / 4);
+}
+
+#[test]
+fn targets_and_glsl_version_select_what_is_written() {
+    let out = tempfile::tempdir().unwrap();
+    let output = phongc(&[
+        "build",
+        shaders_dir()
+            .join("examples/shaders.phong")
+            .to_str()
+            .unwrap(),
+        "-o",
+        out.path().to_str().unwrap(),
+        "-t",
+        "glsl",
+        "--glsl-version",
+        "300es",
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let files = tree(out.path());
+    assert!(
+        files
+            .keys()
+            .all(|n| n.ends_with(".vert") || n.ends_with(".frag") || n == "manifest.json")
+    );
+    assert!(String::from_utf8_lossy(&files["ruby_blinn.frag"]).starts_with("#version 300 es"));
+}
+
+#[test]
+fn building_twice_gives_byte_identical_files() {
+    let (a, b) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
+    assert!(build_into(PHONGC, a.path()).status.success());
+    assert!(build_into(PHONGC, b.path()).status.success());
+    let (first, second) = (tree(a.path()), tree(b.path()));
+    assert!(first.len() > 10);
+    assert_eq!(first, second);
+}
+
+#[test]
+fn debug_and_release_builds_give_the_same_bytes() {
+    let release = PHONGC.replace(
+        &format!(
+            "{}debug{}",
+            std::path::MAIN_SEPARATOR,
+            std::path::MAIN_SEPARATOR
+        ),
+        &format!(
+            "{}release{}",
+            std::path::MAIN_SEPARATOR,
+            std::path::MAIN_SEPARATOR
+        ),
+    );
+    assert!(
+        Path::new(&release).is_file(),
+        "no release build at {release}: run `cargo build --release` first (the README's test command does)"
+    );
+    let (debug_out, release_out) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
+    assert!(build_into(PHONGC, debug_out.path()).status.success());
+    assert!(build_into(&release, release_out.path()).status.success());
+    assert_eq!(tree(debug_out.path()), tree(release_out.path()));
+}
+
+/// Bad programs: exit 1 with a rendered diagnostic, no panic, nothing written.
+#[test]
+fn malformed_programs_exit_1_and_write_nothing() {
+    let deep = format!(
+        "material m {{ shininess = {}1{} }}",
+        "(".repeat(5000),
+        ")".repeat(5000)
+    );
+    let cases = [
+        ("syntax", "material m { diffuse = rgb(1, 0, 0\n"),
+        ("unknown", "shader s { material = nothing; model = phong }"),
+        ("cycle", "material a : b { }\nmaterial b : a { }"),
+        ("range", "material m { shininess = -3 }"),
+        ("garbage", "\u{1}\u{2}{{{{ ]]]] === ((((("),
+        ("deep", deep.as_str()),
+    ];
+    for (name, text) in cases {
+        let dir = tempfile::tempdir().unwrap();
+        let input = dir.path().join(format!("{name}.phong"));
+        std::fs::write(&input, text).unwrap();
+        let out = dir.path().join("out");
+        let output = phongc(&[
+            "build",
+            input.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(output.status.code(), Some(1), "{name}: {}", stderr(&output));
+        assert!(
+            stderr(&output).contains("error"),
+            "{name}: {}",
+            stderr(&output)
+        );
+        assert!(
+            !stderr(&output).contains("panicked"),
+            "{name}: {}",
+            stderr(&output)
+        );
+        assert!(!out.exists(), "{name}: the output directory was created");
+    }
+}
+
+#[test]
+fn a_failing_build_keeps_the_previous_outputs() {
+    let dir = tempfile::tempdir().unwrap();
+    let input = dir.path().join("a.phong");
+    std::fs::write(
+        &input,
+        "shader s { material = ruby; model = phong; lights = [point] }",
+    )
+    .unwrap();
+    let out = dir.path().join("out");
+    let build = || {
+        phongc(&[
+            "build",
+            input.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ])
+    };
+    assert!(build().status.success());
+    let before = tree(&out);
+    std::fs::write(
+        &input,
+        "shader s { material = ruby; model = phong; lights = [pont] }",
+    )
+    .unwrap();
+    assert_eq!(build().status.code(), Some(1));
+    assert_eq!(tree(&out), before);
+}
+
+#[test]
+fn input_problems_are_errors_not_panics() {
+    let dir = tempfile::tempdir().unwrap();
+    let not_utf8 = dir.path().join("binary.phong");
+    std::fs::write(&not_utf8, [0xff, 0xfe, 0x00, 0x80]).unwrap();
+    let empty = dir.path().join("empty");
+    std::fs::create_dir(&empty).unwrap();
+    let missing = dir.path().join("missing.phong");
+    for (path, message) in [
+        (&not_utf8, "not UTF-8"),
+        (&empty, "no .phong files"),
+        (&missing, "No such file"),
+    ] {
+        let output = phongc(&["check", path.to_str().unwrap()]);
+        assert_eq!(output.status.code(), Some(1), "{}", stderr(&output));
+        assert!(stderr(&output).contains(message), "{}", stderr(&output));
+    }
+}
+
+#[test]
+fn warnings_pass_unless_denied() {
+    let dir = tempfile::tempdir().unwrap();
+    let input = dir.path().join("w.phong");
+    std::fs::write(&input, "material shiny { shininess = 3200 }").unwrap();
+    let path = input.to_str().unwrap();
+    let allowed = phongc(&["check", path]);
+    assert_eq!(allowed.status.code(), Some(0), "{}", stderr(&allowed));
+    assert!(stderr(&allowed).contains("warning[W0001]"));
+    let denied = phongc(&["check", "--deny-warnings", path]);
+    assert_eq!(denied.status.code(), Some(1), "{}", stderr(&denied));
+}
+
+#[test]
+fn usage_errors_exit_2() {
+    assert_eq!(
+        phongc(&["build", "shaders"]).status.code(),
+        Some(2),
+        "no -o"
+    );
+    assert_eq!(phongc(&["check", "--no-such-flag"]).status.code(), Some(2));
+    assert_eq!(
+        phongc(&["build", ".", "-o", "x", "-t", "hlsl"])
+            .status
+            .code(),
+        Some(2)
+    );
+    assert_eq!(phongc(&["frobnicate"]).status.code(), Some(2));
+}
+
+#[test]
+fn materials_lists_the_24_built_in_materials() {
+    let output = phongc(&["materials", "--json"]);
+    assert!(output.status.success());
+    let list: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    let list = list.as_array().unwrap();
+    assert_eq!(list.len(), 24);
+    let copper = list.iter().find(|m| m["name"] == "copper").unwrap();
+    assert_eq!(copper["specular"][0], 0.256777);
+}

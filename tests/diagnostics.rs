@@ -1,0 +1,157 @@
+//! One test per diagnostic code: the code, the exact primary span and, where there is one,
+//! the help line; and recovery (several errors in one file are all reported).
+
+use phongc::{Code, compile_str};
+use phongc_tests::marked;
+
+/// The diagnostics of the user's file (file id 1; 0 is the built-in library).
+fn diagnostics(text: &str) -> Vec<phongc::Diagnostic> {
+    compile_str("test.phong", text).diagnostics
+}
+
+/// Asserts that `source` (with the expected span marked `⟦…⟧`) gives exactly one
+/// diagnostic, of `code`, at that span, with a help line containing `help`.
+fn expect(code: Code, source: &str, help: Option<&str>) {
+    let (text, span) = marked(source);
+    let found = diagnostics(&text);
+    assert_eq!(
+        found.len(),
+        1,
+        "expected one {code:?} for {text:?}, found {found:#?}"
+    );
+    let d = &found[0];
+    assert_eq!(d.code, code, "{d:#?}");
+    assert_eq!(d.primary.span.file, 1, "{d:#?}");
+    assert_eq!(
+        d.primary.span.range(),
+        span.clone(),
+        "span {:?} is {:?}, expected {:?}",
+        d.primary.span.range(),
+        &text[d.primary.span.range()],
+        &text[span]
+    );
+    if let Some(help) = help {
+        let actual = d.help.as_deref().unwrap_or("");
+        assert!(actual.contains(help), "help {actual:?} lacks {help:?}");
+    }
+}
+
+macro_rules! code_tests {
+    ($( $test:ident: $code:ident, $source:expr, $help:expr; )*) => {
+        $( #[test] fn $test() { expect(Code::$code, $source, $help); } )*
+
+        /// Every code the compiler has is exercised above.
+        #[test]
+        fn every_code_has_a_test() {
+            let tested = [$(Code::$code),*];
+            for code in Code::ALL {
+                assert!(tested.contains(code), "no test for {}", code.as_str());
+            }
+        }
+    };
+}
+
+code_tests! {
+    e0001_unexpected_character: UnexpectedCharacter,
+        "material m { diffuse = rgb(1, 0, 0) ⟦$⟧ }", None;
+    e0002_unterminated_comment: Unterminated,
+        "material m { ⟦/*⟧ never closed }", Some("`*/`");
+    e0003_number_out_of_range: InvalidNumber,
+        "material m { shininess = ⟦1e400⟧ }", None;
+    e0004_missing_equals: Syntax,
+        "material m { diffuse ⟦rgb⟧(1, 0, 0) }", None;
+    e0005_unknown_property: UnknownProperty,
+        "material m { ⟦difuse⟧ = rgb(1, 0, 0) }", Some("did you mean `diffuse`?");
+    e0006_vector_for_a_colour: TypeMismatch,
+        "material m { ambient = ⟦(0.2, 0.2, 0.2)⟧ }", Some("rgb(0.2, 0.2, 0.2)");
+    e0007_missing_model: MissingProperty,
+        "shader ⟦s⟧ { material = ruby }", Some("model = phong");
+    e0008_duplicate_property: DuplicateProperty,
+        "material m { shininess = 1\n ⟦shininess⟧ = 2 }", None;
+    e0009_duplicate_definition: DuplicateDefinition,
+        "material m { }\nmaterial ⟦m⟧ { }", None;
+    e0010_unknown_material: UnknownName,
+        "shader s { material = ⟦rubyy⟧; model = phong }", Some("did you mean `ruby`?");
+    e0011_inheritance_cycle: InheritanceCycle,
+        "material a : b { }\nmaterial b : ⟦a⟧ { }", None;
+    e0012_negative_shininess: OutOfRange,
+        "material m { shininess = ⟦-1⟧ }", None;
+    e0013_position_and_direction: ConflictingProperties,
+        "scene s { light l { direction = (0, 0, -1); ⟦position⟧ = (0, 0, 1) } }", None;
+    e0014_nine_lights: TooManyLights,
+        "shader s { model = phong; lights = [point, point, point, point, point, point, point, point, ⟦point⟧] }", None;
+    e0015_division_by_zero: ArithmeticError,
+        "material m { shininess = 1 / ⟦0⟧ }", None;
+    e0016_unknown_model: UnknownOption,
+        "shader s { model = ⟦blin⟧ }", Some("did you mean `blinn`?");
+    e0017_unknown_block: UnknownBlock,
+        "⟦materail⟧ m { }", Some("did you mean `material`?");
+    e0018_unknown_constructor: UnknownFunction,
+        "material m { diffuse = ⟦rbg⟧(1, 0, 0) }", Some("did you mean `rgb`?");
+    e0019_wrong_argument_count: WrongArgumentCount,
+        "material m { diffuse = ⟦rgb(1, 0)⟧ }", None;
+    w0001_shininess_above_opengl_range: ShininessAboveRange,
+        "material m { shininess = ⟦3200⟧ }", Some("did you mean 0.25 × 128 = 32?");
+    w0002_lights_on_unlit: NoEffect,
+        "shader s { model = unlit; ⟦lights⟧ = [point] }", Some("remove `lights`");
+}
+
+#[test]
+fn three_errors_in_one_file_give_three_diagnostics() {
+    let text = "material a { difuse = rgb(1, 0, 0) }\n\
+                material b { shininess = -2 }\n\
+                shader s { material = a; model = gourad }\n";
+    let found = diagnostics(text);
+    let codes: Vec<Code> = found.iter().map(|d| d.code).collect();
+    assert_eq!(
+        codes,
+        [Code::UnknownProperty, Code::OutOfRange, Code::UnknownOption]
+    );
+}
+
+#[test]
+fn syntax_errors_do_not_hide_later_checking_errors() {
+    let text = "material a { diffuse = }\nmaterial b { shininess = -1 }\n";
+    let codes: Vec<Code> = diagnostics(text).iter().map(|d| d.code).collect();
+    assert_eq!(codes, [Code::Syntax, Code::OutOfRange]);
+}
+
+#[test]
+fn an_unknown_material_does_not_cascade() {
+    // The shader refers to a material whose parent is unknown: one error, at the parent.
+    let text = "material a : nowhere { }\nshader s { material = a; model = phong }\n";
+    let codes: Vec<Code> = diagnostics(text).iter().map(|d| d.code).collect();
+    assert_eq!(codes, [Code::UnknownName]);
+}
+
+#[test]
+fn rendered_diagnostics_name_file_line_column_code_and_help() {
+    let compilation = compile_str("demo.phong", "material m {\n  difuse = rgb(1, 0, 0)\n}\n");
+    let rendered = compilation.render_diagnostics();
+    assert!(rendered.contains("error[E0005]"), "{rendered}");
+    assert!(rendered.contains("demo.phong:2:3"), "{rendered}");
+    assert!(
+        rendered.contains("help: did you mean `diffuse`?"),
+        "{rendered}"
+    );
+}
+
+#[test]
+fn the_spec_example_compiles_without_diagnostics() {
+    let text =
+        std::fs::read_to_string(phongc_tests::repo_root().join("tests/data/spec_example.phong"))
+            .expect("tests/data/spec_example.phong");
+    let compilation = compile_str("spec_example.phong", &text);
+    assert!(
+        compilation.diagnostics.is_empty(),
+        "{}",
+        compilation.render_diagnostics()
+    );
+    let names: Vec<String> = compilation
+        .shaders()
+        .unwrap()
+        .iter()
+        .map(|s| s.name().to_string())
+        .collect();
+    assert_eq!(names, ["ruby_blinn", "any_gouraud", "demo.ball"]);
+}

@@ -1,0 +1,147 @@
+//! Every combination of model × specular × lights × viewer × baked/uniform material,
+//! for every target: naga validates the module and re-validates the WGSL it wrote, and the
+//! independent validators `glslangValidator` (GLSL 450, 330, 300 es) and `spirv-val`
+//! (Vulkan 1.0) accept every file, run as real processes.
+
+use phongc::{CompiledShader, GlslVersion};
+use phongc_tests::tool;
+use std::fmt::Write;
+use std::path::Path;
+
+const LIT_MODELS: [&str; 4] = ["flat", "gouraud", "phong", "blinn"];
+const SPECULAR: [&str; 2] = ["reflect", "halfway"];
+const LIGHTS: [&str; 3] = ["[directional]", "[point]", "[directional, point, point]"];
+const VIEWERS: [&str; 2] = ["local", "infinite"];
+
+/// One shader per combination; unlit has no specular, lights or viewer, so it appears once
+/// per material source. Vertex colours and emissive are covered by `tinted`.
+fn matrix_program() -> (String, usize) {
+    let mut text = String::from(
+        "material tinted : ruby { emissive = rgb(0.05, 0, 0); diffuse = 0.8 * vertex_color }\n",
+    );
+    let mut count = 0;
+    for material in ["ruby", "tinted", ""] {
+        let key = if material.is_empty() {
+            "uniform"
+        } else {
+            material
+        };
+        let material_line = if material.is_empty() {
+            String::new()
+        } else {
+            format!("material = {material}; ")
+        };
+        for model in LIT_MODELS {
+            for specular in SPECULAR {
+                for (l, lights) in LIGHTS.iter().enumerate() {
+                    for viewer in VIEWERS {
+                        let _ = writeln!(
+                            text,
+                            "shader {model}_{specular}_l{l}_{viewer}_{key} {{ {material_line}model = {model}; specular = {specular}; lights = {lights}; viewer = {viewer} }}"
+                        );
+                        count += 1;
+                    }
+                }
+            }
+        }
+        let _ = writeln!(
+            text,
+            "shader unlit_{key} {{ {material_line}model = unlit }}"
+        );
+        count += 1;
+    }
+    (text, count)
+}
+
+fn compiled_matrix() -> Vec<CompiledShader> {
+    let (text, count) = matrix_program();
+    let compilation = phongc::compile_str("matrix.phong", &text);
+    assert!(
+        compilation.diagnostics.is_empty(),
+        "{}",
+        compilation.render_diagnostics()
+    );
+    let shaders = compilation
+        .shaders()
+        .expect("every combination lowers and validates");
+    assert_eq!(shaders.len(), count);
+    shaders
+}
+
+fn run_ok(mut command: std::process::Command, what: &str) {
+    let output = command
+        .output()
+        .unwrap_or_else(|e| panic!("running {what}: {e}"));
+    assert!(
+        output.status.success(),
+        "{what} failed:\n{}{}",
+        String::from_utf8_lossy(&output.stdout),
+        String::from_utf8_lossy(&output.stderr)
+    );
+}
+
+#[test]
+fn the_generated_wgsl_parses_and_validates_again() {
+    for shader in compiled_matrix() {
+        let wgsl = shader.wgsl().unwrap();
+        let module = naga::front::wgsl::parse_str(&wgsl)
+            .unwrap_or_else(|e| panic!("{}: {}", shader.name(), e.emit_to_string(&wgsl)));
+        naga::valid::Validator::new(naga::valid::ValidationFlags::all(), Default::default())
+            .validate(&module)
+            .unwrap_or_else(|e| panic!("{}: {}", shader.name(), e.emit_to_string(&wgsl)));
+        let entry_points: Vec<&str> = module
+            .entry_points
+            .iter()
+            .map(|e| e.name.as_str())
+            .collect();
+        assert_eq!(entry_points, ["vs_main", "fs_main"], "{}", shader.name());
+    }
+}
+
+fn write_glsl(
+    shaders: &[CompiledShader],
+    version: GlslVersion,
+    dir: &Path,
+) -> Vec<std::path::PathBuf> {
+    let mut files = Vec::new();
+    for shader in shaders {
+        let (vert, frag) = shader.glsl(version).unwrap();
+        for (extension, text) in [("vert", vert), ("frag", frag)] {
+            let path = dir.join(format!("{}.{extension}", shader.name()));
+            std::fs::write(&path, text).unwrap();
+            files.push(path);
+        }
+    }
+    files
+}
+
+#[test]
+fn glslang_accepts_every_glsl_dialect() {
+    let shaders = compiled_matrix();
+    for version in [GlslVersion::V450, GlslVersion::V330, GlslVersion::Es300] {
+        let dir = tempfile::tempdir().unwrap();
+        let files = write_glsl(&shaders, version, dir.path());
+        let mut command = tool("glslangValidator", "glslang-tools");
+        command.args(&files);
+        run_ok(
+            command,
+            &format!("glslangValidator on GLSL {}", version.name()),
+        );
+    }
+}
+
+#[test]
+fn spirv_val_accepts_every_module_for_vulkan_1_0() {
+    let dir = tempfile::tempdir().unwrap();
+    for shader in compiled_matrix() {
+        let words = shader.spirv().unwrap();
+        assert_eq!(words[0], 0x0723_0203, "SPIR-V magic number");
+        assert_eq!(words[1], 0x0001_0000, "SPIR-V 1.0");
+        let path = dir.path().join(format!("{}.spv", shader.name()));
+        let bytes: Vec<u8> = words.iter().flat_map(|w| w.to_le_bytes()).collect();
+        std::fs::write(&path, bytes).unwrap();
+        let mut command = tool("spirv-val", "spirv-tools");
+        command.args(["--target-env", "vulkan1.0"]).arg(&path);
+        run_ok(command, &format!("spirv-val on {}", shader.name()));
+    }
+}

@@ -1,0 +1,37 @@
+//! Helpers shared by the workspace tests.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// The repository root.
+pub fn repo_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .map(Path::to_path_buf)
+        .unwrap_or_default()
+}
+
+/// An external tool the tests run; fails the test with the install command when missing.
+pub fn tool(name: &str, package: &str) -> Command {
+    let found = std::env::var_os("PATH")
+        .map(|paths| std::env::split_paths(&paths).any(|dir| dir.join(name).is_file()))
+        .unwrap_or(false);
+    assert!(
+        found,
+        "`{name}` is not on PATH: install it with `apt-get install {package}` \
+         (the README's test command does this)"
+    );
+    Command::new(name)
+}
+
+/// Source text with one span marked `⟦…⟧`, and that span's byte range in the unmarked text.
+pub fn marked(source: &str) -> (String, std::ops::Range<usize>) {
+    let start = source
+        .find('⟦')
+        .unwrap_or_else(|| panic!("no ⟦ in {source:?}"));
+    let end = source
+        .find('⟧')
+        .unwrap_or_else(|| panic!("no ⟧ in {source:?}"));
+    let text = source.replace(['⟦', '⟧'], "");
+    (text, start..end - '⟦'.len_utf8())
+}
