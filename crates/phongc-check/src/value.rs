@@ -146,7 +146,7 @@ impl Evaluator<'_> {
         use BinaryOp::*;
         use Value::*;
         let result = match (op, l, r) {
-            (Div, _, Number(d)) if d == 0.0 => {
+            (Div, _, Number(0.0)) => {
                 let d = Diagnostic::new(
                     Code::ArithmeticError,
                     "division by zero",

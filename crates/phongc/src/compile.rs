@@ -33,7 +33,7 @@ pub fn compile(sources: Vec<Source>) -> Compilation {
     let mut map = SourceMap::new();
     let mut diagnostics = Vec::new();
     let library_id = map.add(LIBRARY_NAME, LIBRARY_SOURCE);
-    let library = phongc_front::parse(library_id, LIBRARY_SOURCE, &mut diagnostics);
+    let library = library_ast(library_id);
     let parsed: Vec<_> = sources
         .into_iter()
         .filter(|source| source.text != LIBRARY_SOURCE)
@@ -46,7 +46,7 @@ pub fn compile(sources: Vec<Source>) -> Compilation {
     let builtin_dir = PathBuf::new();
     let mut files = vec![SourceFile {
         file: library_id,
-        ast: &library,
+        ast: library,
         dir: &builtin_dir,
         builtin: true,
     }];
@@ -64,6 +64,22 @@ pub fn compile(sources: Vec<Source>) -> Compilation {
         diagnostics,
         program,
     }
+}
+
+/// The built-in library's syntax tree, parsed once per process: it is always file 0.
+fn library_ast(library_id: phongc_front::FileId) -> &'static phongc_front::ast::File {
+    static LIBRARY: std::sync::OnceLock<phongc_front::ast::File> = std::sync::OnceLock::new();
+    debug_assert_eq!(
+        library_id, 0,
+        "the library is the first file of every source map"
+    );
+    LIBRARY.get_or_init(|| {
+        let mut diagnostics = Vec::new();
+        let ast = phongc_front::parse(library_id, LIBRARY_SOURCE, &mut diagnostics);
+        // The shipped library is checked by the tests; a diagnostic here is a build defect.
+        debug_assert!(diagnostics.is_empty(), "{diagnostics:?}");
+        ast
+    })
 }
 
 /// Compiles one source held in memory; relative paths resolve against the current directory.
@@ -124,9 +140,11 @@ impl Compilation {
         let program = self.program().ok_or(Error::ProgramHasErrors {
             count: self.error_count(),
         })?;
+        // Shaders are independent; `collect` keeps program order, so output stays deterministic.
+        use rayon::prelude::*;
         program
             .shaders
-            .iter()
+            .par_iter()
             .map(|shader| CompiledShader::new(phongc_plan::plan(shader)))
             .collect()
     }

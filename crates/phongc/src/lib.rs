@@ -23,7 +23,6 @@ mod write;
 pub use compile::{Compilation, CompiledShader, Source, compile, compile_str};
 pub use error::Error;
 pub use inputs::{load_sources, phong_files};
-pub use manifest::manifest_json;
 pub use outputs::{OutputFile, Target, Targets, build_outputs};
 pub use write::{write_atomically, write_outputs};
 

@@ -112,7 +112,7 @@ fn binding(b: &Binding) -> BindingRecord {
     }
 }
 
-pub(crate) fn entry(shader: &CompiledShader, wgsl: &str, files: &[(String, Vec<u8>)]) -> Entry {
+pub(crate) fn entry(shader: &CompiledShader, wgsl: &str, files: &[crate::OutputFile]) -> Entry {
     let interface = &shader.plan.interface;
     Entry {
         name: shader.name().to_string(),
@@ -120,9 +120,9 @@ pub(crate) fn entry(shader: &CompiledShader, wgsl: &str, files: &[(String, Vec<u
         source_hash: sha256(wgsl.as_bytes()),
         files: files
             .iter()
-            .map(|(name, bytes)| FileRecord {
-                name: name.clone(),
-                sha256: sha256(bytes),
+            .map(|file| FileRecord {
+                name: file.name.clone(),
+                sha256: sha256(&file.bytes),
             })
             .collect(),
         entry_points: vec![
@@ -163,16 +163,4 @@ pub(crate) fn document(shaders: Vec<Entry>, glsl_version: GlslVersion) -> String
     let mut text = serde_json::to_string_pretty(&manifest).unwrap_or_default();
     text.push('\n');
     text
-}
-
-/// The manifest `phongc build` would write for `shaders`, as JSON text.
-pub fn manifest_json(
-    shaders: &[CompiledShader],
-    glsl_version: GlslVersion,
-) -> Result<String, crate::Error> {
-    let entries = shaders
-        .iter()
-        .map(|s| Ok(entry(s, &s.wgsl()?, &[])))
-        .collect::<Result<Vec<_>, crate::Error>>()?;
-    Ok(document(entries, glsl_version))
 }

@@ -76,32 +76,38 @@ pub fn build_outputs(
     targets: Targets,
     glsl_version: GlslVersion,
 ) -> Result<Vec<OutputFile>, Error> {
+    use rayon::prelude::*;
+    // Shaders are generated in parallel; `collect` keeps their order.
+    let generated: Vec<(Vec<OutputFile>, manifest::Entry)> = shaders
+        .par_iter()
+        .map(|shader| {
+            let name = shader.name();
+            let wgsl = shader.wgsl()?;
+            let mut written = Vec::new();
+            let mut add = |name: String, bytes: Vec<u8>| written.push(OutputFile { name, bytes });
+            if targets.wgsl {
+                add(format!("{name}.wgsl"), wgsl.clone().into_bytes());
+            }
+            if targets.glsl {
+                let (vert, frag) = shader.glsl(glsl_version)?;
+                add(format!("{name}.vert"), vert.into_bytes());
+                add(format!("{name}.frag"), frag.into_bytes());
+            }
+            if targets.spirv {
+                add(
+                    format!("{name}.spv"),
+                    phongc_emit::spirv_bytes(&shader.spirv()?),
+                );
+            }
+            let entry = manifest::entry(shader, &wgsl, &written);
+            Ok((written, entry))
+        })
+        .collect::<Result<_, Error>>()?;
     let mut files = Vec::new();
     let mut entries = Vec::new();
-    for shader in shaders {
-        let name = shader.name();
-        let wgsl = shader.wgsl()?;
-        let mut written = Vec::new();
-        if targets.wgsl {
-            written.push((format!("{name}.wgsl"), wgsl.clone().into_bytes()));
-        }
-        if targets.glsl {
-            let (vert, frag) = shader.glsl(glsl_version)?;
-            written.push((format!("{name}.vert"), vert.into_bytes()));
-            written.push((format!("{name}.frag"), frag.into_bytes()));
-        }
-        if targets.spirv {
-            written.push((
-                format!("{name}.spv"),
-                phongc_emit::spirv_bytes(&shader.spirv()?),
-            ));
-        }
-        entries.push(manifest::entry(shader, &wgsl, &written));
-        files.extend(
-            written
-                .into_iter()
-                .map(|(name, bytes)| OutputFile { name, bytes }),
-        );
+    for (written, entry) in generated {
+        files.extend(written);
+        entries.push(entry);
     }
     files.push(OutputFile {
         name: "manifest.json".into(),

@@ -41,19 +41,26 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), Error> {
 /// while writing leaves every previous output as it was.
 pub fn write_outputs(dir: &Path, files: &[OutputFile]) -> Result<(), Error> {
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
-    let mut staged = Vec::with_capacity(files.len());
-    for file in files {
-        let target = dir.join(&file.name);
-        match write_temporary(&target, &file.bytes) {
-            Ok(temporary) => staged.push((temporary, target)),
-            Err(e) => {
-                for (temporary, _) in &staged {
-                    let _ = std::fs::remove_file(temporary);
-                }
-                return Err(e);
-            }
+    // Staging (write + fsync) runs in parallel: the fsyncs' latencies overlap.
+    use rayon::prelude::*;
+    let staged: Vec<Result<(PathBuf, PathBuf), Error>> = files
+        .par_iter()
+        .map(|file| {
+            let target = dir.join(&file.name);
+            write_temporary(&target, &file.bytes).map(|temporary| (temporary, target))
+        })
+        .collect();
+    if let Some(position) = staged.iter().position(Result::is_err) {
+        let mut staged = staged;
+        for (temporary, _) in staged.iter().flatten() {
+            let _ = std::fs::remove_file(temporary);
         }
+        return match staged.swap_remove(position) {
+            Err(e) => Err(e),
+            Ok(_) => unreachable!("position points at an error"),
+        };
     }
+    let staged: Vec<(PathBuf, PathBuf)> = staged.into_iter().flatten().collect();
     // Files are renamed in order; the caller puts the manifest last.
     let mut renames = staged.into_iter();
     while let Some((temporary, target)) = renames.next() {
