@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 /// Compile .phong materials into validated lighting shaders (WGSL, GLSL, SPIR-V).
 #[derive(Parser)]
-#[command(name = "phongc", version, about, propagate_version = true)]
+#[command(name = "phongc", version, propagate_version = true)]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,

@@ -124,8 +124,8 @@ impl LightingPlan {
             || self.specular.is_some_and(|s| s.viewer == Viewer::Local)
     }
 
-    /// Whether the mesh's vertex colour is read.
-    pub fn needs_vertex_color(&self) -> bool {
+    /// Every coefficient the shader evaluates.
+    fn coefficients(&self) -> impl Iterator<Item = Coefficient> {
         [
             self.emissive,
             self.ambient,
@@ -133,21 +133,20 @@ impl LightingPlan {
             self.diffuse,
             self.specular.map(|s| s.coefficient),
         ]
-        .iter()
-        .any(|c| matches!(c, Some(Coefficient::VertexColor(_))))
+        .into_iter()
+        .flatten()
+    }
+
+    /// Whether the mesh's vertex colour is read.
+    pub fn needs_vertex_color(&self) -> bool {
+        self.coefficients()
+            .any(|c| matches!(c, Coefficient::VertexColor(_)))
     }
 
     /// Whether the material uniform is read.
     pub fn needs_material_uniform(&self) -> bool {
-        [
-            self.emissive,
-            self.ambient,
-            self.unlit,
-            self.diffuse,
-            self.specular.map(|s| s.coefficient),
-        ]
-        .iter()
-        .any(|c| matches!(c, Some(Coefficient::Uniform(_))))
+        self.coefficients()
+            .any(|c| matches!(c, Coefficient::Uniform(_)))
             || self
                 .specular
                 .is_some_and(|s| s.exponent == Exponent::Uniform)
