@@ -19,6 +19,10 @@ pub enum Command {
     Build(BuildArgs),
     /// List the built-in materials with their coefficients.
     Materials(MaterialsArgs),
+    /// Render a scene to PNG on the GPU (wgpu) or with the CPU reference.
+    Render(RenderArgs),
+    /// Render a scene on the GPU and on the CPU and report how far apart they are.
+    Compare(CompareArgs),
 }
 
 /// Inputs and warning handling shared by the commands that compile.
@@ -85,6 +89,75 @@ pub struct BuildArgs {
 #[derive(Args)]
 pub struct MaterialsArgs {
     /// Print JSON instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// An image size `WIDTHxHEIGHT`.
+#[derive(Clone, Copy, Debug)]
+pub struct Size {
+    pub width: u32,
+    pub height: u32,
+}
+
+/// The largest image side accepted: 8192 pixels (a 256 MiB float image).
+const MAX_SIDE: u32 = 8192;
+
+fn parse_size(text: &str) -> Result<Size, String> {
+    let (w, h) = text
+        .split_once(['x', 'X'])
+        .ok_or_else(|| format!("`{text}` is not WIDTHxHEIGHT, e.g. 512x512"))?;
+    let side = |s: &str| match s.trim().parse::<u32>() {
+        Ok(v) if (1..=MAX_SIDE).contains(&v) => Ok(v),
+        _ => Err(format!("`{s}` is not a size from 1 to {MAX_SIDE}")),
+    };
+    Ok(Size {
+        width: side(w)?,
+        height: side(h)?,
+    })
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+pub enum DeviceArg {
+    /// The generated shaders through wgpu on a Vulkan adapter (lavapipe without a GPU).
+    Gpu,
+    /// The CPU reference evaluator.
+    Cpu,
+}
+
+/// Which scene of which file, at which size.
+#[derive(Args)]
+pub struct SceneArgs {
+    /// The .phong file holding the scene.
+    pub file: PathBuf,
+    /// The scene to render (default: the file's only scene).
+    #[arg(long)]
+    pub scene: Option<String>,
+    /// Image size.
+    #[arg(long, value_parser = parse_size, default_value = "512x512")]
+    pub size: Size,
+}
+
+#[derive(Args)]
+pub struct RenderArgs {
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// The PNG to write.
+    #[arg(short, long, default_value = "out.png")]
+    pub output: PathBuf,
+    /// Where to render.
+    #[arg(long, default_value = "gpu")]
+    pub device: DeviceArg,
+}
+
+#[derive(Args)]
+pub struct CompareArgs {
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// Also write a PNG heatmap of the differences (with a legend).
+    #[arg(long, value_name = "PATH")]
+    pub heatmap: Option<PathBuf>,
+    /// Print the figures as JSON.
     #[arg(long)]
     pub json: bool,
 }

@@ -2,6 +2,7 @@
 
 mod cli;
 mod commands;
+mod error;
 mod report;
 
 use clap::Parser;
@@ -13,6 +14,8 @@ fn main() -> ExitCode {
         cli::Command::Check(args) => commands::check::run(args),
         cli::Command::Build(args) => commands::build::run(args),
         cli::Command::Materials(args) => commands::materials::run(args),
+        cli::Command::Render(args) => commands::render::run(args),
+        cli::Command::Compare(args) => commands::compare::run(args),
     };
     match result {
         Ok(outcome) => outcome.exit_code(),

@@ -27,9 +27,9 @@ pub fn diagnostics(compilation: &Compilation) {
 }
 
 /// Prints an error that is not about the program's text.
-pub fn error(error: &phongc::Error) {
+pub fn error(error: &crate::error::CliError) {
     eprintln!("error: {error}");
-    if let phongc::Error::Io { source, .. } = error
+    if let crate::error::CliError::Phongc(phongc::Error::Io { source, .. }) = error
         && source.kind() == std::io::ErrorKind::NotFound
     {
         eprintln!("  = help: check the path; directories are searched for *.phong files");

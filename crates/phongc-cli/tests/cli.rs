@@ -297,3 +297,142 @@ fn materials_lists_the_24_built_in_materials() {
     let copper = list.iter().find(|m| m["name"] == "copper").unwrap();
     assert_eq!(copper["specular"][0], 0.256777);
 }
+
+fn example(name: &str) -> String {
+    shaders_dir()
+        .join("examples")
+        .join(name)
+        .to_string_lossy()
+        .into_owned()
+}
+
+fn phongc_env(args: &[&str], env: &[(&str, &str)]) -> Output {
+    let mut command = Command::new(PHONGC);
+    command.args(args).env("NO_COLOR", "1");
+    for (k, v) in env {
+        command.env(k, v);
+    }
+    command.output().expect("phongc runs")
+}
+
+#[test]
+fn render_writes_a_png_on_either_device() {
+    let dir = tempfile::tempdir().unwrap();
+    for device in ["gpu", "cpu"] {
+        let out = dir.path().join(format!("{device}.png"));
+        let output = phongc(&[
+            "render",
+            &example("blinn.phong"),
+            "-o",
+            out.to_str().unwrap(),
+            "--size",
+            "64x48",
+            "--device",
+            device,
+        ]);
+        assert!(output.status.success(), "{device}: {}", stderr(&output));
+        let png = std::fs::read(&out).unwrap();
+        assert!(png.starts_with(b"\x89PNG\r\n\x1a\n"), "{device}: not a PNG");
+        // The IHDR chunk holds the size.
+        assert_eq!(
+            &png[16..24],
+            &[0, 0, 0, 64, 0, 0, 0, 48],
+            "{device}: wrong size"
+        );
+    }
+}
+
+#[test]
+fn compare_reports_json_within_tolerance_and_writes_a_heatmap() {
+    let dir = tempfile::tempdir().unwrap();
+    let heatmap = dir.path().join("heat.png");
+    let output = phongc(&[
+        "compare",
+        &example("phong.phong"),
+        "--size",
+        "128x128",
+        "--json",
+        "--heatmap",
+        heatmap.to_str().unwrap(),
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let report: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    assert_eq!(report["within_tolerance"], true);
+    assert!(report["max_abs_levels"].as_u64().unwrap() <= 2);
+    assert!(report["compared_pixels"].as_u64().unwrap() > 1000);
+    let png = std::fs::read(&heatmap).unwrap();
+    // 128 wide, 128 + the legend strip high.
+    assert_eq!(&png[16..20], &[0, 0, 0, 128]);
+    assert!(u32::from_be_bytes([png[20], png[21], png[22], png[23]]) > 128);
+}
+
+#[test]
+fn no_vulkan_adapter_is_a_clear_error_that_names_device_cpu() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("x.png");
+    let output = phongc_env(
+        &[
+            "render",
+            &example("blinn.phong"),
+            "-o",
+            out.to_str().unwrap(),
+            "--size",
+            "32x32",
+        ],
+        &[
+            ("VK_DRIVER_FILES", "/nonexistent.json"),
+            ("VK_ICD_FILENAMES", "/nonexistent.json"),
+        ],
+    );
+    assert_eq!(output.status.code(), Some(1), "{}", stderr(&output));
+    let message = stderr(&output);
+    assert!(message.contains("--device cpu"), "{message}");
+    assert!(message.contains("mesa-vulkan-drivers"), "{message}");
+    assert!(!out.exists());
+}
+
+#[test]
+fn scene_selection_and_sizes_are_checked() {
+    let dir = tempfile::tempdir().unwrap();
+    let two = dir.path().join("two.phong");
+    std::fs::write(&two, "scene a { }\nscene b { }\n").unwrap();
+    let output = phongc(&[
+        "render",
+        two.to_str().unwrap(),
+        "--device",
+        "cpu",
+        "-o",
+        dir.path().join("x.png").to_str().unwrap(),
+    ]);
+    assert_eq!(output.status.code(), Some(1));
+    assert!(
+        stderr(&output).contains("--scene (a, b)"),
+        "{}",
+        stderr(&output)
+    );
+    let output = phongc(&[
+        "render",
+        two.to_str().unwrap(),
+        "--scene",
+        "c",
+        "--device",
+        "cpu",
+    ]);
+    assert!(
+        stderr(&output).contains("no scene `c`"),
+        "{}",
+        stderr(&output)
+    );
+    assert_eq!(
+        phongc(&["render", &example("blinn.phong"), "--size", "0x5"])
+            .status
+            .code(),
+        Some(2)
+    );
+    assert_eq!(
+        phongc(&["render", &example("blinn.phong"), "--size", "big"])
+            .status
+            .code(),
+        Some(2)
+    );
+}

@@ -31,4 +31,6 @@ pub use phongc_check::program;
 pub use phongc_check::{LIBRARY_NAME, LIBRARY_SOURCE, MAX_LIGHTS, Program};
 pub use phongc_emit::{GlslVersion, Validated};
 pub use phongc_front::{Code, Diagnostic, Severity, SourceMap};
+/// The lighting plan's types: what a shader needs from the host.
+pub use phongc_plan as plan;
 pub use phongc_plan::LightingPlan;

@@ -2,7 +2,7 @@ use super::{Outcome, compile_inputs};
 use crate::cli::{BuildArgs, GlslVersionArg, TargetArg};
 use phongc::{GlslVersion, Target, Targets};
 
-pub fn run(args: BuildArgs) -> Result<Outcome, phongc::Error> {
+pub fn run(args: BuildArgs) -> Result<Outcome, crate::error::CliError> {
     let Some(compilation) = compile_inputs(&args.input)? else {
         return Ok(Outcome::ProgramErrors);
     };

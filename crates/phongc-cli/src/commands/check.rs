@@ -2,7 +2,7 @@ use super::{Outcome, compile_inputs};
 use crate::cli::CheckArgs;
 use phongc::GlslVersion;
 
-pub fn run(args: CheckArgs) -> Result<Outcome, phongc::Error> {
+pub fn run(args: CheckArgs) -> Result<Outcome, crate::error::CliError> {
     let Some(compilation) = compile_inputs(&args.input)? else {
         return Ok(Outcome::ProgramErrors);
     };

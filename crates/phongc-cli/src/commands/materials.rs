@@ -54,7 +54,7 @@ fn table(materials: &[&Material]) -> String {
     out
 }
 
-pub fn run(args: MaterialsArgs) -> Result<Outcome, phongc::Error> {
+pub fn run(args: MaterialsArgs) -> Result<Outcome, crate::error::CliError> {
     let compilation = phongc::compile(Vec::new());
     let Some(program) = compilation.program() else {
         crate::report::diagnostics(&compilation);

@@ -2,7 +2,9 @@
 
 pub mod build;
 pub mod check;
+pub mod compare;
 pub mod materials;
+pub mod render;
 
 use crate::cli::InputArgs;
 use crate::report;
@@ -24,6 +26,31 @@ impl Outcome {
             Outcome::ProgramErrors => ExitCode::from(1),
         }
     }
+}
+
+/// Loads, checks and generates the shaders of one file holding a scene; `None` when the
+/// program has errors (already reported).
+pub fn compile_scene_file(
+    file: &std::path::Path,
+) -> Result<Option<(Compilation, Vec<phongc::CompiledShader>)>, crate::error::CliError> {
+    let input = InputArgs {
+        paths: vec![file.to_path_buf()],
+        deny_warnings: false,
+    };
+    let Some(compilation) = compile_inputs(&input)? else {
+        return Ok(None);
+    };
+    let shaders = compilation.shaders()?;
+    Ok(Some((compilation, shaders)))
+}
+
+/// Writes a PNG atomically.
+pub fn write_png(
+    path: &std::path::Path,
+    image: &phongc_image::Rgba8Image,
+) -> Result<(), crate::error::CliError> {
+    phongc::write_atomically(path, &image.to_png()?)?;
+    Ok(())
 }
 
 /// Loads and checks the inputs, printing diagnostics; `None` if the program must not be

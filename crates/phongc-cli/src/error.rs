@@ -1,0 +1,15 @@
+//! Everything a command can fail with, besides errors in the program (diagnostics).
+
+/// A command's failure.
+#[derive(Debug, thiserror::Error)]
+pub enum CliError {
+    /// Reading inputs, compiling, writing outputs.
+    #[error(transparent)]
+    Phongc(#[from] phongc::Error),
+    /// Rendering a scene.
+    #[error(transparent)]
+    Render(#[from] phongc_render::RenderError),
+    /// Encoding an image.
+    #[error(transparent)]
+    Image(#[from] phongc_image::ImageError),
+}

@@ -1,0 +1,73 @@
+/// A headless wgpu device on a Vulkan adapter.
+pub struct Gpu {
+    pub(crate) device: wgpu::Device,
+    pub(crate) queue: wgpu::Queue,
+    /// The adapter in words, e.g. `llvmpipe (LLVM 15.0.6, 256 bits) (Vulkan, Cpu)`.
+    pub adapter: String,
+}
+
+/// Why rendering on the GPU failed.
+#[derive(Debug, thiserror::Error)]
+pub enum GpuError {
+    /// No Vulkan adapter is available.
+    #[error(
+        "no Vulkan adapter found ({0}).\n  = help: render on the CPU instead with `--device cpu`, \
+         or install a Vulkan driver; with no GPU, Mesa's software driver lavapipe works: \
+         `apt-get install mesa-vulkan-drivers libvulkan1`"
+    )]
+    NoAdapter(String),
+    /// The adapter refused to create a device.
+    #[error("the Vulkan adapter could not create a device: {0}")]
+    Device(String),
+    /// An object's mesh could not be built.
+    #[error("{0}")]
+    Mesh(#[from] phongc_scene::MeshError),
+    /// wgpu reported a validation error (a bug in phongc).
+    #[error("wgpu rejected the render setup (please report it): {0}")]
+    Validation(String),
+    /// Reading the image back failed.
+    #[error("reading the rendered image back failed: {0}")]
+    Readback(String),
+    /// The scene and its shaders do not match (a bug in the caller).
+    #[error("scene `{scene}` has {objects} objects but {shaders} shaders were given")]
+    ShaderCount {
+        /// The scene.
+        scene: String,
+        /// Its object count.
+        objects: usize,
+        /// The shaders given.
+        shaders: usize,
+    },
+}
+
+impl Gpu {
+    /// Opens the first Vulkan adapter, preferring a real GPU to a software one.
+    pub fn new() -> Result<Gpu, GpuError> {
+        let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
+            backends: wgpu::Backends::VULKAN,
+            ..wgpu::InstanceDescriptor::new_without_display_handle()
+        });
+        let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
+            power_preference: wgpu::PowerPreference::HighPerformance,
+            force_fallback_adapter: false,
+            compatible_surface: None,
+            apply_limit_buckets: false,
+        }))
+        .map_err(|e| GpuError::NoAdapter(e.to_string()))?;
+        let info = adapter.get_info();
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+            label: Some("phongc"),
+            required_features: wgpu::Features::empty(),
+            required_limits: wgpu::Limits::default(),
+            experimental_features: wgpu::ExperimentalFeatures::disabled(),
+            memory_hints: wgpu::MemoryHints::Performance,
+            trace: wgpu::Trace::Off,
+        }))
+        .map_err(|e| GpuError::Device(e.to_string()))?;
+        Ok(Gpu {
+            device,
+            queue,
+            adapter: format!("{} ({:?}, {:?})", info.name, info.backend, info.device_type),
+        })
+    }
+}

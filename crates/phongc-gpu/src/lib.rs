@@ -1,0 +1,12 @@
+//! Renders scenes with phongc's generated shaders through wgpu, headless: no window, no
+//! surface, offscreen Rgba8Unorm or Rgba32Float targets with a depth buffer.
+//!
+//! It runs on any Vulkan driver: Mesa's lavapipe (software) where the machine has no GPU.
+//! The shaders are handed to wgpu as validated naga modules, never re-parsed.
+
+mod device;
+mod renderer;
+mod uniforms;
+
+pub use device::{Gpu, GpuError};
+pub use renderer::{ColorFormat, GpuImage, SceneRenderer};

@@ -1,0 +1,373 @@
+//! One scene's GPU resources, built once and drawn as often as needed (the first draw
+//! pays for pipeline compilation, later ones are warm frames).
+
+use crate::uniforms::UniformSources;
+use crate::{Gpu, GpuError};
+use phongc::CompiledShader;
+use phongc::program::Scene;
+use phongc_scene::{build_mesh, camera_matrices, model_matrix, normal_matrix};
+use std::borrow::Cow;
+use wgpu::util::DeviceExt;
+
+/// The colour target's format.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ColorFormat {
+    /// 8-bit UNORM per channel, what `phongc render` writes.
+    Rgba8,
+    /// 32-bit float per channel, unquantized.
+    Rgba32Float,
+}
+
+impl ColorFormat {
+    fn wgpu(self) -> wgpu::TextureFormat {
+        match self {
+            ColorFormat::Rgba8 => wgpu::TextureFormat::Rgba8Unorm,
+            ColorFormat::Rgba32Float => wgpu::TextureFormat::Rgba32Float,
+        }
+    }
+
+    fn bytes_per_pixel(self) -> u32 {
+        match self {
+            ColorFormat::Rgba8 => 4,
+            ColorFormat::Rgba32Float => 16,
+        }
+    }
+}
+
+/// A rendered image read back from the GPU.
+#[derive(Clone, Debug, PartialEq)]
+pub enum GpuImage {
+    /// RGBA8, rows from the top.
+    Rgba8(Vec<u8>),
+    /// RGBA f32, rows from the top.
+    Rgba32Float(Vec<f32>),
+}
+
+struct ObjectDraw {
+    pipeline: wgpu::RenderPipeline,
+    bind_group: wgpu::BindGroup,
+    vertex_buffers: Vec<wgpu::Buffer>,
+    index_buffer: wgpu::Buffer,
+    index_count: u32,
+}
+
+/// A scene ready to draw at one size and format.
+pub struct SceneRenderer<'g> {
+    gpu: &'g Gpu,
+    width: u32,
+    height: u32,
+    format: ColorFormat,
+    background: wgpu::Color,
+    objects: Vec<ObjectDraw>,
+    color: wgpu::Texture,
+    depth: wgpu::TextureView,
+    readback: wgpu::Buffer,
+    padded_row: u32,
+}
+
+fn vertex_bytes(values: &[[f32; 3]]) -> &[u8] {
+    bytemuck::cast_slice(values)
+}
+
+impl<'g> SceneRenderer<'g> {
+    /// Uploads `scene`'s meshes and uniforms and builds one pipeline per object, with
+    /// `shaders[i]` the compiled shader of object `i`.
+    pub fn new(
+        gpu: &'g Gpu,
+        scene: &Scene,
+        shaders: &[&CompiledShader],
+        width: u32,
+        height: u32,
+        format: ColorFormat,
+    ) -> Result<Self, GpuError> {
+        if shaders.len() != scene.objects.len() {
+            return Err(GpuError::ShaderCount {
+                scene: scene.name.clone(),
+                objects: scene.objects.len(),
+                shaders: shaders.len(),
+            });
+        }
+        let device = &gpu.device;
+        let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let camera = camera_matrices(&scene.camera, width, height);
+        let mut objects = Vec::with_capacity(scene.objects.len());
+        for (object, shader) in scene.objects.iter().zip(shaders) {
+            let mesh = build_mesh(&object.mesh)?;
+            let model = model_matrix(&object.transform);
+            let sources = UniformSources {
+                scene,
+                object,
+                camera: &camera,
+                model,
+                normal: normal_matrix(&model),
+            };
+            let uniforms = sources
+                .buffers(&shader.plan)
+                .map_err(GpuError::Validation)?;
+            let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some(shader.name()),
+                source: wgpu::ShaderSource::Naga(Cow::Owned(shader.validated.module.clone())),
+            });
+            let inputs = &shader.plan.interface.vertex_inputs;
+            let attributes: Vec<[wgpu::VertexAttribute; 1]> = inputs
+                .iter()
+                .map(|input| {
+                    [wgpu::VertexAttribute {
+                        format: wgpu::VertexFormat::Float32x3,
+                        offset: 0,
+                        shader_location: input.location,
+                    }]
+                })
+                .collect();
+            let layouts: Vec<Option<wgpu::VertexBufferLayout<'_>>> = attributes
+                .iter()
+                .map(|attribute| {
+                    Some(wgpu::VertexBufferLayout {
+                        array_stride: 12,
+                        step_mode: wgpu::VertexStepMode::Vertex,
+                        attributes: attribute,
+                    })
+                })
+                .collect();
+            let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(shader.name()),
+                layout: None,
+                vertex: wgpu::VertexState {
+                    module: &module,
+                    entry_point: Some(phongc_emit_names::VERTEX),
+                    compilation_options: Default::default(),
+                    buffers: &layouts,
+                },
+                primitive: wgpu::PrimitiveState {
+                    topology: wgpu::PrimitiveTopology::TriangleList,
+                    front_face: wgpu::FrontFace::Ccw,
+                    cull_mode: Some(wgpu::Face::Back),
+                    ..Default::default()
+                },
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format: wgpu::TextureFormat::Depth32Float,
+                    depth_write_enabled: Some(true),
+                    depth_compare: Some(wgpu::CompareFunction::Less),
+                    stencil: Default::default(),
+                    bias: Default::default(),
+                }),
+                multisample: Default::default(),
+                fragment: Some(wgpu::FragmentState {
+                    module: &module,
+                    entry_point: Some(phongc_emit_names::FRAGMENT),
+                    compilation_options: Default::default(),
+                    targets: &[Some(wgpu::ColorTargetState {
+                        format: format.wgpu(),
+                        blend: None,
+                        write_mask: wgpu::ColorWrites::ALL,
+                    })],
+                }),
+                multiview_mask: None,
+                cache: None,
+            });
+            let buffers: Vec<wgpu::Buffer> = uniforms
+                .iter()
+                .map(|(_, bytes)| {
+                    device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                        label: Some("uniforms"),
+                        contents: bytes,
+                        usage: wgpu::BufferUsages::UNIFORM,
+                    })
+                })
+                .collect();
+            let entries: Vec<wgpu::BindGroupEntry<'_>> = uniforms
+                .iter()
+                .zip(&buffers)
+                .map(|((binding, _), buffer)| wgpu::BindGroupEntry {
+                    binding: *binding,
+                    resource: buffer.as_entire_binding(),
+                })
+                .collect();
+            let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("uniforms"),
+                layout: &pipeline.get_bind_group_layout(0),
+                entries: &entries,
+            });
+            let vertex_buffers = inputs
+                .iter()
+                .map(|input| {
+                    let data = match input.name {
+                        "normal" => &mesh.normals,
+                        "color" => &mesh.colors,
+                        _ => &mesh.positions,
+                    };
+                    device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                        label: Some(input.name),
+                        contents: vertex_bytes(data),
+                        usage: wgpu::BufferUsages::VERTEX,
+                    })
+                })
+                .collect();
+            let index_buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("indices"),
+                contents: bytemuck::cast_slice(&mesh.indices),
+                usage: wgpu::BufferUsages::INDEX,
+            });
+            objects.push(ObjectDraw {
+                pipeline,
+                bind_group,
+                vertex_buffers,
+                index_buffer,
+                index_count: mesh.indices.len() as u32,
+            });
+        }
+        let size = wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        };
+        let color = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("colour"),
+            size,
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: format.wgpu(),
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            view_formats: &[],
+        });
+        let depth = device
+            .create_texture(&wgpu::TextureDescriptor {
+                label: Some("depth"),
+                size,
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format: wgpu::TextureFormat::Depth32Float,
+                usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+                view_formats: &[],
+            })
+            .create_view(&Default::default());
+        let row = width * format.bytes_per_pixel();
+        let padded_row =
+            row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let readback = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("readback"),
+            size: u64::from(padded_row) * u64::from(height),
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        if let Some(error) = pollster::block_on(scope.pop()) {
+            return Err(GpuError::Validation(error.to_string()));
+        }
+        let [r, g, b] = scene.background;
+        Ok(SceneRenderer {
+            gpu,
+            width,
+            height,
+            format,
+            background: wgpu::Color { r, g, b, a: 1.0 },
+            objects,
+            color,
+            depth,
+            readback,
+            padded_row,
+        })
+    }
+
+    /// Draws every object in order and reads the image back.
+    pub fn draw(&self) -> Result<GpuImage, GpuError> {
+        let (device, queue) = (&self.gpu.device, &self.gpu.queue);
+        let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let view = self.color.create_view(&Default::default());
+        let mut encoder = device.create_command_encoder(&Default::default());
+        {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("scene"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &view,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(self.background),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &self.depth,
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Store,
+                    }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            for object in &self.objects {
+                pass.set_pipeline(&object.pipeline);
+                pass.set_bind_group(0, &object.bind_group, &[]);
+                for (slot, buffer) in object.vertex_buffers.iter().enumerate() {
+                    pass.set_vertex_buffer(slot as u32, buffer.slice(..));
+                }
+                pass.set_index_buffer(object.index_buffer.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(0..object.index_count, 0, 0..1);
+            }
+        }
+        encoder.copy_texture_to_buffer(
+            wgpu::TexelCopyTextureInfo {
+                texture: &self.color,
+                mip_level: 0,
+                origin: wgpu::Origin3d::ZERO,
+                aspect: wgpu::TextureAspect::All,
+            },
+            wgpu::TexelCopyBufferInfo {
+                buffer: &self.readback,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(self.padded_row),
+                    rows_per_image: Some(self.height),
+                },
+            },
+            wgpu::Extent3d {
+                width: self.width,
+                height: self.height,
+                depth_or_array_layers: 1,
+            },
+        );
+        queue.submit([encoder.finish()]);
+        if let Some(error) = pollster::block_on(scope.pop()) {
+            return Err(GpuError::Validation(error.to_string()));
+        }
+        let slice = self.readback.slice(..);
+        let (sender, receiver) = std::sync::mpsc::channel();
+        slice.map_async(wgpu::MapMode::Read, move |result| {
+            let _ = sender.send(result);
+        });
+        device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map_err(|e| GpuError::Readback(e.to_string()))?;
+        receiver
+            .recv()
+            .map_err(|e| GpuError::Readback(e.to_string()))?
+            .map_err(|e| GpuError::Readback(e.to_string()))?;
+        let row = (self.width * self.format.bytes_per_pixel()) as usize;
+        let mut bytes = Vec::with_capacity(row * self.height as usize);
+        {
+            let mapped = slice
+                .get_mapped_range()
+                .map_err(|e| GpuError::Readback(e.to_string()))?;
+            for y in 0..self.height as usize {
+                let start = y * self.padded_row as usize;
+                bytes.extend_from_slice(&mapped[start..start + row]);
+            }
+        }
+        self.readback.unmap();
+        Ok(match self.format {
+            ColorFormat::Rgba8 => GpuImage::Rgba8(bytes),
+            ColorFormat::Rgba32Float => GpuImage::Rgba32Float(bytemuck::pod_collect_to_vec(&bytes)),
+        })
+    }
+}
+
+/// The entry point names every generated module has.
+mod phongc_emit_names {
+    pub const VERTEX: &str = "vs_main";
+    pub const FRAGMENT: &str = "fs_main";
+}

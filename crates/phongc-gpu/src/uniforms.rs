@@ -1,0 +1,95 @@
+//! Filling the generated shaders' uniform buffers from a scene, member by member, at the
+//! offsets the plan's layouts give.
+
+use glam::{DMat3, DMat4, DVec3};
+use phongc::LightingPlan;
+use phongc::plan::MemberType;
+use phongc::program::{Coefficient, LightSource, Object, Scene};
+use phongc_scene::CameraMatrices;
+
+/// Everything a binding's members are read from.
+pub(crate) struct UniformSources<'a> {
+    pub scene: &'a Scene,
+    pub object: &'a Object,
+    pub camera: &'a CameraMatrices,
+    pub model: DMat4,
+    pub normal: DMat3,
+}
+
+fn vec3(v: DVec3) -> Vec<f32> {
+    v.as_vec3().to_array().to_vec()
+}
+
+fn rgb(c: [f64; 3]) -> Vec<f32> {
+    vec3(DVec3::from(c))
+}
+
+fn coefficient(c: Coefficient) -> Vec<f32> {
+    match c {
+        Coefficient::Constant(v) | Coefficient::VertexColor(v) => rgb(v),
+    }
+}
+
+impl UniformSources<'_> {
+    /// The f32 values of member `member` of binding `binding`.
+    fn value(&self, binding: &str, member: &str) -> Option<Vec<f32>> {
+        Some(match (binding, member) {
+            ("camera", "view_proj") => self
+                .camera
+                .view_projection
+                .as_mat4()
+                .to_cols_array()
+                .to_vec(),
+            ("camera", "model") => self.model.as_mat4().to_cols_array().to_vec(),
+            ("camera", "normal_matrix") => self.normal.as_mat3().to_cols_array().to_vec(),
+            ("camera", "eye_position") => vec3(self.camera.eye),
+            ("camera", "view_vector") => vec3(self.camera.view_vector),
+            ("lights", "ambient") => rgb(self.scene.ambient),
+            ("material", "emissive") => rgb(self.object.material.emissive),
+            ("material", "ambient") => coefficient(self.object.material.ambient),
+            ("material", "diffuse") => coefficient(self.object.material.diffuse),
+            ("material", "specular") => rgb(self.object.material.specular),
+            ("material", "shininess") => vec![self.object.material.shininess as f32],
+            ("lights", name) => {
+                let rest = name.strip_prefix("light")?;
+                let (index, field) = rest.split_once('_')?;
+                let light = self.scene.lights.get(index.parse::<usize>().ok()?)?;
+                match (field, light.source) {
+                    ("color", _) => rgb(light.color),
+                    ("direction", LightSource::Directional { direction }) => rgb(direction),
+                    ("position", LightSource::Point { position, .. }) => rgb(position),
+                    ("attenuation", LightSource::Point { attenuation, .. }) => rgb(attenuation),
+                    _ => return None,
+                }
+            }
+            _ => return None,
+        })
+    }
+
+    /// The bytes of every binding of `plan`, in binding order; `Err` names a member this
+    /// renderer does not know how to fill.
+    pub fn buffers(&self, plan: &LightingPlan) -> Result<Vec<(u32, Vec<u8>)>, String> {
+        plan.interface
+            .bindings
+            .iter()
+            .map(|binding| {
+                let mut bytes = vec![0u8; binding.layout.size as usize];
+                for member in &binding.layout.members {
+                    let values = self.value(binding.name, &member.name).ok_or_else(|| {
+                        format!("no value for `{}.{}`", binding.name, member.name)
+                    })?;
+                    for (i, v) in values.iter().enumerate() {
+                        // mat3x3 columns are 16 bytes apart; everything else is packed.
+                        let index = match member.ty {
+                            MemberType::Mat3x3 => (i / 3) * 4 + i % 3,
+                            _ => i,
+                        };
+                        let at = member.offset as usize + 4 * index;
+                        bytes[at..at + 4].copy_from_slice(&v.to_le_bytes());
+                    }
+                }
+                Ok((binding.binding, bytes))
+            })
+            .collect()
+    }
+}

@@ -1,0 +1,14 @@
+//! The CPU reference of phongc: SPEC §2's lighting equation evaluated in f64, written from
+//! the formulas alone, and a rasterizer that applies it to a scene the way the GPU
+//! pipeline does (pixel centres, top-left rule, perspective-correct interpolation, depth
+//! test, back-face culling, the provoking vertex for flat shading, per-vertex clamping for
+//! Gouraud).
+//!
+//! It shares no code with the code generator (`phongc-plan`, `phongc-lower`): it is the
+//! independent witness that the generated shaders compute the equation. The results it
+//! defines for degenerate input are SPEC's, restated in [`lighting`].
+
+pub mod lighting;
+mod raster;
+
+pub use raster::{BACKGROUND, Frame, RenderError, render};

@@ -1,0 +1,239 @@
+//! SPEC §2, in f64:
+//!
+//! ```text
+//! I = ke + ka * ambient + Σ_l kd * color_l * max(0, N·L) + ks * color_l * spec_l
+//! spec_l = 0 where N·L <= 0, else max(0, R·V)^n (reflect) or max(0, N·H)^n (halfway),
+//! and 1 for n = 0; point lights are attenuated by 1 / (c + l·d + q·d²); I is clamped.
+//! ```
+//!
+//! Degenerate input (SPEC §2 asks for a defined result, the same on GPU and CPU):
+//! - a direction is unusable when its largest component magnitude is below f32's smallest
+//!   normal number, above f32's largest finite value, or NaN: it normalizes to zero, so an
+//!   unusable normal leaves emissive + ambient, and an unusable L or H contributes nothing;
+//! - dot products are clamped to [0, 1];
+//! - the attenuation denominator is raised to 2⁻¹⁶, and a denominator that is negative or
+//!   beyond f32's range (or NaN) gives attenuation 0.
+
+use glam::DVec3;
+use phongc_check::{Coefficient, Light, LightSource, Material, Model, SpecularForm, Viewer};
+
+/// The smallest largest-component magnitude of a usable direction (f32's smallest normal).
+const SMALLEST_USABLE: f64 = 1.175_494_350_822_287_5e-38;
+/// The largest largest-component magnitude of a usable direction (f32's largest finite).
+const LARGEST_USABLE: f64 = 3.402_823_466_385_288_6e38;
+/// Attenuation denominators are raised to this (2⁻¹⁶).
+const SMALLEST_DENOMINATOR: f64 = 1.0 / 65536.0;
+
+/// What the equation needs from the scene, besides the material.
+#[derive(Clone, Copy, Debug)]
+pub struct Environment<'a> {
+    /// The scene's ambient colour.
+    pub ambient: DVec3,
+    /// The lights, in order.
+    pub lights: &'a [Light],
+    /// Local or infinite viewer.
+    pub viewer: Viewer,
+    /// The eye position (local viewer).
+    pub eye: DVec3,
+    /// eye − target (infinite viewer).
+    pub view_vector: DVec3,
+}
+
+/// A point of a surface, in world space.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct SurfacePoint {
+    /// P.
+    pub position: DVec3,
+    /// The (not necessarily unit) normal.
+    pub normal: DVec3,
+    /// The mesh's vertex colour there.
+    pub vertex_color: DVec3,
+}
+
+/// `v` scaled to unit length, or zero when `v` has no usable direction.
+pub fn direction(v: DVec3) -> DVec3 {
+    let largest = v.abs().max_element();
+    if !(SMALLEST_USABLE..=LARGEST_USABLE).contains(&largest) {
+        return DVec3::ZERO;
+    }
+    let scaled = v / largest;
+    scaled / scaled.length()
+}
+
+fn coefficient(c: Coefficient, vertex_color: DVec3) -> DVec3 {
+    match c {
+        Coefficient::Constant(rgb) => DVec3::from(rgb),
+        Coefficient::VertexColor(rgb) => DVec3::from(rgb) * vertex_color,
+    }
+}
+
+/// The attenuation of a point light `distance` away.
+fn attenuation(coefficients: [f64; 3], distance: f64) -> f64 {
+    let [c, l, q] = coefficients;
+    let denominator = c + l * distance + q * distance * distance;
+    if (0.0..=LARGEST_USABLE).contains(&denominator) {
+        1.0 / denominator.max(SMALLEST_DENOMINATOR)
+    } else {
+        0.0
+    }
+}
+
+/// spec_l for one light, given N·L (already clamped) and the specular cosine.
+fn highlight(n_dot_l: f64, cosine: f64, shininess: f64) -> f64 {
+    if n_dot_l <= 0.0 {
+        0.0
+    } else if shininess == 0.0 {
+        1.0
+    } else if cosine > 0.0 {
+        cosine.powf(shininess)
+    } else {
+        0.0
+    }
+}
+
+/// The lit colour I at a surface point, clamped to [0, 1] per channel.
+pub fn shade(
+    material: &Material,
+    model: Model,
+    specular: SpecularForm,
+    env: &Environment<'_>,
+    point: &SurfacePoint,
+) -> DVec3 {
+    let ke = DVec3::from(material.emissive);
+    let kd = coefficient(material.diffuse, point.vertex_color);
+    if model == Model::Unlit {
+        return (ke + kd).clamp(DVec3::ZERO, DVec3::ONE);
+    }
+    let ka = coefficient(material.ambient, point.vertex_color);
+    let ks = DVec3::from(material.specular);
+    let n = direction(point.normal);
+    let v = direction(match env.viewer {
+        Viewer::Local => env.eye - point.position,
+        Viewer::Infinite => env.view_vector,
+    });
+    let mut total = ke + ka * env.ambient;
+    for light in env.lights {
+        let (l, attenuated) = match light.source {
+            LightSource::Directional { direction: d } => (direction(-DVec3::from(d)), 1.0),
+            LightSource::Point {
+                position,
+                attenuation: coefficients,
+            } => {
+                let to_light = DVec3::from(position) - point.position;
+                (
+                    direction(to_light),
+                    attenuation(coefficients, to_light.length()),
+                )
+            }
+        };
+        let raw_n_dot_l = n.dot(l);
+        let n_dot_l = raw_n_dot_l.clamp(0.0, 1.0);
+        let cosine = match specular {
+            SpecularForm::Reflect => (2.0 * raw_n_dot_l * n - l).dot(v),
+            SpecularForm::Halfway => n.dot(direction(l + v)),
+        }
+        .clamp(0.0, 1.0);
+        let spec = highlight(n_dot_l, cosine, material.shininess);
+        total += DVec3::from(light.color) * attenuated * (kd * n_dot_l + ks * spec);
+    }
+    total.clamp(DVec3::ZERO, DVec3::ONE)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn white(shininess: f64) -> Material {
+        Material {
+            name: "w".into(),
+            builtin: false,
+            emissive: [0.0; 3],
+            ambient: Coefficient::Constant([0.1; 3]),
+            diffuse: Coefficient::Constant([0.5; 3]),
+            specular: [0.5; 3],
+            shininess,
+        }
+    }
+
+    fn env(lights: &[Light]) -> Environment<'_> {
+        Environment {
+            ambient: DVec3::ONE,
+            lights,
+            viewer: Viewer::Local,
+            eye: DVec3::new(0.0, 0.0, 5.0),
+            view_vector: DVec3::Z,
+        }
+    }
+
+    fn overhead() -> Vec<Light> {
+        vec![Light {
+            name: "l".into(),
+            color: [1.0; 3],
+            source: LightSource::Directional {
+                direction: [0.0, 0.0, -1.0],
+            },
+        }]
+    }
+
+    #[test]
+    fn head_on_light_gives_ambient_plus_diffuse_plus_full_highlight() {
+        let lights = overhead();
+        let p = SurfacePoint {
+            normal: DVec3::Z,
+            ..Default::default()
+        };
+        let material = Material {
+            specular: [0.25; 3],
+            ..white(10.0)
+        };
+        let c = shade(
+            &material,
+            Model::Phong,
+            SpecularForm::Reflect,
+            &env(&lights),
+            &p,
+        );
+        assert!(
+            (c - DVec3::splat(0.1 + 0.5 + 0.25)).abs().max_element() < 1e-12,
+            "{c:?}"
+        );
+    }
+
+    #[test]
+    fn degenerate_inputs_give_the_defined_results() {
+        let lights = overhead();
+        let e = env(&lights);
+        for normal in [
+            DVec3::ZERO,
+            DVec3::splat(f64::NAN),
+            DVec3::new(1e-40, 0.0, 0.0),
+            DVec3::splat(f64::INFINITY),
+        ] {
+            let p = SurfacePoint {
+                normal,
+                ..Default::default()
+            };
+            let c = shade(&white(10.0), Model::Phong, SpecularForm::Halfway, &e, &p);
+            assert_eq!(c, DVec3::splat(0.1), "normal {normal:?}: ambient only");
+        }
+        // Huge and tiny (but normal-range) normals are still usable.
+        for normal in [DVec3::new(0.0, 0.0, 1e30), DVec3::new(0.0, 0.0, 1e-30)] {
+            let p = SurfacePoint {
+                normal,
+                ..Default::default()
+            };
+            let c = shade(&white(10.0), Model::Phong, SpecularForm::Reflect, &e, &p);
+            assert!(
+                (c - DVec3::splat(1.0)).abs().max_element() < 1e-12,
+                "{normal:?}: {c:?}"
+            );
+        }
+        // n = 0: the highlight is 1 wherever N·L > 0, even where the cosine is 0.
+        assert_eq!(highlight(0.3, 0.0, 0.0), 1.0);
+        assert_eq!(highlight(0.0, 1.0, 0.0), 0.0);
+        // L = −V: H is undefined, so the highlight vanishes (n > 0).
+        assert_eq!(direction(DVec3::X + -DVec3::X), DVec3::ZERO);
+        assert_eq!(attenuation([0.0, 0.0, 1.0], 0.0), 65536.0);
+        assert_eq!(attenuation([1.0, 0.0, 1.0], f64::INFINITY), 0.0);
+    }
+}

@@ -1,0 +1,208 @@
+use crate::MeshError;
+use phongc_check::Mesh;
+use std::f64::consts::TAU;
+
+/// Triangles ready for drawing: per-vertex attributes and a triangle list whose front
+/// faces are counter-clockwise.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct MeshData {
+    /// Positions in object space.
+    pub positions: Vec<[f32; 3]>,
+    /// Normals in object space (unit length for built-in meshes).
+    pub normals: Vec<[f32; 3]>,
+    /// Per-vertex colours; white where the mesh has none.
+    pub colors: Vec<[f32; 3]>,
+    /// Three indices per triangle.
+    pub indices: Vec<u32>,
+}
+
+impl MeshData {
+    fn vertex(&mut self, position: [f64; 3], normal: [f64; 3]) -> u32 {
+        self.positions.push(position.map(|c| c as f32));
+        self.normals.push(normal.map(|c| c as f32));
+        self.colors.push([1.0; 3]);
+        (self.positions.len() - 1) as u32
+    }
+
+    fn triangle(&mut self, a: u32, b: u32, c: u32) {
+        self.indices.extend([a, b, c]);
+    }
+
+    /// How many triangles.
+    pub fn triangle_count(&self) -> usize {
+        self.indices.len() / 3
+    }
+}
+
+/// The triangles of a mesh; OBJ paths are already resolved by the checker.
+pub fn build_mesh(mesh: &Mesh) -> Result<MeshData, MeshError> {
+    Ok(match *mesh {
+        Mesh::Sphere { slices, stacks } => sphere(slices, stacks),
+        Mesh::Torus {
+            segments,
+            sides,
+            major_radius,
+            minor_radius,
+        } => torus(segments, sides, major_radius, minor_radius),
+        Mesh::Cube => cube(),
+        Mesh::Plane => plane(),
+        Mesh::Obj(ref path) => crate::obj::load(path)?,
+    })
+}
+
+/// A (rows + 1) × (columns + 1) grid of vertices, two triangles per cell; `at(u, v)` gives
+/// position and normal with u across columns and v down rows, oriented so that
+/// (u, v) → (u + 1, v) → (u + 1, v + 1) is counter-clockwise seen from outside.
+fn grid(columns: u32, rows: u32, at: impl Fn(f64, f64) -> ([f64; 3], [f64; 3])) -> MeshData {
+    let mut mesh = MeshData::default();
+    for row in 0..=rows {
+        for column in 0..=columns {
+            let (p, n) = at(
+                f64::from(column) / f64::from(columns),
+                f64::from(row) / f64::from(rows),
+            );
+            mesh.vertex(p, n);
+        }
+    }
+    let index = |column: u32, row: u32| row * (columns + 1) + column;
+    for row in 0..rows {
+        for column in 0..columns {
+            let (a, b) = (index(column, row), index(column + 1, row));
+            let (c, d) = (index(column + 1, row + 1), index(column, row + 1));
+            mesh.triangle(a, b, c);
+            mesh.triangle(a, c, d);
+        }
+    }
+    mesh
+}
+
+/// sin and cos of `fraction` of a full turn, exact at 0, ½ and 1 so that seams and poles
+/// of a closed mesh meet at identical positions.
+fn turn(fraction: f64) -> (f64, f64) {
+    match fraction {
+        0.0 | 1.0 => (0.0, 1.0),
+        0.5 => (0.0, -1.0),
+        _ => (TAU * fraction).sin_cos(),
+    }
+}
+
+/// Radius 1 at the origin, poles on ±Y, normals = positions.
+fn sphere(slices: u32, stacks: u32) -> MeshData {
+    // Rows run from the south pole (v = 0) up to the north pole, columns turn from +Z
+    // towards +X: that makes the grid's cells counter-clockwise seen from outside.
+    let at = |u: f64, v: f64| {
+        let (sin_theta, cos_theta) = turn(u);
+        let (sin_phi, cos_phi) = turn((1.0 - v) / 2.0);
+        let p = [sin_phi * sin_theta, cos_phi, sin_phi * cos_theta];
+        (p, p)
+    };
+    drop_degenerate(grid(slices, stacks, at))
+}
+
+/// Removes triangles with two identical positions (at the poles of a sphere).
+fn drop_degenerate(mut mesh: MeshData) -> MeshData {
+    let positions = mesh.positions.clone();
+    let indices = std::mem::take(&mut mesh.indices);
+    for tri in indices.chunks_exact(3) {
+        let [a, b, c] = [tri[0], tri[1], tri[2]].map(|i| positions[i as usize]);
+        if a != b && b != c && a != c {
+            mesh.indices.extend_from_slice(tri);
+        }
+    }
+    mesh
+}
+
+/// Around the Y axis: the tube's centre circle has `major` radius in the XZ plane.
+fn torus(segments: u32, sides: u32, major: f64, minor: f64) -> MeshData {
+    grid(segments, sides, |u, v| {
+        let ((sin_around, cos_around), (sin_tube, cos_tube)) = (turn(u), turn(v));
+        let ring = major + minor * cos_tube;
+        let p = [ring * sin_around, minor * sin_tube, ring * cos_around];
+        let n = [cos_tube * sin_around, sin_tube, cos_tube * cos_around];
+        (p, n)
+    })
+}
+
+/// Four corners c ± u ± v, counter-clockwise around the normal u × v.
+fn quad(mesh: &mut MeshData, centre: [f64; 3], u: [f64; 3], v: [f64; 3]) {
+    let normal = [
+        u[1] * v[2] - u[2] * v[1],
+        u[2] * v[0] - u[0] * v[2],
+        u[0] * v[1] - u[1] * v[0],
+    ];
+    let corner = |su: f64, sv: f64| [0, 1, 2].map(|i| centre[i] + su * u[i] + sv * v[i]);
+    let a = mesh.vertex(corner(-1.0, -1.0), normal);
+    let b = mesh.vertex(corner(1.0, -1.0), normal);
+    let c = mesh.vertex(corner(1.0, 1.0), normal);
+    let d = mesh.vertex(corner(-1.0, 1.0), normal);
+    mesh.triangle(a, b, c);
+    mesh.triangle(a, c, d);
+}
+
+/// Side 2, centred, one normal per face.
+fn cube() -> MeshData {
+    let mut mesh = MeshData::default();
+    let faces: [([f64; 3], [f64; 3], [f64; 3]); 6] = [
+        ([1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]),
+        ([-1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, 1.0, 0.0]),
+        ([0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]),
+        ([0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]),
+        ([0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]),
+        ([0.0, 0.0, -1.0], [-1.0, 0.0, 0.0], [0.0, 1.0, 0.0]),
+    ];
+    for (centre, u, v) in faces {
+        quad(&mut mesh, centre, u, v);
+    }
+    mesh
+}
+
+/// 2 × 2 in the XZ plane, normal +Y.
+fn plane() -> MeshData {
+    let mut mesh = MeshData::default();
+    quad(&mut mesh, [0.0; 3], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]);
+    mesh
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every triangle's winding agrees with its vertex normals: front faces are CCW.
+    fn assert_outward(mesh: &MeshData, name: &str) {
+        assert!(mesh.triangle_count() > 0, "{name}: no triangles");
+        for tri in mesh.indices.chunks_exact(3) {
+            let p = tri
+                .iter()
+                .map(|&i| glam::Vec3::from(mesh.positions[i as usize]))
+                .collect::<Vec<_>>();
+            let n = tri
+                .iter()
+                .map(|&i| glam::Vec3::from(mesh.normals[i as usize]))
+                .fold(glam::Vec3::ZERO, |a, b| a + b);
+            let geometric = (p[1] - p[0]).cross(p[2] - p[0]);
+            assert!(
+                geometric.dot(n) > 0.0,
+                "{name}: triangle {tri:?} winds inward"
+            );
+        }
+    }
+
+    #[test]
+    fn built_in_meshes_wind_counter_clockwise_seen_from_outside() {
+        assert_outward(&sphere(16, 8), "sphere");
+        assert_outward(&torus(24, 12, 1.0, 0.3), "torus");
+        assert_outward(&cube(), "cube");
+        assert_outward(&plane(), "plane");
+    }
+
+    #[test]
+    fn sphere_has_unit_normals_equal_to_positions_and_no_degenerate_triangles() {
+        let mesh = sphere(8, 4);
+        for (p, n) in mesh.positions.iter().zip(&mesh.normals) {
+            assert_eq!(p, n);
+            assert!((glam::Vec3::from(*p).length() - 1.0).abs() < 1e-6);
+        }
+        // 8 slices × 4 stacks, minus one triangle per cell in the two polar rows.
+        assert_eq!(mesh.triangle_count(), 8 * 4 * 2 - 2 * 8);
+    }
+}
