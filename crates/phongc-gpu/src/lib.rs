@@ -4,9 +4,12 @@
 //! It runs on any Vulkan driver: Mesa's lavapipe (software) where the machine has no GPU.
 //! The shaders are handed to wgpu as validated naga modules, never re-parsed.
 
+mod compute;
 mod device;
 mod renderer;
 mod uniforms;
 
+pub use compute::run_samples;
 pub use device::{Gpu, GpuError};
 pub use renderer::{ColorFormat, GpuImage, SceneRenderer};
+pub use uniforms::uniform_buffers;

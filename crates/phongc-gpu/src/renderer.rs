@@ -1,11 +1,10 @@
 //! One scene's GPU resources, built once and drawn as often as needed (the first draw
 //! pays for pipeline compilation, later ones are warm frames).
 
-use crate::uniforms::UniformSources;
 use crate::{Gpu, GpuError};
 use phongc::CompiledShader;
 use phongc::program::Scene;
-use phongc_scene::{build_mesh, camera_matrices, model_matrix, normal_matrix};
+use phongc_scene::build_mesh;
 use std::borrow::Cow;
 use wgpu::util::DeviceExt;
 
@@ -89,21 +88,10 @@ impl<'g> SceneRenderer<'g> {
         }
         let device = &gpu.device;
         let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
-        let camera = camera_matrices(&scene.camera, width, height);
         let mut objects = Vec::with_capacity(scene.objects.len());
         for (object, shader) in scene.objects.iter().zip(shaders) {
             let mesh = build_mesh(&object.mesh)?;
-            let model = model_matrix(&object.transform);
-            let sources = UniformSources {
-                scene,
-                object,
-                camera: &camera,
-                model,
-                normal: normal_matrix(&model),
-            };
-            let uniforms = sources
-                .buffers(&shader.plan)
-                .map_err(GpuError::Validation)?;
+            let uniforms = crate::uniform_buffers(scene, object, &shader.plan, width, height)?;
             let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
                 label: Some(shader.name()),
                 source: wgpu::ShaderSource::Naga(Cow::Owned(shader.validated.module.clone())),
@@ -335,30 +323,13 @@ impl<'g> SceneRenderer<'g> {
         if let Some(error) = pollster::block_on(scope.pop()) {
             return Err(GpuError::Validation(error.to_string()));
         }
-        let slice = self.readback.slice(..);
-        let (sender, receiver) = std::sync::mpsc::channel();
-        slice.map_async(wgpu::MapMode::Read, move |result| {
-            let _ = sender.send(result);
-        });
-        device
-            .poll(wgpu::PollType::wait_indefinitely())
-            .map_err(|e| GpuError::Readback(e.to_string()))?;
-        receiver
-            .recv()
-            .map_err(|e| GpuError::Readback(e.to_string()))?
-            .map_err(|e| GpuError::Readback(e.to_string()))?;
+        let mapped = self.gpu.read_buffer(&self.readback)?;
         let row = (self.width * self.format.bytes_per_pixel()) as usize;
         let mut bytes = Vec::with_capacity(row * self.height as usize);
-        {
-            let mapped = slice
-                .get_mapped_range()
-                .map_err(|e| GpuError::Readback(e.to_string()))?;
-            for y in 0..self.height as usize {
-                let start = y * self.padded_row as usize;
-                bytes.extend_from_slice(&mapped[start..start + row]);
-            }
+        for y in 0..self.height as usize {
+            let start = y * self.padded_row as usize;
+            bytes.extend_from_slice(&mapped[start..start + row]);
         }
-        self.readback.unmap();
         Ok(match self.format {
             ColorFormat::Rgba8 => GpuImage::Rgba8(bytes),
             ColorFormat::Rgba32Float => GpuImage::Rgba32Float(bytemuck::pod_collect_to_vec(&bytes)),

@@ -93,3 +93,25 @@ impl UniformSources<'_> {
             .collect()
     }
 }
+
+/// The bytes of every uniform binding `plan` declares, for `object` of `scene` rendered at
+/// `width` × `height`: `(binding, bytes)` in binding order.
+pub fn uniform_buffers(
+    scene: &Scene,
+    object: &Object,
+    plan: &LightingPlan,
+    width: u32,
+    height: u32,
+) -> Result<Vec<(u32, Vec<u8>)>, crate::GpuError> {
+    let camera = phongc_scene::camera_matrices(&scene.camera, width, height);
+    let model = phongc_scene::model_matrix(&object.transform);
+    UniformSources {
+        scene,
+        object,
+        camera: &camera,
+        model,
+        normal: phongc_scene::normal_matrix(&model),
+    }
+    .buffers(plan)
+    .map_err(crate::GpuError::Validation)
+}

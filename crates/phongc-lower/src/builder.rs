@@ -204,6 +204,32 @@ impl FunctionBuilder {
         self.append(Expression::Load { pointer: member })
     }
 
+    /// `base[index]` with a run-time index.
+    pub fn access(
+        &mut self,
+        base: Handle<Expression>,
+        index: Handle<Expression>,
+    ) -> Handle<Expression> {
+        self.append(Expression::Access { base, index })
+    }
+
+    pub fn load(&mut self, pointer: Handle<Expression>) -> Handle<Expression> {
+        self.append(Expression::Load { pointer })
+    }
+
+    /// Stores `value` through `pointer`.
+    pub fn store(&mut self, pointer: Handle<Expression>, value: Handle<Expression>) {
+        self.flush();
+        self.body
+            .push(Statement::Store { pointer, value }, Span::UNDEFINED);
+    }
+
+    pub fn finish(mut self) -> Function {
+        self.flush();
+        self.function.body = self.body;
+        self.function
+    }
+
     /// Calls `function` and returns its result.
     pub fn call(
         &mut self,

@@ -9,6 +9,7 @@
 //! results.
 
 mod builder;
+mod compute;
 mod entry;
 pub mod guards;
 mod module;
@@ -21,6 +22,10 @@ use phongc_plan::LightingPlan;
 pub const VERTEX_ENTRY: &str = "vs_main";
 /// The fragment entry point's name.
 pub const FRAGMENT_ENTRY: &str = "fs_main";
+/// The compute entry point's name (cross-check modules only).
+pub const COMPUTE_ENTRY: &str = "cs_main";
+
+pub use compute::{RESULTS_BINDING, SAMPLE_FLOATS, SAMPLES_BINDING, WORKGROUP_SIZE};
 
 /// Generates the naga module for `plan`. The result is unvalidated; `phongc-emit`
 /// validates it.
@@ -29,5 +34,15 @@ pub fn lower(plan: &LightingPlan) -> naga::Module {
     let shade = shade::build(&mut cx, plan);
     entry::vertex(&mut cx, plan, shade);
     entry::fragment(&mut cx, plan, shade);
+    cx.module
+}
+
+/// Generates a compute module that evaluates `plan`'s lighting (the same `shade` function
+/// as [`lower`]) for every sample of a storage buffer: the GPU half of the numerical
+/// cross-check. Its uniforms are `plan`'s; see [`compute`] for the buffers.
+pub fn lower_compute(plan: &LightingPlan) -> naga::Module {
+    let mut cx = module::ModuleContext::new(plan);
+    let shade = shade::build(&mut cx, plan);
+    compute::entry(&mut cx, shade);
     cx.module
 }

@@ -8,7 +8,6 @@ use phongc_image::{Comparison, Rgba8Image, quantize};
 use phongc_reference::Frame;
 use std::time::{Duration, Instant};
 
-
 /// Why a scene could not be rendered.
 #[derive(Debug, thiserror::Error)]
 pub enum RenderError {

@@ -20,17 +20,21 @@ mod manifest;
 mod outputs;
 mod write;
 
-pub use compile::{Compilation, CompiledShader, Source, compile, compile_str};
+pub use compile::{Compilation, CompiledShader, Source, compile, compile_str, compute_module};
 pub use error::Error;
 pub use inputs::{load_sources, phong_files};
 pub use outputs::{OutputFile, Target, Targets, build_outputs};
+/// The compute cross-check's buffer layout.
+pub use phongc_lower::{
+    COMPUTE_ENTRY, RESULTS_BINDING, SAMPLE_FLOATS, SAMPLES_BINDING, WORKGROUP_SIZE,
+};
 pub use write::{write_atomically, write_outputs};
 
 /// The checked program's types: materials, shaders, scenes.
 pub use phongc_check::program;
 pub use phongc_check::{LIBRARY_NAME, LIBRARY_SOURCE, MAX_LIGHTS, Program};
 pub use phongc_emit::{GlslVersion, Validated};
-pub use phongc_front::{Code, Diagnostic, Severity, SourceMap};
+pub use phongc_front::{Code, Diagnostic, Severity, SourceMap, Span};
 /// The lighting plan's types: what a shader needs from the host.
 pub use phongc_plan as plan;
 pub use phongc_plan::LightingPlan;

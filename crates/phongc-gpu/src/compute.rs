@@ -1,0 +1,105 @@
+//! Running a cross-check compute module over a buffer of samples.
+
+use crate::{Gpu, GpuError};
+use std::borrow::Cow;
+use wgpu::util::DeviceExt;
+
+/// Evaluates `module`'s `cs_main` for every sample (`SAMPLE_FLOATS` f32s each, a multiple
+/// of `WORKGROUP_SIZE` samples) with the given uniform buffers, and returns one RGBA per
+/// sample.
+pub fn run_samples(
+    gpu: &Gpu,
+    module: &naga::Module,
+    uniforms: &[(u32, Vec<u8>)],
+    samples: &[f32],
+) -> Result<Vec<[f32; 4]>, GpuError> {
+    let device = &gpu.device;
+    let count = samples.len() / phongc::SAMPLE_FLOATS;
+    if count == 0 || !count.is_multiple_of(phongc::WORKGROUP_SIZE as usize) {
+        return Err(GpuError::Validation(format!(
+            "{count} samples is not a positive multiple of {}",
+            phongc::WORKGROUP_SIZE
+        )));
+    }
+    let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+    let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some("cross-check"),
+        source: wgpu::ShaderSource::Naga(Cow::Owned(module.clone())),
+    });
+    let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+        label: Some("cross-check"),
+        layout: None,
+        module: &shader,
+        entry_point: Some(phongc::COMPUTE_ENTRY),
+        compilation_options: Default::default(),
+        cache: None,
+    });
+    let init = |label, contents: &[u8], usage| {
+        device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some(label),
+            contents,
+            usage,
+        })
+    };
+    let uniform_buffers: Vec<(u32, wgpu::Buffer)> = uniforms
+        .iter()
+        .map(|(binding, bytes)| {
+            (
+                *binding,
+                init("uniforms", bytes, wgpu::BufferUsages::UNIFORM),
+            )
+        })
+        .collect();
+    let sample_buffer = init(
+        "samples",
+        bytemuck::cast_slice(samples),
+        wgpu::BufferUsages::STORAGE,
+    );
+    let size = (count * 16) as u64;
+    let results = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("results"),
+        size,
+        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+        mapped_at_creation: false,
+    });
+    let readback = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("readback"),
+        size,
+        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+        mapped_at_creation: false,
+    });
+    let mut entries: Vec<wgpu::BindGroupEntry<'_>> = uniform_buffers
+        .iter()
+        .map(|(binding, buffer)| wgpu::BindGroupEntry {
+            binding: *binding,
+            resource: buffer.as_entire_binding(),
+        })
+        .collect();
+    entries.push(wgpu::BindGroupEntry {
+        binding: phongc::SAMPLES_BINDING,
+        resource: sample_buffer.as_entire_binding(),
+    });
+    entries.push(wgpu::BindGroupEntry {
+        binding: phongc::RESULTS_BINDING,
+        resource: results.as_entire_binding(),
+    });
+    let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("cross-check"),
+        layout: &pipeline.get_bind_group_layout(0),
+        entries: &entries,
+    });
+    let mut encoder = device.create_command_encoder(&Default::default());
+    {
+        let mut pass = encoder.begin_compute_pass(&Default::default());
+        pass.set_pipeline(&pipeline);
+        pass.set_bind_group(0, &bind_group, &[]);
+        pass.dispatch_workgroups((count as u32) / phongc::WORKGROUP_SIZE, 1, 1);
+    }
+    encoder.copy_buffer_to_buffer(&results, 0, &readback, 0, size);
+    gpu.queue.submit([encoder.finish()]);
+    if let Some(error) = pollster::block_on(scope.pop()) {
+        return Err(GpuError::Validation(error.to_string()));
+    }
+    let values: Vec<[f32; 4]> = bytemuck::pod_collect_to_vec(&gpu.read_buffer(&readback)?);
+    Ok(values)
+}

@@ -1,0 +1,153 @@
+//! `cs_main`: `results[i] = vec4(shade(samples[i]), 1)`.
+//!
+//! Each sample is three `vec4<f32>`: world position, world normal and vertex colour in
+//! `xyz` (`w` unused), at binding [`SAMPLES_BINDING`] (read-only storage); the results,
+//! one `vec4<f32>` each, at [`RESULTS_BINDING`]. The sample count must be a multiple of
+//! [`WORKGROUP_SIZE`].
+
+use crate::COMPUTE_ENTRY;
+use crate::builder::FunctionBuilder;
+use crate::module::ModuleContext;
+use crate::shade::ShadeSignature;
+use naga::{
+    AddressSpace, ArraySize, Binding, BuiltIn, EntryPoint, GlobalVariable, MemoryDecorations,
+    ResourceBinding, Scalar, ShaderStage, Span, StorageAccess, StructMember, Type, TypeInner,
+    VectorSize,
+};
+
+/// The samples' binding (group 0).
+pub const SAMPLES_BINDING: u32 = 3;
+/// The results' binding (group 0).
+pub const RESULTS_BINDING: u32 = 4;
+/// Invocations per workgroup.
+pub const WORKGROUP_SIZE: u32 = 64;
+/// f32s per sample: position, normal, vertex colour, each padded to four.
+pub const SAMPLE_FLOATS: usize = 12;
+
+fn storage(
+    cx: &mut ModuleContext,
+    name: &str,
+    binding: u32,
+    ty: naga::Handle<Type>,
+    access: StorageAccess,
+) -> naga::Handle<GlobalVariable> {
+    cx.module.global_variables.append(
+        GlobalVariable {
+            name: Some(name.into()),
+            space: AddressSpace::Storage { access },
+            binding: Some(ResourceBinding { group: 0, binding }),
+            ty,
+            init: None,
+            memory_decorations: MemoryDecorations::empty(),
+        },
+        Span::UNDEFINED,
+    )
+}
+
+pub(crate) fn entry(cx: &mut ModuleContext, shade: ShadeSignature) {
+    let t = cx.types;
+    let member = |name: &str, offset| StructMember {
+        name: Some(name.into()),
+        ty: t.vec4,
+        binding: None,
+        offset,
+    };
+    let sample = cx.module.types.insert(
+        Type {
+            name: Some("Sample".into()),
+            inner: TypeInner::Struct {
+                members: vec![
+                    member("position", 0),
+                    member("normal", 16),
+                    member("vertex_color", 32),
+                ],
+                span: 48,
+            },
+        },
+        Span::UNDEFINED,
+    );
+    let array = |cx: &mut ModuleContext, base, stride| {
+        cx.module.types.insert(
+            Type {
+                name: None,
+                inner: TypeInner::Array {
+                    base,
+                    size: ArraySize::Dynamic,
+                    stride,
+                },
+            },
+            Span::UNDEFINED,
+        )
+    };
+    let samples_ty = array(cx, sample, 48);
+    let results_ty = array(cx, t.vec4, 16);
+    let samples = storage(
+        cx,
+        "samples",
+        SAMPLES_BINDING,
+        samples_ty,
+        StorageAccess::LOAD,
+    );
+    let results = storage(
+        cx,
+        "results",
+        RESULTS_BINDING,
+        results_ty,
+        StorageAccess::LOAD | StorageAccess::STORE,
+    );
+    let uvec3 = cx.module.types.insert(
+        Type {
+            name: None,
+            inner: TypeInner::Vector {
+                size: VectorSize::Tri,
+                scalar: Scalar::U32,
+            },
+        },
+        Span::UNDEFINED,
+    );
+
+    let mut f = FunctionBuilder::new(COMPUTE_ENTRY);
+    let id = f.argument(
+        "id",
+        uvec3,
+        Some(Binding::BuiltIn(BuiltIn::GlobalInvocationId)),
+    );
+    let index = f.component(id, 0);
+    let index = f.name(index, "index");
+    let all_samples = f.global(samples);
+    let pointer = f.access(all_samples, index);
+    let value = f.load(pointer);
+    let field = |f: &mut FunctionBuilder, i: u32, name: &str| {
+        let v = f.component(value, i);
+        let v = f.xyz(v);
+        f.name(v, name)
+    };
+    let mut arguments = Vec::new();
+    if shade.world_position {
+        arguments.push(field(&mut f, 0, "world_position"));
+    }
+    if shade.world_normal {
+        arguments.push(field(&mut f, 1, "world_normal"));
+    }
+    if shade.vertex_color {
+        arguments.push(field(&mut f, 2, "vertex_color"));
+    }
+    let color = f.call(shade.function, arguments);
+    let one = f.float(1.0);
+    let rgba = f.compose(t.vec4, vec![color, one]);
+    let all_results = f.global(results);
+    let target = f.access(all_results, index);
+    f.store(target, rgba);
+    let function = f.finish();
+    cx.module.entry_points.push(EntryPoint {
+        name: COMPUTE_ENTRY.into(),
+        stage: ShaderStage::Compute,
+        early_depth_test: None,
+        workgroup_size: [WORKGROUP_SIZE, 1, 1],
+        workgroup_size_overrides: None,
+        function,
+        mesh_info: None,
+        task_payload: None,
+        incoming_ray_payload: None,
+    });
+}

@@ -1,0 +1,394 @@
+//! The numerical cross-check: the generated lighting code (the same `shade` function the
+//! shaders call, in a compute entry point) evaluated on lavapipe for over a million
+//! samples, random and adversarial, against the f64 reference of SPEC §2.
+//!
+//! Every output must be finite and, per channel, within a bound composed from the
+//! accuracy the WGSL and Vulkan specs promise for f32 (`inverseSqrt` 2 ULP, division 2.5
+//! ULP, `log2` 2⁻²¹ absolute near 1, `exp2` 3 + 2|y| ULP, `pow` = `exp2(n · log2 x)`)
+//! along the computation, scaled with the shininess; see [`bound`].
+//!
+//! Inputs are rounded to f32 first, so both sides see the same numbers: the bound covers
+//! the arithmetic, not the inputs.
+
+use glam::DVec3;
+use phongc::program::{
+    Camera, Coefficient, Light, LightKind, LightSource, Material, Mesh, Model, Object, Scene,
+    Shader, ShaderOrigin, SpecularForm, Transform, Viewer,
+};
+use phongc_gpu::Gpu;
+use phongc_reference::lighting::{Environment, SurfacePoint, direction, shade};
+
+const U: f64 = f32::EPSILON as f64; // one ULP of 1: 2⁻²³
+const SAMPLES_PER_CONFIG: usize = 768 * 64;
+
+struct XorShift(u64);
+
+impl XorShift {
+    fn next(&mut self) -> f64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.next()
+    }
+
+    fn unit(&mut self) -> DVec3 {
+        loop {
+            let v = DVec3::new(
+                self.range(-1.0, 1.0),
+                self.range(-1.0, 1.0),
+                self.range(-1.0, 1.0),
+            );
+            if v.length() > 0.1 && v.length() <= 1.0 {
+                return v.normalize();
+            }
+        }
+    }
+}
+
+fn f32_round(v: f64) -> f64 {
+    f64::from(v as f32)
+}
+
+fn r3(v: [f64; 3]) -> [f64; 3] {
+    v.map(f32_round)
+}
+
+fn rv(v: DVec3) -> DVec3 {
+    DVec3::from(r3(v.to_array()))
+}
+
+struct Config {
+    scene: Scene,
+    shader: Shader,
+}
+
+fn material(name: &str, specular: f64, shininess: f64, emissive: f64) -> Material {
+    Material {
+        name: name.into(),
+        builtin: false,
+        emissive: r3([emissive, 0.5 * emissive, 0.0]),
+        ambient: Coefficient::Constant(r3([0.1745, 0.01175, 0.01175])),
+        diffuse: Coefficient::Constant(r3([0.61424, 0.5, 0.04136])),
+        specular: r3([specular, 0.626959, specular * 0.5]),
+        shininess: f32_round(shininess),
+    }
+}
+
+fn configs() -> Vec<Config> {
+    let shininess = [0.0, 1.0, 10.0, 76.8, 128.0, 16384.0];
+    let eye = r3([0.3, 0.2, 4.0]);
+    let target = [0.0; 3];
+    let mut out = Vec::new();
+    let mut k = 0;
+    for specular in [SpecularForm::Reflect, SpecularForm::Halfway] {
+        for viewer in [Viewer::Local, Viewer::Infinite] {
+            for kinds in [
+                vec![LightKind::Directional],
+                vec![LightKind::Point],
+                vec![LightKind::Directional, LightKind::Point, LightKind::Point],
+            ] {
+                for baked in [false, true] {
+                    let lights: Vec<Light> = kinds
+                        .iter()
+                        .enumerate()
+                        .map(|(i, kind)| Light {
+                            name: format!("l{i}"),
+                            color: r3([1.0, 0.9 - 0.1 * i as f64, 0.8]),
+                            source: match kind {
+                                // Halfway + infinite viewer + this light: L = −V everywhere.
+                                LightKind::Directional
+                                    if specular == SpecularForm::Halfway
+                                        && viewer == Viewer::Infinite
+                                        && kinds.len() == 1 =>
+                                {
+                                    LightSource::Directional { direction: eye }
+                                }
+                                LightKind::Directional => LightSource::Directional {
+                                    direction: r3([-1.0, -1.0, -1.0]),
+                                },
+                                LightKind::Point => LightSource::Point {
+                                    position: r3([2.0 - 3.0 * i as f64, 2.0, 1.5]),
+                                    attenuation: r3([1.0, 0.1, 0.05 * i as f64]),
+                                },
+                            },
+                        })
+                        .collect();
+                    let n = shininess[(k / 2) % shininess.len()];
+                    let m = if baked {
+                        material("baked", 0.727811, if k % 4 == 1 { 0.0 } else { 76.8 }, 0.05)
+                    } else {
+                        material("uniform", 0.9, n, 0.0)
+                    };
+                    let scene = Scene {
+                        name: format!("config{k}"),
+                        ambient: r3([0.2, 0.2, 0.2]),
+                        background: [0.0; 3],
+                        viewer,
+                        camera: Camera {
+                            eye,
+                            target,
+                            ..Camera::default()
+                        },
+                        lights,
+                        objects: vec![Object {
+                            name: "o".into(),
+                            mesh: Mesh::Cube,
+                            material: m.clone(),
+                            model: Model::Phong,
+                            specular,
+                            transform: Transform::default(),
+                        }],
+                        span: phongc::Span::new(0, 0, 0),
+                    };
+                    let shader = Shader {
+                        name: scene.name.clone(),
+                        origin: ShaderOrigin::Declared,
+                        material: baked.then_some(m),
+                        model: Model::Phong,
+                        specular,
+                        lights: kinds.clone(),
+                        viewer,
+                        span: phongc::Span::new(0, 0, 0),
+                    };
+                    out.push(Config { scene, shader });
+                    k += 1;
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Sample `i` of a configuration: (position, normal), f32-exact.
+fn sample(rng: &mut XorShift, i: usize, scene: &Scene) -> (DVec3, DVec3) {
+    let eye = DVec3::from(scene.camera.eye);
+    let first_point = scene.lights.iter().find_map(|l| match l.source {
+        LightSource::Point { position, .. } => Some(DVec3::from(position)),
+        _ => None,
+    });
+    let l0 = match scene.lights[0].source {
+        LightSource::Directional { direction: d } => -DVec3::from(d).normalize(),
+        LightSource::Point { position, .. } => DVec3::from(position).normalize(),
+    };
+    let p = DVec3::new(
+        rng.range(-2.0, 2.0),
+        rng.range(-2.0, 2.0),
+        rng.range(-2.0, 2.0),
+    );
+    let random_normal = rng.unit() * 10f64.powf(rng.range(-3.0, 3.0));
+    let (p, n) = match i % 32 {
+        0 => (p, DVec3::ZERO),
+        1 => (p, DVec3::splat(f64::NAN)),
+        2 => (p, DVec3::new(f64::INFINITY, 0.0, 0.0)),
+        3 => (p, DVec3::new(1e-40, 0.0, 0.0)), // subnormal only: unusable
+        4 => (p, DVec3::new(0.0, 1e-30, 1e-30)), // tiny but normal: usable
+        5 => (p, DVec3::new(1e30, -2e30, 1e30)), // huge: usable
+        6 => (p, l0),                          // N = L
+        7 => (p, -l0),                         // N = −L
+        8 => (p, l0.cross(rng.unit())),        // grazing: N ⊥ L
+        9 => (p, (l0.cross(rng.unit()).normalize() + 1e-4 * l0)), // just lit
+        10 => (first_point.unwrap_or(p), rng.unit()), // at the light: L = 0
+        11 => (eye, rng.unit()),               // at the eye: V = 0
+        12 => (
+            first_point.map(|q| (q + eye) * 0.5).unwrap_or(p),
+            rng.unit(),
+        ), // L = −V
+        13 => (p * 1e6, rng.unit()),           // far from the origin
+        14 => (p * 1e19, rng.unit()),
+        _ => (p, random_normal),
+    };
+    (rv(p), rv(n))
+}
+
+/// The bound on |GPU − reference| per channel; see the module comment. The first-order
+/// error terms are composed as below and doubled for the second-order terms left out.
+fn bound(scene: &Scene, m: &Material, specular: SpecularForm, p: DVec3, normal: DVec3) -> DVec3 {
+    let dir = 8.0 * U; // per component, after safe_normalize: division, inverseSqrt, dot, products
+    let dot_error = 3.0 * dir + 4.0 * U; // a dot product of two such vectors
+    let n = direction(normal);
+    let v = direction(match scene.viewer {
+        Viewer::Local => DVec3::from(scene.camera.eye) - p,
+        Viewer::Infinite => DVec3::from(scene.camera.eye) - DVec3::from(scene.camera.target),
+    });
+    let kd = match m.diffuse {
+        Coefficient::Constant(c) | Coefficient::VertexColor(c) => DVec3::from(c),
+    };
+    let ks = DVec3::from(m.specular);
+    let shininess = m.shininess;
+    let constant = DVec3::from(m.emissive) + DVec3::splat(0.2) * 0.2;
+    let mut total = constant * 4.0 * U;
+    for light in &scene.lights {
+        let (l, attenuation) = match light.source {
+            LightSource::Directional { direction: d } => (direction(-DVec3::from(d)), 1.0),
+            LightSource::Point {
+                position,
+                attenuation: [c, lin, q],
+            } => {
+                let to = DVec3::from(position) - p;
+                let d = to.length();
+                (
+                    direction(to),
+                    1.0 / (c + lin * d + q * d * d).max(1.0 / 65536.0),
+                )
+            }
+        };
+        let raw = n.dot(l);
+        let n_dot_l = raw.clamp(0.0, 1.0);
+        let (x, dx) = match specular {
+            SpecularForm::Reflect => {
+                let r = 2.0 * raw * n - l;
+                let dr = 2.0 * (dot_error + dir) + dir;
+                (r.dot(v).clamp(0.0, 1.0), 3.0 * (dr + dir) + 4.0 * U)
+            }
+            SpecularForm::Halfway => {
+                let s = l + v;
+                let len = s.length();
+                // L + V cancels near L = −V: H's error grows as 1 / |L + V|.
+                let dh = if len > 0.0 {
+                    2.0 * dir * 3f64.sqrt() / len + dir
+                } else {
+                    1.0
+                };
+                (
+                    n.dot(direction(s)).clamp(0.0, 1.0),
+                    (3.0 * (dir + dh) + 4.0 * U).min(1.0),
+                )
+            }
+        };
+        let power = |x: f64| {
+            if shininess == 0.0 {
+                1.0
+            } else {
+                x.clamp(0.0, 1.0).powf(shininess)
+            }
+        };
+        let h = if n_dot_l <= 0.0 {
+            0.0
+        } else if shininess == 0.0 {
+            1.0
+        } else if x > 0.0 {
+            x.powf(shininess)
+        } else {
+            0.0
+        };
+        let mut dh = if shininess == 0.0 {
+            0.0
+        } else {
+            // The error in x, carried through xⁿ exactly, then pow's own error.
+            let input = (power(x + dx) - power(x))
+                .abs()
+                .max((power(x) - power(x - dx)).abs());
+            let log_term = if x > 0.0 {
+                shininess * x.log2().abs()
+            } else {
+                0.0
+            };
+            input
+                + h * (std::f64::consts::LN_2 * shininess * 2f64.powi(-21) + 3.0 * U)
+                + 2.0 * U * h * log_term
+        };
+        // Within its error of 0, N·L may be taken as lit or not: the whole highlight.
+        if n_dot_l <= dot_error {
+            dh = dh.max(power(x + dx));
+        }
+        let w = DVec3::from(light.color) * attenuation;
+        let term = w * (kd * n_dot_l + ks * h);
+        total += w * (kd * dot_error + ks * dh) + term * 12.0 * U;
+    }
+    2.0 * total + DVec3::splat(2.0 * U)
+}
+
+#[test]
+fn generated_lighting_matches_the_f64_reference_within_the_derived_bound() {
+    let gpu = Gpu::new().unwrap_or_else(|e| {
+        panic!("this test needs a Vulkan adapter: {e}\nOn Debian: apt-get install mesa-vulkan-drivers libvulkan1")
+    });
+    let mut rng = XorShift(0x2545_f491_4f6c_dd1d);
+    let (mut total, mut worst_ratio) = (0usize, 0.0f64);
+    for config in configs() {
+        let scene = &config.scene;
+        let object = &scene.objects[0];
+        let plan = phongc::plan::plan(&config.shader);
+        let module = phongc::compute_module(&plan).expect("the compute module validates");
+        let uniforms = phongc_gpu::uniform_buffers(scene, object, &plan, 1, 1).unwrap();
+        let points: Vec<(DVec3, DVec3)> = (0..SAMPLES_PER_CONFIG)
+            .map(|i| sample(&mut rng, i, scene))
+            .collect();
+        let mut floats = Vec::with_capacity(points.len() * phongc::SAMPLE_FLOATS);
+        for (p, n) in &points {
+            for v in [p, n, &DVec3::ONE] {
+                floats.extend([v.x as f32, v.y as f32, v.z as f32, 0.0]);
+            }
+        }
+        let results = phongc_gpu::run_samples(&gpu, &module.module, &uniforms, &floats).unwrap();
+        let camera = phongc_scene_camera(scene);
+        let env = Environment {
+            ambient: DVec3::from(scene.ambient),
+            lights: &scene.lights,
+            viewer: scene.viewer,
+            eye: camera.0,
+            view_vector: camera.1,
+        };
+        let mut config_worst = 0.0f64;
+        for (i, ((p, n), gpu_value)) in points.iter().zip(&results).enumerate() {
+            let point = SurfacePoint {
+                position: *p,
+                normal: *n,
+                vertex_color: DVec3::ONE,
+            };
+            let reference = shade(
+                &object.material,
+                Model::Phong,
+                object.specular,
+                &env,
+                &point,
+            );
+            let allowed = bound(scene, &object.material, object.specular, *p, *n);
+            for c in 0..3 {
+                let g = f64::from(gpu_value[c]);
+                assert!(
+                    g.is_finite(),
+                    "{} sample {i}: {g} for p {p:?} n {n:?}",
+                    scene.name
+                );
+                let error = (g - reference[c]).abs();
+                assert!(
+                    error <= allowed[c],
+                    "{} sample {i} channel {c}: GPU {g} vs reference {} (error {error:e} > bound {:e}) at p {p:?} n {n:?}, shininess {}",
+                    scene.name,
+                    reference[c],
+                    allowed[c],
+                    object.material.shininess
+                );
+                config_worst = config_worst.max(error / allowed[c]);
+            }
+        }
+        println!(
+            "{:<9} {:?}/{:?}/{} lights, n = {:<7} {}: worst error / bound = {config_worst:.3}",
+            scene.name,
+            object.specular,
+            scene.viewer,
+            scene.lights.len(),
+            object.material.shininess as f32,
+            if config.shader.material.is_some() {
+                "baked"
+            } else {
+                "uniform"
+            }
+        );
+        worst_ratio = worst_ratio.max(config_worst);
+        total += points.len();
+    }
+    println!("{total} samples, worst error / bound {worst_ratio:.3}");
+    assert!(total >= 1_000_000);
+}
+
+/// The eye and eye − target, as the renderer computes them.
+fn phongc_scene_camera(scene: &Scene) -> (DVec3, DVec3) {
+    let eye = DVec3::from(scene.camera.eye);
+    (eye, eye - DVec3::from(scene.camera.target))
+}
