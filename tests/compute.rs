@@ -17,34 +17,21 @@ use phongc::program::{
 };
 use phongc_gpu::Gpu;
 use phongc_reference::lighting::{Environment, SurfacePoint, direction, shade};
+use phongc_tests::XorShift;
 
 const U: f64 = f32::EPSILON as f64; // one ULP of 1: 2⁻²³
 const SAMPLES_PER_CONFIG: usize = 768 * 64;
 
-struct XorShift(u64);
-
-impl XorShift {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next()
-    }
-
-    fn unit(&mut self) -> DVec3 {
-        loop {
-            let v = DVec3::new(
-                self.range(-1.0, 1.0),
-                self.range(-1.0, 1.0),
-                self.range(-1.0, 1.0),
-            );
-            if v.length() > 0.1 && v.length() <= 1.0 {
-                return v.normalize();
-            }
+/// A random unit vector.
+fn unit(rng: &mut XorShift) -> DVec3 {
+    loop {
+        let v = DVec3::new(
+            rng.range(-1.0, 1.0),
+            rng.range(-1.0, 1.0),
+            rng.range(-1.0, 1.0),
+        );
+        if v.length() > 0.1 && v.length() <= 1.0 {
+            return v.normalize();
         }
     }
 }
@@ -179,7 +166,7 @@ fn sample(rng: &mut XorShift, i: usize, scene: &Scene) -> (DVec3, DVec3) {
         rng.range(-2.0, 2.0),
         rng.range(-2.0, 2.0),
     );
-    let random_normal = rng.unit() * 10f64.powf(rng.range(-3.0, 3.0));
+    let random_normal = unit(rng) * 10f64.powf(rng.range(-3.0, 3.0));
     let (p, n) = match i % 32 {
         0 => (p, DVec3::ZERO),
         1 => (p, DVec3::splat(f64::NAN)),
@@ -189,16 +176,13 @@ fn sample(rng: &mut XorShift, i: usize, scene: &Scene) -> (DVec3, DVec3) {
         5 => (p, DVec3::new(1e30, -2e30, 1e30)), // huge: usable
         6 => (p, l0),                          // N = L
         7 => (p, -l0),                         // N = −L
-        8 => (p, l0.cross(rng.unit())),        // grazing: N ⊥ L
-        9 => (p, (l0.cross(rng.unit()).normalize() + 1e-4 * l0)), // just lit
-        10 => (first_point.unwrap_or(p), rng.unit()), // at the light: L = 0
-        11 => (eye, rng.unit()),               // at the eye: V = 0
-        12 => (
-            first_point.map(|q| (q + eye) * 0.5).unwrap_or(p),
-            rng.unit(),
-        ), // L = −V
-        13 => (p * 1e6, rng.unit()),           // far from the origin
-        14 => (p * 1e19, rng.unit()),
+        8 => (p, l0.cross(unit(rng))),         // grazing: N ⊥ L
+        9 => (p, (l0.cross(unit(rng)).normalize() + 1e-4 * l0)), // just lit
+        10 => (first_point.unwrap_or(p), unit(rng)), // at the light: L = 0
+        11 => (eye, unit(rng)),                // at the eye: V = 0
+        12 => (first_point.map(|q| (q + eye) * 0.5).unwrap_or(p), unit(rng)), // L = −V
+        13 => (p * 1e6, unit(rng)),            // far from the origin
+        14 => (p * 1e19, unit(rng)),
         _ => (p, random_normal),
     };
     (rv(p), rv(n))

@@ -43,7 +43,7 @@ fn every_shipped_scene_matches_the_cpu_reference() {
         );
         let shaders = compilation.shaders().unwrap();
         for scene in &compilation.program().unwrap().scenes {
-            let check = phongc_render::cross_check(&gpu, scene, &shaders, 256, 256)
+            let check = phongc_render::cross_check(&gpu, scene, &shaders, 512, 512)
                 .unwrap_or_else(|e| panic!("{}: {e}", scene.name));
             let l = &check.levels;
             println!(

@@ -3,22 +3,7 @@
 //! Deterministic (a fixed xorshift seed) and bounded, so it runs in every test run.
 
 use phongc::GlslVersion;
-use phongc_tests::repo_root;
-
-struct XorShift(u64);
-
-impl XorShift {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        self.0
-    }
-
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
-    }
-}
+use phongc_tests::{XorShift, repo_root};
 
 /// Fragments that keep mutants close to the language, so many of them still check.
 const FRAGMENTS: &[&str] = &[

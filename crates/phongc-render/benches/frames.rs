@@ -33,9 +33,9 @@ fn frames(c: &mut Criterion) {
             (model, compilation, shaders)
         })
         .collect();
-    for (model, compilation, shaders) in &compiled {
+    let renderer_for = |compilation: &phongc::Compilation, shaders: &[phongc::CompiledShader]| {
         let scene = &compilation.program().expect("valid").scenes[0];
-        let renderer = SceneRenderer::new(
+        SceneRenderer::new(
             &gpu,
             scene,
             &phongc_render::scene_shaders(shaders, scene),
@@ -43,7 +43,10 @@ fn frames(c: &mut Criterion) {
             SIZE,
             ColorFormat::Rgba8,
         )
-        .expect("renderer");
+        .expect("renderer")
+    };
+    for (model, compilation, shaders) in &compiled {
+        let renderer = renderer_for(compilation, shaders);
         warm.bench_function(BenchmarkId::from_parameter(model), |b| {
             b.iter(|| black_box(renderer.draw().expect("draw")))
         });
@@ -53,20 +56,8 @@ fn frames(c: &mut Criterion) {
     let mut first = c.benchmark_group("gpu_first_frame_512");
     first.sample_size(10);
     for (model, compilation, shaders) in &compiled {
-        let scene = &compilation.program().expect("valid").scenes[0];
         first.bench_function(BenchmarkId::from_parameter(model), |b| {
-            b.iter(|| {
-                let renderer = SceneRenderer::new(
-                    &gpu,
-                    scene,
-                    &phongc_render::scene_shaders(shaders, scene),
-                    SIZE,
-                    SIZE,
-                    ColorFormat::Rgba8,
-                )
-                .expect("renderer");
-                black_box(renderer.draw().expect("draw"))
-            })
+            b.iter(|| black_box(renderer_for(compilation, shaders).draw().expect("draw")))
         });
     }
     first.finish();
