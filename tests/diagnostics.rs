@@ -90,6 +90,8 @@ code_tests! {
         "material m { diffuse = ⟦rbg⟧(1, 0, 0) }", Some("did you mean `rgb`?");
     e0019_wrong_argument_count: WrongArgumentCount,
         "material m { diffuse = ⟦rgb(1, 0)⟧ }", None;
+    e0020_name_too_long: LimitExceeded,
+        &format!("material ⟦{}⟧ {{ }}", "n".repeat(257)), None;
     w0001_shininess_above_opengl_range: ShininessAboveRange,
         "material m { shininess = ⟦3200⟧ }", Some("did you mean 0.25 × 128 = 32?");
     w0002_lights_on_unlit: NoEffect,
@@ -154,4 +156,55 @@ fn the_spec_example_compiles_without_diagnostics() {
         .map(|s| s.name().to_string())
         .collect();
     assert_eq!(names, ["ruby_blinn", "any_gouraud", "demo.ball"]);
+}
+
+#[test]
+fn every_limit_is_a_diagnostic_at_its_place() {
+    use phongc::limits::{
+        MAX_IDENTIFIER_BYTES, MAX_INHERITANCE_DEPTH, MAX_NESTING, MAX_SOURCE_BYTES,
+    };
+    let limit_errors = |text: &str| -> Vec<std::ops::Range<usize>> {
+        diagnostics(text)
+            .iter()
+            .filter(|d| d.code == Code::LimitExceeded)
+            .map(|d| d.primary.span.range())
+            .collect()
+    };
+    // Names: exactly at the limit is fine, one byte more is not.
+    let at = "n".repeat(MAX_IDENTIFIER_BYTES);
+    assert!(limit_errors(&format!("material {at} {{ }}")).is_empty());
+    let errors = limit_errors(&format!("material {at}n {{ }}"));
+    assert_eq!(errors.len(), 1);
+    assert_eq!(errors[0], 9..9 + MAX_IDENTIFIER_BYTES + 1);
+    // Nesting of parentheses.
+    let nested = |depth: usize| {
+        format!(
+            "material m {{ shininess = {}1{} }}",
+            "(".repeat(depth),
+            ")".repeat(depth)
+        )
+    };
+    assert!(limit_errors(&nested(MAX_NESTING - 2)).is_empty());
+    assert_eq!(limit_errors(&nested(MAX_NESTING + 1)).len(), 1);
+    // Inheritance depth: a chain of exactly the limit is fine, one more material is not.
+    let chain = |n: usize| {
+        let mut text = String::from("material m0 { }\n");
+        for i in 1..=n {
+            text += &format!("material m{i} : m{} {{ }}\n", i - 1);
+        }
+        text
+    };
+    assert!(limit_errors(&chain(MAX_INHERITANCE_DEPTH - 1)).is_empty());
+    let text = chain(MAX_INHERITANCE_DEPTH);
+    let errors = limit_errors(&text);
+    assert_eq!(errors.len(), 1, "one error for the whole chain");
+    assert_eq!(
+        &text[errors[0].clone()],
+        format!("m{}", MAX_INHERITANCE_DEPTH - 1)
+    );
+    // File size.
+    let big = " ".repeat(MAX_SOURCE_BYTES + 1);
+    let errors = limit_errors(&big);
+    assert_eq!(errors.len(), 1);
+    assert_eq!(errors[0], 0..0);
 }

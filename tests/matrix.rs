@@ -145,3 +145,61 @@ fn spirv_val_accepts_every_module_for_vulkan_1_0() {
         run_ok(command, &format!("spirv-val on {}", shader.name()));
     }
 }
+
+#[test]
+fn tint_accepts_every_wgsl_file_when_it_is_installed() {
+    let on_path = std::env::var_os("PATH")
+        .map(|paths| std::env::split_paths(&paths).any(|dir| dir.join("tint").is_file()))
+        .unwrap_or(false);
+    if !on_path {
+        // tint is not packaged for Debian; the issue allows this one validator to be absent.
+        println!(
+            "notice: `tint` is not on PATH; WGSL is validated by naga (parse + validate) only"
+        );
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    for shader in compiled_matrix() {
+        let path = dir.path().join(format!("{}.wgsl", shader.name()));
+        std::fs::write(&path, shader.wgsl().unwrap()).unwrap();
+        // Parsing, resolving and writing WGSL back exits non-zero on any error.
+        let mut command = std::process::Command::new("tint");
+        command.args(["--format", "wgsl"]).arg(&path);
+        run_ok(command, &format!("tint on {}", shader.name()));
+    }
+}
+
+/// What `phongc build` writes for the shipped shaders and scenes passes the validators too.
+#[test]
+fn the_shipped_build_outputs_pass_the_independent_validators() {
+    let sources = phongc::load_sources(&[phongc_tests::repo_root().join("shaders")]).unwrap();
+    let compilation = phongc::compile(sources);
+    let shaders = compilation.shaders().unwrap();
+    for version in [GlslVersion::V450, GlslVersion::V330, GlslVersion::Es300] {
+        let dir = tempfile::tempdir().unwrap();
+        let files = phongc::build_outputs(&shaders, phongc::Targets::ALL, version).unwrap();
+        phongc::write_outputs(dir.path(), &files).unwrap();
+        let glsl: Vec<_> = files
+            .iter()
+            .filter(|f| f.name.ends_with(".vert") || f.name.ends_with(".frag"))
+            .map(|f| dir.path().join(&f.name))
+            .collect();
+        assert!(glsl.len() >= 2 * shaders.len());
+        let mut command = tool("glslangValidator", "glslang-tools");
+        command.args(&glsl);
+        run_ok(
+            command,
+            &format!(
+                "glslangValidator on the shipped build, GLSL {}",
+                version.name()
+            ),
+        );
+        for spv in files.iter().filter(|f| f.name.ends_with(".spv")) {
+            let mut command = tool("spirv-val", "spirv-tools");
+            command
+                .args(["--target-env", "vulkan1.0"])
+                .arg(dir.path().join(&spv.name));
+            run_ok(command, &format!("spirv-val on {}", spv.name));
+        }
+    }
+}

@@ -117,14 +117,17 @@ fn top_level_name<'a>(
     }
 }
 
+/// The names defined so far in one namespace.
+pub(crate) type Seen<'a> = std::collections::HashMap<&'a str, &'a phongc_front::ast::Ident>;
+
 /// Reports `name` as defined twice, if it is in `seen`; otherwise records it.
 fn check_unique<'a>(
-    seen: &mut Vec<&'a phongc_front::ast::Ident>,
+    seen: &mut Seen<'a>,
     name: &'a phongc_front::ast::Ident,
     what: &str,
     diagnostics: &mut Vec<Diagnostic>,
 ) -> bool {
-    if let Some(first) = seen.iter().find(|n| n.name == name.name) {
+    if let Some(first) = seen.get(name.name.as_str()) {
         diagnostics.push(
             Diagnostic::new(
                 Code::DuplicateDefinition,
@@ -136,7 +139,7 @@ fn check_unique<'a>(
         );
         return false;
     }
-    seen.push(name);
+    seen.insert(name.name.as_str(), name);
     true
 }
 

@@ -4,6 +4,7 @@ use crate::program::{Coefficient, Material, Rgb};
 use crate::props::Props;
 use crate::value::Evaluator;
 use phongc_front::ast::{Block, Ident};
+use phongc_front::limits::MAX_INHERITANCE_DEPTH;
 use phongc_front::{Code, Diagnostic, closest_match};
 
 /// OpenGL's upper bound for the specular exponent; larger values are legal but suspicious.
@@ -30,6 +31,7 @@ struct Own {
 /// Every material, resolved or failed, by name.
 pub(crate) struct Materials {
     entries: Vec<(String, Option<Material>)>,
+    by_name: std::collections::HashMap<String, usize>,
 }
 
 /// What a material reference resolves to.
@@ -42,9 +44,9 @@ pub(crate) enum Lookup<'a> {
 
 impl Materials {
     pub fn lookup(&self, name: &str) -> Lookup<'_> {
-        match self.entries.iter().find(|(n, _)| n == name) {
-            Some((_, Some(m))) => Lookup::Found(m),
-            Some((_, None)) => Lookup::Failed,
+        match self.by_name.get(name).map(|&i| &self.entries[i].1) {
+            Some(Some(m)) => Lookup::Found(m),
+            Some(None) => Lookup::Failed,
             None => Lookup::Unknown,
         }
     }
@@ -84,56 +86,96 @@ pub(crate) fn resolve(
     blocks: &[MaterialBlock<'_>],
     diagnostics: &mut Vec<Diagnostic>,
 ) -> Materials {
-    let mut seen = Vec::new();
-    let mut defs = Vec::new();
     // A user material shadows the built-in one of the same name (SPEC §3's example
     // redefines `ruby`); two user materials with one name are an error.
-    let shadowed = |def: &MaterialBlock<'_>| {
-        def.builtin
-            && blocks
-                .iter()
-                .any(|o| !o.builtin && o.name.name == def.name.name)
-    };
-    for def in blocks.iter().filter(|d| !shadowed(d)) {
+    let user_names: std::collections::HashSet<&str> = blocks
+        .iter()
+        .filter(|d| !d.builtin)
+        .map(|d| d.name.name.as_str())
+        .collect();
+    let mut seen = crate::Seen::new();
+    let mut defs = Vec::new();
+    for def in blocks
+        .iter()
+        .filter(|d| !(d.builtin && user_names.contains(d.name.name.as_str())))
+    {
         if crate::check_unique(&mut seen, def.name, "material", diagnostics) {
             let own = own_properties(def.block, diagnostics);
             defs.push((def, own));
         }
     }
-    let index_of = |name: &str| defs.iter().position(|(d, _)| d.name.name == name);
+    let index: std::collections::HashMap<&str, usize> = defs
+        .iter()
+        .enumerate()
+        .map(|(i, (d, _))| (d.name.name.as_str(), i))
+        .collect();
 
     #[derive(Clone, Copy, PartialEq)]
     enum State {
         Pending,
+        OnPath,
         Done,
         Failed,
     }
     let mut state = vec![State::Pending; defs.len()];
     let mut resolved: Vec<Option<Material>> = vec![None; defs.len()];
+    // How many ancestors each resolved material has.
+    let mut depth = vec![0usize; defs.len()];
     for start in 0..defs.len() {
         // Walk up the parent chain iteratively: inheritance depth is bounded only by input.
         let mut path = Vec::new();
         let mut current = Some(start);
         let mut failed = false;
         while let Some(i) = current {
-            if state[i] != State::Pending {
-                failed = state[i] == State::Failed;
-                break;
+            match state[i] {
+                State::Pending => {}
+                State::OnPath => {
+                    let at = path.iter().position(|&p| p == i).unwrap_or(0);
+                    let all: Vec<&MaterialBlock<'_>> = defs.iter().map(|(d, _)| *d).collect();
+                    report_cycle(&path[at..], &all, diagnostics);
+                    failed = true;
+                    break;
+                }
+                State::Done | State::Failed => {
+                    failed = state[i] == State::Failed;
+                    break;
+                }
             }
-            if let Some(at) = path.iter().position(|&p| p == i) {
-                report_cycle(
-                    &path[at..],
-                    &defs.iter().map(|(d, _)| *d).collect::<Vec<_>>(),
-                    diagnostics,
-                );
+            let ancestors = |i: usize| match &defs[i].0.block.parent {
+                Some(parent) => index.get(parent.name.as_str()).map_or(0, |&p| {
+                    if state[p] == State::Done {
+                        depth[p] + 1
+                    } else {
+                        0
+                    }
+                }),
+                None => 0,
+            };
+            if path.len() + ancestors(i) >= MAX_INHERITANCE_DEPTH {
+                if let Some(parent) = &defs[i].0.block.parent {
+                    diagnostics.push(
+                        Diagnostic::new(
+                            Code::LimitExceeded,
+                            format!("inheritance deeper than {MAX_INHERITANCE_DEPTH} materials"),
+                            parent.span,
+                            "one level too many",
+                        )
+                        .with_help(
+                            "flatten the chain: a material may repeat its ancestors' properties",
+                        ),
+                    );
+                }
+                // Reported once: later walks through this material fail silently.
+                state[i] = State::Failed;
                 failed = true;
                 break;
             }
+            state[i] = State::OnPath;
             path.push(i);
             current = match &defs[i].0.block.parent {
                 None => None,
-                Some(parent) => match index_of(&parent.name) {
-                    Some(p) => Some(p),
+                Some(parent) => match index.get(parent.name.as_str()) {
+                    Some(&p) => Some(p),
                     None => {
                         diagnostics.push(unknown_material(
                             parent,
@@ -144,18 +186,16 @@ pub(crate) fn resolve(
                     }
                 },
             };
-            if failed {
-                break;
-            }
         }
         let mut base = match current {
             Some(i) if !failed => resolved[i].clone(),
             _ => None,
         };
+        let mut base_depth = match current {
+            Some(i) if !failed => depth[i] + 1,
+            _ => 0,
+        };
         for &i in path.iter().rev() {
-            if state[i] != State::Pending {
-                continue;
-            }
             if failed {
                 state[i] = State::Failed;
                 continue;
@@ -164,16 +204,22 @@ pub(crate) fn resolve(
             let material = apply(def, own, base.as_ref());
             base = Some(material.clone());
             resolved[i] = Some(material);
+            depth[i] = base_depth;
+            base_depth += 1;
             state[i] = State::Done;
         }
     }
-    Materials {
-        entries: defs
-            .iter()
-            .zip(resolved)
-            .map(|((d, _), m)| (d.name.name.clone(), m))
-            .collect(),
-    }
+    let entries: Vec<(String, Option<Material>)> = defs
+        .iter()
+        .zip(resolved)
+        .map(|((d, _), m)| (d.name.name.clone(), m))
+        .collect();
+    let by_name = entries
+        .iter()
+        .enumerate()
+        .map(|(i, (n, _))| (n.clone(), i))
+        .collect();
+    Materials { entries, by_name }
 }
 
 fn report_cycle(cycle: &[usize], defs: &[&MaterialBlock<'_>], diagnostics: &mut Vec<Diagnostic>) {

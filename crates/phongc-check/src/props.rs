@@ -21,6 +21,7 @@ impl<'a> Props<'a> {
         diagnostics: &mut Vec<Diagnostic>,
     ) -> Self {
         let mut properties: Vec<&Property> = Vec::new();
+        let mut seen: std::collections::HashMap<&str, &Property> = std::collections::HashMap::new();
         let mut blocks = Vec::new();
         for entry in &block.entries {
             match entry {
@@ -40,9 +41,7 @@ impl<'a> Props<'a> {
                             )
                             .with_help(help),
                         );
-                    } else if let Some(first) =
-                        properties.iter().find(|q| q.name.name == p.name.name)
-                    {
+                    } else if let Some(first) = seen.get(p.name.name.as_str()) {
                         diagnostics.push(
                             Diagnostic::new(
                                 Code::DuplicateProperty,
@@ -53,6 +52,7 @@ impl<'a> Props<'a> {
                             .with_label(first.name.span, "first set here"),
                         );
                     } else {
+                        seen.insert(p.name.name.as_str(), p);
                         properties.push(p);
                     }
                 }

@@ -32,7 +32,7 @@ pub(crate) fn check_all(
     materials: &Materials,
     diagnostics: &mut Vec<Diagnostic>,
 ) -> Vec<Scene> {
-    let mut seen = Vec::new();
+    let mut seen = crate::Seen::new();
     let mut scenes = Vec::new();
     for &(block, name, dir) in blocks {
         if crate::check_unique(&mut seen, name, "scene", diagnostics)
@@ -77,8 +77,8 @@ fn check_one(
     let mut ok = true;
     let mut camera = None;
     let mut first_camera: Option<Span> = None;
-    let mut light_names = Vec::new();
-    let mut object_names = Vec::new();
+    let mut light_names = crate::Seen::new();
+    let mut object_names = crate::Seen::new();
     let mut lights = Vec::new();
     let mut objects = Vec::new();
     for nested in &props.blocks {

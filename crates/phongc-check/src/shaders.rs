@@ -46,7 +46,7 @@ pub(crate) fn check_all(
     materials: &Materials,
     diagnostics: &mut Vec<Diagnostic>,
 ) -> Vec<Shader> {
-    let mut seen = Vec::new();
+    let mut seen = crate::Seen::new();
     let mut shaders = Vec::new();
     for &(block, name) in blocks {
         if crate::check_unique(&mut seen, name, "shader", diagnostics)

@@ -12,17 +12,41 @@ fn color_choice() -> ColorChoice {
     }
 }
 
-/// Prints every diagnostic of `compilation`, rustc-style.
+/// How many diagnostics are printed; the rest are counted. Past this many, more text
+/// helps nobody and printing it dominates the run time.
+const MAX_SHOWN: usize = 100;
+
+/// Source lines longer than this are not quoted: the short form is printed instead, so a
+/// diagnostic on a megabyte-long line does not print that line.
+const MAX_QUOTED_LINE: usize = 500;
+
+/// Prints the diagnostics of `compilation`, rustc-style: the first [`MAX_SHOWN`], then a count.
 pub fn diagnostics(compilation: &Compilation) {
+    use codespan_reporting::files::Files;
     let mut stderr = StandardStream::stderr(color_choice());
-    let config = codespan_reporting::term::Config::default();
-    for d in &compilation.diagnostics {
+    let rich = codespan_reporting::term::Config::default();
+    let short = codespan_reporting::term::Config {
+        display_style: codespan_reporting::term::DisplayStyle::Short,
+        ..Default::default()
+    };
+    for d in compilation.diagnostics.iter().take(MAX_SHOWN) {
+        let span = d.primary.span;
+        let long_line = compilation
+            .sources
+            .line_index(span.file, span.start as usize)
+            .and_then(|line| compilation.sources.line_range(span.file, line))
+            .is_ok_and(|range| range.len() > MAX_QUOTED_LINE);
+        let config = if long_line { &short } else { &rich };
         let _ = codespan_reporting::term::emit_to_write_style(
             &mut stderr,
-            &config,
+            config,
             &compilation.sources,
             &d.to_codespan(),
         );
+    }
+    let hidden = compilation.diagnostics.len().saturating_sub(MAX_SHOWN);
+    if hidden > 0 {
+        eprintln!("note: {hidden} more diagnostics after the first {MAX_SHOWN} are not shown");
     }
 }
 

@@ -436,3 +436,72 @@ fn scene_selection_and_sizes_are_checked() {
         Some(2)
     );
 }
+
+#[test]
+fn a_symlink_loop_is_a_clear_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let inner = dir.path().join("a");
+    std::fs::create_dir(&inner).unwrap();
+    std::fs::copy(
+        shaders_dir().join("examples/blinn.phong"),
+        inner.join("blinn.phong"),
+    )
+    .unwrap();
+    std::os::unix::fs::symlink("..", inner.join("up")).unwrap();
+    let output = phongc(&["check", dir.path().to_str().unwrap()]);
+    assert_eq!(output.status.code(), Some(1), "{}", stderr(&output));
+    assert!(
+        stderr(&output).contains("symbolic link loop"),
+        "{}",
+        stderr(&output)
+    );
+    // A link to a directory beside it (no loop) is followed once, not an error.
+    std::fs::remove_file(inner.join("up")).unwrap();
+    let other = dir.path().join("b");
+    std::fs::create_dir(&other).unwrap();
+    std::os::unix::fs::symlink(&inner, other.join("same")).unwrap();
+    let output = phongc(&["check", dir.path().to_str().unwrap()]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    assert!(
+        stderr(&output).contains("1 shader(s)"),
+        "{}",
+        stderr(&output)
+    );
+}
+
+#[test]
+fn an_unwritable_output_directory_is_a_clear_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("file");
+    std::fs::write(&file, "not a directory").unwrap();
+    let out = file.join("out");
+    let output = phongc(&[
+        "build",
+        &example("blinn.phong"),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(output.status.code(), Some(1), "{}", stderr(&output));
+    assert!(
+        stderr(&output).contains("Not a directory"),
+        "{}",
+        stderr(&output)
+    );
+    assert_eq!(std::fs::read(&file).unwrap(), b"not a directory");
+}
+
+#[test]
+fn an_oversized_input_is_refused_before_it_is_read() {
+    let dir = tempfile::tempdir().unwrap();
+    let big = dir.path().join("big.phong");
+    let file = std::fs::File::create(&big).unwrap();
+    // Sparse: the size is what counts, nothing is written.
+    file.set_len(64 << 20).unwrap();
+    let output = phongc(&["check", big.to_str().unwrap()]);
+    assert_eq!(output.status.code(), Some(1), "{}", stderr(&output));
+    assert!(
+        stderr(&output).contains("over the limit"),
+        "{}",
+        stderr(&output)
+    );
+}

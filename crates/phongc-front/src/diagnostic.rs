@@ -59,6 +59,7 @@ codes! {
     UnknownBlock = "E0017", Error, "a block keyword that the language does not have here";
     UnknownFunction = "E0018", Error, "a call to a constructor the language does not have";
     WrongArgumentCount = "E0019", Error, "a constructor called with the wrong number of arguments";
+    LimitExceeded = "E0020", Error, "an input beyond one of phongc's limits (size, nesting, name length, inheritance depth)";
     ShininessAboveRange = "W0001", Warning, "a shininess above OpenGL's 0..128 range";
     NoEffect = "W0002", Warning, "a property that has no effect on the output";
 }

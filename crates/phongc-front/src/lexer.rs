@@ -1,3 +1,4 @@
+use crate::limits::MAX_IDENTIFIER_BYTES;
 use crate::{Code, Diagnostic, FileId, Span, Token, TokenKind};
 
 /// Splits `text` into tokens, ending with [`TokenKind::Eof`].
@@ -48,6 +49,17 @@ impl Lexer<'_, '_> {
                     while matches!(self.bytes.get(self.pos), Some(b) if b.is_ascii_alphanumeric() || *b == b'_')
                     {
                         self.pos += 1;
+                    }
+                    if self.pos - start > MAX_IDENTIFIER_BYTES {
+                        self.diagnostics.push(Diagnostic::new(
+                            Code::LimitExceeded,
+                            format!(
+                                "a name of {} bytes, over the limit of {MAX_IDENTIFIER_BYTES}",
+                                self.pos - start
+                            ),
+                            Span::new(self.file, start, self.pos),
+                            "name too long",
+                        ));
                     }
                     self.push(TokenKind::Ident, start);
                 }

@@ -8,6 +8,7 @@
 pub mod ast;
 mod diagnostic;
 mod lexer;
+pub mod limits;
 mod parser;
 mod source;
 mod suggest;

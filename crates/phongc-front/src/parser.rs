@@ -1,13 +1,27 @@
 use crate::ast::{BinaryOp, Block, Entry, Expr, ExprKind, File, Ident, Property};
 use crate::{Code, Diagnostic, FileId, Span, Token, TokenKind, lex};
 
-/// How deeply blocks and expressions may nest; deeper input is rejected, not recursed into.
-pub const MAX_NESTING: usize = 64;
+use crate::limits::{MAX_NESTING, MAX_SOURCE_BYTES};
 
 /// Parses one source file. Syntax errors are pushed to `diagnostics`; the parser skips to
 /// the next property or block and goes on, so the returned tree holds everything that
 /// could be read.
 pub fn parse(file: FileId, text: &str, diagnostics: &mut Vec<Diagnostic>) -> File {
+    if text.len() > MAX_SOURCE_BYTES {
+        diagnostics.push(
+            Diagnostic::new(
+                Code::LimitExceeded,
+                format!(
+                    "the file is {} bytes, over the limit of {MAX_SOURCE_BYTES}",
+                    text.len()
+                ),
+                Span::new(file, 0, 0),
+                "file too large",
+            )
+            .with_help("split it into several files"),
+        );
+        return File { blocks: Vec::new() };
+    }
     let tokens = lex(file, text, diagnostics);
     let mut parser = Parser {
         text,
@@ -115,7 +129,7 @@ impl Parser<'_, '_> {
         if self.depth >= MAX_NESTING {
             let span = self.peek().span;
             self.diagnostics.push(Diagnostic::new(
-                Code::Syntax,
+                Code::LimitExceeded,
                 format!("nesting deeper than {MAX_NESTING} levels"),
                 span,
                 "too deeply nested",

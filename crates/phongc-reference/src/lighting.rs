@@ -8,19 +8,20 @@
 //!
 //! Degenerate input (SPEC §2 asks for a defined result, the same on GPU and CPU):
 //! - a direction is unusable when its largest component magnitude is below f32's smallest
-//!   normal number, above f32's largest finite value, or NaN: it normalizes to zero, so an
+//!   normal number, above 1e38 (as an f32), or NaN: it normalizes to zero, so an
 //!   unusable normal leaves emissive + ambient, and an unusable L or H contributes nothing;
 //! - dot products are clamped to [0, 1];
 //! - the attenuation denominator is raised to 2⁻¹⁶, and a denominator that is negative or
-//!   beyond f32's range (or NaN) gives attenuation 0.
+//!   above 1e38 (or NaN) gives attenuation 0.
 
 use glam::DVec3;
 use phongc_check::{Coefficient, Light, LightSource, Material, Model, SpecularForm, Viewer};
 
 /// The smallest largest-component magnitude of a usable direction (f32's smallest normal).
 const SMALLEST_USABLE: f64 = 1.175_494_350_822_287_5e-38;
-/// The largest largest-component magnitude of a usable direction (f32's largest finite).
-const LARGEST_USABLE: f64 = 3.402_823_466_385_288_6e38;
+/// The largest largest-component magnitude of a usable direction, and the largest usable
+/// attenuation denominator: 1e38 as an f32.
+const LARGEST_USABLE: f64 = 1e38_f32 as f64;
 /// Attenuation denominators are raised to this (2⁻¹⁶).
 const SMALLEST_DENOMINATOR: f64 = 1.0 / 65536.0;
 

@@ -19,6 +19,22 @@ pub enum Error {
         /// The file.
         path: PathBuf,
     },
+    /// A directory holds a symbolic link back to itself or to a directory above it.
+    #[error("{}: a symbolic link loop (a link back to a directory being searched)", path.display())]
+    SymlinkLoop {
+        /// The link.
+        path: PathBuf,
+    },
+    /// An input file is larger than phongc reads.
+    #[error("{}: {size} bytes, over the limit of {limit} bytes for one file", path.display())]
+    TooLarge {
+        /// The file.
+        path: PathBuf,
+        /// Its size.
+        size: u64,
+        /// The limit.
+        limit: usize,
+    },
     /// A directory given as input holds no `.phong` file.
     #[error("{}: no .phong files found", path.display())]
     NoInputs {

@@ -1,17 +1,20 @@
 use crate::{Error, Source};
+use phongc_front::limits::MAX_SOURCE_BYTES;
+use std::collections::HashSet;
 use std::path::{Path, PathBuf};
 
 /// The `.phong` files named by `paths`: files as given, directories searched recursively,
-/// sorted so the same tree always gives the same order. Symbolic links to directories
-/// already visited are skipped, so a link loop cannot make the walk endless.
+/// sorted so the same tree always gives the same order. A symbolic link back to a
+/// directory being walked is an error (a loop); a directory reached twice by different
+/// paths is walked once.
 pub fn phong_files(paths: &[PathBuf]) -> Result<Vec<PathBuf>, Error> {
     let mut files = Vec::new();
+    let mut visited = HashSet::new();
     for path in paths {
-        let meta = std::fs::metadata(path).map_err(|e| Error::io(path, e))?;
+        let meta = std::fs::metadata(path).map_err(|e| io_or_loop(path, e))?;
         if meta.is_dir() {
             let before = files.len();
-            let mut visited = Vec::new();
-            walk(path, &mut visited, &mut files)?;
+            walk(path, &mut Vec::new(), &mut visited, &mut files)?;
             if files.len() == before {
                 return Err(Error::NoInputs { path: path.clone() });
             }
@@ -22,28 +25,57 @@ pub fn phong_files(paths: &[PathBuf]) -> Result<Vec<PathBuf>, Error> {
     Ok(files)
 }
 
-fn walk(dir: &Path, visited: &mut Vec<PathBuf>, files: &mut Vec<PathBuf>) -> Result<(), Error> {
-    let canonical = dir.canonicalize().map_err(|e| Error::io(dir, e))?;
-    if visited.contains(&canonical) {
+/// ELOOP: too many levels of symbolic links.
+fn is_loop(e: &std::io::Error) -> bool {
+    let eloop = if cfg!(target_os = "linux") { 40 } else { 62 };
+    cfg!(unix) && e.raw_os_error() == Some(eloop)
+}
+
+fn io_or_loop(path: &Path, e: std::io::Error) -> Error {
+    if is_loop(&e) {
+        Error::SymlinkLoop {
+            path: path.to_path_buf(),
+        }
+    } else {
+        Error::io(path, e)
+    }
+}
+
+fn walk(
+    dir: &Path,
+    ancestors: &mut Vec<PathBuf>,
+    visited: &mut HashSet<PathBuf>,
+    files: &mut Vec<PathBuf>,
+) -> Result<(), Error> {
+    let canonical = dir.canonicalize().map_err(|e| io_or_loop(dir, e))?;
+    if ancestors.contains(&canonical) {
+        return Err(Error::SymlinkLoop {
+            path: dir.to_path_buf(),
+        });
+    }
+    if !visited.insert(canonical.clone()) {
         return Ok(());
     }
-    visited.push(canonical);
     let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
         .map_err(|e| Error::io(dir, e))?
         .map(|entry| entry.map(|e| e.path()).map_err(|e| Error::io(dir, e)))
         .collect::<Result<_, _>>()?;
     entries.sort();
+    ancestors.push(canonical);
     for path in entries {
-        // A dangling link or one into a loop fails `metadata`; it cannot hold inputs.
-        let Ok(meta) = std::fs::metadata(&path) else {
-            continue;
+        let meta = match std::fs::metadata(&path) {
+            Ok(meta) => meta,
+            Err(e) if is_loop(&e) => return Err(Error::SymlinkLoop { path }),
+            // A dangling link holds no input.
+            Err(_) => continue,
         };
         if meta.is_dir() {
-            walk(&path, visited, files)?;
+            walk(&path, ancestors, visited, files)?;
         } else if path.extension().is_some_and(|e| e == "phong") {
             files.push(path);
         }
     }
+    ancestors.pop();
     Ok(())
 }
 
@@ -52,6 +84,16 @@ pub fn load_sources(paths: &[PathBuf]) -> Result<Vec<Source>, Error> {
     phong_files(paths)?
         .into_iter()
         .map(|path| {
+            let size = std::fs::metadata(&path)
+                .map_err(|e| Error::io(&path, e))?
+                .len();
+            if size > MAX_SOURCE_BYTES as u64 {
+                return Err(Error::TooLarge {
+                    path,
+                    size,
+                    limit: MAX_SOURCE_BYTES,
+                });
+            }
             let bytes = std::fs::read(&path).map_err(|e| Error::io(&path, e))?;
             let text =
                 String::from_utf8(bytes).map_err(|_| Error::NotUtf8 { path: path.clone() })?;

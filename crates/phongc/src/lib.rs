@@ -34,7 +34,7 @@ pub use write::{write_atomically, write_outputs};
 pub use phongc_check::program;
 pub use phongc_check::{LIBRARY_NAME, LIBRARY_SOURCE, MAX_LIGHTS, Program};
 pub use phongc_emit::{GlslVersion, Validated};
-pub use phongc_front::{Code, Diagnostic, Severity, SourceMap, Span};
+pub use phongc_front::{Code, Diagnostic, Severity, SourceMap, Span, limits};
 /// The lighting plan's types: what a shader needs from the host.
 pub use phongc_plan as plan;
 pub use phongc_plan::LightingPlan;
