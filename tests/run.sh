@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The test command: installs what the tests need on Debian 12 (only what is missing),
-# then builds phongc (debug and release: the tests compare their outputs) and runs every test.
+# then builds phongc (debug and release: the tests compare their outputs), fuzzes it for
+# a bounded time and runs every test.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -25,4 +26,19 @@ if [ -z "${XDG_RUNTIME_DIR:-}" ]; then
 fi
 
 cargo build --release --locked
+
+# A bounded fuzzing run of both targets (tests/fuzz), seeded with the shipped programs.
+# cargo-fuzz uses nightly-only compiler flags; RUSTC_BOOTSTRAP lets the stable toolchain
+# accept them. Long runs are recorded in RELIABILITY.md.
+command -v cargo-fuzz >/dev/null || cargo install cargo-fuzz --locked
+fuzz_corpus=$(mktemp -d)
+for target in parse compile; do
+  mkdir -p "$fuzz_corpus/$target"
+  RUSTC_BOOTSTRAP=1 cargo fuzz run --fuzz-dir tests/fuzz -O "$target" "$fuzz_corpus/$target" \
+    shaders/examples shaders/scenes tests/data -- \
+    -dict=tests/fuzz/phong.dict -max_total_time="${PHONGC_FUZZ_SECONDS:-15}" -max_len=4096 -timeout=10 \
+    2>&1 | tail -n 3
+done
+rm -rf "$fuzz_corpus"
+
 cargo test --workspace --locked
