@@ -5,6 +5,8 @@
 //! stopping at the first, and does not cascade: a material that failed to resolve is
 //! silently skipped where it is used.
 
+#![warn(missing_docs)]
+
 mod library;
 mod materials;
 mod mesh;

@@ -5,6 +5,8 @@
 //! gives the same bytes in debug and release builds (naga's SPIR-V writer adds debug names
 //! in debug builds by default).
 
+#![warn(missing_docs)]
+
 use naga::back::{glsl, spv, wgsl};
 use naga::valid::{Capabilities, ModuleInfo, ValidationFlags, Validator};
 use naga::{Module, ShaderStage, WithSpan};

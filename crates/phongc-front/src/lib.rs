@@ -5,6 +5,8 @@
 //! reports problems as [`Diagnostic`]s with byte spans and keeps going after an error,
 //! so one run shows every syntax error in a file.
 
+#![warn(missing_docs)]
+
 pub mod ast;
 mod diagnostic;
 mod lexer;

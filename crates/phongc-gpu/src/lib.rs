@@ -4,6 +4,8 @@
 //! It runs on any Vulkan driver: Mesa's lavapipe (software) where the machine has no GPU.
 //! The shaders are handed to wgpu as validated naga modules, never re-parsed.
 
+#![warn(missing_docs)]
+
 mod compute;
 mod device;
 mod renderer;

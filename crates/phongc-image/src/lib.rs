@@ -1,6 +1,8 @@
 //! Images for phongc: 8-bit RGBA buffers, PNG encoding, the GPU-against-CPU comparison
 //! (in 8-bit levels) and a heatmap of the differences with a legend.
 
+#![warn(missing_docs)]
+
 mod compare;
 mod font;
 mod heatmap;

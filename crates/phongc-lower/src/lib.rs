@@ -8,6 +8,8 @@
 //! Degenerate input is handled here, as SPEC §2 requires; see [`guards`] for the defined
 //! results.
 
+#![warn(missing_docs)]
+
 mod builder;
 mod compute;
 mod entry;

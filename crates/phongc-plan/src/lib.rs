@@ -5,6 +5,8 @@
 //! The plan is plain data: code generation (`phongc-lower`) reads it and nothing else, and
 //! reflection (`manifest.json`) is written from its [`Interface`].
 
+#![warn(missing_docs)]
+
 mod interface;
 mod key;
 pub mod layout;

@@ -8,6 +8,8 @@
 //! independent witness that the generated shaders compute the equation. The results it
 //! defines for degenerate input are SPEC's, restated in [`lighting`].
 
+#![warn(missing_docs)]
+
 pub mod lighting;
 mod raster;
 

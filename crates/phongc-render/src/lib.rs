@@ -1,6 +1,8 @@
 //! Rendering a scene of a compiled program on the GPU (the generated shaders through wgpu)
 //! or with the CPU reference, and the cross-check between the two.
 
+#![warn(missing_docs)]
+
 use phongc::program::{Model, Scene};
 use phongc::{Compilation, CompiledShader};
 use phongc_gpu::{ColorFormat, Gpu, GpuError, GpuImage, SceneRenderer};

@@ -4,6 +4,8 @@
 //! Nothing here evaluates lighting; both renderers read the same vertices and matrices so
 //! that a difference between their images can only come from lighting or rasterization.
 
+#![warn(missing_docs)]
+
 mod matrices;
 mod mesh;
 mod obj;

@@ -29,6 +29,19 @@ pub struct Compilation {
 ///
 /// A source whose text is exactly the built-in library (`shaders/materials.phong` in a
 /// checkout) is the library itself and is not loaded a second time.
+///
+/// ```
+/// let source = phongc::Source {
+///     name: "a.phong".into(),
+///     text: "material shiny : chrome { shininess = 3200 }".into(),
+///     dir: ".".into(),
+/// };
+/// let compilation = phongc::compile(vec![source]);
+/// // A warning (W0001: above OpenGL's 0..128), not an error.
+/// assert!(!compilation.has_errors());
+/// assert_eq!(compilation.warning_count(), 1);
+/// assert_eq!(compilation.diagnostics[0].code, phongc::Code::ShininessAboveRange);
+/// ```
 pub fn compile(sources: Vec<Source>) -> Compilation {
     let mut map = SourceMap::new();
     let mut diagnostics = Vec::new();
@@ -83,6 +96,15 @@ fn library_ast(library_id: phongc_front::FileId) -> &'static phongc_front::ast::
 }
 
 /// Compiles one source held in memory; relative paths resolve against the current directory.
+///
+/// ```
+/// let compilation = phongc::compile_str("bad.phong", "shader s { model = blin }");
+/// assert!(compilation.has_errors());
+/// let d = &compilation.diagnostics[0];
+/// assert_eq!(d.code.as_str(), "E0016");
+/// assert_eq!(d.help.as_deref(), Some("did you mean `blinn`?"));
+/// assert!(compilation.render_diagnostics().contains("bad.phong:1:20"));
+/// ```
 pub fn compile_str(name: &str, text: &str) -> Compilation {
     compile(vec![Source {
         name: name.to_string(),
@@ -135,7 +157,15 @@ impl Compilation {
         out
     }
 
-    /// Plans, generates and validates every shader of the program, in program order.
+    /// Plans, generates and validates every shader of the program, in program order:
+    /// declared shaders, then one per scene object (`<scene>.<object>`).
+    ///
+    /// ```
+    /// let text = "scene s { light sun { direction = (0, 0, -1) }\n object ball { mesh = cube; material = gold } }";
+    /// let shaders = phongc::compile_str("s.phong", text).shaders()?;
+    /// assert_eq!(shaders[0].name(), "s.ball");
+    /// # Ok::<(), phongc::Error>(())
+    /// ```
     pub fn shaders(&self) -> Result<Vec<CompiledShader>, Error> {
         let program = self.program().ok_or(Error::ProgramHasErrors {
             count: self.error_count(),
@@ -187,11 +217,25 @@ impl CompiledShader {
     }
 
     /// GLSL vertex and fragment shader sources.
+    ///
+    /// ```
+    /// let compilation = phongc::compile_str("a.phong", "shader s { material = jade; model = gouraud; lights = [point] }");
+    /// let (vert, frag) = compilation.shaders()?[0].glsl(phongc::GlslVersion::Es300)?;
+    /// assert!(vert.starts_with("#version 300 es") && frag.starts_with("#version 300 es"));
+    /// # Ok::<(), phongc::Error>(())
+    /// ```
     pub fn glsl(&self, version: GlslVersion) -> Result<(String, String), Error> {
         phongc_emit::write_glsl(&self.validated, version).map_err(|e| self.internal(e))
     }
 
-    /// SPIR-V 1.0 words.
+    /// SPIR-V 1.0 words, both entry points in one module.
+    ///
+    /// ```
+    /// let compilation = phongc::compile_str("a.phong", "shader s { material = pearl; model = flat; lights = [directional] }");
+    /// let words = compilation.shaders()?[0].spirv()?;
+    /// assert_eq!(words[0], 0x0723_0203); // the SPIR-V magic number
+    /// # Ok::<(), phongc::Error>(())
+    /// ```
     pub fn spirv(&self) -> Result<Vec<u32>, Error> {
         phongc_emit::write_spirv(&self.validated).map_err(|e| self.internal(e))
     }

@@ -13,6 +13,10 @@
 //! assert!(wgsl.contains("fn fs_main"));
 //! ```
 
+#![warn(missing_docs)]
+// The build-script example shows a `build.rs`, whose `main` is the point.
+#![allow(clippy::needless_doctest_main)]
+
 mod compile;
 mod error;
 mod inputs;
@@ -38,3 +42,8 @@ pub use phongc_front::{Code, Diagnostic, Severity, SourceMap, Span, limits};
 /// The lighting plan's types: what a shader needs from the host.
 pub use phongc_plan as plan;
 pub use phongc_plan::LightingPlan;
+
+/// README.md's Rust examples, compiled (and run) as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../../../README.md")]
+struct ReadmeExamples;

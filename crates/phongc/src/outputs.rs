@@ -71,6 +71,18 @@ pub struct OutputFile {
 
 /// Generates every requested file for `shaders`, then `manifest.json`, all in memory, so
 /// that nothing is written unless everything succeeded.
+///
+/// ```
+/// use phongc::{GlslVersion, Target, Targets};
+/// let shaders = phongc::compile_str("a.phong", "shader s { material = ruby; model = phong; lights = [point] }").shaders()?;
+/// let files = phongc::build_outputs(&shaders, Targets::only(&[Target::Wgsl]), GlslVersion::V450)?;
+/// let names: Vec<&str> = files.iter().map(|f| f.name.as_str()).collect();
+/// assert_eq!(names, ["s.wgsl", "manifest.json"]);
+/// let dir = std::env::temp_dir().join(format!("phongc-doc-{}", std::process::id()));
+/// phongc::write_outputs(&dir, &files)?; // atomically: temporary files, then renames
+/// # std::fs::remove_dir_all(&dir).ok();
+/// # Ok::<(), phongc::Error>(())
+/// ```
 pub fn build_outputs(
     shaders: &[CompiledShader],
     targets: Targets,

@@ -1,0 +1,280 @@
+//! The Rust source of the generated module.
+
+use phongc::CompiledShader;
+use phongc::plan::{Coefficient, Exponent, MemberType, StructLayout};
+use std::collections::HashSet;
+use std::fmt::Write;
+
+/// The Rust type of a uniform member: WGSL's `mat3x3<f32>` columns are 16 bytes apart.
+fn rust_type(ty: MemberType) -> &'static str {
+    match ty {
+        MemberType::F32 => "f32",
+        MemberType::Vec3 => "[f32; 3]",
+        MemberType::Vec4 => "[f32; 4]",
+        MemberType::Mat3x3 => "[[f32; 4]; 3]",
+        MemberType::Mat4x4 => "[[f32; 4]; 4]",
+    }
+}
+
+/// The shader's name as a Rust module name: `demo.ball` → `demo_ball`, unique in the file.
+fn module_name(name: &str, taken: &mut HashSet<String>) -> String {
+    let base = name.replace('.', "_");
+    let mut candidate = base.clone();
+    let mut n = 2;
+    while !taken.insert(candidate.clone()) {
+        candidate = format!("{base}_{n}");
+        n += 1;
+    }
+    candidate
+}
+
+fn uniform_struct(out: &mut String, layout: &StructLayout) {
+    let name = &layout.type_name;
+    let _ = writeln!(
+        out,
+        "    /// The `{name}` uniform, laid out as naga lays it out (checked below)."
+    );
+    let _ = writeln!(out, "    #[repr(C)]");
+    let _ = writeln!(
+        out,
+        "    #[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]"
+    );
+    let _ = writeln!(out, "    pub struct {name} {{");
+    let (mut cursor, mut pads) = (0u32, 0);
+    let mut pad = |out: &mut String, from: u32, to: u32| {
+        if to > from {
+            let _ = writeln!(out, "        pub _pad{pads}: [u32; {}],", (to - from) / 4);
+            pads += 1;
+        }
+    };
+    for member in &layout.members {
+        pad(out, cursor, member.offset);
+        let _ = writeln!(out, "        /// `{}` in WGSL.", member.ty.wgsl());
+        let _ = writeln!(
+            out,
+            "        pub {}: {},",
+            member.name,
+            rust_type(member.ty)
+        );
+        cursor = member.offset + member.ty.size();
+    }
+    pad(out, cursor, layout.size);
+    let _ = writeln!(out, "    }}");
+    let _ = writeln!(
+        out,
+        "    const _: () = assert!(::core::mem::size_of::<{name}>() == {});",
+        layout.size
+    );
+    for member in &layout.members {
+        let _ = writeln!(
+            out,
+            "    const _: () = assert!(::core::mem::offset_of!({name}, {}) == {});",
+            member.name, member.offset
+        );
+    }
+}
+
+fn material_constants(out: &mut String, shader: &CompiledShader) {
+    let plan = &shader.plan;
+    let constant = |c: Option<Coefficient>| match c {
+        Some(Coefficient::Constant(v)) => Some(v),
+        None => Some([0.0; 3]),
+        _ => None,
+    };
+    let mut lines = Vec::new();
+    for (name, value) in [
+        ("EMISSIVE", constant(plan.emissive)),
+        ("AMBIENT", constant(plan.ambient)),
+        ("DIFFUSE", constant(plan.diffuse.or(plan.unlit))),
+        ("SPECULAR", constant(plan.specular.map(|s| s.coefficient))),
+    ] {
+        if let Some([r, g, b]) = value {
+            lines.push(format!(
+                "        pub const {name}: [f32; 3] = [{r:?}, {g:?}, {b:?}];"
+            ));
+        }
+    }
+    match plan.specular.map(|s| s.exponent) {
+        Some(Exponent::Constant(n)) => {
+            lines.push(format!("        pub const SHININESS: f32 = {n:?};"))
+        }
+        Some(Exponent::Zero) => lines.push("        pub const SHININESS: f32 = 0.0;".into()),
+        _ => {}
+    }
+    if plan.needs_material_uniform() || lines.is_empty() {
+        return;
+    }
+    let _ = writeln!(
+        out,
+        "    /// The baked material's coefficients as the shader uses them (zero where dropped)."
+    );
+    let _ = writeln!(out, "    pub mod material {{");
+    for line in lines {
+        let _ = writeln!(out, "{line}");
+    }
+    let _ = writeln!(out, "    }}");
+}
+
+fn vertex_layouts(out: &mut String, shader: &CompiledShader) {
+    let inputs = &shader.plan.interface.vertex_inputs;
+    let n = inputs.len();
+    let _ = writeln!(
+        out,
+        "    /// One attribute per vertex buffer, in `VERTEX_INPUTS` order."
+    );
+    let _ = writeln!(
+        out,
+        "    pub static VERTEX_ATTRIBUTES: [[wgpu::VertexAttribute; 1]; {n}] = ["
+    );
+    for input in inputs {
+        let _ = writeln!(
+            out,
+            "        [wgpu::VertexAttribute {{ format: wgpu::VertexFormat::Float32x3, offset: 0, shader_location: {} }}],",
+            input.location
+        );
+    }
+    let _ = writeln!(out, "    ];");
+    let _ = writeln!(
+        out,
+        "    /// The vertex buffer layouts, one tightly packed buffer per input."
+    );
+    let _ = writeln!(
+        out,
+        "    pub fn vertex_buffer_layouts() -> [wgpu::VertexBufferLayout<'static>; {n}] {{"
+    );
+    let _ = writeln!(out, "        [");
+    for i in 0..n {
+        let _ = writeln!(
+            out,
+            "            wgpu::VertexBufferLayout {{ array_stride: 12, step_mode: wgpu::VertexStepMode::Vertex, attributes: &VERTEX_ATTRIBUTES[{i}] }},"
+        );
+    }
+    let _ = writeln!(out, "        ]");
+    let _ = writeln!(out, "    }}");
+}
+
+/// The Rust source of the module for `shaders`; with `wgpu`, vertex layouts too.
+pub fn generate(shaders: &[CompiledShader], wgpu: bool) -> Result<String, phongc::Error> {
+    let mut out = String::from(
+        "// @generated by phongc-build. Do not edit: change the .phong files instead.\n",
+    );
+    let mut taken = HashSet::new();
+    for shader in shaders {
+        let plan = &shader.plan;
+        let module = module_name(shader.name(), &mut taken);
+        let _ = writeln!(out, "\n/// The shader `{}`.", shader.name());
+        let _ = writeln!(out, "#[allow(dead_code, clippy::all)]");
+        let _ = writeln!(out, "pub mod {module} {{");
+        let _ = writeln!(out, "    /// Its name in the program.");
+        let _ = writeln!(out, "    pub const NAME: &str = {:?};", shader.name());
+        let _ = writeln!(
+            out,
+            "    /// Equal for two shaders exactly when their code is the same."
+        );
+        let _ = writeln!(
+            out,
+            "    pub const VARIANT_KEY: &str = {:?};",
+            plan.variant_key()
+        );
+        let _ = writeln!(out, "    /// The vertex entry point.");
+        let _ = writeln!(out, "    pub const VERTEX_ENTRY: &str = \"vs_main\";");
+        let _ = writeln!(out, "    /// The fragment entry point.");
+        let _ = writeln!(out, "    pub const FRAGMENT_ENTRY: &str = \"fs_main\";");
+        let _ = writeln!(out, "    /// WGSL source, both entry points.");
+        let _ = writeln!(out, "    pub const WGSL: &str = {:?};", shader.wgsl()?);
+        let words = shader.spirv()?;
+        let _ = writeln!(out, "    /// SPIR-V 1.0, both entry points.");
+        let _ = writeln!(out, "    pub const SPIRV: &[u32] = &[");
+        for chunk in words.chunks(8) {
+            let line: Vec<String> = chunk.iter().map(|w| format!("0x{w:08x}")).collect();
+            let _ = writeln!(out, "        {},", line.join(", "));
+        }
+        let _ = writeln!(out, "    ];");
+        let inputs: Vec<String> = plan
+            .interface
+            .vertex_inputs
+            .iter()
+            .map(|v| format!("({}, {:?})", v.location, v.name))
+            .collect();
+        let _ = writeln!(
+            out,
+            "    /// `(location, name)` of each vertex input; each is three f32s."
+        );
+        let _ = writeln!(
+            out,
+            "    pub const VERTEX_INPUTS: &[(u32, &str)] = &[{}];",
+            inputs.join(", ")
+        );
+        for binding in &plan.interface.bindings {
+            let _ = writeln!(
+                out,
+                "    /// `@group({}) @binding({})` of `{}`.",
+                binding.group, binding.binding, binding.name
+            );
+            let _ = writeln!(
+                out,
+                "    pub const {}_BINDING: u32 = {};",
+                binding.name.to_uppercase(),
+                binding.binding
+            );
+            uniform_struct(&mut out, &binding.layout);
+        }
+        material_constants(&mut out, shader);
+        if wgpu {
+            vertex_layouts(&mut out, shader);
+        }
+        let _ = writeln!(out, "}}");
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn generated(text: &str) -> String {
+        let compilation = phongc::compile_str("t.phong", text);
+        assert!(
+            !compilation.has_errors(),
+            "{}",
+            compilation.render_diagnostics()
+        );
+        generate(&compilation.shaders().unwrap(), false).unwrap()
+    }
+
+    #[test]
+    fn changing_the_viewer_changes_the_camera_struct() {
+        let local = generated(
+            "shader s { material = ruby; model = phong; lights = [point]; viewer = local }",
+        );
+        let infinite = generated(
+            "shader s { material = ruby; model = phong; lights = [point]; viewer = infinite }",
+        );
+        assert!(local.contains("pub eye_position: [f32; 3],"));
+        assert!(!local.contains("view_vector"));
+        assert!(infinite.contains("pub view_vector: [f32; 3],"));
+        assert!(local.contains("offset_of!(Camera, eye_position) == 176"));
+    }
+
+    #[test]
+    fn padding_fills_every_gap_and_the_tail() {
+        let text = generated("shader s { model = gouraud; lights = [point] }");
+        // Material: four vec3s at 0, 16, 32, 48 with shininess packed at 60: three pads.
+        assert!(text.contains(
+            "pub _pad0: [u32; 1],\n        /// `vec3<f32>` in WGSL.\n        pub ambient"
+        ));
+        assert!(text.contains("offset_of!(Material, shininess) == 60"));
+        assert!(text.contains("size_of::<Material>() == 64"));
+    }
+
+    #[test]
+    fn scene_objects_get_module_names_and_baked_materials_their_constants() {
+        let text = generated(
+            "scene demo { light l { direction = (0, 0, -1) }\n object ball { mesh = cube; material = chrome; model = blinn } }",
+        );
+        assert!(text.contains("pub mod demo_ball {"));
+        assert!(text.contains("pub const NAME: &str = \"demo.ball\";"));
+        assert!(text.contains("pub const DIFFUSE: [f32; 3] = [0.4, 0.4, 0.4];"));
+        assert!(text.contains("pub const SHININESS: f32 = 76.8;"));
+    }
+}

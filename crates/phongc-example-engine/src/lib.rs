@@ -1,0 +1,367 @@
+//! An example engine built on phongc's generated bindings: the shader modules come from
+//! `build.rs` (phongc-build), the scene's camera, lights and meshes from the same `.phong`
+//! file read at run time. It draws through its own wgpu code, headless, and returns RGBA8.
+
+use bytemuck::Zeroable;
+use phongc::program::{LightSource, Scene};
+use std::borrow::Cow;
+use wgpu::util::DeviceExt;
+
+/// The generated modules: one per shader of `shaders/` (`gallery_ball`, `gallery_ring`, …).
+pub mod shaders {
+    include!(concat!(env!("OUT_DIR"), "/phongc_shaders.rs"));
+}
+
+/// The scene this engine renders.
+pub const SCENE_SOURCE: &str = include_str!("../shaders/gallery.phong");
+
+/// What can go wrong.
+#[derive(Debug)]
+pub enum EngineError {
+    /// The scene file does not check (it is checked at build time too).
+    Scene(String),
+    /// No Vulkan adapter.
+    NoAdapter(String),
+    /// Device creation or rendering failed.
+    Gpu(String),
+}
+
+impl std::fmt::Display for EngineError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            EngineError::Scene(e) => write!(f, "the scene: {e}"),
+            EngineError::NoAdapter(e) => write!(
+                f,
+                "no Vulkan adapter ({e}); on Debian: apt-get install mesa-vulkan-drivers"
+            ),
+            EngineError::Gpu(e) => write!(f, "rendering failed: {e}"),
+        }
+    }
+}
+
+impl std::error::Error for EngineError {}
+
+/// The scene, checked.
+pub fn scene() -> Result<Scene, EngineError> {
+    let compilation = phongc::compile_str("gallery.phong", SCENE_SOURCE);
+    compilation
+        .program()
+        .and_then(|p| p.scene("gallery").cloned())
+        .ok_or_else(|| EngineError::Scene(compilation.render_diagnostics()))
+}
+
+fn f3(v: [f64; 3]) -> [f32; 3] {
+    v.map(|c| c as f32)
+}
+
+/// One object ready to draw.
+struct Draw {
+    pipeline: wgpu::RenderPipeline,
+    bind_group: wgpu::BindGroup,
+    buffers: Vec<wgpu::Buffer>,
+    indices: wgpu::Buffer,
+    count: u32,
+}
+
+/// Builds the draw of `$object` with generated module `$m`: its WGSL, vertex layouts and
+/// uniform structs. The three gallery shaders have the same interface (a local viewer, a
+/// directional and a point light), so one macro fills them all; each uses its own types.
+macro_rules! object_draw {
+    ($m:path, $cx:expr, $object:expr) => {{
+        use $m as m;
+        let cx: &Context<'_> = $cx;
+        let object = $object;
+        let model = phongc_scene::model_matrix(&object.transform);
+        let normal = phongc_scene::normal_matrix(&model).as_mat3();
+        let camera = m::Camera {
+            view_proj: cx.camera.view_projection.as_mat4().to_cols_array_2d(),
+            model: model.as_mat4().to_cols_array_2d(),
+            normal_matrix: [
+                normal.x_axis.extend(0.0).to_array(),
+                normal.y_axis.extend(0.0).to_array(),
+                normal.z_axis.extend(0.0).to_array(),
+            ],
+            eye_position: cx.camera.eye.as_vec3().to_array(),
+            ..m::Camera::zeroed()
+        };
+        let lights = m::Lights {
+            ambient: f3(cx.scene.ambient),
+            light0_direction: cx.sun,
+            light0_color: f3(cx.scene.lights[0].color),
+            light1_position: cx.lamp.0,
+            light1_color: f3(cx.scene.lights[1].color),
+            light1_attenuation: cx.lamp.1,
+            ..m::Lights::zeroed()
+        };
+        let module = cx
+            .device
+            .create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some(m::NAME),
+                source: wgpu::ShaderSource::Wgsl(Cow::Borrowed(m::WGSL)),
+            });
+        let layouts = m::vertex_buffer_layouts().map(Some);
+        let pipeline = cx.pipeline(&module, m::VERTEX_ENTRY, m::FRAGMENT_ENTRY, &layouts);
+        let uniforms = [
+            (m::CAMERA_BINDING, bytemuck::bytes_of(&camera).to_vec()),
+            (m::LIGHTS_BINDING, bytemuck::bytes_of(&lights).to_vec()),
+        ];
+        cx.draw(pipeline, &uniforms, &object.mesh, m::VERTEX_INPUTS)
+    }};
+}
+
+struct Context<'a> {
+    device: &'a wgpu::Device,
+    scene: &'a Scene,
+    camera: phongc_scene::CameraMatrices,
+    sun: [f32; 3],
+    lamp: ([f32; 3], [f32; 3]),
+}
+
+impl Context<'_> {
+    fn pipeline(
+        &self,
+        module: &wgpu::ShaderModule,
+        vertex: &str,
+        fragment: &str,
+        layouts: &[Option<wgpu::VertexBufferLayout<'_>>],
+    ) -> wgpu::RenderPipeline {
+        self.device
+            .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: None,
+                layout: None,
+                vertex: wgpu::VertexState {
+                    module,
+                    entry_point: Some(vertex),
+                    compilation_options: Default::default(),
+                    buffers: layouts,
+                },
+                primitive: wgpu::PrimitiveState {
+                    cull_mode: Some(wgpu::Face::Back),
+                    ..Default::default()
+                },
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format: wgpu::TextureFormat::Depth32Float,
+                    depth_write_enabled: Some(true),
+                    depth_compare: Some(wgpu::CompareFunction::Less),
+                    stencil: Default::default(),
+                    bias: Default::default(),
+                }),
+                multisample: Default::default(),
+                fragment: Some(wgpu::FragmentState {
+                    module,
+                    entry_point: Some(fragment),
+                    compilation_options: Default::default(),
+                    targets: &[Some(wgpu::TextureFormat::Rgba8Unorm.into())],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+    }
+
+    fn draw(
+        &self,
+        pipeline: wgpu::RenderPipeline,
+        uniforms: &[(u32, Vec<u8>)],
+        mesh: &phongc::program::Mesh,
+        inputs: &[(u32, &str)],
+    ) -> Result<Draw, EngineError> {
+        let init = |contents: &[u8], usage| {
+            self.device
+                .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: None,
+                    contents,
+                    usage,
+                })
+        };
+        let uniform_buffers: Vec<(u32, wgpu::Buffer)> = uniforms
+            .iter()
+            .map(|(b, bytes)| (*b, init(bytes, wgpu::BufferUsages::UNIFORM)))
+            .collect();
+        let entries: Vec<wgpu::BindGroupEntry<'_>> = uniform_buffers
+            .iter()
+            .map(|(binding, buffer)| wgpu::BindGroupEntry {
+                binding: *binding,
+                resource: buffer.as_entire_binding(),
+            })
+            .collect();
+        let bind_group = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: None,
+            layout: &pipeline.get_bind_group_layout(0),
+            entries: &entries,
+        });
+        let mesh = phongc_scene::build_mesh(mesh).map_err(|e| EngineError::Scene(e.to_string()))?;
+        let buffers = inputs
+            .iter()
+            .map(|(_, name)| {
+                let data = match *name {
+                    "normal" => &mesh.normals,
+                    "color" => &mesh.colors,
+                    _ => &mesh.positions,
+                };
+                init(bytemuck::cast_slice(data), wgpu::BufferUsages::VERTEX)
+            })
+            .collect();
+        Ok(Draw {
+            pipeline,
+            bind_group,
+            buffers,
+            indices: init(
+                bytemuck::cast_slice(&mesh.indices),
+                wgpu::BufferUsages::INDEX,
+            ),
+            count: mesh.indices.len() as u32,
+        })
+    }
+}
+
+/// Renders the gallery at `width` × `height` and returns RGBA8 rows from the top.
+pub fn render(width: u32, height: u32) -> Result<Vec<u8>, EngineError> {
+    let scene = scene()?;
+    let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
+        backends: wgpu::Backends::VULKAN,
+        ..wgpu::InstanceDescriptor::new_without_display_handle()
+    });
+    let adapter = pollster::block_on(instance.request_adapter(&Default::default()))
+        .map_err(|e| EngineError::NoAdapter(e.to_string()))?;
+    let (device, queue) = pollster::block_on(adapter.request_device(&Default::default()))
+        .map_err(|e| EngineError::Gpu(e.to_string()))?;
+    let (sun, lamp) = match (scene.lights[0].source, scene.lights[1].source) {
+        (
+            LightSource::Directional { direction },
+            LightSource::Point {
+                position,
+                attenuation,
+            },
+        ) => (f3(direction), (f3(position), f3(attenuation))),
+        _ => {
+            return Err(EngineError::Scene(
+                "the gallery needs a directional, then a point light".into(),
+            ));
+        }
+    };
+    let cx = Context {
+        device: &device,
+        scene: &scene,
+        camera: phongc_scene::camera_matrices(&scene.camera, width, height),
+        sun,
+        lamp,
+    };
+    let mut draws = Vec::new();
+    for object in &scene.objects {
+        draws.push(match object.name.as_str() {
+            "ball" => object_draw!(shaders::gallery_ball, &cx, object)?,
+            "ring" => object_draw!(shaders::gallery_ring, &cx, object)?,
+            "block" => object_draw!(shaders::gallery_block, &cx, object)?,
+            other => {
+                return Err(EngineError::Scene(format!(
+                    "no shader module for object `{other}`"
+                )));
+            }
+        });
+    }
+    let size = wgpu::Extent3d {
+        width,
+        height,
+        depth_or_array_layers: 1,
+    };
+    let target = |format, usage| {
+        device.create_texture(&wgpu::TextureDescriptor {
+            label: None,
+            size,
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format,
+            usage,
+            view_formats: &[],
+        })
+    };
+    let color = target(
+        wgpu::TextureFormat::Rgba8Unorm,
+        wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+    );
+    let depth = target(
+        wgpu::TextureFormat::Depth32Float,
+        wgpu::TextureUsages::RENDER_ATTACHMENT,
+    );
+    let (color_view, depth_view) = (
+        color.create_view(&Default::default()),
+        depth.create_view(&Default::default()),
+    );
+    let padded = (width * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
+        * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+    let readback = device.create_buffer(&wgpu::BufferDescriptor {
+        label: None,
+        size: u64::from(padded * height),
+        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+        mapped_at_creation: false,
+    });
+    let mut encoder = device.create_command_encoder(&Default::default());
+    {
+        let [r, g, b] = scene.background;
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: None,
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: &color_view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color { r, g, b, a: 1.0 }),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &depth_view,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Store,
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        for draw in &draws {
+            pass.set_pipeline(&draw.pipeline);
+            pass.set_bind_group(0, &draw.bind_group, &[]);
+            for (slot, buffer) in draw.buffers.iter().enumerate() {
+                pass.set_vertex_buffer(slot as u32, buffer.slice(..));
+            }
+            pass.set_index_buffer(draw.indices.slice(..), wgpu::IndexFormat::Uint32);
+            pass.draw_indexed(0..draw.count, 0, 0..1);
+        }
+    }
+    encoder.copy_texture_to_buffer(
+        wgpu::TexelCopyTextureInfo {
+            texture: &color,
+            mip_level: 0,
+            origin: wgpu::Origin3d::ZERO,
+            aspect: wgpu::TextureAspect::All,
+        },
+        wgpu::TexelCopyBufferInfo {
+            buffer: &readback,
+            layout: wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(padded),
+                rows_per_image: Some(height),
+            },
+        },
+        size,
+    );
+    queue.submit([encoder.finish()]);
+    let slice = readback.slice(..);
+    slice.map_async(wgpu::MapMode::Read, |_| {});
+    device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .map_err(|e| EngineError::Gpu(e.to_string()))?;
+    let mapped = slice
+        .get_mapped_range()
+        .map_err(|e| EngineError::Gpu(e.to_string()))?;
+    let mut rgba = Vec::with_capacity((width * height * 4) as usize);
+    for y in 0..height as usize {
+        let start = y * padded as usize;
+        rgba.extend_from_slice(&mapped[start..start + width as usize * 4]);
+    }
+    Ok(rgba)
+}
