@@ -251,8 +251,8 @@ mod tests {
             "shader s { material = ruby; model = phong; lights = [point]; viewer = infinite }",
         );
         assert!(local.contains("pub eye_position: [f32; 3],"));
-        assert!(!local.contains("view_vector"));
-        assert!(infinite.contains("pub view_vector: [f32; 3],"));
+        assert!(!local.contains("view_direction"));
+        assert!(infinite.contains("pub view_direction: [f32; 3],"));
         assert!(local.contains("offset_of!(Camera, eye_position) == 176"));
     }
 

@@ -140,7 +140,7 @@ fn building_twice_gives_byte_identical_files() {
     assert!(build_into(PHONGC, b.path()).status.success());
     let (first, second) = (tree(a.path()), tree(b.path()));
     assert!(first.len() > 10);
-    assert_eq!(first, second);
+    assert_same_files(&first, &second);
 }
 
 #[test]
@@ -164,7 +164,22 @@ fn debug_and_release_builds_give_the_same_bytes() {
     let (debug_out, release_out) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
     assert!(build_into(PHONGC, debug_out.path()).status.success());
     assert!(build_into(&release, release_out.path()).status.success());
-    assert_eq!(tree(debug_out.path()), tree(release_out.path()));
+    assert_same_files(&tree(debug_out.path()), &tree(release_out.path()));
+}
+
+/// The same file names with the same bytes; a failure names the first file that differs.
+fn assert_same_files(a: &BTreeMap<String, Vec<u8>>, b: &BTreeMap<String, Vec<u8>>) {
+    assert_eq!(
+        a.keys().collect::<Vec<_>>(),
+        b.keys().collect::<Vec<_>>(),
+        "different files"
+    );
+    for (name, bytes) in a {
+        assert!(
+            bytes == &b[name],
+            "{name} differs (is the release build current? run `cargo build --release`)"
+        );
+    }
 }
 
 /// Bad programs: exit 1 with a rendered diagnostic, no panic, nothing written.

@@ -86,7 +86,7 @@ macro_rules! object_draw {
         };
         let lights = m::Lights {
             ambient: f3(cx.scene.ambient),
-            light0_direction: cx.sun,
+            light0_to_light: cx.sun,
             light0_color: f3(cx.scene.lights[0].color),
             light1_position: cx.lamp.0,
             light1_color: f3(cx.scene.lights[1].color),
@@ -232,7 +232,11 @@ pub fn render(width: u32, height: u32) -> Result<Vec<u8>, EngineError> {
                 position,
                 attenuation,
             },
-        ) => (f3(direction), (f3(position), f3(attenuation))),
+            // The sun's L is a per-frame constant (the same everywhere), computed here once.
+        ) => (
+            f3(phongc::plan::frame::to_light(direction)),
+            (f3(position), f3(attenuation)),
+        ),
         _ => {
             return Err(EngineError::Scene(
                 "the gallery needs a directional, then a point light".into(),

@@ -3,7 +3,7 @@
 
 use glam::{DMat3, DMat4, DVec3};
 use phongc::LightingPlan;
-use phongc::plan::MemberType;
+use phongc::plan::{MemberType, frame};
 use phongc::program::{Coefficient, LightSource, Object, Scene};
 use phongc_scene::CameraMatrices;
 
@@ -43,7 +43,10 @@ impl UniformSources<'_> {
             ("camera", "model") => self.model.as_mat4().to_cols_array().to_vec(),
             ("camera", "normal_matrix") => self.normal.as_mat3().to_cols_array().to_vec(),
             ("camera", "eye_position") => vec3(self.camera.eye),
-            ("camera", "view_vector") => vec3(self.camera.view_vector),
+            ("camera", "view_direction") => rgb(frame::view_direction(
+                self.scene.camera.eye,
+                self.scene.camera.target,
+            )),
             ("lights", "ambient") => rgb(self.scene.ambient),
             ("material", "emissive") => rgb(self.object.material.emissive),
             ("material", "ambient") => coefficient(self.object.material.ambient),
@@ -56,7 +59,13 @@ impl UniformSources<'_> {
                 let light = self.scene.lights.get(index.parse::<usize>().ok()?)?;
                 match (field, light.source) {
                     ("color", _) => rgb(light.color),
-                    ("direction", LightSource::Directional { direction }) => rgb(direction),
+                    ("to_light", LightSource::Directional { direction }) => {
+                        rgb(frame::to_light(direction))
+                    }
+                    ("halfway", LightSource::Directional { direction }) => rgb(frame::halfway(
+                        frame::to_light(direction),
+                        frame::view_direction(self.scene.camera.eye, self.scene.camera.target),
+                    )),
                     ("position", LightSource::Point { position, .. }) => rgb(position),
                     ("attenuation", LightSource::Point { attenuation, .. }) => rgb(attenuation),
                     _ => return None,

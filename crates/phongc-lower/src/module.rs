@@ -31,7 +31,8 @@ pub(crate) struct ModuleContext {
     pub camera: Uniform,
     pub lights: Option<Uniform>,
     pub material: Option<Uniform>,
-    pub safe_normalize: Handle<Function>,
+    /// Built on first use, so a shader that normalizes nothing does not carry it.
+    safe_normalize: Option<Handle<Function>>,
 }
 
 impl ModuleContext {
@@ -70,14 +71,26 @@ impl ModuleContext {
         let material = interface
             .binding(phongc_plan::MATERIAL_BINDING)
             .map(&mut declare);
-        let safe_normalize = build_safe_normalize(&mut module, types);
         ModuleContext {
             module,
             types,
             camera,
             lights,
             material,
-            safe_normalize,
+            safe_normalize: None,
+        }
+    }
+
+    /// `safe_normalize`, declared the first time it is asked for (before its callers, as
+    /// naga requires, since callers are appended when they are finished).
+    pub fn safe_normalize(&mut self) -> Handle<Function> {
+        match self.safe_normalize {
+            Some(f) => f,
+            None => {
+                let f = build_safe_normalize(&mut self.module, self.types);
+                self.safe_normalize = Some(f);
+                f
+            }
         }
     }
 

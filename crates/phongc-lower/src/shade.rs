@@ -24,6 +24,10 @@ struct Shade<'a> {
     cx: &'a mut ModuleContext,
     f: FunctionBuilder,
     vertex_color: Option<Expr>,
+    /// Whether directional lights come with a per-frame H.
+    constant_halfway: bool,
+    /// Per light: is it directional.
+    directional: Vec<bool>,
 }
 
 impl Shade<'_> {
@@ -70,7 +74,7 @@ impl Shade<'_> {
     }
 
     fn normalize(&mut self, v: Expr) -> Expr {
-        let function = self.cx.safe_normalize;
+        let function = self.cx.safe_normalize();
         self.f.call(function, vec![v])
     }
 
@@ -142,8 +146,14 @@ impl Shade<'_> {
                 self.saturate(r_dot_v)
             }
             SpecularForm::Halfway => {
-                let l_plus_v = self.f.add(l, v);
-                let h = self.normalize(l_plus_v);
+                let h = match self.constant_halfway {
+                    // Directional light, infinite viewer: H was computed once per frame.
+                    true if self.directional[index] => self.light(index, "halfway"),
+                    _ => {
+                        let l_plus_v = self.f.add(l, v);
+                        self.normalize(l_plus_v)
+                    }
+                };
                 let h = self.f.name(h, &format!("light{index}_halfway"));
                 let n_dot_h = self.f.dot(n, h);
                 self.saturate(n_dot_h)
@@ -219,6 +229,12 @@ pub(crate) fn build(cx: &mut ModuleContext, plan: &LightingPlan) -> ShadeSignatu
         cx,
         f,
         vertex_color,
+        constant_halfway: plan.halfway_is_constant(),
+        directional: plan
+            .lights
+            .iter()
+            .map(|k| *k == LightKind::Directional)
+            .collect(),
     };
 
     let mut total = None;
@@ -244,7 +260,7 @@ pub(crate) fn build(cx: &mut ModuleContext, plan: &LightingPlan) -> ShadeSignatu
     if let Some(normal) = world_normal {
         let n = s.normalize(normal);
         let n = s.f.name(n, "n");
-        let v = plan.specular.map(|spec| {
+        let v = plan.specular.map(|spec| -> Expr {
             let towards_viewer = match spec.viewer {
                 Viewer::Local => {
                     let Some(p) = world_position else {
@@ -253,7 +269,11 @@ pub(crate) fn build(cx: &mut ModuleContext, plan: &LightingPlan) -> ShadeSignatu
                     let eye = s.camera("eye_position");
                     s.f.sub(eye, p)
                 }
-                Viewer::Infinite => s.camera("view_vector"),
+                Viewer::Infinite => {
+                    // Already a unit vector, computed once per frame by the host.
+                    let v = s.camera("view_direction");
+                    return s.f.name(v, "v");
+                }
             };
             let v = s.normalize(towards_viewer);
             s.f.name(v, "v")
@@ -268,11 +288,8 @@ pub(crate) fn build(cx: &mut ModuleContext, plan: &LightingPlan) -> ShadeSignatu
         });
         for (i, kind) in plan.lights.iter().enumerate() {
             let (l, attenuation) = match kind {
-                LightKind::Directional => {
-                    let direction = s.light(i, "direction");
-                    let towards_light = s.f.negate(direction);
-                    (s.normalize(towards_light), None)
-                }
+                // L is the same everywhere: a unit vector computed once per frame.
+                LightKind::Directional => (s.light(i, "to_light"), None),
                 LightKind::Point => {
                     let Some(p) = world_position else {
                         unreachable!("a point light implies the world position")

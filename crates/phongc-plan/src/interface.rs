@@ -172,7 +172,8 @@ pub(crate) fn build(plan: &LightingPlan) -> Interface {
     }
     match plan.specular.map(|s| s.viewer) {
         Some(Viewer::Local) => camera.push(("eye_position", MemberType::Vec3)),
-        Some(Viewer::Infinite) => camera.push(("view_vector", MemberType::Vec3)),
+        // V is the same everywhere: computed once per frame (`frame::view_direction`).
+        Some(Viewer::Infinite) => camera.push(("view_direction", MemberType::Vec3)),
         None => {}
     }
     let mut bindings = vec![Binding {
@@ -188,8 +189,13 @@ pub(crate) fn build(plan: &LightingPlan) -> Interface {
         light_members.push(("ambient".into(), MemberType::Vec3));
     }
     for (i, kind) in plan.lights.iter().enumerate() {
+        // A directional light's L (and, with an infinite viewer and the halfway form, H)
+        // is the same everywhere: computed once per frame (`frame`).
         let fields: &[&str] = match kind {
-            LightKind::Directional => &["direction", "color"],
+            LightKind::Directional if plan.halfway_is_constant() => {
+                &["to_light", "halfway", "color"]
+            }
+            LightKind::Directional => &["to_light", "color"],
             LightKind::Point => &["position", "color", "attenuation"],
         };
         light_members.extend(

@@ -7,6 +7,7 @@
 
 #![warn(missing_docs)]
 
+pub mod frame;
 mod interface;
 mod key;
 pub mod layout;
@@ -137,6 +138,13 @@ impl LightingPlan {
         ]
         .into_iter()
         .flatten()
+    }
+
+    /// Whether H is the same everywhere for directional lights: halfway form with an
+    /// infinite viewer. The host then passes it per light (`light<i>_halfway`).
+    pub fn halfway_is_constant(&self) -> bool {
+        self.specular
+            .is_some_and(|s| s.form == SpecularForm::Halfway && s.viewer == Viewer::Infinite)
     }
 
     /// Whether the mesh's vertex colour is read.

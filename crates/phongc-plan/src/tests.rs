@@ -73,7 +73,7 @@ fn uniform_material_declares_the_material_binding_and_shininess() {
     assert_eq!(material.member("shininess").unwrap().1.offset, 60);
     assert_eq!(material.size, 64);
     let camera = &plan.interface.binding(CAMERA_BINDING).unwrap().layout;
-    assert!(camera.member("view_vector").is_some());
+    assert!(camera.member("view_direction").is_some());
 }
 
 #[test]

@@ -4,6 +4,7 @@ use phongc_emit::{GlslVersion, Validated};
 use phongc_front::{Diagnostic, Severity, SourceMap};
 use phongc_plan::LightingPlan;
 use std::path::PathBuf;
+use std::sync::Arc;
 
 /// One `.phong` source to compile.
 #[derive(Clone, Debug)]
@@ -170,32 +171,54 @@ impl Compilation {
         let program = self.program().ok_or(Error::ProgramHasErrors {
             count: self.error_count(),
         })?;
-        // Shaders are independent; `collect` keeps program order, so output stays deterministic.
+        // Each distinct variant is lowered and validated once; shaders with the same
+        // variant key share the module. `collect` keeps order, so output is deterministic.
         use rayon::prelude::*;
-        program
-            .shaders
+        let plans: Vec<LightingPlan> = program.shaders.iter().map(phongc_plan::plan).collect();
+        let keys: Vec<String> = plans.iter().map(LightingPlan::variant_key).collect();
+        let mut first: std::collections::HashMap<&str, usize> = std::collections::HashMap::new();
+        let mut distinct = Vec::new();
+        for (i, key) in keys.iter().enumerate() {
+            first.entry(key.as_str()).or_insert_with(|| {
+                distinct.push(i);
+                distinct.len() - 1
+            });
+        }
+        let modules: Vec<Arc<Validated>> = distinct
             .par_iter()
-            .map(|shader| CompiledShader::new(phongc_plan::plan(shader)))
-            .collect()
+            .map(|&i| validate_plan(&plans[i]).map(Arc::new))
+            .collect::<Result<_, _>>()?;
+        Ok(plans
+            .into_iter()
+            .zip(&keys)
+            .map(|(plan, key)| CompiledShader {
+                validated: Arc::clone(&modules[first[key.as_str()]]),
+                plan,
+            })
+            .collect())
     }
+}
+
+fn validate_plan(plan: &LightingPlan) -> Result<Validated, Error> {
+    phongc_emit::validate(phongc_lower::lower(plan)).map_err(|source| Error::Internal {
+        shader: plan.name.clone(),
+        source,
+    })
 }
 
 /// One generated, validated shader.
 pub struct CompiledShader {
     /// What it computes and what it needs from the host.
     pub plan: LightingPlan,
-    /// The naga module and its analysis, ready for `wgpu::ShaderSource::Naga`.
-    pub validated: Validated,
+    /// The naga module and its analysis, ready for `wgpu::ShaderSource::Naga`; shared by
+    /// every shader of the same variant.
+    pub validated: Arc<Validated>,
 }
 
 impl CompiledShader {
     /// Lowers and validates a plan.
     pub fn new(plan: LightingPlan) -> Result<Self, Error> {
-        let module = phongc_lower::lower(&plan);
-        let validated = phongc_emit::validate(module).map_err(|source| Error::Internal {
-            shader: plan.name.clone(),
-            source,
-        })?;
+        let validated = Arc::new(validate_plan(&plan)?);
         Ok(CompiledShader { plan, validated })
     }
 
@@ -248,4 +271,47 @@ pub fn compute_module(plan: &LightingPlan) -> Result<Validated, Error> {
         shader: plan.name.clone(),
         source,
     })
+}
+
+/// The distinct variants among `shaders`, in order of first use: each variant key with the
+/// indices of the shaders that use it.
+pub(crate) fn variant_indices(shaders: &[CompiledShader]) -> Vec<(String, Vec<usize>)> {
+    let mut groups: Vec<(String, Vec<usize>)> = Vec::new();
+    let mut index: std::collections::HashMap<String, usize> = std::collections::HashMap::new();
+    for (i, shader) in shaders.iter().enumerate() {
+        let key = shader.plan.variant_key();
+        match index.get(&key) {
+            Some(&g) => groups[g].1.push(i),
+            None => {
+                index.insert(key.clone(), groups.len());
+                groups.push((key, vec![i]));
+            }
+        }
+    }
+    groups
+}
+
+/// The distinct variants among `shaders`, in order of first use: each variant key with the
+/// names of the shaders that use it.
+///
+/// ```
+/// let text = "shader a { material = ruby; model = phong; lights = [point] }\n\
+///             shader b { material = ruby; model = phong; lights = [point] }\n\
+///             shader c { material = gold; model = phong; lights = [point] }";
+/// let shaders = phongc::compile_str("v.phong", text).shaders()?;
+/// let variants = phongc::variants(&shaders);
+/// assert_eq!(variants.len(), 2);
+/// assert_eq!(variants[0].1, ["a", "b"]);
+/// # Ok::<(), phongc::Error>(())
+/// ```
+pub fn variants(shaders: &[CompiledShader]) -> Vec<(String, Vec<&str>)> {
+    variant_indices(shaders)
+        .into_iter()
+        .map(|(key, indices)| {
+            (
+                key,
+                indices.into_iter().map(|i| shaders[i].name()).collect(),
+            )
+        })
+        .collect()
 }

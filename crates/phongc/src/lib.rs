@@ -24,7 +24,9 @@ mod manifest;
 mod outputs;
 mod write;
 
-pub use compile::{Compilation, CompiledShader, Source, compile, compile_str, compute_module};
+pub use compile::{
+    Compilation, CompiledShader, Source, compile, compile_str, compute_module, variants,
+};
 pub use error::Error;
 pub use inputs::{load_sources, phong_files};
 pub use outputs::{OutputFile, Target, Targets, build_outputs};

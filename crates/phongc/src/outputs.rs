@@ -89,32 +89,60 @@ pub fn build_outputs(
     glsl_version: GlslVersion,
 ) -> Result<Vec<OutputFile>, Error> {
     use rayon::prelude::*;
-    // Shaders are generated in parallel; `collect` keeps their order.
-    let generated: Vec<(Vec<OutputFile>, manifest::Entry)> = shaders
+    // Each distinct variant's text is written once, in parallel; `collect` keeps order.
+    struct Texts {
+        wgsl: String,
+        glsl: Option<(String, String)>,
+        spirv: Option<Vec<u8>>,
+    }
+    let groups = crate::compile::variant_indices(shaders);
+    let texts: Vec<Texts> = groups
         .par_iter()
-        .map(|shader| {
+        .map(|(_, indices)| {
+            let shader = &shaders[indices[0]];
+            Ok(Texts {
+                wgsl: shader.wgsl()?,
+                glsl: if targets.glsl {
+                    Some(shader.glsl(glsl_version)?)
+                } else {
+                    None
+                },
+                spirv: if targets.spirv {
+                    Some(phongc_emit::spirv_bytes(&shader.spirv()?))
+                } else {
+                    None
+                },
+            })
+        })
+        .collect::<Result<_, Error>>()?;
+    let mut text_of: Vec<Option<&Texts>> = vec![None; shaders.len()];
+    for ((_, indices), t) in groups.iter().zip(&texts) {
+        for &i in indices {
+            text_of[i] = Some(t);
+        }
+    }
+    let generated: Vec<(Vec<OutputFile>, manifest::Entry)> = shaders
+        .iter()
+        .zip(text_of)
+        .filter_map(|(shader, t)| t.map(|t| (shader, t)))
+        .map(|(shader, t)| {
             let name = shader.name();
-            let wgsl = shader.wgsl()?;
             let mut written = Vec::new();
             let mut add = |name: String, bytes: Vec<u8>| written.push(OutputFile { name, bytes });
             if targets.wgsl {
-                add(format!("{name}.wgsl"), wgsl.clone().into_bytes());
+                add(format!("{name}.wgsl"), t.wgsl.clone().into_bytes());
             }
-            if targets.glsl {
-                let (vert, frag) = shader.glsl(glsl_version)?;
-                add(format!("{name}.vert"), vert.into_bytes());
-                add(format!("{name}.frag"), frag.into_bytes());
+            if let Some((vert, frag)) = &t.glsl {
+                add(format!("{name}.vert"), vert.clone().into_bytes());
+                add(format!("{name}.frag"), frag.clone().into_bytes());
             }
-            if targets.spirv {
-                add(
-                    format!("{name}.spv"),
-                    phongc_emit::spirv_bytes(&shader.spirv()?),
-                );
+            if let Some(spirv) = &t.spirv {
+                add(format!("{name}.spv"), spirv.clone());
             }
-            let entry = manifest::entry(shader, &wgsl, &written);
-            Ok((written, entry))
+            let entry = manifest::entry(shader, &t.wgsl, &written);
+            (written, entry)
         })
-        .collect::<Result<_, Error>>()?;
+        .collect();
     let mut files = Vec::new();
     let mut entries = Vec::new();
     for (written, entry) in generated {

@@ -23,14 +23,16 @@ pub fn run(args: BuildArgs) -> Result<Outcome, crate::error::CliError> {
     };
     let files = phongc::build_outputs(&shaders, Targets::only(&targets), glsl_version)?;
     phongc::write_outputs(&args.output, &files)?;
+    let variants = phongc::variants(&shaders);
     if args.verbose {
-        for shader in &shaders {
-            eprintln!("  {}  [{}]", shader.name(), shader.plan.variant_key());
+        for (key, names) in &variants {
+            eprintln!("  variant [{key}]: {}", names.join(", "));
         }
     }
     eprintln!(
-        "built {} shader(s): {} file(s) in {}",
+        "built {} shader(s) from {} distinct variant(s): {} file(s) in {}",
         shaders.len(),
+        variants.len(),
         files.len(),
         args.output.display()
     );

@@ -1,0 +1,50 @@
+//! The per-frame constants a host computes once per frame instead of the shader per pixel
+//! (the lecture's Phong-Blinn slide): a directional light's L, an infinite viewer's V, and
+//! for both together the halfway vector H. They follow the generated code's rules for
+//! degenerate input: a vector with no usable direction gives zero.
+
+/// The smallest largest-component magnitude of a usable direction (f32's smallest normal).
+const SMALLEST: f64 = f32::MIN_POSITIVE as f64;
+/// The largest largest-component magnitude of a usable direction.
+const LARGEST: f64 = 1e38_f32 as f64;
+
+/// `v` at unit length, or zero when it has no usable direction.
+pub fn unit_or_zero(v: [f64; 3]) -> [f64; 3] {
+    let largest = v.iter().fold(0.0f64, |m, c| m.max(c.abs()));
+    if !(SMALLEST..=LARGEST).contains(&largest) || v.iter().any(|c| c.is_nan()) {
+        return [0.0; 3];
+    }
+    let scaled = v.map(|c| c / largest);
+    let length = scaled.iter().map(|c| c * c).sum::<f64>().sqrt();
+    scaled.map(|c| c / length)
+}
+
+/// L of a directional light shining along `direction`: `−normalize(direction)`.
+pub fn to_light(direction: [f64; 3]) -> [f64; 3] {
+    unit_or_zero(direction.map(|c| -c))
+}
+
+/// V of an infinite viewer: `normalize(eye − target)`.
+pub fn view_direction(eye: [f64; 3], target: [f64; 3]) -> [f64; 3] {
+    unit_or_zero([eye[0] - target[0], eye[1] - target[1], eye[2] - target[2]])
+}
+
+/// H = normalize(L + V); zero where L = −V.
+pub fn halfway(to_light: [f64; 3], view_direction: [f64; 3]) -> [f64; 3] {
+    unit_or_zero([0, 1, 2].map(|i| to_light[i] + view_direction[i]))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn frame_constants_follow_the_degenerate_rules() {
+        assert_eq!(to_light([0.0, 0.0, -2.0]), [0.0, 0.0, 1.0]);
+        assert_eq!(halfway([0.0, 0.0, 1.0], [0.0, 0.0, -1.0]), [0.0; 3]);
+        assert_eq!(unit_or_zero([f64::NAN, 0.0, 1.0]), [0.0; 3]);
+        assert_eq!(unit_or_zero([1e-40, 0.0, 0.0]), [0.0; 3]);
+        let h = halfway([1.0, 0.0, 0.0], [0.0, 1.0, 0.0]);
+        assert!((h[0] - h[1]).abs() < 1e-15 && (h[0] * h[0] * 2.0 - 1.0).abs() < 1e-15);
+    }
+}

@@ -1,0 +1,143 @@
+//! What a shader does not need is not in it: visible in the generated text.
+
+use phongc::GlslVersion;
+
+fn only_shader(text: &str) -> phongc::CompiledShader {
+    let compilation = phongc::compile_str("p.phong", text);
+    assert!(
+        !compilation.has_errors(),
+        "{}",
+        compilation.render_diagnostics()
+    );
+    compilation.shaders().unwrap().remove(0)
+}
+
+#[test]
+fn a_diffuse_only_directional_shader_has_no_pow_no_view_vector_and_no_eye_uniform() {
+    let shader = only_shader(
+        "material matte { diffuse = rgb(0.5, 0.4, 0.3) }\n\
+         shader s { material = matte; model = phong; lights = [directional] }",
+    );
+    let wgsl = shader.wgsl().unwrap();
+    let (_, frag) = shader.glsl(GlslVersion::V450).unwrap();
+    for text in [&wgsl, &frag] {
+        for absent in [
+            "pow(",
+            "eye_position",
+            "view_vector",
+            "world_position",
+            "attenuation",
+            "material",
+        ] {
+            assert!(!text.contains(absent), "`{absent}` in:\n{text}");
+        }
+    }
+    // Nor any ambient or emissive term, and no world position varying.
+    assert!(!wgsl.contains("ambient"), "{wgsl}");
+    assert_eq!(
+        shader.plan.interface.varyings.len(),
+        1,
+        "only the normal is passed"
+    );
+}
+
+#[test]
+fn an_unlit_shader_declares_no_normal_and_no_lights() {
+    let shader = only_shader("shader s { material = emerald; model = unlit }");
+    let wgsl = shader.wgsl().unwrap();
+    let (vert, _) = shader.glsl(GlslVersion::V450).unwrap();
+    assert!(!wgsl.contains("normal"), "{wgsl}");
+    assert!(!vert.contains("normal"), "{vert}");
+    assert!(!wgsl.contains("Lights"), "{wgsl}");
+    assert_eq!(shader.plan.interface.vertex_inputs.len(), 1);
+}
+
+#[test]
+fn vertex_colours_are_read_only_where_a_coefficient_uses_them() {
+    let plain = only_shader("shader s { material = ruby; model = gouraud; lights = [point] }");
+    assert!(!plain.plan.interface.has_input("color"));
+    let tinted = only_shader(
+        "material t : ruby { diffuse = 0.5 * vertex_color }\nshader s { material = t; model = gouraud; lights = [point] }",
+    );
+    assert!(tinted.plan.interface.has_input("color"));
+    assert!(tinted.wgsl().unwrap().contains("@location(2) color"));
+}
+
+#[test]
+fn lights_are_specialised_by_kind_with_no_loop() {
+    let shader = only_shader(
+        "shader s { material = ruby; model = blinn; lights = [point, directional, point] }",
+    );
+    let wgsl = shader.wgsl().unwrap();
+    assert!(!wgsl.contains("loop"), "{wgsl}");
+    assert!(!wgsl.contains("array<"), "{wgsl}");
+    assert!(wgsl.contains("light1_to_light") && wgsl.contains("light2_attenuation"));
+    assert!(
+        !wgsl.contains("light1_attenuation"),
+        "a directional light has no attenuation"
+    );
+}
+
+#[test]
+fn equal_variants_are_compiled_once_and_share_their_module() {
+    // 24 objects, 24 materials: one variant per material; and two objects of one material.
+    let names: Vec<String> = phongc::compile_str("x.phong", "")
+        .program()
+        .unwrap()
+        .materials
+        .iter()
+        .map(|m| m.name.clone())
+        .collect();
+    let mut text = String::from("scene s {\n light sun { direction = (0, 0, -1) }\n");
+    for (i, m) in names.iter().enumerate() {
+        text += &format!(" object o{i} {{ mesh = cube; material = {m}; model = phong }}\n");
+    }
+    text += " object again { mesh = sphere(8, 4); material = ruby; model = phong }\n}\n";
+    text += "shader u1 { model = gouraud; lights = [point] }\nshader u2 { model = gouraud; lights = [point] }\n";
+    let shaders = phongc::compile_str("v.phong", &text).shaders().unwrap();
+    let variants = phongc::variants(&shaders);
+    assert_eq!(shaders.len(), 27);
+    assert_eq!(
+        variants.len(),
+        25,
+        "24 materials + one uniform-driven variant"
+    );
+    let find = |n: &str| shaders.iter().find(|s| s.name() == n).unwrap();
+    let ruby = names.iter().position(|m| m == "ruby").unwrap();
+    assert!(std::sync::Arc::ptr_eq(
+        &find(&format!("s.o{ruby}")).validated,
+        &find("s.again").validated
+    ));
+    assert!(std::sync::Arc::ptr_eq(
+        &find("u1").validated,
+        &find("u2").validated
+    ));
+}
+
+#[test]
+fn per_frame_constants_are_not_recomputed_per_pixel() {
+    // Directional light, infinite viewer, halfway: L, V and H all come from the host.
+    let shader = only_shader(
+        "shader s { material = ruby; model = blinn; lights = [directional]; viewer = infinite }",
+    );
+    let wgsl = shader.wgsl().unwrap();
+    assert_eq!(
+        wgsl.matches("safe_normalize(").count(),
+        2,
+        "the definition and N's normalization only:\n{wgsl}"
+    );
+    for uniform in [
+        "lights.light0_to_light",
+        "lights.light0_halfway",
+        "camera.view_direction",
+    ] {
+        assert!(wgsl.contains(uniform), "{uniform} missing:\n{wgsl}");
+    }
+    // With a local viewer, H depends on the position and is computed per pixel.
+    let local = only_shader(
+        "shader s { material = ruby; model = blinn; lights = [directional]; viewer = local }",
+    );
+    let wgsl = local.wgsl().unwrap();
+    assert!(!wgsl.contains("light0_halfway"), "{wgsl}");
+    assert!(wgsl.contains("lights.light0_to_light"), "{wgsl}");
+}
