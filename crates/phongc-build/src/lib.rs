@@ -71,12 +71,26 @@ impl From<phongc::Error> for BuildError {
 /// script: tells cargo to rerun when an input changes, reports program errors to cargo as
 /// errors at file:line:column, and rewrites the module only when its text changes.
 pub fn compile_dir(dir: impl AsRef<Path>) -> Result<PathBuf, BuildError> {
-    let dir = dir.as_ref();
     let out_dir = std::env::var_os("OUT_DIR").ok_or(BuildError::NoOutDir)?;
-    println!("cargo::rerun-if-changed={}", dir.display());
+    compile_dir_into(
+        dir.as_ref(),
+        Path::new(&out_dir),
+        &mut std::io::stdout().lock(),
+    )
+}
+
+/// [`compile_dir`] with the output directory given and cargo's instructions written to
+/// `cargo`; returns the module's path.
+pub fn compile_dir_into(
+    dir: &Path,
+    out_dir: &Path,
+    cargo: &mut impl std::io::Write,
+) -> Result<PathBuf, BuildError> {
+    // A closed stdout only loses cargo's instructions; the result still says what happened.
+    let _ = writeln!(cargo, "cargo::rerun-if-changed={}", dir.display());
     let files = phongc::phong_files(&[dir.to_path_buf()])?;
     for file in &files {
-        println!("cargo::rerun-if-changed={}", file.display());
+        let _ = writeln!(cargo, "cargo::rerun-if-changed={}", file.display());
     }
     let compilation = phongc::compile(phongc::load_sources(&files)?);
     for d in &compilation.diagnostics {
@@ -90,7 +104,8 @@ pub fn compile_dir(dir: impl AsRef<Path>) -> Result<PathBuf, BuildError> {
             .as_deref()
             .map(|h| format!(" (help: {h})"))
             .unwrap_or_default();
-        println!(
+        let _ = writeln!(
+            cargo,
             "cargo::{level}={}:{line}:{column}: {level}[{}]: {}{help}",
             compilation.sources.name(d.primary.span.file),
             d.code.as_str(),
@@ -103,9 +118,57 @@ pub fn compile_dir(dir: impl AsRef<Path>) -> Result<PathBuf, BuildError> {
         });
     }
     let source = generate(&compilation.shaders()?, cfg!(feature = "wgpu"))?;
-    let path = Path::new(&out_dir).join(OUTPUT_FILE);
+    let path = out_dir.join(OUTPUT_FILE);
     if std::fs::read(&path).ok().as_deref() != Some(source.as_bytes()) {
         phongc::write_atomically(&path, source.as_bytes())?;
     }
     Ok(path)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn program_errors_reach_cargo_at_file_line_column_and_nothing_is_written() {
+        let dir = std::env::temp_dir().join(format!("phongc-build-test-{}", std::process::id()));
+        let (shaders, out) = (dir.join("shaders"), dir.join("out"));
+        std::fs::create_dir_all(&shaders).unwrap();
+        std::fs::create_dir_all(&out).unwrap();
+        let file = shaders.join("a.phong");
+        std::fs::write(&file, "material m {\n  difuse = rgb(1, 0, 0)\n}\n").unwrap();
+        let mut cargo = Vec::new();
+        let result = compile_dir_into(&shaders, &out, &mut cargo);
+        let text = String::from_utf8(cargo).unwrap();
+        assert!(
+            matches!(result, Err(BuildError::Program { errors: 1 })),
+            "{result:?}"
+        );
+        assert!(
+            text.contains(&format!("cargo::rerun-if-changed={}", file.display())),
+            "{text}"
+        );
+        assert!(
+            text.contains(&format!("cargo::error={}:2:3: error[E0005]: unknown material property `difuse` (help: did you mean `diffuse`?)", file.display())),
+            "{text}"
+        );
+        assert!(!out.join(OUTPUT_FILE).exists());
+
+        // Fixed: the module is written, and a second run leaves it untouched.
+        std::fs::write(
+            &file,
+            "shader s { material = ruby; model = phong; lights = [point] }\n",
+        )
+        .unwrap();
+        let path = compile_dir_into(&shaders, &out, &mut Vec::new()).unwrap();
+        let written = std::fs::metadata(&path).unwrap().modified().unwrap();
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        compile_dir_into(&shaders, &out, &mut Vec::new()).unwrap();
+        assert_eq!(
+            std::fs::metadata(&path).unwrap().modified().unwrap(),
+            written,
+            "rewritten without a change"
+        );
+        std::fs::remove_dir_all(&dir).ok();
+    }
 }
