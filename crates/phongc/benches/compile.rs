@@ -116,12 +116,58 @@ fn compile_time(c: &mut Criterion) {
     group.finish();
 }
 
+/// A scene with every built-in material on two objects (48 objects, 24 variants): compiled
+/// with variant sharing (`Compilation::shaders`), against lowering and validating every
+/// object's shader separately (both in parallel).
+fn scene_variants(c: &mut Criterion) {
+    let names: Vec<String> = phongc::compile_str("x.phong", "")
+        .program()
+        .expect("the library checks")
+        .materials
+        .iter()
+        .map(|m| m.name.clone())
+        .collect();
+    let mut text = String::from(
+        "scene s {\n light sun { direction = (0, 0, -1) }\n light lamp { position = (1, 2, 3) }\n",
+    );
+    for (i, m) in names.iter().enumerate() {
+        text += &format!(" object a{i} {{ mesh = cube; material = {m}; model = phong }}\n");
+        text += &format!(" object b{i} {{ mesh = sphere(8, 4); material = {m}; model = phong }}\n");
+    }
+    text += "}\n";
+    let compilation = phongc::compile_str("scene.phong", &text);
+    let shaders = compilation.shaders().expect("compiles");
+    eprintln!(
+        "scene of {} objects: {} distinct variants",
+        shaders.len(),
+        phongc::variants(&shaders).len()
+    );
+    let mut group = c.benchmark_group("scene_48_objects_24_materials");
+    group.bench_function("shared_variants", |b| {
+        b.iter(|| black_box(compilation.shaders().expect("compiles")))
+    });
+    // Also on every core, as `shaders()` is, so only the sharing differs.
+    group.bench_function("every_shader", |b| {
+        use rayon::prelude::*;
+        b.iter(|| {
+            let shaders = &compilation.program().expect("valid").shaders;
+            black_box(
+                shaders
+                    .par_iter()
+                    .map(|s| phongc::CompiledShader::new(phongc::plan::plan(s)).expect("compiles"))
+                    .collect::<Vec<_>>(),
+            )
+        })
+    });
+    group.finish();
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default()
         .warm_up_time(std::time::Duration::from_millis(500))
         .measurement_time(std::time::Duration::from_secs(2))
         .sample_size(40);
-    targets = compile_time
+    targets = compile_time, scene_variants
 }
 criterion_main!(benches);
