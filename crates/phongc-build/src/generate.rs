@@ -177,9 +177,17 @@ pub fn generate(shaders: &[CompiledShader], wgpu: bool) -> Result<String, phongc
             plan.variant_key()
         );
         let _ = writeln!(out, "    /// The vertex entry point.");
-        let _ = writeln!(out, "    pub const VERTEX_ENTRY: &str = \"vs_main\";");
+        let _ = writeln!(
+            out,
+            "    pub const VERTEX_ENTRY: &str = {:?};",
+            phongc::VERTEX_ENTRY
+        );
         let _ = writeln!(out, "    /// The fragment entry point.");
-        let _ = writeln!(out, "    pub const FRAGMENT_ENTRY: &str = \"fs_main\";");
+        let _ = writeln!(
+            out,
+            "    pub const FRAGMENT_ENTRY: &str = {:?};",
+            phongc::FRAGMENT_ENTRY
+        );
         let _ = writeln!(out, "    /// WGSL source, both entry points.");
         let _ = writeln!(out, "    pub const WGSL: &str = {:?};", shader.wgsl()?);
         let words = shader.spirv()?;

@@ -11,11 +11,6 @@ use naga::back::{glsl, spv, wgsl};
 use naga::valid::{Capabilities, ModuleInfo, ValidationFlags, Validator};
 use naga::{Module, ShaderStage, WithSpan};
 
-/// The vertex entry point every module has.
-pub const VERTEX_ENTRY: &str = "vs_main";
-/// The fragment entry point every module has.
-pub const FRAGMENT_ENTRY: &str = "fs_main";
-
 /// A module that passed naga's validation, with the analysis the writers need.
 pub struct Validated {
     /// The module.
@@ -126,13 +121,17 @@ fn write_glsl_stage(
         binding_map: binding_map(&v.module),
         zero_initialize_workgroup_memory: false,
     };
+    // The module's own entry point for the stage: this crate does not name them.
+    let entry_point = v
+        .module
+        .entry_points
+        .iter()
+        .find(|e| e.stage == stage)
+        .map(|e| e.name.clone())
+        .ok_or_else(|| err(glsl::Error::EntryPointNotFound))?;
     let pipeline = glsl::PipelineOptions {
         shader_stage: stage,
-        entry_point: match stage {
-            ShaderStage::Vertex => VERTEX_ENTRY,
-            _ => FRAGMENT_ENTRY,
-        }
-        .to_string(),
+        entry_point,
         multiview: None,
     };
     let mut out = String::new();

@@ -122,7 +122,7 @@ impl<'g> SceneRenderer<'g> {
                 layout: None,
                 vertex: wgpu::VertexState {
                     module: &module,
-                    entry_point: Some(phongc_emit_names::VERTEX),
+                    entry_point: Some(phongc::VERTEX_ENTRY),
                     compilation_options: Default::default(),
                     buffers: &layouts,
                 },
@@ -142,7 +142,7 @@ impl<'g> SceneRenderer<'g> {
                 multisample: Default::default(),
                 fragment: Some(wgpu::FragmentState {
                     module: &module,
-                    entry_point: Some(phongc_emit_names::FRAGMENT),
+                    entry_point: Some(phongc::FRAGMENT_ENTRY),
                     compilation_options: Default::default(),
                     targets: &[Some(wgpu::ColorTargetState {
                         format: format.wgpu(),
@@ -335,10 +335,4 @@ impl<'g> SceneRenderer<'g> {
             ColorFormat::Rgba32Float => GpuImage::Rgba32Float(bytemuck::pod_collect_to_vec(&bytes)),
         })
     }
-}
-
-/// The entry point names every generated module has.
-mod phongc_emit_names {
-    pub const VERTEX: &str = "vs_main";
-    pub const FRAGMENT: &str = "fs_main";
 }

@@ -257,7 +257,6 @@ impl FunctionBuilder {
         self.flush();
         self.body
             .push(Statement::Return { value: Some(value) }, Span::UNDEFINED);
-        self.function.body = self.body;
-        self.function
+        self.finish()
     }
 }

@@ -69,7 +69,12 @@ fn add_entry(cx: &mut ModuleContext, name: &str, stage: ShaderStage, function: n
     });
 }
 
-pub(crate) fn vertex(cx: &mut ModuleContext, plan: &LightingPlan, shade: ShadeSignature) {
+/// `vs_main`; returns the `VertexOutput` struct it declares, for the fragment stage.
+pub(crate) fn vertex(
+    cx: &mut ModuleContext,
+    plan: &LightingPlan,
+    shade: ShadeSignature,
+) -> Handle<Type> {
     let t = cx.types;
     let output = vertex_output(cx, plan);
     let mut f = FunctionBuilder::new(VERTEX_ENTRY);
@@ -129,6 +134,7 @@ pub(crate) fn vertex(cx: &mut ModuleContext, plan: &LightingPlan, shade: ShadeSi
     let out = f.compose(output, fields);
     let function = f.finish_returning(out);
     add_entry(cx, VERTEX_ENTRY, ShaderStage::Vertex, function);
+    output
 }
 
 fn shade_arguments(
@@ -151,17 +157,14 @@ fn shade_arguments(
     .collect()
 }
 
-pub(crate) fn fragment(cx: &mut ModuleContext, plan: &LightingPlan, shade: ShadeSignature) {
+/// `fs_main`, reading the `VertexOutput` struct that [`vertex`] declared.
+pub(crate) fn fragment(
+    cx: &mut ModuleContext,
+    plan: &LightingPlan,
+    shade: ShadeSignature,
+    output: Handle<Type>,
+) {
     let t = cx.types;
-    let output = match cx
-        .module
-        .types
-        .iter()
-        .find(|(_, ty)| ty.name.as_deref() == Some("VertexOutput"))
-    {
-        Some((h, _)) => h,
-        None => unreachable!("the vertex stage declares VertexOutput"),
-    };
     let mut f = FunctionBuilder::new(FRAGMENT_ENTRY);
     let input = f.argument("input", output, None);
     f.set_result(t.vec4, Some(location(0, None)));

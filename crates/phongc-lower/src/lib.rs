@@ -34,8 +34,8 @@ pub use compute::{RESULTS_BINDING, SAMPLE_FLOATS, SAMPLES_BINDING, WORKGROUP_SIZ
 pub fn lower(plan: &LightingPlan) -> naga::Module {
     let mut cx = module::ModuleContext::new(plan);
     let shade = shade::build(&mut cx, plan);
-    entry::vertex(&mut cx, plan, shade);
-    entry::fragment(&mut cx, plan, shade);
+    let varyings = entry::vertex(&mut cx, plan, shade);
+    entry::fragment(&mut cx, plan, shade, varyings);
     cx.module
 }
 

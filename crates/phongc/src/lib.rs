@@ -34,6 +34,8 @@ pub use outputs::{OutputFile, Target, Targets, build_outputs};
 pub use phongc_lower::{
     COMPUTE_ENTRY, RESULTS_BINDING, SAMPLE_FLOATS, SAMPLES_BINDING, WORKGROUP_SIZE,
 };
+/// The entry points every generated module has (SPEC §4).
+pub use phongc_lower::{FRAGMENT_ENTRY, VERTEX_ENTRY};
 pub use write::{write_atomically, write_outputs};
 
 /// The checked program's types: materials, shaders, scenes.

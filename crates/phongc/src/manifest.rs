@@ -127,11 +127,11 @@ pub(crate) fn entry(shader: &CompiledShader, wgsl: &str, files: &[crate::OutputF
             .collect(),
         entry_points: vec![
             EntryPoint {
-                name: phongc_emit::VERTEX_ENTRY,
+                name: phongc_lower::VERTEX_ENTRY,
                 stage: "vertex",
             },
             EntryPoint {
-                name: phongc_emit::FRAGMENT_ENTRY,
+                name: phongc_lower::FRAGMENT_ENTRY,
                 stage: "fragment",
             },
         ],
