@@ -17,6 +17,7 @@ use phongc::program::{
 };
 use phongc_gpu::Gpu;
 use phongc_reference::lighting::{Environment, SurfacePoint, direction, shade};
+use phongc_reference::sampling::Textures;
 use phongc_tests::XorShift;
 
 const U: f64 = f32::EPSILON as f64; // one ULP of 1: 2⁻²³
@@ -198,9 +199,7 @@ fn bound(scene: &Scene, m: &Material, specular: SpecularForm, p: DVec3, normal: 
         Viewer::Local => DVec3::from(scene.camera.eye) - p,
         Viewer::Infinite => DVec3::from(scene.camera.eye) - DVec3::from(scene.camera.target),
     });
-    let kd = match m.diffuse {
-        Coefficient::Constant(c) | Coefficient::VertexColor(c) => DVec3::from(c),
-    };
+    let kd = DVec3::from(m.diffuse.factor());
     let ks = DVec3::from(m.specular);
     let shininess = m.shininess;
     let constant = DVec3::from(m.emissive) + DVec3::splat(0.2) * 0.2;
@@ -298,13 +297,13 @@ fn generated_lighting_matches_the_f64_reference_within_the_derived_bound() {
         let object = &scene.objects[0];
         let plan = phongc::plan::plan(&config.shader);
         let module = phongc::compute_module(&plan).expect("the compute module validates");
-        let uniforms = phongc_gpu::uniform_buffers(scene, object, &plan, 1, 1).unwrap();
+        let uniforms = phongc_gpu::uniform_buffers(scene, object, &plan.interface, 1, 1).unwrap();
         let points: Vec<(DVec3, DVec3)> = (0..SAMPLES_PER_CONFIG)
             .map(|i| sample(&mut rng, i, scene))
             .collect();
         let mut floats = Vec::with_capacity(points.len() * phongc::SAMPLE_FLOATS);
         for (p, n) in &points {
-            for v in [p, n, &DVec3::ONE] {
+            for v in [p, n, &DVec3::ONE, &DVec3::ZERO] {
                 floats.extend([v.x as f32, v.y as f32, v.z as f32, 0.0]);
             }
         }
@@ -316,6 +315,7 @@ fn generated_lighting_matches_the_f64_reference_within_the_derived_bound() {
             viewer: scene.viewer,
             eye: camera.0,
             view_vector: camera.1,
+            textures: &Textures::default(),
         };
         let mut config_worst = 0.0f64;
         for (i, ((p, n), gpu_value)) in points.iter().zip(&results).enumerate() {
@@ -323,6 +323,7 @@ fn generated_lighting_matches_the_f64_reference_within_the_derived_bound() {
                 position: *p,
                 normal: *n,
                 vertex_color: DVec3::ONE,
+                uv: glam::DVec2::ZERO,
             };
             let reference = shade(
                 &object.material,

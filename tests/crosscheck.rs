@@ -28,6 +28,63 @@ fn gpu() -> Gpu {
     })
 }
 
+/// The float target's extra error where a coefficient comes from a texture, in levels.
+///
+/// WebGPU does not fix the precision of filtering. Vulkan requires at least 4 bits of
+/// sub-texel precision for the bilinear weights (`subTexelPrecisionBits` ≥ 4), so each of
+/// the two lerps may be off by 2⁻⁵ of the difference D between neighbouring texels; and a
+/// driver may return the filtered value rounded to the texture's own precision (lavapipe
+/// does, for RGBA8), 1 level. That error in the texel is then scaled by what multiplies it
+/// in the equation: kd's scale times the summed light colour (N·L ≤ 1, attenuation ≤ 1/c),
+/// ka's scale times the scene's ambient colour.
+fn texture_bound(scene: &phongc::program::Scene) -> f64 {
+    use phongc::program::{Coefficient, LightSource};
+    let largest = |c: [f64; 3]| c.iter().copied().fold(0.0, f64::max);
+    let radiance: f64 = scene
+        .lights
+        .iter()
+        .map(|l| {
+            let peak = match l.source {
+                LightSource::Directional { .. } => 1.0,
+                LightSource::Point { attenuation, .. } => 1.0 / attenuation[0].max(1.0 / 65536.0),
+            };
+            largest(l.color) * peak
+        })
+        .sum();
+    let mut bound: f64 = 0.0;
+    for object in &scene.objects {
+        let m = &object.material;
+        let mut object_bound = 0.0;
+        for (c, multiplier) in [(&m.diffuse, radiance), (&m.ambient, largest(scene.ambient))] {
+            if let Coefficient::Texture { path, scale } = c {
+                let texture = phongc_scene::load_texture(path).unwrap();
+                let d = neighbour_difference(&texture);
+                object_bound += largest(*scale) * multiplier * (1.0 + 2.0 * d / 32.0);
+            }
+        }
+        bound = bound.max(object_bound);
+    }
+    bound
+}
+
+/// The largest difference, in levels, between horizontally or vertically neighbouring
+/// texels (with wrap-around, as the sampler repeats).
+fn neighbour_difference(t: &phongc_scene::Texture) -> f64 {
+    let (w, h) = (t.width as usize, t.height as usize);
+    let at = |x: usize, y: usize| t.texels[(y % h) * w + (x % w)];
+    let mut d = 0u8;
+    for y in 0..h {
+        for x in 0..w {
+            for other in [at(x + 1, y), at(x, y + 1)] {
+                for c in 0..3 {
+                    d = d.max(at(x, y)[c].abs_diff(other[c]));
+                }
+            }
+        }
+    }
+    f64::from(d)
+}
+
 #[test]
 fn every_shipped_scene_matches_the_cpu_reference() {
     let gpu = gpu();
@@ -82,7 +139,8 @@ fn every_shipped_scene_matches_the_cpu_reference() {
             let bound = 255.0
                 * 16.0
                 * f64::from(f32::EPSILON)
-                * (n_max + 1.0 + 2.0 * scene.lights.len() as f64);
+                * (n_max + 1.0 + 2.0 * scene.lights.len() as f64)
+                + texture_bound(scene);
             assert!(
                 check.float_max_levels <= bound,
                 "{}: the float target is {} levels off, over the bound {bound}",

@@ -92,6 +92,8 @@ code_tests! {
         "material m { diffuse = ⟦rgb(1, 0)⟧ }", None;
     e0020_name_too_long: LimitExceeded,
         &format!("material ⟦{}⟧ {{ }}", "n".repeat(257)), None;
+    e0021_missing_texture_file: MissingFile,
+        "material m { diffuse = 0.5 * texture(⟦\"no_such.png\"⟧) }", Some("texture paths are relative to the `.phong` file that names them");
     w0001_shininess_above_opengl_range: ShininessAboveRange,
         "material m { shininess = ⟦3200⟧ }", Some("did you mean 0.25 × 128 = 32?");
     w0002_lights_on_unlit: NoEffect,

@@ -13,7 +13,9 @@ fn reported_layouts_equal_the_layouts_naga_computes_from_wgsl() {
     let mut checked = 0;
     for shader in compilation.shaders().unwrap() {
         for binding in &shader.plan.interface.bindings {
-            let layout = &binding.layout;
+            let Some(layout) = binding.layout() else {
+                continue;
+            };
             let members: Vec<String> = layout
                 .members
                 .iter()

@@ -141,3 +141,55 @@ fn per_frame_constants_are_not_recomputed_per_pixel() {
     assert!(!wgsl.contains("light0_halfway"), "{wgsl}");
     assert!(wgsl.contains("lights.light0_to_light"), "{wgsl}");
 }
+
+#[test]
+fn uvs_samplers_and_textures_are_declared_only_where_a_coefficient_is_textured() {
+    let file = phongc_tests::repo_root().join("shaders/scenes/textured.phong");
+    let compilation = phongc::compile(phongc::load_sources(&[file]).unwrap());
+    let shaders = compilation.shaders().unwrap();
+    let shader = |name: &str| shaders.iter().find(|s| s.name() == name).unwrap();
+    let kinds = |s: &phongc::CompiledShader| -> Vec<(u32, &'static str)> {
+        let i = &s.plan.interface;
+        i.bindings
+            .iter()
+            .map(|b| (b.binding, b.kind.name()))
+            .collect()
+    };
+    // `banded` textures ambient and diffuse: both textures, one sampler, UVs passed on.
+    let globe = shader("textured.globe");
+    assert_eq!(
+        kinds(globe),
+        [
+            (0, "uniform"),
+            (1, "uniform"),
+            (3, "sampler"),
+            (4, "texture"),
+            (5, "texture")
+        ]
+    );
+    assert!(globe.plan.interface.has_input("uv"));
+    assert!(globe.plan.interface.varying("uv").is_some());
+    let wgsl = globe.wgsl().unwrap();
+    assert_eq!(wgsl.matches("textureSampleLevel(").count(), 2, "{wgsl}");
+    // `banded_matte` textures only the diffuse; evaluated per vertex (Gouraud), so the UV
+    // is read in the vertex stage and not passed on.
+    let bead = shader("textured.bead");
+    assert_eq!(
+        kinds(bead),
+        [
+            (0, "uniform"),
+            (1, "uniform"),
+            (3, "sampler"),
+            (4, "texture")
+        ]
+    );
+    assert!(bead.plan.interface.has_input("uv"));
+    assert!(bead.plan.interface.varying("uv").is_none());
+    // Without a texture: no UV, no sampler, no texture.
+    let plain = only_shader("shader s { material = ruby; model = phong; lights = [point] }");
+    assert!(!plain.plan.interface.has_input("uv"));
+    let text = plain.wgsl().unwrap();
+    for absent in ["sampler", "texture", "uv"] {
+        assert!(!text.contains(absent), "`{absent}` in:\n{text}");
+    }
+}

@@ -129,8 +129,8 @@ fn vertex_layouts(out: &mut String, shader: &CompiledShader) {
     for input in inputs {
         let _ = writeln!(
             out,
-            "        [wgpu::VertexAttribute {{ format: wgpu::VertexFormat::Float32x3, offset: 0, shader_location: {} }}],",
-            input.location
+            "        [wgpu::VertexAttribute {{ format: wgpu::VertexFormat::{:?}, offset: 0, shader_location: {} }}],",
+            input.format, input.location
         );
     }
     let _ = writeln!(out, "    ];");
@@ -143,10 +143,11 @@ fn vertex_layouts(out: &mut String, shader: &CompiledShader) {
         "    pub fn vertex_buffer_layouts() -> [wgpu::VertexBufferLayout<'static>; {n}] {{"
     );
     let _ = writeln!(out, "        [");
-    for i in 0..n {
+    for (i, input) in inputs.iter().enumerate() {
         let _ = writeln!(
             out,
-            "            wgpu::VertexBufferLayout {{ array_stride: 12, step_mode: wgpu::VertexStepMode::Vertex, attributes: &VERTEX_ATTRIBUTES[{i}] }},"
+            "            wgpu::VertexBufferLayout {{ array_stride: {}, step_mode: wgpu::VertexStepMode::Vertex, attributes: &VERTEX_ATTRIBUTES[{i}] }},",
+            4 * input.format.components()
         );
     }
     let _ = writeln!(out, "        ]");
@@ -202,15 +203,15 @@ pub fn generate(shaders: &[CompiledShader], wgpu: bool) -> Result<String, phongc
             .interface
             .vertex_inputs
             .iter()
-            .map(|v| format!("({}, {:?})", v.location, v.name))
+            .map(|v| format!("({}, {:?}, {})", v.location, v.name, v.format.components()))
             .collect();
         let _ = writeln!(
             out,
-            "    /// `(location, name)` of each vertex input; each is three f32s."
+            "    /// `(location, name, f32 components)` of each vertex input."
         );
         let _ = writeln!(
             out,
-            "    pub const VERTEX_INPUTS: &[(u32, &str)] = &[{}];",
+            "    pub const VERTEX_INPUTS: &[(u32, &str, u32)] = &[{}];",
             inputs.join(", ")
         );
         for binding in &plan.interface.bindings {
@@ -225,7 +226,9 @@ pub fn generate(shaders: &[CompiledShader], wgpu: bool) -> Result<String, phongc
                 binding.name.to_uppercase(),
                 binding.binding
             );
-            uniform_struct(&mut out, &binding.layout);
+            if let Some(layout) = binding.layout() {
+                uniform_struct(&mut out, layout);
+            }
         }
         material_constants(&mut out, shader);
         if wgpu {

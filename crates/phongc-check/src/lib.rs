@@ -57,6 +57,7 @@ pub fn check(files: &[SourceFile<'_>]) -> (Program, Vec<Diagnostic>) {
                     block,
                     name,
                     builtin: source.builtin,
+                    dir: source.dir,
                 }),
                 "shader" => shader_blocks.push((block, name)),
                 "scene" => scene_blocks.push((block, name, source.dir)),

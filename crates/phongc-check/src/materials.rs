@@ -16,6 +16,8 @@ pub(crate) struct MaterialBlock<'a> {
     pub block: &'a Block,
     pub name: &'a Ident,
     pub builtin: bool,
+    /// What `texture("…")` paths resolve against.
+    pub dir: &'a std::path::Path,
 }
 
 /// The properties a material sets itself, before inheritance.
@@ -100,7 +102,7 @@ pub(crate) fn resolve(
         .filter(|d| !(d.builtin && user_names.contains(d.name.name.as_str())))
     {
         if crate::check_unique(&mut seen, def.name, "material", diagnostics) {
-            let own = own_properties(def.block, diagnostics);
+            let own = own_properties(def, diagnostics);
             defs.push((def, own));
         }
     }
@@ -249,9 +251,12 @@ fn report_cycle(cycle: &[usize], defs: &[&MaterialBlock<'_>], diagnostics: &mut 
     diagnostics.push(d.with_help("remove one of the `: parent` clauses"));
 }
 
-fn own_properties(block: &Block, diagnostics: &mut Vec<Diagnostic>) -> Own {
-    let props = Props::collect(block, "material", PROPERTIES, &[], diagnostics);
-    let mut eval = Evaluator { diagnostics };
+fn own_properties(def: &MaterialBlock<'_>, diagnostics: &mut Vec<Diagnostic>) -> Own {
+    let props = Props::collect(def.block, "material", PROPERTIES, &[], diagnostics);
+    let mut eval = Evaluator {
+        diagnostics,
+        dir: (!def.builtin).then_some(def.dir),
+    };
     let mut own = Own {
         emissive: props.get("emissive").and_then(|e| eval.color(e)),
         ambient: props.get("ambient").and_then(|e| eval.coefficient(e)),
@@ -310,11 +315,13 @@ fn apply(def: &MaterialBlock<'_>, own: &Own, base: Option<&Material>) -> Materia
         emissive: own.emissive.or(base.map(|b| b.emissive)).unwrap_or(black),
         ambient: own
             .ambient
-            .or(base.map(|b| b.ambient))
+            .clone()
+            .or(base.map(|b| b.ambient.clone()))
             .unwrap_or(Coefficient::Constant(black)),
         diffuse: own
             .diffuse
-            .or(base.map(|b| b.diffuse))
+            .clone()
+            .or(base.map(|b| b.diffuse.clone()))
             .unwrap_or(Coefficient::Constant(black)),
         specular: own.specular.or(base.map(|b| b.specular)).unwrap_or(black),
         shininess: own.shininess.or(base.map(|b| b.shininess)).unwrap_or(0.0),

@@ -2,7 +2,8 @@
 //! constant. Later stages never see syntax or report user errors.
 
 use phongc_front::Span;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 /// A linear RGB triple; components are ≥ 0 (they may exceed 1 for bright lights).
 pub type Rgb = [f64; 3];
@@ -52,13 +53,31 @@ pub struct Material {
     pub shininess: f64,
 }
 
-/// A colour coefficient that may come from the mesh's per-vertex colour.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// A colour coefficient that may come from the mesh's per-vertex colour or a texture.
+#[derive(Clone, Debug, PartialEq)]
 pub enum Coefficient {
     /// A constant colour.
     Constant(Rgb),
     /// The vertex colour times a constant colour.
     VertexColor(Rgb),
+    /// A texture sampled at the mesh's UVs, times a constant colour.
+    Texture {
+        /// The PNG file, resolved relative to the `.phong` file that names it.
+        path: Arc<Path>,
+        /// The constant colour it is multiplied by.
+        scale: Rgb,
+    },
+}
+
+impl Coefficient {
+    /// The constant colour factor: the colour itself, or what the vertex colour or the
+    /// texture is multiplied by.
+    pub fn factor(&self) -> Rgb {
+        match self {
+            Coefficient::Constant(c) | Coefficient::VertexColor(c) => *c,
+            Coefficient::Texture { scale, .. } => *scale,
+        }
+    }
 }
 
 /// The lighting models of SPEC §2.

@@ -69,7 +69,10 @@ fn check_one(
     diagnostics: &mut Vec<Diagnostic>,
 ) -> Option<Scene> {
     let props = Props::collect(block, "scene", SCENE_PROPERTIES, SCENE_BLOCKS, diagnostics);
-    let mut eval = Evaluator { diagnostics };
+    let mut eval = Evaluator {
+        diagnostics,
+        dir: None,
+    };
     let ambient = props.get("ambient").map(|e| eval.color(e));
     let background = props.get("background").map(|e| eval.color(e));
     let viewer = props.get("viewer").map(|e| eval.choice(e, VIEWERS));

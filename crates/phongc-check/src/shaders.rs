@@ -65,7 +65,10 @@ fn check_one(
     diagnostics: &mut Vec<Diagnostic>,
 ) -> Option<Shader> {
     let props = Props::collect(block, "shader", PROPERTIES, &[], diagnostics);
-    let mut eval = Evaluator { diagnostics };
+    let mut eval = Evaluator {
+        diagnostics,
+        dir: None,
+    };
     let model = match props.get("model") {
         Some(e) => eval.choice(e, MODELS),
         None => {

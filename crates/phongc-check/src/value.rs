@@ -3,15 +3,19 @@
 use crate::program::{Coefficient, Rgb, Vec3};
 use phongc_front::ast::{BinaryOp, Expr, ExprKind, Ident};
 use phongc_front::{Code, Diagnostic, closest_match};
+use std::path::Path;
+use std::sync::Arc;
 
 /// A folded arithmetic value.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub(crate) enum Value {
     Number(f64),
     Color(Rgb),
     Vector(Vec3),
     /// The mesh's vertex colour times a constant colour.
     VertexColor(Rgb),
+    /// A texture times a constant colour.
+    Texture(Arc<Path>, Rgb),
 }
 
 impl Value {
@@ -21,6 +25,7 @@ impl Value {
             Value::Color(_) => "a colour",
             Value::Vector(_) => "a vector",
             Value::VertexColor(_) => "the vertex colour",
+            Value::Texture(..) => "a texture",
         }
     }
 }
@@ -28,6 +33,9 @@ impl Value {
 /// Evaluates expressions, pushing diagnostics for what cannot be evaluated.
 pub(crate) struct Evaluator<'d> {
     pub diagnostics: &'d mut Vec<Diagnostic>,
+    /// The directory `texture("…")` paths resolve against; `None` where files are not
+    /// allowed (the built-in library).
+    pub dir: Option<&'d Path>,
 }
 
 fn zip(a: [f64; 3], b: [f64; 3], f: impl Fn(f64, f64) -> f64) -> [f64; 3] {
@@ -97,6 +105,7 @@ impl Evaluator<'_> {
                 Value::Color(c) => Value::Color(scale(c, -1.0)),
                 Value::Vector(v) => Value::Vector(scale(v, -1.0)),
                 Value::VertexColor(c) => Value::VertexColor(scale(c, -1.0)),
+                Value::Texture(path, c) => Value::Texture(path, scale(c, -1.0)),
             }),
             ExprKind::Binary { op, lhs, rhs } => {
                 let (l, r) = (self.value(lhs), self.value(rhs));
@@ -106,6 +115,9 @@ impl Evaluator<'_> {
     }
 
     fn call(&mut self, callee: &Ident, args: &[Expr], expr: &Expr) -> Option<Value> {
+        if callee.name == "texture" {
+            return self.texture(args, expr);
+        }
         if callee.name != "rgb" {
             let d = if crate::mesh::MESH_CONSTRUCTORS.contains(&callee.name.as_str()) {
                 self.type_error("a value", "a mesh", expr)
@@ -117,7 +129,8 @@ impl Evaluator<'_> {
                     "not a constructor",
                 )
                 .with_optional_help(
-                    closest_match(&callee.name, ["rgb"]).map(|s| format!("did you mean `{s}`?")),
+                    closest_match(&callee.name, ["rgb", "texture"])
+                        .map(|s| format!("did you mean `{s}`?")),
                 )
             };
             return self.push(d);
@@ -135,6 +148,46 @@ impl Evaluator<'_> {
         Some(Value::Color([r?, g?, b?]))
     }
 
+    /// `texture("file.png")`: the file must exist; it is decoded when a scene is rendered.
+    fn texture(&mut self, args: &[Expr], expr: &Expr) -> Option<Value> {
+        let [arg] = args else {
+            let d = Diagnostic::new(
+                Code::WrongArgumentCount,
+                format!("`texture` takes 1 argument, {} given", args.len()),
+                expr.span,
+                "expected texture(\"file.png\")",
+            );
+            return self.push(d);
+        };
+        let ExprKind::Str(name) = &arg.kind else {
+            let d = self
+                .type_error("a file name", "not a string", arg)
+                .with_help("write the file name in quotes: texture(\"file.png\")");
+            return self.push(d);
+        };
+        let Some(dir) = self.dir else {
+            let d = Diagnostic::new(
+                Code::TypeMismatch,
+                "the built-in library cannot name files",
+                expr.span,
+                "a texture here",
+            );
+            return self.push(d);
+        };
+        let path = dir.join(name);
+        if !path.is_file() {
+            let d = Diagnostic::new(
+                Code::MissingFile,
+                format!("texture file `{}` not found", path.display()),
+                arg.span,
+                "no such file",
+            )
+            .with_help("texture paths are relative to the `.phong` file that names them");
+            return self.push(d);
+        }
+        Some(Value::Texture(Arc::from(path.as_path()), [1.0; 3]))
+    }
+
     fn binary(
         &mut self,
         op: BinaryOp,
@@ -145,6 +198,7 @@ impl Evaluator<'_> {
     ) -> Option<Value> {
         use BinaryOp::*;
         use Value::*;
+        let (l_describe, r_describe) = (l.describe(), r.describe());
         let result = match (op, l, r) {
             (Div, _, Number(0.0)) => {
                 let d = Diagnostic::new(
@@ -167,6 +221,13 @@ impl Evaluator<'_> {
             (Mul, Color(a), VertexColor(b)) | (Mul, VertexColor(b), Color(a)) => {
                 VertexColor(zip(a, b, |x, y| x * y))
             }
+            (Mul, Number(s), Texture(path, c)) | (Mul, Texture(path, c), Number(s)) => {
+                Texture(path, scale(c, s))
+            }
+            (Mul, Color(a), Texture(path, b)) | (Mul, Texture(path, b), Color(a)) => {
+                Texture(path, zip(a, b, |x, y| x * y))
+            }
+            (Div, Texture(path, c), Number(s)) => Texture(path, scale(c, 1.0 / s)),
             (Div, Color(c), Number(s)) => Color(scale(c, 1.0 / s)),
             (Div, Vector(v), Number(s)) => Vector(scale(v, 1.0 / s)),
             (Div, VertexColor(c), Number(s)) => VertexColor(scale(c, 1.0 / s)),
@@ -181,8 +242,8 @@ impl Evaluator<'_> {
                     format!(
                         "cannot apply `{}` to {} and {}",
                         op.symbol(),
-                        l.describe(),
-                        r.describe()
+                        l_describe,
+                        r_describe
                     ),
                     expr.span,
                     "unsupported operation",
@@ -192,7 +253,9 @@ impl Evaluator<'_> {
         };
         let finite = match result {
             Number(n) => n.is_finite(),
-            Color(c) | Vector(c) | VertexColor(c) => c.iter().all(|x| x.is_finite()),
+            Color(c) | Vector(c) | VertexColor(c) | Texture(_, c) => {
+                c.iter().all(|x| x.is_finite())
+            }
         };
         if !finite {
             let d = Diagnostic::new(
@@ -246,9 +309,12 @@ impl Evaluator<'_> {
     pub fn coefficient(&mut self, expr: &Expr) -> Option<Coefficient> {
         match self.value(expr)? {
             Value::VertexColor(c) => self.non_negative(c, expr).map(Coefficient::VertexColor),
+            Value::Texture(path, c) => self
+                .non_negative(c, expr)
+                .map(|scale| Coefficient::Texture { path, scale }),
             Value::Color(c) => self.non_negative(c, expr).map(Coefficient::Constant),
             other => {
-                self.not_a_colour("a colour or `vertex_color`", other, expr);
+                self.not_a_colour("a colour, `vertex_color` or a texture", other, expr);
                 None
             }
         }

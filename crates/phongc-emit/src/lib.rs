@@ -158,15 +158,32 @@ pub fn write_glsl(v: &Validated, version: GlslVersion) -> Result<(String, String
 
 /// The module as SPIR-V 1.0 words, both entry points in one module.
 pub fn write_spirv(v: &Validated) -> Result<Vec<u32>, EmitError> {
-    let options = spv::Options {
+    spv::write_vec(&v.module, &v.info, &spirv_options(), None).map_err(EmitError::Spirv)
+}
+
+/// The SPIR-V of one entry point alone (with only the functions it calls): what a driver
+/// compiles for that stage, for measuring its size.
+pub fn write_spirv_stage(
+    v: &Validated,
+    stage: ShaderStage,
+    entry_point: &str,
+) -> Result<Vec<u32>, EmitError> {
+    let pipeline = spv::PipelineOptions {
+        shader_stage: stage,
+        entry_point: entry_point.to_string(),
+    };
+    spv::write_vec(&v.module, &v.info, &spirv_options(), Some(&pipeline)).map_err(EmitError::Spirv)
+}
+
+fn spirv_options() -> spv::Options<'static> {
+    spv::Options {
         lang_version: (1, 0),
         // Explicit flags: never `DEBUG`, so debug and release builds agree. The y flip
         // matches what wgpu's Vulkan backend does with the same module.
         flags: spv::WriterFlags::ADJUST_COORDINATE_SPACE | spv::WriterFlags::LABEL_VARYINGS,
         debug_info: None,
         ..spv::Options::default()
-    };
-    spv::write_vec(&v.module, &v.info, &options, None).map_err(EmitError::Spirv)
+    }
 }
 
 /// SPIR-V words as the bytes of a `.spv` file (little-endian).

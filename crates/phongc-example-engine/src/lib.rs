@@ -163,7 +163,7 @@ impl Context<'_> {
         pipeline: wgpu::RenderPipeline,
         uniforms: &[(u32, Vec<u8>)],
         mesh: &phongc::program::Mesh,
-        inputs: &[(u32, &str)],
+        inputs: &[(u32, &str, u32)],
     ) -> Result<Draw, EngineError> {
         let init = |contents: &[u8], usage| {
             self.device
@@ -192,13 +192,14 @@ impl Context<'_> {
         let mesh = phongc_scene::build_mesh(mesh).map_err(|e| EngineError::Scene(e.to_string()))?;
         let buffers = inputs
             .iter()
-            .map(|(_, name)| {
-                let data = match *name {
-                    "normal" => &mesh.normals,
-                    "color" => &mesh.colors,
-                    _ => &mesh.positions,
+            .map(|(_, name, _)| {
+                let data: &[u8] = match *name {
+                    "normal" => bytemuck::cast_slice(&mesh.normals),
+                    "color" => bytemuck::cast_slice(&mesh.colors),
+                    "uv" => bytemuck::cast_slice(&mesh.uvs),
+                    _ => bytemuck::cast_slice(&mesh.positions),
                 };
-                init(bytemuck::cast_slice(data), wgpu::BufferUsages::VERTEX)
+                init(data, wgpu::BufferUsages::VERTEX)
             })
             .collect();
         Ok(Draw {

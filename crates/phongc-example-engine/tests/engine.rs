@@ -41,13 +41,14 @@ fn generated_bindings_equal_the_compilers_reflection() {
             assert_eq!(shaders::$m::SPIRV, shader.spirv().unwrap().as_slice());
             assert_eq!(shaders::$m::VARIANT_KEY, shader.plan.variant_key());
             let interface = &shader.plan.interface;
-            let inputs: Vec<(u32, &str)> = interface
+            let inputs: Vec<(u32, &str, u32)> = interface
                 .vertex_inputs
                 .iter()
-                .map(|v| (v.location, v.name))
+                .map(|v| (v.location, v.name, v.format.components()))
                 .collect();
             assert_eq!(shaders::$m::VERTEX_INPUTS, inputs.as_slice());
-            let size = |binding: u32| interface.binding(binding).unwrap().layout.size as usize;
+            let size =
+                |binding: u32| interface.binding(binding).unwrap().layout().unwrap().size as usize;
             assert_eq!(
                 std::mem::size_of::<shaders::$m::Camera>(),
                 size(shaders::$m::CAMERA_BINDING)

@@ -60,6 +60,7 @@ codes! {
     UnknownFunction = "E0018", Error, "a call to a constructor the language does not have";
     WrongArgumentCount = "E0019", Error, "a constructor called with the wrong number of arguments";
     LimitExceeded = "E0020", Error, "an input beyond one of phongc's limits (size, nesting, name length, inheritance depth)";
+    MissingFile = "E0021", Error, "a file the program names (a texture) that does not exist";
     ShininessAboveRange = "W0001", Warning, "a shininess above OpenGL's 0..128 range";
     NoEffect = "W0002", Warning, "a property that has no effect on the output";
 }

@@ -22,6 +22,9 @@ pub enum GpuError {
     /// An object's mesh could not be built.
     #[error("{0}")]
     Mesh(#[from] phongc_scene::MeshError),
+    /// A material's texture could not be loaded.
+    #[error("{0}")]
+    Texture(#[from] phongc_scene::TextureError),
     /// wgpu reported a validation error (a bug in phongc).
     #[error("wgpu rejected the render setup (please report it): {0}")]
     Validation(String),

@@ -9,9 +9,10 @@
 mod compute;
 mod device;
 mod renderer;
+mod textures;
 mod uniforms;
 
 pub use compute::run_samples;
 pub use device::{Gpu, GpuError};
-pub use renderer::{ColorFormat, GpuImage, SceneRenderer};
+pub use renderer::{ColorFormat, GpuImage, PipelineShader, SceneRenderer};
 pub use uniforms::uniform_buffers;

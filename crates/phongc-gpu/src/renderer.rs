@@ -1,8 +1,9 @@
 //! One scene's GPU resources, built once and drawn as often as needed (the first draw
 //! pays for pipeline compilation, later ones are warm frames).
 
-use crate::{Gpu, GpuError};
+use crate::{Gpu, GpuError, textures};
 use phongc::CompiledShader;
+use phongc::plan::{BindingKind, Interface, TextureSlot, VertexFormat};
 use phongc::program::Scene;
 use phongc_scene::build_mesh;
 use std::borrow::Cow;
@@ -68,6 +69,38 @@ fn vertex_bytes(values: &[[f32; 3]]) -> &[u8] {
     bytemuck::cast_slice(values)
 }
 
+/// What the renderer needs of one object's shader: the interface the host fills and the
+/// validated module. Specialised shaders and the uber-shader both provide it.
+#[derive(Clone, Copy)]
+pub struct PipelineShader<'a> {
+    /// A label for wgpu.
+    pub name: &'a str,
+    /// Its inputs and bindings.
+    pub interface: &'a Interface,
+    /// The validated module, with `vs_main` and `fs_main`.
+    pub module: &'a naga::Module,
+}
+
+impl<'a> From<&'a CompiledShader> for PipelineShader<'a> {
+    fn from(shader: &'a CompiledShader) -> Self {
+        PipelineShader {
+            name: shader.name(),
+            interface: &shader.plan.interface,
+            module: &shader.validated.module,
+        }
+    }
+}
+
+impl<'a> From<&'a phongc::CompiledUber> for PipelineShader<'a> {
+    fn from(uber: &'a phongc::CompiledUber) -> Self {
+        PipelineShader {
+            name: phongc::plan::uber::UBER_NAME,
+            interface: &uber.plan.interface,
+            module: &uber.validated.module,
+        }
+    }
+}
+
 impl<'g> SceneRenderer<'g> {
     /// Uploads `scene`'s meshes and uniforms and builds one pipeline per object, with
     /// `shaders[i]` the compiled shader of object `i`.
@@ -75,6 +108,20 @@ impl<'g> SceneRenderer<'g> {
         gpu: &'g Gpu,
         scene: &Scene,
         shaders: &[&CompiledShader],
+        width: u32,
+        height: u32,
+        format: ColorFormat,
+    ) -> Result<Self, GpuError> {
+        let shaders: Vec<PipelineShader<'_>> = shaders.iter().map(|s| (*s).into()).collect();
+        Self::with_shaders(gpu, scene, &shaders, width, height, format)
+    }
+
+    /// [`SceneRenderer::new`] for any shaders with a phongc interface (e.g. the
+    /// uber-shader, one per object).
+    pub fn with_shaders(
+        gpu: &'g Gpu,
+        scene: &Scene,
+        shaders: &[PipelineShader<'_>],
         width: u32,
         height: u32,
         format: ColorFormat,
@@ -91,17 +138,20 @@ impl<'g> SceneRenderer<'g> {
         let mut objects = Vec::with_capacity(scene.objects.len());
         for (object, shader) in scene.objects.iter().zip(shaders) {
             let mesh = build_mesh(&object.mesh)?;
-            let uniforms = crate::uniform_buffers(scene, object, &shader.plan, width, height)?;
+            let uniforms = crate::uniform_buffers(scene, object, shader.interface, width, height)?;
             let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-                label: Some(shader.name()),
-                source: wgpu::ShaderSource::Naga(Cow::Owned(shader.validated.module.clone())),
+                label: Some(shader.name),
+                source: wgpu::ShaderSource::Naga(Cow::Owned(shader.module.clone())),
             });
-            let inputs = &shader.plan.interface.vertex_inputs;
+            let inputs = &shader.interface.vertex_inputs;
             let attributes: Vec<[wgpu::VertexAttribute; 1]> = inputs
                 .iter()
                 .map(|input| {
                     [wgpu::VertexAttribute {
-                        format: wgpu::VertexFormat::Float32x3,
+                        format: match input.format {
+                            VertexFormat::Float32x2 => wgpu::VertexFormat::Float32x2,
+                            VertexFormat::Float32x3 => wgpu::VertexFormat::Float32x3,
+                        },
                         offset: 0,
                         shader_location: input.location,
                     }]
@@ -109,16 +159,17 @@ impl<'g> SceneRenderer<'g> {
                 .collect();
             let layouts: Vec<Option<wgpu::VertexBufferLayout<'_>>> = attributes
                 .iter()
-                .map(|attribute| {
+                .zip(inputs)
+                .map(|(attribute, input)| {
                     Some(wgpu::VertexBufferLayout {
-                        array_stride: 12,
+                        array_stride: 4 * u64::from(input.format.components()),
                         step_mode: wgpu::VertexStepMode::Vertex,
                         attributes: attribute,
                     })
                 })
                 .collect();
             let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(shader.name()),
+                label: Some(shader.name),
                 layout: None,
                 vertex: wgpu::VertexState {
                     module: &module,
@@ -163,7 +214,27 @@ impl<'g> SceneRenderer<'g> {
                     })
                 })
                 .collect();
-            let entries: Vec<wgpu::BindGroupEntry<'_>> = uniforms
+            let mut views = Vec::new();
+            let mut sampler = None;
+            for binding in &shader.interface.bindings {
+                match binding.kind {
+                    BindingKind::Uniform(_) => {}
+                    BindingKind::Sampler => {
+                        sampler = Some((binding.binding, textures::sampler(device)))
+                    }
+                    BindingKind::Texture => {
+                        let Some(slot) = TextureSlot::from_binding(binding.binding) else {
+                            unreachable!("texture binding {} has no slot", binding.binding)
+                        };
+                        let texture = textures::slot_texture(object, slot)?;
+                        views.push((
+                            binding.binding,
+                            textures::upload(device, &gpu.queue, &texture),
+                        ));
+                    }
+                }
+            }
+            let mut entries: Vec<wgpu::BindGroupEntry<'_>> = uniforms
                 .iter()
                 .zip(&buffers)
                 .map(|((binding, _), buffer)| wgpu::BindGroupEntry {
@@ -171,6 +242,19 @@ impl<'g> SceneRenderer<'g> {
                     resource: buffer.as_entire_binding(),
                 })
                 .collect();
+            if let Some((binding, sampler)) = &sampler {
+                entries.push(wgpu::BindGroupEntry {
+                    binding: *binding,
+                    resource: wgpu::BindingResource::Sampler(sampler),
+                });
+            }
+            for (binding, view) in &views {
+                entries.push(wgpu::BindGroupEntry {
+                    binding: *binding,
+                    resource: wgpu::BindingResource::TextureView(view),
+                });
+            }
+            entries.sort_by_key(|e| e.binding);
             let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some("uniforms"),
                 layout: &pipeline.get_bind_group_layout(0),
@@ -179,14 +263,15 @@ impl<'g> SceneRenderer<'g> {
             let vertex_buffers = inputs
                 .iter()
                 .map(|input| {
-                    let data = match input.name {
-                        "normal" => &mesh.normals,
-                        "color" => &mesh.colors,
-                        _ => &mesh.positions,
+                    let data: &[u8] = match input.name {
+                        "normal" => vertex_bytes(&mesh.normals),
+                        "color" => vertex_bytes(&mesh.colors),
+                        "uv" => bytemuck::cast_slice(&mesh.uvs),
+                        _ => vertex_bytes(&mesh.positions),
                     };
                     device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                         label: Some(input.name),
-                        contents: vertex_bytes(data),
+                        contents: data,
                         usage: wgpu::BufferUsages::VERTEX,
                     })
                 })

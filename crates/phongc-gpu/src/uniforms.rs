@@ -2,8 +2,7 @@
 //! offsets the plan's layouts give.
 
 use glam::{DMat3, DMat4, DVec3};
-use phongc::LightingPlan;
-use phongc::plan::{MemberType, frame};
+use phongc::plan::{Interface, MemberType, frame, uber};
 use phongc::program::{Coefficient, LightSource, Object, Scene};
 use phongc_scene::CameraMatrices;
 
@@ -24,10 +23,8 @@ fn rgb(c: [f64; 3]) -> Vec<f32> {
     vec3(DVec3::from(c))
 }
 
-fn coefficient(c: Coefficient) -> Vec<f32> {
-    match c {
-        Coefficient::Constant(v) | Coefficient::VertexColor(v) => rgb(v),
-    }
+fn coefficient(c: &Coefficient) -> Vec<f32> {
+    rgb(c.factor())
 }
 
 impl UniformSources<'_> {
@@ -48,17 +45,33 @@ impl UniformSources<'_> {
                 self.scene.camera.target,
             )),
             ("lights", "ambient") => rgb(self.scene.ambient),
+            // The uber-shader's run-time flags.
+            ("lights", "light_count") => vec![self.scene.lights.len() as f32],
+            ("material", "model") => vec![uber::model_flag(self.object.model)],
+            ("material", "specular_form") => vec![uber::specular_flag(self.object.specular)],
+            ("material", "viewer") => vec![uber::viewer_flag(self.scene.viewer)],
+            ("material", "ambient_source") => {
+                vec![uber::source_flag(&self.object.material.ambient)]
+            }
+            ("material", "diffuse_source") => {
+                vec![uber::source_flag(&self.object.material.diffuse)]
+            }
             ("material", "emissive") => rgb(self.object.material.emissive),
-            ("material", "ambient") => coefficient(self.object.material.ambient),
-            ("material", "diffuse") => coefficient(self.object.material.diffuse),
+            ("material", "ambient") => coefficient(&self.object.material.ambient),
+            ("material", "diffuse") => coefficient(&self.object.material.diffuse),
             ("material", "specular") => rgb(self.object.material.specular),
             ("material", "shininess") => vec![self.object.material.shininess as f32],
             ("lights", name) => {
                 let rest = name.strip_prefix("light")?;
                 let (index, field) = rest.split_once('_')?;
-                let light = self.scene.lights.get(index.parse::<usize>().ok()?)?;
+                let index = index.parse::<usize>().ok()?;
+                let Some(light) = self.scene.lights.get(index) else {
+                    // An uber-shader slot beyond the scene's lights: never read.
+                    return (index < uber::UBER_LIGHTS).then(|| vec![0.0; 3]);
+                };
                 match (field, light.source) {
                     ("color", _) => rgb(light.color),
+                    ("kind", _) => vec![uber::kind_flag(light.kind())],
                     ("to_light", LightSource::Directional { direction }) => {
                         rgb(frame::to_light(direction))
                     }
@@ -68,6 +81,10 @@ impl UniformSources<'_> {
                     )),
                     ("position", LightSource::Point { position, .. }) => rgb(position),
                     ("attenuation", LightSource::Point { attenuation, .. }) => rgb(attenuation),
+                    // The uber-shader declares every field for every kind; the other
+                    // kind's are never read.
+                    ("position" | "attenuation", LightSource::Directional { .. })
+                    | ("to_light", LightSource::Point { .. }) => vec![0.0; 3],
                     _ => return None,
                 }
             }
@@ -75,15 +92,16 @@ impl UniformSources<'_> {
         })
     }
 
-    /// The bytes of every binding of `plan`, in binding order; `Err` names a member this
-    /// renderer does not know how to fill.
-    pub fn buffers(&self, plan: &LightingPlan) -> Result<Vec<(u32, Vec<u8>)>, String> {
-        plan.interface
+    /// The bytes of every uniform binding of `interface`, in binding order; `Err` names
+    /// a member this renderer does not know how to fill.
+    pub fn buffers(&self, interface: &Interface) -> Result<Vec<(u32, Vec<u8>)>, String> {
+        interface
             .bindings
             .iter()
-            .map(|binding| {
-                let mut bytes = vec![0u8; binding.layout.size as usize];
-                for member in &binding.layout.members {
+            .filter_map(|binding| binding.layout().map(|layout| (binding, layout)))
+            .map(|(binding, layout)| {
+                let mut bytes = vec![0u8; layout.size as usize];
+                for member in &layout.members {
                     let values = self.value(binding.name, &member.name).ok_or_else(|| {
                         format!("no value for `{}.{}`", binding.name, member.name)
                     })?;
@@ -103,12 +121,12 @@ impl UniformSources<'_> {
     }
 }
 
-/// The bytes of every uniform binding `plan` declares, for `object` of `scene` rendered at
-/// `width` × `height`: `(binding, bytes)` in binding order.
+/// The bytes of every uniform binding `interface` declares, for `object` of `scene`
+/// rendered at `width` × `height`: `(binding, bytes)` in binding order.
 pub fn uniform_buffers(
     scene: &Scene,
     object: &Object,
-    plan: &LightingPlan,
+    interface: &Interface,
     width: u32,
     height: u32,
 ) -> Result<Vec<(u32, Vec<u8>)>, crate::GpuError> {
@@ -121,6 +139,6 @@ pub fn uniform_buffers(
         model,
         normal: phongc_scene::normal_matrix(&model),
     }
-    .buffers(plan)
+    .buffers(interface)
     .map_err(crate::GpuError::Validation)
 }

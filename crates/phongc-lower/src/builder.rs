@@ -5,15 +5,19 @@ use naga::{
     MathFunction, Span, Statement, SwizzleComponent, Type, VectorSize,
 };
 
-/// Builds one function's body as straight-line code.
+/// Builds one function's body: straight-line code, and `if` blocks for the uber-shader.
 ///
 /// naga requires every expression that is not "pre-emitted" (literals, arguments, globals…)
 /// to be covered by an `Emit` statement before it is used; this builder opens an emit range
 /// when such an expression is appended and closes it before anything that breaks it.
+/// Values computed inside an `if` block are only in scope there: results leave it through
+/// local variables.
 pub(crate) struct FunctionBuilder {
     function: Function,
     body: Block,
     emit_start: Option<usize>,
+    /// The enclosing blocks of open `if`s: condition, parent block, finished accept block.
+    open_ifs: Vec<(Handle<Expression>, Block, Option<Block>)>,
 }
 
 impl FunctionBuilder {
@@ -25,6 +29,7 @@ impl FunctionBuilder {
             },
             body: Block::new(),
             emit_start: None,
+            open_ifs: Vec::new(),
         }
     }
 
@@ -224,7 +229,59 @@ impl FunctionBuilder {
             .push(Statement::Store { pointer, value }, Span::UNDEFINED);
     }
 
+    /// Declares a function-local variable and returns its pointer.
+    pub fn local(&mut self, name: &str, ty: Handle<Type>) -> Handle<Expression> {
+        let variable = self.function.local_variables.append(
+            naga::LocalVariable {
+                name: Some(name.to_string()),
+                ty,
+                init: None,
+            },
+            Span::UNDEFINED,
+        );
+        self.append(Expression::LocalVariable(variable))
+    }
+
+    /// Opens `if condition { … }`; what follows goes into its accept block.
+    pub fn begin_if(&mut self, condition: Handle<Expression>) {
+        self.flush();
+        let parent = std::mem::take(&mut self.body);
+        self.open_ifs.push((condition, parent, None));
+    }
+
+    /// Closes the accept block of the innermost `if` and opens its `else` block.
+    pub fn begin_else(&mut self) {
+        self.flush();
+        let accept = std::mem::take(&mut self.body);
+        match self.open_ifs.last_mut() {
+            Some((_, _, slot @ None)) => *slot = Some(accept),
+            _ => unreachable!("`else` without an open `if`"),
+        }
+    }
+
+    /// Closes the innermost `if`.
+    pub fn end_if(&mut self) {
+        self.flush();
+        let Some((condition, parent, accept)) = self.open_ifs.pop() else {
+            unreachable!("`end_if` without an open `if`")
+        };
+        let last = std::mem::replace(&mut self.body, parent);
+        let (accept, reject) = match accept {
+            Some(accept) => (accept, last),
+            None => (last, Block::new()),
+        };
+        self.body.push(
+            Statement::If {
+                condition,
+                accept,
+                reject,
+            },
+            Span::UNDEFINED,
+        );
+    }
+
     pub fn finish(mut self) -> Function {
+        debug_assert!(self.open_ifs.is_empty(), "an `if` was left open");
         self.flush();
         self.function.body = self.body;
         self.function

@@ -1,7 +1,7 @@
 //! `cs_main`: `results[i] = vec4(shade(samples[i]), 1)`.
 //!
-//! Each sample is three `vec4<f32>`: world position, world normal and vertex colour in
-//! `xyz` (`w` unused), at binding [`SAMPLES_BINDING`] (read-only storage); the results,
+//! Each sample is four `vec4<f32>`: world position, world normal and vertex colour in
+//! `xyz` (`w` unused) and the UV in `xy`, at binding [`SAMPLES_BINDING`] (read-only storage); the results,
 //! one `vec4<f32>` each, at [`RESULTS_BINDING`]. The sample count must be a multiple of
 //! [`WORKGROUP_SIZE`].
 
@@ -16,13 +16,13 @@ use naga::{
 };
 
 /// The samples' binding (group 0).
-pub const SAMPLES_BINDING: u32 = 3;
+pub const SAMPLES_BINDING: u32 = 6;
 /// The results' binding (group 0).
-pub const RESULTS_BINDING: u32 = 4;
+pub const RESULTS_BINDING: u32 = 7;
 /// Invocations per workgroup.
 pub const WORKGROUP_SIZE: u32 = 64;
-/// f32s per sample: position, normal, vertex colour, each padded to four.
-pub const SAMPLE_FLOATS: usize = 12;
+/// f32s per sample: position, normal, vertex colour, UV, each padded to four.
+pub const SAMPLE_FLOATS: usize = 16;
 
 fn storage(
     cx: &mut ModuleContext,
@@ -60,8 +60,9 @@ pub(crate) fn entry(cx: &mut ModuleContext, shade: ShadeSignature) {
                     member("position", 0),
                     member("normal", 16),
                     member("vertex_color", 32),
+                    member("uv", 48),
                 ],
-                span: 48,
+                span: 64,
             },
         },
         Span::UNDEFINED,
@@ -79,7 +80,7 @@ pub(crate) fn entry(cx: &mut ModuleContext, shade: ShadeSignature) {
             Span::UNDEFINED,
         )
     };
-    let samples_ty = array(cx, sample, 48);
+    let samples_ty = array(cx, sample, 64);
     let results_ty = array(cx, t.vec4, 16);
     let samples = storage(
         cx,
@@ -131,6 +132,20 @@ pub(crate) fn entry(cx: &mut ModuleContext, shade: ShadeSignature) {
     }
     if shade.vertex_color {
         arguments.push(field(&mut f, 2, "vertex_color"));
+    }
+    if shade.uv {
+        let v = f.component(value, 3);
+        let uv = f.append(naga::Expression::Swizzle {
+            size: VectorSize::Bi,
+            vector: v,
+            pattern: [
+                naga::SwizzleComponent::X,
+                naga::SwizzleComponent::Y,
+                naga::SwizzleComponent::X,
+                naga::SwizzleComponent::X,
+            ],
+        });
+        arguments.push(f.name(uv, "uv"));
     }
     let color = f.call(shade.function, arguments);
     let one = f.float(1.0);

@@ -8,9 +8,9 @@ use naga::{
     Binding, BuiltIn, EntryPoint, Expression, Handle, Interpolation, Sampling, ShaderStage, Span,
     StructMember, Type, TypeInner,
 };
-use phongc_plan::{LightingPlan, Stage, VaryingInterpolation};
+use phongc_plan::{Interface, LightingPlan, Stage, VaryingInterpolation};
 
-fn location(location: u32, interpolation: Option<VaryingInterpolation>) -> Binding {
+pub(crate) fn location(location: u32, interpolation: Option<VaryingInterpolation>) -> Binding {
     let (interpolation, sampling) = match interpolation {
         None => (None, None),
         Some(VaryingInterpolation::Perspective) => {
@@ -28,8 +28,8 @@ fn location(location: u32, interpolation: Option<VaryingInterpolation>) -> Bindi
     }
 }
 
-/// The `VertexOutput` struct: clip position, then the plan's varyings in order.
-fn vertex_output(cx: &mut ModuleContext, plan: &LightingPlan) -> Handle<Type> {
+/// The `VertexOutput` struct: clip position, then the interface's varyings in order.
+pub(crate) fn vertex_output(cx: &mut ModuleContext, interface: &Interface) -> Handle<Type> {
     let t = cx.types;
     let mut members = vec![StructMember {
         name: Some("clip_position".into()),
@@ -37,10 +37,10 @@ fn vertex_output(cx: &mut ModuleContext, plan: &LightingPlan) -> Handle<Type> {
         binding: Some(Binding::BuiltIn(BuiltIn::Position { invariant: false })),
         offset: 0,
     }];
-    for (i, varying) in plan.interface.varyings.iter().enumerate() {
+    for (i, varying) in interface.varyings.iter().enumerate() {
         members.push(StructMember {
             name: Some(varying.name.into()),
-            ty: t.vec3,
+            ty: t.vector(varying.components),
             binding: Some(location(varying.location, Some(varying.interpolation))),
             offset: 16 + 16 * i as u32,
         });
@@ -55,7 +55,12 @@ fn vertex_output(cx: &mut ModuleContext, plan: &LightingPlan) -> Handle<Type> {
     )
 }
 
-fn add_entry(cx: &mut ModuleContext, name: &str, stage: ShaderStage, function: naga::Function) {
+pub(crate) fn add_entry(
+    cx: &mut ModuleContext,
+    name: &str,
+    stage: ShaderStage,
+    function: naga::Function,
+) {
     cx.module.entry_points.push(EntryPoint {
         name: name.into(),
         stage,
@@ -76,18 +81,22 @@ pub(crate) fn vertex(
     shade: ShadeSignature,
 ) -> Handle<Type> {
     let t = cx.types;
-    let output = vertex_output(cx, plan);
+    let output = vertex_output(cx, &plan.interface);
     let mut f = FunctionBuilder::new(VERTEX_ENTRY);
     let input = |f: &mut FunctionBuilder, name: &str| {
         plan.interface
             .vertex_inputs
             .iter()
             .find(|v| v.name == name)
-            .map(|v| f.argument(v.name, t.vec3, Some(location(v.location, None))))
+            .map(|v| {
+                let ty = t.vector(v.format.components());
+                f.argument(v.name, ty, Some(location(v.location, None)))
+            })
     };
     let position = input(&mut f, "position");
     let normal = input(&mut f, "normal");
     let color = input(&mut f, "color");
+    let uv = input(&mut f, "uv");
     f.set_result(output, None);
     let Some(position) = position else {
         unreachable!("every plan reads the position")
@@ -112,7 +121,7 @@ pub(crate) fn vertex(
     let mut fields = vec![clip];
     match plan.stage {
         Stage::Vertex => {
-            let arguments = shade_arguments(shade, world_position, world_normal, color);
+            let arguments = shade_arguments(shade, world_position, world_normal, color, uv);
             let c = f.call(shade.function, arguments);
             fields.push(c);
         }
@@ -122,6 +131,7 @@ pub(crate) fn vertex(
                     "world_position" => world_position,
                     "world_normal" => world_normal,
                     "vertex_color" => color,
+                    "uv" => uv,
                     _ => None,
                 };
                 let Some(value) = value else {
@@ -142,11 +152,13 @@ fn shade_arguments(
     world_position: Option<Handle<Expression>>,
     world_normal: Option<Handle<Expression>>,
     vertex_color: Option<Handle<Expression>>,
+    uv: Option<Handle<Expression>>,
 ) -> Vec<Handle<Expression>> {
     [
         (shade.world_position, world_position),
         (shade.world_normal, world_normal),
         (shade.vertex_color, vertex_color),
+        (shade.uv, uv),
     ]
     .into_iter()
     .filter(|(wanted, _)| *wanted)
@@ -182,7 +194,8 @@ pub(crate) fn fragment(
             let p = varying(&mut f, "world_position");
             let n = varying(&mut f, "world_normal");
             let c = varying(&mut f, "vertex_color");
-            let arguments = shade_arguments(shade, p, n, c);
+            let uv = varying(&mut f, "uv");
+            let arguments = shade_arguments(shade, p, n, c, uv);
             f.call(shade.function, arguments)
         }
     };

@@ -16,7 +16,9 @@ mod entry;
 pub mod guards;
 mod module;
 mod shade;
+mod terms;
 mod types;
+mod uber;
 
 use phongc_plan::LightingPlan;
 
@@ -47,4 +49,10 @@ pub fn lower_compute(plan: &LightingPlan) -> naga::Module {
     let shade = shade::build(&mut cx, plan);
     compute::entry(&mut cx, shade);
     cx.module
+}
+
+/// Generates the uber-shader's module: every feature, chosen by run-time flags (see
+/// `phongc_plan::uber`). Unvalidated, like [`lower`].
+pub fn lower_uber(plan: &phongc_plan::uber::UberPlan) -> naga::Module {
+    uber::lower(plan)
 }

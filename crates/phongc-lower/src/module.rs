@@ -3,26 +3,49 @@
 use crate::builder::FunctionBuilder;
 use crate::guards;
 use crate::types::Types;
+use naga::Type;
 use naga::{
     AddressSpace, Constant, Expression, Function, GlobalVariable, Handle, Literal,
     MemoryDecorations, Module, ResourceBinding, Span,
 };
-use phongc_plan::{Binding, LightingPlan};
+use phongc_plan::{Binding, BindingKind, Interface, LightingPlan, StructLayout, TextureSlot};
 
 /// A uniform global with its layout, so members can be found by name.
 pub(crate) struct Uniform {
     pub global: Handle<GlobalVariable>,
-    pub binding: Binding,
+    pub layout: StructLayout,
 }
 
 impl Uniform {
     /// The index of member `name`; the plan guarantees the members the lowering asks for.
     pub fn index(&self, name: &str) -> u32 {
-        match self.binding.layout.member(name) {
+        match self.layout.member(name) {
             Some((index, _)) => index,
-            None => unreachable!("the plan's `{}` uniform has no `{name}`", self.binding.name),
+            None => unreachable!("the plan's `{}` has no `{name}`", self.layout.type_name),
         }
     }
+}
+
+fn resource(
+    module: &mut Module,
+    binding: &Binding,
+    space: AddressSpace,
+    ty: Handle<Type>,
+) -> Handle<GlobalVariable> {
+    module.global_variables.append(
+        GlobalVariable {
+            name: Some(binding.name.to_string()),
+            space,
+            binding: Some(ResourceBinding {
+                group: binding.group,
+                binding: binding.binding,
+            }),
+            ty,
+            init: None,
+            memory_decorations: MemoryDecorations::empty(),
+        },
+        Span::UNDEFINED,
+    )
 }
 
 pub(crate) struct ModuleContext {
@@ -31,36 +54,33 @@ pub(crate) struct ModuleContext {
     pub camera: Uniform,
     pub lights: Option<Uniform>,
     pub material: Option<Uniform>,
+    /// The sampler, for a textured plan.
+    pub sampler: Option<Handle<GlobalVariable>>,
+    /// The textures the plan reads.
+    pub textures: Vec<(TextureSlot, Handle<GlobalVariable>)>,
     /// Built on first use, so a shader that normalizes nothing does not carry it.
     safe_normalize: Option<Handle<Function>>,
 }
 
 impl ModuleContext {
     pub fn new(plan: &LightingPlan) -> Self {
+        Self::for_interface(&plan.interface)
+    }
+
+    /// Declares every binding of `interface`.
+    pub fn for_interface(interface: &Interface) -> Self {
         let mut module = Module::default();
         let types = Types::new(&mut module.types);
         let mut declare = |binding: &Binding| {
-            let ty = types.uniform_struct(&mut module.types, &binding.layout);
-            let global = module.global_variables.append(
-                GlobalVariable {
-                    name: Some(binding.name.to_string()),
-                    space: AddressSpace::Uniform,
-                    binding: Some(ResourceBinding {
-                        group: binding.group,
-                        binding: binding.binding,
-                    }),
-                    ty,
-                    init: None,
-                    memory_decorations: MemoryDecorations::empty(),
-                },
-                Span::UNDEFINED,
-            );
+            let Some(layout) = binding.layout() else {
+                unreachable!("binding `{}` is not a uniform buffer", binding.name)
+            };
+            let ty = types.uniform_struct(&mut module.types, layout);
             Uniform {
-                global,
-                binding: binding.clone(),
+                global: resource(&mut module, binding, AddressSpace::Uniform, ty),
+                layout: layout.clone(),
             }
         };
-        let interface = &plan.interface;
         let camera = match interface.binding(phongc_plan::CAMERA_BINDING) {
             Some(b) => declare(b),
             None => unreachable!("every plan has a camera binding"),
@@ -71,12 +91,35 @@ impl ModuleContext {
         let material = interface
             .binding(phongc_plan::MATERIAL_BINDING)
             .map(&mut declare);
+        let mut sampler = None;
+        let mut textures = Vec::new();
+        for binding in &interface.bindings {
+            match binding.kind {
+                BindingKind::Uniform(_) => {}
+                BindingKind::Sampler => {
+                    let ty = types.sampler(&mut module.types);
+                    sampler = Some(resource(&mut module, binding, AddressSpace::Handle, ty));
+                }
+                BindingKind::Texture => {
+                    let Some(slot) = TextureSlot::from_binding(binding.binding) else {
+                        unreachable!("texture binding {} has no slot", binding.binding)
+                    };
+                    let ty = types.texture_2d(&mut module.types);
+                    textures.push((
+                        slot,
+                        resource(&mut module, binding, AddressSpace::Handle, ty),
+                    ));
+                }
+            }
+        }
         ModuleContext {
             module,
             types,
             camera,
             lights,
             material,
+            sampler,
+            textures,
             safe_normalize: None,
         }
     }

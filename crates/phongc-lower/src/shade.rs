@@ -1,7 +1,6 @@
 //! `fn shade(…) -> vec3<f32>`: SPEC §2's equation for the terms the plan keeps.
 
 use crate::builder::FunctionBuilder;
-use crate::guards;
 use crate::module::ModuleContext;
 use naga::{BinaryOperator as Op, Expression, Function, Handle, MathFunction as M, Span};
 use phongc_plan::{
@@ -18,12 +17,14 @@ pub(crate) struct ShadeSignature {
     pub world_position: bool,
     pub world_normal: bool,
     pub vertex_color: bool,
+    pub uv: bool,
 }
 
 struct Shade<'a> {
     cx: &'a mut ModuleContext,
     f: FunctionBuilder,
     vertex_color: Option<Expr>,
+    uv: Option<Expr>,
     /// Whether directional lights come with a per-frame H.
     constant_halfway: bool,
     /// Per light: is it directional.
@@ -57,7 +58,29 @@ impl Shade<'_> {
                     self.f.mul(color, scale)
                 }
             }
+            Coefficient::Texture(slot, scale) => {
+                let texel = self.sample(slot);
+                let texel = self.f.name(texel, &format!("{name}_texel"));
+                if scale == [1.0; 3] {
+                    texel
+                } else {
+                    let constant = self.cx.vec3_constant(&format!("{name}_SCALE"), scale);
+                    let scale = self.f.constant(constant);
+                    self.f.mul(texel, scale)
+                }
+            }
         }
+    }
+
+    /// The RGB of texture `slot` at the UV.
+    fn sample(&mut self, slot: phongc_plan::TextureSlot) -> Expr {
+        let (Some(uv), Some(sampler)) = (self.uv, self.cx.sampler) else {
+            unreachable!("a textured coefficient implies the UV and the sampler")
+        };
+        let Some(&(_, texture)) = self.cx.textures.iter().find(|(s, _)| *s == slot) else {
+            unreachable!("a textured coefficient implies its texture binding")
+        };
+        crate::terms::sample_rgb(&mut self.f, texture, sampler, uv)
     }
 
     fn light(&mut self, index: usize, field: &str) -> Expr {
@@ -82,49 +105,16 @@ impl Shade<'_> {
         self.f.math1(M::Saturate, x)
     }
 
-    /// 1 / max(c + l·d + q·d², MIN), or 0 where the denominator is not finite and ≥ 0.
+    /// The guarded attenuation of point light `index`.
     fn attenuation(&mut self, index: usize, to_light: Expr) -> Expr {
-        let f = &mut self.f;
-        let coefficients = {
-            let lights = self
-                .cx
-                .lights
-                .as_ref()
-                .map(|l| (l.global, l.index(&light_member(index, "attenuation"))));
-            let Some((global, member)) = lights else {
-                unreachable!("a lit plan has the lights binding")
-            };
-            f.load_member(global, member)
-        };
-        let d2 = f.dot(to_light, to_light);
-        let d = f.math1(M::Sqrt, d2);
-        let (c, l, q) = (
-            f.component(coefficients, 0),
-            f.component(coefficients, 1),
-            f.component(coefficients, 2),
-        );
-        let ld = f.mul(l, d);
-        let qd2 = f.mul(q, d2);
-        let sum = f.add(c, ld);
-        let denominator = f.add(sum, qd2);
-        let denominator = f.name(denominator, &format!("light{index}_denominator"));
-        let min = self.cx.scalar_constant(
-            "MIN_ATTENUATION_DENOMINATOR",
-            guards::MIN_ATTENUATION_DENOMINATOR,
-        );
-        let max = self.cx.scalar_constant("MAX_FINITE", guards::MAX_COMPONENT);
-        let f = &mut self.f;
-        let (min, max) = (f.constant(min), f.constant(max));
-        let raised = f.math2(M::Max, denominator, min);
-        let one = f.float(1.0);
-        let inverse = f.div(one, raised);
-        let zero = f.float(0.0);
-        let non_negative = f.binary(Op::GreaterEqual, denominator, zero);
-        let finite = f.binary(Op::LessEqual, denominator, max);
-        let valid = f.binary(Op::LogicalAnd, non_negative, finite);
-        let zero = f.float(0.0);
-        let attenuation = f.select(valid, inverse, zero);
-        f.name(attenuation, &format!("light{index}_attenuation"))
+        let coefficients = self.light(index, "attenuation");
+        crate::terms::attenuation(
+            self.cx,
+            &mut self.f,
+            coefficients,
+            to_light,
+            &format!("light{index}"),
+        )
     }
 
     /// max(0, R·V)^n or max(0, N·H)^n, zero where N·L <= 0.
@@ -186,17 +176,7 @@ impl Shade<'_> {
                 };
                 let (global, member) = (material.global, material.index("shininess"));
                 let exponent = f.load_member(global, member);
-                let power = f.math2(M::Pow, cosine, exponent);
-                let zero = f.float(0.0);
-                let positive = f.binary(Op::Greater, cosine, zero);
-                let zero = f.float(0.0);
-                let guarded = f.select(positive, power, zero);
-                let zero = f.float(0.0);
-                let matte = f.binary(Op::LessEqual, exponent, zero);
-                let one = f.float(1.0);
-                let raised = f.select(matte, one, guarded);
-                let zero = f.float(0.0);
-                f.select(lit, raised, zero)
+                crate::terms::runtime_highlight(f, exponent, cosine, lit)
             }
         };
         f.name(highlight, &format!("light{index}_highlight"))
@@ -213,7 +193,12 @@ fn accumulate(f: &mut FunctionBuilder, total: &mut Option<Expr>, term: Expr) {
 pub(crate) fn build(cx: &mut ModuleContext, plan: &LightingPlan) -> ShadeSignature {
     let t = cx.types;
     let lit = plan.is_lit();
-    let signature_flags = (plan.needs_position(), lit, plan.needs_vertex_color());
+    let signature_flags = (
+        plan.needs_position(),
+        lit,
+        plan.needs_vertex_color(),
+        plan.needs_uv(),
+    );
     let mut f = FunctionBuilder::new("shade");
     let world_position = signature_flags
         .0
@@ -224,11 +209,13 @@ pub(crate) fn build(cx: &mut ModuleContext, plan: &LightingPlan) -> ShadeSignatu
     let vertex_color = signature_flags
         .2
         .then(|| f.argument("vertex_color", t.vec3, None));
+    let uv = signature_flags.3.then(|| f.argument("uv", t.vec2, None));
     f.set_result(t.vec3, None);
     let mut s = Shade {
         cx,
         f,
         vertex_color,
+        uv,
         constant_halfway: plan.halfway_is_constant(),
         directional: plan
             .lights
@@ -346,5 +333,6 @@ pub(crate) fn build(cx: &mut ModuleContext, plan: &LightingPlan) -> ShadeSignatu
         world_position: signature_flags.0,
         world_normal: signature_flags.1,
         vertex_color: signature_flags.2,
+        uv: signature_flags.3,
     }
 }

@@ -7,6 +7,7 @@ use phongc_plan::{MemberType, StructLayout};
 #[derive(Clone, Copy)]
 pub(crate) struct Types {
     pub f32: Handle<Type>,
+    pub vec2: Handle<Type>,
     pub vec3: Handle<Type>,
     pub vec4: Handle<Type>,
     pub mat3: Handle<Type>,
@@ -26,6 +27,13 @@ impl Types {
         };
         Types {
             f32: insert(types, TypeInner::Scalar(Scalar::F32)),
+            vec2: insert(
+                types,
+                TypeInner::Vector {
+                    size: VectorSize::Bi,
+                    scalar: Scalar::F32,
+                },
+            ),
             vec3: insert(
                 types,
                 TypeInner::Vector {
@@ -53,6 +61,35 @@ impl Types {
             MemberType::Mat3x3 => self.mat3,
             MemberType::Mat4x4 => self.mat4,
         }
+    }
+
+    /// The type of a `components`-wide varying or vertex input.
+    pub fn vector(&self, components: u32) -> Handle<Type> {
+        match components {
+            2 => self.vec2,
+            3 => self.vec3,
+            _ => unreachable!("the plan declares only 2- and 3-component vectors"),
+        }
+    }
+
+    /// `texture_2d<f32>`.
+    pub fn texture_2d(&self, types: &mut UniqueArena<Type>) -> Handle<Type> {
+        insert(
+            types,
+            TypeInner::Image {
+                dim: naga::ImageDimension::D2,
+                arrayed: false,
+                class: naga::ImageClass::Sampled {
+                    kind: naga::ScalarKind::Float,
+                    multi: false,
+                },
+            },
+        )
+    }
+
+    /// A filtering `sampler`.
+    pub fn sampler(&self, types: &mut UniqueArena<Type>) -> Handle<Type> {
+        insert(types, TypeInner::Sampler { comparison: false })
     }
 
     /// The struct type of a uniform, with the plan's offsets.

@@ -11,10 +11,18 @@ pub const CAMERA_BINDING: u32 = 0;
 pub const LIGHTS_BINDING: u32 = 1;
 /// The material uniform's binding (only for shaders without a baked material).
 pub const MATERIAL_BINDING: u32 = 2;
+/// The sampler's binding (only for textured shaders).
+pub const SAMPLER_BINDING: u32 = 3;
+/// The diffuse texture's binding.
+pub const DIFFUSE_TEXTURE_BINDING: u32 = 4;
+/// The ambient texture's binding.
+pub const AMBIENT_TEXTURE_BINDING: u32 = 5;
 
 /// A vertex attribute's format, as wgpu names it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum VertexFormat {
+    /// Two f32s.
+    Float32x2,
     /// Three f32s.
     Float32x3,
 }
@@ -23,7 +31,16 @@ impl VertexFormat {
     /// wgpu's name for it.
     pub fn name(self) -> &'static str {
         match self {
+            VertexFormat::Float32x2 => "float32x2",
             VertexFormat::Float32x3 => "float32x3",
+        }
+    }
+
+    /// How many f32 components it has.
+    pub fn components(self) -> u32 {
+        match self {
+            VertexFormat::Float32x2 => 2,
+            VertexFormat::Float32x3 => 3,
         }
     }
 }
@@ -57,13 +74,30 @@ pub struct Varying {
     pub name: &'static str,
     /// Its interpolation.
     pub interpolation: VaryingInterpolation,
+    /// How many f32 components it has (2 or 3).
+    pub components: u32,
 }
 
 /// What a binding holds.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub enum BindingKind {
-    /// A uniform buffer.
-    Uniform,
+    /// A uniform buffer with this struct layout.
+    Uniform(StructLayout),
+    /// A 2D texture of filterable floats (`texture_2d<f32>`), RGBA8 UNORM, one mip level.
+    Texture,
+    /// A filtering sampler: bilinear, repeat, level 0 (see `phongc_scene::texture`).
+    Sampler,
+}
+
+impl BindingKind {
+    /// The manifest's name for it.
+    pub fn name(&self) -> &'static str {
+        match self {
+            BindingKind::Uniform(_) => "uniform",
+            BindingKind::Texture => "texture",
+            BindingKind::Sampler => "sampler",
+        }
+    }
 }
 
 /// One resource binding.
@@ -77,8 +111,16 @@ pub struct Binding {
     pub name: &'static str,
     /// What it holds.
     pub kind: BindingKind,
-    /// The uniform struct's layout.
-    pub layout: StructLayout,
+}
+
+impl Binding {
+    /// The uniform struct's layout, for a uniform buffer.
+    pub fn layout(&self) -> Option<&StructLayout> {
+        match &self.kind {
+            BindingKind::Uniform(layout) => Some(layout),
+            _ => None,
+        }
+    }
 }
 
 /// Everything the host must provide to run the shader.
@@ -107,6 +149,14 @@ impl Interface {
     pub fn has_input(&self, name: &str) -> bool {
         self.vertex_inputs.iter().any(|v| v.name == name)
     }
+
+    /// The uniform binding called `name` with its layout, if declared.
+    pub fn uniform(&self, name: &str) -> Option<(&Binding, &StructLayout)> {
+        self.bindings
+            .iter()
+            .find(|b| b.name == name)
+            .and_then(|b| b.layout().map(|l| (b, l)))
+    }
 }
 
 /// The name of member `field` of light `index` in the lights uniform, e.g. `light0_color`.
@@ -118,6 +168,7 @@ pub(crate) fn build(plan: &LightingPlan) -> Interface {
     let lit = plan.is_lit();
     let position = plan.needs_position();
     let vertex_color = plan.needs_vertex_color();
+    let textures = plan.textures();
 
     let mut vertex_inputs = vec![VertexInput {
         location: 0,
@@ -138,27 +189,39 @@ pub(crate) fn build(plan: &LightingPlan) -> Interface {
             format: VertexFormat::Float32x3,
         });
     }
+    if !textures.is_empty() {
+        vertex_inputs.push(VertexInput {
+            location: 3,
+            name: "uv",
+            format: VertexFormat::Float32x2,
+        });
+    }
 
     let mut varyings = Vec::new();
-    let mut varying = |name, interpolation| {
+    let mut varying = |name, interpolation, components| {
         let location = varyings.len() as u32;
         varyings.push(Varying {
             location,
             name,
             interpolation,
+            components,
         });
     };
+    let smooth = VaryingInterpolation::Perspective;
     match plan.stage {
-        Stage::Vertex => varying("color", plan.color_interpolation),
+        Stage::Vertex => varying("color", plan.color_interpolation, 3),
         Stage::Fragment => {
             if position {
-                varying("world_position", VaryingInterpolation::Perspective);
+                varying("world_position", smooth, 3);
             }
             if lit {
-                varying("world_normal", VaryingInterpolation::Perspective);
+                varying("world_normal", smooth, 3);
             }
             if vertex_color {
-                varying("vertex_color", VaryingInterpolation::Perspective);
+                varying("vertex_color", smooth, 3);
+            }
+            if !textures.is_empty() {
+                varying("uv", smooth, 2);
             }
         }
     }
@@ -180,8 +243,7 @@ pub(crate) fn build(plan: &LightingPlan) -> Interface {
         group: GROUP,
         binding: CAMERA_BINDING,
         name: "camera",
-        kind: BindingKind::Uniform,
-        layout: StructLayout::new("Camera", &camera),
+        kind: BindingKind::Uniform(StructLayout::new("Camera", &camera)),
     }];
 
     let mut light_members: Vec<(String, MemberType)> = Vec::new();
@@ -213,8 +275,7 @@ pub(crate) fn build(plan: &LightingPlan) -> Interface {
             group: GROUP,
             binding: LIGHTS_BINDING,
             name: "lights",
-            kind: BindingKind::Uniform,
-            layout: StructLayout::new("Lights", &members),
+            kind: BindingKind::Uniform(StructLayout::new("Lights", &members)),
         });
     }
 
@@ -235,8 +296,23 @@ pub(crate) fn build(plan: &LightingPlan) -> Interface {
             group: GROUP,
             binding: MATERIAL_BINDING,
             name: "material",
-            kind: BindingKind::Uniform,
-            layout: StructLayout::new("Material", &members),
+            kind: BindingKind::Uniform(StructLayout::new("Material", &members)),
+        });
+    }
+    if !textures.is_empty() {
+        bindings.push(Binding {
+            group: GROUP,
+            binding: SAMPLER_BINDING,
+            name: "texture_sampler",
+            kind: BindingKind::Sampler,
+        });
+    }
+    for slot in textures {
+        bindings.push(Binding {
+            group: GROUP,
+            binding: slot.binding(),
+            name: slot.binding_name(),
+            kind: BindingKind::Texture,
         });
     }
 

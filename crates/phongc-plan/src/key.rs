@@ -13,6 +13,7 @@ fn coefficient(out: &mut String, label: &str, c: Option<Coefficient>) {
         Some(Coefficient::Constant(v)) => write!(out, "{label}=c{};", bits(v)),
         Some(Coefficient::VertexColor(v)) => write!(out, "{label}=vc{};", bits(v)),
         Some(Coefficient::Uniform(m)) => write!(out, "{label}=u.{};", m.name()),
+        Some(Coefficient::Texture(slot, v)) => write!(out, "{label}=t.{slot:?}{};", bits(v)),
     };
 }
 

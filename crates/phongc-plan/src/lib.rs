@@ -11,10 +11,12 @@ pub mod frame;
 mod interface;
 mod key;
 pub mod layout;
+pub mod uber;
 
 pub use interface::{
-    Binding, BindingKind, CAMERA_BINDING, GROUP, Interface, LIGHTS_BINDING, MATERIAL_BINDING,
-    Varying, VaryingInterpolation, VertexFormat, VertexInput, light_member,
+    AMBIENT_TEXTURE_BINDING, Binding, BindingKind, CAMERA_BINDING, DIFFUSE_TEXTURE_BINDING, GROUP,
+    Interface, LIGHTS_BINDING, MATERIAL_BINDING, SAMPLER_BINDING, Varying, VaryingInterpolation,
+    VertexFormat, VertexInput, light_member,
 };
 pub use layout::{Member, MemberType, StructLayout};
 
@@ -30,6 +32,44 @@ pub enum Coefficient {
     Uniform(MaterialMember),
     /// The interpolated vertex colour times a constant.
     VertexColor([f32; 3]),
+    /// A texture sampled at the interpolated UV, times a constant.
+    Texture(TextureSlot, [f32; 3]),
+}
+
+/// Which texture binding a textured coefficient reads.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum TextureSlot {
+    /// kd's texture.
+    Diffuse,
+    /// ka's texture.
+    Ambient,
+}
+
+impl TextureSlot {
+    /// The texture global's name in the generated code.
+    pub fn binding_name(self) -> &'static str {
+        match self {
+            TextureSlot::Diffuse => "diffuse_texture",
+            TextureSlot::Ambient => "ambient_texture",
+        }
+    }
+
+    /// The slot whose texture is at `binding`.
+    pub fn from_binding(binding: u32) -> Option<TextureSlot> {
+        match binding {
+            interface::DIFFUSE_TEXTURE_BINDING => Some(TextureSlot::Diffuse),
+            interface::AMBIENT_TEXTURE_BINDING => Some(TextureSlot::Ambient),
+            _ => None,
+        }
+    }
+
+    /// Its binding number.
+    pub fn binding(self) -> u32 {
+        match self {
+            TextureSlot::Diffuse => interface::DIFFUSE_TEXTURE_BINDING,
+            TextureSlot::Ambient => interface::AMBIENT_TEXTURE_BINDING,
+        }
+    }
 }
 
 /// The members of the material uniform (for shaders without a baked material).
@@ -153,6 +193,25 @@ impl LightingPlan {
             .any(|c| matches!(c, Coefficient::VertexColor(_)))
     }
 
+    /// The texture slots read, in binding order.
+    pub fn textures(&self) -> Vec<TextureSlot> {
+        let mut slots: Vec<TextureSlot> = self
+            .coefficients()
+            .filter_map(|c| match c {
+                Coefficient::Texture(slot, _) => Some(slot),
+                _ => None,
+            })
+            .collect();
+        slots.sort_by_key(|s| s.binding());
+        slots.dedup();
+        slots
+    }
+
+    /// Whether the mesh's texture coordinates are read.
+    pub fn needs_uv(&self) -> bool {
+        !self.textures().is_empty()
+    }
+
     /// Whether the material uniform is read.
     pub fn needs_material_uniform(&self) -> bool {
         self.coefficients()
@@ -172,13 +231,16 @@ fn to_f32(c: [f64; 3]) -> [f32; 3] {
     c.map(|x| x as f32)
 }
 
-fn baked(c: CheckedCoefficient) -> Option<Coefficient> {
-    match c {
-        CheckedCoefficient::Constant(rgb) if rgb == [0.0; 3] => None,
-        CheckedCoefficient::VertexColor(rgb) if rgb == [0.0; 3] => None,
-        CheckedCoefficient::Constant(rgb) => Some(Coefficient::Constant(to_f32(rgb))),
-        CheckedCoefficient::VertexColor(rgb) => Some(Coefficient::VertexColor(to_f32(rgb))),
+/// The plan's form of a baked coefficient; `slot` is the texture binding it would read.
+fn baked(c: &CheckedCoefficient, slot: TextureSlot) -> Option<Coefficient> {
+    if c.factor() == [0.0; 3] {
+        return None;
     }
+    Some(match c {
+        CheckedCoefficient::Constant(rgb) => Coefficient::Constant(to_f32(*rgb)),
+        CheckedCoefficient::VertexColor(rgb) => Coefficient::VertexColor(to_f32(*rgb)),
+        CheckedCoefficient::Texture { scale, .. } => Coefficient::Texture(slot, to_f32(*scale)),
+    })
 }
 
 /// Plans a checked shader.
@@ -186,10 +248,16 @@ pub fn plan(shader: &Shader) -> LightingPlan {
     let has_lights = !shader.lights.is_empty() && shader.model != Model::Unlit;
     let (emissive, ambient, diffuse, specular_coefficient, exponent) = match &shader.material {
         Some(m) => (
-            baked(CheckedCoefficient::Constant(m.emissive)),
-            baked(m.ambient),
-            baked(m.diffuse),
-            baked(CheckedCoefficient::Constant(m.specular)),
+            baked(
+                &CheckedCoefficient::Constant(m.emissive),
+                TextureSlot::Diffuse,
+            ),
+            baked(&m.ambient, TextureSlot::Ambient),
+            baked(&m.diffuse, TextureSlot::Diffuse),
+            baked(
+                &CheckedCoefficient::Constant(m.specular),
+                TextureSlot::Diffuse,
+            ),
             if m.shininess == 0.0 {
                 Exponent::Zero
             } else {

@@ -12,5 +12,6 @@
 
 pub mod lighting;
 mod raster;
+pub mod sampling;
 
 pub use raster::{BACKGROUND, Frame, RenderError, render};

@@ -14,7 +14,8 @@
 //! - the attenuation denominator is raised to 2⁻¹⁶, and a denominator that is negative or
 //!   above 1e38 (or NaN) gives attenuation 0.
 
-use glam::DVec3;
+use crate::sampling::{Textures, sample};
+use glam::{DVec2, DVec3};
 use phongc_check::{Coefficient, Light, LightSource, Material, Model, SpecularForm, Viewer};
 
 /// The smallest largest-component magnitude of a usable direction (f32's smallest normal).
@@ -38,6 +39,8 @@ pub struct Environment<'a> {
     pub eye: DVec3,
     /// eye − target (infinite viewer).
     pub view_vector: DVec3,
+    /// The textures the materials name.
+    pub textures: &'a Textures,
 }
 
 /// A point of a surface, in world space.
@@ -49,6 +52,8 @@ pub struct SurfacePoint {
     pub normal: DVec3,
     /// The mesh's vertex colour there.
     pub vertex_color: DVec3,
+    /// The mesh's texture coordinates there.
+    pub uv: DVec2,
 }
 
 /// `v` scaled to unit length, or zero when `v` has no usable direction.
@@ -61,10 +66,17 @@ pub fn direction(v: DVec3) -> DVec3 {
     scaled / scaled.length()
 }
 
-fn coefficient(c: Coefficient, vertex_color: DVec3) -> DVec3 {
+fn coefficient(c: &Coefficient, point: &SurfacePoint, env: &Environment<'_>) -> DVec3 {
     match c {
-        Coefficient::Constant(rgb) => DVec3::from(rgb),
-        Coefficient::VertexColor(rgb) => DVec3::from(rgb) * vertex_color,
+        Coefficient::Constant(rgb) => DVec3::from(*rgb),
+        Coefficient::VertexColor(rgb) => DVec3::from(*rgb) * point.vertex_color,
+        Coefficient::Texture { path, scale } => {
+            let texel = env
+                .textures
+                .get(path)
+                .map_or(DVec3::ZERO, |t| sample(t, point.uv));
+            DVec3::from(*scale) * texel
+        }
     }
 }
 
@@ -101,11 +113,11 @@ pub fn shade(
     point: &SurfacePoint,
 ) -> DVec3 {
     let ke = DVec3::from(material.emissive);
-    let kd = coefficient(material.diffuse, point.vertex_color);
+    let kd = coefficient(&material.diffuse, point, env);
     if model == Model::Unlit {
         return (ke + kd).clamp(DVec3::ZERO, DVec3::ONE);
     }
-    let ka = coefficient(material.ambient, point.vertex_color);
+    let ka = coefficient(&material.ambient, point, env);
     let ks = DVec3::from(material.specular);
     let n = direction(point.normal);
     let v = direction(match env.viewer {
@@ -163,8 +175,11 @@ mod tests {
             viewer: Viewer::Local,
             eye: DVec3::new(0.0, 0.0, 5.0),
             view_vector: DVec3::Z,
+            textures: &NO_TEXTURES,
         }
     }
+
+    static NO_TEXTURES: std::sync::LazyLock<Textures> = std::sync::LazyLock::new(Textures::default);
 
     fn overhead() -> Vec<Light> {
         vec![Light {

@@ -2,9 +2,12 @@
 //! applies, so the reference image can be compared pixel by pixel.
 
 use crate::lighting::{Environment, SurfacePoint, shade};
+use crate::sampling::Textures;
 use glam::{DMat3, DVec3, DVec4};
 use phongc_check::{Model, Object, Scene};
-use phongc_scene::{MeshData, MeshError, build_mesh, camera_matrices, model_matrix, normal_matrix};
+use phongc_scene::{
+    MeshData, MeshError, TextureError, build_mesh, camera_matrices, model_matrix, normal_matrix,
+};
 use rayon::prelude::*;
 
 /// The id of a pixel no triangle covers.
@@ -30,12 +33,15 @@ pub struct Frame {
 pub enum RenderError {
     /// An object's mesh could not be built.
     Mesh(MeshError),
+    /// A material's texture could not be loaded.
+    Texture(TextureError),
 }
 
 impl std::fmt::Display for RenderError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             RenderError::Mesh(e) => write!(f, "{e}"),
+            RenderError::Texture(e) => write!(f, "{e}"),
         }
     }
 }
@@ -49,6 +55,8 @@ struct Vertex {
     position: DVec3,
     normal: DVec3,
     vertex_color: DVec3,
+    /// The texture coordinates in x and y.
+    uv: DVec3,
     /// The lit colour, for flat and Gouraud shading.
     lit: DVec3,
 }
@@ -60,6 +68,7 @@ impl Vertex {
             position: self.position.lerp(other.position, t),
             normal: self.normal.lerp(other.normal, t),
             vertex_color: self.vertex_color.lerp(other.vertex_color, t),
+            uv: self.uv.lerp(other.uv, t),
             lit: self.lit.lerp(other.lit, t),
         }
     }
@@ -113,6 +122,7 @@ fn vertex_stage(
         (setup.model * glam::Vec3::from(mesh.positions[i]).as_dvec3().extend(1.0)).truncate();
     let normal = setup.normals * glam::Vec3::from(mesh.normals[i]).as_dvec3();
     let vertex_color = glam::Vec3::from(mesh.colors[i]).as_dvec3();
+    let uv = glam::Vec2::from(mesh.uvs[i]).as_dvec2();
     let object = setup.object;
     let lit = match object.model {
         Model::Flat | Model::Gouraud => shade(
@@ -124,6 +134,7 @@ fn vertex_stage(
                 position,
                 normal,
                 vertex_color,
+                uv,
             },
         ),
         _ => DVec3::ZERO,
@@ -133,6 +144,7 @@ fn vertex_stage(
         position,
         normal,
         vertex_color,
+        uv: uv.extend(0.0),
         lit,
     }
 }
@@ -140,7 +152,9 @@ fn vertex_stage(
 /// Renders `scene` at `width` × `height`.
 pub fn render(scene: &Scene, width: u32, height: u32) -> Result<Frame, RenderError> {
     let camera = camera_matrices(&scene.camera, width, height);
+    let textures = Textures::for_scene(scene).map_err(RenderError::Texture)?;
     let env = Environment {
+        textures: &textures,
         ambient: DVec3::from(scene.ambient),
         lights: &scene.lights,
         viewer: scene.viewer,
@@ -312,6 +326,7 @@ fn rasterize_row(
                     position: mix(|v| v.position),
                     normal: mix(|v| v.normal),
                     vertex_color: mix(|v| v.vertex_color),
+                    uv: mix(|v| v.uv).truncate(),
                 },
             ),
         };

@@ -5,7 +5,7 @@
 
 use phongc::program::{Model, Scene};
 use phongc::{Compilation, CompiledShader};
-use phongc_gpu::{ColorFormat, Gpu, GpuError, GpuImage, SceneRenderer};
+use phongc_gpu::{ColorFormat, Gpu, GpuError, GpuImage, PipelineShader, SceneRenderer};
 use phongc_image::{Comparison, Rgba8Image, quantize};
 use phongc_reference::Frame;
 use std::time::{Duration, Instant};
@@ -105,6 +105,22 @@ pub fn render_gpu(
         setup,
         first_frame: start.elapsed(),
     })
+}
+
+/// A renderer for `scene` that draws every object with the uber-shader, its flags set from
+/// the object (the baseline for specialisation).
+pub fn uber_renderer<'g>(
+    gpu: &'g Gpu,
+    scene: &Scene,
+    uber: &phongc::CompiledUber,
+    width: u32,
+    height: u32,
+    format: ColorFormat,
+) -> Result<SceneRenderer<'g>, RenderError> {
+    let shaders = vec![PipelineShader::from(uber); scene.objects.len()];
+    Ok(SceneRenderer::with_shaders(
+        gpu, scene, &shaders, width, height, format,
+    )?)
 }
 
 /// The CPU reference image as 8-bit RGBA.

@@ -9,9 +9,11 @@
 mod matrices;
 mod mesh;
 mod obj;
+pub mod texture;
 
 pub use matrices::{CameraMatrices, camera_matrices, model_matrix, normal_matrix};
 pub use mesh::{MeshData, build_mesh};
+pub use texture::{Texture, TextureError, load_texture};
 
 /// Why a mesh could not be built.
 #[derive(Debug, thiserror::Error)]

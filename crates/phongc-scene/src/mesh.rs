@@ -12,15 +12,19 @@ pub struct MeshData {
     pub normals: Vec<[f32; 3]>,
     /// Per-vertex colours; white where the mesh has none.
     pub colors: Vec<[f32; 3]>,
+    /// Texture coordinates, (0, 0) at the image's top-left texel corner; zero where the
+    /// mesh has none.
+    pub uvs: Vec<[f32; 2]>,
     /// Three indices per triangle.
     pub indices: Vec<u32>,
 }
 
 impl MeshData {
-    fn vertex(&mut self, position: [f64; 3], normal: [f64; 3]) -> u32 {
+    fn vertex(&mut self, position: [f64; 3], normal: [f64; 3], uv: [f64; 2]) -> u32 {
         self.positions.push(position.map(|c| c as f32));
         self.normals.push(normal.map(|c| c as f32));
         self.colors.push([1.0; 3]);
+        self.uvs.push(uv.map(|c| c as f32));
         (self.positions.len() - 1) as u32
     }
 
@@ -52,16 +56,18 @@ pub fn build_mesh(mesh: &Mesh) -> Result<MeshData, MeshError> {
 
 /// A (rows + 1) × (columns + 1) grid of vertices, two triangles per cell; `at(u, v)` gives
 /// position and normal with u across columns and v down rows, oriented so that
-/// (u, v) → (u + 1, v) → (u + 1, v + 1) is counter-clockwise seen from outside.
+/// (u, v) → (u + 1, v) → (u + 1, v + 1) is counter-clockwise seen from outside. The
+/// texture coordinates are (u, 1 − v): the image's top row maps to the last grid row.
 fn grid(columns: u32, rows: u32, at: impl Fn(f64, f64) -> ([f64; 3], [f64; 3])) -> MeshData {
     let mut mesh = MeshData::default();
     for row in 0..=rows {
         for column in 0..=columns {
-            let (p, n) = at(
+            let (u, v) = (
                 f64::from(column) / f64::from(columns),
                 f64::from(row) / f64::from(rows),
             );
-            mesh.vertex(p, n);
+            let (p, n) = at(u, v);
+            mesh.vertex(p, n, [u, 1.0 - v]);
         }
     }
     let index = |column: u32, row: u32| row * (columns + 1) + column;
@@ -123,7 +129,8 @@ fn torus(segments: u32, sides: u32, major: f64, minor: f64) -> MeshData {
     })
 }
 
-/// Four corners c ± u ± v, counter-clockwise around the normal u × v.
+/// Four corners c ± u ± v, counter-clockwise around the normal u × v; the texture's
+/// top-left corner is at c − u + v.
 fn quad(mesh: &mut MeshData, centre: [f64; 3], u: [f64; 3], v: [f64; 3]) {
     let normal = [
         u[1] * v[2] - u[2] * v[1],
@@ -131,10 +138,10 @@ fn quad(mesh: &mut MeshData, centre: [f64; 3], u: [f64; 3], v: [f64; 3]) {
         u[0] * v[1] - u[1] * v[0],
     ];
     let corner = |su: f64, sv: f64| [0, 1, 2].map(|i| centre[i] + su * u[i] + sv * v[i]);
-    let a = mesh.vertex(corner(-1.0, -1.0), normal);
-    let b = mesh.vertex(corner(1.0, -1.0), normal);
-    let c = mesh.vertex(corner(1.0, 1.0), normal);
-    let d = mesh.vertex(corner(-1.0, 1.0), normal);
+    let a = mesh.vertex(corner(-1.0, -1.0), normal, [0.0, 1.0]);
+    let b = mesh.vertex(corner(1.0, -1.0), normal, [1.0, 1.0]);
+    let c = mesh.vertex(corner(1.0, 1.0), normal, [1.0, 0.0]);
+    let d = mesh.vertex(corner(-1.0, 1.0), normal, [0.0, 0.0]);
     mesh.triangle(a, b, c);
     mesh.triangle(a, c, d);
 }

@@ -5,7 +5,8 @@ use std::path::Path;
 
 /// Loads every model of an OBJ file as one mesh. Faces are triangulated; vertices missing
 /// a normal get the area-weighted average of their faces' normals; vertices without a
-/// colour are white.
+/// colour are white, without texture coordinates (0, 0). OBJ's `vt` has v pointing up, so
+/// it is flipped to the image-row convention of [`MeshData::uvs`].
 pub(crate) fn load(path: &Path) -> Result<MeshData, MeshError> {
     let options = tobj::LoadOptions {
         triangulate: true,
@@ -30,6 +31,11 @@ pub(crate) fn load(path: &Path) -> Result<MeshData, MeshError> {
                 } else {
                     [1.0; 3]
                 });
+            mesh.uvs.push(if m.texcoords.len() == 2 * count {
+                [m.texcoords[2 * i], 1.0 - m.texcoords[2 * i + 1]]
+            } else {
+                [0.0; 2]
+            });
         }
         let indices: Vec<u32> = m.indices.iter().map(|i| base + i).collect();
         if m.normals.len() == m.positions.len() {

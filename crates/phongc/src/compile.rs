@@ -251,6 +251,11 @@ impl CompiledShader {
         phongc_emit::write_glsl(&self.validated, version).map_err(|e| self.internal(e))
     }
 
+    /// The size of its fragment stage (for comparison with the uber-shader).
+    pub fn fragment_size(&self) -> Result<crate::StageSize, Error> {
+        crate::stats::fragment_size(&self.validated, &self.plan.name)
+    }
+
     /// SPIR-V 1.0 words, both entry points in one module.
     ///
     /// ```

@@ -22,6 +22,8 @@ mod error;
 mod inputs;
 mod manifest;
 mod outputs;
+mod stats;
+mod uber;
 mod write;
 
 pub use compile::{
@@ -36,6 +38,8 @@ pub use phongc_lower::{
 };
 /// The entry points every generated module has (SPEC §4).
 pub use phongc_lower::{FRAGMENT_ENTRY, VERTEX_ENTRY};
+pub use stats::StageSize;
+pub use uber::{CompiledUber, compile_uber};
 pub use write::{write_atomically, write_outputs};
 
 /// The checked program's types: materials, shaders, scenes.

@@ -54,7 +54,9 @@ struct BindingRecord {
     kind: &'static str,
     #[serde(rename = "type")]
     type_name: String,
-    size: u32,
+    /// Bytes, for a uniform buffer.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    size: Option<u32>,
 }
 
 #[derive(Serialize)]
@@ -104,11 +106,13 @@ fn binding(b: &Binding) -> BindingRecord {
         group: b.group,
         binding: b.binding,
         name: b.name,
-        kind: match b.kind {
-            BindingKind::Uniform => "uniform",
+        kind: b.kind.name(),
+        type_name: match &b.kind {
+            BindingKind::Uniform(layout) => layout.type_name.clone(),
+            BindingKind::Texture => "texture_2d<f32>".into(),
+            BindingKind::Sampler => "sampler".into(),
         },
-        type_name: b.layout.type_name.clone(),
-        size: b.layout.size,
+        size: b.layout().map(|l| l.size),
     }
 }
 
@@ -148,7 +152,7 @@ pub(crate) fn entry(shader: &CompiledShader, wgsl: &str, files: &[crate::OutputF
         uniform_layouts: interface
             .bindings
             .iter()
-            .map(|b| layout(&b.layout))
+            .filter_map(|b| b.layout().map(layout))
             .collect(),
     }
 }

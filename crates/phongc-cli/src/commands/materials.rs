@@ -7,17 +7,23 @@ fn rgb(c: [f64; 3]) -> String {
     format!("{:.6} {:.6} {:.6}", c[0], c[1], c[2])
 }
 
-fn coefficient(c: Coefficient) -> String {
+fn coefficient(c: &Coefficient) -> String {
     match c {
-        Coefficient::Constant(v) => rgb(v),
-        Coefficient::VertexColor(v) => format!("vertex_color * {}", rgb(v)),
+        Coefficient::Constant(v) => rgb(*v),
+        Coefficient::VertexColor(v) => format!("vertex_color * {}", rgb(*v)),
+        Coefficient::Texture { path, scale } => {
+            format!("texture({:?}) * {}", path.display(), rgb(*scale))
+        }
     }
 }
 
 fn json(materials: &[&Material]) -> String {
-    let coefficient = |c: Coefficient| match c {
+    let coefficient = |c: &Coefficient| match c {
         Coefficient::Constant(v) => serde_json::json!(v),
         Coefficient::VertexColor(v) => serde_json::json!({ "vertex_color_times": v }),
+        Coefficient::Texture { path, scale } => {
+            serde_json::json!({ "texture": path.display().to_string(), "times": scale })
+        }
     };
     let list: Vec<serde_json::Value> = materials
         .iter()
@@ -25,8 +31,8 @@ fn json(materials: &[&Material]) -> String {
             serde_json::json!({
                 "name": m.name,
                 "emissive": m.emissive,
-                "ambient": coefficient(m.ambient),
-                "diffuse": coefficient(m.diffuse),
+                "ambient": coefficient(&m.ambient),
+                "diffuse": coefficient(&m.diffuse),
                 "specular": m.specular,
                 "shininess": m.shininess,
             })
@@ -45,8 +51,8 @@ fn table(materials: &[&Material]) -> String {
             out,
             "{:<15} {:<26} {:<26} {:<26} {:>9.4}",
             m.name,
-            coefficient(m.ambient),
-            coefficient(m.diffuse),
+            coefficient(&m.ambient),
+            coefficient(&m.diffuse),
             rgb(m.specular),
             m.shininess
         );

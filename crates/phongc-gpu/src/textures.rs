@@ -1,0 +1,71 @@
+//! Texture and sampler resources for the bindings a shader declares.
+
+use crate::GpuError;
+use phongc::plan::TextureSlot;
+use phongc::program::{Coefficient, Object};
+use phongc_scene::{Texture, load_texture};
+
+/// The texture a slot of `object`'s material reads; a 1×1 white texture where the material
+/// has none there (only an uber-shader declares textures an object does not use).
+pub(crate) fn slot_texture(object: &Object, slot: TextureSlot) -> Result<Texture, GpuError> {
+    let coefficient = match slot {
+        TextureSlot::Diffuse => &object.material.diffuse,
+        TextureSlot::Ambient => &object.material.ambient,
+    };
+    match coefficient {
+        Coefficient::Texture { path, .. } => Ok(load_texture(path)?),
+        _ => Ok(Texture {
+            width: 1,
+            height: 1,
+            texels: vec![[255; 4]],
+        }),
+    }
+}
+
+/// Uploads `texture` as `Rgba8Unorm` with one mip level (linear values, no sRGB decoding).
+pub(crate) fn upload(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    texture: &Texture,
+) -> wgpu::TextureView {
+    let size = wgpu::Extent3d {
+        width: texture.width,
+        height: texture.height,
+        depth_or_array_layers: 1,
+    };
+    let gpu_texture = device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("material texture"),
+        size,
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: wgpu::TextureFormat::Rgba8Unorm,
+        usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+        view_formats: &[],
+    });
+    queue.write_texture(
+        gpu_texture.as_image_copy(),
+        bytemuck::cast_slice(&texture.texels),
+        wgpu::TexelCopyBufferLayout {
+            offset: 0,
+            bytes_per_row: Some(4 * texture.width),
+            rows_per_image: Some(texture.height),
+        },
+        size,
+    );
+    gpu_texture.create_view(&Default::default())
+}
+
+/// The sampler `phongc_scene::texture` specifies: bilinear, repeat, level 0.
+pub(crate) fn sampler(device: &wgpu::Device) -> wgpu::Sampler {
+    device.create_sampler(&wgpu::SamplerDescriptor {
+        label: Some("material sampler"),
+        address_mode_u: wgpu::AddressMode::Repeat,
+        address_mode_v: wgpu::AddressMode::Repeat,
+        address_mode_w: wgpu::AddressMode::Repeat,
+        mag_filter: wgpu::FilterMode::Linear,
+        min_filter: wgpu::FilterMode::Linear,
+        mipmap_filter: wgpu::MipmapFilterMode::Nearest,
+        ..Default::default()
+    })
+}

@@ -1,0 +1,94 @@
+//! Pieces of SPEC §2 shared by the specialised `shade` and the uber-shader: the guarded
+//! attenuation and the highlight with an exponent known only at run time.
+
+use crate::builder::FunctionBuilder;
+use crate::guards;
+use crate::module::ModuleContext;
+use naga::{BinaryOperator as Op, Expression, Handle, MathFunction as M};
+
+type Expr = Handle<Expression>;
+
+/// 1 / max(c + l·d + q·d², MIN), or 0 where the denominator is not finite and ≥ 0;
+/// `coefficients` is (c, l, q) and d = |to_light|.
+pub(crate) fn attenuation(
+    cx: &mut ModuleContext,
+    f: &mut FunctionBuilder,
+    coefficients: Expr,
+    to_light: Expr,
+    name: &str,
+) -> Expr {
+    let min = cx.scalar_constant(
+        "MIN_ATTENUATION_DENOMINATOR",
+        guards::MIN_ATTENUATION_DENOMINATOR,
+    );
+    let max = cx.scalar_constant("MAX_FINITE", guards::MAX_COMPONENT);
+    let d2 = f.dot(to_light, to_light);
+    let d = f.math1(M::Sqrt, d2);
+    let (c, l, q) = (
+        f.component(coefficients, 0),
+        f.component(coefficients, 1),
+        f.component(coefficients, 2),
+    );
+    let ld = f.mul(l, d);
+    let qd2 = f.mul(q, d2);
+    let sum = f.add(c, ld);
+    let denominator = f.add(sum, qd2);
+    let denominator = f.name(denominator, &format!("{name}_denominator"));
+    let (min, max) = (f.constant(min), f.constant(max));
+    let raised = f.math2(M::Max, denominator, min);
+    let one = f.float(1.0);
+    let inverse = f.div(one, raised);
+    let zero = f.float(0.0);
+    let non_negative = f.binary(Op::GreaterEqual, denominator, zero);
+    let finite = f.binary(Op::LessEqual, denominator, max);
+    let valid = f.binary(Op::LogicalAnd, non_negative, finite);
+    let zero = f.float(0.0);
+    let attenuation = f.select(valid, inverse, zero);
+    f.name(attenuation, &format!("{name}_attenuation"))
+}
+
+/// spec_l for an exponent read at run time: 0 where N·L <= 0 (`lit` false), 1 for n <= 0,
+/// else cosineⁿ with `pow` only seeing a positive base.
+pub(crate) fn runtime_highlight(
+    f: &mut FunctionBuilder,
+    exponent: Expr,
+    cosine: Expr,
+    lit: Expr,
+) -> Expr {
+    let power = f.math2(M::Pow, cosine, exponent);
+    let zero = f.float(0.0);
+    let positive = f.binary(Op::Greater, cosine, zero);
+    let zero = f.float(0.0);
+    let guarded = f.select(positive, power, zero);
+    let zero = f.float(0.0);
+    let matte = f.binary(Op::LessEqual, exponent, zero);
+    let one = f.float(1.0);
+    let raised = f.select(matte, one, guarded);
+    let zero = f.float(0.0);
+    f.select(lit, raised, zero)
+}
+
+/// The RGB of `texture` at `uv`: level 0 in either stage, so the vertex and fragment
+/// stages sample alike and no derivatives are needed (the sampler is bilinear).
+pub(crate) fn sample_rgb(
+    f: &mut FunctionBuilder,
+    texture: Handle<naga::GlobalVariable>,
+    sampler: Handle<naga::GlobalVariable>,
+    uv: Expr,
+) -> Expr {
+    let image = f.global(texture);
+    let sampler = f.global(sampler);
+    let level = f.float(0.0);
+    let rgba = f.append(Expression::ImageSample {
+        image,
+        sampler,
+        gather: None,
+        coordinate: uv,
+        array_index: None,
+        offset: None,
+        level: naga::SampleLevel::Exact(level),
+        depth_ref: None,
+        clamp_to_edge: false,
+    });
+    f.xyz(rgba)
+}

@@ -1,0 +1,317 @@
+//! The uber-shader: SPEC §2 for every feature at once, chosen by run-time flags
+//! (`phongc_plan::uber`). It is the baseline that specialisation is measured against, so
+//! it is written the way a good uber-shader is: uniform flags guard `if` blocks, so work
+//! for an absent light, an unused light kind or the other specular form is skipped rather
+//! than computed and discarded, and each light is one call of a shared `light_term`.
+
+use crate::builder::FunctionBuilder;
+use crate::entry::{add_entry, location, vertex_output};
+use crate::module::ModuleContext;
+use crate::{FRAGMENT_ENTRY, VERTEX_ENTRY, terms};
+use naga::{
+    BinaryOperator as Op, Expression, Function, Handle, MathFunction as M, ShaderStage, Span, Type,
+};
+use phongc_plan::light_member;
+use phongc_plan::uber::{UBER_LIGHTS, UberPlan};
+
+type Expr = Handle<Expression>;
+
+/// Loads `binding.member` (the uber-shader's uniforms always have it).
+fn uniform(cx: &ModuleContext, f: &mut FunctionBuilder, binding: &str, member: &str) -> Expr {
+    let uniform = match binding {
+        "camera" => Some(&cx.camera),
+        "lights" => cx.lights.as_ref(),
+        _ => cx.material.as_ref(),
+    };
+    let Some(uniform) = uniform else {
+        unreachable!("the uber-shader declares `{binding}`")
+    };
+    f.load_member(uniform.global, uniform.index(member))
+}
+
+/// `flag == value` for a flag holding a small integer.
+fn flag_is(f: &mut FunctionBuilder, flag: Expr, value: f32) -> Expr {
+    let value = f.float(value);
+    f.binary(Op::Equal, flag, value)
+}
+
+/// `var name: ty = value;` as a pointer.
+fn local_with(f: &mut FunctionBuilder, name: &str, ty: Handle<Type>, value: Expr) -> Expr {
+    let pointer = f.local(name, ty);
+    f.store(pointer, value);
+    pointer
+}
+
+/// `fn light_term(kind, position, to_light, color, attenuation, p, n, v, kd, ks) -> vec3`.
+fn light_term(cx: &mut ModuleContext) -> Handle<Function> {
+    let t = cx.types;
+    let safe_normalize = cx.safe_normalize();
+    let mut f = FunctionBuilder::new("light_term");
+    let [kind] = ["kind"].map(|name| f.argument(name, t.f32, None));
+    let [position, to_light, color, coefficients, p, n, v, kd, ks] = [
+        "position",
+        "to_light",
+        "color",
+        "attenuation",
+        "world_position",
+        "n",
+        "v",
+        "kd",
+        "ks",
+    ]
+    .map(|name| f.argument(name, t.vec3, None));
+    f.set_result(t.vec3, None);
+
+    let l_var = local_with(&mut f, "l", t.vec3, to_light);
+    let one = f.float(1.0);
+    let attenuation_var = local_with(&mut f, "attenuation_factor", t.f32, one);
+    let point = flag_is(&mut f, kind, 1.0);
+    f.begin_if(point);
+    {
+        let towards = f.sub(position, p);
+        let l = f.call(safe_normalize, vec![towards]);
+        f.store(l_var, l);
+        let a = terms::attenuation(cx, &mut f, coefficients, towards, "point");
+        f.store(attenuation_var, a);
+    }
+    f.end_if();
+    let l = f.load(l_var);
+    let attenuation = f.load(attenuation_var);
+    let n_dot_l = f.dot(n, l);
+    let n_dot_l = f.math1(M::Saturate, n_dot_l);
+    let n_dot_l = f.name(n_dot_l, "n_dot_l");
+
+    let zero = f.float(0.0);
+    let cosine_var = local_with(&mut f, "specular_cosine", t.f32, zero);
+    let form = uniform(cx, &mut f, "material", "specular_form");
+    let halfway = flag_is(&mut f, form, 1.0);
+    f.begin_if(halfway);
+    {
+        let l_plus_v = f.add(l, v);
+        let h = f.call(safe_normalize, vec![l_plus_v]);
+        let n_dot_h = f.dot(n, h);
+        let cosine = f.math1(M::Saturate, n_dot_h);
+        f.store(cosine_var, cosine);
+    }
+    f.begin_else();
+    {
+        let minus_l = f.negate(l);
+        let r = f.math2(M::Reflect, minus_l, n);
+        let r_dot_v = f.dot(r, v);
+        let cosine = f.math1(M::Saturate, r_dot_v);
+        f.store(cosine_var, cosine);
+    }
+    f.end_if();
+    let cosine = f.load(cosine_var);
+    let exponent = uniform(cx, &mut f, "material", "shininess");
+    let zero = f.float(0.0);
+    let lit = f.binary(Op::Greater, n_dot_l, zero);
+    let highlight = terms::runtime_highlight(&mut f, exponent, cosine, lit);
+    let diffuse = f.mul(kd, n_dot_l);
+    let specular = f.mul(ks, highlight);
+    let reflectance = f.add(diffuse, specular);
+    let radiance = f.mul(color, attenuation);
+    let term = f.mul(radiance, reflectance);
+    let function = f.finish_returning(term);
+    cx.module.functions.append(function, Span::UNDEFINED)
+}
+
+/// A coefficient: the material's colour, times the vertex colour or a texture by its flag.
+fn coefficient(
+    cx: &ModuleContext,
+    f: &mut FunctionBuilder,
+    name: &str,
+    vertex_color: Expr,
+    uv: Expr,
+) -> Expr {
+    let t = cx.types;
+    let constant = uniform(cx, f, "material", name);
+    let var = local_with(f, name, t.vec3, constant);
+    let source = uniform(cx, f, "material", &format!("{name}_source"));
+    let from_vertex = flag_is(f, source, 1.0);
+    f.begin_if(from_vertex);
+    {
+        let scaled = f.mul(constant, vertex_color);
+        f.store(var, scaled);
+    }
+    f.end_if();
+    let from_texture = flag_is(f, source, 2.0);
+    f.begin_if(from_texture);
+    {
+        let slot = match name {
+            "ambient" => phongc_plan::TextureSlot::Ambient,
+            _ => phongc_plan::TextureSlot::Diffuse,
+        };
+        let (Some(sampler), Some(&(_, texture))) =
+            (cx.sampler, cx.textures.iter().find(|(s, _)| *s == slot))
+        else {
+            unreachable!("the uber-shader declares every texture")
+        };
+        let texel = terms::sample_rgb(f, texture, sampler, uv);
+        let scaled = f.mul(constant, texel);
+        f.store(var, scaled);
+    }
+    f.end_if();
+    f.load(var)
+}
+
+/// `fn shade(world_position, world_normal, vertex_color, uv) -> vec3`, every flag honoured.
+fn shade(cx: &mut ModuleContext, light_term: Handle<Function>) -> Handle<Function> {
+    let t = cx.types;
+    let safe_normalize = cx.safe_normalize();
+    let mut f = FunctionBuilder::new("shade");
+    let p = f.argument("world_position", t.vec3, None);
+    let normal = f.argument("world_normal", t.vec3, None);
+    let vertex_color = f.argument("vertex_color", t.vec3, None);
+    let uv = f.argument("uv", t.vec2, None);
+    f.set_result(t.vec3, None);
+
+    let ke = uniform(cx, &mut f, "material", "emissive");
+    let ka = coefficient(cx, &mut f, "ambient", vertex_color, uv);
+    let kd = coefficient(cx, &mut f, "diffuse", vertex_color, uv);
+    let ks = uniform(cx, &mut f, "material", "specular");
+    let unlit_color = f.add(ke, kd);
+    let total = local_with(&mut f, "total", t.vec3, unlit_color);
+    let model = uniform(cx, &mut f, "material", "model");
+    let lit = {
+        let unlit = flag_is(&mut f, model, 3.0);
+        f.append(Expression::Unary {
+            op: naga::UnaryOperator::LogicalNot,
+            expr: unlit,
+        })
+    };
+    f.begin_if(lit);
+    {
+        let ambient = uniform(cx, &mut f, "lights", "ambient");
+        let ambient_term = f.mul(ka, ambient);
+        let base = f.add(ke, ambient_term);
+        f.store(total, base);
+        let n = f.call(safe_normalize, vec![normal]);
+        let view_direction = uniform(cx, &mut f, "camera", "view_direction");
+        let v_var = local_with(&mut f, "v", t.vec3, view_direction);
+        let viewer = uniform(cx, &mut f, "material", "viewer");
+        let local_viewer = flag_is(&mut f, viewer, 0.0);
+        f.begin_if(local_viewer);
+        {
+            let eye = uniform(cx, &mut f, "camera", "eye_position");
+            let towards = f.sub(eye, p);
+            let v = f.call(safe_normalize, vec![towards]);
+            f.store(v_var, v);
+        }
+        f.end_if();
+        let v = f.load(v_var);
+        let count = uniform(cx, &mut f, "lights", "light_count");
+        for i in 0..UBER_LIGHTS {
+            let index = f.float(i as f32);
+            let present = f.binary(Op::Less, index, count);
+            f.begin_if(present);
+            {
+                let mut arguments = Vec::new();
+                for field in ["kind", "position", "to_light", "color", "attenuation"] {
+                    arguments.push(uniform(cx, &mut f, "lights", &light_member(i, field)));
+                }
+                arguments.extend([p, n, v, kd, ks]);
+                let term = f.call(light_term, arguments);
+                let sum = f.load(total);
+                let sum = f.add(sum, term);
+                f.store(total, sum);
+            }
+            f.end_if();
+        }
+    }
+    f.end_if();
+    let total = f.load(total);
+    let zero = f.float(0.0);
+    let zero = f.splat3(zero);
+    let one = f.float(1.0);
+    let one = f.splat3(one);
+    let clamped = f.math(M::Clamp, total, Some(zero), Some(one));
+    let function = f.finish_returning(clamped);
+    cx.module.functions.append(function, Span::UNDEFINED)
+}
+
+fn vertex(cx: &mut ModuleContext, plan: &UberPlan, shade: Handle<Function>) -> Handle<Type> {
+    let t = cx.types;
+    let output = vertex_output(cx, &plan.interface);
+    let mut f = FunctionBuilder::new(VERTEX_ENTRY);
+    let inputs: Vec<Expr> = plan
+        .interface
+        .vertex_inputs
+        .iter()
+        .map(|v| {
+            let ty = t.vector(v.format.components());
+            f.argument(v.name, ty, Some(location(v.location, None)))
+        })
+        .collect();
+    let [position, normal, color, uv] = inputs[..] else {
+        unreachable!("the uber-shader reads position, normal, colour and UV")
+    };
+    f.set_result(output, None);
+    let one = f.float(1.0);
+    let local = f.compose(t.vec4, vec![position, one]);
+    let model = uniform(cx, &mut f, "camera", "model");
+    let world = f.mul(model, local);
+    let view_proj = uniform(cx, &mut f, "camera", "view_proj");
+    let clip = f.mul(view_proj, world);
+    let world_position = f.xyz(world);
+    let normal_matrix = uniform(cx, &mut f, "camera", "normal_matrix");
+    let world_normal = f.mul(normal_matrix, normal);
+    let zero = f.float(0.0);
+    let zero = f.splat3(zero);
+    let lit = local_with(&mut f, "vertex_lit", t.vec3, zero);
+    let lighting_model = uniform(cx, &mut f, "material", "model");
+    let per_vertex_limit = f.float(1.5);
+    let per_vertex = f.binary(Op::Less, lighting_model, per_vertex_limit);
+    f.begin_if(per_vertex);
+    {
+        let c = f.call(shade, vec![world_position, world_normal, color, uv]);
+        f.store(lit, c);
+    }
+    f.end_if();
+    let lit = f.load(lit);
+    let out = f.compose(
+        output,
+        vec![clip, lit, lit, world_position, world_normal, color, uv],
+    );
+    let function = f.finish_returning(out);
+    add_entry(cx, VERTEX_ENTRY, ShaderStage::Vertex, function);
+    output
+}
+
+fn fragment(cx: &mut ModuleContext, shade: Handle<Function>, output: Handle<Type>) {
+    let t = cx.types;
+    let mut f = FunctionBuilder::new(FRAGMENT_ENTRY);
+    let input = f.argument("input", output, None);
+    f.set_result(t.vec4, Some(location(0, None)));
+    // Members: clip, flat_color, smooth_color, world_position, world_normal, vertex_color, uv.
+    let [flat, smooth, p, n, c, uv] = [1, 2, 3, 4, 5, 6].map(|i| f.component(input, i));
+    let color = local_with(&mut f, "color", t.vec3, flat);
+    let model = uniform(cx, &mut f, "material", "model");
+    let gouraud = flag_is(&mut f, model, 1.0);
+    f.begin_if(gouraud);
+    f.store(color, smooth);
+    f.end_if();
+    let per_vertex_limit = f.float(1.5);
+    let per_pixel = f.binary(Op::Greater, model, per_vertex_limit);
+    f.begin_if(per_pixel);
+    {
+        let shaded = f.call(shade, vec![p, n, c, uv]);
+        f.store(color, shaded);
+    }
+    f.end_if();
+    let color = f.load(color);
+    let one = f.float(1.0);
+    let rgba = f.compose(t.vec4, vec![color, one]);
+    let function = f.finish_returning(rgba);
+    add_entry(cx, FRAGMENT_ENTRY, ShaderStage::Fragment, function);
+}
+
+/// The uber-shader's module.
+pub(crate) fn lower(plan: &UberPlan) -> naga::Module {
+    let mut cx = ModuleContext::for_interface(&plan.interface);
+    let light_term = light_term(&mut cx);
+    let shade = shade(&mut cx, light_term);
+    let output = vertex(&mut cx, plan, shade);
+    fragment(&mut cx, shade, output);
+    cx.module
+}

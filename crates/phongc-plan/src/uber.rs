@@ -1,0 +1,190 @@
+//! The uber-shader's plan: one shader that handles every feature of the language with
+//! run-time flags, the baseline that specialisation is measured against.
+//!
+//! Its interface is fixed: every vertex input, every varying, and uniforms for everything
+//! a scene object can vary: the model, the specular form, the viewer, the coefficient
+//! sources (constant, vertex colour, texture), the material, and up to [`UBER_LIGHTS`]
+//! lights of either kind. Flags are `f32` members holding small integers.
+
+use crate::interface::{
+    AMBIENT_TEXTURE_BINDING, Binding, BindingKind, CAMERA_BINDING, DIFFUSE_TEXTURE_BINDING, GROUP,
+    Interface, LIGHTS_BINDING, MATERIAL_BINDING, SAMPLER_BINDING, Varying, VaryingInterpolation,
+    VertexFormat, VertexInput, light_member,
+};
+use crate::layout::{MemberType, StructLayout};
+use phongc_check::{Coefficient, LightKind, Model, SpecularForm, Viewer};
+
+/// How many lights the uber-shader handles (the language's maximum).
+pub const UBER_LIGHTS: usize = 8;
+
+/// The uber-shader's name in outputs.
+pub const UBER_NAME: &str = "uber";
+
+/// The light fields of each slot, whatever its kind.
+pub const UBER_LIGHT_FIELDS: [&str; 5] = ["kind", "position", "to_light", "color", "attenuation"];
+
+/// The uber-shader's plan: only its interface, since everything else is decided at run time.
+#[derive(Clone, Debug, PartialEq)]
+pub struct UberPlan {
+    /// Inputs, varyings and bindings.
+    pub interface: Interface,
+}
+
+/// The value of the `model` flag.
+pub fn model_flag(model: Model) -> f32 {
+    match model {
+        Model::Flat => 0.0,
+        Model::Gouraud => 1.0,
+        Model::Phong | Model::Blinn => 2.0,
+        Model::Unlit => 3.0,
+    }
+}
+
+/// The value of the `specular_form` flag.
+pub fn specular_flag(form: SpecularForm) -> f32 {
+    match form {
+        SpecularForm::Reflect => 0.0,
+        SpecularForm::Halfway => 1.0,
+    }
+}
+
+/// The value of the `viewer` flag.
+pub fn viewer_flag(viewer: Viewer) -> f32 {
+    match viewer {
+        Viewer::Local => 0.0,
+        Viewer::Infinite => 1.0,
+    }
+}
+
+/// The value of a `<coefficient>_source` flag.
+pub fn source_flag(c: &Coefficient) -> f32 {
+    match c {
+        Coefficient::Constant(_) => 0.0,
+        Coefficient::VertexColor(_) => 1.0,
+        Coefficient::Texture { .. } => 2.0,
+    }
+}
+
+/// The value of a light slot's `kind` flag.
+pub fn kind_flag(kind: LightKind) -> f32 {
+    match kind {
+        LightKind::Directional => 0.0,
+        LightKind::Point => 1.0,
+    }
+}
+
+fn input(location: u32, name: &'static str, format: VertexFormat) -> VertexInput {
+    VertexInput {
+        location,
+        name,
+        format,
+    }
+}
+
+fn uniform(binding: u32, name: &'static str, layout: StructLayout) -> Binding {
+    Binding {
+        group: GROUP,
+        binding,
+        name,
+        kind: BindingKind::Uniform(layout),
+    }
+}
+
+/// The uber-shader's plan.
+pub fn uber_plan() -> UberPlan {
+    use MemberType::{F32, Mat3x3, Mat4x4, Vec3};
+    let vertex_inputs = vec![
+        input(0, "position", VertexFormat::Float32x3),
+        input(1, "normal", VertexFormat::Float32x3),
+        input(2, "color", VertexFormat::Float32x3),
+        input(3, "uv", VertexFormat::Float32x2),
+    ];
+    let smooth = VaryingInterpolation::Perspective;
+    let varyings = [
+        ("flat_color", VaryingInterpolation::Flat, 3),
+        ("smooth_color", smooth, 3),
+        ("world_position", smooth, 3),
+        ("world_normal", smooth, 3),
+        ("vertex_color", smooth, 3),
+        ("uv", smooth, 2),
+    ]
+    .into_iter()
+    .enumerate()
+    .map(|(i, (name, interpolation, components))| Varying {
+        location: i as u32,
+        name,
+        interpolation,
+        components,
+    })
+    .collect();
+    let camera = StructLayout::new(
+        "Camera",
+        &[
+            ("view_proj", Mat4x4),
+            ("model", Mat4x4),
+            ("normal_matrix", Mat3x3),
+            ("eye_position", Vec3),
+            ("view_direction", Vec3),
+        ],
+    );
+    let mut light_members: Vec<(String, MemberType)> =
+        vec![("ambient".into(), Vec3), ("light_count".into(), F32)];
+    for i in 0..UBER_LIGHTS {
+        for field in UBER_LIGHT_FIELDS {
+            let ty = if field == "kind" { F32 } else { Vec3 };
+            light_members.push((light_member(i, field), ty));
+        }
+    }
+    let light_members: Vec<(&str, MemberType)> = light_members
+        .iter()
+        .map(|(n, t)| (n.as_str(), *t))
+        .collect();
+    let material = StructLayout::new(
+        "Material",
+        &[
+            ("emissive", Vec3),
+            ("shininess", F32),
+            ("ambient", Vec3),
+            ("model", F32),
+            ("diffuse", Vec3),
+            ("specular_form", F32),
+            ("specular", Vec3),
+            ("viewer", F32),
+            ("ambient_source", F32),
+            ("diffuse_source", F32),
+        ],
+    );
+    let handle = |binding, name, kind| Binding {
+        group: GROUP,
+        binding,
+        name,
+        kind,
+    };
+    let bindings = vec![
+        uniform(CAMERA_BINDING, "camera", camera),
+        uniform(
+            LIGHTS_BINDING,
+            "lights",
+            StructLayout::new("Lights", &light_members),
+        ),
+        uniform(MATERIAL_BINDING, "material", material),
+        handle(SAMPLER_BINDING, "texture_sampler", BindingKind::Sampler),
+        handle(
+            DIFFUSE_TEXTURE_BINDING,
+            "diffuse_texture",
+            BindingKind::Texture,
+        ),
+        handle(
+            AMBIENT_TEXTURE_BINDING,
+            "ambient_texture",
+            BindingKind::Texture,
+        ),
+    ];
+    UberPlan {
+        interface: Interface {
+            vertex_inputs,
+            varyings,
+            bindings,
+        },
+    }
+}

@@ -1,0 +1,61 @@
+//! Texture sampling as the GPU's sampler is configured (`phongc_scene::texture` states the
+//! rule): bilinear, repeat, one level, linear texel values. Written from the rule, in f64.
+
+use glam::{DVec2, DVec3};
+use phongc_check::{Coefficient, Scene};
+use phongc_scene::{Texture, TextureError, load_texture};
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+/// The decoded textures a scene's materials name, by path.
+#[derive(Clone, Debug, Default)]
+pub struct Textures {
+    by_path: HashMap<PathBuf, Texture>,
+}
+
+impl Textures {
+    /// Loads every texture `scene`'s objects use.
+    pub fn for_scene(scene: &Scene) -> Result<Self, TextureError> {
+        let mut textures = Textures::default();
+        for object in &scene.objects {
+            for c in [&object.material.diffuse, &object.material.ambient] {
+                if let Coefficient::Texture { path, .. } = c
+                    && !textures.by_path.contains_key(path.as_ref())
+                {
+                    let texture = load_texture(path)?;
+                    textures.by_path.insert(path.to_path_buf(), texture);
+                }
+            }
+        }
+        Ok(textures)
+    }
+
+    /// The texture at `path`, if loaded.
+    pub fn get(&self, path: &Path) -> Option<&Texture> {
+        self.by_path.get(path)
+    }
+}
+
+fn texel(texture: &Texture, x: i64, y: i64) -> DVec3 {
+    let (w, h) = (i64::from(texture.width), i64::from(texture.height));
+    let (x, y) = (x.rem_euclid(w), y.rem_euclid(h));
+    let [r, g, b, _] = texture.texels[(y * w + x) as usize];
+    DVec3::new(f64::from(r), f64::from(g), f64::from(b)) / 255.0
+}
+
+/// The RGB of `texture` at `uv`; black for a UV that is not finite.
+pub fn sample(texture: &Texture, uv: DVec2) -> DVec3 {
+    if !uv.is_finite() {
+        return DVec3::ZERO;
+    }
+    let size = DVec2::new(f64::from(texture.width), f64::from(texture.height));
+    // Repeat first, so huge coordinates keep their fraction.
+    let wrapped = uv - uv.floor();
+    let at = wrapped * size - 0.5;
+    let base = at.floor();
+    let t = at - base;
+    let (x, y) = (base.x as i64, base.y as i64);
+    let top = texel(texture, x, y).lerp(texel(texture, x + 1, y), t.x);
+    let bottom = texel(texture, x, y + 1).lerp(texel(texture, x + 1, y + 1), t.x);
+    top.lerp(bottom, t.y)
+}

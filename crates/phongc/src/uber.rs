@@ -1,0 +1,51 @@
+//! The uber-shader, compiled through the same lowering and validation as every shader:
+//! the baseline for measuring what specialisation saves.
+
+use crate::Error;
+use phongc_emit::Validated;
+use phongc_plan::uber::{UBER_NAME, UberPlan, uber_plan};
+
+/// The validated uber-shader.
+pub struct CompiledUber {
+    /// Its interface (fixed: every input and binding).
+    pub plan: UberPlan,
+    /// The naga module and its analysis.
+    pub validated: Validated,
+}
+
+fn internal(source: phongc_emit::EmitError) -> Error {
+    Error::Internal {
+        shader: UBER_NAME.to_string(),
+        source,
+    }
+}
+
+/// Lowers and validates the uber-shader.
+///
+/// ```
+/// let uber = phongc::compile_uber()?;
+/// assert!(uber.wgsl()?.contains("fn light_term"));
+/// # Ok::<(), phongc::Error>(())
+/// ```
+pub fn compile_uber() -> Result<CompiledUber, Error> {
+    let plan = uber_plan();
+    let validated = phongc_emit::validate(phongc_lower::lower_uber(&plan)).map_err(internal)?;
+    Ok(CompiledUber { plan, validated })
+}
+
+impl CompiledUber {
+    /// WGSL source.
+    pub fn wgsl(&self) -> Result<String, Error> {
+        phongc_emit::write_wgsl(&self.validated).map_err(internal)
+    }
+
+    /// The size of its fragment stage.
+    pub fn fragment_size(&self) -> Result<crate::StageSize, Error> {
+        crate::stats::fragment_size(&self.validated, UBER_NAME)
+    }
+
+    /// SPIR-V 1.0 words, both entry points.
+    pub fn spirv(&self) -> Result<Vec<u32>, Error> {
+        phongc_emit::write_spirv(&self.validated).map_err(internal)
+    }
+}
