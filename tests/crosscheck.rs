@@ -75,9 +75,10 @@ fn neighbour_difference(t: &phongc_scene::Texture) -> f64 {
     let mut d = 0u8;
     for y in 0..h {
         for x in 0..w {
+            let here = at(x, y);
             for other in [at(x + 1, y), at(x, y + 1)] {
-                for c in 0..3 {
-                    d = d.max(at(x, y)[c].abs_diff(other[c]));
+                for (a, b) in here.iter().zip(&other).take(3) {
+                    d = d.max(a.abs_diff(*b));
                 }
             }
         }
