@@ -12,8 +12,8 @@
 
 use glam::DVec3;
 use phongc::program::{
-    Camera, Coefficient, Light, LightKind, LightSource, Material, Mesh, Model, Object, Scene,
-    Shader, ShaderOrigin, SpecularForm, Transform, Viewer,
+    Camera, Coefficient, Light, LightKind, LightSource, Material, Mesh, Model, Object, PowerForm,
+    Scene, Shader, ShaderOrigin, SpecularForm, Transform, Viewer,
 };
 use phongc_gpu::Gpu;
 use phongc_reference::lighting::{Environment, SurfacePoint, direction, shade};
@@ -128,6 +128,7 @@ fn configs() -> Vec<Config> {
                             material: m.clone(),
                             model: Model::Phong,
                             specular,
+                            power: PowerForm::Exact,
                             transform: Transform::default(),
                         }],
                         span: phongc::Span::new(0, 0, 0),
@@ -138,6 +139,7 @@ fn configs() -> Vec<Config> {
                         material: baked.then_some(m),
                         model: Model::Phong,
                         specular,
+                        power: PowerForm::Exact,
                         lights: kinds.clone(),
                         viewer,
                         span: phongc::Span::new(0, 0, 0),
@@ -329,6 +331,7 @@ fn generated_lighting_matches_the_f64_reference_within_the_derived_bound() {
                 &object.material,
                 Model::Phong,
                 object.specular,
+                object.power,
                 &env,
                 &point,
             );

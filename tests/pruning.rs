@@ -193,3 +193,29 @@ fn uvs_samplers_and_textures_are_declared_only_where_a_coefficient_is_textured()
         assert!(!text.contains(absent), "`{absent}` in:\n{text}");
     }
 }
+
+#[test]
+fn squaring_and_schlick_powers_emit_no_pow() {
+    let power = |form: &str, n: &str| {
+        let text = format!(
+            "material m {{ diffuse = rgb(0.5, 0.5, 0.5); specular = rgb(1, 1, 1); shininess = {n} }}\n\
+             shader s {{ material = m; model = phong; lights = [directional]; power = {form} }}"
+        );
+        only_shader(&text).wgsl().unwrap()
+    };
+    assert!(power("exact", "32").contains("pow("));
+    // x³² is five squarings; x¹⁰ = x⁸ · x² is three squarings and one product.
+    let squared = power("squaring", "32");
+    assert!(!squared.contains("pow("), "{squared}");
+    let squared_10 = power("squaring", "10");
+    assert!(!squared_10.contains("pow("), "{squared_10}");
+    let schlick = power("schlick", "32");
+    assert!(!schlick.contains("pow("), "{schlick}");
+    assert!(schlick.contains(" / "), "{schlick}");
+    // Without a baked material n is a uniform, so squaring is an error.
+    let compilation = phongc::compile_str(
+        "p.phong",
+        "shader s { model = phong; lights = [point]; power = squaring }",
+    );
+    assert!(compilation.has_errors());
+}

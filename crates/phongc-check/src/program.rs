@@ -104,6 +104,19 @@ pub enum SpecularForm {
     Halfway,
 }
 
+/// How xⁿ of the specular term is computed.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum PowerForm {
+    /// `pow(x, n)`.
+    #[default]
+    Exact,
+    /// Repeated squaring: multiplications for the integer nearest n (exact for an integer
+    /// shininess; needs n known when the shader is generated).
+    Squaring,
+    /// Schlick's approximation x / (n − n·x + x): one division, no `pow`.
+    Schlick,
+}
+
 /// The kinds of light a shader handles.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum LightKind {
@@ -149,6 +162,8 @@ pub struct Shader {
     pub model: Model,
     /// The specular form (meaningless for `unlit`).
     pub specular: SpecularForm,
+    /// How the specular power is computed.
+    pub power: PowerForm,
     /// The light kinds it handles, in order; at most 8.
     pub lights: Vec<LightKind>,
     /// The viewer.
@@ -259,6 +274,8 @@ pub struct Object {
     pub model: Model,
     /// Its specular form.
     pub specular: SpecularForm,
+    /// How its specular power is computed.
+    pub power: PowerForm,
     /// Its placement.
     pub transform: Transform,
 }

@@ -2,11 +2,12 @@
 
 use crate::materials::Materials;
 use crate::program::{
-    Camera, Light, LightSource, Model, Object, Scene, Shader, ShaderOrigin, Transform, Vec3, Viewer,
+    Camera, Light, LightSource, Model, Object, PowerForm, Scene, Shader, ShaderOrigin, Transform,
+    Vec3, Viewer,
 };
 use crate::props::Props;
 use crate::shaders::{
-    MODELS, SPECULAR_FORMS, VIEWERS, default_specular, no_effect, too_many_lights,
+    MODELS, POWER_FORMS, SPECULAR_FORMS, VIEWERS, default_specular, no_effect, too_many_lights,
 };
 use crate::value::Evaluator;
 use phongc_front::ast::{Block, Expr, Ident};
@@ -22,6 +23,7 @@ const OBJECT_PROPERTIES: &[&str] = &[
     "material",
     "model",
     "specular",
+    "power",
     "translate",
     "rotate",
     "scale",
@@ -55,6 +57,7 @@ pub(crate) fn object_shaders(scene: &Scene) -> impl Iterator<Item = Shader> + '_
         material: Some(object.material.clone()),
         model: object.model,
         specular: object.specular,
+        power: object.power,
         lights: scene.lights.iter().map(Light::kind).collect(),
         viewer: scene.viewer,
         span: scene.span,
@@ -421,11 +424,14 @@ fn check_object(
     let specular = props
         .get("specular")
         .map(|e| eval.choice(e, SPECULAR_FORMS));
-    if model == Some(Model::Unlit)
-        && let Some(p) = props.property("specular")
-    {
-        eval.diagnostics
-            .push(no_effect(p.name.span, "specular", "an unlit object"));
+    let power = props.get("power").map(|e| eval.choice(e, POWER_FORMS));
+    if model == Some(Model::Unlit) {
+        for unused in ["specular", "power"] {
+            if let Some(p) = props.property(unused) {
+                eval.diagnostics
+                    .push(no_effect(p.name.span, unused, "an unlit object"));
+            }
+        }
     }
     let defaults = Transform::default();
     let translate = props.get("translate").map(|e| eval.vector(e));
@@ -452,6 +458,7 @@ fn check_object(
         material: material?,
         model,
         specular: specular.unwrap_or(Some(default_specular(model)))?,
+        power: power.unwrap_or(Some(PowerForm::Exact))?,
         transform: Transform {
             translate: translate.unwrap_or(Some(defaults.translate))?,
             rotate_degrees: rotate.unwrap_or(Some(defaults.rotate_degrees))?,

@@ -1,13 +1,13 @@
 //! `shader` blocks.
 
 use crate::materials::Materials;
-use crate::program::{LightKind, Model, Shader, ShaderOrigin, SpecularForm, Viewer};
+use crate::program::{LightKind, Model, PowerForm, Shader, ShaderOrigin, SpecularForm, Viewer};
 use crate::props::Props;
 use crate::value::Evaluator;
 use phongc_front::ast::{Block, Ident};
 use phongc_front::{Code, Diagnostic};
 
-const PROPERTIES: &[&str] = &["material", "model", "specular", "lights", "viewer"];
+const PROPERTIES: &[&str] = &["material", "model", "specular", "power", "lights", "viewer"];
 
 /// The `model` options.
 pub(crate) const MODELS: &[(&str, Model)] = &[
@@ -22,6 +22,13 @@ pub(crate) const MODELS: &[(&str, Model)] = &[
 pub(crate) const SPECULAR_FORMS: &[(&str, SpecularForm)] = &[
     ("reflect", SpecularForm::Reflect),
     ("halfway", SpecularForm::Halfway),
+];
+
+/// The `power` options.
+pub(crate) const POWER_FORMS: &[(&str, PowerForm)] = &[
+    ("exact", PowerForm::Exact),
+    ("squaring", PowerForm::Squaring),
+    ("schlick", PowerForm::Schlick),
 ];
 
 /// The `viewer` options.
@@ -87,6 +94,7 @@ fn check_one(
     let specular = props
         .get("specular")
         .map(|e| eval.choice(e, SPECULAR_FORMS));
+    let power = props.get("power").map(|e| eval.choice(e, POWER_FORMS));
     let viewer = props.get("viewer").map(|e| eval.choice(e, VIEWERS));
     let lights = props.get("lights").map(|e| light_list(&mut eval, e));
     let material = match props.get("material") {
@@ -98,12 +106,28 @@ fn check_one(
     };
     let model = model?;
     if model == Model::Unlit {
-        for unused in ["specular", "lights", "viewer"] {
+        for unused in ["specular", "power", "lights", "viewer"] {
             if let Some(p) = props.property(unused) {
                 eval.diagnostics
                     .push(no_effect(p.name.span, unused, "an unlit shader"));
             }
         }
+    }
+    let power = power.unwrap_or(Some(PowerForm::Exact))?;
+    if power == PowerForm::Squaring
+        && material.is_none()
+        && let Some(p) = props.property("power")
+    {
+        eval.diagnostics.push(
+            Diagnostic::new(
+                Code::ConflictingProperties,
+                "`power = squaring` needs the shininess when the shader is generated",
+                p.value.span,
+                "the exponent comes from a uniform here",
+            )
+            .with_help("bake a material with `material = …`, or use `exact` or `schlick`"),
+        );
+        return None;
     }
     Some(Shader {
         name: name.name.clone(),
@@ -111,6 +135,7 @@ fn check_one(
         material,
         model,
         specular: specular.unwrap_or(Some(default_specular(model)))?,
+        power,
         lights: lights.unwrap_or(Some(Vec::new()))?,
         viewer: viewer.unwrap_or(Some(Viewer::Local))?,
         span: block.span,

@@ -1,6 +1,7 @@
 use super::*;
 use phongc_check::{
-    Coefficient as C, LightKind, Material, Model, Shader, ShaderOrigin, SpecularForm, Viewer,
+    Coefficient as C, LightKind, Material, Model, PowerForm, Shader, ShaderOrigin, SpecularForm,
+    Viewer,
 };
 
 pub(crate) fn ruby() -> Material {
@@ -21,6 +22,7 @@ fn shader(
     material: Option<Material>,
     lights: Vec<LightKind>,
     viewer: Viewer,
+    power: PowerForm,
 ) -> Shader {
     Shader {
         name: "s".into(),
@@ -28,6 +30,7 @@ fn shader(
         material,
         model,
         specular,
+        power,
         lights,
         viewer,
         span: phongc_front::Span::new(0, 0, 0),
@@ -52,13 +55,20 @@ fn every_model_validates_and_writes_every_target() {
         Model::Blinn,
         Model::Unlit,
     ] {
-        for material in [Some(ruby()), None] {
+        for (material, power) in [
+            (Some(ruby()), PowerForm::Exact),
+            (Some(ruby()), PowerForm::Squaring),
+            (Some(ruby()), PowerForm::Schlick),
+            (None, PowerForm::Exact),
+            (None, PowerForm::Schlick),
+        ] {
             let s = shader(
                 model,
                 SpecularForm::Reflect,
                 material,
                 vec![Directional, Point],
                 Viewer::Local,
+                power,
             );
             let v = validated(&s);
             let wgsl = write_wgsl(&v).unwrap();

@@ -49,6 +49,7 @@ impl UniformSources<'_> {
             ("lights", "light_count") => vec![self.scene.lights.len() as f32],
             ("material", "model") => vec![uber::model_flag(self.object.model)],
             ("material", "specular_form") => vec![uber::specular_flag(self.object.specular)],
+            ("material", "power") => vec![uber::power_flag(self.object.power)],
             ("material", "viewer") => vec![uber::viewer_flag(self.scene.viewer)],
             ("material", "ambient_source") => {
                 vec![uber::source_flag(&self.object.material.ambient)]

@@ -4,7 +4,7 @@ use crate::builder::FunctionBuilder;
 use crate::module::ModuleContext;
 use naga::{BinaryOperator as Op, Expression, Function, Handle, MathFunction as M, Span};
 use phongc_plan::{
-    Coefficient, Exponent, LightKind, LightingPlan, SpecularForm, SpecularTerm, Viewer,
+    Coefficient, Exponent, LightKind, LightingPlan, PowerForm, SpecularForm, SpecularTerm, Viewer,
     light_member,
 };
 
@@ -160,6 +160,17 @@ impl Shade<'_> {
                 let (one, zero) = (f.float(1.0), f.float(0.0));
                 f.select(lit, one, zero)
             }
+            Exponent::Constant(value) if s.power == PowerForm::Squaring => {
+                let power = crate::terms::squaring(f, cosine, value);
+                let zero = f.float(0.0);
+                f.select(lit, power, zero)
+            }
+            Exponent::Constant(value) if s.power == PowerForm::Schlick => {
+                let exponent = f.float(value);
+                let power = crate::terms::schlick(f, cosine, exponent);
+                let zero = f.float(0.0);
+                f.select(lit, power, zero)
+            }
             Exponent::Constant(value) => {
                 let exponent = f.float(value);
                 let power = f.math2(M::Pow, cosine, exponent);
@@ -176,7 +187,13 @@ impl Shade<'_> {
                 };
                 let (global, member) = (material.global, material.index("shininess"));
                 let exponent = f.load_member(global, member);
-                crate::terms::runtime_highlight(f, exponent, cosine, lit)
+                match s.power {
+                    PowerForm::Schlick => crate::terms::runtime_schlick(f, exponent, cosine, lit),
+                    // `squaring` needs n at generation time: the checker rejects it here.
+                    PowerForm::Exact | PowerForm::Squaring => {
+                        crate::terms::runtime_highlight(f, exponent, cosine, lit)
+                    }
+                }
             }
         };
         f.name(highlight, &format!("light{index}_highlight"))

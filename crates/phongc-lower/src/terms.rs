@@ -92,3 +92,52 @@ pub(crate) fn sample_rgb(
     });
     f.xyz(rgba)
 }
+
+/// xᵐ for m = round(n) ≥ 1 (ties to even, as WGSL rounds) by repeated squaring: ⌊log₂ m⌋ squarings and one
+/// multiplication per further set bit. x ∈ [0, 1], so no product overflows.
+pub(crate) fn squaring(f: &mut FunctionBuilder, x: Expr, n: f32) -> Expr {
+    let m = n.round_ties_even().max(1.0) as u32;
+    let mut result: Option<Expr> = None;
+    let mut square = x;
+    let mut bits = m;
+    loop {
+        if bits & 1 == 1 {
+            result = Some(match result {
+                None => square,
+                Some(r) => f.mul(r, square),
+            });
+        }
+        bits >>= 1;
+        if bits == 0 {
+            break;
+        }
+        square = f.mul(square, square);
+    }
+    match result {
+        Some(r) => r,
+        None => unreachable!("m ≥ 1 has a set bit"),
+    }
+}
+
+/// Schlick's x / (n − n·x + x) for n > 0 and x ∈ [0, 1]: the denominator is at least
+/// min(n, 1)·… > 0 unless x = 0, where it is n; it is raised to the smallest normal f32
+/// so that no input divides by zero.
+pub(crate) fn schlick(f: &mut FunctionBuilder, x: Expr, n: Expr) -> Expr {
+    let nx = f.mul(n, x);
+    let difference = f.sub(n, nx);
+    let denominator = f.add(difference, x);
+    let smallest = f.float(f32::MIN_POSITIVE);
+    let denominator = f.math2(M::Max, denominator, smallest);
+    f.div(x, denominator)
+}
+
+/// Schlick's approximation with n read at run time: 0 where `lit` is false, 1 for n <= 0.
+pub(crate) fn runtime_schlick(f: &mut FunctionBuilder, n: Expr, x: Expr, lit: Expr) -> Expr {
+    let approximation = schlick(f, x, n);
+    let zero = f.float(0.0);
+    let matte = f.binary(Op::LessEqual, n, zero);
+    let one = f.float(1.0);
+    let raised = f.select(matte, one, approximation);
+    let zero = f.float(0.0);
+    f.select(lit, raised, zero)
+}

@@ -106,7 +106,15 @@ fn light_term(cx: &mut ModuleContext) -> Handle<Function> {
     let exponent = uniform(cx, &mut f, "material", "shininess");
     let zero = f.float(0.0);
     let lit = f.binary(Op::Greater, n_dot_l, zero);
-    let highlight = terms::runtime_highlight(&mut f, exponent, cosine, lit);
+    // The power form: `squaring` is xⁿ for the nearest integer n, `schlick` its own.
+    let power = uniform(cx, &mut f, "material", "power");
+    let squaring = flag_is(&mut f, power, 1.0);
+    let rounded = f.math1(M::Round, exponent);
+    let exponent_used = f.select(squaring, rounded, exponent);
+    let exact = terms::runtime_highlight(&mut f, exponent_used, cosine, lit);
+    let approximated = terms::runtime_schlick(&mut f, exponent, cosine, lit);
+    let schlick = flag_is(&mut f, power, 2.0);
+    let highlight = f.select(schlick, approximated, exact);
     let diffuse = f.mul(kd, n_dot_l);
     let specular = f.mul(ks, highlight);
     let reflectance = f.add(diffuse, specular);

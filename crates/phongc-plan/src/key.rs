@@ -46,7 +46,11 @@ pub(crate) fn variant_key(plan: &LightingPlan) -> String {
                 Exponent::Constant(n) => format!("{:08x}", n.to_bits()),
                 Exponent::Uniform => "u".to_string(),
             };
-            let _ = write!(out, "spec={:?}/{:?}/n={exponent};", s.form, s.viewer);
+            let _ = write!(
+                out,
+                "spec={:?}/{:?}/n={exponent}/{:?};",
+                s.form, s.viewer, s.power
+            );
         }
     }
     let lights: Vec<&str> = plan

@@ -21,7 +21,7 @@ pub use interface::{
 pub use layout::{Member, MemberType, StructLayout};
 
 use phongc_check::{Coefficient as CheckedCoefficient, Model, Shader};
-pub use phongc_check::{LightKind, SpecularForm, Viewer};
+pub use phongc_check::{LightKind, PowerForm, SpecularForm, Viewer};
 
 /// Where a coefficient's value comes from.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -117,6 +117,8 @@ pub struct SpecularTerm {
     pub form: SpecularForm,
     /// n.
     pub exponent: Exponent,
+    /// How xⁿ is computed.
+    pub power: PowerForm,
     /// Where V comes from.
     pub viewer: Viewer,
 }
@@ -280,6 +282,7 @@ pub fn plan(shader: &Shader) -> LightingPlan {
             coefficient,
             form: shader.specular,
             exponent,
+            power: shader.power,
             viewer: shader.viewer,
         });
     let lights = if diffuse_term.is_some() || specular.is_some() {

@@ -14,6 +14,7 @@ fn shader(
         material,
         model,
         specular: SpecularForm::Reflect,
+        power: PowerForm::Exact,
         lights,
         viewer,
         span: Span::new(0, 0, 0),

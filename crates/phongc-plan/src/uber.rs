@@ -12,7 +12,7 @@ use crate::interface::{
     VertexFormat, VertexInput, light_member,
 };
 use crate::layout::{MemberType, StructLayout};
-use phongc_check::{Coefficient, LightKind, Model, SpecularForm, Viewer};
+use phongc_check::{Coefficient, LightKind, Model, PowerForm, SpecularForm, Viewer};
 
 /// How many lights the uber-shader handles (the language's maximum).
 pub const UBER_LIGHTS: usize = 8;
@@ -45,6 +45,15 @@ pub fn specular_flag(form: SpecularForm) -> f32 {
     match form {
         SpecularForm::Reflect => 0.0,
         SpecularForm::Halfway => 1.0,
+    }
+}
+
+/// The value of the `power` flag.
+pub fn power_flag(power: PowerForm) -> f32 {
+    match power {
+        PowerForm::Exact => 0.0,
+        PowerForm::Squaring => 1.0,
+        PowerForm::Schlick => 2.0,
     }
 }
 
@@ -152,6 +161,7 @@ pub fn uber_plan() -> UberPlan {
             ("viewer", F32),
             ("ambient_source", F32),
             ("diffuse_source", F32),
+            ("power", F32),
         ],
     );
     let handle = |binding, name, kind| Binding {

@@ -16,7 +16,9 @@
 
 use crate::sampling::{Textures, sample};
 use glam::{DVec2, DVec3};
-use phongc_check::{Coefficient, Light, LightSource, Material, Model, SpecularForm, Viewer};
+use phongc_check::{
+    Coefficient, Light, LightSource, Material, Model, PowerForm, SpecularForm, Viewer,
+};
 
 /// The smallest largest-component magnitude of a usable direction (f32's smallest normal).
 const SMALLEST_USABLE: f64 = 1.175_494_350_822_287_5e-38;
@@ -91,14 +93,20 @@ fn attenuation(coefficients: [f64; 3], distance: f64) -> f64 {
     }
 }
 
-/// spec_l for one light, given N·L (already clamped) and the specular cosine.
-fn highlight(n_dot_l: f64, cosine: f64, shininess: f64) -> f64 {
+/// spec_l for one light, given N·L (already clamped) and the specular cosine x:
+/// xⁿ exactly, x to the nearest integer power (`squaring`), or Schlick's
+/// x / (n − n·x + x).
+fn highlight(n_dot_l: f64, cosine: f64, shininess: f64, power: PowerForm) -> f64 {
     if n_dot_l <= 0.0 {
         0.0
     } else if shininess == 0.0 {
         1.0
     } else if cosine > 0.0 {
-        cosine.powf(shininess)
+        match power {
+            PowerForm::Exact => cosine.powf(shininess),
+            PowerForm::Squaring => cosine.powi(shininess.round_ties_even().max(1.0) as i32),
+            PowerForm::Schlick => cosine / (shininess - shininess * cosine + cosine),
+        }
     } else {
         0.0
     }
@@ -109,6 +117,7 @@ pub fn shade(
     material: &Material,
     model: Model,
     specular: SpecularForm,
+    power: PowerForm,
     env: &Environment<'_>,
     point: &SurfacePoint,
 ) -> DVec3 {
@@ -146,7 +155,7 @@ pub fn shade(
             SpecularForm::Halfway => n.dot(direction(l + v)),
         }
         .clamp(0.0, 1.0);
-        let spec = highlight(n_dot_l, cosine, material.shininess);
+        let spec = highlight(n_dot_l, cosine, material.shininess, power);
         total += DVec3::from(light.color) * attenuated * (kd * n_dot_l + ks * spec);
     }
     total.clamp(DVec3::ZERO, DVec3::ONE)
@@ -206,6 +215,7 @@ mod tests {
             &material,
             Model::Phong,
             SpecularForm::Reflect,
+            PowerForm::Exact,
             &env(&lights),
             &p,
         );
@@ -229,7 +239,14 @@ mod tests {
                 normal,
                 ..Default::default()
             };
-            let c = shade(&white(10.0), Model::Phong, SpecularForm::Halfway, &e, &p);
+            let c = shade(
+                &white(10.0),
+                Model::Phong,
+                SpecularForm::Halfway,
+                PowerForm::Exact,
+                &e,
+                &p,
+            );
             assert_eq!(c, DVec3::splat(0.1), "normal {normal:?}: ambient only");
         }
         // Huge and tiny (but normal-range) normals are still usable.
@@ -238,15 +255,33 @@ mod tests {
                 normal,
                 ..Default::default()
             };
-            let c = shade(&white(10.0), Model::Phong, SpecularForm::Reflect, &e, &p);
+            let c = shade(
+                &white(10.0),
+                Model::Phong,
+                SpecularForm::Reflect,
+                PowerForm::Exact,
+                &e,
+                &p,
+            );
             assert!(
                 (c - DVec3::splat(1.0)).abs().max_element() < 1e-12,
                 "{normal:?}: {c:?}"
             );
         }
         // n = 0: the highlight is 1 wherever N·L > 0, even where the cosine is 0.
-        assert_eq!(highlight(0.3, 0.0, 0.0), 1.0);
-        assert_eq!(highlight(0.0, 1.0, 0.0), 0.0);
+        for power in [PowerForm::Exact, PowerForm::Squaring, PowerForm::Schlick] {
+            assert_eq!(highlight(0.3, 0.0, 0.0, power), 1.0);
+            assert_eq!(highlight(0.0, 1.0, 0.0, power), 0.0);
+            // Every form is exact at x = 1 and 0 at x = 0.
+            assert_eq!(highlight(0.5, 1.0, 10.0, power), 1.0);
+            assert_eq!(highlight(0.5, 0.0, 10.0, power), 0.0);
+        }
+        // Squaring takes the nearest integer exponent; Schlick's is x / (n − n·x + x).
+        assert_eq!(
+            highlight(1.0, 0.5, 10.2, PowerForm::Squaring),
+            0.5f64.powi(10)
+        );
+        assert_eq!(highlight(1.0, 0.5, 10.0, PowerForm::Schlick), 0.5 / 5.5);
         // L = −V: H is undefined, so the highlight vanishes (n > 0).
         assert_eq!(direction(DVec3::X + -DVec3::X), DVec3::ZERO);
         assert_eq!(attenuation([0.0, 0.0, 1.0], 0.0), 65536.0);

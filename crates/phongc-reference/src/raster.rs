@@ -129,6 +129,7 @@ fn vertex_stage(
             &object.material,
             object.model,
             object.specular,
+            object.power,
             env,
             &SurfacePoint {
                 position,
@@ -321,6 +322,7 @@ fn rasterize_row(
                 &object.material,
                 object.model,
                 object.specular,
+                object.power,
                 env,
                 &SurfacePoint {
                     position: mix(|v| v.position),
