@@ -11,6 +11,7 @@ command -v spirv-val >/dev/null || missing+=(spirv-tools)
 # The GPU cross-check runs on a real Vulkan driver: Mesa's lavapipe where there is no GPU.
 dpkg -s mesa-vulkan-drivers >/dev/null 2>&1 || missing+=(mesa-vulkan-drivers)
 dpkg -s libvulkan1 >/dev/null 2>&1 || missing+=(libvulkan1)
+dpkg -s fonts-dejavu-core >/dev/null 2>&1 || missing+=(fonts-dejavu-core) # the bench plot's labels
 if ((${#missing[@]})); then
   echo "installing ${missing[*]}" >&2
   sudo=""

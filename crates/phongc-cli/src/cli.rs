@@ -23,6 +23,24 @@ pub enum Command {
     Render(RenderArgs),
     /// Render a scene on the GPU and on the CPU and report how far apart they are.
     Compare(CompareArgs),
+    /// Measure run time against error for every model, power form and tessellation.
+    Bench(BenchArgs),
+}
+
+/// `phongc bench`.
+#[derive(Args)]
+pub struct BenchArgs {
+    /// A smaller grid at 128 × 128 (under 30 s on 2 cores).
+    #[arg(long)]
+    pub quick: bool,
+    /// Where to write bench.csv and bench.png.
+    #[arg(
+        short = 'o',
+        long = "out",
+        value_name = "DIR",
+        default_value = "phongc-bench"
+    )]
+    pub out: PathBuf,
 }
 
 /// Inputs and warning handling shared by the commands that compile.

@@ -9,6 +9,17 @@ pub enum CliError {
     /// Rendering a scene.
     #[error(transparent)]
     Render(#[from] phongc_render::RenderError),
+    /// The benchmark.
+    #[error(transparent)]
+    Bench(#[from] phongc_bench::BenchError),
+    /// Creating the output directory.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The directory.
+        path: std::path::PathBuf,
+        /// What went wrong.
+        source: std::io::Error,
+    },
     /// Encoding an image.
     #[error(transparent)]
     Image(#[from] phongc_image::ImageError),

@@ -16,6 +16,7 @@ fn main() -> ExitCode {
         cli::Command::Materials(args) => commands::materials::run(args),
         cli::Command::Render(args) => commands::render::run(args),
         cli::Command::Compare(args) => commands::compare::run(args),
+        cli::Command::Bench(args) => commands::bench::run(args),
     };
     match result {
         Ok(outcome) => outcome.exit_code(),

@@ -520,3 +520,44 @@ fn an_oversized_input_is_refused_before_it_is_read() {
         stderr(&output)
     );
 }
+
+#[test]
+fn bench_quick_writes_a_table_a_csv_and_a_plot_whose_errors_order_the_models() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("results");
+    let output = phongc(&["bench", "--quick", "-o", out.to_str().unwrap()]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let table = String::from_utf8_lossy(&output.stdout);
+    assert!(table.starts_with("| material | model |"), "{table}");
+    let csv = std::fs::read_to_string(out.join("bench.csv")).unwrap();
+    let rows: Vec<Vec<&str>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    // 2 materials × 5 models × 2 power forms × 3 tessellations.
+    assert_eq!(rows.len(), 60);
+    let rmse = |material: &str, model: &str, power: &str, slices: &str| -> f64 {
+        let row = rows
+            .iter()
+            .find(|r| r[0] == material && r[1] == model && r[2] == power && r[3] == slices)
+            .unwrap_or_else(|| panic!("no row {material} {model} {power} {slices}"));
+        row[5].parse().unwrap()
+    };
+    for material in ["red_rubber", "chrome"] {
+        // Per-pixel shading of a fine sphere is within the 8-bit quantization itself: a
+        // uniform rounding error has an RMS of 1/√12 ≈ 0.29 levels; allow the f32 and
+        // interpolation error on top, well under a level.
+        let fine = rmse(material, "phong", "exact", "128");
+        assert!(
+            (0.2..0.6).contains(&fine),
+            "{material}: phong 128×64 RMSE {fine}"
+        );
+        // Coarser meshes and cheaper models are worse.
+        assert!(rmse(material, "phong", "exact", "8") > fine);
+        assert!(rmse(material, "flat", "exact", "128") > rmse(material, "gouraud", "exact", "128"));
+        assert!(rmse(material, "gouraud", "exact", "128") > fine);
+    }
+    let png = std::fs::read(out.join("bench.png")).unwrap();
+    assert_eq!(&png[1..4], b"PNG");
+}

@@ -1,0 +1,138 @@
+//! The time-against-error plot: one panel per material, each model's curve over the
+//! tessellations (exact power; the other power forms as hollow points), and the Pareto
+//! front as a dashed black line.
+
+use crate::BenchError;
+use crate::config::{BenchModel, MATERIALS};
+use crate::measure::Row;
+use crate::report::on_front;
+use phongc::program::PowerForm;
+use plotters::prelude::*;
+use std::sync::OnceLock;
+
+/// Where the labels' font is looked for (Debian's `fonts-dejavu-core`).
+pub const FONT_PATH: &str = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+
+const WIDTH: u32 = 1400;
+const HEIGHT: u32 = 560;
+
+fn register_font() -> Result<(), BenchError> {
+    static FONT: OnceLock<Result<(), String>> = OnceLock::new();
+    FONT.get_or_init(|| {
+        let bytes = std::fs::read(FONT_PATH).map_err(|e| format!("{FONT_PATH}: {e}"))?;
+        plotters::style::register_font("sans-serif", FontStyle::Normal, bytes.leak())
+            .map_err(|_| format!("{FONT_PATH}: not a readable font"))
+    })
+    .clone()
+    .map_err(BenchError::Font)
+}
+
+fn colour(model: BenchModel) -> RGBColor {
+    match model {
+        BenchModel::Flat => RGBColor(31, 119, 180),
+        BenchModel::Gouraud => RGBColor(255, 127, 14),
+        BenchModel::Phong => RGBColor(44, 160, 44),
+        BenchModel::Blinn => RGBColor(214, 39, 40),
+        BenchModel::BlinnInfinite => RGBColor(148, 103, 189),
+    }
+}
+
+fn plot_error(e: impl std::fmt::Display) -> BenchError {
+    BenchError::Plot(e.to_string())
+}
+
+/// The plot as PNG bytes.
+pub fn plot(rows: &[Row]) -> Result<Vec<u8>, BenchError> {
+    register_font()?;
+    let mut rgb = vec![255u8; (WIDTH * HEIGHT * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut rgb, (WIDTH, HEIGHT)).into_drawing_area();
+        let panels = root.split_evenly((1, MATERIALS.len()));
+        for (panel, material) in panels.iter().zip(MATERIALS) {
+            let of_material: Vec<(usize, &Row)> = rows
+                .iter()
+                .enumerate()
+                .filter(|(_, r)| r.config.material == material)
+                .collect();
+            if of_material.is_empty() {
+                continue;
+            }
+            let (mut t0, mut t1, mut e0, mut e1) = (f64::MAX, 0.0f64, f64::MAX, 0.0f64);
+            for (_, r) in &of_material {
+                t0 = t0.min(r.gpu_ms);
+                t1 = t1.max(r.gpu_ms);
+                e0 = e0.min(r.rmse.max(1e-3));
+                e1 = e1.max(r.rmse.max(1e-3));
+            }
+            let mut chart = ChartBuilder::on(panel)
+                .caption(
+                    format!("{material}: RMSE against the analytic sphere vs frame time"),
+                    ("sans-serif", 18),
+                )
+                .margin(12)
+                .x_label_area_size(40)
+                .y_label_area_size(60)
+                .build_cartesian_2d(
+                    (t0 * 0.9..t1 * 1.1).log_scale(),
+                    (e0 * 0.8..e1 * 1.25).log_scale(),
+                )
+                .map_err(plot_error)?;
+            chart
+                .configure_mesh()
+                .x_desc("GPU frame time, ms (median, warm)")
+                .y_desc("RMSE, 8-bit levels")
+                .label_style(("sans-serif", 13))
+                .draw()
+                .map_err(plot_error)?;
+            for model in BenchModel::ALL {
+                let points: Vec<(f64, f64)> = of_material
+                    .iter()
+                    .filter(|(_, r)| r.config.model == model && r.config.power == PowerForm::Exact)
+                    .map(|(_, r)| (r.gpu_ms, r.rmse.max(1e-3)))
+                    .collect();
+                let c = colour(model);
+                chart
+                    .draw_series(LineSeries::new(points.clone(), c.stroke_width(2)))
+                    .map_err(plot_error)?
+                    .label(model.name())
+                    .legend(move |(x, y)| {
+                        PathElement::new([(x, y), (x + 18, y)], c.stroke_width(2))
+                    });
+                chart
+                    .draw_series(points.iter().map(|&p| Circle::new(p, 4, c.filled())))
+                    .map_err(plot_error)?;
+                let others = of_material
+                    .iter()
+                    .filter(|(_, r)| r.config.model == model && r.config.power != PowerForm::Exact)
+                    .map(|(_, r)| Circle::new((r.gpu_ms, r.rmse.max(1e-3)), 4, c.stroke_width(1)));
+                chart.draw_series(others).map_err(plot_error)?;
+            }
+            let mut front: Vec<(f64, f64)> = of_material
+                .iter()
+                .filter(|(i, _)| on_front(rows, *i))
+                .map(|(_, r)| (r.gpu_ms, r.rmse.max(1e-3)))
+                .collect();
+            front.sort_by(|a, b| a.0.total_cmp(&b.0));
+            chart
+                .draw_series(DashedLineSeries::new(front, 6, 4, BLACK.stroke_width(2)))
+                .map_err(plot_error)?
+                .label("Pareto front (any power form)")
+                .legend(|(x, y)| PathElement::new([(x, y), (x + 18, y)], BLACK.stroke_width(2)));
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::UpperRight)
+                .background_style(WHITE.mix(0.8))
+                .border_style(BLACK)
+                .label_font(("sans-serif", 13))
+                .draw()
+                .map_err(plot_error)?;
+        }
+        root.present().map_err(plot_error)?;
+    }
+    let mut image = phongc_image::Rgba8Image::filled(WIDTH, HEIGHT, [255; 4]);
+    for (i, px) in rgb.chunks_exact(3).enumerate() {
+        let i = i as u32;
+        image.set(i % WIDTH, i / WIDTH, [px[0], px[1], px[2], 255]);
+    }
+    image.to_png().map_err(plot_error)
+}
