@@ -63,3 +63,4 @@ impl XorShift {
         lo + (hi - lo) * self.uniform()
     }
 }
+pub mod accuracy;

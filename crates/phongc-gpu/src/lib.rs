@@ -15,4 +15,4 @@ mod uniforms;
 pub use compute::run_samples;
 pub use device::{Gpu, GpuError};
 pub use renderer::{ColorFormat, GpuImage, PipelineShader, SceneRenderer};
-pub use uniforms::uniform_buffers;
+pub use uniforms::{Space, uniform_buffers, uniform_buffers_in};

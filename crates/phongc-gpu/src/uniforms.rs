@@ -6,6 +6,20 @@ use phongc::plan::{Interface, MemberType, frame, uber};
 use phongc::program::{Coefficient, LightSource, Object, Scene};
 use phongc_scene::CameraMatrices;
 
+/// Which frame the positions a shader sees are expressed in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Space {
+    /// World space translated so that the eye is at the origin (the default). The
+    /// translations are taken in f64 on the host, so positions stay accurate in f32 however
+    /// far the scene is from the world's origin: a unit sphere 10⁶ units out is lit as well
+    /// as one at the origin.
+    #[default]
+    CameraRelative,
+    /// World space as the scene gives it: f32 positions lose precision far from the
+    /// origin (kept to measure what camera-relative lighting fixes).
+    World,
+}
+
 /// Everything a binding's members are read from.
 pub(crate) struct UniformSources<'a> {
     pub scene: &'a Scene,
@@ -13,6 +27,8 @@ pub(crate) struct UniformSources<'a> {
     pub camera: &'a CameraMatrices,
     pub model: DMat4,
     pub normal: DMat3,
+    /// The world position that the shader's origin stands for: zero, or the eye.
+    pub origin: DVec3,
 }
 
 fn vec3(v: DVec3) -> Vec<f32> {
@@ -31,15 +47,17 @@ impl UniformSources<'_> {
     /// The f32 values of member `member` of binding `binding`.
     fn value(&self, binding: &str, member: &str) -> Option<Vec<f32>> {
         Some(match (binding, member) {
-            ("camera", "view_proj") => self
-                .camera
-                .view_projection
+            ("camera", "view_proj") => (self.camera.view_projection
+                * DMat4::from_translation(self.origin))
+            .as_mat4()
+            .to_cols_array()
+            .to_vec(),
+            ("camera", "model") => (DMat4::from_translation(-self.origin) * self.model)
                 .as_mat4()
                 .to_cols_array()
                 .to_vec(),
-            ("camera", "model") => self.model.as_mat4().to_cols_array().to_vec(),
             ("camera", "normal_matrix") => self.normal.as_mat3().to_cols_array().to_vec(),
-            ("camera", "eye_position") => vec3(self.camera.eye),
+            ("camera", "eye_position") => vec3(self.camera.eye - self.origin),
             ("camera", "view_direction") => rgb(frame::view_direction(
                 self.scene.camera.eye,
                 self.scene.camera.target,
@@ -80,7 +98,9 @@ impl UniformSources<'_> {
                         frame::to_light(direction),
                         frame::view_direction(self.scene.camera.eye, self.scene.camera.target),
                     )),
-                    ("position", LightSource::Point { position, .. }) => rgb(position),
+                    ("position", LightSource::Point { position, .. }) => {
+                        vec3(DVec3::from(position) - self.origin)
+                    }
                     ("attenuation", LightSource::Point { attenuation, .. }) => rgb(attenuation),
                     // The uber-shader declares every field for every kind; the other
                     // kind's are never read.
@@ -123,8 +143,28 @@ impl UniformSources<'_> {
 }
 
 /// The bytes of every uniform binding `interface` declares, for `object` of `scene`
-/// rendered at `width` × `height`: `(binding, bytes)` in binding order.
+/// rendered at `width` × `height`: `(binding, bytes)` in binding order. Positions are
+/// camera-relative ([`Space::CameraRelative`]).
 pub fn uniform_buffers(
+    scene: &Scene,
+    object: &Object,
+    interface: &Interface,
+    width: u32,
+    height: u32,
+) -> Result<Vec<(u32, Vec<u8>)>, crate::GpuError> {
+    uniform_buffers_in(
+        Space::CameraRelative,
+        scene,
+        object,
+        interface,
+        width,
+        height,
+    )
+}
+
+/// [`uniform_buffers`] with positions in `space`.
+pub fn uniform_buffers_in(
+    space: Space,
     scene: &Scene,
     object: &Object,
     interface: &Interface,
@@ -139,6 +179,10 @@ pub fn uniform_buffers(
         camera: &camera,
         model,
         normal: phongc_scene::normal_matrix(&model),
+        origin: match space {
+            Space::CameraRelative => camera.eye,
+            Space::World => DVec3::ZERO,
+        },
     }
     .buffers(interface)
     .map_err(crate::GpuError::Validation)

@@ -1,0 +1,257 @@
+//! Numerical stress: property tests over adversarial inputs, the generated lighting code on
+//! the GPU (compute entry point, lavapipe where there is no GPU) against the f64
+//! reference. Scenes sit 10⁴ to 10⁶ units from the origin with the camera and lights near
+//! the object, and positions are passed camera-relative, as the renderer does. Samples mix
+//! grazing angles, zero, NaN, infinite, huge and subnormal normals, near-cancelling
+//! normals (what a sliver or degenerate triangle interpolates to), L = −V, points at the
+//! light and at the eye; n ranges over 0–16384.
+//!
+//! Every output must be finite, and within the bound `phongc_tests::accuracy::bound`
+//! derives from the WGSL/Vulkan f32 accuracy rules. The reference evaluates the same f32
+//! inputs the GPU sees (the scene translated by −eye in f64, then rounded), so the bound
+//! covers the arithmetic. That the translation keeps far scenes accurate at all is
+//! measured by `cargo bench -p phongc-tests --bench precision` (BENCHMARKS.md).
+
+use glam::DVec3;
+use phongc::program::{
+    Camera, Coefficient, Light, LightKind, LightSource, Material, Mesh, Model, Object, PowerForm,
+    Scene, Shader, ShaderOrigin, SpecularForm, Transform, Viewer,
+};
+use phongc_gpu::Gpu;
+use phongc_reference::lighting::{Environment, SurfacePoint, shade};
+use phongc_reference::sampling::Textures;
+use phongc_tests::XorShift;
+use phongc_tests::accuracy::{bound, f32_round, r3, rv, unit};
+use proptest::prelude::*;
+use std::sync::OnceLock;
+
+fn gpu() -> &'static Gpu {
+    static GPU: OnceLock<Gpu> = OnceLock::new();
+    GPU.get_or_init(|| {
+        Gpu::new().unwrap_or_else(|e| {
+            panic!(
+                "this test needs a Vulkan adapter: {e}\n\
+                 On Debian: apt-get install mesa-vulkan-drivers libvulkan1"
+            )
+        })
+    })
+}
+
+/// One generated case.
+#[derive(Clone, Debug)]
+struct Case {
+    /// log₁₀ of the distance from the origin, 4 to 6.
+    distance_exponent: f64,
+    shininess: f64,
+    specular: SpecularForm,
+    viewer: Viewer,
+    kinds: Vec<LightKind>,
+    seed: u64,
+}
+
+fn cases() -> impl Strategy<Value = Case> {
+    (
+        4.0..=6.0f64,
+        prop_oneof![Just(0.0), Just(16384.0), 0.0..16384.0f64, 0.0..128.0f64],
+        prop_oneof![Just(SpecularForm::Reflect), Just(SpecularForm::Halfway)],
+        prop_oneof![Just(Viewer::Local), Just(Viewer::Infinite)],
+        prop::collection::vec(
+            prop_oneof![Just(LightKind::Directional), Just(LightKind::Point)],
+            1..=3,
+        ),
+        any::<u64>(),
+    )
+        .prop_map(
+            |(distance_exponent, shininess, specular, viewer, kinds, seed)| Case {
+                distance_exponent,
+                shininess: f32_round(shininess),
+                specular,
+                viewer,
+                kinds,
+                seed,
+            },
+        )
+}
+
+/// The scene in world space, far out, and the same scene translated by −eye and rounded
+/// to f32: what the GPU sees.
+fn scenes(case: &Case, rng: &mut XorShift) -> (Scene, Scene) {
+    let centre = unit(rng) * 10f64.powf(case.distance_exponent);
+    let eye_offset = DVec3::new(0.3, 0.2, 3.0);
+    let light_offsets = [
+        DVec3::new(2.0, 2.0, 1.5),
+        DVec3::new(-1.5, 1.0, 2.0),
+        DVec3::new(0.0, -2.0, 2.5),
+    ];
+    let build = |origin: DVec3, round: bool| {
+        let at = |p: DVec3| {
+            let v = p - origin;
+            if round { rv(v) } else { v }
+        };
+        let lights = case
+            .kinds
+            .iter()
+            .enumerate()
+            .map(|(i, kind)| Light {
+                name: format!("l{i}"),
+                color: r3([1.0, 0.9, 0.8]),
+                source: match kind {
+                    LightKind::Directional => LightSource::Directional {
+                        direction: r3([-1.0, -1.0 + i as f64, -1.0]),
+                    },
+                    LightKind::Point => LightSource::Point {
+                        position: at(centre + light_offsets[i]).to_array(),
+                        attenuation: r3([1.0, 0.1, 0.02]),
+                    },
+                },
+            })
+            .collect();
+        let material = Material {
+            name: "m".into(),
+            builtin: false,
+            emissive: r3([0.02, 0.01, 0.0]),
+            ambient: Coefficient::Constant(r3([0.1745, 0.01175, 0.01175])),
+            diffuse: Coefficient::Constant(r3([0.61424, 0.5, 0.04136])),
+            specular: r3([0.727811, 0.626959, 0.4]),
+            shininess: case.shininess,
+        };
+        Scene {
+            name: "stress".into(),
+            ambient: r3([0.2, 0.2, 0.2]),
+            background: [0.0; 3],
+            viewer: case.viewer,
+            camera: Camera {
+                eye: at(centre + eye_offset).to_array(),
+                target: at(centre).to_array(),
+                ..Camera::default()
+            },
+            lights,
+            objects: vec![Object {
+                name: "o".into(),
+                mesh: Mesh::Cube,
+                material,
+                model: Model::Phong,
+                specular: case.specular,
+                power: PowerForm::Exact,
+                transform: Transform::default(),
+            }],
+            span: phongc::Span::new(0, 0, 0),
+        }
+    };
+    let world = build(DVec3::ZERO, false);
+    let eye = DVec3::from(world.camera.eye);
+    (world, build(eye, true))
+}
+
+/// Sample `i` around the camera-relative scene's object: (position, normal), f32-exact.
+fn sample(rng: &mut XorShift, i: usize, scene: &Scene) -> (DVec3, DVec3) {
+    let eye = DVec3::from(scene.camera.eye);
+    let target = DVec3::from(scene.camera.target);
+    let p = target + unit(rng) * rng.range(0.2, 1.0);
+    let l = match scene.lights[0].source {
+        LightSource::Directional { direction } => -DVec3::from(direction).normalize(),
+        LightSource::Point { position, .. } => (DVec3::from(position) - p).normalize(),
+    };
+    let light_point = scene.lights.iter().find_map(|l| match l.source {
+        LightSource::Point { position, .. } => Some(DVec3::from(position)),
+        _ => None,
+    });
+    let n = unit(rng);
+    let (p, n) = match i % 16 {
+        0 => (p, DVec3::ZERO),
+        1 => (p, DVec3::splat(f64::NAN)),
+        2 => (p, DVec3::new(f64::INFINITY, 1.0, 0.0)),
+        3 => (p, DVec3::new(1e-40, -1e-41, 0.0)), // subnormal only
+        4 => (p, DVec3::new(1e-39, 1.0, 1e-40)),  // subnormal components of a usable normal
+        5 => (p, n * 1e35),                       // huge
+        6 => (p, l.cross(n)),                     // grazing: N ⊥ L
+        7 => (p, l.cross(n).normalize() + 1e-5 * l), // barely lit
+        8 => (p, n + (-n + 1e-7 * l)),            // two opposite normals averaged (sliver)
+        9 => (light_point.unwrap_or(p), n),       // at the light
+        10 => (eye, n),                           // at the eye
+        11 => (light_point.map(|q| (q + eye) * 0.5).unwrap_or(p), n), // L = −V
+        _ => (p, n),
+    };
+    (rv(p), rv(n))
+}
+
+const SAMPLES: usize = 64 * 16;
+
+fn check(case: &Case) -> Result<(), TestCaseError> {
+    let mut rng = XorShift(case.seed | 1);
+    let (world, relative) = scenes(case, &mut rng);
+    let shader = Shader {
+        name: "stress".into(),
+        origin: ShaderOrigin::Declared,
+        material: Some(world.objects[0].material.clone()),
+        model: Model::Phong,
+        specular: case.specular,
+        power: PowerForm::Exact,
+        lights: case.kinds.clone(),
+        viewer: case.viewer,
+        span: phongc::Span::new(0, 0, 0),
+    };
+    let plan = phongc::plan::plan(&shader);
+    let module = phongc::compute_module(&plan).expect("the compute module validates");
+    // The renderer's uniforms: camera-relative, from the world scene.
+    let uniforms =
+        phongc_gpu::uniform_buffers(&world, &world.objects[0], &plan.interface, 1, 1).unwrap();
+    let points: Vec<(DVec3, DVec3)> = (0..SAMPLES)
+        .map(|i| sample(&mut rng, i, &relative))
+        .collect();
+    let mut floats = Vec::with_capacity(SAMPLES * phongc::SAMPLE_FLOATS);
+    for (p, n) in &points {
+        for v in [p, n, &DVec3::ONE, &DVec3::ZERO] {
+            floats.extend([v.x as f32, v.y as f32, v.z as f32, 0.0]);
+        }
+    }
+    let results = phongc_gpu::run_samples(gpu(), &module.module, &uniforms, &floats).unwrap();
+    let textures = Textures::default();
+    let env = Environment {
+        ambient: DVec3::from(relative.ambient),
+        lights: &relative.lights,
+        viewer: relative.viewer,
+        eye: DVec3::from(relative.camera.eye),
+        view_vector: DVec3::from(relative.camera.eye) - DVec3::from(relative.camera.target),
+        textures: &textures,
+    };
+    let object = &relative.objects[0];
+    for (i, ((p, n), gpu_value)) in points.iter().zip(&results).enumerate() {
+        let point = SurfacePoint {
+            position: *p,
+            normal: *n,
+            vertex_color: DVec3::ONE,
+            uv: glam::DVec2::ZERO,
+        };
+        let reference = shade(
+            &object.material,
+            Model::Phong,
+            case.specular,
+            PowerForm::Exact,
+            &env,
+            &point,
+        );
+        let allowed = bound(&relative, &object.material, case.specular, *p, *n);
+        for c in 0..3 {
+            let g = f64::from(gpu_value[c]);
+            prop_assert!(g.is_finite(), "sample {i}: {g} at p {p:?} n {n:?}");
+            let error = (g - reference[c]).abs();
+            prop_assert!(
+                error <= allowed[c],
+                "sample {i} channel {c}: GPU {g} vs {} (error {error:e} > {:e}) at p {p:?} n {n:?}",
+                reference[c],
+                allowed[c]
+            );
+        }
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 32, ..ProptestConfig::default() })]
+
+    #[test]
+    fn far_scenes_and_degenerate_inputs_stay_finite_and_within_the_bound(case in cases()) {
+        check(&case)?;
+    }
+}
