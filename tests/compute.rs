@@ -103,6 +103,7 @@ fn configs() -> Vec<Config> {
                             model: Model::Phong,
                             specular,
                             power: PowerForm::Exact,
+                            auto: None,
                             transform: Transform::default(),
                         }],
                         span: phongc::Span::new(0, 0, 0),

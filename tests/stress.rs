@@ -133,6 +133,7 @@ fn scenes(case: &Case, rng: &mut XorShift) -> (Scene, Scene) {
                 model: Model::Phong,
                 specular: case.specular,
                 power: PowerForm::Exact,
+                auto: None,
                 transform: Transform::default(),
             }],
             span: phongc::Span::new(0, 0, 0),

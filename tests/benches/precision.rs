@@ -66,6 +66,7 @@ fn scene(centre: DVec3, shininess: f64) -> Scene {
             model: Model::Phong,
             specular: SpecularForm::Reflect,
             power: PowerForm::Exact,
+            auto: None,
             transform: Transform {
                 translate: centre.to_array(),
                 ..Transform::default()

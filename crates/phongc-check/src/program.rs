@@ -276,6 +276,9 @@ pub struct Object {
     pub specular: SpecularForm,
     /// How its specular power is computed.
     pub power: PowerForm,
+    /// For `model = auto`: the error budget in 8-bit levels. The facade replaces `model`
+    /// and `power` by the cheapest choice it measures within it.
+    pub auto: Option<f64>,
     /// Its placement.
     pub transform: Transform,
 }

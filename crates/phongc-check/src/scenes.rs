@@ -7,7 +7,7 @@ use crate::program::{
 };
 use crate::props::Props;
 use crate::shaders::{
-    MODELS, POWER_FORMS, SPECULAR_FORMS, VIEWERS, default_specular, no_effect, too_many_lights,
+    POWER_FORMS, SPECULAR_FORMS, VIEWERS, default_specular, no_effect, too_many_lights,
 };
 use crate::value::Evaluator;
 use phongc_front::ast::{Block, Expr, Ident};
@@ -18,12 +18,26 @@ const SCENE_PROPERTIES: &[&str] = &["ambient", "background", "viewer"];
 const SCENE_BLOCKS: &[&str] = &["camera", "light", "object"];
 const CAMERA_PROPERTIES: &[&str] = &["eye", "target", "up", "fov", "near", "far"];
 const LIGHT_PROPERTIES: &[&str] = &["direction", "position", "color", "attenuation"];
+/// An object's `model` options: [`MODELS`] and `auto` (`None`).
+const OBJECT_MODELS: &[(&str, Option<Model>)] = &[
+    ("flat", Some(Model::Flat)),
+    ("gouraud", Some(Model::Gouraud)),
+    ("phong", Some(Model::Phong)),
+    ("blinn", Some(Model::Blinn)),
+    ("unlit", Some(Model::Unlit)),
+    ("auto", None),
+];
+
+/// `max_error` for `model = auto` when none is given: the cross-check's tolerance, in levels.
+pub const DEFAULT_MAX_ERROR: f64 = 2.0;
+
 const OBJECT_PROPERTIES: &[&str] = &[
     "mesh",
     "material",
     "model",
     "specular",
     "power",
+    "max_error",
     "translate",
     "rotate",
     "scale",
@@ -417,10 +431,37 @@ fn check_object(
             "add `material = ruby` (see `phongc materials`)",
         ),
     };
-    let model = match props.get("model") {
-        Some(e) => eval.choice(e, MODELS),
-        None => Some(Model::Phong),
+    // `auto` is decided after checking (the compiler measures candidates on this object);
+    // until then the object reads as Phong.
+    let choice = match props.get("model") {
+        Some(e) => eval.choice(e, OBJECT_MODELS),
+        None => Some(Some(Model::Phong)),
     };
+    let auto = choice == Some(None);
+    let model = choice.map(|m| m.unwrap_or(Model::Phong));
+    let max_error = match props.get("max_error") {
+        Some(e) => match eval.number(e) {
+            Some(x) if x > 0.0 && x.is_finite() => Some(if x < 1.0 { 255.0 * x } else { x }),
+            Some(x) => {
+                out_of_range(
+                    eval,
+                    e,
+                    format!("max_error must be > 0, found {x}"),
+                    "give 8-bit levels (e.g. 2) or a fraction of full scale below 1 (e.g. 0.005)",
+                );
+                return None;
+            }
+            None => return None,
+        },
+        None => None,
+    };
+    if !auto && let Some(p) = props.property("max_error") {
+        eval.diagnostics.push(no_effect(
+            p.name.span,
+            "max_error",
+            "an object whose model is not `auto`",
+        ));
+    }
     let specular = props
         .get("specular")
         .map(|e| eval.choice(e, SPECULAR_FORMS));
@@ -459,6 +500,7 @@ fn check_object(
         model,
         specular: specular.unwrap_or(Some(default_specular(model)))?,
         power: power.unwrap_or(Some(PowerForm::Exact))?,
+        auto: auto.then(|| max_error.unwrap_or(DEFAULT_MAX_ERROR)),
         transform: Transform {
             translate: translate.unwrap_or(Some(defaults.translate))?,
             rotate_degrees: rotate.unwrap_or(Some(defaults.rotate_degrees))?,

@@ -77,6 +77,18 @@ fn check_one(
         dir: None,
     };
     let model = match props.get("model") {
+        Some(e) if matches!(&e.kind, phongc_front::ast::ExprKind::Name(n) if n == "auto") => {
+            eval.diagnostics.push(
+                Diagnostic::new(
+                    Code::ConflictingProperties,
+                    "`model = auto` needs a mesh, lights and a camera to measure",
+                    e.span,
+                    "a `shader` block has none",
+                )
+                .with_help("use `model = auto` on a scene's object, or name a model here"),
+            );
+            None
+        }
         Some(e) => eval.choice(e, MODELS),
         None => {
             eval.diagnostics.push(

@@ -24,6 +24,8 @@ pub struct Compilation {
     /// Every error and warning, in source order.
     pub diagnostics: Vec<Diagnostic>,
     program: Program,
+    /// What `model = auto` picked for each such object, with every candidate measured.
+    pub auto_choices: Vec<crate::AutoChoice>,
 }
 
 /// Parses and checks `sources` together with the built-in material library.
@@ -70,13 +72,20 @@ pub fn compile(sources: Vec<Source>) -> Compilation {
         dir,
         builtin: false,
     }));
-    let (program, checked) = phongc_check::check(&files);
+    let (mut program, checked) = phongc_check::check(&files);
     diagnostics.extend(checked);
     diagnostics.sort_by_key(|d| (d.primary.span.file, d.primary.span.start));
+    let has_errors = diagnostics.iter().any(|d| d.severity() == Severity::Error);
+    let auto_choices = if has_errors {
+        Vec::new()
+    } else {
+        crate::auto::resolve(&mut program)
+    };
     Compilation {
         sources: map,
         diagnostics,
         program,
+        auto_choices,
     }
 }
 

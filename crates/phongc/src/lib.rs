@@ -17,6 +17,7 @@
 // The build-script example shows a `build.rs`, whose `main` is the point.
 #![allow(clippy::needless_doctest_main)]
 
+mod auto;
 mod compile;
 mod error;
 mod inputs;
@@ -26,6 +27,7 @@ mod stats;
 mod uber;
 mod write;
 
+pub use auto::{AutoChoice, Candidate, EVALUATION_SIZE};
 pub use compile::{
     Compilation, CompiledShader, Source, compile, compile_str, compute_module, variants,
 };

@@ -28,6 +28,9 @@ pub fn run(args: BuildArgs) -> Result<Outcome, crate::error::CliError> {
         for (key, names) in &variants {
             eprintln!("  variant [{key}]: {}", names.join(", "));
         }
+        for choice in &compilation.auto_choices {
+            eprint!("{}", describe_choice(choice));
+        }
     }
     eprintln!(
         "built {} shader(s) from {} distinct variant(s): {} file(s) in {}",
@@ -37,4 +40,55 @@ pub fn run(args: BuildArgs) -> Result<Outcome, crate::error::CliError> {
         args.output.display()
     );
     Ok(Outcome::Success)
+}
+
+fn model_name(model: phongc::program::Model) -> &'static str {
+    use phongc::program::Model;
+    match model {
+        Model::Flat => "flat",
+        Model::Gouraud => "gouraud",
+        Model::Phong => "phong",
+        Model::Blinn => "blinn",
+        Model::Unlit => "unlit",
+    }
+}
+
+fn power_name(power: phongc::program::PowerForm) -> &'static str {
+    use phongc::program::PowerForm;
+    match power {
+        PowerForm::Exact => "exact",
+        PowerForm::Squaring => "squaring",
+        PowerForm::Schlick => "schlick",
+    }
+}
+
+/// Why `model = auto` picked what it did: every candidate, cheapest first.
+fn describe_choice(choice: &phongc::AutoChoice) -> String {
+    let picked = choice.picked();
+    let mut out = format!(
+        "  auto {}.{}: {} with {} power (max error {:.2} levels, budget {:.2}); candidates, cheapest first:\n",
+        choice.scene,
+        choice.object,
+        model_name(picked.model),
+        power_name(picked.power),
+        picked.max_error,
+        choice.budget
+    );
+    for (i, c) in choice.candidates.iter().enumerate() {
+        let verdict = if i == choice.chosen {
+            "picked"
+        } else if c.max_error > choice.budget {
+            "over budget"
+        } else {
+            "within budget, costlier"
+        };
+        out.push_str(&format!(
+            "    {:<8} {:<9} cost {:>12.0}  max error {:>7.2}  {verdict}\n",
+            model_name(c.model),
+            power_name(c.power),
+            c.cost,
+            c.max_error
+        ));
+    }
+    out
 }
