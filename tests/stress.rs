@@ -256,3 +256,51 @@ proptest! {
         check(&case)?;
     }
 }
+
+/// Sliver and degenerate triangles with cancelling, zero, subnormal and huge vertex
+/// normals, through the whole renderer: every pixel of the float target is finite and in
+/// [0, 1], and the 8-bit image matches the CPU reference like every shipped scene.
+#[test]
+fn sliver_and_degenerate_triangles_render_finite_and_like_the_reference() {
+    let text = "scene slivers {\n ambient = rgb(0.2, 0.2, 0.2)\n camera { eye = (0, 0, 3); fov = 60 }\n\
+                light sun { direction = (-1, -1, -1) }\n\
+                light lamp { position = (0.5, 0.5, 0.6); attenuation = (0, 0, 1) }\n\
+                object a { mesh = \"slivers.obj\"; material = ruby; model = phong }\n\
+                object b { mesh = \"slivers.obj\"; material = chrome; model = gouraud; translate = (0, 0, -0.5); rotate = (0, 180, 0) }\n}";
+    let dir = phongc_tests::repo_root().join("tests/data");
+    let compilation = phongc::compile(vec![phongc::Source {
+        name: "slivers.phong".into(),
+        text: text.into(),
+        dir,
+    }]);
+    assert!(
+        !compilation.has_errors(),
+        "{}",
+        compilation.render_diagnostics()
+    );
+    let shaders = compilation.shaders().unwrap();
+    let scene = &compilation.program().unwrap().scenes[0];
+    let float = phongc_render::render_gpu(
+        gpu(),
+        scene,
+        &shaders,
+        128,
+        128,
+        phongc_gpu::ColorFormat::Rgba32Float,
+    )
+    .unwrap();
+    let phongc_gpu::GpuImage::Rgba32Float(values) = float.image else {
+        unreachable!("rendered to Rgba32Float")
+    };
+    assert!(
+        values
+            .iter()
+            .all(|v| v.is_finite() && (0.0..=1.0).contains(v))
+    );
+    let check = phongc_render::cross_check(gpu(), scene, &shaders, 128, 128).unwrap();
+    assert!(
+        check.levels.max_abs <= 2,
+        "{} levels off",
+        check.levels.max_abs
+    );
+}
