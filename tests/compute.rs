@@ -16,10 +16,10 @@ use phongc::program::{
     Scene, Shader, ShaderOrigin, SpecularForm, Transform, Viewer,
 };
 use phongc_gpu::Gpu;
-use phongc_reference::lighting::{Environment, SurfacePoint, shade};
+use phongc_reference::lighting::Environment;
 use phongc_reference::sampling::Textures;
 use phongc_tests::XorShift;
-use phongc_tests::accuracy::{bound, f32_round, r3, rv, unit};
+use phongc_tests::accuracy::{bound, f32_round, r3, reference_at, rv, sample_floats, unit};
 
 const SAMPLES_PER_CONFIG: usize = 768 * 64;
 
@@ -190,12 +190,7 @@ fn generated_lighting_matches_the_f64_reference_within_the_derived_bound() {
         let points: Vec<(DVec3, DVec3)> = (0..SAMPLES_PER_CONFIG)
             .map(|i| sample(&mut rng, i, scene))
             .collect();
-        let mut floats = Vec::with_capacity(points.len() * phongc::SAMPLE_FLOATS);
-        for (p, n) in &points {
-            for v in [p, n, &DVec3::ONE, &DVec3::ZERO] {
-                floats.extend([v.x as f32, v.y as f32, v.z as f32, 0.0]);
-            }
-        }
+        let floats = sample_floats(points.iter().copied());
         let results = phongc_gpu::run_samples(&gpu, &module.module, &uniforms, &floats).unwrap();
         let camera = phongc_scene_camera(scene);
         let env = Environment {
@@ -208,20 +203,7 @@ fn generated_lighting_matches_the_f64_reference_within_the_derived_bound() {
         };
         let mut config_worst = 0.0f64;
         for (i, ((p, n), gpu_value)) in points.iter().zip(&results).enumerate() {
-            let point = SurfacePoint {
-                position: *p,
-                normal: *n,
-                vertex_color: DVec3::ONE,
-                uv: glam::DVec2::ZERO,
-            };
-            let reference = shade(
-                &object.material,
-                Model::Phong,
-                object.specular,
-                object.power,
-                &env,
-                &point,
-            );
+            let reference = reference_at(object, &env, *p, *n);
             let allowed = bound(scene, &object.material, object.specular, *p, *n);
             for c in 0..3 {
                 let g = f64::from(gpu_value[c]);

@@ -18,10 +18,10 @@ use phongc::program::{
     Scene, Shader, ShaderOrigin, SpecularForm, Transform, Viewer,
 };
 use phongc_gpu::Gpu;
-use phongc_reference::lighting::{Environment, SurfacePoint, shade};
+use phongc_reference::lighting::Environment;
 use phongc_reference::sampling::Textures;
 use phongc_tests::XorShift;
-use phongc_tests::accuracy::{bound, f32_round, r3, rv, unit};
+use phongc_tests::accuracy::{bound, f32_round, r3, reference_at, rv, sample_floats, unit};
 use proptest::prelude::*;
 use std::sync::OnceLock;
 
@@ -200,12 +200,7 @@ fn check(case: &Case) -> Result<(), TestCaseError> {
     let points: Vec<(DVec3, DVec3)> = (0..SAMPLES)
         .map(|i| sample(&mut rng, i, &relative))
         .collect();
-    let mut floats = Vec::with_capacity(SAMPLES * phongc::SAMPLE_FLOATS);
-    for (p, n) in &points {
-        for v in [p, n, &DVec3::ONE, &DVec3::ZERO] {
-            floats.extend([v.x as f32, v.y as f32, v.z as f32, 0.0]);
-        }
-    }
+    let floats = sample_floats(points.iter().copied());
     let results = phongc_gpu::run_samples(gpu(), &module.module, &uniforms, &floats).unwrap();
     let textures = Textures::default();
     let env = Environment {
@@ -218,20 +213,7 @@ fn check(case: &Case) -> Result<(), TestCaseError> {
     };
     let object = &relative.objects[0];
     for (i, ((p, n), gpu_value)) in points.iter().zip(&results).enumerate() {
-        let point = SurfacePoint {
-            position: *p,
-            normal: *n,
-            vertex_color: DVec3::ONE,
-            uv: glam::DVec2::ZERO,
-        };
-        let reference = shade(
-            &object.material,
-            Model::Phong,
-            case.specular,
-            PowerForm::Exact,
-            &env,
-            &point,
-        );
+        let reference = reference_at(object, &env, *p, *n);
         let allowed = bound(&relative, &object.material, case.specular, *p, *n);
         for c in 0..3 {
             let g = f64::from(gpu_value[c]);

@@ -15,8 +15,9 @@ use phongc::program::{
     Scene, Shader, ShaderOrigin, SpecularForm, Transform, Viewer,
 };
 use phongc_gpu::{Gpu, Space};
-use phongc_reference::lighting::{Environment, SurfacePoint, shade};
+use phongc_reference::lighting::Environment;
 use phongc_reference::sampling::Textures;
+use phongc_tests::accuracy::{reference_at, sample_floats};
 
 const SIDE: usize = 64;
 
@@ -114,13 +115,7 @@ fn error(gpu: &Gpu, scene: &Scene, space: Space) -> (f64, f64) {
             points.push((centre + n, n));
         }
     }
-    let mut floats = Vec::with_capacity(points.len() * phongc::SAMPLE_FLOATS);
-    for (p, n) in &points {
-        let p = *p - origin;
-        for v in [p, *n, DVec3::ONE, DVec3::ZERO] {
-            floats.extend([v.x as f32, v.y as f32, v.z as f32, 0.0]);
-        }
-    }
+    let floats = sample_floats(points.iter().map(|&(p, n)| (p - origin, n)));
     let results = phongc_gpu::run_samples(gpu, &module.module, &uniforms, &floats).expect("runs");
     let textures = Textures::default();
     let env = Environment {
@@ -133,20 +128,7 @@ fn error(gpu: &Gpu, scene: &Scene, space: Space) -> (f64, f64) {
     };
     let (mut max, mut sum) = (0.0f64, 0.0);
     for ((p, n), g) in points.iter().zip(&results) {
-        let point = SurfacePoint {
-            position: *p,
-            normal: *n,
-            vertex_color: DVec3::ONE,
-            uv: glam::DVec2::ZERO,
-        };
-        let exact = shade(
-            &object.material,
-            Model::Phong,
-            object.specular,
-            PowerForm::Exact,
-            &env,
-            &point,
-        );
+        let exact = reference_at(object, &env, *p, *n);
         for c in 0..3 {
             let e = 255.0 * (f64::from(g[c]) - exact[c]).abs();
             max = max.max(e);

@@ -6,8 +6,8 @@
 
 use crate::XorShift;
 use glam::DVec3;
-use phongc::program::{LightSource, Material, Scene, SpecularForm, Viewer};
-use phongc_reference::lighting::direction;
+use phongc::program::{LightSource, Material, Model, Object, Scene, SpecularForm, Viewer};
+use phongc_reference::lighting::{Environment, SurfacePoint, direction, shade};
 
 /// One ULP of 1: 2⁻²³.
 pub const U: f64 = f32::EPSILON as f64;
@@ -138,4 +138,35 @@ pub fn bound(
         total += w * (kd * dot_error + ks * dh) + term * 12.0 * U;
     }
     2.0 * total + DVec3::splat(2.0 * U)
+}
+
+/// The compute runner's input for `points` (position, normal): white vertex colour, UV 0,
+/// each field padded to four f32s.
+pub fn sample_floats(points: impl IntoIterator<Item = (DVec3, DVec3)>) -> Vec<f32> {
+    let mut floats = Vec::new();
+    for (p, n) in points {
+        for v in [p, n, DVec3::ONE, DVec3::ZERO] {
+            floats.extend([v.x as f32, v.y as f32, v.z as f32, 0.0]);
+        }
+    }
+    floats
+}
+
+/// The reference's I for `object` at (p, n), per pixel as the compute entry point
+/// evaluates it.
+pub fn reference_at(object: &Object, env: &Environment<'_>, p: DVec3, n: DVec3) -> DVec3 {
+    let point = SurfacePoint {
+        position: p,
+        normal: n,
+        vertex_color: DVec3::ONE,
+        uv: glam::DVec2::ZERO,
+    };
+    shade(
+        &object.material,
+        Model::Phong,
+        object.specular,
+        object.power,
+        env,
+        &point,
+    )
 }

@@ -50,26 +50,24 @@ impl Shade<'_> {
                 let Some(color) = self.vertex_color else {
                     unreachable!("a vertex-colour coefficient implies the vertex colour")
                 };
-                if scale == [1.0; 3] {
-                    color
-                } else {
-                    let constant = self.cx.vec3_constant(&format!("{name}_SCALE"), scale);
-                    let scale = self.f.constant(constant);
-                    self.f.mul(color, scale)
-                }
+                self.scaled(color, scale, name)
             }
             Coefficient::Texture(slot, scale) => {
                 let texel = self.sample(slot);
                 let texel = self.f.name(texel, &format!("{name}_texel"));
-                if scale == [1.0; 3] {
-                    texel
-                } else {
-                    let constant = self.cx.vec3_constant(&format!("{name}_SCALE"), scale);
-                    let scale = self.f.constant(constant);
-                    self.f.mul(texel, scale)
-                }
+                self.scaled(texel, scale, name)
             }
         }
+    }
+
+    /// `value * scale`, with the scale a named constant; `value` itself for a unit scale.
+    fn scaled(&mut self, value: Expr, scale: [f32; 3], name: &str) -> Expr {
+        if scale == [1.0; 3] {
+            return value;
+        }
+        let constant = self.cx.vec3_constant(&format!("{name}_SCALE"), scale);
+        let scale = self.f.constant(constant);
+        self.f.mul(value, scale)
     }
 
     /// The RGB of texture `slot` at the UV.
