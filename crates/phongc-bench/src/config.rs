@@ -1,64 +1,86 @@
 //! What is measured: the grid of models, power forms, tessellations and materials.
 
-use phongc::program::{PowerForm, SpecularForm, Viewer};
+use phongc::program::{Model, PowerForm, SpecularForm, Viewer};
 
-/// A lighting model as the benchmark varies it (Blinn also with an infinite viewer).
+/// Where and how the equation is evaluated, as the benchmark varies it: the model, the
+/// specular form and the viewer.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum BenchModel {
-    /// Flat, reflect form.
-    Flat,
-    /// Gouraud, reflect form.
-    Gouraud,
-    /// Phong, reflect form.
-    Phong,
-    /// Phong with the halfway form, local viewer.
-    Blinn,
-    /// Blinn with an infinite viewer: H is computed once per frame.
-    BlinnInfinite,
+pub struct Shading {
+    /// Flat, Gouraud, Phong or Blinn.
+    pub model: Model,
+    /// Reflect or halfway.
+    pub specular: SpecularForm,
+    /// Local, or infinite (then a directional light's H is computed once per frame).
+    pub viewer: Viewer,
 }
 
-impl BenchModel {
-    /// Every model, cheapest first.
-    pub const ALL: [BenchModel; 5] = [
-        BenchModel::Flat,
-        BenchModel::Gouraud,
-        BenchModel::Phong,
-        BenchModel::Blinn,
-        BenchModel::BlinnInfinite,
+impl Shading {
+    /// Every shading measured: each per-vertex model with both specular forms (and the
+    /// classic fixed-function halfway + infinite viewer), Phong, and Blinn with either viewer.
+    pub const ALL: [Shading; 9] = [
+        Shading::new(Model::Flat, SpecularForm::Reflect, Viewer::Local),
+        Shading::new(Model::Flat, SpecularForm::Halfway, Viewer::Local),
+        Shading::new(Model::Flat, SpecularForm::Halfway, Viewer::Infinite),
+        Shading::new(Model::Gouraud, SpecularForm::Reflect, Viewer::Local),
+        Shading::new(Model::Gouraud, SpecularForm::Halfway, Viewer::Local),
+        Shading::new(Model::Gouraud, SpecularForm::Halfway, Viewer::Infinite),
+        Shading::new(Model::Phong, SpecularForm::Reflect, Viewer::Local),
+        Shading::new(Model::Blinn, SpecularForm::Halfway, Viewer::Local),
+        Shading::new(Model::Blinn, SpecularForm::Halfway, Viewer::Infinite),
     ];
 
-    /// Its name in tables.
-    pub fn name(self) -> &'static str {
-        match self {
-            BenchModel::Flat => "flat",
-            BenchModel::Gouraud => "gouraud",
-            BenchModel::Phong => "phong",
-            BenchModel::Blinn => "blinn",
-            BenchModel::BlinnInfinite => "blinn-infinite",
+    const fn new(model: Model, specular: SpecularForm, viewer: Viewer) -> Self {
+        Shading {
+            model,
+            specular,
+            viewer,
         }
     }
 
-    fn keyword(self) -> &'static str {
-        match self {
-            BenchModel::BlinnInfinite => "blinn",
-            other => other.name(),
+    /// The model's keyword.
+    pub fn model_name(self) -> &'static str {
+        match self.model {
+            Model::Flat => "flat",
+            Model::Gouraud => "gouraud",
+            Model::Phong => "phong",
+            Model::Blinn => "blinn",
+            Model::Unlit => "unlit",
         }
     }
 
-    /// The viewer it uses.
-    pub fn viewer(self) -> Viewer {
-        match self {
-            BenchModel::BlinnInfinite => Viewer::Infinite,
-            _ => Viewer::Local,
+    /// The specular form's keyword.
+    pub fn specular_name(self) -> &'static str {
+        match self.specular {
+            SpecularForm::Reflect => "reflect",
+            SpecularForm::Halfway => "halfway",
         }
     }
 
-    /// The specular form it uses.
-    pub fn specular(self) -> SpecularForm {
-        match self {
-            BenchModel::Blinn | BenchModel::BlinnInfinite => SpecularForm::Halfway,
-            _ => SpecularForm::Reflect,
+    /// The viewer's keyword.
+    pub fn viewer_name(self) -> &'static str {
+        match self.viewer {
+            Viewer::Local => "local",
+            Viewer::Infinite => "infinite",
         }
+    }
+
+    /// A short label: the model, then the specular form where it is not the model's
+    /// default, then `infinite` for an infinite viewer (`gouraud/halfway/infinite`).
+    pub fn name(self) -> String {
+        let mut name = self.model_name().to_string();
+        let default = if self.model == Model::Blinn {
+            SpecularForm::Halfway
+        } else {
+            SpecularForm::Reflect
+        };
+        if self.specular != default {
+            name.push('/');
+            name.push_str(self.specular_name());
+        }
+        if self.viewer == Viewer::Infinite {
+            name.push_str("/infinite");
+        }
+        name
     }
 }
 
@@ -77,8 +99,8 @@ pub const MATERIALS: [&str; 2] = ["red_rubber", "chrome"];
 /// One measured configuration.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Config {
-    /// The model.
-    pub model: BenchModel,
+    /// The model, specular form and viewer.
+    pub shading: Shading,
     /// The specular power form.
     pub power: PowerForm,
     /// Sphere slices (around Y).
@@ -94,20 +116,18 @@ impl Config {
     /// infinite viewer. Lit from the upper left so that the highlight sits inside the
     /// silhouette.
     pub fn scene_text(&self) -> String {
-        let viewer = match self.model.viewer() {
-            Viewer::Local => "local",
-            Viewer::Infinite => "infinite",
-        };
+        let viewer = self.shading.viewer_name();
         format!(
             "scene bench {{\n ambient = rgb(0.2, 0.2, 0.2)\n viewer = {viewer}\n\
              camera {{ eye = (0, 0, 3.2); fov = 45 }}\n\
              light sun {{ direction = (-1, -1.2, -1.5) }}\n\
              light lamp {{ position = (2, 1.5, 2.5); color = rgb(0.5, 0.5, 0.5) }}\n\
-             object ball {{ mesh = sphere({}, {}); material = {}; model = {}; power = {} }}\n}}",
+             object ball {{ mesh = sphere({}, {}); material = {}; model = {}; specular = {}; power = {} }}\n}}",
             self.slices,
             self.stacks,
             self.material,
-            self.model.keyword(),
+            self.shading.model_name(),
+            self.shading.specular_name(),
             power_name(self.power)
         )
     }
@@ -138,11 +158,11 @@ pub fn plan(quick: bool) -> Plan {
     };
     let mut configs = Vec::new();
     for material in MATERIALS {
-        for model in BenchModel::ALL {
+        for shading in Shading::ALL {
             for &power in powers {
                 for &(slices, stacks) in tessellations {
                     configs.push(Config {
-                        model,
+                        shading,
                         power,
                         slices,
                         stacks,
@@ -154,7 +174,7 @@ pub fn plan(quick: bool) -> Plan {
     }
     Plan {
         size: if quick { 128 } else { 256 },
-        frames: if quick { 5 } else { 15 },
+        frames: if quick { 5 } else { 25 },
         configs,
     }
 }

@@ -1,10 +1,11 @@
-//! `phongc bench`: run time against error. Every lighting model, specular power form and
-//! sphere tessellation, with a dull and a shiny material, is rendered on the GPU (lavapipe
-//! where there is no GPU) and compared with the analytic sphere ray-cast per pixel in f64
-//! with exact normals: the limit of infinite tessellation.
+//! `phongc bench`: run time against error. Every lighting model (with both specular forms
+//! and both viewers where they matter), every specular power form and every sphere
+//! tessellation, with a dull and a shiny material, is rendered on the GPU (lavapipe where
+//! there is no GPU) and compared with the analytic sphere ray-cast per pixel in f64 with
+//! exact normals: the limit of infinite tessellation.
 //!
 //! The results are a markdown table, CSV, and a PNG plot of time against error with each
-//! model's curve and the Pareto front.
+//! shading's curve and the Pareto front.
 
 #![warn(missing_docs)]
 
@@ -14,7 +15,7 @@ mod plot;
 mod report;
 mod truth;
 
-pub use config::{BenchModel, Config, MATERIALS, Plan, plan, power_name};
+pub use config::{Config, MATERIALS, Plan, Shading, plan, power_name};
 pub use measure::Row;
 pub use plot::{FONT_PATH, plot};
 pub use report::{csv, markdown, on_front};

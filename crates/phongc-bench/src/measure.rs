@@ -81,8 +81,8 @@ pub(crate) fn measure(
 
     let key = (
         config.material,
-        config.model.viewer() == phongc::program::Viewer::Infinite,
-        config.model.specular() == phongc::program::SpecularForm::Halfway,
+        config.shading.viewer == phongc::program::Viewer::Infinite,
+        config.shading.specular == phongc::program::SpecularForm::Halfway,
     );
     let truth = truths
         .entry(key)

@@ -3,7 +3,7 @@
 //! front as a dashed black line.
 
 use crate::BenchError;
-use crate::config::{BenchModel, MATERIALS};
+use crate::config::{MATERIALS, Shading};
 use crate::measure::Row;
 use crate::report::on_front;
 use phongc::program::PowerForm;
@@ -27,15 +27,18 @@ fn register_font() -> Result<(), BenchError> {
     .map_err(BenchError::Font)
 }
 
-fn colour(model: BenchModel) -> RGBColor {
-    match model {
-        BenchModel::Flat => RGBColor(31, 119, 180),
-        BenchModel::Gouraud => RGBColor(255, 127, 14),
-        BenchModel::Phong => RGBColor(44, 160, 44),
-        BenchModel::Blinn => RGBColor(214, 39, 40),
-        BenchModel::BlinnInfinite => RGBColor(148, 103, 189),
-    }
-}
+/// One colour per shading, in `Shading::ALL` order (the Tableau 10 palette).
+const COLOURS: [RGBColor; 9] = [
+    RGBColor(31, 119, 180),
+    RGBColor(174, 199, 232),
+    RGBColor(23, 190, 207),
+    RGBColor(255, 127, 14),
+    RGBColor(255, 187, 120),
+    RGBColor(188, 189, 34),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+];
 
 fn plot_error(e: impl std::fmt::Display) -> BenchError {
     BenchError::Plot(e.to_string())
@@ -84,17 +87,18 @@ pub fn plot(rows: &[Row]) -> Result<Vec<u8>, BenchError> {
                 .label_style(("sans-serif", 13))
                 .draw()
                 .map_err(plot_error)?;
-            for model in BenchModel::ALL {
+            for (shading, c) in Shading::ALL.into_iter().zip(COLOURS) {
                 let points: Vec<(f64, f64)> = of_material
                     .iter()
-                    .filter(|(_, r)| r.config.model == model && r.config.power == PowerForm::Exact)
+                    .filter(|(_, r)| {
+                        r.config.shading == shading && r.config.power == PowerForm::Exact
+                    })
                     .map(|(_, r)| (r.gpu_ms, r.rmse.max(1e-3)))
                     .collect();
-                let c = colour(model);
                 chart
                     .draw_series(LineSeries::new(points.clone(), c.stroke_width(2)))
                     .map_err(plot_error)?
-                    .label(model.name())
+                    .label(shading.name())
                     .legend(move |(x, y)| {
                         PathElement::new([(x, y), (x + 18, y)], c.stroke_width(2))
                     });
@@ -103,7 +107,9 @@ pub fn plot(rows: &[Row]) -> Result<Vec<u8>, BenchError> {
                     .map_err(plot_error)?;
                 let others = of_material
                     .iter()
-                    .filter(|(_, r)| r.config.model == model && r.config.power != PowerForm::Exact)
+                    .filter(|(_, r)| {
+                        r.config.shading == shading && r.config.power != PowerForm::Exact
+                    })
                     .map(|(_, r)| Circle::new((r.gpu_ms, r.rmse.max(1e-3)), 4, c.stroke_width(1)));
                 chart.draw_series(others).map_err(plot_error)?;
             }

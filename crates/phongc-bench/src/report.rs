@@ -19,7 +19,7 @@ pub fn on_front(rows: &[Row], i: usize) -> bool {
 /// The table for stdout.
 pub fn markdown(rows: &[Row]) -> String {
     let mut out = String::from(
-        "| material | model | power | sphere | RMSE (levels) | max | > 1 level | GPU frame ms | CPU ms/frame | Pareto |\n\
+        "| material | shading | power | sphere | RMSE (levels) | max | > 1 level | GPU frame ms | CPU ms/frame | Pareto |\n\
          |---|---|---|---|---:|---:|---:|---:|---:|---|\n",
     );
     for (i, r) in rows.iter().enumerate() {
@@ -28,7 +28,7 @@ pub fn markdown(rows: &[Row]) -> String {
             out,
             "| {} | {} | {} | {}×{} | {:.3} | {:.1} | {:.2}% | {:.2} | {:.2} | {} |",
             c.material,
-            c.model.name(),
+            c.shading.name(),
             power_name(c.power),
             c.slices,
             c.stacks,
@@ -46,15 +46,17 @@ pub fn markdown(rows: &[Row]) -> String {
 /// The same as CSV, one row per configuration.
 pub fn csv(rows: &[Row]) -> String {
     let mut out = String::from(
-        "material,model,power,slices,stacks,rmse_levels,max_levels,share_over_1_level,compared_pixels,gpu_frame_ms,cpu_ms_per_frame,pareto\n",
+        "material,model,specular,viewer,power,slices,stacks,rmse_levels,max_levels,share_over_1_level,compared_pixels,gpu_frame_ms,cpu_ms_per_frame,pareto\n",
     );
     for (i, r) in rows.iter().enumerate() {
         let c = &r.config;
         let _ = writeln!(
             out,
-            "{},{},{},{},{},{:.6},{:.3},{:.6},{},{:.4},{:.4},{}",
+            "{},{},{},{},{},{},{},{:.6},{:.3},{:.6},{},{:.4},{:.4},{}",
             c.material,
-            c.model.name(),
+            c.shading.model_name(),
+            c.shading.specular_name(),
+            c.shading.viewer_name(),
             power_name(c.power),
             c.slices,
             c.stacks,

@@ -528,21 +528,27 @@ fn bench_quick_writes_a_table_a_csv_and_a_plot_whose_errors_order_the_models() {
     let output = phongc(&["bench", "--quick", "-o", out.to_str().unwrap()]);
     assert!(output.status.success(), "{}", stderr(&output));
     let table = String::from_utf8_lossy(&output.stdout);
-    assert!(table.starts_with("| material | model |"), "{table}");
+    assert!(table.starts_with("| material | shading |"), "{table}");
     let csv = std::fs::read_to_string(out.join("bench.csv")).unwrap();
     let rows: Vec<Vec<&str>> = csv
         .lines()
         .skip(1)
         .map(|l| l.split(',').collect())
         .collect();
-    // 2 materials × 5 models × 2 power forms × 3 tessellations.
-    assert_eq!(rows.len(), 60);
+    // 2 materials × 9 shadings × 2 power forms × 3 tessellations.
+    assert_eq!(rows.len(), 108);
+    // Local viewer, reflect form: (material, model, specular, viewer, power, slices, …, rmse).
     let rmse = |material: &str, model: &str, power: &str, slices: &str| -> f64 {
+        let specular = if model == "blinn" {
+            "halfway"
+        } else {
+            "reflect"
+        };
         let row = rows
             .iter()
-            .find(|r| r[0] == material && r[1] == model && r[2] == power && r[3] == slices)
+            .find(|r| r[..6] == [material, model, specular, "local", power, slices])
             .unwrap_or_else(|| panic!("no row {material} {model} {power} {slices}"));
-        row[5].parse().unwrap()
+        row[7].parse().unwrap()
     };
     for material in ["red_rubber", "chrome"] {
         // Per-pixel shading of a fine sphere is within the 8-bit quantization itself: a
