@@ -286,3 +286,96 @@ fn sliver_and_degenerate_triangles_render_finite_and_like_the_reference() {
         check.levels.max_abs
     );
 }
+
+/// An OBJ of `triangles`, each three (position, normal) corners.
+fn obj_text(triangles: &[[(DVec3, DVec3); 3]]) -> String {
+    let mut text = String::new();
+    for t in triangles {
+        for (p, _) in t {
+            text.push_str(&format!("v {:e} {:e} {:e}\n", p.x, p.y, p.z));
+        }
+        for (_, n) in t {
+            text.push_str(&format!("vn {:e} {:e} {:e}\n", n.x, n.y, n.z));
+        }
+    }
+    for i in 0..triangles.len() {
+        let k = 3 * i;
+        text.push_str(&format!(
+            "f {}//{} {}//{} {}//{}\n",
+            k + 1,
+            k + 1,
+            k + 2,
+            k + 2,
+            k + 3,
+            k + 3
+        ));
+    }
+    text
+}
+
+/// A sliver facing the camera: base from `a` to `b`, apex `height` off the base's middle.
+fn sliver(a: [f64; 2], b: [f64; 2], height: f64, normals: [DVec3; 3]) -> [(DVec3, DVec3); 3] {
+    let (a, b) = (DVec3::new(a[0], a[1], 0.0), DVec3::new(b[0], b[1], 0.0));
+    let along = (b - a).normalize_or(DVec3::X);
+    let apex = (a + b) * 0.5 + DVec3::new(-along.y, along.x, 0.0) * height;
+    [(a, normals[0]), (b, normals[1]), (apex, normals[2])]
+}
+
+fn normal_strategy() -> impl Strategy<Value = DVec3> {
+    prop_oneof![
+        Just(DVec3::ZERO),
+        Just(DVec3::Z),
+        Just(-DVec3::Z),
+        Just(DVec3::new(1e-40, 0.0, 1e-40)),
+        Just(DVec3::new(0.0, 1e30, 1e30)),
+        (-1.0..1.0f64, -1.0..1.0f64, 0.0..1.0f64).prop_map(|(x, y, z)| DVec3::new(x, y, z)),
+    ]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 12, ..ProptestConfig::default() })]
+
+    /// Random sliver triangles, 10⁻⁶ to 10⁻² high (and some of height zero), with
+    /// adversarial vertex normals, rendered through the whole pipeline: the float target is
+    /// finite and in [0, 1] everywhere, and the 8-bit image is within 2 levels of the
+    /// CPU reference wherever it is compared.
+    #[test]
+    fn random_slivers_render_finite_and_like_the_reference(
+        slivers in prop::collection::vec(
+            (
+                (-1.0..1.0f64, -1.0..1.0f64, -1.0..1.0f64, -1.0..1.0f64),
+                prop_oneof![Just(0.0), (-6.0..-2.0f64).prop_map(|e| 10f64.powf(e))],
+                [normal_strategy(), normal_strategy(), normal_strategy()],
+            ),
+            1..6,
+        ),
+        model in prop_oneof![Just("flat"), Just("gouraud"), Just("phong"), Just("blinn")],
+    ) {
+        let triangles: Vec<_> = slivers
+            .iter()
+            .map(|&((ax, ay, bx, by), h, normals)| sliver([ax, ay], [bx, by], h, normals))
+            .collect();
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("s.obj"), obj_text(&triangles)).unwrap();
+        let text = format!(
+            "scene s {{ camera {{ eye = (0, 0, 2.5) }}\n light sun {{ direction = (-1, -1, -1) }}\n\
+             light lamp {{ position = (0.2, 0.1, 0.5); attenuation = (0, 0, 1) }}\n\
+             object o {{ mesh = \"s.obj\"; material = chrome; model = {model} }} }}"
+        );
+        let compilation = phongc::compile(vec![phongc::Source {
+            name: "s.phong".into(),
+            text,
+            dir: dir.path().to_path_buf(),
+        }]);
+        prop_assert!(!compilation.has_errors(), "{}", compilation.render_diagnostics());
+        let shaders = compilation.shaders().unwrap();
+        let scene = &compilation.program().unwrap().scenes[0];
+        let float = phongc_render::render_gpu(gpu(), scene, &shaders, 64, 64, phongc_gpu::ColorFormat::Rgba32Float).unwrap();
+        let phongc_gpu::GpuImage::Rgba32Float(values) = float.image else {
+            unreachable!("rendered to Rgba32Float")
+        };
+        prop_assert!(values.iter().all(|v| v.is_finite() && (0.0..=1.0).contains(v)));
+        let check = phongc_render::cross_check(gpu(), scene, &shaders, 64, 64).unwrap();
+        prop_assert!(check.levels.max_abs <= 2, "{} levels off", check.levels.max_abs);
+    }
+}
