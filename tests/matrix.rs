@@ -203,3 +203,43 @@ fn the_shipped_build_outputs_pass_the_independent_validators() {
         }
     }
 }
+
+/// The uber-shader (the baseline, `phongc::compile_uber`) passes the validators too.
+#[test]
+fn the_uber_shader_passes_the_independent_validators() {
+    let uber = phongc::compile_uber().unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let wgsl = dir.path().join("uber.wgsl");
+    std::fs::write(&wgsl, uber.wgsl().unwrap()).unwrap();
+    let module = naga::front::wgsl::parse_str(&uber.wgsl().unwrap()).unwrap();
+    naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        naga::valid::Capabilities::all(),
+    )
+    .validate(&module)
+    .unwrap();
+    for version in [GlslVersion::V450, GlslVersion::V330, GlslVersion::Es300] {
+        let (vert, frag) = uber.glsl(version).unwrap();
+        let (v, f) = (dir.path().join("uber.vert"), dir.path().join("uber.frag"));
+        std::fs::write(&v, vert).unwrap();
+        std::fs::write(&f, frag).unwrap();
+        let mut command = tool("glslangValidator", "glslang-tools");
+        command.arg(&v).arg(&f);
+        run_ok(
+            command,
+            &format!(
+                "glslangValidator on the uber-shader, GLSL {}",
+                version.name()
+            ),
+        );
+    }
+    let spv = dir.path().join("uber.spv");
+    std::fs::write(&spv, spirv_file_bytes(&uber.spirv().unwrap())).unwrap();
+    let mut command = tool("spirv-val", "spirv-tools");
+    command.args(["--target-env", "vulkan1.0"]).arg(&spv);
+    run_ok(command, "spirv-val on the uber-shader");
+}
+
+fn spirv_file_bytes(words: &[u32]) -> Vec<u8> {
+    words.iter().flat_map(|w| w.to_le_bytes()).collect()
+}

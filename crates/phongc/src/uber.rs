@@ -39,6 +39,11 @@ impl CompiledUber {
         phongc_emit::write_wgsl(&self.validated).map_err(internal)
     }
 
+    /// GLSL vertex and fragment shader sources.
+    pub fn glsl(&self, version: phongc_emit::GlslVersion) -> Result<(String, String), Error> {
+        phongc_emit::write_glsl(&self.validated, version).map_err(internal)
+    }
+
     /// The size of its fragment stage.
     pub fn fragment_size(&self) -> Result<crate::StageSize, Error> {
         crate::stats::fragment_size(&self.validated, UBER_NAME)
