@@ -279,6 +279,35 @@ mod tests {
     }
 
     #[test]
+    fn a_textured_shader_gets_its_sampler_and_texture_bindings_and_a_two_float_uv_buffer() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shaders/scenes");
+        let compilation = phongc::compile(vec![phongc::Source {
+            name: "t.phong".into(),
+            text: "material t { diffuse = texture(\"bands.png\") }\n\
+                   shader s { material = t; model = phong; lights = [directional] }"
+                .into(),
+            dir,
+        }]);
+        assert!(
+            !compilation.has_errors(),
+            "{}",
+            compilation.render_diagnostics()
+        );
+        let text = generate(&compilation.shaders().unwrap(), true).unwrap();
+        assert!(
+            text.contains("pub const TEXTURE_SAMPLER_BINDING: u32 = 3;"),
+            "{text}"
+        );
+        assert!(text.contains("pub const DIFFUSE_TEXTURE_BINDING: u32 = 4;"));
+        assert!(!text.contains("AMBIENT_TEXTURE_BINDING"));
+        assert!(text.contains("(3, \"uv\", 2)"));
+        assert!(
+            text.contains("format: wgpu::VertexFormat::Float32x2, offset: 0, shader_location: 3")
+        );
+        assert!(text.contains("array_stride: 8,"));
+    }
+
+    #[test]
     fn scene_objects_get_module_names_and_baked_materials_their_constants() {
         let text = generated(
             "scene demo { light l { direction = (0, 0, -1) }\n object ball { mesh = cube; material = chrome; model = blinn } }",
