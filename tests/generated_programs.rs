@@ -77,15 +77,23 @@ fn shader(index: usize, materials: usize) -> impl Strategy<Value = String> {
         proptest::option::of(proptest::sample::select(vec!["reflect", "halfway"])),
         proptest::collection::vec(proptest::sample::select(LIGHTS.to_vec()), 0..=8),
         proptest::sample::select(vec!["local", "infinite"]),
+        proptest::option::of(proptest::sample::select(vec![
+            "exact", "squaring", "schlick",
+        ])),
     )
-        .prop_map(move |(material, model, specular, lights, viewer)| {
+        .prop_map(move |(material, model, specular, lights, viewer, power)| {
             let mut text = format!("shader s{index} {{ model = {model}");
-            if let Some(m) = material.filter(|_| materials > 0) {
+            let baked = material.filter(|_| materials > 0);
+            if let Some(m) = baked {
                 text += &format!("; material = m{m}");
             }
             if model != "unlit" {
                 if let Some(s) = specular {
                     text += &format!("; specular = {s}");
+                }
+                // `squaring` needs the exponent at generation time: a baked material.
+                if let Some(p) = power.filter(|p| *p != "squaring" || baked.is_some()) {
+                    text += &format!("; power = {p}");
                 }
                 text += &format!("; lights = [{}]; viewer = {viewer}", lights.join(", "));
             }
