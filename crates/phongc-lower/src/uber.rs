@@ -12,7 +12,7 @@ use naga::{
     BinaryOperator as Op, Expression, Function, Handle, MathFunction as M, ShaderStage, Span, Type,
 };
 use phongc_plan::light_member;
-use phongc_plan::uber::{UBER_LIGHTS, UberPlan};
+use phongc_plan::uber::{UBER_LIGHT_FIELDS, UBER_LIGHTS, UberPlan};
 
 type Expr = Handle<Expression>;
 
@@ -47,7 +47,7 @@ fn light_term(cx: &mut ModuleContext) -> Handle<Function> {
     let t = cx.types;
     let safe_normalize = cx.safe_normalize();
     let mut f = FunctionBuilder::new("light_term");
-    let [kind] = ["kind"].map(|name| f.argument(name, t.f32, None));
+    let kind = f.argument("kind", t.f32, None);
     let [position, to_light, color, coefficients, p, n, v, kd, ks] = [
         "position",
         "to_light",
@@ -215,7 +215,8 @@ fn shade(cx: &mut ModuleContext, light_term: Handle<Function>) -> Handle<Functio
             f.begin_if(present);
             {
                 let mut arguments = Vec::new();
-                for field in ["kind", "position", "to_light", "color", "attenuation"] {
+                // `light_term` takes the fields in `UBER_LIGHT_FIELDS` order.
+                for field in UBER_LIGHT_FIELDS {
                     arguments.push(uniform(cx, &mut f, "lights", &light_member(i, field)));
                 }
                 arguments.extend([p, n, v, kd, ks]);
