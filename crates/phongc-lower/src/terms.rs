@@ -60,10 +60,16 @@ pub(crate) fn runtime_highlight(
     let positive = f.binary(Op::Greater, cosine, zero);
     let zero = f.float(0.0);
     let guarded = f.select(positive, power, zero);
+    spec_rules(f, exponent, guarded, lit)
+}
+
+/// SPEC §2's rules around xⁿ when n is only known at run time: 1 for n <= 0 (the limit of
+/// xⁿ), and 0 where N·L <= 0 (`lit` false).
+fn spec_rules(f: &mut FunctionBuilder, n: Expr, power: Expr, lit: Expr) -> Expr {
     let zero = f.float(0.0);
-    let matte = f.binary(Op::LessEqual, exponent, zero);
+    let matte = f.binary(Op::LessEqual, n, zero);
     let one = f.float(1.0);
-    let raised = f.select(matte, one, guarded);
+    let raised = f.select(matte, one, power);
     let zero = f.float(0.0);
     f.select(lit, raised, zero)
 }
@@ -134,10 +140,5 @@ pub(crate) fn schlick(f: &mut FunctionBuilder, x: Expr, n: Expr) -> Expr {
 /// Schlick's approximation with n read at run time: 0 where `lit` is false, 1 for n <= 0.
 pub(crate) fn runtime_schlick(f: &mut FunctionBuilder, n: Expr, x: Expr, lit: Expr) -> Expr {
     let approximation = schlick(f, x, n);
-    let zero = f.float(0.0);
-    let matte = f.binary(Op::LessEqual, n, zero);
-    let one = f.float(1.0);
-    let raised = f.select(matte, one, approximation);
-    let zero = f.float(0.0);
-    f.select(lit, raised, zero)
+    spec_rules(f, n, approximation, lit)
 }

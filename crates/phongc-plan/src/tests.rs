@@ -43,12 +43,7 @@ fn diffuse_only_directional_needs_no_view_vector_or_position() {
     ));
     assert!(plan.specular.is_none() && plan.ambient.is_none() && plan.emissive.is_none());
     assert!(!plan.needs_position());
-    let camera = plan
-        .interface
-        .binding(CAMERA_BINDING)
-        .unwrap()
-        .layout()
-        .unwrap();
+    let camera = plan.interface.uniform("camera").unwrap().1;
     assert!(camera.member("eye_position").is_none());
     assert!(plan.interface.varying("world_position").is_none());
     assert!(plan.interface.binding(MATERIAL_BINDING).is_none());
@@ -75,20 +70,10 @@ fn uniform_material_declares_the_material_binding_and_shininess() {
         vec![LightKind::Point],
         Viewer::Infinite,
     ));
-    let material = plan
-        .interface
-        .binding(MATERIAL_BINDING)
-        .unwrap()
-        .layout()
-        .unwrap();
+    let material = plan.interface.uniform("material").unwrap().1;
     assert_eq!(material.member("shininess").unwrap().1.offset, 60);
     assert_eq!(material.size, 64);
-    let camera = plan
-        .interface
-        .binding(CAMERA_BINDING)
-        .unwrap()
-        .layout()
-        .unwrap();
+    let camera = plan.interface.uniform("camera").unwrap().1;
     assert!(camera.member("view_direction").is_some());
 }
 
