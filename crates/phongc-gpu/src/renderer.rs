@@ -136,6 +136,7 @@ impl<'g> SceneRenderer<'g> {
         let device = &gpu.device;
         let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
         let mut objects = Vec::with_capacity(scene.objects.len());
+        let mut texture_cache = textures::TextureCache::default();
         for (object, shader) in scene.objects.iter().zip(shaders) {
             let mesh = build_mesh(&object.mesh)?;
             let uniforms = crate::uniform_buffers(scene, object, shader.interface, width, height)?;
@@ -220,17 +221,15 @@ impl<'g> SceneRenderer<'g> {
                 match binding.kind {
                     BindingKind::Uniform(_) => {}
                     BindingKind::Sampler => {
-                        sampler = Some((binding.binding, textures::sampler(device)))
+                        sampler = Some((binding.binding, texture_cache.sampler(device)))
                     }
                     BindingKind::Texture => {
                         let Some(slot) = TextureSlot::from_binding(binding.binding) else {
                             unreachable!("texture binding {} has no slot", binding.binding)
                         };
-                        let texture = textures::slot_texture(object, slot)?;
-                        views.push((
-                            binding.binding,
-                            textures::upload(device, &gpu.queue, &texture),
-                        ));
+                        let path = textures::slot_path(object, slot);
+                        let view = texture_cache.view(device, &gpu.queue, path)?;
+                        views.push((binding.binding, view));
                     }
                 }
             }

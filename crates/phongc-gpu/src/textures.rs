@@ -4,30 +4,62 @@ use crate::GpuError;
 use phongc::plan::TextureSlot;
 use phongc::program::{Coefficient, Object};
 use phongc_scene::{Texture, load_texture};
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
 
-/// The texture a slot of `object`'s material reads; a 1×1 white texture where the material
-/// has none there (only an uber-shader declares textures an object does not use).
-pub(crate) fn slot_texture(object: &Object, slot: TextureSlot) -> Result<Texture, GpuError> {
+/// The file a slot of `object`'s material reads; `None` where the material has no texture
+/// there (only an uber-shader declares textures an object does not use; it gets white).
+pub(crate) fn slot_path(object: &Object, slot: TextureSlot) -> Option<&Path> {
     let coefficient = match slot {
         TextureSlot::Diffuse => &object.material.diffuse,
         TextureSlot::Ambient => &object.material.ambient,
     };
     match coefficient {
-        Coefficient::Texture { path, .. } => Ok(load_texture(path)?),
-        _ => Ok(Texture {
-            width: 1,
-            height: 1,
-            texels: vec![[255; 4]],
-        }),
+        Coefficient::Texture { path, .. } => Some(path),
+        _ => None,
+    }
+}
+
+/// Each texture of a scene, decoded and uploaded once however many objects use it.
+#[derive(Default)]
+pub(crate) struct TextureCache {
+    views: HashMap<Option<PathBuf>, wgpu::TextureView>,
+    sampler: Option<wgpu::Sampler>,
+}
+
+impl TextureCache {
+    /// The view of the texture at `path` (white for `None`).
+    pub fn view(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        path: Option<&Path>,
+    ) -> Result<wgpu::TextureView, GpuError> {
+        let key = path.map(Path::to_path_buf);
+        if let Some(view) = self.views.get(&key) {
+            return Ok(view.clone());
+        }
+        let texture = match path {
+            Some(path) => load_texture(path)?,
+            None => Texture {
+                width: 1,
+                height: 1,
+                texels: vec![[255; 4]],
+            },
+        };
+        let view = upload(device, queue, &texture);
+        self.views.insert(key, view.clone());
+        Ok(view)
+    }
+
+    /// The one sampler every textured shader uses.
+    pub fn sampler(&mut self, device: &wgpu::Device) -> wgpu::Sampler {
+        self.sampler.get_or_insert_with(|| sampler(device)).clone()
     }
 }
 
 /// Uploads `texture` as `Rgba8Unorm` with one mip level (linear values, no sRGB decoding).
-pub(crate) fn upload(
-    device: &wgpu::Device,
-    queue: &wgpu::Queue,
-    texture: &Texture,
-) -> wgpu::TextureView {
+fn upload(device: &wgpu::Device, queue: &wgpu::Queue, texture: &Texture) -> wgpu::TextureView {
     let size = wgpu::Extent3d {
         width: texture.width,
         height: texture.height,
@@ -57,7 +89,7 @@ pub(crate) fn upload(
 }
 
 /// The sampler `phongc_scene::texture` specifies: bilinear, repeat, level 0.
-pub(crate) fn sampler(device: &wgpu::Device) -> wgpu::Sampler {
+fn sampler(device: &wgpu::Device) -> wgpu::Sampler {
     device.create_sampler(&wgpu::SamplerDescriptor {
         label: Some("material sampler"),
         address_mode_u: wgpu::AddressMode::Repeat,
