@@ -51,7 +51,7 @@ pub fn run(
     plan: &Plan,
     mut progress: impl FnMut(usize),
 ) -> Result<Vec<Row>, BenchError> {
-    let mut truths = measure::Truths::new();
+    let mut shared = measure::Shared::default();
     let mut rows = Vec::with_capacity(plan.configs.len());
     for (i, &config) in plan.configs.iter().enumerate() {
         rows.push(measure::measure(
@@ -59,7 +59,7 @@ pub fn run(
             config,
             plan.size,
             plan.frames,
-            &mut truths,
+            &mut shared,
         )?);
         progress(i + 1);
     }

@@ -44,8 +44,14 @@ fn median(mut values: Vec<f64>) -> f64 {
     values[values.len() / 2]
 }
 
-/// Ground truths by everything they depend on: material, viewer, specular form.
-pub(crate) type Truths = HashMap<(&'static str, bool, bool), Vec<Option<DVec3>>>;
+/// What is shared between configurations, computed once.
+#[derive(Default)]
+pub(crate) struct Shared {
+    /// Ground truths by everything they depend on: material, viewer, specular form.
+    truths: HashMap<(&'static str, bool, bool), Vec<Option<DVec3>>>,
+    /// Which pixels the tessellated sphere covers, by (slices, stacks).
+    coverage: HashMap<(u32, u32), Vec<bool>>,
+}
 
 /// Renders `config` at `size`², times `frames` warm frames and compares the image with
 /// the analytic sphere.
@@ -54,7 +60,7 @@ pub(crate) fn measure(
     config: Config,
     size: u32,
     frames: usize,
-    truths: &mut Truths,
+    shared: &mut Shared,
 ) -> Result<Row, BenchError> {
     let compilation = phongc::compile_str("bench.phong", &config.scene_text());
     if compilation.has_errors() {
@@ -84,17 +90,28 @@ pub(crate) fn measure(
         config.shading.viewer == phongc::program::Viewer::Infinite,
         config.shading.specular == phongc::program::SpecularForm::Halfway,
     );
-    let truth = truths
+    let truth = shared
+        .truths
         .entry(key)
         .or_insert_with(|| crate::truth::analytic_sphere(scene, size));
     // Pixels that both the analytic sphere and the tessellated one cover, with their 3×3
     // neighbourhood: the silhouette of a coarse mesh lies inside the sphere's, and that
     // geometric error is not the shading error measured here.
-    let reference = phongc_reference::render(scene, size, size)?;
-    let n = size as usize;
-    let covered = |x: usize, y: usize| {
-        truth[y * n + x].is_some() && reference.object[y * n + x] != phongc_reference::BACKGROUND
+    let mesh = match shared.coverage.entry((config.slices, config.stacks)) {
+        std::collections::hash_map::Entry::Occupied(e) => e.into_mut(),
+        std::collections::hash_map::Entry::Vacant(e) => {
+            let frame = phongc_reference::render(scene, size, size)?;
+            e.insert(
+                frame
+                    .object
+                    .iter()
+                    .map(|&o| o != phongc_reference::BACKGROUND)
+                    .collect(),
+            )
+        }
     };
+    let n = size as usize;
+    let covered = |x: usize, y: usize| truth[y * n + x].is_some() && mesh[y * n + x];
     let (mut sum, mut max, mut over, mut compared) = (0.0, 0.0f64, 0usize, 0usize);
     for y in 1..n - 1 {
         for x in 1..n - 1 {
