@@ -43,7 +43,7 @@ pub fn lower(plan: &LightingPlan) -> naga::Module {
 
 /// Generates a compute module that evaluates `plan`'s lighting (the same `shade` function
 /// as [`lower`]) for every sample of a storage buffer: the GPU half of the numerical
-/// cross-check. Its uniforms are `plan`'s; see [`compute`] for the buffers.
+/// cross-check. Its uniforms are `plan`'s; see [`SAMPLES_BINDING`] and [`RESULTS_BINDING`] for the buffers.
 pub fn lower_compute(plan: &LightingPlan) -> naga::Module {
     let mut cx = module::ModuleContext::new(plan);
     let shade = shade::build(&mut cx, plan);
