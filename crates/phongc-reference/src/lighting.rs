@@ -17,7 +17,7 @@
 use crate::sampling::{Textures, sample};
 use glam::{DVec2, DVec3};
 use phongc_check::{
-    Coefficient, Light, LightSource, Material, Model, PowerForm, SpecularForm, Viewer,
+    Coefficient, Light, LightSource, Material, Model, Object, PowerForm, SpecularForm, Viewer,
 };
 
 /// The smallest largest-component magnitude of a usable direction (f32's smallest normal).
@@ -110,6 +110,18 @@ fn highlight(n_dot_l: f64, cosine: f64, shininess: f64, power: PowerForm) -> f64
     } else {
         0.0
     }
+}
+
+/// [`shade`] with `object`'s material, model, specular form and power form.
+pub fn shade_object(object: &Object, env: &Environment<'_>, point: &SurfacePoint) -> DVec3 {
+    shade(
+        &object.material,
+        object.model,
+        object.specular,
+        object.power,
+        env,
+        point,
+    )
 }
 
 /// The lit colour I at a surface point, clamped to [0, 1] per channel.

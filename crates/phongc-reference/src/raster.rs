@@ -1,7 +1,7 @@
 //! A scanline-free, edge-function rasterizer that follows the Vulkan/WebGPU rules the GPU
 //! applies, so the reference image can be compared pixel by pixel.
 
-use crate::lighting::{Environment, SurfacePoint, shade};
+use crate::lighting::{Environment, SurfacePoint, shade_object};
 use crate::sampling::Textures;
 use glam::{DMat3, DVec3, DVec4};
 use phongc_check::{Model, Object, Scene};
@@ -125,11 +125,8 @@ fn vertex_stage(
     let uv = glam::Vec2::from(mesh.uvs[i]).as_dvec2();
     let object = setup.object;
     let lit = match object.model {
-        Model::Flat | Model::Gouraud => shade(
-            &object.material,
-            object.model,
-            object.specular,
-            object.power,
+        Model::Flat | Model::Gouraud => shade_object(
+            object,
             env,
             &SurfacePoint {
                 position,
@@ -318,11 +315,8 @@ fn rasterize_row(
         color[pixel] = match object.model {
             Model::Flat => t.flat,
             Model::Gouraud => mix(|v| v.lit),
-            Model::Phong | Model::Blinn | Model::Unlit => shade(
-                &object.material,
-                object.model,
-                object.specular,
-                object.power,
+            Model::Phong | Model::Blinn | Model::Unlit => shade_object(
+                object,
                 env,
                 &SurfacePoint {
                     position: mix(|v| v.position),
