@@ -94,6 +94,12 @@ code_tests! {
         &format!("material ⟦{}⟧ {{ }}", "n".repeat(257)), None;
     e0021_missing_texture_file: MissingFile,
         "material m { diffuse = 0.5 * texture(⟦\"no_such.png\"⟧) }", Some("texture paths are relative to the `.phong` file that names them");
+    e0021_missing_mesh_file: MissingFile,
+        "scene s { object o { mesh = ⟦\"data/no_such.obj\"⟧; material = ruby } }", Some("mesh paths are relative");
+    e0022_mesh_index_out_of_range: MalformedMesh,
+        "scene s { object o { mesh = ⟦\"data/out_of_range.obj\"⟧; material = ruby } }", Some("indices count from 1");
+    w0003_polyline_in_mesh: IgnoredMeshElements,
+        "scene s { object o { mesh = ⟦\"data/with_polyline.obj\"⟧; material = ruby } }", Some("faces (`f`) only");
     w0001_shininess_above_opengl_range: ShininessAboveRange,
         "material m { shininess = ⟦3200⟧ }", Some("did you mean 0.25 × 128 = 32?");
     w0002_lights_on_unlit: NoEffect,

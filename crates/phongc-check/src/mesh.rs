@@ -1,10 +1,13 @@
 //! Mesh values: `sphere(…)`, `torus(…)`, `cube`, `plane`, `"file.obj"`.
 
-use crate::program::Mesh;
+use crate::program::{Mesh, ObjMesh};
 use crate::value::Evaluator;
 use phongc_front::ast::{Expr, ExprKind};
-use phongc_front::{Code, Diagnostic, closest_match};
-use std::path::Path;
+use phongc_front::{Code, Diagnostic, Span, closest_match};
+use phongc_mesh::{MeshData, ObjErrorKind, read_obj};
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 /// Names that construct meshes (so `rgb`-style errors can say "found a mesh").
 pub(crate) const MESH_CONSTRUCTORS: &[&str] = &["sphere", "torus", "cube", "plane"];
@@ -12,9 +15,93 @@ pub(crate) const MESH_CONSTRUCTORS: &[&str] = &["sphere", "torus", "cube", "plan
 /// The most divisions a built-in mesh may have along one axis.
 pub const MAX_DIVISIONS: u32 = 4096;
 
-pub(crate) fn mesh(eval: &mut Evaluator<'_>, expr: &Expr, dir: &Path) -> Option<Mesh> {
+/// The OBJ files a program names, each read once however many objects use it.
+#[derive(Default)]
+pub(crate) struct MeshFiles {
+    read: HashMap<PathBuf, Result<ReadMesh, phongc_mesh::ObjError>>,
+}
+
+struct ReadMesh {
+    data: Arc<MeshData>,
+    warnings: Vec<phongc_mesh::ObjWarning>,
+}
+
+impl MeshFiles {
+    /// The triangles of the OBJ file at `path`, named by the string at `span`; reports
+    /// why it cannot be used (and its warnings) at that span.
+    fn load(&mut self, eval: &mut Evaluator<'_>, path: PathBuf, span: Span) -> Option<Mesh> {
+        let read = self.read.entry(path.clone()).or_insert_with(|| {
+            read_obj(&path).map(|file| ReadMesh {
+                data: Arc::new(file.mesh),
+                warnings: file.warnings,
+            })
+        });
+        let shown = path.display();
+        match read {
+            Ok(mesh) => {
+                for warning in &mesh.warnings {
+                    eval.diagnostics.push(
+                        Diagnostic::new(
+                            Code::IgnoredMeshElements,
+                            format!("mesh `{shown}`: {warning}"),
+                            span,
+                            "in this mesh",
+                        )
+                        .with_help("phongc draws faces (`f`) only"),
+                    );
+                }
+                Some(Mesh::Obj(ObjMesh {
+                    path,
+                    data: Arc::clone(&mesh.data),
+                }))
+            }
+            Err(error) => {
+                let diagnostic = match &error.kind {
+                    ObjErrorKind::Read(cause) => Diagnostic::new(
+                        Code::MissingFile,
+                        format!("mesh file `{shown}` cannot be read: {cause}"),
+                        span,
+                        "this file",
+                    )
+                    .with_help("mesh paths are relative to the `.phong` file that names them"),
+                    _ => Diagnostic::new(
+                        Code::MalformedMesh,
+                        format!("mesh `{shown}`: {error}"),
+                        span,
+                        "in this mesh",
+                    )
+                    .with_optional_help(malformed_help(&error.kind)),
+                };
+                eval.diagnostics.push(diagnostic);
+                None
+            }
+        }
+    }
+}
+
+fn malformed_help(kind: &ObjErrorKind) -> Option<String> {
+    Some(match kind {
+        ObjErrorKind::Binary => {
+            "phongc reads Wavefront OBJ text; convert other formats first".into()
+        }
+        ObjErrorKind::NoFaces { .. } => {
+            "phongc draws the file's `f` faces; this file has none".into()
+        }
+        ObjErrorKind::IndexOutOfRange { .. } | ObjErrorKind::ZeroIndex(_) => {
+            "indices count from 1, or back from -1 for the latest lines".into()
+        }
+        _ => return None,
+    })
+}
+
+pub(crate) fn mesh(
+    eval: &mut Evaluator<'_>,
+    expr: &Expr,
+    dir: &Path,
+    files: &mut MeshFiles,
+) -> Option<Mesh> {
     match &expr.kind {
-        ExprKind::Str(path) => Some(Mesh::Obj(dir.join(path))),
+        ExprKind::Str(path) => files.load(eval, dir.join(path), expr.span),
         ExprKind::Name(n) if n == "cube" => Some(Mesh::Cube),
         ExprKind::Name(n) if n == "plane" => Some(Mesh::Plane),
         ExprKind::Call { callee, args } if callee.name == "sphere" => {

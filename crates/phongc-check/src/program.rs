@@ -329,6 +329,16 @@ pub enum Mesh {
     Cube,
     /// A 2 × 2 square in the XZ plane, normal +Y.
     Plane,
-    /// A Wavefront OBJ file, resolved relative to the `.phong` file.
-    Obj(PathBuf),
+    /// A Wavefront OBJ file, resolved relative to the `.phong` file and read by the
+    /// checker: a program that checks has its triangles.
+    Obj(ObjMesh),
+}
+
+/// A mesh read from an OBJ file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ObjMesh {
+    /// The file, relative to the working directory.
+    pub path: PathBuf,
+    /// Its triangles, shared by every object that names the file.
+    pub data: Arc<phongc_mesh::MeshData>,
 }

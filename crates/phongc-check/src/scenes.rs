@@ -1,6 +1,7 @@
 //! `scene` blocks with their camera, lights and objects.
 
 use crate::materials::Materials;
+use crate::mesh::MeshFiles;
 use crate::program::{
     Camera, Light, LightSource, Model, Object, PowerForm, Scene, Shader, ShaderOrigin, Transform,
     Vec3, Viewer,
@@ -50,9 +51,10 @@ pub(crate) fn check_all(
 ) -> Vec<Scene> {
     let mut seen = crate::Seen::new();
     let mut scenes = Vec::new();
+    let mut files = MeshFiles::default();
     for &(block, name, dir) in blocks {
         if crate::check_unique(&mut seen, name, "scene", diagnostics)
-            && let Some(scene) = check_one(block, name, dir, materials, diagnostics)
+            && let Some(scene) = check_one(block, name, dir, materials, &mut files, diagnostics)
         {
             scenes.push(scene);
         }
@@ -83,6 +85,7 @@ fn check_one(
     name: &Ident,
     dir: &Path,
     materials: &Materials,
+    files: &mut MeshFiles,
     diagnostics: &mut Vec<Diagnostic>,
 ) -> Option<Scene> {
     let props = Props::collect(block, "scene", SCENE_PROPERTIES, SCENE_BLOCKS, diagnostics);
@@ -152,7 +155,7 @@ fn check_one(
                 };
                 let unique =
                     crate::check_unique(&mut object_names, object_name, "object", eval.diagnostics);
-                match check_object(nested, object_name, dir, materials, &mut eval) {
+                match check_object(nested, object_name, dir, materials, files, &mut eval) {
                     Some(object) if unique => objects.push(object),
                     _ => ok = false,
                 }
@@ -401,6 +404,7 @@ fn check_object(
     name: &Ident,
     dir: &Path,
     materials: &Materials,
+    files: &mut MeshFiles,
     eval: &mut Evaluator<'_>,
 ) -> Option<Object> {
     let props = Props::collect(block, "object", OBJECT_PROPERTIES, &[], eval.diagnostics);
@@ -417,7 +421,7 @@ fn check_object(
         None
     }
     let mesh = match props.get("mesh") {
-        Some(e) => crate::mesh::mesh(eval, e, dir),
+        Some(e) => crate::mesh::mesh(eval, e, dir, files),
         None => missing(eval, name, "mesh", "add `mesh = sphere(32, 16)`"),
     };
     let material = match props.get("material") {

@@ -189,7 +189,7 @@ impl Context<'_> {
             layout: &pipeline.get_bind_group_layout(0),
             entries: &entries,
         });
-        let mesh = phongc_scene::build_mesh(mesh).map_err(|e| EngineError::Scene(e.to_string()))?;
+        let mesh = phongc_scene::build_mesh(mesh);
         let buffers = inputs
             .iter()
             .map(|(_, name, _)| {

@@ -60,9 +60,11 @@ codes! {
     UnknownFunction = "E0018", Error, "a call to a constructor the language does not have";
     WrongArgumentCount = "E0019", Error, "a constructor called with the wrong number of arguments";
     LimitExceeded = "E0020", Error, "an input beyond one of phongc's limits (size, nesting, name length, inheritance depth)";
-    MissingFile = "E0021", Error, "a file the program names (a texture) that does not exist";
+    MissingFile = "E0021", Error, "a file the program names (a texture or a mesh) that does not exist or cannot be read";
+    MalformedMesh = "E0022", Error, "an OBJ mesh file that does not parse, has non-finite or out-of-range numbers or indices, or holds no faces";
     ShininessAboveRange = "W0001", Warning, "a shininess above OpenGL's 0..128 range";
     NoEffect = "W0002", Warning, "a property that has no effect on the output";
+    IgnoredMeshElements = "W0003", Warning, "OBJ elements that are not drawn (polylines, points, free-form geometry, unknown statements)";
 }
 
 /// One labelled span in a diagnostic.

@@ -11,7 +11,9 @@ pub fn lex(file: FileId, text: &str, diagnostics: &mut Vec<Diagnostic>) -> Vec<T
         file,
         bytes: text.as_bytes(),
         text,
-        pos: 0,
+        // A UTF-8 byte-order mark (editors on Windows write one) is not a character of
+        // the program; spans still count it, so they stay byte offsets into `text`.
+        pos: if text.starts_with('\u{feff}') { 3 } else { 0 },
         nesting: 0,
         tokens: Vec::new(),
         diagnostics,
@@ -263,5 +265,17 @@ mod tests {
         assert_eq!(tokens, [TokenKind::Number, TokenKind::Eof]);
         assert_eq!(diagnostics[0].code, Code::InvalidNumber);
         assert_eq!(diagnostics[0].primary.span.range(), 0..5);
+    }
+
+    #[test]
+    fn a_byte_order_mark_is_skipped_and_spans_still_count_it() {
+        let mut diagnostics = Vec::new();
+        let tokens = lex(0, "\u{feff}shader", &mut diagnostics);
+        assert!(diagnostics.is_empty(), "{diagnostics:?}");
+        assert_eq!(tokens[0].kind, TokenKind::Ident);
+        assert_eq!(tokens[0].span.range(), 3..9);
+        // Only at the start: elsewhere it is a character like any other.
+        let (_, diagnostics) = kinds("a \u{feff}");
+        assert_eq!(diagnostics[0].code, Code::UnexpectedCharacter);
     }
 }

@@ -8,28 +8,8 @@
 
 mod matrices;
 mod mesh;
-mod obj;
 pub mod texture;
 
 pub use matrices::{CameraMatrices, camera_matrices, model_matrix, normal_matrix};
 pub use mesh::{MeshData, build_mesh};
 pub use texture::{Texture, TextureError, load_texture};
-
-/// Why a mesh could not be built.
-#[derive(Debug, thiserror::Error)]
-pub enum MeshError {
-    /// The OBJ file could not be read or parsed.
-    #[error("{}: {message}", path.display())]
-    Obj {
-        /// The file.
-        path: std::path::PathBuf,
-        /// What went wrong.
-        message: String,
-    },
-    /// The OBJ file holds no triangles.
-    #[error("{}: the file holds no triangles", path.display())]
-    Empty {
-        /// The file.
-        path: std::path::PathBuf,
-    },
-}

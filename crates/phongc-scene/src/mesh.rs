@@ -1,46 +1,11 @@
-use crate::MeshError;
 use phongc_check::Mesh;
+pub use phongc_mesh::MeshData;
 use std::f64::consts::TAU;
+use std::sync::Arc;
 
-/// Triangles ready for drawing: per-vertex attributes and a triangle list whose front
-/// faces are counter-clockwise.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct MeshData {
-    /// Positions in object space.
-    pub positions: Vec<[f32; 3]>,
-    /// Normals in object space (unit length for built-in meshes).
-    pub normals: Vec<[f32; 3]>,
-    /// Per-vertex colours; white where the mesh has none.
-    pub colors: Vec<[f32; 3]>,
-    /// Texture coordinates, (0, 0) at the image's top-left texel corner; zero where the
-    /// mesh has none.
-    pub uvs: Vec<[f32; 2]>,
-    /// Three indices per triangle.
-    pub indices: Vec<u32>,
-}
-
-impl MeshData {
-    fn vertex(&mut self, position: [f64; 3], normal: [f64; 3], uv: [f64; 2]) -> u32 {
-        self.positions.push(position.map(|c| c as f32));
-        self.normals.push(normal.map(|c| c as f32));
-        self.colors.push([1.0; 3]);
-        self.uvs.push(uv.map(|c| c as f32));
-        (self.positions.len() - 1) as u32
-    }
-
-    fn triangle(&mut self, a: u32, b: u32, c: u32) {
-        self.indices.extend([a, b, c]);
-    }
-
-    /// How many triangles.
-    pub fn triangle_count(&self) -> usize {
-        self.indices.len() / 3
-    }
-}
-
-/// The triangles of a mesh; OBJ paths are already resolved by the checker.
-pub fn build_mesh(mesh: &Mesh) -> Result<MeshData, MeshError> {
-    Ok(match *mesh {
+/// The triangles of a mesh: built-in ones generated, OBJ files as the checker read them.
+pub fn build_mesh(mesh: &Mesh) -> Arc<MeshData> {
+    Arc::new(match *mesh {
         Mesh::Sphere { slices, stacks } => sphere(slices, stacks),
         Mesh::Torus {
             segments,
@@ -50,7 +15,7 @@ pub fn build_mesh(mesh: &Mesh) -> Result<MeshData, MeshError> {
         } => torus(segments, sides, major_radius, minor_radius),
         Mesh::Cube => cube(),
         Mesh::Plane => plane(),
-        Mesh::Obj(ref path) => crate::obj::load(path)?,
+        Mesh::Obj(ref obj) => return Arc::clone(&obj.data),
     })
 }
 
@@ -67,7 +32,7 @@ fn grid(columns: u32, rows: u32, at: impl Fn(f64, f64) -> ([f64; 3], [f64; 3])) 
                 f64::from(row) / f64::from(rows),
             );
             let (p, n) = at(u, v);
-            mesh.vertex(p, n, [u, 1.0 - v]);
+            mesh.push_vertex(p, n, [u, 1.0 - v]);
         }
     }
     let index = |column: u32, row: u32| row * (columns + 1) + column;
@@ -75,8 +40,8 @@ fn grid(columns: u32, rows: u32, at: impl Fn(f64, f64) -> ([f64; 3], [f64; 3])) 
         for column in 0..columns {
             let (a, b) = (index(column, row), index(column + 1, row));
             let (c, d) = (index(column + 1, row + 1), index(column, row + 1));
-            mesh.triangle(a, b, c);
-            mesh.triangle(a, c, d);
+            mesh.push_triangle(a, b, c);
+            mesh.push_triangle(a, c, d);
         }
     }
     mesh
@@ -138,12 +103,12 @@ fn quad(mesh: &mut MeshData, centre: [f64; 3], u: [f64; 3], v: [f64; 3]) {
         u[0] * v[1] - u[1] * v[0],
     ];
     let corner = |su: f64, sv: f64| [0, 1, 2].map(|i| centre[i] + su * u[i] + sv * v[i]);
-    let a = mesh.vertex(corner(-1.0, -1.0), normal, [0.0, 1.0]);
-    let b = mesh.vertex(corner(1.0, -1.0), normal, [1.0, 1.0]);
-    let c = mesh.vertex(corner(1.0, 1.0), normal, [1.0, 0.0]);
-    let d = mesh.vertex(corner(-1.0, 1.0), normal, [0.0, 0.0]);
-    mesh.triangle(a, b, c);
-    mesh.triangle(a, c, d);
+    let a = mesh.push_vertex(corner(-1.0, -1.0), normal, [0.0, 1.0]);
+    let b = mesh.push_vertex(corner(1.0, -1.0), normal, [1.0, 1.0]);
+    let c = mesh.push_vertex(corner(1.0, 1.0), normal, [1.0, 0.0]);
+    let d = mesh.push_vertex(corner(-1.0, 1.0), normal, [0.0, 0.0]);
+    mesh.push_triangle(a, b, c);
+    mesh.push_triangle(a, c, d);
 }
 
 /// Side 2, centred, one normal per face.

@@ -1,0 +1,54 @@
+//! The triangle arrays a renderer uploads.
+
+/// Triangles ready for drawing: per-vertex attributes and a triangle list whose front
+/// faces are counter-clockwise.
+#[derive(Clone, Default, PartialEq)]
+pub struct MeshData {
+    /// Positions in object space.
+    pub positions: Vec<[f32; 3]>,
+    /// Normals in object space (unit length for built-in meshes; as written for OBJ `vn`).
+    pub normals: Vec<[f32; 3]>,
+    /// Per-vertex colours; white where the mesh has none.
+    pub colors: Vec<[f32; 3]>,
+    /// Texture coordinates, (0, 0) at the image's top-left texel corner; zero where the
+    /// mesh has none.
+    pub uvs: Vec<[f32; 2]>,
+    /// Three indices per triangle.
+    pub indices: Vec<u32>,
+}
+
+impl MeshData {
+    /// Appends a white vertex and returns its index.
+    pub fn push_vertex(&mut self, position: [f64; 3], normal: [f64; 3], uv: [f64; 2]) -> u32 {
+        self.positions.push(position.map(|c| c as f32));
+        self.normals.push(normal.map(|c| c as f32));
+        self.colors.push([1.0; 3]);
+        self.uvs.push(uv.map(|c| c as f32));
+        (self.positions.len() - 1) as u32
+    }
+
+    /// Appends a triangle of existing vertices.
+    pub fn push_triangle(&mut self, a: u32, b: u32, c: u32) {
+        self.indices.extend([a, b, c]);
+    }
+
+    /// How many triangles.
+    pub fn triangle_count(&self) -> usize {
+        self.indices.len() / 3
+    }
+
+    /// How many vertices.
+    pub fn vertex_count(&self) -> usize {
+        self.positions.len()
+    }
+}
+
+/// Counts, not contents: a mesh can hold millions of vertices.
+impl std::fmt::Debug for MeshData {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("MeshData")
+            .field("vertices", &self.vertex_count())
+            .field("triangles", &self.triangle_count())
+            .finish()
+    }
+}

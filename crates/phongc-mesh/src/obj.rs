@@ -1,0 +1,761 @@
+//! The Wavefront OBJ reader (SPEC §7).
+//!
+//! Accepted: `v x y z [w]` and `v x y z r g b` (colours in 0..1), `vt u [v [w]]`, `vn`,
+//! `f` with `v`, `v/vt`, `v//vn` or `v/vt/vn` corners (1-based or negative, relative
+//! indices; corners of one face may mix forms), `s` smoothing groups, a `\` line
+//! continuation, CRLF line ends, a UTF-8 byte-order mark, and any bytes that are not
+//! UTF-8 in comments and names. `g`, `o`, `usemtl` and `mtllib` are read past: material
+//! files are never opened. `l`, `p` and free-form geometry are not drawn and are
+//! reported as warnings.
+//!
+//! Faces become triangles by ear clipping (a convex face gives the fan from its first
+//! corner). A corner without `vn` gets the angle-weighted average of the normals of every
+//! face that shares its *position* and smoothing group, whatever their texture
+//! coordinates, groups or objects; under `s off` (or `s 0`) it gets its face's normal.
+//! Before any `s` line, faces are smoothed together, as most exporters of scans expect.
+
+use crate::MeshData;
+use crate::normals::{unit_or_zero, weighted_corners};
+use crate::triangulate::{P3, newell_normal, triangulate};
+use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
+use std::io::Read;
+use std::path::Path;
+
+/// The largest OBJ file read (a million-triangle scan is about 60 MiB).
+pub const MAX_FILE_BYTES: u64 = 512 << 20;
+/// The most corners one face may have.
+pub const MAX_FACE_CORNERS: usize = 4096;
+
+/// A parsed OBJ file: its triangles and what was accepted but not drawn.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ObjFile {
+    /// The triangles.
+    pub mesh: MeshData,
+    /// Elements read past, in order of their first line.
+    pub warnings: Vec<ObjWarning>,
+}
+
+/// The three kinds of indexed OBJ data.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Element {
+    /// `v`.
+    Position,
+    /// `vt`.
+    TextureCoordinate,
+    /// `vn`.
+    Normal,
+}
+
+impl Element {
+    /// The statement that defines it.
+    pub fn keyword(self) -> &'static str {
+        match self {
+            Element::Position => "v",
+            Element::TextureCoordinate => "vt",
+            Element::Normal => "vn",
+        }
+    }
+}
+
+/// Why an OBJ file was rejected, with the line (1-based) where that applies.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{}{kind}", line.map(|l| format!("line {l}: ")).unwrap_or_default())]
+pub struct ObjError {
+    /// The line the problem is on; `None` for the file as a whole.
+    pub line: Option<u32>,
+    /// What is wrong.
+    pub kind: ObjErrorKind,
+}
+
+/// What is wrong with an OBJ file.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ObjErrorKind {
+    /// The file could not be opened or read.
+    #[error("cannot read the file: {0}")]
+    Read(String),
+    /// The file is over [`MAX_FILE_BYTES`] (or endless, like a device).
+    #[error("the file is larger than {} MiB, the most phongc reads", MAX_FILE_BYTES >> 20)]
+    TooLarge,
+    /// A NUL byte: not a text file.
+    #[error("a NUL byte: this is a binary file, not Wavefront OBJ text")]
+    Binary,
+    /// A statement with the wrong number of values.
+    #[error("`{keyword}` takes {expected}, found {found}")]
+    WrongCount {
+        /// The statement.
+        keyword: &'static str,
+        /// What it takes, in words.
+        expected: &'static str,
+        /// How many values were given.
+        found: usize,
+    },
+    /// A value that is not a number.
+    #[error("`{0}` is not a number")]
+    NotANumber(String),
+    /// `nan` or `inf` written out.
+    #[error("`{0}` is not finite")]
+    NonFinite(String),
+    /// A number beyond f32, which the mesh is stored in.
+    #[error("`{0}` is beyond the range of f32")]
+    OutOfRange(String),
+    /// A vertex colour component outside 0..1.
+    #[error("vertex colour component `{0}` is outside 0..1")]
+    ColorOutOfRange(String),
+    /// A face corner that is not `v`, `v/vt`, `v//vn` or `v/vt/vn`.
+    #[error("`{0}` is not a face corner (v, v/vt, v//vn or v/vt/vn)")]
+    BadCorner(String),
+    /// Index 0, which OBJ does not have.
+    #[error("{} index 0: OBJ indices start at 1 (or count back from -1)", .0.keyword())]
+    ZeroIndex(Element),
+    /// An index past the data defined.
+    #[error("{} index {index} refers to none of the {count} `{}` lines", .element.keyword(), .element.keyword())]
+    IndexOutOfRange {
+        /// What it indexes.
+        element: Element,
+        /// The index as written.
+        index: i64,
+        /// How many there are (before the face, for a negative index; in the file, else).
+        count: usize,
+    },
+    /// A face with fewer than 3 corners.
+    #[error("a face needs 3 corners or more, found {0}")]
+    TooFewCorners(usize),
+    /// A face over [`MAX_FACE_CORNERS`].
+    #[error("a face with {0} corners; phongc takes at most {MAX_FACE_CORNERS}")]
+    TooManyCorners(usize),
+    /// `s` with something other than a number or `off`.
+    #[error("`s` takes a group number or `off`, found `{0}`")]
+    BadSmoothingGroup(String),
+    /// No `f` statement.
+    #[error("the file holds no faces, so no triangles{}", if *lines + *points > 0 { format!(" (only {lines} line and {points} point elements, which are not drawn)") } else { String::new() })]
+    NoFaces {
+        /// `l` elements seen.
+        lines: usize,
+        /// `p` elements seen.
+        points: usize,
+    },
+}
+
+/// Something an OBJ file holds that is accepted but not drawn.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ObjWarning {
+    /// The first line it occurs on.
+    pub line: u32,
+    /// How many times it occurs.
+    pub count: usize,
+    /// What it is.
+    pub kind: ObjWarningKind,
+}
+
+/// The kinds of elements read past.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum ObjWarningKind {
+    /// `l` polylines.
+    Lines,
+    /// `p` points.
+    Points,
+    /// Curves and surfaces (`vp`, `curv`, `surf`, …).
+    FreeForm,
+    /// A statement OBJ readers do not agree on, named as written.
+    Unknown(String),
+}
+
+impl std::fmt::Display for ObjWarning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let what = match &self.kind {
+            ObjWarningKind::Lines => "`l` (polyline) elements are not drawn".to_string(),
+            ObjWarningKind::Points => "`p` (point) elements are not drawn".to_string(),
+            ObjWarningKind::FreeForm => "free-form curves and surfaces are not drawn".to_string(),
+            ObjWarningKind::Unknown(k) => format!("unknown statement `{k}` ignored"),
+        };
+        write!(f, "line {}: {what} ({} in the file)", self.line, self.count)
+    }
+}
+
+/// Reads and parses the OBJ file at `path`. A binary or endless file (a device, a
+/// pipe) is rejected as soon as its first NUL byte or its size limit is read.
+pub fn read_obj(path: &Path) -> Result<ObjFile, ObjError> {
+    let whole = |kind| ObjError { line: None, kind };
+    let read_error = |e: std::io::Error| whole(ObjErrorKind::Read(e.to_string()));
+    let mut file = std::fs::File::open(path).map_err(read_error)?;
+    let mut bytes = Vec::new();
+    let mut chunk = vec![0u8; 1 << 20];
+    loop {
+        let n = match file.read(&mut chunk) {
+            Ok(0) => break,
+            Ok(n) => n,
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+            Err(e) => return Err(read_error(e)),
+        };
+        let start = bytes.len();
+        bytes.extend_from_slice(&chunk[..n]);
+        if let Some(at) = bytes[start..].iter().position(|&b| b == 0) {
+            return Err(binary_at(&bytes, start + at));
+        }
+        if bytes.len() as u64 > MAX_FILE_BYTES {
+            return Err(whole(ObjErrorKind::TooLarge));
+        }
+    }
+    parse_obj(&bytes)
+}
+
+/// The error for a NUL byte at `at`, with its line.
+fn binary_at(bytes: &[u8], at: usize) -> ObjError {
+    let line = bytes[..at].iter().filter(|&&b| b == b'\n').count() as u32 + 1;
+    ObjError {
+        line: Some(line),
+        kind: ObjErrorKind::Binary,
+    }
+}
+
+const NONE: u32 = u32::MAX;
+/// The smoothing state of `s off`.
+const FACETED: u32 = u32::MAX;
+
+#[derive(Clone, Copy)]
+struct Corner {
+    position: u32,
+    uv: u32,
+    normal: u32,
+}
+
+struct Face {
+    start: u32,
+    len: u32,
+    line: u32,
+    /// A dense smoothing-group number, or [`FACETED`].
+    smoothing: u32,
+}
+
+#[derive(Default)]
+struct Parsed {
+    positions: Vec<[f32; 3]>,
+    colors: Vec<[f32; 3]>,
+    any_color: bool,
+    uvs: Vec<[f32; 2]>,
+    normals: Vec<[f32; 3]>,
+    corners: Vec<Corner>,
+    faces: Vec<Face>,
+    /// Smoothing-group numbers as written, to dense numbers in order of appearance.
+    groups: HashMap<u64, u32>,
+    smoothing: u32,
+    warnings: Vec<ObjWarning>,
+}
+
+/// Parses OBJ text (any bytes; see the module documentation for what is accepted).
+pub fn parse_obj(bytes: &[u8]) -> Result<ObjFile, ObjError> {
+    let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
+    if let Some(at) = bytes.iter().position(|&b| b == 0) {
+        return Err(binary_at(bytes, at));
+    }
+    let mut parsed = Parsed {
+        groups: HashMap::from([(u64::MAX, 0)]),
+        ..Parsed::default()
+    };
+    let mut lines = Lines {
+        rest: bytes,
+        line: 0,
+    };
+    while let Some((line, text)) = lines.next_statement() {
+        parsed.statement(line, &text).map_err(|kind| ObjError {
+            line: Some(line),
+            kind,
+        })?;
+    }
+    parsed.finish()
+}
+
+/// Statements with their first line number, continuations joined and comments removed.
+struct Lines<'a> {
+    rest: &'a [u8],
+    line: u32,
+}
+
+impl<'a> Lines<'a> {
+    fn raw_line(&mut self) -> Option<&'a [u8]> {
+        if self.rest.is_empty() {
+            return None;
+        }
+        let end = self.rest.iter().position(|&b| b == b'\n');
+        let (line, rest) = match end {
+            Some(end) => (&self.rest[..end], &self.rest[end + 1..]),
+            None => (self.rest, &self.rest[self.rest.len()..]),
+        };
+        self.rest = rest;
+        self.line += 1;
+        Some(line.strip_suffix(b"\r").unwrap_or(line))
+    }
+
+    fn next_statement(&mut self) -> Option<(u32, std::borrow::Cow<'a, [u8]>)> {
+        let first = self.raw_line()?;
+        let line = self.line;
+        let uncomment = |l: &'a [u8]| match l.iter().position(|&b| b == b'#') {
+            Some(hash) => &l[..hash],
+            None => l,
+        };
+        let mut text = uncomment(first);
+        if !text.ends_with(b"\\") {
+            return Some((line, text.into()));
+        }
+        let mut joined = Vec::new();
+        while let Some(head) = text.strip_suffix(b"\\") {
+            joined.extend_from_slice(head);
+            joined.push(b' ');
+            let Some(next) = self.raw_line() else { break };
+            text = uncomment(next);
+        }
+        if !text.ends_with(b"\\") {
+            joined.extend_from_slice(text);
+        }
+        Some((line, joined.into()))
+    }
+}
+
+fn lossy(token: &[u8]) -> String {
+    String::from_utf8_lossy(token).into_owned()
+}
+
+fn number(token: &[u8]) -> Result<f64, ObjErrorKind> {
+    let text = std::str::from_utf8(token).map_err(|_| ObjErrorKind::NotANumber(lossy(token)))?;
+    let value: f64 = text
+        .parse()
+        .map_err(|_| ObjErrorKind::NotANumber(text.to_string()))?;
+    if value.is_nan() || (value.is_infinite() && !text.bytes().any(|b| b.is_ascii_digit())) {
+        return Err(ObjErrorKind::NonFinite(text.to_string()));
+    }
+    if value.abs() > f64::from(f32::MAX) {
+        return Err(ObjErrorKind::OutOfRange(text.to_string()));
+    }
+    Ok(value)
+}
+
+fn numbers<'t>(
+    tokens: impl Iterator<Item = &'t [u8]>,
+    out: &mut [f64; 8],
+) -> Result<usize, ObjErrorKind> {
+    let mut count = 0;
+    for token in tokens {
+        if count < out.len() {
+            out[count] = number(token)?;
+        }
+        count += 1;
+    }
+    Ok(count)
+}
+
+/// Statements read past without a word: names, materials, and rendering attributes.
+const SILENT: &[&[u8]] = &[
+    b"g",
+    b"o",
+    b"usemtl",
+    b"mtllib",
+    b"maplib",
+    b"usemap",
+    b"lod",
+    b"bevel",
+    b"c_interp",
+    b"d_interp",
+    b"shadow_obj",
+    b"trace_obj",
+];
+/// Free-form geometry statements.
+const FREE_FORM: &[&[u8]] = &[
+    b"vp", b"cstype", b"deg", b"bmat", b"step", b"curv", b"curv2", b"surf", b"parm", b"trim",
+    b"hole", b"scrv", b"sp", b"end", b"con",
+];
+
+impl Parsed {
+    fn statement(&mut self, line: u32, text: &[u8]) -> Result<(), ObjErrorKind> {
+        let mut tokens = text
+            .split(|b| b.is_ascii_whitespace())
+            .filter(|t| !t.is_empty());
+        let Some(keyword) = tokens.next() else {
+            return Ok(());
+        };
+        let mut values = [0.0; 8];
+        match keyword {
+            b"v" => {
+                let count = numbers(tokens, &mut values)?;
+                let p = [values[0], values[1], values[2]].map(|c| c as f32);
+                let color = match count {
+                    3 | 4 => [1.0; 3],
+                    6 => {
+                        for (c, text) in values[3..6].iter().zip(text_tokens(text).skip(4)) {
+                            if !(0.0..=1.0).contains(c) {
+                                return Err(ObjErrorKind::ColorOutOfRange(lossy(text)));
+                            }
+                        }
+                        self.any_color = true;
+                        [values[3], values[4], values[5]].map(|c| c as f32)
+                    }
+                    found => {
+                        return Err(ObjErrorKind::WrongCount {
+                            keyword: "v",
+                            expected: "x y z [w] or x y z r g b",
+                            found,
+                        });
+                    }
+                };
+                self.positions.push(p);
+                self.colors.push(color);
+            }
+            b"vt" => match numbers(tokens, &mut values)? {
+                1..=3 => self.uvs.push([values[0] as f32, 1.0 - values[1] as f32]),
+                found => {
+                    return Err(ObjErrorKind::WrongCount {
+                        keyword: "vt",
+                        expected: "u [v [w]]",
+                        found,
+                    });
+                }
+            },
+            b"vn" => match numbers(tokens, &mut values)? {
+                3 => self
+                    .normals
+                    .push([values[0], values[1], values[2]].map(|c| c as f32)),
+                found => {
+                    return Err(ObjErrorKind::WrongCount {
+                        keyword: "vn",
+                        expected: "x y z",
+                        found,
+                    });
+                }
+            },
+            b"f" | b"fo" => self.face(line, tokens)?,
+            b"s" => {
+                let group = tokens.next().unwrap_or(b"off");
+                self.smoothing = match group {
+                    b"off" | b"0" => FACETED,
+                    _ => {
+                        let n: u64 = std::str::from_utf8(group)
+                            .ok()
+                            .and_then(|t| t.parse().ok())
+                            .ok_or_else(|| ObjErrorKind::BadSmoothingGroup(lossy(group)))?;
+                        let next = self.groups.len() as u32;
+                        *self.groups.entry(n).or_insert(next)
+                    }
+                };
+            }
+            b"l" => self.warn(line, ObjWarningKind::Lines),
+            b"p" => self.warn(line, ObjWarningKind::Points),
+            k if SILENT.contains(&k) => {}
+            k if FREE_FORM.contains(&k) => self.warn(line, ObjWarningKind::FreeForm),
+            k => self.warn(line, ObjWarningKind::Unknown(lossy(k))),
+        }
+        Ok(())
+    }
+
+    fn warn(&mut self, line: u32, kind: ObjWarningKind) {
+        match self.warnings.iter_mut().find(|w| w.kind == kind) {
+            Some(w) => w.count += 1,
+            None => self.warnings.push(ObjWarning {
+                line,
+                count: 1,
+                kind,
+            }),
+        }
+    }
+
+    fn face<'t>(
+        &mut self,
+        line: u32,
+        tokens: impl Iterator<Item = &'t [u8]>,
+    ) -> Result<(), ObjErrorKind> {
+        let start = self.corners.len();
+        for token in tokens {
+            let corner = self.corner(token)?;
+            if self.corners.len() - start >= MAX_FACE_CORNERS {
+                return Err(ObjErrorKind::TooManyCorners(self.corners.len() - start + 1));
+            }
+            self.corners.push(corner);
+        }
+        let len = self.corners.len() - start;
+        if len < 3 {
+            self.corners.truncate(start);
+            return Err(ObjErrorKind::TooFewCorners(len));
+        }
+        self.faces.push(Face {
+            start: start as u32,
+            len: len as u32,
+            line,
+            smoothing: self.smoothing,
+        });
+        Ok(())
+    }
+
+    fn corner(&self, token: &[u8]) -> Result<Corner, ObjErrorKind> {
+        let mut parts = token.split(|&b| b == b'/');
+        let bad = || ObjErrorKind::BadCorner(lossy(token));
+        let position = parts.next().filter(|p| !p.is_empty()).ok_or_else(bad)?;
+        let uv = parts.next().filter(|p| !p.is_empty());
+        let normal = parts.next().filter(|p| !p.is_empty());
+        if parts.next().is_some() {
+            return Err(bad());
+        }
+        let resolve = |text: &[u8], element: Element, count: usize| {
+            let index: i64 = std::str::from_utf8(text)
+                .ok()
+                .and_then(|t| t.parse().ok())
+                .ok_or_else(bad)?;
+            let out_of_range = || ObjErrorKind::IndexOutOfRange {
+                element,
+                index,
+                count,
+            };
+            let absolute = match index {
+                0 => return Err(ObjErrorKind::ZeroIndex(element)),
+                i if i < 0 => count as i64 + i,
+                i => i - 1,
+            };
+            // Positive indices may refer forwards; they are checked at the end of the file.
+            if absolute < 0 || absolute >= i64::from(NONE) {
+                return Err(out_of_range());
+            }
+            Ok(absolute as u32)
+        };
+        Ok(Corner {
+            position: resolve(position, Element::Position, self.positions.len())?,
+            uv: match uv {
+                Some(t) => resolve(t, Element::TextureCoordinate, self.uvs.len())?,
+                None => NONE,
+            },
+            normal: match normal {
+                Some(n) => resolve(n, Element::Normal, self.normals.len())?,
+                None => NONE,
+            },
+        })
+    }
+
+    fn check_indices(&self) -> Result<(), ObjError> {
+        for face in &self.faces {
+            for corner in &self.corners[face.start as usize..(face.start + face.len) as usize] {
+                let checks = [
+                    (corner.position, Element::Position, self.positions.len()),
+                    (corner.uv, Element::TextureCoordinate, self.uvs.len()),
+                    (corner.normal, Element::Normal, self.normals.len()),
+                ];
+                for (index, element, count) in checks {
+                    if index != NONE && index as usize >= count {
+                        return Err(ObjError {
+                            line: Some(face.line),
+                            kind: ObjErrorKind::IndexOutOfRange {
+                                element,
+                                index: i64::from(index) + 1,
+                                count,
+                            },
+                        });
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn finish(self) -> Result<ObjFile, ObjError> {
+        if self.faces.is_empty() {
+            let count = |kind| {
+                self.warnings
+                    .iter()
+                    .find(|w| w.kind == kind)
+                    .map_or(0, |w| w.count)
+            };
+            return Err(ObjError {
+                line: None,
+                kind: ObjErrorKind::NoFaces {
+                    lines: count(ObjWarningKind::Lines),
+                    points: count(ObjWarningKind::Points),
+                },
+            });
+        }
+        self.check_indices()?;
+        let point = |corner: &Corner| self.positions[corner.position as usize].map(f64::from);
+
+        // Triangles as global corner indices, each face's in a row.
+        let mut triangles: Vec<[u32; 3]> = Vec::with_capacity(self.corners.len());
+        let mut local = Vec::new();
+        let mut points: Vec<P3> = Vec::new();
+        for face in &self.faces {
+            let corners = &self.corners[face.start as usize..(face.start + face.len) as usize];
+            local.clear();
+            if corners.len() == 3 {
+                local.push([0, 1, 2]);
+            } else {
+                points.clear();
+                points.extend(corners.iter().map(point));
+                triangulate(&points, &mut local);
+            }
+            triangles.extend(local.iter().map(|t| t.map(|i| face.start + i)));
+        }
+
+        // Which face each corner belongs to, for faceted normals.
+        let mut face_of = vec![0u32; self.corners.len()];
+        for (f, face) in self.faces.iter().enumerate() {
+            face_of[face.start as usize..(face.start + face.len) as usize].fill(f as u32);
+        }
+        let smooth_slot = SmoothSlots::new(self.groups.len(), self.positions.len());
+        let mut slots = smooth_slot;
+        let mut sums: Vec<P3> = Vec::new();
+        for tri in &triangles {
+            let face = &self.faces[face_of[tri[0] as usize] as usize];
+            if face.smoothing == FACETED {
+                continue;
+            }
+            let corners = tri.map(|c| self.corners[c as usize]);
+            if corners.iter().all(|c| c.normal != NONE) {
+                continue;
+            }
+            let Some((normal, angles)) =
+                weighted_corners(point(&corners[0]), point(&corners[1]), point(&corners[2]))
+            else {
+                continue;
+            };
+            for (corner, angle) in corners.iter().zip(angles) {
+                if corner.normal == NONE {
+                    let slot = slots.get(corner.position, face.smoothing, &mut sums);
+                    let sum = &mut sums[slot as usize];
+                    for k in 0..3 {
+                        sum[k] += angle * normal[k];
+                    }
+                }
+            }
+        }
+        let faceted: Vec<P3> = self
+            .faces
+            .iter()
+            .map(|face| {
+                if face.smoothing != FACETED {
+                    return [0.0; 3];
+                }
+                let corners = &self.corners[face.start as usize..(face.start + face.len) as usize];
+                let points: Vec<P3> = corners.iter().map(point).collect();
+                unit_or_zero(newell_normal(&points))
+            })
+            .collect();
+
+        // One output vertex per distinct (position, uv, normal source).
+        let mut mesh = MeshData::default();
+        let mut vertex_of: HashMap<(u32, u32, u64), u32, BuildHasherDefault<MixHasher>> =
+            HashMap::default();
+        let mut output_index = |c: u32, mesh: &mut MeshData, slots: &mut SmoothSlots| {
+            let corner = self.corners[c as usize];
+            let face = face_of[c as usize];
+            let smoothing = self.faces[face as usize].smoothing;
+            let (key, normal) = if corner.normal != NONE {
+                (
+                    u64::from(corner.normal),
+                    self.normals[corner.normal as usize],
+                )
+            } else if smoothing == FACETED {
+                (
+                    1 << 32 | u64::from(face),
+                    faceted[face as usize].map(|x| x as f32),
+                )
+            } else {
+                let slot = slots.get(corner.position, smoothing, &mut sums);
+                (
+                    2 << 32 | u64::from(slot),
+                    unit_or_zero(sums[slot as usize]).map(|x| x as f32),
+                )
+            };
+            *vertex_of
+                .entry((corner.position, corner.uv, key))
+                .or_insert_with(|| {
+                    let p = corner.position as usize;
+                    mesh.positions.push(self.positions[p]);
+                    mesh.normals.push(normal);
+                    mesh.colors.push(if self.any_color {
+                        self.colors[p]
+                    } else {
+                        [1.0; 3]
+                    });
+                    mesh.uvs.push(if corner.uv == NONE {
+                        [0.0; 2]
+                    } else {
+                        self.uvs[corner.uv as usize]
+                    });
+                    (mesh.positions.len() - 1) as u32
+                })
+        };
+        mesh.indices.reserve(triangles.len() * 3);
+        for tri in &triangles {
+            for &c in tri {
+                let index = output_index(c, &mut mesh, &mut slots);
+                mesh.indices.push(index);
+            }
+        }
+        Ok(ObjFile {
+            mesh,
+            warnings: self.warnings,
+        })
+    }
+}
+
+/// Where a (position, smoothing group)'s normal sum is kept: indexed by position alone
+/// when the file has one smoothing group (the common case), hashed otherwise.
+struct SmoothSlots {
+    single: bool,
+    by_position: Vec<u32>,
+    hashed: HashMap<(u32, u32), u32, BuildHasherDefault<MixHasher>>,
+}
+
+impl SmoothSlots {
+    fn new(groups: usize, positions: usize) -> Self {
+        SmoothSlots {
+            single: groups <= 1,
+            by_position: if groups <= 1 {
+                vec![NONE; positions]
+            } else {
+                Vec::new()
+            },
+            hashed: HashMap::default(),
+        }
+    }
+
+    fn get(&mut self, position: u32, group: u32, sums: &mut Vec<P3>) -> u32 {
+        let mut fresh = || {
+            sums.push([0.0; 3]);
+            (sums.len() - 1) as u32
+        };
+        if self.single {
+            let slot = &mut self.by_position[position as usize];
+            if *slot == NONE {
+                *slot = fresh();
+            }
+            *slot
+        } else {
+            *self.hashed.entry((position, group)).or_insert_with(fresh)
+        }
+    }
+}
+
+/// The whitespace-separated tokens of a statement (for re-reading values as written).
+fn text_tokens(text: &[u8]) -> impl Iterator<Item = &[u8]> {
+    text.split(|b| b.is_ascii_whitespace())
+        .filter(|t| !t.is_empty())
+}
+
+/// A fast, deterministic hasher for integer keys (the default SipHash costs a third of a
+/// million-triangle parse); keys come from the file, but a collision only costs time.
+#[derive(Default)]
+struct MixHasher(u64);
+
+impl Hasher for MixHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.write_u64(u64::from(b));
+        }
+    }
+
+    fn write_u32(&mut self, n: u32) {
+        self.write_u64(u64::from(n));
+    }
+
+    fn write_u64(&mut self, n: u64) {
+        self.0 = (self.0.rotate_left(5) ^ n).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+}
