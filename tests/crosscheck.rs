@@ -1,11 +1,11 @@
 //! Every scene shipped in `shaders/`, rendered with the generated shaders through wgpu on
-//! a real Vulkan driver (lavapipe where there is no GPU) and with the CPU reference:
-//! within 1 level (of 255) on ≥ 99.9% of the compared pixels and never more than 2.
-//! The Rgba32Float target's distance from the f64 reference is reported as well.
-//!
-//! Pixels next to a silhouette, and for flat shading next to a triangle edge, are not
-//! compared: there the two rasterizers may place an edge a fraction of a pixel apart and
-//! the colour jumps (see `phongc_render::comparison_mask`).
+//! a real Vulkan driver (lavapipe where there is no GPU) and with the CPU reference, and
+//! judged by `phongc_render::tolerance`: every pixel where both drew the same triangle is
+//! compared (within 1 level of 255 on ≥ 99.9% of them, never more than 2), and where they
+//! drew different triangles the reference must have marked the pixel fragile (within f32
+//! rounding of another triangle). The Rgba32Float target's distance from the f64
+//! reference is checked against a bound derived from f32 accuracy away from silhouettes
+//! (see `phongc_render::away_from_silhouettes`).
 //!
 //! The 8-bit tolerance is the quantization itself: a value within the float error of a
 //! rounding boundary may land on the other side (1 level). The float target's bound is
@@ -16,17 +16,7 @@
 //! interpolation add about δ each. So per channel the float error is at most
 //! 255 · 16 · 2⁻²³ · (n_max + 1 + 2 · lights) levels.
 
-use phongc_gpu::Gpu;
-use phongc_tests::repo_root;
-
-fn gpu() -> Gpu {
-    Gpu::new().unwrap_or_else(|e| {
-        panic!(
-            "this test needs a Vulkan adapter: {e}\n\
-             On Debian: apt-get install mesa-vulkan-drivers libvulkan1 (the README's test command does)"
-        )
-    })
-}
+use phongc_tests::{gpu, repo_root};
 
 /// The float target's extra error where a coefficient comes from a texture, in levels.
 ///
@@ -103,35 +93,23 @@ fn every_shipped_scene_matches_the_cpu_reference() {
         for scene in &compilation.program().unwrap().scenes {
             let check = phongc_render::cross_check(&gpu, scene, &shaders, 512, 512)
                 .unwrap_or_else(|e| panic!("{}: {e}", scene.name));
-            let l = &check.levels;
+            let (l, c) = (&check.levels, &check.coverage);
             println!(
-                "{:<16} compared {:>6} px  max {} levels  >1 level {:.4}%  PSNR {:.1} dB  float target max {:.4} mean {:.6} levels",
+                "{:<16} compared {:>6} of {:>6} px (mismatch {}, fragile {})  max {} levels  >1 level {:.4}%  PSNR {:.1} dB  float target max {:.4} mean {:.6} levels (silhouettes included: {:.4})",
                 scene.name,
-                l.compared,
+                c.same_primitive,
+                c.covered,
+                c.mismatched,
+                c.fragile,
                 l.max_abs,
                 100.0 * l.share_over_one,
                 l.psnr,
                 check.float_max_levels,
-                check.float_mean_levels
+                check.float_mean_levels,
+                check.float_max_levels_all,
             );
-            assert!(
-                l.compared > 1000,
-                "{}: only {} pixels compared",
-                scene.name,
-                l.compared
-            );
-            assert!(
-                l.max_abs <= 2,
-                "{}: a pixel is {} levels off",
-                scene.name,
-                l.max_abs
-            );
-            assert!(
-                l.share_over_one <= 0.001,
-                "{}: {:.4}% of pixels over 1 level",
-                scene.name,
-                100.0 * l.share_over_one
-            );
+            let failures = check.failures();
+            assert!(failures.is_empty(), "{}: {failures:?}", scene.name);
             let n_max = scene
                 .objects
                 .iter()

@@ -27,14 +27,7 @@ use std::sync::OnceLock;
 
 fn gpu() -> &'static Gpu {
     static GPU: OnceLock<Gpu> = OnceLock::new();
-    GPU.get_or_init(|| {
-        Gpu::new().unwrap_or_else(|e| {
-            panic!(
-                "this test needs a Vulkan adapter: {e}\n\
-                 On Debian: apt-get install mesa-vulkan-drivers libvulkan1"
-            )
-        })
-    })
+    GPU.get_or_init(phongc_tests::gpu)
 }
 
 /// One generated case.

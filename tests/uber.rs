@@ -8,17 +8,8 @@
 //! it does not know are zero), so their float results differ by a few ULP; after rounding
 //! to 8 bits that is at most 1 level where a value lies next to a rounding boundary.
 
-use phongc_gpu::{ColorFormat, Gpu, GpuImage};
-use phongc_tests::repo_root;
-
-fn gpu() -> Gpu {
-    Gpu::new().unwrap_or_else(|e| {
-        panic!(
-            "this test needs a Vulkan adapter: {e}\n\
-             On Debian: apt-get install mesa-vulkan-drivers libvulkan1 (the README's test command does)"
-        )
-    })
-}
+use phongc_gpu::{ColorFormat, GpuImage};
+use phongc_tests::{gpu, repo_root};
 
 fn rgba8(image: GpuImage) -> Vec<u8> {
     match image {

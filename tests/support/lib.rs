@@ -11,6 +11,17 @@ pub fn repo_root() -> PathBuf {
         .unwrap_or_default()
 }
 
+/// The Vulkan device the GPU tests render on; fails the test with the install command
+/// when there is none (GPU tests never skip).
+pub fn gpu() -> phongc_gpu::Gpu {
+    phongc_gpu::Gpu::new().unwrap_or_else(|e| {
+        panic!(
+            "this test needs a Vulkan adapter: {e}\n\
+             On Debian: apt-get install mesa-vulkan-drivers libvulkan1 (the README's test command does)"
+        )
+    })
+}
+
 /// An external tool the tests run; fails the test with the install command when missing.
 pub fn tool(name: &str, package: &str) -> Command {
     let found = std::env::var_os("PATH")

@@ -12,18 +12,35 @@ fn the_engine_renders_what_the_cpu_reference_renders() {
     let scene = phongc_example_engine::scene().unwrap();
     let frame = phongc_reference::render(&scene, width, height).unwrap();
     let cpu = phongc_render::frame_rgba8(&frame);
-    let mask = phongc_render::comparison_mask(&scene, &frame);
+    // The engine draws no primitive ids, so it is compared where the reference's answer
+    // does not depend on rounding (which is where the id-based cross-check finds the two
+    // renderers drawing the same triangle).
+    let mask = phongc_render::reference_mask(&frame);
     let c = phongc_image::compare(&gpu, &cpu.data, &mask);
+    let covered = frame
+        .object
+        .iter()
+        .filter(|&&o| o != phongc_reference::BACKGROUND)
+        .count();
     println!(
         "compared {} px: max {} levels, {:.4}% over 1 level",
         c.compared,
         c.max_abs,
         100.0 * c.share_over_one
     );
-    assert!(c.compared > 5000, "only {} pixels compared", c.compared);
-    assert!(c.max_abs <= 2, "a pixel is {} levels off", c.max_abs);
+    use phongc_render::tolerance::{MAX_LEVELS, MIN_COMPARED_SHARE, MIN_SHARE_WITHIN_ONE};
     assert!(
-        c.share_over_one <= 0.001,
+        c.compared as f64 >= MIN_COMPARED_SHARE * covered as f64 && c.compared > 5000,
+        "only {} of {covered} pixels compared",
+        c.compared
+    );
+    assert!(
+        c.max_abs <= MAX_LEVELS,
+        "a pixel is {} levels off",
+        c.max_abs
+    );
+    assert!(
+        1.0 - c.share_over_one >= MIN_SHARE_WITHIN_ONE,
         "{:.4}% over 1 level",
         100.0 * c.share_over_one
     );

@@ -4,6 +4,8 @@ pub struct Gpu {
     pub(crate) queue: wgpu::Queue,
     /// The adapter in words, e.g. `llvmpipe (LLVM 15.0.6, 256 bits) (Vulkan, Cpu)`.
     pub adapter: String,
+    /// Whether fragment shaders may read `primitive_index` (for the primitive-id pass).
+    pub(crate) primitive_index: bool,
 }
 
 /// Why rendering on the GPU failed.
@@ -19,9 +21,13 @@ pub enum GpuError {
     /// The adapter refused to create a device.
     #[error("the Vulkan adapter could not create a device: {0}")]
     Device(String),
-    /// An object's mesh could not be built.
-    #[error("{0}")]
-    Mesh(#[from] phongc_scene::MeshError),
+    /// The adapter cannot tell which primitive a fragment belongs to, which the
+    /// cross-check needs.
+    #[error(
+        "the Vulkan adapter `{0}` has no `primitive_index` (Vulkan geometryShader), which the \
+         cross-check needs to compare pixels by primitive; lavapipe has it"
+    )]
+    NoPrimitiveIndex(String),
     /// A material's texture could not be loaded.
     #[error("{0}")]
     Texture(#[from] phongc_scene::TextureError),
@@ -58,9 +64,10 @@ impl Gpu {
         }))
         .map_err(|e| GpuError::NoAdapter(e.to_string()))?;
         let info = adapter.get_info();
+        let features = adapter.features() & wgpu::Features::PRIMITIVE_INDEX;
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("phongc"),
-            required_features: wgpu::Features::empty(),
+            required_features: features,
             required_limits: wgpu::Limits::default(),
             experimental_features: wgpu::ExperimentalFeatures::disabled(),
             memory_hints: wgpu::MemoryHints::Performance,
@@ -71,6 +78,7 @@ impl Gpu {
             device,
             queue,
             adapter: format!("{} ({:?}, {:?})", info.name, info.backend, info.device_type),
+            primitive_index: features.contains(wgpu::Features::PRIMITIVE_INDEX),
         })
     }
 }

@@ -14,5 +14,6 @@ mod uniforms;
 
 pub use compute::run_samples;
 pub use device::{Gpu, GpuError};
+pub use renderer::primitives::NO_PRIMITIVE;
 pub use renderer::{ColorFormat, GpuImage, PipelineShader, SceneRenderer};
 pub use uniforms::{Space, uniform_buffers, uniform_buffers_in};

@@ -9,6 +9,8 @@ use phongc_scene::build_mesh;
 use std::borrow::Cow;
 use wgpu::util::DeviceExt;
 
+pub(crate) mod primitives;
+
 /// The colour target's format.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ColorFormat {
@@ -44,6 +46,12 @@ pub enum GpuImage {
 }
 
 struct ObjectDraw {
+    /// The generated shader, kept for the primitive-id pass's vertex stage.
+    module: wgpu::ShaderModule,
+    /// The pipeline layout, explicit so that the primitive-id pass can share it.
+    pipeline_layout: wgpu::PipelineLayout,
+    /// Stride and attribute of each vertex buffer.
+    vertex_layout: Vec<(u64, [wgpu::VertexAttribute; 1])>,
     pipeline: wgpu::RenderPipeline,
     bind_group: wgpu::BindGroup,
     vertex_buffers: Vec<wgpu::Buffer>,
@@ -53,16 +61,30 @@ struct ObjectDraw {
 
 /// A scene ready to draw at one size and format.
 pub struct SceneRenderer<'g> {
-    gpu: &'g Gpu,
-    width: u32,
-    height: u32,
+    pub(crate) gpu: &'g Gpu,
+    pub(crate) width: u32,
+    pub(crate) height: u32,
     format: ColorFormat,
     background: wgpu::Color,
     objects: Vec<ObjectDraw>,
     color: wgpu::Texture,
-    depth: wgpu::TextureView,
+    pub(crate) depth: wgpu::TextureView,
     readback: wgpu::Buffer,
-    padded_row: u32,
+}
+
+fn buffer_layouts(
+    layout: &[(u64, [wgpu::VertexAttribute; 1])],
+) -> Vec<Option<wgpu::VertexBufferLayout<'_>>> {
+    layout
+        .iter()
+        .map(|(stride, attribute)| {
+            Some(wgpu::VertexBufferLayout {
+                array_stride: *stride,
+                step_mode: wgpu::VertexStepMode::Vertex,
+                attributes: attribute,
+            })
+        })
+        .collect()
 }
 
 fn vertex_bytes(values: &[[f32; 3]]) -> &[u8] {
@@ -138,7 +160,7 @@ impl<'g> SceneRenderer<'g> {
         let mut objects = Vec::with_capacity(scene.objects.len());
         let mut texture_cache = textures::TextureCache::default();
         for (object, shader) in scene.objects.iter().zip(shaders) {
-            let mesh = build_mesh(&object.mesh)?;
+            let mesh = build_mesh(&object.mesh);
             let uniforms = crate::uniform_buffers(scene, object, shader.interface, width, height)?;
             let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
                 label: Some(shader.name),
@@ -158,39 +180,29 @@ impl<'g> SceneRenderer<'g> {
                     }]
                 })
                 .collect();
-            let layouts: Vec<Option<wgpu::VertexBufferLayout<'_>>> = attributes
+            let vertex_layout: Vec<(u64, [wgpu::VertexAttribute; 1])> = attributes
                 .iter()
                 .zip(inputs)
-                .map(|(attribute, input)| {
-                    Some(wgpu::VertexBufferLayout {
-                        array_stride: 4 * u64::from(input.format.components()),
-                        step_mode: wgpu::VertexStepMode::Vertex,
-                        attributes: attribute,
-                    })
-                })
+                .map(|(attribute, input)| (4 * u64::from(input.format.components()), *attribute))
                 .collect();
+            let layouts = buffer_layouts(&vertex_layout);
+            let bind_group_layout = bind_group_layout(device, shader.interface);
+            let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some(shader.name),
+                bind_group_layouts: &[Some(&bind_group_layout)],
+                immediate_size: 0,
+            });
             let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some(shader.name),
-                layout: None,
+                layout: Some(&pipeline_layout),
                 vertex: wgpu::VertexState {
                     module: &module,
                     entry_point: Some(phongc::VERTEX_ENTRY),
                     compilation_options: Default::default(),
                     buffers: &layouts,
                 },
-                primitive: wgpu::PrimitiveState {
-                    topology: wgpu::PrimitiveTopology::TriangleList,
-                    front_face: wgpu::FrontFace::Ccw,
-                    cull_mode: Some(wgpu::Face::Back),
-                    ..Default::default()
-                },
-                depth_stencil: Some(wgpu::DepthStencilState {
-                    format: wgpu::TextureFormat::Depth32Float,
-                    depth_write_enabled: Some(true),
-                    depth_compare: Some(wgpu::CompareFunction::Less),
-                    stencil: Default::default(),
-                    bias: Default::default(),
-                }),
+                primitive: primitive_state(),
+                depth_stencil: Some(depth_state()),
                 multisample: Default::default(),
                 fragment: Some(wgpu::FragmentState {
                     module: &module,
@@ -256,7 +268,7 @@ impl<'g> SceneRenderer<'g> {
             entries.sort_by_key(|e| e.binding);
             let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some("uniforms"),
-                layout: &pipeline.get_bind_group_layout(0),
+                layout: &bind_group_layout,
                 entries: &entries,
             });
             let vertex_buffers = inputs
@@ -281,6 +293,9 @@ impl<'g> SceneRenderer<'g> {
                 usage: wgpu::BufferUsages::INDEX,
             });
             objects.push(ObjectDraw {
+                module,
+                pipeline_layout,
+                vertex_layout,
                 pipeline,
                 bind_group,
                 vertex_buffers,
@@ -315,9 +330,7 @@ impl<'g> SceneRenderer<'g> {
                 view_formats: &[],
             })
             .create_view(&Default::default());
-        let row = width * format.bytes_per_pixel();
-        let padded_row =
-            row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let padded_row = padded_row(width, format.bytes_per_pixel());
         let readback = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("readback"),
             size: u64::from(padded_row) * u64::from(height),
@@ -338,13 +351,12 @@ impl<'g> SceneRenderer<'g> {
             color,
             depth,
             readback,
-            padded_row,
         })
     }
 
     /// Draws every object in order and reads the image back.
     pub fn draw(&self) -> Result<GpuImage, GpuError> {
-        let (device, queue) = (&self.gpu.device, &self.gpu.queue);
+        let device = &self.gpu.device;
         let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
         let view = self.color.create_view(&Default::default());
         let mut encoder = device.create_command_encoder(&Default::default());
@@ -373,27 +385,46 @@ impl<'g> SceneRenderer<'g> {
                 multiview_mask: None,
             });
             for object in &self.objects {
-                pass.set_pipeline(&object.pipeline);
-                pass.set_bind_group(0, &object.bind_group, &[]);
-                for (slot, buffer) in object.vertex_buffers.iter().enumerate() {
-                    pass.set_vertex_buffer(slot as u32, buffer.slice(..));
-                }
-                pass.set_index_buffer(object.index_buffer.slice(..), wgpu::IndexFormat::Uint32);
-                pass.draw_indexed(0..object.index_count, 0, 0..1);
+                object.draw(&mut pass, &object.pipeline);
             }
         }
+        let bytes = self.finish_and_read(
+            encoder,
+            scope,
+            &self.color,
+            &self.readback,
+            self.format.bytes_per_pixel(),
+        )?;
+        Ok(match self.format {
+            ColorFormat::Rgba8 => GpuImage::Rgba8(bytes),
+            ColorFormat::Rgba32Float => GpuImage::Rgba32Float(bytemuck::pod_collect_to_vec(&bytes)),
+        })
+    }
+
+    /// Copies `texture` into `readback` after the encoded work, submits it and returns
+    /// the rows, unpadded.
+    fn finish_and_read(
+        &self,
+        mut encoder: wgpu::CommandEncoder,
+        scope: wgpu::ErrorScopeGuard,
+        texture: &wgpu::Texture,
+        readback: &wgpu::Buffer,
+        bytes_per_pixel: u32,
+    ) -> Result<Vec<u8>, GpuError> {
+        let row = (self.width * bytes_per_pixel) as usize;
+        let padded_row = padded_row(self.width, bytes_per_pixel);
         encoder.copy_texture_to_buffer(
             wgpu::TexelCopyTextureInfo {
-                texture: &self.color,
+                texture,
                 mip_level: 0,
                 origin: wgpu::Origin3d::ZERO,
                 aspect: wgpu::TextureAspect::All,
             },
             wgpu::TexelCopyBufferInfo {
-                buffer: &self.readback,
+                buffer: readback,
                 layout: wgpu::TexelCopyBufferLayout {
                     offset: 0,
-                    bytes_per_row: Some(self.padded_row),
+                    bytes_per_row: Some(padded_row),
                     rows_per_image: Some(self.height),
                 },
             },
@@ -403,20 +434,90 @@ impl<'g> SceneRenderer<'g> {
                 depth_or_array_layers: 1,
             },
         );
-        queue.submit([encoder.finish()]);
+        self.gpu.queue.submit([encoder.finish()]);
         if let Some(error) = pollster::block_on(scope.pop()) {
             return Err(GpuError::Validation(error.to_string()));
         }
-        let mapped = self.gpu.read_buffer(&self.readback)?;
-        let row = (self.width * self.format.bytes_per_pixel()) as usize;
+        let mapped = self.gpu.read_buffer(readback)?;
         let mut bytes = Vec::with_capacity(row * self.height as usize);
         for y in 0..self.height as usize {
-            let start = y * self.padded_row as usize;
+            let start = y * padded_row as usize;
             bytes.extend_from_slice(&mapped[start..start + row]);
         }
-        Ok(match self.format {
-            ColorFormat::Rgba8 => GpuImage::Rgba8(bytes),
-            ColorFormat::Rgba32Float => GpuImage::Rgba32Float(bytemuck::pod_collect_to_vec(&bytes)),
+        Ok(bytes)
+    }
+}
+
+/// The layout of group 0 from the interface's bindings, visible to both stages (so that
+/// any pipeline with the same vertex stage can share it).
+fn bind_group_layout(device: &wgpu::Device, interface: &Interface) -> wgpu::BindGroupLayout {
+    let entries: Vec<wgpu::BindGroupLayoutEntry> = interface
+        .bindings
+        .iter()
+        .map(|binding| wgpu::BindGroupLayoutEntry {
+            binding: binding.binding,
+            visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+            ty: match &binding.kind {
+                BindingKind::Uniform(layout) => wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: wgpu::BufferSize::new(u64::from(layout.size)),
+                },
+                BindingKind::Texture => wgpu::BindingType::Texture {
+                    sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                    view_dimension: wgpu::TextureViewDimension::D2,
+                    multisampled: false,
+                },
+                BindingKind::Sampler => {
+                    wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering)
+                }
+            },
+            count: None,
         })
+        .collect();
+    device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("group 0"),
+        entries: &entries,
+    })
+}
+
+/// Triangle lists, counter-clockwise front faces, back faces culled.
+fn primitive_state() -> wgpu::PrimitiveState {
+    wgpu::PrimitiveState {
+        topology: wgpu::PrimitiveTopology::TriangleList,
+        front_face: wgpu::FrontFace::Ccw,
+        cull_mode: Some(wgpu::Face::Back),
+        ..Default::default()
+    }
+}
+
+/// A 32-bit float depth buffer tested with `Less`.
+fn depth_state() -> wgpu::DepthStencilState {
+    wgpu::DepthStencilState {
+        format: wgpu::TextureFormat::Depth32Float,
+        depth_write_enabled: Some(true),
+        depth_compare: Some(wgpu::CompareFunction::Less),
+        stencil: Default::default(),
+        bias: Default::default(),
+    }
+}
+
+/// Bytes per row of a readback buffer: rows are padded to wgpu's copy alignment.
+pub(crate) fn padded_row(width: u32, bytes_per_pixel: u32) -> u32 {
+    (width * bytes_per_pixel).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
+        * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT
+}
+
+impl ObjectDraw {
+    /// Records this object's draw with `pipeline` (its own, or one sharing its vertex
+    /// stage and bind group).
+    fn draw(&self, pass: &mut wgpu::RenderPass<'_>, pipeline: &wgpu::RenderPipeline) {
+        pass.set_pipeline(pipeline);
+        pass.set_bind_group(0, &self.bind_group, &[]);
+        for (slot, buffer) in self.vertex_buffers.iter().enumerate() {
+            pass.set_vertex_buffer(slot as u32, buffer.slice(..));
+        }
+        pass.set_index_buffer(self.index_buffer.slice(..), wgpu::IndexFormat::Uint32);
+        pass.draw_indexed(0..self.index_count, 0, 0..1);
     }
 }

@@ -1,8 +1,8 @@
 //! The CPU reference of phongc: SPEC §2's lighting equation evaluated in f64, written from
 //! the formulas alone, and a rasterizer that applies it to a scene the way the GPU
-//! pipeline does (pixel centres, top-left rule, perspective-correct interpolation, depth
-//! test, back-face culling, the provoking vertex for flat shading, per-vertex clamping for
-//! Gouraud).
+//! pipeline does (Vulkan's clipping, sub-pixel snapping and top-left rule,
+//! perspective-correct interpolation, depth test, back-face culling, the provoking vertex
+//! for flat shading, per-vertex clamping for Gouraud).
 //!
 //! It shares no code with the code generator (`phongc-plan`, `phongc-lower`): it is the
 //! independent witness that the generated shaders compute the equation. The results it
@@ -10,8 +10,11 @@
 
 #![warn(missing_docs)]
 
+mod clip;
+pub mod coverage;
 pub mod lighting;
 mod raster;
 pub mod sampling;
 
-pub use raster::{BACKGROUND, Frame, RenderError, render};
+pub use coverage::{BACKGROUND, Coverage};
+pub use raster::{Frame, RenderError, SceneGeometry, rasterize_scene, render, shade_scene};

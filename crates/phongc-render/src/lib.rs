@@ -3,9 +3,11 @@
 
 #![warn(missing_docs)]
 
-use phongc::program::{Model, Scene};
+use phongc::program::Scene;
 use phongc::{Compilation, CompiledShader};
-use phongc_gpu::{ColorFormat, Gpu, GpuError, GpuImage, PipelineShader, SceneRenderer};
+use phongc_gpu::{
+    ColorFormat, Gpu, GpuError, GpuImage, NO_PRIMITIVE, PipelineShader, SceneRenderer,
+};
 use phongc_image::{Comparison, Rgba8Image, quantize};
 use phongc_reference::Frame;
 use std::time::{Duration, Instant};
@@ -136,42 +138,109 @@ pub fn frame_rgba8(frame: &Frame) -> Rgba8Image {
     }
 }
 
-/// The pixels the cross-check compares: those not next to a discontinuity of the CPU
-/// reference image. A discontinuity is a silhouette (a neighbour of the 3 × 3 block shows
-/// another object or the background) and, for flat shading, a triangle edge, where the
-/// colour jumps by design and a sub-pixel difference in edge placement flips a pixel
-/// between two flat colours.
-pub fn comparison_mask(scene: &Scene, frame: &Frame) -> Vec<bool> {
+/// The cross-check's bounds, in one place: the CLI's `compare`, the tests and the
+/// example engine all judge by these.
+pub mod tolerance {
+    /// Every compared pixel within this many 8-bit levels: one level of quantization
+    /// either side of a rounding boundary, plus one for a float error that straddles it.
+    pub const MAX_LEVELS: u8 = 2;
+    /// At least this share of the compared pixels within one level.
+    pub const MIN_SHARE_WITHIN_ONE: f64 = 0.999;
+    /// At least this share of the covered pixels compared. Only fragile pixels (within
+    /// f32 rounding of another triangle) may be left out, so a lower share means the two
+    /// renderers do not agree on the geometry, or the image is mostly edges.
+    pub const MIN_COMPARED_SHARE: f64 = 0.5;
+}
+
+/// The pixels a reference frame can be compared on without knowing what the GPU drew:
+/// covered, and not within rounding of showing another triangle. For hosts that cannot
+/// render primitive ids (the example engine); [`cross_check`] compares by primitive.
+pub fn reference_mask(frame: &Frame) -> Vec<bool> {
+    frame
+        .object
+        .iter()
+        .zip(&frame.fragile)
+        .map(|(&o, &fragile)| o != phongc_reference::BACKGROUND && !fragile)
+        .collect()
+}
+
+/// The pixels whose 3 × 3 neighbourhood shows the same object and that are not fragile.
+///
+/// A silhouette's triangles are seen edge-on: tiny on screen, so their barycentrics are
+/// ill-conditioned, and the f32 rounding of the GPU's interpolation is amplified by the
+/// inverse of their height in pixels. The f32 bound the tests derive covers the lighting
+/// arithmetic, so it is checked here; every compared pixel is held to the 8-bit
+/// [`tolerance`].
+pub fn away_from_silhouettes(frame: &Frame) -> Vec<bool> {
     let (w, h) = (frame.width as i64, frame.height as i64);
     let at = |x: i64, y: i64| (y * w + x) as usize;
-    let mut mask = vec![false; frame.object.len()];
-    for y in 0..h {
-        for x in 0..w {
-            let i = at(x, y);
-            let object = frame.object[i];
-            if object == phongc_reference::BACKGROUND {
-                continue;
-            }
-            let flat = scene.objects[object as usize].model == Model::Flat;
-            let mut interior = true;
-            for dy in -1..=1 {
-                for dx in -1..=1 {
-                    let (nx, ny) = (x + dx, y + dy);
-                    if nx < 0 || ny < 0 || nx >= w || ny >= h {
-                        interior = false;
-                        continue;
-                    }
-                    let j = at(nx, ny);
-                    if frame.object[j] != object || (flat && frame.triangle[j] != frame.triangle[i])
-                    {
-                        interior = false;
-                    }
-                }
-            }
-            mask[i] = interior;
+    (0..w * h)
+        .map(|i| {
+            let (x, y) = (i % w, i / w);
+            let object = frame.object[i as usize];
+            object != phongc_reference::BACKGROUND
+                && !frame.fragile[i as usize]
+                && (-1..=1).all(|dy| {
+                    (-1..=1).all(|dx| {
+                        let (nx, ny) = (x + dx, y + dy);
+                        nx >= 0 && ny >= 0 && nx < w && ny < h && frame.object[at(nx, ny)] == object
+                    })
+                })
+        })
+        .collect()
+}
+
+/// How far the two renderers agree on what each pixel shows.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CoverageAgreement {
+    /// Pixels either renderer covers.
+    pub covered: usize,
+    /// Pixels where both drew the same triangle of the same object: the compared ones.
+    pub same_primitive: usize,
+    /// Pixels where they drew different triangles, or only one drew anything.
+    pub mismatched: usize,
+    /// Mismatched pixels that the reference did not mark fragile: a disagreement that
+    /// f32 rounding does not explain.
+    pub unexplained: usize,
+    /// Pixels the reference marks fragile (the bound on mismatches).
+    pub fragile: usize,
+}
+
+impl CoverageAgreement {
+    /// The share of covered pixels that were compared (1 where nothing is covered).
+    pub fn compared_share(&self) -> f64 {
+        if self.covered == 0 {
+            1.0
+        } else {
+            self.same_primitive as f64 / self.covered as f64
         }
     }
-    mask
+}
+
+/// Why a cross-check failed.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum Failure {
+    /// No pixel shows the same primitive in both renders.
+    #[error("no pixel was compared (the renderers share no covered pixel)")]
+    NothingCompared,
+    /// Too few of the covered pixels were compared.
+    #[error(
+        "only {:.1}% of the {} covered pixels show the same triangle in both renders (at least {:.0}% must)",
+        100.0 * .0.compared_share(), .0.covered, 100.0 * tolerance::MIN_COMPARED_SHARE
+    )]
+    TooFewCompared(CoverageAgreement),
+    /// Coverage differs where rounding does not explain it.
+    #[error("{} pixels show different triangles on the GPU and the CPU where f32 rounding cannot explain it", .0.unexplained)]
+    UnexplainedCoverage(CoverageAgreement),
+    /// A compared pixel is too far off.
+    #[error("a compared pixel is {0} levels off (at most {max} allowed)", max = tolerance::MAX_LEVELS)]
+    MaxLevels(u8),
+    /// Too many compared pixels are over one level.
+    #[error(
+        "{:.4}% of the compared pixels are more than 1 level off (at most {:.1}%)",
+        100.0 * .0, 100.0 * (1.0 - tolerance::MIN_SHARE_WITHIN_ONE)
+    )]
+    ShareOverOne(f64),
 }
 
 /// The result of rendering one scene on both devices.
@@ -180,23 +249,80 @@ pub struct CrossCheck {
     pub gpu: Rgba8Image,
     /// The 8-bit CPU reference image.
     pub cpu: Rgba8Image,
-    /// Which pixels were compared.
+    /// Which pixels were compared: those where both drew the same primitive.
     pub mask: Vec<bool>,
+    /// How far the renderers agree on coverage.
+    pub coverage: CoverageAgreement,
     /// GPU (Rgba8Unorm target) against CPU, in 8-bit levels.
     pub levels: Comparison,
     /// The largest difference between the Rgba32Float target and the f64 reference over
-    /// the compared pixels, in 8-bit levels (unquantized).
+    /// the compared pixels away from silhouettes (see [`away_from_silhouettes`]), in
+    /// 8-bit levels (unquantized).
     pub float_max_levels: f64,
     /// The mean of that difference.
     pub float_mean_levels: f64,
+    /// The largest float difference over every compared pixel, silhouettes included.
+    pub float_max_levels_all: f64,
     /// GPU setup + first frame.
     pub gpu_time: Duration,
     /// CPU reference time.
     pub cpu_time: Duration,
 }
 
-/// Renders `scene` on the GPU (8-bit and float targets) and with the CPU reference and
-/// compares them.
+impl CrossCheck {
+    /// Every way this check falls outside [`tolerance`]; empty when it passes.
+    pub fn failures(&self) -> Vec<Failure> {
+        let mut failures = Vec::new();
+        let c = self.coverage;
+        if c.same_primitive == 0 {
+            failures.push(Failure::NothingCompared);
+        } else if c.compared_share() < tolerance::MIN_COMPARED_SHARE {
+            failures.push(Failure::TooFewCompared(c));
+        }
+        if c.unexplained > 0 {
+            failures.push(Failure::UnexplainedCoverage(c));
+        }
+        if self.levels.max_abs > tolerance::MAX_LEVELS {
+            failures.push(Failure::MaxLevels(self.levels.max_abs));
+        }
+        if 1.0 - self.levels.share_over_one < tolerance::MIN_SHARE_WITHIN_ONE {
+            failures.push(Failure::ShareOverOne(self.levels.share_over_one));
+        }
+        failures
+    }
+}
+
+/// Compares what each pixel shows: the reference's (object, triangle) against the GPU's
+/// primitive ids. Returns the mask of pixels showing the same primitive.
+pub fn agreement(frame: &Frame, gpu_ids: &[[u32; 2]]) -> (Vec<bool>, CoverageAgreement) {
+    let mut c = CoverageAgreement {
+        covered: 0,
+        same_primitive: 0,
+        mismatched: 0,
+        unexplained: 0,
+        fragile: frame.fragile.iter().filter(|&&f| f).count(),
+    };
+    let mask = (0..frame.object.len())
+        .map(|p| {
+            let cpu = [frame.object[p], frame.triangle[p]];
+            let background = phongc_reference::BACKGROUND;
+            let gpu = gpu_ids[p].map(|id| if id == NO_PRIMITIVE { background } else { id });
+            let covered = cpu[0] != background || gpu[0] != background;
+            c.covered += usize::from(covered);
+            let same = covered && cpu == gpu;
+            c.same_primitive += usize::from(same);
+            if covered && !same {
+                c.mismatched += 1;
+                c.unexplained += usize::from(!frame.fragile[p]);
+            }
+            same
+        })
+        .collect();
+    (mask, c)
+}
+
+/// Renders `scene` on the GPU (8-bit and float targets, and primitive ids) and with the
+/// CPU reference, and compares them where both drew the same primitive.
 pub fn cross_check(
     gpu: &Gpu,
     scene: &Scene,
@@ -208,6 +334,15 @@ pub fn cross_check(
     let gpu8 = render_gpu(gpu, scene, shaders, width, height, ColorFormat::Rgba8)?;
     let gpu_time = start.elapsed();
     let float = render_gpu(gpu, scene, shaders, width, height, ColorFormat::Rgba32Float)?;
+    let ids = SceneRenderer::new(
+        gpu,
+        scene,
+        &scene_shaders(shaders, scene),
+        width,
+        height,
+        ColorFormat::Rgba8,
+    )?
+    .draw_primitives()?;
     let start = Instant::now();
     let frame = phongc_reference::render(scene, width, height)?;
     let cpu_time = start.elapsed();
@@ -218,15 +353,19 @@ pub fn cross_check(
     let GpuImage::Rgba32Float(gpu_floats) = float.image else {
         unreachable!("a float render returns floats")
     };
-    let mask = comparison_mask(scene, &frame);
+    let (mask, coverage) = agreement(&frame, &ids);
     let levels = phongc_image::compare(&gpu_bytes, &cpu.data, &mask);
-    let (mut float_max, mut float_sum, mut count) = (0.0f64, 0.0f64, 0usize);
+    let interior = away_from_silhouettes(&frame);
+    let (mut float_max, mut float_max_all, mut float_sum, mut count) = (0.0f64, 0.0f64, 0.0, 0);
     for (i, reference) in frame.color.iter().enumerate().filter(|(i, _)| mask[*i]) {
         for c in 0..3 {
             let d = (f64::from(gpu_floats[4 * i + c]) - reference[c]).abs() * 255.0;
-            float_max = float_max.max(d);
-            float_sum += d;
-            count += 1;
+            float_max_all = float_max_all.max(d);
+            if interior[i] {
+                float_max = float_max.max(d);
+                float_sum += d;
+                count += 1;
+            }
         }
     }
     Ok(CrossCheck {
@@ -237,9 +376,11 @@ pub fn cross_check(
         },
         cpu,
         mask,
+        coverage,
         levels,
         float_max_levels: float_max,
         float_mean_levels: float_sum / count.max(1) as f64,
+        float_max_levels_all: float_max_all,
         gpu_time,
         cpu_time,
     })

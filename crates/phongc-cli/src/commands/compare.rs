@@ -3,15 +3,9 @@ use crate::cli::CompareArgs;
 use crate::error::CliError;
 use phongc_gpu::Gpu;
 
-/// The cross-check's tolerance, in 8-bit levels: every compared pixel within
-/// `MAX_LEVELS`, and at least `MIN_SHARE_WITHIN_ONE` of them within one level.
-pub const MAX_LEVELS: u8 = 2;
-/// See [`MAX_LEVELS`].
-pub const MIN_SHARE_WITHIN_ONE: f64 = 0.999;
-
 pub fn run(args: CompareArgs) -> Result<Outcome, CliError> {
     let start = std::time::Instant::now();
-    let Some((compilation, shaders)) = compile_scene_file(&args.scene.file)? else {
+    let Some((compilation, shaders)) = compile_scene_file(&args.scene)? else {
         return Ok(Outcome::ProgramErrors);
     };
     let scene = phongc_render::find_scene(&compilation, args.scene.scene.as_deref())?;
@@ -23,15 +17,20 @@ pub fn run(args: CompareArgs) -> Result<Outcome, CliError> {
         write_png(path, &map)?;
     }
     let l = &check.levels;
-    let within = 1.0 - l.share_over_one;
-    let pass = l.max_abs <= MAX_LEVELS && within >= MIN_SHARE_WITHIN_ONE;
+    let c = &check.coverage;
+    let failures = check.failures();
+    let pass = failures.is_empty();
     if args.json {
         let report = serde_json::json!({
             "scene": scene.name,
             "size": [width, height],
             "adapter": gpu.adapter,
             "compared_pixels": l.compared,
-            "excluded_pixels": l.excluded,
+            "covered_pixels": c.covered,
+            "compared_share": c.compared_share(),
+            "coverage_mismatched_pixels": c.mismatched,
+            "coverage_unexplained_pixels": c.unexplained,
+            "fragile_pixels": c.fragile,
             "max_abs_levels": l.max_abs,
             "mean_abs_levels": l.mean_abs,
             "share_over_one_level": l.share_over_one,
@@ -39,13 +38,15 @@ pub fn run(args: CompareArgs) -> Result<Outcome, CliError> {
             "float_target_max_levels": check.float_max_levels,
             "float_target_mean_levels": check.float_mean_levels,
             "within_tolerance": pass,
+            "failures": failures.iter().map(ToString::to_string).collect::<Vec<_>>(),
             "wall_ms": start.elapsed().as_secs_f64() * 1e3,
         });
         crate::report::stdout(&(serde_json::to_string_pretty(&report).unwrap_or_default() + "\n"));
     } else {
         crate::report::stdout(&format!(
             "scene `{}` at {width}x{height} on {}\n\
-             compared pixels: {} (excluded next to silhouettes: {})\n\
+             compared pixels: {} of {} covered ({:.2}%; the same triangle in both)\n\
+             coverage:        {} pixels show different triangles, {} of them unexplained by rounding ({} fragile)\n\
              max abs error:   {} levels\n\
              mean abs error:  {:.4} levels\n\
              pixels > 1 level: {:.4}%\n\
@@ -55,18 +56,18 @@ pub fn run(args: CompareArgs) -> Result<Outcome, CliError> {
             scene.name,
             gpu.adapter,
             l.compared,
-            l.excluded,
+            c.covered,
+            100.0 * c.compared_share(),
+            c.mismatched,
+            c.unexplained,
+            c.fragile,
             l.max_abs,
             l.mean_abs,
             100.0 * l.share_over_one,
             l.psnr,
             check.float_max_levels,
             check.float_mean_levels,
-            if pass {
-                "within tolerance (≤ 2 levels everywhere, ≤ 1 level on ≥ 99.9%)".to_string()
-            } else {
-                "OVER TOLERANCE (≤ 2 levels everywhere, ≤ 1 level on ≥ 99.9%)".to_string()
-            }
+            verdict(&failures)
         ));
     }
     Ok(if pass {
@@ -74,4 +75,22 @@ pub fn run(args: CompareArgs) -> Result<Outcome, CliError> {
     } else {
         Outcome::ProgramErrors
     })
+}
+
+fn verdict(failures: &[phongc_render::Failure]) -> String {
+    use phongc_render::tolerance::{MAX_LEVELS, MIN_COMPARED_SHARE, MIN_SHARE_WITHIN_ONE};
+    let bounds = format!(
+        "≤ {MAX_LEVELS} levels everywhere, ≤ 1 level on ≥ {:.1}%, ≥ {:.0}% of covered pixels compared, \
+         no coverage difference that rounding does not explain",
+        100.0 * MIN_SHARE_WITHIN_ONE,
+        100.0 * MIN_COMPARED_SHARE
+    );
+    if failures.is_empty() {
+        return format!("within tolerance ({bounds})");
+    }
+    let mut text = format!("OVER TOLERANCE ({bounds}):");
+    for failure in failures {
+        text += &format!("\n  - {failure}");
+    }
+    text
 }

@@ -1,0 +1,405 @@
+//! Rasterization into a visibility buffer: for every pixel, the front-most triangle that
+//! covers its centre and the perspective-correct barycentrics there.
+//!
+//! The rules are Vulkan's, as lavapipe applies them: vertices snapped to a grid of
+//! 1/2⁸ pixel ([`SUBPIXEL_BITS`], llvmpipe's `FIXED_ORDER`), edge functions evaluated
+//! exactly in integers at pixel centres, the top-left rule for centres exactly on an
+//! edge, clockwise-on-screen front faces (counter-clockwise in NDC) with back faces and
+//! zero-area triangles culled, depth interpolated linearly in screen space and tested
+//! with `Less`, so that the first of two equal depths wins.
+//!
+//! Each pixel is also marked *fragile* where a perturbation of the vertices within f32
+//! rounding (one snapping step, plus the f32 error of the vertex transform) could change
+//! which triangle it shows: its centre lies within that distance of an edge of a
+//! triangle that could be visible there, or two candidates' depths are within their f32
+//! error of each other. Only fragile pixels may legitimately differ from the GPU's.
+
+use crate::clip::{ClipVertex, GuardBand};
+use glam::{DMat4, DVec3, DVec4};
+use phongc_scene::MeshData;
+use rayon::prelude::*;
+
+/// The id of a pixel no triangle covers.
+pub const BACKGROUND: u32 = u32::MAX;
+/// Sub-pixel precision of snapped vertex positions, in bits.
+pub const SUBPIXEL_BITS: u32 = 8;
+const ONE: i64 = 1 << SUBPIXEL_BITS;
+const HALF: i64 = ONE / 2;
+/// How far beyond the viewport the guard band reaches, in pixels.
+const GUARD_MARGIN: f64 = 4096.0;
+/// f32's relative error in a vertex transform (two matrix products of four terms each
+/// and the perspective division, fused or not), in units of 2⁻²⁴ of the largest term.
+const TRANSFORM_ULPS: f64 = 16.0;
+/// f32 depth error (interpolation and the division by w), 16 ULP of 1.
+const DEPTH_SLACK: f64 = 16.0 / 16_777_216.0;
+/// Rows per band; bands are rasterized in parallel.
+const BAND_ROWS: usize = 8;
+
+/// What each pixel of an image shows.
+#[derive(Clone, Debug)]
+pub struct Coverage {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// The object index per pixel ([`BACKGROUND`] for none).
+    pub object: Vec<u32>,
+    /// The triangle of that object.
+    pub triangle: Vec<u32>,
+    /// Perspective-correct barycentric weights of the triangle's three vertices (in mesh
+    /// index order) at the pixel centre.
+    pub weights: Vec<DVec3>,
+    /// Whether the pixel's triangle is within rounding of being another (see the module
+    /// documentation).
+    pub fragile: Vec<bool>,
+}
+
+/// One object to rasterize: its triangles and object → clip matrix.
+pub(crate) struct Drawable<'a> {
+    pub mesh: &'a MeshData,
+    pub object_to_clip: DMat4,
+}
+
+/// How a setup's corners map to the original triangle's vertices.
+enum Corners {
+    /// Corner i is vertex `order[i]` (the triangle was only reordered).
+    Reordered([u8; 3]),
+    /// Corners cut by clipping, as barycentrics over the original vertices.
+    Clipped(Box<[DVec3; 3]>),
+}
+
+impl Corners {
+    fn weights(&self, b: [f64; 3]) -> DVec3 {
+        match self {
+            Corners::Reordered(order) => {
+                let mut w = DVec3::ZERO;
+                for i in 0..3 {
+                    w[order[i] as usize] = b[i];
+                }
+                w
+            }
+            Corners::Clipped(c) => b[0] * c[0] + b[1] * c[1] + b[2] * c[2],
+        }
+    }
+}
+
+/// A triangle ready to rasterize, with positive area in fixed point.
+struct Setup {
+    object: u32,
+    triangle: u32,
+    x: [i64; 3],
+    y: [i64; 3],
+    /// The unsnapped screen positions: attributes and depth are interpolated from them,
+    /// only coverage uses the snapped ones.
+    screen: [[f64; 2]; 3],
+    /// Twice the unsnapped area (positive, or zero for a triangle snapping made larger).
+    screen_area: f64,
+    /// Whether each edge (opposite corner i) owns centres exactly on it.
+    owns: [bool; 3],
+    /// |edge function| below which a centre is within the fragile distance of edge i.
+    near: [f64; 3],
+    z: [f64; 3],
+    inverse_w: [f64; 3],
+    /// The depth error of this triangle's fragments, f32 and perturbation.
+    depth_slack: f64,
+    corners: Corners,
+    /// Inclusive pixel bounds, the fragile distance included.
+    bounds: [i64; 4],
+}
+
+struct Viewport {
+    width: f64,
+    height: f64,
+    pixels: [i64; 2],
+    band: GuardBand,
+}
+
+fn edge(ax: i64, ay: i64, bx: i64, by: i64, px: i64, py: i64) -> i64 {
+    (bx - ax) * (py - ay) - (by - ay) * (px - ax)
+}
+
+/// Top-left rule for a triangle of positive area in this orientation: an edge going up
+/// the screen is a left edge, a horizontal edge going right a top edge.
+fn float_edge(a: [f64; 2], b: [f64; 2], p: [f64; 2]) -> f64 {
+    (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0])
+}
+
+fn owns_boundary(ax: i64, ay: i64, bx: i64, by: i64) -> bool {
+    let (dx, dy) = (bx - ax, by - ay);
+    dy < 0 || (dy == 0 && dx > 0)
+}
+
+impl Viewport {
+    /// Builds the setup of one (possibly clipped) triangle, if it can cover a pixel.
+    fn setup(
+        &self,
+        object: u32,
+        triangle: u32,
+        clip: [DVec4; 3],
+        corners: Corners,
+    ) -> Option<Setup> {
+        let largest = self.width.max(self.height);
+        let mut snapped = [[0i64; 2]; 3];
+        let mut screen = [[0.0f64; 2]; 3];
+        let mut z = [0.0; 3];
+        let mut inverse_w = [0.0; 3];
+        let mut rounding: f64 = 0.0;
+        for i in 0..3 {
+            let c = clip[i];
+            let ndc = c.truncate() / c.w;
+            let sx = (ndc.x + 1.0) * 0.5 * self.width;
+            let sy = (1.0 - ndc.y) * 0.5 * self.height;
+            screen[i] = [sx, sy];
+            snapped[i] = [
+                (sx * ONE as f64).round() as i64,
+                (sy * ONE as f64).round() as i64,
+            ];
+            z[i] = ndc.z;
+            inverse_w[i] = 1.0 / c.w;
+            let terms = c.x.abs() + c.y.abs() + c.z.abs() + c.w.abs();
+            rounding =
+                rounding.max(0.5 * largest * TRANSFORM_ULPS * terms / c.w.abs() / 16_777_216.0);
+        }
+        let [[x0, y0], [x1, y1], [x2, y2]] = snapped;
+        // Counter-clockwise in NDC (y up) has negative area on the y-down screen; anything
+        // else is a back face or has no area.
+        let area = edge(x0, y0, x1, y1, x2, y2);
+        if area >= 0 {
+            return None;
+        }
+        // Swap corners 1 and 2 to rasterize with positive area.
+        let x = [x0, x2, x1];
+        let y = [y0, y2, y1];
+        z.swap(1, 2);
+        inverse_w.swap(1, 2);
+        screen.swap(1, 2);
+        let screen_area = float_edge(screen[0], screen[1], screen[2]);
+        let corners = match corners {
+            Corners::Reordered(o) => Corners::Reordered([o[0], o[2], o[1]]),
+            Corners::Clipped(c) => Corners::Clipped(Box::new([c[0], c[2], c[1]])),
+        };
+        let area = -area;
+        let fragile_distance = 1.0 / ONE as f64 + rounding;
+        let reach = (fragile_distance * ONE as f64).ceil() as i64 + 1;
+        let lowest = |v: [i64; 3]| v.iter().copied().min().unwrap_or(0);
+        let highest = |v: [i64; 3]| v.iter().copied().max().unwrap_or(0);
+        // Pixel p's centre is p·ONE + HALF; the bounds hold every centre within reach.
+        let first = |low: i64| (low - reach - HALF).div_euclid(ONE) + 1;
+        let last = |high: i64| (high + reach - HALF).div_euclid(ONE);
+        let bounds = [
+            first(lowest(x)).max(0),
+            last(highest(x)).min(self.pixels[0] - 1),
+            first(lowest(y)).max(0),
+            last(highest(y)).min(self.pixels[1] - 1),
+        ];
+        if bounds[0] > bounds[1] || bounds[2] > bounds[3] {
+            return None;
+        }
+        let next = |i: usize| (i + 1) % 3;
+        let opposite = |i: usize| (next(i), next(next(i)));
+        let mut owns = [false; 3];
+        let mut near = [0.0; 3];
+        let (mut dzdx, mut dzdy) = (0.0, 0.0);
+        for i in 0..3 {
+            let (a, b) = opposite(i);
+            owns[i] = owns_boundary(x[a], y[a], x[b], y[b]);
+            let (dx, dy) = ((x[b] - x[a]) as f64, (y[b] - y[a]) as f64);
+            near[i] = fragile_distance * ONE as f64 * dx.hypot(dy);
+            dzdx -= z[i] * dy;
+            dzdy += z[i] * dx;
+        }
+        let per_pixel = ONE as f64 / area as f64;
+        let depth_slack = DEPTH_SLACK + fragile_distance * per_pixel * (dzdx.abs() + dzdy.abs());
+        Some(Setup {
+            object,
+            triangle,
+            x,
+            y,
+            screen,
+            screen_area,
+            owns,
+            near,
+            z,
+            inverse_w,
+            depth_slack,
+            corners,
+            bounds,
+        })
+    }
+
+    /// The setups of one triangle: none, one, or several after clipping.
+    fn triangle(&self, object: u32, index: u32, clip: [DVec4; 3], out: &mut Vec<Setup>) {
+        if self.band.contains(&clip) {
+            out.extend(self.setup(object, index, clip, Corners::Reordered([0, 1, 2])));
+            return;
+        }
+        let corner = |i: usize| ClipVertex {
+            clip: clip[i],
+            bary: DVec3::from_array(std::array::from_fn(|k| f64::from(u8::from(k == i)))),
+        };
+        let polygon = self.band.clip([corner(0), corner(1), corner(2)]);
+        for k in 1..polygon.len().saturating_sub(1) {
+            let (a, b, c) = (polygon[0], polygon[k], polygon[k + 1]);
+            out.extend(self.setup(
+                object,
+                index,
+                [a.clip, b.clip, c.clip],
+                Corners::Clipped(Box::new([a.bary, b.bary, c.bary])),
+            ));
+        }
+    }
+}
+
+/// What one band of rows knows per pixel while it rasterizes.
+struct BandState {
+    depth: Vec<f64>,
+    slack: Vec<f64>,
+    winner_near: Vec<bool>,
+    /// The nearest depth (minus its slack) of any other candidate for the pixel.
+    others: Vec<f64>,
+}
+
+/// Rasterizes `objects` in order into a `width` × `height` visibility buffer.
+pub(crate) fn rasterize(objects: &[Drawable<'_>], width: u32, height: u32) -> Coverage {
+    let viewport = Viewport {
+        width: f64::from(width),
+        height: f64::from(height),
+        pixels: [i64::from(width), i64::from(height)],
+        band: GuardBand::around(width, height, GUARD_MARGIN),
+    };
+    let mut setups: Vec<Setup> = Vec::new();
+    for (index, drawable) in objects.iter().enumerate() {
+        let mesh = drawable.mesh;
+        let clip: Vec<DVec4> = mesh
+            .positions
+            .par_iter()
+            .map(|p| drawable.object_to_clip * glam::Vec3::from(*p).as_dvec3().extend(1.0))
+            .collect();
+        let chunks: Vec<Vec<Setup>> = mesh
+            .indices
+            .par_chunks(3 * 4096)
+            .enumerate()
+            .map(|(chunk, indices)| {
+                let mut out = Vec::new();
+                for (k, tri) in indices.chunks_exact(3).enumerate() {
+                    let triangle = (chunk * 4096 + k) as u32;
+                    let corners = [0, 1, 2].map(|i| clip[tri[i] as usize]);
+                    viewport.triangle(index as u32, triangle, corners, &mut out);
+                }
+                out
+            })
+            .collect();
+        setups.extend(chunks.into_iter().flatten());
+    }
+
+    let rows = height as usize;
+    let bands = rows.div_ceil(BAND_ROWS);
+    let mut bins: Vec<Vec<u32>> = vec![Vec::new(); bands];
+    for (i, s) in setups.iter().enumerate() {
+        let (top, bottom) = (
+            s.bounds[2] as usize / BAND_ROWS,
+            s.bounds[3] as usize / BAND_ROWS,
+        );
+        for bin in &mut bins[top..=bottom] {
+            bin.push(i as u32);
+        }
+    }
+
+    let pixels = width as usize * rows;
+    let mut coverage = Coverage {
+        width,
+        height,
+        object: vec![BACKGROUND; pixels],
+        triangle: vec![BACKGROUND; pixels],
+        weights: vec![DVec3::ZERO; pixels],
+        fragile: vec![false; pixels],
+    };
+    let band_pixels = BAND_ROWS * width as usize;
+    coverage
+        .object
+        .par_chunks_mut(band_pixels)
+        .zip(coverage.triangle.par_chunks_mut(band_pixels))
+        .zip(coverage.weights.par_chunks_mut(band_pixels))
+        .zip(coverage.fragile.par_chunks_mut(band_pixels))
+        .enumerate()
+        .for_each(|(band, (((object, triangle), weights), fragile))| {
+            let n = object.len();
+            let mut state = BandState {
+                depth: vec![1.0; n],
+                slack: vec![0.0; n],
+                winner_near: vec![false; n],
+                others: vec![f64::INFINITY; n],
+            };
+            let first_row = (band * BAND_ROWS) as i64;
+            let last_row = first_row + (n / width as usize) as i64 - 1;
+            let mut out = BandOutput {
+                object,
+                triangle,
+                weights,
+            };
+            for &i in &bins[band] {
+                let s = &setups[i as usize];
+                for y in s.bounds[2].max(first_row)..=s.bounds[3].min(last_row) {
+                    let row = (y - first_row) as usize * width as usize;
+                    rasterize_row(s, y, row, &mut state, &mut out);
+                }
+            }
+            for (p, fragile) in fragile.iter_mut().enumerate() {
+                *fragile =
+                    state.winner_near[p] || state.others[p] <= state.depth[p] + state.slack[p];
+            }
+        });
+    coverage
+}
+
+struct BandOutput<'a> {
+    object: &'a mut [u32],
+    triangle: &'a mut [u32],
+    weights: &'a mut [DVec3],
+}
+
+fn rasterize_row(s: &Setup, y: i64, row: usize, state: &mut BandState, out: &mut BandOutput<'_>) {
+    let cy = y * ONE + HALF;
+    let [x0, x1, x2] = s.x;
+    let [y0, y1, y2] = s.y;
+    let [s0, s1, s2] = s.screen;
+    let centre_y = y as f64 + 0.5;
+    for x in s.bounds[0]..=s.bounds[1] {
+        let cx = x * ONE + HALF;
+        let e = [
+            edge(x1, y1, x2, y2, cx, cy),
+            edge(x2, y2, x0, y0, cx, cy),
+            edge(x0, y0, x1, y1, cx, cy),
+        ];
+        let ef = e.map(|v| v as f64);
+        if (0..3).any(|i| ef[i] < -s.near[i]) {
+            continue;
+        }
+        let covered = (0..3).all(|i| e[i] > 0 || (e[i] == 0 && s.owns[i]));
+        let near = (0..3).any(|i| ef[i] <= s.near[i]);
+        let centre = [x as f64 + 0.5, centre_y];
+        let lambda = [
+            float_edge(s1, s2, centre),
+            float_edge(s2, s0, centre),
+            float_edge(s0, s1, centre),
+        ]
+        .map(|v| v / s.screen_area);
+        let z = lambda[0] * s.z[0] + lambda[1] * s.z[1] + lambda[2] * s.z[2];
+        let p = row + x as usize;
+        if covered && (0.0..=1.0).contains(&z) && z < state.depth[p] {
+            if out.object[p] != BACKGROUND {
+                state.others[p] = state.others[p].min(state.depth[p] - state.slack[p]);
+            }
+            state.depth[p] = z;
+            state.slack[p] = s.depth_slack;
+            state.winner_near[p] = near;
+            let b = [0, 1, 2].map(|i| lambda[i] * s.inverse_w[i]);
+            let sum = b[0] + b[1] + b[2];
+            out.object[p] = s.object;
+            out.triangle[p] = s.triangle;
+            out.weights[p] = s.corners.weights(b.map(|v| v / sum));
+        } else {
+            state.others[p] = state.others[p].min(z - s.depth_slack);
+        }
+    }
+}
