@@ -107,3 +107,96 @@ fn auto_needs_a_scene_object_and_max_error_needs_auto() {
     assert!(!unused.has_errors());
     assert_eq!(unused.diagnostics[0].code, phongc::Code::NoEffect);
 }
+
+fn compile_with(text: &str, options: &phongc::CompileOptions) -> phongc::Compilation {
+    let compilation = phongc::compile_with(
+        vec![phongc::Source {
+            name: "auto.phong".into(),
+            text: text.into(),
+            dir: ".".into(),
+        }],
+        options,
+    );
+    assert!(
+        !compilation.has_errors(),
+        "{}",
+        compilation.render_diagnostics()
+    );
+    compilation
+}
+
+#[test]
+fn measurements_are_cached_by_their_inputs_and_reused_only_when_nothing_changed() {
+    let cache = tempfile::tempdir().expect("a temporary directory");
+    let options = phongc::CompileOptions {
+        auto_cache: Some(cache.path().to_path_buf()),
+        ..Default::default()
+    };
+    let text = scene("4", "sphere(24, 12)", "jade");
+    let first = compile_with(&text, &options);
+    let second = compile_with(&text, &options);
+    assert!(!first.auto_choices[0].from_cache);
+    assert!(second.auto_choices[0].from_cache);
+    // The decision and every measurement are the same; only where they came from differs.
+    let mut recalled = second.auto_choices[0].clone();
+    recalled.from_cache = false;
+    assert_eq!(recalled, first.auto_choices[0]);
+    // Anything the measurement depends on is a new key: the material, the mesh, a light.
+    for changed in [
+        scene("4", "sphere(24, 12)", "ruby"),
+        scene("4", "sphere(24, 13)", "jade"),
+        text.replace("(-1, -1, -1)", "(-1, -1, -0.9)"),
+    ] {
+        assert!(
+            !compile_with(&changed, &options).auto_choices[0].from_cache,
+            "{changed}"
+        );
+    }
+    // The budget is not: it only selects among the cached measurements.
+    let tighter = compile_with(&scene("0.5", "sphere(24, 12)", "jade"), &options);
+    assert!(tighter.auto_choices[0].from_cache);
+    assert_eq!(
+        tighter.auto_choices[0]
+            .candidates
+            .iter()
+            .map(|c| c.max_error)
+            .collect::<Vec<_>>(),
+        first.auto_choices[0]
+            .candidates
+            .iter()
+            .map(|c| c.max_error)
+            .collect::<Vec<_>>()
+    );
+    // A corrupt cache file is measured again, not trusted.
+    for entry in std::fs::read_dir(cache.path()).expect("the cache") {
+        std::fs::write(entry.expect("an entry").path(), "garbage").expect("overwrite");
+    }
+    assert!(!compile_with(&text, &options).auto_choices[0].from_cache);
+}
+
+#[test]
+fn only_the_scenes_a_command_needs_are_measured() {
+    let text = format!(
+        "{}\n{}",
+        scene("4", "sphere(24, 12)", "jade"),
+        scene("4", "sphere(24, 12)", "ruby").replace("scene s", "scene other")
+    );
+    let options = phongc::CompileOptions {
+        auto_scenes: Some(vec!["other".into()]),
+        ..Default::default()
+    };
+    let compilation = compile_with(&text, &options);
+    let measured: Vec<&str> = compilation
+        .auto_choices
+        .iter()
+        .map(|c| c.scene.as_str())
+        .collect();
+    assert_eq!(measured, ["other"]);
+    // The unmeasured object still has a shader: the per-pixel exact one.
+    let program = compilation.program().expect("checked");
+    let skipped = &program.scene("s").expect("scene s").objects[0];
+    assert_eq!(
+        (skipped.model, skipped.power),
+        (Model::Phong, PowerForm::Exact)
+    );
+}

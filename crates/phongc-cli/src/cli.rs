@@ -51,6 +51,39 @@ pub struct InputArgs {
     /// Treat warnings as errors.
     #[arg(long)]
     pub deny_warnings: bool,
+    #[command(flatten)]
+    pub auto: AutoArgs,
+}
+
+/// Where `model = auto` keeps what it measured.
+#[derive(Args, Clone, Default)]
+pub struct AutoArgs {
+    /// The directory for `model = auto`'s measurements (default: $PHONGC_CACHE_DIR, else
+    /// $XDG_CACHE_HOME/phongc, else ~/.cache/phongc).
+    #[arg(long, value_name = "DIR")]
+    pub auto_cache: Option<PathBuf>,
+    /// Measure every `model = auto` object again; read and write no cache.
+    #[arg(long, conflicts_with = "auto_cache")]
+    pub no_auto_cache: bool,
+}
+
+impl AutoArgs {
+    /// The cache directory to use, if any.
+    pub fn cache_dir(&self) -> Option<PathBuf> {
+        if self.no_auto_cache {
+            return None;
+        }
+        let env = |name| {
+            std::env::var_os(name)
+                .filter(|v| !v.is_empty())
+                .map(PathBuf::from)
+        };
+        self.auto_cache
+            .clone()
+            .or_else(|| env("PHONGC_CACHE_DIR"))
+            .or_else(|| env("XDG_CACHE_HOME").map(|d| d.join("phongc")))
+            .or_else(|| env("HOME").map(|d| d.join(".cache/phongc")))
+    }
 }
 
 impl InputArgs {
@@ -154,6 +187,8 @@ pub struct SceneArgs {
     /// Image size.
     #[arg(long, value_parser = parse_size, default_value = "512x512")]
     pub size: Size,
+    #[command(flatten)]
+    pub auto: AutoArgs,
 }
 
 #[derive(Args)]

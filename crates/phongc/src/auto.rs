@@ -2,21 +2,36 @@
 //! measured error stays within the object's `max_error`.
 //!
 //! Each candidate (flat, Gouraud or per-pixel × exact, squaring or Schlick power) is
-//! rendered by the CPU reference with the object alone in its scene, at
-//! [`EVALUATION_SIZE`]². Its error is the largest difference, in 8-bit levels, from the
-//! per-pixel exact-power rendering of the same mesh (the best this mesh allows), over the
-//! pixels whose 3 × 3 neighbourhood the object covers. Its cost comes from the code the
-//! compiler generates for it: vertex-stage SPIR-V instructions times the mesh's vertices,
-//! plus fragment-stage instructions times the pixels the object covers at 512 × 512.
+//! shaded by the CPU reference with the object alone in its scene, at
+//! [`EVALUATION_SIZE`]². The object is rasterized once and every candidate shades that
+//! one visibility buffer. A candidate's error is the largest difference, in 8-bit levels,
+//! from the per-pixel exact-power shading of the same mesh (the best this mesh allows),
+//! over the pixels whose 3 × 3 neighbourhood the object covers. Its cost comes from the
+//! code the compiler generates for it: vertex-stage SPIR-V instructions times the mesh's
+//! vertices, plus fragment-stage instructions times the pixels the object covers at
+//! 512 × 512.
+//!
+//! The measurements (not the decision: costs follow the code generator) are cached in
+//! [`CompileOptions::auto_cache`](crate::CompileOptions), keyed by a hash of everything
+//! they depend on: the mesh's triangles, the material and its texture files, the
+//! object's transform and specular form, the scene's lights, camera, ambient colour and
+//! viewer, and the compiler's version.
 
 use crate::stats::function_instructions;
 use naga::ShaderStage;
-use phongc_check::{Model, Object, PowerForm, Program, Scene, Shader, ShaderOrigin, SpecularForm};
+use phongc_check::{
+    Coefficient, Mesh, Model, Object, PowerForm, Program, Scene, Shader, ShaderOrigin, SpecularForm,
+};
+use phongc_reference::{BACKGROUND, SceneGeometry, rasterize_scene, shade_scene};
+use sha2::{Digest, Sha256};
+use std::path::Path;
 
 /// The side of the square image candidates are measured on.
 pub const EVALUATION_SIZE: u32 = 128;
 /// The image side the cost's pixel count is scaled to.
 const COST_SIZE: u32 = 512;
+/// Changes whenever what is cached, or how it is measured, changes.
+const CACHE_FORMAT: &str = "phongc-auto-measurements-1";
 
 /// One candidate's measurements.
 #[derive(Clone, Debug, PartialEq)]
@@ -44,6 +59,8 @@ pub struct AutoChoice {
     pub candidates: Vec<Candidate>,
     /// The index of the one picked.
     pub chosen: usize,
+    /// Whether the errors came from the cache rather than from rendering.
+    pub from_cache: bool,
 }
 
 impl AutoChoice {
@@ -58,6 +75,14 @@ fn per_pixel(specular: SpecularForm) -> Model {
         SpecularForm::Halfway => Model::Blinn,
         SpecularForm::Reflect => Model::Phong,
     }
+}
+
+const POWERS: [PowerForm; 3] = [PowerForm::Exact, PowerForm::Squaring, PowerForm::Schlick];
+
+fn candidates(specular: SpecularForm) -> impl Iterator<Item = (Model, PowerForm)> {
+    [Model::Flat, Model::Gouraud, per_pixel(specular)]
+        .into_iter()
+        .flat_map(|model| POWERS.map(|power| (model, power)))
 }
 
 fn alone(scene: &Scene, object: &Object, model: Model, power: PowerForm) -> Scene {
@@ -104,42 +129,160 @@ fn stage_instructions(
     ))
 }
 
-/// Measures every candidate for `object`; `None` when its mesh cannot be built.
-fn choose_one(scene: &Scene, object: &Object, budget: f64) -> Option<AutoChoice> {
+/// What rendering measures of one object: the candidates' errors (in [`candidates`]
+/// order) and the pixels it covers at [`EVALUATION_SIZE`]².
+#[derive(Clone, Debug, PartialEq)]
+struct Measurements {
+    errors: Vec<f64>,
+    covered: usize,
+}
+
+impl Measurements {
+    fn to_text(&self) -> String {
+        let errors: Vec<String> = self.errors.iter().map(|e| format!("{e:?}")).collect();
+        format!("{CACHE_FORMAT}\n{}\n{}\n", self.covered, errors.join(" "))
+    }
+
+    fn from_text(text: &str, count: usize) -> Option<Self> {
+        let mut lines = text.lines();
+        (lines.next()? == CACHE_FORMAT).then_some(())?;
+        let covered = lines.next()?.parse().ok()?;
+        let errors: Vec<f64> = lines
+            .next()?
+            .split(' ')
+            .map(|e| e.parse().ok())
+            .collect::<Option<_>>()?;
+        (errors.len() == count).then_some(Measurements { errors, covered })
+    }
+}
+
+/// Renders the object once and shades it as every candidate.
+fn measure(scene: &Scene, object: &Object) -> Option<Measurements> {
     let size = EVALUATION_SIZE;
-    let best = per_pixel(object.specular);
-    let truth =
-        phongc_reference::render(&alone(scene, object, best, PowerForm::Exact), size, size).ok()?;
-    let vertices = phongc_scene::build_mesh(&object.mesh).ok()?.positions.len() as f64;
+    let best = alone(scene, object, per_pixel(object.specular), PowerForm::Exact);
+    let geometry = SceneGeometry::new(&best);
+    let coverage = rasterize_scene(&best, &geometry, size, size);
+    let truth = shade_scene(&best, &geometry, &coverage).ok()?;
     let n = size as usize;
-    let covered = |x: usize, y: usize| truth.object[y * n + x] != phongc_reference::BACKGROUND;
+    let covered_at = |x: usize, y: usize| coverage.object[y * n + x] != BACKGROUND;
     let interior: Vec<usize> = (1..n - 1)
         .flat_map(|y| (1..n - 1).map(move |x| (x, y)))
-        .filter(|&(x, y)| (y - 1..=y + 1).all(|yy| (x - 1..=x + 1).all(|xx| covered(xx, yy))))
+        .filter(|&(x, y)| (y - 1..=y + 1).all(|yy| (x - 1..=x + 1).all(|xx| covered_at(xx, yy))))
         .map(|(x, y)| y * n + x)
         .collect();
-    let coverage = (0..n * n)
-        .filter(|&i| truth.object[i] != phongc_reference::BACKGROUND)
-        .count() as f64;
-    let pixels = coverage * f64::from(COST_SIZE / size).powi(2);
-    let mut candidates = Vec::new();
-    for model in [Model::Flat, Model::Gouraud, best] {
-        for power in [PowerForm::Exact, PowerForm::Squaring, PowerForm::Schlick] {
-            let frame =
-                phongc_reference::render(&alone(scene, object, model, power), size, size).ok()?;
-            let max_error = interior
+    let mut errors = Vec::new();
+    for (model, power) in candidates(object.specular) {
+        let color = shade_scene(&alone(scene, object, model, power), &geometry, &coverage).ok()?;
+        errors.push(
+            interior
                 .iter()
-                .map(|&i| 255.0 * (frame.color[i] - truth.color[i]).abs().max_element())
-                .fold(0.0, f64::max);
+                .map(|&i| 255.0 * (color[i] - truth[i]).abs().max_element())
+                .fold(0.0, f64::max),
+        );
+    }
+    Some(Measurements {
+        errors,
+        covered: coverage.object.iter().filter(|&&o| o != BACKGROUND).count(),
+    })
+}
+
+/// The cache key: a hash of everything [`measure`] reads.
+fn cache_key(scene: &Scene, object: &Object) -> String {
+    let mut h = Sha256::new();
+    h.update(CACHE_FORMAT);
+    h.update(env!("CARGO_PKG_VERSION"));
+    // Debug output of f64 round-trips exactly, so equal text means equal inputs.
+    h.update(format!(
+        "{EVALUATION_SIZE}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|",
+        object.material,
+        object.specular,
+        object.transform,
+        scene.lights,
+        scene.camera,
+        scene.ambient,
+        scene.background,
+        scene.viewer,
+    ));
+    let mesh = phongc_scene::build_mesh(&object.mesh);
+    h.update(format!("{:?}|", std::mem::discriminant(&object.mesh)));
+    for bytes in [
+        bytes_of(&mesh.positions),
+        bytes_of(&mesh.normals),
+        bytes_of(&mesh.colors),
+        bytes_of(&mesh.uvs),
+    ] {
+        h.update(bytes.len().to_le_bytes());
+        h.update(bytes);
+    }
+    for &i in &mesh.indices {
+        h.update(i.to_le_bytes());
+    }
+    for c in [&object.material.diffuse, &object.material.ambient] {
+        if let Coefficient::Texture { path, .. } = c {
+            h.update(std::fs::read(path).unwrap_or_default());
+        }
+    }
+    if let Mesh::Obj(obj) = &object.mesh {
+        h.update(obj.path.as_os_str().as_encoded_bytes());
+    }
+    h.finalize().iter().map(|b| format!("{b:02x}")).collect()
+}
+
+fn bytes_of<const N: usize>(values: &[[f32; N]]) -> Vec<u8> {
+    values
+        .iter()
+        .flat_map(|v| v.iter().flat_map(|c| c.to_le_bytes()))
+        .collect()
+}
+
+/// The object's measurements, from `cache` when it holds them (and into it when not).
+fn measurements(
+    scene: &Scene,
+    object: &Object,
+    cache: Option<&Path>,
+) -> Option<(Measurements, bool)> {
+    let count = candidates(object.specular).count();
+    let file = cache.map(|dir| dir.join(format!("auto-{}.txt", cache_key(scene, object))));
+    if let Some(file) = &file
+        && let Ok(text) = std::fs::read_to_string(file)
+        && let Some(m) = Measurements::from_text(&text, count)
+    {
+        return Some((m, true));
+    }
+    let m = measure(scene, object)?;
+    if let Some(file) = &file {
+        // The cache only saves time: a directory that cannot be written costs a re-render.
+        let _ = file
+            .parent()
+            .map(std::fs::create_dir_all)
+            .transpose()
+            .map(|_| crate::write_atomically(file, m.to_text().as_bytes()));
+    }
+    Some((m, false))
+}
+
+/// Measures (or recalls) every candidate for `object` and picks the cheapest in budget.
+fn choose_one(
+    scene: &Scene,
+    object: &Object,
+    budget: f64,
+    cache: Option<&Path>,
+) -> Option<AutoChoice> {
+    let (measured, from_cache) = measurements(scene, object, cache)?;
+    let vertices = phongc_scene::build_mesh(&object.mesh).vertex_count() as f64;
+    let pixels = measured.covered as f64 * f64::from(COST_SIZE / EVALUATION_SIZE).powi(2);
+    let mut candidates: Vec<Candidate> = candidates(object.specular)
+        .zip(&measured.errors)
+        .map(|((model, power), &max_error)| {
             let (vertex, fragment) = stage_instructions(scene, object, model, power)?;
-            candidates.push(Candidate {
+            Some(Candidate {
                 model,
                 power,
                 max_error,
                 cost: vertex * vertices + fragment * pixels,
-            });
-        }
-    }
+            })
+        })
+        .collect::<Option<_>>()?;
     candidates.sort_by(|a, b| {
         a.cost
             .total_cmp(&b.cost)
@@ -153,20 +296,28 @@ fn choose_one(scene: &Scene, object: &Object, budget: f64) -> Option<AutoChoice>
         budget,
         candidates,
         chosen,
+        from_cache,
     })
 }
 
-/// Resolves every `model = auto` object of `program` in place (objects and their derived
-/// shaders). An object whose mesh cannot be built keeps the per-pixel exact model; the
-/// renderer reports the mesh error.
-pub(crate) fn resolve(program: &mut Program) -> Vec<AutoChoice> {
+/// Resolves the `model = auto` objects of `program` in place (objects and their derived
+/// shaders): those of the scenes `options` names, or of every scene. The others, and an
+/// object whose texture cannot be decoded, keep the per-pixel exact model unmeasured.
+pub(crate) fn resolve(program: &mut Program, options: &crate::CompileOptions) -> Vec<AutoChoice> {
     let mut choices = Vec::new();
     for s in 0..program.scenes.len() {
+        let wanted = options
+            .auto_scenes
+            .as_ref()
+            .is_none_or(|names| names.contains(&program.scenes[s].name));
         for o in 0..program.scenes[s].objects.len() {
             let scene = &program.scenes[s];
             let object = &scene.objects[o];
             let Some(budget) = object.auto else { continue };
-            let (model, power) = match choose_one(scene, object, budget) {
+            let choice = wanted
+                .then(|| choose_one(scene, object, budget, options.auto_cache.as_deref()))
+                .flatten();
+            let (model, power) = match choice {
                 Some(choice) => {
                     let picked = choice.picked();
                     let decided = (picked.model, picked.power);

@@ -17,6 +17,19 @@ pub struct Source {
     pub dir: PathBuf,
 }
 
+/// Choices for [`compile_with`] that change how long compiling takes, never what a
+/// compiled shader is for the objects it resolves.
+#[derive(Clone, Debug, Default)]
+pub struct CompileOptions {
+    /// Resolve `model = auto` only for the objects of these scenes (the ones a command
+    /// renders); the auto objects of other scenes get the per-pixel exact model without
+    /// being measured. `None`: every scene (what `check` and `build` need).
+    pub auto_scenes: Option<Vec<String>>,
+    /// A directory for `model = auto`'s measurements, keyed by a hash of their inputs,
+    /// so an unchanged object is not rendered again. `None`: measure every time.
+    pub auto_cache: Option<PathBuf>,
+}
+
 /// The result of checking a program: its diagnostics and, if it has no errors, the program.
 pub struct Compilation {
     /// Every source file, the built-in library included, for rendering diagnostics.
@@ -46,6 +59,12 @@ pub struct Compilation {
 /// assert_eq!(compilation.diagnostics[0].code, phongc::Code::ShininessAboveRange);
 /// ```
 pub fn compile(sources: Vec<Source>) -> Compilation {
+    compile_with(sources, &CompileOptions::default())
+}
+
+/// [`compile`] with options: which scenes' `model = auto` objects to resolve, and where
+/// to cache their measurements.
+pub fn compile_with(sources: Vec<Source>, options: &CompileOptions) -> Compilation {
     let mut map = SourceMap::new();
     let mut diagnostics = Vec::new();
     let library_id = map.add(LIBRARY_NAME, LIBRARY_SOURCE);
@@ -79,7 +98,7 @@ pub fn compile(sources: Vec<Source>) -> Compilation {
     let auto_choices = if has_errors {
         Vec::new()
     } else {
-        crate::auto::resolve(&mut program)
+        crate::auto::resolve(&mut program, options)
     };
     Compilation {
         sources: map,

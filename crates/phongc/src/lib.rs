@@ -29,7 +29,8 @@ mod write;
 
 pub use auto::{AutoChoice, Candidate, EVALUATION_SIZE};
 pub use compile::{
-    Compilation, CompiledShader, Source, compile, compile_str, compute_module, variants,
+    Compilation, CompileOptions, CompiledShader, Source, compile, compile_str, compile_with,
+    compute_module, variants,
 };
 pub use error::Error;
 pub use inputs::{load_sources, phong_files};

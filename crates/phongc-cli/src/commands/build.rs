@@ -66,13 +66,18 @@ fn power_name(power: phongc::program::PowerForm) -> &'static str {
 fn describe_choice(choice: &phongc::AutoChoice) -> String {
     let picked = choice.picked();
     let mut out = format!(
-        "  auto {}.{}: {} with {} power (max error {:.2} levels, budget {:.2}); candidates, cheapest first:\n",
+        "  auto {}.{}: {} with {} power (max error {:.2} levels, budget {:.2}; {}); candidates, cheapest first:\n",
         choice.scene,
         choice.object,
         model_name(picked.model),
         power_name(picked.power),
         picked.max_error,
-        choice.budget
+        choice.budget,
+        if choice.from_cache {
+            "errors from the cache"
+        } else {
+            "measured now"
+        }
     );
     for (i, c) in choice.candidates.iter().enumerate() {
         let verdict = if i == choice.chosen {

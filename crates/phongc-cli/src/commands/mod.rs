@@ -29,16 +29,19 @@ impl Outcome {
     }
 }
 
-/// Loads, checks and generates the shaders of one file holding a scene; `None` when the
-/// program has errors (already reported).
+/// Loads, checks and generates the shaders of the file holding the scene `args` names;
+/// `model = auto` is resolved for that scene's objects only. `None` when the program has
+/// errors (already reported).
 pub fn compile_scene_file(
-    file: &std::path::Path,
+    args: &crate::cli::SceneArgs,
 ) -> Result<Option<(Compilation, Vec<phongc::CompiledShader>)>, crate::error::CliError> {
     let input = InputArgs {
-        paths: vec![file.to_path_buf()],
+        paths: vec![args.file.clone()],
         deny_warnings: false,
+        auto: args.auto.clone(),
     };
-    let Some(compilation) = compile_inputs(&input)? else {
+    let scenes = args.scene.clone().map(|name| vec![name]);
+    let Some(compilation) = compile(&input, scenes)? else {
         return Ok(None);
     };
     let shaders = compilation.shaders()?;
@@ -57,8 +60,20 @@ pub fn write_png(
 /// Loads and checks the inputs, printing diagnostics; `None` if the program must not be
 /// compiled further (errors, or warnings under `--deny-warnings`).
 pub fn compile_inputs(input: &InputArgs) -> Result<Option<Compilation>, phongc::Error> {
+    compile(input, None)
+}
+
+/// [`compile_inputs`], resolving `model = auto` only in `scenes` when given.
+fn compile(
+    input: &InputArgs,
+    scenes: Option<Vec<String>>,
+) -> Result<Option<Compilation>, phongc::Error> {
     let sources = phongc::load_sources(&input.paths())?;
-    let compilation = phongc::compile(sources);
+    let options = phongc::CompileOptions {
+        auto_scenes: scenes,
+        auto_cache: input.auto.cache_dir(),
+    };
+    let compilation = phongc::compile_with(sources, &options);
     report::diagnostics(&compilation);
     let (errors, warnings) = (compilation.error_count(), compilation.warning_count());
     if errors > 0 || (input.deny_warnings && warnings > 0) {

@@ -5,7 +5,7 @@ use phongc_gpu::{ColorFormat, Gpu, GpuImage};
 use phongc_image::Rgba8Image;
 
 pub fn run(args: RenderArgs) -> Result<Outcome, CliError> {
-    let Some((compilation, shaders)) = compile_scene_file(&args.scene.file)? else {
+    let Some((compilation, shaders)) = compile_scene_file(&args.scene)? else {
         return Ok(Outcome::ProgramErrors);
     };
     let scene = phongc_render::find_scene(&compilation, args.scene.scene.as_deref())?;
