@@ -197,7 +197,10 @@ pub fn read_obj(path: &Path) -> Result<ObjFile, ObjError> {
             return Err(whole(ObjErrorKind::TooLarge));
         }
     }
-    parse_obj(&bytes)
+    let parsed = statements(&bytes)?;
+    // The text is not needed to build the triangles: free it before they take memory.
+    drop(bytes);
+    parsed.finish()
 }
 
 /// The error for a NUL byte at `at`, with its line.
@@ -231,8 +234,8 @@ struct Face {
 #[derive(Default)]
 struct Parsed {
     positions: Vec<[f32; 3]>,
+    /// Empty when no vertex has a colour, else one per position.
     colors: Vec<[f32; 3]>,
-    any_color: bool,
     uvs: Vec<[f32; 2]>,
     normals: Vec<[f32; 3]>,
     corners: Vec<Corner>,
@@ -245,6 +248,11 @@ struct Parsed {
 
 /// Parses OBJ text (any bytes; see the module documentation for what is accepted).
 pub fn parse_obj(bytes: &[u8]) -> Result<ObjFile, ObjError> {
+    statements(bytes)?.finish()
+}
+
+/// Every statement read, not yet turned into triangles.
+fn statements(bytes: &[u8]) -> Result<Parsed, ObjError> {
     let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
     if let Some(at) = bytes.iter().position(|&b| b == 0) {
         return Err(binary_at(bytes, at));
@@ -263,7 +271,7 @@ pub fn parse_obj(bytes: &[u8]) -> Result<ObjFile, ObjError> {
             kind,
         })?;
     }
-    parsed.finish()
+    Ok(parsed)
 }
 
 /// Statements with their first line number, continuations joined and comments removed.
@@ -379,15 +387,14 @@ impl Parsed {
                 let count = numbers(tokens, &mut values)?;
                 let p = [values[0], values[1], values[2]].map(|c| c as f32);
                 let color = match count {
-                    3 | 4 => [1.0; 3],
+                    3 | 4 => None,
                     6 => {
                         for (c, text) in values[3..6].iter().zip(text_tokens(text).skip(4)) {
                             if !(0.0..=1.0).contains(c) {
                                 return Err(ObjErrorKind::ColorOutOfRange(lossy(text)));
                             }
                         }
-                        self.any_color = true;
-                        [values[3], values[4], values[5]].map(|c| c as f32)
+                        Some([values[3], values[4], values[5]].map(|c| c as f32))
                     }
                     found => {
                         return Err(ObjErrorKind::WrongCount {
@@ -397,8 +404,15 @@ impl Parsed {
                         });
                     }
                 };
+                // Colours are stored from the first coloured vertex on; the ones before
+                // it are white.
+                if color.is_some() && self.colors.is_empty() {
+                    self.colors.resize(self.positions.len(), [1.0; 3]);
+                }
+                if color.is_some() || !self.colors.is_empty() {
+                    self.colors.push(color.unwrap_or([1.0; 3]));
+                }
                 self.positions.push(p);
-                self.colors.push(color);
             }
             b"vt" => match numbers(tokens, &mut values)? {
                 1..=3 => self.uvs.push([values[0] as f32, 1.0 - values[1] as f32]),
@@ -571,11 +585,11 @@ impl Parsed {
         self.check_indices()?;
         let point = |corner: &Corner| self.positions[corner.position as usize].map(f64::from);
 
-        // Triangles as global corner indices, each face's in a row.
-        let mut triangles: Vec<[u32; 3]> = Vec::with_capacity(self.corners.len());
+        // Triangles as their face and three global corner indices, each face's in a row.
+        let mut triangles: Vec<[u32; 4]> = Vec::with_capacity(self.corners.len());
         let mut local = Vec::new();
         let mut points: Vec<P3> = Vec::new();
-        for face in &self.faces {
+        for (f, face) in self.faces.iter().enumerate() {
             let corners = &self.corners[face.start as usize..(face.start + face.len) as usize];
             local.clear();
             if corners.len() == 3 {
@@ -585,23 +599,30 @@ impl Parsed {
                 points.extend(corners.iter().map(point));
                 triangulate(&points, &mut local);
             }
-            triangles.extend(local.iter().map(|t| t.map(|i| face.start + i)));
+            triangles.extend(local.iter().map(|t| {
+                [
+                    f as u32,
+                    face.start + t[0],
+                    face.start + t[1],
+                    face.start + t[2],
+                ]
+            }));
         }
-
-        // Which face each corner belongs to, for faceted normals.
-        let mut face_of = vec![0u32; self.corners.len()];
-        for (f, face) in self.faces.iter().enumerate() {
-            face_of[face.start as usize..(face.start + face.len) as usize].fill(f as u32);
-        }
-        let smooth_slot = SmoothSlots::new(self.groups.len(), self.positions.len());
-        let mut slots = smooth_slot;
+        let mut smoothing = self
+            .faces
+            .iter()
+            .map(|f| f.smoothing)
+            .filter(|&s| s != FACETED);
+        let first = smoothing.next();
+        let single_group = smoothing.all(|s| Some(s) == first);
+        let mut slots = SmoothSlots::new(single_group, self.positions.len());
         let mut sums: Vec<P3> = Vec::new();
-        for tri in &triangles {
-            let face = &self.faces[face_of[tri[0] as usize] as usize];
+        for &[f, c0, c1, c2] in &triangles {
+            let face = &self.faces[f as usize];
             if face.smoothing == FACETED {
                 continue;
             }
-            let corners = tri.map(|c| self.corners[c as usize]);
+            let corners = [c0, c1, c2].map(|c| self.corners[c as usize]);
             if corners.iter().all(|c| c.normal != NONE) {
                 continue;
             }
@@ -633,13 +654,21 @@ impl Parsed {
             })
             .collect();
 
+        let splits = self
+            .corners
+            .iter()
+            .any(|c| c.uv != NONE || c.normal != NONE)
+            || self.faces.iter().any(|f| f.smoothing == FACETED);
+        if single_group && !splits {
+            return Ok(self.one_vertex_per_position(&triangles, &slots, &sums));
+        }
+
         // One output vertex per distinct (position, uv, normal source).
         let mut mesh = MeshData::default();
         let mut vertex_of: HashMap<(u32, u32, u64), u32, BuildHasherDefault<MixHasher>> =
             HashMap::default();
-        let mut output_index = |c: u32, mesh: &mut MeshData, slots: &mut SmoothSlots| {
+        let mut output_index = |face: u32, c: u32, mesh: &mut MeshData, slots: &mut SmoothSlots| {
             let corner = self.corners[c as usize];
-            let face = face_of[c as usize];
             let smoothing = self.faces[face as usize].smoothing;
             let (key, normal) = if corner.normal != NONE {
                 (
@@ -664,11 +693,8 @@ impl Parsed {
                     let p = corner.position as usize;
                     mesh.positions.push(self.positions[p]);
                     mesh.normals.push(normal);
-                    mesh.colors.push(if self.any_color {
-                        self.colors[p]
-                    } else {
-                        [1.0; 3]
-                    });
+                    mesh.colors
+                        .push(self.colors.get(p).copied().unwrap_or([1.0; 3]));
                     mesh.uvs.push(if corner.uv == NONE {
                         [0.0; 2]
                     } else {
@@ -678,9 +704,9 @@ impl Parsed {
                 })
         };
         mesh.indices.reserve(triangles.len() * 3);
-        for tri in &triangles {
-            for &c in tri {
-                let index = output_index(c, &mut mesh, &mut slots);
+        for &[f, c0, c1, c2] in &triangles {
+            for c in [c0, c1, c2] {
+                let index = output_index(f, c, &mut mesh, &mut slots);
                 mesh.indices.push(index);
             }
         }
@@ -688,6 +714,45 @@ impl Parsed {
             mesh,
             warnings: self.warnings,
         })
+    }
+}
+
+impl Parsed {
+    /// The mesh of a file whose corners are positions alone, smoothed together (most
+    /// scans): its vertices are the `v` lines, in order, without a lookup per corner.
+    fn one_vertex_per_position(
+        self,
+        triangles: &[[u32; 4]],
+        slots: &SmoothSlots,
+        sums: &[P3],
+    ) -> ObjFile {
+        let n = self.positions.len();
+        let normals = slots
+            .by_position
+            .iter()
+            .map(|&slot| match slot {
+                NONE => [0.0; 3],
+                slot => unit_or_zero(sums[slot as usize]).map(|x| x as f32),
+            })
+            .collect();
+        let indices = triangles
+            .iter()
+            .flat_map(|&[_, a, b, c]| [a, b, c].map(|k| self.corners[k as usize].position))
+            .collect();
+        ObjFile {
+            mesh: MeshData {
+                positions: self.positions,
+                normals,
+                colors: if self.colors.is_empty() {
+                    vec![[1.0; 3]; n]
+                } else {
+                    self.colors
+                },
+                uvs: vec![[0.0; 2]; n],
+                indices,
+            },
+            warnings: self.warnings,
+        }
     }
 }
 
@@ -700,10 +765,10 @@ struct SmoothSlots {
 }
 
 impl SmoothSlots {
-    fn new(groups: usize, positions: usize) -> Self {
+    fn new(single: bool, positions: usize) -> Self {
         SmoothSlots {
-            single: groups <= 1,
-            by_position: if groups <= 1 {
+            single,
+            by_position: if single {
                 vec![NONE; positions]
             } else {
                 Vec::new()

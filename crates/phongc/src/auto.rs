@@ -205,18 +205,11 @@ fn cache_key(scene: &Scene, object: &Object) -> String {
     ));
     let mesh = phongc_scene::build_mesh(&object.mesh);
     h.update(format!("{:?}|", std::mem::discriminant(&object.mesh)));
-    for bytes in [
-        bytes_of(&mesh.positions),
-        bytes_of(&mesh.normals),
-        bytes_of(&mesh.colors),
-        bytes_of(&mesh.uvs),
-    ] {
-        h.update(bytes.len().to_le_bytes());
-        h.update(bytes);
-    }
-    for &i in &mesh.indices {
-        h.update(i.to_le_bytes());
-    }
+    hash_floats(&mut h, mesh.positions.iter().flatten());
+    hash_floats(&mut h, mesh.normals.iter().flatten());
+    hash_floats(&mut h, mesh.colors.iter().flatten());
+    hash_floats(&mut h, mesh.uvs.iter().flatten());
+    hash_words(&mut h, mesh.indices.iter().map(|i| i.to_le_bytes()));
     for c in [&object.material.diffuse, &object.material.ambient] {
         if let Coefficient::Texture { path, .. } = c {
             h.update(std::fs::read(path).unwrap_or_default());
@@ -228,11 +221,24 @@ fn cache_key(scene: &Scene, object: &Object) -> String {
     h.finalize().iter().map(|b| format!("{b:02x}")).collect()
 }
 
-fn bytes_of<const N: usize>(values: &[[f32; N]]) -> Vec<u8> {
-    values
-        .iter()
-        .flat_map(|v| v.iter().flat_map(|c| c.to_le_bytes()))
-        .collect()
+fn hash_floats<'a>(h: &mut Sha256, values: impl Iterator<Item = &'a f32>) {
+    hash_words(h, values.map(|c| c.to_le_bytes()));
+}
+
+/// Hashes 4-byte words through a small buffer, so a million-triangle mesh is not copied.
+fn hash_words(h: &mut Sha256, words: impl Iterator<Item = [u8; 4]>) {
+    let mut buffer = Vec::with_capacity(1 << 16);
+    let mut count = 0u64;
+    for word in words {
+        buffer.extend_from_slice(&word);
+        count += 1;
+        if buffer.len() == buffer.capacity() {
+            h.update(&buffer);
+            buffer.clear();
+        }
+    }
+    h.update(&buffer);
+    h.update(count.to_le_bytes());
 }
 
 /// The object's measurements, from `cache` when it holds them (and into it when not).
