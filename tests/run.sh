@@ -28,16 +28,21 @@ fi
 
 cargo build --release --locked
 
-# A bounded fuzzing run of both targets (tests/fuzz), seeded with the shipped programs.
-# cargo-fuzz uses nightly-only compiler flags; RUSTC_BOOTSTRAP lets the stable toolchain
-# accept them. Long runs are recorded in RELIABILITY.md.
+# A bounded fuzzing run of every target (tests/fuzz), seeded with the shipped programs
+# and, for the OBJ reader, the real-model corpus. cargo-fuzz uses nightly-only compiler
+# flags; RUSTC_BOOTSTRAP lets the stable toolchain accept them. Long runs are recorded in
+# RELIABILITY.md.
 command -v cargo-fuzz >/dev/null || cargo install cargo-fuzz --locked
 fuzz_corpus=$(mktemp -d)
-for target in parse compile; do
+for target in parse compile obj; do
   mkdir -p "$fuzz_corpus/$target"
+  case $target in
+    obj) seeds=(tests/corpus tests/data shaders/scenes) dict=tests/fuzz/obj.dict ;;
+    *) seeds=(shaders/examples shaders/scenes tests/data) dict=tests/fuzz/phong.dict ;;
+  esac
   RUSTC_BOOTSTRAP=1 cargo fuzz run --fuzz-dir tests/fuzz -O "$target" "$fuzz_corpus/$target" \
-    shaders/examples shaders/scenes tests/data -- \
-    -dict=tests/fuzz/phong.dict -max_total_time="${PHONGC_FUZZ_SECONDS:-15}" -max_len=4096 -timeout=10 \
+    "${seeds[@]}" -- \
+    -dict="$dict" -max_total_time="${PHONGC_FUZZ_SECONDS:-15}" -max_len=4096 -timeout=10 \
     2>&1 | tail -n 3
 done
 rm -rf "$fuzz_corpus"
