@@ -375,10 +375,40 @@ fn compare_reports_json_within_tolerance_and_writes_a_heatmap() {
     assert_eq!(report["within_tolerance"], true);
     assert!(report["max_abs_levels"].as_u64().unwrap() <= 2);
     assert!(report["compared_pixels"].as_u64().unwrap() > 1000);
+    // Only pixels within rounding of another triangle may show a different one.
+    assert_eq!(report["coverage_unexplained_pixels"], 0);
+    assert!(report["compared_share"].as_f64().unwrap() >= 0.99);
     let png = std::fs::read(&heatmap).unwrap();
     // 128 wide, 128 + the legend strip high.
     assert_eq!(&png[16..20], &[0, 0, 0, 128]);
     assert!(u32::from_be_bytes([png[20], png[21], png[22], png[23]]) > 128);
+}
+
+#[test]
+fn compare_fails_when_nothing_was_compared() {
+    // The camera looks away from the only object: no pixel is covered, so nothing could
+    // be checked, and that is a failure, not "within tolerance".
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("away.phong");
+    std::fs::write(
+        &file,
+        "scene away { camera { eye = (0, 0, 3); target = (0, 0, 6) }\n light sun { direction = (0, 0, -1) }\n\
+         object ball { mesh = sphere(16, 8); material = ruby } }",
+    )
+    .unwrap();
+    let output = phongc(&[
+        "compare",
+        file.to_str().unwrap(),
+        "--size",
+        "32x32",
+        "--json",
+    ]);
+    assert_eq!(output.status.code(), Some(1), "{}", stderr(&output));
+    let report: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    assert_eq!(report["within_tolerance"], false);
+    assert_eq!(report["compared_pixels"], 0);
+    let failures = report["failures"].to_string();
+    assert!(failures.contains("no pixel was compared"), "{failures}");
 }
 
 #[test]

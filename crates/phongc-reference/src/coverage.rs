@@ -363,28 +363,39 @@ fn rasterize_row(s: &Setup, y: i64, row: usize, state: &mut BandState, out: &mut
     let [x0, x1, x2] = s.x;
     let [y0, y1, y2] = s.y;
     let [s0, s1, s2] = s.screen;
-    let centre_y = y as f64 + 0.5;
-    for x in s.bounds[0]..=s.bounds[1] {
-        let cx = x * ONE + HALF;
-        let e = [
-            edge(x1, y1, x2, y2, cx, cy),
-            edge(x2, y2, x0, y0, cx, cy),
-            edge(x0, y0, x1, y1, cx, cy),
-        ];
-        let ef = e.map(|v| v as f64);
+    let first = s.bounds[0];
+    // Edge functions at the row's first centre, then stepped by their x slopes: exact in
+    // integers, and the float barycentrics (for depth and attributes) alongside.
+    let cx = first * ONE + HALF;
+    let mut e = [
+        edge(x1, y1, x2, y2, cx, cy),
+        edge(x2, y2, x0, y0, cx, cy),
+        edge(x0, y0, x1, y1, cx, cy),
+    ];
+    let step = [-(y2 - y1) * ONE, -(y0 - y2) * ONE, -(y1 - y0) * ONE];
+    let centre = [first as f64 + 0.5, y as f64 + 0.5];
+    let mut lambda = [
+        float_edge(s1, s2, centre),
+        float_edge(s2, s0, centre),
+        float_edge(s0, s1, centre),
+    ]
+    .map(|v| v / s.screen_area);
+    let lambda_step = [s2[1] - s1[1], s0[1] - s2[1], s1[1] - s0[1]].map(|d| -d / s.screen_area);
+    for x in first..=s.bounds[1] {
+        let here_e = e;
+        let here_lambda = lambda;
+        for i in 0..3 {
+            e[i] += step[i];
+            lambda[i] += lambda_step[i];
+        }
+        let ef = here_e.map(|v| v as f64);
         if (0..3).any(|i| ef[i] < -s.near[i]) {
             continue;
         }
-        let covered = (0..3).all(|i| e[i] > 0 || (e[i] == 0 && s.owns[i]));
+        let covered = (0..3).all(|i| here_e[i] > 0 || (here_e[i] == 0 && s.owns[i]));
         let near = (0..3).any(|i| ef[i] <= s.near[i]);
-        let centre = [x as f64 + 0.5, centre_y];
-        let lambda = [
-            float_edge(s1, s2, centre),
-            float_edge(s2, s0, centre),
-            float_edge(s0, s1, centre),
-        ]
-        .map(|v| v / s.screen_area);
-        let z = lambda[0] * s.z[0] + lambda[1] * s.z[1] + lambda[2] * s.z[2];
+        let l = here_lambda;
+        let z = l[0] * s.z[0] + l[1] * s.z[1] + l[2] * s.z[2];
         let p = row + x as usize;
         if covered && (0.0..=1.0).contains(&z) && z < state.depth[p] {
             if out.object[p] != BACKGROUND {
@@ -393,7 +404,7 @@ fn rasterize_row(s: &Setup, y: i64, row: usize, state: &mut BandState, out: &mut
             state.depth[p] = z;
             state.slack[p] = s.depth_slack;
             state.winner_near[p] = near;
-            let b = [0, 1, 2].map(|i| lambda[i] * s.inverse_w[i]);
+            let b = [0, 1, 2].map(|i| l[i] * s.inverse_w[i]);
             let sum = b[0] + b[1] + b[2];
             out.object[p] = s.object;
             out.triangle[p] = s.triangle;
@@ -401,5 +412,106 @@ fn rasterize_row(s: &Setup, y: i64, row: usize, state: &mut BandState, out: &mut
         } else {
             state.others[p] = state.others[p].min(z - s.depth_slack);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A mesh of triangles given in NDC (z = 0.5, w = 1: the identity transform).
+    fn mesh(triangles: &[[[f32; 2]; 3]]) -> MeshData {
+        let mut m = MeshData::default();
+        for t in triangles {
+            let base = m.positions.len() as u32;
+            for p in t {
+                m.push_vertex(
+                    [f64::from(p[0]), f64::from(p[1]), 0.5],
+                    [0.0, 0.0, 1.0],
+                    [0.0; 2],
+                );
+            }
+            m.push_triangle(base, base + 1, base + 2);
+        }
+        m
+    }
+
+    fn cover(m: &MeshData, size: u32) -> Coverage {
+        rasterize(
+            &[Drawable {
+                mesh: m,
+                object_to_clip: DMat4::IDENTITY,
+            }],
+            size,
+            size,
+        )
+    }
+
+    #[test]
+    fn two_triangles_sharing_edges_cover_every_pixel_exactly_once() {
+        // The whole viewport as a fan of four triangles around the centre, counter-
+        // clockwise in NDC: their shared edges pass exactly through pixel centres (the
+        // diagonals of a square viewport of even size), where the top-left rule decides.
+        let c = [0.0, 0.0];
+        let corners = [[-1.0, -1.0], [1.0, -1.0], [1.0, 1.0], [-1.0, 1.0]];
+        let fan: Vec<[[f32; 2]; 3]> = (0..4)
+            .map(|i| [c, corners[i], corners[(i + 1) % 4]])
+            .collect();
+        let coverage = cover(&mesh(&fan), 16);
+        assert!(
+            coverage.object.iter().all(|&o| o == 0),
+            "a pixel was missed"
+        );
+        // Weights are a partition of unity everywhere.
+        for w in &coverage.weights {
+            assert!((w.x + w.y + w.z - 1.0).abs() < 1e-12 && w.min_element() > -1e-12);
+        }
+        // The diagonals' pixels are fragile (another triangle is as close as rounding),
+        // the pixels well inside a triangle are not.
+        let at = |x: usize, y: usize| y * 16 + x;
+        assert!(coverage.fragile[at(3, 3)] && coverage.fragile[at(12, 3)]);
+        assert!(!coverage.fragile[at(7, 2)] && !coverage.fragile[at(2, 7)]);
+    }
+
+    #[test]
+    fn back_faces_and_zero_area_triangles_are_culled() {
+        let clockwise = [[[-1.0, -1.0], [-1.0, 1.0], [1.0, -1.0]]];
+        let line = [[[-1.0, -1.0], [0.0, 0.0], [1.0, 1.0]]];
+        for m in [mesh(&clockwise), mesh(&line)] {
+            assert!(cover(&m, 8).object.iter().all(|&o| o == BACKGROUND));
+        }
+    }
+
+    #[test]
+    fn the_nearer_triangle_wins_and_equal_depths_keep_the_first() {
+        let mut m = MeshData::default();
+        for (z, corner) in [(0.6, 0.0), (0.4, 0.0), (0.4, 0.0)] {
+            let base = m.positions.len() as u32;
+            for p in [[-1.0, -1.0], [1.0 + corner, -1.0], [-1.0, 1.0]] {
+                m.push_vertex([p[0], p[1], z], [0.0, 0.0, 1.0], [0.0; 2]);
+            }
+            m.push_triangle(base, base + 1, base + 2);
+        }
+        let coverage = cover(&m, 8);
+        let shown: std::collections::BTreeSet<u32> = coverage
+            .triangle
+            .iter()
+            .copied()
+            .filter(|&t| t != BACKGROUND)
+            .collect();
+        assert_eq!(shown, [1].into());
+    }
+
+    #[test]
+    fn a_vertex_far_outside_the_viewport_is_clipped_not_lost() {
+        // One corner at x = 1e30: the triangle still covers the lower-left half.
+        let far = mesh(&[[[-1.0, -1.0], [1e30, -1.0], [-1.0, 1.0]]]);
+        let coverage = cover(&far, 8);
+        assert_eq!(
+            coverage.object[7 * 8],
+            0,
+            "the bottom-left pixel is covered"
+        );
+        assert!(coverage.object.iter().filter(|&&o| o == 0).count() >= 32);
     }
 }

@@ -385,3 +385,44 @@ pub fn cross_check(
         cpu_time,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use phongc_reference::BACKGROUND;
+
+    /// A 4-pixel frame: pixel 0 background, 1–3 object 0 triangles 5, 6, 7; pixel 3 fragile.
+    fn frame() -> Frame {
+        Frame {
+            width: 4,
+            height: 1,
+            color: vec![glam::DVec3::ZERO; 4],
+            object: vec![BACKGROUND, 0, 0, 0],
+            triangle: vec![BACKGROUND, 5, 6, 7],
+            fragile: vec![false, false, false, true],
+        }
+    }
+
+    #[test]
+    fn only_pixels_showing_the_same_primitive_are_compared() {
+        let none = [NO_PRIMITIVE; 2];
+        let (mask, c) = agreement(&frame(), &[none, [0, 5], [0, 6], [0, 9]]);
+        assert_eq!(mask, [false, true, true, false]);
+        assert_eq!((c.covered, c.same_primitive, c.mismatched), (3, 2, 1));
+        // Pixel 3 differs but is fragile: explained.
+        assert_eq!(c.unexplained, 0);
+        // The GPU drawing where the reference shows background, robustly: unexplained.
+        let (_, c) = agreement(&frame(), &[[0, 1], [0, 5], [0, 6], [0, 7]]);
+        assert_eq!((c.covered, c.mismatched, c.unexplained), (4, 1, 1));
+    }
+
+    #[test]
+    fn the_compared_share_and_its_failure() {
+        let none = [NO_PRIMITIVE; 2];
+        let (_, c) = agreement(&frame(), &[none, [0, 5], [1, 6], [1, 7]]);
+        assert!((c.compared_share() - 1.0 / 3.0).abs() < 1e-12);
+        assert!(c.compared_share() < tolerance::MIN_COMPARED_SHARE);
+        let (_, empty) = agreement(&frame(), &[none; 4]);
+        assert_eq!(empty.same_primitive, 0);
+    }
+}
