@@ -245,6 +245,44 @@ fn harmless_variants_of_real_models_give_the_same_mesh() {
     let grouped = [&bunny[..half], b"g second_half\n", &bunny[half..]].concat();
     assert_eq!(load(&grouped), load(&bunny));
 
+    // Suzanne with `vn` removed from every other face: the faces that keep theirs keep
+    // them, the others are smoothed per position; nothing is dropped or rejected.
+    let suzanne_text = String::from_utf8_lossy(&read("suzanne.obj")).into_owned();
+    let mut face = 0;
+    let partial: String = suzanne_text
+        .lines()
+        .map(|l| {
+            let Some(corners) = l.strip_prefix("f ") else {
+                return format!("{l}\n");
+            };
+            face += 1;
+            if face % 2 == 0 {
+                let bare: Vec<&str> = corners
+                    .split_whitespace()
+                    .map(|c| c.split('/').next().unwrap_or(c))
+                    .collect();
+                format!("f {}\n", bare.join(" "))
+            } else {
+                format!("{l}\n")
+            }
+        })
+        .collect();
+    let full = load(suzanne_text.as_bytes());
+    let mixed = load(partial.as_bytes());
+    assert_eq!(mixed.triangle_count(), full.triangle_count());
+    let explicit: std::collections::HashSet<[u32; 3]> =
+        full.normals.iter().map(|n| n.map(f32::to_bits)).collect();
+    let kept = mixed
+        .normals
+        .iter()
+        .filter(|n| explicit.contains(&n.map(f32::to_bits)))
+        .count();
+    assert!(
+        kept > 0 && kept < mixed.vertex_count(),
+        "{kept} of {} normals are the file's",
+        mixed.vertex_count()
+    );
+
     // Polylines and points beside the faces: warned about, not drawn.
     let mut with_lines = read("suzanne.obj");
     with_lines.extend_from_slice(b"l 1 2 3\np 4\n");
