@@ -146,18 +146,17 @@ fn spirv_val_accepts_every_module_for_vulkan_1_0() {
     }
 }
 
+/// tint is in no package registry, so this test is ignored by default; the test command
+/// runs it (`cargo test -- --ignored tint`) where `tint` is on the PATH and says it did not
+/// run where it is not. Run by hand, it fails without tint: it never passes untested.
 #[test]
-fn tint_accepts_every_wgsl_file_when_it_is_installed() {
-    let on_path = std::env::var_os("PATH")
-        .map(|paths| std::env::split_paths(&paths).any(|dir| dir.join("tint").is_file()))
-        .unwrap_or(false);
-    if !on_path {
-        // tint is not packaged for Debian; the issue allows this one validator to be absent.
-        println!(
-            "notice: `tint` is not on PATH; WGSL is validated by naga (parse + validate) only"
-        );
-        return;
-    }
+#[ignore = "needs tint, which no registry packages; tests/run.sh runs it where tint is on PATH"]
+fn tint_accepts_every_wgsl_file() {
+    // Fails with the install hint when tint is missing.
+    drop(phongc_tests::tool(
+        "tint",
+        "tint (build it from Dawn's sources)",
+    ));
     let dir = tempfile::tempdir().unwrap();
     for shader in compiled_matrix() {
         let path = dir.path().join(format!("{}.wgsl", shader.name()));

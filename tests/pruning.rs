@@ -1,6 +1,9 @@
-//! What a shader does not need is not in it: visible in the generated text.
+//! What a shader does not need is not in it, checked on the validated naga module the
+//! targets are written from: which uniform members its code reads, which math functions
+//! it calls, which statements it has.
 
-use phongc::GlslVersion;
+use naga::{Expression, MathFunction, Module, Statement, TypeInner};
+use std::collections::BTreeSet;
 
 fn only_shader(text: &str) -> phongc::CompiledShader {
     let compilation = phongc::compile_str("p.phong", text);
@@ -12,44 +15,118 @@ fn only_shader(text: &str) -> phongc::CompiledShader {
     compilation.shaders().unwrap().remove(0)
 }
 
+fn functions(module: &Module) -> impl Iterator<Item = &naga::Function> {
+    module
+        .functions
+        .iter()
+        .map(|(_, f)| f)
+        .chain(module.entry_points.iter().map(|e| &e.function))
+}
+
+/// How many times the module's code calls `fun`.
+fn math_calls(module: &Module, fun: MathFunction) -> usize {
+    functions(module)
+        .flat_map(|f| f.expressions.iter())
+        .filter(|(_, e)| matches!(e, Expression::Math { fun: f, .. } if *f == fun))
+        .count()
+}
+
+/// The members of the uniform struct called `struct_name` that the code reads.
+fn members_read(module: &Module, struct_name: &str) -> BTreeSet<String> {
+    let mut read = BTreeSet::new();
+    for f in functions(module) {
+        for (_, e) in f.expressions.iter() {
+            let Expression::AccessIndex { base, index } = *e else {
+                continue;
+            };
+            let Expression::GlobalVariable(g) = f.expressions[base] else {
+                continue;
+            };
+            let ty = &module.types[module.global_variables[g].ty];
+            if let TypeInner::Struct { members, .. } = &ty.inner
+                && ty.name.as_deref() == Some(struct_name)
+            {
+                read.extend(members[index as usize].name.clone());
+            }
+        }
+    }
+    read
+}
+
+fn has_loop(block: &naga::Block) -> bool {
+    block.iter().any(|s| match s {
+        Statement::Loop { .. } => true,
+        Statement::Block(b) => has_loop(b),
+        Statement::If { accept, reject, .. } => has_loop(accept) || has_loop(reject),
+        Statement::Switch { cases, .. } => cases.iter().any(|c| has_loop(&c.body)),
+        _ => false,
+    })
+}
+
+fn set(names: &[&str]) -> BTreeSet<String> {
+    names.iter().map(|n| n.to_string()).collect()
+}
+
 #[test]
 fn a_diffuse_only_directional_shader_has_no_pow_no_view_vector_and_no_eye_uniform() {
-    let shader = only_shader(
+    let matte = only_shader(
         "material matte { diffuse = rgb(0.5, 0.4, 0.3) }\n\
          shader s { material = matte; model = phong; lights = [directional] }",
     );
-    let wgsl = shader.wgsl().unwrap();
-    let (_, frag) = shader.glsl(GlslVersion::V450).unwrap();
-    for text in [&wgsl, &frag] {
-        for absent in [
-            "pow(",
-            "eye_position",
-            "view_vector",
-            "world_position",
-            "attenuation",
-            "material",
-        ] {
-            assert!(!text.contains(absent), "`{absent}` in:\n{text}");
-        }
-    }
-    // Nor any ambient or emissive term, and no world position varying.
-    assert!(!wgsl.contains("ambient"), "{wgsl}");
+    let module = &matte.validated.module;
+    assert_eq!(math_calls(module, MathFunction::Pow), 0);
+    // No eye position or view direction read: there is no view vector to compute.
     assert_eq!(
-        shader.plan.interface.varyings.len(),
-        1,
-        "only the normal is passed"
+        members_read(module, "Camera"),
+        set(&["model", "normal_matrix", "view_proj"])
     );
+    // L is the host's; no ambient (ka = 0), no attenuation, no material uniform.
+    assert_eq!(
+        members_read(module, "Lights"),
+        set(&["light0_color", "light0_to_light"])
+    );
+    assert!(matte.plan.interface.binding(2).is_none());
+    // Only the normal is passed on: no world position without a point light or a viewer.
+    let varyings: Vec<&str> = matte
+        .plan
+        .interface
+        .varyings
+        .iter()
+        .map(|v| v.name)
+        .collect();
+    assert_eq!(varyings, ["world_normal"]);
+
+    // The same shader with a highlight reads the eye and calls pow: the checks above see
+    // what a specular term adds.
+    let shiny = only_shader(
+        "material shiny { diffuse = rgb(0.5, 0.4, 0.3); specular = rgb(1, 1, 1); shininess = 32 }\n\
+         shader s { material = shiny; model = phong; lights = [directional] }",
+    );
+    let module = &shiny.validated.module;
+    assert_eq!(math_calls(module, MathFunction::Pow), 1);
+    assert!(members_read(module, "Camera").contains("eye_position"));
 }
 
 #[test]
 fn an_unlit_shader_declares_no_normal_and_no_lights() {
     let shader = only_shader("shader s { material = emerald; model = unlit }");
-    let wgsl = shader.wgsl().unwrap();
-    let (vert, _) = shader.glsl(GlslVersion::V450).unwrap();
-    assert!(!wgsl.contains("normal"), "{wgsl}");
-    assert!(!vert.contains("normal"), "{vert}");
-    assert!(!wgsl.contains("Lights"), "{wgsl}");
-    assert_eq!(shader.plan.interface.vertex_inputs.len(), 1);
+    let module = &shader.validated.module;
+    assert_eq!(members_read(module, "Camera"), set(&["model", "view_proj"]));
+    assert!(members_read(module, "Lights").is_empty());
+    assert!(shader.plan.interface.binding(1).is_none());
+    let inputs: Vec<&str> = shader
+        .plan
+        .interface
+        .vertex_inputs
+        .iter()
+        .map(|v| v.name)
+        .collect();
+    assert_eq!(inputs, ["position"]);
+    assert_eq!(
+        math_calls(module, MathFunction::Dot),
+        0,
+        "no lighting at all"
+    );
 }
 
 #[test]
@@ -68,14 +145,25 @@ fn lights_are_specialised_by_kind_with_no_loop() {
     let shader = only_shader(
         "shader s { material = ruby; model = blinn; lights = [point, directional, point] }",
     );
-    let wgsl = shader.wgsl().unwrap();
-    assert!(!wgsl.contains("loop"), "{wgsl}");
-    assert!(!wgsl.contains("array<"), "{wgsl}");
-    assert!(wgsl.contains("light1_to_light") && wgsl.contains("light2_attenuation"));
-    assert!(
-        !wgsl.contains("light1_attenuation"),
-        "a directional light has no attenuation"
+    let module = &shader.validated.module;
+    // Each light reads exactly its kind's fields, unrolled: no loop over light slots.
+    assert_eq!(
+        members_read(module, "Lights"),
+        set(&[
+            "ambient",
+            "light0_attenuation",
+            "light0_color",
+            "light0_position",
+            "light1_color",
+            "light1_to_light",
+            "light2_attenuation",
+            "light2_color",
+            "light2_position",
+        ])
     );
+    assert!(!functions(module).any(|f| has_loop(&f.body)));
+    // One highlight per light.
+    assert_eq!(math_calls(module, MathFunction::Pow), 3);
 }
 
 #[test]
