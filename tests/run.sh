@@ -48,6 +48,8 @@ done
 rm -rf "$fuzz_corpus"
 
 cargo test --workspace --locked
+# The facade without `model = auto` (what phongc-gpu and phongc-build users without it get).
+cargo test --locked -p phongc --no-default-features --lib
 
 # tint is in no registry: its test is #[ignore]d and run only where tint is installed.
 if command -v tint >/dev/null; then

@@ -93,13 +93,13 @@ pub fn compile_with(sources: Vec<Source>, options: &CompileOptions) -> Compilati
     }));
     let (mut program, checked) = phongc_check::check(&files);
     diagnostics.extend(checked);
-    diagnostics.sort_by_key(|d| (d.primary.span.file, d.primary.span.start));
     let has_errors = diagnostics.iter().any(|d| d.severity() == Severity::Error);
     let auto_choices = if has_errors {
         Vec::new()
     } else {
-        crate::auto::resolve(&mut program, options)
+        crate::auto::resolve(&mut program, options, &mut diagnostics)
     };
+    diagnostics.sort_by_key(|d| (d.primary.span.file, d.primary.span.start));
     Compilation {
         sources: map,
         diagnostics,

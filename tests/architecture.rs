@@ -1,0 +1,274 @@
+//! ARCHITECTURE.md's "must not depend on" column, checked against `cargo metadata`.
+//!
+//! For each `crates/…` row, the crate (with its default features, and again with them off
+//! where the cell says "with its `F` feature off") must not reach a named crate through
+//! normal dependencies, each taken with the features it is declared with. Dev- and
+//! build-dependencies are not linked into the crate and do not count. `(directly)` after
+//! a name forbids only a direct dependency.
+
+use serde_json::Value;
+use std::collections::{BTreeMap, BTreeSet};
+
+/// One workspace package as its Cargo.toml declares it.
+struct Package {
+    features: BTreeMap<String, Vec<String>>,
+    /// (name, optional, default features, features) of each normal dependency.
+    dependencies: Vec<(String, bool, bool, Vec<String>)>,
+}
+
+fn workspace() -> BTreeMap<String, Package> {
+    let output = std::process::Command::new(env!("CARGO"))
+        .args([
+            "metadata",
+            "--format-version",
+            "1",
+            "--no-deps",
+            "--offline",
+            "--manifest-path",
+        ])
+        .arg(phongc_tests::repo_root().join("Cargo.toml"))
+        .output()
+        .expect("cargo metadata runs");
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let metadata: Value = serde_json::from_slice(&output.stdout).expect("metadata is JSON");
+    let strings = |v: &Value| -> Vec<String> {
+        v.as_array()
+            .map(|a| {
+                a.iter()
+                    .filter_map(|s| s.as_str().map(str::to_string))
+                    .collect()
+            })
+            .unwrap_or_default()
+    };
+    metadata["packages"]
+        .as_array()
+        .expect("packages")
+        .iter()
+        .map(|p| {
+            let features = p["features"]
+                .as_object()
+                .map(|f| f.iter().map(|(k, v)| (k.clone(), strings(v))).collect())
+                .unwrap_or_default();
+            let dependencies = p["dependencies"]
+                .as_array()
+                .expect("dependencies")
+                .iter()
+                .filter(|d| d["kind"].is_null())
+                .map(|d| {
+                    (
+                        d["name"].as_str().expect("a name").to_string(),
+                        d["optional"].as_bool().unwrap_or(false),
+                        d["uses_default_features"].as_bool().unwrap_or(true),
+                        strings(&d["features"]),
+                    )
+                })
+                .collect();
+            (
+                p["name"].as_str().expect("a name").to_string(),
+                Package {
+                    features,
+                    dependencies,
+                },
+            )
+        })
+        .collect()
+}
+
+/// What the features `requested` enable in `package`'s dependencies: dependency name →
+/// the features it gets on top of its declared ones (present: the dependency is on).
+fn activate(package: &Package, requested: &BTreeSet<String>) -> BTreeMap<String, BTreeSet<String>> {
+    let mut active = BTreeSet::new();
+    let mut enabled: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
+    let mut work: Vec<String> = requested.iter().cloned().collect();
+    while let Some(feature) = work.pop() {
+        if let Some(dep) = feature.strip_prefix("dep:") {
+            enabled.entry(dep.to_string()).or_default();
+            continue;
+        }
+        if let Some((dep, f)) = feature.split_once('/') {
+            let weak = dep.ends_with('?');
+            let dep = dep.trim_end_matches('?').to_string();
+            if !weak {
+                work.push(dep.clone());
+            }
+            enabled.entry(dep).or_default().insert(f.to_string());
+            continue;
+        }
+        if !active.insert(feature.clone()) {
+            continue;
+        }
+        match package.features.get(&feature) {
+            Some(implied) => work.extend(implied.iter().cloned()),
+            // An optional dependency's implicit feature.
+            None => {
+                enabled.entry(feature).or_default();
+            }
+        }
+    }
+    enabled
+}
+
+/// Every crate `root` reaches with `features`: (direct, all), through workspace crates.
+fn reaches(
+    packages: &BTreeMap<String, Package>,
+    root: &str,
+    features: BTreeSet<String>,
+) -> (BTreeSet<String>, BTreeSet<String>) {
+    let mut seen: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
+    let mut direct = BTreeSet::new();
+    let mut work = vec![(root.to_string(), features, true)];
+    while let Some((name, features, is_root)) = work.pop() {
+        let Some(package) = packages.get(&name) else {
+            continue;
+        };
+        let enabled = activate(package, &features);
+        for (dep, optional, defaults, declared) in &package.dependencies {
+            let extra = enabled.get(dep);
+            if *optional && extra.is_none() {
+                continue;
+            }
+            if is_root {
+                direct.insert(dep.clone());
+            }
+            let mut wanted: BTreeSet<String> = declared.iter().cloned().collect();
+            if *defaults {
+                wanted.insert("default".into());
+            }
+            wanted.extend(extra.into_iter().flatten().cloned());
+            let known = seen.entry(dep.clone()).or_default();
+            if !wanted.is_subset(known) {
+                known.extend(wanted.iter().cloned());
+                work.push((dep.clone(), known.clone(), false));
+            }
+        }
+    }
+    (direct, seen.into_keys().collect())
+}
+
+/// (crate, forbidden with defaults: (name, directly), feature turned off and what it forbids).
+type Row = (String, Vec<(String, bool)>, Option<(String, Vec<String>)>);
+
+fn backticked(text: &str) -> Vec<(String, bool)> {
+    let mut out = Vec::new();
+    let mut rest = text;
+    while let Some(start) = rest.find('`') {
+        let Some(len) = rest[start + 1..].find('`') else {
+            break;
+        };
+        let name = rest[start + 1..start + 1 + len].to_string();
+        rest = &rest[start + len + 2..];
+        let directly = rest.trim_start().starts_with("(directly");
+        out.push((name, directly));
+    }
+    out
+}
+
+fn rows() -> Vec<Row> {
+    let text = std::fs::read_to_string(phongc_tests::repo_root().join("ARCHITECTURE.md"))
+        .expect("ARCHITECTURE.md");
+    text.lines()
+        .filter(|l| l.starts_with("| `crates/"))
+        .map(|line| {
+            let cells: Vec<&str> = line.split('|').collect();
+            let name = cells[1]
+                .trim()
+                .trim_matches('`')
+                .trim_start_matches("crates/")
+                .to_string();
+            let column = cells[cells.len() - 2];
+            let (by_default, off) = match column.split_once("with its `") {
+                Some((before, after)) => {
+                    let (feature, names) = after.split_once('`').expect("a feature name");
+                    let names = backticked(names).into_iter().map(|(n, _)| n).collect();
+                    (before, Some((feature.to_string(), names)))
+                }
+                None => (column, None),
+            };
+            (name, backticked(by_default), off)
+        })
+        .collect()
+}
+
+fn violations(
+    packages: &BTreeMap<String, Package>,
+    krate: &str,
+    features: BTreeSet<String>,
+    forbidden: &[(String, bool)],
+) -> Vec<String> {
+    let (direct, all) = reaches(packages, krate, features);
+    let mut found = Vec::new();
+    for (name, directly) in forbidden {
+        let names: Vec<&String> = if name == "phongc-*" {
+            packages
+                .keys()
+                .filter(|k| k.starts_with("phongc") && *k != krate)
+                .collect()
+        } else {
+            vec![name]
+        };
+        for n in names {
+            let hit = if *directly {
+                direct.contains(n)
+            } else {
+                all.contains(n)
+            };
+            if hit {
+                found.push(format!(
+                    "{krate} depends on {n}{}",
+                    if *directly { " directly" } else { "" }
+                ));
+            }
+        }
+    }
+    found
+}
+
+#[test]
+fn no_crate_depends_on_what_architecture_md_forbids() {
+    let packages = workspace();
+    let rows = rows();
+    assert!(rows.len() >= 15, "only {} rows read", rows.len());
+    let mut problems = Vec::new();
+    for (krate, forbidden, off) in &rows {
+        assert!(
+            packages.contains_key(krate),
+            "ARCHITECTURE.md names `{krate}`, no such crate"
+        );
+        let defaults = BTreeSet::from(["default".to_string()]);
+        problems.extend(violations(&packages, krate, defaults, forbidden));
+        if let Some((feature, names)) = off {
+            assert!(
+                packages[krate].features.contains_key(feature),
+                "{krate} has no feature `{feature}`"
+            );
+            let forbidden: Vec<(String, bool)> = names.iter().map(|n| (n.clone(), false)).collect();
+            problems.extend(
+                violations(&packages, krate, BTreeSet::new(), &forbidden)
+                    .into_iter()
+                    .map(|p| format!("{p} (with `{feature}` off)")),
+            );
+        }
+    }
+    assert!(problems.is_empty(), "{}", problems.join("\n"));
+}
+
+#[test]
+fn the_checker_sees_through_features_and_optional_dependencies() {
+    let packages = workspace();
+    // The facade reaches the reference only through its `auto` feature.
+    let (_, with) = reaches(&packages, "phongc", BTreeSet::from(["default".to_string()]));
+    let (_, without) = reaches(&packages, "phongc", BTreeSet::new());
+    assert!(with.contains("phongc-reference"));
+    assert!(!without.contains("phongc-reference"));
+    // And the CLI, which asks for it, does reach it: the check is not vacuous.
+    let (_, cli) = reaches(
+        &packages,
+        "phongc-cli",
+        BTreeSet::from(["default".to_string()]),
+    );
+    assert!(cli.contains("phongc-reference") && cli.contains("wgpu"));
+}
