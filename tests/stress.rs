@@ -274,7 +274,7 @@ fn sliver_and_degenerate_triangles_render_finite_and_like_the_reference() {
     );
     let check = phongc_render::cross_check(gpu(), scene, &shaders, 128, 128).unwrap();
     assert!(
-        check.levels.max_abs <= 2,
+        check.levels.max_abs <= phongc_render::tolerance::MAX_LEVELS,
         "{} levels off",
         check.levels.max_abs
     );
@@ -369,6 +369,6 @@ proptest! {
         };
         prop_assert!(values.iter().all(|v| v.is_finite() && (0.0..=1.0).contains(v)));
         let check = phongc_render::cross_check(gpu(), scene, &shaders, 64, 64).unwrap();
-        prop_assert!(check.levels.max_abs <= 2, "{} levels off", check.levels.max_abs);
+        prop_assert!(check.levels.max_abs <= phongc_render::tolerance::MAX_LEVELS, "{} levels off", check.levels.max_abs);
     }
 }

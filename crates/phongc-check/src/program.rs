@@ -261,6 +261,33 @@ pub enum LightSource {
     },
 }
 
+impl Scene {
+    /// The shader that draws `object` of this scene, as every stage must derive it:
+    /// named [`object_shader_name`], with the object's material, model, specular and
+    /// power forms and the scene's light kinds and viewer.
+    pub fn object_shader(&self, object: &Object) -> Shader {
+        Shader {
+            name: object_shader_name(&self.name, &object.name),
+            origin: ShaderOrigin::SceneObject {
+                scene: self.name.clone(),
+                object: object.name.clone(),
+            },
+            material: Some(object.material.clone()),
+            model: object.model,
+            specular: object.specular,
+            power: object.power,
+            lights: self.lights.iter().map(Light::kind).collect(),
+            viewer: self.viewer,
+            span: self.span,
+        }
+    }
+}
+
+/// The name of the shader of object `object` of scene `scene`: `<scene>.<object>`.
+pub fn object_shader_name(scene: &str, object: &str) -> String {
+    format!("{scene}.{object}")
+}
+
 /// An object of a scene.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Object {

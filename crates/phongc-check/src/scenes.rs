@@ -3,8 +3,7 @@
 use crate::materials::Materials;
 use crate::mesh::MeshFiles;
 use crate::program::{
-    Camera, Light, LightSource, Model, Object, PowerForm, Scene, Shader, ShaderOrigin, Transform,
-    Vec3, Viewer,
+    Camera, Light, LightSource, Model, Object, PowerForm, Scene, Shader, Transform, Vec3, Viewer,
 };
 use crate::props::Props;
 use crate::shaders::{
@@ -62,22 +61,12 @@ pub(crate) fn check_all(
     scenes
 }
 
-/// The shaders a scene needs: one per object, named `<scene>.<object>`.
+/// The shaders a scene needs: one per object.
 pub(crate) fn object_shaders(scene: &Scene) -> impl Iterator<Item = Shader> + '_ {
-    scene.objects.iter().map(move |object| Shader {
-        name: format!("{}.{}", scene.name, object.name),
-        origin: ShaderOrigin::SceneObject {
-            scene: scene.name.clone(),
-            object: object.name.clone(),
-        },
-        material: Some(object.material.clone()),
-        model: object.model,
-        specular: object.specular,
-        power: object.power,
-        lights: scene.lights.iter().map(Light::kind).collect(),
-        viewer: scene.viewer,
-        span: scene.span,
-    })
+    scene
+        .objects
+        .iter()
+        .map(|object| scene.object_shader(object))
 }
 
 fn check_one(

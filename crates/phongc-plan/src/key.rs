@@ -4,7 +4,7 @@
 //! same key generate the same code. Floats are written as their bit patterns: two
 //! materials that print alike but differ in the last bit are different variants.
 
-use crate::{Coefficient, Exponent, LightingPlan};
+use crate::{Coefficient, Exponent, LightingPlan, SpecularTerm};
 use std::fmt::Write;
 
 fn coefficient(out: &mut String, label: &str, c: Option<Coefficient>) {
@@ -27,34 +27,46 @@ fn bits(v: [f32; 3]) -> String {
 }
 
 pub(crate) fn variant_key(plan: &LightingPlan) -> String {
+    // Destructured without `..`: a new field of the plan is a compile error here until
+    // the key says whether it changes the code.
+    let LightingPlan {
+        name: _,
+        stage,
+        color_interpolation,
+        emissive,
+        ambient,
+        unlit,
+        diffuse,
+        specular,
+        lights,
+        // Derived from the fields above by `interface::build`.
+        interface: _,
+    } = plan;
     let mut out = String::from("v1;");
-    let _ = write!(
-        out,
-        "stage={:?}/{:?};",
-        plan.stage, plan.color_interpolation
-    );
-    coefficient(&mut out, "ke", plan.emissive);
-    coefficient(&mut out, "ka", plan.ambient);
-    coefficient(&mut out, "unlit", plan.unlit);
-    coefficient(&mut out, "kd", plan.diffuse);
-    match &plan.specular {
+    let _ = write!(out, "stage={stage:?}/{color_interpolation:?};");
+    coefficient(&mut out, "ke", *emissive);
+    coefficient(&mut out, "ka", *ambient);
+    coefficient(&mut out, "unlit", *unlit);
+    coefficient(&mut out, "kd", *diffuse);
+    match specular {
         None => out.push_str("ks=0;"),
-        Some(s) => {
-            coefficient(&mut out, "ks", Some(s.coefficient));
-            let exponent = match s.exponent {
+        Some(SpecularTerm {
+            coefficient: ks,
+            form,
+            exponent,
+            power,
+            viewer,
+        }) => {
+            coefficient(&mut out, "ks", Some(*ks));
+            let exponent = match exponent {
                 Exponent::Zero => "0".to_string(),
                 Exponent::Constant(n) => format!("{:08x}", n.to_bits()),
                 Exponent::Uniform => "u".to_string(),
             };
-            let _ = write!(
-                out,
-                "spec={:?}/{:?}/n={exponent}/{:?};",
-                s.form, s.viewer, s.power
-            );
+            let _ = write!(out, "spec={form:?}/{viewer:?}/n={exponent}/{power:?};");
         }
     }
-    let lights: Vec<&str> = plan
-        .lights
+    let lights: Vec<&str> = lights
         .iter()
         .map(|k| match k {
             crate::LightKind::Directional => "D",

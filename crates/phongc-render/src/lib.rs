@@ -61,12 +61,14 @@ pub fn find_scene<'a>(
 
 /// The compiled shaders of `scene`'s objects, in object order.
 pub fn scene_shaders<'s>(shaders: &'s [CompiledShader], scene: &Scene) -> Vec<&'s CompiledShader> {
+    let by_name: std::collections::HashMap<&str, &CompiledShader> =
+        shaders.iter().map(|s| (s.name(), s)).collect();
     scene
         .objects
         .iter()
         .filter_map(|object| {
-            let name = format!("{}.{}", scene.name, object.name);
-            shaders.iter().find(|s| s.name() == name)
+            let name = phongc::program::object_shader_name(&scene.name, &object.name);
+            by_name.get(name.as_str()).copied()
         })
         .collect()
 }

@@ -107,7 +107,7 @@ pub(crate) fn resolve(
                 }
                 None => (per_pixel(object.specular), PowerForm::Exact),
             };
-            let name = format!("{}.{}", scene.name, object.name);
+            let name = phongc_check::object_shader_name(&scene.name, &object.name);
             let object = &mut program.scenes[s].objects[o];
             object.model = model;
             object.power = power;

@@ -203,24 +203,22 @@ impl Compilation {
         // variant key share the module. `collect` keeps order, so output is deterministic.
         use rayon::prelude::*;
         let plans: Vec<LightingPlan> = program.shaders.iter().map(phongc_plan::plan).collect();
-        let keys: Vec<String> = plans.iter().map(LightingPlan::variant_key).collect();
-        let mut first: std::collections::HashMap<&str, usize> = std::collections::HashMap::new();
-        let mut distinct = Vec::new();
-        for (i, key) in keys.iter().enumerate() {
-            first.entry(key.as_str()).or_insert_with(|| {
-                distinct.push(i);
-                distinct.len() - 1
-            });
-        }
-        let modules: Vec<Arc<Validated>> = distinct
+        let groups = group_by_variant(plans.iter());
+        let modules: Vec<Arc<Validated>> = groups
             .par_iter()
-            .map(|&i| validate_plan(&plans[i]).map(Arc::new))
+            .map(|(_, members)| validate_plan(&plans[members[0]]).map(Arc::new))
             .collect::<Result<_, _>>()?;
+        let mut module_of = vec![0; plans.len()];
+        for (g, (_, members)) in groups.iter().enumerate() {
+            for &i in members {
+                module_of[i] = g;
+            }
+        }
         Ok(plans
             .into_iter()
-            .zip(&keys)
-            .map(|(plan, key)| CompiledShader {
-                validated: Arc::clone(&modules[first[key.as_str()]]),
+            .zip(module_of)
+            .map(|(plan, g)| CompiledShader {
+                validated: Arc::clone(&modules[g]),
                 plan,
             })
             .collect())
@@ -306,13 +304,16 @@ pub fn compute_module(plan: &LightingPlan) -> Result<Validated, Error> {
     })
 }
 
-/// The distinct variants among `shaders`, in order of first use: each variant key with the
-/// indices of the shaders that use it.
-pub(crate) fn variant_indices(shaders: &[CompiledShader]) -> Vec<(String, Vec<usize>)> {
+/// The distinct variants among `plans`, in order of first use: each variant key with the
+/// indices of the plans that have it. The one grouping that lowering, `build` and
+/// [`variants`] share.
+pub(crate) fn group_by_variant<'a>(
+    plans: impl Iterator<Item = &'a LightingPlan>,
+) -> Vec<(String, Vec<usize>)> {
     let mut groups: Vec<(String, Vec<usize>)> = Vec::new();
     let mut index: std::collections::HashMap<String, usize> = std::collections::HashMap::new();
-    for (i, shader) in shaders.iter().enumerate() {
-        let key = shader.plan.variant_key();
+    for (i, plan) in plans.enumerate() {
+        let key = plan.variant_key();
         match index.get(&key) {
             Some(&g) => groups[g].1.push(i),
             None => {
@@ -322,6 +323,11 @@ pub(crate) fn variant_indices(shaders: &[CompiledShader]) -> Vec<(String, Vec<us
         }
     }
     groups
+}
+
+/// [`group_by_variant`] of compiled shaders.
+pub(crate) fn variant_indices(shaders: &[CompiledShader]) -> Vec<(String, Vec<usize>)> {
+    group_by_variant(shaders.iter().map(|s| &s.plan))
 }
 
 /// The distinct variants among `shaders`, in order of first use: each variant key with the

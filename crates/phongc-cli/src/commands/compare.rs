@@ -73,7 +73,7 @@ pub fn run(args: CompareArgs) -> Result<Outcome, CliError> {
     Ok(if pass {
         Outcome::Success
     } else {
-        Outcome::ProgramErrors
+        Outcome::OverTolerance
     })
 }
 

@@ -18,13 +18,16 @@ pub enum Outcome {
     Success,
     /// The program has errors (already reported).
     ProgramErrors,
+    /// `compare` found the renderers further apart than the tolerance (already reported).
+    OverTolerance,
 }
 
 impl Outcome {
     pub fn exit_code(self) -> ExitCode {
         match self {
             Outcome::Success => ExitCode::SUCCESS,
-            Outcome::ProgramErrors => ExitCode::from(1),
+            // SPEC §4: errors and a failed comparison both exit 1.
+            Outcome::ProgramErrors | Outcome::OverTolerance => ExitCode::from(1),
         }
     }
 }

@@ -3,9 +3,7 @@
 use super::{AutoChoice, Candidate, EVALUATION_SIZE, per_pixel};
 use crate::stats::function_instructions;
 use naga::ShaderStage;
-use phongc_check::{
-    Coefficient, Mesh, Model, Object, PowerForm, Scene, Shader, ShaderOrigin, SpecularForm,
-};
+use phongc_check::{Coefficient, Mesh, Model, Object, PowerForm, Scene, SpecularForm};
 use phongc_reference::{BACKGROUND, SceneGeometry, rasterize_scene, shade_scene};
 use sha2::{Digest, Sha256};
 use std::path::Path;
@@ -40,20 +38,9 @@ fn stage_instructions(
     model: Model,
     power: PowerForm,
 ) -> Option<(f64, f64)> {
-    let shader = Shader {
-        name: format!("{}.{}", scene.name, object.name),
-        origin: ShaderOrigin::SceneObject {
-            scene: scene.name.clone(),
-            object: object.name.clone(),
-        },
-        material: Some(object.material.clone()),
-        model,
-        specular: object.specular,
-        power,
-        lights: scene.lights.iter().map(phongc_check::Light::kind).collect(),
-        viewer: scene.viewer,
-        span: scene.span,
-    };
+    let mut shader = scene.object_shader(object);
+    shader.model = model;
+    shader.power = power;
     let plan = phongc_plan::plan(&shader);
     let validated = phongc_emit::validate(phongc_lower::lower(&plan)).ok()?;
     let count = |stage, entry| {
