@@ -185,8 +185,7 @@ fn generated_lighting_matches_the_f64_reference_within_the_derived_bound() {
             &plan.interface,
             1,
             1,
-        )
-        .unwrap();
+        );
         let points: Vec<(DVec3, DVec3)> = (0..SAMPLES_PER_CONFIG)
             .map(|i| sample(&mut rng, i, scene))
             .collect();

@@ -19,7 +19,7 @@ fn reported_layouts_equal_the_layouts_naga_computes_from_wgsl() {
             let members: Vec<String> = layout
                 .members
                 .iter()
-                .map(|m| format!("{}: {}", m.name, m.ty.wgsl()))
+                .map(|m| format!("{}: {}", m.name(), m.ty.wgsl()))
                 .collect();
             let wgsl = format!(
                 "struct {} {{ {} }}\n@group(0) @binding(0) var<uniform> u: {};\n",
@@ -49,7 +49,7 @@ fn reported_layouts_equal_the_layouts_naga_computes_from_wgsl() {
                     theirs.offset,
                     "{}.{} in {}",
                     layout.type_name,
-                    ours.name,
+                    ours.name(),
                     shader.name()
                 );
                 checked += 1;

@@ -3,6 +3,7 @@
 //! it calls, which statements it has.
 
 use naga::{Expression, MathFunction, Module, Statement, TypeInner};
+use phongc::plan::VertexAttribute;
 use std::collections::BTreeSet;
 
 fn only_shader(text: &str) -> phongc::CompiledShader {
@@ -132,11 +133,11 @@ fn an_unlit_shader_declares_no_normal_and_no_lights() {
 #[test]
 fn vertex_colours_are_read_only_where_a_coefficient_uses_them() {
     let plain = only_shader("shader s { material = ruby; model = gouraud; lights = [point] }");
-    assert!(!plain.plan.interface.has_input("color"));
+    assert!(!plain.plan.interface.has_input(VertexAttribute::Color));
     let tinted = only_shader(
         "material t : ruby { diffuse = 0.5 * vertex_color }\nshader s { material = t; model = gouraud; lights = [point] }",
     );
-    assert!(tinted.plan.interface.has_input("color"));
+    assert!(tinted.plan.interface.has_input(VertexAttribute::Color));
     assert!(tinted.wgsl().unwrap().contains("@location(2) color"));
 }
 
@@ -255,8 +256,14 @@ fn uvs_samplers_and_textures_are_declared_only_where_a_coefficient_is_textured()
             (5, "texture")
         ]
     );
-    assert!(globe.plan.interface.has_input("uv"));
-    assert!(globe.plan.interface.varying("uv").is_some());
+    assert!(globe.plan.interface.has_input(VertexAttribute::Uv));
+    assert!(
+        globe
+            .plan
+            .interface
+            .varying(phongc::plan::VaryingValue::Uv)
+            .is_some()
+    );
     let wgsl = globe.wgsl().unwrap();
     assert_eq!(wgsl.matches("textureSampleLevel(").count(), 2, "{wgsl}");
     // `banded_matte` textures only the diffuse; evaluated per vertex (Gouraud), so the UV
@@ -271,11 +278,16 @@ fn uvs_samplers_and_textures_are_declared_only_where_a_coefficient_is_textured()
             (4, "texture")
         ]
     );
-    assert!(bead.plan.interface.has_input("uv"));
-    assert!(bead.plan.interface.varying("uv").is_none());
+    assert!(bead.plan.interface.has_input(VertexAttribute::Uv));
+    assert!(
+        bead.plan
+            .interface
+            .varying(phongc::plan::VaryingValue::Uv)
+            .is_none()
+    );
     // Without a texture: no UV, no sampler, no texture.
     let plain = only_shader("shader s { material = ruby; model = phong; lights = [point] }");
-    assert!(!plain.plan.interface.has_input("uv"));
+    assert!(!plain.plan.interface.has_input(VertexAttribute::Uv));
     let text = plain.wgsl().unwrap();
     for absent in ["sampler", "texture", "uv"] {
         assert!(!text.contains(absent), "`{absent}` in:\n{text}");

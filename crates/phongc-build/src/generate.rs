@@ -53,7 +53,7 @@ fn uniform_struct(out: &mut String, layout: &StructLayout) {
         let _ = writeln!(
             out,
             "        pub {}: {},",
-            member.name,
+            member.name(),
             rust_type(member.ty)
         );
         cursor = member.offset + member.ty.size();
@@ -69,7 +69,8 @@ fn uniform_struct(out: &mut String, layout: &StructLayout) {
         let _ = writeln!(
             out,
             "    const _: () = assert!(::core::mem::offset_of!({name}, {}) == {});",
-            member.name, member.offset
+            member.name(),
+            member.offset
         );
     }
 }

@@ -3,7 +3,7 @@
 
 use crate::{Gpu, GpuError, textures};
 use phongc::CompiledShader;
-use phongc::plan::{BindingKind, Interface, TextureSlot, VertexFormat};
+use phongc::plan::{BindingKind, Interface, VertexAttribute, VertexFormat};
 use phongc::program::Scene;
 use phongc_scene::build_mesh;
 use std::borrow::Cow;
@@ -161,7 +161,7 @@ impl<'g> SceneRenderer<'g> {
         let mut texture_cache = textures::TextureCache::default();
         for (object, shader) in scene.objects.iter().zip(shaders) {
             let mesh = build_mesh(&object.mesh);
-            let uniforms = crate::uniform_buffers(scene, object, shader.interface, width, height)?;
+            let uniforms = crate::uniform_buffers(scene, object, shader.interface, width, height);
             let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
                 label: Some(shader.name),
                 source: wgpu::ShaderSource::Naga(Cow::Owned(shader.module.clone())),
@@ -235,10 +235,7 @@ impl<'g> SceneRenderer<'g> {
                     BindingKind::Sampler => {
                         sampler = Some((binding.binding, texture_cache.sampler(device)))
                     }
-                    BindingKind::Texture => {
-                        let Some(slot) = TextureSlot::from_binding(binding.binding) else {
-                            unreachable!("texture binding {} has no slot", binding.binding)
-                        };
+                    BindingKind::Texture(slot) => {
                         let path = textures::slot_path(object, slot);
                         let view = texture_cache.view(device, &gpu.queue, path)?;
                         views.push((binding.binding, view));
@@ -274,11 +271,11 @@ impl<'g> SceneRenderer<'g> {
             let vertex_buffers = inputs
                 .iter()
                 .map(|input| {
-                    let data: &[u8] = match input.name {
-                        "normal" => vertex_bytes(&mesh.normals),
-                        "color" => vertex_bytes(&mesh.colors),
-                        "uv" => bytemuck::cast_slice(&mesh.uvs),
-                        _ => vertex_bytes(&mesh.positions),
+                    let data: &[u8] = match input.attribute {
+                        VertexAttribute::Position => vertex_bytes(&mesh.positions),
+                        VertexAttribute::Normal => vertex_bytes(&mesh.normals),
+                        VertexAttribute::Color => vertex_bytes(&mesh.colors),
+                        VertexAttribute::Uv => bytemuck::cast_slice(&mesh.uvs),
                     };
                     device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                         label: Some(input.name),
@@ -463,7 +460,7 @@ fn bind_group_layout(device: &wgpu::Device, interface: &Interface) -> wgpu::Bind
                     has_dynamic_offset: false,
                     min_binding_size: wgpu::BufferSize::new(u64::from(layout.size)),
                 },
-                BindingKind::Texture => wgpu::BindingType::Texture {
+                BindingKind::Texture(_) => wgpu::BindingType::Texture {
                     sample_type: wgpu::TextureSampleType::Float { filterable: true },
                     view_dimension: wgpu::TextureViewDimension::D2,
                     multisampled: false,

@@ -2,7 +2,9 @@
 //! offsets the plan's layouts give.
 
 use glam::{DMat3, DMat4, DVec3};
-use phongc::plan::{Interface, MemberType, frame, uber};
+use phongc::plan::{
+    CameraField, Field, Interface, LightField, LightsField, MaterialField, MemberType, frame, uber,
+};
 use phongc::program::{Coefficient, LightSource, Object, Scene};
 use phongc_scene::CameraMatrices;
 
@@ -44,78 +46,80 @@ fn coefficient(c: &Coefficient) -> Vec<f32> {
 }
 
 impl UniformSources<'_> {
-    /// The f32 values of member `member` of binding `binding`.
-    fn value(&self, binding: &str, member: &str) -> Option<Vec<f32>> {
-        Some(match (binding, member) {
-            ("camera", "view_proj") => (self.camera.view_projection
-                * DMat4::from_translation(self.origin))
-            .as_mat4()
-            .to_cols_array()
-            .to_vec(),
-            ("camera", "model") => (DMat4::from_translation(-self.origin) * self.model)
+    /// The f32 values of `field`: every member any plan can declare has one.
+    fn value(&self, field: Field) -> Vec<f32> {
+        let material = &self.object.material;
+        match field {
+            Field::Camera(c) => match c {
+                CameraField::ViewProj => (self.camera.view_projection
+                    * DMat4::from_translation(self.origin))
                 .as_mat4()
                 .to_cols_array()
                 .to_vec(),
-            ("camera", "normal_matrix") => self.normal.as_mat3().to_cols_array().to_vec(),
-            ("camera", "eye_position") => vec3(self.camera.eye - self.origin),
-            ("camera", "view_direction") => rgb(frame::view_direction(
-                self.scene.camera.eye,
-                self.scene.camera.target,
-            )),
-            ("lights", "ambient") => rgb(self.scene.ambient),
+                CameraField::Model => (DMat4::from_translation(-self.origin) * self.model)
+                    .as_mat4()
+                    .to_cols_array()
+                    .to_vec(),
+                CameraField::NormalMatrix => self.normal.as_mat3().to_cols_array().to_vec(),
+                CameraField::EyePosition => vec3(self.camera.eye - self.origin),
+                CameraField::ViewDirection => rgb(frame::view_direction(
+                    self.scene.camera.eye,
+                    self.scene.camera.target,
+                )),
+            },
+            Field::Lights(LightsField::Ambient) => rgb(self.scene.ambient),
             // The uber-shader's run-time flags.
-            ("lights", "light_count") => vec![self.scene.lights.len() as f32],
-            ("material", "model") => vec![uber::model_flag(self.object.model)],
-            ("material", "specular_form") => vec![uber::specular_flag(self.object.specular)],
-            ("material", "power") => vec![uber::power_flag(self.object.power)],
-            ("material", "viewer") => vec![uber::viewer_flag(self.scene.viewer)],
-            ("material", "ambient_source") => {
-                vec![uber::source_flag(&self.object.material.ambient)]
-            }
-            ("material", "diffuse_source") => {
-                vec![uber::source_flag(&self.object.material.diffuse)]
-            }
-            ("material", "emissive") => rgb(self.object.material.emissive),
-            ("material", "ambient") => coefficient(&self.object.material.ambient),
-            ("material", "diffuse") => coefficient(&self.object.material.diffuse),
-            ("material", "specular") => rgb(self.object.material.specular),
-            ("material", "shininess") => vec![self.object.material.shininess as f32],
-            ("lights", name) => {
-                let rest = name.strip_prefix("light")?;
-                let (index, field) = rest.split_once('_')?;
-                let index = index.parse::<usize>().ok()?;
-                let Some(light) = self.scene.lights.get(index) else {
-                    // An uber-shader slot beyond the scene's lights: never read.
-                    return (index < uber::UBER_LIGHTS).then(|| vec![0.0; 3]);
-                };
-                match (field, light.source) {
-                    ("color", _) => rgb(light.color),
-                    ("kind", _) => vec![uber::kind_flag(light.kind())],
-                    ("to_light", LightSource::Directional { direction }) => {
-                        rgb(frame::to_light(direction))
-                    }
-                    ("halfway", LightSource::Directional { direction }) => rgb(frame::halfway(
-                        frame::to_light(direction),
-                        frame::view_direction(self.scene.camera.eye, self.scene.camera.target),
-                    )),
-                    ("position", LightSource::Point { position, .. }) => {
-                        vec3(DVec3::from(position) - self.origin)
-                    }
-                    ("attenuation", LightSource::Point { attenuation, .. }) => rgb(attenuation),
-                    // The uber-shader declares every field for every kind; the other
-                    // kind's are never read.
-                    ("position" | "attenuation", LightSource::Directional { .. })
-                    | ("to_light", LightSource::Point { .. }) => vec![0.0; 3],
-                    _ => return None,
-                }
-            }
-            _ => return None,
-        })
+            Field::Lights(LightsField::LightCount) => vec![self.scene.lights.len() as f32],
+            Field::Lights(LightsField::Light { index, field }) => self.light(index, field),
+            Field::Material(m) => match m {
+                MaterialField::Model => vec![uber::model_flag(self.object.model)],
+                MaterialField::SpecularForm => vec![uber::specular_flag(self.object.specular)],
+                MaterialField::Power => vec![uber::power_flag(self.object.power)],
+                MaterialField::Viewer => vec![uber::viewer_flag(self.scene.viewer)],
+                MaterialField::AmbientSource => vec![uber::source_flag(&material.ambient)],
+                MaterialField::DiffuseSource => vec![uber::source_flag(&material.diffuse)],
+                MaterialField::Emissive => rgb(material.emissive),
+                MaterialField::Ambient => coefficient(&material.ambient),
+                MaterialField::Diffuse => coefficient(&material.diffuse),
+                MaterialField::Specular => rgb(material.specular),
+                MaterialField::Shininess => vec![material.shininess as f32],
+            },
+        }
     }
 
-    /// The bytes of every uniform binding of `interface`, in binding order; `Err` names
-    /// a member this renderer does not know how to fill.
-    pub fn buffers(&self, interface: &Interface) -> Result<Vec<(u32, Vec<u8>)>, String> {
+    /// Field `field` of light `index`. The uber-shader declares every field of every
+    /// slot: a slot beyond the scene's lights, or the other kind's fields, are never
+    /// read and are zero.
+    fn light(&self, index: usize, field: LightField) -> Vec<f32> {
+        let Some(light) = self.scene.lights.get(index) else {
+            return match field {
+                LightField::Kind => vec![0.0],
+                _ => vec![0.0; 3],
+            };
+        };
+        match (field, light.source) {
+            (LightField::Color, _) => rgb(light.color),
+            (LightField::Kind, _) => vec![uber::kind_flag(light.kind())],
+            (LightField::ToLight, LightSource::Directional { direction }) => {
+                rgb(frame::to_light(direction))
+            }
+            (LightField::Halfway, LightSource::Directional { direction }) => rgb(frame::halfway(
+                frame::to_light(direction),
+                frame::view_direction(self.scene.camera.eye, self.scene.camera.target),
+            )),
+            (LightField::Position, LightSource::Point { position, .. }) => {
+                vec3(DVec3::from(position) - self.origin)
+            }
+            (LightField::Attenuation, LightSource::Point { attenuation, .. }) => rgb(attenuation),
+            (LightField::Position | LightField::Attenuation, LightSource::Directional { .. })
+            | (LightField::ToLight | LightField::Halfway, LightSource::Point { .. }) => {
+                vec![0.0; 3]
+            }
+        }
+    }
+
+    /// The bytes of every uniform binding of `interface`, in binding order.
+    pub fn buffers(&self, interface: &Interface) -> Vec<(u32, Vec<u8>)> {
         interface
             .bindings
             .iter()
@@ -123,10 +127,7 @@ impl UniformSources<'_> {
             .map(|(binding, layout)| {
                 let mut bytes = vec![0u8; layout.size as usize];
                 for member in &layout.members {
-                    let values = self.value(binding.name, &member.name).ok_or_else(|| {
-                        format!("no value for `{}.{}`", binding.name, member.name)
-                    })?;
-                    for (i, v) in values.iter().enumerate() {
+                    for (i, v) in self.value(member.field).iter().enumerate() {
                         // mat3x3 columns are 16 bytes apart; everything else is packed.
                         let index = match member.ty {
                             MemberType::Mat3x3 => (i / 3) * 4 + i % 3,
@@ -136,7 +137,7 @@ impl UniformSources<'_> {
                         bytes[at..at + 4].copy_from_slice(&v.to_le_bytes());
                     }
                 }
-                Ok((binding.binding, bytes))
+                (binding.binding, bytes)
             })
             .collect()
     }
@@ -151,7 +152,7 @@ pub fn uniform_buffers(
     interface: &Interface,
     width: u32,
     height: u32,
-) -> Result<Vec<(u32, Vec<u8>)>, crate::GpuError> {
+) -> Vec<(u32, Vec<u8>)> {
     uniform_buffers_in(
         Space::CameraRelative,
         scene,
@@ -170,7 +171,7 @@ pub fn uniform_buffers_in(
     interface: &Interface,
     width: u32,
     height: u32,
-) -> Result<Vec<(u32, Vec<u8>)>, crate::GpuError> {
+) -> Vec<(u32, Vec<u8>)> {
     let camera = phongc_scene::camera_matrices(&scene.camera, width, height);
     let model = phongc_scene::model_matrix(&object.transform);
     UniformSources {
@@ -185,5 +186,4 @@ pub fn uniform_buffers_in(
         },
     }
     .buffers(interface)
-    .map_err(crate::GpuError::Validation)
 }

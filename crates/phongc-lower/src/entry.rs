@@ -8,7 +8,10 @@ use naga::{
     Binding, BuiltIn, EntryPoint, Expression, Handle, Interpolation, Sampling, ShaderStage, Span,
     StructMember, Type, TypeInner,
 };
-use phongc_plan::{Interface, LightingPlan, Stage, VaryingInterpolation};
+use phongc_plan::{
+    CameraField, Field, Interface, LightingPlan, Stage, VaryingInterpolation, VaryingValue,
+    VertexAttribute,
+};
 
 pub(crate) fn location(location: u32, interpolation: Option<VaryingInterpolation>) -> Binding {
     let (interpolation, sampling) = match interpolation {
@@ -83,38 +86,46 @@ pub(crate) fn vertex(
     let t = cx.types;
     let output = vertex_output(cx, &plan.interface);
     let mut f = FunctionBuilder::new(VERTEX_ENTRY);
-    let input = |f: &mut FunctionBuilder, name: &str| {
-        plan.interface
-            .vertex_inputs
-            .iter()
-            .find(|v| v.name == name)
-            .map(|v| {
-                let ty = t.vector(v.format.components());
-                f.argument(v.name, ty, Some(location(v.location, None)))
-            })
+    let input = |f: &mut FunctionBuilder, attribute: VertexAttribute| {
+        plan.interface.has_input(attribute).then(|| {
+            let ty = t.vector(attribute.format().components());
+            f.argument(
+                attribute.name(),
+                ty,
+                Some(location(attribute.location(), None)),
+            )
+        })
     };
-    let position = input(&mut f, "position");
-    let normal = input(&mut f, "normal");
-    let color = input(&mut f, "color");
-    let uv = input(&mut f, "uv");
+    // Every plan reads the position; the other attributes only where a term uses them.
+    let position = {
+        let p = VertexAttribute::Position;
+        f.argument(
+            p.name(),
+            t.vector(p.format().components()),
+            Some(location(p.location(), None)),
+        )
+    };
+    let normal = input(&mut f, VertexAttribute::Normal);
+    let color = input(&mut f, VertexAttribute::Color);
+    let uv = input(&mut f, VertexAttribute::Uv);
     f.set_result(output, None);
-    let Some(position) = position else {
-        unreachable!("every plan reads the position")
-    };
     let camera = cx.camera.global;
     let one = f.float(1.0);
     let local = f.compose(t.vec4, vec![position, one]);
-    let model = f.load_member(camera, cx.camera.index("model"));
+    let model = f.load_member(camera, cx.member(Field::Camera(CameraField::Model)).1);
     let world = f.mul(model, local);
     let world = f.name(world, "world");
-    let view_proj = f.load_member(camera, cx.camera.index("view_proj"));
+    let view_proj = f.load_member(camera, cx.member(Field::Camera(CameraField::ViewProj)).1);
     let clip = f.mul(view_proj, world);
     let world_position = plan.needs_position().then(|| {
         let p = f.xyz(world);
         f.name(p, "world_position")
     });
     let world_normal = normal.map(|normal| {
-        let matrix = f.load_member(camera, cx.camera.index("normal_matrix"));
+        let matrix = f.load_member(
+            camera,
+            cx.member(Field::Camera(CameraField::NormalMatrix)).1,
+        );
         let n = f.mul(matrix, normal);
         f.name(n, "world_normal")
     });
@@ -127,12 +138,15 @@ pub(crate) fn vertex(
         }
         Stage::Fragment => {
             for varying in &plan.interface.varyings {
-                let value = match varying.name {
-                    "world_position" => world_position,
-                    "world_normal" => world_normal,
-                    "vertex_color" => color,
-                    "uv" => uv,
-                    _ => None,
+                let value = match varying.value {
+                    VaryingValue::WorldPosition => world_position,
+                    VaryingValue::WorldNormal => world_normal,
+                    VaryingValue::VertexColor => color,
+                    VaryingValue::Uv => uv,
+                    // Only vertex-stage plans (and the uber-shader) pass colours.
+                    VaryingValue::Color | VaryingValue::FlatColor | VaryingValue::SmoothColor => {
+                        None
+                    }
                 };
                 let Some(value) = value else {
                     unreachable!("varying `{}` has no source", varying.name)
@@ -180,21 +194,21 @@ pub(crate) fn fragment(
     let mut f = FunctionBuilder::new(FRAGMENT_ENTRY);
     let input = f.argument("input", output, None);
     f.set_result(t.vec4, Some(location(0, None)));
-    let varying = |f: &mut FunctionBuilder, name: &str| {
+    let varying = |f: &mut FunctionBuilder, value: VaryingValue| {
         plan.interface
-            .varying(name)
+            .varying(value)
             .map(|v| f.component(input, v.location + 1))
     };
     let color = match plan.stage {
-        Stage::Vertex => match varying(&mut f, "color") {
+        Stage::Vertex => match varying(&mut f, VaryingValue::Color) {
             Some(c) => c,
             None => unreachable!("a vertex-stage plan passes the colour"),
         },
         Stage::Fragment => {
-            let p = varying(&mut f, "world_position");
-            let n = varying(&mut f, "world_normal");
-            let c = varying(&mut f, "vertex_color");
-            let uv = varying(&mut f, "uv");
+            let p = varying(&mut f, VaryingValue::WorldPosition);
+            let n = varying(&mut f, VaryingValue::WorldNormal);
+            let c = varying(&mut f, VaryingValue::VertexColor);
+            let uv = varying(&mut f, VaryingValue::Uv);
             let arguments = shade_arguments(shade, p, n, c, uv);
             f.call(shade.function, arguments)
         }

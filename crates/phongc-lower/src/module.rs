@@ -8,22 +8,14 @@ use naga::{
     AddressSpace, Constant, Expression, Function, GlobalVariable, Handle, Literal,
     MemoryDecorations, Module, ResourceBinding, Span,
 };
-use phongc_plan::{Binding, BindingKind, Interface, LightingPlan, StructLayout, TextureSlot};
+use phongc_plan::{
+    Binding, BindingKind, Field, Interface, LightingPlan, StructLayout, TextureSlot,
+};
 
-/// A uniform global with its layout, so members can be found by name.
+/// A uniform global with its layout, so members can be found by field.
 pub(crate) struct Uniform {
     pub global: Handle<GlobalVariable>,
     pub layout: StructLayout,
-}
-
-impl Uniform {
-    /// The index of member `name`; the plan guarantees the members the lowering asks for.
-    pub fn index(&self, name: &str) -> u32 {
-        match self.layout.member(name) {
-            Some((index, _)) => index,
-            None => unreachable!("the plan's `{}` has no `{name}`", self.layout.type_name),
-        }
-    }
 }
 
 fn resource(
@@ -63,6 +55,21 @@ pub(crate) struct ModuleContext {
 }
 
 impl ModuleContext {
+    /// The uniform global holding `field` and the member's index. The plan declares
+    /// every member its terms read (`phongc_plan::interface`), so asking for another is a
+    /// bug in the lowering.
+    pub fn member(&self, field: Field) -> (Handle<GlobalVariable>, u32) {
+        let uniform = match field {
+            Field::Camera(_) => Some(&self.camera),
+            Field::Lights(_) => self.lights.as_ref(),
+            Field::Material(_) => self.material.as_ref(),
+        };
+        match uniform.and_then(|u| u.layout.member(field).map(|(index, _)| (u.global, index))) {
+            Some(found) => found,
+            None => unreachable!("the plan does not declare `{}`", field.name()),
+        }
+    }
+
     pub fn new(plan: &LightingPlan) -> Self {
         Self::for_interface(&plan.interface)
     }
@@ -100,10 +107,7 @@ impl ModuleContext {
                     let ty = types.sampler(&mut module.types);
                     sampler = Some(resource(&mut module, binding, AddressSpace::Handle, ty));
                 }
-                BindingKind::Texture => {
-                    let Some(slot) = TextureSlot::from_binding(binding.binding) else {
-                        unreachable!("texture binding {} has no slot", binding.binding)
-                    };
+                BindingKind::Texture(slot) => {
                     let ty = types.texture_2d(&mut module.types);
                     textures.push((
                         slot,

@@ -4,8 +4,8 @@ use crate::builder::FunctionBuilder;
 use crate::module::ModuleContext;
 use naga::{BinaryOperator as Op, Expression, Function, Handle, MathFunction as M, Span};
 use phongc_plan::{
-    Coefficient, Exponent, LightKind, LightingPlan, PowerForm, SpecularForm, SpecularTerm, Viewer,
-    light_member,
+    CameraField, Coefficient, Exponent, Field, LightField, LightKind, LightingPlan, LightsField,
+    MaterialField, PowerForm, SpecularForm, SpecularTerm, Viewer,
 };
 
 type Expr = Handle<Expression>;
@@ -39,13 +39,7 @@ impl Shade<'_> {
                 let constant = self.cx.vec3_constant(name, v);
                 self.f.constant(constant)
             }
-            Coefficient::Uniform(member) => {
-                let Some(material) = &self.cx.material else {
-                    unreachable!("a uniform coefficient implies the material binding")
-                };
-                let (global, index) = (material.global, material.index(member.name()));
-                self.f.load_member(global, index)
-            }
+            Coefficient::Uniform(member) => self.load(Field::Material(member.into())),
             Coefficient::VertexColor(scale) => {
                 let Some(color) = self.vertex_color else {
                     unreachable!("a vertex-colour coefficient implies the vertex colour")
@@ -81,17 +75,17 @@ impl Shade<'_> {
         crate::terms::sample_rgb(&mut self.f, texture, sampler, uv)
     }
 
-    fn light(&mut self, index: usize, field: &str) -> Expr {
-        let Some(lights) = &self.cx.lights else {
-            unreachable!("a lit plan has the lights binding")
-        };
-        let (global, member) = (lights.global, lights.index(&light_member(index, field)));
+    fn load(&mut self, field: Field) -> Expr {
+        let (global, member) = self.cx.member(field);
         self.f.load_member(global, member)
     }
 
-    fn camera(&mut self, field: &str) -> Expr {
-        let (global, member) = (self.cx.camera.global, self.cx.camera.index(field));
-        self.f.load_member(global, member)
+    fn light(&mut self, index: usize, field: LightField) -> Expr {
+        self.load(Field::light(index, field))
+    }
+
+    fn camera(&mut self, field: CameraField) -> Expr {
+        self.load(Field::Camera(field))
     }
 
     fn normalize(&mut self, v: Expr) -> Expr {
@@ -105,7 +99,7 @@ impl Shade<'_> {
 
     /// The guarded attenuation of point light `index`.
     fn attenuation(&mut self, index: usize, to_light: Expr) -> Expr {
-        let coefficients = self.light(index, "attenuation");
+        let coefficients = self.light(index, LightField::Attenuation);
         crate::terms::attenuation(
             self.cx,
             &mut self.f,
@@ -136,7 +130,7 @@ impl Shade<'_> {
             SpecularForm::Halfway => {
                 let h = match self.constant_halfway {
                     // Directional light, infinite viewer: H was computed once per frame.
-                    true if self.directional[index] => self.light(index, "halfway"),
+                    true if self.directional[index] => self.light(index, LightField::Halfway),
                     _ => {
                         let l_plus_v = self.f.add(l, v);
                         self.normalize(l_plus_v)
@@ -180,10 +174,7 @@ impl Shade<'_> {
                 f.select(positive, power, zero)
             }
             Exponent::Uniform => {
-                let Some(material) = &self.cx.material else {
-                    unreachable!("a uniform exponent implies the material binding")
-                };
-                let (global, member) = (material.global, material.index("shininess"));
+                let (global, member) = self.cx.member(Field::Material(MaterialField::Shininess));
                 let exponent = f.load_member(global, member);
                 match s.power {
                     PowerForm::Schlick => crate::terms::runtime_schlick(f, exponent, cosine, lit),
@@ -246,11 +237,7 @@ pub(crate) fn build(cx: &mut ModuleContext, plan: &LightingPlan) -> ShadeSignatu
     }
     if let Some(c) = plan.ambient {
         let ka = s.coefficient(c, "AMBIENT");
-        let Some(lights) = &s.cx.lights else {
-            unreachable!("an ambient term implies the lights binding")
-        };
-        let (global, member) = (lights.global, lights.index("ambient"));
-        let ambient = s.f.load_member(global, member);
+        let ambient = s.load(Field::Lights(LightsField::Ambient));
         let term = s.f.mul(ka, ambient);
         let term = s.f.name(term, "ambient_term");
         accumulate(&mut s.f, &mut total, term);
@@ -268,12 +255,12 @@ pub(crate) fn build(cx: &mut ModuleContext, plan: &LightingPlan) -> ShadeSignatu
                     let Some(p) = world_position else {
                         unreachable!("a local viewer implies the world position")
                     };
-                    let eye = s.camera("eye_position");
+                    let eye = s.camera(CameraField::EyePosition);
                     s.f.sub(eye, p)
                 }
                 Viewer::Infinite => {
                     // Already a unit vector, computed once per frame by the host.
-                    let v = s.camera("view_direction");
+                    let v = s.camera(CameraField::ViewDirection);
                     return s.f.name(v, "v");
                 }
             };
@@ -291,12 +278,12 @@ pub(crate) fn build(cx: &mut ModuleContext, plan: &LightingPlan) -> ShadeSignatu
         for (i, kind) in plan.lights.iter().enumerate() {
             let (l, attenuation) = match kind {
                 // L is the same everywhere: a unit vector computed once per frame.
-                LightKind::Directional => (s.light(i, "to_light"), None),
+                LightKind::Directional => (s.light(i, LightField::ToLight), None),
                 LightKind::Point => {
                     let Some(p) = world_position else {
                         unreachable!("a point light implies the world position")
                     };
-                    let position = s.light(i, "position");
+                    let position = s.light(i, LightField::Position);
                     let to_light = s.f.sub(position, p);
                     let to_light = s.f.name(to_light, &format!("light{i}_to_light"));
                     let l = s.normalize(to_light);
@@ -320,7 +307,7 @@ pub(crate) fn build(cx: &mut ModuleContext, plan: &LightingPlan) -> ShadeSignatu
             let Some(reflectance) = reflectance else {
                 unreachable!("a lit plan has a diffuse or a specular term")
             };
-            let mut radiance = s.light(i, "color");
+            let mut radiance = s.light(i, LightField::Color);
             if let Some(attenuation) = attenuation {
                 radiance = s.f.mul(radiance, attenuation);
             }

@@ -102,7 +102,7 @@ impl Types {
             .members
             .iter()
             .map(|m| StructMember {
-                name: Some(m.name.clone()),
+                name: Some(m.name()),
                 ty: self.member(m.ty),
                 binding: None,
                 offset: m.offset,

@@ -11,22 +11,23 @@ use crate::{FRAGMENT_ENTRY, VERTEX_ENTRY, terms};
 use naga::{
     BinaryOperator as Op, Expression, Function, Handle, MathFunction as M, ShaderStage, Span, Type,
 };
-use phongc_plan::light_member;
 use phongc_plan::uber::{UBER_LIGHT_FIELDS, UBER_LIGHTS, UberPlan};
+use phongc_plan::{CameraField, Field, LightsField, MaterialField, TextureSlot};
 
 type Expr = Handle<Expression>;
 
-/// Loads `binding.member` (the uber-shader's uniforms always have it).
-fn uniform(cx: &ModuleContext, f: &mut FunctionBuilder, binding: &str, member: &str) -> Expr {
-    let uniform = match binding {
-        "camera" => Some(&cx.camera),
-        "lights" => cx.lights.as_ref(),
-        _ => cx.material.as_ref(),
-    };
-    let Some(uniform) = uniform else {
-        unreachable!("the uber-shader declares `{binding}`")
-    };
-    f.load_member(uniform.global, uniform.index(member))
+/// Loads `field` (the uber-shader's fixed interface declares every member).
+fn uniform(cx: &ModuleContext, f: &mut FunctionBuilder, field: Field) -> Expr {
+    let (global, member) = cx.member(field);
+    f.load_member(global, member)
+}
+
+fn material(cx: &ModuleContext, f: &mut FunctionBuilder, field: MaterialField) -> Expr {
+    uniform(cx, f, Field::Material(field))
+}
+
+fn camera(cx: &ModuleContext, f: &mut FunctionBuilder, field: CameraField) -> Expr {
+    uniform(cx, f, Field::Camera(field))
 }
 
 /// `flag == value` for a flag holding a small integer.
@@ -83,7 +84,7 @@ fn light_term(cx: &mut ModuleContext) -> Handle<Function> {
 
     let zero = f.float(0.0);
     let cosine_var = local_with(&mut f, "specular_cosine", t.f32, zero);
-    let form = uniform(cx, &mut f, "material", "specular_form");
+    let form = material(cx, &mut f, MaterialField::SpecularForm);
     let halfway = flag_is(&mut f, form, 1.0);
     f.begin_if(halfway);
     {
@@ -103,11 +104,11 @@ fn light_term(cx: &mut ModuleContext) -> Handle<Function> {
     }
     f.end_if();
     let cosine = f.load(cosine_var);
-    let exponent = uniform(cx, &mut f, "material", "shininess");
+    let exponent = material(cx, &mut f, MaterialField::Shininess);
     let zero = f.float(0.0);
     let lit = f.binary(Op::Greater, n_dot_l, zero);
     // The power form: `squaring` is xⁿ for the nearest integer n, `schlick` its own.
-    let power = uniform(cx, &mut f, "material", "power");
+    let power = material(cx, &mut f, MaterialField::Power);
     let squaring = flag_is(&mut f, power, 1.0);
     let rounded = f.math1(M::Round, exponent);
     let exponent_used = f.select(squaring, rounded, exponent);
@@ -128,14 +129,26 @@ fn light_term(cx: &mut ModuleContext) -> Handle<Function> {
 fn coefficient(
     cx: &ModuleContext,
     f: &mut FunctionBuilder,
-    name: &str,
+    slot: TextureSlot,
     vertex_color: Expr,
     uv: Expr,
 ) -> Expr {
     let t = cx.types;
-    let constant = uniform(cx, f, "material", name);
+    let (name, value, source) = match slot {
+        TextureSlot::Ambient => (
+            "ambient",
+            MaterialField::Ambient,
+            MaterialField::AmbientSource,
+        ),
+        TextureSlot::Diffuse => (
+            "diffuse",
+            MaterialField::Diffuse,
+            MaterialField::DiffuseSource,
+        ),
+    };
+    let constant = material(cx, f, value);
     let var = local_with(f, name, t.vec3, constant);
-    let source = uniform(cx, f, "material", &format!("{name}_source"));
+    let source = material(cx, f, source);
     let from_vertex = flag_is(f, source, 1.0);
     f.begin_if(from_vertex);
     {
@@ -146,10 +159,6 @@ fn coefficient(
     let from_texture = flag_is(f, source, 2.0);
     f.begin_if(from_texture);
     {
-        let slot = match name {
-            "ambient" => phongc_plan::TextureSlot::Ambient,
-            _ => phongc_plan::TextureSlot::Diffuse,
-        };
         let (Some(sampler), Some(&(_, texture))) =
             (cx.sampler, cx.textures.iter().find(|(s, _)| *s == slot))
         else {
@@ -174,13 +183,13 @@ fn shade(cx: &mut ModuleContext, light_term: Handle<Function>) -> Handle<Functio
     let uv = f.argument("uv", t.vec2, None);
     f.set_result(t.vec3, None);
 
-    let ke = uniform(cx, &mut f, "material", "emissive");
-    let ka = coefficient(cx, &mut f, "ambient", vertex_color, uv);
-    let kd = coefficient(cx, &mut f, "diffuse", vertex_color, uv);
-    let ks = uniform(cx, &mut f, "material", "specular");
+    let ke = material(cx, &mut f, MaterialField::Emissive);
+    let ka = coefficient(cx, &mut f, TextureSlot::Ambient, vertex_color, uv);
+    let kd = coefficient(cx, &mut f, TextureSlot::Diffuse, vertex_color, uv);
+    let ks = material(cx, &mut f, MaterialField::Specular);
     let unlit_color = f.add(ke, kd);
     let total = local_with(&mut f, "total", t.vec3, unlit_color);
-    let model = uniform(cx, &mut f, "material", "model");
+    let model = material(cx, &mut f, MaterialField::Model);
     let lit = {
         let unlit = flag_is(&mut f, model, 3.0);
         f.append(Expression::Unary {
@@ -190,25 +199,25 @@ fn shade(cx: &mut ModuleContext, light_term: Handle<Function>) -> Handle<Functio
     };
     f.begin_if(lit);
     {
-        let ambient = uniform(cx, &mut f, "lights", "ambient");
+        let ambient = uniform(cx, &mut f, Field::Lights(LightsField::Ambient));
         let ambient_term = f.mul(ka, ambient);
         let base = f.add(ke, ambient_term);
         f.store(total, base);
         let n = f.call(safe_normalize, vec![normal]);
-        let view_direction = uniform(cx, &mut f, "camera", "view_direction");
+        let view_direction = camera(cx, &mut f, CameraField::ViewDirection);
         let v_var = local_with(&mut f, "v", t.vec3, view_direction);
-        let viewer = uniform(cx, &mut f, "material", "viewer");
+        let viewer = material(cx, &mut f, MaterialField::Viewer);
         let local_viewer = flag_is(&mut f, viewer, 0.0);
         f.begin_if(local_viewer);
         {
-            let eye = uniform(cx, &mut f, "camera", "eye_position");
+            let eye = camera(cx, &mut f, CameraField::EyePosition);
             let towards = f.sub(eye, p);
             let v = f.call(safe_normalize, vec![towards]);
             f.store(v_var, v);
         }
         f.end_if();
         let v = f.load(v_var);
-        let count = uniform(cx, &mut f, "lights", "light_count");
+        let count = uniform(cx, &mut f, Field::Lights(LightsField::LightCount));
         for i in 0..UBER_LIGHTS {
             let index = f.float(i as f32);
             let present = f.binary(Op::Less, index, count);
@@ -217,7 +226,7 @@ fn shade(cx: &mut ModuleContext, light_term: Handle<Function>) -> Handle<Functio
                 let mut arguments = Vec::new();
                 // `light_term` takes the fields in `UBER_LIGHT_FIELDS` order.
                 for field in UBER_LIGHT_FIELDS {
-                    arguments.push(uniform(cx, &mut f, "lights", &light_member(i, field)));
+                    arguments.push(uniform(cx, &mut f, Field::light(i, field)));
                 }
                 arguments.extend([p, n, v, kd, ks]);
                 let term = f.call(light_term, arguments);
@@ -258,17 +267,17 @@ fn vertex(cx: &mut ModuleContext, plan: &UberPlan, shade: Handle<Function>) -> H
     f.set_result(output, None);
     let one = f.float(1.0);
     let local = f.compose(t.vec4, vec![position, one]);
-    let model = uniform(cx, &mut f, "camera", "model");
+    let model = camera(cx, &mut f, CameraField::Model);
     let world = f.mul(model, local);
-    let view_proj = uniform(cx, &mut f, "camera", "view_proj");
+    let view_proj = camera(cx, &mut f, CameraField::ViewProj);
     let clip = f.mul(view_proj, world);
     let world_position = f.xyz(world);
-    let normal_matrix = uniform(cx, &mut f, "camera", "normal_matrix");
+    let normal_matrix = camera(cx, &mut f, CameraField::NormalMatrix);
     let world_normal = f.mul(normal_matrix, normal);
     let zero = f.float(0.0);
     let zero = f.splat3(zero);
     let lit = local_with(&mut f, "vertex_lit", t.vec3, zero);
-    let lighting_model = uniform(cx, &mut f, "material", "model");
+    let lighting_model = material(cx, &mut f, MaterialField::Model);
     let per_vertex_limit = f.float(1.5);
     let per_vertex = f.binary(Op::Less, lighting_model, per_vertex_limit);
     f.begin_if(per_vertex);
@@ -295,7 +304,7 @@ fn fragment(cx: &mut ModuleContext, shade: Handle<Function>, output: Handle<Type
     // Members: clip, flat_color, smooth_color, world_position, world_normal, vertex_color, uv.
     let [flat, smooth, p, n, c, uv] = [1, 2, 3, 4, 5, 6].map(|i| f.component(input, i));
     let color = local_with(&mut f, "color", t.vec3, flat);
-    let model = uniform(cx, &mut f, "material", "model");
+    let model = material(cx, &mut f, MaterialField::Model);
     let gouraud = flag_is(&mut f, model, 1.0);
     f.begin_if(gouraud);
     f.store(color, smooth);

@@ -1,5 +1,6 @@
 //! The shader's interface with the host: vertex inputs, varyings, uniform bindings.
 
+use crate::fields::{CameraField, Field, LightField, LightsField, MaterialField};
 use crate::layout::{MemberType, StructLayout};
 use crate::{Exponent, LightKind, LightingPlan, Stage, Viewer};
 
@@ -45,9 +46,55 @@ impl VertexFormat {
     }
 }
 
+/// The vertex attributes a mesh provides, each at a fixed location so one mesh's buffers
+/// fit every shader.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum VertexAttribute {
+    /// Object-space position.
+    Position,
+    /// Object-space normal.
+    Normal,
+    /// The mesh's vertex colour.
+    Color,
+    /// Texture coordinates.
+    Uv,
+}
+
+impl VertexAttribute {
+    /// Its `@location`.
+    pub fn location(self) -> u32 {
+        match self {
+            VertexAttribute::Position => 0,
+            VertexAttribute::Normal => 1,
+            VertexAttribute::Color => 2,
+            VertexAttribute::Uv => 3,
+        }
+    }
+
+    /// Its name in the generated code.
+    pub fn name(self) -> &'static str {
+        match self {
+            VertexAttribute::Position => "position",
+            VertexAttribute::Normal => "normal",
+            VertexAttribute::Color => "color",
+            VertexAttribute::Uv => "uv",
+        }
+    }
+
+    /// Its format.
+    pub fn format(self) -> VertexFormat {
+        match self {
+            VertexAttribute::Uv => VertexFormat::Float32x2,
+            _ => VertexFormat::Float32x3,
+        }
+    }
+}
+
 /// One vertex attribute the vertex stage reads.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub struct VertexInput {
+    /// Which attribute; `location`, `name` and `format` are its.
+    pub attribute: VertexAttribute,
     /// `@location` (fixed per attribute, so a mesh's buffers fit every shader).
     pub location: u32,
     /// Its name.
@@ -65,9 +112,53 @@ pub enum VaryingInterpolation {
     Flat,
 }
 
+/// What a varying carries.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum VaryingValue {
+    /// The lit colour (flat and Gouraud shading).
+    Color,
+    /// The world (camera-relative) position.
+    WorldPosition,
+    /// The world normal, not normalized.
+    WorldNormal,
+    /// The mesh's vertex colour.
+    VertexColor,
+    /// Texture coordinates.
+    Uv,
+    /// The uber-shader's flat-interpolated colour.
+    FlatColor,
+    /// The uber-shader's smoothly interpolated colour.
+    SmoothColor,
+}
+
+impl VaryingValue {
+    /// Its name in the generated code.
+    pub fn name(self) -> &'static str {
+        match self {
+            VaryingValue::Color => "color",
+            VaryingValue::WorldPosition => "world_position",
+            VaryingValue::WorldNormal => "world_normal",
+            VaryingValue::VertexColor => "vertex_color",
+            VaryingValue::Uv => "uv",
+            VaryingValue::FlatColor => "flat_color",
+            VaryingValue::SmoothColor => "smooth_color",
+        }
+    }
+
+    /// How many f32 components it has.
+    pub fn components(self) -> u32 {
+        match self {
+            VaryingValue::Uv => 2,
+            _ => 3,
+        }
+    }
+}
+
 /// A value passed from the vertex to the fragment stage.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub struct Varying {
+    /// What it carries; `name` and `components` are its.
+    pub value: VaryingValue,
     /// `@location`.
     pub location: u32,
     /// Its name.
@@ -78,13 +169,39 @@ pub struct Varying {
     pub components: u32,
 }
 
+impl Varying {
+    /// `value` at `location`.
+    pub fn at(location: u32, value: VaryingValue, interpolation: VaryingInterpolation) -> Self {
+        Varying {
+            value,
+            location,
+            name: value.name(),
+            interpolation,
+            components: value.components(),
+        }
+    }
+}
+
+impl VertexInput {
+    /// The input reading `attribute`.
+    pub fn of(attribute: VertexAttribute) -> Self {
+        VertexInput {
+            attribute,
+            location: attribute.location(),
+            name: attribute.name(),
+            format: attribute.format(),
+        }
+    }
+}
+
 /// What a binding holds.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub enum BindingKind {
     /// A uniform buffer with this struct layout.
     Uniform(StructLayout),
-    /// A 2D texture of filterable floats (`texture_2d<f32>`), RGBA8 UNORM, one mip level.
-    Texture,
+    /// A 2D texture of filterable floats (`texture_2d<f32>`), RGBA8 UNORM, one mip level,
+    /// for one coefficient.
+    Texture(crate::TextureSlot),
     /// A filtering sampler: bilinear, repeat, level 0 (see `phongc_scene::texture`).
     Sampler,
 }
@@ -94,7 +211,7 @@ impl BindingKind {
     pub fn name(&self) -> &'static str {
         match self {
             BindingKind::Uniform(_) => "uniform",
-            BindingKind::Texture => "texture",
+            BindingKind::Texture(_) => "texture",
             BindingKind::Sampler => "sampler",
         }
     }
@@ -140,14 +257,14 @@ impl Interface {
         self.bindings.iter().find(|b| b.binding == binding)
     }
 
-    /// The varying called `name`, if declared.
-    pub fn varying(&self, name: &str) -> Option<&Varying> {
-        self.varyings.iter().find(|v| v.name == name)
+    /// The varying carrying `value`, if declared.
+    pub fn varying(&self, value: VaryingValue) -> Option<&Varying> {
+        self.varyings.iter().find(|v| v.value == value)
     }
 
-    /// Whether the vertex input called `name` is declared.
-    pub fn has_input(&self, name: &str) -> bool {
-        self.vertex_inputs.iter().any(|v| v.name == name)
+    /// Whether the vertex stage reads `attribute`.
+    pub fn has_input(&self, attribute: VertexAttribute) -> bool {
+        self.vertex_inputs.iter().any(|v| v.attribute == attribute)
     }
 
     /// The uniform binding called `name` with its layout, if declared.
@@ -159,84 +276,63 @@ impl Interface {
     }
 }
 
-/// The name of member `field` of light `index` in the lights uniform, e.g. `light0_color`.
-pub fn light_member(index: usize, field: &str) -> String {
-    format!("light{index}_{field}")
-}
-
 pub(crate) fn build(plan: &LightingPlan) -> Interface {
     let lit = plan.is_lit();
     let position = plan.needs_position();
     let vertex_color = plan.needs_vertex_color();
     let textures = plan.textures();
 
-    let mut vertex_inputs = vec![VertexInput {
-        location: 0,
-        name: "position",
-        format: VertexFormat::Float32x3,
-    }];
+    let mut vertex_inputs = vec![VertexInput::of(VertexAttribute::Position)];
     if lit {
-        vertex_inputs.push(VertexInput {
-            location: 1,
-            name: "normal",
-            format: VertexFormat::Float32x3,
-        });
+        vertex_inputs.push(VertexInput::of(VertexAttribute::Normal));
     }
     if vertex_color {
-        vertex_inputs.push(VertexInput {
-            location: 2,
-            name: "color",
-            format: VertexFormat::Float32x3,
-        });
+        vertex_inputs.push(VertexInput::of(VertexAttribute::Color));
     }
     if !textures.is_empty() {
-        vertex_inputs.push(VertexInput {
-            location: 3,
-            name: "uv",
-            format: VertexFormat::Float32x2,
-        });
+        vertex_inputs.push(VertexInput::of(VertexAttribute::Uv));
     }
 
     let mut varyings = Vec::new();
-    let mut varying = |name, interpolation, components| {
+    let mut varying = |value: VaryingValue, interpolation| {
         let location = varyings.len() as u32;
-        varyings.push(Varying {
-            location,
-            name,
-            interpolation,
-            components,
-        });
+        varyings.push(Varying::at(location, value, interpolation));
     };
     let smooth = VaryingInterpolation::Perspective;
     match plan.stage {
-        Stage::Vertex => varying("color", plan.color_interpolation, 3),
+        Stage::Vertex => varying(VaryingValue::Color, plan.color_interpolation),
         Stage::Fragment => {
             if position {
-                varying("world_position", smooth, 3);
+                varying(VaryingValue::WorldPosition, smooth);
             }
             if lit {
-                varying("world_normal", smooth, 3);
+                varying(VaryingValue::WorldNormal, smooth);
             }
             if vertex_color {
-                varying("vertex_color", smooth, 3);
+                varying(VaryingValue::VertexColor, smooth);
             }
             if !textures.is_empty() {
-                varying("uv", smooth, 2);
+                varying(VaryingValue::Uv, smooth);
             }
         }
     }
 
+    let camera_field = Field::Camera;
     let mut camera = vec![
-        ("view_proj", MemberType::Mat4x4),
-        ("model", MemberType::Mat4x4),
+        (camera_field(CameraField::ViewProj), MemberType::Mat4x4),
+        (camera_field(CameraField::Model), MemberType::Mat4x4),
     ];
     if lit {
-        camera.push(("normal_matrix", MemberType::Mat3x3));
+        camera.push((camera_field(CameraField::NormalMatrix), MemberType::Mat3x3));
     }
     match plan.specular.map(|s| s.viewer) {
-        Some(Viewer::Local) => camera.push(("eye_position", MemberType::Vec3)),
+        Some(Viewer::Local) => {
+            camera.push((camera_field(CameraField::EyePosition), MemberType::Vec3))
+        }
         // V is the same everywhere: computed once per frame (`frame::view_direction`).
-        Some(Viewer::Infinite) => camera.push(("view_direction", MemberType::Vec3)),
+        Some(Viewer::Infinite) => {
+            camera.push((camera_field(CameraField::ViewDirection), MemberType::Vec3))
+        }
         None => {}
     }
     let mut bindings = vec![Binding {
@@ -246,51 +342,47 @@ pub(crate) fn build(plan: &LightingPlan) -> Interface {
         kind: BindingKind::Uniform(StructLayout::new("Camera", &camera)),
     }];
 
-    let mut light_members: Vec<(String, MemberType)> = Vec::new();
+    let mut light_members: Vec<(Field, MemberType)> = Vec::new();
     if plan.ambient.is_some() {
-        light_members.push(("ambient".into(), MemberType::Vec3));
+        light_members.push((Field::Lights(LightsField::Ambient), MemberType::Vec3));
     }
     for (i, kind) in plan.lights.iter().enumerate() {
         // A directional light's L (and, with an infinite viewer and the halfway form, H)
         // is the same everywhere: computed once per frame (`frame`).
-        let fields: &[&str] = match kind {
-            LightKind::Directional if plan.halfway_is_constant() => {
-                &["to_light", "halfway", "color"]
-            }
-            LightKind::Directional => &["to_light", "color"],
-            LightKind::Point => &["position", "color", "attenuation"],
+        use LightField::{Attenuation, Color, Halfway, Position, ToLight};
+        let fields: &[LightField] = match kind {
+            LightKind::Directional if plan.halfway_is_constant() => &[ToLight, Halfway, Color],
+            LightKind::Directional => &[ToLight, Color],
+            LightKind::Point => &[Position, Color, Attenuation],
         };
         light_members.extend(
             fields
                 .iter()
-                .map(|f| (light_member(i, f), MemberType::Vec3)),
+                .map(|&f| (Field::light(i, f), MemberType::Vec3)),
         );
     }
     if !light_members.is_empty() {
-        let members: Vec<(&str, MemberType)> = light_members
-            .iter()
-            .map(|(n, t)| (n.as_str(), *t))
-            .collect();
         bindings.push(Binding {
             group: GROUP,
             binding: LIGHTS_BINDING,
             name: "lights",
-            kind: BindingKind::Uniform(StructLayout::new("Lights", &members)),
+            kind: BindingKind::Uniform(StructLayout::new("Lights", &light_members)),
         });
     }
 
     if plan.needs_material_uniform() {
+        let material = Field::Material;
         let mut members = vec![
-            ("emissive", MemberType::Vec3),
-            ("ambient", MemberType::Vec3),
-            ("diffuse", MemberType::Vec3),
-            ("specular", MemberType::Vec3),
+            (material(MaterialField::Emissive), MemberType::Vec3),
+            (material(MaterialField::Ambient), MemberType::Vec3),
+            (material(MaterialField::Diffuse), MemberType::Vec3),
+            (material(MaterialField::Specular), MemberType::Vec3),
         ];
         if plan
             .specular
             .is_some_and(|s| s.exponent == Exponent::Uniform)
         {
-            members.push(("shininess", MemberType::F32));
+            members.push((material(MaterialField::Shininess), MemberType::F32));
         }
         bindings.push(Binding {
             group: GROUP,
@@ -312,7 +404,7 @@ pub(crate) fn build(plan: &LightingPlan) -> Interface {
             group: GROUP,
             binding: slot.binding(),
             name: slot.binding_name(),
-            kind: BindingKind::Texture,
+            kind: BindingKind::Texture(slot),
         });
     }
 

@@ -47,11 +47,13 @@ impl MemberType {
     }
 }
 
+use crate::Field;
+
 /// One member of a uniform struct, at its byte offset.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub struct Member {
-    /// Its name in the generated code.
-    pub name: String,
+    /// Which member it is; its name in the generated code is `field.name()`.
+    pub field: Field,
     /// Its type.
     pub ty: MemberType,
     /// Byte offset from the start of the struct.
@@ -75,19 +77,26 @@ fn round_up(value: u32, align: u32) -> u32 {
     value.div_ceil(align) * align
 }
 
+impl Member {
+    /// Its name in the generated code.
+    pub fn name(&self) -> String {
+        self.field.name()
+    }
+}
+
 impl StructLayout {
     /// Lays `members` out in order.
-    pub fn new(type_name: &str, members: &[(&str, MemberType)]) -> Self {
+    pub fn new(type_name: &str, members: &[(Field, MemberType)]) -> Self {
         let mut offset = 0;
         let mut align = 4;
         let members = members
             .iter()
-            .map(|&(name, ty)| {
+            .map(|&(field, ty)| {
                 let placed = round_up(offset, ty.align());
                 offset = placed + ty.size();
                 align = align.max(ty.align());
                 Member {
-                    name: name.to_string(),
+                    field,
                     ty,
                     offset: placed,
                 }
@@ -101,12 +110,12 @@ impl StructLayout {
         }
     }
 
-    /// The member called `name`, with its index.
-    pub fn member(&self, name: &str) -> Option<(u32, &Member)> {
+    /// The member `field`, with its index, if the struct has it.
+    pub fn member(&self, field: Field) -> Option<(u32, &Member)> {
         self.members
             .iter()
             .enumerate()
-            .find(|(_, m)| m.name == name)
+            .find(|(_, m)| m.field == field)
             .map(|(i, m)| (i as u32, m))
     }
 }
@@ -114,15 +123,16 @@ impl StructLayout {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::MaterialField;
 
     #[test]
     fn vec3_then_f32_packs_into_one_slot() {
         let layout = StructLayout::new(
             "M",
             &[
-                ("a", MemberType::Vec3),
-                ("b", MemberType::F32),
-                ("c", MemberType::Vec3),
+                (Field::Material(MaterialField::Emissive), MemberType::Vec3),
+                (Field::Material(MaterialField::Shininess), MemberType::F32),
+                (Field::Material(MaterialField::Ambient), MemberType::Vec3),
             ],
         );
         let offsets: Vec<u32> = layout.members.iter().map(|m| m.offset).collect();
@@ -132,7 +142,16 @@ mod tests {
 
     #[test]
     fn matrices_are_16_aligned() {
-        let layout = StructLayout::new("C", &[("f", MemberType::F32), ("m", MemberType::Mat3x3)]);
+        let layout = StructLayout::new(
+            "C",
+            &[
+                (Field::Material(MaterialField::Model), MemberType::F32),
+                (
+                    Field::Camera(crate::CameraField::NormalMatrix),
+                    MemberType::Mat3x3,
+                ),
+            ],
+        );
         assert_eq!(layout.members[1].offset, 16);
         assert_eq!(layout.size, 64);
     }

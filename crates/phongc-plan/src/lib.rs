@@ -7,16 +7,18 @@
 
 #![warn(missing_docs)]
 
+mod fields;
 pub mod frame;
 mod interface;
 mod key;
 pub mod layout;
 pub mod uber;
 
+pub use fields::{CameraField, Field, LightField, LightsField, MaterialField};
 pub use interface::{
     AMBIENT_TEXTURE_BINDING, Binding, BindingKind, CAMERA_BINDING, DIFFUSE_TEXTURE_BINDING, GROUP,
     Interface, LIGHTS_BINDING, MATERIAL_BINDING, SAMPLER_BINDING, Varying, VaryingInterpolation,
-    VertexFormat, VertexInput, light_member,
+    VaryingValue, VertexAttribute, VertexFormat, VertexInput,
 };
 pub use layout::{Member, MemberType, StructLayout};
 
@@ -51,15 +53,6 @@ impl TextureSlot {
         match self {
             TextureSlot::Diffuse => "diffuse_texture",
             TextureSlot::Ambient => "ambient_texture",
-        }
-    }
-
-    /// The slot whose texture is at `binding`.
-    pub fn from_binding(binding: u32) -> Option<TextureSlot> {
-        match binding {
-            interface::DIFFUSE_TEXTURE_BINDING => Some(TextureSlot::Diffuse),
-            interface::AMBIENT_TEXTURE_BINDING => Some(TextureSlot::Ambient),
-            _ => None,
         }
     }
 

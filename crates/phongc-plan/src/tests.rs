@@ -44,8 +44,16 @@ fn diffuse_only_directional_needs_no_view_vector_or_position() {
     assert!(plan.specular.is_none() && plan.ambient.is_none() && plan.emissive.is_none());
     assert!(!plan.needs_position());
     let camera = plan.interface.uniform("camera").unwrap().1;
-    assert!(camera.member("eye_position").is_none());
-    assert!(plan.interface.varying("world_position").is_none());
+    assert!(
+        camera
+            .member(crate::Field::Camera(crate::CameraField::EyePosition))
+            .is_none()
+    );
+    assert!(
+        plan.interface
+            .varying(crate::VaryingValue::WorldPosition)
+            .is_none()
+    );
     assert!(plan.interface.binding(MATERIAL_BINDING).is_none());
 }
 
@@ -57,7 +65,7 @@ fn unlit_reads_no_normal_and_no_lights() {
         vec![LightKind::Point],
         Viewer::Local,
     ));
-    assert!(!plan.interface.has_input("normal"));
+    assert!(!plan.interface.has_input(crate::VertexAttribute::Normal));
     assert!(plan.interface.binding(LIGHTS_BINDING).is_none());
     assert_eq!(plan.unlit, Some(Coefficient::Constant([0.5; 3])));
 }
@@ -71,10 +79,21 @@ fn uniform_material_declares_the_material_binding_and_shininess() {
         Viewer::Infinite,
     ));
     let material = plan.interface.uniform("material").unwrap().1;
-    assert_eq!(material.member("shininess").unwrap().1.offset, 60);
+    assert_eq!(
+        material
+            .member(crate::Field::Material(crate::MaterialField::Shininess))
+            .unwrap()
+            .1
+            .offset,
+        60
+    );
     assert_eq!(material.size, 64);
     let camera = plan.interface.uniform("camera").unwrap().1;
-    assert!(camera.member("view_direction").is_some());
+    assert!(
+        camera
+            .member(crate::Field::Camera(crate::CameraField::ViewDirection))
+            .is_some()
+    );
 }
 
 #[test]

@@ -6,10 +6,11 @@
 //! sources (constant, vertex colour, texture), the material, and up to [`UBER_LIGHTS`]
 //! lights of either kind. Flags are `f32` members holding small integers.
 
+use crate::fields::{CameraField, Field, LightField, LightsField, MaterialField};
 use crate::interface::{
     AMBIENT_TEXTURE_BINDING, Binding, BindingKind, CAMERA_BINDING, DIFFUSE_TEXTURE_BINDING, GROUP,
     Interface, LIGHTS_BINDING, MATERIAL_BINDING, SAMPLER_BINDING, Varying, VaryingInterpolation,
-    VertexFormat, VertexInput, light_member,
+    VaryingValue, VertexAttribute, VertexInput,
 };
 use crate::layout::{MemberType, StructLayout};
 use phongc_check::{Coefficient, LightKind, Model, PowerForm, SpecularForm, Viewer};
@@ -21,7 +22,13 @@ pub const UBER_LIGHTS: usize = 8;
 pub const UBER_NAME: &str = "uber";
 
 /// The light fields of each slot, whatever its kind.
-pub const UBER_LIGHT_FIELDS: [&str; 5] = ["kind", "position", "to_light", "color", "attenuation"];
+pub const UBER_LIGHT_FIELDS: [LightField; 5] = [
+    LightField::Kind,
+    LightField::Position,
+    LightField::ToLight,
+    LightField::Color,
+    LightField::Attenuation,
+];
 
 /// The uber-shader's plan: only its interface, since everything else is decided at run time.
 #[derive(Clone, Debug, PartialEq)]
@@ -82,14 +89,6 @@ pub fn kind_flag(kind: LightKind) -> f32 {
     }
 }
 
-fn input(location: u32, name: &'static str, format: VertexFormat) -> VertexInput {
-    VertexInput {
-        location,
-        name,
-        format,
-    }
-}
-
 fn uniform(binding: u32, name: &'static str, layout: StructLayout) -> Binding {
     Binding {
         group: GROUP,
@@ -102,66 +101,63 @@ fn uniform(binding: u32, name: &'static str, layout: StructLayout) -> Binding {
 /// The uber-shader's plan.
 pub fn uber_plan() -> UberPlan {
     use MemberType::{F32, Mat3x3, Mat4x4, Vec3};
-    let vertex_inputs = vec![
-        input(0, "position", VertexFormat::Float32x3),
-        input(1, "normal", VertexFormat::Float32x3),
-        input(2, "color", VertexFormat::Float32x3),
-        input(3, "uv", VertexFormat::Float32x2),
-    ];
+    let vertex_inputs = [
+        VertexAttribute::Position,
+        VertexAttribute::Normal,
+        VertexAttribute::Color,
+        VertexAttribute::Uv,
+    ]
+    .map(VertexInput::of)
+    .to_vec();
     let smooth = VaryingInterpolation::Perspective;
     let varyings = [
-        ("flat_color", VaryingInterpolation::Flat, 3),
-        ("smooth_color", smooth, 3),
-        ("world_position", smooth, 3),
-        ("world_normal", smooth, 3),
-        ("vertex_color", smooth, 3),
-        ("uv", smooth, 2),
+        (VaryingValue::FlatColor, VaryingInterpolation::Flat),
+        (VaryingValue::SmoothColor, smooth),
+        (VaryingValue::WorldPosition, smooth),
+        (VaryingValue::WorldNormal, smooth),
+        (VaryingValue::VertexColor, smooth),
+        (VaryingValue::Uv, smooth),
     ]
     .into_iter()
     .enumerate()
-    .map(|(i, (name, interpolation, components))| Varying {
-        location: i as u32,
-        name,
-        interpolation,
-        components,
-    })
+    .map(|(i, (value, interpolation))| Varying::at(i as u32, value, interpolation))
     .collect();
+    let c = Field::Camera;
     let camera = StructLayout::new(
         "Camera",
         &[
-            ("view_proj", Mat4x4),
-            ("model", Mat4x4),
-            ("normal_matrix", Mat3x3),
-            ("eye_position", Vec3),
-            ("view_direction", Vec3),
+            (c(CameraField::ViewProj), Mat4x4),
+            (c(CameraField::Model), Mat4x4),
+            (c(CameraField::NormalMatrix), Mat3x3),
+            (c(CameraField::EyePosition), Vec3),
+            (c(CameraField::ViewDirection), Vec3),
         ],
     );
-    let mut light_members: Vec<(String, MemberType)> =
-        vec![("ambient".into(), Vec3), ("light_count".into(), F32)];
+    let mut light_members: Vec<(Field, MemberType)> = vec![
+        (Field::Lights(LightsField::Ambient), Vec3),
+        (Field::Lights(LightsField::LightCount), F32),
+    ];
     for i in 0..UBER_LIGHTS {
         for field in UBER_LIGHT_FIELDS {
-            let ty = if field == "kind" { F32 } else { Vec3 };
-            light_members.push((light_member(i, field), ty));
+            let ty = if field == LightField::Kind { F32 } else { Vec3 };
+            light_members.push((Field::light(i, field), ty));
         }
     }
-    let light_members: Vec<(&str, MemberType)> = light_members
-        .iter()
-        .map(|(n, t)| (n.as_str(), *t))
-        .collect();
+    let m = Field::Material;
     let material = StructLayout::new(
         "Material",
         &[
-            ("emissive", Vec3),
-            ("shininess", F32),
-            ("ambient", Vec3),
-            ("model", F32),
-            ("diffuse", Vec3),
-            ("specular_form", F32),
-            ("specular", Vec3),
-            ("viewer", F32),
-            ("ambient_source", F32),
-            ("diffuse_source", F32),
-            ("power", F32),
+            (m(MaterialField::Emissive), Vec3),
+            (m(MaterialField::Shininess), F32),
+            (m(MaterialField::Ambient), Vec3),
+            (m(MaterialField::Model), F32),
+            (m(MaterialField::Diffuse), Vec3),
+            (m(MaterialField::SpecularForm), F32),
+            (m(MaterialField::Specular), Vec3),
+            (m(MaterialField::Viewer), F32),
+            (m(MaterialField::AmbientSource), F32),
+            (m(MaterialField::DiffuseSource), F32),
+            (m(MaterialField::Power), F32),
         ],
     );
     let handle = |binding, name, kind| Binding {
@@ -182,12 +178,12 @@ pub fn uber_plan() -> UberPlan {
         handle(
             DIFFUSE_TEXTURE_BINDING,
             "diffuse_texture",
-            BindingKind::Texture,
+            BindingKind::Texture(crate::TextureSlot::Diffuse),
         ),
         handle(
             AMBIENT_TEXTURE_BINDING,
             "ambient_texture",
-            BindingKind::Texture,
+            BindingKind::Texture(crate::TextureSlot::Ambient),
         ),
     ];
     UberPlan {

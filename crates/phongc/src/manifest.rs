@@ -92,7 +92,7 @@ fn layout(l: &StructLayout) -> Layout {
             .members
             .iter()
             .map(|m| Field {
-                name: m.name.clone(),
+                name: m.name(),
                 ty: m.ty.wgsl(),
                 offset: m.offset,
                 size: m.ty.size(),
@@ -109,7 +109,7 @@ fn binding(b: &Binding) -> BindingRecord {
         kind: b.kind.name(),
         type_name: match &b.kind {
             BindingKind::Uniform(layout) => layout.type_name.clone(),
-            BindingKind::Texture => "texture_2d<f32>".into(),
+            BindingKind::Texture(_) => "texture_2d<f32>".into(),
             BindingKind::Sampler => "sampler".into(),
         },
         size: b.layout().map(|l| l.size),

@@ -1,0 +1,156 @@
+//! The members of the uniform structs, as values: the plan lays them out, the lowering
+//! reads them, hosts fill them and phongc-build names them, all from these enums, so a
+//! new member is a compile error everywhere that must handle it.
+
+use crate::MaterialMember;
+
+/// A member of one of the uniform structs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Field {
+    /// A member of `Camera` (binding 0).
+    Camera(CameraField),
+    /// A member of `Lights` (binding 1).
+    Lights(LightsField),
+    /// A member of `Material` (binding 2).
+    Material(MaterialField),
+}
+
+/// The members of `Camera`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum CameraField {
+    /// World (camera-relative) → clip.
+    ViewProj,
+    /// Object → world (camera-relative).
+    Model,
+    /// The inverse transpose of `model`'s upper 3×3.
+    NormalMatrix,
+    /// The eye, for a local viewer.
+    EyePosition,
+    /// normalize(eye − target), for an infinite viewer.
+    ViewDirection,
+}
+
+/// The members of `Lights`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum LightsField {
+    /// The scene's ambient colour.
+    Ambient,
+    /// How many light slots are in use (the uber-shader's flag).
+    LightCount,
+    /// A field of light `index`.
+    Light {
+        /// The light's index in the shader's light list.
+        index: usize,
+        /// Which of its fields.
+        field: LightField,
+    },
+}
+
+/// The per-light members, named `light<i>_<field>`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum LightField {
+    /// The light's kind (the uber-shader's flag).
+    Kind,
+    /// A point light's position.
+    Position,
+    /// A directional light's L = −normalize(direction).
+    ToLight,
+    /// H = normalize(L + V), for a directional light and an infinite viewer.
+    Halfway,
+    /// The light's colour.
+    Color,
+    /// A point light's (constant, linear, quadratic) attenuation.
+    Attenuation,
+}
+
+/// The members of `Material`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum MaterialField {
+    /// ke.
+    Emissive,
+    /// ka.
+    Ambient,
+    /// kd.
+    Diffuse,
+    /// ks.
+    Specular,
+    /// n.
+    Shininess,
+    /// The lighting model flag (uber-shader).
+    Model,
+    /// The specular form flag (uber-shader).
+    SpecularForm,
+    /// The power form flag (uber-shader).
+    Power,
+    /// The viewer flag (uber-shader).
+    Viewer,
+    /// Where ka comes from (uber-shader).
+    AmbientSource,
+    /// Where kd comes from (uber-shader).
+    DiffuseSource,
+}
+
+impl LightField {
+    /// The field's part of the member name.
+    pub fn name(self) -> &'static str {
+        match self {
+            LightField::Kind => "kind",
+            LightField::Position => "position",
+            LightField::ToLight => "to_light",
+            LightField::Halfway => "halfway",
+            LightField::Color => "color",
+            LightField::Attenuation => "attenuation",
+        }
+    }
+}
+
+impl From<MaterialMember> for MaterialField {
+    fn from(m: MaterialMember) -> Self {
+        match m {
+            MaterialMember::Emissive => MaterialField::Emissive,
+            MaterialMember::Ambient => MaterialField::Ambient,
+            MaterialMember::Diffuse => MaterialField::Diffuse,
+            MaterialMember::Specular => MaterialField::Specular,
+        }
+    }
+}
+
+impl Field {
+    /// The member's name in the generated code (and the manifest, and phongc-build's
+    /// structs).
+    pub fn name(self) -> String {
+        let fixed = match self {
+            Field::Camera(c) => match c {
+                CameraField::ViewProj => "view_proj",
+                CameraField::Model => "model",
+                CameraField::NormalMatrix => "normal_matrix",
+                CameraField::EyePosition => "eye_position",
+                CameraField::ViewDirection => "view_direction",
+            },
+            Field::Lights(LightsField::Ambient) => "ambient",
+            Field::Lights(LightsField::LightCount) => "light_count",
+            Field::Lights(LightsField::Light { index, field }) => {
+                return format!("light{index}_{}", field.name());
+            }
+            Field::Material(m) => match m {
+                MaterialField::Emissive => "emissive",
+                MaterialField::Ambient => "ambient",
+                MaterialField::Diffuse => "diffuse",
+                MaterialField::Specular => "specular",
+                MaterialField::Shininess => "shininess",
+                MaterialField::Model => "model",
+                MaterialField::SpecularForm => "specular_form",
+                MaterialField::Power => "power",
+                MaterialField::Viewer => "viewer",
+                MaterialField::AmbientSource => "ambient_source",
+                MaterialField::DiffuseSource => "diffuse_source",
+            },
+        };
+        fixed.to_string()
+    }
+
+    /// A field of light `index`.
+    pub fn light(index: usize, field: LightField) -> Field {
+        Field::Lights(LightsField::Light { index, field })
+    }
+}
