@@ -188,8 +188,7 @@ fn check(case: &Case) -> Result<(), TestCaseError> {
     let plan = phongc::plan::plan(&shader);
     let module = phongc::compute_module(&plan).expect("the compute module validates");
     // The renderer's uniforms: camera-relative, from the world scene.
-    let uniforms =
-        phongc_gpu::uniform_buffers(&world, &world.objects[0], &plan.interface, 1, 1).unwrap();
+    let uniforms = phongc_gpu::uniform_buffers(&world, &world.objects[0], &plan.interface, 1, 1);
     let points: Vec<(DVec3, DVec3)> = (0..SAMPLES)
         .map(|i| sample(&mut rng, i, &relative))
         .collect();
@@ -367,7 +366,8 @@ proptest! {
         let phongc_gpu::GpuImage::Rgba32Float(values) = float.image else {
             unreachable!("rendered to Rgba32Float")
         };
-        prop_assert!(values.iter().all(|v| v.is_finite() && (0.0..=1.0).contains(v)));
+        let bad: Vec<(usize, f32)> = values.iter().copied().enumerate().filter(|(_, v)| !(v.is_finite() && (0.0..=1.0).contains(v))).take(6).collect();
+        prop_assert!(bad.is_empty(), "{bad:?}");
         let check = phongc_render::cross_check(gpu(), scene, &shaders, 64, 64).unwrap();
         prop_assert!(check.levels.max_abs <= phongc_render::tolerance::MAX_LEVELS, "{} levels off", check.levels.max_abs);
     }

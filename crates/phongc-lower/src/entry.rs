@@ -201,6 +201,12 @@ pub(crate) fn fragment(
     };
     let color = match plan.stage {
         Stage::Vertex => match varying(&mut f, VaryingValue::Color) {
+            // Interpolated colours leave [0, 1] where the rasterizer extrapolates: a pixel
+            // centre that snapping puts inside a sliver can lie outside the unsnapped
+            // triangle, with barycentrics far from [0, 1]. SPEC §2 clamps the output.
+            Some(c) if plan.color_interpolation == VaryingInterpolation::Perspective => {
+                f.math1(naga::MathFunction::Saturate, c)
+            }
             Some(c) => c,
             None => unreachable!("a vertex-stage plan passes the colour"),
         },

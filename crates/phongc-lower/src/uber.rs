@@ -307,7 +307,9 @@ fn fragment(cx: &mut ModuleContext, shade: Handle<Function>, output: Handle<Type
     let model = material(cx, &mut f, MaterialField::Model);
     let gouraud = flag_is(&mut f, model, 1.0);
     f.begin_if(gouraud);
-    f.store(color, smooth);
+    // As in the specialised shaders: interpolation can extrapolate on slivers.
+    let clamped = f.math1(M::Saturate, smooth);
+    f.store(color, clamped);
     f.end_if();
     let per_vertex_limit = f.float(1.5);
     let per_pixel = f.binary(Op::Greater, model, per_vertex_limit);

@@ -134,8 +134,11 @@ pub fn shade_scene(
             match o.model {
                 Model::Flat => lit[object as usize][tri[0]],
                 Model::Gouraud => {
+                    // Each vertex's colour is in [0, 1], but the weights of a pixel that
+                    // coverage puts in a sliver may not be: SPEC §2 clamps the output.
                     let l = &lit[object as usize];
-                    w.x * l[tri[0]] + w.y * l[tri[1]] + w.z * l[tri[2]]
+                    (w.x * l[tri[0]] + w.y * l[tri[1]] + w.z * l[tri[2]])
+                        .clamp(DVec3::ZERO, DVec3::ONE)
                 }
                 Model::Phong | Model::Blinn | Model::Unlit => {
                     let mix3 = |a: &[[f32; 3]]| {
