@@ -2,7 +2,7 @@
 //! the formulas alone, and a rasterizer that applies it to a scene the way the GPU
 //! pipeline does (Vulkan's clipping, sub-pixel snapping and top-left rule,
 //! perspective-correct interpolation, depth test, back-face culling, the provoking vertex
-//! for flat shading, per-vertex clamping for Gouraud).
+//! for flat shading, per-vertex and per-pixel clamping for Gouraud).
 //!
 //! It shares no code with the code generator (`phongc-plan`, `phongc-lower`): it is the
 //! independent witness that the generated shaders compute the equation. The results it
