@@ -277,120 +277,27 @@ impl Interface {
 }
 
 pub(crate) fn build(plan: &LightingPlan) -> Interface {
-    let lit = plan.is_lit();
-    let position = plan.needs_position();
-    let vertex_color = plan.needs_vertex_color();
-    let textures = plan.textures();
-
-    let mut vertex_inputs = vec![VertexInput::of(VertexAttribute::Position)];
-    if lit {
-        vertex_inputs.push(VertexInput::of(VertexAttribute::Normal));
+    let mut bindings = vec![uniform(
+        CAMERA_BINDING,
+        "camera",
+        StructLayout::new("Camera", &camera_members(plan)),
+    )];
+    let lights = light_members(plan);
+    if !lights.is_empty() {
+        bindings.push(uniform(
+            LIGHTS_BINDING,
+            "lights",
+            StructLayout::new("Lights", &lights),
+        ));
     }
-    if vertex_color {
-        vertex_inputs.push(VertexInput::of(VertexAttribute::Color));
-    }
-    if !textures.is_empty() {
-        vertex_inputs.push(VertexInput::of(VertexAttribute::Uv));
-    }
-
-    let mut varyings = Vec::new();
-    let mut varying = |value: VaryingValue, interpolation| {
-        let location = varyings.len() as u32;
-        varyings.push(Varying::at(location, value, interpolation));
-    };
-    let smooth = VaryingInterpolation::Perspective;
-    match plan.stage {
-        Stage::Vertex => varying(VaryingValue::Color, plan.color_interpolation),
-        Stage::Fragment => {
-            if position {
-                varying(VaryingValue::WorldPosition, smooth);
-            }
-            if lit {
-                varying(VaryingValue::WorldNormal, smooth);
-            }
-            if vertex_color {
-                varying(VaryingValue::VertexColor, smooth);
-            }
-            if !textures.is_empty() {
-                varying(VaryingValue::Uv, smooth);
-            }
-        }
-    }
-
-    let camera_field = Field::Camera;
-    let mut camera = vec![
-        (camera_field(CameraField::ViewProj), MemberType::Mat4x4),
-        (camera_field(CameraField::Model), MemberType::Mat4x4),
-    ];
-    if lit {
-        camera.push((camera_field(CameraField::NormalMatrix), MemberType::Mat3x3));
-    }
-    match plan.specular.map(|s| s.viewer) {
-        Some(Viewer::Local) => {
-            camera.push((camera_field(CameraField::EyePosition), MemberType::Vec3))
-        }
-        // V is the same everywhere: computed once per frame (`frame::view_direction`).
-        Some(Viewer::Infinite) => {
-            camera.push((camera_field(CameraField::ViewDirection), MemberType::Vec3))
-        }
-        None => {}
-    }
-    let mut bindings = vec![Binding {
-        group: GROUP,
-        binding: CAMERA_BINDING,
-        name: "camera",
-        kind: BindingKind::Uniform(StructLayout::new("Camera", &camera)),
-    }];
-
-    let mut light_members: Vec<(Field, MemberType)> = Vec::new();
-    if plan.ambient.is_some() {
-        light_members.push((Field::Lights(LightsField::Ambient), MemberType::Vec3));
-    }
-    for (i, kind) in plan.lights.iter().enumerate() {
-        // A directional light's L (and, with an infinite viewer and the halfway form, H)
-        // is the same everywhere: computed once per frame (`frame`).
-        use LightField::{Attenuation, Color, Halfway, Position, ToLight};
-        let fields: &[LightField] = match kind {
-            LightKind::Directional if plan.halfway_is_constant() => &[ToLight, Halfway, Color],
-            LightKind::Directional => &[ToLight, Color],
-            LightKind::Point => &[Position, Color, Attenuation],
-        };
-        light_members.extend(
-            fields
-                .iter()
-                .map(|&f| (Field::light(i, f), MemberType::Vec3)),
-        );
-    }
-    if !light_members.is_empty() {
-        bindings.push(Binding {
-            group: GROUP,
-            binding: LIGHTS_BINDING,
-            name: "lights",
-            kind: BindingKind::Uniform(StructLayout::new("Lights", &light_members)),
-        });
-    }
-
     if plan.needs_material_uniform() {
-        let material = Field::Material;
-        let mut members = vec![
-            (material(MaterialField::Emissive), MemberType::Vec3),
-            (material(MaterialField::Ambient), MemberType::Vec3),
-            (material(MaterialField::Diffuse), MemberType::Vec3),
-            (material(MaterialField::Specular), MemberType::Vec3),
-        ];
-        if plan
-            .specular
-            .is_some_and(|s| s.exponent == Exponent::Uniform)
-        {
-            members.push((material(MaterialField::Shininess), MemberType::F32));
-        }
-        bindings.push(Binding {
-            group: GROUP,
-            binding: MATERIAL_BINDING,
-            name: "material",
-            kind: BindingKind::Uniform(StructLayout::new("Material", &members)),
-        });
+        bindings.push(uniform(
+            MATERIAL_BINDING,
+            "material",
+            StructLayout::new("Material", &material_members(plan)),
+        ));
     }
+    let textures = plan.textures();
     if !textures.is_empty() {
         bindings.push(Binding {
             group: GROUP,
@@ -407,10 +314,122 @@ pub(crate) fn build(plan: &LightingPlan) -> Interface {
             kind: BindingKind::Texture(slot),
         });
     }
-
     Interface {
-        vertex_inputs,
-        varyings,
+        vertex_inputs: vertex_inputs(plan),
+        varyings: varyings(plan),
         bindings,
     }
+}
+
+/// A uniform buffer binding in [`GROUP`].
+pub(crate) fn uniform(binding: u32, name: &'static str, layout: StructLayout) -> Binding {
+    Binding {
+        group: GROUP,
+        binding,
+        name,
+        kind: BindingKind::Uniform(layout),
+    }
+}
+
+/// The position, and the normal, colour and UV where a term reads them.
+fn vertex_inputs(plan: &LightingPlan) -> Vec<VertexInput> {
+    let mut inputs = vec![VertexInput::of(VertexAttribute::Position)];
+    if plan.is_lit() {
+        inputs.push(VertexInput::of(VertexAttribute::Normal));
+    }
+    if plan.needs_vertex_color() {
+        inputs.push(VertexInput::of(VertexAttribute::Color));
+    }
+    if !plan.textures().is_empty() {
+        inputs.push(VertexInput::of(VertexAttribute::Uv));
+    }
+    inputs
+}
+
+/// The lit colour for per-vertex plans; what the fragment stage's terms read otherwise.
+fn varyings(plan: &LightingPlan) -> Vec<Varying> {
+    let smooth = VaryingInterpolation::Perspective;
+    let values: Vec<(VaryingValue, VaryingInterpolation)> = match plan.stage {
+        Stage::Vertex => vec![(VaryingValue::Color, plan.color_interpolation)],
+        Stage::Fragment => [
+            (plan.needs_position(), VaryingValue::WorldPosition),
+            (plan.is_lit(), VaryingValue::WorldNormal),
+            (plan.needs_vertex_color(), VaryingValue::VertexColor),
+            (!plan.textures().is_empty(), VaryingValue::Uv),
+        ]
+        .into_iter()
+        .filter(|&(needed, _)| needed)
+        .map(|(_, value)| (value, smooth))
+        .collect(),
+    };
+    values
+        .into_iter()
+        .enumerate()
+        .map(|(i, (value, interpolation))| Varying::at(i as u32, value, interpolation))
+        .collect()
+}
+
+/// The matrices, and the eye or the view direction where a specular term needs V.
+fn camera_members(plan: &LightingPlan) -> Vec<(Field, MemberType)> {
+    let camera_field = Field::Camera;
+    let mut camera = vec![
+        (camera_field(CameraField::ViewProj), MemberType::Mat4x4),
+        (camera_field(CameraField::Model), MemberType::Mat4x4),
+    ];
+    if plan.is_lit() {
+        camera.push((camera_field(CameraField::NormalMatrix), MemberType::Mat3x3));
+    }
+    match plan.specular.map(|s| s.viewer) {
+        Some(Viewer::Local) => {
+            camera.push((camera_field(CameraField::EyePosition), MemberType::Vec3))
+        }
+        // V is the same everywhere: computed once per frame (`frame::view_direction`).
+        Some(Viewer::Infinite) => {
+            camera.push((camera_field(CameraField::ViewDirection), MemberType::Vec3))
+        }
+        None => {}
+    }
+    camera
+}
+
+/// The ambient colour where ka ≠ 0, then each light's fields for its kind.
+fn light_members(plan: &LightingPlan) -> Vec<(Field, MemberType)> {
+    let mut members: Vec<(Field, MemberType)> = Vec::new();
+    if plan.ambient.is_some() {
+        members.push((Field::Lights(LightsField::Ambient), MemberType::Vec3));
+    }
+    for (i, kind) in plan.lights.iter().enumerate() {
+        // A directional light's L (and, with an infinite viewer and the halfway form, H)
+        // is the same everywhere: computed once per frame (`frame`).
+        use LightField::{Attenuation, Color, Halfway, Position, ToLight};
+        let fields: &[LightField] = match kind {
+            LightKind::Directional if plan.halfway_is_constant() => &[ToLight, Halfway, Color],
+            LightKind::Directional => &[ToLight, Color],
+            LightKind::Point => &[Position, Color, Attenuation],
+        };
+        members.extend(
+            fields
+                .iter()
+                .map(|&f| (Field::light(i, f), MemberType::Vec3)),
+        );
+    }
+    members
+}
+
+/// The coefficients, and n where it is not baked.
+fn material_members(plan: &LightingPlan) -> Vec<(Field, MemberType)> {
+    let material = Field::Material;
+    let mut members = vec![
+        (material(MaterialField::Emissive), MemberType::Vec3),
+        (material(MaterialField::Ambient), MemberType::Vec3),
+        (material(MaterialField::Diffuse), MemberType::Vec3),
+        (material(MaterialField::Specular), MemberType::Vec3),
+    ];
+    if plan
+        .specular
+        .is_some_and(|s| s.exponent == Exponent::Uniform)
+    {
+        members.push((material(MaterialField::Shininess), MemberType::F32));
+    }
+    members
 }

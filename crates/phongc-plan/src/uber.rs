@@ -7,6 +7,7 @@
 //! lights of either kind. Flags are `f32` members holding small integers.
 
 use crate::fields::{CameraField, Field, LightField, LightsField, MaterialField};
+use crate::interface::uniform;
 use crate::interface::{
     AMBIENT_TEXTURE_BINDING, Binding, BindingKind, CAMERA_BINDING, DIFFUSE_TEXTURE_BINDING, GROUP,
     Interface, LIGHTS_BINDING, MATERIAL_BINDING, SAMPLER_BINDING, Varying, VaryingInterpolation,
@@ -86,15 +87,6 @@ pub fn kind_flag(kind: LightKind) -> f32 {
     match kind {
         LightKind::Directional => 0.0,
         LightKind::Point => 1.0,
-    }
-}
-
-fn uniform(binding: u32, name: &'static str, layout: StructLayout) -> Binding {
-    Binding {
-        group: GROUP,
-        binding,
-        name,
-        kind: BindingKind::Uniform(layout),
     }
 }
 
