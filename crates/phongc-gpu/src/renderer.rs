@@ -3,13 +3,13 @@
 
 use crate::{Gpu, GpuError, textures};
 use phongc::CompiledShader;
-use phongc::plan::{BindingKind, Interface, VertexAttribute, VertexFormat};
+use phongc::plan::{BindingKind, Interface};
 use phongc::program::Scene;
-use phongc_scene::build_mesh;
-use std::borrow::Cow;
-use wgpu::util::DeviceExt;
 
+mod object;
 pub(crate) mod primitives;
+
+use object::object_draw;
 
 /// The colour target's format.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -160,145 +160,15 @@ impl<'g> SceneRenderer<'g> {
         let mut objects = Vec::with_capacity(scene.objects.len());
         let mut texture_cache = textures::TextureCache::default();
         for (object, shader) in scene.objects.iter().zip(shaders) {
-            let mesh = build_mesh(&object.mesh);
-            let uniforms = crate::uniform_buffers(scene, object, shader.interface, width, height);
-            let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-                label: Some(shader.name),
-                source: wgpu::ShaderSource::Naga(Cow::Owned(shader.module.clone())),
-            });
-            let inputs = &shader.interface.vertex_inputs;
-            let attributes: Vec<[wgpu::VertexAttribute; 1]> = inputs
-                .iter()
-                .map(|input| {
-                    [wgpu::VertexAttribute {
-                        format: match input.format {
-                            VertexFormat::Float32x2 => wgpu::VertexFormat::Float32x2,
-                            VertexFormat::Float32x3 => wgpu::VertexFormat::Float32x3,
-                        },
-                        offset: 0,
-                        shader_location: input.location,
-                    }]
-                })
-                .collect();
-            let vertex_layout: Vec<(u64, [wgpu::VertexAttribute; 1])> = attributes
-                .iter()
-                .zip(inputs)
-                .map(|(attribute, input)| (4 * u64::from(input.format.components()), *attribute))
-                .collect();
-            let layouts = buffer_layouts(&vertex_layout);
-            let bind_group_layout = bind_group_layout(device, shader.interface);
-            let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                label: Some(shader.name),
-                bind_group_layouts: &[Some(&bind_group_layout)],
-                immediate_size: 0,
-            });
-            let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(shader.name),
-                layout: Some(&pipeline_layout),
-                vertex: wgpu::VertexState {
-                    module: &module,
-                    entry_point: Some(phongc::VERTEX_ENTRY),
-                    compilation_options: Default::default(),
-                    buffers: &layouts,
-                },
-                primitive: primitive_state(),
-                depth_stencil: Some(depth_state()),
-                multisample: Default::default(),
-                fragment: Some(wgpu::FragmentState {
-                    module: &module,
-                    entry_point: Some(phongc::FRAGMENT_ENTRY),
-                    compilation_options: Default::default(),
-                    targets: &[Some(wgpu::ColorTargetState {
-                        format: format.wgpu(),
-                        blend: None,
-                        write_mask: wgpu::ColorWrites::ALL,
-                    })],
-                }),
-                multiview_mask: None,
-                cache: None,
-            });
-            let buffers: Vec<wgpu::Buffer> = uniforms
-                .iter()
-                .map(|(_, bytes)| {
-                    device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                        label: Some("uniforms"),
-                        contents: bytes,
-                        usage: wgpu::BufferUsages::UNIFORM,
-                    })
-                })
-                .collect();
-            let mut views = Vec::new();
-            let mut sampler = None;
-            for binding in &shader.interface.bindings {
-                match binding.kind {
-                    BindingKind::Uniform(_) => {}
-                    BindingKind::Sampler => {
-                        sampler = Some((binding.binding, texture_cache.sampler(device)))
-                    }
-                    BindingKind::Texture(slot) => {
-                        let path = textures::slot_path(object, slot);
-                        let view = texture_cache.view(device, &gpu.queue, path)?;
-                        views.push((binding.binding, view));
-                    }
-                }
-            }
-            let mut entries: Vec<wgpu::BindGroupEntry<'_>> = uniforms
-                .iter()
-                .zip(&buffers)
-                .map(|((binding, _), buffer)| wgpu::BindGroupEntry {
-                    binding: *binding,
-                    resource: buffer.as_entire_binding(),
-                })
-                .collect();
-            if let Some((binding, sampler)) = &sampler {
-                entries.push(wgpu::BindGroupEntry {
-                    binding: *binding,
-                    resource: wgpu::BindingResource::Sampler(sampler),
-                });
-            }
-            for (binding, view) in &views {
-                entries.push(wgpu::BindGroupEntry {
-                    binding: *binding,
-                    resource: wgpu::BindingResource::TextureView(view),
-                });
-            }
-            entries.sort_by_key(|e| e.binding);
-            let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some("uniforms"),
-                layout: &bind_group_layout,
-                entries: &entries,
-            });
-            let vertex_buffers = inputs
-                .iter()
-                .map(|input| {
-                    let data: &[u8] = match input.attribute {
-                        VertexAttribute::Position => vertex_bytes(&mesh.positions),
-                        VertexAttribute::Normal => vertex_bytes(&mesh.normals),
-                        VertexAttribute::Color => vertex_bytes(&mesh.colors),
-                        VertexAttribute::Uv => bytemuck::cast_slice(&mesh.uvs),
-                    };
-                    device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                        label: Some(input.name),
-                        contents: data,
-                        usage: wgpu::BufferUsages::VERTEX,
-                    })
-                })
-                .collect();
-            let index_buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some("indices"),
-                contents: bytemuck::cast_slice(&mesh.indices),
-                usage: wgpu::BufferUsages::INDEX,
-            });
-            objects.push(ObjectDraw {
-                module,
-                pipeline_layout,
-                vertex_layout,
-                pipeline,
-                bind_group,
-                vertex_buffers,
-                index_buffer,
-                index_count: mesh.indices.len() as u32,
-            });
+            objects.push(object_draw(
+                gpu,
+                scene,
+                object,
+                shader,
+                (width, height),
+                format,
+                &mut texture_cache,
+            )?);
         }
         let size = wgpu::Extent3d {
             width,
