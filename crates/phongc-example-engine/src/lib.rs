@@ -218,6 +218,21 @@ impl Context<'_> {
 /// Renders the gallery at `width` × `height` and returns RGBA8 rows from the top.
 pub fn render(width: u32, height: u32) -> Result<Vec<u8>, EngineError> {
     let scene = scene()?;
+    let (device, queue) = open_device()?;
+    let (sun, lamp) = gallery_lights(&scene)?;
+    let cx = Context {
+        device: &device,
+        scene: &scene,
+        camera: phongc_scene::camera_matrices(&scene.camera, width, height),
+        sun,
+        lamp,
+    };
+    let draws = object_draws(&cx)?;
+    draw_and_read_back(&device, &queue, &draws, scene.background, (width, height))
+}
+
+/// A device on the first Vulkan adapter.
+fn open_device() -> Result<(wgpu::Device, wgpu::Queue), EngineError> {
     let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
         backends: wgpu::Backends::VULKAN,
         ..wgpu::InstanceDescriptor::new_without_display_handle()
@@ -226,7 +241,13 @@ pub fn render(width: u32, height: u32) -> Result<Vec<u8>, EngineError> {
         .map_err(|e| EngineError::NoAdapter(e.to_string()))?;
     let (device, queue) = pollster::block_on(adapter.request_device(&Default::default()))
         .map_err(|e| EngineError::Gpu(e.to_string()))?;
-    let (sun, lamp) = match (scene.lights[0].source, scene.lights[1].source) {
+    Ok((device, queue))
+}
+
+/// The sun's L (a per-frame constant) and the lamp's position and attenuation.
+#[allow(clippy::type_complexity)]
+fn gallery_lights(scene: &Scene) -> Result<([f32; 3], ([f32; 3], [f32; 3])), EngineError> {
+    Ok(match (scene.lights[0].source, scene.lights[1].source) {
         (
             LightSource::Directional { direction },
             LightSource::Point {
@@ -243,20 +264,17 @@ pub fn render(width: u32, height: u32) -> Result<Vec<u8>, EngineError> {
                 "the gallery needs a directional, then a point light".into(),
             ));
         }
-    };
-    let cx = Context {
-        device: &device,
-        scene: &scene,
-        camera: phongc_scene::camera_matrices(&scene.camera, width, height),
-        sun,
-        lamp,
-    };
+    })
+}
+
+/// Each object's pipeline and buffers, from the module generated for it.
+fn object_draws(cx: &Context<'_>) -> Result<Vec<Draw>, EngineError> {
     let mut draws = Vec::new();
-    for object in &scene.objects {
+    for object in &cx.scene.objects {
         draws.push(match object.name.as_str() {
-            "ball" => object_draw!(shaders::gallery_ball, &cx, object)?,
-            "ring" => object_draw!(shaders::gallery_ring, &cx, object)?,
-            "block" => object_draw!(shaders::gallery_block, &cx, object)?,
+            "ball" => object_draw!(shaders::gallery_ball, cx, object)?,
+            "ring" => object_draw!(shaders::gallery_ring, cx, object)?,
+            "block" => object_draw!(shaders::gallery_block, cx, object)?,
             other => {
                 return Err(EngineError::Scene(format!(
                     "no shader module for object `{other}`"
@@ -264,6 +282,17 @@ pub fn render(width: u32, height: u32) -> Result<Vec<u8>, EngineError> {
             }
         });
     }
+    Ok(draws)
+}
+
+/// Draws `draws` into an RGBA8 target cleared to `background` and reads it back.
+fn draw_and_read_back(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    draws: &[Draw],
+    background: [f64; 3],
+    (width, height): (u32, u32),
+) -> Result<Vec<u8>, EngineError> {
     let size = wgpu::Extent3d {
         width,
         height,
@@ -303,7 +332,7 @@ pub fn render(width: u32, height: u32) -> Result<Vec<u8>, EngineError> {
     });
     let mut encoder = device.create_command_encoder(&Default::default());
     {
-        let [r, g, b] = scene.background;
+        let [r, g, b] = background;
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: None,
             color_attachments: &[Some(wgpu::RenderPassColorAttachment {
@@ -327,7 +356,7 @@ pub fn render(width: u32, height: u32) -> Result<Vec<u8>, EngineError> {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        for draw in &draws {
+        for draw in draws {
             pass.set_pipeline(&draw.pipeline);
             pass.set_bind_group(0, &draw.bind_group, &[]);
             for (slot, buffer) in draw.buffers.iter().enumerate() {

@@ -189,6 +189,98 @@ impl Shade<'_> {
     }
 }
 
+/// What every light's term reads at the surface point.
+struct Surface {
+    n: Expr,
+    v: Option<Expr>,
+    kd: Option<Expr>,
+    ks: Option<Expr>,
+    position: Option<Expr>,
+}
+
+impl Shade<'_> {
+    /// ke, ka · ambient and the unlit colour, where the plan keeps them.
+    fn constant_terms(&mut self, plan: &LightingPlan, total: &mut Option<Expr>) {
+        if let Some(c) = plan.emissive {
+            let ke = self.coefficient(c, "EMISSIVE");
+            accumulate(&mut self.f, total, ke);
+        }
+        if let Some(c) = plan.ambient {
+            let ka = self.coefficient(c, "AMBIENT");
+            let ambient = self.load(Field::Lights(LightsField::Ambient));
+            let term = self.f.mul(ka, ambient);
+            let term = self.f.name(term, "ambient_term");
+            accumulate(&mut self.f, total, term);
+        }
+        if let Some(c) = plan.unlit {
+            let color = self.coefficient(c, "UNLIT_COLOR");
+            accumulate(&mut self.f, total, color);
+        }
+    }
+
+    /// V: towards the eye (local) or the host's view direction (infinite).
+    fn view_vector(&mut self, viewer: Viewer, position: Option<Expr>) -> Expr {
+        let towards_viewer = match viewer {
+            Viewer::Local => {
+                let Some(p) = position else {
+                    unreachable!("a local viewer implies the world position")
+                };
+                let eye = self.camera(CameraField::EyePosition);
+                self.f.sub(eye, p)
+            }
+            Viewer::Infinite => {
+                // Already a unit vector, computed once per frame by the host.
+                let v = self.camera(CameraField::ViewDirection);
+                return self.f.name(v, "v");
+            }
+        };
+        let v = self.normalize(towards_viewer);
+        self.f.name(v, "v")
+    }
+
+    /// Light `i`'s term: its radiance (attenuated for a point light) times the diffuse
+    /// and specular reflectance.
+    fn light_term(&mut self, plan: &LightingPlan, i: usize, kind: LightKind, at: &Surface) -> Expr {
+        let (l, attenuation) = match kind {
+            // L is the same everywhere: a unit vector computed once per frame.
+            LightKind::Directional => (self.light(i, LightField::ToLight), None),
+            LightKind::Point => {
+                let Some(p) = at.position else {
+                    unreachable!("a point light implies the world position")
+                };
+                let position = self.light(i, LightField::Position);
+                let to_light = self.f.sub(position, p);
+                let to_light = self.f.name(to_light, &format!("light{i}_to_light"));
+                let l = self.normalize(to_light);
+                (l, Some(self.attenuation(i, to_light)))
+            }
+        };
+        let l = self.f.name(l, &format!("light{i}_l"));
+        let n_dot_l = self.f.dot(at.n, l);
+        let n_dot_l = self.saturate(n_dot_l);
+        let n_dot_l = self.f.name(n_dot_l, &format!("light{i}_n_dot_l"));
+        let mut reflectance = None;
+        if let Some(kd) = at.kd {
+            let term = self.f.mul(kd, n_dot_l);
+            accumulate(&mut self.f, &mut reflectance, term);
+        }
+        if let (Some(ks), Some(spec), Some(v)) = (at.ks, plan.specular, at.v) {
+            let highlight = self.highlight(i, spec, at.n, l, v, n_dot_l);
+            let term = self.f.mul(ks, highlight);
+            accumulate(&mut self.f, &mut reflectance, term);
+        }
+        let Some(reflectance) = reflectance else {
+            unreachable!("a lit plan has a diffuse or a specular term")
+        };
+        let mut radiance = self.light(i, LightField::Color);
+        if let Some(attenuation) = attenuation {
+            radiance = self.f.mul(radiance, attenuation);
+        }
+        let term = self.f.mul(radiance, reflectance);
+        self.f.name(term, &format!("light{i}_term"))
+    }
+}
+
 fn accumulate(f: &mut FunctionBuilder, total: &mut Option<Expr>, term: Expr) {
     *total = Some(match *total {
         None => term,
@@ -231,42 +323,13 @@ pub(crate) fn build(cx: &mut ModuleContext, plan: &LightingPlan) -> ShadeSignatu
     };
 
     let mut total = None;
-    if let Some(c) = plan.emissive {
-        let ke = s.coefficient(c, "EMISSIVE");
-        accumulate(&mut s.f, &mut total, ke);
-    }
-    if let Some(c) = plan.ambient {
-        let ka = s.coefficient(c, "AMBIENT");
-        let ambient = s.load(Field::Lights(LightsField::Ambient));
-        let term = s.f.mul(ka, ambient);
-        let term = s.f.name(term, "ambient_term");
-        accumulate(&mut s.f, &mut total, term);
-    }
-    if let Some(c) = plan.unlit {
-        let color = s.coefficient(c, "UNLIT_COLOR");
-        accumulate(&mut s.f, &mut total, color);
-    }
+    s.constant_terms(plan, &mut total);
     if let Some(normal) = world_normal {
         let n = s.normalize(normal);
         let n = s.f.name(n, "n");
-        let v = plan.specular.map(|spec| -> Expr {
-            let towards_viewer = match spec.viewer {
-                Viewer::Local => {
-                    let Some(p) = world_position else {
-                        unreachable!("a local viewer implies the world position")
-                    };
-                    let eye = s.camera(CameraField::EyePosition);
-                    s.f.sub(eye, p)
-                }
-                Viewer::Infinite => {
-                    // Already a unit vector, computed once per frame by the host.
-                    let v = s.camera(CameraField::ViewDirection);
-                    return s.f.name(v, "v");
-                }
-            };
-            let v = s.normalize(towards_viewer);
-            s.f.name(v, "v")
-        });
+        let v = plan
+            .specular
+            .map(|spec| s.view_vector(spec.viewer, world_position));
         let kd = plan.diffuse.map(|c| {
             let kd = s.coefficient(c, "DIFFUSE");
             s.f.name(kd, "kd")
@@ -275,44 +338,15 @@ pub(crate) fn build(cx: &mut ModuleContext, plan: &LightingPlan) -> ShadeSignatu
             let ks = s.coefficient(spec.coefficient, "SPECULAR");
             s.f.name(ks, "ks")
         });
+        let surface = Surface {
+            n,
+            v,
+            kd,
+            ks,
+            position: world_position,
+        };
         for (i, kind) in plan.lights.iter().enumerate() {
-            let (l, attenuation) = match kind {
-                // L is the same everywhere: a unit vector computed once per frame.
-                LightKind::Directional => (s.light(i, LightField::ToLight), None),
-                LightKind::Point => {
-                    let Some(p) = world_position else {
-                        unreachable!("a point light implies the world position")
-                    };
-                    let position = s.light(i, LightField::Position);
-                    let to_light = s.f.sub(position, p);
-                    let to_light = s.f.name(to_light, &format!("light{i}_to_light"));
-                    let l = s.normalize(to_light);
-                    (l, Some(s.attenuation(i, to_light)))
-                }
-            };
-            let l = s.f.name(l, &format!("light{i}_l"));
-            let n_dot_l = s.f.dot(n, l);
-            let n_dot_l = s.saturate(n_dot_l);
-            let n_dot_l = s.f.name(n_dot_l, &format!("light{i}_n_dot_l"));
-            let mut reflectance = None;
-            if let Some(kd) = kd {
-                let term = s.f.mul(kd, n_dot_l);
-                accumulate(&mut s.f, &mut reflectance, term);
-            }
-            if let (Some(ks), Some(spec), Some(v)) = (ks, plan.specular, v) {
-                let highlight = s.highlight(i, spec, n, l, v, n_dot_l);
-                let term = s.f.mul(ks, highlight);
-                accumulate(&mut s.f, &mut reflectance, term);
-            }
-            let Some(reflectance) = reflectance else {
-                unreachable!("a lit plan has a diffuse or a specular term")
-            };
-            let mut radiance = s.light(i, LightField::Color);
-            if let Some(attenuation) = attenuation {
-                radiance = s.f.mul(radiance, attenuation);
-            }
-            let term = s.f.mul(radiance, reflectance);
-            let term = s.f.name(term, &format!("light{i}_term"));
+            let term = s.light_term(plan, i, *kind, &surface);
             accumulate(&mut s.f, &mut total, term);
         }
     }
