@@ -68,7 +68,7 @@ pub struct SceneRenderer<'g> {
     background: wgpu::Color,
     objects: Vec<ObjectDraw>,
     color: wgpu::Texture,
-    pub(crate) depth: wgpu::TextureView,
+    depth: wgpu::TextureView,
     readback: wgpu::Buffer,
 }
 
@@ -228,29 +228,7 @@ impl<'g> SceneRenderer<'g> {
         let view = self.color.create_view(&Default::default());
         let mut encoder = device.create_command_encoder(&Default::default());
         {
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("scene"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &view,
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(self.background),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &self.depth,
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(1.0),
-                        store: wgpu::StoreOp::Store,
-                    }),
-                    stencil_ops: None,
-                }),
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
+            let mut pass = self.begin_pass(&mut encoder, "scene", &view, self.background);
             for object in &self.objects {
                 object.draw(&mut pass, &object.pipeline);
             }
@@ -265,6 +243,40 @@ impl<'g> SceneRenderer<'g> {
         Ok(match self.format {
             ColorFormat::Rgba8 => GpuImage::Rgba8(bytes),
             ColorFormat::Rgba32Float => GpuImage::Rgba32Float(bytemuck::pod_collect_to_vec(&bytes)),
+        })
+    }
+
+    /// A pass drawing into `target` cleared to `clear`, with the depth buffer cleared to
+    /// the far plane.
+    pub(crate) fn begin_pass<'e>(
+        &self,
+        encoder: &'e mut wgpu::CommandEncoder,
+        label: &str,
+        target: &wgpu::TextureView,
+        clear: wgpu::Color,
+    ) -> wgpu::RenderPass<'e> {
+        encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some(label),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: target,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(clear),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &self.depth,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Store,
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
         })
     }
 

@@ -52,6 +52,10 @@ pub struct Coverage {
     /// Whether the pixel's triangle is within rounding of being another (see the module
     /// documentation).
     pub fragile: Vec<bool>,
+    /// Whether the pixel's triangle is thinner than that rounding distance, so that its
+    /// interpolated attributes are not defined to any accuracy (a zero-area triangle in
+    /// f64 has some area in the GPU's f32). Such a pixel's shading cannot be compared.
+    pub ill_conditioned: Vec<bool>,
 }
 
 /// One object to rasterize: its triangles and object → clip matrix.
@@ -94,6 +98,9 @@ struct Setup {
     screen: [[f64; 2]; 3],
     /// Twice the unsnapped area (positive, or zero for a triangle snapping made larger).
     screen_area: f64,
+    /// Thinner than the fragile distance: interpolated from the snapped positions, and
+    /// its pixels marked ill-conditioned.
+    thin: bool,
     /// Whether each edge (opposite corner i) owns centres exactly on it.
     owns: [bool; 3],
     /// |edge function| below which a centre is within the fragile distance of edge i.
@@ -180,6 +187,20 @@ impl Viewport {
         };
         let area = -area;
         let fragile_distance = 1.0 / ONE as f64 + rounding;
+        let longest = (0..3)
+            .map(|i| {
+                let (a, b) = (screen[i], screen[(i + 1) % 3]);
+                (b[0] - a[0]).hypot(b[1] - a[1])
+            })
+            .fold(0.0, f64::max);
+        // Twice the area over the longest edge is twice the smallest height.
+        let thin = !(screen_area > 0.0 && screen_area >= 2.0 * fragile_distance * longest);
+        let (screen, screen_area) = if thin {
+            let snapped = [0, 1, 2].map(|i| [x[i] as f64 / ONE as f64, y[i] as f64 / ONE as f64]);
+            (snapped, float_edge(snapped[0], snapped[1], snapped[2]))
+        } else {
+            (screen, screen_area)
+        };
         let reach = (fragile_distance * ONE as f64).ceil() as i64 + 1;
         let lowest = |v: [i64; 3]| v.iter().copied().min().unwrap_or(0);
         let highest = |v: [i64; 3]| v.iter().copied().max().unwrap_or(0);
@@ -217,6 +238,7 @@ impl Viewport {
             y,
             screen,
             screen_area,
+            thin,
             owns,
             near,
             z,
@@ -313,6 +335,7 @@ pub(crate) fn rasterize(objects: &[Drawable<'_>], width: u32, height: u32) -> Co
         triangle: vec![BACKGROUND; pixels],
         weights: vec![DVec3::ZERO; pixels],
         fragile: vec![false; pixels],
+        ill_conditioned: vec![false; pixels],
     };
     let band_pixels = BAND_ROWS * width as usize;
     coverage
@@ -321,34 +344,38 @@ pub(crate) fn rasterize(objects: &[Drawable<'_>], width: u32, height: u32) -> Co
         .zip(coverage.triangle.par_chunks_mut(band_pixels))
         .zip(coverage.weights.par_chunks_mut(band_pixels))
         .zip(coverage.fragile.par_chunks_mut(band_pixels))
+        .zip(coverage.ill_conditioned.par_chunks_mut(band_pixels))
         .enumerate()
-        .for_each(|(band, (((object, triangle), weights), fragile))| {
-            let n = object.len();
-            let mut state = BandState {
-                depth: vec![1.0; n],
-                slack: vec![0.0; n],
-                winner_near: vec![false; n],
-                others: vec![f64::INFINITY; n],
-            };
-            let first_row = (band * BAND_ROWS) as i64;
-            let last_row = first_row + (n / width as usize) as i64 - 1;
-            let mut out = BandOutput {
-                object,
-                triangle,
-                weights,
-            };
-            for &i in &bins[band] {
-                let s = &setups[i as usize];
-                for y in s.bounds[2].max(first_row)..=s.bounds[3].min(last_row) {
-                    let row = (y - first_row) as usize * width as usize;
-                    rasterize_row(s, y, row, &mut state, &mut out);
+        .for_each(
+            |(band, ((((object, triangle), weights), fragile), ill_conditioned))| {
+                let n = object.len();
+                let mut state = BandState {
+                    depth: vec![1.0; n],
+                    slack: vec![0.0; n],
+                    winner_near: vec![false; n],
+                    others: vec![f64::INFINITY; n],
+                };
+                let first_row = (band * BAND_ROWS) as i64;
+                let last_row = first_row + (n / width as usize) as i64 - 1;
+                let mut out = BandOutput {
+                    object,
+                    triangle,
+                    weights,
+                    ill_conditioned,
+                };
+                for &i in &bins[band] {
+                    let s = &setups[i as usize];
+                    for y in s.bounds[2].max(first_row)..=s.bounds[3].min(last_row) {
+                        let row = (y - first_row) as usize * width as usize;
+                        rasterize_row(s, y, row, &mut state, &mut out);
+                    }
                 }
-            }
-            for (p, fragile) in fragile.iter_mut().enumerate() {
-                *fragile =
-                    state.winner_near[p] || state.others[p] <= state.depth[p] + state.slack[p];
-            }
-        });
+                for (p, fragile) in fragile.iter_mut().enumerate() {
+                    *fragile =
+                        state.winner_near[p] || state.others[p] <= state.depth[p] + state.slack[p];
+                }
+            },
+        );
     coverage
 }
 
@@ -356,6 +383,7 @@ struct BandOutput<'a> {
     object: &'a mut [u32],
     triangle: &'a mut [u32],
     weights: &'a mut [DVec3],
+    ill_conditioned: &'a mut [bool],
 }
 
 fn rasterize_row(s: &Setup, y: i64, row: usize, state: &mut BandState, out: &mut BandOutput<'_>) {
@@ -409,6 +437,7 @@ fn rasterize_row(s: &Setup, y: i64, row: usize, state: &mut BandState, out: &mut
             out.object[p] = s.object;
             out.triangle[p] = s.triangle;
             out.weights[p] = s.corners.weights(b.map(|v| v / sum));
+            out.ill_conditioned[p] = s.thin;
         } else {
             state.others[p] = state.others[p].min(z - s.depth_slack);
         }

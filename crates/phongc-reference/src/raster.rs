@@ -30,6 +30,8 @@ pub struct Frame {
     pub triangle: Vec<u32>,
     /// Whether f32 rounding could make another triangle visible there.
     pub fragile: Vec<bool>,
+    /// Whether the triangle there is too thin for its interpolation to be defined.
+    pub ill_conditioned: Vec<bool>,
 }
 
 /// Why a scene could not be rendered.
@@ -102,6 +104,7 @@ pub fn render(scene: &Scene, width: u32, height: u32) -> Result<Frame, RenderErr
         object: coverage.object,
         triangle: coverage.triangle,
         fragile: coverage.fragile,
+        ill_conditioned: coverage.ill_conditioned,
     })
 }
 

@@ -158,11 +158,12 @@ pub mod tolerance {
 /// covered, and not within rounding of showing another triangle. For hosts that cannot
 /// render primitive ids (the example engine); [`cross_check`] compares by primitive.
 pub fn reference_mask(frame: &Frame) -> Vec<bool> {
-    frame
-        .object
-        .iter()
-        .zip(&frame.fragile)
-        .map(|(&o, &fragile)| o != phongc_reference::BACKGROUND && !fragile)
+    (0..frame.object.len())
+        .map(|p| {
+            frame.object[p] != phongc_reference::BACKGROUND
+                && !frame.fragile[p]
+                && !frame.ill_conditioned[p]
+        })
         .collect()
 }
 
@@ -197,8 +198,12 @@ pub fn away_from_silhouettes(frame: &Frame) -> Vec<bool> {
 pub struct CoverageAgreement {
     /// Pixels either renderer covers.
     pub covered: usize,
-    /// Pixels where both drew the same triangle of the same object: the compared ones.
+    /// Pixels where both drew the same triangle of the same object, except ill-conditioned
+    /// ones: the compared pixels.
     pub same_primitive: usize,
+    /// Pixels where both drew the same triangle, but one so thin that its interpolation is
+    /// not defined to any accuracy (`Frame::ill_conditioned`): not compared.
+    pub ill_conditioned: usize,
     /// Pixels where they drew different triangles, or only one drew anything.
     pub mismatched: usize,
     /// Mismatched pixels that the reference did not mark fragile: a disagreement that
@@ -300,6 +305,7 @@ pub fn agreement(frame: &Frame, gpu_ids: &[[u32; 2]]) -> (Vec<bool>, CoverageAgr
     let mut c = CoverageAgreement {
         covered: 0,
         same_primitive: 0,
+        ill_conditioned: 0,
         mismatched: 0,
         unexplained: 0,
         fragile: frame.fragile.iter().filter(|&&f| f).count(),
@@ -312,12 +318,14 @@ pub fn agreement(frame: &Frame, gpu_ids: &[[u32; 2]]) -> (Vec<bool>, CoverageAgr
             let covered = cpu[0] != background || gpu[0] != background;
             c.covered += usize::from(covered);
             let same = covered && cpu == gpu;
-            c.same_primitive += usize::from(same);
+            let compared = same && !frame.ill_conditioned[p];
+            c.same_primitive += usize::from(compared);
+            c.ill_conditioned += usize::from(same && !compared);
             if covered && !same {
                 c.mismatched += 1;
                 c.unexplained += usize::from(!frame.fragile[p]);
             }
-            same
+            compared
         })
         .collect();
     (mask, c)
@@ -402,6 +410,7 @@ mod tests {
             object: vec![BACKGROUND, 0, 0, 0],
             triangle: vec![BACKGROUND, 5, 6, 7],
             fragile: vec![false, false, false, true],
+            ill_conditioned: vec![false; 4],
         }
     }
 

@@ -66,34 +66,13 @@ impl SceneRenderer<'_> {
         let mut encoder = device.create_command_encoder(&Default::default());
         {
             let none = f64::from(NO_PRIMITIVE);
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("primitive ids"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &view,
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color {
-                            r: none,
-                            g: none,
-                            b: 0.0,
-                            a: 0.0,
-                        }),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &self.depth,
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(1.0),
-                        store: wgpu::StoreOp::Store,
-                    }),
-                    stencil_ops: None,
-                }),
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
+            let clear = wgpu::Color {
+                r: none,
+                g: none,
+                b: 0.0,
+                a: 0.0,
+            };
+            let mut pass = self.begin_pass(&mut encoder, "primitive ids", &view, clear);
             for (object, pipeline) in self.objects.iter().zip(&pipelines) {
                 object.draw(&mut pass, pipeline);
             }
