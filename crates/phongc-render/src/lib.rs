@@ -341,23 +341,24 @@ pub fn cross_check(
     height: u32,
 ) -> Result<CrossCheck, RenderError> {
     let start = Instant::now();
-    let gpu8 = render_gpu(gpu, scene, shaders, width, height, ColorFormat::Rgba8)?;
-    let gpu_time = start.elapsed();
-    let float = render_gpu(gpu, scene, shaders, width, height, ColorFormat::Rgba32Float)?;
-    let ids = SceneRenderer::new(
+    // The 8-bit renderer draws the primitive ids too: its meshes are uploaded once.
+    let renderer = SceneRenderer::new(
         gpu,
         scene,
         &scene_shaders(shaders, scene),
         width,
         height,
         ColorFormat::Rgba8,
-    )?
-    .draw_primitives()?;
+    )?;
+    let gpu8_image = renderer.draw()?;
+    let gpu_time = start.elapsed();
+    let ids = renderer.draw_primitives()?;
+    let float = render_gpu(gpu, scene, shaders, width, height, ColorFormat::Rgba32Float)?;
     let start = Instant::now();
     let frame = phongc_reference::render(scene, width, height)?;
     let cpu_time = start.elapsed();
     let cpu = frame_rgba8(&frame);
-    let GpuImage::Rgba8(gpu_bytes) = gpu8.image else {
+    let GpuImage::Rgba8(gpu_bytes) = gpu8_image else {
         unreachable!("an Rgba8 render returns bytes")
     };
     let GpuImage::Rgba32Float(gpu_floats) = float.image else {
