@@ -16,16 +16,12 @@ struct Package {
     dependencies: Vec<(String, bool, bool, Vec<String>)>,
 }
 
-fn workspace() -> BTreeMap<String, Package> {
+/// `cargo metadata` of the workspace, offline, with `options`.
+fn metadata(options: &[&str]) -> Value {
     let output = std::process::Command::new(env!("CARGO"))
-        .args([
-            "metadata",
-            "--format-version",
-            "1",
-            "--no-deps",
-            "--offline",
-            "--manifest-path",
-        ])
+        .args(["metadata", "--format-version", "1", "--offline"])
+        .args(options)
+        .arg("--manifest-path")
         .arg(phongc_tests::repo_root().join("Cargo.toml"))
         .output()
         .expect("cargo metadata runs");
@@ -34,7 +30,11 @@ fn workspace() -> BTreeMap<String, Package> {
         "{}",
         String::from_utf8_lossy(&output.stderr)
     );
-    let metadata: Value = serde_json::from_slice(&output.stdout).expect("metadata is JSON");
+    serde_json::from_slice(&output.stdout).expect("metadata is JSON")
+}
+
+fn workspace() -> BTreeMap<String, Package> {
+    let metadata = metadata(&["--no-deps"]);
     let strings = |v: &Value| -> Vec<String> {
         v.as_array()
             .map(|a| {
@@ -271,4 +271,59 @@ fn the_checker_sees_through_features_and_optional_dependencies() {
         BTreeSet::from(["default".to_string()]),
     );
     assert!(cli.contains("phongc-reference") && cli.contains("wgpu"));
+}
+
+/// The rust-version the workspace declares (`[workspace.package]`), as (major, minor).
+fn declared_msrv() -> (u32, u32) {
+    let manifest = std::fs::read_to_string(phongc_tests::repo_root().join("Cargo.toml"))
+        .expect("the workspace manifest reads");
+    let line = manifest
+        .lines()
+        .find(|l| l.trim_start().starts_with("rust-version"))
+        .expect("the workspace declares a rust-version");
+    version(line.split('"').nth(1).expect("a quoted version"))
+}
+
+fn version(text: &str) -> (u32, u32) {
+    let mut parts = text.split('.').map(|p| p.parse::<u32>().expect("a number"));
+    (parts.next().unwrap_or(0), parts.next().unwrap_or(0))
+}
+
+/// The MSRV is checked in three parts: here, that no crate in the build (dependencies
+/// included, for this platform) declares a newer rust-version and that every workspace
+/// crate inherits the workspace's; by clippy's `incompatible_msrv` lint (denied in CI),
+/// that no standard-library API newer than it is called; and by the language features
+/// the code uses (let-chains, stable in 1.88, set the floor). There is one toolchain on
+/// the build machines, so the MSRV is not compiled with.
+#[test]
+fn no_dependency_needs_a_newer_rust_than_the_declared_msrv() {
+    let msrv = declared_msrv();
+    assert!(
+        msrv >= (1, 88),
+        "let-chains need Rust 1.88, declared {msrv:?}"
+    );
+    // The platform filter keeps cargo from asking for crates that only other platforms
+    // build (offline, they were never downloaded).
+    let metadata = metadata(&["--filter-platform", "x86_64-unknown-linux-gnu"]);
+    let packages = metadata["packages"].as_array().expect("packages");
+    assert!(packages.len() > 100, "the whole build graph is listed");
+    for p in packages {
+        let name = p["name"].as_str().unwrap_or("?");
+        let Some(needed) = p["rust_version"].as_str() else {
+            continue;
+        };
+        if name.starts_with("phongc") {
+            assert_eq!(
+                version(needed),
+                msrv,
+                "{name} inherits the workspace's rust-version"
+            );
+        } else {
+            assert!(
+                version(needed) <= msrv,
+                "{name} {} needs Rust {needed}, above the declared {msrv:?}",
+                p["version"]
+            );
+        }
+    }
 }

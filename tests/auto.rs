@@ -62,7 +62,7 @@ fn a_loose_budget_picks_a_cheaper_model_and_its_error_holds_on_a_second_render()
     let object = &program.scenes[0].objects[0];
     assert_eq!((object.model, object.power), (picked.model, picked.power));
     let shader = compilation.shaders().unwrap().remove(0);
-    assert_eq!(shader.plan.stage, phongc::plan::Stage::Vertex);
+    assert_eq!(shader.plan.equation.stage, phongc::plan::Stage::Vertex);
     let size = phongc::EVALUATION_SIZE;
     let chosen = phongc_reference::render(&program.scenes[0], size, size).unwrap();
     let mut exact_scene = program.scenes[0].clone();

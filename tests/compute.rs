@@ -182,7 +182,7 @@ fn generated_lighting_matches_the_f64_reference_within_the_derived_bound() {
             phongc_gpu::Space::World,
             scene,
             object,
-            &plan.interface,
+            plan.interface(),
             1,
             1,
         );

@@ -12,7 +12,7 @@ fn reported_layouts_equal_the_layouts_naga_computes_from_wgsl() {
     let compilation = phongc::compile_str("layout.phong", text);
     let mut checked = 0;
     for shader in compilation.shaders().unwrap() {
-        for binding in &shader.plan.interface.bindings {
+        for binding in &shader.plan.interface().bindings {
             let Some(layout) = binding.layout() else {
                 continue;
             };

@@ -86,11 +86,11 @@ fn a_diffuse_only_directional_shader_has_no_pow_no_view_vector_and_no_eye_unifor
         members_read(module, "Lights"),
         set(&["light0_color", "light0_to_light"])
     );
-    assert!(matte.plan.interface.binding(2).is_none());
+    assert!(matte.plan.interface().binding(2).is_none());
     // Only the normal is passed on: no world position without a point light or a viewer.
     let varyings: Vec<&str> = matte
         .plan
-        .interface
+        .interface()
         .varyings
         .iter()
         .map(|v| v.name)
@@ -114,10 +114,10 @@ fn an_unlit_shader_declares_no_normal_and_no_lights() {
     let module = &shader.validated.module;
     assert_eq!(members_read(module, "Camera"), set(&["model", "view_proj"]));
     assert!(members_read(module, "Lights").is_empty());
-    assert!(shader.plan.interface.binding(1).is_none());
+    assert!(shader.plan.interface().binding(1).is_none());
     let inputs: Vec<&str> = shader
         .plan
-        .interface
+        .interface()
         .vertex_inputs
         .iter()
         .map(|v| v.name)
@@ -133,11 +133,11 @@ fn an_unlit_shader_declares_no_normal_and_no_lights() {
 #[test]
 fn vertex_colours_are_read_only_where_a_coefficient_uses_them() {
     let plain = only_shader("shader s { material = ruby; model = gouraud; lights = [point] }");
-    assert!(!plain.plan.interface.has_input(VertexAttribute::Color));
+    assert!(!plain.plan.interface().has_input(VertexAttribute::Color));
     let tinted = only_shader(
         "material t : ruby { diffuse = 0.5 * vertex_color }\nshader s { material = t; model = gouraud; lights = [point] }",
     );
-    assert!(tinted.plan.interface.has_input(VertexAttribute::Color));
+    assert!(tinted.plan.interface().has_input(VertexAttribute::Color));
     assert!(tinted.wgsl().unwrap().contains("@location(2) color"));
 }
 
@@ -238,7 +238,7 @@ fn uvs_samplers_and_textures_are_declared_only_where_a_coefficient_is_textured()
     let shaders = compilation.shaders().unwrap();
     let shader = |name: &str| shaders.iter().find(|s| s.name() == name).unwrap();
     let kinds = |s: &phongc::CompiledShader| -> Vec<(u32, &'static str)> {
-        let i = &s.plan.interface;
+        let i = &s.plan.interface();
         i.bindings
             .iter()
             .map(|b| (b.binding, b.kind.name()))
@@ -256,11 +256,11 @@ fn uvs_samplers_and_textures_are_declared_only_where_a_coefficient_is_textured()
             (5, "texture")
         ]
     );
-    assert!(globe.plan.interface.has_input(VertexAttribute::Uv));
+    assert!(globe.plan.interface().has_input(VertexAttribute::Uv));
     assert!(
         globe
             .plan
-            .interface
+            .interface()
             .varying(phongc::plan::VaryingValue::Uv)
             .is_some()
     );
@@ -278,16 +278,16 @@ fn uvs_samplers_and_textures_are_declared_only_where_a_coefficient_is_textured()
             (4, "texture")
         ]
     );
-    assert!(bead.plan.interface.has_input(VertexAttribute::Uv));
+    assert!(bead.plan.interface().has_input(VertexAttribute::Uv));
     assert!(
         bead.plan
-            .interface
+            .interface()
             .varying(phongc::plan::VaryingValue::Uv)
             .is_none()
     );
     // Without a texture: no UV, no sampler, no texture.
     let plain = only_shader("shader s { material = ruby; model = phong; lights = [point] }");
-    assert!(!plain.plan.interface.has_input(VertexAttribute::Uv));
+    assert!(!plain.plan.interface().has_input(VertexAttribute::Uv));
     let text = plain.wgsl().unwrap();
     for absent in ["sampler", "texture", "uv"] {
         assert!(!text.contains(absent), "`{absent}` in:\n{text}");

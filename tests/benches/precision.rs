@@ -93,7 +93,7 @@ fn error(gpu: &Gpu, scene: &Scene, space: Space) -> (f64, f64) {
     };
     let plan = phongc::plan::plan(&shader);
     let module = phongc::compute_module(&plan).expect("validates");
-    let uniforms = phongc_gpu::uniform_buffers_in(space, scene, object, &plan.interface, 1, 1);
+    let uniforms = phongc_gpu::uniform_buffers_in(space, scene, object, plan.interface(), 1, 1);
     let centre = DVec3::from(object.transform.translate);
     let eye = DVec3::from(scene.camera.eye);
     let origin = match space {

@@ -84,10 +84,16 @@ fn material_constants(out: &mut String, shader: &CompiledShader) {
     };
     let mut lines = Vec::new();
     for (name, value) in [
-        ("EMISSIVE", constant(plan.emissive)),
-        ("AMBIENT", constant(plan.ambient)),
-        ("DIFFUSE", constant(plan.diffuse.or(plan.unlit))),
-        ("SPECULAR", constant(plan.specular.map(|s| s.coefficient))),
+        ("EMISSIVE", constant(plan.equation.emissive)),
+        ("AMBIENT", constant(plan.equation.ambient)),
+        (
+            "DIFFUSE",
+            constant(plan.equation.diffuse.or(plan.equation.unlit)),
+        ),
+        (
+            "SPECULAR",
+            constant(plan.equation.specular.map(|s| s.coefficient)),
+        ),
     ] {
         if let Some([r, g, b]) = value {
             lines.push(format!(
@@ -95,14 +101,14 @@ fn material_constants(out: &mut String, shader: &CompiledShader) {
             ));
         }
     }
-    match plan.specular.map(|s| s.exponent) {
+    match plan.equation.specular.map(|s| s.exponent) {
         Some(Exponent::Constant(n)) => {
             lines.push(format!("        pub const SHININESS: f32 = {n:?};"))
         }
         Some(Exponent::Zero) => lines.push("        pub const SHININESS: f32 = 0.0;".into()),
         _ => {}
     }
-    if plan.needs_material_uniform() || lines.is_empty() {
+    if plan.equation.needs_material_uniform() || lines.is_empty() {
         return;
     }
     let _ = writeln!(
@@ -117,7 +123,7 @@ fn material_constants(out: &mut String, shader: &CompiledShader) {
 }
 
 fn vertex_layouts(out: &mut String, shader: &CompiledShader) {
-    let inputs = &shader.plan.interface.vertex_inputs;
+    let inputs = &shader.plan.interface().vertex_inputs;
     let n = inputs.len();
     let _ = writeln!(
         out,
@@ -201,7 +207,7 @@ pub fn generate(shaders: &[CompiledShader], wgpu: bool) -> Result<String, phongc
         }
         let _ = writeln!(out, "    ];");
         let inputs: Vec<String> = plan
-            .interface
+            .interface()
             .vertex_inputs
             .iter()
             .map(|v| format!("({}, {:?}, {})", v.location, v.name, v.format.components()))
@@ -215,7 +221,7 @@ pub fn generate(shaders: &[CompiledShader], wgpu: bool) -> Result<String, phongc
             "    pub const VERTEX_INPUTS: &[(u32, &str, u32)] = &[{}];",
             inputs.join(", ")
         );
-        for binding in &plan.interface.bindings {
+        for binding in &plan.interface().bindings {
             let _ = writeln!(
                 out,
                 "    /// `@group({}) @binding({})` of `{}`.",

@@ -88,133 +88,30 @@ pub(crate) fn resolve(
     blocks: &[MaterialBlock<'_>],
     diagnostics: &mut Vec<Diagnostic>,
 ) -> Materials {
-    // A user material shadows the built-in one of the same name (SPEC §3's example
-    // redefines `ruby`); two user materials with one name are an error.
-    let user_names: std::collections::HashSet<&str> = blocks
-        .iter()
-        .filter(|d| !d.builtin)
-        .map(|d| d.name.name.as_str())
-        .collect();
-    let mut seen = crate::Seen::new();
-    let mut defs = Vec::new();
-    for def in blocks
-        .iter()
-        .filter(|d| !(d.builtin && user_names.contains(d.name.name.as_str())))
-    {
-        if crate::check_unique(&mut seen, def.name, "material", diagnostics) {
-            let own = own_properties(def, diagnostics);
-            defs.push((def, own));
-        }
+    let definitions = definitions(blocks, diagnostics);
+    let mut resolver = Resolver {
+        index: definitions
+            .iter()
+            .enumerate()
+            .map(|(i, (d, _))| (d.name.name.as_str(), i))
+            .collect(),
+        nodes: vec![Node::Pending; definitions.len()],
+        definitions: &definitions,
+    };
+    for start in 0..definitions.len() {
+        let (path, inherited) = resolver.walk_up(start, diagnostics);
+        resolver.resolve_down(&path, inherited);
     }
-    let index: std::collections::HashMap<&str, usize> = defs
+    let entries: Vec<(String, Option<Material>)> = definitions
         .iter()
-        .enumerate()
-        .map(|(i, (d, _))| (d.name.name.as_str(), i))
-        .collect();
-
-    #[derive(Clone, Copy, PartialEq)]
-    enum State {
-        Pending,
-        OnPath,
-        Done,
-        Failed,
-    }
-    let mut state = vec![State::Pending; defs.len()];
-    let mut resolved: Vec<Option<Material>> = vec![None; defs.len()];
-    // How many ancestors each resolved material has.
-    let mut depth = vec![0usize; defs.len()];
-    for start in 0..defs.len() {
-        // Walk up the parent chain iteratively: inheritance depth is bounded only by input.
-        let mut path = Vec::new();
-        let mut current = Some(start);
-        let mut failed = false;
-        while let Some(i) = current {
-            match state[i] {
-                State::Pending => {}
-                State::OnPath => {
-                    let at = path.iter().position(|&p| p == i).unwrap_or(0);
-                    let all: Vec<&MaterialBlock<'_>> = defs.iter().map(|(d, _)| *d).collect();
-                    report_cycle(&path[at..], &all, diagnostics);
-                    failed = true;
-                    break;
-                }
-                State::Done | State::Failed => {
-                    failed = state[i] == State::Failed;
-                    break;
-                }
-            }
-            let ancestors = |i: usize| match &defs[i].0.block.parent {
-                Some(parent) => index.get(parent.name.as_str()).map_or(0, |&p| {
-                    if state[p] == State::Done {
-                        depth[p] + 1
-                    } else {
-                        0
-                    }
-                }),
-                None => 0,
+        .zip(resolver.nodes)
+        .map(|((d, _), node)| {
+            let material = match node {
+                Node::Done { material, .. } => Some(material),
+                Node::Pending | Node::OnPath | Node::Failed => None,
             };
-            if path.len() + ancestors(i) >= MAX_INHERITANCE_DEPTH {
-                if let Some(parent) = &defs[i].0.block.parent {
-                    diagnostics.push(
-                        Diagnostic::new(
-                            Code::LimitExceeded,
-                            format!("inheritance deeper than {MAX_INHERITANCE_DEPTH} materials"),
-                            parent.span,
-                            "one level too many",
-                        )
-                        .with_help(
-                            "flatten the chain: a material may repeat its ancestors' properties",
-                        ),
-                    );
-                }
-                // Reported once: later walks through this material fail silently.
-                state[i] = State::Failed;
-                failed = true;
-                break;
-            }
-            state[i] = State::OnPath;
-            path.push(i);
-            current = match &defs[i].0.block.parent {
-                None => None,
-                Some(parent) => match index.get(parent.name.as_str()) {
-                    Some(&p) => Some(p),
-                    None => {
-                        diagnostics.push(unknown_material(
-                            parent,
-                            defs.iter().map(|(d, _)| d.name.name.as_str()),
-                        ));
-                        failed = true;
-                        None
-                    }
-                },
-            };
-        }
-        let mut base = match current {
-            Some(i) if !failed => resolved[i].clone(),
-            _ => None,
-        };
-        let mut base_depth = match current {
-            Some(i) if !failed => depth[i] + 1,
-            _ => 0,
-        };
-        for &i in path.iter().rev() {
-            if failed {
-                state[i] = State::Failed;
-                continue;
-            }
-            let (def, own) = &defs[i];
-            let material = apply(def, own, base.as_ref());
-            base = Some(material.clone());
-            resolved[i] = Some(material);
-            depth[i] = base_depth;
-            base_depth += 1;
-            state[i] = State::Done;
-        }
-    }
-    let entries: Vec<(String, Option<Material>)> = defs
-        .iter()
-        .zip(resolved)
-        .map(|((d, _), m)| (d.name.name.clone(), m))
+            (d.name.name.clone(), material)
+        })
         .collect();
     let by_name = entries
         .iter()
@@ -222,6 +119,165 @@ pub(crate) fn resolve(
         .map(|(i, (n, _))| (n.clone(), i))
         .collect();
     Materials { entries, by_name }
+}
+
+/// The materials that take part, each with its own properties. A user material shadows
+/// the built-in one of the same name (SPEC §3's example redefines `ruby`); two user
+/// materials with one name are an error, and the second is left out.
+fn definitions<'b, 'a>(
+    blocks: &'b [MaterialBlock<'a>],
+    diagnostics: &mut Vec<Diagnostic>,
+) -> Vec<(&'b MaterialBlock<'a>, Own)> {
+    let user_names: std::collections::HashSet<&str> = blocks
+        .iter()
+        .filter(|d| !d.builtin)
+        .map(|d| d.name.name.as_str())
+        .collect();
+    let mut seen = crate::Seen::new();
+    let mut definitions = Vec::new();
+    for def in blocks
+        .iter()
+        .filter(|d| !(d.builtin && user_names.contains(d.name.name.as_str())))
+    {
+        if crate::check_unique(&mut seen, def.name, "material", diagnostics) {
+            let own = own_properties(def, diagnostics);
+            definitions.push((def, own));
+        }
+    }
+    definitions
+}
+
+/// Where the resolution of one material stands.
+#[derive(Clone)]
+enum Node {
+    Pending,
+    /// On the parent chain being walked: meeting it again is a cycle.
+    OnPath,
+    Done {
+        material: Material,
+        /// How many materials it inherits from, transitively.
+        ancestors: usize,
+    },
+    /// Its definition or an ancestor's has errors (already reported).
+    Failed,
+}
+
+/// What the top of a walked path inherits from.
+enum Inherited {
+    /// No parent.
+    Nothing,
+    /// A resolved parent, and how many ancestors the top of the path therefore has.
+    Material(Material, usize),
+    /// The chain failed; the path fails with it.
+    Failure,
+}
+
+/// Resolves inheritance chains iteratively: their depth is bounded only by the input.
+struct Resolver<'d, 'b, 'a> {
+    definitions: &'d [(&'b MaterialBlock<'a>, Own)],
+    index: std::collections::HashMap<&'d str, usize>,
+    nodes: Vec<Node>,
+}
+
+impl Resolver<'_, '_, '_> {
+    /// Walks from `start` up its parent chain to the first material that is already
+    /// resolved or failed, or to the root, marking the way. Returns the path walked
+    /// (child first) and what its topmost material inherits.
+    fn walk_up(
+        &mut self,
+        start: usize,
+        diagnostics: &mut Vec<Diagnostic>,
+    ) -> (Vec<usize>, Inherited) {
+        let mut path = Vec::new();
+        let mut current = start;
+        loop {
+            match &self.nodes[current] {
+                Node::Pending => {}
+                Node::OnPath => {
+                    let at = path.iter().position(|&p| p == current).unwrap_or(0);
+                    let all: Vec<&MaterialBlock<'_>> =
+                        self.definitions.iter().map(|(d, _)| *d).collect();
+                    report_cycle(&path[at..], &all, diagnostics);
+                    return (path, Inherited::Failure);
+                }
+                Node::Done {
+                    material,
+                    ancestors,
+                } => {
+                    return (path, Inherited::Material(material.clone(), ancestors + 1));
+                }
+                Node::Failed => return (path, Inherited::Failure),
+            }
+            let parent = &self.definitions[current].0.block.parent;
+            if path.len() + self.parent_ancestors(current) >= MAX_INHERITANCE_DEPTH {
+                if let Some(parent) = parent {
+                    diagnostics.push(too_deep(parent));
+                }
+                // Reported once: later walks through this material fail silently.
+                self.nodes[current] = Node::Failed;
+                return (path, Inherited::Failure);
+            }
+            self.nodes[current] = Node::OnPath;
+            path.push(current);
+            let Some(parent) = parent else {
+                return (path, Inherited::Nothing);
+            };
+            match self.index.get(parent.name.as_str()) {
+                Some(&p) => current = p,
+                None => {
+                    let names = self.definitions.iter().map(|(d, _)| d.name.name.as_str());
+                    diagnostics.push(unknown_material(parent, names));
+                    return (path, Inherited::Failure);
+                }
+            }
+        }
+    }
+
+    /// How many materials `i`'s parent already inherits from, if it is resolved.
+    fn parent_ancestors(&self, i: usize) -> usize {
+        let parent = self.definitions[i].0.block.parent.as_ref();
+        match parent.and_then(|p| self.index.get(p.name.as_str())) {
+            Some(&p) => match &self.nodes[p] {
+                Node::Done { ancestors, .. } => ancestors + 1,
+                Node::Pending | Node::OnPath | Node::Failed => 0,
+            },
+            None => 0,
+        }
+    }
+
+    /// Resolves `path` from its top down, each material on its parent.
+    fn resolve_down(&mut self, path: &[usize], inherited: Inherited) {
+        let (mut parent, mut ancestors) = match inherited {
+            Inherited::Nothing => (None, 0),
+            Inherited::Material(material, ancestors) => (Some(material), ancestors),
+            Inherited::Failure => {
+                for &i in path {
+                    self.nodes[i] = Node::Failed;
+                }
+                return;
+            }
+        };
+        for &i in path.iter().rev() {
+            let (def, own) = &self.definitions[i];
+            let material = apply(def, own, parent.as_ref());
+            self.nodes[i] = Node::Done {
+                material: material.clone(),
+                ancestors,
+            };
+            parent = Some(material);
+            ancestors += 1;
+        }
+    }
+}
+
+fn too_deep(parent: &Ident) -> Diagnostic {
+    Diagnostic::new(
+        Code::LimitExceeded,
+        format!("inheritance deeper than {MAX_INHERITANCE_DEPTH} materials"),
+        parent.span,
+        "one level too many",
+    )
+    .with_help("flatten the chain: a material may repeat its ancestors' properties")
 }
 
 fn report_cycle(cycle: &[usize], defs: &[&MaterialBlock<'_>], diagnostics: &mut Vec<Diagnostic>) {

@@ -57,7 +57,7 @@ fn generated_bindings_equal_the_compilers_reflection() {
             assert_eq!(shaders::$m::WGSL, shader.wgsl().unwrap());
             assert_eq!(shaders::$m::SPIRV, shader.spirv().unwrap().as_slice());
             assert_eq!(shaders::$m::VARIANT_KEY, shader.plan.variant_key());
-            let interface = &shader.plan.interface;
+            let interface = shader.plan.interface();
             let inputs: Vec<(u32, &str, u32)> = interface
                 .vertex_inputs
                 .iter()

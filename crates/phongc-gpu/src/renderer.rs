@@ -107,7 +107,7 @@ impl<'a> From<&'a CompiledShader> for PipelineShader<'a> {
     fn from(shader: &'a CompiledShader) -> Self {
         PipelineShader {
             name: shader.name(),
-            interface: &shader.plan.interface,
+            interface: shader.plan.interface(),
             module: &shader.validated.module,
         }
     }
@@ -117,7 +117,7 @@ impl<'a> From<&'a phongc::CompiledUber> for PipelineShader<'a> {
     fn from(uber: &'a phongc::CompiledUber) -> Self {
         PipelineShader {
             name: phongc::plan::uber::UBER_NAME,
-            interface: &uber.plan.interface,
+            interface: uber.plan.interface(),
             module: &uber.validated.module,
         }
     }

@@ -16,8 +16,6 @@ pub(crate) struct FunctionBuilder {
     function: Function,
     body: Block,
     emit_start: Option<usize>,
-    /// The enclosing blocks of open `if`s: condition, parent block, finished accept block.
-    open_ifs: Vec<(Handle<Expression>, Block, Option<Block>)>,
 }
 
 impl FunctionBuilder {
@@ -29,7 +27,6 @@ impl FunctionBuilder {
             },
             body: Block::new(),
             emit_start: None,
-            open_ifs: Vec::new(),
         }
     }
 
@@ -242,34 +239,26 @@ impl FunctionBuilder {
         self.append(Expression::LocalVariable(variable))
     }
 
-    /// Opens `if condition { … }`; what follows goes into its accept block.
-    pub fn begin_if(&mut self, condition: Handle<Expression>) {
+    /// `if condition { accept }`: what `accept` appends goes into the block.
+    pub fn if_then(&mut self, condition: Handle<Expression>, accept: impl FnOnce(&mut Self)) {
+        self.if_else(condition, accept, |_| {});
+    }
+
+    /// `if condition { accept } else { reject }`.
+    pub fn if_else(
+        &mut self,
+        condition: Handle<Expression>,
+        accept: impl FnOnce(&mut Self),
+        reject: impl FnOnce(&mut Self),
+    ) {
         self.flush();
         let parent = std::mem::take(&mut self.body);
-        self.open_ifs.push((condition, parent, None));
-    }
-
-    /// Closes the accept block of the innermost `if` and opens its `else` block.
-    pub fn begin_else(&mut self) {
+        accept(self);
         self.flush();
         let accept = std::mem::take(&mut self.body);
-        match self.open_ifs.last_mut() {
-            Some((_, _, slot @ None)) => *slot = Some(accept),
-            _ => unreachable!("`else` without an open `if`"),
-        }
-    }
-
-    /// Closes the innermost `if`.
-    pub fn end_if(&mut self) {
+        reject(self);
         self.flush();
-        let Some((condition, parent, accept)) = self.open_ifs.pop() else {
-            unreachable!("`end_if` without an open `if`")
-        };
-        let last = std::mem::replace(&mut self.body, parent);
-        let (accept, reject) = match accept {
-            Some(accept) => (accept, last),
-            None => (last, Block::new()),
-        };
+        let reject = std::mem::replace(&mut self.body, parent);
         self.body.push(
             Statement::If {
                 condition,
@@ -281,7 +270,6 @@ impl FunctionBuilder {
     }
 
     pub fn finish(mut self) -> Function {
-        debug_assert!(self.open_ifs.is_empty(), "an `if` was left open");
         self.flush();
         self.function.body = self.body;
         self.function

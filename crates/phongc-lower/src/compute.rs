@@ -8,12 +8,12 @@
 use crate::COMPUTE_ENTRY;
 use crate::builder::FunctionBuilder;
 use crate::module::ModuleContext;
-use crate::shade::ShadeSignature;
 use naga::{
     AddressSpace, ArraySize, Binding, BuiltIn, EntryPoint, GlobalVariable, MemoryDecorations,
     ResourceBinding, Scalar, ShaderStage, Span, StorageAccess, StructMember, Type, TypeInner,
     VectorSize,
 };
+use phongc_plan::ShadeInput;
 
 /// The samples' binding (group 0).
 pub const SAMPLES_BINDING: u32 = 6;
@@ -44,7 +44,11 @@ fn storage(
     )
 }
 
-pub(crate) fn entry(cx: &mut ModuleContext, shade: ShadeSignature) {
+pub(crate) fn entry(
+    cx: &mut ModuleContext,
+    shade: naga::Handle<naga::Function>,
+    parameters: &[ShadeInput],
+) {
     let t = cx.types;
     let member = |name: &str, offset| StructMember {
         name: Some(name.into()),
@@ -123,31 +127,29 @@ pub(crate) fn entry(cx: &mut ModuleContext, shade: ShadeSignature) {
         let v = f.xyz(v);
         f.name(v, name)
     };
-    let mut arguments = Vec::new();
-    if shade.world_position {
-        arguments.push(field(&mut f, 0, "world_position"));
-    }
-    if shade.world_normal {
-        arguments.push(field(&mut f, 1, "world_normal"));
-    }
-    if shade.vertex_color {
-        arguments.push(field(&mut f, 2, "vertex_color"));
-    }
-    if shade.uv {
-        let v = f.component(value, 3);
-        let uv = f.append(naga::Expression::Swizzle {
-            size: VectorSize::Bi,
-            vector: v,
-            pattern: [
-                naga::SwizzleComponent::X,
-                naga::SwizzleComponent::Y,
-                naga::SwizzleComponent::X,
-                naga::SwizzleComponent::X,
-            ],
-        });
-        arguments.push(f.name(uv, "uv"));
-    }
-    let color = f.call(shade.function, arguments);
+    let arguments = parameters
+        .iter()
+        .map(|&input| match input {
+            ShadeInput::WorldPosition => field(&mut f, 0, "world_position"),
+            ShadeInput::WorldNormal => field(&mut f, 1, "world_normal"),
+            ShadeInput::VertexColor => field(&mut f, 2, "vertex_color"),
+            ShadeInput::Uv => {
+                let v = f.component(value, 3);
+                let uv = f.append(naga::Expression::Swizzle {
+                    size: VectorSize::Bi,
+                    vector: v,
+                    pattern: [
+                        naga::SwizzleComponent::X,
+                        naga::SwizzleComponent::Y,
+                        naga::SwizzleComponent::X,
+                        naga::SwizzleComponent::X,
+                    ],
+                });
+                f.name(uv, "uv")
+            }
+        })
+        .collect();
+    let color = f.call(shade, arguments);
     let one = f.float(1.0);
     let rgba = f.compose(t.vec4, vec![color, one]);
     let all_results = f.global(results);

@@ -2,15 +2,13 @@
 
 use crate::builder::FunctionBuilder;
 use crate::module::ModuleContext;
-use crate::shade::ShadeSignature;
 use crate::{FRAGMENT_ENTRY, VERTEX_ENTRY};
 use naga::{
-    Binding, BuiltIn, EntryPoint, Expression, Handle, Interpolation, Sampling, ShaderStage, Span,
-    StructMember, Type, TypeInner,
+    Binding, BuiltIn, EntryPoint, Expression, Function, Handle, Interpolation, Sampling,
+    ShaderStage, Span, StructMember, Type, TypeInner,
 };
 use phongc_plan::{
-    CameraField, Field, Interface, LightingPlan, Stage, VaryingInterpolation, VaryingValue,
-    VertexAttribute,
+    Interface, LightingPlan, MemberRef, StageWiring, VaryingInterpolation, VaryingRef, VertexValue,
 };
 
 pub(crate) fn location(location: u32, interpolation: Option<VaryingInterpolation>) -> Binding {
@@ -43,7 +41,7 @@ pub(crate) fn vertex_output(cx: &mut ModuleContext, interface: &Interface) -> Ha
     for (i, varying) in interface.varyings.iter().enumerate() {
         members.push(StructMember {
             name: Some(varying.name.into()),
-            ty: t.vector(varying.components),
+            ty: t.vector(varying.value.format()),
             binding: Some(location(varying.location, Some(varying.interpolation))),
             offset: 16 + 16 * i as u32,
         });
@@ -81,78 +79,41 @@ pub(crate) fn add_entry(
 pub(crate) fn vertex(
     cx: &mut ModuleContext,
     plan: &LightingPlan,
-    shade: ShadeSignature,
+    shade: Handle<Function>,
 ) -> Handle<Type> {
     let t = cx.types;
-    let output = vertex_output(cx, &plan.interface);
+    let (interface, evaluation) = (plan.interface(), plan.evaluation());
+    let output = vertex_output(cx, interface);
     let mut f = FunctionBuilder::new(VERTEX_ENTRY);
-    let input = |f: &mut FunctionBuilder, attribute: VertexAttribute| {
-        plan.interface.has_input(attribute).then(|| {
-            let ty = t.vector(attribute.format().components());
-            f.argument(
-                attribute.name(),
-                ty,
-                Some(location(attribute.location(), None)),
-            )
-        })
-    };
-    // Every plan reads the position; the other attributes only where a term uses them.
-    let position = {
-        let p = VertexAttribute::Position;
-        f.argument(
-            p.name(),
-            t.vector(p.format().components()),
-            Some(location(p.location(), None)),
-        )
-    };
-    let normal = input(&mut f, VertexAttribute::Normal);
-    let color = input(&mut f, VertexAttribute::Color);
-    let uv = input(&mut f, VertexAttribute::Uv);
+    let inputs = vertex_inputs(cx, &mut f, interface);
     f.set_result(output, None);
-    let camera = cx.camera.global;
     let one = f.float(1.0);
-    let local = f.compose(t.vec4, vec![position, one]);
-    let model = f.load_member(camera, cx.member(Field::Camera(CameraField::Model)).1);
+    let local = f.compose(t.vec4, vec![inputs[evaluation.position.index()], one]);
+    let model = load(cx, &mut f, evaluation.model);
     let world = f.mul(model, local);
     let world = f.name(world, "world");
-    let view_proj = f.load_member(camera, cx.member(Field::Camera(CameraField::ViewProj)).1);
+    let view_proj = load(cx, &mut f, evaluation.view_proj);
     let clip = f.mul(view_proj, world);
-    let world_position = plan.needs_position().then(|| {
-        let p = f.xyz(world);
-        f.name(p, "world_position")
-    });
-    let world_normal = normal.map(|normal| {
-        let matrix = f.load_member(
-            camera,
-            cx.member(Field::Camera(CameraField::NormalMatrix)).1,
-        );
-        let n = f.mul(matrix, normal);
-        f.name(n, "world_normal")
-    });
-    let mut fields = vec![clip];
-    match plan.stage {
-        Stage::Vertex => {
-            let arguments = shade_arguments(shade, world_position, world_normal, color, uv);
-            let c = f.call(shade.function, arguments);
-            fields.push(c);
+    let value = |f: &mut FunctionBuilder, value: VertexValue| match value {
+        VertexValue::WorldPosition => {
+            let p = f.xyz(world);
+            f.name(p, "world_position")
         }
-        Stage::Fragment => {
-            for varying in &plan.interface.varyings {
-                let value = match varying.value {
-                    VaryingValue::WorldPosition => world_position,
-                    VaryingValue::WorldNormal => world_normal,
-                    VaryingValue::VertexColor => color,
-                    VaryingValue::Uv => uv,
-                    // Only vertex-stage plans (and the uber-shader) pass colours.
-                    VaryingValue::Color | VaryingValue::FlatColor | VaryingValue::SmoothColor => {
-                        None
-                    }
-                };
-                let Some(value) = value else {
-                    unreachable!("varying `{}` has no source", varying.name)
-                };
-                fields.push(value);
-            }
+        VertexValue::WorldNormal { normal, matrix } => {
+            let matrix = load(cx, f, matrix);
+            let n = f.mul(matrix, inputs[normal.index()]);
+            f.name(n, "world_normal")
+        }
+        VertexValue::Attribute(input) => inputs[input.index()],
+    };
+    let mut fields = vec![clip];
+    match &evaluation.stage {
+        StageWiring::Vertex { arguments, .. } => {
+            let arguments = arguments.iter().map(|&(_, v)| value(&mut f, v)).collect();
+            fields.push(f.call(shade, arguments));
+        }
+        StageWiring::Fragment { varyings, .. } => {
+            fields.extend(varyings.iter().map(|&(_, v)| value(&mut f, v)));
         }
     }
     let out = f.compose(output, fields);
@@ -161,62 +122,71 @@ pub(crate) fn vertex(
     output
 }
 
-fn shade_arguments(
-    shade: ShadeSignature,
-    world_position: Option<Handle<Expression>>,
-    world_normal: Option<Handle<Expression>>,
-    vertex_color: Option<Handle<Expression>>,
-    uv: Option<Handle<Expression>>,
+/// Declares `vs_main`'s arguments, one per vertex input in the interface's order.
+pub(crate) fn vertex_inputs(
+    cx: &ModuleContext,
+    f: &mut FunctionBuilder,
+    interface: &Interface,
 ) -> Vec<Handle<Expression>> {
-    [
-        (shade.world_position, world_position),
-        (shade.world_normal, world_normal),
-        (shade.vertex_color, vertex_color),
-        (shade.uv, uv),
-    ]
-    .into_iter()
-    .filter(|(wanted, _)| *wanted)
-    .map(|(_, value)| match value {
-        Some(v) => v,
-        None => unreachable!("shade takes an argument the stage does not have"),
-    })
-    .collect()
+    interface
+        .vertex_inputs
+        .iter()
+        .map(|v| {
+            let ty = cx.types.vector(v.format);
+            f.argument(v.name, ty, Some(location(v.location, None)))
+        })
+        .collect()
+}
+
+/// Loads a uniform member.
+pub(crate) fn load(
+    cx: &ModuleContext,
+    f: &mut FunctionBuilder,
+    member: MemberRef,
+) -> Handle<Expression> {
+    let (global, index) = cx.member(member);
+    f.load_member(global, index)
+}
+
+/// Reads `varying` from the fragment stage's `input`.
+pub(crate) fn read_varying(
+    f: &mut FunctionBuilder,
+    input: Handle<Expression>,
+    varying: VaryingRef,
+) -> Handle<Expression> {
+    // Member 0 is the clip position.
+    f.component(input, varying.index() as u32 + 1)
 }
 
 /// `fs_main`, reading the `VertexOutput` struct that [`vertex`] declared.
 pub(crate) fn fragment(
     cx: &mut ModuleContext,
     plan: &LightingPlan,
-    shade: ShadeSignature,
+    shade: Handle<Function>,
     output: Handle<Type>,
 ) {
     let t = cx.types;
     let mut f = FunctionBuilder::new(FRAGMENT_ENTRY);
     let input = f.argument("input", output, None);
     f.set_result(t.vec4, Some(location(0, None)));
-    let varying = |f: &mut FunctionBuilder, value: VaryingValue| {
-        plan.interface
-            .varying(value)
-            .map(|v| f.component(input, v.location + 1))
-    };
-    let color = match plan.stage {
-        Stage::Vertex => match varying(&mut f, VaryingValue::Color) {
-            // Interpolated colours leave [0, 1] where the rasterizer extrapolates: a pixel
-            // centre that snapping puts inside a sliver can lie outside the unsnapped
-            // triangle, with barycentrics far from [0, 1]. SPEC §2 clamps the output.
-            Some(c) if plan.color_interpolation == VaryingInterpolation::Perspective => {
-                f.math1(naga::MathFunction::Saturate, c)
+    let color = match &plan.evaluation().stage {
+        StageWiring::Vertex { color, .. } => {
+            let c = read_varying(&mut f, input, *color);
+            match plan.interface().varyings[color.index()].interpolation {
+                // Interpolated colours leave [0, 1] where the rasterizer extrapolates: a
+                // pixel centre that snapping puts inside a sliver can lie outside the
+                // unsnapped triangle, with barycentrics far from [0, 1]. SPEC §2 clamps
+                // the output.
+                VaryingInterpolation::Perspective => f.math1(naga::MathFunction::Saturate, c),
+                VaryingInterpolation::Flat => c,
             }
-            Some(c) => c,
-            None => unreachable!("a vertex-stage plan passes the colour"),
-        },
-        Stage::Fragment => {
-            let p = varying(&mut f, VaryingValue::WorldPosition);
-            let n = varying(&mut f, VaryingValue::WorldNormal);
-            let c = varying(&mut f, VaryingValue::VertexColor);
-            let uv = varying(&mut f, VaryingValue::Uv);
-            let arguments = shade_arguments(shade, p, n, c, uv);
-            f.call(shade.function, arguments)
+        }
+        StageWiring::Fragment { arguments, .. } => {
+            let arguments = arguments
+                .iter()
+                .map(|&(_, v)| read_varying(&mut f, input, v))
+                .collect();
+            f.call(shade, arguments)
         }
     };
     let one = f.float(1.0);

@@ -34,8 +34,8 @@ pub use compute::{RESULTS_BINDING, SAMPLE_FLOATS, SAMPLES_BINDING, WORKGROUP_SIZ
 /// Generates the naga module for `plan`. The result is unvalidated; `phongc-emit`
 /// validates it.
 pub fn lower(plan: &LightingPlan) -> naga::Module {
-    let mut cx = module::ModuleContext::new(plan);
-    let shade = shade::build(&mut cx, plan);
+    let mut cx = module::ModuleContext::for_interface(plan.interface());
+    let shade = shade::build(&mut cx, plan.evaluation());
     let varyings = entry::vertex(&mut cx, plan, shade);
     entry::fragment(&mut cx, plan, shade, varyings);
     cx.module
@@ -45,9 +45,9 @@ pub fn lower(plan: &LightingPlan) -> naga::Module {
 /// as [`lower`]) for every sample of a storage buffer: the GPU half of the numerical
 /// cross-check. Its uniforms are `plan`'s; see [`SAMPLES_BINDING`] and [`RESULTS_BINDING`] for the buffers.
 pub fn lower_compute(plan: &LightingPlan) -> naga::Module {
-    let mut cx = module::ModuleContext::new(plan);
-    let shade = shade::build(&mut cx, plan);
-    compute::entry(&mut cx, shade);
+    let mut cx = module::ModuleContext::for_interface(plan.interface());
+    let shade = shade::build(&mut cx, plan.evaluation());
+    compute::entry(&mut cx, shade, &plan.evaluation().parameters());
     cx.module
 }
 

@@ -8,15 +8,7 @@ use naga::{
     AddressSpace, Constant, Expression, Function, GlobalVariable, Handle, Literal,
     MemoryDecorations, Module, ResourceBinding, Span,
 };
-use phongc_plan::{
-    Binding, BindingKind, Field, Interface, LightingPlan, StructLayout, TextureSlot,
-};
-
-/// A uniform global with its layout, so members can be found by field.
-pub(crate) struct Uniform {
-    pub global: Handle<GlobalVariable>,
-    pub layout: StructLayout,
-}
+use phongc_plan::{Binding, BindingKind, BindingRef, Interface, MemberRef};
 
 fn resource(
     module: &mut Module,
@@ -43,87 +35,50 @@ fn resource(
 pub(crate) struct ModuleContext {
     pub module: Module,
     pub types: Types,
-    pub camera: Uniform,
-    pub lights: Option<Uniform>,
-    pub material: Option<Uniform>,
-    /// The sampler, for a textured plan.
-    pub sampler: Option<Handle<GlobalVariable>>,
-    /// The textures the plan reads.
-    pub textures: Vec<(TextureSlot, Handle<GlobalVariable>)>,
+    /// One global per binding of the interface, in the interface's order, so a
+    /// [`BindingRef`] indexes it.
+    globals: Vec<Handle<GlobalVariable>>,
     /// Built on first use, so a shader that normalizes nothing does not carry it.
     safe_normalize: Option<Handle<Function>>,
 }
 
 impl ModuleContext {
-    /// The uniform global holding `field` and the member's index. The plan declares
-    /// every member its terms read (`phongc_plan::interface`), so asking for another is a
-    /// bug in the lowering.
-    pub fn member(&self, field: Field) -> (Handle<GlobalVariable>, u32) {
-        let uniform = match field {
-            Field::Camera(_) => Some(&self.camera),
-            Field::Lights(_) => self.lights.as_ref(),
-            Field::Material(_) => self.material.as_ref(),
-        };
-        match uniform.and_then(|u| u.layout.member(field).map(|(index, _)| (u.global, index))) {
-            Some(found) => found,
-            None => unreachable!("the plan does not declare `{}`", field.name()),
-        }
+    /// The uniform global holding `member` and the member's index in its struct.
+    pub fn member(&self, member: MemberRef) -> (Handle<GlobalVariable>, u32) {
+        (self.globals[member.binding().index()], member.index())
     }
 
-    pub fn new(plan: &LightingPlan) -> Self {
-        Self::for_interface(&plan.interface)
+    /// The global declared for `binding`.
+    pub fn binding(&self, binding: BindingRef) -> Handle<GlobalVariable> {
+        self.globals[binding.index()]
     }
 
     /// Declares every binding of `interface`.
     pub fn for_interface(interface: &Interface) -> Self {
         let mut module = Module::default();
         let types = Types::new(&mut module.types);
-        let mut declare = |binding: &Binding| {
-            let Some(layout) = binding.layout() else {
-                unreachable!("binding `{}` is not a uniform buffer", binding.name)
-            };
-            let ty = types.uniform_struct(&mut module.types, layout);
-            Uniform {
-                global: resource(&mut module, binding, AddressSpace::Uniform, ty),
-                layout: layout.clone(),
-            }
-        };
-        let camera = match interface.binding(phongc_plan::CAMERA_BINDING) {
-            Some(b) => declare(b),
-            None => unreachable!("every plan has a camera binding"),
-        };
-        let lights = interface
-            .binding(phongc_plan::LIGHTS_BINDING)
-            .map(&mut declare);
-        let material = interface
-            .binding(phongc_plan::MATERIAL_BINDING)
-            .map(&mut declare);
-        let mut sampler = None;
-        let mut textures = Vec::new();
-        for binding in &interface.bindings {
-            match binding.kind {
-                BindingKind::Uniform(_) => {}
+        let globals = interface
+            .bindings
+            .iter()
+            .map(|binding| match &binding.kind {
+                BindingKind::Uniform(layout) => {
+                    let ty = types.uniform_struct(&mut module.types, layout);
+                    resource(&mut module, binding, AddressSpace::Uniform, ty)
+                }
                 BindingKind::Sampler => {
                     let ty = types.sampler(&mut module.types);
-                    sampler = Some(resource(&mut module, binding, AddressSpace::Handle, ty));
+                    resource(&mut module, binding, AddressSpace::Handle, ty)
                 }
-                BindingKind::Texture(slot) => {
+                BindingKind::Texture(_) => {
                     let ty = types.texture_2d(&mut module.types);
-                    textures.push((
-                        slot,
-                        resource(&mut module, binding, AddressSpace::Handle, ty),
-                    ));
+                    resource(&mut module, binding, AddressSpace::Handle, ty)
                 }
-            }
-        }
+            })
+            .collect();
         ModuleContext {
             module,
             types,
-            camera,
-            lights,
-            material,
-            sampler,
-            textures,
+            globals,
             safe_normalize: None,
         }
     }

@@ -103,26 +103,22 @@ pub(crate) fn sample_rgb(
 /// multiplication per further set bit. x ∈ [0, 1], so no product overflows.
 pub(crate) fn squaring(f: &mut FunctionBuilder, x: Expr, n: f32) -> Expr {
     let m = n.round_ties_even().max(1.0) as u32;
-    let mut result: Option<Expr> = None;
+    // x^(2^k) for the lowest set bit k, then one more squaring per higher bit and a
+    // multiplication for each set one.
     let mut square = x;
-    let mut bits = m;
-    loop {
-        if bits & 1 == 1 {
-            result = Some(match result {
-                None => square,
-                Some(r) => f.mul(r, square),
-            });
-        }
-        bits >>= 1;
-        if bits == 0 {
-            break;
-        }
+    for _ in 0..m.trailing_zeros() {
         square = f.mul(square, square);
     }
-    match result {
-        Some(r) => r,
-        None => unreachable!("m ≥ 1 has a set bit"),
+    let mut result = square;
+    let mut bits = m >> m.trailing_zeros() >> 1;
+    while bits != 0 {
+        square = f.mul(square, square);
+        if bits & 1 == 1 {
+            result = f.mul(result, square);
+        }
+        bits >>= 1;
     }
+    result
 }
 
 /// Schlick's x / (n − n·x + x) for n > 0 and x ∈ [0, 1]: the denominator is at least

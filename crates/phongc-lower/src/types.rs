@@ -1,7 +1,7 @@
 //! The handful of types every generated module uses.
 
 use naga::{Handle, Scalar, Span, StructMember, Type, TypeInner, UniqueArena, VectorSize};
-use phongc_plan::{MemberType, StructLayout};
+use phongc_plan::{MemberType, StructLayout, VertexFormat};
 
 /// Handles of the basic types, inserted once per module.
 #[derive(Clone, Copy)]
@@ -63,12 +63,11 @@ impl Types {
         }
     }
 
-    /// The type of a `components`-wide varying or vertex input.
-    pub fn vector(&self, components: u32) -> Handle<Type> {
-        match components {
-            2 => self.vec2,
-            3 => self.vec3,
-            _ => unreachable!("the plan declares only 2- and 3-component vectors"),
+    /// The type of a vertex input or varying of `format`.
+    pub fn vector(&self, format: VertexFormat) -> Handle<Type> {
+        match format {
+            VertexFormat::Float32x2 => self.vec2,
+            VertexFormat::Float32x3 => self.vec3,
         }
     }
 

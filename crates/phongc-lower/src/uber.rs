@@ -5,30 +5,18 @@
 //! than computed and discarded, and each light is one call of a shared `light_term`.
 
 use crate::builder::FunctionBuilder;
-use crate::entry::{add_entry, location, vertex_output};
+use crate::entry::{add_entry, location, read_varying, vertex_inputs, vertex_output};
 use crate::module::ModuleContext;
 use crate::{FRAGMENT_ENTRY, VERTEX_ENTRY, terms};
 use naga::{
     BinaryOperator as Op, Expression, Function, Handle, MathFunction as M, ShaderStage, Span, Type,
 };
-use phongc_plan::uber::{UBER_LIGHT_FIELDS, UBER_LIGHTS, UberPlan};
-use phongc_plan::{CameraField, Field, LightsField, MaterialField, TextureSlot};
+use phongc_plan::uber::{UberHandles, UberMaterial, UberPlan};
+use phongc_plan::{BindingRef, TextureSlot};
 
 type Expr = Handle<Expression>;
 
-/// Loads `field` (the uber-shader's fixed interface declares every member).
-fn uniform(cx: &ModuleContext, f: &mut FunctionBuilder, field: Field) -> Expr {
-    let (global, member) = cx.member(field);
-    f.load_member(global, member)
-}
-
-fn material(cx: &ModuleContext, f: &mut FunctionBuilder, field: MaterialField) -> Expr {
-    uniform(cx, f, Field::Material(field))
-}
-
-fn camera(cx: &ModuleContext, f: &mut FunctionBuilder, field: CameraField) -> Expr {
-    uniform(cx, f, Field::Camera(field))
-}
+use crate::entry::load as uniform;
 
 /// `flag == value` for a flag holding a small integer.
 fn flag_is(f: &mut FunctionBuilder, flag: Expr, value: f32) -> Expr {
@@ -44,7 +32,7 @@ fn local_with(f: &mut FunctionBuilder, name: &str, ty: Handle<Type>, value: Expr
 }
 
 /// `fn light_term(kind, position, to_light, color, attenuation, p, n, v, kd, ks) -> vec3`.
-fn light_term(cx: &mut ModuleContext) -> Handle<Function> {
+fn light_term(cx: &mut ModuleContext, m: UberMaterial) -> Handle<Function> {
     let t = cx.types;
     let safe_normalize = cx.safe_normalize();
     let mut f = FunctionBuilder::new("light_term");
@@ -67,15 +55,13 @@ fn light_term(cx: &mut ModuleContext) -> Handle<Function> {
     let one = f.float(1.0);
     let attenuation_var = local_with(&mut f, "attenuation_factor", t.f32, one);
     let point = flag_is(&mut f, kind, 1.0);
-    f.begin_if(point);
-    {
+    f.if_then(point, |f| {
         let towards = f.sub(position, p);
         let l = f.call(safe_normalize, vec![towards]);
         f.store(l_var, l);
-        let a = terms::attenuation(cx, &mut f, coefficients, towards, "point");
+        let a = terms::attenuation(cx, f, coefficients, towards, "point");
         f.store(attenuation_var, a);
-    }
-    f.end_if();
+    });
     let l = f.load(l_var);
     let attenuation = f.load(attenuation_var);
     let n_dot_l = f.dot(n, l);
@@ -84,31 +70,31 @@ fn light_term(cx: &mut ModuleContext) -> Handle<Function> {
 
     let zero = f.float(0.0);
     let cosine_var = local_with(&mut f, "specular_cosine", t.f32, zero);
-    let form = material(cx, &mut f, MaterialField::SpecularForm);
+    let form = uniform(cx, &mut f, m.specular_form);
     let halfway = flag_is(&mut f, form, 1.0);
-    f.begin_if(halfway);
-    {
-        let l_plus_v = f.add(l, v);
-        let h = f.call(safe_normalize, vec![l_plus_v]);
-        let n_dot_h = f.dot(n, h);
-        let cosine = f.math1(M::Saturate, n_dot_h);
-        f.store(cosine_var, cosine);
-    }
-    f.begin_else();
-    {
-        let minus_l = f.negate(l);
-        let r = f.math2(M::Reflect, minus_l, n);
-        let r_dot_v = f.dot(r, v);
-        let cosine = f.math1(M::Saturate, r_dot_v);
-        f.store(cosine_var, cosine);
-    }
-    f.end_if();
+    f.if_else(
+        halfway,
+        |f| {
+            let l_plus_v = f.add(l, v);
+            let h = f.call(safe_normalize, vec![l_plus_v]);
+            let n_dot_h = f.dot(n, h);
+            let cosine = f.math1(M::Saturate, n_dot_h);
+            f.store(cosine_var, cosine);
+        },
+        |f| {
+            let minus_l = f.negate(l);
+            let r = f.math2(M::Reflect, minus_l, n);
+            let r_dot_v = f.dot(r, v);
+            let cosine = f.math1(M::Saturate, r_dot_v);
+            f.store(cosine_var, cosine);
+        },
+    );
     let cosine = f.load(cosine_var);
-    let exponent = material(cx, &mut f, MaterialField::Shininess);
+    let exponent = uniform(cx, &mut f, m.shininess);
     let zero = f.float(0.0);
     let lit = f.binary(Op::Greater, n_dot_l, zero);
     // The power form: `squaring` is xⁿ for the nearest integer n, `schlick` its own.
-    let power = material(cx, &mut f, MaterialField::Power);
+    let power = uniform(cx, &mut f, m.power);
     let squaring = flag_is(&mut f, power, 1.0);
     let rounded = f.math1(M::Round, exponent);
     let exponent_used = f.select(squaring, rounded, exponent);
@@ -128,52 +114,42 @@ fn light_term(cx: &mut ModuleContext) -> Handle<Function> {
 /// A coefficient: the material's colour, times the vertex colour or a texture by its flag.
 fn coefficient(
     cx: &ModuleContext,
+    h: &UberHandles,
     f: &mut FunctionBuilder,
-    slot: TextureSlot,
+    (slot, texture): (TextureSlot, BindingRef),
     vertex_color: Expr,
     uv: Expr,
 ) -> Expr {
     let t = cx.types;
+    let m = h.material;
     let (name, value, source) = match slot {
-        TextureSlot::Ambient => (
-            "ambient",
-            MaterialField::Ambient,
-            MaterialField::AmbientSource,
-        ),
-        TextureSlot::Diffuse => (
-            "diffuse",
-            MaterialField::Diffuse,
-            MaterialField::DiffuseSource,
-        ),
+        TextureSlot::Ambient => ("ambient", m.ambient, m.ambient_source),
+        TextureSlot::Diffuse => ("diffuse", m.diffuse, m.diffuse_source),
     };
-    let constant = material(cx, f, value);
+    let constant = uniform(cx, f, value);
     let var = local_with(f, name, t.vec3, constant);
-    let source = material(cx, f, source);
+    let source = uniform(cx, f, source);
     let from_vertex = flag_is(f, source, 1.0);
-    f.begin_if(from_vertex);
-    {
+    f.if_then(from_vertex, |f| {
         let scaled = f.mul(constant, vertex_color);
         f.store(var, scaled);
-    }
-    f.end_if();
+    });
     let from_texture = flag_is(f, source, 2.0);
-    f.begin_if(from_texture);
-    {
-        let (Some(sampler), Some(&(_, texture))) =
-            (cx.sampler, cx.textures.iter().find(|(s, _)| *s == slot))
-        else {
-            unreachable!("the uber-shader declares every texture")
-        };
+    f.if_then(from_texture, |f| {
+        let (texture, sampler) = (cx.binding(texture), cx.binding(h.sampler));
         let texel = terms::sample_rgb(f, texture, sampler, uv);
         let scaled = f.mul(constant, texel);
         f.store(var, scaled);
-    }
-    f.end_if();
+    });
     f.load(var)
 }
 
 /// `fn shade(world_position, world_normal, vertex_color, uv) -> vec3`, every flag honoured.
-fn shade(cx: &mut ModuleContext, light_term: Handle<Function>) -> Handle<Function> {
+fn shade(
+    cx: &mut ModuleContext,
+    h: &UberHandles,
+    light_term: Handle<Function>,
+) -> Handle<Function> {
     let t = cx.types;
     let safe_normalize = cx.safe_normalize();
     let mut f = FunctionBuilder::new("shade");
@@ -183,13 +159,15 @@ fn shade(cx: &mut ModuleContext, light_term: Handle<Function>) -> Handle<Functio
     let uv = f.argument("uv", t.vec2, None);
     f.set_result(t.vec3, None);
 
-    let ke = material(cx, &mut f, MaterialField::Emissive);
-    let ka = coefficient(cx, &mut f, TextureSlot::Ambient, vertex_color, uv);
-    let kd = coefficient(cx, &mut f, TextureSlot::Diffuse, vertex_color, uv);
-    let ks = material(cx, &mut f, MaterialField::Specular);
+    let m = h.material;
+    let [diffuse_texture, ambient_texture] = h.textures;
+    let ke = uniform(cx, &mut f, m.emissive);
+    let ka = coefficient(cx, h, &mut f, ambient_texture, vertex_color, uv);
+    let kd = coefficient(cx, h, &mut f, diffuse_texture, vertex_color, uv);
+    let ks = uniform(cx, &mut f, m.specular);
     let unlit_color = f.add(ke, kd);
     let total = local_with(&mut f, "total", t.vec3, unlit_color);
-    let model = material(cx, &mut f, MaterialField::Model);
+    let model = uniform(cx, &mut f, m.model);
     let lit = {
         let unlit = flag_is(&mut f, model, 3.0);
         f.append(Expression::Unary {
@@ -197,47 +175,42 @@ fn shade(cx: &mut ModuleContext, light_term: Handle<Function>) -> Handle<Functio
             expr: unlit,
         })
     };
-    f.begin_if(lit);
-    {
-        let ambient = uniform(cx, &mut f, Field::Lights(LightsField::Ambient));
+    f.if_then(lit, |f| {
+        let ambient = uniform(cx, f, h.ambient);
         let ambient_term = f.mul(ka, ambient);
         let base = f.add(ke, ambient_term);
         f.store(total, base);
         let n = f.call(safe_normalize, vec![normal]);
-        let view_direction = camera(cx, &mut f, CameraField::ViewDirection);
-        let v_var = local_with(&mut f, "v", t.vec3, view_direction);
-        let viewer = material(cx, &mut f, MaterialField::Viewer);
-        let local_viewer = flag_is(&mut f, viewer, 0.0);
-        f.begin_if(local_viewer);
-        {
-            let eye = camera(cx, &mut f, CameraField::EyePosition);
+        let [_, _, _, eye_position, view_direction] = h.camera;
+        let view_direction = uniform(cx, f, view_direction);
+        let v_var = local_with(f, "v", t.vec3, view_direction);
+        let viewer = uniform(cx, f, m.viewer);
+        let local_viewer = flag_is(f, viewer, 0.0);
+        f.if_then(local_viewer, |f| {
+            let eye = uniform(cx, f, eye_position);
             let towards = f.sub(eye, p);
             let v = f.call(safe_normalize, vec![towards]);
             f.store(v_var, v);
-        }
-        f.end_if();
+        });
         let v = f.load(v_var);
-        let count = uniform(cx, &mut f, Field::Lights(LightsField::LightCount));
-        for i in 0..UBER_LIGHTS {
+        let count = uniform(cx, f, h.light_count);
+        for (i, light) in h.lights.iter().enumerate() {
             let index = f.float(i as f32);
             let present = f.binary(Op::Less, index, count);
-            f.begin_if(present);
-            {
+            f.if_then(present, |f| {
                 let mut arguments = Vec::new();
                 // `light_term` takes the fields in `UBER_LIGHT_FIELDS` order.
-                for field in UBER_LIGHT_FIELDS {
-                    arguments.push(uniform(cx, &mut f, Field::light(i, field)));
+                for &field in light {
+                    arguments.push(uniform(cx, f, field));
                 }
                 arguments.extend([p, n, v, kd, ks]);
                 let term = f.call(light_term, arguments);
                 let sum = f.load(total);
                 let sum = f.add(sum, term);
                 f.store(total, sum);
-            }
-            f.end_if();
+            });
         }
-    }
-    f.end_if();
+    });
     let total = f.load(total);
     let zero = f.float(0.0);
     let zero = f.splat3(zero);
@@ -250,42 +223,32 @@ fn shade(cx: &mut ModuleContext, light_term: Handle<Function>) -> Handle<Functio
 
 fn vertex(cx: &mut ModuleContext, plan: &UberPlan, shade: Handle<Function>) -> Handle<Type> {
     let t = cx.types;
-    let output = vertex_output(cx, &plan.interface);
+    let h = plan.handles();
+    let output = vertex_output(cx, plan.interface());
     let mut f = FunctionBuilder::new(VERTEX_ENTRY);
-    let inputs: Vec<Expr> = plan
-        .interface
-        .vertex_inputs
-        .iter()
-        .map(|v| {
-            let ty = t.vector(v.format.components());
-            f.argument(v.name, ty, Some(location(v.location, None)))
-        })
-        .collect();
-    let [position, normal, color, uv] = inputs[..] else {
-        unreachable!("the uber-shader reads position, normal, colour and UV")
-    };
+    let inputs = vertex_inputs(cx, &mut f, plan.interface());
+    let [position, normal, color, uv] = h.inputs.map(|input| inputs[input.index()]);
+    let [view_proj, model, normal_matrix, _, _] = h.camera;
     f.set_result(output, None);
     let one = f.float(1.0);
     let local = f.compose(t.vec4, vec![position, one]);
-    let model = camera(cx, &mut f, CameraField::Model);
+    let model = uniform(cx, &mut f, model);
     let world = f.mul(model, local);
-    let view_proj = camera(cx, &mut f, CameraField::ViewProj);
+    let view_proj = uniform(cx, &mut f, view_proj);
     let clip = f.mul(view_proj, world);
     let world_position = f.xyz(world);
-    let normal_matrix = camera(cx, &mut f, CameraField::NormalMatrix);
+    let normal_matrix = uniform(cx, &mut f, normal_matrix);
     let world_normal = f.mul(normal_matrix, normal);
     let zero = f.float(0.0);
     let zero = f.splat3(zero);
     let lit = local_with(&mut f, "vertex_lit", t.vec3, zero);
-    let lighting_model = material(cx, &mut f, MaterialField::Model);
+    let lighting_model = uniform(cx, &mut f, h.material.model);
     let per_vertex_limit = f.float(1.5);
     let per_vertex = f.binary(Op::Less, lighting_model, per_vertex_limit);
-    f.begin_if(per_vertex);
-    {
+    f.if_then(per_vertex, |f| {
         let c = f.call(shade, vec![world_position, world_normal, color, uv]);
         f.store(lit, c);
-    }
-    f.end_if();
+    });
     let lit = f.load(lit);
     let out = f.compose(
         output,
@@ -296,29 +259,31 @@ fn vertex(cx: &mut ModuleContext, plan: &UberPlan, shade: Handle<Function>) -> H
     output
 }
 
-fn fragment(cx: &mut ModuleContext, shade: Handle<Function>, output: Handle<Type>) {
+fn fragment(
+    cx: &mut ModuleContext,
+    h: &UberHandles,
+    shade: Handle<Function>,
+    output: Handle<Type>,
+) {
     let t = cx.types;
     let mut f = FunctionBuilder::new(FRAGMENT_ENTRY);
     let input = f.argument("input", output, None);
     f.set_result(t.vec4, Some(location(0, None)));
-    // Members: clip, flat_color, smooth_color, world_position, world_normal, vertex_color, uv.
-    let [flat, smooth, p, n, c, uv] = [1, 2, 3, 4, 5, 6].map(|i| f.component(input, i));
+    let [flat, smooth, p, n, c, uv] = h.varyings.map(|v| read_varying(&mut f, input, v));
     let color = local_with(&mut f, "color", t.vec3, flat);
-    let model = material(cx, &mut f, MaterialField::Model);
+    let model = uniform(cx, &mut f, h.material.model);
     let gouraud = flag_is(&mut f, model, 1.0);
-    f.begin_if(gouraud);
-    // As in the specialised shaders: interpolation can extrapolate on slivers.
-    let clamped = f.math1(M::Saturate, smooth);
-    f.store(color, clamped);
-    f.end_if();
+    f.if_then(gouraud, |f| {
+        // As in the specialised shaders: interpolation can extrapolate on slivers.
+        let clamped = f.math1(M::Saturate, smooth);
+        f.store(color, clamped);
+    });
     let per_vertex_limit = f.float(1.5);
     let per_pixel = f.binary(Op::Greater, model, per_vertex_limit);
-    f.begin_if(per_pixel);
-    {
+    f.if_then(per_pixel, |f| {
         let shaded = f.call(shade, vec![p, n, c, uv]);
         f.store(color, shaded);
-    }
-    f.end_if();
+    });
     let color = f.load(color);
     let one = f.float(1.0);
     let rgba = f.compose(t.vec4, vec![color, one]);
@@ -328,10 +293,11 @@ fn fragment(cx: &mut ModuleContext, shade: Handle<Function>, output: Handle<Type
 
 /// The uber-shader's module.
 pub(crate) fn lower(plan: &UberPlan) -> naga::Module {
-    let mut cx = ModuleContext::for_interface(&plan.interface);
-    let light_term = light_term(&mut cx);
-    let shade = shade(&mut cx, light_term);
+    let h = plan.handles();
+    let mut cx = ModuleContext::for_interface(plan.interface());
+    let light_term = light_term(&mut cx, h.material);
+    let shade = shade(&mut cx, h, light_term);
     let output = vertex(&mut cx, plan, shade);
-    fragment(&mut cx, shade, output);
+    fragment(&mut cx, h, shade, output);
     cx.module
 }

@@ -99,8 +99,12 @@ fn every_model_light_set_and_viewer_validates_with_the_planned_interface() {
                             .filter_map(|(_, g)| g.binding.as_ref().map(|b| b.binding))
                             .collect();
                         declared.sort_unstable();
-                        let planned: Vec<u32> =
-                            plan.interface.bindings.iter().map(|b| b.binding).collect();
+                        let planned: Vec<u32> = plan
+                            .interface()
+                            .bindings
+                            .iter()
+                            .map(|b| b.binding)
+                            .collect();
                         assert_eq!(declared, planned, "{plan:?}");
                         let entries: Vec<&str> = module
                             .entry_points

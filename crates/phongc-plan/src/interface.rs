@@ -1,8 +1,6 @@
 //! The shader's interface with the host: vertex inputs, varyings, uniform bindings.
 
-use crate::fields::{CameraField, Field, LightField, LightsField, MaterialField};
-use crate::layout::{MemberType, StructLayout};
-use crate::{Exponent, LightKind, LightingPlan, Stage, Viewer};
+use crate::layout::StructLayout;
 
 /// The bind group every binding is in.
 pub const GROUP: u32 = 0;
@@ -145,12 +143,22 @@ impl VaryingValue {
         }
     }
 
+    /// Its vector type, in vertex-format terms.
+    pub fn format(self) -> VertexFormat {
+        match self {
+            VaryingValue::Uv => VertexFormat::Float32x2,
+            VaryingValue::Color
+            | VaryingValue::WorldPosition
+            | VaryingValue::WorldNormal
+            | VaryingValue::VertexColor
+            | VaryingValue::FlatColor
+            | VaryingValue::SmoothColor => VertexFormat::Float32x3,
+        }
+    }
+
     /// How many f32 components it has.
     pub fn components(self) -> u32 {
-        match self {
-            VaryingValue::Uv => 2,
-            _ => 3,
-        }
+        self.format().components()
     }
 }
 
@@ -274,162 +282,4 @@ impl Interface {
             .find(|b| b.name == name)
             .and_then(|b| b.layout().map(|l| (b, l)))
     }
-}
-
-pub(crate) fn build(plan: &LightingPlan) -> Interface {
-    let mut bindings = vec![uniform(
-        CAMERA_BINDING,
-        "camera",
-        StructLayout::new("Camera", &camera_members(plan)),
-    )];
-    let lights = light_members(plan);
-    if !lights.is_empty() {
-        bindings.push(uniform(
-            LIGHTS_BINDING,
-            "lights",
-            StructLayout::new("Lights", &lights),
-        ));
-    }
-    if plan.needs_material_uniform() {
-        bindings.push(uniform(
-            MATERIAL_BINDING,
-            "material",
-            StructLayout::new("Material", &material_members(plan)),
-        ));
-    }
-    let textures = plan.textures();
-    if !textures.is_empty() {
-        bindings.push(Binding {
-            group: GROUP,
-            binding: SAMPLER_BINDING,
-            name: "texture_sampler",
-            kind: BindingKind::Sampler,
-        });
-    }
-    for slot in textures {
-        bindings.push(Binding {
-            group: GROUP,
-            binding: slot.binding(),
-            name: slot.binding_name(),
-            kind: BindingKind::Texture(slot),
-        });
-    }
-    Interface {
-        vertex_inputs: vertex_inputs(plan),
-        varyings: varyings(plan),
-        bindings,
-    }
-}
-
-/// A uniform buffer binding in [`GROUP`].
-pub(crate) fn uniform(binding: u32, name: &'static str, layout: StructLayout) -> Binding {
-    Binding {
-        group: GROUP,
-        binding,
-        name,
-        kind: BindingKind::Uniform(layout),
-    }
-}
-
-/// The position, and the normal, colour and UV where a term reads them.
-fn vertex_inputs(plan: &LightingPlan) -> Vec<VertexInput> {
-    let mut inputs = vec![VertexInput::of(VertexAttribute::Position)];
-    if plan.is_lit() {
-        inputs.push(VertexInput::of(VertexAttribute::Normal));
-    }
-    if plan.needs_vertex_color() {
-        inputs.push(VertexInput::of(VertexAttribute::Color));
-    }
-    if !plan.textures().is_empty() {
-        inputs.push(VertexInput::of(VertexAttribute::Uv));
-    }
-    inputs
-}
-
-/// The lit colour for per-vertex plans; what the fragment stage's terms read otherwise.
-fn varyings(plan: &LightingPlan) -> Vec<Varying> {
-    let smooth = VaryingInterpolation::Perspective;
-    let values: Vec<(VaryingValue, VaryingInterpolation)> = match plan.stage {
-        Stage::Vertex => vec![(VaryingValue::Color, plan.color_interpolation)],
-        Stage::Fragment => [
-            (plan.needs_position(), VaryingValue::WorldPosition),
-            (plan.is_lit(), VaryingValue::WorldNormal),
-            (plan.needs_vertex_color(), VaryingValue::VertexColor),
-            (!plan.textures().is_empty(), VaryingValue::Uv),
-        ]
-        .into_iter()
-        .filter(|&(needed, _)| needed)
-        .map(|(_, value)| (value, smooth))
-        .collect(),
-    };
-    values
-        .into_iter()
-        .enumerate()
-        .map(|(i, (value, interpolation))| Varying::at(i as u32, value, interpolation))
-        .collect()
-}
-
-/// The matrices, and the eye or the view direction where a specular term needs V.
-fn camera_members(plan: &LightingPlan) -> Vec<(Field, MemberType)> {
-    let camera_field = Field::Camera;
-    let mut camera = vec![
-        (camera_field(CameraField::ViewProj), MemberType::Mat4x4),
-        (camera_field(CameraField::Model), MemberType::Mat4x4),
-    ];
-    if plan.is_lit() {
-        camera.push((camera_field(CameraField::NormalMatrix), MemberType::Mat3x3));
-    }
-    match plan.specular.map(|s| s.viewer) {
-        Some(Viewer::Local) => {
-            camera.push((camera_field(CameraField::EyePosition), MemberType::Vec3))
-        }
-        // V is the same everywhere: computed once per frame (`frame::view_direction`).
-        Some(Viewer::Infinite) => {
-            camera.push((camera_field(CameraField::ViewDirection), MemberType::Vec3))
-        }
-        None => {}
-    }
-    camera
-}
-
-/// The ambient colour where ka ≠ 0, then each light's fields for its kind.
-fn light_members(plan: &LightingPlan) -> Vec<(Field, MemberType)> {
-    let mut members: Vec<(Field, MemberType)> = Vec::new();
-    if plan.ambient.is_some() {
-        members.push((Field::Lights(LightsField::Ambient), MemberType::Vec3));
-    }
-    for (i, kind) in plan.lights.iter().enumerate() {
-        // A directional light's L (and, with an infinite viewer and the halfway form, H)
-        // is the same everywhere: computed once per frame (`frame`).
-        use LightField::{Attenuation, Color, Halfway, Position, ToLight};
-        let fields: &[LightField] = match kind {
-            LightKind::Directional if plan.halfway_is_constant() => &[ToLight, Halfway, Color],
-            LightKind::Directional => &[ToLight, Color],
-            LightKind::Point => &[Position, Color, Attenuation],
-        };
-        members.extend(
-            fields
-                .iter()
-                .map(|&f| (Field::light(i, f), MemberType::Vec3)),
-        );
-    }
-    members
-}
-
-/// The coefficients, and n where it is not baked.
-fn material_members(plan: &LightingPlan) -> Vec<(Field, MemberType)> {
-    let material = Field::Material;
-    let mut members = vec![
-        (material(MaterialField::Emissive), MemberType::Vec3),
-        (material(MaterialField::Ambient), MemberType::Vec3),
-        (material(MaterialField::Diffuse), MemberType::Vec3),
-        (material(MaterialField::Specular), MemberType::Vec3),
-    ];
-    if plan
-        .specular
-        .is_some_and(|s| s.exponent == Exponent::Uniform)
-    {
-        members.push((material(MaterialField::Shininess), MemberType::F32));
-    }
-    members
 }

@@ -4,7 +4,7 @@
 //! same key generate the same code. Floats are written as their bit patterns: two
 //! materials that print alike but differ in the last bit are different variants.
 
-use crate::{Coefficient, Exponent, LightingPlan, SpecularTerm};
+use crate::{Coefficient, Equation, Exponent, LightingPlan, SpecularTerm};
 use std::fmt::Write;
 
 fn coefficient(out: &mut String, label: &str, c: Option<Coefficient>) {
@@ -31,6 +31,12 @@ pub(crate) fn variant_key(plan: &LightingPlan) -> String {
     // the key says whether it changes the code.
     let LightingPlan {
         name: _,
+        equation,
+        // Both derived from `equation` by `evaluation::wire`.
+        interface: _,
+        evaluation: _,
+    } = plan;
+    let Equation {
         stage,
         color_interpolation,
         emissive,
@@ -39,9 +45,7 @@ pub(crate) fn variant_key(plan: &LightingPlan) -> String {
         diffuse,
         specular,
         lights,
-        // Derived from the fields above by `interface::build`.
-        interface: _,
-    } = plan;
+    } = equation;
     let mut out = String::from("v1;");
     let _ = write!(out, "stage={stage:?}/{color_interpolation:?};");
     coefficient(&mut out, "ke", *emissive);

@@ -7,14 +7,21 @@
 
 #![warn(missing_docs)]
 
+mod evaluation;
 mod fields;
 pub mod frame;
+mod handles;
 mod interface;
 mod key;
 pub mod layout;
 pub mod uber;
 
+pub use evaluation::{
+    AmbientTerm, ArgumentRef, Evaluation, ExponentSource, LightEvaluation, LitEvaluation,
+    ShadeInput, Source, SpecularEvaluation, StageWiring, TextureRead, VertexValue, View,
+};
 pub use fields::{CameraField, Field, LightField, LightsField, MaterialField};
+pub use handles::{BindingRef, InputRef, MemberRef, VaryingRef};
 pub use interface::{
     AMBIENT_TEXTURE_BINDING, Binding, BindingKind, CAMERA_BINDING, DIFFUSE_TEXTURE_BINDING, GROUP,
     Interface, LIGHTS_BINDING, MATERIAL_BINDING, SAMPLER_BINDING, Varying, VaryingInterpolation,
@@ -125,11 +132,9 @@ pub enum Stage {
     Fragment,
 }
 
-/// Everything needed to generate one shader.
+/// What one shader computes: which terms of SPEC §2 it keeps and where it evaluates them.
 #[derive(Clone, Debug, PartialEq)]
-pub struct LightingPlan {
-    /// The output name.
-    pub name: String,
+pub struct Equation {
     /// Where the equation is evaluated.
     pub stage: Stage,
     /// How the vertex-stage colour is interpolated (flat takes the provoking vertex).
@@ -146,11 +151,40 @@ pub struct LightingPlan {
     pub specular: Option<SpecularTerm>,
     /// The lights the equation sums over, in order; empty when no lit term remains.
     pub lights: Vec<LightKind>,
-    /// Inputs, varyings and bindings.
-    pub interface: Interface,
+}
+
+/// Everything needed to generate one shader: its equation, the interface the host
+/// provides, and the equation resolved against that interface.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LightingPlan {
+    /// The output name.
+    pub name: String,
+    /// What the shader computes.
+    pub equation: Equation,
+    /// Made together with `evaluation`, whose handles point into it.
+    interface: Interface,
+    evaluation: Evaluation,
 }
 
 impl LightingPlan {
+    /// Inputs, varyings and bindings.
+    pub fn interface(&self) -> &Interface {
+        &self.interface
+    }
+
+    /// The equation with a handle into [`LightingPlan::interface`] for every value it
+    /// reads: what the code generator follows.
+    pub fn evaluation(&self) -> &Evaluation {
+        &self.evaluation
+    }
+
+    /// A key that is equal for two plans exactly when they generate the same code.
+    pub fn variant_key(&self) -> String {
+        key::variant_key(self)
+    }
+}
+
+impl Equation {
     /// Whether any per-light term is evaluated (so normals are needed).
     pub fn is_lit(&self) -> bool {
         !self.lights.is_empty()
@@ -215,11 +249,6 @@ impl LightingPlan {
                 .specular
                 .is_some_and(|s| s.exponent == Exponent::Uniform)
     }
-
-    /// A key that is equal for two plans exactly when they generate the same code.
-    pub fn variant_key(&self) -> String {
-        key::variant_key(self)
-    }
 }
 
 fn to_f32(c: [f64; 3]) -> [f32; 3] {
@@ -283,8 +312,7 @@ pub fn plan(shader: &Shader) -> LightingPlan {
     } else {
         Vec::new()
     };
-    let mut plan = LightingPlan {
-        name: shader.name.clone(),
+    let equation = Equation {
         stage: match shader.model {
             Model::Flat | Model::Gouraud => Stage::Vertex,
             Model::Phong | Model::Blinn | Model::Unlit => Stage::Fragment,
@@ -300,10 +328,14 @@ pub fn plan(shader: &Shader) -> LightingPlan {
         diffuse: diffuse_term,
         specular,
         lights,
-        interface: Interface::default(),
     };
-    plan.interface = interface::build(&plan);
-    plan
+    let (interface, evaluation) = evaluation::wire(&equation);
+    LightingPlan {
+        name: shader.name.clone(),
+        equation,
+        interface,
+        evaluation,
+    }
 }
 
 #[cfg(test)]

@@ -41,20 +41,24 @@ fn diffuse_only_directional_needs_no_view_vector_or_position() {
         vec![LightKind::Directional],
         Viewer::Local,
     ));
-    assert!(plan.specular.is_none() && plan.ambient.is_none() && plan.emissive.is_none());
-    assert!(!plan.needs_position());
-    let camera = plan.interface.uniform("camera").unwrap().1;
+    assert!(
+        plan.equation.specular.is_none()
+            && plan.equation.ambient.is_none()
+            && plan.equation.emissive.is_none()
+    );
+    assert!(!plan.equation.needs_position());
+    let camera = plan.interface().uniform("camera").unwrap().1;
     assert!(
         camera
             .member(crate::Field::Camera(crate::CameraField::EyePosition))
             .is_none()
     );
     assert!(
-        plan.interface
+        plan.interface()
             .varying(crate::VaryingValue::WorldPosition)
             .is_none()
     );
-    assert!(plan.interface.binding(MATERIAL_BINDING).is_none());
+    assert!(plan.interface().binding(MATERIAL_BINDING).is_none());
 }
 
 #[test]
@@ -65,9 +69,9 @@ fn unlit_reads_no_normal_and_no_lights() {
         vec![LightKind::Point],
         Viewer::Local,
     ));
-    assert!(!plan.interface.has_input(crate::VertexAttribute::Normal));
-    assert!(plan.interface.binding(LIGHTS_BINDING).is_none());
-    assert_eq!(plan.unlit, Some(Coefficient::Constant([0.5; 3])));
+    assert!(!plan.interface().has_input(crate::VertexAttribute::Normal));
+    assert!(plan.interface().binding(LIGHTS_BINDING).is_none());
+    assert_eq!(plan.equation.unlit, Some(Coefficient::Constant([0.5; 3])));
 }
 
 #[test]
@@ -78,7 +82,7 @@ fn uniform_material_declares_the_material_binding_and_shininess() {
         vec![LightKind::Point],
         Viewer::Infinite,
     ));
-    let material = plan.interface.uniform("material").unwrap().1;
+    let material = plan.interface().uniform("material").unwrap().1;
     assert_eq!(
         material
             .member(crate::Field::Material(crate::MaterialField::Shininess))
@@ -88,7 +92,7 @@ fn uniform_material_declares_the_material_binding_and_shininess() {
         60
     );
     assert_eq!(material.size, 64);
-    let camera = plan.interface.uniform("camera").unwrap().1;
+    let camera = plan.interface().uniform("camera").unwrap().1;
     assert!(
         camera
             .member(crate::Field::Camera(crate::CameraField::ViewDirection))
@@ -120,3 +124,5 @@ fn variant_key_separates_what_changes_code_and_ignores_names() {
     ));
     assert_ne!(a.variant_key(), b.variant_key());
 }
+
+mod wiring;

@@ -6,14 +6,11 @@
 //! sources (constant, vertex colour, texture), the material, and up to [`UBER_LIGHTS`]
 //! lights of either kind. Flags are `f32` members holding small integers.
 
+use crate::TextureSlot;
 use crate::fields::{CameraField, Field, LightField, LightsField, MaterialField};
-use crate::interface::uniform;
-use crate::interface::{
-    AMBIENT_TEXTURE_BINDING, Binding, BindingKind, CAMERA_BINDING, DIFFUSE_TEXTURE_BINDING, GROUP,
-    Interface, LIGHTS_BINDING, MATERIAL_BINDING, SAMPLER_BINDING, Varying, VaryingInterpolation,
-    VaryingValue, VertexAttribute, VertexInput,
-};
-use crate::layout::{MemberType, StructLayout};
+use crate::handles::{BindingRef, InputRef, InterfaceBuilder, MemberRef, Uniform, VaryingRef};
+use crate::interface::{Interface, VaryingInterpolation, VaryingValue, VertexAttribute};
+use crate::layout::MemberType;
 use phongc_check::{Coefficient, LightKind, Model, PowerForm, SpecularForm, Viewer};
 
 /// How many lights the uber-shader handles (the language's maximum).
@@ -31,11 +28,75 @@ pub const UBER_LIGHT_FIELDS: [LightField; 5] = [
     LightField::Attenuation,
 ];
 
-/// The uber-shader's plan: only its interface, since everything else is decided at run time.
+/// The uber-shader's plan: its interface and a handle for every item of it, since
+/// everything else is decided at run time.
 #[derive(Clone, Debug, PartialEq)]
 pub struct UberPlan {
+    interface: Interface,
+    handles: UberHandles,
+}
+
+impl UberPlan {
     /// Inputs, varyings and bindings.
-    pub interface: Interface,
+    pub fn interface(&self) -> &Interface {
+        &self.interface
+    }
+
+    /// Where each item is in [`UberPlan::interface`].
+    pub fn handles(&self) -> &UberHandles {
+        &self.handles
+    }
+}
+
+/// The uber-shader's interface item by item.
+#[derive(Clone, Debug, PartialEq)]
+pub struct UberHandles {
+    /// The position, normal, colour and UV attributes.
+    pub inputs: [InputRef; 4],
+    /// The flat colour, smooth colour, world position, world normal, vertex colour and UV
+    /// varyings.
+    pub varyings: [VaryingRef; 6],
+    /// `view_proj`, `model`, `normal_matrix`, `eye_position`, `view_direction`.
+    pub camera: [MemberRef; 5],
+    /// The scene's ambient colour.
+    pub ambient: MemberRef,
+    /// How many light slots are in use.
+    pub light_count: MemberRef,
+    /// Each slot's fields, in [`UBER_LIGHT_FIELDS`] order.
+    pub lights: [[MemberRef; 5]; UBER_LIGHTS],
+    /// The material's colours, n and flags.
+    pub material: UberMaterial,
+    /// The sampler.
+    pub sampler: BindingRef,
+    /// The textures, by slot.
+    pub textures: [(TextureSlot, BindingRef); 2],
+}
+
+/// The uber-shader's material members.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct UberMaterial {
+    /// ke.
+    pub emissive: MemberRef,
+    /// n.
+    pub shininess: MemberRef,
+    /// ka.
+    pub ambient: MemberRef,
+    /// The lighting model flag.
+    pub model: MemberRef,
+    /// kd.
+    pub diffuse: MemberRef,
+    /// The specular form flag.
+    pub specular_form: MemberRef,
+    /// ks.
+    pub specular: MemberRef,
+    /// The viewer flag.
+    pub viewer: MemberRef,
+    /// Where ka comes from.
+    pub ambient_source: MemberRef,
+    /// Where kd comes from.
+    pub diffuse_source: MemberRef,
+    /// The power form flag.
+    pub power: MemberRef,
 }
 
 /// The value of the `model` flag.
@@ -93,14 +154,14 @@ pub fn kind_flag(kind: LightKind) -> f32 {
 /// The uber-shader's plan.
 pub fn uber_plan() -> UberPlan {
     use MemberType::{F32, Mat3x3, Mat4x4, Vec3};
-    let vertex_inputs = [
+    let mut b = InterfaceBuilder::default();
+    let inputs = [
         VertexAttribute::Position,
         VertexAttribute::Normal,
         VertexAttribute::Color,
         VertexAttribute::Uv,
     ]
-    .map(VertexInput::of)
-    .to_vec();
+    .map(|a| b.input(a));
     let smooth = VaryingInterpolation::Perspective;
     let varyings = [
         (VaryingValue::FlatColor, VaryingInterpolation::Flat),
@@ -110,79 +171,51 @@ pub fn uber_plan() -> UberPlan {
         (VaryingValue::VertexColor, smooth),
         (VaryingValue::Uv, smooth),
     ]
-    .into_iter()
-    .enumerate()
-    .map(|(i, (value, interpolation))| Varying::at(i as u32, value, interpolation))
-    .collect();
-    let c = Field::Camera;
-    let camera = StructLayout::new(
-        "Camera",
-        &[
-            (c(CameraField::ViewProj), Mat4x4),
-            (c(CameraField::Model), Mat4x4),
-            (c(CameraField::NormalMatrix), Mat3x3),
-            (c(CameraField::EyePosition), Vec3),
-            (c(CameraField::ViewDirection), Vec3),
-        ],
-    );
-    let mut light_members: Vec<(Field, MemberType)> = vec![
-        (Field::Lights(LightsField::Ambient), Vec3),
-        (Field::Lights(LightsField::LightCount), F32),
-    ];
-    for i in 0..UBER_LIGHTS {
-        for field in UBER_LIGHT_FIELDS {
+    .map(|(value, interpolation)| b.varying(value, interpolation));
+    let camera = [
+        (CameraField::ViewProj, Mat4x4),
+        (CameraField::Model, Mat4x4),
+        (CameraField::NormalMatrix, Mat3x3),
+        (CameraField::EyePosition, Vec3),
+        (CameraField::ViewDirection, Vec3),
+    ]
+    .map(|(field, ty)| b.member(Uniform::Camera, Field::Camera(field), ty));
+    let ambient = b.member(Uniform::Lights, Field::Lights(LightsField::Ambient), Vec3);
+    let light_count = b.member(Uniform::Lights, Field::Lights(LightsField::LightCount), F32);
+    let lights = std::array::from_fn(|i| {
+        UBER_LIGHT_FIELDS.map(|field| {
             let ty = if field == LightField::Kind { F32 } else { Vec3 };
-            light_members.push((Field::light(i, field), ty));
-        }
-    }
-    let m = Field::Material;
-    let material = StructLayout::new(
-        "Material",
-        &[
-            (m(MaterialField::Emissive), Vec3),
-            (m(MaterialField::Shininess), F32),
-            (m(MaterialField::Ambient), Vec3),
-            (m(MaterialField::Model), F32),
-            (m(MaterialField::Diffuse), Vec3),
-            (m(MaterialField::SpecularForm), F32),
-            (m(MaterialField::Specular), Vec3),
-            (m(MaterialField::Viewer), F32),
-            (m(MaterialField::AmbientSource), F32),
-            (m(MaterialField::DiffuseSource), F32),
-            (m(MaterialField::Power), F32),
-        ],
-    );
-    let handle = |binding, name, kind| Binding {
-        group: GROUP,
-        binding,
-        name,
-        kind,
+            b.member(Uniform::Lights, Field::light(i, field), ty)
+        })
+    });
+    let mut m = |field, ty| b.member(Uniform::Material, Field::Material(field), ty);
+    let material = UberMaterial {
+        emissive: m(MaterialField::Emissive, Vec3),
+        shininess: m(MaterialField::Shininess, F32),
+        ambient: m(MaterialField::Ambient, Vec3),
+        model: m(MaterialField::Model, F32),
+        diffuse: m(MaterialField::Diffuse, Vec3),
+        specular_form: m(MaterialField::SpecularForm, F32),
+        specular: m(MaterialField::Specular, Vec3),
+        viewer: m(MaterialField::Viewer, F32),
+        ambient_source: m(MaterialField::AmbientSource, F32),
+        diffuse_source: m(MaterialField::DiffuseSource, F32),
+        power: m(MaterialField::Power, F32),
     };
-    let bindings = vec![
-        uniform(CAMERA_BINDING, "camera", camera),
-        uniform(
-            LIGHTS_BINDING,
-            "lights",
-            StructLayout::new("Lights", &light_members),
-        ),
-        uniform(MATERIAL_BINDING, "material", material),
-        handle(SAMPLER_BINDING, "texture_sampler", BindingKind::Sampler),
-        handle(
-            DIFFUSE_TEXTURE_BINDING,
-            "diffuse_texture",
-            BindingKind::Texture(crate::TextureSlot::Diffuse),
-        ),
-        handle(
-            AMBIENT_TEXTURE_BINDING,
-            "ambient_texture",
-            BindingKind::Texture(crate::TextureSlot::Ambient),
-        ),
-    ];
+    let sampler = b.sampler();
+    let textures = [TextureSlot::Diffuse, TextureSlot::Ambient].map(|slot| (slot, b.texture(slot)));
     UberPlan {
-        interface: Interface {
-            vertex_inputs,
+        interface: b.finish(),
+        handles: UberHandles {
+            inputs,
             varyings,
-            bindings,
+            camera,
+            ambient,
+            light_count,
+            lights,
+            material,
+            sampler,
+            textures,
         },
     }
 }

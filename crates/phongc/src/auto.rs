@@ -78,12 +78,14 @@ pub(crate) fn per_pixel(specular: SpecularForm) -> Model {
 /// Resolves the `model = auto` objects of `program` in place (objects and their derived
 /// shaders): those of the scenes `options` names, or of every scene. The others, and an
 /// object whose texture cannot be decoded, keep the per-pixel exact model unmeasured.
+/// The error is the first candidate naga rejected (a bug in phongc), if any.
 pub(crate) fn resolve(
     program: &mut Program,
     options: &crate::CompileOptions,
     diagnostics: &mut Vec<Diagnostic>,
-) -> Vec<AutoChoice> {
+) -> (Vec<AutoChoice>, Option<crate::Error>) {
     let mut choices = Vec::new();
+    let mut failure = None;
     for s in 0..program.scenes.len() {
         let wanted = options
             .auto_scenes
@@ -94,7 +96,7 @@ pub(crate) fn resolve(
             let object = &scene.objects[o];
             let Some(budget) = object.auto else { continue };
             let choice = if wanted {
-                measure_or_explain(scene, object, budget, options, diagnostics)
+                measure_or_explain(scene, object, budget, options, diagnostics, &mut failure)
             } else {
                 None
             };
@@ -117,7 +119,7 @@ pub(crate) fn resolve(
             }
         }
     }
-    choices
+    (choices, failure)
 }
 
 /// A warning at `scene` that `object`'s `model = auto` fell back to per-pixel exact.
@@ -146,17 +148,24 @@ fn measure_or_explain(
     budget: f64,
     options: &crate::CompileOptions,
     diagnostics: &mut Vec<Diagnostic>,
+    failure: &mut Option<crate::Error>,
 ) -> Option<AutoChoice> {
-    let choice = measure::choose_one(scene, object, budget, options.auto_cache.as_deref());
-    if choice.is_none() {
-        diagnostics.push(fallback(
-            scene,
-            object,
-            "it could not be measured (a texture it names could not be decoded)",
-            "check that the texture is a readable PNG",
-        ));
+    match measure::choose_one(scene, object, budget, options.auto_cache.as_deref()) {
+        Ok(choice) => Some(choice),
+        Err(measure::Unmeasured::Texture) => {
+            diagnostics.push(fallback(
+                scene,
+                object,
+                "it could not be measured (a texture it names could not be decoded)",
+                "check that the texture is a readable PNG",
+            ));
+            None
+        }
+        Err(measure::Unmeasured::Internal(error)) => {
+            failure.get_or_insert(error);
+            None
+        }
     }
-    choice
 }
 
 #[cfg(not(feature = "auto"))]
@@ -166,6 +175,7 @@ fn measure_or_explain(
     _budget: f64,
     _options: &crate::CompileOptions,
     diagnostics: &mut Vec<Diagnostic>,
+    _failure: &mut Option<crate::Error>,
 ) -> Option<AutoChoice> {
     diagnostics.push(fallback(
         scene,

@@ -39,6 +39,9 @@ pub struct Compilation {
     program: Program,
     /// What `model = auto` picked for each such object, with every candidate measured.
     pub auto_choices: Vec<crate::AutoChoice>,
+    /// A candidate that `model = auto` generated and naga rejected: a bug in phongc,
+    /// returned by [`Compilation::shaders`].
+    auto_failure: Option<Error>,
 }
 
 /// Parses and checks `sources` together with the built-in material library.
@@ -94,8 +97,8 @@ pub fn compile_with(sources: Vec<Source>, options: &CompileOptions) -> Compilati
     let (mut program, checked) = phongc_check::check(&files);
     diagnostics.extend(checked);
     let has_errors = diagnostics.iter().any(|d| d.severity() == Severity::Error);
-    let auto_choices = if has_errors {
-        Vec::new()
+    let (auto_choices, auto_failure) = if has_errors {
+        (Vec::new(), None)
     } else {
         crate::auto::resolve(&mut program, options, &mut diagnostics)
     };
@@ -105,6 +108,7 @@ pub fn compile_with(sources: Vec<Source>, options: &CompileOptions) -> Compilati
         diagnostics,
         program,
         auto_choices,
+        auto_failure,
     }
 }
 
@@ -199,6 +203,12 @@ impl Compilation {
         let program = self.program().ok_or(Error::ProgramHasErrors {
             count: self.error_count(),
         })?;
+        if let Some(Error::Internal { shader, source }) = &self.auto_failure {
+            return Err(Error::Internal {
+                shader: shader.clone(),
+                source: Arc::clone(source),
+            });
+        }
         // Each distinct variant is lowered and validated once; shaders with the same
         // variant key share the module. `collect` keeps order, so output is deterministic.
         use rayon::prelude::*;
@@ -226,10 +236,7 @@ impl Compilation {
 }
 
 fn validate_plan(plan: &LightingPlan) -> Result<Validated, Error> {
-    phongc_emit::validate(phongc_lower::lower(plan)).map_err(|source| Error::Internal {
-        shader: plan.name.clone(),
-        source,
-    })
+    phongc_emit::validate(phongc_lower::lower(plan)).map_err(|e| Error::internal(&plan.name, e))
 }
 
 /// One generated, validated shader.
@@ -254,10 +261,7 @@ impl CompiledShader {
     }
 
     fn internal(&self, source: phongc_emit::EmitError) -> Error {
-        Error::Internal {
-            shader: self.plan.name.clone(),
-            source,
-        }
+        Error::internal(&self.plan.name, source)
     }
 
     /// WGSL source.
@@ -298,10 +302,8 @@ impl CompiledShader {
 /// The numerical cross-check's compute module for `plan` (entry point `cs_main`), validated:
 /// the same lighting code as the shader's, evaluated over a buffer of samples.
 pub fn compute_module(plan: &LightingPlan) -> Result<Validated, Error> {
-    phongc_emit::validate(phongc_lower::lower_compute(plan)).map_err(|source| Error::Internal {
-        shader: plan.name.clone(),
-        source,
-    })
+    phongc_emit::validate(phongc_lower::lower_compute(plan))
+        .map_err(|e| Error::internal(&plan.name, e))
 }
 
 /// The distinct variants among `plans`, in order of first use: each variant key with the

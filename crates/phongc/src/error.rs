@@ -52,10 +52,21 @@ pub enum Error {
     Internal {
         /// The shader's name.
         shader: String,
-        /// What failed.
+        /// What failed (shared, so a failure found while measuring `model = auto` can
+        /// be returned by every later call).
         #[source]
-        source: phongc_emit::EmitError,
+        source: std::sync::Arc<phongc_emit::EmitError>,
     },
+}
+
+impl Error {
+    /// A generated module of `shader` that naga rejected or could not write.
+    pub(crate) fn internal(shader: &str, source: phongc_emit::EmitError) -> Self {
+        Error::Internal {
+            shader: shader.to_string(),
+            source: std::sync::Arc::new(source),
+        }
+    }
 }
 
 impl Error {

@@ -117,7 +117,7 @@ fn binding(b: &Binding) -> BindingRecord {
 }
 
 pub(crate) fn entry(shader: &CompiledShader, wgsl: &str, files: &[crate::OutputFile]) -> Entry {
-    let interface = &shader.plan.interface;
+    let interface = shader.plan.interface();
     Entry {
         name: shader.name().to_string(),
         variant_key: shader.plan.variant_key(),

@@ -82,10 +82,7 @@ fn reachable_expressions(module: &Module, entry: &Function) -> usize {
 
 /// The size of `validated`'s fragment stage (`fs_main`).
 pub(crate) fn fragment_size(validated: &Validated, name: &str) -> Result<StageSize, Error> {
-    let internal = |source| Error::Internal {
-        shader: name.to_string(),
-        source,
-    };
+    let internal = |source| Error::internal(name, source);
     let words = phongc_emit::write_spirv_stage(
         validated,
         ShaderStage::Fragment,

@@ -14,10 +14,7 @@ pub struct CompiledUber {
 }
 
 fn internal(source: phongc_emit::EmitError) -> Error {
-    Error::Internal {
-        shader: UBER_NAME.to_string(),
-        source,
-    }
+    Error::internal(UBER_NAME, source)
 }
 
 /// Lowers and validates the uber-shader.

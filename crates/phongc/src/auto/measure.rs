@@ -37,18 +37,19 @@ fn stage_instructions(
     object: &Object,
     model: Model,
     power: PowerForm,
-) -> Option<(f64, f64)> {
+) -> Result<(f64, f64), crate::Error> {
     let mut shader = scene.object_shader(object);
     shader.model = model;
     shader.power = power;
     let plan = phongc_plan::plan(&shader);
-    let validated = phongc_emit::validate(phongc_lower::lower(&plan)).ok()?;
+    let internal = |e| crate::Error::internal(&plan.name, e);
+    let validated = phongc_emit::validate(phongc_lower::lower(&plan)).map_err(internal)?;
     let count = |stage, entry| {
         phongc_emit::write_spirv_stage(&validated, stage, entry)
-            .ok()
             .map(|words| function_instructions(&words) as f64)
+            .map_err(internal)
     };
-    Some((
+    Ok((
         count(ShaderStage::Vertex, phongc_lower::VERTEX_ENTRY)?,
         count(ShaderStage::Fragment, phongc_lower::FRAGMENT_ENTRY)?,
     ))
@@ -192,36 +193,49 @@ fn measurements(
     Some((m, false))
 }
 
+/// Why an object could not be measured.
+pub(super) enum Unmeasured {
+    /// A texture it names could not be decoded.
+    Texture,
+    /// A candidate's module was rejected by naga: a bug in phongc.
+    Internal(crate::Error),
+}
+
 /// Measures (or recalls) every candidate for `object` and picks the cheapest in budget.
 pub(super) fn choose_one(
     scene: &Scene,
     object: &Object,
     budget: f64,
     cache: Option<&Path>,
-) -> Option<AutoChoice> {
-    let (measured, from_cache) = measurements(scene, object, cache)?;
+) -> Result<AutoChoice, Unmeasured> {
+    let (measured, from_cache) = measurements(scene, object, cache).ok_or(Unmeasured::Texture)?;
     let vertices = phongc_scene::build_mesh(&object.mesh).vertex_count() as f64;
     let pixels = measured.covered as f64 * f64::from(COST_SIZE / EVALUATION_SIZE).powi(2);
     let mut candidates: Vec<Candidate> = candidates(object.specular)
         .zip(&measured.errors)
         .map(|((model, power), &max_error)| {
             let (vertex, fragment) = stage_instructions(scene, object, model, power)?;
-            Some(Candidate {
+            Ok(Candidate {
                 model,
                 power,
                 max_error,
                 cost: vertex * vertices + fragment * pixels,
             })
         })
-        .collect::<Option<_>>()?;
+        .collect::<Result<_, _>>()
+        .map_err(Unmeasured::Internal)?;
     candidates.sort_by(|a, b| {
         a.cost
             .total_cmp(&b.cost)
             .then(a.max_error.total_cmp(&b.max_error))
     });
-    // The per-pixel exact candidate is the reference itself (error 0), so one always fits.
-    let chosen = candidates.iter().position(|c| c.max_error <= budget)?;
-    Some(AutoChoice {
+    // The per-pixel exact candidate is the reference itself (error 0), so one always
+    // fits; the cheapest is the fallback should a budget be below every error.
+    let chosen = candidates
+        .iter()
+        .position(|c| c.max_error <= budget)
+        .unwrap_or(0);
+    Ok(AutoChoice {
         scene: scene.name.clone(),
         object: object.name.clone(),
         budget,

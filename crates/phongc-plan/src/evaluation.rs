@@ -1,0 +1,539 @@
+//! The plan's equation as the code generator emits it: every term with a handle for each
+//! value it reads (a uniform member, a binding, an argument of `shade`), and every stage
+//! with the source of each value it passes on.
+//!
+//! It is made with the interface by one walk ([`wire`]), so each handle names something
+//! the interface declares, and each decision that brings several values (a point light:
+//! its position, colour, attenuation and the surface position) is one enum variant that
+//! holds all of them. The lowering matches on these types and never asks whether a value
+//! exists.
+
+use crate::fields::{CameraField, Field, LightField, LightsField, MaterialField};
+use crate::handles::{BindingRef, InputRef, InterfaceBuilder, MemberRef, Uniform, VaryingRef};
+use crate::interface::{Interface, VaryingInterpolation, VaryingValue, VertexAttribute};
+use crate::layout::MemberType;
+use crate::{
+    Coefficient, Equation, Exponent, LightKind, PowerForm, SpecularForm, Stage, TextureSlot, Viewer,
+};
+
+/// One of `shade`'s parameters.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum ShadeInput {
+    /// The world (camera-relative) position.
+    WorldPosition,
+    /// The world normal, not normalized.
+    WorldNormal,
+    /// The mesh's vertex colour.
+    VertexColor,
+    /// Texture coordinates.
+    Uv,
+}
+
+impl ShadeInput {
+    /// Its name in the generated code (the same as the varying that carries it).
+    pub fn name(self) -> &'static str {
+        self.varying().name()
+    }
+
+    /// The varying that carries it to the fragment stage.
+    pub fn varying(self) -> VaryingValue {
+        match self {
+            ShadeInput::WorldPosition => VaryingValue::WorldPosition,
+            ShadeInput::WorldNormal => VaryingValue::WorldNormal,
+            ShadeInput::VertexColor => VaryingValue::VertexColor,
+            ShadeInput::Uv => VaryingValue::Uv,
+        }
+    }
+}
+
+/// One of `shade`'s arguments: its position in [`Evaluation::parameters`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct ArgumentRef(u32);
+
+impl ArgumentRef {
+    /// Its position among `shade`'s parameters.
+    pub fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
+/// A value the vertex stage computes from its inputs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum VertexValue {
+    /// `(model · position).xyz`.
+    WorldPosition,
+    /// `normal_matrix · normal`.
+    WorldNormal {
+        /// The normal attribute.
+        normal: InputRef,
+        /// The normal matrix.
+        matrix: MemberRef,
+    },
+    /// A vertex attribute passed on as it is (the vertex colour, the UV).
+    Attribute(InputRef),
+}
+
+/// Where the equation is evaluated, and how its inputs get there.
+#[derive(Clone, Debug, PartialEq)]
+pub enum StageWiring {
+    /// Per vertex: `shade` is called with vertex values, and its result is the one varying.
+    Vertex {
+        /// `shade`'s arguments, in parameter order.
+        arguments: Vec<(ShadeInput, VertexValue)>,
+        /// The varying carrying the lit colour.
+        color: VaryingRef,
+    },
+    /// Per fragment: the vertex stage writes each varying, and `shade` reads them.
+    Fragment {
+        /// What the vertex stage writes into each varying, in the interface's order.
+        varyings: Vec<(VaryingRef, VertexValue)>,
+        /// `shade`'s arguments, in parameter order.
+        arguments: Vec<(ShadeInput, VaryingRef)>,
+    },
+}
+
+/// A coefficient's value, with what it reads.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Source {
+    /// A constant folded into the code.
+    Constant([f32; 3]),
+    /// A member of the material uniform.
+    Uniform(MemberRef),
+    /// The vertex colour argument times a constant.
+    VertexColor(ArgumentRef, [f32; 3]),
+    /// A texture sampled at the UV argument, times a constant.
+    Texture(TextureRead, [f32; 3]),
+}
+
+/// What sampling a texture reads.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct TextureRead {
+    /// The texture.
+    pub texture: BindingRef,
+    /// The sampler.
+    pub sampler: BindingRef,
+    /// The UV argument.
+    pub uv: ArgumentRef,
+}
+
+/// ka · the scene's ambient colour.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AmbientTerm {
+    /// ka.
+    pub coefficient: Source,
+    /// The scene's ambient colour.
+    pub ambient: MemberRef,
+}
+
+/// Where V comes from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum View {
+    /// normalize(eye − P).
+    Local {
+        /// The eye.
+        eye: MemberRef,
+        /// P.
+        position: ArgumentRef,
+    },
+    /// The host's per-frame unit vector.
+    Infinite {
+        /// V.
+        direction: MemberRef,
+    },
+}
+
+/// n, with what it reads.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ExponentSource {
+    /// n = 0.
+    Zero,
+    /// A constant n > 0.
+    Constant(f32),
+    /// The material uniform's `shininess`.
+    Uniform(MemberRef),
+}
+
+/// The specular term, with what it reads.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SpecularEvaluation {
+    /// ks.
+    pub coefficient: Source,
+    /// Reflect or halfway.
+    pub form: SpecularForm,
+    /// n.
+    pub exponent: ExponentSource,
+    /// How xⁿ is computed.
+    pub power: PowerForm,
+    /// V.
+    pub view: View,
+}
+
+/// One light of the sum, with the members it reads.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum LightEvaluation {
+    /// L is a per-frame uniform.
+    Directional {
+        /// L.
+        to_light: MemberRef,
+        /// H, where it is the same everywhere (halfway form, infinite viewer).
+        halfway: Option<MemberRef>,
+        /// The colour.
+        color: MemberRef,
+    },
+    /// L and the attenuation come from the light's position and the surface point.
+    Point {
+        /// The light's position.
+        position: MemberRef,
+        /// The colour.
+        color: MemberRef,
+        /// (constant, linear, quadratic).
+        attenuation: MemberRef,
+        /// The surface point.
+        surface: ArgumentRef,
+    },
+}
+
+/// The per-light part of the equation.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LitEvaluation {
+    /// The world normal argument.
+    pub normal: ArgumentRef,
+    /// kd, if non-zero.
+    pub diffuse: Option<Source>,
+    /// The specular term, if ks is non-zero.
+    pub specular: Option<SpecularEvaluation>,
+    /// The lights, in order.
+    pub lights: Vec<LightEvaluation>,
+}
+
+/// The plan's equation and stages, with a handle for everything they read.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Evaluation {
+    /// The position attribute.
+    pub position: InputRef,
+    /// Object → world.
+    pub model: MemberRef,
+    /// World → clip.
+    pub view_proj: MemberRef,
+    /// The stage and what flows into it.
+    pub stage: StageWiring,
+    /// ke, if non-zero.
+    pub emissive: Option<Source>,
+    /// ka · ambient, if ka is non-zero.
+    pub ambient: Option<AmbientTerm>,
+    /// The unlit model's colour.
+    pub unlit: Option<Source>,
+    /// The lights' terms, if any remain.
+    pub lit: Option<LitEvaluation>,
+}
+
+impl Evaluation {
+    /// `shade`'s parameters, in order.
+    pub fn parameters(&self) -> Vec<ShadeInput> {
+        match &self.stage {
+            StageWiring::Vertex { arguments, .. } => arguments.iter().map(|a| a.0).collect(),
+            StageWiring::Fragment { arguments, .. } => arguments.iter().map(|a| a.0).collect(),
+        }
+    }
+}
+
+/// `shade`'s parameters, declared in the order they are first asked for.
+#[derive(Default)]
+struct Parameters(Vec<ShadeInput>);
+
+impl Parameters {
+    fn get(&mut self, input: ShadeInput) -> ArgumentRef {
+        let index = match self.0.iter().position(|&p| p == input) {
+            Some(index) => index,
+            None => {
+                self.0.push(input);
+                self.0.len() - 1
+            }
+        };
+        ArgumentRef(index as u32)
+    }
+}
+
+struct Wiring<'a> {
+    plan: &'a Equation,
+    interface: InterfaceBuilder,
+    parameters: Parameters,
+}
+
+/// Declares `plan`'s interface and resolves its terms against it.
+pub(crate) fn wire(plan: &Equation) -> (Interface, Evaluation) {
+    let mut w = Wiring {
+        plan,
+        interface: InterfaceBuilder::default(),
+        parameters: Parameters::default(),
+    };
+    w.declare_in_order();
+    let position = w.interface.input(VertexAttribute::Position);
+    let model = w.camera(CameraField::Model, MemberType::Mat4x4);
+    let view_proj = w.camera(CameraField::ViewProj, MemberType::Mat4x4);
+    let emissive = plan.emissive.map(|c| w.source(c));
+    let ambient = plan.ambient.map(|c| AmbientTerm {
+        coefficient: w.source(c),
+        ambient: w.lights_member(LightsField::Ambient),
+    });
+    let unlit = plan.unlit.map(|c| w.source(c));
+    let lit = w.lit();
+    let stage = w.stage();
+    let evaluation = Evaluation {
+        position,
+        model,
+        view_proj,
+        stage,
+        emissive,
+        ambient,
+        unlit,
+        lit,
+    };
+    (w.interface.finish(), evaluation)
+}
+
+impl Wiring<'_> {
+    /// Asks for every item in the interface's canonical order (inputs by location;
+    /// camera, lights, material, sampler, textures; members in struct order; varyings and
+    /// `shade`'s parameters as position, normal, colour, UV), so that resolving the terms
+    /// afterwards only finds what is declared.
+    fn declare_in_order(&mut self) {
+        let plan = self.plan;
+        let needs = [
+            (plan.needs_position(), ShadeInput::WorldPosition),
+            (plan.is_lit(), ShadeInput::WorldNormal),
+            (plan.needs_vertex_color(), ShadeInput::VertexColor),
+            (plan.needs_uv(), ShadeInput::Uv),
+        ];
+        for (needed, input) in needs {
+            if needed {
+                self.parameters.get(input);
+            }
+        }
+        self.interface.input(VertexAttribute::Position);
+        for (needed, input) in needs {
+            match (needed, input) {
+                (true, ShadeInput::WorldNormal) => {
+                    self.interface.input(VertexAttribute::Normal);
+                }
+                (true, ShadeInput::VertexColor) => {
+                    self.interface.input(VertexAttribute::Color);
+                }
+                (true, ShadeInput::Uv) => {
+                    self.interface.input(VertexAttribute::Uv);
+                }
+                _ => {}
+            }
+        }
+        self.camera(CameraField::ViewProj, MemberType::Mat4x4);
+        self.camera(CameraField::Model, MemberType::Mat4x4);
+        if plan.is_lit() {
+            self.camera(CameraField::NormalMatrix, MemberType::Mat3x3);
+        }
+        if let Some(s) = plan.specular {
+            self.view(s.viewer);
+        }
+        if plan.ambient.is_some() {
+            self.lights_member(LightsField::Ambient);
+        }
+        for (i, &kind) in plan.lights.iter().enumerate() {
+            self.light(i, kind);
+        }
+        if plan.needs_material_uniform() {
+            for field in [
+                MaterialField::Emissive,
+                MaterialField::Ambient,
+                MaterialField::Diffuse,
+                MaterialField::Specular,
+            ] {
+                self.material(field, MemberType::Vec3);
+            }
+            if let Some(s) = plan.specular {
+                self.exponent(s.exponent);
+            }
+        }
+        let textures = plan.textures();
+        if !textures.is_empty() {
+            self.interface.sampler();
+        }
+        for slot in textures {
+            self.interface.texture(slot);
+        }
+        match plan.stage {
+            Stage::Vertex => {
+                self.interface
+                    .varying(VaryingValue::Color, plan.color_interpolation);
+            }
+            Stage::Fragment => {
+                for (needed, input) in needs {
+                    if needed {
+                        self.interface
+                            .varying(input.varying(), VaryingInterpolation::Perspective);
+                    }
+                }
+            }
+        }
+    }
+
+    fn camera(&mut self, field: CameraField, ty: MemberType) -> MemberRef {
+        self.interface
+            .member(Uniform::Camera, Field::Camera(field), ty)
+    }
+
+    fn lights_member(&mut self, field: LightsField) -> MemberRef {
+        self.interface
+            .member(Uniform::Lights, Field::Lights(field), MemberType::Vec3)
+    }
+
+    fn light_member(&mut self, index: usize, field: LightField) -> MemberRef {
+        self.interface.member(
+            Uniform::Lights,
+            Field::light(index, field),
+            MemberType::Vec3,
+        )
+    }
+
+    fn material(&mut self, field: MaterialField, ty: MemberType) -> MemberRef {
+        self.interface
+            .member(Uniform::Material, Field::Material(field), ty)
+    }
+
+    fn view(&mut self, viewer: Viewer) -> View {
+        match viewer {
+            Viewer::Local => View::Local {
+                eye: self.camera(CameraField::EyePosition, MemberType::Vec3),
+                position: self.parameters.get(ShadeInput::WorldPosition),
+            },
+            // V is the same everywhere: computed once per frame (`frame::view_direction`).
+            Viewer::Infinite => View::Infinite {
+                direction: self.camera(CameraField::ViewDirection, MemberType::Vec3),
+            },
+        }
+    }
+
+    fn exponent(&mut self, exponent: Exponent) -> ExponentSource {
+        match exponent {
+            Exponent::Zero => ExponentSource::Zero,
+            Exponent::Constant(n) => ExponentSource::Constant(n),
+            Exponent::Uniform => {
+                ExponentSource::Uniform(self.material(MaterialField::Shininess, MemberType::F32))
+            }
+        }
+    }
+
+    /// Light `index`'s members. A directional light's L (and, with an infinite viewer
+    /// and the halfway form, H) is the same everywhere: computed once per frame (`frame`).
+    fn light(&mut self, index: usize, kind: LightKind) -> LightEvaluation {
+        match kind {
+            LightKind::Directional => LightEvaluation::Directional {
+                to_light: self.light_member(index, LightField::ToLight),
+                halfway: self
+                    .plan
+                    .halfway_is_constant()
+                    .then(|| self.light_member(index, LightField::Halfway)),
+                color: self.light_member(index, LightField::Color),
+            },
+            LightKind::Point => LightEvaluation::Point {
+                position: self.light_member(index, LightField::Position),
+                color: self.light_member(index, LightField::Color),
+                attenuation: self.light_member(index, LightField::Attenuation),
+                surface: self.parameters.get(ShadeInput::WorldPosition),
+            },
+        }
+    }
+
+    fn source(&mut self, c: Coefficient) -> Source {
+        match c {
+            Coefficient::Constant(v) => Source::Constant(v),
+            Coefficient::Uniform(member) => {
+                Source::Uniform(self.material(member.into(), MemberType::Vec3))
+            }
+            Coefficient::VertexColor(scale) => {
+                Source::VertexColor(self.parameters.get(ShadeInput::VertexColor), scale)
+            }
+            Coefficient::Texture(slot, scale) => Source::Texture(self.texture(slot), scale),
+        }
+    }
+
+    fn texture(&mut self, slot: TextureSlot) -> TextureRead {
+        TextureRead {
+            sampler: self.interface.sampler(),
+            texture: self.interface.texture(slot),
+            uv: self.parameters.get(ShadeInput::Uv),
+        }
+    }
+
+    fn lit(&mut self) -> Option<LitEvaluation> {
+        let plan = self.plan;
+        if !plan.is_lit() {
+            return None;
+        }
+        let normal = self.parameters.get(ShadeInput::WorldNormal);
+        let diffuse = plan.diffuse.map(|c| self.source(c));
+        let specular = plan.specular.map(|s| SpecularEvaluation {
+            coefficient: self.source(s.coefficient),
+            form: s.form,
+            exponent: self.exponent(s.exponent),
+            power: s.power,
+            view: self.view(s.viewer),
+        });
+        let lights = plan
+            .lights
+            .iter()
+            .enumerate()
+            .map(|(i, &kind)| self.light(i, kind))
+            .collect();
+        Some(LitEvaluation {
+            normal,
+            diffuse,
+            specular,
+            lights,
+        })
+    }
+
+    /// How the vertex stage computes `input`.
+    fn vertex_value(&mut self, input: ShadeInput) -> VertexValue {
+        match input {
+            ShadeInput::WorldPosition => VertexValue::WorldPosition,
+            ShadeInput::WorldNormal => VertexValue::WorldNormal {
+                normal: self.interface.input(VertexAttribute::Normal),
+                matrix: self.camera(CameraField::NormalMatrix, MemberType::Mat3x3),
+            },
+            ShadeInput::VertexColor => {
+                VertexValue::Attribute(self.interface.input(VertexAttribute::Color))
+            }
+            ShadeInput::Uv => VertexValue::Attribute(self.interface.input(VertexAttribute::Uv)),
+        }
+    }
+
+    /// The stage's wiring, for every parameter `shade` was given.
+    fn stage(&mut self) -> StageWiring {
+        let parameters = self.parameters.0.clone();
+        match self.plan.stage {
+            Stage::Vertex => StageWiring::Vertex {
+                arguments: parameters
+                    .into_iter()
+                    .map(|input| (input, self.vertex_value(input)))
+                    .collect(),
+                color: self
+                    .interface
+                    .varying(VaryingValue::Color, self.plan.color_interpolation),
+            },
+            Stage::Fragment => {
+                let mut varyings = Vec::new();
+                let mut arguments = Vec::new();
+                for input in parameters {
+                    let varying = self
+                        .interface
+                        .varying(input.varying(), VaryingInterpolation::Perspective);
+                    varyings.push((varying, self.vertex_value(input)));
+                    arguments.push((input, varying));
+                }
+                StageWiring::Fragment {
+                    varyings,
+                    arguments,
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,309 @@
+//! The evaluation's handles against the interface, over every kind of shader: each handle
+//! names the item its place in the evaluation says, and the interface declares nothing
+//! that no handle reads.
+
+use super::shader;
+use crate::*;
+use phongc_check::{Coefficient as C, LightKind, Material, Model};
+use std::collections::BTreeSet;
+use std::path::Path;
+
+/// What the walk saw read.
+#[derive(Default)]
+struct Reads {
+    members: BTreeSet<(usize, u32)>,
+    bindings: BTreeSet<usize>,
+    inputs: BTreeSet<usize>,
+    varyings: BTreeSet<usize>,
+    arguments: BTreeSet<usize>,
+}
+
+struct Walk<'a> {
+    plan: &'a LightingPlan,
+    reads: Reads,
+}
+
+impl Walk<'_> {
+    fn member(&mut self, member: MemberRef, expected: Field) {
+        let binding = &self.plan.interface().bindings[member.binding().index()];
+        let layout = binding
+            .layout()
+            .expect("a member handle names a uniform binding");
+        assert_eq!(layout.members[member.index() as usize].field, expected);
+        self.reads
+            .members
+            .insert((member.binding().index(), member.index()));
+        self.reads.bindings.insert(member.binding().index());
+    }
+
+    fn binding(&mut self, binding: BindingRef, expected: BindingKind) {
+        assert_eq!(
+            self.plan.interface().bindings[binding.index()].kind,
+            expected
+        );
+        self.reads.bindings.insert(binding.index());
+    }
+
+    fn argument(&mut self, argument: ArgumentRef, expected: ShadeInput) {
+        assert_eq!(
+            self.plan.evaluation().parameters()[argument.index()],
+            expected
+        );
+        self.reads.arguments.insert(argument.index());
+    }
+
+    fn input(&mut self, input: InputRef, expected: VertexAttribute) {
+        assert_eq!(
+            self.plan.interface().vertex_inputs[input.index()].attribute,
+            expected
+        );
+        self.reads.inputs.insert(input.index());
+    }
+
+    fn varying(&mut self, varying: VaryingRef, expected: VaryingValue) {
+        assert_eq!(
+            self.plan.interface().varyings[varying.index()].value,
+            expected
+        );
+        self.reads.varyings.insert(varying.index());
+    }
+
+    fn source(&mut self, source: Source, material: MaterialField) {
+        match source {
+            Source::Constant(_) => {}
+            Source::Uniform(m) => self.member(m, Field::Material(material)),
+            Source::VertexColor(a, _) => self.argument(a, ShadeInput::VertexColor),
+            Source::Texture(read, _) => {
+                let slot = match material {
+                    MaterialField::Ambient => TextureSlot::Ambient,
+                    _ => TextureSlot::Diffuse,
+                };
+                self.binding(read.texture, BindingKind::Texture(slot));
+                self.binding(read.sampler, BindingKind::Sampler);
+                self.argument(read.uv, ShadeInput::Uv);
+            }
+        }
+    }
+
+    fn vertex_value(&mut self, value: VertexValue, expected: ShadeInput) {
+        match (value, expected) {
+            (VertexValue::WorldPosition, ShadeInput::WorldPosition) => {}
+            (VertexValue::WorldNormal { normal, matrix }, ShadeInput::WorldNormal) => {
+                self.input(normal, VertexAttribute::Normal);
+                self.member(matrix, Field::Camera(CameraField::NormalMatrix));
+            }
+            (VertexValue::Attribute(input), ShadeInput::VertexColor) => {
+                self.input(input, VertexAttribute::Color)
+            }
+            (VertexValue::Attribute(input), ShadeInput::Uv) => {
+                self.input(input, VertexAttribute::Uv)
+            }
+            (value, expected) => panic!("{expected:?} computed as {value:?}"),
+        }
+    }
+
+    fn walk(&mut self) {
+        let e = self.plan.evaluation();
+        self.input(e.position, VertexAttribute::Position);
+        self.member(e.model, Field::Camera(CameraField::Model));
+        self.member(e.view_proj, Field::Camera(CameraField::ViewProj));
+        match &e.stage {
+            StageWiring::Vertex { arguments, color } => {
+                for (i, &(input, value)) in arguments.iter().enumerate() {
+                    assert_eq!(e.parameters()[i], input);
+                    self.vertex_value(value, input);
+                }
+                self.varying(*color, VaryingValue::Color);
+            }
+            StageWiring::Fragment {
+                varyings,
+                arguments,
+            } => {
+                for (i, &(varying, value)) in varyings.iter().enumerate() {
+                    assert_eq!(varying.index(), i, "varyings are written in order");
+                    let input = e.parameters()[i];
+                    self.varying(varying, input.varying());
+                    self.vertex_value(value, input);
+                }
+                for &(input, varying) in arguments {
+                    self.varying(varying, input.varying());
+                }
+            }
+        }
+        if let Some(c) = e.emissive {
+            self.source(c, MaterialField::Emissive);
+        }
+        if let Some(a) = e.ambient {
+            self.source(a.coefficient, MaterialField::Ambient);
+            self.member(a.ambient, Field::Lights(LightsField::Ambient));
+        }
+        if let Some(c) = e.unlit {
+            self.source(c, MaterialField::Diffuse);
+        }
+        if let Some(lit) = &e.lit {
+            self.lit(lit);
+        }
+    }
+
+    fn lit(&mut self, lit: &LitEvaluation) {
+        self.argument(lit.normal, ShadeInput::WorldNormal);
+        if let Some(c) = lit.diffuse {
+            self.source(c, MaterialField::Diffuse);
+        }
+        if let Some(s) = lit.specular {
+            self.source(s.coefficient, MaterialField::Specular);
+            if let ExponentSource::Uniform(m) = s.exponent {
+                self.member(m, Field::Material(MaterialField::Shininess));
+            }
+            match s.view {
+                View::Local { eye, position } => {
+                    self.member(eye, Field::Camera(CameraField::EyePosition));
+                    self.argument(position, ShadeInput::WorldPosition);
+                }
+                View::Infinite { direction } => {
+                    self.member(direction, Field::Camera(CameraField::ViewDirection))
+                }
+            }
+        }
+        for (i, &light) in lit.lights.iter().enumerate() {
+            let field = |f| Field::light(i, f);
+            match light {
+                LightEvaluation::Directional {
+                    to_light,
+                    halfway,
+                    color,
+                } => {
+                    self.member(to_light, field(LightField::ToLight));
+                    if let Some(h) = halfway {
+                        self.member(h, field(LightField::Halfway));
+                    }
+                    self.member(color, field(LightField::Color));
+                }
+                LightEvaluation::Point {
+                    position,
+                    color,
+                    attenuation,
+                    surface,
+                } => {
+                    self.member(position, field(LightField::Position));
+                    self.member(color, field(LightField::Color));
+                    self.member(attenuation, field(LightField::Attenuation));
+                    self.argument(surface, ShadeInput::WorldPosition);
+                }
+            }
+        }
+    }
+}
+
+fn coefficient(kind: usize, rgb: [f64; 3]) -> C {
+    match kind {
+        0 => C::Constant(rgb),
+        1 => C::VertexColor(rgb),
+        _ => C::Texture {
+            path: Path::new("t.png").into(),
+            scale: rgb,
+        },
+    }
+}
+
+/// Baked materials with every source for ka and kd, zero and non-zero terms, and n = 0;
+/// and `None`, the uniform material.
+fn materials() -> Vec<Option<Material>> {
+    let mut materials = vec![None];
+    for ambient in 0..3 {
+        for diffuse in 0..3 {
+            for (specular, shininess) in [([0.0; 3], 0.0), ([0.5; 3], 0.0), ([0.5; 3], 32.0)] {
+                for emissive in [[0.0; 3], [0.1; 3]] {
+                    materials.push(Some(Material {
+                        name: "m".into(),
+                        builtin: false,
+                        emissive,
+                        ambient: coefficient(ambient, [0.2; 3]),
+                        diffuse: coefficient(diffuse, [0.7; 3]),
+                        specular,
+                        shininess,
+                    }));
+                }
+            }
+        }
+    }
+    materials
+}
+
+#[test]
+fn every_handle_names_its_item_and_every_declared_item_is_read() {
+    use LightKind::{Directional as D, Point as P};
+    let mut plans = 0;
+    for model in [
+        Model::Flat,
+        Model::Gouraud,
+        Model::Phong,
+        Model::Blinn,
+        Model::Unlit,
+    ] {
+        for material in materials() {
+            for lights in [vec![], vec![D], vec![P], vec![D, P, D]] {
+                for viewer in [Viewer::Local, Viewer::Infinite] {
+                    for form in [SpecularForm::Reflect, SpecularForm::Halfway] {
+                        let mut s = shader(model, material.clone(), lights.clone(), viewer);
+                        s.specular = form;
+                        let plan = plan(&s);
+                        let mut walk = Walk {
+                            plan: &plan,
+                            reads: Reads::default(),
+                        };
+                        walk.walk();
+                        assert_declared_is_read(&plan, &walk.reads);
+                        plans += 1;
+                    }
+                }
+            }
+        }
+    }
+    assert!(plans > 4000, "{plans} plans");
+}
+
+fn assert_declared_is_read(plan: &LightingPlan, reads: &Reads) {
+    let interface = plan.interface();
+    let context = || format!("{:?}", plan.equation);
+    assert_eq!(
+        reads.inputs,
+        (0..interface.vertex_inputs.len()).collect(),
+        "inputs of {}",
+        context()
+    );
+    assert_eq!(
+        reads.varyings,
+        (0..interface.varyings.len()).collect(),
+        "varyings of {}",
+        context()
+    );
+    assert_eq!(
+        reads.bindings,
+        (0..interface.bindings.len()).collect(),
+        "bindings of {}",
+        context()
+    );
+    assert_eq!(
+        reads.arguments,
+        (0..plan.evaluation().parameters().len()).collect(),
+        "parameters of {}",
+        context()
+    );
+    for (b, binding) in interface.bindings.iter().enumerate() {
+        let Some(layout) = binding.layout() else {
+            continue;
+        };
+        for (i, member) in layout.members.iter().enumerate() {
+            // The material uniform holds all four colours even where a term is zero, so
+            // one layout serves every material of the variant.
+            let always_declared = matches!(member.field, Field::Material(_));
+            assert!(
+                always_declared || reads.members.contains(&(b, i as u32)),
+                "{:?} is declared but not read in {}",
+                member.field,
+                context()
+            );
+        }
+    }
+}
