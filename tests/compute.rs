@@ -161,6 +161,11 @@ fn sample(rng: &mut XorShift, i: usize, scene: &Scene) -> (DVec3, DVec3) {
         12 => (first_point.map(|q| (q + eye) * 0.5).unwrap_or(p), unit(rng)), // L = −V
         13 => (p * 1e6, unit(rng)),            // far from the origin
         14 => (p * 1e19, unit(rng)),
+        // One NaN component: `max` may pass over it (SPIR-V leaves FMax with a NaN
+        // operand undefined), so only a comparison per component rejects it.
+        15 => (p, DVec3::new(f64::NAN, 0.0, 1.0)),
+        16 => (p, DVec3::new(0.0, 1.0, f64::NAN)),
+        17 => (p, DVec3::new(1.0, f64::NAN, f64::INFINITY)),
         _ => (p, random_normal),
     };
     (rv(p), rv(n))

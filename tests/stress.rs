@@ -164,6 +164,7 @@ fn sample(rng: &mut XorShift, i: usize, scene: &Scene) -> (DVec3, DVec3) {
         9 => (light_point.unwrap_or(p), n),       // at the light
         10 => (eye, n),                           // at the eye
         11 => (light_point.map(|q| (q + eye) * 0.5).unwrap_or(p), n), // L = −V
+        12 => (p, DVec3::new(f64::NAN, 0.0, 1.0)), // one NaN component: unusable
         _ => (p, n),
     };
     (rv(p), rv(n))

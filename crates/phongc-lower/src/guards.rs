@@ -1,8 +1,10 @@
 //! The defined results for degenerate input (SPEC §2), and the constants they use.
 //!
 //! - A vector is *unusable* when its largest component magnitude is not in
-//!   [[`MIN_COMPONENT`], [`MAX_COMPONENT`]] (this includes zero, subnormal-only, beyond 1e38,
-//!   infinite and NaN components); normalising it gives the zero vector. Usable vectors are scaled by
+//!   [[`MIN_COMPONENT`], [`MAX_COMPONENT`]] (this includes zero, subnormal-only, beyond 1e38
+//!   and infinite components) or any component is NaN; normalising it gives the zero
+//!   vector. NaN is caught by ordered comparisons of every component, never by `max`,
+//!   whose result for a NaN operand SPIR-V leaves undefined. Usable vectors are scaled by
 //!   their largest component before normalising, so neither 1e-30 nor 1e30 over- or
 //!   underflows.
 //! - An unusable normal makes every N·L zero: the surface gets emissive + ambient only.

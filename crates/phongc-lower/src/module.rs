@@ -174,8 +174,15 @@ fn build_safe_normalize(module: &mut Module, t: Types) -> Handle<Function> {
     let m = f.name(m, "largest");
     let (min, max) = (f.constant(min), f.constant(max));
     let above = f.binary(Op::GreaterEqual, m, min);
-    let below = f.binary(Op::LessEqual, m, max);
-    // Comparisons with NaN are false, so a NaN component makes the vector unusable.
+    // Each component is compared, not the largest: which operand `max` returns for a NaN
+    // is undefined in SPIR-V (lavapipe drops it). An ordered comparison with NaN is
+    // false, so a NaN component makes the vector unusable on every driver.
+    let max = f.splat3(max);
+    let each_below = f.binary(Op::LessEqual, a, max);
+    let below = f.append(naga::Expression::Relational {
+        fun: naga::RelationalFunction::All,
+        argument: each_below,
+    });
     let usable = f.binary(Op::LogicalAnd, above, below);
     let usable = f.name(usable, "usable");
     let one = f.float(1.0);

@@ -8,7 +8,8 @@
 //!
 //! Degenerate input (SPEC §2 asks for a defined result, the same on GPU and CPU):
 //! - a direction is unusable when its largest component magnitude is below f32's smallest
-//!   normal number, above 1e38 (as an f32), or NaN: it normalizes to zero, so an
+//!   normal number or above 1e38 (as an f32), or when any component is NaN: it normalizes
+//!   to zero, so an
 //!   unusable normal leaves emissive + ambient, and an unusable L or H contributes nothing;
 //! - dot products are clamped to [0, 1];
 //! - the attenuation denominator is raised to 2⁻¹⁶, and a denominator that is negative or
@@ -60,8 +61,10 @@ pub struct SurfacePoint {
 
 /// `v` scaled to unit length, or zero when `v` has no usable direction.
 pub fn direction(v: DVec3) -> DVec3 {
+    // `max_element` passes over a NaN (f64::max returns the other operand), so NaN is
+    // tested for itself.
     let largest = v.abs().max_element();
-    if !(SMALLEST_USABLE..=LARGEST_USABLE).contains(&largest) {
+    if v.is_nan() || !(SMALLEST_USABLE..=LARGEST_USABLE).contains(&largest) {
         return DVec3::ZERO;
     }
     let scaled = v / largest;
@@ -244,6 +247,8 @@ mod tests {
         for normal in [
             DVec3::ZERO,
             DVec3::splat(f64::NAN),
+            // One NaN component: the largest magnitude, 1, would pass the range test.
+            DVec3::new(f64::NAN, 0.0, 1.0),
             DVec3::new(1e-40, 0.0, 0.0),
             DVec3::splat(f64::INFINITY),
         ] {
