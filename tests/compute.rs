@@ -150,8 +150,8 @@ fn sample(rng: &mut XorShift, i: usize, scene: &Scene) -> (DVec3, DVec3) {
         1 => (p, DVec3::splat(f64::NAN)),
         2 => (p, DVec3::new(f64::INFINITY, 0.0, 0.0)),
         3 => (p, DVec3::new(1e-40, 0.0, 0.0)), // subnormal only: unusable
-        4 => (p, DVec3::new(0.0, 1e-30, 1e-30)), // tiny but normal: usable
-        5 => (p, DVec3::new(1e30, -2e30, 1e30)), // huge: usable
+        4 => (p, DVec3::new(0.0, 1e-18, 1e-18)), // small but usable (|N| ≥ 1.1e-19)
+        5 => (p, DVec3::new(1e18, -2e18, 1e18)), // large but usable (|N| ≤ 1e19)
         6 => (p, l0),                          // N = L
         7 => (p, -l0),                         // N = −L
         8 => (p, l0.cross(unit(rng))),         // grazing: N ⊥ L
@@ -166,6 +166,8 @@ fn sample(rng: &mut XorShift, i: usize, scene: &Scene) -> (DVec3, DVec3) {
         15 => (p, DVec3::new(f64::NAN, 0.0, 1.0)),
         16 => (p, DVec3::new(0.0, 1.0, f64::NAN)),
         17 => (p, DVec3::new(1.0, f64::NAN, f64::INFINITY)),
+        18 => (p, DVec3::new(0.0, 1e-30, 1e-30)), // |N|² underflows: unusable
+        19 => (p, DVec3::new(1e30, -2e30, 1e30)), // |N|² overflows: unusable
         _ => (p, random_normal),
     };
     (rv(p), rv(n))
@@ -252,4 +254,232 @@ fn generated_lighting_matches_the_f64_reference_within_the_derived_bound() {
 fn phongc_scene_camera(scene: &Scene) -> (DVec3, DVec3) {
     let eye = DVec3::from(scene.camera.eye);
     (eye, eye - DVec3::from(scene.camera.target))
+}
+
+/// The values that stress an input: NaN, both infinities, a subnormal, the largest f32.
+const HOSTILE: [f64; 5] = [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 1e-40, 3.4e38];
+
+/// `v` with component `i` replaced by `value`.
+fn with(v: DVec3, i: usize, value: f64) -> DVec3 {
+    let mut a = v.to_array();
+    a[i] = value;
+    DVec3::from_array(a)
+}
+
+/// A Phong object lit by a directional and a point light, seen from a local viewer; its
+/// diffuse coefficient is the vertex colour, or (`uniform`) every coefficient comes from
+/// the material uniform.
+fn hostile_config(specular: SpecularForm, uniform: bool) -> Config {
+    let mut m = material("m", 0.7, 32.0, 0.05);
+    if !uniform {
+        m.diffuse = Coefficient::VertexColor(r3([0.6, 0.5, 0.4]));
+    }
+    let lights = vec![
+        Light {
+            name: "sun".into(),
+            color: r3([1.0, 0.9, 0.8]),
+            source: LightSource::Directional {
+                direction: r3([-1.0, -1.0, -1.0]),
+            },
+        },
+        Light {
+            name: "bulb".into(),
+            color: r3([0.8, 0.8, 1.0]),
+            source: LightSource::Point {
+                position: r3([2.0, 2.0, 1.5]),
+                attenuation: r3([1.0, 0.1, 0.05]),
+            },
+        },
+    ];
+    let scene = Scene {
+        name: "hostile".into(),
+        ambient: r3([0.2, 0.2, 0.2]),
+        background: [0.0; 3],
+        viewer: Viewer::Local,
+        camera: Camera {
+            eye: r3([0.3, 0.2, 4.0]),
+            target: [0.0; 3],
+            ..Camera::default()
+        },
+        lights,
+        objects: vec![Object {
+            name: "o".into(),
+            mesh: Mesh::Cube,
+            material: m.clone(),
+            model: Model::Phong,
+            specular,
+            power: PowerForm::Exact,
+            auto: None,
+            transform: Transform::default(),
+        }],
+        span: phongc::Span::new(0, 0, 0),
+    };
+    let shader = Shader {
+        name: "hostile".into(),
+        origin: ShaderOrigin::Declared,
+        material: (!uniform).then_some(m),
+        model: Model::Phong,
+        specular,
+        power: PowerForm::Exact,
+        lights: vec![LightKind::Directional, LightKind::Point],
+        viewer: Viewer::Local,
+        span: phongc::Span::new(0, 0, 0),
+    };
+    Config { scene, shader }
+}
+
+/// Runs `config`'s compute module over samples of (position, normal, vertex colour).
+fn run(gpu: &Gpu, config: &Config, samples: &[[DVec3; 3]]) -> Vec<[f32; 4]> {
+    let plan = phongc::plan::plan(&config.shader);
+    let module = phongc::compute_module(&plan).expect("the compute module validates");
+    let uniforms = phongc_gpu::uniform_buffers_in(
+        phongc_gpu::Space::World,
+        &config.scene,
+        &config.scene.objects[0],
+        plan.interface(),
+        1,
+        1,
+    );
+    let mut floats = Vec::new();
+    for sample in samples {
+        for v in [sample[0], sample[1], sample[2], DVec3::ZERO] {
+            floats.extend([v.x as f32, v.y as f32, v.z as f32, 0.0]);
+        }
+    }
+    let padded = samples
+        .len()
+        .next_multiple_of(phongc::WORKGROUP_SIZE as usize);
+    floats.resize(padded * phongc::SAMPLE_FLOATS, 0.0);
+    phongc_gpu::run_samples(gpu, &module.module, &uniforms, &floats).expect("the samples run")
+}
+
+/// NaN, ±∞, a subnormal and the largest f32 in one component of every input the
+/// interface can receive. Attributes (the world position, the normal, the vertex colour)
+/// are geometry, which SPEC §2's rules cover: the GPU gives the reference's result (NaN
+/// and overflow vanish through the documented guards; a NaN channel is 0) within the
+/// derived bound. Uniforms are the host's: a non-finite one must still give a finite
+/// colour in [0, 1] (guards.rs leaves which one unspecified).
+#[test]
+fn nan_infinities_and_subnormals_on_every_input_give_the_documented_result() {
+    let gpu = Gpu::new().unwrap_or_else(|e| {
+        panic!("this test needs a Vulkan adapter: {e}\nOn Debian: apt-get install mesa-vulkan-drivers libvulkan1")
+    });
+    let mut rng = XorShift(0x9e37_79b9_7f4a_7c15);
+    let mut checked = 0;
+    for specular in [SpecularForm::Reflect, SpecularForm::Halfway] {
+        // Attributes, with the vertex colour as kd.
+        let config = hostile_config(specular, false);
+        let mut samples = Vec::new();
+        for _ in 0..8 {
+            let p = DVec3::new(
+                rng.range(-1.0, 1.0),
+                rng.range(-1.0, 1.0),
+                rng.range(-1.0, 1.0),
+            );
+            let (n, color) = (unit(&mut rng), DVec3::new(0.9, 0.6, 0.3));
+            for &value in &HOSTILE {
+                for i in 0..3 {
+                    samples.push([rv(with(p, i, value)), rv(n), color]);
+                    samples.push([rv(p), rv(with(n, i, value)), color]);
+                    samples.push([rv(p), rv(n), rv(with(color, i, value))]);
+                }
+            }
+        }
+        let results = run(&gpu, &config, &samples);
+        let scene = &config.scene;
+        let object = &scene.objects[0];
+        let env = Environment {
+            ambient: DVec3::from(scene.ambient),
+            lights: &scene.lights,
+            viewer: scene.viewer,
+            eye: DVec3::from(scene.camera.eye),
+            view_vector: DVec3::from(scene.camera.eye),
+            textures: &Textures::default(),
+        };
+        for (sample, gpu_value) in samples.iter().zip(&results) {
+            let [p, n, color] = *sample;
+            let point = phongc_reference::lighting::SurfacePoint {
+                position: p,
+                normal: n,
+                vertex_color: color,
+                uv: glam::DVec2::ZERO,
+            };
+            let reference = phongc_reference::lighting::shade(
+                &object.material,
+                Model::Phong,
+                specular,
+                PowerForm::Exact,
+                &env,
+                &point,
+            );
+            // The bound at the same point with the hostile component made harmless: the
+            // terms that survive are computed exactly as there.
+            let finite = |v: DVec3| {
+                DVec3::from_array(v.to_array().map(|c| if c.is_finite() { c } else { 0.0 }))
+            };
+            let allowed = bound(scene, &object.material, specular, finite(p), finite(n));
+            for c in 0..3 {
+                let g = f64::from(gpu_value[c]);
+                assert!(
+                    g.is_finite() && (0.0..=1.0).contains(&g),
+                    "{specular:?}: {g} at p {p:?} n {n:?} colour {color:?}"
+                );
+                assert!(
+                    (g - reference[c]).abs() <= allowed[c],
+                    "{specular:?} channel {c}: GPU {g} vs reference {} at p {p:?} n {n:?} colour {color:?}",
+                    reference[c]
+                );
+                checked += 1;
+            }
+        }
+
+        // Uniforms: one hostile component at a time, in each member the host fills.
+        let point = [[
+            rv(DVec3::new(0.2, -0.1, 0.3)),
+            rv(DVec3::new(0.3, 0.4, 0.85)),
+            DVec3::ONE,
+        ]];
+        type Poke = fn(&mut Scene, usize, f64);
+        let pokes: [(&str, Poke); 9] = [
+            ("ambient", |s, i, v| s.ambient[i] = v),
+            ("eye", |s, i, v| s.camera.eye[i] = v),
+            ("light colour", |s, i, v| s.lights[0].color[i] = v),
+            ("point position", |s, i, v| {
+                if let LightSource::Point { position, .. } = &mut s.lights[1].source {
+                    position[i] = v;
+                }
+            }),
+            ("attenuation", |s, i, v| {
+                if let LightSource::Point { attenuation, .. } = &mut s.lights[1].source {
+                    attenuation[i] = v;
+                }
+            }),
+            ("emissive", |s, i, v| s.objects[0].material.emissive[i] = v),
+            ("diffuse", |s, i, v| {
+                s.objects[0].material.diffuse =
+                    Coefficient::Constant(with(DVec3::splat(0.5), i, v).to_array())
+            }),
+            ("specular", |s, i, v| s.objects[0].material.specular[i] = v),
+            ("shininess", |s, _, v| s.objects[0].material.shininess = v),
+        ];
+        for (what, poke) in pokes {
+            for &value in &HOSTILE {
+                for i in 0..3 {
+                    let mut config = hostile_config(specular, true);
+                    poke(&mut config.scene, i, value);
+                    let g = run(&gpu, &config, &point)[0];
+                    for c in g.iter().take(3) {
+                        assert!(
+                            c.is_finite() && (0.0..=1.0).contains(c),
+                            "{specular:?}: {what}[{i}] = {value:e} gives {g:?}"
+                        );
+                        checked += 1;
+                    }
+                }
+            }
+        }
+    }
+    // 2 forms × (8 points × 5 values × 3 components × 3 attributes + 9 members × 5 values
+    // × 3 components), 3 channels each.
+    assert_eq!(checked, 2 * (8 * 5 * 3 * 3 + 9 * 5 * 3) * 3);
 }

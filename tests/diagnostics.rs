@@ -216,3 +216,51 @@ fn every_limit_is_a_diagnostic_at_its_place() {
     assert_eq!(errors.len(), 1);
     assert_eq!(errors[0], 0..0);
 }
+
+/// Scales and positions are bounded where the shaders' degenerate-vector rule would
+/// otherwise make lights vanish (phongc-lower's `guards`): the bounds themselves pass,
+/// just beyond them is an error at the value.
+#[test]
+fn scales_and_coordinates_outside_the_shaders_range_are_errors_at_the_value() {
+    let scene = |object: &str, light: &str, camera: &str| {
+        format!(
+            "scene s {{ camera {{ {camera} }}\n light l {{ {light} }}\n\
+             object o {{ mesh = cube; material = ruby; {object} }} }}"
+        )
+    };
+    let fine = scene(
+        "scale = (1e-6, 1e6, -1e6); translate = (1e9, -1e9, 0)",
+        "position = (0, 1e9, 0)",
+        "eye = (0, 0, 1e9)",
+    );
+    assert!(diagnostics(&fine).is_empty(), "{:#?}", diagnostics(&fine));
+    for (object, light, camera, bad) in [
+        ("scale = 1e-7", "direction = (0, 0, -1)", "", "1e-7"),
+        (
+            "scale = (1, 2e6, 1)",
+            "direction = (0, 0, -1)",
+            "",
+            "(1, 2e6, 1)",
+        ),
+        (
+            "translate = (2e9, 0, 0)",
+            "direction = (0, 0, -1)",
+            "",
+            "(2e9, 0, 0)",
+        ),
+        ("", "position = (0, -1e10, 0)", "", "(0, -1e10, 0)"),
+        (
+            "",
+            "direction = (0, 0, -1)",
+            "target = (0, 0, 3e9)",
+            "(0, 0, 3e9)",
+        ),
+    ] {
+        let text = scene(object, light, camera);
+        let found = diagnostics(&text);
+        assert_eq!(found.len(), 1, "{text}: {found:#?}");
+        assert_eq!(found[0].code, Code::OutOfRange);
+        assert_eq!(&text[found[0].primary.span.range()], bad, "{text}");
+        assert!(found[0].help.as_deref().unwrap_or("").contains("1e19"));
+    }
+}

@@ -209,26 +209,38 @@ fn per_frame_constants_are_not_recomputed_per_pixel() {
     let shader = only_shader(
         "shader s { material = ruby; model = blinn; lights = [directional]; viewer = infinite }",
     );
-    let wgsl = shader.wgsl().unwrap();
+    let module = &shader.validated.module;
     assert_eq!(
-        wgsl.matches("safe_normalize(").count(),
-        2,
-        "the definition and N's normalization only:\n{wgsl}"
+        math_calls(module, MathFunction::InverseSqrt),
+        1,
+        "N's normalization only"
     );
-    for uniform in [
-        "lights.light0_to_light",
-        "lights.light0_halfway",
-        "camera.view_direction",
-    ] {
-        assert!(wgsl.contains(uniform), "{uniform} missing:\n{wgsl}");
-    }
-    // With a local viewer, H depends on the position and is computed per pixel.
+    assert_eq!(
+        members_read(module, "Lights"),
+        set(&[
+            "ambient",
+            "light0_color",
+            "light0_halfway",
+            "light0_to_light"
+        ])
+    );
+    // No light computes with V, so it is neither declared nor read.
+    assert_eq!(
+        members_declared(module, "Camera"),
+        set(&["model", "normal_matrix", "view_proj"])
+    );
+    // With a local viewer, V and H depend on the position and are computed per pixel.
     let local = only_shader(
         "shader s { material = ruby; model = blinn; lights = [directional]; viewer = local }",
     );
-    let wgsl = local.wgsl().unwrap();
-    assert!(!wgsl.contains("light0_halfway"), "{wgsl}");
-    assert!(wgsl.contains("lights.light0_to_light"), "{wgsl}");
+    let module = &local.validated.module;
+    assert!(!members_declared(module, "Lights").contains("light0_halfway"));
+    assert!(members_read(module, "Lights").contains("light0_to_light"));
+    assert_eq!(
+        math_calls(module, MathFunction::InverseSqrt),
+        3,
+        "N, V and H are normalized"
+    );
 }
 
 #[test]
@@ -318,4 +330,35 @@ fn squaring_and_schlick_powers_emit_no_pow() {
         "shader s { model = phong; lights = [point]; power = squaring }",
     );
     assert!(compilation.has_errors());
+}
+
+/// The members of the uniform struct called `struct_name` that the module declares.
+fn members_declared(module: &Module, struct_name: &str) -> BTreeSet<String> {
+    module
+        .types
+        .iter()
+        .filter(|(_, ty)| ty.name.as_deref() == Some(struct_name))
+        .flat_map(|(_, ty)| match &ty.inner {
+            TypeInner::Struct { members, .. } => members.clone(),
+            _ => Vec::new(),
+        })
+        .filter_map(|m| m.name)
+        .collect()
+}
+
+#[test]
+fn a_point_light_beside_constant_halfway_vectors_reads_the_view_direction() {
+    // The directional light's H is a uniform, but the point light computes its H from V.
+    let shader = only_shader(
+        "shader s { material = ruby; model = gouraud; specular = halfway; viewer = infinite;\n\
+         lights = [directional, point] }",
+    );
+    let module = &shader.validated.module;
+    assert!(members_read(module, "Lights").contains("light0_halfway"));
+    assert!(!members_declared(module, "Lights").contains("light1_halfway"));
+    assert!(members_read(module, "Camera").contains("view_direction"));
+    assert_eq!(
+        members_declared(module, "Camera"),
+        members_read(module, "Camera")
+    );
 }

@@ -157,7 +157,7 @@ fn sample(rng: &mut XorShift, i: usize, scene: &Scene) -> (DVec3, DVec3) {
         2 => (p, DVec3::new(f64::INFINITY, 1.0, 0.0)),
         3 => (p, DVec3::new(1e-40, -1e-41, 0.0)), // subnormal only
         4 => (p, DVec3::new(1e-39, 1.0, 1e-40)),  // subnormal components of a usable normal
-        5 => (p, n * 1e35),                       // huge
+        5 => (p, n * 1e35),                       // |N|² overflows: unusable
         6 => (p, l.cross(n)),                     // grazing: N ⊥ L
         7 => (p, l.cross(n).normalize() + 1e-5 * l), // barely lit
         8 => (p, n + (-n + 1e-7 * l)),            // two opposite normals averaged (sliver)

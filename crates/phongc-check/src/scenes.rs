@@ -175,6 +175,33 @@ fn check_one(
     })
 }
 
+/// The largest coordinate magnitude of a position in a scene (an object's translation,
+/// the camera's eye and target, a point light's position).
+pub const MAX_COORDINATE: f64 = 1e9;
+/// The range of an object's scale factors, in magnitude.
+pub const SCALE_RANGE: (f64, f64) = (1e-6, 1e6);
+
+/// Why positions and scales are bounded: the generated shaders normalize a vector only
+/// when its length is in about [1.1e-19, 1e19] (phongc-lower's `guards`), and with these
+/// bounds every normal, view vector and point-light direction of a scene whose mesh
+/// coordinates are sane is; outside them the light would silently vanish.
+const BOUNDS_HELP: &str = "phongc's shaders treat vectors longer than 1e19 or shorter than \
+    1.1e-19 as degenerate; move the camera or change the mesh's units instead";
+
+/// `v` if every component's magnitude is at most [`MAX_COORDINATE`]; else an error.
+fn bounded_position(eval: &mut Evaluator<'_>, expr: &Expr, v: Vec3) -> Option<Vec3> {
+    if v.iter().all(|c| c.abs() <= MAX_COORDINATE) {
+        return Some(v);
+    }
+    out_of_range(
+        eval,
+        expr,
+        format!("a coordinate is above {MAX_COORDINATE:e} in magnitude: {v:?}"),
+        BOUNDS_HELP,
+    );
+    None
+}
+
 fn out_of_range(eval: &mut Evaluator<'_>, expr: &Expr, message: String, help: &str) {
     eval.diagnostics.push(
         Diagnostic::new(Code::OutOfRange, message, expr.span, "out of range").with_help(help),
@@ -186,10 +213,16 @@ fn check_camera(block: &Block, eval: &mut Evaluator<'_>) -> Option<Camera> {
     let defaults = Camera::default();
     let mut ok = true;
     let mut vector = |eval: &mut Evaluator<'_>, name: &str, default: Vec3| match props.get(name) {
-        Some(e) => eval.vector(e).unwrap_or_else(|| {
-            ok = false;
-            default
-        }),
+        Some(e) => eval
+            .vector(e)
+            .and_then(|v| match name {
+                "up" => Some(v),
+                _ => bounded_position(eval, e, v),
+            })
+            .unwrap_or_else(|| {
+                ok = false;
+                default
+            }),
         None => default,
     };
     let eye = vector(eval, "eye", defaults.eye);
@@ -292,7 +325,9 @@ fn check_light(block: &Block, name: &Ident, eval: &mut Evaluator<'_>) -> Option<
         None => Some([1.0; 3]),
     };
     let direction = props.get("direction").map(|e| (eval.vector(e), e));
-    let position = props.get("position").map(|e| eval.vector(e));
+    let position = props
+        .get("position")
+        .map(|e| eval.vector(e).and_then(|v| bounded_position(eval, e, v)));
     let attenuation = props.get("attenuation").map(|e| (eval.vector(e), e));
     let source = match (direction, position) {
         (Some(_), Some(_)) => {
@@ -468,7 +503,9 @@ fn check_object(
         }
     }
     let defaults = Transform::default();
-    let translate = props.get("translate").map(|e| eval.vector(e));
+    let translate = props
+        .get("translate")
+        .map(|e| eval.vector(e).and_then(|v| bounded_position(eval, e, v)));
     let rotate = props.get("rotate").map(|e| eval.vector(e));
     let scale = match props.get("scale") {
         Some(e) => match eval.number_or_vector(e) {
@@ -478,6 +515,21 @@ fn check_object(
                     e,
                     "scale must not be zero".into(),
                     "a zero scale flattens the object; remove it",
+                );
+                None
+            }
+            Some(s)
+                if s.iter()
+                    .any(|c| !(SCALE_RANGE.0..=SCALE_RANGE.1).contains(&c.abs())) =>
+            {
+                out_of_range(
+                    eval,
+                    e,
+                    format!(
+                        "scale factors must be between {:e} and {:e} in magnitude, found {s:?}",
+                        SCALE_RANGE.0, SCALE_RANGE.1
+                    ),
+                    BOUNDS_HELP,
                 );
                 None
             }

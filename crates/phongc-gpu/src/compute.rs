@@ -26,9 +26,42 @@ pub fn run_samples(
         label: Some("cross-check"),
         source: wgpu::ShaderSource::Naga(Cow::Owned(module.clone())),
     });
+    // An explicit layout: a uniform the compute entry point does not read (the camera,
+    // where `shade` needs no V) is still bound, as the interface declares it.
+    let buffer = |binding, ty| wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::COMPUTE,
+        ty: wgpu::BindingType::Buffer {
+            ty,
+            has_dynamic_offset: false,
+            min_binding_size: None,
+        },
+        count: None,
+    };
+    let mut layout_entries: Vec<wgpu::BindGroupLayoutEntry> = uniforms
+        .iter()
+        .map(|(binding, _)| buffer(*binding, wgpu::BufferBindingType::Uniform))
+        .collect();
+    layout_entries.push(buffer(
+        phongc::SAMPLES_BINDING,
+        wgpu::BufferBindingType::Storage { read_only: true },
+    ));
+    layout_entries.push(buffer(
+        phongc::RESULTS_BINDING,
+        wgpu::BufferBindingType::Storage { read_only: false },
+    ));
+    let bind_group_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("cross-check"),
+        entries: &layout_entries,
+    });
+    let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some("cross-check"),
+        bind_group_layouts: &[Some(&bind_group_layout)],
+        immediate_size: 0,
+    });
     let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
         label: Some("cross-check"),
-        layout: None,
+        layout: Some(&pipeline_layout),
         module: &shader,
         entry_point: Some(phongc::COMPUTE_ENTRY),
         compilation_options: Default::default(),
@@ -85,7 +118,7 @@ pub fn run_samples(
     });
     let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("cross-check"),
-        layout: &pipeline.get_bind_group_layout(0),
+        layout: &bind_group_layout,
         entries: &entries,
     });
     let mut encoder = device.create_command_encoder(&Default::default());

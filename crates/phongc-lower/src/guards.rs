@@ -1,12 +1,17 @@
 //! The defined results for degenerate input (SPEC §2), and the constants they use.
 //!
-//! - A vector is *unusable* when its largest component magnitude is not in
-//!   [[`MIN_COMPONENT`], [`MAX_COMPONENT`]] (this includes zero, subnormal-only, beyond 1e38
-//!   and infinite components) or any component is NaN; normalising it gives the zero
-//!   vector. NaN is caught by ordered comparisons of every component, never by `max`,
-//!   whose result for a NaN operand SPIR-V leaves undefined. Usable vectors are scaled by
-//!   their largest component before normalising, so neither 1e-30 nor 1e30 over- or
-//!   underflows.
+//! - A vector is *unusable* when |v|², computed in f32, is below [`MIN_LENGTH_SQUARED`] or
+//!   above [`MAX_LENGTH_SQUARED`], or NaN; normalising it gives the zero vector. So a
+//!   vector is usable when its length is in about [1.1e-19, 1e19]; zero, cancelled,
+//!   infinite and NaN ones are not, and neither is a normal shorter than 1.1e-19 (an
+//!   earlier rule, scaling by the largest component first, kept those: it cost ten more
+//!   instructions per normalization, for lengths no mesh or scene of sane scale has).
+//!   The tests are ordered comparisons of |v|², which are false for NaN on every driver
+//!   (never `min`/`max`, whose result for a NaN operand SPIR-V leaves undefined).
+//! - Where the plan knows the range, it tests less: L + V (both unit or zero) has
+//!   |L + V|² ≤ 4, so only the lower bound is tested.
+//! - A point light's L and distance d come from one `inverseSqrt(d²)`; both are zero where
+//!   L is unusable.
 //! - An unusable normal makes every N·L zero: the surface gets emissive + ambient only.
 //! - An unusable L (a point light at the surface point) or an L = −V (no halfway vector)
 //!   gives zero for that dot product, so that light adds nothing there, except that n = 0
@@ -15,15 +20,23 @@
 //!   `pow` is only evaluated for a strictly positive base.
 //! - Point-light attenuation is 1 / max(c + l·d + q·d², [`MIN_ATTENUATION_DENOMINATOR`]),
 //!   and 0 where that denominator is not in [0, 1e38] (NaN included).
-//! - The result is clamped to [0, 1] per channel.
+//! - The result is clamped to [0, 1] per channel, and a NaN channel is 0: by an ordered
+//!   comparison (`select(0, min(I, 1), I > 0)`), since `clamp` leaves NaN undefined.
+//! - Uniforms are the host's: a non-finite one (a host's error, never what phongc's own
+//!   renderers or `phongc_plan::frame` send) still gives a finite colour in [0, 1], but
+//!   which one is not specified, because it may pass through `saturate`, whose result for
+//!   NaN is undefined.
 
-/// The smallest largest-component magnitude of a usable vector: f32's smallest normal
-/// number, so a driver that flushes subnormals to zero and one that keeps them agree.
-pub const MIN_COMPONENT: f32 = f32::MIN_POSITIVE;
+/// The smallest |v|² of a usable vector: f32's smallest normal number, so a driver that
+/// flushes subnormals to zero and one that keeps them agree.
+pub const MIN_LENGTH_SQUARED: f32 = f32::MIN_POSITIVE;
 
-/// The largest largest-component magnitude of a usable vector, and the largest usable
-/// attenuation denominator. Not `f32::MAX`: naga prints that as a decimal slightly above
-/// it, which tint rejects ("value cannot be represented as 'f32'"); 1e38 is far inside.
+/// The largest |v|² of a usable vector.
+pub const MAX_LENGTH_SQUARED: f32 = 1e38;
+
+/// The largest usable attenuation denominator. Not `f32::MAX`: naga prints that as a
+/// decimal slightly above it, which tint rejects ("value cannot be represented as
+/// 'f32'"); 1e38 is far inside.
 pub const MAX_COMPONENT: f32 = 1e38;
 
 /// Attenuation denominators are raised to this, so attenuation is at most 65536.

@@ -1,7 +1,7 @@
 //! The code generator of phongc: lowers a [`LightingPlan`] to a `naga::Module` directly,
 //! without writing and re-parsing shader text.
 //!
-//! The module has one helper per job (`safe_normalize`, `shade`) and the two entry points
+//! The module has one helper, `shade` (the equation), and the two entry points
 //! `vs_main` and `fs_main`. It emits only what the plan asks for: a term the plan dropped
 //! has no code, an input it does not list is not declared.
 //!

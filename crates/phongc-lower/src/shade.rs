@@ -2,6 +2,7 @@
 
 use crate::builder::FunctionBuilder;
 use crate::module::ModuleContext;
+use crate::terms::Extent;
 use naga::{BinaryOperator as Op, Expression, Function, Handle, MathFunction as M, Span};
 use phongc_plan::{
     AmbientTerm, ArgumentRef, Evaluation, ExponentSource, LightEvaluation, MemberRef, PowerForm,
@@ -59,9 +60,8 @@ impl Shade<'_> {
         crate::entry::load(self.cx, &mut self.f, member)
     }
 
-    fn normalize(&mut self, v: Expr) -> Expr {
-        let function = self.cx.safe_normalize();
-        self.f.call(function, vec![v])
+    fn normalize(&mut self, v: Expr, extent: Extent) -> Expr {
+        crate::terms::normalize(self.cx, &mut self.f, v, extent)
     }
 
     fn saturate(&mut self, x: Expr) -> Expr {
@@ -69,13 +69,13 @@ impl Shade<'_> {
     }
 
     /// The guarded attenuation of point light `index`.
-    fn attenuation(&mut self, index: usize, member: MemberRef, to_light: Expr) -> Expr {
+    fn attenuation(&mut self, index: usize, member: MemberRef, distance: (Expr, Expr)) -> Expr {
         let coefficients = self.load(member);
         crate::terms::attenuation(
             self.cx,
             &mut self.f,
             coefficients,
-            to_light,
+            distance,
             &format!("light{index}"),
         )
     }
@@ -93,17 +93,25 @@ impl Shade<'_> {
                 let minus_l = self.f.negate(l);
                 let r = self.f.math2(M::Reflect, minus_l, n);
                 let r = self.f.name(r, &format!("light{index}_reflected"));
-                let r_dot_v = self.f.dot(r, v);
+                let r_dot_v = match v {
+                    Some(v) => self.f.dot(r, v),
+                    // The plan declares V for the reflect form (tests/wiring.rs); were it
+                    // absent, it would count as the zero vector, as an unusable V does.
+                    None => self.f.float(0.0),
+                };
                 self.saturate(r_dot_v)
             }
             SpecularForm::Halfway => {
-                let h = match halfway {
+                let h = match (halfway, v) {
                     // Directional light, infinite viewer: H was computed once per frame.
-                    Some(member) => self.load(member),
-                    None => {
+                    (Some(member), _) => self.load(member),
+                    (None, Some(v)) => {
                         let l_plus_v = self.f.add(l, v);
-                        self.normalize(l_plus_v)
+                        // L and V are unit or zero: |L + V|² ≤ 4 cannot overflow.
+                        self.normalize(l_plus_v, Extent::AtMostTwo)
                     }
+                    // No V (see above): H = normalize(L + 0) = L, already unit or zero.
+                    (None, None) => l,
                 };
                 let h = self.f.name(h, &format!("light{index}_halfway"));
                 let n_dot_h = self.f.dot(n, h);
@@ -134,13 +142,10 @@ impl Shade<'_> {
             }
             ExponentSource::Constant(value) => {
                 let exponent = f.float(value);
+                // The cosine is saturated and n > 0, so `pow` is defined even at 0.
                 let power = f.math2(M::Pow, cosine, exponent);
-                // `pow` only sees a strictly positive base, and only where N·L > 0.
-                let smaller = f.math2(M::Min, n_dot_l, cosine);
                 let zero = f.float(0.0);
-                let positive = f.binary(Op::Greater, smaller, zero);
-                let zero = f.float(0.0);
-                f.select(positive, power, zero)
+                f.select(lit, power, zero)
             }
             ExponentSource::Uniform(member) => {
                 let exponent = crate::entry::load(self.cx, f, member);
@@ -161,7 +166,8 @@ impl Shade<'_> {
 struct Incidence {
     n: Expr,
     l: Expr,
-    v: Expr,
+    /// V, where the plan reads it.
+    v: Option<Expr>,
     n_dot_l: Expr,
 }
 
@@ -169,8 +175,8 @@ struct Incidence {
 struct Surface {
     n: Expr,
     kd: Option<Expr>,
-    /// ks, the specular term and V.
-    specular: Option<(Expr, SpecularEvaluation, Expr)>,
+    /// ks, the specular term and V (where it is read).
+    specular: Option<(Expr, SpecularEvaluation, Option<Expr>)>,
 }
 
 impl Shade<'_> {
@@ -211,7 +217,7 @@ impl Shade<'_> {
                 return self.f.name(v, "v");
             }
         };
-        let v = self.normalize(towards_viewer);
+        let v = self.normalize(towards_viewer, Extent::Unbounded);
         self.f.name(v, "v")
     }
 
@@ -235,10 +241,12 @@ impl Shade<'_> {
                 let position = self.load(position);
                 let to_light = self.f.sub(position, p);
                 let to_light = self.f.name(to_light, &format!("light{i}_to_light"));
-                let l = self.normalize(to_light);
+                let name = format!("light{i}");
+                let (l, d, d2) =
+                    crate::terms::direction_and_distance(self.cx, &mut self.f, to_light, &name);
                 (
                     l,
-                    Some(self.attenuation(i, attenuation, to_light)),
+                    Some(self.attenuation(i, attenuation, (d, d2))),
                     color,
                     None,
                 )
@@ -308,14 +316,17 @@ pub(crate) fn build(cx: &mut ModuleContext, e: &Evaluation) -> Handle<Function> 
     s.constant_terms(e, &mut total);
     if let Some(lit) = &e.lit {
         let normal = s.argument(lit.normal);
-        let n = s.normalize(normal);
+        let n = s.normalize(normal, Extent::Unbounded);
         let n = s.f.name(n, "n");
-        let v = lit.specular.map(|spec| s.view_vector(spec.view));
+        let v = lit
+            .specular
+            .and_then(|spec| spec.view)
+            .map(|view| s.view_vector(view));
         let kd = lit.diffuse.map(|c| {
             let kd = s.coefficient(c, "DIFFUSE");
             s.f.name(kd, "kd")
         });
-        let specular = lit.specular.zip(v).map(|(spec, v)| {
+        let specular = lit.specular.map(|spec| {
             let ks = s.coefficient(spec.coefficient, "SPECULAR");
             (s.f.name(ks, "ks"), spec, v)
         });
@@ -332,11 +343,7 @@ pub(crate) fn build(cx: &mut ModuleContext, e: &Evaluation) -> Handle<Function> 
             s.f.splat3(zero)
         }
     };
-    let zero = s.f.float(0.0);
-    let zero = s.f.splat3(zero);
-    let one = s.f.float(1.0);
-    let one = s.f.splat3(one);
-    let clamped = s.f.math(M::Clamp, total, Some(zero), Some(one));
+    let clamped = crate::terms::output(&mut s.f, total);
     let function = s.f.finish_returning(clamped);
     s.cx.module.functions.append(function, Span::UNDEFINED)
 }

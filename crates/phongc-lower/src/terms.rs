@@ -8,13 +8,90 @@ use naga::{BinaryOperator as Op, Expression, Handle, MathFunction as M};
 
 type Expr = Handle<Expression>;
 
+/// How long a vector to normalize can be, from what the plan knows of it.
+#[derive(Clone, Copy)]
+pub(crate) enum Extent {
+    /// The sum of two unit-or-zero vectors (L + V): |v|² ≤ 4, finite.
+    AtMostTwo,
+    /// Anything the interface can receive, non-finite included.
+    Unbounded,
+}
+
+/// `|v|² ≥ MIN_LENGTH_SQUARED` and, for an unbounded `v`, `≤ MAX_LENGTH_SQUARED`: ordered
+/// comparisons, false for NaN. `&`, not `&&`: both sides are plain comparisons.
+fn usable(cx: &mut ModuleContext, f: &mut FunctionBuilder, length2: Expr, extent: Extent) -> Expr {
+    let min = cx.scalar_constant("MIN_LENGTH_SQUARED", guards::MIN_LENGTH_SQUARED);
+    let min = f.constant(min);
+    let above = f.binary(Op::GreaterEqual, length2, min);
+    match extent {
+        Extent::AtMostTwo => above,
+        Extent::Unbounded => {
+            let max = cx.scalar_constant("MAX_LENGTH_SQUARED", guards::MAX_LENGTH_SQUARED);
+            let max = f.constant(max);
+            let below = f.binary(Op::LessEqual, length2, max);
+            f.binary(Op::And, above, below)
+        }
+    }
+}
+
+/// `v` scaled to unit length, or zero where it is unusable (see [`guards`]).
+pub(crate) fn normalize(
+    cx: &mut ModuleContext,
+    f: &mut FunctionBuilder,
+    v: Expr,
+    extent: Extent,
+) -> Expr {
+    let length2 = f.dot(v, v);
+    let usable = usable(cx, f, length2, extent);
+    let inverse = f.math1(M::InverseSqrt, length2);
+    let unit = f.mul(v, inverse);
+    let zero = f.float(0.0);
+    let zero = f.splat3(zero);
+    f.select(usable, unit, zero)
+}
+
+/// A point light's L and distance from one `inverseSqrt` of d²: (L, d, d²), with L zero
+/// where `to_light` is unusable. d is then not finite or 0 · ∞ (NaN), but [`attenuation`]
+/// turns a denominator that is not in [0, 1e38] into 0, and the term is 0 anyway.
+pub(crate) fn direction_and_distance(
+    cx: &mut ModuleContext,
+    f: &mut FunctionBuilder,
+    to_light: Expr,
+    name: &str,
+) -> (Expr, Expr, Expr) {
+    let d2 = f.dot(to_light, to_light);
+    let d2 = f.name(d2, &format!("{name}_distance_squared"));
+    let usable = usable(cx, f, d2, Extent::Unbounded);
+    let inverse = f.math1(M::InverseSqrt, d2);
+    let unit = f.mul(to_light, inverse);
+    let zero = f.float(0.0);
+    let zero3 = f.splat3(zero);
+    let l = f.select(usable, unit, zero3);
+    let d = f.mul(d2, inverse);
+    (l, d, d2)
+}
+
+/// I clamped to [0, 1] per channel, with NaN to 0: `select(0, min(I, 1), I > 0)`, an
+/// ordered comparison, because `clamp`'s result for NaN is undefined.
+pub(crate) fn output(f: &mut FunctionBuilder, total: Expr) -> Expr {
+    let zero = f.float(0.0);
+    let zero = f.splat3(zero);
+    let positive = f.binary(Op::Greater, total, zero);
+    let one = f.float(1.0);
+    let one = f.splat3(one);
+    let capped = f.math2(M::Min, total, one);
+    let zero = f.float(0.0);
+    let zero = f.splat3(zero);
+    f.select(positive, capped, zero)
+}
+
 /// 1 / max(c + l·d + q·d², MIN), or 0 where the denominator is not finite and ≥ 0;
-/// `coefficients` is (c, l, q) and d = |to_light|.
+/// `coefficients` is (c, l, q).
 pub(crate) fn attenuation(
     cx: &mut ModuleContext,
     f: &mut FunctionBuilder,
     coefficients: Expr,
-    to_light: Expr,
+    (d, d2): (Expr, Expr),
     name: &str,
 ) -> Expr {
     let min = cx.scalar_constant(
@@ -22,8 +99,6 @@ pub(crate) fn attenuation(
         guards::MIN_ATTENUATION_DENOMINATOR,
     );
     let max = cx.scalar_constant("MAX_FINITE", guards::MAX_COMPONENT);
-    let d2 = f.dot(to_light, to_light);
-    let d = f.math1(M::Sqrt, d2);
     let (c, l, q) = (
         f.component(coefficients, 0),
         f.component(coefficients, 1),
@@ -41,14 +116,15 @@ pub(crate) fn attenuation(
     let zero = f.float(0.0);
     let non_negative = f.binary(Op::GreaterEqual, denominator, zero);
     let finite = f.binary(Op::LessEqual, denominator, max);
-    let valid = f.binary(Op::LogicalAnd, non_negative, finite);
+    let valid = f.binary(Op::And, non_negative, finite);
     let zero = f.float(0.0);
     let attenuation = f.select(valid, inverse, zero);
     f.name(attenuation, &format!("{name}_attenuation"))
 }
 
 /// spec_l for an exponent read at run time: 0 where N·L <= 0 (`lit` false), 1 for n <= 0,
-/// else cosineⁿ with `pow` only seeing a positive base.
+/// else cosineⁿ. `pow`'s result is undefined only for a negative base (the cosine is
+/// saturated) or a zero base with n <= 0, which the n <= 0 rule replaces.
 pub(crate) fn runtime_highlight(
     f: &mut FunctionBuilder,
     exponent: Expr,
@@ -56,11 +132,7 @@ pub(crate) fn runtime_highlight(
     lit: Expr,
 ) -> Expr {
     let power = f.math2(M::Pow, cosine, exponent);
-    let zero = f.float(0.0);
-    let positive = f.binary(Op::Greater, cosine, zero);
-    let zero = f.float(0.0);
-    let guarded = f.select(positive, power, zero);
-    spec_rules(f, exponent, guarded, lit)
+    spec_rules(f, exponent, power, lit)
 }
 
 /// SPEC §2's rules around xⁿ when n is only known at run time: 1 for n <= 0 (the limit of

@@ -7,6 +7,7 @@
 use crate::builder::FunctionBuilder;
 use crate::entry::{add_entry, location, read_varying, vertex_inputs, vertex_output};
 use crate::module::ModuleContext;
+use crate::terms::Extent;
 use crate::{FRAGMENT_ENTRY, VERTEX_ENTRY, terms};
 use naga::{
     BinaryOperator as Op, Expression, Function, Handle, MathFunction as M, ShaderStage, Span, Type,
@@ -34,7 +35,6 @@ fn local_with(f: &mut FunctionBuilder, name: &str, ty: Handle<Type>, value: Expr
 /// `fn light_term(kind, position, to_light, color, attenuation, p, n, v, kd, ks) -> vec3`.
 fn light_term(cx: &mut ModuleContext, m: UberMaterial) -> Handle<Function> {
     let t = cx.types;
-    let safe_normalize = cx.safe_normalize();
     let mut f = FunctionBuilder::new("light_term");
     let kind = f.argument("kind", t.f32, None);
     let [position, to_light, color, coefficients, p, n, v, kd, ks] = [
@@ -57,9 +57,9 @@ fn light_term(cx: &mut ModuleContext, m: UberMaterial) -> Handle<Function> {
     let point = flag_is(&mut f, kind, 1.0);
     f.if_then(point, |f| {
         let towards = f.sub(position, p);
-        let l = f.call(safe_normalize, vec![towards]);
+        let (l, d, d2) = terms::direction_and_distance(cx, f, towards, "point");
         f.store(l_var, l);
-        let a = terms::attenuation(cx, f, coefficients, towards, "point");
+        let a = terms::attenuation(cx, f, coefficients, (d, d2), "point");
         f.store(attenuation_var, a);
     });
     let l = f.load(l_var);
@@ -76,7 +76,7 @@ fn light_term(cx: &mut ModuleContext, m: UberMaterial) -> Handle<Function> {
         halfway,
         |f| {
             let l_plus_v = f.add(l, v);
-            let h = f.call(safe_normalize, vec![l_plus_v]);
+            let h = terms::normalize(cx, f, l_plus_v, Extent::AtMostTwo);
             let n_dot_h = f.dot(n, h);
             let cosine = f.math1(M::Saturate, n_dot_h);
             f.store(cosine_var, cosine);
@@ -151,7 +151,6 @@ fn shade(
     light_term: Handle<Function>,
 ) -> Handle<Function> {
     let t = cx.types;
-    let safe_normalize = cx.safe_normalize();
     let mut f = FunctionBuilder::new("shade");
     let p = f.argument("world_position", t.vec3, None);
     let normal = f.argument("world_normal", t.vec3, None);
@@ -180,7 +179,7 @@ fn shade(
         let ambient_term = f.mul(ka, ambient);
         let base = f.add(ke, ambient_term);
         f.store(total, base);
-        let n = f.call(safe_normalize, vec![normal]);
+        let n = terms::normalize(cx, f, normal, Extent::Unbounded);
         let [_, _, _, eye_position, view_direction] = h.camera;
         let view_direction = uniform(cx, f, view_direction);
         let v_var = local_with(f, "v", t.vec3, view_direction);
@@ -189,7 +188,7 @@ fn shade(
         f.if_then(local_viewer, |f| {
             let eye = uniform(cx, f, eye_position);
             let towards = f.sub(eye, p);
-            let v = f.call(safe_normalize, vec![towards]);
+            let v = terms::normalize(cx, f, towards, Extent::Unbounded);
             f.store(v_var, v);
         });
         let v = f.load(v_var);
@@ -212,11 +211,7 @@ fn shade(
         }
     });
     let total = f.load(total);
-    let zero = f.float(0.0);
-    let zero = f.splat3(zero);
-    let one = f.float(1.0);
-    let one = f.splat3(one);
-    let clamped = f.math(M::Clamp, total, Some(zero), Some(one));
+    let clamped = terms::output(&mut f, total);
     let function = f.finish_returning(clamped);
     cx.module.functions.append(function, Span::UNDEFINED)
 }

@@ -164,8 +164,9 @@ pub struct SpecularEvaluation {
     pub exponent: ExponentSource,
     /// How xⁿ is computed.
     pub power: PowerForm,
-    /// V.
-    pub view: View,
+    /// V, where a light reads it: not when every light's H is a per-frame uniform
+    /// (halfway form, infinite viewer, directional lights only).
+    pub view: Option<View>,
 }
 
 /// One light of the sum, with the members it reads.
@@ -330,7 +331,9 @@ impl Wiring<'_> {
         if plan.is_lit() {
             self.camera(CameraField::NormalMatrix, MemberType::Mat3x3);
         }
-        if let Some(s) = plan.specular {
+        if let Some(s) = plan.specular
+            && plan.reads_view()
+        {
             self.view(s.viewer);
         }
         if plan.ambient.is_some() {
@@ -475,7 +478,7 @@ impl Wiring<'_> {
             form: s.form,
             exponent: self.exponent(s.exponent),
             power: s.power,
-            view: self.view(s.viewer),
+            view: plan.reads_view().then(|| self.view(s.viewer)),
         });
         let lights = plan
             .lights

@@ -3,20 +3,21 @@
 //! for both together the halfway vector H. They follow the generated code's rules for
 //! degenerate input: a vector with no usable direction gives zero.
 
-/// The smallest largest-component magnitude of a usable direction (f32's smallest normal).
-const SMALLEST: f64 = f32::MIN_POSITIVE as f64;
-/// The largest largest-component magnitude of a usable direction.
-const LARGEST: f64 = 1e38_f32 as f64;
+/// The smallest |v|² of a usable direction (f32's smallest normal).
+const SMALLEST_SQUARED: f64 = f32::MIN_POSITIVE as f64;
+/// The largest |v|² of a usable direction.
+const LARGEST_SQUARED: f64 = 1e38_f32 as f64;
 
-/// `v` at unit length, or zero when it has no usable direction.
+/// `v` at unit length, or zero when it has no usable direction (|v|² outside
+/// [2⁻¹²⁶, 1e38], or NaN).
 pub fn unit_or_zero(v: [f64; 3]) -> [f64; 3] {
-    let largest = v.iter().fold(0.0f64, |m, c| m.max(c.abs()));
-    if !(SMALLEST..=LARGEST).contains(&largest) || v.iter().any(|c| c.is_nan()) {
+    let length2: f64 = v.iter().map(|c| c * c).sum();
+    // `contains` is false for NaN.
+    if !(SMALLEST_SQUARED..=LARGEST_SQUARED).contains(&length2) {
         return [0.0; 3];
     }
-    let scaled = v.map(|c| c / largest);
-    let length = scaled.iter().map(|c| c * c).sum::<f64>().sqrt();
-    scaled.map(|c| c / length)
+    let length = length2.sqrt();
+    v.map(|c| c / length)
 }
 
 /// L of a directional light shining along `direction`: `−normalize(direction)`.
@@ -44,6 +45,11 @@ mod tests {
         assert_eq!(halfway([0.0, 0.0, 1.0], [0.0, 0.0, -1.0]), [0.0; 3]);
         assert_eq!(unit_or_zero([f64::NAN, 0.0, 1.0]), [0.0; 3]);
         assert_eq!(unit_or_zero([1e-40, 0.0, 0.0]), [0.0; 3]);
+        // Usable: |v| ≥ 1.1e-19 and ≤ 1e19.
+        assert_eq!(unit_or_zero([0.0, 2e-19, 0.0]), [0.0, 1.0, 0.0]);
+        assert_eq!(unit_or_zero([0.0, 1e-20, 0.0]), [0.0; 3]);
+        assert_eq!(unit_or_zero([0.0, 0.0, 9e18]), [0.0, 0.0, 1.0]);
+        assert_eq!(unit_or_zero([0.0, 0.0, 2e19]), [0.0; 3]);
         let h = halfway([1.0, 0.0, 0.0], [0.0, 1.0, 0.0]);
         assert!((h[0] - h[1]).abs() < 1e-15 && (h[0] * h[0] * 2.0 - 1.0).abs() < 1e-15);
     }

@@ -216,6 +216,16 @@ impl Equation {
             .is_some_and(|s| s.form == SpecularForm::Halfway && s.viewer == Viewer::Infinite)
     }
 
+    /// Whether a specular term reads V: the reflect form always; the halfway form unless
+    /// every light's H is the same everywhere.
+    pub fn reads_view(&self) -> bool {
+        self.specular.is_some_and(|s| {
+            s.form == SpecularForm::Reflect
+                || !self.halfway_is_constant()
+                || self.lights.contains(&LightKind::Point)
+        })
+    }
+
     /// Whether the mesh's vertex colour is read.
     pub fn needs_vertex_color(&self) -> bool {
         self.coefficients()

@@ -7,9 +7,8 @@
 //! ```
 //!
 //! Degenerate input (SPEC §2 asks for a defined result, the same on GPU and CPU):
-//! - a direction is unusable when its largest component magnitude is below f32's smallest
-//!   normal number or above 1e38 (as an f32), or when any component is NaN: it normalizes
-//!   to zero, so an
+//! - a direction is unusable when its squared length is below f32's smallest normal
+//!   number or above 1e38 (as an f32), or NaN: it normalizes to zero, so an
 //!   unusable normal leaves emissive + ambient, and an unusable L or H contributes nothing;
 //! - dot products are clamped to [0, 1];
 //! - the attenuation denominator is raised to 2⁻¹⁶, and a denominator that is negative or
@@ -21,10 +20,10 @@ use phongc_check::{
     Coefficient, Light, LightSource, Material, Model, Object, PowerForm, SpecularForm, Viewer,
 };
 
-/// The smallest largest-component magnitude of a usable direction (f32's smallest normal).
+/// The smallest |v|² of a usable direction (f32's smallest normal).
 const SMALLEST_USABLE: f64 = 1.175_494_350_822_287_5e-38;
-/// The largest largest-component magnitude of a usable direction, and the largest usable
-/// attenuation denominator: 1e38 as an f32.
+/// The largest |v|² of a usable direction, and the largest usable attenuation
+/// denominator: 1e38 as an f32.
 const LARGEST_USABLE: f64 = 1e38_f32 as f64;
 /// Attenuation denominators are raised to this (2⁻¹⁶).
 const SMALLEST_DENOMINATOR: f64 = 1.0 / 65536.0;
@@ -61,14 +60,12 @@ pub struct SurfacePoint {
 
 /// `v` scaled to unit length, or zero when `v` has no usable direction.
 pub fn direction(v: DVec3) -> DVec3 {
-    // `max_element` passes over a NaN (f64::max returns the other operand), so NaN is
-    // tested for itself.
-    let largest = v.abs().max_element();
-    if v.is_nan() || !(SMALLEST_USABLE..=LARGEST_USABLE).contains(&largest) {
+    let length2 = v.length_squared();
+    // `contains` is false for NaN, whichever component holds it.
+    if !(SMALLEST_USABLE..=LARGEST_USABLE).contains(&length2) {
         return DVec3::ZERO;
     }
-    let scaled = v / largest;
-    scaled / scaled.length()
+    v / length2.sqrt()
 }
 
 fn coefficient(c: &Coefficient, point: &SurfacePoint, env: &Environment<'_>) -> DVec3 {
@@ -139,7 +136,7 @@ pub fn shade(
     let ke = DVec3::from(material.emissive);
     let kd = coefficient(&material.diffuse, point, env);
     if model == Model::Unlit {
-        return (ke + kd).clamp(DVec3::ZERO, DVec3::ONE);
+        return output(ke + kd);
     }
     let ka = coefficient(&material.ambient, point, env);
     let ks = DVec3::from(material.specular);
@@ -173,7 +170,16 @@ pub fn shade(
         let spec = highlight(n_dot_l, cosine, material.shininess, power);
         total += DVec3::from(light.color) * attenuated * (kd * n_dot_l + ks * spec);
     }
-    total.clamp(DVec3::ZERO, DVec3::ONE)
+    output(total)
+}
+
+/// I clamped to [0, 1] per channel, NaN to 0.
+fn output(total: DVec3) -> DVec3 {
+    DVec3::from_array(
+        total
+            .to_array()
+            .map(|c| if c > 0.0 { c.min(1.0) } else { 0.0 }),
+    )
 }
 
 #[cfg(test)]
@@ -251,6 +257,9 @@ mod tests {
             DVec3::new(f64::NAN, 0.0, 1.0),
             DVec3::new(1e-40, 0.0, 0.0),
             DVec3::splat(f64::INFINITY),
+            // |N|² outside f32's normal range.
+            DVec3::new(0.0, 0.0, 1e-30),
+            DVec3::new(0.0, 0.0, 1e30),
         ] {
             let p = SurfacePoint {
                 normal,
@@ -266,8 +275,8 @@ mod tests {
             );
             assert_eq!(c, DVec3::splat(0.1), "normal {normal:?}: ambient only");
         }
-        // Huge and tiny (but normal-range) normals are still usable.
-        for normal in [DVec3::new(0.0, 0.0, 1e30), DVec3::new(0.0, 0.0, 1e-30)] {
+        // Large and small normals whose squared length is in f32's range are usable.
+        for normal in [DVec3::new(0.0, 0.0, 1e18), DVec3::new(0.0, 0.0, 1e-18)] {
             let p = SurfacePoint {
                 normal,
                 ..Default::default()

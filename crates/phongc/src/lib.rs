@@ -41,7 +41,7 @@ pub use phongc_lower::{
 };
 /// The entry points every generated module has (SPEC §4).
 pub use phongc_lower::{FRAGMENT_ENTRY, VERTEX_ENTRY};
-pub use stats::StageSize;
+pub use stats::{StageSize, spirv_function_instructions};
 pub use uber::{CompiledUber, compile_uber};
 pub use write::{write_atomically, write_outputs};
 

@@ -18,8 +18,9 @@ pub struct StageSize {
 const OP_FUNCTION: u32 = 54;
 const OP_FUNCTION_END: u32 = 56;
 
-/// Counts the instructions of SPIR-V `words` that lie inside function definitions.
-pub(crate) fn function_instructions(words: &[u32]) -> usize {
+/// Counts the instructions of SPIR-V `words` that lie inside function definitions: the
+/// code, not the declarations.
+pub fn spirv_function_instructions(words: &[u32]) -> usize {
     let (mut at, mut count, mut inside) = (5, 0, false);
     while at < words.len() {
         let (length, opcode) = ((words[at] >> 16) as usize, words[at] & 0xffff);
@@ -95,7 +96,7 @@ pub(crate) fn fragment_size(validated: &Validated, name: &str) -> Result<StageSi
         .iter()
         .find(|e| e.name == phongc_lower::FRAGMENT_ENTRY);
     Ok(StageSize {
-        spirv_instructions: function_instructions(&words),
+        spirv_instructions: spirv_function_instructions(&words),
         naga_expressions: entry
             .map_or(0, |e| reachable_expressions(&validated.module, &e.function)),
     })
@@ -127,6 +128,6 @@ mod tests {
             (1 << 16) | 253,
             (1 << 16) | OP_FUNCTION_END,
         ];
-        assert_eq!(function_instructions(&words), 4);
+        assert_eq!(spirv_function_instructions(&words), 4);
     }
 }

@@ -155,14 +155,31 @@ impl Walk<'_> {
             if let ExponentSource::Uniform(m) = s.exponent {
                 self.member(m, Field::Material(MaterialField::Shininess));
             }
+            // V counts as read only where a light's highlight computes with it.
+            let computes_with_v = s.form == SpecularForm::Reflect
+                || lit.lights.iter().any(|l| {
+                    !matches!(
+                        l,
+                        LightEvaluation::Directional {
+                            halfway: Some(_),
+                            ..
+                        }
+                    )
+                });
+            assert_eq!(
+                s.view.is_some(),
+                computes_with_v,
+                "V is declared where read"
+            );
             match s.view {
-                View::Local { eye, position } => {
+                Some(View::Local { eye, position }) => {
                     self.member(eye, Field::Camera(CameraField::EyePosition));
                     self.argument(position, ShadeInput::WorldPosition);
                 }
-                View::Infinite { direction } => {
+                Some(View::Infinite { direction }) => {
                     self.member(direction, Field::Camera(CameraField::ViewDirection))
                 }
+                None => {}
             }
         }
         for (i, &light) in lit.lights.iter().enumerate() {

@@ -1,7 +1,7 @@
 //! Measuring `model = auto`'s candidates with the CPU reference (the `auto` feature).
 
 use super::{AutoChoice, Candidate, EVALUATION_SIZE, per_pixel};
-use crate::stats::function_instructions;
+use crate::stats::spirv_function_instructions;
 use naga::ShaderStage;
 use phongc_check::{Coefficient, Mesh, Model, Object, PowerForm, Scene, SpecularForm};
 use phongc_reference::{BACKGROUND, SceneGeometry, rasterize_scene, shade_scene};
@@ -46,7 +46,7 @@ fn stage_instructions(
     let validated = phongc_emit::validate(phongc_lower::lower(&plan)).map_err(internal)?;
     let count = |stage, entry| {
         phongc_emit::write_spirv_stage(&validated, stage, entry)
-            .map(|words| function_instructions(&words) as f64)
+            .map(|words| spirv_function_instructions(&words) as f64)
             .map_err(internal)
     };
     Ok((

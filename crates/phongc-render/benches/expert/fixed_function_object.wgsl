@@ -1,0 +1,40 @@
+// Written by hand: Blinn with an infinite viewer and a directional light, so L and H are
+// per-frame uniforms; pearl baked in. phongc's interface for `fixed_function_object.ball`.
+
+struct Camera {
+    view_proj: mat4x4<f32>,
+    model: mat4x4<f32>,
+    normal_matrix: mat3x3<f32>,
+}
+
+struct Lights {
+    ambient: vec3<f32>,
+    light0_to_light: vec3<f32>,
+    light0_halfway: vec3<f32>,
+    light0_color: vec3<f32>,
+}
+
+struct Varyings {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) normal: vec3<f32>,
+}
+
+@group(0) @binding(0) var<uniform> camera: Camera;
+@group(0) @binding(1) var<uniform> lights: Lights;
+
+@vertex
+fn vs_main(@location(0) position: vec3<f32>, @location(1) normal: vec3<f32>) -> Varyings {
+    return Varyings(camera.view_proj * (camera.model * vec4(position, 1.0)), camera.normal_matrix * normal);
+}
+
+@fragment
+fn fs_main(in: Varyings) -> @location(0) vec4<f32> {
+    let l2 = dot(in.normal, in.normal);
+    let n = select(vec3(0.0), in.normal * inverseSqrt(l2), l2 >= 1.17549435e-38 & l2 <= 1e38);
+    let n_dot_l = saturate(dot(n, lights.light0_to_light));
+    let highlight = select(0.0, pow(saturate(dot(n, lights.light0_halfway)), 11.264), n_dot_l > 0.0);
+    let color = vec3(0.25, 0.20725, 0.20725) * lights.ambient
+        + lights.light0_color * (vec3(1.0, 0.829, 0.829) * n_dot_l + vec3(0.296648) * highlight);
+    // Clamped, NaN to 0: clamp and saturate leave NaN undefined.
+    return vec4(select(vec3(0.0), min(color, vec3(1.0)), color > vec3(0.0)), 1.0);
+}
