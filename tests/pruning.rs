@@ -79,7 +79,7 @@ fn a_diffuse_only_directional_shader_has_no_pow_no_view_vector_and_no_eye_unifor
     // No eye position or view direction read: there is no view vector to compute.
     assert_eq!(
         members_read(module, "Camera"),
-        set(&["model", "normal_matrix", "view_proj"])
+        set(&["model_view_proj", "normal_matrix"])
     );
     // L is the host's; no ambient (ka = 0), no attenuation, no material uniform.
     assert_eq!(
@@ -112,7 +112,8 @@ fn a_diffuse_only_directional_shader_has_no_pow_no_view_vector_and_no_eye_unifor
 fn an_unlit_shader_declares_no_normal_and_no_lights() {
     let shader = only_shader("shader s { material = emerald; model = unlit }");
     let module = &shader.validated.module;
-    assert_eq!(members_read(module, "Camera"), set(&["model", "view_proj"]));
+    // One matrix to clip space: nothing reads the world position.
+    assert_eq!(members_read(module, "Camera"), set(&["model_view_proj"]));
     assert!(members_read(module, "Lights").is_empty());
     assert!(shader.plan.interface().binding(1).is_none());
     let inputs: Vec<&str> = shader
@@ -227,7 +228,7 @@ fn per_frame_constants_are_not_recomputed_per_pixel() {
     // No light computes with V, so it is neither declared nor read.
     assert_eq!(
         members_declared(module, "Camera"),
-        set(&["model", "normal_matrix", "view_proj"])
+        set(&["model_view_proj", "normal_matrix"])
     );
     // With a local viewer, V and H depend on the position and are computed per pixel.
     let local = only_shader(

@@ -56,6 +56,11 @@ impl UniformSources<'_> {
                 .as_mat4()
                 .to_cols_array()
                 .to_vec(),
+                // The origin's translations cancel: view_proj · T(o) · T(−o) · model.
+                CameraField::ModelViewProj => (self.camera.view_projection * self.model)
+                    .as_mat4()
+                    .to_cols_array()
+                    .to_vec(),
                 CameraField::Model => (DMat4::from_translation(-self.origin) * self.model)
                     .as_mat4()
                     .to_cols_array()

@@ -8,7 +8,8 @@ use naga::{
     ShaderStage, Span, StructMember, Type, TypeInner,
 };
 use phongc_plan::{
-    Interface, LightingPlan, MemberRef, StageWiring, VaryingInterpolation, VaryingRef, VertexValue,
+    ClipTransform, Interface, LightingPlan, MemberRef, StageWiring, VaryingInterpolation,
+    VaryingRef, VertexValue,
 };
 
 pub(crate) fn location(location: u32, interpolation: Option<VaryingInterpolation>) -> Binding {
@@ -89,13 +90,27 @@ pub(crate) fn vertex(
     f.set_result(output, None);
     let one = f.float(1.0);
     let local = f.compose(t.vec4, vec![inputs[evaluation.position.index()], one]);
-    let model = load(cx, &mut f, evaluation.model);
-    let world = f.mul(model, local);
-    let world = f.name(world, "world");
-    let view_proj = load(cx, &mut f, evaluation.view_proj);
-    let clip = f.mul(view_proj, world);
+    let to_world = |f: &mut FunctionBuilder, model: MemberRef| {
+        let model = load(cx, f, model);
+        let world = f.mul(model, local);
+        f.name(world, "world")
+    };
+    let (clip, world) = match evaluation.clip {
+        ClipTransform::ViaWorld { model, view_proj } => {
+            let world = to_world(&mut f, model);
+            let view_proj = load(cx, &mut f, view_proj);
+            (f.mul(view_proj, world), Some(world))
+        }
+        ClipTransform::Direct { model_view_proj } => {
+            let matrix = load(cx, &mut f, model_view_proj);
+            (f.mul(matrix, local), None)
+        }
+    };
     let value = |f: &mut FunctionBuilder, value: VertexValue| match value {
-        VertexValue::WorldPosition => {
+        VertexValue::WorldPosition(model) => {
+            // The plan reaches clip space through the world wherever it reads the world
+            // position, so `world` is there; computing it again would also be right.
+            let world = world.unwrap_or_else(|| to_world(f, model));
             let p = f.xyz(world);
             f.name(p, "world_position")
         }

@@ -57,11 +57,29 @@ impl ArgumentRef {
     }
 }
 
+/// How the vertex stage reaches clip space.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum ClipTransform {
+    /// Through the world position, which the stage also passes on or shades with:
+    /// `view_proj · (model · position)`.
+    ViaWorld {
+        /// Object → world.
+        model: MemberRef,
+        /// World → clip.
+        view_proj: MemberRef,
+    },
+    /// `model_view_proj · position`: nothing reads the world position.
+    Direct {
+        /// Object → clip.
+        model_view_proj: MemberRef,
+    },
+}
+
 /// A value the vertex stage computes from its inputs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum VertexValue {
-    /// `(model · position).xyz`.
-    WorldPosition,
+    /// `(model · position).xyz`, with `model` the object → world matrix.
+    WorldPosition(MemberRef),
     /// `normal_matrix · normal`.
     WorldNormal {
         /// The normal attribute.
@@ -212,10 +230,8 @@ pub struct LitEvaluation {
 pub struct Evaluation {
     /// The position attribute.
     pub position: InputRef,
-    /// Object → world.
-    pub model: MemberRef,
-    /// World → clip.
-    pub view_proj: MemberRef,
+    /// How it reaches clip space.
+    pub clip: ClipTransform,
     /// The stage and what flows into it.
     pub stage: StageWiring,
     /// ke, if non-zero.
@@ -270,8 +286,7 @@ pub(crate) fn wire(plan: &Equation) -> (Interface, Evaluation) {
     };
     w.declare_in_order();
     let position = w.interface.input(VertexAttribute::Position);
-    let model = w.camera(CameraField::Model, MemberType::Mat4x4);
-    let view_proj = w.camera(CameraField::ViewProj, MemberType::Mat4x4);
+    let clip = w.clip();
     let emissive = plan.emissive.map(|c| w.source(c));
     let ambient = plan.ambient.map(|c| AmbientTerm {
         coefficient: w.source(c),
@@ -282,8 +297,7 @@ pub(crate) fn wire(plan: &Equation) -> (Interface, Evaluation) {
     let stage = w.stage();
     let evaluation = Evaluation {
         position,
-        model,
-        view_proj,
+        clip,
         stage,
         emissive,
         ambient,
@@ -326,8 +340,7 @@ impl Wiring<'_> {
                 _ => {}
             }
         }
-        self.camera(CameraField::ViewProj, MemberType::Mat4x4);
-        self.camera(CameraField::Model, MemberType::Mat4x4);
+        self.clip();
         if plan.is_lit() {
             self.camera(CameraField::NormalMatrix, MemberType::Mat3x3);
         }
@@ -381,6 +394,20 @@ impl Wiring<'_> {
     fn camera(&mut self, field: CameraField, ty: MemberType) -> MemberRef {
         self.interface
             .member(Uniform::Camera, Field::Camera(field), ty)
+    }
+
+    /// The world position is computed only where something reads it.
+    fn clip(&mut self) -> ClipTransform {
+        if self.plan.needs_position() {
+            ClipTransform::ViaWorld {
+                view_proj: self.camera(CameraField::ViewProj, MemberType::Mat4x4),
+                model: self.camera(CameraField::Model, MemberType::Mat4x4),
+            }
+        } else {
+            ClipTransform::Direct {
+                model_view_proj: self.camera(CameraField::ModelViewProj, MemberType::Mat4x4),
+            }
+        }
     }
 
     fn lights_member(&mut self, field: LightsField) -> MemberRef {
@@ -497,7 +524,9 @@ impl Wiring<'_> {
     /// How the vertex stage computes `input`.
     fn vertex_value(&mut self, input: ShadeInput) -> VertexValue {
         match input {
-            ShadeInput::WorldPosition => VertexValue::WorldPosition,
+            ShadeInput::WorldPosition => {
+                VertexValue::WorldPosition(self.camera(CameraField::Model, MemberType::Mat4x4))
+            }
             ShadeInput::WorldNormal => VertexValue::WorldNormal {
                 normal: self.interface.input(VertexAttribute::Normal),
                 matrix: self.camera(CameraField::NormalMatrix, MemberType::Mat3x3),

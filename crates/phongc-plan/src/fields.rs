@@ -20,6 +20,9 @@ pub enum Field {
 pub enum CameraField {
     /// World (camera-relative) → clip.
     ViewProj,
+    /// Object → clip in one matrix (`view_proj · model`), for shaders that read no world
+    /// position: one matrix product per vertex instead of two.
+    ModelViewProj,
     /// Object → world (camera-relative).
     Model,
     /// The inverse transpose of `model`'s upper 3×3.
@@ -122,6 +125,7 @@ impl Field {
         let fixed = match self {
             Field::Camera(c) => match c {
                 CameraField::ViewProj => "view_proj",
+                CameraField::ModelViewProj => "model_view_proj",
                 CameraField::Model => "model",
                 CameraField::NormalMatrix => "normal_matrix",
                 CameraField::EyePosition => "eye_position",

@@ -17,8 +17,9 @@ pub mod layout;
 pub mod uber;
 
 pub use evaluation::{
-    AmbientTerm, ArgumentRef, Evaluation, ExponentSource, LightEvaluation, LitEvaluation,
-    ShadeInput, Source, SpecularEvaluation, StageWiring, TextureRead, VertexValue, View,
+    AmbientTerm, ArgumentRef, ClipTransform, Evaluation, ExponentSource, LightEvaluation,
+    LitEvaluation, ShadeInput, Source, SpecularEvaluation, StageWiring, TextureRead, VertexValue,
+    View,
 };
 pub use fields::{CameraField, Field, LightField, LightsField, MaterialField};
 pub use handles::{BindingRef, InputRef, MemberRef, VaryingRef};

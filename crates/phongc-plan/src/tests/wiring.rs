@@ -87,7 +87,9 @@ impl Walk<'_> {
 
     fn vertex_value(&mut self, value: VertexValue, expected: ShadeInput) {
         match (value, expected) {
-            (VertexValue::WorldPosition, ShadeInput::WorldPosition) => {}
+            (VertexValue::WorldPosition(model), ShadeInput::WorldPosition) => {
+                self.member(model, Field::Camera(CameraField::Model));
+            }
             (VertexValue::WorldNormal { normal, matrix }, ShadeInput::WorldNormal) => {
                 self.input(normal, VertexAttribute::Normal);
                 self.member(matrix, Field::Camera(CameraField::NormalMatrix));
@@ -105,8 +107,17 @@ impl Walk<'_> {
     fn walk(&mut self) {
         let e = self.plan.evaluation();
         self.input(e.position, VertexAttribute::Position);
-        self.member(e.model, Field::Camera(CameraField::Model));
-        self.member(e.view_proj, Field::Camera(CameraField::ViewProj));
+        match e.clip {
+            ClipTransform::ViaWorld { model, view_proj } => {
+                assert!(self.plan.equation.needs_position());
+                self.member(model, Field::Camera(CameraField::Model));
+                self.member(view_proj, Field::Camera(CameraField::ViewProj));
+            }
+            ClipTransform::Direct { model_view_proj } => {
+                assert!(!self.plan.equation.needs_position());
+                self.member(model_view_proj, Field::Camera(CameraField::ModelViewProj));
+            }
+        }
         match &e.stage {
             StageWiring::Vertex { arguments, color } => {
                 for (i, &(input, value)) in arguments.iter().enumerate() {

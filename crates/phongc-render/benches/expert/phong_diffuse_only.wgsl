@@ -2,8 +2,7 @@
 // light. phongc's interface for `phong_diffuse_only.ball`.
 
 struct Camera {
-    view_proj: mat4x4<f32>,
-    model: mat4x4<f32>,
+    model_view_proj: mat4x4<f32>,
     normal_matrix: mat3x3<f32>,
 }
 
@@ -23,7 +22,7 @@ struct Varyings {
 
 @vertex
 fn vs_main(@location(0) position: vec3<f32>, @location(1) normal: vec3<f32>) -> Varyings {
-    return Varyings(camera.view_proj * (camera.model * vec4(position, 1.0)), camera.normal_matrix * normal);
+    return Varyings(camera.model_view_proj * vec4(position, 1.0), camera.normal_matrix * normal);
 }
 
 @fragment

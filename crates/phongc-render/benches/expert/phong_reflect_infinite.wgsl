@@ -2,8 +2,7 @@
 // directional light, chrome baked in. phongc's interface for `phong_reflect_infinite.ball`.
 
 struct Camera {
-    view_proj: mat4x4<f32>,
-    model: mat4x4<f32>,
+    model_view_proj: mat4x4<f32>,
     normal_matrix: mat3x3<f32>,
     view_direction: vec3<f32>,
 }
@@ -28,7 +27,7 @@ const KS = vec3(0.774597, 0.774597, 0.774597);
 
 @vertex
 fn vs_main(@location(0) position: vec3<f32>, @location(1) normal: vec3<f32>) -> Varyings {
-    return Varyings(camera.view_proj * (camera.model * vec4(position, 1.0)), camera.normal_matrix * normal);
+    return Varyings(camera.model_view_proj * vec4(position, 1.0), camera.normal_matrix * normal);
 }
 
 @fragment
