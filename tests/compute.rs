@@ -19,7 +19,9 @@ use phongc_gpu::Gpu;
 use phongc_reference::lighting::Environment;
 use phongc_reference::sampling::Textures;
 use phongc_tests::XorShift;
-use phongc_tests::accuracy::{bound, f32_round, r3, reference_at, rv, sample_floats, unit};
+use phongc_tests::accuracy::{
+    bound, f32_round, finite_or_zero, r3, reference_at, rv, sample_floats, unit,
+};
 
 const SAMPLES_PER_CONFIG: usize = 768 * 64;
 
@@ -412,12 +414,13 @@ fn nan_infinities_and_subnormals_on_every_input_give_the_documented_result() {
                 &env,
                 &point,
             );
-            // The bound at the same point with the hostile component made harmless: the
-            // terms that survive are computed exactly as there.
-            let finite = |v: DVec3| {
-                DVec3::from_array(v.to_array().map(|c| if c.is_finite() { c } else { 0.0 }))
-            };
-            let allowed = bound(scene, &object.material, specular, finite(p), finite(n));
+            let allowed = bound(
+                scene,
+                &object.material,
+                specular,
+                finite_or_zero(p),
+                finite_or_zero(n),
+            );
             for c in 0..3 {
                 let g = f64::from(gpu_value[c]);
                 assert!(

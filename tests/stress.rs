@@ -21,7 +21,9 @@ use phongc_gpu::Gpu;
 use phongc_reference::lighting::Environment;
 use phongc_reference::sampling::Textures;
 use phongc_tests::XorShift;
-use phongc_tests::accuracy::{bound, f32_round, r3, reference_at, rv, sample_floats, unit};
+use phongc_tests::accuracy::{
+    bound, f32_round, finite_or_zero, r3, reference_at, rv, sample_floats, unit,
+};
 use proptest::prelude::*;
 use std::sync::OnceLock;
 
@@ -165,6 +167,8 @@ fn sample(rng: &mut XorShift, i: usize, scene: &Scene) -> (DVec3, DVec3) {
         10 => (eye, n),                           // at the eye
         11 => (light_point.map(|q| (q + eye) * 0.5).unwrap_or(p), n), // L = −V
         12 => (p, DVec3::new(f64::NAN, 0.0, 1.0)), // one NaN component: unusable
+        13 => (DVec3::new(p.x, f64::NAN, p.z), n), // a NaN position: no V, no point L
+        14 => (DVec3::new(p.x, p.y, f64::INFINITY), n), // an infinite one: the same
         _ => (p, n),
     };
     (rv(p), rv(n))
@@ -207,7 +211,13 @@ fn check(case: &Case) -> Result<(), TestCaseError> {
     let object = &relative.objects[0];
     for (i, ((p, n), gpu_value)) in points.iter().zip(&results).enumerate() {
         let reference = reference_at(object, &env, *p, *n);
-        let allowed = bound(&relative, &object.material, case.specular, *p, *n);
+        let allowed = bound(
+            &relative,
+            &object.material,
+            case.specular,
+            finite_or_zero(*p),
+            finite_or_zero(*n),
+        );
         for c in 0..3 {
             let g = f64::from(gpu_value[c]);
             prop_assert!(g.is_finite(), "sample {i}: {g} at p {p:?} n {n:?}");
