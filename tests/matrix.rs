@@ -242,3 +242,146 @@ fn the_uber_shader_passes_the_independent_validators() {
 fn spirv_file_bytes(words: &[u32]) -> Vec<u8> {
     words.iter().flat_map(|w| w.to_le_bytes()).collect()
 }
+
+/// HLSL goes through glslang's HLSL front end, each entry point as its stage.
+#[test]
+fn glslang_accepts_every_hlsl_entry_point() {
+    let dir = tempfile::tempdir().unwrap();
+    for shader in compiled_matrix() {
+        let path = dir.path().join(format!("{}.hlsl", shader.name()));
+        std::fs::write(&path, shader.hlsl().unwrap()).unwrap();
+        for (stage, entry) in [("vert", "vs_main"), ("frag", "fs_main")] {
+            let mut command = tool("glslangValidator", "glslang-tools");
+            command
+                .args(["-D", "-V", "-S", stage, "-e", entry, "-o"])
+                .arg(dir.path().join("out.spv"))
+                .arg(&path);
+            run_ok(
+                command,
+                &format!("glslangValidator -D on {} ({stage})", shader.name()),
+            );
+        }
+    }
+}
+
+/// No Metal compiler runs on Linux, so MSL is checked for what a Metal host binds: both
+/// entry points with their stage attributes, and each resource the interface declares at
+/// a Metal slot. (naga validated the module it is written from.)
+#[test]
+fn msl_declares_both_entry_points_and_every_resource() {
+    for shader in compiled_matrix() {
+        let msl = shader.msl().unwrap();
+        assert!(
+            msl.starts_with("// language: metal2.0"),
+            "{}",
+            shader.name()
+        );
+        assert!(
+            msl.contains("vertex vs_mainOutput vs_main("),
+            "{}:\n{msl}",
+            shader.name()
+        );
+        assert!(
+            msl.contains("fragment fs_mainOutput fs_main("),
+            "{}:\n{msl}",
+            shader.name()
+        );
+        for binding in &shader.plan.interface().bindings {
+            let slot = match binding.kind {
+                phongc::plan::BindingKind::Uniform(_) => "[[buffer(",
+                phongc::plan::BindingKind::Texture(_) => "[[texture(",
+                phongc::plan::BindingKind::Sampler => "[[sampler(",
+            };
+            assert!(
+                msl.lines()
+                    .any(|l| l.contains(binding.name) && l.contains(slot)),
+                "{}: {} has no {slot}…)]]:\n{msl}",
+                shader.name(),
+                binding.name
+            );
+        }
+    }
+}
+
+/// GLSL is in OpenGL's clip space unless asked for wgpu's GL convention, which converts
+/// WebGPU's at the end of the vertex stage.
+#[test]
+fn glsl_is_in_opengl_clip_space_by_default() {
+    let flip = "gl_Position.yz = vec2(-gl_Position.y, gl_Position.z * 2.0 - gl_Position.w);";
+    for shader in compiled_matrix() {
+        for version in [GlslVersion::V450, GlslVersion::V330, GlslVersion::Es300] {
+            let (vert, _) = shader.glsl(version).unwrap();
+            assert!(
+                !vert.contains("gl_Position.yz"),
+                "{}:\n{vert}",
+                shader.name()
+            );
+            let [wgpu_gl, _] = shader
+                .glsl_stages(version, phongc::GlslClipSpace::WgpuGl)
+                .unwrap();
+            assert!(wgpu_gl.source.contains(flip), "{}", shader.name());
+        }
+    }
+}
+
+/// The manifest names exactly what each GLSL stage declares: every attribute name is an
+/// `in` of the vertex stage, and each binding's name in a stage is its uniform block or
+/// combined sampler there, null exactly where the stage declares none for it.
+#[test]
+fn the_manifest_names_what_each_glsl_stage_declares() {
+    let sources = phongc::load_sources(&[phongc_tests::repo_root().join("shaders")]).unwrap();
+    let shaders = phongc::compile(sources).shaders().unwrap();
+    for version in [GlslVersion::V450, GlslVersion::V330, GlslVersion::Es300] {
+        let files = phongc::build_outputs(&shaders, phongc::Targets::ALL, version).unwrap();
+        let text = |name: &str| {
+            let file = files.iter().find(|f| f.name == name).expect(name);
+            String::from_utf8(file.bytes.clone()).unwrap()
+        };
+        let manifest: serde_json::Value = serde_json::from_str(&text("manifest.json")).unwrap();
+        assert_eq!(manifest["glsl_clip_space"], "opengl");
+        for entry in manifest["shaders"].as_array().unwrap() {
+            let name = entry["name"].as_str().unwrap();
+            let stages = [text(&format!("{name}.vert")), text(&format!("{name}.frag"))];
+            for input in entry["vertex_inputs"].as_array().unwrap() {
+                let glsl = input["glsl_name"].as_str().expect("a GLSL attribute name");
+                let declaration = format!(
+                    "layout(location = {}) in ",
+                    input["location"].as_u64().unwrap()
+                );
+                assert!(
+                    stages[0]
+                        .lines()
+                        .any(|l| l.starts_with(&declaration) && l.ends_with(&format!(" {glsl};"))),
+                    "{name}: attribute {glsl} ({version:?})"
+                );
+            }
+            for binding in entry["bindings"].as_array().unwrap() {
+                let number = binding["binding"].as_u64().unwrap();
+                for (stage, source) in ["vertex", "fragment"].iter().zip(&stages) {
+                    // naga names a block's instance and a combined sampler
+                    // `_group_0_binding_<n>_<vs|fs>` (the block's own name, `<Type>_block_
+                    // <k><Stage>`, counts blocks, not bindings).
+                    let declares = |glsl: &str| {
+                        source.lines().any(|l| {
+                            l.contains("uniform ")
+                                && (l.contains(&format!(" {glsl} "))
+                                    || l.contains(&format!(" {glsl};")))
+                        })
+                    };
+                    let any_for_binding = source.lines().any(|l| {
+                        l.contains("uniform ") && l.contains(&format!("_binding_{number}_"))
+                    });
+                    match binding["glsl"][stage].as_str() {
+                        Some(glsl) => {
+                            assert!(declares(glsl), "{name}: {glsl} in the {stage} stage")
+                        }
+                        None => assert!(
+                            !any_for_binding || binding["kind"] == "sampler",
+                            "{name}: binding {number} is declared in the {stage} stage but not named"
+                        ),
+                    }
+                }
+            }
+        }
+    }
+}

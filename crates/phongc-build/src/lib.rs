@@ -26,7 +26,7 @@
 
 mod generate;
 
-pub use generate::generate;
+pub use generate::{Extras, generate};
 
 use std::path::{Path, PathBuf};
 
@@ -117,7 +117,7 @@ pub fn compile_dir_into(
             errors: compilation.error_count(),
         });
     }
-    let source = generate(&compilation.shaders()?, cfg!(feature = "wgpu"))?;
+    let source = generate(&compilation.shaders()?, generate::Extras::from_features())?;
     let path = out_dir.join(OUTPUT_FILE);
     if std::fs::read(&path).ok().as_deref() != Some(source.as_bytes()) {
         phongc::write_atomically(&path, source.as_bytes())?;

@@ -107,6 +107,10 @@ pub enum TargetArg {
     Wgsl,
     Glsl,
     Spirv,
+    /// Metal Shading Language 2.0 (`.metal`).
+    Msl,
+    /// HLSL, shader model 5.1 (`.hlsl`).
+    Hlsl,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -117,6 +121,16 @@ pub enum GlslVersionArg {
     V330,
     #[value(name = "300es")]
     Es300,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+pub enum GlslClipSpaceArg {
+    /// OpenGL's: no y flip, clip z as the host's projection gives it, counter-clockwise
+    /// front faces.
+    Opengl,
+    /// WebGPU's clip space converted as wgpu's GL backend expects (y negated, z from
+    /// [0, 1] to [-1, 1]): for hosts that render through wgpu's GL backend.
+    WgpuGl,
 }
 
 #[derive(Args)]
@@ -132,6 +146,9 @@ pub struct BuildArgs {
     /// The GLSL dialect.
     #[arg(long, default_value = "450")]
     pub glsl_version: GlslVersionArg,
+    /// The clip space the GLSL vertex stage writes (WGSL and SPIR-V keep WebGPU's).
+    #[arg(long, default_value = "opengl")]
+    pub glsl_clip_space: GlslClipSpaceArg,
     /// Print each shader with its variant key.
     #[arg(short, long)]
     pub verbose: bool,

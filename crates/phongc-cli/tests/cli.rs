@@ -294,7 +294,7 @@ fn usage_errors_exit_2() {
     );
     assert_eq!(phongc(&["check", "--no-such-flag"]).status.code(), Some(2));
     assert_eq!(
-        phongc(&["build", ".", "-o", "x", "-t", "hlsl"])
+        phongc(&["build", ".", "-o", "x", "-t", "dxil"])
             .status
             .code(),
         Some(2)

@@ -269,7 +269,7 @@ impl CompiledShader {
         phongc_emit::write_wgsl(&self.validated).map_err(|e| self.internal(e))
     }
 
-    /// GLSL vertex and fragment shader sources.
+    /// GLSL vertex and fragment shader sources, in OpenGL's clip space.
     ///
     /// ```
     /// let compilation = phongc::compile_str("a.phong", "shader s { material = jade; model = gouraud; lights = [point] }");
@@ -279,6 +279,27 @@ impl CompiledShader {
     /// ```
     pub fn glsl(&self, version: GlslVersion) -> Result<(String, String), Error> {
         phongc_emit::write_glsl(&self.validated, version).map_err(|e| self.internal(e))
+    }
+
+    /// The GLSL vertex and fragment stages in `clip_space`, each with the attribute,
+    /// uniform block and sampler names a GL host binds it by.
+    pub fn glsl_stages(
+        &self,
+        version: GlslVersion,
+        clip_space: phongc_emit::GlslClipSpace,
+    ) -> Result<[phongc_emit::GlslStage; 2], Error> {
+        phongc_emit::write_glsl_stages(&self.validated, version, clip_space)
+            .map_err(|e| self.internal(e))
+    }
+
+    /// Metal Shading Language 2.0, both entry points in one file.
+    pub fn msl(&self) -> Result<String, Error> {
+        phongc_emit::write_msl(&self.validated).map_err(|e| self.internal(e))
+    }
+
+    /// HLSL (shader model 5.1), both entry points in one file.
+    pub fn hlsl(&self) -> Result<String, Error> {
+        phongc_emit::write_hlsl(&self.validated).map_err(|e| self.internal(e))
     }
 
     /// The size of its fragment stage (for comparison with the uber-shader).

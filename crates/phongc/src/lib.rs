@@ -34,7 +34,7 @@ pub use compile::{
 };
 pub use error::Error;
 pub use inputs::{load_sources, phong_files};
-pub use outputs::{OutputFile, Target, Targets, build_outputs};
+pub use outputs::{GlslOptions, OutputFile, Target, Targets, build_outputs};
 /// The compute cross-check's buffer layout.
 pub use phongc_lower::{
     COMPUTE_ENTRY, RESULTS_BINDING, SAMPLE_FLOATS, SAMPLES_BINDING, WORKGROUP_SIZE,
@@ -48,7 +48,7 @@ pub use write::{write_atomically, write_outputs};
 /// The checked program's types: materials, shaders, scenes.
 pub use phongc_check::program;
 pub use phongc_check::{LIBRARY_NAME, LIBRARY_SOURCE, MAX_LIGHTS, Program};
-pub use phongc_emit::{GlslVersion, Validated};
+pub use phongc_emit::{GlslClipSpace, GlslNames, GlslStage, GlslVersion, Validated};
 pub use phongc_front::{Code, Diagnostic, Severity, SourceMap, Span, limits};
 /// The lighting plan's types: what a shader needs from the host.
 pub use phongc_plan as plan;

@@ -1,7 +1,7 @@
 //! `manifest.json`: what each generated shader needs from the host, for engines and tools.
 
 use crate::CompiledShader;
-use phongc_emit::GlslVersion;
+use phongc_emit::GlslStage;
 use phongc_plan::{Binding, BindingKind, StructLayout};
 use serde::Serialize;
 use sha2::{Digest, Sha256};
@@ -10,6 +10,7 @@ use sha2::{Digest, Sha256};
 struct Manifest {
     generator: String,
     glsl_version: &'static str,
+    glsl_clip_space: &'static str,
     shaders: Vec<Entry>,
 }
 
@@ -44,6 +45,15 @@ struct VertexInput {
     location: u32,
     name: &'static str,
     format: &'static str,
+    /// The attribute's name in the GLSL vertex stage; null where no GLSL was written.
+    glsl_name: Option<String>,
+}
+
+/// What each GLSL stage declares for a binding; null where the stage does not.
+#[derive(Serialize)]
+struct GlslBinding {
+    vertex: Option<String>,
+    fragment: Option<String>,
 }
 
 #[derive(Serialize)]
@@ -57,6 +67,9 @@ struct BindingRecord {
     /// Bytes, for a uniform buffer.
     #[serde(skip_serializing_if = "Option::is_none")]
     size: Option<u32>,
+    /// The uniform block or combined sampler each GLSL stage declares for it; null where
+    /// no GLSL was written.
+    glsl: Option<GlslBinding>,
 }
 
 #[derive(Serialize)]
@@ -101,8 +114,20 @@ fn layout(l: &StructLayout) -> Layout {
     }
 }
 
-fn binding(b: &Binding) -> BindingRecord {
+fn binding(b: &Binding, glsl: Option<&[GlslStage; 2]>) -> BindingRecord {
+    let declared = |stage: &GlslStage| {
+        stage
+            .names
+            .resources
+            .iter()
+            .find(|(at, _)| *at == (b.group, b.binding))
+            .map(|(_, name)| name.clone())
+    };
     BindingRecord {
+        glsl: glsl.map(|[vertex, fragment]| GlslBinding {
+            vertex: declared(vertex),
+            fragment: declared(fragment),
+        }),
         group: b.group,
         binding: b.binding,
         name: b.name,
@@ -116,7 +141,12 @@ fn binding(b: &Binding) -> BindingRecord {
     }
 }
 
-pub(crate) fn entry(shader: &CompiledShader, wgsl: &str, files: &[crate::OutputFile]) -> Entry {
+pub(crate) fn entry(
+    shader: &CompiledShader,
+    wgsl: &str,
+    files: &[crate::OutputFile],
+    glsl: Option<&[GlslStage; 2]>,
+) -> Entry {
     let interface = shader.plan.interface();
     Entry {
         name: shader.name().to_string(),
@@ -146,9 +176,21 @@ pub(crate) fn entry(shader: &CompiledShader, wgsl: &str, files: &[crate::OutputF
                 location: v.location,
                 name: v.name,
                 format: v.format.name(),
+                glsl_name: glsl.and_then(|[vertex, _]| {
+                    vertex
+                        .names
+                        .attributes
+                        .iter()
+                        .find(|(location, _)| *location == v.location)
+                        .map(|(_, name)| name.clone())
+                }),
             })
             .collect(),
-        bindings: interface.bindings.iter().map(binding).collect(),
+        bindings: interface
+            .bindings
+            .iter()
+            .map(|b| binding(b, glsl))
+            .collect(),
         uniform_layouts: interface
             .bindings
             .iter()
@@ -157,10 +199,11 @@ pub(crate) fn entry(shader: &CompiledShader, wgsl: &str, files: &[crate::OutputF
     }
 }
 
-pub(crate) fn document(shaders: Vec<Entry>, glsl_version: GlslVersion) -> String {
+pub(crate) fn document(shaders: Vec<Entry>, glsl: crate::GlslOptions) -> String {
     let manifest = Manifest {
         generator: format!("phongc {}", env!("CARGO_PKG_VERSION")),
-        glsl_version: glsl_version.name(),
+        glsl_version: glsl.version.name(),
+        glsl_clip_space: glsl.clip_space.name(),
         shaders,
     };
     // Serialising plain structs of strings and integers cannot fail.

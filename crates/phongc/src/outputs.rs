@@ -10,11 +10,21 @@ pub enum Target {
     Glsl,
     /// `<name>.spv`
     Spirv,
+    /// `<name>.metal`
+    Msl,
+    /// `<name>.hlsl`
+    Hlsl,
 }
 
 impl Target {
     /// Every target, in output order.
-    pub const ALL: [Target; 3] = [Target::Wgsl, Target::Glsl, Target::Spirv];
+    pub const ALL: [Target; 5] = [
+        Target::Wgsl,
+        Target::Glsl,
+        Target::Spirv,
+        Target::Msl,
+        Target::Hlsl,
+    ];
 
     /// As written on the command line.
     pub fn name(self) -> &'static str {
@@ -22,6 +32,8 @@ impl Target {
             Target::Wgsl => "wgsl",
             Target::Glsl => "glsl",
             Target::Spirv => "spirv",
+            Target::Msl => "msl",
+            Target::Hlsl => "hlsl",
         }
     }
 
@@ -40,14 +52,20 @@ pub struct Targets {
     pub glsl: bool,
     /// Write SPIR-V.
     pub spirv: bool,
+    /// Write Metal Shading Language.
+    pub msl: bool,
+    /// Write HLSL.
+    pub hlsl: bool,
 }
 
 impl Targets {
-    /// All three.
+    /// Every target.
     pub const ALL: Targets = Targets {
         wgsl: true,
         glsl: true,
         spirv: true,
+        msl: true,
+        hlsl: true,
     };
 
     /// Exactly the given targets.
@@ -56,6 +74,27 @@ impl Targets {
             wgsl: targets.contains(&Target::Wgsl),
             glsl: targets.contains(&Target::Glsl),
             spirv: targets.contains(&Target::Spirv),
+            msl: targets.contains(&Target::Msl),
+            hlsl: targets.contains(&Target::Hlsl),
+        }
+    }
+}
+
+/// How a build writes GLSL.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct GlslOptions {
+    /// The dialect.
+    pub version: GlslVersion,
+    /// The clip space the vertex stage writes.
+    pub clip_space: phongc_emit::GlslClipSpace,
+}
+
+impl From<GlslVersion> for GlslOptions {
+    /// `version` in OpenGL's clip space.
+    fn from(version: GlslVersion) -> Self {
+        GlslOptions {
+            version,
+            clip_space: phongc_emit::GlslClipSpace::OpenGl,
         }
     }
 }
@@ -86,14 +125,17 @@ pub struct OutputFile {
 pub fn build_outputs(
     shaders: &[CompiledShader],
     targets: Targets,
-    glsl_version: GlslVersion,
+    glsl: impl Into<GlslOptions>,
 ) -> Result<Vec<OutputFile>, Error> {
     use rayon::prelude::*;
+    let glsl_options = glsl.into();
     // Each distinct variant's text is written once, in parallel; `collect` keeps order.
     struct Texts {
         wgsl: String,
-        glsl: Option<(String, String)>,
+        glsl: Option<[phongc_emit::GlslStage; 2]>,
         spirv: Option<Vec<u8>>,
+        msl: Option<String>,
+        hlsl: Option<String>,
     }
     let groups = crate::compile::variant_indices(shaders);
     let texts: Vec<Texts> = groups
@@ -103,7 +145,7 @@ pub fn build_outputs(
             Ok(Texts {
                 wgsl: shader.wgsl()?,
                 glsl: if targets.glsl {
-                    Some(shader.glsl(glsl_version)?)
+                    Some(shader.glsl_stages(glsl_options.version, glsl_options.clip_space)?)
                 } else {
                     None
                 },
@@ -112,6 +154,8 @@ pub fn build_outputs(
                 } else {
                     None
                 },
+                msl: targets.msl.then(|| shader.msl()).transpose()?,
+                hlsl: targets.hlsl.then(|| shader.hlsl()).transpose()?,
             })
         })
         .collect::<Result<_, Error>>()?;
@@ -132,14 +176,20 @@ pub fn build_outputs(
             if targets.wgsl {
                 add(format!("{name}.wgsl"), t.wgsl.clone().into_bytes());
             }
-            if let Some((vert, frag)) = &t.glsl {
-                add(format!("{name}.vert"), vert.clone().into_bytes());
-                add(format!("{name}.frag"), frag.clone().into_bytes());
+            if let Some([vert, frag]) = &t.glsl {
+                add(format!("{name}.vert"), vert.source.clone().into_bytes());
+                add(format!("{name}.frag"), frag.source.clone().into_bytes());
             }
             if let Some(spirv) = &t.spirv {
                 add(format!("{name}.spv"), spirv.clone());
             }
-            let entry = manifest::entry(shader, &t.wgsl, &written);
+            if let Some(msl) = &t.msl {
+                add(format!("{name}.metal"), msl.clone().into_bytes());
+            }
+            if let Some(hlsl) = &t.hlsl {
+                add(format!("{name}.hlsl"), hlsl.clone().into_bytes());
+            }
+            let entry = manifest::entry(shader, &t.wgsl, &written, t.glsl.as_ref());
             (written, entry)
         })
         .collect();
@@ -151,7 +201,7 @@ pub fn build_outputs(
     }
     files.push(OutputFile {
         name: "manifest.json".into(),
-        bytes: manifest::document(entries, glsl_version).into_bytes(),
+        bytes: manifest::document(entries, glsl_options).into_bytes(),
     });
     Ok(files)
 }

@@ -1,6 +1,6 @@
 use super::{Outcome, compile_inputs};
-use crate::cli::{BuildArgs, GlslVersionArg, TargetArg};
-use phongc::{GlslVersion, Target, Targets};
+use crate::cli::{BuildArgs, GlslClipSpaceArg, GlslVersionArg, TargetArg};
+use phongc::{GlslClipSpace, GlslOptions, GlslVersion, Target, Targets};
 
 pub fn run(args: BuildArgs) -> Result<Outcome, crate::error::CliError> {
     let Some(compilation) = compile_inputs(&args.input)? else {
@@ -14,14 +14,22 @@ pub fn run(args: BuildArgs) -> Result<Outcome, crate::error::CliError> {
             TargetArg::Wgsl => Target::Wgsl,
             TargetArg::Glsl => Target::Glsl,
             TargetArg::Spirv => Target::Spirv,
+            TargetArg::Msl => Target::Msl,
+            TargetArg::Hlsl => Target::Hlsl,
         })
         .collect();
-    let glsl_version = match args.glsl_version {
-        GlslVersionArg::V450 => GlslVersion::V450,
-        GlslVersionArg::V330 => GlslVersion::V330,
-        GlslVersionArg::Es300 => GlslVersion::Es300,
+    let glsl = GlslOptions {
+        version: match args.glsl_version {
+            GlslVersionArg::V450 => GlslVersion::V450,
+            GlslVersionArg::V330 => GlslVersion::V330,
+            GlslVersionArg::Es300 => GlslVersion::Es300,
+        },
+        clip_space: match args.glsl_clip_space {
+            GlslClipSpaceArg::Opengl => GlslClipSpace::OpenGl,
+            GlslClipSpaceArg::WgpuGl => GlslClipSpace::WgpuGl,
+        },
     };
-    let files = phongc::build_outputs(&shaders, Targets::only(&targets), glsl_version)?;
+    let files = phongc::build_outputs(&shaders, Targets::only(&targets), glsl)?;
     phongc::write_outputs(&args.output, &files)?;
     let variants = phongc::variants(&shaders);
     if args.verbose {

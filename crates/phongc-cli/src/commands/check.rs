@@ -13,9 +13,11 @@ pub fn run(args: CheckArgs) -> Result<Outcome, crate::error::CliError> {
             shader.glsl(version)?;
         }
         shader.spirv()?;
+        shader.msl()?;
+        shader.hlsl()?;
     }
     eprintln!(
-        "checked: {} shader(s) valid for WGSL, GLSL 450/330/300es and SPIR-V; {} warning(s)",
+        "checked: {} shader(s) valid for WGSL, GLSL 450/330/300es, SPIR-V, MSL and HLSL; {} warning(s)",
         shaders.len(),
         compilation.warning_count()
     );
