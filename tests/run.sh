@@ -12,6 +12,10 @@ command -v spirv-val >/dev/null || missing+=(spirv-tools)
 dpkg -s mesa-vulkan-drivers >/dev/null 2>&1 || missing+=(mesa-vulkan-drivers)
 dpkg -s libvulkan1 >/dev/null 2>&1 || missing+=(libvulkan1)
 dpkg -s fonts-dejavu-core >/dev/null 2>&1 || missing+=(fonts-dejavu-core) # the bench plot's labels
+# tests/opengl.rs draws the GLSL through a real OpenGL 3.3 context: Mesa's llvmpipe by EGL.
+for package in libegl1 libegl-mesa0 libgl1-mesa-dri; do
+  dpkg -s "$package" >/dev/null 2>&1 || missing+=("$package")
+done
 if ((${#missing[@]})); then
   echo "installing ${missing[*]}" >&2
   sudo=""

@@ -1,0 +1,378 @@
+//! The generated GLSL 330 drawn by a plain OpenGL 3.3 core program, as a GL engine would:
+//! a real context (Mesa's llvmpipe through EGL, surfaceless), the program linked from
+//! `phongc build`'s `.vert`/`.frag`, attributes, uniform blocks and their bindings found
+//! only by the names in `manifest.json`, and the host's own GL projection
+//! (glam's `rh::proj::opengl::perspective`, depth to [−1, 1]). The image must match the CPU reference within
+//! one 8-bit level away from silhouettes, for Gouraud, flat and Blinn.
+//!
+//! Without a GL driver this fails with the packages to install; it never skips.
+
+use glam::{DMat4, DVec3};
+use glow::HasContext;
+use khronos_egl as egl;
+use phongc::plan::{BindingKind, CameraField, Field};
+use phongc::program::Scene;
+use serde_json::Value;
+
+const SIZE: i32 = 256;
+const INSTALL: &str = "apt-get install libegl1 libegl-mesa0 libgl1-mesa-dri";
+const EGL_PLATFORM_SURFACELESS_MESA: egl::Enum = 0x31DD;
+const GL_FIRST_VERTEX_CONVENTION: u32 = 0x8E4D;
+
+/// A current OpenGL 3.3 core context with no surface, and the EGL instance behind it.
+struct Gl {
+    gl: glow::Context,
+    egl: egl::DynamicInstance<egl::EGL1_5>,
+}
+
+fn context() -> Gl {
+    let fail = |what: &str, e: &dyn std::fmt::Debug| -> ! {
+        panic!("this test needs OpenGL 3.3 through EGL ({what}: {e:?}); on Debian: {INSTALL}")
+    };
+    // SAFETY: loading libEGL runs its initialisers, as any GL program does.
+    let lib = unsafe { egl::DynamicInstance::<egl::EGL1_5>::load_required() }
+        .unwrap_or_else(|e| fail("loading libEGL.so.1", &e));
+    // SAFETY: the surfaceless platform takes no native display.
+    let display = unsafe {
+        lib.get_platform_display(
+            EGL_PLATFORM_SURFACELESS_MESA,
+            egl::DEFAULT_DISPLAY,
+            &[egl::ATTRIB_NONE],
+        )
+    }
+    .unwrap_or_else(|e| fail("the surfaceless display", &e));
+    lib.initialize(display)
+        .unwrap_or_else(|e| fail("eglInitialize", &e));
+    lib.bind_api(egl::OPENGL_API)
+        .unwrap_or_else(|e| fail("eglBindAPI(OpenGL)", &e));
+    let config = lib
+        .choose_first_config(
+            display,
+            &[
+                egl::RENDERABLE_TYPE,
+                egl::OPENGL_BIT,
+                egl::SURFACE_TYPE,
+                egl::PBUFFER_BIT,
+                egl::NONE,
+            ],
+        )
+        .unwrap_or_else(|e| fail("eglChooseConfig", &e))
+        .unwrap_or_else(|| fail("eglChooseConfig", &"no OpenGL config"));
+    let context = lib
+        .create_context(
+            display,
+            config,
+            None,
+            &[
+                egl::CONTEXT_MAJOR_VERSION,
+                3,
+                egl::CONTEXT_MINOR_VERSION,
+                3,
+                egl::CONTEXT_OPENGL_PROFILE_MASK,
+                egl::CONTEXT_OPENGL_CORE_PROFILE_BIT,
+                egl::NONE,
+            ],
+        )
+        .unwrap_or_else(|e| fail("an OpenGL 3.3 core context", &e));
+    lib.make_current(display, None, None, Some(context))
+        .unwrap_or_else(|e| fail("eglMakeCurrent without a surface", &e));
+    // SAFETY: the context is current on this thread, and EGL returns GL entry points.
+    let gl = unsafe {
+        glow::Context::from_loader_function(|name| {
+            lib.get_proc_address(name)
+                .map_or(std::ptr::null(), |f| f as *const std::ffi::c_void)
+        })
+    };
+    Gl { gl, egl: lib }
+}
+
+impl Gl {
+    /// `glProvokingVertex`, which glow does not wrap.
+    fn provoking_vertex_first(&self) {
+        let f = self
+            .egl
+            .get_proc_address("glProvokingVertex")
+            .expect("glProvokingVertex (GL 3.2)");
+        // SAFETY: glProvokingVertex's signature is `void (GLenum)`.
+        let f: extern "system" fn(u32) = unsafe { std::mem::transmute(f) };
+        f(GL_FIRST_VERTEX_CONVENTION);
+    }
+
+    fn shader(&self, kind: u32, source: &str) -> glow::Shader {
+        let gl = &self.gl;
+        // SAFETY: plain GL calls on the current context.
+        unsafe {
+            let shader = gl.create_shader(kind).expect("a shader object");
+            gl.shader_source(shader, source);
+            gl.compile_shader(shader);
+            assert!(
+                gl.get_shader_compile_status(shader),
+                "{}\n{source}",
+                gl.get_shader_info_log(shader)
+            );
+            shader
+        }
+    }
+}
+
+/// The host's own projection: OpenGL's, depth to [−1, 1].
+fn gl_view_projection(scene: &Scene) -> DMat4 {
+    let camera = &scene.camera;
+    let view = glam::dcamera::rh::view::look_at_mat4(
+        DVec3::from(camera.eye),
+        DVec3::from(camera.target),
+        DVec3::from(camera.up),
+    );
+    let projection = glam::dcamera::rh::proj::opengl::perspective(
+        camera.fov_degrees.to_radians(),
+        1.0,
+        camera.near,
+        camera.far,
+    );
+    projection * view
+}
+
+fn mat4_bytes(m: DMat4) -> Vec<u8> {
+    m.as_mat4()
+        .to_cols_array()
+        .iter()
+        .flat_map(|f| f.to_le_bytes())
+        .collect()
+}
+
+/// Draws `scene_name` of `file` through GL and returns RGBA8 rows from the top, with the
+/// scene.
+fn draw(file: &str, scene_name: &str) -> (Vec<u8>, Scene) {
+    let path = phongc_tests::repo_root()
+        .join("shaders/examples")
+        .join(file);
+    let compilation = phongc::compile(phongc::load_sources(&[path]).unwrap());
+    let shaders = compilation.shaders().unwrap();
+    let program = compilation.program().unwrap();
+    let scene = program
+        .scenes
+        .iter()
+        .find(|s| s.name == scene_name)
+        .unwrap()
+        .clone();
+    let files = phongc::build_outputs(
+        &shaders,
+        phongc::Targets::only(&[phongc::Target::Glsl]),
+        phongc::GlslVersion::V330,
+    )
+    .unwrap();
+    let text = |name: &str| {
+        let file = files.iter().find(|f| f.name == name).expect(name);
+        String::from_utf8(file.bytes.clone()).unwrap()
+    };
+    let manifest: Value = serde_json::from_str(&text("manifest.json")).unwrap();
+    assert_eq!(manifest["glsl_clip_space"], "opengl");
+
+    let gl = context();
+    let g = &gl.gl;
+    let mut pixels = vec![0u8; (SIZE * SIZE * 4) as usize];
+    // SAFETY: GL calls on the current context, with buffers that outlive the draws.
+    unsafe {
+        let framebuffer = g.create_framebuffer().unwrap();
+        g.bind_framebuffer(glow::FRAMEBUFFER, Some(framebuffer));
+        for (attachment, format) in [
+            (glow::COLOR_ATTACHMENT0, glow::RGBA8),
+            (glow::DEPTH_ATTACHMENT, glow::DEPTH_COMPONENT24),
+        ] {
+            let renderbuffer = g.create_renderbuffer().unwrap();
+            g.bind_renderbuffer(glow::RENDERBUFFER, Some(renderbuffer));
+            g.renderbuffer_storage(glow::RENDERBUFFER, format, SIZE, SIZE);
+            g.framebuffer_renderbuffer(
+                glow::FRAMEBUFFER,
+                attachment,
+                glow::RENDERBUFFER,
+                Some(renderbuffer),
+            );
+        }
+        assert_eq!(
+            g.check_framebuffer_status(glow::FRAMEBUFFER),
+            glow::FRAMEBUFFER_COMPLETE
+        );
+        g.viewport(0, 0, SIZE, SIZE);
+        let [r, gr, b] = scene.background.map(|c| c as f32);
+        g.clear_color(r, gr, b, 1.0);
+        g.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
+        g.enable(glow::DEPTH_TEST);
+        g.depth_func(glow::LESS);
+        // The mesh's counter-clockwise triangles are front faces, as in GL's default.
+        g.enable(glow::CULL_FACE);
+        g.cull_face(glow::BACK);
+        g.front_face(glow::CCW);
+        gl.provoking_vertex_first();
+
+        for object in &scene.objects {
+            let name = phongc::program::object_shader_name(&scene.name, &object.name);
+            let shader = shaders.iter().find(|s| s.name() == name).unwrap();
+            let entry = manifest["shaders"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .find(|e| e["name"] == name.as_str())
+                .unwrap();
+            let program = g.create_program().unwrap();
+            for (kind, extension) in [
+                (glow::VERTEX_SHADER, "vert"),
+                (glow::FRAGMENT_SHADER, "frag"),
+            ] {
+                let s = gl.shader(kind, &text(&format!("{name}.{extension}")));
+                g.attach_shader(program, s);
+            }
+            g.link_program(program);
+            assert!(
+                g.get_program_link_status(program),
+                "{}",
+                g.get_program_info_log(program)
+            );
+            g.use_program(Some(program));
+
+            // Vertex inputs, found by their GLSL names.
+            let mesh = phongc_scene::build_mesh(&object.mesh);
+            let vao = g.create_vertex_array().unwrap();
+            g.bind_vertex_array(Some(vao));
+            for input in entry["vertex_inputs"].as_array().unwrap() {
+                let glsl = input["glsl_name"].as_str().unwrap();
+                let location = g
+                    .get_attrib_location(program, glsl)
+                    .unwrap_or_else(|| panic!("{name}: no attribute {glsl}"));
+                let (bytes, components): (Vec<u8>, i32) = match input["name"].as_str().unwrap() {
+                    "position" => (bytemuck_f32(mesh.positions.iter().flatten()), 3),
+                    "normal" => (bytemuck_f32(mesh.normals.iter().flatten()), 3),
+                    "color" => (bytemuck_f32(mesh.colors.iter().flatten()), 3),
+                    "uv" => (bytemuck_f32(mesh.uvs.iter().flatten()), 2),
+                    other => panic!("{name}: unknown input {other}"),
+                };
+                let buffer = g.create_buffer().unwrap();
+                g.bind_buffer(glow::ARRAY_BUFFER, Some(buffer));
+                g.buffer_data_u8_slice(glow::ARRAY_BUFFER, &bytes, glow::STATIC_DRAW);
+                g.enable_vertex_attrib_array(location);
+                g.vertex_attrib_pointer_f32(location, components, glow::FLOAT, false, 0, 0);
+            }
+            let indices: Vec<u8> = mesh.indices.iter().flat_map(|i| i.to_le_bytes()).collect();
+            let index_buffer = g.create_buffer().unwrap();
+            g.bind_buffer(glow::ELEMENT_ARRAY_BUFFER, Some(index_buffer));
+            g.buffer_data_u8_slice(glow::ELEMENT_ARRAY_BUFFER, &indices, glow::STATIC_DRAW);
+
+            // Uniform blocks, found by their GLSL names, at a unit per binding. The
+            // bytes are the renderer's (camera-relative) with the host's GL projection
+            // written over the clip-space matrices.
+            let interface = shader.plan.interface();
+            let mut uniforms =
+                phongc_gpu::uniform_buffers(&scene, object, interface, SIZE as u32, SIZE as u32);
+            let eye = DVec3::from(scene.camera.eye);
+            let model = phongc_scene::model_matrix(&object.transform);
+            let clip = gl_view_projection(&scene);
+            for binding in &interface.bindings {
+                let BindingKind::Uniform(layout) = &binding.kind else {
+                    panic!("{name}: the examples drawn here have no textures");
+                };
+                let bytes = &mut uniforms
+                    .iter_mut()
+                    .find(|(b, _)| *b == binding.binding)
+                    .unwrap()
+                    .1;
+                for member in &layout.members {
+                    let matrix = match member.field {
+                        Field::Camera(CameraField::ViewProj) => {
+                            Some(clip * DMat4::from_translation(eye))
+                        }
+                        Field::Camera(CameraField::ModelViewProj) => Some(clip * model),
+                        _ => None,
+                    };
+                    if let Some(m) = matrix {
+                        let at = member.offset as usize;
+                        bytes[at..at + 64].copy_from_slice(&mat4_bytes(m));
+                    }
+                }
+            }
+            for record in entry["bindings"].as_array().unwrap() {
+                let number = record["binding"].as_u64().unwrap() as u32;
+                let bytes = &uniforms.iter().find(|(b, _)| *b == number).unwrap().1;
+                let buffer = g.create_buffer().unwrap();
+                g.bind_buffer(glow::UNIFORM_BUFFER, Some(buffer));
+                g.buffer_data_u8_slice(glow::UNIFORM_BUFFER, bytes, glow::STATIC_DRAW);
+                g.bind_buffer_base(glow::UNIFORM_BUFFER, number, Some(buffer));
+                for stage in ["vertex", "fragment"] {
+                    if let Some(block) = record["glsl"][stage].as_str() {
+                        let index = g
+                            .get_uniform_block_index(program, block)
+                            .unwrap_or_else(|| panic!("{name}: no uniform block {block}"));
+                        g.uniform_block_binding(program, index, number);
+                    }
+                }
+            }
+            g.draw_elements(
+                glow::TRIANGLES,
+                mesh.indices.len() as i32,
+                glow::UNSIGNED_INT,
+                0,
+            );
+            assert_eq!(g.get_error(), glow::NO_ERROR, "{name}");
+        }
+        g.read_pixels(
+            0,
+            0,
+            SIZE,
+            SIZE,
+            glow::RGBA,
+            glow::UNSIGNED_BYTE,
+            glow::PixelPackData::Slice(Some(&mut pixels)),
+        );
+    }
+    // GL reads rows bottom-up.
+    let row = (SIZE * 4) as usize;
+    let top_down: Vec<u8> = pixels.chunks(row).rev().flatten().copied().collect();
+    (top_down, scene)
+}
+
+fn bytemuck_f32<'a>(values: impl Iterator<Item = &'a f32>) -> Vec<u8> {
+    values.flat_map(|f| f.to_le_bytes()).collect()
+}
+
+fn check(file: &str, scene_name: &str) {
+    let (image, scene) = draw(file, scene_name);
+    let frame = phongc_reference::render(&scene, SIZE as u32, SIZE as u32).unwrap();
+    let reference = phongc_render::frame_rgba8(&frame);
+    let interior = phongc_render::away_from_silhouettes(&frame);
+    let covered = frame
+        .object
+        .iter()
+        .filter(|&&o| o != phongc_reference::BACKGROUND)
+        .count();
+    let (mut compared, mut worst) = (0usize, 0u8);
+    for (i, &inside) in interior.iter().enumerate() {
+        if !inside || frame.object[i] == phongc_reference::BACKGROUND {
+            continue;
+        }
+        for c in 0..3 {
+            worst = worst.max(image[i * 4 + c].abs_diff(reference.data[i * 4 + c]));
+        }
+        compared += 1;
+    }
+    println!(
+        "{scene_name}: {compared} of {covered} covered pixels compared, worst {worst} level(s)"
+    );
+    assert!(
+        compared * 2 > covered,
+        "{scene_name}: only {compared} of {covered} covered pixels compared"
+    );
+    assert!(
+        worst <= 1,
+        "{scene_name}: {worst} levels off the CPU reference"
+    );
+}
+
+#[test]
+fn an_opengl_host_binding_by_manifest_names_matches_the_cpu_reference() {
+    for (file, scene) in [
+        ("gouraud.phong", "gouraud_demo"),
+        ("flat.phong", "flat_demo"),
+        ("blinn.phong", "blinn_demo"),
+    ] {
+        check(file, scene);
+    }
+}
