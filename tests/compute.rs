@@ -19,9 +19,7 @@ use phongc_gpu::Gpu;
 use phongc_reference::lighting::Environment;
 use phongc_reference::sampling::Textures;
 use phongc_tests::XorShift;
-use phongc_tests::accuracy::{
-    bound, f32_round, finite_or_zero, r3, reference_at, rv, sample_floats, unit,
-};
+use phongc_tests::accuracy::{bound, f32_round, r3, reference_at, rv, sample_floats, unit};
 
 const SAMPLES_PER_CONFIG: usize = 768 * 64;
 
@@ -414,13 +412,7 @@ fn nan_infinities_and_subnormals_on_every_input_give_the_documented_result() {
                 &env,
                 &point,
             );
-            let allowed = bound(
-                scene,
-                &object.material,
-                specular,
-                finite_or_zero(p),
-                finite_or_zero(n),
-            );
+            let allowed = bound(scene, &object.material, specular, p, n);
             for c in 0..3 {
                 let g = f64::from(gpu_value[c]);
                 assert!(

@@ -21,9 +21,7 @@ use phongc_gpu::Gpu;
 use phongc_reference::lighting::Environment;
 use phongc_reference::sampling::Textures;
 use phongc_tests::XorShift;
-use phongc_tests::accuracy::{
-    bound, f32_round, finite_or_zero, r3, reference_at, rv, sample_floats, unit,
-};
+use phongc_tests::accuracy::{bound, f32_round, r3, reference_at, rv, sample_floats, unit};
 use proptest::prelude::*;
 use std::sync::OnceLock;
 
@@ -211,13 +209,7 @@ fn check(case: &Case) -> Result<(), TestCaseError> {
     let object = &relative.objects[0];
     for (i, ((p, n), gpu_value)) in points.iter().zip(&results).enumerate() {
         let reference = reference_at(object, &env, *p, *n);
-        let allowed = bound(
-            &relative,
-            &object.material,
-            case.specular,
-            finite_or_zero(*p),
-            finite_or_zero(*n),
-        );
+        let allowed = bound(&relative, &object.material, case.specular, *p, *n);
         for c in 0..3 {
             let g = f64::from(gpu_value[c]);
             prop_assert!(g.is_finite(), "sample {i}: {g} at p {p:?} n {n:?}");

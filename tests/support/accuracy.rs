@@ -152,13 +152,6 @@ pub fn sample_floats(points: impl IntoIterator<Item = (DVec3, DVec3)>) -> Vec<f3
     floats
 }
 
-/// `v` with its non-finite components made 0: the point at which [`bound`] is taken for a
-/// sample with a NaN or infinite component, whose terms either vanish by SPEC §2's rules
-/// or are computed as at this point.
-pub fn finite_or_zero(v: DVec3) -> DVec3 {
-    DVec3::from_array(v.to_array().map(|c| if c.is_finite() { c } else { 0.0 }))
-}
-
 /// The reference's I for `object` at (p, n), per pixel as the compute entry point
 /// evaluates it.
 pub fn reference_at(object: &Object, env: &Environment<'_>, p: DVec3, n: DVec3) -> DVec3 {

@@ -1,7 +1,7 @@
 //! The Rust source of the generated module.
 
 use phongc::CompiledShader;
-use phongc::plan::{Coefficient, Exponent, MemberType, StructLayout};
+use phongc::plan::{BindingKind, Coefficient, Exponent, MemberType, StructLayout};
 use std::collections::HashSet;
 use std::fmt::Write;
 
@@ -161,6 +161,119 @@ fn vertex_layouts(out: &mut String, shader: &CompiledShader) {
     let _ = writeln!(out, "    }}");
 }
 
+/// The bind group layout, a typed bind group constructor and the pipeline layout of group
+/// 0, from the plan's bindings: what wgsl_to_wgpu and wgsl_bindgen derive from WGSL.
+fn bind_group(out: &mut String, shader: &CompiledShader) {
+    let bindings = &shader.plan.interface().bindings;
+    let _ = writeln!(
+        out,
+        "    /// Group 0's layout entries, in binding order (every binding visible to both stages)."
+    );
+    let _ = writeln!(
+        out,
+        "    pub const BIND_GROUP_LAYOUT_ENTRIES: [wgpu::BindGroupLayoutEntry; {}] = [",
+        bindings.len()
+    );
+    for binding in bindings {
+        let ty = match &binding.kind {
+            BindingKind::Uniform(layout) => format!(
+                "wgpu::BindingType::Buffer {{ ty: wgpu::BufferBindingType::Uniform, has_dynamic_offset: false, min_binding_size: wgpu::BufferSize::new({}) }}",
+                layout.size
+            ),
+            BindingKind::Texture(_) => "wgpu::BindingType::Texture { sample_type: wgpu::TextureSampleType::Float { filterable: true }, view_dimension: wgpu::TextureViewDimension::D2, multisampled: false }".to_string(),
+            BindingKind::Sampler => {
+                "wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering)".to_string()
+            }
+        };
+        let _ = writeln!(
+            out,
+            "        wgpu::BindGroupLayoutEntry {{ binding: {}, visibility: wgpu::ShaderStages::VERTEX_FRAGMENT, ty: {ty}, count: None }},",
+            binding.binding
+        );
+    }
+    let _ = writeln!(out, "    ];");
+    let _ = writeln!(out, "    /// Group 0's layout.");
+    let _ = writeln!(
+        out,
+        "    pub fn create_bind_group_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {{"
+    );
+    let _ = writeln!(
+        out,
+        "        device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {{ label: Some(NAME), entries: &BIND_GROUP_LAYOUT_ENTRIES }})"
+    );
+    let _ = writeln!(out, "    }}");
+    let _ = writeln!(
+        out,
+        "    /// The pipeline layout: group 0 alone, no immediates."
+    );
+    let _ = writeln!(
+        out,
+        "    pub fn create_pipeline_layout(device: &wgpu::Device, bind_group_layout: &wgpu::BindGroupLayout) -> wgpu::PipelineLayout {{"
+    );
+    let _ = writeln!(
+        out,
+        "        device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {{ label: Some(NAME), bind_group_layouts: &[Some(bind_group_layout)], immediate_size: 0 }})"
+    );
+    let _ = writeln!(out, "    }}");
+    let _ = writeln!(
+        out,
+        "    /// What group 0 binds: one field per binding, typed by its kind."
+    );
+    let _ = writeln!(out, "    pub struct BindGroupResources<'a> {{");
+    for binding in bindings {
+        let (doc, ty) = match &binding.kind {
+            BindingKind::Uniform(layout) => (
+                format!("A buffer holding [`{}`].", layout.type_name),
+                "wgpu::BufferBinding<'a>",
+            ),
+            BindingKind::Texture(_) => (
+                "An RGBA8 UNORM 2D texture, one level.".to_string(),
+                "&'a wgpu::TextureView",
+            ),
+            BindingKind::Sampler => (
+                "A filtering sampler: bilinear, repeat, level 0.".to_string(),
+                "&'a wgpu::Sampler",
+            ),
+        };
+        let _ = writeln!(out, "        /// {doc}");
+        let _ = writeln!(out, "        pub {}: {ty},", binding.name);
+    }
+    let _ = writeln!(out, "    }}");
+    let _ = writeln!(
+        out,
+        "    /// Group 0's bind group, with `layout` from [`create_bind_group_layout`]."
+    );
+    let _ = writeln!(
+        out,
+        "    pub fn create_bind_group(device: &wgpu::Device, layout: &wgpu::BindGroupLayout, resources: BindGroupResources<'_>) -> wgpu::BindGroup {{"
+    );
+    let _ = writeln!(
+        out,
+        "        device.create_bind_group(&wgpu::BindGroupDescriptor {{ label: Some(NAME), layout, entries: &["
+    );
+    for binding in bindings {
+        let resource = match &binding.kind {
+            BindingKind::Uniform(_) => {
+                format!("wgpu::BindingResource::Buffer(resources.{})", binding.name)
+            }
+            BindingKind::Texture(_) => format!(
+                "wgpu::BindingResource::TextureView(resources.{})",
+                binding.name
+            ),
+            BindingKind::Sampler => {
+                format!("wgpu::BindingResource::Sampler(resources.{})", binding.name)
+            }
+        };
+        let _ = writeln!(
+            out,
+            "            wgpu::BindGroupEntry {{ binding: {}, resource: {resource} }},",
+            binding.binding
+        );
+    }
+    let _ = writeln!(out, "        ] }})");
+    let _ = writeln!(out, "    }}");
+}
+
 /// What the generated module holds beyond WGSL, SPIR-V and the structs.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Extras {
@@ -274,6 +387,7 @@ pub fn generate(shaders: &[CompiledShader], extras: Extras) -> Result<String, ph
         material_constants(&mut out, shader);
         if wgpu {
             vertex_layouts(&mut out, shader);
+            bind_group(&mut out, shader);
         }
         let _ = writeln!(out, "}}");
     }
@@ -292,6 +406,36 @@ mod tests {
             compilation.render_diagnostics()
         );
         generate(&compilation.shaders().unwrap(), Extras::default()).unwrap()
+    }
+
+    #[test]
+    fn the_wgpu_feature_gets_typed_bind_group_helpers_one_field_per_binding() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shaders/scenes");
+        let sources = phongc::load_sources(&[dir.join("textured.phong")]).unwrap();
+        let compilation = phongc::compile(sources);
+        let shaders = compilation.shaders().unwrap();
+        let extras = Extras {
+            wgpu: true,
+            ..Extras::default()
+        };
+        let text = generate(&shaders, extras).unwrap();
+        let globe = &text[text.find("pub mod textured_globe").unwrap()..];
+        let globe = &globe[..globe.find("\n}\n").unwrap()];
+        for expected in [
+            "pub const BIND_GROUP_LAYOUT_ENTRIES: [wgpu::BindGroupLayoutEntry; 5]",
+            "pub fn create_bind_group_layout(device: &wgpu::Device)",
+            "pub fn create_pipeline_layout(",
+            "pub camera: wgpu::BufferBinding<'a>,",
+            "pub texture_sampler: &'a wgpu::Sampler,",
+            "pub diffuse_texture: &'a wgpu::TextureView,",
+            "wgpu::BindGroupEntry { binding: 4, resource: wgpu::BindingResource::TextureView(resources.diffuse_texture) }",
+            "min_binding_size: wgpu::BufferSize::new(",
+        ] {
+            assert!(globe.contains(expected), "{expected} missing:\n{globe}");
+        }
+        // Without the feature, none of it.
+        let plain = generate(&shaders, Extras::default()).unwrap();
+        assert!(!plain.contains("BIND_GROUP_LAYOUT_ENTRIES"));
     }
 
     #[test]

@@ -63,8 +63,8 @@ struct Draw {
     count: u32,
 }
 
-/// Builds the draw of `$object` with generated module `$m`: its WGSL, vertex layouts and
-/// uniform structs. The three gallery shaders have the same interface (a local viewer, a
+/// Builds the draw of `$object` with generated module `$m`: its WGSL, uniform structs,
+/// vertex buffer layouts, bind group layout, typed bind group and pipeline layout. The three gallery shaders have the same interface (a local viewer, a
 /// directional and a point light), so one macro fills them all; each uses its own types.
 macro_rules! object_draw {
     ($m:path, $cx:expr, $object:expr) => {{
@@ -100,12 +100,25 @@ macro_rules! object_draw {
                 source: wgpu::ShaderSource::Wgsl(Cow::Borrowed(m::WGSL)),
             });
         let layouts = m::vertex_buffer_layouts().map(Some);
-        let pipeline = cx.pipeline(&module, m::VERTEX_ENTRY, m::FRAGMENT_ENTRY, &layouts);
-        let uniforms = [
-            (m::CAMERA_BINDING, bytemuck::bytes_of(&camera).to_vec()),
-            (m::LIGHTS_BINDING, bytemuck::bytes_of(&lights).to_vec()),
-        ];
-        cx.draw(pipeline, &uniforms, &object.mesh, m::VERTEX_INPUTS)
+        let bind_group_layout = m::create_bind_group_layout(cx.device);
+        let pipeline_layout = m::create_pipeline_layout(cx.device, &bind_group_layout);
+        let pipeline = cx.pipeline(
+            &module,
+            &pipeline_layout,
+            (m::VERTEX_ENTRY, m::FRAGMENT_ENTRY),
+            &layouts,
+        );
+        let camera = cx.uniform_buffer(bytemuck::bytes_of(&camera));
+        let lights = cx.uniform_buffer(bytemuck::bytes_of(&lights));
+        let bind_group = m::create_bind_group(
+            cx.device,
+            &bind_group_layout,
+            m::BindGroupResources {
+                camera: camera.as_entire_buffer_binding(),
+                lights: lights.as_entire_buffer_binding(),
+            },
+        );
+        cx.draw(pipeline, bind_group, &object.mesh, m::VERTEX_INPUTS)
     }};
 }
 
@@ -121,14 +134,14 @@ impl Context<'_> {
     fn pipeline(
         &self,
         module: &wgpu::ShaderModule,
-        vertex: &str,
-        fragment: &str,
+        layout: &wgpu::PipelineLayout,
+        (vertex, fragment): (&str, &str),
         layouts: &[Option<wgpu::VertexBufferLayout<'_>>],
     ) -> wgpu::RenderPipeline {
         self.device
             .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: None,
-                layout: None,
+                layout: Some(layout),
                 vertex: wgpu::VertexState {
                     module,
                     entry_point: Some(vertex),
@@ -158,10 +171,19 @@ impl Context<'_> {
             })
     }
 
+    fn uniform_buffer(&self, contents: &[u8]) -> wgpu::Buffer {
+        self.device
+            .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: None,
+                contents,
+                usage: wgpu::BufferUsages::UNIFORM,
+            })
+    }
+
     fn draw(
         &self,
         pipeline: wgpu::RenderPipeline,
-        uniforms: &[(u32, Vec<u8>)],
+        bind_group: wgpu::BindGroup,
         mesh: &phongc::program::Mesh,
         inputs: &[(u32, &str, u32)],
     ) -> Result<Draw, EngineError> {
@@ -173,35 +195,24 @@ impl Context<'_> {
                     usage,
                 })
         };
-        let uniform_buffers: Vec<(u32, wgpu::Buffer)> = uniforms
-            .iter()
-            .map(|(b, bytes)| (*b, init(bytes, wgpu::BufferUsages::UNIFORM)))
-            .collect();
-        let entries: Vec<wgpu::BindGroupEntry<'_>> = uniform_buffers
-            .iter()
-            .map(|(binding, buffer)| wgpu::BindGroupEntry {
-                binding: *binding,
-                resource: buffer.as_entire_binding(),
-            })
-            .collect();
-        let bind_group = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: None,
-            layout: &pipeline.get_bind_group_layout(0),
-            entries: &entries,
-        });
         let mesh = phongc_scene::build_mesh(mesh);
         let buffers = inputs
             .iter()
-            .map(|(_, name, _)| {
-                let data: &[u8] = match *name {
+            .map(|&(_, name, _)| {
+                let data: &[u8] = match name {
+                    "position" => bytemuck::cast_slice(&mesh.positions),
                     "normal" => bytemuck::cast_slice(&mesh.normals),
                     "color" => bytemuck::cast_slice(&mesh.colors),
                     "uv" => bytemuck::cast_slice(&mesh.uvs),
-                    _ => bytemuck::cast_slice(&mesh.positions),
+                    other => {
+                        return Err(EngineError::Scene(format!(
+                            "the generated module reads an input this engine does not know: `{other}`"
+                        )));
+                    }
                 };
-                init(data, wgpu::BufferUsages::VERTEX)
+                Ok(init(data, wgpu::BufferUsages::VERTEX))
             })
-            .collect();
+            .collect::<Result<_, _>>()?;
         Ok(Draw {
             pipeline,
             bind_group,
