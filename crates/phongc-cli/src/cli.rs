@@ -149,6 +149,10 @@ pub struct BuildArgs {
     /// The clip space the GLSL vertex stage writes (WGSL and SPIR-V keep WebGPU's).
     #[arg(long, default_value = "opengl")]
     pub glsl_clip_space: GlslClipSpaceArg,
+    /// Flush every output file and the directory to disk before finishing (build tools do
+    /// not; the renames already keep readers from half-written files).
+    #[arg(long)]
+    pub sync: bool,
     /// Print each shader with its variant key.
     #[arg(short, long)]
     pub verbose: bool,

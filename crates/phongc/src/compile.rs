@@ -235,6 +235,95 @@ impl Compilation {
     }
 }
 
+/// The program's shaders, each planned again when its chunk comes, and each variant
+/// lowered and validated once, when first needed.
+struct ProgramShaders<'a> {
+    program: &'a Program,
+    variants: Vec<usize>,
+}
+
+impl crate::outputs::ShaderSource for ProgramShaders<'_> {
+    fn len(&self) -> usize {
+        self.program.shaders.len()
+    }
+
+    fn variants(&self) -> Vec<usize> {
+        self.variants.clone()
+    }
+
+    fn chunk(
+        &self,
+        indices: &[usize],
+        cached: &mut std::collections::HashMap<usize, Arc<Validated>>,
+    ) -> Result<Vec<CompiledShader>, Error> {
+        use rayon::prelude::*;
+        let plans: Vec<LightingPlan> = indices
+            .iter()
+            .map(|&i| phongc_plan::plan(&self.program.shaders[i]))
+            .collect();
+        let mut new: Vec<(usize, usize)> = Vec::new();
+        for (k, &i) in indices.iter().enumerate() {
+            let v = self.variants[i];
+            if !cached.contains_key(&v) && !new.iter().any(|&(w, _)| w == v) {
+                new.push((v, k));
+            }
+        }
+        let validated: Vec<(usize, Arc<Validated>)> = new
+            .par_iter()
+            .map(|&(v, k)| Ok((v, Arc::new(validate_plan(&plans[k])?))))
+            .collect::<Result<_, Error>>()?;
+        cached.extend(validated);
+        plans
+            .into_iter()
+            .zip(indices)
+            .map(|(plan, &i)| match cached.get(&self.variants[i]) {
+                Some(validated) => Ok(CompiledShader {
+                    validated: Arc::clone(validated),
+                    plan,
+                }),
+                None => CompiledShader::new(plan),
+            })
+            .collect()
+    }
+}
+
+impl Compilation {
+    /// [`crate::build_into`] for the whole program, lowering and validating it a chunk at a
+    /// time as the files are written, so that memory does not grow with the number of
+    /// shaders (what [`Compilation::shaders`] holds at once does).
+    pub fn build_into(
+        &self,
+        dir: &std::path::Path,
+        targets: crate::Targets,
+        glsl: impl Into<crate::GlslOptions>,
+        sync: bool,
+    ) -> Result<crate::BuildReport, Error> {
+        let program = self.program().ok_or(Error::ProgramHasErrors {
+            count: self.error_count(),
+        })?;
+        if let Some(Error::Internal { shader, source }) = &self.auto_failure {
+            return Err(Error::Internal {
+                shader: shader.clone(),
+                source: Arc::clone(source),
+            });
+        }
+        // Variants by first use, from each plan's key; the plans themselves are dropped.
+        let mut ids: std::collections::HashMap<String, usize> = std::collections::HashMap::new();
+        let variants = program
+            .shaders
+            .iter()
+            .map(|shader| {
+                let key = phongc_plan::plan(shader).variant_key();
+                let next = ids.len();
+                *ids.entry(key).or_insert(next)
+            })
+            .collect();
+        drop(ids);
+        let source = ProgramShaders { program, variants };
+        crate::outputs::build_source_into(dir, &source, targets, glsl.into(), sync)
+    }
+}
+
 fn validate_plan(plan: &LightingPlan) -> Result<Validated, Error> {
     phongc_emit::validate(phongc_lower::lower(plan)).map_err(|e| Error::internal(&plan.name, e))
 }

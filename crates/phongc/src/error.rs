@@ -47,6 +47,13 @@ pub enum Error {
         /// How many.
         count: usize,
     },
+    /// Something other than a file is where a build output goes (a directory, say); the
+    /// build changed nothing.
+    #[error("{}: in the way of a build output (not a file); nothing was written", path.display())]
+    InTheWay {
+        /// The path.
+        path: PathBuf,
+    },
     /// A generated shader failed validation or writing: a bug in phongc.
     #[error("internal error in shader `{shader}` (please report it): {source}")]
     Internal {

@@ -23,6 +23,7 @@ mod error;
 mod inputs;
 mod manifest;
 mod outputs;
+mod staging;
 mod stats;
 mod uber;
 mod write;
@@ -34,7 +35,9 @@ pub use compile::{
 };
 pub use error::Error;
 pub use inputs::{load_sources, phong_files};
-pub use outputs::{GlslOptions, OutputFile, Target, Targets, build_outputs};
+pub use outputs::{
+    BuildReport, GlslOptions, OutputFile, Target, Targets, build_into, build_outputs,
+};
 /// The compute cross-check's buffer layout.
 pub use phongc_lower::{
     COMPUTE_ENTRY, RESULTS_BINDING, SAMPLE_FLOATS, SAMPLES_BINDING, WORKGROUP_SIZE,

@@ -4,7 +4,6 @@ use crate::CompiledShader;
 use phongc_emit::GlslStage;
 use phongc_plan::{Binding, BindingKind, StructLayout};
 use serde::Serialize;
-use sha2::{Digest, Sha256};
 
 #[derive(Serialize)]
 struct Manifest {
@@ -90,10 +89,7 @@ struct Field {
 }
 
 fn sha256(bytes: &[u8]) -> String {
-    Sha256::digest(bytes)
-        .iter()
-        .map(|b| format!("{b:02x}"))
-        .collect()
+    crate::staging::sha256_hex(bytes)
 }
 
 fn layout(l: &StructLayout) -> Layout {
@@ -199,15 +195,50 @@ pub(crate) fn entry(
     }
 }
 
-pub(crate) fn document(shaders: Vec<Entry>, glsl: crate::GlslOptions) -> String {
-    let manifest = Manifest {
-        generator: format!("phongc {}", env!("CARGO_PKG_VERSION")),
-        glsl_version: glsl.version.name(),
-        glsl_clip_space: glsl.clip_space.name(),
-        shaders,
-    };
-    // Serialising plain structs of strings and integers cannot fail.
-    let mut text = serde_json::to_string_pretty(&manifest).unwrap_or_default();
-    text.push('\n');
-    text
+/// The manifest, written entry by entry to `out`: its text is the same as serialising the
+/// whole document at once, and nothing of it is held.
+pub(crate) struct Document<'w> {
+    out: &'w mut dyn std::io::Write,
+    entries: usize,
+}
+
+impl<'w> Document<'w> {
+    pub fn new(glsl: crate::GlslOptions, out: &'w mut dyn std::io::Write) -> std::io::Result<Self> {
+        let header = Manifest {
+            generator: format!("phongc {}", env!("CARGO_PKG_VERSION")),
+            glsl_version: glsl.version.name(),
+            glsl_clip_space: glsl.clip_space.name(),
+            shaders: Vec::new(),
+        };
+        // Serialising plain structs of strings and integers cannot fail.
+        let text = serde_json::to_string_pretty(&header).unwrap_or_default();
+        // `"shaders": []\n}` → `"shaders": [`: entries follow.
+        out.write_all(text.trim_end_matches(['\n', '}', ']', ' ']).as_bytes())?;
+        Ok(Document { out, entries: 0 })
+    }
+
+    pub fn push(&mut self, entry: Entry) -> std::io::Result<()> {
+        let entry = serde_json::to_string_pretty(&entry).unwrap_or_default();
+        let mut text = String::with_capacity(entry.len() + entry.len() / 8);
+        text.push_str(if self.entries == 0 { "\n" } else { ",\n" });
+        for (i, line) in entry.lines().enumerate() {
+            if i > 0 {
+                text.push('\n');
+            }
+            text.push_str("    ");
+            text.push_str(line);
+        }
+        self.entries += 1;
+        self.out.write_all(text.as_bytes())
+    }
+
+    pub fn finish(self) -> std::io::Result<()> {
+        let end = if self.entries == 0 {
+            "]\n}\n"
+        } else {
+            "\n  ]\n}\n"
+        };
+        self.out.write_all(end.as_bytes())?;
+        self.out.flush()
+    }
 }

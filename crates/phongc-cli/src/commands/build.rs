@@ -6,7 +6,6 @@ pub fn run(args: BuildArgs) -> Result<Outcome, crate::error::CliError> {
     let Some(compilation) = compile_inputs(&args.input)? else {
         return Ok(Outcome::ProgramErrors);
     };
-    let shaders = compilation.shaders()?;
     let targets: Vec<Target> = args
         .targets
         .iter()
@@ -29,24 +28,32 @@ pub fn run(args: BuildArgs) -> Result<Outcome, crate::error::CliError> {
             GlslClipSpaceArg::WgpuGl => GlslClipSpace::WgpuGl,
         },
     };
-    let files = phongc::build_outputs(&shaders, Targets::only(&targets), glsl)?;
-    phongc::write_outputs(&args.output, &files)?;
-    let variants = phongc::variants(&shaders);
+    // Lowered, validated and written a chunk at a time: memory stays flat.
+    let report = compilation.build_into(&args.output, Targets::only(&targets), glsl, args.sync)?;
     if args.verbose {
-        for (key, names) in &variants {
+        for (key, names) in &phongc::variants(&compilation.shaders()?) {
             eprintln!("  variant [{key}]: {}", names.join(", "));
         }
         for choice in &compilation.auto_choices {
             eprint!("{}", describe_choice(choice));
         }
     }
+    let removed = match report.removed.len() {
+        0 => String::new(),
+        n => format!("; removed {n} stale file(s) of the previous build"),
+    };
     eprintln!(
-        "built {} shader(s) from {} distinct variant(s): {} file(s) in {}",
-        shaders.len(),
-        variants.len(),
-        files.len(),
+        "built {} shader(s) from {} distinct variant(s): {} file(s) in {}{removed}",
+        report.shaders,
+        report.variants,
+        report.written,
         args.output.display()
     );
+    if args.verbose {
+        for name in &report.removed {
+            eprintln!("  removed {name}");
+        }
+    }
     Ok(Outcome::Success)
 }
 

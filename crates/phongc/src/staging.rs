@@ -1,0 +1,189 @@
+//! An output directory that a build owns (SPEC §6): files are staged in a hidden
+//! directory inside it and moved into place only when the whole build succeeded and every
+//! destination was checked; then the files the previous manifest listed and this build
+//! did not write are removed. A build that fails anywhere leaves the directory exactly as
+//! it was, and no file that phongc did not write is ever deleted.
+
+use crate::Error;
+use sha2::{Digest, Sha256};
+use std::collections::BTreeSet;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// The manifest's name; it is moved into place last, so a reader that sees it sees the
+/// files it lists.
+pub const MANIFEST: &str = "manifest.json";
+
+/// A build into a directory, in progress. Dropping it without [`StagedBuild::commit`]
+/// removes what it staged (and the directory, if it created it).
+pub struct StagedBuild {
+    dir: PathBuf,
+    staging: PathBuf,
+    /// Whether `dir` did not exist before, so a failed build removes it again.
+    created: bool,
+    /// Names staged so far, in order.
+    staged: Vec<String>,
+    sync: bool,
+    committed: bool,
+}
+
+/// The SHA-256 of `bytes`, in hex, as the manifest records files.
+pub(crate) fn sha256_hex(bytes: &[u8]) -> String {
+    Sha256::digest(bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
+
+impl StagedBuild {
+    /// Starts a build into `dir` (created if missing). With `sync`, every file and the
+    /// directory are flushed to disk before the build counts as done; by default they are
+    /// not, as build tools do not (a rename already keeps readers from half-written files).
+    pub fn begin(dir: &Path, sync: bool) -> Result<Self, Error> {
+        let created = !dir.exists();
+        std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+        let staging = dir.join(format!(".phongc-staging-{}", std::process::id()));
+        // A staging directory left by a crashed build of this process id is ours.
+        let _ = std::fs::remove_dir_all(&staging);
+        if let Err(e) = std::fs::create_dir(&staging) {
+            if created {
+                let _ = std::fs::remove_dir(dir);
+            }
+            return Err(Error::io(&staging, e));
+        }
+        Ok(StagedBuild {
+            dir: dir.to_path_buf(),
+            staging,
+            created,
+            staged: Vec::new(),
+            sync,
+            committed: false,
+        })
+    }
+
+    /// Stages one output file.
+    pub fn stage(&mut self, name: &str, bytes: &[u8]) -> Result<(), Error> {
+        let path = self.staging.join(name);
+        let result = (|| {
+            let mut file = std::fs::File::create(&path)?;
+            file.write_all(bytes)?;
+            if self.sync {
+                file.sync_all()?;
+            }
+            Ok(())
+        })();
+        // The error names the destination: that is the path the user chose.
+        result.map_err(|e| Error::io(self.dir.join(name), e))?;
+        self.staged.push(name.to_string());
+        Ok(())
+    }
+
+    /// Opens staged file `name` for writing piece by piece; [`StagedBuild::streamed`]
+    /// counts it as staged once written. Returns the destination, for errors.
+    pub fn stream(
+        &self,
+        name: &str,
+    ) -> Result<(PathBuf, std::io::BufWriter<std::fs::File>), Error> {
+        let target = self.dir.join(name);
+        let file =
+            std::fs::File::create(self.staging.join(name)).map_err(|e| Error::io(&target, e))?;
+        Ok((target, std::io::BufWriter::new(file)))
+    }
+
+    /// Counts the streamed file `name` as staged (flushed to disk first with `sync`).
+    pub fn streamed(&mut self, name: &str) -> Result<(), Error> {
+        if self.sync {
+            std::fs::File::open(self.staging.join(name))
+                .and_then(|f| f.sync_all())
+                .map_err(|e| Error::io(self.dir.join(name), e))?;
+        }
+        self.staged.push(name.to_string());
+        Ok(())
+    }
+
+    /// Checks every destination, moves the staged files into place (the manifest last)
+    /// and removes the stale outputs of the previous build. Returns the names removed.
+    pub fn commit(mut self) -> Result<Vec<String>, Error> {
+        let previous = previous_outputs(&self.dir);
+        for name in &self.staged {
+            let target = self.dir.join(name);
+            if let Ok(meta) = std::fs::symlink_metadata(&target)
+                && !meta.is_file()
+                && !meta.file_type().is_symlink()
+            {
+                return Err(Error::InTheWay { path: target });
+            }
+        }
+        let (manifest, files): (Vec<&String>, Vec<&String>) =
+            self.staged.iter().partition(|n| *n == MANIFEST);
+        for name in files.into_iter().chain(manifest) {
+            let target = self.dir.join(name);
+            std::fs::rename(self.staging.join(name), &target).map_err(|e| Error::io(&target, e))?;
+        }
+        let written: BTreeSet<&str> = self.staged.iter().map(String::as_str).collect();
+        let mut removed = Vec::new();
+        for (name, sha256) in previous {
+            if written.contains(name.as_str()) {
+                continue;
+            }
+            let path = self.dir.join(&name);
+            // Only a file that still holds what phongc wrote: one the user changed is theirs.
+            if std::fs::read(&path).is_ok_and(|bytes| sha256_hex(&bytes) == sha256)
+                && std::fs::remove_file(&path).is_ok()
+            {
+                removed.push(name);
+            }
+        }
+        if self.sync {
+            std::fs::File::open(&self.dir)
+                .and_then(|d| d.sync_all())
+                .map_err(|e| Error::io(&self.dir, e))?;
+        }
+        self.committed = true;
+        let _ = std::fs::remove_dir_all(&self.staging);
+        Ok(removed)
+    }
+}
+
+impl Drop for StagedBuild {
+    fn drop(&mut self) {
+        if !self.committed {
+            let _ = std::fs::remove_dir_all(&self.staging);
+            if self.created {
+                let _ = std::fs::remove_dir(&self.dir);
+            }
+        }
+    }
+}
+
+/// The files the manifest in `dir` lists, with their SHA-256: what the previous build
+/// wrote. Nothing when there is no readable manifest, so a directory phongc never built
+/// into loses nothing.
+fn previous_outputs(dir: &Path) -> Vec<(String, String)> {
+    let Ok(text) = std::fs::read_to_string(dir.join(MANIFEST)) else {
+        return Vec::new();
+    };
+    let Ok(manifest) = serde_json::from_str::<serde_json::Value>(&text) else {
+        return Vec::new();
+    };
+    let mut files = Vec::new();
+    for shader in manifest["shaders"].as_array().into_iter().flatten() {
+        for file in shader["files"].as_array().into_iter().flatten() {
+            if let (Some(name), Some(sha256)) = (file["name"].as_str(), file["sha256"].as_str())
+                && is_plain_name(name)
+            {
+                files.push((name.to_string(), sha256.to_string()));
+            }
+        }
+    }
+    files
+}
+
+/// A file name in the directory itself: never a path out of it, whatever a manifest says.
+fn is_plain_name(name: &str) -> bool {
+    !name.is_empty()
+        && name != "."
+        && name != ".."
+        && !name.contains(['/', '\\', '\0'])
+        && name != MANIFEST
+}

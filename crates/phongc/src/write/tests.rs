@@ -1,0 +1,186 @@
+//! SPEC §6's output directory, file by file.
+
+use super::*;
+
+fn file(name: &str, bytes: &str) -> OutputFile {
+    OutputFile {
+        name: name.into(),
+        bytes: bytes.as_bytes().to_vec(),
+    }
+}
+
+/// A manifest listing `files` with their hashes, as a build writes it.
+fn manifest(files: &[&OutputFile]) -> OutputFile {
+    let records: Vec<String> = files
+        .iter()
+        .map(|f| {
+            format!(
+                r#"{{"name": "{}", "sha256": "{}"}}"#,
+                f.name,
+                crate::staging::sha256_hex(&f.bytes)
+            )
+        })
+        .collect();
+    file(
+        "manifest.json",
+        &format!(r#"{{"shaders": [{{"files": [{}]}}]}}"#, records.join(", ")),
+    )
+}
+
+fn names(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+#[test]
+fn a_rebuild_removes_what_the_last_build_wrote_and_this_one_does_not_and_nothing_else() {
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = (file("a.wgsl", "a1"), file("b.wgsl", "b1"));
+    write_outputs(dir.path(), &[a.clone(), b.clone(), manifest(&[&a, &b])]).unwrap();
+    std::fs::write(dir.path().join("notes.txt"), "mine").unwrap();
+    let a2 = file("a.wgsl", "a2");
+    write_outputs(dir.path(), &[a2.clone(), manifest(&[&a2])]).unwrap();
+    assert_eq!(names(dir.path()), ["a.wgsl", "manifest.json", "notes.txt"]);
+    assert_eq!(std::fs::read(dir.path().join("a.wgsl")).unwrap(), b"a2");
+}
+
+#[test]
+fn a_listed_file_the_user_changed_is_theirs_and_stays() {
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = (file("a.wgsl", "a1"), file("b.wgsl", "b1"));
+    write_outputs(dir.path(), &[a.clone(), b.clone(), manifest(&[&a, &b])]).unwrap();
+    std::fs::write(dir.path().join("b.wgsl"), "edited").unwrap();
+    write_outputs(dir.path(), &[a.clone(), manifest(&[&a])]).unwrap();
+    assert_eq!(std::fs::read(dir.path().join("b.wgsl")).unwrap(), b"edited");
+}
+
+#[test]
+fn a_manifest_never_removes_a_path_outside_the_directory() {
+    let outer = tempfile::tempdir().unwrap();
+    let dir = outer.path().join("out");
+    let victim = outer.path().join("victim.txt");
+    std::fs::write(&victim, "keep").unwrap();
+    std::fs::create_dir(&dir).unwrap();
+    let sha = crate::staging::sha256_hex(b"keep");
+    let hostile = format!(
+        r#"{{"shaders": [{{"files": [{{"name": "../victim.txt", "sha256": "{sha}"}}]}}]}}"#
+    );
+    std::fs::write(dir.join("manifest.json"), hostile).unwrap();
+    write_outputs(&dir, &[file("a.wgsl", "a"), file("manifest.json", "{}")]).unwrap();
+    assert_eq!(std::fs::read(&victim).unwrap(), b"keep");
+}
+
+#[test]
+fn a_failed_build_leaves_the_directory_exactly_as_it_was() {
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = (file("a.wgsl", "a1"), file("b.wgsl", "b1"));
+    write_outputs(dir.path(), &[a.clone(), b.clone(), manifest(&[&a, &b])]).unwrap();
+    let before: Vec<(String, Vec<u8>)> = names(dir.path())
+        .into_iter()
+        .map(|n| {
+            let bytes = std::fs::read(dir.path().join(&n)).unwrap();
+            (n, bytes)
+        })
+        .collect();
+    // A directory where c.wgsl should go: found when destinations are checked, after
+    // everything was staged, before anything moved.
+    std::fs::create_dir(dir.path().join("c.wgsl")).unwrap();
+    let (a2, c) = (file("a.wgsl", "a2"), file("c.wgsl", "c"));
+    let error = write_outputs(dir.path(), &[a2.clone(), c.clone(), manifest(&[&a2, &c])]);
+    assert!(matches!(error, Err(Error::InTheWay { .. })), "{error:?}");
+    let mut after: Vec<(String, Vec<u8>)> = Vec::new();
+    for n in names(dir.path()) {
+        if n == "c.wgsl" {
+            continue;
+        }
+        let bytes = std::fs::read(dir.path().join(&n)).unwrap();
+        after.push((n, bytes));
+    }
+    assert_eq!(
+        before, after,
+        "no staging directory or temporary file is left either"
+    );
+}
+
+#[test]
+fn a_name_the_file_system_refuses_fails_the_build_before_anything_moves() {
+    let outer = tempfile::tempdir().unwrap();
+    let dir = outer.path().join("new");
+    let long = format!("{}.wgsl", "n".repeat(300));
+    assert!(write_outputs(&dir, &[file("a.wgsl", "a"), file(&long, "x")]).is_err());
+    // The directory did not exist before the build, and does not after it.
+    assert!(!dir.exists());
+}
+
+/// The issue's case: build two shaders to every target, then one of them, changed, to
+/// WGSL only: nothing of the first build is left but what the second wrote, and the
+/// manifest lists exactly the directory's files.
+#[test]
+fn a_narrower_rebuild_leaves_only_its_own_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let first = crate::compile_str(
+        "p1.phong",
+        "shader a { material = ruby; model = phong; lights = [point] }\n\
+         shader b { material = gold; model = phong; lights = [point] }",
+    )
+    .shaders()
+    .unwrap();
+    crate::build_into(
+        dir.path(),
+        &first,
+        crate::Targets::ALL,
+        crate::GlslVersion::V450,
+        false,
+    )
+    .unwrap();
+    assert_eq!(names(dir.path()).len(), 1 + 2 * 6);
+    let second = crate::compile_str(
+        "p2.phong",
+        "shader a { material = jade; model = phong; lights = [point] }",
+    )
+    .shaders()
+    .unwrap();
+    let report = crate::build_into(
+        dir.path(),
+        &second,
+        crate::Targets::only(&[crate::Target::Wgsl]),
+        crate::GlslVersion::V450,
+        false,
+    )
+    .unwrap();
+    assert_eq!(report.written, 2);
+    assert_eq!(report.removed.len(), 1 + 2 * 6 - 2);
+    assert_eq!(names(dir.path()), ["a.wgsl", "manifest.json"]);
+    let wgsl = std::fs::read_to_string(dir.path().join("a.wgsl")).unwrap();
+    assert_eq!(wgsl, second[0].wgsl().unwrap(), "a.wgsl has jade, not ruby");
+}
+
+/// The manifest, written entry by entry, is one JSON document with every shader, and
+/// with none.
+#[test]
+fn the_streamed_manifest_is_valid_json_with_every_entry() {
+    for text in [
+        "shader a { material = ruby; model = phong; lights = [point] }\n\
+         shader b { material = gold; model = gouraud; lights = [point] }\n\
+         shader c { material = jade; model = unlit }",
+        "",
+    ] {
+        let shaders = crate::compile_str("m.phong", text).shaders().unwrap();
+        let files =
+            crate::build_outputs(&shaders, crate::Targets::ALL, crate::GlslVersion::V330).unwrap();
+        let manifest = files.last().unwrap();
+        assert_eq!(manifest.name, "manifest.json");
+        let text = String::from_utf8(manifest.bytes.clone()).unwrap();
+        let value: serde_json::Value = serde_json::from_str(&text).expect(&text);
+        let entries = value["shaders"].as_array().unwrap();
+        assert_eq!(entries.len(), shaders.len());
+        for (entry, shader) in entries.iter().zip(&shaders) {
+            assert_eq!(entry["name"], shader.name());
+        }
+        assert!(text.ends_with("}\n"));
+    }
+}
