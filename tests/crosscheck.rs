@@ -131,3 +131,39 @@ fn every_shipped_scene_matches_the_cpu_reference() {
     }
     assert!(scenes >= 7, "only {scenes} scenes found");
 }
+
+/// A mirroring scale is not drawn inside out: a torus mirrored in x, in a scene symmetric
+/// about x = 0, renders as the torus itself, on the GPU and in the reference alike (inside
+/// out, its far half would show, lit from behind).
+#[test]
+fn a_mirrored_object_renders_as_its_mirror_image() {
+    let gpu = gpu();
+    let render = |scale: &str| {
+        let text = format!(
+            "scene s {{ camera {{ eye = (0, 1.5, 5); target = (0, 0, 0); fov = 40 }}\n\
+             light sun {{ direction = (0, -1, -1) }}\n\
+             light lamp {{ position = (0, 2, 2) }}\n\
+             object o {{ mesh = torus(48, 24, 1, 0.35); material = jade; model = phong; rotate = (60, 0, 0); scale = {scale} }} }}"
+        );
+        let compilation = phongc::compile_str("m.phong", &text);
+        let shaders = compilation.shaders().unwrap();
+        let scene = compilation.program().unwrap().scenes[0].clone();
+        let check = phongc_render::cross_check(&gpu, &scene, &shaders, 128, 128).unwrap();
+        assert!(
+            check.failures().is_empty(),
+            "{scale}: {:?}",
+            check.failures()
+        );
+        let frame = phongc_reference::render(&scene, 128, 128).unwrap();
+        phongc_render::frame_rgba8(&frame).data
+    };
+    let (plain, mirrored) = (render("1"), render("(-1, 1, 1)"));
+    let differing = plain
+        .chunks(4)
+        .zip(mirrored.chunks(4))
+        .filter(|(a, b)| a.iter().zip(*b).any(|(x, y)| x.abs_diff(*y) > 2))
+        .count();
+    // Only the silhouette's and the seams' pixels may differ (the mirrored mesh's
+    // triangles split its quads the other way): well under 1% of the image.
+    assert!(differing < 128 * 128 / 100, "{differing} pixels differ");
+}

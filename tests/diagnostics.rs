@@ -104,6 +104,12 @@ code_tests! {
         "material m { shininess = ⟦3200⟧ }", Some("did you mean 0.25 × 128 = 32?");
     w0002_lights_on_unlit: NoEffect,
         "shader s { model = unlit; ⟦lights⟧ = [point] }", Some("remove `lights`");
+    w0004_fov_in_radians: Suspicious,
+        "scene s { camera { fov = ⟦0.785⟧ } }", Some("fov = 45.0");
+    w0004_lit_shader_without_lights: Suspicious,
+        "shader ⟦s⟧ { material = ruby; model = phong }", Some("or use `model = unlit`");
+    w0004_black_material: Suspicious,
+        "material m { shininess = 10 }\nshader s { material = ⟦m⟧; model = unlit }", Some("set its `diffuse`");
 }
 
 #[test]
@@ -113,9 +119,22 @@ fn three_errors_in_one_file_give_three_diagnostics() {
                 shader s { material = a; model = gourad }\n";
     let found = diagnostics(text);
     let codes: Vec<Code> = found.iter().map(|d| d.code).collect();
+    // The typo leaves `a` without a colour, so its use also warns that it is black.
     assert_eq!(
         codes,
-        [Code::UnknownProperty, Code::OutOfRange, Code::UnknownOption]
+        [
+            Code::UnknownProperty,
+            Code::OutOfRange,
+            Code::Suspicious,
+            Code::UnknownOption
+        ]
+    );
+    assert_eq!(
+        found
+            .iter()
+            .filter(|d| d.severity() == phongc::Severity::Error)
+            .count(),
+        3
     );
 }
 
@@ -263,4 +282,54 @@ fn scales_and_coordinates_outside_the_shaders_range_are_errors_at_the_value() {
         assert_eq!(&text[found[0].primary.span.range()], bad, "{text}");
         assert!(found[0].help.as_deref().unwrap_or("").contains("1e19"));
     }
+}
+
+/// A file named twice, or named and also inside a directory given, is read once, so its
+/// definitions are not each other's duplicates.
+#[test]
+fn a_file_given_twice_is_read_once() {
+    let data = phongc_tests::repo_root().join("tests/data");
+    let file = data.join("spec_example.phong");
+    let files = phongc::phong_files(&[file.clone(), file.clone(), data.clone()]).unwrap();
+    let canonical = file.canonicalize().unwrap();
+    let copies = files
+        .iter()
+        .filter(|f| f.canonicalize().unwrap() == canonical)
+        .count();
+    assert_eq!(copies, 1, "{files:?}");
+    let compilation = phongc::compile(phongc::load_sources(&[file.clone(), file]).unwrap());
+    assert!(
+        !compilation.has_errors(),
+        "{}",
+        compilation.render_diagnostics()
+    );
+}
+
+/// A shader whose output files could not be named (over 255 bytes with `.metal`) is an
+/// E0020 at its block, in `check`, not an I/O error in `build`.
+#[test]
+fn a_shader_name_too_long_for_its_files_is_a_limit_error() {
+    use phongc::limits::MAX_OUTPUT_NAME_BYTES;
+    let name = |n: usize| "s".repeat(n);
+    let fits = format!("shader {} {{ model = unlit }}", name(MAX_OUTPUT_NAME_BYTES));
+    assert!(diagnostics(&fits).is_empty(), "{:#?}", diagnostics(&fits));
+    let long = format!(
+        "shader {} {{ model = unlit }}",
+        name(MAX_OUTPUT_NAME_BYTES + 1)
+    );
+    let found = diagnostics(&long);
+    assert_eq!(found.len(), 1, "{found:#?}");
+    assert_eq!(found[0].code, Code::LimitExceeded);
+    assert_eq!(found[0].primary.span.range(), 0..long.len());
+    // An object's shader is `<scene>.<object>`: two names that fit alone may not together.
+    let half = name(MAX_OUTPUT_NAME_BYTES / 2 + 1);
+    let object = format!(
+        "scene {half} {{ light l {{ direction = (0, 0, -1) }}\n object {half} {{ mesh = cube; material = ruby }} }}"
+    );
+    let found = diagnostics(&object);
+    assert_eq!(
+        found.iter().map(|d| d.code).collect::<Vec<_>>(),
+        [Code::LimitExceeded],
+        "{found:#?}"
+    );
 }

@@ -139,7 +139,15 @@ proptest! {
     #[test]
     fn every_generated_program_compiles_and_every_output_validates(text in program()) {
         let compilation = phongc::compile_str("generated.phong", &text);
-        prop_assert!(compilation.diagnostics.is_empty(), "{}\n{}", text, compilation.render_diagnostics());
+        // Generated programs include lit shaders without lights and materials without
+        // colour on purpose (the code generator must handle them): W0004 warns of them,
+        // and nothing else may be reported.
+        prop_assert!(
+            compilation.diagnostics.iter().all(|d| d.code == phongc::Code::Suspicious),
+            "{}\n{}",
+            text,
+            compilation.render_diagnostics()
+        );
         let shaders = compilation.shaders().map_err(|e| TestCaseError::fail(format!("{e}\n{text}")))?;
         for shader in &shaders {
             let wgsl = shader.wgsl().map_err(|e| TestCaseError::fail(format!("{e}\n{text}")))?;

@@ -83,6 +83,25 @@ pub fn check(files: &[SourceFile<'_>]) -> (Program, Vec<Diagnostic>) {
     for scene in &scenes {
         shaders.extend(scenes::object_shaders(scene));
     }
+    use phongc_front::limits::MAX_OUTPUT_NAME_BYTES;
+    for shader in shaders
+        .iter()
+        .filter(|s| s.name.len() > MAX_OUTPUT_NAME_BYTES)
+    {
+        diagnostics.push(
+            Diagnostic::new(
+                Code::LimitExceeded,
+                format!(
+                    "shader name `{}…` is {} bytes; its output files would have names over 255 bytes",
+                    shader.name.chars().take(24).collect::<String>(),
+                    shader.name.len()
+                ),
+                shader.span,
+                format!("at most {MAX_OUTPUT_NAME_BYTES} bytes, `<scene>.<object>` for an object"),
+            )
+            .with_help("shorten the name (file systems allow 255 bytes per file name)"),
+        );
+    }
     let program = Program {
         materials: materials.into_resolved(),
         shaders,

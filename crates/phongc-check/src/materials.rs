@@ -54,9 +54,25 @@ impl Materials {
     }
 
     /// Resolves a reference written in the source, reporting an unknown name.
+    /// A material used where every coefficient is zero renders black: a warning (W0004)
+    /// at the use, not the definition, since a base material may leave colours to its
+    /// children.
     pub fn reference(&self, ident: &Ident, diagnostics: &mut Vec<Diagnostic>) -> Option<Material> {
         match self.lookup(&ident.name) {
-            Lookup::Found(m) => Some(m.clone()),
+            Lookup::Found(m) => {
+                if is_black(m) {
+                    diagnostics.push(
+                        Diagnostic::new(
+                            Code::Suspicious,
+                            format!("material `{}` is black: every coefficient is zero", m.name),
+                            ident.span,
+                            "renders black under any light",
+                        )
+                        .with_help("set its `diffuse`, e.g. `diffuse = rgb(0.5, 0.5, 0.5)`"),
+                    );
+                }
+                Some(m.clone())
+            }
             Lookup::Failed => None,
             Lookup::Unknown => {
                 diagnostics.push(unknown_material(ident, self.names()));
@@ -102,6 +118,7 @@ pub(crate) fn resolve(
         let (path, inherited) = resolver.walk_up(start, diagnostics);
         resolver.resolve_down(&path, inherited);
     }
+
     let entries: Vec<(String, Option<Material>)> = definitions
         .iter()
         .zip(resolver.nodes)
@@ -177,6 +194,18 @@ struct Resolver<'d, 'b, 'a> {
     definitions: &'d [(&'b MaterialBlock<'a>, Own)],
     index: std::collections::HashMap<&'d str, usize>,
     nodes: Vec<Node>,
+}
+
+/// Whether `m` reflects and emits nothing: it renders black whatever the light.
+fn is_black(m: &Material) -> bool {
+    [
+        m.emissive,
+        m.ambient.factor(),
+        m.diffuse.factor(),
+        m.specular,
+    ]
+    .iter()
+    .all(|c| c.iter().all(|&x| x == 0.0))
 }
 
 impl Resolver<'_, '_, '_> {
@@ -260,6 +289,7 @@ impl Resolver<'_, '_, '_> {
         for &i in path.iter().rev() {
             let (def, own) = &self.definitions[i];
             let material = apply(def, own, parent.as_ref());
+
             self.nodes[i] = Node::Done {
                 material: material.clone(),
                 ancestors,

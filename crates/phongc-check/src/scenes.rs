@@ -247,6 +247,20 @@ fn check_camera(block: &Block, eval: &mut Evaluator<'_>) -> Option<Camera> {
         );
         ok = false;
     }
+    if let Some(e) = fov_expr.filter(|_| fov > 0.0 && fov < 3.0) {
+        eval.diagnostics.push(
+            Diagnostic::new(
+                Code::Suspicious,
+                format!("fov = {fov} is a field of view under 3 degrees"),
+                e.span,
+                "degrees, not radians",
+            )
+            .with_help(format!(
+                "fov is in degrees: {fov} radians would be fov = {:.1}",
+                fov.to_degrees()
+            )),
+        );
+    }
     if let Some(e) = near_expr.filter(|_| near <= 0.0) {
         out_of_range(
             eval,

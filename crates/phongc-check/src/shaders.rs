@@ -117,6 +117,21 @@ fn check_one(
         None => None,
     };
     let model = model?;
+    let no_lights = match &lights {
+        None => true,
+        Some(list) => list.as_ref().is_some_and(Vec::is_empty),
+    };
+    if model != Model::Unlit && no_lights {
+        eval.diagnostics.push(
+            Diagnostic::new(
+                Code::Suspicious,
+                format!("`{}` is lit but handles no lights", name.name),
+                name.span,
+                "only emissive and ambient light reach it",
+            )
+            .with_help("add `lights = [directional]` (or `point`), or use `model = unlit`"),
+        );
+    }
     if model == Model::Unlit {
         for unused in ["specular", "power", "lights", "viewer"] {
             if let Some(p) = props.property(unused) {

@@ -36,7 +36,8 @@ pub struct BenchArgs {
     /// Where to write bench.csv and bench.png.
     #[arg(
         short = 'o',
-        long = "out",
+        long = "output",
+        visible_alias = "out",
         value_name = "DIR",
         default_value = "phongc-bench"
     )]

@@ -65,6 +65,7 @@ codes! {
     ShininessAboveRange = "W0001", Warning, "a shininess above OpenGL's 0..128 range";
     NoEffect = "W0002", Warning, "a property that has no effect on the output";
     IgnoredMeshElements = "W0003", Warning, "OBJ elements that are not drawn (polylines, points, free-form geometry, unknown statements)";
+    Suspicious = "W0004", Warning, "a legal value that is probably a mistake: a field of view in radians, a lit shader without lights, an all-black material";
 }
 
 /// One labelled span in a diagnostic.

@@ -13,9 +13,10 @@ pub struct Gpu {
 pub enum GpuError {
     /// No Vulkan adapter is available.
     #[error(
-        "no Vulkan adapter found ({0}).\n  = help: render on the CPU instead with `--device cpu`, \
-         or install a Vulkan driver; with no GPU, Mesa's software driver lavapipe works: \
-         `apt-get install mesa-vulkan-drivers libvulkan1`"
+        "no Vulkan adapter found ({0}).\n  = help: install a Vulkan driver; with no GPU, Mesa's \
+         software driver lavapipe works: `apt-get install mesa-vulkan-drivers libvulkan1` \
+         (`phongc render --device cpu` draws with the CPU reference instead; `compare` and \
+         `bench` need the GPU)"
     )]
     NoAdapter(String),
     /// The adapter refused to create a device.

@@ -46,6 +46,8 @@ pub enum GpuImage {
 }
 
 struct ObjectDraw {
+    /// Clockwise where the object's transform mirrors.
+    front_face: wgpu::FrontFace,
     /// The generated shader, kept for the primitive-id pass's vertex stage.
     module: wgpu::ShaderModule,
     /// The pipeline layout, explicit so that the primitive-id pass can share it.
@@ -360,11 +362,12 @@ fn bind_group_layout(device: &wgpu::Device, interface: &Interface) -> wgpu::Bind
     })
 }
 
-/// Triangle lists, counter-clockwise front faces, back faces culled.
-fn primitive_state() -> wgpu::PrimitiveState {
+/// Triangle lists, back faces culled; front faces counter-clockwise, or clockwise for an
+/// object whose transform mirrors (`phongc_scene::mirrors`).
+fn primitive_state(front_face: wgpu::FrontFace) -> wgpu::PrimitiveState {
     wgpu::PrimitiveState {
         topology: wgpu::PrimitiveTopology::TriangleList,
-        front_face: wgpu::FrontFace::Ccw,
+        front_face,
         cull_mode: Some(wgpu::Face::Back),
         ..Default::default()
     }

@@ -62,6 +62,8 @@ pub struct Coverage {
 pub(crate) struct Drawable<'a> {
     pub mesh: &'a MeshData,
     pub object_to_clip: DMat4,
+    /// The object's transform mirrors: its front faces turn the other way.
+    pub mirrored: bool,
 }
 
 /// How a setup's corners map to the original triangle's vertices.
@@ -249,17 +251,30 @@ impl Viewport {
         })
     }
 
-    /// The setups of one triangle: none, one, or several after clipping.
-    fn triangle(&self, object: u32, index: u32, clip: [DVec4; 3], out: &mut Vec<Setup>) {
-        if self.band.contains(&clip) {
-            out.extend(self.setup(object, index, clip, Corners::Reordered([0, 1, 2])));
+    /// The setups of one triangle: none, one, or several after clipping. A mirrored
+    /// object's triangles are taken in reverse order, so that its front faces (clockwise
+    /// on screen) pass the same test as everyone else's.
+    fn triangle(
+        &self,
+        object: u32,
+        index: u32,
+        clip: [DVec4; 3],
+        mirrored: bool,
+        out: &mut Vec<Setup>,
+    ) {
+        let order: [u8; 3] = if mirrored { [0, 2, 1] } else { [0, 1, 2] };
+        let ordered = order.map(|i| clip[usize::from(i)]);
+        if self.band.contains(&ordered) {
+            out.extend(self.setup(object, index, ordered, Corners::Reordered(order)));
             return;
         }
-        let corner = |i: usize| ClipVertex {
-            clip: clip[i],
-            bary: DVec3::from_array(std::array::from_fn(|k| f64::from(u8::from(k == i)))),
+        let corner = |i: u8| ClipVertex {
+            clip: clip[usize::from(i)],
+            bary: DVec3::from_array(std::array::from_fn(|k| {
+                f64::from(u8::from(k == usize::from(i)))
+            })),
         };
-        let polygon = self.band.clip([corner(0), corner(1), corner(2)]);
+        let polygon = self.band.clip(order.map(corner));
         for k in 1..polygon.len().saturating_sub(1) {
             let (a, b, c) = (polygon[0], polygon[k], polygon[k + 1]);
             out.extend(self.setup(
@@ -306,7 +321,7 @@ pub(crate) fn rasterize(objects: &[Drawable<'_>], width: u32, height: u32) -> Co
                 for (k, tri) in indices.chunks_exact(3).enumerate() {
                     let triangle = (chunk * 4096 + k) as u32;
                     let corners = [0, 1, 2].map(|i| clip[tri[i] as usize]);
-                    viewport.triangle(index as u32, triangle, corners, &mut out);
+                    viewport.triangle(index as u32, triangle, corners, drawable.mirrored, &mut out);
                 }
                 out
             })
@@ -470,6 +485,7 @@ mod tests {
             &[Drawable {
                 mesh: m,
                 object_to_clip: DMat4::IDENTITY,
+                mirrored: false,
             }],
             size,
             size,

@@ -51,6 +51,8 @@ struct ObjectGeometry {
     mesh: Arc<MeshData>,
     model: DMat4,
     normals: DMat3,
+    /// The transform mirrors, so front faces turn clockwise.
+    mirrored: bool,
 }
 
 impl SceneGeometry {
@@ -66,6 +68,7 @@ impl SceneGeometry {
                         mesh: build_mesh(&object.mesh),
                         model,
                         normals: normal_matrix(&model),
+                        mirrored: phongc_scene::mirrors(&object.transform),
                     }
                 })
                 .collect(),
@@ -87,6 +90,7 @@ pub fn rasterize_scene(
         .map(|g| Drawable {
             mesh: &g.mesh,
             object_to_clip: camera.view_projection * g.model,
+            mirrored: g.mirrored,
         })
         .collect();
     rasterize(&drawables, width, height)

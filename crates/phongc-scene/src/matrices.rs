@@ -38,6 +38,13 @@ pub fn camera_matrices(camera: &Camera, width: u32, height: u32) -> CameraMatric
     }
 }
 
+/// Whether `transform` mirrors (an odd number of negative scale factors): its triangles
+/// then turn clockwise on screen where the mesh's front faces are, so both renderers take
+/// clockwise triangles as the front faces of that object.
+pub fn mirrors(transform: &Transform) -> bool {
+    transform.scale.iter().filter(|&&s| s < 0.0).count() % 2 == 1
+}
+
 /// Object → world: scale, then rotate about X, Y, Z (degrees), then translate.
 pub fn model_matrix(transform: &Transform) -> DMat4 {
     let [rx, ry, rz] = transform.rotate_degrees.map(f64::to_radians);

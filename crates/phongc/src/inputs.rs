@@ -22,6 +22,10 @@ pub fn phong_files(paths: &[PathBuf]) -> Result<Vec<PathBuf>, Error> {
             files.push(path.clone());
         }
     }
+    // A file named twice (directly, or through a directory also given) is read once: read
+    // twice, every definition in it would be its own duplicate.
+    let mut seen = HashSet::new();
+    files.retain(|file| seen.insert(file.canonicalize().unwrap_or_else(|_| file.clone())));
     Ok(files)
 }
 

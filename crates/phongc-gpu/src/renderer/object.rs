@@ -38,12 +38,17 @@ pub(super) fn object_draw(
         bind_group_layouts: &[Some(&bind_group_layout)],
         immediate_size: 0,
     });
+    let front_face = if phongc_scene::mirrors(&object.transform) {
+        wgpu::FrontFace::Cw
+    } else {
+        wgpu::FrontFace::Ccw
+    };
     let pipeline = color_pipeline(
         device,
         shader.name,
-        &module,
-        &pipeline_layout,
+        (&module, &pipeline_layout),
         &vertex_layout,
+        front_face,
         format,
     );
     let bind_group = bind_group(
@@ -56,6 +61,7 @@ pub(super) fn object_draw(
         texture_cache,
     )?;
     Ok(ObjectDraw {
+        front_face,
         module,
         pipeline_layout,
         vertex_buffers: vertex_buffers(device, shader.interface, &mesh),
@@ -94,9 +100,9 @@ fn vertex_layout(interface: &Interface) -> VertexLayout {
 fn color_pipeline(
     device: &wgpu::Device,
     label: &str,
-    module: &wgpu::ShaderModule,
-    layout: &wgpu::PipelineLayout,
+    (module, layout): (&wgpu::ShaderModule, &wgpu::PipelineLayout),
     vertex_layout: &VertexLayout,
+    front_face: wgpu::FrontFace,
     format: ColorFormat,
 ) -> wgpu::RenderPipeline {
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
@@ -108,7 +114,7 @@ fn color_pipeline(
             compilation_options: Default::default(),
             buffers: &buffer_layouts(vertex_layout),
         },
-        primitive: primitive_state(),
+        primitive: primitive_state(front_face),
         depth_stencil: Some(depth_state()),
         multisample: Default::default(),
         fragment: Some(wgpu::FragmentState {
