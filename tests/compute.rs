@@ -19,7 +19,9 @@ use phongc_gpu::Gpu;
 use phongc_reference::lighting::Environment;
 use phongc_reference::sampling::Textures;
 use phongc_tests::XorShift;
-use phongc_tests::accuracy::{bound, f32_round, r3, reference_at, rv, sample_floats, unit};
+use phongc_tests::accuracy::{
+    bound, coloured_sample_floats, f32_round, r3, reference_at, rv, sample_floats, unit,
+};
 
 const SAMPLES_PER_CONFIG: usize = 768 * 64;
 
@@ -38,6 +40,60 @@ fn material(name: &str, specular: f64, shininess: f64, emissive: f64) -> Materia
         specular: r3([specular, 0.626959, specular * 0.5]),
         shininess: f32_round(shininess),
     }
+}
+
+/// A scene of one Phong cube lit by `lights`, and its object's shader, with the material
+/// baked or (`baked` false) in the uniform.
+fn phong_config(
+    name: &str,
+    (viewer, eye, target): (Viewer, [f64; 3], [f64; 3]),
+    lights: Vec<Light>,
+    material: Material,
+    baked: bool,
+    specular: SpecularForm,
+) -> Config {
+    let kinds = lights
+        .iter()
+        .map(|l| match l.source {
+            LightSource::Directional { .. } => LightKind::Directional,
+            LightSource::Point { .. } => LightKind::Point,
+        })
+        .collect();
+    let scene = Scene {
+        name: name.into(),
+        ambient: r3([0.2, 0.2, 0.2]),
+        background: [0.0; 3],
+        viewer,
+        camera: Camera {
+            eye,
+            target,
+            ..Camera::default()
+        },
+        lights,
+        objects: vec![Object {
+            name: "o".into(),
+            mesh: Mesh::Cube,
+            material: material.clone(),
+            model: Model::Phong,
+            specular,
+            power: PowerForm::Exact,
+            auto: None,
+            transform: Transform::default(),
+        }],
+        span: phongc::Span::new(0, 0, 0),
+    };
+    let shader = Shader {
+        name: name.into(),
+        origin: ShaderOrigin::Declared,
+        material: baked.then_some(material),
+        model: Model::Phong,
+        specular,
+        power: PowerForm::Exact,
+        lights: kinds,
+        viewer,
+        span: phongc::Span::new(0, 0, 0),
+    };
+    Config { scene, shader }
 }
 
 fn configs() -> Vec<Config> {
@@ -85,41 +141,14 @@ fn configs() -> Vec<Config> {
                     } else {
                         material("uniform", 0.9, n, 0.0)
                     };
-                    let scene = Scene {
-                        name: format!("config{k}"),
-                        ambient: r3([0.2, 0.2, 0.2]),
-                        background: [0.0; 3],
-                        viewer,
-                        camera: Camera {
-                            eye,
-                            target,
-                            ..Camera::default()
-                        },
+                    out.push(phong_config(
+                        &format!("config{k}"),
+                        (viewer, eye, target),
                         lights,
-                        objects: vec![Object {
-                            name: "o".into(),
-                            mesh: Mesh::Cube,
-                            material: m.clone(),
-                            model: Model::Phong,
-                            specular,
-                            power: PowerForm::Exact,
-                            auto: None,
-                            transform: Transform::default(),
-                        }],
-                        span: phongc::Span::new(0, 0, 0),
-                    };
-                    let shader = Shader {
-                        name: scene.name.clone(),
-                        origin: ShaderOrigin::Declared,
-                        material: baked.then_some(m),
-                        model: Model::Phong,
+                        m,
+                        baked,
                         specular,
-                        power: PowerForm::Exact,
-                        lights: kinds.clone(),
-                        viewer,
-                        span: phongc::Span::new(0, 0, 0),
-                    };
-                    out.push(Config { scene, shader });
+                    ));
                     k += 1;
                 }
             }
@@ -291,41 +320,8 @@ fn hostile_config(specular: SpecularForm, uniform: bool) -> Config {
             },
         },
     ];
-    let scene = Scene {
-        name: "hostile".into(),
-        ambient: r3([0.2, 0.2, 0.2]),
-        background: [0.0; 3],
-        viewer: Viewer::Local,
-        camera: Camera {
-            eye: r3([0.3, 0.2, 4.0]),
-            target: [0.0; 3],
-            ..Camera::default()
-        },
-        lights,
-        objects: vec![Object {
-            name: "o".into(),
-            mesh: Mesh::Cube,
-            material: m.clone(),
-            model: Model::Phong,
-            specular,
-            power: PowerForm::Exact,
-            auto: None,
-            transform: Transform::default(),
-        }],
-        span: phongc::Span::new(0, 0, 0),
-    };
-    let shader = Shader {
-        name: "hostile".into(),
-        origin: ShaderOrigin::Declared,
-        material: (!uniform).then_some(m),
-        model: Model::Phong,
-        specular,
-        power: PowerForm::Exact,
-        lights: vec![LightKind::Directional, LightKind::Point],
-        viewer: Viewer::Local,
-        span: phongc::Span::new(0, 0, 0),
-    };
-    Config { scene, shader }
+    let view = (Viewer::Local, r3([0.3, 0.2, 4.0]), [0.0; 3]);
+    phong_config("hostile", view, lights, m, !uniform, specular)
 }
 
 /// Runs `config`'s compute module over samples of (position, normal, vertex colour).
@@ -340,12 +336,7 @@ fn run(gpu: &Gpu, config: &Config, samples: &[[DVec3; 3]]) -> Vec<[f32; 4]> {
         1,
         1,
     );
-    let mut floats = Vec::new();
-    for sample in samples {
-        for v in [sample[0], sample[1], sample[2], DVec3::ZERO] {
-            floats.extend([v.x as f32, v.y as f32, v.z as f32, 0.0]);
-        }
-    }
+    let mut floats = coloured_sample_floats(samples.iter().copied());
     let padded = samples
         .len()
         .next_multiple_of(phongc::WORKGROUP_SIZE as usize);

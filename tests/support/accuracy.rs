@@ -143,9 +143,15 @@ pub fn bound(
 /// The compute runner's input for `points` (position, normal): white vertex colour, UV 0,
 /// each field padded to four f32s.
 pub fn sample_floats(points: impl IntoIterator<Item = (DVec3, DVec3)>) -> Vec<f32> {
+    coloured_sample_floats(points.into_iter().map(|(p, n)| [p, n, DVec3::ONE]))
+}
+
+/// The compute runner's input for samples of (position, normal, vertex colour): UV 0,
+/// each field padded to four f32s.
+pub fn coloured_sample_floats(samples: impl IntoIterator<Item = [DVec3; 3]>) -> Vec<f32> {
     let mut floats = Vec::new();
-    for (p, n) in points {
-        for v in [p, n, DVec3::ONE, DVec3::ZERO] {
+    for [p, n, colour] in samples {
+        for v in [p, n, colour, DVec3::ZERO] {
             floats.extend([v.x as f32, v.y as f32, v.z as f32, 0.0]);
         }
     }
