@@ -200,15 +200,7 @@ impl Compilation {
     /// # Ok::<(), phongc::Error>(())
     /// ```
     pub fn shaders(&self) -> Result<Vec<CompiledShader>, Error> {
-        let program = self.program().ok_or(Error::ProgramHasErrors {
-            count: self.error_count(),
-        })?;
-        if let Some(Error::Internal { shader, source }) = &self.auto_failure {
-            return Err(Error::Internal {
-                shader: shader.clone(),
-                source: Arc::clone(source),
-            });
-        }
+        let program = self.program_to_generate()?;
         // Each distinct variant is lowered and validated once; shaders with the same
         // variant key share the module. `collect` keeps order, so output is deterministic.
         use rayon::prelude::*;
@@ -288,6 +280,21 @@ impl crate::outputs::ShaderSource for ProgramShaders<'_> {
 }
 
 impl Compilation {
+    /// The program, if code can be generated from it: it has no errors, and no
+    /// candidate of `model = auto` was rejected by naga (a bug, returned as it is).
+    fn program_to_generate(&self) -> Result<&Program, Error> {
+        let program = self.program().ok_or(Error::ProgramHasErrors {
+            count: self.error_count(),
+        })?;
+        match &self.auto_failure {
+            Some(Error::Internal { shader, source }) => Err(Error::Internal {
+                shader: shader.clone(),
+                source: Arc::clone(source),
+            }),
+            _ => Ok(program),
+        }
+    }
+
     /// [`crate::build_into`] for the whole program, lowering and validating it a chunk at a
     /// time as the files are written, so that memory does not grow with the number of
     /// shaders (what [`Compilation::shaders`] holds at once does).
@@ -298,15 +305,7 @@ impl Compilation {
         glsl: impl Into<crate::GlslOptions>,
         sync: bool,
     ) -> Result<crate::BuildReport, Error> {
-        let program = self.program().ok_or(Error::ProgramHasErrors {
-            count: self.error_count(),
-        })?;
-        if let Some(Error::Internal { shader, source }) = &self.auto_failure {
-            return Err(Error::Internal {
-                shader: shader.clone(),
-                source: Arc::clone(source),
-            });
-        }
+        let program = self.program_to_generate()?;
         // Variants by first use, from each plan's key; the plans themselves are dropped.
         let mut ids: std::collections::HashMap<String, usize> = std::collections::HashMap::new();
         let variants = program

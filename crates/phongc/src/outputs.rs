@@ -188,7 +188,7 @@ pub(crate) fn build_source_into<S: ShaderSource + ?Sized>(
     let mut staged = crate::staging::StagedBuild::begin(dir, sync)?;
     let mut written = 1;
     let (manifest_path, mut manifest) = staged.stream(crate::staging::MANIFEST)?;
-    generate(
+    let variants = generate(
         shaders,
         targets,
         glsl,
@@ -201,10 +201,9 @@ pub(crate) fn build_source_into<S: ShaderSource + ?Sized>(
     drop(manifest);
     staged.streamed(crate::staging::MANIFEST)?;
     let removed = staged.commit()?;
-    let variants: std::collections::BTreeSet<usize> = shaders.variants().into_iter().collect();
     Ok(BuildReport {
         shaders: shaders.len(),
-        variants: variants.len(),
+        variants,
         written,
         removed,
     })
@@ -310,7 +309,8 @@ impl ShaderSource for [CompiledShader] {
     }
 }
 
-/// Generates the files of `shaders` in order, the manifest last, handing each to `emit`.
+/// Generates the files of `shaders` in order, the manifest last, handing each to `emit`;
+/// returns how many distinct variants they are.
 /// Each variant's module and texts are made once (shaders of one variant share them) and
 /// dropped after the variant's last shader, so what is held at a time is one chunk and
 /// the manifest, whatever the number of shaders.
@@ -320,7 +320,7 @@ pub(crate) fn generate<S: ShaderSource + ?Sized>(
     glsl: GlslOptions,
     emit: &mut dyn FnMut(OutputFile) -> Result<(), Error>,
     (manifest_path, manifest_out): (&std::path::Path, &mut dyn std::io::Write),
-) -> Result<(), Error> {
+) -> Result<usize, Error> {
     use rayon::prelude::*;
     use std::collections::HashMap;
     let variant_of = shaders.variants();
@@ -365,5 +365,6 @@ pub(crate) fn generate<S: ShaderSource + ?Sized>(
             }
         }
     }
-    manifest.finish().map_err(io)
+    manifest.finish().map_err(io)?;
+    Ok(last_use.len())
 }
