@@ -37,7 +37,7 @@ pub const MAX_LENGTH_SQUARED: f32 = 1e38;
 /// The largest usable attenuation denominator. Not `f32::MAX`: naga prints that as a
 /// decimal slightly above it, which tint rejects ("value cannot be represented as
 /// 'f32'"); 1e38 is far inside.
-pub const MAX_COMPONENT: f32 = 1e38;
+pub const MAX_ATTENUATION_DENOMINATOR: f32 = 1e38;
 
 /// Attenuation denominators are raised to this, so attenuation is at most 65536.
 pub const MIN_ATTENUATION_DENOMINATOR: f32 = 1.0 / 65536.0;

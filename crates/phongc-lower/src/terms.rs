@@ -98,7 +98,7 @@ pub(crate) fn attenuation(
         "MIN_ATTENUATION_DENOMINATOR",
         guards::MIN_ATTENUATION_DENOMINATOR,
     );
-    let max = cx.scalar_constant("MAX_FINITE", guards::MAX_COMPONENT);
+    let max = cx.scalar_constant("MAX_FINITE", guards::MAX_ATTENUATION_DENOMINATOR);
     let (c, l, q) = (
         f.component(coefficients, 0),
         f.component(coefficients, 1),
