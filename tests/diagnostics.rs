@@ -333,3 +333,104 @@ fn a_shader_name_too_long_for_its_files_is_a_limit_error() {
         "{found:#?}"
     );
 }
+
+/// The mistakes a new user makes first: one diagnostic each, at the mistake, saying how to
+/// write it, and no errors that follow only from the parser's confusion.
+mod first_mistakes {
+    use super::*;
+
+    #[test]
+    fn an_unclosed_brace_marks_the_brace_and_where_the_next_block_begins() {
+        let source = "material a ⟦{⟧\n  diffuse = rgb(1, 0, 0)\n\nshader s { material = a; model = unlit }\n";
+        expect(Code::Syntax, source, Some("close `material a` with `}`"));
+        let (text, _) = marked(source);
+        let d = &diagnostics(&text)[0];
+        let shader = text.find("shader").unwrap();
+        assert_eq!(d.secondary.len(), 1, "{d:#?}");
+        assert_eq!(d.secondary[0].span.range(), shader..shader + "shader".len());
+        assert!(d.secondary[0].message.contains("`}` is probably missing"));
+    }
+
+    #[test]
+    fn nested_unclosed_braces_give_one_diagnostic_marking_each() {
+        let source = "scene s {\n camera ⟦{⟧ eye = (0, 0, 3)\n";
+        expect(Code::Syntax, source, Some("close `camera`"));
+        let (text, _) = marked(source);
+        let d = &diagnostics(&text)[0];
+        let outer = text.find('{').unwrap();
+        assert_eq!(d.secondary.len(), 1, "{d:#?}");
+        assert_eq!(d.secondary[0].span.range(), outer..outer + 1);
+    }
+
+    #[test]
+    fn a_comma_between_properties_is_one_error_and_the_next_property_counts() {
+        // Without recovery the comma hid `model` too: "shader `s` has no `model`".
+        expect(
+            Code::Syntax,
+            "shader s { material = ruby⟦,⟧ model = unlit }",
+            Some("separate properties with `;`"),
+        );
+    }
+
+    #[test]
+    fn an_unquoted_file_name_is_one_error_that_says_to_quote_it() {
+        let (text, span) = marked(
+            "scene s { light l { direction = (0, 0, -1) }\n object o { mesh = ⟦mesh.obj⟧; material = ruby } }",
+        );
+        let found = diagnostics(&text);
+        let syntax: Vec<_> = found.iter().filter(|d| d.code == Code::Syntax).collect();
+        assert_eq!(syntax.len(), 1, "{found:#?}");
+        assert_eq!(syntax[0].primary.span.range(), span);
+        assert_eq!(
+            syntax[0].help.as_deref(),
+            Some("write it as a string: \"mesh.obj\"")
+        );
+        // Read on as the quoted name: no "invalid number `.obj`", no missing `mesh`. The
+        // one other diagnostic is that no such file exists, as for `"mesh.obj"`.
+        let codes: Vec<Code> = found.iter().map(|d| d.code).collect();
+        assert_eq!(codes, [Code::Syntax, Code::MissingFile], "{found:#?}");
+    }
+
+    #[test]
+    fn a_colon_for_equals_is_one_error_and_the_value_is_read() {
+        expect(
+            Code::Syntax,
+            "material m { diffuse⟦:⟧ rgb(1, 0, 0) }",
+            Some("write `diffuse = …`"),
+        );
+        // A block that inherits still parses: `name : parent {`.
+        assert!(diagnostics("material a { }\nmaterial b : a { }").is_empty());
+    }
+
+    #[test]
+    fn a_number_for_a_colour_shows_the_grey_it_may_mean() {
+        expect(
+            Code::TypeMismatch,
+            "material m { diffuse = ⟦0.5⟧ }",
+            Some("rgb(0.5, 0.5, 0.5)"),
+        );
+    }
+
+    #[test]
+    fn a_light_kind_for_a_list_shows_the_list() {
+        expect(
+            Code::TypeMismatch,
+            "shader s { material = ruby; model = phong; lights = ⟦point⟧ }",
+            Some("[point]"),
+        );
+    }
+
+    #[test]
+    fn a_name_outside_ascii_is_one_error_for_the_whole_name() {
+        expect(
+            Code::UnexpectedCharacter,
+            "material ⟦rubí⟧ { diffuse = rgb(1, 0, 0) }",
+            Some("names are ASCII"),
+        );
+        expect(
+            Code::UnexpectedCharacter,
+            "material ⟦ñame⟧ { diffuse = rgb(1, 0, 0) }",
+            Some("names are ASCII"),
+        );
+    }
+}

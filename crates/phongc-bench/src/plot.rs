@@ -40,6 +40,44 @@ const COLOURS: [RGBColor; 9] = [
     RGBColor(148, 103, 189),
 ];
 
+/// A log axis from `lo` to `hi` labelled at 1, 2 and 5 times powers of ten (plotters'
+/// own choice on a log axis shorter than a decade is one label, or a crowd).
+fn log_axis(
+    lo: f64,
+    hi: f64,
+) -> plotters::coord::combinators::WithKeyPoints<plotters::coord::combinators::LogCoord<f64>> {
+    let labels = log_ticks(lo, hi, &[1.0, 2.0, 5.0]);
+    let grid = log_ticks(lo, hi, &[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0]);
+    (lo..hi)
+        .log_scale()
+        .with_key_points(labels)
+        .with_light_points(grid)
+}
+
+/// `steps` times every power of ten, within `lo..=hi`.
+fn log_ticks(lo: f64, hi: f64, steps: &[f64]) -> Vec<f64> {
+    let (first, last) = (lo.log10().floor() as i32, hi.log10().ceil() as i32);
+    (first..=last)
+        .flat_map(|e| steps.iter().map(move |s| s * 10f64.powi(e)))
+        .filter(|v| (lo..=hi).contains(v))
+        .collect()
+}
+
+/// An axis label: three significant digits, no trailing zeros (a log axis's ticks are
+/// products like 0.30000000000000004).
+fn tick(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let decimals = (2 - v.abs().log10().floor() as i32).max(0) as usize;
+    let text = format!("{v:.decimals$}");
+    if text.contains('.') {
+        text.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        text
+    }
+}
+
 fn plot_error(e: impl std::fmt::Display) -> BenchError {
     BenchError::Plot(e.to_string())
 }
@@ -75,13 +113,12 @@ pub fn plot(rows: &[Row]) -> Result<Vec<u8>, BenchError> {
                 .margin(12)
                 .x_label_area_size(40)
                 .y_label_area_size(60)
-                .build_cartesian_2d(
-                    (t0 * 0.9..t1 * 1.1).log_scale(),
-                    (e0 * 0.8..e1 * 1.25).log_scale(),
-                )
+                .build_cartesian_2d(log_axis(t0 * 0.9, t1 * 1.1), log_axis(e0 * 0.8, e1 * 1.25))
                 .map_err(plot_error)?;
             chart
                 .configure_mesh()
+                .x_label_formatter(&|v| tick(*v))
+                .y_label_formatter(&|v| tick(*v))
                 .x_desc("GPU frame time, ms (median, warm)")
                 .y_desc("RMSE, 8-bit levels")
                 .label_style(("sans-serif", 13))
@@ -141,4 +178,29 @@ pub fn plot(rows: &[Row]) -> Result<Vec<u8>, BenchError> {
         image.set(i % WIDTH, i / WIDTH, [px[0], px[1], px[2], 255]);
     }
     image.to_png().map_err(plot_error)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{log_ticks, tick};
+
+    #[test]
+    fn a_log_axis_shorter_than_a_decade_gets_several_labels() {
+        let labels: Vec<String> = log_ticks(0.17, 2.2, &[1.0, 2.0, 5.0])
+            .into_iter()
+            .map(tick)
+            .collect();
+        assert_eq!(labels, ["0.2", "0.5", "1", "2"]);
+    }
+
+    #[test]
+    fn ticks_have_three_significant_digits_and_no_float_noise() {
+        assert_eq!(tick(0.1 + 0.2), "0.3");
+        assert_eq!(tick(0.30000000000000004), "0.3");
+        assert_eq!(tick(12.5), "12.5");
+        assert_eq!(tick(2.0), "2");
+        assert_eq!(tick(1234.0), "1234");
+        assert_eq!(tick(0.0012345), "0.00123");
+        assert_eq!(tick(0.0), "0");
+    }
 }

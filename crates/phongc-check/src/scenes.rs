@@ -483,13 +483,13 @@ fn check_object(
     let model = choice.map(|m| m.unwrap_or(Model::Phong));
     let max_error = match props.get("max_error") {
         Some(e) => match eval.number(e) {
-            Some(x) if x > 0.0 && x.is_finite() => Some(if x < 1.0 { 255.0 * x } else { x }),
+            Some(x) if x > 0.0 && x.is_finite() => Some(x),
             Some(x) => {
                 out_of_range(
                     eval,
                     e,
                     format!("max_error must be > 0, found {x}"),
-                    "give 8-bit levels (e.g. 2) or a fraction of full scale below 1 (e.g. 0.005)",
+                    "give 8-bit levels, e.g. 2 (a fraction of full scale: 0.01 * 255)",
                 );
                 return None;
             }

@@ -64,3 +64,18 @@ fn scene_objects_become_shaders_with_the_scene_lights() {
     assert_eq!(shader.model, Model::Gouraud);
     assert_eq!(shader.specular, SpecularForm::Reflect);
 }
+
+#[test]
+fn max_error_is_in_levels_on_both_sides_of_one() {
+    let budget = |value: &str| {
+        let (program, diagnostics) = check_text(&format!(
+            "scene s {{ light l {{ direction = (0, 0, -1) }}\n object o {{ mesh = cube; material = ruby; model = auto; max_error = {value} }} }}"
+        ));
+        assert!(diagnostics.is_empty(), "{diagnostics:?}");
+        program.scenes[0].objects[0].auto
+    };
+    // One unit throughout: before, 0.99 meant 252 levels and 1 meant 1.
+    assert_eq!(budget("0.99"), Some(0.99));
+    assert_eq!(budget("1"), Some(1.0));
+    assert_eq!(budget("0.01 * 255"), Some(0.01 * 255.0));
+}

@@ -289,6 +289,9 @@ impl Evaluator<'_> {
                 "write a colour as rgb({}, {}, {})",
                 v[0], v[1], v[2]
             )),
+            Value::Number(x) => d.with_help(format!(
+                "a grey is rgb({x}, {x}, {x}); a number scales a colour, as in {x} * rgb(1, 1, 1)"
+            )),
             _ => d,
         };
         self.diagnostics.push(d);
@@ -412,12 +415,17 @@ impl Evaluator<'_> {
         options: &[(&str, T)],
     ) -> Option<Vec<(T, Expr)>> {
         let ExprKind::List(items) = &expr.kind else {
+            let source = match &expr.kind {
+                ExprKind::Name(name) => name.clone(),
+                _ => "…".to_string(),
+            };
             let d = Diagnostic::new(
                 Code::TypeMismatch,
                 "expected a list `[…]`",
                 expr.span,
                 "not a list",
-            );
+            )
+            .with_help(format!("write a list, even of one: [{source}]"));
             self.push(d);
             return None;
         };

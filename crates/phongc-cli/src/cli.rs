@@ -5,7 +5,17 @@ use std::path::PathBuf;
 
 /// Compile .phong materials into validated lighting shaders (WGSL, GLSL, SPIR-V).
 #[derive(Parser)]
-#[command(name = "phongc", version, propagate_version = true)]
+#[command(
+    name = "phongc",
+    version,
+    propagate_version = true,
+    after_help = "Examples:\n  \
+        phongc check shaders\n  \
+        phongc build shaders -o out\n  \
+        phongc render shaders/scenes/lights.phong -o lights.png\n  \
+        phongc compare shaders/scenes/lights.phong --heatmap diff.png\n\n\
+        Error codes are explained in docs/errors.md."
+)]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,
@@ -14,16 +24,43 @@ pub struct Cli {
 #[derive(Subcommand)]
 pub enum Command {
     /// Parse and check files, generate every shader for every target and validate it.
+    #[command(after_help = "Examples:\n  \
+        phongc check                      every .phong file below the current directory\n  \
+        phongc check shaders/examples     one directory\n  \
+        phongc check --deny-warnings a.phong b.phong\n  \
+        cat a.phong | phongc check -      standard input")]
     Check(CheckArgs),
     /// Write every shader and scene object as WGSL, GLSL and SPIR-V, with manifest.json.
+    #[command(after_help = "Examples:\n  \
+        phongc build shaders -o out                       WGSL, GLSL 450 and SPIR-V\n  \
+        phongc build a.phong -o out -t wgsl,spirv\n  \
+        phongc build a.phong -o out -t glsl --glsl-version 300es\n  \
+        phongc build a.phong -o out -t msl,hlsl\n\n\
+        A rebuild removes the files the previous build listed in manifest.json and this one\n\
+        does not write; a failed build leaves the directory as it was.")]
     Build(BuildArgs),
     /// List the built-in materials with their coefficients.
+    #[command(after_help = "Examples:\n  \
+        phongc materials\n  \
+        phongc materials --json")]
     Materials(MaterialsArgs),
     /// Render a scene to PNG on the GPU (wgpu) or with the CPU reference.
+    #[command(after_help = "Examples:\n  \
+        phongc render shaders/scenes/lights.phong -o lights.png\n  \
+        phongc render scenes.phong --scene gallery --size 1024x768\n  \
+        phongc render scenes.phong --device cpu -o reference.png")]
     Render(RenderArgs),
     /// Render a scene on the GPU and on the CPU and report how far apart they are.
+    #[command(after_help = "Examples:\n  \
+        phongc compare shaders/scenes/lights.phong\n  \
+        phongc compare scenes.phong --scene gallery --heatmap diff.png\n  \
+        phongc compare scenes.phong --json\n\n\
+        Exits 1 when the images are further apart than the tolerance it prints.")]
     Compare(CompareArgs),
     /// Measure run time against error for every model, power form and tessellation.
+    #[command(after_help = "Examples:\n  \
+        phongc bench --quick              a smaller grid, under 30 s on 2 cores\n  \
+        phongc bench -o results           results/bench.csv and results/bench.png")]
     Bench(BenchArgs),
 }
 
@@ -47,7 +84,8 @@ pub struct BenchArgs {
 /// Inputs and warning handling shared by the commands that compile.
 #[derive(Args)]
 pub struct InputArgs {
-    /// .phong files, or directories searched for them recursively (default: .).
+    /// .phong files, or directories searched for them recursively (default: .); `-` reads
+    /// standard input.
     pub paths: Vec<PathBuf>,
     /// Treat warnings as errors.
     #[arg(long)]
@@ -201,7 +239,7 @@ pub enum DeviceArg {
 /// Which scene of which file, at which size.
 #[derive(Args)]
 pub struct SceneArgs {
-    /// The .phong file holding the scene.
+    /// The .phong file holding the scene (`-`: standard input).
     pub file: PathBuf,
     /// The scene to render (default: the file's only scene).
     #[arg(long)]

@@ -13,7 +13,7 @@ pub enum CliError {
     #[error(transparent)]
     Bench(#[from] phongc_bench::BenchError),
     /// Creating the output directory.
-    #[error("{}: {source}", path.display())]
+    #[error("cannot write {}: {source}", path.display())]
     Io {
         /// The directory.
         path: std::path::PathBuf,

@@ -8,7 +8,23 @@ mod report;
 use clap::Parser;
 use std::process::ExitCode;
 
+/// Mesa's Vulkan device-select layer connects to a Wayland display while the loader lists
+/// adapters, and libwayland prints "XDG_RUNTIME_DIR is invalid or not set" for each
+/// connection when there is no session (a server, CI, a container). The layer only orders
+/// adapters, and phongc picks its own, so without a session it is switched off by its
+/// documented variable. A user's own setting of it is kept.
+fn quiet_device_select_without_a_session() {
+    let session =
+        std::env::var_os("XDG_RUNTIME_DIR").is_some_and(|dir| std::path::Path::new(&dir).is_dir());
+    if !session && std::env::var_os("NODEVICE_SELECT").is_none() {
+        // SAFETY: called first thing in `main`, before any thread exists that could read
+        // the environment concurrently.
+        unsafe { std::env::set_var("NODEVICE_SELECT", "1") };
+    }
+}
+
 fn main() -> ExitCode {
+    quiet_device_select_without_a_session();
     let cli = cli::Cli::parse();
     let result = match cli.command {
         cli::Command::Check(args) => commands::check::run(args),

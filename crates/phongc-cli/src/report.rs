@@ -52,11 +52,47 @@ pub fn diagnostics(compilation: &Compilation) {
 
 /// Prints an error that is not about the program's text.
 pub fn error(error: &crate::error::CliError) {
+    use crate::error::CliError;
     eprintln!("error: {error}");
-    if let crate::error::CliError::Phongc(phongc::Error::Io { source, .. }) = error
-        && source.kind() == std::io::ErrorKind::NotFound
-    {
-        eprintln!("  = help: check the path; directories are searched for *.phong files");
+    let help = match error {
+        CliError::Phongc(phongc::Error::Read { source, .. })
+            if source.kind() == std::io::ErrorKind::NotFound =>
+        {
+            Some("check the path; directories are searched for *.phong files".to_string())
+        }
+        CliError::Phongc(phongc::Error::Write { path, source }) | CliError::Io { path, source } => {
+            write_help(path, source)
+        }
+        _ => None,
+    };
+    if let Some(help) = help {
+        eprintln!("  = help: {help}");
+    }
+}
+
+/// Why an output could not be written, in the terms of what the user can change.
+fn write_help(path: &std::path::Path, source: &std::io::Error) -> Option<String> {
+    use std::io::ErrorKind;
+    let parent = path.parent().filter(|p| !p.as_os_str().is_empty());
+    match source.kind() {
+        ErrorKind::NotFound => Some(match parent {
+            Some(parent) if !parent.is_dir() => format!(
+                "the directory {} does not exist; create it, or write somewhere else",
+                parent.display()
+            ),
+            _ => format!(
+                "{} cannot be created there; write somewhere else",
+                path.display()
+            ),
+        }),
+        ErrorKind::PermissionDenied | ErrorKind::ReadOnlyFilesystem => {
+            Some("no permission to write there; write somewhere else".to_string())
+        }
+        ErrorKind::NotADirectory => Some(format!(
+            "part of the path {} is a file, not a directory",
+            path.display()
+        )),
+        _ => None,
     }
 }
 

@@ -597,3 +597,169 @@ fn bench_quick_writes_a_table_a_csv_and_a_plot_whose_errors_order_the_models() {
     let png = std::fs::read(out.join("bench.png")).unwrap();
     assert_eq!(&png[1..4], b"PNG");
 }
+
+fn phongc_stdin(args: &[&str], input: &str) -> Output {
+    use std::io::Write;
+    let mut child = Command::new(PHONGC)
+        .args(args)
+        .env("NO_COLOR", "1")
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("phongc runs");
+    let mut stdin = child.stdin.take().unwrap();
+    stdin.write_all(input.as_bytes()).unwrap();
+    drop(stdin);
+    child.wait_with_output().unwrap()
+}
+
+#[test]
+fn a_dash_reads_the_program_from_standard_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let program = "shader s { material = ruby; model = unlit }";
+    let output = phongc_stdin(
+        &["build", "-", "-o", out.to_str().unwrap(), "-t", "wgsl"],
+        program,
+    );
+    assert!(output.status.success(), "{}", stderr(&output));
+    assert!(out.join("s.wgsl").is_file());
+    // Diagnostics name it.
+    let output = phongc_stdin(&["check", "-"], "material m { difuse = rgb(1, 0, 0) }");
+    assert_eq!(output.status.code(), Some(1));
+    assert!(
+        stderr(&output).contains("<stdin>:1:14"),
+        "{}",
+        stderr(&output)
+    );
+    // `render -` too; what it names is relative to the working directory.
+    let png = dir.path().join("s.png");
+    let scene = std::fs::read_to_string(example("blinn.phong")).unwrap();
+    let output = phongc_stdin(
+        &[
+            "render",
+            "-",
+            "--device",
+            "cpu",
+            "--size",
+            "16x16",
+            "-o",
+            png.to_str().unwrap(),
+        ],
+        &scene,
+    );
+    assert!(output.status.success(), "{}", stderr(&output));
+    assert!(png.is_file());
+}
+
+#[test]
+fn an_output_that_cannot_be_written_says_why_in_terms_of_the_output() {
+    let dir = tempfile::tempdir().unwrap();
+    let missing_dir = dir.path().join("nodir/x.png");
+    let output = phongc(&[
+        "render",
+        &example("blinn.phong"),
+        "--device",
+        "cpu",
+        "--size",
+        "8x8",
+        "-o",
+        missing_dir.to_str().unwrap(),
+    ]);
+    assert_eq!(output.status.code(), Some(1));
+    let message = stderr(&output);
+    assert!(message.contains("cannot write"), "{message}");
+    assert!(message.contains("nodir does not exist"), "{message}");
+    // Not the input's help about searching directories for *.phong files.
+    assert!(!message.contains("*.phong"), "{message}");
+    let file = dir.path().join("file");
+    std::fs::write(&file, "").unwrap();
+    let under_a_file = file.join("out");
+    let output = phongc(&[
+        "build",
+        &example("blinn.phong"),
+        "-o",
+        under_a_file.to_str().unwrap(),
+    ]);
+    assert_eq!(output.status.code(), Some(1));
+    let message = stderr(&output);
+    assert!(message.contains("cannot write"), "{message}");
+    assert!(!message.contains("*.phong"), "{message}");
+    // A missing input keeps its help.
+    let output = phongc(&["check", dir.path().join("missing.phong").to_str().unwrap()]);
+    assert!(
+        stderr(&output).contains("cannot read"),
+        "{}",
+        stderr(&output)
+    );
+    assert!(stderr(&output).contains("*.phong"), "{}", stderr(&output));
+}
+
+#[test]
+fn every_command_help_has_examples() {
+    for command in ["check", "build", "materials", "render", "compare", "bench"] {
+        let output = phongc(&[command, "--help"]);
+        assert!(output.status.success());
+        let help = String::from_utf8_lossy(&output.stdout);
+        let examples = help
+            .split_once("Examples:")
+            .unwrap_or_else(|| panic!("`{command} --help` has no examples:\n{help}"))
+            .1;
+        assert!(
+            examples.contains(&format!("phongc {command}")),
+            "`{command} --help`:\n{help}"
+        );
+    }
+}
+
+#[test]
+fn the_materials_table_has_every_coefficient_of_the_equation() {
+    let output = phongc(&["materials"]);
+    assert!(output.status.success());
+    let text = String::from_utf8_lossy(&output.stdout);
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split_whitespace().collect();
+    assert_eq!(
+        header,
+        [
+            "name",
+            "emissive",
+            "ambient",
+            "diffuse",
+            "specular",
+            "shininess"
+        ]
+    );
+    // name, four RGB colours and the shininess.
+    let ruby = lines.find(|l| l.starts_with("ruby ")).unwrap();
+    assert_eq!(ruby.split_whitespace().count(), 1 + 4 * 3 + 1, "{ruby}");
+}
+
+#[test]
+fn the_gpu_commands_print_nothing_from_the_driver_without_a_session() {
+    // Mesa's device-select layer makes libwayland print "XDG_RUNTIME_DIR is invalid or not
+    // set" twice when there is no session; phongc switches the layer off then.
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("x.png");
+    let output = Command::new(PHONGC)
+        .args([
+            "render",
+            &example("blinn.phong"),
+            "--size",
+            "16x16",
+            "-o",
+            out.to_str().unwrap(),
+        ])
+        .env("NO_COLOR", "1")
+        .env_remove("XDG_RUNTIME_DIR")
+        .env_remove("NODEVICE_SELECT")
+        .output()
+        .unwrap();
+    assert!(output.status.success(), "{}", stderr(&output));
+    let message = stderr(&output);
+    assert!(!message.contains("XDG_RUNTIME_DIR"), "{message}");
+    // The one line is phongc's own.
+    assert_eq!(message.lines().count(), 1, "{message}");
+    assert!(message.starts_with("rendered scene"), "{message}");
+}

@@ -77,6 +77,16 @@ pub struct Label {
     pub message: String,
 }
 
+impl Label {
+    /// A label at `span` that reads `message`.
+    pub fn new(span: Span, message: impl Into<String>) -> Self {
+        Label {
+            span,
+            message: message.into(),
+        }
+    }
+}
+
 /// A problem found in a program, reported rustc-style.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Diagnostic {
@@ -126,10 +136,7 @@ impl Diagnostic {
 
     /// Adds a secondary label.
     pub fn with_label(mut self, span: Span, message: impl Into<String>) -> Self {
-        self.secondary.push(Label {
-            span,
-            message: message.into(),
-        });
+        self.secondary.push(Label::new(span, message));
         self
     }
 

@@ -52,6 +52,10 @@ impl Lexer<'_, '_> {
                     {
                         self.pos += 1;
                     }
+                    if self.bare_path_continues() {
+                        self.bare_path(start);
+                        continue;
+                    }
                     if self.pos - start > MAX_IDENTIFIER_BYTES {
                         self.diagnostics.push(Diagnostic::new(
                             Code::LimitExceeded,
@@ -98,6 +102,10 @@ impl Lexer<'_, '_> {
             b'/' => TokenKind::Slash,
             _ => {
                 let ch = self.text[start..].chars().next().unwrap_or('\u{fffd}');
+                if ch.is_alphabetic() {
+                    self.non_ascii_name(start);
+                    return;
+                }
                 self.pos += ch.len_utf8();
                 self.diagnostics.push(Diagnostic::new(
                     Code::UnexpectedCharacter,
@@ -119,6 +127,55 @@ impl Lexer<'_, '_> {
             _ => {}
         }
         self.push(kind, start);
+    }
+
+    /// `teapot.obj` after the name `teapot`: a file name the user forgot to quote.
+    fn bare_path_continues(&self) -> bool {
+        self.bytes.get(self.pos) == Some(&b'.')
+            && matches!(self.bytes.get(self.pos + 1), Some(b) if b.is_ascii_alphabetic())
+    }
+
+    /// Reads the rest of an unquoted file name as one token, so the parser reports it once
+    /// and reads on as if it were quoted.
+    fn bare_path(&mut self, start: usize) {
+        while matches!(self.bytes.get(self.pos), Some(b) if b.is_ascii_alphanumeric() || matches!(b, b'_' | b'.' | b'-'))
+        {
+            self.pos += 1;
+        }
+        self.push(TokenKind::BarePath, start);
+    }
+
+    /// A word with letters outside ASCII (`rubí`): one error for the word, and a name token
+    /// so that the parser does not cascade.
+    fn non_ascii_name(&mut self, start: usize) {
+        // The word may have started with ASCII letters already pushed as a name: take it back.
+        let start = match self.tokens.last() {
+            Some(t) if t.kind == TokenKind::Ident && t.span.end as usize == start => {
+                let begin = t.span.start as usize;
+                self.tokens.pop();
+                begin
+            }
+            _ => start,
+        };
+        let rest = &self.text[self.pos..];
+        let len = rest
+            .char_indices()
+            .find(|&(_, c)| !(c.is_alphanumeric() || c == '_'))
+            .map_or(rest.len(), |(i, _)| i);
+        self.pos += len;
+        self.diagnostics.push(
+            Diagnostic::new(
+                Code::UnexpectedCharacter,
+                format!(
+                    "the name `{}` has characters outside ASCII",
+                    &self.text[start..self.pos]
+                ),
+                Span::new(self.file, start, self.pos),
+                "not an ASCII name",
+            )
+            .with_help("names are ASCII letters, digits and `_`, not starting with a digit"),
+        );
+        self.push(TokenKind::Ident, start);
     }
 
     fn line_comment(&mut self) {

@@ -3,6 +3,9 @@ use crate::{Code, Diagnostic, FileId, Span, Token, TokenKind, lex};
 
 use crate::limits::{MAX_NESTING, MAX_SOURCE_BYTES};
 
+/// The keywords of the blocks a file is made of; none of them nests inside another block.
+const TOP_LEVEL_KEYWORDS: &[&str] = &["material", "shader", "scene"];
+
 /// Parses one source file. Syntax errors are pushed to `diagnostics`; the parser skips to
 /// the next property or block and goes on, so the returned tree holds everything that
 /// could be read.
@@ -28,6 +31,7 @@ pub fn parse(file: FileId, text: &str, diagnostics: &mut Vec<Diagnostic>) -> Fil
         tokens,
         pos: 0,
         depth: 0,
+        unclosed_report: None,
         diagnostics,
     };
     parser.file()
@@ -43,6 +47,8 @@ struct Parser<'a, 'd> {
     tokens: Vec<Token>,
     pos: usize,
     depth: usize,
+    /// The index of the diagnostic for a block the file ends inside, once reported.
+    unclosed_report: Option<usize>,
     diagnostics: &'d mut Vec<Diagnostic>,
 }
 
@@ -91,7 +97,7 @@ impl Parser<'_, '_> {
             return Reported;
         }
         let found_text = match found.kind {
-            TokenKind::Ident | TokenKind::Number | TokenKind::Str => {
+            TokenKind::Ident | TokenKind::Number | TokenKind::Str | TokenKind::BarePath => {
                 format!("`{}`", self.lexeme(found))
             }
             other => other.describe().to_string(),
@@ -172,10 +178,13 @@ impl Parser<'_, '_> {
             None
         };
         while self.eat(TokenKind::Newline) {}
-        self.expect(TokenKind::LBrace)?;
+        let open = self.expect(TokenKind::LBrace)?;
         self.enter()?;
         let entries = self.entries();
         self.depth -= 1;
+        if self.at(TokenKind::Eof) {
+            return Err(self.unclosed(open, &keyword, name.as_ref(), &entries));
+        }
         let close = self.expect(TokenKind::RBrace)?;
         Ok(Block {
             span: keyword.span.to(close.span),
@@ -184,6 +193,57 @@ impl Parser<'_, '_> {
             parent,
             entries,
         })
+    }
+
+    /// The file ended inside a block. The innermost unclosed block reports; the blocks around
+    /// it add their braces to the same diagnostic.
+    fn unclosed(
+        &mut self,
+        open: Token,
+        keyword: &Ident,
+        name: Option<&Ident>,
+        entries: &[Entry],
+    ) -> Reported {
+        if let Some(index) = self.unclosed_report {
+            if let Some(d) = self.diagnostics.get_mut(index) {
+                d.secondary
+                    .push(crate::Label::new(open.span, "and this `{`, around it"));
+            }
+            return Reported;
+        }
+        if self
+            .diagnostics
+            .iter()
+            .any(|d| d.code == Code::Unterminated)
+        {
+            return Reported;
+        }
+        let what = match name {
+            Some(name) => format!("`{} {}`", keyword.name, name.name),
+            None => format!("`{}`", keyword.name),
+        };
+        let mut diagnostic = Diagnostic::new(
+            Code::Syntax,
+            format!("unclosed `{{`: the file ends inside {what}"),
+            open.span,
+            "this `{` is never closed",
+        );
+        // Top-level blocks never nest: one found inside is where the `}` was forgotten.
+        let stray = entries.iter().find_map(|entry| match entry {
+            Entry::Block(block) if TOP_LEVEL_KEYWORDS.contains(&block.keyword.name.as_str()) => {
+                Some(block.keyword.span)
+            }
+            _ => None,
+        });
+        diagnostic = match stray {
+            Some(span) => diagnostic
+                .with_label(span, "a `}` is probably missing before this")
+                .with_help(format!("close {what} with `}}` before the next block")),
+            None => diagnostic.with_help(format!("close {what} with `}}`")),
+        };
+        self.unclosed_report = Some(self.diagnostics.len());
+        self.diagnostics.push(diagnostic);
+        Reported
     }
 
     /// Entries up to (not including) the closing brace.
@@ -203,20 +263,44 @@ impl Parser<'_, '_> {
 
     fn entry(&mut self) -> PResult<Entry> {
         let name = self.ident("a property name or `}`")?;
-        if self.eat(TokenKind::Eq) {
-            let value = self.expr()?;
-            if !matches!(
-                self.peek().kind,
-                TokenKind::Newline | TokenKind::Semi | TokenKind::RBrace | TokenKind::Eof
-            ) {
-                return Err(self.error("a line break or `;` after the value"));
-            }
-            Ok(Entry::Property(Property { name, value }))
-        } else if self.starts_nested_block() {
-            Ok(Entry::Block(self.block_after_keyword(name)?))
-        } else {
-            Err(self.error("`=` after the property name"))
+        if self.starts_nested_block() {
+            return Ok(Entry::Block(self.block_after_keyword(name)?));
         }
+        if !self.eat(TokenKind::Eq) {
+            // `diffuse: rgb(…)`, as in CSS or YAML: say so, and read the value on.
+            if !self.at(TokenKind::Colon) {
+                return Err(self.error("`=` after the property name"));
+            }
+            let colon = self.bump();
+            self.diagnostics.push(
+                Diagnostic::new(
+                    Code::Syntax,
+                    "expected `=` after the property name, found `:`",
+                    colon.span,
+                    "properties are set with `=`",
+                )
+                .with_help(format!("write `{} = …`", name.name)),
+            );
+        }
+        let value = self.expr()?;
+        match self.peek().kind {
+            TokenKind::Newline | TokenKind::Semi | TokenKind::RBrace | TokenKind::Eof => {}
+            // `material = ruby, model = phong`: the next property is fine; keep it.
+            TokenKind::Comma => {
+                let comma = self.bump();
+                self.diagnostics.push(
+                    Diagnostic::new(
+                        Code::Syntax,
+                        "expected a line break or `;` after the value, found `,`",
+                        comma.span,
+                        "properties are not separated by `,`",
+                    )
+                    .with_help("separate properties with `;` or a line break"),
+                );
+            }
+            _ => return Err(self.error("a line break or `;` after the value")),
+        }
+        Ok(Entry::Property(Property { name, value }))
     }
 
     /// After an entry's first name: `{`, `: parent {` or `name [: parent] {` follows.
@@ -226,13 +310,19 @@ impl Parser<'_, '_> {
                 .get(self.pos + offset)
                 .map_or(TokenKind::Eof, |t| t.kind)
         };
+        // A `{` follows at `offset`, perhaps on a later line.
+        let brace = |mut offset: usize| {
+            while kind(offset) == TokenKind::Newline {
+                offset += 1;
+            }
+            kind(offset) == TokenKind::LBrace
+        };
+        let inherits = |offset: usize| kind(offset) == TokenKind::Ident && brace(offset + 1);
         match kind(0) {
-            TokenKind::LBrace | TokenKind::Colon => true,
-            TokenKind::Ident => matches!(
-                kind(1),
-                TokenKind::LBrace | TokenKind::Colon | TokenKind::Newline
-            ),
-            _ => false,
+            TokenKind::Colon => inherits(1),
+            TokenKind::Ident if kind(1) == TokenKind::Colon => inherits(2),
+            TokenKind::Ident => brace(1),
+            _ => brace(0),
         }
     }
 
@@ -347,6 +437,23 @@ impl Parser<'_, '_> {
                 };
                 Ok(Expr {
                     kind: ExprKind::Number(value),
+                    span: token.span,
+                })
+            }
+            TokenKind::BarePath => {
+                self.bump();
+                let lexeme = self.lexeme(token).to_string();
+                self.diagnostics.push(
+                    Diagnostic::new(
+                        Code::Syntax,
+                        format!("the file name `{lexeme}` must be quoted"),
+                        token.span,
+                        "an unquoted file name",
+                    )
+                    .with_help(format!("write it as a string: \"{lexeme}\"")),
+                );
+                Ok(Expr {
+                    kind: ExprKind::Str(lexeme),
                     span: token.span,
                 })
             }

@@ -9,6 +9,8 @@ pub enum TokenKind {
     Number,
     /// `"teapot.obj"`.
     Str,
+    /// `teapot.obj` without quotes: always an error, read as the string it was meant to be.
+    BarePath,
     /// `{`
     LBrace,
     /// `}`
@@ -50,6 +52,7 @@ impl TokenKind {
             TokenKind::Ident => "a name",
             TokenKind::Number => "a number",
             TokenKind::Str => "a string",
+            TokenKind::BarePath => "an unquoted file name",
             TokenKind::LBrace => "`{`",
             TokenKind::RBrace => "`}`",
             TokenKind::LParen => "`(`",

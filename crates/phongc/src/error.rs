@@ -4,9 +4,18 @@ use std::path::PathBuf;
 /// generated module that naga rejects. Errors in the user's program are [`crate::Diagnostic`]s.
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
-    /// An input or output path could not be read or written.
-    #[error("{}: {source}", path.display())]
-    Io {
+    /// An input (a `.phong` file or a directory of them) could not be read.
+    #[error("cannot read {}: {source}", path.display())]
+    Read {
+        /// The path involved.
+        path: PathBuf,
+        /// The OS error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// An output (a build directory, a file in it, an image) could not be written.
+    #[error("cannot write {}: {source}", path.display())]
+    Write {
         /// The path involved.
         path: PathBuf,
         /// The OS error.
@@ -77,8 +86,15 @@ impl Error {
 }
 
 impl Error {
-    pub(crate) fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
-        Error::Io {
+    pub(crate) fn read(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
+        Error::Read {
+            path: path.into(),
+            source,
+        }
+    }
+
+    pub(crate) fn write(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
+        Error::Write {
             path: path.into(),
             source,
         }

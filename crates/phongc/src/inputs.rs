@@ -11,6 +11,10 @@ pub fn phong_files(paths: &[PathBuf]) -> Result<Vec<PathBuf>, Error> {
     let mut files = Vec::new();
     let mut visited = HashSet::new();
     for path in paths {
+        if is_stdin(path) {
+            files.push(path.clone());
+            continue;
+        }
         let meta = std::fs::metadata(path).map_err(|e| io_or_loop(path, e))?;
         if meta.is_dir() {
             let before = files.len();
@@ -41,7 +45,7 @@ fn io_or_loop(path: &Path, e: std::io::Error) -> Error {
             path: path.to_path_buf(),
         }
     } else {
-        Error::io(path, e)
+        Error::read(path, e)
     }
 }
 
@@ -61,8 +65,8 @@ fn walk(
         return Ok(());
     }
     let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
-        .map_err(|e| Error::io(dir, e))?
-        .map(|entry| entry.map(|e| e.path()).map_err(|e| Error::io(dir, e)))
+        .map_err(|e| Error::read(dir, e))?
+        .map(|entry| entry.map(|e| e.path()).map_err(|e| Error::read(dir, e)))
         .collect::<Result<_, _>>()?;
     entries.sort();
     ancestors.push(canonical);
@@ -83,13 +87,56 @@ fn walk(
     Ok(())
 }
 
-/// Reads the `.phong` files named by `paths` (see [`phong_files`]).
+/// The path that names standard input, as in most Unix tools.
+pub const STDIN: &str = "-";
+
+/// How standard input is named in diagnostics.
+const STDIN_NAME: &str = "<stdin>";
+
+fn is_stdin(path: &Path) -> bool {
+    path.as_os_str() == STDIN
+}
+
+/// The program on standard input; the files it names are relative to the working directory.
+fn read_stdin() -> Result<Source, Error> {
+    use std::io::Read;
+    let mut bytes = Vec::new();
+    let mut stdin = std::io::stdin().lock();
+    let read = |e| Error::read(STDIN_NAME, e);
+    (&mut stdin)
+        .take(MAX_SOURCE_BYTES as u64 + 1)
+        .read_to_end(&mut bytes)
+        .map_err(read)?;
+    if bytes.len() > MAX_SOURCE_BYTES {
+        // Counted, not kept, so that the message gives the size.
+        let rest = std::io::copy(&mut stdin, &mut std::io::sink()).map_err(read)?;
+        return Err(Error::TooLarge {
+            path: STDIN_NAME.into(),
+            size: bytes.len() as u64 + rest,
+            limit: MAX_SOURCE_BYTES,
+        });
+    }
+    let text = String::from_utf8(bytes).map_err(|_| Error::NotUtf8 {
+        path: STDIN_NAME.into(),
+    })?;
+    Ok(Source {
+        name: STDIN_NAME.to_string(),
+        text,
+        dir: PathBuf::new(),
+    })
+}
+
+/// Reads the `.phong` files named by `paths` (see [`phong_files`]); [`STDIN`] reads
+/// standard input.
 pub fn load_sources(paths: &[PathBuf]) -> Result<Vec<Source>, Error> {
     phong_files(paths)?
         .into_iter()
         .map(|path| {
+            if is_stdin(&path) {
+                return read_stdin();
+            }
             let size = std::fs::metadata(&path)
-                .map_err(|e| Error::io(&path, e))?
+                .map_err(|e| Error::read(&path, e))?
                 .len();
             if size > MAX_SOURCE_BYTES as u64 {
                 return Err(Error::TooLarge {
@@ -98,7 +145,7 @@ pub fn load_sources(paths: &[PathBuf]) -> Result<Vec<Source>, Error> {
                     limit: MAX_SOURCE_BYTES,
                 });
             }
-            let bytes = std::fs::read(&path).map_err(|e| Error::io(&path, e))?;
+            let bytes = std::fs::read(&path).map_err(|e| Error::read(&path, e))?;
             let text =
                 String::from_utf8(bytes).map_err(|_| Error::NotUtf8 { path: path.clone() })?;
             Ok(Source {

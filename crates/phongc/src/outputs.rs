@@ -330,7 +330,7 @@ pub(crate) fn generate<S: ShaderSource + ?Sized>(
     }
     let mut modules = HashMap::new();
     let mut cache: HashMap<usize, Texts> = HashMap::new();
-    let io = |e| Error::io(manifest_path, e);
+    let io = |e| Error::write(manifest_path, e);
     let mut manifest = manifest::Document::new(glsl, manifest_out).map_err(io)?;
     let indices: Vec<usize> = (0..shaders.len()).collect();
     for chunk in indices.chunks(CHUNK) {

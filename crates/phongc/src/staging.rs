@@ -41,7 +41,7 @@ impl StagedBuild {
     /// not, as build tools do not (a rename already keeps readers from half-written files).
     pub fn begin(dir: &Path, sync: bool) -> Result<Self, Error> {
         let created = !dir.exists();
-        std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+        std::fs::create_dir_all(dir).map_err(|e| Error::write(dir, e))?;
         let staging = dir.join(format!(".phongc-staging-{}", std::process::id()));
         // A staging directory left by a crashed build of this process id is ours.
         let _ = std::fs::remove_dir_all(&staging);
@@ -49,7 +49,7 @@ impl StagedBuild {
             if created {
                 let _ = std::fs::remove_dir(dir);
             }
-            return Err(Error::io(&staging, e));
+            return Err(Error::write(&staging, e));
         }
         Ok(StagedBuild {
             dir: dir.to_path_buf(),
@@ -73,7 +73,7 @@ impl StagedBuild {
             Ok(())
         })();
         // The error names the destination: that is the path the user chose.
-        result.map_err(|e| Error::io(self.dir.join(name), e))?;
+        result.map_err(|e| Error::write(self.dir.join(name), e))?;
         self.staged.push(name.to_string());
         Ok(())
     }
@@ -86,7 +86,7 @@ impl StagedBuild {
     ) -> Result<(PathBuf, std::io::BufWriter<std::fs::File>), Error> {
         let target = self.dir.join(name);
         let file =
-            std::fs::File::create(self.staging.join(name)).map_err(|e| Error::io(&target, e))?;
+            std::fs::File::create(self.staging.join(name)).map_err(|e| Error::write(&target, e))?;
         Ok((target, std::io::BufWriter::new(file)))
     }
 
@@ -95,7 +95,7 @@ impl StagedBuild {
         if self.sync {
             std::fs::File::open(self.staging.join(name))
                 .and_then(|f| f.sync_all())
-                .map_err(|e| Error::io(self.dir.join(name), e))?;
+                .map_err(|e| Error::write(self.dir.join(name), e))?;
         }
         self.staged.push(name.to_string());
         Ok(())
@@ -118,7 +118,8 @@ impl StagedBuild {
             self.staged.iter().partition(|n| *n == MANIFEST);
         for name in files.into_iter().chain(manifest) {
             let target = self.dir.join(name);
-            std::fs::rename(self.staging.join(name), &target).map_err(|e| Error::io(&target, e))?;
+            std::fs::rename(self.staging.join(name), &target)
+                .map_err(|e| Error::write(&target, e))?;
         }
         let written: BTreeSet<&str> = self.staged.iter().map(String::as_str).collect();
         let mut removed = Vec::new();
@@ -137,7 +138,7 @@ impl StagedBuild {
         if self.sync {
             std::fs::File::open(&self.dir)
                 .and_then(|d| d.sync_all())
-                .map_err(|e| Error::io(&self.dir, e))?;
+                .map_err(|e| Error::write(&self.dir, e))?;
         }
         self.committed = true;
         let _ = std::fs::remove_dir_all(&self.staging);

@@ -21,7 +21,7 @@ fn write_temporary(target: &Path, bytes: &[u8]) -> Result<PathBuf, Error> {
         Ok(()) => Ok(temporary),
         Err(e) => {
             let _ = std::fs::remove_file(&temporary);
-            Err(Error::io(target, e))
+            Err(Error::write(target, e))
         }
     }
 }
@@ -32,7 +32,7 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), Error> {
     let temporary = write_temporary(path, bytes)?;
     std::fs::rename(&temporary, path).map_err(|e| {
         let _ = std::fs::remove_file(&temporary);
-        Error::io(path, e)
+        Error::write(path, e)
     })
 }
 

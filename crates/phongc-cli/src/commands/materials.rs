@@ -43,14 +43,15 @@ fn json(materials: &[&Material]) -> String {
 
 fn table(materials: &[&Material]) -> String {
     let mut out = format!(
-        "{:<15} {:<26} {:<26} {:<26} {:>9}\n",
-        "name", "ambient", "diffuse", "specular", "shininess"
+        "{:<15} {:<26} {:<26} {:<26} {:<26} {:>9}\n",
+        "name", "emissive", "ambient", "diffuse", "specular", "shininess"
     );
     for m in materials {
         let _ = writeln!(
             out,
-            "{:<15} {:<26} {:<26} {:<26} {:>9.4}",
+            "{:<15} {:<26} {:<26} {:<26} {:<26} {:>9.4}",
             m.name,
+            rgb(m.emissive),
             coefficient(&m.ambient),
             coefficient(&m.diffuse),
             rgb(m.specular),
