@@ -58,7 +58,7 @@ impl<'a> Props<'a> {
                 }
                 Entry::Block(b) => {
                     if allowed_blocks.contains(&b.keyword.name.as_str()) {
-                        blocks.push(b);
+                        blocks.push(&**b);
                     } else {
                         let help = closest_match(&b.keyword.name, allowed_blocks.iter().copied())
                             .map(|s| format!("did you mean `{s}`?"))

@@ -54,7 +54,7 @@ pub(crate) fn check_all(
     diagnostics: &mut Vec<Diagnostic>,
 ) -> Vec<Shader> {
     let mut seen = crate::Seen::new();
-    let mut shaders = Vec::new();
+    let mut shaders = Vec::with_capacity(blocks.len());
     for &(block, name) in blocks {
         if crate::check_unique(&mut seen, name, "shader", diagnostics)
             && let Some(shader) = check_one(block, name, materials, diagnostics)

@@ -42,8 +42,9 @@ pub struct Block {
 pub enum Entry {
     /// `name = value`.
     Property(Property),
-    /// A nested block such as `camera { … }`.
-    Block(Block),
+    /// A nested block such as `camera { … }` (boxed: most entries are properties, and a
+    /// library of thousands of blocks is held whole while it is checked).
+    Block(Box<Block>),
 }
 
 /// `name = value`.
@@ -79,8 +80,8 @@ pub enum ExprKind {
     List(Vec<Expr>),
     /// `rgb(…)`, `sphere(…)`.
     Call {
-        /// The constructor's name.
-        callee: Ident,
+        /// The constructor's name (boxed to keep every expression small).
+        callee: Box<Ident>,
         /// Its arguments.
         args: Vec<Expr>,
     },
@@ -119,5 +120,19 @@ impl BinaryOp {
             BinaryOp::Mul => "*",
             BinaryOp::Div => "/",
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A library of thousands of shaders is held as this tree while it is checked, so its
+    /// nodes stay small (as rustc's `static_assert_size!`). Growing one is a choice to make
+    /// on purpose, with `tests/bench/scale_build.sh` run again.
+    #[test]
+    fn tree_nodes_stay_small() {
+        assert_eq!(std::mem::size_of::<Expr>(), 48);
+        assert_eq!(std::mem::size_of::<Entry>(), 88);
     }
 }

@@ -1,5 +1,6 @@
 use crate::limits::MAX_IDENTIFIER_BYTES;
 use crate::{Code, Diagnostic, FileId, Span, Token, TokenKind};
+use std::collections::VecDeque;
 
 /// Splits `text` into tokens, ending with [`TokenKind::Eof`].
 ///
@@ -7,78 +8,118 @@ use crate::{Code, Diagnostic, FileId, Span, Token, TokenKind};
 /// parser still sees the rest of the file. Line breaks inside `(…)` and `[…]` are dropped:
 /// a vector or a light list may span lines without ending the property.
 pub fn lex(file: FileId, text: &str, diagnostics: &mut Vec<Diagnostic>) -> Vec<Token> {
-    Lexer {
-        file,
-        bytes: text.as_bytes(),
-        text,
-        // A UTF-8 byte-order mark (editors on Windows write one) is not a character of
-        // the program; spans still count it, so they stay byte offsets into `text`.
-        pos: if text.starts_with('\u{feff}') { 3 } else { 0 },
-        nesting: 0,
-        tokens: Vec::new(),
-        diagnostics,
+    let mut lexer = Lexer::new(file, text);
+    let mut tokens = Vec::new();
+    loop {
+        let token = lexer.next_token();
+        tokens.push(token);
+        if token.kind == TokenKind::Eof {
+            break;
+        }
     }
-    .run()
+    diagnostics.append(&mut lexer.diagnostics);
+    tokens
 }
 
-struct Lexer<'a, 'd> {
+/// Tokens on demand, so that a file's tokens never all exist at once (the parser keeps a
+/// few of lookahead): a library of thousands of shaders parses in the memory of its tree.
+pub(crate) struct Lexer<'a> {
     file: FileId,
     bytes: &'a [u8],
     text: &'a str,
     pos: usize,
     nesting: usize,
-    tokens: Vec<Token>,
-    diagnostics: &'d mut Vec<Diagnostic>,
+    /// Tokens read but not yet handed out (one step of the scanner yields at most one).
+    pending: VecDeque<Token>,
+    done: bool,
+    /// The lexical errors so far, in source order.
+    pub(crate) diagnostics: Vec<Diagnostic>,
 }
 
-impl Lexer<'_, '_> {
-    fn run(mut self) -> Vec<Token> {
-        while let Some(&byte) = self.bytes.get(self.pos) {
-            let start = self.pos;
-            match byte {
-                b'\n' => {
-                    self.pos += 1;
-                    if self.nesting == 0 {
-                        self.push(TokenKind::Newline, start);
-                    }
-                }
-                b' ' | b'\t' | b'\r' => self.pos += 1,
-                b'/' if self.bytes.get(start + 1) == Some(&b'/') => self.line_comment(),
-                b'/' if self.bytes.get(start + 1) == Some(&b'*') => self.block_comment(),
-                b'"' => self.string(),
-                b'0'..=b'9' | b'.' => self.number(),
-                b'a'..=b'z' | b'A'..=b'Z' | b'_' => {
-                    while matches!(self.bytes.get(self.pos), Some(b) if b.is_ascii_alphanumeric() || *b == b'_')
-                    {
-                        self.pos += 1;
-                    }
-                    if self.bare_path_continues() {
-                        self.bare_path(start);
-                        continue;
-                    }
-                    if self.pos - start > MAX_IDENTIFIER_BYTES {
-                        self.diagnostics.push(Diagnostic::new(
-                            Code::LimitExceeded,
-                            format!(
-                                "a name of {} bytes, over the limit of {MAX_IDENTIFIER_BYTES}",
-                                self.pos - start
-                            ),
-                            Span::new(self.file, start, self.pos),
-                            "name too long",
-                        ));
-                    }
-                    self.push(TokenKind::Ident, start);
-                }
-                _ => self.punctuation(byte, start),
-            }
+impl<'a> Lexer<'a> {
+    pub(crate) fn new(file: FileId, text: &'a str) -> Self {
+        Lexer {
+            file,
+            bytes: text.as_bytes(),
+            text,
+            // A UTF-8 byte-order mark (editors on Windows write one) is not a character of
+            // the program; spans still count it, so they stay byte offsets into `text`.
+            pos: if text.starts_with('\u{feff}') { 3 } else { 0 },
+            nesting: 0,
+            pending: VecDeque::new(),
+            done: false,
+            diagnostics: Vec::new(),
         }
-        let end = self.text.len();
-        self.push(TokenKind::Eof, end);
-        self.tokens
+    }
+
+    /// The next token; [`TokenKind::Eof`] at the end, and again after it.
+    pub(crate) fn next_token(&mut self) -> Token {
+        while self.pending.is_empty() && !self.done {
+            self.step();
+        }
+        self.pending.pop_front().unwrap_or(Token {
+            kind: TokenKind::Eof,
+            span: Span::new(self.file, self.text.len(), self.text.len()),
+        })
+    }
+
+    /// Scans one token, or one run of whitespace, comment or erroneous characters.
+    fn step(&mut self) {
+        let Some(&byte) = self.bytes.get(self.pos) else {
+            let end = self.text.len();
+            self.push(TokenKind::Eof, end);
+            self.done = true;
+            return;
+        };
+        let start = self.pos;
+        match byte {
+            b'\n' => {
+                self.pos += 1;
+                if self.nesting == 0 {
+                    self.push(TokenKind::Newline, start);
+                }
+            }
+            b' ' | b'\t' | b'\r' => self.pos += 1,
+            b'/' if self.bytes.get(start + 1) == Some(&b'/') => self.line_comment(),
+            b'/' if self.bytes.get(start + 1) == Some(&b'*') => self.block_comment(),
+            b'"' => self.string(),
+            b'0'..=b'9' | b'.' => self.number(),
+            b'a'..=b'z' | b'A'..=b'Z' | b'_' => {
+                while matches!(self.bytes.get(self.pos), Some(b) if b.is_ascii_alphanumeric() || *b == b'_')
+                {
+                    self.pos += 1;
+                }
+                if self.bare_path_continues() {
+                    self.bare_path(start);
+                    return;
+                }
+                if self.text[self.pos..]
+                    .chars()
+                    .next()
+                    .is_some_and(char::is_alphabetic)
+                {
+                    self.non_ascii_name(start);
+                    return;
+                }
+                if self.pos - start > MAX_IDENTIFIER_BYTES {
+                    self.diagnostics.push(Diagnostic::new(
+                        Code::LimitExceeded,
+                        format!(
+                            "a name of {} bytes, over the limit of {MAX_IDENTIFIER_BYTES}",
+                            self.pos - start
+                        ),
+                        Span::new(self.file, start, self.pos),
+                        "name too long",
+                    ));
+                }
+                self.push(TokenKind::Ident, start);
+            }
+            _ => self.punctuation(byte, start),
+        }
     }
 
     fn push(&mut self, kind: TokenKind, start: usize) {
-        self.tokens.push(Token {
+        self.pending.push_back(Token {
             kind,
             span: Span::new(self.file, start, self.pos),
         });
@@ -145,18 +186,9 @@ impl Lexer<'_, '_> {
         self.push(TokenKind::BarePath, start);
     }
 
-    /// A word with letters outside ASCII (`rubí`): one error for the word, and a name token
-    /// so that the parser does not cascade.
+    /// A word with letters outside ASCII (`rubí`), from `start`: one error for the word, and a
+    /// name token so that the parser does not cascade.
     fn non_ascii_name(&mut self, start: usize) {
-        // The word may have started with ASCII letters already pushed as a name: take it back.
-        let start = match self.tokens.last() {
-            Some(t) if t.kind == TokenKind::Ident && t.span.end as usize == start => {
-                let begin = t.span.start as usize;
-                self.tokens.pop();
-                begin
-            }
-            _ => start,
-        };
         let rest = &self.text[self.pos..];
         let len = rest
             .char_indices()

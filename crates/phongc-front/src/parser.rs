@@ -1,5 +1,7 @@
 use crate::ast::{BinaryOp, Block, Entry, Expr, ExprKind, File, Ident, Property};
-use crate::{Code, Diagnostic, FileId, Span, Token, TokenKind, lex};
+use crate::lexer::Lexer;
+use crate::{Code, Diagnostic, FileId, Span, Token, TokenKind};
+use std::collections::VecDeque;
 
 use crate::limits::{MAX_NESTING, MAX_SOURCE_BYTES};
 
@@ -25,16 +27,19 @@ pub fn parse(file: FileId, text: &str, diagnostics: &mut Vec<Diagnostic>) -> Fil
         );
         return File { blocks: Vec::new() };
     }
-    let tokens = lex(file, text, diagnostics);
     let mut parser = Parser {
         text,
-        tokens,
-        pos: 0,
+        lexer: Lexer::new(file, text),
+        lookahead: VecDeque::new(),
         depth: 0,
         unclosed_report: None,
-        diagnostics,
+        diagnostics: Vec::new(),
     };
-    parser.file()
+    let tree = parser.file();
+    // Lexical and syntax errors interleave in the source; callers sort by position.
+    diagnostics.append(&mut parser.lexer.diagnostics);
+    diagnostics.append(&mut parser.diagnostics);
+    tree
 }
 
 /// A syntax error has been reported; the caller resynchronises.
@@ -42,31 +47,50 @@ struct Reported;
 
 type PResult<T> = Result<T, Reported>;
 
-struct Parser<'a, 'd> {
+struct Parser<'a> {
     text: &'a str,
-    tokens: Vec<Token>,
-    pos: usize,
+    lexer: Lexer<'a>,
+    /// Tokens looked at and not yet consumed.
+    lookahead: VecDeque<Token>,
     depth: usize,
     /// The index of the diagnostic for a block the file ends inside, once reported.
     unclosed_report: Option<usize>,
-    diagnostics: &'d mut Vec<Diagnostic>,
+    /// The syntax errors (the lexer keeps its own).
+    diagnostics: Vec<Diagnostic>,
 }
 
-impl Parser<'_, '_> {
-    fn peek(&self) -> Token {
-        self.tokens[self.pos.min(self.tokens.len() - 1)]
+impl Parser<'_> {
+    /// The token `offset` places ahead.
+    fn nth(&mut self, offset: usize) -> Token {
+        while self.lookahead.len() <= offset {
+            let token = self.lexer.next_token();
+            self.lookahead.push_back(token);
+        }
+        self.lookahead[offset]
+    }
+
+    fn peek(&mut self) -> Token {
+        self.nth(0)
     }
 
     fn bump(&mut self) -> Token {
         let token = self.peek();
         if token.kind != TokenKind::Eof {
-            self.pos += 1;
+            self.lookahead.pop_front();
         }
         token
     }
 
-    fn at(&self, kind: TokenKind) -> bool {
+    fn at(&mut self, kind: TokenKind) -> bool {
         self.peek().kind == kind
+    }
+
+    /// Whether a lexical error already said that the file ends inside a comment or string.
+    fn ran_off_the_end(&self) -> bool {
+        self.lexer
+            .diagnostics
+            .iter()
+            .any(|d| d.code == Code::Unterminated)
     }
 
     fn eat(&mut self, kind: TokenKind) -> bool {
@@ -88,12 +112,7 @@ impl Parser<'_, '_> {
     fn error(&mut self, expected: &str) -> Reported {
         let found = self.peek();
         // An unterminated comment or string ran to the end of the file: that error says it all.
-        if found.kind == TokenKind::Eof
-            && self
-                .diagnostics
-                .iter()
-                .any(|d| d.code == Code::Unterminated)
-        {
+        if found.kind == TokenKind::Eof && self.ran_off_the_end() {
             return Reported;
         }
         let found_text = match found.kind {
@@ -158,6 +177,7 @@ impl Parser<'_, '_> {
                 Err(Reported) => self.recover_top_level(),
             }
         }
+        blocks.shrink_to_fit();
         File { blocks }
     }
 
@@ -180,7 +200,9 @@ impl Parser<'_, '_> {
         while self.eat(TokenKind::Newline) {}
         let open = self.expect(TokenKind::LBrace)?;
         self.enter()?;
-        let entries = self.entries();
+        let mut entries = self.entries();
+        // Held until the whole program is checked: no room for growth.
+        entries.shrink_to_fit();
         self.depth -= 1;
         if self.at(TokenKind::Eof) {
             return Err(self.unclosed(open, &keyword, name.as_ref(), &entries));
@@ -211,11 +233,7 @@ impl Parser<'_, '_> {
             }
             return Reported;
         }
-        if self
-            .diagnostics
-            .iter()
-            .any(|d| d.code == Code::Unterminated)
-        {
+        if self.ran_off_the_end() {
             return Reported;
         }
         let what = match name {
@@ -264,7 +282,7 @@ impl Parser<'_, '_> {
     fn entry(&mut self) -> PResult<Entry> {
         let name = self.ident("a property name or `}`")?;
         if self.starts_nested_block() {
-            return Ok(Entry::Block(self.block_after_keyword(name)?));
+            return Ok(Entry::Block(Box::new(self.block_after_keyword(name)?)));
         }
         if !self.eat(TokenKind::Eq) {
             // `diffuse: rgb(…)`, as in CSS or YAML: say so, and read the value on.
@@ -304,26 +322,26 @@ impl Parser<'_, '_> {
     }
 
     /// After an entry's first name: `{`, `: parent {` or `name [: parent] {` follows.
-    fn starts_nested_block(&self) -> bool {
-        let kind = |offset: usize| {
-            self.tokens
-                .get(self.pos + offset)
-                .map_or(TokenKind::Eof, |t| t.kind)
-        };
-        // A `{` follows at `offset`, perhaps on a later line.
-        let brace = |mut offset: usize| {
-            while kind(offset) == TokenKind::Newline {
-                offset += 1;
-            }
-            kind(offset) == TokenKind::LBrace
-        };
-        let inherits = |offset: usize| kind(offset) == TokenKind::Ident && brace(offset + 1);
-        match kind(0) {
-            TokenKind::Colon => inherits(1),
-            TokenKind::Ident if kind(1) == TokenKind::Colon => inherits(2),
-            TokenKind::Ident => brace(1),
-            _ => brace(0),
+    fn starts_nested_block(&mut self) -> bool {
+        match (self.nth(0).kind, self.nth(1).kind) {
+            (TokenKind::Colon, _) => self.inherits_at(1),
+            (TokenKind::Ident, TokenKind::Colon) => self.inherits_at(2),
+            (TokenKind::Ident, _) => self.brace_at(1),
+            _ => self.brace_at(0),
         }
+    }
+
+    /// `parent {` starts `offset` places ahead.
+    fn inherits_at(&mut self, offset: usize) -> bool {
+        self.nth(offset).kind == TokenKind::Ident && self.brace_at(offset + 1)
+    }
+
+    /// A `{` is `offset` places ahead, perhaps on a later line.
+    fn brace_at(&mut self, mut offset: usize) -> bool {
+        while self.nth(offset).kind == TokenKind::Newline {
+            offset += 1;
+        }
+        self.nth(offset).kind == TokenKind::LBrace
     }
 
     /// Skips to the end of the current property, stopping before a `}` that closes the block.
@@ -471,7 +489,10 @@ impl Parser<'_, '_> {
                     let (args, close) = self.delimited(TokenKind::LParen, TokenKind::RParen)?;
                     Ok(Expr {
                         span: callee.span.to(close),
-                        kind: ExprKind::Call { callee, args },
+                        kind: ExprKind::Call {
+                            callee: Box::new(callee),
+                            args,
+                        },
                     })
                 } else {
                     Ok(Expr {
