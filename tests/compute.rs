@@ -12,8 +12,9 @@
 
 use glam::DVec3;
 use phongc::program::{
-    Camera, Coefficient, Light, LightKind, LightSource, Material, Mesh, Model, Object, PowerForm,
-    Scene, Shader, ShaderOrigin, SpecularForm, Transform, Viewer,
+    Camera, Coefficient, Light, LightColorForm, LightColors, LightKind, LightSource, Material,
+    Mesh, Model, Object, PowerForm, Scene, Shader, ShaderOrigin, SpecularForm, Spot, Transform,
+    Viewer,
 };
 use phongc_gpu::Gpu;
 use phongc_reference::lighting::Environment;
@@ -52,13 +53,12 @@ fn phong_config(
     baked: bool,
     specular: SpecularForm,
 ) -> Config {
-    let kinds = lights
-        .iter()
-        .map(|l| match l.source {
-            LightSource::Directional { .. } => LightKind::Directional,
-            LightSource::Point { .. } => LightKind::Point,
-        })
-        .collect();
+    let kinds = lights.iter().map(Light::kind).collect();
+    let light_colors = if lights.iter().all(|l| l.colors.as_single().is_some()) {
+        LightColorForm::Single
+    } else {
+        LightColorForm::Separate
+    };
     let scene = Scene {
         name: name.into(),
         ambient: r3([0.2, 0.2, 0.2]),
@@ -90,6 +90,7 @@ fn phong_config(
         specular,
         power: PowerForm::Exact,
         lights: kinds,
+        light_colors,
         viewer,
         span: phongc::Span::new(0, 0, 0),
     };
@@ -115,7 +116,7 @@ fn configs() -> Vec<Config> {
                         .enumerate()
                         .map(|(i, kind)| Light {
                             name: format!("l{i}"),
-                            color: r3([1.0, 0.9 - 0.1 * i as f64, 0.8]),
+                            colors: LightColors::single(r3([1.0, 0.9 - 0.1 * i as f64, 0.8])),
                             source: match kind {
                                 // Halfway + infinite viewer + this light: L = −V everywhere.
                                 LightKind::Directional
@@ -131,7 +132,11 @@ fn configs() -> Vec<Config> {
                                 LightKind::Point => LightSource::Point {
                                     position: r3([2.0 - 3.0 * i as f64, 2.0, 1.5]),
                                     attenuation: r3([1.0, 0.1, 0.05 * i as f64]),
+                                    spot: None,
                                 },
+                                LightKind::Spot => {
+                                    unreachable!("spot lights have configs of their own")
+                                }
                             },
                         })
                         .collect();
@@ -210,73 +215,186 @@ fn generated_lighting_matches_the_f64_reference_within_the_derived_bound() {
     let mut rng = XorShift(0x2545_f491_4f6c_dd1d);
     let (mut total, mut worst_ratio) = (0usize, 0.0f64);
     for config in configs() {
-        let scene = &config.scene;
-        let object = &scene.objects[0];
-        let plan = phongc::plan::plan(&config.shader);
-        let module = phongc::compute_module(&plan).expect("the compute module validates");
-        let uniforms = phongc_gpu::uniform_buffers_in(
-            phongc_gpu::Space::World,
-            scene,
-            object,
-            plan.interface(),
-            1,
-            1,
-        );
         let points: Vec<(DVec3, DVec3)> = (0..SAMPLES_PER_CONFIG)
-            .map(|i| sample(&mut rng, i, scene))
+            .map(|i| sample(&mut rng, i, &config.scene))
             .collect();
-        let floats = sample_floats(points.iter().copied());
-        let results = phongc_gpu::run_samples(&gpu, &module.module, &uniforms, &floats).unwrap();
-        let camera = phongc_scene_camera(scene);
-        let env = Environment {
-            ambient: DVec3::from(scene.ambient),
-            lights: &scene.lights,
-            viewer: scene.viewer,
-            eye: camera.0,
-            view_vector: camera.1,
-            textures: &Textures::default(),
-        };
-        let mut config_worst = 0.0f64;
-        for (i, ((p, n), gpu_value)) in points.iter().zip(&results).enumerate() {
-            let reference = reference_at(object, &env, *p, *n);
-            let allowed = bound(scene, &object.material, object.specular, *p, *n);
-            for c in 0..3 {
-                let g = f64::from(gpu_value[c]);
-                assert!(
-                    g.is_finite(),
-                    "{} sample {i}: {g} for p {p:?} n {n:?}",
-                    scene.name
-                );
-                let error = (g - reference[c]).abs();
-                assert!(
-                    error <= allowed[c],
-                    "{} sample {i} channel {c}: GPU {g} vs reference {} (error {error:e} > bound {:e}) at p {p:?} n {n:?}, shininess {}",
-                    scene.name,
-                    reference[c],
-                    allowed[c],
-                    object.material.shininess
-                );
-                config_worst = config_worst.max(error / allowed[c]);
-            }
-        }
-        println!(
-            "{:<9} {:?}/{:?}/{} lights, n = {:<7} {}: worst error / bound = {config_worst:.3}",
-            scene.name,
-            object.specular,
-            scene.viewer,
-            scene.lights.len(),
-            object.material.shininess as f32,
-            if config.shader.material.is_some() {
-                "baked"
-            } else {
-                "uniform"
-            }
-        );
-        worst_ratio = worst_ratio.max(config_worst);
+        worst_ratio = worst_ratio.max(check_samples(&gpu, &config, &points));
         total += points.len();
     }
     println!("{total} samples, worst error / bound {worst_ratio:.3}");
     assert!(total >= 1_000_000);
+}
+
+/// Runs `config`'s compute module at `points` and asserts each channel is finite and
+/// within the derived bound of the reference; returns the worst error / bound.
+fn check_samples(gpu: &Gpu, config: &Config, points: &[(DVec3, DVec3)]) -> f64 {
+    let scene = &config.scene;
+    let object = &scene.objects[0];
+    let plan = phongc::plan::plan(&config.shader);
+    let module = phongc::compute_module(&plan).expect("the compute module validates");
+    let uniforms = phongc_gpu::uniform_buffers_in(
+        phongc_gpu::Space::World,
+        scene,
+        object,
+        plan.interface(),
+        1,
+        1,
+    );
+    let floats = sample_floats(points.iter().copied());
+    let results = phongc_gpu::run_samples(gpu, &module.module, &uniforms, &floats).unwrap();
+    let camera = phongc_scene_camera(scene);
+    let env = Environment {
+        ambient: DVec3::from(scene.ambient),
+        lights: &scene.lights,
+        viewer: scene.viewer,
+        eye: camera.0,
+        view_vector: camera.1,
+        textures: &Textures::default(),
+    };
+    let mut config_worst = 0.0f64;
+    for (i, ((p, n), gpu_value)) in points.iter().zip(&results).enumerate() {
+        let reference = reference_at(object, &env, *p, *n);
+        let allowed = bound(scene, &object.material, object.specular, *p, *n);
+        for c in 0..3 {
+            let g = f64::from(gpu_value[c]);
+            assert!(
+                g.is_finite(),
+                "{} sample {i}: {g} for p {p:?} n {n:?}",
+                scene.name
+            );
+            let error = (g - reference[c]).abs();
+            assert!(
+                error <= allowed[c],
+                "{} sample {i} channel {c}: GPU {g} vs reference {} (error {error:e} > bound {:e}) at p {p:?} n {n:?}, shininess {}",
+                scene.name,
+                reference[c],
+                allowed[c],
+                object.material.shininess
+            );
+            config_worst = config_worst.max(error / allowed[c]);
+        }
+    }
+    println!(
+        "{:<9} {:?}/{:?}/{} lights, n = {:<7} {}: worst error / bound = {config_worst:.3}",
+        scene.name,
+        object.specular,
+        scene.viewer,
+        scene.lights.len(),
+        object.material.shininess as f32,
+        if config.shader.material.is_some() {
+            "baked"
+        } else {
+            "uniform"
+        }
+    );
+    config_worst
+}
+
+/// A spot light at `position` aimed along `axis`, or (`spot` None) a point light there.
+fn spot_light(name: &str, position: [f64; 3], spot: Option<Spot>, colors: LightColors) -> Light {
+    Light {
+        name: name.into(),
+        colors,
+        source: LightSource::Point {
+            position: r3(position),
+            attenuation: r3([1.0, 0.1, 0.02]),
+            spot,
+        },
+    }
+}
+
+/// A point on the cone of `spot` at `apex`: `t` along a direction at `angle` degrees from
+/// the axis (the edge where `angle` is the cutoff).
+fn on_cone(apex: DVec3, axis: DVec3, angle_degrees: f64, t: f64, rng: &mut XorShift) -> DVec3 {
+    let axis = axis.normalize();
+    let across = axis.cross(unit(rng)).normalize();
+    let angle = angle_degrees.to_radians();
+    apex + (axis * angle.cos() + across * angle.sin()) * t
+}
+
+#[test]
+fn spot_cones_and_separate_light_colours_match_the_reference_within_the_derived_bound() {
+    let gpu = Gpu::new().unwrap_or_else(|e| {
+        panic!("this test needs a Vulkan adapter: {e}\nOn Debian: apt-get install mesa-vulkan-drivers libvulkan1")
+    });
+    let mut rng = XorShift(0x9e37_79b9_7f4a_7c15);
+    let apex = DVec3::new(0.5, 2.5, 1.0);
+    let axis = rv(DVec3::new(-0.2, -1.0, -0.3));
+    let separate = LightColors {
+        ambient: r3([0.3, 0.2, 0.1]),
+        diffuse: r3([0.9, 0.8, 0.6]),
+        specular: r3([0.2, 0.5, 1.0]),
+    };
+    let single = LightColors::single(r3([1.0, 0.9, 0.8]));
+    let mut total = 0;
+    let mut worst = 0.0f64;
+    // Cutoff 0 (only the axis), a narrow cone, GL's widest (90) and GL's "no cone" (180:
+    // a point light); exponents 0, 1, 40 and 128.
+    for (cutoff, exponent) in [
+        (0.0, 0.0),
+        (25.0, 0.0),
+        (25.0, 40.0),
+        (90.0, 1.0),
+        (90.0, 128.0),
+        (180.0, 0.0),
+    ] {
+        for colors in [single, separate] {
+            for specular in [SpecularForm::Reflect, SpecularForm::Halfway] {
+                let spot = (cutoff < 180.0).then_some(Spot {
+                    direction: axis.to_array(),
+                    cutoff_degrees: cutoff,
+                    exponent,
+                });
+                let lights = vec![
+                    spot_light("spot", apex.to_array(), spot, colors),
+                    Light {
+                        name: "sun".into(),
+                        colors: single,
+                        source: LightSource::Directional {
+                            direction: r3([-1.0, -1.0, -1.0]),
+                        },
+                    },
+                ];
+                let view = (Viewer::Local, r3([0.3, 0.2, 4.0]), [0.0; 3]);
+                let m = material("m", 0.727811, 32.0, 0.05);
+                for baked in [false, true] {
+                    let config = phong_config(
+                        &format!("spot{cutoff}/{exponent}"),
+                        view,
+                        lights.clone(),
+                        m.clone(),
+                        baked,
+                        specular,
+                    );
+                    let edge = cutoff.min(90.0);
+                    let points: Vec<(DVec3, DVec3)> = (0..4096)
+                        .map(|i| {
+                            let t = rng.range(0.5, 4.0);
+                            let p = match i % 8 {
+                                // On the edge, just inside and just outside it.
+                                0 => on_cone(apex, axis, edge, t, &mut rng),
+                                1 => on_cone(apex, axis, (edge - 1e-3).max(0.0), t, &mut rng),
+                                2 => on_cone(apex, axis, edge + 1e-3, t, &mut rng),
+                                // On the axis: D parallel to −L.
+                                3 => apex + axis.normalize() * t,
+                                // At the apex: L = 0.
+                                4 => apex,
+                                _ => on_cone(apex, axis, rng.range(0.0, 100.0), t, &mut rng),
+                            };
+                            let n = match i % 3 {
+                                0 => (apex - p).normalize_or_zero(),
+                                _ => unit(&mut rng),
+                            };
+                            (rv(p), rv(n))
+                        })
+                        .collect();
+                    worst = worst.max(check_samples(&gpu, &config, &points));
+                    total += points.len();
+                }
+            }
+        }
+    }
+    println!("{total} spot samples, worst error / bound {worst:.3}");
 }
 
 /// The eye and eye − target, as the renderer computes them.
@@ -306,17 +424,28 @@ fn hostile_config(specular: SpecularForm, uniform: bool) -> Config {
     let lights = vec![
         Light {
             name: "sun".into(),
-            color: r3([1.0, 0.9, 0.8]),
+            colors: LightColors::single(r3([1.0, 0.9, 0.8])),
             source: LightSource::Directional {
                 direction: r3([-1.0, -1.0, -1.0]),
             },
         },
         Light {
             name: "bulb".into(),
-            color: r3([0.8, 0.8, 1.0]),
+            // A spot light with separate colours, so that every member the newer features
+            // add is among those poked.
+            colors: LightColors {
+                ambient: r3([0.1, 0.1, 0.2]),
+                diffuse: r3([0.8, 0.8, 1.0]),
+                specular: r3([1.0, 1.0, 0.9]),
+            },
             source: LightSource::Point {
                 position: r3([2.0, 2.0, 1.5]),
                 attenuation: r3([1.0, 0.1, 0.05]),
+                spot: Some(Spot {
+                    direction: r3([-2.0, -2.0, -1.5]),
+                    cutoff_degrees: 60.0,
+                    exponent: 4.0,
+                }),
             },
         },
     ];
@@ -426,10 +555,41 @@ fn nan_infinities_and_subnormals_on_every_input_give_the_documented_result() {
             DVec3::ONE,
         ]];
         type Poke = fn(&mut Scene, usize, f64);
-        let pokes: [(&str, Poke); 9] = [
+        let pokes: [(&str, Poke); 14] = [
             ("ambient", |s, i, v| s.ambient[i] = v),
             ("eye", |s, i, v| s.camera.eye[i] = v),
-            ("light colour", |s, i, v| s.lights[0].color[i] = v),
+            ("light colour", |s, i, v| {
+                s.lights[0].colors.diffuse[i] = v;
+                s.lights[0].colors.specular[i] = v;
+            }),
+            ("light ambient", |s, i, v| s.lights[1].colors.ambient[i] = v),
+            ("light specular", |s, i, v| {
+                s.lights[1].colors.specular[i] = v
+            }),
+            ("spot direction", |s, i, v| {
+                if let LightSource::Point {
+                    spot: Some(spot), ..
+                } = &mut s.lights[1].source
+                {
+                    spot.direction[i] = v;
+                }
+            }),
+            ("spot cutoff", |s, _, v| {
+                if let LightSource::Point {
+                    spot: Some(spot), ..
+                } = &mut s.lights[1].source
+                {
+                    spot.cutoff_degrees = v;
+                }
+            }),
+            ("spot exponent", |s, _, v| {
+                if let LightSource::Point {
+                    spot: Some(spot), ..
+                } = &mut s.lights[1].source
+                {
+                    spot.exponent = v;
+                }
+            }),
             ("point position", |s, i, v| {
                 if let LightSource::Point { position, .. } = &mut s.lights[1].source {
                     position[i] = v;
@@ -465,7 +625,7 @@ fn nan_infinities_and_subnormals_on_every_input_give_the_documented_result() {
             }
         }
     }
-    // 2 forms × (8 points × 5 values × 3 components × 3 attributes + 9 members × 5 values
+    // 2 forms × (8 points × 5 values × 3 components × 3 attributes + 14 members × 5 values
     // × 3 components), 3 channels each.
-    assert_eq!(checked, 2 * (8 * 5 * 3 * 3 + 9 * 5 * 3) * 3);
+    assert_eq!(checked, 2 * (8 * 5 * 3 * 3 + 14 * 5 * 3) * 3);
 }

@@ -38,7 +38,8 @@ fn texture_bound(scene: &phongc::program::Scene) -> f64 {
                 LightSource::Directional { .. } => 1.0,
                 LightSource::Point { attenuation, .. } => 1.0 / attenuation[0].max(1.0 / 65536.0),
             };
-            largest(l.color) * peak
+            let c = l.colors;
+            (largest(c.ambient) + largest(c.diffuse).max(largest(c.specular))) * peak
         })
         .sum();
     let mut bound: f64 = 0.0;

@@ -434,3 +434,115 @@ mod first_mistakes {
         );
     }
 }
+
+/// SPEC §5's light properties, each checked at its value.
+mod fixed_function_lights {
+    use super::*;
+
+    fn light(properties: &str) -> String {
+        format!("scene s {{ light l {{ {properties} }} }}")
+    }
+
+    #[test]
+    fn a_cutoff_outside_0_to_90_and_not_180_is_out_of_range() {
+        expect(
+            Code::OutOfRange,
+            &light("position = (0, 2, 0); spot_cutoff = ⟦120⟧"),
+            Some("180: no cone"),
+        );
+        expect(
+            Code::OutOfRange,
+            &light("position = (0, 2, 0); spot_cutoff = ⟦-1⟧"),
+            None,
+        );
+    }
+
+    #[test]
+    fn a_zero_spot_direction_is_out_of_range() {
+        expect(
+            Code::OutOfRange,
+            &light("position = (0, 2, 0); spot_cutoff = 30; spot_direction = ⟦(0, 0, 0)⟧"),
+            Some("the cone's axis"),
+        );
+    }
+
+    #[test]
+    fn a_spot_exponent_outside_opengls_range_is_out_of_range() {
+        expect(
+            Code::OutOfRange,
+            &light("position = (0, 2, 0); spot_cutoff = 30; spot_exponent = ⟦129⟧"),
+            None,
+        );
+    }
+
+    #[test]
+    fn a_directional_light_cannot_be_a_spot() {
+        expect(
+            Code::ConflictingProperties,
+            &light("direction = (0, -1, 0); ⟦spot_cutoff⟧ = 30"),
+            Some("use `position`"),
+        );
+    }
+
+    #[test]
+    fn spot_properties_without_a_cone_have_no_effect() {
+        expect(
+            Code::NoEffect,
+            &light("position = (0, 2, 0); ⟦spot_exponent⟧ = 4"),
+            Some("remove `spot_exponent`"),
+        );
+        expect(
+            Code::NoEffect,
+            &light("position = (0, 2, 0); spot_cutoff = 180; ⟦spot_direction⟧ = (0, -1, 0)"),
+            None,
+        );
+    }
+
+    #[test]
+    fn color_and_a_separate_colour_conflict() {
+        expect(
+            Code::ConflictingProperties,
+            &light("direction = (0, -1, 0); color = rgb(1, 1, 1); ⟦specular⟧ = rgb(1, 0, 0)"),
+            Some("keep `color`"),
+        );
+    }
+
+    #[test]
+    fn light_colours_on_an_unlit_shader_have_no_effect() {
+        expect(
+            Code::NoEffect,
+            "shader s { material = ruby; model = unlit; ⟦light_colors⟧ = separate }",
+            None,
+        );
+    }
+
+    #[test]
+    fn the_lights_of_a_scene_decide_its_objects_light_colours_and_kinds() {
+        let compilation = compile_str(
+            "t.phong",
+            "scene s {\n light a { position = (0, 2, 0); spot_cutoff = 30; ambient = rgb(0.1, 0.1, 0.1) }\n\
+             light b { position = (0, 2, 0); spot_cutoff = 180 }\n\
+             object o { mesh = cube; material = ruby } }\n\
+             scene t { light a { direction = (0, -1, 0); color = rgb(1, 0, 0) }\n\
+             object o { mesh = cube; material = ruby } }",
+        );
+        let program = compilation.program().unwrap();
+        let s = program
+            .scene("s")
+            .unwrap()
+            .object_shader(&program.scenes[0].objects[0]);
+        assert_eq!(
+            s.lights,
+            [
+                phongc::program::LightKind::Spot,
+                phongc::program::LightKind::Point
+            ]
+        );
+        assert_eq!(s.light_colors, phongc::program::LightColorForm::Separate);
+        let t = program
+            .scene("t")
+            .unwrap()
+            .object_shader(&program.scenes[1].objects[0]);
+        assert_eq!(t.light_colors, phongc::program::LightColorForm::Single);
+    }
+}

@@ -363,3 +363,67 @@ fn a_point_light_beside_constant_halfway_vectors_reads_the_view_direction() {
         members_read(module, "Camera")
     );
 }
+
+#[test]
+fn a_spot_light_reads_its_cone_and_no_other_light_does() {
+    let shader = only_shader(
+        "shader s { material = ruby; model = phong; lights = [spot, point, directional] }",
+    );
+    let module = &shader.validated.module;
+    let read = members_read(module, "Lights");
+    for cone in ["spot_direction", "spot_cos_cutoff", "spot_exponent"] {
+        assert!(read.contains(&format!("light0_{cone}")), "{read:?}");
+        for other in ["light1", "light2"] {
+            assert!(!read.contains(&format!("{other}_{cone}")), "{read:?}");
+        }
+    }
+    // The cone's pow and the three highlights.
+    assert_eq!(math_calls(module, MathFunction::Pow), 4);
+    // Without a spot light, no cone anywhere: the declarations, the code, the text.
+    let point = only_shader(
+        "shader s { material = ruby; model = phong; lights = [point, point, directional] }",
+    );
+    let declared = members_declared(&point.validated.module, "Lights");
+    assert!(!declared.iter().any(|m| m.contains("spot")), "{declared:?}");
+    assert_eq!(math_calls(&point.validated.module, MathFunction::Pow), 3);
+    assert!(!point.wgsl().unwrap().contains("spot"));
+}
+
+#[test]
+fn separate_light_colours_are_read_only_for_the_terms_kept() {
+    // All three terms: ambient, diffuse and specular colours per light, no `color`.
+    let all = only_shader(
+        "shader s { material = ruby; model = phong; lights = [point]; light_colors = separate }",
+    );
+    let read = members_read(&all.validated.module, "Lights");
+    assert_eq!(
+        read,
+        set(&[
+            "ambient",
+            "light0_ambient",
+            "light0_attenuation",
+            "light0_diffuse",
+            "light0_position",
+            "light0_specular",
+        ])
+    );
+    // No specular term (black ks), no ambient term (black ka): neither colour.
+    let matte = only_shader(
+        "material matte { diffuse = rgb(0.5, 0.5, 0.5) }\n\
+         shader s { material = matte; model = phong; lights = [directional]; light_colors = separate }",
+    );
+    assert_eq!(
+        members_declared(&matte.validated.module, "Lights"),
+        set(&["light0_diffuse", "light0_to_light"])
+    );
+    // One colour, as before the feature: `color` alone.
+    let single = only_shader("shader s { material = ruby; model = phong; lights = [point] }");
+    let declared = members_declared(&single.validated.module, "Lights");
+    assert!(declared.contains("light0_color"), "{declared:?}");
+    assert!(
+        !declared
+            .iter()
+            .any(|m| m.ends_with("_diffuse") || m.ends_with("_specular")),
+        "{declared:?}"
+    );
+}

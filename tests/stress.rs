@@ -14,8 +14,9 @@
 
 use glam::DVec3;
 use phongc::program::{
-    Camera, Coefficient, Light, LightKind, LightSource, Material, Mesh, Model, Object, PowerForm,
-    Scene, Shader, ShaderOrigin, SpecularForm, Transform, Viewer,
+    Camera, Coefficient, Light, LightColorForm, LightColors, LightKind, LightSource, Material,
+    Mesh, Model, Object, PowerForm, Scene, Shader, ShaderOrigin, SpecularForm, Spot, Transform,
+    Viewer,
 };
 use phongc_gpu::Gpu;
 use phongc_reference::lighting::Environment;
@@ -49,7 +50,11 @@ fn cases() -> impl Strategy<Value = Case> {
         prop_oneof![Just(SpecularForm::Reflect), Just(SpecularForm::Halfway)],
         prop_oneof![Just(Viewer::Local), Just(Viewer::Infinite)],
         prop::collection::vec(
-            prop_oneof![Just(LightKind::Directional), Just(LightKind::Point)],
+            prop_oneof![
+                Just(LightKind::Directional),
+                Just(LightKind::Point),
+                Just(LightKind::Spot)
+            ],
             1..=3,
         ),
         any::<u64>(),
@@ -87,7 +92,7 @@ fn scenes(case: &Case, rng: &mut XorShift) -> (Scene, Scene) {
             .enumerate()
             .map(|(i, kind)| Light {
                 name: format!("l{i}"),
-                color: r3([1.0, 0.9, 0.8]),
+                colors: LightColors::single(r3([1.0, 0.9, 0.8])),
                 source: match kind {
                     LightKind::Directional => LightSource::Directional {
                         direction: r3([-1.0, -1.0 + i as f64, -1.0]),
@@ -95,6 +100,18 @@ fn scenes(case: &Case, rng: &mut XorShift) -> (Scene, Scene) {
                     LightKind::Point => LightSource::Point {
                         position: at(centre + light_offsets[i]).to_array(),
                         attenuation: r3([1.0, 0.1, 0.02]),
+                        spot: None,
+                    },
+                    // Aimed at the object, so that the samples fall inside, outside and
+                    // on the edge of the cone.
+                    LightKind::Spot => LightSource::Point {
+                        position: at(centre + light_offsets[i]).to_array(),
+                        attenuation: r3([1.0, 0.1, 0.02]),
+                        spot: Some(Spot {
+                            direction: r3((-light_offsets[i]).to_array()),
+                            cutoff_degrees: 20.0,
+                            exponent: 8.0,
+                        }),
                     },
                 },
             })
@@ -185,6 +202,7 @@ fn check(case: &Case) -> Result<(), TestCaseError> {
         specular: case.specular,
         power: PowerForm::Exact,
         lights: case.kinds.clone(),
+        light_colors: LightColorForm::Single,
         viewer: case.viewer,
         span: phongc::Span::new(0, 0, 0),
     };

@@ -11,8 +11,8 @@
 
 use glam::DVec3;
 use phongc::program::{
-    Camera, Coefficient, Light, LightKind, LightSource, Material, Mesh, Model, Object, PowerForm,
-    Scene, Shader, ShaderOrigin, SpecularForm, Transform, Viewer,
+    Camera, Coefficient, Light, LightColorForm, LightColors, LightKind, LightSource, Material,
+    Mesh, Model, Object, PowerForm, Scene, Shader, ShaderOrigin, SpecularForm, Transform, Viewer,
 };
 use phongc_gpu::{Gpu, Space};
 use phongc_reference::lighting::Environment;
@@ -35,17 +35,18 @@ fn scene(centre: DVec3, shininess: f64) -> Scene {
         lights: vec![
             Light {
                 name: "sun".into(),
-                color: [1.0; 3],
+                colors: LightColors::single([1.0; 3]),
                 source: LightSource::Directional {
                     direction: [-1.0, -1.0, -1.0],
                 },
             },
             Light {
                 name: "lamp".into(),
-                color: [0.6; 3],
+                colors: LightColors::single([0.6; 3]),
                 source: LightSource::Point {
                     position: (centre + DVec3::new(2.0, 2.0, 2.0)).to_array(),
                     attenuation: [1.0, 0.0, 0.0],
+                    spot: None,
                 },
             },
         ],
@@ -88,6 +89,7 @@ fn error(gpu: &Gpu, scene: &Scene, space: Space) -> (f64, f64) {
         specular: object.specular,
         power: PowerForm::Exact,
         lights: vec![LightKind::Directional, LightKind::Point],
+        light_colors: LightColorForm::Single,
         viewer: scene.viewer,
         span: phongc::Span::new(0, 0, 0),
     };

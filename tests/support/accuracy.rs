@@ -59,19 +59,58 @@ pub fn bound(
     let shininess = m.shininess;
     let constant = DVec3::from(m.emissive) + DVec3::splat(0.2) * 0.2;
     let mut total = constant * 4.0 * U;
+    let ka = DVec3::from(m.ambient.factor());
     for light in &scene.lights {
-        let (l, attenuation) = match light.source {
-            LightSource::Directional { direction: d } => (direction(-DVec3::from(d)), 1.0),
+        let (l, attenuation, spot) = match light.source {
+            LightSource::Directional { direction: d } => (direction(-DVec3::from(d)), 1.0, None),
             LightSource::Point {
                 position,
                 attenuation: [c, lin, q],
+                spot,
             } => {
                 let to = DVec3::from(position) - p;
                 let d = to.length();
                 (
                     direction(to),
                     1.0 / (c + lin * d + q * d * d).max(1.0 / 65536.0),
+                    spot,
                 )
+            }
+        };
+        // The spot factor and its error: −L·D is a dot of two directions, carried through
+        // x^e like the highlight; within that error of the cutoff either side of the edge
+        // may be taken, so the whole factor.
+        let (cone, dcone) = match spot {
+            None => (1.0, 0.0),
+            Some(spot) => {
+                let x = -l.dot(direction(DVec3::from(spot.direction)));
+                let cutoff = spot.cutoff_degrees.to_radians().cos();
+                let e = spot.exponent;
+                let factor = |x: f64| {
+                    if x < cutoff {
+                        0.0
+                    } else if e == 0.0 {
+                        1.0
+                    } else {
+                        x.max(0.0).powf(e)
+                    }
+                };
+                let value = factor(x);
+                let smooth = |x: f64| {
+                    if e == 0.0 {
+                        1.0
+                    } else {
+                        x.clamp(0.0, 1.0).powf(e)
+                    }
+                };
+                let mut error = (smooth(x + dot_error) - smooth(x))
+                    .abs()
+                    .max((smooth(x) - smooth(x - dot_error)).abs())
+                    + value * (std::f64::consts::LN_2 * e * 2f64.powi(-21) + 3.0 * U);
+                if (x - cutoff).abs() <= dot_error + 2.0 * U {
+                    error = error.max(smooth(x + dot_error));
+                }
+                (value, error)
             }
         };
         let raw = n.dot(l);
@@ -133,9 +172,15 @@ pub fn bound(
         if n_dot_l <= dot_error {
             dh = dh.max(power(x + dx));
         }
-        let w = DVec3::from(light.color) * attenuation;
-        let term = w * (kd * n_dot_l + ks * h);
-        total += w * (kd * dot_error + ks * dh) + term * 12.0 * U;
+        let colors = light.colors;
+        let (ambient_l, diffuse_l, specular_l) = (
+            DVec3::from(colors.ambient),
+            DVec3::from(colors.diffuse),
+            DVec3::from(colors.specular),
+        );
+        let reflected = ka * ambient_l + kd * diffuse_l * n_dot_l + ks * specular_l * h;
+        let error = kd * diffuse_l * dot_error + ks * specular_l * dh;
+        total += attenuation * (cone * error + dcone * reflected + cone * reflected * 12.0 * U);
     }
     2.0 * total + DVec3::splat(2.0 * U)
 }

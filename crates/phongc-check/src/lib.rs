@@ -8,6 +8,7 @@
 #![warn(missing_docs)]
 
 mod library;
+mod lights;
 mod materials;
 mod mesh;
 pub mod program;

@@ -124,6 +124,19 @@ pub enum LightKind {
     Directional,
     /// At a position, attenuated with distance.
     Point,
+    /// A point light limited to a cone (SPEC §5; GL's spot cutoff other than 180).
+    Spot,
+}
+
+/// How a shader takes its lights' colours (SPEC §5).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum LightColorForm {
+    /// One colour per light, for diffuse and specular (the lecture's `color_l`).
+    #[default]
+    Single,
+    /// Ambient, diffuse and specular colours per light (GL_AMBIENT, GL_DIFFUSE,
+    /// GL_SPECULAR).
+    Separate,
 }
 
 /// Where the viewer is for V.
@@ -166,6 +179,8 @@ pub struct Shader {
     pub power: PowerForm,
     /// The light kinds it handles, in order; at most 8.
     pub lights: Vec<LightKind>,
+    /// How its lights' colours are given.
+    pub light_colors: LightColorForm,
     /// The viewer.
     pub viewer: Viewer,
     /// Where it is defined.
@@ -228,8 +243,8 @@ impl Default for Camera {
 pub struct Light {
     /// Its name.
     pub name: String,
-    /// Its colour.
-    pub color: Rgb,
+    /// Its colours.
+    pub colors: LightColors,
     /// What kind of light it is, with its geometry.
     pub source: LightSource,
 }
@@ -239,9 +254,56 @@ impl Light {
     pub fn kind(&self) -> LightKind {
         match self.source {
             LightSource::Directional { .. } => LightKind::Directional,
-            LightSource::Point { .. } => LightKind::Point,
+            LightSource::Point { spot: None, .. } => LightKind::Point,
+            LightSource::Point { spot: Some(_), .. } => LightKind::Spot,
         }
     }
+}
+
+/// A light's ambient, diffuse and specular colours (GL_AMBIENT, GL_DIFFUSE, GL_SPECULAR).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LightColors {
+    /// Reflected by ka wherever the light reaches (attenuated, in the cone).
+    pub ambient: Rgb,
+    /// Reflected by kd.
+    pub diffuse: Rgb,
+    /// Reflected by ks.
+    pub specular: Rgb,
+}
+
+impl LightColors {
+    /// `color = c`: diffuse and specular c, ambient black.
+    pub fn single(color: Rgb) -> Self {
+        LightColors {
+            ambient: [0.0; 3],
+            diffuse: color,
+            specular: color,
+        }
+    }
+
+    /// The one colour, when these are `color = c`'s.
+    pub fn as_single(&self) -> Option<Rgb> {
+        (self.ambient == [0.0; 3] && self.diffuse == self.specular).then_some(self.diffuse)
+    }
+
+    /// The form a shader needs to take these colours.
+    pub fn form(&self) -> LightColorForm {
+        match self.as_single() {
+            Some(_) => LightColorForm::Single,
+            None => LightColorForm::Separate,
+        }
+    }
+}
+
+/// A spot light's cone (GL_SPOT_DIRECTION, GL_SPOT_CUTOFF, GL_SPOT_EXPONENT).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Spot {
+    /// The cone's axis, non-zero (not necessarily unit).
+    pub direction: Vec3,
+    /// Half the cone's angle in degrees, in [0, 90].
+    pub cutoff_degrees: f64,
+    /// How light falls off towards the cone's edge, in [0, 128].
+    pub exponent: f64,
 }
 
 /// A light's geometry.
@@ -252,12 +314,15 @@ pub enum LightSource {
         /// The direction the light travels.
         direction: Vec3,
     },
-    /// Shines from `position`, attenuated by 1 / (c + l·d + q·d²).
+    /// Shines from `position`, attenuated by 1 / (c + l·d + q·d²), in a cone if it is a
+    /// spot light.
     Point {
         /// Where it is.
         position: Vec3,
         /// (c, l, q), each ≥ 0, not all zero.
         attenuation: Vec3,
+        /// The cone; `None` shines everywhere (GL's cutoff 180).
+        spot: Option<Spot>,
     },
 }
 
@@ -277,6 +342,11 @@ impl Scene {
             specular: object.specular,
             power: object.power,
             lights: self.lights.iter().map(Light::kind).collect(),
+            light_colors: if self.lights.iter().all(|l| l.colors.as_single().is_some()) {
+                LightColorForm::Single
+            } else {
+                LightColorForm::Separate
+            },
             viewer: self.viewer,
             span: self.span,
         }

@@ -2,9 +2,7 @@
 
 use crate::materials::Materials;
 use crate::mesh::MeshFiles;
-use crate::program::{
-    Camera, Light, LightSource, Model, Object, PowerForm, Scene, Shader, Transform, Vec3, Viewer,
-};
+use crate::program::{Camera, Model, Object, PowerForm, Scene, Shader, Transform, Vec3, Viewer};
 use crate::props::Props;
 use crate::shaders::{
     POWER_FORMS, SPECULAR_FORMS, VIEWERS, default_specular, no_effect, too_many_lights,
@@ -17,7 +15,6 @@ use std::path::Path;
 const SCENE_PROPERTIES: &[&str] = &["ambient", "background", "viewer"];
 const SCENE_BLOCKS: &[&str] = &["camera", "light", "object"];
 const CAMERA_PROPERTIES: &[&str] = &["eye", "target", "up", "fov", "near", "far"];
-const LIGHT_PROPERTIES: &[&str] = &["direction", "position", "color", "attenuation"];
 /// An object's `model` options: [`MODELS`] and `auto` (`None`).
 const OBJECT_MODELS: &[(&str, Option<Model>)] = &[
     ("flat", Some(Model::Flat)),
@@ -132,7 +129,7 @@ fn check_one(
                 };
                 let unique =
                     crate::check_unique(&mut light_names, light_name, "light", eval.diagnostics);
-                match check_light(nested, light_name, &mut eval) {
+                match crate::lights::check_light(nested, light_name, &mut eval) {
                     Some(light) if unique => lights.push((light, nested.span)),
                     _ => ok = false,
                 }
@@ -189,7 +186,7 @@ const BOUNDS_HELP: &str = "phongc's shaders treat vectors longer than 1e19 or sh
     1.1e-19 as degenerate; move the camera or change the mesh's units instead";
 
 /// `v` if every component's magnitude is at most [`MAX_COORDINATE`]; else an error.
-fn bounded_position(eval: &mut Evaluator<'_>, expr: &Expr, v: Vec3) -> Option<Vec3> {
+pub(crate) fn bounded_position(eval: &mut Evaluator<'_>, expr: &Expr, v: Vec3) -> Option<Vec3> {
     if v.iter().all(|c| c.abs() <= MAX_COORDINATE) {
         return Some(v);
     }
@@ -202,7 +199,7 @@ fn bounded_position(eval: &mut Evaluator<'_>, expr: &Expr, v: Vec3) -> Option<Ve
     None
 }
 
-fn out_of_range(eval: &mut Evaluator<'_>, expr: &Expr, message: String, help: &str) {
+pub(crate) fn out_of_range(eval: &mut Evaluator<'_>, expr: &Expr, message: String, help: &str) {
     eval.diagnostics.push(
         Diagnostic::new(Code::OutOfRange, message, expr.span, "out of range").with_help(help),
     );
@@ -320,7 +317,7 @@ fn sub(a: Vec3, b: Vec3) -> Vec3 {
     [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
 }
 
-fn dot(a: Vec3, b: Vec3) -> f64 {
+pub(crate) fn dot(a: Vec3, b: Vec3) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
@@ -330,111 +327,6 @@ fn cross(a: Vec3, b: Vec3) -> Vec3 {
         a[2] * b[0] - a[0] * b[2],
         a[0] * b[1] - a[1] * b[0],
     ]
-}
-
-fn check_light(block: &Block, name: &Ident, eval: &mut Evaluator<'_>) -> Option<Light> {
-    let props = Props::collect(block, "light", LIGHT_PROPERTIES, &[], eval.diagnostics);
-    let color = match props.get("color") {
-        Some(e) => eval.color(e),
-        None => Some([1.0; 3]),
-    };
-    let direction = props.get("direction").map(|e| (eval.vector(e), e));
-    let position = props
-        .get("position")
-        .map(|e| eval.vector(e).and_then(|v| bounded_position(eval, e, v)));
-    let attenuation = props.get("attenuation").map(|e| (eval.vector(e), e));
-    let source = match (direction, position) {
-        (Some(_), Some(_)) => {
-            let (d, p) = (props.property("direction")?, props.property("position")?);
-            eval.diagnostics.push(
-                Diagnostic::new(
-                    Code::ConflictingProperties,
-                    format!("light `{}` has both `position` and `direction`", name.name),
-                    p.name.span,
-                    "a point light",
-                )
-                .with_label(d.name.span, "a directional light")
-                .with_help(
-                    "keep `direction` for a directional light, `position` for a point light",
-                ),
-            );
-            return None;
-        }
-        (None, None) => {
-            eval.diagnostics.push(
-                Diagnostic::new(
-                    Code::MissingProperty,
-                    format!(
-                        "light `{}` has neither `position` nor `direction`",
-                        name.name
-                    ),
-                    name.span,
-                    "no position or direction",
-                )
-                .with_help("add `direction = (x, y, z)` or `position = (x, y, z)`"),
-            );
-            return None;
-        }
-        (Some((direction, expr)), None) => {
-            if let Some(p) = props.property("attenuation") {
-                eval.diagnostics.push(
-                    Diagnostic::new(
-                        Code::ConflictingProperties,
-                        "a directional light cannot be attenuated",
-                        p.name.span,
-                        "attenuation needs a distance",
-                    )
-                    .with_label(
-                        props.property("direction")?.name.span,
-                        "this makes it directional",
-                    )
-                    .with_help("use `position` for an attenuated point light"),
-                );
-                return None;
-            }
-            let direction = direction?;
-            if dot(direction, direction) == 0.0 {
-                out_of_range(
-                    eval,
-                    expr,
-                    "a light's direction must not be zero".into(),
-                    "e.g. direction = (-1, -1, -1)",
-                );
-                return None;
-            }
-            LightSource::Directional { direction }
-        }
-        (None, Some(position)) => {
-            let attenuation = match attenuation {
-                None => [1.0, 0.0, 0.0],
-                Some((value, expr)) => {
-                    let a = value?;
-                    if a.iter().any(|c| *c < 0.0) || a.iter().all(|c| *c == 0.0) {
-                        out_of_range(
-                            eval,
-                            expr,
-                            format!(
-                                "attenuation ({}, {}, {}) must be ≥ 0 and not all zero",
-                                a[0], a[1], a[2]
-                            ),
-                            "attenuation = (constant, linear, quadratic), e.g. (1, 0.1, 0)",
-                        );
-                        return None;
-                    }
-                    a
-                }
-            };
-            LightSource::Point {
-                position: position?,
-                attenuation,
-            }
-        }
-    };
-    Some(Light {
-        name: name.name.clone(),
-        color: color?,
-        source,
-    })
 }
 
 fn check_object(

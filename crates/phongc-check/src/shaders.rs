@@ -1,13 +1,23 @@
 //! `shader` blocks.
 
 use crate::materials::Materials;
-use crate::program::{LightKind, Model, PowerForm, Shader, ShaderOrigin, SpecularForm, Viewer};
+use crate::program::{
+    LightColorForm, LightKind, Model, PowerForm, Shader, ShaderOrigin, SpecularForm, Viewer,
+};
 use crate::props::Props;
 use crate::value::Evaluator;
 use phongc_front::ast::{Block, Ident};
 use phongc_front::{Code, Diagnostic};
 
-const PROPERTIES: &[&str] = &["material", "model", "specular", "power", "lights", "viewer"];
+const PROPERTIES: &[&str] = &[
+    "material",
+    "model",
+    "specular",
+    "power",
+    "lights",
+    "light_colors",
+    "viewer",
+];
 
 /// The `model` options.
 pub(crate) const MODELS: &[(&str, Model)] = &[
@@ -38,6 +48,13 @@ pub(crate) const VIEWERS: &[(&str, Viewer)] =
 const LIGHT_KINDS: &[(&str, LightKind)] = &[
     ("directional", LightKind::Directional),
     ("point", LightKind::Point),
+    ("spot", LightKind::Spot),
+];
+
+/// The `light_colors` options.
+const LIGHT_COLOR_FORMS: &[(&str, LightColorForm)] = &[
+    ("single", LightColorForm::Single),
+    ("separate", LightColorForm::Separate),
 ];
 
 /// SPEC §2: halfway for `blinn`, reflect for the others.
@@ -109,6 +126,9 @@ fn check_one(
     let power = props.get("power").map(|e| eval.choice(e, POWER_FORMS));
     let viewer = props.get("viewer").map(|e| eval.choice(e, VIEWERS));
     let lights = props.get("lights").map(|e| light_list(&mut eval, e));
+    let light_colors = props
+        .get("light_colors")
+        .map(|e| eval.choice(e, LIGHT_COLOR_FORMS));
     let material = match props.get("material") {
         Some(e) => match eval.name(e, "a material name") {
             Some(ident) => Some(materials.reference(&ident, eval.diagnostics)?),
@@ -129,11 +149,11 @@ fn check_one(
                 name.span,
                 "only emissive and ambient light reach it",
             )
-            .with_help("add `lights = [directional]` (or `point`), or use `model = unlit`"),
+            .with_help("add `lights = [directional]` (or `point`, `spot`), or use `model = unlit`"),
         );
     }
     if model == Model::Unlit {
-        for unused in ["specular", "power", "lights", "viewer"] {
+        for unused in ["specular", "power", "lights", "light_colors", "viewer"] {
             if let Some(p) = props.property(unused) {
                 eval.diagnostics
                     .push(no_effect(p.name.span, unused, "an unlit shader"));
@@ -164,6 +184,7 @@ fn check_one(
         specular: specular.unwrap_or(Some(default_specular(model)))?,
         power,
         lights: lights.unwrap_or(Some(Vec::new()))?,
+        light_colors: light_colors.unwrap_or(Some(LightColorForm::Single))?,
         viewer: viewer.unwrap_or(Some(Viewer::Local))?,
         span: block.span,
     })

@@ -87,9 +87,9 @@ macro_rules! object_draw {
         let lights = m::Lights {
             ambient: f3(cx.scene.ambient),
             light0_to_light: cx.sun,
-            light0_color: f3(cx.scene.lights[0].color),
+            light0_color: f3(cx.scene.lights[0].colors.diffuse),
             light1_position: cx.lamp.0,
-            light1_color: f3(cx.scene.lights[1].color),
+            light1_color: f3(cx.scene.lights[1].colors.diffuse),
             light1_attenuation: cx.lamp.1,
             ..m::Lights::zeroed()
         };
@@ -264,6 +264,7 @@ fn gallery_lights(scene: &Scene) -> Result<([f32; 3], ([f32; 3], [f32; 3])), Eng
             LightSource::Point {
                 position,
                 attenuation,
+                spot: None,
             },
             // The sun's L is a per-frame constant (the same everywhere), computed here once.
         ) => (

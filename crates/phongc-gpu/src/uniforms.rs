@@ -97,14 +97,42 @@ impl UniformSources<'_> {
     /// read and are zero.
     fn light(&self, index: usize, field: LightField) -> Vec<f32> {
         let Some(light) = self.scene.lights.get(index) else {
-            return match field {
-                LightField::Kind => vec![0.0],
-                _ => vec![0.0; 3],
+            return if uber::is_scalar_light_field(field) {
+                vec![0.0]
+            } else {
+                vec![0.0; 3]
             };
         };
+        let colors = light.colors;
         match (field, light.source) {
-            (LightField::Color, _) => rgb(light.color),
+            // A shader with one colour per light is drawn only with lights of one colour.
+            (LightField::Color | LightField::Diffuse, _) => rgb(colors.diffuse),
+            (LightField::Ambient, _) => rgb(colors.ambient),
+            (LightField::Specular, _) => rgb(colors.specular),
             (LightField::Kind, _) => vec![uber::kind_flag(light.kind())],
+            (LightField::SpotDirection, LightSource::Point { spot, .. }) => {
+                rgb(spot.map_or([0.0; 3], |s| frame::spot_axis(s.direction)))
+            }
+            (
+                LightField::SpotCosCutoff | LightField::SpotExponent,
+                LightSource::Point { spot, .. },
+            ) => {
+                // A point light is a spot light whose cone holds every direction.
+                let (cos_cutoff, exponent) = spot.map_or(frame::spot_cone(180.0, 0.0), |s| {
+                    frame::spot_cone(s.cutoff_degrees, s.exponent)
+                });
+                vec![if field == LightField::SpotCosCutoff {
+                    cos_cutoff
+                } else {
+                    exponent
+                } as f32]
+            }
+            (
+                LightField::SpotCosCutoff | LightField::SpotExponent,
+                LightSource::Directional { .. },
+            ) => {
+                vec![0.0]
+            }
             (LightField::ToLight, LightSource::Directional { direction }) => {
                 rgb(frame::to_light(direction))
             }
@@ -116,7 +144,10 @@ impl UniformSources<'_> {
                 vec3(DVec3::from(position) - self.origin)
             }
             (LightField::Attenuation, LightSource::Point { attenuation, .. }) => rgb(attenuation),
-            (LightField::Position | LightField::Attenuation, LightSource::Directional { .. })
+            (
+                LightField::Position | LightField::Attenuation | LightField::SpotDirection,
+                LightSource::Directional { .. },
+            )
             | (LightField::ToLight | LightField::Halfway, LightSource::Point { .. }) => {
                 vec![0.0; 3]
             }

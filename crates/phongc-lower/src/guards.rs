@@ -10,8 +10,14 @@
 //!   (never `min`/`max`, whose result for a NaN operand SPIR-V leaves undefined).
 //! - Where the plan knows the range, it tests less: L + V (both unit or zero) has
 //!   |L + V|² ≤ 4, so only the lower bound is tested.
-//! - A point light's L and distance d come from one `inverseSqrt(d²)`; both are zero where
-//!   L is unusable.
+//! - A point light's L and distance d come from one `inverseSqrt(d²)`. Where L is
+//!   unusable (at the light itself) the light gives nothing: N·L = 0 removes its diffuse
+//!   and specular terms, and its own ambient term (SPEC §5), which does not vanish with L,
+//!   is selected away by the same `usable` test (d there is `inverseSqrt(0)` times 0,
+//!   which SPIR-V leaves undefined).
+//! - A spot light's factor is 0 where −L·D < cos(cutoff), an ordered comparison (false for
+//!   NaN), else max(0, −L·D)^e with 1 for e <= 0; the host sends cutoff 180 as a cosine
+//!   below every cosine with e = 0 (`phongc_plan::frame::spot_cone`).
 //! - An unusable normal makes every N·L zero: the surface gets emissive + ambient only.
 //! - An unusable L (a point light at the surface point) or an L = −V (no halfway vector)
 //!   gives zero for that dot product, so that light adds nothing there, except that n = 0

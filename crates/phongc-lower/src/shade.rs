@@ -5,8 +5,8 @@ use crate::module::ModuleContext;
 use crate::terms::Extent;
 use naga::{BinaryOperator as Op, Expression, Function, Handle, MathFunction as M, Span};
 use phongc_plan::{
-    AmbientTerm, ArgumentRef, Evaluation, ExponentSource, LightEvaluation, MemberRef, PowerForm,
-    ShadeInput, Source, SpecularEvaluation, SpecularForm, View,
+    AmbientTerm, ArgumentRef, Evaluation, ExponentSource, LightColorRefs, LightEvaluation,
+    MemberRef, PowerForm, ShadeInput, Source, SpecularEvaluation, SpecularForm, SpotCone, View,
 };
 
 type Expr = Handle<Expression>;
@@ -174,14 +174,17 @@ struct Incidence {
 /// What every light's term reads at the surface point.
 struct Surface {
     n: Expr,
+    /// ka, for the lights' own ambient colours.
+    ka: Option<Expr>,
     kd: Option<Expr>,
     /// ks, the specular term and V (where it is read).
     specular: Option<(Expr, SpecularEvaluation, Option<Expr>)>,
 }
 
 impl Shade<'_> {
-    /// ke, ka · ambient and the unlit colour, where the plan keeps them.
-    fn constant_terms(&mut self, e: &Evaluation, total: &mut Option<Expr>) {
+    /// ke, ka · ambient and the unlit colour, where the plan keeps them; returns ka.
+    fn constant_terms(&mut self, e: &Evaluation, total: &mut Option<Expr>) -> Option<Expr> {
+        let mut ka = None;
         if let Some(c) = e.emissive {
             let ke = self.coefficient(c, "EMISSIVE");
             accumulate(&mut self.f, total, ke);
@@ -191,9 +194,10 @@ impl Shade<'_> {
             ambient,
         }) = e.ambient
         {
-            let ka = self.coefficient(coefficient, "AMBIENT");
+            let k = self.coefficient(coefficient, "AMBIENT");
+            ka = Some(k);
             let ambient = self.load(ambient);
-            let term = self.f.mul(ka, ambient);
+            let term = self.f.mul(k, ambient);
             let term = self.f.name(term, "ambient_term");
             accumulate(&mut self.f, total, term);
         }
@@ -201,6 +205,7 @@ impl Shade<'_> {
             let color = self.coefficient(c, "UNLIT_COLOR");
             accumulate(&mut self.f, total, color);
         }
+        ka
     }
 
     /// V: towards the eye (local) or the host's view direction (infinite).
@@ -221,68 +226,139 @@ impl Shade<'_> {
         self.f.name(v, "v")
     }
 
-    /// Light `i`'s term: its radiance (attenuated for a point light) times the diffuse
-    /// and specular reflectance.
+    /// Light `i`'s term: its radiance (attenuated for a point light, in the cone for a spot
+    /// light) times the diffuse and specular reflectance, and with separate colours the
+    /// ambient reflectance of its own ambient colour.
     fn light_term(&mut self, i: usize, light: LightEvaluation, at: &Surface) -> Expr {
-        let (l, attenuation, color, halfway) = match light {
+        let (l, factor, colors, halfway) = match light {
             // L is the same everywhere: a unit vector computed once per frame.
             LightEvaluation::Directional {
                 to_light,
                 halfway,
-                color,
-            } => (self.load(to_light), None, color, halfway),
+                colors,
+            } => (self.load(to_light), None, colors, halfway),
             LightEvaluation::Point {
                 position,
-                color,
+                colors,
                 attenuation,
                 surface,
+                spot,
             } => {
                 let p = self.argument(surface);
                 let position = self.load(position);
                 let to_light = self.f.sub(position, p);
                 let to_light = self.f.name(to_light, &format!("light{i}_to_light"));
                 let name = format!("light{i}");
-                let (l, d, d2) =
+                let (l, d, d2, usable) =
                     crate::terms::direction_and_distance(self.cx, &mut self.f, to_light, &name);
-                (
-                    l,
-                    Some(self.attenuation(i, attenuation, (d, d2))),
-                    color,
-                    None,
-                )
+                let mut factor = self.attenuation(i, attenuation, (d, d2));
+                if let Some(cone) = spot {
+                    let spot = self.spot(i, l, cone);
+                    factor = self.f.mul(factor, spot);
+                }
+                // The light's own ambient does not vanish with L: at the light itself
+                // (L unusable) it must be selected away (see `terms`).
+                if let LightColorRefs::Separate {
+                    ambient: Some(_), ..
+                } = colors
+                {
+                    let zero = self.f.float(0.0);
+                    factor = self.f.select(usable, factor, zero);
+                }
+                (l, Some(factor), colors, None)
             }
         };
         let l = self.f.name(l, &format!("light{i}_l"));
         let n_dot_l = self.f.dot(at.n, l);
         let n_dot_l = self.saturate(n_dot_l);
         let n_dot_l = self.f.name(n_dot_l, &format!("light{i}_n_dot_l"));
-        let diffuse = at.kd.map(|kd| self.f.mul(kd, n_dot_l));
-        let specular = at.specular.map(|(ks, spec, v)| {
+        // kd · N·L before the highlight, in the order the lecture's one-colour term has
+        // always been emitted.
+        let single_diffuse = match colors {
+            LightColorRefs::Single(_) => at.kd.map(|kd| self.f.mul(kd, n_dot_l)),
+            LightColorRefs::Separate { .. } => None,
+        };
+        let highlight = at.specular.map(|(ks, spec, v)| {
             let incidence = Incidence {
                 n: at.n,
                 l,
                 v,
                 n_dot_l,
             };
-            let highlight = self.highlight(i, spec, halfway, incidence);
-            self.f.mul(ks, highlight)
+            (ks, self.highlight(i, spec, halfway, incidence))
         });
-        let reflectance = match (diffuse, specular) {
-            (Some(d), Some(s)) => self.f.add(d, s),
-            (Some(term), None) | (None, Some(term)) => term,
-            // A plan keeps its lights only with a diffuse or a specular term; without
-            // either the light reflects nothing.
-            (None, None) => {
+        let term = match colors {
+            LightColorRefs::Single(color) => {
+                let diffuse = single_diffuse;
+                let specular = highlight.map(|(ks, highlight)| self.f.mul(ks, highlight));
+                let reflectance = self.sum([diffuse, specular]);
+                let mut radiance = self.load(color);
+                if let Some(factor) = factor {
+                    radiance = self.f.mul(radiance, factor);
+                }
+                self.f.mul(radiance, reflectance)
+            }
+            LightColorRefs::Separate {
+                ambient,
+                diffuse,
+                specular,
+            } => {
+                let ambient = self.reflected(at.ka, ambient, None);
+                let diffuse = self.reflected(at.kd, diffuse, Some(n_dot_l));
+                let specular = match highlight {
+                    Some((ks, highlight)) => self.reflected(Some(ks), specular, Some(highlight)),
+                    None => None,
+                };
+                let reflectance = self.sum([ambient, diffuse, specular]);
+                match factor {
+                    Some(factor) => self.f.mul(reflectance, factor),
+                    None => reflectance,
+                }
+            }
+        };
+        self.f.name(term, &format!("light{i}_term"))
+    }
+
+    /// `k · color_l · weight`: a coefficient times a light's colour, weighted by N·L or the
+    /// highlight; absent when either the coefficient or the colour is.
+    fn reflected(
+        &mut self,
+        k: Option<Expr>,
+        color: Option<MemberRef>,
+        weight: Option<Expr>,
+    ) -> Option<Expr> {
+        let (k, color) = (k?, color?);
+        let color = self.load(color);
+        let product = self.f.mul(k, color);
+        Some(match weight {
+            Some(w) => self.f.mul(product, w),
+            None => product,
+        })
+    }
+
+    /// The sum of the terms present; zero when none is (a plan keeps its lights only with
+    /// a term to reflect, so this is never emitted for a planned shader).
+    fn sum<const N: usize>(&mut self, terms: [Option<Expr>; N]) -> Expr {
+        let mut total = None;
+        for term in terms.into_iter().flatten() {
+            accumulate(&mut self.f, &mut total, term);
+        }
+        match total {
+            Some(total) => total,
+            None => {
                 let zero = self.f.float(0.0);
                 self.f.splat3(zero)
             }
-        };
-        let mut radiance = self.load(color);
-        if let Some(attenuation) = attenuation {
-            radiance = self.f.mul(radiance, attenuation);
         }
-        let term = self.f.mul(radiance, reflectance);
-        self.f.name(term, &format!("light{i}_term"))
+    }
+
+    /// Spot light `i`'s factor in its cone.
+    fn spot(&mut self, i: usize, l: Expr, cone: SpotCone) -> Expr {
+        let direction = self.load(cone.direction);
+        let cos_cutoff = self.load(cone.cos_cutoff);
+        let exponent = self.load(cone.exponent);
+        let spot = crate::terms::spot(&mut self.f, l, direction, cos_cutoff, exponent);
+        self.f.name(spot, &format!("light{i}_spot"))
     }
 }
 
@@ -313,7 +389,7 @@ pub(crate) fn build(cx: &mut ModuleContext, e: &Evaluation) -> Handle<Function> 
     let mut s = Shade { cx, f, arguments };
 
     let mut total = None;
-    s.constant_terms(e, &mut total);
+    let ka = s.constant_terms(e, &mut total);
     if let Some(lit) = &e.lit {
         let normal = s.argument(lit.normal);
         let n = s.normalize(normal, Extent::Unbounded);
@@ -330,7 +406,12 @@ pub(crate) fn build(cx: &mut ModuleContext, e: &Evaluation) -> Handle<Function> 
             let ks = s.coefficient(spec.coefficient, "SPECULAR");
             (s.f.name(ks, "ks"), spec, v)
         });
-        let surface = Surface { n, kd, specular };
+        let surface = Surface {
+            n,
+            ka,
+            kd,
+            specular,
+        };
         for (i, &light) in lit.lights.iter().enumerate() {
             let term = s.light_term(i, light, &surface);
             accumulate(&mut s.f, &mut total, term);

@@ -50,15 +50,17 @@ pub(crate) fn normalize(
     f.select(usable, unit, zero)
 }
 
-/// A point light's L and distance from one `inverseSqrt` of d²: (L, d, d²), with L zero
-/// where `to_light` is unusable. d is then not finite or 0 · ∞ (NaN), but [`attenuation`]
-/// turns a denominator that is not in [0, 1e38] into 0, and the term is 0 anyway.
+/// A point light's L and distance from one `inverseSqrt` of d²: (L, d, d², usable), with
+/// L zero where `to_light` is unusable. d is then whatever `inverseSqrt(0)` gives (SPIR-V
+/// leaves it undefined) times 0, so the attenuation is not to be trusted there: the
+/// diffuse and specular terms are 0 anyway (N·L = 0), and a term that does not vanish
+/// with L (the light's own ambient) is selected by `usable`.
 pub(crate) fn direction_and_distance(
     cx: &mut ModuleContext,
     f: &mut FunctionBuilder,
     to_light: Expr,
     name: &str,
-) -> (Expr, Expr, Expr) {
+) -> (Expr, Expr, Expr, Expr) {
     let d2 = f.dot(to_light, to_light);
     let d2 = f.name(d2, &format!("{name}_distance_squared"));
     let usable = usable(cx, f, d2, Extent::Unbounded);
@@ -68,7 +70,24 @@ pub(crate) fn direction_and_distance(
     let zero3 = f.splat3(zero);
     let l = f.select(usable, unit, zero3);
     let d = f.mul(d2, inverse);
-    (l, d, d2)
+    (l, d, d2, usable)
+}
+
+/// A spot light's factor: 0 where −L·D < cos(cutoff), else max(0, −L·D)^e, with 1 for
+/// e <= 0 (the limit, as for the specular exponent). `inside` is an ordered comparison,
+/// false for NaN; the base is saturated, so `pow` sees [0, 1] and e > 0.
+pub(crate) fn spot(
+    f: &mut FunctionBuilder,
+    l: Expr,
+    direction: Expr,
+    cos_cutoff: Expr,
+    exponent: Expr,
+) -> Expr {
+    let minus_l = f.negate(l);
+    let cosine = f.dot(minus_l, direction);
+    let inside = f.binary(Op::GreaterEqual, cosine, cos_cutoff);
+    let base = f.math1(M::Saturate, cosine);
+    runtime_highlight(f, exponent, base, inside)
 }
 
 /// I clamped to [0, 1] per channel, with NaN to 0: `select(0, min(I, 1), I > 0)`, an

@@ -32,23 +32,34 @@ fn local_with(f: &mut FunctionBuilder, name: &str, ty: Handle<Type>, value: Expr
     pointer
 }
 
-/// `fn light_term(kind, position, to_light, color, attenuation, p, n, v, kd, ks) -> vec3`.
+/// `fn light_term(kind, position, to_light, ambient, diffuse, specular, attenuation,
+/// spot_direction, spot_cos_cutoff, spot_exponent, p, n, v, ka, kd, ks) -> vec3`: the light
+/// fields in `UBER_LIGHT_FIELDS` order, then the surface.
 fn light_term(cx: &mut ModuleContext, m: UberMaterial) -> Handle<Function> {
     let t = cx.types;
     let mut f = FunctionBuilder::new("light_term");
     let kind = f.argument("kind", t.f32, None);
-    let [position, to_light, color, coefficients, p, n, v, kd, ks] = [
+    let [
+        position,
+        to_light,
+        ambient_color,
+        diffuse_color,
+        specular_color,
+        coefficients,
+    ] = [
         "position",
         "to_light",
-        "color",
+        "ambient_color",
+        "diffuse_color",
+        "specular_color",
         "attenuation",
-        "world_position",
-        "n",
-        "v",
-        "kd",
-        "ks",
     ]
     .map(|name| f.argument(name, t.vec3, None));
+    let spot_direction = f.argument("spot_direction", t.vec3, None);
+    let [spot_cos_cutoff, spot_exponent] =
+        ["spot_cos_cutoff", "spot_exponent"].map(|name| f.argument(name, t.f32, None));
+    let [p, n, v, ka, kd, ks] =
+        ["world_position", "n", "v", "ka", "kd", "ks"].map(|name| f.argument(name, t.vec3, None));
     f.set_result(t.vec3, None);
 
     let l_var = local_with(&mut f, "l", t.vec3, to_light);
@@ -57,9 +68,14 @@ fn light_term(cx: &mut ModuleContext, m: UberMaterial) -> Handle<Function> {
     let point = flag_is(&mut f, kind, 1.0);
     f.if_then(point, |f| {
         let towards = f.sub(position, p);
-        let (l, d, d2) = terms::direction_and_distance(cx, f, towards, "point");
+        let (l, d, d2, usable) = terms::direction_and_distance(cx, f, towards, "point");
         f.store(l_var, l);
         let a = terms::attenuation(cx, f, coefficients, (d, d2), "point");
+        let spot = terms::spot(f, l, spot_direction, spot_cos_cutoff, spot_exponent);
+        let a = f.mul(a, spot);
+        // At the light itself nothing, the light's ambient included (see `terms`).
+        let zero = f.float(0.0);
+        let a = f.select(usable, a, zero);
         f.store(attenuation_var, a);
     });
     let l = f.load(l_var);
@@ -102,11 +118,14 @@ fn light_term(cx: &mut ModuleContext, m: UberMaterial) -> Handle<Function> {
     let approximated = terms::runtime_schlick(&mut f, exponent, cosine, lit);
     let schlick = flag_is(&mut f, power, 2.0);
     let highlight = f.select(schlick, approximated, exact);
-    let diffuse = f.mul(kd, n_dot_l);
-    let specular = f.mul(ks, highlight);
-    let reflectance = f.add(diffuse, specular);
-    let radiance = f.mul(color, attenuation);
-    let term = f.mul(radiance, reflectance);
+    let ambient = f.mul(ka, ambient_color);
+    let kd_diffuse = f.mul(kd, diffuse_color);
+    let diffuse = f.mul(kd_diffuse, n_dot_l);
+    let ks_specular = f.mul(ks, specular_color);
+    let specular = f.mul(ks_specular, highlight);
+    let reflectance = f.add(ambient, diffuse);
+    let reflectance = f.add(reflectance, specular);
+    let term = f.mul(reflectance, attenuation);
     let function = f.finish_returning(term);
     cx.module.functions.append(function, Span::UNDEFINED)
 }
@@ -202,7 +221,7 @@ fn shade(
                 for &field in light {
                     arguments.push(uniform(cx, f, field));
                 }
-                arguments.extend([p, n, v, kd, ks]);
+                arguments.extend([p, n, v, ka, kd, ks]);
                 let term = f.call(light_term, arguments);
                 let sum = f.load(total);
                 let sum = f.add(sum, term);

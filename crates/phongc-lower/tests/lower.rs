@@ -32,6 +32,7 @@ fn shader(
         specular,
         power,
         lights,
+        light_colors: Default::default(),
         viewer,
         span: phongc_front::Span::new(0, 0, 0),
     }

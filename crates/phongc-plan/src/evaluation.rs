@@ -13,7 +13,8 @@ use crate::handles::{BindingRef, InputRef, InterfaceBuilder, MemberRef, Uniform,
 use crate::interface::{Interface, VaryingInterpolation, VaryingValue, VertexAttribute};
 use crate::layout::MemberType;
 use crate::{
-    Coefficient, Equation, Exponent, LightKind, PowerForm, SpecularForm, Stage, TextureSlot, Viewer,
+    Coefficient, Equation, Exponent, LightColorForm, LightKind, PowerForm, SpecularForm, Stage,
+    TextureSlot, Viewer,
 };
 
 /// One of `shade`'s parameters.
@@ -196,20 +197,50 @@ pub enum LightEvaluation {
         to_light: MemberRef,
         /// H, where it is the same everywhere (halfway form, infinite viewer).
         halfway: Option<MemberRef>,
-        /// The colour.
-        color: MemberRef,
+        /// The colours.
+        colors: LightColorRefs,
     },
     /// L and the attenuation come from the light's position and the surface point.
     Point {
         /// The light's position.
         position: MemberRef,
-        /// The colour.
-        color: MemberRef,
+        /// The colours.
+        colors: LightColorRefs,
         /// (constant, linear, quadratic).
         attenuation: MemberRef,
         /// The surface point.
         surface: ArgumentRef,
+        /// The cone, for a spot light.
+        spot: Option<SpotCone>,
     },
+}
+
+/// A light's colours, as the terms read them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum LightColorRefs {
+    /// One colour for the diffuse and the specular term.
+    Single(MemberRef),
+    /// A colour for each term the equation keeps: ambient with ka, diffuse with kd,
+    /// specular with ks.
+    Separate {
+        /// ambient_l.
+        ambient: Option<MemberRef>,
+        /// diffuse_l.
+        diffuse: Option<MemberRef>,
+        /// specular_l.
+        specular: Option<MemberRef>,
+    },
+}
+
+/// A spot light's cone: spot = 0 where −L·D < cos(cutoff), else max(0, −L·D)^e.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct SpotCone {
+    /// D, unit.
+    pub direction: MemberRef,
+    /// cos(cutoff).
+    pub cos_cutoff: MemberRef,
+    /// e.
+    pub exponent: MemberRef,
 }
 
 /// The per-light part of the equation.
@@ -416,11 +447,35 @@ impl Wiring<'_> {
     }
 
     fn light_member(&mut self, index: usize, field: LightField) -> MemberRef {
-        self.interface.member(
-            Uniform::Lights,
-            Field::light(index, field),
-            MemberType::Vec3,
-        )
+        self.light_member_of(index, field, MemberType::Vec3)
+    }
+
+    fn light_member_of(&mut self, index: usize, field: LightField, ty: MemberType) -> MemberRef {
+        self.interface
+            .member(Uniform::Lights, Field::light(index, field), ty)
+    }
+
+    /// Light `index`'s colours: one, or one per term the equation keeps.
+    fn light_colors(&mut self, index: usize) -> LightColorRefs {
+        let plan = self.plan;
+        match plan.light_colors {
+            LightColorForm::Single => {
+                LightColorRefs::Single(self.light_member(index, LightField::Color))
+            }
+            LightColorForm::Separate => LightColorRefs::Separate {
+                ambient: plan
+                    .has_light_ambient()
+                    .then(|| self.light_member(index, LightField::Ambient)),
+                diffuse: plan
+                    .diffuse
+                    .is_some()
+                    .then(|| self.light_member(index, LightField::Diffuse)),
+                specular: plan
+                    .specular
+                    .is_some()
+                    .then(|| self.light_member(index, LightField::Specular)),
+            },
+        }
     }
 
     fn material(&mut self, field: MaterialField, ty: MemberType) -> MemberRef {
@@ -461,13 +516,26 @@ impl Wiring<'_> {
                     .plan
                     .halfway_is_constant()
                     .then(|| self.light_member(index, LightField::Halfway)),
-                color: self.light_member(index, LightField::Color),
+                colors: self.light_colors(index),
             },
-            LightKind::Point => LightEvaluation::Point {
+            LightKind::Point | LightKind::Spot => LightEvaluation::Point {
                 position: self.light_member(index, LightField::Position),
-                color: self.light_member(index, LightField::Color),
+                colors: self.light_colors(index),
                 attenuation: self.light_member(index, LightField::Attenuation),
                 surface: self.parameters.get(ShadeInput::WorldPosition),
+                spot: (kind == LightKind::Spot).then(|| SpotCone {
+                    direction: self.light_member(index, LightField::SpotDirection),
+                    cos_cutoff: self.light_member_of(
+                        index,
+                        LightField::SpotCosCutoff,
+                        MemberType::F32,
+                    ),
+                    exponent: self.light_member_of(
+                        index,
+                        LightField::SpotExponent,
+                        MemberType::F32,
+                    ),
+                }),
             },
         }
     }

@@ -60,10 +60,22 @@ pub enum LightField {
     ToLight,
     /// H = normalize(L + V), for a directional light and an infinite viewer.
     Halfway,
-    /// The light's colour.
+    /// The light's colour, for diffuse and specular.
     Color,
+    /// Its ambient colour, with separate colours.
+    Ambient,
+    /// Its diffuse colour, with separate colours.
+    Diffuse,
+    /// Its specular colour, with separate colours.
+    Specular,
     /// A point light's (constant, linear, quadratic) attenuation.
     Attenuation,
+    /// A spot light's unit axis D (`frame::spot_axis`).
+    SpotDirection,
+    /// cos(cutoff) of a spot light's cone (`frame::spot_cone`).
+    SpotCosCutoff,
+    /// A spot light's exponent (`frame::spot_cone`).
+    SpotExponent,
 }
 
 /// The members of `Material`.
@@ -102,7 +114,13 @@ impl LightField {
             LightField::ToLight => "to_light",
             LightField::Halfway => "halfway",
             LightField::Color => "color",
+            LightField::Ambient => "ambient",
+            LightField::Diffuse => "diffuse",
+            LightField::Specular => "specular",
             LightField::Attenuation => "attenuation",
+            LightField::SpotDirection => "spot_direction",
+            LightField::SpotCosCutoff => "spot_cos_cutoff",
+            LightField::SpotExponent => "spot_exponent",
         }
     }
 }

@@ -35,6 +35,25 @@ pub fn halfway(to_light: [f64; 3], view_direction: [f64; 3]) -> [f64; 3] {
     unit_or_zero([0, 1, 2].map(|i| to_light[i] + view_direction[i]))
 }
 
+/// D of a spot light whose cone points along `direction`: `normalize(direction)`.
+pub fn spot_axis(direction: [f64; 3]) -> [f64; 3] {
+    unit_or_zero(direction)
+}
+
+/// A value below every cosine: a cone that holds every direction.
+const BELOW_EVERY_COSINE: f64 = -2.0;
+
+/// `(cos(cutoff), exponent)` of a spot light's cone as the shaders take them. GL's cutoff
+/// of 180 (no cone: the spot factor is 1 everywhere) becomes a cosine below every
+/// cosine with exponent 0, whose factor is 1.
+pub fn spot_cone(cutoff_degrees: f64, exponent: f64) -> (f64, f64) {
+    if cutoff_degrees >= 180.0 {
+        (BELOW_EVERY_COSINE, 0.0)
+    } else {
+        (cutoff_degrees.to_radians().cos(), exponent)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

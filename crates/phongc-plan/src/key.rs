@@ -45,6 +45,7 @@ pub(crate) fn variant_key(plan: &LightingPlan) -> String {
         diffuse,
         specular,
         lights,
+        light_colors,
     } = equation;
     let mut out = String::from("v1;");
     let _ = write!(out, "stage={stage:?}/{color_interpolation:?};");
@@ -75,8 +76,14 @@ pub(crate) fn variant_key(plan: &LightingPlan) -> String {
         .map(|k| match k {
             crate::LightKind::Directional => "D",
             crate::LightKind::Point => "P",
+            crate::LightKind::Spot => "S",
         })
         .collect();
     let _ = write!(out, "lights={}", lights.join(","));
+    // Written only where it differs from the default, so that the keys of shaders without
+    // the newer features (and the manifests that list them) stay as they were.
+    if *light_colors == crate::LightColorForm::Separate {
+        out.push_str(";colors=separate");
+    }
     out
 }

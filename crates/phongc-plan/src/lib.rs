@@ -17,9 +17,9 @@ pub mod layout;
 pub mod uber;
 
 pub use evaluation::{
-    AmbientTerm, ArgumentRef, ClipTransform, Evaluation, ExponentSource, LightEvaluation,
-    LitEvaluation, ShadeInput, Source, SpecularEvaluation, StageWiring, TextureRead, VertexValue,
-    View,
+    AmbientTerm, ArgumentRef, ClipTransform, Evaluation, ExponentSource, LightColorRefs,
+    LightEvaluation, LitEvaluation, ShadeInput, Source, SpecularEvaluation, SpotCone, StageWiring,
+    TextureRead, VertexValue, View,
 };
 pub use fields::{CameraField, Field, LightField, LightsField, MaterialField};
 pub use handles::{BindingRef, InputRef, MemberRef, VaryingRef};
@@ -31,7 +31,7 @@ pub use interface::{
 pub use layout::{Member, MemberType, StructLayout};
 
 use phongc_check::{Coefficient as CheckedCoefficient, Model, Shader};
-pub use phongc_check::{LightKind, PowerForm, SpecularForm, Viewer};
+pub use phongc_check::{LightColorForm, LightKind, PowerForm, SpecularForm, Viewer};
 
 /// Where a coefficient's value comes from.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -152,6 +152,8 @@ pub struct Equation {
     pub specular: Option<SpecularTerm>,
     /// The lights the equation sums over, in order; empty when no lit term remains.
     pub lights: Vec<LightKind>,
+    /// One colour per light, or ambient, diffuse and specular colours.
+    pub light_colors: LightColorForm,
 }
 
 /// Everything needed to generate one shader: its equation, the interface the host
@@ -193,8 +195,19 @@ impl Equation {
 
     /// Whether the world-space position is needed by the equation.
     pub fn needs_position(&self) -> bool {
-        self.lights.contains(&LightKind::Point)
-            || self.specular.is_some_and(|s| s.viewer == Viewer::Local)
+        self.has_positional_light() || self.specular.is_some_and(|s| s.viewer == Viewer::Local)
+    }
+
+    /// Whether a light's L depends on the surface point (a point or spot light).
+    fn has_positional_light(&self) -> bool {
+        self.lights
+            .iter()
+            .any(|k| matches!(k, LightKind::Point | LightKind::Spot))
+    }
+
+    /// Whether each light reflects its own ambient colour (ka · ambient_l).
+    pub fn has_light_ambient(&self) -> bool {
+        self.light_colors == LightColorForm::Separate && self.ambient.is_some()
     }
 
     /// Every coefficient the shader evaluates.
@@ -223,7 +236,7 @@ impl Equation {
         self.specular.is_some_and(|s| {
             s.form == SpecularForm::Reflect
                 || !self.halfway_is_constant()
-                || self.lights.contains(&LightKind::Point)
+                || self.has_positional_light()
         })
     }
 
@@ -318,10 +331,19 @@ pub fn plan(shader: &Shader) -> LightingPlan {
             power: shader.power,
             viewer: shader.viewer,
         });
-    let lights = if diffuse_term.is_some() || specular.is_some() {
+    let ambient = if unlit { None } else { ambient };
+    let light_ambient =
+        has_lights && shader.light_colors == LightColorForm::Separate && ambient.is_some();
+    let lights = if diffuse_term.is_some() || specular.is_some() || light_ambient {
         shader.lights.clone()
     } else {
         Vec::new()
+    };
+    // Without lights there are no light colours to take.
+    let light_colors = if lights.is_empty() {
+        LightColorForm::Single
+    } else {
+        shader.light_colors
     };
     let equation = Equation {
         stage: match shader.model {
@@ -334,11 +356,12 @@ pub fn plan(shader: &Shader) -> LightingPlan {
             VaryingInterpolation::Perspective
         },
         emissive,
-        ambient: if unlit { None } else { ambient },
+        ambient,
         unlit: if unlit { diffuse } else { None },
         diffuse: diffuse_term,
         specular,
         lights,
+        light_colors,
     };
     let (interface, evaluation) = evaluation::wire(&equation);
     LightingPlan {

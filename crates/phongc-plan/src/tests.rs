@@ -16,6 +16,7 @@ fn shader(
         specular: SpecularForm::Reflect,
         power: PowerForm::Exact,
         lights,
+        light_colors: Default::default(),
         viewer,
         span: Span::new(0, 0, 0),
     }

@@ -19,14 +19,29 @@ pub const UBER_LIGHTS: usize = 8;
 /// The uber-shader's name in outputs.
 pub const UBER_NAME: &str = "uber";
 
-/// The light fields of each slot, whatever its kind.
-pub const UBER_LIGHT_FIELDS: [LightField; 5] = [
+/// The light fields of each slot, whatever its kind. A point light is a spot light whose
+/// cone holds every direction (`frame::spot_cone` of cutoff 180), and a light with one
+/// colour has diffuse and specular that colour and a black ambient.
+pub const UBER_LIGHT_FIELDS: [LightField; 10] = [
     LightField::Kind,
     LightField::Position,
     LightField::ToLight,
-    LightField::Color,
+    LightField::Ambient,
+    LightField::Diffuse,
+    LightField::Specular,
     LightField::Attenuation,
+    LightField::SpotDirection,
+    LightField::SpotCosCutoff,
+    LightField::SpotExponent,
 ];
+
+/// Whether a light field of the uber-shader is a scalar (a flag or a cone's number).
+pub fn is_scalar_light_field(field: LightField) -> bool {
+    matches!(
+        field,
+        LightField::Kind | LightField::SpotCosCutoff | LightField::SpotExponent
+    )
+}
 
 /// The uber-shader's plan: its interface and a handle for every item of it, since
 /// everything else is decided at run time.
@@ -63,7 +78,7 @@ pub struct UberHandles {
     /// How many light slots are in use.
     pub light_count: MemberRef,
     /// Each slot's fields, in [`UBER_LIGHT_FIELDS`] order.
-    pub lights: [[MemberRef; 5]; UBER_LIGHTS],
+    pub lights: [[MemberRef; UBER_LIGHT_FIELDS.len()]; UBER_LIGHTS],
     /// The material's colours, n and flags.
     pub material: UberMaterial,
     /// The sampler.
@@ -147,7 +162,7 @@ pub fn source_flag(c: &Coefficient) -> f32 {
 pub fn kind_flag(kind: LightKind) -> f32 {
     match kind {
         LightKind::Directional => 0.0,
-        LightKind::Point => 1.0,
+        LightKind::Point | LightKind::Spot => 1.0,
     }
 }
 
@@ -184,7 +199,11 @@ pub fn uber_plan() -> UberPlan {
     let light_count = b.member(Uniform::Lights, Field::Lights(LightsField::LightCount), F32);
     let lights = std::array::from_fn(|i| {
         UBER_LIGHT_FIELDS.map(|field| {
-            let ty = if field == LightField::Kind { F32 } else { Vec3 };
+            let ty = if is_scalar_light_field(field) {
+                F32
+            } else {
+                Vec3
+            };
             b.member(Uniform::Lights, Field::light(i, field), ty)
         })
     });

@@ -1,15 +1,20 @@
 //! SPEC §2, in f64:
 //!
 //! ```text
-//! I = ke + ka * ambient + Σ_l kd * color_l * max(0, N·L) + ks * color_l * spec_l
+//! I = ke + ka * ambient
+//!       + Σ_l att_l * spot_l * (ka * ambient_l + kd * diffuse_l * max(0, N·L) + ks * specular_l * spec_l)
 //! spec_l = 0 where N·L <= 0, else max(0, R·V)^n (reflect) or max(0, N·H)^n (halfway),
-//! and 1 for n = 0; point lights are attenuated by 1 / (c + l·d + q·d²); I is clamped.
+//! and 1 for n = 0; point lights are attenuated by att_l = 1 / (c + l·d + q·d²); a spot
+//! light's spot_l = 0 where −L·D < cos(cutoff), else max(0, −L·D)^e (1 for e = 0), D the
+//! unit axis; I is clamped. `color = c` is diffuse_l = specular_l = c, ambient_l = 0.
 //! ```
 //!
 //! Degenerate input (SPEC §2 asks for a defined result, the same on GPU and CPU):
 //! - a direction is unusable when its squared length is below f32's smallest normal
 //!   number or above 1e38 (as an f32), or NaN: it normalizes to zero, so an
 //!   unusable normal leaves emissive + ambient, and an unusable L or H contributes nothing;
+//! - a point or spot light gives nothing at a point where L is unusable (the light's own
+//!   position), its ambient colour included;
 //! - dot products are clamped to [0, 1];
 //! - the attenuation denominator is raised to 2⁻¹⁶, and a denominator that is negative or
 //!   above 1e38 (or NaN) gives attenuation 0.
@@ -17,7 +22,7 @@
 use crate::sampling::{Textures, sample};
 use glam::{DVec2, DVec3};
 use phongc_check::{
-    Coefficient, Light, LightSource, Material, Model, Object, PowerForm, SpecularForm, Viewer,
+    Coefficient, Light, LightSource, Material, Model, Object, PowerForm, SpecularForm, Spot, Viewer,
 };
 
 /// The smallest |v|² of a usable direction (f32's smallest normal).
@@ -93,6 +98,19 @@ fn attenuation(coefficients: [f64; 3], distance: f64) -> f64 {
     }
 }
 
+/// spot_l of a spot light's cone for the direction `l` towards the light (zero where
+/// there is none: at the light's own position).
+fn spot_factor(spot: &Spot, l: DVec3) -> f64 {
+    let cosine = -l.dot(direction(DVec3::from(spot.direction)));
+    if cosine < spot.cutoff_degrees.to_radians().cos() {
+        0.0
+    } else if spot.exponent == 0.0 {
+        1.0
+    } else {
+        cosine.max(0.0).powf(spot.exponent)
+    }
+}
+
 /// spec_l for one light, given N·L (already clamped) and the specular cosine x:
 /// xⁿ exactly, x to the nearest integer power (`squaring`), or Schlick's
 /// x / (n − n·x + x).
@@ -152,12 +170,17 @@ pub fn shade(
             LightSource::Point {
                 position,
                 attenuation: coefficients,
+                spot,
             } => {
                 let to_light = DVec3::from(position) - point.position;
-                (
-                    direction(to_light),
-                    attenuation(coefficients, to_light.length()),
-                )
+                let l = direction(to_light);
+                if l == DVec3::ZERO {
+                    // At the light itself (or too far for a direction): no direction, so
+                    // nothing from this light, its own ambient included.
+                    continue;
+                }
+                let cone = spot.map_or(1.0, |spot| spot_factor(&spot, l));
+                (l, attenuation(coefficients, to_light.length()) * cone)
             }
         };
         let raw_n_dot_l = n.dot(l);
@@ -168,7 +191,11 @@ pub fn shade(
         }
         .clamp(0.0, 1.0);
         let spec = highlight(n_dot_l, cosine, material.shininess, power);
-        total += DVec3::from(light.color) * attenuated * (kd * n_dot_l + ks * spec);
+        let colors = light.colors;
+        total += attenuated
+            * (ka * DVec3::from(colors.ambient)
+                + kd * DVec3::from(colors.diffuse) * n_dot_l
+                + ks * DVec3::from(colors.specular) * spec);
     }
     output(total)
 }
@@ -214,7 +241,7 @@ mod tests {
     fn overhead() -> Vec<Light> {
         vec![Light {
             name: "l".into(),
-            color: [1.0; 3],
+            colors: phongc_check::LightColors::single([1.0; 3]),
             source: LightSource::Directional {
                 direction: [0.0, 0.0, -1.0],
             },
@@ -312,5 +339,129 @@ mod tests {
         assert_eq!(direction(DVec3::X + -DVec3::X), DVec3::ZERO);
         assert_eq!(attenuation([0.0, 0.0, 1.0], 0.0), 65536.0);
         assert_eq!(attenuation([1.0, 0.0, 1.0], f64::INFINITY), 0.0);
+    }
+
+    /// A spot light 2 above the origin, pointing down, with `cutoff` and `exponent`.
+    fn spot_above(
+        cutoff_degrees: f64,
+        exponent: f64,
+        colors: phongc_check::LightColors,
+    ) -> Vec<Light> {
+        vec![Light {
+            name: "spot".into(),
+            colors,
+            source: LightSource::Point {
+                position: [0.0, 0.0, 2.0],
+                attenuation: [1.0, 0.0, 0.0],
+                spot: Some(Spot {
+                    direction: [0.0, 0.0, -3.0],
+                    cutoff_degrees,
+                    exponent,
+                }),
+            },
+        }]
+    }
+
+    fn matte_at(lights: &[Light], position: DVec3) -> DVec3 {
+        let material = Material {
+            ambient: Coefficient::Constant([0.0; 3]),
+            specular: [0.0; 3],
+            ..white(10.0)
+        };
+        let p = SurfacePoint {
+            position,
+            normal: DVec3::Z,
+            ..Default::default()
+        };
+        shade(
+            &material,
+            Model::Phong,
+            SpecularForm::Reflect,
+            PowerForm::Exact,
+            &env(lights),
+            &p,
+        )
+    }
+
+    #[test]
+    fn a_spot_light_lights_its_cone_with_the_exponent_and_nothing_outside() {
+        let white = phongc_check::LightColors::single([1.0; 3]);
+        // On the axis: −L·D = 1, so the factor is 1 for any exponent.
+        let lights = spot_above(30.0, 128.0, white);
+        assert!(
+            (matte_at(&lights, DVec3::ZERO) - DVec3::splat(0.5))
+                .abs()
+                .max_element()
+                < 1e-12
+        );
+        // 20° off the axis, inside a 30° cone: kd · N·L · cos(20°)^e.
+        let off = DVec3::new(2.0 * 20f64.to_radians().tan(), 0.0, 0.0);
+        let cos20 = 20f64.to_radians().cos();
+        let lights = spot_above(30.0, 4.0, white);
+        let expected = 0.5 * cos20 * cos20.powi(4);
+        assert!((matte_at(&lights, off).x - expected).abs() < 1e-12);
+        // Outside the cone: nothing.
+        let lights = spot_above(15.0, 0.0, white);
+        assert_eq!(matte_at(&lights, off), DVec3::ZERO);
+        // Exponent 0: the whole light inside the cone.
+        let lights = spot_above(30.0, 0.0, white);
+        assert!((matte_at(&lights, off).x - 0.5 * cos20).abs() < 1e-12);
+        // A light at the point it lights: L is zero, so −L·D = 0, outside any cone
+        // narrower than 90°, and no N·L either way.
+        let lights = spot_above(90.0, 0.0, white);
+        assert_eq!(matte_at(&lights, DVec3::new(0.0, 0.0, 2.0)), DVec3::ZERO);
+    }
+
+    #[test]
+    fn separate_light_colours_weight_each_term_and_ambient_is_attenuated() {
+        let colors = phongc_check::LightColors {
+            ambient: [0.5, 0.0, 0.0],
+            diffuse: [0.0, 1.0, 0.0],
+            specular: [0.0, 0.0, 1.0],
+        };
+        let lights = vec![Light {
+            name: "l".into(),
+            colors,
+            source: LightSource::Point {
+                position: [0.0, 0.0, 1.0],
+                attenuation: [2.0, 0.0, 0.0],
+                spot: None,
+            },
+        }];
+        let p = SurfacePoint {
+            normal: DVec3::Z,
+            ..Default::default()
+        };
+        let material = Material {
+            specular: [0.25; 3],
+            ..white(10.0)
+        };
+        let c = shade(
+            &material,
+            Model::Phong,
+            SpecularForm::Reflect,
+            PowerForm::Exact,
+            &env(&lights),
+            &p,
+        );
+        // Beyond what the scene's ambient gives (the same shading without the light), and
+        // halved by the attenuation: ka · ambient_l in red, kd · diffuse_l in green, and
+        // ks · specular_l (head on: the full highlight) in blue.
+        let base = shade(
+            &material,
+            Model::Phong,
+            SpecularForm::Reflect,
+            PowerForm::Exact,
+            &env(&[]),
+            &p,
+        );
+        let light = c - base;
+        assert!(
+            (light - DVec3::new(0.1 * 0.5, 0.5, 0.25) / 2.0)
+                .abs()
+                .max_element()
+                < 1e-12,
+            "{light:?}"
+        );
     }
 }

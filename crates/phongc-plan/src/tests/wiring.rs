@@ -199,24 +199,66 @@ impl Walk<'_> {
                 LightEvaluation::Directional {
                     to_light,
                     halfway,
-                    color,
+                    colors,
                 } => {
                     self.member(to_light, field(LightField::ToLight));
                     if let Some(h) = halfway {
                         self.member(h, field(LightField::Halfway));
                     }
-                    self.member(color, field(LightField::Color));
+                    self.colors(i, colors, lit);
                 }
                 LightEvaluation::Point {
                     position,
-                    color,
+                    colors,
                     attenuation,
                     surface,
+                    spot,
                 } => {
                     self.member(position, field(LightField::Position));
-                    self.member(color, field(LightField::Color));
+                    self.colors(i, colors, lit);
                     self.member(attenuation, field(LightField::Attenuation));
                     self.argument(surface, ShadeInput::WorldPosition);
+                    assert_eq!(
+                        spot.is_some(),
+                        self.plan.equation.lights[i] == LightKind::Spot,
+                        "a cone exactly for a spot light"
+                    );
+                    if let Some(cone) = spot {
+                        self.member(cone.direction, field(LightField::SpotDirection));
+                        self.member(cone.cos_cutoff, field(LightField::SpotCosCutoff));
+                        self.member(cone.exponent, field(LightField::SpotExponent));
+                    }
+                }
+            }
+        }
+    }
+
+    /// Light `i`'s colours: one, or one for each term the equation keeps.
+    fn colors(&mut self, i: usize, colors: LightColorRefs, lit: &LitEvaluation) {
+        let field = |f| Field::light(i, f);
+        let equation = &self.plan.equation;
+        match colors {
+            LightColorRefs::Single(color) => {
+                assert_eq!(equation.light_colors, LightColorForm::Single);
+                self.member(color, field(LightField::Color));
+            }
+            LightColorRefs::Separate {
+                ambient,
+                diffuse,
+                specular,
+            } => {
+                assert_eq!(equation.light_colors, LightColorForm::Separate);
+                assert_eq!(ambient.is_some(), self.plan.evaluation().ambient.is_some());
+                assert_eq!(diffuse.is_some(), lit.diffuse.is_some());
+                assert_eq!(specular.is_some(), lit.specular.is_some());
+                for (member, f) in [
+                    (ambient, LightField::Ambient),
+                    (diffuse, LightField::Diffuse),
+                    (specular, LightField::Specular),
+                ] {
+                    if let Some(member) = member {
+                        self.member(member, field(f));
+                    }
                 }
             }
         }
@@ -260,7 +302,7 @@ fn materials() -> Vec<Option<Material>> {
 
 #[test]
 fn every_handle_names_its_item_and_every_declared_item_is_read() {
-    use LightKind::{Directional as D, Point as P};
+    use LightKind::{Directional as D, Point as P, Spot as S};
     let mut plans = 0;
     for model in [
         Model::Flat,
@@ -270,25 +312,35 @@ fn every_handle_names_its_item_and_every_declared_item_is_read() {
         Model::Unlit,
     ] {
         for material in materials() {
-            for lights in [vec![], vec![D], vec![P], vec![D, P, D]] {
+            for lights in [
+                vec![],
+                vec![D],
+                vec![P],
+                vec![S],
+                vec![D, P, D],
+                vec![S, D, P],
+            ] {
                 for viewer in [Viewer::Local, Viewer::Infinite] {
                     for form in [SpecularForm::Reflect, SpecularForm::Halfway] {
-                        let mut s = shader(model, material.clone(), lights.clone(), viewer);
-                        s.specular = form;
-                        let plan = plan(&s);
-                        let mut walk = Walk {
-                            plan: &plan,
-                            reads: Reads::default(),
-                        };
-                        walk.walk();
-                        assert_declared_is_read(&plan, &walk.reads);
-                        plans += 1;
+                        for colors in [LightColorForm::Single, LightColorForm::Separate] {
+                            let mut s = shader(model, material.clone(), lights.clone(), viewer);
+                            s.specular = form;
+                            s.light_colors = colors;
+                            let plan = plan(&s);
+                            let mut walk = Walk {
+                                plan: &plan,
+                                reads: Reads::default(),
+                            };
+                            walk.walk();
+                            assert_declared_is_read(&plan, &walk.reads);
+                            plans += 1;
+                        }
                     }
                 }
             }
         }
     }
-    assert!(plans > 4000, "{plans} plans");
+    assert!(plans > 12000, "{plans} plans");
 }
 
 fn assert_declared_is_read(plan: &LightingPlan, reads: &Reads) {
