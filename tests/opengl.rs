@@ -9,95 +9,17 @@
 
 use glam::{DMat4, DVec3};
 use glow::HasContext;
-use khronos_egl as egl;
 use phongc::plan::{BindingKind, CameraField, Field};
 use phongc::program::Scene;
 use serde_json::Value;
 
 const SIZE: i32 = 256;
-const INSTALL: &str = "apt-get install libegl1 libegl-mesa0 libgl1-mesa-dri";
-const EGL_PLATFORM_SURFACELESS_MESA: egl::Enum = 0x31DD;
-const GL_FIRST_VERTEX_CONVENTION: u32 = 0x8E4D;
 
-/// A current OpenGL 3.3 core context with no surface, and the EGL instance behind it.
-struct Gl {
-    gl: glow::Context,
-    egl: egl::DynamicInstance<egl::EGL1_5>,
-}
-
-fn context() -> Gl {
-    let fail = |what: &str, e: &dyn std::fmt::Debug| -> ! {
-        panic!("this test needs OpenGL 3.3 through EGL ({what}: {e:?}); on Debian: {INSTALL}")
-    };
-    // SAFETY: loading libEGL runs its initialisers, as any GL program does.
-    let lib = unsafe { egl::DynamicInstance::<egl::EGL1_5>::load_required() }
-        .unwrap_or_else(|e| fail("loading libEGL.so.1", &e));
-    // SAFETY: the surfaceless platform takes no native display.
-    let display = unsafe {
-        lib.get_platform_display(
-            EGL_PLATFORM_SURFACELESS_MESA,
-            egl::DEFAULT_DISPLAY,
-            &[egl::ATTRIB_NONE],
-        )
-    }
-    .unwrap_or_else(|e| fail("the surfaceless display", &e));
-    lib.initialize(display)
-        .unwrap_or_else(|e| fail("eglInitialize", &e));
-    lib.bind_api(egl::OPENGL_API)
-        .unwrap_or_else(|e| fail("eglBindAPI(OpenGL)", &e));
-    let config = lib
-        .choose_first_config(
-            display,
-            &[
-                egl::RENDERABLE_TYPE,
-                egl::OPENGL_BIT,
-                egl::SURFACE_TYPE,
-                egl::PBUFFER_BIT,
-                egl::NONE,
-            ],
-        )
-        .unwrap_or_else(|e| fail("eglChooseConfig", &e))
-        .unwrap_or_else(|| fail("eglChooseConfig", &"no OpenGL config"));
-    let context = lib
-        .create_context(
-            display,
-            config,
-            None,
-            &[
-                egl::CONTEXT_MAJOR_VERSION,
-                3,
-                egl::CONTEXT_MINOR_VERSION,
-                3,
-                egl::CONTEXT_OPENGL_PROFILE_MASK,
-                egl::CONTEXT_OPENGL_CORE_PROFILE_BIT,
-                egl::NONE,
-            ],
-        )
-        .unwrap_or_else(|e| fail("an OpenGL 3.3 core context", &e));
-    lib.make_current(display, None, None, Some(context))
-        .unwrap_or_else(|e| fail("eglMakeCurrent without a surface", &e));
-    // SAFETY: the context is current on this thread, and EGL returns GL entry points.
-    let gl = unsafe {
-        glow::Context::from_loader_function(|name| {
-            lib.get_proc_address(name)
-                .map_or(std::ptr::null(), |f| f as *const std::ffi::c_void)
-        })
-    };
-    Gl { gl, egl: lib }
-}
+#[path = "gl/context.rs"]
+mod gl_context;
+use gl_context::{Gl, Profile, context};
 
 impl Gl {
-    /// `glProvokingVertex`, which glow does not wrap.
-    fn provoking_vertex_first(&self) {
-        let f = self
-            .egl
-            .get_proc_address("glProvokingVertex")
-            .expect("glProvokingVertex (GL 3.2)");
-        // SAFETY: glProvokingVertex's signature is `void (GLenum)`.
-        let f: extern "system" fn(u32) = unsafe { std::mem::transmute(f) };
-        f(GL_FIRST_VERTEX_CONVENTION);
-    }
-
     fn shader(&self, kind: u32, source: &str) -> glow::Shader {
         let gl = &self.gl;
         // SAFETY: plain GL calls on the current context.
@@ -168,41 +90,11 @@ fn draw(file: &str, scene_name: &str) -> (Vec<u8>, Scene) {
     let manifest: Value = serde_json::from_str(&text("manifest.json")).unwrap();
     assert_eq!(manifest["glsl_clip_space"], "opengl");
 
-    let gl = context();
+    let gl = context(Profile::Core33);
     let g = &gl.gl;
-    let mut pixels = vec![0u8; (SIZE * SIZE * 4) as usize];
+    gl.framebuffer(SIZE, scene.background);
     // SAFETY: GL calls on the current context, with buffers that outlive the draws.
     unsafe {
-        let framebuffer = g.create_framebuffer().unwrap();
-        g.bind_framebuffer(glow::FRAMEBUFFER, Some(framebuffer));
-        for (attachment, format) in [
-            (glow::COLOR_ATTACHMENT0, glow::RGBA8),
-            (glow::DEPTH_ATTACHMENT, glow::DEPTH_COMPONENT24),
-        ] {
-            let renderbuffer = g.create_renderbuffer().unwrap();
-            g.bind_renderbuffer(glow::RENDERBUFFER, Some(renderbuffer));
-            g.renderbuffer_storage(glow::RENDERBUFFER, format, SIZE, SIZE);
-            g.framebuffer_renderbuffer(
-                glow::FRAMEBUFFER,
-                attachment,
-                glow::RENDERBUFFER,
-                Some(renderbuffer),
-            );
-        }
-        assert_eq!(
-            g.check_framebuffer_status(glow::FRAMEBUFFER),
-            glow::FRAMEBUFFER_COMPLETE
-        );
-        g.viewport(0, 0, SIZE, SIZE);
-        let [r, gr, b] = scene.background.map(|c| c as f32);
-        g.clear_color(r, gr, b, 1.0);
-        g.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
-        g.enable(glow::DEPTH_TEST);
-        g.depth_func(glow::LESS);
-        // The mesh's counter-clockwise triangles are front faces, as in GL's default.
-        g.enable(glow::CULL_FACE);
-        g.cull_face(glow::BACK);
-        g.front_face(glow::CCW);
         gl.provoking_vertex_first();
 
         for object in &scene.objects {
@@ -313,20 +205,8 @@ fn draw(file: &str, scene_name: &str) -> (Vec<u8>, Scene) {
             );
             assert_eq!(g.get_error(), glow::NO_ERROR, "{name}");
         }
-        g.read_pixels(
-            0,
-            0,
-            SIZE,
-            SIZE,
-            glow::RGBA,
-            glow::UNSIGNED_BYTE,
-            glow::PixelPackData::Slice(Some(&mut pixels)),
-        );
     }
-    // GL reads rows bottom-up.
-    let row = (SIZE * 4) as usize;
-    let top_down: Vec<u8> = pixels.chunks(row).rev().flatten().copied().collect();
-    (top_down, scene)
+    (gl.read_top_down(SIZE), scene)
 }
 
 fn bytemuck_f32<'a>(values: impl Iterator<Item = &'a f32>) -> Vec<u8> {

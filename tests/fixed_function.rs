@@ -1,0 +1,305 @@
+//! OpenGL's own fixed-function lighting (GL 2.1 §2.14.1, through Mesa's compatibility
+//! profile) against the CPU reference: the same scenes, lit by `glLight` and
+//! `glMaterial` with spot lights, separate light colours, attenuation and the global
+//! ambient, Gouraud-shaded as GL does (per vertex, halfway vector, colours clamped and
+//! interpolated). SPEC §5 holds phongc to GL's image within one 8-bit level; the
+//! comparison is away from silhouettes, where both rasterize the same triangle.
+//!
+//! Without a GL driver this fails with the packages to install; it never skips.
+
+use glam::{DMat4, DVec3};
+use glow::HasContext;
+use phongc::program::{Coefficient, LightSource, Material, Model, Scene, SpecularForm, Viewer};
+
+#[path = "gl/context.rs"]
+mod gl_context;
+use gl_context::{Profile, context};
+
+const SIZE: i32 = 256;
+
+const GL_MODELVIEW: u32 = 0x1700;
+const GL_PROJECTION: u32 = 0x1701;
+const GL_LIGHTING: u32 = 0x0B50;
+const GL_LIGHT0: u32 = 0x4000;
+const GL_NORMALIZE: u32 = 0x0BA1;
+const GL_AMBIENT: u32 = 0x1200;
+const GL_DIFFUSE: u32 = 0x1201;
+const GL_SPECULAR: u32 = 0x1202;
+const GL_POSITION: u32 = 0x1203;
+const GL_SPOT_DIRECTION: u32 = 0x1204;
+const GL_SPOT_EXPONENT: u32 = 0x1205;
+const GL_SPOT_CUTOFF: u32 = 0x1206;
+const GL_CONSTANT_ATTENUATION: u32 = 0x1207;
+const GL_LINEAR_ATTENUATION: u32 = 0x1208;
+const GL_QUADRATIC_ATTENUATION: u32 = 0x1209;
+const GL_EMISSION: u32 = 0x1600;
+const GL_SHININESS: u32 = 0x1601;
+const GL_LIGHT_MODEL_LOCAL_VIEWER: u32 = 0x0B51;
+const GL_LIGHT_MODEL_AMBIENT: u32 = 0x0B53;
+const GL_FRONT_AND_BACK: u32 = 0x0408;
+const GL_SMOOTH: u32 = 0x1D01;
+const GL_VERTEX_ARRAY: u32 = 0x8074;
+const GL_NORMAL_ARRAY: u32 = 0x8075;
+
+/// The fixed-function entry points, which glow does not wrap.
+struct FixedFunction {
+    matrix_mode: extern "system" fn(u32),
+    load_matrix: extern "system" fn(*const f64),
+    light: extern "system" fn(u32, u32, *const f32),
+    light_model: extern "system" fn(u32, *const f32),
+    material: extern "system" fn(u32, u32, *const f32),
+    shade_model: extern "system" fn(u32),
+    enable_client_state: extern "system" fn(u32),
+    vertex_pointer: extern "system" fn(i32, u32, i32, *const std::ffi::c_void),
+    normal_pointer: extern "system" fn(u32, i32, *const std::ffi::c_void),
+}
+
+/// The entry point `name` as a function of type `$ty`.
+macro_rules! entry {
+    ($gl:expr, $name:literal, $ty:ty) => {
+        // SAFETY: `name` is the GL 1.x entry point of that C signature.
+        unsafe { std::mem::transmute::<extern "system" fn(), $ty>($gl.entry_point($name)) }
+    };
+}
+
+impl FixedFunction {
+    fn load(gl: &gl_context::Gl) -> Self {
+        FixedFunction {
+            matrix_mode: entry!(gl, "glMatrixMode", extern "system" fn(u32)),
+            load_matrix: entry!(gl, "glLoadMatrixd", extern "system" fn(*const f64)),
+            light: entry!(gl, "glLightfv", extern "system" fn(u32, u32, *const f32)),
+            light_model: entry!(gl, "glLightModelfv", extern "system" fn(u32, *const f32)),
+            material: entry!(gl, "glMaterialfv", extern "system" fn(u32, u32, *const f32)),
+            shade_model: entry!(gl, "glShadeModel", extern "system" fn(u32)),
+            enable_client_state: entry!(gl, "glEnableClientState", extern "system" fn(u32)),
+            vertex_pointer: entry!(
+                gl,
+                "glVertexPointer",
+                extern "system" fn(i32, u32, i32, *const std::ffi::c_void)
+            ),
+            normal_pointer: entry!(
+                gl,
+                "glNormalPointer",
+                extern "system" fn(u32, i32, *const std::ffi::c_void)
+            ),
+        }
+    }
+
+    fn matrix(&self, mode: u32, m: DMat4) {
+        (self.matrix_mode)(mode);
+        (self.load_matrix)(m.to_cols_array().as_ptr());
+    }
+}
+
+fn rgba(c: [f64; 3]) -> [f32; 4] {
+    [c[0] as f32, c[1] as f32, c[2] as f32, 1.0]
+}
+
+/// Light `i` of the scene as `glLight` takes it; positions and directions are transformed
+/// by the modelview matrix current at the call, here the view.
+fn set_light(f: &FixedFunction, i: u32, light: &phongc::program::Light) {
+    let id = GL_LIGHT0 + i;
+    let colors = light.colors;
+    for (name, c) in [
+        (GL_AMBIENT, colors.ambient),
+        (GL_DIFFUSE, colors.diffuse),
+        (GL_SPECULAR, colors.specular),
+    ] {
+        (f.light)(id, name, rgba(c).as_ptr());
+    }
+    let scalar = |name: u32, v: f64| (f.light)(id, name, [v as f32].as_ptr());
+    match light.source {
+        // GL's position of a directional light is the direction towards it.
+        LightSource::Directional { direction: d } => {
+            let towards = [-d[0] as f32, -d[1] as f32, -d[2] as f32, 0.0];
+            (f.light)(id, GL_POSITION, towards.as_ptr());
+            scalar(GL_SPOT_CUTOFF, 180.0);
+        }
+        LightSource::Point {
+            position,
+            attenuation,
+            spot,
+        } => {
+            let p = [
+                position[0] as f32,
+                position[1] as f32,
+                position[2] as f32,
+                1.0,
+            ];
+            (f.light)(id, GL_POSITION, p.as_ptr());
+            scalar(GL_CONSTANT_ATTENUATION, attenuation[0]);
+            scalar(GL_LINEAR_ATTENUATION, attenuation[1]);
+            scalar(GL_QUADRATIC_ATTENUATION, attenuation[2]);
+            match spot {
+                None => scalar(GL_SPOT_CUTOFF, 180.0),
+                Some(spot) => {
+                    let d = spot.direction.map(|c| c as f32);
+                    (f.light)(id, GL_SPOT_DIRECTION, d.as_ptr());
+                    scalar(GL_SPOT_CUTOFF, spot.cutoff_degrees);
+                    scalar(GL_SPOT_EXPONENT, spot.exponent);
+                }
+            }
+        }
+    }
+}
+
+fn set_material(f: &FixedFunction, m: &Material) {
+    let constant = |c: &Coefficient| match c {
+        Coefficient::Constant(c) => *c,
+        other => panic!("the fixed-function scenes use constant coefficients, not {other:?}"),
+    };
+    for (name, c) in [
+        (GL_EMISSION, m.emissive),
+        (GL_AMBIENT, constant(&m.ambient)),
+        (GL_DIFFUSE, constant(&m.diffuse)),
+        (GL_SPECULAR, m.specular),
+    ] {
+        (f.material)(GL_FRONT_AND_BACK, name, rgba(c).as_ptr());
+    }
+    (f.material)(
+        GL_FRONT_AND_BACK,
+        GL_SHININESS,
+        [m.shininess as f32].as_ptr(),
+    );
+}
+
+/// Draws `scene` with GL's fixed-function lighting; RGBA8 rows from the top.
+fn draw(scene: &Scene) -> Vec<u8> {
+    let gl = context(Profile::Compatibility);
+    let f = FixedFunction::load(&gl);
+    let g = &gl.gl;
+    gl.framebuffer(SIZE, scene.background);
+    let camera = &scene.camera;
+    let view = glam::dcamera::rh::view::look_at_mat4(
+        DVec3::from(camera.eye),
+        DVec3::from(camera.target),
+        DVec3::from(camera.up),
+    );
+    let projection = glam::dcamera::rh::proj::opengl::perspective(
+        camera.fov_degrees.to_radians(),
+        1.0,
+        camera.near,
+        camera.far,
+    );
+    f.matrix(GL_PROJECTION, projection);
+    f.matrix(GL_MODELVIEW, view);
+    // SAFETY: GL calls on the current context; the arrays outlive the draws.
+    unsafe {
+        g.enable(GL_LIGHTING);
+        g.enable(GL_NORMALIZE);
+        (f.shade_model)(GL_SMOOTH);
+        let local = if scene.viewer == Viewer::Local {
+            1.0
+        } else {
+            0.0
+        };
+        (f.light_model)(GL_LIGHT_MODEL_LOCAL_VIEWER, [local].as_ptr());
+        (f.light_model)(GL_LIGHT_MODEL_AMBIENT, rgba(scene.ambient).as_ptr());
+        for (i, light) in scene.lights.iter().enumerate() {
+            g.enable(GL_LIGHT0 + i as u32);
+            set_light(&f, i as u32, light);
+        }
+        (f.enable_client_state)(GL_VERTEX_ARRAY);
+        (f.enable_client_state)(GL_NORMAL_ARRAY);
+        for object in &scene.objects {
+            assert_eq!(object.model, Model::Gouraud, "GL's lighting is per vertex");
+            assert_eq!(
+                object.specular,
+                SpecularForm::Halfway,
+                "GL's highlight is Blinn's"
+            );
+            set_material(&f, &object.material);
+            f.matrix(
+                GL_MODELVIEW,
+                view * phongc_scene::model_matrix(&object.transform),
+            );
+            let mesh = phongc_scene::build_mesh(&object.mesh);
+            (f.vertex_pointer)(3, glow::FLOAT, 0, mesh.positions.as_ptr().cast());
+            (f.normal_pointer)(glow::FLOAT, 0, mesh.normals.as_ptr().cast());
+            let indices: Vec<u8> = mesh.indices.iter().flat_map(|i| i.to_le_bytes()).collect();
+            let buffer = g.create_buffer().unwrap();
+            g.bind_buffer(glow::ELEMENT_ARRAY_BUFFER, Some(buffer));
+            g.buffer_data_u8_slice(glow::ELEMENT_ARRAY_BUFFER, &indices, glow::STATIC_DRAW);
+            g.draw_elements(
+                glow::TRIANGLES,
+                mesh.indices.len() as i32,
+                glow::UNSIGNED_INT,
+                0,
+            );
+            assert_eq!(g.get_error(), glow::NO_ERROR, "{}", object.name);
+        }
+    }
+    gl.read_top_down(SIZE)
+}
+
+/// `scene_text`'s one scene drawn by GL's fixed function and by the CPU reference:
+/// (worst difference in levels, pixels compared, pixels covered).
+fn compare(scene_text: &str) -> (u8, usize, usize) {
+    let compilation = phongc::compile_str("ff.phong", scene_text);
+    assert!(
+        !compilation.has_errors(),
+        "{}",
+        compilation.render_diagnostics()
+    );
+    let scene = compilation.program().unwrap().scenes[0].clone();
+    let image = draw(&scene);
+    let frame = phongc_reference::render(&scene, SIZE as u32, SIZE as u32).unwrap();
+    let reference = phongc_render::frame_rgba8(&frame);
+    let interior = phongc_render::away_from_silhouettes(&frame);
+    let covered = frame
+        .object
+        .iter()
+        .filter(|&&o| o != phongc_reference::BACKGROUND)
+        .count();
+    let (mut compared, mut worst) = (0usize, 0u8);
+    for (i, &inside) in interior.iter().enumerate() {
+        if !inside || frame.object[i] == phongc_reference::BACKGROUND {
+            continue;
+        }
+        for c in 0..3 {
+            worst = worst.max(image[i * 4 + c].abs_diff(reference.data[i * 4 + c]));
+        }
+        compared += 1;
+    }
+    (worst, compared, covered)
+}
+
+/// A ball and a floor under a soft-edged spot (cos(cutoff)^exponent far below a level, so
+/// that no vertex near the edge can round into or out of it), a directional light and a
+/// point light with separate colours.
+fn stage(viewer: &str) -> String {
+    format!(
+        "scene ff {{
+            ambient = rgb(0.1, 0.08, 0.06); viewer = {viewer}
+            camera {{ eye = (0, 2, 5.5); target = (0, -0.2, 0); fov = 45 }}
+            light key {{
+                position = (1, 4, 2); spot_direction = (-1, -4.2, -2); spot_cutoff = 40; spot_exponent = 30
+                diffuse = rgb(1, 0.9, 0.8); specular = rgb(1, 1, 1); ambient = rgb(0.15, 0.05, 0.05)
+                attenuation = (1, 0.05, 0.01)
+            }}
+            light sun  {{ direction = (-1, -1, -1); color = rgb(0.3, 0.3, 0.4) }}
+            light fill {{ position = (-3, 1, 2); diffuse = rgb(0.2, 0.3, 0.2); specular = rgb(0, 0, 0.6) }}
+            object ball  {{ mesh = sphere(64, 32); material = jade; model = gouraud; specular = halfway }}
+            object floor {{ mesh = plane; material = white_plastic; model = gouraud; specular = halfway
+                            translate = (0, -1, 0); scale = (3, 1, 3) }}
+        }}"
+    )
+}
+
+#[test]
+fn opengl_fixed_function_lighting_gives_the_reference_image() {
+    for viewer in ["infinite", "local"] {
+        let (worst, compared, covered) = compare(&stage(viewer));
+        println!(
+            "{viewer} viewer: {compared} of {covered} covered pixels compared, worst {worst} level(s)"
+        );
+        assert!(
+            compared * 2 > covered,
+            "{viewer}: only {compared} of {covered} compared"
+        );
+        assert!(
+            worst <= 1,
+            "{viewer} viewer: GL's fixed function is {worst} levels off"
+        );
+    }
+}
