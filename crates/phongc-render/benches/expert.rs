@@ -14,11 +14,12 @@
 //! Run: `cargo bench -p phongc-render --bench expert` (needs `spirv-opt` from spirv-tools;
 //! prints a markdown table).
 
-use naga::ShaderStage;
-use phongc_gpu::{ColorFormat, Gpu, GpuImage, PipelineShader, SceneRenderer};
+use phongc_gpu::{ColorFormat, Gpu, PipelineShader, SceneRenderer};
 use std::path::{Path, PathBuf};
-use std::process::Command;
-use std::time::Instant;
+
+#[path = "support/measure.rs"]
+mod measure;
+use measure::{bytes, frame_ms, median, sizes};
 
 const SIZE: u32 = 512;
 const FRAMES: usize = 61;
@@ -34,68 +35,6 @@ const CONFIGS: [(&str, &str); 5] = [
 
 fn dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("benches/expert")
-}
-
-fn median(mut values: Vec<f64>) -> f64 {
-    values.sort_by(f64::total_cmp);
-    values[values.len() / 2]
-}
-
-/// Function-body instructions of `words` after `spirv-opt` with `passes`.
-fn optimised_instructions(words: &[u32], passes: &[&str], scratch: &Path) -> usize {
-    let input = scratch.join("in.spv");
-    let output = scratch.join("out.spv");
-    let bytes: Vec<u8> = words.iter().flat_map(|w| w.to_le_bytes()).collect();
-    std::fs::write(&input, bytes).expect("scratch file");
-    let status = Command::new("spirv-opt")
-        .args(passes)
-        .arg(&input)
-        .arg("-o")
-        .arg(&output)
-        .status()
-        .expect("spirv-opt runs (apt-get install spirv-tools)");
-    assert!(status.success(), "spirv-opt {passes:?} failed");
-    let bytes = std::fs::read(&output).expect("spirv-opt output");
-    let words: Vec<u32> = bytes
-        .chunks_exact(4)
-        .map(|c| u32::from_le_bytes([c[0], c[1], c[2], c[3]]))
-        .collect();
-    phongc::spirv_function_instructions(&words)
-}
-
-/// (inlined, after -O) instruction counts of each stage: [vertex, fragment].
-fn sizes(validated: &phongc::Validated, scratch: &Path) -> [(usize, usize); 2] {
-    [
-        (ShaderStage::Vertex, phongc::VERTEX_ENTRY),
-        (ShaderStage::Fragment, phongc::FRAGMENT_ENTRY),
-    ]
-    .map(|(stage, entry)| {
-        let words = phongc_emit::write_spirv_stage(validated, stage, entry).expect("SPIR-V");
-        (
-            optimised_instructions(
-                &words,
-                &[
-                    "--inline-entry-points-exhaustive",
-                    "--eliminate-dead-functions",
-                ],
-                scratch,
-            ),
-            optimised_instructions(&words, &["-O"], scratch),
-        )
-    })
-}
-
-fn frame_ms(renderer: &SceneRenderer<'_>) -> f64 {
-    let start = Instant::now();
-    renderer.draw().expect("draw");
-    start.elapsed().as_secs_f64() * 1e3
-}
-
-fn bytes(image: GpuImage) -> Vec<u8> {
-    match image {
-        GpuImage::Rgba8(bytes) => bytes,
-        GpuImage::Rgba32Float(floats) => floats.iter().map(|f| (f * 255.0) as u8).collect(),
-    }
 }
 
 fn main() {
