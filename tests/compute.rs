@@ -77,6 +77,8 @@ fn phong_config(
             model: Model::Phong,
             specular,
             power: PowerForm::Exact,
+            two_sided: false,
+            back_material: None,
             auto: None,
             transform: Transform::default(),
         }],
@@ -91,6 +93,8 @@ fn phong_config(
         power: PowerForm::Exact,
         lights: kinds,
         light_colors,
+        two_sided: false,
+        back_material: None,
         viewer,
         span: phongc::Span::new(0, 0, 0),
     };
@@ -628,4 +632,126 @@ fn nan_infinities_and_subnormals_on_every_input_give_the_documented_result() {
     // 2 forms × (8 points × 5 values × 3 components × 3 attributes + 14 members × 5 values
     // × 3 components), 3 channels each.
     assert_eq!(checked, 2 * (8 * 5 * 3 * 3 + 14 * 5 * 3) * 3);
+}
+
+/// Two-sided lighting per pixel: front and back faces (the fourth field's z is the face),
+/// a back material of other coefficients, and back faces seen edge-on (N ⊥ V), where
+/// either face's answer must still be the reference's for that face.
+#[test]
+fn two_sided_back_faces_match_the_reference_lit_with_the_back_material_and_n_negated() {
+    let gpu = Gpu::new().unwrap_or_else(|e| {
+        panic!("this test needs a Vulkan adapter: {e}\nOn Debian: apt-get install mesa-vulkan-drivers libvulkan1")
+    });
+    let mut rng = XorShift(0x2f6b_1c0d_93a4_5e77);
+    let eye = r3([0.3, 0.2, 4.0]);
+    let lights = vec![
+        Light {
+            name: "sun".into(),
+            colors: LightColors::single(r3([1.0, 0.9, 0.8])),
+            source: LightSource::Directional {
+                direction: r3([-1.0, -1.0, -1.0]),
+            },
+        },
+        spot_light(
+            "lamp",
+            [0.0, -2.5, 1.0],
+            None,
+            LightColors::single(r3([0.8, 0.8, 1.0])),
+        ),
+    ];
+    let mut worst = 0.0f64;
+    for specular in [SpecularForm::Reflect, SpecularForm::Halfway] {
+        for back in [None, Some(material("back", 0.3, 8.0, 0.02))] {
+            let front = material("front", 0.727811, 32.0, 0.05);
+            let mut config = phong_config(
+                "two_sided",
+                (Viewer::Local, eye, [0.0; 3]),
+                lights.clone(),
+                front,
+                true,
+                specular,
+            );
+            config.shader.two_sided = true;
+            config.shader.back_material = back.clone();
+            config.scene.objects[0].two_sided = true;
+            config.scene.objects[0].back_material = back.clone();
+            let object = &config.scene.objects[0];
+            let env = Environment {
+                ambient: DVec3::from(config.scene.ambient),
+                lights: &config.scene.lights,
+                viewer: config.scene.viewer,
+                eye: DVec3::from(eye),
+                view_vector: DVec3::from(eye),
+                textures: &Textures::default(),
+            };
+            let samples: Vec<(DVec3, DVec3, bool)> = (0..4096)
+                .map(|i| {
+                    let p = DVec3::new(
+                        rng.range(-1.0, 1.0),
+                        rng.range(-1.0, 1.0),
+                        rng.range(-1.0, 1.0),
+                    );
+                    let n = match i % 4 {
+                        // Edge-on: N ⊥ V.
+                        0 => (DVec3::from(eye) - p).cross(unit(&mut rng)).normalize(),
+                        _ => unit(&mut rng),
+                    };
+                    (rv(p), rv(n), i % 2 == 1)
+                })
+                .collect();
+            let plan = phongc::plan::plan(&config.shader);
+            let module = phongc::compute_module(&plan).expect("the compute module validates");
+            let uniforms = phongc_gpu::uniform_buffers_in(
+                phongc_gpu::Space::World,
+                &config.scene,
+                object,
+                plan.interface(),
+                1,
+                1,
+            );
+            let mut floats = Vec::new();
+            for &(p, n, back_face) in &samples {
+                let facing = if back_face { 1.0 } else { 0.0 };
+                for v in [p, n, DVec3::ONE] {
+                    floats.extend([v.x as f32, v.y as f32, v.z as f32, 0.0]);
+                }
+                floats.extend([0.0, 0.0, facing, 0.0]);
+            }
+            let results =
+                phongc_gpu::run_samples(&gpu, &module.module, &uniforms, &floats).unwrap();
+            for ((p, n, back_face), g) in samples.iter().zip(&results) {
+                let (m, normal) = match (back_face, &back) {
+                    (false, _) => (&object.material, *n),
+                    (true, Some(b)) => (b, -*n),
+                    (true, None) => (&object.material, -*n),
+                };
+                let point = phongc_reference::lighting::SurfacePoint {
+                    position: *p,
+                    normal,
+                    vertex_color: DVec3::ONE,
+                    uv: glam::DVec2::ZERO,
+                };
+                let reference = phongc_reference::lighting::shade(
+                    m,
+                    Model::Phong,
+                    specular,
+                    PowerForm::Exact,
+                    &env,
+                    &point,
+                );
+                let allowed = bound(&config.scene, m, specular, *p, normal);
+                for c in 0..3 {
+                    let error = (f64::from(g[c]) - reference[c]).abs();
+                    assert!(
+                        error <= allowed[c],
+                        "{specular:?} back {back_face} channel {c}: GPU {} vs reference {} at p {p:?} n {n:?}",
+                        g[c],
+                        reference[c]
+                    );
+                    worst = worst.max(error / allowed[c]);
+                }
+            }
+        }
+    }
+    println!("worst error / bound {worst:.3}");
 }

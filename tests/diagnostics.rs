@@ -546,3 +546,49 @@ mod fixed_function_lights {
         assert_eq!(t.light_colors, phongc::program::LightColorForm::Single);
     }
 }
+
+/// SPEC §5's two-sided lighting, checked where it is written.
+mod two_sided {
+    use super::*;
+
+    #[test]
+    fn a_back_material_without_two_sided_has_no_effect() {
+        expect(
+            Code::NoEffect,
+            "shader s { material = ruby; model = phong; lights = [point]; ⟦back_material⟧ = jade }",
+            Some("add `two_sided = true`"),
+        );
+    }
+
+    #[test]
+    fn two_sided_lighting_on_an_unlit_shader_has_no_effect() {
+        expect(
+            Code::NoEffect,
+            "shader s { material = ruby; model = unlit; ⟦two_sided⟧ = true }",
+            Some("add a `back_material`"),
+        );
+        // With a back material the back faces have a colour of their own.
+        assert!(diagnostics(
+            "shader s { material = ruby; model = unlit; two_sided = true; back_material = jade }"
+        )
+        .is_empty());
+    }
+
+    #[test]
+    fn a_baked_back_material_needs_a_baked_front() {
+        expect(
+            Code::ConflictingProperties,
+            "shader s { model = phong; lights = [point]; two_sided = true; ⟦back_material⟧ = jade }",
+            Some("give the shader a `material`"),
+        );
+    }
+
+    #[test]
+    fn two_sided_takes_true_or_false() {
+        expect(
+            Code::UnknownOption,
+            "shader s { material = ruby; model = phong; lights = [point]; two_sided = ⟦yes⟧ }",
+            Some("true"),
+        );
+    }
+}

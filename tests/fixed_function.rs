@@ -2,7 +2,8 @@
 //! profile) against the CPU reference: the same scenes, lit by `glLight` and
 //! `glMaterial` with spot lights, separate light colours, attenuation and the global
 //! ambient, Gouraud-shaded as GL does (per vertex, halfway vector, colours clamped and
-//! interpolated). SPEC §5 holds phongc to GL's image within one 8-bit level; the
+//! interpolated), and two-sided lighting with a back material. SPEC §5 holds phongc to
+//! GL's image within one 8-bit level; the
 //! comparison is away from silhouettes, where both rasterize the same triangle.
 //!
 //! Without a GL driver this fails with the packages to install; it never skips.
@@ -35,8 +36,10 @@ const GL_QUADRATIC_ATTENUATION: u32 = 0x1209;
 const GL_EMISSION: u32 = 0x1600;
 const GL_SHININESS: u32 = 0x1601;
 const GL_LIGHT_MODEL_LOCAL_VIEWER: u32 = 0x0B51;
+const GL_LIGHT_MODEL_TWO_SIDE: u32 = 0x0B52;
 const GL_LIGHT_MODEL_AMBIENT: u32 = 0x0B53;
-const GL_FRONT_AND_BACK: u32 = 0x0408;
+const GL_FRONT: u32 = 0x0404;
+const GL_BACK: u32 = 0x0405;
 const GL_SMOOTH: u32 = 0x1D01;
 const GL_VERTEX_ARRAY: u32 = 0x8074;
 const GL_NORMAL_ARRAY: u32 = 0x8075;
@@ -143,7 +146,7 @@ fn set_light(f: &FixedFunction, i: u32, light: &phongc::program::Light) {
     }
 }
 
-fn set_material(f: &FixedFunction, m: &Material) {
+fn set_material(f: &FixedFunction, face: u32, m: &Material) {
     let constant = |c: &Coefficient| match c {
         Coefficient::Constant(c) => *c,
         other => panic!("the fixed-function scenes use constant coefficients, not {other:?}"),
@@ -154,13 +157,9 @@ fn set_material(f: &FixedFunction, m: &Material) {
         (GL_DIFFUSE, constant(&m.diffuse)),
         (GL_SPECULAR, m.specular),
     ] {
-        (f.material)(GL_FRONT_AND_BACK, name, rgba(c).as_ptr());
+        (f.material)(face, name, rgba(c).as_ptr());
     }
-    (f.material)(
-        GL_FRONT_AND_BACK,
-        GL_SHININESS,
-        [m.shininess as f32].as_ptr(),
-    );
+    (f.material)(face, GL_SHININESS, [m.shininess as f32].as_ptr());
 }
 
 /// Draws `scene` with GL's fixed-function lighting; RGBA8 rows from the top.
@@ -208,7 +207,20 @@ fn draw(scene: &Scene) -> Vec<u8> {
                 SpecularForm::Halfway,
                 "GL's highlight is Blinn's"
             );
-            set_material(&f, &object.material);
+            // GL_LIGHT_MODEL_TWO_SIDE: back faces drawn, lit with −N in GL_BACK's material.
+            let two_sided = if object.two_sided { 1.0 } else { 0.0 };
+            (f.light_model)(GL_LIGHT_MODEL_TWO_SIDE, [two_sided].as_ptr());
+            if object.two_sided {
+                g.disable(glow::CULL_FACE);
+            } else {
+                g.enable(glow::CULL_FACE);
+            }
+            set_material(&f, GL_FRONT, &object.material);
+            set_material(
+                &f,
+                GL_BACK,
+                object.back_material.as_ref().unwrap_or(&object.material),
+            );
             f.matrix(
                 GL_MODELVIEW,
                 view * phongc_scene::model_matrix(&object.transform),
@@ -302,4 +314,29 @@ fn opengl_fixed_function_lighting_gives_the_reference_image() {
             "{viewer} viewer: GL's fixed function is {worst} levels off"
         );
     }
+}
+
+#[test]
+fn opengl_two_sided_lighting_gives_the_reference_image() {
+    // Leaves tilted away from the camera, so that it sees their undersides, one with a
+    // back material of its own; a sphere beside them shows front faces as before.
+    let scene = "scene ff {
+        ambient = rgb(0.1, 0.1, 0.1); viewer = infinite
+        camera { eye = (0, 1.2, 6); target = (0, 0, 0); fov = 45 }
+        light sun  { direction = (0.3, -1, -0.4); color = rgb(0.8, 0.8, 0.75) }
+        light lamp { position = (0.5, -2.5, 2); diffuse = rgb(0.7, 0.6, 0.5); specular = rgb(1, 1, 1) }
+        object leaf  { mesh = plane; material = jade; back_material = gold; two_sided = true
+                       model = gouraud; specular = halfway; translate = (-1.2, 0.2, 0); rotate = (-115, 20, 0); scale = 0.8 }
+        object plain { mesh = plane; material = white_plastic; two_sided = true
+                       model = gouraud; specular = halfway; translate = (0.9, 0.2, 0); rotate = (-115, -20, 0); scale = 0.8 }
+        object ball  { mesh = sphere(48, 24); material = ruby; model = gouraud; specular = halfway
+                       translate = (0, -1, 0); scale = 0.5 }
+    }";
+    let (worst, compared, covered) = compare(scene);
+    println!("two-sided: {compared} of {covered} covered pixels compared, worst {worst} level(s)");
+    assert!(
+        compared * 2 > covered,
+        "only {compared} of {covered} compared"
+    );
+    assert!(worst <= 1, "GL's two-sided lighting is {worst} levels off");
 }

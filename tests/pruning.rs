@@ -427,3 +427,52 @@ fn separate_light_colours_are_read_only_for_the_terms_kept() {
         "{declared:?}"
     );
 }
+
+#[test]
+fn a_one_sided_shader_reads_no_facing_and_a_two_sided_one_selects_only_what_differs() {
+    let one = only_shader("shader s { material = ruby; model = phong; lights = [point] }");
+    assert!(!one.wgsl().unwrap().contains("front_facing"));
+    // The same material on both sides: only N is chosen by the face.
+    let same = only_shader(
+        "shader s { material = ruby; model = phong; lights = [point]; two_sided = true }",
+    );
+    let wgsl = same.wgsl().unwrap();
+    assert!(wgsl.contains("@builtin(front_facing)"), "{wgsl}");
+    assert!(!wgsl.contains("BACK_"), "{wgsl}");
+    assert_eq!(
+        selects(&same.validated.module, "shade"),
+        selects(&one.validated.module, "shade") + 1
+    );
+    // A back material of other colours: its constants, chosen by the face.
+    let other = only_shader(
+        "shader s { material = ruby; model = phong; lights = [point]; two_sided = true; back_material = jade }",
+    );
+    let wgsl = other.wgsl().unwrap();
+    assert!(
+        wgsl.contains("BACK_DIFFUSE") && wgsl.contains("BACK_SPECULAR"),
+        "{wgsl}"
+    );
+    // Per vertex: each vertex lit for both faces, a second varying, no facing in `shade`'s
+    // callers beyond the two calls.
+    let gouraud = only_shader(
+        "shader s { material = ruby; model = gouraud; lights = [point]; two_sided = true }",
+    );
+    let wgsl = gouraud.wgsl().unwrap();
+    assert!(wgsl.contains("back_color"), "{wgsl}");
+    assert_eq!(wgsl.matches("shade(").count(), 1 + 2, "{wgsl}");
+}
+
+/// How many `select`s function `name` has.
+fn selects(module: &Module, name: &str) -> usize {
+    module
+        .functions
+        .iter()
+        .find(|(_, f)| f.name.as_deref() == Some(name))
+        .map(|(_, f)| {
+            f.expressions
+                .iter()
+                .filter(|(_, e)| matches!(e, Expression::Select { .. }))
+                .count()
+        })
+        .unwrap_or(0)
+}

@@ -143,6 +143,8 @@ fn scenes(case: &Case, rng: &mut XorShift) -> (Scene, Scene) {
                 model: Model::Phong,
                 specular: case.specular,
                 power: PowerForm::Exact,
+                two_sided: false,
+                back_material: None,
                 auto: None,
                 transform: Transform::default(),
             }],
@@ -203,6 +205,8 @@ fn check(case: &Case) -> Result<(), TestCaseError> {
         power: PowerForm::Exact,
         lights: case.kinds.clone(),
         light_colors: LightColorForm::Single,
+        two_sided: false,
+        back_material: None,
         viewer: case.viewer,
         span: phongc::Span::new(0, 0, 0),
     };

@@ -68,6 +68,8 @@ fn scene(centre: DVec3, shininess: f64) -> Scene {
             model: Model::Phong,
             specular: SpecularForm::Reflect,
             power: PowerForm::Exact,
+            two_sided: false,
+            back_material: None,
             auto: None,
             transform: Transform {
                 translate: centre.to_array(),
@@ -90,6 +92,8 @@ fn error(gpu: &Gpu, scene: &Scene, space: Space) -> (f64, f64) {
         power: PowerForm::Exact,
         lights: vec![LightKind::Directional, LightKind::Point],
         light_colors: LightColorForm::Single,
+        two_sided: false,
+        back_material: None,
         viewer: scene.viewer,
         span: phongc::Span::new(0, 0, 0),
     };

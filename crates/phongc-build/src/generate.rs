@@ -320,6 +320,15 @@ pub fn generate(shaders: &[CompiledShader], extras: Extras) -> Result<String, ph
             "    pub const VARIANT_KEY: &str = {:?};",
             plan.variant_key()
         );
+        let _ = writeln!(
+            out,
+            "    /// Whether back faces are drawn too (no culling) and lit as back faces."
+        );
+        let _ = writeln!(
+            out,
+            "    pub const TWO_SIDED: bool = {};",
+            plan.equation.two_sided.is_some()
+        );
         let _ = writeln!(out, "    /// The vertex entry point.");
         let _ = writeln!(
             out,

@@ -15,6 +15,7 @@ pub mod program;
 mod props;
 mod scenes;
 mod shaders;
+mod sides;
 mod value;
 
 pub use library::{LIBRARY_NAME, LIBRARY_SOURCE};

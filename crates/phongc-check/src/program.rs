@@ -181,6 +181,10 @@ pub struct Shader {
     pub lights: Vec<LightKind>,
     /// How its lights' colours are given.
     pub light_colors: LightColorForm,
+    /// Whether back faces are drawn and lit, with N negated (GL_LIGHT_MODEL_TWO_SIDE).
+    pub two_sided: bool,
+    /// The back faces' material where it is not the front's (only when two-sided).
+    pub back_material: Option<Material>,
     /// The viewer.
     pub viewer: Viewer,
     /// Where it is defined.
@@ -348,6 +352,8 @@ impl Scene {
                 LightColorForm::Separate
             },
             viewer: self.viewer,
+            two_sided: object.two_sided,
+            back_material: object.back_material.clone(),
             span: self.span,
         }
     }
@@ -373,6 +379,10 @@ pub struct Object {
     pub specular: SpecularForm,
     /// How its specular power is computed.
     pub power: PowerForm,
+    /// Whether its back faces are drawn and lit, with N negated.
+    pub two_sided: bool,
+    /// Its back faces' material where it is not `material` (only when two-sided).
+    pub back_material: Option<Material>,
     /// For `model = auto`: the error budget in 8-bit levels. The facade replaces `model`
     /// and `power` by the cheapest choice it measures within it.
     pub auto: Option<f64>,

@@ -35,6 +35,8 @@ const OBJECT_PROPERTIES: &[&str] = &[
     "specular",
     "power",
     "max_error",
+    "two_sided",
+    "back_material",
     "translate",
     "rotate",
     "scale",
@@ -443,7 +445,9 @@ fn check_object(
         },
         None => Some(defaults.scale),
     };
+    let sides = crate::sides::check(&props, eval, materials, model, true);
     let model = model?;
+    let sides = sides?;
     Some(Object {
         name: name.name.clone(),
         mesh: mesh?,
@@ -451,6 +455,8 @@ fn check_object(
         model,
         specular: specular.unwrap_or(Some(default_specular(model)))?,
         power: power.unwrap_or(Some(PowerForm::Exact))?,
+        two_sided: sides.two_sided,
+        back_material: sides.back_material,
         auto: auto.then(|| max_error.unwrap_or(DEFAULT_MAX_ERROR)),
         transform: Transform {
             translate: translate.unwrap_or(Some(defaults.translate))?,

@@ -17,6 +17,8 @@ const PROPERTIES: &[&str] = &[
     "lights",
     "light_colors",
     "viewer",
+    "two_sided",
+    "back_material",
 ];
 
 /// The `model` options.
@@ -136,7 +138,9 @@ fn check_one(
         },
         None => None,
     };
+    let sides = crate::sides::check(&props, &mut eval, materials, model, material.is_some());
     let model = model?;
+    let sides = sides?;
     let no_lights = match &lights {
         None => true,
         Some(list) => list.as_ref().is_some_and(Vec::is_empty),
@@ -185,6 +189,8 @@ fn check_one(
         power,
         lights: lights.unwrap_or(Some(Vec::new()))?,
         light_colors: light_colors.unwrap_or(Some(LightColorForm::Single))?,
+        two_sided: sides.two_sided,
+        back_material: sides.back_material,
         viewer: viewer.unwrap_or(Some(Viewer::Local))?,
         span: block.span,
     })

@@ -33,6 +33,8 @@ fn shader(
         power,
         lights,
         light_colors: Default::default(),
+        two_sided: false,
+        back_material: None,
         viewer,
         span: phongc_front::Span::new(0, 0, 0),
     }

@@ -48,6 +48,8 @@ pub enum GpuImage {
 struct ObjectDraw {
     /// Clockwise where the object's transform mirrors.
     front_face: wgpu::FrontFace,
+    /// Back faces culled, except for a two-sided object.
+    cull_mode: Option<wgpu::Face>,
     /// The generated shader, kept for the primitive-id pass's vertex stage.
     module: wgpu::ShaderModule,
     /// The pipeline layout, explicit so that the primitive-id pass can share it.
@@ -362,13 +364,17 @@ fn bind_group_layout(device: &wgpu::Device, interface: &Interface) -> wgpu::Bind
     })
 }
 
-/// Triangle lists, back faces culled; front faces counter-clockwise, or clockwise for an
-/// object whose transform mirrors (`phongc_scene::mirrors`).
-fn primitive_state(front_face: wgpu::FrontFace) -> wgpu::PrimitiveState {
+/// Triangle lists; front faces counter-clockwise, or clockwise for an object whose
+/// transform mirrors (`phongc_scene::mirrors`); back faces culled unless `cull_mode` is
+/// `None` (a two-sided object).
+fn primitive_state(
+    front_face: wgpu::FrontFace,
+    cull_mode: Option<wgpu::Face>,
+) -> wgpu::PrimitiveState {
     wgpu::PrimitiveState {
         topology: wgpu::PrimitiveTopology::TriangleList,
         front_face,
-        cull_mode: Some(wgpu::Face::Back),
+        cull_mode,
         ..Default::default()
     }
 }

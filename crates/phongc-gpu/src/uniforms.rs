@@ -49,6 +49,8 @@ impl UniformSources<'_> {
     /// The f32 values of `field`: every member any plan can declare has one.
     fn value(&self, field: Field) -> Vec<f32> {
         let material = &self.object.material;
+        // The uber-shader's back faces: the back material, or the front's where there is none.
+        let back = self.object.back_material.as_ref().unwrap_or(material);
         match field {
             Field::Camera(c) => match c {
                 CameraField::ViewProj => (self.camera.view_projection
@@ -88,6 +90,14 @@ impl UniformSources<'_> {
                 MaterialField::Diffuse => coefficient(&material.diffuse),
                 MaterialField::Specular => rgb(material.specular),
                 MaterialField::Shininess => vec![material.shininess as f32],
+                MaterialField::TwoSided => vec![if self.object.two_sided { 1.0 } else { 0.0 }],
+                MaterialField::BackEmissive => rgb(back.emissive),
+                MaterialField::BackAmbient => coefficient(&back.ambient),
+                MaterialField::BackDiffuse => coefficient(&back.diffuse),
+                MaterialField::BackSpecular => rgb(back.specular),
+                MaterialField::BackShininess => vec![back.shininess as f32],
+                MaterialField::BackAmbientSource => vec![uber::source_flag(&back.ambient)],
+                MaterialField::BackDiffuseSource => vec![uber::source_flag(&back.diffuse)],
             },
         }
     }

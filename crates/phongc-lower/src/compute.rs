@@ -1,7 +1,8 @@
 //! `cs_main`: `results[i] = vec4(shade(samples[i]), 1)`.
 //!
 //! Each sample is four `vec4<f32>`: world position, world normal and vertex colour in
-//! `xyz` (`w` unused) and the UV in `xy`, at binding [`SAMPLES_BINDING`] (read-only storage); the results,
+//! `xyz` (`w` unused) and the UV in `xy` (with, for a two-sided shader, `z` 1 for a back
+//! face and 0 for a front one), at binding [`SAMPLES_BINDING`] (read-only storage); the results,
 //! one `vec4<f32>` each, at [`RESULTS_BINDING`]. The sample count must be a multiple of
 //! [`WORKGROUP_SIZE`].
 
@@ -48,6 +49,7 @@ pub(crate) fn entry(
     cx: &mut ModuleContext,
     shade: naga::Handle<naga::Function>,
     parameters: &[ShadeInput],
+    plan_two_sided: bool,
 ) {
     let t = cx.types;
     let member = |name: &str, offset| StructMember {
@@ -148,7 +150,17 @@ pub(crate) fn entry(
                 f.name(uv, "uv")
             }
         })
-        .collect();
+        .collect::<Vec<_>>();
+    let mut arguments = arguments;
+    if plan_two_sided {
+        // A two-sided shader's facing: the fourth field's z, 0 for a front face and 1 for
+        // a back face.
+        let uv = f.component(value, 3);
+        let z = f.component(uv, 2);
+        let half = f.float(0.5);
+        let front = f.binary(naga::BinaryOperator::Less, z, half);
+        arguments.push(f.name(front, "front_facing"));
+    }
     let color = f.call(shade, arguments);
     let one = f.float(1.0);
     let rgba = f.compose(t.vec4, vec![color, one]);

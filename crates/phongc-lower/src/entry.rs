@@ -123,9 +123,24 @@ pub(crate) fn vertex(
     };
     let mut fields = vec![clip];
     match &evaluation.stage {
-        StageWiring::Vertex { arguments, .. } => {
-            let arguments = arguments.iter().map(|&(_, v)| value(&mut f, v)).collect();
-            fields.push(f.call(shade, arguments));
+        StageWiring::Vertex {
+            arguments,
+            back_color,
+            ..
+        } => {
+            let arguments: Vec<_> = arguments.iter().map(|&(_, v)| value(&mut f, v)).collect();
+            match back_color {
+                None => fields.push(f.call(shade, arguments)),
+                // Two-sided: the vertex is lit for either face, and the fragment stage
+                // takes the colour of the face it draws (as OpenGL's fixed function does).
+                Some(_) => {
+                    for front in [true, false] {
+                        let mut with_facing = arguments.clone();
+                        with_facing.push(f.append(Expression::Literal(naga::Literal::Bool(front))));
+                        fields.push(f.call(shade, with_facing));
+                    }
+                }
+            }
         }
         StageWiring::Fragment { varyings, .. } => {
             fields.extend(varyings.iter().map(|&(_, v)| value(&mut f, v)));
@@ -183,10 +198,24 @@ pub(crate) fn fragment(
     let t = cx.types;
     let mut f = FunctionBuilder::new(FRAGMENT_ENTRY);
     let input = f.argument("input", output, None);
+    let front_facing = plan.evaluation().two_sided.as_ref().map(|_| {
+        let boolean = cx.types.boolean(&mut cx.module.types);
+        f.argument(
+            "front_facing",
+            boolean,
+            Some(Binding::BuiltIn(BuiltIn::FrontFacing)),
+        )
+    });
     f.set_result(t.vec4, Some(location(0, None)));
     let color = match &plan.evaluation().stage {
-        StageWiring::Vertex { color, .. } => {
-            let c = read_varying(&mut f, input, *color);
+        StageWiring::Vertex {
+            color, back_color, ..
+        } => {
+            let mut c = read_varying(&mut f, input, *color);
+            if let (Some(back), Some(facing)) = (back_color, front_facing) {
+                let back = read_varying(&mut f, input, *back);
+                c = f.select(facing, c, back);
+            }
             match plan.interface().varyings[color.index()].interpolation {
                 // Interpolated colours leave [0, 1] where the rasterizer extrapolates: a
                 // pixel centre that snapping puts inside a sliver can lie outside the
@@ -197,10 +226,11 @@ pub(crate) fn fragment(
             }
         }
         StageWiring::Fragment { arguments, .. } => {
-            let arguments = arguments
+            let mut arguments: Vec<_> = arguments
                 .iter()
                 .map(|&(_, v)| read_varying(&mut f, input, v))
                 .collect();
+            arguments.extend(front_facing);
             f.call(shade, arguments)
         }
     };

@@ -47,7 +47,12 @@ pub fn lower(plan: &LightingPlan) -> naga::Module {
 pub fn lower_compute(plan: &LightingPlan) -> naga::Module {
     let mut cx = module::ModuleContext::for_interface(plan.interface());
     let shade = shade::build(&mut cx, plan.evaluation());
-    compute::entry(&mut cx, shade, &plan.evaluation().parameters());
+    compute::entry(
+        &mut cx,
+        shade,
+        &plan.evaluation().parameters(),
+        plan.evaluation().two_sided.is_some(),
+    );
     cx.module
 }
 

@@ -5,7 +5,7 @@ use crate::module::ModuleContext;
 use crate::terms::Extent;
 use naga::{BinaryOperator as Op, Expression, Function, Handle, MathFunction as M, Span};
 use phongc_plan::{
-    AmbientTerm, ArgumentRef, Evaluation, ExponentSource, LightColorRefs, LightEvaluation,
+    ArgumentRef, BackSources, Evaluation, ExponentSource, LightColorRefs, LightEvaluation,
     MemberRef, PowerForm, ShadeInput, Source, SpecularEvaluation, SpecularForm, SpotCone, View,
 };
 
@@ -16,6 +16,10 @@ struct Shade<'a> {
     f: FunctionBuilder,
     /// `shade`'s arguments, by [`ArgumentRef`].
     arguments: Vec<Expr>,
+    /// For a two-sided shader, whether the face is a front face (its last parameter).
+    facing: Option<Expr>,
+    /// The back faces' own terms, where their material is not the front's.
+    back: Option<BackSources>,
 }
 
 impl Shade<'_> {
@@ -40,6 +44,28 @@ impl Shade<'_> {
                 self.scaled(texel, scale, name)
             }
         }
+    }
+
+    /// A term of both sides: the front's value on front faces and the back material's on
+    /// back faces (zero on a side without it). A one-sided shader, or a two-sided one with
+    /// one material, takes the front's as it is.
+    fn sided(&mut self, front: Option<Source>, back: Option<Source>, name: &str) -> Option<Expr> {
+        let (Some(facing), Some(_)) = (self.facing, self.back) else {
+            return front.map(|c| self.coefficient(c, name));
+        };
+        if front.is_none() && back.is_none() {
+            return None;
+        }
+        let value = |c: Option<Source>, name: &str, s: &mut Self| match c {
+            Some(c) => s.coefficient(c, name),
+            None => {
+                let zero = s.f.float(0.0);
+                s.f.splat3(zero)
+            }
+        };
+        let front = value(front, name, self);
+        let back = value(back, &format!("BACK_{name}"), self);
+        Some(self.f.select(facing, front, back))
     }
 
     fn argument(&self, argument: ArgumentRef) -> Expr {
@@ -163,6 +189,7 @@ impl Shade<'_> {
 }
 
 /// The vectors of one light at the surface point.
+#[derive(Clone, Copy)]
 struct Incidence {
     n: Expr,
     l: Expr,
@@ -179,30 +206,37 @@ struct Surface {
     kd: Option<Expr>,
     /// ks, the specular term and V (where it is read).
     specular: Option<(Expr, SpecularEvaluation, Option<Expr>)>,
+    /// A two-sided shader's facing and back specular term, where its exponent is not the
+    /// front's: the highlight is then computed for each side and chosen by the face.
+    back_specular: Option<(Expr, SpecularEvaluation)>,
 }
 
 impl Shade<'_> {
     /// ke, ka · ambient and the unlit colour, where the plan keeps them; returns ka.
     fn constant_terms(&mut self, e: &Evaluation, total: &mut Option<Expr>) -> Option<Expr> {
-        let mut ka = None;
-        if let Some(c) = e.emissive {
-            let ke = self.coefficient(c, "EMISSIVE");
+        let back = self.back;
+        let ke = self.sided(e.emissive, back.and_then(|b| b.emissive), "EMISSIVE");
+        if let Some(ke) = ke {
             accumulate(&mut self.f, total, ke);
         }
-        if let Some(AmbientTerm {
-            coefficient,
-            ambient,
-        }) = e.ambient
-        {
-            let k = self.coefficient(coefficient, "AMBIENT");
-            ka = Some(k);
-            let ambient = self.load(ambient);
-            let term = self.f.mul(k, ambient);
-            let term = self.f.name(term, "ambient_term");
-            accumulate(&mut self.f, total, term);
+        let back_ambient = back.and_then(|b| b.ambient);
+        let mut ka = None;
+        if let Some(ambient) = e.ambient.or(back_ambient).map(|a| a.ambient) {
+            let k = self.sided(
+                e.ambient.map(|a| a.coefficient),
+                back_ambient.map(|a| a.coefficient),
+                "AMBIENT",
+            );
+            if let Some(k) = k {
+                ka = Some(k);
+                let ambient = self.load(ambient);
+                let term = self.f.mul(k, ambient);
+                let term = self.f.name(term, "ambient_term");
+                accumulate(&mut self.f, total, term);
+            }
         }
-        if let Some(c) = e.unlit {
-            let color = self.coefficient(c, "UNLIT_COLOR");
+        let unlit = self.sided(e.unlit, back.and_then(|b| b.unlit), "UNLIT_COLOR");
+        if let Some(color) = unlit {
             accumulate(&mut self.f, total, color);
         }
         ka
@@ -285,7 +319,15 @@ impl Shade<'_> {
                 v,
                 n_dot_l,
             };
-            (ks, self.highlight(i, spec, halfway, incidence))
+            let front = self.highlight(i, spec, halfway, incidence);
+            let highlight = match at.back_specular {
+                Some((facing, back)) => {
+                    let back = self.highlight(i, back, halfway, incidence);
+                    self.f.select(facing, front, back)
+                }
+                None => front,
+            };
+            (ks, highlight)
         });
         let term = match colors {
             LightColorRefs::Single(color) => {
@@ -385,32 +427,60 @@ pub(crate) fn build(cx: &mut ModuleContext, e: &Evaluation) -> Handle<Function> 
             f.argument(input.name(), ty, None)
         })
         .collect();
+    let facing = e.two_sided.as_ref().map(|_| {
+        let boolean = cx.types.boolean(&mut cx.module.types);
+        f.argument("front_facing", boolean, None)
+    });
     f.set_result(t.vec3, None);
-    let mut s = Shade { cx, f, arguments };
+    let back = e.two_sided.as_ref().and_then(|t| t.terms);
+    let mut s = Shade {
+        cx,
+        f,
+        arguments,
+        facing,
+        back,
+    };
 
     let mut total = None;
     let ka = s.constant_terms(e, &mut total);
     if let Some(lit) = &e.lit {
         let normal = s.argument(lit.normal);
-        let n = s.normalize(normal, Extent::Unbounded);
+        let mut n = s.normalize(normal, Extent::Unbounded);
+        if let Some(facing) = facing {
+            // GL_LIGHT_MODEL_TWO_SIDE: a back face is lit with the normal negated.
+            let flipped = s.f.negate(n);
+            n = s.f.select(facing, n, flipped);
+        }
         let n = s.f.name(n, "n");
+        let back_specular = back.and_then(|b| b.specular);
         let v = lit
             .specular
+            .or(back_specular)
             .and_then(|spec| spec.view)
             .map(|view| s.view_vector(view));
-        let kd = lit.diffuse.map(|c| {
-            let kd = s.coefficient(c, "DIFFUSE");
-            s.f.name(kd, "kd")
+        let kd = s
+            .sided(lit.diffuse, back.and_then(|b| b.diffuse), "DIFFUSE")
+            .map(|kd| s.f.name(kd, "kd"));
+        let specular = lit.specular.or(back_specular).and_then(|spec| {
+            let ks = s.sided(
+                lit.specular.map(|f| f.coefficient),
+                back_specular.map(|b| b.coefficient),
+                "SPECULAR",
+            )?;
+            Some((s.f.name(ks, "ks"), spec, v))
         });
-        let specular = lit.specular.map(|spec| {
-            let ks = s.coefficient(spec.coefficient, "SPECULAR");
-            (s.f.name(ks, "ks"), spec, v)
-        });
+        let back_specular = match (facing, lit.specular, back_specular) {
+            (Some(facing), Some(front), Some(back)) if front.exponent != back.exponent => {
+                Some((facing, back))
+            }
+            _ => None,
+        };
         let surface = Surface {
             n,
             ka,
             kd,
             specular,
+            back_specular,
         };
         for (i, &light) in lit.lights.iter().enumerate() {
             let term = s.light_term(i, light, &surface);

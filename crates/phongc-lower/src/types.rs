@@ -86,6 +86,12 @@ impl Types {
         )
     }
 
+    /// `bool`, inserted only by the shaders that use it (two-sided ones), so that every
+    /// other module's type arena is as it was.
+    pub fn boolean(&self, types: &mut UniqueArena<Type>) -> Handle<Type> {
+        insert(types, TypeInner::Scalar(Scalar::BOOL))
+    }
+
     /// A filtering `sampler`.
     pub fn sampler(&self, types: &mut UniqueArena<Type>) -> Handle<Type> {
         insert(types, TypeInner::Sampler { comparison: false })

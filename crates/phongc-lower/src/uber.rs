@@ -13,7 +13,7 @@ use naga::{
     BinaryOperator as Op, Expression, Function, Handle, MathFunction as M, ShaderStage, Span, Type,
 };
 use phongc_plan::uber::{UberHandles, UberMaterial, UberPlan};
-use phongc_plan::{BindingRef, TextureSlot};
+use phongc_plan::{BindingRef, MemberRef};
 
 type Expr = Handle<Expression>;
 
@@ -33,8 +33,8 @@ fn local_with(f: &mut FunctionBuilder, name: &str, ty: Handle<Type>, value: Expr
 }
 
 /// `fn light_term(kind, position, to_light, ambient, diffuse, specular, attenuation,
-/// spot_direction, spot_cos_cutoff, spot_exponent, p, n, v, ka, kd, ks) -> vec3`: the light
-/// fields in `UBER_LIGHT_FIELDS` order, then the surface.
+/// spot_direction, spot_cos_cutoff, spot_exponent, p, n, v, ka, kd, ks, shininess) -> vec3`:
+/// the light fields in `UBER_LIGHT_FIELDS` order, then the surface.
 fn light_term(cx: &mut ModuleContext, m: UberMaterial) -> Handle<Function> {
     let t = cx.types;
     let mut f = FunctionBuilder::new("light_term");
@@ -60,6 +60,7 @@ fn light_term(cx: &mut ModuleContext, m: UberMaterial) -> Handle<Function> {
         ["spot_cos_cutoff", "spot_exponent"].map(|name| f.argument(name, t.f32, None));
     let [p, n, v, ka, kd, ks] =
         ["world_position", "n", "v", "ka", "kd", "ks"].map(|name| f.argument(name, t.vec3, None));
+    let exponent = f.argument("shininess", t.f32, None);
     f.set_result(t.vec3, None);
 
     let l_var = local_with(&mut f, "l", t.vec3, to_light);
@@ -106,7 +107,6 @@ fn light_term(cx: &mut ModuleContext, m: UberMaterial) -> Handle<Function> {
         },
     );
     let cosine = f.load(cosine_var);
-    let exponent = uniform(cx, &mut f, m.shininess);
     let zero = f.float(0.0);
     let lit = f.binary(Op::Greater, n_dot_l, zero);
     // The power form: `squaring` is xⁿ for the nearest integer n, `schlick` its own.
@@ -130,40 +130,46 @@ fn light_term(cx: &mut ModuleContext, m: UberMaterial) -> Handle<Function> {
     cx.module.functions.append(function, Span::UNDEFINED)
 }
 
-/// A coefficient: the material's colour, times the vertex colour or a texture by its flag.
+/// A coefficient: `value`, times the vertex colour or a texture by the flag `source`.
 fn coefficient(
     cx: &ModuleContext,
     h: &UberHandles,
     f: &mut FunctionBuilder,
-    (slot, texture): (TextureSlot, BindingRef),
-    vertex_color: Expr,
-    uv: Expr,
+    (name, texture): (&str, BindingRef),
+    (value, source): (Expr, Expr),
+    (vertex_color, uv): (Expr, Expr),
 ) -> Expr {
     let t = cx.types;
-    let m = h.material;
-    let (name, value, source) = match slot {
-        TextureSlot::Ambient => ("ambient", m.ambient, m.ambient_source),
-        TextureSlot::Diffuse => ("diffuse", m.diffuse, m.diffuse_source),
-    };
-    let constant = uniform(cx, f, value);
-    let var = local_with(f, name, t.vec3, constant);
-    let source = uniform(cx, f, source);
+    let var = local_with(f, name, t.vec3, value);
     let from_vertex = flag_is(f, source, 1.0);
     f.if_then(from_vertex, |f| {
-        let scaled = f.mul(constant, vertex_color);
+        let scaled = f.mul(value, vertex_color);
         f.store(var, scaled);
     });
     let from_texture = flag_is(f, source, 2.0);
     f.if_then(from_texture, |f| {
         let (texture, sampler) = (cx.binding(texture), cx.binding(h.sampler));
         let texel = terms::sample_rgb(f, texture, sampler, uv);
-        let scaled = f.mul(constant, texel);
+        let scaled = f.mul(value, texel);
         f.store(var, scaled);
     });
     f.load(var)
 }
 
-/// `fn shade(world_position, world_normal, vertex_color, uv) -> vec3`, every flag honoured.
+/// A material member of the face being shaded: the back material's on a back face.
+fn sided(
+    cx: &ModuleContext,
+    f: &mut FunctionBuilder,
+    back_face: Expr,
+    (front, back): (MemberRef, MemberRef),
+) -> Expr {
+    let front = uniform(cx, f, front);
+    let back = uniform(cx, f, back);
+    f.select(back_face, back, front)
+}
+
+/// `fn shade(world_position, world_normal, vertex_color, uv, back_face) -> vec3`, every
+/// flag honoured.
 fn shade(
     cx: &mut ModuleContext,
     h: &UberHandles,
@@ -175,14 +181,40 @@ fn shade(
     let normal = f.argument("world_normal", t.vec3, None);
     let vertex_color = f.argument("vertex_color", t.vec3, None);
     let uv = f.argument("uv", t.vec2, None);
+    let boolean = cx.types.boolean(&mut cx.module.types);
+    let back_face = f.argument("back_face", boolean, None);
     f.set_result(t.vec3, None);
 
-    let m = h.material;
-    let [diffuse_texture, ambient_texture] = h.textures;
-    let ke = uniform(cx, &mut f, m.emissive);
-    let ka = coefficient(cx, h, &mut f, ambient_texture, vertex_color, uv);
-    let kd = coefficient(cx, h, &mut f, diffuse_texture, vertex_color, uv);
-    let ks = uniform(cx, &mut f, m.specular);
+    let (m, b) = (h.material, h.material.back);
+    let [(_, diffuse_texture), (_, ambient_texture)] = h.textures;
+    let ke = sided(cx, &mut f, back_face, (m.emissive, b.emissive));
+    let attributes = (vertex_color, uv);
+    let ka = {
+        let value = sided(cx, &mut f, back_face, (m.ambient, b.ambient));
+        let source = sided(cx, &mut f, back_face, (m.ambient_source, b.ambient_source));
+        coefficient(
+            cx,
+            h,
+            &mut f,
+            ("ambient", ambient_texture),
+            (value, source),
+            attributes,
+        )
+    };
+    let kd = {
+        let value = sided(cx, &mut f, back_face, (m.diffuse, b.diffuse));
+        let source = sided(cx, &mut f, back_face, (m.diffuse_source, b.diffuse_source));
+        coefficient(
+            cx,
+            h,
+            &mut f,
+            ("diffuse", diffuse_texture),
+            (value, source),
+            attributes,
+        )
+    };
+    let ks = sided(cx, &mut f, back_face, (m.specular, b.specular));
+    let shininess = sided(cx, &mut f, back_face, (m.shininess, b.shininess));
     let unlit_color = f.add(ke, kd);
     let total = local_with(&mut f, "total", t.vec3, unlit_color);
     let model = uniform(cx, &mut f, m.model);
@@ -199,6 +231,9 @@ fn shade(
         let base = f.add(ke, ambient_term);
         f.store(total, base);
         let n = terms::normalize(cx, f, normal, Extent::Unbounded);
+        // A back face is lit with the normal negated (GL_LIGHT_MODEL_TWO_SIDE).
+        let flipped = f.negate(n);
+        let n = f.select(back_face, flipped, n);
         let [_, _, _, eye_position, view_direction] = h.camera;
         let view_direction = uniform(cx, f, view_direction);
         let v_var = local_with(f, "v", t.vec3, view_direction);
@@ -221,7 +256,7 @@ fn shade(
                 for &field in light {
                     arguments.push(uniform(cx, f, field));
                 }
-                arguments.extend([p, n, v, ka, kd, ks]);
+                arguments.extend([p, n, v, ka, kd, ks, shininess]);
                 let term = f.call(light_term, arguments);
                 let sum = f.load(total);
                 let sum = f.add(sum, term);
@@ -259,14 +294,34 @@ fn vertex(cx: &mut ModuleContext, plan: &UberPlan, shade: Handle<Function>) -> H
     let lighting_model = uniform(cx, &mut f, h.material.model);
     let per_vertex_limit = f.float(1.5);
     let per_vertex = f.binary(Op::Less, lighting_model, per_vertex_limit);
+    let back_lit = local_with(&mut f, "vertex_back_lit", t.vec3, zero);
     f.if_then(per_vertex, |f| {
-        let c = f.call(shade, vec![world_position, world_normal, color, uv]);
+        let front = f.append(Expression::Literal(naga::Literal::Bool(false)));
+        let c = f.call(shade, vec![world_position, world_normal, color, uv, front]);
         f.store(lit, c);
+        let two_sided = uniform(cx, f, h.material.two_sided);
+        let two_sided = flag_is(f, two_sided, 1.0);
+        f.if_then(two_sided, |f| {
+            let back = f.append(Expression::Literal(naga::Literal::Bool(true)));
+            let c = f.call(shade, vec![world_position, world_normal, color, uv, back]);
+            f.store(back_lit, c);
+        });
     });
     let lit = f.load(lit);
+    let back_lit = f.load(back_lit);
     let out = f.compose(
         output,
-        vec![clip, lit, lit, world_position, world_normal, color, uv],
+        vec![
+            clip,
+            lit,
+            lit,
+            world_position,
+            world_normal,
+            color,
+            uv,
+            back_lit,
+            back_lit,
+        ],
     );
     let function = f.finish_returning(out);
     add_entry(cx, VERTEX_ENTRY, ShaderStage::Vertex, function);
@@ -282,8 +337,18 @@ fn fragment(
     let t = cx.types;
     let mut f = FunctionBuilder::new(FRAGMENT_ENTRY);
     let input = f.argument("input", output, None);
+    let boolean = cx.types.boolean(&mut cx.module.types);
+    let front_facing = f.argument(
+        "front_facing",
+        boolean,
+        Some(naga::Binding::BuiltIn(naga::BuiltIn::FrontFacing)),
+    );
     f.set_result(t.vec4, Some(location(0, None)));
-    let [flat, smooth, p, n, c, uv] = h.varyings.map(|v| read_varying(&mut f, input, v));
+    let [flat, smooth, p, n, c, uv, flat_back, smooth_back] =
+        h.varyings.map(|v| read_varying(&mut f, input, v));
+    // Back faces reach here only for a two-sided object; the others are culled.
+    let flat = f.select(front_facing, flat, flat_back);
+    let smooth = f.select(front_facing, smooth, smooth_back);
     let color = local_with(&mut f, "color", t.vec3, flat);
     let model = uniform(cx, &mut f, h.material.model);
     let gouraud = flag_is(&mut f, model, 1.0);
@@ -295,7 +360,11 @@ fn fragment(
     let per_vertex_limit = f.float(1.5);
     let per_pixel = f.binary(Op::Greater, model, per_vertex_limit);
     f.if_then(per_pixel, |f| {
-        let shaded = f.call(shade, vec![p, n, c, uv]);
+        let back_face = f.append(Expression::Unary {
+            op: naga::UnaryOperator::LogicalNot,
+            expr: front_facing,
+        });
+        let shaded = f.call(shade, vec![p, n, c, uv, back_face]);
         f.store(color, shaded);
     });
     let color = f.load(color);

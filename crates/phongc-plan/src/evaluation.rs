@@ -101,6 +101,8 @@ pub enum StageWiring {
         arguments: Vec<(ShadeInput, VertexValue)>,
         /// The varying carrying the lit colour.
         color: VaryingRef,
+        /// For a two-sided shader, the varying carrying the back faces' colour.
+        back_color: Option<VaryingRef>,
     },
     /// Per fragment: the vertex stage writes each varying, and `shade` reads them.
     Fragment {
@@ -271,8 +273,34 @@ pub struct Evaluation {
     pub ambient: Option<AmbientTerm>,
     /// The unlit model's colour.
     pub unlit: Option<Source>,
-    /// The lights' terms, if any remain.
+    /// The lights' terms, if any remain (on either side).
     pub lit: Option<LitEvaluation>,
+    /// Two-sided lighting: `shade` takes whether the face is a front face, and lights
+    /// a back face with N negated.
+    pub two_sided: Option<BackEvaluation>,
+}
+
+/// How a two-sided shader lights back faces.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BackEvaluation {
+    /// The back faces' own coefficients, where their material is not the front's;
+    /// `None`: the front's.
+    pub terms: Option<BackSources>,
+}
+
+/// The back material's terms, with what they read; the lights, N and V are the front's.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BackSources {
+    /// ke, if non-zero.
+    pub emissive: Option<Source>,
+    /// ka · ambient, if ka is non-zero.
+    pub ambient: Option<AmbientTerm>,
+    /// The unlit model's colour.
+    pub unlit: Option<Source>,
+    /// kd, if non-zero.
+    pub diffuse: Option<Source>,
+    /// The specular term, if ks is non-zero.
+    pub specular: Option<SpecularEvaluation>,
 }
 
 impl Evaluation {
@@ -325,6 +353,18 @@ pub(crate) fn wire(plan: &Equation) -> (Interface, Evaluation) {
     });
     let unlit = plan.unlit.map(|c| w.source(c));
     let lit = w.lit();
+    let two_sided = plan.two_sided.map(|t| BackEvaluation {
+        terms: t.back.map(|b| BackSources {
+            emissive: b.emissive.map(|c| w.source(c)),
+            ambient: b.ambient.map(|c| AmbientTerm {
+                coefficient: w.source(c),
+                ambient: w.lights_member(LightsField::Ambient),
+            }),
+            unlit: b.unlit.map(|c| w.source(c)),
+            diffuse: b.diffuse.map(|c| w.source(c)),
+            specular: b.specular.map(|s| w.specular(s)),
+        }),
+    });
     let stage = w.stage();
     let evaluation = Evaluation {
         position,
@@ -334,6 +374,7 @@ pub(crate) fn wire(plan: &Equation) -> (Interface, Evaluation) {
         ambient,
         unlit,
         lit,
+        two_sided,
     };
     (w.interface.finish(), evaluation)
 }
@@ -375,12 +416,12 @@ impl Wiring<'_> {
         if plan.is_lit() {
             self.camera(CameraField::NormalMatrix, MemberType::Mat3x3);
         }
-        if let Some(s) = plan.specular
+        if let Some(s) = plan.any_specular()
             && plan.reads_view()
         {
             self.view(s.viewer);
         }
-        if plan.ambient.is_some() {
+        if plan.any_ambient() {
             self.lights_member(LightsField::Ambient);
         }
         for (i, &kind) in plan.lights.iter().enumerate() {
@@ -395,7 +436,7 @@ impl Wiring<'_> {
             ] {
                 self.material(field, MemberType::Vec3);
             }
-            if let Some(s) = plan.specular {
+            if let Some(s) = plan.any_specular() {
                 self.exponent(s.exponent);
             }
         }
@@ -410,6 +451,10 @@ impl Wiring<'_> {
             Stage::Vertex => {
                 self.interface
                     .varying(VaryingValue::Color, plan.color_interpolation);
+                if plan.two_sided.is_some() {
+                    self.interface
+                        .varying(VaryingValue::BackColor, plan.color_interpolation);
+                }
             }
             Stage::Fragment => {
                 for (needed, input) in needs {
@@ -467,11 +512,10 @@ impl Wiring<'_> {
                     .has_light_ambient()
                     .then(|| self.light_member(index, LightField::Ambient)),
                 diffuse: plan
-                    .diffuse
-                    .is_some()
+                    .any_diffuse()
                     .then(|| self.light_member(index, LightField::Diffuse)),
                 specular: plan
-                    .specular
+                    .any_specular()
                     .is_some()
                     .then(|| self.light_member(index, LightField::Specular)),
             },
@@ -568,13 +612,7 @@ impl Wiring<'_> {
         }
         let normal = self.parameters.get(ShadeInput::WorldNormal);
         let diffuse = plan.diffuse.map(|c| self.source(c));
-        let specular = plan.specular.map(|s| SpecularEvaluation {
-            coefficient: self.source(s.coefficient),
-            form: s.form,
-            exponent: self.exponent(s.exponent),
-            power: s.power,
-            view: plan.reads_view().then(|| self.view(s.viewer)),
-        });
+        let specular = plan.specular.map(|s| self.specular(s));
         let lights = plan
             .lights
             .iter()
@@ -587,6 +625,16 @@ impl Wiring<'_> {
             specular,
             lights,
         })
+    }
+
+    fn specular(&mut self, s: crate::SpecularTerm) -> SpecularEvaluation {
+        SpecularEvaluation {
+            coefficient: self.source(s.coefficient),
+            form: s.form,
+            exponent: self.exponent(s.exponent),
+            power: s.power,
+            view: self.plan.reads_view().then(|| self.view(s.viewer)),
+        }
     }
 
     /// How the vertex stage computes `input`.
@@ -618,6 +666,10 @@ impl Wiring<'_> {
                 color: self
                     .interface
                     .varying(VaryingValue::Color, self.plan.color_interpolation),
+                back_color: self.plan.two_sided.map(|_| {
+                    self.interface
+                        .varying(VaryingValue::BackColor, self.plan.color_interpolation)
+                }),
             },
             Stage::Fragment => {
                 let mut varyings = Vec::new();

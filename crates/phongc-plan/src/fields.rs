@@ -103,6 +103,22 @@ pub enum MaterialField {
     AmbientSource,
     /// Where kd comes from (uber-shader).
     DiffuseSource,
+    /// Whether back faces are lit, with the back material (uber-shader).
+    TwoSided,
+    /// The back material's ke (uber-shader).
+    BackEmissive,
+    /// The back material's ka (uber-shader).
+    BackAmbient,
+    /// The back material's kd (uber-shader).
+    BackDiffuse,
+    /// The back material's ks (uber-shader).
+    BackSpecular,
+    /// The back material's n (uber-shader).
+    BackShininess,
+    /// Where the back material's ka comes from (uber-shader).
+    BackAmbientSource,
+    /// Where the back material's kd comes from (uber-shader).
+    BackDiffuseSource,
 }
 
 impl LightField {
@@ -166,6 +182,14 @@ impl Field {
                 MaterialField::Viewer => "viewer",
                 MaterialField::AmbientSource => "ambient_source",
                 MaterialField::DiffuseSource => "diffuse_source",
+                MaterialField::TwoSided => "two_sided",
+                MaterialField::BackEmissive => "back_emissive",
+                MaterialField::BackAmbient => "back_ambient",
+                MaterialField::BackDiffuse => "back_diffuse",
+                MaterialField::BackSpecular => "back_specular",
+                MaterialField::BackShininess => "back_shininess",
+                MaterialField::BackAmbientSource => "back_ambient_source",
+                MaterialField::BackDiffuseSource => "back_diffuse_source",
             },
         };
         fixed.to_string()

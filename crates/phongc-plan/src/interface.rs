@@ -115,6 +115,8 @@ pub enum VaryingInterpolation {
 pub enum VaryingValue {
     /// The lit colour (flat and Gouraud shading).
     Color,
+    /// The back faces' lit colour, for two-sided flat and Gouraud shading.
+    BackColor,
     /// The world (camera-relative) position.
     WorldPosition,
     /// The world normal, not normalized.
@@ -127,6 +129,10 @@ pub enum VaryingValue {
     FlatColor,
     /// The uber-shader's smoothly interpolated colour.
     SmoothColor,
+    /// The uber-shader's flat-interpolated back-face colour.
+    FlatBackColor,
+    /// The uber-shader's smoothly interpolated back-face colour.
+    SmoothBackColor,
 }
 
 impl VaryingValue {
@@ -134,12 +140,15 @@ impl VaryingValue {
     pub fn name(self) -> &'static str {
         match self {
             VaryingValue::Color => "color",
+            VaryingValue::BackColor => "back_color",
             VaryingValue::WorldPosition => "world_position",
             VaryingValue::WorldNormal => "world_normal",
             VaryingValue::VertexColor => "vertex_color",
             VaryingValue::Uv => "uv",
             VaryingValue::FlatColor => "flat_color",
             VaryingValue::SmoothColor => "smooth_color",
+            VaryingValue::FlatBackColor => "flat_back_color",
+            VaryingValue::SmoothBackColor => "smooth_back_color",
         }
     }
 
@@ -148,11 +157,14 @@ impl VaryingValue {
         match self {
             VaryingValue::Uv => VertexFormat::Float32x2,
             VaryingValue::Color
+            | VaryingValue::BackColor
             | VaryingValue::WorldPosition
             | VaryingValue::WorldNormal
             | VaryingValue::VertexColor
             | VaryingValue::FlatColor
-            | VaryingValue::SmoothColor => VertexFormat::Float32x3,
+            | VaryingValue::SmoothColor
+            | VaryingValue::FlatBackColor
+            | VaryingValue::SmoothBackColor => VertexFormat::Float32x3,
         }
     }
 

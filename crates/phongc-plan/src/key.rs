@@ -4,7 +4,7 @@
 //! same key generate the same code. Floats are written as their bit patterns: two
 //! materials that print alike but differ in the last bit are different variants.
 
-use crate::{Coefficient, Equation, Exponent, LightingPlan, SpecularTerm};
+use crate::{Coefficient, Equation, Exponent, FaceTerms, LightingPlan, SpecularTerm, TwoSided};
 use std::fmt::Write;
 
 fn coefficient(out: &mut String, label: &str, c: Option<Coefficient>) {
@@ -46,6 +46,7 @@ pub(crate) fn variant_key(plan: &LightingPlan) -> String {
         specular,
         lights,
         light_colors,
+        two_sided,
     } = equation;
     let mut out = String::from("v1;");
     let _ = write!(out, "stage={stage:?}/{color_interpolation:?};");
@@ -53,24 +54,7 @@ pub(crate) fn variant_key(plan: &LightingPlan) -> String {
     coefficient(&mut out, "ka", *ambient);
     coefficient(&mut out, "unlit", *unlit);
     coefficient(&mut out, "kd", *diffuse);
-    match specular {
-        None => out.push_str("ks=0;"),
-        Some(SpecularTerm {
-            coefficient: ks,
-            form,
-            exponent,
-            power,
-            viewer,
-        }) => {
-            coefficient(&mut out, "ks", Some(*ks));
-            let exponent = match exponent {
-                Exponent::Zero => "0".to_string(),
-                Exponent::Constant(n) => format!("{:08x}", n.to_bits()),
-                Exponent::Uniform => "u".to_string(),
-            };
-            let _ = write!(out, "spec={form:?}/{viewer:?}/n={exponent}/{power:?};");
-        }
-    }
+    specular_term(&mut out, *specular);
     let lights: Vec<&str> = lights
         .iter()
         .map(|k| match k {
@@ -85,5 +69,44 @@ pub(crate) fn variant_key(plan: &LightingPlan) -> String {
     if *light_colors == crate::LightColorForm::Separate {
         out.push_str(";colors=separate");
     }
+    if let Some(TwoSided { back }) = two_sided {
+        out.push_str(";two_sided");
+        if let Some(FaceTerms {
+            emissive,
+            ambient,
+            unlit,
+            diffuse,
+            specular,
+        }) = back
+        {
+            out.push_str(";back:");
+            coefficient(&mut out, "ke", *emissive);
+            coefficient(&mut out, "ka", *ambient);
+            coefficient(&mut out, "unlit", *unlit);
+            coefficient(&mut out, "kd", *diffuse);
+            specular_term(&mut out, *specular);
+        }
+    }
     out
+}
+
+fn specular_term(out: &mut String, specular: Option<SpecularTerm>) {
+    match specular {
+        None => out.push_str("ks=0;"),
+        Some(SpecularTerm {
+            coefficient: ks,
+            form,
+            exponent,
+            power,
+            viewer,
+        }) => {
+            coefficient(out, "ks", Some(ks));
+            let exponent = match exponent {
+                Exponent::Zero => "0".to_string(),
+                Exponent::Constant(n) => format!("{:08x}", n.to_bits()),
+                Exponent::Uniform => "u".to_string(),
+            };
+            let _ = write!(out, "spec={form:?}/{viewer:?}/n={exponent}/{power:?};");
+        }
+    }
 }

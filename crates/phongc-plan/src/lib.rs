@@ -17,9 +17,9 @@ pub mod layout;
 pub mod uber;
 
 pub use evaluation::{
-    AmbientTerm, ArgumentRef, ClipTransform, Evaluation, ExponentSource, LightColorRefs,
-    LightEvaluation, LitEvaluation, ShadeInput, Source, SpecularEvaluation, SpotCone, StageWiring,
-    TextureRead, VertexValue, View,
+    AmbientTerm, ArgumentRef, BackEvaluation, BackSources, ClipTransform, Evaluation,
+    ExponentSource, LightColorRefs, LightEvaluation, LitEvaluation, ShadeInput, Source,
+    SpecularEvaluation, SpotCone, StageWiring, TextureRead, VertexValue, View,
 };
 pub use fields::{CameraField, Field, LightField, LightsField, MaterialField};
 pub use handles::{BindingRef, InputRef, MemberRef, VaryingRef};
@@ -154,6 +154,32 @@ pub struct Equation {
     pub lights: Vec<LightKind>,
     /// One colour per light, or ambient, diffuse and specular colours.
     pub light_colors: LightColorForm,
+    /// Two-sided lighting: back faces lit with N negated.
+    pub two_sided: Option<TwoSided>,
+}
+
+/// Two-sided lighting (GL_LIGHT_MODEL_TWO_SIDE): back faces are drawn and lit with N
+/// negated.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TwoSided {
+    /// The back faces' own terms, where their material is not the front's; `None`: the
+    /// front's terms.
+    pub back: Option<FaceTerms>,
+}
+
+/// The coefficients of one side of a two-sided shader: [`Equation`]'s terms of that name.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FaceTerms {
+    /// ke, if non-zero.
+    pub emissive: Option<Coefficient>,
+    /// ka, if non-zero.
+    pub ambient: Option<Coefficient>,
+    /// The unlit model's colour.
+    pub unlit: Option<Coefficient>,
+    /// kd, if non-zero and lit.
+    pub diffuse: Option<Coefficient>,
+    /// The specular term, if ks is non-zero and lit.
+    pub specular: Option<SpecularTerm>,
 }
 
 /// Everything needed to generate one shader: its equation, the interface the host
@@ -193,9 +219,34 @@ impl Equation {
         !self.lights.is_empty()
     }
 
+    /// The back faces' own terms, if they have any.
+    pub fn back(&self) -> Option<&FaceTerms> {
+        self.two_sided.as_ref().and_then(|t| t.back.as_ref())
+    }
+
+    /// The specular term of either side (the form, viewer and power are the shader's, the
+    /// same on both).
+    pub fn any_specular(&self) -> Option<SpecularTerm> {
+        self.specular
+            .or_else(|| self.back().and_then(|b| b.specular))
+    }
+
+    /// Whether either side has a diffuse term.
+    pub fn any_diffuse(&self) -> bool {
+        self.diffuse.is_some() || self.back().is_some_and(|b| b.diffuse.is_some())
+    }
+
+    /// Whether either side has an ambient term.
+    pub fn any_ambient(&self) -> bool {
+        self.ambient.is_some() || self.back().is_some_and(|b| b.ambient.is_some())
+    }
+
     /// Whether the world-space position is needed by the equation.
     pub fn needs_position(&self) -> bool {
-        self.has_positional_light() || self.specular.is_some_and(|s| s.viewer == Viewer::Local)
+        self.has_positional_light()
+            || self
+                .any_specular()
+                .is_some_and(|s| s.viewer == Viewer::Local)
     }
 
     /// Whether a light's L depends on the surface point (a point or spot light).
@@ -207,17 +258,23 @@ impl Equation {
 
     /// Whether each light reflects its own ambient colour (ka · ambient_l).
     pub fn has_light_ambient(&self) -> bool {
-        self.light_colors == LightColorForm::Separate && self.ambient.is_some()
+        self.light_colors == LightColorForm::Separate && self.any_ambient()
     }
 
-    /// Every coefficient the shader evaluates.
+    /// Every coefficient the shader evaluates, on either side.
     fn coefficients(&self) -> impl Iterator<Item = Coefficient> {
+        let back = self.back().copied();
         [
             self.emissive,
             self.ambient,
             self.unlit,
             self.diffuse,
             self.specular.map(|s| s.coefficient),
+            back.and_then(|b| b.emissive),
+            back.and_then(|b| b.ambient),
+            back.and_then(|b| b.unlit),
+            back.and_then(|b| b.diffuse),
+            back.and_then(|b| b.specular).map(|s| s.coefficient),
         ]
         .into_iter()
         .flatten()
@@ -226,14 +283,14 @@ impl Equation {
     /// Whether H is the same everywhere for directional lights: halfway form with an
     /// infinite viewer. The host then passes it per light (`light<i>_halfway`).
     pub fn halfway_is_constant(&self) -> bool {
-        self.specular
+        self.any_specular()
             .is_some_and(|s| s.form == SpecularForm::Halfway && s.viewer == Viewer::Infinite)
     }
 
     /// Whether a specular term reads V: the reflect form always; the halfway form unless
     /// every light's H is the same everywhere.
     pub fn reads_view(&self) -> bool {
-        self.specular.is_some_and(|s| {
+        self.any_specular().is_some_and(|s| {
             s.form == SpecularForm::Reflect
                 || !self.halfway_is_constant()
                 || self.has_positional_light()
@@ -270,7 +327,7 @@ impl Equation {
         self.coefficients()
             .any(|c| matches!(c, Coefficient::Uniform(_)))
             || self
-                .specular
+                .any_specular()
                 .is_some_and(|s| s.exponent == Exponent::Uniform)
     }
 }
@@ -291,10 +348,11 @@ fn baked(c: &CheckedCoefficient, slot: TextureSlot) -> Option<Coefficient> {
     })
 }
 
-/// Plans a checked shader.
-pub fn plan(shader: &Shader) -> LightingPlan {
+/// The coefficients of `material` (`None`: the material uniform) as `shader` evaluates
+/// them: zero terms dropped, lit terms only with lights.
+fn face_terms(shader: &Shader, material: Option<&phongc_check::Material>) -> FaceTerms {
     let has_lights = !shader.lights.is_empty() && shader.model != Model::Unlit;
-    let (emissive, ambient, diffuse, specular_coefficient, exponent) = match &shader.material {
+    let (emissive, ambient, diffuse, specular_coefficient, exponent) = match material {
         Some(m) => (
             baked(
                 &CheckedCoefficient::Constant(m.emissive),
@@ -321,20 +379,39 @@ pub fn plan(shader: &Shader) -> LightingPlan {
         ),
     };
     let unlit = shader.model == Model::Unlit;
-    let diffuse_term = if has_lights { diffuse } else { None };
-    let specular = specular_coefficient
-        .filter(|_| has_lights)
-        .map(|coefficient| SpecularTerm {
-            coefficient,
-            form: shader.specular,
-            exponent,
-            power: shader.power,
-            viewer: shader.viewer,
-        });
-    let ambient = if unlit { None } else { ambient };
+    FaceTerms {
+        emissive,
+        ambient: if unlit { None } else { ambient },
+        unlit: if unlit { diffuse } else { None },
+        diffuse: if has_lights && !unlit { diffuse } else { None },
+        specular: specular_coefficient
+            .filter(|_| has_lights)
+            .map(|coefficient| SpecularTerm {
+                coefficient,
+                form: shader.specular,
+                exponent,
+                power: shader.power,
+                viewer: shader.viewer,
+            }),
+    }
+}
+
+/// Plans a checked shader.
+pub fn plan(shader: &Shader) -> LightingPlan {
+    let has_lights = !shader.lights.is_empty() && shader.model != Model::Unlit;
+    let front = face_terms(shader, shader.material.as_ref());
+    let two_sided = shader.two_sided.then(|| TwoSided {
+        back: shader
+            .back_material
+            .as_ref()
+            .map(|m| face_terms(shader, Some(m))),
+    });
+    let back = two_sided.and_then(|t| t.back);
+    let reflects = |t: &FaceTerms| t.diffuse.is_some() || t.specular.is_some();
+    let ambient_anywhere = front.ambient.is_some() || back.is_some_and(|b| b.ambient.is_some());
     let light_ambient =
-        has_lights && shader.light_colors == LightColorForm::Separate && ambient.is_some();
-    let lights = if diffuse_term.is_some() || specular.is_some() || light_ambient {
+        has_lights && shader.light_colors == LightColorForm::Separate && ambient_anywhere;
+    let lights = if reflects(&front) || back.as_ref().is_some_and(reflects) || light_ambient {
         shader.lights.clone()
     } else {
         Vec::new()
@@ -355,13 +432,14 @@ pub fn plan(shader: &Shader) -> LightingPlan {
         } else {
             VaryingInterpolation::Perspective
         },
-        emissive,
-        ambient,
-        unlit: if unlit { diffuse } else { None },
-        diffuse: diffuse_term,
-        specular,
+        emissive: front.emissive,
+        ambient: front.ambient,
+        unlit: front.unlit,
+        diffuse: front.diffuse,
+        specular: front.specular,
         lights,
         light_colors,
+        two_sided,
     };
     let (interface, evaluation) = evaluation::wire(&equation);
     LightingPlan {

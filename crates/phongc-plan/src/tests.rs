@@ -17,6 +17,8 @@ fn shader(
         power: PowerForm::Exact,
         lights,
         light_colors: Default::default(),
+        two_sided: false,
+        back_material: None,
         viewer,
         span: Span::new(0, 0, 0),
     }

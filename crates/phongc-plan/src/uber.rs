@@ -69,8 +69,8 @@ pub struct UberHandles {
     /// The position, normal, colour and UV attributes.
     pub inputs: [InputRef; 4],
     /// The flat colour, smooth colour, world position, world normal, vertex colour and UV
-    /// varyings.
-    pub varyings: [VaryingRef; 6],
+    /// varyings, then the flat and smooth back-face colours.
+    pub varyings: [VaryingRef; 8],
     /// `view_proj`, `model`, `normal_matrix`, `eye_position`, `view_direction`.
     pub camera: [MemberRef; 5],
     /// The scene's ambient colour.
@@ -112,6 +112,31 @@ pub struct UberMaterial {
     pub diffuse_source: MemberRef,
     /// The power form flag.
     pub power: MemberRef,
+    /// Whether back faces are lit (with the back material).
+    pub two_sided: MemberRef,
+    /// The back material: ke, ka, kd, ks, n, where ka and kd come from.
+    pub back: UberBackMaterial,
+}
+
+/// The uber-shader's back-material members (the front's for an object without one). Its
+/// textures are the front material's: a back material textured otherwise is drawn with
+/// them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct UberBackMaterial {
+    /// ke.
+    pub emissive: MemberRef,
+    /// ka.
+    pub ambient: MemberRef,
+    /// kd.
+    pub diffuse: MemberRef,
+    /// ks.
+    pub specular: MemberRef,
+    /// n.
+    pub shininess: MemberRef,
+    /// Where ka comes from.
+    pub ambient_source: MemberRef,
+    /// Where kd comes from.
+    pub diffuse_source: MemberRef,
 }
 
 /// The value of the `model` flag.
@@ -185,6 +210,8 @@ pub fn uber_plan() -> UberPlan {
         (VaryingValue::WorldNormal, smooth),
         (VaryingValue::VertexColor, smooth),
         (VaryingValue::Uv, smooth),
+        (VaryingValue::FlatBackColor, VaryingInterpolation::Flat),
+        (VaryingValue::SmoothBackColor, smooth),
     ]
     .map(|(value, interpolation)| b.varying(value, interpolation));
     let camera = [
@@ -220,6 +247,16 @@ pub fn uber_plan() -> UberPlan {
         ambient_source: m(MaterialField::AmbientSource, F32),
         diffuse_source: m(MaterialField::DiffuseSource, F32),
         power: m(MaterialField::Power, F32),
+        two_sided: m(MaterialField::TwoSided, F32),
+        back: UberBackMaterial {
+            emissive: m(MaterialField::BackEmissive, Vec3),
+            ambient: m(MaterialField::BackAmbient, Vec3),
+            diffuse: m(MaterialField::BackDiffuse, Vec3),
+            specular: m(MaterialField::BackSpecular, Vec3),
+            shininess: m(MaterialField::BackShininess, F32),
+            ambient_source: m(MaterialField::BackAmbientSource, F32),
+            diffuse_source: m(MaterialField::BackDiffuseSource, F32),
+        },
     };
     let sampler = b.sampler();
     let textures = [TextureSlot::Diffuse, TextureSlot::Ambient].map(|slot| (slot, b.texture(slot)));

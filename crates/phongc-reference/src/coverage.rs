@@ -56,6 +56,8 @@ pub struct Coverage {
     /// interpolated attributes are not defined to any accuracy (a zero-area triangle in
     /// f64 has some area in the GPU's f32). Such a pixel's shading cannot be compared.
     pub ill_conditioned: Vec<bool>,
+    /// Whether the pixel's triangle is a back face (only a two-sided object draws them).
+    pub back_facing: Vec<bool>,
 }
 
 /// One object to rasterize: its triangles and object → clip matrix.
@@ -64,6 +66,8 @@ pub(crate) struct Drawable<'a> {
     pub object_to_clip: DMat4,
     /// The object's transform mirrors: its front faces turn the other way.
     pub mirrored: bool,
+    /// Its back faces are drawn too (two-sided lighting), not culled.
+    pub two_sided: bool,
 }
 
 /// How a setup's corners map to the original triangle's vertices.
@@ -114,6 +118,8 @@ struct Setup {
     corners: Corners,
     /// Inclusive pixel bounds, the fragile distance included.
     bounds: [i64; 4],
+    /// A back face of a two-sided object.
+    back: bool,
 }
 
 struct Viewport {
@@ -146,6 +152,7 @@ impl Viewport {
         triangle: u32,
         clip: [DVec4; 3],
         corners: Corners,
+        two_sided: bool,
     ) -> Option<Setup> {
         let largest = self.width.max(self.height);
         let mut snapped = [[0i64; 2]; 3];
@@ -170,24 +177,28 @@ impl Viewport {
                 rounding.max(0.5 * largest * TRANSFORM_ULPS * terms / c.w.abs() / 16_777_216.0);
         }
         let [[x0, y0], [x1, y1], [x2, y2]] = snapped;
-        // Counter-clockwise in NDC (y up) has negative area on the y-down screen; anything
-        // else is a back face or has no area.
+        // Counter-clockwise in NDC (y up) has negative area on the y-down screen; positive
+        // area is a back face, culled unless the object is two-sided; zero area is nothing.
         let area = edge(x0, y0, x1, y1, x2, y2);
-        if area >= 0 {
+        let back = area > 0;
+        if area == 0 || (back && !two_sided) {
             return None;
         }
-        // Swap corners 1 and 2 to rasterize with positive area.
-        let x = [x0, x2, x1];
-        let y = [y0, y2, y1];
-        z.swap(1, 2);
-        inverse_w.swap(1, 2);
-        screen.swap(1, 2);
-        let screen_area = float_edge(screen[0], screen[1], screen[2]);
-        let corners = match corners {
-            Corners::Reordered(o) => Corners::Reordered([o[0], o[2], o[1]]),
-            Corners::Clipped(c) => Corners::Clipped(Box::new([c[0], c[2], c[1]])),
+        let (x, y, corners, area) = if back {
+            // Already positive in this order.
+            ([x0, x1, x2], [y0, y1, y2], corners, area)
+        } else {
+            // Swap corners 1 and 2 to rasterize with positive area.
+            z.swap(1, 2);
+            inverse_w.swap(1, 2);
+            screen.swap(1, 2);
+            let corners = match corners {
+                Corners::Reordered(o) => Corners::Reordered([o[0], o[2], o[1]]),
+                Corners::Clipped(c) => Corners::Clipped(Box::new([c[0], c[2], c[1]])),
+            };
+            ([x0, x2, x1], [y0, y2, y1], corners, -area)
         };
-        let area = -area;
+        let screen_area = float_edge(screen[0], screen[1], screen[2]);
         let fragile_distance = 1.0 / ONE as f64 + rounding;
         let longest = (0..3)
             .map(|i| {
@@ -248,6 +259,7 @@ impl Viewport {
             depth_slack,
             corners,
             bounds,
+            back,
         })
     }
 
@@ -259,13 +271,18 @@ impl Viewport {
         object: u32,
         index: u32,
         clip: [DVec4; 3],
-        mirrored: bool,
+        drawable: &Drawable<'_>,
         out: &mut Vec<Setup>,
     ) {
-        let order: [u8; 3] = if mirrored { [0, 2, 1] } else { [0, 1, 2] };
+        let order: [u8; 3] = if drawable.mirrored {
+            [0, 2, 1]
+        } else {
+            [0, 1, 2]
+        };
+        let two_sided = drawable.two_sided;
         let ordered = order.map(|i| clip[usize::from(i)]);
         if self.band.contains(&ordered) {
-            out.extend(self.setup(object, index, ordered, Corners::Reordered(order)));
+            out.extend(self.setup(object, index, ordered, Corners::Reordered(order), two_sided));
             return;
         }
         let corner = |i: u8| ClipVertex {
@@ -282,6 +299,7 @@ impl Viewport {
                 index,
                 [a.clip, b.clip, c.clip],
                 Corners::Clipped(Box::new([a.bary, b.bary, c.bary])),
+                two_sided,
             ));
         }
     }
@@ -321,7 +339,7 @@ pub(crate) fn rasterize(objects: &[Drawable<'_>], width: u32, height: u32) -> Co
                 for (k, tri) in indices.chunks_exact(3).enumerate() {
                     let triangle = (chunk * 4096 + k) as u32;
                     let corners = [0, 1, 2].map(|i| clip[tri[i] as usize]);
-                    viewport.triangle(index as u32, triangle, corners, drawable.mirrored, &mut out);
+                    viewport.triangle(index as u32, triangle, corners, drawable, &mut out);
                 }
                 out
             })
@@ -351,6 +369,7 @@ pub(crate) fn rasterize(objects: &[Drawable<'_>], width: u32, height: u32) -> Co
         weights: vec![DVec3::ZERO; pixels],
         fragile: vec![false; pixels],
         ill_conditioned: vec![false; pixels],
+        back_facing: vec![false; pixels],
     };
     let band_pixels = BAND_ROWS * width as usize;
     coverage
@@ -360,9 +379,10 @@ pub(crate) fn rasterize(objects: &[Drawable<'_>], width: u32, height: u32) -> Co
         .zip(coverage.weights.par_chunks_mut(band_pixels))
         .zip(coverage.fragile.par_chunks_mut(band_pixels))
         .zip(coverage.ill_conditioned.par_chunks_mut(band_pixels))
+        .zip(coverage.back_facing.par_chunks_mut(band_pixels))
         .enumerate()
         .for_each(
-            |(band, ((((object, triangle), weights), fragile), ill_conditioned))| {
+            |(band, (((((object, triangle), weights), fragile), ill_conditioned), back_facing))| {
                 let n = object.len();
                 let mut state = BandState {
                     depth: vec![1.0; n],
@@ -377,6 +397,7 @@ pub(crate) fn rasterize(objects: &[Drawable<'_>], width: u32, height: u32) -> Co
                     triangle,
                     weights,
                     ill_conditioned,
+                    back_facing,
                 };
                 for &i in &bins[band] {
                     let s = &setups[i as usize];
@@ -399,6 +420,7 @@ struct BandOutput<'a> {
     triangle: &'a mut [u32],
     weights: &'a mut [DVec3],
     ill_conditioned: &'a mut [bool],
+    back_facing: &'a mut [bool],
 }
 
 fn rasterize_row(s: &Setup, y: i64, row: usize, state: &mut BandState, out: &mut BandOutput<'_>) {
@@ -453,6 +475,7 @@ fn rasterize_row(s: &Setup, y: i64, row: usize, state: &mut BandState, out: &mut
             out.triangle[p] = s.triangle;
             out.weights[p] = s.corners.weights(b.map(|v| v / sum));
             out.ill_conditioned[p] = s.thin;
+            out.back_facing[p] = s.back;
         } else {
             state.others[p] = state.others[p].min(z - s.depth_slack);
         }
@@ -486,6 +509,7 @@ mod tests {
                 mesh: m,
                 object_to_clip: DMat4::IDENTITY,
                 mirrored: false,
+                two_sided: false,
             }],
             size,
             size,

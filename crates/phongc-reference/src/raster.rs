@@ -4,10 +4,10 @@
 //! shaded under several models).
 
 use crate::coverage::{BACKGROUND, Coverage, Drawable, rasterize};
-use crate::lighting::{Environment, SurfacePoint, shade_object};
+use crate::lighting::{Environment, SurfacePoint, shade, shade_object};
 use crate::sampling::Textures;
 use glam::{DMat3, DMat4, DVec3};
-use phongc_check::{Model, Scene};
+use phongc_check::{Model, Object, Scene};
 use phongc_scene::{
     CameraMatrices, MeshData, TextureError, build_mesh, camera_matrices, model_matrix,
     normal_matrix,
@@ -53,6 +53,8 @@ struct ObjectGeometry {
     normals: DMat3,
     /// The transform mirrors, so front faces turn clockwise.
     mirrored: bool,
+    /// Back faces are drawn and lit too.
+    two_sided: bool,
 }
 
 impl SceneGeometry {
@@ -69,6 +71,7 @@ impl SceneGeometry {
                         model,
                         normals: normal_matrix(&model),
                         mirrored: phongc_scene::mirrors(&object.transform),
+                        two_sided: object.two_sided,
                     }
                 })
                 .collect(),
@@ -91,6 +94,7 @@ pub fn rasterize_scene(
             mesh: &g.mesh,
             object_to_clip: camera.view_projection * g.model,
             mirrored: g.mirrored,
+            two_sided: g.two_sided,
         })
         .collect();
     rasterize(&drawables, width, height)
@@ -138,12 +142,13 @@ pub fn shade_scene(
             let t = coverage.triangle[p] as usize;
             let tri = [0, 1, 2].map(|k| g.mesh.indices[3 * t + k] as usize);
             let w = coverage.weights[p];
+            let face = Face::of(coverage.back_facing[p]);
             match o.model {
-                Model::Flat => lit[object as usize][tri[0]],
+                Model::Flat => lit[face.index()][object as usize][tri[0]],
                 Model::Gouraud => {
                     // Each vertex's colour is in [0, 1], but the weights of a pixel that
                     // coverage puts in a sliver may not be: SPEC §2 clamps the output.
-                    let l = &lit[object as usize];
+                    let l = &lit[face.index()][object as usize];
                     (w.x * l[tri[0]] + w.y * l[tri[1]] + w.z * l[tri[2]])
                         .clamp(DVec3::ZERO, DVec3::ONE)
                 }
@@ -153,8 +158,9 @@ pub fn shade_scene(
                         w.x * v(0) + w.y * v(1) + w.z * v(2)
                     };
                     let uv = |i: usize| glam::Vec2::from(g.mesh.uvs[tri[i]]).as_dvec2();
-                    shade_object(
+                    shade_face(
                         o,
+                        face,
                         &env,
                         &SurfacePoint {
                             position: g.model.transform_point3(mix3(&g.mesh.positions)),
@@ -167,6 +173,43 @@ pub fn shade_scene(
             }
         })
         .collect())
+}
+
+/// Which side of a surface a pixel or vertex is lit for.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Face {
+    Front,
+    /// A two-sided object's back face (GL_LIGHT_MODEL_TWO_SIDE).
+    Back,
+}
+
+impl Face {
+    fn of(back: bool) -> Self {
+        if back { Face::Back } else { Face::Front }
+    }
+
+    fn index(self) -> usize {
+        self as usize
+    }
+}
+
+/// `object` shaded at `point` as its `face` is: a back face with its back material (the
+/// front one where it has none) and the normal negated.
+fn shade_face(object: &Object, face: Face, env: &Environment<'_>, point: &SurfacePoint) -> DVec3 {
+    match face {
+        Face::Front => shade_object(object, env, point),
+        Face::Back => shade(
+            object.back_material.as_ref().unwrap_or(&object.material),
+            object.model,
+            object.specular,
+            object.power,
+            env,
+            &SurfacePoint {
+                normal: -point.normal,
+                ..*point
+            },
+        ),
+    }
 }
 
 fn environment<'a>(
@@ -184,66 +227,75 @@ fn environment<'a>(
     }
 }
 
-/// Per object, the vertex stage's lit colour (flat and Gouraud shading) of every vertex
-/// a visible triangle uses; other vertices are never lit.
+/// Per face (front, back), per object, the vertex stage's lit colour (flat and Gouraud
+/// shading) of every vertex a visible triangle of that face uses; other vertices are
+/// never lit.
 fn vertex_colours(
     scene: &Scene,
     geometry: &SceneGeometry,
     coverage: &Coverage,
     env: &Environment<'_>,
-) -> Vec<Vec<DVec3>> {
-    let mut needed: Vec<Vec<bool>> = scene
-        .objects
-        .iter()
-        .zip(&geometry.objects)
-        .map(|(o, g)| match o.model {
-            Model::Flat | Model::Gouraud => vec![false; g.mesh.vertex_count()],
-            _ => Vec::new(),
-        })
-        .collect();
-    for (&object, &t) in coverage.object.iter().zip(&coverage.triangle) {
-        if object == BACKGROUND {
-            continue;
+) -> [Vec<Vec<DVec3>>; 2] {
+    [Face::Front, Face::Back].map(|face| {
+        let mut needed: Vec<Vec<bool>> = scene
+            .objects
+            .iter()
+            .zip(&geometry.objects)
+            .map(|(o, g)| match o.model {
+                Model::Flat | Model::Gouraud => vec![false; g.mesh.vertex_count()],
+                _ => Vec::new(),
+            })
+            .collect();
+        for ((&object, &t), &back) in coverage
+            .object
+            .iter()
+            .zip(&coverage.triangle)
+            .zip(&coverage.back_facing)
+        {
+            if object == BACKGROUND || Face::of(back) != face {
+                continue;
+            }
+            let marks = &mut needed[object as usize];
+            if marks.is_empty() {
+                continue;
+            }
+            let indices = &geometry.objects[object as usize].mesh.indices;
+            let corners = match scene.objects[object as usize].model {
+                Model::Flat => 1,
+                _ => 3,
+            };
+            for k in 0..corners {
+                marks[indices[3 * t as usize + k] as usize] = true;
+            }
         }
-        let marks = &mut needed[object as usize];
-        if marks.is_empty() {
-            continue;
-        }
-        let indices = &geometry.objects[object as usize].mesh.indices;
-        let corners = match scene.objects[object as usize].model {
-            Model::Flat => 1,
-            _ => 3,
-        };
-        for k in 0..corners {
-            marks[indices[3 * t as usize + k] as usize] = true;
-        }
-    }
-    needed
-        .iter()
-        .zip(scene.objects.iter().zip(&geometry.objects))
-        .map(|(marks, (o, g))| {
-            marks
-                .par_iter()
-                .enumerate()
-                .map(|(i, &needed)| {
-                    if !needed {
-                        return DVec3::ZERO;
-                    }
-                    let mesh = &g.mesh;
-                    shade_object(
-                        o,
-                        env,
-                        &SurfacePoint {
-                            position: g
-                                .model
-                                .transform_point3(glam::Vec3::from(mesh.positions[i]).as_dvec3()),
-                            normal: g.normals * glam::Vec3::from(mesh.normals[i]).as_dvec3(),
-                            vertex_color: glam::Vec3::from(mesh.colors[i]).as_dvec3(),
-                            uv: glam::Vec2::from(mesh.uvs[i]).as_dvec2(),
-                        },
-                    )
-                })
-                .collect()
-        })
-        .collect()
+        needed
+            .iter()
+            .zip(scene.objects.iter().zip(&geometry.objects))
+            .map(|(marks, (o, g))| {
+                marks
+                    .par_iter()
+                    .enumerate()
+                    .map(|(i, &needed)| {
+                        if !needed {
+                            return DVec3::ZERO;
+                        }
+                        let mesh = &g.mesh;
+                        shade_face(
+                            o,
+                            face,
+                            env,
+                            &SurfacePoint {
+                                position: g.model.transform_point3(
+                                    glam::Vec3::from(mesh.positions[i]).as_dvec3(),
+                                ),
+                                normal: g.normals * glam::Vec3::from(mesh.normals[i]).as_dvec3(),
+                                vertex_color: glam::Vec3::from(mesh.colors[i]).as_dvec3(),
+                                uv: glam::Vec2::from(mesh.uvs[i]).as_dvec2(),
+                            },
+                        )
+                    })
+                    .collect()
+            })
+            .collect()
+    })
 }

@@ -25,6 +25,10 @@ pub(crate) struct Entry {
     vertex_inputs: Vec<VertexInput>,
     bindings: Vec<BindingRecord>,
     uniform_layouts: Vec<Layout>,
+    /// `true` for a two-sided shader, whose back faces the host must draw (no culling);
+    /// absent otherwise, so that the records of one-sided shaders are as they were.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    two_sided: bool,
 }
 
 #[derive(Serialize)]
@@ -192,6 +196,7 @@ pub(crate) fn entry(
             .iter()
             .filter_map(|b| b.layout().map(layout))
             .collect(),
+        two_sided: shader.plan.equation.two_sided.is_some(),
     }
 }
 

@@ -43,12 +43,14 @@ pub(super) fn object_draw(
     } else {
         wgpu::FrontFace::Ccw
     };
+    // GL_LIGHT_MODEL_TWO_SIDE: a two-sided object's back faces are drawn (and lit).
+    let cull_mode = (!object.two_sided).then_some(wgpu::Face::Back);
     let pipeline = color_pipeline(
         device,
         shader.name,
         (&module, &pipeline_layout),
         &vertex_layout,
-        front_face,
+        (front_face, cull_mode),
         format,
     );
     let bind_group = bind_group(
@@ -62,6 +64,7 @@ pub(super) fn object_draw(
     )?;
     Ok(ObjectDraw {
         front_face,
+        cull_mode,
         module,
         pipeline_layout,
         vertex_buffers: vertex_buffers(device, shader.interface, &mesh),
@@ -102,7 +105,7 @@ fn color_pipeline(
     label: &str,
     (module, layout): (&wgpu::ShaderModule, &wgpu::PipelineLayout),
     vertex_layout: &VertexLayout,
-    front_face: wgpu::FrontFace,
+    (front_face, cull_mode): (wgpu::FrontFace, Option<wgpu::Face>),
     format: ColorFormat,
 ) -> wgpu::RenderPipeline {
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
@@ -114,7 +117,7 @@ fn color_pipeline(
             compilation_options: Default::default(),
             buffers: &buffer_layouts(vertex_layout),
         },
-        primitive: primitive_state(front_face),
+        primitive: primitive_state(front_face, cull_mode),
         depth_stencil: Some(depth_state()),
         multisample: Default::default(),
         fragment: Some(wgpu::FragmentState {

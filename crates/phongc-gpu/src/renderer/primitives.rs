@@ -104,7 +104,7 @@ fn id_pipeline(
             compilation_options: Default::default(),
             buffers: &buffer_layouts(&object.vertex_layout),
         },
-        primitive: super::primitive_state(object.front_face),
+        primitive: super::primitive_state(object.front_face, object.cull_mode),
         depth_stencil: Some(super::depth_state()),
         multisample: Default::default(),
         fragment: Some(wgpu::FragmentState {

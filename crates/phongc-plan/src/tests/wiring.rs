@@ -119,12 +119,20 @@ impl Walk<'_> {
             }
         }
         match &e.stage {
-            StageWiring::Vertex { arguments, color } => {
+            StageWiring::Vertex {
+                arguments,
+                color,
+                back_color,
+            } => {
                 for (i, &(input, value)) in arguments.iter().enumerate() {
                     assert_eq!(e.parameters()[i], input);
                     self.vertex_value(value, input);
                 }
                 self.varying(*color, VaryingValue::Color);
+                assert_eq!(back_color.is_some(), e.two_sided.is_some());
+                if let Some(back) = back_color {
+                    self.varying(*back, VaryingValue::BackColor);
+                }
             }
             StageWiring::Fragment {
                 varyings,
@@ -151,17 +159,32 @@ impl Walk<'_> {
         if let Some(c) = e.unlit {
             self.source(c, MaterialField::Diffuse);
         }
+        let back = e.two_sided.as_ref().and_then(|t| t.terms);
+        if let Some(b) = back {
+            if let Some(c) = b.emissive {
+                self.source(c, MaterialField::Emissive);
+            }
+            if let Some(a) = b.ambient {
+                self.source(a.coefficient, MaterialField::Ambient);
+                self.member(a.ambient, Field::Lights(LightsField::Ambient));
+            }
+            if let Some(c) = b.unlit {
+                self.source(c, MaterialField::Diffuse);
+            }
+        }
         if let Some(lit) = &e.lit {
-            self.lit(lit);
+            self.lit(lit, back);
         }
     }
 
-    fn lit(&mut self, lit: &LitEvaluation) {
+    fn lit(&mut self, lit: &LitEvaluation, back: Option<BackSources>) {
         self.argument(lit.normal, ShadeInput::WorldNormal);
-        if let Some(c) = lit.diffuse {
+        let back_diffuse = back.and_then(|b| b.diffuse);
+        for c in lit.diffuse.into_iter().chain(back_diffuse) {
             self.source(c, MaterialField::Diffuse);
         }
-        if let Some(s) = lit.specular {
+        let back_specular = back.and_then(|b| b.specular);
+        for s in lit.specular.into_iter().chain(back_specular) {
             self.source(s.coefficient, MaterialField::Specular);
             if let ExponentSource::Uniform(m) = s.exponent {
                 self.member(m, Field::Material(MaterialField::Shininess));
@@ -248,9 +271,25 @@ impl Walk<'_> {
                 specular,
             } => {
                 assert_eq!(equation.light_colors, LightColorForm::Separate);
-                assert_eq!(ambient.is_some(), self.plan.evaluation().ambient.is_some());
-                assert_eq!(diffuse.is_some(), lit.diffuse.is_some());
-                assert_eq!(specular.is_some(), lit.specular.is_some());
+                let back = self
+                    .plan
+                    .evaluation()
+                    .two_sided
+                    .as_ref()
+                    .and_then(|t| t.terms);
+                assert_eq!(
+                    ambient.is_some(),
+                    self.plan.evaluation().ambient.is_some()
+                        || back.is_some_and(|b| b.ambient.is_some())
+                );
+                assert_eq!(
+                    diffuse.is_some(),
+                    lit.diffuse.is_some() || back.is_some_and(|b| b.diffuse.is_some())
+                );
+                assert_eq!(
+                    specular.is_some(),
+                    lit.specular.is_some() || back.is_some_and(|b| b.specular.is_some())
+                );
                 for (member, f) in [
                     (ambient, LightField::Ambient),
                     (diffuse, LightField::Diffuse),
@@ -300,6 +339,20 @@ fn materials() -> Vec<Option<Material>> {
     materials
 }
 
+/// A back material with a textured kd, a vertex-coloured ka and its own n, so that its
+/// terms read what the fronts' may not.
+fn back_material() -> Material {
+    Material {
+        name: "back".into(),
+        builtin: false,
+        emissive: [0.05; 3],
+        ambient: coefficient(1, [0.1; 3]),
+        diffuse: coefficient(2, [0.6; 3]),
+        specular: [0.3; 3],
+        shininess: 8.0,
+    }
+}
+
 #[test]
 fn every_handle_names_its_item_and_every_declared_item_is_read() {
     use LightKind::{Directional as D, Point as P, Spot as S};
@@ -323,24 +376,34 @@ fn every_handle_names_its_item_and_every_declared_item_is_read() {
                 for viewer in [Viewer::Local, Viewer::Infinite] {
                     for form in [SpecularForm::Reflect, SpecularForm::Halfway] {
                         for colors in [LightColorForm::Single, LightColorForm::Separate] {
-                            let mut s = shader(model, material.clone(), lights.clone(), viewer);
-                            s.specular = form;
-                            s.light_colors = colors;
-                            let plan = plan(&s);
-                            let mut walk = Walk {
-                                plan: &plan,
-                                reads: Reads::default(),
+                            // One-sided; two-sided with the front material; and (baked
+                            // fronts only) with a back material of other terms.
+                            let backs: Vec<Option<Option<Material>>> = match &material {
+                                None => vec![None, Some(None)],
+                                Some(_) => vec![None, Some(None), Some(Some(back_material()))],
                             };
-                            walk.walk();
-                            assert_declared_is_read(&plan, &walk.reads);
-                            plans += 1;
+                            for back in backs {
+                                let mut s = shader(model, material.clone(), lights.clone(), viewer);
+                                s.specular = form;
+                                s.light_colors = colors;
+                                s.two_sided = back.is_some();
+                                s.back_material = back.flatten();
+                                let plan = plan(&s);
+                                let mut walk = Walk {
+                                    plan: &plan,
+                                    reads: Reads::default(),
+                                };
+                                walk.walk();
+                                assert_declared_is_read(&plan, &walk.reads);
+                                plans += 1;
+                            }
                         }
                     }
                 }
             }
         }
     }
-    assert!(plans > 12000, "{plans} plans");
+    assert!(plans > 30000, "{plans} plans");
 }
 
 fn assert_declared_is_read(plan: &LightingPlan, reads: &Reads) {

@@ -1,0 +1,90 @@
+//! `two_sided` and `back_material`, on shaders and scene objects (SPEC §5,
+//! GL_LIGHT_MODEL_TWO_SIDE).
+
+use crate::materials::Materials;
+use crate::program::{Material, Model};
+use crate::props::Props;
+use crate::shaders::no_effect;
+use crate::value::Evaluator;
+use phongc_front::{Code, Diagnostic};
+
+/// The values of a yes-or-no property.
+pub(crate) const BOOLEANS: &[(&str, bool)] = &[("true", true), ("false", false)];
+
+/// The two properties, as a shader or object has them.
+pub(crate) struct Sides {
+    /// Back faces drawn and lit with N negated.
+    pub two_sided: bool,
+    /// Their material, where it is not the front's.
+    pub back_material: Option<Material>,
+}
+
+/// Checks `two_sided` and `back_material` of a block of `model`, whose front material is
+/// baked (`baked`) or comes from the material uniform.
+pub(crate) fn check(
+    props: &Props<'_>,
+    eval: &mut Evaluator<'_>,
+    materials: &Materials,
+    model: Option<Model>,
+    baked: bool,
+) -> Option<Sides> {
+    let two_sided = match props.get("two_sided") {
+        Some(e) => eval.choice(e, BOOLEANS)?,
+        None => false,
+    };
+    let back = props.property("back_material");
+    let back_material = match back {
+        None => None,
+        Some(p) => {
+            let ident = eval.name(&p.value, "a material name")?;
+            Some(materials.reference(&ident, eval.diagnostics)?)
+        }
+    };
+    if let Some(p) = back {
+        if !two_sided {
+            eval.diagnostics.push(
+                no_effect(
+                    p.name.span,
+                    "back_material",
+                    "one-sided faces, which are culled",
+                )
+                .with_help("add `two_sided = true`, or remove `back_material`"),
+            );
+            return Some(Sides {
+                two_sided,
+                back_material: None,
+            });
+        }
+        if !baked {
+            eval.diagnostics.push(
+                Diagnostic::new(
+                    Code::ConflictingProperties,
+                    "a baked `back_material` needs a baked front `material`",
+                    p.name.span,
+                    "the front's coefficients come from the material uniform here",
+                )
+                .with_help("give the shader a `material`, or remove `back_material`"),
+            );
+            return None;
+        }
+    }
+    if two_sided
+        && back_material.is_none()
+        && model == Some(Model::Unlit)
+        && let Some(p) = props.property("two_sided")
+    {
+        eval.diagnostics.push(
+            Diagnostic::new(
+                Code::NoEffect,
+                "two-sided lighting has no effect on an unlit shader",
+                p.name.span,
+                "back faces are drawn, with the front's colour",
+            )
+            .with_help("for back faces of another colour, add a `back_material`"),
+        );
+    }
+    Some(Sides {
+        two_sided,
+        back_material,
+    })
+}
