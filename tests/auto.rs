@@ -86,8 +86,11 @@ fn a_tight_budget_on_a_shiny_material_keeps_per_pixel_shading() {
 }
 
 #[test]
-fn a_fraction_budget_is_a_share_of_full_scale() {
-    let compilation = compile(&scene("0.01", "sphere(24, 12)", "jade"));
+fn a_budget_is_in_levels_and_a_share_of_full_scale_is_a_product() {
+    // One unit on both sides of 1 (before, 0.99 meant 252 levels and 1 meant 1).
+    let compilation = compile(&scene("0.99", "sphere(24, 12)", "jade"));
+    assert_eq!(compilation.auto_choices[0].budget, 0.99);
+    let compilation = compile(&scene("0.01 * 255", "sphere(24, 12)", "jade"));
     assert!((compilation.auto_choices[0].budget - 2.55).abs() < 1e-12);
 }
 
