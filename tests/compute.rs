@@ -79,6 +79,7 @@ fn phong_config(
             power: PowerForm::Exact,
             two_sided: false,
             back_material: None,
+            separate_specular: false,
             auto: None,
             transform: Transform::default(),
         }],
@@ -95,6 +96,7 @@ fn phong_config(
         light_colors,
         two_sided: false,
         back_material: None,
+        separate_specular: false,
         viewer,
         span: phongc::Span::new(0, 0, 0),
     };

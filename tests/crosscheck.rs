@@ -168,3 +168,35 @@ fn a_mirrored_object_renders_as_its_mirror_image() {
     // triangles split its quads the other way): well under 1% of the image.
     assert!(differing < 128 * 128 / 100, "{differing} pixels differ");
 }
+
+/// Gouraud with the separate specular colour (not in a shipped scene: the uber-shader does
+/// not have it): the generated shader's two interpolated sums against the reference's.
+#[test]
+fn separate_specular_gouraud_matches_the_cpu_reference() {
+    let gpu = gpu();
+    for two_sided in [false, true] {
+        let text = format!(
+            "scene s {{ ambient = rgb(0.2, 0.2, 0.2)\n\
+             camera {{ eye = (0, 0.5, 3.5); target = (0, 0, 0); fov = 45 }}\n\
+             light key {{ position = (1.5, 2, 2.5); diffuse = rgb(1.6, 1.2, 0.8); specular = rgb(1, 1, 1) }}\n\
+             object ball {{ mesh = sphere(16, 8); material = gold; model = gouraud; separate_specular = true }}\n\
+             object leaf {{ mesh = plane; material = jade; back_material = chrome; model = gouraud; separate_specular = true\n\
+                           two_sided = {two_sided}; translate = (0, -0.9, 0); rotate = (-110, 0, 0); scale = 0.7 }} }}"
+        );
+        let compilation = phongc::compile_str("s.phong", &text);
+        assert!(
+            !compilation.has_errors(),
+            "{}",
+            compilation.render_diagnostics()
+        );
+        let shaders = compilation.shaders().unwrap();
+        assert!(shaders.iter().all(|s| s.plan.equation.separate_specular));
+        let scene = compilation.program().unwrap().scenes[0].clone();
+        let check = phongc_render::cross_check(&gpu, &scene, &shaders, 256, 256).unwrap();
+        assert!(
+            check.failures().is_empty(),
+            "two-sided {two_sided}: {:?}",
+            check.failures()
+        );
+    }
+}

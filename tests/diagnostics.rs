@@ -592,3 +592,16 @@ mod two_sided {
         );
     }
 }
+
+#[test]
+fn separate_specular_outside_gouraud_has_no_effect() {
+    expect(
+        Code::NoEffect,
+        "shader s { material = ruby; model = phong; lights = [point]; ⟦separate_specular⟧ = true }",
+        Some("only Gouraud interpolates"),
+    );
+    assert!(diagnostics(
+        "shader s { material = ruby; model = gouraud; lights = [point]; separate_specular = true }"
+    )
+    .is_empty());
+}

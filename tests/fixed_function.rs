@@ -2,7 +2,8 @@
 //! profile) against the CPU reference: the same scenes, lit by `glLight` and
 //! `glMaterial` with spot lights, separate light colours, attenuation and the global
 //! ambient, Gouraud-shaded as GL does (per vertex, halfway vector, colours clamped and
-//! interpolated), and two-sided lighting with a back material. SPEC §5 holds phongc to
+//! interpolated), two-sided lighting with a back material, and the separate specular
+//! colour. SPEC §5 holds phongc to
 //! GL's image within one 8-bit level; the
 //! comparison is away from silhouettes, where both rasterize the same triangle.
 //!
@@ -37,6 +38,9 @@ const GL_EMISSION: u32 = 0x1600;
 const GL_SHININESS: u32 = 0x1601;
 const GL_LIGHT_MODEL_LOCAL_VIEWER: u32 = 0x0B51;
 const GL_LIGHT_MODEL_TWO_SIDE: u32 = 0x0B52;
+const GL_LIGHT_MODEL_COLOR_CONTROL: u32 = 0x81F8;
+const GL_SINGLE_COLOR: i32 = 0x81F9;
+const GL_SEPARATE_SPECULAR_COLOR: i32 = 0x81FA;
 const GL_LIGHT_MODEL_AMBIENT: u32 = 0x0B53;
 const GL_FRONT: u32 = 0x0404;
 const GL_BACK: u32 = 0x0405;
@@ -50,6 +54,7 @@ struct FixedFunction {
     load_matrix: extern "system" fn(*const f64),
     light: extern "system" fn(u32, u32, *const f32),
     light_model: extern "system" fn(u32, *const f32),
+    light_model_i: extern "system" fn(u32, i32),
     material: extern "system" fn(u32, u32, *const f32),
     shade_model: extern "system" fn(u32),
     enable_client_state: extern "system" fn(u32),
@@ -72,6 +77,7 @@ impl FixedFunction {
             load_matrix: entry!(gl, "glLoadMatrixd", extern "system" fn(*const f64)),
             light: entry!(gl, "glLightfv", extern "system" fn(u32, u32, *const f32)),
             light_model: entry!(gl, "glLightModelfv", extern "system" fn(u32, *const f32)),
+            light_model_i: entry!(gl, "glLightModeli", extern "system" fn(u32, i32)),
             material: entry!(gl, "glMaterialfv", extern "system" fn(u32, u32, *const f32)),
             shade_model: entry!(gl, "glShadeModel", extern "system" fn(u32)),
             enable_client_state: entry!(gl, "glEnableClientState", extern "system" fn(u32)),
@@ -215,6 +221,12 @@ fn draw(scene: &Scene) -> Vec<u8> {
             } else {
                 g.enable(glow::CULL_FACE);
             }
+            let control = if object.separate_specular {
+                GL_SEPARATE_SPECULAR_COLOR
+            } else {
+                GL_SINGLE_COLOR
+            };
+            (f.light_model_i)(GL_LIGHT_MODEL_COLOR_CONTROL, control);
             set_material(&f, GL_FRONT, &object.material);
             set_material(
                 &f,
@@ -339,4 +351,49 @@ fn opengl_two_sided_lighting_gives_the_reference_image() {
         "only {compared} of {covered} compared"
     );
     assert!(worst <= 1, "GL's two-sided lighting is {worst} levels off");
+}
+
+#[test]
+fn opengl_separate_specular_colour_gives_the_reference_image() {
+    // A bright diffuse term that saturates beside a strong highlight, on a coarse sphere,
+    // so that clamping and interpolating the two sums apart shows.
+    let scene = |separate: bool| {
+        format!(
+            "scene ff {{
+                ambient = rgb(0.2, 0.2, 0.2); viewer = infinite
+                camera {{ eye = (0, 0.5, 3.5); target = (0, 0, 0); fov = 45 }}
+                light key {{ position = (1.5, 2, 2.5); diffuse = rgb(1.6, 1.2, 0.8); specular = rgb(1, 1, 1) }}
+                object ball {{ mesh = sphere(16, 8); material = gold; model = gouraud; specular = halfway
+                               separate_specular = {separate} }}
+            }}"
+        )
+    };
+    let (worst, compared, covered) = compare(&scene(true));
+    println!(
+        "separate specular: {compared} of {covered} covered pixels compared, worst {worst} level(s)"
+    );
+    assert!(
+        compared * 2 > covered,
+        "only {compared} of {covered} compared"
+    );
+    assert!(
+        worst <= 1,
+        "GL's separate specular colour is {worst} levels off"
+    );
+    // And it is not the single colour: the images differ where the sums saturate.
+    let single = phongc::compile_str("ff.phong", &scene(false));
+    let separate = phongc::compile_str("ff.phong", &scene(true));
+    let render = |c: &phongc::Compilation| {
+        let scene = c.program().unwrap().scenes[0].clone();
+        phongc_render::frame_rgba8(
+            &phongc_reference::render(&scene, SIZE as u32, SIZE as u32).unwrap(),
+        )
+        .data
+    };
+    let differ = render(&single)
+        .iter()
+        .zip(render(&separate))
+        .filter(|(a, b)| a.abs_diff(*b) > 1)
+        .count();
+    assert!(differ > 100, "only {differ} channels tell the two apart");
 }

@@ -476,3 +476,27 @@ fn selects(module: &Module, name: &str) -> usize {
         })
         .unwrap_or(0)
 }
+
+#[test]
+fn separate_specular_adds_a_specular_sum_only_where_it_changes_the_result() {
+    let plain = only_shader("shader s { material = ruby; model = gouraud; lights = [point] }");
+    assert!(!plain.wgsl().unwrap().contains("specular_color"));
+    let separate = only_shader(
+        "shader s { material = ruby; model = gouraud; lights = [point]; separate_specular = true }",
+    );
+    let wgsl = separate.wgsl().unwrap();
+    assert!(
+        wgsl.contains("specular_color") && wgsl.contains("fn shade_specular"),
+        "{wgsl}"
+    );
+    // No specular term, nothing to keep apart: the plain shader.
+    let matte = |extra: &str| {
+        only_shader(&format!(
+            "material matte {{ diffuse = rgb(0.5, 0.5, 0.5) }}\n\
+             shader s {{ material = matte; model = gouraud; lights = [point]{extra} }}"
+        ))
+        .wgsl()
+        .unwrap()
+    };
+    assert_eq!(matte("; separate_specular = true"), matte(""));
+}

@@ -145,6 +145,7 @@ fn scenes(case: &Case, rng: &mut XorShift) -> (Scene, Scene) {
                 power: PowerForm::Exact,
                 two_sided: false,
                 back_material: None,
+                separate_specular: false,
                 auto: None,
                 transform: Transform::default(),
             }],
@@ -207,6 +208,7 @@ fn check(case: &Case) -> Result<(), TestCaseError> {
         light_colors: LightColorForm::Single,
         two_sided: false,
         back_material: None,
+        separate_specular: false,
         viewer: case.viewer,
         span: phongc::Span::new(0, 0, 0),
     };

@@ -70,6 +70,7 @@ fn scene(centre: DVec3, shininess: f64) -> Scene {
             power: PowerForm::Exact,
             two_sided: false,
             back_material: None,
+            separate_specular: false,
             auto: None,
             transform: Transform {
                 translate: centre.to_array(),
@@ -94,6 +95,7 @@ fn error(gpu: &Gpu, scene: &Scene, space: Space) -> (f64, f64) {
         light_colors: LightColorForm::Single,
         two_sided: false,
         back_material: None,
+        separate_specular: false,
         viewer: scene.viewer,
         span: phongc::Span::new(0, 0, 0),
     };

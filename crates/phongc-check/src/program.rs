@@ -185,6 +185,9 @@ pub struct Shader {
     pub two_sided: bool,
     /// The back faces' material where it is not the front's (only when two-sided).
     pub back_material: Option<Material>,
+    /// Whether the specular sum is kept apart from the rest until the fragment stage
+    /// (GL_SEPARATE_SPECULAR_COLOR): for Gouraud, each is clamped and interpolated alone.
+    pub separate_specular: bool,
     /// The viewer.
     pub viewer: Viewer,
     /// Where it is defined.
@@ -354,6 +357,7 @@ impl Scene {
             viewer: self.viewer,
             two_sided: object.two_sided,
             back_material: object.back_material.clone(),
+            separate_specular: object.separate_specular,
             span: self.span,
         }
     }
@@ -383,6 +387,8 @@ pub struct Object {
     pub two_sided: bool,
     /// Its back faces' material where it is not `material` (only when two-sided).
     pub back_material: Option<Material>,
+    /// Whether its specular sum is interpolated apart (GL_SEPARATE_SPECULAR_COLOR).
+    pub separate_specular: bool,
     /// For `model = auto`: the error budget in 8-bit levels. The facade replaces `model`
     /// and `power` by the cheapest choice it measures within it.
     pub auto: Option<f64>,

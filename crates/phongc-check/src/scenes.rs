@@ -37,6 +37,7 @@ const OBJECT_PROPERTIES: &[&str] = &[
     "max_error",
     "two_sided",
     "back_material",
+    "separate_specular",
     "translate",
     "rotate",
     "scale",
@@ -446,8 +447,11 @@ fn check_object(
         None => Some(defaults.scale),
     };
     let sides = crate::sides::check(&props, eval, materials, model, true);
+    // `auto` picks the model later: no warning for what it may pick.
+    let separate_specular = crate::sides::separate_specular(&props, eval, model.filter(|_| !auto));
     let model = model?;
     let sides = sides?;
+    let separate_specular = separate_specular?;
     Some(Object {
         name: name.name.clone(),
         mesh: mesh?,
@@ -457,6 +461,7 @@ fn check_object(
         power: power.unwrap_or(Some(PowerForm::Exact))?,
         two_sided: sides.two_sided,
         back_material: sides.back_material,
+        separate_specular,
         auto: auto.then(|| max_error.unwrap_or(DEFAULT_MAX_ERROR)),
         transform: Transform {
             translate: translate.unwrap_or(Some(defaults.translate))?,

@@ -19,6 +19,7 @@ const PROPERTIES: &[&str] = &[
     "viewer",
     "two_sided",
     "back_material",
+    "separate_specular",
 ];
 
 /// The `model` options.
@@ -139,8 +140,10 @@ fn check_one(
         None => None,
     };
     let sides = crate::sides::check(&props, &mut eval, materials, model, material.is_some());
+    let separate_specular = crate::sides::separate_specular(&props, &mut eval, model);
     let model = model?;
     let sides = sides?;
+    let separate_specular = separate_specular?;
     let no_lights = match &lights {
         None => true,
         Some(list) => list.as_ref().is_some_and(Vec::is_empty),
@@ -191,6 +194,7 @@ fn check_one(
         light_colors: light_colors.unwrap_or(Some(LightColorForm::Single))?,
         two_sided: sides.two_sided,
         back_material: sides.back_material,
+        separate_specular,
         viewer: viewer.unwrap_or(Some(Viewer::Local))?,
         span: block.span,
     })

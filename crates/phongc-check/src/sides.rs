@@ -88,3 +88,32 @@ pub(crate) fn check(
         back_material,
     })
 }
+
+/// `separate_specular` of a block of `model` (`None` for `model = auto`, decided later):
+/// it changes only Gouraud shading, where the two sums are clamped and interpolated apart;
+/// per pixel, and at flat's one vertex, clamping each and then their sum is clamping the
+/// sum (both are ≥ 0).
+pub(crate) fn separate_specular(
+    props: &Props<'_>,
+    eval: &mut Evaluator<'_>,
+    model: Option<Model>,
+) -> Option<bool> {
+    let Some(p) = props.property("separate_specular") else {
+        return Some(false);
+    };
+    let separate = eval.choice(&p.value, BOOLEANS)?;
+    if separate && model.is_some_and(|m| m != Model::Gouraud) {
+        eval.diagnostics.push(
+            no_effect(
+                p.name.span,
+                "separate_specular",
+                "a model other than `gouraud`",
+            )
+            .with_help(
+                "it interpolates the specular sum apart, which only Gouraud interpolates; \
+                     per pixel the result is the same",
+            ),
+        );
+    }
+    Some(separate)
+}

@@ -76,12 +76,17 @@ pub(crate) fn add_entry(
     });
 }
 
+/// The `shade` functions a module has: one for the whole colour, or (separate specular)
+/// one for the colour without the specular sum and one for that sum.
+#[derive(Clone, Copy)]
+pub(crate) struct Shade {
+    pub color: Handle<Function>,
+    pub specular: Option<Handle<Function>>,
+}
+
 /// `vs_main`; returns the `VertexOutput` struct it declares, for the fragment stage.
-pub(crate) fn vertex(
-    cx: &mut ModuleContext,
-    plan: &LightingPlan,
-    shade: Handle<Function>,
-) -> Handle<Type> {
+pub(crate) fn vertex(cx: &mut ModuleContext, plan: &LightingPlan, shaders: Shade) -> Handle<Type> {
+    let shade = shaders.color;
     let t = cx.types;
     let (interface, evaluation) = (plan.interface(), plan.evaluation());
     let output = vertex_output(cx, interface);
@@ -129,16 +134,20 @@ pub(crate) fn vertex(
             ..
         } => {
             let arguments: Vec<_> = arguments.iter().map(|&(_, v)| value(&mut f, v)).collect();
-            match back_color {
-                None => fields.push(f.call(shade, arguments)),
-                // Two-sided: the vertex is lit for either face, and the fragment stage
-                // takes the colour of the face it draws (as OpenGL's fixed function does).
-                Some(_) => {
-                    for front in [true, false] {
-                        let mut with_facing = arguments.clone();
-                        with_facing.push(f.append(Expression::Literal(naga::Literal::Bool(front))));
-                        fields.push(f.call(shade, with_facing));
+            // Two-sided: the vertex is lit for either face, and the fragment stage takes
+            // the colour of the face it draws (as OpenGL's fixed function does).
+            let faces: &[Option<bool>] = match back_color {
+                None => &[None],
+                Some(_) => &[Some(true), Some(false)],
+            };
+            // The varyings' order: colours (front, back), then specular sums (front, back).
+            for function in [Some(shade), shaders.specular].into_iter().flatten() {
+                for &face in faces {
+                    let mut call = arguments.clone();
+                    if let Some(front) = face {
+                        call.push(f.append(Expression::Literal(naga::Literal::Bool(front))));
                     }
+                    fields.push(f.call(function, call));
                 }
             }
         }
@@ -209,20 +218,41 @@ pub(crate) fn fragment(
     f.set_result(t.vec4, Some(location(0, None)));
     let color = match &plan.evaluation().stage {
         StageWiring::Vertex {
-            color, back_color, ..
+            color,
+            back_color,
+            specular_color,
+            ..
         } => {
-            let mut c = read_varying(&mut f, input, *color);
-            if let (Some(back), Some(facing)) = (back_color, front_facing) {
-                let back = read_varying(&mut f, input, *back);
-                c = f.select(facing, c, back);
-            }
-            match plan.interface().varyings[color.index()].interpolation {
-                // Interpolated colours leave [0, 1] where the rasterizer extrapolates: a
-                // pixel centre that snapping puts inside a sliver can lie outside the
-                // unsnapped triangle, with barycentrics far from [0, 1]. SPEC §2 clamps
-                // the output.
-                VaryingInterpolation::Perspective => f.math1(naga::MathFunction::Saturate, c),
-                VaryingInterpolation::Flat => c,
+            let interpolation = plan.interface().varyings[color.index()].interpolation;
+            let face_color = |f: &mut FunctionBuilder,
+                              front: VaryingRef,
+                              back: Option<VaryingRef>| {
+                let mut c = read_varying(f, input, front);
+                if let (Some(back), Some(facing)) = (back, front_facing) {
+                    let back = read_varying(f, input, back);
+                    c = f.select(facing, c, back);
+                }
+                match interpolation {
+                    // Interpolated colours leave [0, 1] where the rasterizer extrapolates: a
+                    // pixel centre that snapping puts inside a sliver can lie outside the
+                    // unsnapped triangle, with barycentrics far from [0, 1]. SPEC §2 clamps
+                    // the output.
+                    VaryingInterpolation::Perspective => f.math1(naga::MathFunction::Saturate, c),
+                    VaryingInterpolation::Flat => c,
+                }
+            };
+            let c = face_color(&mut f, *color, *back_color);
+            match specular_color {
+                None => c,
+                // GL_SEPARATE_SPECULAR_COLOR: the specular sum, clamped and interpolated
+                // apart, is added here, and the sum clamped.
+                Some((front, back)) => {
+                    let s = face_color(&mut f, *front, *back);
+                    let sum = f.add(c, s);
+                    let one = f.float(1.0);
+                    let one = f.splat3(one);
+                    f.math2(naga::MathFunction::Min, sum, one)
+                }
             }
         }
         StageWiring::Fragment { arguments, .. } => {

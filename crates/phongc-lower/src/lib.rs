@@ -35,9 +35,23 @@ pub use compute::{RESULTS_BINDING, SAMPLE_FLOATS, SAMPLES_BINDING, WORKGROUP_SIZ
 /// validates it.
 pub fn lower(plan: &LightingPlan) -> naga::Module {
     let mut cx = module::ModuleContext::for_interface(plan.interface());
-    let shade = shade::build(&mut cx, plan.evaluation());
-    let varyings = entry::vertex(&mut cx, plan, shade);
-    entry::fragment(&mut cx, plan, shade, varyings);
+    let shaders = if plan.equation.separate_specular {
+        entry::Shade {
+            color: shade::build(&mut cx, plan.evaluation(), shade::Part::Primary),
+            specular: Some(shade::build(
+                &mut cx,
+                plan.evaluation(),
+                shade::Part::Secondary,
+            )),
+        }
+    } else {
+        entry::Shade {
+            color: shade::build(&mut cx, plan.evaluation(), shade::Part::All),
+            specular: None,
+        }
+    };
+    let varyings = entry::vertex(&mut cx, plan, shaders);
+    entry::fragment(&mut cx, plan, shaders.color, varyings);
     cx.module
 }
 
@@ -46,7 +60,7 @@ pub fn lower(plan: &LightingPlan) -> naga::Module {
 /// cross-check. Its uniforms are `plan`'s; see [`SAMPLES_BINDING`] and [`RESULTS_BINDING`] for the buffers.
 pub fn lower_compute(plan: &LightingPlan) -> naga::Module {
     let mut cx = module::ModuleContext::for_interface(plan.interface());
-    let shade = shade::build(&mut cx, plan.evaluation());
+    let shade = shade::build(&mut cx, plan.evaluation(), shade::Part::All);
     compute::entry(
         &mut cx,
         shade,

@@ -416,9 +416,29 @@ pub(crate) fn parameter_type(cx: &ModuleContext, input: ShadeInput) -> naga::Han
     cx.types.vector(input.varying().format())
 }
 
-pub(crate) fn build(cx: &mut ModuleContext, e: &Evaluation) -> Handle<Function> {
+/// Which part of the equation a `shade` function sums.
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Part {
+    /// All of it.
+    All,
+    /// Everything but the specular sum (GL_SEPARATE_SPECULAR_COLOR's primary colour).
+    Primary,
+    /// The specular sum alone (its secondary colour).
+    Secondary,
+}
+
+impl Part {
+    fn function_name(self) -> &'static str {
+        match self {
+            Part::All | Part::Primary => "shade",
+            Part::Secondary => "shade_specular",
+        }
+    }
+}
+
+pub(crate) fn build(cx: &mut ModuleContext, e: &Evaluation, part: Part) -> Handle<Function> {
     let t = cx.types;
-    let mut f = FunctionBuilder::new("shade");
+    let mut f = FunctionBuilder::new(part.function_name());
     let arguments = e
         .parameters()
         .into_iter()
@@ -442,7 +462,10 @@ pub(crate) fn build(cx: &mut ModuleContext, e: &Evaluation) -> Handle<Function> 
     };
 
     let mut total = None;
-    let ka = s.constant_terms(e, &mut total);
+    let ka = match part {
+        Part::All | Part::Primary => s.constant_terms(e, &mut total),
+        Part::Secondary => None,
+    };
     if let Some(lit) = &e.lit {
         let normal = s.argument(lit.normal);
         let mut n = s.normalize(normal, Extent::Unbounded);
@@ -458,10 +481,17 @@ pub(crate) fn build(cx: &mut ModuleContext, e: &Evaluation) -> Handle<Function> 
             .or(back_specular)
             .and_then(|spec| spec.view)
             .map(|view| s.view_vector(view));
-        let kd = s
-            .sided(lit.diffuse, back.and_then(|b| b.diffuse), "DIFFUSE")
-            .map(|kd| s.f.name(kd, "kd"));
-        let specular = lit.specular.or(back_specular).and_then(|spec| {
+        let kd = match part {
+            Part::Secondary => None,
+            Part::All | Part::Primary => s
+                .sided(lit.diffuse, back.and_then(|b| b.diffuse), "DIFFUSE")
+                .map(|kd| s.f.name(kd, "kd")),
+        };
+        let spec_of_part = match part {
+            Part::Primary => None,
+            Part::All | Part::Secondary => lit.specular.or(back_specular),
+        };
+        let specular = spec_of_part.and_then(|spec| {
             let ks = s.sided(
                 lit.specular.map(|f| f.coefficient),
                 back_specular.map(|b| b.coefficient),

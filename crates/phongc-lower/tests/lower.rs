@@ -35,6 +35,7 @@ fn shader(
         light_colors: Default::default(),
         two_sided: false,
         back_material: None,
+        separate_specular: false,
         viewer,
         span: phongc_front::Span::new(0, 0, 0),
     }

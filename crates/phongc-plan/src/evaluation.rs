@@ -103,6 +103,9 @@ pub enum StageWiring {
         color: VaryingRef,
         /// For a two-sided shader, the varying carrying the back faces' colour.
         back_color: Option<VaryingRef>,
+        /// With separate specular, the varyings carrying the specular sums (front, and
+        /// back for a two-sided shader); `color` and `back_color` then hold the rest.
+        specular_color: Option<(VaryingRef, Option<VaryingRef>)>,
     },
     /// Per fragment: the vertex stage writes each varying, and `shade` reads them.
     Fragment {
@@ -455,6 +458,14 @@ impl Wiring<'_> {
                     self.interface
                         .varying(VaryingValue::BackColor, plan.color_interpolation);
                 }
+                if plan.separate_specular {
+                    self.interface
+                        .varying(VaryingValue::SpecularColor, plan.color_interpolation);
+                    if plan.two_sided.is_some() {
+                        self.interface
+                            .varying(VaryingValue::BackSpecularColor, plan.color_interpolation);
+                    }
+                }
             }
             Stage::Fragment => {
                 for (needed, input) in needs {
@@ -669,6 +680,17 @@ impl Wiring<'_> {
                 back_color: self.plan.two_sided.map(|_| {
                     self.interface
                         .varying(VaryingValue::BackColor, self.plan.color_interpolation)
+                }),
+                specular_color: self.plan.separate_specular.then(|| {
+                    let interpolation = self.plan.color_interpolation;
+                    (
+                        self.interface
+                            .varying(VaryingValue::SpecularColor, interpolation),
+                        self.plan.two_sided.map(|_| {
+                            self.interface
+                                .varying(VaryingValue::BackSpecularColor, interpolation)
+                        }),
+                    )
                 }),
             },
             Stage::Fragment => {

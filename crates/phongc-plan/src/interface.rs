@@ -117,6 +117,10 @@ pub enum VaryingValue {
     Color,
     /// The back faces' lit colour, for two-sided flat and Gouraud shading.
     BackColor,
+    /// The specular sum, apart from `Color` (GL_SEPARATE_SPECULAR_COLOR).
+    SpecularColor,
+    /// The back faces' specular sum, apart from `BackColor`.
+    BackSpecularColor,
     /// The world (camera-relative) position.
     WorldPosition,
     /// The world normal, not normalized.
@@ -141,6 +145,8 @@ impl VaryingValue {
         match self {
             VaryingValue::Color => "color",
             VaryingValue::BackColor => "back_color",
+            VaryingValue::SpecularColor => "specular_color",
+            VaryingValue::BackSpecularColor => "back_specular_color",
             VaryingValue::WorldPosition => "world_position",
             VaryingValue::WorldNormal => "world_normal",
             VaryingValue::VertexColor => "vertex_color",
@@ -158,6 +164,8 @@ impl VaryingValue {
             VaryingValue::Uv => VertexFormat::Float32x2,
             VaryingValue::Color
             | VaryingValue::BackColor
+            | VaryingValue::SpecularColor
+            | VaryingValue::BackSpecularColor
             | VaryingValue::WorldPosition
             | VaryingValue::WorldNormal
             | VaryingValue::VertexColor

@@ -47,6 +47,7 @@ pub(crate) fn variant_key(plan: &LightingPlan) -> String {
         lights,
         light_colors,
         two_sided,
+        separate_specular,
     } = equation;
     let mut out = String::from("v1;");
     let _ = write!(out, "stage={stage:?}/{color_interpolation:?};");
@@ -68,6 +69,9 @@ pub(crate) fn variant_key(plan: &LightingPlan) -> String {
     // the newer features (and the manifests that list them) stay as they were.
     if *light_colors == crate::LightColorForm::Separate {
         out.push_str(";colors=separate");
+    }
+    if *separate_specular {
+        out.push_str(";separate_specular");
     }
     if let Some(TwoSided { back }) = two_sided {
         out.push_str(";two_sided");

@@ -156,6 +156,9 @@ pub struct Equation {
     pub light_colors: LightColorForm,
     /// Two-sided lighting: back faces lit with N negated.
     pub two_sided: Option<TwoSided>,
+    /// GL_SEPARATE_SPECULAR_COLOR where it changes the result (Gouraud with a specular
+    /// term): the specular sum and the rest are clamped and interpolated apart.
+    pub separate_specular: bool,
 }
 
 /// Two-sided lighting (GL_LIGHT_MODEL_TWO_SIDE): back faces are drawn and lit with N
@@ -440,6 +443,14 @@ pub fn plan(shader: &Shader) -> LightingPlan {
         lights,
         light_colors,
         two_sided,
+        separate_specular: false,
+    };
+    let separate_specular = shader.separate_specular
+        && shader.model == Model::Gouraud
+        && equation.any_specular().is_some();
+    let equation = Equation {
+        separate_specular,
+        ..equation
     };
     let (interface, evaluation) = evaluation::wire(&equation);
     LightingPlan {

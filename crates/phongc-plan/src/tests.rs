@@ -19,6 +19,7 @@ fn shader(
         light_colors: Default::default(),
         two_sided: false,
         back_material: None,
+        separate_specular: false,
         viewer,
         span: Span::new(0, 0, 0),
     }

@@ -151,10 +151,36 @@ pub fn shade(
     env: &Environment<'_>,
     point: &SurfacePoint,
 ) -> DVec3 {
+    let [primary, secondary] = sums(material, model, specular, power, env, point);
+    output(primary + secondary)
+}
+
+/// OpenGL's primary and secondary colours at a surface point (GL_SEPARATE_SPECULAR_COLOR):
+/// I without the specular sum, and the specular sum, each clamped to [0, 1].
+pub fn shade_parts(
+    material: &Material,
+    model: Model,
+    specular: SpecularForm,
+    power: PowerForm,
+    env: &Environment<'_>,
+    point: &SurfacePoint,
+) -> [DVec3; 2] {
+    sums(material, model, specular, power, env, point).map(output)
+}
+
+/// I's two sums, unclamped: everything but the specular terms, and the specular terms.
+fn sums(
+    material: &Material,
+    model: Model,
+    specular: SpecularForm,
+    power: PowerForm,
+    env: &Environment<'_>,
+    point: &SurfacePoint,
+) -> [DVec3; 2] {
     let ke = DVec3::from(material.emissive);
     let kd = coefficient(&material.diffuse, point, env);
     if model == Model::Unlit {
-        return output(ke + kd);
+        return [ke + kd, DVec3::ZERO];
     }
     let ka = coefficient(&material.ambient, point, env);
     let ks = DVec3::from(material.specular);
@@ -164,6 +190,7 @@ pub fn shade(
         Viewer::Infinite => env.view_vector,
     });
     let mut total = ke + ka * env.ambient;
+    let mut specular_sum = DVec3::ZERO;
     for light in env.lights {
         let (l, attenuated) = match light.source {
             LightSource::Directional { direction: d } => (direction(-DVec3::from(d)), 1.0),
@@ -193,11 +220,10 @@ pub fn shade(
         let spec = highlight(n_dot_l, cosine, material.shininess, power);
         let colors = light.colors;
         total += attenuated
-            * (ka * DVec3::from(colors.ambient)
-                + kd * DVec3::from(colors.diffuse) * n_dot_l
-                + ks * DVec3::from(colors.specular) * spec);
+            * (ka * DVec3::from(colors.ambient) + kd * DVec3::from(colors.diffuse) * n_dot_l);
+        specular_sum += attenuated * ks * DVec3::from(colors.specular) * spec;
     }
-    output(total)
+    [total, specular_sum]
 }
 
 /// I clamped to [0, 1] per channel, NaN to 0.

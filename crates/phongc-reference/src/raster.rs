@@ -4,7 +4,7 @@
 //! shaded under several models).
 
 use crate::coverage::{BACKGROUND, Coverage, Drawable, rasterize};
-use crate::lighting::{Environment, SurfacePoint, shade, shade_object};
+use crate::lighting::{Environment, SurfacePoint, shade, shade_object, shade_parts};
 use crate::sampling::Textures;
 use glam::{DMat3, DMat4, DVec3};
 use phongc_check::{Model, Object, Scene};
@@ -144,13 +144,20 @@ pub fn shade_scene(
             let w = coverage.weights[p];
             let face = Face::of(coverage.back_facing[p]);
             match o.model {
-                Model::Flat => lit[face.index()][object as usize][tri[0]],
+                Model::Flat => {
+                    let [primary, secondary] = lit[face.index()][object as usize][tri[0]];
+                    (primary + secondary).min(DVec3::ONE)
+                }
                 Model::Gouraud => {
-                    // Each vertex's colour is in [0, 1], but the weights of a pixel that
-                    // coverage puts in a sliver may not be: SPEC §2 clamps the output.
+                    // Each vertex's colours are in [0, 1], but the weights of a pixel that
+                    // coverage puts in a sliver may not be: SPEC §2 clamps the output. With
+                    // separate specular the two sums are interpolated and clamped apart.
                     let l = &lit[face.index()][object as usize];
-                    (w.x * l[tri[0]] + w.y * l[tri[1]] + w.z * l[tri[2]])
-                        .clamp(DVec3::ZERO, DVec3::ONE)
+                    let part = |k: usize| {
+                        (w.x * l[tri[0]][k] + w.y * l[tri[1]][k] + w.z * l[tri[2]][k])
+                            .clamp(DVec3::ZERO, DVec3::ONE)
+                    };
+                    (part(0) + part(1)).min(DVec3::ONE)
                 }
                 Model::Phong | Model::Blinn | Model::Unlit => {
                     let mix3 = |a: &[[f32; 3]]| {
@@ -204,12 +211,44 @@ fn shade_face(object: &Object, face: Face, env: &Environment<'_>, point: &Surfac
             object.specular,
             object.power,
             env,
-            &SurfacePoint {
-                normal: -point.normal,
-                ..*point
-            },
+            &back_of(point),
         ),
     }
+}
+
+fn back_of(point: &SurfacePoint) -> SurfacePoint {
+    SurfacePoint {
+        normal: -point.normal,
+        ..*point
+    }
+}
+
+/// What the vertex stage passes on for `object`'s `face` at `point`: the colour and
+/// nothing, or with separate specular the colour without the specular sum and that sum.
+fn vertex_parts(
+    object: &Object,
+    face: Face,
+    env: &Environment<'_>,
+    point: &SurfacePoint,
+) -> [DVec3; 2] {
+    if !object.separate_specular {
+        return [shade_face(object, face, env, point), DVec3::ZERO];
+    }
+    let (material, point) = match face {
+        Face::Front => (&object.material, *point),
+        Face::Back => (
+            object.back_material.as_ref().unwrap_or(&object.material),
+            back_of(point),
+        ),
+    };
+    shade_parts(
+        material,
+        object.model,
+        object.specular,
+        object.power,
+        env,
+        &point,
+    )
 }
 
 fn environment<'a>(
@@ -227,15 +266,15 @@ fn environment<'a>(
     }
 }
 
-/// Per face (front, back), per object, the vertex stage's lit colour (flat and Gouraud
-/// shading) of every vertex a visible triangle of that face uses; other vertices are
-/// never lit.
+/// Per face (front, back), per object, the vertex stage's lit colours (flat and Gouraud
+/// shading: [`vertex_parts`]) of every vertex a visible triangle of that face uses; other
+/// vertices are never lit.
 fn vertex_colours(
     scene: &Scene,
     geometry: &SceneGeometry,
     coverage: &Coverage,
     env: &Environment<'_>,
-) -> [Vec<Vec<DVec3>>; 2] {
+) -> [Vec<Vec<[DVec3; 2]>>; 2] {
     [Face::Front, Face::Back].map(|face| {
         let mut needed: Vec<Vec<bool>> = scene
             .objects
@@ -277,10 +316,10 @@ fn vertex_colours(
                     .enumerate()
                     .map(|(i, &needed)| {
                         if !needed {
-                            return DVec3::ZERO;
+                            return [DVec3::ZERO; 2];
                         }
                         let mesh = &g.mesh;
-                        shade_face(
+                        vertex_parts(
                             o,
                             face,
                             env,

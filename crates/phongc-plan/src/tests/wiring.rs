@@ -123,7 +123,19 @@ impl Walk<'_> {
                 arguments,
                 color,
                 back_color,
+                specular_color,
             } => {
+                assert_eq!(
+                    specular_color.is_some(),
+                    self.plan.equation.separate_specular
+                );
+                if let Some((front, back)) = specular_color {
+                    self.varying(*front, VaryingValue::SpecularColor);
+                    assert_eq!(back.is_some(), e.two_sided.is_some());
+                    if let Some(back) = back {
+                        self.varying(*back, VaryingValue::BackSpecularColor);
+                    }
+                }
                 for (i, &(input, value)) in arguments.iter().enumerate() {
                     assert_eq!(e.parameters()[i], input);
                     self.vertex_value(value, input);
@@ -388,6 +400,9 @@ fn every_handle_names_its_item_and_every_declared_item_is_read() {
                                 s.light_colors = colors;
                                 s.two_sided = back.is_some();
                                 s.back_material = back.flatten();
+                                // Separate specular where it matters, to walk its varyings.
+                                s.separate_specular =
+                                    model == Model::Gouraud && colors == LightColorForm::Separate;
                                 let plan = plan(&s);
                                 let mut walk = Walk {
                                     plan: &plan,
