@@ -40,6 +40,7 @@ fn material(name: &str, specular: f64, shininess: f64, emissive: f64) -> Materia
         diffuse: Coefficient::Constant(r3([0.61424, 0.5, 0.04136])),
         specular: r3([specular, 0.626959, specular * 0.5]),
         shininess: f32_round(shininess),
+        alpha: 1.0,
     }
 }
 

@@ -605,3 +605,12 @@ fn separate_specular_outside_gouraud_has_no_effect() {
     )
     .is_empty());
 }
+
+#[test]
+fn an_alpha_outside_0_to_1_is_out_of_range() {
+    expect(
+        Code::OutOfRange,
+        "material m { diffuse = rgb(1, 0, 0); alpha = ⟦2⟧ }",
+        Some("1 is opaque"),
+    );
+}

@@ -2,8 +2,8 @@
 //! profile) against the CPU reference: the same scenes, lit by `glLight` and
 //! `glMaterial` with spot lights, separate light colours, attenuation and the global
 //! ambient, Gouraud-shaded as GL does (per vertex, halfway vector, colours clamped and
-//! interpolated), two-sided lighting with a back material, and the separate specular
-//! colour. SPEC §5 holds phongc to
+//! interpolated), two-sided lighting with a back material, the separate specular
+//! colour, and translucent objects blended after the opaque ones. SPEC §5 holds phongc to
 //! GL's image within one 8-bit level; the
 //! comparison is away from silhouettes, where both rasterize the same triangle.
 //!
@@ -163,7 +163,12 @@ fn set_material(f: &FixedFunction, face: u32, m: &Material) {
         (GL_DIFFUSE, constant(&m.diffuse)),
         (GL_SPECULAR, m.specular),
     ] {
-        (f.material)(face, name, rgba(c).as_ptr());
+        let mut c = rgba(c);
+        // GL's lit alpha is the diffuse alpha.
+        if name == GL_DIFFUSE {
+            c[3] = m.alpha as f32;
+        }
+        (f.material)(face, name, c.as_ptr());
     }
     (f.material)(face, GL_SHININESS, [m.shininess as f32].as_ptr());
 }
@@ -206,7 +211,16 @@ fn draw(scene: &Scene) -> Vec<u8> {
         }
         (f.enable_client_state)(GL_VERTEX_ARRAY);
         (f.enable_client_state)(GL_NORMAL_ARRAY);
-        for object in &scene.objects {
+        // SPEC §5's order: the opaque objects, then the translucent ones blended, in
+        // scene order, writing no depth.
+        let opaque = scene.objects.iter().filter(|o| !o.is_translucent());
+        let translucent = scene.objects.iter().filter(|o| o.is_translucent());
+        for object in opaque.chain(translucent) {
+            if object.is_translucent() {
+                g.enable(glow::BLEND);
+                g.blend_func(glow::SRC_ALPHA, glow::ONE_MINUS_SRC_ALPHA);
+                g.depth_mask(false);
+            }
             assert_eq!(object.model, Model::Gouraud, "GL's lighting is per vertex");
             assert_eq!(
                 object.specular,
@@ -396,4 +410,33 @@ fn opengl_separate_specular_colour_gives_the_reference_image() {
         .filter(|(a, b)| a.abs_diff(*b) > 1)
         .count();
     assert!(differ > 100, "only {differ} channels tell the two apart");
+}
+
+#[test]
+fn opengl_alpha_blending_gives_the_reference_image() {
+    // A translucent ball before an opaque one, and two overlapping translucent panes, the
+    // later drawn over the earlier; every translucent mesh convex.
+    let scene = "material glass : white_plastic { diffuse = rgb(0.2, 0.3, 0.5); alpha = 0.35 }
+        material red_pane : red_plastic { alpha = 0.5 }
+        material green_pane : green_plastic { alpha = 0.6 }
+        scene ff {
+            ambient = rgb(0.1, 0.1, 0.1); viewer = infinite
+            camera { eye = (0, 1, 5); target = (0, 0, 0); fov = 45 }
+            light sun  { direction = (-0.5, -1, -0.7); color = rgb(0.9, 0.9, 0.85) }
+            object behind { mesh = sphere(48, 24); material = ruby; model = gouraud; specular = halfway
+                            translate = (-0.4, 0, -1.5); scale = 0.8 }
+            object glass  { mesh = sphere(48, 24); material = glass; model = gouraud; specular = halfway
+                            translate = (-0.7, 0, 0.6); scale = 0.7 }
+            object red    { mesh = plane; material = red_pane; model = gouraud; specular = halfway
+                            translate = (0.5, 0.3, -0.5); rotate = (75, 0, 0); scale = 0.6 }
+            object green  { mesh = plane; material = green_pane; model = gouraud; specular = halfway
+                            translate = (1, 0.5, -0.3); rotate = (75, 0, 0); scale = 0.6 }
+        }";
+    let (worst, compared, covered) = compare(scene);
+    println!("alpha: {compared} of {covered} covered pixels compared, worst {worst} level(s)");
+    assert!(
+        compared * 2 > covered,
+        "only {compared} of {covered} compared"
+    );
+    assert!(worst <= 1, "GL's blending is {worst} levels off");
 }

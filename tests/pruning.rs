@@ -500,3 +500,22 @@ fn separate_specular_adds_a_specular_sum_only_where_it_changes_the_result() {
     };
     assert_eq!(matte("; separate_specular = true"), matte(""));
 }
+
+#[test]
+fn only_a_translucent_material_writes_an_alpha_below_one() {
+    let opaque = only_shader("shader s { material = ruby; model = phong; lights = [point] }");
+    assert!(!opaque.wgsl().unwrap().contains("ALPHA"));
+    let glass = only_shader(
+        "material glass : ruby { alpha = 0.4 }\n\
+         shader s { material = glass; model = phong; lights = [point] }",
+    );
+    let wgsl = glass.wgsl().unwrap();
+    assert!(wgsl.contains("const ALPHA: f32 = 0.4f;"), "{wgsl}");
+    assert!(!wgsl.contains("BACK_ALPHA"), "{wgsl}");
+    // Two-sided with a back material of another alpha: chosen by the face.
+    let sided = only_shader(
+        "material glass : ruby { alpha = 0.4 }\n\
+         shader s { material = glass; model = phong; lights = [point]; two_sided = true; back_material = jade }",
+    );
+    assert!(sided.wgsl().unwrap().contains("BACK_ALPHA"));
+}

@@ -124,6 +124,7 @@ fn scenes(case: &Case, rng: &mut XorShift) -> (Scene, Scene) {
             diffuse: Coefficient::Constant(r3([0.61424, 0.5, 0.04136])),
             specular: r3([0.727811, 0.626959, 0.4]),
             shininess: case.shininess,
+            alpha: 1.0,
         };
         Scene {
             name: "stress".into(),

@@ -64,6 +64,7 @@ fn scene(centre: DVec3, shininess: f64) -> Scene {
                 diffuse: Coefficient::Constant([0.4, 0.3, 0.3]),
                 specular: [0.8; 3],
                 shininess,
+                alpha: 1.0,
             },
             model: Model::Phong,
             specular: SpecularForm::Reflect,

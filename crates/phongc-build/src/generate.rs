@@ -329,6 +329,16 @@ pub fn generate(shaders: &[CompiledShader], extras: Extras) -> Result<String, ph
             "    pub const TWO_SIDED: bool = {};",
             plan.equation.two_sided.is_some()
         );
+        let _ = writeln!(
+            out,
+            "    /// Whether it is drawn after the opaque shaders, blended src-alpha / \
+             one-minus-src-alpha, without writing depth (a material alpha below 1)."
+        );
+        let _ = writeln!(
+            out,
+            "    pub const TRANSLUCENT: bool = {};",
+            plan.equation.alpha.is_some()
+        );
         let _ = writeln!(out, "    /// The vertex entry point.");
         let _ = writeln!(
             out,

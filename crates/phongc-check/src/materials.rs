@@ -10,7 +10,14 @@ use phongc_front::{Code, Diagnostic, closest_match};
 /// OpenGL's upper bound for the specular exponent; larger values are legal but suspicious.
 pub const OPENGL_MAX_SHININESS: f64 = 128.0;
 
-const PROPERTIES: &[&str] = &["emissive", "ambient", "diffuse", "specular", "shininess"];
+const PROPERTIES: &[&str] = &[
+    "emissive",
+    "ambient",
+    "diffuse",
+    "specular",
+    "shininess",
+    "alpha",
+];
 
 pub(crate) struct MaterialBlock<'a> {
     pub block: &'a Block,
@@ -28,6 +35,7 @@ struct Own {
     diffuse: Option<Coefficient>,
     specular: Option<Rgb>,
     shininess: Option<f64>,
+    alpha: Option<f64>,
 }
 
 /// Every material, resolved or failed, by name.
@@ -349,7 +357,25 @@ fn own_properties(def: &MaterialBlock<'_>, diagnostics: &mut Vec<Diagnostic>) ->
         diffuse: props.get("diffuse").and_then(|e| eval.coefficient(e)),
         specular: props.get("specular").and_then(|e| eval.color(e)),
         shininess: None,
+        alpha: None,
     };
+    if let Some(expr) = props.get("alpha")
+        && let Some(a) = eval.number(expr)
+    {
+        if (0.0..=1.0).contains(&a) {
+            own.alpha = Some(a);
+        } else {
+            eval.diagnostics.push(
+                Diagnostic::new(
+                    Code::OutOfRange,
+                    format!("alpha must be in [0, 1], found {a}"),
+                    expr.span,
+                    "out of range",
+                )
+                .with_help("1 is opaque, 0 invisible; e.g. alpha = 0.5"),
+            );
+        }
+    }
     if let Some(expr) = props.get("shininess")
         && let Some(n) = eval.number(expr)
     {
@@ -411,5 +437,6 @@ fn apply(def: &MaterialBlock<'_>, own: &Own, base: Option<&Material>) -> Materia
             .unwrap_or(Coefficient::Constant(black)),
         specular: own.specular.or(base.map(|b| b.specular)).unwrap_or(black),
         shininess: own.shininess.or(base.map(|b| b.shininess)).unwrap_or(0.0),
+        alpha: own.alpha.or(base.map(|b| b.alpha)).unwrap_or(1.0),
     }
 }

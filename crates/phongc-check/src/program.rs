@@ -51,6 +51,8 @@ pub struct Material {
     pub specular: Rgb,
     /// n, ≥ 0.
     pub shininess: f64,
+    /// Opacity in [0, 1], 1 opaque (SPEC §5; OpenGL's diffuse alpha).
+    pub alpha: f64,
 }
 
 /// A colour coefficient that may come from the mesh's per-vertex colour or a texture.
@@ -366,6 +368,14 @@ impl Scene {
 /// The name of the shader of object `object` of scene `scene`: `<scene>.<object>`.
 pub fn object_shader_name(scene: &str, object: &str) -> String {
     format!("{scene}.{object}")
+}
+
+impl Object {
+    /// Whether it is drawn blended, after the opaque objects: a material (front or back)
+    /// with alpha below 1.
+    pub fn is_translucent(&self) -> bool {
+        self.material.alpha < 1.0 || self.back_material.as_ref().is_some_and(|m| m.alpha < 1.0)
+    }
 }
 
 /// An object of a scene.

@@ -13,6 +13,7 @@ pub(crate) fn ruby() -> Material {
         diffuse: C::Constant([0.61424, 0.04136, 0.04136]),
         specular: [0.727811, 0.626959, 0.626959],
         shininess: 76.8,
+        alpha: 1.0,
     }
 }
 

@@ -65,7 +65,9 @@ impl Gpu {
         }))
         .map_err(|e| GpuError::NoAdapter(e.to_string()))?;
         let info = adapter.get_info();
-        let features = adapter.features() & wgpu::Features::PRIMITIVE_INDEX;
+        // FLOAT32_BLENDABLE: translucent objects are blended into the float target too.
+        let features = adapter.features()
+            & (wgpu::Features::PRIMITIVE_INDEX | wgpu::Features::FLOAT32_BLENDABLE);
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("phongc"),
             required_features: features,

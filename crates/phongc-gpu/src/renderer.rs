@@ -50,6 +50,8 @@ struct ObjectDraw {
     front_face: wgpu::FrontFace,
     /// Back faces culled, except for a two-sided object.
     cull_mode: Option<wgpu::Face>,
+    /// Drawn blended after the opaque objects, without writing depth (alpha below 1).
+    translucent: bool,
     /// The generated shader, kept for the primitive-id pass's vertex stage.
     module: wgpu::ShaderModule,
     /// The pipeline layout, explicit so that the primitive-id pass can share it.
@@ -233,7 +235,7 @@ impl<'g> SceneRenderer<'g> {
         let mut encoder = device.create_command_encoder(&Default::default());
         {
             let mut pass = self.begin_pass(&mut encoder, "scene", &view, self.background);
-            for object in &self.objects {
+            for object in self.draw_order() {
                 object.draw(&mut pass, &object.pipeline);
             }
         }
@@ -248,6 +250,13 @@ impl<'g> SceneRenderer<'g> {
             ColorFormat::Rgba8 => GpuImage::Rgba8(bytes),
             ColorFormat::Rgba32Float => GpuImage::Rgba32Float(bytemuck::pod_collect_to_vec(&bytes)),
         })
+    }
+
+    /// The objects in the order they are drawn (SPEC §5): the opaque ones in scene order,
+    /// then the translucent ones in scene order.
+    fn draw_order(&self) -> impl Iterator<Item = &ObjectDraw> {
+        let opaque = self.objects.iter().filter(|o| !o.translucent);
+        opaque.chain(self.objects.iter().filter(|o| o.translucent))
     }
 
     /// A pass drawing into `target` cleared to `clear`, with the depth buffer cleared to
@@ -379,11 +388,12 @@ fn primitive_state(
     }
 }
 
-/// A 32-bit float depth buffer tested with `Less`.
-fn depth_state() -> wgpu::DepthStencilState {
+/// A 32-bit float depth buffer tested with `Less`, written unless `translucent` (a
+/// blended object is hidden by opaque ones but hides nothing).
+fn depth_state(translucent: bool) -> wgpu::DepthStencilState {
     wgpu::DepthStencilState {
         format: wgpu::TextureFormat::Depth32Float,
-        depth_write_enabled: Some(true),
+        depth_write_enabled: Some(!translucent),
         depth_compare: Some(wgpu::CompareFunction::Less),
         stencil: Default::default(),
         bias: Default::default(),

@@ -98,6 +98,8 @@ impl UniformSources<'_> {
                 MaterialField::BackShininess => vec![back.shininess as f32],
                 MaterialField::BackAmbientSource => vec![uber::source_flag(&back.ambient)],
                 MaterialField::BackDiffuseSource => vec![uber::source_flag(&back.diffuse)],
+                MaterialField::Alpha => vec![material.alpha as f32],
+                MaterialField::BackAlpha => vec![back.alpha as f32],
             },
         }
     }

@@ -264,8 +264,23 @@ pub(crate) fn fragment(
             f.call(shade, arguments)
         }
     };
-    let one = f.float(1.0);
-    let rgba = f.compose(t.vec4, vec![color, one]);
+    let alpha = match plan.equation.alpha {
+        None => f.float(1.0),
+        // A translucent shader's alpha, the back material's on a back face.
+        Some(a) => {
+            let front = cx.scalar_constant("ALPHA", a.front);
+            let front = f.constant(front);
+            match front_facing {
+                Some(facing) if a.back != a.front => {
+                    let back = cx.scalar_constant("BACK_ALPHA", a.back);
+                    let back = f.constant(back);
+                    f.select(facing, front, back)
+                }
+                _ => front,
+            }
+        }
+    };
+    let rgba = f.compose(t.vec4, vec![color, alpha]);
     let function = f.finish_returning(rgba);
     add_entry(cx, FRAGMENT_ENTRY, ShaderStage::Fragment, function);
 }

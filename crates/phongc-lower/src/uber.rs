@@ -368,8 +368,12 @@ fn fragment(
         f.store(color, shaded);
     });
     let color = f.load(color);
-    let one = f.float(1.0);
-    let rgba = f.compose(t.vec4, vec![color, one]);
+    let alpha = {
+        let front = uniform(cx, &mut f, h.material.alpha);
+        let back = uniform(cx, &mut f, h.material.back.alpha);
+        f.select(front_facing, front, back)
+    };
+    let rgba = f.compose(t.vec4, vec![color, alpha]);
     let function = f.finish_returning(rgba);
     add_entry(cx, FRAGMENT_ENTRY, ShaderStage::Fragment, function);
 }

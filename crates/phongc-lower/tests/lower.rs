@@ -27,6 +27,7 @@ fn shader(
             diffuse: phongc_check::Coefficient::Constant([0.5, 0.4, 0.3]),
             specular: [0.8; 3],
             shininess: n,
+            alpha: 1.0,
         }),
         model,
         specular,

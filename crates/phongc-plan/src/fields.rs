@@ -119,6 +119,10 @@ pub enum MaterialField {
     BackAmbientSource,
     /// Where the back material's kd comes from (uber-shader).
     BackDiffuseSource,
+    /// The material's alpha (uber-shader).
+    Alpha,
+    /// The back material's alpha (uber-shader).
+    BackAlpha,
 }
 
 impl LightField {
@@ -190,6 +194,8 @@ impl Field {
                 MaterialField::BackShininess => "back_shininess",
                 MaterialField::BackAmbientSource => "back_ambient_source",
                 MaterialField::BackDiffuseSource => "back_diffuse_source",
+                MaterialField::Alpha => "alpha",
+                MaterialField::BackAlpha => "back_alpha",
             },
         };
         fixed.to_string()

@@ -48,6 +48,7 @@ pub(crate) fn variant_key(plan: &LightingPlan) -> String {
         light_colors,
         two_sided,
         separate_specular,
+        alpha,
     } = equation;
     let mut out = String::from("v1;");
     let _ = write!(out, "stage={stage:?}/{color_interpolation:?};");
@@ -72,6 +73,9 @@ pub(crate) fn variant_key(plan: &LightingPlan) -> String {
     }
     if *separate_specular {
         out.push_str(";separate_specular");
+    }
+    if let Some(crate::Alpha { front, back }) = alpha {
+        let _ = write!(out, ";alpha={:08x}/{:08x}", front.to_bits(), back.to_bits());
     }
     if let Some(TwoSided { back }) = two_sided {
         out.push_str(";two_sided");

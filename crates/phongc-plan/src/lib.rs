@@ -159,6 +159,18 @@ pub struct Equation {
     /// GL_SEPARATE_SPECULAR_COLOR where it changes the result (Gouraud with a specular
     /// term): the specular sum and the rest are clamped and interpolated apart.
     pub separate_specular: bool,
+    /// The output alpha where a baked material's is below 1; `None`: opaque (alpha 1).
+    pub alpha: Option<Alpha>,
+}
+
+/// The output alpha of a translucent shader, per face (SPEC §5: the material's `alpha`,
+/// OpenGL's diffuse alpha).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Alpha {
+    /// A front face's.
+    pub front: f32,
+    /// A back face's (a two-sided shader's back material's; else the front's).
+    pub back: f32,
 }
 
 /// Two-sided lighting (GL_LIGHT_MODEL_TWO_SIDE): back faces are drawn and lit with N
@@ -399,6 +411,16 @@ fn face_terms(shader: &Shader, material: Option<&phongc_check::Material>) -> Fac
     }
 }
 
+/// The output alpha: a baked material's (a shader without one is opaque), per face.
+fn alpha(shader: &Shader) -> Option<Alpha> {
+    let front = shader.material.as_ref().map_or(1.0, |m| m.alpha) as f32;
+    let back = match (&shader.back_material, shader.two_sided) {
+        (Some(m), true) => m.alpha as f32,
+        _ => front,
+    };
+    (front < 1.0 || back < 1.0).then_some(Alpha { front, back })
+}
+
 /// Plans a checked shader.
 pub fn plan(shader: &Shader) -> LightingPlan {
     let has_lights = !shader.lights.is_empty() && shader.model != Model::Unlit;
@@ -444,6 +466,7 @@ pub fn plan(shader: &Shader) -> LightingPlan {
         light_colors,
         two_sided,
         separate_specular: false,
+        alpha: alpha(shader),
     };
     let separate_specular = shader.separate_specular
         && shader.model == Model::Gouraud

@@ -34,6 +34,7 @@ fn matte() -> Material {
         diffuse: C::Constant([0.5; 3]),
         specular: [0.0; 3],
         shininess: 0.0,
+        alpha: 1.0,
     }
 }
 

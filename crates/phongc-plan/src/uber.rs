@@ -114,6 +114,8 @@ pub struct UberMaterial {
     pub power: MemberRef,
     /// Whether back faces are lit (with the back material).
     pub two_sided: MemberRef,
+    /// The output alpha of front faces.
+    pub alpha: MemberRef,
     /// The back material: ke, ka, kd, ks, n, where ka and kd come from.
     pub back: UberBackMaterial,
 }
@@ -137,6 +139,8 @@ pub struct UberBackMaterial {
     pub ambient_source: MemberRef,
     /// Where kd comes from.
     pub diffuse_source: MemberRef,
+    /// The output alpha of back faces.
+    pub alpha: MemberRef,
 }
 
 /// The value of the `model` flag.
@@ -248,6 +252,7 @@ pub fn uber_plan() -> UberPlan {
         diffuse_source: m(MaterialField::DiffuseSource, F32),
         power: m(MaterialField::Power, F32),
         two_sided: m(MaterialField::TwoSided, F32),
+        alpha: m(MaterialField::Alpha, F32),
         back: UberBackMaterial {
             emissive: m(MaterialField::BackEmissive, Vec3),
             ambient: m(MaterialField::BackAmbient, Vec3),
@@ -256,6 +261,7 @@ pub fn uber_plan() -> UberPlan {
             shininess: m(MaterialField::BackShininess, F32),
             ambient_source: m(MaterialField::BackAmbientSource, F32),
             diffuse_source: m(MaterialField::BackDiffuseSource, F32),
+            alpha: m(MaterialField::BackAlpha, F32),
         },
     };
     let sampler = b.sampler();

@@ -58,6 +58,8 @@ pub struct Coverage {
     pub ill_conditioned: Vec<bool>,
     /// Whether the pixel's triangle is a back face (only a two-sided object draws them).
     pub back_facing: Vec<bool>,
+    /// The depth there, in [0, 1] (1 where no triangle is).
+    pub depth: Vec<f64>,
 }
 
 /// One object to rasterize: its triangles and object → clip matrix.
@@ -370,6 +372,7 @@ pub(crate) fn rasterize(objects: &[Drawable<'_>], width: u32, height: u32) -> Co
         fragile: vec![false; pixels],
         ill_conditioned: vec![false; pixels],
         back_facing: vec![false; pixels],
+        depth: vec![1.0; pixels],
     };
     let band_pixels = BAND_ROWS * width as usize;
     coverage
@@ -380,9 +383,13 @@ pub(crate) fn rasterize(objects: &[Drawable<'_>], width: u32, height: u32) -> Co
         .zip(coverage.fragile.par_chunks_mut(band_pixels))
         .zip(coverage.ill_conditioned.par_chunks_mut(band_pixels))
         .zip(coverage.back_facing.par_chunks_mut(band_pixels))
+        .zip(coverage.depth.par_chunks_mut(band_pixels))
         .enumerate()
         .for_each(
-            |(band, (((((object, triangle), weights), fragile), ill_conditioned), back_facing))| {
+            |(
+                band,
+                ((((((object, triangle), weights), fragile), ill_conditioned), back_facing), depth),
+            )| {
                 let n = object.len();
                 let mut state = BandState {
                     depth: vec![1.0; n],
@@ -410,6 +417,7 @@ pub(crate) fn rasterize(objects: &[Drawable<'_>], width: u32, height: u32) -> Co
                     *fragile =
                         state.winner_near[p] || state.others[p] <= state.depth[p] + state.slack[p];
                 }
+                depth.copy_from_slice(&state.depth);
             },
         );
     coverage

@@ -248,6 +248,7 @@ mod tests {
             diffuse: Coefficient::Constant([0.5; 3]),
             specular: [0.5; 3],
             shininess,
+            alpha: 1.0,
         }
     }
 

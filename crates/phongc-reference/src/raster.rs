@@ -86,12 +86,24 @@ pub fn rasterize_scene(
     width: u32,
     height: u32,
 ) -> Coverage {
+    rasterize_some(scene, geometry, (width, height), |_| true)
+}
+
+/// [`rasterize_scene`] of the objects `drawn` selects (by index; the others draw nothing).
+fn rasterize_some(
+    scene: &Scene,
+    geometry: &SceneGeometry,
+    (width, height): (u32, u32),
+    drawn: impl Fn(usize) -> bool,
+) -> Coverage {
     let camera = camera_matrices(&scene.camera, width, height);
+    let empty = MeshData::default();
     let drawables: Vec<Drawable<'_>> = geometry
         .objects
         .iter()
-        .map(|g| Drawable {
-            mesh: &g.mesh,
+        .enumerate()
+        .map(|(i, g)| Drawable {
+            mesh: if drawn(i) { &g.mesh } else { &empty },
             object_to_clip: camera.view_projection * g.model,
             mirrored: g.mirrored,
             two_sided: g.two_sided,
@@ -100,20 +112,54 @@ pub fn rasterize_scene(
     rasterize(&drawables, width, height)
 }
 
-/// Renders `scene` at `width` × `height`.
+/// Renders `scene` at `width` × `height`: the opaque objects, then each translucent one
+/// in scene order, blended src-alpha / one-minus-src-alpha over what is drawn where the
+/// opaque objects do not hide it (SPEC §5). A translucent object writes no depth, so it
+/// hides nothing; of its own triangles the front-most covers a pixel, which is what the
+/// GPU draws for one whose front faces do not overlap each other (a convex mesh).
 pub fn render(scene: &Scene, width: u32, height: u32) -> Result<Frame, RenderError> {
     let geometry = SceneGeometry::new(scene);
-    let coverage = rasterize_scene(scene, &geometry, width, height);
-    let color = shade_scene(scene, &geometry, &coverage)?;
-    Ok(Frame {
+    let translucent = |i: usize| scene.objects[i].is_translucent();
+    let coverage = rasterize_some(scene, &geometry, (width, height), |i| !translucent(i));
+    let mut color = shade_scene(scene, &geometry, &coverage)?;
+    let mut frame = Frame {
         width,
         height,
-        color,
-        object: coverage.object,
-        triangle: coverage.triangle,
-        fragile: coverage.fragile,
-        ill_conditioned: coverage.ill_conditioned,
-    })
+        color: Vec::new(),
+        object: coverage.object.clone(),
+        triangle: coverage.triangle.clone(),
+        fragile: coverage.fragile.clone(),
+        ill_conditioned: coverage.ill_conditioned.clone(),
+    };
+    // The front-most depth so far, translucent surfaces included (for which triangle a
+    // pixel shows), and the opaque depth that hides translucent ones.
+    let mut front_most = coverage.depth.clone();
+    for t in (0..scene.objects.len()).filter(|&i| translucent(i)) {
+        let layer = rasterize_some(scene, &geometry, (width, height), |i| i == t);
+        let shaded = shade_scene(scene, &geometry, &layer)?;
+        let object = &scene.objects[t];
+        for p in 0..color.len() {
+            if layer.object[p] == BACKGROUND || layer.depth[p] >= coverage.depth[p] {
+                continue;
+            }
+            let material = match (layer.back_facing[p], &object.back_material) {
+                (true, Some(back)) => back,
+                _ => &object.material,
+            };
+            let alpha = material.alpha;
+            color[p] = shaded[p] * alpha + color[p] * (1.0 - alpha);
+            if layer.depth[p] < front_most[p] {
+                front_most[p] = layer.depth[p];
+                frame.object[p] = layer.object[p];
+                frame.triangle[p] = layer.triangle[p];
+                frame.ill_conditioned[p] = layer.ill_conditioned[p];
+            }
+            // Rounding could show or hide it, or the opaque surface behind it.
+            frame.fragile[p] |= layer.fragile[p] || coverage.fragile[p];
+        }
+    }
+    frame.color = color;
+    Ok(frame)
 }
 
 /// The lit colour of every pixel of `coverage`, with the models, materials and lights

@@ -29,6 +29,17 @@ pub(crate) struct Entry {
     /// absent otherwise, so that the records of one-sided shaders are as they were.
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     two_sided: bool,
+    /// For a translucent shader, its output alpha per face: the host draws it after the
+    /// opaque objects, blended src-alpha / one-minus-src-alpha, without writing depth;
+    /// absent for an opaque one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    alpha: Option<AlphaRecord>,
+}
+
+#[derive(Serialize)]
+struct AlphaRecord {
+    front: f32,
+    back: f32,
 }
 
 #[derive(Serialize)]
@@ -197,6 +208,10 @@ pub(crate) fn entry(
             .filter_map(|b| b.layout().map(layout))
             .collect(),
         two_sided: shader.plan.equation.two_sided.is_some(),
+        alpha: shader.plan.equation.alpha.map(|a| AlphaRecord {
+            front: a.front,
+            back: a.back,
+        }),
     }
 }
 

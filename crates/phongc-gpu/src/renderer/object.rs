@@ -45,13 +45,14 @@ pub(super) fn object_draw(
     };
     // GL_LIGHT_MODEL_TWO_SIDE: a two-sided object's back faces are drawn (and lit).
     let cull_mode = (!object.two_sided).then_some(wgpu::Face::Back);
+    let translucent = object.is_translucent();
     let pipeline = color_pipeline(
         device,
         shader.name,
         (&module, &pipeline_layout),
         &vertex_layout,
         (front_face, cull_mode),
-        format,
+        (format, translucent),
     );
     let bind_group = bind_group(
         gpu,
@@ -65,6 +66,7 @@ pub(super) fn object_draw(
     Ok(ObjectDraw {
         front_face,
         cull_mode,
+        translucent,
         module,
         pipeline_layout,
         vertex_buffers: vertex_buffers(device, shader.interface, &mesh),
@@ -106,7 +108,7 @@ fn color_pipeline(
     (module, layout): (&wgpu::ShaderModule, &wgpu::PipelineLayout),
     vertex_layout: &VertexLayout,
     (front_face, cull_mode): (wgpu::FrontFace, Option<wgpu::Face>),
-    format: ColorFormat,
+    (format, translucent): (ColorFormat, bool),
 ) -> wgpu::RenderPipeline {
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some(label),
@@ -118,7 +120,7 @@ fn color_pipeline(
             buffers: &buffer_layouts(vertex_layout),
         },
         primitive: primitive_state(front_face, cull_mode),
-        depth_stencil: Some(depth_state()),
+        depth_stencil: Some(depth_state(translucent)),
         multisample: Default::default(),
         fragment: Some(wgpu::FragmentState {
             module,
@@ -126,7 +128,8 @@ fn color_pipeline(
             compilation_options: Default::default(),
             targets: &[Some(wgpu::ColorTargetState {
                 format: format.wgpu(),
-                blend: None,
+                // SPEC §5: src-alpha / one-minus-src-alpha for a translucent object.
+                blend: translucent.then_some(wgpu::BlendState::ALPHA_BLENDING),
                 write_mask: wgpu::ColorWrites::ALL,
             })],
         }),

@@ -73,7 +73,19 @@ impl SceneRenderer<'_> {
                 a: 0.0,
             };
             let mut pass = self.begin_pass(&mut encoder, "primitive ids", &view, clear);
-            for (object, pipeline) in self.objects.iter().zip(&pipelines) {
+            // Every object writes depth here, so each pixel shows its front-most triangle,
+            // translucent or not; the order is the colour pass's.
+            let opaque = self
+                .objects
+                .iter()
+                .zip(&pipelines)
+                .filter(|(o, _)| !o.translucent);
+            let translucent = self
+                .objects
+                .iter()
+                .zip(&pipelines)
+                .filter(|(o, _)| o.translucent);
+            for (object, pipeline) in opaque.chain(translucent) {
                 object.draw(&mut pass, pipeline);
             }
         }
@@ -105,7 +117,7 @@ fn id_pipeline(
             buffers: &buffer_layouts(&object.vertex_layout),
         },
         primitive: super::primitive_state(object.front_face, object.cull_mode),
-        depth_stencil: Some(super::depth_state()),
+        depth_stencil: Some(super::depth_state(false)),
         multisample: Default::default(),
         fragment: Some(wgpu::FragmentState {
             module: ids,

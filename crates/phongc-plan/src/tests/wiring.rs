@@ -343,6 +343,7 @@ fn materials() -> Vec<Option<Material>> {
                         diffuse: coefficient(diffuse, [0.7; 3]),
                         specular,
                         shininess,
+                        alpha: 1.0,
                     }));
                 }
             }
@@ -362,6 +363,7 @@ fn back_material() -> Material {
         diffuse: coefficient(2, [0.6; 3]),
         specular: [0.3; 3],
         shininess: 8.0,
+        alpha: 1.0,
     }
 }
 
