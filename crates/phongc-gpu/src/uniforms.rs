@@ -99,6 +99,14 @@ impl UniformSources<'_> {
                 MaterialField::BackAmbientSource => vec![uber::source_flag(&back.ambient)],
                 MaterialField::BackDiffuseSource => vec![uber::source_flag(&back.diffuse)],
                 MaterialField::Alpha => vec![material.alpha as f32],
+                // Only Gouraud interpolates the sums apart (the specialised shaders' rule).
+                MaterialField::SeparateSpecular => vec![if self.object.separate_specular
+                    && self.object.model == phongc::program::Model::Gouraud
+                {
+                    1.0
+                } else {
+                    0.0
+                }],
                 MaterialField::BackAlpha => vec![back.alpha as f32],
             },
         }

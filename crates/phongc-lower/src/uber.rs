@@ -33,8 +33,9 @@ fn local_with(f: &mut FunctionBuilder, name: &str, ty: Handle<Type>, value: Expr
 }
 
 /// `fn light_term(kind, position, to_light, ambient, diffuse, specular, attenuation,
-/// spot_direction, spot_cos_cutoff, spot_exponent, p, n, v, ka, kd, ks, shininess) -> vec3`:
-/// the light fields in `UBER_LIGHT_FIELDS` order, then the surface.
+/// spot_direction, spot_cos_cutoff, spot_exponent, p, n, v, ka, kd, ks, shininess,
+/// base_weight, specular_weight) -> vec3`: the light fields in `UBER_LIGHT_FIELDS` order,
+/// then the surface, then which parts to keep.
 fn light_term(cx: &mut ModuleContext, m: UberMaterial) -> Handle<Function> {
     let t = cx.types;
     let mut f = FunctionBuilder::new("light_term");
@@ -61,6 +62,10 @@ fn light_term(cx: &mut ModuleContext, m: UberMaterial) -> Handle<Function> {
     let [p, n, v, ka, kd, ks] =
         ["world_position", "n", "v", "ka", "kd", "ks"].map(|name| f.argument(name, t.vec3, None));
     let exponent = f.argument("shininess", t.f32, None);
+    // What of the term to keep: 1 or 0 for the ambient and diffuse part and for the
+    // specular part (separate specular sums them apart).
+    let [base_weight, specular_weight] =
+        ["base_weight", "specular_weight"].map(|name| f.argument(name, t.f32, None));
     f.set_result(t.vec3, None);
 
     let l_var = local_with(&mut f, "l", t.vec3, to_light);
@@ -124,6 +129,8 @@ fn light_term(cx: &mut ModuleContext, m: UberMaterial) -> Handle<Function> {
     let ks_specular = f.mul(ks, specular_color);
     let specular = f.mul(ks_specular, highlight);
     let reflectance = f.add(ambient, diffuse);
+    let reflectance = f.mul(reflectance, base_weight);
+    let specular = f.mul(specular, specular_weight);
     let reflectance = f.add(reflectance, specular);
     let term = f.mul(reflectance, attenuation);
     let function = f.finish_returning(term);
@@ -168,8 +175,9 @@ fn sided(
     f.select(back_face, back, front)
 }
 
-/// `fn shade(world_position, world_normal, vertex_color, uv, back_face) -> vec3`, every
-/// flag honoured.
+/// `fn shade(world_position, world_normal, vertex_color, uv, back_face, base_weight,
+/// specular_weight) -> vec3`, every flag honoured; the weights keep the whole colour (1, 1),
+/// all but the specular sum (1, 0) or the specular sum alone (0, 1).
 fn shade(
     cx: &mut ModuleContext,
     h: &UberHandles,
@@ -183,6 +191,8 @@ fn shade(
     let uv = f.argument("uv", t.vec2, None);
     let boolean = cx.types.boolean(&mut cx.module.types);
     let back_face = f.argument("back_face", boolean, None);
+    let [base_weight, specular_weight] =
+        ["base_weight", "specular_weight"].map(|name| f.argument(name, t.f32, None));
     f.set_result(t.vec3, None);
 
     let (m, b) = (h.material, h.material.back);
@@ -216,6 +226,7 @@ fn shade(
     let ks = sided(cx, &mut f, back_face, (m.specular, b.specular));
     let shininess = sided(cx, &mut f, back_face, (m.shininess, b.shininess));
     let unlit_color = f.add(ke, kd);
+    let unlit_color = f.mul(unlit_color, base_weight);
     let total = local_with(&mut f, "total", t.vec3, unlit_color);
     let model = uniform(cx, &mut f, m.model);
     let lit = {
@@ -229,6 +240,7 @@ fn shade(
         let ambient = uniform(cx, f, h.ambient);
         let ambient_term = f.mul(ka, ambient);
         let base = f.add(ke, ambient_term);
+        let base = f.mul(base, base_weight);
         f.store(total, base);
         let n = terms::normalize(cx, f, normal, Extent::Unbounded);
         // A back face is lit with the normal negated (GL_LIGHT_MODEL_TWO_SIDE).
@@ -256,7 +268,7 @@ fn shade(
                 for &field in light {
                     arguments.push(uniform(cx, f, field));
                 }
-                arguments.extend([p, n, v, ka, kd, ks, shininess]);
+                arguments.extend([p, n, v, ka, kd, ks, shininess, base_weight, specular_weight]);
                 let term = f.call(light_term, arguments);
                 let sum = f.load(total);
                 let sum = f.add(sum, term);
@@ -295,20 +307,44 @@ fn vertex(cx: &mut ModuleContext, plan: &UberPlan, shade: Handle<Function>) -> H
     let per_vertex_limit = f.float(1.5);
     let per_vertex = f.binary(Op::Less, lighting_model, per_vertex_limit);
     let back_lit = local_with(&mut f, "vertex_back_lit", t.vec3, zero);
+    let specular = local_with(&mut f, "vertex_specular", t.vec3, zero);
+    let back_specular = local_with(&mut f, "vertex_back_specular", t.vec3, zero);
     f.if_then(per_vertex, |f| {
-        let front = f.append(Expression::Literal(naga::Literal::Bool(false)));
-        let c = f.call(shade, vec![world_position, world_normal, color, uv, front]);
-        f.store(lit, c);
+        let separate = uniform(cx, f, h.material.separate_specular);
+        let separate = flag_is(f, separate, 1.0);
+        // All of it, or (separate specular) all but the specular sum, and that sum.
+        let one = f.float(1.0);
+        let zero = f.float(0.0);
+        let specular_weight = f.select(separate, zero, one);
         let two_sided = uniform(cx, f, h.material.two_sided);
         let two_sided = flag_is(f, two_sided, 1.0);
-        f.if_then(two_sided, |f| {
-            let back = f.append(Expression::Literal(naga::Literal::Bool(true)));
-            let c = f.call(shade, vec![world_position, world_normal, color, uv, back]);
-            f.store(back_lit, c);
-        });
+        let faces = [(false, lit, specular), (true, back_lit, back_specular)];
+        for (back, color_var, specular_var) in faces {
+            let light = |f: &mut FunctionBuilder| {
+                let face = f.append(Expression::Literal(naga::Literal::Bool(back)));
+                let arguments = vec![world_position, world_normal, color, uv, face];
+                let mut all = arguments.clone();
+                all.extend([one, specular_weight]);
+                let c = f.call(shade, all);
+                f.store(color_var, c);
+                f.if_then(separate, |f| {
+                    let mut sum = arguments.clone();
+                    sum.extend([zero, one]);
+                    let s = f.call(shade, sum);
+                    f.store(specular_var, s);
+                });
+            };
+            if back {
+                f.if_then(two_sided, |f| light(f));
+            } else {
+                light(f);
+            }
+        }
     });
     let lit = f.load(lit);
     let back_lit = f.load(back_lit);
+    let specular = f.load(specular);
+    let back_specular = f.load(back_specular);
     let out = f.compose(
         output,
         vec![
@@ -321,6 +357,8 @@ fn vertex(cx: &mut ModuleContext, plan: &UberPlan, shade: Handle<Function>) -> H
             uv,
             back_lit,
             back_lit,
+            specular,
+            back_specular,
         ],
     );
     let function = f.finish_returning(out);
@@ -344,18 +382,35 @@ fn fragment(
         Some(naga::Binding::BuiltIn(naga::BuiltIn::FrontFacing)),
     );
     f.set_result(t.vec4, Some(location(0, None)));
-    let [flat, smooth, p, n, c, uv, flat_back, smooth_back] =
-        h.varyings.map(|v| read_varying(&mut f, input, v));
+    let [
+        flat,
+        smooth,
+        p,
+        n,
+        c,
+        uv,
+        flat_back,
+        smooth_back,
+        specular,
+        back_specular,
+    ] = h.varyings.map(|v| read_varying(&mut f, input, v));
     // Back faces reach here only for a two-sided object; the others are culled.
     let flat = f.select(front_facing, flat, flat_back);
     let smooth = f.select(front_facing, smooth, smooth_back);
+    let specular = f.select(front_facing, specular, back_specular);
     let color = local_with(&mut f, "color", t.vec3, flat);
     let model = uniform(cx, &mut f, h.material.model);
     let gouraud = flag_is(&mut f, model, 1.0);
     f.if_then(gouraud, |f| {
-        // As in the specialised shaders: interpolation can extrapolate on slivers.
+        // As in the specialised shaders: interpolation can extrapolate on slivers. The
+        // specular sum is 0 unless it is interpolated apart.
         let clamped = f.math1(M::Saturate, smooth);
-        f.store(color, clamped);
+        let specular = f.math1(M::Saturate, specular);
+        let sum = f.add(clamped, specular);
+        let one = f.float(1.0);
+        let one = f.splat3(one);
+        let sum = f.math2(M::Min, sum, one);
+        f.store(color, sum);
     });
     let per_vertex_limit = f.float(1.5);
     let per_pixel = f.binary(Op::Greater, model, per_vertex_limit);
@@ -364,7 +419,8 @@ fn fragment(
             op: naga::UnaryOperator::LogicalNot,
             expr: front_facing,
         });
-        let shaded = f.call(shade, vec![p, n, c, uv, back_face]);
+        let one = f.float(1.0);
+        let shaded = f.call(shade, vec![p, n, c, uv, back_face, one, one]);
         f.store(color, shaded);
     });
     let color = f.load(color);

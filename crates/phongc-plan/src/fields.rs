@@ -123,6 +123,8 @@ pub enum MaterialField {
     Alpha,
     /// The back material's alpha (uber-shader).
     BackAlpha,
+    /// Whether the specular sum is interpolated apart (uber-shader).
+    SeparateSpecular,
 }
 
 impl LightField {
@@ -196,6 +198,7 @@ impl Field {
                 MaterialField::BackDiffuseSource => "back_diffuse_source",
                 MaterialField::Alpha => "alpha",
                 MaterialField::BackAlpha => "back_alpha",
+                MaterialField::SeparateSpecular => "separate_specular",
             },
         };
         fixed.to_string()

@@ -69,8 +69,9 @@ pub struct UberHandles {
     /// The position, normal, colour and UV attributes.
     pub inputs: [InputRef; 4],
     /// The flat colour, smooth colour, world position, world normal, vertex colour and UV
-    /// varyings, then the flat and smooth back-face colours.
-    pub varyings: [VaryingRef; 8],
+    /// varyings, then the flat and smooth back-face colours, then the smooth specular sums
+    /// (front, back) where they are interpolated apart.
+    pub varyings: [VaryingRef; 10],
     /// `view_proj`, `model`, `normal_matrix`, `eye_position`, `view_direction`.
     pub camera: [MemberRef; 5],
     /// The scene's ambient colour.
@@ -116,6 +117,8 @@ pub struct UberMaterial {
     pub two_sided: MemberRef,
     /// The output alpha of front faces.
     pub alpha: MemberRef,
+    /// Whether a Gouraud object's specular sum is interpolated apart.
+    pub separate_specular: MemberRef,
     /// The back material: ke, ka, kd, ks, n, where ka and kd come from.
     pub back: UberBackMaterial,
 }
@@ -216,6 +219,8 @@ pub fn uber_plan() -> UberPlan {
         (VaryingValue::Uv, smooth),
         (VaryingValue::FlatBackColor, VaryingInterpolation::Flat),
         (VaryingValue::SmoothBackColor, smooth),
+        (VaryingValue::SpecularColor, smooth),
+        (VaryingValue::BackSpecularColor, smooth),
     ]
     .map(|(value, interpolation)| b.varying(value, interpolation));
     let camera = [
@@ -253,6 +258,7 @@ pub fn uber_plan() -> UberPlan {
         power: m(MaterialField::Power, F32),
         two_sided: m(MaterialField::TwoSided, F32),
         alpha: m(MaterialField::Alpha, F32),
+        separate_specular: m(MaterialField::SeparateSpecular, F32),
         back: UberBackMaterial {
             emissive: m(MaterialField::BackEmissive, Vec3),
             ambient: m(MaterialField::BackAmbient, Vec3),
