@@ -21,11 +21,14 @@ const SIZE: u32 = 512;
 const FRAMES: usize = 61;
 
 /// (scene with the feature, the scene without it).
-const PAIRS: [(&str, &str); 4] = [
+const PAIRS: [(&str, &str); 7] = [
     ("cutoff_180", "base"),
     ("spot", "base"),
     ("light_colors", "base"),
     ("gouraud_spot", "gouraud_base"),
+    ("two_sided", "base"),
+    ("gouraud_separate_specular", "gouraud_base"),
+    ("translucent", "base"),
 ];
 
 fn main() {
