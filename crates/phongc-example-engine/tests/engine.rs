@@ -84,6 +84,10 @@ fn generated_bindings_equal_the_compilers_reflection() {
     check!(gallery_ball);
     check!(gallery_ring);
     check!(gallery_block);
+    check!(fixed_function_light);
+    const { assert!(shaders::fixed_function_light::TWO_SIDED) };
+    const { assert!(shaders::fixed_function_light::TRANSLUCENT) };
+    const { assert!(!shaders::gallery_ball::TWO_SIDED && !shaders::gallery_ball::TRANSLUCENT) };
     assert_eq!(shaders::gallery_ball::material::SHININESS, 76.8);
     assert_eq!(shaders::gallery_ring::vertex_buffer_layouts().len(), 2);
 }
