@@ -102,11 +102,22 @@ macro_rules! object_draw {
         let layouts = m::vertex_buffer_layouts().map(Some);
         let bind_group_layout = m::create_bind_group_layout(cx.device);
         let pipeline_layout = m::create_pipeline_layout(cx.device, &bind_group_layout);
+        // Front faces turn clockwise under a mirroring scale; a two-sided shader's back
+        // faces are drawn too.
+        let faces = wgpu::PrimitiveState {
+            front_face: if phongc_scene::mirrors(&object.transform) {
+                wgpu::FrontFace::Cw
+            } else {
+                wgpu::FrontFace::Ccw
+            },
+            cull_mode: (!m::TWO_SIDED).then_some(wgpu::Face::Back),
+            ..Default::default()
+        };
         let pipeline = cx.pipeline(
             &module,
             &pipeline_layout,
             (m::VERTEX_ENTRY, m::FRAGMENT_ENTRY),
-            &layouts,
+            (&layouts, faces),
         );
         let camera = cx.uniform_buffer(bytemuck::bytes_of(&camera));
         let lights = cx.uniform_buffer(bytemuck::bytes_of(&lights));
@@ -136,7 +147,10 @@ impl Context<'_> {
         module: &wgpu::ShaderModule,
         layout: &wgpu::PipelineLayout,
         (vertex, fragment): (&str, &str),
-        layouts: &[Option<wgpu::VertexBufferLayout<'_>>],
+        (layouts, primitive): (
+            &[Option<wgpu::VertexBufferLayout<'_>>],
+            wgpu::PrimitiveState,
+        ),
     ) -> wgpu::RenderPipeline {
         self.device
             .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
@@ -148,10 +162,7 @@ impl Context<'_> {
                     compilation_options: Default::default(),
                     buffers: layouts,
                 },
-                primitive: wgpu::PrimitiveState {
-                    cull_mode: Some(wgpu::Face::Back),
-                    ..Default::default()
-                },
+                primitive,
                 depth_stencil: Some(wgpu::DepthStencilState {
                     format: wgpu::TextureFormat::Depth32Float,
                     depth_write_enabled: Some(true),
