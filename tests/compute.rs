@@ -216,9 +216,7 @@ fn sample(rng: &mut XorShift, i: usize, scene: &Scene) -> (DVec3, DVec3) {
 
 #[test]
 fn generated_lighting_matches_the_f64_reference_within_the_derived_bound() {
-    let gpu = Gpu::new().unwrap_or_else(|e| {
-        panic!("this test needs a Vulkan adapter: {e}\nOn Debian: apt-get install mesa-vulkan-drivers libvulkan1")
-    });
+    let gpu = gpu();
     let mut rng = XorShift(0x2545_f491_4f6c_dd1d);
     let (mut total, mut worst_ratio) = (0usize, 0.0f64);
     for config in configs() {
@@ -321,9 +319,7 @@ fn on_cone(apex: DVec3, axis: DVec3, angle_degrees: f64, t: f64, rng: &mut XorSh
 
 #[test]
 fn spot_cones_and_separate_light_colours_match_the_reference_within_the_derived_bound() {
-    let gpu = Gpu::new().unwrap_or_else(|e| {
-        panic!("this test needs a Vulkan adapter: {e}\nOn Debian: apt-get install mesa-vulkan-drivers libvulkan1")
-    });
+    let gpu = gpu();
     let mut rng = XorShift(0x9e37_79b9_7f4a_7c15);
     let apex = DVec3::new(0.5, 2.5, 1.0);
     let axis = rv(DVec3::new(-0.2, -1.0, -0.3));
@@ -402,6 +398,13 @@ fn spot_cones_and_separate_light_colours_match_the_reference_within_the_derived_
         }
     }
     println!("{total} spot samples, worst error / bound {worst:.3}");
+}
+
+/// The Vulkan adapter, or a failure that says how to install one (never a skip).
+fn gpu() -> Gpu {
+    Gpu::new().unwrap_or_else(|e| {
+        panic!("this test needs a Vulkan adapter: {e}\nOn Debian: apt-get install mesa-vulkan-drivers libvulkan1")
+    })
 }
 
 /// The eye and eye − target, as the renderer computes them.
@@ -488,9 +491,7 @@ fn run(gpu: &Gpu, config: &Config, samples: &[[DVec3; 3]]) -> Vec<[f32; 4]> {
 /// colour in [0, 1] (guards.rs leaves which one unspecified).
 #[test]
 fn nan_infinities_and_subnormals_on_every_input_give_the_documented_result() {
-    let gpu = Gpu::new().unwrap_or_else(|e| {
-        panic!("this test needs a Vulkan adapter: {e}\nOn Debian: apt-get install mesa-vulkan-drivers libvulkan1")
-    });
+    let gpu = gpu();
     let mut rng = XorShift(0x9e37_79b9_7f4a_7c15);
     let mut checked = 0;
     for specular in [SpecularForm::Reflect, SpecularForm::Halfway] {
@@ -642,9 +643,7 @@ fn nan_infinities_and_subnormals_on_every_input_give_the_documented_result() {
 /// either face's answer must still be the reference's for that face.
 #[test]
 fn two_sided_back_faces_match_the_reference_lit_with_the_back_material_and_n_negated() {
-    let gpu = Gpu::new().unwrap_or_else(|e| {
-        panic!("this test needs a Vulkan adapter: {e}\nOn Debian: apt-get install mesa-vulkan-drivers libvulkan1")
-    });
+    let gpu = gpu();
     let mut rng = XorShift(0x2f6b_1c0d_93a4_5e77);
     let eye = r3([0.3, 0.2, 4.0]);
     let lights = vec![

@@ -281,25 +281,7 @@ fn compare(scene_text: &str) -> (u8, usize, usize) {
     );
     let scene = compilation.program().unwrap().scenes[0].clone();
     let image = draw(&scene);
-    let frame = phongc_reference::render(&scene, SIZE as u32, SIZE as u32).unwrap();
-    let reference = phongc_render::frame_rgba8(&frame);
-    let interior = phongc_render::away_from_silhouettes(&frame);
-    let covered = frame
-        .object
-        .iter()
-        .filter(|&&o| o != phongc_reference::BACKGROUND)
-        .count();
-    let (mut compared, mut worst) = (0usize, 0u8);
-    for (i, &inside) in interior.iter().enumerate() {
-        if !inside || frame.object[i] == phongc_reference::BACKGROUND {
-            continue;
-        }
-        for c in 0..3 {
-            worst = worst.max(image[i * 4 + c].abs_diff(reference.data[i * 4 + c]));
-        }
-        compared += 1;
-    }
-    (worst, compared, covered)
+    gl_context::against_reference(&image, &scene, SIZE)
 }
 
 /// A ball and a floor under a soft-edged spot (cos(cutoff)^exponent far below a level, so

@@ -215,24 +215,7 @@ fn bytemuck_f32<'a>(values: impl Iterator<Item = &'a f32>) -> Vec<u8> {
 
 fn check(file: &str, scene_name: &str) {
     let (image, scene) = draw(file, scene_name);
-    let frame = phongc_reference::render(&scene, SIZE as u32, SIZE as u32).unwrap();
-    let reference = phongc_render::frame_rgba8(&frame);
-    let interior = phongc_render::away_from_silhouettes(&frame);
-    let covered = frame
-        .object
-        .iter()
-        .filter(|&&o| o != phongc_reference::BACKGROUND)
-        .count();
-    let (mut compared, mut worst) = (0usize, 0u8);
-    for (i, &inside) in interior.iter().enumerate() {
-        if !inside || frame.object[i] == phongc_reference::BACKGROUND {
-            continue;
-        }
-        for c in 0..3 {
-            worst = worst.max(image[i * 4 + c].abs_diff(reference.data[i * 4 + c]));
-        }
-        compared += 1;
-    }
+    let (worst, compared, covered) = gl_context::against_reference(&image, &scene, SIZE);
     println!(
         "{scene_name}: {compared} of {covered} covered pixels compared, worst {worst} level(s)"
     );

@@ -166,3 +166,32 @@ impl Gl {
         pixels.chunks(row).rev().flatten().copied().collect()
     }
 }
+
+/// `image` (RGBA8 rows from the top, `size`²) against the CPU reference's rendering of
+/// `scene`, away from silhouettes, where both rasterize the same triangle: (worst
+/// difference in levels, pixels compared, pixels covered).
+pub fn against_reference(
+    image: &[u8],
+    scene: &phongc::program::Scene,
+    size: i32,
+) -> (u8, usize, usize) {
+    let frame = phongc_reference::render(scene, size as u32, size as u32).unwrap();
+    let reference = phongc_render::frame_rgba8(&frame);
+    let interior = phongc_render::away_from_silhouettes(&frame);
+    let covered = frame
+        .object
+        .iter()
+        .filter(|&&o| o != phongc_reference::BACKGROUND)
+        .count();
+    let (mut compared, mut worst) = (0usize, 0u8);
+    for (i, &inside) in interior.iter().enumerate() {
+        if !inside || frame.object[i] == phongc_reference::BACKGROUND {
+            continue;
+        }
+        for c in 0..3 {
+            worst = worst.max(image[i * 4 + c].abs_diff(reference.data[i * 4 + c]));
+        }
+        compared += 1;
+    }
+    (worst, compared, covered)
+}
