@@ -12,9 +12,8 @@
 
 use glam::DVec3;
 use phongc::program::{
-    Camera, Coefficient, Light, LightColorForm, LightColors, LightKind, LightSource, Material,
-    Mesh, Model, Object, PowerForm, Scene, Shader, ShaderOrigin, SpecularForm, Spot, Transform,
-    Viewer,
+    Camera, Coefficient, Light, LightColors, LightKind, LightSource, Material, Mesh, Model, Object,
+    PowerForm, Scene, Shader, SpecularForm, Spot, Transform, Viewer,
 };
 use phongc_gpu::Gpu;
 use phongc_reference::lighting::Environment;
@@ -54,12 +53,6 @@ fn phong_config(
     baked: bool,
     specular: SpecularForm,
 ) -> Config {
-    let kinds = lights.iter().map(Light::kind).collect();
-    let light_colors = if lights.iter().all(|l| l.colors.as_single().is_some()) {
-        LightColorForm::Single
-    } else {
-        LightColorForm::Separate
-    };
     let scene = Scene {
         name: name.into(),
         ambient: r3([0.2, 0.2, 0.2]),
@@ -86,21 +79,9 @@ fn phong_config(
         }],
         span: phongc::Span::new(0, 0, 0),
     };
-    let shader = Shader {
-        name: name.into(),
-        origin: ShaderOrigin::Declared,
-        material: baked.then_some(material),
-        model: Model::Phong,
-        specular,
-        power: PowerForm::Exact,
-        lights: kinds,
-        light_colors,
-        two_sided: false,
-        back_material: None,
-        separate_specular: false,
-        viewer,
-        span: phongc::Span::new(0, 0, 0),
-    };
+    // The object's shader as every stage derives it, with the material baked or not.
+    let mut shader = scene.object_shader(&scene.objects[0]);
+    shader.material = baked.then_some(material);
     Config { scene, shader }
 }
 
@@ -295,6 +276,17 @@ fn check_samples(gpu: &Gpu, config: &Config, points: &[(DVec3, DVec3)]) -> f64 {
     config_worst
 }
 
+/// A white-ish directional light from above, left and in front.
+fn sun() -> Light {
+    Light {
+        name: "sun".into(),
+        colors: LightColors::single(r3([1.0, 0.9, 0.8])),
+        source: LightSource::Directional {
+            direction: r3([-1.0, -1.0, -1.0]),
+        },
+    }
+}
+
 /// A spot light at `position` aimed along `axis`, or (`spot` None) a point light there.
 fn spot_light(name: &str, position: [f64; 3], spot: Option<Spot>, colors: LightColors) -> Light {
     Light {
@@ -348,16 +340,7 @@ fn spot_cones_and_separate_light_colours_match_the_reference_within_the_derived_
                     cutoff_degrees: cutoff,
                     exponent,
                 });
-                let lights = vec![
-                    spot_light("spot", apex.to_array(), spot, colors),
-                    Light {
-                        name: "sun".into(),
-                        colors: single,
-                        source: LightSource::Directional {
-                            direction: r3([-1.0, -1.0, -1.0]),
-                        },
-                    },
-                ];
+                let lights = vec![spot_light("spot", apex.to_array(), spot, colors), sun()];
                 let view = (Viewer::Local, r3([0.3, 0.2, 4.0]), [0.0; 3]);
                 let m = material("m", 0.727811, 32.0, 0.05);
                 for baked in [false, true] {
@@ -432,13 +415,7 @@ fn hostile_config(specular: SpecularForm, uniform: bool) -> Config {
         m.diffuse = Coefficient::VertexColor(r3([0.6, 0.5, 0.4]));
     }
     let lights = vec![
-        Light {
-            name: "sun".into(),
-            colors: LightColors::single(r3([1.0, 0.9, 0.8])),
-            source: LightSource::Directional {
-                direction: r3([-1.0, -1.0, -1.0]),
-            },
-        },
+        sun(),
         Light {
             name: "bulb".into(),
             // A spot light with separate colours, so that every member the newer features
@@ -647,13 +624,7 @@ fn two_sided_back_faces_match_the_reference_lit_with_the_back_material_and_n_neg
     let mut rng = XorShift(0x2f6b_1c0d_93a4_5e77);
     let eye = r3([0.3, 0.2, 4.0]);
     let lights = vec![
-        Light {
-            name: "sun".into(),
-            colors: LightColors::single(r3([1.0, 0.9, 0.8])),
-            source: LightSource::Directional {
-                direction: r3([-1.0, -1.0, -1.0]),
-            },
-        },
+        sun(),
         spot_light(
             "lamp",
             [0.0, -2.5, 1.0],

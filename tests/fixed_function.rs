@@ -9,7 +9,7 @@
 //!
 //! Without a GL driver this fails with the packages to install; it never skips.
 
-use glam::{DMat4, DVec3};
+use glam::DMat4;
 use glow::HasContext;
 use phongc::program::{Coefficient, LightSource, Material, Model, Scene, SpecularForm, Viewer};
 
@@ -179,18 +179,7 @@ fn draw(scene: &Scene) -> Vec<u8> {
     let f = FixedFunction::load(&gl);
     let g = &gl.gl;
     gl.framebuffer(SIZE, scene.background);
-    let camera = &scene.camera;
-    let view = glam::dcamera::rh::view::look_at_mat4(
-        DVec3::from(camera.eye),
-        DVec3::from(camera.target),
-        DVec3::from(camera.up),
-    );
-    let projection = glam::dcamera::rh::proj::opengl::perspective(
-        camera.fov_degrees.to_radians(),
-        1.0,
-        camera.near,
-        camera.far,
-    );
+    let (view, projection) = gl_context::view_and_projection(scene);
     f.matrix(GL_PROJECTION, projection);
     f.matrix(GL_MODELVIEW, view);
     // SAFETY: GL calls on the current context; the arrays outlive the draws.

@@ -39,18 +39,7 @@ impl Gl {
 
 /// The host's own projection: OpenGL's, depth to [−1, 1].
 fn gl_view_projection(scene: &Scene) -> DMat4 {
-    let camera = &scene.camera;
-    let view = glam::dcamera::rh::view::look_at_mat4(
-        DVec3::from(camera.eye),
-        DVec3::from(camera.target),
-        DVec3::from(camera.up),
-    );
-    let projection = glam::dcamera::rh::proj::opengl::perspective(
-        camera.fov_degrees.to_radians(),
-        1.0,
-        camera.near,
-        camera.far,
-    );
+    let (view, projection) = gl_context::view_and_projection(scene);
     projection * view
 }
 

@@ -167,6 +167,25 @@ impl Gl {
     }
 }
 
+/// A GL host's own camera for `scene`: the view and glam's OpenGL projection (depth to
+/// [−1, 1]) of a square image.
+pub fn view_and_projection(scene: &phongc::program::Scene) -> (glam::DMat4, glam::DMat4) {
+    use glam::DVec3;
+    let camera = &scene.camera;
+    let view = glam::dcamera::rh::view::look_at_mat4(
+        DVec3::from(camera.eye),
+        DVec3::from(camera.target),
+        DVec3::from(camera.up),
+    );
+    let projection = glam::dcamera::rh::proj::opengl::perspective(
+        camera.fov_degrees.to_radians(),
+        1.0,
+        camera.near,
+        camera.far,
+    );
+    (view, projection)
+}
+
 /// `image` (RGBA8 rows from the top, `size`²) against the CPU reference's rendering of
 /// `scene`, away from silhouettes, where both rasterize the same triangle: (worst
 /// difference in levels, pixels compared, pixels covered).

@@ -351,10 +351,14 @@ impl Scene {
             specular: object.specular,
             power: object.power,
             lights: self.lights.iter().map(Light::kind).collect(),
-            light_colors: if self.lights.iter().all(|l| l.colors.as_single().is_some()) {
-                LightColorForm::Single
-            } else {
+            light_colors: if self
+                .lights
+                .iter()
+                .any(|l| l.colors.form() == LightColorForm::Separate)
+            {
                 LightColorForm::Separate
+            } else {
+                LightColorForm::Single
             },
             viewer: self.viewer,
             two_sided: object.two_sided,

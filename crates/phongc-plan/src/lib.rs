@@ -465,15 +465,11 @@ pub fn plan(shader: &Shader) -> LightingPlan {
         lights,
         light_colors,
         two_sided,
-        separate_specular: false,
+        // GL_SEPARATE_SPECULAR_COLOR changes only Gouraud, and only with a specular term.
+        separate_specular: shader.separate_specular
+            && shader.model == Model::Gouraud
+            && (front.specular.is_some() || back.is_some_and(|b| b.specular.is_some())),
         alpha: alpha(shader),
-    };
-    let separate_specular = shader.separate_specular
-        && shader.model == Model::Gouraud
-        && equation.any_specular().is_some();
-    let equation = Equation {
-        separate_specular,
-        ..equation
     };
     let (interface, evaluation) = evaluation::wire(&equation);
     LightingPlan {

@@ -122,24 +122,25 @@ pub fn render(scene: &Scene, width: u32, height: u32) -> Result<Frame, RenderErr
     let translucent = |i: usize| scene.objects[i].is_translucent();
     let coverage = rasterize_some(scene, &geometry, (width, height), |i| !translucent(i));
     let mut color = shade_scene(scene, &geometry, &coverage)?;
+    // The opaque depth hides translucent surfaces; the front-most depth so far, translucent
+    // ones included, says which triangle a pixel shows.
+    let opaque_depth = coverage.depth;
+    let mut front_most = opaque_depth.clone();
     let mut frame = Frame {
         width,
         height,
         color: Vec::new(),
-        object: coverage.object.clone(),
-        triangle: coverage.triangle.clone(),
-        fragile: coverage.fragile.clone(),
-        ill_conditioned: coverage.ill_conditioned.clone(),
+        object: coverage.object,
+        triangle: coverage.triangle,
+        fragile: coverage.fragile,
+        ill_conditioned: coverage.ill_conditioned,
     };
-    // The front-most depth so far, translucent surfaces included (for which triangle a
-    // pixel shows), and the opaque depth that hides translucent ones.
-    let mut front_most = coverage.depth.clone();
     for t in (0..scene.objects.len()).filter(|&i| translucent(i)) {
         let layer = rasterize_some(scene, &geometry, (width, height), |i| i == t);
         let shaded = shade_scene(scene, &geometry, &layer)?;
         let object = &scene.objects[t];
         for p in 0..color.len() {
-            if layer.object[p] == BACKGROUND || layer.depth[p] >= coverage.depth[p] {
+            if layer.object[p] == BACKGROUND || layer.depth[p] >= opaque_depth[p] {
                 continue;
             }
             let material = match (layer.back_facing[p], &object.back_material) {
@@ -154,8 +155,9 @@ pub fn render(scene: &Scene, width: u32, height: u32) -> Result<Frame, RenderErr
                 frame.triangle[p] = layer.triangle[p];
                 frame.ill_conditioned[p] = layer.ill_conditioned[p];
             }
-            // Rounding could show or hide it, or the opaque surface behind it.
-            frame.fragile[p] |= layer.fragile[p] || coverage.fragile[p];
+            // Rounding could show or hide it (or, as marked already, the opaque surface
+            // behind it).
+            frame.fragile[p] |= layer.fragile[p];
         }
     }
     frame.color = color;
