@@ -327,3 +327,225 @@ fn no_dependency_needs_a_newer_rust_than_the_declared_msrv() {
         }
     }
 }
+
+/// The top-level modules of a crate's `src/` and the source text of each (its files and
+/// those of its submodules), test code left out: `tests.rs` files, `tests/` folders and
+/// what follows a `#[cfg(test)]` line.
+fn crate_modules(src: &std::path::Path) -> BTreeMap<String, String> {
+    fn walk(dir: &std::path::Path, files: &mut Vec<std::path::PathBuf>) {
+        for entry in std::fs::read_dir(dir).into_iter().flatten().flatten() {
+            let path = entry.path();
+            if path.is_dir() {
+                if path.file_name().is_some_and(|n| n != "tests") {
+                    walk(&path, files);
+                }
+            } else if path.extension().is_some_and(|e| e == "rs")
+                && path.file_name().is_some_and(|n| n != "tests.rs")
+            {
+                files.push(path);
+            }
+        }
+    }
+    let mut files = Vec::new();
+    walk(src, &mut files);
+    let mut modules: BTreeMap<String, String> = BTreeMap::new();
+    for file in files {
+        let relative = file.strip_prefix(src).unwrap();
+        let first = relative
+            .components()
+            .next()
+            .unwrap()
+            .as_os_str()
+            .to_string_lossy();
+        let module = first.trim_end_matches(".rs").to_string();
+        if module == "lib" || module == "main" {
+            continue;
+        }
+        let text = std::fs::read_to_string(&file).unwrap();
+        let mut code = String::new();
+        let mut lines = text.lines().peekable();
+        while let Some(line) = lines.next() {
+            let line = line.trim_start();
+            // A test module ends what counts (they come last, by rustfmt's convention).
+            if line.starts_with("#[cfg(")
+                && line.contains("test")
+                && lines
+                    .peek()
+                    .is_some_and(|next| next.trim_start().starts_with("mod tests"))
+            {
+                break;
+            }
+            // Comments (doc links included) are no dependency.
+            if !line.starts_with("//") {
+                code.push_str(line);
+                code.push('\n');
+            }
+        }
+        modules.entry(module).or_default().push_str(&code);
+    }
+    modules
+}
+
+/// Which of `modules` the code of `text` names through `crate::`, directly or through a
+/// name the crate root re-exports from one (`use crate::{Error, OutputFile}`).
+fn named_modules(
+    text: &str,
+    modules: &BTreeMap<String, String>,
+    reexports: &BTreeMap<String, String>,
+) -> BTreeSet<String> {
+    let mut named = BTreeSet::new();
+    for (i, _) in text.match_indices("crate::") {
+        let rest = &text[i + "crate::".len()..];
+        let names: Vec<&str> = if let Some(group) = rest.strip_prefix('{') {
+            let end = group.find('}').unwrap_or(group.len());
+            group[..end].split(',').map(|n| n.trim()).collect()
+        } else {
+            vec![rest]
+        };
+        for name in names {
+            let ident: String = name
+                .chars()
+                .take_while(|c| c.is_alphanumeric() || *c == '_')
+                .collect();
+            if modules.contains_key(&ident) {
+                named.insert(ident);
+            } else if let Some(module) = reexports.get(&ident) {
+                named.insert(module.clone());
+            }
+        }
+    }
+    named
+}
+
+/// The names the crate root (`lib.rs`) re-exports from its own modules, with the module.
+fn root_reexports(
+    src: &std::path::Path,
+    modules: &BTreeMap<String, String>,
+) -> BTreeMap<String, String> {
+    let text = std::fs::read_to_string(src.join("lib.rs")).unwrap_or_default();
+    let mut reexports = BTreeMap::new();
+    for statement in text.split(';') {
+        let Some(path) = statement.trim().strip_prefix("pub use ") else {
+            continue;
+        };
+        let Some((module, names)) = path.split_once("::") else {
+            continue;
+        };
+        if !modules.contains_key(module.trim()) {
+            continue;
+        }
+        for name in names
+            .trim_matches(|c| c == '{' || c == '}' || char::is_whitespace(c))
+            .split(',')
+        {
+            let name = name
+                .trim()
+                .rsplit("::")
+                .next()
+                .unwrap_or_default()
+                .to_string();
+            if !name.is_empty() {
+                reexports.insert(name, module.trim().to_string());
+            }
+        }
+    }
+    reexports
+}
+
+/// The cycles among a crate's top-level modules, each as the modules on it.
+fn module_cycles(src: &std::path::Path) -> Vec<Vec<String>> {
+    let modules = crate_modules(src);
+    let reexports = root_reexports(src, &modules);
+    let edges: BTreeMap<&String, BTreeSet<String>> = modules
+        .iter()
+        .map(|(m, text)| {
+            let mut named = named_modules(text, &modules, &reexports);
+            named.remove(m);
+            (m, named)
+        })
+        .collect();
+    // A module is on a cycle when it reaches itself; report each cycle once, by its
+    // smallest member.
+    let reaches = |from: &String| -> BTreeSet<String> {
+        let mut seen = BTreeSet::new();
+        let mut stack: Vec<String> = edges[from].iter().cloned().collect();
+        while let Some(m) = stack.pop() {
+            if seen.insert(m.clone()) {
+                stack.extend(edges[&m].iter().cloned());
+            }
+        }
+        seen
+    };
+    let mut cycles: Vec<Vec<String>> = Vec::new();
+    for m in modules.keys() {
+        let from_m = reaches(m);
+        if !from_m.contains(m) {
+            continue;
+        }
+        let mut cycle: Vec<String> = from_m
+            .iter()
+            .filter(|other| reaches(other).contains(m))
+            .cloned()
+            .collect();
+        cycle.sort();
+        if !cycles.contains(&cycle) {
+            cycles.push(cycle);
+        }
+    }
+    cycles
+}
+
+/// No two modules of a crate depend on each other, directly or around a longer circle:
+/// within a crate, too, data flows one way.
+#[test]
+fn no_crate_has_a_cycle_among_its_modules() {
+    let crates = phongc_tests::repo_root().join("crates");
+    let mut problems = Vec::new();
+    let mut checked = 0;
+    for entry in std::fs::read_dir(&crates).unwrap().flatten() {
+        let src = entry.path().join("src");
+        if src.is_dir() {
+            checked += 1;
+            for cycle in module_cycles(&src) {
+                problems.push(format!(
+                    "{}: {}",
+                    entry.file_name().to_string_lossy(),
+                    cycle.join(" ↔ ")
+                ));
+            }
+        }
+    }
+    assert!(checked >= 15, "only {checked} crates read");
+    assert!(
+        problems.is_empty(),
+        "module cycles:\n{}",
+        problems.join("\n")
+    );
+}
+
+/// The cycle check finds a cycle through a re-exported name, and none where the
+/// dependency runs one way.
+#[test]
+fn the_cycle_check_sees_cycles_through_reexports() {
+    let dir = tempfile::tempdir().unwrap();
+    let src = dir.path();
+    std::fs::write(
+        src.join("lib.rs"),
+        "mod a;\nmod b;\nmod c;\npub use b::{Thing, Other};\n",
+    )
+    .unwrap();
+    std::fs::write(src.join("a.rs"), "use crate::{Thing, c};\n").unwrap();
+    std::fs::write(src.join("b.rs"), "pub struct Thing;\npub struct Other;\n").unwrap();
+    std::fs::write(
+        src.join("c.rs"),
+        "fn f() {}\n#[cfg(test)]\nmod tests { use crate::a; }\n",
+    )
+    .unwrap();
+    assert!(module_cycles(src).is_empty());
+    std::fs::write(
+        src.join("b.rs"),
+        "pub struct Thing;\nfn f() { crate::a::g() }\n",
+    )
+    .unwrap();
+    assert_eq!(module_cycles(src), [vec!["a".to_string(), "b".to_string()]]);
+}

@@ -37,11 +37,10 @@ fn every_real_model_cross_checks_in_all_four_models() {
             "{}",
             compilation.render_diagnostics()
         );
-        let shaders = compilation.shaders().expect("compiles");
         let program = compilation.program().expect("checked");
         assert_eq!(program.scenes.len(), 4, "{}: four shadings", file.display());
         for scene in &program.scenes {
-            let check = phongc_render::cross_check(&gpu, scene, &shaders, 256, 256)
+            let check = phongc_render::cross_check(&gpu, scene, 256, 256)
                 .unwrap_or_else(|e| panic!("{}: {e}", scene.name));
             let (l, c) = (&check.levels, &check.coverage);
             println!(
@@ -174,7 +173,8 @@ fn hostile_variants_of_real_models_get_located_errors() {
     let (errors, text) = check_with_mesh(Path::new("/dev"), "zero");
     assert!(errors && text.contains("NUL byte"), "{text}");
 
-    // Real files shipped broken: a NaN vertex colour, and normal indices with no `vn`.
+    // Real files shipped broken: a NaN vertex colour (an error), and normal indices with
+    // no `vn` (a warning at the line: the normals are computed, SPEC §7).
     let (errors, text) = check_with_mesh(&corpus(), "nancolor.obj");
     assert!(
         errors && text.contains("line 7:") && text.contains("`nan` is not finite"),
@@ -182,7 +182,7 @@ fn hostile_variants_of_real_models_get_located_errors() {
     );
     let (errors, text) = check_with_mesh(&corpus(), "catmark_torus_creases0.obj");
     assert!(
-        errors && text.contains("vn index 1 refers to none of the 0"),
+        !errors && text.contains("W0003") && text.contains("names a `vn` the file does not have"),
         "{text}"
     );
 }

@@ -90,9 +90,8 @@ fn every_shipped_scene_matches_the_cpu_reference() {
             "{}",
             compilation.render_diagnostics()
         );
-        let shaders = compilation.shaders().unwrap();
         for scene in &compilation.program().unwrap().scenes {
-            let check = phongc_render::cross_check(&gpu, scene, &shaders, 512, 512)
+            let check = phongc_render::cross_check(&gpu, scene, 512, 512)
                 .unwrap_or_else(|e| panic!("{}: {e}", scene.name));
             let (l, c) = (&check.levels, &check.coverage);
             println!(
@@ -147,9 +146,8 @@ fn a_mirrored_object_renders_as_its_mirror_image() {
              object o {{ mesh = torus(48, 24, 1, 0.35); material = jade; model = phong; rotate = (60, 0, 0); scale = {scale} }} }}"
         );
         let compilation = phongc::compile_str("m.phong", &text);
-        let shaders = compilation.shaders().unwrap();
         let scene = compilation.program().unwrap().scenes[0].clone();
-        let check = phongc_render::cross_check(&gpu, &scene, &shaders, 128, 128).unwrap();
+        let check = phongc_render::cross_check(&gpu, &scene, 128, 128).unwrap();
         assert!(
             check.failures().is_empty(),
             "{scale}: {:?}",
@@ -192,7 +190,7 @@ fn separate_specular_gouraud_matches_the_cpu_reference() {
         let shaders = compilation.shaders().unwrap();
         assert!(shaders.iter().all(|s| s.plan.equation.separate_specular));
         let scene = compilation.program().unwrap().scenes[0].clone();
-        let check = phongc_render::cross_check(&gpu, &scene, &shaders, 256, 256).unwrap();
+        let check = phongc_render::cross_check(&gpu, &scene, 256, 256).unwrap();
         assert!(
             check.failures().is_empty(),
             "two-sided {two_sided}: {:?}",

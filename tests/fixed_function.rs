@@ -259,9 +259,9 @@ fn draw(scene: &Scene) -> Vec<u8> {
     gl.read_top_down(SIZE)
 }
 
-/// `scene_text`'s one scene drawn by GL's fixed function and by the CPU reference:
-/// (worst difference in levels, pixels compared, pixels covered).
-fn compare(scene_text: &str) -> (u8, usize, usize) {
+/// Draws `scene_text`'s scene through GL's fixed function and asserts it is the
+/// reference's image.
+fn assert_same_image(what: &str, scene_text: &str) {
     let compilation = phongc::compile_str("ff.phong", scene_text);
     assert!(
         !compilation.has_errors(),
@@ -270,7 +270,7 @@ fn compare(scene_text: &str) -> (u8, usize, usize) {
     );
     let scene = compilation.program().unwrap().scenes[0].clone();
     let image = draw(&scene);
-    gl_context::against_reference(&image, &scene, SIZE)
+    gl_context::assert_same_image(what, &image, &scene, SIZE)
 }
 
 /// A ball and a floor under a soft-edged spot (cos(cutoff)^exponent far below a level, so
@@ -298,17 +298,9 @@ fn stage(viewer: &str) -> String {
 #[test]
 fn opengl_fixed_function_lighting_gives_the_reference_image() {
     for viewer in ["infinite", "local"] {
-        let (worst, compared, covered) = compare(&stage(viewer));
-        println!(
-            "{viewer} viewer: {compared} of {covered} covered pixels compared, worst {worst} level(s)"
-        );
-        assert!(
-            compared * 2 > covered,
-            "{viewer}: only {compared} of {covered} compared"
-        );
-        assert!(
-            worst <= 1,
-            "{viewer} viewer: GL's fixed function is {worst} levels off"
+        assert_same_image(
+            &format!("GL's fixed function, {viewer} viewer"),
+            &stage(viewer),
         );
     }
 }
@@ -329,13 +321,7 @@ fn opengl_two_sided_lighting_gives_the_reference_image() {
         object ball  { mesh = sphere(48, 24); material = ruby; model = gouraud; specular = halfway
                        translate = (0, -1, 0); scale = 0.5 }
     }";
-    let (worst, compared, covered) = compare(scene);
-    println!("two-sided: {compared} of {covered} covered pixels compared, worst {worst} level(s)");
-    assert!(
-        compared * 2 > covered,
-        "only {compared} of {covered} compared"
-    );
-    assert!(worst <= 1, "GL's two-sided lighting is {worst} levels off");
+    assert_same_image("GL's two-sided lighting", scene);
 }
 
 #[test]
@@ -353,18 +339,7 @@ fn opengl_separate_specular_colour_gives_the_reference_image() {
             }}"
         )
     };
-    let (worst, compared, covered) = compare(&scene(true));
-    println!(
-        "separate specular: {compared} of {covered} covered pixels compared, worst {worst} level(s)"
-    );
-    assert!(
-        compared * 2 > covered,
-        "only {compared} of {covered} compared"
-    );
-    assert!(
-        worst <= 1,
-        "GL's separate specular colour is {worst} levels off"
-    );
+    assert_same_image("GL's separate specular colour", &scene(true));
     // And it is not the single colour: the images differ where the sums saturate.
     let single = phongc::compile_str("ff.phong", &scene(false));
     let separate = phongc::compile_str("ff.phong", &scene(true));
@@ -403,11 +378,5 @@ fn opengl_alpha_blending_gives_the_reference_image() {
             object green  { mesh = plane; material = green_pane; model = gouraud; specular = halfway
                             translate = (1, 0.5, -0.3); rotate = (75, 0, 0); scale = 0.6 }
         }";
-    let (worst, compared, covered) = compare(scene);
-    println!("alpha: {compared} of {covered} covered pixels compared, worst {worst} level(s)");
-    assert!(
-        compared * 2 > covered,
-        "only {compared} of {covered} compared"
-    );
-    assert!(worst <= 1, "GL's blending is {worst} levels off");
+    assert_same_image("GL's blending", scene);
 }

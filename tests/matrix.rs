@@ -173,17 +173,20 @@ fn tint_accepts_every_wgsl_file() {
 fn the_shipped_build_outputs_pass_the_independent_validators() {
     let sources = phongc::load_sources(&[phongc_tests::repo_root().join("shaders")]).unwrap();
     let compilation = phongc::compile(sources);
-    let shaders = compilation.shaders().unwrap();
+    let declared = compilation.program().unwrap().declared_shaders.len();
+    let variants = compilation.variant_groups().unwrap().len();
     for version in [GlslVersion::V450, GlslVersion::V330, GlslVersion::Es300] {
         let dir = tempfile::tempdir().unwrap();
-        let files = phongc::build_outputs(&shaders, phongc::Targets::ALL, version).unwrap();
-        phongc::write_outputs(dir.path(), &files).unwrap();
+        let options = phongc::BuildOptions::new(phongc::Targets::ALL).glsl(version);
+        compilation.build_into(dir.path(), &options).unwrap();
+        let files = compilation.build_outputs(&options).unwrap();
         let glsl: Vec<_> = files
             .iter()
             .filter(|f| f.name.ends_with(".vert") || f.name.ends_with(".frag"))
             .map(|f| dir.path().join(&f.name))
             .collect();
-        assert!(glsl.len() >= 2 * shaders.len());
+        // Every shader block has its files; scene objects share theirs by variant.
+        assert!(glsl.len() >= 2 * declared.max(variants), "{}", glsl.len());
         let mut command = tool("glslangValidator", "glslang-tools");
         command.args(&glsl);
         run_ok(
@@ -330,9 +333,10 @@ fn glsl_is_in_opengl_clip_space_by_default() {
 #[test]
 fn the_manifest_names_what_each_glsl_stage_declares() {
     let sources = phongc::load_sources(&[phongc_tests::repo_root().join("shaders")]).unwrap();
-    let shaders = phongc::compile(sources).shaders().unwrap();
+    let compilation = phongc::compile(sources);
     for version in [GlslVersion::V450, GlslVersion::V330, GlslVersion::Es300] {
-        let files = phongc::build_outputs(&shaders, phongc::Targets::ALL, version).unwrap();
+        let options = phongc::BuildOptions::new(phongc::Targets::ALL).glsl(version);
+        let files = compilation.build_outputs(&options).unwrap();
         let text = |name: &str| {
             let file = files.iter().find(|f| f.name == name).expect(name);
             String::from_utf8(file.bytes.clone()).unwrap()
@@ -341,7 +345,12 @@ fn the_manifest_names_what_each_glsl_stage_declares() {
         assert_eq!(manifest["glsl_clip_space"], "opengl");
         for entry in manifest["shaders"].as_array().unwrap() {
             let name = entry["name"].as_str().unwrap();
-            let stages = [text(&format!("{name}.vert")), text(&format!("{name}.frag"))];
+            let file = |extension: &str| {
+                let files = entry["files"].as_array().unwrap().iter();
+                let mut names = files.filter_map(|f| f["name"].as_str());
+                names.find(|n| n.ends_with(extension)).unwrap().to_string()
+            };
+            let stages = [text(&file(".vert")), text(&file(".frag"))];
             for input in entry["vertex_inputs"].as_array().unwrap() {
                 let glsl = input["glsl_name"].as_str().expect("a GLSL attribute name");
                 let declaration = format!(

@@ -58,7 +58,6 @@ fn draw(file: &str, scene_name: &str) -> (Vec<u8>, Scene) {
         .join("shaders/examples")
         .join(file);
     let compilation = phongc::compile(phongc::load_sources(&[path]).unwrap());
-    let shaders = compilation.shaders().unwrap();
     let program = compilation.program().unwrap();
     let scene = program
         .scenes
@@ -66,12 +65,10 @@ fn draw(file: &str, scene_name: &str) -> (Vec<u8>, Scene) {
         .find(|s| s.name == scene_name)
         .unwrap()
         .clone();
-    let files = phongc::build_outputs(
-        &shaders,
-        phongc::Targets::only(&[phongc::Target::Glsl]),
-        phongc::GlslVersion::V330,
-    )
-    .unwrap();
+    let shaders = phongc::compile_scene(&scene).unwrap();
+    let options = phongc::BuildOptions::new(phongc::Targets::only(&[phongc::Target::Glsl]))
+        .glsl(phongc::GlslVersion::V330);
+    let files = compilation.build_outputs(&options).unwrap();
     let text = |name: &str| {
         let file = files.iter().find(|f| f.name == name).expect(name);
         String::from_utf8(file.bytes.clone()).unwrap()
@@ -86,21 +83,26 @@ fn draw(file: &str, scene_name: &str) -> (Vec<u8>, Scene) {
     unsafe {
         gl.provoking_vertex_first();
 
-        for object in &scene.objects {
-            let name = phongc::program::object_shader_name(&scene.name, &object.name);
-            let shader = shaders.iter().find(|s| s.name() == name).unwrap();
+        for (object, shader) in scene.objects.iter().zip(&shaders) {
+            // A host finds an object's record by its name, and its files in the record.
+            let name = shader.name();
             let entry = manifest["shaders"]
                 .as_array()
                 .unwrap()
                 .iter()
-                .find(|e| e["name"] == name.as_str())
+                .find(|e| e["name"] == name)
                 .unwrap();
+            let file = |extension: &str| {
+                let files = entry["files"].as_array().unwrap().iter();
+                let mut names = files.filter_map(|f| f["name"].as_str());
+                names.find(|n| n.ends_with(extension)).unwrap().to_string()
+            };
             let program = g.create_program().unwrap();
             for (kind, extension) in [
                 (glow::VERTEX_SHADER, "vert"),
                 (glow::FRAGMENT_SHADER, "frag"),
             ] {
-                let s = gl.shader(kind, &text(&format!("{name}.{extension}")));
+                let s = gl.shader(kind, &text(&file(&format!(".{extension}"))));
                 g.attach_shader(program, s);
             }
             g.link_program(program);
@@ -204,18 +206,7 @@ fn bytemuck_f32<'a>(values: impl Iterator<Item = &'a f32>) -> Vec<u8> {
 
 fn check(file: &str, scene_name: &str) {
     let (image, scene) = draw(file, scene_name);
-    let (worst, compared, covered) = gl_context::against_reference(&image, &scene, SIZE);
-    println!(
-        "{scene_name}: {compared} of {covered} covered pixels compared, worst {worst} level(s)"
-    );
-    assert!(
-        compared * 2 > covered,
-        "{scene_name}: only {compared} of {covered} covered pixels compared"
-    );
-    assert!(
-        worst <= 1,
-        "{scene_name}: {worst} levels off the CPU reference"
-    );
+    gl_context::assert_same_image(scene_name, &image, &scene, SIZE);
 }
 
 #[test]

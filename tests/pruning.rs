@@ -185,7 +185,7 @@ fn equal_variants_are_compiled_once_and_share_their_module() {
     text += " object again { mesh = sphere(8, 4); material = ruby; model = phong }\n}\n";
     text += "shader u1 { model = gouraud; lights = [point] }\nshader u2 { model = gouraud; lights = [point] }\n";
     let shaders = phongc::compile_str("v.phong", &text).shaders().unwrap();
-    let variants = phongc::variants(&shaders);
+    let variants = phongc::Variants::of(shaders.iter().map(|s| &s.plan));
     assert_eq!(shaders.len(), 27);
     assert_eq!(
         variants.len(),

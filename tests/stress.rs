@@ -14,9 +14,8 @@
 
 use glam::DVec3;
 use phongc::program::{
-    Camera, Coefficient, Light, LightColorForm, LightColors, LightKind, LightSource, Material,
-    Mesh, Model, Object, PowerForm, Scene, Shader, ShaderOrigin, SpecularForm, Spot, Transform,
-    Viewer,
+    Camera, Coefficient, Light, LightColors, LightKind, LightSource, Material, Mesh, Model, Object,
+    PowerForm, Scene, SpecularForm, Spot, Transform, Viewer,
 };
 use phongc_gpu::Gpu;
 use phongc_reference::lighting::Environment;
@@ -198,21 +197,13 @@ const SAMPLES: usize = 64 * 16;
 fn check(case: &Case) -> Result<(), TestCaseError> {
     let mut rng = XorShift(case.seed | 1);
     let (world, relative) = scenes(case, &mut rng);
-    let shader = Shader {
-        name: "stress".into(),
-        origin: ShaderOrigin::Declared,
-        material: Some(world.objects[0].material.clone()),
-        model: Model::Phong,
-        specular: case.specular,
-        power: PowerForm::Exact,
-        lights: case.kinds.clone(),
-        light_colors: LightColorForm::Single,
-        two_sided: false,
-        back_material: None,
-        separate_specular: false,
-        viewer: case.viewer,
-        span: phongc::Span::new(0, 0, 0),
-    };
+    // The object's shader as every stage derives it: Phong, exact power, the case's
+    // specular form, viewer and light kinds.
+    let shader = world.object_shader(&world.objects[0]);
+    assert_eq!(
+        (shader.lights.as_slice(), shader.specular),
+        (case.kinds.as_slice(), case.specular)
+    );
     let plan = phongc::plan::plan(&shader);
     let module = phongc::compute_module(&plan).expect("the compute module validates");
     // The renderer's uniforms: camera-relative, from the world scene.
@@ -280,26 +271,16 @@ fn sliver_and_degenerate_triangles_render_finite_and_like_the_reference() {
         "{}",
         compilation.render_diagnostics()
     );
-    let shaders = compilation.shaders().unwrap();
     let scene = &compilation.program().unwrap().scenes[0];
-    let float = phongc_render::render_gpu(
-        gpu(),
-        scene,
-        &shaders,
-        128,
-        128,
-        phongc_gpu::ColorFormat::Rgba32Float,
-    )
-    .unwrap();
-    let phongc_gpu::GpuImage::Rgba32Float(values) = float.image else {
-        unreachable!("rendered to Rgba32Float")
-    };
+    let values = phongc_render::render_gpu::<phongc_gpu::Rgba32Float>(gpu(), scene, 128, 128)
+        .unwrap()
+        .image;
     assert!(
         values
             .iter()
             .all(|v| v.is_finite() && (0.0..=1.0).contains(v))
     );
-    let check = phongc_render::cross_check(gpu(), scene, &shaders, 128, 128).unwrap();
+    let check = phongc_render::cross_check(gpu(), scene, 128, 128).unwrap();
     assert!(
         check.levels.max_abs <= phongc_render::tolerance::MAX_LEVELS,
         "{} levels off",
@@ -388,15 +369,11 @@ proptest! {
             dir: dir.path().to_path_buf(),
         }]);
         prop_assert!(!compilation.has_errors(), "{}", compilation.render_diagnostics());
-        let shaders = compilation.shaders().unwrap();
         let scene = &compilation.program().unwrap().scenes[0];
-        let float = phongc_render::render_gpu(gpu(), scene, &shaders, 64, 64, phongc_gpu::ColorFormat::Rgba32Float).unwrap();
-        let phongc_gpu::GpuImage::Rgba32Float(values) = float.image else {
-            unreachable!("rendered to Rgba32Float")
-        };
+        let values = phongc_render::render_gpu::<phongc_gpu::Rgba32Float>(gpu(), scene, 64, 64).unwrap().image;
         let bad: Vec<(usize, f32)> = values.iter().copied().enumerate().filter(|(_, v)| !(v.is_finite() && (0.0..=1.0).contains(v))).take(6).collect();
         prop_assert!(bad.is_empty(), "{bad:?}");
-        let check = phongc_render::cross_check(gpu(), scene, &shaders, 64, 64).unwrap();
+        let check = phongc_render::cross_check(gpu(), scene, 64, 64).unwrap();
         prop_assert!(check.levels.max_abs <= phongc_render::tolerance::MAX_LEVELS, "{} levels off", check.levels.max_abs);
     }
 }

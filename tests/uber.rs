@@ -8,15 +8,8 @@
 //! it does not know are zero), so their float results differ by a few ULP; after rounding
 //! to 8 bits that is at most 1 level where a value lies next to a rounding boundary.
 
-use phongc_gpu::{ColorFormat, GpuImage};
+use phongc_gpu::Rgba8;
 use phongc_tests::{gpu, repo_root};
-
-fn rgba8(image: GpuImage) -> Vec<u8> {
-    match image {
-        GpuImage::Rgba8(bytes) => bytes,
-        GpuImage::Rgba32Float(_) => unreachable!("rendered to Rgba8"),
-    }
-}
 
 #[test]
 fn uber_shader_renders_every_shipped_scene_within_one_level() {
@@ -27,37 +20,34 @@ fn uber_shader_renders_every_shipped_scene_within_one_level() {
     for file in files {
         let compilation =
             phongc::compile(phongc::load_sources(std::slice::from_ref(&file)).unwrap());
-        let shaders = compilation.shaders().unwrap();
         for scene in &compilation.program().unwrap().scenes {
-            let (size, format) = (256, ColorFormat::Rgba8);
-            let specialised =
-                phongc_render::render_gpu(&gpu, scene, &shaders, size, size, format).unwrap();
-            let specialised = rgba8(specialised.image);
-            let uber_image = phongc_render::uber_renderer(&gpu, scene, &uber, size, size, format)
+            let size = 256;
+            let specialised = phongc_render::render_gpu::<Rgba8>(&gpu, scene, size, size)
+                .unwrap()
+                .image;
+            let uber_image = phongc_render::uber_renderer::<Rgba8>(&gpu, scene, &uber, size, size)
                 .unwrap()
                 .draw()
                 .unwrap();
-            let uber_image = rgba8(uber_image);
-            let worst = specialised
-                .iter()
-                .zip(&uber_image)
-                .map(|(a, b)| a.abs_diff(*b))
-                .max()
-                .unwrap_or(0);
+            // Same positions and matrices on one device: every pixel is compared.
+            let every = vec![true; (size * size) as usize];
+            let levels = phongc_image::compare(&specialised, &uber_image, &every);
             let lit = specialised
                 .chunks(4)
                 .filter(|p| p[..3] != [0, 0, 0])
                 .count();
             println!(
-                "{:<16} max {worst} levels over {lit} non-black pixels",
-                scene.name
+                "{:<16} max {} levels over {lit} non-black pixels",
+                scene.name, levels.max_abs
             );
             assert!(lit > 1000, "{}: only {lit} pixels drawn", scene.name);
-            assert!(
-                worst <= 1,
-                "{}: uber-shader differs by {worst} levels",
-                scene.name
+            let failures = phongc_render::judge(
+                &levels,
+                every.len(),
+                None,
+                &phongc_render::Bound::SAME_IMAGE,
             );
+            assert!(failures.is_empty(), "{}: {failures:?}", scene.name);
             scenes += 1;
         }
     }

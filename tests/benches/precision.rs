@@ -11,8 +11,8 @@
 
 use glam::DVec3;
 use phongc::program::{
-    Camera, Coefficient, Light, LightColorForm, LightColors, LightKind, LightSource, Material,
-    Mesh, Model, Object, PowerForm, Scene, Shader, ShaderOrigin, SpecularForm, Transform, Viewer,
+    Camera, Coefficient, Light, LightColors, LightSource, Material, Mesh, Model, Object, PowerForm,
+    Scene, SpecularForm, Transform, Viewer,
 };
 use phongc_gpu::{Gpu, Space};
 use phongc_reference::lighting::Environment;
@@ -85,21 +85,8 @@ fn scene(centre: DVec3, shininess: f64) -> Scene {
 /// (max, RMS) error in 8-bit levels over the sphere's front half.
 fn error(gpu: &Gpu, scene: &Scene, space: Space) -> (f64, f64) {
     let object = &scene.objects[0];
-    let shader = Shader {
-        name: "precision".into(),
-        origin: ShaderOrigin::Declared,
-        material: Some(object.material.clone()),
-        model: Model::Phong,
-        specular: object.specular,
-        power: PowerForm::Exact,
-        lights: vec![LightKind::Directional, LightKind::Point],
-        light_colors: LightColorForm::Single,
-        two_sided: false,
-        back_material: None,
-        separate_specular: false,
-        viewer: scene.viewer,
-        span: phongc::Span::new(0, 0, 0),
-    };
+    // The object's shader as every stage derives it: Phong, exact power, the scene's lights.
+    let shader = scene.object_shader(object);
     let plan = phongc::plan::plan(&shader);
     let module = phongc::compute_module(&plan).expect("validates");
     let uniforms = phongc_gpu::uniform_buffers_in(space, scene, object, plan.interface(), 1, 1);

@@ -186,14 +186,11 @@ pub fn view_and_projection(scene: &phongc::program::Scene) -> (glam::DMat4, glam
     (view, projection)
 }
 
-/// `image` (RGBA8 rows from the top, `size`²) against the CPU reference's rendering of
-/// `scene`, away from silhouettes, where both rasterize the same triangle: (worst
-/// difference in levels, pixels compared, pixels covered).
-pub fn against_reference(
-    image: &[u8],
-    scene: &phongc::program::Scene,
-    size: i32,
-) -> (u8, usize, usize) {
+/// Asserts that `image` (RGBA8 rows from the top, `size`²), drawn by OpenGL, is the CPU
+/// reference's rendering of `scene` as [`phongc_render::Bound::SAME_IMAGE`] says, compared
+/// away from silhouettes (where GL and the reference may rasterize another triangle: GL
+/// draws no primitive ids to tell).
+pub fn assert_same_image(what: &str, image: &[u8], scene: &phongc::program::Scene, size: i32) {
     let frame = phongc_reference::render(scene, size as u32, size as u32).unwrap();
     let reference = phongc_render::frame_rgba8(&frame);
     let interior = phongc_render::away_from_silhouettes(&frame);
@@ -202,15 +199,11 @@ pub fn against_reference(
         .iter()
         .filter(|&&o| o != phongc_reference::BACKGROUND)
         .count();
-    let (mut compared, mut worst) = (0usize, 0u8);
-    for (i, &inside) in interior.iter().enumerate() {
-        if !inside || frame.object[i] == phongc_reference::BACKGROUND {
-            continue;
-        }
-        for c in 0..3 {
-            worst = worst.max(image[i * 4 + c].abs_diff(reference.data[i * 4 + c]));
-        }
-        compared += 1;
-    }
-    (worst, compared, covered)
+    let levels = phongc_image::compare(image, &reference.data, &interior);
+    println!(
+        "{what}: {} of {covered} covered pixels compared, worst {} level(s)",
+        levels.compared, levels.max_abs
+    );
+    let failures = phongc_render::judge(&levels, covered, None, &phongc_render::Bound::SAME_IMAGE);
+    assert!(failures.is_empty(), "{what}: {failures:?}");
 }

@@ -3,7 +3,7 @@
 use crate::BenchError;
 use crate::config::Config;
 use glam::DVec3;
-use phongc_gpu::{ColorFormat, Gpu, GpuImage, SceneRenderer};
+use phongc_gpu::{Gpu, Rgba8, SceneRenderer};
 use std::collections::HashMap;
 use std::time::Instant;
 
@@ -66,16 +66,13 @@ pub(crate) fn measure(
     if compilation.has_errors() {
         return Err(BenchError::Program(compilation.render_diagnostics()));
     }
-    let shaders = compilation.shaders()?;
     let Some(scene) = compilation.program().and_then(|p| p.scenes.first()) else {
         return Err(BenchError::Program("the benchmark scene is missing".into()));
     };
-    let objects = phongc_render::scene_shaders(&shaders, scene);
-    let renderer = SceneRenderer::new(gpu, scene, &objects, size, size, ColorFormat::Rgba8)?;
-    let image = match renderer.draw()? {
-        GpuImage::Rgba8(bytes) => bytes,
-        GpuImage::Rgba32Float(_) => unreachable!("rendered to Rgba8"),
-    };
+    let shaders = phongc::compile_scene(scene)?;
+    let objects: Vec<_> = shaders.iter().collect();
+    let renderer = SceneRenderer::<Rgba8>::new(gpu, scene, &objects, size, size)?;
+    let image = renderer.draw()?;
     let mut times = Vec::with_capacity(frames);
     let cpu_start = process_cpu_seconds();
     for _ in 0..frames {

@@ -7,12 +7,14 @@
 
 #![warn(missing_docs)]
 
+mod bounds;
 mod library;
 mod lights;
 mod materials;
 mod mesh;
 pub mod program;
 mod props;
+mod report;
 mod scenes;
 mod shaders;
 mod sides;
@@ -80,35 +82,39 @@ pub fn check(files: &[SourceFile<'_>]) -> (Program, Vec<Diagnostic>) {
     }
 
     let materials = materials::resolve(&material_blocks, &mut diagnostics);
-    let mut shaders = shaders::check_all(&shader_blocks, &materials, &mut diagnostics);
+    let declared_shaders = shaders::check_all(&shader_blocks, &materials, &mut diagnostics);
     let scenes = scenes::check_all(&scene_blocks, &materials, &mut diagnostics);
-    for scene in &scenes {
-        shaders.extend(scenes::object_shaders(scene));
-    }
+    let program = Program {
+        materials: materials.into_resolved(),
+        declared_shaders,
+        scenes,
+    };
     use phongc_front::limits::MAX_OUTPUT_NAME_BYTES;
-    for shader in shaders
+    let names = program
+        .declared_shaders
         .iter()
-        .filter(|s| s.name.len() > MAX_OUTPUT_NAME_BYTES)
-    {
+        .map(|s| (s.name.clone(), s.span))
+        .chain(program.scenes.iter().flat_map(|scene| {
+            scene
+                .objects
+                .iter()
+                .map(|o| (object_shader_name(&scene.name, &o.name), scene.span))
+        }));
+    for (name, span) in names.filter(|(name, _)| name.len() > MAX_OUTPUT_NAME_BYTES) {
         diagnostics.push(
             Diagnostic::new(
                 Code::LimitExceeded,
                 format!(
                     "shader name `{}…` is {} bytes; its output files would have names over 255 bytes",
-                    shader.name.chars().take(24).collect::<String>(),
-                    shader.name.len()
+                    name.chars().take(24).collect::<String>(),
+                    name.len()
                 ),
-                shader.span,
+                span,
                 format!("at most {MAX_OUTPUT_NAME_BYTES} bytes, `<scene>.<object>` for an object"),
             )
             .with_help("shorten the name (file systems allow 255 bytes per file name)"),
         );
     }
-    let program = Program {
-        materials: materials.into_resolved(),
-        shaders,
-        scenes,
-    };
     (program, diagnostics)
 }
 

@@ -1,10 +1,10 @@
 //! `light` blocks of a scene: directional, point and spot lights with their colours
 //! (SPEC §2 and §5).
 
+use crate::bounds::{bounded_position, dot};
 use crate::program::{Light, LightColors, LightSource, Spot, Vec3};
 use crate::props::Props;
-use crate::scenes::{bounded_position, dot, out_of_range};
-use crate::shaders::no_effect;
+use crate::report::{no_effect, out_of_range};
 use crate::value::Evaluator;
 use phongc_front::ast::{Block, Ident};
 use phongc_front::{Code, Diagnostic};

@@ -1,16 +1,13 @@
 //! Mesh values: `sphere(…)`, `torus(…)`, `cube`, `plane`, `"file.obj"`.
 
 use crate::program::{Mesh, ObjMesh};
-use crate::value::Evaluator;
+use crate::value::{Evaluator, MESH_CONSTRUCTORS};
 use phongc_front::ast::{Expr, ExprKind};
 use phongc_front::{Code, Diagnostic, Span, closest_match};
 use phongc_mesh::{MeshData, ObjErrorKind, read_obj};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
-
-/// Names that construct meshes (so `rgb`-style errors can say "found a mesh").
-pub(crate) const MESH_CONSTRUCTORS: &[&str] = &["sphere", "torus", "cube", "plane"];
 
 /// The most divisions a built-in mesh may have along one axis.
 pub const MAX_DIVISIONS: u32 = 4096;

@@ -16,8 +16,10 @@ pub type Vec3 = [f64; 3];
 pub struct Program {
     /// Every material, built-in ones first, each with inheritance applied.
     pub materials: Vec<Material>,
-    /// Every shader to generate: `shader` blocks, then one per scene object.
-    pub shaders: Vec<Shader>,
+    /// The `shader` blocks, in source order. A scene object's shader is not stored but
+    /// derived from the object when asked for ([`Program::shaders`]), so that it cannot
+    /// disagree with the object.
+    pub declared_shaders: Vec<Shader>,
     /// Every scene.
     pub scenes: Vec<Scene>,
 }
@@ -31,6 +33,50 @@ impl Program {
     /// The scene called `name`.
     pub fn scene(&self, name: &str) -> Option<&Scene> {
         self.scenes.iter().find(|s| s.name == name)
+    }
+
+    /// How many shaders the program generates: one per `shader` block and one per scene
+    /// object.
+    pub fn shader_count(&self) -> usize {
+        self.declared_shaders.len() + self.scenes.iter().map(|s| s.objects.len()).sum::<usize>()
+    }
+
+    /// Every shader the program generates, in program order: the `shader` blocks, then
+    /// each scene's objects' shaders ([`Scene::object_shader`]).
+    pub fn shaders(&self) -> impl Iterator<Item = Shader> + '_ {
+        self.declared_shaders.iter().cloned().chain(
+            self.scenes
+                .iter()
+                .flat_map(|scene| scene.objects.iter().map(|o| scene.object_shader(o))),
+        )
+    }
+
+    /// The shaders at `range` of [`Program::shaders`]' order, deriving only those.
+    pub fn shaders_in(&self, range: std::ops::Range<usize>) -> Vec<Shader> {
+        let mut shaders = Vec::with_capacity(range.len());
+        let declared = self.declared_shaders.len();
+        let end = range.end.min(declared);
+        shaders.extend(
+            self.declared_shaders
+                .get(range.start.min(end)..end)
+                .unwrap_or_default()
+                .iter()
+                .cloned(),
+        );
+        let mut first = declared;
+        for scene in &self.scenes {
+            let objects = first..first + scene.objects.len();
+            let (start, end) = (range.start.max(objects.start), range.end.min(objects.end));
+            if start < end {
+                shaders.extend(
+                    scene.objects[start - first..end - first]
+                        .iter()
+                        .map(|o| scene.object_shader(o)),
+                );
+            }
+            first = objects.end;
+        }
+        shaders
     }
 }
 

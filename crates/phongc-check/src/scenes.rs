@@ -1,14 +1,14 @@
 //! `scene` blocks with their camera, lights and objects.
 
+use crate::bounds::{BOUNDS_HELP, SCALE_RANGE, bounded_position, dot};
 use crate::materials::Materials;
 use crate::mesh::MeshFiles;
-use crate::program::{Camera, Model, Object, PowerForm, Scene, Shader, Transform, Vec3, Viewer};
+use crate::program::{Camera, Model, Object, PowerForm, Scene, Transform, Vec3, Viewer};
 use crate::props::Props;
-use crate::shaders::{
-    POWER_FORMS, SPECULAR_FORMS, VIEWERS, default_specular, no_effect, too_many_lights,
-};
+use crate::report::{no_effect, out_of_range};
+use crate::shaders::{POWER_FORMS, SPECULAR_FORMS, VIEWERS, default_specular, too_many_lights};
 use crate::value::Evaluator;
-use phongc_front::ast::{Block, Expr, Ident};
+use phongc_front::ast::{Block, Ident};
 use phongc_front::{Code, Diagnostic, Span};
 use std::path::Path;
 
@@ -59,14 +59,6 @@ pub(crate) fn check_all(
         }
     }
     scenes
-}
-
-/// The shaders a scene needs: one per object.
-pub(crate) fn object_shaders(scene: &Scene) -> impl Iterator<Item = Shader> + '_ {
-    scene
-        .objects
-        .iter()
-        .map(|object| scene.object_shader(object))
 }
 
 fn check_one(
@@ -173,39 +165,6 @@ fn check_one(
         objects,
         span: block.span,
     })
-}
-
-/// The largest coordinate magnitude of a position in a scene (an object's translation,
-/// the camera's eye and target, a point light's position).
-pub const MAX_COORDINATE: f64 = 1e9;
-/// The range of an object's scale factors, in magnitude.
-pub const SCALE_RANGE: (f64, f64) = (1e-6, 1e6);
-
-/// Why positions and scales are bounded: the generated shaders normalize a vector only
-/// when its length is in about [1.1e-19, 1e19] (phongc-lower's `guards`), and with these
-/// bounds every normal, view vector and point-light direction of a scene whose mesh
-/// coordinates are sane is; outside them the light would silently vanish.
-const BOUNDS_HELP: &str = "phongc's shaders treat vectors longer than 1e19 or shorter than \
-    1.1e-19 as degenerate; move the camera or change the mesh's units instead";
-
-/// `v` if every component's magnitude is at most [`MAX_COORDINATE`]; else an error.
-pub(crate) fn bounded_position(eval: &mut Evaluator<'_>, expr: &Expr, v: Vec3) -> Option<Vec3> {
-    if v.iter().all(|c| c.abs() <= MAX_COORDINATE) {
-        return Some(v);
-    }
-    out_of_range(
-        eval,
-        expr,
-        format!("a coordinate is above {MAX_COORDINATE:e} in magnitude: {v:?}"),
-        BOUNDS_HELP,
-    );
-    None
-}
-
-pub(crate) fn out_of_range(eval: &mut Evaluator<'_>, expr: &Expr, message: String, help: &str) {
-    eval.diagnostics.push(
-        Diagnostic::new(Code::OutOfRange, message, expr.span, "out of range").with_help(help),
-    );
 }
 
 fn check_camera(block: &Block, eval: &mut Evaluator<'_>) -> Option<Camera> {
@@ -318,10 +277,6 @@ fn check_camera(block: &Block, eval: &mut Evaluator<'_>) -> Option<Camera> {
 
 fn sub(a: Vec3, b: Vec3) -> Vec3 {
     [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-pub(crate) fn dot(a: Vec3, b: Vec3) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
 fn cross(a: Vec3, b: Vec3) -> Vec3 {

@@ -5,6 +5,7 @@ use crate::program::{
     LightColorForm, LightKind, Model, PowerForm, Shader, ShaderOrigin, SpecularForm, Viewer,
 };
 use crate::props::Props;
+use crate::report::no_effect;
 use crate::value::Evaluator;
 use phongc_front::ast::{Block, Ident};
 use phongc_front::{Code, Diagnostic};
@@ -198,17 +199,6 @@ fn check_one(
         viewer: viewer.unwrap_or(Some(Viewer::Local))?,
         span: block.span,
     })
-}
-
-/// A W0002 warning for `property`, which does nothing in `context`.
-pub(crate) fn no_effect(span: phongc_front::Span, property: &str, context: &str) -> Diagnostic {
-    Diagnostic::new(
-        Code::NoEffect,
-        format!("`{property}` has no effect on {context}"),
-        span,
-        "ignored",
-    )
-    .with_help(format!("remove `{property}`"))
 }
 
 fn light_list(eval: &mut Evaluator<'_>, expr: &phongc_front::ast::Expr) -> Option<Vec<LightKind>> {

@@ -4,7 +4,7 @@
 use crate::materials::Materials;
 use crate::program::{Material, Model};
 use crate::props::Props;
-use crate::shaders::no_effect;
+use crate::report::no_effect;
 use crate::value::Evaluator;
 use phongc_front::{Code, Diagnostic};
 

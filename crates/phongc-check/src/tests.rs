@@ -58,7 +58,8 @@ fn scene_objects_become_shaders_with_the_scene_lights() {
          object ball { mesh = sphere(32, 16); material = ruby; model = gouraud }\n}",
     );
     assert!(diagnostics.is_empty(), "{diagnostics:?}");
-    let shader = &program.shaders[0];
+    assert_eq!(program.shader_count(), 1);
+    let shader = &program.shaders().next().expect("one shader");
     assert_eq!(shader.name, "demo.ball");
     assert_eq!(shader.lights, [LightKind::Directional, LightKind::Point]);
     assert_eq!(shader.model, Model::Gouraud);

@@ -6,6 +6,9 @@ use phongc_front::{Code, Diagnostic, closest_match};
 use std::path::Path;
 use std::sync::Arc;
 
+/// Names that construct meshes (so `rgb`-style errors can say "found a mesh").
+pub(crate) const MESH_CONSTRUCTORS: &[&str] = &["sphere", "torus", "cube", "plane"];
+
 /// A folded arithmetic value.
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) enum Value {
@@ -119,7 +122,7 @@ impl Evaluator<'_> {
             return self.texture(args, expr);
         }
         if callee.name != "rgb" {
-            let d = if crate::mesh::MESH_CONSTRUCTORS.contains(&callee.name.as_str()) {
+            let d = if MESH_CONSTRUCTORS.contains(&callee.name.as_str()) {
                 self.type_error("a value", "a mesh", expr)
             } else {
                 Diagnostic::new(

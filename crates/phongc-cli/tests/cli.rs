@@ -103,8 +103,119 @@ fn build_writes_every_target_and_a_manifest_describing_them() {
         let name = file["name"].as_str().unwrap();
         assert!(files.contains_key(name), "{name}");
     }
-    // One manifest entry per shader: declared shaders and every scene object.
-    assert_eq!(shaders.len(), (files.len() - 1) / 4);
+    // One manifest entry per shader: declared shaders and every scene object. An object
+    // whose shader an earlier shader already wrote has no files of its own: its record
+    // names that shader (`files_of`, of the same variant) and lists its files.
+    let owners: Vec<&serde_json::Value> = shaders
+        .iter()
+        .filter(|s| s.get("files_of").is_none())
+        .collect();
+    assert_eq!(owners.len(), (files.len() - 1) / 4);
+    let sharing: Vec<&serde_json::Value> = shaders
+        .iter()
+        .filter(|s| s.get("files_of").is_some())
+        .collect();
+    assert!(
+        !sharing.is_empty(),
+        "the shipped scenes have objects of one variant"
+    );
+    for s in sharing {
+        let owner = owners.iter().find(|o| o["name"] == s["files_of"]).unwrap();
+        assert_eq!(owner["variant_key"], s["variant_key"], "{}", s["name"]);
+        assert_eq!(owner["files"], s["files"], "{}", s["name"]);
+    }
+    for s in shaders {
+        for file in s["files"].as_array().unwrap() {
+            assert!(files.contains_key(file["name"].as_str().unwrap()), "{file}");
+        }
+    }
+}
+
+/// A program big enough that its build is still running when a signal comes.
+fn many_shaders(dir: &Path) -> PathBuf {
+    let mut text = String::new();
+    for i in 0..3000 {
+        let material = ["ruby", "gold", "jade", "pearl"][i % 4];
+        text +=
+            &format!("shader s{i} {{ material = {material}; model = phong; lights = [point] }}\n");
+    }
+    let path = dir.join("many.phong");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+/// Starts `phongc build` of `input` into `out` and waits until its staging directory
+/// exists, so that a signal sent now arrives mid-build.
+fn build_in_progress(input: &Path, out: &Path) -> std::process::Child {
+    let child = Command::new(PHONGC)
+        .args([
+            "build".as_ref(),
+            input.as_os_str(),
+            "-o".as_ref(),
+            out.as_os_str(),
+        ])
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .expect("phongc runs");
+    let staging = out.join(format!(".phongc-staging-{}", child.id()));
+    let start = std::time::Instant::now();
+    while !staging.is_dir() {
+        assert!(
+            start.elapsed().as_secs() < 120,
+            "the build never started staging"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    child
+}
+
+/// SIGTERM (or SIGINT) mid-build: the build stops, removes its staging directory and
+/// leaves the previous outputs as they were.
+#[test]
+fn an_interrupted_build_leaves_nothing_behind() {
+    let input = tempfile::tempdir().unwrap();
+    let many = many_shaders(input.path());
+    let out = tempfile::tempdir().unwrap();
+    assert!(build_into(PHONGC, out.path()).status.success());
+    let before = tree(out.path());
+    for signal in ["-TERM", "-INT"] {
+        let mut child = build_in_progress(&many, out.path());
+        let sent = Command::new("kill")
+            .args([signal, &child.id().to_string()])
+            .status();
+        assert!(sent.unwrap().success());
+        let status = child.wait().unwrap();
+        assert!(!status.success(), "{signal}: the build was stopped");
+        assert_eq!(
+            tree(out.path()),
+            before,
+            "{signal}: the directory is as it was"
+        );
+    }
+}
+
+/// SIGKILL cannot be caught: the killed build's staging directory stays until the next
+/// build into that directory, which removes it (and never a live build's).
+#[test]
+fn the_next_build_removes_what_a_killed_build_left() {
+    let input = tempfile::tempdir().unwrap();
+    let many = many_shaders(input.path());
+    let out = tempfile::tempdir().unwrap();
+    let mut child = build_in_progress(&many, out.path());
+    let staging = format!(".phongc-staging-{}", child.id());
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert!(
+        out.path().join(&staging).is_dir(),
+        "SIGKILL leaves the staging directory"
+    );
+    assert!(build_into(PHONGC, out.path()).status.success());
+    let left: Vec<String> = std::fs::read_dir(out.path())
+        .unwrap()
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .filter(|n| n.starts_with(".phongc-staging-"))
+        .collect();
+    assert!(left.is_empty(), "{left:?}");
 }
 
 #[test]

@@ -28,57 +28,91 @@ fn the_engine_renders_what_the_cpu_reference_renders() {
         c.max_abs,
         100.0 * c.share_over_one
     );
-    use phongc_render::tolerance::{MAX_LEVELS, MIN_COMPARED_SHARE, MIN_SHARE_WITHIN_ONE};
-    assert!(
-        c.compared as f64 >= MIN_COMPARED_SHARE * covered as f64 && c.compared > 5000,
-        "only {} of {covered} pixels compared",
-        c.compared
-    );
-    assert!(
-        c.max_abs <= MAX_LEVELS,
-        "a pixel is {} levels off",
-        c.max_abs
-    );
-    assert!(
-        1.0 - c.share_over_one >= MIN_SHARE_WITHIN_ONE,
-        "{:.4}% over 1 level",
-        100.0 * c.share_over_one
-    );
+    let failures = phongc_render::judge(&c, covered, None, &phongc_render::Bound::CROSS_CHECK);
+    assert!(failures.is_empty(), "{failures:?}");
 }
 
+/// How the generated constants of one module disagree with the WGSL it ships, read by
+/// naga on its own: vertex inputs against `vs_main`'s located arguments, each uniform
+/// struct's Rust size against naga's layout of the global at that binding, and
+/// `TWO_SIDED` against whether the code reads `front_facing`. Empty when they agree.
+fn disagreements(
+    wgsl: &str,
+    inputs: &[(u32, &str, u32)],
+    uniforms: &[(u32, usize)],
+    two_sided: bool,
+) -> Vec<String> {
+    let module = naga::front::wgsl::parse_str(wgsl).expect("the shipped WGSL parses");
+    let mut found = Vec::new();
+    let vs = module.entry_points.iter().find(|e| e.name == "vs_main");
+    let vs = vs.expect("a vertex entry point");
+    let mut arguments: Vec<(u32, u32)> = vs
+        .function
+        .arguments
+        .iter()
+        .filter_map(|a| match (&a.binding, &module.types[a.ty].inner) {
+            (
+                Some(naga::Binding::Location { location, .. }),
+                naga::TypeInner::Vector { size, .. },
+            ) => Some((*location, *size as u32)),
+            _ => None,
+        })
+        .collect();
+    arguments.sort_unstable();
+    let mut declared: Vec<(u32, u32)> = inputs.iter().map(|&(l, _, n)| (l, n)).collect();
+    declared.sort_unstable();
+    if arguments != declared {
+        found.push(format!(
+            "vertex inputs {declared:?}, the WGSL reads {arguments:?}"
+        ));
+    }
+    let mut layouter = naga::proc::Layouter::default();
+    layouter.update(module.to_ctx()).expect("a layout");
+    for &(binding, size) in uniforms {
+        let global = module.global_variables.iter().find(|(_, g)| {
+            g.space == naga::AddressSpace::Uniform
+                && g.binding
+                    .as_ref()
+                    .is_some_and(|b| b.group == 0 && b.binding == binding)
+        });
+        match global {
+            Some((_, g)) if layouter[g.ty].size as usize == size => {}
+            Some((_, g)) => found.push(format!(
+                "binding {binding}: the Rust struct is {size} bytes, the WGSL's {}",
+                layouter[g.ty].size
+            )),
+            None => found.push(format!("binding {binding}: no uniform in the WGSL")),
+        }
+    }
+    if wgsl.contains("@builtin(front_facing)") != two_sided {
+        found.push(format!("TWO_SIDED is {two_sided}, the WGSL disagrees"));
+    }
+    found
+}
+
+/// The generated bindings agree with the shader code they ship, as naga reads it, and a
+/// binding changed in any of the ways checked is caught.
 #[test]
-fn generated_bindings_equal_the_compilers_reflection() {
-    let compilation = phongc::compile_str("gallery.phong", phongc_example_engine::SCENE_SOURCE);
-    let compiled = compilation.shaders().unwrap();
-    let find = |name: &str| compiled.iter().find(|s| s.name() == name).unwrap();
+fn generated_bindings_agree_with_the_shipped_wgsl() {
     macro_rules! check {
         ($m:ident) => {{
-            let shader = find(shaders::$m::NAME);
-            assert_eq!(shaders::$m::WGSL, shader.wgsl().unwrap());
-            assert_eq!(shaders::$m::SPIRV, shader.spirv().unwrap().as_slice());
-            assert_eq!(shaders::$m::VARIANT_KEY, shader.plan.variant_key());
-            let interface = shader.plan.interface();
-            let inputs: Vec<(u32, &str, u32)> = interface
-                .vertex_inputs
-                .iter()
-                .map(|v| (v.location, v.name, v.format.components()))
-                .collect();
-            assert_eq!(shaders::$m::VERTEX_INPUTS, inputs.as_slice());
-            let size =
-                |binding: u32| interface.binding(binding).unwrap().layout().unwrap().size as usize;
-            assert_eq!(
-                std::mem::size_of::<shaders::$m::Camera>(),
-                size(shaders::$m::CAMERA_BINDING)
-            );
-            assert_eq!(
-                std::mem::size_of::<shaders::$m::Lights>(),
-                size(shaders::$m::LIGHTS_BINDING)
-            );
-            // The WGSL the engine hands to wgpu is valid.
-            let module = naga::front::wgsl::parse_str(shaders::$m::WGSL).unwrap();
-            naga::valid::Validator::new(Default::default(), Default::default())
-                .validate(&module)
-                .unwrap();
+            use shaders::$m as m;
+            let uniforms = [
+                (m::CAMERA_BINDING, std::mem::size_of::<m::Camera>()),
+                (m::LIGHTS_BINDING, std::mem::size_of::<m::Lights>()),
+            ];
+            let found = disagreements(m::WGSL, m::VERTEX_INPUTS, &uniforms, m::TWO_SIDED);
+            assert!(found.is_empty(), "{}: {found:?}", m::NAME);
+            // Mutations of each checked binding are caught.
+            let mut moved = m::VERTEX_INPUTS.to_vec();
+            moved[0].0 += 7;
+            assert!(!disagreements(m::WGSL, &moved, &uniforms, m::TWO_SIDED).is_empty());
+            let mut padded = uniforms;
+            padded[1].1 += 16;
+            assert!(!disagreements(m::WGSL, m::VERTEX_INPUTS, &padded, m::TWO_SIDED).is_empty());
+            assert!(!disagreements(m::WGSL, m::VERTEX_INPUTS, &uniforms, !m::TWO_SIDED).is_empty());
+            assert_eq!(m::SPIRV[0], 0x0723_0203, "{}: SPIR-V magic", m::NAME);
+            assert_eq!(m::VERTEX_ENTRY, "vs_main");
         }};
     }
     check!(gallery_ball);
@@ -88,6 +122,8 @@ fn generated_bindings_equal_the_compilers_reflection() {
     const { assert!(shaders::fixed_function_light::TWO_SIDED) };
     const { assert!(shaders::fixed_function_light::TRANSLUCENT) };
     const { assert!(!shaders::gallery_ball::TWO_SIDED && !shaders::gallery_ball::TRANSLUCENT) };
+    // The ball's ruby as Kilgard's table gives it (0.6 × 128), not the compiler's
+    // own word for it.
     assert_eq!(shaders::gallery_ball::material::SHININESS, 76.8);
     assert_eq!(shaders::gallery_ring::vertex_buffer_layouts().len(), 2);
 }

@@ -15,5 +15,5 @@ mod uniforms;
 pub use compute::run_samples;
 pub use device::{Gpu, GpuError};
 pub use renderer::primitives::NO_PRIMITIVE;
-pub use renderer::{ColorFormat, GpuImage, PipelineShader, SceneRenderer};
+pub use renderer::{ColorFormat, PipelineShader, Rgba8, Rgba32Float, SceneRenderer, TargetFormat};
 pub use uniforms::{Space, uniform_buffers, uniform_buffers_in};

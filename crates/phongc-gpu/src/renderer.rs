@@ -11,7 +11,7 @@ pub(crate) mod primitives;
 
 use object::object_draw;
 
-/// The colour target's format.
+/// The colour target's format, as a value (what a pipeline is built for).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ColorFormat {
     /// 8-bit UNORM per channel, what `phongc render` writes.
@@ -36,13 +36,31 @@ impl ColorFormat {
     }
 }
 
-/// A rendered image read back from the GPU.
-#[derive(Clone, Debug, PartialEq)]
-pub enum GpuImage {
-    /// RGBA8, rows from the top.
-    Rgba8(Vec<u8>),
-    /// RGBA f32, rows from the top.
-    Rgba32Float(Vec<f32>),
+/// A colour target format as a type, so that what a draw reads back is typed by the
+/// renderer it came from: [`Rgba8`] bytes or [`Rgba32Float`] floats.
+pub trait TargetFormat {
+    /// The format as a value.
+    const FORMAT: ColorFormat;
+    /// One channel of a pixel read back.
+    type Channel: bytemuck::Pod;
+}
+
+/// 8-bit UNORM per channel, what `phongc render` writes; reads back as bytes.
+#[derive(Clone, Copy, Debug)]
+pub struct Rgba8;
+
+impl TargetFormat for Rgba8 {
+    const FORMAT: ColorFormat = ColorFormat::Rgba8;
+    type Channel = u8;
+}
+
+/// 32-bit float per channel, unquantized; reads back as floats.
+#[derive(Clone, Copy, Debug)]
+pub struct Rgba32Float;
+
+impl TargetFormat for Rgba32Float {
+    const FORMAT: ColorFormat = ColorFormat::Rgba32Float;
+    type Channel = f32;
 }
 
 struct ObjectDraw {
@@ -65,12 +83,12 @@ struct ObjectDraw {
     index_count: u32,
 }
 
-/// A scene ready to draw at one size and format.
-pub struct SceneRenderer<'g> {
+/// A scene ready to draw at one size, into a target of format `F`.
+pub struct SceneRenderer<'g, F: TargetFormat> {
     pub(crate) gpu: &'g Gpu,
     pub(crate) width: u32,
     pub(crate) height: u32,
-    format: ColorFormat,
+    format: std::marker::PhantomData<F>,
     background: wgpu::Color,
     objects: Vec<ObjectDraw>,
     color: wgpu::Texture,
@@ -129,7 +147,7 @@ impl<'a> From<&'a phongc::CompiledUber> for PipelineShader<'a> {
     }
 }
 
-impl<'g> SceneRenderer<'g> {
+impl<'g, F: TargetFormat> SceneRenderer<'g, F> {
     /// Uploads `scene`'s meshes and uniforms and builds one pipeline per object, with
     /// `shaders[i]` the compiled shader of object `i`.
     pub fn new(
@@ -138,10 +156,9 @@ impl<'g> SceneRenderer<'g> {
         shaders: &[&CompiledShader],
         width: u32,
         height: u32,
-        format: ColorFormat,
     ) -> Result<Self, GpuError> {
         let shaders: Vec<PipelineShader<'_>> = shaders.iter().map(|s| (*s).into()).collect();
-        Self::with_shaders(gpu, scene, &shaders, width, height, format)
+        Self::with_shaders(gpu, scene, &shaders, width, height)
     }
 
     /// [`SceneRenderer::new`] for any shaders with a phongc interface (e.g. the
@@ -152,8 +169,8 @@ impl<'g> SceneRenderer<'g> {
         shaders: &[PipelineShader<'_>],
         width: u32,
         height: u32,
-        format: ColorFormat,
     ) -> Result<Self, GpuError> {
+        let format = F::FORMAT;
         if shaders.len() != scene.objects.len() {
             return Err(GpuError::ShaderCount {
                 scene: scene.name.clone(),
@@ -218,7 +235,7 @@ impl<'g> SceneRenderer<'g> {
             gpu,
             width,
             height,
-            format,
+            format: std::marker::PhantomData,
             background: wgpu::Color { r, g, b, a: 1.0 },
             objects,
             color,
@@ -228,7 +245,7 @@ impl<'g> SceneRenderer<'g> {
     }
 
     /// Draws every object in order and reads the image back.
-    pub fn draw(&self) -> Result<GpuImage, GpuError> {
+    pub fn draw(&self) -> Result<Vec<F::Channel>, GpuError> {
         let device = &self.gpu.device;
         let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
         let view = self.color.create_view(&Default::default());
@@ -244,12 +261,9 @@ impl<'g> SceneRenderer<'g> {
             scope,
             &self.color,
             &self.readback,
-            self.format.bytes_per_pixel(),
+            F::FORMAT.bytes_per_pixel(),
         )?;
-        Ok(match self.format {
-            ColorFormat::Rgba8 => GpuImage::Rgba8(bytes),
-            ColorFormat::Rgba32Float => GpuImage::Rgba32Float(bytemuck::pod_collect_to_vec(&bytes)),
-        })
+        Ok(bytemuck::pod_collect_to_vec(&bytes))
     }
 
     /// The objects in the order they are drawn (SPEC §5): the opaque ones in scene order,

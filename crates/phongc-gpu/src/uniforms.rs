@@ -138,9 +138,7 @@ impl UniformSources<'_> {
                 LightSource::Point { spot, .. },
             ) => {
                 // A point light is a spot light whose cone holds every direction.
-                let (cos_cutoff, exponent) = spot.map_or(frame::spot_cone(180.0, 0.0), |s| {
-                    frame::spot_cone(s.cutoff_degrees, s.exponent)
-                });
+                let (cos_cutoff, exponent) = frame::spot_cone(spot.as_ref());
                 vec![if field == LightField::SpotCosCutoff {
                     cos_cutoff
                 } else {

@@ -106,15 +106,15 @@ impl Shade<'_> {
         )
     }
 
-    /// max(0, R·V)^n or max(0, N·H)^n, zero where N·L <= 0.
-    fn highlight(
+    /// max(0, R·V) or max(0, N·H): the cosine the highlight raises to its power.
+    fn specular_cosine(
         &mut self,
         index: usize,
-        s: SpecularEvaluation,
+        form: SpecularForm,
         halfway: Option<MemberRef>,
-        Incidence { n, l, v, n_dot_l }: Incidence,
+        Incidence { n, l, v, .. }: Incidence,
     ) -> Expr {
-        let cosine = match s.form {
+        let cosine = match form {
             SpecularForm::Reflect => {
                 let minus_l = self.f.negate(l);
                 let r = self.f.math2(M::Reflect, minus_l, n);
@@ -144,12 +144,13 @@ impl Shade<'_> {
                 self.saturate(n_dot_h)
             }
         };
-        let cosine = self
-            .f
-            .name(cosine, &format!("light{index}_specular_cosine"));
+        self.f
+            .name(cosine, &format!("light{index}_specular_cosine"))
+    }
+
+    /// `cosine`^n, zero where N·L <= 0 (`lit` is N·L > 0).
+    fn highlight(&mut self, index: usize, s: SpecularEvaluation, cosine: Expr, lit: Expr) -> Expr {
         let f = &mut self.f;
-        let zero = f.float(0.0);
-        let lit = f.binary(Op::Greater, n_dot_l, zero);
         let highlight = match s.exponent {
             ExponentSource::Zero => {
                 let (one, zero) = (f.float(1.0), f.float(0.0));
@@ -195,7 +196,6 @@ struct Incidence {
     l: Expr,
     /// V, where the plan reads it.
     v: Option<Expr>,
-    n_dot_l: Expr,
 }
 
 /// What every light's term reads at the surface point.
@@ -313,16 +313,21 @@ impl Shade<'_> {
             LightColorRefs::Separate { .. } => None,
         };
         let highlight = at.specular.map(|(ks, spec, v)| {
-            let incidence = Incidence {
-                n: at.n,
-                l,
-                v,
-                n_dot_l,
-            };
-            let front = self.highlight(i, spec, halfway, incidence);
+            let incidence = Incidence { n: at.n, l, v };
+            let cosine = self.specular_cosine(i, spec.form, halfway, incidence);
+            let zero = self.f.float(0.0);
+            let lit = self.f.binary(Op::Greater, n_dot_l, zero);
+            let front = self.highlight(i, spec, cosine, lit);
             let highlight = match at.back_specular {
                 Some((facing, back)) => {
-                    let back = self.highlight(i, back, halfway, incidence);
+                    // Both faces see the same N (already chosen by the facing), L and V:
+                    // the cosine is computed once, only the power differs.
+                    let cosine = if back.form == spec.form {
+                        cosine
+                    } else {
+                        self.specular_cosine(i, back.form, halfway, incidence)
+                    };
+                    let back = self.highlight(i, back, cosine, lit);
                     self.f.select(facing, front, back)
                 }
                 None => front,

@@ -159,6 +159,9 @@ pub enum ObjWarningKind {
     FreeForm,
     /// A statement OBJ readers do not agree on, named as written.
     Unknown(String),
+    /// A face corner names a `vt` or `vn` the file does not have: the corner goes
+    /// without it (a computed normal; UV (0, 0)), as other readers do (SPEC §7).
+    MissingData(Element),
 }
 
 impl std::fmt::Display for ObjWarning {
@@ -168,6 +171,13 @@ impl std::fmt::Display for ObjWarning {
             ObjWarningKind::Points => "`p` (point) elements are not drawn".to_string(),
             ObjWarningKind::FreeForm => "free-form curves and surfaces are not drawn".to_string(),
             ObjWarningKind::Unknown(k) => format!("unknown statement `{k}` ignored"),
+            ObjWarningKind::MissingData(Element::Normal) => {
+                "a face names a `vn` the file does not have; its normal is computed".to_string()
+            }
+            ObjWarningKind::MissingData(element) => format!(
+                "a face names a `{}` the file does not have; the corner goes without it",
+                element.keyword()
+            ),
         };
         write!(f, "line {}: {what} ({} in the file)", self.line, self.count)
     }
@@ -213,6 +223,9 @@ fn binary_at(bytes: &[u8], at: usize) -> ObjError {
 }
 
 const NONE: u32 = u32::MAX;
+/// A `vt` or `vn` index that refers before the file's first one: past every count, so the
+/// end-of-file check drops it with a warning.
+const MISSING: u32 = u32::MAX - 1;
 /// The smoothing state of `s off`.
 const FACETED: u32 = u32::MAX;
 
@@ -523,7 +536,11 @@ impl Parsed {
                 i => i - 1,
             };
             // Positive indices may refer forwards; they are checked at the end of the file.
-            if absolute < 0 || absolute >= i64::from(NONE) {
+            if absolute < 0 && element != Element::Position {
+                // Dropped with a warning at the end of the file, like a positive one.
+                return Ok(MISSING);
+            }
+            if absolute < 0 || absolute >= i64::from(MISSING) {
                 return Err(out_of_range());
             }
             Ok(absolute as u32)
@@ -541,32 +558,41 @@ impl Parsed {
         })
     }
 
-    fn check_indices(&self) -> Result<(), ObjError> {
+    /// A position index past the file's positions is an error; a `vt` or `vn` index past
+    /// theirs is dropped from its corner with a warning at the face's line.
+    fn check_indices(&mut self) -> Result<(), ObjError> {
+        let (uvs, normals) = (self.uvs.len(), self.normals.len());
+        let mut dropped = Vec::new();
         for face in &self.faces {
-            for corner in &self.corners[face.start as usize..(face.start + face.len) as usize] {
-                let checks = [
-                    (corner.position, Element::Position, self.positions.len()),
-                    (corner.uv, Element::TextureCoordinate, self.uvs.len()),
-                    (corner.normal, Element::Normal, self.normals.len()),
-                ];
-                for (index, element, count) in checks {
-                    if index != NONE && index as usize >= count {
-                        return Err(ObjError {
-                            line: Some(face.line),
-                            kind: ObjErrorKind::IndexOutOfRange {
-                                element,
-                                index: i64::from(index) + 1,
-                                count,
-                            },
-                        });
+            for corner in &mut self.corners[face.start as usize..(face.start + face.len) as usize] {
+                if corner.position as usize >= self.positions.len() {
+                    return Err(ObjError {
+                        line: Some(face.line),
+                        kind: ObjErrorKind::IndexOutOfRange {
+                            element: Element::Position,
+                            index: i64::from(corner.position) + 1,
+                            count: self.positions.len(),
+                        },
+                    });
+                }
+                for (index, element, count) in [
+                    (&mut corner.uv, Element::TextureCoordinate, uvs),
+                    (&mut corner.normal, Element::Normal, normals),
+                ] {
+                    if *index != NONE && *index as usize >= count {
+                        *index = NONE;
+                        dropped.push((face.line, element));
                     }
                 }
             }
         }
+        for (line, element) in dropped {
+            self.warn(line, ObjWarningKind::MissingData(element));
+        }
         Ok(())
     }
 
-    fn finish(self) -> Result<ObjFile, ObjError> {
+    fn finish(mut self) -> Result<ObjFile, ObjError> {
         if self.faces.is_empty() {
             let count = |kind| {
                 self.warnings

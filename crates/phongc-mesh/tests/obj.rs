@@ -115,24 +115,6 @@ fn located_errors_for_broken_numbers_and_indices() {
                 count: 1,
             },
         ),
-        (
-            b"v 0 0 0\nf 1/1 1/1 1/1\n",
-            2,
-            ObjErrorKind::IndexOutOfRange {
-                element: Element::TextureCoordinate,
-                index: 1,
-                count: 0,
-            },
-        ),
-        (
-            b"v 0 0 0\nf 1//4 1//4 1//4\n",
-            2,
-            ObjErrorKind::IndexOutOfRange {
-                element: Element::Normal,
-                index: 4,
-                count: 0,
-            },
-        ),
         (b"v 0 0 0\nf 1 1\n", 2, ObjErrorKind::TooFewCorners(2)),
         (
             b"v 0 0 0\nf 1/a 1 1\n",
@@ -205,10 +187,22 @@ fn bytes_that_are_not_utf8_are_allowed_in_names_and_comments() {
     assert!(parsed.warnings.is_empty());
 }
 
+/// `read_obj` reads the OBJ file alone: its `mtllib` is for `material = mtl`, read by
+/// the checker (SPEC §7, §9). Reading the file from disk, the libraries named here would
+/// fail to open (a missing file, a directory, a path escaping upwards), so a reader that
+/// opened them would fail this test.
 #[test]
 fn mtllib_is_never_opened() {
-    let file = format!("mtllib /dev/zero\nmtllib /nonexistent/x.mtl\n{SQUARE}f 1 2 3\n");
-    assert_eq!(mesh(&file).triangle_count(), 1);
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    std::fs::create_dir(dir.path().join("a_directory.mtl")).unwrap();
+    let file = format!(
+        "mtllib missing.mtl\nmtllib a_directory.mtl\nmtllib ../../../../nowhere.mtl\n{SQUARE}f 1 2 3\n"
+    );
+    let path = dir.path().join("m.obj");
+    std::fs::write(&path, file).unwrap();
+    let read = phongc_mesh::read_obj(&path).expect("the OBJ alone is read");
+    assert_eq!(read.mesh.triangle_count(), 1);
+    assert!(read.warnings.is_empty(), "{:?}", read.warnings);
 }
 
 #[test]
@@ -392,4 +386,40 @@ proptest::proptest! {
             proptest::prop_assert!(m.normals.iter().flatten().all(|c| c.is_finite()));
         }
     }
+}
+
+/// SPEC §7: a face that names a `vt` or `vn` the file does not have loses it with a
+/// warning at the face's line, and its normal is computed, as other readers do.
+#[test]
+fn a_face_naming_missing_vt_or_vn_loses_it_with_a_warning() {
+    let triangle = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+    for (face, element) in [
+        ("f 1//4 2//4 3//4", Element::Normal),
+        ("f 1//-1 2//-1 3//-1", Element::Normal),
+        ("f 1/2 2/2 3/2", Element::TextureCoordinate),
+    ] {
+        let file = format!("{triangle}# a comment\n{face}\n");
+        let parsed = parse_obj(file.as_bytes()).unwrap_or_else(|e| panic!("{face}: {e}"));
+        let summary: Vec<(u32, usize, ObjWarningKind)> = parsed
+            .warnings
+            .iter()
+            .map(|w| (w.line, w.count, w.kind.clone()))
+            .collect();
+        assert_eq!(
+            summary,
+            [(5, 3, ObjWarningKind::MissingData(element))],
+            "{face}"
+        );
+        let mesh = parsed.mesh;
+        assert_eq!(mesh.triangle_count(), 1);
+        // Counter-clockwise in XY: the computed normal is +Z at every corner.
+        for n in &mesh.normals {
+            assert!(
+                (n[2] - 1.0).abs() < 1e-6 && n[0].abs() < 1e-6,
+                "{face}: {n:?}"
+            );
+        }
+    }
+    // A position past the file's is still an error.
+    assert!(parse_obj(format!("{triangle}f 1 2 4\n").as_bytes()).is_err());
 }

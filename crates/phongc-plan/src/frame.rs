@@ -43,14 +43,13 @@ pub fn spot_axis(direction: [f64; 3]) -> [f64; 3] {
 /// A value below every cosine: a cone that holds every direction.
 const BELOW_EVERY_COSINE: f64 = -2.0;
 
-/// `(cos(cutoff), exponent)` of a spot light's cone as the shaders take them. GL's cutoff
-/// of 180 (no cone: the spot factor is 1 everywhere) becomes a cosine below every
-/// cosine with exponent 0, whose factor is 1.
-pub fn spot_cone(cutoff_degrees: f64, exponent: f64) -> (f64, f64) {
-    if cutoff_degrees >= 180.0 {
-        (BELOW_EVERY_COSINE, 0.0)
-    } else {
-        (cutoff_degrees.to_radians().cos(), exponent)
+/// `(cos(cutoff), exponent)` of a light's cone as the shaders take them. A light without
+/// a cone (the checker's `None`, GL's cutoff of 180: the spot factor is 1 everywhere)
+/// gets a cosine below every cosine with exponent 0, whose factor is 1.
+pub fn spot_cone(spot: Option<&phongc_check::Spot>) -> (f64, f64) {
+    match spot {
+        None => (BELOW_EVERY_COSINE, 0.0),
+        Some(spot) => (spot.cutoff_degrees.to_radians().cos(), spot.exponent),
     }
 }
 

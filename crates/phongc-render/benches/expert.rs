@@ -14,12 +14,12 @@
 //! Run: `cargo bench -p phongc-render --bench expert` (needs `spirv-opt` from spirv-tools;
 //! prints a markdown table).
 
-use phongc_gpu::{ColorFormat, Gpu, PipelineShader, SceneRenderer};
+use phongc_gpu::{Gpu, PipelineShader, Rgba8, SceneRenderer};
 use std::path::{Path, PathBuf};
 
 #[path = "support/measure.rs"]
 mod measure;
-use measure::{bytes, frame_ms, median, sizes};
+use measure::{frame_ms, median, sizes};
 
 const SIZE: u32 = 512;
 const FRAMES: usize = 61;
@@ -80,14 +80,16 @@ fn main() {
                 interface,
                 module,
             };
-            SceneRenderer::with_shaders(&gpu, scene, &[shader], SIZE, SIZE, ColorFormat::Rgba8)
+            SceneRenderer::<Rgba8>::with_shaders(&gpu, scene, &[shader], SIZE, SIZE)
                 .expect("renderer")
         };
         let generated = renderer(shader_name, &ours.validated.module);
         let hand_written = renderer(scene_name, &expert.module);
-        let difference = bytes(generated.draw().expect("draw"))
+        let difference = generated
+            .draw()
+            .expect("draw")
             .iter()
-            .zip(bytes(hand_written.draw().expect("draw")))
+            .zip(hand_written.draw().expect("draw"))
             .map(|(a, b)| a.abs_diff(b))
             .max()
             .unwrap_or(0);

@@ -10,12 +10,12 @@
 //! Run: `cargo bench -p phongc-render --bench feature_cost` (needs `spirv-opt`; prints a
 //! markdown table).
 
-use phongc_gpu::{ColorFormat, Gpu, PipelineShader, SceneRenderer};
+use phongc_gpu::{Gpu, PipelineShader, Rgba8, SceneRenderer};
 use std::path::Path;
 
 #[path = "support/measure.rs"]
 mod measure;
-use measure::{bytes, frame_ms, median, sizes};
+use measure::{frame_ms, median, sizes};
 
 const SIZE: u32 = 512;
 const FRAMES: usize = 61;
@@ -67,13 +67,15 @@ fn main() {
                 interface: shader.plan.interface(),
                 module: &shader.validated.module,
             };
-            SceneRenderer::with_shaders(&gpu, scene, &[pipeline], SIZE, SIZE, ColorFormat::Rgba8)
+            SceneRenderer::<Rgba8>::with_shaders(&gpu, scene, &[pipeline], SIZE, SIZE)
                 .expect("renderer")
         };
         let (ra, rb) = (renderer(scene_a, a), renderer(scene_b, b));
-        let difference = bytes(ra.draw().expect("draw"))
+        let difference = ra
+            .draw()
+            .expect("draw")
             .iter()
-            .zip(bytes(rb.draw().expect("draw")))
+            .zip(rb.draw().expect("draw"))
             .map(|(x, y)| x.abs_diff(y))
             .max()
             .unwrap_or(0);

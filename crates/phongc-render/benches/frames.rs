@@ -6,7 +6,7 @@
 //! Run: `MESA_SHADER_CACHE_DISABLE=true cargo bench -p phongc-render --bench frames`.
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use phongc_gpu::{ColorFormat, Gpu, SceneRenderer};
+use phongc_gpu::{Gpu, Rgba8, SceneRenderer};
 use std::hint::black_box;
 
 const SIZE: u32 = 512;
@@ -29,21 +29,15 @@ fn frames(c: &mut Criterion) {
         .iter()
         .map(|model| {
             let compilation = phongc::compile_str("bench.phong", &scene_text(model));
-            let shaders = compilation.shaders().expect("compiles");
+            let scene = &compilation.program().expect("valid").scenes[0];
+            let shaders = phongc::compile_scene(scene).expect("compiles");
             (model, compilation, shaders)
         })
         .collect();
     let renderer_for = |compilation: &phongc::Compilation, shaders: &[phongc::CompiledShader]| {
         let scene = &compilation.program().expect("valid").scenes[0];
-        SceneRenderer::new(
-            &gpu,
-            scene,
-            &phongc_render::scene_shaders(shaders, scene),
-            SIZE,
-            SIZE,
-            ColorFormat::Rgba8,
-        )
-        .expect("renderer")
+        let objects: Vec<_> = shaders.iter().collect();
+        SceneRenderer::<Rgba8>::new(&gpu, scene, &objects, SIZE, SIZE).expect("renderer")
     };
     for (model, compilation, shaders) in &compiled {
         let renderer = renderer_for(compilation, shaders);

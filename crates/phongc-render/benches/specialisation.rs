@@ -5,7 +5,7 @@
 //!
 //! Run: `cargo bench -p phongc-render --bench specialisation` (prints a markdown table).
 
-use phongc_gpu::{ColorFormat, Gpu, SceneRenderer};
+use phongc_gpu::{Gpu, Rgba8, SceneRenderer};
 use std::time::Instant;
 
 const SIZE: u32 = 512;
@@ -16,7 +16,7 @@ fn median(mut values: Vec<f64>) -> f64 {
     values[values.len() / 2]
 }
 
-fn frame_ms(renderer: &SceneRenderer<'_>) -> f64 {
+fn frame_ms(renderer: &SceneRenderer<'_, Rgba8>) -> f64 {
     let start = Instant::now();
     renderer.draw().expect("draw");
     start.elapsed().as_secs_f64() * 1e3
@@ -39,9 +39,9 @@ fn main() {
     for file in files {
         let sources = phongc::load_sources(std::slice::from_ref(&file)).expect("readable");
         let compilation = phongc::compile(sources);
-        let shaders = compilation.shaders().expect("compiles");
         for scene in &compilation.program().expect("valid").scenes {
-            let objects = phongc_render::scene_shaders(&shaders, scene);
+            let shaders = phongc::compile_scene(scene).expect("compiles");
+            let objects: Vec<_> = shaders.iter().collect();
             let sizes: Vec<phongc::StageSize> = objects
                 .iter()
                 .map(|s| s.fragment_size().expect("size"))
@@ -53,10 +53,9 @@ fn main() {
                 .sum::<f64>()
                 / count;
             let exprs = sizes.iter().map(|s| s.naga_expressions as f64).sum::<f64>() / count;
-            let format = ColorFormat::Rgba8;
             let specialised =
-                SceneRenderer::new(&gpu, scene, &objects, SIZE, SIZE, format).expect("renderer");
-            let baseline = phongc_render::uber_renderer(&gpu, scene, &uber, SIZE, SIZE, format)
+                SceneRenderer::<Rgba8>::new(&gpu, scene, &objects, SIZE, SIZE).expect("renderer");
+            let baseline = phongc_render::uber_renderer(&gpu, scene, &uber, SIZE, SIZE)
                 .expect("uber renderer");
             for _ in 0..3 {
                 frame_ms(&specialised);

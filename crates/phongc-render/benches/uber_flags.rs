@@ -8,13 +8,13 @@
 //!
 //! Run: `cargo bench -p phongc-render --bench uber_flags`.
 
-use phongc_gpu::{ColorFormat, Gpu, SceneRenderer};
+use phongc_gpu::{Gpu, Rgba8, SceneRenderer};
 use std::time::Instant;
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
     v[v.len() / 2]
 }
-fn ms(r: &SceneRenderer<'_>) -> f64 {
+fn ms(r: &SceneRenderer<'_, Rgba8>) -> f64 {
     let s = Instant::now();
     r.draw().unwrap();
     s.elapsed().as_secs_f64() * 1e3
@@ -36,19 +36,14 @@ fn main() {
             if lights == 0 {
                 scene.lights.clear();
             }
-            let shaders = c.shaders().unwrap();
-            let objects = phongc_render::scene_shaders(&shaders, &scene);
-            let spec = SceneRenderer::new(
+            let spec = phongc_render::scene_renderer::<Rgba8>(
                 &gpu,
                 &c.program().unwrap().scenes[0],
-                &objects,
                 512,
                 512,
-                ColorFormat::Rgba8,
             )
             .unwrap();
-            let u = phongc_render::uber_renderer(&gpu, &scene, &uber, 512, 512, ColorFormat::Rgba8)
-                .unwrap();
+            let u = phongc_render::uber_renderer(&gpu, &scene, &uber, 512, 512).unwrap();
             for _ in 0..3 {
                 ms(&spec);
                 ms(&u);

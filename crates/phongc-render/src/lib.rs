@@ -3,10 +3,14 @@
 
 #![warn(missing_docs)]
 
+mod judge;
+
+pub use judge::{Bound, Failure, describe, judge};
+
 use phongc::program::Scene;
 use phongc::{Compilation, CompiledShader};
 use phongc_gpu::{
-    ColorFormat, Gpu, GpuError, GpuImage, NO_PRIMITIVE, PipelineShader, SceneRenderer,
+    Gpu, GpuError, NO_PRIMITIVE, PipelineShader, Rgba8, Rgba32Float, SceneRenderer, TargetFormat,
 };
 use phongc_image::{Comparison, Rgba8Image, quantize};
 use phongc_reference::Frame;
@@ -59,48 +63,38 @@ pub fn find_scene<'a>(
     }
 }
 
-/// The compiled shaders of `scene`'s objects, in object order.
-pub fn scene_shaders<'s>(shaders: &'s [CompiledShader], scene: &Scene) -> Vec<&'s CompiledShader> {
-    let by_name: std::collections::HashMap<&str, &CompiledShader> =
-        shaders.iter().map(|s| (s.name(), s)).collect();
-    scene
-        .objects
-        .iter()
-        .filter_map(|object| {
-            let name = phongc::program::object_shader_name(&scene.name, &object.name);
-            by_name.get(name.as_str()).copied()
-        })
-        .collect()
-}
-
 /// A GPU render with its timings.
-pub struct GpuRender {
-    /// The image.
-    pub image: GpuImage,
-    /// Setting up: uploading, building pipelines.
+pub struct GpuRender<F: TargetFormat> {
+    /// The image, RGBA rows from the top.
+    pub image: Vec<F::Channel>,
+    /// Setting up: compiling the scene's shaders, uploading, building pipelines.
     pub setup: Duration,
     /// The first draw, which compiles the pipelines in the driver, and readback.
     pub first_frame: Duration,
 }
 
-/// Renders `scene` on the GPU with the program's generated shaders.
-pub fn render_gpu(
-    gpu: &Gpu,
+/// A renderer for `scene` with the generated shaders of its objects
+/// ([`phongc::compile_scene`]).
+pub fn scene_renderer<'g, F: TargetFormat>(
+    gpu: &'g Gpu,
     scene: &Scene,
-    shaders: &[CompiledShader],
     width: u32,
     height: u32,
-    format: ColorFormat,
-) -> Result<GpuRender, RenderError> {
+) -> Result<SceneRenderer<'g, F>, RenderError> {
+    let shaders = phongc::compile_scene(scene)?;
+    let shaders: Vec<&CompiledShader> = shaders.iter().collect();
+    Ok(SceneRenderer::new(gpu, scene, &shaders, width, height)?)
+}
+
+/// Renders `scene` on the GPU with the generated shaders of its objects.
+pub fn render_gpu<F: TargetFormat>(
+    gpu: &Gpu,
+    scene: &Scene,
+    width: u32,
+    height: u32,
+) -> Result<GpuRender<F>, RenderError> {
     let start = Instant::now();
-    let renderer = SceneRenderer::new(
-        gpu,
-        scene,
-        &scene_shaders(shaders, scene),
-        width,
-        height,
-        format,
-    )?;
+    let renderer = scene_renderer::<F>(gpu, scene, width, height)?;
     let setup = start.elapsed();
     let start = Instant::now();
     let image = renderer.draw()?;
@@ -113,17 +107,16 @@ pub fn render_gpu(
 
 /// A renderer for `scene` that draws every object with the uber-shader, its flags set from
 /// the object (the baseline for specialisation).
-pub fn uber_renderer<'g>(
+pub fn uber_renderer<'g, F: TargetFormat>(
     gpu: &'g Gpu,
     scene: &Scene,
     uber: &phongc::CompiledUber,
     width: u32,
     height: u32,
-    format: ColorFormat,
-) -> Result<SceneRenderer<'g>, RenderError> {
+) -> Result<SceneRenderer<'g, F>, RenderError> {
     let shaders = vec![PipelineShader::from(uber); scene.objects.len()];
     Ok(SceneRenderer::with_shaders(
-        gpu, scene, &shaders, width, height, format,
+        gpu, scene, &shaders, width, height,
     )?)
 }
 
@@ -140,18 +133,15 @@ pub fn frame_rgba8(frame: &Frame) -> Rgba8Image {
     }
 }
 
-/// The cross-check's bounds, in one place: the CLI's `compare`, the tests and the
-/// example engine all judge by these.
+/// The cross-check's bounds (those of [`Bound::CROSS_CHECK`]), by name.
 pub mod tolerance {
-    /// Every compared pixel within this many 8-bit levels: one level of quantization
-    /// either side of a rounding boundary, plus one for a float error that straddles it.
-    pub const MAX_LEVELS: u8 = 2;
+    use crate::Bound;
+    /// Every compared pixel within this many 8-bit levels.
+    pub const MAX_LEVELS: u8 = Bound::CROSS_CHECK.max_levels;
     /// At least this share of the compared pixels within one level.
-    pub const MIN_SHARE_WITHIN_ONE: f64 = 0.999;
-    /// At least this share of the covered pixels compared. Only fragile pixels (within
-    /// f32 rounding of another triangle) may be left out, so a lower share means the two
-    /// renderers do not agree on the geometry, or the image is mostly edges.
-    pub const MIN_COMPARED_SHARE: f64 = 0.5;
+    pub const MIN_SHARE_WITHIN_ONE: f64 = Bound::CROSS_CHECK.min_share_within_one;
+    /// At least this share of the covered pixels compared.
+    pub const MIN_COMPARED_SHARE: f64 = Bound::CROSS_CHECK.min_compared_share;
 }
 
 /// The pixels a reference frame can be compared on without knowing what the GPU drew:
@@ -224,32 +214,6 @@ impl CoverageAgreement {
     }
 }
 
-/// Why a cross-check failed.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
-pub enum Failure {
-    /// No pixel shows the same primitive in both renders.
-    #[error("no pixel was compared (the renderers share no covered pixel)")]
-    NothingCompared,
-    /// Too few of the covered pixels were compared.
-    #[error(
-        "only {:.1}% of the {} covered pixels show the same triangle in both renders (at least {:.0}% must)",
-        100.0 * .0.compared_share(), .0.covered, 100.0 * tolerance::MIN_COMPARED_SHARE
-    )]
-    TooFewCompared(CoverageAgreement),
-    /// Coverage differs where rounding does not explain it.
-    #[error("{} pixels show different triangles on the GPU and the CPU where f32 rounding cannot explain it", .0.unexplained)]
-    UnexplainedCoverage(CoverageAgreement),
-    /// A compared pixel is too far off.
-    #[error("a compared pixel is {0} levels off (at most {max} allowed)", max = tolerance::MAX_LEVELS)]
-    MaxLevels(u8),
-    /// Too many compared pixels are over one level.
-    #[error(
-        "{:.4}% of the compared pixels are more than 1 level off (at most {:.1}%)",
-        100.0 * .0, 100.0 * (1.0 - tolerance::MIN_SHARE_WITHIN_ONE)
-    )]
-    ShareOverOne(f64),
-}
-
 /// The result of rendering one scene on both devices.
 pub struct CrossCheck {
     /// The 8-bit GPU image.
@@ -277,25 +241,14 @@ pub struct CrossCheck {
 }
 
 impl CrossCheck {
-    /// Every way this check falls outside [`tolerance`]; empty when it passes.
+    /// Every way this check falls outside [`Bound::CROSS_CHECK`]; empty when it passes.
     pub fn failures(&self) -> Vec<Failure> {
-        let mut failures = Vec::new();
-        let c = self.coverage;
-        if c.same_primitive == 0 {
-            failures.push(Failure::NothingCompared);
-        } else if c.compared_share() < tolerance::MIN_COMPARED_SHARE {
-            failures.push(Failure::TooFewCompared(c));
-        }
-        if c.unexplained > 0 {
-            failures.push(Failure::UnexplainedCoverage(c));
-        }
-        if self.levels.max_abs > tolerance::MAX_LEVELS {
-            failures.push(Failure::MaxLevels(self.levels.max_abs));
-        }
-        if 1.0 - self.levels.share_over_one < tolerance::MIN_SHARE_WITHIN_ONE {
-            failures.push(Failure::ShareOverOne(self.levels.share_over_one));
-        }
-        failures
+        judge(
+            &self.levels,
+            self.coverage.covered,
+            Some(&self.coverage),
+            &Bound::CROSS_CHECK,
+        )
     }
 }
 
@@ -336,34 +289,20 @@ pub fn agreement(frame: &Frame, gpu_ids: &[[u32; 2]]) -> (Vec<bool>, CoverageAgr
 pub fn cross_check(
     gpu: &Gpu,
     scene: &Scene,
-    shaders: &[CompiledShader],
     width: u32,
     height: u32,
 ) -> Result<CrossCheck, RenderError> {
     let start = Instant::now();
     // The 8-bit renderer draws the primitive ids too: its meshes are uploaded once.
-    let renderer = SceneRenderer::new(
-        gpu,
-        scene,
-        &scene_shaders(shaders, scene),
-        width,
-        height,
-        ColorFormat::Rgba8,
-    )?;
-    let gpu8_image = renderer.draw()?;
+    let renderer = scene_renderer::<Rgba8>(gpu, scene, width, height)?;
+    let gpu_bytes = renderer.draw()?;
     let gpu_time = start.elapsed();
     let ids = renderer.draw_primitives()?;
-    let float = render_gpu(gpu, scene, shaders, width, height, ColorFormat::Rgba32Float)?;
+    let gpu_floats = render_gpu::<Rgba32Float>(gpu, scene, width, height)?.image;
     let start = Instant::now();
     let frame = phongc_reference::render(scene, width, height)?;
     let cpu_time = start.elapsed();
     let cpu = frame_rgba8(&frame);
-    let GpuImage::Rgba8(gpu_bytes) = gpu8_image else {
-        unreachable!("an Rgba8 render returns bytes")
-    };
-    let GpuImage::Rgba32Float(gpu_floats) = float.image else {
-        unreachable!("a float render returns floats")
-    };
     let (mask, coverage) = agreement(&frame, &ids);
     let levels = phongc_image::compare(&gpu_bytes, &cpu.data, &mask);
     let interior = away_from_silhouettes(&frame);
@@ -433,7 +372,7 @@ mod tests {
         let none = [NO_PRIMITIVE; 2];
         let (_, c) = agreement(&frame(), &[none, [0, 5], [1, 6], [1, 7]]);
         assert!((c.compared_share() - 1.0 / 3.0).abs() < 1e-12);
-        assert!(c.compared_share() < tolerance::MIN_COMPARED_SHARE);
+        assert!(c.compared_share() < Bound::CROSS_CHECK.min_compared_share);
         let (_, empty) = agreement(&frame(), &[none; 4]);
         assert_eq!(empty.same_primitive, 0);
     }

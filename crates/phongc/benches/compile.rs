@@ -140,7 +140,7 @@ fn scene_variants(c: &mut Criterion) {
     eprintln!(
         "scene of {} objects: {} distinct variants",
         shaders.len(),
-        phongc::variants(&shaders).len()
+        phongc::Variants::of(shaders.iter().map(|s| &s.plan)).len()
     );
     let mut group = c.benchmark_group("scene_48_objects_24_materials");
     group.bench_function("shared_variants", |b| {
@@ -150,7 +150,7 @@ fn scene_variants(c: &mut Criterion) {
     group.bench_function("every_shader", |b| {
         use rayon::prelude::*;
         b.iter(|| {
-            let shaders = &compilation.program().expect("valid").shaders;
+            let shaders: Vec<_> = compilation.program().expect("valid").shaders().collect();
             black_box(
                 shaders
                     .par_iter()

@@ -27,6 +27,19 @@ use phongc_front::Diagnostic;
 #[cfg(feature = "auto")]
 mod measure;
 
+/// Choices for [`crate::compile_with`] that change how long compiling takes, never what a
+/// compiled shader is for the objects it resolves.
+#[derive(Clone, Debug, Default)]
+pub struct CompileOptions {
+    /// Resolve `model = auto` only for the objects of these scenes (the ones a command
+    /// renders); the auto objects of other scenes get the per-pixel exact model without
+    /// being measured. `None`: every scene (what `check` and `build` need).
+    pub auto_scenes: Option<Vec<String>>,
+    /// A directory for `model = auto`'s measurements, keyed by a hash of their inputs,
+    /// so an unchanged object is not rendered again. `None`: measure every time.
+    pub auto_cache: Option<std::path::PathBuf>,
+}
+
 /// The side of the square image candidates are measured on.
 pub const EVALUATION_SIZE: u32 = 128;
 
@@ -75,13 +88,13 @@ pub(crate) fn per_pixel(specular: SpecularForm) -> Model {
     }
 }
 
-/// Resolves the `model = auto` objects of `program` in place (objects and their derived
-/// shaders): those of the scenes `options` names, or of every scene. The others, and an
+/// Resolves the `model = auto` objects of `program` in place (their shaders are derived
+/// from them): those of the scenes `options` names, or of every scene. The others, and an
 /// object whose texture cannot be decoded, keep the per-pixel exact model unmeasured.
 /// The error is the first candidate naga rejected (a bug in phongc), if any.
 pub(crate) fn resolve(
     program: &mut Program,
-    options: &crate::CompileOptions,
+    options: &CompileOptions,
     diagnostics: &mut Vec<Diagnostic>,
 ) -> (Vec<AutoChoice>, Option<crate::Error>) {
     let mut choices = Vec::new();
@@ -109,14 +122,11 @@ pub(crate) fn resolve(
                 }
                 None => (per_pixel(object.specular), PowerForm::Exact),
             };
-            let name = phongc_check::object_shader_name(&scene.name, &object.name);
+            // The object's shader is derived from the object, so this is the one place
+            // the choice is recorded.
             let object = &mut program.scenes[s].objects[o];
             object.model = model;
             object.power = power;
-            if let Some(shader) = program.shaders.iter_mut().find(|sh| sh.name == name) {
-                shader.model = model;
-                shader.power = power;
-            }
         }
     }
     (choices, failure)
@@ -146,7 +156,7 @@ fn measure_or_explain(
     scene: &phongc_check::Scene,
     object: &phongc_check::Object,
     budget: f64,
-    options: &crate::CompileOptions,
+    options: &CompileOptions,
     diagnostics: &mut Vec<Diagnostic>,
     failure: &mut Option<crate::Error>,
 ) -> Option<AutoChoice> {
@@ -173,7 +183,7 @@ fn measure_or_explain(
     scene: &phongc_check::Scene,
     object: &phongc_check::Object,
     _budget: f64,
-    _options: &crate::CompileOptions,
+    _options: &CompileOptions,
     diagnostics: &mut Vec<Diagnostic>,
     _failure: &mut Option<crate::Error>,
 ) -> Option<AutoChoice> {

@@ -1,10 +1,13 @@
 use crate::Error;
+use crate::auto::CompileOptions;
 use phongc_check::{LIBRARY_NAME, LIBRARY_SOURCE, Program, SourceFile};
 use phongc_emit::{GlslVersion, Validated};
 use phongc_front::{Diagnostic, Severity, SourceMap};
 use phongc_plan::LightingPlan;
 use std::path::PathBuf;
 use std::sync::Arc;
+
+use crate::variants::Variants;
 
 /// One `.phong` source to compile.
 #[derive(Clone, Debug)]
@@ -17,19 +20,6 @@ pub struct Source {
     pub dir: PathBuf,
 }
 
-/// Choices for [`compile_with`] that change how long compiling takes, never what a
-/// compiled shader is for the objects it resolves.
-#[derive(Clone, Debug, Default)]
-pub struct CompileOptions {
-    /// Resolve `model = auto` only for the objects of these scenes (the ones a command
-    /// renders); the auto objects of other scenes get the per-pixel exact model without
-    /// being measured. `None`: every scene (what `check` and `build` need).
-    pub auto_scenes: Option<Vec<String>>,
-    /// A directory for `model = auto`'s measurements, keyed by a hash of their inputs,
-    /// so an unchanged object is not rendered again. `None`: measure every time.
-    pub auto_cache: Option<PathBuf>,
-}
-
 /// The result of checking a program: its diagnostics and, if it has no errors, the program.
 pub struct Compilation {
     /// Every source file, the built-in library included, for rendering diagnostics.
@@ -38,7 +28,7 @@ pub struct Compilation {
     pub diagnostics: Vec<Diagnostic>,
     program: Program,
     /// What `model = auto` picked for each such object, with every candidate measured.
-    pub auto_choices: Vec<crate::AutoChoice>,
+    pub auto_choices: Vec<crate::auto::AutoChoice>,
     /// A candidate that `model = auto` generated and naga rejected: a bug in phongc,
     /// returned by [`Compilation::shaders`].
     auto_failure: Option<Error>,
@@ -201,88 +191,59 @@ impl Compilation {
     /// ```
     pub fn shaders(&self) -> Result<Vec<CompiledShader>, Error> {
         let program = self.program_to_generate()?;
-        // Each distinct variant is lowered and validated once; shaders with the same
-        // variant key share the module. `collect` keeps order, so output is deterministic.
-        use rayon::prelude::*;
-        let plans: Vec<LightingPlan> = program.shaders.iter().map(phongc_plan::plan).collect();
-        let groups = group_by_variant(plans.iter());
-        let modules: Vec<Arc<Validated>> = groups
-            .par_iter()
-            .map(|(_, members)| validate_plan(&plans[members[0]]).map(Arc::new))
-            .collect::<Result<_, _>>()?;
-        let mut module_of = vec![0; plans.len()];
-        for (g, (_, members)) in groups.iter().enumerate() {
-            for &i in members {
-                module_of[i] = g;
-            }
-        }
-        Ok(plans
-            .into_iter()
-            .zip(module_of)
-            .map(|(plan, g)| CompiledShader {
-                validated: Arc::clone(&modules[g]),
-                plan,
-            })
-            .collect())
+        compile_plans(program.shaders().map(|s| phongc_plan::plan(&s)).collect())
     }
 }
 
-/// The program's shaders, each planned again when its chunk comes, and each variant
-/// lowered and validated once, when first needed.
-struct ProgramShaders<'a> {
-    program: &'a Program,
-    variants: Vec<usize>,
-}
-
-impl crate::outputs::ShaderSource for ProgramShaders<'_> {
-    fn len(&self) -> usize {
-        self.program.shaders.len()
-    }
-
-    fn variants(&self) -> Vec<usize> {
-        self.variants.clone()
-    }
-
-    fn chunk(
-        &self,
-        indices: &[usize],
-        cached: &mut std::collections::HashMap<usize, Arc<Validated>>,
-    ) -> Result<Vec<CompiledShader>, Error> {
-        use rayon::prelude::*;
-        let plans: Vec<LightingPlan> = indices
+/// The shaders of `scene`'s objects, in object order, each derived from its object
+/// ([`phongc_check::Scene::object_shader`]), planned, lowered and validated (once per
+/// variant). What a renderer draws the scene with.
+///
+/// ```
+/// let text = "scene s { light sun { direction = (0, 0, -1) }\n object a { mesh = cube; material = gold }\n object b { mesh = plane; material = gold } }";
+/// let compilation = phongc::compile_str("s.phong", text);
+/// let scene = &compilation.program().expect("no errors").scenes[0];
+/// let shaders = phongc::compile_scene(scene)?;
+/// assert_eq!(shaders.iter().map(|s| s.name()).collect::<Vec<_>>(), ["s.a", "s.b"]);
+/// assert!(std::sync::Arc::ptr_eq(&shaders[0].validated, &shaders[1].validated));
+/// # Ok::<(), phongc::Error>(())
+/// ```
+pub fn compile_scene(scene: &phongc_check::Scene) -> Result<Vec<CompiledShader>, Error> {
+    compile_plans(
+        scene
+            .objects
             .iter()
-            .map(|&i| phongc_plan::plan(&self.program.shaders[i]))
-            .collect();
-        let mut new: Vec<(usize, usize)> = Vec::new();
-        for (k, &i) in indices.iter().enumerate() {
-            let v = self.variants[i];
-            if !cached.contains_key(&v) && !new.iter().any(|&(w, _)| w == v) {
-                new.push((v, k));
-            }
-        }
-        let validated: Vec<(usize, Arc<Validated>)> = new
-            .par_iter()
-            .map(|&(v, k)| Ok((v, Arc::new(validate_plan(&plans[k])?))))
-            .collect::<Result<_, Error>>()?;
-        cached.extend(validated);
-        plans
-            .into_iter()
-            .zip(indices)
-            .map(|(plan, &i)| match cached.get(&self.variants[i]) {
-                Some(validated) => Ok(CompiledShader {
-                    validated: Arc::clone(validated),
-                    plan,
-                }),
-                None => CompiledShader::new(plan),
-            })
-            .collect()
-    }
+            .map(|o| phongc_plan::plan(&scene.object_shader(o)))
+            .collect(),
+    )
+}
+
+/// Lowers and validates each distinct variant of `plans` once, in parallel; shaders of
+/// one variant share the module. `collect` keeps order, so output is deterministic.
+fn compile_plans(plans: Vec<LightingPlan>) -> Result<Vec<CompiledShader>, Error> {
+    use rayon::prelude::*;
+    let variants = Variants::of(&plans);
+    let firsts: Vec<usize> = (0..plans.len())
+        .filter(|&i| variants.is_first_use(i))
+        .collect();
+    let modules: Vec<Arc<Validated>> = firsts
+        .par_iter()
+        .map(|&i| validate_plan(&plans[i]).map(Arc::new))
+        .collect::<Result<_, _>>()?;
+    Ok(plans
+        .into_iter()
+        .enumerate()
+        .map(|(i, plan)| CompiledShader {
+            validated: Arc::clone(&modules[variants.of_shader(i)]),
+            plan,
+        })
+        .collect())
 }
 
 impl Compilation {
     /// The program, if code can be generated from it: it has no errors, and no
     /// candidate of `model = auto` was rejected by naga (a bug, returned as it is).
-    fn program_to_generate(&self) -> Result<&Program, Error> {
+    pub(crate) fn program_to_generate(&self) -> Result<&Program, Error> {
         let program = self.program().ok_or(Error::ProgramHasErrors {
             count: self.error_count(),
         })?;
@@ -294,36 +255,9 @@ impl Compilation {
             _ => Ok(program),
         }
     }
-
-    /// [`crate::build_into`] for the whole program, lowering and validating it a chunk at a
-    /// time as the files are written, so that memory does not grow with the number of
-    /// shaders (what [`Compilation::shaders`] holds at once does).
-    pub fn build_into(
-        &self,
-        dir: &std::path::Path,
-        targets: crate::Targets,
-        glsl: impl Into<crate::GlslOptions>,
-        sync: bool,
-    ) -> Result<crate::BuildReport, Error> {
-        let program = self.program_to_generate()?;
-        // Variants by first use, from each plan's key; the plans themselves are dropped.
-        let mut ids: std::collections::HashMap<String, usize> = std::collections::HashMap::new();
-        let variants = program
-            .shaders
-            .iter()
-            .map(|shader| {
-                let key = phongc_plan::plan(shader).variant_key();
-                let next = ids.len();
-                *ids.entry(key).or_insert(next)
-            })
-            .collect();
-        drop(ids);
-        let source = ProgramShaders { program, variants };
-        crate::outputs::build_source_into(dir, &source, targets, glsl.into(), sync)
-    }
 }
 
-fn validate_plan(plan: &LightingPlan) -> Result<Validated, Error> {
+pub(crate) fn validate_plan(plan: &LightingPlan) -> Result<Validated, Error> {
     phongc_emit::validate(phongc_lower::lower(plan)).map_err(|e| Error::internal(&plan.name, e))
 }
 
@@ -413,55 +347,4 @@ impl CompiledShader {
 pub fn compute_module(plan: &LightingPlan) -> Result<Validated, Error> {
     phongc_emit::validate(phongc_lower::lower_compute(plan))
         .map_err(|e| Error::internal(&plan.name, e))
-}
-
-/// The distinct variants among `plans`, in order of first use: each variant key with the
-/// indices of the plans that have it. The one grouping that lowering, `build` and
-/// [`variants`] share.
-pub(crate) fn group_by_variant<'a>(
-    plans: impl Iterator<Item = &'a LightingPlan>,
-) -> Vec<(String, Vec<usize>)> {
-    let mut groups: Vec<(String, Vec<usize>)> = Vec::new();
-    let mut index: std::collections::HashMap<String, usize> = std::collections::HashMap::new();
-    for (i, plan) in plans.enumerate() {
-        let key = plan.variant_key();
-        match index.get(&key) {
-            Some(&g) => groups[g].1.push(i),
-            None => {
-                index.insert(key.clone(), groups.len());
-                groups.push((key, vec![i]));
-            }
-        }
-    }
-    groups
-}
-
-/// [`group_by_variant`] of compiled shaders.
-pub(crate) fn variant_indices(shaders: &[CompiledShader]) -> Vec<(String, Vec<usize>)> {
-    group_by_variant(shaders.iter().map(|s| &s.plan))
-}
-
-/// The distinct variants among `shaders`, in order of first use: each variant key with the
-/// names of the shaders that use it.
-///
-/// ```
-/// let text = "shader a { material = ruby; model = phong; lights = [point] }\n\
-///             shader b { material = ruby; model = phong; lights = [point] }\n\
-///             shader c { material = gold; model = phong; lights = [point] }";
-/// let shaders = phongc::compile_str("v.phong", text).shaders()?;
-/// let variants = phongc::variants(&shaders);
-/// assert_eq!(variants.len(), 2);
-/// assert_eq!(variants[0].1, ["a", "b"]);
-/// # Ok::<(), phongc::Error>(())
-/// ```
-pub fn variants(shaders: &[CompiledShader]) -> Vec<(String, Vec<&str>)> {
-    variant_indices(shaders)
-        .into_iter()
-        .map(|(key, indices)| {
-            (
-                key,
-                indices.into_iter().map(|i| shaders[i].name()).collect(),
-            )
-        })
-        .collect()
 }

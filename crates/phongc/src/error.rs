@@ -50,6 +50,9 @@ pub enum Error {
         /// The directory.
         path: PathBuf,
     },
+    /// The build was cancelled (by an interrupt, say); the output directory is as it was.
+    #[error("the build was cancelled; the output directory is unchanged")]
+    Cancelled,
     /// The program has errors; nothing was generated.
     #[error("the program has {count} error(s)")]
     ProgramHasErrors {

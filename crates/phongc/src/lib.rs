@@ -26,18 +26,17 @@ mod outputs;
 mod staging;
 mod stats;
 mod uber;
+mod variants;
 mod write;
 
-pub use auto::{AutoChoice, Candidate, EVALUATION_SIZE};
+pub use auto::{AutoChoice, Candidate, CompileOptions, EVALUATION_SIZE};
 pub use compile::{
-    Compilation, CompileOptions, CompiledShader, Source, compile, compile_str, compile_with,
-    compute_module, variants,
+    Compilation, CompiledShader, Source, compile, compile_scene, compile_str, compile_with,
+    compute_module,
 };
 pub use error::Error;
 pub use inputs::{load_sources, phong_files};
-pub use outputs::{
-    BuildReport, GlslOptions, OutputFile, Target, Targets, build_into, build_outputs,
-};
+pub use outputs::{BuildOptions, BuildReport, GlslOptions, OutputFile, Target, Targets};
 /// The compute cross-check's buffer layout.
 pub use phongc_lower::{
     COMPUTE_ENTRY, RESULTS_BINDING, SAMPLE_FLOATS, SAMPLES_BINDING, WORKGROUP_SIZE,
@@ -46,7 +45,8 @@ pub use phongc_lower::{
 pub use phongc_lower::{FRAGMENT_ENTRY, VERTEX_ENTRY};
 pub use stats::{StageSize, spirv_function_instructions};
 pub use uber::{CompiledUber, compile_uber};
-pub use write::{write_atomically, write_outputs};
+pub use variants::Variants;
+pub use write::write_atomically;
 
 /// The checked program's types: materials, shaders, scenes.
 pub use phongc_check::program;

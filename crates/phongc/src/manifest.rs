@@ -21,6 +21,10 @@ pub(crate) struct Entry {
     /// SHA-256 of the shader's generated WGSL, its canonical source.
     source_hash: String,
     files: Vec<FileRecord>,
+    /// The shader whose files these are, for a scene object whose shader an earlier
+    /// shader already wrote (SPEC §4: identical shaders share one set of files).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    files_of: Option<String>,
     entry_points: Vec<EntryPoint>,
     vertex_inputs: Vec<VertexInput>,
     bindings: Vec<BindingRecord>,
@@ -42,8 +46,9 @@ struct AlphaRecord {
     back: f32,
 }
 
-#[derive(Serialize)]
-struct FileRecord {
+/// A written file as the manifest lists it.
+#[derive(Clone, Debug, Serialize)]
+pub(crate) struct FileRecord {
     name: String,
     sha256: String,
 }
@@ -152,10 +157,23 @@ fn binding(b: &Binding, glsl: Option<&[GlslStage; 2]>) -> BindingRecord {
     }
 }
 
+impl FileRecord {
+    /// How the manifest lists the file `name` holding `bytes`.
+    pub(crate) fn new(name: &str, bytes: &[u8]) -> FileRecord {
+        FileRecord {
+            name: name.to_string(),
+            sha256: sha256(bytes),
+        }
+    }
+}
+
+/// `shader`'s manifest record: its files (`files_of` names the shader that wrote them,
+/// when not this one), its interface and its layouts.
 pub(crate) fn entry(
     shader: &CompiledShader,
     wgsl: &str,
-    files: &[crate::OutputFile],
+    files: Vec<FileRecord>,
+    files_of: Option<String>,
     glsl: Option<&[GlslStage; 2]>,
 ) -> Entry {
     let interface = shader.plan.interface();
@@ -163,13 +181,8 @@ pub(crate) fn entry(
         name: shader.name().to_string(),
         variant_key: shader.plan.variant_key(),
         source_hash: sha256(wgsl.as_bytes()),
-        files: files
-            .iter()
-            .map(|file| FileRecord {
-                name: file.name.clone(),
-                sha256: sha256(&file.bytes),
-            })
-            .collect(),
+        files,
+        files_of,
         entry_points: vec![
             EntryPoint {
                 name: phongc_lower::VERTEX_ENTRY,
@@ -223,11 +236,14 @@ pub(crate) struct Document<'w> {
 }
 
 impl<'w> Document<'w> {
-    pub fn new(glsl: crate::GlslOptions, out: &'w mut dyn std::io::Write) -> std::io::Result<Self> {
+    pub fn new(
+        (version, clip_space): (phongc_emit::GlslVersion, phongc_emit::GlslClipSpace),
+        out: &'w mut dyn std::io::Write,
+    ) -> std::io::Result<Self> {
         let header = Manifest {
             generator: format!("phongc {}", env!("CARGO_PKG_VERSION")),
-            glsl_version: glsl.version.name(),
-            glsl_clip_space: glsl.clip_space.name(),
+            glsl_version: version.name(),
+            glsl_clip_space: clip_space.name(),
             shaders: Vec::new(),
         };
         // Serialising plain structs of strings and integers cannot fail.

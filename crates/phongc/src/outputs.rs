@@ -1,5 +1,11 @@
-use crate::{CompiledShader, Error, manifest};
-use phongc_emit::GlslVersion;
+use crate::compile::validate_plan;
+use crate::variants::Variants;
+use crate::{Compilation, CompiledShader, Error, manifest};
+use phongc_check::Program;
+use phongc_emit::{GlslVersion, Validated};
+use std::collections::HashMap;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// A kind of output file.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -108,48 +114,49 @@ pub struct OutputFile {
     pub bytes: Vec<u8>,
 }
 
-/// Generates every requested file for `shaders`, then `manifest.json`, in memory. For a
-/// directory, [`build_into`] writes the same files without holding them all.
-///
-/// ```
-/// use phongc::{GlslVersion, Target, Targets};
-/// let shaders = phongc::compile_str("a.phong", "shader s { material = ruby; model = phong; lights = [point] }").shaders()?;
-/// let files = phongc::build_outputs(&shaders, Targets::only(&[Target::Wgsl]), GlslVersion::V450)?;
-/// let names: Vec<&str> = files.iter().map(|f| f.name.as_str()).collect();
-/// assert_eq!(names, ["s.wgsl", "manifest.json"]);
-/// let dir = std::env::temp_dir().join(format!("phongc-doc-{}", std::process::id()));
-/// phongc::write_outputs(&dir, &files)?; // staged, checked, then moved into place
-/// # std::fs::remove_dir_all(&dir).ok();
-/// # Ok::<(), phongc::Error>(())
-/// ```
-pub fn build_outputs(
-    shaders: &[CompiledShader],
-    targets: Targets,
-    glsl: impl Into<GlslOptions>,
-) -> Result<Vec<OutputFile>, Error> {
-    let mut files = Vec::new();
-    let mut manifest = Vec::new();
-    generate(
-        shaders,
-        targets,
-        glsl.into(),
-        &mut |file| {
-            files.push(file);
-            Ok(())
-        },
-        (
-            std::path::Path::new(crate::staging::MANIFEST),
-            &mut manifest,
-        ),
-    )?;
-    files.push(OutputFile {
-        name: crate::staging::MANIFEST.into(),
-        bytes: manifest,
-    });
-    Ok(files)
+/// How a build writes its outputs.
+#[derive(Clone, Copy, Debug)]
+pub struct BuildOptions<'a> {
+    /// Which targets to write.
+    pub targets: Targets,
+    /// How to write GLSL.
+    pub glsl: GlslOptions,
+    /// Flush every file and the directory to disk before the build counts as done (build
+    /// tools do not: a rename already keeps readers from half-written files).
+    pub sync: bool,
+    /// Set (by a signal handler, say) to stop the build: it returns
+    /// [`Error::Cancelled`] and leaves the output directory as it was.
+    pub cancel: Option<&'a AtomicBool>,
 }
 
-/// What `build_into` did.
+impl BuildOptions<'_> {
+    /// `targets` with GLSL 450 in OpenGL's clip space, not synced, not cancellable.
+    pub fn new(targets: Targets) -> BuildOptions<'static> {
+        BuildOptions {
+            targets,
+            glsl: GlslOptions::default(),
+            sync: false,
+            cancel: None,
+        }
+    }
+
+    /// These options with `glsl`.
+    pub fn glsl(self, glsl: impl Into<GlslOptions>) -> Self {
+        BuildOptions {
+            glsl: glsl.into(),
+            ..self
+        }
+    }
+
+    fn cancelled(&self) -> Result<(), Error> {
+        match self.cancel {
+            Some(flag) if flag.load(Ordering::Relaxed) => Err(Error::Cancelled),
+            _ => Ok(()),
+        }
+    }
+}
+
+/// What a build did.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct BuildReport {
     /// How many shaders it built.
@@ -162,60 +169,121 @@ pub struct BuildReport {
     pub removed: Vec<String>,
 }
 
-/// Builds `shaders` into `dir` as SPEC §6 says: every file is staged inside `dir` as it is
-/// generated (so memory does not grow with the outputs), every destination is checked,
-/// then the files are moved into place, `manifest.json` last, and the files the previous
-/// manifest listed and this build did not write are removed (a file changed since is
-/// left). On any error, `dir` is left exactly as it was. With `sync`, the files and the
-/// directory are flushed to disk; by default they are not.
-pub fn build_into(
-    dir: &std::path::Path,
-    shaders: &[CompiledShader],
-    targets: Targets,
-    glsl: impl Into<GlslOptions>,
-    sync: bool,
-) -> Result<BuildReport, Error> {
-    build_source_into(dir, shaders, targets, glsl.into(), sync)
+impl Compilation {
+    /// Builds the program into `dir` as SPEC §4 and §6 say: every `shader` block's files,
+    /// one set of files per distinct scene-object shader (an object whose shader is the
+    /// same as an earlier one's shares its files, and the manifest says which), and
+    /// `manifest.json`.
+    ///
+    /// Every file is staged inside `dir` as it is generated, a chunk of shaders at a time
+    /// (so memory does not grow with the outputs), every destination is checked, then the
+    /// files are moved into place, `manifest.json` last, and the files the previous
+    /// manifest listed and this build did not write are removed (a file changed since is
+    /// left). On any error, or when cancelled, `dir` is left exactly as it was.
+    ///
+    /// ```
+    /// use phongc::{BuildOptions, Target, Targets};
+    /// let compilation = phongc::compile_str("a.phong", "shader s { material = ruby; model = phong; lights = [point] }");
+    /// let dir = std::env::temp_dir().join(format!("phongc-doc-{}", std::process::id()));
+    /// let report = compilation.build_into(&dir, &BuildOptions::new(Targets::only(&[Target::Wgsl])))?;
+    /// assert_eq!((report.shaders, report.written), (1, 2)); // s.wgsl and manifest.json
+    /// # std::fs::remove_dir_all(&dir).ok();
+    /// # Ok::<(), phongc::Error>(())
+    /// ```
+    pub fn build_into(
+        &self,
+        dir: &std::path::Path,
+        options: &BuildOptions<'_>,
+    ) -> Result<BuildReport, Error> {
+        let source = ProgramShaders::new(self.program_to_generate()?);
+        let mut staged = crate::staging::StagedBuild::begin(dir, options.sync)?;
+        let mut written = 1;
+        let (manifest_path, mut manifest) = staged.stream(crate::staging::MANIFEST)?;
+        generate(
+            &source,
+            options,
+            &mut |file| {
+                options.cancelled()?;
+                written += 1;
+                staged.stage(&file.name, &file.bytes)
+            },
+            (&manifest_path, &mut manifest),
+        )?;
+        drop(manifest);
+        staged.streamed(crate::staging::MANIFEST)?;
+        options.cancelled()?;
+        let removed = staged.commit()?;
+        Ok(BuildReport {
+            shaders: source.variants.shader_count(),
+            variants: source.variants.len(),
+            written,
+            removed,
+        })
+    }
+
+    /// The files [`Compilation::build_into`] writes, `manifest.json` last, in memory (for
+    /// tools and tests; a build of a directory should not hold them all).
+    ///
+    /// ```
+    /// use phongc::{BuildOptions, GlslVersion, Target, Targets};
+    /// let compilation = phongc::compile_str("a.phong", "shader s { material = ruby; model = phong; lights = [point] }");
+    /// let options = BuildOptions::new(Targets::only(&[Target::Wgsl, Target::Glsl])).glsl(GlslVersion::V330);
+    /// let files = compilation.build_outputs(&options)?;
+    /// let names: Vec<&str> = files.iter().map(|f| f.name.as_str()).collect();
+    /// assert_eq!(names, ["s.wgsl", "s.vert", "s.frag", "manifest.json"]);
+    /// # Ok::<(), phongc::Error>(())
+    /// ```
+    pub fn build_outputs(&self, options: &BuildOptions<'_>) -> Result<Vec<OutputFile>, Error> {
+        let source = ProgramShaders::new(self.program_to_generate()?);
+        let mut files = Vec::new();
+        let mut manifest = Vec::new();
+        generate(
+            &source,
+            options,
+            &mut |file| {
+                files.push(file);
+                Ok(())
+            },
+            (
+                std::path::Path::new(crate::staging::MANIFEST),
+                &mut manifest,
+            ),
+        )?;
+        files.push(OutputFile {
+            name: crate::staging::MANIFEST.into(),
+            bytes: manifest,
+        });
+        Ok(files)
+    }
+
+    /// Each distinct variant's key with the names of the shaders that use it, in order of
+    /// first use (what `phongc build -v` prints), from the plans alone.
+    pub fn variant_groups(&self) -> Result<Vec<(String, Vec<String>)>, Error> {
+        let program = self.program_to_generate()?;
+        let source = ProgramShaders::new(program);
+        let mut names: Vec<Option<String>> = program.shaders().map(|s| Some(s.name)).collect();
+        Ok(source
+            .variants
+            .groups()
+            .into_iter()
+            .map(|(key, members)| {
+                let names = members.iter().filter_map(|&i| names[i].take()).collect();
+                (key.to_string(), names)
+            })
+            .collect())
+    }
 }
 
-pub(crate) fn build_source_into<S: ShaderSource + ?Sized>(
-    dir: &std::path::Path,
-    shaders: &S,
-    targets: Targets,
-    glsl: GlslOptions,
-    sync: bool,
-) -> Result<BuildReport, Error> {
-    let mut staged = crate::staging::StagedBuild::begin(dir, sync)?;
-    let mut written = 1;
-    let (manifest_path, mut manifest) = staged.stream(crate::staging::MANIFEST)?;
-    let variants = generate(
-        shaders,
-        targets,
-        glsl,
-        &mut |file| {
-            written += 1;
-            staged.stage(&file.name, &file.bytes)
-        },
-        (&manifest_path, &mut manifest),
-    )?;
-    drop(manifest);
-    staged.streamed(crate::staging::MANIFEST)?;
-    let removed = staged.commit()?;
-    Ok(BuildReport {
-        shaders: shaders.len(),
-        variants,
-        written,
-        removed,
-    })
-}
-
-/// The texts of one variant, written once and copied to each of its shaders' files.
+/// The texts of one variant, written once, and the files of the shader that wrote them,
+/// which later scene objects of the variant share.
 struct Texts {
     wgsl: String,
     glsl: Option<[phongc_emit::GlslStage; 2]>,
     spirv: Option<Vec<u8>>,
     msl: Option<String>,
     hlsl: Option<String>,
+    /// The name and files of the first shader that wrote them.
+    written_by: Option<(String, Vec<manifest::FileRecord>)>,
 }
 
 fn texts(shader: &CompiledShader, targets: Targets, glsl: GlslOptions) -> Result<Texts, Error> {
@@ -233,6 +301,7 @@ fn texts(shader: &CompiledShader, targets: Targets, glsl: GlslOptions) -> Result
         },
         msl: targets.msl.then(|| shader.msl()).transpose()?,
         hlsl: targets.hlsl.then(|| shader.hlsl()).transpose()?,
+        written_by: None,
     })
 }
 
@@ -263,108 +332,139 @@ fn files(shader: &CompiledShader, t: &Texts, targets: Targets) -> Vec<OutputFile
 /// Shaders whose variants' texts are written together, in parallel.
 const CHUNK: usize = 64;
 
-/// Where `generate` gets shaders from, a chunk at a time.
-pub(crate) trait ShaderSource {
-    /// How many shaders there are.
-    fn len(&self) -> usize;
-    /// The variant (an index, the same for shaders that share code) of each shader.
-    fn variants(&self) -> Vec<usize>;
-    /// The shaders at `indices`, each with its validated module; `cached` holds the
-    /// modules of variants still in use, which a source may reuse and fill.
-    fn chunk(
-        &self,
-        indices: &[usize],
-        cached: &mut std::collections::HashMap<usize, std::sync::Arc<phongc_emit::Validated>>,
-    ) -> Result<Vec<CompiledShader>, Error>;
+/// The program's shaders, each derived and planned again when its chunk comes, and each
+/// variant lowered and validated once, when first needed.
+struct ProgramShaders<'a> {
+    program: &'a Program,
+    variants: Variants,
 }
 
-/// Shaders already compiled.
-impl ShaderSource for [CompiledShader] {
-    fn len(&self) -> usize {
-        <[CompiledShader]>::len(self)
+impl<'a> ProgramShaders<'a> {
+    fn new(program: &'a Program) -> Self {
+        // Variants by first use, from each plan's key; the plans themselves are dropped.
+        let variants = Variants::from_keys(
+            program
+                .shaders()
+                .map(|shader| phongc_plan::plan(&shader).variant_key()),
+        );
+        ProgramShaders { program, variants }
     }
 
-    fn variants(&self) -> Vec<usize> {
-        let mut variant = vec![0; self.len()];
-        for (v, (_, members)) in crate::compile::variant_indices(self).iter().enumerate() {
-            for &i in members {
-                variant[i] = v;
-            }
-        }
-        variant
+    /// Whether the shader at `i` is a `shader` block's (which always has files of its
+    /// own), not a scene object's.
+    fn is_declared(&self, i: usize) -> bool {
+        i < self.program.declared_shaders.len()
     }
 
+    /// The shaders at `range`, with the modules of variants first used there validated
+    /// (in parallel) into `cached`.
     fn chunk(
         &self,
-        indices: &[usize],
-        _: &mut std::collections::HashMap<usize, std::sync::Arc<phongc_emit::Validated>>,
+        range: std::ops::Range<usize>,
+        cached: &mut HashMap<usize, Arc<Validated>>,
     ) -> Result<Vec<CompiledShader>, Error> {
-        Ok(indices
+        use rayon::prelude::*;
+        let first = range.start;
+        let plans: Vec<phongc_plan::LightingPlan> = self
+            .program
+            .shaders_in(range.clone())
             .iter()
-            .map(|&i| CompiledShader {
-                plan: self[i].plan.clone(),
-                validated: std::sync::Arc::clone(&self[i].validated),
+            .map(phongc_plan::plan)
+            .collect();
+        let new: Vec<usize> = range.filter(|&i| self.variants.is_first_use(i)).collect();
+        let validated: Vec<(usize, Arc<Validated>)> = new
+            .par_iter()
+            .map(|&i| {
+                let module = validate_plan(&plans[i - first])?;
+                Ok((self.variants.of_shader(i), Arc::new(module)))
             })
-            .collect())
+            .collect::<Result<_, Error>>()?;
+        cached.extend(validated);
+        plans
+            .into_iter()
+            .enumerate()
+            .map(
+                |(k, plan)| match cached.get(&self.variants.of_shader(first + k)) {
+                    Some(validated) => Ok(CompiledShader {
+                        validated: Arc::clone(validated),
+                        plan,
+                    }),
+                    None => CompiledShader::new(plan),
+                },
+            )
+            .collect()
     }
 }
 
-/// Generates the files of `shaders` in order, the manifest last, handing each to `emit`;
-/// returns how many distinct variants they are.
+/// Generates the files of `shaders` in order, the manifest last, handing each to `emit`.
 /// Each variant's module and texts are made once (shaders of one variant share them) and
 /// dropped after the variant's last shader, so what is held at a time is one chunk and
 /// the manifest, whatever the number of shaders.
-pub(crate) fn generate<S: ShaderSource + ?Sized>(
-    shaders: &S,
-    targets: Targets,
-    glsl: GlslOptions,
+fn generate(
+    shaders: &ProgramShaders<'_>,
+    options: &BuildOptions<'_>,
     emit: &mut dyn FnMut(OutputFile) -> Result<(), Error>,
     (manifest_path, manifest_out): (&std::path::Path, &mut dyn std::io::Write),
-) -> Result<usize, Error> {
+) -> Result<(), Error> {
     use rayon::prelude::*;
-    use std::collections::HashMap;
-    let variant_of = shaders.variants();
-    let mut last_use: HashMap<usize, usize> = HashMap::new();
-    for (i, &v) in variant_of.iter().enumerate() {
-        last_use.insert(v, i);
-    }
+    let (targets, glsl) = (options.targets, options.glsl);
+    let variants = &shaders.variants;
     let mut modules = HashMap::new();
     let mut cache: HashMap<usize, Texts> = HashMap::new();
     let io = |e| Error::write(manifest_path, e);
-    let mut manifest = manifest::Document::new(glsl, manifest_out).map_err(io)?;
-    let indices: Vec<usize> = (0..shaders.len()).collect();
-    for chunk in indices.chunks(CHUNK) {
-        let compiled = shaders.chunk(chunk, &mut modules)?;
-        let mut needed: Vec<usize> = Vec::new();
-        for (k, &i) in chunk.iter().enumerate() {
-            let v = variant_of[i];
-            if !cache.contains_key(&v) && !needed.iter().any(|&j| variant_of[chunk[j]] == v) {
-                needed.push(k);
-            }
-        }
+    let header = (glsl.version, glsl.clip_space);
+    let mut manifest = manifest::Document::new(header, manifest_out).map_err(io)?;
+    let count = variants.shader_count();
+    for start in (0..count).step_by(CHUNK) {
+        options.cancelled()?;
+        let range = start..(start + CHUNK).min(count);
+        let compiled = shaders.chunk(range.clone(), &mut modules)?;
+        let needed: Vec<usize> = range.filter(|&i| variants.is_first_use(i)).collect();
         let written: Vec<(usize, Texts)> = needed
             .par_iter()
-            .map(|&k| Ok((variant_of[chunk[k]], texts(&compiled[k], targets, glsl)?)))
+            .map(|&i| {
+                let texts = texts(&compiled[i - start], targets, glsl)?;
+                Ok((variants.of_shader(i), texts))
+            })
             .collect::<Result<_, Error>>()?;
         cache.extend(written);
-        for (shader, &i) in compiled.iter().zip(chunk) {
-            let v = variant_of[i];
-            let Some(t) = cache.get(&v) else {
+        for (k, shader) in compiled.iter().enumerate() {
+            let (i, v) = (start + k, variants.of_shader(start + k));
+            let Some(t) = cache.get_mut(&v) else {
                 continue;
             };
-            let files = files(shader, t, targets);
-            manifest
-                .push(manifest::entry(shader, &t.wgsl, &files, t.glsl.as_ref()))
-                .map_err(io)?;
-            for file in files {
-                emit(file)?;
-            }
-            if last_use.get(&v) == Some(&i) {
+            let shared = match &t.written_by {
+                Some(written_by) if !shaders.is_declared(i) => Some(written_by.clone()),
+                _ => None,
+            };
+            let entry = match shared {
+                // An object whose shader an earlier shader already wrote: its files.
+                Some((name, records)) => {
+                    manifest::entry(shader, &t.wgsl, records, Some(name), t.glsl.as_ref())
+                }
+                None => {
+                    let files = files(shader, t, targets);
+                    let records: Vec<manifest::FileRecord> = files
+                        .iter()
+                        .map(|f| manifest::FileRecord::new(&f.name, &f.bytes))
+                        .collect();
+                    let entry =
+                        manifest::entry(shader, &t.wgsl, records.clone(), None, t.glsl.as_ref());
+                    if t.written_by.is_none() {
+                        t.written_by = Some((shader.name().to_string(), records));
+                    }
+                    for file in files {
+                        emit(file)?;
+                    }
+                    entry
+                }
+            };
+            manifest.push(entry).map_err(io)?;
+            if variants.is_last_use(i) {
                 cache.remove(&v);
                 modules.remove(&v);
             }
         }
     }
-    manifest.finish().map_err(io)?;
-    Ok(last_use.len())
+    manifest.finish().map_err(io)
 }

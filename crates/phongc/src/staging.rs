@@ -42,9 +42,11 @@ impl StagedBuild {
     pub fn begin(dir: &Path, sync: bool) -> Result<Self, Error> {
         let created = !dir.exists();
         std::fs::create_dir_all(dir).map_err(|e| Error::write(dir, e))?;
-        let staging = dir.join(format!(".phongc-staging-{}", std::process::id()));
-        // A staging directory left by a crashed build of this process id is ours.
+        let staging = dir.join(format!("{STAGING_PREFIX}{}", std::process::id()));
+        // A staging directory left by a crashed build of this process id is ours, and so
+        // is one whose build is no longer running (killed, say): nothing will finish it.
         let _ = std::fs::remove_dir_all(&staging);
+        remove_abandoned_staging(dir);
         if let Err(e) = std::fs::create_dir(&staging) {
             if created {
                 let _ = std::fs::remove_dir(dir);
@@ -154,6 +156,52 @@ impl Drop for StagedBuild {
                 let _ = std::fs::remove_dir(&self.dir);
             }
         }
+    }
+}
+
+/// The staging directories' names: this prefix and the building process's id.
+const STAGING_PREFIX: &str = ".phongc-staging-";
+
+/// Removes the staging directories in `dir` of builds that are no longer running (a build
+/// killed by SIGKILL, or by a crash, cannot remove its own). A live build's, another
+/// process building into the same directory, is left alone.
+fn remove_abandoned_staging(dir: &Path) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for entry in entries.flatten() {
+        let name = entry.file_name();
+        let Some(pid) = name
+            .to_str()
+            .and_then(|n| n.strip_prefix(STAGING_PREFIX))
+            .and_then(|pid| pid.parse::<u32>().ok())
+        else {
+            continue;
+        };
+        if pid != std::process::id()
+            && !process_is_running(pid)
+            && entry.file_type().is_ok_and(|t| t.is_dir())
+        {
+            let _ = std::fs::remove_dir_all(entry.path());
+        }
+    }
+}
+
+/// Whether a process with id `pid` exists (where that cannot be known, it is assumed to).
+fn process_is_running(pid: u32) -> bool {
+    #[cfg(unix)]
+    {
+        let Ok(pid) = libc::pid_t::try_from(pid) else {
+            return true;
+        };
+        // SAFETY: signal 0 only checks that the process exists and may be signalled.
+        let alive = unsafe { libc::kill(pid, 0) } == 0;
+        alive || std::io::Error::last_os_error().raw_os_error() != Some(libc::ESRCH)
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = pid;
+        true
     }
 }
 

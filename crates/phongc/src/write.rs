@@ -1,4 +1,4 @@
-use crate::{Error, OutputFile};
+use crate::Error;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -26,25 +26,14 @@ fn write_temporary(target: &Path, bytes: &[u8]) -> Result<PathBuf, Error> {
     }
 }
 
-/// Writes `bytes` to `path` so that readers see either the old file or the new one, never
-/// a part: the bytes go to a temporary file in the same directory, which is then renamed.
+/// Writes one file that is not part of a build (an image, a CSV table, generated Rust) so
+/// that readers see either the old file or the new one, never a part: the bytes go to a temporary file in the same directory, which is then renamed.
 pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), Error> {
     let temporary = write_temporary(path, bytes)?;
     std::fs::rename(&temporary, path).map_err(|e| {
         let _ = std::fs::remove_file(&temporary);
         Error::write(path, e)
     })
-}
-
-/// Writes `files` (from [`crate::build_outputs`]) into `dir` the way [`crate::build_into`]
-/// does: staged, checked, moved into place with `manifest.json` last, the previous
-/// build's stale files removed; on any error `dir` is left as it was.
-pub fn write_outputs(dir: &Path, files: &[OutputFile]) -> Result<(), Error> {
-    let mut staged = crate::staging::StagedBuild::begin(dir, false)?;
-    for file in files {
-        staged.stage(&file.name, &file.bytes)?;
-    }
-    staged.commit().map(drop)
 }
 
 #[cfg(test)]

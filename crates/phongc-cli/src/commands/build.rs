@@ -28,10 +28,17 @@ pub fn run(args: BuildArgs) -> Result<Outcome, crate::error::CliError> {
             GlslClipSpaceArg::WgpuGl => GlslClipSpace::WgpuGl,
         },
     };
-    // Lowered, validated and written a chunk at a time: memory stays flat.
-    let report = compilation.build_into(&args.output, Targets::only(&targets), glsl, args.sync)?;
+    // Lowered, validated and written a chunk at a time: memory stays flat. An interrupt
+    // stops the build between files, and the output directory is left as it was.
+    let options = phongc::BuildOptions {
+        targets: Targets::only(&targets),
+        glsl,
+        sync: args.sync,
+        cancel: Some(crate::interrupt::flag()),
+    };
+    let report = compilation.build_into(&args.output, &options)?;
     if args.verbose {
-        for (key, names) in &phongc::variants(&compilation.shaders()?) {
+        for (key, names) in &compilation.variant_groups()? {
             eprintln!("  variant [{key}]: {}", names.join(", "));
         }
         for choice in &compilation.auto_choices {

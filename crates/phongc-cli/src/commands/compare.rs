@@ -5,13 +5,13 @@ use phongc_gpu::Gpu;
 
 pub fn run(args: CompareArgs) -> Result<Outcome, CliError> {
     let start = std::time::Instant::now();
-    let Some((compilation, shaders)) = compile_scene_file(&args.scene)? else {
+    let Some(compilation) = compile_scene_file(&args.scene)? else {
         return Ok(Outcome::ProgramErrors);
     };
     let scene = phongc_render::find_scene(&compilation, args.scene.scene.as_deref())?;
     let (width, height) = (args.scene.size.width, args.scene.size.height);
     let gpu = Gpu::new().map_err(phongc_render::RenderError::from)?;
-    let check = phongc_render::cross_check(&gpu, scene, &shaders, width, height)?;
+    let check = phongc_render::cross_check(&gpu, scene, width, height)?;
     if let Some(path) = &args.heatmap {
         let map = phongc_image::heatmap(&check.levels, &check.mask, width, height);
         write_png(path, &map)?;
@@ -78,12 +78,9 @@ pub fn run(args: CompareArgs) -> Result<Outcome, CliError> {
 }
 
 fn verdict(failures: &[phongc_render::Failure]) -> String {
-    use phongc_render::tolerance::{MAX_LEVELS, MIN_COMPARED_SHARE, MIN_SHARE_WITHIN_ONE};
     let bounds = format!(
-        "≤ {MAX_LEVELS} levels everywhere, ≤ 1 level on ≥ {:.1}%, ≥ {:.0}% of covered pixels compared, \
-         no coverage difference that rounding does not explain",
-        100.0 * MIN_SHARE_WITHIN_ONE,
-        100.0 * MIN_COMPARED_SHARE
+        "{}, no coverage difference that rounding does not explain",
+        phongc_render::describe(&phongc_render::Bound::CROSS_CHECK)
     );
     if failures.is_empty() {
         return format!("within tolerance ({bounds})");

@@ -32,12 +32,12 @@ impl Outcome {
     }
 }
 
-/// Loads, checks and generates the shaders of the file holding the scene `args` names;
-/// `model = auto` is resolved for that scene's objects only. `None` when the program has
-/// errors (already reported).
+/// Loads and checks the file holding the scene `args` names; `model = auto` is resolved
+/// for that scene's objects only (the renderers generate its shaders). `None` when the
+/// program has errors (already reported).
 pub fn compile_scene_file(
     args: &crate::cli::SceneArgs,
-) -> Result<Option<(Compilation, Vec<phongc::CompiledShader>)>, crate::error::CliError> {
+) -> Result<Option<Compilation>, crate::error::CliError> {
     let input = InputArgs {
         paths: vec![args.file.clone()],
         deny_warnings: false,
@@ -47,8 +47,7 @@ pub fn compile_scene_file(
     let Some(compilation) = compile(&input, scenes)? else {
         return Ok(None);
     };
-    let shaders = compilation.shaders()?;
-    Ok(Some((compilation, shaders)))
+    Ok(Some(compilation))
 }
 
 /// Writes a PNG atomically.

@@ -1,11 +1,11 @@
 use super::{Outcome, compile_scene_file, write_png};
 use crate::cli::{DeviceArg, RenderArgs};
 use crate::error::CliError;
-use phongc_gpu::{ColorFormat, Gpu, GpuImage};
+use phongc_gpu::{Gpu, Rgba8};
 use phongc_image::Rgba8Image;
 
 pub fn run(args: RenderArgs) -> Result<Outcome, CliError> {
-    let Some((compilation, shaders)) = compile_scene_file(&args.scene)? else {
+    let Some(compilation) = compile_scene_file(&args.scene)? else {
         return Ok(Outcome::ProgramErrors);
     };
     let scene = phongc_render::find_scene(&compilation, args.scene.scene.as_deref())?;
@@ -14,22 +14,12 @@ pub fn run(args: RenderArgs) -> Result<Outcome, CliError> {
     let (image, device) = match args.device {
         DeviceArg::Gpu => {
             let gpu = Gpu::new().map_err(phongc_render::RenderError::from)?;
-            let render = phongc_render::render_gpu(
-                &gpu,
-                scene,
-                &shaders,
-                width,
-                height,
-                ColorFormat::Rgba8,
-            )?;
-            let GpuImage::Rgba8(data) = render.image else {
-                unreachable!("an Rgba8 render returns bytes")
-            };
+            let render = phongc_render::render_gpu::<Rgba8>(&gpu, scene, width, height)?;
             (
                 Rgba8Image {
                     width,
                     height,
-                    data,
+                    data: render.image,
                 },
                 gpu.adapter,
             )

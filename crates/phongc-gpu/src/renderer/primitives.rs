@@ -22,7 +22,7 @@ fn fs_ids(@builtin(primitive_index) primitive: u32) -> @location(0) vec2<u32> {
 }
 ";
 
-impl SceneRenderer<'_> {
+impl<F: super::TargetFormat> SceneRenderer<'_, F> {
     /// Which object and which of its triangles each pixel shows, rows from the top;
     /// [`NO_PRIMITIVE`] where none does.
     pub fn draw_primitives(&self) -> Result<Vec<[u32; 2]>, GpuError> {

@@ -2,7 +2,7 @@
 //! frame times, medians.
 
 use naga::ShaderStage;
-use phongc_gpu::{GpuImage, SceneRenderer};
+use phongc_gpu::{Rgba8, SceneRenderer};
 use std::path::Path;
 use std::process::Command;
 use std::time::Instant;
@@ -58,16 +58,8 @@ pub fn sizes(validated: &phongc::Validated, scratch: &Path) -> [(usize, usize); 
 }
 
 /// One warm frame's wall time, in milliseconds, read back included.
-pub fn frame_ms(renderer: &SceneRenderer<'_>) -> f64 {
+pub fn frame_ms(renderer: &SceneRenderer<'_, Rgba8>) -> f64 {
     let start = Instant::now();
     renderer.draw().expect("draw");
     start.elapsed().as_secs_f64() * 1e3
-}
-
-/// The image as RGBA8 bytes.
-pub fn bytes(image: GpuImage) -> Vec<u8> {
-    match image {
-        GpuImage::Rgba8(bytes) => bytes,
-        GpuImage::Rgba32Float(floats) => floats.iter().map(|f| (f * 255.0) as u8).collect(),
-    }
 }

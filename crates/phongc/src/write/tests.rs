@@ -1,6 +1,18 @@
 //! SPEC §6's output directory, file by file.
 
 use super::*;
+use crate::OutputFile;
+
+/// Writes `files` into `dir` the way [`crate::Compilation::build_into`] does: staged,
+/// checked, moved into place with `manifest.json` last, the previous build's stale files
+/// removed; on any error `dir` is left as it was.
+fn write_outputs(dir: &Path, files: &[crate::OutputFile]) -> Result<(), Error> {
+    let mut staged = crate::staging::StagedBuild::begin(dir, false)?;
+    for file in files {
+        staged.stage(&file.name, &file.bytes)?;
+    }
+    staged.commit().map(drop)
+}
 
 fn file(name: &str, bytes: &str) -> OutputFile {
     OutputFile {
@@ -126,37 +138,23 @@ fn a_narrower_rebuild_leaves_only_its_own_files() {
         "p1.phong",
         "shader a { material = ruby; model = phong; lights = [point] }\n\
          shader b { material = gold; model = phong; lights = [point] }",
-    )
-    .shaders()
-    .unwrap();
-    crate::build_into(
-        dir.path(),
-        &first,
-        crate::Targets::ALL,
-        crate::GlslVersion::V450,
-        false,
-    )
-    .unwrap();
+    );
+    first
+        .build_into(dir.path(), &crate::BuildOptions::new(crate::Targets::ALL))
+        .unwrap();
     assert_eq!(names(dir.path()).len(), 1 + 2 * 6);
     let second = crate::compile_str(
         "p2.phong",
         "shader a { material = jade; model = phong; lights = [point] }",
-    )
-    .shaders()
-    .unwrap();
-    let report = crate::build_into(
-        dir.path(),
-        &second,
-        crate::Targets::only(&[crate::Target::Wgsl]),
-        crate::GlslVersion::V450,
-        false,
-    )
-    .unwrap();
+    );
+    let wgsl_only = crate::BuildOptions::new(crate::Targets::only(&[crate::Target::Wgsl]));
+    let report = second.build_into(dir.path(), &wgsl_only).unwrap();
     assert_eq!(report.written, 2);
     assert_eq!(report.removed.len(), 1 + 2 * 6 - 2);
     assert_eq!(names(dir.path()), ["a.wgsl", "manifest.json"]);
     let wgsl = std::fs::read_to_string(dir.path().join("a.wgsl")).unwrap();
-    assert_eq!(wgsl, second[0].wgsl().unwrap(), "a.wgsl has jade, not ruby");
+    let expected = second.shaders().unwrap()[0].wgsl().unwrap();
+    assert_eq!(wgsl, expected, "a.wgsl has jade, not ruby");
 }
 
 /// The manifest, written entry by entry, is one JSON document with every shader, and
@@ -169,9 +167,10 @@ fn the_streamed_manifest_is_valid_json_with_every_entry() {
          shader c { material = jade; model = unlit }",
         "",
     ] {
-        let shaders = crate::compile_str("m.phong", text).shaders().unwrap();
-        let files =
-            crate::build_outputs(&shaders, crate::Targets::ALL, crate::GlslVersion::V330).unwrap();
+        let compilation = crate::compile_str("m.phong", text);
+        let shaders = compilation.shaders().unwrap();
+        let options = crate::BuildOptions::new(crate::Targets::ALL).glsl(crate::GlslVersion::V330);
+        let files = compilation.build_outputs(&options).unwrap();
         let manifest = files.last().unwrap();
         assert_eq!(manifest.name, "manifest.json");
         let text = String::from_utf8(manifest.bytes.clone()).unwrap();
