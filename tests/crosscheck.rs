@@ -198,3 +198,55 @@ fn separate_specular_gouraud_matches_the_cpu_reference() {
         );
     }
 }
+
+/// Many objects: objects of one variant and state share one pipeline, objects of one
+/// mesh share its buffers, every object's uniforms sit at their own offset of one buffer,
+/// and the primitive-id pass tells 300 objects apart by a dynamic offset. The cross-check
+/// holds, so no object reads another's uniforms.
+#[test]
+fn objects_share_pipelines_by_variant_and_buffers_by_mesh() {
+    let gpu = gpu();
+    let mut text = String::from(
+        "scene crowd { camera { eye = (0, 0, 26); target = (0, 0, 0); fov = 45 }\n\
+         light sun { direction = (-1, -1, -1) }\n light lamp { position = (3, 4, 8) }\n",
+    );
+    for i in 0..300 {
+        let (x, y) = ((i % 20) as f64 - 9.5, (i / 20) as f64 - 7.0);
+        let (material, model, mesh) = match i % 3 {
+            0 => ("ruby", "phong", "sphere(12, 6)"),
+            1 => ("gold", "gouraud", "sphere(12, 6)"),
+            _ => ("ruby", "phong", "torus(12, 8, 0.35, 0.15)"),
+        };
+        // Every 50th object mirrored: the same variant with the other front face.
+        let scale = if i % 50 == 7 {
+            "(-0.4, 0.4, 0.4)"
+        } else {
+            "0.4"
+        };
+        text += &format!(
+            " object o{i} {{ mesh = {mesh}; material = {material}; model = {model}; \
+             translate = ({x}, {y}, 0); rotate = (0, {}, 30); scale = {scale} }}\n",
+            i * 7
+        );
+    }
+    text += "}\n";
+    let compilation = phongc::compile_str("crowd.phong", &text);
+    assert!(
+        !compilation.has_errors(),
+        "{}",
+        compilation.render_diagnostics()
+    );
+    let scene = &compilation.program().unwrap().scenes[0];
+    let renderer =
+        phongc_render::scene_renderer::<phongc_gpu::Rgba8>(&gpu, scene, 256, 256).unwrap();
+    // Two variants (ruby Phong, gold Gouraud), each with the mirrored front face too;
+    // two meshes.
+    assert_eq!(renderer.shared_resources(), (4, 2));
+    let check = phongc_render::cross_check(&gpu, scene, 256, 256).unwrap();
+    assert!(check.failures().is_empty(), "{:?}", check.failures());
+    assert!(
+        check.coverage.same_primitive > 10_000,
+        "{:?}",
+        check.coverage
+    );
+}

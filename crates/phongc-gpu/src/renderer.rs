@@ -1,7 +1,7 @@
 //! One scene's GPU resources, built once and drawn as often as needed (the first draw
 //! pays for pipeline compilation, later ones are warm frames).
 
-use crate::{Gpu, GpuError, textures};
+use crate::{Gpu, GpuError};
 use phongc::CompiledShader;
 use phongc::plan::{BindingKind, Interface};
 use phongc::program::Scene;
@@ -9,7 +9,7 @@ use phongc::program::Scene;
 mod object;
 pub(crate) mod primitives;
 
-use object::object_draw;
+use object::{ObjectDraw, SceneObjects};
 
 /// The colour target's format, as a value (what a pipeline is built for).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -63,26 +63,6 @@ impl TargetFormat for Rgba32Float {
     type Channel = f32;
 }
 
-struct ObjectDraw {
-    /// Clockwise where the object's transform mirrors.
-    front_face: wgpu::FrontFace,
-    /// Back faces culled, except for a two-sided object.
-    cull_mode: Option<wgpu::Face>,
-    /// Drawn blended after the opaque objects, without writing depth (alpha below 1).
-    translucent: bool,
-    /// The generated shader, kept for the primitive-id pass's vertex stage.
-    module: wgpu::ShaderModule,
-    /// The pipeline layout, explicit so that the primitive-id pass can share it.
-    pipeline_layout: wgpu::PipelineLayout,
-    /// Stride and attribute of each vertex buffer.
-    vertex_layout: Vec<(u64, [wgpu::VertexAttribute; 1])>,
-    pipeline: wgpu::RenderPipeline,
-    bind_group: wgpu::BindGroup,
-    vertex_buffers: Vec<wgpu::Buffer>,
-    index_buffer: wgpu::Buffer,
-    index_count: u32,
-}
-
 /// A scene ready to draw at one size, into a target of format `F`.
 pub struct SceneRenderer<'g, F: TargetFormat> {
     pub(crate) gpu: &'g Gpu,
@@ -90,7 +70,7 @@ pub struct SceneRenderer<'g, F: TargetFormat> {
     pub(crate) height: u32,
     format: std::marker::PhantomData<F>,
     background: wgpu::Color,
-    objects: Vec<ObjectDraw>,
+    scene: SceneObjects,
     color: wgpu::Texture,
     depth: wgpu::TextureView,
     readback: wgpu::Buffer,
@@ -109,10 +89,6 @@ fn buffer_layouts(
             })
         })
         .collect()
-}
-
-fn vertex_bytes(values: &[[f32; 3]]) -> &[u8] {
-    bytemuck::cast_slice(values)
 }
 
 /// What the renderer needs of one object's shader: the interface the host fills and the
@@ -148,8 +124,9 @@ impl<'a> From<&'a phongc::CompiledUber> for PipelineShader<'a> {
 }
 
 impl<'g, F: TargetFormat> SceneRenderer<'g, F> {
-    /// Uploads `scene`'s meshes and uniforms and builds one pipeline per object, with
-    /// `shaders[i]` the compiled shader of object `i`.
+    /// Uploads `scene`'s meshes and uniforms and builds its pipelines, with `shaders[i]`
+    /// the compiled shader of object `i`. Objects of one variant share a pipeline (per
+    /// front face, culling and blending), objects of one mesh its buffers.
     pub fn new(
         gpu: &'g Gpu,
         scene: &Scene,
@@ -180,19 +157,7 @@ impl<'g, F: TargetFormat> SceneRenderer<'g, F> {
         }
         let device = &gpu.device;
         let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
-        let mut objects = Vec::with_capacity(scene.objects.len());
-        let mut texture_cache = textures::TextureCache::default();
-        for (object, shader) in scene.objects.iter().zip(shaders) {
-            objects.push(object_draw(
-                gpu,
-                scene,
-                object,
-                shader,
-                (width, height),
-                format,
-                &mut texture_cache,
-            )?);
-        }
+        let objects = SceneObjects::new(gpu, scene, shaders, (width, height), format)?;
         let size = wgpu::Extent3d {
             width,
             height,
@@ -237,7 +202,7 @@ impl<'g, F: TargetFormat> SceneRenderer<'g, F> {
             height,
             format: std::marker::PhantomData,
             background: wgpu::Color { r, g, b, a: 1.0 },
-            objects,
+            scene: objects,
             color,
             depth,
             readback,
@@ -252,8 +217,9 @@ impl<'g, F: TargetFormat> SceneRenderer<'g, F> {
         let mut encoder = device.create_command_encoder(&Default::default());
         {
             let mut pass = self.begin_pass(&mut encoder, "scene", &view, self.background);
-            for object in self.draw_order() {
-                object.draw(&mut pass, &object.pipeline);
+            for (_, object) in self.draw_order() {
+                pass.set_pipeline(&self.scene.pipelines[object.pipeline].2);
+                self.draw_object(&mut pass, object);
             }
         }
         let bytes = self.finish_and_read(
@@ -268,9 +234,32 @@ impl<'g, F: TargetFormat> SceneRenderer<'g, F> {
 
     /// The objects in the order they are drawn (SPEC §5): the opaque ones in scene order,
     /// then the translucent ones in scene order.
-    fn draw_order(&self) -> impl Iterator<Item = &ObjectDraw> {
-        let opaque = self.objects.iter().filter(|o| !o.translucent);
-        opaque.chain(self.objects.iter().filter(|o| o.translucent))
+    /// Each with its index in the scene.
+    fn draw_order(&self) -> impl Iterator<Item = (usize, &ObjectDraw)> {
+        let objects = || self.scene.objects.iter().enumerate();
+        let opaque = objects().filter(|(_, o)| !o.state.translucent);
+        opaque.chain(objects().filter(|(_, o)| o.state.translucent))
+    }
+
+    /// Records `object`'s draw with the pipeline already set (its own, or one sharing its
+    /// vertex stage and group 0).
+    fn draw_object(&self, pass: &mut wgpu::RenderPass<'_>, object: &ObjectDraw) {
+        let mesh = &self.scene.meshes[object.mesh];
+        pass.set_bind_group(0, &object.bind_group, &[]);
+        for (slot, attribute) in self.scene.variants[object.variant]
+            .attributes
+            .iter()
+            .enumerate()
+        {
+            pass.set_vertex_buffer(slot as u32, mesh.attribute(*attribute).slice(..));
+        }
+        pass.set_index_buffer(mesh.indices().slice(..), wgpu::IndexFormat::Uint32);
+        pass.draw_indexed(0..mesh.index_count, 0, 0..1);
+    }
+
+    /// How many colour pipelines and distinct meshes the scene's objects share.
+    pub fn shared_resources(&self) -> (usize, usize) {
+        (self.scene.pipelines.len(), self.scene.meshes.len())
     }
 
     /// A pass drawing into `target` cleared to `clear`, with the depth buffer cleared to
@@ -418,18 +407,4 @@ fn depth_state(translucent: bool) -> wgpu::DepthStencilState {
 pub(crate) fn padded_row(width: u32, bytes_per_pixel: u32) -> u32 {
     (width * bytes_per_pixel).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
         * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT
-}
-
-impl ObjectDraw {
-    /// Records this object's draw with `pipeline` (its own, or one sharing its vertex
-    /// stage and bind group).
-    fn draw(&self, pass: &mut wgpu::RenderPass<'_>, pipeline: &wgpu::RenderPipeline) {
-        pass.set_pipeline(pipeline);
-        pass.set_bind_group(0, &self.bind_group, &[]);
-        for (slot, buffer) in self.vertex_buffers.iter().enumerate() {
-            pass.set_vertex_buffer(slot as u32, buffer.slice(..));
-        }
-        pass.set_index_buffer(self.index_buffer.slice(..), wgpu::IndexFormat::Uint32);
-        pass.draw_indexed(0..self.index_count, 0, 0..1);
-    }
 }

@@ -212,17 +212,31 @@ fn previous_outputs(dir: &Path) -> Vec<(String, String)> {
     let Ok(text) = std::fs::read_to_string(dir.join(MANIFEST)) else {
         return Vec::new();
     };
-    let Ok(manifest) = serde_json::from_str::<serde_json::Value>(&text) else {
+    // Only the file records are read: a manifest of 10,000 shaders parsed whole as a
+    // `serde_json::Value` took 200 MB.
+    #[derive(serde::Deserialize)]
+    struct Previous {
+        shaders: Vec<Shader>,
+    }
+    #[derive(serde::Deserialize)]
+    struct Shader {
+        #[serde(default)]
+        files: Vec<File>,
+    }
+    #[derive(serde::Deserialize)]
+    struct File {
+        name: String,
+        sha256: String,
+    }
+    let Ok(manifest) = serde_json::from_str::<Previous>(&text) else {
         return Vec::new();
     };
+    let mut seen = std::collections::HashSet::new();
     let mut files = Vec::new();
-    for shader in manifest["shaders"].as_array().into_iter().flatten() {
-        for file in shader["files"].as_array().into_iter().flatten() {
-            if let (Some(name), Some(sha256)) = (file["name"].as_str(), file["sha256"].as_str())
-                && is_plain_name(name)
-            {
-                files.push((name.to_string(), sha256.to_string()));
-            }
+    for file in manifest.shaders.into_iter().flat_map(|s| s.files) {
+        // Objects that share files list them again.
+        if is_plain_name(&file.name) && seen.insert(file.name.clone()) {
+            files.push((file.name, file.sha256));
         }
     }
     files

@@ -1,85 +1,268 @@
-//! One object of a scene on the GPU: its pipeline, bind group and vertex and index
-//! buffers, built from the shader's interface alone.
+//! A scene's objects on the GPU, with what they share built once: a shader module, bind
+//! group layout and pipeline layout per variant, a pipeline per variant and fixed-function
+//! state, vertex and index buffers per mesh, and every object's uniforms in one buffer at
+//! aligned offsets. An object itself is a bind group and indices into those.
 
-use super::{
-    ColorFormat, ObjectDraw, PipelineShader, bind_group_layout, buffer_layouts, depth_state,
-    primitive_state, vertex_bytes,
-};
+use super::{ColorFormat, PipelineShader, bind_group_layout, buffer_layouts, depth_state};
 use crate::{Gpu, GpuError, textures};
 use phongc::plan::{BindingKind, Interface, VertexAttribute, VertexFormat};
-use phongc::program::{Object, Scene};
+use phongc::program::{Mesh, Object, Scene};
 use phongc_scene::{MeshData, build_mesh};
 use std::borrow::Cow;
+use std::collections::HashMap;
 use wgpu::util::DeviceExt;
 
 /// Stride and attribute of each vertex buffer the interface reads.
-type VertexLayout = Vec<(u64, [wgpu::VertexAttribute; 1])>;
+pub(super) type VertexLayout = Vec<(u64, [wgpu::VertexAttribute; 1])>;
 
-/// Everything needed to draw `object` with `shader`.
-pub(super) fn object_draw(
-    gpu: &Gpu,
-    scene: &Scene,
-    object: &Object,
-    shader: &PipelineShader<'_>,
-    (width, height): (u32, u32),
-    format: ColorFormat,
-    texture_cache: &mut textures::TextureCache,
-) -> Result<ObjectDraw, GpuError> {
-    let device = &gpu.device;
-    let mesh = build_mesh(&object.mesh);
-    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-        label: Some(shader.name),
-        source: wgpu::ShaderSource::Naga(Cow::Owned(shader.module.clone())),
-    });
-    let vertex_layout = vertex_layout(shader.interface);
-    let bind_group_layout = bind_group_layout(device, shader.interface);
-    let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-        label: Some(shader.name),
-        bind_group_layouts: &[Some(&bind_group_layout)],
-        immediate_size: 0,
-    });
-    let front_face = if phongc_scene::mirrors(&object.transform) {
-        wgpu::FrontFace::Cw
-    } else {
-        wgpu::FrontFace::Ccw
-    };
-    // GL_LIGHT_MODEL_TWO_SIDE: a two-sided object's back faces are drawn (and lit).
-    let cull_mode = (!object.two_sided).then_some(wgpu::Face::Back);
-    let translucent = object.is_translucent();
-    let pipeline = color_pipeline(
-        device,
-        shader.name,
-        (&module, &pipeline_layout),
-        &vertex_layout,
-        (front_face, cull_mode),
-        (format, translucent),
-    );
-    let bind_group = bind_group(
-        gpu,
-        scene,
-        object,
-        shader.interface,
-        &bind_group_layout,
-        (width, height),
-        texture_cache,
-    )?;
-    Ok(ObjectDraw {
-        front_face,
-        cull_mode,
-        translucent,
-        module,
-        pipeline_layout,
-        vertex_buffers: vertex_buffers(device, shader.interface, &mesh),
-        vertex_layout,
-        pipeline,
-        bind_group,
-        index_buffer: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("indices"),
-            contents: bytemuck::cast_slice(&mesh.indices),
-            usage: wgpu::BufferUsages::INDEX,
-        }),
-        index_count: mesh.indices.len() as u32,
-    })
+/// What every object drawn with one shader module shares.
+pub(super) struct Variant {
+    pub module: wgpu::ShaderModule,
+    pub bind_group_layout: wgpu::BindGroupLayout,
+    /// The colour pipelines' layout: group 0 alone.
+    pub pipeline_layout: wgpu::PipelineLayout,
+    pub vertex_layout: VertexLayout,
+    /// The mesh attribute each vertex buffer slot takes, in slot order.
+    pub attributes: Vec<VertexAttribute>,
+    pub label: String,
+}
+
+/// One mesh's vertex attributes and indices, shared by every object drawing it.
+pub(super) struct MeshBuffers {
+    positions: wgpu::Buffer,
+    normals: wgpu::Buffer,
+    colors: wgpu::Buffer,
+    uvs: wgpu::Buffer,
+    indices: wgpu::Buffer,
+    pub index_count: u32,
+}
+
+impl MeshBuffers {
+    fn new(device: &wgpu::Device, mesh: &MeshData) -> Self {
+        let buffer = |label: &str, contents: &[u8], usage| {
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                contents,
+                usage,
+            })
+        };
+        let vertex = wgpu::BufferUsages::VERTEX;
+        MeshBuffers {
+            positions: buffer("positions", bytemuck::cast_slice(&mesh.positions), vertex),
+            normals: buffer("normals", bytemuck::cast_slice(&mesh.normals), vertex),
+            colors: buffer("colors", bytemuck::cast_slice(&mesh.colors), vertex),
+            uvs: buffer("uvs", bytemuck::cast_slice(&mesh.uvs), vertex),
+            indices: buffer(
+                "indices",
+                bytemuck::cast_slice(&mesh.indices),
+                wgpu::BufferUsages::INDEX,
+            ),
+            index_count: mesh.indices.len() as u32,
+        }
+    }
+
+    /// The buffer holding `attribute`.
+    pub fn attribute(&self, attribute: VertexAttribute) -> &wgpu::Buffer {
+        match attribute {
+            VertexAttribute::Position => &self.positions,
+            VertexAttribute::Normal => &self.normals,
+            VertexAttribute::Color => &self.colors,
+            VertexAttribute::Uv => &self.uvs,
+        }
+    }
+
+    pub fn indices(&self) -> &wgpu::Buffer {
+        &self.indices
+    }
+}
+
+/// The fixed-function state a pipeline is built for, besides its variant.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub(super) struct DrawState {
+    /// Clockwise where the object's transform mirrors.
+    pub front_face: wgpu::FrontFace,
+    /// Back faces culled, except for a two-sided object.
+    pub cull_mode: Option<wgpu::Face>,
+    /// Blended after the opaque objects, without writing depth (alpha below 1).
+    pub translucent: bool,
+}
+
+/// One object: indices into the shared resources, and its own bind group.
+pub(super) struct ObjectDraw {
+    pub variant: usize,
+    pub pipeline: usize,
+    pub mesh: usize,
+    pub state: DrawState,
+    pub bind_group: wgpu::BindGroup,
+}
+
+/// Everything a scene's draws use.
+pub(super) struct SceneObjects {
+    pub variants: Vec<Variant>,
+    /// Each colour pipeline with its variant and state.
+    pub pipelines: Vec<(usize, DrawState, wgpu::RenderPipeline)>,
+    pub meshes: Vec<MeshBuffers>,
+    pub objects: Vec<ObjectDraw>,
+    /// Every object's uniform blocks, at aligned offsets (kept alive for the bind groups).
+    _uniforms: Option<wgpu::Buffer>,
+}
+
+/// A mesh's identity: objects naming the same built-in mesh or the same OBJ file share
+/// its buffers.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+enum MeshKey {
+    Sphere(u32, u32),
+    Torus(u32, u32, u64, u64),
+    Cube,
+    Plane,
+    /// The checked program reads each file once, so its triangles' address names it.
+    Obj(usize),
+}
+
+fn mesh_key(mesh: &Mesh) -> MeshKey {
+    match mesh {
+        Mesh::Sphere { slices, stacks } => MeshKey::Sphere(*slices, *stacks),
+        Mesh::Torus {
+            segments,
+            sides,
+            major_radius,
+            minor_radius,
+        } => MeshKey::Torus(
+            *segments,
+            *sides,
+            major_radius.to_bits(),
+            minor_radius.to_bits(),
+        ),
+        Mesh::Cube => MeshKey::Cube,
+        Mesh::Plane => MeshKey::Plane,
+        Mesh::Obj(obj) => MeshKey::Obj(std::sync::Arc::as_ptr(&obj.data) as usize),
+    }
+}
+
+impl SceneObjects {
+    /// Builds the resources to draw `scene`, object `i` with `shaders[i]`.
+    pub fn new(
+        gpu: &Gpu,
+        scene: &Scene,
+        shaders: &[PipelineShader<'_>],
+        (width, height): (u32, u32),
+        format: ColorFormat,
+    ) -> Result<Self, GpuError> {
+        let device = &gpu.device;
+        let mut variants: Vec<Variant> = Vec::new();
+        let mut variant_of: HashMap<*const naga::Module, usize> = HashMap::new();
+        let mut pipelines: Vec<(usize, DrawState, wgpu::RenderPipeline)> = Vec::new();
+        let mut meshes: Vec<MeshBuffers> = Vec::new();
+        let mut mesh_of: HashMap<MeshKey, usize> = HashMap::new();
+        let mut placed = Vec::with_capacity(scene.objects.len());
+        let mut uniform_bytes: Vec<u8> = Vec::new();
+        let alignment = u64::from(device.limits().min_uniform_buffer_offset_alignment).max(16);
+        for (object, shader) in scene.objects.iter().zip(shaders) {
+            let variant = *variant_of
+                .entry(std::ptr::from_ref(shader.module))
+                .or_insert_with(|| {
+                    variants.push(Variant::new(device, shader));
+                    variants.len() - 1
+                });
+            let state = DrawState {
+                front_face: if phongc_scene::mirrors(&object.transform) {
+                    wgpu::FrontFace::Cw
+                } else {
+                    wgpu::FrontFace::Ccw
+                },
+                // GL_LIGHT_MODEL_TWO_SIDE: a two-sided object's back faces are drawn.
+                cull_mode: (!object.two_sided).then_some(wgpu::Face::Back),
+                translucent: object.is_translucent(),
+            };
+            let pipeline = match pipelines
+                .iter()
+                .position(|(v, s, _)| *v == variant && *s == state)
+            {
+                Some(p) => p,
+                None => {
+                    let built = color_pipeline(device, &variants[variant], state, format);
+                    pipelines.push((variant, state, built));
+                    pipelines.len() - 1
+                }
+            };
+            let mesh = *mesh_of.entry(mesh_key(&object.mesh)).or_insert_with(|| {
+                meshes.push(MeshBuffers::new(device, &build_mesh(&object.mesh)));
+                meshes.len() - 1
+            });
+            let blocks = crate::uniform_buffers(scene, object, shader.interface, width, height);
+            let mut ranges = Vec::with_capacity(blocks.len());
+            for (binding, bytes) in blocks {
+                let offset = (uniform_bytes.len() as u64).next_multiple_of(alignment);
+                uniform_bytes.resize(offset as usize, 0);
+                uniform_bytes.extend_from_slice(&bytes);
+                ranges.push((binding, offset, bytes.len() as u64));
+            }
+            placed.push((variant, pipeline, mesh, state, ranges));
+        }
+        let uniforms = (!uniform_bytes.is_empty()).then(|| {
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("object uniforms"),
+                contents: &uniform_bytes,
+                usage: wgpu::BufferUsages::UNIFORM,
+            })
+        });
+        let mut texture_cache = textures::TextureCache::default();
+        let mut objects = Vec::with_capacity(placed.len());
+        for ((variant, pipeline, mesh, state, ranges), (object, shader)) in
+            placed.into_iter().zip(scene.objects.iter().zip(shaders))
+        {
+            let bind_group = bind_group(
+                gpu,
+                object,
+                shader.interface,
+                &variants[variant].bind_group_layout,
+                (uniforms.as_ref(), &ranges),
+                &mut texture_cache,
+            )?;
+            objects.push(ObjectDraw {
+                variant,
+                pipeline,
+                mesh,
+                state,
+                bind_group,
+            });
+        }
+        Ok(SceneObjects {
+            variants,
+            pipelines,
+            meshes,
+            objects,
+            _uniforms: uniforms,
+        })
+    }
+}
+
+impl Variant {
+    fn new(device: &wgpu::Device, shader: &PipelineShader<'_>) -> Self {
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some(shader.name),
+            source: wgpu::ShaderSource::Naga(Cow::Owned(shader.module.clone())),
+        });
+        let bind_group_layout = bind_group_layout(device, shader.interface);
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some(shader.name),
+            bind_group_layouts: &[Some(&bind_group_layout)],
+            immediate_size: 0,
+        });
+        Variant {
+            module,
+            bind_group_layout,
+            pipeline_layout,
+            vertex_layout: vertex_layout(shader.interface),
+            attributes: shader
+                .interface
+                .vertex_inputs
+                .iter()
+                .map(|i| i.attribute)
+                .collect(),
+            label: shader.name.to_string(),
+        }
+    }
 }
 
 /// One buffer per vertex input, at its location.
@@ -104,32 +287,32 @@ fn vertex_layout(interface: &Interface) -> VertexLayout {
 
 fn color_pipeline(
     device: &wgpu::Device,
-    label: &str,
-    (module, layout): (&wgpu::ShaderModule, &wgpu::PipelineLayout),
-    vertex_layout: &VertexLayout,
-    (front_face, cull_mode): (wgpu::FrontFace, Option<wgpu::Face>),
-    (format, translucent): (ColorFormat, bool),
+    variant: &Variant,
+    state: DrawState,
+    format: ColorFormat,
 ) -> wgpu::RenderPipeline {
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-        label: Some(label),
-        layout: Some(layout),
+        label: Some(&variant.label),
+        layout: Some(&variant.pipeline_layout),
         vertex: wgpu::VertexState {
-            module,
+            module: &variant.module,
             entry_point: Some(phongc::VERTEX_ENTRY),
             compilation_options: Default::default(),
-            buffers: &buffer_layouts(vertex_layout),
+            buffers: &buffer_layouts(&variant.vertex_layout),
         },
-        primitive: primitive_state(front_face, cull_mode),
-        depth_stencil: Some(depth_state(translucent)),
+        primitive: super::primitive_state(state.front_face, state.cull_mode),
+        depth_stencil: Some(depth_state(state.translucent)),
         multisample: Default::default(),
         fragment: Some(wgpu::FragmentState {
-            module,
+            module: &variant.module,
             entry_point: Some(phongc::FRAGMENT_ENTRY),
             compilation_options: Default::default(),
             targets: &[Some(wgpu::ColorTargetState {
                 format: format.wgpu(),
                 // SPEC §5: src-alpha / one-minus-src-alpha for a translucent object.
-                blend: translucent.then_some(wgpu::BlendState::ALPHA_BLENDING),
+                blend: state
+                    .translucent
+                    .then_some(wgpu::BlendState::ALPHA_BLENDING),
                 write_mask: wgpu::ColorWrites::ALL,
             })],
         }),
@@ -138,29 +321,17 @@ fn color_pipeline(
     })
 }
 
-/// The uniform buffers filled for `object`, the sampler and the textures it names.
+/// `object`'s bind group: its uniform blocks at `ranges` (binding, offset, size) of the
+/// shared buffer, the sampler and the textures it names.
 fn bind_group(
     gpu: &Gpu,
-    scene: &Scene,
     object: &Object,
     interface: &Interface,
     layout: &wgpu::BindGroupLayout,
-    (width, height): (u32, u32),
+    (uniforms, ranges): (Option<&wgpu::Buffer>, &[(u32, u64, u64)]),
     texture_cache: &mut textures::TextureCache,
 ) -> Result<wgpu::BindGroup, GpuError> {
     let device = &gpu.device;
-    let uniforms = crate::uniform_buffers(scene, object, interface, width, height);
-    let buffers: Vec<(u32, wgpu::Buffer)> = uniforms
-        .iter()
-        .map(|(binding, bytes)| {
-            let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some("uniforms"),
-                contents: bytes,
-                usage: wgpu::BufferUsages::UNIFORM,
-            });
-            (*binding, buffer)
-        })
-        .collect();
     let mut views = Vec::new();
     let mut sampler = None;
     for binding in &interface.bindings {
@@ -178,13 +349,21 @@ fn bind_group(
             }
         }
     }
-    let mut entries: Vec<wgpu::BindGroupEntry<'_>> = buffers
-        .iter()
-        .map(|(binding, buffer)| wgpu::BindGroupEntry {
-            binding: *binding,
-            resource: buffer.as_entire_binding(),
-        })
-        .collect();
+    let mut entries: Vec<wgpu::BindGroupEntry<'_>> = Vec::new();
+    if let Some(buffer) = uniforms {
+        entries.extend(
+            ranges
+                .iter()
+                .map(|&(binding, offset, size)| wgpu::BindGroupEntry {
+                    binding,
+                    resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                        buffer,
+                        offset,
+                        size: wgpu::BufferSize::new(size),
+                    }),
+                }),
+        );
+    }
     if let Some((binding, sampler)) = &sampler {
         entries.push(wgpu::BindGroupEntry {
             binding: *binding,
@@ -199,33 +378,8 @@ fn bind_group(
     }
     entries.sort_by_key(|e| e.binding);
     Ok(device.create_bind_group(&wgpu::BindGroupDescriptor {
-        label: Some("uniforms"),
+        label: Some("object"),
         layout,
         entries: &entries,
     }))
-}
-
-/// One vertex buffer per input, from the mesh's array for that attribute.
-fn vertex_buffers(
-    device: &wgpu::Device,
-    interface: &Interface,
-    mesh: &MeshData,
-) -> Vec<wgpu::Buffer> {
-    interface
-        .vertex_inputs
-        .iter()
-        .map(|input| {
-            let data: &[u8] = match input.attribute {
-                VertexAttribute::Position => vertex_bytes(&mesh.positions),
-                VertexAttribute::Normal => vertex_bytes(&mesh.normals),
-                VertexAttribute::Color => vertex_bytes(&mesh.colors),
-                VertexAttribute::Uv => bytemuck::cast_slice(&mesh.uvs),
-            };
-            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some(input.name),
-                contents: data,
-                usage: wgpu::BufferUsages::VERTEX,
-            })
-        })
-        .collect()
 }

@@ -4,21 +4,25 @@
 //! colour pass, so the cross-check can compare shading only where both renderers drew
 //! the same triangle.
 
-use super::{ObjectDraw, SceneRenderer, buffer_layouts, padded_row};
+use super::object::{DrawState, Variant};
+use super::{SceneRenderer, buffer_layouts, padded_row};
 use crate::GpuError;
 use std::borrow::Cow;
+use wgpu::util::DeviceExt;
 
 /// The id of a pixel no primitive covers (the clear value), in both components.
 pub const NO_PRIMITIVE: u32 = u32::MAX;
 
+/// The object's index comes from group 1 at a dynamic offset, so one pipeline per
+/// variant (and fixed-function state) serves every object.
 const ID_SHADER: &str = "
 enable primitive_index;
 
-override object_index: u32 = 0u;
+@group(1) @binding(0) var<uniform> object_index: vec4<u32>;
 
 @fragment
 fn fs_ids(@builtin(primitive_index) primitive: u32) -> @location(0) vec2<u32> {
-    return vec2<u32>(object_index, primitive);
+    return vec2<u32>(object_index.x, primitive);
 }
 ";
 
@@ -36,11 +40,52 @@ impl<F: super::TargetFormat> SceneRenderer<'_, F> {
             label: Some("primitive ids"),
             source: wgpu::ShaderSource::Wgsl(Cow::Borrowed(ID_SHADER)),
         });
+        let index_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("object index"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: true,
+                    min_binding_size: wgpu::BufferSize::new(16),
+                },
+                count: None,
+            }],
+        });
+        let objects = &self.scene.objects;
+        let stride = u64::from(device.limits().min_uniform_buffer_offset_alignment).max(16);
+        let mut indices = vec![0u8; (stride as usize) * objects.len().max(1)];
+        for i in 0..objects.len() {
+            let at = i * stride as usize;
+            indices[at..at + 4].copy_from_slice(&(i as u32).to_le_bytes());
+        }
+        let index_buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("object indices"),
+            contents: &indices,
+            usage: wgpu::BufferUsages::UNIFORM,
+        });
+        let index_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("object index"),
+            layout: &index_layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                    buffer: &index_buffer,
+                    offset: 0,
+                    size: wgpu::BufferSize::new(16),
+                }),
+            }],
+        });
+        // One id pipeline per colour pipeline's variant and state (depth always written).
         let pipelines: Vec<wgpu::RenderPipeline> = self
-            .objects
+            .scene
+            .pipelines
             .iter()
-            .enumerate()
-            .map(|(index, object)| id_pipeline(device, object, &ids, index as u32, format))
+            .map(|(variant, state, _)| {
+                let variant = &self.scene.variants[*variant];
+                id_pipeline(device, variant, *state, (&ids, &index_layout), format)
+            })
             .collect();
         let target = device.create_texture(&wgpu::TextureDescriptor {
             label: Some("primitive ids"),
@@ -75,18 +120,10 @@ impl<F: super::TargetFormat> SceneRenderer<'_, F> {
             let mut pass = self.begin_pass(&mut encoder, "primitive ids", &view, clear);
             // Every object writes depth here, so each pixel shows its front-most triangle,
             // translucent or not; the order is the colour pass's.
-            let opaque = self
-                .objects
-                .iter()
-                .zip(&pipelines)
-                .filter(|(o, _)| !o.translucent);
-            let translucent = self
-                .objects
-                .iter()
-                .zip(&pipelines)
-                .filter(|(o, _)| o.translucent);
-            for (object, pipeline) in opaque.chain(translucent) {
-                object.draw(&mut pass, pipeline);
+            for (index, object) in self.draw_order() {
+                pass.set_pipeline(&pipelines[object.pipeline]);
+                pass.set_bind_group(1, &index_group, &[(index as u64 * stride) as u32]);
+                self.draw_object(&mut pass, object);
             }
         }
         let bytes = self.finish_and_read(encoder, scope, &target, &readback, 8)?;
@@ -97,35 +134,36 @@ impl<F: super::TargetFormat> SceneRenderer<'_, F> {
     }
 }
 
-/// The object's vertex stage and state with the id fragment stage; its layout is the
-/// colour pipeline's, so the object's bind group serves both.
+/// A variant's vertex stage and state with the id fragment stage; group 0 is the colour
+/// pipeline's, so each object's bind group serves both.
 fn id_pipeline(
     device: &wgpu::Device,
-    object: &ObjectDraw,
-    ids: &wgpu::ShaderModule,
-    index: u32,
+    variant: &Variant,
+    state: DrawState,
+    (ids, index_layout): (&wgpu::ShaderModule, &wgpu::BindGroupLayout),
     format: wgpu::TextureFormat,
 ) -> wgpu::RenderPipeline {
-    let constants = [("object_index", f64::from(index))];
+    let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some("primitive ids"),
+        bind_group_layouts: &[Some(&variant.bind_group_layout), Some(index_layout)],
+        immediate_size: 0,
+    });
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some("primitive ids"),
-        layout: Some(&object.pipeline_layout),
+        layout: Some(&layout),
         vertex: wgpu::VertexState {
-            module: &object.module,
+            module: &variant.module,
             entry_point: Some(phongc::VERTEX_ENTRY),
             compilation_options: Default::default(),
-            buffers: &buffer_layouts(&object.vertex_layout),
+            buffers: &buffer_layouts(&variant.vertex_layout),
         },
-        primitive: super::primitive_state(object.front_face, object.cull_mode),
+        primitive: super::primitive_state(state.front_face, state.cull_mode),
         depth_stencil: Some(super::depth_state(false)),
         multisample: Default::default(),
         fragment: Some(wgpu::FragmentState {
             module: ids,
             entry_point: Some("fs_ids"),
-            compilation_options: wgpu::PipelineCompilationOptions {
-                constants: &constants,
-                ..Default::default()
-            },
+            compilation_options: Default::default(),
             targets: &[Some(wgpu::ColorTargetState {
                 format,
                 blend: None,
