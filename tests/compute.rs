@@ -217,7 +217,7 @@ fn check_samples(gpu: &Gpu, config: &Config, points: &[(DVec3, DVec3)]) -> f64 {
     let scene = &config.scene;
     let object = &scene.objects[0];
     let plan = phongc::plan::plan(&config.shader);
-    let module = phongc::compute_module(&plan).expect("the compute module validates");
+    let module = phongc::compute::module(&plan).expect("the compute module validates");
     let uniforms = phongc_gpu::uniform_buffers_in(
         phongc_gpu::Space::World,
         scene,
@@ -443,7 +443,7 @@ fn hostile_config(specular: SpecularForm, uniform: bool) -> Config {
 /// Runs `config`'s compute module over samples of (position, normal, vertex colour).
 fn run(gpu: &Gpu, config: &Config, samples: &[[DVec3; 3]]) -> Vec<[f32; 4]> {
     let plan = phongc::plan::plan(&config.shader);
-    let module = phongc::compute_module(&plan).expect("the compute module validates");
+    let module = phongc::compute::module(&plan).expect("the compute module validates");
     let uniforms = phongc_gpu::uniform_buffers_in(
         phongc_gpu::Space::World,
         &config.scene,
@@ -455,8 +455,8 @@ fn run(gpu: &Gpu, config: &Config, samples: &[[DVec3; 3]]) -> Vec<[f32; 4]> {
     let mut floats = coloured_sample_floats(samples.iter().copied());
     let padded = samples
         .len()
-        .next_multiple_of(phongc::WORKGROUP_SIZE as usize);
-    floats.resize(padded * phongc::SAMPLE_FLOATS, 0.0);
+        .next_multiple_of(phongc::compute::WORKGROUP_SIZE as usize);
+    floats.resize(padded * phongc::compute::SAMPLE_FLOATS, 0.0);
     phongc_gpu::run_samples(gpu, &module.module, &uniforms, &floats).expect("the samples run")
 }
 
@@ -673,7 +673,7 @@ fn two_sided_back_faces_match_the_reference_lit_with_the_back_material_and_n_neg
                 })
                 .collect();
             let plan = phongc::plan::plan(&config.shader);
-            let module = phongc::compute_module(&plan).expect("the compute module validates");
+            let module = phongc::compute::module(&plan).expect("the compute module validates");
             let uniforms = phongc_gpu::uniform_buffers_in(
                 phongc_gpu::Space::World,
                 &config.scene,

@@ -30,7 +30,8 @@ if [ -z "${XDG_RUNTIME_DIR:-}" ]; then
   export XDG_RUNTIME_DIR
 fi
 
-cargo build --release --locked
+# Only the binary: the CLI test compares its output with the debug build's.
+cargo build --release --locked -p phongc-cli --bin phongc
 
 # A bounded fuzzing run of every target (tests/fuzz), seeded with the shipped programs
 # and, for the OBJ reader, the real-model corpus. cargo-fuzz uses nightly-only compiler

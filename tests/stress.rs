@@ -205,7 +205,7 @@ fn check(case: &Case) -> Result<(), TestCaseError> {
         (case.kinds.as_slice(), case.specular)
     );
     let plan = phongc::plan::plan(&shader);
-    let module = phongc::compute_module(&plan).expect("the compute module validates");
+    let module = phongc::compute::module(&plan).expect("the compute module validates");
     // The renderer's uniforms: camera-relative, from the world scene.
     let uniforms = phongc_gpu::uniform_buffers(&world, &world.objects[0], plan.interface(), 1, 1);
     let points: Vec<(DVec3, DVec3)> = (0..SAMPLES)

@@ -88,7 +88,7 @@ fn error(gpu: &Gpu, scene: &Scene, space: Space) -> (f64, f64) {
     // The object's shader as every stage derives it: Phong, exact power, the scene's lights.
     let shader = scene.object_shader(object);
     let plan = phongc::plan::plan(&shader);
-    let module = phongc::compute_module(&plan).expect("validates");
+    let module = phongc::compute::module(&plan).expect("validates");
     let uniforms = phongc_gpu::uniform_buffers_in(space, scene, object, plan.interface(), 1, 1);
     let centre = DVec3::from(object.transform.translate);
     let eye = DVec3::from(scene.camera.eye);

@@ -22,6 +22,7 @@ mod value;
 
 pub use library::{LIBRARY_NAME, LIBRARY_SOURCE};
 pub use program::*;
+pub use scenes::DEFAULT_MAX_ERROR;
 
 use phongc_front::ast::{Block, File};
 use phongc_front::{Code, Diagnostic, FileId, closest_match};

@@ -6,7 +6,7 @@ use crate::program::{Light, LightColors, LightSource, Spot, Vec3};
 use crate::props::Props;
 use crate::report::{no_effect, out_of_range};
 use crate::value::Evaluator;
-use phongc_front::ast::{Block, Ident};
+use phongc_front::ast::{Block, Expr, Ident};
 use phongc_front::{Code, Diagnostic};
 
 const PROPERTIES: &[&str] = &[
@@ -74,90 +74,106 @@ pub(crate) fn check_light(block: &Block, name: &Ident, eval: &mut Evaluator<'_>)
             );
             return None;
         }
-        (Some((direction, expr)), None) => {
-            for (property, why, help) in [
-                (
-                    "attenuation",
-                    "a directional light cannot be attenuated",
-                    "use `position` for an attenuated point light",
-                ),
-                (
-                    "spot_cutoff",
-                    "a directional light has no spot cone",
-                    "use `position` for a spot light",
-                ),
-                (
-                    "spot_direction",
-                    "a directional light has no spot cone",
-                    "use `position` for a spot light",
-                ),
-                (
-                    "spot_exponent",
-                    "a directional light has no spot cone",
-                    "use `position` for a spot light",
-                ),
-            ] {
-                if let Some(p) = props.property(property) {
-                    eval.diagnostics.push(
-                        Diagnostic::new(
-                            Code::ConflictingProperties,
-                            why,
-                            p.name.span,
-                            "needs a position",
-                        )
-                        .with_label(
-                            props.property("direction")?.name.span,
-                            "this makes it directional",
-                        )
-                        .with_help(help),
-                    );
-                    return None;
-                }
-            }
-            let direction = direction?;
-            if dot(direction, direction) == 0.0 {
-                out_of_range(
-                    eval,
-                    expr,
-                    "a light's direction must not be zero".into(),
-                    "e.g. direction = (-1, -1, -1)",
-                );
-                return None;
-            }
-            LightSource::Directional { direction }
-        }
-        (None, Some(position)) => {
-            let attenuation = match attenuation {
-                None => [1.0, 0.0, 0.0],
-                Some((value, expr)) => {
-                    let a = value?;
-                    if a.iter().any(|c| *c < 0.0) || a.iter().all(|c| *c == 0.0) {
-                        out_of_range(
-                            eval,
-                            expr,
-                            format!(
-                                "attenuation ({}, {}, {}) must be ≥ 0 and not all zero",
-                                a[0], a[1], a[2]
-                            ),
-                            "attenuation = (constant, linear, quadratic), e.g. (1, 0.1, 0)",
-                        );
-                        return None;
-                    }
-                    a
-                }
-            };
-            let spot = spot(&props, eval)?;
-            LightSource::Point {
-                position: position?,
-                attenuation,
-                spot,
-            }
-        }
+        (Some((direction, expr)), None) => directional(&props, eval, direction, expr)?,
+        (None, Some(position)) => point(&props, eval, position, attenuation)?,
     };
     Some(Light {
         name: name.name.clone(),
         colors: colors?,
         source,
+    })
+}
+
+/// A directional light's source: no attenuation or cone, a non-zero direction.
+fn directional(
+    props: &Props<'_>,
+    eval: &mut Evaluator<'_>,
+    direction: Option<Vec3>,
+    expr: &Expr,
+) -> Option<LightSource> {
+    for (property, why, help) in [
+        (
+            "attenuation",
+            "a directional light cannot be attenuated",
+            "use `position` for an attenuated point light",
+        ),
+        (
+            "spot_cutoff",
+            "a directional light has no spot cone",
+            "use `position` for a spot light",
+        ),
+        (
+            "spot_direction",
+            "a directional light has no spot cone",
+            "use `position` for a spot light",
+        ),
+        (
+            "spot_exponent",
+            "a directional light has no spot cone",
+            "use `position` for a spot light",
+        ),
+    ] {
+        if let Some(p) = props.property(property) {
+            eval.diagnostics.push(
+                Diagnostic::new(
+                    Code::ConflictingProperties,
+                    why,
+                    p.name.span,
+                    "needs a position",
+                )
+                .with_label(
+                    props.property("direction")?.name.span,
+                    "this makes it directional",
+                )
+                .with_help(help),
+            );
+            return None;
+        }
+    }
+    let direction = direction?;
+    if dot(direction, direction) == 0.0 {
+        out_of_range(
+            eval,
+            expr,
+            "a light's direction must not be zero".into(),
+            "e.g. direction = (-1, -1, -1)",
+        );
+        return None;
+    }
+    Some(LightSource::Directional { direction })
+}
+
+/// A point (or spot) light's source: attenuation ≥ 0 and not all zero, and its cone.
+fn point(
+    props: &Props<'_>,
+    eval: &mut Evaluator<'_>,
+    position: Option<Vec3>,
+    attenuation: Option<(Option<Vec3>, &Expr)>,
+) -> Option<LightSource> {
+    let attenuation = match attenuation {
+        None => [1.0, 0.0, 0.0],
+        Some((value, expr)) => {
+            let a = value?;
+            if a.iter().any(|c| *c < 0.0) || a.iter().all(|c| *c == 0.0) {
+                out_of_range(
+                    eval,
+                    expr,
+                    format!(
+                        "attenuation ({}, {}, {}) must be ≥ 0 and not all zero",
+                        a[0], a[1], a[2]
+                    ),
+                    "attenuation = (constant, linear, quadratic), e.g. (1, 0.1, 0)",
+                );
+                return None;
+            }
+            a
+        }
+    };
+    let spot = spot(props, eval)?;
+    Some(LightSource::Point {
+        position: position?,
+        attenuation,
+        spot,
     })
 }
 

@@ -25,7 +25,9 @@ const OBJECT_MODELS: &[(&str, Option<Model>)] = &[
     ("auto", None),
 ];
 
-/// `max_error` for `model = auto` when none is given: the cross-check's tolerance, in levels.
+/// `max_error` for `model = auto` when none is given, in 8-bit levels: the bound a
+/// candidate's error is held to is the one the cross-check holds the GPU to
+/// (`phongc_render::Bound::CROSS_CHECK` takes its levels from here).
 pub const DEFAULT_MAX_ERROR: f64 = 2.0;
 
 const OBJECT_PROPERTIES: &[&str] = &[
@@ -287,6 +289,69 @@ fn cross(a: Vec3, b: Vec3) -> Vec3 {
     ]
 }
 
+/// An `auto` object's error budget in 8-bit levels (`Some(None)`: the default), or
+/// `None` when the value is unusable (reported); a W0002 where the model is not `auto`.
+fn max_error(props: &Props<'_>, eval: &mut Evaluator<'_>, auto: bool) -> Option<Option<f64>> {
+    let max_error = match props.get("max_error") {
+        Some(e) => match eval.number(e) {
+            Some(x) if x > 0.0 && x.is_finite() => Some(x),
+            Some(x) => {
+                out_of_range(
+                    eval,
+                    e,
+                    format!("max_error must be > 0, found {x}"),
+                    "give 8-bit levels, e.g. 2 (a fraction of full scale: 0.01 * 255)",
+                );
+                return None;
+            }
+            None => return None,
+        },
+        None => None,
+    };
+    if !auto && let Some(p) = props.property("max_error") {
+        eval.diagnostics.push(no_effect(
+            p.name.span,
+            "max_error",
+            "an object whose model is not `auto`",
+        ));
+    }
+    Some(max_error)
+}
+
+/// The object's scale factors: non-zero and within [`SCALE_RANGE`] in magnitude.
+fn scale(props: &Props<'_>, eval: &mut Evaluator<'_>, default: Vec3) -> Option<Vec3> {
+    match props.get("scale") {
+        Some(e) => match eval.number_or_vector(e) {
+            Some(s) if s.contains(&0.0) => {
+                out_of_range(
+                    eval,
+                    e,
+                    "scale must not be zero".into(),
+                    "a zero scale flattens the object; remove it",
+                );
+                None
+            }
+            Some(s)
+                if s.iter()
+                    .any(|c| !(SCALE_RANGE.0..=SCALE_RANGE.1).contains(&c.abs())) =>
+            {
+                out_of_range(
+                    eval,
+                    e,
+                    format!(
+                        "scale factors must be between {:e} and {:e} in magnitude, found {s:?}",
+                        SCALE_RANGE.0, SCALE_RANGE.1
+                    ),
+                    BOUNDS_HELP,
+                );
+                None
+            }
+            s => s,
+        },
+        None => Some(default),
+    }
+}
+
 fn check_object(
     block: &Block,
     name: &Ident,
@@ -331,29 +396,7 @@ fn check_object(
     };
     let auto = choice == Some(None);
     let model = choice.map(|m| m.unwrap_or(Model::Phong));
-    let max_error = match props.get("max_error") {
-        Some(e) => match eval.number(e) {
-            Some(x) if x > 0.0 && x.is_finite() => Some(x),
-            Some(x) => {
-                out_of_range(
-                    eval,
-                    e,
-                    format!("max_error must be > 0, found {x}"),
-                    "give 8-bit levels, e.g. 2 (a fraction of full scale: 0.01 * 255)",
-                );
-                return None;
-            }
-            None => return None,
-        },
-        None => None,
-    };
-    if !auto && let Some(p) = props.property("max_error") {
-        eval.diagnostics.push(no_effect(
-            p.name.span,
-            "max_error",
-            "an object whose model is not `auto`",
-        ));
-    }
+    let max_error = max_error(&props, eval, auto)?;
     let specular = props
         .get("specular")
         .map(|e| eval.choice(e, SPECULAR_FORMS));
@@ -371,36 +414,7 @@ fn check_object(
         .get("translate")
         .map(|e| eval.vector(e).and_then(|v| bounded_position(eval, e, v)));
     let rotate = props.get("rotate").map(|e| eval.vector(e));
-    let scale = match props.get("scale") {
-        Some(e) => match eval.number_or_vector(e) {
-            Some(s) if s.contains(&0.0) => {
-                out_of_range(
-                    eval,
-                    e,
-                    "scale must not be zero".into(),
-                    "a zero scale flattens the object; remove it",
-                );
-                None
-            }
-            Some(s)
-                if s.iter()
-                    .any(|c| !(SCALE_RANGE.0..=SCALE_RANGE.1).contains(&c.abs())) =>
-            {
-                out_of_range(
-                    eval,
-                    e,
-                    format!(
-                        "scale factors must be between {:e} and {:e} in magnitude, found {s:?}",
-                        SCALE_RANGE.0, SCALE_RANGE.1
-                    ),
-                    BOUNDS_HELP,
-                );
-                None
-            }
-            s => s,
-        },
-        None => Some(defaults.scale),
-    };
+    let scale = scale(&props, eval, defaults.scale);
     let sides = crate::sides::check(&props, eval, materials, model, true);
     // `auto` picks the model later: no warning for what it may pick.
     let separate_specular = crate::sides::separate_specular(&props, eval, model.filter(|_| !auto));

@@ -484,7 +484,8 @@ fn compare_reports_json_within_tolerance_and_writes_a_heatmap() {
     assert!(output.status.success(), "{}", stderr(&output));
     let report: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
     assert_eq!(report["within_tolerance"], true);
-    assert!(report["max_abs_levels"].as_u64().unwrap() <= 2);
+    let bound = phongc_render::Bound::CROSS_CHECK;
+    assert!(report["max_abs_levels"].as_u64().unwrap() <= u64::from(bound.max_levels));
     assert!(report["compared_pixels"].as_u64().unwrap() > 1000);
     // Only pixels within rounding of another triangle may show a different one.
     assert_eq!(report["coverage_unexplained_pixels"], 0);

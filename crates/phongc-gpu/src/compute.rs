@@ -14,59 +14,15 @@ pub fn run_samples(
     samples: &[f32],
 ) -> Result<Vec<[f32; 4]>, GpuError> {
     let device = &gpu.device;
-    let count = samples.len() / phongc::SAMPLE_FLOATS;
-    if count == 0 || !count.is_multiple_of(phongc::WORKGROUP_SIZE as usize) {
+    let count = samples.len() / phongc::compute::SAMPLE_FLOATS;
+    if count == 0 || !count.is_multiple_of(phongc::compute::WORKGROUP_SIZE as usize) {
         return Err(GpuError::Validation(format!(
             "{count} samples is not a positive multiple of {}",
-            phongc::WORKGROUP_SIZE
+            phongc::compute::WORKGROUP_SIZE
         )));
     }
     let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
-    let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-        label: Some("cross-check"),
-        source: wgpu::ShaderSource::Naga(Cow::Owned(module.clone())),
-    });
-    // An explicit layout: a uniform the compute entry point does not read (the camera,
-    // where `shade` needs no V) is still bound, as the interface declares it.
-    let buffer = |binding, ty| wgpu::BindGroupLayoutEntry {
-        binding,
-        visibility: wgpu::ShaderStages::COMPUTE,
-        ty: wgpu::BindingType::Buffer {
-            ty,
-            has_dynamic_offset: false,
-            min_binding_size: None,
-        },
-        count: None,
-    };
-    let mut layout_entries: Vec<wgpu::BindGroupLayoutEntry> = uniforms
-        .iter()
-        .map(|(binding, _)| buffer(*binding, wgpu::BufferBindingType::Uniform))
-        .collect();
-    layout_entries.push(buffer(
-        phongc::SAMPLES_BINDING,
-        wgpu::BufferBindingType::Storage { read_only: true },
-    ));
-    layout_entries.push(buffer(
-        phongc::RESULTS_BINDING,
-        wgpu::BufferBindingType::Storage { read_only: false },
-    ));
-    let bind_group_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-        label: Some("cross-check"),
-        entries: &layout_entries,
-    });
-    let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-        label: Some("cross-check"),
-        bind_group_layouts: &[Some(&bind_group_layout)],
-        immediate_size: 0,
-    });
-    let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-        label: Some("cross-check"),
-        layout: Some(&pipeline_layout),
-        module: &shader,
-        entry_point: Some(phongc::COMPUTE_ENTRY),
-        compilation_options: Default::default(),
-        cache: None,
-    });
+    let (pipeline, bind_group_layout) = pipeline(device, module, uniforms);
     let init = |label, contents: &[u8], usage| {
         device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some(label),
@@ -109,11 +65,11 @@ pub fn run_samples(
         })
         .collect();
     entries.push(wgpu::BindGroupEntry {
-        binding: phongc::SAMPLES_BINDING,
+        binding: phongc::compute::SAMPLES_BINDING,
         resource: sample_buffer.as_entire_binding(),
     });
     entries.push(wgpu::BindGroupEntry {
-        binding: phongc::RESULTS_BINDING,
+        binding: phongc::compute::RESULTS_BINDING,
         resource: results.as_entire_binding(),
     });
     let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
@@ -126,7 +82,7 @@ pub fn run_samples(
         let mut pass = encoder.begin_compute_pass(&Default::default());
         pass.set_pipeline(&pipeline);
         pass.set_bind_group(0, &bind_group, &[]);
-        pass.dispatch_workgroups((count as u32) / phongc::WORKGROUP_SIZE, 1, 1);
+        pass.dispatch_workgroups((count as u32) / phongc::compute::WORKGROUP_SIZE, 1, 1);
     }
     encoder.copy_buffer_to_buffer(&results, 0, &readback, 0, size);
     gpu.queue.submit([encoder.finish()]);
@@ -135,4 +91,59 @@ pub fn run_samples(
     }
     let values: Vec<[f32; 4]> = bytemuck::pod_collect_to_vec(&gpu.read_buffer(&readback)?);
     Ok(values)
+}
+
+/// The compute pipeline of `module` and its bind group layout: the uniforms at their
+/// bindings, the samples and the results.
+fn pipeline(
+    device: &wgpu::Device,
+    module: &naga::Module,
+    uniforms: &[(u32, Vec<u8>)],
+) -> (wgpu::ComputePipeline, wgpu::BindGroupLayout) {
+    let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some("cross-check"),
+        source: wgpu::ShaderSource::Naga(Cow::Owned(module.clone())),
+    });
+    // An explicit layout: a uniform the compute entry point does not read (the camera,
+    // where `shade` needs no V) is still bound, as the interface declares it.
+    let buffer = |binding, ty| wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::COMPUTE,
+        ty: wgpu::BindingType::Buffer {
+            ty,
+            has_dynamic_offset: false,
+            min_binding_size: None,
+        },
+        count: None,
+    };
+    let mut layout_entries: Vec<wgpu::BindGroupLayoutEntry> = uniforms
+        .iter()
+        .map(|(binding, _)| buffer(*binding, wgpu::BufferBindingType::Uniform))
+        .collect();
+    layout_entries.push(buffer(
+        phongc::compute::SAMPLES_BINDING,
+        wgpu::BufferBindingType::Storage { read_only: true },
+    ));
+    layout_entries.push(buffer(
+        phongc::compute::RESULTS_BINDING,
+        wgpu::BufferBindingType::Storage { read_only: false },
+    ));
+    let bind_group_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("cross-check"),
+        entries: &layout_entries,
+    });
+    let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some("cross-check"),
+        bind_group_layouts: &[Some(&bind_group_layout)],
+        immediate_size: 0,
+    });
+    let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+        label: Some("cross-check"),
+        layout: Some(&pipeline_layout),
+        module: &shader,
+        entry_point: Some(phongc::compute::ENTRY),
+        compilation_options: Default::default(),
+        cache: None,
+    });
+    (pipeline, bind_group_layout)
 }

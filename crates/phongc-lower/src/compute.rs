@@ -45,11 +45,14 @@ fn storage(
     )
 }
 
-pub(crate) fn entry(
+/// The sample and result buffers (`samples`, `results`) and the type of the invocation
+/// id.
+fn buffers(
     cx: &mut ModuleContext,
-    shade: naga::Handle<naga::Function>,
-    parameters: &[ShadeInput],
-    plan_two_sided: bool,
+) -> (
+    naga::Handle<naga::GlobalVariable>,
+    naga::Handle<naga::GlobalVariable>,
+    naga::Handle<Type>,
 ) {
     let t = cx.types;
     let member = |name: &str, offset| StructMember {
@@ -113,6 +116,17 @@ pub(crate) fn entry(
         Span::UNDEFINED,
     );
 
+    (samples, results, uvec3)
+}
+
+pub(crate) fn entry(
+    cx: &mut ModuleContext,
+    shade: naga::Handle<naga::Function>,
+    parameters: &[ShadeInput],
+    plan_two_sided: bool,
+) {
+    let (samples, results, uvec3) = buffers(cx);
+    let t = cx.types;
     let mut f = FunctionBuilder::new(COMPUTE_ENTRY);
     let id = f.argument(
         "id",

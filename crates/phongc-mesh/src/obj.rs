@@ -609,9 +609,40 @@ impl Parsed {
             });
         }
         self.check_indices()?;
-        let point = |corner: &Corner| self.positions[corner.position as usize].map(f64::from);
+        let triangles = self.triangles();
+        let mut smoothing = self
+            .faces
+            .iter()
+            .map(|f| f.smoothing)
+            .filter(|&s| s != FACETED);
+        let first = smoothing.next();
+        let single_group = smoothing.all(|s| Some(s) == first);
+        let mut slots = SmoothSlots::new(single_group, self.positions.len());
+        let mut sums: Vec<P3> = Vec::new();
+        self.accumulate_smooth_normals(&triangles, &mut slots, &mut sums);
+        let splits = self
+            .corners
+            .iter()
+            .any(|c| c.uv != NONE || c.normal != NONE)
+            || self.faces.iter().any(|f| f.smoothing == FACETED);
+        if single_group && !splits {
+            return Ok(self.one_vertex_per_position(&triangles, &slots, &sums));
+        }
+        let mesh = self.indexed_mesh(&triangles, &mut slots, &mut sums);
+        Ok(ObjFile {
+            mesh,
+            warnings: self.warnings,
+        })
+    }
 
-        // Triangles as their face and three global corner indices, each face's in a row.
+    fn point(&self, corner: &Corner) -> P3 {
+        self.positions[corner.position as usize].map(f64::from)
+    }
+
+    /// Every face triangulated: each triangle as its face and three global corner
+    /// indices, each face's in a row.
+    fn triangles(&self) -> Vec<[u32; 4]> {
+        let point = |corner: &Corner| self.point(corner);
         let mut triangles: Vec<[u32; 4]> = Vec::with_capacity(self.corners.len());
         let mut local = Vec::new();
         let mut points: Vec<P3> = Vec::new();
@@ -634,16 +665,19 @@ impl Parsed {
                 ]
             }));
         }
-        let mut smoothing = self
-            .faces
-            .iter()
-            .map(|f| f.smoothing)
-            .filter(|&s| s != FACETED);
-        let first = smoothing.next();
-        let single_group = smoothing.all(|s| Some(s) == first);
-        let mut slots = SmoothSlots::new(single_group, self.positions.len());
-        let mut sums: Vec<P3> = Vec::new();
-        for &[f, c0, c1, c2] in &triangles {
+        triangles
+    }
+
+    /// Adds each smooth triangle's angle-weighted normal to the sum of every corner of it
+    /// that has no `vn`, per (position, smoothing group) slot.
+    fn accumulate_smooth_normals(
+        &self,
+        triangles: &[[u32; 4]],
+        slots: &mut SmoothSlots,
+        sums: &mut Vec<P3>,
+    ) {
+        let point = |corner: &Corner| self.point(corner);
+        for &[f, c0, c1, c2] in triangles {
             let face = &self.faces[f as usize];
             if face.smoothing == FACETED {
                 continue;
@@ -659,7 +693,7 @@ impl Parsed {
             };
             for (corner, angle) in corners.iter().zip(angles) {
                 if corner.normal == NONE {
-                    let slot = slots.get(corner.position, face.smoothing, &mut sums);
+                    let slot = slots.get(corner.position, face.smoothing, sums);
                     let sum = &mut sums[slot as usize];
                     for k in 0..3 {
                         sum[k] += angle * normal[k];
@@ -667,6 +701,17 @@ impl Parsed {
                 }
             }
         }
+    }
+
+    /// One output vertex per distinct (position, uv, normal source): a `vn`, a faceted
+    /// face's normal, or a smoothing slot's sum.
+    fn indexed_mesh(
+        &self,
+        triangles: &[[u32; 4]],
+        slots: &mut SmoothSlots,
+        sums: &mut Vec<P3>,
+    ) -> MeshData {
+        let point = |corner: &Corner| self.point(corner);
         let faceted: Vec<P3> = self
             .faces
             .iter()
@@ -679,17 +724,6 @@ impl Parsed {
                 unit_or_zero(newell_normal(&points))
             })
             .collect();
-
-        let splits = self
-            .corners
-            .iter()
-            .any(|c| c.uv != NONE || c.normal != NONE)
-            || self.faces.iter().any(|f| f.smoothing == FACETED);
-        if single_group && !splits {
-            return Ok(self.one_vertex_per_position(&triangles, &slots, &sums));
-        }
-
-        // One output vertex per distinct (position, uv, normal source).
         let mut mesh = MeshData::default();
         let mut vertex_of: HashMap<(u32, u32, u64), u32, BuildHasherDefault<MixHasher>> =
             HashMap::default();
@@ -707,7 +741,7 @@ impl Parsed {
                     faceted[face as usize].map(|x| x as f32),
                 )
             } else {
-                let slot = slots.get(corner.position, smoothing, &mut sums);
+                let slot = slots.get(corner.position, smoothing, sums);
                 (
                     2 << 32 | u64::from(slot),
                     unit_or_zero(sums[slot as usize]).map(|x| x as f32),
@@ -730,16 +764,13 @@ impl Parsed {
                 })
         };
         mesh.indices.reserve(triangles.len() * 3);
-        for &[f, c0, c1, c2] in &triangles {
+        for &[f, c0, c1, c2] in triangles {
             for c in [c0, c1, c2] {
-                let index = output_index(f, c, &mut mesh, &mut slots);
+                let index = output_index(f, c, &mut mesh, slots);
                 mesh.indices.push(index);
             }
         }
-        Ok(ObjFile {
-            mesh,
-            warnings: self.warnings,
-        })
+        mesh
     }
 }
 

@@ -25,7 +25,8 @@ impl Bound {
     /// plus one for an f32 error that straddles it, and at most 0.1% of the pixels more
     /// than one level off.
     pub const CROSS_CHECK: Bound = Bound {
-        max_levels: 2,
+        // The number `model = auto`'s default budget is, decided once (phongc-check).
+        max_levels: phongc::DEFAULT_MAX_ERROR as u8,
         min_share_within_one: 0.999,
         min_compared_share: 0.5,
     };

@@ -341,10 +341,3 @@ impl CompiledShader {
         phongc_emit::write_spirv(&self.validated).map_err(|e| self.internal(e))
     }
 }
-
-/// The numerical cross-check's compute module for `plan` (entry point `cs_main`), validated:
-/// the same lighting code as the shader's, evaluated over a buffer of samples.
-pub fn compute_module(plan: &LightingPlan) -> Result<Validated, Error> {
-    phongc_emit::validate(phongc_lower::lower_compute(plan))
-        .map_err(|e| Error::internal(&plan.name, e))
-}

@@ -19,6 +19,7 @@
 
 mod auto;
 mod compile;
+pub mod compute;
 mod error;
 mod inputs;
 mod manifest;
@@ -32,25 +33,24 @@ mod write;
 pub use auto::{AutoChoice, Candidate, CompileOptions, EVALUATION_SIZE};
 pub use compile::{
     Compilation, CompiledShader, Source, compile, compile_scene, compile_str, compile_with,
-    compute_module,
 };
 pub use error::Error;
 pub use inputs::{load_sources, phong_files};
 pub use outputs::{BuildOptions, BuildReport, GlslOptions, OutputFile, Target, Targets};
-/// The compute cross-check's buffer layout.
-pub use phongc_lower::{
-    COMPUTE_ENTRY, RESULTS_BINDING, SAMPLE_FLOATS, SAMPLES_BINDING, WORKGROUP_SIZE,
-};
 /// The entry points every generated module has (SPEC §4).
 pub use phongc_lower::{FRAGMENT_ENTRY, VERTEX_ENTRY};
-pub use stats::{StageSize, spirv_function_instructions};
+pub use stats::StageSize;
+/// Sizes of generated code, for benchmarks.
+pub mod size {
+    pub use crate::stats::{StageSize, spirv_function_instructions};
+}
 pub use uber::{CompiledUber, compile_uber};
 pub use variants::Variants;
 pub use write::write_atomically;
 
 /// The checked program's types: materials, shaders, scenes.
 pub use phongc_check::program;
-pub use phongc_check::{LIBRARY_NAME, LIBRARY_SOURCE, MAX_LIGHTS, Program};
+pub use phongc_check::{DEFAULT_MAX_ERROR, LIBRARY_NAME, LIBRARY_SOURCE, MAX_LIGHTS, Program};
 pub use phongc_emit::{GlslClipSpace, GlslNames, GlslStage, GlslVersion, Validated};
 pub use phongc_front::{Code, Diagnostic, Severity, SourceMap, Span, limits};
 /// The lighting plan's types: what a shader needs from the host.

@@ -40,43 +40,7 @@ impl<F: super::TargetFormat> SceneRenderer<'_, F> {
             label: Some("primitive ids"),
             source: wgpu::ShaderSource::Wgsl(Cow::Borrowed(ID_SHADER)),
         });
-        let index_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("object index"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::FRAGMENT,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: true,
-                    min_binding_size: wgpu::BufferSize::new(16),
-                },
-                count: None,
-            }],
-        });
-        let objects = &self.scene.objects;
-        let stride = u64::from(device.limits().min_uniform_buffer_offset_alignment).max(16);
-        let mut indices = vec![0u8; (stride as usize) * objects.len().max(1)];
-        for i in 0..objects.len() {
-            let at = i * stride as usize;
-            indices[at..at + 4].copy_from_slice(&(i as u32).to_le_bytes());
-        }
-        let index_buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("object indices"),
-            contents: &indices,
-            usage: wgpu::BufferUsages::UNIFORM,
-        });
-        let index_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("object index"),
-            layout: &index_layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
-                    buffer: &index_buffer,
-                    offset: 0,
-                    size: wgpu::BufferSize::new(16),
-                }),
-            }],
-        });
+        let (index_layout, index_group, stride) = object_indices(device, self.scene.objects.len());
         // One id pipeline per colour pipeline's variant and state (depth always written).
         let pipelines: Vec<wgpu::RenderPipeline> = self
             .scene
@@ -173,4 +137,49 @@ fn id_pipeline(
         multiview_mask: None,
         cache: None,
     })
+}
+
+/// The object indices the id fragment stage reads: one 16-byte entry per object at
+/// `stride`, bound at a dynamic offset (layout, bind group, stride).
+fn object_indices(
+    device: &wgpu::Device,
+    count: usize,
+) -> (wgpu::BindGroupLayout, wgpu::BindGroup, u64) {
+    let index_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("object index"),
+        entries: &[wgpu::BindGroupLayoutEntry {
+            binding: 0,
+            visibility: wgpu::ShaderStages::FRAGMENT,
+            ty: wgpu::BindingType::Buffer {
+                ty: wgpu::BufferBindingType::Uniform,
+                has_dynamic_offset: true,
+                min_binding_size: wgpu::BufferSize::new(16),
+            },
+            count: None,
+        }],
+    });
+    let stride = u64::from(device.limits().min_uniform_buffer_offset_alignment).max(16);
+    let mut indices = vec![0u8; (stride as usize) * count.max(1)];
+    for i in 0..count {
+        let at = i * stride as usize;
+        indices[at..at + 4].copy_from_slice(&(i as u32).to_le_bytes());
+    }
+    let index_buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some("object indices"),
+        contents: &indices,
+        usage: wgpu::BufferUsages::UNIFORM,
+    });
+    let index_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("object index"),
+        layout: &index_layout,
+        entries: &[wgpu::BindGroupEntry {
+            binding: 0,
+            resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                buffer: &index_buffer,
+                offset: 0,
+                size: wgpu::BufferSize::new(16),
+            }),
+        }],
+    });
+    (index_layout, index_group, stride)
 }

@@ -32,7 +32,7 @@ pub fn optimised_instructions(words: &[u32], passes: &[&str], scratch: &Path) ->
         .chunks_exact(4)
         .map(|c| u32::from_le_bytes([c[0], c[1], c[2], c[3]]))
         .collect();
-    phongc::spirv_function_instructions(&words)
+    phongc::size::spirv_function_instructions(&words)
 }
 
 /// (inlined, after -O) instruction counts of each stage: [vertex, fragment].

@@ -183,3 +183,51 @@ fn the_streamed_manifest_is_valid_json_with_every_entry() {
         assert!(text.ends_with("}\n"));
     }
 }
+
+/// SPEC §4: scene objects whose shaders are the same as an earlier shader's (a `shader`
+/// block's or an object's) share its files, which each object's manifest record lists,
+/// naming the shader that wrote them. A rebuild without the objects removes their files.
+#[test]
+fn objects_of_one_variant_share_one_set_of_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = "shader solo { material = ruby; model = phong; lights = [directional] }\n\
+        scene s { light sun { direction = (0, 0, -1) }\n\
+        object a { mesh = cube; material = ruby }\n\
+        object b { mesh = plane; material = ruby }\n\
+        object c { mesh = cube; material = gold } }";
+    let compilation = crate::compile_str("s.phong", text);
+    let wgsl = crate::BuildOptions::new(crate::Targets::only(&[crate::Target::Wgsl]));
+    let report = compilation.build_into(dir.path(), &wgsl).unwrap();
+    assert_eq!((report.shaders, report.variants), (4, 2));
+    // solo (whose variant the ruby objects share), s.c, and the manifest.
+    assert_eq!(
+        names(dir.path()),
+        ["manifest.json", "s.c.wgsl", "solo.wgsl"]
+    );
+    let manifest: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("manifest.json")).unwrap()).unwrap();
+    let entry = |name: &str| {
+        manifest["shaders"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|e| e["name"] == name)
+            .unwrap()
+            .clone()
+    };
+    let (solo, a, b) = (entry("solo"), entry("s.a"), entry("s.b"));
+    assert_eq!(
+        (&a["files_of"], &b["files_of"]),
+        (&"solo".into(), &"solo".into())
+    );
+    assert_eq!((&a["files"], &b["files"]), (&solo["files"], &solo["files"]));
+    assert!(solo.get("files_of").is_none() && entry("s.c").get("files_of").is_none());
+    let report = crate::compile_str(
+        "t.phong",
+        "shader solo { material = ruby; model = phong; lights = [directional] }",
+    )
+    .build_into(dir.path(), &wgsl)
+    .unwrap();
+    assert_eq!(report.removed, ["s.c.wgsl"]);
+    assert_eq!(names(dir.path()), ["manifest.json", "solo.wgsl"]);
+}
