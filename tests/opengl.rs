@@ -51,9 +51,26 @@ fn mat4_bytes(m: DMat4) -> Vec<u8> {
         .collect()
 }
 
+/// Which vertex of a triangle GL takes flat varyings from, and what the host does about it.
+#[derive(Clone, Copy, PartialEq, Debug)]
+enum Host {
+    /// `glProvokingVertex(GL_FIRST_VERTEX_CONVENTION)`, as a desktop GL 3.2+ host can.
+    FirstVertex,
+    /// GL's default, the last vertex, as in OpenGL ES and WebGL2 (which cannot change it),
+    /// with each triangle drawn (b, c, a) where the manifest says `provoking_vertex: first`.
+    LastVertexReordered,
+    /// The last vertex, with the mesh drawn as given: what a host that ignores the
+    /// manifest gets.
+    LastVertexAsGiven,
+}
+
 /// Draws `scene_name` of `file` through GL and returns RGBA8 rows from the top, with the
 /// scene.
 fn draw(file: &str, scene_name: &str) -> (Vec<u8>, Scene) {
+    draw_as(file, scene_name, Host::FirstVertex)
+}
+
+fn draw_as(file: &str, scene_name: &str, host: Host) -> (Vec<u8>, Scene) {
     let path = phongc_tests::repo_root()
         .join("shaders/examples")
         .join(file);
@@ -81,7 +98,9 @@ fn draw(file: &str, scene_name: &str) -> (Vec<u8>, Scene) {
     gl.framebuffer(SIZE, scene.background);
     // SAFETY: GL calls on the current context, with buffers that outlive the draws.
     unsafe {
-        gl.provoking_vertex_first();
+        if host == Host::FirstVertex {
+            gl.provoking_vertex_first();
+        }
 
         for (object, shader) in scene.objects.iter().zip(&shaders) {
             // A host finds an object's record by its name, and its files in the record.
@@ -135,7 +154,16 @@ fn draw(file: &str, scene_name: &str) -> (Vec<u8>, Scene) {
                 g.enable_vertex_attrib_array(location);
                 g.vertex_attrib_pointer_f32(location, components, glow::FLOAT, false, 0, 0);
             }
-            let indices: Vec<u8> = mesh.indices.iter().flat_map(|i| i.to_le_bytes()).collect();
+            let reorder = host == Host::LastVertexReordered && entry["provoking_vertex"] == "first";
+            let order: Vec<u32> = if reorder {
+                mesh.indices
+                    .chunks_exact(3)
+                    .flat_map(|t| [t[1], t[2], t[0]])
+                    .collect()
+            } else {
+                mesh.indices.clone()
+            };
+            let indices: Vec<u8> = order.iter().flat_map(|i| i.to_le_bytes()).collect();
             let index_buffer = g.create_buffer().unwrap();
             g.bind_buffer(glow::ELEMENT_ARRAY_BUFFER, Some(index_buffer));
             g.buffer_data_u8_slice(glow::ELEMENT_ARRAY_BUFFER, &indices, glow::STATIC_DRAW);
@@ -218,4 +246,23 @@ fn an_opengl_host_binding_by_manifest_names_matches_the_cpu_reference() {
     ] {
         check(file, scene);
     }
+}
+
+/// SPEC §6 on a host that takes flat varyings from the last vertex, as OpenGL ES and
+/// WebGL2 do: drawing each triangle (b, c, a) where the manifest says
+/// `provoking_vertex: first` gives the reference's image; the mesh drawn as given does not.
+#[test]
+fn a_last_vertex_host_reordering_by_the_manifest_matches_the_cpu_reference() {
+    let (image, scene) = draw_as("flat.phong", "flat_demo", Host::LastVertexReordered);
+    gl_context::assert_same_image("flat, last vertex, reordered", &image, &scene, SIZE);
+    let (unordered, _) = draw_as("flat.phong", "flat_demo", Host::LastVertexAsGiven);
+    let differ = unordered
+        .chunks(4)
+        .zip(image.chunks(4))
+        .filter(|(a, b)| a.iter().zip(b.iter()).any(|(x, y)| x.abs_diff(*y) > 1))
+        .count();
+    assert!(
+        differ > 1000,
+        "only {differ} pixels change without the reordering"
+    );
 }

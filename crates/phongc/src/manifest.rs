@@ -38,6 +38,11 @@ pub(crate) struct Entry {
     /// absent for an opaque one.
     #[serde(skip_serializing_if = "Option::is_none")]
     alpha: Option<AlphaRecord>,
+    /// For a flat shader, the vertex of each triangle it is lit at (SPEC §6): WebGPU's
+    /// and Vulkan's first. A host whose flat varyings take the last (OpenGL ES, WebGL2,
+    /// OpenGL's default) draws each triangle (a, b, c) as (b, c, a).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    provoking_vertex: Option<&'static str>,
 }
 
 #[derive(Serialize)]
@@ -225,6 +230,9 @@ pub(crate) fn entry(
             front: a.front,
             back: a.back,
         }),
+        provoking_vertex: (shader.plan.equation.color_interpolation
+            == phongc_plan::VaryingInterpolation::Flat)
+            .then_some("first"),
     }
 }
 
