@@ -80,3 +80,35 @@ fn max_error_is_in_levels_on_both_sides_of_one() {
     assert_eq!(budget("1"), Some(1.0));
     assert_eq!(budget("0.01 * 255"), Some(0.01 * 255.0));
 }
+
+/// `Program::shaders_in` derives exactly the shaders `Program::shaders` lists at those
+/// positions, across the boundary between `shader` blocks and scenes, between scenes, and
+/// past a scene with no objects.
+#[test]
+fn shaders_in_is_a_window_onto_shaders() {
+    let (program, diagnostics) = check_text(
+        "shader a { material = ruby; model = phong; lights = [point] }\n\
+         shader b { material = gold; model = flat; lights = [point] }\n\
+         scene s { light sun { direction = (0, 0, -1) }\n\
+           object x { mesh = cube; material = jade }\n object y { mesh = plane; material = ruby } }\n\
+         scene empty { light sun { direction = (0, 0, -1) } }\n\
+         scene t { light lamp { position = (1, 1, 1) }\n\
+           object p { mesh = cube; material = pearl }\n object q { mesh = cube; material = gold }\n\
+           object r { mesh = plane; material = jade } }",
+    );
+    assert!(
+        diagnostics.iter().all(|d| d.severity() != phongc_front::Severity::Error),
+        "{diagnostics:?}"
+    );
+    let all: Vec<Shader> = program.shaders().collect();
+    let names: Vec<&str> = all.iter().map(|s| s.name.as_str()).collect();
+    assert_eq!(names, ["a", "b", "s.x", "s.y", "t.p", "t.q", "t.r"]);
+    assert_eq!(program.shader_count(), all.len());
+    for start in 0..=all.len() {
+        for end in start..=all.len() + 2 {
+            let expected: Vec<&Shader> = all.iter().skip(start).take(end - start).collect();
+            let window = program.shaders_in(start..end);
+            assert_eq!(window.iter().collect::<Vec<_>>(), expected, "{start}..{end}");
+        }
+    }
+}
