@@ -97,7 +97,9 @@ fn shaders_in_is_a_window_onto_shaders() {
            object r { mesh = plane; material = jade } }",
     );
     assert!(
-        diagnostics.iter().all(|d| d.severity() != phongc_front::Severity::Error),
+        diagnostics
+            .iter()
+            .all(|d| d.severity() != phongc_front::Severity::Error),
         "{diagnostics:?}"
     );
     let all: Vec<Shader> = program.shaders().collect();
@@ -108,7 +110,11 @@ fn shaders_in_is_a_window_onto_shaders() {
         for end in start..=all.len() + 2 {
             let expected: Vec<&Shader> = all.iter().skip(start).take(end - start).collect();
             let window = program.shaders_in(start..end);
-            assert_eq!(window.iter().collect::<Vec<_>>(), expected, "{start}..{end}");
+            assert_eq!(
+                window.iter().collect::<Vec<_>>(),
+                expected,
+                "{start}..{end}"
+            );
         }
     }
 }
