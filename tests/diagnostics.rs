@@ -108,6 +108,10 @@ code_tests! {
         "scene s { camera { fov = ⟦0.785⟧ } }", Some("fov = 45.0");
     w0004_lit_shader_without_lights: Suspicious,
         "shader ⟦s⟧ { material = ruby; model = phong }", Some("or use `model = unlit`");
+    w0004_texture_on_a_mesh_without_uvs: Suspicious,
+        "material m : white_plastic { diffuse = texture(\"../shaders/scenes/bands.png\") }\n\
+         scene s { light l { direction = (0, 0, -1) }\n object o { ⟦mesh⟧ = \"data/no_uvs.obj\"; material = m } }",
+        Some("export the mesh with UVs");
     w0004_black_material: Suspicious,
         "material m { shininess = 10 }\nshader s { material = ⟦m⟧; model = unlit }", Some("set its `diffuse`");
 }

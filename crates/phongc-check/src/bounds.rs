@@ -7,8 +7,9 @@ use crate::value::Evaluator;
 use phongc_front::ast::Expr;
 
 /// The largest coordinate magnitude of a position in a scene (an object's translation,
-/// the camera's eye and target, a point light's position).
-pub const MAX_COORDINATE: f64 = 1e9;
+/// the camera's eye and target, a point light's position): the OBJ reader's bound on a
+/// vertex, decided there.
+pub const MAX_COORDINATE: f64 = phongc_mesh::MAX_COORDINATE;
 /// The range of an object's scale factors, in magnitude.
 pub const SCALE_RANGE: (f64, f64) = (1e-6, 1e6);
 

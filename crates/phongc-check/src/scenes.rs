@@ -352,6 +352,42 @@ fn scale(props: &Props<'_>, eval: &mut Evaluator<'_>, default: Vec3) -> Option<V
     }
 }
 
+/// A W0004 where a textured material meets an OBJ mesh whose corners all have the same
+/// texture coordinate (a file without `vt`): the texture would show one colour.
+fn untextured_mesh(
+    eval: &mut Evaluator<'_>,
+    span: phongc_front::Span,
+    mesh: &crate::program::Mesh,
+    materials: [Option<&crate::program::Material>; 2],
+) {
+    use crate::program::{Coefficient, Mesh};
+    let Mesh::Obj(obj) = mesh else {
+        return;
+    };
+    let textured = materials.into_iter().flatten().any(|m| {
+        [&m.diffuse, &m.ambient]
+            .into_iter()
+            .any(|c| matches!(c, Coefficient::Texture { .. }))
+    });
+    let uvs = &obj.data.uvs;
+    if textured && uvs.iter().all(|uv| *uv == uvs[0]) {
+        eval.diagnostics.push(
+            Diagnostic::new(
+                Code::Suspicious,
+                format!(
+                    "`{}` has no texture coordinates, so a texture shows one colour on it",
+                    obj.path.display()
+                ),
+                span,
+                "every corner has the same UV",
+            )
+            .with_help(
+                "export the mesh with UVs (`vt` lines), or use a colour instead of a texture",
+            ),
+        );
+    }
+}
+
 fn check_object(
     block: &Block,
     name: &Ident,
@@ -421,10 +457,19 @@ fn check_object(
     let model = model?;
     let sides = sides?;
     let separate_specular = separate_specular?;
+    let (mesh, material) = (mesh?, material?);
+    if let Some(p) = props.property("mesh") {
+        untextured_mesh(
+            eval,
+            p.name.span,
+            &mesh,
+            [Some(&material), sides.back_material.as_ref()],
+        );
+    }
     Some(Object {
         name: name.name.clone(),
-        mesh: mesh?,
-        material: material?,
+        mesh,
+        material,
         model,
         specular: specular.unwrap_or(Some(default_specular(model)))?,
         power: power.unwrap_or(Some(PowerForm::Exact))?,

@@ -15,6 +15,6 @@ mod triangulate;
 
 pub use data::MeshData;
 pub use obj::{
-    Element, MAX_FACE_CORNERS, MAX_FILE_BYTES, ObjError, ObjErrorKind, ObjFile, ObjWarning,
-    ObjWarningKind, parse_obj, read_obj,
+    Element, MAX_COORDINATE, MAX_FACE_CORNERS, MAX_FILE_BYTES, ObjError, ObjErrorKind, ObjFile,
+    ObjWarning, ObjWarningKind, parse_obj, read_obj,
 };

@@ -27,6 +27,11 @@ pub const MAX_FILE_BYTES: u64 = 512 << 20;
 /// The most corners one face may have.
 pub const MAX_FACE_CORNERS: usize = 4096;
 
+/// The largest magnitude of a coordinate in a scene, a vertex's included: with it (and the
+/// bounds on scale), every vector a shader normalizes has a length it accepts. The
+/// checker bounds the scene's own positions by the same number.
+pub const MAX_COORDINATE: f64 = 1e9;
+
 /// A parsed OBJ file: its triangles and what was accepted but not drawn.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ObjFile {
@@ -99,6 +104,9 @@ pub enum ObjErrorKind {
     /// A number beyond f32, which the mesh is stored in.
     #[error("`{0}` is beyond the range of f32")]
     OutOfRange(String),
+    /// A vertex coordinate beyond [`MAX_COORDINATE`] in magnitude.
+    #[error("vertex coordinate `{0}` is beyond ±1e9, the bound on coordinates in a scene")]
+    CoordinateOutOfRange(String),
     /// A vertex colour component outside 0..1.
     #[error("vertex colour component `{0}` is outside 0..1")]
     ColorOutOfRange(String),
@@ -398,6 +406,11 @@ impl Parsed {
         match keyword {
             b"v" => {
                 let count = numbers(tokens, &mut values)?;
+                for (c, text) in values[..3].iter().zip(text_tokens(text).skip(1)) {
+                    if c.abs() > MAX_COORDINATE {
+                        return Err(ObjErrorKind::CoordinateOutOfRange(lossy(text)));
+                    }
+                }
                 let p = [values[0], values[1], values[2]].map(|c| c as f32);
                 let color = match count {
                     3 | 4 => None,
@@ -487,14 +500,17 @@ impl Parsed {
     fn face<'t>(
         &mut self,
         line: u32,
-        tokens: impl Iterator<Item = &'t [u8]>,
+        mut tokens: impl Iterator<Item = &'t [u8]>,
     ) -> Result<(), ObjErrorKind> {
         let start = self.corners.len();
-        for token in tokens {
-            let corner = self.corner(token)?;
+        while let Some(token) = tokens.next() {
             if self.corners.len() - start >= MAX_FACE_CORNERS {
-                return Err(ObjErrorKind::TooManyCorners(self.corners.len() - start + 1));
+                // The whole face's count, so that the message says how far over it is.
+                let corners = self.corners.len() - start + 1 + tokens.count();
+                self.corners.truncate(start);
+                return Err(ObjErrorKind::TooManyCorners(corners));
             }
+            let corner = self.corner(token)?;
             self.corners.push(corner);
         }
         let len = self.corners.len() - start;

@@ -423,3 +423,39 @@ fn a_face_naming_missing_vt_or_vn_loses_it_with_a_warning() {
     // A position past the file's is still an error.
     assert!(parse_obj(format!("{triangle}f 1 2 4\n").as_bytes()).is_err());
 }
+
+/// A face over the corner limit is reported with its own count of corners.
+#[test]
+fn a_face_over_the_corner_limit_says_how_many_corners_it_has() {
+    let mut file = String::from("v 0 0 0\nv 1 0 0\nv 0 1 0\nf");
+    for i in 0..20_000 {
+        file += &format!(" {}", i % 3 + 1);
+    }
+    file.push('\n');
+    let error = parse_obj(file.as_bytes()).expect_err("over the limit");
+    assert_eq!(
+        (error.line, &error.kind),
+        (Some(4), &ObjErrorKind::TooManyCorners(20_000))
+    );
+    assert!(
+        error.to_string().contains("a face with 20000 corners"),
+        "{error}"
+    );
+}
+
+/// Vertex coordinates beyond the scene bound (1e9) are errors at their line, where before
+/// anything up to f32's range passed and the two renderers then disagreed; a
+/// georeferenced model at 4.2e6 still reads.
+#[test]
+fn vertex_coordinates_are_bounded_as_scene_coordinates_are() {
+    for far in ["1e20", "-3.4e38", "1.5e9"] {
+        let file = format!("v 0 0 0\nv 1 0 0\nv 0 {far} 0\nf 1 2 3\n");
+        let error = parse_obj(file.as_bytes()).expect_err(far);
+        assert_eq!(
+            (error.line, &error.kind),
+            (Some(3), &ObjErrorKind::CoordinateOutOfRange(far.into()))
+        );
+    }
+    let geo = "v 4200000 0 0\nv 4200001 0 0\nv 4200000 1 0\nf 1 2 3\n";
+    assert!(parse_obj(geo.as_bytes()).is_ok());
+}
