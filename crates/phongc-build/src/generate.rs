@@ -419,62 +419,49 @@ fn raw_string(text: &str) -> String {
     format!("r{hashes}\"{text}\"{hashes}")
 }
 
-/// The shader's name, key, flags and entry points.
+/// The shader's name, key, flags and entry points, each with its doc comment.
 fn constants(out: &mut String, shader: &CompiledShader) {
     let plan = &shader.plan;
-    let _ = writeln!(out, "    /// Its name in the program.");
-    let _ = writeln!(out, "    pub const NAME: &str = {:?};", shader.name());
-    let _ = writeln!(
-        out,
-        "    /// Equal for two shaders exactly when their code is the same."
-    );
-    let _ = writeln!(
-        out,
-        "    pub const VARIANT_KEY: &str = {:?};",
-        plan.variant_key()
-    );
-    let _ = writeln!(
-        out,
-        "    /// Whether back faces are drawn too (no culling) and lit as back faces."
-    );
-    let _ = writeln!(
-        out,
-        "    pub const TWO_SIDED: bool = {};",
-        plan.equation.two_sided.is_some()
-    );
-    let _ = writeln!(
-        out,
-        "    /// Whether it is drawn after the opaque shaders, blended src-alpha / \
-         one-minus-src-alpha, without writing depth (a material alpha below 1)."
-    );
-    let _ = writeln!(
-        out,
-        "    pub const TRANSLUCENT: bool = {};",
-        plan.equation.alpha.is_some()
-    );
-    let _ = writeln!(
-        out,
-        "    /// For a flat shader, the vertex of each triangle it is lit at (`\"first\"`, as \
-         in WebGPU and Vulkan); hosts that take the last draw `super::last_vertex_order`."
-    );
     let flat = plan.equation.color_interpolation == phongc::plan::VaryingInterpolation::Flat;
-    let _ = writeln!(
-        out,
-        "    pub const PROVOKING_VERTEX: Option<&str> = {};",
-        if flat { "Some(\"first\")" } else { "None" }
-    );
-    let _ = writeln!(out, "    /// The vertex entry point.");
-    let _ = writeln!(
-        out,
-        "    pub const VERTEX_ENTRY: &str = {:?};",
-        phongc::VERTEX_ENTRY
-    );
-    let _ = writeln!(out, "    /// The fragment entry point.");
-    let _ = writeln!(
-        out,
-        "    pub const FRAGMENT_ENTRY: &str = {:?};",
-        phongc::FRAGMENT_ENTRY
-    );
+    let items = [
+        (
+            "Its name in the program.",
+            format!("NAME: &str = {:?}", shader.name()),
+        ),
+        (
+            "Equal for two shaders exactly when their code is the same.",
+            format!("VARIANT_KEY: &str = {:?}", plan.variant_key()),
+        ),
+        (
+            "Whether back faces are drawn too (no culling) and lit as back faces.",
+            format!("TWO_SIDED: bool = {}", plan.equation.two_sided.is_some()),
+        ),
+        (
+            "Whether it is drawn after the opaque shaders, blended src-alpha / \
+             one-minus-src-alpha, without writing depth (a material alpha below 1).",
+            format!("TRANSLUCENT: bool = {}", plan.equation.alpha.is_some()),
+        ),
+        (
+            "For a flat shader, the vertex of each triangle it is lit at (`\"first\"`, as \
+             in WebGPU and Vulkan); hosts that take the last draw `super::last_vertex_order`.",
+            format!(
+                "PROVOKING_VERTEX: Option<&str> = {}",
+                if flat { "Some(\"first\")" } else { "None" }
+            ),
+        ),
+        (
+            "The vertex entry point.",
+            format!("VERTEX_ENTRY: &str = {:?}", phongc::VERTEX_ENTRY),
+        ),
+        (
+            "The fragment entry point.",
+            format!("FRAGMENT_ENTRY: &str = {:?}", phongc::FRAGMENT_ENTRY),
+        ),
+    ];
+    for (doc, item) in items {
+        let _ = writeln!(out, "    /// {doc}");
+        let _ = writeln!(out, "    pub const {item};");
+    }
 }
 
 /// The shader's code: WGSL and SPIR-V, and MSL and HLSL where asked for.

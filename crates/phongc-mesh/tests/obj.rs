@@ -210,11 +210,7 @@ fn polylines_points_and_free_form_are_warned_about_and_not_drawn() {
     let file = format!("{SQUARE}l 1 2\nf 1 2 3\nl 2 3 4\np 1\ncurv 0 1 1 2\nvp 0.5\nzz 1\n");
     let parsed = parse_obj(file.as_bytes()).expect("parses");
     assert_eq!(parsed.mesh.triangle_count(), 1);
-    let summary: Vec<(u32, usize, ObjWarningKind)> = parsed
-        .warnings
-        .iter()
-        .map(|w| (w.line, w.count, w.kind.clone()))
-        .collect();
+    let summary = warning_summary(&parsed);
     assert_eq!(
         summary,
         vec![
@@ -400,11 +396,7 @@ fn a_face_naming_missing_vt_or_vn_loses_it_with_a_warning() {
     ] {
         let file = format!("{triangle}# a comment\n{face}\n");
         let parsed = parse_obj(file.as_bytes()).unwrap_or_else(|e| panic!("{face}: {e}"));
-        let summary: Vec<(u32, usize, ObjWarningKind)> = parsed
-            .warnings
-            .iter()
-            .map(|w| (w.line, w.count, w.kind.clone()))
-            .collect();
+        let summary = warning_summary(&parsed);
         assert_eq!(
             summary,
             [(5, 3, ObjWarningKind::MissingData(element))],
@@ -458,4 +450,13 @@ fn vertex_coordinates_are_bounded_as_scene_coordinates_are() {
     }
     let geo = "v 4200000 0 0\nv 4200001 0 0\nv 4200000 1 0\nf 1 2 3\n";
     assert!(parse_obj(geo.as_bytes()).is_ok());
+}
+
+/// Each warning as (first line, count, kind).
+fn warning_summary(parsed: &phongc_mesh::ObjFile) -> Vec<(u32, usize, ObjWarningKind)> {
+    parsed
+        .warnings
+        .iter()
+        .map(|w| (w.line, w.count, w.kind.clone()))
+        .collect()
 }
