@@ -403,6 +403,11 @@ fn depth_state(translucent: bool) -> wgpu::DepthStencilState {
     }
 }
 
+/// The offset step of uniform ranges bound within one buffer (at least 16, a `vec4`).
+pub(crate) fn uniform_alignment(device: &wgpu::Device) -> u64 {
+    u64::from(device.limits().min_uniform_buffer_offset_alignment).max(16)
+}
+
 /// Bytes per row of a readback buffer: rows are padded to wgpu's copy alignment.
 pub(crate) fn padded_row(width: u32, bytes_per_pixel: u32) -> u32 {
     (width * bytes_per_pixel).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)

@@ -149,14 +149,19 @@ impl ClusterGrid {
             return None;
         }
         let tile = |ndc: f64, n: u32| {
-            let t = ((ndc + 1.0) / 2.0 * f64::from(n)).floor();
+            let t = tile_position(ndc, n);
             (t >= 0.0 && t < f64::from(n) + 1.0).then(|| (t as u32).min(n - 1))
         };
+        let z = self.slice_of(camera, depth);
+        Some(self.cluster(tile(ndc_x, self.tiles_x)?, tile(ndc_y, self.tiles_y)?, z))
+    }
+
+    /// The slice holding view depth `depth`, clamped into the grid.
+    fn slice_of(&self, camera: &FrustumCamera, depth: f64) -> u32 {
         let slice = ((depth / camera.near).ln() / (camera.far / camera.near).ln()
             * f64::from(self.slices))
         .floor();
-        let z = (slice.max(0.0) as u32).min(self.slices - 1);
-        Some(self.cluster(tile(ndc_x, self.tiles_x)?, tile(ndc_y, self.tiles_y)?, z))
+        (slice.max(0.0) as u32).min(self.slices - 1)
     }
 
     /// Every cluster's lights for `camera`: a light with a range is listed in each
@@ -216,14 +221,8 @@ impl ClusterGrid {
         if near.partial_cmp(&far).is_none_or(|o| o.is_gt()) {
             return;
         }
-        let slice_of = |d: f64| {
-            let s = ((d / camera.near).ln() / (camera.far / camera.near).ln()
-                * f64::from(self.slices))
-            .floor();
-            (s.max(0.0) as u32).min(self.slices - 1)
-        };
         let (sx, sy) = (camera.tan_half_fov_y * camera.aspect, camera.tan_half_fov_y);
-        for z in slice_of(near)..=slice_of(far) {
+        for z in self.slice_of(camera, near)..=self.slice_of(camera, far) {
             let (z0, z1) = (self.slice_start(camera, z), self.slice_start(camera, z + 1));
             // The part of the sphere's depth range in this slice bounds its NDC extent:
             // x / d is monotonic in d, so the extremes are at the two depths.
@@ -239,9 +238,8 @@ impl ClusterGrid {
             };
             // The tiles an NDC interval touches (none where it is off screen).
             let tiles = |(lo, hi): (f64, f64), n: u32| {
-                let tile = |v: f64| ((v + 1.0) / 2.0 * f64::from(n)).floor();
-                let first = tile(lo).max(0.0) as u32;
-                let last = tile(hi).min(f64::from(n) - 1.0);
+                let first = tile_position(lo, n).max(0.0) as u32;
+                let last = tile_position(hi, n).min(f64::from(n) - 1.0);
                 (last >= 0.0)
                     .then_some(first..=last as u32)
                     .into_iter()
@@ -289,6 +287,12 @@ impl ClusterGrid {
         }
         (lo, hi)
     }
+}
+
+/// Where NDC coordinate `ndc` falls among `n` tiles across [−1, 1], unclamped: tile `t`
+/// covers [t, t + 1).
+fn tile_position(ndc: f64, n: u32) -> f64 {
+    ((ndc + 1.0) / 2.0 * f64::from(n)).floor()
 }
 
 #[cfg(test)]

@@ -292,13 +292,17 @@ pub fn cross_check(
     width: u32,
     height: u32,
 ) -> Result<CrossCheck, RenderError> {
+    // One compilation serves both targets.
+    let shaders = phongc::compile_scene(scene)?;
+    let shaders: Vec<&CompiledShader> = shaders.iter().collect();
     let start = Instant::now();
     // The 8-bit renderer draws the primitive ids too: its meshes are uploaded once.
-    let renderer = scene_renderer::<Rgba8>(gpu, scene, width, height)?;
+    let renderer = SceneRenderer::<Rgba8>::new(gpu, scene, &shaders, width, height)?;
     let gpu_bytes = renderer.draw()?;
     let gpu_time = start.elapsed();
     let ids = renderer.draw_primitives()?;
-    let gpu_floats = render_gpu::<Rgba32Float>(gpu, scene, width, height)?.image;
+    let gpu_floats =
+        SceneRenderer::<Rgba32Float>::new(gpu, scene, &shaders, width, height)?.draw()?;
     let start = Instant::now();
     let frame = phongc_reference::render(scene, width, height)?;
     let cpu_time = start.elapsed();

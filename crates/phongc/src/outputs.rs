@@ -260,10 +260,12 @@ impl Compilation {
     /// first use (what `phongc build -v` prints), from the plans alone.
     pub fn variant_groups(&self) -> Result<Vec<(String, Vec<String>)>, Error> {
         let program = self.program_to_generate()?;
-        let source = ProgramShaders::new(program);
-        let mut names: Vec<Option<String>> = program.shaders().map(|s| Some(s.name)).collect();
-        Ok(source
-            .variants
+        // Each shader derived once, for its key and its name.
+        let (keys, mut names): (Vec<String>, Vec<Option<String>>) = program
+            .shaders()
+            .map(|shader| (phongc_plan::plan(&shader).variant_key(), Some(shader.name)))
+            .unzip();
+        Ok(Variants::from_keys(keys)
             .groups()
             .into_iter()
             .map(|(key, members)| {

@@ -156,7 +156,7 @@ impl SceneObjects {
         let mut mesh_of: HashMap<MeshKey, usize> = HashMap::new();
         let mut placed = Vec::with_capacity(scene.objects.len());
         let mut uniform_bytes: Vec<u8> = Vec::new();
-        let alignment = u64::from(device.limits().min_uniform_buffer_offset_alignment).max(16);
+        let alignment = super::uniform_alignment(device);
         for (object, shader) in scene.objects.iter().zip(shaders) {
             let variant = *variant_of
                 .entry(std::ptr::from_ref(shader.module))

@@ -41,16 +41,28 @@ impl<F: super::TargetFormat> SceneRenderer<'_, F> {
             source: wgpu::ShaderSource::Wgsl(Cow::Borrowed(ID_SHADER)),
         });
         let (index_layout, index_group, stride) = object_indices(device, self.scene.objects.len());
-        // One id pipeline per colour pipeline's variant and state (depth always written).
-        let pipelines: Vec<wgpu::RenderPipeline> = self
-            .scene
-            .pipelines
-            .iter()
-            .map(|(variant, state, _)| {
-                let variant = &self.scene.variants[*variant];
-                id_pipeline(device, variant, *state, (&ids, &index_layout), format)
-            })
-            .collect();
+        // One id pipeline per variant, front face and culling: depth is always written, so
+        // colour pipelines that differ only in blending share one. `id_of[p]` is colour
+        // pipeline p's.
+        let mut keys: Vec<(usize, wgpu::FrontFace, Option<wgpu::Face>)> = Vec::new();
+        let mut pipelines: Vec<wgpu::RenderPipeline> = Vec::new();
+        let mut id_of = Vec::with_capacity(self.scene.pipelines.len());
+        for &(variant, state, _) in &self.scene.pipelines {
+            let key = (variant, state.front_face, state.cull_mode);
+            let index = keys.iter().position(|k| *k == key).unwrap_or_else(|| {
+                let shared = &self.scene.variants[variant];
+                pipelines.push(id_pipeline(
+                    device,
+                    shared,
+                    state,
+                    (&ids, &index_layout),
+                    format,
+                ));
+                keys.push(key);
+                pipelines.len() - 1
+            });
+            id_of.push(index);
+        }
         let target = device.create_texture(&wgpu::TextureDescriptor {
             label: Some("primitive ids"),
             size: wgpu::Extent3d {
@@ -85,7 +97,7 @@ impl<F: super::TargetFormat> SceneRenderer<'_, F> {
             // Every object writes depth here, so each pixel shows its front-most triangle,
             // translucent or not; the order is the colour pass's.
             for (index, object) in self.draw_order() {
-                pass.set_pipeline(&pipelines[object.pipeline]);
+                pass.set_pipeline(&pipelines[id_of[object.pipeline]]);
                 pass.set_bind_group(1, &index_group, &[(index as u64 * stride) as u32]);
                 self.draw_object(&mut pass, object);
             }
@@ -158,7 +170,7 @@ fn object_indices(
             count: None,
         }],
     });
-    let stride = u64::from(device.limits().min_uniform_buffer_offset_alignment).max(16);
+    let stride = super::uniform_alignment(device);
     let mut indices = vec![0u8; (stride as usize) * count.max(1)];
     for i in 0..count {
         let at = i * stride as usize;
