@@ -74,6 +74,7 @@ fn phong_config(
             two_sided: false,
             back_material: None,
             separate_specular: false,
+            dynamic_lights: false,
             auto: None,
             transform: Transform::default(),
         }],
@@ -126,6 +127,7 @@ fn configs() -> Vec<Config> {
                                     unreachable!("spot lights have configs of their own")
                                 }
                             },
+                            range: None,
                         })
                         .collect();
                     let n = shininess[(k / 2) % shininess.len()];
@@ -284,6 +286,7 @@ fn sun() -> Light {
         source: LightSource::Directional {
             direction: r3([-1.0, -1.0, -1.0]),
         },
+        range: None,
     }
 }
 
@@ -297,6 +300,7 @@ fn spot_light(name: &str, position: [f64; 3], spot: Option<Spot>, colors: LightC
             attenuation: r3([1.0, 0.1, 0.02]),
             spot,
         },
+        range: None,
     }
 }
 
@@ -434,6 +438,7 @@ fn hostile_config(specular: SpecularForm, uniform: bool) -> Config {
                     exponent: 4.0,
                 }),
             },
+            range: None,
         },
     ];
     let view = (Viewer::Local, r3([0.3, 0.2, 4.0]), [0.0; 3]);

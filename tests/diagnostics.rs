@@ -80,6 +80,14 @@ code_tests! {
         "scene s { light l { direction = (0, 0, -1); ⟦position⟧ = (0, 0, 1) } }", None;
     e0014_nine_lights: TooManyLights,
         "shader s { model = phong; lights = [point, point, point, point, point, point, point, point, ⟦point⟧] }", None;
+    e0014_baked_lights_past_eight_in_a_scene: TooManyLights,
+        "scene s { light a { direction = (0, -1, 0) }\n light b { direction = (0, -1, 0) }\n light c { direction = (0, -1, 0) }\n light d { direction = (0, -1, 0) }\n light e { direction = (0, -1, 0) }\n light f { direction = (0, -1, 0) }\n light g { direction = (0, -1, 0) }\n light h { direction = (0, -1, 0) }\n ⟦light i { direction = (0, -1, 0) }⟧\n object o { mesh = cube; material = jade; lights = baked } }", Some("lights = dynamic");
+    e0012_a_range_out_of_range: OutOfRange,
+        "scene s { light l { position = (0, 1, 0); range = ⟦-2⟧ } }", None;
+    e0013_a_range_on_a_directional_light: ConflictingProperties,
+        "scene s { light l { direction = (0, -1, 0); ⟦range⟧ = 5 } }", None;
+    e0016_dynamic_misspelt: UnknownOption,
+        "shader s { model = phong; lights = ⟦dinamic⟧ }", Some("did you mean `dynamic`?");
     e0015_division_by_zero: ArithmeticError,
         "material m { shininess = 1 / ⟦0⟧ }", None;
     e0016_unknown_model: UnknownOption,
@@ -536,7 +544,7 @@ mod fixed_function_lights {
             .unwrap()
             .object_shader(&program.scenes[0].objects[0]);
         assert_eq!(
-            s.lights,
+            s.lights.baked(),
             [
                 phongc::program::LightKind::Spot,
                 phongc::program::LightKind::Point

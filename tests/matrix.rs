@@ -291,7 +291,9 @@ fn msl_declares_both_entry_points_and_every_resource() {
         );
         for binding in &shader.plan.interface().bindings {
             let slot = match binding.kind {
-                phongc::plan::BindingKind::Uniform(_) => "[[buffer(",
+                phongc::plan::BindingKind::Uniform(_)
+                | phongc::plan::BindingKind::LightRecords(_)
+                | phongc::plan::BindingKind::LightLists => "[[buffer(",
                 phongc::plan::BindingKind::Texture(_) => "[[texture(",
                 phongc::plan::BindingKind::Sampler => "[[sampler(",
             };

@@ -113,6 +113,7 @@ fn scenes(case: &Case, rng: &mut XorShift) -> (Scene, Scene) {
                         }),
                     },
                 },
+                range: None,
             })
             .collect();
         let material = Material {
@@ -146,6 +147,7 @@ fn scenes(case: &Case, rng: &mut XorShift) -> (Scene, Scene) {
                 two_sided: false,
                 back_material: None,
                 separate_specular: false,
+                dynamic_lights: false,
                 auto: None,
                 transform: Transform::default(),
             }],
@@ -201,7 +203,7 @@ fn check(case: &Case) -> Result<(), TestCaseError> {
     // specular form, viewer and light kinds.
     let shader = world.object_shader(&world.objects[0]);
     assert_eq!(
-        (shader.lights.as_slice(), shader.specular),
+        (shader.lights.baked(), shader.specular),
         (case.kinds.as_slice(), case.specular)
     );
     let plan = phongc::plan::plan(&shader);

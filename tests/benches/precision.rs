@@ -39,6 +39,7 @@ fn scene(centre: DVec3, shininess: f64) -> Scene {
                 source: LightSource::Directional {
                     direction: [-1.0, -1.0, -1.0],
                 },
+                range: None,
             },
             Light {
                 name: "lamp".into(),
@@ -48,6 +49,7 @@ fn scene(centre: DVec3, shininess: f64) -> Scene {
                     attenuation: [1.0, 0.0, 0.0],
                     spot: None,
                 },
+                range: None,
             },
         ],
         objects: vec![Object {
@@ -72,6 +74,7 @@ fn scene(centre: DVec3, shininess: f64) -> Scene {
             two_sided: false,
             back_material: None,
             separate_specular: false,
+            dynamic_lights: false,
             auto: None,
             transform: Transform {
                 translate: centre.to_array(),

@@ -184,6 +184,9 @@ fn bind_group(out: &mut String, shader: &CompiledShader) {
             BindingKind::Sampler => {
                 "wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering)".to_string()
             }
+            BindingKind::LightRecords(phongc::plan::RecordStorage::Storage)
+            | BindingKind::LightLists => "wgpu::BindingType::Buffer { ty: wgpu::BufferBindingType::Storage { read_only: true }, has_dynamic_offset: false, min_binding_size: None }".to_string(),
+            BindingKind::LightRecords(phongc::plan::RecordStorage::Uniform) => "wgpu::BindingType::Buffer { ty: wgpu::BufferBindingType::Uniform, has_dynamic_offset: false, min_binding_size: None }".to_string(),
         };
         let _ = writeln!(
             out,
@@ -234,6 +237,14 @@ fn bind_group(out: &mut String, shader: &CompiledShader) {
                 "A filtering sampler: bilinear, repeat, level 0.".to_string(),
                 "&'a wgpu::Sampler",
             ),
+            BindingKind::LightRecords(_) => (
+                "A storage buffer of the lights' 96-byte records (`phongc_host::LightRecord`, `phongc_host::storage_bytes`).".to_string(),
+                "wgpu::BufferBinding<'a>",
+            ),
+            BindingKind::LightLists => (
+                "A storage buffer of `u32` light lists (`phongc_gpu::SceneLights::lists`).".to_string(),
+                "wgpu::BufferBinding<'a>",
+            ),
         };
         let _ = writeln!(out, "        /// {doc}");
         let _ = writeln!(out, "        pub {}: {ty},", binding.name);
@@ -253,7 +264,7 @@ fn bind_group(out: &mut String, shader: &CompiledShader) {
     );
     for binding in bindings {
         let resource = match &binding.kind {
-            BindingKind::Uniform(_) => {
+            BindingKind::Uniform(_) | BindingKind::LightRecords(_) | BindingKind::LightLists => {
                 format!("wgpu::BindingResource::Buffer(resources.{})", binding.name)
             }
             BindingKind::Texture(_) => format!(

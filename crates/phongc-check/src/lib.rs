@@ -28,8 +28,11 @@ use phongc_front::ast::{Block, File};
 use phongc_front::{Code, Diagnostic, FileId, closest_match};
 use std::path::Path;
 
-/// The most lights one shader or scene may have.
+/// The most lights one shader may bake in (and so a scene whose objects bake them).
 pub const MAX_LIGHTS: usize = 8;
+
+/// The most lights one scene may hold, for shaders that read them at run time (SPEC §8).
+pub const MAX_SCENE_LIGHTS: usize = 65_536;
 
 /// One parsed file to check.
 pub struct SourceFile<'a> {

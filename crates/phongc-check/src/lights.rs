@@ -20,6 +20,7 @@ const PROPERTIES: &[&str] = &[
     "spot_direction",
     "spot_cutoff",
     "spot_exponent",
+    "range",
 ];
 
 /// The properties that make a point light a spot light.
@@ -77,11 +78,34 @@ pub(crate) fn check_light(block: &Block, name: &Ident, eval: &mut Evaluator<'_>)
         (Some((direction, expr)), None) => directional(&props, eval, direction, expr)?,
         (None, Some(position)) => point(&props, eval, position, attenuation)?,
     };
+    let range = match props.get("range") {
+        None => None,
+        Some(expr) => Some(range(eval, expr)?),
+    };
     Some(Light {
         name: name.name.clone(),
         colors: colors?,
         source,
+        range,
     })
+}
+
+/// A light's `range`: positive and at most a scene coordinate's bound.
+fn range(eval: &mut Evaluator<'_>, expr: &Expr) -> Option<f64> {
+    let r = eval.number(expr)?;
+    if !(r > 0.0 && r <= crate::bounds::MAX_COORDINATE) {
+        out_of_range(
+            eval,
+            expr,
+            format!(
+                "a light's range must be in (0, {:e}], not {r}",
+                crate::bounds::MAX_COORDINATE
+            ),
+            "the distance past which a dynamic shader skips the light, e.g. range = 20",
+        );
+        return None;
+    }
+    Some(r)
 }
 
 /// A directional light's source: no attenuation or cone, a non-zero direction.
@@ -111,6 +135,11 @@ fn directional(
             "spot_exponent",
             "a directional light has no spot cone",
             "use `position` for a spot light",
+        ),
+        (
+            "range",
+            "a directional light reaches everywhere",
+            "use `position` for a light with a range",
         ),
     ] {
         if let Some(p) = props.property(property) {

@@ -176,6 +176,31 @@ pub enum LightKind {
     Spot,
 }
 
+/// Which lights a shader sums over.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub enum LightSet {
+    /// Lights baked into the shader: these kinds, in order, at most [`crate::MAX_LIGHTS`].
+    Baked(Vec<LightKind>),
+    /// Any number of lights of every kind, read from a buffer at run time (SPEC §8):
+    /// the shader does not depend on them.
+    Dynamic,
+}
+
+impl LightSet {
+    /// Whether the shader sums over no light at all.
+    pub fn is_empty(&self) -> bool {
+        matches!(self, LightSet::Baked(kinds) if kinds.is_empty())
+    }
+
+    /// The baked kinds; none for dynamic lights.
+    pub fn baked(&self) -> &[LightKind] {
+        match self {
+            LightSet::Baked(kinds) => kinds,
+            LightSet::Dynamic => &[],
+        }
+    }
+}
+
 /// How a shader takes its lights' colours (SPEC §5).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum LightColorForm {
@@ -225,9 +250,9 @@ pub struct Shader {
     pub specular: SpecularForm,
     /// How the specular power is computed.
     pub power: PowerForm,
-    /// The light kinds it handles, in order; at most 8.
-    pub lights: Vec<LightKind>,
-    /// How its lights' colours are given.
+    /// The lights it handles: baked kinds, or dynamic.
+    pub lights: LightSet,
+    /// How its lights' colours are given (always separate for dynamic lights).
     pub light_colors: LightColorForm,
     /// Whether back faces are drawn and lit, with N negated (GL_LIGHT_MODEL_TWO_SIDE).
     pub two_sided: bool,
@@ -255,7 +280,7 @@ pub struct Scene {
     pub viewer: Viewer,
     /// The camera.
     pub camera: Camera,
-    /// The lights, in order; at most 8.
+    /// The lights, in order; at most [`crate::MAX_SCENE_LIGHTS`].
     pub lights: Vec<Light>,
     /// The objects, in order.
     pub objects: Vec<Object>,
@@ -302,6 +327,9 @@ pub struct Light {
     pub colors: LightColors,
     /// What kind of light it is, with its geometry.
     pub source: LightSource,
+    /// How far it reaches for a dynamic shader (SPEC §8), where the scene says; `None`:
+    /// derived from its attenuation and colours by the host.
+    pub range: Option<f64>,
 }
 
 impl Light {
@@ -396,11 +424,16 @@ impl Scene {
             model: object.model,
             specular: object.specular,
             power: object.power,
-            lights: self.lights.iter().map(Light::kind).collect(),
-            light_colors: if self
-                .lights
-                .iter()
-                .any(|l| l.colors.form() == LightColorForm::Separate)
+            lights: if object.dynamic_lights {
+                LightSet::Dynamic
+            } else {
+                LightSet::Baked(self.lights.iter().map(Light::kind).collect())
+            },
+            light_colors: if object.dynamic_lights
+                || self
+                    .lights
+                    .iter()
+                    .any(|l| l.colors.form() == LightColorForm::Separate)
             {
                 LightColorForm::Separate
             } else {
@@ -449,6 +482,9 @@ pub struct Object {
     pub back_material: Option<Material>,
     /// Whether its specular sum is interpolated apart (GL_SEPARATE_SPECULAR_COLOR).
     pub separate_specular: bool,
+    /// Whether its shader reads the scene's lights at run time (`lights = dynamic`; the
+    /// default in a scene with more than [`crate::MAX_LIGHTS`] lights).
+    pub dynamic_lights: bool,
     /// For `model = auto`: the error budget in 8-bit levels. The facade replaces `model`
     /// and `power` by the cheapest choice it measures within it.
     pub auto: Option<f64>,

@@ -6,7 +6,9 @@ use crate::mesh::MeshFiles;
 use crate::program::{Camera, Model, Object, PowerForm, Scene, Transform, Vec3, Viewer};
 use crate::props::Props;
 use crate::report::{no_effect, out_of_range};
-use crate::shaders::{POWER_FORMS, SPECULAR_FORMS, VIEWERS, default_specular, too_many_lights};
+use crate::shaders::{
+    POWER_FORMS, SPECULAR_FORMS, VIEWERS, default_specular, too_many_lights, too_many_scene_lights,
+};
 use crate::value::Evaluator;
 use phongc_front::ast::{Block, Ident};
 use phongc_front::{Code, Diagnostic, Span};
@@ -40,6 +42,7 @@ const OBJECT_PROPERTIES: &[&str] = &[
     "two_sided",
     "back_material",
     "separate_specular",
+    "lights",
     "translate",
     "rotate",
     "scale",
@@ -145,10 +148,34 @@ fn check_one(
             }
         }
     }
-    if let Some((_, span)) = lights.get(crate::MAX_LIGHTS) {
-        eval.diagnostics.push(too_many_lights(*span, lights.len()));
+    if let Some((_, span)) = lights.get(crate::MAX_SCENE_LIGHTS) {
+        eval.diagnostics
+            .push(too_many_scene_lights(*span, lights.len()));
         ok = false;
     }
+    let light_count = lights.len();
+    let object_count = objects.len();
+    let objects: Vec<Object> = objects
+        .into_iter()
+        .filter_map(|(mut object, choice): (Object, Option<(bool, Span)>)| {
+            object.dynamic_lights = match choice {
+                Some((dynamic, _)) => dynamic,
+                // More lights than a shader can bake: they are read at run time.
+                None => light_count > crate::MAX_LIGHTS,
+            };
+            if let (Some((false, span)), Some((_, extra))) = (choice, lights.get(crate::MAX_LIGHTS))
+            {
+                eval.diagnostics.push(
+                    too_many_lights(*extra, light_count)
+                        .with_label(span, "baked lights asked for here")
+                        .with_help("use `lights = dynamic` (the default for this scene)"),
+                );
+                return None;
+            }
+            Some(object)
+        })
+        .collect();
+    ok &= objects.len() == object_count;
     let camera = if first_camera.is_some() {
         camera
     } else {
@@ -395,7 +422,7 @@ fn check_object(
     materials: &Materials,
     files: &mut MeshFiles,
     eval: &mut Evaluator<'_>,
-) -> Option<Object> {
+) -> Option<(Object, Option<(bool, Span)>)> {
     let props = Props::collect(block, "object", OBJECT_PROPERTIES, &[], eval.diagnostics);
     fn missing<T>(eval: &mut Evaluator<'_>, name: &Ident, property: &str, help: &str) -> Option<T> {
         eval.diagnostics.push(
@@ -445,6 +472,13 @@ fn check_object(
             }
         }
     }
+    let lights = match props.property("lights") {
+        None => None,
+        Some(p) => Some((
+            eval.choice(&p.value, &[("dynamic", true), ("baked", false)])?,
+            p.value.span,
+        )),
+    };
     let defaults = Transform::default();
     let translate = props
         .get("translate")
@@ -466,7 +500,7 @@ fn check_object(
             [Some(&material), sides.back_material.as_ref()],
         );
     }
-    Some(Object {
+    let object = Object {
         name: name.name.clone(),
         mesh,
         material,
@@ -476,11 +510,14 @@ fn check_object(
         two_sided: sides.two_sided,
         back_material: sides.back_material,
         separate_specular,
+        // Decided with the scene's lights (`check_scene`).
+        dynamic_lights: false,
         auto: auto.then(|| max_error.unwrap_or(DEFAULT_MAX_ERROR)),
         transform: Transform {
             translate: translate.unwrap_or(Some(defaults.translate))?,
             rotate_degrees: rotate.unwrap_or(Some(defaults.rotate_degrees))?,
             scale: scale?,
         },
-    })
+    };
+    Some((object, lights))
 }

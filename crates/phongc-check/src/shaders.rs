@@ -2,7 +2,8 @@
 
 use crate::materials::Materials;
 use crate::program::{
-    LightColorForm, LightKind, Model, PowerForm, Shader, ShaderOrigin, SpecularForm, Viewer,
+    LightColorForm, LightKind, LightSet, Model, PowerForm, Shader, ShaderOrigin, SpecularForm,
+    Viewer,
 };
 use crate::props::Props;
 use crate::report::no_effect;
@@ -147,7 +148,7 @@ fn check_one(
     let separate_specular = separate_specular?;
     let no_lights = match &lights {
         None => true,
-        Some(list) => list.as_ref().is_some_and(Vec::is_empty),
+        Some(list) => list.as_ref().is_some_and(LightSet::is_empty),
     };
     if model != Model::Unlit && no_lights {
         eval.diagnostics.push(
@@ -191,8 +192,12 @@ fn check_one(
         model,
         specular: specular.unwrap_or(Some(default_specular(model)))?,
         power,
-        lights: lights.unwrap_or(Some(Vec::new()))?,
-        light_colors: light_colors.unwrap_or(Some(LightColorForm::Single))?,
+        light_colors: match &lights {
+            // Run-time lights carry every colour.
+            Some(Some(LightSet::Dynamic)) => LightColorForm::Separate,
+            _ => light_colors.unwrap_or(Some(LightColorForm::Single))?,
+        },
+        lights: lights.unwrap_or(Some(LightSet::Baked(Vec::new())))?,
         two_sided: sides.two_sided,
         back_material: sides.back_material,
         separate_specular,
@@ -201,14 +206,23 @@ fn check_one(
     })
 }
 
-fn light_list(eval: &mut Evaluator<'_>, expr: &phongc_front::ast::Expr) -> Option<Vec<LightKind>> {
+/// `lights = [kinds…]` or `lights = dynamic`.
+fn light_list(eval: &mut Evaluator<'_>, expr: &phongc_front::ast::Expr) -> Option<LightSet> {
+    // A bare light kind is a list written without brackets: the list's help says so.
+    if let phongc_front::ast::ExprKind::Name(name) = &expr.kind
+        && !LIGHT_KINDS.iter().any(|(kind, _)| kind == name)
+    {
+        return eval
+            .choice(expr, &[("dynamic", ())])
+            .map(|()| LightSet::Dynamic);
+    }
     let list = eval.choice_list(expr, LIGHT_KINDS)?;
     if let Some((_, extra)) = list.get(crate::MAX_LIGHTS) {
         eval.diagnostics
             .push(too_many_lights(extra.span, list.len()));
         return None;
     }
-    Some(list.into_iter().map(|(k, _)| k).collect())
+    Some(LightSet::Baked(list.into_iter().map(|(k, _)| k).collect()))
 }
 
 /// An E0014 error at the first light past the limit.
@@ -222,5 +236,19 @@ pub(crate) fn too_many_lights(span: phongc_front::Span, count: usize) -> Diagnos
         span,
         format!("light {} of {count}", crate::MAX_LIGHTS + 1),
     )
-    .with_help("split the lights across passes or merge similar ones")
+    .with_help("use `lights = dynamic`, which reads any number of lights at run time")
+}
+
+/// An E0014 error at the first light past a scene's limit.
+pub(crate) fn too_many_scene_lights(span: phongc_front::Span, count: usize) -> Diagnostic {
+    Diagnostic::new(
+        Code::TooManyLights,
+        format!(
+            "{count} lights, but a scene holds at most {}",
+            crate::MAX_SCENE_LIGHTS
+        ),
+        span,
+        format!("light {} of {count}", crate::MAX_SCENE_LIGHTS + 1),
+    )
+    .with_help("split the scene, or merge lights that are close together")
 }

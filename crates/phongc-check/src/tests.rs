@@ -61,7 +61,10 @@ fn scene_objects_become_shaders_with_the_scene_lights() {
     assert_eq!(program.shader_count(), 1);
     let shader = &program.shaders().next().expect("one shader");
     assert_eq!(shader.name, "demo.ball");
-    assert_eq!(shader.lights, [LightKind::Directional, LightKind::Point]);
+    assert_eq!(
+        shader.lights.baked(),
+        [LightKind::Directional, LightKind::Point]
+    );
     assert_eq!(shader.model, Model::Gouraud);
     assert_eq!(shader.specular, SpecularForm::Reflect);
 }

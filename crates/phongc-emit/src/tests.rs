@@ -32,7 +32,7 @@ fn shader(
         model,
         specular,
         power,
-        lights,
+        lights: phongc_check::LightSet::Baked(lights),
         light_colors: Default::default(),
         two_sided: false,
         back_material: None,

@@ -8,12 +8,16 @@
 
 mod compute;
 mod device;
+pub mod lights;
 mod renderer;
 mod textures;
 mod uniforms;
 
 pub use compute::run_samples;
 pub use device::{Gpu, GpuError};
+pub use lights::SceneLights;
 pub use renderer::primitives::NO_PRIMITIVE;
 pub use renderer::{ColorFormat, PipelineShader, Rgba8, Rgba32Float, SceneRenderer, TargetFormat};
-pub use uniforms::{Space, uniform_buffers, uniform_buffers_in};
+pub use uniforms::{
+    LightUniforms, Space, dynamic_uniform_buffers, uniform_buffers, uniform_buffers_in,
+};

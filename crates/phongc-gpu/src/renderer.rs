@@ -366,6 +366,19 @@ fn bind_group_layout(device: &wgpu::Device, interface: &Interface) -> wgpu::Bind
                 BindingKind::Sampler => {
                     wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering)
                 }
+                BindingKind::LightRecords(phongc::plan::RecordStorage::Storage)
+                | BindingKind::LightLists => wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Storage { read_only: true },
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+                BindingKind::LightRecords(phongc::plan::RecordStorage::Uniform) => {
+                    wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Uniform,
+                        has_dynamic_offset: false,
+                        min_binding_size: None,
+                    }
+                }
             },
             count: None,
         })

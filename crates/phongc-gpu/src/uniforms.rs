@@ -22,6 +22,28 @@ pub enum Space {
     World,
 }
 
+/// What a dynamic shader's uniforms say of the frame's light lists.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LightUniforms {
+    /// The cluster grid.
+    pub grid: phongc_host::ClusterGrid,
+    /// (near, slices / ln(far / near)).
+    pub depth_scale: (f64, f64),
+    /// The object's list: (start, length) in the lists buffer.
+    pub object_list: (u32, u32),
+}
+
+impl LightUniforms {
+    /// What `lights` gives object `index`.
+    pub fn of(lights: &crate::SceneLights, index: usize) -> Self {
+        LightUniforms {
+            grid: lights.grid,
+            depth_scale: lights.depth_scale(),
+            object_list: lights.object_lists.get(index).copied().unwrap_or((0, 0)),
+        }
+    }
+}
+
 /// Everything a binding's members are read from.
 pub(crate) struct UniformSources<'a> {
     pub scene: &'a Scene,
@@ -31,6 +53,8 @@ pub(crate) struct UniformSources<'a> {
     pub normal: DMat3,
     /// The world position that the shader's origin stands for: zero, or the eye.
     pub origin: DVec3,
+    /// The lists' members, for a dynamic shader.
+    pub lights: Option<LightUniforms>,
 }
 
 fn vec3(v: DVec3) -> Vec<f32> {
@@ -73,11 +97,29 @@ impl UniformSources<'_> {
                     self.scene.camera.eye,
                     self.scene.camera.target,
                 )),
+                CameraField::LightListStart => {
+                    vec![self.lights.map_or(0, |l| l.object_list.0) as f32]
+                }
+                CameraField::LightListLength => {
+                    vec![self.lights.map_or(0, |l| l.object_list.1) as f32]
+                }
             },
             Field::Lights(LightsField::Ambient) => rgb(self.scene.ambient),
             // The uber-shader's run-time flags.
             Field::Lights(LightsField::LightCount) => vec![self.scene.lights.len() as f32],
             Field::Lights(LightsField::Light { index, field }) => self.light(index, field),
+            Field::Lights(LightsField::ClusterGrid) => {
+                let grid = self.lights.map_or_else(Default::default, |l| l.grid);
+                [grid.tiles_x, grid.tiles_y, grid.slices]
+                    .map(|n| n as f32)
+                    .to_vec()
+            }
+            Field::Lights(LightsField::ClusterDepth) => {
+                let (near, per_log) = self.lights.map_or((1.0, 0.0), |l| l.depth_scale);
+                vec![near as f32, per_log as f32, 0.0]
+            }
+            // A record's members are in the records buffer, never in a uniform block.
+            Field::LightRecord(_) => vec![0.0; 4],
             Field::Material(m) => match m {
                 MaterialField::Model => vec![uber::model_flag(self.object.model)],
                 MaterialField::SpecularForm => vec![uber::specular_flag(self.object.specular)],
@@ -238,6 +280,29 @@ pub fn uniform_buffers_in(
             Space::CameraRelative => camera.eye,
             Space::World => DVec3::ZERO,
         },
+        lights: None,
+    }
+    .buffers(interface)
+}
+
+/// [`uniform_buffers`] for a dynamic shader, whose lists `lights` describes.
+pub fn dynamic_uniform_buffers(
+    scene: &Scene,
+    object: &Object,
+    interface: &Interface,
+    (width, height): (u32, u32),
+    lights: LightUniforms,
+) -> Vec<(u32, Vec<u8>)> {
+    let camera = phongc_scene::camera_matrices(&scene.camera, width, height);
+    let model = phongc_scene::model_matrix(&object.transform);
+    UniformSources {
+        scene,
+        object,
+        camera: &camera,
+        model,
+        normal: phongc_scene::normal_matrix(&model),
+        origin: camera.eye,
+        lights: Some(lights),
     }
     .buffers(interface)
 }

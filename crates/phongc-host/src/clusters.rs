@@ -213,6 +213,10 @@ impl ClusterGrid {
     ) {
         let centre = (camera.view * DVec4::from((DVec3::from(position), 1.0))).truncate();
         let depth = -centre.z;
+        // A shader finds its cluster in f32: a point within rounding of a cluster's face
+        // may land in the neighbour. The sphere grows by more than that rounding (about
+        // 1e-7 of the depth), so a light that reaches a point is in either cluster's list.
+        let range = range * (1.0 + MARGIN) + MARGIN * depth.abs();
         let (near, far) = (
             (depth - range).max(camera.near),
             (depth + range).min(camera.far),
@@ -288,6 +292,10 @@ impl ClusterGrid {
         (lo, hi)
     }
 }
+
+/// How much a light's sphere grows, relative to its range and depth, against the shader's
+/// f32 rounding of its cluster.
+const MARGIN: f64 = 1e-4;
 
 /// Where NDC coordinate `ndc` falls among `n` tiles across [−1, 1], unclamped: tile `t`
 /// covers [t, t + 1).

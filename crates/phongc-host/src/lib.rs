@@ -1,7 +1,8 @@
 //! What a host of phongc's shaders computes at run time, each frame, without the compiler
 //! or a GPU API: how far a light reaches ([`range`]) and which lights reach each cluster
-//! of the view frustum ([`ClusterGrid::build`]), as plain data an engine uploads however
-//! it draws.
+//! of the view frustum ([`ClusterGrid::build`]), the per-frame vectors ([`frame`]) and
+//! the lights' records ([`LightRecord`]), as plain data an engine uploads however it
+//! draws.
 //!
 //! ```
 //! use phongc_host::{ClusterGrid, ClusterLight, FrustumCamera};
@@ -18,7 +19,13 @@
 #![warn(missing_docs)]
 
 mod clusters;
+pub mod frame;
 mod range;
+mod records;
 
 pub use clusters::{ClusterGrid, ClusterLight, ClusterLists, FrustumCamera};
-pub use range::{HALF_LEVEL, range};
+pub use range::{HALF_LEVEL, default_range, range};
+pub use records::{
+    Cone, LightColors, LightRecord, OverCapacity, RECORD_SIZE, UNBOUNDED_RANGE, UNIFORM_CAPACITY,
+    storage_bytes, uniform_bytes,
+};

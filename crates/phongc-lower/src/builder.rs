@@ -269,6 +269,65 @@ impl FunctionBuilder {
         );
     }
 
+    /// `var name: ty = start; loop { if name >= end { break; } body(name); name += 1; }`
+    /// over `u32`s: `body` gets the builder and the index, and what it appends goes into
+    /// the loop. Values leave it through local variables.
+    pub fn counted_loop<S>(
+        state: &mut S,
+        builder: impl Fn(&mut S) -> &mut Self,
+        (name, ty): (&str, Handle<Type>),
+        (start, end): (Handle<Expression>, Handle<Expression>),
+        body: impl FnOnce(&mut S, Handle<Expression>),
+    ) {
+        let f = builder(state);
+        let cursor = f.local(name, ty);
+        f.store(cursor, start);
+        f.flush();
+        let parent = std::mem::take(&mut f.body);
+        let index = f.load(cursor);
+        let done = f.binary(Op::GreaterEqual, index, end);
+        f.flush();
+        let mut exit = Block::new();
+        exit.push(Statement::Break, Span::UNDEFINED);
+        f.body.push(
+            Statement::If {
+                condition: done,
+                accept: exit,
+                reject: Block::new(),
+            },
+            Span::UNDEFINED,
+        );
+        body(state, index);
+        let f = builder(state);
+        let one = f.append(Expression::Literal(Literal::U32(1)));
+        let next = f.add(index, one);
+        f.store(cursor, next);
+        f.flush();
+        let body = std::mem::replace(&mut f.body, parent);
+        f.body.push(
+            Statement::Loop {
+                body,
+                continuing: Block::new(),
+                break_if: None,
+            },
+            Span::UNDEFINED,
+        );
+    }
+
+    /// A `u32` literal.
+    pub fn uint(&mut self, value: u32) -> Handle<Expression> {
+        self.append(Expression::Literal(Literal::U32(value)))
+    }
+
+    /// `u32(value)` of an `f32` (0 for negatives and NaN on every target's rules).
+    pub fn uint_of(&mut self, value: Handle<Expression>) -> Handle<Expression> {
+        self.append(Expression::As {
+            expr: value,
+            kind: naga::ScalarKind::Uint,
+            convert: Some(4),
+        })
+    }
+
     pub fn finish(mut self) -> Function {
         self.flush();
         self.function.body = self.body;

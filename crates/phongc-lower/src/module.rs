@@ -6,7 +6,13 @@ use naga::{
     AddressSpace, Constant, Expression, GlobalVariable, Handle, Literal, MemoryDecorations, Module,
     ResourceBinding, Span,
 };
-use phongc_plan::{Binding, BindingKind, BindingRef, Interface, MemberRef};
+use phongc_plan::{Binding, BindingKind, BindingRef, Interface, MemberRef, RecordStorage};
+
+fn read_only_storage() -> AddressSpace {
+    AddressSpace::Storage {
+        access: naga::StorageAccess::LOAD,
+    }
+}
 
 fn resource(
     module: &mut Module,
@@ -68,6 +74,42 @@ impl ModuleContext {
                 BindingKind::Texture(_) => {
                     let ty = types.texture_2d(&mut module.types);
                     resource(&mut module, binding, AddressSpace::Handle, ty)
+                }
+                BindingKind::LightRecords(storage) => {
+                    let layout = phongc_plan::light_record_layout();
+                    let record = types.uniform_struct(&mut module.types, &layout);
+                    match storage {
+                        RecordStorage::Storage => {
+                            let ty = types.array(&mut module.types, record, None, layout.size);
+                            resource(&mut module, binding, read_only_storage(), ty)
+                        }
+                        RecordStorage::Uniform => {
+                            let capacity = phongc_plan::UNIFORM_RECORD_CAPACITY;
+                            let array =
+                                types.array(&mut module.types, record, Some(capacity), layout.size);
+                            let ty = module.types.insert(
+                                Type {
+                                    name: Some("LightRecords".to_string()),
+                                    inner: naga::TypeInner::Struct {
+                                        members: vec![naga::StructMember {
+                                            name: Some("records".to_string()),
+                                            ty: array,
+                                            binding: None,
+                                            offset: 0,
+                                        }],
+                                        span: capacity * layout.size,
+                                    },
+                                },
+                                Span::UNDEFINED,
+                            );
+                            resource(&mut module, binding, AddressSpace::Uniform, ty)
+                        }
+                    }
+                }
+                BindingKind::LightLists => {
+                    let uint = types.uint(&mut module.types);
+                    let ty = types.array(&mut module.types, uint, None, 4);
+                    resource(&mut module, binding, read_only_storage(), ty)
                 }
             })
             .collect();

@@ -11,6 +11,8 @@ use phongc_plan::{
 
 type Expr = Handle<Expression>;
 
+mod dynamic;
+
 struct Shade<'a> {
     cx: &'a mut ModuleContext,
     f: FunctionBuilder,
@@ -109,7 +111,7 @@ impl Shade<'_> {
     /// max(0, R·V) or max(0, N·H): the cosine the highlight raises to its power.
     fn specular_cosine(
         &mut self,
-        index: usize,
+        prefix: &str,
         form: SpecularForm,
         halfway: Option<MemberRef>,
         Incidence { n, l, v, .. }: Incidence,
@@ -118,7 +120,7 @@ impl Shade<'_> {
             SpecularForm::Reflect => {
                 let minus_l = self.f.negate(l);
                 let r = self.f.math2(M::Reflect, minus_l, n);
-                let r = self.f.name(r, &format!("light{index}_reflected"));
+                let r = self.f.name(r, &format!("{prefix}_reflected"));
                 let r_dot_v = match v {
                     Some(v) => self.f.dot(r, v),
                     // The plan declares V for the reflect form (tests/wiring.rs); were it
@@ -139,17 +141,16 @@ impl Shade<'_> {
                     // No V (see above): H = normalize(L + 0) = L, already unit or zero.
                     (None, None) => l,
                 };
-                let h = self.f.name(h, &format!("light{index}_halfway"));
+                let h = self.f.name(h, &format!("{prefix}_halfway"));
                 let n_dot_h = self.f.dot(n, h);
                 self.saturate(n_dot_h)
             }
         };
-        self.f
-            .name(cosine, &format!("light{index}_specular_cosine"))
+        self.f.name(cosine, &format!("{prefix}_specular_cosine"))
     }
 
     /// `cosine`^n, zero where N·L <= 0 (`lit` is N·L > 0).
-    fn highlight(&mut self, index: usize, s: SpecularEvaluation, cosine: Expr, lit: Expr) -> Expr {
+    fn highlight(&mut self, prefix: &str, s: SpecularEvaluation, cosine: Expr, lit: Expr) -> Expr {
         let f = &mut self.f;
         let highlight = match s.exponent {
             ExponentSource::Zero => {
@@ -185,7 +186,7 @@ impl Shade<'_> {
                 }
             }
         };
-        f.name(highlight, &format!("light{index}_highlight"))
+        f.name(highlight, &format!("{prefix}_highlight"))
     }
 }
 
@@ -265,6 +266,7 @@ impl Shade<'_> {
     /// ambient reflectance of its own ambient colour.
     fn light_term(&mut self, i: usize, light: LightEvaluation, at: &Surface) -> Expr {
         let (l, factor, colors, halfway) = match light {
+            LightEvaluation::Dynamic(lights) => return self.dynamic_lights(lights, at),
             // L is the same everywhere: a unit vector computed once per frame.
             LightEvaluation::Directional {
                 to_light,
@@ -312,28 +314,7 @@ impl Shade<'_> {
             LightColorRefs::Single(_) => at.kd.map(|kd| self.f.mul(kd, n_dot_l)),
             LightColorRefs::Separate { .. } => None,
         };
-        let highlight = at.specular.map(|(ks, spec, v)| {
-            let incidence = Incidence { n: at.n, l, v };
-            let cosine = self.specular_cosine(i, spec.form, halfway, incidence);
-            let zero = self.f.float(0.0);
-            let lit = self.f.binary(Op::Greater, n_dot_l, zero);
-            let front = self.highlight(i, spec, cosine, lit);
-            let highlight = match at.back_specular {
-                Some((facing, back)) => {
-                    // Both faces see the same N (already chosen by the facing), L and V:
-                    // the cosine is computed once, only the power differs.
-                    let cosine = if back.form == spec.form {
-                        cosine
-                    } else {
-                        self.specular_cosine(i, back.form, halfway, incidence)
-                    };
-                    let back = self.highlight(i, back, cosine, lit);
-                    self.f.select(facing, front, back)
-                }
-                None => front,
-            };
-            (ks, highlight)
-        });
+        let highlight = self.highlights(&format!("light{i}"), at, (l, n_dot_l), halfway);
         let term = match colors {
             LightColorRefs::Single(color) => {
                 let diffuse = single_diffuse;
@@ -364,6 +345,38 @@ impl Shade<'_> {
             }
         };
         self.f.name(term, &format!("light{i}_term"))
+    }
+
+    /// ks and the highlight of a light whose unit (or zero) L gives `n_dot_l`, where the
+    /// surface has a specular term; `halfway` is a per-frame H.
+    fn highlights(
+        &mut self,
+        prefix: &str,
+        at: &Surface,
+        (l, n_dot_l): (Expr, Expr),
+        halfway: Option<MemberRef>,
+    ) -> Option<(Expr, Expr)> {
+        let (ks, spec, v) = at.specular?;
+        let incidence = Incidence { n: at.n, l, v };
+        let cosine = self.specular_cosine(prefix, spec.form, halfway, incidence);
+        let zero = self.f.float(0.0);
+        let lit = self.f.binary(Op::Greater, n_dot_l, zero);
+        let front = self.highlight(prefix, spec, cosine, lit);
+        let highlight = match at.back_specular {
+            Some((facing, back)) => {
+                // Both faces see the same N (already chosen by the facing), L and V:
+                // the cosine is computed once, only the power differs.
+                let cosine = if back.form == spec.form {
+                    cosine
+                } else {
+                    self.specular_cosine(prefix, back.form, halfway, incidence)
+                };
+                let back = self.highlight(prefix, back, cosine, lit);
+                self.f.select(facing, front, back)
+            }
+            None => front,
+        };
+        Some((ks, highlight))
     }
 
     /// `k · color_l · weight`: a coefficient times a light's colour, weighted by N·L or the

@@ -92,6 +92,33 @@ impl Types {
         insert(types, TypeInner::Scalar(Scalar::BOOL))
     }
 
+    /// `u32`, inserted only by the shaders that use it (dynamic lights).
+    pub fn uint(&self, types: &mut UniqueArena<Type>) -> Handle<Type> {
+        insert(types, TypeInner::Scalar(Scalar::U32))
+    }
+
+    /// `array<element>` (`count` None: sized at run time) with `stride`.
+    pub fn array(
+        &self,
+        types: &mut UniqueArena<Type>,
+        element: Handle<Type>,
+        count: Option<u32>,
+        stride: u32,
+    ) -> Handle<Type> {
+        let size = match count.and_then(std::num::NonZeroU32::new) {
+            Some(n) => naga::ArraySize::Constant(n),
+            None => naga::ArraySize::Dynamic,
+        };
+        insert(
+            types,
+            TypeInner::Array {
+                base: element,
+                size,
+                stride,
+            },
+        )
+    }
+
     /// A filtering `sampler`.
     pub fn sampler(&self, types: &mut UniqueArena<Type>) -> Handle<Type> {
         insert(types, TypeInner::Sampler { comparison: false })

@@ -10,11 +10,13 @@
 
 use crate::fields::{CameraField, Field, LightField, LightsField, MaterialField};
 use crate::handles::{BindingRef, InputRef, InterfaceBuilder, MemberRef, Uniform, VaryingRef};
-use crate::interface::{Interface, VaryingInterpolation, VaryingValue, VertexAttribute};
+use crate::interface::{
+    Interface, RecordStorage, VaryingInterpolation, VaryingValue, VertexAttribute,
+};
 use crate::layout::MemberType;
 use crate::{
-    Coefficient, Equation, Exponent, LightColorForm, LightKind, PowerForm, SpecularForm, Stage,
-    TextureSlot, Viewer,
+    Coefficient, Equation, Exponent, LightColorForm, LightKind, Lights, PowerForm, SpecularForm,
+    Stage, TextureSlot, Viewer,
 };
 
 /// One of `shade`'s parameters.
@@ -218,6 +220,50 @@ pub enum LightEvaluation {
         /// The cone, for a spot light.
         spot: Option<SpotCone>,
     },
+    /// Every run-time light the selection picks: a loop over the light records.
+    Dynamic(DynamicLights),
+}
+
+/// The run-time lights' loop (SPEC §8), with what it reads.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct DynamicLights {
+    /// The light records.
+    pub records: BindingRef,
+    /// How many records the host wrote.
+    pub count: MemberRef,
+    /// The surface point.
+    pub surface: ArgumentRef,
+    /// Which records a point visits.
+    pub selection: LightSelection,
+}
+
+/// Which run-time lights a point visits; each is still skipped past its range, so the
+/// image does not depend on the selection.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum LightSelection {
+    /// Every record, up to the count (a uniform array's).
+    All,
+    /// The list of the cluster holding the point: its tile from the point's projection,
+    /// its slice from its depth (`phongc_host::ClusterGrid`).
+    Cluster {
+        /// The lists: cluster offsets, then light indices.
+        lists: BindingRef,
+        /// World → clip, to find the point's tile and depth.
+        view_proj: MemberRef,
+        /// (tiles across, tiles down, slices).
+        grid: MemberRef,
+        /// (near, slices / ln(far / near), 0).
+        depth: MemberRef,
+    },
+    /// The object's own list (per-vertex models: the lights that reach its bounds).
+    Object {
+        /// The lists.
+        lists: BindingRef,
+        /// Where the object's list starts.
+        start: MemberRef,
+        /// How long it is.
+        length: MemberRef,
+    },
 }
 
 /// A light's colours, as the terms read them.
@@ -314,6 +360,14 @@ impl Evaluation {
             StageWiring::Fragment { arguments, .. } => arguments.iter().map(|a| a.0).collect(),
         }
     }
+}
+
+/// The members that pick a dynamic shader's list, before the lists' binding is declared.
+#[derive(Clone, Copy)]
+enum LightSelectionMembers {
+    All,
+    Cluster { grid: MemberRef, depth: MemberRef },
+    Object { start: MemberRef, length: MemberRef },
 }
 
 /// `shade`'s parameters, declared in the order they are first asked for.
@@ -427,8 +481,12 @@ impl Wiring<'_> {
         if plan.any_ambient() {
             self.lights_member(LightsField::Ambient);
         }
-        for (i, &kind) in plan.lights.iter().enumerate() {
+        for (i, &kind) in plan.lights.baked().iter().enumerate() {
             self.light(i, kind);
+        }
+        let dynamic = plan.lights.dynamic();
+        if let Some(storage) = dynamic {
+            self.dynamic_header(storage);
         }
         if plan.needs_material_uniform() {
             for field in [
@@ -449,6 +507,12 @@ impl Wiring<'_> {
         }
         for slot in textures {
             self.interface.texture(slot);
+        }
+        if let Some(storage) = dynamic {
+            self.interface.light_records(storage);
+            if storage == RecordStorage::Storage {
+                self.interface.light_lists();
+            }
         }
         match plan.stage {
             Stage::Vertex => {
@@ -595,6 +659,54 @@ impl Wiring<'_> {
         }
     }
 
+    /// The uniform members a dynamic shader's loop reads: the count, and what finds the
+    /// list it visits (the cluster grid per pixel, the object's list per vertex).
+    fn dynamic_header(&mut self, storage: RecordStorage) -> (MemberRef, LightSelectionMembers) {
+        let count = self.interface.member(
+            Uniform::Lights,
+            Field::Lights(LightsField::LightCount),
+            MemberType::F32,
+        );
+        let selection = match (storage, self.plan.stage) {
+            (RecordStorage::Uniform, _) => LightSelectionMembers::All,
+            (RecordStorage::Storage, Stage::Fragment) => LightSelectionMembers::Cluster {
+                grid: self.lights_member(LightsField::ClusterGrid),
+                depth: self.lights_member(LightsField::ClusterDepth),
+            },
+            (RecordStorage::Storage, Stage::Vertex) => LightSelectionMembers::Object {
+                start: self.camera(CameraField::LightListStart, MemberType::F32),
+                length: self.camera(CameraField::LightListLength, MemberType::F32),
+            },
+        };
+        (count, selection)
+    }
+
+    /// The run-time lights' loop.
+    fn dynamic(&mut self, storage: RecordStorage) -> LightEvaluation {
+        let (count, members) = self.dynamic_header(storage);
+        let records = self.interface.light_records(storage);
+        let selection = match members {
+            LightSelectionMembers::All => LightSelection::All,
+            LightSelectionMembers::Cluster { grid, depth } => LightSelection::Cluster {
+                lists: self.interface.light_lists(),
+                view_proj: self.camera(CameraField::ViewProj, MemberType::Mat4x4),
+                grid,
+                depth,
+            },
+            LightSelectionMembers::Object { start, length } => LightSelection::Object {
+                lists: self.interface.light_lists(),
+                start,
+                length,
+            },
+        };
+        LightEvaluation::Dynamic(DynamicLights {
+            records,
+            count,
+            surface: self.parameters.get(ShadeInput::WorldPosition),
+            selection,
+        })
+    }
+
     fn source(&mut self, c: Coefficient) -> Source {
         match c {
             Coefficient::Constant(v) => Source::Constant(v),
@@ -624,12 +736,14 @@ impl Wiring<'_> {
         let normal = self.parameters.get(ShadeInput::WorldNormal);
         let diffuse = plan.diffuse.map(|c| self.source(c));
         let specular = plan.specular.map(|s| self.specular(s));
-        let lights = plan
-            .lights
-            .iter()
-            .enumerate()
-            .map(|(i, &kind)| self.light(i, kind))
-            .collect();
+        let lights = match &plan.lights {
+            Lights::Baked(kinds) => kinds
+                .iter()
+                .enumerate()
+                .map(|(i, &kind)| self.light(i, kind))
+                .collect(),
+            Lights::Dynamic(storage) => vec![self.dynamic(*storage)],
+        };
         Some(LitEvaluation {
             normal,
             diffuse,

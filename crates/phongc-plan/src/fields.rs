@@ -13,6 +13,51 @@ pub enum Field {
     Lights(LightsField),
     /// A member of `Material` (binding 2).
     Material(MaterialField),
+    /// A member of one run-time light's record (`LightRecord`, bindings 6).
+    LightRecord(LightRecordField),
+}
+
+/// The members of a run-time light's record, each a `vec4<f32>` (SPEC §8): 96 bytes, the
+/// same in a storage buffer and in a uniform array.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum LightRecordField {
+    /// xyz: a point or spot light's position, or a directional light's L (unit); w: 1 for
+    /// a light at a position, 0 for a directional one.
+    Position,
+    /// rgb: the ambient colour; w unused.
+    Ambient,
+    /// rgb: the diffuse colour; w: cos(cutoff) of the cone (−1 for none).
+    Diffuse,
+    /// rgb: the specular colour; w: the cone's exponent.
+    Specular,
+    /// xyz: (constant, linear, quadratic); w: the range, past which the light is skipped.
+    Attenuation,
+    /// xyz: the cone's unit axis; w unused.
+    SpotDirection,
+}
+
+impl LightRecordField {
+    /// Every member, in the record's order.
+    pub const ALL: [LightRecordField; 6] = [
+        LightRecordField::Position,
+        LightRecordField::Ambient,
+        LightRecordField::Diffuse,
+        LightRecordField::Specular,
+        LightRecordField::Attenuation,
+        LightRecordField::SpotDirection,
+    ];
+
+    /// Its name in the generated code.
+    pub fn name(self) -> &'static str {
+        match self {
+            LightRecordField::Position => "position",
+            LightRecordField::Ambient => "ambient",
+            LightRecordField::Diffuse => "diffuse",
+            LightRecordField::Specular => "specular",
+            LightRecordField::Attenuation => "attenuation",
+            LightRecordField::SpotDirection => "spot_direction",
+        }
+    }
 }
 
 /// The members of `Camera`.
@@ -31,6 +76,11 @@ pub enum CameraField {
     EyePosition,
     /// normalize(eye − target), for an infinite viewer.
     ViewDirection,
+    /// Where the object's run-time light list starts in the light lists (a per-vertex
+    /// shader with dynamic lights).
+    LightListStart,
+    /// How many lights the object's list has.
+    LightListLength,
 }
 
 /// The members of `Lights`.
@@ -38,8 +88,13 @@ pub enum CameraField {
 pub enum LightsField {
     /// The scene's ambient colour.
     Ambient,
-    /// How many light slots are in use (the uber-shader's flag).
+    /// How many light slots are in use (the uber-shader's flag), or how many run-time
+    /// light records there are.
     LightCount,
+    /// The cluster grid of run-time lights: (tiles across, tiles down, depth slices).
+    ClusterGrid,
+    /// How depth maps to slices: (near, slices / ln(far / near), 0).
+    ClusterDepth,
     /// A field of light `index`.
     Light {
         /// The light's index in the shader's light list.
@@ -170,9 +225,14 @@ impl Field {
                 CameraField::NormalMatrix => "normal_matrix",
                 CameraField::EyePosition => "eye_position",
                 CameraField::ViewDirection => "view_direction",
+                CameraField::LightListStart => "light_list_start",
+                CameraField::LightListLength => "light_list_length",
             },
             Field::Lights(LightsField::Ambient) => "ambient",
             Field::Lights(LightsField::LightCount) => "light_count",
+            Field::Lights(LightsField::ClusterGrid) => "cluster_grid",
+            Field::Lights(LightsField::ClusterDepth) => "cluster_depth",
+            Field::LightRecord(r) => r.name(),
             Field::Lights(LightsField::Light { index, field }) => {
                 return format!("light{index}_{}", field.name());
             }

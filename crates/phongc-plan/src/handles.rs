@@ -10,8 +10,9 @@
 use crate::TextureSlot;
 use crate::fields::Field;
 use crate::interface::{
-    Binding, BindingKind, CAMERA_BINDING, GROUP, Interface, LIGHTS_BINDING, MATERIAL_BINDING,
-    SAMPLER_BINDING, Varying, VaryingInterpolation, VaryingValue, VertexAttribute, VertexInput,
+    Binding, BindingKind, CAMERA_BINDING, GROUP, Interface, LIGHT_LISTS_BINDING,
+    LIGHT_RECORDS_BINDING, LIGHTS_BINDING, MATERIAL_BINDING, RecordStorage, SAMPLER_BINDING,
+    Varying, VaryingInterpolation, VaryingValue, VertexAttribute, VertexInput,
 };
 use crate::layout::{MemberType, StructLayout};
 
@@ -99,6 +100,8 @@ enum Declared {
     Uniform(Uniform),
     Sampler,
     Texture(TextureSlot),
+    LightRecords(RecordStorage),
+    LightLists,
 }
 
 /// A binding and, for a uniform, its members so far (empty for the others).
@@ -151,6 +154,14 @@ impl InterfaceBuilder {
         BindingRef(self.binding(Declared::Texture(slot)))
     }
 
+    pub fn light_records(&mut self, storage: RecordStorage) -> BindingRef {
+        BindingRef(self.binding(Declared::LightRecords(storage)))
+    }
+
+    pub fn light_lists(&mut self) -> BindingRef {
+        BindingRef(self.binding(Declared::LightLists))
+    }
+
     fn binding(&mut self, declared: Declared) -> u32 {
         position_or_push(&mut self.bindings, (declared, Vec::new()), |(d, _)| {
             *d == declared
@@ -183,6 +194,18 @@ impl InterfaceBuilder {
                     binding: slot.binding(),
                     name: slot.binding_name(),
                     kind: BindingKind::Texture(slot),
+                },
+                Declared::LightRecords(storage) => Binding {
+                    group: GROUP,
+                    binding: LIGHT_RECORDS_BINDING,
+                    name: "light_records",
+                    kind: BindingKind::LightRecords(storage),
+                },
+                Declared::LightLists => Binding {
+                    group: GROUP,
+                    binding: LIGHT_LISTS_BINDING,
+                    name: "light_lists",
+                    kind: BindingKind::LightLists,
                 },
             })
             .collect();

@@ -16,6 +16,35 @@ pub const SAMPLER_BINDING: u32 = 3;
 pub const DIFFUSE_TEXTURE_BINDING: u32 = 4;
 /// The ambient texture's binding.
 pub const AMBIENT_TEXTURE_BINDING: u32 = 5;
+/// The run-time light records' binding (a dynamic shader's).
+pub const LIGHT_RECORDS_BINDING: u32 = 6;
+/// The run-time light lists' binding: per-cluster (per-pixel models) or per-object
+/// (per-vertex models) lists of light indices.
+pub const LIGHT_LISTS_BINDING: u32 = 7;
+
+/// How many light records a uniform array holds: as many as fit the 16 KiB that every
+/// GL and WebGL2 implementation must allow a uniform block.
+pub const UNIFORM_RECORD_CAPACITY: u32 = 16 * 1024 / 96;
+
+/// How a dynamic shader holds its light records.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum RecordStorage {
+    /// A read-only storage buffer of any length, with per-cluster or per-object lists in
+    /// a second one.
+    Storage,
+    /// A uniform block of [`UNIFORM_RECORD_CAPACITY`] records; every light is visited,
+    /// each skipped past its range.
+    Uniform,
+}
+
+/// The layout of one run-time light record.
+pub fn light_record_layout() -> StructLayout {
+    let members: Vec<_> = crate::LightRecordField::ALL
+        .iter()
+        .map(|&f| (crate::Field::LightRecord(f), crate::MemberType::Vec4))
+        .collect();
+    StructLayout::new("LightRecord", &members)
+}
 
 /// A vertex attribute's format, as wgpu names it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -232,15 +261,25 @@ pub enum BindingKind {
     Texture(crate::TextureSlot),
     /// A filtering sampler: bilinear, repeat, level 0 (see `phongc_scene::texture`).
     Sampler,
+    /// The run-time light records ([`light_record_layout`]): a storage buffer's array, or
+    /// a uniform block's array of [`UNIFORM_RECORD_CAPACITY`].
+    LightRecords(RecordStorage),
+    /// A read-only storage buffer of `u32` light lists (see `phongc_host::ClusterLists`).
+    LightLists,
 }
 
 impl BindingKind {
     /// The manifest's name for it.
     pub fn name(&self) -> &'static str {
         match self {
-            BindingKind::Uniform(_) => "uniform",
+            BindingKind::Uniform(_) | BindingKind::LightRecords(RecordStorage::Uniform) => {
+                "uniform"
+            }
             BindingKind::Texture(_) => "texture",
             BindingKind::Sampler => "sampler",
+            BindingKind::LightRecords(RecordStorage::Storage) | BindingKind::LightLists => {
+                "storage"
+            }
         }
     }
 }

@@ -57,15 +57,22 @@ pub(crate) fn variant_key(plan: &LightingPlan) -> String {
     coefficient(&mut out, "unlit", *unlit);
     coefficient(&mut out, "kd", *diffuse);
     specular_term(&mut out, *specular);
-    let lights: Vec<&str> = lights
-        .iter()
-        .map(|k| match k {
-            crate::LightKind::Directional => "D",
-            crate::LightKind::Point => "P",
-            crate::LightKind::Spot => "S",
-        })
-        .collect();
-    let _ = write!(out, "lights={}", lights.join(","));
+    match lights {
+        crate::Lights::Baked(kinds) => {
+            let kinds: Vec<&str> = kinds
+                .iter()
+                .map(|k| match k {
+                    crate::LightKind::Directional => "D",
+                    crate::LightKind::Point => "P",
+                    crate::LightKind::Spot => "S",
+                })
+                .collect();
+            let _ = write!(out, "lights={}", kinds.join(","));
+        }
+        crate::Lights::Dynamic(storage) => {
+            let _ = write!(out, "lights=dynamic/{storage:?}");
+        }
+    }
     // Written only where it differs from the default, so that the keys of shaders without
     // the newer features (and the manifests that list them) stay as they were.
     if *light_colors == crate::LightColorForm::Separate {

@@ -17,21 +17,55 @@ pub mod layout;
 pub mod uber;
 
 pub use evaluation::{
-    AmbientTerm, ArgumentRef, BackEvaluation, BackSources, ClipTransform, Evaluation,
-    ExponentSource, LightColorRefs, LightEvaluation, LitEvaluation, ShadeInput, Source,
-    SpecularEvaluation, SpotCone, StageWiring, TextureRead, VertexValue, View,
+    AmbientTerm, ArgumentRef, BackEvaluation, BackSources, ClipTransform, DynamicLights,
+    Evaluation, ExponentSource, LightColorRefs, LightEvaluation, LightSelection, LitEvaluation,
+    ShadeInput, Source, SpecularEvaluation, SpotCone, StageWiring, TextureRead, VertexValue, View,
 };
-pub use fields::{CameraField, Field, LightField, LightsField, MaterialField};
+pub use fields::{CameraField, Field, LightField, LightRecordField, LightsField, MaterialField};
 pub use handles::{BindingRef, InputRef, MemberRef, VaryingRef};
 pub use interface::{
     AMBIENT_TEXTURE_BINDING, Binding, BindingKind, CAMERA_BINDING, DIFFUSE_TEXTURE_BINDING, GROUP,
-    Interface, LIGHTS_BINDING, MATERIAL_BINDING, SAMPLER_BINDING, Varying, VaryingInterpolation,
-    VaryingValue, VertexAttribute, VertexFormat, VertexInput,
+    Interface, LIGHT_LISTS_BINDING, LIGHT_RECORDS_BINDING, LIGHTS_BINDING, MATERIAL_BINDING,
+    RecordStorage, SAMPLER_BINDING, UNIFORM_RECORD_CAPACITY, Varying, VaryingInterpolation,
+    VaryingValue, VertexAttribute, VertexFormat, VertexInput, light_record_layout,
 };
 pub use layout::{Member, MemberType, StructLayout};
 
-use phongc_check::{Coefficient as CheckedCoefficient, Model, Shader};
+use phongc_check::{Coefficient as CheckedCoefficient, LightSet, Model, Shader};
 pub use phongc_check::{LightColorForm, LightKind, PowerForm, SpecularForm, Viewer};
+
+/// The lights an equation sums over.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub enum Lights {
+    /// These kinds, in order, each with its own uniform members.
+    Baked(Vec<LightKind>),
+    /// Every light of a buffer the host fills at run time (SPEC §8), held as `storage`
+    /// says.
+    Dynamic(RecordStorage),
+}
+
+impl Lights {
+    /// Whether no light is summed.
+    pub fn is_empty(&self) -> bool {
+        matches!(self, Lights::Baked(kinds) if kinds.is_empty())
+    }
+
+    /// The baked kinds, in order; none for dynamic lights.
+    pub fn baked(&self) -> &[LightKind] {
+        match self {
+            Lights::Baked(kinds) => kinds,
+            Lights::Dynamic(_) => &[],
+        }
+    }
+
+    /// How the run-time lights are held, for dynamic lights.
+    pub fn dynamic(&self) -> Option<RecordStorage> {
+        match self {
+            Lights::Baked(_) => None,
+            Lights::Dynamic(storage) => Some(*storage),
+        }
+    }
+}
 
 /// Where a coefficient's value comes from.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -150,8 +184,8 @@ pub struct Equation {
     pub diffuse: Option<Coefficient>,
     /// The specular term, if ks is non-zero and there are lights.
     pub specular: Option<SpecularTerm>,
-    /// The lights the equation sums over, in order; empty when no lit term remains.
-    pub lights: Vec<LightKind>,
+    /// The lights the equation sums over; empty when no lit term remains.
+    pub lights: Lights,
     /// One colour per light, or ambient, diffuse and specular colours.
     pub light_colors: LightColorForm,
     /// Two-sided lighting: back faces lit with N negated.
@@ -226,6 +260,22 @@ impl LightingPlan {
     pub fn variant_key(&self) -> String {
         key::variant_key(self)
     }
+
+    /// The same shader with its dynamic lights held as `storage` says (the GLSL targets'
+    /// [`RecordStorage::Uniform`]); `None` for a shader without dynamic lights, which
+    /// every target takes as it is.
+    pub fn with_record_storage(&self, storage: RecordStorage) -> Option<LightingPlan> {
+        self.equation.lights.dynamic()?;
+        let mut equation = self.equation.clone();
+        equation.lights = Lights::Dynamic(storage);
+        let (interface, evaluation) = evaluation::wire(&equation);
+        Some(LightingPlan {
+            name: self.name.clone(),
+            equation,
+            interface,
+            evaluation,
+        })
+    }
 }
 
 impl Equation {
@@ -266,9 +316,12 @@ impl Equation {
 
     /// Whether a light's L depends on the surface point (a point or spot light).
     fn has_positional_light(&self) -> bool {
-        self.lights
-            .iter()
-            .any(|k| matches!(k, LightKind::Point | LightKind::Spot))
+        match &self.lights {
+            Lights::Baked(kinds) => kinds
+                .iter()
+                .any(|k| matches!(k, LightKind::Point | LightKind::Spot)),
+            Lights::Dynamic(_) => true,
+        }
     }
 
     /// Whether each light reflects its own ambient colour (ka · ambient_l).
@@ -421,8 +474,16 @@ fn alpha(shader: &Shader) -> Option<Alpha> {
     (front < 1.0 || back < 1.0).then_some(Alpha { front, back })
 }
 
-/// Plans a checked shader.
+/// Plans a checked shader; dynamic lights are read from a storage buffer (WGSL, SPIR-V,
+/// MSL, HLSL).
 pub fn plan(shader: &Shader) -> LightingPlan {
+    plan_with(shader, RecordStorage::Storage)
+}
+
+/// Plans a checked shader whose dynamic lights are held as `storage` says: the GLSL
+/// targets take [`RecordStorage::Uniform`], having no storage buffers below GLSL 4.30
+/// and none in WebGL2. A shader with baked lights plans the same either way.
+pub fn plan_with(shader: &Shader, storage: RecordStorage) -> LightingPlan {
     let has_lights = !shader.lights.is_empty() && shader.model != Model::Unlit;
     let front = face_terms(shader, shader.material.as_ref());
     let two_sided = shader.two_sided.then(|| TwoSided {
@@ -437,9 +498,12 @@ pub fn plan(shader: &Shader) -> LightingPlan {
     let light_ambient =
         has_lights && shader.light_colors == LightColorForm::Separate && ambient_anywhere;
     let lights = if reflects(&front) || back.as_ref().is_some_and(reflects) || light_ambient {
-        shader.lights.clone()
+        match &shader.lights {
+            LightSet::Baked(kinds) => Lights::Baked(kinds.clone()),
+            LightSet::Dynamic => Lights::Dynamic(storage),
+        }
     } else {
-        Vec::new()
+        Lights::Baked(Vec::new())
     };
     // Without lights there are no light colours to take.
     let light_colors = if lights.is_empty() {

@@ -15,7 +15,7 @@ fn shader(
         model,
         specular: SpecularForm::Reflect,
         power: PowerForm::Exact,
-        lights,
+        lights: phongc_check::LightSet::Baked(lights),
         light_colors: Default::default(),
         two_sided: false,
         back_material: None,

@@ -269,6 +269,7 @@ mod tests {
         vec![Light {
             name: "l".into(),
             colors: phongc_check::LightColors::single([1.0; 3]),
+            range: None,
             source: LightSource::Directional {
                 direction: [0.0, 0.0, -1.0],
             },
@@ -386,6 +387,7 @@ mod tests {
                     exponent,
                 }),
             },
+            range: None,
         }]
     }
 
@@ -454,6 +456,7 @@ mod tests {
                 attenuation: [2.0, 0.0, 0.0],
                 spot: None,
             },
+            range: None,
         }];
         let p = SurfacePoint {
             normal: DVec3::Z,

@@ -226,18 +226,23 @@ fn compile_plans(plans: Vec<LightingPlan>) -> Result<Vec<CompiledShader>, Error>
     let firsts: Vec<usize> = (0..plans.len())
         .filter(|&i| variants.is_first_use(i))
         .collect();
-    let modules: Vec<Arc<Validated>> = firsts
+    let modules: Vec<Modules> = firsts
         .par_iter()
-        .map(|&i| validate_plan(&plans[i]).map(Arc::new))
+        .map(|&i| validate_plan(&plans[i]))
         .collect::<Result<_, _>>()?;
     Ok(plans
         .into_iter()
         .enumerate()
-        .map(|(i, plan)| CompiledShader {
-            validated: Arc::clone(&modules[variants.of_shader(i)]),
-            plan,
-        })
+        .map(|(i, plan)| CompiledShader::of(plan, &modules[variants.of_shader(i)]))
         .collect())
+}
+
+/// A variant's validated modules: the one every target takes, and for dynamic lights
+/// the GLSL targets' own (lights in a uniform array).
+#[derive(Clone)]
+pub(crate) struct Modules {
+    main: Arc<Validated>,
+    glsl: Option<Arc<Validated>>,
 }
 
 impl Compilation {
@@ -257,8 +262,20 @@ impl Compilation {
     }
 }
 
-pub(crate) fn validate_plan(plan: &LightingPlan) -> Result<Validated, Error> {
-    phongc_emit::validate(phongc_lower::lower(plan)).map_err(|e| Error::internal(&plan.name, e))
+pub(crate) fn validate_plan(plan: &LightingPlan) -> Result<Modules, Error> {
+    let validate = |plan: &LightingPlan| {
+        phongc_emit::validate(phongc_lower::lower(plan))
+            .map(Arc::new)
+            .map_err(|e| Error::internal(&plan.name, e))
+    };
+    let glsl = plan
+        .with_record_storage(phongc_plan::RecordStorage::Uniform)
+        .map(|glsl| validate(&glsl))
+        .transpose()?;
+    Ok(Modules {
+        main: validate(plan)?,
+        glsl,
+    })
 }
 
 /// One generated, validated shader.
@@ -268,13 +285,29 @@ pub struct CompiledShader {
     /// The naga module and its analysis, ready for `wgpu::ShaderSource::Naga`; shared by
     /// every shader of the same variant.
     pub validated: Arc<Validated>,
+    /// For dynamic lights, the module the GLSL targets are written from (the lights in a
+    /// uniform array: GLSL 3.30 and ES 3.00 have no storage buffers).
+    glsl_validated: Option<Arc<Validated>>,
 }
 
 impl CompiledShader {
     /// Lowers and validates a plan.
     pub fn new(plan: LightingPlan) -> Result<Self, Error> {
-        let validated = Arc::new(validate_plan(&plan)?);
-        Ok(CompiledShader { plan, validated })
+        let modules = validate_plan(&plan)?;
+        Ok(CompiledShader::of(plan, &modules))
+    }
+
+    pub(crate) fn of(plan: LightingPlan, modules: &Modules) -> Self {
+        CompiledShader {
+            plan,
+            validated: Arc::clone(&modules.main),
+            glsl_validated: modules.glsl.clone(),
+        }
+    }
+
+    /// The module the GLSL targets are written from.
+    fn glsl_module(&self) -> &Validated {
+        self.glsl_validated.as_deref().unwrap_or(&self.validated)
     }
 
     /// Its output name.
@@ -300,7 +333,7 @@ impl CompiledShader {
     /// # Ok::<(), phongc::Error>(())
     /// ```
     pub fn glsl(&self, version: GlslVersion) -> Result<(String, String), Error> {
-        phongc_emit::write_glsl(&self.validated, version).map_err(|e| self.internal(e))
+        phongc_emit::write_glsl(self.glsl_module(), version).map_err(|e| self.internal(e))
     }
 
     /// The GLSL vertex and fragment stages in `clip_space`, each with the attribute,
@@ -310,7 +343,7 @@ impl CompiledShader {
         version: GlslVersion,
         clip_space: phongc_emit::GlslClipSpace,
     ) -> Result<[phongc_emit::GlslStage; 2], Error> {
-        phongc_emit::write_glsl_stages(&self.validated, version, clip_space)
+        phongc_emit::write_glsl_stages(self.glsl_module(), version, clip_space)
             .map_err(|e| self.internal(e))
     }
 

@@ -43,6 +43,42 @@ pub(crate) struct Entry {
     /// OpenGL's default) draws each triangle (a, b, c) as (b, c, a).
     #[serde(skip_serializing_if = "Option::is_none")]
     provoking_vertex: Option<&'static str>,
+    /// For a shader with dynamic lights (SPEC §8), how the host gives them; absent
+    /// for baked lights.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    dynamic_lights: Option<DynamicLightsRecord>,
+}
+
+/// How a dynamic shader reads its lights, per target.
+#[derive(Serialize)]
+struct DynamicLightsRecord {
+    /// One light's record: `records_binding` is an array of these.
+    record: Layout,
+    /// The records' binding (the same number in every target).
+    records_binding: u32,
+    /// WGSL, SPIR-V, MSL, HLSL: a read-only storage buffer of any length, and the lists
+    /// the shader visits.
+    storage: StorageLights,
+    /// GLSL: a uniform block of `capacity` records; every light up to `light_count` is
+    /// visited (no lists).
+    glsl: GlslLights,
+}
+
+#[derive(Serialize)]
+struct StorageLights {
+    /// `cluster` (per-pixel models: the fragment's cluster's list) or `object` (per-vertex
+    /// models: the object's list, from `light_list_start` and `light_list_length`).
+    selection: &'static str,
+    /// The `array<u32>` binding holding the lists.
+    lists_binding: u32,
+}
+
+#[derive(Serialize)]
+struct GlslLights {
+    /// The uniform block's type.
+    block: &'static str,
+    /// How many records it holds; the host helper refuses more.
+    capacity: u32,
 }
 
 #[derive(Serialize)]
@@ -157,6 +193,11 @@ fn binding(b: &Binding, glsl: Option<&[GlslStage; 2]>) -> BindingRecord {
             BindingKind::Uniform(layout) => layout.type_name.clone(),
             BindingKind::Texture(_) => "texture_2d<f32>".into(),
             BindingKind::Sampler => "sampler".into(),
+            BindingKind::LightRecords(phongc_plan::RecordStorage::Storage) => {
+                "array<LightRecord>".into()
+            }
+            BindingKind::LightRecords(phongc_plan::RecordStorage::Uniform) => "LightRecords".into(),
+            BindingKind::LightLists => "array<u32>".into(),
         },
         size: b.layout().map(|l| l.size),
     }
@@ -233,6 +274,26 @@ pub(crate) fn entry(
         provoking_vertex: (shader.plan.equation.color_interpolation
             == phongc_plan::VaryingInterpolation::Flat)
             .then_some("first"),
+        dynamic_lights: shader
+            .plan
+            .equation
+            .lights
+            .dynamic()
+            .map(|_| DynamicLightsRecord {
+                record: layout(&phongc_plan::light_record_layout()),
+                records_binding: phongc_plan::LIGHT_RECORDS_BINDING,
+                storage: StorageLights {
+                    selection: match shader.plan.equation.stage {
+                        phongc_plan::Stage::Fragment => "cluster",
+                        phongc_plan::Stage::Vertex => "object",
+                    },
+                    lists_binding: phongc_plan::LIGHT_LISTS_BINDING,
+                },
+                glsl: GlslLights {
+                    block: "LightRecords",
+                    capacity: phongc_plan::UNIFORM_RECORD_CAPACITY,
+                },
+            }),
     }
 }
 

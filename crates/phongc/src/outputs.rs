@@ -1,10 +1,9 @@
-use crate::compile::validate_plan;
+use crate::compile::{Modules, validate_plan};
 use crate::variants::Variants;
 use crate::{Compilation, CompiledShader, Error, manifest};
 use phongc_check::Program;
-use phongc_emit::{GlslVersion, Validated};
+use phongc_emit::GlslVersion;
 use std::collections::HashMap;
-use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 /// A kind of output file.
@@ -363,7 +362,7 @@ impl<'a> ProgramShaders<'a> {
     fn chunk(
         &self,
         range: std::ops::Range<usize>,
-        cached: &mut HashMap<usize, Arc<Validated>>,
+        cached: &mut HashMap<usize, Modules>,
     ) -> Result<Vec<CompiledShader>, Error> {
         use rayon::prelude::*;
         let first = range.start;
@@ -374,11 +373,11 @@ impl<'a> ProgramShaders<'a> {
             .map(phongc_plan::plan)
             .collect();
         let new: Vec<usize> = range.filter(|&i| self.variants.is_first_use(i)).collect();
-        let validated: Vec<(usize, Arc<Validated>)> = new
+        let validated: Vec<(usize, Modules)> = new
             .par_iter()
             .map(|&i| {
-                let module = validate_plan(&plans[i - first])?;
-                Ok((self.variants.of_shader(i), Arc::new(module)))
+                let modules = validate_plan(&plans[i - first])?;
+                Ok((self.variants.of_shader(i), modules))
             })
             .collect::<Result<_, Error>>()?;
         cached.extend(validated);
@@ -387,10 +386,7 @@ impl<'a> ProgramShaders<'a> {
             .enumerate()
             .map(
                 |(k, plan)| match cached.get(&self.variants.of_shader(first + k)) {
-                    Some(validated) => Ok(CompiledShader {
-                        validated: Arc::clone(validated),
-                        plan,
-                    }),
+                    Some(modules) => Ok(CompiledShader::of(plan, modules)),
                     None => CompiledShader::new(plan),
                 },
             )

@@ -105,6 +105,38 @@ pub(super) struct SceneObjects {
     pub objects: Vec<ObjectDraw>,
     /// Every object's uniform blocks, at aligned offsets (kept alive for the bind groups).
     _uniforms: Option<wgpu::Buffer>,
+    /// The scene's light records and lists, for dynamic shaders.
+    _lights: Option<LightBuffers>,
+}
+
+/// The scene's lights as dynamic shaders read them: records and lists, one buffer each.
+struct LightBuffers {
+    records: wgpu::Buffer,
+    lists: wgpu::Buffer,
+}
+
+impl LightBuffers {
+    fn new(device: &wgpu::Device, lights: &crate::SceneLights) -> Self {
+        let storage = |label: &str, contents: &[u8]| {
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                contents,
+                usage: wgpu::BufferUsages::STORAGE,
+            })
+        };
+        let lists: &[u32] = if lights.lists.is_empty() {
+            &[0]
+        } else {
+            &lights.lists
+        };
+        LightBuffers {
+            records: storage(
+                "light records",
+                &phongc_host::storage_bytes(&lights.records),
+            ),
+            lists: storage("light lists", bytemuck::cast_slice(lists)),
+        }
+    }
 }
 
 /// A mesh's identity: objects naming the same built-in mesh or the same OBJ file share
@@ -157,7 +189,28 @@ impl SceneObjects {
         let mut placed = Vec::with_capacity(scene.objects.len());
         let mut uniform_bytes: Vec<u8> = Vec::new();
         let alignment = super::uniform_alignment(device);
-        for (object, shader) in scene.objects.iter().zip(shaders) {
+        let dynamic = shaders.iter().any(|s| {
+            s.interface
+                .bindings
+                .iter()
+                .any(|b| matches!(b.kind, BindingKind::LightRecords(_)))
+        });
+        let scene_lights = dynamic.then(|| {
+            crate::SceneLights::new(scene, width, height, glam::DVec3::from(scene.camera.eye))
+        });
+        if let Some(lights) = &scene_lights
+            && lights.lists.len() > crate::lights::MAX_LIST_ENTRIES
+        {
+            return Err(GpuError::Validation(format!(
+                "{} light list entries, past the {} that per-object lists address",
+                lights.lists.len(),
+                crate::lights::MAX_LIST_ENTRIES
+            )));
+        }
+        let light_buffers = scene_lights
+            .as_ref()
+            .map(|lights| LightBuffers::new(device, lights));
+        for (index, (object, shader)) in scene.objects.iter().zip(shaders).enumerate() {
             let variant = *variant_of
                 .entry(std::ptr::from_ref(shader.module))
                 .or_insert_with(|| {
@@ -189,7 +242,16 @@ impl SceneObjects {
                 meshes.push(MeshBuffers::new(device, &build_mesh(&object.mesh)));
                 meshes.len() - 1
             });
-            let blocks = crate::uniform_buffers(scene, object, shader.interface, width, height);
+            let blocks = match &scene_lights {
+                Some(lights) => crate::dynamic_uniform_buffers(
+                    scene,
+                    object,
+                    shader.interface,
+                    (width, height),
+                    crate::LightUniforms::of(lights, index),
+                ),
+                None => crate::uniform_buffers(scene, object, shader.interface, width, height),
+            };
             let mut ranges = Vec::with_capacity(blocks.len());
             for (binding, bytes) in blocks {
                 let offset = (uniform_bytes.len() as u64).next_multiple_of(alignment);
@@ -217,6 +279,7 @@ impl SceneObjects {
                 shader.interface,
                 &variants[variant].bind_group_layout,
                 (uniforms.as_ref(), &ranges),
+                light_buffers.as_ref(),
                 &mut texture_cache,
             )?;
             objects.push(ObjectDraw {
@@ -233,6 +296,7 @@ impl SceneObjects {
             meshes,
             objects,
             _uniforms: uniforms,
+            _lights: light_buffers,
         })
     }
 }
@@ -329,14 +393,26 @@ fn bind_group(
     interface: &Interface,
     layout: &wgpu::BindGroupLayout,
     (uniforms, ranges): (Option<&wgpu::Buffer>, &[(u32, u64, u64)]),
+    lights: Option<&LightBuffers>,
     texture_cache: &mut textures::TextureCache,
 ) -> Result<wgpu::BindGroup, GpuError> {
     let device = &gpu.device;
     let mut views = Vec::new();
     let mut sampler = None;
+    let mut storage = Vec::new();
     for binding in &interface.bindings {
         match binding.kind {
             BindingKind::Uniform(_) => {}
+            BindingKind::LightRecords(_) | BindingKind::LightLists => {
+                let lights = lights.ok_or_else(|| {
+                    GpuError::Validation("a dynamic shader without the scene's lights".into())
+                })?;
+                let buffer = match binding.kind {
+                    BindingKind::LightLists => &lights.lists,
+                    _ => &lights.records,
+                };
+                storage.push((binding.binding, buffer));
+            }
             BindingKind::Sampler => {
                 sampler = Some((binding.binding, texture_cache.sampler(device)))
             }
@@ -363,6 +439,12 @@ fn bind_group(
                     }),
                 }),
         );
+    }
+    for &(binding, buffer) in &storage {
+        entries.push(wgpu::BindGroupEntry {
+            binding,
+            resource: buffer.as_entire_binding(),
+        });
     }
     if let Some((binding, sampler)) = &sampler {
         entries.push(wgpu::BindGroupEntry {

@@ -255,13 +255,59 @@ impl Walk<'_> {
                     self.argument(surface, ShadeInput::WorldPosition);
                     assert_eq!(
                         spot.is_some(),
-                        self.plan.equation.lights[i] == LightKind::Spot,
+                        self.plan.equation.lights.baked()[i] == LightKind::Spot,
                         "a cone exactly for a spot light"
                     );
                     if let Some(cone) = spot {
                         self.member(cone.direction, field(LightField::SpotDirection));
                         self.member(cone.cos_cutoff, field(LightField::SpotCosCutoff));
                         self.member(cone.exponent, field(LightField::SpotExponent));
+                    }
+                }
+                LightEvaluation::Dynamic(d) => {
+                    let storage = self
+                        .plan
+                        .equation
+                        .lights
+                        .dynamic()
+                        .expect("a loop exactly for dynamic lights");
+                    assert_eq!(lit.lights.len(), 1, "one loop visits every light");
+                    self.member(d.count, Field::Lights(LightsField::LightCount));
+                    self.argument(d.surface, ShadeInput::WorldPosition);
+                    self.binding(d.records, BindingKind::LightRecords(storage));
+                    match (d.selection, storage, self.plan.equation.stage) {
+                        (LightSelection::All, RecordStorage::Uniform, _) => {}
+                        (
+                            LightSelection::Cluster {
+                                lists,
+                                view_proj,
+                                grid,
+                                depth,
+                            },
+                            RecordStorage::Storage,
+                            Stage::Fragment,
+                        ) => {
+                            self.binding(lists, BindingKind::LightLists);
+                            self.member(view_proj, Field::Camera(CameraField::ViewProj));
+                            self.member(grid, Field::Lights(LightsField::ClusterGrid));
+                            self.member(depth, Field::Lights(LightsField::ClusterDepth));
+                        }
+                        (
+                            LightSelection::Object {
+                                lists,
+                                start,
+                                length,
+                            },
+                            RecordStorage::Storage,
+                            Stage::Vertex,
+                        ) => {
+                            self.binding(lists, BindingKind::LightLists);
+                            self.member(start, Field::Camera(CameraField::LightListStart));
+                            self.member(length, Field::Camera(CameraField::LightListLength));
+                        }
+                        (selection, storage, stage) => {
+                            panic!("{selection:?} for {storage:?} records at {stage:?}")
+                        }
                     }
                 }
             }
@@ -380,12 +426,14 @@ fn every_handle_names_its_item_and_every_declared_item_is_read() {
     ] {
         for material in materials() {
             for lights in [
-                vec![],
-                vec![D],
-                vec![P],
-                vec![S],
-                vec![D, P, D],
-                vec![S, D, P],
+                Some(vec![]),
+                Some(vec![D]),
+                Some(vec![P]),
+                Some(vec![S]),
+                Some(vec![D, P, D]),
+                Some(vec![S, D, P]),
+                // Dynamic, in both storages.
+                None,
             ] {
                 for viewer in [Viewer::Local, Viewer::Infinite] {
                     for form in [SpecularForm::Reflect, SpecularForm::Halfway] {
@@ -397,7 +445,15 @@ fn every_handle_names_its_item_and_every_declared_item_is_read() {
                                 Some(_) => vec![None, Some(None), Some(Some(back_material()))],
                             };
                             for back in backs {
-                                let mut s = shader(model, material.clone(), lights.clone(), viewer);
+                                let mut s = shader(
+                                    model,
+                                    material.clone(),
+                                    lights.clone().unwrap_or_default(),
+                                    viewer,
+                                );
+                                if lights.is_none() {
+                                    s.lights = phongc_check::LightSet::Dynamic;
+                                }
                                 s.specular = form;
                                 s.light_colors = colors;
                                 s.two_sided = back.is_some();
@@ -405,14 +461,20 @@ fn every_handle_names_its_item_and_every_declared_item_is_read() {
                                 // Separate specular where it matters, to walk its varyings.
                                 s.separate_specular =
                                     model == Model::Gouraud && colors == LightColorForm::Separate;
-                                let plan = plan(&s);
-                                let mut walk = Walk {
-                                    plan: &plan,
-                                    reads: Reads::default(),
+                                let storages: &[RecordStorage] = match lights {
+                                    Some(_) => &[RecordStorage::Storage],
+                                    None => &[RecordStorage::Storage, RecordStorage::Uniform],
                                 };
-                                walk.walk();
-                                assert_declared_is_read(&plan, &walk.reads);
-                                plans += 1;
+                                for &storage in storages {
+                                    let plan = plan_with(&s, storage);
+                                    let mut walk = Walk {
+                                        plan: &plan,
+                                        reads: Reads::default(),
+                                    };
+                                    walk.walk();
+                                    assert_declared_is_read(&plan, &walk.reads);
+                                    plans += 1;
+                                }
                             }
                         }
                     }
