@@ -504,7 +504,10 @@ fn a_scene_holds_65536_lights_and_no_more() {
     let full = phongc::compile_str("s.phong", &text(phongc::MAX_SCENE_LIGHTS));
     assert!(!full.has_errors(), "{}", full.render_diagnostics());
     let scene = &full.program().unwrap().scenes[0];
-    assert!(scene.objects[0].dynamic_lights, "past 8 lights, dynamic by default");
+    assert!(
+        scene.objects[0].dynamic_lights,
+        "past 8 lights, dynamic by default"
+    );
     let over = phongc::compile_str("s.phong", &text(phongc::MAX_SCENE_LIGHTS + 1));
     let codes: Vec<_> = over.diagnostics.iter().map(|d| d.code).collect();
     assert_eq!(codes, [phongc::Code::TooManyLights]);
@@ -513,4 +516,36 @@ fn a_scene_holds_65536_lights_and_no_more() {
         "{}",
         over.diagnostics[0].message
     );
+}
+
+/// Lights change between frames (count, kinds, places, colours) with nothing rebuilt:
+/// the renderer given the new lights draws what a renderer built for them draws.
+#[test]
+fn lights_change_between_frames_with_no_shader_rebuilt() {
+    let gpu = gpu();
+    let first = checked_scene(&scene_text(&lights(20, 11, true)));
+    let shaders = phongc::compile_scene(&first).unwrap();
+    let shaders: Vec<&phongc::CompiledShader> = shaders.iter().collect();
+    let mut renderer =
+        phongc_gpu::SceneRenderer::<phongc_gpu::Rgba8>::new(&gpu, &first, &shaders, SIZE, SIZE)
+            .unwrap();
+    let before = renderer.draw().unwrap();
+    for (n, seed) in [(300, 12), (0, 13), (3, 14)] {
+        let next = checked_scene(&scene_text(&lights(n, seed, true)));
+        // The same shader modules serve the new lights.
+        let again = phongc::compile_scene(&next).unwrap();
+        for (a, b) in shaders.iter().zip(&again) {
+            assert_eq!(a.plan.variant_key(), b.plan.variant_key());
+        }
+        renderer.set_lights(&next).unwrap();
+        let moved = renderer.draw().unwrap();
+        let fresh = phongc_render::render_gpu::<phongc_gpu::Rgba8>(&gpu, &next, SIZE, SIZE)
+            .unwrap()
+            .image;
+        assert!(
+            moved == fresh,
+            "{n} lights: set_lights draws what a fresh renderer draws"
+        );
+        assert!(moved != before, "{n} lights: the image changed");
+    }
 }

@@ -74,15 +74,25 @@ pub const MAX_LIST_ENTRIES: usize = 1 << 24;
 
 impl SceneLights {
     /// The records, cluster lists and per-object lists of `scene` drawn at `width` ×
-    /// `height`, for a shader origin at `origin`.
+    /// `height`, for a shader origin at `origin`, on the default grid.
     pub fn new(scene: &Scene, width: u32, height: u32, origin: DVec3) -> Self {
+        Self::on_grid(scene, (width, height), origin, ClusterGrid::default())
+    }
+
+    /// [`SceneLights::new`] on `grid` (1 × 1 × 1: every light in range of the frustum
+    /// in one list, no culling).
+    pub fn on_grid(
+        scene: &Scene,
+        (width, height): (u32, u32),
+        origin: DVec3,
+        grid: ClusterGrid,
+    ) -> Self {
         let records: Vec<LightRecord> = scene
             .lights
             .iter()
             .map(|l| light_record(l, scene.lights.len(), origin))
             .collect();
         let camera = frustum(scene, width, height);
-        let grid = ClusterGrid::default();
         // The grid works in world space: each light at its world position.
         let cluster_lights: Vec<_> = scene
             .lights

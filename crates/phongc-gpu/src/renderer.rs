@@ -209,6 +209,23 @@ impl<'g, F: TargetFormat> SceneRenderer<'g, F> {
         })
     }
 
+    /// Gives the scene's dynamic shaders new lights: `scene` is the one the renderer was
+    /// built for with its lights changed (count, kinds, places, colours). Nothing is
+    /// recompiled; the light buffers and the uniforms indexing them are rewritten.
+    pub fn set_lights(&mut self, scene: &Scene) -> Result<(), GpuError> {
+        self.set_lights_on(scene, phongc_host::ClusterGrid::default())
+    }
+
+    /// [`SceneRenderer::set_lights`] with the per-pixel lists built on `grid`.
+    pub fn set_lights_on(
+        &mut self,
+        scene: &Scene,
+        grid: phongc_host::ClusterGrid,
+    ) -> Result<(), GpuError> {
+        self.scene
+            .set_lights(self.gpu, scene, (self.width, self.height), grid)
+    }
+
     /// Draws every object in order and reads the image back.
     pub fn draw(&self) -> Result<Vec<F::Channel>, GpuError> {
         let device = &self.gpu.device;

@@ -314,6 +314,31 @@ impl FunctionBuilder {
         );
     }
 
+    /// `if condition { accept }` where `accept` works on `state`, which holds the builder
+    /// (`builder` finds it): what it appends goes into the block.
+    pub fn if_with<S>(
+        state: &mut S,
+        builder: impl Fn(&mut S) -> &mut Self,
+        condition: Handle<Expression>,
+        accept: impl FnOnce(&mut S),
+    ) {
+        let f = builder(state);
+        f.flush();
+        let parent = std::mem::take(&mut f.body);
+        accept(state);
+        let f = builder(state);
+        f.flush();
+        let accept = std::mem::replace(&mut f.body, parent);
+        f.body.push(
+            Statement::If {
+                condition,
+                accept,
+                reject: Block::new(),
+            },
+            Span::UNDEFINED,
+        );
+    }
+
     /// A `u32` literal.
     pub fn uint(&mut self, value: u32) -> Handle<Expression> {
         self.append(Expression::Literal(Literal::U32(value)))

@@ -25,6 +25,8 @@ pub(super) struct Variant {
     /// The mesh attribute each vertex buffer slot takes, in slot order.
     pub attributes: Vec<VertexAttribute>,
     pub label: String,
+    /// What its objects' bind groups hold.
+    interface: Interface,
 }
 
 /// One mesh's vertex attributes and indices, shared by every object drawing it.
@@ -94,6 +96,8 @@ pub(super) struct ObjectDraw {
     pub mesh: usize,
     pub state: DrawState,
     pub bind_group: wgpu::BindGroup,
+    /// Its uniform blocks in the shared buffer: (binding, offset, size).
+    ranges: Vec<(u32, u64, u64)>,
 }
 
 /// Everything a scene's draws use.
@@ -103,10 +107,12 @@ pub(super) struct SceneObjects {
     pub pipelines: Vec<(usize, DrawState, wgpu::RenderPipeline)>,
     pub meshes: Vec<MeshBuffers>,
     pub objects: Vec<ObjectDraw>,
-    /// Every object's uniform blocks, at aligned offsets (kept alive for the bind groups).
-    _uniforms: Option<wgpu::Buffer>,
+    /// Every object's uniform blocks, at aligned offsets.
+    uniforms: Option<wgpu::Buffer>,
     /// The scene's light records and lists, for dynamic shaders.
-    _lights: Option<LightBuffers>,
+    lights: Option<LightBuffers>,
+    /// The textures and sampler the bind groups hold, for rebuilding them.
+    texture_cache: textures::TextureCache,
 }
 
 /// The scene's lights as dynamic shaders read them: records and lists, one buffer each.
@@ -116,7 +122,14 @@ struct LightBuffers {
 }
 
 impl LightBuffers {
-    fn new(device: &wgpu::Device, lights: &crate::SceneLights) -> Self {
+    fn new(device: &wgpu::Device, lights: &crate::SceneLights) -> Result<Self, GpuError> {
+        if lights.lists.len() > crate::lights::MAX_LIST_ENTRIES {
+            return Err(GpuError::Validation(format!(
+                "{} light list entries, past the {} that per-object lists address",
+                lights.lists.len(),
+                crate::lights::MAX_LIST_ENTRIES
+            )));
+        }
         let storage = |label: &str, contents: &[u8]| {
             device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some(label),
@@ -129,13 +142,13 @@ impl LightBuffers {
         } else {
             &lights.lists
         };
-        LightBuffers {
+        Ok(LightBuffers {
             records: storage(
                 "light records",
                 &phongc_host::storage_bytes(&lights.records),
             ),
             lists: storage("light lists", bytemuck::cast_slice(lists)),
-        }
+        })
     }
 }
 
@@ -198,18 +211,10 @@ impl SceneObjects {
         let scene_lights = dynamic.then(|| {
             crate::SceneLights::new(scene, width, height, glam::DVec3::from(scene.camera.eye))
         });
-        if let Some(lights) = &scene_lights
-            && lights.lists.len() > crate::lights::MAX_LIST_ENTRIES
-        {
-            return Err(GpuError::Validation(format!(
-                "{} light list entries, past the {} that per-object lists address",
-                lights.lists.len(),
-                crate::lights::MAX_LIST_ENTRIES
-            )));
-        }
-        let light_buffers = scene_lights
-            .as_ref()
-            .map(|lights| LightBuffers::new(device, lights));
+        let light_buffers = match &scene_lights {
+            Some(lights) => Some(LightBuffers::new(device, lights)?),
+            None => None,
+        };
         for (index, (object, shader)) in scene.objects.iter().zip(shaders).enumerate() {
             let variant = *variant_of
                 .entry(std::ptr::from_ref(shader.module))
@@ -265,7 +270,8 @@ impl SceneObjects {
             device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some("object uniforms"),
                 contents: &uniform_bytes,
-                usage: wgpu::BufferUsages::UNIFORM,
+                // Rewritten in place when the lights change (`set_lights`).
+                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             })
         });
         let mut texture_cache = textures::TextureCache::default();
@@ -288,6 +294,7 @@ impl SceneObjects {
                 mesh,
                 state,
                 bind_group,
+                ranges,
             });
         }
         Ok(SceneObjects {
@@ -295,9 +302,67 @@ impl SceneObjects {
             pipelines,
             meshes,
             objects,
-            _uniforms: uniforms,
-            _lights: light_buffers,
+            uniforms,
+            lights: light_buffers,
+            texture_cache,
         })
+    }
+
+    /// Gives the dynamic shaders `scene`'s lights (any number, kind and place; the
+    /// objects must be those the renderer was built for): new records and lists, the
+    /// uniforms that index them rewritten in place, and the bind groups that hold them.
+    /// No shader or pipeline is rebuilt.
+    pub fn set_lights(
+        &mut self,
+        gpu: &Gpu,
+        scene: &Scene,
+        (width, height): (u32, u32),
+        grid: phongc_host::ClusterGrid,
+    ) -> Result<(), GpuError> {
+        if scene.objects.len() != self.objects.len() {
+            return Err(GpuError::ShaderCount {
+                scene: scene.name.clone(),
+                objects: scene.objects.len(),
+                shaders: self.objects.len(),
+            });
+        }
+        let Some(uniforms) = &self.uniforms else {
+            return Ok(());
+        };
+        if self.lights.is_none() {
+            return Ok(());
+        }
+        let lights = crate::SceneLights::on_grid(
+            scene,
+            (width, height),
+            glam::DVec3::from(scene.camera.eye),
+            grid,
+        );
+        let buffers = LightBuffers::new(&gpu.device, &lights)?;
+        for (index, (draw, object)) in self.objects.iter_mut().zip(&scene.objects).enumerate() {
+            let variant = &self.variants[draw.variant];
+            let blocks = crate::dynamic_uniform_buffers(
+                scene,
+                object,
+                &variant.interface,
+                (width, height),
+                crate::LightUniforms::of(&lights, index),
+            );
+            for ((_, bytes), &(_, offset, _)) in blocks.iter().zip(&draw.ranges) {
+                gpu.queue.write_buffer(uniforms, offset, bytes);
+            }
+            draw.bind_group = bind_group(
+                gpu,
+                object,
+                &variant.interface,
+                &variant.bind_group_layout,
+                (Some(uniforms), &draw.ranges),
+                Some(&buffers),
+                &mut self.texture_cache,
+            )?;
+        }
+        self.lights = Some(buffers);
+        Ok(())
     }
 }
 
@@ -325,6 +390,7 @@ impl Variant {
                 .map(|i| i.attribute)
                 .collect(),
             label: shader.name.to_string(),
+            interface: shader.interface.clone(),
         }
     }
 }

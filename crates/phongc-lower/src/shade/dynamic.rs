@@ -4,8 +4,9 @@
 //! One formula serves every kind, so the loop has no branch on it: a directional light's
 //! record holds L with w = 0, so `position.xyz − P·w` is L itself (unit: distance 1,
 //! attenuation (1, 0, 0) gives 1), and a light without a cone has cos(cutoff) below every
-//! cosine and exponent 0, so its spot factor is 1. A light past its range, at the
-//! surface point itself, or named by a stale list entry (index ≥ count) adds nothing.
+//! cosine and exponent 0, so its spot factor is 1 (and the cone is not evaluated). A light
+//! past its range, at the surface point itself, or named by a stale list entry (index ≥
+//! count) adds nothing, and one past its range or stale costs no more than the test.
 
 use super::{Shade, Surface, accumulate};
 use crate::builder::FunctionBuilder;
@@ -46,10 +47,7 @@ impl Shade<'_> {
                     Some(lists) => s.list_entry(lists, cursor),
                     None => cursor,
                 };
-                let term = s.record_term(lights, (index, count), p, at);
-                let total = s.f.load(sum);
-                let total = s.f.add(total, term);
-                s.f.store(sum, total);
+                s.add_record_term(lights, (index, count), (p, sum), at);
             },
         );
         self.f.load(sum)
@@ -181,33 +179,60 @@ impl Shade<'_> {
         self.f.load(pointer)
     }
 
-    /// Record `index`'s term at `p` (zero past its range, at the light, or for an index
-    /// at or past `count`).
-    fn record_term(
+    /// Adds record `index`'s term at `p` to `sum`: nothing past its range, at the light,
+    /// or for an index at or past `count`. The range is tested first, on d², so that a
+    /// light that does not reach the point costs two loads and a comparison.
+    fn add_record_term(
         &mut self,
         lights: DynamicLights,
         (index, count): (Expr, Expr),
-        p: Expr,
+        (p, sum): (Expr, Expr),
         at: &Surface,
-    ) -> Expr {
-        let [position, ambient, diffuse, specular, attenuation, axis] = [
-            POSITION,
-            AMBIENT,
-            DIFFUSE,
-            SPECULAR,
-            ATTENUATION,
-            SPOT_DIRECTION,
-        ]
-        .map(|member| self.record_member(lights, index, member));
+    ) {
+        let position = self.record_member(lights, index, POSITION);
+        let attenuation = self.record_member(lights, index, ATTENUATION);
         let f = &mut self.f;
         let at_position = f.component(position, 3);
         let place = f.xyz(position);
         let scaled = f.mul(p, at_position);
         let towards = f.sub(place, scaled);
+        let towards = f.name(towards, "light_towards");
+        let distance2 = f.dot(towards, towards);
+        let range = f.component(attenuation, 3);
+        // A light without a range holds f32::MAX, whose square is +inf: it reaches.
+        let range2 = f.mul(range, range);
+        let reaches = f.binary(Op::LessEqual, distance2, range2);
+        let listed = f.binary(Op::Less, index, count);
+        let visit = f.binary(Op::LogicalAnd, reaches, listed);
+        let visit = f.name(visit, "light_reaches");
+        FunctionBuilder::if_with(
+            self,
+            |s| &mut s.f,
+            visit,
+            |s| {
+                let term = s.record_term(lights, index, (towards, attenuation), at);
+                let total = s.f.load(sum);
+                let total = s.f.add(total, term);
+                s.f.store(sum, total);
+            },
+        );
+    }
+
+    /// Record `index`'s term, `towards` = its position − P (or L) and `attenuation` its
+    /// attenuation member already read.
+    fn record_term(
+        &mut self,
+        lights: DynamicLights,
+        index: Expr,
+        (towards, attenuation): (Expr, Expr),
+        at: &Surface,
+    ) -> Expr {
+        let t = self.cx.types;
+        let [ambient, diffuse, specular] =
+            [AMBIENT, DIFFUSE, SPECULAR].map(|member| self.record_member(lights, index, member));
         let (l, distance, distance2, usable) =
             crate::terms::direction_and_distance(self.cx, &mut self.f, towards, "light");
-        let f = &mut self.f;
-        let coefficients = f.xyz(attenuation);
+        let coefficients = self.f.xyz(attenuation);
         let factor = crate::terms::attenuation(
             self.cx,
             &mut self.f,
@@ -215,19 +240,32 @@ impl Shade<'_> {
             (distance, distance2),
             "light",
         );
+        // The cone only for a spot light (cos(cutoff) above every cosine's floor): a
+        // point or directional light's factor is 1, and its `pow` is not paid.
+        let one = self.f.float(1.0);
+        let spot = self.f.local("light_spot", t.f32);
+        self.f.store(spot, one);
+        let cos_cutoff = self.f.component(diffuse, 3);
+        let floor = self.f.float(-1.0);
+        let is_spot = self.f.binary(Op::GreaterEqual, cos_cutoff, floor);
+        FunctionBuilder::if_with(
+            self,
+            |s| &mut s.f,
+            is_spot,
+            |s| {
+                let axis = s.record_member(lights, index, SPOT_DIRECTION);
+                let f = &mut s.f;
+                let axis = f.xyz(axis);
+                let exponent = f.component(specular, 3);
+                let factor = crate::terms::spot(f, l, axis, cos_cutoff, exponent);
+                f.store(spot, factor);
+            },
+        );
         let f = &mut self.f;
-        let axis = f.xyz(axis);
-        let cos_cutoff = f.component(diffuse, 3);
-        let exponent = f.component(specular, 3);
-        let spot = crate::terms::spot(f, l, axis, cos_cutoff, exponent);
+        let spot = f.load(spot);
         let factor = f.mul(factor, spot);
-        let range = f.component(attenuation, 3);
-        let within = f.binary(Op::LessEqual, distance, range);
-        let listed = f.binary(Op::Less, index, count);
-        let keep = f.binary(Op::LogicalAnd, usable, within);
-        let keep = f.binary(Op::LogicalAnd, keep, listed);
         let zero = f.float(0.0);
-        let factor = f.select(keep, factor, zero);
+        let factor = f.select(usable, factor, zero);
         let factor = f.name(factor, "light_factor");
         let n_dot_l = self.f.dot(at.n, l);
         let n_dot_l = self.saturate(n_dot_l);
