@@ -315,6 +315,12 @@ pub fn generate(shaders: &[CompiledShader], extras: Extras) -> Result<String, ph
     out.push_str(LAST_VERTEX_ORDER);
     let blocks = Blocks::of(shaders);
     blocks.write(&mut out);
+    if shaders
+        .iter()
+        .any(|s| s.plan.equation.lights.dynamic().is_some())
+    {
+        light_records(&mut out);
+    }
     // `blocks` is the shared structs' module: a shader of that name becomes `blocks_2`.
     let mut taken = HashSet::from(["blocks".to_string()]);
     for shader in shaders {
@@ -334,6 +340,89 @@ pub fn generate(shaders: &[CompiledShader], extras: Extras) -> Result<String, ph
     }
     Ok(out)
 }
+
+/// The run-time lights' record and its writers, for a program with dynamic shaders.
+fn light_records(out: &mut String) {
+    let layout = phongc::plan::light_record_layout();
+    let _ = writeln!(
+        out,
+        "\n/// The run-time lights of the dynamic shaders below (SPEC §8): one record per light,\n\
+         /// in a read-only storage buffer (WGSL, SPIR-V, MSL, HLSL) or, for GLSL, a uniform block\n\
+         /// of [`lights::GLSL_CAPACITY`]. `phongc_host::LightRecord` builds the same records from a\n\
+         /// light's position, attenuation, colours and cone (its `to_bytes` are these bytes), and\n\
+         /// `phongc_host::ClusterGrid` the per-cluster lists."
+    );
+    let _ = writeln!(out, "#[allow(dead_code, clippy::all)]");
+    let _ = writeln!(out, "pub mod lights {{");
+    uniform_struct(out, "LightRecord", &layout);
+    let constants = [
+        (
+            "Bytes per record.",
+            format!("RECORD_SIZE: usize = {}", layout.size),
+        ),
+        (
+            "How many records a GLSL shader's uniform block holds (16 KiB).",
+            format!(
+                "GLSL_CAPACITY: usize = {}",
+                phongc::plan::UNIFORM_RECORD_CAPACITY
+            ),
+        ),
+        (
+            "The records' binding, in every target.",
+            format!(
+                "RECORDS_BINDING: u32 = {}",
+                phongc::plan::LIGHT_RECORDS_BINDING
+            ),
+        ),
+        (
+            "The `u32` lists' binding (storage targets only): cluster offsets then light \
+             indices, then each per-vertex object's list.",
+            format!("LISTS_BINDING: u32 = {}", phongc::plan::LIGHT_LISTS_BINDING),
+        ),
+        (
+            "What a record's range holds for a light that reaches everywhere.",
+            "UNBOUNDED_RANGE: f32 = f32::MAX".to_string(),
+        ),
+    ];
+    for (doc, item) in constants {
+        let _ = writeln!(out, "    /// {doc}");
+        let _ = writeln!(out, "    pub const {item};");
+    }
+    out.push_str(LIGHT_WRITERS);
+    let _ = writeln!(out, "}}");
+}
+
+/// The typed writers of the `lights` module.
+const LIGHT_WRITERS: &str = r#"    /// More lights than a GLSL shader's uniform block holds.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    pub struct OverCapacity {
+        /// How many lights were given.
+        pub lights: usize,
+    }
+    impl ::core::fmt::Display for OverCapacity {
+        fn fmt(&self, f: &mut ::core::fmt::Formatter<'_>) -> ::core::fmt::Result {
+            write!(f, "{} lights, but a GLSL shader's uniform block holds {GLSL_CAPACITY}: use a storage target (WGSL, SPIR-V, MSL, HLSL) or fewer lights", self.lights)
+        }
+    }
+    impl ::std::error::Error for OverCapacity {}
+    /// The storage buffer's bytes: the records, at least one long (a binding may not be
+    /// empty; `light_count` says how many are lights).
+    pub fn storage_bytes(records: &[LightRecord]) -> Vec<u8> {
+        let mut bytes = bytemuck::cast_slice::<LightRecord, u8>(records).to_vec();
+        bytes.resize(bytes.len().max(RECORD_SIZE), 0);
+        bytes
+    }
+    /// A GLSL shader's uniform block: the records padded to [`GLSL_CAPACITY`]; an error,
+    /// not a truncation, past it.
+    pub fn uniform_bytes(records: &[LightRecord]) -> Result<Vec<u8>, OverCapacity> {
+        if records.len() > GLSL_CAPACITY {
+            return Err(OverCapacity { lights: records.len() });
+        }
+        let mut bytes = bytemuck::cast_slice::<LightRecord, u8>(records).to_vec();
+        bytes.resize(GLSL_CAPACITY * RECORD_SIZE, 0);
+        Ok(bytes)
+    }
+"#;
 
 /// The host helper for flat shaders on hosts whose flat varyings take the last vertex.
 const LAST_VERTEX_ORDER: &str = "
@@ -458,6 +547,20 @@ fn constants(out: &mut String, shader: &CompiledShader) {
             format!(
                 "PROVOKING_VERTEX: Option<&str> = {}",
                 if flat { "Some(\"first\")" } else { "None" }
+            ),
+        ),
+        (
+            "For a shader with dynamic lights, the lists its storage targets visit: \
+             `\"cluster\"` (per pixel: `super::lights`' cluster lists, `Lights::cluster_grid`) \
+             or `\"object\"` (per vertex: `Camera::light_list_start` and `_length`); `None` \
+             for baked lights.",
+            format!(
+                "DYNAMIC_LIGHTS: Option<&str> = {}",
+                match (plan.equation.lights.dynamic(), plan.equation.stage) {
+                    (None, _) => "None",
+                    (Some(_), phongc::plan::Stage::Fragment) => "Some(\"cluster\")",
+                    (Some(_), phongc::plan::Stage::Vertex) => "Some(\"object\")",
+                }
             ),
         ),
         (

@@ -54,10 +54,13 @@ fn f3(v: [f64; 3]) -> [f32; 3] {
     v.map(|c| c as f32)
 }
 
+pub mod lamps;
+
 /// One object ready to draw.
 struct Draw {
     pipeline: wgpu::RenderPipeline,
-    bind_group: wgpu::BindGroup,
+    /// `None` until the lamps' first frame binds its light buffers.
+    bind_group: Option<wgpu::BindGroup>,
     buffers: Vec<wgpu::Buffer>,
     indices: wgpu::Buffer,
     count: u32,
@@ -129,7 +132,7 @@ macro_rules! object_draw {
                 lights: lights.as_entire_buffer_binding(),
             },
         );
-        cx.draw(pipeline, bind_group, &object.mesh, m::VERTEX_INPUTS)
+        cx.draw(pipeline, Some(bind_group), &object.mesh, m::VERTEX_INPUTS)
     }};
 }
 
@@ -194,7 +197,7 @@ impl Context<'_> {
     fn draw(
         &self,
         pipeline: wgpu::RenderPipeline,
-        bind_group: wgpu::BindGroup,
+        bind_group: Option<wgpu::BindGroup>,
         mesh: &phongc::program::Mesh,
         inputs: &[(u32, &str, u32)],
     ) -> Result<Draw, EngineError> {
@@ -250,6 +253,7 @@ pub fn render(width: u32, height: u32) -> Result<Vec<u8>, EngineError> {
         lamp,
     };
     let draws = object_draws(&cx)?;
+    let draws: Vec<&Draw> = draws.iter().collect();
     draw_and_read_back(&device, &queue, &draws, scene.background, (width, height))
 }
 
@@ -312,7 +316,7 @@ fn object_draws(cx: &Context<'_>) -> Result<Vec<Draw>, EngineError> {
 fn draw_and_read_back(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
-    draws: &[Draw],
+    draws: &[&Draw],
     background: [f64; 3],
     (width, height): (u32, u32),
 ) -> Result<Vec<u8>, EngineError> {
@@ -381,7 +385,7 @@ fn draw_and_read_back(
         });
         for draw in draws {
             pass.set_pipeline(&draw.pipeline);
-            pass.set_bind_group(0, &draw.bind_group, &[]);
+            pass.set_bind_group(0, draw.bind_group.as_ref(), &[]);
             for (slot, buffer) in draw.buffers.iter().enumerate() {
                 pass.set_vertex_buffer(slot as u32, buffer.slice(..));
             }

@@ -127,3 +127,44 @@ fn generated_bindings_agree_with_the_shipped_wgsl() {
     assert_eq!(shaders::gallery_ball::material::SHININESS, 76.8);
     assert_eq!(shaders::gallery_ring::vertex_buffer_layouts().len(), 2);
 }
+
+/// Hundreds of lamps move between frames through the engine's own host code (records and
+/// cluster lists from `phongc_host`, bound through the generated modules): each frame is
+/// what phongc's renderer draws for the same lights on the same driver, within a level
+/// (the engine gives world-space positions, phongc's renderer camera-relative ones).
+#[test]
+fn hundreds_of_moving_lamps_draw_what_phongc_draws() {
+    use phongc_example_engine::lamps::{LampsRenderer, lamps_at};
+    let size = 192;
+    let mut engine = LampsRenderer::new(size, size)
+        .unwrap_or_else(|e| panic!("this test needs a Vulkan adapter: {e}"));
+    let gpu = phongc_gpu::Gpu::new().expect("a Vulkan adapter");
+    let mut previous: Option<Vec<u8>> = None;
+    for (frame, count) in [(0, 400), (9, 400), (20, 150)] {
+        let lamps = lamps_at(frame, count);
+        let ours = engine.frame(&lamps).unwrap();
+        let scene = engine.scene_with(&lamps);
+        let theirs = phongc_render::render_gpu::<phongc_gpu::Rgba8>(&gpu, &scene, size, size)
+            .unwrap()
+            .image;
+        let mask = vec![true; (size * size) as usize];
+        let c = phongc_image::compare(&ours, &theirs, &mask);
+        println!(
+            "frame {frame}, {count} lamps: max {} levels, {:.4}% over 1",
+            c.max_abs,
+            100.0 * c.share_over_one
+        );
+        let failures = phongc_render::judge(
+            &c,
+            (size * size) as usize,
+            None,
+            &phongc_render::Bound::SAME_IMAGE,
+        );
+        assert!(failures.is_empty(), "frame {frame}: {failures:?}");
+        assert!(
+            previous.as_ref() != Some(&ours),
+            "frame {frame}: the lamps moved"
+        );
+        previous = Some(ours);
+    }
+}

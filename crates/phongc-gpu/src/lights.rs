@@ -4,7 +4,7 @@
 
 use glam::{DMat4, DVec3};
 use phongc::program::{Light, LightSource, Scene};
-use phongc_host::{ClusterGrid, ClusterLists, Cone, FrustumCamera, LightColors, LightRecord};
+use phongc_host::{ClusterGrid, Cone, FrustumCamera, LightColors, LightRecord};
 
 /// The record of `light` in a scene of `lights` lights, its position relative to `origin`
 /// (the frame the shader's positions are in). A light without a `range` gets its
@@ -105,12 +105,7 @@ impl SceneLights {
                 _ => phongc_host::ClusterLight::everywhere(),
             })
             .collect();
-        let ClusterLists {
-            offsets, indices, ..
-        } = grid.build(&camera, &cluster_lights);
-        let base = offsets.len() as u32;
-        let mut lists: Vec<u32> = offsets.iter().map(|o| o + base).collect();
-        lists.extend(indices);
+        let mut lists = grid.build(&camera, &cluster_lights).shader_lists();
         let mut object_lists = Vec::with_capacity(scene.objects.len());
         for object in &scene.objects {
             let (centre, radius) = object_bounds(object);
@@ -132,12 +127,6 @@ impl SceneLights {
             lists,
             object_lists,
         }
-    }
-
-    /// (near, slices / ln(far / near)): how the shader maps depth to a slice.
-    pub fn depth_scale(&self) -> (f64, f64) {
-        let c = &self.camera;
-        (c.near, f64::from(self.grid.slices) / (c.far / c.near).ln())
     }
 }
 

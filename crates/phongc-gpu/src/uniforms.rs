@@ -25,10 +25,8 @@ pub enum Space {
 /// What a dynamic shader's uniforms say of the frame's light lists.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LightUniforms {
-    /// The cluster grid.
-    pub grid: phongc_host::ClusterGrid,
-    /// (near, slices / ln(far / near)).
-    pub depth_scale: (f64, f64),
+    /// `cluster_grid` and `cluster_depth` ([`phongc_host::ClusterGrid::uniforms`]).
+    pub grid: ([f32; 3], [f32; 3]),
     /// The object's list: (start, length) in the lists buffer.
     pub object_list: (u32, u32),
 }
@@ -37,8 +35,7 @@ impl LightUniforms {
     /// What `lights` gives object `index`.
     pub fn of(lights: &crate::SceneLights, index: usize) -> Self {
         LightUniforms {
-            grid: lights.grid,
-            depth_scale: lights.depth_scale(),
+            grid: lights.grid.uniforms(&lights.camera),
             object_list: lights.object_lists.get(index).copied().unwrap_or((0, 0)),
         }
     }
@@ -108,15 +105,12 @@ impl UniformSources<'_> {
             // The uber-shader's run-time flags.
             Field::Lights(LightsField::LightCount) => vec![self.scene.lights.len() as f32],
             Field::Lights(LightsField::Light { index, field }) => self.light(index, field),
+            // Without lists (a renderer that did not build them) one cluster: every light.
             Field::Lights(LightsField::ClusterGrid) => {
-                let grid = self.lights.map_or_else(Default::default, |l| l.grid);
-                [grid.tiles_x, grid.tiles_y, grid.slices]
-                    .map(|n| n as f32)
-                    .to_vec()
+                self.lights.map_or([1.0; 3], |l| l.grid.0).to_vec()
             }
             Field::Lights(LightsField::ClusterDepth) => {
-                let (near, per_log) = self.lights.map_or((1.0, 0.0), |l| l.depth_scale);
-                vec![near as f32, per_log as f32, 0.0]
+                self.lights.map_or([1.0, 0.0, 0.0], |l| l.grid.1).to_vec()
             }
             // A record's members are in the records buffer, never in a uniform block.
             Field::LightRecord(_) => vec![0.0; 4],

@@ -106,6 +106,16 @@ pub struct ClusterLists {
 }
 
 impl ClusterLists {
+    /// The lists as a dynamic shader reads them from its `u32` lists buffer: each
+    /// cluster's start, then one past the last's end (offset by their own count, so they
+    /// index the same buffer), then the light indices.
+    pub fn shader_lists(&self) -> Vec<u32> {
+        let base = self.offsets.len() as u32;
+        let mut lists: Vec<u32> = self.offsets.iter().map(|o| o + base).collect();
+        lists.extend(&self.indices);
+        lists
+    }
+
     /// The lights of cluster `cluster` (see [`ClusterGrid::cluster`]).
     pub fn lights_of(&self, cluster: usize) -> &[u32] {
         &self.indices[self.offsets[cluster] as usize..self.offsets[cluster + 1] as usize]
@@ -127,6 +137,16 @@ impl ClusterGrid {
     /// and slice `z` (from the near plane).
     pub fn cluster(&self, x: u32, y: u32, z: u32) -> usize {
         (x + self.tiles_x * (y + self.tiles_y * z)) as usize
+    }
+
+    /// `(tiles across, tiles down, slices)` and `(near, slices / ln(far / near), 0)`: the
+    /// dynamic shaders' `cluster_grid` and `cluster_depth` uniforms for `camera`.
+    pub fn uniforms(&self, camera: &FrustumCamera) -> ([f32; 3], [f32; 3]) {
+        let per_log = f64::from(self.slices) / (camera.far / camera.near).ln();
+        (
+            [self.tiles_x, self.tiles_y, self.slices].map(|n| n as f32),
+            [camera.near as f32, per_log as f32, 0.0],
+        )
     }
 
     /// The depth (distance along −Z in view space) where slice `k` starts: near ·

@@ -1,0 +1,314 @@
+//! Hundreds of moving lamps through phongc's dynamic shaders: the lamps are the engine's
+//! own data, turned into light records and per-cluster lists each frame by `phongc_host`
+//! (no compiler, no phongc-gpu) and bound through the generated modules `lamps_floor` and
+//! `lamps_ball`. Nothing is recompiled when the lamps move, come or go.
+
+use crate::{Draw, EngineError, shaders};
+use phongc_host::{ClusterGrid, ClusterLight, FrustumCamera, LightColors, LightRecord};
+use std::borrow::Cow;
+use wgpu::util::DeviceExt;
+
+/// The scene the lamps light (its camera, objects and the moon).
+pub const LAMPS_SOURCE: &str = include_str!("../shaders/lamps.phong");
+
+/// One lamp of a frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Lamp {
+    /// Where it is.
+    pub position: [f64; 3],
+    /// Its colour (diffuse and specular).
+    pub color: [f64; 3],
+    /// (constant, linear, quadratic).
+    pub attenuation: [f64; 3],
+    /// How far it reaches.
+    pub range: f64,
+}
+
+/// `count` lamps at frame `frame`: each circles its own point of a grid over the floor.
+pub fn lamps_at(frame: u32, count: usize) -> Vec<Lamp> {
+    let side = (count as f64).sqrt().ceil().max(1.0);
+    let step = 20.0 / side;
+    (0..count)
+        .map(|i| {
+            let (gx, gz) = ((i as f64) % side, (i as f64 / side).floor());
+            let phase = 0.7 * i as f64 + 0.15 * f64::from(frame);
+            let hue = [[3.0, 1.6, 0.8], [0.8, 3.0, 1.6], [1.2, 1.6, 3.0]][i % 3];
+            let attenuation = [1.0, 0.0, 100.0 / (step * step)];
+            // Where the lamp's own term falls under half a level: its edge is invisible.
+            let brightest = LightColors::single(hue).brightest();
+            Lamp {
+                position: [
+                    -10.0 + step * (gx + 0.5) + 0.3 * step * phase.cos(),
+                    0.15 + 0.1 * (phase * 1.3).sin().abs(),
+                    -10.0 + step * (gz + 0.5) + 0.3 * step * phase.sin(),
+                ],
+                color: hue,
+                attenuation,
+                range: phongc_host::range(attenuation, brightest).unwrap_or(f64::MAX),
+            }
+        })
+        .collect()
+}
+
+/// The lamps' scene, checked.
+pub fn lamps_scene() -> Result<phongc::program::Scene, EngineError> {
+    let compilation = phongc::compile_str("lamps.phong", LAMPS_SOURCE);
+    compilation
+        .program()
+        .and_then(|p| p.scene("lamps").cloned())
+        .ok_or_else(|| EngineError::Scene(compilation.render_diagnostics()))
+}
+
+/// The lights of a frame as the shaders read them: the moon, then the lamps.
+fn records(scene: &phongc::program::Scene, lamps: &[Lamp]) -> Vec<shaders::lights::LightRecord> {
+    let moon = scene.lights.iter().filter_map(|l| match l.source {
+        phongc::program::LightSource::Directional { direction } => Some(LightRecord::directional(
+            direction,
+            LightColors::single(l.colors.diffuse),
+        )),
+        phongc::program::LightSource::Point { .. } => None,
+    });
+    let lamps = lamps.iter().map(|lamp| {
+        LightRecord::point(
+            lamp.position,
+            lamp.attenuation,
+            LightColors::single(lamp.color),
+            None,
+            Some(lamp.range),
+        )
+    });
+    moon.chain(lamps)
+        .map(|r| shaders::lights::LightRecord {
+            position: r.position,
+            ambient: r.ambient,
+            diffuse: r.diffuse,
+            specular: r.specular,
+            attenuation: r.attenuation,
+            spot_direction: r.spot_direction,
+        })
+        .collect()
+}
+
+/// An object of the lamps' scene, with what a frame rewrites.
+struct LampDraw {
+    draw: Draw,
+    layout: wgpu::BindGroupLayout,
+    camera: wgpu::Buffer,
+    lights: wgpu::Buffer,
+    /// Where `light_count` is in `lights`.
+    count_offset: u64,
+    /// Builds this object's bind group from its buffers and the frame's light buffers.
+    bind: fn(&wgpu::Device, &wgpu::BindGroupLayout, [&wgpu::Buffer; 4]) -> wgpu::BindGroup,
+}
+
+/// The draw of `$object` with generated module `$m` (both objects' shaders are dynamic,
+/// per pixel, and read the same `Camera` and `Lights` types).
+macro_rules! lamp_draw {
+    ($m:path, $cx:expr, $object:expr, $grid:expr) => {{
+        use $m as m;
+        let cx: &crate::Context<'_> = $cx;
+        let object = $object;
+        let model = phongc_scene::model_matrix(&object.transform);
+        let normal = phongc_scene::normal_matrix(&model).as_mat3();
+        let camera = m::Camera {
+            view_proj: cx.camera.view_projection.as_mat4().to_cols_array_2d(),
+            model: model.as_mat4().to_cols_array_2d(),
+            normal_matrix: [
+                normal.x_axis.extend(0.0).to_array(),
+                normal.y_axis.extend(0.0).to_array(),
+                normal.z_axis.extend(0.0).to_array(),
+            ],
+            eye_position: cx.camera.eye.as_vec3().to_array(),
+            ..bytemuck::Zeroable::zeroed()
+        };
+        let (cluster_grid, cluster_depth) = $grid;
+        let lights = m::Lights {
+            ambient: cx.scene.ambient.map(|x| x as f32),
+            cluster_grid,
+            cluster_depth,
+            ..bytemuck::Zeroable::zeroed()
+        };
+        let module = cx
+            .device
+            .create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some(m::NAME),
+                source: wgpu::ShaderSource::Wgsl(Cow::Borrowed(m::WGSL)),
+            });
+        let layouts = m::vertex_buffer_layouts().map(Some);
+        let layout = m::create_bind_group_layout(cx.device);
+        let pipeline_layout = m::create_pipeline_layout(cx.device, &layout);
+        let faces = wgpu::PrimitiveState {
+            cull_mode: Some(wgpu::Face::Back),
+            ..Default::default()
+        };
+        let pipeline = cx.pipeline(
+            &module,
+            &pipeline_layout,
+            (m::VERTEX_ENTRY, m::FRAGMENT_ENTRY),
+            (&layouts, faces),
+        );
+        let uniform = |bytes: &[u8]| {
+            cx.device
+                .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: None,
+                    contents: bytes,
+                    usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                })
+        };
+        let camera = uniform(bytemuck::bytes_of(&camera));
+        let lights = uniform(bytemuck::bytes_of(&lights));
+        // A bind group placeholder until the first frame's light buffers exist.
+        let draw = cx.draw(pipeline, None, &object.mesh, m::VERTEX_INPUTS)?;
+        fn bind(
+            device: &wgpu::Device,
+            layout: &wgpu::BindGroupLayout,
+            [camera, lights, records, lists]: [&wgpu::Buffer; 4],
+        ) -> wgpu::BindGroup {
+            m::create_bind_group(
+                device,
+                layout,
+                m::BindGroupResources {
+                    camera: camera.as_entire_buffer_binding(),
+                    lights: lights.as_entire_buffer_binding(),
+                    light_records: records.as_entire_buffer_binding(),
+                    light_lists: lists.as_entire_buffer_binding(),
+                },
+            )
+        }
+        Ok::<LampDraw, EngineError>(LampDraw {
+            draw,
+            layout,
+            camera,
+            lights,
+            count_offset: ::core::mem::offset_of!(m::Lights, light_count) as u64,
+            bind,
+        })
+    }};
+}
+
+/// The lamps' scene on one device, drawn frame after frame with new lamps.
+pub struct LampsRenderer {
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    scene: phongc::program::Scene,
+    frustum: FrustumCamera,
+    grid: ClusterGrid,
+    draws: Vec<LampDraw>,
+    size: (u32, u32),
+}
+
+impl LampsRenderer {
+    /// The pipelines and the objects' buffers, built once.
+    pub fn new(width: u32, height: u32) -> Result<Self, EngineError> {
+        let scene = lamps_scene()?;
+        let (device, queue) = crate::open_device()?;
+        let grid = ClusterGrid::default();
+        let c = &scene.camera;
+        let frustum = FrustumCamera::look_at(
+            c.eye,
+            c.target,
+            c.up,
+            c.fov_degrees,
+            f64::from(width) / f64::from(height),
+            c.near,
+            c.far,
+        );
+        let uniforms = grid.uniforms(&frustum);
+        let draws = {
+            let cx = crate::Context {
+                device: &device,
+                scene: &scene,
+                camera: phongc_scene::camera_matrices(&scene.camera, width, height),
+                sun: [0.0; 3],
+                lamp: ([0.0; 3], [0.0; 3]),
+            };
+            let mut draws = Vec::new();
+            for object in &scene.objects {
+                draws.push(match object.name.as_str() {
+                    "floor" => lamp_draw!(shaders::lamps_floor, &cx, object, uniforms)?,
+                    "ball" => lamp_draw!(shaders::lamps_ball, &cx, object, uniforms)?,
+                    other => {
+                        return Err(EngineError::Scene(format!(
+                            "no shader module for object `{other}`"
+                        )));
+                    }
+                });
+            }
+            draws
+        };
+        Ok(LampsRenderer {
+            device,
+            queue,
+            scene,
+            frustum,
+            grid,
+            draws,
+            size: (width, height),
+        })
+    }
+
+    /// Draws a frame lit by the moon and `lamps`, and reads it back (RGBA8 rows from the
+    /// top): the records and cluster lists are built here, on the host, for this frame.
+    pub fn frame(&mut self, lamps: &[Lamp]) -> Result<Vec<u8>, EngineError> {
+        let records = records(&self.scene, lamps);
+        let clustered: Vec<ClusterLight> = records
+            .iter()
+            .zip(std::iter::once(None).chain(lamps.iter().map(Some)))
+            .map(|(_, lamp)| match lamp {
+                Some(l) => ClusterLight::at(l.position, l.range),
+                None => ClusterLight::everywhere(),
+            })
+            .collect();
+        let lists = self.grid.build(&self.frustum, &clustered).shader_lists();
+        let storage = |bytes: &[u8]| {
+            self.device
+                .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: None,
+                    contents: bytes,
+                    usage: wgpu::BufferUsages::STORAGE,
+                })
+        };
+        let records_buffer = storage(&shaders::lights::storage_bytes(&records));
+        let lists_buffer = storage(bytemuck::cast_slice(&lists));
+        let count = records.len() as f32;
+        for d in &mut self.draws {
+            self.queue
+                .write_buffer(&d.lights, d.count_offset, bytemuck::bytes_of(&count));
+            d.draw.bind_group = Some((d.bind)(
+                &self.device,
+                &d.layout,
+                [&d.camera, &d.lights, &records_buffer, &lists_buffer],
+            ));
+        }
+        let draws: Vec<&Draw> = self.draws.iter().map(|d| &d.draw).collect();
+        crate::draw_and_read_back(
+            &self.device,
+            &self.queue,
+            &draws,
+            self.scene.background,
+            self.size,
+        )
+    }
+
+    /// The scene as phongc's own renderers take it, with this frame's lamps as its lights
+    /// (for checking the engine against them).
+    pub fn scene_with(&self, lamps: &[Lamp]) -> phongc::program::Scene {
+        let mut scene = self.scene.clone();
+        scene.lights.extend(
+            lamps
+                .iter()
+                .enumerate()
+                .map(|(i, l)| phongc::program::Light {
+                    name: format!("lamp{i}"),
+                    colors: phongc::program::LightColors::single(l.color),
+                    source: phongc::program::LightSource::Point {
+                        position: l.position,
+                        attenuation: l.attenuation,
+                        spot: None,
+                    },
+                    range: Some(l.range),
+                }),
+        );
+        scene
+    }
+}
