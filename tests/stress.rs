@@ -39,6 +39,9 @@ struct Case {
     specular: SpecularForm,
     viewer: Viewer,
     kinds: Vec<LightKind>,
+    /// Whether the object's shader reads the lights as run-time records (`lights =
+    /// dynamic`; the compute module visits every record of GLSL's uniform array).
+    dynamic: bool,
     seed: u64,
 }
 
@@ -56,15 +59,17 @@ fn cases() -> impl Strategy<Value = Case> {
             ],
             1..=3,
         ),
+        any::<bool>(),
         any::<u64>(),
     )
         .prop_map(
-            |(distance_exponent, shininess, specular, viewer, kinds, seed)| Case {
+            |(distance_exponent, shininess, specular, viewer, kinds, dynamic, seed)| Case {
                 distance_exponent,
                 shininess: f32_round(shininess),
                 specular,
                 viewer,
                 kinds,
+                dynamic,
                 seed,
             },
         )
@@ -147,7 +152,7 @@ fn scenes(case: &Case, rng: &mut XorShift) -> (Scene, Scene) {
                 two_sided: false,
                 back_material: None,
                 separate_specular: false,
-                dynamic_lights: false,
+                dynamic_lights: case.dynamic,
                 auto: None,
                 transform: Transform::default(),
             }],
@@ -202,14 +207,35 @@ fn check(case: &Case) -> Result<(), TestCaseError> {
     // The object's shader as every stage derives it: Phong, exact power, the case's
     // specular form, viewer and light kinds.
     let shader = world.object_shader(&world.objects[0]);
+    let kinds: &[LightKind] = if case.dynamic { &[] } else { &case.kinds };
     assert_eq!(
         (shader.lights.baked(), shader.specular),
-        (case.kinds.as_slice(), case.specular)
+        (kinds, case.specular)
     );
-    let plan = phongc::plan::plan(&shader);
+    let mut plan = phongc::plan::plan(&shader);
+    if case.dynamic {
+        // Every record of a uniform array, as GLSL reads them: the compute module's
+        // samples are points anywhere, not fragments with a cluster.
+        plan = plan
+            .with_record_storage(phongc::plan::RecordStorage::Uniform)
+            .expect("a dynamic plan");
+    }
     let module = phongc::compute::module(&plan).expect("the compute module validates");
     // The renderer's uniforms: camera-relative, from the world scene.
-    let uniforms = phongc_gpu::uniform_buffers(&world, &world.objects[0], plan.interface(), 1, 1);
+    let mut uniforms =
+        phongc_gpu::uniform_buffers(&world, &world.objects[0], plan.interface(), 1, 1);
+    if case.dynamic {
+        let eye = DVec3::from(world.camera.eye);
+        let records: Vec<_> = world
+            .lights
+            .iter()
+            .map(|l| phongc_gpu::lights::light_record(l, world.lights.len(), eye))
+            .collect();
+        uniforms.push((
+            phongc::plan::LIGHT_RECORDS_BINDING,
+            phongc_host::uniform_bytes(&records).expect("at most 3 lights"),
+        ));
+    }
     let points: Vec<(DVec3, DVec3)> = (0..SAMPLES)
         .map(|i| sample(&mut rng, i, &relative))
         .collect();

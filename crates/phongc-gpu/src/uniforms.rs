@@ -102,7 +102,6 @@ impl UniformSources<'_> {
                 }
             },
             Field::Lights(LightsField::Ambient) => rgb(self.scene.ambient),
-            // The uber-shader's run-time flags.
             Field::Lights(LightsField::LightCount) => vec![self.scene.lights.len() as f32],
             Field::Lights(LightsField::Light { index, field }) => self.light(index, field),
             // Without lists (a renderer that did not build them) one cluster: every light.
@@ -148,16 +147,12 @@ impl UniformSources<'_> {
         }
     }
 
-    /// Field `field` of light `index`. The uber-shader declares every field of every
-    /// slot: a slot beyond the scene's lights, or the other kind's fields, are never
-    /// read and are zero.
+    /// Field `field` of light `index` of a baked shader. A field of the other kind is
+    /// never read and is zero.
     fn light(&self, index: usize, field: LightField) -> Vec<f32> {
+        let scalar = matches!(field, LightField::SpotCosCutoff | LightField::SpotExponent);
         let Some(light) = self.scene.lights.get(index) else {
-            return if uber::is_scalar_light_field(field) {
-                vec![0.0]
-            } else {
-                vec![0.0; 3]
-            };
+            return if scalar { vec![0.0] } else { vec![0.0; 3] };
         };
         let colors = light.colors;
         match (field, light.source) {
@@ -165,7 +160,6 @@ impl UniformSources<'_> {
             (LightField::Color | LightField::Diffuse, _) => rgb(colors.diffuse),
             (LightField::Ambient, _) => rgb(colors.ambient),
             (LightField::Specular, _) => rgb(colors.specular),
-            (LightField::Kind, _) => vec![uber::kind_flag(light.kind())],
             (LightField::SpotDirection, LightSource::Point { spot, .. }) => {
                 rgb(spot.map_or([0.0; 3], |s| frame::spot_axis(s.direction)))
             }

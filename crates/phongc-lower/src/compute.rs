@@ -17,9 +17,9 @@ use naga::{
 use phongc_plan::ShadeInput;
 
 /// The samples' binding (group 0).
-pub const SAMPLES_BINDING: u32 = 6;
+pub const SAMPLES_BINDING: u32 = 8;
 /// The results' binding (group 0).
-pub const RESULTS_BINDING: u32 = 7;
+pub const RESULTS_BINDING: u32 = 9;
 /// Invocations per workgroup.
 pub const WORKGROUP_SIZE: u32 = 64;
 /// f32s per sample: position, normal, vertex colour, UV, each padded to four.

@@ -229,3 +229,39 @@ pub(crate) fn runtime_schlick(f: &mut FunctionBuilder, n: Expr, x: Expr, lit: Ex
     let approximation = schlick(f, x, n);
     spec_rules(f, n, approximation, lit)
 }
+
+/// Member `member` (`phongc_plan::LightRecordField::ALL` order) of light record `index` in
+/// `records`, held as `storage` says: a storage buffer's array, or a uniform block's one
+/// array member.
+pub(crate) fn record_member(
+    f: &mut FunctionBuilder,
+    records: Handle<naga::GlobalVariable>,
+    storage: phongc_plan::RecordStorage,
+    index: Expr,
+    member: u32,
+) -> Expr {
+    let records = f.global(records);
+    let array = match storage {
+        phongc_plan::RecordStorage::Uniform => f.component(records, 0),
+        phongc_plan::RecordStorage::Storage => records,
+    };
+    let record = f.access(array, index);
+    let pointer = f.component(record, member);
+    f.load(pointer)
+}
+
+/// The records a loop over every light visits: `count` (a `u32`), at most a uniform
+/// array's capacity.
+pub(crate) fn records_to_visit(
+    f: &mut FunctionBuilder,
+    storage: phongc_plan::RecordStorage,
+    count: Expr,
+) -> Expr {
+    match storage {
+        phongc_plan::RecordStorage::Uniform => {
+            let capacity = f.uint(phongc_plan::UNIFORM_RECORD_CAPACITY);
+            f.math2(M::Min, count, capacity)
+        }
+        phongc_plan::RecordStorage::Storage => count,
+    }
+}

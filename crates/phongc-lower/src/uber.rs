@@ -34,8 +34,9 @@ fn local_with(f: &mut FunctionBuilder, name: &str, ty: Handle<Type>, value: Expr
 
 /// `fn light_term(kind, position, to_light, ambient, diffuse, specular, attenuation,
 /// spot_direction, spot_cos_cutoff, spot_exponent, p, n, v, ka, kd, ks, shininess,
-/// base_weight, specular_weight) -> vec3`: the light fields in `UBER_LIGHT_FIELDS` order,
-/// then the surface, then which parts to keep.
+/// base_weight, specular_weight) -> vec3`: a light record's fields (kind is its
+/// position's w: 1 at a position, 0 directional), then the surface, then which parts to
+/// keep.
 fn light_term(cx: &mut ModuleContext, m: UberMaterial) -> Handle<Function> {
     let t = cx.types;
     let mut f = FunctionBuilder::new("light_term");
@@ -259,22 +260,63 @@ fn shade(
         });
         let v = f.load(v_var);
         let count = uniform(cx, f, h.light_count);
-        for (i, light) in h.lights.iter().enumerate() {
-            let index = f.float(i as f32);
-            let present = f.binary(Op::Less, index, count);
-            f.if_then(present, |f| {
-                let mut arguments = Vec::new();
-                // `light_term` takes the fields in `UBER_LIGHT_FIELDS` order.
-                for &field in light {
-                    arguments.push(uniform(cx, f, field));
-                }
-                arguments.extend([p, n, v, ka, kd, ks, shininess, base_weight, specular_weight]);
-                let term = f.call(light_term, arguments);
-                let sum = f.load(total);
-                let sum = f.add(sum, term);
-                f.store(total, sum);
-            });
-        }
+        let count = f.uint_of(count);
+        let end = terms::records_to_visit(f, h.storage, count);
+        let start = f.uint(0);
+        let uint = cx.types.uint(&mut cx.module.types);
+        let records = cx.binding(h.records);
+        let storage = h.storage;
+        FunctionBuilder::counted_loop(
+            f,
+            |f| f,
+            ("light_cursor", uint),
+            (start, end),
+            |f, index| {
+                let member = |f: &mut FunctionBuilder, m| {
+                    terms::record_member(f, records, storage, index, m)
+                };
+                let position = member(f, 0);
+                let attenuation = member(f, 4);
+                let place = f.xyz(position);
+                let kind = f.component(position, 3);
+                // Past its range a light is skipped, as in the dynamic shaders; a
+                // directional light's L is its own `position` (w = 0) and reaches.
+                let offset = f.sub(place, p);
+                let zero = f.float(0.0);
+                let directional = f.binary(Op::Equal, kind, zero);
+                let towards = f.select(directional, place, offset);
+                let distance2 = f.dot(towards, towards);
+                let range = f.component(attenuation, 3);
+                let range2 = f.mul(range, range);
+                let reaches = f.binary(Op::LessEqual, distance2, range2);
+                f.if_then(reaches, |f| {
+                    let [ambient, diffuse, specular, axis] = [1, 2, 3, 5].map(|m| member(f, m));
+                    // `light_term` takes the record's fields in its parameters' order:
+                    // kind, position, L, the colours, attenuation, the cone.
+                    let mut arguments = vec![kind, place, place];
+                    for v in [ambient, diffuse, specular, attenuation, axis] {
+                        arguments.push(f.xyz(v));
+                    }
+                    arguments.push(f.component(diffuse, 3));
+                    arguments.push(f.component(specular, 3));
+                    arguments.extend([
+                        p,
+                        n,
+                        v,
+                        ka,
+                        kd,
+                        ks,
+                        shininess,
+                        base_weight,
+                        specular_weight,
+                    ]);
+                    let term = f.call(light_term, arguments);
+                    let sum = f.load(total);
+                    let sum = f.add(sum, term);
+                    f.store(total, sum);
+                });
+            },
+        );
     });
     let total = f.load(total);
     let clamped = terms::output(&mut f, total);

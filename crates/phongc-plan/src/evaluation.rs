@@ -229,6 +229,8 @@ pub enum LightEvaluation {
 pub struct DynamicLights {
     /// The light records.
     pub records: BindingRef,
+    /// How they are held.
+    pub storage: RecordStorage,
     /// How many records the host wrote.
     pub count: MemberRef,
     /// The surface point.
@@ -701,6 +703,7 @@ impl Wiring<'_> {
         };
         LightEvaluation::Dynamic(DynamicLights {
             records,
+            storage,
             count,
             surface: self.parameters.get(ShadeInput::WorldPosition),
             selection,

@@ -88,8 +88,7 @@ pub enum CameraField {
 pub enum LightsField {
     /// The scene's ambient colour.
     Ambient,
-    /// How many light slots are in use (the uber-shader's flag), or how many run-time
-    /// light records there are.
+    /// How many run-time light records there are.
     LightCount,
     /// The cluster grid of run-time lights: (tiles across, tiles down, depth slices).
     ClusterGrid,
@@ -107,8 +106,6 @@ pub enum LightsField {
 /// The per-light members, named `light<i>_<field>`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum LightField {
-    /// The light's kind (the uber-shader's flag).
-    Kind,
     /// A point light's position.
     Position,
     /// A directional light's L = −normalize(direction).
@@ -186,7 +183,6 @@ impl LightField {
     /// The field's part of the member name.
     pub fn name(self) -> &'static str {
         match self {
-            LightField::Kind => "kind",
             LightField::Position => "position",
             LightField::ToLight => "to_light",
             LightField::Halfway => "halfway",

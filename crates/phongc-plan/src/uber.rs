@@ -3,45 +3,20 @@
 //!
 //! Its interface is fixed: every vertex input, every varying, and uniforms for everything
 //! a scene object can vary: the model, the specular form, the viewer, the coefficient
-//! sources (constant, vertex colour, texture), the material, and up to [`UBER_LIGHTS`]
-//! lights of either kind. Flags are `f32` members holding small integers.
+//! sources (constant, vertex colour, texture), the material; and the scene's lights, any
+//! number of any kind, from the same light records as the dynamic shaders (SPEC §8), each
+//! visited. Flags are `f32` members holding small integers.
 
 use crate::TextureSlot;
-use crate::fields::{CameraField, Field, LightField, LightsField, MaterialField};
+use crate::fields::{CameraField, Field, LightsField, MaterialField};
 use crate::handles::{BindingRef, InputRef, InterfaceBuilder, MemberRef, Uniform, VaryingRef};
+use crate::interface::RecordStorage;
 use crate::interface::{Interface, VaryingInterpolation, VaryingValue, VertexAttribute};
 use crate::layout::MemberType;
-use phongc_check::{Coefficient, LightKind, Model, PowerForm, SpecularForm, Viewer};
-
-/// How many lights the uber-shader handles (the language's maximum).
-pub const UBER_LIGHTS: usize = 8;
+use phongc_check::{Coefficient, Model, PowerForm, SpecularForm, Viewer};
 
 /// The uber-shader's name in outputs.
 pub const UBER_NAME: &str = "uber";
-
-/// The light fields of each slot, whatever its kind. A point light is a spot light whose
-/// cone holds every direction (`frame::spot_cone` of cutoff 180), and a light with one
-/// colour has diffuse and specular that colour and a black ambient.
-pub const UBER_LIGHT_FIELDS: [LightField; 10] = [
-    LightField::Kind,
-    LightField::Position,
-    LightField::ToLight,
-    LightField::Ambient,
-    LightField::Diffuse,
-    LightField::Specular,
-    LightField::Attenuation,
-    LightField::SpotDirection,
-    LightField::SpotCosCutoff,
-    LightField::SpotExponent,
-];
-
-/// Whether a light field of the uber-shader is a scalar (a flag or a cone's number).
-pub fn is_scalar_light_field(field: LightField) -> bool {
-    matches!(
-        field,
-        LightField::Kind | LightField::SpotCosCutoff | LightField::SpotExponent
-    )
-}
 
 /// The uber-shader's plan: its interface and a handle for every item of it, since
 /// everything else is decided at run time.
@@ -76,10 +51,12 @@ pub struct UberHandles {
     pub camera: [MemberRef; 5],
     /// The scene's ambient colour.
     pub ambient: MemberRef,
-    /// How many light slots are in use.
+    /// How many light records there are.
     pub light_count: MemberRef,
-    /// Each slot's fields, in [`UBER_LIGHT_FIELDS`] order.
-    pub lights: [[MemberRef; UBER_LIGHT_FIELDS.len()]; UBER_LIGHTS],
+    /// The light records (`crate::light_record_layout`).
+    pub records: BindingRef,
+    /// How they are held.
+    pub storage: RecordStorage,
     /// The material's colours, n and flags.
     pub material: UberMaterial,
     /// The sampler.
@@ -190,16 +167,13 @@ pub fn source_flag(c: &Coefficient) -> f32 {
     }
 }
 
-/// The value of a light slot's `kind` flag.
-pub fn kind_flag(kind: LightKind) -> f32 {
-    match kind {
-        LightKind::Directional => 0.0,
-        LightKind::Point | LightKind::Spot => 1.0,
-    }
+/// The uber-shader's plan, its lights in a storage buffer (WGSL, SPIR-V, MSL, HLSL).
+pub fn uber_plan() -> UberPlan {
+    uber_plan_with(RecordStorage::Storage)
 }
 
-/// The uber-shader's plan.
-pub fn uber_plan() -> UberPlan {
+/// The uber-shader's plan with its lights held as `storage` says (GLSL: a uniform array).
+pub fn uber_plan_with(storage: RecordStorage) -> UberPlan {
     use MemberType::{F32, Mat3x3, Mat4x4, Vec3};
     let mut b = InterfaceBuilder::default();
     let inputs = [
@@ -233,16 +207,6 @@ pub fn uber_plan() -> UberPlan {
     .map(|(field, ty)| b.member(Uniform::Camera, Field::Camera(field), ty));
     let ambient = b.member(Uniform::Lights, Field::Lights(LightsField::Ambient), Vec3);
     let light_count = b.member(Uniform::Lights, Field::Lights(LightsField::LightCount), F32);
-    let lights = std::array::from_fn(|i| {
-        UBER_LIGHT_FIELDS.map(|field| {
-            let ty = if is_scalar_light_field(field) {
-                F32
-            } else {
-                Vec3
-            };
-            b.member(Uniform::Lights, Field::light(i, field), ty)
-        })
-    });
     let mut m = |field, ty| b.member(Uniform::Material, Field::Material(field), ty);
     let material = UberMaterial {
         emissive: m(MaterialField::Emissive, Vec3),
@@ -272,6 +236,7 @@ pub fn uber_plan() -> UberPlan {
     };
     let sampler = b.sampler();
     let textures = [TextureSlot::Diffuse, TextureSlot::Ambient].map(|slot| (slot, b.texture(slot)));
+    let records = b.light_records(storage);
     UberPlan {
         interface: b.finish(),
         handles: UberHandles {
@@ -280,7 +245,8 @@ pub fn uber_plan() -> UberPlan {
             camera,
             ambient,
             light_count,
-            lights,
+            records,
+            storage,
             material,
             sampler,
             textures,

@@ -2,7 +2,7 @@
 //! short-range point lights on a jittered grid, each reaching 1.6 grid steps (so about 8
 //! lights reach any point), drawn at 512² by
 //! - the baked shader (8 lights or fewer),
-//! - the uber-shader (8 slots),
+//! - the uber-shader (every light of the same records, each skipped past its range),
 //! - the dynamic shader visiting every light (one cluster: no culling, each light still
 //!   skipped past its range),
 //! - the dynamic shader visiting its cluster's list (16 × 8 × 32 clusters),
@@ -101,16 +101,12 @@ fn main() {
         let clustered = phongc_render::scene_renderer::<Rgba8>(&gpu, &dynamic, SIZE, SIZE).unwrap();
         let baked = (n <= phongc::MAX_LIGHTS).then(|| {
             let s = scene(n, "baked");
-            (
-                phongc_render::scene_renderer::<Rgba8>(&gpu, &s, SIZE, SIZE).unwrap(),
-                phongc_render::uber_renderer::<Rgba8>(&gpu, &s, &uber, SIZE, SIZE).unwrap(),
-            )
+            phongc_render::scene_renderer::<Rgba8>(&gpu, &s, SIZE, SIZE).unwrap()
         });
-        let renderers: Vec<&SceneRenderer<'_, Rgba8>> = baked
-            .iter()
-            .flat_map(|(b, u)| [b, u])
-            .chain([&all, &clustered])
-            .collect();
+        let uber =
+            phongc_render::uber_renderer::<Rgba8>(&gpu, &dynamic, &uber, SIZE, SIZE).unwrap();
+        let renderers: Vec<&SceneRenderer<'_, Rgba8>> =
+            baked.iter().chain([&uber, &all, &clustered]).collect();
         for r in &renderers {
             frame_ms(r);
         }
@@ -133,10 +129,8 @@ fn main() {
         let clusters = lights.grid.len();
         let listed = lights.lists.len() - (clusters + 1);
         let cell = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.2}"));
-        let (b, u) = match baked {
-            Some(_) => (Some(medians[0]), Some(medians[1])),
-            None => (None, None),
-        };
+        let b = baked.as_ref().map(|_| medians[0]);
+        let u = Some(medians[medians.len() - 3]);
         let (a, c) = (medians[medians.len() - 2], medians[medians.len() - 1]);
         if n == 8 {
             baked_eight = b;
@@ -152,7 +146,8 @@ fn main() {
         );
         if let Some(b8) = baked_eight {
             println!(
-                "        ratios to baked 8: dynamic-all {:.2}x, clustered {:.2}x",
+                "        ratios to baked 8: uber {:.2}x, dynamic-all {:.2}x, clustered {:.2}x",
+                medians[medians.len() - 3] / b8,
                 a / b8,
                 c / b8
             );

@@ -3,7 +3,8 @@
 
 use crate::Error;
 use phongc_emit::Validated;
-use phongc_plan::uber::{UBER_NAME, UberPlan, uber_plan};
+use phongc_plan::RecordStorage;
+use phongc_plan::uber::{UBER_NAME, UberPlan, uber_plan, uber_plan_with};
 
 /// The validated uber-shader.
 pub struct CompiledUber {
@@ -11,6 +12,8 @@ pub struct CompiledUber {
     pub plan: UberPlan,
     /// The naga module and its analysis.
     pub validated: Validated,
+    /// The module the GLSL targets are written from: its lights in a uniform array.
+    glsl_validated: Validated,
 }
 
 fn internal(source: phongc_emit::EmitError) -> Error {
@@ -27,7 +30,14 @@ fn internal(source: phongc_emit::EmitError) -> Error {
 pub fn compile_uber() -> Result<CompiledUber, Error> {
     let plan = uber_plan();
     let validated = phongc_emit::validate(phongc_lower::lower_uber(&plan)).map_err(internal)?;
-    Ok(CompiledUber { plan, validated })
+    let glsl = uber_plan_with(RecordStorage::Uniform);
+    let glsl_validated =
+        phongc_emit::validate(phongc_lower::lower_uber(&glsl)).map_err(internal)?;
+    Ok(CompiledUber {
+        plan,
+        validated,
+        glsl_validated,
+    })
 }
 
 impl CompiledUber {
@@ -38,7 +48,7 @@ impl CompiledUber {
 
     /// GLSL vertex and fragment shader sources.
     pub fn glsl(&self, version: phongc_emit::GlslVersion) -> Result<(String, String), Error> {
-        phongc_emit::write_glsl(&self.validated, version).map_err(internal)
+        phongc_emit::write_glsl(&self.glsl_validated, version).map_err(internal)
     }
 
     /// The size of its fragment stage.

@@ -2,7 +2,7 @@
 //! a buffer, lit by the same terms as a baked light of its kind.
 //!
 //! One formula serves every kind, so the loop has no branch on it: a directional light's
-//! record holds L with w = 0, so `position.xyz − P·w` is L itself (unit: distance 1,
+//! record holds L with w = 0, which is taken for `position − P` (unit: distance 1,
 //! attenuation (1, 0, 0) gives 1), and a light without a cone has cos(cutoff) below every
 //! cosine and exponent 0, so its spot factor is 1 (and the cone is not evaluated). A light
 //! past its range, at the surface point itself, or named by a stale list entry (index ≥
@@ -11,7 +11,7 @@
 use super::{Shade, Surface, accumulate};
 use crate::builder::FunctionBuilder;
 use naga::{BinaryOperator as Op, Expression, Handle, MathFunction as M};
-use phongc_plan::{DynamicLights, LightSelection, UNIFORM_RECORD_CAPACITY};
+use phongc_plan::{DynamicLights, LightSelection};
 
 type Expr = Handle<Expression>;
 
@@ -36,7 +36,7 @@ impl Shade<'_> {
         let count = self.load(lights.count);
         let count = self.f.uint_of(count);
         let count = self.f.name(count, "light_count");
-        let (lists, range) = self.selected_range(lights.selection, count, p);
+        let (lists, range) = self.selected_range(lights.selection, lights.storage, count, p);
         FunctionBuilder::counted_loop(
             self,
             |s| &mut s.f,
@@ -57,14 +57,14 @@ impl Shade<'_> {
     fn selected_range(
         &mut self,
         selection: LightSelection,
+        storage: phongc_plan::RecordStorage,
         count: Expr,
         p: Expr,
     ) -> (Option<Handle<naga::GlobalVariable>>, (Expr, Expr)) {
         match selection {
             LightSelection::All => {
                 let start = self.f.uint(0);
-                let capacity = self.f.uint(UNIFORM_RECORD_CAPACITY);
-                let end = self.f.math2(M::Min, count, capacity);
+                let end = crate::terms::records_to_visit(&mut self.f, storage, count);
                 (None, (start, end))
             }
             LightSelection::Object {
@@ -167,16 +167,8 @@ impl Shade<'_> {
 
     /// Member `member` of record `index`.
     fn record_member(&mut self, lights: DynamicLights, index: Expr, member: u32) -> Expr {
-        let global = self.cx.binding(lights.records);
-        let records = self.f.global(global);
-        let array = match lights.selection {
-            // A uniform block holds its array as its one member.
-            LightSelection::All => self.f.component(records, 0),
-            LightSelection::Cluster { .. } | LightSelection::Object { .. } => records,
-        };
-        let record = self.f.access(array, index);
-        let pointer = self.f.component(record, member);
-        self.f.load(pointer)
+        let records = self.cx.binding(lights.records);
+        crate::terms::record_member(&mut self.f, records, lights.storage, index, member)
     }
 
     /// Adds record `index`'s term at `p` to `sum`: nothing past its range, at the light,
@@ -194,8 +186,12 @@ impl Shade<'_> {
         let f = &mut self.f;
         let at_position = f.component(position, 3);
         let place = f.xyz(position);
-        let scaled = f.mul(p, at_position);
-        let towards = f.sub(place, scaled);
+        // A directional light's L is taken as it is, not as L − P·0: an infinite P would
+        // make that NaN where the light still reaches the point.
+        let offset = f.sub(place, p);
+        let zero = f.float(0.0);
+        let directional = f.binary(Op::Equal, at_position, zero);
+        let towards = f.select(directional, place, offset);
         let towards = f.name(towards, "light_towards");
         let distance2 = f.dot(towards, towards);
         let range = f.component(attenuation, 3);
