@@ -549,3 +549,54 @@ fn lights_change_between_frames_with_no_shader_rebuilt() {
         assert!(moved != before, "{n} lights: the image changed");
     }
 }
+
+/// The GLSL flavour (records in a 16 KiB uniform array, every light visited) drawn through
+/// wgpu from the naga module its GLSL is written from: the same image as the storage
+/// flavour with its cluster lists, within a level; past 170 lights a clear error.
+#[test]
+fn the_glsl_flavour_draws_what_the_storage_flavour_draws() {
+    let gpu = gpu();
+    let uniform_flavour = |scene: &Scene| -> Vec<phongc::CompiledShader> {
+        phongc::compile_scene(scene)
+            .unwrap()
+            .iter()
+            .map(|s| {
+                let plan = s
+                    .plan
+                    .with_record_storage(phongc::plan::RecordStorage::Uniform)
+                    .expect("dynamic");
+                phongc::CompiledShader::new(plan).unwrap()
+            })
+            .collect()
+    };
+    let scene = checked_scene(&scene_text(&lights(100, 21, false)));
+    let shaders = uniform_flavour(&scene);
+    let refs: Vec<&phongc::CompiledShader> = shaders.iter().collect();
+    let glsl = phongc_gpu::SceneRenderer::<phongc_gpu::Rgba8>::new(&gpu, &scene, &refs, SIZE, SIZE)
+        .unwrap()
+        .draw()
+        .unwrap();
+    let storage = phongc_render::render_gpu::<phongc_gpu::Rgba8>(&gpu, &scene, SIZE, SIZE)
+        .unwrap()
+        .image;
+    let mask = vec![true; (SIZE * SIZE) as usize];
+    let levels = phongc_image::compare(&glsl, &storage, &mask);
+    let failures = judge(&levels, mask.len(), None, &Bound::SAME_IMAGE);
+    assert!(failures.is_empty(), "{failures:?}");
+
+    let over = checked_scene(&scene_text(&lights(
+        phongc_host::UNIFORM_CAPACITY + 1,
+        22,
+        false,
+    )));
+    let shaders = uniform_flavour(&over);
+    let refs: Vec<&phongc::CompiledShader> = shaders.iter().collect();
+    let error = phongc_gpu::SceneRenderer::<phongc_gpu::Rgba8>::new(&gpu, &over, &refs, SIZE, SIZE)
+        .err()
+        .expect("171 lights do not fit a uniform array");
+    assert!(
+        matches!(error, phongc_gpu::GpuError::TooManyLights(_)),
+        "{error:?}"
+    );
+    assert!(error.to_string().contains("171 lights"), "{error}");
+}

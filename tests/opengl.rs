@@ -71,9 +71,7 @@ fn draw(file: &str, scene_name: &str) -> (Vec<u8>, Scene) {
 }
 
 fn draw_as(file: &str, scene_name: &str, host: Host) -> (Vec<u8>, Scene) {
-    let path = phongc_tests::repo_root()
-        .join("shaders/examples")
-        .join(file);
+    let path = phongc_tests::repo_root().join("shaders").join(file);
     let compilation = phongc::compile(phongc::load_sources(&[path]).unwrap());
     let program = compilation.program().unwrap();
     let scene = program
@@ -174,12 +172,33 @@ fn draw_as(file: &str, scene_name: &str, host: Host) -> (Vec<u8>, Scene) {
             let interface = shader.plan.interface();
             let mut uniforms =
                 phongc_gpu::uniform_buffers(&scene, object, interface, SIZE as u32, SIZE as u32);
+            // A dynamic shader's GLSL reads every light from a uniform block of records
+            // (the manifest's `dynamic_lights.glsl`); its other blocks are the manifest's
+            // layouts up to `light_count`, so the same bytes serve.
+            if let Some(dynamic) = entry.get("dynamic_lights") {
+                let records: Vec<_> = scene
+                    .lights
+                    .iter()
+                    .map(|l| {
+                        phongc_gpu::lights::light_record(
+                            l,
+                            scene.lights.len(),
+                            DVec3::from(scene.camera.eye),
+                        )
+                    })
+                    .collect();
+                assert_eq!(dynamic["glsl"]["capacity"], phongc_host::UNIFORM_CAPACITY);
+                let number = dynamic["records_binding"].as_u64().unwrap() as u32;
+                uniforms.push((number, phongc_host::uniform_bytes(&records).unwrap()));
+            }
             let eye = DVec3::from(scene.camera.eye);
             let model = phongc_scene::model_matrix(&object.transform);
             let clip = gl_view_projection(&scene);
             for binding in &interface.bindings {
-                let BindingKind::Uniform(layout) = &binding.kind else {
-                    panic!("{name}: the examples drawn here have no textures");
+                let layout = match &binding.kind {
+                    BindingKind::Uniform(layout) => layout,
+                    BindingKind::LightRecords(_) | BindingKind::LightLists => continue,
+                    _ => panic!("{name}: the examples drawn here have no textures"),
                 };
                 let bytes = &mut uniforms
                     .iter_mut()
@@ -201,6 +220,10 @@ fn draw_as(file: &str, scene_name: &str, host: Host) -> (Vec<u8>, Scene) {
                 }
             }
             for record in entry["bindings"].as_array().unwrap() {
+                // A binding no GLSL stage declares (a dynamic shader's lists).
+                if record["glsl"]["vertex"].is_null() && record["glsl"]["fragment"].is_null() {
+                    continue;
+                }
                 let number = record["binding"].as_u64().unwrap() as u32;
                 let bytes = &uniforms.iter().find(|(b, _)| *b == number).unwrap().1;
                 let buffer = g.create_buffer().unwrap();
@@ -240,9 +263,11 @@ fn check(file: &str, scene_name: &str) {
 #[test]
 fn an_opengl_host_binding_by_manifest_names_matches_the_cpu_reference() {
     for (file, scene) in [
-        ("gouraud.phong", "gouraud_demo"),
-        ("flat.phong", "flat_demo"),
-        ("blinn.phong", "blinn_demo"),
+        ("examples/gouraud.phong", "gouraud_demo"),
+        ("examples/flat.phong", "flat_demo"),
+        ("examples/blinn.phong", "blinn_demo"),
+        // 24 run-time lights, every one visited from the records' uniform block.
+        ("scenes/lanterns.phong", "lanterns"),
     ] {
         check(file, scene);
     }
@@ -253,9 +278,13 @@ fn an_opengl_host_binding_by_manifest_names_matches_the_cpu_reference() {
 /// `provoking_vertex: first` gives the reference's image; the mesh drawn as given does not.
 #[test]
 fn a_last_vertex_host_reordering_by_the_manifest_matches_the_cpu_reference() {
-    let (image, scene) = draw_as("flat.phong", "flat_demo", Host::LastVertexReordered);
+    let (image, scene) = draw_as(
+        "examples/flat.phong",
+        "flat_demo",
+        Host::LastVertexReordered,
+    );
     gl_context::assert_same_image("flat, last vertex, reordered", &image, &scene, SIZE);
-    let (unordered, _) = draw_as("flat.phong", "flat_demo", Host::LastVertexAsGiven);
+    let (unordered, _) = draw_as("examples/flat.phong", "flat_demo", Host::LastVertexAsGiven);
     let differ = unordered
         .chunks(4)
         .zip(image.chunks(4))

@@ -35,6 +35,10 @@ pub enum GpuError {
     /// wgpu reported a validation error (a bug in phongc).
     #[error("wgpu rejected the render setup (please report it): {0}")]
     Validation(String),
+    /// More lights than a shader's uniform array of light records holds (its GLSL
+    /// flavour), or than per-object lists address.
+    #[error("{0}")]
+    TooManyLights(String),
     /// Reading the image back failed.
     #[error("reading the rendered image back failed: {0}")]
     Readback(String),

@@ -5,6 +5,8 @@
 //! - the uber-shader (every light of the same records, each skipped past its range),
 //! - the dynamic shader visiting every light (one cluster: no culling, each light still
 //!   skipped past its range),
+//! - its GLSL flavour's module (the records in a uniform array, every light visited; 170
+//!   lights at most), drawn through wgpu from the same naga IR the GLSL is written from,
 //! - the dynamic shader visiting its cluster's list (16 × 8 × 32 clusters),
 //!
 //! medians of interleaved warm frames in one run; and the host's own work per frame (the
@@ -76,14 +78,14 @@ fn main() {
     let quick = std::env::args().any(|a| a == "quick");
     let frames = if quick { 3 } else { 9 };
     let gpu = Gpu::new().expect("a Vulkan adapter (lavapipe: apt-get install mesa-vulkan-drivers)");
-    let uber = phongc::compile_uber().expect("the uber-shader compiles");
+    let compiled_uber = phongc::compile_uber().expect("the uber-shader compiles");
     println!(
         "adapter: {}\n{SIZE}x{SIZE}, medians of {frames} interleaved warm frames (ms)\n",
         gpu.adapter
     );
     println!(
-        "{:>6} {:>9} {:>9} {:>12} {:>11} {:>9} {:>10}",
-        "lights", "baked", "uber", "dynamic-all", "clustered", "host", "list/px"
+        "{:>6} {:>9} {:>9} {:>12} {:>12} {:>11} {:>9} {:>10}",
+        "lights", "baked", "uber", "dynamic-all", "uniform-all", "clustered", "host", "per-cluster"
     );
     let mut baked_eight = None;
     for n in [1usize, 8, 64, 256, 1024, 4096] {
@@ -104,9 +106,32 @@ fn main() {
             phongc_render::scene_renderer::<Rgba8>(&gpu, &s, SIZE, SIZE).unwrap()
         });
         let uber =
-            phongc_render::uber_renderer::<Rgba8>(&gpu, &dynamic, &uber, SIZE, SIZE).unwrap();
-        let renderers: Vec<&SceneRenderer<'_, Rgba8>> =
-            baked.iter().chain([&uber, &all, &clustered]).collect();
+            phongc_render::uber_renderer::<Rgba8>(&gpu, &dynamic, &compiled_uber, SIZE, SIZE)
+                .unwrap();
+        let uniform_shaders: Vec<phongc::CompiledShader> = phongc::compile_scene(&dynamic)
+            .unwrap()
+            .iter()
+            .map(|s| {
+                phongc::CompiledShader::new(
+                    s.plan
+                        .with_record_storage(phongc::plan::RecordStorage::Uniform)
+                        .unwrap(),
+                )
+                .unwrap()
+            })
+            .collect();
+        let refs: Vec<&phongc::CompiledShader> = uniform_shaders.iter().collect();
+        let uniform_all = (n <= phongc_host::UNIFORM_CAPACITY)
+            .then(|| SceneRenderer::<Rgba8>::new(&gpu, &dynamic, &refs, SIZE, SIZE).unwrap());
+        // Each column's renderer, where it has one at this light count.
+        let columns: [Option<&SceneRenderer<'_, Rgba8>>; 5] = [
+            baked.as_ref(),
+            Some(&uber),
+            Some(&all),
+            uniform_all.as_ref(),
+            Some(&clustered),
+        ];
+        let renderers: Vec<&SceneRenderer<'_, Rgba8>> = columns.iter().flatten().copied().collect();
         for r in &renderers {
             frame_ms(r);
         }
@@ -116,7 +141,11 @@ fn main() {
                 t.push(frame_ms(r));
             }
         }
-        let medians: Vec<f64> = times.into_iter().map(median).collect();
+        let mut medians = times.into_iter().map(median);
+        let ms: Vec<Option<f64>> = columns
+            .iter()
+            .map(|c| c.and_then(|_| medians.next()))
+            .collect();
         let host: Vec<f64> = (0..frames)
             .map(|_| {
                 let s = Instant::now();
@@ -129,27 +158,27 @@ fn main() {
         let clusters = lights.grid.len();
         let listed = lights.lists.len() - (clusters + 1);
         let cell = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.2}"));
-        let b = baked.as_ref().map(|_| medians[0]);
-        let u = Some(medians[medians.len() - 3]);
-        let (a, c) = (medians[medians.len() - 2], medians[medians.len() - 1]);
         if n == 8 {
-            baked_eight = b;
+            baked_eight = ms[0];
         }
         println!(
-            "{n:>6} {:>9} {:>9} {:>12.2} {:>11.2} {:>9.3} {:>10.1}",
-            cell(b),
-            cell(u),
-            a,
-            c,
+            "{n:>6} {:>9} {:>9} {:>12} {:>12} {:>11} {:>9.3} {:>10.1}",
+            cell(ms[0]),
+            cell(ms[1]),
+            cell(ms[2]),
+            cell(ms[3]),
+            cell(ms[4]),
             median(host),
             listed as f64 / clusters as f64
         );
         if let Some(b8) = baked_eight {
+            let ratio = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{:.2}x", v / b8));
             println!(
-                "        ratios to baked 8: uber {:.2}x, dynamic-all {:.2}x, clustered {:.2}x",
-                medians[medians.len() - 3] / b8,
-                a / b8,
-                c / b8
+                "        ratios to baked 8: uber {}, dynamic-all {}, uniform-all {}, clustered {}",
+                ratio(ms[1]),
+                ratio(ms[2]),
+                ratio(ms[3]),
+                ratio(ms[4])
             );
         }
     }

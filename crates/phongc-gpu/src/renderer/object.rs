@@ -119,12 +119,14 @@ pub(super) struct SceneObjects {
 struct LightBuffers {
     records: wgpu::Buffer,
     lists: wgpu::Buffer,
+    /// Why the records cannot be a uniform array, where they cannot.
+    over_capacity: Option<phongc_host::OverCapacity>,
 }
 
 impl LightBuffers {
     fn new(device: &wgpu::Device, lights: &crate::SceneLights) -> Result<Self, GpuError> {
         if lights.lists.len() > crate::lights::MAX_LIST_ENTRIES {
-            return Err(GpuError::Validation(format!(
+            return Err(GpuError::TooManyLights(format!(
                 "{} light list entries, past the {} that per-object lists address",
                 lights.lists.len(),
                 crate::lights::MAX_LIST_ENTRIES
@@ -142,11 +144,28 @@ impl LightBuffers {
         } else {
             &lights.lists
         };
-        Ok(LightBuffers {
-            records: storage(
-                "light records",
-                &phongc_host::storage_bytes(&lights.records),
+        // Up to a uniform array's capacity the same buffer also serves the GLSL flavour's
+        // uniform block (a shader whose records are `RecordStorage::Uniform`).
+        let (records, over_capacity) = match phongc_host::uniform_bytes(&lights.records) {
+            Ok(bytes) => (
+                device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some("light records"),
+                    contents: &bytes,
+                    usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::UNIFORM,
+                }),
+                None,
             ),
+            Err(over) => (
+                storage(
+                    "light records",
+                    &phongc_host::storage_bytes(&lights.records),
+                ),
+                Some(over),
+            ),
+        };
+        Ok(LightBuffers {
+            records,
+            over_capacity,
             lists: storage("light lists", bytemuck::cast_slice(lists)),
         })
     }
@@ -473,6 +492,13 @@ fn bind_group(
                 let lights = lights.ok_or_else(|| {
                     GpuError::Validation("a dynamic shader without the scene's lights".into())
                 })?;
+                if let (
+                    BindingKind::LightRecords(phongc::plan::RecordStorage::Uniform),
+                    Some(over),
+                ) = (&binding.kind, lights.over_capacity)
+                {
+                    return Err(GpuError::TooManyLights(over.to_string()));
+                }
                 let buffer = match binding.kind {
                     BindingKind::LightLists => &lights.lists,
                     _ => &lights.records,
