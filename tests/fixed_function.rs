@@ -380,3 +380,36 @@ fn opengl_alpha_blending_gives_the_reference_image() {
         }";
     assert_same_image("GL's blending", scene);
 }
+
+/// SPEC §8: a dynamic shader (the lights read at run time, per vertex from the object's
+/// list) draws what OpenGL's fixed function draws for the same lights, within a level.
+#[test]
+fn dynamic_lights_give_opengl_fixed_function_image() {
+    let gpu = phongc_tests::gpu();
+    for viewer in ["infinite", "local"] {
+        let compilation = phongc::compile_str("ff.phong", &stage(viewer));
+        let mut scene = compilation.program().unwrap().scenes[0].clone();
+        for object in &mut scene.objects {
+            object.dynamic_lights = true;
+        }
+        let gl = draw(&scene);
+        let ours =
+            phongc_render::render_gpu::<phongc_gpu::Rgba8>(&gpu, &scene, SIZE as u32, SIZE as u32)
+                .unwrap()
+                .image;
+        let frame = phongc_reference::render(&scene, SIZE as u32, SIZE as u32).unwrap();
+        let interior = phongc_render::away_from_silhouettes(&frame);
+        let levels = phongc_image::compare(&ours, &gl, &interior);
+        println!(
+            "dynamic against GL's fixed function, {viewer} viewer: {} px, worst {} level(s)",
+            levels.compared, levels.max_abs
+        );
+        let failures = phongc_render::judge(
+            &levels,
+            interior.iter().filter(|&&i| i).count(),
+            None,
+            &phongc_render::Bound::SAME_IMAGE,
+        );
+        assert!(failures.is_empty(), "{viewer}: {failures:?}");
+    }
+}
