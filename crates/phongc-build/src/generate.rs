@@ -40,11 +40,16 @@ fn uniform_struct(out: &mut String, name: &str, layout: &StructLayout) {
         "    #[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]"
     );
     let _ = writeln!(out, "    pub struct {name} {{");
-    let (mut cursor, mut pads) = (0u32, 0);
+    let (mut cursor, mut pads) = (0u32, Vec::new());
     let mut pad = |out: &mut String, from: u32, to: u32| {
         if to > from {
-            let _ = writeln!(out, "        pub _pad{pads}: [u32; {}],", (to - from) / 4);
-            pads += 1;
+            let _ = writeln!(
+                out,
+                "        _pad{}: [u32; {}],",
+                pads.len(),
+                (to - from) / 4
+            );
+            pads.push((to - from) / 4);
         }
     };
     for member in &layout.members {
@@ -59,6 +64,31 @@ fn uniform_struct(out: &mut String, name: &str, layout: &StructLayout) {
         cursor = member.offset + member.ty.size();
     }
     pad(out, cursor, layout.size);
+    let _ = writeln!(out, "    }}");
+    // The padding is private: a value is made with `new`, every member named in order.
+    let parameters: Vec<String> = layout
+        .members
+        .iter()
+        .map(|m| format!("{}: {}", m.name(), rust_type(m.ty)))
+        .collect();
+    let mut fields: Vec<String> = layout.members.iter().map(|m| m.name()).collect();
+    fields.extend(
+        pads.iter()
+            .enumerate()
+            .map(|(i, n)| format!("_pad{i}: [0; {n}]")),
+    );
+    let _ = writeln!(out, "    impl {name} {{");
+    let _ = writeln!(
+        out,
+        "        /// Every member, in the struct's order; the padding is zero."
+    );
+    let _ = writeln!(out, "        #[allow(clippy::too_many_arguments)]");
+    let _ = writeln!(
+        out,
+        "        pub const fn new({}) -> Self {{ Self {{ {} }} }}",
+        parameters.join(", "),
+        fields.join(", ")
+    );
     let _ = writeln!(out, "    }}");
     let _ = writeln!(
         out,
@@ -143,23 +173,66 @@ fn vertex_layouts(out: &mut String, shader: &CompiledShader) {
     let _ = writeln!(out, "    ];");
     let _ = writeln!(
         out,
-        "    /// The vertex buffer layouts, one tightly packed buffer per input."
+        "    /// The vertex buffer layouts, one tightly packed buffer per input, bound in\n    \
+         /// `VERTEX_INPUTS` order (slot i holds input i, whatever its location): what\n    \
+         /// `wgpu::VertexState::buffers` takes."
     );
     let _ = writeln!(
         out,
-        "    pub fn vertex_buffer_layouts() -> [wgpu::VertexBufferLayout<'static>; {n}] {{"
+        "    pub fn vertex_buffer_layouts() -> [Option<wgpu::VertexBufferLayout<'static>>; {n}] {{"
     );
     let _ = writeln!(out, "        [");
     for (i, input) in inputs.iter().enumerate() {
         let _ = writeln!(
             out,
-            "            wgpu::VertexBufferLayout {{ array_stride: {}, step_mode: wgpu::VertexStepMode::Vertex, attributes: &VERTEX_ATTRIBUTES[{i}] }},",
+            "            Some(wgpu::VertexBufferLayout {{ array_stride: {}, step_mode: wgpu::VertexStepMode::Vertex, attributes: &VERTEX_ATTRIBUTES[{i}] }}),",
             4 * input.format.components()
         );
     }
     let _ = writeln!(out, "        ]");
     let _ = writeln!(out, "    }}");
 }
+
+/// `create_shader_module`, `vertex_state`, `fragment_state` and `primitive_state`: what a
+/// render pipeline descriptor takes of the shader (wgsl_to_wgpu has the first three).
+fn pipeline_helpers(out: &mut String) {
+    out.push_str(PIPELINE_HELPERS);
+}
+
+const PIPELINE_HELPERS: &str = r#"    /// The shader module, from [`WGSL`].
+    pub fn create_shader_module(device: &wgpu::Device) -> wgpu::ShaderModule {
+        device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some(NAME),
+            source: wgpu::ShaderSource::Wgsl(::std::borrow::Cow::Borrowed(WGSL)),
+        })
+    }
+    /// The pipeline's vertex stage: [`VERTEX_ENTRY`] of `module`, reading `buffers`
+    /// (usually `&vertex_buffer_layouts()`).
+    pub fn vertex_state<'a>(
+        module: &'a wgpu::ShaderModule,
+        buffers: &'a [Option<wgpu::VertexBufferLayout<'a>>],
+    ) -> wgpu::VertexState<'a> {
+        wgpu::VertexState { module, entry_point: Some(VERTEX_ENTRY), compilation_options: Default::default(), buffers }
+    }
+    /// The pipeline's fragment stage: [`FRAGMENT_ENTRY`] of `module`, writing `targets`.
+    /// For a [`TRANSLUCENT`] shader blend them with `wgpu::BlendState::ALPHA_BLENDING`.
+    pub fn fragment_state<'a>(
+        module: &'a wgpu::ShaderModule,
+        targets: &'a [Option<wgpu::ColorTargetState>],
+    ) -> wgpu::FragmentState<'a> {
+        wgpu::FragmentState { module, entry_point: Some(FRAGMENT_ENTRY), compilation_options: Default::default(), targets }
+    }
+    /// Triangle lists, counter-clockwise front faces (clockwise where the object's
+    /// transform `mirrors`, an odd number of negative scales), back faces culled unless
+    /// the shader is [`TWO_SIDED`].
+    pub fn primitive_state(mirrors: bool) -> wgpu::PrimitiveState {
+        wgpu::PrimitiveState {
+            front_face: if mirrors { wgpu::FrontFace::Cw } else { wgpu::FrontFace::Ccw },
+            cull_mode: if TWO_SIDED { None } else { Some(wgpu::Face::Back) },
+            ..Default::default()
+        }
+    }
+"#;
 
 /// The bind group layout, a typed bind group constructor and the pipeline layout of group
 /// 0, from the plan's bindings: what wgsl_to_wgpu and wgsl_bindgen derive from WGSL.
@@ -309,6 +382,105 @@ impl Extras {
 
 /// The Rust source of the module for `shaders`, with the `extras` asked for.
 pub fn generate(shaders: &[CompiledShader], extras: Extras) -> Result<String, phongc::Error> {
+    generate_with_materials(shaders, &[], extras)
+}
+
+/// [`generate`], with a `materials` module holding every one of `materials` (a uniform-
+/// material shader's `Material` takes their coefficients; a textured one names its files).
+pub fn generate_with_materials(
+    shaders: &[CompiledShader],
+    materials: &[phongc::program::Material],
+    extras: Extras,
+) -> Result<String, phongc::Error> {
+    let mut out = generate_shaders(shaders, extras)?;
+    if !materials.is_empty() {
+        materials_module(&mut out, materials);
+    }
+    Ok(out)
+}
+
+/// Every material's coefficients, one constant each, named in upper case.
+fn materials_module(out: &mut String, materials: &[phongc::program::Material]) {
+    use phongc::program::Coefficient as C;
+    // A user material shadows a built-in one of its name: the last one counts.
+    let mut named: Vec<(String, &phongc::program::Material)> = Vec::new();
+    for m in materials {
+        named.retain(|(_, earlier)| earlier.name != m.name);
+        named.push((String::new(), m));
+    }
+    let mut taken = HashSet::new();
+    for (constant, m) in &mut named {
+        let base = m.name.to_uppercase();
+        *constant = base.clone();
+        let mut n = 2;
+        while !taken.insert(constant.clone()) {
+            *constant = format!("{base}_{n}");
+            n += 1;
+        }
+    }
+    let rgb = |c: [f64; 3]| format!("[{:?}, {:?}, {:?}]", c[0] as f32, c[1] as f32, c[2] as f32);
+    let texture = |c: &C| match c {
+        C::Texture { path, .. } => format!("Some({:?})", path.display().to_string()),
+        _ => "None".to_string(),
+    };
+    out.push_str(MATERIAL_TYPE);
+    for (constant, m) in named {
+        let _ = writeln!(
+            out,
+            "    /// `{}`{}.",
+            m.name,
+            if m.builtin { " (built in)" } else { "" }
+        );
+        let _ = writeln!(
+            out,
+            "    pub const {constant}: Coefficients = Coefficients {{ emissive: {}, ambient: {}, diffuse: {}, specular: {}, shininess: {:?}, alpha: {:?}, ambient_texture: {}, diffuse_texture: {}, vertex_color: {} }};",
+            rgb(m.emissive),
+            rgb(m.ambient.factor()),
+            rgb(m.diffuse.factor()),
+            rgb(m.specular),
+            m.shininess as f32,
+            m.alpha as f32,
+            texture(&m.ambient),
+            texture(&m.diffuse),
+            matches!(m.ambient, C::VertexColor(_)) || matches!(m.diffuse, C::VertexColor(_)),
+        );
+    }
+    let _ = writeln!(out, "}}");
+}
+
+const MATERIAL_TYPE: &str = r#"
+/// Every material of the program, the built-in library's included, for the shaders whose
+/// coefficients come from their `Material` uniform (`Material::new(m.emissive, m.ambient,
+/// m.diffuse, m.specular, m.shininess)` where its members are these).
+#[allow(dead_code, clippy::all)]
+pub mod materials {
+    /// A material's coefficients, in f32 as the shaders take them.
+    #[derive(Clone, Copy, Debug, PartialEq)]
+    pub struct Coefficients {
+        /// ke.
+        pub emissive: [f32; 3],
+        /// ka (times `ambient_texture` or the vertex colour, where it has one).
+        pub ambient: [f32; 3],
+        /// kd (times `diffuse_texture` or the vertex colour, where it has one).
+        pub diffuse: [f32; 3],
+        /// ks.
+        pub specular: [f32; 3],
+        /// n.
+        pub shininess: f32,
+        /// The output alpha.
+        pub alpha: f32,
+        /// ka's texture: the PNG's path as the program resolved it (relative to the
+        /// working directory of the build).
+        pub ambient_texture: Option<&'static str>,
+        /// kd's texture.
+        pub diffuse_texture: Option<&'static str>,
+        /// Whether ka or kd is the vertex colour times its constant.
+        pub vertex_color: bool,
+    }
+"#;
+
+/// The shader modules and the shared blocks.
+fn generate_shaders(shaders: &[CompiledShader], extras: Extras) -> Result<String, phongc::Error> {
     let mut out = String::from(
         "// @generated by phongc-build. Do not edit: change the .phong files instead.\n",
     );
@@ -334,6 +506,7 @@ pub fn generate(shaders: &[CompiledShader], extras: Extras) -> Result<String, ph
         material_constants(&mut out, shader);
         if extras.wgpu {
             vertex_layouts(&mut out, shader);
+            pipeline_helpers(&mut out);
             bind_group(&mut out, shader);
         }
         let _ = writeln!(out, "}}");
@@ -433,6 +606,17 @@ const LAST_VERTEX_ORDER: &str = "
 #[allow(dead_code)]
 pub fn last_vertex_order(indices: &[u32]) -> Vec<u32> {
     indices.chunks_exact(3).flat_map(|t| [t[1], t[2], t[0]]).collect()
+}
+
+/// A 3×3 matrix's columns (glam's `Mat3::to_cols_array_2d()`) as a `mat3x3<f32>` member
+/// takes them: each column padded to 16 bytes (`normal_matrix`).
+#[allow(dead_code)]
+pub const fn mat3_columns(c: [[f32; 3]; 3]) -> [[f32; 4]; 3] {
+    [
+        [c[0][0], c[0][1], c[0][2], 0.0],
+        [c[1][0], c[1][1], c[1][2], 0.0],
+        [c[2][0], c[2][1], c[2][2], 0.0],
+    ]
 }
 ";
 
@@ -709,6 +893,46 @@ mod tests {
     }
 
     #[test]
+    fn structs_have_private_padding_a_const_constructor_and_the_helpers_a_host_needs() {
+        let compilation = phongc::compile_str(
+            "a.phong",
+            "material shiny : jade { shininess = 40 }\n\
+             shader s { material = ruby; model = phong; lights = [point] }\n\
+             shader d { model = gouraud; lights = dynamic }",
+        );
+        let shaders = compilation.shaders().unwrap();
+        let materials = &compilation.program().unwrap().materials;
+        let extras = Extras {
+            wgpu: true,
+            ..Extras::default()
+        };
+        let text = generate_with_materials(&shaders, materials, extras).unwrap();
+        for expected in [
+            // No public padding: values are made with `new`.
+            "        _pad0: [u32; 1],",
+            "pub const fn new(view_proj: [[f32; 4]; 4], model: [[f32; 4]; 4]",
+            "pub const fn mat3_columns(c: [[f32; 3]; 3]) -> [[f32; 4]; 3]",
+            // The pipeline's parts.
+            "pub fn create_shader_module(device: &wgpu::Device) -> wgpu::ShaderModule",
+            "pub fn vertex_state<'a>(",
+            "pub fn fragment_state<'a>(",
+            "pub fn primitive_state(mirrors: bool) -> wgpu::PrimitiveState",
+            "pub fn vertex_buffer_layouts() -> [Option<wgpu::VertexBufferLayout<'static>>; 2]",
+            // Every material, the library's and the program's.
+            "pub const JADE: Coefficients = Coefficients { emissive: [0.0, 0.0, 0.0], ambient: [0.135, 0.2225, 0.1575]",
+            "pub const SHINY: Coefficients = Coefficients {",
+            "shininess: 40.0,",
+            // The run-time lights.
+            "pub mod lights {",
+            "pub const GLSL_CAPACITY: usize = 170;",
+            "pub const DYNAMIC_LIGHTS: Option<&str> = Some(\"object\");",
+        ] {
+            assert!(text.contains(expected), "{expected} missing");
+        }
+        assert!(!text.contains("pub _pad"), "public padding");
+    }
+
+    #[test]
     fn msl_and_hlsl_are_emitted_when_asked_for() {
         let compilation = phongc::compile_str(
             "a.phong",
@@ -753,7 +977,7 @@ mod tests {
         let text = generated("shader s { model = gouraud; lights = [point] }");
         // Material: four vec3s at 0, 16, 32, 48 with shininess packed at 60: three pads.
         assert!(text.contains(
-            "pub _pad0: [u32; 1],\n        /// `vec3<f32>` in WGSL.\n        pub ambient"
+            "        _pad0: [u32; 1],\n        /// `vec3<f32>` in WGSL.\n        pub ambient"
         ));
         let material = text
             .split("pub struct Material_")

@@ -26,7 +26,7 @@
 
 mod generate;
 
-pub use generate::{Extras, generate};
+pub use generate::{Extras, generate, generate_with_materials};
 
 use std::path::{Path, PathBuf};
 
@@ -117,7 +117,15 @@ pub fn compile_dir_into(
             errors: compilation.error_count(),
         });
     }
-    let source = generate(&compilation.shaders()?, generate::Extras::from_features())?;
+    let materials = compilation
+        .program()
+        .map(|p| p.materials.as_slice())
+        .unwrap_or_default();
+    let source = generate_with_materials(
+        &compilation.shaders()?,
+        materials,
+        generate::Extras::from_features(),
+    )?;
     let path = out_dir.join(OUTPUT_FILE);
     if std::fs::read(&path).ok().as_deref() != Some(source.as_bytes()) {
         phongc::write_atomically(&path, source.as_bytes())?;

@@ -5,7 +5,6 @@
 
 use crate::{Draw, EngineError, shaders};
 use phongc_host::{ClusterGrid, ClusterLight, FrustumCamera, LightColors, LightRecord};
-use std::borrow::Cow;
 use wgpu::util::DeviceExt;
 
 /// The scene the lamps light (its camera, objects and the moon).
@@ -108,44 +107,21 @@ macro_rules! lamp_draw {
         use $m as m;
         let cx: &crate::Context<'_> = $cx;
         let object = $object;
-        let model = phongc_scene::model_matrix(&object.transform);
-        let normal = phongc_scene::normal_matrix(&model).as_mat3();
-        let camera = m::Camera {
-            view_proj: cx.camera.view_projection.as_mat4().to_cols_array_2d(),
-            model: model.as_mat4().to_cols_array_2d(),
-            normal_matrix: [
-                normal.x_axis.extend(0.0).to_array(),
-                normal.y_axis.extend(0.0).to_array(),
-                normal.z_axis.extend(0.0).to_array(),
-            ],
-            eye_position: cx.camera.eye.as_vec3().to_array(),
-            ..bytemuck::Zeroable::zeroed()
-        };
+        let o = cx.matrices(object);
+        let camera = m::Camera::new(o.view_proj, o.model, o.normal_matrix, o.eye);
         let (cluster_grid, cluster_depth) = $grid;
-        let lights = m::Lights {
-            ambient: cx.scene.ambient.map(|x| x as f32),
-            cluster_grid,
-            cluster_depth,
-            ..bytemuck::Zeroable::zeroed()
-        };
-        let module = cx
-            .device
-            .create_shader_module(wgpu::ShaderModuleDescriptor {
-                label: Some(m::NAME),
-                source: wgpu::ShaderSource::Wgsl(Cow::Borrowed(m::WGSL)),
-            });
-        let layouts = m::vertex_buffer_layouts().map(Some);
+        let ambient = cx.scene.ambient.map(|x| x as f32);
+        // The count is written each frame.
+        let lights = m::Lights::new(ambient, 0.0, cluster_grid, cluster_depth);
+        let module = m::create_shader_module(cx.device);
+        let layouts = m::vertex_buffer_layouts();
         let layout = m::create_bind_group_layout(cx.device);
         let pipeline_layout = m::create_pipeline_layout(cx.device, &layout);
-        let faces = wgpu::PrimitiveState {
-            cull_mode: Some(wgpu::Face::Back),
-            ..Default::default()
-        };
         let pipeline = cx.pipeline(
-            &module,
             &pipeline_layout,
-            (m::VERTEX_ENTRY, m::FRAGMENT_ENTRY),
-            (&layouts, faces),
+            m::vertex_state(&module, &layouts),
+            |targets| m::fragment_state(&module, targets),
+            m::primitive_state(false),
         );
         let uniform = |bytes: &[u8]| {
             cx.device

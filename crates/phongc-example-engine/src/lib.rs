@@ -2,9 +2,7 @@
 //! `build.rs` (phongc-build), the scene's camera, lights and meshes from the same `.phong`
 //! file read at run time. It draws through its own wgpu code, headless, and returns RGBA8.
 
-use bytemuck::Zeroable;
 use phongc::program::{LightSource, Scene};
-use std::borrow::Cow;
 use wgpu::util::DeviceExt;
 
 /// The generated modules: one per shader of `shaders/` (`gallery_ball`, `gallery_ring`, …).
@@ -74,53 +72,25 @@ macro_rules! object_draw {
         use $m as m;
         let cx: &Context<'_> = $cx;
         let object = $object;
-        let model = phongc_scene::model_matrix(&object.transform);
-        let normal = phongc_scene::normal_matrix(&model).as_mat3();
-        let camera = m::Camera {
-            view_proj: cx.camera.view_projection.as_mat4().to_cols_array_2d(),
-            model: model.as_mat4().to_cols_array_2d(),
-            normal_matrix: [
-                normal.x_axis.extend(0.0).to_array(),
-                normal.y_axis.extend(0.0).to_array(),
-                normal.z_axis.extend(0.0).to_array(),
-            ],
-            eye_position: cx.camera.eye.as_vec3().to_array(),
-            ..m::Camera::zeroed()
-        };
-        let lights = m::Lights {
-            ambient: f3(cx.scene.ambient),
-            light0_to_light: cx.sun,
-            light0_color: f3(cx.scene.lights[0].colors.diffuse),
-            light1_position: cx.lamp.0,
-            light1_color: f3(cx.scene.lights[1].colors.diffuse),
-            light1_attenuation: cx.lamp.1,
-            ..m::Lights::zeroed()
-        };
-        let module = cx
-            .device
-            .create_shader_module(wgpu::ShaderModuleDescriptor {
-                label: Some(m::NAME),
-                source: wgpu::ShaderSource::Wgsl(Cow::Borrowed(m::WGSL)),
-            });
-        let layouts = m::vertex_buffer_layouts().map(Some);
+        let o = cx.matrices(object);
+        let camera = m::Camera::new(o.view_proj, o.model, o.normal_matrix, o.eye);
+        let lights = m::Lights::new(
+            f3(cx.scene.ambient),
+            cx.sun,
+            f3(cx.scene.lights[0].colors.diffuse),
+            cx.lamp.0,
+            f3(cx.scene.lights[1].colors.diffuse),
+            cx.lamp.1,
+        );
+        let module = m::create_shader_module(cx.device);
+        let layouts = m::vertex_buffer_layouts();
         let bind_group_layout = m::create_bind_group_layout(cx.device);
         let pipeline_layout = m::create_pipeline_layout(cx.device, &bind_group_layout);
-        // Front faces turn clockwise under a mirroring scale; a two-sided shader's back
-        // faces are drawn too.
-        let faces = wgpu::PrimitiveState {
-            front_face: if phongc_scene::mirrors(&object.transform) {
-                wgpu::FrontFace::Cw
-            } else {
-                wgpu::FrontFace::Ccw
-            },
-            cull_mode: (!m::TWO_SIDED).then_some(wgpu::Face::Back),
-            ..Default::default()
-        };
         let pipeline = cx.pipeline(
-            &module,
             &pipeline_layout,
-            (m::VERTEX_ENTRY, m::FRAGMENT_ENTRY),
-            (&layouts, faces),
+            m::vertex_state(&module, &layouts),
+            |targets| m::fragment_state(&module, targets),
+            m::primitive_state(phongc_scene::mirrors(&object.transform)),
         );
         let camera = cx.uniform_buffer(bytemuck::bytes_of(&camera));
         let lights = cx.uniform_buffer(bytemuck::bytes_of(&lights));
@@ -144,27 +114,46 @@ struct Context<'a> {
     lamp: ([f32; 3], [f32; 3]),
 }
 
+/// An object's matrices as the `Camera` uniform takes them (world space).
+struct ObjectMatrices {
+    view_proj: [[f32; 4]; 4],
+    model: [[f32; 4]; 4],
+    normal_matrix: [[f32; 4]; 3],
+    eye: [f32; 3],
+}
+
 impl Context<'_> {
-    fn pipeline(
+    /// `object`'s `Camera` members.
+    fn matrices(&self, object: &phongc::program::Object) -> ObjectMatrices {
+        let model = phongc_scene::model_matrix(&object.transform);
+        let normal = phongc_scene::normal_matrix(&model).as_mat3();
+        ObjectMatrices {
+            view_proj: self.camera.view_projection.as_mat4().to_cols_array_2d(),
+            model: model.as_mat4().to_cols_array_2d(),
+            normal_matrix: shaders::mat3_columns(normal.to_cols_array_2d()),
+            eye: self.camera.eye.as_vec3().to_array(),
+        }
+    }
+
+    /// A pipeline drawing into the engine's RGBA8 target with a depth test, from a
+    /// generated module's stages.
+    fn pipeline<'m>(
         &self,
-        module: &wgpu::ShaderModule,
         layout: &wgpu::PipelineLayout,
-        (vertex, fragment): (&str, &str),
-        (layouts, primitive): (
-            &[Option<wgpu::VertexBufferLayout<'_>>],
-            wgpu::PrimitiveState,
-        ),
+        vertex: wgpu::VertexState<'m>,
+        fragment: impl FnOnce(&'m [Option<wgpu::ColorTargetState>]) -> wgpu::FragmentState<'m>,
+        primitive: wgpu::PrimitiveState,
     ) -> wgpu::RenderPipeline {
+        const TARGETS: &[Option<wgpu::ColorTargetState>] = &[Some(wgpu::ColorTargetState {
+            format: wgpu::TextureFormat::Rgba8Unorm,
+            blend: None,
+            write_mask: wgpu::ColorWrites::ALL,
+        })];
         self.device
             .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: None,
                 layout: Some(layout),
-                vertex: wgpu::VertexState {
-                    module,
-                    entry_point: Some(vertex),
-                    compilation_options: Default::default(),
-                    buffers: layouts,
-                },
+                vertex,
                 primitive,
                 depth_stencil: Some(wgpu::DepthStencilState {
                     format: wgpu::TextureFormat::Depth32Float,
@@ -174,12 +163,7 @@ impl Context<'_> {
                     bias: Default::default(),
                 }),
                 multisample: Default::default(),
-                fragment: Some(wgpu::FragmentState {
-                    module,
-                    entry_point: Some(fragment),
-                    compilation_options: Default::default(),
-                    targets: &[Some(wgpu::TextureFormat::Rgba8Unorm.into())],
-                }),
+                fragment: Some(fragment(TARGETS)),
                 multiview_mask: None,
                 cache: None,
             })

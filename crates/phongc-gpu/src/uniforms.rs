@@ -256,6 +256,31 @@ pub fn uniform_buffers_in(
     width: u32,
     height: u32,
 ) -> Vec<(u32, Vec<u8>)> {
+    buffers(space, (scene, object, interface), (width, height), None)
+}
+
+/// [`uniform_buffers`] for a dynamic shader, whose lists `lights` describes.
+pub fn dynamic_uniform_buffers(
+    scene: &Scene,
+    object: &Object,
+    interface: &Interface,
+    size: (u32, u32),
+    lights: LightUniforms,
+) -> Vec<(u32, Vec<u8>)> {
+    buffers(
+        Space::CameraRelative,
+        (scene, object, interface),
+        size,
+        Some(lights),
+    )
+}
+
+fn buffers(
+    space: Space,
+    (scene, object, interface): (&Scene, &Object, &Interface),
+    (width, height): (u32, u32),
+    lights: Option<LightUniforms>,
+) -> Vec<(u32, Vec<u8>)> {
     let camera = phongc_scene::camera_matrices(&scene.camera, width, height);
     let model = phongc_scene::model_matrix(&object.transform);
     UniformSources {
@@ -268,29 +293,7 @@ pub fn uniform_buffers_in(
             Space::CameraRelative => camera.eye,
             Space::World => DVec3::ZERO,
         },
-        lights: None,
-    }
-    .buffers(interface)
-}
-
-/// [`uniform_buffers`] for a dynamic shader, whose lists `lights` describes.
-pub fn dynamic_uniform_buffers(
-    scene: &Scene,
-    object: &Object,
-    interface: &Interface,
-    (width, height): (u32, u32),
-    lights: LightUniforms,
-) -> Vec<(u32, Vec<u8>)> {
-    let camera = phongc_scene::camera_matrices(&scene.camera, width, height);
-    let model = phongc_scene::model_matrix(&object.transform);
-    UniformSources {
-        scene,
-        object,
-        camera: &camera,
-        model,
-        normal: phongc_scene::normal_matrix(&model),
-        origin: camera.eye,
-        lights: Some(lights),
+        lights,
     }
     .buffers(interface)
 }

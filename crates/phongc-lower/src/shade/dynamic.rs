@@ -8,7 +8,7 @@
 //! past its range, at the surface point itself, or named by a stale list entry (index ≥
 //! count) adds nothing, and one past its range or stale costs no more than the test.
 
-use super::{Shade, Surface, accumulate};
+use super::{Shade, Surface};
 use crate::builder::FunctionBuilder;
 use naga::{BinaryOperator as Op, Expression, Handle, MathFunction as M};
 use phongc_plan::{DynamicLights, LightSelection};
@@ -267,31 +267,21 @@ impl Shade<'_> {
         let n_dot_l = self.saturate(n_dot_l);
         let n_dot_l = self.f.name(n_dot_l, "light_n_dot_l");
         let highlight = self.highlights("light", at, (l, n_dot_l), None);
-        let mut reflectance = None;
-        if let Some(ka) = at.ka {
+        let ambient = at.ka.map(|ka| {
             let color = self.f.xyz(ambient);
-            let term = self.f.mul(ka, color);
-            accumulate(&mut self.f, &mut reflectance, term);
-        }
-        if let Some(kd) = at.kd {
+            self.f.mul(ka, color)
+        });
+        let diffuse = at.kd.map(|kd| {
             let color = self.f.xyz(diffuse);
             let term = self.f.mul(kd, color);
-            let term = self.f.mul(term, n_dot_l);
-            accumulate(&mut self.f, &mut reflectance, term);
-        }
-        if let Some((ks, highlight)) = highlight {
+            self.f.mul(term, n_dot_l)
+        });
+        let specular = highlight.map(|(ks, highlight)| {
             let color = self.f.xyz(specular);
             let term = self.f.mul(ks, color);
-            let term = self.f.mul(term, highlight);
-            accumulate(&mut self.f, &mut reflectance, term);
-        }
-        let reflectance = match reflectance {
-            Some(r) => r,
-            None => {
-                let zero = self.f.float(0.0);
-                self.f.splat3(zero)
-            }
-        };
+            self.f.mul(term, highlight)
+        });
+        let reflectance = self.sum([ambient, diffuse, specular]);
         let term = self.f.mul(reflectance, factor);
         self.f.name(term, "light_term")
     }
