@@ -193,6 +193,92 @@ fn vertex_layouts(out: &mut String, shader: &CompiledShader) {
     let _ = writeln!(out, "    }}");
 }
 
+/// The interleaved alternative to one buffer per input: a `Pod` vertex of exactly the
+/// inputs the shader reads, and its one-buffer layout.
+fn interleaved_vertex(out: &mut String, shader: &CompiledShader) {
+    let inputs = &shader.plan.interface().vertex_inputs;
+    let _ = writeln!(
+        out,
+        "    /// One vertex of the inputs this shader reads, interleaved in one buffer (the\n    \
+         /// alternative to one buffer per input): bind it with `interleaved_vertex_buffer_layouts()`."
+    );
+    let _ = writeln!(out, "    #[repr(C)]");
+    let _ = writeln!(
+        out,
+        "    #[derive(Clone, Copy, Debug, Default, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]"
+    );
+    let _ = writeln!(out, "    pub struct Vertex {{");
+    for input in inputs {
+        let _ = writeln!(out, "        /// `@location({})`.", input.location);
+        let _ = writeln!(
+            out,
+            "        pub {}: [f32; {}],",
+            input.name,
+            input.format.components()
+        );
+    }
+    let _ = writeln!(out, "    }}");
+    let _ = writeln!(out, "    /// [`Vertex`]'s attributes at their offsets.");
+    let _ = writeln!(
+        out,
+        "    pub static INTERLEAVED_ATTRIBUTES: [wgpu::VertexAttribute; {}] = [",
+        inputs.len()
+    );
+    for input in inputs {
+        let _ = writeln!(
+            out,
+            "        wgpu::VertexAttribute {{ format: wgpu::VertexFormat::{:?}, offset: ::core::mem::offset_of!(Vertex, {}) as u64, shader_location: {} }},",
+            input.format, input.name, input.location
+        );
+    }
+    let _ = writeln!(out, "    ];");
+    let _ = writeln!(
+        out,
+        "    /// One buffer of [`Vertex`]es: what `wgpu::VertexState::buffers` takes."
+    );
+    let _ = writeln!(
+        out,
+        "    pub fn interleaved_vertex_buffer_layouts() -> [Option<wgpu::VertexBufferLayout<'static>>; 1] {{"
+    );
+    let _ = writeln!(
+        out,
+        "        [Some(wgpu::VertexBufferLayout {{ array_stride: ::core::mem::size_of::<Vertex>() as u64, step_mode: wgpu::VertexStepMode::Vertex, attributes: &INTERLEAVED_ATTRIBUTES }})]"
+    );
+    let _ = writeln!(out, "    }}");
+}
+
+/// A textured shader's sampler, as both of phongc's renderers sample (bilinear, repeat,
+/// level 0).
+fn sampler_descriptor(out: &mut String, shader: &CompiledShader) {
+    let textured = shader
+        .plan
+        .interface()
+        .bindings
+        .iter()
+        .any(|b| matches!(b.kind, BindingKind::Sampler));
+    if textured {
+        out.push_str(SAMPLER_DESCRIPTOR);
+    }
+}
+
+const SAMPLER_DESCRIPTOR: &str = r#"    /// The sampler `texture_sampler` is for: bilinear, `repeat`, level 0, as phongc's
+    /// renderers and its CPU reference sample (texel values linear, no sRGB decoding).
+    pub const SAMPLER: wgpu::SamplerDescriptor<'static> = wgpu::SamplerDescriptor {
+        label: Some("phongc material sampler"),
+        address_mode_u: wgpu::AddressMode::Repeat,
+        address_mode_v: wgpu::AddressMode::Repeat,
+        address_mode_w: wgpu::AddressMode::Repeat,
+        mag_filter: wgpu::FilterMode::Linear,
+        min_filter: wgpu::FilterMode::Linear,
+        mipmap_filter: wgpu::MipmapFilterMode::Nearest,
+        lod_min_clamp: 0.0,
+        lod_max_clamp: 32.0,
+        compare: None,
+        anisotropy_clamp: 1,
+        border_color: None,
+    };
+"#;
+
 /// `create_shader_module`, `vertex_state`, `fragment_state` and `primitive_state`: what a
 /// render pipeline descriptor takes of the shader (wgsl_to_wgpu has the first three).
 fn pipeline_helpers(out: &mut String) {
@@ -506,6 +592,8 @@ fn generate_shaders(shaders: &[CompiledShader], extras: Extras) -> Result<String
         material_constants(&mut out, shader);
         if extras.wgpu {
             vertex_layouts(&mut out, shader);
+            interleaved_vertex(&mut out, shader);
+            sampler_descriptor(&mut out, shader);
             pipeline_helpers(&mut out);
             bind_group(&mut out, shader);
         }
@@ -918,6 +1006,8 @@ mod tests {
             "pub fn fragment_state<'a>(",
             "pub fn primitive_state(mirrors: bool) -> wgpu::PrimitiveState",
             "pub fn vertex_buffer_layouts() -> [Option<wgpu::VertexBufferLayout<'static>>; 2]",
+            "pub struct Vertex {\n        /// `@location(0)`.\n        pub position: [f32; 3],\n        /// `@location(1)`.\n        pub normal: [f32; 3],\n    }",
+            "pub fn interleaved_vertex_buffer_layouts()",
             // Every material, the library's and the program's.
             "pub const JADE: Coefficients = Coefficients { emissive: [0.0, 0.0, 0.0], ambient: [0.135, 0.2225, 0.1575]",
             "pub const SHINY: Coefficients = Coefficients {",

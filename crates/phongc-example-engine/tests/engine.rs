@@ -168,3 +168,37 @@ fn hundreds_of_moving_lamps_draw_what_phongc_draws() {
         previous = Some(ours);
     }
 }
+
+/// What a host reads of a textured shader and its material without the compiler: the
+/// sampler as phongc samples, the texture file, and an interleaved vertex of exactly the
+/// inputs the shader reads (position, normal and UV: 32 bytes, at the offsets naga gives
+/// the locations).
+#[test]
+fn a_textured_module_names_its_sampler_its_texture_and_an_interleaved_vertex() {
+    use shaders::banded_phong as m;
+    assert_eq!(m::SAMPLER.mag_filter, wgpu::FilterMode::Linear);
+    assert_eq!(m::SAMPLER.address_mode_u, wgpu::AddressMode::Repeat);
+    let texture = shaders::materials::BANDED
+        .diffuse_texture
+        .expect("textured kd");
+    assert!(texture.ends_with("bands.png"), "{texture}");
+    assert_eq!(
+        shaders::materials::BANDED.diffuse,
+        [0.8; 3],
+        "the texture's scale"
+    );
+    assert_eq!(std::mem::size_of::<m::Vertex>(), 32);
+    let [Some(layout)] = m::interleaved_vertex_buffer_layouts() else {
+        panic!("one buffer");
+    };
+    assert_eq!(layout.array_stride, 32);
+    let locations: Vec<(u32, u64)> = layout
+        .attributes
+        .iter()
+        .map(|a| (a.shader_location, a.offset))
+        .collect();
+    assert_eq!(locations, [(0, 0), (1, 12), (3, 24)]);
+    // Every location the module reads, and no other.
+    let read: Vec<u32> = m::VERTEX_INPUTS.iter().map(|i| i.0).collect();
+    assert_eq!(read, [0, 1, 3]);
+}

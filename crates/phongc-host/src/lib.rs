@@ -1,8 +1,8 @@
 //! What a host of phongc's shaders computes at run time, each frame, without the compiler
 //! or a GPU API: how far a light reaches ([`range`]) and which lights reach each cluster
-//! of the view frustum ([`ClusterGrid::build`]), the per-frame vectors ([`frame`]) and
-//! the lights' records ([`LightRecord`]), as plain data an engine uploads however it
-//! draws.
+//! of the view frustum ([`ClusterGrid::build`]), the per-frame vectors ([`frame`]), the
+//! camera and object matrices ([`matrices`]) and the lights' records ([`LightRecord`]), as
+//! plain data an engine uploads however it draws.
 //!
 //! ```
 //! use phongc_host::{ClusterGrid, ClusterLight, FrustumCamera};
@@ -20,6 +20,7 @@
 
 mod clusters;
 pub mod frame;
+pub mod matrices;
 mod range;
 mod records;
 

@@ -1,63 +1,37 @@
-use glam::{DMat3, DMat4, DVec3};
+use glam::{DMat3, DMat4};
 use phongc_check::{Camera, Transform};
 
-/// The camera's matrices for one image size, in f64 (WebGPU conventions: right-handed
-/// view space, clip z in [0, 1]).
-#[derive(Clone, Copy, Debug)]
-pub struct CameraMatrices {
-    /// World → view.
-    pub view: DMat4,
-    /// View → clip.
-    pub projection: DMat4,
-    /// World → clip.
-    pub view_projection: DMat4,
-    /// The eye in world space.
-    pub eye: DVec3,
-    /// eye − target: the direction towards an infinite viewer.
-    pub view_vector: DVec3,
-}
+pub use phongc_host::matrices::CameraMatrices;
 
 /// The camera's matrices for an image of `width` × `height` pixels.
 pub fn camera_matrices(camera: &Camera, width: u32, height: u32) -> CameraMatrices {
-    let eye = DVec3::from(camera.eye);
-    let target = DVec3::from(camera.target);
-    let view = glam::dcamera::rh::view::look_at_mat4(eye, target, DVec3::from(camera.up));
-    let aspect = f64::from(width) / f64::from(height.max(1));
-    let projection = glam::dcamera::rh::proj::directx::perspective(
-        camera.fov_degrees.to_radians(),
-        aspect,
-        camera.near,
-        camera.far,
-    );
-    CameraMatrices {
-        view,
-        projection,
-        view_projection: projection * view,
-        eye,
-        view_vector: eye - target,
-    }
+    phongc_host::matrices::camera_matrices(
+        (camera.eye, camera.target, camera.up),
+        camera.fov_degrees,
+        f64::from(width) / f64::from(height.max(1)),
+        (camera.near, camera.far),
+    )
 }
 
 /// Whether `transform` mirrors (an odd number of negative scale factors): its triangles
 /// then turn clockwise on screen where the mesh's front faces are, so both renderers take
 /// clockwise triangles as the front faces of that object.
 pub fn mirrors(transform: &Transform) -> bool {
-    transform.scale.iter().filter(|&&s| s < 0.0).count() % 2 == 1
+    phongc_host::matrices::mirrors(transform.scale)
 }
 
 /// Object → world: scale, then rotate about X, Y, Z (degrees), then translate.
 pub fn model_matrix(transform: &Transform) -> DMat4 {
-    let [rx, ry, rz] = transform.rotate_degrees.map(f64::to_radians);
-    DMat4::from_translation(DVec3::from(transform.translate))
-        * DMat4::from_rotation_z(rz)
-        * DMat4::from_rotation_y(ry)
-        * DMat4::from_rotation_x(rx)
-        * DMat4::from_scale(DVec3::from(transform.scale))
+    phongc_host::matrices::model_matrix(
+        transform.translate,
+        transform.rotate_degrees,
+        transform.scale,
+    )
 }
 
 /// The inverse transpose of the model matrix's upper 3×3: transforms normals.
 pub fn normal_matrix(model: &DMat4) -> DMat3 {
-    DMat3::from_mat4(*model).inverse().transpose()
+    phongc_host::matrices::normal_matrix(model)
 }
 
 #[cfg(test)]

@@ -1,0 +1,67 @@
+//! The matrices a host gives phongc's shaders, in f64: the camera's (WebGPU conventions:
+//! right-handed view space looking down −Z, clip z in [0, 1], `fov` vertical), an
+//! object's (scale, then rotate about X, Y, Z in degrees, then translate) and the normal
+//! matrix. phongc's own renderers take them from here too.
+
+use glam::{DMat3, DMat4, DVec3};
+
+/// The camera's matrices for one image size.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CameraMatrices {
+    /// World → view.
+    pub view: DMat4,
+    /// View → clip.
+    pub projection: DMat4,
+    /// World → clip.
+    pub view_projection: DMat4,
+    /// The eye in world space.
+    pub eye: DVec3,
+    /// eye − target: the direction towards an infinite viewer.
+    pub view_vector: DVec3,
+}
+
+/// A perspective camera at `eye` looking at `target`, `fov_y_degrees` the vertical field
+/// of view, for an image `aspect` = width / height wide.
+pub fn camera_matrices(
+    (eye, target, up): ([f64; 3], [f64; 3], [f64; 3]),
+    fov_y_degrees: f64,
+    aspect: f64,
+    (near, far): (f64, f64),
+) -> CameraMatrices {
+    let (eye, target) = (DVec3::from(eye), DVec3::from(target));
+    let view = glam::dcamera::rh::view::look_at_mat4(eye, target, DVec3::from(up));
+    let projection = glam::dcamera::rh::proj::directx::perspective(
+        fov_y_degrees.to_radians(),
+        aspect,
+        near,
+        far,
+    );
+    CameraMatrices {
+        view,
+        projection,
+        view_projection: projection * view,
+        eye,
+        view_vector: eye - target,
+    }
+}
+
+/// Object → world: scale, then rotate about X, Y, Z (degrees), then translate.
+pub fn model_matrix(translate: [f64; 3], rotate_degrees: [f64; 3], scale: [f64; 3]) -> DMat4 {
+    let [rx, ry, rz] = rotate_degrees.map(f64::to_radians);
+    DMat4::from_translation(DVec3::from(translate))
+        * DMat4::from_rotation_z(rz)
+        * DMat4::from_rotation_y(ry)
+        * DMat4::from_rotation_x(rx)
+        * DMat4::from_scale(DVec3::from(scale))
+}
+
+/// The inverse transpose of the model matrix's upper 3×3: transforms normals.
+pub fn normal_matrix(model: &DMat4) -> DMat3 {
+    DMat3::from_mat4(*model).inverse().transpose()
+}
+
+/// Whether a scale mirrors (an odd number of negative factors): the object's triangles
+/// then turn clockwise on screen where its mesh's front faces are.
+pub fn mirrors(scale: [f64; 3]) -> bool {
+    scale.iter().filter(|&&s| s < 0.0).count() % 2 == 1
+}
