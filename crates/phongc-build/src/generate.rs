@@ -563,6 +563,19 @@ pub mod materials {
         /// Whether ka or kd is the vertex colour times its constant.
         pub vertex_color: bool,
     }
+    impl Coefficients {
+        /// What a uniform-material shader's `Material` block takes of them
+        /// (`blocks::MaterialBlock::from_values`).
+        pub const fn values(&self) -> super::blocks::MaterialValues {
+            super::blocks::MaterialValues {
+                emissive: self.emissive,
+                ambient: self.ambient,
+                diffuse: self.diffuse,
+                specular: self.specular,
+                shininess: self.shininess,
+            }
+        }
+    }
 "#;
 
 /// The shader modules and the shared blocks.
@@ -761,12 +774,141 @@ impl<'a> Blocks<'a> {
             "#[allow(dead_code, non_camel_case_types, clippy::all)]"
         );
         let _ = writeln!(out, "pub mod blocks {{");
+        out.push_str(BLOCK_VALUES);
         for (name, layout) in &self.distinct {
             uniform_struct(out, name, layout);
+            block_trait_impl(out, name, layout);
         }
         let _ = writeln!(out, "}}");
     }
 }
+
+/// `impl CameraBlock`, `LightsBlock` or `MaterialBlock` for one block: each member from
+/// the value of its name (a light's from `lights[i]`, zero past the list's end).
+fn block_trait_impl(out: &mut String, name: &str, layout: &StructLayout) {
+    use phongc::plan::{Field, LightsField};
+    let (trait_name, values) = match layout.type_name.as_str() {
+        "Camera" => ("CameraBlock", "CameraValues"),
+        "Lights" => ("LightsBlock", "LightsValues<'_>"),
+        "Material" => ("MaterialBlock", "MaterialValues"),
+        _ => return,
+    };
+    let arguments: Vec<String> = layout
+        .members
+        .iter()
+        .map(|m| match m.field {
+            Field::Lights(LightsField::Light { index, field }) => format!(
+                "v.lights.get({index}).map_or(Default::default(), |l| l.{})",
+                field.name()
+            ),
+            Field::Camera(_) | Field::Lights(_) | Field::Material(_) | Field::LightRecord(_) => {
+                format!("v.{}", m.name())
+            }
+        })
+        .collect();
+    let _ = writeln!(out, "    impl {trait_name} for {name} {{");
+    let _ = writeln!(
+        out,
+        "        fn from_values(v: &{values}) -> Self {{ Self::new({}) }}",
+        arguments.join(", ")
+    );
+    let _ = writeln!(out, "    }}");
+}
+
+/// The values any shader's blocks are filled from, and the traits the blocks implement,
+/// so one function fills the `Camera` (or `Lights`, `Material`) of shaders of different
+/// shapes.
+const BLOCK_VALUES: &str = r#"    /// Everything a `Camera` block of any shader may hold; each shader's `Camera` takes the
+    /// members it has ([`CameraBlock::from_values`]).
+    #[derive(Clone, Copy, Debug, Default, PartialEq)]
+    pub struct CameraValues {
+        /// World → clip.
+        pub view_proj: [[f32; 4]; 4],
+        /// Object → clip (`view_proj · model`), for shaders that read no world position.
+        pub model_view_proj: [[f32; 4]; 4],
+        /// Object → world.
+        pub model: [[f32; 4]; 4],
+        /// The inverse transpose of `model`'s 3×3 (`super::mat3_columns`).
+        pub normal_matrix: [[f32; 4]; 3],
+        /// The eye, for a local viewer.
+        pub eye_position: [f32; 3],
+        /// normalize(eye − target), for an infinite viewer.
+        pub view_direction: [f32; 3],
+        /// A per-vertex dynamic shader's object list: its start in the lists buffer.
+        pub light_list_start: f32,
+        /// Its length.
+        pub light_list_length: f32,
+    }
+    /// One baked light's values (`phongc_host::frame` computes L, H and the cone).
+    #[derive(Clone, Copy, Debug, Default, PartialEq)]
+    pub struct LightValues {
+        /// A directional light's L = −normalize(direction).
+        pub to_light: [f32; 3],
+        /// H = normalize(L + V), for a directional light, an infinite viewer and the halfway form.
+        pub halfway: [f32; 3],
+        /// Its one colour (diffuse and specular).
+        pub color: [f32; 3],
+        /// GL_AMBIENT.
+        pub ambient: [f32; 3],
+        /// GL_DIFFUSE.
+        pub diffuse: [f32; 3],
+        /// GL_SPECULAR.
+        pub specular: [f32; 3],
+        /// A point or spot light's position.
+        pub position: [f32; 3],
+        /// (constant, linear, quadratic).
+        pub attenuation: [f32; 3],
+        /// A spot light's unit axis.
+        pub spot_direction: [f32; 3],
+        /// cos(cutoff).
+        pub spot_cos_cutoff: f32,
+        /// The cone's exponent.
+        pub spot_exponent: f32,
+    }
+    /// Everything a `Lights` block of any shader may hold.
+    #[derive(Clone, Copy, Debug, Default, PartialEq)]
+    pub struct LightsValues<'a> {
+        /// The scene's ambient colour.
+        pub ambient: [f32; 3],
+        /// The baked lights, in the shader's order.
+        pub lights: &'a [LightValues],
+        /// A dynamic shader's record count.
+        pub light_count: f32,
+        /// A per-pixel dynamic shader's `phongc_host::ClusterGrid::uniforms`.
+        pub cluster_grid: [f32; 3],
+        /// Its depth mapping.
+        pub cluster_depth: [f32; 3],
+    }
+    /// Everything a `Material` block holds (`super::materials` has every material's).
+    #[derive(Clone, Copy, Debug, Default, PartialEq)]
+    pub struct MaterialValues {
+        /// ke.
+        pub emissive: [f32; 3],
+        /// ka.
+        pub ambient: [f32; 3],
+        /// kd.
+        pub diffuse: [f32; 3],
+        /// ks.
+        pub specular: [f32; 3],
+        /// n.
+        pub shininess: f32,
+    }
+    /// A shader's `Camera` block, whatever its shape.
+    pub trait CameraBlock: bytemuck::Pod {
+        /// The block with the members it has, from `v`.
+        fn from_values(v: &CameraValues) -> Self;
+    }
+    /// A shader's `Lights` block, whatever its shape.
+    pub trait LightsBlock: bytemuck::Pod {
+        /// The block with the members it has, from `v`.
+        fn from_values(v: &LightsValues<'_>) -> Self;
+    }
+    /// A shader's `Material` block.
+    pub trait MaterialBlock: bytemuck::Pod {
+        /// The block from `v`.
+        fn from_values(v: &MaterialValues) -> Self;
+    }
+"#;
 
 /// `Camera_1a2b3c4d`: the WGSL type name and a hash of the layout, so that the name of a
 /// shape stays the same however many other shapes a program has.
@@ -1012,6 +1154,11 @@ mod tests {
             "pub const JADE: Coefficients = Coefficients { emissive: [0.0, 0.0, 0.0], ambient: [0.135, 0.2225, 0.1575]",
             "pub const SHINY: Coefficients = Coefficients {",
             "shininess: 40.0,",
+            // One function fills any shader's blocks.
+            "pub trait CameraBlock: bytemuck::Pod {",
+            "pub trait LightsBlock: bytemuck::Pod {",
+            "v.lights.get(0).map_or(Default::default(), |l| l.position)",
+            "pub const fn values(&self) -> super::blocks::MaterialValues {",
             // The run-time lights.
             "pub mod lights {",
             "pub const GLSL_CAPACITY: usize = 170;",
@@ -1056,9 +1203,17 @@ mod tests {
         let infinite = generated(
             "shader s { material = ruby; model = phong; lights = [point]; viewer = infinite }",
         );
-        assert!(local.contains("pub eye_position: [f32; 3],"));
-        assert!(!local.contains("view_direction"));
-        assert!(infinite.contains("pub view_direction: [f32; 3],"));
+        // The shader's own struct, not the values every shape is filled from.
+        let camera = |text: &str| {
+            let body = text
+                .split("pub struct Camera_")
+                .nth(1)
+                .expect("a Camera block");
+            body[..body.find("\n    }").unwrap_or(body.len())].to_string()
+        };
+        assert!(camera(&local).contains("pub eye_position: [f32; 3],"));
+        assert!(!camera(&local).contains("view_direction"));
+        assert!(camera(&infinite).contains("pub view_direction: [f32; 3],"));
         assert!(local.contains(", eye_position) == 176"));
     }
 

@@ -5,6 +5,7 @@
 
 use crate::{Draw, EngineError, shaders};
 use phongc_host::{ClusterGrid, ClusterLight, FrustumCamera, LightColors, LightRecord};
+use shaders::blocks::{CameraBlock, LightsBlock};
 use wgpu::util::DeviceExt;
 
 /// The scene the lamps light (its camera, objects and the moon).
@@ -107,12 +108,15 @@ macro_rules! lamp_draw {
         use $m as m;
         let cx: &crate::Context<'_> = $cx;
         let object = $object;
-        let o = cx.matrices(object);
-        let camera = m::Camera::new(o.view_proj, o.model, o.normal_matrix, o.eye);
+        let camera = m::Camera::from_values(&cx.camera_values(object));
         let (cluster_grid, cluster_depth) = $grid;
-        let ambient = cx.scene.ambient.map(|x| x as f32);
         // The count is written each frame.
-        let lights = m::Lights::new(ambient, 0.0, cluster_grid, cluster_depth);
+        let lights = m::Lights::from_values(&shaders::blocks::LightsValues {
+            ambient: cx.scene.ambient.map(|x| x as f32),
+            cluster_grid,
+            cluster_depth,
+            ..Default::default()
+        });
         let module = m::create_shader_module(cx.device);
         let layouts = m::vertex_buffer_layouts();
         let layout = m::create_bind_group_layout(cx.device);
@@ -195,8 +199,7 @@ impl LampsRenderer {
                 device: &device,
                 scene: &scene,
                 camera: phongc_scene::camera_matrices(&scene.camera, width, height),
-                sun: [0.0; 3],
-                lamp: ([0.0; 3], [0.0; 3]),
+                lights: Vec::new(),
             };
             let mut draws = Vec::new();
             for object in &scene.objects {

@@ -3,6 +3,7 @@
 //! file read at run time. It draws through its own wgpu code, headless, and returns RGBA8.
 
 use phongc::program::{LightSource, Scene};
+use shaders::blocks::{CameraBlock, LightsBlock};
 use wgpu::util::DeviceExt;
 
 /// The generated modules: one per shader of `shaders/` (`gallery_ball`, `gallery_ring`, …).
@@ -72,16 +73,12 @@ macro_rules! object_draw {
         use $m as m;
         let cx: &Context<'_> = $cx;
         let object = $object;
-        let o = cx.matrices(object);
-        let camera = m::Camera::new(o.view_proj, o.model, o.normal_matrix, o.eye);
-        let lights = m::Lights::new(
-            f3(cx.scene.ambient),
-            cx.sun,
-            f3(cx.scene.lights[0].colors.diffuse),
-            cx.lamp.0,
-            f3(cx.scene.lights[1].colors.diffuse),
-            cx.lamp.1,
-        );
+        let camera = m::Camera::from_values(&cx.camera_values(object));
+        let lights = m::Lights::from_values(&shaders::blocks::LightsValues {
+            ambient: f3(cx.scene.ambient),
+            lights: &cx.lights,
+            ..Default::default()
+        });
         let module = m::create_shader_module(cx.device);
         let layouts = m::vertex_buffer_layouts();
         let bind_group_layout = m::create_bind_group_layout(cx.device);
@@ -110,28 +107,21 @@ struct Context<'a> {
     device: &'a wgpu::Device,
     scene: &'a Scene,
     camera: phongc_scene::CameraMatrices,
-    sun: [f32; 3],
-    lamp: ([f32; 3], [f32; 3]),
-}
-
-/// An object's matrices as the `Camera` uniform takes them (world space).
-struct ObjectMatrices {
-    view_proj: [[f32; 4]; 4],
-    model: [[f32; 4]; 4],
-    normal_matrix: [[f32; 4]; 3],
-    eye: [f32; 3],
+    /// The baked shaders' lights, in the scene's order (none for the lamps').
+    lights: Vec<shaders::blocks::LightValues>,
 }
 
 impl Context<'_> {
-    /// `object`'s `Camera` members.
-    fn matrices(&self, object: &phongc::program::Object) -> ObjectMatrices {
+    /// What any shader's `Camera` takes for `object` (world space).
+    fn camera_values(&self, object: &phongc::program::Object) -> shaders::blocks::CameraValues {
         let model = phongc_scene::model_matrix(&object.transform);
         let normal = phongc_scene::normal_matrix(&model).as_mat3();
-        ObjectMatrices {
+        shaders::blocks::CameraValues {
             view_proj: self.camera.view_projection.as_mat4().to_cols_array_2d(),
             model: model.as_mat4().to_cols_array_2d(),
             normal_matrix: shaders::mat3_columns(normal.to_cols_array_2d()),
-            eye: self.camera.eye.as_vec3().to_array(),
+            eye_position: self.camera.eye.as_vec3().to_array(),
+            ..Default::default()
         }
     }
 
@@ -228,13 +218,11 @@ impl Context<'_> {
 pub fn render(width: u32, height: u32) -> Result<Vec<u8>, EngineError> {
     let scene = scene()?;
     let (device, queue) = open_device()?;
-    let (sun, lamp) = gallery_lights(&scene)?;
     let cx = Context {
         device: &device,
         scene: &scene,
         camera: phongc_scene::camera_matrices(&scene.camera, width, height),
-        sun,
-        lamp,
+        lights: scene.lights.iter().map(light_values).collect(),
     };
     let draws = object_draws(&cx)?;
     let draws: Vec<&Draw> = draws.iter().collect();
@@ -254,28 +242,37 @@ fn open_device() -> Result<(wgpu::Device, wgpu::Queue), EngineError> {
     Ok((device, queue))
 }
 
-/// The sun's L (a per-frame constant) and the lamp's position and attenuation.
-#[allow(clippy::type_complexity)]
-fn gallery_lights(scene: &Scene) -> Result<([f32; 3], ([f32; 3], [f32; 3])), EngineError> {
-    Ok(match (scene.lights[0].source, scene.lights[1].source) {
-        (
-            LightSource::Directional { direction },
-            LightSource::Point {
-                position,
-                attenuation,
-                spot: None,
-            },
-            // The sun's L is a per-frame constant (the same everywhere), computed here once.
-        ) => (
-            f3(phongc::plan::frame::to_light(direction)),
-            (f3(position), f3(attenuation)),
-        ),
-        _ => {
-            return Err(EngineError::Scene(
-                "the gallery needs a directional, then a point light".into(),
-            ));
+/// What a baked shader's `Lights` takes of `light`. A directional light's L is a per-frame
+/// constant (the same everywhere), computed here once; a spot light's cone too.
+fn light_values(light: &phongc::program::Light) -> shaders::blocks::LightValues {
+    let c = light.colors;
+    let mut v = shaders::blocks::LightValues {
+        color: f3(c.diffuse),
+        ambient: f3(c.ambient),
+        diffuse: f3(c.diffuse),
+        specular: f3(c.specular),
+        ..Default::default()
+    };
+    match light.source {
+        LightSource::Directional { direction } => {
+            v.to_light = f3(phongc_host::frame::to_light(direction));
         }
-    })
+        LightSource::Point {
+            position,
+            attenuation,
+            spot,
+        } => {
+            v.position = f3(position);
+            v.attenuation = f3(attenuation);
+            let (cos_cutoff, exponent) =
+                phongc_host::frame::spot_cone(spot.map(|s| (s.cutoff_degrees, s.exponent)));
+            v.spot_cos_cutoff = cos_cutoff as f32;
+            v.spot_exponent = exponent as f32;
+            v.spot_direction =
+                f3(spot.map_or([0.0; 3], |s| phongc_host::frame::spot_axis(s.direction)));
+        }
+    }
+    v
 }
 
 /// Each object's pipeline and buffers, from the module generated for it.
