@@ -98,40 +98,63 @@ fn checked_scene(text: &str) -> Scene {
     compilation.program().expect("no errors").scenes[0].clone()
 }
 
-/// What the cut may leave out at world point `p`, in [0, 1] units: the bound of every
-/// light whose range `p` is beyond (by the shader's f32 comparison, so a light within
-/// rounding of its range counts).
-fn cut_at(scene: &Scene, p: DVec3) -> f64 {
-    let n = scene.lights.len();
-    scene
-        .lights
-        .iter()
-        .map(|light| {
-            let LightSource::Point {
-                position,
-                attenuation: [c, l, q],
-                ..
-            } = light.source
-            else {
-                return 0.0;
-            };
-            let record = light_record(light, n, DVec3::ZERO);
-            let Some(range) = record.range() else {
-                return 0.0;
-            };
-            let d = DVec3::from(position).distance(p);
-            if d < range * (1.0 - 1e-5) {
-                return 0.0;
-            }
-            let brightest = phongc_host::LightColors {
-                ambient: light.colors.ambient,
-                diffuse: light.colors.diffuse,
-                specular: light.colors.specular,
-            }
-            .brightest();
-            brightest / (c + l * d + q * d * d)
-        })
-        .sum()
+/// A scene's lights with the ranges the renderer gives them (computed once: the checks
+/// below ask at every pixel).
+struct Cut<'a> {
+    scene: &'a Scene,
+    /// Each light's range as its record holds it; `None`: everywhere.
+    ranges: Vec<Option<f64>>,
+    textures: phongc_reference::sampling::Textures,
+}
+
+impl<'a> Cut<'a> {
+    fn new(scene: &'a Scene) -> Self {
+        let n = scene.lights.len();
+        Cut {
+            scene,
+            ranges: scene
+                .lights
+                .iter()
+                .map(|light| light_record(light, n, DVec3::ZERO).range())
+                .collect(),
+            textures: phongc_reference::sampling::Textures::for_scene(scene).expect("no textures"),
+        }
+    }
+
+    /// What the cut may leave out at world point `p`, in [0, 1] units: the bound of every
+    /// light whose range `p` is beyond (by the shader's f32 comparison, so a light within
+    /// rounding of its range counts).
+    fn at(&self, p: DVec3) -> f64 {
+        self.scene
+            .lights
+            .iter()
+            .zip(&self.ranges)
+            .map(|(light, range)| {
+                let (
+                    LightSource::Point {
+                        position,
+                        attenuation: [c, l, q],
+                        ..
+                    },
+                    Some(range),
+                ) = (light.source, *range)
+                else {
+                    return 0.0;
+                };
+                let d = DVec3::from(position).distance(p);
+                if d < range * (1.0 - 1e-5) {
+                    return 0.0;
+                }
+                let brightest = phongc_host::LightColors {
+                    ambient: light.colors.ambient,
+                    diffuse: light.colors.diffuse,
+                    specular: light.colors.specular,
+                }
+                .brightest();
+                brightest / (c + l * d + q * d * d)
+            })
+            .sum()
+    }
 }
 
 /// Where each pixel's ray meets a floor (the plane y = 0), for the pixels showing one.
@@ -165,83 +188,82 @@ fn floor_points(scene: &Scene, frame: &phongc_reference::Frame) -> Vec<Option<DV
         .collect()
 }
 
-/// The reference's colour at floor point `p` of `object` with only the lights whose range
-/// reaches `p` (what the dynamic shader sums there); `None` where a light is within f32
-/// rounding of its range, so that either answer is right.
-fn reference_within_ranges(scene: &Scene, object: usize, p: DVec3) -> Option<DVec3> {
-    let n = scene.lights.len();
-    let mut reaching = Vec::new();
-    for light in &scene.lights {
-        let record = light_record(light, n, DVec3::ZERO);
-        match (light.source, record.range()) {
-            (LightSource::Point { position, .. }, Some(range)) => {
-                let d = DVec3::from(position).distance(p);
-                if (d - range).abs() <= 1e-4 * range {
-                    return None;
+impl Cut<'_> {
+    /// The reference's colour at floor point `p` of `object` with only the lights whose
+    /// range reaches `p` (what the dynamic shader sums there); `None` where a light is
+    /// within f32 rounding of its range, so that either answer is right.
+    fn reference_within_ranges(&self, object: usize, p: DVec3) -> Option<DVec3> {
+        let scene = self.scene;
+        let mut reaching = Vec::new();
+        for (light, range) in scene.lights.iter().zip(&self.ranges) {
+            match (light.source, *range) {
+                (LightSource::Point { position, .. }, Some(range)) => {
+                    let d = DVec3::from(position).distance(p);
+                    if (d - range).abs() <= 1e-4 * range {
+                        return None;
+                    }
+                    if d <= range {
+                        reaching.push(light.clone());
+                    }
                 }
-                if d <= range {
-                    reaching.push(light.clone());
-                }
+                _ => reaching.push(light.clone()),
             }
-            _ => reaching.push(light.clone()),
         }
+        let env = phongc_reference::lighting::Environment {
+            ambient: DVec3::from(scene.ambient),
+            lights: &reaching,
+            viewer: scene.viewer,
+            eye: DVec3::from(scene.camera.eye),
+            view_vector: DVec3::from(scene.camera.eye) - DVec3::from(scene.camera.target),
+            textures: &self.textures,
+        };
+        let o = &scene.objects[object];
+        Some(phongc_reference::lighting::shade(
+            &o.material,
+            o.model,
+            o.specular,
+            o.power,
+            &env,
+            &phongc_reference::lighting::SurfacePoint {
+                position: p,
+                normal: DVec3::Y,
+                vertex_color: DVec3::ONE,
+                uv: glam::DVec2::ZERO,
+            },
+        ))
     }
-    let textures = phongc_reference::sampling::Textures::for_scene(scene).expect("no textures");
-    let env = phongc_reference::lighting::Environment {
-        ambient: DVec3::from(scene.ambient),
-        lights: &reaching,
-        viewer: scene.viewer,
-        eye: DVec3::from(scene.camera.eye),
-        view_vector: DVec3::from(scene.camera.eye) - DVec3::from(scene.camera.target),
-        textures: &textures,
-    };
-    let o = &scene.objects[object];
-    Some(phongc_reference::lighting::shade(
-        &o.material,
-        o.model,
-        o.specular,
-        o.power,
-        &env,
-        &phongc_reference::lighting::SurfacePoint {
-            position: p,
-            normal: DVec3::Y,
-            vertex_color: DVec3::ONE,
-            uv: glam::DVec2::ZERO,
-        },
-    ))
-}
 
-/// The cut bound of each pixel: on a floor, at the point its ray meets the plane y = 0;
-/// on a ball, its vertices' largest; zero on the background.
-fn cut_per_pixel(scene: &Scene, frame: &phongc_reference::Frame) -> Vec<f64> {
-    let per_object: Vec<Option<f64>> = scene
-        .objects
-        .iter()
-        .map(|o| match o.mesh {
-            phongc::program::Mesh::Plane => None,
-            _ => {
-                let mesh = phongc_scene::build_mesh(&o.mesh);
-                let model = phongc_scene::model_matrix(&o.transform);
-                Some(
-                    mesh.positions
-                        .iter()
-                        .map(|v| {
-                            cut_at(scene, model.transform_point3(DVec3::from(v.map(f64::from))))
-                        })
-                        .fold(0.0, f64::max),
-                )
-            }
-        })
-        .collect();
-    floor_points(scene, frame)
-        .into_iter()
-        .enumerate()
-        .map(|(i, floor)| match (floor, frame.object[i]) {
-            (Some(p), _) => cut_at(scene, p),
-            (None, phongc_reference::BACKGROUND) => 0.0,
-            (None, object) => per_object[object as usize].unwrap_or(0.0),
-        })
-        .collect()
+    /// The cut bound of each pixel: on a floor, at `floors`' point (where its ray meets
+    /// the plane y = 0); on a ball, its vertices' largest; zero on the background.
+    fn per_pixel(&self, frame: &phongc_reference::Frame, floors: &[Option<DVec3>]) -> Vec<f64> {
+        let per_object: Vec<Option<f64>> = self
+            .scene
+            .objects
+            .iter()
+            .map(|o| match o.mesh {
+                phongc::program::Mesh::Plane => None,
+                _ => {
+                    let mesh = phongc_scene::build_mesh(&o.mesh);
+                    let model = phongc_scene::model_matrix(&o.transform);
+                    Some(
+                        mesh.positions
+                            .iter()
+                            .map(|v| self.at(model.transform_point3(DVec3::from(v.map(f64::from)))))
+                            .fold(0.0, f64::max),
+                    )
+                }
+            })
+            .collect();
+        floors
+            .iter()
+            .enumerate()
+            .map(|(i, floor)| match (floor, frame.object[i]) {
+                (Some(p), _) => self.at(*p),
+                (None, phongc_reference::BACKGROUND) => 0.0,
+                (None, object) => per_object[object as usize].unwrap_or(0.0),
+            })
+            .collect()
+    }
 }
 
 /// Renders `scene` on the GPU and the CPU and checks every compared pixel against the
@@ -254,8 +276,9 @@ fn assert_matches_reference(scene: &Scene, what: &str) -> f64 {
     let floats = phongc_render::render_gpu::<phongc_gpu::Rgba32Float>(&gpu, scene, SIZE, SIZE)
         .unwrap_or_else(|e| panic!("{what}: {e}"))
         .image;
-    let cut = cut_per_pixel(scene, &frame);
+    let ranged = Cut::new(scene);
     let floors = floor_points(scene, &frame);
+    let cut = ranged.per_pixel(&frame, &floors);
     let interior = phongc_render::away_from_silhouettes(&frame);
     let n_max = scene
         .objects
@@ -273,7 +296,7 @@ fn assert_matches_reference(scene: &Scene, what: &str) -> f64 {
         // shader sums: the f32 bound alone holds there.
         if interior[i]
             && let Some(p) = floors[i]
-            && let Some(expected) = reference_within_ranges(scene, frame.object[i] as usize, p)
+            && let Some(expected) = ranged.reference_within_ranges(frame.object[i] as usize, p)
         {
             exact += 1;
             for c in 0..3 {

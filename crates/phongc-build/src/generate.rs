@@ -970,10 +970,9 @@ fn constants(out: &mut String, shader: &CompiledShader) {
              for baked lights.",
             format!(
                 "DYNAMIC_LIGHTS: Option<&str> = {}",
-                match (plan.equation.lights.dynamic(), plan.equation.stage) {
-                    (None, _) => "None",
-                    (Some(_), phongc::plan::Stage::Fragment) => "Some(\"cluster\")",
-                    (Some(_), phongc::plan::Stage::Vertex) => "Some(\"object\")",
+                match plan.dynamic_lights() {
+                    None => "None".to_string(),
+                    Some(lights) => format!("Some({:?})", lights.selection.name()),
                 }
             ),
         ),

@@ -4,7 +4,7 @@
 //! `lamps_ball`. Nothing is recompiled when the lamps move, come or go.
 
 use crate::{Draw, EngineError, shaders};
-use phongc_host::{ClusterGrid, ClusterLight, FrustumCamera, LightColors, LightRecord};
+use phongc_host::{ClusterGrid, FrustumCamera, LightColors, LightRecord};
 use shaders::blocks::{CameraBlock, LightsBlock};
 use wgpu::util::DeviceExt;
 
@@ -60,7 +60,7 @@ pub fn lamps_scene() -> Result<phongc::program::Scene, EngineError> {
 }
 
 /// The lights of a frame as the shaders read them: the moon, then the lamps.
-fn records(scene: &phongc::program::Scene, lamps: &[Lamp]) -> Vec<shaders::lights::LightRecord> {
+fn records(scene: &phongc::program::Scene, lamps: &[Lamp]) -> Vec<LightRecord> {
     let moon = scene.lights.iter().filter_map(|l| match l.source {
         phongc::program::LightSource::Directional { direction } => Some(LightRecord::directional(
             direction,
@@ -77,16 +77,19 @@ fn records(scene: &phongc::program::Scene, lamps: &[Lamp]) -> Vec<shaders::light
             Some(lamp.range),
         )
     });
-    moon.chain(lamps)
-        .map(|r| shaders::lights::LightRecord {
-            position: r.position,
-            ambient: r.ambient,
-            diffuse: r.diffuse,
-            specular: r.specular,
-            attenuation: r.attenuation,
-            spot_direction: r.spot_direction,
-        })
-        .collect()
+    moon.chain(lamps).collect()
+}
+
+/// A record as the generated module's `Pod` type (the same six `vec4`s).
+fn generated(r: &LightRecord) -> shaders::lights::LightRecord {
+    shaders::lights::LightRecord::new(
+        r.position,
+        r.ambient,
+        r.diffuse,
+        r.specular,
+        r.attenuation,
+        r.spot_direction,
+    )
 }
 
 /// An object of the lamps' scene, with what a frame rewrites.
@@ -117,16 +120,7 @@ macro_rules! lamp_draw {
             cluster_depth,
             ..Default::default()
         });
-        let module = m::create_shader_module(cx.device);
-        let layouts = m::vertex_buffer_layouts();
-        let layout = m::create_bind_group_layout(cx.device);
-        let pipeline_layout = m::create_pipeline_layout(cx.device, &layout);
-        let pipeline = cx.pipeline(
-            &pipeline_layout,
-            m::vertex_state(&module, &layouts),
-            |targets| m::fragment_state(&module, targets),
-            m::primitive_state(false),
-        );
+        let (pipeline, layout) = module_pipeline!(m, cx, false);
         let uniform = |bytes: &[u8]| {
             cx.device
                 .create_buffer_init(&wgpu::util::BufferInitDescriptor {
@@ -230,15 +224,10 @@ impl LampsRenderer {
     /// top): the records and cluster lists are built here, on the host, for this frame.
     pub fn frame(&mut self, lamps: &[Lamp]) -> Result<Vec<u8>, EngineError> {
         let records = records(&self.scene, lamps);
-        let clustered: Vec<ClusterLight> = records
-            .iter()
-            .zip(std::iter::once(None).chain(lamps.iter().map(Some)))
-            .map(|(_, lamp)| match lamp {
-                Some(l) => ClusterLight::at(l.position, l.range),
-                None => ClusterLight::everywhere(),
-            })
-            .collect();
+        // World-space records: each says where it is and how far it reaches.
+        let clustered: Vec<_> = records.iter().map(LightRecord::cluster_light).collect();
         let lists = self.grid.build(&self.frustum, &clustered).shader_lists();
+        let records: Vec<_> = records.iter().map(generated).collect();
         let storage = |bytes: &[u8]| {
             self.device
                 .create_buffer_init(&wgpu::util::BufferInitDescriptor {

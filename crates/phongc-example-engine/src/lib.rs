@@ -53,6 +53,24 @@ fn f3(v: [f64; 3]) -> [f32; 3] {
     v.map(|c| c as f32)
 }
 
+/// Generated module `$m`'s pipeline and bind group layout, from its helpers alone.
+macro_rules! module_pipeline {
+    ($m:ident, $cx:expr, $mirrors:expr) => {{
+        let cx: &crate::Context<'_> = $cx;
+        let module = $m::create_shader_module(cx.device);
+        let layouts = $m::vertex_buffer_layouts();
+        let bind_group_layout = $m::create_bind_group_layout(cx.device);
+        let pipeline_layout = $m::create_pipeline_layout(cx.device, &bind_group_layout);
+        let pipeline = cx.pipeline(
+            &pipeline_layout,
+            $m::vertex_state(&module, &layouts),
+            |targets| $m::fragment_state(&module, targets),
+            $m::primitive_state($mirrors),
+        );
+        (pipeline, bind_group_layout)
+    }};
+}
+
 pub mod lamps;
 
 /// One object ready to draw.
@@ -79,16 +97,8 @@ macro_rules! object_draw {
             lights: &cx.lights,
             ..Default::default()
         });
-        let module = m::create_shader_module(cx.device);
-        let layouts = m::vertex_buffer_layouts();
-        let bind_group_layout = m::create_bind_group_layout(cx.device);
-        let pipeline_layout = m::create_pipeline_layout(cx.device, &bind_group_layout);
-        let pipeline = cx.pipeline(
-            &pipeline_layout,
-            m::vertex_state(&module, &layouts),
-            |targets| m::fragment_state(&module, targets),
-            m::primitive_state(phongc_scene::mirrors(&object.transform)),
-        );
+        let (pipeline, bind_group_layout) =
+            module_pipeline!(m, cx, phongc_scene::mirrors(&object.transform));
         let camera = cx.uniform_buffer(bytemuck::bytes_of(&camera));
         let lights = cx.uniform_buffer(bytemuck::bytes_of(&lights));
         let bind_group = m::create_bind_group(

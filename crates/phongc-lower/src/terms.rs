@@ -230,6 +230,54 @@ pub(crate) fn runtime_schlick(f: &mut FunctionBuilder, n: Expr, x: Expr, lit: Ex
     spec_rules(f, n, approximation, lit)
 }
 
+/// The members' indices in a light record.
+pub(crate) mod record {
+    use phongc_plan::LightRecordField as F;
+    pub const POSITION: u32 = F::Position.index();
+    pub const AMBIENT: u32 = F::Ambient.index();
+    pub const DIFFUSE: u32 = F::Diffuse.index();
+    pub const SPECULAR: u32 = F::Specular.index();
+    pub const ATTENUATION: u32 = F::Attenuation.index();
+    pub const SPOT_DIRECTION: u32 = F::SpotDirection.index();
+}
+
+/// What the range test of a light record gives: its place, its kind (1 at a position, 0
+/// directional), position − P (or L), and whether it reaches P.
+pub(crate) struct RecordReach {
+    pub place: Expr,
+    pub kind: Expr,
+    pub towards: Expr,
+    pub reaches: Expr,
+}
+
+/// A record's range test at `p`, from its `position` and `attenuation` members, on d² so
+/// that a light that does not reach costs this alone. A directional light's L is taken as
+/// it is, not as L − P·0 (an infinite P would make that NaN where the light still
+/// reaches); a light without a range holds f32::MAX, whose square is +inf: it reaches.
+pub(crate) fn record_reach(
+    f: &mut FunctionBuilder,
+    (position, attenuation): (Expr, Expr),
+    p: Expr,
+) -> RecordReach {
+    let kind = f.component(position, 3);
+    let place = f.xyz(position);
+    let offset = f.sub(place, p);
+    let zero = f.float(0.0);
+    let directional = f.binary(Op::Equal, kind, zero);
+    let towards = f.select(directional, place, offset);
+    let towards = f.name(towards, "light_towards");
+    let distance2 = f.dot(towards, towards);
+    let range = f.component(attenuation, 3);
+    let range2 = f.mul(range, range);
+    let reaches = f.binary(Op::LessEqual, distance2, range2);
+    RecordReach {
+        place,
+        kind,
+        towards,
+        reaches,
+    }
+}
+
 /// Member `member` (`phongc_plan::LightRecordField::ALL` order) of light record `index` in
 /// `records`, held as `storage` says: a storage buffer's array, or a uniform block's one
 /// array member.

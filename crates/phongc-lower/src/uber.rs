@@ -275,22 +275,20 @@ fn shade(
                 let member = |f: &mut FunctionBuilder, m| {
                     terms::record_member(f, records, storage, index, m)
                 };
-                let position = member(f, 0);
-                let attenuation = member(f, 4);
-                let place = f.xyz(position);
-                let kind = f.component(position, 3);
-                // Past its range a light is skipped, as in the dynamic shaders; a
-                // directional light's L is its own `position` (w = 0) and reaches.
-                let offset = f.sub(place, p);
-                let zero = f.float(0.0);
-                let directional = f.binary(Op::Equal, kind, zero);
-                let towards = f.select(directional, place, offset);
-                let distance2 = f.dot(towards, towards);
-                let range = f.component(attenuation, 3);
-                let range2 = f.mul(range, range);
-                let reaches = f.binary(Op::LessEqual, distance2, range2);
+                use terms::record::{AMBIENT, ATTENUATION, DIFFUSE, POSITION, SPECULAR};
+                let position = member(f, POSITION);
+                let attenuation = member(f, ATTENUATION);
+                // Past its range a light is skipped, as in the dynamic shaders.
+                let terms::RecordReach {
+                    place,
+                    kind,
+                    reaches,
+                    ..
+                } = terms::record_reach(f, (position, attenuation), p);
                 f.if_then(reaches, |f| {
-                    let [ambient, diffuse, specular, axis] = [1, 2, 3, 5].map(|m| member(f, m));
+                    let [ambient, diffuse, specular, axis] =
+                        [AMBIENT, DIFFUSE, SPECULAR, terms::record::SPOT_DIRECTION]
+                            .map(|m| member(f, m));
                     // `light_term` takes the record's fields in its parameters' order:
                     // kind, position, L, the colours, attenuation, the cone.
                     let mut arguments = vec![kind, place, place];

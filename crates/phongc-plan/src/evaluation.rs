@@ -239,6 +239,17 @@ pub struct DynamicLights {
     pub selection: LightSelection,
 }
 
+impl LightSelection {
+    /// Its name in the manifest and the generated Rust: `all`, `cluster` or `object`.
+    pub fn name(self) -> &'static str {
+        match self {
+            LightSelection::All => "all",
+            LightSelection::Cluster { .. } => "cluster",
+            LightSelection::Object { .. } => "object",
+        }
+    }
+}
+
 /// Which run-time lights a point visits; each is still skipped past its range, so the
 /// image does not depend on the selection.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

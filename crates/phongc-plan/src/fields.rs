@@ -47,6 +47,12 @@ impl LightRecordField {
         LightRecordField::SpotDirection,
     ];
 
+    /// Its index among the record's members (its place in [`LightRecordField::ALL`], which
+    /// lists them in declaration order).
+    pub const fn index(self) -> u32 {
+        self as u32
+    }
+
     /// Its name in the generated code.
     pub fn name(self) -> &'static str {
         match self {
@@ -263,5 +269,22 @@ impl Field {
     /// A field of light `index`.
     pub fn light(index: usize, field: LightField) -> Field {
         Field::Lights(LightsField::Light { index, field })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_record_member_s_index_is_its_place_in_the_layout() {
+        let layout = crate::light_record_layout();
+        for (i, field) in LightRecordField::ALL.into_iter().enumerate() {
+            assert_eq!(field.index(), i as u32);
+            assert_eq!(
+                layout.member(Field::LightRecord(field)).map(|m| m.0),
+                Some(i as u32)
+            );
+        }
     }
 }

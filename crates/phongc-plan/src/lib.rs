@@ -261,6 +261,15 @@ impl LightingPlan {
         key::variant_key(self)
     }
 
+    /// The loop over run-time lights, for a shader with dynamic lights.
+    pub fn dynamic_lights(&self) -> Option<DynamicLights> {
+        let lit = self.evaluation.lit.as_ref()?;
+        lit.lights.iter().find_map(|light| match light {
+            LightEvaluation::Dynamic(lights) => Some(*lights),
+            _ => None,
+        })
+    }
+
     /// The same shader with its dynamic lights held as `storage` says (the GLSL targets'
     /// [`RecordStorage::Uniform`]); `None` for a shader without dynamic lights, which
     /// every target takes as it is.

@@ -276,17 +276,12 @@ pub(crate) fn entry(
             .then_some("first"),
         dynamic_lights: shader
             .plan
-            .equation
-            .lights
-            .dynamic()
-            .map(|_| DynamicLightsRecord {
+            .dynamic_lights()
+            .map(|lights| DynamicLightsRecord {
                 record: layout(&phongc_plan::light_record_layout()),
                 records_binding: phongc_plan::LIGHT_RECORDS_BINDING,
                 storage: StorageLights {
-                    selection: match shader.plan.equation.stage {
-                        phongc_plan::Stage::Fragment => "cluster",
-                        phongc_plan::Stage::Vertex => "object",
-                    },
+                    selection: lights.selection.name(),
                     lists_binding: phongc_plan::LIGHT_LISTS_BINDING,
                 },
                 glsl: GlslLights {

@@ -15,13 +15,7 @@ use phongc_plan::{DynamicLights, LightSelection};
 
 type Expr = Handle<Expression>;
 
-/// The record members, in `phongc_plan::LightRecordField::ALL` order.
-const POSITION: u32 = 0;
-const AMBIENT: u32 = 1;
-const DIFFUSE: u32 = 2;
-const SPECULAR: u32 = 3;
-const ATTENUATION: u32 = 4;
-const SPOT_DIRECTION: u32 = 5;
+use crate::terms::record::{AMBIENT, ATTENUATION, DIFFUSE, POSITION, SPECULAR, SPOT_DIRECTION};
 
 impl Shade<'_> {
     /// The sum of the terms of every run-time light `lights` selects.
@@ -184,20 +178,9 @@ impl Shade<'_> {
         let position = self.record_member(lights, index, POSITION);
         let attenuation = self.record_member(lights, index, ATTENUATION);
         let f = &mut self.f;
-        let at_position = f.component(position, 3);
-        let place = f.xyz(position);
-        // A directional light's L is taken as it is, not as L − P·0: an infinite P would
-        // make that NaN where the light still reaches the point.
-        let offset = f.sub(place, p);
-        let zero = f.float(0.0);
-        let directional = f.binary(Op::Equal, at_position, zero);
-        let towards = f.select(directional, place, offset);
-        let towards = f.name(towards, "light_towards");
-        let distance2 = f.dot(towards, towards);
-        let range = f.component(attenuation, 3);
-        // A light without a range holds f32::MAX, whose square is +inf: it reaches.
-        let range2 = f.mul(range, range);
-        let reaches = f.binary(Op::LessEqual, distance2, range2);
+        let crate::terms::RecordReach {
+            towards, reaches, ..
+        } = crate::terms::record_reach(f, (position, attenuation), p);
         let listed = f.binary(Op::Less, index, count);
         let visit = f.binary(Op::LogicalAnd, reaches, listed);
         let visit = f.name(visit, "light_reaches");
