@@ -247,7 +247,7 @@ fn per_frame_constants_are_not_recomputed_per_pixel() {
 #[test]
 fn uvs_samplers_and_textures_are_declared_only_where_a_coefficient_is_textured() {
     let file = phongc_tests::repo_root().join("shaders/scenes/textured.phong");
-    let compilation = phongc::compile(phongc::load_sources(&[file]).unwrap());
+    let compilation = phongc::compile(phongc::load_sources(std::slice::from_ref(&file)).unwrap());
     let shaders = compilation.shaders().unwrap();
     let shader = |name: &str| shaders.iter().find(|s| s.name() == name).unwrap();
     let kinds = |s: &phongc::CompiledShader| -> Vec<(u32, &'static str)> {
@@ -257,7 +257,8 @@ fn uvs_samplers_and_textures_are_declared_only_where_a_coefficient_is_textured()
             .map(|b| (b.binding, b.kind.name()))
             .collect()
     };
-    // `banded` textures ambient and diffuse: both textures, one sampler, UVs passed on.
+    // `banded` textures ambient and diffuse with one file: one texture, sampled once, one
+    // sampler, UVs passed on.
     let globe = shader("textured.globe");
     assert_eq!(
         kinds(globe),
@@ -265,8 +266,7 @@ fn uvs_samplers_and_textures_are_declared_only_where_a_coefficient_is_textured()
             (0, "uniform"),
             (1, "uniform"),
             (3, "sampler"),
-            (4, "texture"),
-            (5, "texture")
+            (4, "texture")
         ]
     );
     assert!(globe.plan.interface().has_input(VertexAttribute::Uv));
@@ -278,6 +278,28 @@ fn uvs_samplers_and_textures_are_declared_only_where_a_coefficient_is_textured()
             .is_some()
     );
     let wgsl = globe.wgsl().unwrap();
+    assert_eq!(wgsl.matches("textureSampleLevel(").count(), 1, "{wgsl}");
+    // Two files: two textures, each sampled once.
+    let two = phongc::compile(vec![phongc::Source {
+        name: "two_files.phong".into(),
+        dir: file.parent().unwrap().to_path_buf(),
+        text: "material m { ambient = texture(\"bands.png\"); \
+         diffuse = texture(\"../../crates/phongc-example-engine/shaders/bands.png\") }\n\
+         shader s { material = m; model = phong; lights = [point] }"
+            .to_string(),
+    }]);
+    let two = &two.shaders().unwrap()[0];
+    assert_eq!(
+        kinds(two),
+        [
+            (0, "uniform"),
+            (1, "uniform"),
+            (3, "sampler"),
+            (4, "texture"),
+            (5, "texture")
+        ]
+    );
+    let wgsl = two.wgsl().unwrap();
     assert_eq!(wgsl.matches("textureSampleLevel(").count(), 2, "{wgsl}");
     // `banded_matte` textures only the diffuse; evaluated per vertex (Gouraud), so the UV
     // is read in the vertex stage and not passed on.

@@ -485,6 +485,34 @@ pub fn generate_with_materials(
     Ok(out)
 }
 
+/// The module for a whole program, and the files it includes.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Generated {
+    /// The Rust source.
+    pub source: String,
+    /// The scenes' vertex data: `(file name, bytes)`, each to be written into
+    /// `$OUT_DIR/phongc_meshes/` before the source is compiled.
+    pub mesh_files: Vec<(String, Vec<u8>)>,
+}
+
+/// [`generate_with_materials`] for `program`'s materials, with a `scenes` module holding
+/// every scene of `program` (camera, lights, objects and their meshes) where it has any.
+pub fn generate_program(
+    shaders: &[CompiledShader],
+    program: &phongc::program::Program,
+    extras: Extras,
+) -> Result<Generated, phongc::Error> {
+    let mut source = generate_with_materials(shaders, &program.materials, extras)?;
+    let mut mesh_files = Vec::new();
+    if !program.scenes.is_empty() {
+        mesh_files = crate::scenes::scenes_module(&mut source, &program.scenes, shaders)
+            .into_iter()
+            .map(|f| (f.name, f.bytes))
+            .collect();
+    }
+    Ok(Generated { source, mesh_files })
+}
+
 /// Every material's coefficients, one constant each, named in upper case.
 fn materials_module(out: &mut String, materials: &[phongc::program::Material]) {
     use phongc::program::Coefficient as C;
@@ -1105,7 +1133,8 @@ mod tests {
         // it has lines of its own that are a lone `}`).
         let globe = &globe[..globe.find("\n}\n\n/// ").unwrap_or(globe.len())];
         for expected in [
-            "pub const BIND_GROUP_LAYOUT_ENTRIES: [wgpu::BindGroupLayoutEntry; 5]",
+            // ka and kd sample one file: one texture binding, no `ambient_texture`.
+            "pub const BIND_GROUP_LAYOUT_ENTRIES: [wgpu::BindGroupLayoutEntry; 4]",
             "pub fn create_bind_group_layout(device: &wgpu::Device)",
             "pub fn create_pipeline_layout(",
             "pub camera: wgpu::BufferBinding<'a>,",
@@ -1116,6 +1145,7 @@ mod tests {
         ] {
             assert!(globe.contains(expected), "{expected} missing:\n{globe}");
         }
+        assert!(!globe.contains("ambient_texture"), "{globe}");
         // Without the feature, none of it.
         let plain = generate(&shaders, Extras::default()).unwrap();
         assert!(!plain.contains("BIND_GROUP_LAYOUT_ENTRIES"));

@@ -25,8 +25,9 @@
 #![allow(clippy::needless_doctest_main)]
 
 mod generate;
+mod scenes;
 
-pub use generate::{Extras, generate, generate_with_materials};
+pub use generate::{Extras, Generated, generate, generate_program, generate_with_materials};
 
 use std::path::{Path, PathBuf};
 
@@ -45,6 +46,13 @@ pub enum BuildError {
     },
     /// `OUT_DIR` is not set: not running inside a build script.
     NoOutDir,
+    /// The meshes' directory in `OUT_DIR` could not be made.
+    CreateDir {
+        /// The directory.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
 }
 
 impl std::fmt::Display for BuildError {
@@ -55,11 +63,22 @@ impl std::fmt::Display for BuildError {
                 write!(f, "the .phong programs have {errors} error(s)")
             }
             BuildError::NoOutDir => write!(f, "OUT_DIR is not set: call this from a build script"),
+            BuildError::CreateDir { path, source } => {
+                write!(f, "could not create {}: {source}", path.display())
+            }
         }
     }
 }
 
-impl std::error::Error for BuildError {}
+impl std::error::Error for BuildError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            BuildError::Phongc(e) => Some(e),
+            BuildError::CreateDir { source, .. } => Some(source),
+            BuildError::Program { .. } | BuildError::NoOutDir => None,
+        }
+    }
+}
 
 impl From<phongc::Error> for BuildError {
     fn from(e: phongc::Error) -> Self {
@@ -117,20 +136,40 @@ pub fn compile_dir_into(
             errors: compilation.error_count(),
         });
     }
-    let materials = compilation
-        .program()
-        .map(|p| p.materials.as_slice())
-        .unwrap_or_default();
-    let source = generate_with_materials(
-        &compilation.shaders()?,
-        materials,
-        generate::Extras::from_features(),
-    )?;
-    let path = out_dir.join(OUTPUT_FILE);
-    if std::fs::read(&path).ok().as_deref() != Some(source.as_bytes()) {
-        phongc::write_atomically(&path, source.as_bytes())?;
+    let generated = match compilation.program() {
+        Some(program) => generate_program(
+            &compilation.shaders()?,
+            program,
+            generate::Extras::from_features(),
+        )?,
+        None => Generated {
+            source: generate(&compilation.shaders()?, generate::Extras::from_features())?,
+            mesh_files: Vec::new(),
+        },
+    };
+    // The meshes first: the module that includes them never names a missing file.
+    let meshes = out_dir.join(scenes::MESH_DIR);
+    if !generated.mesh_files.is_empty() {
+        std::fs::create_dir_all(&meshes).map_err(|source| BuildError::CreateDir {
+            path: meshes.clone(),
+            source,
+        })?;
     }
+    for (name, bytes) in &generated.mesh_files {
+        write_if_changed(&meshes.join(name), bytes)?;
+    }
+    let path = out_dir.join(OUTPUT_FILE);
+    write_if_changed(&path, generated.source.as_bytes())?;
     Ok(path)
+}
+
+/// Writes `bytes` to `path` atomically, unless it holds them already (cargo then sees
+/// nothing to rebuild).
+fn write_if_changed(path: &Path, bytes: &[u8]) -> Result<(), BuildError> {
+    if std::fs::read(path).ok().as_deref() != Some(bytes) {
+        phongc::write_atomically(path, bytes)?;
+    }
+    Ok(())
 }
 
 #[cfg(test)]
@@ -177,6 +216,50 @@ mod tests {
             written,
             "rewritten without a change"
         );
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    #[test]
+    fn a_scene_s_meshes_are_written_beside_the_module_that_includes_them() {
+        let dir = std::env::temp_dir().join(format!("phongc-build-scene-{}", std::process::id()));
+        let (shaders, out) = (dir.join("shaders"), dir.join("out"));
+        std::fs::create_dir_all(&shaders).unwrap();
+        std::fs::create_dir_all(&out).unwrap();
+        std::fs::write(
+            shaders.join("s.phong"),
+            "scene demo {\n  light sun { direction = (0, -1, 0) }\n  \
+             object a { mesh = sphere(8, 4); material = ruby; model = phong }\n  \
+             object b { mesh = sphere(8, 4); material = jade; model = phong }\n}\n",
+        )
+        .unwrap();
+        let path = compile_dir_into(&shaders, &out, &mut Vec::new()).unwrap();
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert!(text.contains("pub const DEMO: Scene = Scene {"), "{text}");
+        // Every file the module includes exists; the two spheres share theirs.
+        let included: Vec<&str> = text
+            .match_indices("/phongc_meshes/")
+            .map(|(at, _)| {
+                let name = &text[at + "/phongc_meshes/".len()..];
+                &name[..name.find('"').unwrap()]
+            })
+            .collect();
+        assert_eq!(
+            included.len(),
+            10,
+            "five attributes for each of two objects"
+        );
+        for name in &included {
+            assert!(out.join(scenes::MESH_DIR).join(name).is_file(), "{name}");
+        }
+        let mut distinct = included.clone();
+        distinct.sort_unstable();
+        distinct.dedup();
+        assert_eq!(distinct.len(), 5, "one file per distinct attribute data");
+        let positions = distinct.iter().find(|n| n.ends_with(".positions")).unwrap();
+        let bytes = std::fs::read(out.join(scenes::MESH_DIR).join(positions)).unwrap();
+        let vertices = (8 + 1) * (4 + 1);
+        assert_eq!(bytes.len(), vertices * 3 * 4);
+        assert!(text.contains(&format!("vertex_count: {vertices},")));
         std::fs::remove_dir_all(&dir).ok();
     }
 }

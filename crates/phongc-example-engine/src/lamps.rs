@@ -4,12 +4,14 @@
 //! `lamps_ball`. Nothing is recompiled when the lamps move, come or go.
 
 use crate::{Draw, EngineError, shaders};
-use phongc_host::{ClusterGrid, FrustumCamera, LightColors, LightRecord};
+use glam::DVec3;
+use phongc_host::{ClusterGrid, ClusterLight, FrustumCamera, LightColors, LightRecord};
 use shaders::blocks::{CameraBlock, LightsBlock};
+use shaders::scenes;
 use wgpu::util::DeviceExt;
 
-/// The scene the lamps light (its camera, objects and the moon).
-pub const LAMPS_SOURCE: &str = include_str!("../shaders/lamps.phong");
+/// The scene the lamps light (its camera, objects and the moon), as `build.rs` generated it.
+pub const SCENE: &scenes::Scene = &scenes::LAMPS;
 
 /// One lamp of a frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -50,34 +52,28 @@ pub fn lamps_at(frame: u32, count: usize) -> Vec<Lamp> {
         .collect()
 }
 
-/// The lamps' scene, checked.
-pub fn lamps_scene() -> Result<phongc::program::Scene, EngineError> {
-    let compilation = phongc::compile_str("lamps.phong", LAMPS_SOURCE);
-    compilation
-        .program()
-        .and_then(|p| p.scene("lamps").cloned())
-        .ok_or_else(|| EngineError::Scene(compilation.render_diagnostics()))
-}
-
-/// The lights of a frame as the shaders read them: the moon, then the lamps.
-fn records(scene: &phongc::program::Scene, lamps: &[Lamp]) -> Vec<LightRecord> {
-    let moon = scene.lights.iter().filter_map(|l| match l.source {
-        phongc::program::LightSource::Directional { direction } => Some(LightRecord::directional(
-            direction,
-            LightColors::single(l.colors.diffuse),
+/// The lights of a frame as the shaders read them, the moon then the lamps, camera-relative
+/// (positions relative to `eye`, as phongc's renderers give them); and as the cluster grid
+/// sees them, in world space.
+fn records(lamps: &[Lamp], eye: DVec3) -> (Vec<LightRecord>, Vec<ClusterLight>) {
+    let moon = SCENE.lights.iter().filter_map(|l| match l.source {
+        scenes::LightSource::Directional { direction } => Some((
+            LightRecord::directional(direction, LightColors::single(l.colors.diffuse)),
+            ClusterLight::everywhere(),
         )),
-        phongc::program::LightSource::Point { .. } => None,
+        scenes::LightSource::Point { .. } => None,
     });
     let lamps = lamps.iter().map(|lamp| {
-        LightRecord::point(
-            lamp.position,
+        let record = LightRecord::point(
+            (DVec3::from(lamp.position) - eye).to_array(),
             lamp.attenuation,
             LightColors::single(lamp.color),
             None,
             Some(lamp.range),
-        )
+        );
+        (record, ClusterLight::at(lamp.position, lamp.range))
     });
-    moon.chain(lamps).collect()
+    moon.chain(lamps).unzip()
 }
 
 /// A record as the generated module's `Pod` type (the same six `vec4`s).
@@ -110,12 +106,12 @@ macro_rules! lamp_draw {
     ($m:path, $cx:expr, $object:expr, $grid:expr) => {{
         use $m as m;
         let cx: &crate::Context<'_> = $cx;
-        let object = $object;
+        let object: &scenes::Object = $object;
         let camera = m::Camera::from_values(&cx.camera_values(object));
         let (cluster_grid, cluster_depth) = $grid;
         // The count is written each frame.
         let lights = m::Lights::from_values(&shaders::blocks::LightsValues {
-            ambient: cx.scene.ambient.map(|x| x as f32),
+            ambient: crate::f3(cx.scene.ambient),
             cluster_grid,
             cluster_depth,
             ..Default::default()
@@ -164,7 +160,8 @@ macro_rules! lamp_draw {
 pub struct LampsRenderer {
     device: wgpu::Device,
     queue: wgpu::Queue,
-    scene: phongc::program::Scene,
+    /// The eye: the shaders' origin.
+    eye: DVec3,
     frustum: FrustumCamera,
     grid: ClusterGrid,
     draws: Vec<LampDraw>,
@@ -174,45 +171,37 @@ pub struct LampsRenderer {
 impl LampsRenderer {
     /// The pipelines and the objects' buffers, built once.
     pub fn new(width: u32, height: u32) -> Result<Self, EngineError> {
-        let scene = lamps_scene()?;
         let (device, queue) = crate::open_device()?;
         let grid = ClusterGrid::default();
-        let c = &scene.camera;
+        let c = &SCENE.camera;
         let frustum = FrustumCamera::look_at(
             c.eye,
             c.target,
             c.up,
-            c.fov_degrees,
+            c.fov_y_degrees,
             f64::from(width) / f64::from(height),
             c.near,
             c.far,
         );
         let uniforms = grid.uniforms(&frustum);
-        let draws = {
-            let cx = crate::Context {
-                device: &device,
-                scene: &scene,
-                camera: phongc_scene::camera_matrices(&scene.camera, width, height),
-                lights: Vec::new(),
-            };
-            let mut draws = Vec::new();
-            for object in &scene.objects {
-                draws.push(match object.name.as_str() {
-                    "floor" => lamp_draw!(shaders::lamps_floor, &cx, object, uniforms)?,
-                    "ball" => lamp_draw!(shaders::lamps_ball, &cx, object, uniforms)?,
-                    other => {
-                        return Err(EngineError::Scene(format!(
-                            "no shader module for object `{other}`"
-                        )));
-                    }
-                });
-            }
-            draws
-        };
+        let cx = crate::Context::new(&device, SCENE, (width, height));
+        let eye = cx.camera.eye;
+        let mut draws = Vec::new();
+        for object in SCENE.objects {
+            draws.push(match object.shader {
+                "lamps.floor" => lamp_draw!(shaders::lamps_floor, &cx, object, uniforms)?,
+                "lamps.ball" => lamp_draw!(shaders::lamps_ball, &cx, object, uniforms)?,
+                other => {
+                    return Err(EngineError::Scene(format!(
+                        "no shader module for `{other}`"
+                    )));
+                }
+            });
+        }
         Ok(LampsRenderer {
             device,
             queue,
-            scene,
+            eye,
             frustum,
             grid,
             draws,
@@ -223,9 +212,7 @@ impl LampsRenderer {
     /// Draws a frame lit by the moon and `lamps`, and reads it back (RGBA8 rows from the
     /// top): the records and cluster lists are built here, on the host, for this frame.
     pub fn frame(&mut self, lamps: &[Lamp]) -> Result<Vec<u8>, EngineError> {
-        let records = records(&self.scene, lamps);
-        // World-space records: each says where it is and how far it reaches.
-        let clustered: Vec<_> = records.iter().map(LightRecord::cluster_light).collect();
+        let (records, clustered) = records(lamps, self.eye);
         let lists = self.grid.build(&self.frustum, &clustered).shader_lists();
         let records: Vec<_> = records.iter().map(generated).collect();
         let storage = |bytes: &[u8]| {
@@ -253,30 +240,8 @@ impl LampsRenderer {
             &self.device,
             &self.queue,
             &draws,
-            self.scene.background,
+            SCENE.background,
             self.size,
         )
-    }
-
-    /// The scene as phongc's own renderers take it, with this frame's lamps as its lights
-    /// (for checking the engine against them).
-    pub fn scene_with(&self, lamps: &[Lamp]) -> phongc::program::Scene {
-        let mut scene = self.scene.clone();
-        scene.lights.extend(
-            lamps
-                .iter()
-                .enumerate()
-                .map(|(i, l)| phongc::program::Light {
-                    name: format!("lamp{i}"),
-                    colors: phongc::program::LightColors::single(l.color),
-                    source: phongc::program::LightSource::Point {
-                        position: l.position,
-                        attenuation: l.attenuation,
-                        spot: None,
-                    },
-                    range: Some(l.range),
-                }),
-        );
-        scene
     }
 }

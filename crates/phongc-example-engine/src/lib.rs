@@ -1,23 +1,23 @@
-//! An example engine built on phongc's generated bindings: the shader modules come from
-//! `build.rs` (phongc-build), the scene's camera, lights and meshes from the same `.phong`
-//! file read at run time. It draws through its own wgpu code, headless, and returns RGBA8.
+//! An example engine built on phongc's generated bindings alone: the shader modules and
+//! the scenes (camera, lights, transforms, meshes) come from `build.rs` (phongc-build), the
+//! matrices and per-frame vectors from `phongc_host`; no compiler runs at run time. It
+//! draws through its own wgpu code, headless, and returns RGBA8.
 
-use phongc::program::{LightSource, Scene};
+use phongc_host::matrices::{CameraMatrices, ShaderMatrices, relative_position};
 use shaders::blocks::{CameraBlock, LightsBlock};
+use shaders::scenes;
 use wgpu::util::DeviceExt;
 
-/// The generated modules: one per shader of `shaders/` (`gallery_ball`, `gallery_ring`, …).
+/// The generated modules: one per shader of `shaders/` (`gallery_ball`, `gallery_ring`, …),
+/// and `scenes`.
 pub mod shaders {
     include!(concat!(env!("OUT_DIR"), "/phongc_shaders.rs"));
 }
 
-/// The scene this engine renders.
-pub const SCENE_SOURCE: &str = include_str!("../shaders/gallery.phong");
-
 /// What can go wrong.
 #[derive(Debug)]
 pub enum EngineError {
-    /// The scene file does not check (it is checked at build time too).
+    /// The generated module holds something this engine does not draw.
     Scene(String),
     /// No Vulkan adapter.
     NoAdapter(String),
@@ -40,15 +40,6 @@ impl std::fmt::Display for EngineError {
 
 impl std::error::Error for EngineError {}
 
-/// The scene, checked.
-pub fn scene() -> Result<Scene, EngineError> {
-    let compilation = phongc::compile_str("gallery.phong", SCENE_SOURCE);
-    compilation
-        .program()
-        .and_then(|p| p.scene("gallery").cloned())
-        .ok_or_else(|| EngineError::Scene(compilation.render_diagnostics()))
-}
-
 fn f3(v: [f64; 3]) -> [f32; 3] {
     v.map(|c| c as f32)
 }
@@ -65,7 +56,7 @@ macro_rules! module_pipeline {
             &pipeline_layout,
             $m::vertex_state(&module, &layouts),
             |targets| $m::fragment_state(&module, targets),
-            $m::primitive_state($mirrors),
+            ($m::primitive_state($mirrors), $m::TRANSLUCENT),
         );
         (pipeline, bind_group_layout)
     }};
@@ -84,21 +75,25 @@ struct Draw {
 }
 
 /// Builds the draw of `$object` with generated module `$m`: its WGSL, uniform structs,
-/// vertex buffer layouts, bind group layout, typed bind group and pipeline layout. The three gallery shaders have the same interface (a local viewer, a
-/// directional and a point light), so one macro fills them all; each uses its own types.
+/// vertex buffer layouts, bind group layout, typed bind group and pipeline layout. The
+/// three gallery shaders have the same interface (a local viewer, a directional and a
+/// point light), so one macro fills them all; each uses its own types.
 macro_rules! object_draw {
     ($m:path, $cx:expr, $object:expr) => {{
         use $m as m;
         let cx: &Context<'_> = $cx;
-        let object = $object;
+        let object: &scenes::Object = $object;
         let camera = m::Camera::from_values(&cx.camera_values(object));
         let lights = m::Lights::from_values(&shaders::blocks::LightsValues {
             ambient: f3(cx.scene.ambient),
             lights: &cx.lights,
             ..Default::default()
         });
-        let (pipeline, bind_group_layout) =
-            module_pipeline!(m, cx, phongc_scene::mirrors(&object.transform));
+        let (pipeline, bind_group_layout) = module_pipeline!(
+            m,
+            cx,
+            phongc_host::matrices::mirrors(object.transform.scale)
+        );
         let camera = cx.uniform_buffer(bytemuck::bytes_of(&camera));
         let lights = cx.uniform_buffer(bytemuck::bytes_of(&lights));
         let bind_group = m::create_bind_group(
@@ -113,42 +108,74 @@ macro_rules! object_draw {
     }};
 }
 
+/// One scene's frame: the camera at an image size and the baked lights' values.
 struct Context<'a> {
     device: &'a wgpu::Device,
-    scene: &'a Scene,
-    camera: phongc_scene::CameraMatrices,
-    /// The baked shaders' lights, in the scene's order (none for the lamps').
+    scene: &'static scenes::Scene,
+    camera: CameraMatrices,
+    /// The baked shaders' lights, in the scene's order.
     lights: Vec<shaders::blocks::LightValues>,
 }
 
-impl Context<'_> {
-    /// What any shader's `Camera` takes for `object` (world space).
-    fn camera_values(&self, object: &phongc::program::Object) -> shaders::blocks::CameraValues {
-        let model = phongc_scene::model_matrix(&object.transform);
-        let normal = phongc_scene::normal_matrix(&model).as_mat3();
+impl<'a> Context<'a> {
+    fn new(device: &'a wgpu::Device, scene: &'static scenes::Scene, (w, h): (u32, u32)) -> Self {
+        let c = &scene.camera;
+        let camera = phongc_host::matrices::camera_matrices(
+            (c.eye, c.target, c.up),
+            c.fov_y_degrees,
+            f64::from(w) / f64::from(h.max(1)),
+            (c.near, c.far),
+        );
+        let lights = scene
+            .lights
+            .iter()
+            .map(|l| light_values(l, scene, &camera))
+            .collect();
+        Context {
+            device,
+            scene,
+            camera,
+            lights,
+        }
+    }
+
+    /// What any shader's `Camera` takes for `object`. Camera-relative, as phongc's own
+    /// renderers draw: the eye is the origin, the shifts taken in f64.
+    fn camera_values(&self, object: &scenes::Object) -> shaders::blocks::CameraValues {
+        let t = &object.transform;
+        let model = phongc_host::matrices::model_matrix(t.translate, t.rotate_degrees, t.scale);
+        let m = ShaderMatrices::new(&self.camera, &model, self.camera.eye);
+        let c = &self.scene.camera;
         shaders::blocks::CameraValues {
-            view_proj: self.camera.view_projection.as_mat4().to_cols_array_2d(),
-            model: model.as_mat4().to_cols_array_2d(),
-            normal_matrix: shaders::mat3_columns(normal.to_cols_array_2d()),
-            eye_position: self.camera.eye.as_vec3().to_array(),
+            view_proj: m.view_proj.to_cols_array_2d(),
+            model_view_proj: m.model_view_proj.to_cols_array_2d(),
+            model: m.model.to_cols_array_2d(),
+            normal_matrix: shaders::mat3_columns(m.normal_matrix.to_cols_array_2d()),
+            eye_position: m.eye.to_array(),
+            view_direction: f3(phongc_host::frame::view_direction(c.eye, c.target)),
             ..Default::default()
         }
     }
 
     /// A pipeline drawing into the engine's RGBA8 target with a depth test, from a
-    /// generated module's stages.
+    /// generated module's stages; a translucent shader's blends and leaves depth alone.
     fn pipeline<'m>(
         &self,
         layout: &wgpu::PipelineLayout,
         vertex: wgpu::VertexState<'m>,
         fragment: impl FnOnce(&'m [Option<wgpu::ColorTargetState>]) -> wgpu::FragmentState<'m>,
-        primitive: wgpu::PrimitiveState,
+        (primitive, translucent): (wgpu::PrimitiveState, bool),
     ) -> wgpu::RenderPipeline {
-        const TARGETS: &[Option<wgpu::ColorTargetState>] = &[Some(wgpu::ColorTargetState {
-            format: wgpu::TextureFormat::Rgba8Unorm,
-            blend: None,
-            write_mask: wgpu::ColorWrites::ALL,
-        })];
+        const fn targets(blend: Option<wgpu::BlendState>) -> [Option<wgpu::ColorTargetState>; 1] {
+            [Some(wgpu::ColorTargetState {
+                format: wgpu::TextureFormat::Rgba8Unorm,
+                blend,
+                write_mask: wgpu::ColorWrites::ALL,
+            })]
+        }
+        const OPAQUE: &[Option<wgpu::ColorTargetState>] = &targets(None);
+        const BLENDED: &[Option<wgpu::ColorTargetState>] =
+            &targets(Some(wgpu::BlendState::ALPHA_BLENDING));
         self.device
             .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: None,
@@ -157,13 +184,13 @@ impl Context<'_> {
                 primitive,
                 depth_stencil: Some(wgpu::DepthStencilState {
                     format: wgpu::TextureFormat::Depth32Float,
-                    depth_write_enabled: Some(true),
+                    depth_write_enabled: Some(!translucent),
                     depth_compare: Some(wgpu::CompareFunction::Less),
                     stencil: Default::default(),
                     bias: Default::default(),
                 }),
                 multisample: Default::default(),
-                fragment: Some(fragment(TARGETS)),
+                fragment: Some(fragment(if translucent { BLENDED } else { OPAQUE })),
                 multiview_mask: None,
                 cache: None,
             })
@@ -178,11 +205,12 @@ impl Context<'_> {
             })
     }
 
+    /// `mesh`'s buffers for a shader reading `inputs` (its `VERTEX_INPUTS`).
     fn draw(
         &self,
         pipeline: wgpu::RenderPipeline,
         bind_group: Option<wgpu::BindGroup>,
-        mesh: &phongc::program::Mesh,
+        mesh: &scenes::Mesh,
         inputs: &[(u32, &str, u32)],
     ) -> Result<Draw, EngineError> {
         let init = |contents: &[u8], usage| {
@@ -193,21 +221,12 @@ impl Context<'_> {
                     usage,
                 })
         };
-        let mesh = phongc_scene::build_mesh(mesh);
         let buffers = inputs
             .iter()
             .map(|&(_, name, _)| {
-                let data: &[u8] = match name {
-                    "position" => bytemuck::cast_slice(&mesh.positions),
-                    "normal" => bytemuck::cast_slice(&mesh.normals),
-                    "color" => bytemuck::cast_slice(&mesh.colors),
-                    "uv" => bytemuck::cast_slice(&mesh.uvs),
-                    other => {
-                        return Err(EngineError::Scene(format!(
-                            "the generated module reads an input this engine does not know: `{other}`"
-                        )));
-                    }
-                };
+                let data = mesh.attribute(name).ok_or_else(|| {
+                    EngineError::Scene(format!("the shader reads an input no mesh has: `{name}`"))
+                })?;
                 Ok(init(data, wgpu::BufferUsages::VERTEX))
             })
             .collect::<Result<_, _>>()?;
@@ -215,28 +234,25 @@ impl Context<'_> {
             pipeline,
             bind_group,
             buffers,
-            indices: init(
-                bytemuck::cast_slice(&mesh.indices),
-                wgpu::BufferUsages::INDEX,
-            ),
-            count: mesh.indices.len() as u32,
+            indices: init(mesh.indices, wgpu::BufferUsages::INDEX),
+            count: mesh.index_count,
         })
     }
 }
 
 /// Renders the gallery at `width` × `height` and returns RGBA8 rows from the top.
 pub fn render(width: u32, height: u32) -> Result<Vec<u8>, EngineError> {
-    let scene = scene()?;
     let (device, queue) = open_device()?;
-    let cx = Context {
-        device: &device,
-        scene: &scene,
-        camera: phongc_scene::camera_matrices(&scene.camera, width, height),
-        lights: scene.lights.iter().map(light_values).collect(),
-    };
+    let cx = Context::new(&device, &scenes::GALLERY, (width, height));
     let draws = object_draws(&cx)?;
     let draws: Vec<&Draw> = draws.iter().collect();
-    draw_and_read_back(&device, &queue, &draws, scene.background, (width, height))
+    draw_and_read_back(
+        &device,
+        &queue,
+        &draws,
+        cx.scene.background,
+        (width, height),
+    )
 }
 
 /// A device on the first Vulkan adapter.
@@ -252,9 +268,14 @@ fn open_device() -> Result<(wgpu::Device, wgpu::Queue), EngineError> {
     Ok((device, queue))
 }
 
-/// What a baked shader's `Lights` takes of `light`. A directional light's L is a per-frame
-/// constant (the same everywhere), computed here once; a spot light's cone too.
-fn light_values(light: &phongc::program::Light) -> shaders::blocks::LightValues {
+/// What a baked shader's `Lights` takes of `light`: L, H and the cone are per-frame
+/// constants, computed here once; the position is camera-relative.
+fn light_values(
+    light: &scenes::Light,
+    scene: &scenes::Scene,
+    camera: &CameraMatrices,
+) -> shaders::blocks::LightValues {
+    use phongc_host::frame;
     let c = light.colors;
     let mut v = shaders::blocks::LightValues {
         color: f3(c.diffuse),
@@ -264,38 +285,43 @@ fn light_values(light: &phongc::program::Light) -> shaders::blocks::LightValues 
         ..Default::default()
     };
     match light.source {
-        LightSource::Directional { direction } => {
-            v.to_light = f3(phongc_host::frame::to_light(direction));
+        scenes::LightSource::Directional { direction } => {
+            let to_light = frame::to_light(direction);
+            let view = frame::view_direction(scene.camera.eye, scene.camera.target);
+            v.to_light = f3(to_light);
+            v.halfway = f3(frame::halfway(to_light, view));
         }
-        LightSource::Point {
+        scenes::LightSource::Point {
             position,
             attenuation,
             spot,
         } => {
-            v.position = f3(position);
+            v.position = relative_position(position, camera.eye).to_array();
             v.attenuation = f3(attenuation);
             let (cos_cutoff, exponent) =
-                phongc_host::frame::spot_cone(spot.map(|s| (s.cutoff_degrees, s.exponent)));
+                frame::spot_cone(spot.map(|s| (s.cutoff_degrees, s.exponent)));
             v.spot_cos_cutoff = cos_cutoff as f32;
             v.spot_exponent = exponent as f32;
-            v.spot_direction =
-                f3(spot.map_or([0.0; 3], |s| phongc_host::frame::spot_axis(s.direction)));
+            v.spot_direction = f3(spot.map_or([0.0; 3], |s| frame::spot_axis(s.direction)));
         }
     }
     v
 }
 
-/// Each object's pipeline and buffers, from the module generated for it.
+/// Each object's pipeline and buffers, from the module generated for it: the opaque
+/// objects first, then the translucent ones, each in scene order.
 fn object_draws(cx: &Context<'_>) -> Result<Vec<Draw>, EngineError> {
+    let mut objects: Vec<&scenes::Object> = cx.scene.objects.iter().collect();
+    objects.sort_by_key(|o| o.translucent);
     let mut draws = Vec::new();
-    for object in &cx.scene.objects {
-        draws.push(match object.name.as_str() {
-            "ball" => object_draw!(shaders::gallery_ball, cx, object)?,
-            "ring" => object_draw!(shaders::gallery_ring, cx, object)?,
-            "block" => object_draw!(shaders::gallery_block, cx, object)?,
+    for object in objects {
+        draws.push(match object.shader {
+            "gallery.ball" => object_draw!(shaders::gallery_ball, cx, object)?,
+            "gallery.ring" => object_draw!(shaders::gallery_ring, cx, object)?,
+            "gallery.block" => object_draw!(shaders::gallery_block, cx, object)?,
             other => {
                 return Err(EngineError::Scene(format!(
-                    "no shader module for object `{other}`"
+                    "no shader module for `{other}`"
                 )));
             }
         });

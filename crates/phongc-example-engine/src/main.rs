@@ -18,7 +18,8 @@ fn main() -> std::process::ExitCode {
             data,
         };
         let png = image.to_png().map_err(|e| e.to_string())?;
-        phongc::write_atomically(std::path::Path::new(&path), &png).map_err(|e| e.to_string())?;
+        write_atomically(std::path::Path::new(&path), &png)
+            .map_err(|e| format!("could not write {path}: {e}"))?;
         Ok(path)
     });
     match result {
@@ -54,4 +55,15 @@ fn lamps(args: &[String], (width, height): (u32, u32)) -> Result<(Vec<u8>, Strin
         );
     }
     Ok((last, path))
+}
+
+/// Writes `bytes` beside `path` and renames them over it: a reader sees the old image or
+/// the new one, never a part.
+fn write_atomically(path: &std::path::Path, bytes: &[u8]) -> std::io::Result<()> {
+    let mut temporary = path.as_os_str().to_owned();
+    temporary.push(".tmp");
+    std::fs::write(&temporary, bytes)?;
+    std::fs::rename(&temporary, path).inspect_err(|_| {
+        let _ = std::fs::remove_file(&temporary);
+    })
 }

@@ -1,22 +1,46 @@
-//! The example engine, built on phongc-build's generated bindings: its render matches the
-//! CPU reference within the cross-check tolerance, and the bindings equal what the
-//! compiler reports at run time (so the compile-time layout asserts checked the real thing).
+//! The example engine, built on phongc-build's generated bindings: its render is the one
+//! `phongc render` draws on the same driver, bit for bit, and matches the CPU reference
+//! within the cross-check tolerance; the generated scenes are the program's; and the
+//! bindings equal what the compiler reports at run time (so the compile-time layout
+//! asserts checked the real thing).
 
 use phongc_example_engine::shaders;
 
+/// The engine's program as the compiler checks it: the scenes the generated module holds.
+fn program_scene(name: &str) -> phongc::program::Scene {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders");
+    let compilation = phongc::compile(phongc::load_sources(&[dir]).expect("the shaders read"));
+    let program = compilation.program().expect("the shaders check");
+    program.scene(name).expect("the scene").clone()
+}
+
 #[test]
-fn the_engine_renders_what_the_cpu_reference_renders() {
+fn the_engine_draws_what_phongc_render_draws_and_the_cpu_reference_agrees() {
     let (width, height) = (320, 180);
-    let gpu = phongc_example_engine::render(width, height)
+    let ours = phongc_example_engine::render(width, height)
         .unwrap_or_else(|e| panic!("this test needs a Vulkan adapter: {e}"));
-    let scene = phongc_example_engine::scene().unwrap();
+    let scene = program_scene("gallery");
+    let gpu = phongc_gpu::Gpu::new().expect("a Vulkan adapter");
+    let theirs = phongc_render::render_gpu::<phongc_gpu::Rgba8>(&gpu, &scene, width, height)
+        .unwrap()
+        .image;
+    let differing = ours
+        .chunks(4)
+        .zip(theirs.chunks(4))
+        .filter(|(a, b)| a != b)
+        .count();
+    assert_eq!(
+        differing, 0,
+        "{differing} pixels differ from phongc's renderer on the same driver"
+    );
+
     let frame = phongc_reference::render(&scene, width, height).unwrap();
     let cpu = phongc_render::frame_rgba8(&frame);
     // The engine draws no primitive ids, so it is compared where the reference's answer
     // does not depend on rounding (which is where the id-based cross-check finds the two
     // renderers drawing the same triangle).
     let mask = phongc_render::reference_mask(&frame);
-    let c = phongc_image::compare(&gpu, &cpu.data, &mask);
+    let c = phongc_image::compare(&ours, &cpu.data, &mask);
     let covered = frame
         .object
         .iter()
@@ -30,6 +54,92 @@ fn the_engine_renders_what_the_cpu_reference_renders() {
     );
     let failures = phongc_render::judge(&c, covered, None, &phongc_render::Bound::CROSS_CHECK);
     assert!(failures.is_empty(), "{failures:?}");
+}
+
+/// Every generated scene is the program's: its camera, colours, lights, transforms, the
+/// files its textures sample and its meshes' bytes (as phongc's renderers build them).
+#[test]
+fn the_generated_scenes_are_the_programs() {
+    use shaders::scenes;
+    fn f32_bytes<const N: usize>(values: &[[f32; N]]) -> Vec<u8> {
+        values
+            .iter()
+            .flatten()
+            .flat_map(|v| v.to_le_bytes())
+            .collect()
+    }
+    for generated in [&scenes::GALLERY, &scenes::LAMPS] {
+        let scene = program_scene(generated.name);
+        let c = &scene.camera;
+        assert_eq!(
+            generated.camera,
+            scenes::Camera {
+                eye: c.eye,
+                target: c.target,
+                up: c.up,
+                fov_y_degrees: c.fov_degrees,
+                near: c.near,
+                far: c.far,
+            }
+        );
+        assert_eq!(
+            (generated.ambient, generated.background),
+            (scene.ambient, scene.background)
+        );
+        assert_eq!(generated.lights.len(), scene.lights.len());
+        for (g, l) in generated.lights.iter().zip(&scene.lights) {
+            assert_eq!((g.name, g.range), (l.name.as_str(), l.range));
+            assert_eq!(
+                [g.colors.ambient, g.colors.diffuse, g.colors.specular],
+                [l.colors.ambient, l.colors.diffuse, l.colors.specular]
+            );
+            let source = match l.source {
+                phongc::program::LightSource::Directional { direction } => {
+                    scenes::LightSource::Directional { direction }
+                }
+                phongc::program::LightSource::Point {
+                    position,
+                    attenuation,
+                    spot,
+                } => scenes::LightSource::Point {
+                    position,
+                    attenuation,
+                    spot: spot.map(|s| scenes::Spot {
+                        direction: s.direction,
+                        cutoff_degrees: s.cutoff_degrees,
+                        exponent: s.exponent,
+                    }),
+                },
+            };
+            assert_eq!(g.source, source);
+        }
+        assert_eq!(generated.objects.len(), scene.objects.len());
+        for (g, o) in generated.objects.iter().zip(&scene.objects) {
+            let t = o.transform;
+            assert_eq!(g.name, o.name);
+            assert_eq!(g.shader, format!("{}.{}", scene.name, o.name));
+            assert_eq!(
+                g.transform,
+                scenes::Transform {
+                    translate: t.translate,
+                    rotate_degrees: t.rotate_degrees,
+                    scale: t.scale,
+                }
+            );
+            assert_eq!(g.translucent, o.is_translucent());
+            let mesh = phongc_scene::build_mesh(&o.mesh);
+            assert_eq!(g.mesh.positions, f32_bytes(&mesh.positions));
+            assert_eq!(g.mesh.normals, f32_bytes(&mesh.normals));
+            assert_eq!(g.mesh.colors, f32_bytes(&mesh.colors));
+            assert_eq!(g.mesh.uvs, f32_bytes(&mesh.uvs));
+            let indices: Vec<u8> = mesh.indices.iter().flat_map(|i| i.to_le_bytes()).collect();
+            assert_eq!(g.mesh.indices, indices);
+            assert_eq!(
+                (g.mesh.vertex_count, g.mesh.index_count),
+                (mesh.positions.len() as u32, mesh.indices.len() as u32)
+            );
+        }
+    }
 }
 
 /// How the generated constants of one module disagree with the WGSL it ships, read by
@@ -130,8 +240,7 @@ fn generated_bindings_agree_with_the_shipped_wgsl() {
 
 /// Hundreds of lamps move between frames through the engine's own host code (records and
 /// cluster lists from `phongc_host`, bound through the generated modules): each frame is
-/// what phongc's renderer draws for the same lights on the same driver, within a level
-/// (the engine gives world-space positions, phongc's renderer camera-relative ones).
+/// what phongc's renderer draws for the same lights on the same driver, bit for bit.
 #[test]
 fn hundreds_of_moving_lamps_draw_what_phongc_draws() {
     use phongc_example_engine::lamps::{LampsRenderer, lamps_at};
@@ -139,28 +248,40 @@ fn hundreds_of_moving_lamps_draw_what_phongc_draws() {
     let mut engine = LampsRenderer::new(size, size)
         .unwrap_or_else(|e| panic!("this test needs a Vulkan adapter: {e}"));
     let gpu = phongc_gpu::Gpu::new().expect("a Vulkan adapter");
+    let base = program_scene("lamps");
     let mut previous: Option<Vec<u8>> = None;
     for (frame, count) in [(0, 400), (9, 400), (20, 150)] {
         let lamps = lamps_at(frame, count);
         let ours = engine.frame(&lamps).unwrap();
-        let scene = engine.scene_with(&lamps);
+        // The scene as phongc's own renderers take it, with this frame's lamps as lights.
+        let mut scene = base.clone();
+        scene.lights.extend(
+            lamps
+                .iter()
+                .enumerate()
+                .map(|(i, l)| phongc::program::Light {
+                    name: format!("lamp{i}"),
+                    colors: phongc::program::LightColors::single(l.color),
+                    source: phongc::program::LightSource::Point {
+                        position: l.position,
+                        attenuation: l.attenuation,
+                        spot: None,
+                    },
+                    range: Some(l.range),
+                }),
+        );
         let theirs = phongc_render::render_gpu::<phongc_gpu::Rgba8>(&gpu, &scene, size, size)
             .unwrap()
             .image;
-        let mask = vec![true; (size * size) as usize];
-        let c = phongc_image::compare(&ours, &theirs, &mask);
-        println!(
-            "frame {frame}, {count} lamps: max {} levels, {:.4}% over 1",
-            c.max_abs,
-            100.0 * c.share_over_one
+        let differing = ours
+            .chunks(4)
+            .zip(theirs.chunks(4))
+            .filter(|(a, b)| a != b)
+            .count();
+        assert_eq!(
+            differing, 0,
+            "frame {frame}, {count} lamps: {differing} pixels differ from phongc's renderer"
         );
-        let failures = phongc_render::judge(
-            &c,
-            (size * size) as usize,
-            None,
-            &phongc_render::Bound::SAME_IMAGE,
-        );
-        assert!(failures.is_empty(), "frame {frame}: {failures:?}");
         assert!(
             previous.as_ref() != Some(&ours),
             "frame {frame}: the lamps moved"

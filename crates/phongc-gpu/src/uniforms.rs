@@ -1,12 +1,12 @@
 //! Filling the generated shaders' uniform buffers from a scene, member by member, at the
 //! offsets the plan's layouts give.
 
-use glam::{DMat3, DMat4, DVec3};
+use glam::DVec3;
 use phongc::plan::{
     CameraField, Field, Interface, LightField, LightsField, MaterialField, MemberType, frame, uber,
 };
 use phongc::program::{Coefficient, LightSource, Object, Scene};
-use phongc_scene::CameraMatrices;
+use phongc_host::matrices::{ShaderMatrices, relative_position};
 
 /// Which frame the positions a shader sees are expressed in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -45,9 +45,8 @@ impl LightUniforms {
 pub(crate) struct UniformSources<'a> {
     pub scene: &'a Scene,
     pub object: &'a Object,
-    pub camera: &'a CameraMatrices,
-    pub model: DMat4,
-    pub normal: DMat3,
+    /// The camera's and the object's, relative to `origin`.
+    pub matrices: ShaderMatrices,
     /// The world position that the shader's origin stands for: zero, or the eye.
     pub origin: DVec3,
     /// The lists' members, for a dynamic shader.
@@ -74,22 +73,13 @@ impl UniformSources<'_> {
         let back = self.object.back_material.as_ref().unwrap_or(material);
         match field {
             Field::Camera(c) => match c {
-                CameraField::ViewProj => (self.camera.view_projection
-                    * DMat4::from_translation(self.origin))
-                .as_mat4()
-                .to_cols_array()
-                .to_vec(),
-                // The origin's translations cancel: view_proj · T(o) · T(−o) · model.
-                CameraField::ModelViewProj => (self.camera.view_projection * self.model)
-                    .as_mat4()
-                    .to_cols_array()
-                    .to_vec(),
-                CameraField::Model => (DMat4::from_translation(-self.origin) * self.model)
-                    .as_mat4()
-                    .to_cols_array()
-                    .to_vec(),
-                CameraField::NormalMatrix => self.normal.as_mat3().to_cols_array().to_vec(),
-                CameraField::EyePosition => vec3(self.camera.eye - self.origin),
+                CameraField::ViewProj => self.matrices.view_proj.to_cols_array().to_vec(),
+                CameraField::ModelViewProj => {
+                    self.matrices.model_view_proj.to_cols_array().to_vec()
+                }
+                CameraField::Model => self.matrices.model.to_cols_array().to_vec(),
+                CameraField::NormalMatrix => self.matrices.normal_matrix.to_cols_array().to_vec(),
+                CameraField::EyePosition => self.matrices.eye.to_array().to_vec(),
                 CameraField::ViewDirection => rgb(frame::view_direction(
                     self.scene.camera.eye,
                     self.scene.camera.target,
@@ -189,7 +179,7 @@ impl UniformSources<'_> {
                 frame::view_direction(self.scene.camera.eye, self.scene.camera.target),
             )),
             (LightField::Position, LightSource::Point { position, .. }) => {
-                vec3(DVec3::from(position) - self.origin)
+                relative_position(position, self.origin).to_array().to_vec()
             }
             (LightField::Attenuation, LightSource::Point { attenuation, .. }) => rgb(attenuation),
             (
@@ -283,16 +273,15 @@ fn buffers(
 ) -> Vec<(u32, Vec<u8>)> {
     let camera = phongc_scene::camera_matrices(&scene.camera, width, height);
     let model = phongc_scene::model_matrix(&object.transform);
+    let origin = match space {
+        Space::CameraRelative => camera.eye,
+        Space::World => DVec3::ZERO,
+    };
     UniformSources {
         scene,
         object,
-        camera: &camera,
-        model,
-        normal: phongc_scene::normal_matrix(&model),
-        origin: match space {
-            Space::CameraRelative => camera.eye,
-            Space::World => DVec3::ZERO,
-        },
+        matrices: ShaderMatrices::new(&camera, &model, origin),
+        origin,
         lights,
     }
     .buffers(interface)

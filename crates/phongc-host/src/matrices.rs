@@ -3,7 +3,7 @@
 //! object's (scale, then rotate about X, Y, Z in degrees, then translate) and the normal
 //! matrix. phongc's own renderers take them from here too.
 
-use glam::{DMat3, DMat4, DVec3};
+use glam::{DMat3, DMat4, DVec3, Mat3, Mat4, Vec3};
 
 /// The camera's matrices for one image size.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -64,4 +64,43 @@ pub fn normal_matrix(model: &DMat4) -> DMat3 {
 /// then turn clockwise on screen where its mesh's front faces are.
 pub fn mirrors(scale: [f64; 3]) -> bool {
     scale.iter().filter(|&&s| s < 0.0).count() % 2 == 1
+}
+
+/// What a shader's `Camera` block takes for one object, in f32, in the frame its positions
+/// are expressed in: world space shifted so that `origin` is at zero. With the eye as the
+/// origin (camera-relative, as phongc's renderers draw) the shifts are taken in f64 before
+/// the one rounding to f32, so a scene far from the world's origin keeps its precision;
+/// with zero it is world space.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ShaderMatrices {
+    /// `view_proj`: world → clip, for positions relative to the origin.
+    pub view_proj: Mat4,
+    /// `model_view_proj`: object → clip (the origin's shifts cancel).
+    pub model_view_proj: Mat4,
+    /// `model`: object → world, relative to the origin.
+    pub model: Mat4,
+    /// `normal_matrix`: the model matrix's inverse transpose (no shift).
+    pub normal_matrix: Mat3,
+    /// `eye_position`: the eye, relative to the origin.
+    pub eye: Vec3,
+}
+
+impl ShaderMatrices {
+    /// The matrices of an object placed by `model` (object → world, from [`model_matrix`]),
+    /// seen by `camera`, with `origin` at zero.
+    pub fn new(camera: &CameraMatrices, model: &DMat4, origin: DVec3) -> Self {
+        ShaderMatrices {
+            view_proj: (camera.view_projection * DMat4::from_translation(origin)).as_mat4(),
+            model_view_proj: (camera.view_projection * *model).as_mat4(),
+            model: (DMat4::from_translation(-origin) * *model).as_mat4(),
+            normal_matrix: normal_matrix(model).as_mat3(),
+            eye: (camera.eye - origin).as_vec3(),
+        }
+    }
+}
+
+/// A world position (a light's) relative to `origin`, as [`ShaderMatrices`] expresses
+/// positions.
+pub fn relative_position(position: [f64; 3], origin: DVec3) -> Vec3 {
+    (DVec3::from(position) - origin).as_vec3()
 }

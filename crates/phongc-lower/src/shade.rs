@@ -6,7 +6,8 @@ use crate::terms::Extent;
 use naga::{BinaryOperator as Op, Expression, Function, Handle, MathFunction as M, Span};
 use phongc_plan::{
     ArgumentRef, BackSources, Evaluation, ExponentSource, LightColorRefs, LightEvaluation,
-    MemberRef, PowerForm, ShadeInput, Source, SpecularEvaluation, SpecularForm, SpotCone, View,
+    MemberRef, PowerForm, ShadeInput, Source, SpecularEvaluation, SpecularForm, SpotCone,
+    TextureRead, View,
 };
 
 type Expr = Handle<Expression>;
@@ -22,6 +23,8 @@ struct Shade<'a> {
     facing: Option<Expr>,
     /// The back faces' own terms, where their material is not the front's.
     back: Option<BackSources>,
+    /// Each texture read sampled so far: ka and kd of one file sample it once.
+    texels: Vec<(TextureRead, Expr)>,
 }
 
 impl Shade<'_> {
@@ -38,14 +41,24 @@ impl Shade<'_> {
                 self.scaled(color, scale, name)
             }
             Source::Texture(read, scale) => {
-                let texture = self.cx.binding(read.texture);
-                let sampler = self.cx.binding(read.sampler);
-                let uv = self.argument(read.uv);
-                let texel = crate::terms::sample_rgb(&mut self.f, texture, sampler, uv);
-                let texel = self.f.name(texel, &format!("{name}_texel"));
+                let texel = self.texel(read, name);
                 self.scaled(texel, scale, name)
             }
         }
+    }
+
+    /// The RGB `read` samples, sampled once per shader.
+    fn texel(&mut self, read: TextureRead, name: &str) -> Expr {
+        if let Some(&(_, texel)) = self.texels.iter().find(|(r, _)| *r == read) {
+            return texel;
+        }
+        let texture = self.cx.binding(read.texture);
+        let sampler = self.cx.binding(read.sampler);
+        let uv = self.argument(read.uv);
+        let texel = crate::terms::sample_rgb(&mut self.f, texture, sampler, uv);
+        let texel = self.f.name(texel, &format!("{name}_texel"));
+        self.texels.push((read, texel));
+        texel
     }
 
     /// A term of both sides: the front's value on front faces and the back material's on
@@ -477,6 +490,7 @@ pub(crate) fn build(cx: &mut ModuleContext, e: &Evaluation, part: Part) -> Handl
         arguments,
         facing,
         back,
+        texels: Vec::new(),
     };
 
     let mut total = None;

@@ -85,7 +85,7 @@ pub enum Coefficient {
 pub enum TextureSlot {
     /// kd's texture.
     Diffuse,
-    /// ka's texture.
+    /// ka's texture, where it is not kd's file.
     Ambient,
 }
 
@@ -425,6 +425,18 @@ fn baked(c: &CheckedCoefficient, slot: TextureSlot) -> Option<Coefficient> {
     })
 }
 
+/// The binding ka's texture is read from: kd's where both name the same file, so that one
+/// file is one binding (and one upload) however many coefficients sample it.
+fn ambient_slot(material: &phongc_check::Material) -> TextureSlot {
+    match (&material.ambient, &material.diffuse) {
+        (
+            CheckedCoefficient::Texture { path: a, .. },
+            CheckedCoefficient::Texture { path: d, .. },
+        ) if a == d => TextureSlot::Diffuse,
+        _ => TextureSlot::Ambient,
+    }
+}
+
 /// The coefficients of `material` (`None`: the material uniform) as `shader` evaluates
 /// them: zero terms dropped, lit terms only with lights.
 fn face_terms(shader: &Shader, material: Option<&phongc_check::Material>) -> FaceTerms {
@@ -435,7 +447,7 @@ fn face_terms(shader: &Shader, material: Option<&phongc_check::Material>) -> Fac
                 &CheckedCoefficient::Constant(m.emissive),
                 TextureSlot::Diffuse,
             ),
-            baked(&m.ambient, TextureSlot::Ambient),
+            baked(&m.ambient, ambient_slot(m)),
             baked(&m.diffuse, TextureSlot::Diffuse),
             baked(
                 &CheckedCoefficient::Constant(m.specular),

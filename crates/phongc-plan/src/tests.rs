@@ -131,3 +131,35 @@ fn variant_key_separates_what_changes_code_and_ignores_names() {
 }
 
 mod wiring;
+
+#[test]
+fn one_texture_file_is_one_binding_however_many_coefficients_sample_it() {
+    let textured = |ambient: &str, diffuse: &str| {
+        let texture = |file: &str| C::Texture {
+            path: std::path::Path::new(file).into(),
+            scale: [0.5; 3],
+        };
+        let material = Material {
+            ambient: texture(ambient),
+            diffuse: texture(diffuse),
+            ..matte()
+        };
+        let plan = plan(&shader(
+            Model::Phong,
+            Some(material),
+            vec![LightKind::Directional],
+            Viewer::Local,
+        ));
+        plan.interface()
+            .bindings
+            .iter()
+            .filter(|b| matches!(b.kind, BindingKind::Texture(_)))
+            .map(|b| b.binding)
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(textured("wood.png", "wood.png"), [DIFFUSE_TEXTURE_BINDING]);
+    assert_eq!(
+        textured("wood.png", "moss.png"),
+        [DIFFUSE_TEXTURE_BINDING, AMBIENT_TEXTURE_BINDING]
+    );
+}

@@ -21,6 +21,8 @@ struct Reads {
 struct Walk<'a> {
     plan: &'a LightingPlan,
     reads: Reads,
+    /// The binding the front material's ka samples: kd's where both name one file.
+    ambient_slot: TextureSlot,
 }
 
 impl Walk<'_> {
@@ -75,7 +77,7 @@ impl Walk<'_> {
             Source::VertexColor(a, _) => self.argument(a, ShadeInput::VertexColor),
             Source::Texture(read, _) => {
                 let slot = match material {
-                    MaterialField::Ambient => TextureSlot::Ambient,
+                    MaterialField::Ambient => self.ambient_slot,
                     _ => TextureSlot::Diffuse,
                 };
                 self.binding(read.texture, BindingKind::Texture(slot));
@@ -362,22 +364,25 @@ impl Walk<'_> {
     }
 }
 
+/// A constant (0), the vertex colour (1), `t.png` (2) or `a.png` (3) times `rgb`.
 fn coefficient(kind: usize, rgb: [f64; 3]) -> C {
+    let texture = |file: &str| C::Texture {
+        path: Path::new(file).into(),
+        scale: rgb,
+    };
     match kind {
         0 => C::Constant(rgb),
         1 => C::VertexColor(rgb),
-        _ => C::Texture {
-            path: Path::new("t.png").into(),
-            scale: rgb,
-        },
+        2 => texture("t.png"),
+        _ => texture("a.png"),
     }
 }
 
-/// Baked materials with every source for ka and kd, zero and non-zero terms, and n = 0;
-/// and `None`, the uniform material.
+/// Baked materials with every source for ka and kd (textures of one file and of two),
+/// zero and non-zero terms, and n = 0; and `None`, the uniform material.
 fn materials() -> Vec<Option<Material>> {
     let mut materials = vec![None];
-    for ambient in 0..3 {
+    for ambient in 0..4 {
         for diffuse in 0..3 {
             for (specular, shininess) in [([0.0; 3], 0.0), ([0.5; 3], 0.0), ([0.5; 3], 32.0)] {
                 for emissive in [[0.0; 3], [0.1; 3]] {
@@ -467,9 +472,21 @@ fn every_handle_names_its_item_and_every_declared_item_is_read() {
                                 };
                                 for &storage in storages {
                                     let plan = plan_with(&s, storage);
+                                    let shared = material.as_ref().is_some_and(|m| {
+                                        matches!(
+                                            (&m.ambient, &m.diffuse),
+                                            (C::Texture { path: a, .. }, C::Texture { path: d, .. })
+                                                if a == d
+                                        )
+                                    });
                                     let mut walk = Walk {
                                         plan: &plan,
                                         reads: Reads::default(),
+                                        ambient_slot: if shared {
+                                            TextureSlot::Diffuse
+                                        } else {
+                                            TextureSlot::Ambient
+                                        },
                                     };
                                     walk.walk();
                                     assert_declared_is_read(&plan, &walk.reads);

@@ -1,0 +1,381 @@
+//! The `scenes` module: every scene's camera, colours, lights and objects as the program
+//! gives them, and each object's mesh as vertex data, so that an engine draws a scene with
+//! no compiler at run time.
+
+use phongc::CompiledShader;
+use phongc::plan::{BindingKind, TextureSlot};
+use phongc::program::{Coefficient, LightSource, Object, Scene};
+use std::fmt::Write;
+
+/// A file the module includes: its name in the meshes directory and its bytes.
+pub(crate) struct MeshFile {
+    /// `<hash>.<attribute>`: identical data is one file however many objects use it.
+    pub name: String,
+    /// The attribute's values, little-endian.
+    pub bytes: Vec<u8>,
+}
+
+/// The directory of `OUT_DIR` the mesh files are written to.
+pub(crate) const MESH_DIR: &str = "phongc_meshes";
+
+fn f64s(v: [f64; 3]) -> String {
+    format!("[{:?}, {:?}, {:?}]", v[0], v[1], v[2])
+}
+
+fn bytes<const N: usize>(values: &[[f32; N]]) -> Vec<u8> {
+    values
+        .iter()
+        .flatten()
+        .flat_map(|v| v.to_le_bytes())
+        .collect()
+}
+
+/// FNV-1a: stable across runs and platforms.
+fn hash(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
+    })
+}
+
+/// Writes `scenes` as the `scenes` module into `out`; returns the mesh files it includes.
+pub(crate) fn scenes_module(
+    out: &mut String,
+    scenes: &[Scene],
+    shaders: &[CompiledShader],
+) -> Vec<MeshFile> {
+    let mut files: Vec<MeshFile> = Vec::new();
+    out.push_str(SCENE_TYPES);
+    for scene in scenes {
+        let _ = writeln!(out, "    /// The scene `{}`.", scene.name);
+        let _ = writeln!(
+            out,
+            "    pub const {}: Scene = Scene {{",
+            scene.name.to_uppercase()
+        );
+        let _ = writeln!(out, "        name: {:?},", scene.name);
+        let c = &scene.camera;
+        let _ = writeln!(
+            out,
+            "        camera: Camera {{ eye: {}, target: {}, up: {}, fov_y_degrees: {:?}, near: {:?}, far: {:?} }},",
+            f64s(c.eye),
+            f64s(c.target),
+            f64s(c.up),
+            c.fov_degrees,
+            c.near,
+            c.far
+        );
+        let _ = writeln!(out, "        ambient: {},", f64s(scene.ambient));
+        let _ = writeln!(out, "        background: {},", f64s(scene.background));
+        let _ = writeln!(
+            out,
+            "        infinite_viewer: {},",
+            scene.viewer == phongc::program::Viewer::Infinite
+        );
+        let _ = writeln!(out, "        lights: &[");
+        for light in &scene.lights {
+            light_item(out, light);
+        }
+        let _ = writeln!(out, "        ],");
+        let _ = writeln!(out, "        objects: &[");
+        for object in &scene.objects {
+            let name = phongc::program::object_shader_name(&scene.name, &object.name);
+            let shader = shaders.iter().find(|s| s.name() == name);
+            object_item(out, object, &name, shader, &mut files);
+        }
+        let _ = writeln!(out, "        ],");
+        let _ = writeln!(out, "    }};");
+    }
+    let _ = writeln!(out, "}}");
+    files
+}
+
+fn light_item(out: &mut String, light: &phongc::program::Light) {
+    let colors = light.colors;
+    let source = match light.source {
+        LightSource::Directional { direction } => {
+            format!(
+                "LightSource::Directional {{ direction: {} }}",
+                f64s(direction)
+            )
+        }
+        LightSource::Point {
+            position,
+            attenuation,
+            spot,
+        } => format!(
+            "LightSource::Point {{ position: {}, attenuation: {}, spot: {} }}",
+            f64s(position),
+            f64s(attenuation),
+            match spot {
+                None => "None".to_string(),
+                Some(s) => format!(
+                    "Some(Spot {{ direction: {}, cutoff_degrees: {:?}, exponent: {:?} }})",
+                    f64s(s.direction),
+                    s.cutoff_degrees,
+                    s.exponent
+                ),
+            }
+        ),
+    };
+    let _ = writeln!(
+        out,
+        "            Light {{ name: {:?}, colors: LightColors {{ ambient: {}, diffuse: {}, specular: {} }}, source: {source}, range: {:?} }},",
+        light.name,
+        f64s(colors.ambient),
+        f64s(colors.diffuse),
+        f64s(colors.specular),
+        light.range
+    );
+}
+
+fn object_item(
+    out: &mut String,
+    object: &Object,
+    shader_name: &str,
+    shader: Option<&CompiledShader>,
+    files: &mut Vec<MeshFile>,
+) {
+    let t = &object.transform;
+    let _ = writeln!(out, "            Object {{");
+    let _ = writeln!(out, "                name: {:?},", object.name);
+    let _ = writeln!(out, "                shader: {shader_name:?},");
+    let _ = writeln!(
+        out,
+        "                transform: Transform {{ translate: {}, rotate_degrees: {}, scale: {} }},",
+        f64s(t.translate),
+        f64s(t.rotate_degrees),
+        f64s(t.scale)
+    );
+    let _ = writeln!(
+        out,
+        "                translucent: {},",
+        object.is_translucent()
+    );
+    let textures: Vec<String> = shader
+        .map(|s| s.plan.interface().bindings.as_slice())
+        .unwrap_or_default()
+        .iter()
+        .filter_map(|b| match b.kind {
+            BindingKind::Texture(slot) => texture_file(object, slot)
+                .map(|path| format!("({}, {:?})", b.binding, path.display().to_string())),
+            _ => None,
+        })
+        .collect();
+    let _ = writeln!(out, "                textures: &[{}],", textures.join(", "));
+    let mesh = phongc_scene::build_mesh(&object.mesh);
+    let attributes = [
+        ("positions", bytes(&mesh.positions)),
+        ("normals", bytes(&mesh.normals)),
+        ("colors", bytes(&mesh.colors)),
+        ("uvs", bytes(&mesh.uvs)),
+        (
+            "indices",
+            mesh.indices.iter().flat_map(|i| i.to_le_bytes()).collect(),
+        ),
+    ];
+    let _ = writeln!(out, "                mesh: Mesh {{");
+    for (attribute, data) in attributes {
+        let name = format!("{:016x}.{attribute}", hash(&data));
+        let _ = writeln!(
+            out,
+            "                    {attribute}: include_bytes!(concat!(env!(\"OUT_DIR\"), \"/{MESH_DIR}/{name}\")),"
+        );
+        if !files.iter().any(|f| f.name == name) {
+            files.push(MeshFile { name, bytes: data });
+        }
+    }
+    let _ = writeln!(
+        out,
+        "                    vertex_count: {},",
+        mesh.positions.len()
+    );
+    let _ = writeln!(
+        out,
+        "                    index_count: {},",
+        mesh.indices.len()
+    );
+    let _ = writeln!(out, "                }},");
+    let _ = writeln!(out, "            }},");
+}
+
+/// The file a texture binding of `object`'s shader samples (kd's for the one ka and kd
+/// share).
+fn texture_file(object: &Object, slot: TextureSlot) -> Option<&std::path::Path> {
+    let coefficient = match slot {
+        TextureSlot::Diffuse => &object.material.diffuse,
+        TextureSlot::Ambient => &object.material.ambient,
+    };
+    match coefficient {
+        Coefficient::Texture { path, .. } => Some(path),
+        _ => None,
+    }
+}
+
+const SCENE_TYPES: &str = r#"
+/// Every scene of the program as `phongc render` draws it: its camera, colours and lights,
+/// and each object's transform, textures and mesh (the vertex data, included from
+/// `OUT_DIR`). The matrices and per-frame vectors are `phongc_host`'s: `matrices::
+/// camera_matrices`, `matrices::model_matrix`, `matrices::ShaderMatrices`, `frame`.
+#[allow(dead_code, clippy::all)]
+pub mod scenes {
+    #[cfg(target_endian = "big")]
+    compile_error!("the meshes' vertex data is little-endian, as every GPU reads it");
+
+    /// A scene.
+    #[derive(Clone, Copy, Debug, PartialEq)]
+    pub struct Scene {
+        /// Its name in the program.
+        pub name: &'static str,
+        /// Its camera.
+        pub camera: Camera,
+        /// The ambient colour (each shader's `Lights::ambient`).
+        pub ambient: [f64; 3],
+        /// The colour the image is cleared to.
+        pub background: [f64; 3],
+        /// Whether its shaders take V as one direction towards the eye (`viewer =
+        /// infinite`: `Camera::view_direction`) rather than from each point.
+        pub infinite_viewer: bool,
+        /// Its lights, in order: a baked shader's `Lights` holds them in this order.
+        pub lights: &'static [Light],
+        /// Its objects, in order: draw the opaque ones, then the translucent ones.
+        pub objects: &'static [Object],
+    }
+
+    /// A perspective camera with WebGPU's conventions (`phongc_host::matrices::
+    /// camera_matrices((eye, target, up), fov_y_degrees, width / height, (near, far))`).
+    #[derive(Clone, Copy, Debug, PartialEq)]
+    pub struct Camera {
+        /// Where the eye is.
+        pub eye: [f64; 3],
+        /// The point looked at.
+        pub target: [f64; 3],
+        /// Which way is up.
+        pub up: [f64; 3],
+        /// The vertical field of view, in degrees.
+        pub fov_y_degrees: f64,
+        /// The near plane's distance.
+        pub near: f64,
+        /// The far plane's distance.
+        pub far: f64,
+    }
+
+    /// A light's colours (GL_AMBIENT, GL_DIFFUSE, GL_SPECULAR).
+    #[derive(Clone, Copy, Debug, PartialEq)]
+    pub struct LightColors {
+        /// Reflected by ka.
+        pub ambient: [f64; 3],
+        /// Reflected by kd (a one-colour light's `color`).
+        pub diffuse: [f64; 3],
+        /// Reflected by ks.
+        pub specular: [f64; 3],
+    }
+
+    /// A spot light's cone (`phongc_host::frame::spot_cone` and `spot_axis`).
+    #[derive(Clone, Copy, Debug, PartialEq)]
+    pub struct Spot {
+        /// The cone's axis (not necessarily unit).
+        pub direction: [f64; 3],
+        /// Half the cone's angle, in degrees.
+        pub cutoff_degrees: f64,
+        /// The falloff towards the cone's edge.
+        pub exponent: f64,
+    }
+
+    /// A light's geometry.
+    #[derive(Clone, Copy, Debug, PartialEq)]
+    pub enum LightSource {
+        /// Shines along `direction` everywhere (`phongc_host::frame::to_light`).
+        Directional {
+            /// The direction the light travels.
+            direction: [f64; 3],
+        },
+        /// Shines from `position`, attenuated, in a cone if it is a spot light.
+        Point {
+            /// Where it is.
+            position: [f64; 3],
+            /// (constant, linear, quadratic).
+            attenuation: [f64; 3],
+            /// The cone; `None` shines everywhere.
+            spot: Option<Spot>,
+        },
+    }
+
+    /// A light of a scene.
+    #[derive(Clone, Copy, Debug, PartialEq)]
+    pub struct Light {
+        /// Its name.
+        pub name: &'static str,
+        /// Its colours.
+        pub colors: LightColors,
+        /// Its geometry.
+        pub source: LightSource,
+        /// How far it reaches for a dynamic shader, where the scene says
+        /// (`phongc_host::default_range` otherwise).
+        pub range: Option<f64>,
+    }
+
+    /// Scale, then rotate about X, Y, Z (degrees), then translate
+    /// (`phongc_host::matrices::model_matrix(translate, rotate_degrees, scale)`).
+    #[derive(Clone, Copy, Debug, PartialEq)]
+    pub struct Transform {
+        /// The translation.
+        pub translate: [f64; 3],
+        /// The rotations about X, then Y, then Z, in degrees.
+        pub rotate_degrees: [f64; 3],
+        /// The per-axis scale (`phongc_host::matrices::mirrors(scale)` for the winding).
+        pub scale: [f64; 3],
+    }
+
+    /// An object of a scene.
+    #[derive(Clone, Copy, Debug, PartialEq)]
+    pub struct Object {
+        /// Its name in the scene.
+        pub name: &'static str,
+        /// The `NAME` of the shader module that draws it (`<scene>.<object>`).
+        pub shader: &'static str,
+        /// Its placement.
+        pub transform: Transform,
+        /// Whether it is drawn blended, after the opaque objects (its module's
+        /// `TRANSLUCENT`).
+        pub translucent: bool,
+        /// The file each texture binding of its shader samples: (binding, path as the
+        /// program resolved it).
+        pub textures: &'static [(u32, &'static str)],
+        /// Its triangles.
+        pub mesh: Mesh,
+    }
+
+    /// A mesh's vertex data: each attribute tightly packed, little-endian f32 (indices
+    /// u32), ready for `wgpu::util::BufferInitDescriptor::contents`.
+    #[derive(Clone, Copy, Debug, PartialEq)]
+    pub struct Mesh {
+        /// Object-space positions, 3 × f32 per vertex.
+        pub positions: &'static [u8],
+        /// Object-space normals, 3 × f32 per vertex.
+        pub normals: &'static [u8],
+        /// Vertex colours, 3 × f32 per vertex (white where the mesh has none).
+        pub colors: &'static [u8],
+        /// Texture coordinates, 2 × f32 per vertex ((0, 0) at the image's top left).
+        pub uvs: &'static [u8],
+        /// Three u32 indices per triangle, counter-clockwise from the front.
+        pub indices: &'static [u8],
+        /// How many vertices.
+        pub vertex_count: u32,
+        /// How many indices.
+        pub index_count: u32,
+    }
+
+    impl Mesh {
+        /// The data of the vertex input `name` (a `VERTEX_INPUTS` name); `None` for a name
+        /// this module does not know.
+        pub fn attribute(&self, name: &str) -> Option<&'static [u8]> {
+            match name {
+                "position" => Some(self.positions),
+                "normal" => Some(self.normals),
+                "color" => Some(self.colors),
+                "uv" => Some(self.uvs),
+                _ => None,
+            }
+        }
+    }
+"#;
