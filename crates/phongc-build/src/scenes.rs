@@ -3,8 +3,8 @@
 //! no compiler at run time.
 
 use phongc::CompiledShader;
-use phongc::plan::{BindingKind, TextureSlot};
-use phongc::program::{Coefficient, LightSource, Object, Scene};
+use phongc::plan::BindingKind;
+use phongc::program::{LightSource, Object, Scene};
 use std::fmt::Write;
 
 /// A file the module includes: its name in the meshes directory and its bytes.
@@ -156,7 +156,8 @@ fn object_item(
         .unwrap_or_default()
         .iter()
         .filter_map(|b| match b.kind {
-            BindingKind::Texture(slot) => texture_file(object, slot)
+            BindingKind::Texture(slot) => slot
+                .file(&object.material)
                 .map(|path| format!("({}, {:?})", b.binding, path.display().to_string())),
             _ => None,
         })
@@ -196,19 +197,6 @@ fn object_item(
     );
     let _ = writeln!(out, "                }},");
     let _ = writeln!(out, "            }},");
-}
-
-/// The file a texture binding of `object`'s shader samples (kd's for the one ka and kd
-/// share).
-fn texture_file(object: &Object, slot: TextureSlot) -> Option<&std::path::Path> {
-    let coefficient = match slot {
-        TextureSlot::Diffuse => &object.material.diffuse,
-        TextureSlot::Ambient => &object.material.ambient,
-    };
-    match coefficient {
-        Coefficient::Texture { path, .. } => Some(path),
-        _ => None,
-    }
 }
 
 const SCENE_TYPES: &str = r#"

@@ -6,6 +6,12 @@
 
 use phongc_example_engine::shaders;
 
+/// How many RGBA8 pixels of `a` and `b` are not the same bytes.
+fn differing_pixels(a: &[u8], b: &[u8]) -> usize {
+    assert_eq!(a.len(), b.len());
+    a.chunks(4).zip(b.chunks(4)).filter(|(a, b)| a != b).count()
+}
+
 /// The engine's program as the compiler checks it: the scenes the generated module holds.
 fn program_scene(name: &str) -> phongc::program::Scene {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders");
@@ -273,11 +279,7 @@ fn hundreds_of_moving_lamps_draw_what_phongc_draws() {
         let theirs = phongc_render::render_gpu::<phongc_gpu::Rgba8>(&gpu, &scene, size, size)
             .unwrap()
             .image;
-        let differing = ours
-            .chunks(4)
-            .zip(theirs.chunks(4))
-            .filter(|(a, b)| a != b)
-            .count();
+        let differing = differing_pixels(&ours, &theirs);
         assert_eq!(
             differing, 0,
             "frame {frame}, {count} lamps: {differing} pixels differ from phongc's renderer"

@@ -1,24 +1,9 @@
 //! Texture and sampler resources for the bindings a shader declares.
 
 use crate::GpuError;
-use phongc::plan::TextureSlot;
-use phongc::program::{Coefficient, Object};
 use phongc_scene::{Texture, load_texture};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
-
-/// The file a slot of `object`'s material reads; `None` where the material has no texture
-/// there (only an uber-shader declares textures an object does not use; it gets white).
-pub(crate) fn slot_path(object: &Object, slot: TextureSlot) -> Option<&Path> {
-    let coefficient = match slot {
-        TextureSlot::Diffuse => &object.material.diffuse,
-        TextureSlot::Ambient => &object.material.ambient,
-    };
-    match coefficient {
-        Coefficient::Texture { path, .. } => Some(path),
-        _ => None,
-    }
-}
 
 /// Each texture of a scene, decoded and uploaded once however many objects use it.
 #[derive(Default)]

@@ -98,6 +98,20 @@ impl TextureSlot {
         }
     }
 
+    /// The file this slot's binding samples for `material`: kd's for `Diffuse` (ka's too,
+    /// where both name it), ka's for `Ambient`; `None` where that coefficient is not a
+    /// texture.
+    pub fn file(self, material: &phongc_check::Material) -> Option<&std::path::Path> {
+        let coefficient = match self {
+            TextureSlot::Diffuse => &material.diffuse,
+            TextureSlot::Ambient => &material.ambient,
+        };
+        match coefficient {
+            CheckedCoefficient::Texture { path, .. } => Some(path),
+            _ => None,
+        }
+    }
+
     /// Its binding number.
     pub fn binding(self) -> u32 {
         match self {

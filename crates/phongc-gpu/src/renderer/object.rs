@@ -509,7 +509,8 @@ fn bind_group(
                 sampler = Some((binding.binding, texture_cache.sampler(device)))
             }
             BindingKind::Texture(slot) => {
-                let path = textures::slot_path(object, slot);
+                // Only an uber-shader declares a texture an object does not use: it gets white.
+                let path = slot.file(&object.material);
                 views.push((
                     binding.binding,
                     texture_cache.view(device, &gpu.queue, path)?,
