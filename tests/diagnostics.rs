@@ -106,6 +106,10 @@ code_tests! {
         "scene s { object o { mesh = ⟦\"data/no_such.obj\"⟧; material = ruby } }", Some("mesh paths are relative");
     e0022_mesh_index_out_of_range: MalformedMesh,
         "scene s { object o { mesh = ⟦\"data/out_of_range.obj\"⟧; material = ruby } }", Some("indices count from 1");
+    e0023_missing_material_library: MalformedMaterialLibrary,
+        "scene s { object o { mesh = ⟦\"data/missing_library.obj\"⟧; material = mtl } }", Some("relative to the OBJ file");
+    w0005_illum_past_the_ten_models: MaterialLibraryNotApplied,
+        "scene s { light l { direction = (0, 0, -1) }\n object o { mesh = ⟦\"data/illum_11.obj\"⟧; material = mtl } }", None;
     w0003_polyline_in_mesh: IgnoredMeshElements,
         "scene s { object o { mesh = ⟦\"data/with_polyline.obj\"⟧; material = ruby } }", Some("faces (`f`) only");
     w0001_shininess_above_opengl_range: ShininessAboveRange,

@@ -12,6 +12,7 @@ mod library;
 mod lights;
 mod materials;
 mod mesh;
+mod mtl;
 pub mod program;
 mod props;
 mod report;
@@ -21,6 +22,8 @@ mod sides;
 mod value;
 
 pub use library::{LIBRARY_NAME, LIBRARY_SOURCE};
+pub use mtl::{Imported, import_mtl};
+pub use phongc_mesh::{MtlError, MtlErrorKind};
 pub use program::*;
 pub use scenes::DEFAULT_MAX_ERROR;
 

@@ -16,14 +16,38 @@ pub const MAX_DIVISIONS: u32 = 4096;
 #[derive(Default)]
 pub(crate) struct MeshFiles {
     read: HashMap<PathBuf, Result<ReadMesh, phongc_mesh::ObjError>>,
+    /// The material libraries the OBJ files name.
+    libraries: crate::mtl::MtlLibraries,
 }
 
+/// An OBJ file as read: its triangles (grouped by part) and what the reader reported.
 struct ReadMesh {
     data: Arc<MeshData>,
     warnings: Vec<phongc_mesh::ObjWarning>,
+    parts: Vec<phongc_mesh::MeshPart>,
+    mtllibs: Vec<(u32, String)>,
 }
 
 impl MeshFiles {
+    /// The parts of the OBJ file at `path` (already read) with the materials of its
+    /// libraries (`material = mtl`).
+    pub fn mtl_parts(
+        &mut self,
+        eval: &mut Evaluator<'_>,
+        site: crate::mtl::Site,
+        path: &Path,
+        materials: &crate::materials::Materials,
+    ) -> Option<Vec<crate::mtl::Part>> {
+        let read = self.read.get(path)?.as_ref().ok()?;
+        let obj = crate::mtl::ObjParts {
+            path,
+            data: &read.data,
+            parts: &read.parts,
+            mtllibs: &read.mtllibs,
+        };
+        crate::mtl::parts(eval, site, obj, materials, &mut self.libraries)
+    }
+
     /// The triangles of the OBJ file at `path`, named by the string at `span`; reports
     /// why it cannot be used (and its warnings) at that span.
     fn load(&mut self, eval: &mut Evaluator<'_>, path: PathBuf, span: Span) -> Option<Mesh> {
@@ -31,6 +55,8 @@ impl MeshFiles {
             read_obj(&path).map(|file| ReadMesh {
                 data: Arc::new(file.mesh),
                 warnings: file.warnings,
+                parts: file.parts,
+                mtllibs: file.mtllibs,
             })
         });
         let shown = path.display();

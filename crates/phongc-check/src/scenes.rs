@@ -3,14 +3,16 @@
 use crate::bounds::{BOUNDS_HELP, SCALE_RANGE, bounded_position, dot};
 use crate::materials::Materials;
 use crate::mesh::MeshFiles;
-use crate::program::{Camera, Model, Object, PowerForm, Scene, Transform, Vec3, Viewer};
+use crate::program::{
+    Camera, Material, Mesh, Model, Object, PowerForm, Scene, Transform, Vec3, Viewer,
+};
 use crate::props::Props;
 use crate::report::{no_effect, out_of_range};
 use crate::shaders::{
     POWER_FORMS, SPECULAR_FORMS, VIEWERS, default_specular, too_many_lights, too_many_scene_lights,
 };
 use crate::value::Evaluator;
-use phongc_front::ast::{Block, Ident};
+use phongc_front::ast::{Block, ExprKind, Ident};
 use phongc_front::{Code, Diagnostic, Span};
 use std::path::Path;
 
@@ -142,7 +144,9 @@ fn check_one(
                 let unique =
                     crate::check_unique(&mut object_names, object_name, "object", eval.diagnostics);
                 match check_object(nested, object_name, dir, materials, files, &mut eval) {
-                    Some(object) if unique => objects.push(object),
+                    Some((parts, lights)) if unique => {
+                        objects.extend(parts.into_iter().map(|part| (part, lights)));
+                    }
                     _ => ok = false,
                 }
             }
@@ -415,6 +419,9 @@ fn untextured_mesh(
     }
 }
 
+/// An object's `lights = dynamic | baked` where it says, and the value's span.
+type LightsChoice = (bool, Span);
+
 fn check_object(
     block: &Block,
     name: &Ident,
@@ -422,7 +429,7 @@ fn check_object(
     materials: &Materials,
     files: &mut MeshFiles,
     eval: &mut Evaluator<'_>,
-) -> Option<(Object, Option<(bool, Span)>)> {
+) -> Option<(Vec<Object>, Option<LightsChoice>)> {
     let props = Props::collect(block, "object", OBJECT_PROPERTIES, &[], eval.diagnostics);
     fn missing<T>(eval: &mut Evaluator<'_>, name: &Ident, property: &str, help: &str) -> Option<T> {
         eval.diagnostics.push(
@@ -440,16 +447,23 @@ fn check_object(
         Some(e) => crate::mesh::mesh(eval, e, dir, files),
         None => missing(eval, name, "mesh", "add `mesh = sphere(32, 16)`"),
     };
-    let material = match props.get("material") {
-        Some(e) => eval
-            .name(e, "a material name")
-            .and_then(|ident| materials.reference(&ident, eval.diagnostics)),
-        None => missing(
+    // `material = mtl`: the OBJ's own materials, one part each (decided with the mesh).
+    let mtl = props
+        .property("material")
+        .filter(|p| matches!(&p.value.kind, ExprKind::Name(n) if n == "mtl"))
+        .map(|p| p.value.span);
+    let material = match (mtl, props.get("material")) {
+        (Some(_), _) => None,
+        (None, Some(e)) => Some(
+            eval.name(e, "a material name")
+                .and_then(|ident| materials.reference(&ident, eval.diagnostics)),
+        ),
+        (None, None) => Some(missing(
             eval,
             name,
             "material",
             "add `material = ruby` (see `phongc materials`)",
-        ),
+        )),
     };
     // `auto` is decided after checking (the compiler measures candidates on this object);
     // until then the object reads as Phong.
@@ -491,33 +505,87 @@ fn check_object(
     let model = model?;
     let sides = sides?;
     let separate_specular = separate_specular?;
-    let (mesh, material) = (mesh?, material?);
-    if let Some(p) = props.property("mesh") {
-        untextured_mesh(
-            eval,
-            p.name.span,
-            &mesh,
-            [Some(&material), sides.back_material.as_ref()],
-        );
-    }
-    let object = Object {
-        name: name.name.clone(),
-        mesh,
-        material,
-        model,
-        specular: specular.unwrap_or(Some(default_specular(model)))?,
-        power: power.unwrap_or(Some(PowerForm::Exact))?,
-        two_sided: sides.two_sided,
-        back_material: sides.back_material,
-        separate_specular,
-        // Decided with the scene's lights (`check_scene`).
-        dynamic_lights: false,
-        auto: auto.then(|| max_error.unwrap_or(DEFAULT_MAX_ERROR)),
-        transform: Transform {
-            translate: translate.unwrap_or(Some(defaults.translate))?,
-            rotate_degrees: rotate.unwrap_or(Some(defaults.rotate_degrees))?,
-            scale: scale?,
-        },
+    let mesh = mesh?;
+    // `None`: not written (each object's model gives its default).
+    let specular = match specular {
+        Some(form) => Some(form?),
+        None => None,
     };
-    Some((object, lights))
+    let power = power.unwrap_or(Some(PowerForm::Exact))?;
+    let transform = Transform {
+        translate: translate.unwrap_or(Some(defaults.translate))?,
+        rotate_degrees: rotate.unwrap_or(Some(defaults.rotate_degrees))?,
+        scale: scale?,
+    };
+    // (name, material, model, mesh) of each object this block draws: itself, or one per
+    // part of its OBJ. A part's model is the object's where it sets one (Blinn-Phong, MTL's
+    // own, where not); an `illum 0` part is unlit.
+    let drawn: Vec<(String, Material, Model, Mesh)> = match (mtl, material) {
+        (Some(material_span), _) => {
+            let mesh_span = props.get("mesh").map_or(material_span, |e| e.span);
+            let Mesh::Obj(obj) = &mesh else {
+                eval.diagnostics.push(
+                    Diagnostic::new(
+                        Code::ConflictingProperties,
+                        "`material = mtl` takes the materials of an OBJ mesh's library",
+                        material_span,
+                        "asked for here",
+                    )
+                    .with_label(mesh_span, "not an OBJ file")
+                    .with_help("use `mesh = \"model.obj\"`, or a material of the program"),
+                );
+                return None;
+            };
+            let site = crate::mtl::Site {
+                mesh: mesh_span,
+                material: material_span,
+            };
+            let written = props.get("model").is_some();
+            files
+                .mtl_parts(eval, site, &obj.path.clone(), materials)?
+                .into_iter()
+                .map(|part| {
+                    let model = match (part.unlit, written) {
+                        (true, _) => Model::Unlit,
+                        (false, true) => model,
+                        (false, false) => Model::Blinn,
+                    };
+                    (
+                        format!("{}.{}", name.name, part.name),
+                        part.material,
+                        model,
+                        part.mesh,
+                    )
+                })
+                .collect()
+        }
+        (None, material) => vec![(name.name.clone(), material??, model, mesh)],
+    };
+    let mut objects = Vec::new();
+    for (object_name, material, model, mesh) in drawn {
+        if let Some(p) = props.property("mesh") {
+            untextured_mesh(
+                eval,
+                p.name.span,
+                &mesh,
+                [Some(&material), sides.back_material.as_ref()],
+            );
+        }
+        objects.push(Object {
+            name: object_name,
+            mesh,
+            material,
+            model,
+            specular: specular.unwrap_or(default_specular(model)),
+            power,
+            two_sided: sides.two_sided,
+            back_material: sides.back_material.clone(),
+            separate_specular,
+            // Decided with the scene's lights (`check_scene`).
+            dynamic_lights: false,
+            auto: auto.then(|| max_error.unwrap_or(DEFAULT_MAX_ERROR)),
+            transform,
+        });
+    }
+    Some((objects, lights))
 }

@@ -151,7 +151,8 @@ impl Evaluator<'_> {
         Some(Value::Color([r?, g?, b?]))
     }
 
-    /// `texture("file.png")`: the file must exist; it is decoded when a scene is rendered.
+    /// `texture("file.png")`: the file must exist and be an image phongc decodes (its
+    /// header is read here; its texels when a scene is rendered).
     fn texture(&mut self, args: &[Expr], expr: &Expr) -> Option<Value> {
         let [arg] = args else {
             let d = Diagnostic::new(
@@ -186,6 +187,18 @@ impl Evaluator<'_> {
                 "no such file",
             )
             .with_help("texture paths are relative to the `.phong` file that names them");
+            return self.push(d);
+        }
+        // Its header, so that an image phongc cannot decode is reported here, not when a
+        // scene is rendered.
+        if let Err(e) = phongc_mesh::texture::texture_size(&path) {
+            let d = Diagnostic::new(
+                Code::MissingFile,
+                format!("texture file cannot be used: {e}"),
+                arg.span,
+                "this file",
+            )
+            .with_help("phongc decodes PNG, JPEG and TGA images up to 8192 texels a side");
             return self.push(d);
         }
         Some(Value::Texture(Arc::from(path.as_path()), [1.0; 3]))

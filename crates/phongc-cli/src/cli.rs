@@ -44,6 +44,14 @@ pub enum Command {
         phongc materials\n  \
         phongc materials --json")]
     Materials(MaterialsArgs),
+    /// Write the materials of an MTL library as .phong materials.
+    #[command(after_help = "Examples:\n  \
+        phongc import model.mtl > model.phong     beside the MTL: its texture paths are relative to it\n  \
+        phongc import model.mtl -o model.phong\n\n\
+        An object with `material = mtl` takes a program material named as its part's MTL\n\
+        material (as an identifier: `Material.001` becomes `Material_001`) in place of the\n\
+        library's: import, edit the .phong file, and the object shows the edit.")]
+    Import(ImportArgs),
     /// Render a scene to PNG on the GPU (wgpu) or with the CPU reference.
     #[command(after_help = "Examples:\n  \
         phongc render shaders/scenes/lights.phong -o lights.png\n  \
@@ -195,6 +203,17 @@ pub struct BuildArgs {
     /// Print each shader with its variant key.
     #[arg(short, long)]
     pub verbose: bool,
+}
+
+/// `phongc import`.
+#[derive(Args)]
+pub struct ImportArgs {
+    /// The MTL material library.
+    #[arg(value_name = "FILE.mtl")]
+    pub library: PathBuf,
+    /// Write the .phong text to FILE (atomically) instead of standard output.
+    #[arg(short = 'o', long = "output", value_name = "FILE")]
+    pub output: Option<PathBuf>,
 }
 
 #[derive(Args)]

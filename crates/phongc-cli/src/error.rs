@@ -23,4 +23,12 @@ pub enum CliError {
     /// Encoding an image.
     #[error(transparent)]
     Image(#[from] phongc_image::ImageError),
+    /// Reading a material library to import.
+    #[error("{}: {source}", path.display())]
+    Import {
+        /// The library.
+        path: std::path::PathBuf,
+        /// Why it cannot be read.
+        source: phongc::MtlError,
+    },
 }

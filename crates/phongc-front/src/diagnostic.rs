@@ -62,10 +62,12 @@ codes! {
     LimitExceeded = "E0020", Error, "an input beyond one of phongc's limits (size, nesting, name length, inheritance depth)";
     MissingFile = "E0021", Error, "a file the program names (a texture or a mesh) that does not exist or cannot be read";
     MalformedMesh = "E0022", Error, "an OBJ mesh file that does not parse, has non-finite or out-of-range numbers or indices, or holds no faces";
+    MalformedMaterialLibrary = "E0023", Error, "an MTL material library that is missing, cannot be read or does not parse, or lacks a material the mesh uses";
     ShininessAboveRange = "W0001", Warning, "a shininess above OpenGL's 0..128 range";
     NoEffect = "W0002", Warning, "a property that has no effect on the output";
     IgnoredMeshElements = "W0003", Warning, "OBJ elements that are not drawn (polylines, points, free-form geometry, unknown statements)";
     Suspicious = "W0004", Warning, "a legal value that is probably a mistake: a field of view in radians, a lit shader without lights, an all-black material";
+    MaterialLibraryNotApplied = "W0005", Warning, "what an MTL material library says that phongc reads but does not apply, or reads in one of two ways";
 }
 
 /// One labelled span in a diagnostic.

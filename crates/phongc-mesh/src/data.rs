@@ -41,6 +41,26 @@ impl MeshData {
     pub fn vertex_count(&self) -> usize {
         self.positions.len()
     }
+
+    /// The triangles of `indices` (a range of `self.indices`, such as a part's) as a mesh
+    /// of its own, holding only the vertices they use, in order of first use.
+    pub fn part(&self, indices: std::ops::Range<u32>) -> MeshData {
+        let mut part = MeshData::default();
+        let mut new_index = vec![u32::MAX; self.positions.len()];
+        for &i in &self.indices[indices.start as usize..indices.end as usize] {
+            let slot = &mut new_index[i as usize];
+            if *slot == u32::MAX {
+                *slot = part.positions.len() as u32;
+                let i = i as usize;
+                part.positions.push(self.positions[i]);
+                part.normals.push(self.normals[i]);
+                part.colors.push(self.colors[i]);
+                part.uvs.push(self.uvs[i]);
+            }
+            part.indices.push(*slot);
+        }
+        part
+    }
 }
 
 /// Counts, not contents: a mesh can hold millions of vertices.

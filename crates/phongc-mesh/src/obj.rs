@@ -4,8 +4,9 @@
 //! `f` with `v`, `v/vt`, `v//vn` or `v/vt/vn` corners (1-based or negative, relative
 //! indices; corners of one face may mix forms), `s` smoothing groups, a `\` line
 //! continuation, CRLF line ends, a UTF-8 byte-order mark, and any bytes that are not
-//! UTF-8 in comments and names. `g`, `o`, `usemtl` and `mtllib` are read past: material
-//! files are never opened. `l`, `p` and free-form geometry are not drawn and are
+//! UTF-8 in comments and names. `g` and `o` are read past; `usemtl` groups the faces into
+//! parts, one per material, and `mtllib` names are returned: material files are never
+//! opened here. `l`, `p` and free-form geometry are not drawn and are
 //! reported as warnings.
 //!
 //! Faces become triangles by ear clipping (a convex face gives the fan from its first
@@ -16,10 +17,10 @@
 
 use crate::MeshData;
 use crate::normals::{unit_or_zero, weighted_corners};
+use crate::text::{Lines, ReadFailure, lossy};
 use crate::triangulate::{P3, newell_normal, triangulate};
 use std::collections::HashMap;
 use std::hash::{BuildHasherDefault, Hasher};
-use std::io::Read;
 use std::path::Path;
 
 /// The largest OBJ file read (a million-triangle scan is about 60 MiB).
@@ -35,10 +36,27 @@ pub const MAX_COORDINATE: f64 = 1e9;
 /// A parsed OBJ file: its triangles and what was accepted but not drawn.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ObjFile {
-    /// The triangles.
+    /// The triangles, grouped by part: each part's indices are one range of
+    /// `mesh.indices`.
     pub mesh: MeshData,
     /// Elements read past, in order of their first line.
     pub warnings: Vec<ObjWarning>,
+    /// The faces of each material the file names with `usemtl` (and of none, for faces
+    /// before any `usemtl`), in order of first use: one part when the file names none.
+    pub parts: Vec<MeshPart>,
+    /// Each `mtllib` statement: its line and the library names as written.
+    pub mtllibs: Vec<(u32, String)>,
+}
+
+/// The faces of one material.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct MeshPart {
+    /// The `usemtl` name; `None` for faces before any `usemtl`.
+    pub material: Option<String>,
+    /// The line of its first `usemtl` (of its first face, without one).
+    pub line: u32,
+    /// Its triangles: this range of `mesh.indices`, three per triangle.
+    pub indices: std::ops::Range<u32>,
 }
 
 /// The three kinds of indexed OBJ data.
@@ -194,40 +212,25 @@ impl std::fmt::Display for ObjWarning {
 /// Reads and parses the OBJ file at `path`. A binary or endless file (a device, a
 /// pipe) is rejected as soon as its first NUL byte or its size limit is read.
 pub fn read_obj(path: &Path) -> Result<ObjFile, ObjError> {
-    let whole = |kind| ObjError { line: None, kind };
-    let read_error = |e: std::io::Error| whole(ObjErrorKind::Read(e.to_string()));
-    let mut file = std::fs::File::open(path).map_err(read_error)?;
-    let mut bytes = Vec::new();
-    let mut chunk = vec![0u8; 1 << 20];
-    loop {
-        let n = match file.read(&mut chunk) {
-            Ok(0) => break,
-            Ok(n) => n,
-            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
-            Err(e) => return Err(read_error(e)),
-        };
-        let start = bytes.len();
-        bytes.extend_from_slice(&chunk[..n]);
-        if let Some(at) = bytes[start..].iter().position(|&b| b == 0) {
-            return Err(binary_at(&bytes, start + at));
-        }
-        if bytes.len() as u64 > MAX_FILE_BYTES {
-            return Err(whole(ObjErrorKind::TooLarge));
-        }
-    }
+    let bytes =
+        crate::text::read_bounded(path, MAX_FILE_BYTES).map_err(|failure| match failure {
+            ReadFailure::Io(e) => ObjError {
+                line: None,
+                kind: ObjErrorKind::Read(e),
+            },
+            ReadFailure::TooLarge => ObjError {
+                line: None,
+                kind: ObjErrorKind::TooLarge,
+            },
+            ReadFailure::Binary { line } => ObjError {
+                line: Some(line),
+                kind: ObjErrorKind::Binary,
+            },
+        })?;
     let parsed = statements(&bytes)?;
     // The text is not needed to build the triangles: free it before they take memory.
     drop(bytes);
     parsed.finish()
-}
-
-/// The error for a NUL byte at `at`, with its line.
-fn binary_at(bytes: &[u8], at: usize) -> ObjError {
-    let line = bytes[..at].iter().filter(|&&b| b == b'\n').count() as u32 + 1;
-    ObjError {
-        line: Some(line),
-        kind: ObjErrorKind::Binary,
-    }
 }
 
 const NONE: u32 = u32::MAX;
@@ -250,6 +253,8 @@ struct Face {
     line: u32,
     /// A dense smoothing-group number, or [`FACETED`].
     smoothing: u32,
+    /// Its index in `Parsed::parts`.
+    part: u32,
 }
 
 #[derive(Default)]
@@ -265,6 +270,11 @@ struct Parsed {
     groups: HashMap<u64, u32>,
     smoothing: u32,
     warnings: Vec<ObjWarning>,
+    /// Each part's material and first line, in order of first use.
+    parts: Vec<(Option<String>, u32)>,
+    /// The `usemtl` in force, and its line.
+    material: Option<(String, u32)>,
+    mtllibs: Vec<(u32, String)>,
 }
 
 /// Parses OBJ text (any bytes; see the module documentation for what is accepted).
@@ -276,7 +286,10 @@ pub fn parse_obj(bytes: &[u8]) -> Result<ObjFile, ObjError> {
 fn statements(bytes: &[u8]) -> Result<Parsed, ObjError> {
     let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
     if let Some(at) = bytes.iter().position(|&b| b == 0) {
-        return Err(binary_at(bytes, at));
+        return Err(ObjError {
+            line: Some(crate::text::line_of(bytes, at)),
+            kind: ObjErrorKind::Binary,
+        });
     }
     let mut parsed = Parsed {
         groups: HashMap::from([(u64::MAX, 0)]),
@@ -293,56 +306,6 @@ fn statements(bytes: &[u8]) -> Result<Parsed, ObjError> {
         })?;
     }
     Ok(parsed)
-}
-
-/// Statements with their first line number, continuations joined and comments removed.
-struct Lines<'a> {
-    rest: &'a [u8],
-    line: u32,
-}
-
-impl<'a> Lines<'a> {
-    fn raw_line(&mut self) -> Option<&'a [u8]> {
-        if self.rest.is_empty() {
-            return None;
-        }
-        let end = self.rest.iter().position(|&b| b == b'\n');
-        let (line, rest) = match end {
-            Some(end) => (&self.rest[..end], &self.rest[end + 1..]),
-            None => (self.rest, &self.rest[self.rest.len()..]),
-        };
-        self.rest = rest;
-        self.line += 1;
-        Some(line.strip_suffix(b"\r").unwrap_or(line))
-    }
-
-    fn next_statement(&mut self) -> Option<(u32, std::borrow::Cow<'a, [u8]>)> {
-        let first = self.raw_line()?;
-        let line = self.line;
-        let uncomment = |l: &'a [u8]| match l.iter().position(|&b| b == b'#') {
-            Some(hash) => &l[..hash],
-            None => l,
-        };
-        let mut text = uncomment(first);
-        if !text.ends_with(b"\\") {
-            return Some((line, text.into()));
-        }
-        let mut joined = Vec::new();
-        while let Some(head) = text.strip_suffix(b"\\") {
-            joined.extend_from_slice(head);
-            joined.push(b' ');
-            let Some(next) = self.raw_line() else { break };
-            text = uncomment(next);
-        }
-        if !text.ends_with(b"\\") {
-            joined.extend_from_slice(text);
-        }
-        Some((line, joined.into()))
-    }
-}
-
-fn lossy(token: &[u8]) -> String {
-    String::from_utf8_lossy(token).into_owned()
 }
 
 fn number(token: &[u8]) -> Result<f64, ObjErrorKind> {
@@ -377,8 +340,6 @@ fn numbers<'t>(
 const SILENT: &[&[u8]] = &[
     b"g",
     b"o",
-    b"usemtl",
-    b"mtllib",
     b"maplib",
     b"usemap",
     b"lod",
@@ -477,6 +438,14 @@ impl Parsed {
                     }
                 };
             }
+            b"usemtl" => {
+                let name = lossy(rest_of(text, b"usemtl")).trim().to_string();
+                self.material = Some((name, line));
+            }
+            b"mtllib" => {
+                let names = lossy(rest_of(text, b"mtllib")).trim().to_string();
+                self.mtllibs.push((line, names));
+            }
             b"l" => self.warn(line, ObjWarningKind::Lines),
             b"p" => self.warn(line, ObjWarningKind::Points),
             k if SILENT.contains(&k) => {}
@@ -518,11 +487,25 @@ impl Parsed {
             self.corners.truncate(start);
             return Err(ObjErrorKind::TooFewCorners(len));
         }
+        let material = self.material.as_ref().map(|(name, _)| name.as_str());
+        let part = match self
+            .parts
+            .iter()
+            .position(|(m, _)| m.as_deref() == material)
+        {
+            Some(part) => part,
+            None => {
+                let first = self.material.as_ref().map_or(line, |&(_, l)| l);
+                self.parts.push((material.map(str::to_string), first));
+                self.parts.len() - 1
+            }
+        };
         self.faces.push(Face {
             start: start as u32,
             len: len as u32,
             line,
             smoothing: self.smoothing,
+            part: part as u32,
         });
         Ok(())
     }
@@ -625,7 +608,12 @@ impl Parsed {
             });
         }
         self.check_indices()?;
-        let triangles = self.triangles();
+        let mut triangles = self.triangles();
+        // Grouped by part, each part's triangles in file order.
+        if self.parts.len() > 1 {
+            triangles.sort_by_key(|t| self.faces[t[0] as usize].part);
+        }
+        let parts = self.part_ranges(&triangles);
         let mut smoothing = self
             .faces
             .iter()
@@ -642,13 +630,37 @@ impl Parsed {
             .any(|c| c.uv != NONE || c.normal != NONE)
             || self.faces.iter().any(|f| f.smoothing == FACETED);
         if single_group && !splits {
-            return Ok(self.one_vertex_per_position(&triangles, &slots, &sums));
+            return Ok(self.one_vertex_per_position(&triangles, &slots, &sums, parts));
         }
         let mesh = self.indexed_mesh(&triangles, &mut slots, &mut sums);
         Ok(ObjFile {
             mesh,
             warnings: self.warnings,
+            parts,
+            mtllibs: self.mtllibs,
         })
+    }
+
+    /// Each part's range of indices, for triangles grouped by part.
+    fn part_ranges(&self, triangles: &[[u32; 4]]) -> Vec<MeshPart> {
+        let mut counts = vec![0u32; self.parts.len()];
+        for t in triangles {
+            counts[self.faces[t[0] as usize].part as usize] += 3;
+        }
+        let mut start = 0;
+        self.parts
+            .iter()
+            .zip(counts)
+            .map(|((material, line), count)| {
+                let part = MeshPart {
+                    material: material.clone(),
+                    line: *line,
+                    indices: start..start + count,
+                };
+                start += count;
+                part
+            })
+            .collect()
     }
 
     fn point(&self, corner: &Corner) -> P3 {
@@ -798,6 +810,7 @@ impl Parsed {
         triangles: &[[u32; 4]],
         slots: &SmoothSlots,
         sums: &[P3],
+        parts: Vec<MeshPart>,
     ) -> ObjFile {
         let n = self.positions.len();
         let normals = slots
@@ -825,6 +838,8 @@ impl Parsed {
                 indices,
             },
             warnings: self.warnings,
+            parts,
+            mtllibs: self.mtllibs,
         }
     }
 }
@@ -865,6 +880,15 @@ impl SmoothSlots {
             *self.hashed.entry((position, group)).or_insert_with(fresh)
         }
     }
+}
+
+/// What follows `keyword` in the statement `text`.
+fn rest_of<'t>(text: &'t [u8], keyword: &[u8]) -> &'t [u8] {
+    let start = text
+        .iter()
+        .position(|b| !b.is_ascii_whitespace())
+        .unwrap_or(0);
+    &text[(start + keyword.len()).min(text.len())..]
 }
 
 /// The whitespace-separated tokens of a statement (for re-reading values as written).

@@ -203,6 +203,43 @@ fn mtllib_is_never_opened() {
     let read = phongc_mesh::read_obj(&path).expect("the OBJ alone is read");
     assert_eq!(read.mesh.triangle_count(), 1);
     assert!(read.warnings.is_empty(), "{:?}", read.warnings);
+    let names: Vec<&str> = read.mtllibs.iter().map(|(_, n)| n.as_str()).collect();
+    assert_eq!(
+        names,
+        ["missing.mtl", "a_directory.mtl", "../../../../nowhere.mtl"]
+    );
+}
+
+#[test]
+fn usemtl_groups_faces_into_parts_in_order_of_first_use() {
+    // Faces before any usemtl, then red, blue, red again (a name with a space).
+    let file = format!(
+        "{SQUARE}f 1 2 3\nusemtl red  paint \nf 1 3 4\nusemtl blue\nf 1 2 4\nf 2 3 4\n\
+         usemtl red  paint\nf 4 3 1\n"
+    );
+    let parsed = parse_obj(file.as_bytes()).expect("parses");
+    let parts: Vec<(Option<&str>, u32, std::ops::Range<u32>)> = parsed
+        .parts
+        .iter()
+        .map(|p| (p.material.as_deref(), p.line, p.indices.clone()))
+        .collect();
+    let line = |n: u32| SQUARE.lines().count() as u32 + n;
+    assert_eq!(
+        parts,
+        [
+            (None, line(1), 0..3),
+            (Some("red  paint"), line(2), 3..9),
+            (Some("blue"), line(4), 9..15),
+        ]
+    );
+    // Each part's triangles are its faces', in file order.
+    let position = |i: u32| parsed.mesh.positions[parsed.mesh.indices[i as usize] as usize];
+    let corners = |t: u32| [position(3 * t), position(3 * t + 1), position(3 * t + 2)];
+    // Corners are positions alone: the mesh's vertices are the `v` lines.
+    let p = &parsed.mesh.positions;
+    assert_eq!(corners(1), [p[0], p[2], p[3]]);
+    assert_eq!(corners(2), [p[3], p[2], p[0]]);
+    assert_eq!(corners(3), [p[0], p[1], p[3]]);
 }
 
 #[test]

@@ -8,10 +8,8 @@
 
 mod matrices;
 mod mesh;
-#[cfg(feature = "textures")]
 pub mod texture;
 
 pub use matrices::{CameraMatrices, camera_matrices, mirrors, model_matrix, normal_matrix};
 pub use mesh::{MeshData, build_mesh};
-#[cfg(feature = "textures")]
 pub use texture::{Texture, TextureError, load_texture};

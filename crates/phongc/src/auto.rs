@@ -232,7 +232,16 @@ mod tests {
     fn an_object_that_cannot_be_measured_falls_back_and_says_so() {
         let dir = std::env::temp_dir().join(format!("phongc-auto-test-{}", std::process::id()));
         std::fs::create_dir_all(&dir).expect("a temporary directory");
-        std::fs::write(dir.join("broken.png"), b"not a png").expect("writes");
+        // A PNG cut off in its image data: `check` reads the header, the texels fail.
+        let png = std::fs::read(
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shaders/scenes/bands.png"),
+        )
+        .expect("the shipped texture");
+        let idat = png
+            .windows(4)
+            .position(|w| w == b"IDAT")
+            .expect("image data");
+        std::fs::write(dir.join("broken.png"), &png[..idat + 8]).expect("writes");
         let compilation = crate::compile(vec![crate::Source {
             name: "a.phong".into(),
             text: "material m { diffuse = texture(\"broken.png\") }\n\

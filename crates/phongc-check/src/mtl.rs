@@ -1,0 +1,602 @@
+//! `material = mtl`: an OBJ mesh drawn part by part with the materials of its `mtllib`
+//! (SPEC §9). Each `usemtl` material is one part, with its own material and shader; a
+//! `.phong` material of the same name (one the program defines, not a built-in one) is
+//! used instead of the library's.
+
+use crate::materials::{Lookup, Materials};
+use crate::program::{Coefficient, Material, Mesh, ObjMesh, Rgb};
+use crate::value::Evaluator;
+use phongc_front::{Code, Diagnostic, Span, closest_match};
+use phongc_mesh::{MapKind, MtlError, MtlFile, MtlMaterial, read_mtl};
+use std::collections::{HashMap, HashSet};
+use std::path::{Component, Path, PathBuf};
+use std::sync::Arc;
+
+/// OpenGL's default material, for what a library leaves out and for faces before any
+/// `usemtl`: ka 0.2, kd 0.8, no specular, no emission.
+const DEFAULT_AMBIENT: Rgb = [0.2; 3];
+const DEFAULT_DIFFUSE: Rgb = [0.8; 3];
+
+/// The material libraries a program names, each read once.
+#[derive(Default)]
+pub(crate) struct MtlLibraries {
+    read: HashMap<PathBuf, Result<Arc<MtlFile>, MtlError>>,
+}
+
+/// Where `material = mtl` is written: the mesh's string and the `mtl` keyword.
+#[derive(Clone, Copy)]
+pub(crate) struct Site {
+    pub mesh: Span,
+    pub material: Span,
+}
+
+/// One part of an object, drawn with its own material.
+pub(crate) struct Part {
+    /// Its name within the object: the material's, with every character that is not a
+    /// letter, a digit or `_` replaced by `_`, unique in the object.
+    pub name: String,
+    /// Its material.
+    pub material: Material,
+    /// `illum 0`: the part is drawn unlit, in its kd.
+    pub unlit: bool,
+    /// Its triangles.
+    pub mesh: Mesh,
+}
+
+/// An OBJ file as `material = mtl` reads it.
+pub(crate) struct ObjParts<'a> {
+    /// The file.
+    pub path: &'a Path,
+    /// Its triangles, grouped by part.
+    pub data: &'a phongc_mesh::MeshData,
+    /// Its `usemtl` parts.
+    pub parts: &'a [phongc_mesh::MeshPart],
+    /// Its `mtllib` lines.
+    pub mtllibs: &'a [(u32, String)],
+}
+
+/// The parts of the OBJ `read` with their materials; `None` after reporting why they
+/// cannot be drawn.
+pub(crate) fn parts(
+    eval: &mut Evaluator<'_>,
+    site: Site,
+    read: ObjParts<'_>,
+    materials: &Materials,
+    libraries: &mut MtlLibraries,
+) -> Option<Vec<Part>> {
+    let obj = read.path;
+    let shown = obj.display();
+    if read.mtllibs.is_empty() {
+        eval.diagnostics.push(
+            Diagnostic::new(
+                Code::MalformedMaterialLibrary,
+                format!("`{shown}` names no material library (no `mtllib` line)"),
+                site.mesh,
+                "this mesh",
+            )
+            .with_label(site.material, "its materials asked for here")
+            .with_help("give the object a material of the program (`material = ruby`), or add `mtllib file.mtl` to the OBJ"),
+        );
+        return None;
+    }
+    let dir = obj.parent().unwrap_or(Path::new(""));
+    let mut ok = true;
+    let mut libs: Vec<(PathBuf, Arc<MtlFile>)> = Vec::new();
+    for (line, names) in read.mtllibs {
+        for path in library_paths(dir, names) {
+            escape_warning(eval, site, dir, &path, &format!("`{shown}` line {line}"));
+            match libraries.load(&path) {
+                Ok(file) => {
+                    for warning in &file.warnings {
+                        eval.diagnostics.push(not_applied(
+                            site,
+                            format!("material library `{}`: {warning}", path.display()),
+                        ));
+                    }
+                    libs.push((path, file));
+                }
+                Err(error) => {
+                    ok = false;
+                    eval.diagnostics.push(
+                        Diagnostic::new(
+                            Code::MalformedMaterialLibrary,
+                            format!(
+                                "material library `{}` (`mtllib` at `{shown}` line {line}): {error}",
+                                path.display()
+                            ),
+                            site.mesh,
+                            "in this mesh's library",
+                        )
+                        .with_help("a library's path is relative to the OBJ file"),
+                    );
+                }
+            }
+        }
+    }
+    if !ok {
+        return None;
+    }
+    let mut taken = HashSet::new();
+    let mut parts = Vec::new();
+    for part in read.parts {
+        let name = unique_name(part.material.as_deref().unwrap_or("default"), &mut taken);
+        let (material, unlit) = match &part.material {
+            None => {
+                eval.diagnostics.push(not_applied(
+                    site,
+                    format!(
+                        "`{shown}` line {}: faces before any `usemtl` get OpenGL's default material (kd 0.8, ka 0.2)",
+                        part.line
+                    ),
+                ));
+                (default_material("default"), false)
+            }
+            Some(written) => match libs
+                .iter()
+                .find_map(|(path, file)| file.material(written).map(|m| (path, m)))
+            {
+                // The program's material of the part's name (what `phongc import` writes
+                // for this one) replaces the library's coefficients; the part stays unlit
+                // where the library says `illum 0`.
+                Some((path, m)) => match materials.lookup(&name) {
+                    Lookup::Found(own) if !own.builtin => {
+                        (own.clone(), matches!(m.illum, Some((0, _))))
+                    }
+                    _ => convert(eval, site, path, m)?,
+                },
+                None => {
+                    ok = false;
+                    let defined = libs
+                        .iter()
+                        .flat_map(|(_, f)| f.materials.iter().map(|m| m.name.as_str()));
+                    let help = match closest_match(written, defined.clone()) {
+                        Some(close) => format!("did you mean `{close}`?"),
+                        None => format!(
+                            "its libraries define {}",
+                            defined
+                                .map(|d| format!("`{d}`"))
+                                .collect::<Vec<_>>()
+                                .join(", ")
+                        ),
+                    };
+                    eval.diagnostics.push(
+                        Diagnostic::new(
+                            Code::MalformedMaterialLibrary,
+                            format!(
+                                "`{shown}` line {} uses material `{written}`, which none of its libraries defines",
+                                part.line
+                            ),
+                            site.mesh,
+                            "in this mesh",
+                        )
+                        .with_help(help),
+                    );
+                    continue;
+                }
+            },
+        };
+        parts.push(Part {
+            name,
+            material,
+            unlit,
+            mesh: Mesh::Obj(ObjMesh {
+                path: obj.to_path_buf(),
+                data: Arc::new(read.data.part(part.indices.clone())),
+            }),
+        });
+    }
+    ok.then_some(parts)
+}
+
+impl MtlLibraries {
+    fn load(&mut self, path: &Path) -> Result<Arc<MtlFile>, MtlError> {
+        self.read
+            .entry(path.to_path_buf())
+            .or_insert_with(|| read_mtl(path).map(Arc::new))
+            .clone()
+    }
+}
+
+/// The files an `mtllib` line names: the whole line as one name where that file exists
+/// (names with spaces), else each whitespace-separated name.
+fn library_paths(dir: &Path, names: &str) -> Vec<PathBuf> {
+    let whole = join(dir, names);
+    if whole.is_file() || !names.contains(char::is_whitespace) {
+        return vec![whole];
+    }
+    names.split_whitespace().map(|n| join(dir, n)).collect()
+}
+
+/// `dir` joined with the relative name `name`, without its `.` components (`./a.mtl`);
+/// a name written with Windows separators (`textures\wood.png`) is read with `/` where
+/// that is the file that exists.
+fn join(dir: &Path, name: &str) -> PathBuf {
+    let forward = name.replace('\\', "/");
+    let name = if name.contains('\\') && !dir.join(name).exists() && dir.join(&forward).exists() {
+        forward.as_str()
+    } else {
+        name
+    };
+    let mut path = dir.to_path_buf();
+    for component in Path::new(name).components() {
+        if component != Component::CurDir {
+            path.push(component);
+        }
+    }
+    path
+}
+
+/// A W0005 where `path` lies outside `dir` (absolute, or climbing out with `..`): read,
+/// but said, since a model's files normally sit beside it.
+fn escape_warning(eval: &mut Evaluator<'_>, site: Site, dir: &Path, path: &Path, from: &str) {
+    let relative = path.strip_prefix(dir).unwrap_or(path);
+    let mut depth = 0i32;
+    let mut escapes = relative.is_absolute();
+    for component in relative.components() {
+        match component {
+            Component::ParentDir => depth -= 1,
+            Component::Normal(_) => depth += 1,
+            Component::RootDir | Component::Prefix(_) => escapes = true,
+            Component::CurDir => {}
+        }
+        escapes |= depth < 0;
+    }
+    if escapes {
+        eval.diagnostics.push(not_applied(
+            site,
+            format!(
+                "{from} names `{}`, outside the model's directory `{}`; it is read",
+                path.display(),
+                dir.display()
+            ),
+        ));
+    }
+}
+
+fn not_applied(site: Site, message: String) -> Diagnostic {
+    Diagnostic::new(
+        Code::MaterialLibraryNotApplied,
+        message,
+        site.mesh,
+        "in this mesh's materials",
+    )
+}
+
+fn default_material(name: &str) -> Material {
+    Material {
+        name: name.to_string(),
+        builtin: false,
+        emissive: [0.0; 3],
+        ambient: Coefficient::Constant(DEFAULT_AMBIENT),
+        diffuse: Coefficient::Constant(DEFAULT_DIFFUSE),
+        specular: [0.0; 3],
+        shininess: 0.0,
+        alpha: 1.0,
+    }
+}
+
+/// `name` as an identifier of the language: every character that is not an ASCII letter,
+/// digit or `_` becomes `_`, and a name that does not start with a letter or `_` gets
+/// `m_` before it.
+fn identifier(name: &str) -> String {
+    let mut id: String = name
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    if !id.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_') {
+        id.insert_str(0, "m_");
+    }
+    id
+}
+
+/// `name` as an identifier, unique among `taken`.
+fn unique_name(name: &str, taken: &mut HashSet<String>) -> String {
+    let base = identifier(name);
+    let mut candidate = base.clone();
+    let mut n = 2;
+    while !taken.insert(candidate.clone()) {
+        candidate = format!("{base}_{n}");
+        n += 1;
+    }
+    candidate
+}
+
+/// The program's form of the library material `m` of `library`, and whether it is
+/// unlit; `None` after reporting a map whose file is missing.
+fn convert(
+    eval: &mut Evaluator<'_>,
+    site: Site,
+    library: &Path,
+    m: &MtlMaterial,
+) -> Option<(Material, bool)> {
+    let at = |line: u32| format!("`{}` line {line}", library.display());
+    let warn = |eval: &mut Evaluator<'_>, message: String| {
+        eval.diagnostics.push(not_applied(site, message));
+    };
+    let dir = library.parent().unwrap_or(Path::new(""));
+    let colour = |eval: &mut Evaluator<'_>, c: Option<Rgb>, default: Rgb, what: &str| {
+        let c = c.unwrap_or(default);
+        if c.iter().any(|&x| x < 0.0) {
+            eval.diagnostics.push(not_applied(
+                site,
+                format!(
+                    "{}: material `{}` has a negative {what}; it is taken as 0",
+                    at(m.line),
+                    m.name
+                ),
+            ));
+        }
+        c.map(|x| x.max(0.0))
+    };
+    let diffuse_map = m.map(MapKind::Diffuse);
+    let kd = colour(
+        eval,
+        m.diffuse,
+        if diffuse_map.is_some() {
+            [1.0; 3]
+        } else {
+            DEFAULT_DIFFUSE
+        },
+        "Kd",
+    );
+    let ka = colour(eval, m.ambient, DEFAULT_AMBIENT, "Ka");
+    let mut ks = colour(eval, m.specular, [0.0; 3], "Ks");
+    let ke = colour(eval, m.emissive, [0.0; 3], "Ke");
+    let mut unlit = false;
+    match m.illum {
+        None | Some((2, _)) => {}
+        Some((0, _)) => unlit = true,
+        Some((1, _)) => ks = [0.0; 3],
+        Some((n @ 3..=10, line)) => warn(
+            eval,
+            format!(
+                "{}: illum {n} (reflection, refraction or ray tracing) is drawn as illum 2, Blinn-Phong",
+                at(line)
+            ),
+        ),
+        Some((n, line)) => warn(
+            eval,
+            format!(
+                "{}: illum {n} is not one of MTL's models 0 to 10; it is drawn as illum 2",
+                at(line)
+            ),
+        ),
+    }
+    if m.shininess.unwrap_or(0.0) <= 0.0 && ks != [0.0; 3] {
+        warn(
+            eval,
+            format!(
+                "{}: material `{}` has `Ks` but `Ns 0`: with exponent 0 the specular term is Ks wherever the light reaches (write `Ks 0 0 0` for no highlight)",
+                at(m.line),
+                m.name
+            ),
+        );
+    }
+    let alpha = alpha(eval, site, m, &at);
+    let mut material = Material {
+        name: m.name.clone(),
+        builtin: false,
+        emissive: ke,
+        ambient: Coefficient::Constant(ka),
+        diffuse: Coefficient::Constant(kd),
+        specular: ks,
+        shininess: m.shininess.unwrap_or(0.0).max(0.0),
+        alpha,
+    };
+    let mut ok = true;
+    for map in &m.maps {
+        let target = match map.kind {
+            MapKind::Diffuse => Some((&mut material.diffuse, kd)),
+            MapKind::Ambient => Some((&mut material.ambient, ka)),
+            _ => None,
+        };
+        let Some((coefficient, scale)) = target else {
+            warn(
+                eval,
+                format!(
+                    "{}: `{}` is not applied (phongc reads the Kd and Ka maps)",
+                    at(map.line),
+                    map.kind.keyword()
+                ),
+            );
+            continue;
+        };
+        let o = &map.options;
+        let mut unapplied: Vec<String> = o.ignored.clone();
+        if o.offset != [0.0; 3] {
+            unapplied.push("-o".into());
+        }
+        if o.scale != [1.0; 3] {
+            unapplied.push("-s".into());
+        }
+        if o.clamp {
+            unapplied.push("-clamp".into());
+        }
+        if o.bump_multiplier.is_some() {
+            unapplied.push("-bm".into());
+        }
+        if !unapplied.is_empty() {
+            warn(
+                eval,
+                format!(
+                    "{}: the options {} of `{}` are not applied",
+                    at(map.line),
+                    unapplied
+                        .iter()
+                        .map(|u| format!("`{u}`"))
+                        .collect::<Vec<_>>()
+                        .join(", "),
+                    map.kind.keyword()
+                ),
+            );
+        }
+        let path = join(dir, &map.file);
+        escape_warning(eval, site, dir, &path, &at(map.line));
+        let problem = if path.is_file() {
+            phongc_mesh::texture::texture_size(&path)
+                .err()
+                .map(|e| format!("cannot be used: {e}"))
+        } else {
+            Some(format!("`{}` not found", path.display()))
+        };
+        if let Some(problem) = problem {
+            ok = false;
+            eval.diagnostics.push(
+                Diagnostic::new(
+                    Code::MissingFile,
+                    format!(
+                        "the texture of {} `{}` {problem}",
+                        at(map.line),
+                        map.kind.keyword()
+                    ),
+                    site.mesh,
+                    "in this mesh's materials",
+                )
+                .with_help(
+                    "a map's path is relative to its MTL file; phongc decodes PNG, JPEG and TGA",
+                ),
+            );
+            continue;
+        }
+        *coefficient = Coefficient::Texture {
+            path: path.into(),
+            scale,
+        };
+    }
+    ok.then_some((material, unlit))
+}
+
+/// The alpha of `m`: `d`, else 1 − `Tr`; a `Tr` that would make the material invisible
+/// is read as opaque (Meshlab writes `Tr 1` for opaque), with a warning.
+fn alpha(eval: &mut Evaluator<'_>, site: Site, m: &MtlMaterial, at: &dyn Fn(u32) -> String) -> f64 {
+    let mut warn = |message: String| eval.diagnostics.push(not_applied(site, message));
+    let clamped = |a: f64, line: u32, warn: &mut dyn FnMut(String)| {
+        if !(0.0..=1.0).contains(&a) {
+            warn(format!(
+                "{}: opacity {a} is outside 0..1; it is clamped",
+                at(line)
+            ));
+        }
+        a.clamp(0.0, 1.0)
+    };
+    let alpha = match (m.dissolve, m.transparency) {
+        (Some((d, line)), tr) => {
+            if let Some((tr, tr_line)) = tr
+                && (d - (1.0 - tr)).abs() > 1e-6
+            {
+                warn(format!(
+                    "{}: `d {d}` and {}: `Tr {tr}` disagree; `d` is used",
+                    at(line),
+                    at(tr_line)
+                ));
+            }
+            clamped(d, line, &mut warn)
+        }
+        (None, Some((tr, line))) if tr >= 1.0 => {
+            warn(format!(
+                "{}: `Tr {tr}` would make material `{}` invisible; it is read as opaque, as Meshlab means it (write `d 0` for an invisible material)",
+                at(line),
+                m.name
+            ));
+            1.0
+        }
+        (None, Some((tr, line))) => clamped(1.0 - tr, line, &mut warn),
+        (None, None) => 1.0,
+    };
+    if alpha == 0.0 {
+        warn(format!(
+            "{}: material `{}` is fully transparent (`d 0`): its part is invisible",
+            at(m.line),
+            m.name
+        ));
+    }
+    alpha
+}
+
+/// A material library written as `.phong` materials: what `phongc import` prints.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Imported {
+    /// The `.phong` text: one `material` per library material, each named as
+    /// `material = mtl` looks it up (the MTL name as an identifier), with texture paths
+    /// relative to the library's directory.
+    pub text: String,
+    /// What the conversion read but did not apply (the W0005 and E0021 messages).
+    pub notes: Vec<String>,
+}
+
+/// The materials of the MTL library at `path` as `.phong` text: drawn in place of the
+/// library's (`material = mtl` takes a program material of a part's name first), they
+/// give the same image, and they can be edited.
+pub fn import_mtl(path: &Path) -> Result<Imported, MtlError> {
+    let file = read_mtl(path)?;
+    let mut diagnostics = Vec::new();
+    let mut eval = Evaluator {
+        diagnostics: &mut diagnostics,
+        dir: None,
+    };
+    let nowhere = Span::new(0, 0, 0);
+    let site = Site {
+        mesh: nowhere,
+        material: nowhere,
+    };
+    let dir = path.parent().unwrap_or(Path::new(""));
+    let mut text = format!(
+        "// Imported from `{}` by `phongc import`.\n\
+         // Texture paths are relative to its directory: keep this file beside it. Each\n\
+         // name is the MTL name as an identifier, which `material = mtl` takes in place\n\
+         // of the library's material of that name.\n",
+        path.display()
+    );
+    for warning in &file.warnings {
+        eval.diagnostics
+            .push(not_applied(site, format!("{warning}")));
+    }
+    let mut taken = HashSet::new();
+    for m in &file.materials {
+        let name = unique_name(&m.name, &mut taken);
+        let Some((material, unlit)) = convert(&mut eval, site, path, m) else {
+            text.push_str(&format!(
+                "\n// `{}`: not imported (a map file cannot be used)\n",
+                m.name
+            ));
+            continue;
+        };
+        let coefficient = |c: &Coefficient| match c {
+            Coefficient::Constant(v) | Coefficient::VertexColor(v) => rgb(*v),
+            Coefficient::Texture { path, scale } => {
+                let relative = path.strip_prefix(dir).unwrap_or(path);
+                format!("{} * texture(\"{}\")", rgb(*scale), relative.display())
+            }
+        };
+        text.push('\n');
+        if name != m.name {
+            text.push_str(&format!("// `{}` in the library\n", m.name));
+        }
+        if unlit {
+            text.push_str("// illum 0: `material = mtl` draws this part unlit\n");
+        }
+        text.push_str(&format!(
+            "material {name} {{\n    emissive = {}\n    ambient = {}\n    diffuse = {}\n    specular = {}\n    shininess = {:?}\n    alpha = {:?}\n}}\n",
+            rgb(material.emissive),
+            coefficient(&material.ambient),
+            coefficient(&material.diffuse),
+            rgb(material.specular),
+            material.shininess,
+            material.alpha,
+        ));
+    }
+    Ok(Imported {
+        text,
+        notes: diagnostics.into_iter().map(|d| d.message).collect(),
+    })
+}
+
+fn rgb(c: Rgb) -> String {
+    format!("rgb({:?}, {:?}, {:?})", c[0], c[1], c[2])
+}

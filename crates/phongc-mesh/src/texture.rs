@@ -1,0 +1,103 @@
+//! Texture images as real assets ship them (PNG, JPEG, TGA, by their content), decoded
+//! into RGBA8, bounded in size before any texel is decoded.
+
+use std::path::{Path, PathBuf};
+
+/// An RGBA8 image, rows from the top.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Texture {
+    /// Width in texels, ≥ 1.
+    pub width: u32,
+    /// Height in texels, ≥ 1.
+    pub height: u32,
+    /// `width × height` texels, row by row.
+    pub texels: Vec<[u8; 4]>,
+}
+
+/// Why a texture could not be loaded.
+#[derive(Debug, thiserror::Error)]
+pub enum TextureError {
+    /// The file could not be read.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// What went wrong.
+        source: std::io::Error,
+    },
+    /// The file is not an image this decoder reads.
+    #[error("{}: not a readable PNG, JPEG or TGA image: {message}", path.display())]
+    Decode {
+        /// The file.
+        path: PathBuf,
+        /// The decoder's message.
+        message: String,
+    },
+    /// The image is larger than phongc accepts.
+    #[error("{}: {width}×{height} texels is over the {MAX_TEXTURE_SIZE}-texel limit per side", path.display())]
+    TooLarge {
+        /// The file.
+        path: PathBuf,
+        /// Its width.
+        width: u32,
+        /// Its height.
+        height: u32,
+    },
+}
+
+/// The largest texture side accepted: WebGPU's guaranteed `maxTextureDimension2D`.
+pub const MAX_TEXTURE_SIZE: u32 = 8192;
+
+fn reader(
+    path: &Path,
+) -> Result<image::ImageReader<std::io::BufReader<std::fs::File>>, TextureError> {
+    let io = |source| TextureError::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    image::ImageReader::open(path)
+        .map_err(io)?
+        .with_guessed_format()
+        .map_err(io)
+}
+
+fn decode_error(path: &Path, e: impl std::fmt::Display) -> TextureError {
+    TextureError::Decode {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    }
+}
+
+/// The size of the image at `path`, read from its header alone; an error where it is not
+/// an image phongc decodes, or is over [`MAX_TEXTURE_SIZE`].
+pub fn texture_size(path: &Path) -> Result<(u32, u32), TextureError> {
+    let (width, height) = reader(path)?
+        .into_dimensions()
+        .map_err(|e| decode_error(path, e))?;
+    if width > MAX_TEXTURE_SIZE || height > MAX_TEXTURE_SIZE {
+        return Err(TextureError::TooLarge {
+            path: path.to_path_buf(),
+            width,
+            height,
+        });
+    }
+    Ok((width, height))
+}
+
+/// Decodes the PNG, JPEG or TGA at `path` (any colour type and bit depth) into RGBA8.
+pub fn load_texture(path: &Path) -> Result<Texture, TextureError> {
+    texture_size(path)?;
+    let image = reader(path)?.decode().map_err(|e| decode_error(path, e))?;
+    let rgba = image.into_rgba8();
+    let (width, height) = rgba.dimensions();
+    let texels = rgba
+        .into_raw()
+        .chunks_exact(4)
+        .map(|t| [t[0], t[1], t[2], t[3]])
+        .collect();
+    Ok(Texture {
+        width,
+        height,
+        texels,
+    })
+}

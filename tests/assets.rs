@@ -1,0 +1,437 @@
+//! Real assets with their own material libraries (`tests/corpus/mtl/`, sources and
+//! licences in the corpus README): each `usemtl` part drawn with its MTL material
+//! (`material = mtl`), cross-checked on the GPU and by the CPU reference in Phong and
+//! Blinn-Phong at 256²; and hostile material libraries, each of which `check` must reject
+//! with a located error or accept with a located warning.
+
+use phongc::program::{Coefficient, Model, Scene};
+use phongc_tests::{gpu, repo_root};
+use std::path::Path;
+
+fn assets() -> phongc::Compilation {
+    let file = repo_root().join("tests/corpus/mtl/assets.phong");
+    let compilation = phongc::compile(phongc::load_sources(&[file]).expect("readable"));
+    assert!(
+        !compilation.has_errors(),
+        "{}",
+        compilation.render_diagnostics()
+    );
+    compilation
+}
+
+fn scene<'a>(compilation: &'a phongc::Compilation, name: &str) -> &'a Scene {
+    compilation
+        .program()
+        .and_then(|p| p.scene(name))
+        .unwrap_or_else(|| panic!("no scene {name}"))
+}
+
+fn diffuse(scene: &Scene, object: &str) -> Coefficient {
+    let object = scene.objects.iter().find(|o| o.name == object);
+    object
+        .unwrap_or_else(|| panic!("no object {object:?}"))
+        .material
+        .diffuse
+        .clone()
+}
+
+#[test]
+fn every_part_of_a_real_asset_gets_the_material_its_library_names() {
+    let compilation = assets();
+    // The Cornell box: the four `usemtl` materials that have faces (its `blue` front wall
+    // is commented out), in order of first use, drawn with the MTL's Kd (and the light's
+    // Ka 20).
+    let cornell = scene(&compilation, "cornell_mtl_blinn");
+    let names: Vec<&str> = cornell.objects.iter().map(|o| o.name.as_str()).collect();
+    assert_eq!(names, ["box.white", "box.light", "box.green", "box.red"]);
+    assert_eq!(
+        diffuse(cornell, "box.red"),
+        Coefficient::Constant([1.0, 0.0, 0.0])
+    );
+    let light = &cornell.objects[1].material;
+    assert_eq!(light.ambient, Coefficient::Constant([20.0; 3]));
+    // No `model`: MTL's own (illum 2, or none written) is Blinn-Phong; written, it is used.
+    assert!(cornell.objects.iter().all(|o| o.model == Model::Blinn));
+    let phong = scene(&compilation, "cornell_mtl_phong");
+    assert!(phong.objects.iter().all(|o| o.model == Model::Phong));
+    // Every triangle of the OBJ is in exactly one part.
+    let triangles: usize = cornell
+        .objects
+        .iter()
+        .map(|o| phongc_scene::build_mesh(&o.mesh).triangle_count())
+        .sum();
+    let whole = phongc_mesh::read_obj(&repo_root().join("tests/corpus/cornell_box.obj")).unwrap();
+    assert_eq!(triangles, whole.mesh.triangle_count());
+
+    // Meshlab's fuze: its texture (a JPEG named with a space) times Kd 1, and `Tr 1`
+    // drawn opaque.
+    let fuze = scene(&compilation, "fuze_mtl_blinn");
+    let [object] = &fuze.objects[..] else {
+        panic!("one part")
+    };
+    assert_eq!(object.name, "fuze.a_super_duper_material");
+    match &object.material.diffuse {
+        Coefficient::Texture { path, scale } => {
+            assert!(path.ends_with("fuze uv.jpg"), "{}", path.display());
+            assert_eq!(*scale, [1.0; 3]);
+        }
+        other => panic!("{other:?}"),
+    }
+    assert_eq!(object.material.alpha, 1.0);
+    // Blender's box: two materials, two parts.
+    let cube = scene(&compilation, "box_mtl_phong");
+    let names: Vec<&str> = cube.objects.iter().map(|o| o.name.as_str()).collect();
+    assert_eq!(names, ["cube.Material", "cube.SecondMaterial"]);
+    assert_eq!(cube.objects[0].material.shininess, 323.999994);
+}
+
+#[test]
+fn every_textured_multi_material_asset_cross_checks() {
+    let gpu = gpu();
+    let compilation = assets();
+    let program = compilation.program().expect("checked");
+    assert!(program.scenes.len() >= 7, "{} scenes", program.scenes.len());
+    let mut failures = Vec::new();
+    for scene in &program.scenes {
+        let check = phongc_render::cross_check(&gpu, scene, 256, 256)
+            .unwrap_or_else(|e| panic!("{}: {e}", scene.name));
+        let (l, c) = (&check.levels, &check.coverage);
+        println!(
+            "{:<22} parts {}  covered {:>6}  compared {:>6}  fragile {:>4}  max {} levels  >1 level {:.4}%",
+            scene.name,
+            scene.objects.len(),
+            c.covered,
+            c.same_primitive,
+            c.fragile,
+            l.max_abs,
+            100.0 * l.share_over_one,
+        );
+        assert!(
+            c.covered > 256 * 256 / 20,
+            "{}: the asset is drawn",
+            scene.name
+        );
+        for failure in check.failures() {
+            failures.push(format!("{}: {failure}", scene.name));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// What `check` says of an object `material = mtl` on `obj` (written into `dir` with
+/// `mtl` as `lib.mtl`): each diagnostic's code, message and the source text its span
+/// covers.
+fn check_asset(dir: &Path, obj: &str, mtl: &[u8], extra: &str) -> Vec<(String, String, String)> {
+    std::fs::write(dir.join("model.obj"), obj).unwrap();
+    std::fs::write(dir.join("lib.mtl"), mtl).unwrap();
+    let source =
+        format!("{extra}\nscene s {{ object o {{ mesh = \"model.obj\"; material = mtl }} }}\n");
+    let compilation = phongc::compile(vec![phongc::Source {
+        name: "s.phong".into(),
+        text: source.clone(),
+        dir: dir.to_path_buf(),
+    }]);
+    compilation
+        .diagnostics
+        .iter()
+        .map(|d| {
+            let span = d.primary.span;
+            (
+                d.code.as_str().to_string(),
+                d.message.clone(),
+                source[span.start as usize..span.end as usize].to_string(),
+            )
+        })
+        .collect()
+}
+
+const TWO_PARTS: &str = "mtllib lib.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n\
+                         usemtl red\nf 1/1 2/2 3/3\nusemtl blue\nf 1/1 3/3 4/4\n";
+
+#[test]
+fn hostile_material_libraries_get_located_messages() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    std::fs::write(
+        d.join("ok.png"),
+        phongc_image::Rgba8Image::filled(2, 2, [9; 4])
+            .to_png()
+            .unwrap(),
+    )
+    .unwrap();
+    let good = "newmtl red\nKd 1 0 0\nnewmtl blue\nKd 0 0 1\n";
+    // (what, the MTL, the code, text the message must hold)
+    let cases: Vec<(&str, Vec<u8>, &str, &[&str])> = vec![
+        (
+            "a missing map file",
+            format!("{good}map_Kd not_here.png\n").into(),
+            "E0021",
+            &["lib.mtl` line 5", "not_here.png", "not found"],
+        ),
+        (
+            "a map that is no image",
+            format!("{good}map_Kd lib.mtl\n").into(),
+            "E0021",
+            &["lib.mtl` line 5", "cannot be used", "PNG, JPEG or TGA"],
+        ),
+        (
+            "options without values",
+            format!("{good}map_Kd -s\n").into(),
+            "E0023",
+            &["line 5", "`-s` needs a number"],
+        ),
+        (
+            "a map option with a bad word",
+            format!("{good}map_Kd -clamp sometimes ok.png\n").into(),
+            "E0023",
+            &["line 5", "`-clamp` needs `on` or `off`"],
+        ),
+        (
+            "illum 11",
+            format!("{good}illum 11\n").into(),
+            "W0005",
+            &["lib.mtl` line 5", "illum 11 is not one of MTL's models"],
+        ),
+        (
+            "Tr and d both, disagreeing",
+            format!("{good}d 0.5\nTr 0.9\n").into(),
+            "W0005",
+            &["`d 0.5`", "`Tr 0.9`", "disagree; `d` is used"],
+        ),
+        (
+            "a map path escaping upward",
+            format!(
+                "{good}map_Kd ../{}/ok.png\n",
+                d.file_name().unwrap().to_string_lossy()
+            )
+            .into(),
+            "W0005",
+            &["lib.mtl` line 5", "outside the model's directory"],
+        ),
+        (
+            "an unapplied map",
+            format!("{good}map_Ks ok.png\n").into(),
+            "W0005",
+            &["line 5", "`map_Ks` is not applied"],
+        ),
+        (
+            "a material defined twice",
+            format!("{good}newmtl red\nKd 1 1 0\n").into(),
+            "W0005",
+            &["line 5", "material `red` is defined again"],
+        ),
+        (
+            "a malformed colour",
+            format!("{good}Ks 1 one 1\n").into(),
+            "E0023",
+            &["lib.mtl", "line 5", "`one` is not a number"],
+        ),
+        (
+            "a part whose material is in no library",
+            "newmtl red\nKd 1 0 0\nnewmtl blu\n".into(),
+            "E0023",
+            &[
+                "model.obj` line 12",
+                "`blue`",
+                "none of its libraries defines",
+            ],
+        ),
+        (
+            "a binary library",
+            b"newmtl red\n\0\0\0".to_vec(),
+            "E0023",
+            &["lib.mtl", "line 2", "binary"],
+        ),
+    ];
+    for (what, mtl, code, needles) in cases {
+        let found = check_asset(d, TWO_PARTS, &mtl, "");
+        let hit = found.iter().find(|(c, m, span)| {
+            c == code && needles.iter().all(|n| m.contains(n)) && span == "\"model.obj\""
+        });
+        assert!(
+            hit.is_some(),
+            "{what}: no {code} with {needles:?} at the mesh: {found:#?}"
+        );
+    }
+
+    // A library over the size limit, and an endless one.
+    let mut huge = b"newmtl red\nnewmtl blue\n".to_vec();
+    huge.resize(phongc_mesh::MAX_MTL_BYTES as usize + 1, b'#');
+    let found = check_asset(d, TWO_PARTS, &huge, "");
+    assert!(
+        found
+            .iter()
+            .any(|(c, m, _)| c == "E0023" && m.contains("larger than 16 MiB")),
+        "{found:#?}"
+    );
+    #[cfg(unix)]
+    {
+        let obj = TWO_PARTS.replace("mtllib lib.mtl", "mtllib endless.mtl");
+        std::os::unix::fs::symlink("/dev/zero", d.join("endless.mtl")).unwrap();
+        let found = check_asset(d, &obj, good.as_bytes(), "");
+        assert!(
+            found
+                .iter()
+                .any(|(c, m, _)| c == "E0023" && m.contains("endless.mtl") && m.contains("binary")),
+            "{found:#?}"
+        );
+    }
+    // A missing library, and an OBJ that names none.
+    let obj = TWO_PARTS.replace("mtllib lib.mtl", "mtllib absent.mtl");
+    let found = check_asset(d, &obj, good.as_bytes(), "");
+    assert!(
+        found.iter().any(|(c, m, _)| c == "E0023"
+            && m.contains("absent.mtl")
+            && m.contains("model.obj` line 1")
+            && m.contains("cannot read")),
+        "{found:#?}"
+    );
+    let obj = TWO_PARTS.replace("mtllib lib.mtl\n", "");
+    let found = check_asset(d, &obj, good.as_bytes(), "");
+    assert!(
+        found
+            .iter()
+            .any(|(c, m, _)| c == "E0023" && m.contains("names no material library")),
+        "{found:#?}"
+    );
+    // Faces before any `usemtl` get the default material, with a warning.
+    let obj = TWO_PARTS.replace("usemtl red\n", "");
+    let found = check_asset(d, &obj, good.as_bytes(), "");
+    assert!(
+        found
+            .iter()
+            .any(|(c, m, _)| c == "W0005" && m.contains("before any `usemtl`")),
+        "{found:#?}"
+    );
+    // A clean library: no diagnostics at all.
+    let found = check_asset(d, TWO_PARTS, good.as_bytes(), "");
+    assert!(found.is_empty(), "{found:#?}");
+}
+
+#[test]
+fn a_program_material_of_the_same_name_wins_and_mtl_needs_an_obj() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    std::fs::write(d.join("model.obj"), TWO_PARTS).unwrap();
+    std::fs::write(
+        d.join("lib.mtl"),
+        "newmtl red\nKd 1 0 0\nnewmtl blue\nKd 0 0 1\n",
+    )
+    .unwrap();
+    let compilation = phongc::compile(vec![phongc::Source {
+        name: "s.phong".into(),
+        text: "material blue { diffuse = rgb(0, 1, 0) }\n\
+               scene s { object o { mesh = \"model.obj\"; material = mtl; model = gouraud } }\n\
+               scene t { object o { mesh = sphere(8, 4); material = mtl } }\n"
+            .into(),
+        dir: d.to_path_buf(),
+    }]);
+    let codes: Vec<&str> = compilation
+        .diagnostics
+        .iter()
+        .map(|d| d.code.as_str())
+        .collect();
+    assert_eq!(codes, ["E0013"], "{}", compilation.render_diagnostics());
+    assert!(
+        compilation
+            .render_diagnostics()
+            .contains("`material = mtl` takes the materials of an OBJ mesh's library")
+    );
+    // Without the sphere's scene, the program checks: blue is the program's green.
+    let compilation = phongc::compile(vec![phongc::Source {
+        name: "s.phong".into(),
+        text: "material blue { diffuse = rgb(0, 1, 0) }\n\
+               scene s { object o { mesh = \"model.obj\"; material = mtl; model = gouraud } }\n"
+            .into(),
+        dir: d.to_path_buf(),
+    }]);
+    let scene = scene(&compilation, "s");
+    assert_eq!(
+        diffuse(scene, "o.red"),
+        Coefficient::Constant([1.0, 0.0, 0.0])
+    );
+    assert_eq!(
+        diffuse(scene, "o.blue"),
+        Coefficient::Constant([0.0, 1.0, 0.0])
+    );
+    assert!(scene.objects.iter().all(|o| o.model == Model::Gouraud));
+    // One shader per part, named `<scene>.<object>.<material>`.
+    let names: Vec<String> = phongc::compile_scene(scene)
+        .unwrap()
+        .iter()
+        .map(|s| s.name().to_string())
+        .collect();
+    assert_eq!(names, ["s.o.red", "s.o.blue"]);
+}
+
+/// `phongc import`'s materials, drawn in place of the library's (an object with
+/// `material = mtl` takes a program material of its part's name), give the same image, bit
+/// for bit; and an edit of one of them shows.
+#[test]
+fn an_imported_library_draws_the_same_image_and_takes_edits() {
+    let gpu = gpu();
+    let corpus = repo_root().join("tests/corpus");
+    let dir = tempfile::tempdir().unwrap();
+    for file in ["cornell_box.obj", "cornell_box.mtl"] {
+        std::fs::copy(corpus.join(file), dir.path().join(file)).unwrap();
+    }
+    for file in ["fuze.obj", "fuze.obj.mtl", "fuze uv.jpg"] {
+        std::fs::copy(corpus.join("mtl").join(file), dir.path().join(file)).unwrap();
+    }
+    let scenes = "scene cornell {\n  ambient = rgb(0.2, 0.2, 0.2)\n  \
+        camera { eye = (0, 0.47, -3.16); target = (0, 0, 0); fov = 42; near = 0.5; far = 10 }\n  \
+        light sun { direction = (-1, -1.5, -0.7) }\n  \
+        object box { mesh = \"cornell_box.obj\"; material = mtl; scale = 0.00208; translate = (-0.579, -0.571, -0.582) }\n}\n\
+        scene fuze {\n  camera { eye = (0, 0.3, 3); target = (0, 0, 0); fov = 40 }\n  \
+        light sun { direction = (-1, -1.5, -1) }\n  \
+        object fuze { mesh = \"fuze.obj\"; material = mtl; model = gouraud; scale = 8; rotate = (-90, 0, 0); translate = (0, -0.893, 0) }\n}\n";
+    let draw = |extra: &str, scene: &str| {
+        let compilation = phongc::compile(vec![phongc::Source {
+            name: "s.phong".into(),
+            text: format!("{extra}\n{scenes}"),
+            dir: dir.path().to_path_buf(),
+        }]);
+        assert!(
+            !compilation.has_errors(),
+            "{}",
+            compilation.render_diagnostics()
+        );
+        let scene = compilation.program().unwrap().scene(scene).unwrap().clone();
+        phongc_render::render_gpu::<phongc_gpu::Rgba8>(&gpu, &scene, 128, 128)
+            .unwrap()
+            .image
+    };
+    for (library, scene, edit) in [
+        (
+            "cornell_box.mtl",
+            "cornell",
+            (
+                "diffuse = rgb(1.0, 1.0, 1.0)",
+                "diffuse = rgb(0.5, 0.5, 1.0)",
+            ),
+        ),
+        (
+            "fuze.obj.mtl",
+            "fuze",
+            (
+                "specular = rgb(1.0, 1.0, 1.0)",
+                "specular = rgb(0.0, 0.0, 0.0)",
+            ),
+        ),
+    ] {
+        let imported = phongc::import_mtl(&dir.path().join(library)).unwrap();
+        let original = draw("", scene);
+        let lit = original.chunks(4).filter(|p| p[..3] != [0, 0, 0]).count();
+        assert!(lit > 128 * 128 / 20, "{library}: {lit} pixels lit");
+        assert!(
+            draw(&imported.text, scene) == original,
+            "{library}: the imported materials draw another image"
+        );
+        assert!(imported.text.contains(edit.0), "{}", imported.text);
+        let edited = imported.text.replacen(edit.0, edit.1, 1);
+        assert!(
+            draw(&edited, scene) != original,
+            "{library}: the edit does not show"
+        );
+    }
+}
