@@ -375,3 +375,64 @@ fn concave_faces_of_a_real_model_stay_inside_their_outline() {
     }
     assert!(concave >= 1, "the wall should have a concave face");
 }
+
+/// A real model made into a double-sided shell (every face followed by its twin wound the
+/// other way on the same vertices, as some exporters write thin chairs and leaves): its
+/// smooth normals must not cancel. Drawn one-sided, the twins are culled and the image is
+/// the model's own, bit for bit; summed together, the normals would be zero and it black.
+#[test]
+fn a_double_sided_shell_of_a_real_model_renders_as_the_model() {
+    let gpu = gpu();
+    let dir = tempfile::tempdir().unwrap();
+    let model = String::from_utf8(read("spot.obj")).unwrap();
+    let mut shell = String::new();
+    for line in model.lines() {
+        shell.push_str(line);
+        shell.push('\n');
+        if let Some(corners) = line.strip_prefix("f ") {
+            let reversed: Vec<&str> = corners.split_whitespace().rev().collect();
+            shell.push_str(&format!("f {}\n", reversed.join(" ")));
+        }
+    }
+    std::fs::write(dir.path().join("spot.obj"), &model).unwrap();
+    std::fs::write(dir.path().join("shell.obj"), &shell).unwrap();
+    let scenes = std::fs::read_to_string(corpus().join("spot.phong")).unwrap();
+    let render = |mesh: &str, scene: &str| {
+        let compilation = phongc::compile(vec![phongc::Source {
+            name: "spot.phong".into(),
+            text: scenes.replace("\"spot.obj\"", &format!("\"{mesh}\"")),
+            dir: dir.path().to_path_buf(),
+        }]);
+        assert!(
+            !compilation.has_errors(),
+            "{}",
+            compilation.render_diagnostics()
+        );
+        let scene = compilation.program().unwrap().scene(scene).unwrap().clone();
+        phongc_render::render_gpu::<phongc_gpu::Rgba8>(&gpu, &scene, 128, 128)
+            .unwrap()
+            .image
+    };
+    for scene in ["spot_gouraud", "spot_phong"] {
+        let (original, shelled) = (render("spot.obj", scene), render("shell.obj", scene));
+        let lit = |image: &[u8]| {
+            image
+                .chunks(4)
+                .filter(|p| p[..3].iter().any(|&c| c > 8))
+                .count()
+        };
+        assert!(
+            lit(&original) > 128 * 128 / 10,
+            "{scene}: the model is drawn"
+        );
+        assert_eq!(
+            lit(&shelled),
+            lit(&original),
+            "{scene}: the shell is as lit as the model"
+        );
+        assert!(
+            shelled == original,
+            "{scene}: the shell draws another image than the model"
+        );
+    }
+}

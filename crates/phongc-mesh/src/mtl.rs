@@ -17,7 +17,7 @@
 //! The reader never opens another file; it reports what it accepts but does not apply
 //! as [`MtlWarning`]s and what it cannot read as a located [`MtlError`].
 
-use crate::text::{Lines, ReadFailure, lossy};
+use crate::text::{ReadFailure, SplitFailure, lossy};
 use std::path::Path;
 
 /// The largest MTL file read: a library of thousands of materials is well under it.
@@ -279,7 +279,11 @@ impl std::fmt::Display for MtlWarning {
 
 /// Reads and parses the MTL file at `path` (at most [`MAX_MTL_BYTES`]).
 pub fn read_mtl(path: &Path) -> Result<MtlFile, MtlError> {
-    let bytes = crate::text::read_bounded(path, MAX_MTL_BYTES).map_err(|f| match f {
+    let mut file = MtlFile::default();
+    crate::text::read_statements(path, MAX_MTL_BYTES, &mut |line, text| {
+        statement(&mut file, line, &lossy(text))
+    })
+    .map_err(|f| match f {
         ReadFailure::Io(e) => MtlError {
             line: None,
             kind: MtlErrorKind::Read(e),
@@ -288,35 +292,32 @@ pub fn read_mtl(path: &Path) -> Result<MtlFile, MtlError> {
             line: None,
             kind: MtlErrorKind::TooLarge,
         },
-        ReadFailure::Binary { line } => MtlError {
-            line: Some(line),
-            kind: MtlErrorKind::Binary,
-        },
+        ReadFailure::Split(split) => split_error(split),
     })?;
-    parse_mtl(&bytes)
+    Ok(file)
 }
 
 /// Parses MTL text (any bytes; names that are not UTF-8 are read lossily).
 pub fn parse_mtl(bytes: &[u8]) -> Result<MtlFile, MtlError> {
-    let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
-    if let Some(at) = bytes.iter().position(|&b| b == 0) {
-        return Err(MtlError {
-            line: Some(crate::text::line_of(bytes, at)),
-            kind: MtlErrorKind::Binary,
-        });
-    }
     let mut file = MtlFile::default();
-    let mut lines = Lines {
-        rest: bytes,
-        line: 0,
-    };
-    while let Some((line, text)) = lines.next_statement() {
-        statement(&mut file, line, &lossy(&text)).map_err(|kind| MtlError {
-            line: Some(line),
-            kind,
-        })?;
-    }
+    crate::text::split_statements(bytes, &mut |line, text| {
+        statement(&mut file, line, &lossy(text))
+    })
+    .map_err(split_error)?;
     Ok(file)
+}
+
+fn split_error(failure: SplitFailure<MtlErrorKind>) -> MtlError {
+    let (line, kind) = match failure {
+        SplitFailure::Binary(line) => (line, MtlErrorKind::Binary),
+        // A statement over 16 MiB is in a file over the 16 MiB limit.
+        SplitFailure::TooLong(line) => (line, MtlErrorKind::TooLarge),
+        SplitFailure::Statement(line, kind) => (line, kind),
+    };
+    MtlError {
+        line: Some(line),
+        kind,
+    }
 }
 
 fn warn(file: &mut MtlFile, line: u32, kind: MtlWarningKind) {

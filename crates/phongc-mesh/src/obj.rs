@@ -12,12 +12,14 @@
 //! Faces become triangles by ear clipping (a convex face gives the fan from its first
 //! corner). A corner without `vn` gets the angle-weighted average of the normals of every
 //! face that shares its *position* and smoothing group, whatever their texture
-//! coordinates, groups or objects; under `s off` (or `s 0`) it gets its face's normal.
+//! coordinates, groups or objects, and faces the same way (a face more than 90° from the
+//! sum so far starts a sum of its own: the twin faces of a double-sided shell never
+//! cancel); under `s off` (or `s 0`) it gets its face's normal.
 //! Before any `s` line, faces are smoothed together, as most exporters of scans expect.
 
 use crate::MeshData;
 use crate::normals::{unit_or_zero, weighted_corners};
-use crate::text::{Lines, ReadFailure, lossy};
+use crate::text::{ReadFailure, SplitFailure, lossy};
 use crate::triangulate::{P3, newell_normal, triangulate};
 use std::collections::HashMap;
 use std::hash::{BuildHasherDefault, Hasher};
@@ -103,6 +105,9 @@ pub enum ObjErrorKind {
     /// A NUL byte: not a text file.
     #[error("a NUL byte: this is a binary file, not Wavefront OBJ text")]
     Binary,
+    /// A statement longer than any a real file has (16 MiB).
+    #[error("a statement longer than 16 MiB (a line without an end, or a binary file)")]
+    StatementTooLong,
     /// A statement with the wrong number of values.
     #[error("`{keyword}` takes {expected}, found {found}")]
     WrongCount {
@@ -212,25 +217,35 @@ impl std::fmt::Display for ObjWarning {
 /// Reads and parses the OBJ file at `path`. A binary or endless file (a device, a
 /// pipe) is rejected as soon as its first NUL byte or its size limit is read.
 pub fn read_obj(path: &Path) -> Result<ObjFile, ObjError> {
-    let bytes =
-        crate::text::read_bounded(path, MAX_FILE_BYTES).map_err(|failure| match failure {
-            ReadFailure::Io(e) => ObjError {
-                line: None,
-                kind: ObjErrorKind::Read(e),
-            },
-            ReadFailure::TooLarge => ObjError {
-                line: None,
-                kind: ObjErrorKind::TooLarge,
-            },
-            ReadFailure::Binary { line } => ObjError {
-                line: Some(line),
-                kind: ObjErrorKind::Binary,
-            },
-        })?;
-    let parsed = statements(&bytes)?;
-    // The text is not needed to build the triangles: free it before they take memory.
-    drop(bytes);
+    let mut parsed = Parsed::new();
+    crate::text::read_statements(path, MAX_FILE_BYTES, &mut |line, text| {
+        parsed.statement(line, text)
+    })
+    .map_err(|failure| match failure {
+        ReadFailure::Io(e) => ObjError {
+            line: None,
+            kind: ObjErrorKind::Read(e),
+        },
+        ReadFailure::TooLarge => ObjError {
+            line: None,
+            kind: ObjErrorKind::TooLarge,
+        },
+        ReadFailure::Split(split) => split_error(split),
+    })?;
     parsed.finish()
+}
+
+/// The located error of a statement the splitter or the parser rejected.
+fn split_error(failure: SplitFailure<ObjErrorKind>) -> ObjError {
+    let (line, kind) = match failure {
+        SplitFailure::Binary(line) => (line, ObjErrorKind::Binary),
+        SplitFailure::TooLong(line) => (line, ObjErrorKind::StatementTooLong),
+        SplitFailure::Statement(line, kind) => (line, kind),
+    };
+    ObjError {
+        line: Some(line),
+        kind,
+    }
 }
 
 const NONE: u32 = u32::MAX;
@@ -279,33 +294,10 @@ struct Parsed {
 
 /// Parses OBJ text (any bytes; see the module documentation for what is accepted).
 pub fn parse_obj(bytes: &[u8]) -> Result<ObjFile, ObjError> {
-    statements(bytes)?.finish()
-}
-
-/// Every statement read, not yet turned into triangles.
-fn statements(bytes: &[u8]) -> Result<Parsed, ObjError> {
-    let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
-    if let Some(at) = bytes.iter().position(|&b| b == 0) {
-        return Err(ObjError {
-            line: Some(crate::text::line_of(bytes, at)),
-            kind: ObjErrorKind::Binary,
-        });
-    }
-    let mut parsed = Parsed {
-        groups: HashMap::from([(u64::MAX, 0)]),
-        ..Parsed::default()
-    };
-    let mut lines = Lines {
-        rest: bytes,
-        line: 0,
-    };
-    while let Some((line, text)) = lines.next_statement() {
-        parsed.statement(line, &text).map_err(|kind| ObjError {
-            line: Some(line),
-            kind,
-        })?;
-    }
-    Ok(parsed)
+    let mut parsed = Parsed::new();
+    crate::text::split_statements(bytes, &mut |line, text| parsed.statement(line, text))
+        .map_err(split_error)?;
+    parsed.finish()
 }
 
 fn number(token: &[u8]) -> Result<f64, ObjErrorKind> {
@@ -356,6 +348,13 @@ const FREE_FORM: &[&[u8]] = &[
 ];
 
 impl Parsed {
+    fn new() -> Self {
+        Parsed {
+            groups: HashMap::from([(u64::MAX, 0)]),
+            ..Parsed::default()
+        }
+    }
+
     fn statement(&mut self, line: u32, text: &[u8]) -> Result<(), ObjErrorKind> {
         let mut tokens = text
             .split(|b| b.is_ascii_whitespace())
@@ -623,16 +622,17 @@ impl Parsed {
         let single_group = smoothing.all(|s| Some(s) == first);
         let mut slots = SmoothSlots::new(single_group, self.positions.len());
         let mut sums: Vec<P3> = Vec::new();
-        self.accumulate_smooth_normals(&triangles, &mut slots, &mut sums);
+        let corner_slots = self.accumulate_smooth_normals(&triangles, &mut slots, &mut sums);
         let splits = self
             .corners
             .iter()
             .any(|c| c.uv != NONE || c.normal != NONE)
-            || self.faces.iter().any(|f| f.smoothing == FACETED);
+            || self.faces.iter().any(|f| f.smoothing == FACETED)
+            || slots.has_opposed();
         if single_group && !splits {
             return Ok(self.one_vertex_per_position(&triangles, &slots, &sums, parts));
         }
-        let mesh = self.indexed_mesh(&triangles, &mut slots, &mut sums);
+        let mesh = self.indexed_mesh(&triangles, &corner_slots, &mut slots, &mut sums);
         Ok(ObjFile {
             mesh,
             warnings: self.warnings,
@@ -697,15 +697,17 @@ impl Parsed {
     }
 
     /// Adds each smooth triangle's angle-weighted normal to the sum of every corner of it
-    /// that has no `vn`, per (position, smoothing group) slot.
+    /// that has no `vn`, per (position, smoothing group, orientation) slot; returns the
+    /// slot of each triangle corner ([`NONE`] where it has a `vn` or the triangle none).
     fn accumulate_smooth_normals(
         &self,
         triangles: &[[u32; 4]],
         slots: &mut SmoothSlots,
         sums: &mut Vec<P3>,
-    ) {
+    ) -> Vec<u32> {
         let point = |corner: &Corner| self.point(corner);
-        for &[f, c0, c1, c2] in triangles {
+        let mut corner_slots = vec![NONE; triangles.len() * 3];
+        for (t, &[f, c0, c1, c2]) in triangles.iter().enumerate() {
             let face = &self.faces[f as usize];
             if face.smoothing == FACETED {
                 continue;
@@ -719,9 +721,10 @@ impl Parsed {
             else {
                 continue;
             };
-            for (corner, angle) in corners.iter().zip(angles) {
+            for (k, (corner, angle)) in corners.iter().zip(angles).enumerate() {
                 if corner.normal == NONE {
-                    let slot = slots.get(corner.position, face.smoothing, sums);
+                    let slot = slots.oriented(corner.position, face.smoothing, normal, sums);
+                    corner_slots[3 * t + k] = slot;
                     let sum = &mut sums[slot as usize];
                     for k in 0..3 {
                         sum[k] += angle * normal[k];
@@ -729,6 +732,7 @@ impl Parsed {
                 }
             }
         }
+        corner_slots
     }
 
     /// One output vertex per distinct (position, uv, normal source): a `vn`, a faceted
@@ -736,6 +740,7 @@ impl Parsed {
     fn indexed_mesh(
         &self,
         triangles: &[[u32; 4]],
+        corner_slots: &[u32],
         slots: &mut SmoothSlots,
         sums: &mut Vec<P3>,
     ) -> MeshData {
@@ -755,46 +760,51 @@ impl Parsed {
         let mut mesh = MeshData::default();
         let mut vertex_of: HashMap<(u32, u32, u64), u32, BuildHasherDefault<MixHasher>> =
             HashMap::default();
-        let mut output_index = |face: u32, c: u32, mesh: &mut MeshData, slots: &mut SmoothSlots| {
-            let corner = self.corners[c as usize];
-            let smoothing = self.faces[face as usize].smoothing;
-            let (key, normal) = if corner.normal != NONE {
-                (
-                    u64::from(corner.normal),
-                    self.normals[corner.normal as usize],
-                )
-            } else if smoothing == FACETED {
-                (
-                    1 << 32 | u64::from(face),
-                    faceted[face as usize].map(|x| x as f32),
-                )
-            } else {
-                let slot = slots.get(corner.position, smoothing, sums);
-                (
-                    2 << 32 | u64::from(slot),
-                    unit_or_zero(sums[slot as usize]).map(|x| x as f32),
-                )
+        let mut output_index =
+            |face: u32, c: u32, slot: u32, mesh: &mut MeshData, slots: &mut SmoothSlots| {
+                let corner = self.corners[c as usize];
+                let smoothing = self.faces[face as usize].smoothing;
+                let (key, normal) = if corner.normal != NONE {
+                    (
+                        u64::from(corner.normal),
+                        self.normals[corner.normal as usize],
+                    )
+                } else if smoothing == FACETED {
+                    (
+                        1 << 32 | u64::from(face),
+                        faceted[face as usize].map(|x| x as f32),
+                    )
+                } else {
+                    // A degenerate triangle added to no sum: its corner takes the position's.
+                    let slot = match slot {
+                        NONE => slots.get(corner.position, smoothing, sums),
+                        slot => slot,
+                    };
+                    (
+                        2 << 32 | u64::from(slot),
+                        unit_or_zero(sums[slot as usize]).map(|x| x as f32),
+                    )
+                };
+                *vertex_of
+                    .entry((corner.position, corner.uv, key))
+                    .or_insert_with(|| {
+                        let p = corner.position as usize;
+                        mesh.positions.push(self.positions[p]);
+                        mesh.normals.push(normal);
+                        mesh.colors
+                            .push(self.colors.get(p).copied().unwrap_or([1.0; 3]));
+                        mesh.uvs.push(if corner.uv == NONE {
+                            [0.0; 2]
+                        } else {
+                            self.uvs[corner.uv as usize]
+                        });
+                        (mesh.positions.len() - 1) as u32
+                    })
             };
-            *vertex_of
-                .entry((corner.position, corner.uv, key))
-                .or_insert_with(|| {
-                    let p = corner.position as usize;
-                    mesh.positions.push(self.positions[p]);
-                    mesh.normals.push(normal);
-                    mesh.colors
-                        .push(self.colors.get(p).copied().unwrap_or([1.0; 3]));
-                    mesh.uvs.push(if corner.uv == NONE {
-                        [0.0; 2]
-                    } else {
-                        self.uvs[corner.uv as usize]
-                    });
-                    (mesh.positions.len() - 1) as u32
-                })
-        };
         mesh.indices.reserve(triangles.len() * 3);
-        for &[f, c0, c1, c2] in triangles {
-            for c in [c0, c1, c2] {
-                let index = output_index(f, c, &mut mesh, slots);
+        for (t, &[f, c0, c1, c2]) in triangles.iter().enumerate() {
+            for (k, c) in [c0, c1, c2].into_iter().enumerate() {
+                let index = output_index(f, c, corner_slots[3 * t + k], &mut mesh, slots);
                 mesh.indices.push(index);
             }
         }
@@ -845,11 +855,15 @@ impl Parsed {
 }
 
 /// Where a (position, smoothing group)'s normal sum is kept: indexed by position alone
-/// when the file has one smoothing group (the common case), hashed otherwise.
+/// when the file has one smoothing group (the common case), hashed otherwise; and, for
+/// faces that face away from that sum (a double-sided shell: each face has a twin wound
+/// the other way on the same vertices), further sums, so that opposite faces never
+/// cancel each other to a zero normal.
 struct SmoothSlots {
     single: bool,
     by_position: Vec<u32>,
     hashed: HashMap<(u32, u32), u32, BuildHasherDefault<MixHasher>>,
+    opposed: HashMap<(u32, u32), Vec<u32>, BuildHasherDefault<MixHasher>>,
 }
 
 impl SmoothSlots {
@@ -862,7 +876,35 @@ impl SmoothSlots {
                 Vec::new()
             },
             hashed: HashMap::default(),
+            opposed: HashMap::default(),
         }
+    }
+
+    /// The slot a face of unit-or-weighted `normal` adds to at (`position`, `group`): the
+    /// first slot whose sum it does not face away from (at most 90° from it), a new one
+    /// where it faces away from all of them.
+    fn oriented(&mut self, position: u32, group: u32, normal: P3, sums: &mut Vec<P3>) -> u32 {
+        let agrees = |slot: u32, sums: &[P3]| {
+            let sum = sums[slot as usize];
+            sum[0] * normal[0] + sum[1] * normal[1] + sum[2] * normal[2] >= 0.0
+        };
+        let first = self.get(position, group, sums);
+        if agrees(first, sums) {
+            return first;
+        }
+        let others = self.opposed.entry((position, group)).or_default();
+        if let Some(&slot) = others.iter().find(|&&slot| agrees(slot, sums)) {
+            return slot;
+        }
+        sums.push([0.0; 3]);
+        let slot = (sums.len() - 1) as u32;
+        others.push(slot);
+        slot
+    }
+
+    /// Whether some position has faces in more than one orientation.
+    fn has_opposed(&self) -> bool {
+        !self.opposed.is_empty()
     }
 
     fn get(&mut self, position: u32, group: u32, sums: &mut Vec<P3>) -> u32 {

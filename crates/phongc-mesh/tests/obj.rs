@@ -497,3 +497,27 @@ fn warning_summary(parsed: &phongc_mesh::ObjFile) -> Vec<(u32, usize, ObjWarning
         .map(|w| (w.line, w.count, w.kind.clone()))
         .collect()
 }
+
+#[test]
+fn a_double_sided_shell_keeps_a_normal_for_each_side() {
+    // A square and its twin wound the other way on the same vertices, as some exporters
+    // write thin chairs and leaves: smoothing them together would sum to zero.
+    let file = format!("{SQUARE}f 1 2 3 4\nf 4 3 2 1\n");
+    let parsed = parse_obj(file.as_bytes()).expect("parses");
+    let mesh = &parsed.mesh;
+    assert_eq!(mesh.triangle_count(), 4);
+    for (t, triangle) in mesh.indices.chunks(3).enumerate() {
+        let expected = if t < 2 { 1.0 } else { -1.0 };
+        for &i in triangle {
+            assert_eq!(
+                mesh.normals[i as usize],
+                [0.0, 0.0, expected],
+                "triangle {t}"
+            );
+        }
+    }
+    // A smoothed corner of faces at right angles is still one vertex with one normal.
+    let corner = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\n";
+    let parsed = parse_obj(corner.as_bytes()).expect("parses");
+    assert_eq!(parsed.mesh.vertex_count(), 4);
+}
