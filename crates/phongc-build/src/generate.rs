@@ -262,7 +262,7 @@ fn sampler_descriptor(out: &mut String, shader: &CompiledShader) {
 }
 
 const SAMPLER_DESCRIPTOR: &str = r#"    /// The sampler `texture_sampler` is for: bilinear, `repeat`, level 0, as phongc's
-    /// renderers and its CPU reference sample (texel values linear, no sRGB decoding).
+    /// renderers and its CPU reference sample (with the texture bound as `Rgba8UnormSrgb`: decoded to linear before filtering).
     pub const SAMPLER: wgpu::SamplerDescriptor<'static> = wgpu::SamplerDescriptor {
         label: Some("phongc material sampler"),
         address_mode_u: wgpu::AddressMode::Repeat,
@@ -389,7 +389,7 @@ fn bind_group(out: &mut String, shader: &CompiledShader) {
                 "wgpu::BufferBinding<'a>",
             ),
             BindingKind::Texture(_) => (
-                "An RGBA8 UNORM 2D texture, one level.".to_string(),
+                "An sRGB-encoded RGBA8 2D texture (`Rgba8UnormSrgb`: the sampler decodes it to linear), one level.".to_string(),
                 "&'a wgpu::TextureView",
             ),
             BindingKind::Sampler => (

@@ -43,7 +43,8 @@ impl TextureCache {
     }
 }
 
-/// Uploads `texture` as `Rgba8Unorm` with one mip level (linear values, no sRGB decoding).
+/// Uploads `texture` as `Rgba8UnormSrgb` with one mip level: a colour map is
+/// sRGB-encoded, and the sampler decodes each texel to linear before it filters.
 fn upload(device: &wgpu::Device, queue: &wgpu::Queue, texture: &Texture) -> wgpu::TextureView {
     let size = wgpu::Extent3d {
         width: texture.width,
@@ -56,7 +57,7 @@ fn upload(device: &wgpu::Device, queue: &wgpu::Queue, texture: &Texture) -> wgpu
         mip_level_count: 1,
         sample_count: 1,
         dimension: wgpu::TextureDimension::D2,
-        format: wgpu::TextureFormat::Rgba8Unorm,
+        format: wgpu::TextureFormat::Rgba8UnormSrgb,
         usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
         view_formats: &[],
     });

@@ -1,5 +1,6 @@
 //! Texture sampling as the GPU's sampler is configured (`phongc_scene::texture` states the
-//! rule): bilinear, repeat, one level, linear texel values. Written from the rule, in f64.
+//! rule): bilinear, repeat, one level, each texel decoded from sRGB to linear before it is
+//! filtered (Vulkan's order). Written from the rule, in f64.
 
 use glam::{DVec2, DVec3};
 use phongc_check::{Coefficient, Scene};
@@ -36,11 +37,22 @@ impl Textures {
     }
 }
 
+/// An 8-bit sRGB-encoded value as linear light (IEC 61966-2-1, the transfer function
+/// Vulkan's `_SRGB` formats decode with).
+fn srgb_to_linear(encoded: u8) -> f64 {
+    let c = f64::from(encoded) / 255.0;
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
+}
+
 fn texel(texture: &Texture, x: i64, y: i64) -> DVec3 {
     let (w, h) = (i64::from(texture.width), i64::from(texture.height));
     let (x, y) = (x.rem_euclid(w), y.rem_euclid(h));
     let [r, g, b, _] = texture.texels[(y * w + x) as usize];
-    DVec3::new(f64::from(r), f64::from(g), f64::from(b)) / 255.0
+    DVec3::new(srgb_to_linear(r), srgb_to_linear(g), srgb_to_linear(b))
 }
 
 /// The RGB of `texture` at `uv`; black for a UV that is not finite.

@@ -127,6 +127,10 @@ struct BindingRecord {
     /// Bytes, for a uniform buffer.
     #[serde(skip_serializing_if = "Option::is_none")]
     size: Option<u32>,
+    /// For a texture, the format to bind it as: a colour map is sRGB-encoded, decoded to
+    /// linear by the sampler.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    texel_format: Option<&'static str>,
     /// The uniform block or combined sampler each GLSL stage declares for it; null where
     /// no GLSL was written.
     glsl: Option<GlslBinding>,
@@ -200,6 +204,7 @@ fn binding(b: &Binding, glsl: Option<&[GlslStage; 2]>) -> BindingRecord {
             BindingKind::LightLists => "array<u32>".into(),
         },
         size: b.layout().map(|l| l.size),
+        texel_format: matches!(b.kind, BindingKind::Texture(_)).then_some("rgba8unorm-srgb"),
     }
 }
 
