@@ -436,3 +436,98 @@ fn a_double_sided_shell_of_a_real_model_renders_as_the_model() {
         );
     }
 }
+
+/// A georeferenced model: Spot moved millions of units out in its file and brought back
+/// by its `translate`, as survey and city models come. Its positions are kept relative to
+/// its first vertex in f64 until its transform is applied, so it draws as Spot at the
+/// origin does (within a level of f32 rounding) and cross-checks; read as f32 at 4.2e6,
+/// where f32's step is a quarter of a unit, its 1.2-unit body would be rubble.
+#[test]
+fn a_georeferenced_model_draws_as_the_model_at_the_origin() {
+    let gpu = gpu();
+    let dir = tempfile::tempdir().unwrap();
+    let offset = [4.2e6, -3.1e6, 1.5e6];
+    let model = String::from_utf8(read("spot.obj")).unwrap();
+    let mut moved = String::new();
+    for line in model.lines() {
+        match line.strip_prefix("v ") {
+            Some(rest) => {
+                let p: Vec<f64> = rest
+                    .split_whitespace()
+                    .map(|c| c.parse().unwrap())
+                    .collect();
+                moved.push_str(&format!(
+                    "v {} {} {}\n",
+                    p[0] + offset[0],
+                    p[1] + offset[1],
+                    p[2] + offset[2]
+                ));
+            }
+            None => {
+                moved.push_str(line);
+                moved.push('\n');
+            }
+        }
+    }
+    std::fs::write(dir.path().join("spot.obj"), &model).unwrap();
+    std::fs::write(dir.path().join("far.obj"), &moved).unwrap();
+    let (scale, translate) = (0.922146, [0.0, -0.0999892, -0.17525]);
+    let far = [0, 1, 2].map(|k| translate[k] - scale * offset[k]);
+    let scene = |mesh: &str, t: [f64; 3]| {
+        format!(
+            "scene s {{\n    ambient = rgb(0.2, 0.2, 0.2)\n    \
+             camera {{ eye = (1.51317, 1.26098, 2.52195); target = (0, 0, 0); fov = 42; near = 0.5; far = 10 }}\n    \
+             light sun {{ direction = (-1, -1.5, -0.7); color = rgb(0.9, 0.9, 0.9) }}\n    \
+             object model {{ mesh = \"{mesh}\"; material = gold; model = phong; scale = {scale}; translate = ({}, {}, {}) }}\n}}\n",
+            t[0], t[1], t[2]
+        )
+    };
+    let checked = |text: String| {
+        let compilation = phongc::compile(vec![phongc::Source {
+            name: "s.phong".into(),
+            text,
+            dir: dir.path().to_path_buf(),
+        }]);
+        assert!(
+            !compilation.has_errors(),
+            "{}",
+            compilation.render_diagnostics()
+        );
+        compilation.program().unwrap().scene("s").unwrap().clone()
+    };
+    let (near, far) = (
+        checked(scene("spot.obj", translate)),
+        checked(scene("far.obj", far)),
+    );
+    let size = 256;
+    let image = |scene: &phongc::program::Scene| {
+        phongc_render::render_gpu::<phongc_gpu::Rgba8>(&gpu, scene, size, size)
+            .unwrap()
+            .image
+    };
+    let (at_origin, far_out) = (image(&near), image(&far));
+    // Where both drew the model (the background is black): a silhouette pixel whose
+    // centre is within f32 rounding of an edge may be covered in one and not the other.
+    let drawn =
+        |image: &[u8]| -> Vec<bool> { image.chunks(4).map(|p| p[..3] != [0, 0, 0]).collect() };
+    let (a, b) = (drawn(&at_origin), drawn(&far_out));
+    let both: Vec<bool> = a.iter().zip(&b).map(|(a, b)| *a && *b).collect();
+    let covered = a.iter().filter(|&&d| d).count();
+    let differ = a.iter().zip(&b).filter(|(a, b)| a != b).count();
+    assert!(covered > (size * size) as usize / 10, "the model is drawn");
+    assert!(
+        differ * 1000 <= covered,
+        "{differ} of {covered} pixels covered in one image only"
+    );
+    let c = phongc_image::compare(&far_out, &at_origin, &both);
+    println!(
+        "far against near: {} compared, max {} levels, {:.4}% over 1, {differ} silhouette pixels differ",
+        c.compared,
+        c.max_abs,
+        100.0 * c.share_over_one
+    );
+    let failures = phongc_render::judge(&c, covered, None, &phongc_render::Bound::SAME_IMAGE);
+    assert!(failures.is_empty(), "{failures:?}");
+    let check = phongc_render::cross_check(&gpu, &far, size, size).unwrap();
+    assert!(check.failures().is_empty(), "{:?}", check.failures());
+}

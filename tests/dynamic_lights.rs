@@ -244,7 +244,7 @@ impl Cut<'_> {
                 phongc::program::Mesh::Plane => None,
                 _ => {
                     let mesh = phongc_scene::build_mesh(&o.mesh);
-                    let model = phongc_scene::model_matrix(&o.transform);
+                    let model = phongc_scene::object_matrix(o);
                     Some(
                         mesh.positions
                             .iter()

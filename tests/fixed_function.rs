@@ -236,10 +236,7 @@ fn draw(scene: &Scene) -> Vec<u8> {
                 GL_BACK,
                 object.back_material.as_ref().unwrap_or(&object.material),
             );
-            f.matrix(
-                GL_MODELVIEW,
-                view * phongc_scene::model_matrix(&object.transform),
-            );
+            f.matrix(GL_MODELVIEW, view * phongc_scene::object_matrix(object));
             let mesh = phongc_scene::build_mesh(&object.mesh);
             (f.vertex_pointer)(3, glow::FLOAT, 0, mesh.positions.as_ptr().cast());
             (f.normal_pointer)(glow::FLOAT, 0, mesh.normals.as_ptr().cast());

@@ -192,7 +192,7 @@ fn draw_as(file: &str, scene_name: &str, host: Host) -> (Vec<u8>, Scene) {
                 uniforms.push((number, phongc_host::uniform_bytes(&records).unwrap()));
             }
             let eye = DVec3::from(scene.camera.eye);
-            let model = phongc_scene::model_matrix(&object.transform);
+            let model = phongc_scene::object_matrix(object);
             let clip = gl_view_projection(&scene);
             for binding in &interface.bindings {
                 let layout = match &binding.kind {

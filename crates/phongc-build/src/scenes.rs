@@ -142,7 +142,8 @@ fn object_item(
     let _ = writeln!(
         out,
         "                transform: Transform {{ translate: {}, rotate_degrees: {}, scale: {} }},",
-        f64s(t.translate),
+        // Where the transform puts the mesh's origin: its positions are relative to it.
+        f64s(phongc_scene::object_translate(object)),
         f64s(t.rotate_degrees),
         f64s(t.scale)
     );
@@ -303,7 +304,9 @@ pub mod scenes {
     }
 
     /// Scale, then rotate about X, Y, Z (degrees), then translate
-    /// (`phongc_host::matrices::model_matrix(translate, rotate_degrees, scale)`).
+    /// (`phongc_host::matrices::model_matrix(translate, rotate_degrees, scale)`), for the
+    /// mesh's positions as given: an OBJ mesh's are relative to its first vertex, and
+    /// `translate` is where the object's transform puts that vertex (computed in f64).
     #[derive(Clone, Copy, Debug, PartialEq)]
     pub struct Transform {
         /// The translation.

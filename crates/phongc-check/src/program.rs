@@ -551,3 +551,15 @@ pub struct ObjMesh {
     /// Its triangles, shared by every object that names the file.
     pub data: Arc<phongc_mesh::MeshData>,
 }
+
+impl Mesh {
+    /// The object-space point its positions are relative to
+    /// ([`phongc_mesh::MeshData::origin`]): an OBJ's first vertex, zero for the built-in
+    /// meshes.
+    pub fn origin(&self) -> [f64; 3] {
+        match self {
+            Mesh::Obj(obj) => obj.data.origin,
+            _ => [0.0; 3],
+        }
+    }
+}

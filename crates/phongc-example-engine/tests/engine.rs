@@ -127,7 +127,7 @@ fn the_generated_scenes_are_the_programs() {
             assert_eq!(
                 g.transform,
                 scenes::Transform {
-                    translate: t.translate,
+                    translate: phongc_scene::object_translate(o),
                     rotate_degrees: t.rotate_degrees,
                     scale: t.scale,
                 }

@@ -133,7 +133,7 @@ impl SceneLights {
 /// A sphere holding `object`'s mesh in world space.
 fn object_bounds(object: &phongc::program::Object) -> (DVec3, f64) {
     let mesh = phongc_scene::build_mesh(&object.mesh);
-    let model: DMat4 = phongc_scene::model_matrix(&object.transform);
+    let model: DMat4 = phongc_scene::object_matrix(object);
     let points: Vec<DVec3> = mesh
         .positions
         .iter()

@@ -272,7 +272,7 @@ fn buffers(
     lights: Option<LightUniforms>,
 ) -> Vec<(u32, Vec<u8>)> {
     let camera = phongc_scene::camera_matrices(&scene.camera, width, height);
-    let model = phongc_scene::model_matrix(&object.transform);
+    let model = phongc_scene::object_matrix(object);
     let origin = match space {
         Space::CameraRelative => camera.eye,
         Space::World => DVec3::ZERO,

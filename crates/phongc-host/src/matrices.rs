@@ -55,6 +55,22 @@ pub fn model_matrix(translate: [f64; 3], rotate_degrees: [f64; 3], scale: [f64; 
         * DMat4::from_scale(DVec3::from(scale))
 }
 
+/// The translation of an object whose mesh positions are relative to `origin` (a mesh
+/// far from its file's origin): where its transform puts `origin`, in f64. A model matrix
+/// from it and the same rotation and scale takes the mesh's positions where
+/// `model_matrix` takes `origin + position`, with the large offsets cancelled in f64
+/// before anything is rounded to f32.
+pub fn origin_translate(
+    translate: [f64; 3],
+    rotate_degrees: [f64; 3],
+    scale: [f64; 3],
+    origin: [f64; 3],
+) -> [f64; 3] {
+    model_matrix(translate, rotate_degrees, scale)
+        .transform_point3(DVec3::from(origin))
+        .to_array()
+}
+
 /// The inverse transpose of the model matrix's upper 3×3: transforms normals.
 pub fn normal_matrix(model: &DMat4) -> DMat3 {
     DMat3::from_mat4(*model).inverse().transpose()

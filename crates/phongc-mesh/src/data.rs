@@ -4,7 +4,7 @@
 /// faces are counter-clockwise.
 #[derive(Clone, Default, PartialEq)]
 pub struct MeshData {
-    /// Positions in object space.
+    /// Positions in object space, relative to `origin`.
     pub positions: Vec<[f32; 3]>,
     /// Normals in object space (unit length for built-in meshes; as written for OBJ `vn`).
     pub normals: Vec<[f32; 3]>,
@@ -15,6 +15,11 @@ pub struct MeshData {
     pub uvs: Vec<[f32; 2]>,
     /// Three indices per triangle.
     pub indices: Vec<u32>,
+    /// The object-space point the positions are relative to, in f64: an OBJ's first
+    /// vertex, so that a model far from its file's origin (a georeferenced scan at 4.2e6)
+    /// keeps f32's precision in its positions; zero for the built-in meshes. Object space
+    /// is `origin + position`; a renderer folds it into the model matrix in f64.
+    pub origin: [f64; 3],
 }
 
 impl MeshData {
@@ -37,6 +42,12 @@ impl MeshData {
         self.indices.len() / 3
     }
 
+    /// Vertex `i`'s position in object space (`origin + positions[i]`), in f64.
+    pub fn object_position(&self, i: usize) -> [f64; 3] {
+        let p = self.positions[i];
+        [0, 1, 2].map(|k| self.origin[k] + f64::from(p[k]))
+    }
+
     /// How many vertices.
     pub fn vertex_count(&self) -> usize {
         self.positions.len()
@@ -45,7 +56,10 @@ impl MeshData {
     /// The triangles of `indices` (a range of `self.indices`, such as a part's) as a mesh
     /// of its own, holding only the vertices they use, in order of first use.
     pub fn part(&self, indices: std::ops::Range<u32>) -> MeshData {
-        let mut part = MeshData::default();
+        let mut part = MeshData {
+            origin: self.origin,
+            ..MeshData::default()
+        };
         let mut new_index = vec![u32::MAX; self.positions.len()];
         for &i in &self.indices[indices.start as usize..indices.end as usize] {
             let slot = &mut new_index[i as usize];

@@ -290,6 +290,8 @@ struct Parsed {
     /// The `usemtl` in force, and its line.
     material: Option<(String, u32)>,
     mtllibs: Vec<(u32, String)>,
+    /// The first vertex: what the positions are relative to.
+    origin: Option<[f64; 3]>,
 }
 
 /// Parses OBJ text (any bytes; see the module documentation for what is accepted).
@@ -371,7 +373,9 @@ impl Parsed {
                         return Err(ObjErrorKind::CoordinateOutOfRange(lossy(text)));
                     }
                 }
-                let p = [values[0], values[1], values[2]].map(|c| c as f32);
+                // Relative to the first vertex, in f64, then rounded once.
+                let origin = *self.origin.get_or_insert([values[0], values[1], values[2]]);
+                let p = [0, 1, 2].map(|k| (values[k] - origin[k]) as f32);
                 let color = match count {
                     3 | 4 => None,
                     6 => {
@@ -757,7 +761,10 @@ impl Parsed {
                 unit_or_zero(newell_normal(&points))
             })
             .collect();
-        let mut mesh = MeshData::default();
+        let mut mesh = MeshData {
+            origin: self.origin.unwrap_or_default(),
+            ..MeshData::default()
+        };
         let mut vertex_of: HashMap<(u32, u32, u64), u32, BuildHasherDefault<MixHasher>> =
             HashMap::default();
         let mut output_index =
@@ -846,6 +853,7 @@ impl Parsed {
                 },
                 uvs: vec![[0.0; 2]; n],
                 indices,
+                origin: self.origin.unwrap_or_default(),
             },
             warnings: self.warnings,
             parts,

@@ -318,10 +318,8 @@ fn angle_weighting_makes_normals_independent_of_how_a_face_is_split() {
     // weighting gives (1, 1, 1)/√3 each time.
     let v = "v 0 1 1\nv 1 1 1\nv 1 0 1\nv 0 0 1\nv 1 1 0\nv 1 0 0\nv 0 1 0\nv 0.5 1 0.5\n";
     let corner = |m: &MeshData| {
-        let i = m
-            .positions
-            .iter()
-            .position(|p| *p == [1.0, 1.0, 1.0])
+        let i = (0..m.vertex_count())
+            .position(|i| m.object_position(i) == [1.0, 1.0, 1.0])
             .expect("corner");
         m.normals[i]
     };

@@ -9,8 +9,7 @@ use crate::sampling::Textures;
 use glam::{DMat3, DMat4, DVec3};
 use phongc_check::{Model, Object, Scene};
 use phongc_scene::{
-    CameraMatrices, MeshData, TextureError, build_mesh, camera_matrices, model_matrix,
-    normal_matrix,
+    CameraMatrices, MeshData, TextureError, build_mesh, camera_matrices, normal_matrix,
 };
 use rayon::prelude::*;
 use std::sync::Arc;
@@ -65,7 +64,7 @@ impl SceneGeometry {
                 .objects
                 .iter()
                 .map(|object| {
-                    let model = model_matrix(&object.transform);
+                    let model = phongc_scene::object_matrix(object);
                     ObjectGeometry {
                         mesh: build_mesh(&object.mesh),
                         model,

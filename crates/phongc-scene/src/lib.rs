@@ -10,6 +10,9 @@ mod matrices;
 mod mesh;
 pub mod texture;
 
-pub use matrices::{CameraMatrices, camera_matrices, mirrors, model_matrix, normal_matrix};
+pub use matrices::{
+    CameraMatrices, camera_matrices, mirrors, model_matrix, normal_matrix, object_matrix,
+    object_translate,
+};
 pub use mesh::{MeshData, build_mesh};
 pub use texture::{Texture, TextureError, load_texture};

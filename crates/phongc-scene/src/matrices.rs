@@ -1,5 +1,5 @@
 use glam::{DMat3, DMat4};
-use phongc_check::{Camera, Transform};
+use phongc_check::{Camera, Object, Transform};
 
 pub use phongc_host::matrices::CameraMatrices;
 
@@ -26,6 +26,26 @@ pub fn model_matrix(transform: &Transform) -> DMat4 {
         transform.translate,
         transform.rotate_degrees,
         transform.scale,
+    )
+}
+
+/// Object → world for `object`'s mesh as built (`build_mesh`), whose positions are
+/// relative to its origin: the transform's translation moved by the origin in f64
+/// (`phongc_host::matrices::origin_translate`). For a built-in mesh it is
+/// [`model_matrix`].
+pub fn object_matrix(object: &Object) -> DMat4 {
+    let t = &object.transform;
+    phongc_host::matrices::model_matrix(object_translate(object), t.rotate_degrees, t.scale)
+}
+
+/// The translation of [`object_matrix`].
+pub fn object_translate(object: &Object) -> [f64; 3] {
+    let t = &object.transform;
+    phongc_host::matrices::origin_translate(
+        t.translate,
+        t.rotate_degrees,
+        t.scale,
+        object.mesh.origin(),
     )
 }
 

@@ -1,0 +1,155 @@
+//! What real assets cost (issue 23): decoding a texture, per megapixel, as `check` (its
+//! header) and both renderers (its texels) do; and the frame time of a real asset with its
+//! colour map against the same asset without it, and of a multi-material asset drawn part
+//! by part against the same mesh in one material. Medians of interleaved warm frames at
+//! 512², in one run, reading the image back included.
+//!
+//! Run: `cargo bench -p phongc-render --bench assets` (`-- quick` for fewer repeats).
+
+use phongc_gpu::{Gpu, Rgba8};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+const SIZE: u32 = 512;
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+fn corpus() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/corpus")
+}
+
+/// A `side`² image of smooth gradients and noise (what photographs compress like).
+fn test_image(side: u32) -> image::RgbaImage {
+    let mut state = 0x2545_f491_4f6c_dd1du64;
+    image::RgbaImage::from_fn(side, side, |x, y| {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        let noise = (state >> 59) as u8;
+        let r = ((x * 255) / side) as u8;
+        let g = ((y * 255) / side) as u8;
+        image::Rgba([r.wrapping_add(noise), g, r ^ g, 255])
+    })
+}
+
+fn time_ms(repeats: usize, mut f: impl FnMut()) -> f64 {
+    median(
+        (0..repeats)
+            .map(|_| {
+                let s = Instant::now();
+                f();
+                s.elapsed().as_secs_f64() * 1e3
+            })
+            .collect(),
+    )
+}
+
+fn main() {
+    let quick = std::env::args().any(|a| a == "quick");
+    let repeats = if quick { 3 } else { 11 };
+    let dir = std::env::temp_dir().join(format!("phongc-bench-assets-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("a temporary directory");
+
+    println!("| image | size | header (check) | decode | decode per megapixel |");
+    println!("|---|---|---|---|---|");
+    let side = 2048;
+    let generated = test_image(side);
+    let png = dir.join("noise.png");
+    let jpeg = dir.join("noise.jpg");
+    generated.save(&png).expect("writes the PNG");
+    image::DynamicImage::ImageRgba8(generated)
+        .into_rgb8()
+        .save(&jpeg)
+        .expect("writes the JPEG");
+    let files = [
+        (png, format!("{side}² PNG (generated)")),
+        (jpeg, format!("{side}² JPEG (generated)")),
+        (
+            corpus().join("mtl/fuze uv.jpg"),
+            "fuze uv.jpg (corpus)".into(),
+        ),
+    ];
+    for (path, name) in &files {
+        let (w, h) = phongc_mesh::texture::texture_size(path).expect("an image");
+        let header = time_ms(repeats, || {
+            phongc_mesh::texture::texture_size(path).expect("an image");
+        });
+        let decode = time_ms(repeats, || {
+            phongc_mesh::texture::load_texture(path).expect("decodes");
+        });
+        let megapixels = f64::from(w) * f64::from(h) / 1e6;
+        println!(
+            "| {name} | {w}×{h} | {header:.3} ms | {decode:.1} ms | {:.1} ms |",
+            decode / megapixels
+        );
+    }
+    std::fs::remove_dir_all(&dir).ok();
+
+    let gpu = Gpu::new().expect("a Vulkan adapter (lavapipe: apt-get install mesa-vulkan-drivers)");
+    let sources = phongc::load_sources(&[corpus().join("mtl/assets.phong")]).expect("readable");
+    let compilation = phongc::compile(sources);
+    let program = compilation.program().expect("the assets check");
+    let textured = program
+        .scene("fuze_label_phong")
+        .expect("the scene")
+        .clone();
+    // The same asset without its map: kd the map's mean colour.
+    let mut plain = textured.clone();
+    for object in &mut plain.objects {
+        object.material.diffuse = phongc::program::Coefficient::Constant([0.6, 0.3, 0.3]);
+        object.material.ambient = phongc::program::Coefficient::Constant([0.12, 0.06, 0.06]);
+    }
+    let parts = program
+        .scene("cornell_mtl_phong")
+        .expect("the scene")
+        .clone();
+    // The same mesh in one material, one draw.
+    let mut whole = parts.clone();
+    let mesh = phongc::program::Mesh::Obj(phongc::program::ObjMesh {
+        path: corpus().join("cornell_box.obj"),
+        data: std::sync::Arc::new(
+            phongc_mesh::read_obj(&corpus().join("cornell_box.obj"))
+                .expect("the Cornell box")
+                .mesh,
+        ),
+    });
+    whole.objects.truncate(1);
+    whole.objects[0].mesh = mesh;
+    whole.objects[0].name = "box".into();
+
+    let frames = if quick { 5 } else { 41 };
+    println!();
+    println!("| scene | draws | median frame | against |");
+    println!("|---|---|---|---|");
+    for (name, a, b) in [
+        ("fuze with its colour map / without", &textured, &plain),
+        ("Cornell box part by part / in one material", &parts, &whole),
+    ] {
+        let ra = phongc_render::scene_renderer::<Rgba8>(&gpu, a, SIZE, SIZE).expect("renders");
+        let rb = phongc_render::scene_renderer::<Rgba8>(&gpu, b, SIZE, SIZE).expect("renders");
+        let (mut ta, mut tb) = (Vec::new(), Vec::new());
+        for i in 0..frames + 2 {
+            let s = Instant::now();
+            ra.draw().expect("draws");
+            let a_ms = s.elapsed().as_secs_f64() * 1e3;
+            let s = Instant::now();
+            rb.draw().expect("draws");
+            let b_ms = s.elapsed().as_secs_f64() * 1e3;
+            // The first two of each are warm-up.
+            if i >= 2 {
+                ta.push(a_ms);
+                tb.push(b_ms);
+            }
+        }
+        let (ma, mb) = (median(ta), median(tb));
+        println!(
+            "| {name} | {} / {} | {ma:.2} ms / {mb:.2} ms | {:.2}× |",
+            a.objects.len(),
+            b.objects.len(),
+            ma / mb
+        );
+    }
+}
