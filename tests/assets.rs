@@ -83,6 +83,29 @@ fn every_part_of_a_real_asset_gets_the_material_its_library_names() {
     let names: Vec<&str> = cube.objects.iter().map(|o| o.name.as_str()).collect();
     assert_eq!(names, ["cube.Material", "cube.SecondMaterial"]);
     assert_eq!(cube.objects[0].material.shininess, 323.999994);
+    // MilkShape's spider: four materials with faces, each a JPEG colour map named with
+    // Windows separators (`.\SpiderTex.jpg`), read with `/`.
+    let spider = scene(&compilation, "spider_mtl_phong");
+    let maps: Vec<(&str, String)> = spider
+        .objects
+        .iter()
+        .map(|o| match &o.material.diffuse {
+            Coefficient::Texture { path, .. } => (
+                o.name.as_str(),
+                path.file_name().unwrap().to_string_lossy().into_owned(),
+            ),
+            other => panic!("{}: {other:?}", o.name),
+        })
+        .collect();
+    assert_eq!(
+        maps,
+        [
+            ("spider.HLeibTex", "SpiderTex.jpg".to_string()),
+            ("spider.Skin", "wal67ar_small.jpg".to_string()),
+            ("spider.BeinTex", "drkwood2.jpg".to_string()),
+            ("spider.Augentex", "engineflare1.jpg".to_string()),
+        ]
+    );
 }
 
 #[test]
@@ -90,7 +113,7 @@ fn every_textured_multi_material_asset_cross_checks() {
     let gpu = gpu();
     let compilation = assets();
     let program = compilation.program().expect("checked");
-    assert!(program.scenes.len() >= 7, "{} scenes", program.scenes.len());
+    assert!(program.scenes.len() >= 9, "{} scenes", program.scenes.len());
     let mut failures = Vec::new();
     for scene in &program.scenes {
         let check = phongc_render::cross_check(&gpu, scene, 256, 256)
