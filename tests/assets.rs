@@ -326,6 +326,25 @@ fn hostile_material_libraries_get_located_messages() {
             .any(|(c, m, _)| c == "W0005" && m.contains("before any `usemtl`")),
         "{found:#?}"
     );
+    // A colour map on a mesh without `vt` would show one colour: a W0004 says so.
+    let obj = TWO_PARTS
+        .lines()
+        .filter(|l| !l.starts_with("vt "))
+        .map(|l| {
+            l.replace("/1", "")
+                .replace("/2", "")
+                .replace("/3", "")
+                .replace("/4", "")
+                + "\n"
+        })
+        .collect::<String>();
+    let found = check_asset(d, &obj, format!("{good}map_Kd ok.png\n").as_bytes(), "");
+    assert!(
+        found
+            .iter()
+            .any(|(c, m, _)| c == "W0004" && m.contains("no texture coordinates")),
+        "{found:#?}"
+    );
     // A clean library: no diagnostics at all.
     let found = check_asset(d, TWO_PARTS, good.as_bytes(), "");
     assert!(found.is_empty(), "{found:#?}");
