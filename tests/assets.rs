@@ -428,20 +428,8 @@ fn an_imported_library_draws_the_same_image_and_takes_edits() {
         light sun { direction = (-1, -1.5, -1) }\n  \
         object fuze { mesh = \"fuze.obj\"; material = mtl; model = gouraud; scale = 8; rotate = (-90, 0, 0); translate = (0, -0.893, 0) }\n}\n";
     let draw = |extra: &str, scene: &str| {
-        let compilation = phongc::compile(vec![phongc::Source {
-            name: "s.phong".into(),
-            text: format!("{extra}\n{scenes}"),
-            dir: dir.path().to_path_buf(),
-        }]);
-        assert!(
-            !compilation.has_errors(),
-            "{}",
-            compilation.render_diagnostics()
-        );
-        let scene = compilation.program().unwrap().scene(scene).unwrap().clone();
-        phongc_render::render_gpu::<phongc_gpu::Rgba8>(&gpu, &scene, 128, 128)
-            .unwrap()
-            .image
+        let scene = phongc_tests::scene_in(dir.path(), format!("{extra}\n{scenes}"), scene);
+        phongc_tests::gpu_image(&gpu, &scene, 128)
     };
     for (library, scene, edit) in [
         (

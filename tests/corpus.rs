@@ -398,20 +398,8 @@ fn a_double_sided_shell_of_a_real_model_renders_as_the_model() {
     std::fs::write(dir.path().join("shell.obj"), &shell).unwrap();
     let scenes = std::fs::read_to_string(corpus().join("spot.phong")).unwrap();
     let render = |mesh: &str, scene: &str| {
-        let compilation = phongc::compile(vec![phongc::Source {
-            name: "spot.phong".into(),
-            text: scenes.replace("\"spot.obj\"", &format!("\"{mesh}\"")),
-            dir: dir.path().to_path_buf(),
-        }]);
-        assert!(
-            !compilation.has_errors(),
-            "{}",
-            compilation.render_diagnostics()
-        );
-        let scene = compilation.program().unwrap().scene(scene).unwrap().clone();
-        phongc_render::render_gpu::<phongc_gpu::Rgba8>(&gpu, &scene, 128, 128)
-            .unwrap()
-            .image
+        let text = scenes.replace("\"spot.obj\"", &format!("\"{mesh}\""));
+        phongc_tests::gpu_image(&gpu, &phongc_tests::scene_in(dir.path(), text, scene), 128)
     };
     for scene in ["spot_gouraud", "spot_phong"] {
         let (original, shelled) = (render("spot.obj", scene), render("shell.obj", scene));
@@ -482,30 +470,15 @@ fn a_georeferenced_model_draws_as_the_model_at_the_origin() {
             t[0], t[1], t[2]
         )
     };
-    let checked = |text: String| {
-        let compilation = phongc::compile(vec![phongc::Source {
-            name: "s.phong".into(),
-            text,
-            dir: dir.path().to_path_buf(),
-        }]);
-        assert!(
-            !compilation.has_errors(),
-            "{}",
-            compilation.render_diagnostics()
-        );
-        compilation.program().unwrap().scene("s").unwrap().clone()
-    };
     let (near, far) = (
-        checked(scene("spot.obj", translate)),
-        checked(scene("far.obj", far)),
+        phongc_tests::scene_in(dir.path(), scene("spot.obj", translate), "s"),
+        phongc_tests::scene_in(dir.path(), scene("far.obj", far), "s"),
     );
     let size = 256;
-    let image = |scene: &phongc::program::Scene| {
-        phongc_render::render_gpu::<phongc_gpu::Rgba8>(&gpu, scene, size, size)
-            .unwrap()
-            .image
-    };
-    let (at_origin, far_out) = (image(&near), image(&far));
+    let (at_origin, far_out) = (
+        phongc_tests::gpu_image(&gpu, &near, size),
+        phongc_tests::gpu_image(&gpu, &far, size),
+    );
     // Where both drew the model (the background is black): a silhouette pixel whose
     // centre is within f32 rounding of an edge may be covered in one and not the other.
     let drawn =

@@ -22,6 +22,30 @@ pub fn gpu() -> phongc_gpu::Gpu {
     })
 }
 
+/// The scene `scene` of the program `text`, checked as a file of `dir` (its relative paths
+/// resolve there); fails the test with the diagnostics where the program has errors.
+pub fn scene_in(dir: &Path, text: String, scene: &str) -> phongc::program::Scene {
+    let compilation = phongc::compile(vec![phongc::Source {
+        name: "scene.phong".into(),
+        text,
+        dir: dir.to_path_buf(),
+    }]);
+    assert!(
+        !compilation.has_errors(),
+        "{}",
+        compilation.render_diagnostics()
+    );
+    let found = compilation.program().and_then(|p| p.scene(scene).cloned());
+    found.unwrap_or_else(|| panic!("no scene `{scene}`"))
+}
+
+/// `scene` drawn by phongc's renderer at `size`², RGBA8 rows from the top.
+pub fn gpu_image(gpu: &phongc_gpu::Gpu, scene: &phongc::program::Scene, size: u32) -> Vec<u8> {
+    phongc_render::render_gpu::<phongc_gpu::Rgba8>(gpu, scene, size, size)
+        .unwrap_or_else(|e| panic!("{}: {e}", scene.name))
+        .image
+}
+
 /// An external tool the tests run; fails the test with the install command when missing.
 pub fn tool(name: &str, package: &str) -> Command {
     let found = std::env::var_os("PATH")
