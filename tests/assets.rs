@@ -326,6 +326,33 @@ fn hostile_material_libraries_get_located_messages() {
             .any(|(c, m, _)| c == "W0005" && m.contains("before any `usemtl`")),
         "{found:#?}"
     );
+    // A tangent-space normal map under `map_Bump` (as Blender writes it) is told apart
+    // from a height map, by its colours.
+    let mut normal = phongc_image::Rgba8Image::filled(4, 4, [128, 128, 255, 255]);
+    normal.set(1, 1, [150, 110, 240, 255]);
+    std::fs::write(d.join("normal.png"), normal.to_png().unwrap()).unwrap();
+    let height = phongc_image::Rgba8Image::filled(4, 4, [90, 90, 90, 255]);
+    std::fs::write(d.join("height.png"), height.to_png().unwrap()).unwrap();
+    for (file, says) in [
+        (
+            "normal.png",
+            "it is a tangent-space normal map, not a height map",
+        ),
+        ("height.png", "(a height map)"),
+    ] {
+        let found = check_asset(
+            d,
+            TWO_PARTS,
+            format!("{good}map_Bump -bm 0.5 {file}\n").as_bytes(),
+            "",
+        );
+        assert!(
+            found.iter().any(|(c, m, _)| c == "W0005"
+                && m.contains("`bump` is not applied")
+                && m.contains(says)),
+            "{file}: {found:#?}"
+        );
+    }
     // A colour map on a mesh without `vt` would show one colour: a W0004 says so.
     let obj = TWO_PARTS
         .lines()

@@ -397,10 +397,24 @@ fn convert(
             _ => None,
         };
         let Some((coefficient, scale)) = target else {
+            // A normal map given as a bump map (Blender writes them so) is said to be one.
+            let what = match map.kind {
+                MapKind::Bump => {
+                    let path = join(dir, &map.file);
+                    match phongc_mesh::texture::load_texture(&path) {
+                        Ok(t) if phongc_mesh::texture::looks_like_normal_map(&t) => {
+                            " (it is a tangent-space normal map, not a height map: its mean colour is near (0.5, 0.5, 1); `norm` names one)"
+                        }
+                        Ok(_) => " (a height map)",
+                        Err(_) => "",
+                    }
+                }
+                _ => "",
+            };
             warn(
                 eval,
                 format!(
-                    "{}: `{}` is not applied (phongc reads the Kd and Ka maps)",
+                    "{}: `{}` is not applied{what} (phongc reads the Kd and Ka maps)",
                     at(map.line),
                     map.kind.keyword()
                 ),

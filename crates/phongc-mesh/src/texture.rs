@@ -84,6 +84,24 @@ pub fn texture_size(path: &Path) -> Result<(u32, u32), TextureError> {
     Ok((width, height))
 }
 
+/// Whether `texture` reads as a tangent-space normal map rather than a height map: three
+/// channels that differ (not a grey image) whose mean is near (0.5, 0.5, 1), the colour
+/// of an unperturbed normal. Blender's and LearnOpenGL's MTL files put normal maps under
+/// `map_Bump`, which Bourke's specification reserves for height.
+pub fn looks_like_normal_map(texture: &Texture) -> bool {
+    let n = texture.texels.len().max(1) as f64;
+    let mut mean = [0.0f64; 3];
+    let mut grey = true;
+    for t in &texture.texels {
+        grey &= t[0] == t[1] && t[1] == t[2];
+        for k in 0..3 {
+            mean[k] += f64::from(t[k]) / 255.0 / n;
+        }
+    }
+    let near = |value: f64, target: f64| (value - target).abs() <= 0.1;
+    !grey && near(mean[0], 0.5) && near(mean[1], 0.5) && near(mean[2], 1.0)
+}
+
 /// Decodes the PNG, JPEG or TGA at `path` (any colour type and bit depth) into RGBA8.
 pub fn load_texture(path: &Path) -> Result<Texture, TextureError> {
     texture_size(path)?;
