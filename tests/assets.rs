@@ -377,6 +377,62 @@ fn hostile_material_libraries_get_located_messages() {
     assert!(found.is_empty(), "{found:#?}");
 }
 
+/// A map's `-s` and `-o` move its part's texture coordinates (in OBJ's space, v up); a
+/// second map of the material asking for another transform is warned about.
+#[test]
+fn map_scale_and_offset_move_the_parts_texture_coordinates() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    std::fs::write(
+        d.join("ok.png"),
+        phongc_image::Rgba8Image::filled(2, 2, [9; 4])
+            .to_png()
+            .unwrap(),
+    )
+    .unwrap();
+    let part_uvs = |mtl: &str| {
+        std::fs::write(d.join("model.obj"), TWO_PARTS).unwrap();
+        std::fs::write(d.join("lib.mtl"), mtl).unwrap();
+        let compilation = phongc::compile(vec![phongc::Source {
+            name: "s.phong".into(),
+            text: "scene s { object o { mesh = \"model.obj\"; material = mtl } }".into(),
+            dir: d.to_path_buf(),
+        }]);
+        let scene = compilation
+            .program()
+            .expect("checks")
+            .scene("s")
+            .unwrap()
+            .clone();
+        let red = phongc_scene::build_mesh(&scene.objects[0].mesh);
+        (
+            red.uvs.clone(),
+            compilation
+                .diagnostics
+                .iter()
+                .map(|d| d.message.clone())
+                .collect::<Vec<_>>(),
+        )
+    };
+    let (plain, _) = part_uvs("newmtl red\nmap_Kd ok.png\nnewmtl blue\n");
+    let (moved, notes) = part_uvs("newmtl red\nmap_Kd -s 2 3 -o 0.5 0.25 ok.png\nnewmtl blue\n");
+    assert!(notes.is_empty(), "{notes:?}");
+    for (p, m) in plain.iter().zip(&moved) {
+        // phongc's v is 1 − OBJ's v.
+        let (u, v) = (f64::from(p[0]), 1.0 - f64::from(p[1]));
+        let expected = [(u * 2.0 + 0.5) as f32, (1.0 - (v * 3.0 + 0.25)) as f32];
+        assert_eq!(*m, expected);
+    }
+    let (_, notes) =
+        part_uvs("newmtl red\nmap_Kd -s 2 2 ok.png\nmap_Ka -s 4 4 ok.png\nnewmtl blue\n");
+    assert!(
+        notes
+            .iter()
+            .any(|n| n.contains("line 3: the options `-s` of `map_Ka` are not applied")),
+        "{notes:?}"
+    );
+}
+
 #[test]
 fn a_program_material_of_the_same_name_wins_and_mtl_needs_an_obj() {
     let dir = tempfile::tempdir().unwrap();

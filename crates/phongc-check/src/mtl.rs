@@ -120,6 +120,13 @@ pub(crate) fn parts(
     let mut parts = Vec::new();
     for part in read.parts {
         let name = unique_name(part.material.as_deref().unwrap_or("default"), &mut taken);
+        // The library material's `-s` and `-o`, which move the part's texture coordinates
+        // whichever material draws it.
+        let library_material = part
+            .material
+            .as_ref()
+            .and_then(|written| libs.iter().find_map(|(_, file)| file.material(written)));
+        let transform = library_material.and_then(uv_transform);
         let (material, unlit) = match &part.material {
             None => {
                 eval.diagnostics.push(not_applied(
@@ -175,13 +182,17 @@ pub(crate) fn parts(
                 }
             },
         };
+        let mut data = read.data.part(part.indices.clone());
+        if let Some(transform) = transform {
+            transform.apply(&mut data);
+        }
         parts.push(Part {
             name,
             material,
             unlit,
             mesh: Mesh::Obj(ObjMesh {
                 path: obj.to_path_buf(),
-                data: Arc::new(read.data.part(part.indices.clone())),
+                data: Arc::new(data),
             }),
         });
     }
@@ -307,6 +318,44 @@ fn unique_name(name: &str, taken: &mut HashSet<String>) -> String {
     candidate
 }
 
+/// A map's `-s` and `-o` on u and v (w has no use on a 2D map), in OBJ's texture space
+/// (v up): (u, v) → (u · su + ou, v · sv + ov).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct UvTransform {
+    scale: [f64; 2],
+    offset: [f64; 2],
+}
+
+impl UvTransform {
+    fn of(options: &phongc_mesh::MapOptions) -> Option<UvTransform> {
+        let t = UvTransform {
+            scale: [options.scale[0], options.scale[1]],
+            offset: [options.offset[0], options.offset[1]],
+        };
+        (t.scale != [1.0; 2] || t.offset != [0.0; 2]).then_some(t)
+    }
+
+    /// The texture coordinates of `mesh` moved by the transform. phongc's v points down
+    /// (v = 1 − v of the OBJ), so v is flipped, transformed and flipped back.
+    fn apply(self, mesh: &mut phongc_mesh::MeshData) {
+        for uv in &mut mesh.uvs {
+            let u = f64::from(uv[0]) * self.scale[0] + self.offset[0];
+            let v = (1.0 - f64::from(uv[1])) * self.scale[1] + self.offset[1];
+            *uv = [u as f32, (1.0 - v) as f32];
+        }
+    }
+}
+
+/// The texture transform of a library material: the `-s` and `-o` of its first applied
+/// map (`map_Kd`, `map_Ka`) that has them. Texture coordinates are the part's, so one
+/// transform serves the material's maps; a map that asks for another is warned about.
+fn uv_transform(m: &MtlMaterial) -> Option<UvTransform> {
+    m.maps
+        .iter()
+        .filter(|map| matches!(map.kind, MapKind::Diffuse | MapKind::Ambient))
+        .find_map(|map| UvTransform::of(&map.options))
+}
+
 /// The program's form of the library material `m` of `library`, and whether it is
 /// unlit; `None` after reporting a map whose file is missing.
 fn convert(
@@ -423,10 +472,14 @@ fn convert(
         };
         let o = &map.options;
         let mut unapplied: Vec<String> = o.ignored.clone();
-        if o.offset != [0.0; 3] {
+        // The material's one transform moves the part's texture coordinates; a map that
+        // asks for another (or a w component) cannot have it.
+        let transform = UvTransform::of(o);
+        let other = transform.is_some() && transform != uv_transform(m);
+        if o.offset[2] != 0.0 || (other && o.offset != [0.0; 3]) {
             unapplied.push("-o".into());
         }
-        if o.scale != [1.0; 3] {
+        if o.scale[2] != 1.0 || (other && o.scale != [1.0; 3]) {
             unapplied.push("-s".into());
         }
         if o.clamp {
@@ -594,6 +647,12 @@ pub fn import_mtl(path: &Path) -> Result<Imported, MtlError> {
         }
         if unlit {
             text.push_str("// illum 0: `material = mtl` draws this part unlit\n");
+        }
+        if let Some(t) = uv_transform(m) {
+            text.push_str(&format!(
+                "// its map's -s {} {} -o {} {} move the part's texture coordinates (kept by `material = mtl`)\n",
+                t.scale[0], t.scale[1], t.offset[0], t.offset[1]
+            ));
         }
         text.push_str(&format!(
             "material {name} {{\n    emissive = {}\n    ambient = {}\n    diffuse = {}\n    specular = {}\n    shininess = {:?}\n    alpha = {:?}\n}}\n",
