@@ -3,7 +3,8 @@
 //! `glMaterial` with spot lights, separate light colours, attenuation and the global
 //! ambient, Gouraud-shaded as GL does (per vertex, halfway vector, colours clamped and
 //! interpolated), two-sided lighting with a back material, the separate specular
-//! colour, and translucent objects blended after the opaque ones. SPEC §5 holds phongc to
+//! colour, and translucent objects blended after the opaque ones; and GL's own texturing
+//! (`GL_MODULATE`, an sRGB texture) of a real asset's JPEG map. SPEC §5 holds phongc to
 //! GL's image within one 8-bit level; the
 //! comparison is away from silhouettes, where both rasterize the same triangle.
 //!
@@ -409,4 +410,104 @@ fn dynamic_lights_give_opengl_fixed_function_image() {
         );
         assert!(failures.is_empty(), "{viewer}: {failures:?}");
     }
+}
+
+/// OpenGL's own texturing (GL 2.1 §3.8, `GL_MODULATE`) against the CPU reference: a real
+/// asset (the corpus' Meshlab fuze and its JPEG label) unlit, drawn by GL with lighting
+/// off, `glColor` its kd and the label modulating it, uploaded as `GL_SRGB8_ALPHA8`
+/// (decoded before filtering), bilinear, repeat, one level. Texture coordinates, the sRGB
+/// decode, texel centres and the filter are then GL's, nobody's here. GL's lit texturing
+/// modulates the colour lit per vertex, which no phongc model does (Gouraud samples its
+/// coefficients per vertex, the per-pixel models light per pixel): unlit is the shading
+/// the two share.
+#[test]
+fn opengl_modulated_texturing_gives_the_reference_image() {
+    const GL_TEXTURE_ENV: u32 = 0x2300;
+    const GL_TEXTURE_ENV_MODE: u32 = 0x2200;
+    const GL_MODULATE: i32 = 0x2100;
+    const GL_TEXTURE_COORD_ARRAY: u32 = 0x8078;
+    const GL_SRGB8_ALPHA8: i32 = 0x8C43;
+    let dir = phongc_tests::repo_root().join("tests/corpus/mtl");
+    let scene = phongc_tests::scene_in(
+        &dir,
+        "material label : white_plastic { diffuse = rgb(0.9, 0.85, 0.8) * texture(\"fuze uv.jpg\") }\n\
+         scene s { camera { eye = (0, 0.3, 3); target = (0, 0, 0); fov = 40 }\n\
+         object fuze { mesh = \"fuze.obj\"; material = label; model = unlit; scale = 8; rotate = (-90, 0, 0); translate = (0, -0.893, 0) } }"
+            .into(),
+        "s",
+    );
+    let object = &scene.objects[0];
+    let Coefficient::Texture { path, scale } = &object.material.diffuse else {
+        panic!("a textured diffuse")
+    };
+    let texture = phongc_scene::load_texture(path).expect("the label decodes");
+    let gl = context(Profile::Compatibility);
+    let f = FixedFunction::load(&gl);
+    let tex_env: extern "system" fn(u32, u32, i32) =
+        entry!(gl, "glTexEnvi", extern "system" fn(u32, u32, i32));
+    let color: extern "system" fn(f32, f32, f32, f32) =
+        entry!(gl, "glColor4f", extern "system" fn(f32, f32, f32, f32));
+    let tex_coord_pointer: extern "system" fn(i32, u32, i32, *const std::ffi::c_void) = entry!(
+        gl,
+        "glTexCoordPointer",
+        extern "system" fn(i32, u32, i32, *const std::ffi::c_void)
+    );
+    let g = &gl.gl;
+    gl.framebuffer(SIZE, scene.background);
+    let (view, projection) = gl_context::view_and_projection(&scene);
+    f.matrix(GL_PROJECTION, projection);
+    f.matrix(GL_MODELVIEW, view * phongc_scene::object_matrix(object));
+    let mesh = phongc_scene::build_mesh(&object.mesh);
+    // SAFETY: GL calls on the current context; the arrays outlive the draw.
+    unsafe {
+        let name = g.create_texture().unwrap();
+        g.bind_texture(glow::TEXTURE_2D, Some(name));
+        for (parameter, value) in [
+            (glow::TEXTURE_MIN_FILTER, glow::LINEAR),
+            (glow::TEXTURE_MAG_FILTER, glow::LINEAR),
+            (glow::TEXTURE_WRAP_S, glow::REPEAT),
+            (glow::TEXTURE_WRAP_T, glow::REPEAT),
+        ] {
+            g.tex_parameter_i32(glow::TEXTURE_2D, parameter, value as i32);
+        }
+        // Rows from the top: the image's top row is at t = 0, where phongc's v = 0 is.
+        let texels: Vec<u8> = texture.texels.iter().flatten().copied().collect();
+        g.tex_image_2d(
+            glow::TEXTURE_2D,
+            0,
+            GL_SRGB8_ALPHA8,
+            texture.width as i32,
+            texture.height as i32,
+            0,
+            glow::RGBA,
+            glow::UNSIGNED_BYTE,
+            glow::PixelUnpackData::Slice(Some(&texels)),
+        );
+        g.enable(glow::TEXTURE_2D);
+        tex_env(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
+        let [r, gr, b] = scale.map(|c| c as f32);
+        color(r, gr, b, 1.0);
+        (f.enable_client_state)(GL_VERTEX_ARRAY);
+        (f.enable_client_state)(GL_TEXTURE_COORD_ARRAY);
+        (f.vertex_pointer)(3, glow::FLOAT, 0, mesh.positions.as_ptr().cast());
+        tex_coord_pointer(2, glow::FLOAT, 0, mesh.uvs.as_ptr().cast());
+        let indices: Vec<u8> = mesh.indices.iter().flat_map(|i| i.to_le_bytes()).collect();
+        let buffer = g.create_buffer().unwrap();
+        g.bind_buffer(glow::ELEMENT_ARRAY_BUFFER, Some(buffer));
+        g.buffer_data_u8_slice(glow::ELEMENT_ARRAY_BUFFER, &indices, glow::STATIC_DRAW);
+        g.draw_elements(
+            glow::TRIANGLES,
+            mesh.indices.len() as i32,
+            glow::UNSIGNED_INT,
+            0,
+        );
+        assert_eq!(g.get_error(), glow::NO_ERROR);
+    }
+    let image = gl.read_top_down(SIZE);
+    gl_context::assert_same_image(
+        "GL_MODULATE texturing of the fuze's JPEG label",
+        &image,
+        &scene,
+        SIZE,
+    );
 }
