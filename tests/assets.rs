@@ -113,7 +113,11 @@ fn every_textured_multi_material_asset_cross_checks() {
     let gpu = gpu();
     let compilation = assets();
     let program = compilation.program().expect("checked");
-    assert!(program.scenes.len() >= 9, "{} scenes", program.scenes.len());
+    assert!(
+        program.scenes.len() >= 10,
+        "{} scenes",
+        program.scenes.len()
+    );
     let mut failures = Vec::new();
     for scene in &program.scenes {
         let check = phongc_render::cross_check(&gpu, scene, 256, 256)
@@ -233,9 +237,9 @@ fn hostile_material_libraries_get_located_messages() {
         ),
         (
             "an unapplied map",
-            format!("{good}map_Ks ok.png\n").into(),
+            format!("{good}map_Ns ok.png\n").into(),
             "W0005",
-            &["line 5", "`map_Ks` is not applied"],
+            &["line 5", "`map_Ns` is not applied"],
         ),
         (
             "a material defined twice",
@@ -375,6 +379,73 @@ fn hostile_material_libraries_get_located_messages() {
     // A clean library: no diagnostics at all.
     let found = check_asset(d, TWO_PARTS, good.as_bytes(), "");
     assert!(found.is_empty(), "{found:#?}");
+}
+
+/// Every colour coefficient may be a texture: one binding per distinct file (the first of
+/// kd, ka, ke, ks naming it), each declared only where read; and an MTL's `map_Ke` and
+/// `map_Ks` become ke's and ks's textures (times Ke and Ks, 1 where not given).
+#[test]
+fn emissive_and_specular_maps_are_bound_once_per_file() {
+    let compilation = assets();
+    let scene = scene(&compilation, "fuze_maps_phong");
+    let shaders = phongc::compile_scene(scene).unwrap();
+    let textures = |name: &str| -> Vec<(u32, &'static str)> {
+        let shader = shaders.iter().find(|s| s.name() == name).unwrap();
+        shader
+            .plan
+            .interface()
+            .bindings
+            .iter()
+            .filter(|b| matches!(b.kind, phongc::plan::BindingKind::Texture(_)))
+            .map(|b| (b.binding, b.name))
+            .collect()
+    };
+    assert_eq!(textures("fuze_maps_phong.one"), [(4, "diffuse_texture")]);
+    // The uber-shader has ka and kd maps only: it refuses such objects rather than draw
+    // them without their maps.
+    let uber = phongc::compile_uber().unwrap();
+    let gpu = gpu();
+    let refused = phongc_render::uber_renderer::<phongc_gpu::Rgba8>(&gpu, scene, &uber, 64, 64);
+    assert!(
+        matches!(refused, Err(phongc_render::RenderError::UberUnsupported(ref o)) if o == "one")
+    );
+    assert_eq!(
+        textures("fuze_maps_phong.three"),
+        [
+            (4, "diffuse_texture"),
+            (10, "emissive_texture"),
+            (11, "specular_texture")
+        ]
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    std::fs::write(
+        d.join("ok.png"),
+        phongc_image::Rgba8Image::filled(2, 2, [9; 4])
+            .to_png()
+            .unwrap(),
+    )
+    .unwrap();
+    std::fs::write(d.join("model.obj"), TWO_PARTS).unwrap();
+    std::fs::write(
+        d.join("lib.mtl"),
+        "newmtl red\nKd 1 0 0\nKs 0.5 0.5 0.5\nNs 20\nmap_Ks ok.png\nmap_Ke ok.png\nnewmtl blue\n",
+    )
+    .unwrap();
+    let scene = phongc_tests::scene_in(
+        d,
+        "scene s { object o { mesh = \"model.obj\"; material = mtl } }".into(),
+        "s",
+    );
+    let red = &scene.objects[0].material;
+    assert!(
+        matches!(&red.specular, Coefficient::Texture { scale, .. } if *scale == [0.5; 3]),
+        "{red:?}"
+    );
+    assert!(
+        matches!(&red.emissive, Coefficient::Texture { scale, .. } if *scale == [1.0; 3]),
+        "{red:?}"
+    );
 }
 
 /// A map's `-s` and `-o` move its part's texture coordinates (in OBJ's space, v up); a

@@ -34,10 +34,10 @@ fn material(name: &str, specular: f64, shininess: f64, emissive: f64) -> Materia
     Material {
         name: name.into(),
         builtin: false,
-        emissive: r3([emissive, 0.5 * emissive, 0.0]),
+        emissive: Coefficient::Constant(r3([emissive, 0.5 * emissive, 0.0])),
         ambient: Coefficient::Constant(r3([0.1745, 0.01175, 0.01175])),
         diffuse: Coefficient::Constant(r3([0.61424, 0.5, 0.04136])),
-        specular: r3([specular, 0.626959, specular * 0.5]),
+        specular: Coefficient::Constant(r3([specular, 0.626959, specular * 0.5])),
         shininess: f32_round(shininess),
         alpha: 1.0,
     }
@@ -590,12 +590,22 @@ fn nan_infinities_and_subnormals_on_every_input_give_the_documented_result() {
                     attenuation[i] = v;
                 }
             }),
-            ("emissive", |s, i, v| s.objects[0].material.emissive[i] = v),
+            ("emissive", |s, i, v| {
+                let m = &mut s.objects[0].material;
+                let mut c = m.emissive.factor();
+                c[i] = v;
+                m.emissive = Coefficient::Constant(c);
+            }),
             ("diffuse", |s, i, v| {
                 s.objects[0].material.diffuse =
                     Coefficient::Constant(with(DVec3::splat(0.5), i, v).to_array())
             }),
-            ("specular", |s, i, v| s.objects[0].material.specular[i] = v),
+            ("specular", |s, i, v| {
+                let m = &mut s.objects[0].material;
+                let mut c = m.specular.factor();
+                c[i] = v;
+                m.specular = Coefficient::Constant(c);
+            }),
             ("shininess", |s, _, v| s.objects[0].material.shininess = v),
         ];
         for (what, poke) in pokes {

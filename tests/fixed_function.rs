@@ -159,10 +159,10 @@ fn set_material(f: &FixedFunction, face: u32, m: &Material) {
         other => panic!("the fixed-function scenes use constant coefficients, not {other:?}"),
     };
     for (name, c) in [
-        (GL_EMISSION, m.emissive),
+        (GL_EMISSION, constant(&m.emissive)),
         (GL_AMBIENT, constant(&m.ambient)),
         (GL_DIFFUSE, constant(&m.diffuse)),
-        (GL_SPECULAR, m.specular),
+        (GL_SPECULAR, constant(&m.specular)),
     ] {
         let mut c = rgba(c);
         // GL's lit alpha is the diffuse alpha.

@@ -124,10 +124,10 @@ fn scenes(case: &Case, rng: &mut XorShift) -> (Scene, Scene) {
         let material = Material {
             name: "m".into(),
             builtin: false,
-            emissive: r3([0.02, 0.01, 0.0]),
+            emissive: Coefficient::Constant(r3([0.02, 0.01, 0.0])),
             ambient: Coefficient::Constant(r3([0.1745, 0.01175, 0.01175])),
             diffuse: Coefficient::Constant(r3([0.61424, 0.5, 0.04136])),
-            specular: r3([0.727811, 0.626959, 0.4]),
+            specular: Coefficient::Constant(r3([0.727811, 0.626959, 0.4])),
             shininess: case.shininess,
             alpha: 1.0,
         };

@@ -61,10 +61,10 @@ fn scene(centre: DVec3, shininess: f64) -> Scene {
             material: Material {
                 name: "shiny".into(),
                 builtin: false,
-                emissive: [0.0; 3],
+                emissive: Coefficient::Constant([0.0; 3]),
                 ambient: Coefficient::Constant([0.1; 3]),
                 diffuse: Coefficient::Constant([0.4, 0.3, 0.3]),
-                specular: [0.8; 3],
+                specular: Coefficient::Constant([0.8; 3]),
                 shininess,
                 alpha: 1.0,
             },

@@ -55,9 +55,9 @@ pub fn bound(
         Viewer::Infinite => DVec3::from(scene.camera.eye) - DVec3::from(scene.camera.target),
     });
     let kd = DVec3::from(m.diffuse.factor());
-    let ks = DVec3::from(m.specular);
+    let ks = DVec3::from(m.specular.factor());
     let shininess = m.shininess;
-    let constant = DVec3::from(m.emissive) + DVec3::splat(0.2) * 0.2;
+    let constant = DVec3::from(m.emissive.factor()) + DVec3::splat(0.2) * 0.2;
     let mut total = constant * 4.0 * U;
     let ka = DVec3::from(m.ambient.factor());
     for light in &scene.lights {

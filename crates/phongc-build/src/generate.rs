@@ -547,16 +547,20 @@ fn materials_module(out: &mut String, materials: &[phongc::program::Material]) {
         );
         let _ = writeln!(
             out,
-            "    pub const {constant}: Coefficients = Coefficients {{ emissive: {}, ambient: {}, diffuse: {}, specular: {}, shininess: {:?}, alpha: {:?}, ambient_texture: {}, diffuse_texture: {}, vertex_color: {} }};",
-            rgb(m.emissive),
+            "    pub const {constant}: Coefficients = Coefficients {{ emissive: {}, ambient: {}, diffuse: {}, specular: {}, shininess: {:?}, alpha: {:?}, emissive_texture: {}, ambient_texture: {}, diffuse_texture: {}, specular_texture: {}, vertex_color: {} }};",
+            rgb(m.emissive.factor()),
             rgb(m.ambient.factor()),
             rgb(m.diffuse.factor()),
-            rgb(m.specular),
+            rgb(m.specular.factor()),
             m.shininess as f32,
             m.alpha as f32,
+            texture(&m.emissive),
             texture(&m.ambient),
             texture(&m.diffuse),
-            matches!(m.ambient, C::VertexColor(_)) || matches!(m.diffuse, C::VertexColor(_)),
+            texture(&m.specular),
+            [&m.emissive, &m.ambient, &m.diffuse, &m.specular]
+                .iter()
+                .any(|c| matches!(c, C::VertexColor(_))),
         );
     }
     let _ = writeln!(out, "}}");
@@ -571,24 +575,28 @@ pub mod materials {
     /// A material's coefficients, in f32 as the shaders take them.
     #[derive(Clone, Copy, Debug, PartialEq)]
     pub struct Coefficients {
-        /// ke.
+        /// ke (times `emissive_texture` or the vertex colour, where it has one).
         pub emissive: [f32; 3],
         /// ka (times `ambient_texture` or the vertex colour, where it has one).
         pub ambient: [f32; 3],
         /// kd (times `diffuse_texture` or the vertex colour, where it has one).
         pub diffuse: [f32; 3],
-        /// ks.
+        /// ks (times `specular_texture` or the vertex colour, where it has one).
         pub specular: [f32; 3],
         /// n.
         pub shininess: f32,
         /// The output alpha.
         pub alpha: f32,
-        /// ka's texture: the PNG's path as the program resolved it (relative to the
+        /// ke's texture: the image's path as the program resolved it (relative to the
         /// working directory of the build).
+        pub emissive_texture: Option<&'static str>,
+        /// ka's texture.
         pub ambient_texture: Option<&'static str>,
         /// kd's texture.
         pub diffuse_texture: Option<&'static str>,
-        /// Whether ka or kd is the vertex colour times its constant.
+        /// ks's texture.
+        pub specular_texture: Option<&'static str>,
+        /// Whether a coefficient is the vertex colour times its constant.
         pub vertex_color: bool,
     }
     impl Coefficients {

@@ -1,6 +1,6 @@
 //! Material definitions and inheritance.
 
-use crate::program::{Coefficient, Material, Rgb};
+use crate::program::{Coefficient, Material};
 use crate::props::Props;
 use crate::value::Evaluator;
 use phongc_front::ast::{Block, Ident};
@@ -30,10 +30,10 @@ pub(crate) struct MaterialBlock<'a> {
 /// The properties a material sets itself, before inheritance.
 #[derive(Default)]
 struct Own {
-    emissive: Option<Rgb>,
+    emissive: Option<Coefficient>,
     ambient: Option<Coefficient>,
     diffuse: Option<Coefficient>,
-    specular: Option<Rgb>,
+    specular: Option<Coefficient>,
     shininess: Option<f64>,
     alpha: Option<f64>,
 }
@@ -132,7 +132,7 @@ pub(crate) fn resolve(
         .zip(resolver.nodes)
         .map(|((d, _), node)| {
             let material = match node {
-                Node::Done { material, .. } => Some(material),
+                Node::Done { material, .. } => Some(*material),
                 Node::Pending | Node::OnPath | Node::Failed => None,
             };
             (d.name.name.clone(), material)
@@ -179,7 +179,7 @@ enum Node {
     /// On the parent chain being walked: meeting it again is a cycle.
     OnPath,
     Done {
-        material: Material,
+        material: Box<Material>,
         /// How many materials it inherits from, transitively.
         ancestors: usize,
     },
@@ -192,7 +192,7 @@ enum Inherited {
     /// No parent.
     Nothing,
     /// A resolved parent, and how many ancestors the top of the path therefore has.
-    Material(Material, usize),
+    Material(Box<Material>, usize),
     /// The chain failed; the path fails with it.
     Failure,
 }
@@ -207,10 +207,10 @@ struct Resolver<'d, 'b, 'a> {
 /// Whether `m` reflects and emits nothing: it renders black whatever the light.
 fn is_black(m: &Material) -> bool {
     [
-        m.emissive,
+        m.emissive.factor(),
         m.ambient.factor(),
         m.diffuse.factor(),
-        m.specular,
+        m.specular.factor(),
     ]
     .iter()
     .all(|c| c.iter().all(|&x| x == 0.0))
@@ -296,7 +296,7 @@ impl Resolver<'_, '_, '_> {
         };
         for &i in path.iter().rev() {
             let (def, own) = &self.definitions[i];
-            let material = apply(def, own, parent.as_ref());
+            let material = Box::new(apply(def, own, parent.as_deref()));
 
             self.nodes[i] = Node::Done {
                 material: material.clone(),
@@ -352,10 +352,10 @@ fn own_properties(def: &MaterialBlock<'_>, diagnostics: &mut Vec<Diagnostic>) ->
         dir: (!def.builtin).then_some(def.dir),
     };
     let mut own = Own {
-        emissive: props.get("emissive").and_then(|e| eval.color(e)),
+        emissive: props.get("emissive").and_then(|e| eval.coefficient(e)),
         ambient: props.get("ambient").and_then(|e| eval.coefficient(e)),
         diffuse: props.get("diffuse").and_then(|e| eval.coefficient(e)),
-        specular: props.get("specular").and_then(|e| eval.color(e)),
+        specular: props.get("specular").and_then(|e| eval.coefficient(e)),
         shininess: None,
         alpha: None,
     };
@@ -424,7 +424,11 @@ fn apply(def: &MaterialBlock<'_>, own: &Own, base: Option<&Material>) -> Materia
     Material {
         name: def.name.name.clone(),
         builtin: def.builtin,
-        emissive: own.emissive.or(base.map(|b| b.emissive)).unwrap_or(black),
+        emissive: own
+            .emissive
+            .clone()
+            .or(base.map(|b| b.emissive.clone()))
+            .unwrap_or(Coefficient::Constant(black)),
         ambient: own
             .ambient
             .clone()
@@ -435,7 +439,11 @@ fn apply(def: &MaterialBlock<'_>, own: &Own, base: Option<&Material>) -> Materia
             .clone()
             .or(base.map(|b| b.diffuse.clone()))
             .unwrap_or(Coefficient::Constant(black)),
-        specular: own.specular.or(base.map(|b| b.specular)).unwrap_or(black),
+        specular: own
+            .specular
+            .clone()
+            .or(base.map(|b| b.specular.clone()))
+            .unwrap_or(Coefficient::Constant(black)),
         shininess: own.shininess.or(base.map(|b| b.shininess)).unwrap_or(0.0),
         alpha: own.alpha.or(base.map(|b| b.alpha)).unwrap_or(1.0),
     }

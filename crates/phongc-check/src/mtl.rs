@@ -277,10 +277,10 @@ fn default_material(name: &str) -> Material {
     Material {
         name: name.to_string(),
         builtin: false,
-        emissive: [0.0; 3],
+        emissive: Coefficient::Constant([0.0; 3]),
         ambient: Coefficient::Constant(DEFAULT_AMBIENT),
         diffuse: Coefficient::Constant(DEFAULT_DIFFUSE),
-        specular: [0.0; 3],
+        specular: Coefficient::Constant([0.0; 3]),
         shininess: 0.0,
         alpha: 1.0,
     }
@@ -347,12 +347,17 @@ impl UvTransform {
 }
 
 /// The texture transform of a library material: the `-s` and `-o` of its first applied
-/// map (`map_Kd`, `map_Ka`) that has them. Texture coordinates are the part's, so one
+/// map (`map_Kd`, `map_Ka`, `map_Ke`, `map_Ks`) that has them. Texture coordinates are the part's, so one
 /// transform serves the material's maps; a map that asks for another is warned about.
 fn uv_transform(m: &MtlMaterial) -> Option<UvTransform> {
     m.maps
         .iter()
-        .filter(|map| matches!(map.kind, MapKind::Diffuse | MapKind::Ambient))
+        .filter(|map| {
+            matches!(
+                map.kind,
+                MapKind::Diffuse | MapKind::Ambient | MapKind::Emissive | MapKind::Specular
+            )
+        })
         .find_map(|map| UvTransform::of(&map.options))
 }
 
@@ -395,8 +400,16 @@ fn convert(
         "Kd",
     );
     let ka = colour(eval, m.ambient, DEFAULT_AMBIENT, "Ka");
-    let mut ks = colour(eval, m.specular, [0.0; 3], "Ks");
-    let ke = colour(eval, m.emissive, [0.0; 3], "Ke");
+    // A map without its colour is the map itself (its colour taken as 1).
+    let mapped = |kind| {
+        if m.map(kind).is_some() {
+            [1.0; 3]
+        } else {
+            [0.0; 3]
+        }
+    };
+    let mut ks = colour(eval, m.specular, mapped(MapKind::Specular), "Ks");
+    let ke = colour(eval, m.emissive, mapped(MapKind::Emissive), "Ke");
     let mut unlit = false;
     match m.illum {
         None | Some((2, _)) => {}
@@ -431,10 +444,10 @@ fn convert(
     let mut material = Material {
         name: m.name.clone(),
         builtin: false,
-        emissive: ke,
+        emissive: Coefficient::Constant(ke),
         ambient: Coefficient::Constant(ka),
         diffuse: Coefficient::Constant(kd),
-        specular: ks,
+        specular: Coefficient::Constant(ks),
         shininess: m.shininess.unwrap_or(0.0).max(0.0),
         alpha,
     };
@@ -443,6 +456,9 @@ fn convert(
         let target = match map.kind {
             MapKind::Diffuse => Some((&mut material.diffuse, kd)),
             MapKind::Ambient => Some((&mut material.ambient, ka)),
+            MapKind::Emissive => Some((&mut material.emissive, ke)),
+            // `illum 1` has no specular term to map.
+            MapKind::Specular if ks != [0.0; 3] => Some((&mut material.specular, ks)),
             _ => None,
         };
         let Some((coefficient, scale)) = target else {
@@ -463,7 +479,7 @@ fn convert(
             warn(
                 eval,
                 format!(
-                    "{}: `{}` is not applied{what} (phongc reads the Kd and Ka maps)",
+                    "{}: `{}` is not applied{what} (phongc reads the Kd, Ka, Ke and Ks maps)",
                     at(map.line),
                     map.kind.keyword()
                 ),
@@ -656,10 +672,10 @@ pub fn import_mtl(path: &Path) -> Result<Imported, MtlError> {
         }
         text.push_str(&format!(
             "material {name} {{\n    emissive = {}\n    ambient = {}\n    diffuse = {}\n    specular = {}\n    shininess = {:?}\n    alpha = {:?}\n}}\n",
-            rgb(material.emissive),
+            coefficient(&material.emissive),
             coefficient(&material.ambient),
             coefficient(&material.diffuse),
-            rgb(material.specular),
+            coefficient(&material.specular),
             material.shininess,
             material.alpha,
         ));

@@ -88,13 +88,13 @@ pub struct Material {
     /// Whether it comes from the built-in library.
     pub builtin: bool,
     /// ke.
-    pub emissive: Rgb,
+    pub emissive: Coefficient,
     /// ka.
     pub ambient: Coefficient,
     /// kd.
     pub diffuse: Coefficient,
     /// ks.
-    pub specular: Rgb,
+    pub specular: Coefficient,
     /// n, ≥ 0.
     pub shininess: f64,
     /// Opacity in [0, 1], 1 opaque (SPEC §5; OpenGL's diffuse alpha).
@@ -110,7 +110,7 @@ pub enum Coefficient {
     VertexColor(Rgb),
     /// A texture sampled at the mesh's UVs, times a constant colour.
     Texture {
-        /// The PNG file, resolved relative to the `.phong` file that names it.
+        /// The image file (PNG, JPEG or TGA), resolved relative to the file that names it.
         path: Arc<Path>,
         /// The constant colour it is multiplied by.
         scale: Rgb,

@@ -29,7 +29,7 @@ fn library_has_the_24_teapot_materials_with_the_source_values() {
     assert!(diagnostics.is_empty(), "{diagnostics:?}");
     assert_eq!(program.materials.len(), 24);
     let copper = program.material("copper").unwrap();
-    assert_eq!(copper.specular, [0.256777, 0.137622, 0.086014]);
+    assert_eq!(copper.specular.factor(), [0.256777, 0.137622, 0.086014]);
     assert_eq!(program.material("red_plastic").unwrap().shininess, 32.0);
     assert_eq!(program.material("white_rubber").unwrap().shininess, 10.0);
     assert!((program.material("ruby").unwrap().shininess - 76.8).abs() < 1e-12);
@@ -44,7 +44,7 @@ fn inheritance_overrides_only_what_it_sets() {
     assert!(diagnostics.is_empty(), "{diagnostics:?}");
     let ruby = program.material("ruby").unwrap().clone();
     let dim = program.material("dim").unwrap();
-    assert_eq!(dim.emissive, [0.1, 0.0, 0.0]);
+    assert_eq!(dim.emissive.factor(), [0.1, 0.0, 0.0]);
     assert_eq!(dim.diffuse, Coefficient::Constant([0.5; 3]));
     assert_eq!(dim.specular, ruby.specular);
     assert_eq!(dim.shininess, ruby.shininess);

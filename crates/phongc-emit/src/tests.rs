@@ -8,10 +8,10 @@ pub(crate) fn ruby() -> Material {
     Material {
         name: "ruby".into(),
         builtin: true,
-        emissive: [0.0; 3],
+        emissive: phongc_check::Coefficient::Constant([0.0; 3]),
         ambient: C::Constant([0.1745, 0.01175, 0.01175]),
         diffuse: C::Constant([0.61424, 0.04136, 0.04136]),
-        specular: [0.727811, 0.626959, 0.626959],
+        specular: phongc_check::Coefficient::Constant([0.727811, 0.626959, 0.626959]),
         shininess: 76.8,
         alpha: 1.0,
     }

@@ -22,10 +22,10 @@ fn shader(
         material: shininess.map(|n| phongc_check::Material {
             name: "m".into(),
             builtin: false,
-            emissive: [0.0; 3],
+            emissive: phongc_check::Coefficient::Constant([0.0; 3]),
             ambient: phongc_check::Coefficient::Constant([0.1; 3]),
             diffuse: phongc_check::Coefficient::Constant([0.5, 0.4, 0.3]),
-            specular: [0.8; 3],
+            specular: phongc_check::Coefficient::Constant([0.8; 3]),
             shininess: n,
             alpha: 1.0,
         }),

@@ -16,6 +16,10 @@ pub const SAMPLER_BINDING: u32 = 3;
 pub const DIFFUSE_TEXTURE_BINDING: u32 = 4;
 /// The ambient texture's binding.
 pub const AMBIENT_TEXTURE_BINDING: u32 = 5;
+/// ke's texture (`texture_2d<f32>`), where it is a file kd and ka do not name.
+pub const EMISSIVE_TEXTURE_BINDING: u32 = 10;
+/// ks's texture (`texture_2d<f32>`), where it is a file kd, ka and ke do not name.
+pub const SPECULAR_TEXTURE_BINDING: u32 = 11;
 /// The run-time light records' binding (a dynamic shader's).
 pub const LIGHT_RECORDS_BINDING: u32 = 6;
 /// The run-time light lists' binding: per-cluster (per-pixel models) or per-object

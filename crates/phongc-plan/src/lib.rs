@@ -24,10 +24,11 @@ pub use evaluation::{
 pub use fields::{CameraField, Field, LightField, LightRecordField, LightsField, MaterialField};
 pub use handles::{BindingRef, InputRef, MemberRef, VaryingRef};
 pub use interface::{
-    AMBIENT_TEXTURE_BINDING, Binding, BindingKind, CAMERA_BINDING, DIFFUSE_TEXTURE_BINDING, GROUP,
-    Interface, LIGHT_LISTS_BINDING, LIGHT_RECORDS_BINDING, LIGHTS_BINDING, MATERIAL_BINDING,
-    RecordStorage, SAMPLER_BINDING, UNIFORM_RECORD_CAPACITY, Varying, VaryingInterpolation,
-    VaryingValue, VertexAttribute, VertexFormat, VertexInput, light_record_layout,
+    AMBIENT_TEXTURE_BINDING, Binding, BindingKind, CAMERA_BINDING, DIFFUSE_TEXTURE_BINDING,
+    EMISSIVE_TEXTURE_BINDING, GROUP, Interface, LIGHT_LISTS_BINDING, LIGHT_RECORDS_BINDING,
+    LIGHTS_BINDING, MATERIAL_BINDING, RecordStorage, SAMPLER_BINDING, SPECULAR_TEXTURE_BINDING,
+    UNIFORM_RECORD_CAPACITY, Varying, VaryingInterpolation, VaryingValue, VertexAttribute,
+    VertexFormat, VertexInput, light_record_layout,
 };
 pub use layout::{Member, MemberType, StructLayout};
 
@@ -87,6 +88,10 @@ pub enum TextureSlot {
     Diffuse,
     /// ka's texture, where it is not kd's file.
     Ambient,
+    /// ke's texture, where it is not kd's or ka's file.
+    Emissive,
+    /// ks's texture, where it is not kd's, ka's or ke's file.
+    Specular,
 }
 
 impl TextureSlot {
@@ -95,16 +100,28 @@ impl TextureSlot {
         match self {
             TextureSlot::Diffuse => "diffuse_texture",
             TextureSlot::Ambient => "ambient_texture",
+            TextureSlot::Emissive => "emissive_texture",
+            TextureSlot::Specular => "specular_texture",
         }
     }
 
-    /// The file this slot's binding samples for `material`: kd's for `Diffuse` (ka's too,
-    /// where both name it), ka's for `Ambient`; `None` where that coefficient is not a
-    /// texture.
+    /// Every slot, in the order a shared file takes the first of.
+    pub const ALL: [TextureSlot; 4] = [
+        TextureSlot::Diffuse,
+        TextureSlot::Ambient,
+        TextureSlot::Emissive,
+        TextureSlot::Specular,
+    ];
+
+    /// The file this slot's binding samples for `material`: its coefficient's (kd's for
+    /// `Diffuse`, …), which the coefficients after it that name the same file share;
+    /// `None` where that coefficient is not a texture.
     pub fn file(self, material: &phongc_check::Material) -> Option<&std::path::Path> {
         let coefficient = match self {
             TextureSlot::Diffuse => &material.diffuse,
             TextureSlot::Ambient => &material.ambient,
+            TextureSlot::Emissive => &material.emissive,
+            TextureSlot::Specular => &material.specular,
         };
         match coefficient {
             CheckedCoefficient::Texture { path, .. } => Some(path),
@@ -117,6 +134,8 @@ impl TextureSlot {
         match self {
             TextureSlot::Diffuse => interface::DIFFUSE_TEXTURE_BINDING,
             TextureSlot::Ambient => interface::AMBIENT_TEXTURE_BINDING,
+            TextureSlot::Emissive => interface::EMISSIVE_TEXTURE_BINDING,
+            TextureSlot::Specular => interface::SPECULAR_TEXTURE_BINDING,
         }
     }
 }
@@ -439,16 +458,15 @@ fn baked(c: &CheckedCoefficient, slot: TextureSlot) -> Option<Coefficient> {
     })
 }
 
-/// The binding ka's texture is read from: kd's where both name the same file, so that one
-/// file is one binding (and one upload) however many coefficients sample it.
-fn ambient_slot(material: &phongc_check::Material) -> TextureSlot {
-    match (&material.ambient, &material.diffuse) {
-        (
-            CheckedCoefficient::Texture { path: a, .. },
-            CheckedCoefficient::Texture { path: d, .. },
-        ) if a == d => TextureSlot::Diffuse,
-        _ => TextureSlot::Ambient,
-    }
+/// The binding the coefficient of `slot` reads its texture from: the first of kd, ka, ke
+/// and ks (in that order) that names the same file, so that one file is one binding (and
+/// one upload) however many coefficients sample it.
+fn texture_slot(material: &phongc_check::Material, slot: TextureSlot) -> TextureSlot {
+    let file = slot.file(material);
+    TextureSlot::ALL
+        .into_iter()
+        .find(|s| file.is_some() && s.file(material) == file)
+        .unwrap_or(slot)
 }
 
 /// The coefficients of `material` (`None`: the material uniform) as `shader` evaluates
@@ -457,16 +475,10 @@ fn face_terms(shader: &Shader, material: Option<&phongc_check::Material>) -> Fac
     let has_lights = !shader.lights.is_empty() && shader.model != Model::Unlit;
     let (emissive, ambient, diffuse, specular_coefficient, exponent) = match material {
         Some(m) => (
-            baked(
-                &CheckedCoefficient::Constant(m.emissive),
-                TextureSlot::Diffuse,
-            ),
-            baked(&m.ambient, ambient_slot(m)),
+            baked(&m.emissive, texture_slot(m, TextureSlot::Emissive)),
+            baked(&m.ambient, texture_slot(m, TextureSlot::Ambient)),
             baked(&m.diffuse, TextureSlot::Diffuse),
-            baked(
-                &CheckedCoefficient::Constant(m.specular),
-                TextureSlot::Diffuse,
-            ),
+            baked(&m.specular, texture_slot(m, TextureSlot::Specular)),
             if m.shininess == 0.0 {
                 Exponent::Zero
             } else {

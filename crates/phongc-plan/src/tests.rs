@@ -29,10 +29,10 @@ fn matte() -> Material {
     Material {
         name: "matte".into(),
         builtin: false,
-        emissive: [0.0; 3],
+        emissive: phongc_check::Coefficient::Constant([0.0; 3]),
         ambient: C::Constant([0.0; 3]),
         diffuse: C::Constant([0.5; 3]),
-        specular: [0.0; 3],
+        specular: phongc_check::Coefficient::Constant([0.0; 3]),
         shininess: 0.0,
         alpha: 1.0,
     }

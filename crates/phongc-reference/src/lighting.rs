@@ -177,13 +177,13 @@ fn sums(
     env: &Environment<'_>,
     point: &SurfacePoint,
 ) -> [DVec3; 2] {
-    let ke = DVec3::from(material.emissive);
+    let ke = coefficient(&material.emissive, point, env);
     let kd = coefficient(&material.diffuse, point, env);
     if model == Model::Unlit {
         return [ke + kd, DVec3::ZERO];
     }
     let ka = coefficient(&material.ambient, point, env);
-    let ks = DVec3::from(material.specular);
+    let ks = coefficient(&material.specular, point, env);
     let n = direction(point.normal);
     let v = direction(match env.viewer {
         Viewer::Local => env.eye - point.position,
@@ -243,10 +243,10 @@ mod tests {
         Material {
             name: "w".into(),
             builtin: false,
-            emissive: [0.0; 3],
+            emissive: phongc_check::Coefficient::Constant([0.0; 3]),
             ambient: Coefficient::Constant([0.1; 3]),
             diffuse: Coefficient::Constant([0.5; 3]),
-            specular: [0.5; 3],
+            specular: phongc_check::Coefficient::Constant([0.5; 3]),
             shininess,
             alpha: 1.0,
         }
@@ -284,7 +284,7 @@ mod tests {
             ..Default::default()
         };
         let material = Material {
-            specular: [0.25; 3],
+            specular: phongc_check::Coefficient::Constant([0.25; 3]),
             ..white(10.0)
         };
         let c = shade(
@@ -394,7 +394,7 @@ mod tests {
     fn matte_at(lights: &[Light], position: DVec3) -> DVec3 {
         let material = Material {
             ambient: Coefficient::Constant([0.0; 3]),
-            specular: [0.0; 3],
+            specular: phongc_check::Coefficient::Constant([0.0; 3]),
             ..white(10.0)
         };
         let p = SurfacePoint {
@@ -463,7 +463,7 @@ mod tests {
             ..Default::default()
         };
         let material = Material {
-            specular: [0.25; 3],
+            specular: phongc_check::Coefficient::Constant([0.25; 3]),
             ..white(10.0)
         };
         let c = shade(

@@ -19,7 +19,15 @@ impl Textures {
     pub fn for_scene(scene: &Scene) -> Result<Self, TextureError> {
         let mut textures = Textures::default();
         for object in &scene.objects {
-            for c in [&object.material.diffuse, &object.material.ambient] {
+            let m = &object.material;
+            let back = object.back_material.as_ref();
+            let coefficients = [&m.diffuse, &m.ambient, &m.emissive, &m.specular]
+                .into_iter()
+                .chain(
+                    back.into_iter()
+                        .flat_map(|b| [&b.diffuse, &b.ambient, &b.emissive, &b.specular]),
+                );
+            for c in coefficients {
                 if let Coefficient::Texture { path, .. } = c
                     && !textures.by_path.contains_key(path.as_ref())
                 {

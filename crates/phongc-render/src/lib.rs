@@ -31,6 +31,12 @@ pub enum RenderError {
     /// The CPU reference failed.
     #[error("{0}")]
     Reference(#[from] phongc_reference::RenderError),
+    /// The uber-shader cannot draw the object: its ke or ks is a texture or the vertex
+    /// colour, which the uber-shader's material uniform cannot hold.
+    #[error(
+        "the uber-shader cannot draw object `{0}`: its emissive or specular coefficient is a texture or the vertex colour (the uber-shader has ka and kd maps only)"
+    )]
+    UberUnsupported(String),
 }
 
 /// The scene called `name`, or the program's only scene when `name` is `None`.
@@ -114,6 +120,17 @@ pub fn uber_renderer<'g, F: TargetFormat>(
     width: u32,
     height: u32,
 ) -> Result<SceneRenderer<'g, F>, RenderError> {
+    let constant =
+        |c: &phongc::program::Coefficient| matches!(c, phongc::program::Coefficient::Constant(_));
+    for object in &scene.objects {
+        let sides = std::iter::once(&object.material).chain(object.back_material.as_ref());
+        if sides
+            .into_iter()
+            .any(|m| !constant(&m.emissive) || !constant(&m.specular))
+        {
+            return Err(RenderError::UberUnsupported(object.name.clone()));
+        }
+    }
     let shaders = vec![PipelineShader::from(uber); scene.objects.len()];
     Ok(SceneRenderer::with_shaders(
         gpu, scene, &shaders, width, height,

@@ -30,10 +30,10 @@ fn json(materials: &[&Material]) -> String {
         .map(|m| {
             serde_json::json!({
                 "name": m.name,
-                "emissive": m.emissive,
+                "emissive": coefficient(&m.emissive),
                 "ambient": coefficient(&m.ambient),
                 "diffuse": coefficient(&m.diffuse),
-                "specular": m.specular,
+                "specular": coefficient(&m.specular),
                 "shininess": m.shininess,
             })
         })
@@ -51,10 +51,10 @@ fn table(materials: &[&Material]) -> String {
             out,
             "{:<15} {:<26} {:<26} {:<26} {:<26} {:>9.4}",
             m.name,
-            rgb(m.emissive),
+            coefficient(&m.emissive),
             coefficient(&m.ambient),
             coefficient(&m.diffuse),
-            rgb(m.specular),
+            coefficient(&m.specular),
             m.shininess
         );
     }

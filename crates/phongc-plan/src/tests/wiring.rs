@@ -21,8 +21,9 @@ struct Reads {
 struct Walk<'a> {
     plan: &'a LightingPlan,
     reads: Reads,
-    /// The binding the front material's ka samples: kd's where both name one file.
-    ambient_slot: TextureSlot,
+    /// The binding each of the front material's ke, ka and ks samples: the first of kd,
+    /// ka, ke and ks that names its file.
+    slots: [(MaterialField, TextureSlot); 3],
 }
 
 impl Walk<'_> {
@@ -76,10 +77,11 @@ impl Walk<'_> {
             Source::Uniform(m) => self.member(m, Field::Material(material)),
             Source::VertexColor(a, _) => self.argument(a, ShadeInput::VertexColor),
             Source::Texture(read, _) => {
-                let slot = match material {
-                    MaterialField::Ambient => self.ambient_slot,
-                    _ => TextureSlot::Diffuse,
-                };
+                let slot = self
+                    .slots
+                    .iter()
+                    .find(|(field, _)| *field == material)
+                    .map_or(TextureSlot::Diffuse, |&(_, slot)| slot);
                 self.binding(read.texture, BindingKind::Texture(slot));
                 self.binding(read.sampler, BindingKind::Sampler);
                 self.argument(read.uv, ShadeInput::Uv);
@@ -364,7 +366,8 @@ impl Walk<'_> {
     }
 }
 
-/// A constant (0), the vertex colour (1), `t.png` (2) or `a.png` (3) times `rgb`.
+/// A constant (0), the vertex colour (1), `t.png` (2), `a.png` (3) or `e.png` (4) times
+/// `rgb`.
 fn coefficient(kind: usize, rgb: [f64; 3]) -> C {
     let texture = |file: &str| C::Texture {
         path: Path::new(file).into(),
@@ -374,25 +377,37 @@ fn coefficient(kind: usize, rgb: [f64; 3]) -> C {
         0 => C::Constant(rgb),
         1 => C::VertexColor(rgb),
         2 => texture("t.png"),
-        _ => texture("a.png"),
+        3 => texture("a.png"),
+        _ => texture("e.png"),
     }
 }
 
-/// Baked materials with every source for ka and kd (textures of one file and of two),
-/// zero and non-zero terms, and n = 0; and `None`, the uniform material.
+/// Baked materials with every source for ke, ka, kd and ks (textures of one file and of
+/// several), zero and non-zero terms, and n = 0; and `None`, the uniform material.
 fn materials() -> Vec<Option<Material>> {
     let mut materials = vec![None];
     for ambient in 0..4 {
         for diffuse in 0..3 {
-            for (specular, shininess) in [([0.0; 3], 0.0), ([0.5; 3], 0.0), ([0.5; 3], 32.0)] {
-                for emissive in [[0.0; 3], [0.1; 3]] {
+            for (specular, shininess) in [
+                (coefficient(0, [0.0; 3]), 0.0),
+                (coefficient(0, [0.5; 3]), 0.0),
+                (coefficient(0, [0.5; 3]), 32.0),
+                (coefficient(2, [0.5; 3]), 32.0),
+                (coefficient(4, [0.5; 3]), 32.0),
+            ] {
+                for emissive in [
+                    coefficient(0, [0.0; 3]),
+                    coefficient(0, [0.1; 3]),
+                    coefficient(1, [0.1; 3]),
+                    coefficient(4, [0.1; 3]),
+                ] {
                     materials.push(Some(Material {
                         name: "m".into(),
                         builtin: false,
                         emissive,
                         ambient: coefficient(ambient, [0.2; 3]),
                         diffuse: coefficient(diffuse, [0.7; 3]),
-                        specular,
+                        specular: specular.clone(),
                         shininess,
                         alpha: 1.0,
                     }));
@@ -409,13 +424,47 @@ fn back_material() -> Material {
     Material {
         name: "back".into(),
         builtin: false,
-        emissive: [0.05; 3],
+        emissive: phongc_check::Coefficient::Constant([0.05; 3]),
         ambient: coefficient(1, [0.1; 3]),
         diffuse: coefficient(2, [0.6; 3]),
-        specular: [0.3; 3],
+        specular: phongc_check::Coefficient::Constant([0.3; 3]),
         shininess: 8.0,
         alpha: 1.0,
     }
+}
+
+/// The binding each of ke, ka and ks of `material` should sample, written from the rule
+/// (the first of kd, ka, ke, ks naming the same file).
+fn expected_slots(material: Option<&Material>) -> [(MaterialField, TextureSlot); 3] {
+    let path = |c: &C| match c {
+        C::Texture { path, .. } => Some(path.clone()),
+        _ => None,
+    };
+    let slot = |field: MaterialField, own: TextureSlot| {
+        let Some(m) = material else {
+            return (field, own);
+        };
+        let coefficients = [
+            (&m.diffuse, TextureSlot::Diffuse),
+            (&m.ambient, TextureSlot::Ambient),
+            (&m.emissive, TextureSlot::Emissive),
+            (&m.specular, TextureSlot::Specular),
+        ];
+        let mine = coefficients
+            .iter()
+            .find(|(_, s)| *s == own)
+            .and_then(|(c, _)| path(c));
+        let first = coefficients
+            .iter()
+            .find(|(c, _)| mine.is_some() && path(c) == mine)
+            .map_or(own, |&(_, s)| s);
+        (field, first)
+    };
+    [
+        slot(MaterialField::Ambient, TextureSlot::Ambient),
+        slot(MaterialField::Emissive, TextureSlot::Emissive),
+        slot(MaterialField::Specular, TextureSlot::Specular),
+    ]
 }
 
 #[test]
@@ -472,21 +521,10 @@ fn every_handle_names_its_item_and_every_declared_item_is_read() {
                                 };
                                 for &storage in storages {
                                     let plan = plan_with(&s, storage);
-                                    let shared = material.as_ref().is_some_and(|m| {
-                                        matches!(
-                                            (&m.ambient, &m.diffuse),
-                                            (C::Texture { path: a, .. }, C::Texture { path: d, .. })
-                                                if a == d
-                                        )
-                                    });
                                     let mut walk = Walk {
                                         plan: &plan,
                                         reads: Reads::default(),
-                                        ambient_slot: if shared {
-                                            TextureSlot::Diffuse
-                                        } else {
-                                            TextureSlot::Ambient
-                                        },
+                                        slots: expected_slots(material.as_ref()),
                                     };
                                     walk.walk();
                                     assert_declared_is_read(&plan, &walk.reads);
