@@ -71,7 +71,7 @@ fn every_part_of_a_real_asset_gets_the_material_its_library_names() {
     };
     assert_eq!(object.name, "fuze.a_super_duper_material");
     match &object.material.diffuse {
-        Coefficient::Texture { path, scale } => {
+        Coefficient::Texture { path, scale, .. } => {
             assert!(path.ends_with("fuze uv.jpg"), "{}", path.display());
             assert_eq!(*scale, [1.0; 3]);
         }
@@ -504,6 +504,48 @@ fn map_scale_and_offset_move_the_parts_texture_coordinates() {
     );
 }
 
+/// `-clamp on` clamps a map to its edge texels: the fuze's label, scaled and moved past
+/// [0, 1] by `-s` and `-o`, drawn clamped, cross-checks, and differs from it repeating.
+#[test]
+fn a_clamped_map_cross_checks_and_differs_from_a_repeating_one() {
+    let gpu = gpu();
+    let corpus = repo_root().join("tests/corpus/mtl");
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    std::fs::copy(corpus.join("fuze uv.jpg"), d.join("fuze uv.jpg")).unwrap();
+    let obj = std::fs::read_to_string(corpus.join("fuze.obj"))
+        .unwrap()
+        .replace("mtllib ./fuze.obj.mtl", "mtllib lib.mtl");
+    std::fs::write(d.join("fuze.obj"), obj).unwrap();
+    let scene_text = "scene s {\n  camera { eye = (0, 0.3, 3); target = (0, 0, 0); fov = 40 }\n  \
+        light sun { direction = (-1, -1.5, -1) }\n  \
+        object fuze { mesh = \"fuze.obj\"; material = mtl; model = phong; scale = 8; rotate = (-90, 0, 0); translate = (0, -0.893, 0) }\n}\n";
+    let draw = |options: &str| {
+        let mtl = format!(
+            "newmtl a-super-duper-material\nKa 0.2 0.2 0.2\nKd 1 1 1\nmap_Kd {options} -s 1.6 1.6 -o -0.3 -0.3 fuze uv.jpg\n"
+        );
+        std::fs::write(d.join("lib.mtl"), mtl).unwrap();
+        let scene = phongc_tests::scene_in(d, scene_text.into(), "s");
+        let check = phongc_render::cross_check(&gpu, &scene, 256, 256).unwrap();
+        assert!(
+            check.failures().is_empty(),
+            "{options}: {:?}",
+            check.failures()
+        );
+        phongc_tests::gpu_image(&gpu, &scene, 256)
+    };
+    let (clamped, repeated) = (draw("-clamp on"), draw("-clamp off"));
+    let differ = clamped
+        .chunks(4)
+        .zip(repeated.chunks(4))
+        .filter(|(a, b)| a != b)
+        .count();
+    assert!(
+        differ > 1000,
+        "only {differ} pixels differ between clamping and repeating"
+    );
+}
+
 #[test]
 fn a_program_material_of_the_same_name_wins_and_mtl_needs_an_obj() {
     let dir = tempfile::tempdir().unwrap();
@@ -618,4 +660,37 @@ fn an_imported_library_draws_the_same_image_and_takes_edits() {
             "{library}: the edit does not show"
         );
     }
+}
+
+/// `texture("…", clamp)` in the language: the clamping sampler, as `-clamp on` gives; and
+/// an unknown mode is an error at it.
+#[test]
+fn the_language_names_a_clamping_texture() {
+    let dir = repo_root().join("tests/corpus/mtl");
+    let scene = phongc_tests::scene_in(
+        &dir,
+        "material m : white_plastic { diffuse = texture(\"fuze uv.jpg\", clamp) }\n\
+         scene s { object o { mesh = \"fuze.obj\"; material = m } }"
+            .into(),
+        "s",
+    );
+    assert!(matches!(
+        scene.objects[0].material.diffuse,
+        Coefficient::Texture {
+            addressing: phongc::program::Addressing::ClampToEdge,
+            ..
+        }
+    ));
+    let compilation = phongc::compile(vec![phongc::Source {
+        name: "s.phong".into(),
+        text: "material m { diffuse = texture(\"fuze uv.jpg\", wrap) }".into(),
+        dir,
+    }]);
+    let d = &compilation.diagnostics[0];
+    assert_eq!(
+        d.code.as_str(),
+        "E0016",
+        "{}",
+        compilation.render_diagnostics()
+    );
 }

@@ -47,7 +47,7 @@ fn texture_bound(scene: &phongc::program::Scene) -> f64 {
         let m = &object.material;
         let mut object_bound = 0.0;
         for (c, multiplier) in [(&m.diffuse, radiance), (&m.ambient, largest(scene.ambient))] {
-            if let Coefficient::Texture { path, scale } = c {
+            if let Coefficient::Texture { path, scale, .. } = c {
                 let texture = phongc_scene::load_texture(path).unwrap();
                 let d = neighbour_difference(&texture);
                 object_bound += largest(*scale) * multiplier * (1.0 + 2.0 * d / 32.0);

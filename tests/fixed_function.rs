@@ -437,7 +437,7 @@ fn opengl_modulated_texturing_gives_the_reference_image() {
         "s",
     );
     let object = &scene.objects[0];
-    let Coefficient::Texture { path, scale } = &object.material.diffuse else {
+    let Coefficient::Texture { path, scale, .. } = &object.material.diffuse else {
         panic!("a textured diffuse")
     };
     let texture = phongc_scene::load_texture(path).expect("the label decodes");

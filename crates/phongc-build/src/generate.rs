@@ -247,17 +247,32 @@ fn interleaved_vertex(out: &mut String, shader: &CompiledShader) {
     let _ = writeln!(out, "    }}");
 }
 
-/// A textured shader's sampler, as both of phongc's renderers sample (bilinear, repeat,
-/// level 0).
+/// A textured shader's samplers, as both of phongc's renderers sample (bilinear, level 0):
+/// `SAMPLER` repeating, `CLAMP_SAMPLER` clamping to the edge, each where a binding has it.
 fn sampler_descriptor(out: &mut String, shader: &CompiledShader) {
-    let textured = shader
-        .plan
-        .interface()
-        .bindings
-        .iter()
-        .any(|b| matches!(b.kind, BindingKind::Sampler));
-    if textured {
+    let has = |addressing| {
+        shader
+            .plan
+            .interface()
+            .bindings
+            .iter()
+            .any(|b| b.kind == BindingKind::Sampler(addressing))
+    };
+    if has(phongc::plan::Addressing::Repeat) {
         out.push_str(SAMPLER_DESCRIPTOR);
+    }
+    if has(phongc::plan::Addressing::ClampToEdge) {
+        out.push_str(
+            &SAMPLER_DESCRIPTOR
+                .replace("`texture_sampler`", "`clamp_sampler`")
+                .replace("`repeat`", "clamped to the edge")
+                .replace("pub const SAMPLER:", "pub const CLAMP_SAMPLER:")
+                .replace(
+                    "phongc material sampler",
+                    "phongc clamping material sampler",
+                )
+                .replace("AddressMode::Repeat", "AddressMode::ClampToEdge"),
+        );
     }
 }
 
@@ -340,7 +355,7 @@ fn bind_group(out: &mut String, shader: &CompiledShader) {
                 layout.size
             ),
             BindingKind::Texture(_) => "wgpu::BindingType::Texture { sample_type: wgpu::TextureSampleType::Float { filterable: true }, view_dimension: wgpu::TextureViewDimension::D2, multisampled: false }".to_string(),
-            BindingKind::Sampler => {
+            BindingKind::Sampler(_) => {
                 "wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering)".to_string()
             }
             BindingKind::LightRecords(phongc::plan::RecordStorage::Storage)
@@ -392,8 +407,15 @@ fn bind_group(out: &mut String, shader: &CompiledShader) {
                 "An sRGB-encoded RGBA8 2D texture (`Rgba8UnormSrgb`: the sampler decodes it to linear), one level.".to_string(),
                 "&'a wgpu::TextureView",
             ),
-            BindingKind::Sampler => (
-                "A filtering sampler: bilinear, repeat, level 0.".to_string(),
+            BindingKind::Sampler(addressing) => (
+                format!(
+                    "A filtering sampler: bilinear, {}, level 0.",
+                    match addressing {
+                        phongc::plan::Addressing::Repeat => "repeat (`SAMPLER`)",
+                        phongc::plan::Addressing::ClampToEdge =>
+                            "clamped to the edge (`CLAMP_SAMPLER`)",
+                    }
+                ),
                 "&'a wgpu::Sampler",
             ),
             BindingKind::LightRecords(_) => (
@@ -430,7 +452,7 @@ fn bind_group(out: &mut String, shader: &CompiledShader) {
                 "wgpu::BindingResource::TextureView(resources.{})",
                 binding.name
             ),
-            BindingKind::Sampler => {
+            BindingKind::Sampler(_) => {
                 format!("wgpu::BindingResource::Sampler(resources.{})", binding.name)
             }
         };

@@ -498,9 +498,6 @@ fn convert(
         if o.scale[2] != 1.0 || (other && o.scale != [1.0; 3]) {
             unapplied.push("-s".into());
         }
-        if o.clamp {
-            unapplied.push("-clamp".into());
-        }
         if o.bump_multiplier.is_some() {
             unapplied.push("-bm".into());
         }
@@ -550,6 +547,11 @@ fn convert(
         *coefficient = Coefficient::Texture {
             path: path.into(),
             scale,
+            addressing: if o.clamp {
+                crate::program::Addressing::ClampToEdge
+            } else {
+                crate::program::Addressing::Repeat
+            },
         };
     }
     ok.then_some((material, unlit))
@@ -652,9 +654,21 @@ pub fn import_mtl(path: &Path) -> Result<Imported, MtlError> {
         };
         let coefficient = |c: &Coefficient| match c {
             Coefficient::Constant(v) | Coefficient::VertexColor(v) => rgb(*v),
-            Coefficient::Texture { path, scale } => {
+            Coefficient::Texture {
+                path,
+                scale,
+                addressing,
+            } => {
                 let relative = path.strip_prefix(dir).unwrap_or(path);
-                format!("{} * texture(\"{}\")", rgb(*scale), relative.display())
+                let mode = match addressing {
+                    crate::program::Addressing::Repeat => "",
+                    crate::program::Addressing::ClampToEdge => ", clamp",
+                };
+                format!(
+                    "{} * texture(\"{}\"{mode})",
+                    rgb(*scale),
+                    relative.display()
+                )
             }
         };
         text.push('\n');

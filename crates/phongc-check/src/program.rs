@@ -114,7 +114,19 @@ pub enum Coefficient {
         path: Arc<Path>,
         /// The constant colour it is multiplied by.
         scale: Rgb,
+        /// What a UV outside [0, 1] samples.
+        addressing: Addressing,
     },
+}
+
+/// What a texture coordinate outside [0, 1] samples.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Addressing {
+    /// The texture repeats (the language's, and MTL's, default).
+    #[default]
+    Repeat,
+    /// The edge texels extend (MTL's `-clamp on`).
+    ClampToEdge,
 }
 
 impl Coefficient {

@@ -1,6 +1,6 @@
 //! Folding of value expressions to typed constants.
 
-use crate::program::{Coefficient, Rgb, Vec3};
+use crate::program::{Addressing, Coefficient, Rgb, Vec3};
 use phongc_front::ast::{BinaryOp, Expr, ExprKind, Ident};
 use phongc_front::{Code, Diagnostic, closest_match};
 use std::path::Path;
@@ -17,8 +17,8 @@ pub(crate) enum Value {
     Vector(Vec3),
     /// The mesh's vertex colour times a constant colour.
     VertexColor(Rgb),
-    /// A texture times a constant colour.
-    Texture(Arc<Path>, Rgb),
+    /// A texture (its file and addressing) times a constant colour.
+    Texture((Arc<Path>, Addressing), Rgb),
 }
 
 impl Value {
@@ -151,17 +151,32 @@ impl Evaluator<'_> {
         Some(Value::Color([r?, g?, b?]))
     }
 
-    /// `texture("file.png")`: the file must exist and be an image phongc decodes (its
-    /// header is read here; its texels when a scene is rendered).
+    /// `texture("file.png")` or `texture("file.png", clamp)`: the file must exist and be
+    /// an image phongc decodes (its header is read here; its texels when a scene is
+    /// rendered); the second argument, `repeat` (the default) or `clamp`, says what a UV
+    /// outside [0, 1] samples.
     fn texture(&mut self, args: &[Expr], expr: &Expr) -> Option<Value> {
-        let [arg] = args else {
-            let d = Diagnostic::new(
-                Code::WrongArgumentCount,
-                format!("`texture` takes 1 argument, {} given", args.len()),
-                expr.span,
-                "expected texture(\"file.png\")",
-            );
-            return self.push(d);
+        let (arg, addressing) = match args {
+            [arg] => (arg, Addressing::Repeat),
+            [arg, mode] => {
+                let addressing = self.choice(
+                    mode,
+                    &[
+                        ("repeat", Addressing::Repeat),
+                        ("clamp", Addressing::ClampToEdge),
+                    ],
+                )?;
+                (arg, addressing)
+            }
+            _ => {
+                let d = Diagnostic::new(
+                    Code::WrongArgumentCount,
+                    format!("`texture` takes 1 or 2 arguments, {} given", args.len()),
+                    expr.span,
+                    "expected texture(\"file.png\") or texture(\"file.png\", clamp)",
+                );
+                return self.push(d);
+            }
         };
         let ExprKind::Str(name) = &arg.kind else {
             let d = self
@@ -201,7 +216,10 @@ impl Evaluator<'_> {
             .with_help("phongc decodes PNG, JPEG and TGA images up to 8192 texels a side");
             return self.push(d);
         }
-        Some(Value::Texture(Arc::from(path.as_path()), [1.0; 3]))
+        Some(Value::Texture(
+            (Arc::from(path.as_path()), addressing),
+            [1.0; 3],
+        ))
     }
 
     fn binary(
@@ -328,9 +346,14 @@ impl Evaluator<'_> {
     pub fn coefficient(&mut self, expr: &Expr) -> Option<Coefficient> {
         match self.value(expr)? {
             Value::VertexColor(c) => self.non_negative(c, expr).map(Coefficient::VertexColor),
-            Value::Texture(path, c) => self
-                .non_negative(c, expr)
-                .map(|scale| Coefficient::Texture { path, scale }),
+            Value::Texture((path, addressing), c) => {
+                self.non_negative(c, expr)
+                    .map(|scale| Coefficient::Texture {
+                        path,
+                        scale,
+                        addressing,
+                    })
+            }
             Value::Color(c) => self.non_negative(c, expr).map(Coefficient::Constant),
             other => {
                 self.not_a_colour("a colour, `vertex_color` or a texture", other, expr);

@@ -380,7 +380,7 @@ fn bind_group_layout(device: &wgpu::Device, interface: &Interface) -> wgpu::Bind
                     view_dimension: wgpu::TextureViewDimension::D2,
                     multisampled: false,
                 },
-                BindingKind::Sampler => {
+                BindingKind::Sampler(_) => {
                     wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering)
                 }
                 BindingKind::LightRecords(phongc::plan::RecordStorage::Storage)

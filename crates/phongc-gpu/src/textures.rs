@@ -1,6 +1,7 @@
 //! Texture and sampler resources for the bindings a shader declares.
 
 use crate::GpuError;
+use phongc::plan::Addressing;
 use phongc_scene::{Texture, load_texture};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -9,7 +10,8 @@ use std::path::{Path, PathBuf};
 #[derive(Default)]
 pub(crate) struct TextureCache {
     views: HashMap<Option<PathBuf>, wgpu::TextureView>,
-    sampler: Option<wgpu::Sampler>,
+    /// The repeating sampler and the clamping one, each made once.
+    samplers: [Option<wgpu::Sampler>; 2],
 }
 
 impl TextureCache {
@@ -37,9 +39,11 @@ impl TextureCache {
         Ok(view)
     }
 
-    /// The one sampler every textured shader uses.
-    pub fn sampler(&mut self, device: &wgpu::Device) -> wgpu::Sampler {
-        self.sampler.get_or_insert_with(|| sampler(device)).clone()
+    /// The sampler of `addressing` (every textured shader shares it).
+    pub fn sampler(&mut self, device: &wgpu::Device, addressing: Addressing) -> wgpu::Sampler {
+        let slot = &mut self.samplers[addressing as usize];
+        slot.get_or_insert_with(|| sampler(device, addressing))
+            .clone()
     }
 }
 
@@ -74,13 +78,18 @@ fn upload(device: &wgpu::Device, queue: &wgpu::Queue, texture: &Texture) -> wgpu
     gpu_texture.create_view(&Default::default())
 }
 
-/// The sampler `phongc_scene::texture` specifies: bilinear, repeat, level 0.
-fn sampler(device: &wgpu::Device) -> wgpu::Sampler {
+/// The sampler `phongc_scene::texture` specifies: bilinear, level 0, repeating or
+/// clamping to the edge.
+fn sampler(device: &wgpu::Device, addressing: Addressing) -> wgpu::Sampler {
+    let mode = match addressing {
+        Addressing::Repeat => wgpu::AddressMode::Repeat,
+        Addressing::ClampToEdge => wgpu::AddressMode::ClampToEdge,
+    };
     device.create_sampler(&wgpu::SamplerDescriptor {
         label: Some("material sampler"),
-        address_mode_u: wgpu::AddressMode::Repeat,
-        address_mode_v: wgpu::AddressMode::Repeat,
-        address_mode_w: wgpu::AddressMode::Repeat,
+        address_mode_u: mode,
+        address_mode_v: mode,
+        address_mode_w: mode,
         mag_filter: wgpu::FilterMode::Linear,
         min_filter: wgpu::FilterMode::Linear,
         mipmap_filter: wgpu::MipmapFilterMode::Nearest,

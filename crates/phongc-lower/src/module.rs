@@ -67,7 +67,7 @@ impl ModuleContext {
                     let ty = types.uniform_struct(&mut module.types, layout);
                     resource(&mut module, binding, AddressSpace::Uniform, ty)
                 }
-                BindingKind::Sampler => {
+                BindingKind::Sampler(_) => {
                     let ty = types.sampler(&mut module.types);
                     resource(&mut module, binding, AddressSpace::Handle, ty)
                 }

@@ -515,8 +515,8 @@ impl Wiring<'_> {
             }
         }
         let textures = plan.textures();
-        if !textures.is_empty() {
-            self.interface.sampler();
+        for addressing in plan.samplers() {
+            self.interface.sampler(addressing);
         }
         for slot in textures {
             self.interface.texture(slot);
@@ -730,13 +730,15 @@ impl Wiring<'_> {
             Coefficient::VertexColor(scale) => {
                 Source::VertexColor(self.parameters.get(ShadeInput::VertexColor), scale)
             }
-            Coefficient::Texture(slot, scale) => Source::Texture(self.texture(slot), scale),
+            Coefficient::Texture(slot, addressing, scale) => {
+                Source::Texture(self.texture(slot, addressing), scale)
+            }
         }
     }
 
-    fn texture(&mut self, slot: TextureSlot) -> TextureRead {
+    fn texture(&mut self, slot: TextureSlot, addressing: crate::Addressing) -> TextureRead {
         TextureRead {
-            sampler: self.interface.sampler(),
+            sampler: self.interface.sampler(addressing),
             texture: self.interface.texture(slot),
             uv: self.parameters.get(ShadeInput::Uv),
         }

@@ -7,14 +7,14 @@
 //! follows handles and never searches the interface, so it has no "not found" case to
 //! assert against.
 
-use crate::TextureSlot;
 use crate::fields::Field;
 use crate::interface::{
-    Binding, BindingKind, CAMERA_BINDING, GROUP, Interface, LIGHT_LISTS_BINDING,
-    LIGHT_RECORDS_BINDING, LIGHTS_BINDING, MATERIAL_BINDING, RecordStorage, SAMPLER_BINDING,
-    Varying, VaryingInterpolation, VaryingValue, VertexAttribute, VertexInput,
+    Binding, BindingKind, CAMERA_BINDING, CLAMP_SAMPLER_BINDING, GROUP, Interface,
+    LIGHT_LISTS_BINDING, LIGHT_RECORDS_BINDING, LIGHTS_BINDING, MATERIAL_BINDING, RecordStorage,
+    SAMPLER_BINDING, Varying, VaryingInterpolation, VaryingValue, VertexAttribute, VertexInput,
 };
 use crate::layout::{MemberType, StructLayout};
+use crate::{Addressing, TextureSlot};
 
 /// One of [`Interface::bindings`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -98,7 +98,7 @@ impl Uniform {
 #[derive(Clone, Copy, PartialEq)]
 enum Declared {
     Uniform(Uniform),
-    Sampler,
+    Sampler(Addressing),
     Texture(TextureSlot),
     LightRecords(RecordStorage),
     LightLists,
@@ -146,8 +146,8 @@ impl InterfaceBuilder {
         }
     }
 
-    pub fn sampler(&mut self) -> BindingRef {
-        BindingRef(self.binding(Declared::Sampler))
+    pub fn sampler(&mut self, addressing: Addressing) -> BindingRef {
+        BindingRef(self.binding(Declared::Sampler(addressing)))
     }
 
     pub fn texture(&mut self, slot: TextureSlot) -> BindingRef {
@@ -183,11 +183,17 @@ impl InterfaceBuilder {
                         kind: BindingKind::Uniform(StructLayout::new(type_name, &members)),
                     }
                 }
-                Declared::Sampler => Binding {
+                Declared::Sampler(addressing) => Binding {
                     group: GROUP,
-                    binding: SAMPLER_BINDING,
-                    name: "texture_sampler",
-                    kind: BindingKind::Sampler,
+                    binding: match addressing {
+                        Addressing::Repeat => SAMPLER_BINDING,
+                        Addressing::ClampToEdge => CLAMP_SAMPLER_BINDING,
+                    },
+                    name: match addressing {
+                        Addressing::Repeat => "texture_sampler",
+                        Addressing::ClampToEdge => "clamp_sampler",
+                    },
+                    kind: BindingKind::Sampler(addressing),
                 },
                 Declared::Texture(slot) => Binding {
                     group: GROUP,

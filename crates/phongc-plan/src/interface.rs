@@ -16,6 +16,8 @@ pub const SAMPLER_BINDING: u32 = 3;
 pub const DIFFUSE_TEXTURE_BINDING: u32 = 4;
 /// The ambient texture's binding.
 pub const AMBIENT_TEXTURE_BINDING: u32 = 5;
+/// The sampler of textures that clamp to their edge (MTL's `-clamp on`).
+pub const CLAMP_SAMPLER_BINDING: u32 = 12;
 /// ke's texture (`texture_2d<f32>`), where it is a file kd and ka do not name.
 pub const EMISSIVE_TEXTURE_BINDING: u32 = 10;
 /// ks's texture (`texture_2d<f32>`), where it is a file kd, ka and ke do not name.
@@ -263,8 +265,9 @@ pub enum BindingKind {
     /// A 2D texture of filterable floats (`texture_2d<f32>`), RGBA8 UNORM, one mip level,
     /// for one coefficient.
     Texture(crate::TextureSlot),
-    /// A filtering sampler: bilinear, repeat, level 0 (see `phongc_scene::texture`).
-    Sampler,
+    /// A filtering sampler: bilinear, level 0 (see `phongc_scene::texture`), repeating or
+    /// clamping to the edge.
+    Sampler(crate::Addressing),
     /// The run-time light records ([`light_record_layout`]): a storage buffer's array, or
     /// a uniform block's array of [`UNIFORM_RECORD_CAPACITY`].
     LightRecords(RecordStorage),
@@ -280,7 +283,7 @@ impl BindingKind {
                 "uniform"
             }
             BindingKind::Texture(_) => "texture",
-            BindingKind::Sampler => "sampler",
+            BindingKind::Sampler(_) => "sampler",
             BindingKind::LightRecords(RecordStorage::Storage) | BindingKind::LightLists => {
                 "storage"
             }

@@ -13,7 +13,14 @@ fn coefficient(out: &mut String, label: &str, c: Option<Coefficient>) {
         Some(Coefficient::Constant(v)) => write!(out, "{label}=c{};", bits(v)),
         Some(Coefficient::VertexColor(v)) => write!(out, "{label}=vc{};", bits(v)),
         Some(Coefficient::Uniform(m)) => write!(out, "{label}=u.{};", m.name()),
-        Some(Coefficient::Texture(slot, v)) => write!(out, "{label}=t.{slot:?}{};", bits(v)),
+        Some(Coefficient::Texture(slot, addressing, v)) => {
+            // Repeating is every earlier key's: only a clamping texture says so.
+            let clamp = match addressing {
+                crate::Addressing::Repeat => "",
+                crate::Addressing::ClampToEdge => ".clamp",
+            };
+            write!(out, "{label}=t.{slot:?}{clamp}{};", bits(v))
+        }
     };
 }
 

@@ -24,16 +24,16 @@ pub use evaluation::{
 pub use fields::{CameraField, Field, LightField, LightRecordField, LightsField, MaterialField};
 pub use handles::{BindingRef, InputRef, MemberRef, VaryingRef};
 pub use interface::{
-    AMBIENT_TEXTURE_BINDING, Binding, BindingKind, CAMERA_BINDING, DIFFUSE_TEXTURE_BINDING,
-    EMISSIVE_TEXTURE_BINDING, GROUP, Interface, LIGHT_LISTS_BINDING, LIGHT_RECORDS_BINDING,
-    LIGHTS_BINDING, MATERIAL_BINDING, RecordStorage, SAMPLER_BINDING, SPECULAR_TEXTURE_BINDING,
-    UNIFORM_RECORD_CAPACITY, Varying, VaryingInterpolation, VaryingValue, VertexAttribute,
-    VertexFormat, VertexInput, light_record_layout,
+    AMBIENT_TEXTURE_BINDING, Binding, BindingKind, CAMERA_BINDING, CLAMP_SAMPLER_BINDING,
+    DIFFUSE_TEXTURE_BINDING, EMISSIVE_TEXTURE_BINDING, GROUP, Interface, LIGHT_LISTS_BINDING,
+    LIGHT_RECORDS_BINDING, LIGHTS_BINDING, MATERIAL_BINDING, RecordStorage, SAMPLER_BINDING,
+    SPECULAR_TEXTURE_BINDING, UNIFORM_RECORD_CAPACITY, Varying, VaryingInterpolation, VaryingValue,
+    VertexAttribute, VertexFormat, VertexInput, light_record_layout,
 };
 pub use layout::{Member, MemberType, StructLayout};
 
+pub use phongc_check::{Addressing, LightColorForm, LightKind, PowerForm, SpecularForm, Viewer};
 use phongc_check::{Coefficient as CheckedCoefficient, LightSet, Model, Shader};
-pub use phongc_check::{LightColorForm, LightKind, PowerForm, SpecularForm, Viewer};
 
 /// The lights an equation sums over.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
@@ -78,7 +78,7 @@ pub enum Coefficient {
     /// The interpolated vertex colour times a constant.
     VertexColor([f32; 3]),
     /// A texture sampled at the interpolated UV, times a constant.
-    Texture(TextureSlot, [f32; 3]),
+    Texture(TextureSlot, Addressing, [f32; 3]),
 }
 
 /// Which texture binding a textured coefficient reads.
@@ -418,13 +418,27 @@ impl Equation {
         let mut slots: Vec<TextureSlot> = self
             .coefficients()
             .filter_map(|c| match c {
-                Coefficient::Texture(slot, _) => Some(slot),
+                Coefficient::Texture(slot, ..) => Some(slot),
                 _ => None,
             })
             .collect();
         slots.sort_by_key(|s| s.binding());
         slots.dedup();
         slots
+    }
+
+    /// The samplers the textures read with: repeating first, then clamping.
+    pub fn samplers(&self) -> Vec<Addressing> {
+        let mut samplers: Vec<Addressing> = self
+            .coefficients()
+            .filter_map(|c| match c {
+                Coefficient::Texture(_, addressing, _) => Some(addressing),
+                _ => None,
+            })
+            .collect();
+        samplers.sort_by_key(|a| *a != Addressing::Repeat);
+        samplers.dedup();
+        samplers
     }
 
     /// Whether the mesh's texture coordinates are read.
@@ -454,7 +468,9 @@ fn baked(c: &CheckedCoefficient, slot: TextureSlot) -> Option<Coefficient> {
     Some(match c {
         CheckedCoefficient::Constant(rgb) => Coefficient::Constant(to_f32(*rgb)),
         CheckedCoefficient::VertexColor(rgb) => Coefficient::VertexColor(to_f32(*rgb)),
-        CheckedCoefficient::Texture { scale, .. } => Coefficient::Texture(slot, to_f32(*scale)),
+        CheckedCoefficient::Texture {
+            scale, addressing, ..
+        } => Coefficient::Texture(slot, *addressing, to_f32(*scale)),
     })
 }
 

@@ -138,6 +138,11 @@ fn one_texture_file_is_one_binding_however_many_coefficients_sample_it() {
         let texture = |file: &str| C::Texture {
             path: std::path::Path::new(file).into(),
             scale: [0.5; 3],
+            addressing: if file.starts_with("clamped") {
+                Addressing::ClampToEdge
+            } else {
+                Addressing::Repeat
+            },
         };
         let material = Material {
             ambient: texture(ambient),
@@ -161,5 +166,52 @@ fn one_texture_file_is_one_binding_however_many_coefficients_sample_it() {
     assert_eq!(
         textured("wood.png", "moss.png"),
         [DIFFUSE_TEXTURE_BINDING, AMBIENT_TEXTURE_BINDING]
+    );
+}
+
+#[test]
+fn a_clamped_texture_gets_the_clamping_sampler_and_only_it_does() {
+    let samplers = |ambient: &str, diffuse: &str| {
+        let texture = |file: &str| C::Texture {
+            path: std::path::Path::new(file).into(),
+            scale: [0.5; 3],
+            addressing: if file.starts_with("clamped") {
+                Addressing::ClampToEdge
+            } else {
+                Addressing::Repeat
+            },
+        };
+        let material = Material {
+            ambient: texture(ambient),
+            diffuse: texture(diffuse),
+            ..matte()
+        };
+        let plan = plan(&shader(
+            Model::Phong,
+            Some(material),
+            vec![LightKind::Directional],
+            Viewer::Local,
+        ));
+        plan.interface()
+            .bindings
+            .iter()
+            .filter(|b| matches!(b.kind, BindingKind::Sampler(_)))
+            .map(|b| (b.binding, b.name))
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(
+        samplers("a.png", "b.png"),
+        [(SAMPLER_BINDING, "texture_sampler")]
+    );
+    assert_eq!(
+        samplers("a.png", "clamped.png"),
+        [
+            (SAMPLER_BINDING, "texture_sampler"),
+            (CLAMP_SAMPLER_BINDING, "clamp_sampler")
+        ]
+    );
+    assert_eq!(
+        samplers("clamped.png", "clamped2.png"),
+        [(CLAMP_SAMPLER_BINDING, "clamp_sampler")]
     );
 }

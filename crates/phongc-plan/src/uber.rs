@@ -234,7 +234,7 @@ pub fn uber_plan_with(storage: RecordStorage) -> UberPlan {
             alpha: m(MaterialField::BackAlpha, F32),
         },
     };
-    let sampler = b.sampler();
+    let sampler = b.sampler(crate::Addressing::Repeat);
     let textures = [TextureSlot::Diffuse, TextureSlot::Ambient].map(|slot| (slot, b.texture(slot)));
     let records = b.light_records(storage);
     UberPlan {

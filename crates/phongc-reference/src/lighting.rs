@@ -77,11 +77,15 @@ fn coefficient(c: &Coefficient, point: &SurfacePoint, env: &Environment<'_>) -> 
     match c {
         Coefficient::Constant(rgb) => DVec3::from(*rgb),
         Coefficient::VertexColor(rgb) => DVec3::from(*rgb) * point.vertex_color,
-        Coefficient::Texture { path, scale } => {
+        Coefficient::Texture {
+            path,
+            scale,
+            addressing,
+        } => {
             let texel = env
                 .textures
                 .get(path)
-                .map_or(DVec3::ZERO, |t| sample(t, point.uv));
+                .map_or(DVec3::ZERO, |t| sample(t, point.uv, *addressing));
             DVec3::from(*scale) * texel
         }
     }

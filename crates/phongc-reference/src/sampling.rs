@@ -1,9 +1,9 @@
 //! Texture sampling as the GPU's sampler is configured (`phongc_scene::texture` states the
-//! rule): bilinear, repeat, one level, each texel decoded from sRGB to linear before it is
-//! filtered (Vulkan's order). Written from the rule, in f64.
+//! rule): bilinear, repeating or clamped to the edge, one level, each texel decoded from
+//! sRGB to linear before it is filtered (Vulkan's order). Written from the rule, in f64.
 
 use glam::{DVec2, DVec3};
-use phongc_check::{Coefficient, Scene};
+use phongc_check::{Addressing, Coefficient, Scene};
 use phongc_scene::{Texture, TextureError, load_texture};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -56,26 +56,35 @@ fn srgb_to_linear(encoded: u8) -> f64 {
     }
 }
 
-fn texel(texture: &Texture, x: i64, y: i64) -> DVec3 {
+fn texel(texture: &Texture, x: i64, y: i64, addressing: Addressing) -> DVec3 {
     let (w, h) = (i64::from(texture.width), i64::from(texture.height));
-    let (x, y) = (x.rem_euclid(w), y.rem_euclid(h));
+    let (x, y) = match addressing {
+        Addressing::Repeat => (x.rem_euclid(w), y.rem_euclid(h)),
+        Addressing::ClampToEdge => (x.clamp(0, w - 1), y.clamp(0, h - 1)),
+    };
     let [r, g, b, _] = texture.texels[(y * w + x) as usize];
     DVec3::new(srgb_to_linear(r), srgb_to_linear(g), srgb_to_linear(b))
 }
 
-/// The RGB of `texture` at `uv`; black for a UV that is not finite.
-pub fn sample(texture: &Texture, uv: DVec2) -> DVec3 {
+/// The RGB of `texture` at `uv`, outside [0, 1] repeating or clamped to the edge texels;
+/// black for a UV that is not finite.
+pub fn sample(texture: &Texture, uv: DVec2, addressing: Addressing) -> DVec3 {
     if !uv.is_finite() {
         return DVec3::ZERO;
     }
     let size = DVec2::new(f64::from(texture.width), f64::from(texture.height));
-    // Repeat first, so huge coordinates keep their fraction.
-    let wrapped = uv - uv.floor();
-    let at = wrapped * size - 0.5;
+    let at = match addressing {
+        // Repeat first, so huge coordinates keep their fraction.
+        Addressing::Repeat => uv - uv.floor(),
+        // Past the edge every texel index clamps to it: a bounded UV changes nothing.
+        Addressing::ClampToEdge => uv.clamp(DVec2::splat(-1.0), DVec2::splat(2.0)),
+    } * size
+        - 0.5;
     let base = at.floor();
     let t = at - base;
     let (x, y) = (base.x as i64, base.y as i64);
-    let top = texel(texture, x, y).lerp(texel(texture, x + 1, y), t.x);
-    let bottom = texel(texture, x, y + 1).lerp(texel(texture, x + 1, y + 1), t.x);
+    let at = |x, y| texel(texture, x, y, addressing);
+    let top = at(x, y).lerp(at(x + 1, y), t.x);
+    let bottom = at(x, y + 1).lerp(at(x + 1, y + 1), t.x);
     top.lerp(bottom, t.y)
 }

@@ -32,9 +32,10 @@ pub enum RenderError {
     #[error("{0}")]
     Reference(#[from] phongc_reference::RenderError),
     /// The uber-shader cannot draw the object: its ke or ks is a texture or the vertex
-    /// colour, which the uber-shader's material uniform cannot hold.
+    /// colour, which the uber-shader's material uniform cannot hold, or a map of it clamps
+    /// to its edge (the uber-shader's one sampler repeats).
     #[error(
-        "the uber-shader cannot draw object `{0}`: its emissive or specular coefficient is a texture or the vertex colour (the uber-shader has ka and kd maps only)"
+        "the uber-shader cannot draw object `{0}`: its emissive or specular coefficient is a texture or the vertex colour, or a map clamps to its edge (the uber-shader has repeating ka and kd maps only)"
     )]
     UberUnsupported(String),
 }
@@ -120,14 +121,25 @@ pub fn uber_renderer<'g, F: TargetFormat>(
     width: u32,
     height: u32,
 ) -> Result<SceneRenderer<'g, F>, RenderError> {
-    let constant =
-        |c: &phongc::program::Coefficient| matches!(c, phongc::program::Coefficient::Constant(_));
+    use phongc::program::{Addressing, Coefficient};
+    let constant = |c: &Coefficient| matches!(c, Coefficient::Constant(_));
+    let clamps = |c: &Coefficient| {
+        matches!(
+            c,
+            Coefficient::Texture {
+                addressing: Addressing::ClampToEdge,
+                ..
+            }
+        )
+    };
     for object in &scene.objects {
         let sides = std::iter::once(&object.material).chain(object.back_material.as_ref());
-        if sides
-            .into_iter()
-            .any(|m| !constant(&m.emissive) || !constant(&m.specular))
-        {
+        if sides.into_iter().any(|m| {
+            !constant(&m.emissive)
+                || !constant(&m.specular)
+                || clamps(&m.ambient)
+                || clamps(&m.diffuse)
+        }) {
             return Err(RenderError::UberUnsupported(object.name.clone()));
         }
     }

@@ -131,6 +131,10 @@ struct BindingRecord {
     /// linear by the sampler.
     #[serde(skip_serializing_if = "Option::is_none")]
     texel_format: Option<&'static str>,
+    /// For a sampler that clamps to the edge, `"clamp-to-edge"` (a sampler without it
+    /// repeats).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    address_mode: Option<&'static str>,
     /// The uniform block or combined sampler each GLSL stage declares for it; null where
     /// no GLSL was written.
     glsl: Option<GlslBinding>,
@@ -196,7 +200,7 @@ fn binding(b: &Binding, glsl: Option<&[GlslStage; 2]>) -> BindingRecord {
         type_name: match &b.kind {
             BindingKind::Uniform(layout) => layout.type_name.clone(),
             BindingKind::Texture(_) => "texture_2d<f32>".into(),
-            BindingKind::Sampler => "sampler".into(),
+            BindingKind::Sampler(_) => "sampler".into(),
             BindingKind::LightRecords(phongc_plan::RecordStorage::Storage) => {
                 "array<LightRecord>".into()
             }
@@ -205,6 +209,8 @@ fn binding(b: &Binding, glsl: Option<&[GlslStage; 2]>) -> BindingRecord {
         },
         size: b.layout().map(|l| l.size),
         texel_format: matches!(b.kind, BindingKind::Texture(_)).then_some("rgba8unorm-srgb"),
+        address_mode: (b.kind == BindingKind::Sampler(phongc_plan::Addressing::ClampToEdge))
+            .then_some("clamp-to-edge"),
     }
 }
 

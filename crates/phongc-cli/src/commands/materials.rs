@@ -11,7 +11,7 @@ fn coefficient(c: &Coefficient) -> String {
     match c {
         Coefficient::Constant(v) => rgb(*v),
         Coefficient::VertexColor(v) => format!("vertex_color * {}", rgb(*v)),
-        Coefficient::Texture { path, scale } => {
+        Coefficient::Texture { path, scale, .. } => {
             format!("texture({:?}) * {}", path.display(), rgb(*scale))
         }
     }
@@ -21,7 +21,7 @@ fn json(materials: &[&Material]) -> String {
     let coefficient = |c: &Coefficient| match c {
         Coefficient::Constant(v) => serde_json::json!(v),
         Coefficient::VertexColor(v) => serde_json::json!({ "vertex_color_times": v }),
-        Coefficient::Texture { path, scale } => {
+        Coefficient::Texture { path, scale, .. } => {
             serde_json::json!({ "texture": path.display().to_string(), "times": scale })
         }
     };

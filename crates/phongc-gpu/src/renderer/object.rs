@@ -483,7 +483,7 @@ fn bind_group(
 ) -> Result<wgpu::BindGroup, GpuError> {
     let device = &gpu.device;
     let mut views = Vec::new();
-    let mut sampler = None;
+    let mut samplers = Vec::new();
     let mut storage = Vec::new();
     for binding in &interface.bindings {
         match binding.kind {
@@ -505,8 +505,8 @@ fn bind_group(
                 };
                 storage.push((binding.binding, buffer));
             }
-            BindingKind::Sampler => {
-                sampler = Some((binding.binding, texture_cache.sampler(device)))
+            BindingKind::Sampler(addressing) => {
+                samplers.push((binding.binding, texture_cache.sampler(device, addressing)))
             }
             BindingKind::Texture(slot) => {
                 // Only an uber-shader declares a texture an object does not use: it gets white.
@@ -539,7 +539,7 @@ fn bind_group(
             resource: buffer.as_entire_binding(),
         });
     }
-    if let Some((binding, sampler)) = &sampler {
+    for (binding, sampler) in &samplers {
         entries.push(wgpu::BindGroupEntry {
             binding: *binding,
             resource: wgpu::BindingResource::Sampler(sampler),

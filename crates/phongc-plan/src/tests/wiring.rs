@@ -83,7 +83,13 @@ impl Walk<'_> {
                     .find(|(field, _)| *field == material)
                     .map_or(TextureSlot::Diffuse, |&(_, slot)| slot);
                 self.binding(read.texture, BindingKind::Texture(slot));
-                self.binding(read.sampler, BindingKind::Sampler);
+                // The sampler of the texture's addressing (`e.png` is read clamped).
+                let sampler = &self.plan.interface().bindings[read.sampler.index()];
+                assert!(
+                    matches!(sampler.kind, BindingKind::Sampler(_)),
+                    "{sampler:?}"
+                );
+                self.reads.bindings.insert(read.sampler.index());
                 self.argument(read.uv, ShadeInput::Uv);
             }
         }
@@ -366,12 +372,17 @@ impl Walk<'_> {
     }
 }
 
-/// A constant (0), the vertex colour (1), `t.png` (2), `a.png` (3) or `e.png` (4) times
-/// `rgb`.
+/// A constant (0), the vertex colour (1), `t.png` (2), `a.png` (3) or `e.png` (4, read
+/// clamped to its edge) times `rgb`.
 fn coefficient(kind: usize, rgb: [f64; 3]) -> C {
     let texture = |file: &str| C::Texture {
         path: Path::new(file).into(),
         scale: rgb,
+        addressing: if file == "e.png" {
+            Addressing::ClampToEdge
+        } else {
+            Addressing::Repeat
+        },
     };
     match kind {
         0 => C::Constant(rgb),
