@@ -174,6 +174,21 @@ fn set_material(f: &FixedFunction, face: u32, m: &Material) {
     (f.material)(face, GL_SHININESS, [m.shininess as f32].as_ptr());
 }
 
+/// Draws the triangles `indices` names from the arrays the client state points at.
+///
+/// # Safety
+/// A GL context is current on this thread and its enabled arrays hold every index.
+unsafe fn draw_triangles(g: &glow::Context, indices: &[u32]) {
+    let bytes: Vec<u8> = indices.iter().flat_map(|i| i.to_le_bytes()).collect();
+    // SAFETY: the caller's.
+    unsafe {
+        let buffer = g.create_buffer().unwrap();
+        g.bind_buffer(glow::ELEMENT_ARRAY_BUFFER, Some(buffer));
+        g.buffer_data_u8_slice(glow::ELEMENT_ARRAY_BUFFER, &bytes, glow::STATIC_DRAW);
+        g.draw_elements(glow::TRIANGLES, indices.len() as i32, glow::UNSIGNED_INT, 0);
+    }
+}
+
 /// Draws `scene` with GL's fixed-function lighting; RGBA8 rows from the top.
 fn draw(scene: &Scene) -> Vec<u8> {
     let gl = context(Profile::Compatibility);
@@ -241,16 +256,7 @@ fn draw(scene: &Scene) -> Vec<u8> {
             let mesh = phongc_scene::build_mesh(&object.mesh);
             (f.vertex_pointer)(3, glow::FLOAT, 0, mesh.positions.as_ptr().cast());
             (f.normal_pointer)(glow::FLOAT, 0, mesh.normals.as_ptr().cast());
-            let indices: Vec<u8> = mesh.indices.iter().flat_map(|i| i.to_le_bytes()).collect();
-            let buffer = g.create_buffer().unwrap();
-            g.bind_buffer(glow::ELEMENT_ARRAY_BUFFER, Some(buffer));
-            g.buffer_data_u8_slice(glow::ELEMENT_ARRAY_BUFFER, &indices, glow::STATIC_DRAW);
-            g.draw_elements(
-                glow::TRIANGLES,
-                mesh.indices.len() as i32,
-                glow::UNSIGNED_INT,
-                0,
-            );
+            draw_triangles(g, &mesh.indices);
             assert_eq!(g.get_error(), glow::NO_ERROR, "{}", object.name);
         }
     }
@@ -491,16 +497,7 @@ fn opengl_modulated_texturing_gives_the_reference_image() {
         (f.enable_client_state)(GL_TEXTURE_COORD_ARRAY);
         (f.vertex_pointer)(3, glow::FLOAT, 0, mesh.positions.as_ptr().cast());
         tex_coord_pointer(2, glow::FLOAT, 0, mesh.uvs.as_ptr().cast());
-        let indices: Vec<u8> = mesh.indices.iter().flat_map(|i| i.to_le_bytes()).collect();
-        let buffer = g.create_buffer().unwrap();
-        g.bind_buffer(glow::ELEMENT_ARRAY_BUFFER, Some(buffer));
-        g.buffer_data_u8_slice(glow::ELEMENT_ARRAY_BUFFER, &indices, glow::STATIC_DRAW);
-        g.draw_elements(
-            glow::TRIANGLES,
-            mesh.indices.len() as i32,
-            glow::UNSIGNED_INT,
-            0,
-        );
+        draw_triangles(g, &mesh.indices);
         assert_eq!(g.get_error(), glow::NO_ERROR);
     }
     let image = gl.read_top_down(SIZE);

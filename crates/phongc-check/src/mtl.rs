@@ -120,13 +120,13 @@ pub(crate) fn parts(
     let mut parts = Vec::new();
     for part in read.parts {
         let name = unique_name(part.material.as_deref().unwrap_or("default"), &mut taken);
-        // The library material's `-s` and `-o`, which move the part's texture coordinates
-        // whichever material draws it.
-        let library_material = part
-            .material
-            .as_ref()
-            .and_then(|written| libs.iter().find_map(|(_, file)| file.material(written)));
-        let transform = library_material.and_then(uv_transform);
+        // The part's library material (and its library), looked up once: its `-s` and `-o`
+        // move the part's texture coordinates whichever material draws it.
+        let library_material = part.material.as_ref().and_then(|written| {
+            libs.iter()
+                .find_map(|(path, file)| file.material(written).map(|m| (path, m)))
+        });
+        let transform = library_material.and_then(|(_, m)| uv_transform(m));
         let (material, unlit) = match &part.material {
             None => {
                 eval.diagnostics.push(not_applied(
@@ -138,10 +138,7 @@ pub(crate) fn parts(
                 ));
                 (default_material("default"), false)
             }
-            Some(written) => match libs
-                .iter()
-                .find_map(|(path, file)| file.material(written).map(|m| (path, m)))
-            {
+            Some(written) => match library_material {
                 // The program's material of the part's name (what `phongc import` writes
                 // for this one) replaces the library's coefficients; the part stays unlit
                 // where the library says `illum 0`.

@@ -132,35 +132,48 @@ fn variant_key_separates_what_changes_code_and_ignores_names() {
 
 mod wiring;
 
+/// The bindings whose kind `matches` of a Phong shader whose ka and kd are textures of
+/// `ambient` and `diffuse`; a file named `clamped…` is read clamped.
+fn textured_bindings(
+    ambient: &str,
+    diffuse: &str,
+    matches: fn(&BindingKind) -> bool,
+) -> Vec<(u32, &'static str)> {
+    let texture = |file: &str| C::Texture {
+        path: std::path::Path::new(file).into(),
+        scale: [0.5; 3],
+        addressing: if file.starts_with("clamped") {
+            Addressing::ClampToEdge
+        } else {
+            Addressing::Repeat
+        },
+    };
+    let material = Material {
+        ambient: texture(ambient),
+        diffuse: texture(diffuse),
+        ..matte()
+    };
+    let plan = plan(&shader(
+        Model::Phong,
+        Some(material),
+        vec![LightKind::Directional],
+        Viewer::Local,
+    ));
+    plan.interface()
+        .bindings
+        .iter()
+        .filter(|b| matches(&b.kind))
+        .map(|b| (b.binding, b.name))
+        .collect()
+}
+
 #[test]
 fn one_texture_file_is_one_binding_however_many_coefficients_sample_it() {
-    let textured = |ambient: &str, diffuse: &str| {
-        let texture = |file: &str| C::Texture {
-            path: std::path::Path::new(file).into(),
-            scale: [0.5; 3],
-            addressing: if file.starts_with("clamped") {
-                Addressing::ClampToEdge
-            } else {
-                Addressing::Repeat
-            },
-        };
-        let material = Material {
-            ambient: texture(ambient),
-            diffuse: texture(diffuse),
-            ..matte()
-        };
-        let plan = plan(&shader(
-            Model::Phong,
-            Some(material),
-            vec![LightKind::Directional],
-            Viewer::Local,
-        ));
-        plan.interface()
-            .bindings
-            .iter()
-            .filter(|b| matches!(b.kind, BindingKind::Texture(_)))
-            .map(|b| b.binding)
-            .collect::<Vec<_>>()
+    let textured = |ambient: &str, diffuse: &str| -> Vec<u32> {
+        textured_bindings(ambient, diffuse, |k| matches!(k, BindingKind::Texture(_)))
+            .into_iter()
+            .map(|(binding, _)| binding)
+            .collect()
     };
     assert_eq!(textured("wood.png", "wood.png"), [DIFFUSE_TEXTURE_BINDING]);
     assert_eq!(
@@ -172,32 +185,7 @@ fn one_texture_file_is_one_binding_however_many_coefficients_sample_it() {
 #[test]
 fn a_clamped_texture_gets_the_clamping_sampler_and_only_it_does() {
     let samplers = |ambient: &str, diffuse: &str| {
-        let texture = |file: &str| C::Texture {
-            path: std::path::Path::new(file).into(),
-            scale: [0.5; 3],
-            addressing: if file.starts_with("clamped") {
-                Addressing::ClampToEdge
-            } else {
-                Addressing::Repeat
-            },
-        };
-        let material = Material {
-            ambient: texture(ambient),
-            diffuse: texture(diffuse),
-            ..matte()
-        };
-        let plan = plan(&shader(
-            Model::Phong,
-            Some(material),
-            vec![LightKind::Directional],
-            Viewer::Local,
-        ));
-        plan.interface()
-            .bindings
-            .iter()
-            .filter(|b| matches!(b.kind, BindingKind::Sampler(_)))
-            .map(|b| (b.binding, b.name))
-            .collect::<Vec<_>>()
+        textured_bindings(ambient, diffuse, |k| matches!(k, BindingKind::Sampler(_)))
     };
     assert_eq!(
         samplers("a.png", "b.png"),
