@@ -124,12 +124,13 @@ fn every_textured_multi_material_asset_cross_checks() {
             .unwrap_or_else(|e| panic!("{}: {e}", scene.name));
         let (l, c) = (&check.levels, &check.coverage);
         println!(
-            "{:<22} parts {}  covered {:>6}  compared {:>6}  fragile {:>4}  max {} levels  >1 level {:.4}%",
+            "{:<22} parts {}  covered {:>6}  compared {:>6}  fragile {:>4}  LOD undecided {:>5}  max {} levels  >1 level {:.4}%",
             scene.name,
             scene.objects.len(),
             c.covered,
             c.same_primitive,
             c.fragile,
+            c.lod_undecided,
             l.max_abs,
             100.0 * l.share_over_one,
         );
@@ -337,12 +338,13 @@ fn hostile_material_libraries_get_located_messages() {
     std::fs::write(d.join("normal.png"), normal.to_png().unwrap()).unwrap();
     let height = phongc_image::Rgba8Image::filled(4, 4, [90, 90, 90, 255]);
     std::fs::write(d.join("height.png"), height.to_png().unwrap()).unwrap();
+    // The normal map is applied as one (and said to be); the height map is not applied.
     for (file, says) in [
         (
             "normal.png",
-            "it is a tangent-space normal map, not a height map",
+            "names a tangent-space normal map, not a height map (its mean colour is near (0.5, 0.5, 1)); it is applied as `norm`",
         ),
-        ("height.png", "(a height map)"),
+        ("height.png", "`bump` is not applied (a height map)"),
     ] {
         let found = check_asset(
             d,
@@ -351,12 +353,36 @@ fn hostile_material_libraries_get_located_messages() {
             "",
         );
         assert!(
-            found.iter().any(|(c, m, _)| c == "W0005"
-                && m.contains("`bump` is not applied")
-                && m.contains(says)),
+            found
+                .iter()
+                .any(|(c, m, _)| c == "W0005" && m.contains(says)),
             "{file}: {found:#?}"
         );
     }
+    // `norm` is a normal map, applied without a word; `phongc import` writes it.
+    let found = check_asset(
+        d,
+        TWO_PARTS,
+        format!("{good}norm normal.png\n").as_bytes(),
+        "",
+    );
+    assert!(
+        !found.iter().any(|(_, m, _)| m.contains("norm")),
+        "{found:#?}"
+    );
+    std::fs::write(
+        d.join("normal_mapped.mtl"),
+        format!("{good}norm normal.png\n"),
+    )
+    .unwrap();
+    let imported = phongc::import_mtl(&d.join("normal_mapped.mtl")).expect("imports");
+    assert!(
+        imported
+            .text
+            .contains("normal = normal_map(\"normal.png\")"),
+        "{}",
+        imported.text
+    );
     // A colour map on a mesh without `vt` would show one colour: a W0004 says so.
     let obj = TWO_PARTS
         .lines()

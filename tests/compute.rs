@@ -40,6 +40,7 @@ fn material(name: &str, specular: f64, shininess: f64, emissive: f64) -> Materia
         specular: Coefficient::Constant(r3([specular, 0.626959, specular * 0.5])),
         shininess: f32_round(shininess),
         alpha: 1.0,
+        normal_map: None,
     }
 }
 
@@ -238,6 +239,7 @@ fn check_samples(gpu: &Gpu, config: &Config, points: &[(DVec3, DVec3)]) -> f64 {
         eye: camera.0,
         view_vector: camera.1,
         textures: &Textures::default(),
+        pick: phongc_reference::sampling::Pick::Middle,
     };
     let mut config_worst = 0.0f64;
     for (i, ((p, n), gpu_value)) in points.iter().zip(&results).enumerate() {
@@ -505,6 +507,7 @@ fn nan_infinities_and_subnormals_on_every_input_give_the_documented_result() {
             eye: DVec3::from(scene.camera.eye),
             view_vector: DVec3::from(scene.camera.eye),
             textures: &Textures::default(),
+            pick: phongc_reference::sampling::Pick::Middle,
         };
         for (sample, gpu_value) in samples.iter().zip(&results) {
             let [p, n, color] = *sample;
@@ -513,6 +516,7 @@ fn nan_infinities_and_subnormals_on_every_input_give_the_documented_result() {
                 normal: n,
                 vertex_color: color,
                 uv: glam::DVec2::ZERO,
+                footprint: None,
             };
             let reference = phongc_reference::lighting::shade(
                 &object.material,
@@ -671,6 +675,7 @@ fn two_sided_back_faces_match_the_reference_lit_with_the_back_material_and_n_neg
                 eye: DVec3::from(eye),
                 view_vector: DVec3::from(eye),
                 textures: &Textures::default(),
+                pick: phongc_reference::sampling::Pick::Middle,
             };
             let samples: Vec<(DVec3, DVec3, bool)> = (0..4096)
                 .map(|i| {
@@ -718,6 +723,7 @@ fn two_sided_back_faces_match_the_reference_lit_with_the_back_material_and_n_neg
                     normal,
                     vertex_color: DVec3::ONE,
                     uv: glam::DVec2::ZERO,
+                    footprint: None,
                 };
                 let reference = phongc_reference::lighting::shade(
                     m,

@@ -216,6 +216,7 @@ impl Cut<'_> {
             eye: DVec3::from(scene.camera.eye),
             view_vector: DVec3::from(scene.camera.eye) - DVec3::from(scene.camera.target),
             textures: &self.textures,
+            pick: phongc_reference::sampling::Pick::Middle,
         };
         let o = &scene.objects[object];
         Some(phongc_reference::lighting::shade(
@@ -229,6 +230,7 @@ impl Cut<'_> {
                 normal: DVec3::Y,
                 vertex_color: DVec3::ONE,
                 uv: glam::DVec2::ZERO,
+                footprint: None,
             },
         ))
     }

@@ -418,11 +418,101 @@ fn dynamic_lights_give_opengl_fixed_function_image() {
     }
 }
 
+/// Uploads `texture` as level `level` of the bound `GL_SRGB8_ALPHA8` texture.
+///
+/// # Safety
+/// A current context with a 2D texture bound.
+unsafe fn upload_level(g: &glow::Context, level: i32, texture: &phongc_scene::Texture) {
+    const GL_SRGB8_ALPHA8: i32 = 0x8C43;
+    let texels: Vec<u8> = texture.texels.iter().flatten().copied().collect();
+    // SAFETY: as the caller promises.
+    unsafe {
+        g.tex_image_2d(
+            glow::TEXTURE_2D,
+            level,
+            GL_SRGB8_ALPHA8,
+            texture.width as i32,
+            texture.height as i32,
+            0,
+            glow::RGBA,
+            glow::UNSIGNED_BYTE,
+            glow::PixelUnpackData::Slice(Some(&texels)),
+        );
+    }
+}
+
+/// The levels of the bound texture, whose level 0 is `base`, as GL holds them.
+///
+/// # Safety
+/// A current context with a complete 2D texture bound.
+unsafe fn read_back_levels(
+    g: &glow::Context,
+    base: &phongc_scene::Texture,
+) -> Vec<phongc_scene::Texture> {
+    let count = phongc_scene::mip_level_count(base.width, base.height);
+    (0..count)
+        .map(|level| {
+            let (width, height) = ((base.width >> level).max(1), (base.height >> level).max(1));
+            let mut bytes = vec![0u8; (4 * width * height) as usize];
+            // SAFETY: as the caller promises; the buffer holds the level.
+            unsafe {
+                g.pixel_store_i32(glow::PACK_ALIGNMENT, 1);
+                g.get_tex_image(
+                    glow::TEXTURE_2D,
+                    level as i32,
+                    glow::RGBA,
+                    glow::UNSIGNED_BYTE,
+                    glow::PixelPackData::Slice(Some(&mut bytes)),
+                );
+            }
+            phongc_scene::Texture {
+                width,
+                height,
+                texels: bytes
+                    .chunks_exact(4)
+                    .map(|t| [t[0], t[1], t[2], t[3]])
+                    .collect(),
+            }
+        })
+        .collect()
+}
+
+/// Mesa's `glGenerateMipmap` against `phongc_scene::mip_chain`, one level at a time: each
+/// of Mesa's levels against the one phongc makes from Mesa's level above it, so that
+/// rounding does not compound down the chain. Each rounds a mean of four decoded texels
+/// to 8 bits (Mesa through its own sRGB tables): at most 1 apart.
+fn assert_same_chain(mesa: &[phongc_scene::Texture]) {
+    let expected = phongc_scene::mip_level_count(mesa[0].width, mesa[0].height);
+    assert_eq!(mesa.len() as u32, expected, "levels");
+    for level in 1..mesa.len() {
+        let ours = &phongc_scene::mip_chain(&mesa[level - 1], phongc_scene::Encoding::Srgb)[1];
+        let m = &mesa[level];
+        assert_eq!(
+            (m.width, m.height),
+            (ours.width, ours.height),
+            "level {level}"
+        );
+        let worst = m
+            .texels
+            .iter()
+            .zip(&ours.texels)
+            .flat_map(|(a, b)| (0..4).map(|k| a[k].abs_diff(b[k])))
+            .max()
+            .unwrap_or(0);
+        println!(
+            "mip level {level} ({}x{}): Mesa's and phongc's texels at most {worst} apart",
+            m.width, m.height
+        );
+        assert!(worst <= 1, "level {level}: texels {worst} apart");
+    }
+}
+
 /// OpenGL's own texturing (GL 2.1 §3.8, `GL_MODULATE`) against the CPU reference: a real
 /// asset (the corpus' Meshlab fuze and its JPEG label) unlit, drawn by GL with lighting
 /// off, `glColor` its kd and the label modulating it, uploaded as `GL_SRGB8_ALPHA8`
-/// (decoded before filtering), bilinear, repeat, one level. Texture coordinates, the sRGB
-/// decode, texel centres and the filter are then GL's, nobody's here. GL's lit texturing
+/// (decoded before filtering), trilinear, repeat. Texture coordinates, the sRGB decode,
+/// texel centres, the level of detail and the filter are then GL's, nobody's here; so is
+/// the mip chain `glGenerateMipmap` builds, compared texel by texel with phongc's. GL's lit texturing
 /// modulates the colour lit per vertex, which no phongc model does (Gouraud samples its
 /// coefficients per vertex, the per-pixel models light per pixel): unlit is the shading
 /// the two share.
@@ -432,7 +522,6 @@ fn opengl_modulated_texturing_gives_the_reference_image() {
     const GL_TEXTURE_ENV_MODE: u32 = 0x2200;
     const GL_MODULATE: i32 = 0x2100;
     const GL_TEXTURE_COORD_ARRAY: u32 = 0x8078;
-    const GL_SRGB8_ALPHA8: i32 = 0x8C43;
     let dir = phongc_tests::repo_root().join("tests/corpus/mtl");
     let scene = phongc_tests::scene_in(
         &dir,
@@ -469,7 +558,7 @@ fn opengl_modulated_texturing_gives_the_reference_image() {
         let name = g.create_texture().unwrap();
         g.bind_texture(glow::TEXTURE_2D, Some(name));
         for (parameter, value) in [
-            (glow::TEXTURE_MIN_FILTER, glow::LINEAR),
+            (glow::TEXTURE_MIN_FILTER, glow::LINEAR_MIPMAP_LINEAR),
             (glow::TEXTURE_MAG_FILTER, glow::LINEAR),
             (glow::TEXTURE_WRAP_S, glow::REPEAT),
             (glow::TEXTURE_WRAP_T, glow::REPEAT),
@@ -477,18 +566,16 @@ fn opengl_modulated_texturing_gives_the_reference_image() {
             g.tex_parameter_i32(glow::TEXTURE_2D, parameter, value as i32);
         }
         // Rows from the top: the image's top row is at t = 0, where phongc's v = 0 is.
-        let texels: Vec<u8> = texture.texels.iter().flatten().copied().collect();
-        g.tex_image_2d(
-            glow::TEXTURE_2D,
-            0,
-            GL_SRGB8_ALPHA8,
-            texture.width as i32,
-            texture.height as i32,
-            0,
-            glow::RGBA,
-            glow::UNSIGNED_BYTE,
-            glow::PixelUnpackData::Slice(Some(&texels)),
-        );
+        // Level 0 only: Mesa builds the rest of the chain itself.
+        upload_level(g, 0, &texture);
+        g.generate_mipmap(glow::TEXTURE_2D);
+        assert_same_chain(&read_back_levels(g, &texture));
+        let ours = phongc_scene::mip_chain(&texture, phongc_scene::Encoding::Srgb);
+        // Then phongc's chain, so that the image witnesses the level of detail and the
+        // filter (the texels differ where rounding does).
+        for (level, image) in (0..).zip(&ours) {
+            upload_level(g, level, image);
+        }
         g.enable(glow::TEXTURE_2D);
         tex_env(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
         let [r, gr, b] = scale.map(|c| c as f32);

@@ -277,8 +277,10 @@ fn uvs_samplers_and_textures_are_declared_only_where_a_coefficient_is_textured()
             .varying(phongc::plan::VaryingValue::Uv)
             .is_some()
     );
+    // Per fragment: at the level of detail of the fragment's own derivatives (trilinear).
     let wgsl = globe.wgsl().unwrap();
-    assert_eq!(wgsl.matches("textureSampleLevel(").count(), 1, "{wgsl}");
+    assert_eq!(wgsl.matches("textureSample(").count(), 1, "{wgsl}");
+    assert!(!wgsl.contains("textureSampleLevel("), "{wgsl}");
     // Two files: two textures, each sampled once.
     let two = phongc::compile(vec![phongc::Source {
         name: "two_files.phong".into(),
@@ -300,7 +302,7 @@ fn uvs_samplers_and_textures_are_declared_only_where_a_coefficient_is_textured()
         ]
     );
     let wgsl = two.wgsl().unwrap();
-    assert_eq!(wgsl.matches("textureSampleLevel(").count(), 2, "{wgsl}");
+    assert_eq!(wgsl.matches("textureSample(").count(), 2, "{wgsl}");
     // `banded_matte` textures only the diffuse; evaluated per vertex (Gouraud), so the UV
     // is read in the vertex stage and not passed on.
     let bead = shader("textured.bead");
@@ -320,6 +322,10 @@ fn uvs_samplers_and_textures_are_declared_only_where_a_coefficient_is_textured()
             .varying(phongc::plan::VaryingValue::Uv)
             .is_none()
     );
+    // The vertex stage has no derivatives: level 0.
+    let wgsl = bead.wgsl().unwrap();
+    assert_eq!(wgsl.matches("textureSampleLevel(").count(), 1, "{wgsl}");
+    assert!(wgsl.contains(", 0f)"), "{wgsl}");
     // Without a texture: no UV, no sampler, no texture.
     let plain = only_shader("shader s { material = ruby; model = phong; lights = [point] }");
     assert!(!plain.plan.interface().has_input(VertexAttribute::Uv));

@@ -130,6 +130,7 @@ fn scenes(case: &Case, rng: &mut XorShift) -> (Scene, Scene) {
             specular: Coefficient::Constant(r3([0.727811, 0.626959, 0.4])),
             shininess: case.shininess,
             alpha: 1.0,
+            normal_map: None,
         };
         Scene {
             name: "stress".into(),
@@ -249,6 +250,7 @@ fn check(case: &Case) -> Result<(), TestCaseError> {
         eye: DVec3::from(relative.camera.eye),
         view_vector: DVec3::from(relative.camera.eye) - DVec3::from(relative.camera.target),
         textures: &textures,
+        pick: phongc_reference::sampling::Pick::Middle,
     };
     let object = &relative.objects[0];
     for (i, ((p, n), gpu_value)) in points.iter().zip(&results).enumerate() {

@@ -29,8 +29,16 @@ fn uber_shader_renders_every_shipped_scene_within_one_level() {
                 .unwrap()
                 .draw()
                 .unwrap();
-            // Same positions and matrices on one device: every pixel is compared.
-            let every = vec![true; (size * size) as usize];
+            // Same positions and matrices on one device: every pixel is compared, but for
+            // those whose texture level of detail Vulkan leaves to the device (the uber-
+            // shader passes its derivatives explicitly, the specialised ones take them
+            // implicitly, and a device may compute the two differently).
+            let every = if scene.objects.iter().any(|o| o.is_textured()) {
+                let frame = phongc_reference::render(scene, size, size).unwrap();
+                frame.lod_undecided.iter().map(|&u| !u).collect()
+            } else {
+                vec![true; (size * size) as usize]
+            };
             let levels = phongc_image::compare(&specialised, &uber_image, &every);
             let lit = specialised
                 .chunks(4)

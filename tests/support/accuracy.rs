@@ -211,6 +211,7 @@ pub fn reference_at(object: &Object, env: &Environment<'_>, p: DVec3, n: DVec3) 
         normal: n,
         vertex_color: DVec3::ONE,
         uv: glam::DVec2::ZERO,
+        footprint: None,
     };
     shade(
         &object.material,

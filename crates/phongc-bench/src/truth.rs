@@ -18,6 +18,7 @@ pub fn analytic_sphere(scene: &Scene, size: u32) -> Vec<Option<DVec3>> {
         eye: camera.eye,
         view_vector: camera.view_vector,
         textures: &textures,
+        pick: phongc_reference::sampling::Pick::Middle,
     };
     let object = &scene.objects[0];
     let unproject = |x: f64, y: f64, z: f64| {
@@ -44,6 +45,7 @@ pub fn analytic_sphere(scene: &Scene, size: u32) -> Vec<Option<DVec3>> {
                     normal: p,
                     vertex_color: DVec3::ONE,
                     uv: DVec2::ZERO,
+                    footprint: None,
                 };
                 shade(
                     &object.material,

@@ -276,8 +276,10 @@ fn sampler_descriptor(out: &mut String, shader: &CompiledShader) {
     }
 }
 
-const SAMPLER_DESCRIPTOR: &str = r#"    /// The sampler `texture_sampler` is for: bilinear, `repeat`, level 0, as phongc's
-    /// renderers and its CPU reference sample (with the texture bound as `Rgba8UnormSrgb`: decoded to linear before filtering).
+const SAMPLER_DESCRIPTOR: &str = r#"    /// The sampler `texture_sampler` is for: trilinear, `repeat`, as phongc's renderers and
+    /// its CPU reference sample (with the texture bound as `Rgba8UnormSrgb`, decoded to
+    /// linear before filtering, and its full mip chain uploaded:
+    /// `phongc_host::texture::mip_chain`).
     pub const SAMPLER: wgpu::SamplerDescriptor<'static> = wgpu::SamplerDescriptor {
         label: Some("phongc material sampler"),
         address_mode_u: wgpu::AddressMode::Repeat,
@@ -285,7 +287,7 @@ const SAMPLER_DESCRIPTOR: &str = r#"    /// The sampler `texture_sampler` is for
         address_mode_w: wgpu::AddressMode::Repeat,
         mag_filter: wgpu::FilterMode::Linear,
         min_filter: wgpu::FilterMode::Linear,
-        mipmap_filter: wgpu::MipmapFilterMode::Nearest,
+        mipmap_filter: wgpu::MipmapFilterMode::Linear,
         lod_min_clamp: 0.0,
         lod_max_clamp: 32.0,
         compare: None,
@@ -403,13 +405,17 @@ fn bind_group(out: &mut String, shader: &CompiledShader) {
                 format!("A buffer holding [`{}`].", layout.type_name),
                 "wgpu::BufferBinding<'a>",
             ),
-            BindingKind::Texture(_) => (
-                "An sRGB-encoded RGBA8 2D texture (`Rgba8UnormSrgb`: the sampler decodes it to linear), one level.".to_string(),
+            BindingKind::Texture(slot) => (
+                match slot.encoding() {
+                    phongc::plan::Encoding::Srgb => "An sRGB-encoded RGBA8 2D texture (`Rgba8UnormSrgb`: the sampler decodes it to linear) with its full mip chain (`phongc_host::texture::mip_chain`, `Encoding::Srgb`).",
+                    phongc::plan::Encoding::Linear => "A linear 2D texture, a normal map, as `Rgba16Float` (`phongc_host::texture::half_float_texels` of each level of `phongc_host::texture::mip_chain`, `Encoding::Linear`).",
+                }
+                .to_string(),
                 "&'a wgpu::TextureView",
             ),
             BindingKind::Sampler(addressing) => (
                 format!(
-                    "A filtering sampler: bilinear, {}, level 0.",
+                    "A filtering sampler: trilinear, {}.",
                     match addressing {
                         phongc::plan::Addressing::Repeat => "repeat (`SAMPLER`)",
                         phongc::plan::Addressing::ClampToEdge =>

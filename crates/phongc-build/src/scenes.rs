@@ -164,12 +164,13 @@ fn object_item(
         })
         .collect();
     let _ = writeln!(out, "                textures: &[{}],", textures.join(", "));
-    let mesh = phongc_scene::build_mesh(&object.mesh);
+    let mesh = phongc_scene::object_mesh(object);
     let attributes = [
         ("positions", bytes(&mesh.positions)),
         ("normals", bytes(&mesh.normals)),
         ("colors", bytes(&mesh.colors)),
         ("uvs", bytes(&mesh.uvs)),
+        ("tangents", bytes(&mesh.tangents)),
         (
             "indices",
             mesh.indices.iter().flat_map(|i| i.to_le_bytes()).collect(),
@@ -177,6 +178,11 @@ fn object_item(
     ];
     let _ = writeln!(out, "                mesh: Mesh {{");
     for (attribute, data) in attributes {
+        // A mesh without tangents (no normal map is drawn on it) has none to include.
+        if data.is_empty() {
+            let _ = writeln!(out, "                    {attribute}: &[],");
+            continue;
+        }
         let name = format!("{:016x}.{attribute}", hash(&data));
         let _ = writeln!(
             out,
@@ -348,6 +354,9 @@ pub mod scenes {
         pub colors: &'static [u8],
         /// Texture coordinates, 2 × f32 per vertex ((0, 0) at the image's top left).
         pub uvs: &'static [u8],
+        /// MikkTSpace tangents, 4 × f32 per vertex (xyz, and w the bitangent's sign);
+        /// empty unless a normal map is drawn on the mesh.
+        pub tangents: &'static [u8],
         /// Three u32 indices per triangle, counter-clockwise from the front.
         pub indices: &'static [u8],
         /// How many vertices.
@@ -365,6 +374,7 @@ pub mod scenes {
                 "normal" => Some(self.normals),
                 "color" => Some(self.colors),
                 "uv" => Some(self.uvs),
+                "tangent" => Some(self.tangents),
                 _ => None,
             }
         }

@@ -1,6 +1,6 @@
 //! Material definitions and inheritance.
 
-use crate::program::{Coefficient, Material};
+use crate::program::{Coefficient, Material, NormalMap};
 use crate::props::Props;
 use crate::value::Evaluator;
 use phongc_front::ast::{Block, Ident};
@@ -17,6 +17,7 @@ const PROPERTIES: &[&str] = &[
     "specular",
     "shininess",
     "alpha",
+    "normal",
 ];
 
 pub(crate) struct MaterialBlock<'a> {
@@ -36,6 +37,7 @@ struct Own {
     specular: Option<Coefficient>,
     shininess: Option<f64>,
     alpha: Option<f64>,
+    normal_map: Option<NormalMap>,
 }
 
 /// Every material, resolved or failed, by name.
@@ -358,6 +360,7 @@ fn own_properties(def: &MaterialBlock<'_>, diagnostics: &mut Vec<Diagnostic>) ->
         specular: props.get("specular").and_then(|e| eval.coefficient(e)),
         shininess: None,
         alpha: None,
+        normal_map: props.get("normal").and_then(|e| eval.normal_map(e)),
     };
     if let Some(expr) = props.get("alpha")
         && let Some(a) = eval.number(expr)
@@ -446,5 +449,9 @@ fn apply(def: &MaterialBlock<'_>, own: &Own, base: Option<&Material>) -> Materia
             .unwrap_or(Coefficient::Constant(black)),
         shininess: own.shininess.or(base.map(|b| b.shininess)).unwrap_or(0.0),
         alpha: own.alpha.or(base.map(|b| b.alpha)).unwrap_or(1.0),
+        normal_map: own
+            .normal_map
+            .clone()
+            .or(base.and_then(|b| b.normal_map.clone())),
     }
 }

@@ -280,6 +280,7 @@ fn default_material(name: &str) -> Material {
         specular: Coefficient::Constant([0.0; 3]),
         shininess: 0.0,
         alpha: 1.0,
+        normal_map: None,
     }
 }
 
@@ -447,36 +448,46 @@ fn convert(
         specular: Coefficient::Constant(ks),
         shininess: m.shininess.unwrap_or(0.0).max(0.0),
         alpha,
+        normal_map: None,
     };
     let mut ok = true;
     for map in &m.maps {
+        // A normal map given as a bump map (Blender writes them so) is read as one, and
+        // said to be: a `.phong` material of the part's name overrides it.
+        let bump_as_normal = map.kind == MapKind::Bump
+            && phongc_mesh::texture::load_texture(&join(dir, &map.file))
+                .is_ok_and(|t| phongc_mesh::texture::looks_like_normal_map(&t));
         let target = match map.kind {
-            MapKind::Diffuse => Some((&mut material.diffuse, kd)),
-            MapKind::Ambient => Some((&mut material.ambient, ka)),
-            MapKind::Emissive => Some((&mut material.emissive, ke)),
+            MapKind::Diffuse => Some((Slot::Diffuse, kd)),
+            MapKind::Ambient => Some((Slot::Ambient, ka)),
+            MapKind::Emissive => Some((Slot::Emissive, ke)),
             // `illum 1` has no specular term to map.
-            MapKind::Specular if ks != [0.0; 3] => Some((&mut material.specular, ks)),
+            MapKind::Specular if ks != [0.0; 3] => Some((Slot::Specular, ks)),
+            MapKind::Normal => Some((Slot::Normal, [1.0; 3])),
+            MapKind::Bump if bump_as_normal => Some((Slot::Normal, [1.0; 3])),
             _ => None,
         };
-        let Some((coefficient, scale)) = target else {
-            // A normal map given as a bump map (Blender writes them so) is said to be one.
-            let what = match map.kind {
-                MapKind::Bump => {
-                    let path = join(dir, &map.file);
-                    match phongc_mesh::texture::load_texture(&path) {
-                        Ok(t) if phongc_mesh::texture::looks_like_normal_map(&t) => {
-                            " (it is a tangent-space normal map, not a height map: its mean colour is near (0.5, 0.5, 1); `norm` names one)"
-                        }
-                        Ok(_) => " (a height map)",
-                        Err(_) => "",
-                    }
-                }
-                _ => "",
+        if bump_as_normal {
+            warn(
+                eval,
+                format!(
+                    "{}: `{}` names a tangent-space normal map, not a height map (its mean colour is near (0.5, 0.5, 1)); it is applied as `norm` (a `.phong` material named `{}` overrides it)",
+                    at(map.line),
+                    map.kind.keyword(),
+                    m.name
+                ),
+            );
+        }
+        let Some((slot, scale)) = target else {
+            let what = if map.kind == MapKind::Bump {
+                " (a height map)"
+            } else {
+                ""
             };
             warn(
                 eval,
                 format!(
-                    "{}: `{}` is not applied{what} (phongc reads the Kd, Ka, Ke and Ks maps)",
+                    "{}: `{}` is not applied{what} (phongc reads the Kd, Ka, Ke and Ks maps and normal maps)",
                     at(map.line),
                     map.kind.keyword()
                 ),
@@ -495,7 +506,7 @@ fn convert(
         if o.scale[2] != 1.0 || (other && o.scale != [1.0; 3]) {
             unapplied.push("-s".into());
         }
-        if o.bump_multiplier.is_some() {
+        if o.bump_multiplier.is_some() && slot != Slot::Normal {
             unapplied.push("-bm".into());
         }
         if !unapplied.is_empty() {
@@ -541,17 +552,41 @@ fn convert(
             );
             continue;
         }
+        let addressing = if o.clamp {
+            crate::program::Addressing::ClampToEdge
+        } else {
+            crate::program::Addressing::Repeat
+        };
+        let coefficient = match slot {
+            Slot::Diffuse => &mut material.diffuse,
+            Slot::Ambient => &mut material.ambient,
+            Slot::Emissive => &mut material.emissive,
+            Slot::Specular => &mut material.specular,
+            Slot::Normal => {
+                material.normal_map = Some(crate::program::NormalMap {
+                    path: path.into(),
+                    addressing,
+                });
+                continue;
+            }
+        };
         *coefficient = Coefficient::Texture {
             path: path.into(),
             scale,
-            addressing: if o.clamp {
-                crate::program::Addressing::ClampToEdge
-            } else {
-                crate::program::Addressing::Repeat
-            },
+            addressing,
         };
     }
     ok.then_some((material, unlit))
+}
+
+/// What a map of an MTL material is applied to.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Slot {
+    Diffuse,
+    Ambient,
+    Emissive,
+    Specular,
+    Normal,
 }
 
 /// The alpha of `m`: `d`, else 1 − `Tr`; a `Tr` that would make the material invisible
@@ -649,24 +684,21 @@ pub fn import_mtl(path: &Path) -> Result<Imported, MtlError> {
             ));
             continue;
         };
+        let file = |path: &Path, addressing: &crate::program::Addressing| {
+            let relative = path.strip_prefix(dir).unwrap_or(path);
+            let mode = match addressing {
+                crate::program::Addressing::Repeat => "",
+                crate::program::Addressing::ClampToEdge => ", clamp",
+            };
+            format!("\"{}\"{mode}", relative.display())
+        };
         let coefficient = |c: &Coefficient| match c {
             Coefficient::Constant(v) | Coefficient::VertexColor(v) => rgb(*v),
             Coefficient::Texture {
                 path,
                 scale,
                 addressing,
-            } => {
-                let relative = path.strip_prefix(dir).unwrap_or(path);
-                let mode = match addressing {
-                    crate::program::Addressing::Repeat => "",
-                    crate::program::Addressing::ClampToEdge => ", clamp",
-                };
-                format!(
-                    "{} * texture(\"{}\"{mode})",
-                    rgb(*scale),
-                    relative.display()
-                )
-            }
+            } => format!("{} * texture({})", rgb(*scale), file(path, addressing)),
         };
         text.push('\n');
         if name != m.name {
@@ -681,8 +713,14 @@ pub fn import_mtl(path: &Path) -> Result<Imported, MtlError> {
                 t.scale[0], t.scale[1], t.offset[0], t.offset[1]
             ));
         }
+        let normal = material.normal_map.as_ref().map_or(String::new(), |n| {
+            format!(
+                "    normal = normal_map({})\n",
+                file(&n.path, &n.addressing)
+            )
+        });
         text.push_str(&format!(
-            "material {name} {{\n    emissive = {}\n    ambient = {}\n    diffuse = {}\n    specular = {}\n    shininess = {:?}\n    alpha = {:?}\n}}\n",
+            "material {name} {{\n    emissive = {}\n    ambient = {}\n    diffuse = {}\n    specular = {}\n    shininess = {:?}\n    alpha = {:?}\n{normal}}}\n",
             coefficient(&material.emissive),
             coefficient(&material.ambient),
             coefficient(&material.diffuse),

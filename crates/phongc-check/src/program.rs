@@ -99,6 +99,26 @@ pub struct Material {
     pub shininess: f64,
     /// Opacity in [0, 1], 1 opaque (SPEC §5; OpenGL's diffuse alpha).
     pub alpha: f64,
+    /// The tangent-space normal map that perturbs the shading normal, if any.
+    pub normal_map: Option<NormalMap>,
+}
+
+/// A tangent-space normal map (SPEC §9): each texel an object-space direction in the
+/// frame of the mesh's MikkTSpace tangent (red), bitangent (green, up the image) and
+/// normal (blue), stored linearly as 0.5 + 0.5 · n.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NormalMap {
+    /// The image file.
+    pub path: Arc<Path>,
+    /// What a UV outside [0, 1] samples.
+    pub addressing: Addressing,
+}
+
+impl Material {
+    /// Its colour coefficients: ke, ka, kd, ks.
+    pub fn coefficients(&self) -> [&Coefficient; 4] {
+        [&self.emissive, &self.ambient, &self.diffuse, &self.specular]
+    }
 }
 
 /// A colour coefficient that may come from the mesh's per-vertex colour or a texture.
@@ -470,6 +490,29 @@ impl Object {
     /// with alpha below 1.
     pub fn is_translucent(&self) -> bool {
         self.material.alpha < 1.0 || self.back_material.as_ref().is_some_and(|m| m.alpha < 1.0)
+    }
+
+    /// Its materials, front first, then the back one where it has one.
+    pub fn materials(&self) -> impl Iterator<Item = &Material> {
+        std::iter::once(&self.material).chain(self.back_material.as_ref())
+    }
+
+    /// Whether a material of it samples a texture.
+    pub fn is_textured(&self) -> bool {
+        self.materials().any(|m| {
+            m.normal_map.is_some()
+                || m.coefficients()
+                    .into_iter()
+                    .any(|c| matches!(c, Coefficient::Texture { .. }))
+        })
+    }
+
+    /// Whether it is drawn with a normal map: lit per fragment (Phong or Blinn-Phong; the
+    /// per-vertex and unlit models have no per-pixel normal to perturb) by a front
+    /// material with one, which serves both faces. Its mesh then carries MikkTSpace
+    /// tangents.
+    pub fn normal_mapped(&self) -> bool {
+        matches!(self.model, Model::Phong | Model::Blinn) && self.material.normal_map.is_some()
     }
 }
 

@@ -342,6 +342,34 @@ impl Evaluator<'_> {
         }
     }
 
+    /// `normal_map("file.png")` (or with `clamp`): a tangent-space normal map.
+    pub fn normal_map(&mut self, expr: &Expr) -> Option<crate::program::NormalMap> {
+        let ExprKind::Call { callee, args } = &expr.kind else {
+            let d = self
+                .type_error("a normal map", "not one", expr)
+                .with_help("write normal = normal_map(\"file.png\")");
+            self.diagnostics.push(d);
+            return None;
+        };
+        if callee.name != "normal_map" {
+            let d = Diagnostic::new(
+                Code::UnknownFunction,
+                format!("`normal` takes `normal_map(…)`, not `{}`", callee.name),
+                callee.span,
+                "expected normal_map",
+            )
+            .with_help("write normal = normal_map(\"file.png\")");
+            self.diagnostics.push(d);
+            return None;
+        }
+        match self.texture(args, expr)? {
+            Value::Texture((path, addressing), _) => {
+                Some(crate::program::NormalMap { path, addressing })
+            }
+            _ => None,
+        }
+    }
+
     /// A colour or the vertex colour times a colour.
     pub fn coefficient(&mut self, expr: &Expr) -> Option<Coefficient> {
         match self.value(expr)? {

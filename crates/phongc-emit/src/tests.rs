@@ -14,6 +14,7 @@ pub(crate) fn ruby() -> Material {
         specular: phongc_check::Coefficient::Constant([0.727811, 0.626959, 0.626959]),
         shininess: 76.8,
         alpha: 1.0,
+        normal_map: None,
     }
 }
 

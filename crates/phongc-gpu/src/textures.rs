@@ -2,27 +2,29 @@
 
 use crate::GpuError;
 use phongc::plan::Addressing;
-use phongc_scene::{Texture, load_texture};
+use phongc_scene::{Encoding, Texture, load_texture, mip_chain};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 /// Each texture of a scene, decoded and uploaded once however many objects use it.
 #[derive(Default)]
 pub(crate) struct TextureCache {
-    views: HashMap<Option<PathBuf>, wgpu::TextureView>,
+    /// By file (`None`: white) and encoding: a file is uploaded once per way it is read.
+    views: HashMap<(Option<PathBuf>, Encoding), wgpu::TextureView>,
     /// The repeating sampler and the clamping one, each made once.
     samplers: [Option<wgpu::Sampler>; 2],
 }
 
 impl TextureCache {
-    /// The view of the texture at `path` (white for `None`).
+    /// The view of the texture at `path` (white for `None`), its texels `encoding`'s.
     pub fn view(
         &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         path: Option<&Path>,
+        encoding: Encoding,
     ) -> Result<wgpu::TextureView, GpuError> {
-        let key = path.map(Path::to_path_buf);
+        let key = (path.map(Path::to_path_buf), encoding);
         if let Some(view) = self.views.get(&key) {
             return Ok(view.clone());
         }
@@ -34,7 +36,7 @@ impl TextureCache {
                 texels: vec![[255; 4]],
             },
         };
-        let view = upload(device, queue, &texture);
+        let view = upload(device, queue, &texture, encoding);
         self.views.insert(key, view.clone());
         Ok(view)
     }
@@ -47,39 +49,65 @@ impl TextureCache {
     }
 }
 
-/// Uploads `texture` as `Rgba8UnormSrgb` with one mip level: a colour map is
-/// sRGB-encoded, and the sampler decodes each texel to linear before it filters.
-fn upload(device: &wgpu::Device, queue: &wgpu::Queue, texture: &Texture) -> wgpu::TextureView {
-    let size = wgpu::Extent3d {
-        width: texture.width,
-        height: texture.height,
-        depth_or_array_layers: 1,
-    };
+/// Uploads `texture` with its full mip chain (`phongc_scene`'s): a colour map as
+/// `Rgba8UnormSrgb` (sRGB-encoded: the sampler decodes each texel to linear before it
+/// filters), a data map as `Rgba16Float` (`phongc_host::texture::half_float_texels`).
+fn upload(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    texture: &Texture,
+    encoding: Encoding,
+) -> wgpu::TextureView {
+    let levels = mip_chain(texture, encoding);
     let gpu_texture = device.create_texture(&wgpu::TextureDescriptor {
         label: Some("material texture"),
-        size,
-        mip_level_count: 1,
+        size: extent(texture),
+        mip_level_count: levels.len() as u32,
         sample_count: 1,
         dimension: wgpu::TextureDimension::D2,
-        format: wgpu::TextureFormat::Rgba8UnormSrgb,
+        format: match encoding {
+            Encoding::Srgb => wgpu::TextureFormat::Rgba8UnormSrgb,
+            Encoding::Linear => wgpu::TextureFormat::Rgba16Float,
+        },
         usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
         view_formats: &[],
     });
-    queue.write_texture(
-        gpu_texture.as_image_copy(),
-        bytemuck::cast_slice(&texture.texels),
-        wgpu::TexelCopyBufferLayout {
-            offset: 0,
-            bytes_per_row: Some(4 * texture.width),
-            rows_per_image: Some(texture.height),
-        },
-        size,
-    );
+    for (mip_level, level) in (0..).zip(&levels) {
+        let halves;
+        let (data, texel_bytes): (&[u8], u32) = match encoding {
+            Encoding::Srgb => (bytemuck::cast_slice(&level.texels), 4),
+            Encoding::Linear => {
+                halves = phongc_host::texture::half_float_texels(level);
+                (bytemuck::cast_slice(&halves), 8)
+            }
+        };
+        queue.write_texture(
+            wgpu::TexelCopyTextureInfo {
+                mip_level,
+                ..gpu_texture.as_image_copy()
+            },
+            data,
+            wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(texel_bytes * level.width),
+                rows_per_image: Some(level.height),
+            },
+            extent(level),
+        );
+    }
     gpu_texture.create_view(&Default::default())
 }
 
-/// The sampler `phongc_scene::texture` specifies: bilinear, level 0, repeating or
-/// clamping to the edge.
+fn extent(texture: &Texture) -> wgpu::Extent3d {
+    wgpu::Extent3d {
+        width: texture.width,
+        height: texture.height,
+        depth_or_array_layers: 1,
+    }
+}
+
+/// The sampler `phongc_scene::texture` specifies: trilinear, repeating or clamping to
+/// the edge.
 fn sampler(device: &wgpu::Device, addressing: Addressing) -> wgpu::Sampler {
     let mode = match addressing {
         Addressing::Repeat => wgpu::AddressMode::Repeat,
@@ -92,7 +120,7 @@ fn sampler(device: &wgpu::Device, addressing: Addressing) -> wgpu::Sampler {
         address_mode_w: mode,
         mag_filter: wgpu::FilterMode::Linear,
         min_filter: wgpu::FilterMode::Linear,
-        mipmap_filter: wgpu::MipmapFilterMode::Nearest,
+        mipmap_filter: wgpu::MipmapFilterMode::Linear,
         ..Default::default()
     })
 }

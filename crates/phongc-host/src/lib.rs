@@ -1,8 +1,9 @@
 //! What a host of phongc's shaders computes at run time, each frame, without the compiler
 //! or a GPU API: how far a light reaches ([`range`]) and which lights reach each cluster
 //! of the view frustum ([`ClusterGrid::build`]), the per-frame vectors ([`frame`]), the
-//! camera and object matrices ([`matrices`]) and the lights' records ([`LightRecord`]), as
-//! plain data an engine uploads however it draws.
+//! camera and object matrices ([`matrices`]), the lights' records ([`LightRecord`]) and
+//! each texture's mip chain ([`texture::mip_chain`]), as plain data an engine uploads
+//! however it draws.
 //!
 //! ```
 //! use phongc_host::{ClusterGrid, ClusterLight, FrustumCamera};
@@ -23,6 +24,7 @@ pub mod frame;
 pub mod matrices;
 mod range;
 mod records;
+pub mod texture;
 
 pub use clusters::{ClusterGrid, ClusterLight, ClusterLists, FrustumCamera};
 pub use range::{HALF_LEVEL, default_range, range};

@@ -166,6 +166,27 @@ impl FunctionBuilder {
         })
     }
 
+    pub fn splat2(&mut self, value: Handle<Expression>) -> Handle<Expression> {
+        self.append(Expression::Splat {
+            size: VectorSize::Bi,
+            value,
+        })
+    }
+
+    /// The screen-space derivative of `expr` along `axis`, fine or coarse as the device
+    /// chooses (WGSL's `dpdx`, `dpdy`).
+    pub fn derivative(
+        &mut self,
+        axis: naga::DerivativeAxis,
+        expr: Handle<Expression>,
+    ) -> Handle<Expression> {
+        self.append(Expression::Derivative {
+            axis,
+            ctrl: naga::DerivativeControl::None,
+            expr,
+        })
+    }
+
     pub fn component(&mut self, base: Handle<Expression>, index: u32) -> Handle<Expression> {
         self.append(Expression::AccessIndex { base, index })
     }

@@ -4,7 +4,8 @@
 //! `xyz` (`w` unused) and the UV in `xy` (with, for a two-sided shader, `z` 1 for a back
 //! face and 0 for a front one), at binding [`SAMPLES_BINDING`] (read-only storage); the results,
 //! one `vec4<f32>` each, at [`RESULTS_BINDING`]. The sample count must be a multiple of
-//! [`WORKGROUP_SIZE`].
+//! [`WORKGROUP_SIZE`]. Textures are read at level 0 (a compute stage has no
+//! derivatives), and a normal map's tangent frame is zero (the unperturbed normal).
 
 use crate::COMPUTE_ENTRY;
 use crate::builder::FunctionBuilder;
@@ -162,6 +163,13 @@ pub(crate) fn entry(
                     ],
                 });
                 f.name(uv, "uv")
+            }
+            // The samples carry no tangent frame: a normal map's texel then scales the
+            // unperturbed normal, which the normalization undoes. The compute check
+            // covers the lighting arithmetic; the draws cover the map.
+            ShadeInput::WorldTangent | ShadeInput::WorldBitangent => {
+                let zero = f.float(0.0);
+                f.splat3(zero)
             }
         })
         .collect::<Vec<_>>();

@@ -125,6 +125,23 @@ pub(crate) fn vertex(cx: &mut ModuleContext, plan: &LightingPlan, shaders: Shade
             f.name(n, "world_normal")
         }
         VertexValue::Attribute(input) => inputs[input.index()],
+        VertexValue::WorldTangent { tangent, model } => {
+            let direction = f.xyz(inputs[tangent.index()]);
+            let t = surface_direction(cx, f, model, direction);
+            f.name(t, "world_tangent")
+        }
+        VertexValue::WorldBitangent {
+            normal,
+            tangent,
+            model,
+        } => {
+            let tangent = inputs[tangent.index()];
+            let (direction, sign) = (f.xyz(tangent), f.component(tangent, 3));
+            let cross = f.math2(naga::MathFunction::Cross, inputs[normal.index()], direction);
+            let bitangent = f.mul(cross, sign);
+            let b = surface_direction(cx, f, model, bitangent);
+            f.name(b, "world_bitangent")
+        }
     };
     let mut fields = vec![clip];
     match &evaluation.stage {
@@ -178,6 +195,21 @@ pub(crate) fn vertex_inputs(
 }
 
 /// Loads a uniform member.
+/// `mat3(model) · direction`: a direction along the surface (a tangent), which moves with
+/// it, mirrored where the model matrix mirrors.
+fn surface_direction(
+    cx: &ModuleContext,
+    f: &mut FunctionBuilder,
+    model: MemberRef,
+    direction: Handle<Expression>,
+) -> Handle<Expression> {
+    let zero = f.float(0.0);
+    let direction = f.compose(cx.types.vec4, vec![direction, zero]);
+    let model = load(cx, f, model);
+    let moved = f.mul(model, direction);
+    f.xyz(moved)
+}
+
 pub(crate) fn load(
     cx: &ModuleContext,
     f: &mut FunctionBuilder,

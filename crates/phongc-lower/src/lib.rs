@@ -60,7 +60,12 @@ pub fn lower(plan: &LightingPlan) -> naga::Module {
 /// cross-check. Its uniforms are `plan`'s; see [`SAMPLES_BINDING`] and [`RESULTS_BINDING`] for the buffers.
 pub fn lower_compute(plan: &LightingPlan) -> naga::Module {
     let mut cx = module::ModuleContext::for_interface(plan.interface());
-    let shade = shade::build(&mut cx, plan.evaluation(), shade::Part::All);
+    let shade = shade::build_at(
+        &mut cx,
+        plan.evaluation(),
+        shade::Part::All,
+        terms::Level::Zero,
+    );
     compute::entry(
         &mut cx,
         shade,

@@ -25,6 +25,8 @@ struct Shade<'a> {
     back: Option<BackSources>,
     /// Each texture read sampled so far: ka and kd of one file sample it once.
     texels: Vec<(TextureRead, Expr)>,
+    /// Which mip level textures are read at: the fragment's own, or level 0 per vertex.
+    level: crate::terms::Level,
 }
 
 impl Shade<'_> {
@@ -47,6 +49,30 @@ impl Shade<'_> {
         }
     }
 
+    /// The normal a tangent-space normal map gives: its texel's 2 · rgb − 1 in the frame
+    /// of the interpolated tangent, bitangent and `normal` (MikkTSpace's per-pixel rule:
+    /// none normalized before the sum), not yet normalized.
+    fn mapped_normal(&mut self, map: phongc_plan::NormalMapRead, normal: Expr) -> Expr {
+        let texel = self.texel(map.read, "NORMAL_MAP");
+        let two = self.f.float(2.0);
+        let one = self.f.float(1.0);
+        let one = self.f.splat3(one);
+        let scaled = self.f.mul(texel, two);
+        let m = self.f.sub(scaled, one);
+        let m = self.f.name(m, "tangent_space_normal");
+        let (tangent, bitangent) = (self.argument(map.tangent), self.argument(map.bitangent));
+        let along = |s: &mut Self, axis: u32, v: Expr| {
+            let c = s.f.component(m, axis);
+            s.f.mul(v, c)
+        };
+        let x = along(self, 0, tangent);
+        let y = along(self, 1, bitangent);
+        let z = along(self, 2, normal);
+        let sum = self.f.add(x, y);
+        let sum = self.f.add(sum, z);
+        self.f.name(sum, "mapped_normal")
+    }
+
     /// The RGB `read` samples, sampled once per shader.
     fn texel(&mut self, read: TextureRead, name: &str) -> Expr {
         if let Some(&(_, texel)) = self.texels.iter().find(|(r, _)| *r == read) {
@@ -55,7 +81,7 @@ impl Shade<'_> {
         let texture = self.cx.binding(read.texture);
         let sampler = self.cx.binding(read.sampler);
         let uv = self.argument(read.uv);
-        let texel = crate::terms::sample_rgb(&mut self.f, texture, sampler, uv);
+        let texel = crate::terms::sample_rgb(&mut self.f, texture, sampler, uv, self.level);
         let texel = self.f.name(texel, &format!("{name}_texel"));
         self.texels.push((read, texel));
         texel
@@ -467,7 +493,23 @@ impl Part {
     }
 }
 
+/// `shade` (or `shade_specular`) for `e`, reading textures as its stage can: at the
+/// fragment's own level of detail, or level 0 per vertex.
 pub(crate) fn build(cx: &mut ModuleContext, e: &Evaluation, part: Part) -> Handle<Function> {
+    let level = match e.stage {
+        phongc_plan::StageWiring::Vertex { .. } => crate::terms::Level::Zero,
+        phongc_plan::StageWiring::Fragment { .. } => crate::terms::Level::Implicit,
+    };
+    build_at(cx, e, part, level)
+}
+
+/// [`build`], reading textures at `level` (a compute stage has no derivatives).
+pub(crate) fn build_at(
+    cx: &mut ModuleContext,
+    e: &Evaluation,
+    part: Part,
+    level: crate::terms::Level,
+) -> Handle<Function> {
     let t = cx.types;
     let mut f = FunctionBuilder::new(part.function_name());
     let arguments = e
@@ -491,6 +533,7 @@ pub(crate) fn build(cx: &mut ModuleContext, e: &Evaluation, part: Part) -> Handl
         facing,
         back,
         texels: Vec::new(),
+        level,
     };
 
     let mut total = None;
@@ -499,7 +542,10 @@ pub(crate) fn build(cx: &mut ModuleContext, e: &Evaluation, part: Part) -> Handl
         Part::Secondary => None,
     };
     if let Some(lit) = &e.lit {
-        let normal = s.argument(lit.normal);
+        let mut normal = s.argument(lit.normal);
+        if let Some(map) = lit.normal_map {
+            normal = s.mapped_normal(map, normal);
+        }
         let mut n = s.normalize(normal, Extent::Unbounded);
         if let Some(facing) = facing {
             // GL_LIGHT_MODEL_TWO_SIDE: a back face is lit with the normal negated.

@@ -165,17 +165,34 @@ fn spec_rules(f: &mut FunctionBuilder, n: Expr, power: Expr, lit: Expr) -> Expr 
     f.select(lit, raised, zero)
 }
 
-/// The RGB of `texture` at `uv`: level 0 in either stage, so the vertex and fragment
-/// stages sample alike and no derivatives are needed (the sampler is bilinear).
+/// Which mip level a sample reads.
+#[derive(Clone, Copy)]
+pub(crate) enum Level {
+    /// The level of detail of the fragment's own UV derivatives (fragment stage only).
+    Implicit,
+    /// Level 0: the vertex stage, which has no derivatives.
+    Zero,
+    /// The level of detail of these UV derivatives (∂uv/∂x, ∂uv/∂y): a function called from
+    /// both stages, given zero in the vertex stage.
+    Gradient(Expr, Expr),
+}
+
+/// The RGB of `texture` at `uv`, trilinear at `level` (the sampler filters linearly
+/// between levels).
 pub(crate) fn sample_rgb(
     f: &mut FunctionBuilder,
     texture: Handle<naga::GlobalVariable>,
     sampler: Handle<naga::GlobalVariable>,
     uv: Expr,
+    level: Level,
 ) -> Expr {
     let image = f.global(texture);
     let sampler = f.global(sampler);
-    let level = f.float(0.0);
+    let level = match level {
+        Level::Implicit => naga::SampleLevel::Auto,
+        Level::Zero => naga::SampleLevel::Exact(f.float(0.0)),
+        Level::Gradient(x, y) => naga::SampleLevel::Gradient { x, y },
+    };
     let rgba = f.append(Expression::ImageSample {
         image,
         sampler,
@@ -183,7 +200,7 @@ pub(crate) fn sample_rgb(
         coordinate: uv,
         array_index: None,
         offset: None,
-        level: naga::SampleLevel::Exact(level),
+        level,
         depth_ref: None,
         clamp_to_edge: false,
     });

@@ -68,6 +68,7 @@ impl Types {
         match format {
             VertexFormat::Float32x2 => self.vec2,
             VertexFormat::Float32x3 => self.vec3,
+            VertexFormat::Float32x4 => self.vec4,
         }
     }
 

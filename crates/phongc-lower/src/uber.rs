@@ -145,7 +145,7 @@ fn coefficient(
     f: &mut FunctionBuilder,
     (name, texture): (&str, BindingRef),
     (value, source): (Expr, Expr),
-    (vertex_color, uv): (Expr, Expr),
+    (vertex_color, uv, gradient): (Expr, Expr, (Expr, Expr)),
 ) -> Expr {
     let t = cx.types;
     let var = local_with(f, name, t.vec3, value);
@@ -157,7 +157,9 @@ fn coefficient(
     let from_texture = flag_is(f, source, 2.0);
     f.if_then(from_texture, |f| {
         let (texture, sampler) = (cx.binding(texture), cx.binding(h.sampler));
-        let texel = terms::sample_rgb(f, texture, sampler, uv);
+        let (dx, dy) = gradient;
+        let level = terms::Level::Gradient(dx, dy);
+        let texel = terms::sample_rgb(f, texture, sampler, uv, level);
         let scaled = f.mul(value, texel);
         f.store(var, scaled);
     });
@@ -192,6 +194,9 @@ fn shade(
     let uv = f.argument("uv", t.vec2, None);
     let boolean = cx.types.boolean(&mut cx.module.types);
     let back_face = f.argument("back_face", boolean, None);
+    // The UV's screen-space derivatives: the level of detail of the fragment stage, zero
+    // (level 0) in the vertex stage.
+    let [uv_dx, uv_dy] = ["uv_dx", "uv_dy"].map(|name| f.argument(name, t.vec2, None));
     let [base_weight, specular_weight] =
         ["base_weight", "specular_weight"].map(|name| f.argument(name, t.f32, None));
     f.set_result(t.vec3, None);
@@ -199,7 +204,7 @@ fn shade(
     let (m, b) = (h.material, h.material.back);
     let [(_, diffuse_texture), (_, ambient_texture)] = h.textures;
     let ke = sided(cx, &mut f, back_face, (m.emissive, b.emissive));
-    let attributes = (vertex_color, uv);
+    let attributes = (vertex_color, uv, (uv_dx, uv_dy));
     let ka = {
         let value = sided(cx, &mut f, back_face, (m.ambient, b.ambient));
         let source = sided(cx, &mut f, back_face, (m.ambient_source, b.ambient_source));
@@ -362,7 +367,16 @@ fn vertex(cx: &mut ModuleContext, plan: &UberPlan, shade: Handle<Function>) -> H
         for (back, color_var, specular_var) in faces {
             let light = |f: &mut FunctionBuilder| {
                 let face = f.append(Expression::Literal(naga::Literal::Bool(back)));
-                let arguments = vec![world_position, world_normal, color, uv, face];
+                let no_gradient = f.splat2(zero);
+                let arguments = vec![
+                    world_position,
+                    world_normal,
+                    color,
+                    uv,
+                    face,
+                    no_gradient,
+                    no_gradient,
+                ];
                 let mut all = arguments.clone();
                 all.extend([one, specular_weight]);
                 let c = f.call(shade, all);
@@ -434,6 +448,9 @@ fn fragment(
         specular,
         back_specular,
     ] = h.varyings.map(|v| read_varying(&mut f, input, v));
+    // Derivatives are only defined in uniform control flow: taken here, before any branch.
+    let uv_dx = f.derivative(naga::DerivativeAxis::X, uv);
+    let uv_dy = f.derivative(naga::DerivativeAxis::Y, uv);
     // Back faces reach here only for a two-sided object; the others are culled.
     let flat = f.select(front_facing, flat, flat_back);
     let smooth = f.select(front_facing, smooth, smooth_back);
@@ -460,7 +477,8 @@ fn fragment(
             expr: front_facing,
         });
         let one = f.float(1.0);
-        let shaded = f.call(shade, vec![p, n, c, uv, back_face, one, one]);
+        let arguments = vec![p, n, c, uv, back_face, uv_dx, uv_dy, one, one];
+        let shaded = f.call(shade, arguments);
         f.store(color, shaded);
     });
     let color = f.load(color);

@@ -28,6 +28,7 @@ fn shader(
             specular: phongc_check::Coefficient::Constant([0.8; 3]),
             shininess: n,
             alpha: 1.0,
+            normal_map: None,
         }),
         model,
         specular,

@@ -20,6 +20,9 @@ pub struct MeshData {
     /// keeps f32's precision in its positions; zero for the built-in meshes. Object space
     /// is `origin + position`; a renderer folds it into the model matrix in f64.
     pub origin: [f64; 3],
+    /// MikkTSpace tangents (xyz, and the bitangent's sign in w), one per vertex; empty
+    /// unless [`crate::tangents::with_tangents`] made them (a normal map is drawn on it).
+    pub tangents: Vec<[f32; 4]>,
 }
 
 impl MeshData {
@@ -70,6 +73,9 @@ impl MeshData {
                 part.normals.push(self.normals[i]);
                 part.colors.push(self.colors[i]);
                 part.uvs.push(self.uvs[i]);
+                if let Some(&t) = self.tangents.get(i) {
+                    part.tangents.push(t);
+                }
             }
             part.indices.push(*slot);
         }

@@ -13,6 +13,7 @@ mod data;
 pub mod mtl;
 mod normals;
 pub mod obj;
+pub mod tangents;
 mod text;
 pub mod texture;
 mod triangulate;

@@ -854,6 +854,7 @@ impl Parsed {
                 uvs: vec![[0.0; 2]; n],
                 indices,
                 origin: self.origin.unwrap_or_default(),
+                tangents: Vec::new(),
             },
             warnings: self.warnings,
             parts,

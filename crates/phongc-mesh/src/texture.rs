@@ -3,16 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-/// An RGBA8 image, rows from the top.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct Texture {
-    /// Width in texels, ≥ 1.
-    pub width: u32,
-    /// Height in texels, ≥ 1.
-    pub height: u32,
-    /// `width × height` texels, row by row.
-    pub texels: Vec<[u8; 4]>,
-}
+pub use phongc_host::texture::{Encoding, Texture, mip_chain, mip_level_count};
 
 /// Why a texture could not be loaded.
 #[derive(Debug, thiserror::Error)]

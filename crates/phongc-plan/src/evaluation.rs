@@ -30,6 +30,12 @@ pub enum ShadeInput {
     VertexColor,
     /// Texture coordinates.
     Uv,
+    /// The world tangent (MikkTSpace's, transformed with the model matrix), for a normal
+    /// map.
+    WorldTangent,
+    /// The world bitangent (the sign times N × T in object space, then transformed), for
+    /// a normal map.
+    WorldBitangent,
 }
 
 impl ShadeInput {
@@ -45,6 +51,8 @@ impl ShadeInput {
             ShadeInput::WorldNormal => VaryingValue::WorldNormal,
             ShadeInput::VertexColor => VaryingValue::VertexColor,
             ShadeInput::Uv => VaryingValue::Uv,
+            ShadeInput::WorldTangent => VaryingValue::WorldTangent,
+            ShadeInput::WorldBitangent => VaryingValue::WorldBitangent,
         }
     }
 }
@@ -92,6 +100,23 @@ pub enum VertexValue {
     },
     /// A vertex attribute passed on as it is (the vertex colour, the UV).
     Attribute(InputRef),
+    /// `mat3(model) · tangent.xyz`.
+    WorldTangent {
+        /// The tangent attribute (xyz and the bitangent's sign).
+        tangent: InputRef,
+        /// The object → world matrix.
+        model: MemberRef,
+    },
+    /// `mat3(model) · (tangent.w · normal × tangent.xyz)`: a surface direction, so it
+    /// transforms as the tangent does, a mirroring transform included.
+    WorldBitangent {
+        /// The normal attribute.
+        normal: InputRef,
+        /// The tangent attribute.
+        tangent: InputRef,
+        /// The object → world matrix.
+        model: MemberRef,
+    },
 }
 
 /// Where the equation is evaluated, and how its inputs get there.
@@ -140,6 +165,19 @@ pub struct TextureRead {
     pub sampler: BindingRef,
     /// The UV argument.
     pub uv: ArgumentRef,
+}
+
+/// A tangent-space normal map read: the texel's (x, y, z) = 2 · rgb − 1 in the frame of
+/// the interpolated tangent, bitangent and normal, their sum normalized (MikkTSpace's
+/// per-pixel rule: none of the three is normalized first).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct NormalMapRead {
+    /// The map (linear texels), sampled at the UV.
+    pub read: TextureRead,
+    /// The world tangent.
+    pub tangent: ArgumentRef,
+    /// The world bitangent.
+    pub bitangent: ArgumentRef,
 }
 
 /// ka · the scene's ambient colour.
@@ -312,6 +350,8 @@ pub struct SpotCone {
 pub struct LitEvaluation {
     /// The world normal argument.
     pub normal: ArgumentRef,
+    /// The normal map that perturbs it, if any.
+    pub normal_map: Option<NormalMapRead>,
     /// kd, if non-zero.
     pub diffuse: Option<Source>,
     /// The specular term, if ks is non-zero.
@@ -461,6 +501,8 @@ impl Wiring<'_> {
             (plan.is_lit(), ShadeInput::WorldNormal),
             (plan.needs_vertex_color(), ShadeInput::VertexColor),
             (plan.needs_uv(), ShadeInput::Uv),
+            (plan.normal_map.is_some(), ShadeInput::WorldTangent),
+            (plan.normal_map.is_some(), ShadeInput::WorldBitangent),
         ];
         for (needed, input) in needs {
             if needed {
@@ -479,12 +521,18 @@ impl Wiring<'_> {
                 (true, ShadeInput::Uv) => {
                     self.interface.input(VertexAttribute::Uv);
                 }
+                (true, ShadeInput::WorldTangent) => {
+                    self.interface.input(VertexAttribute::Tangent);
+                }
                 _ => {}
             }
         }
         self.clip();
         if plan.is_lit() {
             self.camera(CameraField::NormalMatrix, MemberType::Mat3x3);
+        }
+        if plan.normal_map.is_some() {
+            self.camera(CameraField::Model, MemberType::Mat4x4);
         }
         if let Some(s) = plan.any_specular()
             && plan.reads_view()
@@ -750,6 +798,11 @@ impl Wiring<'_> {
             return None;
         }
         let normal = self.parameters.get(ShadeInput::WorldNormal);
+        let normal_map = plan.normal_map.map(|addressing| NormalMapRead {
+            read: self.texture(TextureSlot::Normal, addressing),
+            tangent: self.parameters.get(ShadeInput::WorldTangent),
+            bitangent: self.parameters.get(ShadeInput::WorldBitangent),
+        });
         let diffuse = plan.diffuse.map(|c| self.source(c));
         let specular = plan.specular.map(|s| self.specular(s));
         let lights = match &plan.lights {
@@ -762,6 +815,7 @@ impl Wiring<'_> {
         };
         Some(LitEvaluation {
             normal,
+            normal_map,
             diffuse,
             specular,
             lights,
@@ -792,6 +846,15 @@ impl Wiring<'_> {
                 VertexValue::Attribute(self.interface.input(VertexAttribute::Color))
             }
             ShadeInput::Uv => VertexValue::Attribute(self.interface.input(VertexAttribute::Uv)),
+            ShadeInput::WorldTangent => VertexValue::WorldTangent {
+                tangent: self.interface.input(VertexAttribute::Tangent),
+                model: self.camera(CameraField::Model, MemberType::Mat4x4),
+            },
+            ShadeInput::WorldBitangent => VertexValue::WorldBitangent {
+                normal: self.interface.input(VertexAttribute::Normal),
+                tangent: self.interface.input(VertexAttribute::Tangent),
+                model: self.camera(CameraField::Model, MemberType::Mat4x4),
+            },
         }
     }
 

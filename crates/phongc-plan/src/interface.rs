@@ -22,6 +22,8 @@ pub const CLAMP_SAMPLER_BINDING: u32 = 12;
 pub const EMISSIVE_TEXTURE_BINDING: u32 = 10;
 /// ks's texture (`texture_2d<f32>`), where it is a file kd, ka and ke do not name.
 pub const SPECULAR_TEXTURE_BINDING: u32 = 11;
+/// The normal map (`texture_2d<f32>`, linear texels: bound as `Rgba16Float`).
+pub const NORMAL_TEXTURE_BINDING: u32 = 13;
 /// The run-time light records' binding (a dynamic shader's).
 pub const LIGHT_RECORDS_BINDING: u32 = 6;
 /// The run-time light lists' binding: per-cluster (per-pixel models) or per-object
@@ -59,6 +61,8 @@ pub enum VertexFormat {
     Float32x2,
     /// Three f32s.
     Float32x3,
+    /// Four f32s.
+    Float32x4,
 }
 
 impl VertexFormat {
@@ -67,6 +71,7 @@ impl VertexFormat {
         match self {
             VertexFormat::Float32x2 => "float32x2",
             VertexFormat::Float32x3 => "float32x3",
+            VertexFormat::Float32x4 => "float32x4",
         }
     }
 
@@ -75,6 +80,7 @@ impl VertexFormat {
         match self {
             VertexFormat::Float32x2 => 2,
             VertexFormat::Float32x3 => 3,
+            VertexFormat::Float32x4 => 4,
         }
     }
 }
@@ -91,6 +97,8 @@ pub enum VertexAttribute {
     Color,
     /// Texture coordinates.
     Uv,
+    /// MikkTSpace's tangent: xyz, and w the bitangent's sign (only with a normal map).
+    Tangent,
 }
 
 impl VertexAttribute {
@@ -101,6 +109,7 @@ impl VertexAttribute {
             VertexAttribute::Normal => 1,
             VertexAttribute::Color => 2,
             VertexAttribute::Uv => 3,
+            VertexAttribute::Tangent => 4,
         }
     }
 
@@ -111,6 +120,7 @@ impl VertexAttribute {
             VertexAttribute::Normal => "normal",
             VertexAttribute::Color => "color",
             VertexAttribute::Uv => "uv",
+            VertexAttribute::Tangent => "tangent",
         }
     }
 
@@ -118,6 +128,7 @@ impl VertexAttribute {
     pub fn format(self) -> VertexFormat {
         match self {
             VertexAttribute::Uv => VertexFormat::Float32x2,
+            VertexAttribute::Tangent => VertexFormat::Float32x4,
             _ => VertexFormat::Float32x3,
         }
     }
@@ -164,6 +175,10 @@ pub enum VaryingValue {
     VertexColor,
     /// Texture coordinates.
     Uv,
+    /// The world tangent, for a normal map.
+    WorldTangent,
+    /// The world bitangent, for a normal map.
+    WorldBitangent,
     /// The uber-shader's flat-interpolated colour.
     FlatColor,
     /// The uber-shader's smoothly interpolated colour.
@@ -186,6 +201,8 @@ impl VaryingValue {
             VaryingValue::WorldNormal => "world_normal",
             VaryingValue::VertexColor => "vertex_color",
             VaryingValue::Uv => "uv",
+            VaryingValue::WorldTangent => "world_tangent",
+            VaryingValue::WorldBitangent => "world_bitangent",
             VaryingValue::FlatColor => "flat_color",
             VaryingValue::SmoothColor => "smooth_color",
             VaryingValue::FlatBackColor => "flat_back_color",
@@ -203,6 +220,8 @@ impl VaryingValue {
             | VaryingValue::BackSpecularColor
             | VaryingValue::WorldPosition
             | VaryingValue::WorldNormal
+            | VaryingValue::WorldTangent
+            | VaryingValue::WorldBitangent
             | VaryingValue::VertexColor
             | VaryingValue::FlatColor
             | VaryingValue::SmoothColor

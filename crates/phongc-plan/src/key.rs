@@ -56,6 +56,7 @@ pub(crate) fn variant_key(plan: &LightingPlan) -> String {
         two_sided,
         separate_specular,
         alpha,
+        normal_map,
     } = equation;
     let mut out = String::from("v1;");
     let _ = write!(out, "stage={stage:?}/{color_interpolation:?};");
@@ -87,6 +88,9 @@ pub(crate) fn variant_key(plan: &LightingPlan) -> String {
     }
     if *separate_specular {
         out.push_str(";separate_specular");
+    }
+    if let Some(addressing) = normal_map {
+        let _ = write!(out, ";normal_map/{addressing:?}");
     }
     if let Some(crate::Alpha { front, back }) = alpha {
         let _ = write!(out, ";alpha={:08x}/{:08x}", front.to_bits(), back.to_bits());

@@ -19,18 +19,21 @@ pub mod uber;
 pub use evaluation::{
     AmbientTerm, ArgumentRef, BackEvaluation, BackSources, ClipTransform, DynamicLights,
     Evaluation, ExponentSource, LightColorRefs, LightEvaluation, LightSelection, LitEvaluation,
-    ShadeInput, Source, SpecularEvaluation, SpotCone, StageWiring, TextureRead, VertexValue, View,
+    NormalMapRead, ShadeInput, Source, SpecularEvaluation, SpotCone, StageWiring, TextureRead,
+    VertexValue, View,
 };
 pub use fields::{CameraField, Field, LightField, LightRecordField, LightsField, MaterialField};
 pub use handles::{BindingRef, InputRef, MemberRef, VaryingRef};
 pub use interface::{
     AMBIENT_TEXTURE_BINDING, Binding, BindingKind, CAMERA_BINDING, CLAMP_SAMPLER_BINDING,
     DIFFUSE_TEXTURE_BINDING, EMISSIVE_TEXTURE_BINDING, GROUP, Interface, LIGHT_LISTS_BINDING,
-    LIGHT_RECORDS_BINDING, LIGHTS_BINDING, MATERIAL_BINDING, RecordStorage, SAMPLER_BINDING,
-    SPECULAR_TEXTURE_BINDING, UNIFORM_RECORD_CAPACITY, Varying, VaryingInterpolation, VaryingValue,
-    VertexAttribute, VertexFormat, VertexInput, light_record_layout,
+    LIGHT_RECORDS_BINDING, LIGHTS_BINDING, MATERIAL_BINDING, NORMAL_TEXTURE_BINDING, RecordStorage,
+    SAMPLER_BINDING, SPECULAR_TEXTURE_BINDING, UNIFORM_RECORD_CAPACITY, Varying,
+    VaryingInterpolation, VaryingValue, VertexAttribute, VertexFormat, VertexInput,
+    light_record_layout,
 };
 pub use layout::{Member, MemberType, StructLayout};
+pub use phongc_host::texture::Encoding;
 
 pub use phongc_check::{Addressing, LightColorForm, LightKind, PowerForm, SpecularForm, Viewer};
 use phongc_check::{Coefficient as CheckedCoefficient, LightSet, Model, Shader};
@@ -92,6 +95,9 @@ pub enum TextureSlot {
     Emissive,
     /// ks's texture, where it is not kd's, ka's or ke's file.
     Specular,
+    /// The normal map: a data texture, never shared with a colour map's binding (it is
+    /// bound with linear texels).
+    Normal,
 }
 
 impl TextureSlot {
@@ -102,6 +108,15 @@ impl TextureSlot {
             TextureSlot::Ambient => "ambient_texture",
             TextureSlot::Emissive => "emissive_texture",
             TextureSlot::Specular => "specular_texture",
+            TextureSlot::Normal => "normal_texture",
+        }
+    }
+
+    /// How its texels are encoded: colour maps in sRGB, the normal map linearly.
+    pub fn encoding(self) -> Encoding {
+        match self {
+            TextureSlot::Normal => Encoding::Linear,
+            _ => Encoding::Srgb,
         }
     }
 
@@ -122,6 +137,7 @@ impl TextureSlot {
             TextureSlot::Ambient => &material.ambient,
             TextureSlot::Emissive => &material.emissive,
             TextureSlot::Specular => &material.specular,
+            TextureSlot::Normal => return material.normal_map.as_ref().map(|n| &*n.path),
         };
         match coefficient {
             CheckedCoefficient::Texture { path, .. } => Some(path),
@@ -136,6 +152,7 @@ impl TextureSlot {
             TextureSlot::Ambient => interface::AMBIENT_TEXTURE_BINDING,
             TextureSlot::Emissive => interface::EMISSIVE_TEXTURE_BINDING,
             TextureSlot::Specular => interface::SPECULAR_TEXTURE_BINDING,
+            TextureSlot::Normal => interface::NORMAL_TEXTURE_BINDING,
         }
     }
 }
@@ -228,6 +245,9 @@ pub struct Equation {
     pub separate_specular: bool,
     /// The output alpha where a baked material's is below 1; `None`: opaque (alpha 1).
     pub alpha: Option<Alpha>,
+    /// The normal map's addressing, for a shader lit per fragment whose (front) material
+    /// has one.
+    pub normal_map: Option<Addressing>,
 }
 
 /// The output alpha of a translucent shader, per face (SPEC §5: the material's `alpha`,
@@ -422,6 +442,7 @@ impl Equation {
                 _ => None,
             })
             .collect();
+        slots.extend(self.normal_map.map(|_| TextureSlot::Normal));
         slots.sort_by_key(|s| s.binding());
         slots.dedup();
         slots
@@ -435,6 +456,7 @@ impl Equation {
                 Coefficient::Texture(_, addressing, _) => Some(addressing),
                 _ => None,
             })
+            .chain(self.normal_map)
             .collect();
         samplers.sort_by_key(|a| *a != Addressing::Repeat);
         samplers.dedup();
@@ -589,7 +611,7 @@ pub fn plan_with(shader: &Shader, storage: RecordStorage) -> LightingPlan {
         unlit: front.unlit,
         diffuse: front.diffuse,
         specular: front.specular,
-        lights,
+        lights: lights.clone(),
         light_colors,
         two_sided,
         // GL_SEPARATE_SPECULAR_COLOR changes only Gouraud, and only with a specular term.
@@ -597,6 +619,14 @@ pub fn plan_with(shader: &Shader, storage: RecordStorage) -> LightingPlan {
             && shader.model == Model::Gouraud
             && (front.specular.is_some() || back.is_some_and(|b| b.specular.is_some())),
         alpha: alpha(shader),
+        // Only a per-fragment lit model has a normal to perturb; the front material's map
+        // serves both faces (a back face is lit with the perturbed normal negated).
+        normal_map: shader
+            .material
+            .as_ref()
+            .and_then(|m| m.normal_map.as_ref())
+            .filter(|_| matches!(shader.model, Model::Phong | Model::Blinn) && !lights.is_empty())
+            .map(|n| n.addressing),
     };
     let (interface, evaluation) = evaluation::wire(&equation);
     LightingPlan {

@@ -35,6 +35,7 @@ fn matte() -> Material {
         specular: phongc_check::Coefficient::Constant([0.0; 3]),
         shininess: 0.0,
         alpha: 1.0,
+        normal_map: None,
     }
 }
 

@@ -49,6 +49,10 @@ pub struct Coverage {
     /// Perspective-correct barycentric weights of the triangle's three vertices (in mesh
     /// index order) at the pixel centre.
     pub weights: Vec<DVec3>,
+    /// The same triangle's weights at the centres of the pixel's 2 × 2 quad (top left, top
+    /// right, bottom left, bottom right), its plane extended past the edges: what a GPU's
+    /// derivatives (and so its texture level of detail) are computed from.
+    pub quad_weights: Vec<[DVec3; 4]>,
     /// Whether the pixel's triangle is within rounding of being another (see the module
     /// documentation).
     pub fragile: Vec<bool>,
@@ -122,6 +126,22 @@ struct Setup {
     bounds: [i64; 4],
     /// A back face of a two-sided object.
     back: bool,
+}
+
+impl Setup {
+    /// The perspective-correct weights of the original vertices at screen point `at`,
+    /// inside the triangle or not.
+    fn weights_at(&self, at: [f64; 2]) -> DVec3 {
+        let [s0, s1, s2] = self.screen;
+        let lambda = [
+            float_edge(s1, s2, at),
+            float_edge(s2, s0, at),
+            float_edge(s0, s1, at),
+        ];
+        let b = [0, 1, 2].map(|i| lambda[i] / self.screen_area * self.inverse_w[i]);
+        let sum = b[0] + b[1] + b[2];
+        self.corners.weights(b.map(|v| v / sum))
+    }
 }
 
 struct Viewport {
@@ -369,6 +389,7 @@ pub(crate) fn rasterize(objects: &[Drawable<'_>], width: u32, height: u32) -> Co
         object: vec![BACKGROUND; pixels],
         triangle: vec![BACKGROUND; pixels],
         weights: vec![DVec3::ZERO; pixels],
+        quad_weights: vec![[DVec3::ZERO; 4]; pixels],
         fragile: vec![false; pixels],
         ill_conditioned: vec![false; pixels],
         back_facing: vec![false; pixels],
@@ -379,7 +400,12 @@ pub(crate) fn rasterize(objects: &[Drawable<'_>], width: u32, height: u32) -> Co
         .object
         .par_chunks_mut(band_pixels)
         .zip(coverage.triangle.par_chunks_mut(band_pixels))
-        .zip(coverage.weights.par_chunks_mut(band_pixels))
+        .zip(
+            coverage
+                .weights
+                .par_chunks_mut(band_pixels)
+                .zip(coverage.quad_weights.par_chunks_mut(band_pixels)),
+        )
         .zip(coverage.fragile.par_chunks_mut(band_pixels))
         .zip(coverage.ill_conditioned.par_chunks_mut(band_pixels))
         .zip(coverage.back_facing.par_chunks_mut(band_pixels))
@@ -388,7 +414,13 @@ pub(crate) fn rasterize(objects: &[Drawable<'_>], width: u32, height: u32) -> Co
         .for_each(
             |(
                 band,
-                ((((((object, triangle), weights), fragile), ill_conditioned), back_facing), depth),
+                (
+                    (
+                        ((((object, triangle), (weights, quad_weights)), fragile), ill_conditioned),
+                        back_facing,
+                    ),
+                    depth,
+                ),
             )| {
                 let n = object.len();
                 let mut state = BandState {
@@ -403,6 +435,7 @@ pub(crate) fn rasterize(objects: &[Drawable<'_>], width: u32, height: u32) -> Co
                     object,
                     triangle,
                     weights,
+                    quad_weights,
                     ill_conditioned,
                     back_facing,
                 };
@@ -427,6 +460,7 @@ struct BandOutput<'a> {
     object: &'a mut [u32],
     triangle: &'a mut [u32],
     weights: &'a mut [DVec3],
+    quad_weights: &'a mut [[DVec3; 4]],
     ill_conditioned: &'a mut [bool],
     back_facing: &'a mut [bool],
 }
@@ -482,6 +516,9 @@ fn rasterize_row(s: &Setup, y: i64, row: usize, state: &mut BandState, out: &mut
             out.object[p] = s.object;
             out.triangle[p] = s.triangle;
             out.weights[p] = s.corners.weights(b.map(|v| v / sum));
+            let (qx, qy) = ((x & !1) as f64 + 0.5, (y & !1) as f64 + 0.5);
+            out.quad_weights[p] = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]]
+                .map(|[dx, dy]| s.weights_at([qx + dx, qy + dy]));
             out.ill_conditioned[p] = s.thin;
             out.back_facing[p] = s.back;
         } else {

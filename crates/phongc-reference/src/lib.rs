@@ -17,4 +17,7 @@ mod raster;
 pub mod sampling;
 
 pub use coverage::{BACKGROUND, Coverage};
-pub use raster::{Frame, RenderError, SceneGeometry, rasterize_scene, render, shade_scene};
+pub use raster::{
+    Frame, RenderError, SceneGeometry, Shading, rasterize_scene, render, shade_scene,
+    shade_scene_marked,
+};

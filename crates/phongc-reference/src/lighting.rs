@@ -19,7 +19,7 @@
 //! - the attenuation denominator is raised to 2⁻¹⁶, and a denominator that is negative or
 //!   above 1e38 (or NaN) gives attenuation 0.
 
-use crate::sampling::{Textures, sample};
+use crate::sampling::{Footprint, Pick, Textures, sample_mipmapped};
 use glam::{DVec2, DVec3};
 use phongc_check::{
     Coefficient, Light, LightSource, Material, Model, Object, PowerForm, SpecularForm, Spot, Viewer,
@@ -48,6 +48,8 @@ pub struct Environment<'a> {
     pub view_vector: DVec3,
     /// The textures the materials name.
     pub textures: &'a Textures,
+    /// Which of the texels the LOD rules allow a sample gives.
+    pub pick: Pick,
 }
 
 /// A point of a surface, in world space.
@@ -61,6 +63,9 @@ pub struct SurfacePoint {
     pub vertex_color: DVec3,
     /// The mesh's texture coordinates there.
     pub uv: DVec2,
+    /// The texture coordinates over the fragment's 2 × 2 quad, for the level of detail;
+    /// `None` in the vertex stage, which samples level 0.
+    pub footprint: Option<Footprint>,
 }
 
 /// `v` scaled to unit length, or zero when `v` has no usable direction.
@@ -82,13 +87,30 @@ fn coefficient(c: &Coefficient, point: &SurfacePoint, env: &Environment<'_>) -> 
             scale,
             addressing,
         } => {
-            let texel = env
-                .textures
-                .get(path)
-                .map_or(DVec3::ZERO, |t| sample(t, point.uv, *addressing));
+            let texel =
+                env.textures
+                    .get(path, phongc_scene::Encoding::Srgb)
+                    .map_or(DVec3::ZERO, |chain| {
+                        sample_mipmapped(
+                            chain,
+                            point.uv,
+                            *addressing,
+                            point.footprint.as_ref(),
+                            env.pick,
+                        )
+                    });
             DVec3::from(*scale) * texel
         }
     }
+}
+
+/// SPEC §9's normal from a tangent-space normal map: the texel's (x, y, z) = 2 · rgb − 1
+/// in the frame of the interpolated tangent, bitangent and normal, none of them
+/// normalized first (MikkTSpace's per-pixel rule); [`direction`] normalizes the sum
+/// where it is used.
+pub fn mapped_normal(texel: DVec3, tangent: DVec3, bitangent: DVec3, normal: DVec3) -> DVec3 {
+    let m = 2.0 * texel - DVec3::ONE;
+    m.x * tangent + m.y * bitangent + m.z * normal
 }
 
 /// The attenuation of a point light `distance` away.
@@ -253,6 +275,7 @@ mod tests {
             specular: phongc_check::Coefficient::Constant([0.5; 3]),
             shininess,
             alpha: 1.0,
+            normal_map: None,
         }
     }
 
@@ -264,6 +287,7 @@ mod tests {
             eye: DVec3::new(0.0, 0.0, 5.0),
             view_vector: DVec3::Z,
             textures: &NO_TEXTURES,
+            pick: crate::sampling::Pick::Middle,
         }
     }
 

@@ -4,12 +4,13 @@
 //! shaded under several models).
 
 use crate::coverage::{BACKGROUND, Coverage, Drawable, rasterize};
+use crate::lighting::mapped_normal;
 use crate::lighting::{Environment, SurfacePoint, shade, shade_object, shade_parts};
-use crate::sampling::Textures;
-use glam::{DMat3, DMat4, DVec3};
+use crate::sampling::{Chain, Footprint, Pick, Textures, lod_candidates, sample_at_lod};
+use glam::{DMat3, DMat4, DVec2, DVec3};
 use phongc_check::{Model, Object, Scene};
 use phongc_scene::{
-    CameraMatrices, MeshData, TextureError, build_mesh, camera_matrices, normal_matrix,
+    CameraMatrices, Encoding, MeshData, TextureError, camera_matrices, normal_matrix, object_mesh,
 };
 use rayon::prelude::*;
 use std::sync::Arc;
@@ -31,6 +32,9 @@ pub struct Frame {
     pub fragile: Vec<bool>,
     /// Whether the triangle there is too thin for its interpolation to be defined.
     pub ill_conditioned: Vec<bool>,
+    /// Whether the texture level of detail a device may choose there changes the colour
+    /// by more than half a level ([`Shading::lod_undecided`]).
+    pub lod_undecided: Vec<bool>,
 }
 
 /// Why a scene could not be rendered.
@@ -56,6 +60,26 @@ struct ObjectGeometry {
     two_sided: bool,
 }
 
+impl ObjectGeometry {
+    /// The world tangent and bitangent at weights `w` of triangle `tri`: each vertex's
+    /// MikkTSpace tangent, and its sign times N × T, interpolated in object space and
+    /// moved with the model matrix (directions along the surface, mirrored where it
+    /// mirrors).
+    fn tangent_frame(&self, tri: [usize; 3], w: DVec3) -> [DVec3; 2] {
+        let linear = DMat3::from_mat4(self.model);
+        let weights = [w.x, w.y, w.z];
+        let (mut t, mut b) = (DVec3::ZERO, DVec3::ZERO);
+        for (k, &i) in tri.iter().enumerate() {
+            let [x, y, z, sign] = self.mesh.tangents[i].map(f64::from);
+            let tangent = DVec3::new(x, y, z);
+            let normal = glam::Vec3::from(self.mesh.normals[i]).as_dvec3();
+            t += weights[k] * tangent;
+            b += weights[k] * sign * normal.cross(tangent);
+        }
+        [linear * t, linear * b]
+    }
+}
+
 impl SceneGeometry {
     /// The geometry of every object of `scene`, in order.
     pub fn new(scene: &Scene) -> Self {
@@ -66,7 +90,7 @@ impl SceneGeometry {
                 .map(|object| {
                     let model = phongc_scene::object_matrix(object);
                     ObjectGeometry {
-                        mesh: build_mesh(&object.mesh),
+                        mesh: object_mesh(object),
                         model,
                         normals: normal_matrix(&model),
                         mirrored: phongc_scene::mirrors(&object.transform),
@@ -120,7 +144,10 @@ pub fn render(scene: &Scene, width: u32, height: u32) -> Result<Frame, RenderErr
     let geometry = SceneGeometry::new(scene);
     let translucent = |i: usize| scene.objects[i].is_translucent();
     let coverage = rasterize_some(scene, &geometry, (width, height), |i| !translucent(i));
-    let mut color = shade_scene(scene, &geometry, &coverage)?;
+    let Shading {
+        mut color,
+        mut lod_undecided,
+    } = shade_scene_marked(scene, &geometry, &coverage)?;
     // The opaque depth hides translucent surfaces; the front-most depth so far, translucent
     // ones included, says which triangle a pixel shows.
     let opaque_depth = coverage.depth;
@@ -133,10 +160,11 @@ pub fn render(scene: &Scene, width: u32, height: u32) -> Result<Frame, RenderErr
         triangle: coverage.triangle,
         fragile: coverage.fragile,
         ill_conditioned: coverage.ill_conditioned,
+        lod_undecided: Vec::new(),
     };
     for t in (0..scene.objects.len()).filter(|&i| translucent(i)) {
         let layer = rasterize_some(scene, &geometry, (width, height), |i| i == t);
-        let shaded = shade_scene(scene, &geometry, &layer)?;
+        let shaded = shade_scene_marked(scene, &geometry, &layer)?;
         let object = &scene.objects[t];
         for p in 0..color.len() {
             if layer.object[p] == BACKGROUND || layer.depth[p] >= opaque_depth[p] {
@@ -147,7 +175,8 @@ pub fn render(scene: &Scene, width: u32, height: u32) -> Result<Frame, RenderErr
                 _ => &object.material,
             };
             let alpha = material.alpha;
-            color[p] = shaded[p] * alpha + color[p] * (1.0 - alpha);
+            color[p] = shaded.color[p] * alpha + color[p] * (1.0 - alpha);
+            lod_undecided[p] |= shaded.lod_undecided[p];
             if layer.depth[p] < front_most[p] {
                 front_most[p] = layer.depth[p];
                 frame.object[p] = layer.object[p];
@@ -160,7 +189,24 @@ pub fn render(scene: &Scene, width: u32, height: u32) -> Result<Frame, RenderErr
         }
     }
     frame.color = color;
+    frame.lod_undecided = lod_undecided;
     Ok(frame)
+}
+
+/// A pixel's texel is decided when every level of detail the LOD rules allow gives a
+/// colour within half an 8-bit level of every other: whichever a device takes, its colour
+/// is then within a quarter level of the reference's, far inside the cross-check's
+/// allowance for rounding.
+const LOD_DECIDED: f64 = 0.5 / 255.0;
+
+/// The lit pixels of a coverage.
+#[derive(Clone, Debug)]
+pub struct Shading {
+    /// Linear RGB per pixel (the background colour where nothing is drawn).
+    pub color: Vec<DVec3>,
+    /// Whether the pixel samples a texture where the level of detail Vulkan allows a
+    /// device to choose changes its colour by more than half a level: not judged.
+    pub lod_undecided: Vec<bool>,
 }
 
 /// The lit colour of every pixel of `coverage`, with the models, materials and lights
@@ -170,17 +216,43 @@ pub fn shade_scene(
     geometry: &SceneGeometry,
     coverage: &Coverage,
 ) -> Result<Vec<DVec3>, RenderError> {
+    Ok(shade_scene_marked(scene, geometry, coverage)?.color)
+}
+
+/// [`shade_scene`], with the pixels whose texture level of detail is undecided marked.
+pub fn shade_scene_marked(
+    scene: &Scene,
+    geometry: &SceneGeometry,
+    coverage: &Coverage,
+) -> Result<Shading, RenderError> {
     let camera = camera_matrices(&scene.camera, coverage.width, coverage.height);
     let textures = Textures::for_scene(scene)?;
     let env = environment(scene, &camera, &textures);
+    let bounds = [Pick::Lowest, Pick::Highest].map(|pick| Environment { pick, ..env });
+    let textured: Vec<bool> = scene.objects.iter().map(Object::is_textured).collect();
+    let normal_maps: Vec<Option<NormalMapChain<'_>>> = scene
+        .objects
+        .iter()
+        .map(|o| {
+            let map = o
+                .material
+                .normal_map
+                .as_ref()
+                .filter(|_| o.normal_mapped())?;
+            Some(NormalMapChain {
+                chain: textures.get(&map.path, Encoding::Linear)?,
+                addressing: map.addressing,
+            })
+        })
+        .collect();
     let lit = vertex_colours(scene, geometry, coverage, &env);
     let background = DVec3::from(scene.background);
-    Ok((0..coverage.object.len())
+    let (color, lod_undecided) = (0..coverage.object.len())
         .into_par_iter()
         .map(|p| {
             let object = coverage.object[p];
             if object == BACKGROUND {
-                return background;
+                return (background, false);
             }
             let (o, g) = (
                 &scene.objects[object as usize],
@@ -193,7 +265,7 @@ pub fn shade_scene(
             match o.model {
                 Model::Flat => {
                     let [primary, secondary] = lit[face.index()][object as usize][tri[0]];
-                    (primary + secondary).min(DVec3::ONE)
+                    ((primary + secondary).min(DVec3::ONE), false)
                 }
                 Model::Gouraud => {
                     // Each vertex's colours are in [0, 1], but the weights of a pixel that
@@ -204,7 +276,7 @@ pub fn shade_scene(
                         (w.x * l[tri[0]][k] + w.y * l[tri[1]][k] + w.z * l[tri[2]][k])
                             .clamp(DVec3::ZERO, DVec3::ONE)
                     };
-                    (part(0) + part(1)).min(DVec3::ONE)
+                    ((part(0) + part(1)).min(DVec3::ONE), false)
                 }
                 Model::Phong | Model::Blinn | Model::Unlit => {
                     let mix3 = |a: &[[f32; 3]]| {
@@ -212,21 +284,88 @@ pub fn shade_scene(
                         w.x * v(0) + w.y * v(1) + w.z * v(2)
                     };
                     let uv = |i: usize| glam::Vec2::from(g.mesh.uvs[tri[i]]).as_dvec2();
-                    shade_face(
-                        o,
-                        face,
-                        &env,
-                        &SurfacePoint {
-                            position: g.model.transform_point3(mix3(&g.mesh.positions)),
-                            normal: g.normals * mix3(&g.mesh.normals),
-                            vertex_color: mix3(&g.mesh.colors),
-                            uv: w.x * uv(0) + w.y * uv(1) + w.z * uv(2),
-                        },
-                    )
+                    let at = |w: DVec3| w.x * uv(0) + w.y * uv(1) + w.z * uv(2);
+                    let point = SurfacePoint {
+                        position: g.model.transform_point3(mix3(&g.mesh.positions)),
+                        normal: g.normals * mix3(&g.mesh.normals),
+                        vertex_color: mix3(&g.mesh.colors),
+                        uv: at(w),
+                        footprint: Some(Footprint {
+                            quad: coverage.quad_weights[p].map(at),
+                        }),
+                    };
+                    // A normal map's normal at each level of detail it is tried at (the
+                    // reference's own first); the unperturbed normal where there is none.
+                    let normals: Vec<DVec3> = match normal_maps[object as usize] {
+                        Some(map) => {
+                            let frame = g.tangent_frame(tri, w);
+                            lod_candidates(map.chain, point.footprint.as_ref())
+                                .into_iter()
+                                .flat_map(|lod| {
+                                    sub_texel_offsets(map.chain, lod).map(|offset| (lod, offset))
+                                })
+                                .map(|(lod, offset)| {
+                                    let uv = point.uv + offset;
+                                    let texel = sample_at_lod(map.chain, uv, map.addressing, lod);
+                                    mapped_normal(texel, frame[0], frame[1], point.normal)
+                                })
+                                .collect()
+                        }
+                        None => vec![point.normal],
+                    };
+                    let with = |normal: DVec3| SurfacePoint { normal, ..point };
+                    let color = shade_face(o, face, &env, &with(normals[0]));
+                    let undecided = textured[object as usize] && {
+                        let (mut low, mut high) = (color, color);
+                        for &normal in &normals {
+                            for env in &bounds {
+                                let c = shade_face(o, face, env, &with(normal));
+                                low = low.min(c);
+                                high = high.max(c);
+                            }
+                        }
+                        (high - low).max_element() > LOD_DECIDED
+                    };
+                    (color, undecided)
                 }
             }
         })
-        .collect())
+        .unzip();
+    Ok(Shading {
+        color,
+        lod_undecided,
+    })
+}
+
+/// A device's bilinear weights have `subTexelPrecisionBits` (8 on lavapipe and the
+/// desktop drivers): a weight may be off by half a step, 1/512 of a texel.
+const SUB_TEXEL_ROUNDING: f64 = 1.0 / 512.0;
+
+/// The UV offsets that move `lod`'s finer level by the weight rounding a device may make:
+/// none first (the reference's own), then half a step each way along u and v. A normal
+/// map's effect is steep where its normals turn sharply, so this rounding, harmless for
+/// a colour, can move a highlight.
+fn sub_texel_offsets(chain: &Chain, lod: f64) -> [DVec2; 5] {
+    let level = (lod.max(0.0).floor() as usize).min(chain.levels.len() - 1);
+    let t = &chain.levels[level];
+    let step = DVec2::new(
+        SUB_TEXEL_ROUNDING / f64::from(t.width),
+        SUB_TEXEL_ROUNDING / f64::from(t.height),
+    );
+    [
+        DVec2::ZERO,
+        DVec2::new(step.x, 0.0),
+        DVec2::new(-step.x, 0.0),
+        DVec2::new(0.0, step.y),
+        DVec2::new(0.0, -step.y),
+    ]
+}
+
+/// An object's normal map, loaded.
+#[derive(Clone, Copy)]
+struct NormalMapChain<'a> {
+    chain: &'a Chain,
+    addressing: phongc_check::Addressing,
 }
 
 /// Which side of a surface a pixel or vertex is lit for.
@@ -305,6 +444,7 @@ fn environment<'a>(
 ) -> Environment<'a> {
     Environment {
         textures,
+        pick: Pick::Middle,
         ambient: DVec3::from(scene.ambient),
         lights: &scene.lights,
         viewer: scene.viewer,
@@ -377,6 +517,7 @@ fn vertex_colours(
                                 normal: g.normals * glam::Vec3::from(mesh.normals[i]).as_dvec3(),
                                 vertex_color: glam::Vec3::from(mesh.colors[i]).as_dvec3(),
                                 uv: glam::Vec2::from(mesh.uvs[i]).as_dvec2(),
+                                footprint: None,
                             },
                         )
                     })

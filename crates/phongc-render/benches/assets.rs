@@ -1,5 +1,5 @@
-//! What real assets cost (issue 23): decoding a texture, per megapixel, as `check` (its
-//! header) and both renderers (its texels) do; and the frame time of a real asset with its
+//! What real assets cost (issue 23): decoding a texture and generating its mip chain, per
+//! megapixel, as `check` (its header) and both renderers (its texels, its levels) do; and the frame time of a real asset with its
 //! colour map against the same asset without it, and of a multi-material asset drawn part
 //! by part against the same mesh in one material. Medians of interleaved warm frames at
 //! 512², in one run, reading the image back included.
@@ -53,8 +53,10 @@ fn main() {
     let dir = std::env::temp_dir().join(format!("phongc-bench-assets-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("a temporary directory");
 
-    println!("| image | size | header (check) | decode | decode per megapixel |");
-    println!("|---|---|---|---|---|");
+    println!(
+        "| image | size | header (check) | decode | per megapixel | mip chain | per megapixel |"
+    );
+    println!("|---|---|---|---|---|---|---|");
     let side = 2048;
     let generated = test_image(side);
     let png = dir.join("noise.png");
@@ -80,13 +82,17 @@ fn main() {
         let decode = time_ms(repeats, || {
             phongc_mesh::texture::load_texture(path).expect("decodes");
         });
+        let texture = phongc_mesh::texture::load_texture(path).expect("decodes");
+        let mips = time_ms(repeats, || {
+            phongc_mesh::texture::mip_chain(&texture, phongc_mesh::texture::Encoding::Srgb);
+        });
         let megapixels = f64::from(w) * f64::from(h) / 1e6;
         println!(
-            "| {name} | {w}×{h} | {header:.3} ms | {decode:.1} ms | {:.1} ms |",
-            decode / megapixels
+            "| {name} | {w}×{h} | {header:.3} ms | {decode:.1} ms | {:.1} ms | {mips:.1} ms | {:.1} ms |",
+            decode / megapixels,
+            mips / megapixels
         );
     }
-    std::fs::remove_dir_all(&dir).ok();
 
     let gpu = Gpu::new().expect("a Vulkan adapter (lavapipe: apt-get install mesa-vulkan-drivers)");
     let sources = phongc::load_sources(&[corpus().join("mtl/assets.phong")]).expect("readable");
@@ -101,6 +107,18 @@ fn main() {
     for object in &mut plain.objects {
         object.material.diffuse = phongc::program::Coefficient::Constant([0.6, 0.3, 0.3]);
         object.material.ambient = phongc::program::Coefficient::Constant([0.12, 0.06, 0.06]);
+    }
+    // The same with a normal map too (a generated 1024² height field's normals).
+    let normal_map = dir.join("normals.png");
+    normal_image(1024)
+        .save(&normal_map)
+        .expect("writes the normal map");
+    let mut normal_mapped = textured.clone();
+    for object in &mut normal_mapped.objects {
+        object.material.normal_map = Some(phongc::program::NormalMap {
+            path: normal_map.as_path().into(),
+            addressing: phongc::program::Addressing::Repeat,
+        });
     }
     let parts = program
         .scene("cornell_mtl_phong")
@@ -126,6 +144,11 @@ fn main() {
     println!("|---|---|---|---|");
     for (name, a, b) in [
         ("fuze with its colour map / without", &textured, &plain),
+        (
+            "fuze with its colour map and a normal map / colour map only",
+            &normal_mapped,
+            &textured,
+        ),
         ("Cornell box part by part / in one material", &parts, &whole),
     ] {
         let ra = phongc_render::scene_renderer::<Rgba8>(&gpu, a, SIZE, SIZE).expect("renders");
@@ -152,4 +175,25 @@ fn main() {
             ma / mb
         );
     }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// A `side`² tangent-space normal map of a smooth height field (sine bumps).
+fn normal_image(side: u32) -> image::RgbaImage {
+    let tau = std::f64::consts::TAU;
+    image::RgbaImage::from_fn(side, side, |x, y| {
+        let (u, v) = (
+            (f64::from(x) + 0.5) / f64::from(side),
+            1.0 - (f64::from(y) + 0.5) / f64::from(side),
+        );
+        let (a, k) = (0.01, 16.0);
+        let n = [
+            -a * tau * k * (tau * k * u).cos() * (tau * k * v).sin(),
+            -a * tau * k * (tau * k * u).sin() * (tau * k * v).cos(),
+            1.0,
+        ];
+        let length = n.iter().map(|c| c * c).sum::<f64>().sqrt();
+        let [r, g, b] = n.map(|c| ((c / length + 1.0) / 2.0 * 255.0).round() as u8);
+        image::Rgba([r, g, b, 255])
+    })
 }

@@ -32,10 +32,10 @@ pub enum RenderError {
     #[error("{0}")]
     Reference(#[from] phongc_reference::RenderError),
     /// The uber-shader cannot draw the object: its ke or ks is a texture or the vertex
-    /// colour, which the uber-shader's material uniform cannot hold, or a map of it clamps
-    /// to its edge (the uber-shader's one sampler repeats).
+    /// colour, which the uber-shader's material uniform cannot hold, a map of it clamps
+    /// to its edge (the uber-shader's one sampler repeats), or it has a normal map.
     #[error(
-        "the uber-shader cannot draw object `{0}`: its emissive or specular coefficient is a texture or the vertex colour, or a map clamps to its edge (the uber-shader has repeating ka and kd maps only)"
+        "the uber-shader cannot draw object `{0}`: its emissive or specular coefficient is a texture or the vertex colour, a map clamps to its edge, or it has a normal map (the uber-shader has repeating ka and kd maps only)"
     )]
     UberUnsupported(String),
 }
@@ -133,9 +133,9 @@ pub fn uber_renderer<'g, F: TargetFormat>(
         )
     };
     for object in &scene.objects {
-        let sides = std::iter::once(&object.material).chain(object.back_material.as_ref());
-        if sides.into_iter().any(|m| {
-            !constant(&m.emissive)
+        if object.materials().any(|m| {
+            m.normal_map.is_some()
+                || !constant(&m.emissive)
                 || !constant(&m.specular)
                 || clamps(&m.ambient)
                 || clamps(&m.diffuse)
@@ -182,6 +182,7 @@ pub fn reference_mask(frame: &Frame) -> Vec<bool> {
             frame.object[p] != phongc_reference::BACKGROUND
                 && !frame.fragile[p]
                 && !frame.ill_conditioned[p]
+                && !frame.lod_undecided[p]
         })
         .collect()
 }
@@ -202,6 +203,7 @@ pub fn away_from_silhouettes(frame: &Frame) -> Vec<bool> {
             let object = frame.object[i as usize];
             object != phongc_reference::BACKGROUND
                 && !frame.fragile[i as usize]
+                && !frame.lod_undecided[i as usize]
                 && (-1..=1).all(|dy| {
                     (-1..=1).all(|dx| {
                         let (nx, ny) = (x + dx, y + dy);
@@ -218,11 +220,15 @@ pub struct CoverageAgreement {
     /// Pixels either renderer covers.
     pub covered: usize,
     /// Pixels where both drew the same triangle of the same object, except ill-conditioned
-    /// ones: the compared pixels.
+    /// and LOD-undecided ones: the compared pixels.
     pub same_primitive: usize,
     /// Pixels where both drew the same triangle, but one so thin that its interpolation is
     /// not defined to any accuracy (`Frame::ill_conditioned`): not compared.
     pub ill_conditioned: usize,
+    /// Pixels where both drew the same triangle, but the texture level of detail Vulkan
+    /// lets a device choose changes the colour by more than half a level
+    /// (`Frame::lod_undecided`): not compared.
+    pub lod_undecided: usize,
     /// Pixels where they drew different triangles, or only one drew anything.
     pub mismatched: usize,
     /// Mismatched pixels that the reference did not mark fragile: a disagreement that
@@ -288,6 +294,7 @@ pub fn agreement(frame: &Frame, gpu_ids: &[[u32; 2]]) -> (Vec<bool>, CoverageAgr
         covered: 0,
         same_primitive: 0,
         ill_conditioned: 0,
+        lod_undecided: 0,
         mismatched: 0,
         unexplained: 0,
         fragile: frame.fragile.iter().filter(|&&f| f).count(),
@@ -300,9 +307,11 @@ pub fn agreement(frame: &Frame, gpu_ids: &[[u32; 2]]) -> (Vec<bool>, CoverageAgr
             let covered = cpu[0] != background || gpu[0] != background;
             c.covered += usize::from(covered);
             let same = covered && cpu == gpu;
-            let compared = same && !frame.ill_conditioned[p];
+            let defined = same && !frame.ill_conditioned[p];
+            let compared = defined && !frame.lod_undecided[p];
             c.same_primitive += usize::from(compared);
-            c.ill_conditioned += usize::from(same && !compared);
+            c.ill_conditioned += usize::from(same && !defined);
+            c.lod_undecided += usize::from(defined && !compared);
             if covered && !same {
                 c.mismatched += 1;
                 c.unexplained += usize::from(!frame.fragile[p]);
@@ -384,6 +393,7 @@ mod tests {
             triangle: vec![BACKGROUND, 5, 6, 7],
             fragile: vec![false, false, false, true],
             ill_conditioned: vec![false; 4],
+            lod_undecided: vec![false; 4],
         }
     }
 

@@ -14,5 +14,5 @@ pub use matrices::{
     CameraMatrices, camera_matrices, mirrors, model_matrix, normal_matrix, object_matrix,
     object_translate,
 };
-pub use mesh::{MeshData, build_mesh};
-pub use texture::{Texture, TextureError, load_texture};
+pub use mesh::{MeshData, build_mesh, object_mesh};
+pub use texture::{Encoding, Texture, TextureError, load_texture, mip_chain, mip_level_count};

@@ -19,6 +19,17 @@ pub fn build_mesh(mesh: &Mesh) -> Arc<MeshData> {
     })
 }
 
+/// The triangles `object` is drawn with: its mesh's, with MikkTSpace tangents (vertices
+/// split where they differ) where a normal map is drawn on it. Both renderers take this.
+pub fn object_mesh(object: &phongc_check::Object) -> Arc<MeshData> {
+    let mesh = build_mesh(&object.mesh);
+    if object.normal_mapped() {
+        Arc::new(phongc_mesh::tangents::with_tangents(&mesh))
+    } else {
+        mesh
+    }
+}
+
 /// A (rows + 1) × (columns + 1) grid of vertices, two triangles per cell; `at(u, v)` gives
 /// position and normal with u across columns and v down rows, oriented so that
 /// (u, v) → (u + 1, v) → (u + 1, v + 1) is counter-clockwise seen from outside. The

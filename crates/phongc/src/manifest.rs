@@ -128,7 +128,9 @@ struct BindingRecord {
     #[serde(skip_serializing_if = "Option::is_none")]
     size: Option<u32>,
     /// For a texture, the format to bind it as: a colour map is sRGB-encoded, decoded to
-    /// linear by the sampler.
+    /// linear by the sampler; a normal map is linear, as half floats (8-bit texels may be
+    /// filtered in 8-bit arithmetic). Either with its full mip chain
+    /// (`phongc_host::texture::mip_chain`), sampled trilinearly.
     #[serde(skip_serializing_if = "Option::is_none")]
     texel_format: Option<&'static str>,
     /// For a sampler that clamps to the edge, `"clamp-to-edge"` (a sampler without it
@@ -208,7 +210,13 @@ fn binding(b: &Binding, glsl: Option<&[GlslStage; 2]>) -> BindingRecord {
             BindingKind::LightLists => "array<u32>".into(),
         },
         size: b.layout().map(|l| l.size),
-        texel_format: matches!(b.kind, BindingKind::Texture(_)).then_some("rgba8unorm-srgb"),
+        texel_format: match b.kind {
+            BindingKind::Texture(slot) => Some(match slot.encoding() {
+                phongc_plan::Encoding::Srgb => "rgba8unorm-srgb",
+                phongc_plan::Encoding::Linear => "rgba16float",
+            }),
+            _ => None,
+        },
         address_mode: (b.kind == BindingKind::Sampler(phongc_plan::Addressing::ClampToEdge))
             .then_some("clamp-to-edge"),
     }

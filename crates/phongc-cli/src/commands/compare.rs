@@ -31,6 +31,7 @@ pub fn run(args: CompareArgs) -> Result<Outcome, CliError> {
             "coverage_mismatched_pixels": c.mismatched,
             "coverage_unexplained_pixels": c.unexplained,
             "fragile_pixels": c.fragile,
+            "lod_undecided_pixels": c.lod_undecided,
             "max_abs_levels": l.max_abs,
             "mean_abs_levels": l.mean_abs,
             "share_over_one_level": l.share_over_one,
@@ -47,6 +48,7 @@ pub fn run(args: CompareArgs) -> Result<Outcome, CliError> {
             "scene `{}` at {width}x{height} on {}\n\
              compared pixels: {} of {} covered ({:.2}%; the same triangle in both)\n\
              coverage:        {} pixels show different triangles, {} of them unexplained by rounding ({} fragile)\n\
+             not judged:      {} pixels whose texture level of detail a device may choose\n\
              max abs error:   {} levels\n\
              mean abs error:  {:.4} levels\n\
              pixels > 1 level: {:.4}%\n\
@@ -61,6 +63,7 @@ pub fn run(args: CompareArgs) -> Result<Outcome, CliError> {
             c.mismatched,
             c.unexplained,
             c.fragile,
+            c.lod_undecided,
             l.max_abs,
             l.mean_abs,
             100.0 * l.share_over_one,

@@ -7,7 +7,7 @@ use super::{ColorFormat, PipelineShader, bind_group_layout, buffer_layouts, dept
 use crate::{Gpu, GpuError, textures};
 use phongc::plan::{BindingKind, Interface, VertexAttribute, VertexFormat};
 use phongc::program::{Mesh, Object, Scene};
-use phongc_scene::{MeshData, build_mesh};
+use phongc_scene::MeshData;
 use std::borrow::Cow;
 use std::collections::HashMap;
 use wgpu::util::DeviceExt;
@@ -35,6 +35,8 @@ pub(super) struct MeshBuffers {
     normals: wgpu::Buffer,
     colors: wgpu::Buffer,
     uvs: wgpu::Buffer,
+    /// Empty unless a normal map is drawn on the mesh.
+    tangents: wgpu::Buffer,
     indices: wgpu::Buffer,
     pub index_count: u32,
 }
@@ -54,6 +56,7 @@ impl MeshBuffers {
             normals: buffer("normals", bytemuck::cast_slice(&mesh.normals), vertex),
             colors: buffer("colors", bytemuck::cast_slice(&mesh.colors), vertex),
             uvs: buffer("uvs", bytemuck::cast_slice(&mesh.uvs), vertex),
+            tangents: buffer("tangents", bytemuck::cast_slice(&mesh.tangents), vertex),
             indices: buffer(
                 "indices",
                 bytemuck::cast_slice(&mesh.indices),
@@ -70,6 +73,7 @@ impl MeshBuffers {
             VertexAttribute::Normal => &self.normals,
             VertexAttribute::Color => &self.colors,
             VertexAttribute::Uv => &self.uvs,
+            VertexAttribute::Tangent => &self.tangents,
         }
     }
 
@@ -217,7 +221,9 @@ impl SceneObjects {
         let mut variant_of: HashMap<*const naga::Module, usize> = HashMap::new();
         let mut pipelines: Vec<(usize, DrawState, wgpu::RenderPipeline)> = Vec::new();
         let mut meshes: Vec<MeshBuffers> = Vec::new();
-        let mut mesh_of: HashMap<MeshKey, usize> = HashMap::new();
+        // With tangents or without: a normal-mapped object's mesh is split where they
+        // differ.
+        let mut mesh_of: HashMap<(MeshKey, bool), usize> = HashMap::new();
         let mut placed = Vec::with_capacity(scene.objects.len());
         let mut uniform_bytes: Vec<u8> = Vec::new();
         let alignment = super::uniform_alignment(device);
@@ -262,8 +268,9 @@ impl SceneObjects {
                     pipelines.len() - 1
                 }
             };
-            let mesh = *mesh_of.entry(mesh_key(&object.mesh)).or_insert_with(|| {
-                meshes.push(MeshBuffers::new(device, &build_mesh(&object.mesh)));
+            let key = (mesh_key(&object.mesh), object.normal_mapped());
+            let mesh = *mesh_of.entry(key).or_insert_with(|| {
+                meshes.push(MeshBuffers::new(device, &phongc_scene::object_mesh(object)));
                 meshes.len() - 1
             });
             let blocks = match &scene_lights {
@@ -423,6 +430,7 @@ fn vertex_layout(interface: &Interface) -> VertexLayout {
             let format = match input.format {
                 VertexFormat::Float32x2 => wgpu::VertexFormat::Float32x2,
                 VertexFormat::Float32x3 => wgpu::VertexFormat::Float32x3,
+                VertexFormat::Float32x4 => wgpu::VertexFormat::Float32x4,
             };
             let attribute = wgpu::VertexAttribute {
                 format,
@@ -513,7 +521,7 @@ fn bind_group(
                 let path = slot.file(&object.material);
                 views.push((
                     binding.binding,
-                    texture_cache.view(device, &gpu.queue, path)?,
+                    texture_cache.view(device, &gpu.queue, path, slot.encoding())?,
                 ));
             }
         }

@@ -421,6 +421,7 @@ fn materials() -> Vec<Option<Material>> {
                         specular: specular.clone(),
                         shininess,
                         alpha: 1.0,
+                        normal_map: None,
                     }));
                 }
             }
@@ -441,6 +442,7 @@ fn back_material() -> Material {
         specular: phongc_check::Coefficient::Constant([0.3; 3]),
         shininess: 8.0,
         alpha: 1.0,
+        normal_map: None,
     }
 }
 

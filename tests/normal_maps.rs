@@ -1,0 +1,222 @@
+//! Tangent-space normal maps (SPEC §9): MikkTSpace tangents, the map read in the frame of
+//! tangent (red), bitangent (green, up the image) and normal (blue).
+//!
+//! The witness is the geometry itself: a flat quad whose normal map holds one tilted
+//! normal must light exactly as the same quad with that normal written in its OBJ `vn`,
+//! which no normal-map code draws. A frame turned the wrong way (T along v, B down the
+//! image, a lost sign) tilts it elsewhere and lights it differently. Then a map that
+//! varies, on a sphere, cross-checked against the CPU reference; and the pruning: the
+//! tangent input and the map exist only in shaders that draw one.
+
+use phongc_image::Rgba8Image;
+use phongc_tests::{gpu, gpu_image, scene_in};
+use std::path::Path;
+
+const SIZE: u32 = 128;
+
+/// The 8-bit code whose decoding 2 · c / 255 − 1 is nearest `x`.
+fn code(x: f64) -> u8 {
+    ((x + 1.0) / 2.0 * 255.0).round() as u8
+}
+
+fn decoded(c: u8) -> f64 {
+    2.0 * f64::from(c) / 255.0 - 1.0
+}
+
+fn write_png(path: &Path, image: &Rgba8Image) {
+    std::fs::write(path, image.to_png().expect("encodes")).expect("writes");
+}
+
+/// A quad in the xy plane facing +z, u along +x and OBJ's v along +y, every `vn` `normal`.
+fn quad_obj(normal: [f64; 3]) -> String {
+    let [x, y, z] = normal;
+    format!(
+        "v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\n\
+         vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n\
+         vn {x} {y} {z}\n\
+         f 1/1/1 2/2/1 3/3/1\nf 1/1/1 3/3/1 4/4/1\n"
+    )
+}
+
+const STAGE: &str = "camera { eye = (0, 0, 3); target = (0, 0, 0); fov = 50 }\n\
+    light lamp { position = (0.3, 0.2, 1.2); color = rgb(1, 1, 1) }";
+
+#[test]
+fn a_tilted_normal_map_lights_as_the_tilted_normal_does() {
+    let gpu = gpu();
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    let tilt: f64 = 0.5;
+    // Red tilts towards the tangent (+u, +x), green towards the bitangent (up the image,
+    // OBJ's +v, +y): each against the quad whose `vn` is the map's decoded normal.
+    for (name, tangent_space) in [
+        ("red", [tilt.sin(), 0.0, tilt.cos()]),
+        ("green", [0.0, tilt.sin(), tilt.cos()]),
+        ("both", [0.4, -0.3, 0.866]),
+    ] {
+        let texel = tangent_space.map(code);
+        let map = Rgba8Image::filled(8, 8, [texel[0], texel[1], texel[2], 255]);
+        write_png(&dir.path().join(format!("{name}.png")), &map);
+        // The same normal in world space: T = +x, B = +y, N = +z.
+        let n = texel.map(decoded);
+        std::fs::write(dir.path().join("flat.obj"), quad_obj([0.0, 0.0, 1.0])).unwrap();
+        std::fs::write(dir.path().join("tilted.obj"), quad_obj(n)).unwrap();
+        let program = format!(
+            "material matte {{ diffuse = rgb(0.8, 0.7, 0.6); specular = rgb(0.3, 0.3, 0.3); shininess = 20 }}\n\
+             material mapped : matte {{ normal = normal_map(\"{name}.png\") }}\n\
+             scene mapped {{ {STAGE} object q {{ mesh = \"flat.obj\"; material = mapped; model = phong }} }}\n\
+             scene tilted {{ {STAGE} object q {{ mesh = \"tilted.obj\"; material = matte; model = phong }} }}\n"
+        );
+        let mapped = scene_in(dir.path(), program.clone(), "mapped");
+        let tilted = scene_in(dir.path(), program, "tilted");
+        let (a, b) = (
+            gpu_image(&gpu, &mapped, SIZE),
+            gpu_image(&gpu, &tilted, SIZE),
+        );
+        let every = vec![true; (SIZE * SIZE) as usize];
+        let levels = phongc_image::compare(&a, &b, &every);
+        println!(
+            "{name}: the mapped quad against the tilted one: max {} levels",
+            levels.max_abs
+        );
+        // Both f32 on one device, the normal normalized from different sums: one level.
+        assert!(levels.max_abs <= 1, "{name}: {} levels", levels.max_abs);
+        // And the map does something: the flat quad is far from it.
+        let program_flat = format!(
+            "material matte {{ diffuse = rgb(0.8, 0.7, 0.6); specular = rgb(0.3, 0.3, 0.3); shininess = 20 }}\n\
+             scene flat {{ {STAGE} object q {{ mesh = \"flat.obj\"; material = matte; model = phong }} }}\n"
+        );
+        let flat = gpu_image(&gpu, &scene_in(dir.path(), program_flat, "flat"), SIZE);
+        let moved = phongc_image::compare(&a, &flat, &every);
+        assert!(
+            moved.max_abs > 10,
+            "{name}: the map changed {} levels",
+            moved.max_abs
+        );
+        // The reference draws the map the same way.
+        let check = phongc_render::cross_check(&gpu, &mapped, SIZE, SIZE).expect("renders");
+        assert!(
+            check.failures().is_empty(),
+            "{name}: {:?}",
+            check.failures()
+        );
+    }
+}
+
+/// A bumpy normal map: the normals of the height field h = a · sin(2πku) · sin(2πkv),
+/// smooth, as a baker writes them from a surface.
+fn bumps(side: u32, cells: u32) -> Rgba8Image {
+    let mut image = Rgba8Image::filled(side, side, [0; 4]);
+    let (a, k) = (0.02, f64::from(cells));
+    let tau = std::f64::consts::TAU;
+    for y in 0..side {
+        for x in 0..side {
+            let u = (f64::from(x) + 0.5) / f64::from(side);
+            // The bitangent points up the image: v grows from the bottom row.
+            let v = 1.0 - (f64::from(y) + 0.5) / f64::from(side);
+            let dh_du = a * tau * k * (tau * k * u).cos() * (tau * k * v).sin();
+            let dh_dv = a * tau * k * (tau * k * u).sin() * (tau * k * v).cos();
+            let n = [-dh_du, -dh_dv, 1.0];
+            let length = n.iter().map(|c| c * c).sum::<f64>().sqrt();
+            let [r, g, b] = n.map(|c| code(c / length));
+            image.set(x, y, [r, g, b, 255]);
+        }
+    }
+    image
+}
+
+#[test]
+fn a_bumpy_normal_map_on_a_sphere_cross_checks() {
+    let gpu = gpu();
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    write_png(&dir.path().join("bumps.png"), &bumps(256, 8));
+    let program = format!(
+        "material bumpy {{ diffuse = rgb(0.7, 0.6, 0.5); specular = rgb(0.4, 0.4, 0.4); shininess = 30; normal = normal_map(\"bumps.png\") }}\n\
+         scene s {{ {STAGE} object ball {{ mesh = sphere(64, 32); material = bumpy; model = blinn; rotate = (20, 30, 0) }} }}\n"
+    );
+    let scene = scene_in(dir.path(), program, "s");
+    for size in [128, 256] {
+        let check = phongc_render::cross_check(&gpu, &scene, size, size).expect("renders");
+        let c = &check.coverage;
+        println!(
+            "{size}²: covered {} compared {} LOD undecided {} fragile {} max {} levels  >1 level {:.4}%",
+            c.covered,
+            c.same_primitive,
+            c.lod_undecided,
+            c.fragile,
+            check.levels.max_abs,
+            100.0 * check.levels.share_over_one
+        );
+        assert!(
+            check.failures().is_empty(),
+            "{size}²: {:?}",
+            check.failures()
+        );
+    }
+}
+
+#[test]
+fn the_tangent_input_and_the_map_exist_only_where_a_normal_map_is_drawn() {
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    write_png(&dir.path().join("bumps.png"), &bumps(16, 2));
+    let compile = |model: &str, normal: bool| {
+        let normal = if normal {
+            "normal = normal_map(\"bumps.png\")"
+        } else {
+            ""
+        };
+        let compilation = phongc::compile(vec![phongc::Source {
+            name: "n.phong".into(),
+            dir: dir.path().to_path_buf(),
+            text: format!(
+                "material m {{ diffuse = rgb(0.5, 0.5, 0.5); {normal} }}\n\
+                 shader s {{ material = m; model = {model}; lights = [point] }}"
+            ),
+        }]);
+        assert!(
+            !compilation.has_errors(),
+            "{}",
+            compilation.render_diagnostics()
+        );
+        compilation
+    };
+    let compilation = compile("phong", true);
+    let mapped = &compilation.shaders().unwrap()[0];
+    let i = mapped.plan.interface();
+    assert!(i.has_input(phongc::plan::VertexAttribute::Tangent));
+    assert!(i.has_input(phongc::plan::VertexAttribute::Uv));
+    let wgsl = mapped.wgsl().unwrap();
+    for needed in [
+        "normal_texture",
+        "@location(4) tangent: vec4<f32>",
+        "world_tangent",
+        "world_bitangent",
+        "textureSample(",
+    ] {
+        assert!(wgsl.contains(needed), "`{needed}` missing from:\n{wgsl}");
+    }
+    // Bound at its own binding, its texels linear (the manifest's `rgba8unorm`).
+    let map = i
+        .bindings
+        .iter()
+        .find(|b| b.kind == phongc::plan::BindingKind::Texture(phongc::plan::TextureSlot::Normal))
+        .expect("a normal map binding");
+    assert_eq!(map.binding, phongc::plan::NORMAL_TEXTURE_BINDING);
+    assert_eq!(
+        phongc::plan::TextureSlot::Normal.encoding(),
+        phongc::plan::Encoding::Linear
+    );
+    // Without the map, or per vertex (no per-pixel normal to perturb): none of it.
+    for compilation in [
+        compile("phong", false),
+        compile("gouraud", true),
+        compile("flat", true),
+    ] {
+        let shader = &compilation.shaders().unwrap()[0];
+        let i = shader.plan.interface();
+        assert!(!i.has_input(phongc::plan::VertexAttribute::Tangent));
+        let wgsl = shader.wgsl().unwrap();
+        for absent in ["tangent", "normal_texture"] {
+            assert!(!wgsl.contains(absent), "`{absent}` in:\n{wgsl}");
+        }
+    }
+}
