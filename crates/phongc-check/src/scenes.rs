@@ -383,8 +383,9 @@ fn scale(props: &Props<'_>, eval: &mut Evaluator<'_>, default: Vec3) -> Option<V
     }
 }
 
-/// A W0004 where a textured material meets an OBJ mesh whose corners all have the same
-/// texture coordinate (a file without `vt`): the texture would show one colour.
+/// A W0004 where a textured material (a colour or a normal map) meets an OBJ mesh whose
+/// corners all have the same texture coordinate (a file without `vt`): the texture would
+/// show one colour, and a normal map tilt the whole mesh one way.
 fn untextured_mesh(
     eval: &mut Evaluator<'_>,
     span: phongc_front::Span,
@@ -396,9 +397,10 @@ fn untextured_mesh(
         return;
     };
     let textured = materials.into_iter().flatten().any(|m| {
-        [&m.diffuse, &m.ambient]
-            .into_iter()
-            .any(|c| matches!(c, Coefficient::Texture { .. }))
+        m.normal_map.is_some()
+            || m.coefficients()
+                .into_iter()
+                .any(|c| matches!(c, Coefficient::Texture { .. }))
     });
     let uvs = &obj.data.uvs;
     if textured && uvs.iter().all(|uv| *uv == uvs[0]) {
