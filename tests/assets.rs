@@ -238,9 +238,9 @@ fn hostile_material_libraries_get_located_messages() {
         ),
         (
             "an unapplied map",
-            format!("{good}map_Ns ok.png\n").into(),
+            format!("{good}map_d ok.png\n").into(),
             "W0005",
-            &["line 5", "`map_Ns` is not applied"],
+            &["line 5", "`map_d` is not applied"],
         ),
         (
             "a material defined twice",

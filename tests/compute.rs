@@ -41,6 +41,7 @@ fn material(name: &str, specular: f64, shininess: f64, emissive: f64) -> Materia
         shininess: f32_round(shininess),
         alpha: 1.0,
         normal_map: None,
+        shininess_map: None,
     }
 }
 
@@ -240,6 +241,7 @@ fn check_samples(gpu: &Gpu, config: &Config, points: &[(DVec3, DVec3)]) -> f64 {
         view_vector: camera.1,
         textures: &Textures::default(),
         pick: phongc_reference::sampling::Pick::Middle,
+        exponent_pick: phongc_reference::sampling::Pick::Middle,
     };
     let mut config_worst = 0.0f64;
     for (i, ((p, n), gpu_value)) in points.iter().zip(&results).enumerate() {
@@ -508,6 +510,7 @@ fn nan_infinities_and_subnormals_on_every_input_give_the_documented_result() {
             view_vector: DVec3::from(scene.camera.eye),
             textures: &Textures::default(),
             pick: phongc_reference::sampling::Pick::Middle,
+            exponent_pick: phongc_reference::sampling::Pick::Middle,
         };
         for (sample, gpu_value) in samples.iter().zip(&results) {
             let [p, n, color] = *sample;
@@ -676,6 +679,7 @@ fn two_sided_back_faces_match_the_reference_lit_with_the_back_material_and_n_neg
                 view_vector: DVec3::from(eye),
                 textures: &Textures::default(),
                 pick: phongc_reference::sampling::Pick::Middle,
+                exponent_pick: phongc_reference::sampling::Pick::Middle,
             };
             let samples: Vec<(DVec3, DVec3, bool)> = (0..4096)
                 .map(|i| {

@@ -217,6 +217,7 @@ impl Cut<'_> {
             view_vector: DVec3::from(scene.camera.eye) - DVec3::from(scene.camera.target),
             textures: &self.textures,
             pick: phongc_reference::sampling::Pick::Middle,
+            exponent_pick: phongc_reference::sampling::Pick::Middle,
         };
         let o = &scene.objects[object];
         Some(phongc_reference::lighting::shade(

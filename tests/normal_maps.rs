@@ -205,6 +205,24 @@ fn the_tangent_input_and_the_map_exist_only_where_a_normal_map_is_drawn() {
         phongc::plan::TextureSlot::Normal.encoding(),
         phongc::plan::Encoding::Linear
     );
+    // A shininess map is its own binding, with no tangent frame.
+    let dir_path = dir.path().to_path_buf();
+    let shiny = phongc::compile(vec![phongc::Source {
+        name: "s.phong".into(),
+        dir: dir_path,
+        text: "material m { specular = rgb(1, 1, 1); shininess = 40 * texture(\"bumps.png\") }\n\
+               shader s { material = m; model = blinn; lights = [point] }"
+            .into(),
+    }]);
+    let shiny = &shiny.shaders().unwrap()[0];
+    let i = shiny.plan.interface();
+    assert!(!i.has_input(phongc::plan::VertexAttribute::Tangent));
+    assert!(
+        i.bindings
+            .iter()
+            .any(|b| b.binding == phongc::plan::SHININESS_TEXTURE_BINDING)
+    );
+    assert!(shiny.wgsl().unwrap().contains("shininess_texture"));
     // Without the map, or per vertex (no per-pixel normal to perturb): none of it.
     for compilation in [
         compile("phong", false),
@@ -219,4 +237,62 @@ fn the_tangent_input_and_the_map_exist_only_where_a_normal_map_is_drawn() {
             assert!(!wgsl.contains(absent), "`{absent}` in:\n{wgsl}");
         }
     }
+}
+
+/// A shininess map: n from its red channel times `shininess` (MTL's `map_Ns`).
+#[test]
+fn a_shininess_map_sets_n_per_pixel_and_cross_checks() {
+    let gpu = gpu();
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    // Left half red 255 (n = 80), right half red 32 (n = 80 · 32/255 ≈ 10).
+    let mut map = Rgba8Image::filled(64, 64, [255, 0, 0, 255]);
+    for y in 0..64 {
+        for x in 32..64 {
+            map.set(x, y, [32, 0, 0, 255]);
+        }
+    }
+    write_png(&dir.path().join("ns.png"), &map);
+    std::fs::write(dir.path().join("flat.obj"), quad_obj([0.0, 0.0, 1.0])).unwrap();
+    let program = format!(
+        "material base {{ diffuse = rgb(0.3, 0.3, 0.3); specular = rgb(0.8, 0.8, 0.8) }}\n\
+         material mapped : base {{ shininess = 80 * texture(\"ns.png\") }}\n\
+         material sharp : base {{ shininess = 80 }}\n\
+         material broad : base {{ shininess = {} }}\n\
+         scene mapped {{ {STAGE} object q {{ mesh = \"flat.obj\"; material = mapped; model = blinn }} }}\n\
+         scene sharp {{ {STAGE} object q {{ mesh = \"flat.obj\"; material = sharp; model = blinn }} }}\n\
+         scene broad {{ {STAGE} object q {{ mesh = \"flat.obj\"; material = broad; model = blinn }} }}\n",
+        80.0 * 32.0 / 255.0
+    );
+    let scene = |name| scene_in(dir.path(), program.clone(), name);
+    let check = phongc_render::cross_check(&gpu, &scene("mapped"), SIZE, SIZE).expect("renders");
+    assert!(check.failures().is_empty(), "{:?}", check.failures());
+    // Away from the map's middle column, each half is the constant material's image.
+    let (mapped, sharp, broad) = (
+        gpu_image(&gpu, &scene("mapped"), SIZE),
+        gpu_image(&gpu, &scene("sharp"), SIZE),
+        gpu_image(&gpu, &scene("broad"), SIZE),
+    );
+    let columns = |range: std::ops::Range<u32>| -> Vec<bool> {
+        (0..SIZE * SIZE)
+            .map(|p| range.contains(&(p % SIZE)))
+            .collect()
+    };
+    // The quad spans x from 1/8 to 7/8 of the image; its middle is the map's edge.
+    let (left, right) = (columns(20..56), columns(72..108));
+    let l = phongc_image::compare(&mapped, &sharp, &left);
+    let r = phongc_image::compare(&mapped, &broad, &right);
+    println!(
+        "left against n = 80: {} levels; right against n = 10: {} levels",
+        l.max_abs, r.max_abs
+    );
+    assert!(
+        l.max_abs <= 1 && r.max_abs <= 1,
+        "{} {}",
+        l.max_abs,
+        r.max_abs
+    );
+    assert!(
+        phongc_image::compare(&sharp, &broad, &right).max_abs > 10,
+        "the halves differ"
+    );
 }

@@ -131,6 +131,7 @@ fn scenes(case: &Case, rng: &mut XorShift) -> (Scene, Scene) {
             shininess: case.shininess,
             alpha: 1.0,
             normal_map: None,
+            shininess_map: None,
         };
         Scene {
             name: "stress".into(),
@@ -251,6 +252,7 @@ fn check(case: &Case) -> Result<(), TestCaseError> {
         view_vector: DVec3::from(relative.camera.eye) - DVec3::from(relative.camera.target),
         textures: &textures,
         pick: phongc_reference::sampling::Pick::Middle,
+        exponent_pick: phongc_reference::sampling::Pick::Middle,
     };
     let object = &relative.objects[0];
     for (i, ((p, n), gpu_value)) in points.iter().zip(&results).enumerate() {

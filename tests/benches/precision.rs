@@ -68,6 +68,7 @@ fn scene(centre: DVec3, shininess: f64) -> Scene {
                 shininess,
                 alpha: 1.0,
                 normal_map: None,
+                shininess_map: None,
             },
             model: Model::Phong,
             specular: SpecularForm::Reflect,
@@ -125,6 +126,7 @@ fn error(gpu: &Gpu, scene: &Scene, space: Space) -> (f64, f64) {
         view_vector: eye - centre,
         textures: &textures,
         pick: phongc_reference::sampling::Pick::Middle,
+        exponent_pick: phongc_reference::sampling::Pick::Middle,
     };
     let (mut max, mut sum) = (0.0f64, 0.0);
     for ((p, n), g) in points.iter().zip(&results) {

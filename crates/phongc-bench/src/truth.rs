@@ -19,6 +19,7 @@ pub fn analytic_sphere(scene: &Scene, size: u32) -> Vec<Option<DVec3>> {
         view_vector: camera.view_vector,
         textures: &textures,
         pick: phongc_reference::sampling::Pick::Middle,
+        exponent_pick: phongc_reference::sampling::Pick::Middle,
     };
     let object = &scene.objects[0];
     let unproject = |x: f64, y: f64, z: f64| {

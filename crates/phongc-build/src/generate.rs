@@ -408,7 +408,7 @@ fn bind_group(out: &mut String, shader: &CompiledShader) {
             BindingKind::Texture(slot) => (
                 match slot.encoding() {
                     phongc::plan::Encoding::Srgb => "An sRGB-encoded RGBA8 2D texture (`Rgba8UnormSrgb`: the sampler decodes it to linear) with its full mip chain (`phongc_host::texture::mip_chain`, `Encoding::Srgb`).",
-                    phongc::plan::Encoding::Linear => "A linear 2D texture, a normal map, as `Rgba16Float` (`phongc_host::texture::half_float_texels` of each level of `phongc_host::texture::mip_chain`, `Encoding::Linear`).",
+                    phongc::plan::Encoding::Linear => "A linear 2D texture, a data map (normal or shininess), as `Rgba16Float` (`phongc_host::texture::half_float_texels` of each level of `phongc_host::texture::mip_chain`, `Encoding::Linear`).",
                 }
                 .to_string(),
                 "&'a wgpu::TextureView",

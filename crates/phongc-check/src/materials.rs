@@ -1,6 +1,6 @@
 //! Material definitions and inheritance.
 
-use crate::program::{Coefficient, Material, NormalMap};
+use crate::program::{Coefficient, DataMap, Material};
 use crate::props::Props;
 use crate::value::Evaluator;
 use phongc_front::ast::{Block, Ident};
@@ -37,7 +37,9 @@ struct Own {
     specular: Option<Coefficient>,
     shininess: Option<f64>,
     alpha: Option<f64>,
-    normal_map: Option<NormalMap>,
+    normal_map: Option<DataMap>,
+    /// Set with `shininess`: its map, or none for a number.
+    shininess_map: Option<Option<DataMap>>,
 }
 
 /// Every material, resolved or failed, by name.
@@ -361,6 +363,7 @@ fn own_properties(def: &MaterialBlock<'_>, diagnostics: &mut Vec<Diagnostic>) ->
         shininess: None,
         alpha: None,
         normal_map: props.get("normal").and_then(|e| eval.normal_map(e)),
+        shininess_map: None,
     };
     if let Some(expr) = props.get("alpha")
         && let Some(a) = eval.number(expr)
@@ -380,8 +383,9 @@ fn own_properties(def: &MaterialBlock<'_>, diagnostics: &mut Vec<Diagnostic>) ->
         }
     }
     if let Some(expr) = props.get("shininess")
-        && let Some(n) = eval.number(expr)
+        && let Some((n, map)) = eval.shininess(expr)
     {
+        own.shininess_map = Some(map);
         if n < 0.0 {
             eval.diagnostics.push(
                 Diagnostic::new(
@@ -453,5 +457,9 @@ fn apply(def: &MaterialBlock<'_>, own: &Own, base: Option<&Material>) -> Materia
             .normal_map
             .clone()
             .or(base.and_then(|b| b.normal_map.clone())),
+        shininess_map: own
+            .shininess_map
+            .clone()
+            .unwrap_or(base.and_then(|b| b.shininess_map.clone())),
     }
 }

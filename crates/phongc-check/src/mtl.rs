@@ -281,6 +281,7 @@ fn default_material(name: &str) -> Material {
         shininess: 0.0,
         alpha: 1.0,
         normal_map: None,
+        shininess_map: None,
     }
 }
 
@@ -449,6 +450,7 @@ fn convert(
         shininess: m.shininess.unwrap_or(0.0).max(0.0),
         alpha,
         normal_map: None,
+        shininess_map: None,
     };
     let mut ok = true;
     for map in &m.maps {
@@ -464,6 +466,7 @@ fn convert(
             // `illum 1` has no specular term to map.
             MapKind::Specular if ks != [0.0; 3] => Some((Slot::Specular, ks)),
             MapKind::Normal => Some((Slot::Normal, [1.0; 3])),
+            MapKind::Shininess => Some((Slot::Shininess, [1.0; 3])),
             MapKind::Bump if bump_as_normal => Some((Slot::Normal, [1.0; 3])),
             _ => None,
         };
@@ -487,7 +490,7 @@ fn convert(
             warn(
                 eval,
                 format!(
-                    "{}: `{}` is not applied{what} (phongc reads the Kd, Ka, Ke and Ks maps and normal maps)",
+                    "{}: `{}` is not applied{what} (phongc reads the Kd, Ka, Ke, Ks and Ns maps and normal maps)",
                     at(map.line),
                     map.kind.keyword()
                 ),
@@ -563,7 +566,15 @@ fn convert(
             Slot::Emissive => &mut material.emissive,
             Slot::Specular => &mut material.specular,
             Slot::Normal => {
-                material.normal_map = Some(crate::program::NormalMap {
+                material.normal_map = Some(crate::program::DataMap {
+                    path: path.into(),
+                    addressing,
+                });
+                continue;
+            }
+            // MTL multiplies the map by `Ns`.
+            Slot::Shininess => {
+                material.shininess_map = Some(crate::program::DataMap {
                     path: path.into(),
                     addressing,
                 });
@@ -587,6 +598,7 @@ enum Slot {
     Emissive,
     Specular,
     Normal,
+    Shininess,
 }
 
 /// The alpha of `m`: `d`, else 1 − `Tr`; a `Tr` that would make the material invisible
@@ -719,13 +731,20 @@ pub fn import_mtl(path: &Path) -> Result<Imported, MtlError> {
                 file(&n.path, &n.addressing)
             )
         });
+        let shininess = match &material.shininess_map {
+            Some(map) => format!(
+                "{:?} * texture({})",
+                material.shininess,
+                file(&map.path, &map.addressing)
+            ),
+            None => format!("{:?}", material.shininess),
+        };
         text.push_str(&format!(
-            "material {name} {{\n    emissive = {}\n    ambient = {}\n    diffuse = {}\n    specular = {}\n    shininess = {:?}\n    alpha = {:?}\n{normal}}}\n",
+            "material {name} {{\n    emissive = {}\n    ambient = {}\n    diffuse = {}\n    specular = {}\n    shininess = {shininess}\n    alpha = {:?}\n{normal}}}\n",
             coefficient(&material.emissive),
             coefficient(&material.ambient),
             coefficient(&material.diffuse),
             coefficient(&material.specular),
-            material.shininess,
             material.alpha,
         ));
     }

@@ -99,15 +99,18 @@ pub struct Material {
     pub shininess: f64,
     /// Opacity in [0, 1], 1 opaque (SPEC §5; OpenGL's diffuse alpha).
     pub alpha: f64,
-    /// The tangent-space normal map that perturbs the shading normal, if any.
-    pub normal_map: Option<NormalMap>,
+    /// The tangent-space normal map that perturbs the shading normal, if any: each texel
+    /// a direction in the frame of the mesh's MikkTSpace tangent (red), bitangent (green,
+    /// up the image) and normal (blue), stored linearly as 0.5 + 0.5 · n.
+    pub normal_map: Option<DataMap>,
+    /// The map n is read from, if any: n = `shininess` × its red channel (linear; MTL's
+    /// `map_Ns`, multiplied by `Ns`).
+    pub shininess_map: Option<DataMap>,
 }
 
-/// A tangent-space normal map (SPEC §9): each texel an object-space direction in the
-/// frame of the mesh's MikkTSpace tangent (red), bitangent (green, up the image) and
-/// normal (blue), stored linearly as 0.5 + 0.5 · n.
+/// A data texture (SPEC §9): linear texels, not a colour.
 #[derive(Clone, Debug, PartialEq)]
-pub struct NormalMap {
+pub struct DataMap {
     /// The image file.
     pub path: Arc<Path>,
     /// What a UV outside [0, 1] samples.
@@ -501,6 +504,7 @@ impl Object {
     pub fn is_textured(&self) -> bool {
         self.materials().any(|m| {
             m.normal_map.is_some()
+                || m.shininess_map.is_some()
                 || m.coefficients()
                     .into_iter()
                     .any(|c| matches!(c, Coefficient::Texture { .. }))

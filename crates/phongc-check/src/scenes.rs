@@ -398,6 +398,7 @@ fn untextured_mesh(
     };
     let textured = materials.into_iter().flatten().any(|m| {
         m.normal_map.is_some()
+            || m.shininess_map.is_some()
             || m.coefficients()
                 .into_iter()
                 .any(|c| matches!(c, Coefficient::Texture { .. }))

@@ -343,7 +343,7 @@ impl Evaluator<'_> {
     }
 
     /// `normal_map("file.png")` (or with `clamp`): a tangent-space normal map.
-    pub fn normal_map(&mut self, expr: &Expr) -> Option<crate::program::NormalMap> {
+    pub fn normal_map(&mut self, expr: &Expr) -> Option<crate::program::DataMap> {
         let ExprKind::Call { callee, args } = &expr.kind else {
             let d = self
                 .type_error("a normal map", "not one", expr)
@@ -364,9 +364,31 @@ impl Evaluator<'_> {
         }
         match self.texture(args, expr)? {
             Value::Texture((path, addressing), _) => {
-                Some(crate::program::NormalMap { path, addressing })
+                Some(crate::program::DataMap { path, addressing })
             }
             _ => None,
+        }
+    }
+
+    /// A shininess: a number, or a number times `texture("ns.png")` (n read from the map's
+    /// red channel, linear, times the number).
+    pub fn shininess(&mut self, expr: &Expr) -> Option<(f64, Option<crate::program::DataMap>)> {
+        match self.value(expr)? {
+            Value::Number(n) => Some((n, None)),
+            Value::Texture((path, addressing), [a, b, c]) if a == b && b == c => {
+                Some((a, Some(crate::program::DataMap { path, addressing })))
+            }
+            other => {
+                let d = self
+                    .type_error(
+                        "a number or a number times a texture",
+                        other.describe(),
+                        expr,
+                    )
+                    .with_help("e.g. shininess = 32, or shininess = 64 * texture(\"ns.png\")");
+                self.diagnostics.push(d);
+                None
+            }
         }
     }
 

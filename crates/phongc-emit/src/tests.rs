@@ -15,6 +15,7 @@ pub(crate) fn ruby() -> Material {
         shininess: 76.8,
         alpha: 1.0,
         normal_map: None,
+        shininess_map: None,
     }
 }
 

@@ -73,6 +73,18 @@ impl Shade<'_> {
         self.f.name(sum, "mapped_normal")
     }
 
+    /// Samples each face's shininess map, so that every light reads the same texel and
+    /// no sample is taken inside a light loop (implicit derivatives need uniform control
+    /// flow).
+    fn shininess_texels(&mut self, lit: &phongc_plan::LitEvaluation) {
+        let back = self.back.and_then(|b| b.specular);
+        for specular in lit.specular.into_iter().chain(back) {
+            if let ExponentSource::Texture(read, _) = specular.exponent {
+                self.texel(read, "SHININESS");
+            }
+        }
+    }
+
     /// The RGB `read` samples, sampled once per shader.
     fn texel(&mut self, read: TextureRead, name: &str) -> Expr {
         if let Some(&(_, texel)) = self.texels.iter().find(|(r, _)| *r == read) {
@@ -190,8 +202,29 @@ impl Shade<'_> {
 
     /// `cosine`^n, zero where N·L <= 0 (`lit` is N·L > 0).
     fn highlight(&mut self, prefix: &str, s: SpecularEvaluation, cosine: Expr, lit: Expr) -> Expr {
+        // A map's n, sampled before any light (`shininess_texels`): here it is read again.
+        let mapped = match s.exponent {
+            ExponentSource::Texture(read, scale) => {
+                let texel = self.texel(read, "SHININESS");
+                let red = self.f.component(texel, 0);
+                let scale = self.f.float(scale);
+                Some(self.f.mul(red, scale))
+            }
+            _ => None,
+        };
         let f = &mut self.f;
         let highlight = match s.exponent {
+            ExponentSource::Texture(..) => {
+                let exponent = mapped.unwrap_or_else(|| f.float(0.0));
+                let exponent = f.name(exponent, &format!("{prefix}_shininess"));
+                match s.power {
+                    PowerForm::Schlick => crate::terms::runtime_schlick(f, exponent, cosine, lit),
+                    // The plan raises a map's n exactly.
+                    PowerForm::Exact | PowerForm::Squaring => {
+                        crate::terms::runtime_highlight(f, exponent, cosine, lit)
+                    }
+                }
+            }
             ExponentSource::Zero => {
                 let (one, zero) = (f.float(1.0), f.float(0.0));
                 f.select(lit, one, zero)
@@ -542,6 +575,7 @@ pub(crate) fn build_at(
         Part::Secondary => None,
     };
     if let Some(lit) = &e.lit {
+        s.shininess_texels(lit);
         let mut normal = s.argument(lit.normal);
         if let Some(map) = lit.normal_map {
             normal = s.mapped_normal(map, normal);

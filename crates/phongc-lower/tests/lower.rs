@@ -29,6 +29,7 @@ fn shader(
             shininess: n,
             alpha: 1.0,
             normal_map: None,
+            shininess_map: None,
         }),
         model,
         specular,

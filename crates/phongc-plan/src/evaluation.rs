@@ -215,6 +215,8 @@ pub enum ExponentSource {
     Constant(f32),
     /// The material uniform's `shininess`.
     Uniform(MemberRef),
+    /// A shininess map's red channel times this constant.
+    Texture(TextureRead, f32),
 }
 
 /// The specular term, with what it reads.
@@ -682,6 +684,9 @@ impl Wiring<'_> {
             Exponent::Constant(n) => ExponentSource::Constant(n),
             Exponent::Uniform => {
                 ExponentSource::Uniform(self.material(MaterialField::Shininess, MemberType::F32))
+            }
+            Exponent::Texture(slot, addressing, n) => {
+                ExponentSource::Texture(self.texture(slot, addressing), n)
             }
         }
     }

@@ -131,6 +131,9 @@ fn specular_term(out: &mut String, specular: Option<SpecularTerm>) {
                 Exponent::Zero => "0".to_string(),
                 Exponent::Constant(n) => format!("{:08x}", n.to_bits()),
                 Exponent::Uniform => "u".to_string(),
+                Exponent::Texture(_, addressing, n) => {
+                    format!("map/{addressing:?}/{:08x}", n.to_bits())
+                }
             };
             let _ = write!(out, "spec={form:?}/{viewer:?}/n={exponent}/{power:?};");
         }

@@ -28,8 +28,8 @@ pub use interface::{
     AMBIENT_TEXTURE_BINDING, Binding, BindingKind, CAMERA_BINDING, CLAMP_SAMPLER_BINDING,
     DIFFUSE_TEXTURE_BINDING, EMISSIVE_TEXTURE_BINDING, GROUP, Interface, LIGHT_LISTS_BINDING,
     LIGHT_RECORDS_BINDING, LIGHTS_BINDING, MATERIAL_BINDING, NORMAL_TEXTURE_BINDING, RecordStorage,
-    SAMPLER_BINDING, SPECULAR_TEXTURE_BINDING, UNIFORM_RECORD_CAPACITY, Varying,
-    VaryingInterpolation, VaryingValue, VertexAttribute, VertexFormat, VertexInput,
+    SAMPLER_BINDING, SHININESS_TEXTURE_BINDING, SPECULAR_TEXTURE_BINDING, UNIFORM_RECORD_CAPACITY,
+    Varying, VaryingInterpolation, VaryingValue, VertexAttribute, VertexFormat, VertexInput,
     light_record_layout,
 };
 pub use layout::{Member, MemberType, StructLayout};
@@ -98,6 +98,8 @@ pub enum TextureSlot {
     /// The normal map: a data texture, never shared with a colour map's binding (it is
     /// bound with linear texels).
     Normal,
+    /// The shininess map: a data texture, as the normal map is.
+    Shininess,
 }
 
 impl TextureSlot {
@@ -109,13 +111,14 @@ impl TextureSlot {
             TextureSlot::Emissive => "emissive_texture",
             TextureSlot::Specular => "specular_texture",
             TextureSlot::Normal => "normal_texture",
+            TextureSlot::Shininess => "shininess_texture",
         }
     }
 
     /// How its texels are encoded: colour maps in sRGB, the normal map linearly.
     pub fn encoding(self) -> Encoding {
         match self {
-            TextureSlot::Normal => Encoding::Linear,
+            TextureSlot::Normal | TextureSlot::Shininess => Encoding::Linear,
             _ => Encoding::Srgb,
         }
     }
@@ -138,6 +141,7 @@ impl TextureSlot {
             TextureSlot::Emissive => &material.emissive,
             TextureSlot::Specular => &material.specular,
             TextureSlot::Normal => return material.normal_map.as_ref().map(|n| &*n.path),
+            TextureSlot::Shininess => return material.shininess_map.as_ref().map(|n| &*n.path),
         };
         match coefficient {
             CheckedCoefficient::Texture { path, .. } => Some(path),
@@ -153,6 +157,7 @@ impl TextureSlot {
             TextureSlot::Emissive => interface::EMISSIVE_TEXTURE_BINDING,
             TextureSlot::Specular => interface::SPECULAR_TEXTURE_BINDING,
             TextureSlot::Normal => interface::NORMAL_TEXTURE_BINDING,
+            TextureSlot::Shininess => interface::SHININESS_TEXTURE_BINDING,
         }
     }
 }
@@ -191,6 +196,8 @@ pub enum Exponent {
     Constant(f32),
     /// The material uniform's `shininess`, decided at run time.
     Uniform,
+    /// A shininess map's red channel (linear) times this constant.
+    Texture(TextureSlot, Addressing, f32),
 }
 
 /// The specular term, when the shader has one.
@@ -443,6 +450,7 @@ impl Equation {
             })
             .collect();
         slots.extend(self.normal_map.map(|_| TextureSlot::Normal));
+        slots.extend(self.shininess_maps().map(|_| TextureSlot::Shininess));
         slots.sort_by_key(|s| s.binding());
         slots.dedup();
         slots
@@ -457,10 +465,23 @@ impl Equation {
                 _ => None,
             })
             .chain(self.normal_map)
+            .chain(self.shininess_maps())
             .collect();
         samplers.sort_by_key(|a| *a != Addressing::Repeat);
         samplers.dedup();
         samplers
+    }
+
+    /// The addressing of each face's shininess map.
+    fn shininess_maps(&self) -> impl Iterator<Item = Addressing> {
+        let back = self.back().and_then(|b| b.specular);
+        self.specular
+            .into_iter()
+            .chain(back)
+            .filter_map(|s| match s.exponent {
+                Exponent::Texture(_, addressing, _) => Some(addressing),
+                _ => None,
+            })
     }
 
     /// Whether the mesh's texture coordinates are read.
@@ -517,10 +538,12 @@ fn face_terms(shader: &Shader, material: Option<&phongc_check::Material>) -> Fac
             baked(&m.ambient, texture_slot(m, TextureSlot::Ambient)),
             baked(&m.diffuse, TextureSlot::Diffuse),
             baked(&m.specular, texture_slot(m, TextureSlot::Specular)),
-            if m.shininess == 0.0 {
-                Exponent::Zero
-            } else {
-                Exponent::Constant(m.shininess as f32)
+            match &m.shininess_map {
+                _ if m.shininess == 0.0 => Exponent::Zero,
+                Some(map) => {
+                    Exponent::Texture(TextureSlot::Shininess, map.addressing, m.shininess as f32)
+                }
+                None => Exponent::Constant(m.shininess as f32),
             },
         ),
         None => (
@@ -543,7 +566,14 @@ fn face_terms(shader: &Shader, material: Option<&phongc_check::Material>) -> Fac
                 coefficient,
                 form: shader.specular,
                 exponent,
-                power: shader.power,
+                // Repeated squaring needs n when the code is generated: a shininess map's
+                // n is raised exactly (the reference does the same).
+                power: match exponent {
+                    Exponent::Texture(..) if shader.power == PowerForm::Squaring => {
+                        PowerForm::Exact
+                    }
+                    _ => shader.power,
+                },
                 viewer: shader.viewer,
             }),
     }

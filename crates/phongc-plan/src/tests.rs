@@ -36,6 +36,7 @@ fn matte() -> Material {
         shininess: 0.0,
         alpha: 1.0,
         normal_map: None,
+        shininess_map: None,
     }
 }
 

@@ -48,8 +48,10 @@ pub struct Environment<'a> {
     pub view_vector: DVec3,
     /// The textures the materials name.
     pub textures: &'a Textures,
-    /// Which of the texels the LOD rules allow a sample gives.
+    /// Which of the texels the LOD rules allow a colour map's sample gives.
     pub pick: Pick,
+    /// The same for a shininess map (apart: the colour falls as n rises).
+    pub exponent_pick: Pick,
 }
 
 /// A point of a surface, in world space.
@@ -111,6 +113,39 @@ fn coefficient(c: &Coefficient, point: &SurfacePoint, env: &Environment<'_>) -> 
 pub fn mapped_normal(texel: DVec3, tangent: DVec3, bitangent: DVec3, normal: DVec3) -> DVec3 {
     let m = 2.0 * texel - DVec3::ONE;
     m.x * tangent + m.y * bitangent + m.z * normal
+}
+
+/// n at `point`, and the power form it is raised with: the material's shininess, or
+/// (SPEC §9, MTL's `map_Ns`) that times its shininess map's red channel, read linearly,
+/// raised exactly where the form is repeated squaring (which needs n when the code is
+/// generated).
+fn exponent(
+    material: &Material,
+    power: PowerForm,
+    point: &SurfacePoint,
+    env: &Environment<'_>,
+) -> (f64, PowerForm) {
+    let Some(map) = &material.shininess_map else {
+        return (material.shininess, power);
+    };
+    let red = env
+        .textures
+        .get(&map.path, phongc_scene::Encoding::Linear)
+        .map_or(0.0, |chain| {
+            sample_mipmapped(
+                chain,
+                point.uv,
+                map.addressing,
+                point.footprint.as_ref(),
+                env.exponent_pick,
+            )
+            .x
+        });
+    let power = match power {
+        PowerForm::Squaring => PowerForm::Exact,
+        other => other,
+    };
+    (material.shininess * red, power)
 }
 
 /// The attenuation of a point light `distance` away.
@@ -210,6 +245,7 @@ fn sums(
     }
     let ka = coefficient(&material.ambient, point, env);
     let ks = coefficient(&material.specular, point, env);
+    let (shininess, power) = exponent(material, power, point, env);
     let n = direction(point.normal);
     let v = direction(match env.viewer {
         Viewer::Local => env.eye - point.position,
@@ -243,7 +279,7 @@ fn sums(
             SpecularForm::Halfway => n.dot(direction(l + v)),
         }
         .clamp(0.0, 1.0);
-        let spec = highlight(n_dot_l, cosine, material.shininess, power);
+        let spec = highlight(n_dot_l, cosine, shininess, power);
         let colors = light.colors;
         total += attenuated
             * (ka * DVec3::from(colors.ambient) + kd * DVec3::from(colors.diffuse) * n_dot_l);
@@ -276,6 +312,7 @@ mod tests {
             shininess,
             alpha: 1.0,
             normal_map: None,
+            shininess_map: None,
         }
     }
 
@@ -288,6 +325,7 @@ mod tests {
             view_vector: DVec3::Z,
             textures: &NO_TEXTURES,
             pick: crate::sampling::Pick::Middle,
+            exponent_pick: crate::sampling::Pick::Middle,
         }
     }
 

@@ -228,7 +228,18 @@ pub fn shade_scene_marked(
     let camera = camera_matrices(&scene.camera, coverage.width, coverage.height);
     let textures = Textures::for_scene(scene)?;
     let env = environment(scene, &camera, &textures);
-    let bounds = [Pick::Lowest, Pick::Highest].map(|pick| Environment { pick, ..env });
+    // Every pairing of the colour maps' and the shininess map's bounds.
+    let bounds = [
+        (Pick::Lowest, Pick::Lowest),
+        (Pick::Lowest, Pick::Highest),
+        (Pick::Highest, Pick::Lowest),
+        (Pick::Highest, Pick::Highest),
+    ]
+    .map(|(pick, exponent_pick)| Environment {
+        pick,
+        exponent_pick,
+        ..env
+    });
     let textured: Vec<bool> = scene.objects.iter().map(Object::is_textured).collect();
     let normal_maps: Vec<Option<NormalMapChain<'_>>> = scene
         .objects
@@ -445,6 +456,7 @@ fn environment<'a>(
     Environment {
         textures,
         pick: Pick::Middle,
+        exponent_pick: Pick::Middle,
         ambient: DVec3::from(scene.ambient),
         lights: &scene.lights,
         viewer: scene.viewer,

@@ -51,11 +51,11 @@ impl Textures {
                     Coefficient::Texture { path, .. } => Some((&**path, Encoding::Srgb)),
                     _ => None,
                 });
-            let normal_maps = object
+            let data_maps = object
                 .materials()
-                .filter_map(|m| m.normal_map.as_ref())
+                .flat_map(|m| m.normal_map.iter().chain(&m.shininess_map))
                 .map(|n| (&*n.path, Encoding::Linear));
-            for (path, encoding) in colour_maps.chain(normal_maps) {
+            for (path, encoding) in colour_maps.chain(data_maps) {
                 if let std::collections::hash_map::Entry::Vacant(slot) =
                     textures.by_path.entry((path.to_path_buf(), encoding))
                 {

@@ -115,7 +115,16 @@ fn main() {
         .expect("writes the normal map");
     let mut normal_mapped = textured.clone();
     for object in &mut normal_mapped.objects {
-        object.material.normal_map = Some(phongc::program::NormalMap {
+        object.material.normal_map = Some(phongc::program::DataMap {
+            path: normal_map.as_path().into(),
+            addressing: phongc::program::Addressing::Repeat,
+        });
+    }
+    // The same with n from a map (the normal map's red channel: any smooth data).
+    let mut shininess_mapped = textured.clone();
+    for object in &mut shininess_mapped.objects {
+        object.material.shininess = object.material.shininess.max(1.0) * 2.0;
+        object.material.shininess_map = Some(phongc::program::DataMap {
             path: normal_map.as_path().into(),
             addressing: phongc::program::Addressing::Repeat,
         });
@@ -147,6 +156,11 @@ fn main() {
         (
             "fuze with its colour map and a normal map / colour map only",
             &normal_mapped,
+            &textured,
+        ),
+        (
+            "fuze with its colour map and a shininess map / colour map only",
+            &shininess_mapped,
             &textured,
         ),
         ("Cornell box part by part / in one material", &parts, &whole),

@@ -422,6 +422,7 @@ fn materials() -> Vec<Option<Material>> {
                         shininess,
                         alpha: 1.0,
                         normal_map: None,
+                        shininess_map: None,
                     }));
                 }
             }
@@ -443,6 +444,7 @@ fn back_material() -> Material {
         shininess: 8.0,
         alpha: 1.0,
         normal_map: None,
+        shininess_map: None,
     }
 }
 
