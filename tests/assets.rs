@@ -338,27 +338,31 @@ fn hostile_material_libraries_get_located_messages() {
     std::fs::write(d.join("normal.png"), normal.to_png().unwrap()).unwrap();
     let height = phongc_image::Rgba8Image::filled(4, 4, [90, 90, 90, 255]);
     std::fs::write(d.join("height.png"), height.to_png().unwrap()).unwrap();
-    // The normal map is applied as one (and said to be); the height map is not applied.
-    for (file, says) in [
-        (
-            "normal.png",
-            "names a tangent-space normal map, not a height map (its mean colour is near (0.5, 0.5, 1)); it is applied as `norm`",
-        ),
-        ("height.png", "`bump` is not applied (a height map)"),
-    ] {
-        let found = check_asset(
-            d,
-            TWO_PARTS,
-            format!("{good}map_Bump -bm 0.5 {file}\n").as_bytes(),
-            "",
-        );
-        assert!(
-            found
-                .iter()
-                .any(|(c, m, _)| c == "W0005" && m.contains(says)),
-            "{file}: {found:#?}"
-        );
-    }
+    // The normal map is applied as one (and said to be); the height map as a bump map,
+    // `-bm` its scale, without a word.
+    let says = "names a tangent-space normal map, not a height map (its mean colour is near (0.5, 0.5, 1)); it is applied as `norm`";
+    let found = check_asset(
+        d,
+        TWO_PARTS,
+        format!("{good}map_Bump -bm 0.5 normal.png\n").as_bytes(),
+        "",
+    );
+    assert!(
+        found
+            .iter()
+            .any(|(c, m, _)| c == "W0005" && m.contains(says)),
+        "{found:#?}"
+    );
+    let found = check_asset(
+        d,
+        TWO_PARTS,
+        format!("{good}map_Bump -bm 0.5 height.png\n").as_bytes(),
+        "",
+    );
+    assert!(
+        !found.iter().any(|(_, m, _)| m.contains("bump")),
+        "{found:#?}"
+    );
     // `norm` is a normal map, applied without a word; `phongc import` writes it.
     let found = check_asset(
         d,

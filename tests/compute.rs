@@ -42,6 +42,7 @@ fn material(name: &str, specular: f64, shininess: f64, emissive: f64) -> Materia
         alpha: 1.0,
         normal_map: None,
         shininess_map: None,
+        bump_map: None,
     }
 }
 

@@ -205,6 +205,27 @@ fn the_tangent_input_and_the_map_exist_only_where_a_normal_map_is_drawn() {
         phongc::plan::TextureSlot::Normal.encoding(),
         phongc::plan::Encoding::Linear
     );
+    // A height map takes the same frame and binding as a normal map.
+    let bumped = phongc::compile(vec![phongc::Source {
+        name: "b.phong".into(),
+        dir: dir.path().to_path_buf(),
+        text: "material m { diffuse = rgb(0.5, 0.5, 0.5); bump = bump_map(\"bumps.png\", 2) }\n\
+               shader s { material = m; model = phong; lights = [point] }"
+            .into(),
+    }]);
+    let bumped = &bumped.shaders().unwrap()[0];
+    assert!(
+        bumped
+            .plan
+            .interface()
+            .has_input(phongc::plan::VertexAttribute::Tangent)
+    );
+    assert!(
+        bumped
+            .wgsl()
+            .unwrap()
+            .contains("textureDimensions(normal_texture")
+    );
     // A shininess map is its own binding, with no tangent frame.
     let dir_path = dir.path().to_path_buf();
     let shiny = phongc::compile(vec![phongc::Source {
@@ -295,4 +316,52 @@ fn a_shininess_map_sets_n_per_pixel_and_cross_checks() {
         phongc_image::compare(&sharp, &broad, &right).max_abs > 10,
         "the halves differ"
     );
+}
+
+/// A height map of a ramp tilts the quad as its slope says: (−s · ∂h/∂x, 0, 1) per texel,
+/// against the quad with that normal in its `vn`.
+#[test]
+fn a_ramp_height_map_tilts_the_normal_by_its_slope() {
+    let gpu = gpu();
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    // 64 columns, red 4 · x: 4/255 per texel, rising to the right (+u, the tangent).
+    let mut ramp = Rgba8Image::filled(64, 8, [0, 0, 0, 255]);
+    for y in 0..8 {
+        for x in 0..64 {
+            ramp.set(x, y, [4 * x as u8, 0, 0, 255]);
+        }
+    }
+    write_png(&dir.path().join("ramp.png"), &ramp);
+    let scale = 25.0;
+    let slope = 4.0 / 255.0;
+    let n = [-scale * slope, 0.0, 1.0];
+    std::fs::write(dir.path().join("flat.obj"), quad_obj([0.0, 0.0, 1.0])).unwrap();
+    std::fs::write(dir.path().join("tilted.obj"), quad_obj(n)).unwrap();
+    let program = format!(
+        "material matte {{ diffuse = rgb(0.8, 0.7, 0.6); specular = rgb(0.3, 0.3, 0.3); shininess = 20 }}\n\
+         material bumped : matte {{ bump = bump_map(\"ramp.png\", {scale}, clamp) }}\n\
+         scene bumped {{ {STAGE} object q {{ mesh = \"flat.obj\"; material = bumped; model = phong }} }}\n\
+         scene tilted {{ {STAGE} object q {{ mesh = \"tilted.obj\"; material = matte; model = phong }} }}\n"
+    );
+    let bumped = scene_in(dir.path(), program.clone(), "bumped");
+    let tilted = scene_in(dir.path(), program, "tilted");
+    let (a, b) = (
+        gpu_image(&gpu, &bumped, SIZE),
+        gpu_image(&gpu, &tilted, SIZE),
+    );
+    // Away from the map's first and last columns, where clamping makes the difference
+    // one-sided.
+    let inner: Vec<bool> = (0..SIZE * SIZE)
+        .map(|p| (24..104).contains(&(p % SIZE)))
+        .collect();
+    let levels = phongc_image::compare(&a, &b, &inner);
+    println!(
+        "the bumped quad against the tilted one: max {} levels",
+        levels.max_abs
+    );
+    // The texels are half floats: each slope is within 1.6% (2⁻¹¹ over a difference of
+    // 8/255), under a level of this light; one more for rounding.
+    assert!(levels.max_abs <= 2, "{} levels", levels.max_abs);
+    let check = phongc_render::cross_check(&gpu, &bumped, SIZE, SIZE).expect("renders");
+    assert!(check.failures().is_empty(), "{:?}", check.failures());
 }

@@ -132,6 +132,7 @@ fn scenes(case: &Case, rng: &mut XorShift) -> (Scene, Scene) {
             alpha: 1.0,
             normal_map: None,
             shininess_map: None,
+            bump_map: None,
         };
         Scene {
             name: "stress".into(),

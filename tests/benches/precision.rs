@@ -69,6 +69,7 @@ fn scene(centre: DVec3, shininess: f64) -> Scene {
                 alpha: 1.0,
                 normal_map: None,
                 shininess_map: None,
+                bump_map: None,
             },
             model: Model::Phong,
             specular: SpecularForm::Reflect,

@@ -1,6 +1,6 @@
 //! Material definitions and inheritance.
 
-use crate::program::{Coefficient, DataMap, Material};
+use crate::program::{BumpMap, Coefficient, DataMap, Material};
 use crate::props::Props;
 use crate::value::Evaluator;
 use phongc_front::ast::{Block, Ident};
@@ -18,6 +18,7 @@ const PROPERTIES: &[&str] = &[
     "shininess",
     "alpha",
     "normal",
+    "bump",
 ];
 
 pub(crate) struct MaterialBlock<'a> {
@@ -38,6 +39,7 @@ struct Own {
     shininess: Option<f64>,
     alpha: Option<f64>,
     normal_map: Option<DataMap>,
+    bump_map: Option<BumpMap>,
     /// Set with `shininess`: its map, or none for a number.
     shininess_map: Option<Option<DataMap>>,
 }
@@ -364,7 +366,19 @@ fn own_properties(def: &MaterialBlock<'_>, diagnostics: &mut Vec<Diagnostic>) ->
         alpha: None,
         normal_map: props.get("normal").and_then(|e| eval.normal_map(e)),
         shininess_map: None,
+        bump_map: props.get("bump").and_then(|e| eval.bump_map(e)),
     };
+    if let (Some(_), Some(_), Some(bump)) = (&own.normal_map, &own.bump_map, props.get("bump")) {
+        eval.diagnostics.push(
+            Diagnostic::new(
+                Code::NoEffect,
+                "`bump` has no effect: the material's normal map gives the normal",
+                bump.span,
+                "not applied",
+            )
+            .with_help("remove `bump`, or `normal` to draw the height map"),
+        );
+    }
     if let Some(expr) = props.get("alpha")
         && let Some(a) = eval.number(expr)
     {
@@ -461,5 +475,9 @@ fn apply(def: &MaterialBlock<'_>, own: &Own, base: Option<&Material>) -> Materia
             .shininess_map
             .clone()
             .unwrap_or(base.and_then(|b| b.shininess_map.clone())),
+        bump_map: own
+            .bump_map
+            .clone()
+            .or(base.and_then(|b| b.bump_map.clone())),
     }
 }

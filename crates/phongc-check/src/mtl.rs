@@ -282,6 +282,7 @@ fn default_material(name: &str) -> Material {
         alpha: 1.0,
         normal_map: None,
         shininess_map: None,
+        bump_map: None,
     }
 }
 
@@ -451,6 +452,7 @@ fn convert(
         alpha,
         normal_map: None,
         shininess_map: None,
+        bump_map: None,
     };
     let mut ok = true;
     for map in &m.maps {
@@ -468,6 +470,7 @@ fn convert(
             MapKind::Normal => Some((Slot::Normal, [1.0; 3])),
             MapKind::Shininess => Some((Slot::Shininess, [1.0; 3])),
             MapKind::Bump if bump_as_normal => Some((Slot::Normal, [1.0; 3])),
+            MapKind::Bump => Some((Slot::Bump, [1.0; 3])),
             _ => None,
         };
         if bump_as_normal {
@@ -482,15 +485,10 @@ fn convert(
             );
         }
         let Some((slot, scale)) = target else {
-            let what = if map.kind == MapKind::Bump {
-                " (a height map)"
-            } else {
-                ""
-            };
             warn(
                 eval,
                 format!(
-                    "{}: `{}` is not applied{what} (phongc reads the Kd, Ka, Ke, Ks and Ns maps and normal maps)",
+                    "{}: `{}` is not applied (phongc reads the Kd, Ka, Ke, Ks and Ns maps, and normal and bump maps)",
                     at(map.line),
                     map.kind.keyword()
                 ),
@@ -509,7 +507,7 @@ fn convert(
         if o.scale[2] != 1.0 || (other && o.scale != [1.0; 3]) {
             unapplied.push("-s".into());
         }
-        if o.bump_multiplier.is_some() && slot != Slot::Normal {
+        if o.bump_multiplier.is_some() && slot != Slot::Bump {
             unapplied.push("-bm".into());
         }
         if !unapplied.is_empty() {
@@ -572,6 +570,17 @@ fn convert(
                 });
                 continue;
             }
+            // `-bm` scales the height (1 where not given).
+            Slot::Bump => {
+                material.bump_map = Some(crate::program::BumpMap {
+                    map: crate::program::DataMap {
+                        path: path.into(),
+                        addressing,
+                    },
+                    scale: o.bump_multiplier.unwrap_or(1.0),
+                });
+                continue;
+            }
             // MTL multiplies the map by `Ns`.
             Slot::Shininess => {
                 material.shininess_map = Some(crate::program::DataMap {
@@ -599,6 +608,7 @@ enum Slot {
     Specular,
     Normal,
     Shininess,
+    Bump,
 }
 
 /// The alpha of `m`: `d`, else 1 − `Tr`; a `Tr` that would make the material invisible

@@ -103,9 +103,21 @@ pub struct Material {
     /// a direction in the frame of the mesh's MikkTSpace tangent (red), bitangent (green,
     /// up the image) and normal (blue), stored linearly as 0.5 + 0.5 · n.
     pub normal_map: Option<DataMap>,
+    /// The height map that perturbs the shading normal where there is no normal map.
+    pub bump_map: Option<BumpMap>,
     /// The map n is read from, if any: n = `shininess` × its red channel (linear; MTL's
     /// `map_Ns`, multiplied by `Ns`).
     pub shininess_map: Option<DataMap>,
+}
+
+/// A height map (SPEC §9, MTL's `bump` with `-bm`): its red channel, linear, is a height
+/// along the normal; the normal tilts against its slope per unit of UV, times `scale`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BumpMap {
+    /// The image.
+    pub map: DataMap,
+    /// The height's scale.
+    pub scale: f64,
 }
 
 /// A data texture (SPEC §9): linear texels, not a colour.
@@ -504,6 +516,7 @@ impl Object {
     pub fn is_textured(&self) -> bool {
         self.materials().any(|m| {
             m.normal_map.is_some()
+                || m.bump_map.is_some()
                 || m.shininess_map.is_some()
                 || m.coefficients()
                     .into_iter()
@@ -511,12 +524,13 @@ impl Object {
         })
     }
 
-    /// Whether it is drawn with a normal map: lit per fragment (Phong or Blinn-Phong; the
+    /// Whether it is drawn with a normal or bump map: lit per fragment (Phong or Blinn-Phong; the
     /// per-vertex and unlit models have no per-pixel normal to perturb) by a front
     /// material with one, which serves both faces. Its mesh then carries MikkTSpace
     /// tangents.
     pub fn normal_mapped(&self) -> bool {
-        matches!(self.model, Model::Phong | Model::Blinn) && self.material.normal_map.is_some()
+        matches!(self.model, Model::Phong | Model::Blinn)
+            && (self.material.normal_map.is_some() || self.material.bump_map.is_some())
     }
 }
 

@@ -370,6 +370,34 @@ impl Evaluator<'_> {
         }
     }
 
+    /// `bump_map("h.png", scale)` (or with `clamp` after the scale): a height map.
+    pub fn bump_map(&mut self, expr: &Expr) -> Option<crate::program::BumpMap> {
+        let call = match &expr.kind {
+            ExprKind::Call { callee, args } if callee.name == "bump_map" => Some(args),
+            _ => None,
+        };
+        let Some(args) = call.filter(|a| (2..=3).contains(&a.len())) else {
+            let d = Diagnostic::new(
+                Code::TypeMismatch,
+                "`bump` takes `bump_map(\"file.png\", scale)`",
+                expr.span,
+                "expected bump_map(file, scale)",
+            )
+            .with_help("e.g. bump = bump_map(\"height.png\", 0.05), or with `, clamp` last");
+            self.diagnostics.push(d);
+            return None;
+        };
+        let scale = self.number(&args[1]);
+        let file: Vec<Expr> = std::iter::once(args[0].clone())
+            .chain(args.get(2).cloned())
+            .collect();
+        let map = match self.texture(&file, expr)? {
+            Value::Texture((path, addressing), _) => crate::program::DataMap { path, addressing },
+            _ => return None,
+        };
+        Some(crate::program::BumpMap { map, scale: scale? })
+    }
+
     /// A shininess: a number, or a number times `texture("ns.png")` (n read from the map's
     /// red channel, linear, times the number).
     pub fn shininess(&mut self, expr: &Expr) -> Option<(f64, Option<crate::program::DataMap>)> {

@@ -16,6 +16,7 @@ pub(crate) fn ruby() -> Material {
         alpha: 1.0,
         normal_map: None,
         shininess_map: None,
+        bump_map: None,
     }
 }
 

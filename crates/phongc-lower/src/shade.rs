@@ -53,12 +53,17 @@ impl Shade<'_> {
     /// of the interpolated tangent, bitangent and `normal` (MikkTSpace's per-pixel rule:
     /// none normalized before the sum), not yet normalized.
     fn mapped_normal(&mut self, map: phongc_plan::NormalMapRead, normal: Expr) -> Expr {
-        let texel = self.texel(map.read, "NORMAL_MAP");
-        let two = self.f.float(2.0);
-        let one = self.f.float(1.0);
-        let one = self.f.splat3(one);
-        let scaled = self.f.mul(texel, two);
-        let m = self.f.sub(scaled, one);
+        let m = match map.height_scale {
+            None => {
+                let texel = self.texel(map.read, "NORMAL_MAP");
+                let two = self.f.float(2.0);
+                let one = self.f.float(1.0);
+                let one = self.f.splat3(one);
+                let scaled = self.f.mul(texel, two);
+                self.f.sub(scaled, one)
+            }
+            Some(scale) => self.height_slope(map.read, scale),
+        };
         let m = self.f.name(m, "tangent_space_normal");
         let (tangent, bitangent) = (self.argument(map.tangent), self.argument(map.bitangent));
         let along = |s: &mut Self, axis: u32, v: Expr| {
@@ -71,6 +76,50 @@ impl Shade<'_> {
         let sum = self.f.add(x, y);
         let sum = self.f.add(sum, z);
         self.f.name(sum, "mapped_normal")
+    }
+
+    /// A height map's tangent-space normal (−s · ∂h/∂x, −s · ∂h/∂y, 1): the slopes per
+    /// texel of level 0 by central differences of the red channel, y up the image (the
+    /// bitangent's way; v runs down).
+    fn height_slope(&mut self, read: phongc_plan::TextureRead, scale: f32) -> Expr {
+        let t = self.cx.types;
+        let texture = self.cx.binding(read.texture);
+        let sampler = self.cx.binding(read.sampler);
+        let uv = self.argument(read.uv);
+        let image = self.f.global(texture);
+        let zero = self.f.append(Expression::Literal(naga::Literal::I32(0)));
+        let size = self.f.append(Expression::ImageQuery {
+            image,
+            query: naga::ImageQuery::Size { level: Some(zero) },
+        });
+        let size = self.f.append(Expression::As {
+            expr: size,
+            kind: naga::ScalarKind::Float,
+            convert: Some(4),
+        });
+        let one = self.f.float(1.0);
+        let ones = self.f.splat2(one);
+        let texel = self.f.div(ones, size);
+        let texel = self.f.name(texel, "height_texel");
+        let (dx, dy) = (self.f.component(texel, 0), self.f.component(texel, 1));
+        let zero = self.f.float(0.0);
+        let step_x = self.f.compose(t.vec2, vec![dx, zero]);
+        let step_y = self.f.compose(t.vec2, vec![zero, dy]);
+        let level = self.level;
+        let height = |s: &mut Self, at: Expr| {
+            let rgb = crate::terms::sample_rgb(&mut s.f, texture, sampler, at, level);
+            s.f.component(rgb, 0)
+        };
+        let (right, left) = (self.f.add(uv, step_x), self.f.sub(uv, step_x));
+        let (down, up) = (self.f.add(uv, step_y), self.f.sub(uv, step_y));
+        let [hr, hl, hd, hu] = [right, left, down, up].map(|at| height(self, at));
+        let half = self.f.float(-0.5 * scale);
+        let dx = self.f.sub(hr, hl);
+        let dy = self.f.sub(hu, hd);
+        let x = self.f.mul(dx, half);
+        let y = self.f.mul(dy, half);
+        let one = self.f.float(1.0);
+        self.f.compose(t.vec3, vec![x, y, one])
     }
 
     /// Samples each face's shininess map, so that every light reads the same texel and

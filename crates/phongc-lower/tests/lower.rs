@@ -30,6 +30,7 @@ fn shader(
             alpha: 1.0,
             normal_map: None,
             shininess_map: None,
+            bump_map: None,
         }),
         model,
         specular,

@@ -170,7 +170,7 @@ pub struct TextureRead {
 /// A tangent-space normal map read: the texel's (x, y, z) = 2 · rgb − 1 in the frame of
 /// the interpolated tangent, bitangent and normal, their sum normalized (MikkTSpace's
 /// per-pixel rule: none of the three is normalized first).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct NormalMapRead {
     /// The map (linear texels), sampled at the UV.
     pub read: TextureRead,
@@ -178,6 +178,10 @@ pub struct NormalMapRead {
     pub tangent: ArgumentRef,
     /// The world bitangent.
     pub bitangent: ArgumentRef,
+    /// `None`: the map holds tangent-space normals. `Some(s)`: heights, whose slope per
+    /// texel of level 0 (central differences, the bitangent's way up the image) tilts the
+    /// normal: (−s · ∂h/∂x, −s · ∂h/∂y, 1) in the same frame.
+    pub height_scale: Option<f32>,
 }
 
 /// ka · the scene's ambient colour.
@@ -803,8 +807,9 @@ impl Wiring<'_> {
             return None;
         }
         let normal = self.parameters.get(ShadeInput::WorldNormal);
-        let normal_map = plan.normal_map.map(|addressing| NormalMapRead {
-            read: self.texture(TextureSlot::Normal, addressing),
+        let normal_map = plan.normal_map.map(|map| NormalMapRead {
+            height_scale: map.height_scale,
+            read: self.texture(TextureSlot::Normal, map.addressing),
             tangent: self.parameters.get(ShadeInput::WorldTangent),
             bitangent: self.parameters.get(ShadeInput::WorldBitangent),
         });

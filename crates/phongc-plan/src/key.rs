@@ -89,8 +89,15 @@ pub(crate) fn variant_key(plan: &LightingPlan) -> String {
     if *separate_specular {
         out.push_str(";separate_specular");
     }
-    if let Some(addressing) = normal_map {
+    if let Some(crate::SurfaceMap {
+        addressing,
+        height_scale,
+    }) = normal_map
+    {
         let _ = write!(out, ";normal_map/{addressing:?}");
+        if let Some(scale) = height_scale {
+            let _ = write!(out, "/height={:08x}", scale.to_bits());
+        }
     }
     if let Some(crate::Alpha { front, back }) = alpha {
         let _ = write!(out, ";alpha={:08x}/{:08x}", front.to_bits(), back.to_bits());

@@ -140,7 +140,10 @@ impl TextureSlot {
             TextureSlot::Ambient => &material.ambient,
             TextureSlot::Emissive => &material.emissive,
             TextureSlot::Specular => &material.specular,
-            TextureSlot::Normal => return material.normal_map.as_ref().map(|n| &*n.path),
+            TextureSlot::Normal => {
+                let bump = material.bump_map.as_ref().map(|b| &b.map);
+                return material.normal_map.as_ref().or(bump).map(|n| &*n.path);
+            }
             TextureSlot::Shininess => return material.shininess_map.as_ref().map(|n| &*n.path),
         };
         match coefficient {
@@ -252,9 +255,19 @@ pub struct Equation {
     pub separate_specular: bool,
     /// The output alpha where a baked material's is below 1; `None`: opaque (alpha 1).
     pub alpha: Option<Alpha>,
-    /// The normal map's addressing, for a shader lit per fragment whose (front) material
+    /// The normal or height map, for a shader lit per fragment whose (front) material
     /// has one.
-    pub normal_map: Option<Addressing>,
+    pub normal_map: Option<SurfaceMap>,
+}
+
+/// A map the per-pixel normal is read from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SurfaceMap {
+    /// What a UV outside [0, 1] samples.
+    pub addressing: Addressing,
+    /// `None`: a tangent-space normal map. `Some(s)`: a height map, the normal tilted
+    /// against its slope per texel of level 0 times s.
+    pub height_scale: Option<f32>,
 }
 
 /// The output alpha of a translucent shader, per face (SPEC §5: the material's `alpha`,
@@ -464,7 +477,7 @@ impl Equation {
                 Coefficient::Texture(_, addressing, _) => Some(addressing),
                 _ => None,
             })
-            .chain(self.normal_map)
+            .chain(self.normal_map.map(|m| m.addressing))
             .chain(self.shininess_maps())
             .collect();
         samplers.sort_by_key(|a| *a != Addressing::Repeat);
@@ -579,6 +592,21 @@ fn face_terms(shader: &Shader, material: Option<&phongc_check::Material>) -> Fac
     }
 }
 
+/// The map `material`'s per-pixel normal is read from: its normal map, else its height map.
+fn surface_map(material: &phongc_check::Material) -> Option<SurfaceMap> {
+    match (&material.normal_map, &material.bump_map) {
+        (Some(n), _) => Some(SurfaceMap {
+            addressing: n.addressing,
+            height_scale: None,
+        }),
+        (None, Some(b)) => Some(SurfaceMap {
+            addressing: b.map.addressing,
+            height_scale: Some(b.scale as f32),
+        }),
+        (None, None) => None,
+    }
+}
+
 /// The output alpha: a baked material's (a shader without one is opaque), per face.
 fn alpha(shader: &Shader) -> Option<Alpha> {
     let front = shader.material.as_ref().map_or(1.0, |m| m.alpha) as f32;
@@ -626,38 +654,36 @@ pub fn plan_with(shader: &Shader, storage: RecordStorage) -> LightingPlan {
     } else {
         shader.light_colors
     };
-    let equation = Equation {
-        stage: match shader.model {
-            Model::Flat | Model::Gouraud => Stage::Vertex,
-            Model::Phong | Model::Blinn | Model::Unlit => Stage::Fragment,
-        },
-        color_interpolation: if shader.model == Model::Flat {
-            VaryingInterpolation::Flat
-        } else {
-            VaryingInterpolation::Perspective
-        },
-        emissive: front.emissive,
-        ambient: front.ambient,
-        unlit: front.unlit,
-        diffuse: front.diffuse,
-        specular: front.specular,
-        lights: lights.clone(),
-        light_colors,
-        two_sided,
-        // GL_SEPARATE_SPECULAR_COLOR changes only Gouraud, and only with a specular term.
-        separate_specular: shader.separate_specular
-            && shader.model == Model::Gouraud
-            && (front.specular.is_some() || back.is_some_and(|b| b.specular.is_some())),
-        alpha: alpha(shader),
-        // Only a per-fragment lit model has a normal to perturb; the front material's map
-        // serves both faces (a back face is lit with the perturbed normal negated).
-        normal_map: shader
-            .material
-            .as_ref()
-            .and_then(|m| m.normal_map.as_ref())
-            .filter(|_| matches!(shader.model, Model::Phong | Model::Blinn) && !lights.is_empty())
-            .map(|n| n.addressing),
-    };
+    let equation =
+        Equation {
+            stage: match shader.model {
+                Model::Flat | Model::Gouraud => Stage::Vertex,
+                Model::Phong | Model::Blinn | Model::Unlit => Stage::Fragment,
+            },
+            color_interpolation: if shader.model == Model::Flat {
+                VaryingInterpolation::Flat
+            } else {
+                VaryingInterpolation::Perspective
+            },
+            emissive: front.emissive,
+            ambient: front.ambient,
+            unlit: front.unlit,
+            diffuse: front.diffuse,
+            specular: front.specular,
+            lights: lights.clone(),
+            light_colors,
+            two_sided,
+            // GL_SEPARATE_SPECULAR_COLOR changes only Gouraud, and only with a specular term.
+            separate_specular: shader.separate_specular
+                && shader.model == Model::Gouraud
+                && (front.specular.is_some() || back.is_some_and(|b| b.specular.is_some())),
+            alpha: alpha(shader),
+            // Only a per-fragment lit model has a normal to perturb; the front material's map
+            // serves both faces (a back face is lit with the perturbed normal negated).
+            normal_map: shader.material.as_ref().and_then(surface_map).filter(|_| {
+                matches!(shader.model, Model::Phong | Model::Blinn) && !lights.is_empty()
+            }),
+        };
     let (interface, evaluation) = evaluation::wire(&equation);
     LightingPlan {
         name: shader.name.clone(),

@@ -37,6 +37,7 @@ fn matte() -> Material {
         alpha: 1.0,
         normal_map: None,
         shininess_map: None,
+        bump_map: None,
     }
 }
 

@@ -106,12 +106,11 @@ fn coefficient(c: &Coefficient, point: &SurfacePoint, env: &Environment<'_>) -> 
     }
 }
 
-/// SPEC §9's normal from a tangent-space normal map: the texel's (x, y, z) = 2 · rgb − 1
-/// in the frame of the interpolated tangent, bitangent and normal, none of them
-/// normalized first (MikkTSpace's per-pixel rule); [`direction`] normalizes the sum
-/// where it is used.
-pub fn mapped_normal(texel: DVec3, tangent: DVec3, bitangent: DVec3, normal: DVec3) -> DVec3 {
-    let m = 2.0 * texel - DVec3::ONE;
+/// SPEC §9's normal from a map: the tangent-space normal `m` (a normal map's texel
+/// 2 · rgb − 1, or a height map's tilt) in the frame of the interpolated tangent,
+/// bitangent and normal, none of them normalized first (MikkTSpace's per-pixel rule);
+/// [`direction`] normalizes the sum where it is used.
+pub fn mapped_normal(m: DVec3, tangent: DVec3, bitangent: DVec3, normal: DVec3) -> DVec3 {
     m.x * tangent + m.y * bitangent + m.z * normal
 }
 
@@ -313,6 +312,7 @@ mod tests {
             alpha: 1.0,
             normal_map: None,
             shininess_map: None,
+            bump_map: None,
         }
     }
 

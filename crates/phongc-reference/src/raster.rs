@@ -245,14 +245,19 @@ pub fn shade_scene_marked(
         .objects
         .iter()
         .map(|o| {
-            let map = o
-                .material
-                .normal_map
-                .as_ref()
-                .filter(|_| o.normal_mapped())?;
+            if !o.normal_mapped() {
+                return None;
+            }
+            let m = &o.material;
+            let (map, height_scale) = match (&m.normal_map, &m.bump_map) {
+                (Some(n), _) => (n, None),
+                (None, Some(b)) => (&b.map, Some(b.scale)),
+                (None, None) => return None,
+            };
             Some(NormalMapChain {
                 chain: textures.get(&map.path, Encoding::Linear)?,
                 addressing: map.addressing,
+                height_scale,
             })
         })
         .collect();
@@ -317,8 +322,15 @@ pub fn shade_scene_marked(
                                 })
                                 .map(|(lod, offset)| {
                                     let uv = point.uv + offset;
-                                    let texel = sample_at_lod(map.chain, uv, map.addressing, lod);
-                                    mapped_normal(texel, frame[0], frame[1], point.normal)
+                                    let m = match map.height_scale {
+                                        None => {
+                                            let texel =
+                                                sample_at_lod(map.chain, uv, map.addressing, lod);
+                                            2.0 * texel - DVec3::ONE
+                                        }
+                                        Some(scale) => height_slope(&map, uv, lod, scale),
+                                    };
+                                    mapped_normal(m, frame[0], frame[1], point.normal)
                                 })
                                 .collect()
                         }
@@ -372,11 +384,25 @@ fn sub_texel_offsets(chain: &Chain, lod: f64) -> [DVec2; 5] {
     ]
 }
 
-/// An object's normal map, loaded.
+/// An object's normal or height map, loaded.
 #[derive(Clone, Copy)]
 struct NormalMapChain<'a> {
     chain: &'a Chain,
     addressing: phongc_check::Addressing,
+    /// `Some(s)` for a height map of scale s.
+    height_scale: Option<f64>,
+}
+
+/// SPEC §9's tangent-space normal of a height map at `uv`: (−s · ∂h/∂x, −s · ∂h/∂y, 1),
+/// the slopes per texel of level 0 by central differences of the red channel (each
+/// sample at level of detail `lod`), y up the image.
+fn height_slope(map: &NormalMapChain<'_>, uv: DVec2, lod: f64, scale: f64) -> DVec3 {
+    let base = &map.chain.levels[0];
+    let step = DVec2::new(1.0 / f64::from(base.width), 1.0 / f64::from(base.height));
+    let h = |at: DVec2| sample_at_lod(map.chain, at, map.addressing, lod).x;
+    let dx = 0.5 * (h(uv + DVec2::new(step.x, 0.0)) - h(uv - DVec2::new(step.x, 0.0)));
+    let dy = 0.5 * (h(uv - DVec2::new(0.0, step.y)) - h(uv + DVec2::new(0.0, step.y)));
+    DVec3::new(-scale * dx, -scale * dy, 1.0)
 }
 
 /// Which side of a surface a pixel or vertex is lit for.

@@ -53,7 +53,10 @@ impl Textures {
                 });
             let data_maps = object
                 .materials()
-                .flat_map(|m| m.normal_map.iter().chain(&m.shininess_map))
+                .flat_map(|m| {
+                    let bump = m.bump_map.as_ref().map(|b| &b.map);
+                    m.normal_map.iter().chain(&m.shininess_map).chain(bump)
+                })
                 .map(|n| (&*n.path, Encoding::Linear));
             for (path, encoding) in colour_maps.chain(data_maps) {
                 if let std::collections::hash_map::Entry::Vacant(slot) =
@@ -129,9 +132,10 @@ fn texel(texture: &Texture, x: i64, y: i64, addressing: Addressing, encoding: En
         Addressing::ClampToEdge => (x.clamp(0, w - 1), y.clamp(0, h - 1)),
     };
     let [r, g, b, _] = texture.texels[(y * w + x) as usize];
+    // A data map is uploaded as half floats (`half_float_texels`): its texels are those.
     let decode = |c: u8| match encoding {
         Encoding::Srgb => srgb_to_linear(c),
-        Encoding::Linear => f64::from(c) / 255.0,
+        Encoding::Linear => f64::from(half::f16::from_f32(f32::from(c) / 255.0).to_f32()),
     };
     DVec3::new(decode(r), decode(g), decode(b))
 }

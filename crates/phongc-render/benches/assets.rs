@@ -129,6 +129,17 @@ fn main() {
             addressing: phongc::program::Addressing::Repeat,
         });
     }
+    // The same with a height map instead (the normal map's red channel: smooth data).
+    let mut bump_mapped = textured.clone();
+    for object in &mut bump_mapped.objects {
+        object.material.bump_map = Some(phongc::program::BumpMap {
+            map: phongc::program::DataMap {
+                path: normal_map.as_path().into(),
+                addressing: phongc::program::Addressing::Repeat,
+            },
+            scale: 4.0,
+        });
+    }
     let parts = program
         .scene("cornell_mtl_phong")
         .expect("the scene")
@@ -156,6 +167,11 @@ fn main() {
         (
             "fuze with its colour map and a normal map / colour map only",
             &normal_mapped,
+            &textured,
+        ),
+        (
+            "fuze with its colour map and a height (bump) map / colour map only",
+            &bump_mapped,
             &textured,
         ),
         (

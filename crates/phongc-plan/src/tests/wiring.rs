@@ -423,6 +423,7 @@ fn materials() -> Vec<Option<Material>> {
                         alpha: 1.0,
                         normal_map: None,
                         shininess_map: None,
+                        bump_map: None,
                     }));
                 }
             }
@@ -445,6 +446,7 @@ fn back_material() -> Material {
         alpha: 1.0,
         normal_map: None,
         shininess_map: None,
+        bump_map: None,
     }
 }
 
