@@ -238,9 +238,9 @@ fn hostile_material_libraries_get_located_messages() {
         ),
         (
             "an unapplied map",
-            format!("{good}map_d ok.png\n").into(),
+            format!("{good}disp ok.png\n").into(),
             "W0005",
-            &["line 5", "`map_d` is not applied"],
+            &["line 5", "`disp` is not applied"],
         ),
         (
             "a material defined twice",
@@ -338,6 +338,9 @@ fn hostile_material_libraries_get_located_messages() {
     std::fs::write(d.join("normal.png"), normal.to_png().unwrap()).unwrap();
     let height = phongc_image::Rgba8Image::filled(4, 4, [90, 90, 90, 255]);
     std::fs::write(d.join("height.png"), height.to_png().unwrap()).unwrap();
+    let mut cutout = phongc_image::Rgba8Image::filled(4, 4, [255, 255, 255, 255]);
+    cutout.set(2, 2, [255, 255, 255, 0]);
+    std::fs::write(d.join("cutout.png"), cutout.to_png().unwrap()).unwrap();
     // The normal map is applied as one (and said to be); the height map as a bump map,
     // `-bm` its scale, without a word.
     let says = "names a tangent-space normal map, not a height map (its mean colour is near (0.5, 0.5, 1)); it is applied as `norm`";
@@ -374,19 +377,40 @@ fn hostile_material_libraries_get_located_messages() {
         !found.iter().any(|(_, m, _)| m.contains("norm")),
         "{found:#?}"
     );
+    // So are `map_Ns` (times `Ns`) and `map_d` (times `d`; an image with transparency
+    // holds it in its alpha).
+    let found = check_asset(
+        d,
+        TWO_PARTS,
+        format!("{good}Ns 50\nmap_Ns height.png\nd 0.8\nmap_d cutout.png\n").as_bytes(),
+        "",
+    );
+    assert!(
+        !found
+            .iter()
+            .any(|(_, m, _)| m.contains("map_Ns") || m.contains("map_d")),
+        "{found:#?}"
+    );
     std::fs::write(
         d.join("normal_mapped.mtl"),
-        format!("{good}norm normal.png\n"),
+        format!(
+            "{good}Ns 50\nnorm normal.png\nmap_Ns height.png\nd 0.8\nmap_d cutout.png\nnewmtl bumpy\nbump -bm 0.5 height.png\n"
+        ),
     )
     .unwrap();
     let imported = phongc::import_mtl(&d.join("normal_mapped.mtl")).expect("imports");
-    assert!(
-        imported
-            .text
-            .contains("normal = normal_map(\"normal.png\")"),
-        "{}",
-        imported.text
-    );
+    for written in [
+        "normal = normal_map(\"normal.png\")",
+        "shininess = 50.0 * texture(\"height.png\")",
+        "alpha = 0.8 * texture(\"cutout.png\")",
+        "bump = bump_map(\"height.png\", 0.5)",
+    ] {
+        assert!(
+            imported.text.contains(written),
+            "`{written}` in:\n{}",
+            imported.text
+        );
+    }
     // A colour map on a mesh without `vt` would show one colour: a W0004 says so.
     let obj = TWO_PARTS
         .lines()

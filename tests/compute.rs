@@ -43,6 +43,7 @@ fn material(name: &str, specular: f64, shininess: f64, emissive: f64) -> Materia
         normal_map: None,
         shininess_map: None,
         bump_map: None,
+        alpha_map: None,
     }
 }
 

@@ -365,3 +365,64 @@ fn a_ramp_height_map_tilts_the_normal_by_its_slope() {
     let check = phongc_render::cross_check(&gpu, &bumped, SIZE, SIZE).expect("renders");
     assert!(check.failures().is_empty(), "{:?}", check.failures());
 }
+
+/// An opacity map (`alpha = texture(…)`, MTL's `map_d`): each half of a two-valued map
+/// blends as the constant alpha of that value does.
+#[test]
+fn an_opacity_map_blends_as_its_constant_alpha_does() {
+    let gpu = gpu();
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    // Left half opaque, right half alpha 128.
+    let mut map = Rgba8Image::filled(64, 64, [255, 255, 255, 255]);
+    for y in 0..64 {
+        for x in 32..64 {
+            map.set(x, y, [255, 255, 255, 128]);
+        }
+    }
+    write_png(&dir.path().join("d.png"), &map);
+    std::fs::write(dir.path().join("flat.obj"), quad_obj([0.0, 0.0, 1.0])).unwrap();
+    let program = format!(
+        "material glass {{ diffuse = rgb(0.2, 0.5, 0.9); specular = rgb(0.3, 0.3, 0.3); shininess = 20 }}\n\
+         material mapped : glass {{ alpha = texture(\"d.png\") }}\n\
+         material half : glass {{ alpha = {} }}\n\
+         material wall {{ diffuse = rgb(0.9, 0.4, 0.1) }}\n\
+         scene mapped {{ {STAGE} object back {{ mesh = plane; material = wall; scale = 3; translate = (0, 0, -0.5) }}\n\
+             object q {{ mesh = \"flat.obj\"; material = mapped; model = phong }} }}\n\
+         scene opaque {{ {STAGE} object back {{ mesh = plane; material = wall; scale = 3; translate = (0, 0, -0.5) }}\n\
+             object q {{ mesh = \"flat.obj\"; material = glass; model = phong }} }}\n\
+         scene half {{ {STAGE} object back {{ mesh = plane; material = wall; scale = 3; translate = (0, 0, -0.5) }}\n\
+             object q {{ mesh = \"flat.obj\"; material = half; model = phong }} }}\n",
+        128.0 / 255.0
+    );
+    let scene = |name| scene_in(dir.path(), program.clone(), name);
+    let (mapped, opaque, half) = (
+        gpu_image(&gpu, &scene("mapped"), SIZE),
+        gpu_image(&gpu, &scene("opaque"), SIZE),
+        gpu_image(&gpu, &scene("half"), SIZE),
+    );
+    let columns = |range: std::ops::Range<u32>| -> Vec<bool> {
+        (0..SIZE * SIZE)
+            .map(|p| range.contains(&(p % SIZE)))
+            .collect()
+    };
+    let (left, right) = (columns(20..56), columns(72..108));
+    let l = phongc_image::compare(&mapped, &opaque, &left);
+    let r = phongc_image::compare(&mapped, &half, &right);
+    println!(
+        "opaque half: {} levels; translucent half: {} levels",
+        l.max_abs, r.max_abs
+    );
+    assert!(
+        l.max_abs <= 1 && r.max_abs <= 1,
+        "{} {}",
+        l.max_abs,
+        r.max_abs
+    );
+    assert!(
+        phongc_image::compare(&opaque, &half, &right).max_abs > 10,
+        "the halves differ"
+    );
+    // And the reference composites the map the same way.
+    let check = phongc_render::cross_check(&gpu, &scene("mapped"), SIZE, SIZE).expect("renders");
+    assert!(check.failures().is_empty(), "{:?}", check.failures());
+}

@@ -133,6 +133,7 @@ fn scenes(case: &Case, rng: &mut XorShift) -> (Scene, Scene) {
             normal_map: None,
             shininess_map: None,
             bump_map: None,
+            alpha_map: None,
         };
         Scene {
             name: "stress".into(),

@@ -70,6 +70,7 @@ fn scene(centre: DVec3, shininess: f64) -> Scene {
                 normal_map: None,
                 shininess_map: None,
                 bump_map: None,
+                alpha_map: None,
             },
             model: Model::Phong,
             specular: SpecularForm::Reflect,

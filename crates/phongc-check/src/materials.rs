@@ -1,6 +1,6 @@
 //! Material definitions and inheritance.
 
-use crate::program::{BumpMap, Coefficient, DataMap, Material};
+use crate::program::{AlphaChannel, AlphaMap, BumpMap, Coefficient, DataMap, Material};
 use crate::props::Props;
 use crate::value::Evaluator;
 use phongc_front::ast::{Block, Ident};
@@ -40,6 +40,8 @@ struct Own {
     alpha: Option<f64>,
     normal_map: Option<DataMap>,
     bump_map: Option<BumpMap>,
+    /// Set with `alpha`: its map, or none for a number.
+    alpha_map: Option<Option<AlphaMap>>,
     /// Set with `shininess`: its map, or none for a number.
     shininess_map: Option<Option<DataMap>>,
 }
@@ -367,6 +369,7 @@ fn own_properties(def: &MaterialBlock<'_>, diagnostics: &mut Vec<Diagnostic>) ->
         normal_map: props.get("normal").and_then(|e| eval.normal_map(e)),
         shininess_map: None,
         bump_map: props.get("bump").and_then(|e| eval.bump_map(e)),
+        alpha_map: None,
     };
     if let (Some(_), Some(_), Some(bump)) = (&own.normal_map, &own.bump_map, props.get("bump")) {
         eval.diagnostics.push(
@@ -380,10 +383,14 @@ fn own_properties(def: &MaterialBlock<'_>, diagnostics: &mut Vec<Diagnostic>) ->
         );
     }
     if let Some(expr) = props.get("alpha")
-        && let Some(a) = eval.number(expr)
+        && let Some((a, map)) = eval.number_or_map(expr)
     {
         if (0.0..=1.0).contains(&a) {
             own.alpha = Some(a);
+            own.alpha_map = Some(map.map(|map| AlphaMap {
+                map,
+                channel: AlphaChannel::Alpha,
+            }));
         } else {
             eval.diagnostics.push(
                 Diagnostic::new(
@@ -397,7 +404,7 @@ fn own_properties(def: &MaterialBlock<'_>, diagnostics: &mut Vec<Diagnostic>) ->
         }
     }
     if let Some(expr) = props.get("shininess")
-        && let Some((n, map)) = eval.shininess(expr)
+        && let Some((n, map)) = eval.number_or_map(expr)
     {
         own.shininess_map = Some(map);
         if n < 0.0 {
@@ -479,5 +486,9 @@ fn apply(def: &MaterialBlock<'_>, own: &Own, base: Option<&Material>) -> Materia
             .bump_map
             .clone()
             .or(base.and_then(|b| b.bump_map.clone())),
+        alpha_map: own
+            .alpha_map
+            .clone()
+            .unwrap_or(base.and_then(|b| b.alpha_map.clone())),
     }
 }

@@ -283,6 +283,7 @@ fn default_material(name: &str) -> Material {
         normal_map: None,
         shininess_map: None,
         bump_map: None,
+        alpha_map: None,
     }
 }
 
@@ -453,6 +454,7 @@ fn convert(
         normal_map: None,
         shininess_map: None,
         bump_map: None,
+        alpha_map: None,
     };
     let mut ok = true;
     for map in &m.maps {
@@ -469,6 +471,7 @@ fn convert(
             MapKind::Specular if ks != [0.0; 3] => Some((Slot::Specular, ks)),
             MapKind::Normal => Some((Slot::Normal, [1.0; 3])),
             MapKind::Shininess => Some((Slot::Shininess, [1.0; 3])),
+            MapKind::Dissolve => Some((Slot::Dissolve, [1.0; 3])),
             MapKind::Bump if bump_as_normal => Some((Slot::Normal, [1.0; 3])),
             MapKind::Bump => Some((Slot::Bump, [1.0; 3])),
             _ => None,
@@ -488,7 +491,7 @@ fn convert(
             warn(
                 eval,
                 format!(
-                    "{}: `{}` is not applied (phongc reads the Kd, Ka, Ke, Ks and Ns maps, and normal and bump maps)",
+                    "{}: `{}` is not applied (phongc reads the Kd, Ka, Ke, Ks, Ns and d maps, and normal and bump maps)",
                     at(map.line),
                     map.kind.keyword()
                 ),
@@ -581,6 +584,24 @@ fn convert(
                 });
                 continue;
             }
+            // MTL multiplies the map by `d`. An image with transparency holds it in its
+            // alpha; a grey mask (no alpha) in its colour.
+            Slot::Dissolve => {
+                let transparent = phongc_mesh::texture::load_texture(&path)
+                    .is_ok_and(|t| t.texels.iter().any(|t| t[3] < 255));
+                material.alpha_map = Some(crate::program::AlphaMap {
+                    map: crate::program::DataMap {
+                        path: path.into(),
+                        addressing,
+                    },
+                    channel: if transparent {
+                        crate::program::AlphaChannel::Alpha
+                    } else {
+                        crate::program::AlphaChannel::Red
+                    },
+                });
+                continue;
+            }
             // MTL multiplies the map by `Ns`.
             Slot::Shininess => {
                 material.shininess_map = Some(crate::program::DataMap {
@@ -609,6 +630,7 @@ enum Slot {
     Normal,
     Shininess,
     Bump,
+    Dissolve,
 }
 
 /// The alpha of `m`: `d`, else 1 − `Tr`; a `Tr` that would make the material invisible
@@ -735,12 +757,23 @@ pub fn import_mtl(path: &Path) -> Result<Imported, MtlError> {
                 t.scale[0], t.scale[1], t.offset[0], t.offset[1]
             ));
         }
-        let normal = material.normal_map.as_ref().map_or(String::new(), |n| {
+        let mut normal = material.normal_map.as_ref().map_or(String::new(), |n| {
             format!(
                 "    normal = normal_map({})\n",
                 file(&n.path, &n.addressing)
             )
         });
+        if let Some(b) = &material.bump_map {
+            normal.push_str(&format!(
+                "    bump = bump_map({}, {:?}{})\n",
+                file(&b.map.path, &crate::program::Addressing::Repeat),
+                b.scale,
+                match b.map.addressing {
+                    crate::program::Addressing::Repeat => "",
+                    crate::program::Addressing::ClampToEdge => ", clamp",
+                }
+            ));
+        }
         let shininess = match &material.shininess_map {
             Some(map) => format!(
                 "{:?} * texture({})",
@@ -749,13 +782,27 @@ pub fn import_mtl(path: &Path) -> Result<Imported, MtlError> {
             ),
             None => format!("{:?}", material.shininess),
         };
+        let alpha = match &material.alpha_map {
+            Some(a) if a.channel == crate::program::AlphaChannel::Alpha => format!(
+                "{:?} * texture({})",
+                material.alpha,
+                file(&a.map.path, &a.map.addressing)
+            ),
+            Some(a) => {
+                text.push_str(&format!(
+                    "// its map_d `{}` is a grey mask (no alpha channel), which `alpha = texture(…)` does not read: not imported\n",
+                    a.map.path.display()
+                ));
+                format!("{:?}", material.alpha)
+            }
+            None => format!("{:?}", material.alpha),
+        };
         text.push_str(&format!(
-            "material {name} {{\n    emissive = {}\n    ambient = {}\n    diffuse = {}\n    specular = {}\n    shininess = {shininess}\n    alpha = {:?}\n{normal}}}\n",
+            "material {name} {{\n    emissive = {}\n    ambient = {}\n    diffuse = {}\n    specular = {}\n    shininess = {shininess}\n    alpha = {alpha}\n{normal}}}\n",
             coefficient(&material.emissive),
             coefficient(&material.ambient),
             coefficient(&material.diffuse),
             coefficient(&material.specular),
-            material.alpha,
         ));
     }
     Ok(Imported {

@@ -105,9 +105,30 @@ pub struct Material {
     pub normal_map: Option<DataMap>,
     /// The height map that perturbs the shading normal where there is no normal map.
     pub bump_map: Option<BumpMap>,
+    /// The map the opacity is read from, if any: alpha = `alpha` × its channel (MTL's
+    /// `map_d`, multiplied by `d`). Per-pixel models only.
+    pub alpha_map: Option<AlphaMap>,
     /// The map n is read from, if any: n = `shininess` × its red channel (linear; MTL's
     /// `map_Ns`, multiplied by `Ns`).
     pub shininess_map: Option<DataMap>,
+}
+
+/// An opacity map (SPEC §9, MTL's `map_d`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct AlphaMap {
+    /// The image, read linearly.
+    pub map: DataMap,
+    /// Which channel holds the opacity.
+    pub channel: AlphaChannel,
+}
+
+/// The channel of an opacity map.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum AlphaChannel {
+    /// The image's alpha (`alpha = texture(…)`; an MTL `map_d` image with transparency).
+    Alpha,
+    /// Its red channel: a grey mask without an alpha channel (MTL's scalar `map_d`).
+    Red,
 }
 
 /// A height map (SPEC §9, MTL's `bump` with `-bm`): its red channel, linear, is a height
@@ -502,9 +523,18 @@ pub fn object_shader_name(scene: &str, object: &str) -> String {
 
 impl Object {
     /// Whether it is drawn blended, after the opaque objects: a material (front or back)
-    /// with alpha below 1.
+    /// with alpha below 1, or an opacity map drawn.
     pub fn is_translucent(&self) -> bool {
-        self.material.alpha < 1.0 || self.back_material.as_ref().is_some_and(|m| m.alpha < 1.0)
+        self.alpha_mapped()
+            || self.material.alpha < 1.0
+            || self.back_material.as_ref().is_some_and(|m| m.alpha < 1.0)
+    }
+
+    /// Whether its (front) material's opacity map is drawn: by a per-pixel model (flat
+    /// and Gouraud shaders have no UV in their fragment stage), for both faces.
+    pub fn alpha_mapped(&self) -> bool {
+        matches!(self.model, Model::Phong | Model::Blinn | Model::Unlit)
+            && self.material.alpha_map.is_some()
     }
 
     /// Its materials, front first, then the back one where it has one.
@@ -517,6 +547,7 @@ impl Object {
         self.materials().any(|m| {
             m.normal_map.is_some()
                 || m.bump_map.is_some()
+                || m.alpha_map.is_some()
                 || m.shininess_map.is_some()
                 || m.coefficients()
                     .into_iter()

@@ -398,9 +398,9 @@ impl Evaluator<'_> {
         Some(crate::program::BumpMap { map, scale: scale? })
     }
 
-    /// A shininess: a number, or a number times `texture("ns.png")` (n read from the map's
-    /// red channel, linear, times the number).
-    pub fn shininess(&mut self, expr: &Expr) -> Option<(f64, Option<crate::program::DataMap>)> {
+    /// A number, or a number times `texture("m.png")` (a data map read linearly, times
+    /// the number): a shininess, an alpha.
+    pub fn number_or_map(&mut self, expr: &Expr) -> Option<(f64, Option<crate::program::DataMap>)> {
         match self.value(expr)? {
             Value::Number(n) => Some((n, None)),
             Value::Texture((path, addressing), [a, b, c]) if a == b && b == c => {
@@ -413,7 +413,7 @@ impl Evaluator<'_> {
                         other.describe(),
                         expr,
                     )
-                    .with_help("e.g. shininess = 32, or shininess = 64 * texture(\"ns.png\")");
+                    .with_help("e.g. 32, or 64 * texture(\"map.png\")");
                 self.diagnostics.push(d);
                 None
             }

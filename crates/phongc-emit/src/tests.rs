@@ -17,6 +17,7 @@ pub(crate) fn ruby() -> Material {
         normal_map: None,
         shininess_map: None,
         bump_map: None,
+        alpha_map: None,
     }
 }
 

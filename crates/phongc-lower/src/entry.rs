@@ -312,6 +312,23 @@ pub(crate) fn fragment(
             }
         }
     };
+    // An opacity map multiplies it, read at the fragment's UV (a per-pixel model's).
+    let alpha = match (plan.evaluation().alpha_map, &plan.evaluation().stage) {
+        (Some(map), StageWiring::Fragment { arguments, .. }) => {
+            let uv = read_varying(&mut f, input, arguments[map.read.uv.index()].1);
+            let (texture, sampler) = (cx.binding(map.read.texture), cx.binding(map.read.sampler));
+            let level = crate::terms::Level::Implicit;
+            let texel = crate::terms::sample_rgba(&mut f, texture, sampler, uv, level);
+            let channel = match map.channel {
+                phongc_plan::AlphaChannel::Alpha => 3,
+                phongc_plan::AlphaChannel::Red => 0,
+            };
+            let opacity = f.component(texel, channel);
+            let opacity = f.name(opacity, "map_opacity");
+            f.mul(alpha, opacity)
+        }
+        _ => alpha,
+    };
     let rgba = f.compose(t.vec4, vec![color, alpha]);
     let function = f.finish_returning(rgba);
     add_entry(cx, FRAGMENT_ENTRY, ShaderStage::Fragment, function);

@@ -186,6 +186,18 @@ pub(crate) fn sample_rgb(
     uv: Expr,
     level: Level,
 ) -> Expr {
+    let rgba = sample_rgba(f, texture, sampler, uv, level);
+    f.xyz(rgba)
+}
+
+/// [`sample_rgb`] with the alpha.
+pub(crate) fn sample_rgba(
+    f: &mut FunctionBuilder,
+    texture: Handle<naga::GlobalVariable>,
+    sampler: Handle<naga::GlobalVariable>,
+    uv: Expr,
+    level: Level,
+) -> Expr {
     let image = f.global(texture);
     let sampler = f.global(sampler);
     let level = match level {
@@ -193,7 +205,7 @@ pub(crate) fn sample_rgb(
         Level::Zero => naga::SampleLevel::Exact(f.float(0.0)),
         Level::Gradient(x, y) => naga::SampleLevel::Gradient { x, y },
     };
-    let rgba = f.append(Expression::ImageSample {
+    f.append(Expression::ImageSample {
         image,
         sampler,
         gather: None,
@@ -203,8 +215,7 @@ pub(crate) fn sample_rgb(
         level,
         depth_ref: None,
         clamp_to_edge: false,
-    });
-    f.xyz(rgba)
+    })
 }
 
 /// xᵐ for m = round(n) ≥ 1 (ties to even, as WGSL rounds) by repeated squaring: ⌊log₂ m⌋ squarings and one

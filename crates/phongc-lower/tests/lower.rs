@@ -31,6 +31,7 @@ fn shader(
             normal_map: None,
             shininess_map: None,
             bump_map: None,
+            alpha_map: None,
         }),
         model,
         specular,

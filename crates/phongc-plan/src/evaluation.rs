@@ -386,6 +386,17 @@ pub struct Evaluation {
     /// Two-sided lighting: `shade` takes whether the face is a front face, and lights
     /// a back face with N negated.
     pub two_sided: Option<BackEvaluation>,
+    /// The opacity map the fragment stage multiplies the output alpha by, if any.
+    pub alpha_map: Option<AlphaMapRead>,
+}
+
+/// An opacity map read: the texel's channel at the fragment's UV.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct AlphaMapRead {
+    /// The map, at the UV argument.
+    pub read: TextureRead,
+    /// Which channel.
+    pub channel: crate::AlphaChannel,
 }
 
 /// How a two-sided shader lights back faces.
@@ -481,6 +492,10 @@ pub(crate) fn wire(plan: &Equation) -> (Interface, Evaluation) {
             specular: b.specular.map(|s| w.specular(s)),
         }),
     });
+    let alpha_map = plan.alpha_map().map(|a| AlphaMapRead {
+        read: w.texture(TextureSlot::Alpha, a.addressing),
+        channel: a.channel,
+    });
     let stage = w.stage();
     let evaluation = Evaluation {
         position,
@@ -491,6 +506,7 @@ pub(crate) fn wire(plan: &Equation) -> (Interface, Evaluation) {
         unlit,
         lit,
         two_sided,
+        alpha_map,
     };
     (w.interface.finish(), evaluation)
 }

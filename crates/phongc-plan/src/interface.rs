@@ -26,6 +26,8 @@ pub const SPECULAR_TEXTURE_BINDING: u32 = 11;
 pub const NORMAL_TEXTURE_BINDING: u32 = 13;
 /// The shininess map (`texture_2d<f32>`, linear texels: bound as `Rgba16Float`).
 pub const SHININESS_TEXTURE_BINDING: u32 = 14;
+/// The opacity map (`texture_2d<f32>`, linear texels: bound as `Rgba16Float`).
+pub const ALPHA_TEXTURE_BINDING: u32 = 15;
 /// The run-time light records' binding (a dynamic shader's).
 pub const LIGHT_RECORDS_BINDING: u32 = 6;
 /// The run-time light lists' binding: per-cluster (per-pixel models) or per-object

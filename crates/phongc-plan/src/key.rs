@@ -99,8 +99,15 @@ pub(crate) fn variant_key(plan: &LightingPlan) -> String {
             let _ = write!(out, "/height={:08x}", scale.to_bits());
         }
     }
-    if let Some(crate::Alpha { front, back }) = alpha {
+    if let Some(crate::Alpha { front, back, map }) = alpha {
         let _ = write!(out, ";alpha={:08x}/{:08x}", front.to_bits(), back.to_bits());
+        if let Some(crate::AlphaMapTerm {
+            addressing,
+            channel,
+        }) = map
+        {
+            let _ = write!(out, "/map/{addressing:?}/{channel:?}");
+        }
     }
     if let Some(TwoSided { back }) = two_sided {
         out.push_str(";two_sided");

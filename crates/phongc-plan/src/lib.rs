@@ -17,25 +17,27 @@ pub mod layout;
 pub mod uber;
 
 pub use evaluation::{
-    AmbientTerm, ArgumentRef, BackEvaluation, BackSources, ClipTransform, DynamicLights,
-    Evaluation, ExponentSource, LightColorRefs, LightEvaluation, LightSelection, LitEvaluation,
-    NormalMapRead, ShadeInput, Source, SpecularEvaluation, SpotCone, StageWiring, TextureRead,
-    VertexValue, View,
+    AlphaMapRead, AmbientTerm, ArgumentRef, BackEvaluation, BackSources, ClipTransform,
+    DynamicLights, Evaluation, ExponentSource, LightColorRefs, LightEvaluation, LightSelection,
+    LitEvaluation, NormalMapRead, ShadeInput, Source, SpecularEvaluation, SpotCone, StageWiring,
+    TextureRead, VertexValue, View,
 };
 pub use fields::{CameraField, Field, LightField, LightRecordField, LightsField, MaterialField};
 pub use handles::{BindingRef, InputRef, MemberRef, VaryingRef};
 pub use interface::{
-    AMBIENT_TEXTURE_BINDING, Binding, BindingKind, CAMERA_BINDING, CLAMP_SAMPLER_BINDING,
-    DIFFUSE_TEXTURE_BINDING, EMISSIVE_TEXTURE_BINDING, GROUP, Interface, LIGHT_LISTS_BINDING,
-    LIGHT_RECORDS_BINDING, LIGHTS_BINDING, MATERIAL_BINDING, NORMAL_TEXTURE_BINDING, RecordStorage,
-    SAMPLER_BINDING, SHININESS_TEXTURE_BINDING, SPECULAR_TEXTURE_BINDING, UNIFORM_RECORD_CAPACITY,
-    Varying, VaryingInterpolation, VaryingValue, VertexAttribute, VertexFormat, VertexInput,
-    light_record_layout,
+    ALPHA_TEXTURE_BINDING, AMBIENT_TEXTURE_BINDING, Binding, BindingKind, CAMERA_BINDING,
+    CLAMP_SAMPLER_BINDING, DIFFUSE_TEXTURE_BINDING, EMISSIVE_TEXTURE_BINDING, GROUP, Interface,
+    LIGHT_LISTS_BINDING, LIGHT_RECORDS_BINDING, LIGHTS_BINDING, MATERIAL_BINDING,
+    NORMAL_TEXTURE_BINDING, RecordStorage, SAMPLER_BINDING, SHININESS_TEXTURE_BINDING,
+    SPECULAR_TEXTURE_BINDING, UNIFORM_RECORD_CAPACITY, Varying, VaryingInterpolation, VaryingValue,
+    VertexAttribute, VertexFormat, VertexInput, light_record_layout,
 };
 pub use layout::{Member, MemberType, StructLayout};
 pub use phongc_host::texture::Encoding;
 
-pub use phongc_check::{Addressing, LightColorForm, LightKind, PowerForm, SpecularForm, Viewer};
+pub use phongc_check::{
+    Addressing, AlphaChannel, LightColorForm, LightKind, PowerForm, SpecularForm, Viewer,
+};
 use phongc_check::{Coefficient as CheckedCoefficient, LightSet, Model, Shader};
 
 /// The lights an equation sums over.
@@ -100,6 +102,8 @@ pub enum TextureSlot {
     Normal,
     /// The shininess map: a data texture, as the normal map is.
     Shininess,
+    /// The opacity map: a data texture too.
+    Alpha,
 }
 
 impl TextureSlot {
@@ -112,13 +116,14 @@ impl TextureSlot {
             TextureSlot::Specular => "specular_texture",
             TextureSlot::Normal => "normal_texture",
             TextureSlot::Shininess => "shininess_texture",
+            TextureSlot::Alpha => "alpha_texture",
         }
     }
 
     /// How its texels are encoded: colour maps in sRGB, the normal map linearly.
     pub fn encoding(self) -> Encoding {
         match self {
-            TextureSlot::Normal | TextureSlot::Shininess => Encoding::Linear,
+            TextureSlot::Normal | TextureSlot::Shininess | TextureSlot::Alpha => Encoding::Linear,
             _ => Encoding::Srgb,
         }
     }
@@ -145,6 +150,7 @@ impl TextureSlot {
                 return material.normal_map.as_ref().or(bump).map(|n| &*n.path);
             }
             TextureSlot::Shininess => return material.shininess_map.as_ref().map(|n| &*n.path),
+            TextureSlot::Alpha => return material.alpha_map.as_ref().map(|a| &*a.map.path),
         };
         match coefficient {
             CheckedCoefficient::Texture { path, .. } => Some(path),
@@ -161,6 +167,7 @@ impl TextureSlot {
             TextureSlot::Specular => interface::SPECULAR_TEXTURE_BINDING,
             TextureSlot::Normal => interface::NORMAL_TEXTURE_BINDING,
             TextureSlot::Shininess => interface::SHININESS_TEXTURE_BINDING,
+            TextureSlot::Alpha => interface::ALPHA_TEXTURE_BINDING,
         }
     }
 }
@@ -278,6 +285,17 @@ pub struct Alpha {
     pub front: f32,
     /// A back face's (a two-sided shader's back material's; else the front's).
     pub back: f32,
+    /// The opacity map both faces' alpha is multiplied by, if any.
+    pub map: Option<AlphaMapTerm>,
+}
+
+/// An opacity map: its addressing and the channel that holds the opacity.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct AlphaMapTerm {
+    /// What a UV outside [0, 1] samples.
+    pub addressing: Addressing,
+    /// Alpha or red.
+    pub channel: AlphaChannel,
 }
 
 /// Two-sided lighting (GL_LIGHT_MODEL_TWO_SIDE): back faces are drawn and lit with N
@@ -464,6 +482,7 @@ impl Equation {
             .collect();
         slots.extend(self.normal_map.map(|_| TextureSlot::Normal));
         slots.extend(self.shininess_maps().map(|_| TextureSlot::Shininess));
+        slots.extend(self.alpha_map().map(|_| TextureSlot::Alpha));
         slots.sort_by_key(|s| s.binding());
         slots.dedup();
         slots
@@ -479,10 +498,16 @@ impl Equation {
             })
             .chain(self.normal_map.map(|m| m.addressing))
             .chain(self.shininess_maps())
+            .chain(self.alpha_map().map(|a| a.addressing))
             .collect();
         samplers.sort_by_key(|a| *a != Addressing::Repeat);
         samplers.dedup();
         samplers
+    }
+
+    /// The opacity map, if any.
+    pub fn alpha_map(&self) -> Option<AlphaMapTerm> {
+        self.alpha.and_then(|a| a.map)
     }
 
     /// The addressing of each face's shininess map.
@@ -614,7 +639,17 @@ fn alpha(shader: &Shader) -> Option<Alpha> {
         (Some(m), true) => m.alpha as f32,
         _ => front,
     };
-    (front < 1.0 || back < 1.0).then_some(Alpha { front, back })
+    // A per-vertex model has no UV in its fragment stage: its map is not drawn.
+    let map = shader
+        .material
+        .as_ref()
+        .and_then(|m| m.alpha_map.as_ref())
+        .filter(|_| matches!(shader.model, Model::Phong | Model::Blinn | Model::Unlit))
+        .map(|a| AlphaMapTerm {
+            addressing: a.map.addressing,
+            channel: a.channel,
+        });
+    (front < 1.0 || back < 1.0 || map.is_some()).then_some(Alpha { front, back, map })
 }
 
 /// Plans a checked shader; dynamic lights are read from a storage buffer (WGSL, SPIR-V,

@@ -38,6 +38,7 @@ fn matte() -> Material {
         normal_map: None,
         shininess_map: None,
         bump_map: None,
+        alpha_map: None,
     }
 }
 

@@ -313,6 +313,7 @@ mod tests {
             normal_map: None,
             shininess_map: None,
             bump_map: None,
+            alpha_map: None,
         }
     }
 

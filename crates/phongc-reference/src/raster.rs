@@ -6,7 +6,9 @@
 use crate::coverage::{BACKGROUND, Coverage, Drawable, rasterize};
 use crate::lighting::mapped_normal;
 use crate::lighting::{Environment, SurfacePoint, shade, shade_object, shade_parts};
-use crate::sampling::{Chain, Footprint, Pick, Textures, lod_candidates, sample_at_lod};
+use crate::sampling::{
+    Chain, Footprint, Pick, Textures, lod_candidates, sample_at_lod, sample_mipmapped, texel_alpha,
+};
 use glam::{DMat3, DMat4, DVec2, DVec3};
 use phongc_check::{Model, Object, Scene};
 use phongc_scene::{
@@ -77,6 +79,23 @@ impl ObjectGeometry {
             b += weights[k] * sign * normal.cross(tangent);
         }
         [linear * t, linear * b]
+    }
+}
+
+impl ObjectGeometry {
+    /// The UV at pixel `p` of `coverage` (which shows this object there) and over its
+    /// 2 × 2 quad.
+    fn uv_at(&self, coverage: &Coverage, p: usize) -> (DVec2, Footprint) {
+        let t = coverage.triangle[p] as usize;
+        let tri = [0, 1, 2].map(|k| self.mesh.indices[3 * t + k] as usize);
+        let uv = |i: usize| glam::Vec2::from(self.mesh.uvs[tri[i]]).as_dvec2();
+        let at = |w: DVec3| w.x * uv(0) + w.y * uv(1) + w.z * uv(2);
+        (
+            at(coverage.weights[p]),
+            Footprint {
+                quad: coverage.quad_weights[p].map(at),
+            },
+        )
     }
 }
 
@@ -162,10 +181,17 @@ pub fn render(scene: &Scene, width: u32, height: u32) -> Result<Frame, RenderErr
         ill_conditioned: coverage.ill_conditioned,
         lod_undecided: Vec::new(),
     };
+    let textures = Textures::for_scene(scene)?;
     for t in (0..scene.objects.len()).filter(|&i| translucent(i)) {
         let layer = rasterize_some(scene, &geometry, (width, height), |i| i == t);
         let shaded = shade_scene_marked(scene, &geometry, &layer)?;
         let object = &scene.objects[t];
+        let opacity_map = object
+            .material
+            .alpha_map
+            .as_ref()
+            .filter(|_| object.alpha_mapped())
+            .and_then(|a| Some((textures.get(&a.map.path, Encoding::Linear)?, a)));
         for p in 0..color.len() {
             if layer.object[p] == BACKGROUND || layer.depth[p] >= opaque_depth[p] {
                 continue;
@@ -174,9 +200,30 @@ pub fn render(scene: &Scene, width: u32, height: u32) -> Result<Frame, RenderErr
                 (true, Some(back)) => back,
                 _ => &object.material,
             };
-            let alpha = material.alpha;
-            color[p] = shaded.color[p] * alpha + color[p] * (1.0 - alpha);
-            lod_undecided[p] |= shaded.lod_undecided[p];
+            // SPEC §9: an opacity map multiplies both faces' alpha, sampled at the pixel
+            // as a colour map is; the LOD choices bound it.
+            let opacity = |pick| match opacity_map {
+                None => 1.0,
+                Some((chain, map)) => {
+                    let (uv, footprint) = geometry.objects[t].uv_at(&layer, p);
+                    let texel =
+                        sample_mipmapped(chain, uv, map.map.addressing, Some(&footprint), pick);
+                    match map.channel {
+                        phongc_check::AlphaChannel::Alpha => {
+                            texel_alpha(chain, uv, map.map.addressing, &footprint, pick)
+                        }
+                        phongc_check::AlphaChannel::Red => texel.x,
+                    }
+                }
+            };
+            let alpha = material.alpha * opacity(Pick::Middle);
+            let blend = |alpha: f64| shaded.color[p] * alpha + color[p] * (1.0 - alpha);
+            let spread = (blend(material.alpha * opacity(Pick::Highest))
+                - blend(material.alpha * opacity(Pick::Lowest)))
+            .abs()
+            .max_element();
+            color[p] = blend(alpha);
+            lod_undecided[p] |= shaded.lod_undecided[p] || spread > LOD_DECIDED;
             if layer.depth[p] < front_most[p] {
                 front_most[p] = layer.depth[p];
                 frame.object[p] = layer.object[p];

@@ -13,7 +13,7 @@
 //! (both match it within a level): allowing the whole range would leave half the pixels
 //! of a minified map undecided.
 
-use glam::{DVec2, DVec3};
+use glam::{DVec2, DVec3, DVec4};
 use phongc_check::{Addressing, Coefficient, Scene};
 use phongc_scene::{Encoding, Texture, TextureError, load_texture, mip_chain};
 use std::collections::HashMap;
@@ -55,7 +55,12 @@ impl Textures {
                 .materials()
                 .flat_map(|m| {
                     let bump = m.bump_map.as_ref().map(|b| &b.map);
-                    m.normal_map.iter().chain(&m.shininess_map).chain(bump)
+                    let alpha = m.alpha_map.as_ref().map(|a| &a.map);
+                    m.normal_map
+                        .iter()
+                        .chain(&m.shininess_map)
+                        .chain(bump)
+                        .chain(alpha)
                 })
                 .map(|n| (&*n.path, Encoding::Linear));
             for (path, encoding) in colour_maps.chain(data_maps) {
@@ -125,26 +130,36 @@ fn srgb_to_linear(encoded: u8) -> f64 {
     }
 }
 
-fn texel(texture: &Texture, x: i64, y: i64, addressing: Addressing, encoding: Encoding) -> DVec3 {
+fn texel(texture: &Texture, x: i64, y: i64, addressing: Addressing, encoding: Encoding) -> DVec4 {
     let (w, h) = (i64::from(texture.width), i64::from(texture.height));
     let (x, y) = match addressing {
         Addressing::Repeat => (x.rem_euclid(w), y.rem_euclid(h)),
         Addressing::ClampToEdge => (x.clamp(0, w - 1), y.clamp(0, h - 1)),
     };
-    let [r, g, b, _] = texture.texels[(y * w + x) as usize];
+    let [r, g, b, a] = texture.texels[(y * w + x) as usize];
     // A data map is uploaded as half floats (`half_float_texels`): its texels are those.
     let decode = |c: u8| match encoding {
         Encoding::Srgb => srgb_to_linear(c),
         Encoding::Linear => f64::from(half::f16::from_f32(f32::from(c) / 255.0).to_f32()),
     };
-    DVec3::new(decode(r), decode(g), decode(b))
+    // Alpha is linear in either encoding.
+    let alpha = match encoding {
+        Encoding::Srgb => f64::from(a) / 255.0,
+        Encoding::Linear => decode(a),
+    };
+    DVec4::new(decode(r), decode(g), decode(b), alpha)
 }
 
 /// The RGB of one level at `uv`, bilinear, outside [0, 1] repeating or clamped to the
 /// edge texels; black for a UV that is not finite.
 pub fn sample(texture: &Texture, uv: DVec2, addressing: Addressing, encoding: Encoding) -> DVec3 {
+    sample_rgba(texture, uv, addressing, encoding).truncate()
+}
+
+/// [`sample`] with the alpha.
+fn sample_rgba(texture: &Texture, uv: DVec2, addressing: Addressing, encoding: Encoding) -> DVec4 {
     if !uv.is_finite() {
-        return DVec3::ZERO;
+        return DVec4::ZERO;
     }
     let size = DVec2::new(f64::from(texture.width), f64::from(texture.height));
     let at = match addressing {
@@ -165,12 +180,12 @@ pub fn sample(texture: &Texture, uv: DVec2, addressing: Addressing, encoding: En
 
 /// The chain sampled at level of detail `lod`: level 0 at or below 0 (magnified, or a
 /// vertex stage's explicit level 0), else the two levels around it blended by its fraction.
-fn trilinear(chain: &Chain, uv: DVec2, addressing: Addressing, lod: f64) -> DVec3 {
+fn trilinear(chain: &Chain, uv: DVec2, addressing: Addressing, lod: f64) -> DVec4 {
     let last = (chain.levels.len() - 1) as f64;
     let lod = lod.clamp(0.0, last);
     let lower = lod.floor();
     let fraction = lod - lower;
-    let level = |l: f64| sample(&chain.levels[l as usize], uv, addressing, chain.encoding);
+    let level = |l: f64| sample_rgba(&chain.levels[l as usize], uv, addressing, chain.encoding);
     if fraction == 0.0 {
         level(lower)
     } else {
@@ -180,7 +195,7 @@ fn trilinear(chain: &Chain, uv: DVec2, addressing: Addressing, lod: f64) -> DVec
 
 /// The RGB of `chain` at `uv` and level of detail `lod` (clamped to the chain).
 pub fn sample_at_lod(chain: &Chain, uv: DVec2, addressing: Addressing, lod: f64) -> DVec3 {
-    trilinear(chain, uv, addressing, lod)
+    trilinear(chain, uv, addressing, lod).truncate()
 }
 
 /// The levels of detail at which a map whose effect is not monotone in its texels (a
@@ -218,8 +233,29 @@ pub fn sample_mipmapped(
     footprint: Option<&Footprint>,
     pick: Pick,
 ) -> DVec3 {
+    sample_mipmapped_rgba(chain, uv, addressing, footprint, pick).truncate()
+}
+
+/// The alpha of `chain` at `uv`, as [`sample_mipmapped`] samples the colour.
+pub fn texel_alpha(
+    chain: &Chain,
+    uv: DVec2,
+    addressing: Addressing,
+    footprint: &Footprint,
+    pick: Pick,
+) -> f64 {
+    sample_mipmapped_rgba(chain, uv, addressing, Some(footprint), pick).w
+}
+
+fn sample_mipmapped_rgba(
+    chain: &Chain,
+    uv: DVec2,
+    addressing: Addressing,
+    footprint: Option<&Footprint>,
+    pick: Pick,
+) -> DVec4 {
     let Some(base) = chain.levels.first() else {
-        return DVec3::ZERO;
+        return DVec4::ZERO;
     };
     let size = DVec2::new(f64::from(base.width), f64::from(base.height));
     let Some((low, high)) = footprint.and_then(|f| f.lod_range(size)) else {
@@ -239,11 +275,11 @@ pub fn sample_mipmapped(
                 .chain(integers)
                 .map(|lod| trilinear(chain, uv, addressing, lod));
             let fold = if pick == Pick::Lowest {
-                DVec3::min
+                DVec4::min
             } else {
-                DVec3::max
+                DVec4::max
             };
-            values.reduce(fold).unwrap_or(DVec3::ZERO)
+            values.reduce(fold).unwrap_or(DVec4::ZERO)
         }
     }
 }

@@ -140,6 +140,18 @@ fn main() {
             scale: 4.0,
         });
     }
+    // The same with an opacity map (the normal map's alpha: opaque everywhere, so the
+    // image is the same and only the blending and the extra read cost).
+    let mut alpha_mapped = textured.clone();
+    for object in &mut alpha_mapped.objects {
+        object.material.alpha_map = Some(phongc::program::AlphaMap {
+            map: phongc::program::DataMap {
+                path: normal_map.as_path().into(),
+                addressing: phongc::program::Addressing::Repeat,
+            },
+            channel: phongc::program::AlphaChannel::Alpha,
+        });
+    }
     let parts = program
         .scene("cornell_mtl_phong")
         .expect("the scene")
@@ -172,6 +184,11 @@ fn main() {
         (
             "fuze with its colour map and a height (bump) map / colour map only",
             &bump_mapped,
+            &textured,
+        ),
+        (
+            "fuze with its colour map and an opacity map / colour map only",
+            &alpha_mapped,
             &textured,
         ),
         (

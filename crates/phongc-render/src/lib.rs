@@ -33,10 +33,10 @@ pub enum RenderError {
     Reference(#[from] phongc_reference::RenderError),
     /// The uber-shader cannot draw the object: its ke or ks is a texture or the vertex
     /// colour, which the uber-shader's material uniform cannot hold, a map of it clamps
-    /// to its edge (the uber-shader's one sampler repeats), or it has a normal or shininess
-    /// map.
+    /// to its edge (the uber-shader's one sampler repeats), or it has a normal, bump,
+    /// shininess or opacity map.
     #[error(
-        "the uber-shader cannot draw object `{0}`: its emissive or specular coefficient is a texture or the vertex colour, a map clamps to its edge, or it has a normal or shininess map (the uber-shader has repeating ka and kd maps only)"
+        "the uber-shader cannot draw object `{0}`: its emissive or specular coefficient is a texture or the vertex colour, a map clamps to its edge, or it has a normal, bump, shininess or opacity map (the uber-shader has repeating ka and kd maps only)"
     )]
     UberUnsupported(String),
 }
@@ -136,7 +136,9 @@ pub fn uber_renderer<'g, F: TargetFormat>(
     for object in &scene.objects {
         if object.materials().any(|m| {
             m.normal_map.is_some()
+                || m.bump_map.is_some()
                 || m.shininess_map.is_some()
+                || m.alpha_map.is_some()
                 || !constant(&m.emissive)
                 || !constant(&m.specular)
                 || clamps(&m.ambient)

@@ -85,6 +85,10 @@ struct GlslLights {
 struct AlphaRecord {
     front: f32,
     back: f32,
+    /// With an opacity map (`alpha_texture`): the channel each face's alpha is
+    /// multiplied by, `"alpha"` or `"red"`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    map_channel: Option<&'static str>,
 }
 
 /// A written file as the manifest lists it.
@@ -289,6 +293,10 @@ pub(crate) fn entry(
         alpha: shader.plan.equation.alpha.map(|a| AlphaRecord {
             front: a.front,
             back: a.back,
+            map_channel: a.map.map(|m| match m.channel {
+                phongc_plan::AlphaChannel::Alpha => "alpha",
+                phongc_plan::AlphaChannel::Red => "red",
+            }),
         }),
         provoking_vertex: (shader.plan.equation.color_interpolation
             == phongc_plan::VaryingInterpolation::Flat)

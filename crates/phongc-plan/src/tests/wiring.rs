@@ -424,6 +424,7 @@ fn materials() -> Vec<Option<Material>> {
                         normal_map: None,
                         shininess_map: None,
                         bump_map: None,
+                        alpha_map: None,
                     }));
                 }
             }
@@ -447,6 +448,7 @@ fn back_material() -> Material {
         normal_map: None,
         shininess_map: None,
         bump_map: None,
+        alpha_map: None,
     }
 }
 
