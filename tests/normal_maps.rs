@@ -226,6 +226,28 @@ fn the_tangent_input_and_the_map_exist_only_where_a_normal_map_is_drawn() {
             .unwrap()
             .contains("textureDimensions(normal_texture")
     );
+    // An opacity map is its own binding too, read in the fragment entry point.
+    let cut = phongc::compile(vec![phongc::Source {
+        name: "a.phong".into(),
+        dir: dir.path().to_path_buf(),
+        text: "material m { diffuse = rgb(0.5, 0.5, 0.5); alpha = texture(\"bumps.png\") }\n\
+               shader s { material = m; model = phong; lights = [point] }"
+            .into(),
+    }]);
+    let cut = &cut.shaders().unwrap()[0];
+    assert!(
+        !cut.plan
+            .interface()
+            .has_input(phongc::plan::VertexAttribute::Tangent)
+    );
+    assert!(
+        cut.plan
+            .interface()
+            .bindings
+            .iter()
+            .any(|b| b.binding == phongc::plan::ALPHA_TEXTURE_BINDING)
+    );
+    assert!(cut.wgsl().unwrap().contains("alpha_texture"));
     // A shininess map is its own binding, with no tangent frame.
     let dir_path = dir.path().to_path_buf();
     let shiny = phongc::compile(vec![phongc::Source {
