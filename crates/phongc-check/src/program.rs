@@ -155,6 +155,27 @@ impl Material {
     pub fn coefficients(&self) -> [&Coefficient; 4] {
         [&self.emissive, &self.ambient, &self.diffuse, &self.specular]
     }
+
+    /// Its data maps (read linearly): the normal, shininess, height and opacity maps it
+    /// has.
+    pub fn data_maps(&self) -> impl Iterator<Item = &DataMap> {
+        let bump = self.bump_map.as_ref().map(|b| &b.map);
+        let alpha = self.alpha_map.as_ref().map(|a| &a.map);
+        self.normal_map
+            .iter()
+            .chain(&self.shininess_map)
+            .chain(bump)
+            .chain(alpha)
+    }
+
+    /// Whether it samples a texture: a colour map or a data map.
+    pub fn is_textured(&self) -> bool {
+        self.data_maps().next().is_some()
+            || self
+                .coefficients()
+                .into_iter()
+                .any(|c| matches!(c, Coefficient::Texture { .. }))
+    }
 }
 
 /// A colour coefficient that may come from the mesh's per-vertex colour or a texture.
@@ -544,15 +565,7 @@ impl Object {
 
     /// Whether a material of it samples a texture.
     pub fn is_textured(&self) -> bool {
-        self.materials().any(|m| {
-            m.normal_map.is_some()
-                || m.bump_map.is_some()
-                || m.alpha_map.is_some()
-                || m.shininess_map.is_some()
-                || m.coefficients()
-                    .into_iter()
-                    .any(|c| matches!(c, Coefficient::Texture { .. }))
-        })
+        self.materials().any(Material::is_textured)
     }
 
     /// Whether it is drawn with a normal or bump map: lit per fragment (Phong or Blinn-Phong; the

@@ -383,7 +383,7 @@ fn scale(props: &Props<'_>, eval: &mut Evaluator<'_>, default: Vec3) -> Option<V
     }
 }
 
-/// A W0004 where a textured material (a colour or a normal map) meets an OBJ mesh whose
+/// A W0004 where a textured material (a colour or a data map) meets an OBJ mesh whose
 /// corners all have the same texture coordinate (a file without `vt`): the texture would
 /// show one colour, and a normal map tilt the whole mesh one way.
 fn untextured_mesh(
@@ -392,17 +392,14 @@ fn untextured_mesh(
     mesh: &crate::program::Mesh,
     materials: [Option<&crate::program::Material>; 2],
 ) {
-    use crate::program::{Coefficient, Mesh};
+    use crate::program::Mesh;
     let Mesh::Obj(obj) = mesh else {
         return;
     };
-    let textured = materials.into_iter().flatten().any(|m| {
-        m.normal_map.is_some()
-            || m.shininess_map.is_some()
-            || m.coefficients()
-                .into_iter()
-                .any(|c| matches!(c, Coefficient::Texture { .. }))
-    });
+    let textured = materials
+        .into_iter()
+        .flatten()
+        .any(crate::program::Material::is_textured);
     let uvs = &obj.data.uvs;
     if textured && uvs.iter().all(|uv| *uv == uvs[0]) {
         eval.diagnostics.push(

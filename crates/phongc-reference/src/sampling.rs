@@ -53,15 +53,7 @@ impl Textures {
                 });
             let data_maps = object
                 .materials()
-                .flat_map(|m| {
-                    let bump = m.bump_map.as_ref().map(|b| &b.map);
-                    let alpha = m.alpha_map.as_ref().map(|a| &a.map);
-                    m.normal_map
-                        .iter()
-                        .chain(&m.shininess_map)
-                        .chain(bump)
-                        .chain(alpha)
-                })
+                .flat_map(|m| m.data_maps())
                 .map(|n| (&*n.path, Encoding::Linear));
             for (path, encoding) in colour_maps.chain(data_maps) {
                 if let std::collections::hash_map::Entry::Vacant(slot) =

@@ -135,10 +135,7 @@ pub fn uber_renderer<'g, F: TargetFormat>(
     };
     for object in &scene.objects {
         if object.materials().any(|m| {
-            m.normal_map.is_some()
-                || m.bump_map.is_some()
-                || m.shininess_map.is_some()
-                || m.alpha_map.is_some()
+            m.data_maps().next().is_some()
                 || !constant(&m.emissive)
                 || !constant(&m.specular)
                 || clamps(&m.ambient)
