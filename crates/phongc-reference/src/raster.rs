@@ -161,12 +161,14 @@ fn rasterize_some(
 /// GPU draws for one whose front faces do not overlap each other (a convex mesh).
 pub fn render(scene: &Scene, width: u32, height: u32) -> Result<Frame, RenderError> {
     let geometry = SceneGeometry::new(scene);
+    // Decoded once, for the opaque pass and every translucent layer.
+    let textures = Textures::for_scene(scene)?;
     let translucent = |i: usize| scene.objects[i].is_translucent();
     let coverage = rasterize_some(scene, &geometry, (width, height), |i| !translucent(i));
     let Shading {
         mut color,
         mut lod_undecided,
-    } = shade_scene_marked(scene, &geometry, &coverage)?;
+    } = shade_with(scene, &geometry, &coverage, &textures);
     // The opaque depth hides translucent surfaces; the front-most depth so far, translucent
     // ones included, says which triangle a pixel shows.
     let opaque_depth = coverage.depth;
@@ -181,10 +183,9 @@ pub fn render(scene: &Scene, width: u32, height: u32) -> Result<Frame, RenderErr
         ill_conditioned: coverage.ill_conditioned,
         lod_undecided: Vec::new(),
     };
-    let textures = Textures::for_scene(scene)?;
     for t in (0..scene.objects.len()).filter(|&i| translucent(i)) {
         let layer = rasterize_some(scene, &geometry, (width, height), |i| i == t);
-        let shaded = shade_scene_marked(scene, &geometry, &layer)?;
+        let shaded = shade_with(scene, &geometry, &layer, &textures);
         let object = &scene.objects[t];
         let opacity_map = object
             .material
@@ -272,9 +273,23 @@ pub fn shade_scene_marked(
     geometry: &SceneGeometry,
     coverage: &Coverage,
 ) -> Result<Shading, RenderError> {
+    Ok(shade_with(
+        scene,
+        geometry,
+        coverage,
+        &Textures::for_scene(scene)?,
+    ))
+}
+
+/// [`shade_scene_marked`] with `scene`'s textures already decoded.
+fn shade_with(
+    scene: &Scene,
+    geometry: &SceneGeometry,
+    coverage: &Coverage,
+    textures: &Textures,
+) -> Shading {
     let camera = camera_matrices(&scene.camera, coverage.width, coverage.height);
-    let textures = Textures::for_scene(scene)?;
-    let env = environment(scene, &camera, &textures);
+    let env = environment(scene, &camera, textures);
     // Every pairing of the colour maps' and the shininess map's bounds.
     let bounds = [
         (Pick::Lowest, Pick::Lowest),
@@ -401,10 +416,10 @@ pub fn shade_scene_marked(
             }
         })
         .unzip();
-    Ok(Shading {
+    Shading {
         color,
         lod_undecided,
-    })
+    }
 }
 
 /// A device's bilinear weights have `subTexelPrecisionBits` (8 on lavapipe and the
