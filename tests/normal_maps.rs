@@ -282,6 +282,35 @@ fn the_tangent_input_and_the_map_exist_only_where_a_normal_map_is_drawn() {
     }
 }
 
+/// A map of two values, one per half of the quad, against the two images of the constant
+/// materials it should equal there: away from the map's middle column (the quad spans x
+/// from 1/8 to 7/8 of the image), each half within a level of its image, and the two
+/// images far apart (the map does something).
+fn assert_halves(mapped: &[u8], (left_like, right_like): (&[u8], &[u8]), what: [&str; 2]) {
+    let columns = |range: std::ops::Range<u32>| -> Vec<bool> {
+        (0..SIZE * SIZE)
+            .map(|p| range.contains(&(p % SIZE)))
+            .collect()
+    };
+    let (left, right) = (columns(20..56), columns(72..108));
+    let l = phongc_image::compare(mapped, left_like, &left);
+    let r = phongc_image::compare(mapped, right_like, &right);
+    println!(
+        "{}: {} levels; {}: {} levels",
+        what[0], l.max_abs, what[1], r.max_abs
+    );
+    assert!(
+        l.max_abs <= 1 && r.max_abs <= 1,
+        "{} {}",
+        l.max_abs,
+        r.max_abs
+    );
+    assert!(
+        phongc_image::compare(left_like, right_like, &right).max_abs > 10,
+        "the halves differ"
+    );
+}
+
 /// A shininess map: n from its red channel times `shininess` (MTL's `map_Ns`).
 #[test]
 fn a_shininess_map_sets_n_per_pixel_and_cross_checks() {
@@ -315,28 +344,10 @@ fn a_shininess_map_sets_n_per_pixel_and_cross_checks() {
         gpu_image(&gpu, &scene("sharp"), SIZE),
         gpu_image(&gpu, &scene("broad"), SIZE),
     );
-    let columns = |range: std::ops::Range<u32>| -> Vec<bool> {
-        (0..SIZE * SIZE)
-            .map(|p| range.contains(&(p % SIZE)))
-            .collect()
-    };
-    // The quad spans x from 1/8 to 7/8 of the image; its middle is the map's edge.
-    let (left, right) = (columns(20..56), columns(72..108));
-    let l = phongc_image::compare(&mapped, &sharp, &left);
-    let r = phongc_image::compare(&mapped, &broad, &right);
-    println!(
-        "left against n = 80: {} levels; right against n = 10: {} levels",
-        l.max_abs, r.max_abs
-    );
-    assert!(
-        l.max_abs <= 1 && r.max_abs <= 1,
-        "{} {}",
-        l.max_abs,
-        r.max_abs
-    );
-    assert!(
-        phongc_image::compare(&sharp, &broad, &right).max_abs > 10,
-        "the halves differ"
+    assert_halves(
+        &mapped,
+        (&sharp, &broad),
+        ["left against n = 80", "right against n = 10"],
     );
 }
 
@@ -422,27 +433,10 @@ fn an_opacity_map_blends_as_its_constant_alpha_does() {
         gpu_image(&gpu, &scene("opaque"), SIZE),
         gpu_image(&gpu, &scene("half"), SIZE),
     );
-    let columns = |range: std::ops::Range<u32>| -> Vec<bool> {
-        (0..SIZE * SIZE)
-            .map(|p| range.contains(&(p % SIZE)))
-            .collect()
-    };
-    let (left, right) = (columns(20..56), columns(72..108));
-    let l = phongc_image::compare(&mapped, &opaque, &left);
-    let r = phongc_image::compare(&mapped, &half, &right);
-    println!(
-        "opaque half: {} levels; translucent half: {} levels",
-        l.max_abs, r.max_abs
-    );
-    assert!(
-        l.max_abs <= 1 && r.max_abs <= 1,
-        "{} {}",
-        l.max_abs,
-        r.max_abs
-    );
-    assert!(
-        phongc_image::compare(&opaque, &half, &right).max_abs > 10,
-        "the halves differ"
+    assert_halves(
+        &mapped,
+        (&opaque, &half),
+        ["opaque half", "translucent half"],
     );
     // And the reference composites the map the same way.
     let check = phongc_render::cross_check(&gpu, &scene("mapped"), SIZE, SIZE).expect("renders");
