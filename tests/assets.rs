@@ -9,7 +9,11 @@ use phongc_tests::{gpu, repo_root};
 use std::path::Path;
 
 fn assets() -> phongc::Compilation {
-    let file = repo_root().join("tests/corpus/mtl/assets.phong");
+    compile_corpus("tests/corpus/mtl/assets.phong")
+}
+
+fn compile_corpus(file: &str) -> phongc::Compilation {
+    let file = repo_root().join(file);
     let compilation = phongc::compile(phongc::load_sources(&[file]).expect("readable"));
     assert!(
         !compilation.has_errors(),
@@ -110,7 +114,6 @@ fn every_part_of_a_real_asset_gets_the_material_its_library_names() {
 
 #[test]
 fn every_textured_multi_material_asset_cross_checks() {
-    let gpu = gpu();
     let compilation = assets();
     let program = compilation.program().expect("checked");
     assert!(
@@ -118,6 +121,33 @@ fn every_textured_multi_material_asset_cross_checks() {
         "{} scenes",
         program.scenes.len()
     );
+    cross_check_every_scene(program);
+}
+
+/// tinyrenderer's models carry what the MTL assets do not: an artist's tangent-space
+/// normal maps and specular-exponent maps, as run-length-encoded TGA files (24-bit, 32-bit
+/// and greyscale, one 600² and so not a power of two).
+#[test]
+fn real_normal_and_shininess_maps_cross_check() {
+    let compilation = compile_corpus("tests/corpus/tinyrenderer/tinyrenderer.phong");
+    let program = compilation.program().expect("checked");
+    assert_eq!(program.scenes.len(), 4);
+    for scene in &program.scenes {
+        for object in &scene.objects {
+            let material = &object.material;
+            let maps = (
+                material.normal_map.is_some(),
+                matches!(material.diffuse, Coefficient::Texture { .. }),
+            );
+            assert_eq!(maps, (true, true), "{}.{}", scene.name, object.name);
+        }
+    }
+    cross_check_every_scene(program);
+}
+
+/// Cross-checks every scene of `program` at 256² and prints what each compared.
+fn cross_check_every_scene(program: &phongc::program::Program) {
+    let gpu = gpu();
     let mut failures = Vec::new();
     for scene in &program.scenes {
         let check = phongc_render::cross_check(&gpu, scene, 256, 256)
