@@ -8,6 +8,7 @@
 #![warn(missing_docs)]
 
 mod bounds;
+mod confine;
 mod library;
 mod lights;
 mod materials;
@@ -54,6 +55,12 @@ pub struct SourceFile<'a> {
 /// Returns the checked program and every diagnostic; the program is only meaningful when
 /// no diagnostic is an error.
 pub fn check(files: &[SourceFile<'_>]) -> (Program, Vec<Diagnostic>) {
+    check_within(files, None)
+}
+
+/// [`check`], reading no file outside `root` (a canonical directory) where it is given:
+/// a mesh, texture, material library or map outside it is an E0021 and is not opened.
+pub fn check_within(files: &[SourceFile<'_>], root: Option<&Path>) -> (Program, Vec<Diagnostic>) {
     let mut diagnostics = Vec::new();
     let mut material_blocks = Vec::new();
     let mut shader_blocks = Vec::new();
@@ -69,6 +76,7 @@ pub fn check(files: &[SourceFile<'_>]) -> (Program, Vec<Diagnostic>) {
                     name,
                     builtin: source.builtin,
                     dir: source.dir,
+                    root,
                 }),
                 "shader" => shader_blocks.push((block, name)),
                 "scene" => scene_blocks.push((block, name, source.dir)),
@@ -90,7 +98,7 @@ pub fn check(files: &[SourceFile<'_>]) -> (Program, Vec<Diagnostic>) {
 
     let materials = materials::resolve(&material_blocks, &mut diagnostics);
     let declared_shaders = shaders::check_all(&shader_blocks, &materials, &mut diagnostics);
-    let scenes = scenes::check_all(&scene_blocks, &materials, &mut diagnostics);
+    let scenes = scenes::check_all(&scene_blocks, &materials, root, &mut diagnostics);
     let program = Program {
         materials: materials.into_resolved(),
         declared_shaders,

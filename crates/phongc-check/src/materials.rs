@@ -27,6 +27,8 @@ pub(crate) struct MaterialBlock<'a> {
     pub builtin: bool,
     /// What `texture("…")` paths resolve against.
     pub dir: &'a std::path::Path,
+    /// The directory no texture may lie outside, where one is confined.
+    pub root: Option<&'a std::path::Path>,
 }
 
 /// The properties a material sets itself, before inheritance.
@@ -358,6 +360,7 @@ fn own_properties(def: &MaterialBlock<'_>, diagnostics: &mut Vec<Diagnostic>) ->
     let mut eval = Evaluator {
         diagnostics,
         dir: (!def.builtin).then_some(def.dir),
+        root: def.root,
     };
     let mut own = Own {
         emissive: props.get("emissive").and_then(|e| eval.coefficient(e)),

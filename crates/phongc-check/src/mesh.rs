@@ -18,6 +18,8 @@ pub(crate) struct MeshFiles {
     read: HashMap<PathBuf, Result<ReadMesh, phongc_mesh::ObjError>>,
     /// The material libraries the OBJ files name.
     libraries: crate::mtl::MtlLibraries,
+    /// The directory no file may lie outside, where one is confined.
+    root: Option<PathBuf>,
 }
 
 /// An OBJ file as read: its triangles (grouped by part) and what the reader reported.
@@ -29,6 +31,14 @@ struct ReadMesh {
 }
 
 impl MeshFiles {
+    /// Reads files only inside `root`, where it is given.
+    pub fn confined_to(root: Option<&Path>) -> MeshFiles {
+        MeshFiles {
+            root: root.map(Path::to_path_buf),
+            ..MeshFiles::default()
+        }
+    }
+
     /// The parts of the OBJ file at `path` (already read) with the materials of its
     /// libraries (`material = mtl`).
     pub fn mtl_parts(
@@ -45,12 +55,17 @@ impl MeshFiles {
             parts: &read.parts,
             mtllibs: &read.mtllibs,
         };
-        crate::mtl::parts(eval, site, obj, materials, &mut self.libraries)
+        let root = self.root.as_deref();
+        crate::mtl::parts(eval, site, obj, materials, root, &mut self.libraries)
     }
 
     /// The triangles of the OBJ file at `path`, named by the string at `span`; reports
     /// why it cannot be used (and its warnings) at that span.
     fn load(&mut self, eval: &mut Evaluator<'_>, path: PathBuf, span: Span) -> Option<Mesh> {
+        if let Some(d) = crate::confine::refuse(self.root.as_deref(), &path, span) {
+            eval.diagnostics.push(d);
+            return None;
+        }
         let read = self.read.entry(path.clone()).or_insert_with(|| {
             read_obj(&path).map(|file| ReadMesh {
                 data: Arc::new(file.mesh),

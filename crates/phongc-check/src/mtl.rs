@@ -62,6 +62,7 @@ pub(crate) fn parts(
     site: Site,
     read: ObjParts<'_>,
     materials: &Materials,
+    root: Option<&Path>,
     libraries: &mut MtlLibraries,
 ) -> Option<Vec<Part>> {
     let obj = read.path;
@@ -85,6 +86,11 @@ pub(crate) fn parts(
     for (line, names) in read.mtllibs {
         for path in library_paths(dir, names) {
             escape_warning(eval, site, dir, &path, &format!("`{shown}` line {line}"));
+            if let Some(d) = crate::confine::refuse(root, &path, site.mesh) {
+                ok = false;
+                eval.diagnostics.push(d);
+                continue;
+            }
             match libraries.load(&path) {
                 Ok(file) => {
                     for warning in &file.warnings {
@@ -146,7 +152,7 @@ pub(crate) fn parts(
                     Lookup::Found(own) if !own.builtin => {
                         (own.clone(), matches!(m.illum, Some((0, _))))
                     }
-                    _ => convert(eval, site, path, m)?,
+                    _ => convert(eval, site, path, m, root)?,
                 },
                 None => {
                     ok = false;
@@ -369,6 +375,7 @@ fn convert(
     site: Site,
     library: &Path,
     m: &MtlMaterial,
+    root: Option<&Path>,
 ) -> Option<(Material, bool)> {
     let at = |line: u32| format!("`{}` line {line}", library.display());
     let warn = |eval: &mut Evaluator<'_>, message: String| {
@@ -530,6 +537,11 @@ fn convert(
         }
         let path = join(dir, &map.file);
         escape_warning(eval, site, dir, &path, &at(map.line));
+        if let Some(d) = crate::confine::refuse(root, &path, site.mesh) {
+            ok = false;
+            eval.diagnostics.push(d);
+            continue;
+        }
         let problem = if path.is_file() {
             phongc_mesh::texture::texture_size(&path)
                 .err()
@@ -700,6 +712,7 @@ pub fn import_mtl(path: &Path) -> Result<Imported, MtlError> {
     let mut eval = Evaluator {
         diagnostics: &mut diagnostics,
         dir: None,
+        root: None,
     };
     let nowhere = Span::new(0, 0, 0);
     let site = Site {
@@ -721,7 +734,7 @@ pub fn import_mtl(path: &Path) -> Result<Imported, MtlError> {
     let mut taken = HashSet::new();
     for m in &file.materials {
         let name = unique_name(&m.name, &mut taken);
-        let Some((material, unlit)) = convert(&mut eval, site, path, m) else {
+        let Some((material, unlit)) = convert(&mut eval, site, path, m, None) else {
             text.push_str(&format!(
                 "\n// `{}`: not imported (a map file cannot be used)\n",
                 m.name

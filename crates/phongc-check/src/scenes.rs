@@ -53,11 +53,12 @@ const OBJECT_PROPERTIES: &[&str] = &[
 pub(crate) fn check_all(
     blocks: &[(&Block, &Ident, &Path)],
     materials: &Materials,
+    root: Option<&Path>,
     diagnostics: &mut Vec<Diagnostic>,
 ) -> Vec<Scene> {
     let mut seen = crate::Seen::new();
     let mut scenes = Vec::new();
-    let mut files = MeshFiles::default();
+    let mut files = MeshFiles::confined_to(root);
     for &(block, name, dir) in blocks {
         if crate::check_unique(&mut seen, name, "scene", diagnostics)
             && let Some(scene) = check_one(block, name, dir, materials, &mut files, diagnostics)
@@ -80,6 +81,7 @@ fn check_one(
     let mut eval = Evaluator {
         diagnostics,
         dir: None,
+        root: None,
     };
     let ambient = props.get("ambient").map(|e| eval.color(e));
     let background = props.get("background").map(|e| eval.color(e));

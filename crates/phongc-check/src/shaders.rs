@@ -97,6 +97,7 @@ fn check_one(
     let mut eval = Evaluator {
         diagnostics,
         dir: None,
+        root: None,
     };
     let model = match props.get("model") {
         Some(e) if matches!(&e.kind, phongc_front::ast::ExprKind::Name(n) if n == "auto") => {

@@ -39,6 +39,8 @@ pub(crate) struct Evaluator<'d> {
     /// The directory `texture("…")` paths resolve against; `None` where files are not
     /// allowed (the built-in library).
     pub dir: Option<&'d Path>,
+    /// The directory no file may lie outside, where one is confined (`phongc serve`).
+    pub root: Option<&'d Path>,
 }
 
 fn zip(a: [f64; 3], b: [f64; 3], f: impl Fn(f64, f64) -> f64) -> [f64; 3] {
@@ -194,6 +196,9 @@ impl Evaluator<'_> {
             return self.push(d);
         };
         let path = dir.join(name);
+        if let Some(d) = crate::confine::refuse(self.root, &path, arg.span) {
+            return self.push(d);
+        }
         if !path.is_file() {
             let d = Diagnostic::new(
                 Code::MissingFile,

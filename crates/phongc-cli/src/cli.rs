@@ -52,6 +52,15 @@ pub enum Command {
         material (as an identifier: `Material.001` becomes `Material_001`) in place of the\n\
         library's: import, edit the .phong file, and the object shows the edit.")]
     Import(ImportArgs),
+    /// Serve a page to author a program on: edit its files, see diagnostics, outputs and images.
+    #[command(after_help = "Examples:\n  \
+        phongc serve                    the current directory, on http://127.0.0.1:8080\n  \
+        phongc serve shaders --port 9000\n  \
+        phongc serve shaders --port 0   any free port (the address is printed)\n\n\
+        The server listens on 127.0.0.1 only and reads and writes nothing outside PATH.\n\
+        Edits are checked as they are typed, unsaved; Save writes the file atomically and\n\
+        refuses to replace a file that changed since the page read it.")]
+    Serve(ServeArgs),
     /// Render a scene to PNG on the GPU (wgpu) or with the CPU reference.
     #[command(after_help = "Examples:\n  \
         phongc render shaders/scenes/lights.phong -o lights.png\n  \
@@ -214,6 +223,17 @@ pub struct ImportArgs {
     /// Write the .phong text to FILE (atomically) instead of standard output.
     #[arg(short = 'o', long = "output", value_name = "FILE")]
     pub output: Option<PathBuf>,
+}
+
+/// `phongc serve`.
+#[derive(Args)]
+pub struct ServeArgs {
+    /// The directory whose .phong, OBJ and MTL files the page edits.
+    #[arg(value_name = "PATH", default_value = ".")]
+    pub dir: PathBuf,
+    /// The port on 127.0.0.1 (0: any free port).
+    #[arg(long, default_value_t = 8080)]
+    pub port: u16,
 }
 
 #[derive(Args)]

@@ -23,6 +23,9 @@ pub enum CliError {
     /// Encoding an image.
     #[error(transparent)]
     Image(#[from] phongc_image::ImageError),
+    /// Serving the authoring page.
+    #[error(transparent)]
+    Serve(#[from] phongc_serve::ServeError),
     /// Reading a material library to import.
     #[error("{}: {source}", path.display())]
     Import {

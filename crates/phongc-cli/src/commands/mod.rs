@@ -7,6 +7,7 @@ pub mod compare;
 pub mod import;
 pub mod materials;
 pub mod render;
+pub mod serve;
 
 use crate::cli::InputArgs;
 use crate::report;
@@ -75,6 +76,7 @@ fn compile(
     let options = phongc::CompileOptions {
         auto_scenes: scenes,
         auto_cache: input.auto.cache_dir(),
+        root: None,
     };
     let compilation = phongc::compile_with(sources, &options);
     report::diagnostics(&compilation);

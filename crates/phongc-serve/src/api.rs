@@ -1,0 +1,195 @@
+//! The page's HTTP interface: JSON in and out, every refusal a 4xx with a message.
+
+use crate::files::{FileError, Root};
+use crate::page;
+use crate::program::{self, ProgramError};
+use axum::Json;
+use axum::extract::{DefaultBodyLimit, Query, State};
+use axum::http::{StatusCode, header};
+use axum::response::{IntoResponse, Response};
+use axum::routing::get;
+use serde::Deserialize;
+use std::collections::BTreeMap;
+use std::sync::{Arc, Mutex};
+
+/// The largest request body accepted, in bytes: a program's unsaved files together.
+pub const MAX_BODY_BYTES: usize = 4 << 20;
+
+/// What every request shares.
+#[derive(Clone)]
+struct Served {
+    root: Root,
+    /// Held while a file is compared with its base version and replaced, so two saves of
+    /// one file cannot both pass the comparison.
+    writing: Arc<Mutex<()>>,
+}
+
+/// The router of the page and its API, serving `root`.
+pub fn router(root: Root) -> axum::Router {
+    let served = Served {
+        root,
+        writing: Arc::new(Mutex::new(())),
+    };
+    axum::Router::new()
+        .route("/", get(|| async { page::asset("index.html") }))
+        .route("/app.js", get(|| async { page::asset("app.js") }))
+        .route("/style.css", get(|| async { page::asset("style.css") }))
+        .route("/api/files", get(list))
+        .route("/api/file", get(read).put(write))
+        .route("/api/versions", get(versions))
+        .route("/api/check", axum::routing::post(check))
+        .route("/api/reference", axum::routing::post(reference))
+        .layer(DefaultBodyLimit::max(MAX_BODY_BYTES))
+        .with_state(served)
+}
+
+/// A refusal: its status and a JSON body `{ "error": message, ... }`.
+struct Refusal(StatusCode, serde_json::Value);
+
+impl IntoResponse for Refusal {
+    fn into_response(self) -> Response {
+        (self.0, Json(self.1)).into_response()
+    }
+}
+
+fn file_status(e: &FileError) -> StatusCode {
+    match e {
+        FileError::OutsideRoot(_) | FileError::Kind { .. } => StatusCode::FORBIDDEN,
+        FileError::NotFound(_) => StatusCode::NOT_FOUND,
+        FileError::Conflict { .. } => StatusCode::CONFLICT,
+        FileError::NotText(_) => StatusCode::UNPROCESSABLE_ENTITY,
+        FileError::Io { .. } => StatusCode::INTERNAL_SERVER_ERROR,
+    }
+}
+
+impl From<FileError> for Refusal {
+    fn from(e: FileError) -> Refusal {
+        let mut body = serde_json::json!({ "error": e.to_string() });
+        if let FileError::Conflict { current, .. } = &e {
+            body["current"] = serde_json::json!(current);
+        }
+        Refusal(file_status(&e), body)
+    }
+}
+
+impl From<ProgramError> for Refusal {
+    fn from(e: ProgramError) -> Refusal {
+        let status = match &e {
+            ProgramError::File(f) => file_status(f),
+            ProgramError::NotProgram(_) => StatusCode::FORBIDDEN,
+            ProgramError::TooManyEdits(_) => StatusCode::PAYLOAD_TOO_LARGE,
+            ProgramError::HasErrors | ProgramError::NoScene(_) | ProgramError::BadSize(..) => {
+                StatusCode::UNPROCESSABLE_ENTITY
+            }
+            ProgramError::Generate(_) => StatusCode::INTERNAL_SERVER_ERROR,
+        };
+        Refusal(status, serde_json::json!({ "error": e.to_string() }))
+    }
+}
+
+/// Runs CPU-heavy work (checking, generating, the reference) off the server's thread.
+async fn blocking<T: Send + 'static>(
+    work: impl FnOnce() -> Result<T, Refusal> + Send + 'static,
+) -> Result<T, Refusal> {
+    tokio::task::spawn_blocking(work).await.unwrap_or_else(|e| {
+        Err(Refusal(
+            StatusCode::INTERNAL_SERVER_ERROR,
+            serde_json::json!({ "error": format!("the request failed: {e}") }),
+        ))
+    })
+}
+
+async fn list(State(s): State<Served>) -> Result<Json<serde_json::Value>, Refusal> {
+    let files = blocking(move || Ok(s.root.list()?)).await?;
+    Ok(Json(serde_json::json!({ "files": files })))
+}
+
+async fn versions(State(s): State<Served>) -> Result<Json<serde_json::Value>, Refusal> {
+    let versions = blocking(move || Ok(s.root.versions()?)).await?;
+    Ok(Json(serde_json::json!({ "versions": versions })))
+}
+
+#[derive(Deserialize)]
+struct PathQuery {
+    path: String,
+}
+
+async fn read(
+    State(s): State<Served>,
+    Query(q): Query<PathQuery>,
+) -> Result<Json<serde_json::Value>, Refusal> {
+    let path = q.path;
+    blocking(move || {
+        let (text, version) = s.root.read(&path)?;
+        Ok(Json(
+            serde_json::json!({ "path": path, "text": text, "version": version }),
+        ))
+    })
+    .await
+}
+
+#[derive(Deserialize)]
+struct Save {
+    path: String,
+    text: String,
+    /// The version the page read; `None` for a new file.
+    base: Option<String>,
+}
+
+async fn write(
+    State(s): State<Served>,
+    Json(save): Json<Save>,
+) -> Result<Json<serde_json::Value>, Refusal> {
+    blocking(move || {
+        let _one_at_a_time = s.writing.lock().unwrap_or_else(|p| p.into_inner());
+        let version = s.root.write(&save.path, &save.text, save.base.as_deref())?;
+        Ok(Json(
+            serde_json::json!({ "path": save.path, "version": version }),
+        ))
+    })
+    .await
+}
+
+#[derive(Deserialize)]
+struct Edits {
+    /// Unsaved files: relative path → text.
+    #[serde(default)]
+    edits: BTreeMap<String, String>,
+}
+
+async fn check(
+    State(s): State<Served>,
+    Json(request): Json<Edits>,
+) -> Result<Json<program::Checked>, Refusal> {
+    blocking(move || {
+        let compilation = program::compile(&s.root, &request.edits)?;
+        Ok(Json(program::checked(&compilation)))
+    })
+    .await
+}
+
+#[derive(Deserialize)]
+struct ReferenceRequest {
+    #[serde(default)]
+    edits: BTreeMap<String, String>,
+    scene: String,
+    width: u32,
+    height: u32,
+}
+
+async fn reference(
+    State(s): State<Served>,
+    Json(request): Json<ReferenceRequest>,
+) -> Result<Response, Refusal> {
+    let png = blocking(move || {
+        let compilation = program::compile(&s.root, &request.edits)?;
+        Ok(program::reference_png(
+            &compilation,
+            &request.scene,
+            request.width,
+            request.height,
+        )?)
+    })
+    .await?;
+    Ok(([(header::CONTENT_TYPE, "image/png")], png).into_response())
+}

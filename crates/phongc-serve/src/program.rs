@@ -1,0 +1,228 @@
+//! The served program as the page sees it: every `.phong` file under the root, with the
+//! page's unsaved edits in place of what is on disk, checked and compiled as `phongc
+//! build` would (GLSL in the WebGL2 dialect, ES 3.00).
+
+use crate::files::{FileError, Root};
+use serde::Serialize;
+use std::collections::BTreeMap;
+
+/// The most unsaved files one request may carry.
+pub const MAX_EDITS: usize = 256;
+
+/// The largest image the page may ask the CPU reference for, per side.
+pub const MAX_IMAGE_SIDE: u32 = 1024;
+
+/// Why the program could not be compiled for the page.
+#[derive(Debug, thiserror::Error)]
+pub enum ProgramError {
+    /// A file could not be read, or an edit names a path the page may not write.
+    #[error(transparent)]
+    File(#[from] FileError),
+    /// More unsaved files than [`MAX_EDITS`].
+    #[error("{0} edited files in one request; at most {MAX_EDITS}")]
+    TooManyEdits(usize),
+    /// An edit is not a `.phong` file.
+    #[error("`{0}`: only .phong files are part of the program")]
+    NotProgram(String),
+    /// The program has errors, so there is nothing to draw.
+    #[error("the program has errors")]
+    HasErrors,
+    /// No scene of that name.
+    #[error("no scene `{0}`")]
+    NoScene(String),
+    /// The image asked for is empty or too large.
+    #[error("{0}×{1} is not a size from 1×1 to {MAX_IMAGE_SIDE}×{MAX_IMAGE_SIDE}")]
+    BadSize(u32, u32),
+    /// Generating or rendering failed.
+    #[error("{0}")]
+    Generate(String),
+}
+
+/// One diagnostic, located for the editor.
+#[derive(Debug, Serialize)]
+pub struct Located {
+    /// `error` or `warning`.
+    pub severity: &'static str,
+    /// Its code, e.g. `E0016`.
+    pub code: &'static str,
+    /// The headline.
+    pub message: String,
+    /// The file, relative to the root (`<library>` for the built-in one).
+    pub file: String,
+    /// 1-based line and column of the span's start.
+    pub line: usize,
+    /// See `line`.
+    pub column: usize,
+    /// Byte offsets of the span in the file.
+    pub start: usize,
+    /// See `start`.
+    pub end: usize,
+    /// The suggestion, if any.
+    pub help: Option<String>,
+}
+
+/// One generated file.
+#[derive(Debug, Serialize)]
+pub struct Output {
+    /// Its name, as `phongc build` writes it.
+    pub name: String,
+    /// Its text; SPIR-V as its words in hex, eight to a line.
+    pub text: String,
+}
+
+/// What the page shows of a program.
+#[derive(Debug, Serialize)]
+pub struct Checked {
+    /// Every diagnostic as the terminal prints it (without colour).
+    pub report: String,
+    /// The same, located.
+    pub diagnostics: Vec<Located>,
+    /// The scenes, by name.
+    pub scenes: Vec<String>,
+    /// Every file `phongc build` would write, the manifest last.
+    pub outputs: Vec<Output>,
+    /// Why outputs are missing where the program has no errors but generation failed.
+    pub generate_error: Option<String>,
+}
+
+/// The program under `root`, with `edits` (relative path → text) in place of the files.
+pub fn compile(
+    root: &Root,
+    edits: &BTreeMap<String, String>,
+) -> Result<phongc::Compilation, ProgramError> {
+    if edits.len() > MAX_EDITS {
+        return Err(ProgramError::TooManyEdits(edits.len()));
+    }
+    for path in edits.keys() {
+        if !path.ends_with(".phong") {
+            return Err(ProgramError::NotProgram(path.clone()));
+        }
+        root.resolve(path)?;
+    }
+    let mut names: Vec<String> = root
+        .list()?
+        .into_iter()
+        .filter(|p| p.ends_with(".phong"))
+        .collect();
+    names.extend(
+        edits
+            .keys()
+            .filter(|p| !names.contains(p))
+            .cloned()
+            .collect::<Vec<_>>(),
+    );
+    names.sort();
+    let mut sources = Vec::new();
+    for name in names {
+        let path = root.resolve(&name)?;
+        let text = match edits.get(&name) {
+            Some(text) => text.clone(),
+            None => root.read(&name)?.0,
+        };
+        let dir = path.parent().unwrap_or(root.dir()).to_path_buf();
+        sources.push(phongc::Source { name, text, dir });
+    }
+    let options = phongc::CompileOptions {
+        root: Some(root.dir().to_path_buf()),
+        ..Default::default()
+    };
+    Ok(phongc::compile_with(sources, &options))
+}
+
+/// The page's view of `compilation`.
+pub fn checked(compilation: &phongc::Compilation) -> Checked {
+    let map = &compilation.sources;
+    let diagnostics = compilation
+        .diagnostics
+        .iter()
+        .map(|d| {
+            let span = d.primary.span;
+            let (line, column) = map.line_column(span);
+            Located {
+                severity: match d.severity() {
+                    phongc::Severity::Error => "error",
+                    phongc::Severity::Warning => "warning",
+                },
+                code: d.code.as_str(),
+                message: d.message.clone(),
+                file: map.name(span.file).to_string(),
+                line,
+                column,
+                start: span.range().start,
+                end: span.range().end,
+                help: d.help.clone(),
+            }
+        })
+        .collect();
+    let scenes = compilation
+        .program()
+        .map(|p| p.scenes.iter().map(|s| s.name.clone()).collect())
+        .unwrap_or_default();
+    let (outputs, generate_error) = if compilation.has_errors() {
+        (Vec::new(), None)
+    } else {
+        let options =
+            phongc::BuildOptions::new(phongc::Targets::ALL).glsl(phongc::GlslVersion::Es300);
+        match compilation.build_outputs(&options) {
+            Ok(files) => (files.into_iter().map(output).collect(), None),
+            Err(e) => (Vec::new(), Some(e.to_string())),
+        }
+    };
+    Checked {
+        report: compilation.render_diagnostics(),
+        diagnostics,
+        scenes,
+        outputs,
+        generate_error,
+    }
+}
+
+fn output(file: phongc::OutputFile) -> Output {
+    let text = if file.name.ends_with(".spv") {
+        spirv_words(&file.bytes)
+    } else {
+        String::from_utf8_lossy(&file.bytes).into_owned()
+    };
+    Output {
+        name: file.name,
+        text,
+    }
+}
+
+/// SPIR-V's words in hex, eight to a line, each line led by its first word's index.
+fn spirv_words(bytes: &[u8]) -> String {
+    let words: Vec<u32> = bytes
+        .chunks_exact(4)
+        .map(|w| u32::from_le_bytes([w[0], w[1], w[2], w[3]]))
+        .collect();
+    let mut text = format!("; SPIR-V, {} words\n", words.len());
+    for (i, line) in words.chunks(8).enumerate() {
+        text.push_str(&format!("{:6}:", i * 8));
+        for w in line {
+            text.push_str(&format!(" {w:08x}"));
+        }
+        text.push('\n');
+    }
+    text
+}
+
+/// The CPU reference's image of `scene`, as PNG.
+pub fn reference_png(
+    compilation: &phongc::Compilation,
+    scene: &str,
+    width: u32,
+    height: u32,
+) -> Result<Vec<u8>, ProgramError> {
+    if !(1..=MAX_IMAGE_SIDE).contains(&width) || !(1..=MAX_IMAGE_SIDE).contains(&height) {
+        return Err(ProgramError::BadSize(width, height));
+    }
+    let program = compilation.program().ok_or(ProgramError::HasErrors)?;
+    let scene = program
+        .scene(scene)
+        .ok_or_else(|| ProgramError::NoScene(scene.to_string()))?;
+    let frame = phongc_reference::render(scene, width, height)
+        .map_err(|e| ProgramError::Generate(e.to_string()))?;
+    phongc_render::frame_rgba8(&frame)
+        .to_png()
+        .map_err(|e| ProgramError::Generate(e.to_string()))
+}
