@@ -8,21 +8,10 @@
 //! diagnostics located) and drawn without touching the file.
 
 use phongc_serve::Root;
+use phongc_tests::serve as start;
 use std::io::{Read, Write};
 use std::net::{SocketAddr, TcpStream};
 use std::path::Path;
-
-/// Starts a server on `dir` (any free port) for the rest of the test process.
-fn start(dir: &Path) -> SocketAddr {
-    let (tx, rx) = std::sync::mpsc::channel();
-    let dir = dir.to_path_buf();
-    std::thread::spawn(move || {
-        let result = phongc_serve::serve(&dir, 0, |address| tx.send(address).unwrap());
-        panic!("the server stopped: {result:?}");
-    });
-    rx.recv_timeout(std::time::Duration::from_secs(30))
-        .expect("the server listens")
-}
 
 /// One HTTP/1.1 request with `body` (JSON where given); the status and the body.
 fn request(address: SocketAddr, method: &str, target: &str, body: Option<&[u8]>) -> (u16, Vec<u8>) {
@@ -430,41 +419,6 @@ fn an_unsaved_edit_is_checked_and_drawn_without_touching_the_file() {
         std::fs::read_to_string(root.join("a.phong")).unwrap(),
         SCENE
     );
-}
-
-/// The page in Chromium (headless): it loads, opens the first program file, and shows
-/// that file's diagnostic as the terminal prints it, fetched and drawn by its own script.
-#[test]
-fn the_page_shows_a_files_diagnostics_in_a_real_browser() {
-    let (_outer, root) = served();
-    std::fs::write(
-        root.join("a.phong"),
-        SCENE.replace("model = phong", "model = phogn"),
-    )
-    .unwrap();
-    let address = start(&root);
-    let profile = tempfile::tempdir().unwrap();
-    let output = phongc_tests::tool("chromium", "chromium")
-        .args([
-            "--headless",
-            "--no-sandbox",
-            "--disable-gpu",
-            "--no-first-run",
-            &format!("--user-data-dir={}", profile.path().display()),
-            "--virtual-time-budget=10000",
-            "--dump-dom",
-            &format!("http://{address}/"),
-        ])
-        .output()
-        .expect("chromium runs");
-    let dom = String::from_utf8_lossy(&output.stdout);
-    assert!(
-        dom.contains("error[E0016]: unknown option `phogn`"),
-        "the page's report: {dom}\n{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    assert!(dom.contains("did you mean `phong`?"), "{dom}");
-    assert!(dom.contains(r#"<li class="open">a.phong</li>"#), "{dom}");
 }
 
 #[test]

@@ -99,3 +99,18 @@ impl XorShift {
     }
 }
 pub mod accuracy;
+
+/// Starts `phongc serve` on `dir` (any free port on 127.0.0.1) for the rest of the test
+/// process; its address.
+pub fn serve(dir: &Path) -> std::net::SocketAddr {
+    let (tx, rx) = std::sync::mpsc::channel();
+    let dir = dir.to_path_buf();
+    std::thread::spawn(move || {
+        let result = phongc_serve::serve(&dir, 0, |address| {
+            let _ = tx.send(address);
+        });
+        panic!("the server stopped: {result:?}");
+    });
+    rx.recv_timeout(std::time::Duration::from_secs(30))
+        .expect("the server listens")
+}

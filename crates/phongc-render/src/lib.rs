@@ -4,8 +4,10 @@
 #![warn(missing_docs)]
 
 mod judge;
+mod neighbourhood;
 
 pub use judge::{Bound, Failure, describe, judge};
+pub use neighbourhood::neighbourhood_comparison;
 
 use phongc::program::Scene;
 use phongc::{Compilation, CompiledShader};

@@ -34,11 +34,14 @@ pub fn router(root: Root) -> axum::Router {
         .route("/", get(|| async { page::asset("index.html") }))
         .route("/app.js", get(|| async { page::asset("app.js") }))
         .route("/style.css", get(|| async { page::asset("style.css") }))
+        .route("/webgl.js", get(|| async { page::asset("webgl.js") }))
         .route("/api/files", get(list))
         .route("/api/file", get(read).put(write))
         .route("/api/versions", get(versions))
         .route("/api/check", axum::routing::post(check))
         .route("/api/reference", axum::routing::post(reference))
+        .route("/api/draw", axum::routing::post(draw))
+        .route("/api/compare", axum::routing::post(compare))
         .layer(DefaultBodyLimit::max(MAX_BODY_BYTES))
         .with_state(served)
 }
@@ -78,9 +81,10 @@ impl From<ProgramError> for Refusal {
             ProgramError::File(f) => file_status(f),
             ProgramError::NotProgram(_) => StatusCode::FORBIDDEN,
             ProgramError::TooManyEdits(_) => StatusCode::PAYLOAD_TOO_LARGE,
-            ProgramError::HasErrors | ProgramError::NoScene(_) | ProgramError::BadSize(..) => {
-                StatusCode::UNPROCESSABLE_ENTITY
-            }
+            ProgramError::HasErrors
+            | ProgramError::NoScene(_)
+            | ProgramError::BadSize(..)
+            | ProgramError::BadImage(_) => StatusCode::UNPROCESSABLE_ENTITY,
             ProgramError::Generate(_) => StatusCode::INTERNAL_SERVER_ERROR,
         };
         Refusal(status, serde_json::json!({ "error": e.to_string() }))
@@ -192,4 +196,48 @@ async fn reference(
     })
     .await?;
     Ok(([(header::CONTENT_TYPE, "image/png")], png).into_response())
+}
+
+async fn draw(
+    State(s): State<Served>,
+    Json(request): Json<ReferenceRequest>,
+) -> Result<Json<crate::webgl::DrawList>, Refusal> {
+    blocking(move || {
+        let compilation = program::compile(&s.root, &request.edits)?;
+        Ok(Json(crate::webgl::draw_list(
+            &compilation,
+            &request.scene,
+            request.width,
+            request.height,
+        )?))
+    })
+    .await
+}
+
+#[derive(Deserialize)]
+struct CompareRequest {
+    #[serde(default)]
+    edits: BTreeMap<String, String>,
+    scene: String,
+    width: u32,
+    height: u32,
+    /// The page's image: RGBA8 rows from the top, base64.
+    pixels: String,
+}
+
+async fn compare(
+    State(s): State<Served>,
+    Json(request): Json<CompareRequest>,
+) -> Result<Json<program::Agreement>, Refusal> {
+    blocking(move || {
+        let compilation = program::compile(&s.root, &request.edits)?;
+        Ok(Json(program::compare(
+            &compilation,
+            &request.scene,
+            request.width,
+            request.height,
+            &request.pixels,
+        )?))
+    })
+    .await
 }

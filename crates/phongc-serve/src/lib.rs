@@ -13,6 +13,7 @@ mod api;
 pub mod files;
 mod page;
 pub mod program;
+pub mod webgl;
 
 pub use api::{MAX_BODY_BYTES, router};
 pub use files::{FileError, Root};

@@ -20,6 +20,11 @@ const ASSETS: &[(&str, &str, &str)] = &[
         "text/css; charset=utf-8",
         include_str!("page/style.css"),
     ),
+    (
+        "webgl.js",
+        "text/javascript; charset=utf-8",
+        include_str!("page/webgl.js"),
+    ),
 ];
 
 /// The page's file `name` with its content type.

@@ -33,6 +33,9 @@ pub enum ProgramError {
     /// The image asked for is empty or too large.
     #[error("{0}×{1} is not a size from 1×1 to {MAX_IMAGE_SIDE}×{MAX_IMAGE_SIDE}")]
     BadSize(u32, u32),
+    /// The image the page sent is not one of the size it names.
+    #[error("the image: {0}")]
+    BadImage(String),
     /// Generating or rendering failed.
     #[error("{0}")]
     Generate(String),
@@ -225,4 +228,93 @@ pub fn reference_png(
     phongc_render::frame_rgba8(&frame)
         .to_png()
         .map_err(|e| ProgramError::Generate(e.to_string()))
+}
+
+/// How far an image the page drew is from the CPU reference's, judged as an OpenGL host's
+/// image is (`phongc_render::Bound::SAME_IMAGE`, away from silhouettes: the page draws no
+/// primitive ids to tell which triangle a pixel shows).
+#[derive(Debug, Serialize)]
+pub struct Agreement {
+    /// Covered pixels in the reference.
+    pub covered: usize,
+    /// Pixels compared.
+    pub compared: usize,
+    /// The largest difference from the reference's range over a pixel's neighbourhood,
+    /// in 8-bit levels (`phongc_render::neighbourhood_comparison`): what is judged.
+    pub max_levels: u8,
+    /// The largest difference pixel for pixel, for information.
+    pub max_levels_direct: u8,
+    /// The share of compared pixels more than one level off.
+    pub share_over_one: f64,
+    /// The pixels (x, y) at the largest difference, at most 16.
+    pub worst: Vec<[u32; 2]>,
+    /// Why it falls outside the bound; empty when it passes.
+    pub failures: Vec<String>,
+    /// The bound, in words.
+    pub bound: String,
+    /// The difference heatmap, PNG, base64.
+    pub heatmap: String,
+}
+
+/// Compares `pixels` (RGBA8 rows from the top, base64) with the reference's `scene`.
+pub fn compare(
+    compilation: &phongc::Compilation,
+    scene: &str,
+    width: u32,
+    height: u32,
+    pixels: &str,
+) -> Result<Agreement, ProgramError> {
+    use base64::Engine;
+    if !(1..=MAX_IMAGE_SIDE).contains(&width) || !(1..=MAX_IMAGE_SIDE).contains(&height) {
+        return Err(ProgramError::BadSize(width, height));
+    }
+    let image = base64::engine::general_purpose::STANDARD
+        .decode(pixels)
+        .map_err(|e| ProgramError::BadImage(e.to_string()))?;
+    let expected = width as usize * height as usize * 4;
+    if image.len() != expected {
+        return Err(ProgramError::BadImage(format!(
+            "{} bytes for {width}×{height} RGBA8 ({expected})",
+            image.len()
+        )));
+    }
+    let program = compilation.program().ok_or(ProgramError::HasErrors)?;
+    let scene = program
+        .scene(scene)
+        .ok_or_else(|| ProgramError::NoScene(scene.to_string()))?;
+    let frame = phongc_reference::render(scene, width, height)
+        .map_err(|e| ProgramError::Generate(e.to_string()))?;
+    let reference = phongc_render::frame_rgba8(&frame);
+    let interior = phongc_render::away_from_silhouettes(&frame);
+    let covered = frame
+        .object
+        .iter()
+        .filter(|&&o| o != phongc_reference::BACKGROUND)
+        .count();
+    let direct = phongc_image::compare(&image, &reference.data, &interior);
+    let levels = phongc_render::neighbourhood_comparison(&frame, &image, &interior);
+    let worst = (0..levels.per_pixel.len())
+        .filter(|&p| levels.max_abs > 0 && levels.per_pixel[p] == levels.max_abs)
+        .take(16)
+        .map(|p| [p as u32 % width, p as u32 / width])
+        .collect();
+    let bound = phongc_render::Bound::SAME_IMAGE;
+    let failures = phongc_render::judge(&levels, covered, None, &bound)
+        .iter()
+        .map(ToString::to_string)
+        .collect();
+    let heatmap = phongc_image::heatmap(&levels, &interior, width, height)
+        .to_png()
+        .map_err(|e| ProgramError::Generate(e.to_string()))?;
+    Ok(Agreement {
+        covered,
+        compared: levels.compared,
+        max_levels: levels.max_abs,
+        max_levels_direct: direct.max_abs,
+        share_over_one: levels.share_over_one,
+        worst,
+        failures,
+        bound: phongc_render::describe(&bound),
+        heatmap: base64::engine::general_purpose::STANDARD.encode(heatmap),
+    })
 }

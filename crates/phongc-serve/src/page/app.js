@@ -74,8 +74,10 @@ async function refresh() {
   const scene = $("scene");
   const current = scene.value;
   scene.replaceChildren(...body.scenes.map((s) => new Option(s, s)));
-  if (body.scenes.includes(current)) scene.value = current;
+  if (body.scenes.includes(state.wantedScene)) { scene.value = state.wantedScene; state.wantedScene = null; }
+  else if (body.scenes.includes(current)) scene.value = current;
   await drawReference(seq);
+  await drawWebgl(seq);
   $("status").textContent = (state.dirty ? "unsaved" : "saved") + ` · ${Math.round(performance.now() - started)} ms`;
 }
 
@@ -95,6 +97,42 @@ async function drawReference(seq) {
   if (image.src) URL.revokeObjectURL(image.src);
   image.src = URL.createObjectURL(blob);
   image.style.width = image.style.height = size + "px";
+}
+
+// The scene in WebGL2, then its pixels judged against the CPU reference by the server.
+async function drawWebgl(seq) {
+  const scene = $("scene").value;
+  const verdict = $("verdict");
+  if (!scene) { verdict.textContent = ""; return; }
+  const size = Number($("size").value);
+  const request = { edits: edits(), scene, width: size, height: size };
+  const response = await api("POST", "/api/draw", request);
+  const list = await response.json();
+  if (seq !== state.seq) return;
+  if (!response.ok) { verdict.textContent = list.error; return; }
+  let pixels;
+  try {
+    pixels = drawScene($("webgl"), list, { honourProvokingVertex: $("provoking").checked });
+  } catch (e) {
+    verdict.className = "fails";
+    verdict.textContent = "WebGL2: " + e.message;
+    verdict.dataset.result = JSON.stringify({ scene, error: e.message });
+    return;
+  }
+  $("webgl").style.width = $("webgl").style.height = size + "px";
+  const judged = await api("POST", "/api/compare", { ...request, pixels: toBase64(pixels) });
+  const agreement = await judged.json();
+  if (seq !== state.seq) return;
+  if (!judged.ok) { verdict.textContent = agreement.error; return; }
+  $("heatmap").src = "data:image/png;base64," + agreement.heatmap;
+  $("heatmap").style.width = $("heatmap").style.height = size + "px";
+  const passes = agreement.failures.length === 0;
+  verdict.className = passes ? "" : "fails";
+  verdict.textContent = `WebGL2 vs CPU reference: ${agreement.compared} of ${agreement.covered} covered pixels compared, ` +
+    `worst ${agreement.max_levels} level(s), ${(100 * agreement.share_over_one).toFixed(3)}% over 1 level: ` +
+    (passes ? "within" : "OUTSIDE") + ` the bound (${agreement.bound})` + (passes ? "" : ": " + agreement.failures.join("; "));
+  const { heatmap, ...result } = agreement;
+  verdict.dataset.result = JSON.stringify({ scene, ...result });
 }
 
 async function save(base) {
@@ -140,12 +178,19 @@ $("save").onclick = () => save(state.version);
 $("overwrite").onclick = () => save(state.conflictCurrent ?? null);
 $("reload").onclick = () => open(state.path);
 $("output").onchange = showOutput;
-$("scene").onchange = () => drawReference(state.seq);
-$("size").onchange = () => drawReference(state.seq);
+const redraw = async () => { const seq = ++state.seq; await drawReference(seq); await drawWebgl(seq); };
+$("scene").onchange = redraw;
+$("size").onchange = redraw;
+$("provoking").onchange = redraw;
 
+// `?file=a.phong&scene=s&size=256` opens that file and shows that scene.
 (async () => {
+  const query = new URLSearchParams(location.search);
+  if (query.get("size")) $("size").value = query.get("size");
+  if (query.get("provoking") === "ignore") $("provoking").checked = false;
+  if (query.get("scene")) state.wantedScene = query.get("scene");
   const files = await listFiles();
-  const first = files.find((f) => f.endsWith(".phong"));
+  const first = files.includes(query.get("file")) ? query.get("file") : files.find((f) => f.endsWith(".phong"));
   if (first) await open(first); else refresh();
   poll();
 })();

@@ -1,0 +1,331 @@
+//! What the page needs to draw a scene in WebGL2 as a host would: per object, its GLSL
+//! ES 3.00 and its manifest record (the page binds everything by the record's names),
+//! and the data those names stand for: vertex arrays by input name, uniform bytes and
+//! textures by binding number. The bytes are the renderer's, with the clip-space matrices
+//! taken to OpenGL's depth range (WebGL2 has no `glClipControl`), as any GL host does.
+
+use crate::program::{MAX_IMAGE_SIDE, ProgramError};
+use base64::Engine;
+use glam::{DMat4, DVec3, Mat4};
+use phongc::plan::{BindingKind, CameraField, Field};
+use phongc::program::{Addressing, Coefficient, Material, Object, Scene};
+use phongc_scene::Encoding;
+use serde::Serialize;
+use std::collections::BTreeMap;
+
+/// A scene as the page draws it.
+#[derive(Debug, Serialize)]
+pub struct DrawList {
+    /// The image's size.
+    pub width: u32,
+    /// See `width`.
+    pub height: u32,
+    /// The clear colour (linear, as the 8-bit target stores it).
+    pub background: [f64; 3],
+    /// The objects in draw order: the opaque ones, then the translucent ones.
+    pub objects: Vec<DrawObject>,
+}
+
+/// One object to draw.
+#[derive(Debug, Serialize)]
+pub struct DrawObject {
+    /// Its shader's name (`<scene>.<object>`).
+    pub shader: String,
+    /// Its manifest record.
+    pub record: serde_json::Value,
+    /// The GLSL ES 3.00 vertex stage.
+    pub vertex: String,
+    /// The fragment stage.
+    pub fragment: String,
+    /// Each vertex input's floats (base64, little-endian f32) by the record's input name.
+    pub inputs: BTreeMap<String, String>,
+    /// The triangles' vertex indices (base64, little-endian u32), three per triangle, as
+    /// the mesh gives them: the page reorders them where the record says so.
+    pub indices: String,
+    /// Each uniform block's bytes (base64) by binding number.
+    pub uniforms: BTreeMap<u32, String>,
+    /// Each texture by binding number.
+    pub textures: BTreeMap<u32, DrawTexture>,
+    /// Back faces culled (not two-sided).
+    pub cull_back: bool,
+    /// Front faces wound clockwise (the transform mirrors).
+    pub front_clockwise: bool,
+    /// Blended, writing no depth.
+    pub translucent: bool,
+}
+
+/// A texture with phongc's mip chain.
+#[derive(Debug, Serialize)]
+pub struct DrawTexture {
+    /// `srgb`: RGBA8, sRGB-encoded (SRGB8_ALPHA8); `linear`: RGBA16F halves.
+    pub encoding: &'static str,
+    /// `repeat` or `clamp`.
+    pub addressing: &'static str,
+    /// Every level from the full size to 1 × 1.
+    pub levels: Vec<DrawLevel>,
+}
+
+/// One mip level.
+#[derive(Debug, Serialize)]
+pub struct DrawLevel {
+    /// Its size.
+    pub width: u32,
+    /// See `width`.
+    pub height: u32,
+    /// Its texels, base64: four bytes each (sRGB) or four f16 (linear), rows from the top.
+    pub texels: String,
+}
+
+fn base64(bytes: &[u8]) -> String {
+    base64::engine::general_purpose::STANDARD.encode(bytes)
+}
+
+fn floats<const N: usize>(values: &[[f32; N]]) -> String {
+    let bytes: Vec<u8> = values
+        .iter()
+        .flatten()
+        .flat_map(|f| f.to_le_bytes())
+        .collect();
+    base64(&bytes)
+}
+
+/// WebGPU's clip space (z in [0, 1]) to OpenGL's (z in [−w, w]): z' = 2z − w.
+const GL_DEPTH: DMat4 = DMat4::from_cols_array(&[
+    1.0, 0.0, 0.0, 0.0, //
+    0.0, 1.0, 0.0, 0.0, //
+    0.0, 0.0, 2.0, 0.0, //
+    0.0, 0.0, -1.0, 1.0,
+]);
+
+/// The draw list of `scene` in `compilation` at `width` × `height`.
+pub fn draw_list(
+    compilation: &phongc::Compilation,
+    scene: &str,
+    width: u32,
+    height: u32,
+) -> Result<DrawList, ProgramError> {
+    if !(1..=MAX_IMAGE_SIDE).contains(&width) || !(1..=MAX_IMAGE_SIDE).contains(&height) {
+        return Err(ProgramError::BadSize(width, height));
+    }
+    let generate = |e: &dyn std::fmt::Display| ProgramError::Generate(e.to_string());
+    let program = compilation.program().ok_or(ProgramError::HasErrors)?;
+    let scene = program
+        .scene(scene)
+        .ok_or_else(|| ProgramError::NoScene(scene.to_string()))?;
+    let options = phongc::BuildOptions::new(phongc::Targets::only(&[phongc::Target::Glsl]))
+        .glsl(phongc::GlslVersion::Es300);
+    let files = compilation
+        .build_outputs(&options)
+        .map_err(|e| generate(&e))?;
+    let text = |name: &str| {
+        files
+            .iter()
+            .find(|f| f.name == name)
+            .map(|f| String::from_utf8_lossy(&f.bytes).into_owned())
+            .ok_or_else(|| ProgramError::Generate(format!("no file {name}")))
+    };
+    let manifest: serde_json::Value =
+        serde_json::from_str(&text("manifest.json")?).map_err(|e| generate(&e))?;
+    let shaders = phongc::compile_scene(scene).map_err(|e| generate(&e))?;
+    let mut objects = Vec::new();
+    for (object, shader) in scene.objects.iter().zip(&shaders) {
+        let record = manifest["shaders"]
+            .as_array()
+            .and_then(|all| all.iter().find(|r| r["name"] == shader.name()))
+            .cloned()
+            .ok_or_else(|| ProgramError::Generate(format!("no record {}", shader.name())))?;
+        let file = |extension: &str| -> Result<String, ProgramError> {
+            let names = record["files"].as_array().into_iter().flatten();
+            let name = names
+                .filter_map(|f| f["name"].as_str())
+                .find(|n| n.ends_with(extension))
+                .ok_or_else(|| ProgramError::Generate(format!("no {extension} file")))?;
+            text(name)
+        };
+        objects.push(DrawObject {
+            shader: shader.name().to_string(),
+            vertex: file(".vert")?,
+            fragment: file(".frag")?,
+            inputs: inputs(object, &record),
+            indices: base64(
+                &phongc_scene::object_mesh(object)
+                    .indices
+                    .iter()
+                    .flat_map(|i| i.to_le_bytes())
+                    .collect::<Vec<_>>(),
+            ),
+            uniforms: uniforms(scene, object, shader, &record, width, height),
+            textures: textures(object, shader)?,
+            cull_back: !object.two_sided,
+            front_clockwise: phongc_scene::mirrors(&object.transform),
+            translucent: object.is_translucent(),
+            record,
+        });
+    }
+    // SPEC §5's order: the opaque objects, then the translucent ones, in scene order.
+    objects.sort_by_key(|o| o.translucent);
+    Ok(DrawList {
+        width,
+        height,
+        background: scene.background,
+        objects,
+    })
+}
+
+fn inputs(object: &Object, record: &serde_json::Value) -> BTreeMap<String, String> {
+    let mesh = phongc_scene::object_mesh(object);
+    let mut inputs = BTreeMap::new();
+    for input in record["vertex_inputs"].as_array().into_iter().flatten() {
+        let Some(name) = input["name"].as_str() else {
+            continue;
+        };
+        let data = match name {
+            "position" => floats(&mesh.positions),
+            "normal" => floats(&mesh.normals),
+            "color" => floats(&mesh.colors),
+            "uv" => floats(&mesh.uvs),
+            "tangent" => floats(&mesh.tangents),
+            _ => continue,
+        };
+        inputs.insert(name.to_string(), data);
+    }
+    inputs
+}
+
+fn uniforms(
+    scene: &Scene,
+    object: &Object,
+    shader: &phongc::CompiledShader,
+    record: &serde_json::Value,
+    width: u32,
+    height: u32,
+) -> BTreeMap<u32, String> {
+    let interface = shader.plan.interface();
+    let mut buffers = phongc_gpu::uniform_buffers(scene, object, interface, width, height);
+    for binding in &interface.bindings {
+        let BindingKind::Uniform(layout) = &binding.kind else {
+            continue;
+        };
+        let Some((_, bytes)) = buffers.iter_mut().find(|(b, _)| *b == binding.binding) else {
+            continue;
+        };
+        for member in &layout.members {
+            if matches!(
+                member.field,
+                Field::Camera(CameraField::ViewProj | CameraField::ModelViewProj)
+            ) {
+                let at = member.offset as usize;
+                let Some(slot) = bytes.get_mut(at..at + 64) else {
+                    continue;
+                };
+                let mut m = [0f32; 16];
+                for (k, c) in slot.chunks_exact(4).enumerate() {
+                    m[k] = f32::from_le_bytes([c[0], c[1], c[2], c[3]]);
+                }
+                let gl = (GL_DEPTH * Mat4::from_cols_array(&m).as_dmat4()).as_mat4();
+                let written: Vec<u8> = gl
+                    .to_cols_array()
+                    .iter()
+                    .flat_map(|f| f.to_le_bytes())
+                    .collect();
+                slot.copy_from_slice(&written);
+            }
+        }
+    }
+    // GLSL reads a dynamic shader's lights from a uniform block of records.
+    if let Some(number) = record["dynamic_lights"]["records_binding"].as_u64() {
+        let eye = DVec3::from(scene.camera.eye);
+        let records: Vec<_> = scene
+            .lights
+            .iter()
+            .map(|l| phongc_gpu::lights::light_record(l, scene.lights.len(), eye))
+            .collect();
+        if let Ok(bytes) = phongc_host::uniform_bytes(&records) {
+            buffers.push((number as u32, bytes));
+        }
+    }
+    buffers
+        .into_iter()
+        .map(|(binding, bytes)| (binding, base64(&bytes)))
+        .collect()
+}
+
+fn addressing(slot: phongc::plan::TextureSlot, material: &Material) -> Addressing {
+    use phongc::plan::TextureSlot as S;
+    let texture = |c: &Coefficient| match c {
+        Coefficient::Texture { addressing, .. } => *addressing,
+        _ => Addressing::Repeat,
+    };
+    match slot {
+        S::Diffuse => texture(&material.diffuse),
+        S::Ambient => texture(&material.ambient),
+        S::Emissive => texture(&material.emissive),
+        S::Specular => texture(&material.specular),
+        S::Normal => material
+            .normal_map
+            .as_ref()
+            .or(material.bump_map.as_ref().map(|b| &b.map))
+            .map_or(Addressing::Repeat, |m| m.addressing),
+        S::Shininess => material
+            .shininess_map
+            .as_ref()
+            .map_or(Addressing::Repeat, |m| m.addressing),
+        S::Alpha => material
+            .alpha_map
+            .as_ref()
+            .map_or(Addressing::Repeat, |m| m.map.addressing),
+    }
+}
+
+fn textures(
+    object: &Object,
+    shader: &phongc::CompiledShader,
+) -> Result<BTreeMap<u32, DrawTexture>, ProgramError> {
+    let mut textures = BTreeMap::new();
+    for binding in &shader.plan.interface().bindings {
+        let BindingKind::Texture(slot) = binding.kind else {
+            continue;
+        };
+        let texture = match slot.file(&object.material) {
+            Some(path) => phongc_scene::load_texture(path)
+                .map_err(|e| ProgramError::Generate(e.to_string()))?,
+            None => phongc_scene::Texture {
+                width: 1,
+                height: 1,
+                texels: vec![[255; 4]],
+            },
+        };
+        let encoding = slot.encoding();
+        let levels = phongc_scene::mip_chain(&texture, encoding)
+            .iter()
+            .map(|level| DrawLevel {
+                width: level.width,
+                height: level.height,
+                texels: match encoding {
+                    Encoding::Srgb => base64(&level.texels.concat()),
+                    Encoding::Linear => base64(
+                        &phongc_host::texture::half_float_texels(level)
+                            .iter()
+                            .flat_map(|h| h.to_le_bytes())
+                            .collect::<Vec<_>>(),
+                    ),
+                },
+            })
+            .collect();
+        textures.insert(
+            binding.binding,
+            DrawTexture {
+                encoding: match encoding {
+                    Encoding::Srgb => "srgb",
+                    Encoding::Linear => "linear",
+                },
+                addressing: match addressing(slot, &object.material) {
+                    Addressing::Repeat => "repeat",
+                    Addressing::ClampToEdge => "clamp",
+                },
+                levels,
+            },
+        );
+    }
+    Ok(textures)
+}
