@@ -144,3 +144,274 @@ fn the_page_shows_a_files_diagnostics_in_a_real_browser() {
     assert!(dom.contains("did you mean `phong`?"), "{dom}");
     assert!(dom.contains(r#"<li class="open">a.phong</li>"#), "{dom}");
 }
+
+/// Chromium driven over the DevTools protocol on a pipe (`--remote-debugging-pipe`: the
+/// browser reads NUL-terminated JSON commands on fd 3 and answers on fd 4), so that a
+/// test can type and move controls as a person would, in real time.
+struct Browser {
+    child: std::process::Child,
+    commands: std::fs::File,
+    answers: std::io::BufReader<std::fs::File>,
+    next_id: u64,
+    session: String,
+    _profile: tempfile::TempDir,
+}
+
+impl Browser {
+    fn open(url: &str) -> Browser {
+        use std::os::fd::FromRawFd;
+        use std::os::unix::process::CommandExt;
+        let mut to_browser = [0; 2];
+        let mut from_browser = [0; 2];
+        // SAFETY: pipe2 writes two fds into each array.
+        unsafe {
+            assert_eq!(libc::pipe2(to_browser.as_mut_ptr(), libc::O_CLOEXEC), 0);
+            assert_eq!(libc::pipe2(from_browser.as_mut_ptr(), libc::O_CLOEXEC), 0);
+        }
+        let (child_reads, child_writes) = (to_browser[0], from_browser[1]);
+        let profile = tempfile::tempdir().unwrap();
+        let mut command = tool("chromium", "chromium");
+        command.args([
+            "--headless",
+            "--no-sandbox",
+            "--no-first-run",
+            "--use-angle=swiftshader",
+            "--enable-unsafe-swiftshader",
+            "--remote-debugging-pipe",
+            &format!("--user-data-dir={}", profile.path().display()),
+            url,
+        ]);
+        command.stderr(std::process::Stdio::null());
+        // SAFETY: only async-signal-safe calls (dup2) between fork and exec.
+        unsafe {
+            command.pre_exec(move || {
+                if libc::dup2(child_reads, 3) < 0 || libc::dup2(child_writes, 4) < 0 {
+                    return Err(std::io::Error::last_os_error());
+                }
+                Ok(())
+            });
+        }
+        let child = command.spawn().expect("chromium starts");
+        // SAFETY: the parent's ends, owned from here on; the child's ends are closed here.
+        let (commands, answers) = unsafe {
+            libc::close(child_reads);
+            libc::close(child_writes);
+            (
+                std::fs::File::from_raw_fd(to_browser[1]),
+                std::fs::File::from_raw_fd(from_browser[0]),
+            )
+        };
+        let mut browser = Browser {
+            child,
+            commands,
+            answers: std::io::BufReader::new(answers),
+            next_id: 0,
+            session: String::new(),
+            _profile: profile,
+        };
+        let targets = browser.call("Target.getTargets", serde_json::json!({}));
+        let page = targets["targetInfos"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|t| t["type"] == "page")
+            .expect("a page")["targetId"]
+            .clone();
+        let attached = browser.call(
+            "Target.attachToTarget",
+            serde_json::json!({ "targetId": page, "flatten": true }),
+        );
+        browser.session = attached["sessionId"].as_str().unwrap().to_string();
+        browser
+    }
+
+    fn call(&mut self, method: &str, params: serde_json::Value) -> serde_json::Value {
+        self.try_call(method, params)
+            .unwrap_or_else(|e| panic!("{method}: {e}"))
+    }
+
+    fn try_call(
+        &mut self,
+        method: &str,
+        params: serde_json::Value,
+    ) -> Result<serde_json::Value, serde_json::Value> {
+        use std::io::{BufRead, Write};
+        self.next_id += 1;
+        let mut message =
+            serde_json::json!({ "id": self.next_id, "method": method, "params": params });
+        if !self.session.is_empty() {
+            message["sessionId"] = serde_json::json!(self.session);
+        }
+        let mut bytes = message.to_string().into_bytes();
+        bytes.push(0);
+        self.commands
+            .write_all(&bytes)
+            .expect("the browser reads commands");
+        loop {
+            let mut answer = Vec::new();
+            let read = self
+                .answers
+                .read_until(0, &mut answer)
+                .expect("the browser answers");
+            assert!(read > 0, "the browser closed its pipe");
+            answer.pop();
+            let answer: serde_json::Value = serde_json::from_slice(&answer).unwrap();
+            if answer["id"] == self.next_id {
+                return match answer.get("error") {
+                    Some(error) => Err(error.clone()),
+                    None => Ok(answer["result"].clone()),
+                };
+            }
+        }
+    }
+
+    /// Evaluates `script` (an expression, awaited if a promise) in the page.
+    fn eval(&mut self, script: &str) -> serde_json::Value {
+        let params = serde_json::json!({ "expression": script, "awaitPromise": true, "returnByValue": true });
+        // The page may still be navigating from the blank one the browser opens with.
+        let mut tries = 0;
+        let result = loop {
+            match self.try_call("Runtime.evaluate", params.clone()) {
+                Ok(result) => break result,
+                Err(e) if tries < 100 && e.to_string().contains("context") => {
+                    tries += 1;
+                    std::thread::sleep(std::time::Duration::from_millis(100));
+                }
+                Err(e) => panic!("{script}: {e}"),
+            }
+        };
+        assert!(
+            result.get("exceptionDetails").is_none(),
+            "{script}: {}",
+            result["exceptionDetails"]
+        );
+        result["result"]["value"].clone()
+    }
+
+    /// Waits (up to 60 s of real time) until `condition` holds in the page; the seconds it took.
+    fn until(&mut self, condition: &str) -> f64 {
+        let script = format!(
+            "new Promise((done, fail) => {{ const start = performance.now(); \
+               const t = setInterval(() => {{ let ok = false; try {{ ok = ({condition}); }} catch (e) {{}} \
+                 if (ok) {{ clearInterval(t); done((performance.now() - start) / 1000); }} \
+                 else if (performance.now() - start > 60000) {{ clearInterval(t); fail(new Error('timed out: ' + {condition:?})); }} }}, 5); }})"
+        );
+        self.eval(&script).as_f64().unwrap()
+    }
+}
+
+impl Drop for Browser {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+/// Typing an error shows its diagnostic; a colour control and a slider change the
+/// WebGL2 image, which stays the reference's; nothing is written until Save.
+#[test]
+fn typing_and_controls_change_what_the_page_shows() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = "material paint : white_plastic { diffuse = rgb(0.8, 0.2, 0.1); shininess = 20 }\n\
+        scene s {\n    camera { eye = (0, 0, 3); target = (0, 0, 0); fov = 45 }\n    \
+        light sun { direction = (-1, -1, -1); color = rgb(1, 1, 1) }\n    \
+        object ball { mesh = sphere(24, 12); material = paint; model = phong }\n}\n";
+    std::fs::write(dir.path().join("a.phong"), text).unwrap();
+    let address = serve(dir.path());
+    let mut page = Browser::open(&format!("http://{address}/?size=128"));
+    let verdict_passes = "document.getElementById('verdict').dataset.result && \
+        JSON.parse(document.getElementById('verdict').dataset.result).failures.length === 0";
+    page.until(verdict_passes);
+    let image = |page: &mut Browser| page.eval("document.getElementById('webgl').toDataURL()");
+    let first = image(&mut page);
+
+    // Typing: the editor's text replaced as an input event would, then its diagnostic.
+    let typed = text.replace("model = phong", "model = phogn");
+    page.eval(&format!(
+        "(() => {{ const e = document.getElementById('editor'); e.value = {typed:?}; \
+           e.dispatchEvent(new Event('input')); }})()"
+    ));
+    let latency = page.until("document.getElementById('report').textContent.includes('E0016')");
+    let report = page.eval("document.getElementById('report').textContent");
+    let report = report.as_str().unwrap();
+    assert!(
+        report.contains("error[E0016]: unknown option `phogn`"),
+        "{report}"
+    );
+    assert!(report.contains("a.phong:5:"), "{report}");
+    println!("typed error to its diagnostic: {:.0} ms", 1e3 * latency);
+    page.eval(&format!(
+        "(() => {{ const e = document.getElementById('editor'); e.value = {text:?}; \
+           e.dispatchEvent(new Event('input')); }})()"
+    ));
+    page.until("document.getElementById('report').textContent === 'no diagnostics'");
+
+    // The diffuse colour's picker: the text changes at its span, the image follows.
+    page.until("document.querySelector('[data-control=\"material paint/diffuse\"]')");
+    let before = page.eval("document.getElementById('verdict').dataset.frames");
+    page.eval(
+        "(() => { const i = document.querySelector('[data-control=\"material paint/diffuse\"]'); \
+           i.value = '#1acc33'; i.dispatchEvent(new Event('input')); })()",
+    );
+    let latency = page.until(&format!(
+        "Number(document.getElementById('verdict').dataset.frames) > {} && ({verdict_passes})",
+        before.as_str().unwrap()
+    ));
+    println!(
+        "colour control to the judged WebGL2 image: {:.0} ms",
+        1e3 * latency
+    );
+    let edited = page.eval("document.getElementById('editor').value");
+    assert!(
+        edited
+            .as_str()
+            .unwrap()
+            .contains("diffuse = rgb(0.102, 0.8, 0.2)"),
+        "{edited}"
+    );
+    let second = image(&mut page);
+    assert_ne!(first, second, "the WebGL2 image changed");
+
+    // The shininess slider.
+    let before = page.eval("document.getElementById('verdict').dataset.frames");
+    page.eval(
+        "(() => { const i = document.querySelector('[data-control=\"material paint/shininess\"]'); \
+           i.value = '90'; i.dispatchEvent(new Event('input')); })()",
+    );
+    page.until(&format!(
+        "Number(document.getElementById('verdict').dataset.frames) > {} && ({verdict_passes})",
+        before.as_str().unwrap()
+    ));
+    assert!(
+        page.eval("document.getElementById('editor').value")
+            .as_str()
+            .unwrap()
+            .contains("shininess = 90")
+    );
+    assert_ne!(image(&mut page), second);
+
+    // Nothing is on disk until Save, which writes the edited text.
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("a.phong")).unwrap(),
+        text
+    );
+    page.eval("document.getElementById('save').click()");
+    page.until("document.getElementById('status').textContent.startsWith('saved')");
+    let saved = std::fs::read_to_string(dir.path().join("a.phong")).unwrap();
+    assert!(
+        saved.contains("rgb(0.102, 0.8, 0.2)") && saved.contains("shininess = 90"),
+        "{saved}"
+    );
+
+    // An edit on disk (an editor saving by rename) shows too.
+    let broken = saved.replace("model = phong", "model = gourad");
+    phongc::write_atomically(&dir.path().join("a.phong"), broken.as_bytes()).unwrap();
+    let latency = page.until("document.getElementById('report').textContent.includes('gourad')");
+    println!("an edit on disk to its diagnostic: {:.0} ms", 1e3 * latency);
+    assert_eq!(
+        page.eval("document.getElementById('editor').value")
+            .as_str(),
+        Some(broken.as_str()),
+        "the open file, unchanged in the page, is reloaded"
+    );
+}

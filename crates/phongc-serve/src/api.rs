@@ -159,6 +159,8 @@ struct Edits {
     /// Unsaved files: relative path → text.
     #[serde(default)]
     edits: BTreeMap<String, String>,
+    /// The scene whose controls to list.
+    scene: Option<String>,
 }
 
 async fn check(
@@ -166,8 +168,13 @@ async fn check(
     Json(request): Json<Edits>,
 ) -> Result<Json<program::Checked>, Refusal> {
     blocking(move || {
-        let compilation = program::compile(&s.root, &request.edits)?;
-        Ok(Json(program::checked(&compilation)))
+        let sources = program::sources(&s.root, &request.edits)?;
+        let compilation = program::compile_sources(&s.root, sources.clone());
+        let mut checked = program::checked(&compilation);
+        if let Some(scene) = &request.scene {
+            checked.controls = program::controls(&sources, &compilation, scene);
+        }
+        Ok(Json(checked))
     })
     .await
 }

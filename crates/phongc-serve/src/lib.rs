@@ -10,6 +10,7 @@
 //! they replace, so a file changed since (by another tab, an editor) is not overwritten.
 
 mod api;
+pub mod controls;
 pub mod files;
 mod page;
 pub mod program;

@@ -86,6 +86,8 @@ pub struct Checked {
     pub outputs: Vec<Output>,
     /// Why outputs are missing where the program has no errors but generation failed.
     pub generate_error: Option<String>,
+    /// The controls of the scene the request named.
+    pub controls: Vec<crate::controls::Control>,
 }
 
 /// The program under `root`, with `edits` (relative path → text) in place of the files.
@@ -93,6 +95,54 @@ pub fn compile(
     root: &Root,
     edits: &BTreeMap<String, String>,
 ) -> Result<phongc::Compilation, ProgramError> {
+    Ok(compile_sources(root, sources(root, edits)?))
+}
+
+/// `sources` compiled confined to `root`.
+pub fn compile_sources(root: &Root, sources: Vec<phongc::Source>) -> phongc::Compilation {
+    let options = phongc::CompileOptions {
+        root: Some(root.dir().to_path_buf()),
+        ..Default::default()
+    };
+    phongc::compile_with(sources, &options)
+}
+
+/// The controls the page offers for `scene` of `compilation` (compiled from `sources`).
+pub fn controls(
+    sources: &[phongc::Source],
+    compilation: &phongc::Compilation,
+    scene: &str,
+) -> Vec<crate::controls::Control> {
+    let Some(scene) = compilation.program().and_then(|p| p.scene(scene)) else {
+        return Vec::new();
+    };
+    let materials: Vec<String> = scene
+        .objects
+        .iter()
+        .map(|o| o.material.name.clone())
+        .collect();
+    let files: Vec<_> = sources
+        .iter()
+        // A copy of the built-in library (`shaders/materials.phong` served from a
+        // checkout) is not loaded by the compiler; editing it would redefine every
+        // built-in material, so it offers no controls.
+        .filter(|s| s.text != phongc::LIBRARY_SOURCE)
+        .map(|s| {
+            let mut ignored = Vec::new();
+            (
+                s.name.clone(),
+                phongc_front::parse(0, &s.text, &mut ignored),
+            )
+        })
+        .collect();
+    crate::controls::controls(&files, &scene.name, &materials)
+}
+
+/// The program's sources: every `.phong` file under `root`, `edits` in place of theirs.
+pub fn sources(
+    root: &Root,
+    edits: &BTreeMap<String, String>,
+) -> Result<Vec<phongc::Source>, ProgramError> {
     if edits.len() > MAX_EDITS {
         return Err(ProgramError::TooManyEdits(edits.len()));
     }
@@ -125,11 +175,7 @@ pub fn compile(
         let dir = path.parent().unwrap_or(root.dir()).to_path_buf();
         sources.push(phongc::Source { name, text, dir });
     }
-    let options = phongc::CompileOptions {
-        root: Some(root.dir().to_path_buf()),
-        ..Default::default()
-    };
-    Ok(phongc::compile_with(sources, &options))
+    Ok(sources)
 }
 
 /// The page's view of `compilation`.
@@ -177,6 +223,7 @@ pub fn checked(compilation: &phongc::Compilation) -> Checked {
         scenes,
         outputs,
         generate_error,
+        controls: Vec::new(),
     }
 }
 

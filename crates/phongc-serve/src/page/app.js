@@ -5,7 +5,7 @@
 "use strict";
 
 const $ = (id) => document.getElementById(id);
-const state = { path: null, version: null, text: "", dirty: false, versions: {}, outputs: [], seq: 0 };
+const state = { path: null, version: null, text: "", dirty: false, versions: {}, outputs: [], seq: 0, others: {}, controls: [] };
 
 async function api(method, url, body) {
   const response = await fetch(url, {
@@ -16,8 +16,11 @@ async function api(method, url, body) {
   return response;
 }
 
+// The unsaved files: the open one, and others a control has changed.
 function edits() {
-  return state.path && state.dirty && state.path.endsWith(".phong") ? { [state.path]: $("editor").value } : {};
+  const all = { ...state.others };
+  if (state.path && state.dirty && state.path.endsWith(".phong")) all[state.path] = $("editor").value;
+  return all;
 }
 
 async function listFiles() {
@@ -59,7 +62,8 @@ function edited() {
 async function refresh() {
   const seq = ++state.seq;
   const started = performance.now();
-  const response = await api("POST", "/api/check", { edits: edits() });
+  const asked = $("scene").value || state.wantedScene || null;
+  const response = await api("POST", "/api/check", { edits: edits(), scene: asked });
   const body = await response.json();
   if (seq !== state.seq) return; // a newer edit is on its way
   if (!response.ok) { $("report").textContent = body.error; return; }
@@ -76,6 +80,9 @@ async function refresh() {
   scene.replaceChildren(...body.scenes.map((s) => new Option(s, s)));
   if (body.scenes.includes(state.wantedScene)) { scene.value = state.wantedScene; state.wantedScene = null; }
   else if (body.scenes.includes(current)) scene.value = current;
+  // The controls came for the scene asked for: ask again for the one now shown.
+  if (scene.value && scene.value !== asked) return refresh();
+  showControls(body.controls);
   await drawReference(seq);
   await drawWebgl(seq);
   $("status").textContent = (state.dirty ? "unsaved" : "saved") + ` · ${Math.round(performance.now() - started)} ms`;
@@ -133,6 +140,96 @@ async function drawWebgl(seq) {
     (passes ? "within" : "OUTSIDE") + ` the bound (${agreement.bound})` + (passes ? "" : ": " + agreement.failures.join("; "));
   const { heatmap, ...result } = agreement;
   verdict.dataset.result = JSON.stringify({ scene, ...result });
+  // How many images have been drawn and judged: what a test waits on.
+  verdict.dataset.frames = Number(verdict.dataset.frames || 0) + 1;
+}
+
+// Controls: each edits the program's text at its value's span (unsaved, like typing).
+const number = (x) => String(Number(x.toFixed(4)));
+const written = (kind, values) =>
+  kind === "color" ? `rgb(${values.map(number).join(", ")})` : kind === "point" ? `(${values.map(number).join(", ")})` : number(values[0]);
+const hex = (values) => "#" + values.map((v) => Math.round(v * 255).toString(16).padStart(2, "0")).join("");
+
+async function textOf(file) {
+  if (file === state.path) return $("editor").value;
+  if (state.others[file] !== undefined) return state.others[file];
+  const response = await api("GET", "/api/file?path=" + encodeURIComponent(file));
+  return (await response.json()).text;
+}
+
+async function setControl(control, values) {
+  const text = await textOf(control.file);
+  const replacement = written(control.kind, values);
+  const changed = text.slice(0, control.start) + replacement + text.slice(control.end);
+  const delta = replacement.length - (control.end - control.start);
+  for (const other of state.controls) {
+    if (other !== control && other.file === control.file && other.start >= control.end) {
+      other.start += delta;
+      other.end += delta;
+    }
+  }
+  control.end = control.start + replacement.length;
+  control.values = values;
+  if (control.file === state.path) {
+    $("editor").value = changed;
+  } else {
+    state.others[control.file] = changed;
+  }
+  edited();
+}
+
+function range(control) {
+  const v = control.values[0];
+  if (control.property === "fov") return [1, 170, 0.5];
+  if (control.property === "alpha") return [0, 1, 0.01];
+  if (control.property === "shininess") return [0, Math.max(128, 2 * v), 0.5];
+  return [Math.min(0, 2 * v), Math.max(1, 2 * v), 0.01];
+}
+
+function showControls(controls) {
+  // While a control is being dragged its own element stays: only rebuild on a new set.
+  const key = JSON.stringify(controls.map((c) => [c.file, c.owner, c.property, c.kind]));
+  if (key === state.controlsKey) {
+    controls.forEach((c, i) => Object.assign(state.controls[i], { start: c.start, end: c.end, values: c.values }));
+    return;
+  }
+  state.controlsKey = key;
+  state.controls = controls;
+  const box = $("controls");
+  box.replaceChildren();
+  for (const control of controls) {
+    const label = document.createElement("label");
+    label.textContent = `${control.owner} · ${control.property}`;
+    const cell = document.createElement("span");
+    const name = `${control.owner}/${control.property}`;
+    if (control.kind === "color" && control.values.every((v) => v >= 0 && v <= 1)) {
+      const input = Object.assign(document.createElement("input"), { type: "color", value: hex(control.values) });
+      input.dataset.control = name;
+      input.oninput = () => {
+        const v = [1, 3, 5].map((i) => parseInt(input.value.slice(i, i + 2), 16) / 255);
+        setControl(control, v);
+      };
+      cell.append(input);
+    } else if (control.kind === "number") {
+      const [min, max, step] = range(control);
+      const input = Object.assign(document.createElement("input"), { type: "range", min, max, step, value: control.values[0] });
+      input.dataset.control = name;
+      input.oninput = () => setControl(control, [Number(input.value)]);
+      cell.append(input);
+    } else {
+      control.values.forEach((value, k) => {
+        const input = Object.assign(document.createElement("input"), { type: "number", step: 0.1, value });
+        input.dataset.control = `${name}/${k}`;
+        input.oninput = () => {
+          const values = [...control.values];
+          values[k] = Number(input.value);
+          setControl(control, values);
+        };
+        cell.append(input);
+      });
+    }
+    box.append(label, cell);
+  }
 }
 
 async function save(base) {
@@ -179,7 +276,7 @@ $("overwrite").onclick = () => save(state.conflictCurrent ?? null);
 $("reload").onclick = () => open(state.path);
 $("output").onchange = showOutput;
 const redraw = async () => { const seq = ++state.seq; await drawReference(seq); await drawWebgl(seq); };
-$("scene").onchange = redraw;
+$("scene").onchange = refresh;
 $("size").onchange = redraw;
 $("provoking").onchange = redraw;
 
