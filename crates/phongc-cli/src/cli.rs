@@ -37,7 +37,9 @@ pub enum Command {
         phongc build a.phong -o out -t glsl --glsl-version 300es\n  \
         phongc build a.phong -o out -t msl,hlsl\n\n\
         A rebuild removes the files the previous build listed in manifest.json and this one\n\
-        does not write; a failed build leaves the directory as it was.")]
+        does not write; a failed build leaves the directory as it was.\n\n\
+        With --watch, an edit (saved in place or by rename) rebuilds within a moment; an\n\
+        output whose bytes did not change is left untouched, times included.")]
     Build(BuildArgs),
     /// List the built-in materials with their coefficients.
     #[command(after_help = "Examples:\n  \
@@ -212,6 +214,10 @@ pub struct BuildArgs {
     /// Print each shader with its variant key.
     #[arg(short, long)]
     pub verbose: bool,
+    /// Build, then build again whenever a .phong file or an asset the program reads
+    /// changes, generating only the variants that changed, until interrupted.
+    #[arg(long)]
+    pub watch: bool,
 }
 
 /// `phongc import`.

@@ -875,3 +875,113 @@ fn the_gpu_commands_print_nothing_from_the_driver_without_a_session() {
     assert_eq!(message.lines().count(), 1, "{message}");
     assert!(message.starts_with("rendered scene"), "{message}");
 }
+
+/// `build --watch`: an edit saved by rename rebuilds, generating only the variant that
+/// changed and leaving every output whose bytes are the same untouched; an edit inside
+/// the output directory does not rebuild; an error is reported and the watch goes on;
+/// SIGINT ends it.
+#[test]
+fn watch_rebuilds_only_what_changed() {
+    use std::io::BufRead;
+    let dir = tempfile::tempdir().unwrap();
+    let (src, out) = (dir.path().join("src"), dir.path().join("out"));
+    std::fs::create_dir(&src).unwrap();
+    for name in ["blinn.phong", "phong.phong"] {
+        std::fs::copy(shaders_dir().join("examples").join(name), src.join(name)).unwrap();
+    }
+    let mut child = Command::new(PHONGC)
+        .args(["build", "--watch", "-o"])
+        .arg(&out)
+        .arg(&src)
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let (tx, rx) = std::sync::mpsc::channel();
+    let stderr = child.stderr.take().unwrap();
+    std::thread::spawn(move || {
+        for line in std::io::BufReader::new(stderr)
+            .lines()
+            .map_while(Result::ok)
+        {
+            let _ = tx.send(line);
+        }
+    });
+    let next = |wanted: &str| loop {
+        let line = rx
+            .recv_timeout(std::time::Duration::from_secs(60))
+            .unwrap_or_else(|_| panic!("no line with {wanted:?}"));
+        if line.contains(wanted) {
+            return line;
+        }
+    };
+    let first = next("built ");
+    assert!(
+        first.contains("(3 variant(s) generated, 0 file(s) unchanged"),
+        "{first}"
+    );
+    next("watching");
+    let before = tree(&out);
+    let modified = |name: &str| {
+        std::fs::metadata(out.join(name))
+            .unwrap()
+            .modified()
+            .unwrap()
+    };
+    let untouched = modified("phong_demo.cube.wgsl");
+    std::thread::sleep(std::time::Duration::from_millis(20));
+
+    // A new material for the Blinn ball, saved by writing a new file and renaming it.
+    let text = std::fs::read_to_string(src.join("blinn.phong")).unwrap();
+    assert!(text.contains("material = pearl"));
+    std::fs::write(
+        src.join(".blinn.tmp"),
+        text.replace("material = pearl", "material = ruby"),
+    )
+    .unwrap();
+    std::fs::rename(src.join(".blinn.tmp"), src.join("blinn.phong")).unwrap();
+    let second = next("built ");
+    assert!(
+        second.contains("(1 variant(s) generated, 8 file(s) unchanged"),
+        "{second}"
+    );
+    let after = tree(&out);
+    let changed: Vec<_> = after
+        .keys()
+        .filter(|name| before.get(*name) != after.get(*name))
+        .cloned()
+        .collect();
+    assert_eq!(
+        changed,
+        [
+            "blinn_demo.ball.frag",
+            "blinn_demo.ball.spv",
+            "blinn_demo.ball.vert",
+            "blinn_demo.ball.wgsl",
+            "manifest.json"
+        ]
+    );
+    assert_eq!(modified("phong_demo.cube.wgsl"), untouched);
+
+    // Writes inside the output directory are not the program's.
+    std::fs::write(out.join("notes.phong"), "// not a source\n").unwrap();
+    // An error is reported, and the watch goes on to the fix.
+    std::fs::write(
+        src.join("phong.phong"),
+        "scene broken { object o { mesh = cube; material = nope } }\n",
+    )
+    .unwrap();
+    let error = next("error");
+    assert!(error.contains("error"), "{error}");
+    std::fs::copy(
+        shaders_dir().join("examples/phong.phong"),
+        src.join("phong.phong"),
+    )
+    .unwrap();
+    let third = next("built ");
+    assert!(third.contains("variant(s) generated"), "{third}");
+
+    // SAFETY: signalling our own child.
+    unsafe { libc::kill(child.id() as i32, libc::SIGINT) };
+    let status = child.wait().unwrap();
+    assert!(status.success(), "{status}");
+}

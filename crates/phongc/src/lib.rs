@@ -36,7 +36,9 @@ pub use compile::{
 };
 pub use error::Error;
 pub use inputs::{load_sources, phong_files};
-pub use outputs::{BuildOptions, BuildReport, GlslOptions, OutputFile, Target, Targets};
+pub use outputs::{
+    BuildCache, BuildOptions, BuildReport, GlslOptions, OutputFile, Target, Targets,
+};
 /// The entry points every generated module has (SPEC §4).
 pub use phongc_lower::{FRAGMENT_ENTRY, VERTEX_ENTRY};
 pub use stats::StageSize;

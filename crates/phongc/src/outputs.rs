@@ -126,6 +126,9 @@ pub struct BuildOptions<'a> {
     /// Set (by a signal handler, say) to stop the build: it returns
     /// [`Error::Cancelled`] and leaves the output directory as it was.
     pub cancel: Option<&'a AtomicBool>,
+    /// What earlier builds of this program made, reused where a variant is unchanged
+    /// and updated with this build's.
+    pub cache: Option<&'a BuildCache>,
 }
 
 impl BuildOptions<'_> {
@@ -136,6 +139,7 @@ impl BuildOptions<'_> {
             glsl: GlslOptions::default(),
             sync: false,
             cancel: None,
+            cache: None,
         }
     }
 
@@ -166,6 +170,12 @@ pub struct BuildReport {
     pub written: usize,
     /// The previous build's files that this one did not write, removed.
     pub removed: Vec<String>,
+    /// How many variants it generated (lowered, validated and wrote out); the others
+    /// came from [`BuildOptions::cache`].
+    pub generated: usize,
+    /// The files it wrote whose bytes the previous build had already written there: left
+    /// as they were (their times too).
+    pub unchanged: usize,
 }
 
 impl Compilation {
@@ -198,7 +208,7 @@ impl Compilation {
         let mut staged = crate::staging::StagedBuild::begin(dir, options.sync)?;
         let mut written = 1;
         let (manifest_path, mut manifest) = staged.stream(crate::staging::MANIFEST)?;
-        generate(
+        let generated = generate(
             &source,
             options,
             &mut |file| {
@@ -211,12 +221,14 @@ impl Compilation {
         drop(manifest);
         staged.streamed(crate::staging::MANIFEST)?;
         options.cancelled()?;
-        let removed = staged.commit()?;
+        let (removed, unchanged) = staged.commit()?;
         Ok(BuildReport {
             shaders: source.variants.shader_count(),
             variants: source.variants.len(),
             written,
             removed,
+            generated,
+            unchanged,
         })
     }
 
@@ -275,8 +287,80 @@ impl Compilation {
     }
 }
 
+/// What builds of one program made, kept for the next build (`phongc build --watch`):
+/// each variant's validated modules and texts by variant key, so that a rebuild lowers,
+/// validates and writes out only the variants it has not made before. It holds the
+/// variants of the latest build only, so it does not grow with the edits.
+#[derive(Default)]
+pub struct BuildCache {
+    inner: std::sync::Mutex<CacheInner>,
+}
+
+#[derive(Default)]
+struct CacheInner {
+    /// The targets and GLSL options the texts were written for.
+    options: Option<(Targets, GlslOptions)>,
+    variants: HashMap<String, (Modules, Texts)>,
+}
+
+impl std::fmt::Debug for BuildCache {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("BuildCache")
+            .field("variants", &self.lock().variants.len())
+            .finish()
+    }
+}
+
+impl BuildCache {
+    fn lock(&self) -> std::sync::MutexGuard<'_, CacheInner> {
+        self.inner.lock().unwrap_or_else(|p| p.into_inner())
+    }
+
+    /// Forgets what was made for other options.
+    fn begin(&self, targets: Targets, glsl: GlslOptions) {
+        let mut inner = self.lock();
+        if inner.options != Some((targets, glsl)) {
+            *inner = CacheInner {
+                options: Some((targets, glsl)),
+                variants: HashMap::new(),
+            };
+        }
+    }
+
+    fn modules(&self, key: &str) -> Option<Modules> {
+        self.lock().variants.get(key).map(|(m, _)| m.clone())
+    }
+
+    fn texts(&self, key: &str) -> Option<Texts> {
+        self.lock().variants.get(key).map(|(_, t)| Texts {
+            written_by: None,
+            ..t.clone()
+        })
+    }
+
+    fn keep(&self, key: &str, modules: &Modules, texts: &Texts) {
+        let texts = Texts {
+            written_by: None,
+            ..texts.clone()
+        };
+        self.lock()
+            .variants
+            .insert(key.to_string(), (modules.clone(), texts));
+    }
+
+    /// Keeps only the variants of `variants`.
+    fn retain(&self, variants: &Variants) {
+        let keys: std::collections::HashSet<&str> =
+            (0..variants.len()).map(|v| variants.key(v)).collect();
+        self.lock()
+            .variants
+            .retain(|key, _| keys.contains(key.as_str()));
+    }
+}
+
 /// The texts of one variant, written once, and the files of the shader that wrote them,
 /// which later scene objects of the variant share.
+#[derive(Clone)]
 struct Texts {
     wgsl: String,
     glsl: Option<[phongc_emit::GlslStage; 2]>,
@@ -363,6 +447,7 @@ impl<'a> ProgramShaders<'a> {
         &self,
         range: std::ops::Range<usize>,
         cached: &mut HashMap<usize, Modules>,
+        reuse: Option<&BuildCache>,
     ) -> Result<Vec<CompiledShader>, Error> {
         use rayon::prelude::*;
         let first = range.start;
@@ -376,8 +461,12 @@ impl<'a> ProgramShaders<'a> {
         let validated: Vec<(usize, Modules)> = new
             .par_iter()
             .map(|&i| {
-                let modules = validate_plan(&plans[i - first])?;
-                Ok((self.variants.of_shader(i), modules))
+                let v = self.variants.of_shader(i);
+                let modules = match reuse.and_then(|c| c.modules(self.variants.key(v))) {
+                    Some(modules) => modules,
+                    None => validate_plan(&plans[i - first])?,
+                };
+                Ok((v, modules))
             })
             .collect::<Result<_, Error>>()?;
         cached.extend(validated);
@@ -403,7 +492,7 @@ fn generate(
     options: &BuildOptions<'_>,
     emit: &mut dyn FnMut(OutputFile) -> Result<(), Error>,
     (manifest_path, manifest_out): (&std::path::Path, &mut dyn std::io::Write),
-) -> Result<(), Error> {
+) -> Result<usize, Error> {
     use rayon::prelude::*;
     let (targets, glsl) = (options.targets, options.glsl);
     let variants = &shaders.variants;
@@ -413,16 +502,33 @@ fn generate(
     let header = (glsl.version, glsl.clip_space);
     let mut manifest = manifest::Document::new(header, manifest_out).map_err(io)?;
     let count = variants.shader_count();
+    let reuse = options.cache;
+    if let Some(cache) = reuse {
+        cache.begin(targets, glsl);
+    }
+    let generated = std::sync::atomic::AtomicUsize::new(0);
     for start in (0..count).step_by(CHUNK) {
         options.cancelled()?;
         let range = start..(start + CHUNK).min(count);
-        let compiled = shaders.chunk(range.clone(), &mut modules)?;
+        let compiled = shaders.chunk(range.clone(), &mut modules, reuse)?;
         let needed: Vec<usize> = range.filter(|&i| variants.is_first_use(i)).collect();
         let written: Vec<(usize, Texts)> = needed
             .par_iter()
             .map(|&i| {
-                let texts = texts(&compiled[i - start], targets, glsl)?;
-                Ok((variants.of_shader(i), texts))
+                let v = variants.of_shader(i);
+                let key = variants.key(v);
+                let texts = match reuse.and_then(|c| c.texts(key)) {
+                    Some(texts) => texts,
+                    None => {
+                        generated.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                        let texts = texts(&compiled[i - start], targets, glsl)?;
+                        if let (Some(cache), Some(m)) = (reuse, modules.get(&v)) {
+                            cache.keep(key, m, &texts);
+                        }
+                        texts
+                    }
+                };
+                Ok((v, texts))
             })
             .collect::<Result<_, Error>>()?;
         cache.extend(written);
@@ -464,5 +570,9 @@ fn generate(
             }
         }
     }
-    manifest.finish().map_err(io)
+    manifest.finish().map_err(io)?;
+    if let Some(cache) = reuse {
+        cache.retain(variants);
+    }
+    Ok(generated.into_inner())
 }

@@ -104,8 +104,11 @@ impl StagedBuild {
     }
 
     /// Checks every destination, moves the staged files into place (the manifest last)
-    /// and removes the stale outputs of the previous build. Returns the names removed.
-    pub fn commit(mut self) -> Result<Vec<String>, Error> {
+    /// and removes the stale outputs of the previous build. A file whose destination
+    /// already holds what the previous build wrote there, byte for byte, is left as it is
+    /// (so tools that go by modification times see no change). Returns the names removed
+    /// and how many files were left.
+    pub fn commit(mut self) -> Result<(Vec<String>, usize), Error> {
         let previous = previous_outputs(&self.dir);
         for name in &self.staged {
             let target = self.dir.join(name);
@@ -118,8 +121,22 @@ impl StagedBuild {
         }
         let (manifest, files): (Vec<&String>, Vec<&String>) =
             self.staged.iter().partition(|n| *n == MANIFEST);
+        let recorded: std::collections::HashMap<&str, &str> = previous
+            .iter()
+            .map(|(n, h)| (n.as_str(), h.as_str()))
+            .collect();
+        let mut unchanged = 0;
         for name in files.into_iter().chain(manifest) {
             let target = self.dir.join(name);
+            if let Some(sha256) = recorded.get(name.as_str()) {
+                let staged = std::fs::read(self.staging.join(name));
+                let same = |bytes: &[u8]| sha256_hex(bytes) == *sha256;
+                if staged.is_ok_and(|b| same(&b)) && std::fs::read(&target).is_ok_and(|b| same(&b))
+                {
+                    unchanged += 1;
+                    continue;
+                }
+            }
             std::fs::rename(self.staging.join(name), &target)
                 .map_err(|e| Error::write(&target, e))?;
         }
@@ -144,7 +161,7 @@ impl StagedBuild {
         }
         self.committed = true;
         let _ = std::fs::remove_dir_all(&self.staging);
-        Ok(removed)
+        Ok((removed, unchanged))
     }
 }
 

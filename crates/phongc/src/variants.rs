@@ -45,6 +45,11 @@ impl Variants {
         variants
     }
 
+    /// Variant `variant`'s key.
+    pub fn key(&self, variant: usize) -> &str {
+        &self.keys[variant]
+    }
+
     /// How many distinct variants there are.
     pub fn len(&self) -> usize {
         self.keys.len()

@@ -3,9 +3,26 @@ use crate::cli::{BuildArgs, GlslClipSpaceArg, GlslVersionArg, TargetArg};
 use phongc::{GlslClipSpace, GlslOptions, GlslVersion, Target, Targets};
 
 pub fn run(args: BuildArgs) -> Result<Outcome, crate::error::CliError> {
+    if args.watch {
+        return super::watch::run(&args);
+    }
+    build(&args, None, &mut Vec::new())
+}
+
+/// One build of `args`' inputs, reusing and updating `cache` where given; the files the
+/// program reads besides its sources (meshes, textures) are added to `assets`.
+pub fn build(
+    args: &BuildArgs,
+    cache: Option<&phongc::BuildCache>,
+    assets: &mut Vec<std::path::PathBuf>,
+) -> Result<Outcome, crate::error::CliError> {
+    let start = std::time::Instant::now();
     let Some(compilation) = compile_inputs(&args.input)? else {
         return Ok(Outcome::ProgramErrors);
     };
+    if let Some(program) = compilation.program() {
+        assets.extend(asset_files(program));
+    }
     let targets: Vec<Target> = args
         .targets
         .iter()
@@ -35,6 +52,7 @@ pub fn run(args: BuildArgs) -> Result<Outcome, crate::error::CliError> {
         glsl,
         sync: args.sync,
         cancel: Some(crate::interrupt::flag()),
+        cache,
     };
     let report = compilation.build_into(&args.output, &options)?;
     if args.verbose {
@@ -49,8 +67,17 @@ pub fn run(args: BuildArgs) -> Result<Outcome, crate::error::CliError> {
         0 => String::new(),
         n => format!("; removed {n} stale file(s) of the previous build"),
     };
+    let reused = match cache {
+        Some(_) => format!(
+            " ({} variant(s) generated, {} file(s) unchanged, {:.0} ms)",
+            report.generated,
+            report.unchanged,
+            start.elapsed().as_secs_f64() * 1e3
+        ),
+        None => String::new(),
+    };
     eprintln!(
-        "built {} shader(s) from {} distinct variant(s): {} file(s) in {}{removed}",
+        "built {} shader(s) from {} distinct variant(s): {} file(s) in {}{removed}{reused}",
         report.shaders,
         report.variants,
         report.written,
@@ -118,4 +145,24 @@ fn describe_choice(choice: &phongc::AutoChoice) -> String {
         ));
     }
     out
+}
+
+/// The meshes and textures `program`'s scenes read.
+fn asset_files(program: &phongc::program::Program) -> Vec<std::path::PathBuf> {
+    use phongc::program::{Coefficient, Mesh};
+    let mut files = Vec::new();
+    for object in program.scenes.iter().flat_map(|s| &s.objects) {
+        if let Mesh::Obj(obj) = &object.mesh {
+            files.push(obj.path.clone());
+        }
+        for material in std::iter::once(&object.material).chain(&object.back_material) {
+            for c in material.coefficients() {
+                if let Coefficient::Texture { path, .. } = c {
+                    files.push(path.to_path_buf());
+                }
+            }
+            files.extend(material.data_maps().map(|m| m.path.to_path_buf()));
+        }
+    }
+    files
 }

@@ -8,6 +8,7 @@ pub mod import;
 pub mod materials;
 pub mod render;
 pub mod serve;
+pub mod watch;
 
 use crate::cli::InputArgs;
 use crate::report;
