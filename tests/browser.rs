@@ -74,12 +74,19 @@ fn scenes_under(dir: &Path) -> Vec<(String, String)> {
             .unwrap()
             .to_string_lossy()
             .into_owned();
-        for scene in compilation
-            .program()
-            .map(|p| p.scenes.clone())
-            .unwrap_or_default()
-        {
+        let Some(program) = compilation.program() else {
+            continue;
+        };
+        for scene in &program.scenes {
             scenes.push((relative.clone(), scene.name.clone()));
+        }
+        // A `shader` block whose coefficients are a uniform: its preview.
+        for shader in program
+            .declared_shaders
+            .iter()
+            .filter(|s| s.material.is_none())
+        {
+            scenes.push((relative.clone(), format!("shader:{}", shader.name)));
         }
     }
     scenes
@@ -91,6 +98,10 @@ fn webgl2_draws_every_shipped_scene_as_the_cpu_reference_does() {
     let address = serve(&shaders);
     let scenes = scenes_under(&shaders);
     assert!(scenes.len() >= 15, "{scenes:?}");
+    assert!(
+        scenes.iter().any(|(_, s)| s.starts_with("shader:")),
+        "{scenes:?}"
+    );
     let mut failures = Vec::new();
     for (file, scene) in &scenes {
         let dom = page_dom(address, &format!("?file={file}&scene={scene}&size=256"));
@@ -413,5 +424,46 @@ fn typing_and_controls_change_what_the_page_shows() {
             .as_str(),
         Some(broken.as_str()),
         "the open file, unchanged in the page, is reloaded"
+    );
+}
+
+/// A uniform-material shader's preview: its coefficients come from the page's controls
+/// into the material uniform (the program's text is not touched), and the WebGL2 image,
+/// drawn by the shader itself, stays the reference's as they change.
+#[test]
+fn a_uniform_materials_coefficients_are_set_at_run_time() {
+    let shaders = repo_root().join("shaders");
+    let address = serve(&shaders);
+    let mut page = Browser::open(&format!(
+        "http://{address}/?file=examples/shaders.phong&scene=shader:any_gouraud&size=128"
+    ));
+    let passes = "document.getElementById('verdict').dataset.result && \
+        JSON.parse(document.getElementById('verdict').dataset.result).failures.length === 0";
+    page.until(passes);
+    page.until("document.querySelector('[data-control=\"uniform/diffuse\"]')");
+    let text = page.eval("document.getElementById('editor').value");
+    let image = |page: &mut Browser| page.eval("document.getElementById('webgl').toDataURL()");
+    let first = image(&mut page);
+    for (control, value) in [("uniform/diffuse", "#20c040"), ("uniform/shininess", "100")] {
+        let frames = page.eval("document.getElementById('verdict').dataset.frames");
+        page.eval(&format!(
+            "(() => {{ const i = document.querySelector('[data-control=\"{control}\"]'); \
+               i.value = '{value}'; i.dispatchEvent(new Event('input')); }})()"
+        ));
+        page.until(&format!(
+            "Number(document.getElementById('verdict').dataset.frames) > {} && ({passes})",
+            frames.as_str().unwrap()
+        ));
+    }
+    assert_ne!(
+        image(&mut page),
+        first,
+        "the coefficients reached the shader"
+    );
+    assert_eq!(page.eval("document.getElementById('editor').value"), text);
+    let verdict = page.eval("document.getElementById('verdict').dataset.result");
+    assert!(
+        verdict.as_str().unwrap().contains("shader:any_gouraud"),
+        "{verdict}"
     );
 }

@@ -83,6 +83,7 @@ impl From<ProgramError> for Refusal {
             ProgramError::TooManyEdits(_) => StatusCode::PAYLOAD_TOO_LARGE,
             ProgramError::HasErrors
             | ProgramError::NoScene(_)
+            | ProgramError::NoShader(_)
             | ProgramError::BadSize(..)
             | ProgramError::BadImage(_) => StatusCode::UNPROCESSABLE_ENTITY,
             ProgramError::Generate(_) => StatusCode::INTERNAL_SERVER_ERROR,
@@ -183,9 +184,12 @@ async fn check(
 struct ReferenceRequest {
     #[serde(default)]
     edits: BTreeMap<String, String>,
+    #[serde(default)]
     scene: String,
     width: u32,
     height: u32,
+    /// A uniform-material shader to preview instead of a scene.
+    preview: Option<crate::preview::Preview>,
 }
 
 async fn reference(
@@ -193,10 +197,15 @@ async fn reference(
     Json(request): Json<ReferenceRequest>,
 ) -> Result<Response, Refusal> {
     let png = blocking(move || {
-        let compilation = program::compile(&s.root, &request.edits)?;
-        Ok(program::reference_png(
-            &compilation,
+        let d = program::drawn(
+            &s.root,
+            &request.edits,
             &request.scene,
+            request.preview.as_ref(),
+        )?;
+        Ok(program::reference_png(
+            &d.compilation,
+            &d.scene,
             request.width,
             request.height,
         )?)
@@ -210,12 +219,18 @@ async fn draw(
     Json(request): Json<ReferenceRequest>,
 ) -> Result<Json<crate::webgl::DrawList>, Refusal> {
     blocking(move || {
-        let compilation = program::compile(&s.root, &request.edits)?;
-        Ok(Json(crate::webgl::draw_list(
-            &compilation,
+        let d = program::drawn(
+            &s.root,
+            &request.edits,
             &request.scene,
+            request.preview.as_ref(),
+        )?;
+        Ok(Json(crate::webgl::draw_list(
+            &d.compilation,
+            &d.scene,
             request.width,
             request.height,
+            d.shader.as_deref(),
         )?))
     })
     .await
@@ -225,7 +240,9 @@ async fn draw(
 struct CompareRequest {
     #[serde(default)]
     edits: BTreeMap<String, String>,
+    #[serde(default)]
     scene: String,
+    preview: Option<crate::preview::Preview>,
     width: u32,
     height: u32,
     /// The page's image: RGBA8 rows from the top, base64.
@@ -237,10 +254,15 @@ async fn compare(
     Json(request): Json<CompareRequest>,
 ) -> Result<Json<program::Agreement>, Refusal> {
     blocking(move || {
-        let compilation = program::compile(&s.root, &request.edits)?;
-        Ok(Json(program::compare(
-            &compilation,
+        let d = program::drawn(
+            &s.root,
+            &request.edits,
             &request.scene,
+            request.preview.as_ref(),
+        )?;
+        Ok(Json(program::compare(
+            &d.compilation,
+            &d.scene,
             request.width,
             request.height,
             &request.pixels,

@@ -13,6 +13,7 @@ mod api;
 pub mod controls;
 pub mod files;
 mod page;
+pub mod preview;
 pub mod program;
 pub mod webgl;
 

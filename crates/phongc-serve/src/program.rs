@@ -30,6 +30,11 @@ pub enum ProgramError {
     /// No scene of that name.
     #[error("no scene `{0}`")]
     NoScene(String),
+    /// No `shader` block of that name without a material.
+    #[error(
+        "no shader `{0}` whose coefficients are a uniform (a `shader` block without a material)"
+    )]
+    NoShader(String),
     /// The image asked for is empty or too large.
     #[error("{0}×{1} is not a size from 1×1 to {MAX_IMAGE_SIDE}×{MAX_IMAGE_SIDE}")]
     BadSize(u32, u32),
@@ -88,6 +93,8 @@ pub struct Checked {
     pub generate_error: Option<String>,
     /// The controls of the scene the request named.
     pub controls: Vec<crate::controls::Control>,
+    /// The `shader` blocks whose coefficients are a uniform, which can be previewed.
+    pub previews: Vec<String>,
 }
 
 /// The program under `root`, with `edits` (relative path → text) in place of the files.
@@ -96,6 +103,51 @@ pub fn compile(
     edits: &BTreeMap<String, String>,
 ) -> Result<phongc::Compilation, ProgramError> {
     Ok(compile_sources(root, sources(root, edits)?))
+}
+
+/// What a drawing request draws: the program (with the preview scene where one is asked
+/// for), the scene, and the declared shader every object is drawn with, if any.
+pub struct Drawn {
+    /// The program.
+    pub compilation: phongc::Compilation,
+    /// The scene to draw.
+    pub scene: String,
+    /// For a preview, the `shader` block drawing it.
+    pub shader: Option<String>,
+}
+
+/// The program under `root` with `edits`, ready to draw `scene`, or `preview`'s scene.
+pub fn drawn(
+    root: &Root,
+    edits: &BTreeMap<String, String>,
+    scene: &str,
+    preview: Option<&crate::preview::Preview>,
+) -> Result<Drawn, ProgramError> {
+    let mut sources = sources(root, edits)?;
+    let Some(preview) = preview else {
+        return Ok(Drawn {
+            compilation: compile_sources(root, sources),
+            scene: scene.to_string(),
+            shader: None,
+        });
+    };
+    let plain = compile_sources(root, sources.clone());
+    let program = plain.program().ok_or(ProgramError::HasErrors)?;
+    let shader = program
+        .declared_shaders
+        .iter()
+        .find(|s| s.name == preview.shader && s.material.is_none())
+        .ok_or_else(|| ProgramError::NoShader(preview.shader.clone()))?;
+    sources.push(phongc::Source {
+        name: "<preview>".into(),
+        text: crate::preview::source(shader, &preview.coefficients),
+        dir: root.dir().to_path_buf(),
+    });
+    Ok(Drawn {
+        compilation: compile_sources(root, sources),
+        scene: crate::preview::SCENE.to_string(),
+        shader: Some(preview.shader.clone()),
+    })
 }
 
 /// `sources` compiled confined to `root`.
@@ -224,6 +276,10 @@ pub fn checked(compilation: &phongc::Compilation) -> Checked {
         outputs,
         generate_error,
         controls: Vec::new(),
+        previews: compilation
+            .program()
+            .map(crate::preview::previewable)
+            .unwrap_or_default(),
     }
 }
 

@@ -97,12 +97,14 @@ const GL_DEPTH: DMat4 = DMat4::from_cols_array(&[
     0.0, 0.0, -1.0, 1.0,
 ]);
 
-/// The draw list of `scene` in `compilation` at `width` × `height`.
+/// The draw list of `scene` in `compilation` at `width` × `height`, every object drawn
+/// with its own shader, or with the `shader` block `drawn_with` (a preview).
 pub fn draw_list(
     compilation: &phongc::Compilation,
     scene: &str,
     width: u32,
     height: u32,
+    drawn_with: Option<&str>,
 ) -> Result<DrawList, ProgramError> {
     if !(1..=MAX_IMAGE_SIDE).contains(&width) || !(1..=MAX_IMAGE_SIDE).contains(&height) {
         return Err(ProgramError::BadSize(width, height));
@@ -126,7 +128,19 @@ pub fn draw_list(
     };
     let manifest: serde_json::Value =
         serde_json::from_str(&text("manifest.json")?).map_err(|e| generate(&e))?;
-    let shaders = phongc::compile_scene(scene).map_err(|e| generate(&e))?;
+    let shaders = match drawn_with {
+        None => phongc::compile_scene(scene).map_err(|e| generate(&e))?,
+        Some(name) => {
+            let declared = program
+                .declared_shaders
+                .iter()
+                .find(|s| s.name == name)
+                .ok_or_else(|| ProgramError::NoShader(name.to_string()))?;
+            // A preview has one object.
+            let plan = phongc::plan::plan(declared);
+            vec![phongc::CompiledShader::new(plan).map_err(|e| generate(&e))?]
+        }
+    };
     let mut objects = Vec::new();
     for (object, shader) in scene.objects.iter().zip(&shaders) {
         let record = manifest["shaders"]

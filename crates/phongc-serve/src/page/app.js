@@ -5,7 +5,8 @@
 "use strict";
 
 const $ = (id) => document.getElementById(id);
-const state = { path: null, version: null, text: "", dirty: false, versions: {}, outputs: [], seq: 0, others: {}, controls: [] };
+const PREVIEW = "shader:";
+const state = { coefficients: { emissive: [0, 0, 0], ambient: [0.1, 0.1, 0.1], diffuse: [0.6, 0.4, 0.3], specular: [0.5, 0.5, 0.5], shininess: 32 }, path: null, version: null, text: "", dirty: false, versions: {}, outputs: [], seq: 0, others: {}, controls: [] };
 
 async function api(method, url, body) {
   const response = await fetch(url, {
@@ -77,12 +78,16 @@ async function refresh() {
   showOutput();
   const scene = $("scene");
   const current = scene.value;
-  scene.replaceChildren(...body.scenes.map((s) => new Option(s, s)));
-  if (body.scenes.includes(state.wantedScene)) { scene.value = state.wantedScene; state.wantedScene = null; }
-  else if (body.scenes.includes(current)) scene.value = current;
+  scene.replaceChildren(
+    ...body.scenes.map((s) => new Option(s, s)),
+    ...body.previews.map((s) => new Option(`shader ${s} (uniform material)`, PREVIEW + s)),
+  );
+  const offered = [...scene.options].map((o) => o.value);
+  if (offered.includes(state.wantedScene)) { scene.value = state.wantedScene; state.wantedScene = null; }
+  else if (offered.includes(current)) scene.value = current;
   // The controls came for the scene asked for: ask again for the one now shown.
   if (scene.value && scene.value !== asked) return refresh();
-  showControls(body.controls);
+  showControls(scene.value.startsWith(PREVIEW) ? uniformControls() : body.controls);
   await drawReference(seq);
   await drawWebgl(seq);
   $("status").textContent = (state.dirty ? "unsaved" : "saved") + ` · ${Math.round(performance.now() - started)} ms`;
@@ -93,12 +98,25 @@ function showOutput() {
   $("code").textContent = chosen ? chosen.text : "";
 }
 
+// What to draw: a scene, or a uniform-material shader's preview with the controls'
+// coefficients.
+function target(size) {
+  const chosen = $("scene").value;
+  const request = { edits: edits(), width: size, height: size };
+  if (chosen.startsWith(PREVIEW)) {
+    request.preview = { shader: chosen.slice(PREVIEW.length), coefficients: state.coefficients };
+  } else {
+    request.scene = chosen;
+  }
+  return request;
+}
+
 async function drawReference(seq) {
   const scene = $("scene").value;
   const image = $("reference");
   if (!scene) { image.removeAttribute("src"); return; }
   const size = Number($("size").value);
-  const response = await api("POST", "/api/reference", { edits: edits(), scene, width: size, height: size });
+  const response = await api("POST", "/api/reference", target(size));
   if (seq !== state.seq || !response.ok) return;
   const blob = await response.blob();
   if (image.src) URL.revokeObjectURL(image.src);
@@ -112,7 +130,7 @@ async function drawWebgl(seq) {
   const verdict = $("verdict");
   if (!scene) { verdict.textContent = ""; return; }
   const size = Number($("size").value);
-  const request = { edits: edits(), scene, width: size, height: size };
+  const request = target(size);
   const response = await api("POST", "/api/draw", request);
   const list = await response.json();
   if (seq !== state.seq) return;
@@ -158,6 +176,13 @@ async function textOf(file) {
 }
 
 async function setControl(control, values) {
+  if (control.uniform) {
+    state.coefficients[control.property] = control.kind === "number" ? values[0] : values;
+    control.values = values;
+    clearTimeout(timer);
+    timer = setTimeout(redraw, 60);
+    return;
+  }
   const text = await textOf(control.file);
   const replacement = written(control.kind, values);
   const changed = text.slice(0, control.start) + replacement + text.slice(control.end);
@@ -184,6 +209,17 @@ function range(control) {
   if (control.property === "alpha") return [0, 1, 0.01];
   if (control.property === "shininess") return [0, Math.max(128, 2 * v), 0.5];
   return [Math.min(0, 2 * v), Math.max(1, 2 * v), 0.01];
+}
+
+// A uniform-material shader's coefficients: the values a host writes into its material
+// uniform at run time, not text of the program.
+function uniformControls() {
+  const c = state.coefficients;
+  const colour = (property) => ({ owner: "uniform", property, kind: "color", values: c[property], uniform: true });
+  return [
+    colour("ambient"), colour("diffuse"), colour("specular"), colour("emissive"),
+    { owner: "uniform", property: "shininess", kind: "number", values: [c.shininess], uniform: true },
+  ];
 }
 
 function showControls(controls) {
