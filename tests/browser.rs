@@ -189,6 +189,8 @@ impl Browser {
             "--use-angle=swiftshader",
             "--enable-unsafe-swiftshader",
             "--remote-debugging-pipe",
+            // WebGPU on SwiftShader (Dawn's Vulkan backend): the page draws with it too.
+            "--enable-unsafe-webgpu",
             &format!("--user-data-dir={}", profile.path().display()),
             url,
         ]);
@@ -466,4 +468,56 @@ fn a_uniform_materials_coefficients_are_set_at_run_time() {
         verdict.as_str().unwrap().contains("shader:any_gouraud"),
         "{verdict}"
     );
+}
+
+/// WebGPU (Dawn and Tint on SwiftShader): every shipped scene from phongc's WGSL, bound
+/// by the manifest's binding numbers, judged as WebGL2's image is.
+#[test]
+fn webgpu_draws_every_shipped_scene_as_the_cpu_reference_does() {
+    let shaders = repo_root().join("shaders");
+    let address = serve(&shaders);
+    let scenes = scenes_under(&shaders);
+    let (file, first) = &scenes[0];
+    let mut page = Browser::open(&format!(
+        "http://{address}/?file={file}&scene={first}&size=256"
+    ));
+    let verdict = "document.getElementById('verdict-webgpu')";
+    page.until(&format!(
+        "{verdict}.dataset.result || {verdict}.textContent.includes('no WebGPU')"
+    ));
+    let text = page.eval(&format!("{verdict}.textContent"));
+    assert!(
+        !text.as_str().unwrap().contains("no WebGPU"),
+        "Chromium offers no WebGPU adapter here (it runs on SwiftShader with --enable-unsafe-webgpu)"
+    );
+    let mut failures = Vec::new();
+    for (i, (_, scene)) in scenes.iter().enumerate() {
+        if i > 0 {
+            let frames = page.eval(&format!("{verdict}.dataset.frames"));
+            page.eval(&format!(
+                "(() => {{ const s = document.getElementById('scene'); s.value = {scene:?}; \
+                   s.dispatchEvent(new Event('change')); }})()"
+            ));
+            page.until(&format!(
+                "Number({verdict}.dataset.frames) > {} && JSON.parse({verdict}.dataset.result).scene === {scene:?}",
+                frames.as_str().unwrap()
+            ));
+        }
+        let v: serde_json::Value = serde_json::from_str(
+            page.eval(&format!("{verdict}.dataset.result"))
+                .as_str()
+                .unwrap(),
+        )
+        .unwrap();
+        println!(
+            "{scene:<20} compared {:>6} of {:>6}  worst {} level(s) (pixel for pixel {})",
+            v["compared"], v["covered"], v["max_levels"], v["max_levels_direct"]
+        );
+        if let Some(error) = v.get("error") {
+            failures.push(format!("{scene}: {error}"));
+        } else if !v["failures"].as_array().unwrap().is_empty() {
+            failures.push(format!("{scene}: {}", v["failures"]));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
 }

@@ -35,6 +35,7 @@ pub fn router(root: Root) -> axum::Router {
         .route("/app.js", get(|| async { page::asset("app.js") }))
         .route("/style.css", get(|| async { page::asset("style.css") }))
         .route("/webgl.js", get(|| async { page::asset("webgl.js") }))
+        .route("/webgpu.js", get(|| async { page::asset("webgpu.js") }))
         .route("/api/files", get(list))
         .route("/api/file", get(read).put(write))
         .route("/api/versions", get(versions))

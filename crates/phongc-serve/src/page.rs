@@ -21,6 +21,11 @@ const ASSETS: &[(&str, &str, &str)] = &[
         include_str!("page/style.css"),
     ),
     (
+        "webgpu.js",
+        "text/javascript; charset=utf-8",
+        include_str!("page/webgpu.js"),
+    ),
+    (
         "webgl.js",
         "text/javascript; charset=utf-8",
         include_str!("page/webgl.js"),

@@ -1,8 +1,9 @@
-//! What the page needs to draw a scene in WebGL2 as a host would: per object, its GLSL
-//! ES 3.00 and its manifest record (the page binds everything by the record's names),
-//! and the data those names stand for: vertex arrays by input name, uniform bytes and
-//! textures by binding number. The bytes are the renderer's, with the clip-space matrices
-//! taken to OpenGL's depth range (WebGL2 has no `glClipControl`), as any GL host does.
+//! What the page needs to draw a scene as a host would, in WebGL2 and in WebGPU: per
+//! object, its GLSL ES 3.00 and WGSL and its manifest record (the page binds everything by
+//! the record's names and binding numbers), and the data those stand for: vertex arrays
+//! by input name, uniform, storage and texture data by binding number. The bytes are the
+//! renderer's; WebGL2's have the clip-space matrices taken to OpenGL's depth range (it has
+//! no `glClipControl`), as any GL host does.
 
 use crate::program::{MAX_IMAGE_SIDE, ProgramError};
 use base64::Engine;
@@ -42,8 +43,15 @@ pub struct DrawObject {
     /// The triangles' vertex indices (base64, little-endian u32), three per triangle, as
     /// the mesh gives them: the page reorders them where the record says so.
     pub indices: String,
-    /// Each uniform block's bytes (base64) by binding number.
+    /// Each uniform block's bytes (base64) by binding number, for WebGL2.
     pub uniforms: BTreeMap<u32, String>,
+    /// The WGSL module.
+    pub wgsl: String,
+    /// Each uniform and storage buffer's bytes (base64) by binding number, for WebGPU:
+    /// WebGPU's clip space, and a dynamic shader's light records and lists.
+    pub buffers: BTreeMap<u32, String>,
+    /// Each sampler's addressing (`repeat`, `clamp`) by binding number.
+    pub samplers: BTreeMap<u32, &'static str>,
     /// Each texture by binding number.
     pub textures: BTreeMap<u32, DrawTexture>,
     /// Back faces culled (not two-sided).
@@ -114,8 +122,11 @@ pub fn draw_list(
     let scene = program
         .scene(scene)
         .ok_or_else(|| ProgramError::NoScene(scene.to_string()))?;
-    let options = phongc::BuildOptions::new(phongc::Targets::only(&[phongc::Target::Glsl]))
-        .glsl(phongc::GlslVersion::Es300);
+    let options = phongc::BuildOptions::new(phongc::Targets::only(&[
+        phongc::Target::Glsl,
+        phongc::Target::Wgsl,
+    ]))
+    .glsl(phongc::GlslVersion::Es300);
     let files = compilation
         .build_outputs(&options)
         .map_err(|e| generate(&e))?;
@@ -142,7 +153,8 @@ pub fn draw_list(
         }
     };
     let mut objects = Vec::new();
-    for (object, shader) in scene.objects.iter().zip(&shaders) {
+    let lights = phongc_gpu::SceneLights::new(scene, width, height, DVec3::from(scene.camera.eye));
+    for (index, (object, shader)) in scene.objects.iter().zip(&shaders).enumerate() {
         let record = manifest["shaders"]
             .as_array()
             .and_then(|all| all.iter().find(|r| r["name"] == shader.name()))
@@ -169,6 +181,9 @@ pub fn draw_list(
                     .collect::<Vec<_>>(),
             ),
             uniforms: uniforms(scene, object, shader, &record, width, height),
+            wgsl: file(".wgsl")?,
+            buffers: webgpu_buffers(scene, object, shader, &lights, index, (width, height)),
+            samplers: samplers(shader),
             textures: textures(object, shader)?,
             cull_back: !object.two_sided,
             front_clockwise: phongc_scene::mirrors(&object.transform),
@@ -342,4 +357,53 @@ fn textures(
         );
     }
     Ok(textures)
+}
+
+/// WebGPU's buffers for `object` (number `index` of `scene`): the renderer's uniform
+/// bytes, and for a dynamic shader its light records and lists, as `phongc-gpu` binds
+/// them.
+fn webgpu_buffers(
+    scene: &Scene,
+    object: &Object,
+    shader: &phongc::CompiledShader,
+    lights: &phongc_gpu::SceneLights,
+    index: usize,
+    size: (u32, u32),
+) -> BTreeMap<u32, String> {
+    let interface = shader.plan.interface();
+    let buffers = if shader.plan.dynamic_lights().is_some() {
+        let light_uniforms = phongc_gpu::LightUniforms::of(lights, index);
+        phongc_gpu::dynamic_uniform_buffers(scene, object, interface, size, light_uniforms)
+    } else {
+        phongc_gpu::uniform_buffers(scene, object, interface, size.0, size.1)
+    };
+    let mut all: BTreeMap<u32, String> = buffers
+        .into_iter()
+        .map(|(binding, bytes)| (binding, base64(&bytes)))
+        .collect();
+    for binding in &interface.bindings {
+        let bytes = match binding.kind {
+            BindingKind::LightRecords(phongc::plan::RecordStorage::Storage) => {
+                phongc_host::storage_bytes(&lights.records)
+            }
+            BindingKind::LightLists => lights.lists.iter().flat_map(|i| i.to_le_bytes()).collect(),
+            _ => continue,
+        };
+        all.insert(binding.binding, base64(&bytes));
+    }
+    all
+}
+
+fn samplers(shader: &phongc::CompiledShader) -> BTreeMap<u32, &'static str> {
+    shader
+        .plan
+        .interface()
+        .bindings
+        .iter()
+        .filter_map(|b| match b.kind {
+            BindingKind::Sampler(Addressing::Repeat) => Some((b.binding, "repeat")),
+            BindingKind::Sampler(Addressing::ClampToEdge) => Some((b.binding, "clamp")),
+            _ => None,
+        })
+        .collect()
 }

@@ -124,7 +124,8 @@ async function drawReference(seq) {
   image.style.width = image.style.height = size + "px";
 }
 
-// The scene in WebGL2, then its pixels judged against the CPU reference by the server.
+// The scene in WebGL2, and in WebGPU where the browser has it; each image judged against
+// the CPU reference by the server.
 async function drawWebgl(seq) {
   const scene = $("scene").value;
   const verdict = $("verdict");
@@ -145,18 +146,45 @@ async function drawWebgl(seq) {
     return;
   }
   $("webgl").style.width = $("webgl").style.height = size + "px";
+  await judge(seq, request, pixels, "WebGL2", verdict, $("heatmap"));
+  await drawWebgpu(seq, request, list);
+}
+
+async function drawWebgpu(seq, request, list) {
+  const verdict = $("verdict-webgpu");
+  let pixels;
+  try {
+    pixels = await drawSceneWebGPU(list);
+  } catch (e) {
+    verdict.className = "fails";
+    verdict.textContent = "WebGPU: " + e.message;
+    verdict.dataset.result = JSON.stringify({ scene: $("scene").value, error: e.message });
+    return;
+  }
+  if (seq !== state.seq) return;
+  if (!pixels) { verdict.textContent = "this browser offers no WebGPU"; return; }
+  const canvas = $("webgpu");
+  canvas.width = list.width;
+  canvas.height = list.height;
+  canvas.getContext("2d").putImageData(new ImageData(new Uint8ClampedArray(pixels.buffer), list.width, list.height), 0, 0);
+  canvas.style.width = canvas.style.height = list.width + "px";
+  await judge(seq, request, pixels, "WebGPU", verdict, $("heatmap-webgpu"));
+}
+
+async function judge(seq, request, pixels, witness, verdict, heatmap) {
+  const scene = $("scene").value;
   const judged = await api("POST", "/api/compare", { ...request, pixels: toBase64(pixels) });
   const agreement = await judged.json();
   if (seq !== state.seq) return;
   if (!judged.ok) { verdict.textContent = agreement.error; return; }
-  $("heatmap").src = "data:image/png;base64," + agreement.heatmap;
-  $("heatmap").style.width = $("heatmap").style.height = size + "px";
+  heatmap.src = "data:image/png;base64," + agreement.heatmap;
+  heatmap.style.width = heatmap.style.height = request.width + "px";
   const passes = agreement.failures.length === 0;
   verdict.className = passes ? "" : "fails";
-  verdict.textContent = `WebGL2 vs CPU reference: ${agreement.compared} of ${agreement.covered} covered pixels compared, ` +
+  verdict.textContent = `${witness} vs CPU reference: ${agreement.compared} of ${agreement.covered} covered pixels compared, ` +
     `worst ${agreement.max_levels} level(s), ${(100 * agreement.share_over_one).toFixed(3)}% over 1 level: ` +
     (passes ? "within" : "OUTSIDE") + ` the bound (${agreement.bound})` + (passes ? "" : ": " + agreement.failures.join("; "));
-  const { heatmap, ...result } = agreement;
+  const { heatmap: _, ...result } = agreement;
   verdict.dataset.result = JSON.stringify({ scene, ...result });
   // How many images have been drawn and judged: what a test waits on.
   verdict.dataset.frames = Number(verdict.dataset.frames || 0) + 1;
