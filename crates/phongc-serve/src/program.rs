@@ -74,7 +74,7 @@ pub struct Located {
 pub struct Output {
     /// Its name, as `phongc build` writes it.
     pub name: String,
-    /// Its text; SPIR-V as its words in hex, eight to a line.
+    /// Its text; SPIR-V disassembled (as `spirv-dis` writes it, roughly).
     pub text: String,
 }
 
@@ -285,7 +285,7 @@ pub fn checked(compilation: &phongc::Compilation) -> Checked {
 
 fn output(file: phongc::OutputFile) -> Output {
     let text = if file.name.ends_with(".spv") {
-        spirv_words(&file.bytes)
+        disassembled(&file.bytes)
     } else {
         String::from_utf8_lossy(&file.bytes).into_owned()
     };
@@ -295,21 +295,17 @@ fn output(file: phongc::OutputFile) -> Output {
     }
 }
 
-/// SPIR-V's words in hex, eight to a line, each line led by its first word's index.
-fn spirv_words(bytes: &[u8]) -> String {
-    let words: Vec<u32> = bytes
-        .chunks_exact(4)
-        .map(|w| u32::from_le_bytes([w[0], w[1], w[2], w[3]]))
-        .collect();
-    let mut text = format!("; SPIR-V, {} words\n", words.len());
-    for (i, line) in words.chunks(8).enumerate() {
-        text.push_str(&format!("{:6}:", i * 8));
-        for w in line {
-            text.push_str(&format!(" {w:08x}"));
-        }
-        text.push('\n');
+/// SPIR-V as text, or why it cannot be read as SPIR-V (naga validated it, so that would
+/// be a bug, shown rather than hidden).
+fn disassembled(bytes: &[u8]) -> String {
+    use rspirv::binary::Disassemble;
+    match rspirv::dr::load_bytes(bytes) {
+        Ok(module) => module.disassemble(),
+        Err(e) => format!(
+            "; SPIR-V that rspirv cannot read ({e}); {} bytes",
+            bytes.len()
+        ),
     }
-    text
 }
 
 /// The CPU reference's image of `scene`, as PNG.
