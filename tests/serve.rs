@@ -393,6 +393,16 @@ fn an_unsaved_edit_is_checked_and_drawn_without_touching_the_file() {
             .unwrap()
             .starts_with("#version 300 es")
     );
+    let output = |suffix: &str| {
+        let all = checked["outputs"].as_array().unwrap();
+        let found = all
+            .iter()
+            .find(|o| o["name"].as_str().unwrap().ends_with(suffix));
+        found.unwrap()["text"].as_str().unwrap().to_string()
+    };
+    let spirv = output(".spv");
+    assert!(spirv.starts_with("; SPIR-V"), "{spirv}");
+    assert!(spirv.contains("OpEntryPoint Vertex") && spirv.contains("OpEntryPoint Fragment"));
     // The reference image follows the unsaved colour: it is the CPU reference's image of
     // the edited program, and differs from the saved one's.
     let draw = |edits: serde_json::Value| {
