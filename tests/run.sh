@@ -12,6 +12,8 @@ command -v spirv-val >/dev/null || missing+=(spirv-tools)
 dpkg -s mesa-vulkan-drivers >/dev/null 2>&1 || missing+=(mesa-vulkan-drivers)
 dpkg -s libvulkan1 >/dev/null 2>&1 || missing+=(libvulkan1)
 dpkg -s fonts-dejavu-core >/dev/null 2>&1 || missing+=(fonts-dejavu-core) # the bench plot's labels
+# tests/browser.rs drives the authoring page in headless Chromium (WebGL2, WebGPU).
+command -v chromium >/dev/null || missing+=(chromium)
 # tests/opengl.rs draws the GLSL through a real OpenGL 3.3 context: Mesa's llvmpipe by EGL.
 for package in libegl1 libegl-mesa0 libgl1-mesa-dri; do
   dpkg -s "$package" >/dev/null 2>&1 || missing+=("$package")

@@ -985,3 +985,38 @@ fn watch_rebuilds_only_what_changed() {
     let status = child.wait().unwrap();
     assert!(status.success(), "{status}");
 }
+
+/// A rebuild leaves each output whose bytes it would write again as it is (time
+/// included), removes none of them as stale, and rewrites one the user changed.
+#[test]
+fn a_rebuild_leaves_unchanged_outputs_untouched() {
+    let out = tempfile::tempdir().unwrap();
+    let examples = shaders_dir().join("examples");
+    let build = || {
+        let output = phongc(&[
+            "build",
+            examples.to_str().unwrap(),
+            "-o",
+            out.path().to_str().unwrap(),
+        ]);
+        assert!(output.status.success(), "{}", stderr(&output));
+    };
+    build();
+    let first = tree(out.path());
+    let name = first.keys().find(|n| n.ends_with(".wgsl")).unwrap().clone();
+    let time = || {
+        std::fs::metadata(out.path().join(&name))
+            .unwrap()
+            .modified()
+            .unwrap()
+    };
+    let before = time();
+    std::thread::sleep(std::time::Duration::from_millis(20));
+    build();
+    assert_eq!(tree(out.path()), first);
+    assert_eq!(time(), before, "{name} was not rewritten");
+    // A file the user changed is phongc's to restore.
+    std::fs::write(out.path().join(&name), "// edited\n").unwrap();
+    build();
+    assert_eq!(tree(out.path()), first);
+}

@@ -23,6 +23,13 @@ pub struct StagedBuild {
     created: bool,
     /// Names staged so far, in order.
     staged: Vec<String>,
+    /// What the previous build wrote: each file's name and SHA-256, in its manifest's
+    /// order, and by name.
+    previous: Vec<(String, String)>,
+    recorded: std::collections::HashMap<String, String>,
+    /// Names whose destination already holds the bytes this build would write there, as
+    /// the previous build wrote them: not staged, and left as they are.
+    unchanged: Vec<String>,
     sync: bool,
     committed: bool,
 }
@@ -53,18 +60,33 @@ impl StagedBuild {
             }
             return Err(Error::write(&staging, e));
         }
+        let previous = previous_outputs(dir);
         Ok(StagedBuild {
+            recorded: previous.iter().cloned().collect(),
+            previous,
             dir: dir.to_path_buf(),
             staging,
             created,
             staged: Vec::new(),
+            unchanged: Vec::new(),
             sync,
             committed: false,
         })
     }
 
-    /// Stages one output file.
+    /// Stages one output file, unless its destination already holds exactly these bytes
+    /// as the previous build wrote them: then it is left as it is (so tools that go by
+    /// modification times see no change).
     pub fn stage(&mut self, name: &str, bytes: &[u8]) -> Result<(), Error> {
+        if let Some(sha256) = self.recorded.get(name) {
+            let hash = sha256_hex(bytes);
+            if hash == *sha256
+                && std::fs::read(self.dir.join(name)).is_ok_and(|b| sha256_hex(&b) == hash)
+            {
+                self.unchanged.push(name.to_string());
+                return Ok(());
+            }
+        }
         let path = self.staging.join(name);
         let result = (|| {
             let mut file = std::fs::File::create(&path)?;
@@ -109,7 +131,7 @@ impl StagedBuild {
     /// (so tools that go by modification times see no change). Returns the names removed
     /// and how many files were left.
     pub fn commit(mut self) -> Result<(Vec<String>, usize), Error> {
-        let previous = previous_outputs(&self.dir);
+        let previous = std::mem::take(&mut self.previous);
         for name in &self.staged {
             let target = self.dir.join(name);
             if let Ok(meta) = std::fs::symlink_metadata(&target)
@@ -121,26 +143,18 @@ impl StagedBuild {
         }
         let (manifest, files): (Vec<&String>, Vec<&String>) =
             self.staged.iter().partition(|n| *n == MANIFEST);
-        let recorded: std::collections::HashMap<&str, &str> = previous
-            .iter()
-            .map(|(n, h)| (n.as_str(), h.as_str()))
-            .collect();
-        let mut unchanged = 0;
         for name in files.into_iter().chain(manifest) {
             let target = self.dir.join(name);
-            if let Some(sha256) = recorded.get(name.as_str()) {
-                let staged = std::fs::read(self.staging.join(name));
-                let same = |bytes: &[u8]| sha256_hex(bytes) == *sha256;
-                if staged.is_ok_and(|b| same(&b)) && std::fs::read(&target).is_ok_and(|b| same(&b))
-                {
-                    unchanged += 1;
-                    continue;
-                }
-            }
             std::fs::rename(self.staging.join(name), &target)
                 .map_err(|e| Error::write(&target, e))?;
         }
-        let written: BTreeSet<&str> = self.staged.iter().map(String::as_str).collect();
+        // A file left unchanged is this build's as much as one written.
+        let written: BTreeSet<&str> = self
+            .staged
+            .iter()
+            .chain(&self.unchanged)
+            .map(String::as_str)
+            .collect();
         let mut removed = Vec::new();
         for (name, sha256) in previous {
             if written.contains(name.as_str()) {
@@ -161,7 +175,7 @@ impl StagedBuild {
         }
         self.committed = true;
         let _ = std::fs::remove_dir_all(&self.staging);
-        Ok((removed, unchanged))
+        Ok((removed, self.unchanged.len()))
     }
 }
 
