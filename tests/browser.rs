@@ -419,13 +419,14 @@ fn typing_and_controls_change_what_the_page_shows() {
     // An edit on disk (an editor saving by rename) shows too.
     let broken = saved.replace("model = phong", "model = gourad");
     phongc::write_atomically(&dir.path().join("a.phong"), broken.as_bytes()).unwrap();
-    let latency = page.until("document.getElementById('report').textContent.includes('gourad')");
-    println!("an edit on disk to its diagnostic: {:.0} ms", 1e3 * latency);
-    assert_eq!(
-        page.eval("document.getElementById('editor').value")
-            .as_str(),
-        Some(broken.as_str()),
-        "the open file, unchanged in the page, is reloaded"
+    // The open file, with no unsaved edits, is reloaded, and its diagnostic shown.
+    let latency = page.until(&format!(
+        "document.getElementById('editor').value === {broken:?} && \
+         document.getElementById('report').textContent.includes('gourad')"
+    ));
+    println!(
+        "an edit on disk to the page showing it: {:.0} ms",
+        1e3 * latency
     );
 }
 

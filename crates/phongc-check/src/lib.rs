@@ -21,6 +21,7 @@ mod scenes;
 mod shaders;
 mod sides;
 mod value;
+pub mod vocabulary;
 
 pub use library::{LIBRARY_NAME, LIBRARY_SOURCE};
 pub use mtl::{Imported, import_mtl};

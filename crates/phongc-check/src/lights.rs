@@ -9,7 +9,7 @@ use crate::value::Evaluator;
 use phongc_front::ast::{Block, Expr, Ident};
 use phongc_front::{Code, Diagnostic};
 
-const PROPERTIES: &[&str] = &[
+pub(crate) const PROPERTIES: &[&str] = &[
     "direction",
     "position",
     "color",

@@ -10,7 +10,7 @@ use phongc_front::{Code, Diagnostic, closest_match};
 /// OpenGL's upper bound for the specular exponent; larger values are legal but suspicious.
 pub const OPENGL_MAX_SHININESS: f64 = 128.0;
 
-const PROPERTIES: &[&str] = &[
+pub(crate) const PROPERTIES: &[&str] = &[
     "emissive",
     "ambient",
     "diffuse",

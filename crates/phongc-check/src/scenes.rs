@@ -16,11 +16,11 @@ use phongc_front::ast::{Block, ExprKind, Ident};
 use phongc_front::{Code, Diagnostic, Span};
 use std::path::Path;
 
-const SCENE_PROPERTIES: &[&str] = &["ambient", "background", "viewer"];
-const SCENE_BLOCKS: &[&str] = &["camera", "light", "object"];
-const CAMERA_PROPERTIES: &[&str] = &["eye", "target", "up", "fov", "near", "far"];
+pub(crate) const SCENE_PROPERTIES: &[&str] = &["ambient", "background", "viewer"];
+pub(crate) const SCENE_BLOCKS: &[&str] = &["camera", "light", "object"];
+pub(crate) const CAMERA_PROPERTIES: &[&str] = &["eye", "target", "up", "fov", "near", "far"];
 /// An object's `model` options: [`MODELS`] and `auto` (`None`).
-const OBJECT_MODELS: &[(&str, Option<Model>)] = &[
+pub(crate) const OBJECT_MODELS: &[(&str, Option<Model>)] = &[
     ("flat", Some(Model::Flat)),
     ("gouraud", Some(Model::Gouraud)),
     ("phong", Some(Model::Phong)),
@@ -34,7 +34,7 @@ const OBJECT_MODELS: &[(&str, Option<Model>)] = &[
 /// (`phongc_render::Bound::CROSS_CHECK` takes its levels from here).
 pub const DEFAULT_MAX_ERROR: f64 = 2.0;
 
-const OBJECT_PROPERTIES: &[&str] = &[
+pub(crate) const OBJECT_PROPERTIES: &[&str] = &[
     "mesh",
     "material",
     "model",

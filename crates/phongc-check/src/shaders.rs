@@ -11,7 +11,7 @@ use crate::value::Evaluator;
 use phongc_front::ast::{Block, Ident};
 use phongc_front::{Code, Diagnostic};
 
-const PROPERTIES: &[&str] = &[
+pub(crate) const PROPERTIES: &[&str] = &[
     "material",
     "model",
     "specular",
@@ -50,14 +50,14 @@ pub(crate) const POWER_FORMS: &[(&str, PowerForm)] = &[
 pub(crate) const VIEWERS: &[(&str, Viewer)] =
     &[("local", Viewer::Local), ("infinite", Viewer::Infinite)];
 
-const LIGHT_KINDS: &[(&str, LightKind)] = &[
+pub(crate) const LIGHT_KINDS: &[(&str, LightKind)] = &[
     ("directional", LightKind::Directional),
     ("point", LightKind::Point),
     ("spot", LightKind::Spot),
 ];
 
 /// The `light_colors` options.
-const LIGHT_COLOR_FORMS: &[(&str, LightColorForm)] = &[
+pub(crate) const LIGHT_COLOR_FORMS: &[(&str, LightColorForm)] = &[
     ("single", LightColorForm::Single),
     ("separate", LightColorForm::Separate),
 ];

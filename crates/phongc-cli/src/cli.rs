@@ -63,6 +63,13 @@ pub enum Command {
         Edits are checked as they are typed, unsaved; Save writes the file atomically and\n\
         refuses to replace a file that changed since the page read it.")]
     Serve(ServeArgs),
+    /// Run the language server for .phong files on standard input and output (for editors).
+    #[command(
+        after_help = "Editors start it themselves; see README.md for VS Code, Neovim and Helix.\n\
+        It serves the .phong files under the workspace folders the editor names, with\n\
+        the open documents' unsaved texts in place of theirs."
+    )]
+    Lsp(LspArgs),
     /// Render a scene to PNG on the GPU (wgpu) or with the CPU reference.
     #[command(after_help = "Examples:\n  \
         phongc render shaders/scenes/lights.phong -o lights.png\n  \
@@ -229,6 +236,15 @@ pub struct ImportArgs {
     /// Write the .phong text to FILE (atomically) instead of standard output.
     #[arg(short = 'o', long = "output", value_name = "FILE")]
     pub output: Option<PathBuf>,
+}
+
+/// `phongc lsp`.
+#[derive(Args)]
+pub struct LspArgs {
+    /// Accepted for the clients that pass it: standard input and output are the only
+    /// transport.
+    #[arg(long)]
+    pub stdio: bool,
 }
 
 /// `phongc serve`.

@@ -33,6 +33,7 @@ fn main() -> ExitCode {
         cli::Command::Materials(args) => commands::materials::run(args),
         cli::Command::Import(args) => commands::import::run(args),
         cli::Command::Serve(args) => commands::serve::run(args),
+        cli::Command::Lsp(_) => commands::lsp::run(),
         cli::Command::Render(args) => commands::render::run(args),
         cli::Command::Compare(args) => commands::compare::run(args),
         cli::Command::Bench(args) => commands::bench::run(args),

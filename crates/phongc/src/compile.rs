@@ -164,6 +164,13 @@ impl Compilation {
         (!self.has_errors()).then_some(&self.program)
     }
 
+    /// The program as checked, errors or not: every material, shader, scene and object
+    /// that could be resolved (one in error is missing or holds a default), for tools
+    /// that answer while the user types (`phongc lsp`). Nothing is generated from it.
+    pub fn partial_program(&self) -> &Program {
+        &self.program
+    }
+
     /// Every diagnostic rendered rustc-style, without colour.
     pub fn render_diagnostics(&self) -> String {
         let config = codespan_reporting::term::Config::default();

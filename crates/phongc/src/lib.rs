@@ -52,6 +52,7 @@ pub use write::write_atomically;
 
 /// The checked program's types: materials, shaders, scenes.
 pub use phongc_check::program;
+pub use phongc_check::vocabulary;
 pub use phongc_check::{
     DEFAULT_MAX_ERROR, Imported, LIBRARY_NAME, LIBRARY_SOURCE, MAX_LIGHTS, MAX_SCENE_LIGHTS,
     MtlError, MtlErrorKind, Program, import_mtl,

@@ -5,6 +5,7 @@ pub mod build;
 pub mod check;
 pub mod compare;
 pub mod import;
+pub mod lsp;
 pub mod materials;
 pub mod render;
 pub mod serve;

@@ -71,10 +71,17 @@ async function refresh() {
   $("report").textContent = body.report || "no diagnostics";
   $("report").className = body.diagnostics.some((d) => d.severity === "error") ? "errors" : "";
   state.outputs = body.outputs;
-  const output = $("output");
-  const chosen = output.value;
-  output.replaceChildren(...body.outputs.map((o) => new Option(o.name, o.name)));
-  if (body.outputs.some((o) => o.name === chosen)) output.value = chosen;
+  // Two files side by side: by default one shader's WGSL and its GLSL fragment stage.
+  const names = body.outputs.map((o) => o.name);
+  const first = names.find((n) => n.endsWith(".wgsl"));
+  const defaults = [first, first && names.find((n) => n === first.replace(/\.wgsl$/, ".frag"))];
+  ["output", "output2"].forEach((id, k) => {
+    const select = $(id);
+    const chosen = select.value;
+    select.replaceChildren(...names.map((n) => new Option(n, n)));
+    if (names.includes(chosen)) select.value = chosen;
+    else if (defaults[k]) select.value = defaults[k];
+  });
   showOutput();
   const scene = $("scene");
   const current = scene.value;
@@ -94,8 +101,10 @@ async function refresh() {
 }
 
 function showOutput() {
-  const chosen = state.outputs.find((o) => o.name === $("output").value);
-  $("code").textContent = chosen ? chosen.text : "";
+  for (const [select, code] of [["output", "code"], ["output2", "code2"]]) {
+    const chosen = state.outputs.find((o) => o.name === $(select).value);
+    $(code).textContent = chosen ? chosen.text : "";
+  }
 }
 
 // What to draw: a scene, or a uniform-material shader's preview with the controls'
@@ -339,6 +348,7 @@ $("save").onclick = () => save(state.version);
 $("overwrite").onclick = () => save(state.conflictCurrent ?? null);
 $("reload").onclick = () => open(state.path);
 $("output").onchange = showOutput;
+$("output2").onchange = showOutput;
 const redraw = async () => { const seq = ++state.seq; await drawReference(seq); await drawWebgl(seq); };
 $("scene").onchange = refresh;
 $("size").onchange = redraw;
