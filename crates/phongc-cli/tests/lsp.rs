@@ -268,6 +268,10 @@ fn an_editor_gets_diagnostics_hover_definitions_and_completion_across_files() {
     refs["context"] = json!({ "includeDeclaration": true });
     let references = client.request("textDocument/references", refs).unwrap();
     assert_eq!(references.as_array().unwrap().len(), 2, "{references}");
+    let mut refs = at(&b, object_line, mesh + 1);
+    refs["context"] = json!({ "includeDeclaration": true });
+    let uses = client.request("textDocument/references", refs).unwrap();
+    assert_eq!(uses.as_array().unwrap().len(), 1, "{uses}");
 
     // Symbols.
     let symbols = client

@@ -147,11 +147,7 @@ pub fn definition(analysis: &Analysis, document: &Document, offset: usize) -> Ve
             what: Use::File(file),
             ..
         })) => {
-            let path = document
-                .path
-                .parent()
-                .unwrap_or(Path::new(""))
-                .join(file.replace('\\', "/"));
+            let path = file_of(document, file);
             if !path.exists() {
                 return Vec::new();
             }
@@ -177,8 +173,42 @@ fn material_at(document: &Document, offset: usize) -> Option<&str> {
     }
 }
 
-/// Find references: every use of the material at `offset`, and its definition.
+/// The file a reference names, resolved against its document's directory.
+fn file_of(document: &Document, file: &str) -> std::path::PathBuf {
+    document
+        .path
+        .parent()
+        .unwrap_or(Path::new(""))
+        .join(file.replace('\\', "/"))
+}
+
+/// Find references: every use of the material at `offset` and its definition; every use
+/// of the file at `offset`; a shader, scene, object or light, named nowhere else in the
+/// language, is its own one reference.
 pub fn references(analysis: &Analysis, document: &Document, offset: usize) -> Vec<lsp::Location> {
+    match target(document, offset) {
+        Some(Target::Reference(Reference {
+            what: Use::File(file),
+            ..
+        })) => {
+            let wanted = file_of(document, file);
+            let mut found = Vec::new();
+            for doc in &analysis.documents {
+                for r in &doc.index.references {
+                    if let Use::File(f) = &r.what
+                        && file_of(doc, f) == wanted
+                    {
+                        found.extend(location(doc, r.span));
+                    }
+                }
+            }
+            return found;
+        }
+        Some(Target::Definition(d)) if d.kind != Kind::Material => {
+            return location(document, d.name_span).into_iter().collect();
+        }
+        _ => {}
+    }
     let Some(name) = material_at(document, offset) else {
         return Vec::new();
     };
