@@ -20,6 +20,13 @@ pub struct Comparison {
 /// Compares two RGBA8 images of the same size over the pixels where `include` is true
 /// (RGB channels only).
 pub fn compare(a: &[u8], b: &[u8], include: &[bool]) -> Comparison {
+    compare_by(include, |i, c| a[4 * i + c].abs_diff(b[4 * i + c]))
+}
+
+/// The statistics of `difference(pixel, channel)`, in 8-bit levels, over the pixels
+/// where `include` is true (channels 0 to 2): what [`compare`] gives for a plain
+/// difference, for comparisons that measure a difference their own way.
+pub fn compare_by(include: &[bool], difference: impl Fn(usize, usize) -> u8) -> Comparison {
     let mut per_pixel = vec![0u8; include.len()];
     let (mut compared, mut sum, mut squares, mut over_one, mut max_abs) =
         (0usize, 0u64, 0u64, 0usize, 0u8);
@@ -30,7 +37,7 @@ pub fn compare(a: &[u8], b: &[u8], include: &[bool]) -> Comparison {
         compared += 1;
         let mut worst = 0u8;
         for c in 0..3 {
-            let d = a[4 * i + c].abs_diff(b[4 * i + c]);
+            let d = difference(i, c);
             worst = worst.max(d);
             sum += u64::from(d);
             squares += u64::from(d) * u64::from(d);

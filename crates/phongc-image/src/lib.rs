@@ -7,7 +7,7 @@ mod compare;
 mod font;
 mod heatmap;
 
-pub use compare::{Comparison, compare};
+pub use compare::{Comparison, compare, compare_by};
 pub use heatmap::heatmap;
 
 /// An 8-bit RGBA image, rows from the top.

@@ -20,46 +20,18 @@ use phongc_reference::Frame;
 pub fn neighbourhood_comparison(frame: &Frame, image: &[u8], include: &[bool]) -> Comparison {
     let reference = crate::frame_rgba8(frame);
     let (w, h) = (frame.width as i64, frame.height as i64);
-    let mut per_pixel = vec![0u8; include.len()];
-    let (mut compared, mut sum, mut squares, mut over_one, mut max_abs) =
-        (0usize, 0u64, 0u64, 0usize, 0u8);
-    for (i, _) in include.iter().enumerate().filter(|(_, wanted)| **wanted) {
+    phongc_image::compare_by(include, |i, c| {
         let (x, y) = (i as i64 % w, i as i64 / w);
         let object = frame.object[i];
-        let mut worst = 0u8;
-        for c in 0..3 {
-            let (mut lo, mut hi) = (u8::MAX, u8::MIN);
-            for (nx, ny) in (-1..=1).flat_map(|dy| (-1..=1).map(move |dx| (x + dx, y + dy))) {
-                let n = (ny * w + nx) as usize;
-                if nx >= 0 && ny >= 0 && nx < w && ny < h && frame.object[n] == object {
-                    lo = lo.min(reference.data[4 * n + c]);
-                    hi = hi.max(reference.data[4 * n + c]);
-                }
+        let (mut lo, mut hi) = (u8::MAX, u8::MIN);
+        for (nx, ny) in (-1..=1).flat_map(|dy| (-1..=1).map(move |dx| (x + dx, y + dy))) {
+            let n = (ny * w + nx) as usize;
+            if nx >= 0 && ny >= 0 && nx < w && ny < h && frame.object[n] == object {
+                lo = lo.min(reference.data[4 * n + c]);
+                hi = hi.max(reference.data[4 * n + c]);
             }
-            let value = image[4 * i + c];
-            let d = lo.saturating_sub(value).max(value.saturating_sub(hi));
-            worst = worst.max(d);
-            sum += u64::from(d);
-            squares += u64::from(d) * u64::from(d);
         }
-        compared += 1;
-        per_pixel[i] = worst;
-        max_abs = max_abs.max(worst);
-        over_one += usize::from(worst > 1);
-    }
-    let channels = (compared * 3).max(1) as f64;
-    let mse = squares as f64 / channels;
-    Comparison {
-        compared,
-        excluded: include.len() - compared,
-        max_abs,
-        mean_abs: sum as f64 / channels,
-        share_over_one: over_one as f64 / compared.max(1) as f64,
-        psnr: if mse == 0.0 {
-            f64::INFINITY
-        } else {
-            10.0 * (255.0 * 255.0 / mse).log10()
-        },
-        per_pixel,
-    }
+        let value = image[4 * i + c];
+        lo.saturating_sub(value).max(value.saturating_sub(hi))
+    })
 }

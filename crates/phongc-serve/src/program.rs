@@ -308,6 +308,32 @@ fn disassembled(bytes: &[u8]) -> String {
     }
 }
 
+/// `width` × `height`, if it is a size the page may ask for.
+pub(crate) fn check_size(width: u32, height: u32) -> Result<(), ProgramError> {
+    let side = 1..=MAX_IMAGE_SIDE;
+    if side.contains(&width) && side.contains(&height) {
+        Ok(())
+    } else {
+        Err(ProgramError::BadSize(width, height))
+    }
+}
+
+/// The CPU reference's frame of `scene` at `width` × `height`.
+fn reference_frame(
+    compilation: &phongc::Compilation,
+    scene: &str,
+    width: u32,
+    height: u32,
+) -> Result<phongc_reference::Frame, ProgramError> {
+    check_size(width, height)?;
+    let program = compilation.program().ok_or(ProgramError::HasErrors)?;
+    let scene = program
+        .scene(scene)
+        .ok_or_else(|| ProgramError::NoScene(scene.to_string()))?;
+    phongc_reference::render(scene, width, height)
+        .map_err(|e| ProgramError::Generate(e.to_string()))
+}
+
 /// The CPU reference's image of `scene`, as PNG.
 pub fn reference_png(
     compilation: &phongc::Compilation,
@@ -315,15 +341,7 @@ pub fn reference_png(
     width: u32,
     height: u32,
 ) -> Result<Vec<u8>, ProgramError> {
-    if !(1..=MAX_IMAGE_SIDE).contains(&width) || !(1..=MAX_IMAGE_SIDE).contains(&height) {
-        return Err(ProgramError::BadSize(width, height));
-    }
-    let program = compilation.program().ok_or(ProgramError::HasErrors)?;
-    let scene = program
-        .scene(scene)
-        .ok_or_else(|| ProgramError::NoScene(scene.to_string()))?;
-    let frame = phongc_reference::render(scene, width, height)
-        .map_err(|e| ProgramError::Generate(e.to_string()))?;
+    let frame = reference_frame(compilation, scene, width, height)?;
     phongc_render::frame_rgba8(&frame)
         .to_png()
         .map_err(|e| ProgramError::Generate(e.to_string()))
@@ -364,9 +382,7 @@ pub fn compare(
     pixels: &str,
 ) -> Result<Agreement, ProgramError> {
     use base64::Engine;
-    if !(1..=MAX_IMAGE_SIDE).contains(&width) || !(1..=MAX_IMAGE_SIDE).contains(&height) {
-        return Err(ProgramError::BadSize(width, height));
-    }
+    check_size(width, height)?;
     let image = base64::engine::general_purpose::STANDARD
         .decode(pixels)
         .map_err(|e| ProgramError::BadImage(e.to_string()))?;
@@ -377,12 +393,7 @@ pub fn compare(
             image.len()
         )));
     }
-    let program = compilation.program().ok_or(ProgramError::HasErrors)?;
-    let scene = program
-        .scene(scene)
-        .ok_or_else(|| ProgramError::NoScene(scene.to_string()))?;
-    let frame = phongc_reference::render(scene, width, height)
-        .map_err(|e| ProgramError::Generate(e.to_string()))?;
+    let frame = reference_frame(compilation, scene, width, height)?;
     let reference = phongc_render::frame_rgba8(&frame);
     let interior = phongc_render::away_from_silhouettes(&frame);
     let covered = frame

@@ -5,7 +5,7 @@
 //! renderer's; WebGL2's have the clip-space matrices taken to OpenGL's depth range (it has
 //! no `glClipControl`), as any GL host does.
 
-use crate::program::{MAX_IMAGE_SIDE, ProgramError};
+use crate::program::ProgramError;
 use base64::Engine;
 use glam::{DMat4, DVec3, Mat4};
 use phongc::plan::{BindingKind, CameraField, Field};
@@ -114,9 +114,7 @@ pub fn draw_list(
     height: u32,
     drawn_with: Option<&str>,
 ) -> Result<DrawList, ProgramError> {
-    if !(1..=MAX_IMAGE_SIDE).contains(&width) || !(1..=MAX_IMAGE_SIDE).contains(&height) {
-        return Err(ProgramError::BadSize(width, height));
-    }
+    crate::program::check_size(width, height)?;
     let generate = |e: &dyn std::fmt::Display| ProgramError::Generate(e.to_string());
     let program = compilation.program().ok_or(ProgramError::HasErrors)?;
     let scene = program
