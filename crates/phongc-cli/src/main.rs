@@ -29,6 +29,8 @@ fn main() -> ExitCode {
     let cli = cli::Cli::parse();
     let result = match cli.command {
         cli::Command::Check(args) => commands::check::run(args),
+        // A watch builds again and again; it calls the one build, not the other way round.
+        cli::Command::Build(args) if args.watch => commands::watch::run(&args),
         cli::Command::Build(args) => commands::build::run(args),
         cli::Command::Materials(args) => commands::materials::run(args),
         cli::Command::Import(args) => commands::import::run(args),

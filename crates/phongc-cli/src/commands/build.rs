@@ -3,9 +3,6 @@ use crate::cli::{BuildArgs, GlslClipSpaceArg, GlslVersionArg, TargetArg};
 use phongc::{GlslClipSpace, GlslOptions, GlslVersion, Target, Targets};
 
 pub fn run(args: BuildArgs) -> Result<Outcome, crate::error::CliError> {
-    if args.watch {
-        return super::watch::run(&args);
-    }
     build(&args, None, &mut Vec::new())
 }
 
