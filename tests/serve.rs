@@ -230,6 +230,8 @@ fn malformed_requests_are_refused_and_the_server_goes_on() {
                 .into_bytes(),
             422,
         ),
+        ("POST", "/api/compare", serde_json::json!({ "scene": "s", "width": 8, "height": 8, "images": { "a": "", "b": "", "c": "", "d": "", "e": "" } }).to_string().into_bytes(), 422),
+        ("POST", "/api/compare", serde_json::json!({ "scene": "s", "width": 8, "height": 8, "images": { "webgl2": "AAAA" } }).to_string().into_bytes(), 422),
         ("GET", "/api/file", Vec::new(), 400),
         ("GET", "/api/file?path=missing.phong", Vec::new(), 404),
         ("DELETE", "/api/file?path=a.phong", Vec::new(), 405),
@@ -425,6 +427,33 @@ fn an_unsaved_edit_is_checked_and_drawn_without_touching_the_file() {
     };
     assert_eq!(saved, expected(SCENE));
     assert_eq!(edited, expected(&green));
+    // One request renders the reference once and judges each image the page sends: the
+    // reference's own pixels agree to the level, the saved colour's do not.
+    use base64::Engine;
+    let b64 = base64::engine::general_purpose::STANDARD;
+    let pixels = |text: &str| {
+        let scene = phongc_tests::scene_in(&root, text.to_string(), "s");
+        let frame = phongc_reference::render(&scene, 64, 64).unwrap();
+        b64.encode(phongc_render::frame_rgba8(&frame).data)
+    };
+    let (status, body) = post(
+        address,
+        "/api/compare",
+        serde_json::json!({ "edits": { "a.phong": green.clone() }, "scene": "s", "width": 64, "height": 64,
+                            "images": { "same": pixels(&green), "other": pixels(SCENE) } }),
+    );
+    assert_eq!(status, 200, "{}", String::from_utf8_lossy(&body));
+    let judged = json(&body);
+    assert_eq!(judged["reference"], b64.encode(&edited));
+    assert_eq!(judged["agreements"]["same"]["max_levels"], 0);
+    assert_eq!(
+        judged["agreements"]["same"]["failures"],
+        serde_json::json!([])
+    );
+    assert_ne!(
+        judged["agreements"]["other"]["failures"],
+        serde_json::json!([])
+    );
     assert_eq!(
         std::fs::read_to_string(root.join("a.phong")).unwrap(),
         SCENE

@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """The authoring server under edits: what one edit costs the server (the requests the
-page sends for it: check, then the CPU reference, the draw list and the judging of a
-256x256 image), median over EDITS edits, and the server's memory (VmRSS) before and
-after them.
+page sends for it: check, the draw list, then one request that renders the CPU
+reference and judges the page's two 256x256 images against it), median over EDITS
+edits, and the server's memory (VmRSS) before and after them.
 
 Usage: tests/bench/serve.py [EDITS]   (needs a release build: cargo build --release)
 Each edit changes one colour of shaders/examples/blinn.phong (unsaved, as the page
@@ -38,7 +38,7 @@ def rss_mib():
 
 text = open(os.path.join(served, "blinn.phong")).read()
 size = 256
-phases = {"check": [], "reference": [], "draw": [], "compare": [], "total": []}
+phases = {"check": [], "draw": [], "compare": [], "total": []}
 try:
     post("/api/check", {})
     before = rss_mib()
@@ -51,14 +51,12 @@ try:
         start = time.perf_counter()
         post("/api/check", body)
         t1 = time.perf_counter()
-        png = post("/api/reference", {**body, "width": size, "height": size})
-        t2 = time.perf_counter()
         post("/api/draw", {**body, "width": size, "height": size})
-        t3 = time.perf_counter()
+        t2 = time.perf_counter()
         pixels = base64.b64encode(bytes(size * size * 4)).decode()
-        post("/api/compare", {**body, "width": size, "height": size, "pixels": pixels})
-        t4 = time.perf_counter()
-        for name, seconds in zip(phases, (t1 - start, t2 - t1, t3 - t2, t4 - t3, t4 - start)):
+        post("/api/compare", {**body, "width": size, "height": size, "images": {"webgl2": pixels, "webgpu": pixels}})
+        t3 = time.perf_counter()
+        for name, seconds in zip(phases, (t1 - start, t2 - t1, t3 - t2, t3 - start)):
             phases[name].append(seconds * 1e3)
         if (i + 1) % (edits // 4 or 1) == 0:
             growth.append((i + 1, rss_mib()))

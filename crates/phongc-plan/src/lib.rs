@@ -106,6 +106,11 @@ pub enum TextureSlot {
     Alpha,
 }
 
+/// A data map's file and addressing.
+fn data_source(map: &phongc_check::program::DataMap) -> (&std::path::Path, Addressing) {
+    (&map.path, map.addressing)
+}
+
 impl TextureSlot {
     /// The texture global's name in the generated code.
     pub fn binding_name(self) -> &'static str {
@@ -140,6 +145,19 @@ impl TextureSlot {
     /// `Diffuse`, …), which the coefficients after it that name the same file share;
     /// `None` where that coefficient is not a texture.
     pub fn file(self, material: &phongc_check::Material) -> Option<&std::path::Path> {
+        self.source(material).map(|(path, _)| path)
+    }
+
+    /// What a UV outside [0, 1] samples in this slot's texture for `material` (repeat
+    /// where the slot samples nothing): what a host whose samplers belong to textures
+    /// (OpenGL, WebGL2) sets on the texture.
+    pub fn addressing(self, material: &phongc_check::Material) -> Addressing {
+        self.source(material)
+            .map_or(Addressing::Repeat, |(_, addressing)| addressing)
+    }
+
+    /// The file and addressing of the map this slot samples for `material`.
+    fn source(self, material: &phongc_check::Material) -> Option<(&std::path::Path, Addressing)> {
         let coefficient = match self {
             TextureSlot::Diffuse => &material.diffuse,
             TextureSlot::Ambient => &material.ambient,
@@ -147,13 +165,15 @@ impl TextureSlot {
             TextureSlot::Specular => &material.specular,
             TextureSlot::Normal => {
                 let bump = material.bump_map.as_ref().map(|b| &b.map);
-                return material.normal_map.as_ref().or(bump).map(|n| &*n.path);
+                return material.normal_map.as_ref().or(bump).map(data_source);
             }
-            TextureSlot::Shininess => return material.shininess_map.as_ref().map(|n| &*n.path),
-            TextureSlot::Alpha => return material.alpha_map.as_ref().map(|a| &*a.map.path),
+            TextureSlot::Shininess => return material.shininess_map.as_ref().map(data_source),
+            TextureSlot::Alpha => return material.alpha_map.as_ref().map(|a| data_source(&a.map)),
         };
         match coefficient {
-            CheckedCoefficient::Texture { path, .. } => Some(path),
+            CheckedCoefficient::Texture {
+                path, addressing, ..
+            } => Some((path, *addressing)),
             _ => None,
         }
     }

@@ -246,14 +246,16 @@ struct CompareRequest {
     preview: Option<crate::preview::Preview>,
     width: u32,
     height: u32,
-    /// The page's image: RGBA8 rows from the top, base64.
-    pixels: String,
+    /// The page's images by witness (`webgl2`, `webgpu`): RGBA8 rows from the top,
+    /// base64. None: the reference's image alone.
+    #[serde(default)]
+    images: BTreeMap<String, String>,
 }
 
 async fn compare(
     State(s): State<Served>,
     Json(request): Json<CompareRequest>,
-) -> Result<Json<program::Agreement>, Refusal> {
+) -> Result<Json<program::Judged>, Refusal> {
     blocking(move || {
         let d = program::drawn(
             &s.root,
@@ -266,7 +268,7 @@ async fn compare(
             &d.scene,
             request.width,
             request.height,
-            &request.pixels,
+            &request.images,
         )?))
     })
     .await

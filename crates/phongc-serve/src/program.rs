@@ -97,14 +97,6 @@ pub struct Checked {
     pub previews: Vec<String>,
 }
 
-/// The program under `root`, with `edits` (relative path → text) in place of the files.
-pub fn compile(
-    root: &Root,
-    edits: &BTreeMap<String, String>,
-) -> Result<phongc::Compilation, ProgramError> {
-    Ok(compile_sources(root, sources(root, edits)?))
-}
-
 /// What a drawing request draws: the program (with the preview scene where one is asked
 /// for), the scene, and the declared shader every object is drawn with, if any.
 pub struct Drawn {
@@ -373,24 +365,33 @@ pub struct Agreement {
     pub heatmap: String,
 }
 
-/// Compares `pixels` (RGBA8 rows from the top, base64) with the reference's `scene`.
+/// The most images one request may have judged.
+pub const MAX_IMAGES: usize = 4;
+
+/// The reference's image of a scene and how far each image the page drew is from it.
+#[derive(Debug, Serialize)]
+pub struct Judged {
+    /// The CPU reference's image, PNG, base64.
+    pub reference: String,
+    /// Each image's agreement, by the name the page gave it (`webgl2`, `webgpu`).
+    pub agreements: BTreeMap<String, Agreement>,
+}
+
+/// Renders the reference's `scene` once, and judges each of `images` (by name: RGBA8
+/// rows from the top, base64) against it.
 pub fn compare(
     compilation: &phongc::Compilation,
     scene: &str,
     width: u32,
     height: u32,
-    pixels: &str,
-) -> Result<Agreement, ProgramError> {
+    images: &BTreeMap<String, String>,
+) -> Result<Judged, ProgramError> {
     use base64::Engine;
-    check_size(width, height)?;
-    let image = base64::engine::general_purpose::STANDARD
-        .decode(pixels)
-        .map_err(|e| ProgramError::BadImage(e.to_string()))?;
-    let expected = width as usize * height as usize * 4;
-    if image.len() != expected {
+    let base64 = &base64::engine::general_purpose::STANDARD;
+    if images.len() > MAX_IMAGES {
         return Err(ProgramError::BadImage(format!(
-            "{} bytes for {width}×{height} RGBA8 ({expected})",
-            image.len()
+            "{} images in one request; at most {MAX_IMAGES}",
+            images.len()
         )));
     }
     let frame = reference_frame(compilation, scene, width, height)?;
@@ -401,30 +402,51 @@ pub fn compare(
         .iter()
         .filter(|&&o| o != phongc_reference::BACKGROUND)
         .count();
-    let direct = phongc_image::compare(&image, &reference.data, &interior);
-    let levels = phongc_render::neighbourhood_comparison(&frame, &image, &interior);
-    let worst = (0..levels.per_pixel.len())
-        .filter(|&p| levels.max_abs > 0 && levels.per_pixel[p] == levels.max_abs)
-        .take(16)
-        .map(|p| [p as u32 % width, p as u32 / width])
-        .collect();
     let bound = phongc_render::Bound::SAME_IMAGE;
-    let failures = phongc_render::judge(&levels, covered, None, &bound)
-        .iter()
-        .map(ToString::to_string)
-        .collect();
-    let heatmap = phongc_image::heatmap(&levels, &interior, width, height)
+    let mut agreements = BTreeMap::new();
+    for (name, pixels) in images {
+        let image = base64
+            .decode(pixels)
+            .map_err(|e| ProgramError::BadImage(format!("{name}: {e}")))?;
+        let expected = width as usize * height as usize * 4;
+        if image.len() != expected {
+            return Err(ProgramError::BadImage(format!(
+                "{name}: {} bytes for {width}×{height} RGBA8 ({expected})",
+                image.len()
+            )));
+        }
+        let direct = phongc_image::compare(&image, &reference.data, &interior);
+        let levels = phongc_render::neighbourhood_comparison(&frame, &image, &interior);
+        let worst = (0..levels.per_pixel.len())
+            .filter(|&p| levels.max_abs > 0 && levels.per_pixel[p] == levels.max_abs)
+            .take(16)
+            .map(|p| [p as u32 % width, p as u32 / width])
+            .collect();
+        let failures = phongc_render::judge(&levels, covered, None, &bound)
+            .iter()
+            .map(ToString::to_string)
+            .collect();
+        let heatmap = phongc_image::heatmap(&levels, &interior, width, height)
+            .to_png()
+            .map_err(|e| ProgramError::Generate(e.to_string()))?;
+        let agreement = Agreement {
+            covered,
+            compared: levels.compared,
+            max_levels: levels.max_abs,
+            max_levels_direct: direct.max_abs,
+            share_over_one: levels.share_over_one,
+            worst,
+            failures,
+            bound: phongc_render::describe(&bound),
+            heatmap: base64.encode(heatmap),
+        };
+        agreements.insert(name.clone(), agreement);
+    }
+    let png = reference
         .to_png()
         .map_err(|e| ProgramError::Generate(e.to_string()))?;
-    Ok(Agreement {
-        covered,
-        compared: levels.compared,
-        max_levels: levels.max_abs,
-        max_levels_direct: direct.max_abs,
-        share_over_one: levels.share_over_one,
-        worst,
-        failures,
-        bound: phongc_render::describe(&bound),
-        heatmap: base64::engine::general_purpose::STANDARD.encode(heatmap),
+    Ok(Judged {
+        reference: base64.encode(png),
+        agreements,
     })
 }

@@ -9,7 +9,7 @@ use crate::program::ProgramError;
 use base64::Engine;
 use glam::{DMat4, DVec3, Mat4};
 use phongc::plan::{BindingKind, CameraField, Field};
-use phongc::program::{Addressing, Coefficient, Material, Object, Scene};
+use phongc::program::{Addressing, Object, Scene};
 use phongc_scene::Encoding;
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -277,33 +277,6 @@ fn uniforms(
         .collect()
 }
 
-fn addressing(slot: phongc::plan::TextureSlot, material: &Material) -> Addressing {
-    use phongc::plan::TextureSlot as S;
-    let texture = |c: &Coefficient| match c {
-        Coefficient::Texture { addressing, .. } => *addressing,
-        _ => Addressing::Repeat,
-    };
-    match slot {
-        S::Diffuse => texture(&material.diffuse),
-        S::Ambient => texture(&material.ambient),
-        S::Emissive => texture(&material.emissive),
-        S::Specular => texture(&material.specular),
-        S::Normal => material
-            .normal_map
-            .as_ref()
-            .or(material.bump_map.as_ref().map(|b| &b.map))
-            .map_or(Addressing::Repeat, |m| m.addressing),
-        S::Shininess => material
-            .shininess_map
-            .as_ref()
-            .map_or(Addressing::Repeat, |m| m.addressing),
-        S::Alpha => material
-            .alpha_map
-            .as_ref()
-            .map_or(Addressing::Repeat, |m| m.map.addressing),
-    }
-}
-
 fn textures(
     object: &Object,
     shader: &phongc::CompiledShader,
@@ -346,7 +319,7 @@ fn textures(
                     Encoding::Srgb => "srgb",
                     Encoding::Linear => "linear",
                 },
-                addressing: match addressing(slot, &object.material) {
+                addressing: match slot.addressing(&object.material) {
                     Addressing::Repeat => "repeat",
                     Addressing::ClampToEdge => "clamp",
                 },

@@ -95,8 +95,7 @@ async function refresh() {
   // The controls came for the scene asked for: ask again for the one now shown.
   if (scene.value && scene.value !== asked) return refresh();
   showControls(scene.value.startsWith(PREVIEW) ? uniformControls() : body.controls);
-  await drawReference(seq);
-  await drawWebgl(seq);
+  await drawAll(seq);
   $("status").textContent = (state.dirty ? "unsaved" : "saved") + ` · ${Math.round(performance.now() - started)} ms`;
 }
 
@@ -120,74 +119,61 @@ function target(size) {
   return request;
 }
 
-async function drawReference(seq) {
+// The scene in WebGL2, and in WebGPU where the browser has it; then one request renders
+// the CPU reference and judges both images against it.
+async function drawAll(seq) {
   const scene = $("scene").value;
-  const image = $("reference");
-  if (!scene) { image.removeAttribute("src"); return; }
-  const size = Number($("size").value);
-  const response = await api("POST", "/api/reference", target(size));
-  if (seq !== state.seq || !response.ok) return;
-  const blob = await response.blob();
-  if (image.src) URL.revokeObjectURL(image.src);
-  image.src = URL.createObjectURL(blob);
-  image.style.width = image.style.height = size + "px";
-}
-
-// The scene in WebGL2, and in WebGPU where the browser has it; each image judged against
-// the CPU reference by the server.
-async function drawWebgl(seq) {
-  const scene = $("scene").value;
-  const verdict = $("verdict");
-  if (!scene) { verdict.textContent = ""; return; }
+  if (!scene) { $("reference").removeAttribute("src"); $("verdict").textContent = ""; return; }
   const size = Number($("size").value);
   const request = target(size);
   const response = await api("POST", "/api/draw", request);
   const list = await response.json();
   if (seq !== state.seq) return;
-  if (!response.ok) { verdict.textContent = list.error; return; }
-  let pixels;
-  try {
-    pixels = drawScene($("webgl"), list, { honourProvokingVertex: $("provoking").checked });
-  } catch (e) {
+  if (!response.ok) { $("verdict").textContent = list.error; return; }
+  const images = {};
+  const failed = (verdict, witness, e) => {
     verdict.className = "fails";
-    verdict.textContent = "WebGL2: " + e.message;
+    verdict.textContent = `${witness}: ${e.message}`;
     verdict.dataset.result = JSON.stringify({ scene, error: e.message });
-    return;
-  }
-  $("webgl").style.width = $("webgl").style.height = size + "px";
-  await judge(seq, request, pixels, "WebGL2", verdict, $("heatmap"));
-  await drawWebgpu(seq, request, list);
-}
-
-async function drawWebgpu(seq, request, list) {
-  const verdict = $("verdict-webgpu");
-  let pixels;
+  };
   try {
-    pixels = await drawSceneWebGPU(list);
+    images.webgl2 = toBase64(drawScene($("webgl"), list, { honourProvokingVertex: $("provoking").checked }));
+    $("webgl").style.width = $("webgl").style.height = size + "px";
   } catch (e) {
-    verdict.className = "fails";
-    verdict.textContent = "WebGPU: " + e.message;
-    verdict.dataset.result = JSON.stringify({ scene: $("scene").value, error: e.message });
-    return;
+    failed($("verdict"), "WebGL2", e);
   }
+  try {
+    const pixels = await drawSceneWebGPU(list);
+    if (seq !== state.seq) return;
+    if (pixels) {
+      const canvas = $("webgpu");
+      canvas.width = list.width;
+      canvas.height = list.height;
+      canvas.getContext("2d").putImageData(new ImageData(new Uint8ClampedArray(pixels.buffer), list.width, list.height), 0, 0);
+      canvas.style.width = canvas.style.height = list.width + "px";
+      images.webgpu = toBase64(pixels);
+    } else {
+      $("verdict-webgpu").textContent = "this browser offers no WebGPU";
+    }
+  } catch (e) {
+    failed($("verdict-webgpu"), "WebGPU", e);
+  }
+  const judged = await api("POST", "/api/compare", { ...request, images });
+  const body = await judged.json();
   if (seq !== state.seq) return;
-  if (!pixels) { verdict.textContent = "this browser offers no WebGPU"; return; }
-  const canvas = $("webgpu");
-  canvas.width = list.width;
-  canvas.height = list.height;
-  canvas.getContext("2d").putImageData(new ImageData(new Uint8ClampedArray(pixels.buffer), list.width, list.height), 0, 0);
-  canvas.style.width = canvas.style.height = list.width + "px";
-  await judge(seq, request, pixels, "WebGPU", verdict, $("heatmap-webgpu"));
+  if (!judged.ok) { $("verdict").textContent = body.error; return; }
+  $("reference").src = "data:image/png;base64," + body.reference;
+  $("reference").style.width = $("reference").style.height = size + "px";
+  const witnesses = { webgl2: ["WebGL2", $("verdict"), $("heatmap")], webgpu: ["WebGPU", $("verdict-webgpu"), $("heatmap-webgpu")] };
+  for (const [name, agreement] of Object.entries(body.agreements)) {
+    const [witness, verdict, heatmap] = witnesses[name];
+    showVerdict(scene, size, agreement, witness, verdict, heatmap);
+  }
 }
 
-async function judge(seq, request, pixels, witness, verdict, heatmap) {
-  const scene = $("scene").value;
-  const judged = await api("POST", "/api/compare", { ...request, pixels: toBase64(pixels) });
-  const agreement = await judged.json();
-  if (seq !== state.seq) return;
-  if (!judged.ok) { verdict.textContent = agreement.error; return; }
+function showVerdict(scene, size, agreement, witness, verdict, heatmap) {
   heatmap.src = "data:image/png;base64," + agreement.heatmap;
-  heatmap.style.width = heatmap.style.height = request.width + "px";
+  heatmap.style.width = heatmap.style.height = size + "px";
   const passes = agreement.failures.length === 0;
   verdict.className = passes ? "" : "fails";
   verdict.textContent = `${witness} vs CPU reference: ${agreement.compared} of ${agreement.covered} covered pixels compared, ` +
@@ -349,7 +335,7 @@ $("overwrite").onclick = () => save(state.conflictCurrent ?? null);
 $("reload").onclick = () => open(state.path);
 $("output").onchange = showOutput;
 $("output2").onchange = showOutput;
-const redraw = async () => { const seq = ++state.seq; await drawReference(seq); await drawWebgl(seq); };
+const redraw = () => drawAll(++state.seq);
 $("scene").onchange = refresh;
 $("size").onchange = redraw;
 $("provoking").onchange = redraw;
