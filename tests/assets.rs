@@ -460,6 +460,25 @@ fn hostile_material_libraries_get_located_messages() {
             .any(|(c, m, _)| c == "W0004" && m.contains("no texture coordinates")),
         "{found:#?}"
     );
+    // `-imfchan` chooses the channel of a scalar map; a colour map reads all three, so
+    // there it is said not to be applied, and a `map_Ns` reads red.
+    let found = check_asset(
+        d,
+        TWO_PARTS,
+        format!("{good}map_Kd -imfchan r ok.png\nNs 50\nmap_Ns -imfchan g height.png\nd 0.8\nmap_d -imfchan m cutout.png\n").as_bytes(),
+        "",
+    );
+    let unapplied: Vec<&str> = found
+        .iter()
+        .filter(|(c, m, _)| c == "W0005" && m.contains("`-imfchan`"))
+        .map(|(_, m, _)| m.as_str())
+        .collect();
+    assert!(
+        unapplied.len() == 2
+            && unapplied[0].contains("`map_Kd`")
+            && unapplied[1].contains("`map_Ns`"),
+        "{found:#?}"
+    );
     // A clean library: no diagnostics at all.
     let found = check_asset(d, TWO_PARTS, good.as_bytes(), "");
     assert!(found.is_empty(), "{found:#?}");

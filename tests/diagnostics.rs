@@ -630,3 +630,52 @@ fn an_alpha_outside_0_to_1_is_out_of_range() {
         Some("1 is opaque"),
     );
 }
+
+/// `texture(…)` takes one addressing mode and one channel after its file; a channel is
+/// for an alpha map, and anywhere else it is an error at the channel.
+#[test]
+fn a_texture_channel_is_for_an_alpha_map_and_named_once() {
+    expect(
+        Code::ConflictingProperties,
+        "material m { alpha = texture(\"corpus/mtl/fuze uv.jpg\", red, ⟦blue⟧) }",
+        Some("texture(\"mask.png\", clamp, red)"),
+    );
+    expect(
+        Code::ConflictingProperties,
+        "material m { alpha = texture(\"corpus/mtl/fuze uv.jpg\", clamp, ⟦repeat⟧) }",
+        None,
+    );
+    expect(
+        Code::WrongArgumentCount,
+        "material m { alpha = ⟦texture(\"corpus/mtl/fuze uv.jpg\", clamp, red, red)⟧ }",
+        None,
+    );
+    expect(
+        Code::UnknownOption,
+        "material m { alpha = texture(\"corpus/mtl/fuze uv.jpg\", ⟦gren⟧) }",
+        Some("did you mean `green`?"),
+    );
+    for (property, what) in [
+        ("diffuse", "a colour map"),
+        ("shininess", "a shininess map"),
+    ] {
+        let (text, span) = phongc_tests::marked(&format!(
+            "material m {{ {property} = 8 * texture(\"corpus/mtl/fuze uv.jpg\", ⟦green⟧) }}"
+        ));
+        let found = diagnostics(&text);
+        assert!(
+            found.len() == 1
+                && found[0].code == Code::TypeMismatch
+                && found[0].primary.span.range() == span
+                && found[0].message.starts_with(what),
+            "{property}: {found:#?}"
+        );
+    }
+    // A shininess map reads red, so naming red is allowed; so is any channel for alpha.
+    assert!(
+        diagnostics(
+            "material m { shininess = 8 * texture(\"corpus/mtl/fuze uv.jpg\", red); alpha = texture(\"corpus/mtl/fuze uv.jpg\", clamp, green) }"
+        )
+        .is_empty()
+    );
+}

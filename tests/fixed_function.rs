@@ -4,7 +4,8 @@
 //! ambient, Gouraud-shaded as GL does (per vertex, halfway vector, colours clamped and
 //! interpolated), two-sided lighting with a back material, the separate specular
 //! colour, and translucent objects blended after the opaque ones; and GL's own texturing
-//! (`GL_MODULATE`, an sRGB texture) of a real asset's JPEG map. SPEC §5 holds phongc to
+//! (`GL_MODULATE`, an sRGB texture) of a real asset's JPEG map, unlit and lit per vertex
+//! (with and without the separate specular colour). SPEC §5 holds phongc to
 //! GL's image within one 8-bit level; the
 //! comparison is away from silhouettes, where both rasterize the same triangle.
 //!
@@ -12,7 +13,9 @@
 
 use glam::DMat4;
 use glow::HasContext;
-use phongc::program::{Coefficient, LightSource, Material, Model, Scene, SpecularForm, Viewer};
+use phongc::program::{
+    Coefficient, LightSource, Material, Model, Object, Scene, SpecularForm, Viewer,
+};
 
 #[path = "gl/context.rs"]
 mod gl_context;
@@ -48,6 +51,7 @@ const GL_BACK: u32 = 0x0405;
 const GL_SMOOTH: u32 = 0x1D01;
 const GL_VERTEX_ARRAY: u32 = 0x8074;
 const GL_NORMAL_ARRAY: u32 = 0x8075;
+const GL_TEXTURE_COORD_ARRAY: u32 = 0x8078;
 
 /// The fixed-function entry points, which glow does not wrap.
 struct FixedFunction {
@@ -61,6 +65,9 @@ struct FixedFunction {
     enable_client_state: extern "system" fn(u32),
     vertex_pointer: extern "system" fn(i32, u32, i32, *const std::ffi::c_void),
     normal_pointer: extern "system" fn(u32, i32, *const std::ffi::c_void),
+    tex_coord_pointer: extern "system" fn(i32, u32, i32, *const std::ffi::c_void),
+    tex_env: extern "system" fn(u32, u32, i32),
+    disable_client_state: extern "system" fn(u32),
 }
 
 /// The entry point `name` as a function of type `$ty`.
@@ -92,6 +99,13 @@ impl FixedFunction {
                 "glNormalPointer",
                 extern "system" fn(u32, i32, *const std::ffi::c_void)
             ),
+            tex_coord_pointer: entry!(
+                gl,
+                "glTexCoordPointer",
+                extern "system" fn(i32, u32, i32, *const std::ffi::c_void)
+            ),
+            tex_env: entry!(gl, "glTexEnvi", extern "system" fn(u32, u32, i32)),
+            disable_client_state: entry!(gl, "glDisableClientState", extern "system" fn(u32)),
         }
     }
 
@@ -154,8 +168,10 @@ fn set_light(f: &FixedFunction, i: u32, light: &phongc::program::Light) {
 }
 
 fn set_material(f: &FixedFunction, face: u32, m: &Material) {
+    // A map's colour: GL_MODULATE applies its texel per fragment (`modulating_texture`).
     let constant = |c: &Coefficient| match c {
         Coefficient::Constant(c) => *c,
+        Coefficient::Texture { scale, .. } => *scale,
         other => panic!("the fixed-function scenes use constant coefficients, not {other:?}"),
     };
     for (name, c) in [
@@ -172,6 +188,80 @@ fn set_material(f: &FixedFunction, face: u32, m: &Material) {
         (f.material)(face, name, c.as_ptr());
     }
     (f.material)(face, GL_SHININESS, [m.shininess as f32].as_ptr());
+}
+
+/// The texture GL_MODULATE applies to `object`, where its material has one: GL multiplies
+/// the whole primary colour by the texel (and the secondary too, without separate
+/// specular), so each coefficient of those terms must be that one map times a colour, or
+/// zero, and no other may be a map. Panics on a material GL cannot draw so.
+fn modulating_texture(object: &Object) -> Option<std::sync::Arc<std::path::Path>> {
+    let m = &object.material;
+    let map = |c: &Coefficient| match c {
+        Coefficient::Texture {
+            path, addressing, ..
+        } => Some((path.clone(), *addressing)),
+        _ => None,
+    };
+    let (path, addressing) = [&m.emissive, &m.ambient, &m.diffuse, &m.specular]
+        .into_iter()
+        .find_map(map)?;
+    assert_eq!(addressing, phongc::program::Addressing::Repeat);
+    for (c, modulated) in [
+        (&m.emissive, true),
+        (&m.ambient, true),
+        (&m.diffuse, true),
+        (&m.specular, !object.separate_specular),
+    ] {
+        let expressible = match (map(c), modulated) {
+            (Some(other), true) => other.0 == path,
+            (None, true) => *c == Coefficient::Constant([0.0; 3]),
+            (other, false) => other.is_none(),
+        };
+        assert!(expressible, "GL_MODULATE cannot draw {c:?} of `{}`", m.name);
+    }
+    assert!(
+        object.back_material.is_none(),
+        "one material: GL has one texture"
+    );
+    Some(path)
+}
+
+/// Binds `path`'s image as GL's texture, modulating: uploaded as `GL_SRGB8_ALPHA8`
+/// (decoded before filtering), trilinear, repeat. First level 0 alone, so that Mesa
+/// builds the chain itself and that chain is compared with phongc's texel by texel; then
+/// phongc's chain, so that the image witnesses the level of detail and the filter (the
+/// texels differ where rounding does).
+///
+/// # Safety
+/// A GL context is current on this thread.
+unsafe fn bind_modulating_texture(f: &FixedFunction, g: &glow::Context, path: &std::path::Path) {
+    const GL_TEXTURE_ENV: u32 = 0x2300;
+    const GL_TEXTURE_ENV_MODE: u32 = 0x2200;
+    const GL_MODULATE: i32 = 0x2100;
+    let texture = phongc_scene::load_texture(path).expect("the map decodes");
+    // SAFETY: as the caller promises.
+    unsafe {
+        let name = g.create_texture().unwrap();
+        g.bind_texture(glow::TEXTURE_2D, Some(name));
+        for (parameter, value) in [
+            (glow::TEXTURE_MIN_FILTER, glow::LINEAR_MIPMAP_LINEAR),
+            (glow::TEXTURE_MAG_FILTER, glow::LINEAR),
+            (glow::TEXTURE_WRAP_S, glow::REPEAT),
+            (glow::TEXTURE_WRAP_T, glow::REPEAT),
+        ] {
+            g.tex_parameter_i32(glow::TEXTURE_2D, parameter, value as i32);
+        }
+        // Rows from the top: the image's top row is at t = 0, where phongc's v = 0 is.
+        upload_level(g, 0, &texture);
+        g.generate_mipmap(glow::TEXTURE_2D);
+        assert_same_chain(&read_back_levels(g, &texture));
+        let ours = phongc_scene::mip_chain(&texture, phongc_scene::Encoding::Srgb);
+        for (level, image) in (0..).zip(&ours) {
+            upload_level(g, level, image);
+        }
+        g.enable(glow::TEXTURE_2D);
+        (f.tex_env)(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
+    }
 }
 
 /// Draws the triangles `indices` names from the arrays the client state points at.
@@ -256,6 +346,17 @@ fn draw(scene: &Scene) -> Vec<u8> {
             let mesh = phongc_scene::build_mesh(&object.mesh);
             (f.vertex_pointer)(3, glow::FLOAT, 0, mesh.positions.as_ptr().cast());
             (f.normal_pointer)(glow::FLOAT, 0, mesh.normals.as_ptr().cast());
+            match modulating_texture(object) {
+                Some(path) => {
+                    bind_modulating_texture(&f, g, &path);
+                    (f.enable_client_state)(GL_TEXTURE_COORD_ARRAY);
+                    (f.tex_coord_pointer)(2, glow::FLOAT, 0, mesh.uvs.as_ptr().cast());
+                }
+                None => {
+                    g.disable(glow::TEXTURE_2D);
+                    (f.disable_client_state)(GL_TEXTURE_COORD_ARRAY);
+                }
+            }
             draw_triangles(g, &mesh.indices);
             assert_eq!(g.get_error(), glow::NO_ERROR, "{}", object.name);
         }
@@ -512,16 +613,9 @@ fn assert_same_chain(mesa: &[phongc_scene::Texture]) {
 /// off, `glColor` its kd and the label modulating it, uploaded as `GL_SRGB8_ALPHA8`
 /// (decoded before filtering), trilinear, repeat. Texture coordinates, the sRGB decode,
 /// texel centres, the level of detail and the filter are then GL's, nobody's here; so is
-/// the mip chain `glGenerateMipmap` builds, compared texel by texel with phongc's. GL's lit texturing
-/// modulates the colour lit per vertex, which no phongc model does (Gouraud samples its
-/// coefficients per vertex, the per-pixel models light per pixel): unlit is the shading
-/// the two share.
+/// the mip chain `glGenerateMipmap` builds, compared texel by texel with phongc's.
 #[test]
 fn opengl_modulated_texturing_gives_the_reference_image() {
-    const GL_TEXTURE_ENV: u32 = 0x2300;
-    const GL_TEXTURE_ENV_MODE: u32 = 0x2200;
-    const GL_MODULATE: i32 = 0x2100;
-    const GL_TEXTURE_COORD_ARRAY: u32 = 0x8078;
     let dir = phongc_tests::repo_root().join("tests/corpus/mtl");
     let scene = phongc_tests::scene_in(
         &dir,
@@ -535,18 +629,10 @@ fn opengl_modulated_texturing_gives_the_reference_image() {
     let Coefficient::Texture { path, scale, .. } = &object.material.diffuse else {
         panic!("a textured diffuse")
     };
-    let texture = phongc_scene::load_texture(path).expect("the label decodes");
     let gl = context(Profile::Compatibility);
     let f = FixedFunction::load(&gl);
-    let tex_env: extern "system" fn(u32, u32, i32) =
-        entry!(gl, "glTexEnvi", extern "system" fn(u32, u32, i32));
     let color: extern "system" fn(f32, f32, f32, f32) =
         entry!(gl, "glColor4f", extern "system" fn(f32, f32, f32, f32));
-    let tex_coord_pointer: extern "system" fn(i32, u32, i32, *const std::ffi::c_void) = entry!(
-        gl,
-        "glTexCoordPointer",
-        extern "system" fn(i32, u32, i32, *const std::ffi::c_void)
-    );
     let g = &gl.gl;
     gl.framebuffer(SIZE, scene.background);
     let (view, projection) = gl_context::view_and_projection(&scene);
@@ -555,35 +641,13 @@ fn opengl_modulated_texturing_gives_the_reference_image() {
     let mesh = phongc_scene::build_mesh(&object.mesh);
     // SAFETY: GL calls on the current context; the arrays outlive the draw.
     unsafe {
-        let name = g.create_texture().unwrap();
-        g.bind_texture(glow::TEXTURE_2D, Some(name));
-        for (parameter, value) in [
-            (glow::TEXTURE_MIN_FILTER, glow::LINEAR_MIPMAP_LINEAR),
-            (glow::TEXTURE_MAG_FILTER, glow::LINEAR),
-            (glow::TEXTURE_WRAP_S, glow::REPEAT),
-            (glow::TEXTURE_WRAP_T, glow::REPEAT),
-        ] {
-            g.tex_parameter_i32(glow::TEXTURE_2D, parameter, value as i32);
-        }
-        // Rows from the top: the image's top row is at t = 0, where phongc's v = 0 is.
-        // Level 0 only: Mesa builds the rest of the chain itself.
-        upload_level(g, 0, &texture);
-        g.generate_mipmap(glow::TEXTURE_2D);
-        assert_same_chain(&read_back_levels(g, &texture));
-        let ours = phongc_scene::mip_chain(&texture, phongc_scene::Encoding::Srgb);
-        // Then phongc's chain, so that the image witnesses the level of detail and the
-        // filter (the texels differ where rounding does).
-        for (level, image) in (0..).zip(&ours) {
-            upload_level(g, level, image);
-        }
-        g.enable(glow::TEXTURE_2D);
-        tex_env(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
+        bind_modulating_texture(&f, g, path);
         let [r, gr, b] = scale.map(|c| c as f32);
         color(r, gr, b, 1.0);
         (f.enable_client_state)(GL_VERTEX_ARRAY);
         (f.enable_client_state)(GL_TEXTURE_COORD_ARRAY);
         (f.vertex_pointer)(3, glow::FLOAT, 0, mesh.positions.as_ptr().cast());
-        tex_coord_pointer(2, glow::FLOAT, 0, mesh.uvs.as_ptr().cast());
+        (f.tex_coord_pointer)(2, glow::FLOAT, 0, mesh.uvs.as_ptr().cast());
         draw_triangles(g, &mesh.indices);
         assert_eq!(g.get_error(), glow::NO_ERROR);
     }
@@ -594,4 +658,51 @@ fn opengl_modulated_texturing_gives_the_reference_image() {
         &scene,
         SIZE,
     );
+}
+
+/// OpenGL's lit texturing: the fuze's JPEG label modulating the colour GL lights per
+/// vertex (`GL_MODULATE`), with the specular sum added after texturing
+/// (`GL_SEPARATE_SPECULAR_COLOR`) and without (the highlight modulated too). SPEC §2's
+/// per-vertex models apply a map so: the vertex stage sums the terms the map multiplies
+/// apart, and the fragment multiplies them by the texel. Sampling the map per vertex
+/// instead (as phongc did) blurs the label to the mesh's vertex spacing: 87 levels off.
+#[test]
+fn opengl_lit_modulated_texturing_gives_the_reference_image() {
+    let dir = phongc_tests::repo_root().join("tests/corpus/mtl");
+    for (what, specular, separate) in [
+        ("separate specular", "rgb(0.6, 0.6, 0.6)", true),
+        (
+            "single colour",
+            "rgb(0.6, 0.6, 0.6) * texture(\"fuze uv.jpg\")",
+            false,
+        ),
+    ] {
+        let scene = phongc_tests::scene_in(
+            &dir,
+            format!(
+                "material label {{ ambient = rgb(0.25, 0.25, 0.25) * texture(\"fuze uv.jpg\"); diffuse = rgb(0.9, 0.85, 0.8) * texture(\"fuze uv.jpg\"); specular = {specular}; shininess = 30 }}\n\
+                 scene s {{ ambient = rgb(0.2, 0.2, 0.2); camera {{ eye = (0, 0.3, 3); target = (0, 0, 0); fov = 40 }}\n\
+                 light sun {{ direction = (-1, -0.6, -1); color = rgb(0.8, 0.8, 0.8) }}\n\
+                 light lamp {{ position = (1.5, 1, 2.5); color = rgb(0.7, 0.65, 0.6); attenuation = (1, 0.05, 0) }}\n\
+                 object fuze {{ mesh = \"fuze.obj\"; material = label; model = gouraud; specular = halfway; separate_specular = {separate}; scale = 8; rotate = (-90, 0, 0); translate = (0, -0.893, 0) }} }}"
+            ),
+            "s",
+        );
+        let image = draw(&scene);
+        gl_context::assert_same_image(
+            &format!("GL's lit GL_MODULATE of the fuze's label, {what}"),
+            &image,
+            &scene,
+            SIZE,
+        );
+        // And phongc's own shaders draw what the reference does.
+        let gpu = phongc_tests::gpu();
+        let check =
+            phongc_render::cross_check(&gpu, &scene, SIZE as u32, SIZE as u32).expect("renders");
+        assert!(
+            check.failures().is_empty(),
+            "{what}: {:?}",
+            check.failures()
+        );
+    }
 }

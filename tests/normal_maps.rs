@@ -400,7 +400,8 @@ fn a_ramp_height_map_tilts_the_normal_by_its_slope() {
 }
 
 /// An opacity map (`alpha = texture(…)`, MTL's `map_d`): each half of a two-valued map
-/// blends as the constant alpha of that value does.
+/// blends as the constant alpha of that value does, in every model: the per-vertex ones
+/// (flat, Gouraud) read it per fragment too, at the UV their vertex stage passes on.
 #[test]
 fn an_opacity_map_blends_as_its_constant_alpha_does() {
     let gpu = gpu();
@@ -414,31 +415,146 @@ fn an_opacity_map_blends_as_its_constant_alpha_does() {
     }
     write_png(&dir.path().join("d.png"), &map);
     std::fs::write(dir.path().join("flat.obj"), quad_obj([0.0, 0.0, 1.0])).unwrap();
-    let program = format!(
-        "material glass {{ diffuse = rgb(0.2, 0.5, 0.9); specular = rgb(0.3, 0.3, 0.3); shininess = 20 }}\n\
-         material mapped : glass {{ alpha = texture(\"d.png\") }}\n\
-         material half : glass {{ alpha = {} }}\n\
-         material wall {{ diffuse = rgb(0.9, 0.4, 0.1) }}\n\
-         scene mapped {{ {STAGE} object back {{ mesh = plane; material = wall; scale = 3; translate = (0, 0, -0.5) }}\n\
-             object q {{ mesh = \"flat.obj\"; material = mapped; model = phong }} }}\n\
-         scene opaque {{ {STAGE} object back {{ mesh = plane; material = wall; scale = 3; translate = (0, 0, -0.5) }}\n\
-             object q {{ mesh = \"flat.obj\"; material = glass; model = phong }} }}\n\
-         scene half {{ {STAGE} object back {{ mesh = plane; material = wall; scale = 3; translate = (0, 0, -0.5) }}\n\
-             object q {{ mesh = \"flat.obj\"; material = half; model = phong }} }}\n",
-        128.0 / 255.0
-    );
-    let scene = |name| scene_in(dir.path(), program.clone(), name);
-    let (mapped, opaque, half) = (
-        gpu_image(&gpu, &scene("mapped"), SIZE),
-        gpu_image(&gpu, &scene("opaque"), SIZE),
-        gpu_image(&gpu, &scene("half"), SIZE),
-    );
+    for model in ["phong", "gouraud", "flat"] {
+        let program = format!(
+            "material glass {{ diffuse = rgb(0.2, 0.5, 0.9); specular = rgb(0.3, 0.3, 0.3); shininess = 20 }}\n\
+             material mapped : glass {{ alpha = texture(\"d.png\") }}\n\
+             material half : glass {{ alpha = {} }}\n\
+             material wall {{ diffuse = rgb(0.9, 0.4, 0.1) }}\n\
+             scene mapped {{ {STAGE} object back {{ mesh = plane; material = wall; scale = 3; translate = (0, 0, -0.5) }}\n\
+                 object q {{ mesh = \"flat.obj\"; material = mapped; model = {model} }} }}\n\
+             scene opaque {{ {STAGE} object back {{ mesh = plane; material = wall; scale = 3; translate = (0, 0, -0.5) }}\n\
+                 object q {{ mesh = \"flat.obj\"; material = glass; model = {model} }} }}\n\
+             scene half {{ {STAGE} object back {{ mesh = plane; material = wall; scale = 3; translate = (0, 0, -0.5) }}\n\
+                 object q {{ mesh = \"flat.obj\"; material = half; model = {model} }} }}\n",
+            128.0 / 255.0
+        );
+        let scene = |name| scene_in(dir.path(), program.clone(), name);
+        let (mapped, opaque, half) = (
+            gpu_image(&gpu, &scene("mapped"), SIZE),
+            gpu_image(&gpu, &scene("opaque"), SIZE),
+            gpu_image(&gpu, &scene("half"), SIZE),
+        );
+        println!("{model}:");
+        assert_halves(
+            &mapped,
+            (&opaque, &half),
+            ["opaque half", "translucent half"],
+        );
+        // And the reference composites the map the same way.
+        let check =
+            phongc_render::cross_check(&gpu, &scene("mapped"), SIZE, SIZE).expect("renders");
+        assert!(
+            check.failures().is_empty(),
+            "{model}: {:?}",
+            check.failures()
+        );
+    }
+}
+
+/// An opacity map reads the channel it is told to: `texture("d.png", green)` in the
+/// language, `-imfchan g` in an MTL file (a grey mask's red when neither says). One map
+/// holds a different split in each channel, so reading the wrong one draws another image;
+/// `phongc import` writes the channel, and the imported material draws the same image.
+#[test]
+fn an_opacity_map_reads_the_channel_it_names() {
+    let gpu = gpu();
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    // Red and alpha opaque everywhere; green opaque on the left and 128 on the right,
+    // blue the other way round.
+    let mut map = Rgba8Image::filled(64, 64, [255, 255, 128, 255]);
+    for y in 0..64 {
+        for x in 32..64 {
+            map.set(x, y, [255, 128, 255, 255]);
+        }
+    }
+    write_png(&dir.path().join("d.png"), &map);
+    std::fs::write(dir.path().join("flat.obj"), quad_obj([0.0, 0.0, 1.0])).unwrap();
+    std::fs::write(
+        dir.path().join("parts.obj"),
+        format!("mtllib q.mtl\nusemtl mask\n{}", quad_obj([0.0, 0.0, 1.0])),
+    )
+    .unwrap();
+    let glass = "diffuse = rgb(0.2, 0.5, 0.9); specular = rgb(0.3, 0.3, 0.3); shininess = 20";
+    let program = |alpha: &str| {
+        format!(
+            "material glass {{ {glass} }}\n\
+             material mapped : glass {{ alpha = {alpha} }}\n\
+             material wall {{ diffuse = rgb(0.9, 0.4, 0.1) }}\n\
+             scene s {{ {STAGE} object back {{ mesh = plane; material = wall; scale = 3; translate = (0, 0, -0.5) }}\n\
+                 object q {{ mesh = \"flat.obj\"; material = mapped; model = phong }} }}\n"
+        )
+    };
+    let draw = |alpha: &str| gpu_image(&gpu, &scene_in(dir.path(), program(alpha), "s"), SIZE);
+    let opaque = draw("1");
+    let half = draw(&format!("{}", 128.0 / 255.0));
     assert_halves(
-        &mapped,
+        &draw("texture(\"d.png\", green)"),
         (&opaque, &half),
-        ["opaque half", "translucent half"],
+        ["green: opaque half", "translucent half"],
     );
-    // And the reference composites the map the same way.
-    let check = phongc_render::cross_check(&gpu, &scene("mapped"), SIZE, SIZE).expect("renders");
+    let blue = draw("texture(\"d.png\", blue)");
+    assert_halves(
+        &blue,
+        (&half, &opaque),
+        ["blue: translucent half", "opaque half"],
+    );
+    for alpha in [
+        "texture(\"d.png\")",
+        "texture(\"d.png\", clamp, red)",
+        "texture(\"d.png\", alpha)",
+    ] {
+        assert_like(&draw(alpha), &opaque, alpha);
+    }
+    let check = phongc_render::cross_check(
+        &gpu,
+        &scene_in(dir.path(), program("texture(\"d.png\", green)"), "s"),
+        SIZE,
+        SIZE,
+    )
+    .expect("renders");
     assert!(check.failures().is_empty(), "{:?}", check.failures());
+
+    // The MTL spelling, drawn part by part: `-imfchan b` is the language's `blue`.
+    let mtl_scene = format!(
+        "material wall {{ diffuse = rgb(0.9, 0.4, 0.1) }}\n\
+         scene s {{ {STAGE} object back {{ mesh = plane; material = wall; scale = 3; translate = (0, 0, -0.5) }}\n\
+             object q {{ mesh = \"parts.obj\"; material = mtl; model = phong }} }}\n"
+    );
+    let library = "newmtl mask\nKd 0.2 0.5 0.9\nKs 0.3 0.3 0.3\nNs 20\nmap_d -imfchan b d.png\n";
+    std::fs::write(dir.path().join("q.mtl"), library).unwrap();
+    let from_mtl = gpu_image(&gpu, &scene_in(dir.path(), mtl_scene.clone(), "s"), SIZE);
+    assert_halves(
+        &from_mtl,
+        (&half, &opaque),
+        ["-imfchan b: translucent half", "opaque half"],
+    );
+    let imported = phongc::import_mtl(&dir.path().join("q.mtl")).expect("imports");
+    assert!(
+        imported
+            .text
+            .contains("alpha = 1.0 * texture(\"d.png\", blue)"),
+        "{}",
+        imported.text
+    );
+    let redrawn = gpu_image(
+        &gpu,
+        &scene_in(dir.path(), format!("{}\n{mtl_scene}", imported.text), "s"),
+        SIZE,
+    );
+    assert!(
+        redrawn == from_mtl,
+        "the imported material draws another image"
+    );
+    // Without `-imfchan`, a map with no transparency is a grey mask: its red.
+    std::fs::write(dir.path().join("q.mtl"), library.replace("-imfchan b ", "")).unwrap();
+    let default = gpu_image(&gpu, &scene_in(dir.path(), mtl_scene, "s"), SIZE);
+    assert_like(&default, &opaque, "no -imfchan: red");
+}
+
+/// Asserts that `image` is `like` within a level everywhere.
+fn assert_like(image: &[u8], like: &[u8], what: &str) {
+    let everywhere = vec![true; (SIZE * SIZE) as usize];
+    let levels = phongc_image::compare(image, like, &everywhere);
+    assert!(levels.max_abs <= 1, "{what}: {} levels", levels.max_abs);
 }

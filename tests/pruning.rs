@@ -64,6 +64,17 @@ fn has_loop(block: &naga::Block) -> bool {
     })
 }
 
+/// The names of `shader`'s varyings, in order.
+fn varying_names(shader: &phongc::CompiledShader) -> Vec<&'static str> {
+    shader
+        .plan
+        .interface()
+        .varyings
+        .iter()
+        .map(|v| v.name)
+        .collect()
+}
+
 fn set(names: &[&str]) -> BTreeSet<String> {
     names.iter().map(|n| n.to_string()).collect()
 }
@@ -88,13 +99,7 @@ fn a_diffuse_only_directional_shader_has_no_pow_no_view_vector_and_no_eye_unifor
     );
     assert!(matte.plan.interface().binding(2).is_none());
     // Only the normal is passed on: no world position without a point light or a viewer.
-    let varyings: Vec<&str> = matte
-        .plan
-        .interface()
-        .varyings
-        .iter()
-        .map(|v| v.name)
-        .collect();
+    let varyings = varying_names(&matte);
     assert_eq!(varyings, ["world_normal"]);
 
     // The same shader with a highlight reads the eye and calls pow: the checks above see
@@ -303,8 +308,10 @@ fn uvs_samplers_and_textures_are_declared_only_where_a_coefficient_is_textured()
     );
     let wgsl = two.wgsl().unwrap();
     assert_eq!(wgsl.matches("textureSample(").count(), 2, "{wgsl}");
-    // `banded_matte` textures only the diffuse; evaluated per vertex (Gouraud), so the UV
-    // is read in the vertex stage and not passed on.
+    // `banded_matte` textures only the diffuse; lit per vertex (Gouraud), with the texture
+    // applied per fragment (GL_MODULATE): the vertex stage sums the diffuse terms apart, in
+    // a varying of their own, samples nothing, and passes the UV on; the fragment stage
+    // samples the map once, at its own level of detail.
     let bead = shader("textured.bead");
     assert_eq!(
         kinds(bead),
@@ -316,16 +323,47 @@ fn uvs_samplers_and_textures_are_declared_only_where_a_coefficient_is_textured()
         ]
     );
     assert!(bead.plan.interface().has_input(VertexAttribute::Uv));
-    assert!(
-        bead.plan
-            .interface()
-            .varying(phongc::plan::VaryingValue::Uv)
-            .is_none()
-    );
-    // The vertex stage has no derivatives: level 0.
+    let varyings = varying_names(bead);
+    assert_eq!(varyings, ["color", "diffuse_texture_part", "uv"]);
     let wgsl = bead.wgsl().unwrap();
-    assert_eq!(wgsl.matches("textureSampleLevel(").count(), 1, "{wgsl}");
-    assert!(wgsl.contains(", 0f)"), "{wgsl}");
+    assert_eq!(wgsl.matches("textureSample(").count(), 1, "{wgsl}");
+    assert!(!wgsl.contains("textureSampleLevel("), "{wgsl}");
+    // The plain part has no diffuse term, and the diffuse part reads no view vector.
+    let function = |name: &str| {
+        let start = wgsl.find(&format!("fn {name}(")).unwrap();
+        let end = wgsl[start..].find("\n}\n").unwrap();
+        wgsl[start..start + end].to_string()
+    };
+    assert!(!function("shade").contains("DIFFUSE"), "{wgsl}");
+    let part = function("shade_diffuse_texture_part");
+    assert!(part.contains("DIFFUSE_SCALE"), "{part}");
+    assert!(
+        !part.contains("eye_position") && !part.contains("AMBIENT"),
+        "{part}"
+    );
+    // With an opacity map as well, the same UV is passed on once and both maps are read
+    // per fragment.
+    let masked = phongc::compile(vec![phongc::Source {
+        name: "masked.phong".into(),
+        dir: file.parent().unwrap().to_path_buf(),
+        text:
+            "material m { diffuse = texture(\"bands.png\"); alpha = texture(\"bands.png\", red) }\n\
+         shader s { material = m; model = gouraud; lights = [point] }"
+                .to_string(),
+    }]);
+    let masked = &masked.shaders().unwrap()[0];
+    let interface = masked.plan.interface();
+    assert_eq!(
+        interface.varyings.iter().filter(|v| v.name == "uv").count(),
+        1
+    );
+    let wgsl = masked.wgsl().unwrap();
+    assert_eq!(wgsl.matches("textureSample(").count(), 2, "{wgsl}");
+    assert!(!wgsl.contains("textureSampleLevel("), "{wgsl}");
+    // A Gouraud shader without maps passes neither a UV nor a part on.
+    let plain = only_shader("shader s { material = ruby; model = gouraud; lights = [point] }");
+    let names = varying_names(&plain);
+    assert_eq!(names, ["color"]);
     // Without a texture: no UV, no sampler, no texture.
     let plain = only_shader("shader s { material = ruby; model = phong; lights = [point] }");
     assert!(!plain.plan.interface().has_input(VertexAttribute::Uv));

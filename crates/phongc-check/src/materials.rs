@@ -1,6 +1,6 @@
 //! Material definitions and inheritance.
 
-use crate::program::{AlphaChannel, AlphaMap, BumpMap, Coefficient, DataMap, Material};
+use crate::program::{AlphaMap, BumpMap, Coefficient, DataMap, Material};
 use crate::props::Props;
 use crate::value::Evaluator;
 use phongc_front::ast::{Block, Ident};
@@ -386,14 +386,11 @@ fn own_properties(def: &MaterialBlock<'_>, diagnostics: &mut Vec<Diagnostic>) ->
         );
     }
     if let Some(expr) = props.get("alpha")
-        && let Some((a, map)) = eval.number_or_map(expr)
+        && let Some((a, map)) = eval.number_or_alpha_map(expr)
     {
         if (0.0..=1.0).contains(&a) {
             own.alpha = Some(a);
-            own.alpha_map = Some(map.map(|map| AlphaMap {
-                map,
-                channel: AlphaChannel::Alpha,
-            }));
+            own.alpha_map = Some(map);
         } else {
             eval.diagnostics.push(
                 Diagnostic::new(

@@ -7,7 +7,7 @@ use crate::materials::{Lookup, Materials};
 use crate::program::{Coefficient, Material, Mesh, ObjMesh, Rgb};
 use crate::value::Evaluator;
 use phongc_front::{Code, Diagnostic, Span, closest_match};
-use phongc_mesh::{MapKind, MtlError, MtlFile, MtlMaterial, read_mtl};
+use phongc_mesh::{MapChannel, MapKind, MtlError, MtlFile, MtlMaterial, read_mtl};
 use std::collections::{HashMap, HashSet};
 use std::path::{Component, Path, PathBuf};
 use std::sync::Arc;
@@ -520,6 +520,11 @@ fn convert(
         if o.bump_multiplier.is_some() && slot != Slot::Bump {
             unapplied.push("-bm".into());
         }
+        if let Some(channel) = o.channel
+            && alpha_channel(channel, slot).is_none()
+        {
+            unapplied.push("-imfchan".into());
+        }
         if !unapplied.is_empty() {
             warn(
                 eval,
@@ -596,21 +601,28 @@ fn convert(
                 });
                 continue;
             }
-            // MTL multiplies the map by `d`. An image with transparency holds it in its
-            // alpha; a grey mask (no alpha) in its colour.
+            // MTL multiplies the map by `d`, read from the channel `-imfchan` names. Without
+            // one, an image with transparency holds it in its alpha; a grey mask (no
+            // alpha) in its colour.
             Slot::Dissolve => {
-                let transparent = phongc_mesh::texture::load_texture(&path)
-                    .is_ok_and(|t| t.texels.iter().any(|t| t[3] < 255));
+                let channel = o
+                    .channel
+                    .and_then(|c| alpha_channel(c, slot))
+                    .unwrap_or_else(|| {
+                        let transparent = phongc_mesh::texture::load_texture(&path)
+                            .is_ok_and(|t| t.texels.iter().any(|t| t[3] < 255));
+                        if transparent {
+                            crate::program::AlphaChannel::Alpha
+                        } else {
+                            crate::program::AlphaChannel::Red
+                        }
+                    });
                 material.alpha_map = Some(crate::program::AlphaMap {
                     map: crate::program::DataMap {
                         path: path.into(),
                         addressing,
                     },
-                    channel: if transparent {
-                        crate::program::AlphaChannel::Alpha
-                    } else {
-                        crate::program::AlphaChannel::Red
-                    },
+                    channel,
                 });
                 continue;
             }
@@ -630,6 +642,22 @@ fn convert(
         };
     }
     ok.then_some((material, unlit))
+}
+
+/// The channel `-imfchan` makes a map of `slot` read, where phongc reads that one:
+/// any of red, green, blue and matte (alpha) for `map_d`; red, or the luminance (red of
+/// a grey map, as such maps are), for `map_Ns` and `bump`, which read red. Colour and
+/// normal maps read every channel.
+fn alpha_channel(channel: MapChannel, slot: Slot) -> Option<crate::program::AlphaChannel> {
+    use crate::program::AlphaChannel as A;
+    match (slot, channel) {
+        (Slot::Dissolve, MapChannel::Red | MapChannel::Luminance) => Some(A::Red),
+        (Slot::Dissolve, MapChannel::Green) => Some(A::Green),
+        (Slot::Dissolve, MapChannel::Blue) => Some(A::Blue),
+        (Slot::Dissolve, MapChannel::Matte) => Some(A::Alpha),
+        (Slot::Shininess | Slot::Bump, MapChannel::Red | MapChannel::Luminance) => Some(A::Red),
+        _ => None,
+    }
 }
 
 /// What a map of an MTL material is applied to.
@@ -795,19 +823,17 @@ pub fn import_mtl(path: &Path) -> Result<Imported, MtlError> {
             ),
             None => format!("{:?}", material.shininess),
         };
+        // `texture(…)` reads an alpha map's alpha; another channel is named.
         let alpha = match &material.alpha_map {
-            Some(a) if a.channel == crate::program::AlphaChannel::Alpha => format!(
-                "{:?} * texture({})",
+            Some(a) => format!(
+                "{:?} * texture({}{})",
                 material.alpha,
-                file(&a.map.path, &a.map.addressing)
+                file(&a.map.path, &a.map.addressing),
+                match a.channel {
+                    crate::program::AlphaChannel::Alpha => String::new(),
+                    other => format!(", {}", other.keyword()),
+                }
             ),
-            Some(a) => {
-                text.push_str(&format!(
-                    "// its map_d `{}` is a grey mask (no alpha channel), which `alpha = texture(…)` does not read: not imported\n",
-                    a.map.path.display()
-                ));
-                format!("{:?}", material.alpha)
-            }
             None => format!("{:?}", material.alpha),
         };
         text.push_str(&format!(

@@ -106,7 +106,7 @@ pub struct Material {
     /// The height map that perturbs the shading normal where there is no normal map.
     pub bump_map: Option<BumpMap>,
     /// The map the opacity is read from, if any: alpha = `alpha` × its channel (MTL's
-    /// `map_d`, multiplied by `d`). Per-pixel models only.
+    /// `map_d`, multiplied by `d`), per fragment in every model.
     pub alpha_map: Option<AlphaMap>,
     /// The map n is read from, if any: n = `shininess` × its red channel (linear; MTL's
     /// `map_Ns`, multiplied by `Ns`).
@@ -127,8 +127,43 @@ pub struct AlphaMap {
 pub enum AlphaChannel {
     /// The image's alpha (`alpha = texture(…)`; an MTL `map_d` image with transparency).
     Alpha,
-    /// Its red channel: a grey mask without an alpha channel (MTL's scalar `map_d`).
+    /// Its red channel: a grey mask without an alpha channel (MTL's scalar `map_d`,
+    /// `texture(…, red)`).
     Red,
+    /// Its green channel (`-imfchan g`, `texture(…, green)`).
+    Green,
+    /// Its blue channel (`-imfchan b`, `texture(…, blue)`).
+    Blue,
+}
+
+impl AlphaChannel {
+    /// The channel's index in an RGBA texel.
+    pub fn component(self) -> usize {
+        match self {
+            AlphaChannel::Red => 0,
+            AlphaChannel::Green => 1,
+            AlphaChannel::Blue => 2,
+            AlphaChannel::Alpha => 3,
+        }
+    }
+
+    /// Its name in the language (`texture("mask.png", red)`) and the manifest.
+    pub fn keyword(self) -> &'static str {
+        match self {
+            AlphaChannel::Red => "red",
+            AlphaChannel::Green => "green",
+            AlphaChannel::Blue => "blue",
+            AlphaChannel::Alpha => "alpha",
+        }
+    }
+
+    /// Every channel, in RGBA order.
+    pub const ALL: [AlphaChannel; 4] = [
+        AlphaChannel::Red,
+        AlphaChannel::Green,
+        AlphaChannel::Blue,
+        AlphaChannel::Alpha,
+    ];
 }
 
 /// A height map (SPEC §9, MTL's `bump` with `-bm`): its red channel, linear, is a height
@@ -197,7 +232,7 @@ pub enum Coefficient {
 }
 
 /// What a texture coordinate outside [0, 1] samples.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Addressing {
     /// The texture repeats (the language's, and MTL's, default).
     #[default]
@@ -551,11 +586,10 @@ impl Object {
             || self.back_material.as_ref().is_some_and(|m| m.alpha < 1.0)
     }
 
-    /// Whether its (front) material's opacity map is drawn: by a per-pixel model (flat
-    /// and Gouraud shaders have no UV in their fragment stage), for both faces.
+    /// Whether its (front) material has an opacity map, which is read per fragment in
+    /// every model, for both faces.
     pub fn alpha_mapped(&self) -> bool {
-        matches!(self.model, Model::Phong | Model::Blinn | Model::Unlit)
-            && self.material.alpha_map.is_some()
+        self.material.alpha_map.is_some()
     }
 
     /// Its materials, front first, then the back one where it has one.

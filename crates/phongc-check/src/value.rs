@@ -1,8 +1,8 @@
 //! Folding of value expressions to typed constants.
 
-use crate::program::{Addressing, Coefficient, Rgb, Vec3};
+use crate::program::{Addressing, AlphaChannel, Coefficient, Rgb, Vec3};
 use phongc_front::ast::{BinaryOp, Expr, ExprKind, Ident};
-use phongc_front::{Code, Diagnostic, closest_match};
+use phongc_front::{Code, Diagnostic, Span, closest_match};
 use std::path::Path;
 use std::sync::Arc;
 
@@ -17,8 +17,34 @@ pub(crate) enum Value {
     Vector(Vec3),
     /// The mesh's vertex colour times a constant colour.
     VertexColor(Rgb),
-    /// A texture (its file and addressing) times a constant colour.
-    Texture((Arc<Path>, Addressing), Rgb),
+    /// A texture times a constant colour.
+    Texture(TextureRef, Rgb),
+}
+
+/// A `texture(…)` call: its file, its addressing and the channel it names, if any.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct TextureRef {
+    path: Arc<Path>,
+    addressing: Addressing,
+    /// `texture("mask.png", red)`: the one channel a scalar map reads, and where it is
+    /// named (only an alpha reads a channel other than the default).
+    channel: Option<(AlphaChannel, Span)>,
+}
+
+impl TextureRef {
+    fn data_map(self) -> crate::program::DataMap {
+        crate::program::DataMap {
+            path: self.path,
+            addressing: self.addressing,
+        }
+    }
+}
+
+/// What an argument after `texture`'s file names.
+#[derive(Clone, Copy)]
+enum TextureOption {
+    Addressing(Addressing),
+    Channel(AlphaChannel),
 }
 
 impl Value {
@@ -153,33 +179,51 @@ impl Evaluator<'_> {
         Some(Value::Color([r?, g?, b?]))
     }
 
-    /// `texture("file.png")` or `texture("file.png", clamp)`: the file must exist and be
-    /// an image phongc decodes (its header is read here; its texels when a scene is
-    /// rendered); the second argument, `repeat` (the default) or `clamp`, says what a UV
-    /// outside [0, 1] samples.
+    /// `texture("file.png")`, `texture("file.png", clamp)` or `texture("mask.png", red)`:
+    /// the file must exist and be an image phongc decodes (its header is read here; its
+    /// texels when a scene is rendered). After the file, `repeat` (the default) or `clamp`
+    /// says what a UV outside [0, 1] samples, and `red`, `green`, `blue` or `alpha` the
+    /// channel an alpha map reads, each at most once, in either order.
     fn texture(&mut self, args: &[Expr], expr: &Expr) -> Option<Value> {
-        let (arg, addressing) = match args {
-            [arg] => (arg, Addressing::Repeat),
-            [arg, mode] => {
-                let addressing = self.choice(
-                    mode,
-                    &[
-                        ("repeat", Addressing::Repeat),
-                        ("clamp", Addressing::ClampToEdge),
-                    ],
-                )?;
-                (arg, addressing)
-            }
-            _ => {
+        let Some((arg, options)) = args.split_first().filter(|_| args.len() <= 3) else {
+            let d = Diagnostic::new(
+                Code::WrongArgumentCount,
+                format!("`texture` takes 1 to 3 arguments, {} given", args.len()),
+                expr.span,
+                "expected texture(\"file.png\"), texture(\"file.png\", clamp) or texture(\"mask.png\", red)",
+            );
+            return self.push(d);
+        };
+        let mut addressing = None;
+        let mut channel = None;
+        for option in options {
+            let chosen = self.choice(
+                option,
+                &[
+                    ("repeat", TextureOption::Addressing(Addressing::Repeat)),
+                    ("clamp", TextureOption::Addressing(Addressing::ClampToEdge)),
+                    ("red", TextureOption::Channel(AlphaChannel::Red)),
+                    ("green", TextureOption::Channel(AlphaChannel::Green)),
+                    ("blue", TextureOption::Channel(AlphaChannel::Blue)),
+                    ("alpha", TextureOption::Channel(AlphaChannel::Alpha)),
+                ],
+            )?;
+            let twice = match chosen {
+                TextureOption::Addressing(a) => addressing.replace(a).is_some(),
+                TextureOption::Channel(c) => channel.replace((c, option.span)).is_some(),
+            };
+            if twice {
                 let d = Diagnostic::new(
-                    Code::WrongArgumentCount,
-                    format!("`texture` takes 1 or 2 arguments, {} given", args.len()),
-                    expr.span,
-                    "expected texture(\"file.png\") or texture(\"file.png\", clamp)",
-                );
+                    Code::ConflictingProperties,
+                    "`texture` takes one addressing mode and one channel",
+                    option.span,
+                    "a second one",
+                )
+                .with_help("e.g. texture(\"mask.png\", clamp, red)");
                 return self.push(d);
             }
-        };
+        }
+        let addressing = addressing.unwrap_or(Addressing::Repeat);
         let ExprKind::Str(name) = &arg.kind else {
             let d = self
                 .type_error("a file name", "not a string", arg)
@@ -222,7 +266,11 @@ impl Evaluator<'_> {
             return self.push(d);
         }
         Some(Value::Texture(
-            (Arc::from(path.as_path()), addressing),
+            TextureRef {
+                path: Arc::from(path.as_path()),
+                addressing,
+                channel,
+            },
             [1.0; 3],
         ))
     }
@@ -368,9 +416,7 @@ impl Evaluator<'_> {
             return None;
         }
         match self.texture(args, expr)? {
-            Value::Texture((path, addressing), _) => {
-                Some(crate::program::DataMap { path, addressing })
-            }
+            Value::Texture(t, _) => self.without_channel(t, "a normal map"),
             _ => None,
         }
     }
@@ -397,20 +443,65 @@ impl Evaluator<'_> {
             .chain(args.get(2).cloned())
             .collect();
         let map = match self.texture(&file, expr)? {
-            Value::Texture((path, addressing), _) => crate::program::DataMap { path, addressing },
+            Value::Texture(t, _) => self.without_channel(t, "a height map")?,
             _ => return None,
         };
         Some(crate::program::BumpMap { map, scale: scale? })
     }
 
     /// A number, or a number times `texture("m.png")` (a data map read linearly, times
-    /// the number): a shininess, an alpha.
+    /// the number; its red channel): a shininess.
     pub fn number_or_map(&mut self, expr: &Expr) -> Option<(f64, Option<crate::program::DataMap>)> {
+        let (n, map) = self.number_or_texture(expr)?;
+        match map {
+            None => Some((n, None)),
+            Some(t) if t.channel.is_some_and(|(c, _)| c == AlphaChannel::Red) => {
+                Some((n, Some(t.data_map())))
+            }
+            Some(t) => Some((n, Some(self.without_channel(t, "a shininess map")?))),
+        }
+    }
+
+    /// A number, or a number times `texture("m.png")` (an opacity map read linearly, times
+    /// the number; its alpha unless the call names another channel): an alpha.
+    pub fn number_or_alpha_map(
+        &mut self,
+        expr: &Expr,
+    ) -> Option<(f64, Option<crate::program::AlphaMap>)> {
+        let (n, map) = self.number_or_texture(expr)?;
+        Some((
+            n,
+            map.map(|t| crate::program::AlphaMap {
+                channel: t.channel.map_or(AlphaChannel::Alpha, |(c, _)| c),
+                map: t.data_map(),
+            }),
+        ))
+    }
+
+    /// The map of a scalar data texture, which reads one channel (red) that a call may
+    /// not choose: an error at the channel named, if any.
+    fn without_channel(&mut self, t: TextureRef, what: &str) -> Option<crate::program::DataMap> {
+        let Some((channel, span)) = t.channel else {
+            return Some(t.data_map());
+        };
+        let d = Diagnostic::new(
+            Code::TypeMismatch,
+            format!(
+                "{what} does not read a channel of its choosing: `{}` applies to an alpha map",
+                channel.keyword()
+            ),
+            span,
+            "a channel here",
+        )
+        .with_help("remove the channel; only `alpha = texture(\"mask.png\", red)` chooses one");
+        self.diagnostics.push(d);
+        None
+    }
+
+    fn number_or_texture(&mut self, expr: &Expr) -> Option<(f64, Option<TextureRef>)> {
         match self.value(expr)? {
             Value::Number(n) => Some((n, None)),
-            Value::Texture((path, addressing), [a, b, c]) if a == b && b == c => {
-                Some((a, Some(crate::program::DataMap { path, addressing })))
-            }
+            Value::Texture(t, [a, b, c]) if a == b && b == c => Some((a, Some(t))),
             other => {
                 let d = self
                     .type_error(
@@ -429,13 +520,14 @@ impl Evaluator<'_> {
     pub fn coefficient(&mut self, expr: &Expr) -> Option<Coefficient> {
         match self.value(expr)? {
             Value::VertexColor(c) => self.non_negative(c, expr).map(Coefficient::VertexColor),
-            Value::Texture((path, addressing), c) => {
-                self.non_negative(c, expr)
-                    .map(|scale| Coefficient::Texture {
-                        path,
-                        scale,
-                        addressing,
-                    })
+            Value::Texture(t, c) => {
+                let scale = self.non_negative(c, expr)?;
+                let map = self.without_channel(t, "a colour map")?;
+                Some(Coefficient::Texture {
+                    path: map.path,
+                    scale,
+                    addressing: map.addressing,
+                })
             }
             Value::Color(c) => self.non_negative(c, expr).map(Coefficient::Constant),
             other => {

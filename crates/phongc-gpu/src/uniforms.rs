@@ -108,7 +108,7 @@ impl UniformSources<'_> {
                 MaterialField::SpecularForm => vec![uber::specular_flag(self.object.specular)],
                 MaterialField::Power => vec![uber::power_flag(self.object.power)],
                 MaterialField::Viewer => vec![uber::viewer_flag(self.scene.viewer)],
-                MaterialField::AmbientSource => vec![uber::source_flag(&material.ambient)],
+                MaterialField::AmbientSource => vec![uber::ambient_source_flag(material)],
                 MaterialField::DiffuseSource => vec![uber::source_flag(&material.diffuse)],
                 MaterialField::Emissive => coefficient(&material.emissive),
                 MaterialField::Ambient => coefficient(&material.ambient),
@@ -121,7 +121,7 @@ impl UniformSources<'_> {
                 MaterialField::BackDiffuse => coefficient(&back.diffuse),
                 MaterialField::BackSpecular => coefficient(&back.specular),
                 MaterialField::BackShininess => vec![back.shininess as f32],
-                MaterialField::BackAmbientSource => vec![uber::source_flag(&back.ambient)],
+                MaterialField::BackAmbientSource => vec![uber::ambient_source_flag(back)],
                 MaterialField::BackDiffuseSource => vec![uber::source_flag(&back.diffuse)],
                 MaterialField::Alpha => vec![material.alpha as f32],
                 // Only Gouraud interpolates the sums apart (the specialised shaders' rule).

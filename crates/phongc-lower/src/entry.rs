@@ -8,8 +8,8 @@ use naga::{
     ShaderStage, Span, StructMember, Type, TypeInner,
 };
 use phongc_plan::{
-    ClipTransform, Interface, LightingPlan, MemberRef, StageWiring, VaryingInterpolation,
-    VaryingRef, VertexValue,
+    ClipTransform, Interface, LightingPlan, MemberRef, ShadeInput, StageWiring,
+    VaryingInterpolation, VaryingRef, VertexValue,
 };
 
 pub(crate) fn location(location: u32, interpolation: Option<VaryingInterpolation>) -> Binding {
@@ -77,15 +77,16 @@ pub(crate) fn add_entry(
 }
 
 /// The `shade` functions a module has: one for the whole colour, or (separate specular)
-/// one for the colour without the specular sum and one for that sum.
-#[derive(Clone, Copy)]
+/// one for the colour without the specular sum and one for that sum; and a per-vertex
+/// shader's one per modulated part, in the plan's order.
 pub(crate) struct Shade {
     pub color: Handle<Function>,
     pub specular: Option<Handle<Function>>,
+    pub modulated: Vec<Handle<Function>>,
 }
 
 /// `vs_main`; returns the `VertexOutput` struct it declares, for the fragment stage.
-pub(crate) fn vertex(cx: &mut ModuleContext, plan: &LightingPlan, shaders: Shade) -> Handle<Type> {
+pub(crate) fn vertex(cx: &mut ModuleContext, plan: &LightingPlan, shaders: &Shade) -> Handle<Type> {
     let shade = shaders.color;
     let t = cx.types;
     let (interface, evaluation) = (plan.interface(), plan.evaluation());
@@ -146,19 +147,25 @@ pub(crate) fn vertex(cx: &mut ModuleContext, plan: &LightingPlan, shaders: Shade
     let mut fields = vec![clip];
     match &evaluation.stage {
         StageWiring::Vertex {
-            arguments,
+            arguments: parameters,
             back_color,
+            uv,
             ..
         } => {
-            let arguments: Vec<_> = arguments.iter().map(|&(_, v)| value(&mut f, v)).collect();
+            let arguments: Vec<_> = parameters.iter().map(|&(_, v)| value(&mut f, v)).collect();
             // Two-sided: the vertex is lit for either face, and the fragment stage takes
             // the colour of the face it draws (as OpenGL's fixed function does).
             let faces: &[Option<bool>] = match back_color {
                 None => &[None],
                 Some(_) => &[Some(true), Some(false)],
             };
-            // The varyings' order: colours (front, back), then specular sums (front, back).
-            for function in [Some(shade), shaders.specular].into_iter().flatten() {
+            // The varyings' order: colours (front, back), then specular sums (front, back),
+            // then each modulated part's (front, back).
+            let functions = [shade]
+                .into_iter()
+                .chain(shaders.specular)
+                .chain(shaders.modulated.iter().copied());
+            for function in functions {
                 for &face in faces {
                     let mut call = arguments.clone();
                     if let Some(front) = face {
@@ -166,6 +173,13 @@ pub(crate) fn vertex(cx: &mut ModuleContext, plan: &LightingPlan, shaders: Shade
                     }
                     fields.push(f.call(function, call));
                 }
+            }
+            // Then the UV the fragment stage samples its textures at.
+            if uv.is_some() {
+                let at = parameters
+                    .iter()
+                    .position(|&(input, _)| input == ShadeInput::Uv);
+                fields.extend(at.map(|i| arguments[i]));
             }
         }
         StageWiring::Fragment { varyings, .. } => {
@@ -253,6 +267,8 @@ pub(crate) fn fragment(
             color,
             back_color,
             specular_color,
+            modulated,
+            uv,
             ..
         } => {
             let interpolation = plan.interface().varyings[color.index()].interpolation;
@@ -273,19 +289,44 @@ pub(crate) fn fragment(
                     VaryingInterpolation::Flat => c,
                 }
             };
-            let c = face_color(&mut f, *color, *back_color);
-            match specular_color {
-                None => c,
-                // GL_SEPARATE_SPECULAR_COLOR: the specular sum, clamped and interpolated
-                // apart, is added here, and the sum clamped.
-                Some((front, back)) => {
-                    let s = face_color(&mut f, *front, *back);
-                    let sum = f.add(c, s);
-                    let one = f.float(1.0);
-                    let one = f.splat3(one);
-                    f.math2(naga::MathFunction::Min, sum, one)
-                }
+            let mut sum = face_color(&mut f, *color, *back_color);
+            let mut parts = 1;
+            // GL_SEPARATE_SPECULAR_COLOR: the specular sum, clamped and interpolated
+            // apart, is added here.
+            if let Some((front, back)) = specular_color {
+                let s = face_color(&mut f, *front, *back);
+                sum = f.add(sum, s);
+                parts += 1;
             }
+            // GL_MODULATE: each modulated part, clamped and interpolated apart, times its
+            // texture's texel at the fragment.
+            let uv = uv.map(|uv| read_varying(&mut f, input, uv));
+            // The plan passes the UV on wherever there is a modulated part.
+            for (m, uv) in modulated
+                .iter()
+                .zip(std::iter::repeat_n(uv, modulated.len()).flatten())
+            {
+                let part = face_color(&mut f, m.color, m.back_color);
+                let (texture, sampler) =
+                    (cx.binding(m.texture.texture), cx.binding(m.texture.sampler));
+                let texel = crate::terms::sample_rgb(
+                    &mut f,
+                    texture,
+                    sampler,
+                    uv,
+                    crate::terms::Level::Implicit,
+                );
+                let part = f.mul(texel, part);
+                sum = f.add(sum, part);
+                parts += 1;
+            }
+            // And the sum clamped, as SPEC §2 clamps the output.
+            if parts > 1 {
+                let one = f.float(1.0);
+                let one = f.splat3(one);
+                sum = f.math2(naga::MathFunction::Min, sum, one);
+            }
+            sum
         }
         StageWiring::Fragment { arguments, .. } => {
             let mut arguments: Vec<_> = arguments
@@ -312,18 +353,22 @@ pub(crate) fn fragment(
             }
         }
     };
-    // An opacity map multiplies it, read at the fragment's UV (a per-pixel model's).
-    let alpha = match (plan.evaluation().alpha_map, &plan.evaluation().stage) {
-        (Some(map), StageWiring::Fragment { arguments, .. }) => {
-            let uv = read_varying(&mut f, input, arguments[map.read.uv.index()].1);
+    // An opacity map multiplies it, read at the fragment's UV: the UV argument's varying
+    // per pixel, the one passed on for it per vertex.
+    let uv = match &plan.evaluation().stage {
+        StageWiring::Fragment { arguments, .. } => plan
+            .evaluation()
+            .alpha_map
+            .map(|map| arguments[map.read.uv.index()].1),
+        StageWiring::Vertex { uv, .. } => *uv,
+    };
+    let alpha = match (plan.evaluation().alpha_map, uv) {
+        (Some(map), Some(uv)) => {
+            let uv = read_varying(&mut f, input, uv);
             let (texture, sampler) = (cx.binding(map.read.texture), cx.binding(map.read.sampler));
             let level = crate::terms::Level::Implicit;
             let texel = crate::terms::sample_rgba(&mut f, texture, sampler, uv, level);
-            let channel = match map.channel {
-                phongc_plan::AlphaChannel::Alpha => 3,
-                phongc_plan::AlphaChannel::Red => 0,
-            };
-            let opacity = f.component(texel, channel);
+            let opacity = f.component(texel, map.channel.component() as u32);
             let opacity = f.name(opacity, "map_opacity");
             f.mul(alpha, opacity)
         }

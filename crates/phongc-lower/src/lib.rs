@@ -34,23 +34,51 @@ pub use compute::{RESULTS_BINDING, SAMPLE_FLOATS, SAMPLES_BINDING, WORKGROUP_SIZ
 /// Generates the naga module for `plan`. The result is unvalidated; `phongc-emit`
 /// validates it.
 pub fn lower(plan: &LightingPlan) -> naga::Module {
+    use shade::{Factor, Part, ShadeFunction};
     let mut cx = module::ModuleContext::for_interface(plan.interface());
-    let shaders = if plan.equation.separate_specular {
-        entry::Shade {
-            color: shade::build(&mut cx, plan.evaluation(), shade::Part::Primary),
-            specular: Some(shade::build(
-                &mut cx,
-                plan.evaluation(),
-                shade::Part::Secondary,
-            )),
-        }
-    } else {
-        entry::Shade {
-            color: shade::build(&mut cx, plan.evaluation(), shade::Part::All),
-            specular: None,
-        }
+    let e = plan.evaluation();
+    let separate = plan.equation.separate_specular;
+    // A per-vertex shader's textures are applied per fragment: its own `shade` sums the
+    // plain terms, and each modulated part has a function of its own.
+    let (plain, modulated) = match &e.stage {
+        phongc_plan::StageWiring::Vertex { modulated, .. } => (Factor::Plain, modulated.as_slice()),
+        phongc_plan::StageWiring::Fragment { .. } => (Factor::Any, &[][..]),
     };
-    let varyings = entry::vertex(&mut cx, plan, shaders);
+    let (color, specular) = if separate {
+        (Part::Primary, Some(Part::Secondary))
+    } else {
+        (Part::All, None)
+    };
+    let plain_function = |part: Part| ShadeFunction {
+        factor: plain,
+        ..ShadeFunction::whole(part)
+    };
+    let shaders = entry::Shade {
+        color: shade::build(&mut cx, e, plain_function(color)),
+        specular: specular.map(|part| shade::build(&mut cx, e, plain_function(part))),
+        modulated: modulated
+            .iter()
+            .map(|m| {
+                let part = match (separate, m.part.specular) {
+                    (false, _) => Part::All,
+                    (true, false) => Part::Primary,
+                    (true, true) => Part::Secondary,
+                };
+                let varying = phongc_plan::VaryingValue::Modulated {
+                    part: m.part,
+                    back: false,
+                };
+                let name = format!("shade_{}", varying.name());
+                let function = ShadeFunction {
+                    part,
+                    factor: Factor::Texture(m.texture),
+                    name: &name,
+                };
+                shade::build(&mut cx, e, function)
+            })
+            .collect(),
+    };
+    let varyings = entry::vertex(&mut cx, plan, &shaders);
     entry::fragment(&mut cx, plan, shaders.color, varyings);
     cx.module
 }
@@ -63,7 +91,7 @@ pub fn lower_compute(plan: &LightingPlan) -> naga::Module {
     let shade = shade::build_at(
         &mut cx,
         plan.evaluation(),
-        shade::Part::All,
+        shade::ShadeFunction::whole(shade::Part::All),
         terms::Level::Zero,
     );
     compute::entry(

@@ -27,6 +27,21 @@ struct Shade<'a> {
     texels: Vec<(TextureRead, Expr)>,
     /// Which mip level textures are read at: the fragment's own, or level 0 per vertex.
     level: crate::terms::Level,
+    /// Which coefficients it reads.
+    factor: Factor,
+}
+
+/// Which coefficients a `shade` function reads: every one (the whole colour), or in a
+/// per-vertex shader those of one part of it, the part's texture being applied per
+/// fragment (`phongc_plan::ModulatedPart`).
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Factor {
+    /// Every coefficient as it is.
+    Any,
+    /// Those that are not a texture times a colour: the plain part.
+    Plain,
+    /// Those that are this texture read times a colour, as the colour alone.
+    Texture(TextureRead),
 }
 
 impl Shade<'_> {
@@ -152,22 +167,39 @@ impl Shade<'_> {
     /// back faces (zero on a side without it). A one-sided shader, or a two-sided one with
     /// one material, takes the front's as it is.
     fn sided(&mut self, front: Option<Source>, back: Option<Source>, name: &str) -> Option<Expr> {
+        let front = self.kept(front, name);
+        let back = self.kept(back, &format!("BACK_{name}"));
         let (Some(facing), Some(_)) = (self.facing, self.back) else {
-            return front.map(|c| self.coefficient(c, name));
+            return front.map(|(c, name)| self.coefficient(c, &name));
         };
         if front.is_none() && back.is_none() {
             return None;
         }
-        let value = |c: Option<Source>, name: &str, s: &mut Self| match c {
-            Some(c) => s.coefficient(c, name),
+        let value = |c: Option<(Source, String)>, s: &mut Self| match c {
+            Some((c, name)) => s.coefficient(c, &name),
             None => {
                 let zero = s.f.float(0.0);
                 s.f.splat3(zero)
             }
         };
-        let front = value(front, name, self);
-        let back = value(back, &format!("BACK_{name}"), self);
+        let front = value(front, self);
+        let back = value(back, self);
         Some(self.f.select(facing, front, back))
+    }
+
+    /// A coefficient as this function reads it, with its constant's name: a modulated
+    /// part's texture times a colour is the colour alone (`{name}_SCALE`), and a
+    /// coefficient of another part is absent.
+    fn kept(&self, c: Option<Source>, name: &str) -> Option<(Source, String)> {
+        match (self.factor, c?) {
+            (Factor::Any, c) => Some((c, name.to_string())),
+            (Factor::Plain, Source::Texture(..)) => None,
+            (Factor::Plain, c) => Some((c, name.to_string())),
+            (Factor::Texture(texture), Source::Texture(read, scale)) if read == texture => {
+                Some((Source::Constant(scale), format!("{name}_SCALE")))
+            }
+            (Factor::Texture(_), _) => None,
+        }
     }
 
     fn argument(&self, argument: ArgumentRef) -> Expr {
@@ -555,6 +587,28 @@ pub(crate) fn parameter_type(cx: &ModuleContext, input: ShadeInput) -> naga::Han
     cx.types.vector(input.varying().format())
 }
 
+/// A `shade` function of a module: the terms it sums, and its name.
+#[derive(Clone, Copy)]
+pub(crate) struct ShadeFunction<'a> {
+    /// The terms by kind.
+    pub part: Part,
+    /// The terms by coefficient.
+    pub factor: Factor,
+    /// Its name in the generated code.
+    pub name: &'a str,
+}
+
+impl ShadeFunction<'static> {
+    /// The function for `part` of every coefficient, named as the one-part module's.
+    pub fn whole(part: Part) -> Self {
+        ShadeFunction {
+            part,
+            factor: Factor::Any,
+            name: part.function_name(),
+        }
+    }
+}
+
 /// Which part of the equation a `shade` function sums.
 #[derive(Clone, Copy, PartialEq, Eq)]
 pub(crate) enum Part {
@@ -575,25 +629,30 @@ impl Part {
     }
 }
 
-/// `shade` (or `shade_specular`) for `e`, reading textures as its stage can: at the
-/// fragment's own level of detail, or level 0 per vertex.
-pub(crate) fn build(cx: &mut ModuleContext, e: &Evaluation, part: Part) -> Handle<Function> {
+/// `shade` (or `shade_specular`, or a modulated part's function) for `e`, reading
+/// textures as its stage can: at the fragment's own level of detail, or level 0 per
+/// vertex.
+pub(crate) fn build(
+    cx: &mut ModuleContext,
+    e: &Evaluation,
+    function: ShadeFunction<'_>,
+) -> Handle<Function> {
     let level = match e.stage {
         phongc_plan::StageWiring::Vertex { .. } => crate::terms::Level::Zero,
         phongc_plan::StageWiring::Fragment { .. } => crate::terms::Level::Implicit,
     };
-    build_at(cx, e, part, level)
+    build_at(cx, e, function, level)
 }
 
 /// [`build`], reading textures at `level` (a compute stage has no derivatives).
 pub(crate) fn build_at(
     cx: &mut ModuleContext,
     e: &Evaluation,
-    part: Part,
+    ShadeFunction { part, factor, name }: ShadeFunction<'_>,
     level: crate::terms::Level,
 ) -> Handle<Function> {
     let t = cx.types;
-    let mut f = FunctionBuilder::new(part.function_name());
+    let mut f = FunctionBuilder::new(name);
     let arguments = e
         .parameters()
         .into_iter()
@@ -616,6 +675,7 @@ pub(crate) fn build_at(
         back,
         texels: Vec::new(),
         level,
+        factor,
     };
 
     let mut total = None;
@@ -624,7 +684,18 @@ pub(crate) fn build_at(
         Part::Secondary => None,
     };
     if let Some(lit) = &e.lit {
-        s.shininess_texels(lit);
+        let back_specular = back.and_then(|b| b.specular);
+        let spec_of_part = match part {
+            Part::Primary => None,
+            Part::All | Part::Secondary => lit.specular.or(back_specular),
+        };
+        // Whether this function sums a specular term: only then does it read n and V.
+        let has_specular = spec_of_part.is_some()
+            && (s.kept(lit.specular.map(|f| f.coefficient), "").is_some()
+                || s.kept(back_specular.map(|b| b.coefficient), "").is_some());
+        if has_specular {
+            s.shininess_texels(lit);
+        }
         let mut normal = s.argument(lit.normal);
         if let Some(map) = lit.normal_map {
             normal = s.mapped_normal(map, normal);
@@ -636,10 +707,10 @@ pub(crate) fn build_at(
             n = s.f.select(facing, n, flipped);
         }
         let n = s.f.name(n, "n");
-        let back_specular = back.and_then(|b| b.specular);
         let v = lit
             .specular
             .or(back_specular)
+            .filter(|_| has_specular)
             .and_then(|spec| spec.view)
             .map(|view| s.view_vector(view));
         let kd = match part {
@@ -647,10 +718,6 @@ pub(crate) fn build_at(
             Part::All | Part::Primary => s
                 .sided(lit.diffuse, back.and_then(|b| b.diffuse), "DIFFUSE")
                 .map(|kd| s.f.name(kd, "kd")),
-        };
-        let spec_of_part = match part {
-            Part::Primary => None,
-            Part::All | Part::Secondary => lit.specular.or(back_specular),
         };
         let specular = spec_of_part.and_then(|spec| {
             let ks = s.sided(

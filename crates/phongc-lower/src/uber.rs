@@ -138,13 +138,40 @@ fn light_term(cx: &mut ModuleContext, m: UberMaterial) -> Handle<Function> {
     cx.module.functions.append(function, Span::UNDEFINED)
 }
 
-/// A coefficient: `value`, times the vertex colour or a texture by the flag `source`.
+/// What of the material a `shade` call sums (its `part` argument): all of it, textures
+/// sampled (per pixel); or, per vertex, where textures are applied per fragment, the
+/// terms no map multiplies, the diffuse map's terms or the ambient map's, each map's
+/// texel taken as white.
+#[derive(Clone, Copy)]
+enum Part {
+    Sampled = 0,
+    Plain = 1,
+    DiffuseMap = 2,
+    AmbientMap = 3,
+}
+
+impl Part {
+    fn value(self, f: &mut FunctionBuilder) -> Expr {
+        f.float(self as u8 as f32)
+    }
+}
+
+/// Which coefficient [`coefficient`] evaluates: ka may share kd's map (source 3).
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Kind {
+    Ambient,
+    Diffuse,
+}
+
+/// A coefficient: `value`, times the vertex colour or a texture by the flag `source`
+/// (0 constant, 1 the vertex colour, 2 a texture, 3 for ka kd's texture); zero where it
+/// is not in `part` (a [`Part`] as a number).
 fn coefficient(
     cx: &ModuleContext,
     h: &UberHandles,
     f: &mut FunctionBuilder,
-    (name, texture): (&str, BindingRef),
-    (value, source): (Expr, Expr),
+    (name, texture, kind): (&str, BindingRef, Kind),
+    (value, source, part): (Expr, Expr, Expr),
     (vertex_color, uv, gradient): (Expr, Expr, (Expr, Expr)),
 ) -> Expr {
     let t = cx.types;
@@ -154,7 +181,10 @@ fn coefficient(
         let scaled = f.mul(value, vertex_color);
         f.store(var, scaled);
     });
-    let from_texture = flag_is(f, source, 2.0);
+    let two = f.float(2.0);
+    let textured = f.binary(Op::GreaterEqual, source, two);
+    let sampled = flag_is(f, part, Part::Sampled as u8 as f32);
+    let from_texture = f.binary(Op::LogicalAnd, textured, sampled);
     f.if_then(from_texture, |f| {
         let (texture, sampler) = (cx.binding(texture), cx.binding(h.sampler));
         let (dx, dy) = gradient;
@@ -163,7 +193,31 @@ fn coefficient(
         let scaled = f.mul(value, texel);
         f.store(var, scaled);
     });
-    f.load(var)
+    // Whether the coefficient is in the part: every one when sampled; per vertex, an
+    // untextured one in the plain part, and a textured one in its map's part.
+    let plain = flag_is(f, part, Part::Plain as u8 as f32);
+    let untextured = f.binary(Op::Less, source, two);
+    let in_plain = f.binary(Op::LogicalAnd, plain, untextured);
+    let own_map = match kind {
+        Kind::Diffuse => Part::DiffuseMap,
+        Kind::Ambient => Part::AmbientMap,
+    };
+    let in_own_part = flag_is(f, part, own_map as u8 as f32);
+    let own_source = flag_is(f, source, 2.0);
+    let in_own = f.binary(Op::LogicalAnd, in_own_part, own_source);
+    let mut kept = f.binary(Op::LogicalOr, sampled, in_plain);
+    kept = f.binary(Op::LogicalOr, kept, in_own);
+    if kind == Kind::Ambient {
+        // ka of kd's map sums with kd.
+        let in_diffuse_part = flag_is(f, part, Part::DiffuseMap as u8 as f32);
+        let shares = flag_is(f, source, 3.0);
+        let shared = f.binary(Op::LogicalAnd, in_diffuse_part, shares);
+        kept = f.binary(Op::LogicalOr, kept, shared);
+    }
+    let value = f.load(var);
+    let zero = f.float(0.0);
+    let zero = f.splat3(zero);
+    f.select(kept, value, zero)
 }
 
 /// A material member of the face being shaded: the back material's on a back face.
@@ -199,11 +253,21 @@ fn shade(
     let [uv_dx, uv_dy] = ["uv_dx", "uv_dy"].map(|name| f.argument(name, t.vec2, None));
     let [base_weight, specular_weight] =
         ["base_weight", "specular_weight"].map(|name| f.argument(name, t.f32, None));
+    // Which terms (a `Part`).
+    let part = f.argument("part", t.f32, None);
     f.set_result(t.vec3, None);
 
     let (m, b) = (h.material, h.material.back);
     let [(_, diffuse_texture), (_, ambient_texture)] = h.textures;
     let ke = sided(cx, &mut f, back_face, (m.emissive, b.emissive));
+    // ke is constant: a map's part has none of it.
+    let ke = {
+        let two = Part::DiffuseMap.value(&mut f);
+        let of_a_map = f.binary(Op::GreaterEqual, part, two);
+        let zero = f.float(0.0);
+        let zero = f.splat3(zero);
+        f.select(of_a_map, zero, ke)
+    };
     let attributes = (vertex_color, uv, (uv_dx, uv_dy));
     let ka = {
         let value = sided(cx, &mut f, back_face, (m.ambient, b.ambient));
@@ -212,8 +276,8 @@ fn shade(
             cx,
             h,
             &mut f,
-            ("ambient", ambient_texture),
-            (value, source),
+            ("ambient", ambient_texture, Kind::Ambient),
+            (value, source, part),
             attributes,
         )
     };
@@ -224,8 +288,8 @@ fn shade(
             cx,
             h,
             &mut f,
-            ("diffuse", diffuse_texture),
-            (value, source),
+            ("diffuse", diffuse_texture, Kind::Diffuse),
+            (value, source, part),
             attributes,
         )
     };
@@ -354,6 +418,18 @@ fn vertex(cx: &mut ModuleContext, plan: &UberPlan, shade: Handle<Function>) -> H
     let back_lit = local_with(&mut f, "vertex_back_lit", t.vec3, zero);
     let specular = local_with(&mut f, "vertex_specular", t.vec3, zero);
     let back_specular = local_with(&mut f, "vertex_back_specular", t.vec3, zero);
+    let [
+        diffuse_part,
+        back_diffuse_part,
+        ambient_part,
+        back_ambient_part,
+    ] = [
+        "vertex_diffuse_part",
+        "vertex_back_diffuse_part",
+        "vertex_ambient_part",
+        "vertex_back_ambient_part",
+    ]
+    .map(|name| local_with(&mut f, name, t.vec3, zero));
     f.if_then(per_vertex, |f| {
         let separate = uniform(cx, f, h.material.separate_specular);
         let separate = flag_is(f, separate, 1.0);
@@ -363,8 +439,34 @@ fn vertex(cx: &mut ModuleContext, plan: &UberPlan, shade: Handle<Function>) -> H
         let specular_weight = f.select(separate, zero, one);
         let two_sided = uniform(cx, f, h.material.two_sided);
         let two_sided = flag_is(f, two_sided, 1.0);
-        let faces = [(false, lit, specular), (true, back_lit, back_specular)];
-        for (back, color_var, specular_var) in faces {
+        let (m, b) = (h.material, h.material.back);
+        let faces = [
+            (
+                false,
+                lit,
+                specular,
+                (diffuse_part, ambient_part),
+                m.diffuse_source,
+                m.ambient_source,
+            ),
+            (
+                true,
+                back_lit,
+                back_specular,
+                (back_diffuse_part, back_ambient_part),
+                b.diffuse_source,
+                b.ambient_source,
+            ),
+        ];
+        for (
+            back,
+            color_var,
+            specular_var,
+            (diffuse_var, ambient_var),
+            diffuse_source,
+            ambient_source,
+        ) in faces
+        {
             let light = |f: &mut FunctionBuilder| {
                 let face = f.append(Expression::Literal(naga::Literal::Bool(back)));
                 let no_gradient = f.splat2(zero);
@@ -377,16 +479,38 @@ fn vertex(cx: &mut ModuleContext, plan: &UberPlan, shade: Handle<Function>) -> H
                     no_gradient,
                     no_gradient,
                 ];
+                let plain = Part::Plain.value(f);
                 let mut all = arguments.clone();
-                all.extend([one, specular_weight]);
+                all.extend([one, specular_weight, plain]);
                 let c = f.call(shade, all);
                 f.store(color_var, c);
                 f.if_then(separate, |f| {
                     let mut sum = arguments.clone();
-                    sum.extend([zero, one]);
+                    sum.extend([zero, one, plain]);
                     let s = f.call(shade, sum);
                     f.store(specular_var, s);
                 });
+                // The maps' parts, which the fragment stage multiplies by their texels (ks
+                // is never a map here, so they have no specular sum).
+                let diffuse_source = uniform(cx, f, diffuse_source);
+                let ambient_source = uniform(cx, f, ambient_source);
+                let two = f.float(2.0);
+                let diffuse_mapped = f.binary(Op::GreaterEqual, diffuse_source, two);
+                let shares = flag_is(f, ambient_source, 3.0);
+                let diffuse_mapped = f.binary(Op::LogicalOr, diffuse_mapped, shares);
+                let ambient_mapped = flag_is(f, ambient_source, 2.0);
+                for (mapped, part, var) in [
+                    (diffuse_mapped, Part::DiffuseMap, diffuse_var),
+                    (ambient_mapped, Part::AmbientMap, ambient_var),
+                ] {
+                    f.if_then(mapped, |f| {
+                        let mut call = arguments.clone();
+                        let part = part.value(f);
+                        call.extend([one, zero, part]);
+                        let c = f.call(shade, call);
+                        f.store(var, c);
+                    });
+                }
             };
             if back {
                 f.if_then(two_sided, |f| light(f));
@@ -399,22 +523,28 @@ fn vertex(cx: &mut ModuleContext, plan: &UberPlan, shade: Handle<Function>) -> H
     let back_lit = f.load(back_lit);
     let specular = f.load(specular);
     let back_specular = f.load(back_specular);
-    let out = f.compose(
-        output,
-        vec![
-            clip,
-            lit,
-            lit,
-            world_position,
-            world_normal,
-            color,
-            uv,
-            back_lit,
-            back_lit,
-            specular,
-            back_specular,
-        ],
-    );
+    let parts = [
+        diffuse_part,
+        back_diffuse_part,
+        ambient_part,
+        back_ambient_part,
+    ]
+    .map(|var| f.load(var));
+    let mut fields = vec![
+        clip,
+        lit,
+        lit,
+        world_position,
+        world_normal,
+        color,
+        uv,
+        back_lit,
+        back_lit,
+        specular,
+        back_specular,
+    ];
+    fields.extend(parts);
+    let out = f.compose(output, fields);
     let function = f.finish_returning(out);
     add_entry(cx, VERTEX_ENTRY, ShaderStage::Vertex, function);
     output
@@ -447,6 +577,10 @@ fn fragment(
         smooth_back,
         specular,
         back_specular,
+        diffuse_part,
+        back_diffuse_part,
+        ambient_part,
+        back_ambient_part,
     ] = h.varyings.map(|v| read_varying(&mut f, input, v));
     // Derivatives are only defined in uniform control flow: taken here, before any branch.
     let uv_dx = f.derivative(naga::DerivativeAxis::X, uv);
@@ -455,6 +589,8 @@ fn fragment(
     let flat = f.select(front_facing, flat, flat_back);
     let smooth = f.select(front_facing, smooth, smooth_back);
     let specular = f.select(front_facing, specular, back_specular);
+    let diffuse_part = f.select(front_facing, diffuse_part, back_diffuse_part);
+    let ambient_part = f.select(front_facing, ambient_part, back_ambient_part);
     let color = local_with(&mut f, "color", t.vec3, flat);
     let model = uniform(cx, &mut f, h.material.model);
     let gouraud = flag_is(&mut f, model, 1.0);
@@ -464,6 +600,48 @@ fn fragment(
         let clamped = f.math1(M::Saturate, smooth);
         let specular = f.math1(M::Saturate, specular);
         let sum = f.add(clamped, specular);
+        f.store(color, sum);
+        // GL_MODULATE: each map's part times its texel here, where a face's material has
+        // the map.
+        let (m, b) = (h.material, h.material.back);
+        let [(_, diffuse_texture), (_, ambient_texture)] = h.textures;
+        let mapped = |f: &mut FunctionBuilder, source: MemberRef, from: f32| {
+            let source = uniform(cx, f, source);
+            let from = f.float(from);
+            f.binary(Op::GreaterEqual, source, from)
+        };
+        let diffuse_mapped = {
+            let front = mapped(f, m.diffuse_source, 2.0);
+            let back = mapped(f, b.diffuse_source, 2.0);
+            let shares = mapped(f, m.ambient_source, 3.0);
+            let back_shares = mapped(f, b.ambient_source, 3.0);
+            let any = f.binary(Op::LogicalOr, front, back);
+            let any = f.binary(Op::LogicalOr, any, shares);
+            f.binary(Op::LogicalOr, any, back_shares)
+        };
+        let ambient_mapped = {
+            let source = uniform(cx, f, m.ambient_source);
+            let front = flag_is(f, source, 2.0);
+            let source = uniform(cx, f, b.ambient_source);
+            let back = flag_is(f, source, 2.0);
+            f.binary(Op::LogicalOr, front, back)
+        };
+        for (mapped, texture, part) in [
+            (diffuse_mapped, diffuse_texture, diffuse_part),
+            (ambient_mapped, ambient_texture, ambient_part),
+        ] {
+            f.if_then(mapped, |f| {
+                let (texture, sampler) = (cx.binding(texture), cx.binding(h.sampler));
+                let level = terms::Level::Gradient(uv_dx, uv_dy);
+                let texel = terms::sample_rgb(f, texture, sampler, uv, level);
+                let part = f.math1(M::Saturate, part);
+                let modulated = f.mul(texel, part);
+                let sum = f.load(color);
+                let sum = f.add(sum, modulated);
+                f.store(color, sum);
+            });
+        }
+        let sum = f.load(color);
         let one = f.float(1.0);
         let one = f.splat3(one);
         let sum = f.math2(M::Min, sum, one);
@@ -477,7 +655,8 @@ fn fragment(
             expr: front_facing,
         });
         let one = f.float(1.0);
-        let arguments = vec![p, n, c, uv, back_face, uv_dx, uv_dy, one, one];
+        let sampled = Part::Sampled.value(f);
+        let arguments = vec![p, n, c, uv, back_face, uv_dx, uv_dy, one, one, sampled];
         let shaded = f.call(shade, arguments);
         f.store(color, shaded);
     });

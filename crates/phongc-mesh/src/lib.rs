@@ -20,8 +20,8 @@ mod triangulate;
 
 pub use data::MeshData;
 pub use mtl::{
-    MAX_MTL_BYTES, MapKind, MapOptions, MtlError, MtlErrorKind, MtlFile, MtlMaterial, MtlWarning,
-    MtlWarningKind, TextureMap, parse_mtl, read_mtl,
+    MAX_MTL_BYTES, MapChannel, MapKind, MapOptions, MtlError, MtlErrorKind, MtlFile, MtlMaterial,
+    MtlWarning, MtlWarningKind, TextureMap, parse_mtl, read_mtl,
 };
 pub use obj::{
     Element, MAX_COORDINATE, MAX_FACE_CORNERS, MAX_FILE_BYTES, MeshPart, ObjError, ObjErrorKind,

@@ -164,6 +164,8 @@ pub struct MapOptions {
     pub clamp: bool,
     /// `-bm`: a bump map's multiplier.
     pub bump_multiplier: Option<f64>,
+    /// `-imfchan`: the channel a scalar map (`map_d`, `map_Ns`, `bump`) is read from.
+    pub channel: Option<MapChannel>,
     /// Options read but not applied, by name (`-blendu`, `-cc`, `-mm`, `-t`, …).
     pub ignored: Vec<String>,
 }
@@ -175,8 +177,40 @@ impl Default for MapOptions {
             scale: [1.0; 3],
             clamp: false,
             bump_multiplier: None,
+            channel: None,
             ignored: Vec::new(),
         }
+    }
+}
+
+/// A channel `-imfchan` names (Bourke's `r`, `g`, `b`, `m`, `l`, `z`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MapChannel {
+    /// `r`.
+    Red,
+    /// `g`.
+    Green,
+    /// `b`.
+    Blue,
+    /// `m`: the matte (alpha) channel.
+    Matte,
+    /// `l`: the luminance.
+    Luminance,
+    /// `z`: the depth.
+    Depth,
+}
+
+impl MapChannel {
+    fn named(word: &str) -> Option<MapChannel> {
+        Some(match word.to_ascii_lowercase().as_str() {
+            "r" => MapChannel::Red,
+            "g" => MapChannel::Green,
+            "b" => MapChannel::Blue,
+            "m" => MapChannel::Matte,
+            "l" => MapChannel::Luminance,
+            "z" => MapChannel::Depth,
+            _ => return None,
+        })
     }
 }
 
@@ -583,6 +617,8 @@ fn leading_options(rest: &mut &str, options: &mut MapOptions) -> Result<(), MtlE
                 })?;
             if lower == "-clamp" {
                 options.clamp = value.eq_ignore_ascii_case("on");
+            } else if lower == "-imfchan" {
+                options.channel = MapChannel::named(value);
             } else {
                 options.ignored.push(option.to_string());
             }

@@ -133,6 +133,13 @@ pub enum StageWiring {
         /// With separate specular, the varyings carrying the specular sums (front, and
         /// back for a two-sided shader); `color` and `back_color` then hold the rest.
         specular_color: Option<(VaryingRef, Option<VaryingRef>)>,
+        /// The parts that a colour texture multiplies per fragment, each in varyings of
+        /// its own; `color` and `specular_color` then hold the terms no texture
+        /// multiplies.
+        modulated: Vec<ModulatedWiring>,
+        /// With an opacity map or a modulated part, the varying that carries the UV
+        /// argument to the fragment stage, which samples those textures at each fragment.
+        uv: Option<VaryingRef>,
     },
     /// Per fragment: the vertex stage writes each varying, and `shade` reads them.
     Fragment {
@@ -141,6 +148,22 @@ pub enum StageWiring {
         /// `shade`'s arguments, in parameter order.
         arguments: Vec<(ShadeInput, VaryingRef)>,
     },
+}
+
+/// A modulated part of a per-vertex shader ([`crate::ModulatedPart`]): its texture and
+/// the varyings its sums travel in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct ModulatedWiring {
+    /// The part.
+    pub part: crate::ModulatedPart,
+    /// The texture that multiplies it per fragment (at the UV passed on in
+    /// `StageWiring::Vertex::uv`); the vertex stage's coefficients that read it sum into
+    /// the part, the texel taken as white.
+    pub texture: TextureRead,
+    /// The varying carrying the front faces' sum.
+    pub color: VaryingRef,
+    /// For a two-sided shader, the back faces'.
+    pub back_color: Option<VaryingRef>,
 }
 
 /// A coefficient's value, with what it reads.
@@ -390,7 +413,8 @@ pub struct Evaluation {
     pub alpha_map: Option<AlphaMapRead>,
 }
 
-/// An opacity map read: the texel's channel at the fragment's UV.
+/// An opacity map read: the texel's channel at the fragment's UV (in every model: a
+/// per-vertex one passes its UV argument on for it).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct AlphaMapRead {
     /// The map, at the UV argument.
@@ -612,6 +636,18 @@ impl Wiring<'_> {
                         self.interface
                             .varying(VaryingValue::BackSpecularColor, plan.color_interpolation);
                     }
+                }
+                for part in plan.modulated_parts() {
+                    for back in [false].into_iter().chain(plan.two_sided.map(|_| true)) {
+                        self.interface.varying(
+                            VaryingValue::Modulated { part, back },
+                            plan.color_interpolation,
+                        );
+                    }
+                }
+                if plan.passes_uv_on() {
+                    self.interface
+                        .varying(VaryingValue::Uv, VaryingInterpolation::Perspective);
                 }
             }
             Stage::Fragment => {
@@ -910,6 +946,32 @@ impl Wiring<'_> {
                                 .varying(VaryingValue::BackSpecularColor, interpolation)
                         }),
                     )
+                }),
+                modulated: self
+                    .plan
+                    .modulated_parts()
+                    .into_iter()
+                    .map(|part| {
+                        let interpolation = self.plan.color_interpolation;
+                        ModulatedWiring {
+                            part,
+                            texture: self.texture(part.slot, part.addressing),
+                            color: self.interface.varying(
+                                VaryingValue::Modulated { part, back: false },
+                                interpolation,
+                            ),
+                            back_color: self.plan.two_sided.map(|_| {
+                                self.interface.varying(
+                                    VaryingValue::Modulated { part, back: true },
+                                    interpolation,
+                                )
+                            }),
+                        }
+                    })
+                    .collect(),
+                uv: self.plan.passes_uv_on().then(|| {
+                    self.interface
+                        .varying(VaryingValue::Uv, VaryingInterpolation::Perspective)
                 }),
             },
             Stage::Fragment => {

@@ -191,6 +191,14 @@ pub enum VaryingValue {
     FlatBackColor,
     /// The uber-shader's smoothly interpolated back-face colour.
     SmoothBackColor,
+    /// A per-vertex shader's sum of the terms a colour texture multiplies per fragment
+    /// (the back faces' with `back`).
+    Modulated {
+        /// The part it carries.
+        part: crate::ModulatedPart,
+        /// The back faces' sum.
+        back: bool,
+    },
 }
 
 impl VaryingValue {
@@ -211,6 +219,7 @@ impl VaryingValue {
             VaryingValue::SmoothColor => "smooth_color",
             VaryingValue::FlatBackColor => "flat_back_color",
             VaryingValue::SmoothBackColor => "smooth_back_color",
+            VaryingValue::Modulated { part, back } => modulated_name(part, back),
         }
     }
 
@@ -230,7 +239,8 @@ impl VaryingValue {
             | VaryingValue::FlatColor
             | VaryingValue::SmoothColor
             | VaryingValue::FlatBackColor
-            | VaryingValue::SmoothBackColor => VertexFormat::Float32x3,
+            | VaryingValue::SmoothBackColor
+            | VaryingValue::Modulated { .. } => VertexFormat::Float32x3,
         }
     }
 
@@ -238,6 +248,72 @@ impl VaryingValue {
     pub fn components(self) -> u32 {
         self.format().components()
     }
+}
+
+/// The generated name of a modulated part's varying: the texture's, then `clamped` for a
+/// clamping sampler and `specular` for the specular terms' part, prefixed `back_` for the
+/// back faces'.
+fn modulated_name(part: crate::ModulatedPart, back: bool) -> &'static str {
+    use crate::TextureSlot as S;
+    const NAMES: [[&str; 4]; 8] = [
+        [
+            "diffuse_texture_part",
+            "back_diffuse_texture_part",
+            "diffuse_texture_specular_part",
+            "back_diffuse_texture_specular_part",
+        ],
+        [
+            "diffuse_texture_clamped_part",
+            "back_diffuse_texture_clamped_part",
+            "diffuse_texture_clamped_specular_part",
+            "back_diffuse_texture_clamped_specular_part",
+        ],
+        [
+            "ambient_texture_part",
+            "back_ambient_texture_part",
+            "ambient_texture_specular_part",
+            "back_ambient_texture_specular_part",
+        ],
+        [
+            "ambient_texture_clamped_part",
+            "back_ambient_texture_clamped_part",
+            "ambient_texture_clamped_specular_part",
+            "back_ambient_texture_clamped_specular_part",
+        ],
+        [
+            "emissive_texture_part",
+            "back_emissive_texture_part",
+            "emissive_texture_specular_part",
+            "back_emissive_texture_specular_part",
+        ],
+        [
+            "emissive_texture_clamped_part",
+            "back_emissive_texture_clamped_part",
+            "emissive_texture_clamped_specular_part",
+            "back_emissive_texture_clamped_specular_part",
+        ],
+        [
+            "specular_texture_part",
+            "back_specular_texture_part",
+            "specular_texture_specular_part",
+            "back_specular_texture_specular_part",
+        ],
+        [
+            "specular_texture_clamped_part",
+            "back_specular_texture_clamped_part",
+            "specular_texture_clamped_specular_part",
+            "back_specular_texture_clamped_specular_part",
+        ],
+    ];
+    let slot = match part.slot {
+        S::Diffuse => 0,
+        S::Ambient => 1,
+        S::Emissive => 2,
+        // Only colour slots modulate (`Equation::modulated_parts`).
+        S::Specular | S::Normal | S::Shininess | S::Alpha => 3,
+    };
+    let clamped = usize::from(part.addressing == crate::Addressing::ClampToEdge);
+    NAMES[2 * slot + clamped][usize::from(back) + 2 * usize::from(part.specular)]
 }
 
 /// A value passed from the vertex to the fragment stage.

@@ -19,8 +19,8 @@ pub mod uber;
 pub use evaluation::{
     AlphaMapRead, AmbientTerm, ArgumentRef, BackEvaluation, BackSources, ClipTransform,
     DynamicLights, Evaluation, ExponentSource, LightColorRefs, LightEvaluation, LightSelection,
-    LitEvaluation, NormalMapRead, ShadeInput, Source, SpecularEvaluation, SpotCone, StageWiring,
-    TextureRead, VertexValue, View,
+    LitEvaluation, ModulatedWiring, NormalMapRead, ShadeInput, Source, SpecularEvaluation,
+    SpotCone, StageWiring, TextureRead, VertexValue, View,
 };
 pub use fields::{CameraField, Field, LightField, LightRecordField, LightsField, MaterialField};
 pub use handles::{BindingRef, InputRef, MemberRef, VaryingRef};
@@ -87,7 +87,7 @@ pub enum Coefficient {
 }
 
 /// Which texture binding a textured coefficient reads.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum TextureSlot {
     /// kd's texture.
     Diffuse,
@@ -287,6 +287,22 @@ pub struct Equation {
     pub normal_map: Option<SurfaceMap>,
 }
 
+/// A part of a per-vertex (flat or Gouraud) shader's colour that a colour texture
+/// multiplies per fragment, as OpenGL's `GL_MODULATE` applies a texture: the vertex stage
+/// sums the terms whose coefficient is that texture times a colour, the texel taken as
+/// white, and the fragment stage multiplies the interpolated sum by the texel at its UV.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct ModulatedPart {
+    /// The texture: a colour slot (diffuse, ambient, emissive or specular).
+    pub slot: TextureSlot,
+    /// How it is sampled (one file read by two coefficients with two addressings is two
+    /// parts).
+    pub addressing: Addressing,
+    /// Whether it sums the specular terms (separate specular, which sums them apart)
+    /// rather than the others.
+    pub specular: bool,
+}
+
 /// A map the per-pixel normal is read from.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SurfaceMap {
@@ -447,6 +463,52 @@ impl Equation {
     /// Whether each light reflects its own ambient colour (ka · ambient_l).
     pub fn has_light_ambient(&self) -> bool {
         self.light_colors == LightColorForm::Separate && self.any_ambient()
+    }
+
+    /// The parts of a per-vertex shader's colour that a colour texture multiplies per
+    /// fragment, in order (the plain part, the terms no texture multiplies, is the
+    /// `color` varying's); none for a shader evaluated per fragment.
+    pub fn modulated_parts(&self) -> Vec<ModulatedPart> {
+        if self.stage != Stage::Vertex {
+            return Vec::new();
+        }
+        let back = self.back().copied();
+        let others = [
+            self.emissive,
+            self.ambient,
+            self.diffuse,
+            back.and_then(|b| b.emissive),
+            back.and_then(|b| b.ambient),
+            back.and_then(|b| b.diffuse),
+        ]
+        .map(|c| (c, false));
+        let specular = [
+            self.specular.map(|s| s.coefficient),
+            back.and_then(|b| b.specular).map(|s| s.coefficient),
+        ]
+        .map(|c| (c, self.separate_specular));
+        let mut parts: Vec<ModulatedPart> = others
+            .into_iter()
+            .chain(specular)
+            .filter_map(|(c, specular)| match c {
+                Some(Coefficient::Texture(slot, addressing, _)) => Some(ModulatedPart {
+                    slot,
+                    addressing,
+                    specular,
+                }),
+                _ => None,
+            })
+            .collect();
+        parts.sort_by_key(|p| (p.specular, p.slot, p.addressing != Addressing::Repeat));
+        parts.dedup();
+        parts
+    }
+
+    /// Whether a per-vertex shader's fragment stage samples a texture (an opacity map, a
+    /// modulated part), so that its vertex stage passes the UV on.
+    pub fn passes_uv_on(&self) -> bool {
+        self.stage == Stage::Vertex
+            && (self.alpha_map().is_some() || !self.modulated_parts().is_empty())
     }
 
     /// Every coefficient the shader evaluates, on either side.
@@ -659,12 +721,10 @@ fn alpha(shader: &Shader) -> Option<Alpha> {
         (Some(m), true) => m.alpha as f32,
         _ => front,
     };
-    // A per-vertex model has no UV in its fragment stage: its map is not drawn.
     let map = shader
         .material
         .as_ref()
         .and_then(|m| m.alpha_map.as_ref())
-        .filter(|_| matches!(shader.model, Model::Phong | Model::Blinn | Model::Unlit))
         .map(|a| AlphaMapTerm {
             addressing: a.map.addressing,
             channel: a.channel,

@@ -45,8 +45,9 @@ pub struct UberHandles {
     pub inputs: [InputRef; 4],
     /// The flat colour, smooth colour, world position, world normal, vertex colour and UV
     /// varyings, then the flat and smooth back-face colours, then the smooth specular sums
-    /// (front, back) where they are interpolated apart.
-    pub varyings: [VaryingRef; 10],
+    /// (front, back) where they are interpolated apart, then Gouraud's modulated parts
+    /// (smooth): the diffuse map's (front, back) and the ambient map's (front, back).
+    pub varyings: [VaryingRef; 14],
     /// `view_proj`, `model`, `normal_matrix`, `eye_position`, `view_direction`.
     pub camera: [MemberRef; 5],
     /// The scene's ambient colour.
@@ -158,12 +159,44 @@ pub fn viewer_flag(viewer: Viewer) -> f32 {
     }
 }
 
-/// The value of a `<coefficient>_source` flag.
+/// The value of a `<coefficient>_source` flag: 0 constant, 1 the vertex colour, 2 a
+/// texture.
 pub fn source_flag(c: &Coefficient) -> f32 {
     match c {
         Coefficient::Constant(_) => 0.0,
         Coefficient::VertexColor(_) => 1.0,
         Coefficient::Texture { .. } => 2.0,
+    }
+}
+
+/// The value of `material`'s `ambient_source` flag: [`source_flag`], or 3 where ka is
+/// kd's map (the same file, sampled alike), whose per-vertex terms then sum into one
+/// modulated part, as the specialised shaders sum them.
+pub fn ambient_source_flag(material: &phongc_check::Material) -> f32 {
+    match (&material.ambient, &material.diffuse) {
+        (
+            Coefficient::Texture {
+                path, addressing, ..
+            },
+            Coefficient::Texture {
+                path: diffuse_path,
+                addressing: diffuse_addressing,
+                ..
+            },
+        ) if path == diffuse_path && addressing == diffuse_addressing => 3.0,
+        (ambient, _) => source_flag(ambient),
+    }
+}
+
+/// A Gouraud modulated part's varying, for the uber-shader's repeating maps.
+fn modulated(slot: TextureSlot, back: bool) -> VaryingValue {
+    VaryingValue::Modulated {
+        part: crate::ModulatedPart {
+            slot,
+            addressing: crate::Addressing::Repeat,
+            specular: false,
+        },
+        back,
     }
 }
 
@@ -195,6 +228,10 @@ pub fn uber_plan_with(storage: RecordStorage) -> UberPlan {
         (VaryingValue::SmoothBackColor, smooth),
         (VaryingValue::SpecularColor, smooth),
         (VaryingValue::BackSpecularColor, smooth),
+        (modulated(TextureSlot::Diffuse, false), smooth),
+        (modulated(TextureSlot::Diffuse, true), smooth),
+        (modulated(TextureSlot::Ambient, false), smooth),
+        (modulated(TextureSlot::Ambient, true), smooth),
     ]
     .map(|(value, interpolation)| b.varying(value, interpolation));
     let camera = [

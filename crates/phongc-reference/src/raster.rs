@@ -10,7 +10,7 @@ use crate::sampling::{
     Chain, Footprint, Pick, Textures, lod_candidates, sample_at_lod, sample_mipmapped, texel_alpha,
 };
 use glam::{DMat3, DMat4, DVec2, DVec3};
-use phongc_check::{Model, Object, Scene};
+use phongc_check::{Coefficient, Material, Model, Object, Scene};
 use phongc_scene::{
     CameraMatrices, Encoding, MeshData, TextureError, camera_matrices, normal_matrix, object_mesh,
 };
@@ -214,6 +214,8 @@ pub fn render(scene: &Scene, width: u32, height: u32) -> Result<Frame, RenderErr
                             texel_alpha(chain, uv, map.map.addressing, &footprint, pick)
                         }
                         phongc_check::AlphaChannel::Red => texel.x,
+                        phongc_check::AlphaChannel::Green => texel.y,
+                        phongc_check::AlphaChannel::Blue => texel.z,
                     }
                 }
             };
@@ -323,7 +325,8 @@ fn shade_with(
             })
         })
         .collect();
-    let lit = vertex_colours(scene, geometry, coverage, &env);
+    let modulation: Vec<Vec<ModulationKey>> = scene.objects.iter().map(modulation_keys).collect();
+    let lit = vertex_colours(scene, geometry, coverage, &env, &modulation);
     let background = DVec3::from(scene.background);
     let (color, lod_undecided) = (0..coverage.object.len())
         .into_par_iter()
@@ -341,20 +344,54 @@ fn shade_with(
             let w = coverage.weights[p];
             let face = Face::of(coverage.back_facing[p]);
             match o.model {
-                Model::Flat => {
-                    let [primary, secondary] = lit[face.index()][object as usize][tri[0]];
-                    ((primary + secondary).min(DVec3::ONE), false)
-                }
-                Model::Gouraud => {
-                    // Each vertex's colours are in [0, 1], but the weights of a pixel that
-                    // coverage puts in a sliver may not be: SPEC §2 clamps the output. With
-                    // separate specular the two sums are interpolated and clamped apart.
+                Model::Flat | Model::Gouraud => {
                     let l = &lit[face.index()][object as usize];
-                    let part = |k: usize| {
-                        (w.x * l[tri[0]][k] + w.y * l[tri[1]][k] + w.z * l[tri[2]][k])
-                            .clamp(DVec3::ZERO, DVec3::ONE)
+                    // Flat: the provoking vertex's sums. Gouraud: each vertex's sums are
+                    // in [0, 1], but the weights of a pixel that coverage puts in a sliver
+                    // may not be: SPEC §2 clamps the output. Each part (with separate
+                    // specular, its two sums) is interpolated and clamped apart.
+                    let sums = |key: usize| -> DVec3 {
+                        let [a, b] = match o.model {
+                            Model::Flat => l[tri[0]][key],
+                            _ => [0, 1].map(|k| {
+                                (w.x * l[tri[0]][key][k]
+                                    + w.y * l[tri[1]][key][k]
+                                    + w.z * l[tri[2]][key][k])
+                                    .clamp(DVec3::ZERO, DVec3::ONE)
+                            }),
+                        };
+                        a + b
                     };
-                    ((part(0) + part(1)).min(DVec3::ONE), false)
+                    // Each modulated part times its texture's texel at the pixel, at the
+                    // level of detail the pixel's quad gives (GL_MODULATE).
+                    let keys = &modulation[object as usize];
+                    let footprint = (keys.len() > 1).then(|| g.uv_at(coverage, p));
+                    let color = |pick: Pick| {
+                        let mut sum = DVec3::ZERO;
+                        for (key, texture) in keys.iter().enumerate() {
+                            let factor = match (texture, &footprint) {
+                                (Some((path, addressing)), Some((uv, footprint))) => textures
+                                    .get(path, Encoding::Srgb)
+                                    .map_or(DVec3::ZERO, |chain| {
+                                        sample_mipmapped(
+                                            chain,
+                                            *uv,
+                                            *addressing,
+                                            Some(footprint),
+                                            pick,
+                                        )
+                                    }),
+                                _ => DVec3::ONE,
+                            };
+                            sum += factor * sums(key);
+                        }
+                        sum.min(DVec3::ONE)
+                    };
+                    let undecided = keys.len() > 1 && {
+                        let (low, high) = (color(Pick::Lowest), color(Pick::Highest));
+                        (high - low).abs().max_element() > LOD_DECIDED
+                    };
+                    (color(Pick::Middle), undecided)
                 }
                 Model::Phong | Model::Blinn | Model::Unlit => {
                     let mix3 = |a: &[[f32; 3]]| {
@@ -508,17 +545,69 @@ fn back_of(point: &SurfacePoint) -> SurfacePoint {
     }
 }
 
-/// What the vertex stage passes on for `object`'s `face` at `point`: the colour and
-/// nothing, or with separate specular the colour without the specular sum and that sum.
+/// A part of a flat or Gouraud object's colour: the terms a colour texture (a file, as
+/// sampled) multiplies per fragment, or (`None`) the terms no texture multiplies.
+type ModulationKey = Option<(Arc<std::path::Path>, phongc_check::Addressing)>;
+
+/// The parts a flat or Gouraud `object`'s colour is summed in: the plain part first, then
+/// one per colour texture of its materials (OpenGL's `GL_MODULATE` applies a texture per
+/// fragment to a colour lit per vertex; SPEC §2's per-vertex models do so for each
+/// texture a coefficient is). Every other model's colour is one part.
+fn modulation_keys(object: &Object) -> Vec<ModulationKey> {
+    let mut keys: Vec<ModulationKey> = vec![None];
+    if matches!(object.model, Model::Flat | Model::Gouraud) {
+        for m in object.materials() {
+            for c in [&m.emissive, &m.ambient, &m.diffuse, &m.specular] {
+                if let Coefficient::Texture {
+                    path, addressing, ..
+                } = c
+                {
+                    let key = Some((path.clone(), *addressing));
+                    if !keys.contains(&key) {
+                        keys.push(key);
+                    }
+                }
+            }
+        }
+    }
+    keys
+}
+
+/// `material` with only the coefficients of part `key`: those that are its texture times
+/// a colour become that colour (the texel is applied per fragment), those of other parts
+/// zero.
+fn part_of(material: &Material, key: &ModulationKey) -> Material {
+    let keep = |c: &Coefficient| match (c, key) {
+        (
+            Coefficient::Texture {
+                path,
+                scale,
+                addressing,
+            },
+            Some((p, a)),
+        ) if path == p && addressing == a => Coefficient::Constant(*scale),
+        (Coefficient::Texture { .. }, _) | (_, Some(_)) => Coefficient::Constant([0.0; 3]),
+        (c, None) => c.clone(),
+    };
+    Material {
+        emissive: keep(&material.emissive),
+        ambient: keep(&material.ambient),
+        diffuse: keep(&material.diffuse),
+        specular: keep(&material.specular),
+        ..material.clone()
+    }
+}
+
+/// What the vertex stage passes on for `object`'s `face` at `point`, per part of `keys`:
+/// the colour and nothing, or with separate specular the colour without the specular sum
+/// and that sum.
 fn vertex_parts(
     object: &Object,
     face: Face,
     env: &Environment<'_>,
     point: &SurfacePoint,
-) -> [DVec3; 2] {
-    if !object.separate_specular {
-        return [shade_face(object, face, env, point), DVec3::ZERO];
-    }
+    keys: &[ModulationKey],
+) -> Vec<[DVec3; 2]> {
     let (material, point) = match face {
         Face::Front => (&object.material, *point),
         Face::Back => (
@@ -526,14 +615,20 @@ fn vertex_parts(
             back_of(point),
         ),
     };
-    shade_parts(
-        material,
-        object.model,
-        object.specular,
-        object.power,
-        env,
-        &point,
-    )
+    keys.iter()
+        .map(|key| {
+            let material = part_of(material, key);
+            let (model, form, power) = (object.model, object.specular, object.power);
+            if object.separate_specular {
+                shade_parts(&material, model, form, power, env, &point)
+            } else {
+                [
+                    shade(&material, model, form, power, env, &point),
+                    DVec3::ZERO,
+                ]
+            }
+        })
+        .collect()
 }
 
 fn environment<'a>(
@@ -561,7 +656,8 @@ fn vertex_colours(
     geometry: &SceneGeometry,
     coverage: &Coverage,
     env: &Environment<'_>,
-) -> [Vec<Vec<[DVec3; 2]>>; 2] {
+    modulation: &[Vec<ModulationKey>],
+) -> [Vec<Vec<Vec<[DVec3; 2]>>>; 2] {
     [Face::Front, Face::Back].map(|face| {
         let mut needed: Vec<Vec<bool>> = scene
             .objects
@@ -597,13 +693,14 @@ fn vertex_colours(
         needed
             .iter()
             .zip(scene.objects.iter().zip(&geometry.objects))
-            .map(|(marks, (o, g))| {
+            .zip(modulation)
+            .map(|((marks, (o, g)), keys)| {
                 marks
                     .par_iter()
                     .enumerate()
                     .map(|(i, &needed)| {
                         if !needed {
-                            return [DVec3::ZERO; 2];
+                            return vec![[DVec3::ZERO; 2]; keys.len()];
                         }
                         let mesh = &g.mesh;
                         vertex_parts(
@@ -619,6 +716,7 @@ fn vertex_colours(
                                 uv: glam::Vec2::from(mesh.uvs[i]).as_dvec2(),
                                 footprint: None,
                             },
+                            keys,
                         )
                     })
                     .collect()

@@ -152,6 +152,18 @@ fn main() {
             channel: phongc::program::AlphaChannel::Alpha,
         });
     }
+    // Gouraud: the colour map applied per fragment to the parts lit per vertex
+    // (GL_MODULATE), against the same without it; and with an opacity map read per
+    // fragment too.
+    let gouraud = |scene: &phongc::program::Scene| {
+        let mut scene = scene.clone();
+        for object in &mut scene.objects {
+            object.model = phongc::program::Model::Gouraud;
+        }
+        scene
+    };
+    let (textured_gouraud, plain_gouraud, alpha_mapped_gouraud) =
+        (gouraud(&textured), gouraud(&plain), gouraud(&alpha_mapped));
     let parts = program
         .scene("cornell_mtl_phong")
         .expect("the scene")
@@ -195,6 +207,16 @@ fn main() {
             "fuze with its colour map and a shininess map / colour map only",
             &shininess_mapped,
             &textured,
+        ),
+        (
+            "fuze Gouraud with its colour map (per fragment) / without",
+            &textured_gouraud,
+            &plain_gouraud,
+        ),
+        (
+            "fuze Gouraud with its colour map and an opacity map / colour map only",
+            &alpha_mapped_gouraud,
+            &textured_gouraud,
         ),
         ("Cornell box part by part / in one material", &parts, &whole),
     ] {

@@ -35,10 +35,11 @@ pub enum RenderError {
     Reference(#[from] phongc_reference::RenderError),
     /// The uber-shader cannot draw the object: its ke or ks is a texture or the vertex
     /// colour, which the uber-shader's material uniform cannot hold, a map of it clamps
-    /// to its edge (the uber-shader's one sampler repeats), or it has a normal, bump,
-    /// shininess or opacity map.
+    /// to its edge (the uber-shader's one sampler repeats), it has a normal, bump,
+    /// shininess or opacity map, or it is flat-shaded with a map (the uber-shader applies
+    /// a map per fragment to Gouraud's interpolated colours only).
     #[error(
-        "the uber-shader cannot draw object `{0}`: its emissive or specular coefficient is a texture or the vertex colour, a map clamps to its edge, or it has a normal, bump, shininess or opacity map (the uber-shader has repeating ka and kd maps only)"
+        "the uber-shader cannot draw object `{0}`: its emissive or specular coefficient is a texture or the vertex colour, a map clamps to its edge, it has a normal, bump, shininess or opacity map, or it is flat-shaded with a map (the uber-shader has repeating ka and kd maps, and no flat-interpolated parts for them)"
     )]
     UberUnsupported(String),
 }
@@ -135,13 +136,16 @@ pub fn uber_renderer<'g, F: TargetFormat>(
             }
         )
     };
+    let texture = |c: &Coefficient| matches!(c, Coefficient::Texture { .. });
     for object in &scene.objects {
+        let flat = object.model == phongc::program::Model::Flat;
         if object.materials().any(|m| {
             m.data_maps().next().is_some()
                 || !constant(&m.emissive)
                 || !constant(&m.specular)
                 || clamps(&m.ambient)
                 || clamps(&m.diffuse)
+                || (flat && (texture(&m.ambient) || texture(&m.diffuse)))
         }) {
             return Err(RenderError::UberUnsupported(object.name.clone()));
         }

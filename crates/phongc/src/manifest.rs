@@ -86,7 +86,7 @@ struct AlphaRecord {
     front: f32,
     back: f32,
     /// With an opacity map (`alpha_texture`): the channel each face's alpha is
-    /// multiplied by, `"alpha"` or `"red"`.
+    /// multiplied by: `"alpha"`, `"red"`, `"green"` or `"blue"`.
     #[serde(skip_serializing_if = "Option::is_none")]
     map_channel: Option<&'static str>,
 }
@@ -293,10 +293,7 @@ pub(crate) fn entry(
         alpha: shader.plan.equation.alpha.map(|a| AlphaRecord {
             front: a.front,
             back: a.back,
-            map_channel: a.map.map(|m| match m.channel {
-                phongc_plan::AlphaChannel::Alpha => "alpha",
-                phongc_plan::AlphaChannel::Red => "red",
-            }),
+            map_channel: a.map.map(|m| m.channel.keyword()),
         }),
         provoking_vertex: (shader.plan.equation.color_interpolation
             == phongc_plan::VaryingInterpolation::Flat)

@@ -78,6 +78,9 @@ fn options_are_split_off_file_names_before_and_after_them() {
     assert_eq!(maps[3].options.ignored, ["-t", "-mm"]);
     assert_eq!(maps[4].options.bump_multiplier, Some(2.0));
     assert_eq!(maps[5].options.bump_multiplier, Some(1.5));
+    assert_eq!(maps[5].options.channel, Some(MapChannel::Red));
+    assert!(maps[5].options.ignored.is_empty());
+    assert_eq!(maps[4].options.channel, None);
     assert_eq!(maps[5].kind, MapKind::Bump);
     assert_eq!(maps[6].kind, MapKind::Normal);
     assert_eq!(maps[6].options.ignored, ["-type", "-blendu"]);

@@ -134,11 +134,46 @@ impl Walk<'_> {
                 color,
                 back_color,
                 specular_color,
+                modulated,
+                uv,
             } => {
                 assert_eq!(
                     specular_color.is_some(),
                     self.plan.equation.separate_specular
                 );
+                // The UV is passed on exactly where the fragment stage reads an opacity map
+                // or a modulated part's texture.
+                assert_eq!(uv.is_some(), e.alpha_map.is_some() || !modulated.is_empty());
+                assert_eq!(
+                    modulated.iter().map(|m| m.part).collect::<Vec<_>>(),
+                    self.plan.equation.modulated_parts()
+                );
+                for m in modulated {
+                    let back = m.back_color.is_some();
+                    assert_eq!(back, e.two_sided.is_some());
+                    self.varying(
+                        m.color,
+                        VaryingValue::Modulated {
+                            part: m.part,
+                            back: false,
+                        },
+                    );
+                    if let Some(b) = m.back_color {
+                        self.varying(
+                            b,
+                            VaryingValue::Modulated {
+                                part: m.part,
+                                back: true,
+                            },
+                        );
+                    }
+                    self.binding(m.texture.texture, BindingKind::Texture(m.part.slot));
+                    self.reads.bindings.insert(m.texture.sampler.index());
+                    self.argument(m.texture.uv, ShadeInput::Uv);
+                }
+                if let Some(uv) = uv {
+                    self.varying(*uv, VaryingValue::Uv);
+                }
                 if let Some((front, back)) = specular_color {
                     self.varying(*front, VaryingValue::SpecularColor);
                     assert_eq!(back.is_some(), e.two_sided.is_some());
@@ -196,6 +231,11 @@ impl Walk<'_> {
         }
         if let Some(lit) = &e.lit {
             self.lit(lit, back);
+        }
+        if let Some(map) = e.alpha_map {
+            self.binding(map.read.texture, BindingKind::Texture(TextureSlot::Alpha));
+            self.reads.bindings.insert(map.read.sampler.index());
+            self.argument(map.read.uv, ShadeInput::Uv);
         }
     }
 
@@ -406,12 +446,24 @@ fn materials() -> Vec<Option<Material>> {
                 (coefficient(2, [0.5; 3]), 32.0),
                 (coefficient(4, [0.5; 3]), 32.0),
             ] {
-                for emissive in [
+                for (e, emissive) in [
                     coefficient(0, [0.0; 3]),
                     coefficient(0, [0.1; 3]),
                     coefficient(1, [0.1; 3]),
                     coefficient(4, [0.1; 3]),
-                ] {
+                ]
+                .into_iter()
+                .enumerate()
+                {
+                    // An opacity map on some, of each channel: every model reads it per
+                    // fragment.
+                    let alpha_map = (e % 2 == 1).then(|| phongc_check::AlphaMap {
+                        map: phongc_check::DataMap {
+                            path: Path::new("d.png").into(),
+                            addressing: Addressing::Repeat,
+                        },
+                        channel: phongc_check::AlphaChannel::ALL[(ambient + diffuse) % 4],
+                    });
                     materials.push(Some(Material {
                         name: "m".into(),
                         builtin: false,
@@ -424,7 +476,7 @@ fn materials() -> Vec<Option<Material>> {
                         normal_map: None,
                         shininess_map: None,
                         bump_map: None,
-                        alpha_map: None,
+                        alpha_map,
                     }));
                 }
             }
