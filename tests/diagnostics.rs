@@ -679,3 +679,45 @@ fn a_texture_channel_is_for_an_alpha_map_and_named_once() {
         .is_empty()
     );
 }
+
+/// Both faces of a two-sided object draw the front material's normal and opacity maps: a
+/// back material's own is said to have no effect, at `back_material`; the front's own map
+/// named again is not.
+#[test]
+fn a_back_materials_own_maps_have_no_effect() {
+    let materials = "material front { diffuse = rgb(1, 0, 0) }\n\
+         material bumpy : front { normal = normal_map(\"corpus/mtl/fuze uv.jpg\") }\n\
+         material masked : front { alpha = texture(\"corpus/mtl/fuze uv.jpg\", red) }\n";
+    for (back, lost) in [
+        ("bumpy", "normal (or height) map"),
+        ("masked", "opacity map"),
+    ] {
+        let (text, span) = phongc_tests::marked(&format!(
+            "{materials}shader s {{ material = front; model = phong; lights = [point]; two_sided = true; back_material = ⟦{back}⟧ }}"
+        ));
+        let found = diagnostics(&text);
+        assert!(
+            found.len() == 1
+                && found[0].code == Code::NoEffect
+                && found[0].primary.span.range() == span
+                && found[0].message.contains(lost),
+            "{back}: {found:#?}"
+        );
+    }
+    // The same on a scene object, and not where the back's map is the front's.
+    let found = diagnostics(&format!(
+        "{materials}scene x {{ object o {{ mesh = sphere(16, 8); material = front; two_sided = true; back_material = bumpy }} }}"
+    ));
+    assert!(
+        found
+            .iter()
+            .any(|d| d.code == Code::NoEffect && d.message.contains("back material")),
+        "{found:#?}"
+    );
+    assert!(
+        diagnostics(&format!(
+            "{materials}shader s {{ material = bumpy; model = phong; lights = [point]; two_sided = true; back_material = bumpy }}"
+        ))
+        .is_empty()
+    );
+}

@@ -89,6 +89,57 @@ pub(crate) fn check(
     })
 }
 
+/// A W0002 at `back_material` for each map of `back` that its faces do not draw: both
+/// faces take the front material's normal (or height) map and opacity map, so a back
+/// material's own is lost unless it is the front's.
+pub(crate) fn unused_back_maps(
+    props: &Props<'_>,
+    diagnostics: &mut Vec<Diagnostic>,
+    front: &Material,
+    back: &Material,
+) {
+    let Some(p) = props.property("back_material") else {
+        return;
+    };
+    type Map<'a, T> = Option<(&'a std::path::Path, crate::program::Addressing, T)>;
+    fn surface(m: &Material) -> Map<'_, Option<f64>> {
+        let normal = m
+            .normal_map
+            .as_ref()
+            .map(|n| (&*n.path, n.addressing, None));
+        normal.or(m
+            .bump_map
+            .as_ref()
+            .map(|b| (&*b.map.path, b.map.addressing, Some(b.scale))))
+    }
+    fn opacity(m: &Material) -> Map<'_, crate::program::AlphaChannel> {
+        let map = m.alpha_map.as_ref();
+        map.map(|a| (&*a.map.path, a.map.addressing, a.channel))
+    }
+    let mut lost = Vec::new();
+    if surface(back).is_some() && surface(back) != surface(front) {
+        lost.push("normal (or height) map");
+    }
+    if opacity(back).is_some() && opacity(back) != opacity(front) {
+        lost.push("opacity map");
+    }
+    if lost.is_empty() {
+        return;
+    }
+    diagnostics.push(
+        Diagnostic::new(
+            Code::NoEffect,
+            format!(
+                "the back material's {} has no effect: both faces take the front material's",
+                lost.join(" and ")
+            ),
+            p.value.span,
+            "its map is not drawn",
+        )
+        .with_help("give the front material the map, which both faces then draw"),
+    );
+}
+
 /// `separate_specular` of a block of `model` (`None` for `model = auto`, decided later):
 /// it changes only Gouraud shading, where the two sums are clamped and interpolated apart;
 /// per pixel, and at flat's one vertex, clamping each and then their sum is clamping the
