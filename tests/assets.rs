@@ -797,3 +797,56 @@ fn the_language_names_a_clamping_texture() {
         compilation.render_diagnostics()
     );
 }
+
+/// Confined to a directory (`phongc serve`), a map outside it is an E0021 and is never
+/// opened, not even to tell a normal map given as `map_Bump` from a height map, or a
+/// `map_d`'s alpha from a grey mask: here each outside file is a named pipe, whose opening
+/// would block the check forever.
+#[test]
+fn a_confined_check_opens_no_map_outside_its_root() {
+    let dir = tempfile::tempdir().unwrap();
+    let root = dir.path().join("served");
+    std::fs::create_dir(&root).unwrap();
+    let pipe = dir.path().join("pipe.png");
+    let made = std::process::Command::new("mkfifo")
+        .arg(&pipe)
+        .status()
+        .expect("mkfifo runs");
+    assert!(made.success());
+    std::fs::write(root.join("model.obj"), TWO_PARTS).unwrap();
+    let root = root.canonicalize().unwrap();
+    for map in ["map_Bump ../pipe.png", "d 0.5\nmap_d ../pipe.png"] {
+        std::fs::write(
+            root.join("lib.mtl"),
+            format!("newmtl red\nKd 1 0 0\n{map}\nnewmtl blue\nKd 0 0 1\n"),
+        )
+        .unwrap();
+        let options = phongc::CompileOptions {
+            root: Some(root.clone()),
+            ..Default::default()
+        };
+        let (done, finished) = std::sync::mpsc::channel();
+        let dir = root.clone();
+        std::thread::spawn(move || {
+            let compilation = phongc::compile_with(
+                vec![phongc::Source {
+                    name: "s.phong".into(),
+                    text: "scene s { object o { mesh = \"model.obj\"; material = mtl } }\n".into(),
+                    dir,
+                }],
+                &options,
+            );
+            let _ = done.send(compilation.diagnostics);
+        });
+        let diagnostics = finished
+            .recv_timeout(std::time::Duration::from_secs(60))
+            .unwrap_or_else(|_| panic!("`{map}`: the check opened the pipe outside its root"));
+        let codes: Vec<&str> = diagnostics.iter().map(|d| d.code.as_str()).collect();
+        assert_eq!(codes, ["E0021"], "`{map}`: {diagnostics:#?}");
+        assert!(
+            diagnostics[0]
+                .message
+                .contains("outside the served directory")
+        );
+    }
+}

@@ -17,10 +17,37 @@ use std::sync::Arc;
 const DEFAULT_AMBIENT: Rgb = [0.2; 3];
 const DEFAULT_DIFFUSE: Rgb = [0.8; 3];
 
-/// The material libraries a program names, each read once.
+/// The material libraries a program names, each read once, and what their maps' images
+/// say about themselves, each decoded once however many materials name it.
 #[derive(Default)]
 pub(crate) struct MtlLibraries {
     read: HashMap<PathBuf, Result<Arc<MtlFile>, MtlError>>,
+    images: Images,
+}
+
+/// What a map's decoded image tells apart: a normal map given as a bump map, and a
+/// `map_d` with transparency (its alpha) from a grey mask (its red). `None`: it does not
+/// decode (reported where the map is checked).
+#[derive(Default)]
+struct Images(HashMap<PathBuf, Option<ImageFacts>>);
+
+#[derive(Clone, Copy)]
+struct ImageFacts {
+    normal_map: bool,
+    transparent: bool,
+}
+
+impl Images {
+    fn facts(&mut self, path: &Path) -> Option<ImageFacts> {
+        *self.0.entry(path.to_path_buf()).or_insert_with(|| {
+            phongc_mesh::texture::load_texture(path)
+                .ok()
+                .map(|t| ImageFacts {
+                    normal_map: phongc_mesh::texture::looks_like_normal_map(&t),
+                    transparent: t.texels.iter().any(|t| t[3] < 255),
+                })
+        })
+    }
 }
 
 /// Where `material = mtl` is written: the mesh's string and the `mtl` keyword.
@@ -152,7 +179,7 @@ pub(crate) fn parts(
                     Lookup::Found(own) if !own.builtin => {
                         (own.clone(), matches!(m.illum, Some((0, _))))
                     }
-                    _ => convert(eval, site, path, m, root)?,
+                    _ => convert(eval, site, (path, m), root, &mut libraries.images)?,
                 },
                 None => {
                     ok = false;
@@ -373,9 +400,9 @@ fn uv_transform(m: &MtlMaterial) -> Option<UvTransform> {
 fn convert(
     eval: &mut Evaluator<'_>,
     site: Site,
-    library: &Path,
-    m: &MtlMaterial,
+    (library, m): (&Path, &MtlMaterial),
     root: Option<&Path>,
+    images: &mut Images,
 ) -> Option<(Material, bool)> {
     let at = |line: u32| format!("`{}` line {line}", library.display());
     let warn = |eval: &mut Evaluator<'_>, message: String| {
@@ -467,9 +494,12 @@ fn convert(
     for map in &m.maps {
         // A normal map given as a bump map (Blender writes them so) is read as one, and
         // said to be: a `.phong` material of the part's name overrides it.
-        let bump_as_normal = map.kind == MapKind::Bump
-            && phongc_mesh::texture::load_texture(&join(dir, &map.file))
-                .is_ok_and(|t| phongc_mesh::texture::looks_like_normal_map(&t));
+        // (A file outside the root is not opened: it is refused below.)
+        let bump_as_normal = map.kind == MapKind::Bump && {
+            let path = join(dir, &map.file);
+            crate::confine::refuse(root, &path, site.mesh).is_none()
+                && images.facts(&path).is_some_and(|f| f.normal_map)
+        };
         let target = match map.kind {
             MapKind::Diffuse => Some((Slot::Diffuse, kd)),
             MapKind::Ambient => Some((Slot::Ambient, ka)),
@@ -541,12 +571,12 @@ fn convert(
             );
         }
         let path = join(dir, &map.file);
-        escape_warning(eval, site, dir, &path, &at(map.line));
         if let Some(d) = crate::confine::refuse(root, &path, site.mesh) {
             ok = false;
             eval.diagnostics.push(d);
             continue;
         }
+        escape_warning(eval, site, dir, &path, &at(map.line));
         let problem = if path.is_file() {
             phongc_mesh::texture::texture_size(&path)
                 .err()
@@ -609,8 +639,7 @@ fn convert(
                     .channel
                     .and_then(|c| alpha_channel(c, slot))
                     .unwrap_or_else(|| {
-                        let transparent = phongc_mesh::texture::load_texture(&path)
-                            .is_ok_and(|t| t.texels.iter().any(|t| t[3] < 255));
+                        let transparent = images.facts(&path).is_some_and(|f| f.transparent);
                         if transparent {
                             crate::program::AlphaChannel::Alpha
                         } else {
@@ -760,9 +789,10 @@ pub fn import_mtl(path: &Path) -> Result<Imported, MtlError> {
             .push(not_applied(site, format!("{warning}")));
     }
     let mut taken = HashSet::new();
+    let mut images = Images::default();
     for m in &file.materials {
         let name = unique_name(&m.name, &mut taken);
-        let Some((material, unlit)) = convert(&mut eval, site, path, m, None) else {
+        let Some((material, unlit)) = convert(&mut eval, site, (path, m), None, &mut images) else {
             text.push_str(&format!(
                 "\n// `{}`: not imported (a map file cannot be used)\n",
                 m.name
