@@ -850,3 +850,76 @@ fn a_confined_check_opens_no_map_outside_its_root() {
         );
     }
 }
+
+/// An artist's tangent-space normal map given as `map_Bump`, as Blender and LearnOpenGL's
+/// models give theirs: tinyrenderer's head (its OBJ with an `mtllib` line put first, and
+/// a library written here that names its real maps as an exporter would) is told to have
+/// a normal map, said so in a W0005, and draws exactly what the same maps named in the
+/// language draw.
+#[test]
+fn a_real_normal_map_under_map_bump_is_read_as_one() {
+    let gpu = gpu();
+    let corpus = repo_root().join("tests/corpus/tinyrenderer");
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    for file in [
+        "african_head.obj",
+        "african_head_diffuse.tga",
+        "african_head_nm_tangent.tga",
+        "african_head_spec.tga",
+    ] {
+        std::fs::copy(corpus.join(file), d.join(file)).unwrap();
+    }
+    let obj = std::fs::read_to_string(corpus.join("african_head.obj")).unwrap();
+    std::fs::write(
+        d.join("head.obj"),
+        format!("mtllib head.mtl\nusemtl head\n{obj}"),
+    )
+    .unwrap();
+    std::fs::write(
+        d.join("head.mtl"),
+        "newmtl head\nKa 0.2 0.2 0.2\nKd 1 1 1\nKs 0.5 0.5 0.5\nNs 128\nillum 2\n\
+         map_Ka african_head_diffuse.tga\nmap_Kd african_head_diffuse.tga\n\
+         map_Ns african_head_spec.tga\nmap_Bump -bm 1 african_head_nm_tangent.tga\n",
+    )
+    .unwrap();
+    let stage = "ambient = rgb(0.2, 0.2, 0.2)\n\
+        camera { eye = (0.6, 0.4, 3); target = (0, 0, 0); fov = 40 }\n\
+        light sun  { direction = (-1, -1.5, -1); color = rgb(0.9, 0.9, 0.9) }\n\
+        light lamp { position = (1.5, 2.5, 3); color = rgb(0.8, 0.75, 0.7); attenuation = (1, 0.05, 0) }";
+    let program = format!(
+        "material named : white_plastic {{\n\
+             ambient = 0.2 * texture(\"african_head_diffuse.tga\"); diffuse = texture(\"african_head_diffuse.tga\")\n\
+             specular = rgb(0.5, 0.5, 0.5); shininess = 128 * texture(\"african_head_spec.tga\")\n\
+             normal = normal_map(\"african_head_nm_tangent.tga\") }}\n\
+         scene from_mtl {{ {stage}\n object head {{ mesh = \"head.obj\"; material = mtl; model = phong; scale = 0.9 }} }}\n\
+         scene named {{ {stage}\n object head {{ mesh = \"african_head.obj\"; material = named; model = phong; scale = 0.9 }} }}\n"
+    );
+    let compilation = phongc::compile(vec![phongc::Source {
+        name: "head.phong".into(),
+        text: program.clone(),
+        dir: d.to_path_buf(),
+    }]);
+    assert!(
+        !compilation.has_errors(),
+        "{}",
+        compilation.render_diagnostics()
+    );
+    let says = compilation.diagnostics.iter().filter(|d| {
+        d.code.as_str() == "W0005" && d.message.contains("names a tangent-space normal map")
+    });
+    assert_eq!(says.count(), 1, "{}", compilation.render_diagnostics());
+    let from_mtl = phongc_tests::scene_in(d, program.clone(), "from_mtl");
+    assert!(from_mtl.objects[0].material.normal_map.is_some());
+    let named = phongc_tests::scene_in(d, program, "named");
+    let (a, b) = (
+        phongc_tests::gpu_image(&gpu, &from_mtl, 256),
+        phongc_tests::gpu_image(&gpu, &named, 256),
+    );
+    assert!(
+        a == b,
+        "the MTL's maps draw another image than the language's"
+    );
+    let check = phongc_render::cross_check(&gpu, &from_mtl, 256, 256).expect("renders");
+    assert!(check.failures().is_empty(), "{:?}", check.failures());
+}

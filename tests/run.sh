@@ -55,8 +55,6 @@ done
 rm -rf "$fuzz_corpus"
 
 cargo test --workspace --locked
-# The facade without `model = auto` (what phongc-gpu and phongc-build users without it get).
-cargo test --locked -p phongc --no-default-features --lib
 
 # tint is in no registry: its test is #[ignore]d and run only where tint is installed.
 if command -v tint >/dev/null; then
@@ -64,3 +62,8 @@ if command -v tint >/dev/null; then
 else
   echo "not run: tests/matrix.rs tint_accepts_every_wgsl_file (tint is not on PATH; no registry packages it)"
 fi
+
+# The facade without `model = auto` (what phongc-gpu and phongc-build users without it
+# get). Last: its dependencies build with other features, which a later workspace step
+# would build again.
+cargo test --locked -p phongc --no-default-features --lib
