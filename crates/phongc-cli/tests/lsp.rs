@@ -468,3 +468,35 @@ fn requests_before_initialize_are_refused_and_the_end_of_input_ends_the_server()
     let status = client.child.wait().unwrap();
     assert_eq!(status.code(), Some(1));
 }
+
+/// Hover on a Gouraud object with a colour map says that the map is applied per fragment,
+/// and which part of the colour it multiplies.
+#[test]
+fn hover_says_where_a_per_vertex_shader_applies_its_map() {
+    let (dir, _, _) = workspace();
+    let bands =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shaders/scenes/bands.png");
+    std::fs::copy(&bands, dir.path().join("bands.png")).unwrap();
+    let text = "material banded { diffuse = texture(\"bands.png\") }\n\
+                scene t { light sun { direction = (0, 0, -1) }\n\
+                object bead { mesh = \"tri.obj\"; material = banded; model = gouraud } }\n";
+    let c = dir.path().join("c.phong");
+    std::fs::write(&c, text).unwrap();
+    let c = uri(&c);
+    let mut client = start(dir.path());
+    client.notify(
+        "textDocument/didOpen",
+        json!({ "textDocument": { "uri": c, "languageId": "phong", "version": 1, "text": text } }),
+    );
+    let line = 2;
+    let bead = text.lines().nth(2).unwrap().find("bead").unwrap() as u32;
+    let hover = client
+        .request("textDocument/hover", at(&c, line, bead))
+        .unwrap();
+    let shown = hover["contents"]["value"].as_str().unwrap();
+    assert!(
+        shown.contains("model gouraud")
+            && shown.contains("maps applied per fragment: diffuse_texture_part"),
+        "{shown}"
+    );
+}

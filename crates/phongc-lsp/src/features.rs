@@ -375,9 +375,23 @@ fn shader_hover(shader: &phongc::program::Shader) -> String {
         }
         phongc::program::LightSet::Dynamic => "dynamic".into(),
     };
+    // Lit per vertex, a map is applied per fragment: say which.
+    let parts: Vec<&str> = e
+        .modulated_parts()
+        .into_iter()
+        .map(|part| phongc::plan::VaryingValue::Modulated { part, back: false }.name())
+        .collect();
+    let modulated = if parts.is_empty() {
+        String::new()
+    } else {
+        format!(
+            "\n\nper vertex, maps applied per fragment: {}",
+            parts.join(", ")
+        )
+    };
     format!(
         "**shader {}**\n\nmodel {}, specular {}, power {}, viewer {}, lights {lights}\n\n\
-         keeps: {}\n\nprunes: {}\n\nvariant `{}`",
+         keeps: {}\n\nprunes: {}{modulated}\n\nvariant `{}`",
         shader.name,
         v::model_name(shader.model),
         v::specular_name(shader.specular),
