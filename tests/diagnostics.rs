@@ -36,6 +36,20 @@ fn expect(code: Code, source: &str, help: Option<&str>) {
     }
 }
 
+/// Asserts that `source` (its span marked `⟦…⟧`) gives exactly one diagnostic, of
+/// `code`, at that span, whose message contains `says`.
+fn expect_saying(code: Code, source: &str, says: &str) {
+    let (text, span) = marked(source);
+    let found = diagnostics(&text);
+    assert!(
+        found.len() == 1
+            && found[0].code == code
+            && found[0].primary.span.range() == span
+            && found[0].message.contains(says),
+        "expected one {code:?} saying {says:?} for {text:?}, found {found:#?}"
+    );
+}
+
 macro_rules! code_tests {
     ($( $test:ident: $code:ident, $source:expr, $help:expr; )*) => {
         $( #[test] fn $test() { expect(Code::$code, $source, $help); } )*
@@ -659,16 +673,12 @@ fn a_texture_channel_is_for_an_alpha_map_and_named_once() {
         ("diffuse", "a colour map"),
         ("shininess", "a shininess map"),
     ] {
-        let (text, span) = phongc_tests::marked(&format!(
-            "material m {{ {property} = 8 * texture(\"corpus/mtl/fuze uv.jpg\", ⟦green⟧) }}"
-        ));
-        let found = diagnostics(&text);
-        assert!(
-            found.len() == 1
-                && found[0].code == Code::TypeMismatch
-                && found[0].primary.span.range() == span
-                && found[0].message.starts_with(what),
-            "{property}: {found:#?}"
+        expect_saying(
+            Code::TypeMismatch,
+            &format!(
+                "material m {{ {property} = 8 * texture(\"corpus/mtl/fuze uv.jpg\", ⟦green⟧) }}"
+            ),
+            what,
         );
     }
     // A shininess map reads red, so naming red is allowed; so is any channel for alpha.
@@ -692,16 +702,12 @@ fn a_back_materials_own_maps_have_no_effect() {
         ("bumpy", "normal (or height) map"),
         ("masked", "opacity map"),
     ] {
-        let (text, span) = phongc_tests::marked(&format!(
-            "{materials}shader s {{ material = front; model = phong; lights = [point]; two_sided = true; back_material = ⟦{back}⟧ }}"
-        ));
-        let found = diagnostics(&text);
-        assert!(
-            found.len() == 1
-                && found[0].code == Code::NoEffect
-                && found[0].primary.span.range() == span
-                && found[0].message.contains(lost),
-            "{back}: {found:#?}"
+        expect_saying(
+            Code::NoEffect,
+            &format!(
+                "{materials}shader s {{ material = front; model = phong; lights = [point]; two_sided = true; back_material = ⟦{back}⟧ }}"
+            ),
+            lost,
         );
     }
     // The same on a scene object, and not where the back's map is the front's.
