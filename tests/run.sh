@@ -58,7 +58,8 @@ cargo test --workspace --locked
 
 # tint is in no registry: its test is #[ignore]d and run only where tint is installed.
 if command -v tint >/dev/null; then
-  cargo test --locked -p phongc-tests --test matrix -- --ignored tint
+  # --workspace: the same features as the run above, so nothing is built again.
+  cargo test --workspace --locked --test matrix -- --ignored tint
 else
   echo "not run: tests/matrix.rs tint_accepts_every_wgsl_file (tint is not on PATH; no registry packages it)"
 fi

@@ -301,11 +301,9 @@ pub(crate) fn fragment(
             // GL_MODULATE: each modulated part, clamped and interpolated apart, times its
             // texture's texel at the fragment.
             let uv = uv.map(|uv| read_varying(&mut f, input, uv));
-            // The plan passes the UV on wherever there is a modulated part.
-            for (m, uv) in modulated
-                .iter()
-                .zip(std::iter::repeat_n(uv, modulated.len()).flatten())
-            {
+            for m in modulated {
+                // The plan passes the UV on wherever there is a modulated part.
+                let Some(uv) = uv else { break };
                 let part = face_color(&mut f, m.color, m.back_color);
                 let (texture, sampler) =
                     (cx.binding(m.texture.texture), cx.binding(m.texture.sampler));
