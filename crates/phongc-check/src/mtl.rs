@@ -492,14 +492,14 @@ fn convert(
     };
     let mut ok = true;
     for map in &m.maps {
+        let path = join(dir, &map.file);
+        // Reported below, where the map is applied; a refused file is never opened.
+        let refused = crate::confine::refuse(root, &path, site.mesh);
         // A normal map given as a bump map (Blender writes them so) is read as one, and
         // said to be: a `.phong` material of the part's name overrides it.
-        // (A file outside the root is not opened: it is refused below.)
-        let bump_as_normal = map.kind == MapKind::Bump && {
-            let path = join(dir, &map.file);
-            crate::confine::refuse(root, &path, site.mesh).is_none()
-                && images.facts(&path).is_some_and(|f| f.normal_map)
-        };
+        let bump_as_normal = map.kind == MapKind::Bump
+            && refused.is_none()
+            && images.facts(&path).is_some_and(|f| f.normal_map);
         let target = match map.kind {
             MapKind::Diffuse => Some((Slot::Diffuse, kd)),
             MapKind::Ambient => Some((Slot::Ambient, ka)),
@@ -570,8 +570,7 @@ fn convert(
                 ),
             );
         }
-        let path = join(dir, &map.file);
-        if let Some(d) = crate::confine::refuse(root, &path, site.mesh) {
+        if let Some(d) = refused {
             ok = false;
             eval.diagnostics.push(d);
             continue;

@@ -167,36 +167,35 @@ impl Shade<'_> {
     /// back faces (zero on a side without it). A one-sided shader, or a two-sided one with
     /// one material, takes the front's as it is.
     fn sided(&mut self, front: Option<Source>, back: Option<Source>, name: &str) -> Option<Expr> {
-        let front = self.kept(front, name);
-        let back = self.kept(back, &format!("BACK_{name}"));
+        let (front, back) = (self.kept(front), self.kept(back));
         let (Some(facing), Some(_)) = (self.facing, self.back) else {
-            return front.map(|(c, name)| self.coefficient(c, &name));
+            return front.map(|(c, suffix)| self.coefficient(c, &format!("{name}{suffix}")));
         };
         if front.is_none() && back.is_none() {
             return None;
         }
-        let value = |c: Option<(Source, String)>, s: &mut Self| match c {
-            Some((c, name)) => s.coefficient(c, &name),
+        let value = |c: Option<(Source, &str)>, name: &str, s: &mut Self| match c {
+            Some((c, suffix)) => s.coefficient(c, &format!("{name}{suffix}")),
             None => {
                 let zero = s.f.float(0.0);
                 s.f.splat3(zero)
             }
         };
-        let front = value(front, self);
-        let back = value(back, self);
+        let front = value(front, name, self);
+        let back = value(back, &format!("BACK_{name}"), self);
         Some(self.f.select(facing, front, back))
     }
 
-    /// A coefficient as this function reads it, with its constant's name: a modulated
-    /// part's texture times a colour is the colour alone (`{name}_SCALE`), and a
+    /// A coefficient as this function reads it, with the suffix of its constant's name: a
+    /// modulated part's texture times a colour is the colour alone (`_SCALE`), and a
     /// coefficient of another part is absent.
-    fn kept(&self, c: Option<Source>, name: &str) -> Option<(Source, String)> {
+    fn kept(&self, c: Option<Source>) -> Option<(Source, &'static str)> {
         match (self.factor, c?) {
-            (Factor::Any, c) => Some((c, name.to_string())),
+            (Factor::Any, c) => Some((c, "")),
             (Factor::Plain, Source::Texture(..)) => None,
-            (Factor::Plain, c) => Some((c, name.to_string())),
+            (Factor::Plain, c) => Some((c, "")),
             (Factor::Texture(texture), Source::Texture(read, scale)) if read == texture => {
-                Some((Source::Constant(scale), format!("{name}_SCALE")))
+                Some((Source::Constant(scale), "_SCALE"))
             }
             (Factor::Texture(_), _) => None,
         }
@@ -691,8 +690,8 @@ pub(crate) fn build_at(
         };
         // Whether this function sums a specular term: only then does it read n and V.
         let has_specular = spec_of_part.is_some()
-            && (s.kept(lit.specular.map(|f| f.coefficient), "").is_some()
-                || s.kept(back_specular.map(|b| b.coefficient), "").is_some());
+            && (s.kept(lit.specular.map(|f| f.coefficient)).is_some()
+                || s.kept(back_specular.map(|b| b.coefficient)).is_some());
         if has_specular {
             s.shininess_texels(lit);
         }

@@ -154,6 +154,30 @@ impl Part {
     fn value(self, f: &mut FunctionBuilder) -> Expr {
         f.float(self as u8 as f32)
     }
+
+    /// Whether the `part` argument is this part.
+    fn is(self, f: &mut FunctionBuilder, part: Expr) -> Expr {
+        flag_is(f, part, self as u8 as f32)
+    }
+}
+
+/// Whether a face whose coefficients have these source flags has a diffuse map's part:
+/// kd is a map, or ka is kd's map.
+fn has_diffuse_map_part(
+    f: &mut FunctionBuilder,
+    diffuse_source: Expr,
+    ambient_source: Expr,
+) -> Expr {
+    let two = f.float(2.0);
+    let mapped = f.binary(Op::GreaterEqual, diffuse_source, two);
+    let shares = flag_is(f, ambient_source, 3.0);
+    f.binary(Op::LogicalOr, mapped, shares)
+}
+
+/// Whether a face whose ka has this source flag has an ambient map's part: ka is a map
+/// of its own.
+fn has_ambient_map_part(f: &mut FunctionBuilder, ambient_source: Expr) -> Expr {
+    flag_is(f, ambient_source, 2.0)
 }
 
 /// Which coefficient [`coefficient`] evaluates: ka may share kd's map (source 3).
@@ -183,7 +207,7 @@ fn coefficient(
     });
     let two = f.float(2.0);
     let textured = f.binary(Op::GreaterEqual, source, two);
-    let sampled = flag_is(f, part, Part::Sampled as u8 as f32);
+    let sampled = Part::Sampled.is(f, part);
     let from_texture = f.binary(Op::LogicalAnd, textured, sampled);
     f.if_then(from_texture, |f| {
         let (texture, sampler) = (cx.binding(texture), cx.binding(h.sampler));
@@ -195,21 +219,21 @@ fn coefficient(
     });
     // Whether the coefficient is in the part: every one when sampled; per vertex, an
     // untextured one in the plain part, and a textured one in its map's part.
-    let plain = flag_is(f, part, Part::Plain as u8 as f32);
+    let plain = Part::Plain.is(f, part);
     let untextured = f.binary(Op::Less, source, two);
     let in_plain = f.binary(Op::LogicalAnd, plain, untextured);
     let own_map = match kind {
         Kind::Diffuse => Part::DiffuseMap,
         Kind::Ambient => Part::AmbientMap,
     };
-    let in_own_part = flag_is(f, part, own_map as u8 as f32);
+    let in_own_part = own_map.is(f, part);
     let own_source = flag_is(f, source, 2.0);
     let in_own = f.binary(Op::LogicalAnd, in_own_part, own_source);
     let mut kept = f.binary(Op::LogicalOr, sampled, in_plain);
     kept = f.binary(Op::LogicalOr, kept, in_own);
     if kind == Kind::Ambient {
         // ka of kd's map sums with kd.
-        let in_diffuse_part = flag_is(f, part, Part::DiffuseMap as u8 as f32);
+        let in_diffuse_part = Part::DiffuseMap.is(f, part);
         let shares = flag_is(f, source, 3.0);
         let shared = f.binary(Op::LogicalAnd, in_diffuse_part, shares);
         kept = f.binary(Op::LogicalOr, kept, shared);
@@ -494,11 +518,8 @@ fn vertex(cx: &mut ModuleContext, plan: &UberPlan, shade: Handle<Function>) -> H
                 // is never a map here, so they have no specular sum).
                 let diffuse_source = uniform(cx, f, diffuse_source);
                 let ambient_source = uniform(cx, f, ambient_source);
-                let two = f.float(2.0);
-                let diffuse_mapped = f.binary(Op::GreaterEqual, diffuse_source, two);
-                let shares = flag_is(f, ambient_source, 3.0);
-                let diffuse_mapped = f.binary(Op::LogicalOr, diffuse_mapped, shares);
-                let ambient_mapped = flag_is(f, ambient_source, 2.0);
+                let diffuse_mapped = has_diffuse_map_part(f, diffuse_source, ambient_source);
+                let ambient_mapped = has_ambient_map_part(f, ambient_source);
                 for (mapped, part, var) in [
                     (diffuse_mapped, Part::DiffuseMap, diffuse_var),
                     (ambient_mapped, Part::AmbientMap, ambient_var),
@@ -605,25 +626,22 @@ fn fragment(
         // the map.
         let (m, b) = (h.material, h.material.back);
         let [(_, diffuse_texture), (_, ambient_texture)] = h.textures;
-        let mapped = |f: &mut FunctionBuilder, source: MemberRef, from: f32| {
-            let source = uniform(cx, f, source);
-            let from = f.float(from);
-            f.binary(Op::GreaterEqual, source, from)
-        };
+        // Where either face's material has the part.
+        let [diffuse, ambient, back_diffuse, back_ambient] = [
+            m.diffuse_source,
+            m.ambient_source,
+            b.diffuse_source,
+            b.ambient_source,
+        ]
+        .map(|source| uniform(cx, f, source));
         let diffuse_mapped = {
-            let front = mapped(f, m.diffuse_source, 2.0);
-            let back = mapped(f, b.diffuse_source, 2.0);
-            let shares = mapped(f, m.ambient_source, 3.0);
-            let back_shares = mapped(f, b.ambient_source, 3.0);
-            let any = f.binary(Op::LogicalOr, front, back);
-            let any = f.binary(Op::LogicalOr, any, shares);
-            f.binary(Op::LogicalOr, any, back_shares)
+            let front = has_diffuse_map_part(f, diffuse, ambient);
+            let back = has_diffuse_map_part(f, back_diffuse, back_ambient);
+            f.binary(Op::LogicalOr, front, back)
         };
         let ambient_mapped = {
-            let source = uniform(cx, f, m.ambient_source);
-            let front = flag_is(f, source, 2.0);
-            let source = uniform(cx, f, b.ambient_source);
-            let back = flag_is(f, source, 2.0);
+            let front = has_ambient_map_part(f, ambient);
+            let back = has_ambient_map_part(f, back_ambient);
             f.binary(Op::LogicalOr, front, back)
         };
         for (mapped, texture, part) in [

@@ -499,7 +499,8 @@ impl Equation {
                 _ => None,
             })
             .collect();
-        parts.sort_by_key(|p| (p.specular, p.slot, p.addressing != Addressing::Repeat));
+        // The specular parts last; by binding, repeating before clamping.
+        parts.sort_by_key(|p| (p.specular, p.slot, p.addressing));
         parts.dedup();
         parts
     }
