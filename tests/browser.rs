@@ -353,15 +353,24 @@ fn typing_and_controls_change_what_the_page_shows() {
     );
     assert!(report.contains("a.phong:5:"), "{report}");
     println!("typed error to its diagnostic: {:.0} ms", 1e3 * latency);
+    let frames =
+        |page: &mut Browser| page.eval("document.getElementById('verdict').dataset.frames");
+    let drawn = frames(&mut page);
     page.eval(&format!(
         "(() => {{ const e = document.getElementById('editor'); e.value = {text:?}; \
            e.dispatchEvent(new Event('input')); }})()"
     ));
     page.until("document.getElementById('report').textContent === 'no diagnostics'");
+    // The restored text's own frame: until it is drawn, a frame counted after the control
+    // below could be this one, of the old colour.
+    page.until(&format!(
+        "Number(document.getElementById('verdict').dataset.frames) > {} && ({verdict_passes})",
+        drawn.as_str().unwrap()
+    ));
 
     // The diffuse colour's picker: the text changes at its span, the image follows.
     page.until("document.querySelector('[data-control=\"material paint/diffuse\"]')");
-    let before = page.eval("document.getElementById('verdict').dataset.frames");
+    let before = frames(&mut page);
     page.eval(
         "(() => { const i = document.querySelector('[data-control=\"material paint/diffuse\"]'); \
            i.value = '#1acc33'; i.dispatchEvent(new Event('input')); })()",
