@@ -460,12 +460,12 @@ fn hostile_material_libraries_get_located_messages() {
             .any(|(c, m, _)| c == "W0004" && m.contains("no texture coordinates")),
         "{found:#?}"
     );
-    // `-imfchan` chooses the channel of a scalar map; a colour map reads all three, so
-    // there it is said not to be applied, and a `map_Ns` reads red.
+    // `-imfchan` chooses the channel of a scalar map (`map_Ns`, `map_d`; a `bump` reads
+    // red); a colour map reads all three, so there it is said not to be applied.
     let found = check_asset(
         d,
         TWO_PARTS,
-        format!("{good}map_Kd -imfchan r ok.png\nNs 50\nmap_Ns -imfchan g height.png\nd 0.8\nmap_d -imfchan m cutout.png\n").as_bytes(),
+        format!("{good}map_Kd -imfchan r ok.png\nNs 50\nmap_Ns -imfchan g height.png\nd 0.8\nmap_d -imfchan m cutout.png\nbump -imfchan g height.png\n").as_bytes(),
         "",
     );
     let unapplied: Vec<&str> = found
@@ -475,8 +475,8 @@ fn hostile_material_libraries_get_located_messages() {
         .collect();
     assert!(
         unapplied.len() == 2
-            && unapplied[0].contains("`map_Kd`")
-            && unapplied[1].contains("`map_Ns`"),
+            && unapplied[0].contains("line 5: the options `-imfchan` of `map_Kd`")
+            && unapplied[1].contains("line 10: the options `-imfchan` of `bump`"),
         "{found:#?}"
     );
     // A clean library: no diagnostics at all.
@@ -849,6 +849,60 @@ fn a_confined_check_opens_no_map_outside_its_root() {
                 .contains("outside the served directory")
         );
     }
+}
+
+/// Blender's export of a glTF material (Khronos's Avocado): its normal map under
+/// `map_Bump`, read as one; no `Kd` (the map is the colour) and no `Ks` (no highlight);
+/// the roughness map as `map_Ns -imfchan g`, read from green; the metalness map as
+/// `map_refl`, warned. Each message quotes the statement as the file spells it, at its
+/// line.
+#[test]
+fn blenders_avocado_gets_its_maps_and_a_located_word_for_what_is_not_drawn() {
+    let compilation = assets();
+    let scene = scene(&compilation, "avocado_mtl_blinn");
+    let [part] = &scene.objects[..] else {
+        panic!("one part")
+    };
+    assert_eq!(part.name, "avocado.m_2256_Avocado_d");
+    let material = &part.material;
+    let file = |p: &Path| p.file_name().unwrap().to_string_lossy().into_owned();
+    match &material.diffuse {
+        Coefficient::Texture { path, scale, .. } => {
+            assert_eq!(file(path), "Avocado_baseColor.png");
+            assert_eq!(*scale, [1.0; 3]);
+        }
+        other => panic!("{other:?}"),
+    }
+    assert_eq!(material.specular, Coefficient::Constant([0.0; 3]));
+    let normal = material
+        .normal_map
+        .as_ref()
+        .expect("map_Bump read as a normal map");
+    assert_eq!(file(&normal.path), "Avocado_normal.png");
+    assert!(material.bump_map.is_none());
+    let shininess = material.shininess_map.as_ref().expect("map_Ns");
+    assert_eq!(file(&shininess.map.path), "Avocado_roughnessMetallic.png");
+    assert_eq!(shininess.channel, phongc::program::Channel::Green);
+    assert_eq!(material.shininess, 250.0);
+    // What the library says of it: two W0005s per scene, at its lines 11 and 14.
+    let mtl = "avocado/avocado.mtl";
+    let said: Vec<&str> = compilation
+        .diagnostics
+        .iter()
+        .filter(|d| d.message.contains(mtl))
+        .map(|d| d.message.as_str())
+        .collect();
+    assert_eq!(said.len(), 4, "{said:#?}");
+    assert!(
+        said.iter()
+            .any(|m| m.contains("line 11: `map_Bump` names a tangent-space normal map")),
+        "{said:#?}"
+    );
+    assert!(
+        said.iter()
+            .any(|m| m.contains("line 14: `map_refl` is not applied")),
+        "{said:#?}"
+    );
 }
 
 /// An artist's tangent-space normal map given as `map_Bump`, as Blender and LearnOpenGL's

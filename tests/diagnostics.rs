@@ -669,23 +669,57 @@ fn a_texture_channel_is_for_an_alpha_map_and_named_once() {
         "material m { alpha = texture(\"corpus/mtl/fuze uv.jpg\", ⟦gren⟧) }",
         Some("did you mean `green`?"),
     );
-    for (property, what) in [
-        ("diffuse", "a colour map"),
-        ("shininess", "a shininess map"),
+    // A colour map reads every channel: it cannot name one.
+    expect_saying(
+        Code::TypeMismatch,
+        "material m { diffuse = 8 * texture(\"corpus/mtl/fuze uv.jpg\", ⟦green⟧) }",
+        "a colour map",
+    );
+    // An opacity or a shininess map reads one: any may be named.
+    for channel in ["red", "green", "blue", "alpha"] {
+        let source = format!(
+            "material m {{ shininess = 8 * texture(\"corpus/mtl/fuze uv.jpg\", {channel}); alpha = texture(\"corpus/mtl/fuze uv.jpg\", clamp, {channel}) }}"
+        );
+        assert!(diagnostics(&source).is_empty(), "{source}");
+    }
+}
+
+/// A shader binds one texture per slot, for both faces, from the front material: a back
+/// material's texture that is not the front's in its slot is an error at
+/// `back_material` (it would draw the front's, or white); the same texture is not.
+#[test]
+fn a_back_materials_own_textures_must_be_the_fronts() {
+    let materials = "material front { diffuse = texture(\"corpus/mtl/spider/drkwood2.jpg\") }\n\
+         material label { diffuse = texture(\"corpus/mtl/fuze uv.jpg\") }\n\
+         material grain { ambient = 0.2 * texture(\"corpus/mtl/spider/drkwood2.jpg\"); diffuse = 0.5 * texture(\"corpus/mtl/spider/drkwood2.jpg\") }\n\
+         material shiny { specular = texture(\"corpus/mtl/fuze uv.jpg\"); shininess = 9 * texture(\"corpus/mtl/fuze uv.jpg\", green) }\n";
+    for (back, lost) in [
+        ("label", "diffuse texture"),
+        ("shiny", "specular texture"),
+        ("shiny", "shininess map"),
     ] {
         expect_saying(
-            Code::TypeMismatch,
+            Code::ConflictingProperties,
             &format!(
-                "material m {{ {property} = 8 * texture(\"corpus/mtl/fuze uv.jpg\", ⟦green⟧) }}"
+                "{materials}shader s {{ material = front; model = phong; lights = [point]; two_sided = true; back_material = ⟦{back}⟧ }}"
             ),
-            what,
+            lost,
         );
     }
-    // A shininess map reads red, so naming red is allowed; so is any channel for alpha.
+    // On a scene object too.
+    let found = diagnostics(&format!(
+        "{materials}scene x {{ object o {{ mesh = sphere(16, 8); material = front; two_sided = true; back_material = label }} }}"
+    ));
     assert!(
-        diagnostics(
-            "material m { shininess = 8 * texture(\"corpus/mtl/fuze uv.jpg\", red); alpha = texture(\"corpus/mtl/fuze uv.jpg\", clamp, green) }"
-        )
+        found.iter().any(|d| d.code == Code::ConflictingProperties
+            && d.message.contains("back material's diffuse texture")),
+        "{found:#?}"
+    );
+    // The front's file in the same slot (other scales; ka sharing kd's binding) binds.
+    assert!(
+        diagnostics(&format!(
+            "{materials}shader s {{ material = front; model = phong; lights = [point]; two_sided = true; back_material = grain }}"
+        ))
         .is_empty()
     );
 }

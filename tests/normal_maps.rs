@@ -102,6 +102,54 @@ fn a_tilted_normal_map_lights_as_the_tilted_normal_does() {
     }
 }
 
+/// A map's tangent-space normal is one world normal at every scale of the object: the
+/// model matrix stretches the tangent and bitangent by s and shrinks the normal by 1/s,
+/// and the frame is brought back to unit length at each vertex, as the baker had it.
+/// Without that, the tilt of the quad at scale 2.5 (or 0.4) is changed as though the map
+/// held a normal s² times as steep (or as flat); a 6 cm asset drawn at `scale = 25`, 625
+/// times.
+#[test]
+fn a_normal_maps_tilt_does_not_depend_on_the_objects_scale() {
+    let gpu = gpu();
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    let texel = [0.4, -0.3, 0.866].map(code);
+    let map = Rgba8Image::filled(8, 8, [texel[0], texel[1], texel[2], 255]);
+    write_png(&dir.path().join("tilt.png"), &map);
+    std::fs::write(dir.path().join("flat.obj"), quad_obj([0.0, 0.0, 1.0])).unwrap();
+    std::fs::write(dir.path().join("tilted.obj"), quad_obj(texel.map(decoded))).unwrap();
+    for scale in ["0.4", "2.5", "(0.7, 0.7, 0.7)"] {
+        let program = format!(
+            "material matte {{ diffuse = rgb(0.8, 0.7, 0.6); specular = rgb(0.3, 0.3, 0.3); shininess = 20 }}\n\
+             material mapped : matte {{ normal = normal_map(\"tilt.png\") }}\n\
+             scene mapped {{ {STAGE} object q {{ mesh = \"flat.obj\"; material = mapped; model = phong; scale = {scale} }} }}\n\
+             scene tilted {{ {STAGE} object q {{ mesh = \"tilted.obj\"; material = matte; model = phong; scale = {scale} }} }}\n"
+        );
+        let mapped = scene_in(dir.path(), program.clone(), "mapped");
+        let tilted = scene_in(dir.path(), program, "tilted");
+        let levels = phongc_image::compare(
+            &gpu_image(&gpu, &mapped, SIZE),
+            &gpu_image(&gpu, &tilted, SIZE),
+            &vec![true; (SIZE * SIZE) as usize],
+        );
+        println!(
+            "scale {scale}: the mapped quad against the tilted one: max {} levels",
+            levels.max_abs
+        );
+        // As in the test above: one device, two sums normalized: one level.
+        assert!(
+            levels.max_abs <= 1,
+            "scale {scale}: {} levels",
+            levels.max_abs
+        );
+        let check = phongc_render::cross_check(&gpu, &mapped, SIZE, SIZE).expect("renders");
+        assert!(
+            check.failures().is_empty(),
+            "scale {scale}: {:?}",
+            check.failures()
+        );
+    }
+}
+
 /// A bumpy normal map: the normals of the height field h = a · sin(2πku) · sin(2πkv),
 /// smooth, as a baker writes them from a surface.
 fn bumps(side: u32, cells: u32) -> Rgba8Image {
@@ -349,6 +397,100 @@ fn a_shininess_map_sets_n_per_pixel_and_cross_checks() {
         (&sharp, &broad),
         ["left against n = 80", "right against n = 10"],
     );
+}
+
+/// A shininess map reads the channel named: `texture(…, green)` in the language, MTL's
+/// `-imfchan g` (Blender writes a glTF roughness map so: `map_Ns -imfchan g`). Each
+/// channel in turn holds 255 on the left and 32 on the right, and every other channel the
+/// reverse, so reading any other channel swaps the halves.
+#[test]
+fn a_shininess_map_reads_the_channel_it_names() {
+    let gpu = gpu();
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    std::fs::write(dir.path().join("flat.obj"), quad_obj([0.0, 0.0, 1.0])).unwrap();
+    std::fs::write(
+        dir.path().join("parts.obj"),
+        format!("mtllib q.mtl\nusemtl glossy\n{}", quad_obj([0.0, 0.0, 1.0])),
+    )
+    .unwrap();
+    let base = "diffuse = rgb(0.3, 0.3, 0.3); specular = rgb(0.8, 0.8, 0.8)";
+    let draw = |shininess: &str| {
+        let program = format!(
+            "material m {{ {base}; shininess = {shininess} }}\n\
+             scene s {{ {STAGE} object q {{ mesh = \"flat.obj\"; material = m; model = blinn }} }}\n"
+        );
+        gpu_image(&gpu, &scene_in(dir.path(), program, "s"), SIZE)
+    };
+    let (sharp, broad) = (draw("80"), draw(&format!("{}", 80.0 * 32.0 / 255.0)));
+    for (k, (channel, imfchan)) in [("red", "r"), ("green", "g"), ("blue", "b"), ("alpha", "m")]
+        .into_iter()
+        .enumerate()
+    {
+        let texel = |named: u8, other: u8| {
+            let mut t = [other; 4];
+            t[k] = named;
+            t
+        };
+        let mut map = Rgba8Image::filled(64, 64, texel(255, 32));
+        for y in 0..64 {
+            for x in 32..64 {
+                map.set(x, y, texel(32, 255));
+            }
+        }
+        let file = format!("ns_{channel}.png");
+        write_png(&dir.path().join(&file), &map);
+        let shininess = format!("80 * texture(\"{file}\", {channel})");
+        let mapped = draw(&shininess);
+        assert_halves(&mapped, (&sharp, &broad), [channel, "the other half"]);
+        let program = format!(
+            "material m {{ {base}; shininess = {shininess} }}\n\
+             scene s {{ {STAGE} object q {{ mesh = \"flat.obj\"; material = m; model = blinn }} }}\n"
+        );
+        let check =
+            phongc_render::cross_check(&gpu, &scene_in(dir.path(), program, "s"), SIZE, SIZE)
+                .expect("renders");
+        assert!(
+            check.failures().is_empty(),
+            "{channel}: {:?}",
+            check.failures()
+        );
+
+        // The MTL spelling, and its import.
+        let library = format!(
+            "newmtl glossy\nKd 0.3 0.3 0.3\nKs 0.8 0.8 0.8\nNs 80\nmap_Ns -imfchan {imfchan} {file}\n"
+        );
+        std::fs::write(dir.path().join("q.mtl"), library).unwrap();
+        let mtl_scene = format!(
+            "scene s {{ {STAGE} object q {{ mesh = \"parts.obj\"; material = mtl; model = blinn }} }}\n"
+        );
+        let compilation = phongc::compile(vec![phongc::Source {
+            name: "s.phong".into(),
+            text: mtl_scene.clone(),
+            dir: dir.path().to_path_buf(),
+        }]);
+        assert!(
+            compilation.diagnostics.is_empty(),
+            "-imfchan {imfchan} is applied: {}",
+            compilation.render_diagnostics()
+        );
+        let from_mtl = gpu_image(&gpu, &scene_in(dir.path(), mtl_scene.clone(), "s"), SIZE);
+        assert_like(&from_mtl, &mapped, &format!("-imfchan {imfchan}"));
+        let imported = phongc::import_mtl(&dir.path().join("q.mtl")).expect("imports");
+        let written = match channel {
+            "red" => format!("shininess = 80.0 * texture(\"{file}\")"),
+            _ => format!("shininess = 80.0 * texture(\"{file}\", {channel})"),
+        };
+        assert!(imported.text.contains(&written), "{}", imported.text);
+        let redrawn = gpu_image(
+            &gpu,
+            &scene_in(dir.path(), format!("{}\n{mtl_scene}", imported.text), "s"),
+            SIZE,
+        );
+        assert!(
+            redrawn == from_mtl,
+            "{channel}: the imported material draws another image"
+        );
+    }
 }
 
 /// A height map of a ramp tilts the quad as its slope says: (−s · ∂h/∂x, 0, 1) per texel,

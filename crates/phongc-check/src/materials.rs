@@ -1,6 +1,6 @@
 //! Material definitions and inheritance.
 
-use crate::program::{AlphaMap, BumpMap, Coefficient, DataMap, Material};
+use crate::program::{BumpMap, Channel, Coefficient, DataMap, Material, ScalarMap};
 use crate::props::Props;
 use crate::value::Evaluator;
 use phongc_front::ast::{Block, Ident};
@@ -43,9 +43,9 @@ struct Own {
     normal_map: Option<DataMap>,
     bump_map: Option<BumpMap>,
     /// Set with `alpha`: its map, or none for a number.
-    alpha_map: Option<Option<AlphaMap>>,
+    alpha_map: Option<Option<ScalarMap>>,
     /// Set with `shininess`: its map, or none for a number.
-    shininess_map: Option<Option<DataMap>>,
+    shininess_map: Option<Option<ScalarMap>>,
 }
 
 /// Every material, resolved or failed, by name.
@@ -386,7 +386,7 @@ fn own_properties(def: &MaterialBlock<'_>, diagnostics: &mut Vec<Diagnostic>) ->
         );
     }
     if let Some(expr) = props.get("alpha")
-        && let Some((a, map)) = eval.number_or_alpha_map(expr)
+        && let Some((a, map)) = eval.number_or_scalar_map(expr, Channel::Alpha)
     {
         if (0.0..=1.0).contains(&a) {
             own.alpha = Some(a);
@@ -404,7 +404,7 @@ fn own_properties(def: &MaterialBlock<'_>, diagnostics: &mut Vec<Diagnostic>) ->
         }
     }
     if let Some(expr) = props.get("shininess")
-        && let Some((n, map)) = eval.number_or_map(expr)
+        && let Some((n, map)) = eval.number_or_scalar_map(expr, Channel::Red)
     {
         own.shininess_map = Some(map);
         if n < 0.0 {

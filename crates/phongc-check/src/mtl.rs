@@ -519,7 +519,7 @@ fn convert(
                 format!(
                     "{}: `{}` names a tangent-space normal map, not a height map (its mean colour is near (0.5, 0.5, 1)); it is applied as `norm` (a `.phong` material named `{}` overrides it)",
                     at(map.line),
-                    map.kind.keyword(),
+                    map.statement,
                     m.name
                 ),
             );
@@ -530,7 +530,7 @@ fn convert(
                 format!(
                     "{}: `{}` is not applied (phongc reads the Kd, Ka, Ke, Ks, Ns and d maps, and normal and bump maps)",
                     at(map.line),
-                    map.kind.keyword()
+                    map.statement
                 ),
             );
             continue;
@@ -551,7 +551,7 @@ fn convert(
             unapplied.push("-bm".into());
         }
         if let Some(channel) = o.channel
-            && alpha_channel(channel, slot).is_none()
+            && scalar_channel(channel, slot).is_none()
         {
             unapplied.push("-imfchan".into());
         }
@@ -566,7 +566,7 @@ fn convert(
                         .map(|u| format!("`{u}`"))
                         .collect::<Vec<_>>()
                         .join(", "),
-                    map.kind.keyword()
+                    map.statement
                 ),
             );
         }
@@ -591,7 +591,7 @@ fn convert(
                     format!(
                         "the texture of {} `{}` {problem}",
                         at(map.line),
-                        map.kind.keyword()
+                        map.statement
                     ),
                     site.mesh,
                     "in this mesh's materials",
@@ -636,16 +636,16 @@ fn convert(
             Slot::Dissolve => {
                 let channel = o
                     .channel
-                    .and_then(|c| alpha_channel(c, slot))
+                    .and_then(|c| scalar_channel(c, slot))
                     .unwrap_or_else(|| {
                         let transparent = images.facts(&path).is_some_and(|f| f.transparent);
                         if transparent {
-                            crate::program::AlphaChannel::Alpha
+                            crate::program::Channel::Alpha
                         } else {
-                            crate::program::AlphaChannel::Red
+                            crate::program::Channel::Red
                         }
                     });
-                material.alpha_map = Some(crate::program::AlphaMap {
+                material.alpha_map = Some(crate::program::ScalarMap {
                     map: crate::program::DataMap {
                         path: path.into(),
                         addressing,
@@ -654,11 +654,19 @@ fn convert(
                 });
                 continue;
             }
-            // MTL multiplies the map by `Ns`.
+            // MTL multiplies the map by `Ns`, read from the channel `-imfchan` names (red
+            // without one, as a grey map's luminance is). Blender writes a glTF roughness
+            // map so (`map_Ns -imfchan g`): read as the MTL says, n = Ns × roughness.
             Slot::Shininess => {
-                material.shininess_map = Some(crate::program::DataMap {
-                    path: path.into(),
-                    addressing,
+                material.shininess_map = Some(crate::program::ScalarMap {
+                    map: crate::program::DataMap {
+                        path: path.into(),
+                        addressing,
+                    },
+                    channel: o
+                        .channel
+                        .and_then(|c| scalar_channel(c, slot))
+                        .unwrap_or(crate::program::Channel::Red),
                 });
                 continue;
             }
@@ -672,18 +680,18 @@ fn convert(
     ok.then_some((material, unlit))
 }
 
-/// The channel `-imfchan` makes a map of `slot` read, where phongc reads that one:
-/// any of red, green, blue and matte (alpha) for `map_d`; red, or the luminance (red of
-/// a grey map, as such maps are), for `map_Ns` and `bump`, which read red. Colour and
-/// normal maps read every channel.
-fn alpha_channel(channel: MapChannel, slot: Slot) -> Option<crate::program::AlphaChannel> {
-    use crate::program::AlphaChannel as A;
+/// The channel `-imfchan` makes a map of `slot` read, where phongc reads that one: any
+/// of red, green, blue and matte (alpha) for `map_d` and `map_Ns`, the luminance being a
+/// grey map's red; red or the luminance for `bump`, which reads red. Colour and normal
+/// maps read every channel.
+fn scalar_channel(channel: MapChannel, slot: Slot) -> Option<crate::program::Channel> {
+    use crate::program::Channel as C;
     match (slot, channel) {
-        (Slot::Dissolve, MapChannel::Red | MapChannel::Luminance) => Some(A::Red),
-        (Slot::Dissolve, MapChannel::Green) => Some(A::Green),
-        (Slot::Dissolve, MapChannel::Blue) => Some(A::Blue),
-        (Slot::Dissolve, MapChannel::Matte) => Some(A::Alpha),
-        (Slot::Shininess | Slot::Bump, MapChannel::Red | MapChannel::Luminance) => Some(A::Red),
+        (Slot::Dissolve | Slot::Shininess, MapChannel::Red | MapChannel::Luminance) => Some(C::Red),
+        (Slot::Dissolve | Slot::Shininess, MapChannel::Green) => Some(C::Green),
+        (Slot::Dissolve | Slot::Shininess, MapChannel::Blue) => Some(C::Blue),
+        (Slot::Dissolve | Slot::Shininess, MapChannel::Matte) => Some(C::Alpha),
+        (Slot::Bump, MapChannel::Red | MapChannel::Luminance) => Some(C::Red),
         _ => None,
     }
 }
@@ -844,11 +852,16 @@ pub fn import_mtl(path: &Path) -> Result<Imported, MtlError> {
                 }
             ));
         }
+        // `texture(…)` reads a shininess map's red; another channel is named.
         let shininess = match &material.shininess_map {
-            Some(map) => format!(
-                "{:?} * texture({})",
+            Some(s) => format!(
+                "{:?} * texture({}{})",
                 material.shininess,
-                file(&map.path, &map.addressing)
+                file(&s.map.path, &s.map.addressing),
+                match s.channel {
+                    crate::program::Channel::Red => String::new(),
+                    other => format!(", {}", other.keyword()),
+                }
             ),
             None => format!("{:?}", material.shininess),
         };
@@ -859,7 +872,7 @@ pub fn import_mtl(path: &Path) -> Result<Imported, MtlError> {
                 material.alpha,
                 file(&a.map.path, &a.map.addressing),
                 match a.channel {
-                    crate::program::AlphaChannel::Alpha => String::new(),
+                    crate::program::Channel::Alpha => String::new(),
                     other => format!(", {}", other.keyword()),
                 }
             ),

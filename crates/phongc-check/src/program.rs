@@ -107,28 +107,30 @@ pub struct Material {
     pub bump_map: Option<BumpMap>,
     /// The map the opacity is read from, if any: alpha = `alpha` × its channel (MTL's
     /// `map_d`, multiplied by `d`), per fragment in every model.
-    pub alpha_map: Option<AlphaMap>,
-    /// The map n is read from, if any: n = `shininess` × its red channel (linear; MTL's
-    /// `map_Ns`, multiplied by `Ns`).
-    pub shininess_map: Option<DataMap>,
+    pub alpha_map: Option<ScalarMap>,
+    /// The map n is read from, if any: n = `shininess` × its channel (red unless one is
+    /// named; linear; MTL's `map_Ns`, multiplied by `Ns`).
+    pub shininess_map: Option<ScalarMap>,
 }
 
-/// An opacity map (SPEC §9, MTL's `map_d`).
+/// A map of one number per texel: an opacity map (SPEC §9, MTL's `map_d`) or a shininess
+/// map (`map_Ns`), read from one channel of the image.
 #[derive(Clone, Debug, PartialEq)]
-pub struct AlphaMap {
+pub struct ScalarMap {
     /// The image, read linearly.
     pub map: DataMap,
-    /// Which channel holds the opacity.
-    pub channel: AlphaChannel,
+    /// Which channel holds the number.
+    pub channel: Channel,
 }
 
-/// The channel of an opacity map.
+/// The channel of an RGBA texel a scalar map reads.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum AlphaChannel {
-    /// The image's alpha (`alpha = texture(…)`; an MTL `map_d` image with transparency).
+pub enum Channel {
+    /// The image's alpha (`alpha = texture(…)`; an MTL `map_d` image with transparency;
+    /// `-imfchan m`).
     Alpha,
     /// Its red channel: a grey mask without an alpha channel (MTL's scalar `map_d`,
-    /// `texture(…, red)`).
+    /// `texture(…, red)`), and a shininess map unless another is named.
     Red,
     /// Its green channel (`-imfchan g`, `texture(…, green)`).
     Green,
@@ -136,34 +138,29 @@ pub enum AlphaChannel {
     Blue,
 }
 
-impl AlphaChannel {
+impl Channel {
     /// The channel's index in an RGBA texel.
     pub fn component(self) -> usize {
         match self {
-            AlphaChannel::Red => 0,
-            AlphaChannel::Green => 1,
-            AlphaChannel::Blue => 2,
-            AlphaChannel::Alpha => 3,
+            Channel::Red => 0,
+            Channel::Green => 1,
+            Channel::Blue => 2,
+            Channel::Alpha => 3,
         }
     }
 
     /// Its name in the language (`texture("mask.png", red)`) and the manifest.
     pub fn keyword(self) -> &'static str {
         match self {
-            AlphaChannel::Red => "red",
-            AlphaChannel::Green => "green",
-            AlphaChannel::Blue => "blue",
-            AlphaChannel::Alpha => "alpha",
+            Channel::Red => "red",
+            Channel::Green => "green",
+            Channel::Blue => "blue",
+            Channel::Alpha => "alpha",
         }
     }
 
     /// Every channel, in RGBA order.
-    pub const ALL: [AlphaChannel; 4] = [
-        AlphaChannel::Red,
-        AlphaChannel::Green,
-        AlphaChannel::Blue,
-        AlphaChannel::Alpha,
-    ];
+    pub const ALL: [Channel; 4] = [Channel::Red, Channel::Green, Channel::Blue, Channel::Alpha];
 }
 
 /// A height map (SPEC §9, MTL's `bump` with `-bm`): its red channel, linear, is a height
@@ -196,9 +193,10 @@ impl Material {
     pub fn data_maps(&self) -> impl Iterator<Item = &DataMap> {
         let bump = self.bump_map.as_ref().map(|b| &b.map);
         let alpha = self.alpha_map.as_ref().map(|a| &a.map);
+        let shininess = self.shininess_map.as_ref().map(|s| &s.map);
         self.normal_map
             .iter()
-            .chain(&self.shininess_map)
+            .chain(shininess)
             .chain(bump)
             .chain(alpha)
     }

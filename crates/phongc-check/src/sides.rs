@@ -112,7 +112,7 @@ pub(crate) fn unused_back_maps(
             .as_ref()
             .map(|b| (&*b.map.path, b.map.addressing, Some(b.scale))))
     }
-    fn opacity(m: &Material) -> Map<'_, crate::program::AlphaChannel> {
+    fn opacity(m: &Material) -> Map<'_, crate::program::Channel> {
         let map = m.alpha_map.as_ref();
         map.map(|a| (&*a.map.path, a.map.addressing, a.channel))
     }
@@ -137,6 +137,74 @@ pub(crate) fn unused_back_maps(
             "its map is not drawn",
         )
         .with_help("give the front material the map, which both faces then draw"),
+    );
+}
+
+/// An E0013 at `back_material` for each texture of `back` that a shader cannot bind: a
+/// shader has one binding per texture slot for both faces (kd's, ka's, ke's and ks's
+/// files, the first of them naming a file taking it, and the shininess map's), which
+/// the host fills from the front material. A back material's texture draws only where it
+/// is the file the front binds in the slot it would be sampled from; any other would
+/// draw the front's texture (or white) on back faces.
+pub(crate) fn unbindable_back_textures(
+    props: &Props<'_>,
+    diagnostics: &mut Vec<Diagnostic>,
+    front: &Material,
+    back: &Material,
+) {
+    let Some(p) = props.property("back_material") else {
+        return;
+    };
+    fn file(c: &crate::program::Coefficient) -> Option<&std::path::Path> {
+        match c {
+            crate::program::Coefficient::Texture { path, .. } => Some(path),
+            _ => None,
+        }
+    }
+    let names = ["emissive", "ambient", "diffuse", "specular"];
+    // The slots in the order a shared file takes the first of: kd, ka, ke, ks.
+    let order = [2, 1, 0, 3];
+    let (front_files, back_files) = (
+        front.coefficients().map(file),
+        back.coefficients().map(file),
+    );
+    let mut lost: Vec<String> = Vec::new();
+    for (k, name) in names.iter().enumerate() {
+        let Some(wanted) = back_files[k] else {
+            continue;
+        };
+        let slot = order
+            .into_iter()
+            .find(|&s| back_files[s] == Some(wanted))
+            .unwrap_or(k);
+        if front_files[slot] != Some(wanted) {
+            lost.push(format!("{name} texture `{}`", wanted.display()));
+        }
+    }
+    fn shininess(m: &Material) -> Option<&std::path::Path> {
+        m.shininess_map.as_ref().map(|s| &*s.map.path)
+    }
+    if let Some(wanted) = shininess(back)
+        && shininess(front) != Some(wanted)
+    {
+        lost.push(format!("shininess map `{}`", wanted.display()));
+    }
+    if lost.is_empty() {
+        return;
+    }
+    diagnostics.push(
+        Diagnostic::new(
+            Code::ConflictingProperties,
+            format!(
+                "the back material's {} cannot be bound: a shader binds one texture per slot for both faces, the front material's",
+                lost.join(" and ")
+            ),
+            p.value.span,
+            "its texture is not the front's",
+        )
+        .with_help(
+            "give both materials the same texture there, make the back's a colour, or draw the back faces as an object of their own",
+        ),
     );
 }
 

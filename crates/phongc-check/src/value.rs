@@ -1,6 +1,6 @@
 //! Folding of value expressions to typed constants.
 
-use crate::program::{Addressing, AlphaChannel, Coefficient, Rgb, Vec3};
+use crate::program::{Addressing, Channel, Coefficient, Rgb, Vec3};
 use phongc_front::ast::{BinaryOp, Expr, ExprKind, Ident};
 use phongc_front::{Code, Diagnostic, Span, closest_match};
 use std::path::Path;
@@ -28,7 +28,7 @@ pub(crate) struct TextureRef {
     addressing: Addressing,
     /// `texture("mask.png", red)`: the one channel a scalar map reads, and where it is
     /// named (only an alpha reads a channel other than the default).
-    channel: Option<(AlphaChannel, Span)>,
+    channel: Option<(Channel, Span)>,
 }
 
 impl TextureRef {
@@ -44,7 +44,7 @@ impl TextureRef {
 #[derive(Clone, Copy)]
 enum TextureOption {
     Addressing(Addressing),
-    Channel(AlphaChannel),
+    Channel(Channel),
 }
 
 impl Value {
@@ -183,7 +183,7 @@ impl Evaluator<'_> {
     /// the file must exist and be an image phongc decodes (its header is read here; its
     /// texels when a scene is rendered). After the file, `repeat` (the default) or `clamp`
     /// says what a UV outside [0, 1] samples, and `red`, `green`, `blue` or `alpha` the
-    /// channel an alpha map reads, each at most once, in either order.
+    /// channel an opacity or a shininess map reads, each at most once, in either order.
     fn texture(&mut self, args: &[Expr], expr: &Expr) -> Option<Value> {
         let Some((arg, options)) = args.split_first().filter(|_| args.len() <= 3) else {
             let d = Diagnostic::new(
@@ -202,10 +202,10 @@ impl Evaluator<'_> {
                 &[
                     ("repeat", TextureOption::Addressing(Addressing::Repeat)),
                     ("clamp", TextureOption::Addressing(Addressing::ClampToEdge)),
-                    ("red", TextureOption::Channel(AlphaChannel::Red)),
-                    ("green", TextureOption::Channel(AlphaChannel::Green)),
-                    ("blue", TextureOption::Channel(AlphaChannel::Blue)),
-                    ("alpha", TextureOption::Channel(AlphaChannel::Alpha)),
+                    ("red", TextureOption::Channel(Channel::Red)),
+                    ("green", TextureOption::Channel(Channel::Green)),
+                    ("blue", TextureOption::Channel(Channel::Blue)),
+                    ("alpha", TextureOption::Channel(Channel::Alpha)),
                 ],
             )?;
             let twice = match chosen {
@@ -449,37 +449,27 @@ impl Evaluator<'_> {
         Some(crate::program::BumpMap { map, scale: scale? })
     }
 
-    /// A number, or a number times `texture("m.png")` (a data map read linearly, times
-    /// the number; its red channel): a shininess.
-    pub fn number_or_map(&mut self, expr: &Expr) -> Option<(f64, Option<crate::program::DataMap>)> {
-        let (n, map) = self.number_or_texture(expr)?;
-        match map {
-            None => Some((n, None)),
-            Some(t) if t.channel.is_some_and(|(c, _)| c == AlphaChannel::Red) => {
-                Some((n, Some(t.data_map())))
-            }
-            Some(t) => Some((n, Some(self.without_channel(t, "a shininess map")?))),
-        }
-    }
-
-    /// A number, or a number times `texture("m.png")` (an opacity map read linearly, times
-    /// the number; its alpha unless the call names another channel): an alpha.
-    pub fn number_or_alpha_map(
+    /// A number, or a number times `texture("m.png")` (a map read linearly, times the
+    /// number; from the channel the call names, else from `default`): a shininess (red
+    /// by default) or an alpha (alpha by default).
+    pub fn number_or_scalar_map(
         &mut self,
         expr: &Expr,
-    ) -> Option<(f64, Option<crate::program::AlphaMap>)> {
+        default: Channel,
+    ) -> Option<(f64, Option<crate::program::ScalarMap>)> {
         let (n, map) = self.number_or_texture(expr)?;
         Some((
             n,
-            map.map(|t| crate::program::AlphaMap {
-                channel: t.channel.map_or(AlphaChannel::Alpha, |(c, _)| c),
+            map.map(|t| crate::program::ScalarMap {
+                channel: t.channel.map_or(default, |(c, _)| c),
                 map: t.data_map(),
             }),
         ))
     }
 
-    /// The map of a scalar data texture, which reads one channel (red) that a call may
-    /// not choose: an error at the channel named, if any.
+    /// The map of a data texture that reads the channels it needs (a normal or height
+    /// map) or a colour map, which a call may not narrow to one: an error at the channel
+    /// named, if any.
     fn without_channel(&mut self, t: TextureRef, what: &str) -> Option<crate::program::DataMap> {
         let Some((channel, span)) = t.channel else {
             return Some(t.data_map());
@@ -487,13 +477,15 @@ impl Evaluator<'_> {
         let d = Diagnostic::new(
             Code::TypeMismatch,
             format!(
-                "{what} does not read a channel of its choosing: `{}` applies to an alpha map",
+                "{what} does not read a channel of its choosing: `{}` applies to an opacity or a shininess map",
                 channel.keyword()
             ),
             span,
             "a channel here",
         )
-        .with_help("remove the channel; only `alpha = texture(\"mask.png\", red)` chooses one");
+        .with_help(
+            "remove the channel; an opacity or a shininess map chooses one: `alpha = texture(\"mask.png\", red)`",
+        );
         self.diagnostics.push(d);
         None
     }

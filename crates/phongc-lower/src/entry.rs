@@ -96,14 +96,14 @@ pub(crate) fn vertex(cx: &mut ModuleContext, plan: &LightingPlan, shaders: &Shad
     f.set_result(output, None);
     let one = f.float(1.0);
     let local = f.compose(t.vec4, vec![inputs[evaluation.position.index()], one]);
-    let to_world = |f: &mut FunctionBuilder, model: MemberRef| {
+    let to_world = |cx: &ModuleContext, f: &mut FunctionBuilder, model: MemberRef| {
         let model = load(cx, f, model);
         let world = f.mul(model, local);
         f.name(world, "world")
     };
     let (clip, world) = match evaluation.clip {
         ClipTransform::ViaWorld { model, view_proj } => {
-            let world = to_world(&mut f, model);
+            let world = to_world(cx, &mut f, model);
             let view_proj = load(cx, &mut f, view_proj);
             (f.mul(view_proj, world), Some(world))
         }
@@ -112,23 +112,29 @@ pub(crate) fn vertex(cx: &mut ModuleContext, plan: &LightingPlan, shaders: &Shad
             (f.mul(matrix, local), None)
         }
     };
-    let value = |f: &mut FunctionBuilder, value: VertexValue| match value {
+    let value = |cx: &mut ModuleContext, f: &mut FunctionBuilder, value: VertexValue| match value {
         VertexValue::WorldPosition(model) => {
             // The plan reaches clip space through the world wherever it reads the world
             // position, so `world` is there; computing it again would also be right.
-            let world = world.unwrap_or_else(|| to_world(f, model));
+            let world = world.unwrap_or_else(|| to_world(cx, f, model));
             let p = f.xyz(world);
             f.name(p, "world_position")
         }
-        VertexValue::WorldNormal { normal, matrix } => {
+        VertexValue::WorldNormal {
+            normal,
+            matrix,
+            unit,
+        } => {
             let matrix = load(cx, f, matrix);
             let n = f.mul(matrix, inputs[normal.index()]);
+            let n = if unit { unit_vector(cx, f, n) } else { n };
             f.name(n, "world_normal")
         }
         VertexValue::Attribute(input) => inputs[input.index()],
         VertexValue::WorldTangent { tangent, model } => {
             let direction = f.xyz(inputs[tangent.index()]);
             let t = surface_direction(cx, f, model, direction);
+            let t = unit_vector(cx, f, t);
             f.name(t, "world_tangent")
         }
         VertexValue::WorldBitangent {
@@ -141,6 +147,7 @@ pub(crate) fn vertex(cx: &mut ModuleContext, plan: &LightingPlan, shaders: &Shad
             let cross = f.math2(naga::MathFunction::Cross, inputs[normal.index()], direction);
             let bitangent = f.mul(cross, sign);
             let b = surface_direction(cx, f, model, bitangent);
+            let b = unit_vector(cx, f, b);
             f.name(b, "world_bitangent")
         }
     };
@@ -152,7 +159,10 @@ pub(crate) fn vertex(cx: &mut ModuleContext, plan: &LightingPlan, shaders: &Shad
             uv,
             ..
         } => {
-            let arguments: Vec<_> = parameters.iter().map(|&(_, v)| value(&mut f, v)).collect();
+            let arguments: Vec<_> = parameters
+                .iter()
+                .map(|&(_, v)| value(cx, &mut f, v))
+                .collect();
             // Two-sided: the vertex is lit for either face, and the fragment stage takes
             // the colour of the face it draws (as OpenGL's fixed function does).
             let faces: &[Option<bool>] = match back_color {
@@ -183,7 +193,7 @@ pub(crate) fn vertex(cx: &mut ModuleContext, plan: &LightingPlan, shaders: &Shad
             }
         }
         StageWiring::Fragment { varyings, .. } => {
-            fields.extend(varyings.iter().map(|&(_, v)| value(&mut f, v)));
+            fields.extend(varyings.iter().map(|&(_, v)| value(cx, &mut f, v)));
         }
     }
     let out = f.compose(output, fields);
@@ -209,6 +219,16 @@ pub(crate) fn vertex_inputs(
 }
 
 /// Loads a uniform member.
+/// `v` at unit length, zero where it has no usable direction: a normal map's frame at a
+/// vertex, whatever lengths the model matrix gave its vectors.
+fn unit_vector(
+    cx: &mut ModuleContext,
+    f: &mut FunctionBuilder,
+    v: Handle<Expression>,
+) -> Handle<Expression> {
+    crate::terms::normalize(cx, f, v, crate::terms::Extent::Unbounded)
+}
+
 /// `mat3(model) · direction`: a direction along the surface (a tangent), which moves with
 /// it, mirrored where the model matrix mirrors.
 fn surface_direction(

@@ -5,7 +5,7 @@ use crate::module::ModuleContext;
 use crate::terms::Extent;
 use naga::{BinaryOperator as Op, Expression, Function, Handle, MathFunction as M, Span};
 use phongc_plan::{
-    ArgumentRef, BackSources, Evaluation, ExponentSource, LightColorRefs, LightEvaluation,
+    ArgumentRef, BackSources, Channel, Evaluation, ExponentSource, LightColorRefs, LightEvaluation,
     MemberRef, PowerForm, ShadeInput, Source, SpecularEvaluation, SpecularForm, SpotCone,
     TextureRead, View,
 };
@@ -25,6 +25,8 @@ struct Shade<'a> {
     back: Option<BackSources>,
     /// Each texture read sampled so far: ka and kd of one file sample it once.
     texels: Vec<(TextureRead, Expr)>,
+    /// The same for reads whose alpha is wanted (a shininess map's `alpha` channel).
+    rgba_texels: Vec<(TextureRead, Expr)>,
     /// Which mip level textures are read at: the fragment's own, or level 0 per vertex.
     level: crate::terms::Level,
     /// Which coefficients it reads.
@@ -143,9 +145,36 @@ impl Shade<'_> {
     fn shininess_texels(&mut self, lit: &phongc_plan::LitEvaluation) {
         let back = self.back.and_then(|b| b.specular);
         for specular in lit.specular.into_iter().chain(back) {
-            if let ExponentSource::Texture(read, _) = specular.exponent {
-                self.texel(read, "SHININESS");
+            if let ExponentSource::Texture(read, _, channel) = specular.exponent {
+                self.texel_with(read, channel);
             }
+        }
+    }
+
+    /// The number a shininess map holds: its texel's `channel`.
+    fn scalar_texel(&mut self, read: TextureRead, channel: Channel) -> Expr {
+        let texel = self.texel_with(read, channel);
+        self.f.component(texel, channel.component() as u32)
+    }
+
+    /// The texel of `read` that holds `channel`, sampled once per shader: RGB, or RGBA
+    /// where the channel is the alpha.
+    fn texel_with(&mut self, read: TextureRead, channel: Channel) -> Expr {
+        match channel {
+            Channel::Alpha => match self.rgba_texels.iter().find(|(r, _)| *r == read) {
+                Some(&(_, texel)) => texel,
+                None => {
+                    let texture = self.cx.binding(read.texture);
+                    let sampler = self.cx.binding(read.sampler);
+                    let uv = self.argument(read.uv);
+                    let texel =
+                        crate::terms::sample_rgba(&mut self.f, texture, sampler, uv, self.level);
+                    let texel = self.f.name(texel, "SHININESS_texel");
+                    self.rgba_texels.push((read, texel));
+                    texel
+                }
+            },
+            _ => self.texel(read, "SHININESS"),
         }
     }
 
@@ -284,11 +313,10 @@ impl Shade<'_> {
     fn highlight(&mut self, prefix: &str, s: SpecularEvaluation, cosine: Expr, lit: Expr) -> Expr {
         // A map's n, sampled before any light (`shininess_texels`): here it is read again.
         let mapped = match s.exponent {
-            ExponentSource::Texture(read, scale) => {
-                let texel = self.texel(read, "SHININESS");
-                let red = self.f.component(texel, 0);
+            ExponentSource::Texture(read, scale, channel) => {
+                let number = self.scalar_texel(read, channel);
                 let scale = self.f.float(scale);
-                Some(self.f.mul(red, scale))
+                Some(self.f.mul(number, scale))
             }
             _ => None,
         };
@@ -673,6 +701,7 @@ pub(crate) fn build_at(
         facing,
         back,
         texels: Vec::new(),
+        rgba_texels: Vec::new(),
         level,
         factor,
     };

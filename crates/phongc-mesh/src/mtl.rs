@@ -145,6 +145,9 @@ impl MapKind {
 pub struct TextureMap {
     /// What it modulates.
     pub kind: MapKind,
+    /// Its statement as the file spells it (`map_Bump`, `map_refl`): what a message
+    /// quotes, so that a search of the file finds it.
+    pub statement: String,
     /// The file name as written (relative to the MTL file), spaces included.
     pub file: String,
     /// Its line.
@@ -546,6 +549,7 @@ fn texture_map(
     }
     Ok(TextureMap {
         kind,
+        statement: keyword.to_string(),
         file: file.to_string(),
         line,
         options,

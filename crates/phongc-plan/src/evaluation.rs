@@ -91,24 +91,29 @@ pub enum ClipTransform {
 pub enum VertexValue {
     /// `(model · position).xyz`, with `model` the object → world matrix.
     WorldPosition(MemberRef),
-    /// `normal_matrix · normal`.
+    /// `normal_matrix · normal`, normalized where `unit`.
     WorldNormal {
         /// The normal attribute.
         normal: InputRef,
         /// The normal matrix.
         matrix: MemberRef,
+        /// Scaled to unit length at the vertex: in a shader with a normal map, whose
+        /// frame's three vectors must keep the lengths a baker gave them (unit at the
+        /// vertices), however the model matrix scales (it stretches tangents by s and
+        /// shrinks normals by 1/s).
+        unit: bool,
     },
     /// A vertex attribute passed on as it is (the vertex colour, the UV).
     Attribute(InputRef),
-    /// `mat3(model) · tangent.xyz`.
+    /// `mat3(model) · tangent.xyz`, normalized (see `WorldNormal::unit`).
     WorldTangent {
         /// The tangent attribute (xyz and the bitangent's sign).
         tangent: InputRef,
         /// The object → world matrix.
         model: MemberRef,
     },
-    /// `mat3(model) · (tangent.w · normal × tangent.xyz)`: a surface direction, so it
-    /// transforms as the tangent does, a mirroring transform included.
+    /// `mat3(model) · (tangent.w · normal × tangent.xyz)`, normalized: a surface
+    /// direction, so it transforms as the tangent does, a mirroring transform included.
     WorldBitangent {
         /// The normal attribute.
         normal: InputRef,
@@ -242,8 +247,8 @@ pub enum ExponentSource {
     Constant(f32),
     /// The material uniform's `shininess`.
     Uniform(MemberRef),
-    /// A shininess map's red channel times this constant.
-    Texture(TextureRead, f32),
+    /// A shininess map's channel times this constant.
+    Texture(TextureRead, f32, crate::Channel),
 }
 
 /// The specular term, with what it reads.
@@ -420,7 +425,7 @@ pub struct AlphaMapRead {
     /// The map, at the UV argument.
     pub read: TextureRead,
     /// Which channel.
-    pub channel: crate::AlphaChannel,
+    pub channel: crate::Channel,
 }
 
 /// How a two-sided shader lights back faces.
@@ -741,8 +746,8 @@ impl Wiring<'_> {
             Exponent::Uniform => {
                 ExponentSource::Uniform(self.material(MaterialField::Shininess, MemberType::F32))
             }
-            Exponent::Texture(slot, addressing, n) => {
-                ExponentSource::Texture(self.texture(slot, addressing), n)
+            Exponent::Texture(slot, addressing, n, channel) => {
+                ExponentSource::Texture(self.texture(slot, addressing), n, channel)
             }
         }
     }
@@ -903,6 +908,7 @@ impl Wiring<'_> {
             ShadeInput::WorldNormal => VertexValue::WorldNormal {
                 normal: self.interface.input(VertexAttribute::Normal),
                 matrix: self.camera(CameraField::NormalMatrix, MemberType::Mat3x3),
+                unit: self.plan.normal_map.is_some(),
             },
             ShadeInput::VertexColor => {
                 VertexValue::Attribute(self.interface.input(VertexAttribute::Color))

@@ -4,7 +4,9 @@
 //! same key generate the same code. Floats are written as their bit patterns: two
 //! materials that print alike but differ in the last bit are different variants.
 
-use crate::{Coefficient, Equation, Exponent, FaceTerms, LightingPlan, SpecularTerm, TwoSided};
+use crate::{
+    Channel, Coefficient, Equation, Exponent, FaceTerms, LightingPlan, SpecularTerm, TwoSided,
+};
 use std::fmt::Write;
 
 fn coefficient(out: &mut String, label: &str, c: Option<Coefficient>) {
@@ -145,9 +147,10 @@ fn specular_term(out: &mut String, specular: Option<SpecularTerm>) {
                 Exponent::Zero => "0".to_string(),
                 Exponent::Constant(n) => format!("{:08x}", n.to_bits()),
                 Exponent::Uniform => "u".to_string(),
-                Exponent::Texture(_, addressing, n) => {
-                    format!("map/{addressing:?}/{:08x}", n.to_bits())
-                }
+                Exponent::Texture(_, addressing, n, channel) => match channel {
+                    Channel::Red => format!("map/{addressing:?}/{:08x}", n.to_bits()),
+                    other => format!("map/{addressing:?}/{:08x}/{other:?}", n.to_bits()),
+                },
             };
             let _ = write!(out, "spec={form:?}/{viewer:?}/n={exponent}/{power:?};");
         }

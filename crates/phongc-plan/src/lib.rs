@@ -36,7 +36,7 @@ pub use layout::{Member, MemberType, StructLayout};
 pub use phongc_host::texture::Encoding;
 
 pub use phongc_check::{
-    Addressing, AlphaChannel, LightColorForm, LightKind, PowerForm, SpecularForm, Viewer,
+    Addressing, Channel, LightColorForm, LightKind, PowerForm, SpecularForm, Viewer,
 };
 use phongc_check::{Coefficient as CheckedCoefficient, LightSet, Model, Shader};
 
@@ -167,7 +167,9 @@ impl TextureSlot {
                 let bump = material.bump_map.as_ref().map(|b| &b.map);
                 return material.normal_map.as_ref().or(bump).map(data_source);
             }
-            TextureSlot::Shininess => return material.shininess_map.as_ref().map(data_source),
+            TextureSlot::Shininess => {
+                return material.shininess_map.as_ref().map(|s| data_source(&s.map));
+            }
             TextureSlot::Alpha => return material.alpha_map.as_ref().map(|a| data_source(&a.map)),
         };
         match coefficient {
@@ -226,8 +228,8 @@ pub enum Exponent {
     Constant(f32),
     /// The material uniform's `shininess`, decided at run time.
     Uniform,
-    /// A shininess map's red channel (linear) times this constant.
-    Texture(TextureSlot, Addressing, f32),
+    /// A shininess map's channel (linear) times this constant.
+    Texture(TextureSlot, Addressing, f32, Channel),
 }
 
 /// The specular term, when the shader has one.
@@ -331,7 +333,7 @@ pub struct AlphaMapTerm {
     /// What a UV outside [0, 1] samples.
     pub addressing: Addressing,
     /// Alpha or red.
-    pub channel: AlphaChannel,
+    pub channel: Channel,
 }
 
 /// Two-sided lighting (GL_LIGHT_MODEL_TWO_SIDE): back faces are drawn and lit with N
@@ -600,7 +602,7 @@ impl Equation {
             .into_iter()
             .chain(back)
             .filter_map(|s| match s.exponent {
-                Exponent::Texture(_, addressing, _) => Some(addressing),
+                Exponent::Texture(_, addressing, ..) => Some(addressing),
                 _ => None,
             })
     }
@@ -661,9 +663,12 @@ fn face_terms(shader: &Shader, material: Option<&phongc_check::Material>) -> Fac
             baked(&m.specular, texture_slot(m, TextureSlot::Specular)),
             match &m.shininess_map {
                 _ if m.shininess == 0.0 => Exponent::Zero,
-                Some(map) => {
-                    Exponent::Texture(TextureSlot::Shininess, map.addressing, m.shininess as f32)
-                }
+                Some(map) => Exponent::Texture(
+                    TextureSlot::Shininess,
+                    map.map.addressing,
+                    m.shininess as f32,
+                    map.channel,
+                ),
                 None => Exponent::Constant(m.shininess as f32),
             },
         ),

@@ -19,7 +19,7 @@
 //! - the attenuation denominator is raised to 2⁻¹⁶, and a denominator that is negative or
 //!   above 1e38 (or NaN) gives attenuation 0.
 
-use crate::sampling::{Footprint, Pick, Textures, sample_mipmapped};
+use crate::sampling::{Footprint, Pick, Textures, sample_channel, sample_mipmapped};
 use glam::{DVec2, DVec3};
 use phongc_check::{
     Coefficient, Light, LightSource, Material, Model, Object, PowerForm, SpecularForm, Spot, Viewer,
@@ -115,7 +115,7 @@ pub fn mapped_normal(m: DVec3, tangent: DVec3, bitangent: DVec3, normal: DVec3) 
 }
 
 /// n at `point`, and the power form it is raised with: the material's shininess, or
-/// (SPEC §9, MTL's `map_Ns`) that times its shininess map's red channel, read linearly,
+/// (SPEC §9, MTL's `map_Ns`) that times its shininess map's channel, read linearly,
 /// raised exactly where the form is repeated squaring (which needs n when the code is
 /// generated).
 fn exponent(
@@ -127,24 +127,24 @@ fn exponent(
     let Some(map) = &material.shininess_map else {
         return (material.shininess, power);
     };
-    let red = env
+    let number = env
         .textures
-        .get(&map.path, phongc_scene::Encoding::Linear)
+        .get(&map.map.path, phongc_scene::Encoding::Linear)
         .map_or(0.0, |chain| {
-            sample_mipmapped(
+            sample_channel(
                 chain,
                 point.uv,
-                map.addressing,
+                map.map.addressing,
                 point.footprint.as_ref(),
                 env.exponent_pick,
+                map.channel.component(),
             )
-            .x
         });
     let power = match power {
         PowerForm::Squaring => PowerForm::Exact,
         other => other,
     };
-    (material.shininess * red, power)
+    (material.shininess * number, power)
 }
 
 /// The attenuation of a point light `distance` away.

@@ -4,10 +4,11 @@
 //! shaded under several models).
 
 use crate::coverage::{BACKGROUND, Coverage, Drawable, rasterize};
-use crate::lighting::mapped_normal;
 use crate::lighting::{Environment, SurfacePoint, shade, shade_object, shade_parts};
+use crate::lighting::{direction, mapped_normal};
 use crate::sampling::{
-    Chain, Footprint, Pick, Textures, lod_candidates, sample_at_lod, sample_mipmapped, texel_alpha,
+    Chain, Footprint, Pick, Textures, lod_candidates, sample_at_lod, sample_channel,
+    sample_mipmapped,
 };
 use glam::{DMat3, DMat4, DVec2, DVec3};
 use phongc_check::{Coefficient, Material, Model, Object, Scene};
@@ -63,22 +64,29 @@ struct ObjectGeometry {
 }
 
 impl ObjectGeometry {
-    /// The world tangent and bitangent at weights `w` of triangle `tri`: each vertex's
-    /// MikkTSpace tangent, and its sign times N × T, interpolated in object space and
-    /// moved with the model matrix (directions along the surface, mirrored where it
-    /// mirrors).
-    fn tangent_frame(&self, tri: [usize; 3], w: DVec3) -> [DVec3; 2] {
+    /// The world tangent, bitangent and normal at weights `w` of triangle `tri`, a normal
+    /// map's frame: at each vertex its MikkTSpace tangent and its sign times N × T, moved
+    /// with the model matrix (directions along the surface, mirrored where it mirrors),
+    /// and its normal with the normal matrix, each then at unit length (as a baker has
+    /// them, whatever the model matrix scales), interpolated without normalizing.
+    fn tangent_frame(&self, tri: [usize; 3], w: DVec3) -> [DVec3; 3] {
         let linear = DMat3::from_mat4(self.model);
         let weights = [w.x, w.y, w.z];
-        let (mut t, mut b) = (DVec3::ZERO, DVec3::ZERO);
+        let mut frame = [DVec3::ZERO; 3];
         for (k, &i) in tri.iter().enumerate() {
             let [x, y, z, sign] = self.mesh.tangents[i].map(f64::from);
             let tangent = DVec3::new(x, y, z);
             let normal = glam::Vec3::from(self.mesh.normals[i]).as_dvec3();
-            t += weights[k] * tangent;
-            b += weights[k] * sign * normal.cross(tangent);
+            let at_vertex = [
+                linear * tangent,
+                linear * (sign * normal.cross(tangent)),
+                self.normals * normal,
+            ];
+            for (sum, v) in frame.iter_mut().zip(at_vertex) {
+                *sum += weights[k] * direction(v);
+            }
         }
-        [linear * t, linear * b]
+        frame
     }
 }
 
@@ -207,16 +215,8 @@ pub fn render(scene: &Scene, width: u32, height: u32) -> Result<Frame, RenderErr
                 None => 1.0,
                 Some((chain, map)) => {
                     let (uv, footprint) = geometry.objects[t].uv_at(&layer, p);
-                    let texel =
-                        sample_mipmapped(chain, uv, map.map.addressing, Some(&footprint), pick);
-                    match map.channel {
-                        phongc_check::AlphaChannel::Alpha => {
-                            texel_alpha(chain, uv, map.map.addressing, &footprint, pick)
-                        }
-                        phongc_check::AlphaChannel::Red => texel.x,
-                        phongc_check::AlphaChannel::Green => texel.y,
-                        phongc_check::AlphaChannel::Blue => texel.z,
-                    }
+                    let (addressing, channel) = (map.map.addressing, map.channel.component());
+                    sample_channel(chain, uv, addressing, Some(&footprint), pick, channel)
                 }
             };
             let alpha = material.alpha * opacity(Pick::Middle);
@@ -429,7 +429,7 @@ fn shade_with(
                                         }
                                         Some(scale) => height_slope(&map, uv, lod, scale),
                                     };
-                                    mapped_normal(m, frame[0], frame[1], point.normal)
+                                    mapped_normal(m, frame[0], frame[1], frame[2])
                                 })
                                 .collect()
                         }

@@ -228,15 +228,17 @@ pub fn sample_mipmapped(
     sample_mipmapped_rgba(chain, uv, addressing, footprint, pick).truncate()
 }
 
-/// The alpha of `chain` at `uv`, as [`sample_mipmapped`] samples the colour.
-pub fn texel_alpha(
+/// Channel `component` (0 red … 3 alpha) of `chain` at `uv`, as [`sample_mipmapped`]
+/// samples the colour: what a scalar map (opacity, shininess) reads.
+pub fn sample_channel(
     chain: &Chain,
     uv: DVec2,
     addressing: Addressing,
-    footprint: &Footprint,
+    footprint: Option<&Footprint>,
     pick: Pick,
+    component: usize,
 ) -> f64 {
-    sample_mipmapped_rgba(chain, uv, addressing, Some(footprint), pick).w
+    sample_mipmapped_rgba(chain, uv, addressing, footprint, pick)[component]
 }
 
 fn sample_mipmapped_rgba(

@@ -124,9 +124,12 @@ fn main() {
     let mut shininess_mapped = textured.clone();
     for object in &mut shininess_mapped.objects {
         object.material.shininess = object.material.shininess.max(1.0) * 2.0;
-        object.material.shininess_map = Some(phongc::program::DataMap {
-            path: normal_map.as_path().into(),
-            addressing: phongc::program::Addressing::Repeat,
+        object.material.shininess_map = Some(phongc::program::ScalarMap {
+            map: phongc::program::DataMap {
+                path: normal_map.as_path().into(),
+                addressing: phongc::program::Addressing::Repeat,
+            },
+            channel: phongc::program::Channel::Red,
         });
     }
     // The same with a height map instead (the normal map's red channel: smooth data).
@@ -144,12 +147,12 @@ fn main() {
     // image is the same and only the blending and the extra read cost).
     let mut alpha_mapped = textured.clone();
     for object in &mut alpha_mapped.objects {
-        object.material.alpha_map = Some(phongc::program::AlphaMap {
+        object.material.alpha_map = Some(phongc::program::ScalarMap {
             map: phongc::program::DataMap {
                 path: normal_map.as_path().into(),
                 addressing: phongc::program::Addressing::Repeat,
             },
-            channel: phongc::program::AlphaChannel::Alpha,
+            channel: phongc::program::Channel::Alpha,
         });
     }
     // Gouraud: the colour map applied per fragment to the parts lit per vertex

@@ -100,7 +100,7 @@ impl Walk<'_> {
             (VertexValue::WorldPosition(model), ShadeInput::WorldPosition) => {
                 self.member(model, Field::Camera(CameraField::Model));
             }
-            (VertexValue::WorldNormal { normal, matrix }, ShadeInput::WorldNormal) => {
+            (VertexValue::WorldNormal { normal, matrix, .. }, ShadeInput::WorldNormal) => {
                 self.input(normal, VertexAttribute::Normal);
                 self.member(matrix, Field::Camera(CameraField::NormalMatrix));
             }
@@ -457,12 +457,12 @@ fn materials() -> Vec<Option<Material>> {
                 {
                     // An opacity map on some, of each channel: every model reads it per
                     // fragment.
-                    let alpha_map = (e % 2 == 1).then(|| phongc_check::AlphaMap {
+                    let alpha_map = (e % 2 == 1).then(|| phongc_check::ScalarMap {
                         map: phongc_check::DataMap {
                             path: Path::new("d.png").into(),
                             addressing: Addressing::Repeat,
                         },
-                        channel: phongc_check::AlphaChannel::ALL[(ambient + diffuse) % 4],
+                        channel: phongc_check::Channel::ALL[(ambient + diffuse) % 4],
                     });
                     materials.push(Some(Material {
                         name: "m".into(),
