@@ -38,13 +38,29 @@ fn quad_obj(normal: [f64; 3]) -> String {
     )
 }
 
+/// The quad as `flat.obj`, and as `parts.obj`: one part drawn with the material
+/// `usemtl` of the library `q.mtl`.
+fn write_quads(dir: &Path, usemtl: &str) {
+    let quad = quad_obj([0.0, 0.0, 1.0]);
+    std::fs::write(dir.join("flat.obj"), &quad).unwrap();
+    let parts = format!("mtllib q.mtl\nusemtl {usemtl}\n{quad}");
+    std::fs::write(dir.join("parts.obj"), parts).unwrap();
+}
+
 const STAGE: &str = "camera { eye = (0, 0, 3); target = (0, 0, 0); fov = 50 }\n\
     light lamp { position = (0.3, 0.2, 1.2); color = rgb(1, 1, 1) }";
 
+/// A flat quad whose normal map holds one tilted normal lights as the quad with that
+/// normal in its `vn`, and at every scale of the object: the model matrix
+/// stretches the tangent and bitangent by s and shrinks the normal by 1/s, and the frame
+/// is brought back to unit length at each vertex, as the baker had it. Without that, the
+/// quad at scale 2.5 (or 0.4) is lit as though the map held a normal s² times as steep
+/// (or as flat): 89 levels off; a 6 cm asset drawn at `scale = 25`, 625 times.
 #[test]
 fn a_tilted_normal_map_lights_as_the_tilted_normal_does() {
     let gpu = gpu();
     let dir = tempfile::tempdir().expect("a temporary directory");
+    std::fs::write(dir.path().join("flat.obj"), quad_obj([0.0, 0.0, 1.0])).unwrap();
     let tilt: f64 = 0.5;
     // Red tilts towards the tangent (+u, +x), green towards the bitangent (up the image,
     // OBJ's +v, +y): each against the quad whose `vn` is the map's decoded normal.
@@ -58,95 +74,43 @@ fn a_tilted_normal_map_lights_as_the_tilted_normal_does() {
         write_png(&dir.path().join(format!("{name}.png")), &map);
         // The same normal in world space: T = +x, B = +y, N = +z.
         let n = texel.map(decoded);
-        std::fs::write(dir.path().join("flat.obj"), quad_obj([0.0, 0.0, 1.0])).unwrap();
         std::fs::write(dir.path().join("tilted.obj"), quad_obj(n)).unwrap();
-        let program = format!(
-            "material matte {{ diffuse = rgb(0.8, 0.7, 0.6); specular = rgb(0.3, 0.3, 0.3); shininess = 20 }}\n\
-             material mapped : matte {{ normal = normal_map(\"{name}.png\") }}\n\
-             scene mapped {{ {STAGE} object q {{ mesh = \"flat.obj\"; material = mapped; model = phong }} }}\n\
-             scene tilted {{ {STAGE} object q {{ mesh = \"tilted.obj\"; material = matte; model = phong }} }}\n"
-        );
-        let mapped = scene_in(dir.path(), program.clone(), "mapped");
-        let tilted = scene_in(dir.path(), program, "tilted");
-        let (a, b) = (
-            gpu_image(&gpu, &mapped, SIZE),
-            gpu_image(&gpu, &tilted, SIZE),
-        );
-        let every = vec![true; (SIZE * SIZE) as usize];
-        let levels = phongc_image::compare(&a, &b, &every);
-        println!(
-            "{name}: the mapped quad against the tilted one: max {} levels",
-            levels.max_abs
-        );
-        // Both f32 on one device, the normal normalized from different sums: one level.
-        assert!(levels.max_abs <= 1, "{name}: {} levels", levels.max_abs);
-        // And the map does something: the flat quad is far from it.
-        let program_flat = format!(
-            "material matte {{ diffuse = rgb(0.8, 0.7, 0.6); specular = rgb(0.3, 0.3, 0.3); shininess = 20 }}\n\
-             scene flat {{ {STAGE} object q {{ mesh = \"flat.obj\"; material = matte; model = phong }} }}\n"
-        );
-        let flat = gpu_image(&gpu, &scene_in(dir.path(), program_flat, "flat"), SIZE);
-        let moved = phongc_image::compare(&a, &flat, &every);
-        assert!(
-            moved.max_abs > 10,
-            "{name}: the map changed {} levels",
-            moved.max_abs
-        );
-        // The reference draws the map the same way.
-        let check = phongc_render::cross_check(&gpu, &mapped, SIZE, SIZE).expect("renders");
-        assert!(
-            check.failures().is_empty(),
-            "{name}: {:?}",
-            check.failures()
-        );
-    }
-}
-
-/// A map's tangent-space normal is one world normal at every scale of the object: the
-/// model matrix stretches the tangent and bitangent by s and shrinks the normal by 1/s,
-/// and the frame is brought back to unit length at each vertex, as the baker had it.
-/// Without that, the tilt of the quad at scale 2.5 (or 0.4) is changed as though the map
-/// held a normal s² times as steep (or as flat); a 6 cm asset drawn at `scale = 25`, 625
-/// times.
-#[test]
-fn a_normal_maps_tilt_does_not_depend_on_the_objects_scale() {
-    let gpu = gpu();
-    let dir = tempfile::tempdir().expect("a temporary directory");
-    let texel = [0.4, -0.3, 0.866].map(code);
-    let map = Rgba8Image::filled(8, 8, [texel[0], texel[1], texel[2], 255]);
-    write_png(&dir.path().join("tilt.png"), &map);
-    std::fs::write(dir.path().join("flat.obj"), quad_obj([0.0, 0.0, 1.0])).unwrap();
-    std::fs::write(dir.path().join("tilted.obj"), quad_obj(texel.map(decoded))).unwrap();
-    for scale in ["0.4", "2.5", "(0.7, 0.7, 0.7)"] {
-        let program = format!(
-            "material matte {{ diffuse = rgb(0.8, 0.7, 0.6); specular = rgb(0.3, 0.3, 0.3); shininess = 20 }}\n\
-             material mapped : matte {{ normal = normal_map(\"tilt.png\") }}\n\
-             scene mapped {{ {STAGE} object q {{ mesh = \"flat.obj\"; material = mapped; model = phong; scale = {scale} }} }}\n\
-             scene tilted {{ {STAGE} object q {{ mesh = \"tilted.obj\"; material = matte; model = phong; scale = {scale} }} }}\n"
-        );
-        let mapped = scene_in(dir.path(), program.clone(), "mapped");
-        let tilted = scene_in(dir.path(), program, "tilted");
-        let levels = phongc_image::compare(
-            &gpu_image(&gpu, &mapped, SIZE),
-            &gpu_image(&gpu, &tilted, SIZE),
-            &vec![true; (SIZE * SIZE) as usize],
-        );
-        println!(
-            "scale {scale}: the mapped quad against the tilted one: max {} levels",
-            levels.max_abs
-        );
-        // As in the test above: one device, two sums normalized: one level.
-        assert!(
-            levels.max_abs <= 1,
-            "scale {scale}: {} levels",
-            levels.max_abs
-        );
-        let check = phongc_render::cross_check(&gpu, &mapped, SIZE, SIZE).expect("renders");
-        assert!(
-            check.failures().is_empty(),
-            "scale {scale}: {:?}",
-            check.failures()
-        );
+        for scale in ["1", "0.4", "2.5", "(0.7, 0.7, 0.7)"] {
+            let what = format!("{name} at scale {scale}");
+            let program = format!(
+                "material matte {{ diffuse = rgb(0.8, 0.7, 0.6); specular = rgb(0.3, 0.3, 0.3); shininess = 20 }}\n\
+                 material mapped : matte {{ normal = normal_map(\"{name}.png\") }}\n\
+                 scene mapped {{ {STAGE} object q {{ mesh = \"flat.obj\"; material = mapped; model = phong; scale = {scale} }} }}\n\
+                 scene tilted {{ {STAGE} object q {{ mesh = \"tilted.obj\"; material = matte; model = phong; scale = {scale} }} }}\n\
+                 scene flat {{ {STAGE} object q {{ mesh = \"flat.obj\"; material = matte; model = phong; scale = {scale} }} }}\n"
+            );
+            let draw =
+                |scene: &str| gpu_image(&gpu, &scene_in(dir.path(), program.clone(), scene), SIZE);
+            let mapped = draw("mapped");
+            let every = vec![true; (SIZE * SIZE) as usize];
+            let levels = phongc_image::compare(&mapped, &draw("tilted"), &every);
+            println!(
+                "{what}: the mapped quad against the tilted one: max {} levels",
+                levels.max_abs
+            );
+            // Both f32 on one device, the normal normalized from different sums: one level.
+            assert!(levels.max_abs <= 1, "{what}: {} levels", levels.max_abs);
+            // And the map does something: the flat quad is far from it.
+            let moved = phongc_image::compare(&mapped, &draw("flat"), &every);
+            assert!(
+                moved.max_abs > 10,
+                "{what}: the map changed {} levels",
+                moved.max_abs
+            );
+            // The reference draws the map the same way.
+            let scene = scene_in(dir.path(), program.clone(), "mapped");
+            let check = phongc_render::cross_check(&gpu, &scene, SIZE, SIZE).expect("renders");
+            assert!(
+                check.failures().is_empty(),
+                "{what}: {:?}",
+                check.failures()
+            );
+        }
     }
 }
 
@@ -407,20 +371,16 @@ fn a_shininess_map_sets_n_per_pixel_and_cross_checks() {
 fn a_shininess_map_reads_the_channel_it_names() {
     let gpu = gpu();
     let dir = tempfile::tempdir().expect("a temporary directory");
-    std::fs::write(dir.path().join("flat.obj"), quad_obj([0.0, 0.0, 1.0])).unwrap();
-    std::fs::write(
-        dir.path().join("parts.obj"),
-        format!("mtllib q.mtl\nusemtl glossy\n{}", quad_obj([0.0, 0.0, 1.0])),
-    )
-    .unwrap();
+    write_quads(dir.path(), "glossy");
     let base = "diffuse = rgb(0.3, 0.3, 0.3); specular = rgb(0.8, 0.8, 0.8)";
-    let draw = |shininess: &str| {
+    let scene = |shininess: &str| {
         let program = format!(
             "material m {{ {base}; shininess = {shininess} }}\n\
              scene s {{ {STAGE} object q {{ mesh = \"flat.obj\"; material = m; model = blinn }} }}\n"
         );
-        gpu_image(&gpu, &scene_in(dir.path(), program, "s"), SIZE)
+        scene_in(dir.path(), program, "s")
     };
+    let draw = |shininess: &str| gpu_image(&gpu, &scene(shininess), SIZE);
     let (sharp, broad) = (draw("80"), draw(&format!("{}", 80.0 * 32.0 / 255.0)));
     for (k, (channel, imfchan)) in [("red", "r"), ("green", "g"), ("blue", "b"), ("alpha", "m")]
         .into_iter()
@@ -442,13 +402,8 @@ fn a_shininess_map_reads_the_channel_it_names() {
         let shininess = format!("80 * texture(\"{file}\", {channel})");
         let mapped = draw(&shininess);
         assert_halves(&mapped, (&sharp, &broad), [channel, "the other half"]);
-        let program = format!(
-            "material m {{ {base}; shininess = {shininess} }}\n\
-             scene s {{ {STAGE} object q {{ mesh = \"flat.obj\"; material = m; model = blinn }} }}\n"
-        );
         let check =
-            phongc_render::cross_check(&gpu, &scene_in(dir.path(), program, "s"), SIZE, SIZE)
-                .expect("renders");
+            phongc_render::cross_check(&gpu, &scene(&shininess), SIZE, SIZE).expect("renders");
         assert!(
             check.failures().is_empty(),
             "{channel}: {:?}",
@@ -475,21 +430,11 @@ fn a_shininess_map_reads_the_channel_it_names() {
         );
         let from_mtl = gpu_image(&gpu, &scene_in(dir.path(), mtl_scene.clone(), "s"), SIZE);
         assert_like(&from_mtl, &mapped, &format!("-imfchan {imfchan}"));
-        let imported = phongc::import_mtl(&dir.path().join("q.mtl")).expect("imports");
         let written = match channel {
             "red" => format!("shininess = 80.0 * texture(\"{file}\")"),
             _ => format!("shininess = 80.0 * texture(\"{file}\", {channel})"),
         };
-        assert!(imported.text.contains(&written), "{}", imported.text);
-        let redrawn = gpu_image(
-            &gpu,
-            &scene_in(dir.path(), format!("{}\n{mtl_scene}", imported.text), "s"),
-            SIZE,
-        );
-        assert!(
-            redrawn == from_mtl,
-            "{channel}: the imported material draws another image"
-        );
+        assert_imported_draws(&gpu, dir.path(), &mtl_scene, &from_mtl, &written);
     }
 }
 
@@ -611,12 +556,7 @@ fn an_opacity_map_reads_the_channel_it_names() {
         }
     }
     write_png(&dir.path().join("d.png"), &map);
-    std::fs::write(dir.path().join("flat.obj"), quad_obj([0.0, 0.0, 1.0])).unwrap();
-    std::fs::write(
-        dir.path().join("parts.obj"),
-        format!("mtllib q.mtl\nusemtl mask\n{}", quad_obj([0.0, 0.0, 1.0])),
-    )
-    .unwrap();
+    write_quads(dir.path(), "mask");
     let glass = "diffuse = rgb(0.2, 0.5, 0.9); specular = rgb(0.3, 0.3, 0.3); shininess = 20";
     let program = |alpha: &str| {
         format!(
@@ -671,27 +611,31 @@ fn an_opacity_map_reads_the_channel_it_names() {
         (&half, &opaque),
         ["-imfchan b: translucent half", "opaque half"],
     );
-    let imported = phongc::import_mtl(&dir.path().join("q.mtl")).expect("imports");
-    assert!(
-        imported
-            .text
-            .contains("alpha = 1.0 * texture(\"d.png\", blue)"),
-        "{}",
-        imported.text
-    );
-    let redrawn = gpu_image(
-        &gpu,
-        &scene_in(dir.path(), format!("{}\n{mtl_scene}", imported.text), "s"),
-        SIZE,
-    );
-    assert!(
-        redrawn == from_mtl,
-        "the imported material draws another image"
-    );
+    let written = "alpha = 1.0 * texture(\"d.png\", blue)";
+    assert_imported_draws(&gpu, dir.path(), &mtl_scene, &from_mtl, written);
     // Without `-imfchan`, a map with no transparency is a grey mask: its red.
     std::fs::write(dir.path().join("q.mtl"), library.replace("-imfchan b ", "")).unwrap();
     let default = gpu_image(&gpu, &scene_in(dir.path(), mtl_scene, "s"), SIZE);
     assert_like(&default, &opaque, "no -imfchan: red");
+}
+
+/// Asserts that `phongc import` of `q.mtl` in `dir` writes `written`, and that its
+/// materials, in the program with `scene`, draw `from_mtl` bit for bit.
+fn assert_imported_draws(
+    gpu: &phongc_gpu::Gpu,
+    dir: &Path,
+    scene: &str,
+    from_mtl: &[u8],
+    written: &str,
+) {
+    let imported = phongc::import_mtl(&dir.join("q.mtl")).expect("imports");
+    assert!(imported.text.contains(written), "{}", imported.text);
+    let program = format!("{}\n{scene}", imported.text);
+    let redrawn = gpu_image(gpu, &scene_in(dir, program, "s"), SIZE);
+    assert!(
+        redrawn == from_mtl,
+        "{written}: the imported material draws another image"
+    );
 }
 
 /// Asserts that `image` is `like` within a level everywhere.

@@ -566,8 +566,7 @@ fn check_object(
     let mut objects = Vec::new();
     for (object_name, material, model, mesh) in drawn {
         if let Some(back) = &sides.back_material {
-            crate::sides::unused_back_maps(&props, eval.diagnostics, &material, back);
-            crate::sides::unbindable_back_textures(&props, eval.diagnostics, &material, back);
+            crate::sides::back_maps(&props, eval.diagnostics, &material, back);
         }
         if let Some(p) = props.property("mesh") {
             untextured_mesh(

@@ -171,8 +171,7 @@ fn check_one(
         }
     }
     if let (Some(front), Some(back)) = (&material, &sides.back_material) {
-        crate::sides::unused_back_maps(&props, eval.diagnostics, front, back);
-        crate::sides::unbindable_back_textures(&props, eval.diagnostics, front, back);
+        crate::sides::back_maps(&props, eval.diagnostics, front, back);
     }
     let power = power.unwrap_or(Some(PowerForm::Exact))?;
     if power == PowerForm::Squaring

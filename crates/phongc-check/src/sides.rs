@@ -89,10 +89,10 @@ pub(crate) fn check(
     })
 }
 
-/// A W0002 at `back_material` for each map of `back` that its faces do not draw: both
-/// faces take the front material's normal (or height) map and opacity map, so a back
-/// material's own is lost unless it is the front's.
-pub(crate) fn unused_back_maps(
+/// What a shader cannot draw of `back`'s maps, at `back_material`: the normal (or height)
+/// and opacity maps that are not the front's (W0002), and the textures it cannot bind
+/// (E0013).
+pub(crate) fn back_maps(
     props: &Props<'_>,
     diagnostics: &mut Vec<Diagnostic>,
     front: &Material,
@@ -101,6 +101,18 @@ pub(crate) fn unused_back_maps(
     let Some(p) = props.property("back_material") else {
         return;
     };
+    diagnostics.extend(unused_back_maps(front, back, p.value.span));
+    diagnostics.extend(unbindable_back_textures(front, back, p.value.span));
+}
+
+/// A W0002 for the maps of `back` that its faces do not draw: both faces take the front
+/// material's normal (or height) map and opacity map, so a back material's own is lost
+/// unless it is the front's.
+fn unused_back_maps(
+    front: &Material,
+    back: &Material,
+    at: phongc_front::Span,
+) -> Option<Diagnostic> {
     type Map<'a, T> = Option<(&'a std::path::Path, crate::program::Addressing, T)>;
     fn surface(m: &Material) -> Map<'_, Option<f64>> {
         let normal = m
@@ -124,37 +136,33 @@ pub(crate) fn unused_back_maps(
         lost.push("opacity map");
     }
     if lost.is_empty() {
-        return;
+        return None;
     }
-    diagnostics.push(
+    Some(
         Diagnostic::new(
             Code::NoEffect,
             format!(
                 "the back material's {} has no effect: both faces take the front material's",
                 lost.join(" and ")
             ),
-            p.value.span,
+            at,
             "its map is not drawn",
         )
         .with_help("give the front material the map, which both faces then draw"),
-    );
+    )
 }
 
-/// An E0013 at `back_material` for each texture of `back` that a shader cannot bind: a
+/// An E0013 for the textures of `back` that a shader cannot bind: a
 /// shader has one binding per texture slot for both faces (kd's, ka's, ke's and ks's
 /// files, the first of them naming a file taking it, and the shininess map's), which
 /// the host fills from the front material. A back material's texture draws only where it
 /// is the file the front binds in the slot it would be sampled from; any other would
 /// draw the front's texture (or white) on back faces.
-pub(crate) fn unbindable_back_textures(
-    props: &Props<'_>,
-    diagnostics: &mut Vec<Diagnostic>,
+fn unbindable_back_textures(
     front: &Material,
     back: &Material,
-) {
-    let Some(p) = props.property("back_material") else {
-        return;
-    };
+    at: phongc_front::Span,
+) -> Option<Diagnostic> {
     fn file(c: &crate::program::Coefficient) -> Option<&std::path::Path> {
         match c {
             crate::program::Coefficient::Texture { path, .. } => Some(path),
@@ -190,22 +198,22 @@ pub(crate) fn unbindable_back_textures(
         lost.push(format!("shininess map `{}`", wanted.display()));
     }
     if lost.is_empty() {
-        return;
+        return None;
     }
-    diagnostics.push(
+    Some(
         Diagnostic::new(
             Code::ConflictingProperties,
             format!(
                 "the back material's {} cannot be bound: a shader binds one texture per slot for both faces, the front material's",
                 lost.join(" and ")
             ),
-            p.value.span,
+            at,
             "its texture is not the front's",
         )
         .with_help(
             "give both materials the same texture there, make the back's a colour, or draw the back faces as an object of their own",
         ),
-    );
+    )
 }
 
 /// `separate_specular` of a block of `model` (`None` for `model = auto`, decided later):
