@@ -719,13 +719,27 @@ fn an_imported_library_draws_the_same_image_and_takes_edits() {
     for file in ["fuze.obj", "fuze.obj.mtl", "fuze uv.jpg"] {
         std::fs::copy(corpus.join("mtl").join(file), dir.path().join(file)).unwrap();
     }
+    std::fs::create_dir(dir.path().join("textures")).unwrap();
+    for file in [
+        "avocado.obj",
+        "avocado.mtl",
+        "textures/Avocado_baseColor.png",
+        "textures/Avocado_normal.png",
+        "textures/Avocado_roughnessMetallic.png",
+    ] {
+        let from = corpus.join("mtl/avocado").join(file);
+        std::fs::copy(from, dir.path().join(file)).unwrap();
+    }
     let scenes = "scene cornell {\n  ambient = rgb(0.2, 0.2, 0.2)\n  \
         camera { eye = (0, 0.47, -3.16); target = (0, 0, 0); fov = 42; near = 0.5; far = 10 }\n  \
         light sun { direction = (-1, -1.5, -0.7) }\n  \
         object box { mesh = \"cornell_box.obj\"; material = mtl; scale = 0.00208; translate = (-0.579, -0.571, -0.582) }\n}\n\
         scene fuze {\n  camera { eye = (0, 0.3, 3); target = (0, 0, 0); fov = 40 }\n  \
         light sun { direction = (-1, -1.5, -1) }\n  \
-        object fuze { mesh = \"fuze.obj\"; material = mtl; model = gouraud; scale = 8; rotate = (-90, 0, 0); translate = (0, -0.893, 0) }\n}\n";
+        object fuze { mesh = \"fuze.obj\"; material = mtl; model = gouraud; scale = 8; rotate = (-90, 0, 0); translate = (0, -0.893, 0) }\n}\n\
+        scene avocado {\n  camera { eye = (0, 0.3, 3); target = (0, 0, 0); fov = 40 }\n  \
+        light sun { direction = (-1, -1.5, -1) }\n  \
+        object avocado { mesh = \"avocado.obj\"; material = mtl; scale = 25; rotate = (0, 40, 0); translate = (0, -0.785, 0) }\n}\n";
     let draw = |extra: &str, scene: &str| {
         let scene = phongc_tests::scene_in(dir.path(), format!("{extra}\n{scenes}"), scene);
         phongc_tests::gpu_image(&gpu, &scene, 128)
@@ -745,6 +759,15 @@ fn an_imported_library_draws_the_same_image_and_takes_edits() {
             (
                 "specular = rgb(1.0, 1.0, 1.0)",
                 "specular = rgb(0.0, 0.0, 0.0)",
+            ),
+        ),
+        // Its normal map from `map_Bump`, its roughness map from green.
+        (
+            "avocado.mtl",
+            "avocado",
+            (
+                "diffuse = rgb(1.0, 1.0, 1.0) * texture",
+                "diffuse = rgb(0.5, 1.0, 1.0) * texture",
             ),
         ),
     ] {
