@@ -123,6 +123,20 @@ pub struct ScalarMap {
     pub channel: Channel,
 }
 
+/// The former name of [`ScalarMap`], when only opacity maps read one channel.
+#[deprecated(
+    since = "0.1.0",
+    note = "renamed `ScalarMap`: shininess maps read one channel too"
+)]
+pub type AlphaMap = ScalarMap;
+
+/// The former name of [`Channel`].
+#[deprecated(
+    since = "0.1.0",
+    note = "renamed `Channel`: shininess maps read one channel too"
+)]
+pub type AlphaChannel = Channel;
+
 /// The channel of an RGBA texel a scalar map reads.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Channel {
