@@ -852,32 +852,30 @@ pub fn import_mtl(path: &Path) -> Result<Imported, MtlError> {
                 }
             ));
         }
-        // `texture(…)` reads a shininess map's red; another channel is named.
-        let shininess = match &material.shininess_map {
-            Some(s) => format!(
-                "{:?} * texture({}{})",
-                material.shininess,
-                file(&s.map.path, &s.map.addressing),
-                match s.channel {
-                    crate::program::Channel::Red => String::new(),
-                    other => format!(", {}", other.keyword()),
+        // A number, or a number times its map: `texture(…)` reads `default` (a shininess
+        // map's red, an opacity map's alpha); another channel is named.
+        let scalar = |n: f64, map: &Option<crate::program::ScalarMap>, default| match map {
+            Some(m) => format!(
+                "{n:?} * texture({}{})",
+                file(&m.map.path, &m.map.addressing),
+                if m.channel == default {
+                    String::new()
+                } else {
+                    format!(", {}", m.channel.keyword())
                 }
             ),
-            None => format!("{:?}", material.shininess),
+            None => format!("{n:?}"),
         };
-        // `texture(…)` reads an alpha map's alpha; another channel is named.
-        let alpha = match &material.alpha_map {
-            Some(a) => format!(
-                "{:?} * texture({}{})",
-                material.alpha,
-                file(&a.map.path, &a.map.addressing),
-                match a.channel {
-                    crate::program::Channel::Alpha => String::new(),
-                    other => format!(", {}", other.keyword()),
-                }
-            ),
-            None => format!("{:?}", material.alpha),
-        };
+        let shininess = scalar(
+            material.shininess,
+            &material.shininess_map,
+            crate::program::Channel::Red,
+        );
+        let alpha = scalar(
+            material.alpha,
+            &material.alpha_map,
+            crate::program::Channel::Alpha,
+        );
         text.push_str(&format!(
             "material {name} {{\n    emissive = {}\n    ambient = {}\n    diffuse = {}\n    specular = {}\n    shininess = {shininess}\n    alpha = {alpha}\n{normal}}}\n",
             coefficient(&material.emissive),

@@ -218,7 +218,6 @@ pub(crate) fn vertex_inputs(
         .collect()
 }
 
-/// Loads a uniform member.
 /// `v` at unit length, zero where it has no usable direction: a normal map's frame at a
 /// vertex, whatever lengths the model matrix gave its vectors.
 fn unit_vector(
@@ -244,6 +243,7 @@ fn surface_direction(
     f.xyz(moved)
 }
 
+/// Loads a uniform member.
 pub(crate) fn load(
     cx: &ModuleContext,
     f: &mut FunctionBuilder,

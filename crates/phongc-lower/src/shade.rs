@@ -23,10 +23,9 @@ struct Shade<'a> {
     facing: Option<Expr>,
     /// The back faces' own terms, where their material is not the front's.
     back: Option<BackSources>,
-    /// Each texture read sampled so far: ka and kd of one file sample it once.
-    texels: Vec<(TextureRead, Expr)>,
-    /// The same for reads whose alpha is wanted (a shininess map's `alpha` channel).
-    rgba_texels: Vec<(TextureRead, Expr)>,
+    /// Each texture read sampled so far, RGB or (where its alpha is wanted: a shininess
+    /// map's `alpha` channel) RGBA: ka and kd of one file sample it once.
+    texels: Vec<(TextureRead, bool, Expr)>,
     /// Which mip level textures are read at: the fragment's own, or level 0 per vertex.
     level: crate::terms::Level,
     /// Which coefficients it reads.
@@ -157,38 +156,37 @@ impl Shade<'_> {
         self.f.component(texel, channel.component() as u32)
     }
 
-    /// The texel of `read` that holds `channel`, sampled once per shader: RGB, or RGBA
-    /// where the channel is the alpha.
+    /// The texel of `read` that holds `channel`: RGB, or RGBA where the channel is the
+    /// alpha.
     fn texel_with(&mut self, read: TextureRead, channel: Channel) -> Expr {
-        match channel {
-            Channel::Alpha => match self.rgba_texels.iter().find(|(r, _)| *r == read) {
-                Some(&(_, texel)) => texel,
-                None => {
-                    let texture = self.cx.binding(read.texture);
-                    let sampler = self.cx.binding(read.sampler);
-                    let uv = self.argument(read.uv);
-                    let texel =
-                        crate::terms::sample_rgba(&mut self.f, texture, sampler, uv, self.level);
-                    let texel = self.f.name(texel, "SHININESS_texel");
-                    self.rgba_texels.push((read, texel));
-                    texel
-                }
-            },
-            _ => self.texel(read, "SHININESS"),
-        }
+        self.sampled(read, "SHININESS", channel == Channel::Alpha)
     }
 
     /// The RGB `read` samples, sampled once per shader.
     fn texel(&mut self, read: TextureRead, name: &str) -> Expr {
-        if let Some(&(_, texel)) = self.texels.iter().find(|(r, _)| *r == read) {
+        self.sampled(read, name, false)
+    }
+
+    /// What `read` samples, RGB or RGBA, sampled once per shader.
+    fn sampled(&mut self, read: TextureRead, name: &str, rgba: bool) -> Expr {
+        let cached = self
+            .texels
+            .iter()
+            .find(|&&(r, a, _)| r == read && a == rgba);
+        if let Some(&(_, _, texel)) = cached {
             return texel;
         }
         let texture = self.cx.binding(read.texture);
         let sampler = self.cx.binding(read.sampler);
         let uv = self.argument(read.uv);
-        let texel = crate::terms::sample_rgb(&mut self.f, texture, sampler, uv, self.level);
+        let level = self.level;
+        let texel = if rgba {
+            crate::terms::sample_rgba(&mut self.f, texture, sampler, uv, level)
+        } else {
+            crate::terms::sample_rgb(&mut self.f, texture, sampler, uv, level)
+        };
         let texel = self.f.name(texel, &format!("{name}_texel"));
-        self.texels.push((read, texel));
+        self.texels.push((read, rgba, texel));
         texel
     }
 
@@ -701,7 +699,6 @@ pub(crate) fn build_at(
         facing,
         back,
         texels: Vec::new(),
-        rgba_texels: Vec::new(),
         level,
         factor,
     };
