@@ -431,9 +431,9 @@ fn hostile_material_libraries_get_located_messages() {
     let imported = phongc::import_mtl(&d.join("normal_mapped.mtl")).expect("imports");
     for written in [
         "normal = normal_map(\"normal.png\")",
-        "shininess = 50.0 * texture(\"height.png\")",
+        "shininess = 50.0 * texture(\"height.png\", luminance)",
         "alpha = 0.8 * texture(\"cutout.png\")",
-        "bump = bump_map(\"height.png\", 0.5)",
+        "bump = bump_map(\"height.png\", 0.5, luminance)",
     ] {
         assert!(
             imported.text.contains(written),
@@ -460,8 +460,8 @@ fn hostile_material_libraries_get_located_messages() {
             .any(|(c, m, _)| c == "W0004" && m.contains("no texture coordinates")),
         "{found:#?}"
     );
-    // `-imfchan` chooses the channel of a scalar map (`map_Ns`, `map_d`; a `bump` reads
-    // red); a colour map reads all three, so there it is said not to be applied.
+    // `-imfchan` chooses the channel of a scalar map (`map_Ns`, `map_d`, `bump`); a
+    // colour map reads all three, so there it is said not to be applied.
     let found = check_asset(
         d,
         TWO_PARTS,
@@ -474,9 +474,7 @@ fn hostile_material_libraries_get_located_messages() {
         .map(|(_, m, _)| m.as_str())
         .collect();
     assert!(
-        unapplied.len() == 2
-            && unapplied[0].contains("line 5: the options `-imfchan` of `map_Kd`")
-            && unapplied[1].contains("line 10: the options `-imfchan` of `bump`"),
+        unapplied.len() == 1 && unapplied[0].contains("line 5: the options `-imfchan` of `map_Kd`"),
         "{found:#?}"
     );
     // A clean library: no diagnostics at all.

@@ -646,7 +646,8 @@ fn an_alpha_outside_0_to_1_is_out_of_range() {
 }
 
 /// `texture(…)` takes one addressing mode and one channel after its file; a channel is
-/// for an alpha map, and anywhere else it is an error at the channel.
+/// for an opacity, shininess or height map, and anywhere else it is an error at the
+/// channel.
 #[test]
 fn a_texture_channel_is_for_an_alpha_map_and_named_once() {
     expect(
@@ -675,10 +676,10 @@ fn a_texture_channel_is_for_an_alpha_map_and_named_once() {
         "material m { diffuse = 8 * texture(\"corpus/mtl/fuze uv.jpg\", ⟦green⟧) }",
         "a colour map",
     );
-    // An opacity or a shininess map reads one: any may be named.
-    for channel in ["red", "green", "blue", "alpha"] {
+    // An opacity, a shininess or a height map reads one: any may be named.
+    for channel in ["red", "green", "blue", "alpha", "luminance"] {
         let source = format!(
-            "material m {{ shininess = 8 * texture(\"corpus/mtl/fuze uv.jpg\", {channel}); alpha = texture(\"corpus/mtl/fuze uv.jpg\", clamp, {channel}) }}"
+            "material m {{ shininess = 8 * texture(\"corpus/mtl/fuze uv.jpg\", {channel}); alpha = texture(\"corpus/mtl/fuze uv.jpg\", clamp, {channel}); bump = bump_map(\"corpus/mtl/fuze uv.jpg\", 0.5, clamp, {channel}) }}"
         );
         assert!(diagnostics(&source).is_empty(), "{source}");
     }

@@ -613,10 +613,126 @@ fn an_opacity_map_reads_the_channel_it_names() {
     );
     let written = "alpha = 1.0 * texture(\"d.png\", blue)";
     assert_imported_draws(&gpu, dir.path(), &mtl_scene, &from_mtl, written);
-    // Without `-imfchan`, a map with no transparency is a grey mask: its red.
+    // Without `-imfchan`, a map with no transparency is a mask read by its luminance
+    // (Bourke's default): each half blends as the constant alpha of its luminance does.
     std::fs::write(dir.path().join("q.mtl"), library.replace("-imfchan b ", "")).unwrap();
     let default = gpu_image(&gpu, &scene_in(dir.path(), mtl_scene, "s"), SIZE);
-    assert_like(&default, &opaque, "no -imfchan: red");
+    let [left, right] = [[255, 255, 128], [255, 128, 255]].map(|t| draw(&luminance(t).to_string()));
+    assert_halves(
+        &default,
+        (&left, &right),
+        ["no -imfchan: the left half's luminance", "the right half's"],
+    );
+}
+
+/// Rec. 709's luminance of an 8-bit RGB texel, as docs/language.md specifies
+/// `luminance` (and MTL's `-imfchan l`).
+fn luminance([r, g, b]: [u8; 3]) -> f64 {
+    (0.2126 * f64::from(r) + 0.7152 * f64::from(g) + 0.0722 * f64::from(b)) / 255.0
+}
+
+/// A map read by its luminance (`texture(…, luminance)`, `bump_map(…, luminance)`,
+/// MTL's `-imfchan l` and its default for `map_Ns` and `bump`) reads R, G and B weighed
+/// as Rec. 709 weighs them, not one channel. The maps are coloured so that reading
+/// their red draws another image: a shininess map green on one half and magenta on the
+/// other (red reads n = 0 and 80 where the luminance reads 57 and 23), and a height
+/// ramp in green alone (red reads no slope at all).
+#[test]
+fn a_luminance_map_reads_the_weighed_sum_of_its_colours() {
+    let gpu = gpu();
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    write_quads(dir.path(), "glossy");
+    let (green, magenta) = ([0, 255, 0], [255, 0, 255]);
+    let mut map = Rgba8Image::filled(64, 64, [0, 255, 0, 255]);
+    for y in 0..64 {
+        for x in 32..64 {
+            map.set(x, y, [255, 0, 255, 255]);
+        }
+    }
+    write_png(&dir.path().join("ns.png"), &map);
+    let base = "diffuse = rgb(0.3, 0.3, 0.3); specular = rgb(0.8, 0.8, 0.8)";
+    let scene = |shininess: &str| {
+        let program = format!(
+            "material m {{ {base}; shininess = {shininess} }}
+             scene s {{ {STAGE} object q {{ mesh = \"flat.obj\"; material = m; model = blinn }} }}
+"
+        );
+        scene_in(dir.path(), program, "s")
+    };
+    let draw = |shininess: &str| gpu_image(&gpu, &scene(shininess), SIZE);
+    let [left, right] = [green, magenta].map(|t| draw(&(80.0 * luminance(t)).to_string()));
+    let shininess = "80 * texture(\"ns.png\", luminance)";
+    let mapped = draw(shininess);
+    assert_halves(&mapped, (&left, &right), ["green half", "magenta half"]);
+    let check = phongc_render::cross_check(&gpu, &scene(shininess), SIZE, SIZE).expect("renders");
+    assert!(check.failures().is_empty(), "{:?}", check.failures());
+    // MTL: `-imfchan l`, and no `-imfchan` at all, read the luminance; import names it.
+    let mtl_scene = format!(
+        "scene s {{ {STAGE} object q {{ mesh = \"parts.obj\"; material = mtl; model = blinn }} }}\n"
+    );
+    for option in ["-imfchan l ", ""] {
+        let library = format!(
+            "newmtl glossy\nKd 0.3 0.3 0.3\nKs 0.8 0.8 0.8\nNs 80\nmap_Ns {option}ns.png\n"
+        );
+        std::fs::write(dir.path().join("q.mtl"), library).unwrap();
+        let from_mtl = gpu_image(&gpu, &scene_in(dir.path(), mtl_scene.clone(), "s"), SIZE);
+        assert_like(&from_mtl, &mapped, &format!("map_Ns {option}"));
+        let written = "shininess = 80.0 * texture(\"ns.png\", luminance)";
+        assert_imported_draws(&gpu, dir.path(), &mtl_scene, &from_mtl, written);
+    }
+
+    // A height ramp in green: 4 · x per texel, so the luminance rises 0.7152 · 4/255 per
+    // texel and the quad tilts as the one whose `vn` is (−s · that, 0, 1).
+    let mut ramp = Rgba8Image::filled(64, 8, [0, 0, 0, 255]);
+    for y in 0..8 {
+        for x in 0..64 {
+            ramp.set(x, y, [0, 4 * x as u8, 0, 255]);
+        }
+    }
+    write_png(&dir.path().join("ramp.png"), &ramp);
+    let scale = 25.0;
+    let n = [-scale * luminance([0, 4, 0]), 0.0, 1.0];
+    std::fs::write(dir.path().join("tilted.obj"), quad_obj(n)).unwrap();
+    let matte = "diffuse = rgb(0.8, 0.7, 0.6); specular = rgb(0.3, 0.3, 0.3); shininess = 20";
+    let program = format!(
+        "material matte {{ {matte} }}\n\
+         material bumped : matte {{ bump = bump_map(\"ramp.png\", {scale}, clamp, luminance) }}\n\
+         scene bumped {{ {STAGE} object q {{ mesh = \"flat.obj\"; material = bumped; model = phong }} }}\n\
+         scene tilted {{ {STAGE} object q {{ mesh = \"tilted.obj\"; material = matte; model = phong }} }}\n\
+         scene flat {{ {STAGE} object q {{ mesh = \"flat.obj\"; material = matte; model = phong }} }}\n"
+    );
+    let bumped = scene_in(dir.path(), program.clone(), "bumped");
+    let [a, tilted, flat] = ["bumped", "tilted", "flat"]
+        .map(|name| gpu_image(&gpu, &scene_in(dir.path(), program.clone(), name), SIZE));
+    // Away from the map's first and last columns, where clamping makes the difference
+    // one-sided; within two levels, as the red ramp is held to.
+    let inner: Vec<bool> = (0..SIZE * SIZE)
+        .map(|p| (24..104).contains(&(p % SIZE)))
+        .collect();
+    let levels = phongc_image::compare(&a, &tilted, &inner);
+    assert!(
+        levels.max_abs <= 2,
+        "the luminance ramp: {} levels",
+        levels.max_abs
+    );
+    assert!(
+        phongc_image::compare(&tilted, &flat, &inner).max_abs > 10,
+        "the tilt shows"
+    );
+    let check = phongc_render::cross_check(&gpu, &bumped, SIZE, SIZE).expect("renders");
+    assert!(check.failures().is_empty(), "{:?}", check.failures());
+    // MTL's `bump` reads the luminance unless `-imfchan` names another channel.
+    let mtl_scene = format!(
+        "scene s {{ {STAGE} object q {{ mesh = \"parts.obj\"; material = mtl; model = phong }} }}\n"
+    );
+    let library = format!(
+        "newmtl glossy\nKd 0.8 0.7 0.6\nKs 0.3 0.3 0.3\nNs 20\nbump -bm {scale} -clamp on ramp.png\n"
+    );
+    std::fs::write(dir.path().join("q.mtl"), library).unwrap();
+    let from_mtl = gpu_image(&gpu, &scene_in(dir.path(), mtl_scene.clone(), "s"), SIZE);
+    assert_like(&from_mtl, &a, "bump without -imfchan");
+    let written = format!("bump = bump_map(\"ramp.png\", {scale:?}, clamp, luminance)");
+    assert_imported_draws(&gpu, dir.path(), &mtl_scene, &from_mtl, &written);
 }
 
 /// Asserts that `phongc import` of `q.mtl` in `dir` writes `written`, and that its

@@ -619,7 +619,8 @@ fn convert(
                 });
                 continue;
             }
-            // `-bm` scales the height (1 where not given).
+            // `-bm` scales the height (1 where not given), read from the channel
+            // `-imfchan` names, else (Bourke's default) the luminance.
             Slot::Bump => {
                 material.bump_map = Some(crate::program::BumpMap {
                     map: crate::program::DataMap {
@@ -627,12 +628,16 @@ fn convert(
                         addressing,
                     },
                     scale: o.bump_multiplier.unwrap_or(1.0),
+                    channel: o
+                        .channel
+                        .and_then(|c| scalar_channel(c, slot))
+                        .unwrap_or(crate::program::Channel::Luminance),
                 });
                 continue;
             }
             // MTL multiplies the map by `d`, read from the channel `-imfchan` names. Without
-            // one, an image with transparency holds it in its alpha; a grey mask (no
-            // alpha) in its colour.
+            // one, an image with transparency holds it in its alpha (a decal's matte, as
+            // Bourke has it); an opaque mask in its luminance (his scalar default).
             Slot::Dissolve => {
                 let channel = o
                     .channel
@@ -642,7 +647,7 @@ fn convert(
                         if transparent {
                             crate::program::Channel::Alpha
                         } else {
-                            crate::program::Channel::Red
+                            crate::program::Channel::Luminance
                         }
                     });
                 material.alpha_map = Some(crate::program::ScalarMap {
@@ -654,9 +659,9 @@ fn convert(
                 });
                 continue;
             }
-            // MTL multiplies the map by `Ns`, read from the channel `-imfchan` names (red
-            // without one, as a grey map's luminance is). Blender writes a glTF roughness
-            // map so (`map_Ns -imfchan g`): read as the MTL says, n = Ns × roughness.
+            // MTL multiplies the map by `Ns`, read from the channel `-imfchan` names (the
+            // luminance without one). Blender writes a glTF roughness map so
+            // (`map_Ns -imfchan g`): read as the MTL says, n = Ns × roughness.
             Slot::Shininess => {
                 material.shininess_map = Some(crate::program::ScalarMap {
                     map: crate::program::DataMap {
@@ -666,7 +671,7 @@ fn convert(
                     channel: o
                         .channel
                         .and_then(|c| scalar_channel(c, slot))
-                        .unwrap_or(crate::program::Channel::Red),
+                        .unwrap_or(crate::program::Channel::Luminance),
                 });
                 continue;
             }
@@ -680,19 +685,21 @@ fn convert(
     ok.then_some((material, unlit))
 }
 
-/// The channel `-imfchan` makes a map of `slot` read, where phongc reads that one: any
-/// of red, green, blue and matte (alpha) for `map_d` and `map_Ns`, the luminance being a
-/// grey map's red; red or the luminance for `bump`, which reads red. Colour and normal
-/// maps read every channel.
+/// The channel `-imfchan` makes a map of `slot` read, where phongc reads that one: red,
+/// green, blue, matte (alpha) or luminance for the scalar maps (`map_d`, `map_Ns`,
+/// `bump`). Colour and normal maps read every channel, and no map has a depth.
 fn scalar_channel(channel: MapChannel, slot: Slot) -> Option<crate::program::Channel> {
     use crate::program::Channel as C;
-    match (slot, channel) {
-        (Slot::Dissolve | Slot::Shininess, MapChannel::Red | MapChannel::Luminance) => Some(C::Red),
-        (Slot::Dissolve | Slot::Shininess, MapChannel::Green) => Some(C::Green),
-        (Slot::Dissolve | Slot::Shininess, MapChannel::Blue) => Some(C::Blue),
-        (Slot::Dissolve | Slot::Shininess, MapChannel::Matte) => Some(C::Alpha),
-        (Slot::Bump, MapChannel::Red | MapChannel::Luminance) => Some(C::Red),
-        _ => None,
+    if !matches!(slot, Slot::Dissolve | Slot::Shininess | Slot::Bump) {
+        return None;
+    }
+    match channel {
+        MapChannel::Red => Some(C::Red),
+        MapChannel::Green => Some(C::Green),
+        MapChannel::Blue => Some(C::Blue),
+        MapChannel::Matte => Some(C::Alpha),
+        MapChannel::Luminance => Some(C::Luminance),
+        MapChannel::Depth => None,
     }
 }
 
@@ -843,12 +850,16 @@ pub fn import_mtl(path: &Path) -> Result<Imported, MtlError> {
         });
         if let Some(b) = &material.bump_map {
             normal.push_str(&format!(
-                "    bump = bump_map({}, {:?}{})\n",
+                "    bump = bump_map({}, {:?}{}{})\n",
                 file(&b.map.path, &crate::program::Addressing::Repeat),
                 b.scale,
                 match b.map.addressing {
                     crate::program::Addressing::Repeat => "",
                     crate::program::Addressing::ClampToEdge => ", clamp",
+                },
+                match b.channel {
+                    crate::program::Channel::Red => String::new(),
+                    other => format!(", {}", other.keyword()),
                 }
             ));
         }

@@ -150,16 +150,26 @@ pub enum Channel {
     Green,
     /// Its blue channel (`-imfchan b`, `texture(…, blue)`).
     Blue,
+    /// Its luminance (`-imfchan l`, `texture(…, luminance)`), as Bourke's MTL reads a
+    /// scalar or bump map by default: [`Channel::LUMINANCE`] weighs R, G and B; a grey
+    /// map's luminance is its grey.
+    Luminance,
 }
 
 impl Channel {
-    /// The channel's index in an RGBA texel.
-    pub fn component(self) -> usize {
+    /// The weights of R, G and B in [`Channel::Luminance`]: Rec. 709's (sRGB's
+    /// primaries), applied to the texels as stored, as Blender turns an image into a
+    /// number. They sum to 1.
+    pub const LUMINANCE: [f64; 3] = [0.2126, 0.7152, 0.0722];
+
+    /// The channel's index in an RGBA texel; none for the luminance, which weighs three.
+    pub fn component(self) -> Option<usize> {
         match self {
-            Channel::Red => 0,
-            Channel::Green => 1,
-            Channel::Blue => 2,
-            Channel::Alpha => 3,
+            Channel::Red => Some(0),
+            Channel::Green => Some(1),
+            Channel::Blue => Some(2),
+            Channel::Alpha => Some(3),
+            Channel::Luminance => None,
         }
     }
 
@@ -170,14 +180,21 @@ impl Channel {
             Channel::Green => "green",
             Channel::Blue => "blue",
             Channel::Alpha => "alpha",
+            Channel::Luminance => "luminance",
         }
     }
 
-    /// Every channel, in RGBA order.
-    pub const ALL: [Channel; 4] = [Channel::Red, Channel::Green, Channel::Blue, Channel::Alpha];
+    /// Every channel: RGBA order, then the luminance.
+    pub const ALL: [Channel; 5] = [
+        Channel::Red,
+        Channel::Green,
+        Channel::Blue,
+        Channel::Alpha,
+        Channel::Luminance,
+    ];
 }
 
-/// A height map (SPEC §9, MTL's `bump` with `-bm`): its red channel, linear, is a height
+/// A height map (SPEC §9, MTL's `bump` with `-bm`): one channel, linear, is a height
 /// along the normal; the normal tilts against its slope per unit of UV, times `scale`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BumpMap {
@@ -185,6 +202,9 @@ pub struct BumpMap {
     pub map: DataMap,
     /// The height's scale.
     pub scale: f64,
+    /// The channel that holds the height: red in the language unless another is named,
+    /// the luminance in MTL unless `-imfchan` names another (Bourke's default).
+    pub channel: Channel,
 }
 
 /// A data texture (SPEC §9): linear texels, not a colour.

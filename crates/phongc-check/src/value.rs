@@ -182,8 +182,9 @@ impl Evaluator<'_> {
     /// `texture("file.png")`, `texture("file.png", clamp)` or `texture("mask.png", red)`:
     /// the file must exist and be an image phongc decodes (its header is read here; its
     /// texels when a scene is rendered). After the file, `repeat` (the default) or `clamp`
-    /// says what a UV outside [0, 1] samples, and `red`, `green`, `blue` or `alpha` the
-    /// channel an opacity or a shininess map reads, each at most once, in either order.
+    /// says what a UV outside [0, 1] samples, and `red`, `green`, `blue`, `alpha` or
+    /// `luminance` the channel an opacity, shininess or height map reads, each at most
+    /// once, in either order.
     fn texture(&mut self, args: &[Expr], expr: &Expr) -> Option<Value> {
         let Some((arg, options)) = args.split_first().filter(|_| args.len() <= 3) else {
             let d = Diagnostic::new(
@@ -206,6 +207,7 @@ impl Evaluator<'_> {
                     ("green", TextureOption::Channel(Channel::Green)),
                     ("blue", TextureOption::Channel(Channel::Blue)),
                     ("alpha", TextureOption::Channel(Channel::Alpha)),
+                    ("luminance", TextureOption::Channel(Channel::Luminance)),
                 ],
             )?;
             let twice = match chosen {
@@ -421,32 +423,42 @@ impl Evaluator<'_> {
         }
     }
 
-    /// `bump_map("h.png", scale)` (or with `clamp` after the scale): a height map.
+    /// `bump_map("h.png", scale)`, with `clamp` and a channel (red by default) after the
+    /// scale if wanted: a height map.
     pub fn bump_map(&mut self, expr: &Expr) -> Option<crate::program::BumpMap> {
         let call = match &expr.kind {
             ExprKind::Call { callee, args } if callee.name == "bump_map" => Some(args),
             _ => None,
         };
-        let Some(args) = call.filter(|a| (2..=3).contains(&a.len())) else {
+        let Some(args) = call.filter(|a| (2..=4).contains(&a.len())) else {
             let d = Diagnostic::new(
                 Code::TypeMismatch,
                 "`bump` takes `bump_map(\"file.png\", scale)`",
                 expr.span,
                 "expected bump_map(file, scale)",
             )
-            .with_help("e.g. bump = bump_map(\"height.png\", 0.05), or with `, clamp` last");
+            .with_help(
+                "e.g. bump = bump_map(\"height.png\", 0.05), or with `, clamp` or a channel (`, luminance`) last",
+            );
             self.diagnostics.push(d);
             return None;
         };
         let scale = self.number(&args[1]);
         let file: Vec<Expr> = std::iter::once(args[0].clone())
-            .chain(args.get(2).cloned())
+            .chain(args[2..].iter().cloned())
             .collect();
-        let map = match self.texture(&file, expr)? {
-            Value::Texture(t, _) => self.without_channel(t, "a height map")?,
+        let (map, channel) = match self.texture(&file, expr)? {
+            Value::Texture(t, _) => {
+                let channel = t.channel.map_or(Channel::Red, |(c, _)| c);
+                (t.data_map(), channel)
+            }
             _ => return None,
         };
-        Some(crate::program::BumpMap { map, scale: scale? })
+        Some(crate::program::BumpMap {
+            map,
+            scale: scale?,
+            channel,
+        })
     }
 
     /// A number, or a number times `texture("m.png")` (a map read linearly, times the
@@ -477,14 +489,14 @@ impl Evaluator<'_> {
         let d = Diagnostic::new(
             Code::TypeMismatch,
             format!(
-                "{what} does not read a channel of its choosing: `{}` applies to an opacity or a shininess map",
+                "{what} does not read a channel of its choosing: `{}` applies to an opacity, shininess or height map",
                 channel.keyword()
             ),
             span,
             "a channel here",
         )
         .with_help(
-            "remove the channel; an opacity or a shininess map chooses one: `alpha = texture(\"mask.png\", red)`",
+            "remove the channel; an opacity, shininess or height map chooses one: `alpha = texture(\"mask.png\", red)`",
         );
         self.diagnostics.push(d);
         None

@@ -386,7 +386,7 @@ pub(crate) fn fragment(
             let (texture, sampler) = (cx.binding(map.read.texture), cx.binding(map.read.sampler));
             let level = crate::terms::Level::Implicit;
             let texel = crate::terms::sample_rgba(&mut f, texture, sampler, uv, level);
-            let opacity = f.component(texel, map.channel.component() as u32);
+            let opacity = crate::terms::channel_of(&mut f, t.vec3, texel, true, map.channel);
             let opacity = f.name(opacity, "map_opacity");
             f.mul(alpha, opacity)
         }

@@ -69,7 +69,7 @@ impl Shade<'_> {
     /// of the interpolated tangent, bitangent and `normal` (MikkTSpace's per-pixel rule:
     /// none normalized before the sum), not yet normalized.
     fn mapped_normal(&mut self, map: phongc_plan::NormalMapRead, normal: Expr) -> Expr {
-        let m = match map.height_scale {
+        let m = match map.height {
             None => {
                 let texel = self.texel(map.read, "NORMAL_MAP");
                 let two = self.f.float(2.0);
@@ -78,7 +78,7 @@ impl Shade<'_> {
                 let scaled = self.f.mul(texel, two);
                 self.f.sub(scaled, one)
             }
-            Some(scale) => self.height_slope(map.read, scale),
+            Some(height) => self.height_slope(map.read, height),
         };
         let m = self.f.name(m, "tangent_space_normal");
         let (tangent, bitangent) = (self.argument(map.tangent), self.argument(map.bitangent));
@@ -95,9 +95,14 @@ impl Shade<'_> {
     }
 
     /// A height map's tangent-space normal (−s · ∂h/∂x, −s · ∂h/∂y, 1): the slopes per
-    /// texel of level 0 by central differences of the red channel, y up the image (the
-    /// bitangent's way; v runs down).
-    fn height_slope(&mut self, read: phongc_plan::TextureRead, scale: f32) -> Expr {
+    /// texel of level 0 by central differences of the height's channel, y up the image
+    /// (the bitangent's way; v runs down).
+    fn height_slope(
+        &mut self,
+        read: phongc_plan::TextureRead,
+        height: phongc_plan::Height,
+    ) -> Expr {
+        let (scale, channel) = (height.scale, height.channel);
         let t = self.cx.types;
         let texture = self.cx.binding(read.texture);
         let sampler = self.cx.binding(read.sampler);
@@ -122,9 +127,14 @@ impl Shade<'_> {
         let step_x = self.f.compose(t.vec2, vec![dx, zero]);
         let step_y = self.f.compose(t.vec2, vec![zero, dy]);
         let level = self.level;
+        let rgba = channel == Channel::Alpha;
         let height = |s: &mut Self, at: Expr| {
-            let rgb = crate::terms::sample_rgb(&mut s.f, texture, sampler, at, level);
-            s.f.component(rgb, 0)
+            let texel = if rgba {
+                crate::terms::sample_rgba(&mut s.f, texture, sampler, at, level)
+            } else {
+                crate::terms::sample_rgb(&mut s.f, texture, sampler, at, level)
+            };
+            crate::terms::channel_of(&mut s.f, t.vec3, texel, rgba, channel)
         };
         let (right, left) = (self.f.add(uv, step_x), self.f.sub(uv, step_x));
         let (down, up) = (self.f.add(uv, step_y), self.f.sub(uv, step_y));
@@ -153,7 +163,8 @@ impl Shade<'_> {
     /// The number a shininess map holds: its texel's `channel`.
     fn scalar_texel(&mut self, read: TextureRead, channel: Channel) -> Expr {
         let texel = self.texel_with(read, channel);
-        self.f.component(texel, channel.component() as u32)
+        let rgba = channel == Channel::Alpha;
+        crate::terms::channel_of(&mut self.f, self.cx.types.vec3, texel, rgba, channel)
     }
 
     /// The texel of `read` that holds `channel`: RGB, or RGBA where the channel is the

@@ -5,6 +5,7 @@ use crate::builder::FunctionBuilder;
 use crate::guards;
 use crate::module::ModuleContext;
 use naga::{BinaryOperator as Op, Expression, Handle, MathFunction as M};
+use phongc_plan::Channel;
 
 type Expr = Handle<Expression>;
 
@@ -188,6 +189,24 @@ pub(crate) fn sample_rgb(
 ) -> Expr {
     let rgba = sample_rgba(f, texture, sampler, uv, level);
     f.xyz(rgba)
+}
+
+/// The number `channel` reads from `texel` (an RGBA sample where `rgba`, else its RGB):
+/// one component, or the luminance, [`Channel::LUMINANCE`]'s weighted sum of R, G and B.
+pub(crate) fn channel_of(
+    f: &mut FunctionBuilder,
+    vec3: naga::Handle<naga::Type>,
+    texel: Expr,
+    rgba: bool,
+    channel: Channel,
+) -> Expr {
+    if let Some(component) = channel.component() {
+        return f.component(texel, component as u32);
+    }
+    let rgb = if rgba { f.xyz(texel) } else { texel };
+    let weights = Channel::LUMINANCE.map(|w| f.float(w as f32));
+    let weights = f.compose(vec3, weights.to_vec());
+    f.dot(rgb, weights)
 }
 
 /// [`sample_rgb`] with the alpha.

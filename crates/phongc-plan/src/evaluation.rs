@@ -206,10 +206,11 @@ pub struct NormalMapRead {
     pub tangent: ArgumentRef,
     /// The world bitangent.
     pub bitangent: ArgumentRef,
-    /// `None`: the map holds tangent-space normals. `Some(s)`: heights, whose slope per
-    /// texel of level 0 (central differences, the bitangent's way up the image) tilts the
-    /// normal: (−s · ∂h/∂x, −s · ∂h/∂y, 1) in the same frame.
-    pub height_scale: Option<f32>,
+    /// `None`: the map holds tangent-space normals. `Some(h)`: heights in h's channel,
+    /// whose slope per texel of level 0 (central differences, the bitangent's way up the
+    /// image) tilts the normal: (−s · ∂h/∂x, −s · ∂h/∂y, 1) in the same frame, s h's
+    /// scale.
+    pub height: Option<crate::Height>,
 }
 
 /// ka · the scene's ambient colour.
@@ -865,7 +866,7 @@ impl Wiring<'_> {
         }
         let normal = self.parameters.get(ShadeInput::WorldNormal);
         let normal_map = plan.normal_map.map(|map| NormalMapRead {
-            height_scale: map.height_scale,
+            height: map.height,
             read: self.texture(TextureSlot::Normal, map.addressing),
             tangent: self.parameters.get(ShadeInput::WorldTangent),
             bitangent: self.parameters.get(ShadeInput::WorldBitangent),

@@ -91,14 +91,13 @@ pub(crate) fn variant_key(plan: &LightingPlan) -> String {
     if *separate_specular {
         out.push_str(";separate_specular");
     }
-    if let Some(crate::SurfaceMap {
-        addressing,
-        height_scale,
-    }) = normal_map
-    {
+    if let Some(crate::SurfaceMap { addressing, height }) = normal_map {
         let _ = write!(out, ";normal_map/{addressing:?}");
-        if let Some(scale) = height_scale {
+        if let Some(crate::Height { scale, channel }) = height {
             let _ = write!(out, "/height={:08x}", scale.to_bits());
+            if *channel != crate::Channel::Red {
+                let _ = write!(out, "/{channel:?}");
+            }
         }
     }
     if let Some(crate::Alpha { front, back, map }) = alpha {

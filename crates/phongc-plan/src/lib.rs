@@ -310,9 +310,18 @@ pub struct ModulatedPart {
 pub struct SurfaceMap {
     /// What a UV outside [0, 1] samples.
     pub addressing: Addressing,
-    /// `None`: a tangent-space normal map. `Some(s)`: a height map, the normal tilted
-    /// against its slope per texel of level 0 times s.
-    pub height_scale: Option<f32>,
+    /// `None`: a tangent-space normal map. `Some(h)`: a height map, the normal tilted
+    /// against its slope per texel of level 0 times h's scale.
+    pub height: Option<Height>,
+}
+
+/// How a height map is read: the channel that holds the height, and its scale.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Height {
+    /// The slope's factor (MTL's `-bm`).
+    pub scale: f32,
+    /// The channel (or the luminance) that holds the height.
+    pub channel: Channel,
 }
 
 /// The output alpha of a translucent shader, per face (SPEC §5: the material's `alpha`,
@@ -710,11 +719,14 @@ fn surface_map(material: &phongc_check::Material) -> Option<SurfaceMap> {
     match (&material.normal_map, &material.bump_map) {
         (Some(n), _) => Some(SurfaceMap {
             addressing: n.addressing,
-            height_scale: None,
+            height: None,
         }),
         (None, Some(b)) => Some(SurfaceMap {
             addressing: b.map.addressing,
-            height_scale: Some(b.scale as f32),
+            height: Some(Height {
+                scale: b.scale as f32,
+                channel: b.channel,
+            }),
         }),
         (None, None) => None,
     }

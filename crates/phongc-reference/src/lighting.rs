@@ -137,7 +137,7 @@ fn exponent(
                 map.map.addressing,
                 point.footprint.as_ref(),
                 env.exponent_pick,
-                map.channel.component(),
+                map.channel,
             )
         });
     let power = match power {

@@ -8,10 +8,10 @@ use crate::lighting::{Environment, SurfacePoint, shade, shade_object, shade_part
 use crate::lighting::{direction, mapped_normal};
 use crate::sampling::{
     Chain, Footprint, Pick, Textures, lod_candidates, sample_at_lod, sample_channel,
-    sample_mipmapped,
+    sample_channel_at_lod, sample_mipmapped,
 };
 use glam::{DMat3, DMat4, DVec2, DVec3};
-use phongc_check::{Coefficient, Material, Model, Object, Scene};
+use phongc_check::{Channel, Coefficient, Material, Model, Object, Scene};
 use phongc_scene::{
     CameraMatrices, Encoding, MeshData, TextureError, camera_matrices, normal_matrix, object_mesh,
 };
@@ -215,7 +215,7 @@ pub fn render(scene: &Scene, width: u32, height: u32) -> Result<Frame, RenderErr
                 None => 1.0,
                 Some((chain, map)) => {
                     let (uv, footprint) = geometry.objects[t].uv_at(&layer, p);
-                    let (addressing, channel) = (map.map.addressing, map.channel.component());
+                    let (addressing, channel) = (map.map.addressing, map.channel);
                     sample_channel(chain, uv, addressing, Some(&footprint), pick, channel)
                 }
             };
@@ -313,15 +313,15 @@ fn shade_with(
                 return None;
             }
             let m = &o.material;
-            let (map, height_scale) = match (&m.normal_map, &m.bump_map) {
+            let (map, height) = match (&m.normal_map, &m.bump_map) {
                 (Some(n), _) => (n, None),
-                (None, Some(b)) => (&b.map, Some(b.scale)),
+                (None, Some(b)) => (&b.map, Some((b.scale, b.channel))),
                 (None, None) => return None,
             };
             Some(NormalMapChain {
                 chain: textures.get(&map.path, Encoding::Linear)?,
                 addressing: map.addressing,
-                height_scale,
+                height,
             })
         })
         .collect();
@@ -421,13 +421,13 @@ fn shade_with(
                                 })
                                 .map(|(lod, offset)| {
                                     let uv = point.uv + offset;
-                                    let m = match map.height_scale {
+                                    let m = match map.height {
                                         None => {
                                             let texel =
                                                 sample_at_lod(map.chain, uv, map.addressing, lod);
                                             2.0 * texel - DVec3::ONE
                                         }
-                                        Some(scale) => height_slope(&map, uv, lod, scale),
+                                        Some(height) => height_slope(&map, uv, lod, height),
                                     };
                                     mapped_normal(m, frame[0], frame[1], frame[2])
                                 })
@@ -488,17 +488,22 @@ fn sub_texel_offsets(chain: &Chain, lod: f64) -> [DVec2; 5] {
 struct NormalMapChain<'a> {
     chain: &'a Chain,
     addressing: phongc_check::Addressing,
-    /// `Some(s)` for a height map of scale s.
-    height_scale: Option<f64>,
+    /// `Some((s, c))` for a height map of scale s, its heights in channel c.
+    height: Option<(f64, Channel)>,
 }
 
 /// SPEC §9's tangent-space normal of a height map at `uv`: (−s · ∂h/∂x, −s · ∂h/∂y, 1),
-/// the slopes per texel of level 0 by central differences of the red channel (each
+/// the slopes per texel of level 0 by central differences of the height's channel (each
 /// sample at level of detail `lod`), y up the image.
-fn height_slope(map: &NormalMapChain<'_>, uv: DVec2, lod: f64, scale: f64) -> DVec3 {
+fn height_slope(
+    map: &NormalMapChain<'_>,
+    uv: DVec2,
+    lod: f64,
+    (scale, channel): (f64, Channel),
+) -> DVec3 {
     let base = &map.chain.levels[0];
     let step = DVec2::new(1.0 / f64::from(base.width), 1.0 / f64::from(base.height));
-    let h = |at: DVec2| sample_at_lod(map.chain, at, map.addressing, lod).x;
+    let h = |at: DVec2| sample_channel_at_lod(map.chain, at, map.addressing, lod, channel);
     let dx = 0.5 * (h(uv + DVec2::new(step.x, 0.0)) - h(uv - DVec2::new(step.x, 0.0)));
     let dy = 0.5 * (h(uv - DVec2::new(0.0, step.y)) - h(uv + DVec2::new(0.0, step.y)));
     DVec3::new(-scale * dx, -scale * dy, 1.0)

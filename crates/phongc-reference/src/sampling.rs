@@ -14,7 +14,7 @@
 //! of a minified map undecided.
 
 use glam::{DVec2, DVec3, DVec4};
-use phongc_check::{Addressing, Coefficient, Scene};
+use phongc_check::{Addressing, Channel, Coefficient, Scene};
 use phongc_scene::{Encoding, Texture, TextureError, load_texture, mip_chain};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -190,6 +190,34 @@ pub fn sample_at_lod(chain: &Chain, uv: DVec2, addressing: Addressing, lod: f64)
     trilinear(chain, uv, addressing, lod).truncate()
 }
 
+/// Channel `channel` of `chain` at `uv` and level of detail `lod`: what a height map
+/// holds there.
+pub fn sample_channel_at_lod(
+    chain: &Chain,
+    uv: DVec2,
+    addressing: Addressing,
+    lod: f64,
+    channel: Channel,
+) -> f64 {
+    channel_of(trilinear(chain, uv, addressing, lod), channel)
+}
+
+/// Rec. 709's luminance weights of R, G and B (MTL's `-imfchan l`, as the language's
+/// `luminance` is specified in docs/language.md).
+const LUMINANCE: DVec3 = DVec3::new(0.2126, 0.7152, 0.0722);
+
+/// The number a scalar map reads from a filtered texel. Filtering is linear, so the
+/// luminance of the filtered texel is the filtered luminance.
+fn channel_of(rgba: DVec4, channel: Channel) -> f64 {
+    match channel {
+        Channel::Red => rgba.x,
+        Channel::Green => rgba.y,
+        Channel::Blue => rgba.z,
+        Channel::Alpha => rgba.w,
+        Channel::Luminance => rgba.truncate().dot(LUMINANCE),
+    }
+}
+
 /// The levels of detail at which a map whose effect is not monotone in its texels (a
 /// normal map) is tried, the middle of the allowed λ first: then the two ends, the
 /// integers between (where the texel's slope changes) and the midpoints of the pieces.
@@ -228,17 +256,20 @@ pub fn sample_mipmapped(
     sample_mipmapped_rgba(chain, uv, addressing, footprint, pick).truncate()
 }
 
-/// Channel `component` (0 red … 3 alpha) of `chain` at `uv`, as [`sample_mipmapped`]
-/// samples the colour: what a scalar map (opacity, shininess) reads.
+/// Channel `channel` of `chain` at `uv`, as [`sample_mipmapped`] samples the colour:
+/// what a scalar map (opacity, shininess) reads.
 pub fn sample_channel(
     chain: &Chain,
     uv: DVec2,
     addressing: Addressing,
     footprint: Option<&Footprint>,
     pick: Pick,
-    component: usize,
+    channel: Channel,
 ) -> f64 {
-    sample_mipmapped_rgba(chain, uv, addressing, footprint, pick)[component]
+    channel_of(
+        sample_mipmapped_rgba(chain, uv, addressing, footprint, pick),
+        channel,
+    )
 }
 
 fn sample_mipmapped_rgba(

@@ -141,6 +141,7 @@ fn main() {
                 addressing: phongc::program::Addressing::Repeat,
             },
             scale: 4.0,
+            channel: phongc::program::Channel::Red,
         });
     }
     // The same with an opacity map (the normal map's alpha: opaque everywhere, so the

@@ -86,7 +86,7 @@ struct AlphaRecord {
     front: f32,
     back: f32,
     /// With an opacity map (`alpha_texture`): the channel each face's alpha is
-    /// multiplied by: `"alpha"`, `"red"`, `"green"` or `"blue"`.
+    /// multiplied by: `"alpha"`, `"red"`, `"green"`, `"blue"` or `"luminance"`.
     #[serde(skip_serializing_if = "Option::is_none")]
     map_channel: Option<&'static str>,
 }

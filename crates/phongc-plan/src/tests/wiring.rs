@@ -462,7 +462,8 @@ fn materials() -> Vec<Option<Material>> {
                             path: Path::new("d.png").into(),
                             addressing: Addressing::Repeat,
                         },
-                        channel: phongc_check::Channel::ALL[(ambient + diffuse) % 4],
+                        channel: phongc_check::Channel::ALL
+                            [(ambient + diffuse) % phongc_check::Channel::ALL.len()],
                     });
                     materials.push(Some(Material {
                         name: "m".into(),
