@@ -273,6 +273,27 @@ fn hostile_material_libraries_get_located_messages() {
             &["line 5", "`disp` is not applied"],
         ),
         (
+            // Blender writes `Ks 0` beside a `map_Ks` (LearnOpenGL's cyborg), and
+            // LearnOpenGL's nanosuit `Ka 0` beside every `map_Ka`.
+            "a colour map under a colour of 0 0 0",
+            format!("{good}Ks 0 0 0\nmap_Ks ok.png\n").into(),
+            "W0005",
+            &[
+                "line 6",
+                "`map_Ks` has no effect",
+                "`Ks`, which material `blue` sets to 0 0 0",
+            ],
+        ),
+        (
+            "a specular map under illum 1",
+            format!("{good}illum 1\nmap_Ks ok.png\n").into(),
+            "W0005",
+            &[
+                "line 6",
+                "`map_Ks` has no effect: `illum 1` has no specular term",
+            ],
+        ),
+        (
             "a material defined twice",
             format!("{good}newmtl red\nKd 1 1 0\n").into(),
             "W0005",

@@ -500,12 +500,38 @@ fn convert(
         let bump_as_normal = map.kind == MapKind::Bump
             && refused.is_none()
             && images.facts(&path).is_some_and(|f| f.normal_map);
+        // MTL multiplies a colour map by its colour: under a colour of 0 0 0 (Blender
+        // writes `Ks 0` beside a `map_Ks`; LearnOpenGL's models `Ka 0` beside a `map_Ka`)
+        // or `illum 1`'s missing specular term it draws nothing, and is said not to.
+        let multiplier = match map.kind {
+            MapKind::Diffuse => Some((kd, "Kd")),
+            MapKind::Ambient => Some((ka, "Ka")),
+            MapKind::Emissive => Some((ke, "Ke")),
+            MapKind::Specular => Some((ks, "Ks")),
+            _ => None,
+        };
+        if let Some((colour, name)) = multiplier
+            && colour == [0.0; 3]
+        {
+            let why = if map.kind == MapKind::Specular && matches!(m.illum, Some((1, _))) {
+                "`illum 1` has no specular term".to_string()
+            } else {
+                format!(
+                    "MTL multiplies it by `{name}`, which material `{}` sets to 0 0 0 (`{name} 1 1 1` draws the map as it is)",
+                    m.name
+                )
+            };
+            warn(
+                eval,
+                format!("{}: `{}` has no effect: {why}", at(map.line), map.statement),
+            );
+            continue;
+        }
         let target = match map.kind {
             MapKind::Diffuse => Some((Slot::Diffuse, kd)),
             MapKind::Ambient => Some((Slot::Ambient, ka)),
             MapKind::Emissive => Some((Slot::Emissive, ke)),
-            // `illum 1` has no specular term to map.
-            MapKind::Specular if ks != [0.0; 3] => Some((Slot::Specular, ks)),
+            MapKind::Specular => Some((Slot::Specular, ks)),
             MapKind::Normal => Some((Slot::Normal, [1.0; 3])),
             MapKind::Shininess => Some((Slot::Shininess, [1.0; 3])),
             MapKind::Dissolve => Some((Slot::Dissolve, [1.0; 3])),
