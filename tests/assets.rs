@@ -608,13 +608,19 @@ fn map_scale_and_offset_move_the_parts_texture_coordinates() {
         )
     };
     let (plain, _) = part_uvs("newmtl red\nmap_Kd ok.png\nnewmtl blue\n");
-    let (moved, notes) = part_uvs("newmtl red\nmap_Kd -s 2 3 -o 0.5 0.25 ok.png\nnewmtl blue\n");
-    assert!(notes.is_empty(), "{notes:?}");
-    for (p, m) in plain.iter().zip(&moved) {
-        // phongc's v is 1 − OBJ's v.
-        let (u, v) = (f64::from(p[0]), 1.0 - f64::from(p[1]));
-        let expected = [(u * 2.0 + 0.5) as f32, (1.0 - (v * 3.0 + 0.25)) as f32];
-        assert_eq!(*m, expected);
+    // With and without the third (w) numbers, which a 2D image has no use for:
+    // Online3DViewer's test files write `-s 2.0 3.0 0.0`.
+    for options in ["-s 2 3 -o 0.5 0.25", "-o 0.5 0.25 0.0 -s 2.0 3.0 0.0"] {
+        let (moved, notes) = part_uvs(&format!(
+            "newmtl red\nmap_Kd {options} ok.png\nnewmtl blue\n"
+        ));
+        assert!(notes.is_empty(), "{options}: {notes:?}");
+        for (p, m) in plain.iter().zip(&moved) {
+            // phongc's v is 1 − OBJ's v.
+            let (u, v) = (f64::from(p[0]), 1.0 - f64::from(p[1]));
+            let expected = [(u * 2.0 + 0.5) as f32, (1.0 - (v * 3.0 + 0.25)) as f32];
+            assert_eq!(*m, expected, "{options}");
+        }
     }
     let (_, notes) =
         part_uvs("newmtl red\nmap_Kd -s 2 2 ok.png\nmap_Ka -s 4 4 ok.png\nnewmtl blue\n");

@@ -564,13 +564,14 @@ fn convert(
         let o = &map.options;
         let mut unapplied: Vec<String> = o.ignored.clone();
         // The material's one transform moves the part's texture coordinates; a map that
-        // asks for another (or a w component) cannot have it.
+        // asks for another cannot have it. An image has no w: the third number of `-o`
+        // and `-s` (`-s 2 3 0`, as some writers put it) moves nothing, and is no loss.
         let transform = UvTransform::of(o);
         let other = transform.is_some() && transform != uv_transform(m);
-        if o.offset[2] != 0.0 || (other && o.offset != [0.0; 3]) {
+        if other && o.offset[..2] != [0.0; 2] {
             unapplied.push("-o".into());
         }
-        if o.scale[2] != 1.0 || (other && o.scale != [1.0; 3]) {
+        if other && o.scale[..2] != [1.0; 2] {
             unapplied.push("-s".into());
         }
         if o.bump_multiplier.is_some() && slot != Slot::Bump {
