@@ -466,7 +466,7 @@ fn opengl_separate_specular_colour_gives_the_reference_image() {
 #[test]
 fn opengl_alpha_blending_gives_the_reference_image() {
     // A translucent ball before an opaque one, and two overlapping translucent panes, the
-    // later drawn over the earlier; every translucent mesh convex.
+    // later drawn over the earlier.
     let scene = "material glass : white_plastic { diffuse = rgb(0.2, 0.3, 0.5); alpha = 0.35 }
         material red_pane : red_plastic { alpha = 0.5 }
         material green_pane : green_plastic { alpha = 0.6 }
@@ -484,6 +484,49 @@ fn opengl_alpha_blending_gives_the_reference_image() {
                             translate = (1, 0.5, -0.3); rotate = (75, 0, 0); scale = 0.6 }
         }";
     assert_same_image("GL's blending", scene);
+}
+
+/// A translucent object writes no depth, so every one of its fragments blends, in
+/// primitive order: where its surfaces overlap (the corpus teapot's spout and handle over
+/// its body; the back and front faces of a two-sided ball) OpenGL blends each, and so
+/// must the reference, not only the front-most. OpenGL is the witness, our Vulkan path a
+/// second one. The reference that blended the front-most alone was 114 levels off
+/// OpenGL's image here, on a fifth of its pixels.
+#[test]
+fn every_fragment_of_a_translucent_mesh_blends_in_primitive_order() {
+    let dir = phongc_tests::repo_root().join("tests/corpus");
+    let scene = "material glass : white_plastic { diffuse = rgb(0.2, 0.5, 0.9); specular = rgb(0.5, 0.5, 0.5); alpha = 0.5 }
+        material amber : gold { alpha = 0.4 }
+        scene ff {
+            ambient = rgb(0.2, 0.2, 0.2); viewer = infinite
+            camera { eye = (0.4, 1.2, 3); target = (0, 0, 0); fov = 45 }
+            light sun { direction = (-0.5, -1, -0.7); color = rgb(0.9, 0.9, 0.85) }
+            object floor  { mesh = plane; material = ruby; model = gouraud; specular = halfway
+                            translate = (0, -0.6, 0); scale = 3 }
+            object teapot { mesh = \"teapot.obj\"; material = glass; model = gouraud; specular = halfway
+                            scale = 0.299405; translate = (-0.4, -0.47, 0) }
+            object ball   { mesh = sphere(24, 12); material = amber; model = gouraud; specular = halfway
+                            two_sided = true; translate = (0.8, 0, 0.3); scale = 0.45 }
+        }";
+    let scene = phongc_tests::scene_in(&dir, scene.into(), "ff");
+    // GL rounds to 8 bits after every blend, the reference once: over layers of alpha a
+    // the rounding adds up to under 0.5 / a levels (1.25 for the amber ball), so with the
+    // half level of the lighting a pixel may be 2 levels off, as the cross-check allows.
+    gl_context::assert_within(
+        "GL's blending of overlapping translucent surfaces",
+        &draw(&scene),
+        &scene,
+        SIZE,
+        &phongc_render::Bound::CROSS_CHECK,
+    );
+    let gpu = phongc_tests::gpu();
+    let check =
+        phongc_render::cross_check(&gpu, &scene, SIZE as u32, SIZE as u32).expect("renders");
+    assert!(
+        check.failures().is_empty(),
+        "Vulkan: {:?}",
+        check.failures()
+    );
 }
 
 /// SPEC §8: a dynamic shader (the lights read at run time, per vertex from the object's

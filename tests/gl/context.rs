@@ -191,6 +191,17 @@ pub fn view_and_projection(scene: &phongc::program::Scene) -> (glam::DMat4, glam
 /// away from silhouettes (where GL and the reference may rasterize another triangle: GL
 /// draws no primitive ids to tell).
 pub fn assert_same_image(what: &str, image: &[u8], scene: &phongc::program::Scene, size: i32) {
+    assert_within(what, image, scene, size, &phongc_render::Bound::SAME_IMAGE);
+}
+
+/// [`assert_same_image`] within `bound`.
+pub fn assert_within(
+    what: &str,
+    image: &[u8],
+    scene: &phongc::program::Scene,
+    size: i32,
+    bound: &phongc_render::Bound,
+) {
     let frame = phongc_reference::render(scene, size as u32, size as u32).unwrap();
     let reference = phongc_render::frame_rgba8(&frame);
     let interior = phongc_render::away_from_silhouettes(&frame);
@@ -204,6 +215,6 @@ pub fn assert_same_image(what: &str, image: &[u8], scene: &phongc::program::Scen
         "{what}: {} of {covered} covered pixels compared, worst {} level(s)",
         levels.compared, levels.max_abs
     );
-    let failures = phongc_render::judge(&levels, covered, None, &phongc_render::Bound::SAME_IMAGE);
+    let failures = phongc_render::judge(&levels, covered, None, bound);
     assert!(failures.is_empty(), "{what}: {failures:?}");
 }

@@ -336,8 +336,31 @@ struct BandState {
     others: Vec<f64>,
 }
 
+/// Which of the triangles that cover a pixel it shows.
+#[derive(Clone, Copy)]
+pub(crate) enum Visibility<'a> {
+    /// The front-most (the depth test `Less`): what an opaque pass draws.
+    FrontMost,
+    /// Of one object's triangles, the first in primitive order whose index is at least
+    /// the pixel's entry, whatever its depth: one layer of a translucent object, which
+    /// writes no depth, so that each of its fragments blends, in primitive order (the
+    /// order in which Vulkan blends them).
+    InOrderFrom(&'a [u32]),
+}
+
 /// Rasterizes `objects` in order into a `width` × `height` visibility buffer.
+#[cfg(test)]
 pub(crate) fn rasterize(objects: &[Drawable<'_>], width: u32, height: u32) -> Coverage {
+    rasterize_with(objects, width, height, Visibility::FrontMost)
+}
+
+/// [`rasterize`], each pixel showing the triangle `visibility` picks.
+pub(crate) fn rasterize_with(
+    objects: &[Drawable<'_>],
+    width: u32,
+    height: u32,
+    visibility: Visibility<'_>,
+) -> Coverage {
     let viewport = Viewport {
         width: f64::from(width),
         height: f64::from(height),
@@ -439,11 +462,18 @@ pub(crate) fn rasterize(objects: &[Drawable<'_>], width: u32, height: u32) -> Co
                     ill_conditioned,
                     back_facing,
                 };
+                let from = match visibility {
+                    Visibility::FrontMost => None,
+                    Visibility::InOrderFrom(from) => {
+                        let start = band * band_pixels;
+                        Some(&from[start..start + n])
+                    }
+                };
                 for &i in &bins[band] {
                     let s = &setups[i as usize];
                     for y in s.bounds[2].max(first_row)..=s.bounds[3].min(last_row) {
                         let row = (y - first_row) as usize * width as usize;
-                        rasterize_row(s, y, row, &mut state, &mut out);
+                        rasterize_row(s, y, row, &mut state, &mut out, from);
                     }
                 }
                 for (p, fragile) in fragile.iter_mut().enumerate() {
@@ -465,7 +495,16 @@ struct BandOutput<'a> {
     back_facing: &'a mut [bool],
 }
 
-fn rasterize_row(s: &Setup, y: i64, row: usize, state: &mut BandState, out: &mut BandOutput<'_>) {
+/// Rasterizes row `y` of `s`: each covered centre it wins, by depth, or where `from` is
+/// given (the band's [`Visibility::InOrderFrom`]), by primitive order.
+fn rasterize_row(
+    s: &Setup,
+    y: i64,
+    row: usize,
+    state: &mut BandState,
+    out: &mut BandOutput<'_>,
+    from: Option<&[u32]>,
+) {
     let cy = y * ONE + HALF;
     let [x0, x1, x2] = s.x;
     let [y0, y1, y2] = s.y;
@@ -504,13 +543,19 @@ fn rasterize_row(s: &Setup, y: i64, row: usize, state: &mut BandState, out: &mut
         let l = here_lambda;
         let z = l[0] * s.z[0] + l[1] * s.z[1] + l[2] * s.z[2];
         let p = row + x as usize;
-        if covered && (0.0..=1.0).contains(&z) && z < state.depth[p] {
+        // In primitive order the setups come in triangle order: the first at or after
+        // `from` wins, and any earlier one that rounding could make cover the centre
+        // makes it fragile.
+        let open = from.map(|from| s.triangle >= from[p] && out.object[p] == BACKGROUND);
+        let wins =
+            covered && (0.0..=1.0).contains(&z) && open.unwrap_or_else(|| z < state.depth[p]);
+        if wins {
             if out.object[p] != BACKGROUND {
                 state.others[p] = state.others[p].min(state.depth[p] - state.slack[p]);
             }
             state.depth[p] = z;
             state.slack[p] = s.depth_slack;
-            state.winner_near[p] = near;
+            state.winner_near[p] = near || (open.is_some() && state.winner_near[p]);
             let b = [0, 1, 2].map(|i| l[i] * s.inverse_w[i]);
             let sum = b[0] + b[1] + b[2];
             out.object[p] = s.object;
@@ -521,6 +566,8 @@ fn rasterize_row(s: &Setup, y: i64, row: usize, state: &mut BandState, out: &mut
                 .map(|[dx, dy]| s.weights_at([qx + dx, qy + dy]));
             out.ill_conditioned[p] = s.thin;
             out.back_facing[p] = s.back;
+        } else if let Some(open) = open {
+            state.winner_near[p] |= open && near;
         } else {
             state.others[p] = state.others[p].min(z - s.depth_slack);
         }
@@ -614,6 +661,44 @@ mod tests {
             .filter(|&t| t != BACKGROUND)
             .collect();
         assert_eq!(shown, [1].into());
+    }
+
+    /// In primitive order a pixel shows its first triangle at or after its entry,
+    /// whatever the depths: the far one first, then the near one, then none.
+    #[test]
+    fn in_primitive_order_each_layer_is_the_next_triangle_whatever_its_depth() {
+        let mut m = MeshData::default();
+        for z in [0.8, 0.2] {
+            let base = m.positions.len() as u32;
+            for p in [[-1.0, -1.0], [1.0, -1.0], [-1.0, 1.0]] {
+                m.push_vertex([p[0], p[1], z], [0.0, 0.0, 1.0], [0.0; 2]);
+            }
+            m.push_triangle(base, base + 1, base + 2);
+        }
+        let drawable = [Drawable {
+            mesh: &m,
+            object_to_clip: DMat4::IDENTITY,
+            mirrored: false,
+            two_sided: false,
+        }];
+        let inside = 7 * 8; // the bottom-left pixel, inside both
+        let mut from = vec![0u32; 64];
+        for expected in [Some(0), Some(1), None] {
+            let layer = rasterize_with(&drawable, 8, 8, Visibility::InOrderFrom(&from));
+            let shown = (layer.object[inside] != BACKGROUND).then_some(layer.triangle[inside]);
+            assert_eq!(shown, expected);
+            // Its own depth (positions are stored in f32: within 2⁻²⁴ of it).
+            if let Some(t) = shown {
+                assert!((layer.depth[inside] - [0.8, 0.2][t as usize]).abs() < 1e-7);
+            }
+            for (f, &t) in from.iter_mut().zip(&layer.triangle) {
+                if t != BACKGROUND {
+                    *f = t + 1;
+                }
+            }
+        }
+        // By depth, the near one.
+        assert_eq!(rasterize(&drawable, 8, 8).triangle[inside], 1);
     }
 
     #[test]

@@ -3,7 +3,7 @@
 //! pixel (deferred, so that hidden surfaces cost nothing and one rasterization can be
 //! shaded under several models).
 
-use crate::coverage::{BACKGROUND, Coverage, Drawable, rasterize};
+use crate::coverage::{BACKGROUND, Coverage, Drawable, Visibility, rasterize_with};
 use crate::lighting::{Environment, SurfacePoint, shade, shade_object, shade_parts};
 use crate::lighting::{direction, mapped_normal};
 use crate::sampling::{
@@ -33,7 +33,10 @@ pub struct Frame {
     pub triangle: Vec<u32>,
     /// Whether f32 rounding could make another triangle visible there.
     pub fragile: Vec<bool>,
-    /// Whether the triangle there is too thin for its interpolation to be defined.
+    /// Whether the colour there is not defined to any accuracy: a triangle in it is too
+    /// thin for its interpolation to be, or a surface blended behind the one it shows
+    /// (through a translucent object) is within f32 rounding of covering it or not,
+    /// which the triangle it shows cannot tell.
     pub ill_conditioned: Vec<bool>,
     /// Whether the texture level of detail a device may choose there changes the colour
     /// by more than half a level ([`Shading::lod_undecided`]).
@@ -143,8 +146,19 @@ pub fn rasterize_scene(
 fn rasterize_some(
     scene: &Scene,
     geometry: &SceneGeometry,
+    size: (u32, u32),
+    drawn: impl Fn(usize) -> bool,
+) -> Coverage {
+    rasterize_picking(scene, geometry, size, drawn, Visibility::FrontMost)
+}
+
+/// [`rasterize_some`], each pixel showing the triangle `visibility` picks.
+fn rasterize_picking(
+    scene: &Scene,
+    geometry: &SceneGeometry,
     (width, height): (u32, u32),
     drawn: impl Fn(usize) -> bool,
+    visibility: Visibility<'_>,
 ) -> Coverage {
     let camera = camera_matrices(&scene.camera, width, height);
     let empty = MeshData::default();
@@ -159,14 +173,17 @@ fn rasterize_some(
             two_sided: g.two_sided,
         })
         .collect();
-    rasterize(&drawables, width, height)
+    rasterize_with(&drawables, width, height, visibility)
 }
 
 /// Renders `scene` at `width` × `height`: the opaque objects, then each translucent one
 /// in scene order, blended src-alpha / one-minus-src-alpha over what is drawn where the
 /// opaque objects do not hide it (SPEC §5). A translucent object writes no depth, so it
-/// hides nothing; of its own triangles the front-most covers a pixel, which is what the
-/// GPU draws for one whose front faces do not overlap each other (a convex mesh).
+/// hides nothing, not even itself: every one of its fragments in front of the opaque
+/// depth blends, in primitive order, as Vulkan orders blending. Its layers are
+/// rasterized one after another, each pixel's next fragment in triangle order, until
+/// none is left: a two-sided glass's back and front faces, a teapot's spout over its
+/// body.
 pub fn render(scene: &Scene, width: u32, height: u32) -> Result<Frame, RenderError> {
     let geometry = SceneGeometry::new(scene);
     // Decoded once, for the opaque pass and every translucent layer.
@@ -181,6 +198,10 @@ pub fn render(scene: &Scene, width: u32, height: u32) -> Result<Frame, RenderErr
     // ones included, says which triangle a pixel shows.
     let opaque_depth = coverage.depth;
     let mut front_most = opaque_depth.clone();
+    // Whether what is in front at each pixel is fragile, and whether anything blended
+    // behind it is.
+    let mut front_fragile = coverage.fragile.clone();
+    let mut hidden_fragile = vec![false; opaque_depth.len()];
     let mut frame = Frame {
         width,
         height,
@@ -192,8 +213,6 @@ pub fn render(scene: &Scene, width: u32, height: u32) -> Result<Frame, RenderErr
         lod_undecided: Vec::new(),
     };
     for t in (0..scene.objects.len()).filter(|&i| translucent(i)) {
-        let layer = rasterize_some(scene, &geometry, (width, height), |i| i == t);
-        let shaded = shade_with(scene, &geometry, &layer, &textures);
         let object = &scene.objects[t];
         let opacity_map = object
             .material
@@ -201,42 +220,65 @@ pub fn render(scene: &Scene, width: u32, height: u32) -> Result<Frame, RenderErr
             .as_ref()
             .filter(|_| object.alpha_mapped())
             .and_then(|a| Some((textures.get(&a.map.path, Encoding::Linear)?, a)));
-        for p in 0..color.len() {
-            if layer.object[p] == BACKGROUND || layer.depth[p] >= opaque_depth[p] {
-                continue;
+        // Each pixel's next fragment is its first triangle at or after this index.
+        let mut from = vec![0u32; color.len()];
+        loop {
+            let visibility = Visibility::InOrderFrom(&from);
+            let layer =
+                rasterize_picking(scene, &geometry, (width, height), |i| i == t, visibility);
+            if layer.object.iter().all(|&o| o == BACKGROUND) {
+                break;
             }
-            let material = match (layer.back_facing[p], &object.back_material) {
-                (true, Some(back)) => back,
-                _ => &object.material,
-            };
-            // SPEC §9: an opacity map multiplies both faces' alpha, sampled at the pixel
-            // as a colour map is; the LOD choices bound it.
-            let opacity = |pick| match opacity_map {
-                None => 1.0,
-                Some((chain, map)) => {
-                    let (uv, footprint) = geometry.objects[t].uv_at(&layer, p);
-                    let (addressing, channel) = (map.map.addressing, map.channel);
-                    sample_channel(chain, uv, addressing, Some(&footprint), pick, channel)
+            let shaded = shade_with(scene, &geometry, &layer, &textures);
+            for p in 0..color.len() {
+                if layer.object[p] == BACKGROUND {
+                    continue;
                 }
-            };
-            let alpha = material.alpha * opacity(Pick::Middle);
-            let blend = |alpha: f64| shaded.color[p] * alpha + color[p] * (1.0 - alpha);
-            let spread = (blend(material.alpha * opacity(Pick::Highest))
-                - blend(material.alpha * opacity(Pick::Lowest)))
-            .abs()
-            .max_element();
-            color[p] = blend(alpha);
-            lod_undecided[p] |= shaded.lod_undecided[p] || spread > LOD_DECIDED;
-            if layer.depth[p] < front_most[p] {
-                front_most[p] = layer.depth[p];
-                frame.object[p] = layer.object[p];
-                frame.triangle[p] = layer.triangle[p];
-                frame.ill_conditioned[p] = layer.ill_conditioned[p];
+                from[p] = layer.triangle[p] + 1;
+                if layer.depth[p] >= opaque_depth[p] {
+                    continue;
+                }
+                let material = match (layer.back_facing[p], &object.back_material) {
+                    (true, Some(back)) => back,
+                    _ => &object.material,
+                };
+                // SPEC §9: an opacity map multiplies both faces' alpha, sampled at the pixel
+                // as a colour map is; the LOD choices bound it.
+                let opacity = |pick| match opacity_map {
+                    None => 1.0,
+                    Some((chain, map)) => {
+                        let (uv, footprint) = geometry.objects[t].uv_at(&layer, p);
+                        let (addressing, channel) = (map.map.addressing, map.channel);
+                        sample_channel(chain, uv, addressing, Some(&footprint), pick, channel)
+                    }
+                };
+                let alpha = material.alpha * opacity(Pick::Middle);
+                let blend = |alpha: f64| shaded.color[p] * alpha + color[p] * (1.0 - alpha);
+                let spread = (blend(material.alpha * opacity(Pick::Highest))
+                    - blend(material.alpha * opacity(Pick::Lowest)))
+                .abs()
+                .max_element();
+                color[p] = blend(alpha);
+                lod_undecided[p] |= shaded.lod_undecided[p] || spread > LOD_DECIDED;
+                if layer.depth[p] < front_most[p] {
+                    front_most[p] = layer.depth[p];
+                    frame.object[p] = layer.object[p];
+                    frame.triangle[p] = layer.triangle[p];
+                    hidden_fragile[p] |= front_fragile[p];
+                    front_fragile[p] = layer.fragile[p];
+                } else {
+                    hidden_fragile[p] |= layer.fragile[p];
+                }
+                // A thin triangle's colour is in the blend, whichever is in front.
+                frame.ill_conditioned[p] |= layer.ill_conditioned[p];
+                // Rounding could show or hide it (or, as marked already, the opaque
+                // surface behind it).
+                frame.fragile[p] |= layer.fragile[p];
             }
-            // Rounding could show or hide it (or, as marked already, the opaque surface
-            // behind it).
-            frame.fragile[p] |= layer.fragile[p];
         }
+    }
+    for (ill, hidden) in frame.ill_conditioned.iter_mut().zip(hidden_fragile) {
+        *ill |= hidden;
     }
     frame.color = color;
     frame.lod_undecided = lod_undecided;
