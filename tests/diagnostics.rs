@@ -138,6 +138,9 @@ code_tests! {
         "material m : white_plastic { diffuse = texture(\"../shaders/scenes/bands.png\") }\n\
          scene s { light l { direction = (0, 0, -1) }\n object o { ⟦mesh⟧ = \"data/no_uvs.obj\"; material = m } }",
         Some("export the mesh with UVs");
+    w0004_an_object_beyond_the_far_plane: Suspicious,
+        "scene s { object ⟦box⟧ { mesh = cube; material = ruby; translate = (0, 0, -200) } }",
+        Some("set the camera's `far` above 204.7");
     w0004_black_material: Suspicious,
         "material m { shininess = 10 }\nshader s { material = ⟦m⟧; model = unlit }", Some("set its `diffuse`");
 }
@@ -282,7 +285,13 @@ fn scales_and_coordinates_outside_the_shaders_range_are_errors_at_the_value() {
         "position = (0, 1e9, 0)",
         "eye = (0, 0, 1e9)",
     );
-    assert!(diagnostics(&fine).is_empty(), "{:#?}", diagnostics(&fine));
+    // The bounds pass; the object, 1e9 away, is out of the camera's view, and only that
+    // is said (W0004).
+    let found = diagnostics(&fine);
+    assert!(
+        found.len() == 1 && found[0].message.contains("not in the camera's view"),
+        "{found:#?}"
+    );
     for (object, light, camera, bad) in [
         ("scale = 1e-7", "direction = (0, 0, -1)", "", "1e-7"),
         (
@@ -683,6 +692,97 @@ fn a_texture_channel_is_for_an_alpha_map_and_named_once() {
         );
         assert!(diagnostics(&source).is_empty(), "{source}");
     }
+}
+
+/// An object the camera cannot see at all draws nothing: a W0004 at its name says which
+/// plane hides it (the sphere around it wholly past it), and an object any part of whose
+/// sphere is in view gets none. The mesh's own offset and the object's rotation count: a
+/// triangle 200 behind the default camera, turned half round, is 200 in front of it.
+#[test]
+fn an_object_the_camera_cannot_see_is_a_warning_at_its_name() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("behind.obj"),
+        "v -1 0 200\nv 1 0 200\nv 0 1 200\nf 1 2 3\n",
+    )
+    .unwrap();
+    let said = |objects: &str, camera: &str| -> Vec<String> {
+        let compilation = phongc::compile(vec![phongc::Source {
+            name: "s.phong".into(),
+            text: format!(
+                "scene s {{ camera {{ eye = (0, 0, 3); target = (0, 0, 0); {camera} }}\n{objects} }}"
+            ),
+            dir: dir.path().to_path_buf(),
+        }]);
+        assert!(
+            !compilation.has_errors(),
+            "{}",
+            compilation.render_diagnostics()
+        );
+        compilation
+            .diagnostics
+            .iter()
+            .map(|d| format!("{:?}: {}", d.code, d.message))
+            .collect()
+    };
+    let one = |objects: &str, camera: &str, needle: &str| {
+        let found = said(objects, camera);
+        assert!(
+            found.len() == 1 && found[0].contains("Suspicious") && found[0].contains(needle),
+            "{objects}: {found:#?}"
+        );
+    };
+    let cube = |rest: &str| format!("object box {{ mesh = cube; material = ruby; {rest} }}");
+    one(
+        &cube("translate = (0, 0, 10)"),
+        "",
+        "all of it is behind the camera",
+    );
+    one(
+        &cube("translate = (0, 0, 2); scale = 0.1"),
+        "near = 2",
+        "nearer than the near plane",
+    );
+    one(
+        &cube("translate = (0, 50, 0)"),
+        "",
+        "above the field of view",
+    );
+    one(
+        &cube("translate = (0, -50, 0)"),
+        "fov = 30",
+        "below the field of view (`fov` = 30)",
+    );
+    one(
+        &cube("translate = (0, 0, -200)"),
+        "far = 150",
+        "beyond the far plane",
+    );
+    // In view, or partly: no word.
+    for (objects, camera) in [
+        (cube(""), ""),
+        // Its sphere straddles the far plane.
+        (cube("translate = (0, 0, -97); scale = 5"), ""),
+        // Off to one side: the left and right planes wait for the image's aspect.
+        (cube("translate = (500, 0, 0)"), ""),
+        (
+            "object t { mesh = \"behind.obj\"; material = ruby; translate = (0, 0, -200) }".into(),
+            "",
+        ),
+    ] {
+        assert!(
+            said(&objects, camera).is_empty(),
+            "{objects}: {:#?}",
+            said(&objects, camera)
+        );
+    }
+    let turned = "object t { mesh = \"behind.obj\"; material = ruby; rotate = (0, 180, 0) }";
+    one(turned, "", "beyond the far plane");
+    one(
+        &turned.replace("rotate = (0, 180, 0)", ""),
+        "",
+        "behind the camera",
+    );
 }
 
 /// A shader binds one texture per slot, for both faces, from the front material: a back

@@ -9,6 +9,7 @@
 
 mod bounds;
 mod confine;
+mod framing;
 mod library;
 mod lights;
 mod materials;

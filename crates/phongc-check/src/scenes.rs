@@ -1,6 +1,6 @@
 //! `scene` blocks with their camera, lights and objects.
 
-use crate::bounds::{BOUNDS_HELP, SCALE_RANGE, bounded_position, dot};
+use crate::bounds::{BOUNDS_HELP, SCALE_RANGE, bounded_position, cross, dot, sub};
 use crate::materials::Materials;
 use crate::mesh::MeshFiles;
 use crate::program::{
@@ -94,6 +94,7 @@ fn check_one(
     let mut object_names = crate::Seen::new();
     let mut lights = Vec::new();
     let mut objects = Vec::new();
+    let mut named_objects = Vec::new();
     for nested in &props.blocks {
         let named = |eval: &mut Evaluator<'_>| match &nested.name {
             Some(n) => Some(n),
@@ -147,7 +148,10 @@ fn check_one(
                     crate::check_unique(&mut object_names, object_name, "object", eval.diagnostics);
                 match check_object(nested, object_name, dir, materials, files, &mut eval) {
                     Some((parts, lights)) if unique => {
+                        let first = objects.len();
                         objects.extend(parts.into_iter().map(|part| (part, lights)));
+                        let name = (object_name.name.clone(), object_name.span);
+                        named_objects.push((name, first..objects.len()));
                     }
                     _ => ok = false,
                 }
@@ -189,6 +193,10 @@ fn check_one(
     };
     if !ok {
         return None;
+    }
+    // Every object checked (`ok`), so none was dropped: the parts' ranges hold.
+    if let Some(camera) = &camera {
+        crate::framing::unseen_objects(camera, &objects, &named_objects, eval.diagnostics);
     }
     Some(Scene {
         name: name.name.clone(),
@@ -308,18 +316,6 @@ fn check_camera(block: &Block, eval: &mut Evaluator<'_>) -> Option<Camera> {
         near,
         far,
     })
-}
-
-fn sub(a: Vec3, b: Vec3) -> Vec3 {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn cross(a: Vec3, b: Vec3) -> Vec3 {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
 }
 
 /// An `auto` object's error budget in 8-bit levels (`Some(None)`: the default), or
