@@ -167,6 +167,64 @@ fn a_mirrored_object_renders_as_its_mirror_image() {
     assert!(differing < 128 * 128 / 100, "{differing} pixels differ");
 }
 
+/// Eight panes of glass over a wall, each a translucent object drawn over the last: over
+/// an 8-bit target the GPU rounds what is behind each pane to 8 bits before it blends the
+/// pane (Vulkan blends at the target's precision), so the error of a blend carries into
+/// the next, shrunk by 1 − α: at most 0.5 / α levels over any number of layers (1.1 for
+/// the faintest pane here, α = 0.45), against the reference's colour rounded once (0.5).
+/// A blended pixel is then within 2 levels, but not within one on 99.9% of them: on
+/// lavapipe about 0.5% of these are 2 levels off, while the float target, blended in f32,
+/// is exact. Blended pixels are held to the largest difference, the others to both.
+#[test]
+fn blended_pixels_are_held_to_the_largest_difference() {
+    let gpu = gpu();
+    let panes: String = (0..8)
+        .map(|k| {
+            format!(
+                "object pane{k} {{ mesh = plane; material = glass{}; model = blinn; translate = (0, 0, {}); rotate = (90, 0, 0); scale = 1.2 }}\n",
+                k % 3,
+                0.1 * f64::from(k)
+            )
+        })
+        .collect();
+    let text = format!(
+        "material glass0 : white_plastic {{ diffuse = rgb(0.7, 0.3, 0.2); specular = rgb(0.6, 0.6, 0.6); shininess = 40; alpha = 0.6 }}\n\
+         material glass1 : white_plastic {{ diffuse = rgb(0.2, 0.6, 0.3); specular = rgb(0.5, 0.5, 0.5); shininess = 20; alpha = 0.45 }}\n\
+         material glass2 : white_plastic {{ diffuse = rgb(0.3, 0.3, 0.8); specular = rgb(0.4, 0.4, 0.4); shininess = 60; alpha = 0.7 }}\n\
+         material wall {{ diffuse = rgb(0.2, 0.5, 0.3) }}\n\
+         scene s {{ ambient = rgb(0.2, 0.2, 0.2)\n\
+         camera {{ eye = (0.3, 0.4, 3); target = (0, 0, 0); fov = 45 }}\n\
+         light key {{ position = (1, 1.5, 2); color = rgb(0.9, 0.9, 0.9) }}\n\
+         light sun {{ direction = (-1, -0.5, -1); color = rgb(0.3, 0.3, 0.3) }}\n\
+         object wall {{ mesh = plane; material = wall; model = gouraud; translate = (0, 0, -0.75); rotate = (90, 0, 0); scale = 3 }}\n\
+         {panes} }}"
+    );
+    let text = text.as_str();
+    let compilation = phongc::compile_str("b.phong", text);
+    let scene = compilation.program().unwrap().scenes[0].clone();
+    for size in [128, 160, 256] {
+        let check = phongc_render::cross_check(&gpu, &scene, size, size).unwrap();
+        println!(
+            "{size}²: {} blended of {} compared, {:.4}% over one level in all, {:.4}% of the unblended, worst {}",
+            check.blended,
+            check.levels.compared,
+            100.0 * check.levels.share_over_one,
+            100.0 * check.unblended_share_over_one,
+            check.levels.max_abs
+        );
+        assert!(
+            check.failures().is_empty(),
+            "{size}: {:?}",
+            check.failures()
+        );
+        assert!(
+            check.blended > check.levels.compared / 2,
+            "the panes cover most of the view"
+        );
+        assert!(check.float_max_levels < 0.01, "{}", check.float_max_levels);
+    }
+}
+
 /// Gouraud with the separate specular colour (not in a shipped scene: the uber-shader does
 /// not have it): the generated shader's two interpolated sums against the reference's.
 #[test]

@@ -64,6 +64,9 @@ pub struct Coverage {
     pub back_facing: Vec<bool>,
     /// The depth there, in [0, 1] (1 where no triangle is).
     pub depth: Vec<f64>,
+    /// How far the GPU's depth there may be from it (f32, and the vertices' rounding):
+    /// two surfaces nearer than their slacks may be in either order.
+    pub depth_slack: Vec<f64>,
 }
 
 /// One object to rasterize: its triangles and object → clip matrix.
@@ -417,6 +420,7 @@ pub(crate) fn rasterize_with(
         ill_conditioned: vec![false; pixels],
         back_facing: vec![false; pixels],
         depth: vec![1.0; pixels],
+        depth_slack: vec![0.0; pixels],
     };
     let band_pixels = BAND_ROWS * width as usize;
     coverage
@@ -432,7 +436,12 @@ pub(crate) fn rasterize_with(
         .zip(coverage.fragile.par_chunks_mut(band_pixels))
         .zip(coverage.ill_conditioned.par_chunks_mut(band_pixels))
         .zip(coverage.back_facing.par_chunks_mut(band_pixels))
-        .zip(coverage.depth.par_chunks_mut(band_pixels))
+        .zip(
+            coverage
+                .depth
+                .par_chunks_mut(band_pixels)
+                .zip(coverage.depth_slack.par_chunks_mut(band_pixels)),
+        )
         .enumerate()
         .for_each(
             |(
@@ -442,7 +451,7 @@ pub(crate) fn rasterize_with(
                         ((((object, triangle), (weights, quad_weights)), fragile), ill_conditioned),
                         back_facing,
                     ),
-                    depth,
+                    (depth, depth_slack),
                 ),
             )| {
                 let n = object.len();
@@ -481,6 +490,7 @@ pub(crate) fn rasterize_with(
                         state.winner_near[p] || state.others[p] <= state.depth[p] + state.slack[p];
                 }
                 depth.copy_from_slice(&state.depth);
+                depth_slack.copy_from_slice(&state.slack);
             },
         );
     coverage

@@ -41,6 +41,9 @@ pub struct Frame {
     /// Whether the texture level of detail a device may choose there changes the colour
     /// by more than half a level ([`Shading::lod_undecided`]).
     pub lod_undecided: Vec<bool>,
+    /// Whether a translucent fragment is blended there: over an 8-bit target a device
+    /// rounds what is behind it before blending, and blends at that precision.
+    pub blended: Vec<bool>,
 }
 
 /// Why a scene could not be rendered.
@@ -202,6 +205,8 @@ pub fn render(scene: &Scene, width: u32, height: u32) -> Result<Frame, RenderErr
     // behind it is.
     let mut front_fragile = coverage.fragile.clone();
     let mut hidden_fragile = vec![false; opaque_depth.len()];
+    let opaque_slack = coverage.depth_slack;
+    let mut front_slack = opaque_slack.clone();
     let mut frame = Frame {
         width,
         height,
@@ -211,6 +216,7 @@ pub fn render(scene: &Scene, width: u32, height: u32) -> Result<Frame, RenderErr
         fragile: coverage.fragile,
         ill_conditioned: coverage.ill_conditioned,
         lod_undecided: Vec::new(),
+        blended: vec![false; opaque_depth.len()],
     };
     for t in (0..scene.objects.len()).filter(|&i| translucent(i)) {
         let object = &scene.objects[t];
@@ -226,6 +232,14 @@ pub fn render(scene: &Scene, width: u32, height: u32) -> Result<Frame, RenderErr
             let visibility = Visibility::InOrderFrom(&from);
             let layer =
                 rasterize_picking(scene, &geometry, (width, height), |i| i == t, visibility);
+            // Where no triangle is next but one is within rounding of it, a device may
+            // blend one more fragment: the colour is not decided.
+            for (p, &object) in layer.object.iter().enumerate() {
+                if object == BACKGROUND && layer.fragile[p] {
+                    frame.fragile[p] = true;
+                    hidden_fragile[p] = true;
+                }
+            }
             if layer.object.iter().all(|&o| o == BACKGROUND) {
                 break;
             }
@@ -235,9 +249,19 @@ pub fn render(scene: &Scene, width: u32, height: u32) -> Result<Frame, RenderErr
                     continue;
                 }
                 from[p] = layer.triangle[p] + 1;
+                let within = |a: f64, b: f64, slack: f64| (a - b).abs() <= slack;
+                // Rounding could put it on either side of the opaque surface: whether it
+                // blends at all is not decided.
+                let slack = layer.depth_slack[p];
+                if within(layer.depth[p], opaque_depth[p], slack + opaque_slack[p]) {
+                    frame.fragile[p] = true;
+                    hidden_fragile[p] = true;
+                }
                 if layer.depth[p] >= opaque_depth[p] {
                     continue;
                 }
+                // Or on either side of what is in front: which one the pixel shows.
+                frame.fragile[p] |= within(layer.depth[p], front_most[p], slack + front_slack[p]);
                 let material = match (layer.back_facing[p], &object.back_material) {
                     (true, Some(back)) => back,
                     _ => &object.material,
@@ -259,6 +283,7 @@ pub fn render(scene: &Scene, width: u32, height: u32) -> Result<Frame, RenderErr
                 .abs()
                 .max_element();
                 color[p] = blend(alpha);
+                frame.blended[p] = true;
                 lod_undecided[p] |= shaded.lod_undecided[p] || spread > LOD_DECIDED;
                 if layer.depth[p] < front_most[p] {
                     front_most[p] = layer.depth[p];
@@ -266,6 +291,7 @@ pub fn render(scene: &Scene, width: u32, height: u32) -> Result<Frame, RenderErr
                     frame.triangle[p] = layer.triangle[p];
                     hidden_fragile[p] |= front_fragile[p];
                     front_fragile[p] = layer.fragile[p];
+                    front_slack[p] = slack;
                 } else {
                     hidden_fragile[p] |= layer.fragile[p];
                 }

@@ -268,6 +268,11 @@ pub struct CrossCheck {
     pub coverage: CoverageAgreement,
     /// GPU (Rgba8Unorm target) against CPU, in 8-bit levels.
     pub levels: Comparison,
+    /// How many compared pixels a translucent fragment is blended into.
+    pub blended: usize,
+    /// The share of the other compared pixels more than one level off: what
+    /// [`CrossCheck::failures`] holds to the bound's share.
+    pub unblended_share_over_one: f64,
     /// The largest difference between the Rgba32Float target and the f64 reference over
     /// the compared pixels away from silhouettes (see [`away_from_silhouettes`]), in
     /// 8-bit levels (unquantized).
@@ -284,9 +289,19 @@ pub struct CrossCheck {
 
 impl CrossCheck {
     /// Every way this check falls outside [`Bound::CROSS_CHECK`]; empty when it passes.
+    ///
+    /// A blended pixel is held to the largest difference only, not to the share within
+    /// one level: the GPU rounds the colour behind it to 8 bits before blending, and
+    /// Vulkan blends an 8-bit target at that precision, so it may be a level further from
+    /// the reference's colour (rounded once) than an opaque pixel is.
     pub fn failures(&self) -> Vec<Failure> {
+        let judged = Comparison {
+            share_over_one: self.unblended_share_over_one,
+            per_pixel: Vec::new(),
+            ..self.levels
+        };
         judge(
-            &self.levels,
+            &judged,
             self.coverage.covered,
             Some(&self.coverage),
             &Bound::CROSS_CHECK,
@@ -354,6 +369,16 @@ pub fn cross_check(
     let cpu = frame_rgba8(&frame);
     let (mask, coverage) = agreement(&frame, &ids);
     let levels = phongc_image::compare(&gpu_bytes, &cpu.data, &mask);
+    let (mut blended, mut unblended, mut unblended_over_one) = (0, 0, 0);
+    for p in (0..mask.len()).filter(|&p| mask[p]) {
+        if frame.blended[p] {
+            blended += 1;
+        } else {
+            unblended += 1;
+            unblended_over_one += usize::from(levels.per_pixel[p] > 1);
+        }
+    }
+    let unblended_share_over_one = unblended_over_one as f64 / unblended.max(1) as f64;
     let interior = away_from_silhouettes(&frame);
     let (mut float_max, mut float_max_all, mut float_sum, mut count) = (0.0f64, 0.0f64, 0.0, 0);
     for (i, reference) in frame.color.iter().enumerate().filter(|(i, _)| mask[*i]) {
@@ -377,6 +402,8 @@ pub fn cross_check(
         mask,
         coverage,
         levels,
+        blended,
+        unblended_share_over_one,
         float_max_levels: float_max,
         float_mean_levels: float_sum / count.max(1) as f64,
         float_max_levels_all: float_max_all,
@@ -401,6 +428,7 @@ mod tests {
             fragile: vec![false, false, false, true],
             ill_conditioned: vec![false; 4],
             lod_undecided: vec![false; 4],
+            blended: vec![false; 4],
         }
     }
 

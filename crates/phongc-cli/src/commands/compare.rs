@@ -35,6 +35,8 @@ pub fn run(args: CompareArgs) -> Result<Outcome, CliError> {
             "max_abs_levels": l.max_abs,
             "mean_abs_levels": l.mean_abs,
             "share_over_one_level": l.share_over_one,
+            "blended_pixels": check.blended,
+            "unblended_share_over_one_level": check.unblended_share_over_one,
             "psnr_db": if l.psnr.is_finite() { serde_json::json!(l.psnr) } else { serde_json::json!("inf") },
             "float_target_max_levels": check.float_max_levels,
             "float_target_mean_levels": check.float_mean_levels,
@@ -51,7 +53,7 @@ pub fn run(args: CompareArgs) -> Result<Outcome, CliError> {
              not judged:      {} pixels whose texture level of detail a device may choose\n\
              max abs error:   {} levels\n\
              mean abs error:  {:.4} levels\n\
-             pixels > 1 level: {:.4}%\n\
+             pixels > 1 level: {:.4}%{}\n\
              PSNR:            {:.2} dB\n\
              float target:    max {:.4}, mean {:.4} levels\n\
              {}\n",
@@ -67,6 +69,7 @@ pub fn run(args: CompareArgs) -> Result<Outcome, CliError> {
             l.max_abs,
             l.mean_abs,
             100.0 * l.share_over_one,
+            blended_note(&check),
             l.psnr,
             check.float_max_levels,
             check.float_mean_levels,
@@ -78,6 +81,20 @@ pub fn run(args: CompareArgs) -> Result<Outcome, CliError> {
     } else {
         Outcome::OverTolerance
     })
+}
+
+/// Where translucent fragments are blended, the share the bound holds: the unblended
+/// pixels' (blended ones are held to the largest difference alone).
+fn blended_note(check: &phongc_render::CrossCheck) -> String {
+    if check.blended == 0 {
+        return String::new();
+    }
+    format!(
+        " ({:.4}% of the {} not blended; the {} blended are held to the largest difference)",
+        100.0 * check.unblended_share_over_one,
+        check.levels.compared - check.blended,
+        check.blended
+    )
 }
 
 fn verdict(failures: &[phongc_render::Failure]) -> String {
