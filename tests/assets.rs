@@ -285,6 +285,17 @@ fn hostile_material_libraries_get_located_messages() {
             ],
         ),
         (
+            // tinyobjloader's and assimp's test libraries hold such materials.
+            "a material that is black",
+            "newmtl red\nKd 1 0 0\nnewmtl blue\nKa 0 0 0\nKd 0 0 0\nKs 0 0 0\n".into(),
+            "W0004",
+            &[
+                "lib.mtl` line 3",
+                "material `blue` is black",
+                "Ka, Kd, Ks and Ke",
+            ],
+        ),
+        (
             "a specular map under illum 1",
             format!("{good}illum 1\nmap_Ks ok.png\n").into(),
             "W0005",

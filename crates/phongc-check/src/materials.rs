@@ -215,7 +215,7 @@ struct Resolver<'d, 'b, 'a> {
 }
 
 /// Whether `m` reflects and emits nothing: it renders black whatever the light.
-fn is_black(m: &Material) -> bool {
+pub(crate) fn is_black(m: &Material) -> bool {
     [
         m.emissive.factor(),
         m.ambient.factor(),

@@ -709,6 +709,26 @@ fn convert(
             addressing,
         };
     }
+    // tinyobjloader's and assimp's test libraries hold such materials: every part they
+    // name draws black, as an all-zero `.phong` material would.
+    if crate::materials::is_black(&material) {
+        eval.diagnostics.push(
+            Diagnostic::new(
+                Code::Suspicious,
+                format!(
+                    "{}: material `{}` is black: its Ka, Kd, Ks and Ke are all 0 0 0, with no map that counts",
+                    at(m.line),
+                    m.name
+                ),
+                site.mesh,
+                "in this mesh's materials",
+            )
+            .with_help(format!(
+                "give `{}` a `Kd` (e.g. `Kd 0.8 0.8 0.8`), or a `.phong` material of that name",
+                m.name
+            )),
+        );
+    }
     ok.then_some((material, unlit))
 }
 
