@@ -217,6 +217,11 @@ fn hostile_material_libraries_get_located_messages() {
             .unwrap(),
     )
     .unwrap();
+    // A normal map saved sRGB-encoded, as LearnOpenGL's nanosuit's `_ddn` maps are: an
+    // unperturbed normal (128, 128, 255) encoded is (188, 188, 255).
+    let mut ddn = phongc_image::Rgba8Image::filled(4, 4, [188, 188, 255, 255]);
+    ddn.set(1, 2, [196, 181, 250, 255]);
+    std::fs::write(d.join("ddn.png"), ddn.to_png().unwrap()).unwrap();
     let good = "newmtl red\nKd 1 0 0\nnewmtl blue\nKd 0 0 1\n";
     // (what, the MTL, the code, text the message must hold)
     let cases: Vec<(&str, Vec<u8>, &str, &[&str])> = vec![
@@ -302,6 +307,16 @@ fn hostile_material_libraries_get_located_messages() {
             &[
                 "line 6",
                 "`map_Ks` has no effect: `illum 1` has no specular term",
+            ],
+        ),
+        (
+            "a normal map stored sRGB-encoded under map_Bump",
+            format!("{good}map_Bump ddn.png\n").into(),
+            "W0005",
+            &[
+                "line 5",
+                "looks like a tangent-space normal map stored sRGB-encoded",
+                "drawn as a height map",
             ],
         ),
         (

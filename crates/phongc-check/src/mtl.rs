@@ -34,6 +34,7 @@ struct Images(HashMap<PathBuf, Option<ImageFacts>>);
 #[derive(Clone, Copy)]
 struct ImageFacts {
     normal_map: bool,
+    srgb_encoded_normal_map: bool,
     transparent: bool,
 }
 
@@ -44,6 +45,8 @@ impl Images {
                 .ok()
                 .map(|t| ImageFacts {
                     normal_map: phongc_mesh::texture::looks_like_normal_map(&t),
+                    srgb_encoded_normal_map:
+                        phongc_mesh::texture::looks_like_srgb_encoded_normal_map(&t),
                     transparent: t.texels.iter().any(|t| t[3] < 255),
                 })
         })
@@ -539,6 +542,23 @@ fn convert(
             MapKind::Bump => Some((Slot::Bump, [1.0; 3])),
             _ => None,
         };
+        // One stored sRGB-encoded is neither a height map nor, read linearly, the normal
+        // map it was: drawn as a height map, with a word on what to do.
+        if map.kind == MapKind::Bump
+            && refused.is_none()
+            && images
+                .facts(&path)
+                .is_some_and(|f| f.srgb_encoded_normal_map)
+        {
+            warn(
+                eval,
+                format!(
+                    "{}: `{}` looks like a tangent-space normal map stored sRGB-encoded (its mean colour is near (0.735, 0.735, 1), an unperturbed normal's (0.5, 0.5, 1) encoded): data maps are read linearly, so it is drawn as a height map; save it with linear values and name it with `norm`",
+                    at(map.line),
+                    map.statement
+                ),
+            );
+        }
         if bump_as_normal {
             warn(
                 eval,

@@ -80,6 +80,23 @@ pub fn texture_size(path: &Path) -> Result<(u32, u32), TextureError> {
 /// of an unperturbed normal. Blender's and LearnOpenGL's MTL files put normal maps under
 /// `map_Bump`, which Bourke's specification reserves for height.
 pub fn looks_like_normal_map(texture: &Texture) -> bool {
+    colour_mean(texture).is_some_and(|mean| near(mean, [0.5, 0.5, 1.0]))
+}
+
+/// Whether `texture` reads as a tangent-space normal map stored sRGB-encoded, as an
+/// exporter that treats every image as a colour writes it: its mean near (0.735, 0.735,
+/// 1), an unperturbed normal's (0.5, 0.5, 1) encoded (LearnOpenGL's nanosuit's `_ddn`
+/// maps, whose flat texels are (191, 191, 255)). Read linearly, as data maps are, every
+/// normal it holds would lean some 35° towards the tangent and bitangent.
+pub fn looks_like_srgb_encoded_normal_map(texture: &Texture) -> bool {
+    // sRGB's encoding of 0.5: 1.055 · 0.5^(1/2.4) − 0.055.
+    let half = 1.055 * 0.5f64.powf(1.0 / 2.4) - 0.055;
+    colour_mean(texture).is_some_and(|mean| near(mean, [half, half, 1.0]))
+}
+
+/// The mean of a texture's R, G and B in [0, 1]; `None` for a grey image (every texel's
+/// three channels equal), which no normal map is.
+fn colour_mean(texture: &Texture) -> Option<[f64; 3]> {
     let n = texture.texels.len().max(1) as f64;
     let mut mean = [0.0f64; 3];
     let mut grey = true;
@@ -89,8 +106,13 @@ pub fn looks_like_normal_map(texture: &Texture) -> bool {
             mean[k] += f64::from(t[k]) / 255.0 / n;
         }
     }
-    let near = |value: f64, target: f64| (value - target).abs() <= 0.1;
-    !grey && near(mean[0], 0.5) && near(mean[1], 0.5) && near(mean[2], 1.0)
+    (!grey).then_some(mean)
+}
+
+/// Whether each channel of `mean` is within 0.1 of `target`'s: the two means above are
+/// 0.235 apart, so no image is both.
+fn near(mean: [f64; 3], target: [f64; 3]) -> bool {
+    (0..3).all(|k| (mean[k] - target[k]).abs() <= 0.1)
 }
 
 /// Decodes the PNG, JPEG or TGA at `path` (any colour type and bit depth) into RGBA8.
