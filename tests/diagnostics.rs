@@ -141,6 +141,9 @@ code_tests! {
     w0004_an_object_beyond_the_far_plane: Suspicious,
         "scene s { object ⟦box⟧ { mesh = cube; material = ruby; translate = (0, 0, -200) } }",
         Some("set the camera's `far` above 204.7");
+    w0004_a_range_that_cuts_a_bright_light: Suspicious,
+        "scene s { light l { position = (0, 1, 0); attenuation = (1, 0.1, 0); range = ⟦2⟧ } }",
+        Some("past 10190 it adds under half a level");
     w0004_black_material: Suspicious,
         "material m { shininess = 10 }\nshader s { material = ⟦m⟧; model = unlit }", Some("set its `diffuse`");
 }
@@ -692,6 +695,44 @@ fn a_texture_channel_is_for_an_alpha_map_and_named_once() {
         );
         assert!(diagnostics(&source).is_empty(), "{source}");
     }
+}
+
+/// A `range` where a light may still add half a level or more cuts what baked shaders
+/// and the CPU reference draw (a W0004 with the levels it may leave out and the range
+/// past which it adds under half a level: 2 / (1 + 0.1 · 2) · 255 = 425 levels at 2, and
+/// 2 / (1 + 0.1 · d) = 0.5 / 255 at d = 10190, white being 2 summed); one past that, and a
+/// light that is not cut (no `range`), get no word; an unattenuated one is cut at full
+/// strength wherever its range is.
+#[test]
+fn a_range_that_cuts_a_bright_light_is_a_warning_at_the_range() {
+    let said = |light: &str| -> Vec<String> {
+        diagnostics(&format!("scene s {{ light l {{ {light} }} }}"))
+            .iter()
+            .map(|d| format!("{:?}: {}", d.code, d.message))
+            .collect()
+    };
+    let attenuated = "position = (0, 1, 0); attenuation = (1, 0.1, 0)";
+    let cut = said(&format!("{attenuated}; range = 2"));
+    assert!(
+        cut.len() == 1 && cut[0].contains("may still add 425 levels"),
+        "{cut:#?}"
+    );
+    for fine in [
+        format!("{attenuated}; range = 10200"),
+        attenuated.to_string(),
+        "direction = (0, -1, 0)".to_string(),
+    ] {
+        assert!(said(&fine).is_empty(), "{fine}: {:#?}", said(&fine));
+    }
+    let unattenuated = diagnostics("scene s { light l { position = (0, 1, 0); range = 1e6 } }");
+    assert!(
+        unattenuated.len() == 1
+            && unattenuated[0]
+                .help
+                .as_deref()
+                .is_some_and(|h| h.contains("never falls off")),
+        "{unattenuated:#?}"
+    );
 }
 
 /// An object the camera cannot see at all draws nothing: a W0004 at its name says which

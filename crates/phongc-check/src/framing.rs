@@ -10,6 +10,7 @@
 
 use crate::bounds::{cross, dot, sub};
 use crate::program::{Camera, Mesh, Object, Transform, Vec3};
+use crate::report::round;
 use phongc_front::{Code, Diagnostic, Span};
 use std::ops::Range;
 
@@ -178,11 +179,6 @@ fn hidden(camera: &Camera, sphere: Sphere) -> Option<(String, String)> {
         }
     }
     None
-}
-
-/// `x` to four significant figures, for a message.
-fn round(x: f64) -> String {
-    format!("{}", format!("{x:.3e}").parse::<f64>().unwrap_or(x))
 }
 
 fn unit(v: Vec3) -> Vec3 {

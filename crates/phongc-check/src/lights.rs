@@ -4,7 +4,7 @@
 use crate::bounds::{bounded_position, dot};
 use crate::program::{Light, LightColors, LightSource, Spot, Vec3};
 use crate::props::Props;
-use crate::report::{no_effect, out_of_range};
+use crate::report::{no_effect, out_of_range, round};
 use crate::value::Evaluator;
 use phongc_front::ast::{Block, Expr, Ident};
 use phongc_front::{Code, Diagnostic};
@@ -82,12 +82,66 @@ pub(crate) fn check_light(block: &Block, name: &Ident, eval: &mut Evaluator<'_>)
         None => None,
         Some(expr) => Some(range(eval, expr)?),
     };
+    let colors = colors?;
+    if let (Some(r), Some(expr)) = (range, props.get("range")) {
+        cut_while_bright(eval, name, &colors, &source, r, expr);
+    }
     Some(Light {
         name: name.name.clone(),
-        colors: colors?,
+        colors,
         source,
         range,
     })
+}
+
+/// A W0004 where a light's `range` cuts it while it may still add half a level or more:
+/// a dynamic shader then leaves that out, and baked shaders and the CPU reference (so
+/// `phongc compare`) do not, so their images differ by as much.
+fn cut_while_bright(
+    eval: &mut Evaluator<'_>,
+    name: &Ident,
+    colors: &LightColors,
+    source: &LightSource,
+    range: f64,
+    expr: &Expr,
+) {
+    let LightSource::Point { attenuation, .. } = *source else {
+        return;
+    };
+    let brightest = (0..3)
+        .map(|i| {
+            colors.ambient[i].max(0.0) + colors.diffuse[i].max(0.0) + colors.specular[i].max(0.0)
+        })
+        .fold(0.0, f64::max);
+    let reach = phongc_host::range(attenuation, brightest);
+    if reach.is_some_and(|reach| range >= reach) {
+        return;
+    }
+    let [c, l, q] = attenuation;
+    let left_out = 255.0 * brightest / (c + l * range + q * range * range);
+    let help = match reach {
+        Some(reach) => format!(
+            "past {} it adds under half a level: set `range` at least that, or leave it out (the default is where all the scene's lights together fall under half a level)",
+            round(reach)
+        ),
+        None => {
+            "an unattenuated light never falls off: leave `range` out, or give it an `attenuation`"
+                .into()
+        }
+    };
+    eval.diagnostics.push(
+        Diagnostic::new(
+            Code::Suspicious,
+            format!(
+                "light `{}`'s range cuts it where it may still add {} levels: dynamic shaders leave that out, baked shaders and the CPU reference do not",
+                name.name,
+                round(left_out)
+            ),
+            expr.span,
+            "the light is cut here",
+        )
+        .with_help(help),
+    );
 }
 
 /// A light's `range`: positive and at most a scene coordinate's bound.

@@ -21,3 +21,8 @@ pub(crate) fn out_of_range(eval: &mut Evaluator<'_>, expr: &Expr, message: Strin
         Diagnostic::new(Code::OutOfRange, message, expr.span, "out of range").with_help(help),
     );
 }
+
+/// `x` to four significant figures, for a message.
+pub(crate) fn round(x: f64) -> String {
+    format!("{}", format!("{x:.3e}").parse::<f64>().unwrap_or(x))
+}
