@@ -108,11 +108,14 @@ fn cut_while_bright(
     let LightSource::Point { attenuation, .. } = *source else {
         return;
     };
-    let brightest = (0..3)
-        .map(|i| {
-            colors.ambient[i].max(0.0) + colors.diffuse[i].max(0.0) + colors.specular[i].max(0.0)
-        })
-        .fold(0.0, f64::max);
+    // The hosts' measure of what the light adds before attenuation, which their default
+    // ranges come from.
+    let brightest = phongc_host::LightColors {
+        ambient: colors.ambient,
+        diffuse: colors.diffuse,
+        specular: colors.specular,
+    }
+    .brightest();
     let reach = phongc_host::range(attenuation, brightest);
     if reach.is_some_and(|reach| range >= reach) {
         return;

@@ -500,23 +500,30 @@ fn convert(
         let refused = crate::confine::refuse(root, &path, site.mesh);
         // A normal map given as a bump map (Blender writes them so) is read as one, and
         // said to be: a `.phong` material of the part's name overrides it.
-        let bump_as_normal = map.kind == MapKind::Bump
-            && refused.is_none()
-            && images.facts(&path).is_some_and(|f| f.normal_map);
+        let bump_facts = (map.kind == MapKind::Bump && refused.is_none())
+            .then(|| images.facts(&path))
+            .flatten();
+        let bump_as_normal = bump_facts.is_some_and(|f| f.normal_map);
+        let target = match map.kind {
+            MapKind::Diffuse => Some((Slot::Diffuse, kd)),
+            MapKind::Ambient => Some((Slot::Ambient, ka)),
+            MapKind::Emissive => Some((Slot::Emissive, ke)),
+            MapKind::Specular => Some((Slot::Specular, ks)),
+            MapKind::Normal => Some((Slot::Normal, [1.0; 3])),
+            MapKind::Shininess => Some((Slot::Shininess, [1.0; 3])),
+            MapKind::Dissolve => Some((Slot::Dissolve, [1.0; 3])),
+            MapKind::Bump if bump_as_normal => Some((Slot::Normal, [1.0; 3])),
+            MapKind::Bump => Some((Slot::Bump, [1.0; 3])),
+            _ => None,
+        };
         // MTL multiplies a colour map by its colour: under a colour of 0 0 0 (Blender
         // writes `Ks 0` beside a `map_Ks`; LearnOpenGL's models `Ka 0` beside a `map_Ka`)
         // or `illum 1`'s missing specular term it draws nothing, and is said not to.
-        let multiplier = match map.kind {
-            MapKind::Diffuse => Some((kd, "Kd")),
-            MapKind::Ambient => Some((ka, "Ka")),
-            MapKind::Emissive => Some((ke, "Ke")),
-            MapKind::Specular => Some((ks, "Ks")),
-            _ => None,
-        };
-        if let Some((colour, name)) = multiplier
+        if let Some((slot, colour)) = target
             && colour == [0.0; 3]
+            && let Some(name) = slot.colour_name()
         {
-            let why = if map.kind == MapKind::Specular && matches!(m.illum, Some((1, _))) {
+            let why = if slot == Slot::Specular && matches!(m.illum, Some((1, _))) {
                 "`illum 1` has no specular term".to_string()
             } else {
                 format!(
@@ -530,26 +537,9 @@ fn convert(
             );
             continue;
         }
-        let target = match map.kind {
-            MapKind::Diffuse => Some((Slot::Diffuse, kd)),
-            MapKind::Ambient => Some((Slot::Ambient, ka)),
-            MapKind::Emissive => Some((Slot::Emissive, ke)),
-            MapKind::Specular => Some((Slot::Specular, ks)),
-            MapKind::Normal => Some((Slot::Normal, [1.0; 3])),
-            MapKind::Shininess => Some((Slot::Shininess, [1.0; 3])),
-            MapKind::Dissolve => Some((Slot::Dissolve, [1.0; 3])),
-            MapKind::Bump if bump_as_normal => Some((Slot::Normal, [1.0; 3])),
-            MapKind::Bump => Some((Slot::Bump, [1.0; 3])),
-            _ => None,
-        };
         // One stored sRGB-encoded is neither a height map nor, read linearly, the normal
         // map it was: drawn as a height map, with a word on what to do.
-        if map.kind == MapKind::Bump
-            && refused.is_none()
-            && images
-                .facts(&path)
-                .is_some_and(|f| f.srgb_encoded_normal_map)
-        {
+        if bump_facts.is_some_and(|f| f.srgb_encoded_normal_map) {
             warn(
                 eval,
                 format!(
@@ -781,6 +771,19 @@ enum Slot {
     Shininess,
     Bump,
     Dissolve,
+}
+
+impl Slot {
+    /// The MTL colour a colour map of this slot is multiplied by; none for a data map.
+    fn colour_name(self) -> Option<&'static str> {
+        match self {
+            Slot::Diffuse => Some("Kd"),
+            Slot::Ambient => Some("Ka"),
+            Slot::Emissive => Some("Ke"),
+            Slot::Specular => Some("Ks"),
+            _ => None,
+        }
+    }
 }
 
 /// The alpha of `m`: `d`, else 1 − `Tr`; a `Tr` that would make the material invisible

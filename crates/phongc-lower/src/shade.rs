@@ -129,11 +129,7 @@ impl Shade<'_> {
         let level = self.level;
         let rgba = channel == Channel::Alpha;
         let height = |s: &mut Self, at: Expr| {
-            let texel = if rgba {
-                crate::terms::sample_rgba(&mut s.f, texture, sampler, at, level)
-            } else {
-                crate::terms::sample_rgb(&mut s.f, texture, sampler, at, level)
-            };
+            let texel = crate::terms::sample_texel(&mut s.f, texture, sampler, at, level, rgba);
             crate::terms::channel_of(&mut s.f, t.vec3, texel, rgba, channel)
         };
         let (right, left) = (self.f.add(uv, step_x), self.f.sub(uv, step_x));
@@ -190,12 +186,7 @@ impl Shade<'_> {
         let texture = self.cx.binding(read.texture);
         let sampler = self.cx.binding(read.sampler);
         let uv = self.argument(read.uv);
-        let level = self.level;
-        let texel = if rgba {
-            crate::terms::sample_rgba(&mut self.f, texture, sampler, uv, level)
-        } else {
-            crate::terms::sample_rgb(&mut self.f, texture, sampler, uv, level)
-        };
+        let texel = crate::terms::sample_texel(&mut self.f, texture, sampler, uv, self.level, rgba);
         let texel = self.f.name(texel, &format!("{name}_texel"));
         self.texels.push((read, rgba, texel));
         texel

@@ -191,6 +191,22 @@ pub(crate) fn sample_rgb(
     f.xyz(rgba)
 }
 
+/// What `texture` holds at `uv`: RGBA where `rgba`, else RGB ([`sample_rgb`]).
+pub(crate) fn sample_texel(
+    f: &mut FunctionBuilder,
+    texture: Handle<naga::GlobalVariable>,
+    sampler: Handle<naga::GlobalVariable>,
+    uv: Expr,
+    level: Level,
+    rgba: bool,
+) -> Expr {
+    if rgba {
+        sample_rgba(f, texture, sampler, uv, level)
+    } else {
+        sample_rgb(f, texture, sampler, uv, level)
+    }
+}
+
 /// The number `channel` reads from `texel` (an RGBA sample where `rgba`, else its RGB):
 /// one component, or the luminance, [`Channel::LUMINANCE`]'s weighted sum of R, G and B.
 pub(crate) fn channel_of(
