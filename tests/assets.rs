@@ -896,7 +896,7 @@ fn a_confined_check_opens_no_map_outside_its_root() {
         )
         .unwrap();
         let options = phongc::CompileOptions {
-            root: Some(root.clone()),
+            confinement: Some(phongc::Confinement::Served(root.clone())),
             ..Default::default()
         };
         let (done, finished) = std::sync::mpsc::channel();

@@ -6,12 +6,11 @@
 //!
 //! Without Chromium this fails with the package to install; it never skips.
 
-use phongc_tests::{repo_root, serve, tool};
-use std::net::SocketAddr;
+use phongc_tests::{Server, repo_root, serve, tool};
 use std::path::Path;
 
 /// The page at `query` once its scripts have settled, as Chromium's DOM serializes it.
-fn page_dom(address: SocketAddr, query: &str) -> String {
+fn page_dom(server: &Server, query: &str) -> String {
     let profile = tempfile::tempdir().expect("a temporary directory");
     let output = tool("chromium", "chromium")
         .args([
@@ -25,7 +24,7 @@ fn page_dom(address: SocketAddr, query: &str) -> String {
             // however slow the machine.
             "--virtual-time-budget=30000",
             "--dump-dom",
-            &format!("http://{address}/{query}"),
+            &server.page(query),
         ])
         .output()
         .expect("chromium runs");
@@ -95,7 +94,7 @@ fn scenes_under(dir: &Path) -> Vec<(String, String)> {
 #[test]
 fn webgl2_draws_every_shipped_scene_as_the_cpu_reference_does() {
     let shaders = repo_root().join("shaders");
-    let address = serve(&shaders);
+    let server = serve(&shaders);
     let scenes = scenes_under(&shaders);
     assert!(scenes.len() >= 15, "{scenes:?}");
     assert!(
@@ -104,7 +103,7 @@ fn webgl2_draws_every_shipped_scene_as_the_cpu_reference_does() {
     );
     let mut failures = Vec::new();
     for (file, scene) in &scenes {
-        let dom = page_dom(address, &format!("?file={file}&scene={scene}&size=256"));
+        let dom = page_dom(&server, &format!("file={file}&scene={scene}&size=256"));
         let v = verdict(&dom);
         println!(
             "{scene:<16} compared {:>6} of {:>6}  worst {} level(s) (pixel for pixel {})",
@@ -126,11 +125,11 @@ fn webgl2_draws_every_shipped_scene_as_the_cpu_reference_does() {
 #[test]
 fn webgl2_ignoring_the_provoking_vertex_is_caught() {
     let shaders = repo_root().join("shaders");
-    let address = serve(&shaders);
-    let query = "?file=examples/flat.phong&scene=flat_demo&size=256";
-    let honoured = verdict(&page_dom(address, query));
+    let server = serve(&shaders);
+    let query = "file=examples/flat.phong&scene=flat_demo&size=256";
+    let honoured = verdict(&page_dom(&server, query));
     assert_eq!(honoured["failures"], serde_json::json!([]));
-    let ignored = verdict(&page_dom(address, &format!("{query}&provoking=ignore")));
+    let ignored = verdict(&page_dom(&server, &format!("{query}&provoking=ignore")));
     let share = ignored["share_over_one"].as_f64().unwrap();
     assert!(
         share > 0.5 && ignored["max_levels"].as_u64().unwrap() > 50,
@@ -146,8 +145,8 @@ fn the_page_shows_a_files_diagnostics_in_a_real_browser() {
         light sun { direction = (-1, -1, -1); color = rgb(1, 1, 1) }\n    \
         object ball { mesh = sphere(24, 12); material = jade; model = phogn }\n}\n";
     std::fs::write(dir.path().join("a.phong"), text).unwrap();
-    let address = serve(dir.path());
-    let dom = page_dom(address, "");
+    let server = serve(dir.path());
+    let dom = page_dom(&server, "");
     assert!(
         dom.contains("error[E0016]: unknown option `phogn`"),
         "the page's report: {dom}"
@@ -330,8 +329,8 @@ fn typing_and_controls_change_what_the_page_shows() {
         light sun { direction = (-1, -1, -1); color = rgb(1, 1, 1) }\n    \
         object ball { mesh = sphere(24, 12); material = paint; model = phong }\n}\n";
     std::fs::write(dir.path().join("a.phong"), text).unwrap();
-    let address = serve(dir.path());
-    let mut page = Browser::open(&format!("http://{address}/?size=128"));
+    let server = serve(dir.path());
+    let mut page = Browser::open(&server.page("size=128"));
     let verdict_passes = "document.getElementById('verdict').dataset.result && \
         JSON.parse(document.getElementById('verdict').dataset.result).failures.length === 0";
     page.until(verdict_passes);
@@ -445,10 +444,10 @@ fn typing_and_controls_change_what_the_page_shows() {
 #[test]
 fn a_uniform_materials_coefficients_are_set_at_run_time() {
     let shaders = repo_root().join("shaders");
-    let address = serve(&shaders);
-    let mut page = Browser::open(&format!(
-        "http://{address}/?file=examples/shaders.phong&scene=shader:any_gouraud&size=128"
-    ));
+    let server = serve(&shaders);
+    let mut page = Browser::open(
+        &server.page("file=examples/shaders.phong&scene=shader:any_gouraud&size=128"),
+    );
     let passes = "document.getElementById('verdict').dataset.result && \
         JSON.parse(document.getElementById('verdict').dataset.result).failures.length === 0";
     page.until(passes);
@@ -485,12 +484,10 @@ fn a_uniform_materials_coefficients_are_set_at_run_time() {
 #[test]
 fn webgpu_draws_every_shipped_scene_as_the_cpu_reference_does() {
     let shaders = repo_root().join("shaders");
-    let address = serve(&shaders);
+    let server = serve(&shaders);
     let scenes = scenes_under(&shaders);
     let (file, first) = &scenes[0];
-    let mut page = Browser::open(&format!(
-        "http://{address}/?file={file}&scene={first}&size=256"
-    ));
+    let mut page = Browser::open(&server.page(&format!("file={file}&scene={first}&size=256")));
     let verdict = "document.getElementById('verdict-webgpu')";
     page.until(&format!(
         "{verdict}.dataset.result || {verdict}.textContent.includes('no WebGPU')"

@@ -20,11 +20,13 @@ work = tempfile.mkdtemp()
 served = os.path.join(work, "examples")
 shutil.copytree(os.path.join(root, "shaders/examples"), served)
 server = subprocess.Popen([phongc, "serve", served, "--port", "0"], stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
-url = server.stdout.readline().strip()
+# The page's address carries the run's secret, which the API wants as a header.
+url, token = server.stdout.readline().strip().split("?token=")
 
 
 def post(path, body):
-    request = urllib.request.Request(url + path.lstrip("/"), data=json.dumps(body).encode(), headers={"content-type": "application/json"})
+    headers = {"content-type": "application/json", "x-phongc-token": token}
+    request = urllib.request.Request(url + path.lstrip("/"), data=json.dumps(body).encode(), headers=headers)
     with urllib.request.urlopen(request) as response:
         return response.read()
 

@@ -100,17 +100,54 @@ impl XorShift {
 }
 pub mod accuracy;
 
-/// Starts `phongc serve` on `dir` (any free port on 127.0.0.1) for the rest of the test
-/// process; its address.
-pub fn serve(dir: &Path) -> std::net::SocketAddr {
+/// A `phongc serve` started by a test: where it listens and the secret its API requires.
+#[derive(Clone, Debug)]
+pub struct Server(pub phongc_serve::Listening);
+
+impl Server {
+    /// The address it listens on.
+    pub fn address(&self) -> std::net::SocketAddr {
+        self.0.address
+    }
+
+    /// The run's secret.
+    pub fn token(&self) -> &str {
+        self.0.token.as_ref().map_or("", |t| t.as_str())
+    }
+
+    /// The page's address with the secret and `query` (`file=a.phong&size=128`).
+    pub fn page(&self, query: &str) -> String {
+        match query {
+            "" => self.0.url(),
+            _ => format!("{}&{query}", self.0.url()),
+        }
+    }
+}
+
+/// Starts `phongc serve` on `dir` (any free port on 127.0.0.1, its secret required) for
+/// the rest of the test process.
+pub fn serve(dir: &Path) -> Server {
+    serve_with(
+        dir,
+        phongc_serve::ServeOptions {
+            port: 0,
+            ..Default::default()
+        },
+    )
+}
+
+/// [`serve`] with `options`.
+pub fn serve_with(dir: &Path, options: phongc_serve::ServeOptions) -> Server {
     let (tx, rx) = std::sync::mpsc::channel();
     let dir = dir.to_path_buf();
     std::thread::spawn(move || {
-        let result = phongc_serve::serve(&dir, 0, |address| {
-            let _ = tx.send(address);
+        let result = phongc_serve::serve(&dir, &options, |listening| {
+            let _ = tx.send(listening.clone());
         });
         panic!("the server stopped: {result:?}");
     });
-    rx.recv_timeout(std::time::Duration::from_secs(30))
-        .expect("the server listens")
+    Server(
+        rx.recv_timeout(std::time::Duration::from_secs(30))
+            .expect("the server listens"),
+    )
 }

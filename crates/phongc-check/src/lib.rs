@@ -8,7 +8,7 @@
 #![warn(missing_docs)]
 
 mod bounds;
-mod confine;
+pub mod confine;
 mod framing;
 mod library;
 mod lights;
@@ -24,6 +24,7 @@ mod sides;
 mod value;
 pub mod vocabulary;
 
+pub use confine::Confinement;
 pub use library::{LIBRARY_NAME, LIBRARY_SOURCE};
 pub use mtl::{Imported, import_mtl};
 pub use phongc_mesh::{MtlError, MtlErrorKind};
@@ -60,9 +61,12 @@ pub fn check(files: &[SourceFile<'_>]) -> (Program, Vec<Diagnostic>) {
     check_within(files, None)
 }
 
-/// [`check`], reading no file outside `root` (a canonical directory) where it is given:
-/// a mesh, texture, material library or map outside it is an E0021 and is not opened.
-pub fn check_within(files: &[SourceFile<'_>], root: Option<&Path>) -> (Program, Vec<Diagnostic>) {
+/// [`check`], reading no file outside the directories of `root` where it is given: a
+/// mesh, texture, material library or map outside them is an E0021 and is not opened.
+pub fn check_within(
+    files: &[SourceFile<'_>],
+    root: Option<&Confinement>,
+) -> (Program, Vec<Diagnostic>) {
     let mut diagnostics = Vec::new();
     let mut material_blocks = Vec::new();
     let mut shader_blocks = Vec::new();

@@ -27,8 +27,8 @@ pub(crate) struct MaterialBlock<'a> {
     pub builtin: bool,
     /// What `texture("…")` paths resolve against.
     pub dir: &'a std::path::Path,
-    /// The directory no texture may lie outside, where one is confined.
-    pub root: Option<&'a std::path::Path>,
+    /// The directories no texture may lie outside, where the program is confined.
+    pub root: Option<&'a crate::Confinement>,
 }
 
 /// The properties a material sets itself, before inheritance.

@@ -1,5 +1,6 @@
 //! Mesh values: `sphere(…)`, `torus(…)`, `cube`, `plane`, `"file.obj"`.
 
+use crate::Confinement;
 use crate::program::{Mesh, ObjMesh};
 use crate::value::{Evaluator, MESH_CONSTRUCTORS};
 use phongc_front::ast::{Expr, ExprKind};
@@ -18,8 +19,8 @@ pub(crate) struct MeshFiles {
     read: HashMap<PathBuf, Result<ReadMesh, phongc_mesh::ObjError>>,
     /// The material libraries the OBJ files name.
     libraries: crate::mtl::MtlLibraries,
-    /// The directory no file may lie outside, where one is confined.
-    root: Option<PathBuf>,
+    /// The directories no file may lie outside, where the program is confined.
+    root: Option<Confinement>,
 }
 
 /// An OBJ file as read: its triangles (grouped by part) and what the reader reported.
@@ -32,9 +33,9 @@ struct ReadMesh {
 
 impl MeshFiles {
     /// Reads files only inside `root`, where it is given.
-    pub fn confined_to(root: Option<&Path>) -> MeshFiles {
+    pub fn confined_to(root: Option<&Confinement>) -> MeshFiles {
         MeshFiles {
-            root: root.map(Path::to_path_buf),
+            root: root.cloned(),
             ..MeshFiles::default()
         }
     }
@@ -55,14 +56,14 @@ impl MeshFiles {
             parts: &read.parts,
             mtllibs: &read.mtllibs,
         };
-        let root = self.root.as_deref();
+        let root = self.root.as_ref();
         crate::mtl::parts(eval, site, obj, materials, root, &mut self.libraries)
     }
 
     /// The triangles of the OBJ file at `path`, named by the string at `span`; reports
     /// why it cannot be used (and its warnings) at that span.
     fn load(&mut self, eval: &mut Evaluator<'_>, path: PathBuf, span: Span) -> Option<Mesh> {
-        if let Some(d) = crate::confine::refuse(self.root.as_deref(), &path, span) {
+        if let Some(d) = crate::confine::refuse(self.root.as_ref(), &path, span) {
             eval.diagnostics.push(d);
             return None;
         }

@@ -92,7 +92,7 @@ pub(crate) fn parts(
     site: Site,
     read: ObjParts<'_>,
     materials: &Materials,
-    root: Option<&Path>,
+    root: Option<&crate::Confinement>,
     libraries: &mut MtlLibraries,
 ) -> Option<Vec<Part>> {
     let obj = read.path;
@@ -404,7 +404,7 @@ fn convert(
     eval: &mut Evaluator<'_>,
     site: Site,
     (library, m): (&Path, &MtlMaterial),
-    root: Option<&Path>,
+    root: Option<&crate::Confinement>,
     images: &mut Images,
 ) -> Option<(Material, bool)> {
     let at = |line: u32| format!("`{}` line {line}", library.display());

@@ -53,7 +53,7 @@ pub(crate) const OBJECT_PROPERTIES: &[&str] = &[
 pub(crate) fn check_all(
     blocks: &[(&Block, &Ident, &Path)],
     materials: &Materials,
-    root: Option<&Path>,
+    root: Option<&crate::Confinement>,
     diagnostics: &mut Vec<Diagnostic>,
 ) -> Vec<Scene> {
     let mut seen = crate::Seen::new();

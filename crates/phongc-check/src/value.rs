@@ -65,8 +65,9 @@ pub(crate) struct Evaluator<'d> {
     /// The directory `texture("…")` paths resolve against; `None` where files are not
     /// allowed (the built-in library).
     pub dir: Option<&'d Path>,
-    /// The directory no file may lie outside, where one is confined (`phongc serve`).
-    pub root: Option<&'d Path>,
+    /// The directories no file may lie outside, where the program is confined (`phongc
+    /// serve`, `phongc lsp`).
+    pub root: Option<&'d crate::Confinement>,
 }
 
 fn zip(a: [f64; 3], b: [f64; 3], f: impl Fn(f64, f64) -> f64) -> [f64; 3] {

@@ -60,8 +60,13 @@ pub enum Command {
         phongc serve shaders --port 9000\n  \
         phongc serve shaders --port 0   any free port (the address is printed)\n\n\
         The server listens on 127.0.0.1 only and reads and writes nothing outside PATH.\n\
-        Edits are checked as they are typed, unsaved; Save writes the file atomically and\n\
-        refuses to replace a file that changed since the page read it.")]
+        Open the address it prints: it carries a secret for this run, which the API\n\
+        requires (--no-token turns that off, for scripts). Requests that name the server\n\
+        by any other host than 127.0.0.1, localhost or [::1] with its port, and changes\n\
+        from another site, are refused. Edits are checked as they are typed, unsaved;\n\
+        Save writes the file atomically and refuses to replace a file that changed since\n\
+        the page read it. At most one check or image per core is made at once; past a\n\
+        short queue the server answers 503 (Retry-After).")]
     Serve(ServeArgs),
     /// Run the language server for .phong files on standard input and output (for editors).
     #[command(
@@ -256,6 +261,10 @@ pub struct ServeArgs {
     /// The port on 127.0.0.1 (0: any free port).
     #[arg(long, default_value_t = 8080)]
     pub port: u16,
+    /// Do not require the run's secret: any program on this machine may then drive the
+    /// API (Host and Origin are still checked).
+    #[arg(long)]
+    pub no_token: bool,
 }
 
 #[derive(Args)]

@@ -14,9 +14,19 @@ const PHONGC: &str = env!("CARGO_BIN_EXE_phongc");
 
 struct Client {
     child: Child,
-    stdin: ChildStdin,
+    /// `None` once the test has closed it.
+    stdin: Option<ChildStdin>,
     messages: mpsc::Receiver<Value>,
     next_id: i64,
+}
+
+/// A failed test must not leave its server behind (one blocked on a read would keep the
+/// test's output pipe open).
+impl Drop for Client {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
 }
 
 fn frame(body: &[u8]) -> Vec<u8> {
@@ -59,15 +69,16 @@ impl Client {
         });
         Client {
             child,
-            stdin,
+            stdin: Some(stdin),
             messages,
             next_id: 0,
         }
     }
 
     fn raw(&mut self, bytes: &[u8]) {
-        self.stdin.write_all(bytes).unwrap();
-        self.stdin.flush().unwrap();
+        let stdin = self.stdin.as_mut().expect("standard input is open");
+        stdin.write_all(bytes).unwrap();
+        stdin.flush().unwrap();
     }
 
     fn notify(&mut self, method: &str, params: Value) {
@@ -464,7 +475,7 @@ fn requests_before_initialize_are_refused_and_the_end_of_input_ends_the_server()
         client.request("textDocument/hover", json!({})).unwrap_err()["code"],
         -32002
     );
-    drop(client.stdin);
+    drop(client.stdin.take());
     let status = client.child.wait().unwrap();
     assert_eq!(status.code(), Some(1));
 }
@@ -498,5 +509,51 @@ fn hover_says_where_a_per_vertex_shader_applies_its_map() {
         shown.contains("model gouraud")
             && shown.contains("maps applied per fragment: diffuse_texture_part"),
         "{shown}"
+    );
+}
+
+/// A document the editor opens outside the workspace folder is checked with the program,
+/// from the editor's text, but the mesh it names beside it is refused (E0021) and not
+/// opened: it is a FIFO, which would block the server (and time this test out) if read.
+#[test]
+fn a_document_opened_outside_the_workspace_reads_nothing_outside_it() {
+    let (dir, a, _) = workspace();
+    let outside = tempfile::tempdir().unwrap();
+    let fifo = outside.path().join("secret.obj");
+    let made = Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .expect("mkfifo runs");
+    assert!(made.success(), "mkfifo {}", fifo.display());
+    let text = "scene far {\n\
+                camera { eye = (0, 0, 3); target = (0, 0, 0); fov = 45 }\n\
+                object o { mesh = \"secret.obj\"; material = shiny } }\n";
+    let stray = uri(&outside.path().join("stray.phong"));
+    let mut client = start(dir.path());
+    client.notify(
+        "textDocument/didOpen",
+        json!({ "textDocument": { "uri": stray, "languageId": "phong", "version": 1, "text": text } }),
+    );
+    let diagnostics = client.diagnostics(&stray);
+    assert_eq!(diagnostics.len(), 1, "{diagnostics:?}");
+    let d = &diagnostics[0];
+    assert_eq!(d["code"], "E0021", "{d}");
+    let message = d["message"].as_str().unwrap();
+    assert!(
+        message.contains("outside the workspace folders"),
+        "{message}"
+    );
+    let column = text.lines().nth(2).unwrap().find("\"secret.obj\"").unwrap() as u64;
+    assert_eq!(
+        d["range"]["start"],
+        json!({ "line": 2, "character": column })
+    );
+    // It resolved `shiny` from the workspace's a.phong, and the server goes on.
+    let hover = client.request("textDocument/hover", at(&a, 0, 10)).unwrap();
+    assert!(
+        hover["contents"]["value"]
+            .as_str()
+            .unwrap()
+            .contains("shiny")
     );
 }

@@ -93,6 +93,25 @@ impl Workspace {
         self.analysis.as_ref().expect("analysed")
     }
 
+    /// The directories the program may read meshes, textures and libraries in: the
+    /// workspace folders; with none, the folders of the open documents. A document the
+    /// editor opens elsewhere is checked with the program (its text is the editor's, so
+    /// nothing is read for it), but whatever it names outside is an E0021, not a read.
+    fn confinement(&self) -> phongc::Confinement {
+        let folders: Vec<&Path> = if self.roots.is_empty() {
+            self.open.keys().filter_map(|p| p.parent()).collect()
+        } else {
+            self.roots.iter().map(PathBuf::as_path).collect()
+        };
+        let mut dirs: Vec<PathBuf> = folders
+            .into_iter()
+            .filter_map(|d| d.canonicalize().ok())
+            .collect();
+        dirs.sort();
+        dirs.dedup();
+        phongc::Confinement::Workspace(dirs)
+    }
+
     fn analyse(&self) -> Analysis {
         let mut paths: Vec<PathBuf> = self
             .roots
@@ -137,6 +156,7 @@ impl Workspace {
         // editor gets its answer without a render.
         let options = phongc::CompileOptions {
             auto_scenes: Some(Vec::new()),
+            confinement: Some(self.confinement()),
             ..Default::default()
         };
         let compilation = phongc::compile_with(sources, &options);

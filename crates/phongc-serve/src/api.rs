@@ -1,14 +1,20 @@
-//! The page's HTTP interface: JSON in and out, every refusal a 4xx with a message.
+//! The page's HTTP interface: JSON in and out, every refusal a 4xx (or a 503 when busy)
+//! with a message. Every request passes the guard first (`guard.rs`: Host, Origin, the
+//! run's secret); checking, drawing and judging are bounded work (`work.rs`).
 
 use crate::files::{FileError, Root};
+use crate::guard::{self, Access};
 use crate::page;
 use crate::program::{self, ProgramError};
+use crate::work::{Capacity, Ticket, Turned, Work};
 use axum::Json;
-use axum::extract::{DefaultBodyLimit, Query, State};
+use axum::extract::rejection::JsonRejection;
+use axum::extract::{DefaultBodyLimit, FromRequest, Query, Request, State};
 use axum::http::{StatusCode, header};
 use axum::response::{IntoResponse, Response};
-use axum::routing::get;
+use axum::routing::{get, post};
 use serde::Deserialize;
+use serde::de::DeserializeOwned;
 use std::collections::BTreeMap;
 use std::sync::{Arc, Mutex};
 
@@ -22,13 +28,17 @@ struct Served {
     /// Held while a file is compared with its base version and replaced, so two saves of
     /// one file cannot both pass the comparison.
     writing: Arc<Mutex<()>>,
+    /// Checking, drawing and judging, bounded.
+    work: Work,
 }
 
-/// The router of the page and its API, serving `root`.
-pub fn router(root: Root) -> axum::Router {
+/// The router of the page and its API, serving `root` to the requests `access` allows,
+/// with at most `capacity` of checking, drawing and judging at once.
+pub fn router(root: Root, access: Access, capacity: Capacity) -> axum::Router {
     let served = Served {
         root,
         writing: Arc::new(Mutex::new(())),
+        work: Work::new(capacity),
     };
     axum::Router::new()
         .route("/", get(|| async { page::asset("index.html") }))
@@ -39,20 +49,42 @@ pub fn router(root: Root) -> axum::Router {
         .route("/api/files", get(list))
         .route("/api/file", get(read).put(write))
         .route("/api/versions", get(versions))
-        .route("/api/check", axum::routing::post(check))
-        .route("/api/reference", axum::routing::post(reference))
-        .route("/api/draw", axum::routing::post(draw))
-        .route("/api/compare", axum::routing::post(compare))
+        .route("/api/check", post(check))
+        .route("/api/reference", post(reference))
+        .route("/api/draw", post(draw))
+        .route("/api/compare", post(compare))
         .layer(DefaultBodyLimit::max(MAX_BODY_BYTES))
         .with_state(served)
+        .layer(axum::middleware::from_fn_with_state(access, guard::guard))
 }
 
-/// A refusal: its status and a JSON body `{ "error": message, ... }`.
-struct Refusal(StatusCode, serde_json::Value);
+/// A refusal: a status, a JSON body `{ "error": message, ... }` and any headers.
+struct Refusal(Response);
+
+impl Refusal {
+    fn new(status: StatusCode, body: serde_json::Value) -> Refusal {
+        Refusal((status, Json(body)).into_response())
+    }
+}
 
 impl IntoResponse for Refusal {
     fn into_response(self) -> Response {
-        (self.0, Json(self.1)).into_response()
+        self.0
+    }
+}
+
+impl From<Turned> for Refusal {
+    fn from(turned: Turned) -> Refusal {
+        Refusal(turned.into_response())
+    }
+}
+
+impl From<JsonRejection> for Refusal {
+    fn from(rejection: JsonRejection) -> Refusal {
+        Refusal::new(
+            rejection.status(),
+            serde_json::json!({ "error": rejection.body_text() }),
+        )
     }
 }
 
@@ -72,7 +104,7 @@ impl From<FileError> for Refusal {
         if let FileError::Conflict { current, .. } = &e {
             body["current"] = serde_json::json!(current);
         }
-        Refusal(file_status(&e), body)
+        Refusal::new(file_status(&e), body)
     }
 }
 
@@ -89,16 +121,16 @@ impl From<ProgramError> for Refusal {
             | ProgramError::BadImage(_) => StatusCode::UNPROCESSABLE_ENTITY,
             ProgramError::Generate(_) => StatusCode::INTERNAL_SERVER_ERROR,
         };
-        Refusal(status, serde_json::json!({ "error": e.to_string() }))
+        Refusal::new(status, serde_json::json!({ "error": e.to_string() }))
     }
 }
 
-/// Runs CPU-heavy work (checking, generating, the reference) off the server's thread.
+/// Runs file work off the server's thread.
 async fn blocking<T: Send + 'static>(
     work: impl FnOnce() -> Result<T, Refusal> + Send + 'static,
 ) -> Result<T, Refusal> {
     tokio::task::spawn_blocking(work).await.unwrap_or_else(|e| {
-        Err(Refusal(
+        Err(Refusal::new(
             StatusCode::INTERNAL_SERVER_ERROR,
             serde_json::json!({ "error": format!("the request failed: {e}") }),
         ))
@@ -165,13 +197,35 @@ struct Edits {
     scene: Option<String>,
 }
 
+/// A place in the work for `request`, then its JSON body: a request turned away is
+/// answered before its body is read.
+async fn admitted<T: DeserializeOwned>(
+    s: &Served,
+    request: Request,
+) -> Result<(Ticket, T), Refusal> {
+    let ticket = s.work.admit(request.headers())?;
+    let Json(body) = Json::<T>::from_request(request, &()).await?;
+    Ok((ticket, body))
+}
+
+/// `work` in its turn, with `ticket`'s place.
+async fn in_turn<T: Send + 'static>(
+    s: &Served,
+    ticket: Ticket,
+    work: impl FnOnce() -> Result<T, Refusal> + Send + 'static,
+) -> Result<T, Refusal> {
+    s.work.run(ticket, work).await?
+}
+
 async fn check(
     State(s): State<Served>,
-    Json(request): Json<Edits>,
+    request: Request,
 ) -> Result<Json<program::Checked>, Refusal> {
-    blocking(move || {
-        let sources = program::sources(&s.root, &request.edits)?;
-        let compilation = program::compile_sources(&s.root, sources.clone());
+    let (ticket, request): (_, Edits) = admitted(&s, request).await?;
+    let root = s.root.clone();
+    in_turn(&s, ticket, move || {
+        let sources = program::sources(&root, &request.edits)?;
+        let compilation = program::compile_sources(&root, sources.clone());
         let mut checked = program::checked(&compilation);
         if let Some(scene) = &request.scene {
             checked.controls = program::controls(&sources, &compilation, scene);
@@ -193,13 +247,12 @@ struct ReferenceRequest {
     preview: Option<crate::preview::Preview>,
 }
 
-async fn reference(
-    State(s): State<Served>,
-    Json(request): Json<ReferenceRequest>,
-) -> Result<Response, Refusal> {
-    let png = blocking(move || {
+async fn reference(State(s): State<Served>, request: Request) -> Result<Response, Refusal> {
+    let (ticket, request): (_, ReferenceRequest) = admitted(&s, request).await?;
+    let root = s.root.clone();
+    let png = in_turn(&s, ticket, move || {
         let d = program::drawn(
-            &s.root,
+            &root,
             &request.edits,
             &request.scene,
             request.preview.as_ref(),
@@ -217,11 +270,13 @@ async fn reference(
 
 async fn draw(
     State(s): State<Served>,
-    Json(request): Json<ReferenceRequest>,
+    request: Request,
 ) -> Result<Json<crate::webgl::DrawList>, Refusal> {
-    blocking(move || {
+    let (ticket, request): (_, ReferenceRequest) = admitted(&s, request).await?;
+    let root = s.root.clone();
+    in_turn(&s, ticket, move || {
         let d = program::drawn(
-            &s.root,
+            &root,
             &request.edits,
             &request.scene,
             request.preview.as_ref(),
@@ -254,11 +309,13 @@ struct CompareRequest {
 
 async fn compare(
     State(s): State<Served>,
-    Json(request): Json<CompareRequest>,
+    request: Request,
 ) -> Result<Json<program::Judged>, Refusal> {
-    blocking(move || {
+    let (ticket, request): (_, CompareRequest) = admitted(&s, request).await?;
+    let root = s.root.clone();
+    in_turn(&s, ticket, move || {
         let d = program::drawn(
-            &s.root,
+            &root,
             &request.edits,
             &request.scene,
             request.preview.as_ref(),

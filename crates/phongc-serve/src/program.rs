@@ -145,7 +145,7 @@ pub fn drawn(
 /// `sources` compiled confined to `root`.
 pub fn compile_sources(root: &Root, sources: Vec<phongc::Source>) -> phongc::Compilation {
     let options = phongc::CompileOptions {
-        root: Some(root.dir().to_path_buf()),
+        confinement: Some(phongc::Confinement::Served(root.dir().to_path_buf())),
         ..Default::default()
     };
     phongc::compile_with(sources, &options)

@@ -38,11 +38,11 @@ pub struct CompileOptions {
     /// A directory for `model = auto`'s measurements, keyed by a hash of their inputs,
     /// so an unchanged object is not rendered again. `None`: measure every time.
     pub auto_cache: Option<std::path::PathBuf>,
-    /// A directory (canonical) that no file the program names may lie outside: a mesh,
+    /// The directories that no file the program names may lie outside: a mesh,
     /// texture, material library or map elsewhere is an E0021 and is not read. `None`:
     /// any file (the command line's). `phongc serve` confines its program to what it
-    /// serves.
-    pub root: Option<std::path::PathBuf>,
+    /// serves, `phongc lsp` to the editor's workspace folders.
+    pub confinement: Option<phongc_check::Confinement>,
 }
 
 /// The side of the square image candidates are measured on.

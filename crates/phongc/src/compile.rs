@@ -84,7 +84,7 @@ pub fn compile_with(sources: Vec<Source>, options: &CompileOptions) -> Compilati
         dir,
         builtin: false,
     }));
-    let (mut program, checked) = phongc_check::check_within(&files, options.root.as_deref());
+    let (mut program, checked) = phongc_check::check_within(&files, options.confinement.as_ref());
     diagnostics.extend(checked);
     let has_errors = diagnostics.iter().any(|d| d.severity() == Severity::Error);
     let (auto_choices, auto_failure) = if has_errors {

@@ -78,7 +78,7 @@ fn compile(
     let options = phongc::CompileOptions {
         auto_scenes: scenes,
         auto_cache: input.auto.cache_dir(),
-        root: None,
+        confinement: None,
     };
     let compilation = phongc::compile_with(sources, &options);
     report::diagnostics(&compilation);

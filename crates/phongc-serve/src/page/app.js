@@ -8,12 +8,27 @@ const $ = (id) => document.getElementById(id);
 const PREVIEW = "shader:";
 const state = { coefficients: { emissive: [0, 0, 0], ambient: [0.1, 0.1, 0.1], diffuse: [0.6, 0.4, 0.3], specular: [0.5, 0.5, 0.5], shininess: 32 }, path: null, version: null, text: "", dirty: false, versions: {}, outputs: [], seq: 0, others: {}, controls: [] };
 
-async function api(method, url, body) {
-  const response = await fetch(url, {
-    method,
-    headers: body === undefined ? {} : { "content-type": "application/json" },
-    body: body === undefined ? undefined : JSON.stringify(body),
-  });
+// The secret this run of `phongc serve` printed with the page's address: the API
+// refuses requests without it, so no other page on this machine can drive the server.
+const TOKEN = new URLSearchParams(location.search).get("token");
+// This page's name for itself: a request that carries it and a larger `seq` tells the
+// server that this page's earlier work, still waiting, need not be done.
+const PAGE = Array.from(crypto.getRandomValues(new Uint8Array(8)), (b) => b.toString(16).padStart(2, "0")).join("");
+
+async function api(method, url, body, seq) {
+  const headers = {};
+  if (body !== undefined) headers["content-type"] = "application/json";
+  if (TOKEN) headers["x-phongc-token"] = TOKEN;
+  if (seq !== undefined) Object.assign(headers, { "x-phongc-page": PAGE, "x-phongc-seq": String(seq) });
+  const ask = () => fetch(url, { method, headers, body: body === undefined ? undefined : JSON.stringify(body) });
+  let response = await ask();
+  // Busy with other pages' work: wait as the server says, a few times, before giving up.
+  for (let tries = 0; response.status === 503 && tries < 8; tries++) {
+    const seconds = Number(response.headers.get("retry-after")) || 1;
+    await new Promise((done) => setTimeout(done, 1000 * seconds));
+    if (seq !== undefined && seq !== state.seq) break; // superseded meanwhile
+    response = await ask();
+  }
   return response;
 }
 
@@ -26,7 +41,9 @@ function edits() {
 
 async function listFiles() {
   const response = await api("GET", "/api/files");
-  const { files } = await response.json();
+  const body = await response.json();
+  if (!response.ok) { $("status").textContent = body.error; return []; }
+  const { files } = body;
   const list = $("files");
   list.replaceChildren(...files.map((file) => {
     const item = document.createElement("li");
@@ -64,7 +81,7 @@ async function refresh() {
   const seq = ++state.seq;
   const started = performance.now();
   const asked = $("scene").value || state.wantedScene || null;
-  const response = await api("POST", "/api/check", { edits: edits(), scene: asked });
+  const response = await api("POST", "/api/check", { edits: edits(), scene: asked }, seq);
   const body = await response.json();
   if (seq !== state.seq) return; // a newer edit is on its way
   if (!response.ok) { $("report").textContent = body.error; return; }
@@ -126,7 +143,7 @@ async function drawAll(seq) {
   if (!scene) { $("reference").removeAttribute("src"); $("verdict").textContent = ""; return; }
   const size = Number($("size").value);
   const request = target(size);
-  const response = await api("POST", "/api/draw", request);
+  const response = await api("POST", "/api/draw", request, seq);
   const list = await response.json();
   if (seq !== state.seq) return;
   if (!response.ok) { $("verdict").textContent = list.error; return; }
@@ -158,7 +175,7 @@ async function drawAll(seq) {
   } catch (e) {
     failed($("verdict-webgpu"), "WebGPU", e);
   }
-  const judged = await api("POST", "/api/compare", { ...request, images });
+  const judged = await api("POST", "/api/compare", { ...request, images }, seq);
   const body = await judged.json();
   if (seq !== state.seq) return;
   if (!judged.ok) { $("verdict").textContent = body.error; return; }
@@ -313,6 +330,7 @@ async function save(base) {
 async function poll() {
   try {
     const response = await api("GET", "/api/versions");
+    if (!response.ok) return;
     const { versions } = await response.json();
     const changed = JSON.stringify(versions) !== JSON.stringify(state.versions);
     state.versions = versions;
