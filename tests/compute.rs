@@ -68,6 +68,7 @@ fn phong_config(
             ..Camera::default()
         },
         lights,
+        light_budget: phongc::DEFAULT_LIGHT_BUDGET,
         objects: vec![Object {
             name: "o".into(),
             mesh: Mesh::Cube,
@@ -100,8 +101,8 @@ fn configs() -> Vec<Config> {
         for viewer in [Viewer::Local, Viewer::Infinite] {
             for kinds in [
                 vec![LightKind::Directional],
-                vec![LightKind::Point],
-                vec![LightKind::Directional, LightKind::Point, LightKind::Point],
+                vec![LightKind::POINT],
+                vec![LightKind::Directional, LightKind::POINT, LightKind::POINT],
             ] {
                 for baked in [false, true] {
                     let lights: Vec<Light> = kinds
@@ -122,12 +123,12 @@ fn configs() -> Vec<Config> {
                                 LightKind::Directional => LightSource::Directional {
                                     direction: r3([-1.0, -1.0, -1.0]),
                                 },
-                                LightKind::Point => LightSource::Point {
+                                LightKind::Point { .. } => LightSource::Point {
                                     position: r3([2.0 - 3.0 * i as f64, 2.0, 1.5]),
                                     attenuation: r3([1.0, 0.1, 0.05 * i as f64]),
                                     spot: None,
                                 },
-                                LightKind::Spot => {
+                                LightKind::Spot { .. } => {
                                     unreachable!("spot lights have configs of their own")
                                 }
                             },

@@ -115,11 +115,18 @@ fn every_shipped_scene_matches_the_cpu_reference() {
                 .iter()
                 .map(|o| o.material.shininess)
                 .fold(0.0, f64::max);
+            // A scene whose dynamic lists may leave out lights without a range is darker
+            // on the GPU by at most its budget (docs/language.md, "Lights at run time").
+            let budget = match check.forgiven_darkening {
+                0 => 0.0,
+                _ => scene.light_budget,
+            };
             let bound = 255.0
                 * 16.0
                 * f64::from(f32::EPSILON)
                 * (n_max + 1.0 + 2.0 * scene.lights.len() as f64)
-                + texture_bound(scene);
+                + texture_bound(scene)
+                + budget;
             assert!(
                 check.float_max_levels <= bound,
                 "{}: the float target is {} levels off, over the bound {bound}",

@@ -141,9 +141,6 @@ code_tests! {
     w0004_an_object_beyond_the_far_plane: Suspicious,
         "scene s { object ⟦box⟧ { mesh = cube; material = ruby; translate = (0, 0, -200) } }",
         Some("set the camera's `far` above 204.7");
-    w0004_a_range_that_cuts_a_bright_light: Suspicious,
-        "scene s { light l { position = (0, 1, 0); attenuation = (1, 0.1, 0); range = ⟦2⟧ } }",
-        Some("past 10190 it adds under half a level");
     w0004_black_material: Suspicious,
         "material m { shininess = 10 }\nshader s { material = ⟦m⟧; model = unlit }", Some("set its `diffuse`");
 }
@@ -576,8 +573,8 @@ mod fixed_function_lights {
         assert_eq!(
             s.lights.baked(),
             [
-                phongc::program::LightKind::Spot,
-                phongc::program::LightKind::Point
+                phongc::program::LightKind::SPOT,
+                phongc::program::LightKind::POINT
             ]
         );
         assert_eq!(s.light_colors, phongc::program::LightColorForm::Separate);
@@ -697,42 +694,63 @@ fn a_texture_channel_is_for_an_alpha_map_and_named_once() {
     }
 }
 
-/// A `range` where a light may still add half a level or more cuts what baked shaders
-/// and the CPU reference draw (a W0004 with the levels it may leave out and the range
-/// past which it adds under half a level: 2 / (1 + 0.1 · 2) · 255 = 425 levels at 2, and
-/// 2 / (1 + 0.1 · d) = 0.5 / 255 at d = 10190, white being 2 summed); one past that, and a
-/// light that is not cut (no `range`), get no word; an unattenuated one is cut at full
-/// strength wherever its range is.
+/// A light's `range` is part of its equation (a window to exactly zero), so no range is
+/// warned about any more; a range or a scene's `light_budget` out of bounds is an error at
+/// its value, with the bounds and an example.
 #[test]
-fn a_range_that_cuts_a_bright_light_is_a_warning_at_the_range() {
-    let said = |light: &str| -> Vec<String> {
-        diagnostics(&format!("scene s {{ light l {{ {light} }} }}"))
-            .iter()
-            .map(|d| format!("{:?}: {}", d.code, d.message))
-            .collect()
+fn a_bad_range_or_light_budget_is_an_error_at_the_value() {
+    // One error, inside the value's span; `why` in its message where the value is a
+    // number (0 / 0 is refused as a division by zero before it is a range).
+    let one_error_in = |source: &str, value: &str, why: Option<&str>| {
+        let found = diagnostics(source);
+        assert_eq!(found.len(), 1, "{source}: {found:#?}");
+        let d = &found[0];
+        assert_eq!(d.severity(), phongc::Severity::Error, "{d:#?}");
+        let at = source.rfind(value).unwrap();
+        let span = d.primary.span.range();
+        assert!(
+            span.start >= at && span.end <= at + value.len(),
+            "{source}: at {:?}",
+            &source[span]
+        );
+        if let Some(why) = why {
+            assert!(d.message.contains(why), "{d:#?}");
+        }
     };
-    let attenuated = "position = (0, 1, 0); attenuation = (1, 0.1, 0)";
-    let cut = said(&format!("{attenuated}; range = 2"));
-    assert!(
-        cut.len() == 1 && cut[0].contains("may still add 425 levels"),
-        "{cut:#?}"
-    );
-    for fine in [
-        format!("{attenuated}; range = 10200"),
-        attenuated.to_string(),
-        "direction = (0, -1, 0)".to_string(),
+    for (range, why) in [
+        ("-1", true),
+        ("0", true),
+        ("2e9", true),
+        ("1e200 * 1e200", false),
+        ("0 / 0", false),
     ] {
-        assert!(said(&fine).is_empty(), "{fine}: {:#?}", said(&fine));
+        let source = format!("scene s {{ light l {{ position = (0, 1, 0); range = {range} }} }}");
+        one_error_in(
+            &source,
+            range,
+            why.then_some("a light's range must be in (0, "),
+        );
     }
-    let unattenuated = diagnostics("scene s { light l { position = (0, 1, 0); range = 1e6 } }");
-    assert!(
-        unattenuated.len() == 1
-            && unattenuated[0]
-                .help
-                .as_deref()
-                .is_some_and(|h| h.contains("never falls off")),
-        "{unattenuated:#?}"
-    );
+    for (budget, why) in [("-0.5", true), ("256", true), ("1 / 0", false)] {
+        let source =
+            format!("scene s {{ light_budget = {budget}; light l {{ position = (0, 1, 0) }} }}");
+        one_error_in(
+            &source,
+            budget,
+            why.then_some("light_budget must be in [0, 255] levels"),
+        );
+    }
+    for fine in [
+        "scene s { light l { position = (0, 1, 0); attenuation = (1, 0.1, 0); range = 2 } }",
+        "scene s { light_budget = 0; light l { position = (0, 1, 0) } }",
+        "scene s { light_budget = 255; light l { position = (0, 1, 0) } }",
+    ] {
+        assert!(
+            diagnostics(fine).is_empty(),
+            "{fine}: {:#?}",
+            diagnostics(fine)
+        );
+    }
 }
 
 /// An object the camera cannot see at all draws nothing: a W0004 at its name says which

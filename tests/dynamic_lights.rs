@@ -1,24 +1,23 @@
-//! Lights as data (SPEC §8): scenes of 1 to 1,000 run-time lights drawn through wgpu with
-//! the dynamic shaders (their cluster and object lists built by `phongc_gpu::SceneLights`)
-//! against the CPU reference, which evaluates every light with no cut.
+//! Lights as data (docs/language.md, "Lights at run time"): scenes of 1 to 65,536
+//! run-time lights drawn through wgpu with the dynamic shaders (their cluster and object
+//! lists built by `phongc_gpu::SceneLights`) against the CPU reference, which evaluates
+//! every light and builds no list.
 //!
-//! The tolerance is the shipped scenes' (`crosscheck.rs`) plus what the cut leaves out,
-//! computed here from the scene alone: at a surface point P, a light whose range P is
-//! beyond adds at most b / (c + l·d + q·d²) per channel (b its brightest channel of
-//! ambient + diffuse + specular; every coefficient, N·L, the highlight and the spot factor
-//! are at most 1), so the cut at P is at most the sum of that over those lights. The
-//! floors' points are found by casting each pixel's ray onto the plane; a per-vertex
-//! model interpolates its vertices' colours, so its cut is at most its vertices' largest.
-//! With the default ranges that sum is below half a level by construction
-//! (`phongc_host::default_range`), which the test checks too.
+//! A windowed light (one with a `range`) adds exactly nothing from its range on, in the
+//! shaders and in the reference alike, so scenes of windowed lights are held to the
+//! shipped scenes' tolerance (`crosscheck.rs`) with nothing forgiven. A light without a
+//! range is left out of a list only while what the list leaves out stays within the
+//! scene's `light_budget`: the GPU's image may then be darker than the reference's by at
+//! most the budget, which `phongc_render::forgiven_darkening` forgives the 8-bit
+//! comparison, and which is checked here exactly on the float target, pixel by pixel:
+//! −f ≤ reference − GPU ≤ f + budget, f the f32 bound below.
 //!
 //! f32 summation over N lights: every term is non-negative, so rounding each partial sum
 //! adds a relative 2⁻²⁴ of at most the clamped total per addition, 1000 · 2⁻²⁴ · 255 <
 //! 0.02 levels at N = 1,000; the per-light error is the existing bound's 2 · lights.
 
-use glam::{DMat4, DVec3, DVec4};
-use phongc::program::{LightSource, Scene};
-use phongc_gpu::lights::light_record;
+use glam::DVec3;
+use phongc::program::Scene;
 use phongc_render::{Bound, judge};
 use phongc_tests::{XorShift, gpu};
 
@@ -98,273 +97,96 @@ fn checked_scene(text: &str) -> Scene {
     compilation.program().expect("no errors").scenes[0].clone()
 }
 
-/// A scene's lights with the ranges the renderer gives them (computed once: the checks
-/// below ask at every pixel).
-struct Cut<'a> {
-    scene: &'a Scene,
-    /// Each light's range as its record holds it; `None`: everywhere.
-    ranges: Vec<Option<f64>>,
-    textures: phongc_reference::sampling::Textures,
+/// What a cross-check of a scene measured on the float target, in levels.
+struct Measured {
+    /// The largest reference − GPU over the compared interior pixels: what the lists
+    /// left out, with the f32 error.
+    darkest: f64,
+    /// Pixels checked.
+    pixels: usize,
 }
 
-impl<'a> Cut<'a> {
-    fn new(scene: &'a Scene) -> Self {
-        let n = scene.lights.len();
-        Cut {
-            scene,
-            ranges: scene
-                .lights
-                .iter()
-                .map(|light| light_record(light, n, DVec3::ZERO).range())
-                .collect(),
-            textures: phongc_reference::sampling::Textures::for_scene(scene).expect("no textures"),
-        }
-    }
-
-    /// What the cut may leave out at world point `p`, in [0, 1] units: the bound of every
-    /// light whose range `p` is beyond (by the shader's f32 comparison, so a light within
-    /// rounding of its range counts).
-    fn at(&self, p: DVec3) -> f64 {
-        self.scene
-            .lights
-            .iter()
-            .zip(&self.ranges)
-            .map(|(light, range)| {
-                let (
-                    LightSource::Point {
-                        position,
-                        attenuation: [c, l, q],
-                        ..
-                    },
-                    Some(range),
-                ) = (light.source, *range)
-                else {
-                    return 0.0;
-                };
-                let d = DVec3::from(position).distance(p);
-                if d < range * (1.0 - 1e-5) {
-                    return 0.0;
-                }
-                let brightest = phongc_host::LightColors {
-                    ambient: light.colors.ambient,
-                    diffuse: light.colors.diffuse,
-                    specular: light.colors.specular,
-                }
-                .brightest();
-                brightest / (c + l * d + q * d * d)
-            })
-            .sum()
-    }
-}
-
-/// Where each pixel's ray meets a floor (the plane y = 0), for the pixels showing one.
-fn floor_points(scene: &Scene, frame: &phongc_reference::Frame) -> Vec<Option<DVec3>> {
-    let camera = phongc_scene::camera_matrices(&scene.camera, SIZE, SIZE);
-    let inverse: DMat4 = camera.view_projection.inverse();
-    (0..(SIZE * SIZE) as usize)
-        .map(|i| {
-            let object = frame.object[i];
-            if object == phongc_reference::BACKGROUND
-                || scene.objects[object as usize].mesh != phongc::program::Mesh::Plane
-            {
-                return None;
-            }
-            let (x, y) = (
-                (i as u32 % SIZE) as f64 + 0.5,
-                (i as u32 / SIZE) as f64 + 0.5,
-            );
-            let ndc = (
-                2.0 * x / f64::from(SIZE) - 1.0,
-                1.0 - 2.0 * y / f64::from(SIZE),
-            );
-            let unproject = |z: f64| {
-                let p = inverse * DVec4::new(ndc.0, ndc.1, z, 1.0);
-                p.truncate() / p.w
-            };
-            let (near, far) = (unproject(0.0), unproject(1.0));
-            let t = near.y / (near.y - far.y);
-            Some(near + (far - near) * t)
-        })
-        .collect()
-}
-
-impl Cut<'_> {
-    /// The reference's colour at floor point `p` of `object` with only the lights whose
-    /// range reaches `p` (what the dynamic shader sums there); `None` where a light is
-    /// within f32 rounding of its range, so that either answer is right.
-    fn reference_within_ranges(&self, object: usize, p: DVec3) -> Option<DVec3> {
-        let scene = self.scene;
-        let mut reaching = Vec::new();
-        for (light, range) in scene.lights.iter().zip(&self.ranges) {
-            match (light.source, *range) {
-                (LightSource::Point { position, .. }, Some(range)) => {
-                    let d = DVec3::from(position).distance(p);
-                    if (d - range).abs() <= 1e-4 * range {
-                        return None;
-                    }
-                    if d <= range {
-                        reaching.push(light.clone());
-                    }
-                }
-                _ => reaching.push(light.clone()),
-            }
-        }
-        let env = phongc_reference::lighting::Environment {
-            ambient: DVec3::from(scene.ambient),
-            lights: &reaching,
-            viewer: scene.viewer,
-            eye: DVec3::from(scene.camera.eye),
-            view_vector: DVec3::from(scene.camera.eye) - DVec3::from(scene.camera.target),
-            textures: &self.textures,
-            pick: phongc_reference::sampling::Pick::Middle,
-            exponent_pick: phongc_reference::sampling::Pick::Middle,
-        };
-        let o = &scene.objects[object];
-        Some(phongc_reference::lighting::shade(
-            &o.material,
-            o.model,
-            o.specular,
-            o.power,
-            &env,
-            &phongc_reference::lighting::SurfacePoint {
-                position: p,
-                normal: DVec3::Y,
-                vertex_color: DVec3::ONE,
-                uv: glam::DVec2::ZERO,
-                footprint: None,
-            },
-        ))
-    }
-
-    /// The cut bound of each pixel: on a floor, at `floors`' point (where its ray meets
-    /// the plane y = 0); on a ball, its vertices' largest; zero on the background.
-    fn per_pixel(&self, frame: &phongc_reference::Frame, floors: &[Option<DVec3>]) -> Vec<f64> {
-        let per_object: Vec<Option<f64>> = self
-            .scene
-            .objects
-            .iter()
-            .map(|o| match o.mesh {
-                phongc::program::Mesh::Plane => None,
-                _ => {
-                    let mesh = phongc_scene::build_mesh(&o.mesh);
-                    let model = phongc_scene::object_matrix(o);
-                    Some(
-                        mesh.positions
-                            .iter()
-                            .map(|v| self.at(model.transform_point3(DVec3::from(v.map(f64::from)))))
-                            .fold(0.0, f64::max),
-                    )
-                }
-            })
-            .collect();
-        floors
-            .iter()
-            .enumerate()
-            .map(|(i, floor)| match (floor, frame.object[i]) {
-                (Some(p), _) => self.at(*p),
-                (None, phongc_reference::BACKGROUND) => 0.0,
-                (None, object) => per_object[object as usize].unwrap_or(0.0),
-            })
-            .collect()
-    }
-}
-
-/// Renders `scene` on the GPU and the CPU and checks every compared pixel against the
-/// derived bound; returns the largest cut bound, in levels.
-fn assert_matches_reference(scene: &Scene, what: &str) -> f64 {
+/// Renders `scene` on the GPU and the CPU at `size`²: the 8-bit images pass the
+/// cross-check (with the scene's budget forgiven as darkening, where its lists may leave
+/// lights out), and every compared pixel away from silhouettes, on the float target, is
+/// within the f32 bound above the reference and within it plus the budget below.
+fn assert_matches_reference(scene: &Scene, what: &str, size: u32) -> Measured {
     let gpu = gpu();
-    let check = phongc_render::cross_check(&gpu, scene, SIZE, SIZE)
+    let check = phongc_render::cross_check(&gpu, scene, size, size)
         .unwrap_or_else(|e| panic!("{what}: {e}"));
-    let frame = phongc_reference::render(scene, SIZE, SIZE).expect("no textures");
-    let floats = phongc_render::render_gpu::<phongc_gpu::Rgba32Float>(&gpu, scene, SIZE, SIZE)
+    let failures = check.failures();
+    assert!(failures.is_empty(), "{what}: {failures:?}");
+    let frame = phongc_reference::render(scene, size, size).expect("no textures");
+    let floats = phongc_render::render_gpu::<phongc_gpu::Rgba32Float>(&gpu, scene, size, size)
         .unwrap_or_else(|e| panic!("{what}: {e}"))
         .image;
-    let ranged = Cut::new(scene);
-    let floors = floor_points(scene, &frame);
-    let cut = ranged.per_pixel(&frame, &floors);
+    let budget = match phongc_render::forgiven_darkening(scene) {
+        0 => 0.0,
+        _ => scene.light_budget,
+    };
     let interior = phongc_render::away_from_silhouettes(&frame);
     let n_max = scene
         .objects
         .iter()
         .map(|o| o.material.shininess)
         .fold(0.0, f64::max);
-    let lights = scene.lights.len() as f64;
+    // The lights a point sums: its list's (a light it skips adds exactly nothing).
+    let lights = longest_list(scene, size) as f64;
     let float_bound = 255.0 * 16.0 * f64::from(f32::EPSILON) * (n_max + 1.0 + 2.0 * lights)
         + 255.0 * lights * f64::from(f32::EPSILON) / 2.0;
-    let mut worst_cut: f64 = 0.0;
-    let mut cut_pixels = 0;
-    let (mut exact, mut exact_worst) = (0, 0.0f64);
-    for i in (0..cut.len()).filter(|&i| check.mask[i]) {
-        // On a floor, the reference with the lights that reach the point is what the
-        // shader sums: the f32 bound alone holds there.
-        if interior[i]
-            && let Some(p) = floors[i]
-            && let Some(expected) = ranged.reference_within_ranges(frame.object[i] as usize, p)
-        {
-            exact += 1;
-            for c in 0..3 {
-                let d = (f64::from(floats[4 * i + c]) - expected[c]).abs() * 255.0;
-                exact_worst = exact_worst.max(d);
-                assert!(
-                    d <= float_bound,
-                    "{what}: floor pixel {i} channel {c}: {d:.4} levels from the reference of the lights in range, over {float_bound:.4}"
-                );
-            }
-        }
-        let cut_levels = 255.0 * cut[i];
-        worst_cut = worst_cut.max(cut_levels);
-        cut_pixels += usize::from(cut_levels > 0.0);
+    let mut measured = Measured {
+        darkest: 0.0,
+        pixels: 0,
+    };
+    for i in (0..frame.color.len()).filter(|&i| check.mask[i] && interior[i]) {
+        measured.pixels += 1;
         for c in 0..3 {
-            let reference = frame.color[i][c];
-            let gpu8 = check.gpu.data[4 * i + c];
-            let cpu8 = check.cpu.data[4 * i + c];
-            let allowed = f64::from(Bound::CROSS_CHECK.max_levels) + cut_levels.ceil();
+            let darker = (frame.color[i][c] - f64::from(floats[4 * i + c])) * 255.0;
+            measured.darkest = measured.darkest.max(darker);
             assert!(
-                f64::from(gpu8.abs_diff(cpu8)) <= allowed,
-                "{what}: pixel {i} channel {c}: GPU {gpu8}, CPU {cpu8}, at most {allowed} allowed (cut {cut_levels:.3} levels)"
+                darker <= float_bound + budget && -darker <= float_bound,
+                "{what}: pixel {i} channel {c}: the float target is {darker:.4} levels under the reference, outside [-{float_bound:.4}, {float_bound:.4} + a budget of {budget}]"
             );
-            if interior[i] {
-                let d = (f64::from(floats[4 * i + c]) - reference).abs() * 255.0;
-                assert!(
-                    d <= float_bound + cut_levels,
-                    "{what}: pixel {i} channel {c}: the float target is {d:.4} levels off, over {float_bound:.4} + a cut of {cut_levels:.4}"
-                );
-            }
         }
     }
-    // Where nothing is cut, the shipped scenes' bound holds as it is.
-    let uncut = check
-        .mask
-        .iter()
-        .zip(&cut)
-        .map(|(&m, &c)| m && c == 0.0)
-        .collect::<Vec<_>>();
-    let levels = phongc_image::compare(&check.gpu.data, &check.cpu.data, &uncut);
-    let failures = if levels.compared == 0 {
-        Vec::new()
-    } else {
-        judge(
-            &levels,
-            0,
-            Some(&check.coverage),
-            &Bound {
-                min_compared_share: 0.0,
-                ..Bound::CROSS_CHECK
-            },
-        )
-    };
-    assert!(failures.is_empty(), "{what}: {failures:?}");
     println!(
-        "{what}: {} lights, compared {} px, max {} levels, largest cut bound {worst_cut:.3} levels on {cut_pixels} px; {exact} floor px against the lights in range: worst {exact_worst:.4} levels (bound {float_bound:.4})",
+        "{what}: {} lights, {} px compared, max {} levels ({} forgiven), float target at most {:.4} levels darker over {} interior px (bound {float_bound:.4} + budget {budget})",
         scene.lights.len(),
         check.levels.compared,
-        check.levels.max_abs
+        check.levels.max_abs,
+        check.forgiven_darkening,
+        measured.darkest,
+        measured.pixels,
     );
     assert!(
-        exact > 1000,
-        "{what}: only {exact} floor pixels checked exactly"
+        measured.pixels > 500,
+        "{what}: only {} pixels checked",
+        measured.pixels
     );
-    worst_cut
+    measured
+}
+
+/// The longest list of `scene`'s lights at `size`², a cluster's or an object's.
+fn longest_list(scene: &Scene, size: u32) -> usize {
+    let lights = phongc_gpu::lights::SceneLights::new(scene, size, size, DVec3::ZERO);
+    let objects = lights.object_lists.iter().map(|&(_, n)| n as usize);
+    objects.fold(list_lengths(scene, size).1, usize::max)
+}
+
+/// The mean length of the lists `scene`'s lights get at `size`², over the clusters that
+/// have one (a cluster no per-pixel surface reaches has none: no pixel reads it), and the
+/// largest.
+fn list_lengths(scene: &Scene, size: u32) -> (f64, usize) {
+    let lights = phongc_gpu::lights::SceneLights::new(scene, size, size, DVec3::ZERO);
+    let clusters = lights.grid.len();
+    let lengths: Vec<usize> = (0..clusters)
+        .map(|c| (lights.lists[c + 1] - lights.lists[c]) as usize)
+        .filter(|&n| n > 0)
+        .collect();
+    (
+        lengths.iter().sum::<usize>() as f64 / lengths.len().max(1) as f64,
+        lengths.into_iter().max().unwrap_or(0),
+    )
 }
 
 fn lights(n: usize, seed: u64, short: bool) -> Vec<String> {
@@ -372,28 +194,122 @@ fn lights(n: usize, seed: u64, short: bool) -> Vec<String> {
     (0..n).map(|i| light_text(i, &mut rng, short)).collect()
 }
 
+/// Windowed lights are exact: 1, 9, 100 and 1,024 of them (and a directional one)
+/// cross-check with nothing forgiven.
 #[test]
-fn one_nine_hundred_and_a_thousand_lights_match_the_reference() {
-    for n in [1, 9, 100, 1000] {
-        let scene = checked_scene(&scene_text(&lights(n, 0x5eed + n as u64, false)));
-        let cut = assert_matches_reference(&scene, &format!("{n} lights, default ranges"));
-        assert!(
-            cut < 0.5,
-            "{n} lights: default ranges leave out {cut} levels, over half a level"
-        );
+fn one_nine_a_hundred_and_1024_windowed_lights_match_the_reference_exactly() {
+    for n in [1, 9, 100, 1024] {
+        let text = scene_text(&lights(n, 0xc0ffee + n as u64, true))
+            .replace("scene s {", "scene s { light_budget = 0;");
+        let scene = checked_scene(&text);
+        assert_eq!(phongc_render::forgiven_darkening(&scene), 0);
+        assert_matches_reference(&scene, &format!("{n} windowed lights"), SIZE);
     }
 }
 
-#[test]
-fn short_ranges_are_cut_per_cluster_and_object_within_the_derived_bound() {
-    for n in [9, 100, 1000] {
-        let scene = checked_scene(&scene_text(&lights(n, 0xc0ffee + n as u64, true)));
-        let cut = assert_matches_reference(&scene, &format!("{n} lights, short ranges"));
-        assert!(
-            cut > 0.0,
-            "{n} lights: nothing was cut, the test tests no cut"
-        );
+/// `scene` with `lights` in place of its own: the 65,536 lights a scene may hold are more
+/// `.phong` text than a source file may be (4 MiB), so they are given as values.
+fn with_lights(mut scene: Scene, lights: Vec<phongc::program::Light>) -> Scene {
+    scene.lights = lights;
+    scene
+}
+
+/// A point light `l<i>` at `position` without a cone.
+fn point_light(
+    i: usize,
+    position: [f64; 3],
+    color: [f64; 3],
+    attenuation: [f64; 3],
+    range: Option<f64>,
+) -> phongc::program::Light {
+    phongc::program::Light {
+        name: format!("l{i}"),
+        colors: phongc::program::LightColors::single(color),
+        source: phongc::program::LightSource::Point {
+            position,
+            attenuation,
+            spot: None,
+        },
+        range,
     }
+}
+
+/// 65,536 windowed lights, the most a scene holds, a few of them reaching each point.
+#[test]
+fn the_most_windowed_lights_a_scene_holds_match_the_reference_exactly() {
+    let mut rng = XorShift(0x0006_5536);
+    let lights = (0..phongc::MAX_SCENE_LIGHTS)
+        .map(|i| {
+            let position = [
+                rng.range(-10.0, 10.0),
+                rng.range(0.05, 1.2),
+                rng.range(-6.0, 6.0),
+            ];
+            let color = [
+                rng.range(0.2, 1.0),
+                rng.range(0.2, 1.0),
+                rng.range(0.2, 1.0),
+            ];
+            point_light(
+                i,
+                position,
+                color,
+                [1.0, 0.0, 40.0],
+                Some(rng.range(0.1, 0.3)),
+            )
+        })
+        .collect();
+    let empty = scene_text(&[]).replace("scene s {", "scene s { light_budget = 0;");
+    let scene = with_lights(checked_scene(&empty), lights);
+    assert_matches_reference(&scene, "65,536 windowed lights", 64);
+}
+
+/// Lights without a range (OpenGL's) are left out of the lists within the budget: the
+/// lists are shorter than the lights, and the image is within the budget of the
+/// reference's, at budgets from a tenth of a level to 8 levels.
+#[test]
+fn lights_without_a_range_are_left_out_within_the_budget() {
+    for (n, budget) in [
+        (9, 0.5),
+        (100, 0.5),
+        (1000, 0.1),
+        (1000, 0.5),
+        (1000, 2.0),
+        (1000, 8.0),
+    ] {
+        let text = scene_text(&lights(n, 0x5eed + n as u64, false))
+            .replace("scene s {", &format!("scene s {{ light_budget = {budget};"));
+        let scene = checked_scene(&text);
+        let (mean, _) = list_lengths(&scene, SIZE);
+        assert!(
+            mean < n as f64,
+            "{n} lights, budget {budget}: nothing was left out (mean list {mean:.1})"
+        );
+        let measured = assert_matches_reference(
+            &scene,
+            &format!("{n} lights without a range, budget {budget} (mean list {mean:.1})"),
+            SIZE,
+        );
+        assert!(measured.darkest <= budget + 1.0);
+    }
+}
+
+/// With a budget of 0 nothing is left out: every list holds every light.
+#[test]
+fn a_budget_of_zero_leaves_out_no_light() {
+    let text =
+        scene_text(&lights(40, 0xfeed, false)).replace("scene s {", "scene s { light_budget = 0;");
+    let scene = checked_scene(&text);
+    // Every cluster a floor reaches, and each ball's own list, holds every light.
+    let (mean, max) = list_lengths(&scene, SIZE);
+    assert_eq!((mean, max), (40.0, 40));
+    let lights = phongc_gpu::lights::SceneLights::new(&scene, SIZE, SIZE, DVec3::ZERO);
+    for (object, (_, length)) in scene.objects.iter().zip(&lights.object_lists) {
+        if !object.model.is_per_pixel() {
+            assert_eq!(*length, 40, "{}", object.name);
+        }
+    }
+    assert_matches_reference(&scene, "40 lights, budget 0", SIZE);
 }
 
 #[test]
@@ -403,7 +319,35 @@ fn a_thousand_lights_at_one_point() {
         .map(|i| one.replace("{i}", &i.to_string()))
         .collect();
     let scene = checked_scene(&scene_text(&lights));
-    assert_matches_reference(&scene, "1000 lights at one point");
+    assert_matches_reference(&scene, "1000 lights at one point", SIZE);
+}
+
+/// 65,536 dim lights without a range, each far under the budget alone and together about
+/// twice it: every list leaves out what the budget allows, and no more.
+#[test]
+fn the_most_dim_lights_without_a_range_stay_within_the_budget() {
+    let mut rng = XorShift(0xd1a);
+    let lights = (0..phongc::MAX_SCENE_LIGHTS)
+        .map(|i| {
+            let position = [
+                rng.range(-12.0, 12.0),
+                rng.range(0.1, 3.0),
+                rng.range(-8.0, 8.0),
+            ];
+            point_light(i, position, [3e-6, 3e-6, 2.5e-6], [1.0, 0.0, 2.0], None)
+        })
+        .collect();
+    let scene = with_lights(checked_scene(&scene_text(&[])), lights);
+    let (mean, _) = list_lengths(&scene, 64);
+    assert!(
+        mean < phongc::MAX_SCENE_LIGHTS as f64,
+        "mean list {mean:.0}"
+    );
+    assert_matches_reference(
+        &scene,
+        &format!("65,536 dim lights (mean list {mean:.0})"),
+        64,
+    );
 }
 
 /// A light exactly on a cluster's corner (a tile boundary in x and y and a slice's start
@@ -444,7 +388,16 @@ fn lights_on_a_cluster_boundary_and_grazing_the_frustum() {
         "light sun { direction = (0.3, -1, -0.2); color = rgb(0.2, 0.2, 0.2) }".to_string(),
     ];
     let scene = checked_scene(&scene_text(&lights));
-    assert_matches_reference(&scene, "cluster boundary and grazing sphere");
+    assert_matches_reference(&scene, "cluster boundary and grazing sphere", SIZE);
+    // The same lights without their ranges: each cluster next to the corner leaves them
+    // out or not by the bound at its own nearest point, just past its edge.
+    let fading: Vec<String> = lights
+        .iter()
+        .map(|l| l.replace("; range = 6", "").replace("; range = 1.5", ""))
+        .collect();
+    let scene = checked_scene(&scene_text(&fading));
+    assert!(scene.lights.iter().all(|l| l.range.is_none()));
+    assert_matches_reference(&scene, "cluster boundary, no ranges", SIZE);
 }
 
 /// With eight lights or fewer, a dynamic shader draws what the baked one draws.
@@ -625,4 +578,52 @@ fn the_glsl_flavour_draws_what_the_storage_flavour_draws() {
         "{error:?}"
     );
     assert!(error.to_string().contains("171 lights"), "{error}");
+}
+
+/// A light past its range adds exactly nothing: a scene with lights whose ranges end
+/// short of every object draws, bit for bit, what the scene without them draws, on the
+/// GPU (the float target, dynamic and baked shaders) and on the CPU.
+#[test]
+fn a_light_past_its_range_adds_exactly_nothing() {
+    let gpu = gpu();
+    let base = [
+        "light sun { direction = (0.3, -1, -0.2); color = rgb(0.3, 0.3, 0.3) }",
+        "light lamp { position = (-3, 1.5, 1); color = rgb(1, 0.8, 0.6); attenuation = (1, 0, 0.3); range = 5 }",
+    ]
+    .map(String::from)
+    .to_vec();
+    // Lamps high above the scene (the balls' tops are at y = 2), each ending short of it,
+    // one of them a spot. (Their colours are single, as the others': a light with
+    // separate colours would change every light's code in a baked shader.)
+    let beyond = [
+        "light far0 { position = (0, 9, 0); color = rgb(5, 5, 5); attenuation = (1, 0, 0.01); range = 6.9 }",
+        "light far1 { position = (-5, 7, -2); spot_direction = (0, -1, 0); spot_cutoff = 40; color = rgb(3, 2, 1); range = 4.9 }",
+        "light far2 { position = (6, 6, 3); color = rgb(2, 0, 2); range = 3.9 }",
+    ]
+    .map(String::from);
+    let with: Vec<String> = base.iter().chain(&beyond).cloned().collect();
+    for lights in ["lights = dynamic", "lights = baked"] {
+        let scene = |l: &[String]| {
+            let text = scene_text(l).replace("lights = dynamic", lights);
+            checked_scene(&text)
+        };
+        let (without, with) = (scene(&base), scene(&with));
+        let floats = |s: &Scene| {
+            phongc_render::render_gpu::<phongc_gpu::Rgba32Float>(&gpu, s, SIZE, SIZE)
+                .unwrap()
+                .image
+        };
+        let (a, b) = (floats(&without), floats(&with));
+        let differing = a
+            .iter()
+            .zip(&b)
+            .filter(|(x, y)| x.to_bits() != y.to_bits())
+            .count();
+        assert_eq!(differing, 0, "{lights}: {differing} GPU channels changed");
+        let reference = |s: &Scene| phongc_reference::render(s, SIZE, SIZE).unwrap().color;
+        assert!(
+            reference(&without) == reference(&with),
+            "{lights}: the CPU reference changed"
+        );
+    }
 }

@@ -179,13 +179,7 @@ fn draw_as(file: &str, scene_name: &str, host: Host) -> (Vec<u8>, Scene) {
                 let records: Vec<_> = scene
                     .lights
                     .iter()
-                    .map(|l| {
-                        phongc_gpu::lights::light_record(
-                            l,
-                            scene.lights.len(),
-                            DVec3::from(scene.camera.eye),
-                        )
-                    })
+                    .map(|l| phongc_gpu::lights::light_record(l, DVec3::from(scene.camera.eye)))
                     .collect();
                 assert_eq!(dynamic["glsl"]["capacity"], phongc_host::UNIFORM_CAPACITY);
                 let number = dynamic["records_binding"].as_u64().unwrap() as u32;

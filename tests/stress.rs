@@ -54,8 +54,10 @@ fn cases() -> impl Strategy<Value = Case> {
         prop::collection::vec(
             prop_oneof![
                 Just(LightKind::Directional),
-                Just(LightKind::Point),
-                Just(LightKind::Spot)
+                Just(LightKind::POINT),
+                Just(LightKind::SPOT),
+                Just(LightKind::Point { windowed: true }),
+                Just(LightKind::Spot { windowed: true })
             ],
             1..=3,
         ),
@@ -101,14 +103,14 @@ fn scenes(case: &Case, rng: &mut XorShift) -> (Scene, Scene) {
                     LightKind::Directional => LightSource::Directional {
                         direction: r3([-1.0, -1.0 + i as f64, -1.0]),
                     },
-                    LightKind::Point => LightSource::Point {
+                    LightKind::Point { .. } => LightSource::Point {
                         position: at(centre + light_offsets[i]).to_array(),
                         attenuation: r3([1.0, 0.1, 0.02]),
                         spot: None,
                     },
                     // Aimed at the object, so that the samples fall inside, outside and
                     // on the edge of the cone.
-                    LightKind::Spot => LightSource::Point {
+                    LightKind::Spot { .. } => LightSource::Point {
                         position: at(centre + light_offsets[i]).to_array(),
                         attenuation: r3([1.0, 0.1, 0.02]),
                         spot: Some(Spot {
@@ -118,7 +120,9 @@ fn scenes(case: &Case, rng: &mut XorShift) -> (Scene, Scene) {
                         }),
                     },
                 },
-                range: None,
+                // Past the object's near side and short of its far side, so that the
+                // samples fall where the window is 1, in between, and 0.
+                range: kind.is_windowed().then(|| 1.1 * light_offsets[i].length()),
             })
             .collect();
         let material = Material {
@@ -146,6 +150,7 @@ fn scenes(case: &Case, rng: &mut XorShift) -> (Scene, Scene) {
                 ..Camera::default()
             },
             lights,
+            light_budget: phongc::DEFAULT_LIGHT_BUDGET,
             objects: vec![Object {
                 name: "o".into(),
                 mesh: Mesh::Cube,
@@ -233,7 +238,7 @@ fn check(case: &Case) -> Result<(), TestCaseError> {
         let records: Vec<_> = world
             .lights
             .iter()
-            .map(|l| phongc_gpu::lights::light_record(l, world.lights.len(), eye))
+            .map(|l| phongc_gpu::lights::light_record(l, eye))
             .collect();
         uniforms.push((
             phongc::plan::LIGHT_RECORDS_BINDING,

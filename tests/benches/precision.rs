@@ -52,6 +52,7 @@ fn scene(centre: DVec3, shininess: f64) -> Scene {
                 range: None,
             },
         ],
+        light_budget: phongc::DEFAULT_LIGHT_BUDGET,
         objects: vec![Object {
             name: "ball".into(),
             mesh: Mesh::Sphere {

@@ -903,8 +903,9 @@ const BLOCK_VALUES: &str = r#"    /// Everything a `Camera` block of any shader 
         /// Its length.
         pub light_list_length: f32,
     }
-    /// One baked light's values (`phongc_host::frame` computes L, H and the cone).
-    #[derive(Clone, Copy, Debug, Default, PartialEq)]
+    /// One baked light's values (`phongc_host::frame` computes L, H and the cone). The
+    /// default is zero everywhere but `range`, which is `f32::MAX`: no window.
+    #[derive(Clone, Copy, Debug, PartialEq)]
     pub struct LightValues {
         /// A directional light's L = −normalize(direction).
         pub to_light: [f32; 3],
@@ -928,6 +929,27 @@ const BLOCK_VALUES: &str = r#"    /// Everything a `Camera` block of any shader 
         pub spot_cos_cutoff: f32,
         /// The cone's exponent.
         pub spot_exponent: f32,
+        /// A windowed light's range R: its attenuation is multiplied by
+        /// clamp(1 − (d/R)⁴, 0, 1)² (`f32::MAX`: a light without one, window 1).
+        pub range: f32,
+    }
+    impl Default for LightValues {
+        fn default() -> Self {
+            LightValues {
+                to_light: [0.0; 3],
+                halfway: [0.0; 3],
+                color: [0.0; 3],
+                ambient: [0.0; 3],
+                diffuse: [0.0; 3],
+                specular: [0.0; 3],
+                position: [0.0; 3],
+                attenuation: [0.0; 3],
+                spot_direction: [0.0; 3],
+                spot_cos_cutoff: 0.0,
+                spot_exponent: 0.0,
+                range: f32::MAX,
+            }
+        }
     }
     /// Everything a `Lights` block of any shader may hold.
     #[derive(Clone, Copy, Debug, Default, PartialEq)]

@@ -76,6 +76,7 @@ pub(crate) fn scenes_module(
             light_item(out, light);
         }
         let _ = writeln!(out, "        ],");
+        let _ = writeln!(out, "        light_budget: {:?},", scene.light_budget);
         let _ = writeln!(out, "        objects: &[");
         for object in &scene.objects {
             let name = phongc::program::object_shader_name(&scene.name, &object.name);
@@ -232,6 +233,10 @@ pub mod scenes {
         pub infinite_viewer: bool,
         /// Its lights, in order: a baked shader's `Lights` holds them in this order.
         pub lights: &'static [Light],
+        /// What a dynamic shader's light lists may leave out of a pixel of the lights
+        /// without a range, in 8-bit levels (`phongc_host::ClusterGrid::build` takes it
+        /// divided by 255).
+        pub light_budget: f64,
         /// Its objects, in order: draw the opaque ones, then the translucent ones.
         pub objects: &'static [Object],
     }
@@ -304,8 +309,8 @@ pub mod scenes {
         pub colors: LightColors,
         /// Its geometry.
         pub source: LightSource,
-        /// How far it reaches for a dynamic shader, where the scene says
-        /// (`phongc_host::default_range` otherwise).
+        /// Its range: its attenuation is multiplied by clamp(1 − (d/R)⁴, 0, 1)², so it
+        /// adds nothing from R on (`None`: OpenGL's light, which reaches everywhere).
         pub range: Option<f64>,
     }
 

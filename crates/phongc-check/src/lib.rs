@@ -29,7 +29,7 @@ pub use library::{LIBRARY_NAME, LIBRARY_SOURCE};
 pub use mtl::{Imported, import_mtl};
 pub use phongc_mesh::{MtlError, MtlErrorKind};
 pub use program::*;
-pub use scenes::DEFAULT_MAX_ERROR;
+pub use scenes::{DEFAULT_LIGHT_BUDGET, DEFAULT_MAX_ERROR};
 
 use phongc_front::ast::{Block, File};
 use phongc_front::{Code, Diagnostic, FileId, closest_match};

@@ -4,7 +4,7 @@
 use crate::bounds::{bounded_position, dot};
 use crate::program::{Light, LightColors, LightSource, Spot, Vec3};
 use crate::props::Props;
-use crate::report::{no_effect, out_of_range, round};
+use crate::report::{no_effect, out_of_range};
 use crate::value::Evaluator;
 use phongc_front::ast::{Block, Expr, Ident};
 use phongc_front::{Code, Diagnostic};
@@ -83,9 +83,6 @@ pub(crate) fn check_light(block: &Block, name: &Ident, eval: &mut Evaluator<'_>)
         Some(expr) => Some(range(eval, expr)?),
     };
     let colors = colors?;
-    if let (Some(r), Some(expr)) = (range, props.get("range")) {
-        cut_while_bright(eval, name, &colors, &source, r, expr);
-    }
     Some(Light {
         name: name.name.clone(),
         colors,
@@ -94,60 +91,8 @@ pub(crate) fn check_light(block: &Block, name: &Ident, eval: &mut Evaluator<'_>)
     })
 }
 
-/// A W0004 where a light's `range` cuts it while it may still add half a level or more:
-/// a dynamic shader then leaves that out, and baked shaders and the CPU reference (so
-/// `phongc compare`) do not, so their images differ by as much.
-fn cut_while_bright(
-    eval: &mut Evaluator<'_>,
-    name: &Ident,
-    colors: &LightColors,
-    source: &LightSource,
-    range: f64,
-    expr: &Expr,
-) {
-    let LightSource::Point { attenuation, .. } = *source else {
-        return;
-    };
-    // The hosts' measure of what the light adds before attenuation, which their default
-    // ranges come from.
-    let brightest = phongc_host::LightColors {
-        ambient: colors.ambient,
-        diffuse: colors.diffuse,
-        specular: colors.specular,
-    }
-    .brightest();
-    let reach = phongc_host::range(attenuation, brightest);
-    if reach.is_some_and(|reach| range >= reach) {
-        return;
-    }
-    let [c, l, q] = attenuation;
-    let left_out = 255.0 * brightest / (c + l * range + q * range * range);
-    let help = match reach {
-        Some(reach) => format!(
-            "past {} it adds under half a level: set `range` at least that, or leave it out (the default is where all the scene's lights together fall under half a level)",
-            round(reach)
-        ),
-        None => {
-            "an unattenuated light never falls off: leave `range` out, or give it an `attenuation`"
-                .into()
-        }
-    };
-    eval.diagnostics.push(
-        Diagnostic::new(
-            Code::Suspicious,
-            format!(
-                "light `{}`'s range cuts it where it may still add {} levels: dynamic shaders leave that out, baked shaders and the CPU reference do not",
-                name.name,
-                round(left_out)
-            ),
-            expr.span,
-            "the light is cut here",
-        )
-        .with_help(help),
-    );
-}
-
-/// A light's `range`: positive and at most a scene coordinate's bound.
+/// A light's `range`: positive and at most a scene coordinate's bound (so finite: NaN and
+/// infinities are refused too).
 fn range(eval: &mut Evaluator<'_>, expr: &Expr) -> Option<f64> {
     let r = eval.number(expr)?;
     if !(r > 0.0 && r <= crate::bounds::MAX_COORDINATE) {
@@ -158,7 +103,7 @@ fn range(eval: &mut Evaluator<'_>, expr: &Expr) -> Option<f64> {
                 "a light's range must be in (0, {:e}], not {r}",
                 crate::bounds::MAX_COORDINATE
             ),
-            "the distance past which a dynamic shader skips the light, e.g. range = 20",
+            "the distance at which the light's window reaches zero, e.g. range = 20",
         );
         return None;
     }

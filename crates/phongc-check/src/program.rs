@@ -299,6 +299,15 @@ pub enum Model {
     Unlit,
 }
 
+impl Model {
+    /// Whether the equation is evaluated per pixel (Phong, Blinn-Phong): a dynamic
+    /// shader of it reads its cluster's light list; the per-vertex models read their
+    /// object's.
+    pub fn is_per_pixel(self) -> bool {
+        matches!(self, Model::Phong | Model::Blinn)
+    }
+}
+
 /// How the specular term is formed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum SpecularForm {
@@ -327,9 +336,41 @@ pub enum LightKind {
     /// The same direction everywhere.
     Directional,
     /// At a position, attenuated with distance.
-    Point,
-    /// A point light limited to a cone (SPEC §5; GL's spot cutoff other than 180).
-    Spot,
+    Point {
+        /// Whether a `range` windows its attenuation to exactly zero (docs/language.md,
+        /// "The lighting equation").
+        windowed: bool,
+    },
+    /// A point light limited to a cone (GL's spot cutoff other than 180).
+    Spot {
+        /// As for a point light.
+        windowed: bool,
+    },
+}
+
+impl LightKind {
+    /// A point light without a range: OpenGL's.
+    pub const POINT: LightKind = LightKind::Point { windowed: false };
+    /// A spot light without a range: OpenGL's.
+    pub const SPOT: LightKind = LightKind::Spot { windowed: false };
+
+    /// Whether the light is at a position (point or spot), so L depends on the surface.
+    pub fn is_positional(self) -> bool {
+        !matches!(self, LightKind::Directional)
+    }
+
+    /// Whether a range windows the light's attenuation.
+    pub fn is_windowed(self) -> bool {
+        matches!(
+            self,
+            LightKind::Point { windowed: true } | LightKind::Spot { windowed: true }
+        )
+    }
+
+    /// Whether the light has a cone.
+    pub fn is_spot(self) -> bool {
+        matches!(self, LightKind::Spot { .. })
+    }
 }
 
 /// Which lights a shader sums over.
@@ -438,6 +479,10 @@ pub struct Scene {
     pub camera: Camera,
     /// The lights, in order; at most [`crate::MAX_SCENE_LIGHTS`].
     pub lights: Vec<Light>,
+    /// How much of a pixel, in 8-bit levels, a dynamic shader's light list may leave out
+    /// of the lights without a range ([`crate::DEFAULT_LIGHT_BUDGET`] unless the scene
+    /// says; 0: none is ever left out).
+    pub light_budget: f64,
     /// The objects, in order.
     pub objects: Vec<Object>,
     /// Where it is defined.
@@ -483,18 +528,20 @@ pub struct Light {
     pub colors: LightColors,
     /// What kind of light it is, with its geometry.
     pub source: LightSource,
-    /// How far it reaches for a dynamic shader (SPEC §8), where the scene says; `None`:
-    /// derived from its attenuation and colours by the host.
+    /// Its `range` R, where the scene gives one: its attenuation is multiplied by the
+    /// window clamp(1 − (d/R)⁴, 0, 1)², so it adds exactly nothing from R on. `None`:
+    /// OpenGL's light, which reaches everywhere.
     pub range: Option<f64>,
 }
 
 impl Light {
     /// The kind, for the shaders that handle this light.
     pub fn kind(&self) -> LightKind {
+        let windowed = self.range.is_some();
         match self.source {
             LightSource::Directional { .. } => LightKind::Directional,
-            LightSource::Point { spot: None, .. } => LightKind::Point,
-            LightSource::Point { spot: Some(_), .. } => LightKind::Spot,
+            LightSource::Point { spot: None, .. } => LightKind::Point { windowed },
+            LightSource::Point { spot: Some(_), .. } => LightKind::Spot { windowed },
         }
     }
 }
@@ -639,7 +686,7 @@ impl Object {
     /// material with one, which serves both faces. Its mesh then carries MikkTSpace
     /// tangents.
     pub fn normal_mapped(&self) -> bool {
-        matches!(self.model, Model::Phong | Model::Blinn)
+        self.model.is_per_pixel()
             && (self.material.normal_map.is_some() || self.material.bump_map.is_some())
     }
 }

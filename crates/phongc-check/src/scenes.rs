@@ -16,7 +16,7 @@ use phongc_front::ast::{Block, ExprKind, Ident};
 use phongc_front::{Code, Diagnostic, Span};
 use std::path::Path;
 
-pub(crate) const SCENE_PROPERTIES: &[&str] = &["ambient", "background", "viewer"];
+pub(crate) const SCENE_PROPERTIES: &[&str] = &["ambient", "background", "viewer", "light_budget"];
 pub(crate) const SCENE_BLOCKS: &[&str] = &["camera", "light", "object"];
 pub(crate) const CAMERA_PROPERTIES: &[&str] = &["eye", "target", "up", "fov", "near", "far"];
 /// An object's `model` options: [`MODELS`] and `auto` (`None`).
@@ -28,6 +28,14 @@ pub(crate) const OBJECT_MODELS: &[(&str, Option<Model>)] = &[
     ("unlit", Some(Model::Unlit)),
     ("auto", None),
 ];
+
+/// A scene's `light_budget` when none is given, in 8-bit levels: what a dynamic shader's
+/// light list may leave out of a pixel, summed over the lights without a range it leaves
+/// out (half a level: the rounding of the 8-bit output).
+pub const DEFAULT_LIGHT_BUDGET: f64 = 0.5;
+
+/// The largest `light_budget`, in 8-bit levels: the whole output.
+const MAX_LIGHT_BUDGET: f64 = 255.0;
 
 /// `max_error` for `model = auto` when none is given, in 8-bit levels: the bound a
 /// candidate's error is held to is the one the cross-check holds the GPU to
@@ -86,6 +94,19 @@ fn check_one(
     let ambient = props.get("ambient").map(|e| eval.color(e));
     let background = props.get("background").map(|e| eval.color(e));
     let viewer = props.get("viewer").map(|e| eval.choice(e, VIEWERS));
+    let light_budget = props.get("light_budget").map(|e| {
+        let budget = eval.number(e)?;
+        if (0.0..=MAX_LIGHT_BUDGET).contains(&budget) {
+            return Some(budget);
+        }
+        out_of_range(
+            &mut eval,
+            e,
+            format!("a scene's light_budget must be in [0, {MAX_LIGHT_BUDGET}] levels, not {budget}"),
+            "the levels a dynamic shader may leave out of a pixel, e.g. light_budget = 0.5 (0: leave out nothing)",
+        );
+        None
+    });
 
     let mut ok = true;
     let mut camera = None;
@@ -205,6 +226,7 @@ fn check_one(
         viewer: viewer.unwrap_or(Some(Viewer::Local))?,
         camera: camera?,
         lights: lights.into_iter().map(|(l, _)| l).collect(),
+        light_budget: light_budget.unwrap_or(Some(DEFAULT_LIGHT_BUDGET))?,
         objects,
         span: block.span,
     })

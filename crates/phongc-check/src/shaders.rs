@@ -52,8 +52,10 @@ pub(crate) const VIEWERS: &[(&str, Viewer)] =
 
 pub(crate) const LIGHT_KINDS: &[(&str, LightKind)] = &[
     ("directional", LightKind::Directional),
-    ("point", LightKind::Point),
-    ("spot", LightKind::Spot),
+    ("point", LightKind::POINT),
+    ("spot", LightKind::SPOT),
+    ("windowed_point", LightKind::Point { windowed: true }),
+    ("windowed_spot", LightKind::Spot { windowed: true }),
 ];
 
 /// The `light_colors` options.

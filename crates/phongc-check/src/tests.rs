@@ -63,7 +63,7 @@ fn scene_objects_become_shaders_with_the_scene_lights() {
     assert_eq!(shader.name, "demo.ball");
     assert_eq!(
         shader.lights.baked(),
-        [LightKind::Directional, LightKind::Point]
+        [LightKind::Directional, LightKind::POINT]
     );
     assert_eq!(shader.model, Model::Gouraud);
     assert_eq!(shader.specular, SpecularForm::Reflect);

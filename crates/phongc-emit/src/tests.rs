@@ -75,7 +75,7 @@ fn every_model_validates_and_writes_every_target() {
                 model,
                 SpecularForm::Reflect,
                 material,
-                vec![Directional, Point],
+                vec![Directional, LightKind::POINT],
                 Viewer::Local,
                 power,
             );

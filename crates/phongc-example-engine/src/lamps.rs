@@ -36,7 +36,7 @@ pub fn lamps_at(frame: u32, count: usize) -> Vec<Lamp> {
             let phase = 0.7 * i as f64 + 0.15 * f64::from(frame);
             let hue = [[3.0, 1.6, 0.8], [0.8, 3.0, 1.6], [1.2, 1.6, 3.0]][i % 3];
             let attenuation = [1.0, 0.0, 100.0 / (step * step)];
-            // Where the lamp's own term falls under half a level: its edge is invisible.
+            // Windowed where its own term falls under half a level: its edge is invisible.
             let brightest = LightColors::single(hue).brightest();
             Lamp {
                 position: [
@@ -213,7 +213,10 @@ impl LampsRenderer {
     /// top): the records and cluster lists are built here, on the host, for this frame.
     pub fn frame(&mut self, lamps: &[Lamp]) -> Result<Vec<u8>, EngineError> {
         let (records, clustered) = records(lamps, self.eye);
-        let lists = self.grid.build(&self.frustum, &clustered).shader_lists();
+        let lists = self
+            .grid
+            .build(&self.frustum, &clustered, phongc_host::HALF_LEVEL)
+            .shader_lists();
         let records: Vec<_> = records.iter().map(generated).collect();
         let storage = |bytes: &[u8]| {
             self.device

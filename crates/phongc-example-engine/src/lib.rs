@@ -303,6 +303,7 @@ fn light_values(
             v.spot_cos_cutoff = cos_cutoff as f32;
             v.spot_exponent = exponent as f32;
             v.spot_direction = f3(spot.map_or([0.0; 3], |s| frame::spot_axis(s.direction)));
+            v.range = light.range.map_or(f32::MAX, |r| r as f32);
         }
     }
     v

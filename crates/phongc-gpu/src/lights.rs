@@ -1,21 +1,22 @@
-//! A scene's lights as dynamic shaders read them (SPEC §8), for hosts that draw with
-//! wgpu: the records, and the lists each point visits — per cluster of the view frustum
-//! for per-pixel models, per object for per-vertex ones — built with `phongc_host`.
+//! A scene's lights as dynamic shaders read them (docs/language.md, "Lights at run
+//! time"), for hosts that draw with wgpu: the records, and the lists each point visits —
+//! per cluster of the view frustum for per-pixel models, per object for per-vertex ones —
+//! built with `phongc_host`: every windowed light where it reaches, and the lights
+//! without a range but those the scene's `light_budget` leaves out.
 
 use glam::{DMat4, DVec3};
-use phongc::program::{Light, LightSource, Scene};
-use phongc_host::{ClusterGrid, Cone, FrustumCamera, LightColors, LightRecord};
+use phongc::program::{
+    Coefficient, Light, LightSource, Material, Model, Object, PowerForm, Scene, SpecularForm,
+};
+use phongc_host::{
+    Aabb, ClusterGrid, ClusterLight, Cone, FrustumCamera, Highlight, LightColors, LightRecord,
+    NormalCone, Power, Surface,
+};
 
-/// The record of `light` in a scene of `lights` lights, its position relative to `origin`
-/// (the frame the shader's positions are in). A light without a `range` gets its
-/// [`phongc_host::default_range`].
-pub fn light_record(light: &Light, lights: usize, origin: DVec3) -> LightRecord {
-    let c = light.colors;
-    let colors = LightColors {
-        ambient: c.ambient,
-        diffuse: c.diffuse,
-        specular: c.specular,
-    };
+/// The record of `light`, its position relative to `origin` (the frame the shader's
+/// positions are in), windowed by its `range` where it has one.
+pub fn light_record(light: &Light, origin: DVec3) -> LightRecord {
+    let colors = colors(light);
     match light.source {
         LightSource::Directional { direction } => LightRecord::directional(direction, colors),
         LightSource::Point {
@@ -31,10 +32,111 @@ pub fn light_record(light: &Light, lights: usize, origin: DVec3) -> LightRecord 
                 cutoff_degrees: s.cutoff_degrees,
                 exponent: s.exponent,
             }),
-            light
-                .range
-                .or_else(|| phongc_host::default_range(attenuation, colors.brightest(), lights)),
+            light.range,
         ),
+    }
+}
+
+fn colors(light: &Light) -> LightColors {
+    let c = light.colors;
+    LightColors {
+        ambient: c.ambient,
+        diffuse: c.diffuse,
+        specular: c.specular,
+    }
+}
+
+/// The largest ka, kd and ks, per channel, of `materials`: a texture or the vertex colour
+/// (each at most 1) times its constant is at most the constant.
+fn largest_coefficients<'m>(materials: impl Iterator<Item = &'m Material>) -> [[f64; 3]; 3] {
+    let bound = |c: &Coefficient| match c {
+        Coefficient::Constant(rgb) | Coefficient::VertexColor(rgb) => *rgb,
+        Coefficient::Texture { scale, .. } => *scale,
+    };
+    let mut largest = [[0.0f64; 3]; 3];
+    for m in materials {
+        for (k, c) in [&m.ambient, &m.diffuse, &m.specular]
+            .into_iter()
+            .enumerate()
+        {
+            for (channel, v) in bound(c).into_iter().enumerate() {
+                largest[k][channel] = largest[k][channel].max(v);
+            }
+        }
+    }
+    largest
+}
+
+/// `light` as the lists see it, in world space.
+fn cluster_light(light: &Light) -> ClusterLight {
+    let c = light.colors;
+    let colors = [c.ambient, c.diffuse, c.specular];
+    match (light.source, light.range) {
+        (LightSource::Point { position, .. }, Some(range)) => ClusterLight::at(position, range),
+        (
+            LightSource::Point {
+                position,
+                attenuation,
+                ..
+            },
+            None,
+        ) => ClusterLight::fading(position, attenuation, colors),
+        (LightSource::Directional { direction }, _) => {
+            ClusterLight::directional(phongc_host::frame::to_light(direction), colors)
+        }
+    }
+}
+
+/// `object` as the lists' bounds see it: a world box around its mesh, the cone of its
+/// world normals (any direction where it is two-sided or a normal or bump map moves
+/// them), its largest coefficients and smallest exponent (0 under a shininess map), and
+/// its highlight's form.
+fn surface(object: &Object) -> Surface {
+    let mesh = phongc_scene::build_mesh(&object.mesh);
+    let model: DMat4 = phongc_scene::object_matrix(object);
+    let normal_matrix = phongc_scene::normal_matrix(&model);
+    let points = mesh.positions.iter().map(|p| {
+        model
+            .transform_point3(DVec3::from(p.map(f64::from)))
+            .to_array()
+    });
+    let bounds = Aabb::around(points).unwrap_or(Aabb {
+        lo: [0.0; 3],
+        hi: [0.0; 3],
+    });
+    let normals = if object.two_sided || object.normal_mapped() {
+        NormalCone::ANY
+    } else {
+        NormalCone::of(
+            mesh.normals
+                .iter()
+                .map(|n| (normal_matrix * DVec3::from(n.map(f64::from))).to_array()),
+        )
+    };
+    let shininess = object
+        .materials()
+        .map(|m| {
+            if m.shininess_map.is_some() {
+                0.0
+            } else {
+                m.shininess
+            }
+        })
+        .fold(f64::INFINITY, f64::min);
+    let power = match object.power {
+        PowerForm::Exact => Power::Exact,
+        PowerForm::Squaring => Power::Squaring,
+        PowerForm::Schlick => Power::Schlick,
+    };
+    Surface {
+        bounds,
+        normals,
+        coefficients: largest_coefficients(object.materials()),
+        shininess,
+        highlight: match object.specular {
+            SpecularForm::Reflect => Highlight::Reflect(power),
+            SpecularForm::Halfway => Highlight::Halfway(power),
+        },
     }
 }
 
@@ -90,33 +192,40 @@ impl SceneLights {
         let records: Vec<LightRecord> = scene
             .lights
             .iter()
-            .map(|l| light_record(l, scene.lights.len(), origin))
+            .map(|l| light_record(l, origin))
             .collect();
         let camera = frustum(scene, width, height);
-        // The grid works in world space: each light at its world position.
-        let cluster_lights: Vec<_> = scene
-            .lights
+        let budget = scene.light_budget / 255.0;
+        let eye = scene.camera.eye;
+        // The grid works in world space: each light at its world position, bounded over
+        // the per-pixel dynamic objects (the only ones that read the cluster lists).
+        let cluster_lights: Vec<_> = scene.lights.iter().map(cluster_light).collect();
+        let surfaces: Vec<Option<Surface>> = scene
+            .objects
             .iter()
-            .zip(&records)
-            .map(|(light, record)| match (light.source, record.range()) {
-                (LightSource::Point { position, .. }, Some(range)) => {
-                    phongc_host::ClusterLight::at(position, range)
-                }
-                _ => phongc_host::ClusterLight::everywhere(),
-            })
+            .map(|o| (o.dynamic_lights && o.model != Model::Unlit).then(|| surface(o)))
             .collect();
-        let mut lists = grid.build(&camera, &cluster_lights).shader_lists();
+        let per_pixel: Vec<Surface> = scene
+            .objects
+            .iter()
+            .zip(&surfaces)
+            .filter(|(o, _)| o.model.is_per_pixel())
+            .filter_map(|(_, s)| *s)
+            .collect();
+        let mut lists = grid
+            .build_for(&camera, &cluster_lights, &per_pixel, budget)
+            .shader_lists();
+        // Each per-vertex object's own list, bounded over its own box and normals.
         let mut object_lists = Vec::with_capacity(scene.objects.len());
-        for object in &scene.objects {
-            let (centre, radius) = object_bounds(object);
+        for (object, surface) in scene.objects.iter().zip(&surfaces) {
             let start = lists.len() as u32;
-            for (i, light) in cluster_lights.iter().enumerate() {
-                let reaches = light.range.is_none_or(|range| {
-                    DVec3::from(light.position).distance(centre) <= radius + range
-                });
-                if reaches {
-                    lists.push(i as u32);
-                }
+            if let Some(surface) = surface.filter(|_| !object.model.is_per_pixel()) {
+                lists.extend(phongc_host::surface_list(
+                    &cluster_lights,
+                    &surface,
+                    eye,
+                    budget,
+                ));
             }
             object_lists.push((start, lists.len() as u32 - start));
         }
@@ -128,31 +237,4 @@ impl SceneLights {
             object_lists,
         }
     }
-}
-
-/// A sphere holding `object`'s mesh in world space.
-fn object_bounds(object: &phongc::program::Object) -> (DVec3, f64) {
-    let mesh = phongc_scene::build_mesh(&object.mesh);
-    let model: DMat4 = phongc_scene::object_matrix(object);
-    let points: Vec<DVec3> = mesh
-        .positions
-        .iter()
-        .map(|p| {
-            model.transform_point3(DVec3::new(
-                f64::from(p[0]),
-                f64::from(p[1]),
-                f64::from(p[2]),
-            ))
-        })
-        .collect();
-    let (lo, hi) = points.iter().fold(
-        (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
-        |(lo, hi), p| (lo.min(*p), hi.max(*p)),
-    );
-    let centre = (lo + hi) / 2.0;
-    let radius = points
-        .iter()
-        .map(|p| p.distance(centre))
-        .fold(0.0, f64::max);
-    (centre, radius)
 }

@@ -140,7 +140,10 @@ impl UniformSources<'_> {
     /// Field `field` of light `index` of a baked shader. A field of the other kind is
     /// never read and is zero.
     fn light(&self, index: usize, field: LightField) -> Vec<f32> {
-        let scalar = matches!(field, LightField::SpotCosCutoff | LightField::SpotExponent);
+        let scalar = matches!(
+            field,
+            LightField::SpotCosCutoff | LightField::SpotExponent | LightField::Range
+        );
         let Some(light) = self.scene.lights.get(index) else {
             return if scalar { vec![0.0] } else { vec![0.0; 3] };
         };
@@ -182,6 +185,13 @@ impl UniformSources<'_> {
                 relative_position(position, self.origin).to_array().to_vec()
             }
             (LightField::Attenuation, LightSource::Point { attenuation, .. }) => rgb(attenuation),
+            // A light without a range in a windowed slot reaches everywhere: its window
+            // is 1.
+            (LightField::Range, _) => vec![
+                light
+                    .range
+                    .map_or(phongc_host::UNBOUNDED_RANGE, |r| r as f32),
+            ],
             (
                 LightField::Position | LightField::Attenuation | LightField::SpotDirection,
                 LightSource::Directional { .. },

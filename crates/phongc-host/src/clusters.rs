@@ -1,9 +1,11 @@
 //! Per-cluster light lists: the view frustum cut into screen tiles × depth slices
 //! (exponential in depth, as Olsson, Billeter and Assarsson's clustered shading), and for
-//! each cluster the lights whose range reaches it. Built on the host each frame; a
+//! each cluster the windowed lights whose range reaches it and the lights without a range
+//! that its error budget does not leave out (`budget.rs`). Built on the host each frame; a
 //! per-pixel shader finds its cluster from its screen position and depth and loops over
 //! that list alone.
 
+use crate::{Aabb, Colors, Surface};
 use glam::{DMat4, DVec3, DVec4};
 
 /// The view a frame is drawn from: a perspective camera, right-handed, looking down −Z
@@ -65,32 +67,204 @@ impl Default for ClusterGrid {
     }
 }
 
-/// A light as the grid sees it: where it is and how far it reaches.
+/// A light as the grid sees it: where it is and how it falls off.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ClusterLight {
-    /// World position (unused for a light that reaches everywhere).
-    pub position: [f64; 3],
-    /// How far it reaches ([`crate::range`]); `None`: everywhere (a directional or an
-    /// unattenuated light).
-    pub range: Option<f64>,
+    /// World position; `None` for a directional light.
+    pub position: Option<[f64; 3]>,
+    /// How it falls off with distance.
+    pub reach: Reach,
+}
+
+/// How a light falls off, as a list sees it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Reach {
+    /// A windowed light: it adds exactly nothing from this range on, so it is listed
+    /// exactly where its sphere touches, and leaving it out elsewhere costs nothing.
+    Within(f64),
+    /// OpenGL's light, without a range: at distance d its term is at most its colours'
+    /// (times the coefficients it meets, and N·L and the highlight where a [`Surface`]
+    /// tells them) over c + l·d + q·d², and a list may leave it out within its budget.
+    Fading {
+        /// (constant, linear, quadratic); (1, 0, 0) for a directional light.
+        attenuation: [f64; 3],
+        /// Its ambient, diffuse and specular colours.
+        colors: Colors,
+        /// L for a directional light (unit); unused for a light at a position.
+        to_light: [f64; 3],
+    },
 }
 
 impl ClusterLight {
-    /// A light at `position` that reaches `range`.
+    /// A windowed light at `position` that reaches `range`.
     pub fn at(position: [f64; 3], range: f64) -> Self {
         ClusterLight {
-            position,
-            range: Some(range),
+            position: Some(position),
+            reach: Reach::Within(range),
         }
     }
 
-    /// A light in every cluster's list.
-    pub fn everywhere() -> Self {
+    /// A light at `position` without a range, attenuated by (c, l, q), of ambient,
+    /// diffuse and specular `colors`.
+    pub fn fading(position: [f64; 3], attenuation: [f64; 3], colors: Colors) -> Self {
         ClusterLight {
-            position: [0.0; 3],
-            range: None,
+            position: Some(position),
+            reach: Reach::Fading {
+                attenuation,
+                colors,
+                to_light: [0.0; 3],
+            },
         }
     }
+
+    /// A directional light of `colors` whose L is `to_light` (any length but zero).
+    pub fn directional(to_light: [f64; 3], colors: Colors) -> Self {
+        let l = DVec3::from(to_light).try_normalize().unwrap_or(DVec3::Z);
+        ClusterLight {
+            position: None,
+            reach: Reach::Fading {
+                attenuation: [1.0, 0.0, 0.0],
+                colors,
+                to_light: l.to_array(),
+            },
+        }
+    }
+
+    /// A light in every list, whatever the budget.
+    pub fn everywhere() -> Self {
+        ClusterLight::directional([0.0, 0.0, 1.0], [[f64::INFINITY; 3]; 3])
+    }
+
+    /// The most the light adds at a point `distance` from it to any surface whose
+    /// coefficients are at most 1 (0 for a windowed light from its range on).
+    pub fn bound_at(&self, distance: f64) -> f64 {
+        match self.reach {
+            Reach::Within(range) if distance >= range => 0.0,
+            Reach::Within(_) => f64::INFINITY,
+            Reach::Fading {
+                attenuation,
+                colors,
+                ..
+            } => {
+                let brightest = (0..3)
+                    .map(|c| colors.iter().map(|k| k[c].max(0.0)).sum::<f64>())
+                    .fold(0.0, f64::max);
+                let distance = if self.position.is_some() {
+                    distance
+                } else {
+                    1.0
+                };
+                crate::attenuated_bound(attenuation, brightest, distance)
+            }
+        }
+    }
+
+    /// The most the light adds to `surface` at any point of `region` seen from `eye`
+    /// (0 for a windowed light whose sphere does not touch the region).
+    pub fn bound_over(&self, surface: &Surface, region: &Aabb, eye: DVec3) -> f64 {
+        let distance = self
+            .position
+            .map_or(1.0, |p| region.distance(DVec3::from(p)));
+        match self.reach {
+            Reach::Within(range) if distance >= range => 0.0,
+            Reach::Within(_) => f64::INFINITY,
+            Reach::Fading {
+                attenuation,
+                colors,
+                to_light,
+            } => {
+                let light = (self.position.map(DVec3::from), DVec3::from(to_light));
+                let term = crate::unattenuated_bound(light, &colors, surface, region, eye);
+                crate::attenuated_bound(attenuation, term, distance)
+            }
+        }
+    }
+}
+
+/// The list of an object whose mesh lies inside the sphere at `centre` of `radius` (world
+/// space): every windowed light whose sphere touches it, and the lights without a range
+/// but those left out within `budget` (summed over what each can add at the sphere's
+/// nearest point), in increasing order.
+pub fn object_list(
+    lights: &[ClusterLight],
+    (centre, radius): ([f64; 3], f64),
+    budget: f64,
+) -> Vec<u32> {
+    let centre = DVec3::from(centre);
+    select(
+        lights,
+        budget,
+        |light| {
+            let distance = light
+                .position
+                .map_or(1.0, |p| (DVec3::from(p).distance(centre) - radius).max(0.0));
+            match light.reach {
+                Reach::Within(range) => distance <= range * (1.0 + MARGIN),
+                Reach::Fading { .. } => false,
+            }
+        },
+        |light| {
+            light.bound_at(
+                light
+                    .position
+                    .map_or(1.0, |p| (DVec3::from(p).distance(centre) - radius).max(0.0)),
+            )
+        },
+    )
+}
+
+/// The list of the object `surface` is, seen from `eye` (per-vertex models read it): every
+/// windowed light whose sphere touches the surface's box, and the lights without a range
+/// but those left out within `budget`, each bounded over the box with the surface's
+/// normals, coefficients and exponent.
+pub fn surface_list(
+    lights: &[ClusterLight],
+    surface: &Surface,
+    eye: [f64; 3],
+    budget: f64,
+) -> Vec<u32> {
+    let (region, eye) = (surface.bounds.grown(MARGIN), DVec3::from(eye));
+    select(
+        lights,
+        budget,
+        |light| match (light.reach, light.position) {
+            (Reach::Within(range), Some(p)) => {
+                region.distance(DVec3::from(p)) <= range * (1.0 + MARGIN)
+            }
+            (Reach::Within(_), None) => true,
+            (Reach::Fading { .. }, _) => false,
+        },
+        |light| light.bound_over(surface, &region, eye),
+    )
+}
+
+/// The indices of `lights` a list keeps, in increasing order: the windowed ones
+/// `windowed_reaches`, and the others but those the budget leaves out by `bound`.
+fn select(
+    lights: &[ClusterLight],
+    budget: f64,
+    windowed_reaches: impl Fn(&ClusterLight) -> bool,
+    bound: impl Fn(&ClusterLight) -> f64,
+) -> Vec<u32> {
+    let mut list = Vec::new();
+    let mut fading = Vec::new();
+    let mut bounds = Vec::new();
+    for (i, light) in lights.iter().enumerate() {
+        match light.reach {
+            Reach::Within(_) => {
+                if windowed_reaches(light) {
+                    list.push(i as u32);
+                }
+            }
+            Reach::Fading { .. } => {
+                fading.push(i as u32);
+                bounds.push(bound(light));
+            }
+        }
+    }
+    crate::budget::Selector::default().select(&bounds, budget, |k| list.push(fading[k]));
+    list.sort_unstable();
+    list
 }
 
 /// Each cluster's lights, as flat arrays a GPU buffer takes: cluster `c`'s light indices
@@ -184,23 +358,84 @@ impl ClusterGrid {
         (slice.max(0.0) as u32).min(self.slices - 1)
     }
 
-    /// Every cluster's lights for `camera`: a light with a range is listed in each
-    /// cluster whose view-space bounding box its range sphere touches (so never missing
-    /// from a cluster it reaches; sometimes listed in a corner it misses), a light
-    /// without one in every cluster.
-    pub fn build(&self, camera: &FrustumCamera, lights: &[ClusterLight]) -> ClusterLists {
+    /// Every cluster's lights for `camera`: a windowed light is listed in each cluster
+    /// whose view-space bounding box its range sphere touches (so never missing from a
+    /// cluster it reaches; sometimes listed in a corner it misses); a light without a
+    /// range in every cluster but those that leave it out within `budget` (in the [0, 1]
+    /// output's units; [`crate::HALF_LEVEL`] by default): a cluster leaves out the lights
+    /// that can add the least at its box's nearest point (to a surface whose coefficients
+    /// are at most 1, with N·L and the highlight at most 1), while their sum there stays
+    /// within the budget.
+    pub fn build(
+        &self,
+        camera: &FrustumCamera,
+        lights: &[ClusterLight],
+        budget: f64,
+    ) -> ClusterLists {
+        self.lists(camera, lights, None, budget)
+    }
+
+    /// [`ClusterGrid::build`] for `surfaces` (the per-pixel objects that read the
+    /// lists): a cluster where no surface's box lies gets no list (no pixel reads it); in
+    /// the others a windowed light is listed only where its sphere also touches a
+    /// surface's part of the cluster, and a light without a range is bounded over those
+    /// parts with each surface's normals, coefficients and exponent, seen from the eye.
+    pub fn build_for(
+        &self,
+        camera: &FrustumCamera,
+        lights: &[ClusterLight],
+        surfaces: &[Surface],
+        budget: f64,
+    ) -> ClusterLists {
+        self.lists(camera, lights, Some(surfaces), budget)
+    }
+
+    fn lists(
+        &self,
+        camera: &FrustumCamera,
+        lights: &[ClusterLight],
+        surfaces: Option<&[Surface]>,
+        budget: f64,
+    ) -> ClusterLists {
         let clusters = self.len();
-        // (cluster, light) pairs in light order; a stable counting sort by cluster then
-        // keeps each list in light order.
+        let parts = surfaces.map(|s| self.surface_parts(camera, s));
+        let touches = |c: usize, position: [f64; 3], range: f64| {
+            parts.as_ref().is_none_or(|parts| {
+                parts[c]
+                    .iter()
+                    .any(|(_, part)| part.distance(DVec3::from(position)) <= range * (1.0 + MARGIN))
+            })
+        };
         let mut pairs: Vec<(u32, u32)> = Vec::new();
+        let mut fading = Vec::new();
         for (index, light) in lights.iter().enumerate() {
             let index = index as u32;
-            match light.range {
-                None => pairs.extend((0..clusters as u32).map(|c| (c, index))),
-                Some(range) => self.reached(camera, light.position, range, |c| {
-                    pairs.push((c as u32, index))
-                }),
+            match (light.reach, light.position) {
+                (Reach::Within(range), Some(position)) => {
+                    self.reached(camera, position, range, |c| {
+                        if touches(c, position, range) {
+                            pairs.push((c as u32, index))
+                        }
+                    })
+                }
+                // A windowed light with no position is nowhere in particular: everywhere.
+                (Reach::Within(_), None) => pairs.extend(
+                    (0..clusters)
+                        .filter(|&c| parts.as_ref().is_none_or(|p| !p[c].is_empty()))
+                        .map(|c| (c as u32, index)),
+                ),
+                (Reach::Fading { .. }, _) => fading.push(index),
             }
+        }
+        if !fading.is_empty() {
+            let bounds = FadingBounds {
+                camera,
+                lights,
+                fading: &fading,
+                parts: parts.as_deref(),
+                surfaces: surfaces.unwrap_or_default(),
+            };
+            self.fading_pairs(&bounds, budget, &mut pairs);
         }
         let mut offsets = vec![0u32; clusters + 1];
         for &(c, _) in &pairs {
@@ -215,10 +450,119 @@ impl ClusterGrid {
             indices[next[c as usize] as usize] = light;
             next[c as usize] += 1;
         }
+        // Windowed lights came first: each list in light order again.
+        for c in 0..clusters {
+            indices[offsets[c] as usize..offsets[c + 1] as usize].sort_unstable();
+        }
         ClusterLists {
             grid: *self,
             offsets,
             indices,
+        }
+    }
+
+    /// For each cluster, the surfaces that may lie in it and the part of each in it: the
+    /// world box of the cluster's frustum piece, grown by the shader's f32 rounding of
+    /// its cluster (see `MARGIN`), met with the surface's box.
+    fn surface_parts(
+        &self,
+        camera: &FrustumCamera,
+        surfaces: &[Surface],
+    ) -> Vec<Vec<(usize, Aabb)>> {
+        let to_world = camera.view.inverse();
+        let (sx, sy) = (camera.tan_half_fov_y * camera.aspect, camera.tan_half_fov_y);
+        let mut parts = vec![Vec::new(); self.len()];
+        for z in 0..self.slices {
+            let (z0, z1) = (self.slice_start(camera, z), self.slice_start(camera, z + 1));
+            let slack = MARGIN * (1.0 + z1);
+            for y in 0..self.tiles_y {
+                for x in 0..self.tiles_x {
+                    let corners = self
+                        .piece_corners(x, y, (z0, z1), (sx, sy))
+                        .map(|c| to_world.transform_point3(c));
+                    let Some(piece) = Aabb::around(corners.map(|c| c.to_array())) else {
+                        continue;
+                    };
+                    let piece = piece.grown(slack);
+                    let here = &mut parts[self.cluster(x, y, z)];
+                    for (i, surface) in surfaces.iter().enumerate() {
+                        let bounds = surface.bounds.grown(slack);
+                        // A flat surface (a floor, a wall) meets the piece where its
+                        // plane cuts the piece's edges: far less than the piece's box.
+                        let slab = match flat_axis(&surface.bounds) {
+                            Some(axis) => plane_cut(&corners, axis, surface.bounds.lo[axis]),
+                            None => Some(piece),
+                        };
+                        if let Some(part) = slab
+                            .map(|s| s.grown(slack))
+                            .and_then(|s| s.intersection(&bounds))
+                        {
+                            here.push((i, part));
+                        }
+                    }
+                }
+            }
+        }
+        parts
+    }
+
+    /// The (cluster, light) pairs of the lights without a range: in each cluster, those
+    /// the budget does not leave out.
+    fn fading_pairs(&self, b: &FadingBounds<'_>, budget: f64, pairs: &mut Vec<(u32, u32)>) {
+        let with_part = |c: usize| b.parts.is_none_or(|parts| !parts[c].is_empty());
+        if budget.is_nan() || budget <= 0.0 {
+            for c in (0..self.len()).filter(|&c| with_part(c)) {
+                pairs.extend(b.fading.iter().map(|&i| (c as u32, i)));
+            }
+            return;
+        }
+        let camera = b.camera;
+        let eye = camera.view.inverse().transform_point3(DVec3::ZERO);
+        let in_view: Vec<(Option<DVec3>, ClusterLight)> = b
+            .fading
+            .iter()
+            .map(|&i| {
+                let light = b.lights[i as usize];
+                let position = light
+                    .position
+                    .map(|p| (camera.view * DVec4::from((DVec3::from(p), 1.0))).truncate());
+                (position, light)
+            })
+            .collect();
+        let (sx, sy) = (camera.tan_half_fov_y * camera.aspect, camera.tan_half_fov_y);
+        let mut selector = crate::budget::Selector::default();
+        let mut bounds = vec![0.0; b.fading.len()];
+        for z in 0..self.slices {
+            let (z0, z1) = (self.slice_start(camera, z), self.slice_start(camera, z + 1));
+            // The point a shader shades may lie outside its cluster by f32 rounding of
+            // its cluster (see `MARGIN`): each box is taken that much nearer.
+            let slack = MARGIN * (1.0 + z1);
+            for y in 0..self.tiles_y {
+                for x in 0..self.tiles_x {
+                    let c = self.cluster(x, y, z);
+                    match b.parts {
+                        None => {
+                            let (lo, hi) = self.cluster_box(x, y, (z0, z1), (sx, sy));
+                            for (bound, (position, light)) in bounds.iter_mut().zip(&in_view) {
+                                let distance = position.map_or(1.0, |p| {
+                                    (p.clamp(lo, hi).distance(p) - slack).max(0.0)
+                                });
+                                *bound = light.bound_at(distance);
+                            }
+                        }
+                        Some(parts) if parts[c].is_empty() => continue,
+                        Some(parts) => {
+                            for (bound, (_, light)) in bounds.iter_mut().zip(&in_view) {
+                                *bound = parts[c]
+                                    .iter()
+                                    .map(|(s, part)| light.bound_over(&b.surfaces[*s], part, eye))
+                                    .fold(0.0, f64::max);
+                            }
+                        }
+                    }
+                    selector.select(&bounds, budget, |k| pairs.push((c as u32, b.fading[k])));
+                }
+            }
         }
     }
 
@@ -286,6 +630,31 @@ impl ClusterGrid {
         }
     }
 
+    /// The eight view-space corners of the frustum piece of tile (`x`, `y`) between
+    /// depths `z0` and `z1`.
+    fn piece_corners(
+        &self,
+        x: u32,
+        y: u32,
+        (z0, z1): (f64, f64),
+        (sx, sy): (f64, f64),
+    ) -> [DVec3; 8] {
+        let ndc = |t: u32, n: u32| -1.0 + 2.0 * f64::from(t) / f64::from(n);
+        let (x0, x1) = (ndc(x, self.tiles_x), ndc(x + 1, self.tiles_x));
+        let (y0, y1) = (ndc(y, self.tiles_y), ndc(y + 1, self.tiles_y));
+        let mut corners = [DVec3::ZERO; 8];
+        let mut k = 0;
+        for d in [z0, z1] {
+            for nx in [x0, x1] {
+                for ny in [y0, y1] {
+                    corners[k] = DVec3::new(nx * d * sx, ny * d * sy, -d);
+                    k += 1;
+                }
+            }
+        }
+        corners
+    }
+
     /// The view-space box around the frustum piece of tile (`x`, `y`) between depths
     /// `z0` and `z1`.
     fn cluster_box(
@@ -295,22 +664,57 @@ impl ClusterGrid {
         (z0, z1): (f64, f64),
         (sx, sy): (f64, f64),
     ) -> (DVec3, DVec3) {
-        let ndc = |t: u32, n: u32| -1.0 + 2.0 * f64::from(t) / f64::from(n);
-        let (x0, x1) = (ndc(x, self.tiles_x), ndc(x + 1, self.tiles_x));
-        let (y0, y1) = (ndc(y, self.tiles_y), ndc(y + 1, self.tiles_y));
-        let mut lo = DVec3::splat(f64::INFINITY);
-        let mut hi = DVec3::splat(f64::NEG_INFINITY);
-        for d in [z0, z1] {
-            for nx in [x0, x1] {
-                for ny in [y0, y1] {
-                    let corner = DVec3::new(nx * d * sx, ny * d * sy, -d);
-                    lo = lo.min(corner);
-                    hi = hi.max(corner);
-                }
+        let corners = self.piece_corners(x, y, (z0, z1), (sx, sy));
+        corners.iter().fold(
+            (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
+            |(lo, hi), c| (lo.min(*c), hi.max(*c)),
+        )
+    }
+}
+
+/// The axis along which `bounds` has no thickness, if any (a plane's box).
+fn flat_axis(bounds: &Aabb) -> Option<usize> {
+    (0..3).find(|&k| bounds.hi[k] - bounds.lo[k] <= 1e-9 * (1.0 + bounds.lo[k].abs()))
+}
+
+/// The box around where the plane `x[axis] = at` cuts the frustum piece of `corners`
+/// (`piece_corners` order: corner k has its depth, x and y sides in bits 2, 1, 0), if it
+/// does: the points where the piece's twelve edges cross the plane.
+fn plane_cut(corners: &[DVec3; 8], axis: usize, at: f64) -> Option<Aabb> {
+    let mut crossings = Vec::with_capacity(12);
+    for a in 0..8 {
+        for bit in [1, 2, 4] {
+            let b = a | bit;
+            if b == a {
+                continue;
+            }
+            let (p, q) = (corners[a], corners[b]);
+            let (u, v) = (p[axis] - at, q[axis] - at);
+            if u == 0.0 {
+                crossings.push(p.to_array());
+            }
+            if v == 0.0 {
+                crossings.push(q.to_array());
+            }
+            if (u < 0.0) != (v < 0.0) && u != 0.0 && v != 0.0 {
+                let t = u / (u - v);
+                let mut point = p + (q - p) * t;
+                point[axis] = at;
+                crossings.push(point.to_array());
             }
         }
-        (lo, hi)
     }
+    Aabb::around(crossings)
+}
+
+/// What bounding the lights without a range needs: the camera, every light, which of
+/// them fade, and the surfaces' parts per cluster (where surfaces are known).
+struct FadingBounds<'a> {
+    camera: &'a FrustumCamera,
+    lights: &'a [ClusterLight],
+    fading: &'a [u32],
+    parts: Option<&'a [Vec<(usize, Aabb)>]>,
+    surfaces: &'a [Surface],
 }
 
 /// How much a light's sphere grows, relative to its range and depth, against the shader's

@@ -1,8 +1,8 @@
-//! How far a light reaches: past its range it adds less than half an 8-bit level to any
-//! pixel, so a shader may skip it there (SPEC §8).
+//! Where a light falls under half an 8-bit level: a natural `range` to window an
+//! attenuated light with, since the window then changes the image only where the light
+//! adds less than that.
 
-/// Half an 8-bit level of the [0, 1] output: what a light may leave out of a pixel.
-pub const HALF_LEVEL: f64 = 0.5 / 255.0;
+use crate::HALF_LEVEL;
 
 /// The distance beyond which a light with `attenuation` = (c, l, q) adds less than
 /// [`HALF_LEVEL`]; `None` where it never does (l = q = 0: unattenuated, it reaches
@@ -32,15 +32,6 @@ pub fn range(attenuation: [f64; 3], brightest: f64) -> Option<f64> {
     Some(d)
 }
 
-/// The range a light gets where none is given, in a scene of `lights` lights: where it
-/// adds less than half a level divided among them ([`range`] with `brightest` times
-/// `lights`). However many lights a point is beyond, together they add less than half a
-/// level (SPEC §8); a light's own half level, as [`range`] alone gives, would not bound
-/// the sum: a thousand lights just past their ranges would leave out hundreds of levels.
-pub fn default_range(attenuation: [f64; 3], brightest: f64, lights: usize) -> Option<f64> {
-    range(attenuation, brightest * lights.max(1) as f64)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -66,19 +57,6 @@ mod tests {
                 );
                 assert!(brightness(attenuation, brightest, r * 1.0001 + 1e-9) < HALF_LEVEL);
             }
-        }
-    }
-
-    #[test]
-    fn default_ranges_leave_out_half_a_level_among_all_the_lights() {
-        let (attenuation, brightest) = ([1.0, 0.0, 4.0], 2.0);
-        for lights in [1, 9, 1000] {
-            let r = default_range(attenuation, brightest, lights).unwrap();
-            let each = brightness(attenuation, brightest, r);
-            assert!(
-                (each * lights as f64 - HALF_LEVEL).abs() < 1e-12,
-                "{lights}: {each}"
-            );
         }
     }
 

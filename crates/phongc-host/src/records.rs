@@ -90,9 +90,9 @@ impl LightRecord {
     }
 
     /// A point light at `position` (a spot light with `cone`), attenuated by
-    /// (constant, linear, quadratic), reaching `range` (`None`: everywhere; see
-    /// [`crate::default_range`] for the range to give a light that has none). Positions
-    /// are in the frame the shader is given (phongc's renderers use camera-relative ones).
+    /// (constant, linear, quadratic), windowed by `range` (`None`: OpenGL's light, which
+    /// reaches everywhere). Positions are in the frame the shader is given (phongc's
+    /// renderers use camera-relative ones).
     pub fn point(
         position: [f64; 3],
         attenuation: [f64; 3],
@@ -131,11 +131,19 @@ impl LightRecord {
         (self.position[3] != 0.0).then(|| [0, 1, 2].map(|i| f64::from(self.position[i])))
     }
 
-    /// The light as the cluster grid sees it.
+    /// The light as the cluster grid sees it, at its position in the record's frame: a
+    /// windowed light by its range, one without a range by its attenuation and colours.
     pub fn cluster_light(&self) -> crate::ClusterLight {
+        let colors =
+            [self.ambient, self.diffuse, self.specular].map(|c| [0, 1, 2].map(|i| f64::from(c[i])));
+        let attenuation = [0, 1, 2].map(|i| f64::from(self.attenuation[i]));
         match (self.location(), self.range()) {
             (Some(position), Some(range)) => crate::ClusterLight::at(position, range),
-            _ => crate::ClusterLight::everywhere(),
+            (Some(position), None) => crate::ClusterLight::fading(position, attenuation, colors),
+            (None, _) => {
+                let to_light = [0, 1, 2].map(|i| f64::from(self.position[i]));
+                crate::ClusterLight::directional(to_light, colors)
+            }
         }
     }
 
@@ -236,7 +244,13 @@ mod tests {
         let record = LightRecord::directional([0.0, 0.0, -2.0], LightColors::single([1.0; 3]));
         assert_eq!(record.position, [0.0, 0.0, 1.0, 0.0]);
         assert_eq!(record.range(), None);
-        assert_eq!(record.cluster_light().range, None);
+        let white = [[0.0; 3], [1.0; 3], [1.0; 3]];
+        assert_eq!(
+            record.cluster_light(),
+            crate::ClusterLight::directional([0.0, 0.0, 1.0], white)
+        );
+        // Diffuse and specular 1: the term adds at most 2 before a coefficient.
+        assert_eq!(record.cluster_light().bound_at(5.0), 2.0);
         assert_eq!(&record.attenuation[..3], &[1.0, 0.0, 0.0]);
     }
 

@@ -459,6 +459,7 @@ impl Shade<'_> {
                 attenuation,
                 surface,
                 spot,
+                window,
             } => {
                 let p = self.argument(surface);
                 let position = self.load(position);
@@ -468,6 +469,11 @@ impl Shade<'_> {
                 let (l, d, d2, usable) =
                     crate::terms::direction_and_distance(self.cx, &mut self.f, to_light, &name);
                 let mut factor = self.attenuation(i, attenuation, (d, d2));
+                if let Some(range) = window {
+                    let range = self.load(range);
+                    let window = crate::terms::window(&mut self.f, d2, range, &name);
+                    factor = self.f.mul(factor, window);
+                }
                 if let Some(cone) = spot {
                     let spot = self.spot(i, l, cone);
                     factor = self.f.mul(factor, spot);

@@ -142,6 +142,23 @@ pub(crate) fn attenuation(
     f.name(attenuation, &format!("{name}_attenuation"))
 }
 
+/// A range's window clamp(1 − (d/R)⁴, 0, 1)², from d² and R: 1 at the light, exactly 0
+/// from R on, and 0 where d²/R² is not a number (the comparison is ordered, so no
+/// `min`/`max` sees a NaN). A light without a range holds f32::MAX: R² is +inf, d²/R² is
+/// 0 and the window exactly 1.
+pub(crate) fn window(f: &mut FunctionBuilder, d2: Expr, range: Expr, name: &str) -> Expr {
+    let range2 = f.mul(range, range);
+    let x2 = f.div(d2, range2);
+    let x4 = f.mul(x2, x2);
+    let one = f.float(1.0);
+    let inside = f.sub(one, x4);
+    let zero = f.float(0.0);
+    let positive = f.binary(Op::Greater, inside, zero);
+    let inside = f.select(positive, inside, zero);
+    let window = f.mul(inside, inside);
+    f.name(window, &format!("{name}_window"))
+}
+
 /// spec_l for an exponent read at run time: 0 where N·L <= 0 (`lit` false), 1 for n <= 0,
 /// else cosineⁿ. `pow`'s result is undefined only for a negative base (the cosine is
 /// saturated) or a zero base with n <= 0, which the n <= 0 rule replaces.

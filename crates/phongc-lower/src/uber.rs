@@ -33,7 +33,7 @@ fn local_with(f: &mut FunctionBuilder, name: &str, ty: Handle<Type>, value: Expr
 }
 
 /// `fn light_term(kind, position, to_light, ambient, diffuse, specular, attenuation,
-/// spot_direction, spot_cos_cutoff, spot_exponent, p, n, v, ka, kd, ks, shininess,
+/// spot_direction, spot_cos_cutoff, spot_exponent, range, p, n, v, ka, kd, ks, shininess,
 /// base_weight, specular_weight) -> vec3`: a light record's fields (kind is its
 /// position's w: 1 at a position, 0 directional), then the surface, then which parts to
 /// keep.
@@ -58,8 +58,8 @@ fn light_term(cx: &mut ModuleContext, m: UberMaterial) -> Handle<Function> {
     ]
     .map(|name| f.argument(name, t.vec3, None));
     let spot_direction = f.argument("spot_direction", t.vec3, None);
-    let [spot_cos_cutoff, spot_exponent] =
-        ["spot_cos_cutoff", "spot_exponent"].map(|name| f.argument(name, t.f32, None));
+    let [spot_cos_cutoff, spot_exponent, range] =
+        ["spot_cos_cutoff", "spot_exponent", "range"].map(|name| f.argument(name, t.f32, None));
     let [p, n, v, ka, kd, ks] =
         ["world_position", "n", "v", "ka", "kd", "ks"].map(|name| f.argument(name, t.vec3, None));
     let exponent = f.argument("shininess", t.f32, None);
@@ -78,6 +78,8 @@ fn light_term(cx: &mut ModuleContext, m: UberMaterial) -> Handle<Function> {
         let (l, d, d2, usable) = terms::direction_and_distance(cx, f, towards, "point");
         f.store(l_var, l);
         let a = terms::attenuation(cx, f, coefficients, (d, d2), "point");
+        let window = terms::window(f, d2, range, "point");
+        let a = f.mul(a, window);
         let spot = terms::spot(f, l, spot_direction, spot_cos_cutoff, spot_exponent);
         let a = f.mul(a, spot);
         // At the light itself nothing, the light's ambient included (see `terms`).
@@ -383,13 +385,14 @@ fn shade(
                         [AMBIENT, DIFFUSE, SPECULAR, terms::record::SPOT_DIRECTION]
                             .map(|m| member(f, m));
                     // `light_term` takes the record's fields in its parameters' order:
-                    // kind, position, L, the colours, attenuation, the cone.
+                    // kind, position, L, the colours, attenuation, the cone, the range.
                     let mut arguments = vec![kind, place, place];
                     for v in [ambient, diffuse, specular, attenuation, axis] {
                         arguments.push(f.xyz(v));
                     }
                     arguments.push(f.component(diffuse, 3));
                     arguments.push(f.component(specular, 3));
+                    arguments.push(f.component(attenuation, 3));
                     arguments.extend([
                         p,
                         n,

@@ -76,8 +76,8 @@ fn every_model_light_set_and_viewer_validates_with_the_planned_interface() {
     let light_sets = [
         vec![],
         vec![LightKind::Directional],
-        vec![LightKind::Point],
-        vec![LightKind::Point, LightKind::Directional, LightKind::Point],
+        vec![LightKind::POINT],
+        vec![LightKind::POINT, LightKind::Directional, LightKind::POINT],
     ];
     let mut lowered = 0;
     for model in [
@@ -140,7 +140,7 @@ fn power_forms_become_pow_squarings_or_a_division() {
             Model::Phong,
             SpecularForm::Reflect,
             power,
-            vec![LightKind::Directional, LightKind::Point],
+            vec![LightKind::Directional, LightKind::POINT],
             Viewer::Local,
             Some(n),
         )))

@@ -292,6 +292,9 @@ pub enum LightEvaluation {
         surface: ArgumentRef,
         /// The cone, for a spot light.
         spot: Option<SpotCone>,
+        /// The range R, for a windowed light: the attenuation is multiplied by
+        /// clamp(1 − (d/R)⁴, 0, 1)².
+        window: Option<MemberRef>,
     },
     /// Every run-time light the selection picks: a loop over the light records.
     Dynamic(DynamicLights),
@@ -765,25 +768,29 @@ impl Wiring<'_> {
                     .then(|| self.light_member(index, LightField::Halfway)),
                 colors: self.light_colors(index),
             },
-            LightKind::Point | LightKind::Spot => LightEvaluation::Point {
-                position: self.light_member(index, LightField::Position),
-                colors: self.light_colors(index),
-                attenuation: self.light_member(index, LightField::Attenuation),
-                surface: self.parameters.get(ShadeInput::WorldPosition),
-                spot: (kind == LightKind::Spot).then(|| SpotCone {
-                    direction: self.light_member(index, LightField::SpotDirection),
-                    cos_cutoff: self.light_member_of(
-                        index,
-                        LightField::SpotCosCutoff,
-                        MemberType::F32,
-                    ),
-                    exponent: self.light_member_of(
-                        index,
-                        LightField::SpotExponent,
-                        MemberType::F32,
-                    ),
-                }),
-            },
+            LightKind::Point { windowed } | LightKind::Spot { windowed } => {
+                LightEvaluation::Point {
+                    position: self.light_member(index, LightField::Position),
+                    colors: self.light_colors(index),
+                    attenuation: self.light_member(index, LightField::Attenuation),
+                    surface: self.parameters.get(ShadeInput::WorldPosition),
+                    spot: kind.is_spot().then(|| SpotCone {
+                        direction: self.light_member(index, LightField::SpotDirection),
+                        cos_cutoff: self.light_member_of(
+                            index,
+                            LightField::SpotCosCutoff,
+                            MemberType::F32,
+                        ),
+                        exponent: self.light_member_of(
+                            index,
+                            LightField::SpotExponent,
+                            MemberType::F32,
+                        ),
+                    }),
+                    window: windowed
+                        .then(|| self.light_member_of(index, LightField::Range, MemberType::F32)),
+                }
+            }
         }
     }
 

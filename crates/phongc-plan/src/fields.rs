@@ -134,6 +134,9 @@ pub enum LightField {
     SpotCosCutoff,
     /// A spot light's exponent (`frame::spot_cone`).
     SpotExponent,
+    /// A windowed light's range R: its attenuation is multiplied by
+    /// clamp(1 − (d/R)⁴, 0, 1)².
+    Range,
 }
 
 /// The members of `Material`.
@@ -200,6 +203,7 @@ impl LightField {
             LightField::SpotDirection => "spot_direction",
             LightField::SpotCosCutoff => "spot_cos_cutoff",
             LightField::SpotExponent => "spot_exponent",
+            LightField::Range => "range",
         }
     }
 }

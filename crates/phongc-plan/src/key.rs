@@ -73,8 +73,11 @@ pub(crate) fn variant_key(plan: &LightingPlan) -> String {
                 .iter()
                 .map(|k| match k {
                     crate::LightKind::Directional => "D",
-                    crate::LightKind::Point => "P",
-                    crate::LightKind::Spot => "S",
+                    crate::LightKind::Point { windowed: false } => "P",
+                    crate::LightKind::Spot { windowed: false } => "S",
+                    // Written apart, so that the keys of lights without a range stay.
+                    crate::LightKind::Point { windowed: true } => "Pw",
+                    crate::LightKind::Spot { windowed: true } => "Sw",
                 })
                 .collect();
             let _ = write!(out, "lights={}", kinds.join(","));

@@ -464,9 +464,7 @@ impl Equation {
     /// Whether a light's L depends on the surface point (a point or spot light).
     fn has_positional_light(&self) -> bool {
         match &self.lights {
-            Lights::Baked(kinds) => kinds
-                .iter()
-                .any(|k| matches!(k, LightKind::Point | LightKind::Spot)),
+            Lights::Baked(kinds) => kinds.iter().any(|k| k.is_positional()),
             Lights::Dynamic(_) => true,
         }
     }

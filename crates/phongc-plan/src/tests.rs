@@ -75,7 +75,7 @@ fn unlit_reads_no_normal_and_no_lights() {
     let plan = plan(&shader(
         Model::Unlit,
         Some(matte()),
-        vec![LightKind::Point],
+        vec![LightKind::POINT],
         Viewer::Local,
     ));
     assert!(!plan.interface().has_input(crate::VertexAttribute::Normal));
@@ -88,7 +88,7 @@ fn uniform_material_declares_the_material_binding_and_shininess() {
     let plan = plan(&shader(
         Model::Gouraud,
         None,
-        vec![LightKind::Point],
+        vec![LightKind::POINT],
         Viewer::Infinite,
     ));
     let material = plan.interface().uniform("material").unwrap().1;
@@ -114,13 +114,13 @@ fn variant_key_separates_what_changes_code_and_ignores_names() {
     let a = plan(&shader(
         Model::Phong,
         Some(matte()),
-        vec![LightKind::Point],
+        vec![LightKind::POINT],
         Viewer::Local,
     ));
     let mut renamed = shader(
         Model::Phong,
         Some(matte()),
-        vec![LightKind::Point],
+        vec![LightKind::POINT],
         Viewer::Local,
     );
     renamed.name = "other".into();
@@ -128,7 +128,7 @@ fn variant_key_separates_what_changes_code_and_ignores_names() {
     let b = plan(&shader(
         Model::Gouraud,
         Some(matte()),
-        vec![LightKind::Point],
+        vec![LightKind::POINT],
         Viewer::Local,
     ));
     assert_ne!(a.variant_key(), b.variant_key());

@@ -4,9 +4,10 @@
 //! I = ke + ka * ambient
 //!       + Σ_l att_l * spot_l * (ka * ambient_l + kd * diffuse_l * max(0, N·L) + ks * specular_l * spec_l)
 //! spec_l = 0 where N·L <= 0, else max(0, R·V)^n (reflect) or max(0, N·H)^n (halfway),
-//! and 1 for n = 0; point lights are attenuated by att_l = 1 / (c + l·d + q·d²); a spot
-//! light's spot_l = 0 where −L·D < cos(cutoff), else max(0, −L·D)^e (1 for e = 0), D the
-//! unit axis; I is clamped. `color = c` is diffuse_l = specular_l = c, ambient_l = 0.
+//! and 1 for n = 0; point lights are attenuated by att_l = 1 / (c + l·d + q·d²), times
+//! the window clamp(1 − (d/R)⁴, 0, 1)² where the light has a range R; a spot light's
+//! spot_l = 0 where −L·D < cos(cutoff), else max(0, −L·D)^e (1 for e = 0), D the unit
+//! axis; I is clamped. `color = c` is diffuse_l = specular_l = c, ambient_l = 0.
 //! ```
 //!
 //! Degenerate input (SPEC §2 asks for a defined result, the same on GPU and CPU):
@@ -158,6 +159,13 @@ fn attenuation(coefficients: [f64; 3], distance: f64) -> f64 {
     }
 }
 
+/// A range's window at `distance`: clamp(1 − (d/R)⁴, 0, 1)², 0 from R on.
+fn window(distance: f64, range: f64) -> f64 {
+    let x = distance / range;
+    let inside = 1.0 - x * x * x * x;
+    if inside > 0.0 { inside * inside } else { 0.0 }
+}
+
 /// spot_l of a spot light's cone for the direction `l` towards the light (zero where
 /// there is none: at the light's own position).
 fn spot_factor(spot: &Spot, l: DVec3) -> f64 {
@@ -261,6 +269,12 @@ fn sums(
                 spot,
             } => {
                 let to_light = DVec3::from(position) - point.position;
+                let distance = to_light.length();
+                // From its range on a windowed light adds exactly nothing: skipped.
+                let windowed = light.range.map_or(1.0, |range| window(distance, range));
+                if windowed == 0.0 {
+                    continue;
+                }
                 let l = direction(to_light);
                 if l == DVec3::ZERO {
                     // At the light itself (or too far for a direction): no direction, so
@@ -268,7 +282,7 @@ fn sums(
                     continue;
                 }
                 let cone = spot.map_or(1.0, |spot| spot_factor(&spot, l));
-                (l, attenuation(coefficients, to_light.length()) * cone)
+                (l, attenuation(coefficients, distance) * windowed * cone)
             }
         };
         let raw_n_dot_l = n.dot(l);
@@ -434,6 +448,12 @@ mod tests {
         assert_eq!(direction(DVec3::X + -DVec3::X), DVec3::ZERO);
         assert_eq!(attenuation([0.0, 0.0, 1.0], 0.0), 65536.0);
         assert_eq!(attenuation([1.0, 0.0, 1.0], f64::INFINITY), 0.0);
+        // The window: 1 at the light, (1 − 1/16)² at half the range, 0 from it on.
+        assert_eq!(window(0.0, 2.0), 1.0);
+        assert_eq!(window(1.0, 2.0), (15.0f64 / 16.0).powi(2));
+        assert_eq!(window(2.0, 2.0), 0.0);
+        assert_eq!(window(3.0, 2.0), 0.0);
+        assert_eq!(window(f64::INFINITY, 2.0), 0.0);
     }
 
     /// A spot light 2 above the origin, pointing down, with `cutoff` and `exponent`.

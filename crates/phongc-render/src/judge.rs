@@ -85,6 +85,34 @@ pub enum Failure {
     },
 }
 
+/// The levels of darkening a cross-check forgives `scene`'s GPU image: a dynamic shader's
+/// list may leave out lights without a range while what they add stays within the scene's
+/// `light_budget` (docs/language.md, "Lights at run time"), and the CPU reference
+/// evaluates every light. Leaving light out only darkens, by at most the budget b before
+/// quantization, and rounding is monotone: round(y − b) ≥ round(y) − ⌈b⌉. So a GPU pixel
+/// up to ⌈b⌉ levels darker than the reference's is as good as one that is not, and the
+/// usual bound holds for what is left. 0 where nothing can be left out: no dynamic
+/// object, no light without a range, or a budget of 0.
+pub fn forgiven_darkening(scene: &phongc::program::Scene) -> u8 {
+    let dynamic = scene.objects.iter().any(|o| o.dynamic_lights);
+    let fading = scene.lights.iter().any(|l| l.range.is_none());
+    if dynamic && fading {
+        scene.light_budget.ceil().clamp(0.0, 255.0) as u8
+    } else {
+        0
+    }
+}
+
+/// The difference of a GPU and a reference channel in levels, after `forgiven` levels of
+/// the GPU's darkening ([`forgiven_darkening`]).
+pub fn difference(gpu: u8, reference: u8, forgiven: u8) -> u8 {
+    if gpu < reference {
+        (reference - gpu).saturating_sub(forgiven)
+    } else {
+        gpu - reference
+    }
+}
+
 /// Every way `levels` (over the compared pixels, of `covered` covered ones) falls outside
 /// `bound`; with `coverage`, also a coverage difference that rounding does not explain.
 /// Empty when the comparison passes.

@@ -6,7 +6,7 @@
 mod judge;
 mod neighbourhood;
 
-pub use judge::{Bound, Failure, describe, judge};
+pub use judge::{Bound, Failure, describe, difference, forgiven_darkening, judge};
 pub use neighbourhood::neighbourhood_comparison;
 
 use phongc::program::Scene;
@@ -268,6 +268,10 @@ pub struct CrossCheck {
     pub coverage: CoverageAgreement,
     /// GPU (Rgba8Unorm target) against CPU, in 8-bit levels.
     pub levels: Comparison,
+    /// The levels of the GPU's darkening forgiven before `levels` were taken: the
+    /// scene's light budget, rounded up, where its lists may leave lights out
+    /// ([`judge::forgiven_darkening`]).
+    pub forgiven_darkening: u8,
     /// How many compared pixels a translucent fragment is blended into.
     pub blended: usize,
     /// The share of the other compared pixels more than one level off: what
@@ -368,7 +372,10 @@ pub fn cross_check(
     let cpu_time = start.elapsed();
     let cpu = frame_rgba8(&frame);
     let (mask, coverage) = agreement(&frame, &ids);
-    let levels = phongc_image::compare(&gpu_bytes, &cpu.data, &mask);
+    let forgiven = judge::forgiven_darkening(scene);
+    let levels = phongc_image::compare_by(&mask, |p, c| {
+        judge::difference(gpu_bytes[4 * p + c], cpu.data[4 * p + c], forgiven)
+    });
     let (mut blended, mut unblended, mut unblended_over_one) = (0, 0, 0);
     for p in (0..mask.len()).filter(|&p| mask[p]) {
         if frame.blended[p] {
@@ -402,6 +409,7 @@ pub fn cross_check(
         mask,
         coverage,
         levels,
+        forgiven_darkening: forgiven,
         blended,
         unblended_share_over_one,
         float_max_levels: float_max,

@@ -5,7 +5,8 @@ use phongc_image::Comparison;
 use phongc_reference::Frame;
 
 /// How far `image` (RGBA8 rows from the top) is from `frame`, pixel by pixel over
-/// `include`, allowing each pixel to be any point of its 3 × 3 neighbourhood.
+/// `include`, allowing each pixel to be any point of its 3 × 3 neighbourhood, and up to
+/// `forgiven_darkening` levels darker (what a light list may leave out).
 ///
 /// A rasterizer snaps vertices to its own sub-pixel grid (Vulkan lets it be as coarse as
 /// 1/16 of a pixel) and interpolates with its own plane equations, so where the reference
@@ -17,7 +18,12 @@ use phongc_reference::Frame;
 /// order; so the distance from a pixel's value to the range of its same-object
 /// neighbours' values is one level of f32 rounding at most, and that is what is returned
 /// as each pixel's difference.
-pub fn neighbourhood_comparison(frame: &Frame, image: &[u8], include: &[bool]) -> Comparison {
+pub fn neighbourhood_comparison(
+    frame: &Frame,
+    image: &[u8],
+    include: &[bool],
+    forgiven_darkening: u8,
+) -> Comparison {
     let reference = crate::frame_rgba8(frame);
     let (w, h) = (frame.width as i64, frame.height as i64);
     phongc_image::compare_by(include, |i, c| {
@@ -32,6 +38,8 @@ pub fn neighbourhood_comparison(frame: &Frame, image: &[u8], include: &[bool]) -
             }
         }
         let value = image[4 * i + c];
-        lo.saturating_sub(value).max(value.saturating_sub(hi))
+        // Darker than the neighbourhood by the forgiven levels (a light list's budget,
+        // `crate::forgiven_darkening`) is as good as within it.
+        (lo.saturating_sub(value).saturating_sub(forgiven_darkening)).max(value.saturating_sub(hi))
     })
 }

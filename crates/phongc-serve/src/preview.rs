@@ -74,7 +74,7 @@ fn rgb(c: [f64; 3]) -> String {
 fn lights(shader: &Shader) -> String {
     let kinds = match &shader.lights {
         LightSet::Baked(kinds) => kinds.clone(),
-        LightSet::Dynamic => vec![LightKind::Directional, LightKind::Point, LightKind::Spot],
+        LightSet::Dynamic => vec![LightKind::Directional, LightKind::POINT, LightKind::SPOT],
     };
     let separate = shader.light_colors == LightColorForm::Separate;
     let colors = |i: usize| {
@@ -94,16 +94,18 @@ fn lights(shader: &Shader) -> String {
         .map(|(i, kind)| {
             let place = match kind {
                 LightKind::Directional => "direction = (-1, -1, -1)".to_string(),
-                LightKind::Point => format!(
+                LightKind::Point { .. } => format!(
                     "position = ({}, 2, 3); attenuation = (1, 0.05, 0)",
                     2.0 - i as f64
                 ),
-                LightKind::Spot => {
+                LightKind::Spot { .. } => {
                     "position = (0, 3, 2); spot_direction = (0, -3, -2); spot_cutoff = 35; spot_exponent = 6"
                         .to_string()
                 }
             };
-            format!("    light l{i} {{ {place}; {} }}\n", colors(i))
+            // A windowed kind's light has a range, well past the sphere it lights.
+            let range = if kind.is_windowed() { "; range = 12" } else { "" };
+            format!("    light l{i} {{ {place}{range}; {} }}\n", colors(i))
         })
         .collect()
 }

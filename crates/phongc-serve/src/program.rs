@@ -311,19 +311,25 @@ pub(crate) fn check_size(width: u32, height: u32) -> Result<(), ProgramError> {
 }
 
 /// The CPU reference's frame of `scene` at `width` × `height`.
+/// The witness name the page gives its WebGPU image.
+pub const WEBGPU: &str = "webgpu";
+
+/// The CPU reference's frame of `scene`, and the darkening a light-list renderer of it is
+/// forgiven (`phongc_render::forgiven_darkening`).
 fn reference_frame(
     compilation: &phongc::Compilation,
     scene: &str,
     width: u32,
     height: u32,
-) -> Result<phongc_reference::Frame, ProgramError> {
+) -> Result<(phongc_reference::Frame, u8), ProgramError> {
     check_size(width, height)?;
     let program = compilation.program().ok_or(ProgramError::HasErrors)?;
     let scene = program
         .scene(scene)
         .ok_or_else(|| ProgramError::NoScene(scene.to_string()))?;
-    phongc_reference::render(scene, width, height)
-        .map_err(|e| ProgramError::Generate(e.to_string()))
+    let frame = phongc_reference::render(scene, width, height)
+        .map_err(|e| ProgramError::Generate(e.to_string()))?;
+    Ok((frame, phongc_render::forgiven_darkening(scene)))
 }
 
 /// The CPU reference's image of `scene`, as PNG.
@@ -333,7 +339,7 @@ pub fn reference_png(
     width: u32,
     height: u32,
 ) -> Result<Vec<u8>, ProgramError> {
-    let frame = reference_frame(compilation, scene, width, height)?;
+    let (frame, _) = reference_frame(compilation, scene, width, height)?;
     phongc_render::frame_rgba8(&frame)
         .to_png()
         .map_err(|e| ProgramError::Generate(e.to_string()))
@@ -394,7 +400,7 @@ pub fn compare(
             images.len()
         )));
     }
-    let frame = reference_frame(compilation, scene, width, height)?;
+    let (frame, forgiven) = reference_frame(compilation, scene, width, height)?;
     let reference = phongc_render::frame_rgba8(&frame);
     let interior = phongc_render::away_from_silhouettes(&frame);
     let covered = frame
@@ -416,7 +422,10 @@ pub fn compare(
             )));
         }
         let direct = phongc_image::compare(&image, &reference.data, &interior);
-        let levels = phongc_render::neighbourhood_comparison(&frame, &image, &interior);
+        // WebGPU draws a dynamic shader with its light lists, which may leave out lights
+        // within the scene's budget; WebGL2's GLSL visits every light.
+        let forgiven = if name == WEBGPU { forgiven } else { 0 };
+        let levels = phongc_render::neighbourhood_comparison(&frame, &image, &interior, forgiven);
         let worst = (0..levels.per_pixel.len())
             .filter(|&p| levels.max_abs > 0 && levels.per_pixel[p] == levels.max_abs)
             .take(16)

@@ -265,7 +265,7 @@ fn uniforms(
         let records: Vec<_> = scene
             .lights
             .iter()
-            .map(|l| phongc_gpu::lights::light_record(l, scene.lights.len(), eye))
+            .map(|l| phongc_gpu::lights::light_record(l, eye))
             .collect();
         if let Ok(bytes) = phongc_host::uniform_bytes(&records) {
             buffers.push((number as u32, bytes));

@@ -54,8 +54,8 @@ pub use write::write_atomically;
 pub use phongc_check::program;
 pub use phongc_check::vocabulary;
 pub use phongc_check::{
-    Confinement, DEFAULT_MAX_ERROR, Imported, LIBRARY_NAME, LIBRARY_SOURCE, MAX_LIGHTS,
-    MAX_SCENE_LIGHTS, MtlError, MtlErrorKind, Program, import_mtl,
+    Confinement, DEFAULT_LIGHT_BUDGET, DEFAULT_MAX_ERROR, Imported, LIBRARY_NAME, LIBRARY_SOURCE,
+    MAX_LIGHTS, MAX_SCENE_LIGHTS, MtlError, MtlErrorKind, Program, import_mtl,
 };
 pub use phongc_emit::{GlslClipSpace, GlslNames, GlslStage, GlslVersion, Validated};
 pub use phongc_front::{Code, Diagnostic, Severity, SourceMap, Span, limits};

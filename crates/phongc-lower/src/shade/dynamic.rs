@@ -219,6 +219,11 @@ impl Shade<'_> {
             (distance, distance2),
             "light",
         );
+        // Every record is windowed by its range: one without a range holds f32::MAX,
+        // whose window is exactly 1.
+        let range = self.f.component(attenuation, 3);
+        let window = crate::terms::window(&mut self.f, distance2, range, "light");
+        let factor = self.f.mul(factor, window);
         // The cone only for a spot light (cos(cutoff) above every cosine's floor): a
         // point or directional light's factor is 1, and its `pow` is not paid.
         let one = self.f.float(1.0);

@@ -298,14 +298,23 @@ impl Walk<'_> {
                     attenuation,
                     surface,
                     spot,
+                    window,
                 } => {
                     self.member(position, field(LightField::Position));
+                    assert_eq!(
+                        window.is_some(),
+                        self.plan.equation.lights.baked()[i].is_windowed(),
+                        "a window exactly for a windowed light"
+                    );
+                    if let Some(range) = window {
+                        self.member(range, field(LightField::Range));
+                    }
                     self.colors(i, colors, lit);
                     self.member(attenuation, field(LightField::Attenuation));
                     self.argument(surface, ShadeInput::WorldPosition);
                     assert_eq!(
                         spot.is_some(),
-                        self.plan.equation.lights.baked()[i] == LightKind::Spot,
+                        self.plan.equation.lights.baked()[i].is_spot(),
                         "a cone exactly for a spot light"
                     );
                     if let Some(cone) = spot {
@@ -541,7 +550,11 @@ fn expected_slots(material: Option<&Material>) -> [(MaterialField, TextureSlot);
 
 #[test]
 fn every_handle_names_its_item_and_every_declared_item_is_read() {
-    use LightKind::{Directional as D, Point as P, Spot as S};
+    use LightKind::Directional as D;
+    const P: LightKind = LightKind::POINT;
+    const S: LightKind = LightKind::SPOT;
+    const PW: LightKind = LightKind::Point { windowed: true };
+    const SW: LightKind = LightKind::Spot { windowed: true };
     let mut plans = 0;
     for model in [
         Model::Flat,
@@ -558,6 +571,7 @@ fn every_handle_names_its_item_and_every_declared_item_is_read() {
                 Some(vec![S]),
                 Some(vec![D, P, D]),
                 Some(vec![S, D, P]),
+                Some(vec![PW, P, SW, S]),
                 // Dynamic, in both storages.
                 None,
             ] {
