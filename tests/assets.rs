@@ -343,7 +343,7 @@ fn hostile_material_libraries_get_located_messages() {
         ),
         (
             "a binary library",
-            b"newmtl red\n\0\0\0".to_vec(),
+            b"newmtl red\n\0\0\0Kd 1 0 0\n".to_vec(),
             "E0023",
             &["lib.mtl", "line 2", "binary"],
         ),
@@ -1050,4 +1050,100 @@ fn a_real_normal_map_under_map_bump_is_read_as_one() {
     );
     let check = phongc_render::cross_check(&gpu, &from_mtl, 256, 256).expect("renders");
     assert!(check.failures().is_empty(), "{:?}", check.failures());
+}
+
+/// Lee Perry-Smith's head as ZBrush exported it and its MTL names its maps: the OBJ ends in
+/// a NUL byte after its last line (read, with a W0003), the MTL names its normal map with
+/// ZBrush's `map_normal` (read as `norm`, with a W0005), and its one material carries
+/// every map the corpus had lacked: a real specular map (`map_Ks`), a tangent-space normal
+/// map and a height map (`map_bump -bm 0.001`), over an OBJ with no `vn`. Cross-checked in
+/// Phong and Blinn-Phong.
+#[test]
+fn zbrushs_head_reads_with_its_maps_and_cross_checks() {
+    let file = repo_root().join("tests/corpus/mtl/head/head.phong");
+    let compilation = phongc::compile(phongc::load_sources(&[file]).expect("readable"));
+    assert!(
+        !compilation.has_errors(),
+        "{}",
+        compilation.render_diagnostics()
+    );
+    let said: Vec<(phongc::Code, &str)> = compilation
+        .diagnostics
+        .iter()
+        .map(|d| (d.code, d.message.as_str()))
+        .collect();
+    for (code, needle) in [
+        (
+            phongc::Code::IgnoredMeshElements,
+            "ends in NUL bytes after its last line",
+        ),
+        (
+            phongc::Code::MaterialLibraryNotApplied,
+            "`map_normal` is no MTL statement",
+        ),
+    ] {
+        assert!(
+            said.iter().any(|(c, m)| *c == code && m.contains(needle)),
+            "{code:?} {needle}: {said:#?}"
+        );
+    }
+    let program = compilation.program().expect("checked");
+    let head = &scene(&compilation, "head_mtl_phong").objects[0];
+    let material = &head.material;
+    assert!(matches!(material.diffuse, Coefficient::Texture { .. }));
+    match &material.specular {
+        Coefficient::Texture { path, .. } => assert!(path.ends_with("Map-SPEC.jpg")),
+        other => panic!("the specular map: {other:?}"),
+    }
+    assert!(
+        material
+            .normal_map
+            .as_ref()
+            .is_some_and(|m| m.path.ends_with("Infinite-Level_02_Tangent_SmoothUV.jpg")),
+        "{:?}",
+        material.normal_map
+    );
+    assert!(material.bump_map.is_some());
+    let mesh = phongc_mesh::read_obj(&repo_root().join("tests/corpus/mtl/head/head.obj")).unwrap();
+    assert_eq!(mesh.mesh.triangle_count(), 17_684);
+    cross_check_every_scene(program);
+}
+
+/// Blender's `newmtl ` with no name (assimp's `empty_mat` test files): the part that
+/// `usemtl ` (no name) selects gets that material, drawn and cross-checked; its imported
+/// `.phong` material is `unnamed`, and with it in scope the same image.
+#[test]
+fn a_material_with_no_name_is_used_drawn_and_imported() {
+    let compilation = compile_corpus("tests/corpus/mtl/empty_mat/empty_mat.phong");
+    let program = compilation.program().expect("checked");
+    let part = &scene(&compilation, "empty_mat_phong").objects[0];
+    assert_eq!(part.name, "cylinder.unnamed");
+    assert_eq!(part.material.diffuse, Coefficient::Constant([0.8; 3]));
+    cross_check_every_scene(program);
+    let dir = repo_root().join("tests/corpus/mtl/empty_mat");
+    let imported = phongc::import_mtl(&dir.join("empty_mat.mtl")).unwrap();
+    assert!(
+        imported.text.contains("material unnamed {"),
+        "{}",
+        imported.text
+    );
+    let text = std::fs::read_to_string(dir.join("empty_mat.phong")).unwrap();
+    let gpu = gpu();
+    let draw = |extra: &str| {
+        let scene = phongc_tests::scene_in(&dir, format!("{extra}\n{text}"), "empty_mat_phong");
+        phongc_tests::gpu_image(&gpu, &scene, 128)
+    };
+    let original = draw("");
+    assert!(
+        draw(&imported.text) == original,
+        "the imported material draws another image"
+    );
+    let edited = imported.text.replace(
+        "diffuse = rgb(0.8, 0.8, 0.8)",
+        "diffuse = rgb(0.2, 0.8, 0.8)",
+    );
+    assert!(
+        draw(&edited) != original,
+        "the imported material is not the one used"
+    );
 }

@@ -79,6 +79,12 @@ impl MeshFiles {
         match read {
             Ok(mesh) => {
                 for warning in &mesh.warnings {
+                    let help = match warning.kind {
+                        phongc_mesh::ObjWarningKind::NulPadding => {
+                            "nothing is lost: every line before the padding is read"
+                        }
+                        _ => "phongc draws faces (`f`) only",
+                    };
                     eval.diagnostics.push(
                         Diagnostic::new(
                             Code::IgnoredMeshElements,
@@ -86,7 +92,7 @@ impl MeshFiles {
                             span,
                             "in this mesh",
                         )
-                        .with_help("phongc draws faces (`f`) only"),
+                        .with_help(help),
                     );
                 }
                 Some(Mesh::Obj(ObjMesh {

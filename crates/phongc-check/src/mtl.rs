@@ -327,6 +327,10 @@ fn default_material(name: &str) -> Material {
 /// digit or `_` becomes `_`, and a name that does not start with a letter or `_` gets
 /// `m_` before it.
 fn identifier(name: &str) -> String {
+    // Blender's `newmtl` with no name.
+    if name.is_empty() {
+        return "unnamed".to_string();
+    }
     let mut id: String = name
         .chars()
         .map(|c| {
@@ -901,7 +905,10 @@ pub fn import_mtl(path: &Path) -> Result<Imported, MtlError> {
         };
         text.push('\n');
         if name != m.name {
-            text.push_str(&format!("// `{}` in the library\n", m.name));
+            match m.name.as_str() {
+                "" => text.push_str("// the library's material with no name (`newmtl` alone)\n"),
+                name => text.push_str(&format!("// `{name}` in the library\n")),
+            }
         }
         if unlit {
             text.push_str("// illum 0: `material = mtl` draws this part unlit\n");

@@ -130,7 +130,7 @@ impl MapKind {
             "map_ns" => MapKind::Shininess,
             "map_d" => MapKind::Dissolve,
             "bump" | "map_bump" => MapKind::Bump,
-            "norm" | "map_kn" => MapKind::Normal,
+            "norm" | "map_kn" | "map_normal" => MapKind::Normal,
             "disp" | "map_disp" => MapKind::Displacement,
             "decal" => MapKind::Decal,
             "refl" | "map_refl" => MapKind::Reflection,
@@ -255,9 +255,6 @@ pub enum MtlErrorKind {
         /// How many were given.
         found: usize,
     },
-    /// `newmtl` without a name.
-    #[error("`newmtl` needs a material name")]
-    NoName,
     /// A material statement before any `newmtl`.
     #[error("`{0}` before any `newmtl`: it belongs to no material")]
     OutsideMaterial(String),
@@ -297,6 +294,11 @@ pub enum MtlWarningKind {
     ColorForm(String),
     /// A material defined twice: the last definition is used.
     Redefined(String),
+    /// NUL bytes after the last line (as ZBrush writes its files): ignored.
+    NulPadding,
+    /// A map statement no specification names, read as the one it means (ZBrush's
+    /// `map_normal` as `norm`), as written.
+    Alias(String),
 }
 
 impl std::fmt::Display for MtlWarning {
@@ -309,6 +311,12 @@ impl std::fmt::Display for MtlWarning {
             MtlWarningKind::Redefined(name) => {
                 format!("material `{name}` is defined again; the last definition is used")
             }
+            MtlWarningKind::Alias(k) => format!(
+                "`{k}` is no MTL statement (ZBrush writes it); it is read as `norm`, a tangent-space normal map"
+            ),
+            MtlWarningKind::NulPadding => {
+                "the file ends in NUL bytes after its last line (as ZBrush writes it); they are ignored".to_string()
+            }
         };
         write!(f, "line {}: {what} ({} in the file)", self.line, self.count)
     }
@@ -317,7 +325,7 @@ impl std::fmt::Display for MtlWarning {
 /// Reads and parses the MTL file at `path` (at most [`MAX_MTL_BYTES`]).
 pub fn read_mtl(path: &Path) -> Result<MtlFile, MtlError> {
     let mut file = MtlFile::default();
-    crate::text::read_statements(path, MAX_MTL_BYTES, &mut |line, text| {
+    let ending = crate::text::read_statements(path, MAX_MTL_BYTES, &mut |line, text| {
         statement(&mut file, line, &lossy(text))
     })
     .map_err(|f| match f {
@@ -331,17 +339,25 @@ pub fn read_mtl(path: &Path) -> Result<MtlFile, MtlError> {
         },
         ReadFailure::Split(split) => split_error(split),
     })?;
-    Ok(file)
+    Ok(ended(file, ending))
 }
 
 /// Parses MTL text (any bytes; names that are not UTF-8 are read lossily).
 pub fn parse_mtl(bytes: &[u8]) -> Result<MtlFile, MtlError> {
     let mut file = MtlFile::default();
-    crate::text::split_statements(bytes, &mut |line, text| {
+    let ending = crate::text::split_statements(bytes, &mut |line, text| {
         statement(&mut file, line, &lossy(text))
     })
     .map_err(split_error)?;
-    Ok(file)
+    Ok(ended(file, ending))
+}
+
+/// `file` with what its ending says.
+fn ended(mut file: MtlFile, ending: crate::text::Ending) -> MtlFile {
+    if let Some(line) = ending.nul_padding {
+        warn(&mut file, line, MtlWarningKind::NulPadding);
+    }
+    file
 }
 
 fn split_error(failure: SplitFailure<MtlErrorKind>) -> MtlError {
@@ -391,10 +407,9 @@ fn statement(file: &mut MtlFile, line: u32, text: &str) -> Result<(), MtlErrorKi
         return Ok(());
     }
     let lower = keyword.to_ascii_lowercase();
+    // `newmtl` with no name (Blender writes one for a material it has none for) is a
+    // material named "", which `usemtl` with no name selects.
     if lower == "newmtl" {
-        if rest.is_empty() {
-            return Err(MtlErrorKind::NoName);
-        }
         if let Some(at) = file.materials.iter().position(|m| m.name == rest) {
             file.materials.remove(at);
             warn(file, line, MtlWarningKind::Redefined(rest.to_string()));
@@ -419,6 +434,9 @@ fn statement(file: &mut MtlFile, line: u32, text: &str) -> Result<(), MtlErrorKi
         return Err(MtlErrorKind::OutsideMaterial(keyword.to_string()));
     }
     if let Some(kind) = MapKind::of(&lower) {
+        if lower == "map_normal" {
+            warn(file, line, MtlWarningKind::Alias(keyword.to_string()));
+        }
         let map = texture_map(kind, keyword, rest, line)?;
         if let Some(m) = file.materials.last_mut() {
             m.maps.push(map);

@@ -191,8 +191,11 @@ pub enum ObjWarningKind {
     /// A statement OBJ readers do not agree on, named as written.
     Unknown(String),
     /// A face corner names a `vt` or `vn` the file does not have: the corner goes
-    /// without it (a computed normal; UV (0, 0)), as other readers do (SPEC §7).
+    /// without it (a computed normal; UV (0, 0)), as other readers do (docs/language.md,
+    /// "Meshes from files").
     MissingData(Element),
+    /// NUL bytes after the last line (ZBrush pads its OBJ files so): ignored.
+    NulPadding,
 }
 
 impl std::fmt::Display for ObjWarning {
@@ -209,16 +212,20 @@ impl std::fmt::Display for ObjWarning {
                 "a face names a `{}` the file does not have; the corner goes without it",
                 element.keyword()
             ),
+            ObjWarningKind::NulPadding => {
+                "the file ends in NUL bytes after its last line (as ZBrush writes it); they are ignored".to_string()
+            }
         };
         write!(f, "line {}: {what} ({} in the file)", self.line, self.count)
     }
 }
 
 /// Reads and parses the OBJ file at `path`. A binary or endless file (a device, a
-/// pipe) is rejected as soon as its first NUL byte or its size limit is read.
+/// pipe) is rejected as soon as its first NUL byte (but for NUL padding after the last
+/// line) or its size limit is read.
 pub fn read_obj(path: &Path) -> Result<ObjFile, ObjError> {
     let mut parsed = Parsed::new();
-    crate::text::read_statements(path, MAX_FILE_BYTES, &mut |line, text| {
+    let ending = crate::text::read_statements(path, MAX_FILE_BYTES, &mut |line, text| {
         parsed.statement(line, text)
     })
     .map_err(|failure| match failure {
@@ -232,6 +239,7 @@ pub fn read_obj(path: &Path) -> Result<ObjFile, ObjError> {
         },
         ReadFailure::Split(split) => split_error(split),
     })?;
+    parsed.ended(ending);
     parsed.finish()
 }
 
@@ -297,8 +305,10 @@ struct Parsed {
 /// Parses OBJ text (any bytes; see the module documentation for what is accepted).
 pub fn parse_obj(bytes: &[u8]) -> Result<ObjFile, ObjError> {
     let mut parsed = Parsed::new();
-    crate::text::split_statements(bytes, &mut |line, text| parsed.statement(line, text))
-        .map_err(split_error)?;
+    let ending =
+        crate::text::split_statements(bytes, &mut |line, text| parsed.statement(line, text))
+            .map_err(split_error)?;
+    parsed.ended(ending);
     parsed.finish()
 }
 
@@ -456,6 +466,13 @@ impl Parsed {
             k => self.warn(line, ObjWarningKind::Unknown(lossy(k))),
         }
         Ok(())
+    }
+
+    /// What the text's ending says: NUL padding after the last line is a warning.
+    fn ended(&mut self, ending: crate::text::Ending) {
+        if let Some(line) = ending.nul_padding {
+            self.warn(line, ObjWarningKind::NulPadding);
+        }
     }
 
     fn warn(&mut self, line: u32, kind: ObjWarningKind) {

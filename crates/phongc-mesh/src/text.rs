@@ -15,14 +15,23 @@ pub(crate) enum ReadFailure<E> {
     Split(SplitFailure<E>),
 }
 
+/// How the text ended.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub(crate) struct Ending {
+    /// The line from which the text is NUL bytes and nothing else, after its last line's
+    /// end (ZBrush pads its OBJ files so); `None` where it has none.
+    pub nul_padding: Option<u32>,
+}
+
 /// Reads the file at `path` in chunks and calls `emit` with each statement, holding one
-/// chunk and one statement at a time; stops at the first NUL byte, past `max` bytes, or
-/// at the first statement `emit` rejects.
+/// chunk and one statement at a time; stops at the first NUL byte (unless the rest of the
+/// file, after a line's end, is NUL bytes alone), past `max` bytes, or at the first
+/// statement `emit` rejects.
 pub(crate) fn read_statements<E>(
     path: &Path,
     max: u64,
     emit: &mut impl FnMut(u32, &[u8]) -> Result<(), E>,
-) -> Result<(), ReadFailure<E>> {
+) -> Result<Ending, ReadFailure<E>> {
     let io = |e: std::io::Error| ReadFailure::Io(e.to_string());
     let mut file = std::fs::File::open(path).map_err(io)?;
     let mut statements = Statements::default();
@@ -50,7 +59,7 @@ pub(crate) fn read_statements<E>(
 pub(crate) fn split_statements<E>(
     bytes: &[u8],
     emit: &mut impl FnMut(u32, &[u8]) -> Result<(), E>,
-) -> Result<(), SplitFailure<E>> {
+) -> Result<Ending, SplitFailure<E>> {
     let mut statements = Statements::default();
     statements.feed(bytes, emit)?;
     statements.finish(emit)
@@ -88,6 +97,8 @@ pub(crate) struct Statements {
     in_comment: bool,
     /// How many bytes of a byte-order mark have been matched at the start; 3 once past it.
     bom: usize,
+    /// The line where NUL padding began, once it has: every byte after it must be NUL.
+    nul_padding: Option<u32>,
 }
 
 impl Default for Statements {
@@ -98,6 +109,7 @@ impl Default for Statements {
             line: 1,
             in_comment: false,
             bom: 0,
+            nul_padding: None,
         }
     }
 }
@@ -126,9 +138,22 @@ impl Statements {
                 }
             }
         }
+        if let Some(line) = self.nul_padding {
+            return match bytes.iter().all(|&b| b == 0) {
+                true => Ok(()),
+                false => Err(SplitFailure::Binary(line)),
+            };
+        }
         if let Some(at) = bytes.iter().position(|&b| b == 0) {
-            let newlines = bytes[..at].iter().filter(|&&b| b == b'\n').count() as u32;
-            return Err(SplitFailure::Binary(self.line + newlines));
+            // The text before the NUL, then: padding only at a line's start, after at
+            // least one line, with nothing but NUL bytes after it.
+            self.feed(&bytes[..at], emit)?;
+            let at_line_start = self.current.is_empty() && !self.in_comment && self.line > 1;
+            if !at_line_start || !bytes[at..].iter().all(|&b| b == 0) {
+                return Err(SplitFailure::Binary(self.line));
+            }
+            self.nul_padding = Some(self.line);
+            return Ok(());
         }
         while !bytes.is_empty() {
             let end = bytes.iter().position(|&b| b == b'\n');
@@ -181,15 +206,19 @@ impl Statements {
     pub fn finish<E>(
         mut self,
         emit: &mut impl FnMut(u32, &[u8]) -> Result<(), E>,
-    ) -> Result<(), SplitFailure<E>> {
+    ) -> Result<Ending, SplitFailure<E>> {
+        let ending = Ending {
+            nul_padding: self.nul_padding,
+        };
         if self.current.is_empty() && self.first == self.line {
-            return Ok(());
+            return Ok(ending);
         }
         if !self.in_comment && self.current.last() == Some(&b'\r') {
             self.current.pop();
         }
         let first = self.first;
-        emit(first, &self.current).map_err(|e| SplitFailure::Statement(first, e))
+        emit(first, &self.current).map_err(|e| SplitFailure::Statement(first, e))?;
+        Ok(ending)
     }
 }
 
@@ -238,6 +267,53 @@ mod tests {
             let chunks: Vec<&[u8]> = TEXT.chunks(size).collect();
             assert_eq!(statements(&chunks).unwrap(), whole, "chunks of {size}");
         }
+    }
+
+    fn ending(chunks: &[&[u8]]) -> Result<Ending, SplitFailure<()>> {
+        let mut splitter = Statements::default();
+        let mut emit = |_: u32, _: &[u8]| Ok(());
+        for chunk in chunks {
+            splitter.feed(chunk, &mut emit)?;
+        }
+        splitter.finish(&mut emit)
+    }
+
+    /// ZBrush ends its OBJ files with NUL bytes after the last line: read, and said. A NUL
+    /// anywhere else (in a line, before more text, in a file of no line) is a binary file.
+    #[test]
+    fn nul_padding_after_the_last_line_is_read_and_any_other_nul_is_binary() {
+        let padded: &[u8] = b"v 0 0 0\r\nf 1 1 1\r\n\r\n\0";
+        assert_eq!(
+            ending(&[padded]),
+            Ok(Ending {
+                nul_padding: Some(4)
+            })
+        );
+        let chunks: Vec<&[u8]> = b"v 0 0 0\n\0\0\0\0".chunks(3).collect();
+        assert_eq!(
+            ending(&chunks),
+            Ok(Ending {
+                nul_padding: Some(2)
+            })
+        );
+        assert_eq!(ending(&[b"v 0 0 0\n"]), Ok(Ending::default()));
+        for (binary, line) in [
+            (&b"v 0 0 0\n\0f 1 1 1\n"[..], 2),
+            (b"v 0 0 0\nf 1\0", 2),
+            (b"v 0 0 0\n# the end\0", 2),
+            (b"\0\0\0", 1),
+        ] {
+            assert_eq!(
+                ending(&[binary]),
+                Err(SplitFailure::Binary(line)),
+                "{binary:?}"
+            );
+        }
+        // Text after the padding, in a later chunk.
+        assert_eq!(
+            ending(&[b"v 0 0 0\n\0", b"\0v 1 1 1"]),
+            Err(SplitFailure::Binary(2))
+        );
     }
 
     #[test]

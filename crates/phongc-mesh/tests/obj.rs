@@ -131,7 +131,13 @@ fn located_errors_for_broken_numbers_and_indices() {
             1,
             ObjErrorKind::BadSmoothingGroup("maybe".into()),
         ),
-        (b"v 0 0 0\n\0\0\0", 2, ObjErrorKind::Binary),
+        // A NUL before more text is a binary file; NULs after the last line are padding.
+        (b"v 0 0 0\n\0\0\0f 1 1 1\n", 2, ObjErrorKind::Binary),
+        (
+            b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2\0 3\n",
+            4,
+            ObjErrorKind::Binary,
+        ),
     ];
     for (bytes, line, kind) in cases {
         assert_eq!(
@@ -518,4 +524,20 @@ fn a_double_sided_shell_keeps_a_normal_for_each_side() {
     let corner = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\n";
     let parsed = parse_obj(corner.as_bytes()).expect("parses");
     assert_eq!(parsed.mesh.vertex_count(), 4);
+}
+
+/// ZBrush ends an OBJ with NUL bytes after its last line (Lee Perry-Smith's head, in the
+/// corpus, ends `\r\n\r\n\0`): the file is read, with a warning at the padding's line.
+#[test]
+fn nul_padding_after_the_last_line_is_read_with_a_warning() {
+    let file = parse_obj(b"v 0 0 0\r\nv 1 0 0\r\nv 0 1 0\r\nf 1 2 3\r\n\r\n\0\0").expect("read");
+    assert_eq!(file.mesh.indices.len(), 3);
+    let padding: Vec<_> = file
+        .warnings
+        .iter()
+        .filter(|w| w.kind == phongc_mesh::ObjWarningKind::NulPadding)
+        .collect();
+    assert_eq!(padding.len(), 1, "{:?}", file.warnings);
+    assert_eq!(padding[0].line, 6);
+    assert!(padding[0].to_string().contains("ZBrush"), "{}", padding[0]);
 }

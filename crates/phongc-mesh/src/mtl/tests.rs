@@ -117,7 +117,6 @@ fn what_is_malformed_is_an_error_at_its_line() {
                 found: 2,
             },
         ),
-        ("newmtl\n", 1, MtlErrorKind::NoName),
         ("Kd 1 1 1\n", 1, MtlErrorKind::OutsideMaterial("Kd".into())),
         (
             "newmtl m\nmap_Kd -clamp on\n",
@@ -198,4 +197,35 @@ fn a_huge_or_endless_file_is_refused_while_it_is_read() {
     );
     let missing = read_mtl(&dir.path().join("none.mtl")).unwrap_err();
     assert!(matches!(missing.kind, MtlErrorKind::Read(_)), "{missing}");
+}
+
+/// Blender writes `newmtl ` with no name for a material it has none for (assimp keeps such
+/// a file, `empty_mat.mtl`, in the corpus): a material named "", not an error.
+#[test]
+fn newmtl_with_no_name_is_a_material_named_nothing() {
+    let file = parse_mtl(b"newmtl \nKd 0.8 0.8 0.8\nnewmtl red\nKd 1 0 0\n").expect("read");
+    assert_eq!(file.materials.len(), 2);
+    assert_eq!(file.material("").map(|m| m.line), Some(1));
+    assert!(file.warnings.is_empty(), "{:?}", file.warnings);
+}
+
+/// ZBrush's `map_normal` is read as `norm`, with a warning that says so; NUL padding after
+/// the last line is read, with a warning.
+#[test]
+fn zbrush_map_normal_and_nul_padding_are_read_with_warnings() {
+    let file = parse_mtl(b"newmtl m\nmap_normal n.jpg\n\0\0").expect("read");
+    let maps = &file.materials[0].maps;
+    assert_eq!(maps.len(), 1);
+    assert_eq!(maps[0].kind, MapKind::Normal);
+    assert_eq!(maps[0].statement, "map_normal");
+    let said: Vec<String> = file.warnings.iter().map(ToString::to_string).collect();
+    assert_eq!(said.len(), 2, "{said:?}");
+    assert!(
+        said[0].contains("line 2") && said[0].contains("read as `norm`"),
+        "{said:?}"
+    );
+    assert!(
+        said[1].contains("line 3") && said[1].contains("NUL"),
+        "{said:?}"
+    );
 }
