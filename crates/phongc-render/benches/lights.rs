@@ -23,7 +23,8 @@
 //!    floor. The table goes to standard output, and a CSV and an SVG plot of run time
 //!    against error to `target/bench-lights/` (`PHONGC_BENCH_OUT` overrides).
 //!
-//! Run: `cargo bench -p phongc-render --bench lights` (`-- quick` for 3 frames each).
+//! Run: `cargo bench -p phongc-render --bench lights` (`-- quick` for 3 frames each,
+//! `-- budgets` for the second part alone).
 
 use phongc_gpu::{Gpu, Rgba8, SceneLights, SceneRenderer};
 use phongc_host::ClusterGrid;
@@ -158,8 +159,8 @@ fn budgets(gpu: &Gpu, frames: usize) {
         "\nthe bars' scene: 1,024 lights without a range, (1, 0, 226), {SIZE}x{SIZE}; 8 baked lights: {baked_ms:.2} ms"
     );
     println!(
-        "{:>7} {:>9} {:>7} {:>10} {:>12} {:>15}",
-        "budget", "frame", "ratio", "mean list", "max levels", "float darkest"
+        "{:>7} {:>9} {:>7} {:>10} {:>12} {:>15} {:>11}",
+        "budget", "frame", "ratio", "mean list", "max levels", "float darkest", "host"
     );
     let mut rows = Vec::new();
     for ((&budget, renderer), &ms) in budgets.iter().zip(&renderers).zip(&medians[1..]) {
@@ -177,14 +178,25 @@ fn budgets(gpu: &Gpu, frames: usize) {
             .flat_map(|p| (0..3).map(move |c| (p, c)))
             .map(|(p, c)| (frame.color[p][c] - f64::from(floats[4 * p + c])) * 255.0)
             .fold(0.0, f64::max);
+        let host = median(
+            (0..frames)
+                .map(|_| {
+                    let s = Instant::now();
+                    std::hint::black_box(SceneLights::new(&scene, SIZE, SIZE, glam::DVec3::ZERO));
+                    s.elapsed().as_secs_f64() * 1e3
+                })
+                .collect(),
+        );
         let lights = SceneLights::new(&scene, SIZE, SIZE, glam::DVec3::ZERO);
         let clusters = lights.grid.len();
-        let mean_list = (0..clusters)
+        // Over the clusters that have a list (those the floor reaches): what a pixel visits.
+        let lengths: Vec<f64> = (0..clusters)
             .map(|c| f64::from(lights.lists[c + 1] - lights.lists[c]))
-            .sum::<f64>()
-            / clusters as f64;
+            .filter(|&n| n > 0.0)
+            .collect();
+        let mean_list = lengths.iter().sum::<f64>() / lengths.len().max(1) as f64;
         println!(
-            "{budget:>7} {ms:>7.2}ms {:>6.2}x {mean_list:>10.1} {:>12} {darkest:>15.3}",
+            "{budget:>7} {ms:>7.2}ms {:>6.2}x {mean_list:>10.1} {:>12} {darkest:>15.3} {host:>9.2}ms",
             ms / baked_ms,
             levels.max_abs
         );
@@ -221,18 +233,21 @@ fn budgets(gpu: &Gpu, frames: usize) {
     println!("wrote {}/budget.csv and budget.svg", out.display());
 }
 
-/// Run time against error: each budget's frame time over its float target's largest
-/// darkening, with the baked 8 lights' frame and the 3× goal as lines.
+/// Run time against error: each budget's frame time (log scale) over its float target's
+/// largest darkening, with the baked 8 lights' frame and the 3× goal as lines.
 fn budget_plot(rows: &[BudgetRow], baked_ms: f64) -> String {
     let (w, h, margin) = (640.0, 400.0, 60.0);
     let x_max = rows.iter().map(|r| r.darkest).fold(1.0, f64::max) * 1.1;
-    let y_max = rows
+    let times = rows
         .iter()
         .map(|r| r.frame_ms)
-        .fold(3.0 * baked_ms, f64::max)
-        * 1.1;
+        .chain([baked_ms, 3.0 * baked_ms]);
+    let (lo, hi) = times.fold((f64::INFINITY, 0.0f64), |(lo, hi), t| {
+        (lo.min(t), hi.max(t))
+    });
+    let (y_lo, y_hi) = ((lo / 1.5).log10(), (hi * 1.5).log10());
     let x = |v: f64| margin + (w - 2.0 * margin) * v / x_max;
-    let y = |v: f64| h - margin - (h - 2.0 * margin) * v / y_max;
+    let y = |v: f64| h - margin - (h - 2.0 * margin) * (v.log10() - y_lo) / (y_hi - y_lo);
     let mut svg = format!(
         "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
     );
@@ -249,19 +264,23 @@ fn budget_plot(rows: &[BudgetRow], baked_ms: f64) -> String {
         h - 20.0
     );
     svg += &format!(
-        "<text x=\"18\" y=\"{}\" transform=\"rotate(-90 18 {})\" text-anchor=\"middle\">frame time (ms, lavapipe, {SIZE}²)</text>\n",
+        "<text x=\"18\" y=\"{}\" transform=\"rotate(-90 18 {})\" text-anchor=\"middle\">frame time (ms, log scale; lavapipe, {SIZE}²)</text>\n",
         h / 2.0,
         h / 2.0
+    );
+    svg += &format!(
+        "<text x=\"{}\" y=\"30\" text-anchor=\"middle\" font-size=\"14\">1,024 OpenGL lights (no range) at budgets 0 to 8 levels</text>\n",
+        w / 2.0
     );
     for (value, label, colour) in [
         (baked_ms, "8 baked lights", "#2ca02c"),
         (3.0 * baked_ms, "goal: 3x 8 baked", "#d62728"),
     ] {
         svg += &format!(
-            "<line x1=\"{}\" y1=\"{yv}\" x2=\"{}\" y2=\"{yv}\" stroke=\"{colour}\" stroke-dasharray=\"6 4\"/><text x=\"{}\" y=\"{}\" fill=\"{colour}\">{label} ({value:.1} ms)</text>\n",
+            "<line x1=\"{}\" y1=\"{yv:.1}\" x2=\"{}\" y2=\"{yv:.1}\" stroke=\"{colour}\" stroke-dasharray=\"6 4\"/><text x=\"{}\" y=\"{:.1}\" fill=\"{colour}\" text-anchor=\"end\">{label} ({value:.1} ms)</text>\n",
             margin,
             w - margin,
-            margin + 6.0,
+            w - margin,
             y(value) - 4.0,
             yv = y(value)
         );
@@ -269,16 +288,23 @@ fn budget_plot(rows: &[BudgetRow], baked_ms: f64) -> String {
     for k in 0..=4 {
         let v = x_max * f64::from(k) / 4.0;
         svg += &format!(
-            "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{v:.2}</text>\n",
+            "<text x=\"{:.1}\" y=\"{}\" text-anchor=\"middle\">{v:.2}</text>\n",
             x(v),
             h - margin + 16.0
         );
-        let t = y_max * f64::from(k) / 4.0;
-        svg += &format!(
-            "<text x=\"{}\" y=\"{}\" text-anchor=\"end\">{t:.0}</text>\n",
-            margin - 6.0,
-            y(t) + 4.0
-        );
+    }
+    let mut decade = 10f64.powf(y_lo.floor());
+    while decade.log10() <= y_hi {
+        for t in [decade, 2.0 * decade, 5.0 * decade] {
+            if (y_lo..=y_hi).contains(&t.log10()) {
+                svg += &format!(
+                    "<text x=\"{}\" y=\"{:.1}\" text-anchor=\"end\">{t}</text>\n",
+                    margin - 6.0,
+                    y(t) + 4.0
+                );
+            }
+        }
+        decade *= 10.0;
     }
     let points: Vec<String> = rows
         .iter()
@@ -290,12 +316,13 @@ fn budget_plot(rows: &[BudgetRow], baked_ms: f64) -> String {
     );
     for r in rows {
         svg += &format!(
-            "<circle cx=\"{:.1}\" cy=\"{:.1}\" r=\"4\" fill=\"#1f77b4\"/><text x=\"{:.1}\" y=\"{:.1}\">budget {}</text>\n",
+            "<circle cx=\"{:.1}\" cy=\"{:.1}\" r=\"4\" fill=\"#1f77b4\"/><text x=\"{:.1}\" y=\"{:.1}\">budget {} ({:.1} ms)</text>\n",
             x(r.darkest),
             y(r.frame_ms),
             x(r.darkest) + 6.0,
             y(r.frame_ms) - 6.0,
-            r.budget
+            r.budget,
+            r.frame_ms
         );
     }
     svg + "</svg>\n"
@@ -303,6 +330,7 @@ fn budget_plot(rows: &[BudgetRow], baked_ms: f64) -> String {
 
 fn main() {
     let quick = std::env::args().any(|a| a == "quick");
+    let budgets_only = std::env::args().any(|a| a == "budgets");
     let frames = if quick { 3 } else { 9 };
     let gpu = Gpu::new().expect("a Vulkan adapter (lavapipe: apt-get install mesa-vulkan-drivers)");
     let compiled_uber = phongc::compile_uber().expect("the uber-shader compiles");
@@ -315,7 +343,12 @@ fn main() {
         "lights", "baked", "uber", "dynamic-all", "uniform-all", "clustered", "host", "per-cluster"
     );
     let mut baked_eight = None;
-    for n in [1usize, 8, 64, 256, 1024, 4096] {
+    let counts: &[usize] = if budgets_only {
+        &[]
+    } else {
+        &[1, 8, 64, 256, 1024, 4096]
+    };
+    for &n in counts {
         let dynamic = scene(n, "dynamic");
         let mut all = phongc_render::scene_renderer::<Rgba8>(&gpu, &dynamic, SIZE, SIZE).unwrap();
         all.set_lights_on(
