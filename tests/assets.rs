@@ -544,7 +544,7 @@ fn emissive_and_specular_maps_are_bound_once_per_file() {
             .interface()
             .bindings
             .iter()
-            .filter(|b| matches!(b.kind, phongc::plan::BindingKind::Texture(_)))
+            .filter(|b| matches!(b.kind, phongc::plan::BindingKind::Texture(..)))
             .map(|b| (b.binding, b.name))
             .collect()
     };

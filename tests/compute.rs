@@ -62,6 +62,7 @@ fn phong_config(
         ambient: r3([0.2, 0.2, 0.2]),
         background: [0.0; 3],
         viewer,
+        output: phongc::program::Output::Linear,
         camera: Camera {
             eye,
             target,

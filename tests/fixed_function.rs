@@ -226,15 +226,21 @@ fn modulating_texture(object: &Object) -> Option<std::sync::Arc<std::path::Path>
     Some(path)
 }
 
-/// Binds `path`'s image as GL's texture, modulating: uploaded as `GL_SRGB8_ALPHA8`
-/// (decoded before filtering), trilinear, repeat. First level 0 alone, so that Mesa
-/// builds the chain itself and that chain is compared with phongc's texel by texel; then
-/// phongc's chain, so that the image witnesses the level of detail and the filter (the
-/// texels differ where rounding does).
+/// Binds `path`'s image as GL's texture, modulating, as `output` reads a colour map:
+/// `GL_SRGB8_ALPHA8` (decoded before filtering) for `srgb`, `GL_RGBA8` (as stored) for
+/// `linear`; trilinear, repeat. First level 0 alone, so that Mesa builds the chain itself
+/// and that chain is compared with phongc's texel by texel; then phongc's chain, so that
+/// the image witnesses the level of detail and the filter (the texels differ where
+/// rounding does).
 ///
 /// # Safety
 /// A GL context is current on this thread.
-unsafe fn bind_modulating_texture(f: &FixedFunction, g: &glow::Context, path: &std::path::Path) {
+unsafe fn bind_modulating_texture(
+    f: &FixedFunction,
+    g: &glow::Context,
+    path: &std::path::Path,
+    output: phongc::program::Output,
+) {
     const GL_TEXTURE_ENV: u32 = 0x2300;
     const GL_TEXTURE_ENV_MODE: u32 = 0x2200;
     const GL_MODULATE: i32 = 0x2100;
@@ -252,12 +258,16 @@ unsafe fn bind_modulating_texture(f: &FixedFunction, g: &glow::Context, path: &s
             g.tex_parameter_i32(glow::TEXTURE_2D, parameter, value as i32);
         }
         // Rows from the top: the image's top row is at t = 0, where phongc's v = 0 is.
-        upload_level(g, 0, &texture);
+        let (format, encoding) = match output {
+            phongc::program::Output::Srgb => (GL_SRGB8_ALPHA8, phongc_scene::Encoding::Srgb),
+            phongc::program::Output::Linear => (glow::RGBA8 as i32, phongc_scene::Encoding::Linear),
+        };
+        upload_level(g, format, 0, &texture);
         g.generate_mipmap(glow::TEXTURE_2D);
-        assert_same_chain(&read_back_levels(g, &texture));
-        let ours = phongc_scene::mip_chain(&texture, phongc_scene::Encoding::Srgb);
+        assert_same_chain(&read_back_levels(g, &texture), encoding);
+        let ours = phongc_scene::mip_chain(&texture, encoding);
         for (level, image) in (0..).zip(&ours) {
-            upload_level(g, level, image);
+            upload_level(g, format, level, image);
         }
         g.enable(glow::TEXTURE_2D);
         (f.tex_env)(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
@@ -284,7 +294,7 @@ fn draw(scene: &Scene) -> Vec<u8> {
     let gl = context(Profile::Compatibility);
     let f = FixedFunction::load(&gl);
     let g = &gl.gl;
-    gl.framebuffer(SIZE, scene.background);
+    gl.framebuffer(SIZE, scene);
     let (view, projection) = gl_context::view_and_projection(scene);
     f.matrix(GL_PROJECTION, projection);
     f.matrix(GL_MODELVIEW, view);
@@ -348,7 +358,7 @@ fn draw(scene: &Scene) -> Vec<u8> {
             (f.normal_pointer)(glow::FLOAT, 0, mesh.normals.as_ptr().cast());
             match modulating_texture(object) {
                 Some(path) => {
-                    bind_modulating_texture(&f, g, &path);
+                    bind_modulating_texture(&f, g, &path, scene.output);
                     (f.enable_client_state)(GL_TEXTURE_COORD_ARRAY);
                     (f.tex_coord_pointer)(2, glow::FLOAT, 0, mesh.uvs.as_ptr().cast());
                 }
@@ -562,19 +572,26 @@ fn dynamic_lights_give_opengl_fixed_function_image() {
     }
 }
 
-/// Uploads `texture` as level `level` of the bound `GL_SRGB8_ALPHA8` texture.
+/// `GL_SRGB8_ALPHA8`: an sRGB-encoded texture, decoded to linear light before filtering.
+const GL_SRGB8_ALPHA8: i32 = 0x8C43;
+
+/// Uploads `texture` as level `level` of the bound texture, of internal `format`.
 ///
 /// # Safety
 /// A current context with a 2D texture bound.
-unsafe fn upload_level(g: &glow::Context, level: i32, texture: &phongc_scene::Texture) {
-    const GL_SRGB8_ALPHA8: i32 = 0x8C43;
+unsafe fn upload_level(
+    g: &glow::Context,
+    format: i32,
+    level: i32,
+    texture: &phongc_scene::Texture,
+) {
     let texels: Vec<u8> = texture.texels.iter().flatten().copied().collect();
     // SAFETY: as the caller promises.
     unsafe {
         g.tex_image_2d(
             glow::TEXTURE_2D,
             level,
-            GL_SRGB8_ALPHA8,
+            format,
             texture.width as i32,
             texture.height as i32,
             0,
@@ -625,11 +642,11 @@ unsafe fn read_back_levels(
 /// of Mesa's levels against the one phongc makes from Mesa's level above it, so that
 /// rounding does not compound down the chain. Each rounds a mean of four decoded texels
 /// to 8 bits (Mesa through its own sRGB tables): at most 1 apart.
-fn assert_same_chain(mesa: &[phongc_scene::Texture]) {
+fn assert_same_chain(mesa: &[phongc_scene::Texture], encoding: phongc_scene::Encoding) {
     let expected = phongc_scene::mip_level_count(mesa[0].width, mesa[0].height);
     assert_eq!(mesa.len() as u32, expected, "levels");
     for level in 1..mesa.len() {
-        let ours = &phongc_scene::mip_chain(&mesa[level - 1], phongc_scene::Encoding::Srgb)[1];
+        let ours = &phongc_scene::mip_chain(&mesa[level - 1], encoding)[1];
         let m = &mesa[level];
         assert_eq!(
             (m.width, m.height),
@@ -659,13 +676,23 @@ fn assert_same_chain(mesa: &[phongc_scene::Texture]) {
 /// the mip chain `glGenerateMipmap` builds, compared texel by texel with phongc's.
 #[test]
 fn opengl_modulated_texturing_gives_the_reference_image() {
+    for output in ["linear", "srgb"] {
+        modulated_texturing(output);
+    }
+}
+
+/// [`opengl_modulated_texturing_gives_the_reference_image`] under scene `output`:
+/// `linear` with `GL_RGBA8` and a plain framebuffer, `srgb` with `GL_SRGB8_ALPHA8` and
+/// `GL_FRAMEBUFFER_SRGB`.
+fn modulated_texturing(output: &str) {
     let dir = phongc_tests::repo_root().join("tests/corpus/mtl");
     let scene = phongc_tests::scene_in(
         &dir,
-        "material label : white_plastic { diffuse = rgb(0.9, 0.85, 0.8) * texture(\"fuze uv.jpg\") }\n\
-         scene s { camera { eye = (0, 0.3, 3); target = (0, 0, 0); fov = 40 }\n\
-         object fuze { mesh = \"fuze.obj\"; material = label; model = unlit; scale = 8; rotate = (-90, 0, 0); translate = (0, -0.893, 0) } }"
-            .into(),
+        format!(
+            "material label : white_plastic {{ diffuse = rgb(0.9, 0.85, 0.8) * texture(\"fuze uv.jpg\") }}\n\
+             scene s {{ output = {output}; camera {{ eye = (0, 0.3, 3); target = (0, 0, 0); fov = 40 }}\n\
+             object fuze {{ mesh = \"fuze.obj\"; material = label; model = unlit; scale = 8; rotate = (-90, 0, 0); translate = (0, -0.893, 0) }} }}"
+        ),
         "s",
     );
     let object = &scene.objects[0];
@@ -677,14 +704,14 @@ fn opengl_modulated_texturing_gives_the_reference_image() {
     let color: extern "system" fn(f32, f32, f32, f32) =
         entry!(gl, "glColor4f", extern "system" fn(f32, f32, f32, f32));
     let g = &gl.gl;
-    gl.framebuffer(SIZE, scene.background);
+    gl.framebuffer(SIZE, &scene);
     let (view, projection) = gl_context::view_and_projection(&scene);
     f.matrix(GL_PROJECTION, projection);
     f.matrix(GL_MODELVIEW, view * phongc_scene::object_matrix(object));
     let mesh = phongc_scene::build_mesh(&object.mesh);
     // SAFETY: GL calls on the current context; the arrays outlive the draw.
     unsafe {
-        bind_modulating_texture(&f, g, path);
+        bind_modulating_texture(&f, g, path, scene.output);
         let [r, gr, b] = scale.map(|c| c as f32);
         color(r, gr, b, 1.0);
         (f.enable_client_state)(GL_VERTEX_ARRAY);
@@ -695,12 +722,26 @@ fn opengl_modulated_texturing_gives_the_reference_image() {
         assert_eq!(g.get_error(), glow::NO_ERROR);
     }
     let image = gl.read_top_down(SIZE);
-    gl_context::assert_same_image(
-        "GL_MODULATE texturing of the fuze's JPEG label",
+    gl_context::assert_within(
+        &format!("GL_MODULATE texturing of the fuze's JPEG label, output = {output}"),
         &image,
         &scene,
         SIZE,
+        &texturing_bound(scene.output),
     );
+}
+
+/// What GL's texturing is held to under `output`. An sRGB texture is decoded to floats
+/// before it is filtered: the same image, within a level. A `GL_RGBA8` texture (`linear`)
+/// is filtered by llvmpipe in 8-bit arithmetic, each bilinear sample and the blend of two
+/// levels rounded to a level, so a texel may be up to one level from the exact filter's
+/// before GL rounds the colour: one level more than the same image, on the few pixels
+/// where the roundings add up (the cross-check's bound: 2 levels, 99.9% within one).
+fn texturing_bound(output: phongc::program::Output) -> phongc_render::Bound {
+    match output {
+        phongc::program::Output::Srgb => phongc_render::Bound::SAME_IMAGE,
+        phongc::program::Output::Linear => phongc_render::Bound::CROSS_CHECK,
+    }
 }
 
 /// OpenGL's lit texturing: the fuze's JPEG label modulating the colour GL lights per
@@ -712,19 +753,24 @@ fn opengl_modulated_texturing_gives_the_reference_image() {
 #[test]
 fn opengl_lit_modulated_texturing_gives_the_reference_image() {
     let dir = phongc_tests::repo_root().join("tests/corpus/mtl");
-    for (what, specular, separate) in [
+    let cases = [
         ("separate specular", "rgb(0.6, 0.6, 0.6)", true),
         (
             "single colour",
             "rgb(0.6, 0.6, 0.6) * texture(\"fuze uv.jpg\")",
             false,
         ),
-    ] {
+    ];
+    for ((what, specular, separate), output) in cases
+        .into_iter()
+        .flat_map(|case| ["linear", "srgb"].map(|output| (case, output)))
+    {
+        let what = format!("{what}, output = {output}");
         let scene = phongc_tests::scene_in(
             &dir,
             format!(
                 "material label {{ ambient = rgb(0.25, 0.25, 0.25) * texture(\"fuze uv.jpg\"); diffuse = rgb(0.9, 0.85, 0.8) * texture(\"fuze uv.jpg\"); specular = {specular}; shininess = 30 }}\n\
-                 scene s {{ ambient = rgb(0.2, 0.2, 0.2); camera {{ eye = (0, 0.3, 3); target = (0, 0, 0); fov = 40 }}\n\
+                 scene s {{ output = {output}; ambient = rgb(0.2, 0.2, 0.2); camera {{ eye = (0, 0.3, 3); target = (0, 0, 0); fov = 40 }}\n\
                  light sun {{ direction = (-1, -0.6, -1); color = rgb(0.8, 0.8, 0.8) }}\n\
                  light lamp {{ position = (1.5, 1, 2.5); color = rgb(0.7, 0.65, 0.6); attenuation = (1, 0.05, 0) }}\n\
                  object fuze {{ mesh = \"fuze.obj\"; material = label; model = gouraud; specular = halfway; separate_specular = {separate}; scale = 8; rotate = (-90, 0, 0); translate = (0, -0.893, 0) }} }}"
@@ -732,11 +778,12 @@ fn opengl_lit_modulated_texturing_gives_the_reference_image() {
             "s",
         );
         let image = draw(&scene);
-        gl_context::assert_same_image(
+        gl_context::assert_within(
             &format!("GL's lit GL_MODULATE of the fuze's label, {what}"),
             &image,
             &scene,
             SIZE,
+            &texturing_bound(scene.output),
         );
         // And phongc's own shaders draw what the reference does.
         let gpu = phongc_tests::gpu();

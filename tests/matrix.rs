@@ -294,7 +294,7 @@ fn msl_declares_both_entry_points_and_every_resource() {
                 phongc::plan::BindingKind::Uniform(_)
                 | phongc::plan::BindingKind::LightRecords(_)
                 | phongc::plan::BindingKind::LightLists => "[[buffer(",
-                phongc::plan::BindingKind::Texture(_) => "[[texture(",
+                phongc::plan::BindingKind::Texture(..) => "[[texture(",
                 phongc::plan::BindingKind::Sampler(_) => "[[sampler(",
             };
             assert!(

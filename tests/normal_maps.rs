@@ -206,17 +206,20 @@ fn the_tangent_input_and_the_map_exist_only_where_a_normal_map_is_drawn() {
     ] {
         assert!(wgsl.contains(needed), "`{needed}` missing from:\n{wgsl}");
     }
-    // Bound at its own binding, its texels linear (the manifest's `rgba8unorm`).
+    // Bound at its own binding, its texels linear (the manifest's `rgba16float`) under
+    // either output.
+    let normal = phongc::plan::TextureSlot::Normal;
     let map = i
         .bindings
         .iter()
-        .find(|b| b.kind == phongc::plan::BindingKind::Texture(phongc::plan::TextureSlot::Normal))
+        .find(|b| {
+            b.kind == phongc::plan::BindingKind::Texture(normal, phongc::plan::Encoding::Linear)
+        })
         .expect("a normal map binding");
     assert_eq!(map.binding, phongc::plan::NORMAL_TEXTURE_BINDING);
-    assert_eq!(
-        phongc::plan::TextureSlot::Normal.encoding(),
-        phongc::plan::Encoding::Linear
-    );
+    for output in [phongc::plan::Output::Linear, phongc::plan::Output::Srgb] {
+        assert_eq!(normal.encoding(output), phongc::plan::Encoding::Linear);
+    }
     // A height map takes the same frame and binding as a normal map.
     let bumped = phongc::compile(vec![phongc::Source {
         name: "b.phong".into(),

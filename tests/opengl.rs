@@ -93,7 +93,7 @@ fn draw_as(file: &str, scene_name: &str, host: Host) -> (Vec<u8>, Scene) {
 
     let gl = context(Profile::Core33);
     let g = &gl.gl;
-    gl.framebuffer(SIZE, scene.background);
+    gl.framebuffer(SIZE, &scene);
     // SAFETY: GL calls on the current context, with buffers that outlive the draws.
     unsafe {
         if host == Host::FirstVertex {

@@ -144,6 +144,7 @@ fn scenes(case: &Case, rng: &mut XorShift) -> (Scene, Scene) {
             ambient: r3([0.2, 0.2, 0.2]),
             background: [0.0; 3],
             viewer: case.viewer,
+            output: phongc::program::Output::Linear,
             camera: Camera {
                 eye: at(centre + eye_offset).to_array(),
                 target: at(centre).to_array(),

@@ -16,7 +16,7 @@ fn uber_shader_renders_every_shipped_scene_within_one_level() {
     let gpu = gpu();
     let uber = phongc::compile_uber().expect("the uber-shader validates");
     let files = phongc::phong_files(&[repo_root().join("shaders")]).unwrap();
-    let mut scenes = 0;
+    let (mut scenes, mut refused) = (0, 0);
     for file in files {
         let compilation =
             phongc::compile(phongc::load_sources(std::slice::from_ref(&file)).unwrap());
@@ -25,10 +25,24 @@ fn uber_shader_renders_every_shipped_scene_within_one_level() {
             let specialised = phongc_render::render_gpu::<Rgba8>(&gpu, scene, size, size)
                 .unwrap()
                 .image;
-            let uber_image = phongc_render::uber_renderer::<Rgba8>(&gpu, scene, &uber, size, size)
-                .unwrap()
-                .draw()
-                .unwrap();
+            // Its colour maps are bound read as stored: an `output = srgb` scene with maps is
+            // refused, not drawn otherwise.
+            let srgb_maps = scene.output == phongc::program::Output::Srgb
+                && scene.objects.iter().any(|o| o.is_textured());
+            let uber_image =
+                match phongc_render::uber_renderer::<Rgba8>(&gpu, scene, &uber, size, size) {
+                    Ok(renderer) => renderer.draw().unwrap(),
+                    Err(phongc_render::RenderError::UberUnsupported(_)) if srgb_maps => {
+                        refused += 1;
+                        continue;
+                    }
+                    Err(e) => panic!("{}: {e}", scene.name),
+                };
+            assert!(
+                !srgb_maps,
+                "{}: an sRGB scene's maps drawn as stored",
+                scene.name
+            );
             // Same positions and matrices on one device: every pixel is compared, but for
             // those whose texture level of detail Vulkan leaves to the device (the uber-
             // shader passes its derivatives explicitly, the specialised ones take them
@@ -60,4 +74,5 @@ fn uber_shader_renders_every_shipped_scene_within_one_level() {
         }
     }
     assert!(scenes >= 9, "only {scenes} scenes found");
+    assert_eq!(refused, 1, "the shipped sRGB textured scene is refused");
 }

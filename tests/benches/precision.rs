@@ -27,6 +27,7 @@ fn scene(centre: DVec3, shininess: f64) -> Scene {
         ambient: [0.2; 3],
         background: [0.0; 3],
         viewer: Viewer::Local,
+        output: phongc::program::Output::Linear,
         camera: Camera {
             eye: (centre + DVec3::new(0.0, 0.0, 3.0)).to_array(),
             target: centre.to_array(),

@@ -106,16 +106,31 @@ impl Gl {
         f(GL_FIRST_VERTEX_CONVENTION);
     }
 
-    /// A colour and depth framebuffer of `size`², bound and cleared to `background`.
-    pub fn framebuffer(&self, size: i32, background: [f64; 3]) {
+    /// A colour and depth framebuffer of `size`² for `scene` (its output: RGBA8, or sRGB
+    /// with GL_FRAMEBUFFER_SRGB), bound and cleared to its background.
+    pub fn framebuffer(&self, size: i32, scene: &phongc::program::Scene) {
         use glow::HasContext;
         let g = &self.gl;
+        // `output = srgb`: an sRGB colour buffer, and GL_FRAMEBUFFER_SRGB so that GL
+        // encodes what is written (and the clear colour) and blends in linear light.
+        let srgb = scene.output == phongc::program::Output::Srgb;
+        let color = if srgb {
+            glow::SRGB8_ALPHA8
+        } else {
+            glow::RGBA8
+        };
+        let background = scene.background;
         // SAFETY: plain GL calls on the current context.
         unsafe {
             let framebuffer = g.create_framebuffer().unwrap();
             g.bind_framebuffer(glow::FRAMEBUFFER, Some(framebuffer));
+            if srgb {
+                g.enable(glow::FRAMEBUFFER_SRGB);
+            } else {
+                g.disable(glow::FRAMEBUFFER_SRGB);
+            }
             for (attachment, format) in [
-                (glow::COLOR_ATTACHMENT0, glow::RGBA8),
+                (glow::COLOR_ATTACHMENT0, color),
                 (glow::DEPTH_ATTACHMENT, glow::DEPTH_COMPONENT24),
             ] {
                 let renderbuffer = g.create_renderbuffer().unwrap();

@@ -356,7 +356,7 @@ fn bind_group(out: &mut String, shader: &CompiledShader) {
                 "wgpu::BindingType::Buffer {{ ty: wgpu::BufferBindingType::Uniform, has_dynamic_offset: false, min_binding_size: wgpu::BufferSize::new({}) }}",
                 layout.size
             ),
-            BindingKind::Texture(_) => "wgpu::BindingType::Texture { sample_type: wgpu::TextureSampleType::Float { filterable: true }, view_dimension: wgpu::TextureViewDimension::D2, multisampled: false }".to_string(),
+            BindingKind::Texture(..) => "wgpu::BindingType::Texture { sample_type: wgpu::TextureSampleType::Float { filterable: true }, view_dimension: wgpu::TextureViewDimension::D2, multisampled: false }".to_string(),
             BindingKind::Sampler(_) => {
                 "wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering)".to_string()
             }
@@ -405,10 +405,10 @@ fn bind_group(out: &mut String, shader: &CompiledShader) {
                 format!("A buffer holding [`{}`].", layout.type_name),
                 "wgpu::BufferBinding<'a>",
             ),
-            BindingKind::Texture(slot) => (
-                match slot.encoding() {
+            BindingKind::Texture(_, encoding) => (
+                match encoding {
                     phongc::plan::Encoding::Srgb => "An sRGB-encoded RGBA8 2D texture (`Rgba8UnormSrgb`: the sampler decodes it to linear) with its full mip chain (`phongc_host::texture::mip_chain`, `Encoding::Srgb`).",
-                    phongc::plan::Encoding::Linear => "A linear 2D texture, a data map (normal or shininess), as `Rgba16Float` (`phongc_host::texture::half_float_texels` of each level of `phongc_host::texture::mip_chain`, `Encoding::Linear`).",
+                    phongc::plan::Encoding::Linear => "A 2D texture read as stored, a data map or a colour map under `output = linear`, as `Rgba16Float` (`phongc_host::texture::half_float_texels` of each level of `phongc_host::texture::mip_chain`, `Encoding::Linear`).",
                 }
                 .to_string(),
                 "&'a wgpu::TextureView",
@@ -454,7 +454,7 @@ fn bind_group(out: &mut String, shader: &CompiledShader) {
             BindingKind::Uniform(_) | BindingKind::LightRecords(_) | BindingKind::LightLists => {
                 format!("wgpu::BindingResource::Buffer(resources.{})", binding.name)
             }
-            BindingKind::Texture(_) => format!(
+            BindingKind::Texture(..) => format!(
                 "wgpu::BindingResource::TextureView(resources.{})",
                 binding.name
             ),
@@ -1035,6 +1035,37 @@ fn constants(out: &mut String, shader: &CompiledShader) {
         (
             "Whether back faces are drawn too (no culling) and lit as back faces.",
             format!("TWO_SIDED: bool = {}", plan.equation.two_sided.is_some()),
+        ),
+        (
+            "Whether the image is stored sRGB-encoded (its scene's `output = srgb`): draw \
+             into an `Rgba8UnormSrgb` target (OpenGL: `GL_FRAMEBUFFER_SRGB` over an \
+             `GL_SRGB8_ALPHA8` buffer), which encodes what the shader writes; else into \
+             `Rgba8Unorm`, I as it is.",
+            format!(
+                "SRGB_TARGET: bool = {}",
+                plan.equation.output == phongc::plan::Output::Srgb
+            ),
+        ),
+        (
+            "Each texture binding's number and the format its texels are uploaded in, as \
+             the manifest names it (`\"rgba8unorm-srgb\"`: sRGB-encoded, decoded when \
+             sampled; `\"rgba16float\"`: read as stored, `half_float_texels`).",
+            format!(
+                "TEXTURE_FORMATS: &[(u32, &str)] = &[{}]",
+                plan.interface()
+                    .bindings
+                    .iter()
+                    .filter_map(|b| match b.kind {
+                        phongc::plan::BindingKind::Texture(_, encoding) => Some(format!(
+                            "({}, {:?})",
+                            b.binding,
+                            phongc::texel_format(encoding)
+                        )),
+                        _ => None,
+                    })
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
         ),
         (
             "Whether it is drawn after the opaque shaders, blended src-alpha / \

@@ -77,6 +77,11 @@ pub(crate) fn scenes_module(
         }
         let _ = writeln!(out, "        ],");
         let _ = writeln!(out, "        light_budget: {:?},", scene.light_budget);
+        let _ = writeln!(
+            out,
+            "        srgb_target: {},",
+            scene.output == phongc::program::Output::Srgb
+        );
         let _ = writeln!(out, "        objects: &[");
         for object in &scene.objects {
             let name = phongc::program::object_shader_name(&scene.name, &object.name);
@@ -158,7 +163,7 @@ fn object_item(
         .unwrap_or_default()
         .iter()
         .filter_map(|b| match b.kind {
-            BindingKind::Texture(slot) => slot
+            BindingKind::Texture(slot, _) => slot
                 .file(&object.material)
                 .map(|path| format!("({}, {:?})", b.binding, path.display().to_string())),
             _ => None,
@@ -237,6 +242,9 @@ pub mod scenes {
         /// without a range, in 8-bit levels (`phongc_host::ClusterGrid::build` takes it
         /// divided by 255).
         pub light_budget: f64,
+        /// Whether its image is stored sRGB-encoded (`output = srgb`): drawn into an
+        /// `Rgba8UnormSrgb` target, as each of its shaders' `SRGB_TARGET` says.
+        pub srgb_target: bool,
         /// Its objects, in order: draw the opaque ones, then the translucent ones.
         pub objects: &'static [Object],
     }

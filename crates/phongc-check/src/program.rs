@@ -460,8 +460,26 @@ pub struct Shader {
     pub separate_specular: bool,
     /// The viewer.
     pub viewer: Viewer,
+    /// How its colour textures are read and its image stored: its scene's `output`
+    /// ([`Output::Linear`] outside a scene).
+    pub output: Output,
     /// Where it is defined.
     pub span: Span,
+}
+
+/// How a scene's colours are stored (docs/language.md, "Colour"): what a colour texture's
+/// texels mean and what the image's values are.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Output {
+    /// Colour textures are read as stored and I is written as it is: OpenGL with
+    /// `GL_RGBA8` textures and a plain framebuffer, the classic look.
+    #[default]
+    Linear,
+    /// Colour textures are decoded from sRGB to linear light before filtering, the
+    /// equation is evaluated in linear light, and I is encoded to sRGB (IEC 61966-2-1)
+    /// when it is stored: OpenGL with `GL_SRGB8_ALPHA8` and `GL_FRAMEBUFFER_SRGB`, the
+    /// look of Blender, three.js and Bevy.
+    Srgb,
 }
 
 /// A scene to render.
@@ -475,6 +493,8 @@ pub struct Scene {
     pub background: Rgb,
     /// The viewer mode of every object's shader.
     pub viewer: Viewer,
+    /// How its colour textures are read and its image stored (`output`).
+    pub output: Output,
     /// The camera.
     pub camera: Camera,
     /// The lights, in order; at most [`crate::MAX_SCENE_LIGHTS`].
@@ -643,6 +663,7 @@ impl Scene {
                 LightColorForm::Single
             },
             viewer: self.viewer,
+            output: self.output,
             two_sided: object.two_sided,
             back_material: object.back_material.clone(),
             separate_specular: object.separate_specular,

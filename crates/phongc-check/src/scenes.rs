@@ -4,7 +4,7 @@ use crate::bounds::{BOUNDS_HELP, SCALE_RANGE, bounded_position, cross, dot, sub}
 use crate::materials::Materials;
 use crate::mesh::MeshFiles;
 use crate::program::{
-    Camera, Material, Mesh, Model, Object, PowerForm, Scene, Transform, Vec3, Viewer,
+    Camera, Material, Mesh, Model, Object, Output, PowerForm, Scene, Transform, Vec3, Viewer,
 };
 use crate::props::Props;
 use crate::report::{no_effect, out_of_range};
@@ -16,7 +16,11 @@ use phongc_front::ast::{Block, ExprKind, Ident};
 use phongc_front::{Code, Diagnostic, Span};
 use std::path::Path;
 
-pub(crate) const SCENE_PROPERTIES: &[&str] = &["ambient", "background", "viewer", "light_budget"];
+pub(crate) const SCENE_PROPERTIES: &[&str] =
+    &["ambient", "background", "viewer", "light_budget", "output"];
+
+/// The `output` options.
+pub(crate) const OUTPUTS: &[(&str, Output)] = &[("linear", Output::Linear), ("srgb", Output::Srgb)];
 pub(crate) const SCENE_BLOCKS: &[&str] = &["camera", "light", "object"];
 pub(crate) const CAMERA_PROPERTIES: &[&str] = &["eye", "target", "up", "fov", "near", "far"];
 /// An object's `model` options: [`MODELS`] and `auto` (`None`).
@@ -94,6 +98,7 @@ fn check_one(
     let ambient = props.get("ambient").map(|e| eval.color(e));
     let background = props.get("background").map(|e| eval.color(e));
     let viewer = props.get("viewer").map(|e| eval.choice(e, VIEWERS));
+    let output = props.get("output").map(|e| eval.choice(e, OUTPUTS));
     let light_budget = props.get("light_budget").map(|e| {
         let budget = eval.number(e)?;
         if (0.0..=MAX_LIGHT_BUDGET).contains(&budget) {
@@ -224,6 +229,7 @@ fn check_one(
         ambient: ambient.unwrap_or(Some([0.0; 3]))?,
         background: background.unwrap_or(Some([0.0; 3]))?,
         viewer: viewer.unwrap_or(Some(Viewer::Local))?,
+        output: output.unwrap_or(Some(Output::Linear))?,
         camera: camera?,
         lights: lights.into_iter().map(|(l, _)| l).collect(),
         light_budget: light_budget.unwrap_or(Some(DEFAULT_LIGHT_BUDGET))?,

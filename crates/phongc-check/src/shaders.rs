@@ -208,6 +208,7 @@ fn check_one(
         back_material: sides.back_material,
         separate_specular,
         viewer: viewer.unwrap_or(Some(Viewer::Local))?,
+        output: crate::program::Output::Linear,
         span: block.span,
     })
 }

@@ -239,12 +239,6 @@ impl LampsRenderer {
             ));
         }
         let draws: Vec<&Draw> = self.draws.iter().map(|d| &d.draw).collect();
-        crate::draw_and_read_back(
-            &self.device,
-            &self.queue,
-            &draws,
-            SCENE.background,
-            self.size,
-        )
+        crate::draw_and_read_back(&self.device, &self.queue, &draws, SCENE, self.size)
     }
 }

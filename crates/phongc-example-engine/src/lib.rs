@@ -166,16 +166,23 @@ impl<'a> Context<'a> {
         fragment: impl FnOnce(&'m [Option<wgpu::ColorTargetState>]) -> wgpu::FragmentState<'m>,
         (primitive, translucent): (wgpu::PrimitiveState, bool),
     ) -> wgpu::RenderPipeline {
-        const fn targets(blend: Option<wgpu::BlendState>) -> [Option<wgpu::ColorTargetState>; 1] {
+        const fn targets(
+            format: wgpu::TextureFormat,
+            blend: Option<wgpu::BlendState>,
+        ) -> [Option<wgpu::ColorTargetState>; 1] {
             [Some(wgpu::ColorTargetState {
-                format: wgpu::TextureFormat::Rgba8Unorm,
+                format,
                 blend,
                 write_mask: wgpu::ColorWrites::ALL,
             })]
         }
-        const OPAQUE: &[Option<wgpu::ColorTargetState>] = &targets(None);
-        const BLENDED: &[Option<wgpu::ColorTargetState>] =
-            &targets(Some(wgpu::BlendState::ALPHA_BLENDING));
+        use wgpu::TextureFormat::{Rgba8Unorm as LINEAR, Rgba8UnormSrgb as SRGB};
+        const ALPHA: Option<wgpu::BlendState> = Some(wgpu::BlendState::ALPHA_BLENDING);
+        const OPAQUE: [&[Option<wgpu::ColorTargetState>]; 2] =
+            [&targets(LINEAR, None), &targets(SRGB, None)];
+        const BLENDED: [&[Option<wgpu::ColorTargetState>]; 2] =
+            [&targets(LINEAR, ALPHA), &targets(SRGB, ALPHA)];
+        let encoded = usize::from(self.scene.srgb_target);
         self.device
             .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: None,
@@ -190,7 +197,11 @@ impl<'a> Context<'a> {
                     bias: Default::default(),
                 }),
                 multisample: Default::default(),
-                fragment: Some(fragment(if translucent { BLENDED } else { OPAQUE })),
+                fragment: Some(fragment(if translucent {
+                    BLENDED[encoded]
+                } else {
+                    OPAQUE[encoded]
+                })),
                 multiview_mask: None,
                 cache: None,
             })
@@ -246,13 +257,7 @@ pub fn render(width: u32, height: u32) -> Result<Vec<u8>, EngineError> {
     let cx = Context::new(&device, &scenes::GALLERY, (width, height));
     let draws = object_draws(&cx)?;
     let draws: Vec<&Draw> = draws.iter().collect();
-    draw_and_read_back(
-        &device,
-        &queue,
-        &draws,
-        cx.scene.background,
-        (width, height),
-    )
+    draw_and_read_back(&device, &queue, &draws, cx.scene, (width, height))
 }
 
 /// A device on the first Vulkan adapter.
@@ -335,9 +340,10 @@ fn draw_and_read_back(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
     draws: &[&Draw],
-    background: [f64; 3],
+    scene: &scenes::Scene,
     (width, height): (u32, u32),
 ) -> Result<Vec<u8>, EngineError> {
+    let background = scene.background;
     let size = wgpu::Extent3d {
         width,
         height,
@@ -355,8 +361,13 @@ fn draw_and_read_back(
             view_formats: &[],
         })
     };
+    // An sRGB scene's target encodes what its shaders write (`SRGB_TARGET`).
+    let format = match scene.srgb_target {
+        true => wgpu::TextureFormat::Rgba8UnormSrgb,
+        false => wgpu::TextureFormat::Rgba8Unorm,
+    };
     let color = target(
-        wgpu::TextureFormat::Rgba8Unorm,
+        format,
         wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
     );
     let depth = target(

@@ -14,23 +14,35 @@ use object::{ObjectDraw, SceneObjects};
 /// The colour target's format, as a value (what a pipeline is built for).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ColorFormat {
-    /// 8-bit UNORM per channel, what `phongc render` writes.
+    /// 8-bit UNORM per channel, what `phongc render` writes for `output = linear`.
     Rgba8,
-    /// 32-bit float per channel, unquantized.
+    /// 8-bit sRGB-encoded per channel (`Rgba8UnormSrgb`: the target encodes what the
+    /// shader writes, and blends in linear light), for `output = srgb`.
+    Rgba8Srgb,
+    /// 32-bit float per channel, unquantized (linear light under either output).
     Rgba32Float,
 }
 
 impl ColorFormat {
+    /// The format a renderer of type format `self` draws `output`'s scene into.
+    pub fn for_output(self, output: phongc::program::Output) -> ColorFormat {
+        match (self, output) {
+            (ColorFormat::Rgba8, phongc::program::Output::Srgb) => ColorFormat::Rgba8Srgb,
+            (format, _) => format,
+        }
+    }
+
     fn wgpu(self) -> wgpu::TextureFormat {
         match self {
             ColorFormat::Rgba8 => wgpu::TextureFormat::Rgba8Unorm,
+            ColorFormat::Rgba8Srgb => wgpu::TextureFormat::Rgba8UnormSrgb,
             ColorFormat::Rgba32Float => wgpu::TextureFormat::Rgba32Float,
         }
     }
 
     fn bytes_per_pixel(self) -> u32 {
         match self {
-            ColorFormat::Rgba8 => 4,
+            ColorFormat::Rgba8 | ColorFormat::Rgba8Srgb => 4,
             ColorFormat::Rgba32Float => 16,
         }
     }
@@ -147,7 +159,7 @@ impl<'g, F: TargetFormat> SceneRenderer<'g, F> {
         width: u32,
         height: u32,
     ) -> Result<Self, GpuError> {
-        let format = F::FORMAT;
+        let format = F::FORMAT.for_output(scene.output);
         if shaders.len() != scene.objects.len() {
             return Err(GpuError::ShaderCount {
                 scene: scene.name.clone(),
@@ -375,7 +387,7 @@ fn bind_group_layout(device: &wgpu::Device, interface: &Interface) -> wgpu::Bind
                     has_dynamic_offset: false,
                     min_binding_size: wgpu::BufferSize::new(u64::from(layout.size)),
                 },
-                BindingKind::Texture(_) => wgpu::BindingType::Texture {
+                BindingKind::Texture(..) => wgpu::BindingType::Texture {
                     sample_type: wgpu::TextureSampleType::Float { filterable: true },
                     view_dimension: wgpu::TextureViewDimension::D2,
                     multisampled: false,

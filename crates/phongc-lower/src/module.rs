@@ -71,7 +71,7 @@ impl ModuleContext {
                     let ty = types.sampler(&mut module.types);
                     resource(&mut module, binding, AddressSpace::Handle, ty)
                 }
-                BindingKind::Texture(_) => {
+                BindingKind::Texture(..) => {
                     let ty = types.texture_2d(&mut module.types);
                     resource(&mut module, binding, AddressSpace::Handle, ty)
                 }

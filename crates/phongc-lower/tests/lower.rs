@@ -42,6 +42,7 @@ fn shader(
         back_material: None,
         separate_specular: false,
         viewer,
+        output: phongc_check::program::Output::Linear,
         span: phongc_front::Span::new(0, 0, 0),
     }
 }

@@ -622,7 +622,7 @@ impl Wiring<'_> {
             self.interface.sampler(addressing);
         }
         for slot in textures {
-            self.interface.texture(slot);
+            self.interface.texture(slot, slot.encoding(plan.output));
         }
         if let Some(storage) = dynamic {
             self.interface.light_records(storage);
@@ -861,7 +861,9 @@ impl Wiring<'_> {
     fn texture(&mut self, slot: TextureSlot, addressing: crate::Addressing) -> TextureRead {
         TextureRead {
             sampler: self.interface.sampler(addressing),
-            texture: self.interface.texture(slot),
+            texture: self
+                .interface
+                .texture(slot, slot.encoding(self.plan.output)),
             uv: self.parameters.get(ShadeInput::Uv),
         }
     }

@@ -99,7 +99,7 @@ impl Uniform {
 enum Declared {
     Uniform(Uniform),
     Sampler(Addressing),
-    Texture(TextureSlot),
+    Texture(TextureSlot, crate::Encoding),
     LightRecords(RecordStorage),
     LightLists,
 }
@@ -150,8 +150,8 @@ impl InterfaceBuilder {
         BindingRef(self.binding(Declared::Sampler(addressing)))
     }
 
-    pub fn texture(&mut self, slot: TextureSlot) -> BindingRef {
-        BindingRef(self.binding(Declared::Texture(slot)))
+    pub fn texture(&mut self, slot: TextureSlot, encoding: crate::Encoding) -> BindingRef {
+        BindingRef(self.binding(Declared::Texture(slot, encoding)))
     }
 
     pub fn light_records(&mut self, storage: RecordStorage) -> BindingRef {
@@ -195,11 +195,11 @@ impl InterfaceBuilder {
                     },
                     kind: BindingKind::Sampler(addressing),
                 },
-                Declared::Texture(slot) => Binding {
+                Declared::Texture(slot, encoding) => Binding {
                     group: GROUP,
                     binding: slot.binding(),
                     name: slot.binding_name(),
-                    kind: BindingKind::Texture(slot),
+                    kind: BindingKind::Texture(slot, encoding),
                 },
                 Declared::LightRecords(storage) => Binding {
                     group: GROUP,

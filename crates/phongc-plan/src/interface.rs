@@ -361,9 +361,10 @@ impl VertexInput {
 pub enum BindingKind {
     /// A uniform buffer with this struct layout.
     Uniform(StructLayout),
-    /// A 2D texture of filterable floats (`texture_2d<f32>`), RGBA8 UNORM, one mip level,
-    /// for one coefficient.
-    Texture(crate::TextureSlot),
+    /// A 2D texture of filterable floats (`texture_2d<f32>`) with its full mip chain, for
+    /// one coefficient or data map, its texels encoded as the encoding says (which decides
+    /// the format a host uploads: `Rgba8UnormSrgb` for sRGB, `Rgba16Float` for linear).
+    Texture(crate::TextureSlot, crate::Encoding),
     /// A filtering sampler: bilinear, level 0 (see `phongc_scene::texture`), repeating or
     /// clamping to the edge.
     Sampler(crate::Addressing),
@@ -381,7 +382,7 @@ impl BindingKind {
             BindingKind::Uniform(_) | BindingKind::LightRecords(RecordStorage::Uniform) => {
                 "uniform"
             }
-            BindingKind::Texture(_) => "texture",
+            BindingKind::Texture(..) => "texture",
             BindingKind::Sampler(_) => "sampler",
             BindingKind::LightRecords(RecordStorage::Storage) | BindingKind::LightLists => {
                 "storage"

@@ -59,6 +59,7 @@ pub(crate) fn variant_key(plan: &LightingPlan) -> String {
         separate_specular,
         alpha,
         normal_map,
+        output,
     } = equation;
     let mut out = String::from("v1;");
     let _ = write!(out, "stage={stage:?}/{color_interpolation:?};");
@@ -93,6 +94,16 @@ pub(crate) fn variant_key(plan: &LightingPlan) -> String {
     }
     if *separate_specular {
         out.push_str(";separate_specular");
+    }
+    // The output changes a shader only through its colour textures' bindings (the code is
+    // the same, and the target's encoding is not the shader's): written for those alone,
+    // so that the keys of the rest stay as they were.
+    let colour_textures = equation
+        .textures()
+        .into_iter()
+        .any(|slot| slot.encoding(crate::Output::Srgb) == crate::Encoding::Srgb);
+    if *output == crate::Output::Srgb && colour_textures {
+        out.push_str(";output=srgb");
     }
     if let Some(crate::SurfaceMap { addressing, height }) = normal_map {
         let _ = write!(out, ";normal_map/{addressing:?}");

@@ -35,6 +35,7 @@ pub use interface::{
 pub use layout::{Member, MemberType, StructLayout};
 pub use phongc_host::texture::Encoding;
 
+pub use phongc_check::program::Output;
 pub use phongc_check::{
     Addressing, Channel, LightColorForm, LightKind, PowerForm, SpecularForm, Viewer,
 };
@@ -125,11 +126,16 @@ impl TextureSlot {
         }
     }
 
-    /// How its texels are encoded: colour maps in sRGB, the normal map linearly.
-    pub fn encoding(self) -> Encoding {
-        match self {
-            TextureSlot::Normal | TextureSlot::Shininess | TextureSlot::Alpha => Encoding::Linear,
-            _ => Encoding::Srgb,
+    /// How its texels are encoded under a scene's `output`: a colour map is sRGB-encoded
+    /// (decoded when sampled) for `srgb` and read as stored for `linear`; a data map
+    /// (normal, height, shininess, opacity) is linear in both.
+    pub fn encoding(self, output: Output) -> Encoding {
+        match (self, output) {
+            (TextureSlot::Normal | TextureSlot::Shininess | TextureSlot::Alpha, _) => {
+                Encoding::Linear
+            }
+            (_, Output::Linear) => Encoding::Linear,
+            (_, Output::Srgb) => Encoding::Srgb,
         }
     }
 
@@ -287,6 +293,10 @@ pub struct Equation {
     /// The normal or height map, for a shader lit per fragment whose (front) material
     /// has one.
     pub normal_map: Option<SurfaceMap>,
+    /// Its scene's `output`: how its colour textures are encoded (their bindings) and
+    /// whether the target it draws into encodes to sRGB (the manifest's `target`). The
+    /// code is the same under both.
+    pub output: Output,
 }
 
 /// A part of a per-vertex (flat or Gouraud) shader's colour that a colour texture
@@ -814,6 +824,7 @@ pub fn plan_with(shader: &Shader, storage: RecordStorage) -> LightingPlan {
             normal_map: shader.material.as_ref().and_then(surface_map).filter(|_| {
                 matches!(shader.model, Model::Phong | Model::Blinn) && !lights.is_empty()
             }),
+            output: shader.output,
         };
     let (interface, evaluation) = evaluation::wire(&equation);
     LightingPlan {

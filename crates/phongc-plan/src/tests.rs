@@ -21,6 +21,7 @@ fn shader(
         back_material: None,
         separate_specular: false,
         viewer,
+        output: phongc_check::program::Output::Linear,
         span: Span::new(0, 0, 0),
     }
 }
@@ -174,7 +175,7 @@ fn textured_bindings(
 #[test]
 fn one_texture_file_is_one_binding_however_many_coefficients_sample_it() {
     let textured = |ambient: &str, diffuse: &str| -> Vec<u32> {
-        textured_bindings(ambient, diffuse, |k| matches!(k, BindingKind::Texture(_)))
+        textured_bindings(ambient, diffuse, |k| matches!(k, BindingKind::Texture(..)))
             .into_iter()
             .map(|(binding, _)| binding)
             .collect()

@@ -272,7 +272,10 @@ pub fn uber_plan_with(storage: RecordStorage) -> UberPlan {
         },
     };
     let sampler = b.sampler(crate::Addressing::Repeat);
-    let textures = [TextureSlot::Diffuse, TextureSlot::Ambient].map(|slot| (slot, b.texture(slot)));
+    // Its colour maps are read as stored (a scene's default `output = linear`); a scene
+    // with `output = srgb` and maps is refused by its renderer, not drawn differently.
+    let textures = [TextureSlot::Diffuse, TextureSlot::Ambient]
+        .map(|slot| (slot, b.texture(slot, slot.encoding(crate::Output::Linear))));
     let records = b.light_records(storage);
     UberPlan {
         interface: b.finish(),

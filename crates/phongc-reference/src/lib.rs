@@ -18,6 +18,6 @@ pub mod sampling;
 
 pub use coverage::{BACKGROUND, Coverage};
 pub use raster::{
-    Frame, RenderError, SceneGeometry, Shading, rasterize_scene, render, shade_scene,
+    Frame, RenderError, SceneGeometry, Shading, encode, rasterize_scene, render, shade_scene,
     shade_scene_marked,
 };

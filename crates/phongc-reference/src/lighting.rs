@@ -90,18 +90,15 @@ fn coefficient(c: &Coefficient, point: &SurfacePoint, env: &Environment<'_>) -> 
             scale,
             addressing,
         } => {
-            let texel =
-                env.textures
-                    .get(path, phongc_scene::Encoding::Srgb)
-                    .map_or(DVec3::ZERO, |chain| {
-                        sample_mipmapped(
-                            chain,
-                            point.uv,
-                            *addressing,
-                            point.footprint.as_ref(),
-                            env.pick,
-                        )
-                    });
+            let texel = env.textures.colour(path).map_or(DVec3::ZERO, |chain| {
+                sample_mipmapped(
+                    chain,
+                    point.uv,
+                    *addressing,
+                    point.footprint.as_ref(),
+                    env.pick,
+                )
+            });
             DVec3::from(*scale) * texel
         }
     }

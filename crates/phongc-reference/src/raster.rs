@@ -11,6 +11,7 @@ use crate::sampling::{
     sample_channel_at_lod, sample_mipmapped,
 };
 use glam::{DMat3, DMat4, DVec2, DVec3};
+use phongc_check::program::Output;
 use phongc_check::{Channel, Coefficient, Material, Model, Object, Scene};
 use phongc_scene::{
     CameraMatrices, Encoding, MeshData, TextureError, camera_matrices, normal_matrix, object_mesh,
@@ -44,6 +45,35 @@ pub struct Frame {
     /// Whether a translucent fragment is blended there: over an 8-bit target a device
     /// rounds what is behind it before blending, and blends at that precision.
     pub blended: Vec<bool>,
+    /// How `color` is stored (`Frame::stored`): as it is, or sRGB-encoded.
+    pub output: Output,
+}
+
+impl Frame {
+    /// The stored value of linear `color` component `c` in [0, 1] under the frame's
+    /// output, before quantizing.
+    pub fn stored(&self, c: f64) -> f64 {
+        encode(self.output, c)
+    }
+}
+
+/// The stored value of linear `c` in [0, 1] under `output`: itself for `linear`, its
+/// sRGB encoding (IEC 61966-2-1) for `srgb`.
+pub fn encode(output: Output, c: f64) -> f64 {
+    match output {
+        Output::Linear => c,
+        Output::Srgb if c <= 0.003_130_8 => 12.92 * c,
+        Output::Srgb => 1.055 * c.powf(1.0 / 2.4) - 0.055,
+    }
+}
+
+/// The largest difference of two colours' stored values (channel by channel).
+fn stored_spread(output: Output, a: DVec3, b: DVec3) -> f64 {
+    (0..3)
+        .map(|i| {
+            (encode(output, a[i].clamp(0.0, 1.0)) - encode(output, b[i].clamp(0.0, 1.0))).abs()
+        })
+        .fold(0.0, f64::max)
 }
 
 /// Why a scene could not be rendered.
@@ -217,6 +247,7 @@ pub fn render(scene: &Scene, width: u32, height: u32) -> Result<Frame, RenderErr
         ill_conditioned: coverage.ill_conditioned,
         lod_undecided: Vec::new(),
         blended: vec![false; opaque_depth.len()],
+        output: scene.output,
     };
     for t in (0..scene.objects.len()).filter(|&i| translucent(i)) {
         let object = &scene.objects[t];
@@ -278,10 +309,11 @@ pub fn render(scene: &Scene, width: u32, height: u32) -> Result<Frame, RenderErr
                 };
                 let alpha = material.alpha * opacity(Pick::Middle);
                 let blend = |alpha: f64| shaded.color[p] * alpha + color[p] * (1.0 - alpha);
-                let spread = (blend(material.alpha * opacity(Pick::Highest))
-                    - blend(material.alpha * opacity(Pick::Lowest)))
-                .abs()
-                .max_element();
+                let spread = stored_spread(
+                    scene.output,
+                    blend(material.alpha * opacity(Pick::Highest)),
+                    blend(material.alpha * opacity(Pick::Lowest)),
+                );
                 color[p] = blend(alpha);
                 frame.blended[p] = true;
                 lod_undecided[p] |= shaded.lod_undecided[p] || spread > LOD_DECIDED;
@@ -438,9 +470,8 @@ fn shade_with(
                         let mut sum = DVec3::ZERO;
                         for (key, texture) in keys.iter().enumerate() {
                             let factor = match (texture, &footprint) {
-                                (Some((path, addressing)), Some((uv, footprint))) => textures
-                                    .get(path, Encoding::Srgb)
-                                    .map_or(DVec3::ZERO, |chain| {
+                                (Some((path, addressing)), Some((uv, footprint))) => {
+                                    textures.colour(path).map_or(DVec3::ZERO, |chain| {
                                         sample_mipmapped(
                                             chain,
                                             *uv,
@@ -448,7 +479,8 @@ fn shade_with(
                                             Some(footprint),
                                             pick,
                                         )
-                                    }),
+                                    })
+                                }
                                 _ => DVec3::ONE,
                             };
                             sum += factor * sums(key);
@@ -457,7 +489,7 @@ fn shade_with(
                     };
                     let undecided = keys.len() > 1 && {
                         let (low, high) = (color(Pick::Lowest), color(Pick::Highest));
-                        (high - low).abs().max_element() > LOD_DECIDED
+                        stored_spread(scene.output, high, low) > LOD_DECIDED
                     };
                     (color(Pick::Middle), undecided)
                 }
@@ -514,7 +546,7 @@ fn shade_with(
                                 high = high.max(c);
                             }
                         }
-                        (high - low).max_element() > LOD_DECIDED
+                        stored_spread(scene.output, high, low) > LOD_DECIDED
                     };
                     (color, undecided)
                 }

@@ -14,6 +14,7 @@
 //! of a minified map undecided.
 
 use glam::{DVec2, DVec3, DVec4};
+use phongc_check::program::Output;
 use phongc_check::{Addressing, Channel, Coefficient, Scene};
 use phongc_scene::{Encoding, Texture, TextureError, load_texture, mip_chain};
 use std::collections::HashMap;
@@ -37,18 +38,34 @@ pub struct Chain {
 #[derive(Clone, Debug, Default)]
 pub struct Textures {
     by_path: HashMap<(PathBuf, Encoding), Chain>,
+    /// How the scene's colour maps are read.
+    colour: Option<Encoding>,
+}
+
+/// How a colour map's texels are read under a scene's `output` (docs/language.md,
+/// "Colour"): decoded from sRGB for `srgb`, as stored for `linear`. The reference's own
+/// statement of the rule; data maps are linear under both.
+pub fn colour_encoding(output: Output) -> Encoding {
+    match output {
+        Output::Srgb => Encoding::Srgb,
+        Output::Linear => Encoding::Linear,
+    }
 }
 
 impl Textures {
     /// Loads every texture `scene`'s objects use.
     pub fn for_scene(scene: &Scene) -> Result<Self, TextureError> {
-        let mut textures = Textures::default();
+        let colour = colour_encoding(scene.output);
+        let mut textures = Textures {
+            colour: Some(colour),
+            ..Textures::default()
+        };
         for object in &scene.objects {
             let colour_maps = object
                 .materials()
                 .flat_map(|m| m.coefficients())
                 .filter_map(|c| match c {
-                    Coefficient::Texture { path, .. } => Some((&**path, Encoding::Srgb)),
+                    Coefficient::Texture { path, .. } => Some((&**path, colour)),
                     _ => None,
                 });
             let data_maps = object
@@ -70,6 +87,11 @@ impl Textures {
     /// The mip chain of the texture at `path` read as `encoding` says, if loaded.
     pub fn get(&self, path: &Path, encoding: Encoding) -> Option<&Chain> {
         self.by_path.get(&(path.to_path_buf(), encoding))
+    }
+
+    /// The mip chain of the colour map at `path`, read as its scene's output says.
+    pub fn colour(&self, path: &Path) -> Option<&Chain> {
+        self.get(path, self.colour?)
     }
 }
 

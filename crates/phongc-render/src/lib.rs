@@ -39,7 +39,7 @@ pub enum RenderError {
     /// shininess or opacity map, or it is flat-shaded with a map (the uber-shader applies
     /// a map per fragment to Gouraud's interpolated colours only).
     #[error(
-        "the uber-shader cannot draw object `{0}`: its emissive or specular coefficient is a texture or the vertex colour, a map clamps to its edge, it has a normal, bump, shininess or opacity map, or it is flat-shaded with a map (the uber-shader has repeating ka and kd maps, and no flat-interpolated parts for them)"
+        "the uber-shader cannot draw object `{0}`: its emissive or specular coefficient is a texture or the vertex colour, a map clamps to its edge, it has a normal, bump, shininess or opacity map, it is flat-shaded with a map, or its scene's `output = srgb` decodes its maps (the uber-shader has repeating ka and kd maps, and no flat-interpolated parts for them)"
     )]
     UberUnsupported(String),
 }
@@ -137,10 +137,13 @@ pub fn uber_renderer<'g, F: TargetFormat>(
         )
     };
     let texture = |c: &Coefficient| matches!(c, Coefficient::Texture { .. });
+    // Its colour maps are bound read as stored: an sRGB scene's would be drawn otherwise.
+    let srgb = scene.output == phongc::program::Output::Srgb;
     for object in &scene.objects {
         let flat = object.model == phongc::program::Model::Flat;
         if object.materials().any(|m| {
             m.data_maps().next().is_some()
+                || (srgb && (texture(&m.ambient) || texture(&m.diffuse)))
                 || !constant(&m.emissive)
                 || !constant(&m.specular)
                 || clamps(&m.ambient)
@@ -159,8 +162,9 @@ pub fn uber_renderer<'g, F: TargetFormat>(
 /// The CPU reference image as 8-bit RGBA.
 pub fn frame_rgba8(frame: &Frame) -> Rgba8Image {
     let mut data = Vec::with_capacity(frame.color.len() * 4);
+    let stored = |c: f64| quantize(frame.stored(c.clamp(0.0, 1.0)));
     for c in &frame.color {
-        data.extend([quantize(c.x), quantize(c.y), quantize(c.z), 255]);
+        data.extend([stored(c.x), stored(c.y), stored(c.z), 255]);
     }
     Rgba8Image {
         width: frame.width,
@@ -437,6 +441,7 @@ mod tests {
             ill_conditioned: vec![false; 4],
             lod_undecided: vec![false; 4],
             blended: vec![false; 4],
+            output: phongc::program::Output::Linear,
         }
     }
 

@@ -21,8 +21,11 @@ pub struct DrawList {
     pub width: u32,
     /// See `width`.
     pub height: u32,
-    /// The clear colour (linear, as the 8-bit target stores it).
+    /// The clear colour (linear light; an sRGB target encodes it).
     pub background: [f64; 3],
+    /// How the image is stored (the scene's `output`): `"srgb"`, drawn into an sRGB target
+    /// that encodes what the shaders write, or `"linear"`, as it is.
+    pub output: &'static str,
     /// The objects in draw order: the opaque ones, then the translucent ones.
     pub objects: Vec<DrawObject>,
 }
@@ -195,6 +198,10 @@ pub fn draw_list(
         width,
         height,
         background: scene.background,
+        output: match scene.output {
+            phongc::program::Output::Linear => "linear",
+            phongc::program::Output::Srgb => "srgb",
+        },
         objects,
     })
 }
@@ -283,7 +290,7 @@ fn textures(
 ) -> Result<BTreeMap<u32, DrawTexture>, ProgramError> {
     let mut textures = BTreeMap::new();
     for binding in &shader.plan.interface().bindings {
-        let BindingKind::Texture(slot) = binding.kind else {
+        let BindingKind::Texture(slot, encoding) = binding.kind else {
             continue;
         };
         let texture = match slot.file(&object.material) {
@@ -295,7 +302,6 @@ fn textures(
                 texels: vec![[255; 4]],
             },
         };
-        let encoding = slot.encoding();
         let levels = phongc_scene::mip_chain(&texture, encoding)
             .iter()
             .map(|level| DrawLevel {

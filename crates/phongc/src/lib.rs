@@ -23,6 +23,7 @@ pub mod compute;
 mod error;
 mod inputs;
 mod manifest;
+pub use manifest::texel_format;
 mod outputs;
 mod staging;
 mod stats;

@@ -47,6 +47,20 @@ pub(crate) struct Entry {
     /// for baked lights.
     #[serde(skip_serializing_if = "Option::is_none")]
     dynamic_lights: Option<DynamicLightsRecord>,
+    /// `"srgb"` for a shader of a scene with `output = srgb`: its image is stored
+    /// sRGB-encoded, so the host draws into an sRGB target (`rgba8unorm-srgb`,
+    /// `GL_FRAMEBUFFER_SRGB`), which encodes what the shader writes; absent for `linear`,
+    /// I as it is (so that the records of linear shaders are as they were).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    output: Option<&'static str>,
+}
+
+/// The format a texture binding of `encoding` is uploaded in, as the manifest names it.
+pub fn texel_format(encoding: phongc_plan::Encoding) -> &'static str {
+    match encoding {
+        phongc_plan::Encoding::Srgb => "rgba8unorm-srgb",
+        phongc_plan::Encoding::Linear => "rgba16float",
+    }
 }
 
 /// How a dynamic shader reads its lights, per target.
@@ -205,7 +219,7 @@ fn binding(b: &Binding, glsl: Option<&[GlslStage; 2]>) -> BindingRecord {
         kind: b.kind.name(),
         type_name: match &b.kind {
             BindingKind::Uniform(layout) => layout.type_name.clone(),
-            BindingKind::Texture(_) => "texture_2d<f32>".into(),
+            BindingKind::Texture(..) => "texture_2d<f32>".into(),
             BindingKind::Sampler(_) => "sampler".into(),
             BindingKind::LightRecords(phongc_plan::RecordStorage::Storage) => {
                 "array<LightRecord>".into()
@@ -215,10 +229,7 @@ fn binding(b: &Binding, glsl: Option<&[GlslStage; 2]>) -> BindingRecord {
         },
         size: b.layout().map(|l| l.size),
         texel_format: match b.kind {
-            BindingKind::Texture(slot) => Some(match slot.encoding() {
-                phongc_plan::Encoding::Srgb => "rgba8unorm-srgb",
-                phongc_plan::Encoding::Linear => "rgba16float",
-            }),
+            BindingKind::Texture(_, encoding) => Some(texel_format(encoding)),
             _ => None,
         },
         address_mode: (b.kind == BindingKind::Sampler(phongc_plan::Addressing::ClampToEdge))
@@ -313,6 +324,7 @@ pub(crate) fn entry(
                     capacity: phongc_plan::UNIFORM_RECORD_CAPACITY,
                 },
             }),
+        output: (shader.plan.equation.output == phongc_plan::Output::Srgb).then_some("srgb"),
     }
 }
 

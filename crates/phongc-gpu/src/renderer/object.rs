@@ -516,12 +516,12 @@ fn bind_group(
             BindingKind::Sampler(addressing) => {
                 samplers.push((binding.binding, texture_cache.sampler(device, addressing)))
             }
-            BindingKind::Texture(slot) => {
+            BindingKind::Texture(slot, encoding) => {
                 // Only an uber-shader declares a texture an object does not use: it gets white.
                 let path = slot.file(&object.material);
                 views.push((
                     binding.binding,
-                    texture_cache.view(device, &gpu.queue, path, slot.encoding())?,
+                    texture_cache.view(device, &gpu.queue, path, encoding)?,
                 ));
             }
         }

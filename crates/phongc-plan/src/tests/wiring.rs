@@ -82,7 +82,10 @@ impl Walk<'_> {
                     .iter()
                     .find(|(field, _)| *field == material)
                     .map_or(TextureSlot::Diffuse, |&(_, slot)| slot);
-                self.binding(read.texture, BindingKind::Texture(slot));
+                self.binding(
+                    read.texture,
+                    BindingKind::Texture(slot, slot.encoding(self.plan.equation.output)),
+                );
                 // The sampler of the texture's addressing (`e.png` is read clamped).
                 let sampler = &self.plan.interface().bindings[read.sampler.index()];
                 assert!(
@@ -167,7 +170,13 @@ impl Walk<'_> {
                             },
                         );
                     }
-                    self.binding(m.texture.texture, BindingKind::Texture(m.part.slot));
+                    self.binding(
+                        m.texture.texture,
+                        BindingKind::Texture(
+                            m.part.slot,
+                            m.part.slot.encoding(self.plan.equation.output),
+                        ),
+                    );
                     self.reads.bindings.insert(m.texture.sampler.index());
                     self.argument(m.texture.uv, ShadeInput::Uv);
                 }
@@ -233,7 +242,10 @@ impl Walk<'_> {
             self.lit(lit, back);
         }
         if let Some(map) = e.alpha_map {
-            self.binding(map.read.texture, BindingKind::Texture(TextureSlot::Alpha));
+            self.binding(
+                map.read.texture,
+                BindingKind::Texture(TextureSlot::Alpha, crate::Encoding::Linear),
+            );
             self.reads.bindings.insert(map.read.sampler.index());
             self.argument(map.read.uv, ShadeInput::Uv);
         }

@@ -114,12 +114,27 @@ function drawObject(gl, object, options) {
   gl.drawElements(gl.TRIANGLES, indices.length, gl.UNSIGNED_INT, 0);
 }
 
-// Draws `list` into `canvas`; returns its RGBA8 rows from the top.
+// Draws `list` into `canvas`; returns its RGBA8 rows from the top. An sRGB scene
+// (`list.output`) is drawn into an SRGB8_ALPHA8 framebuffer, which encodes what the
+// shaders write (WebGL2's own framebuffer cannot), and its stored bytes are shown.
 function drawScene(canvas, list, options) {
   canvas.width = list.width;
   canvas.height = list.height;
   const gl = canvas.getContext("webgl2", { antialias: false, preserveDrawingBuffer: true, premultipliedAlpha: false });
   if (!gl) throw new Error("this browser has no WebGL2");
+  const srgb = list.output === "srgb";
+  let target = null;
+  if (srgb) {
+    target = gl.createFramebuffer();
+    gl.bindFramebuffer(gl.FRAMEBUFFER, target);
+    for (const [attachment, format] of [[gl.COLOR_ATTACHMENT0, gl.SRGB8_ALPHA8], [gl.DEPTH_ATTACHMENT, gl.DEPTH_COMPONENT24]]) {
+      const buffer = gl.createRenderbuffer();
+      gl.bindRenderbuffer(gl.RENDERBUFFER, buffer);
+      gl.renderbufferStorage(gl.RENDERBUFFER, format, list.width, list.height);
+      gl.framebufferRenderbuffer(gl.FRAMEBUFFER, attachment, gl.RENDERBUFFER, buffer);
+    }
+    if (gl.checkFramebufferStatus(gl.FRAMEBUFFER) !== gl.FRAMEBUFFER_COMPLETE) throw new Error("no SRGB8_ALPHA8 framebuffer");
+  }
   gl.viewport(0, 0, list.width, list.height);
   const [r, g, b] = list.background;
   gl.clearColor(r, g, b, 1);
@@ -133,12 +148,27 @@ function drawScene(canvas, list, options) {
   if (error !== gl.NO_ERROR) throw new Error("WebGL error 0x" + error.toString(16));
   const rows = new Uint8Array(list.width * list.height * 4);
   gl.readPixels(0, 0, list.width, list.height, gl.RGBA, gl.UNSIGNED_BYTE, rows);
+  if (srgb) showStored(gl, rows, list.width, list.height);
   const stride = list.width * 4;
   const top = new Uint8Array(rows.length);
   for (let y = 0; y < list.height; y++) {
     top.set(rows.subarray((list.height - 1 - y) * stride, (list.height - y) * stride), y * stride);
   }
   return top;
+}
+
+// Shows `rows` (bottom row first, as read) on the canvas as they are: through a plain
+// RGBA8 texture, since a blit from an sRGB buffer would decode them.
+function showStored(gl, rows, width, height) {
+  const stored = gl.createTexture();
+  gl.bindTexture(gl.TEXTURE_2D, stored);
+  gl.texImage2D(gl.TEXTURE_2D, 0, gl.RGBA8, width, height, 0, gl.RGBA, gl.UNSIGNED_BYTE, rows);
+  const read = gl.createFramebuffer();
+  gl.bindFramebuffer(gl.READ_FRAMEBUFFER, read);
+  gl.framebufferTexture2D(gl.READ_FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_2D, stored, 0);
+  gl.bindFramebuffer(gl.DRAW_FRAMEBUFFER, null);
+  gl.blitFramebuffer(0, 0, width, height, 0, 0, width, height, gl.COLOR_BUFFER_BIT, gl.NEAREST);
+  gl.bindFramebuffer(gl.FRAMEBUFFER, null);
 }
 
 function toBase64(array) {

@@ -58,9 +58,11 @@ async function drawSceneWebGPU(list) {
   if (!device) return null;
   device.pushErrorScope("validation");
   const [width, height] = [list.width, list.height];
+  // An sRGB scene's image is stored encoded: the target encodes what the shaders write.
+  const format = list.output === "srgb" ? "rgba8unorm-srgb" : "rgba8unorm";
   const target = device.createTexture({
     size: [width, height],
-    format: "rgba8unorm",
+    format,
     usage: GPUTextureUsage.RENDER_ATTACHMENT | GPUTextureUsage.COPY_SRC,
   });
   const depth = device.createTexture({ size: [width, height], format: "depth32float", usage: GPUTextureUsage.RENDER_ATTACHMENT });
@@ -88,7 +90,7 @@ async function drawSceneWebGPU(list) {
     const pipeline = device.createRenderPipeline({
       layout: device.createPipelineLayout({ bindGroupLayouts: [layout] }),
       vertex: { module, entryPoint: "vs_main", buffers },
-      fragment: { module, entryPoint: "fs_main", targets: [{ format: "rgba8unorm", blend }] },
+      fragment: { module, entryPoint: "fs_main", targets: [{ format, blend }] },
       primitive: {
         topology: "triangle-list",
         frontFace: object.front_clockwise ? "cw" : "ccw",
