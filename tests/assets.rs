@@ -415,9 +415,14 @@ fn hostile_material_libraries_get_located_messages() {
     std::fs::write(d.join("normal.png"), normal.to_png().unwrap()).unwrap();
     let height = phongc_image::Rgba8Image::filled(4, 4, [90, 90, 90, 255]);
     std::fs::write(d.join("height.png"), height.to_png().unwrap()).unwrap();
-    let mut cutout = phongc_image::Rgba8Image::filled(4, 4, [255, 255, 255, 255]);
-    cutout.set(2, 2, [255, 255, 255, 0]);
-    std::fs::write(d.join("cutout.png"), cutout.to_png().unwrap()).unwrap();
+    // A soft matte (a decal's): its alpha is no mask, so it blends.
+    let mut matte = phongc_image::Rgba8Image::filled(4, 4, [255, 255, 255, 200]);
+    matte.set(2, 2, [255, 255, 255, 0]);
+    std::fs::write(d.join("matte.png"), matte.to_png().unwrap()).unwrap();
+    // A mask: every texel's alpha 0 or 255.
+    let mut mask = phongc_image::Rgba8Image::filled(4, 4, [255, 255, 255, 255]);
+    mask.set(2, 2, [255, 255, 255, 0]);
+    std::fs::write(d.join("mask.png"), mask.to_png().unwrap()).unwrap();
     // The normal map is applied as one (and said to be); the height map as a bump map,
     // `-bm` its scale, without a word.
     let says = "names a tangent-space normal map, not a height map (its mean colour is near (0.5, 0.5, 1)); it is applied as `norm`";
@@ -459,7 +464,7 @@ fn hostile_material_libraries_get_located_messages() {
     let found = check_asset(
         d,
         TWO_PARTS,
-        format!("{good}Ns 50\nmap_Ns height.png\nd 0.8\nmap_d cutout.png\n").as_bytes(),
+        format!("{good}Ns 50\nmap_Ns height.png\nd 0.8\nmap_d matte.png\n").as_bytes(),
         "",
     );
     assert!(
@@ -468,10 +473,29 @@ fn hostile_material_libraries_get_located_messages() {
             .any(|(_, m, _)| m.contains("map_Ns") || m.contains("map_d")),
         "{found:#?}"
     );
+    // A binary mask under `map_d` is a cut-out at ½, and said to be; imported with it.
+    let found = check_asset(
+        d,
+        TWO_PARTS,
+        format!("{good}map_d mask.png\n").as_bytes(),
+        "",
+    );
+    assert!(
+        found.iter().any(|(c, m, _)| c == "W0005"
+            && m.contains("`map_d` is a binary mask (100% of its texels are 0 or 1): drawn as a cut-out, `alpha_cutoff = 0.5`")),
+        "{found:#?}"
+    );
+    std::fs::write(d.join("masked.mtl"), format!("{good}map_d mask.png\n")).unwrap();
+    let imported = phongc::import_mtl(&d.join("masked.mtl")).expect("imports");
+    assert!(
+        imported.text.contains("alpha_cutoff = 0.5"),
+        "{}",
+        imported.text
+    );
     std::fs::write(
         d.join("normal_mapped.mtl"),
         format!(
-            "{good}Ns 50\nnorm normal.png\nmap_Ns height.png\nd 0.8\nmap_d cutout.png\nnewmtl bumpy\nbump -bm 0.5 height.png\n"
+            "{good}Ns 50\nnorm normal.png\nmap_Ns height.png\nd 0.8\nmap_d matte.png\nnewmtl bumpy\nbump -bm 0.5 height.png\n"
         ),
     )
     .unwrap();
@@ -479,7 +503,7 @@ fn hostile_material_libraries_get_located_messages() {
     for written in [
         "normal = normal_map(\"normal.png\")",
         "shininess = 50.0 * texture(\"height.png\", luminance)",
-        "alpha = 0.8 * texture(\"cutout.png\")",
+        "alpha = 0.8 * texture(\"matte.png\")",
         "bump = bump_map(\"height.png\", 0.5, luminance)",
     ] {
         assert!(
@@ -512,7 +536,7 @@ fn hostile_material_libraries_get_located_messages() {
     let found = check_asset(
         d,
         TWO_PARTS,
-        format!("{good}map_Kd -imfchan r ok.png\nNs 50\nmap_Ns -imfchan g height.png\nd 0.8\nmap_d -imfchan m cutout.png\nbump -imfchan g height.png\n").as_bytes(),
+        format!("{good}map_Kd -imfchan r ok.png\nNs 50\nmap_Ns -imfchan g height.png\nd 0.8\nmap_d -imfchan m matte.png\nbump -imfchan g height.png\n").as_bytes(),
         "",
     );
     let unapplied: Vec<&str> = found
@@ -1107,6 +1131,71 @@ fn zbrushs_head_reads_with_its_maps_and_cross_checks() {
     let mesh = phongc_mesh::read_obj(&repo_root().join("tests/corpus/mtl/head/head.obj")).unwrap();
     assert_eq!(mesh.mesh.triangle_count(), 17_684);
     cross_check_every_scene(program);
+}
+
+/// Quaternius's bush as Blender exported it (docs/language.md "Cut-outs"): its MTL names
+/// the texture by the path it had on the author's machine (`C:/…`), read beside the MTL
+/// with a W0005, and its `map_d` is a binary mask (98% of texels 0 or 1), so the part is
+/// a cut-out at ½ (W0005), drawn opaque with depth written. Blended instead, its 900 leaf
+/// triangles overlap in primitive order and `compare` could judge 18% of its pixels; as a
+/// cut-out, every pixel whose alpha test and triangle are decided is judged, and those
+/// must be most of them (more than half, the cross-check's own floor, asserted here
+/// apart). A `.phong` material of the part's name overrides the cut-out.
+#[test]
+fn quaternius_bush_is_a_cut_out_judged_on_most_of_its_pixels() {
+    let compilation = compile_corpus("tests/corpus/mtl/bush/bush.phong");
+    let said: Vec<&str> = compilation
+        .diagnostics
+        .iter()
+        .filter(|d| d.code == phongc::Code::MaterialLibraryNotApplied)
+        .map(|d| d.message.as_str())
+        .collect();
+    for needle in [
+        "`map_Kd` names `C:/Leaves_TwistedTree_C.png`, which is not there",
+        "`map_d` is a binary mask (98% of its texels are 0 or 1): drawn as a cut-out",
+    ] {
+        assert!(
+            said.iter().any(|m| m.contains(needle)),
+            "{needle}: {said:#?}"
+        );
+    }
+    let program = compilation.program().expect("checked");
+    let bush = &scene(&compilation, "bush_phong").objects[0];
+    assert_eq!(bush.material.alpha_cutoff, Some(0.5));
+    assert!(bush.is_cutout() && !bush.is_translucent());
+    let gpu = gpu();
+    for scene in &program.scenes {
+        let check = phongc_render::cross_check(&gpu, scene, 256, 256)
+            .unwrap_or_else(|e| panic!("{}: {e}", scene.name));
+        let c = &check.coverage;
+        let judged = c.same_primitive as f64 / c.covered as f64;
+        println!(
+            "{}: {} of {} covered pixels judged ({:.1}%), {} fragile",
+            scene.name,
+            c.same_primitive,
+            c.covered,
+            100.0 * judged,
+            c.fragile
+        );
+        assert!(judged > 0.5, "{}: judged on {judged:.3}", scene.name);
+        assert!(
+            check.failures().is_empty(),
+            "{}: {:?}",
+            scene.name,
+            check.failures()
+        );
+    }
+    let dir = repo_root().join("tests/corpus/mtl/bush");
+    let text = std::fs::read_to_string(dir.join("bush.phong")).unwrap();
+    let blended = phongc_tests::scene_in(
+        &dir,
+        format!(
+            "material Leaves_TwistedTree {{ diffuse = texture(\"Leaves_TwistedTree_C.png\"); alpha = texture(\"Leaves_TwistedTree_C.png\") }}\n{text}"
+        ),
+        "bush_phong",
+    );
+    let overridden = &blended.objects[0];
+    assert!(overridden.is_translucent() && !overridden.is_cutout());
 }
 
 /// Blender's `newmtl ` with no name (assimp's `empty_mat` test files): the part that

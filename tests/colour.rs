@@ -110,21 +110,7 @@ fn the_manifest_and_the_key_say_what_each_output_needs() {
              scene s {{ output = {output}; light sun {{ direction = (0, -1, 0) }}\n\
                object o {{ mesh = plane; material = m; model = phong }} }}\n"
         );
-        let compilation = phongc::compile(vec![phongc::Source {
-            name: "s.phong".into(),
-            text,
-            dir: dir.path().to_path_buf(),
-        }]);
-        assert!(
-            !compilation.has_errors(),
-            "{}",
-            compilation.render_diagnostics()
-        );
-        let files = compilation
-            .build_outputs(&phongc::BuildOptions::new(phongc::Targets::ALL))
-            .unwrap();
-        let manifest = files.iter().find(|f| f.name == "manifest.json").unwrap();
-        let manifest: serde_json::Value = serde_json::from_slice(&manifest.bytes).unwrap();
+        let (_, manifest) = phongc_tests::build_in(dir.path(), text);
         manifest["shaders"][0].clone()
     };
     let textured = "diffuse = texture(\"grey.png\"); normal = normal_map(\"grey.png\")";

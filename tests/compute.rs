@@ -44,6 +44,7 @@ fn material(name: &str, specular: f64, shininess: f64, emissive: f64) -> Materia
         shininess_map: None,
         bump_map: None,
         alpha_map: None,
+        alpha_cutoff: None,
     }
 }
 

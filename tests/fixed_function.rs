@@ -52,6 +52,8 @@ const GL_SMOOTH: u32 = 0x1D01;
 const GL_VERTEX_ARRAY: u32 = 0x8074;
 const GL_NORMAL_ARRAY: u32 = 0x8075;
 const GL_TEXTURE_COORD_ARRAY: u32 = 0x8078;
+const GL_ALPHA_TEST: u32 = 0x0BC0;
+const GL_GEQUAL: u32 = 0x0206;
 
 /// The fixed-function entry points, which glow does not wrap.
 struct FixedFunction {
@@ -68,6 +70,7 @@ struct FixedFunction {
     tex_coord_pointer: extern "system" fn(i32, u32, i32, *const std::ffi::c_void),
     tex_env: extern "system" fn(u32, u32, i32),
     disable_client_state: extern "system" fn(u32),
+    alpha_func: extern "system" fn(u32, f32),
 }
 
 /// The entry point `name` as a function of type `$ty`.
@@ -106,6 +109,7 @@ impl FixedFunction {
             ),
             tex_env: entry!(gl, "glTexEnvi", extern "system" fn(u32, u32, i32)),
             disable_client_state: entry!(gl, "glDisableClientState", extern "system" fn(u32)),
+            alpha_func: entry!(gl, "glAlphaFunc", extern "system" fn(u32, f32)),
         }
     }
 
@@ -325,6 +329,20 @@ fn draw(scene: &Scene) -> Vec<u8> {
                 g.enable(glow::BLEND);
                 g.blend_func(glow::SRC_ALPHA, glow::ONE_MINUS_SRC_ALPHA);
                 g.depth_mask(false);
+            }
+            // A cut-out is GL's alpha test: the fragment's alpha (the diffuse alpha
+            // times, under GL_MODULATE, the texel's) against the cutoff.
+            match object.material.alpha_cutoff {
+                Some(c) => {
+                    g.enable(GL_ALPHA_TEST);
+                    (f.alpha_func)(GL_GEQUAL, c as f32);
+                    let same_map = object.material.alpha_map.as_ref().is_none_or(|a| {
+                        a.channel == phongc::program::Channel::Alpha
+                            && modulating_texture(object).as_deref() == Some(&*a.map.path)
+                    });
+                    assert!(same_map, "GL's alpha is the modulating texture's own");
+                }
+                None => g.disable(GL_ALPHA_TEST),
             }
             assert_eq!(object.model, Model::Gouraud, "GL's lighting is per vertex");
             assert_eq!(
@@ -793,6 +811,57 @@ fn opengl_lit_modulated_texturing_gives_the_reference_image() {
             check.failures().is_empty(),
             "{what}: {:?}",
             check.failures()
+        );
+    }
+}
+
+/// OpenGL's alpha test (`glAlphaFunc(GL_GEQUAL, 0.5)`) draws Quaternius's bush as the
+/// reference draws its cut-out (docs/language.md "Cut-outs"): its RGBA leaf texture under
+/// GL_MODULATE, lit per vertex, the fragments whose texel alpha is below ½ discarded and
+/// the rest drawn opaque with depth written, under both outputs. Beyond the colours of
+/// the pixels away from silhouettes, what GL covers must be what the reference covers
+/// wherever the reference decides it: a pixel it does not mark fragile shows background in
+/// both or in neither.
+#[test]
+fn opengl_alpha_test_draws_the_reference_cut_out() {
+    let dir = phongc_tests::repo_root().join("tests/corpus/mtl/bush");
+    for output in ["srgb", "linear"] {
+        let scene = phongc_tests::scene_in(
+            &dir,
+            format!(
+                "material leaves {{ ambient = 0.25 * texture(\"Leaves_TwistedTree_C.png\"); diffuse = 0.9 * texture(\"Leaves_TwistedTree_C.png\")\n\
+                 specular = rgb(0.3, 0.3, 0.3); shininess = 20; alpha = texture(\"Leaves_TwistedTree_C.png\"); alpha_cutoff = 0.5 }}\n\
+                 scene s {{ output = {output}; ambient = rgb(0.3, 0.3, 0.3); camera {{ eye = (0.4, 1.4, 3.4); target = (0, 0.5, 0); fov = 36 }}\n\
+                 light sun {{ direction = (-0.3, -0.5, -1); color = rgb(0.9, 0.9, 0.85) }}\n\
+                 object bush {{ mesh = \"Bush_Common.obj\"; material = leaves; model = gouraud; specular = halfway; separate_specular = true; two_sided = true }} }}"
+            ),
+            "s",
+        );
+        assert!(scene.objects[0].is_cutout() && !scene.objects[0].is_translucent());
+        let image = draw(&scene);
+        let what = format!("GL's alpha test of the bush, output = {output}");
+        gl_context::assert_within(&what, &image, &scene, SIZE, &texturing_bound(scene.output));
+        let frame = phongc_reference::render(&scene, SIZE as u32, SIZE as u32).unwrap();
+        let background = |px: &[u8]| px[..3] == [0, 0, 0];
+        let (mut decided, mut disagree, mut discarded) = (0, 0, 0);
+        for (p, px) in image.chunks_exact(4).enumerate() {
+            if frame.fragile[p] {
+                continue;
+            }
+            decided += 1;
+            let reference_background = frame.object[p] == phongc_reference::BACKGROUND;
+            disagree += usize::from(reference_background != background(px));
+            discarded += usize::from(reference_background);
+        }
+        println!("{what}: {disagree} of {decided} decided pixels covered by one only");
+        // The quads' own area is most of the frame; what the test discarded shows through.
+        assert!(
+            discarded > decided / 4,
+            "{what}: the alpha test discarded nothing"
+        );
+        assert_eq!(
+            disagree, 0,
+            "{what}: GL and the reference cover different pixels"
         );
     }
 }

@@ -3,7 +3,10 @@
 //! `phongc build`'s `.vert`/`.frag`, attributes, uniform blocks and their bindings found
 //! only by the names in `manifest.json`, and the host's own GL projection
 //! (glam's `rh::proj::opengl::perspective`, depth to [−1, 1]). The image must match the CPU reference within
-//! one 8-bit level away from silhouettes, for Gouraud, flat and Blinn.
+//! one 8-bit level away from silhouettes, for Gouraud, flat and Blinn; with textures
+//! uploaded in the format each binding's `texel_format` names (`GL_RGBA16F` half floats,
+//! or `GL_SRGB8_ALPHA8`) under both outputs (an `srgb` scene drawn with
+//! `GL_FRAMEBUFFER_SRGB`); and a cut-out, whose GLSL discards.
 //!
 //! Without a GL driver this fails with the packages to install; it never skips.
 
@@ -185,14 +188,34 @@ fn draw_as(file: &str, scene_name: &str, host: Host) -> (Vec<u8>, Scene) {
                 let number = dynamic["records_binding"].as_u64().unwrap() as u32;
                 uniforms.push((number, phongc_host::uniform_bytes(&records).unwrap()));
             }
+            // A two-sided shader's back faces are drawn (the manifest's `two_sided`).
+            if entry["two_sided"] == true {
+                g.disable(glow::CULL_FACE);
+            } else {
+                g.enable(glow::CULL_FACE);
+            }
+            let mut unit = 0;
+            for (record, binding) in entry["bindings"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .zip(&interface.bindings)
+            {
+                if let BindingKind::Texture(slot, _) = binding.kind {
+                    bind_texture(g, record, slot, object, unit);
+                    unit += 1;
+                }
+            }
             let eye = DVec3::from(scene.camera.eye);
             let model = phongc_scene::object_matrix(object);
             let clip = gl_view_projection(&scene);
             for binding in &interface.bindings {
                 let layout = match &binding.kind {
                     BindingKind::Uniform(layout) => layout,
-                    BindingKind::LightRecords(_) | BindingKind::LightLists => continue,
-                    _ => panic!("{name}: the examples drawn here have no textures"),
+                    BindingKind::LightRecords(_)
+                    | BindingKind::LightLists
+                    | BindingKind::Texture(..)
+                    | BindingKind::Sampler(_) => continue,
                 };
                 let bytes = &mut uniforms
                     .iter_mut()
@@ -214,8 +237,12 @@ fn draw_as(file: &str, scene_name: &str, host: Host) -> (Vec<u8>, Scene) {
                 }
             }
             for record in entry["bindings"].as_array().unwrap() {
-                // A binding no GLSL stage declares (a dynamic shader's lists).
-                if record["glsl"]["vertex"].is_null() && record["glsl"]["fragment"].is_null() {
+                // A binding no GLSL stage declares (a dynamic shader's lists), and the
+                // textures, bound above.
+                if record["glsl"]["vertex"].is_null() && record["glsl"]["fragment"].is_null()
+                    || record["kind"] == "texture"
+                    || record["kind"] == "sampler"
+                {
                     continue;
                 }
                 let number = record["binding"].as_u64().unwrap() as u32;
@@ -245,6 +272,89 @@ fn draw_as(file: &str, scene_name: &str, host: Host) -> (Vec<u8>, Scene) {
     (gl.read_top_down(SIZE), scene)
 }
 
+/// Uploads `object`'s texture for `slot` (white where the material has none) at texture
+/// unit `unit` as the manifest's binding `record` says: its mip chain in the
+/// `texel_format` named (`rgba16float`: `GL_RGBA16F` half floats; `rgba8unorm-srgb`:
+/// `GL_SRGB8_ALPHA8`, decoded by GL before filtering), trilinear, repeating or clamped as
+/// the material's map is; and points the combined sampler the GLSL declares, by its
+/// manifest name, at the unit.
+///
+/// # Safety
+/// A GL context is current on this thread, with the object's program in use.
+unsafe fn bind_texture(
+    g: &glow::Context,
+    record: &Value,
+    slot: phongc::plan::TextureSlot,
+    object: &phongc::program::Object,
+    unit: u32,
+) {
+    let texture = match slot.file(&object.material) {
+        Some(path) => phongc_scene::load_texture(path).expect("the map decodes"),
+        None => phongc_scene::Texture {
+            width: 1,
+            height: 1,
+            texels: vec![[255; 4]],
+        },
+    };
+    let (encoding, format) = match record["texel_format"].as_str() {
+        Some("rgba16float") => (phongc_scene::Encoding::Linear, glow::RGBA16F),
+        Some("rgba8unorm-srgb") => (phongc_scene::Encoding::Srgb, glow::SRGB8_ALPHA8),
+        other => panic!("a texel format a GL host knows: {other:?}"),
+    };
+    let wrap = match slot.addressing(&object.material) {
+        phongc::program::Addressing::Repeat => glow::REPEAT,
+        phongc::program::Addressing::ClampToEdge => glow::CLAMP_TO_EDGE,
+    };
+    let levels = phongc_scene::mip_chain(&texture, encoding);
+    // SAFETY: as the caller promises; each level's bytes hold its texels.
+    unsafe {
+        g.active_texture(glow::TEXTURE0 + unit);
+        let name = g.create_texture().unwrap();
+        g.bind_texture(glow::TEXTURE_2D, Some(name));
+        for (level, image) in (0..).zip(&levels) {
+            let (kind, bytes): (u32, Vec<u8>) = match encoding {
+                phongc_scene::Encoding::Srgb => (glow::UNSIGNED_BYTE, image.texels.concat()),
+                phongc_scene::Encoding::Linear => (
+                    glow::HALF_FLOAT,
+                    phongc_host::texture::half_float_texels(image)
+                        .iter()
+                        .flat_map(|h| h.to_le_bytes())
+                        .collect(),
+                ),
+            };
+            g.tex_image_2d(
+                glow::TEXTURE_2D,
+                level,
+                format as i32,
+                image.width as i32,
+                image.height as i32,
+                0,
+                glow::RGBA,
+                kind,
+                glow::PixelUnpackData::Slice(Some(&bytes)),
+            );
+        }
+        for (parameter, value) in [
+            (glow::TEXTURE_MIN_FILTER, glow::LINEAR_MIPMAP_LINEAR),
+            (glow::TEXTURE_MAG_FILTER, glow::LINEAR),
+            (glow::TEXTURE_WRAP_S, wrap),
+            (glow::TEXTURE_WRAP_T, wrap),
+            (glow::TEXTURE_MAX_LEVEL, levels.len() as u32 - 1),
+        ] {
+            g.tex_parameter_i32(glow::TEXTURE_2D, parameter, value as i32);
+        }
+        let program = g.get_parameter_i32(glow::CURRENT_PROGRAM) as u32;
+        let program = glow::NativeProgram(std::num::NonZeroU32::new(program).unwrap());
+        for stage in ["vertex", "fragment"] {
+            if let Some(sampler) = record["glsl"][stage].as_str()
+                && let Some(location) = g.get_uniform_location(program, sampler)
+            {
+                g.uniform_1_i32(Some(&location), unit as i32);
+            }
+        }
+    }
+}
+
 fn bytemuck_f32<'a>(values: impl Iterator<Item = &'a f32>) -> Vec<u8> {
     values.flat_map(|f| f.to_le_bytes()).collect()
 }
@@ -262,6 +372,10 @@ fn an_opengl_host_binding_by_manifest_names_matches_the_cpu_reference() {
         ("examples/blinn.phong", "blinn_demo"),
         // 24 run-time lights, every one visited from the records' uniform block.
         ("scenes/lanterns.phong", "lanterns"),
+        // Colour maps read as stored, and decoded under `output = srgb`; a cut-out.
+        ("scenes/textured.phong", "textured"),
+        ("scenes/textured.phong", "textured_srgb"),
+        ("scenes/cutout.phong", "cutout"),
     ] {
         check(file, scene);
     }

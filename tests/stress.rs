@@ -138,6 +138,7 @@ fn scenes(case: &Case, rng: &mut XorShift) -> (Scene, Scene) {
             shininess_map: None,
             bump_map: None,
             alpha_map: None,
+            alpha_cutoff: None,
         };
         Scene {
             name: "stress".into(),

@@ -26,21 +26,22 @@ fn uber_shader_renders_every_shipped_scene_within_one_level() {
                 .unwrap()
                 .image;
             // Its colour maps are bound read as stored: an `output = srgb` scene with maps is
-            // refused, not drawn otherwise.
+            // refused, not drawn otherwise; so is a cut-out (it has no alpha test).
             let srgb_maps = scene.output == phongc::program::Output::Srgb
                 && scene.objects.iter().any(|o| o.is_textured());
+            let cutout = scene.objects.iter().any(|o| o.is_cutout());
             let uber_image =
                 match phongc_render::uber_renderer::<Rgba8>(&gpu, scene, &uber, size, size) {
                     Ok(renderer) => renderer.draw().unwrap(),
-                    Err(phongc_render::RenderError::UberUnsupported(_)) if srgb_maps => {
+                    Err(phongc_render::RenderError::UberUnsupported(_)) if srgb_maps || cutout => {
                         refused += 1;
                         continue;
                     }
                     Err(e) => panic!("{}: {e}", scene.name),
                 };
             assert!(
-                !srgb_maps,
-                "{}: an sRGB scene's maps drawn as stored",
+                !srgb_maps && !cutout,
+                "{}: an sRGB scene's maps drawn as stored, or a cut-out drawn whole",
                 scene.name
             );
             // Same positions and matrices on one device: every pixel is compared, but for
@@ -74,5 +75,8 @@ fn uber_shader_renders_every_shipped_scene_within_one_level() {
         }
     }
     assert!(scenes >= 9, "only {scenes} scenes found");
-    assert_eq!(refused, 1, "the shipped sRGB textured scene is refused");
+    assert_eq!(
+        refused, 2,
+        "the shipped sRGB textured scene and the cut-out scene are refused"
+    );
 }

@@ -1,8 +1,11 @@
 #!/usr/bin/env python3
 """Writes the example textures (deterministic bytes) and the textured OBJ beside this file.
 
-checker.png: 64×32 RGB, soft bands of colour (neighbouring texels differ by at most a few
+bands.png: 64×32 RGB, soft bands of colour (neighbouring texels differ by at most a few
 dozen levels, so bilinear filtering precision stays well below one output level).
+leaf.png: 64×64 RGBA, a leaf whose alpha is 255 inside its outline and 0 outside: a
+cut-out's mask (`alpha_cutoff`); its colour runs on past the outline, so that filtering
+at the edge does not darken it.
 Run from anywhere: python3 shaders/scenes/make_textures.py
 """
 import math
@@ -13,14 +16,15 @@ import zlib
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 
-def png(path, width, height, pixel):
+def png(path, width, height, pixel, channels=3):
     rows = b""
     for y in range(height):
         rows += b"\x00" + bytes(c for x in range(width) for c in pixel(x, y))
     def chunk(kind, data):
         body = kind + data
         return struct.pack(">I", len(data)) + body + struct.pack(">I", zlib.crc32(body))
-    header = struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0)
+    colour_type = {3: 2, 4: 6}[channels]
+    header = struct.pack(">IIBBBBB", width, height, 8, colour_type, 0, 0, 0)
     data = (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", header)
             + chunk(b"IDAT", zlib.compress(rows, 9)) + chunk(b"IEND", b""))
     with open(path, "wb") as f:
@@ -35,6 +39,20 @@ def bands(x, y):
 
 
 png(os.path.join(HERE, "bands.png"), 64, 32, bands)
+
+
+def leaf(x, y):
+    u, v = (x + 0.5) / 64 - 0.5, (y + 0.5) / 64 - 0.5
+    # An outline pointed at both ends, a stalk below it, a lighter midrib.
+    half_width = 0.3 * math.cos(math.pi * v) ** 1.5 if abs(v) < 0.45 else 0.0
+    inside = abs(u) < half_width or (abs(u) < 0.02 and v > 0)
+    rib = math.exp(-((u / 0.03) ** 2))
+    shade = 0.5 + 0.5 * v
+    colour = (round(255 * (0.2 + 0.2 * rib)), round(255 * (0.45 + 0.25 * rib + 0.15 * shade)), round(255 * 0.15))
+    return colour + (255 if inside else 0,)
+
+
+png(os.path.join(HERE, "leaf.png"), 64, 64, leaf, channels=4)
 
 # A textured pyramid: a square base and four sides, with vt per corner and no normals
 # (phongc computes face normals).

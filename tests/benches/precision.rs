@@ -73,6 +73,7 @@ fn scene(centre: DVec3, shininess: f64) -> Scene {
                 shininess_map: None,
                 bump_map: None,
                 alpha_map: None,
+                alpha_cutoff: None,
             },
             model: Model::Phong,
             specular: SpecularForm::Reflect,

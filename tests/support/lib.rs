@@ -22,9 +22,9 @@ pub fn gpu() -> phongc_gpu::Gpu {
     })
 }
 
-/// The scene `scene` of the program `text`, checked as a file of `dir` (its relative paths
-/// resolve there); fails the test with the diagnostics where the program has errors.
-pub fn scene_in(dir: &Path, text: String, scene: &str) -> phongc::program::Scene {
+/// The program `text`, compiled as a file of `dir` (its relative paths resolve there);
+/// fails the test with the diagnostics where the program has errors.
+pub fn compile_in(dir: &Path, text: String) -> phongc::Compilation {
     let compilation = phongc::compile(vec![phongc::Source {
         name: "scene.phong".into(),
         text,
@@ -35,8 +35,25 @@ pub fn scene_in(dir: &Path, text: String, scene: &str) -> phongc::program::Scene
         "{}",
         compilation.render_diagnostics()
     );
+    compilation
+}
+
+/// The scene `scene` of the program `text`, checked as a file of `dir` ([`compile_in`]).
+pub fn scene_in(dir: &Path, text: String, scene: &str) -> phongc::program::Scene {
+    let compilation = compile_in(dir, text);
     let found = compilation.program().and_then(|p| p.scene(scene).cloned());
     found.unwrap_or_else(|| panic!("no scene `{scene}`"))
+}
+
+/// What `phongc build` writes for the program `text` of `dir` ([`compile_in`]), every
+/// target, and its manifest parsed.
+pub fn build_in(dir: &Path, text: String) -> (Vec<phongc::OutputFile>, serde_json::Value) {
+    let files = compile_in(dir, text)
+        .build_outputs(&phongc::BuildOptions::new(phongc::Targets::ALL))
+        .expect("builds");
+    let manifest = files.iter().find(|f| f.name == "manifest.json").unwrap();
+    let manifest = serde_json::from_slice(&manifest.bytes).expect("a JSON manifest");
+    (files, manifest)
 }
 
 /// `scene` drawn by phongc's renderer at `size`², RGBA8 rows from the top.

@@ -1070,7 +1070,21 @@ fn constants(out: &mut String, shader: &CompiledShader) {
         (
             "Whether it is drawn after the opaque shaders, blended src-alpha / \
              one-minus-src-alpha, without writing depth (a material alpha below 1).",
-            format!("TRANSLUCENT: bool = {}", plan.equation.alpha.is_some()),
+            format!(
+                "TRANSLUCENT: bool = {}",
+                plan.equation.alpha.is_some_and(|a| a.blends())
+            ),
+        ),
+        (
+            "For a cut-out (docs/language.md \"Cut-outs\"), the alpha below which its \
+             fragments are discarded: drawn with the opaque shaders, writing depth.",
+            format!(
+                "ALPHA_CUTOFF: Option<f32> = {}",
+                plan.equation
+                    .alpha
+                    .and_then(|a| a.cutoff)
+                    .map_or("None".to_string(), |c| format!("Some({c:?})"))
+            ),
         ),
         (
             "For a flat shader, the vertex of each triangle it is lit at (`\"first\"`, as \
@@ -1204,6 +1218,42 @@ mod tests {
             compilation.render_diagnostics()
         );
         generate(&compilation.shaders().unwrap(), Extras::default()).unwrap()
+    }
+
+    /// A cut-out (docs/language.md "Cut-outs") is drawn with the opaque shaders, and its
+    /// module says the cutoff; a translucent one blends.
+    #[test]
+    fn a_cut_out_is_not_translucent_and_gives_its_cutoff() {
+        let dir =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/corpus/mtl/bush");
+        let text = |material: &str| {
+            let compilation = phongc::compile(vec![phongc::Source {
+                name: "t.phong".into(),
+                text: format!(
+                    "material m {{ diffuse = texture(\"Leaves_TwistedTree_C.png\"); alpha = texture(\"Leaves_TwistedTree_C.png\"){material} }}\n\
+                     scene s {{ object o {{ mesh = plane; material = m; model = phong }} }}\n"
+                ),
+                dir: dir.clone(),
+            }]);
+            assert!(
+                !compilation.has_errors(),
+                "{}",
+                compilation.render_diagnostics()
+            );
+            generate(&compilation.shaders().unwrap(), Extras::default()).unwrap()
+        };
+        let cutout = text("; alpha_cutoff = 0.5");
+        assert!(cutout.contains("TRANSLUCENT: bool = false"), "{cutout}");
+        assert!(
+            cutout.contains("ALPHA_CUTOFF: Option<f32> = Some(0.5)"),
+            "{cutout}"
+        );
+        let blended = text("");
+        assert!(blended.contains("TRANSLUCENT: bool = true"), "{blended}");
+        assert!(
+            blended.contains("ALPHA_CUTOFF: Option<f32> = None"),
+            "{blended}"
+        );
     }
 
     #[test]

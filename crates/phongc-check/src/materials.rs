@@ -17,6 +17,7 @@ pub(crate) const PROPERTIES: &[&str] = &[
     "specular",
     "shininess",
     "alpha",
+    "alpha_cutoff",
     "normal",
     "bump",
 ];
@@ -40,6 +41,7 @@ struct Own {
     specular: Option<Coefficient>,
     shininess: Option<f64>,
     alpha: Option<f64>,
+    alpha_cutoff: Option<f64>,
     normal_map: Option<DataMap>,
     bump_map: Option<BumpMap>,
     /// Set with `alpha`: its map, or none for a number.
@@ -369,6 +371,7 @@ fn own_properties(def: &MaterialBlock<'_>, diagnostics: &mut Vec<Diagnostic>) ->
         specular: props.get("specular").and_then(|e| eval.coefficient(e)),
         shininess: None,
         alpha: None,
+        alpha_cutoff: None,
         normal_map: props.get("normal").and_then(|e| eval.normal_map(e)),
         shininess_map: None,
         bump_map: props.get("bump").and_then(|e| eval.bump_map(e)),
@@ -400,6 +403,25 @@ fn own_properties(def: &MaterialBlock<'_>, diagnostics: &mut Vec<Diagnostic>) ->
                     "out of range",
                 )
                 .with_help("1 is opaque, 0 invisible; e.g. alpha = 0.5"),
+            );
+        }
+    }
+    if let Some(expr) = props.get("alpha_cutoff")
+        && let Some(c) = eval.number(expr)
+    {
+        if (0.0..=1.0).contains(&c) {
+            own.alpha_cutoff = Some(c);
+        } else {
+            eval.diagnostics.push(
+                Diagnostic::new(
+                    Code::OutOfRange,
+                    format!("alpha_cutoff must be in [0, 1], found {c}"),
+                    expr.span,
+                    "out of range",
+                )
+                .with_help(
+                    "fragments with alpha below it are discarded; 0.5 is the usual cut-out, e.g. alpha_cutoff = 0.5",
+                ),
             );
         }
     }
@@ -474,6 +496,7 @@ fn apply(def: &MaterialBlock<'_>, own: &Own, base: Option<&Material>) -> Materia
             .unwrap_or(Coefficient::Constant(black)),
         shininess: own.shininess.or(base.map(|b| b.shininess)).unwrap_or(0.0),
         alpha: own.alpha.or(base.map(|b| b.alpha)).unwrap_or(1.0),
+        alpha_cutoff: own.alpha_cutoff.or(base.and_then(|b| b.alpha_cutoff)),
         normal_map: own
             .normal_map
             .clone()

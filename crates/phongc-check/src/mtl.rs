@@ -36,6 +36,43 @@ struct ImageFacts {
     normal_map: bool,
     srgb_encoded_normal_map: bool,
     transparent: bool,
+    /// Per channel ([`channel_index`]), the share of texels whose value there is exactly
+    /// 0 or 1: a mask's.
+    binary_share: [f64; 5],
+}
+
+/// A `map_d` is a cut-out's mask where at least this share of its texels is 0 or 1 in the
+/// channel read: painted masks are binary but for the texels of their edges, which the
+/// painter (or a resize) antialiases; a soft matte (a decal, smoke) has far fewer.
+const BINARY_MASK_SHARE: f64 = 0.95;
+
+/// The cutoff a binary `map_d` is drawn with (docs/language.md "Cut-outs"): halfway, so
+/// that a mask's filtered edge is cut where the texel centres' values change.
+const MTL_CUTOFF: f64 = 0.5;
+
+fn channel_index(channel: crate::program::Channel) -> usize {
+    use crate::program::Channel;
+    match channel {
+        Channel::Red => 0,
+        Channel::Green => 1,
+        Channel::Blue => 2,
+        Channel::Alpha => 3,
+        Channel::Luminance => 4,
+    }
+}
+
+/// Per channel, the share of `texels` that hold exactly 0 or 255 there; for the
+/// luminance, the black and the white ones (the only texels whose luminance is 0 or 1).
+fn binary_shares(texels: &[[u8; 4]]) -> [f64; 5] {
+    let mut counts = [0usize; 5];
+    for t in texels {
+        for (count, &v) in counts.iter_mut().zip(t) {
+            *count += usize::from(v == 0 || v == 255);
+        }
+        let grey = t[0] == t[1] && t[1] == t[2];
+        counts[4] += usize::from(grey && (t[0] == 0 || t[0] == 255));
+    }
+    counts.map(|c| c as f64 / texels.len().max(1) as f64)
 }
 
 impl Images {
@@ -48,6 +85,7 @@ impl Images {
                     srgb_encoded_normal_map:
                         phongc_mesh::texture::looks_like_srgb_encoded_normal_map(&t),
                     transparent: t.texels.iter().any(|t| t[3] < 255),
+                    binary_share: binary_shares(&t.texels),
                 })
         })
     }
@@ -270,6 +308,14 @@ fn join(dir: &Path, name: &str) -> PathBuf {
     path
 }
 
+/// The file of `name`'s last component in `dir`, where `name` has directories (written
+/// with either separator, or a drive such as `C:`) and that file exists.
+fn beside(dir: &Path, name: &str) -> Option<PathBuf> {
+    let file = name.rsplit(['/', '\\']).next()?;
+    let path = dir.join(file);
+    (file != name && !file.is_empty() && path.is_file()).then_some(path)
+}
+
 /// A W0005 where `path` lies outside `dir` (absolute, or climbing out with `..`): read,
 /// but said, since a model's files normally sit beside it.
 fn escape_warning(eval: &mut Evaluator<'_>, site: Site, dir: &Path, path: &Path, from: &str) {
@@ -320,6 +366,7 @@ fn default_material(name: &str) -> Material {
         shininess_map: None,
         bump_map: None,
         alpha_map: None,
+        alpha_cutoff: None,
     }
 }
 
@@ -496,10 +543,28 @@ fn convert(
         shininess_map: None,
         bump_map: None,
         alpha_map: None,
+        alpha_cutoff: None,
     };
     let mut ok = true;
     for map in &m.maps {
-        let path = join(dir, &map.file);
+        let mut path = join(dir, &map.file);
+        // Exporters write the path the texture had on the author's machine (Blender:
+        // `map_Kd C:/Leaves.png`); the file shipped beside the MTL is the one meant.
+        if !path.exists()
+            && let Some(beside) = beside(dir, &map.file)
+        {
+            warn(
+                eval,
+                format!(
+                    "{}: `{}` names `{}`, which is not there; `{}` beside the MTL is read",
+                    at(map.line),
+                    map.statement,
+                    map.file,
+                    beside.display()
+                ),
+            );
+            path = beside;
+        }
         // Reported below, where the map is applied; a refused file is never opened.
         let refused = crate::confine::refuse(root, &path, site.mesh);
         // A normal map given as a bump map (Blender writes them so) is read as one, and
@@ -691,6 +756,25 @@ fn convert(
                             crate::program::Channel::Luminance
                         }
                     });
+                // A binary mask (foliage, a fence) is a cut-out, as glTF's exporters and
+                // the engines that read such files draw it: blended, its overlapping
+                // quads would depend on their order.
+                let share = images
+                    .facts(&path)
+                    .map_or(0.0, |f| f.binary_share[channel_index(channel)]);
+                if share >= BINARY_MASK_SHARE {
+                    material.alpha_cutoff = Some(MTL_CUTOFF);
+                    warn(
+                        eval,
+                        format!(
+                            "{}: `{}` is a binary mask ({:.0}% of its texels are 0 or 1): drawn as a cut-out, `alpha_cutoff = {MTL_CUTOFF}`; a `.phong` material named `{}` overrides it",
+                            at(map.line),
+                            map.statement,
+                            100.0 * share,
+                            m.name
+                        ),
+                    );
+                }
                 material.alpha_map = Some(crate::program::ScalarMap {
                     map: crate::program::DataMap {
                         path: path.into(),
@@ -964,8 +1048,11 @@ pub fn import_mtl(path: &Path) -> Result<Imported, MtlError> {
             &material.alpha_map,
             crate::program::Channel::Alpha,
         );
+        let cutoff = material
+            .alpha_cutoff
+            .map_or(String::new(), |c| format!("    alpha_cutoff = {c:?}\n"));
         text.push_str(&format!(
-            "material {name} {{\n    emissive = {}\n    ambient = {}\n    diffuse = {}\n    specular = {}\n    shininess = {shininess}\n    alpha = {alpha}\n{normal}}}\n",
+            "material {name} {{\n    emissive = {}\n    ambient = {}\n    diffuse = {}\n    specular = {}\n    shininess = {shininess}\n    alpha = {alpha}\n{cutoff}{normal}}}\n",
             coefficient(&material.emissive),
             coefficient(&material.ambient),
             coefficient(&material.diffuse),

@@ -108,6 +108,10 @@ pub struct Material {
     /// The map the opacity is read from, if any: alpha = `alpha` × its channel (MTL's
     /// `map_d`, multiplied by `d`), per fragment in every model.
     pub alpha_map: Option<ScalarMap>,
+    /// A cut-out's threshold c in [0, 1] (`alpha_cutoff`, docs/language.md "Cut-outs"): a
+    /// fragment whose alpha is below c is discarded and the rest drawn opaque, with depth
+    /// written (OpenGL's `glAlphaFunc(GL_GEQUAL, c)`, glTF's `MASK`). `None`: alpha blends.
+    pub alpha_cutoff: Option<f64>,
     /// The map n is read from, if any: n = `shininess` × its channel (red unless one is
     /// named; linear; MTL's `map_Ns`, multiplied by `Ns`).
     pub shininess_map: Option<ScalarMap>,
@@ -679,11 +683,19 @@ pub fn object_shader_name(scene: &str, object: &str) -> String {
 
 impl Object {
     /// Whether it is drawn blended, after the opaque objects: a material (front or back)
-    /// with alpha below 1, or an opacity map drawn.
+    /// with alpha below 1, or an opacity map drawn, where it is not a cut-out.
     pub fn is_translucent(&self) -> bool {
-        self.alpha_mapped()
-            || self.material.alpha < 1.0
-            || self.back_material.as_ref().is_some_and(|m| m.alpha < 1.0)
+        !self.is_cutout()
+            && (self.alpha_mapped()
+                || self.material.alpha < 1.0
+                || self.back_material.as_ref().is_some_and(|m| m.alpha < 1.0))
+    }
+
+    /// Whether it is a cut-out: its (front) material has an `alpha_cutoff`, which serves
+    /// both faces as its opacity map does. It is drawn with the opaque objects, with
+    /// depth written, its fragments with alpha below the cutoff discarded.
+    pub fn is_cutout(&self) -> bool {
+        self.material.alpha_cutoff.is_some()
     }
 
     /// Whether its (front) material has an opacity map, which is read per fragment in

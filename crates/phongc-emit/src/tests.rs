@@ -18,6 +18,7 @@ pub(crate) fn ruby() -> Material {
         shininess_map: None,
         bump_map: None,
         alpha_map: None,
+        alpha_cutoff: None,
     }
 }
 

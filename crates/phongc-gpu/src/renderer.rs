@@ -6,6 +6,7 @@ use phongc::CompiledShader;
 use phongc::plan::{BindingKind, Interface};
 use phongc::program::Scene;
 
+mod ids;
 mod object;
 pub(crate) mod primitives;
 
@@ -113,6 +114,8 @@ pub struct PipelineShader<'a> {
     pub interface: &'a Interface,
     /// The validated module, with `vs_main` and `fs_main`.
     pub module: &'a naga::Module,
+    /// A cut-out's alpha test, which the primitive-id pass repeats.
+    pub alpha_test: Option<phongc::plan::AlphaTest<'a>>,
 }
 
 impl<'a> From<&'a CompiledShader> for PipelineShader<'a> {
@@ -121,6 +124,7 @@ impl<'a> From<&'a CompiledShader> for PipelineShader<'a> {
             name: shader.name(),
             interface: shader.plan.interface(),
             module: &shader.validated.module,
+            alpha_test: shader.plan.alpha_test(),
         }
     }
 }
@@ -131,6 +135,7 @@ impl<'a> From<&'a phongc::CompiledUber> for PipelineShader<'a> {
             name: phongc::plan::uber::UBER_NAME,
             interface: uber.plan.interface(),
             module: &uber.validated.module,
+            alpha_test: None,
         }
     }
 }

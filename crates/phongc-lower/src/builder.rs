@@ -260,6 +260,12 @@ impl FunctionBuilder {
         self.append(Expression::LocalVariable(variable))
     }
 
+    /// `discard`: the fragment writes nothing.
+    pub fn discard(&mut self) {
+        self.flush();
+        self.body.push(Statement::Kill, Span::UNDEFINED);
+    }
+
     /// `if condition { accept }`: what `accept` appends goes into the block.
     pub fn if_then(&mut self, condition: Handle<Expression>, accept: impl FnOnce(&mut Self)) {
         self.if_else(condition, accept, |_| {});

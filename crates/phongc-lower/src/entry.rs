@@ -371,16 +371,8 @@ pub(crate) fn fragment(
             }
         }
     };
-    // An opacity map multiplies it, read at the fragment's UV: the UV argument's varying
-    // per pixel, the one passed on for it per vertex.
-    let uv = match &plan.evaluation().stage {
-        StageWiring::Fragment { arguments, .. } => plan
-            .evaluation()
-            .alpha_map
-            .map(|map| arguments[map.read.uv.index()].1),
-        StageWiring::Vertex { uv, .. } => *uv,
-    };
-    let alpha = match (plan.evaluation().alpha_map, uv) {
+    // An opacity map multiplies it, read at the fragment's UV.
+    let alpha = match (plan.evaluation().alpha_map, plan.alpha_map_uv()) {
         (Some(map), Some(uv)) => {
             let uv = read_varying(&mut f, input, uv);
             let (texture, sampler) = (cx.binding(map.read.texture), cx.binding(map.read.sampler));
@@ -391,6 +383,19 @@ pub(crate) fn fragment(
             f.mul(alpha, opacity)
         }
         _ => alpha,
+    };
+    // A cut-out (docs/language.md "Cut-outs") discards what is below its cutoff, as
+    // `glAlphaFunc(GL_GEQUAL, c)` does, and writes the rest opaque. The test comes last,
+    // after every texture is sampled, so that no derivative follows a discard.
+    let alpha = match plan.equation.alpha.and_then(|a| a.cutoff) {
+        Some(c) => {
+            let cutoff = cx.scalar_constant("ALPHA_CUTOFF", c);
+            let cutoff = f.constant(cutoff);
+            let below = f.binary(naga::BinaryOperator::Less, alpha, cutoff);
+            f.if_then(below, |f| f.discard());
+            f.float(1.0)
+        }
+        None => alpha,
     };
     let rgba = f.compose(t.vec4, vec![color, alpha]);
     let function = f.finish_returning(rgba);

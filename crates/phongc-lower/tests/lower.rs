@@ -32,6 +32,7 @@ fn shader(
             shininess_map: None,
             bump_map: None,
             alpha_map: None,
+            alpha_cutoff: None,
         }),
         model,
         specular,

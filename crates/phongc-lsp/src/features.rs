@@ -338,6 +338,13 @@ fn material_hover(analysis: &Analysis, material: &Material) -> String {
         ("ks", "specular", coefficient(&material.specular)),
         ("n", "shininess", format!("{}", material.shininess)),
         ("alpha", "alpha", format!("{}", material.alpha)),
+        (
+            "cutoff",
+            "alpha_cutoff",
+            material
+                .alpha_cutoff
+                .map_or("none: blended".to_string(), |c| format!("{c}")),
+        ),
     ] {
         text.push_str(&format!("| {label} | {value} | {} |\n", from(property)));
     }
@@ -359,6 +366,7 @@ fn shader_hover(shader: &phongc::program::Shader) -> String {
         (e.unlit.is_some(), "unlit colour"),
         (e.normal_map.is_some(), "normal map"),
         (e.alpha.is_some(), "alpha"),
+        (e.alpha.is_some_and(|a| a.cutoff.is_some()), "alpha test"),
     ];
     let list = |kept: bool| {
         let names: Vec<&str> = terms.iter().filter(|t| t.0 == kept).map(|t| t.1).collect();

@@ -114,7 +114,13 @@ pub(crate) fn variant_key(plan: &LightingPlan) -> String {
             }
         }
     }
-    if let Some(crate::Alpha { front, back, map }) = alpha {
+    if let Some(crate::Alpha {
+        front,
+        back,
+        map,
+        cutoff,
+    }) = alpha
+    {
         let _ = write!(out, ";alpha={:08x}/{:08x}", front.to_bits(), back.to_bits());
         if let Some(crate::AlphaMapTerm {
             addressing,
@@ -122,6 +128,9 @@ pub(crate) fn variant_key(plan: &LightingPlan) -> String {
         }) = map
         {
             let _ = write!(out, "/map/{addressing:?}/{channel:?}");
+        }
+        if let Some(c) = cutoff {
+            let _ = write!(out, "/cutoff={:08x}", c.to_bits());
         }
     }
     if let Some(TwoSided { back }) = two_sided {

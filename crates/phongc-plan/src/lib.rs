@@ -7,6 +7,7 @@
 
 #![warn(missing_docs)]
 
+mod cutout;
 mod evaluation;
 mod fields;
 pub mod frame;
@@ -16,6 +17,7 @@ mod key;
 pub mod layout;
 pub mod uber;
 
+pub use cutout::{AlphaTest, AlphaTestMap};
 pub use evaluation::{
     AlphaMapRead, AmbientTerm, ArgumentRef, BackEvaluation, BackSources, ClipTransform,
     DynamicLights, Evaluation, ExponentSource, LightColorRefs, LightEvaluation, LightSelection,
@@ -334,8 +336,8 @@ pub struct Height {
     pub channel: Channel,
 }
 
-/// The output alpha of a translucent shader, per face (SPEC §5: the material's `alpha`,
-/// OpenGL's diffuse alpha).
+/// The alpha of a translucent or cut-out shader, per face (docs/language.md "Alpha": the
+/// material's `alpha`, OpenGL's diffuse alpha).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Alpha {
     /// A front face's.
@@ -344,6 +346,18 @@ pub struct Alpha {
     pub back: f32,
     /// The opacity map both faces' alpha is multiplied by, if any.
     pub map: Option<AlphaMapTerm>,
+    /// A cut-out's threshold (docs/language.md "Cut-outs"): fragments whose alpha is
+    /// below it are discarded and the rest written opaque (alpha 1), the shader drawn
+    /// with the opaque ones. `None`: the alpha is written, to be blended.
+    pub cutoff: Option<f32>,
+}
+
+impl Alpha {
+    /// Whether the host blends it (src-alpha / one-minus-src-alpha, no depth written,
+    /// after the opaque shaders): translucent, not a cut-out.
+    pub fn blends(&self) -> bool {
+        self.cutoff.is_none()
+    }
 }
 
 /// An opacity map: its addressing and the channel that holds the opacity.
@@ -740,7 +754,8 @@ fn surface_map(material: &phongc_check::Material) -> Option<SurfaceMap> {
     }
 }
 
-/// The output alpha: a baked material's (a shader without one is opaque), per face.
+/// The output alpha: a baked material's (a shader without one is opaque), per face; with
+/// a cutoff, the test, where some fragment can fail it.
 fn alpha(shader: &Shader) -> Option<Alpha> {
     let front = shader.material.as_ref().map_or(1.0, |m| m.alpha) as f32;
     let back = match (&shader.back_material, shader.two_sided) {
@@ -755,7 +770,22 @@ fn alpha(shader: &Shader) -> Option<Alpha> {
             addressing: a.map.addressing,
             channel: a.channel,
         });
-    (front < 1.0 || back < 1.0 || map.is_some()).then_some(Alpha { front, back, map })
+    let cutoff = shader
+        .material
+        .as_ref()
+        .and_then(|m| m.alpha_cutoff)
+        .map(|c| c as f32);
+    let needed = match cutoff {
+        // Without a map, every fragment's alpha is the face's: all kept or all discarded.
+        Some(c) => map.is_some() || front < c || back < c,
+        None => front < 1.0 || back < 1.0 || map.is_some(),
+    };
+    needed.then_some(Alpha {
+        front,
+        back,
+        map,
+        cutoff,
+    })
 }
 
 /// Plans a checked shader; dynamic lights are read from a storage buffer (WGSL, SPIR-V,

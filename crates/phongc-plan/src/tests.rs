@@ -40,6 +40,7 @@ fn matte() -> Material {
         shininess_map: None,
         bump_map: None,
         alpha_map: None,
+        alpha_cutoff: None,
     }
 }
 

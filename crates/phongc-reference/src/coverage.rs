@@ -13,6 +13,10 @@
 //! which triangle it shows: its centre lies within that distance of an edge of a
 //! triangle that could be visible there, or two candidates' depths are within their f32
 //! error of each other. Only fragile pixels may legitimately differ from the GPU's.
+//!
+//! A cut-out's fragments pass its alpha test ([`FragmentTest`]) before they take part
+//! in the depth test, as a fragment shader's `discard` keeps them out of the depth
+//! buffer; a pixel whose front-most fragment the test cannot decide is fragile too.
 
 use crate::clip::{ClipVertex, GuardBand};
 use glam::{DMat4, DVec3, DVec4};
@@ -54,7 +58,7 @@ pub struct Coverage {
     /// derivatives (and so its texture level of detail) are computed from.
     pub quad_weights: Vec<[DVec3; 4]>,
     /// Whether the pixel's triangle is within rounding of being another (see the module
-    /// documentation).
+    /// documentation), or a cut-out's alpha test there is undecided.
     pub fragile: Vec<bool>,
     /// Whether the pixel's triangle is thinner than that rounding distance, so that its
     /// interpolated attributes are not defined to any accuracy (a zero-area triangle in
@@ -77,6 +81,35 @@ pub(crate) struct Drawable<'a> {
     pub mirrored: bool,
     /// Its back faces are drawn too (two-sided lighting), not culled.
     pub two_sided: bool,
+    /// A cut-out's alpha test, which each of its fragments must pass to be drawn.
+    pub alpha_test: Option<FragmentTest<'a>>,
+}
+
+/// A cut-out's alpha test, asked of each of its fragments that would be drawn.
+pub(crate) type FragmentTest<'a> = &'a (dyn Fn(&Fragment) -> Kept + Sync);
+
+/// One fragment of a triangle, as an alpha test sees it.
+pub(crate) struct Fragment {
+    /// The triangle (of the drawable's mesh).
+    pub triangle: u32,
+    /// Perspective-correct weights of its vertices at the pixel centre.
+    pub weights: DVec3,
+    /// The same at the centres of the pixel's 2 × 2 quad ([`Coverage::quad_weights`]).
+    pub quad_weights: [DVec3; 4],
+    /// Whether it is a back face.
+    pub back: bool,
+}
+
+/// What an alpha test says of a fragment.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Kept {
+    /// Drawn, whatever the device's rounding.
+    Yes,
+    /// Discarded, whatever the device's rounding.
+    No,
+    /// Its alpha is within the device's error of the cutoff: drawn here, and the pixel
+    /// fragile if it shows it.
+    Undecided,
 }
 
 /// How a setup's corners map to the original triangle's vertices.
@@ -337,6 +370,8 @@ struct BandState {
     winner_near: Vec<bool>,
     /// The nearest depth (minus its slack) of any other candidate for the pixel.
     others: Vec<f64>,
+    /// Whether the alpha test of the fragment shown could not be decided.
+    winner_undecided: Vec<bool>,
 }
 
 /// Which of the triangles that cover a pixel it shows.
@@ -460,6 +495,7 @@ pub(crate) fn rasterize_with(
                     slack: vec![0.0; n],
                     winner_near: vec![false; n],
                     others: vec![f64::INFINITY; n],
+                    winner_undecided: vec![false; n],
                 };
                 let first_row = (band * BAND_ROWS) as i64;
                 let last_row = first_row + (n / width as usize) as i64 - 1;
@@ -482,12 +518,14 @@ pub(crate) fn rasterize_with(
                     let s = &setups[i as usize];
                     for y in s.bounds[2].max(first_row)..=s.bounds[3].min(last_row) {
                         let row = (y - first_row) as usize * width as usize;
-                        rasterize_row(s, y, row, &mut state, &mut out, from);
+                        let test = objects[s.object as usize].alpha_test;
+                        rasterize_row(s, y, row, &mut state, &mut out, (from, test));
                     }
                 }
                 for (p, fragile) in fragile.iter_mut().enumerate() {
-                    *fragile =
-                        state.winner_near[p] || state.others[p] <= state.depth[p] + state.slack[p];
+                    *fragile = state.winner_near[p]
+                        || state.others[p] <= state.depth[p] + state.slack[p]
+                        || state.winner_undecided[p];
                 }
                 depth.copy_from_slice(&state.depth);
                 depth_slack.copy_from_slice(&state.slack);
@@ -506,14 +544,15 @@ struct BandOutput<'a> {
 }
 
 /// Rasterizes row `y` of `s`: each covered centre it wins, by depth, or where `from` is
-/// given (the band's [`Visibility::InOrderFrom`]), by primitive order.
+/// given (the band's [`Visibility::InOrderFrom`]), by primitive order; a fragment
+/// `test` discards is no candidate at all.
 fn rasterize_row(
     s: &Setup,
     y: i64,
     row: usize,
     state: &mut BandState,
     out: &mut BandOutput<'_>,
-    from: Option<&[u32]>,
+    (from, test): (Option<&[u32]>, Option<FragmentTest<'_>>),
 ) {
     let cy = y * ONE + HALF;
     let [x0, x1, x2] = s.x;
@@ -559,6 +598,28 @@ fn rasterize_row(
         let open = from.map(|from| s.triangle >= from[p] && out.object[p] == BACKGROUND);
         let wins =
             covered && (0.0..=1.0).contains(&z) && open.unwrap_or_else(|| z < state.depth[p]);
+        let quad = |s: &Setup| {
+            let (qx, qy) = ((x & !1) as f64 + 0.5, (y & !1) as f64 + 0.5);
+            [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]]
+                .map(|[dx, dy]| s.weights_at([qx + dx, qy + dy]))
+        };
+        let weights = |s: &Setup| {
+            let b = [0, 1, 2].map(|i| l[i] * s.inverse_w[i]);
+            let sum = b[0] + b[1] + b[2];
+            s.corners.weights(b.map(|v| v / sum))
+        };
+        let kept = match test {
+            Some(test) if wins => test(&Fragment {
+                triangle: s.triangle,
+                weights: weights(s),
+                quad_weights: quad(s),
+                back: s.back,
+            }),
+            _ => Kept::Yes,
+        };
+        if kept == Kept::No {
+            continue;
+        }
         if wins {
             if out.object[p] != BACKGROUND {
                 state.others[p] = state.others[p].min(state.depth[p] - state.slack[p]);
@@ -566,14 +627,11 @@ fn rasterize_row(
             state.depth[p] = z;
             state.slack[p] = s.depth_slack;
             state.winner_near[p] = near || (open.is_some() && state.winner_near[p]);
-            let b = [0, 1, 2].map(|i| l[i] * s.inverse_w[i]);
-            let sum = b[0] + b[1] + b[2];
+            state.winner_undecided[p] = kept == Kept::Undecided;
             out.object[p] = s.object;
             out.triangle[p] = s.triangle;
-            out.weights[p] = s.corners.weights(b.map(|v| v / sum));
-            let (qx, qy) = ((x & !1) as f64 + 0.5, (y & !1) as f64 + 0.5);
-            out.quad_weights[p] = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]]
-                .map(|[dx, dy]| s.weights_at([qx + dx, qy + dy]));
+            out.weights[p] = weights(s);
+            out.quad_weights[p] = quad(s);
             out.ill_conditioned[p] = s.thin;
             out.back_facing[p] = s.back;
         } else if let Some(open) = open {
@@ -612,6 +670,7 @@ mod tests {
                 object_to_clip: DMat4::IDENTITY,
                 mirrored: false,
                 two_sided: false,
+                alpha_test: None,
             }],
             size,
             size,
@@ -690,6 +749,7 @@ mod tests {
             object_to_clip: DMat4::IDENTITY,
             mirrored: false,
             two_sided: false,
+            alpha_test: None,
         }];
         let inside = 7 * 8; // the bottom-left pixel, inside both
         let mut from = vec![0u32; 64];

@@ -12,11 +12,13 @@
 
 mod clip;
 pub mod coverage;
+mod cutout;
 pub mod lighting;
 mod raster;
 pub mod sampling;
 
 pub use coverage::{BACKGROUND, Coverage};
+pub use cutout::ALPHA_SLACK;
 pub use raster::{
     Frame, RenderError, SceneGeometry, Shading, encode, rasterize_scene, render, shade_scene,
     shade_scene_marked,

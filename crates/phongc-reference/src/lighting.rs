@@ -325,6 +325,7 @@ mod tests {
             shininess_map: None,
             bump_map: None,
             alpha_map: None,
+            alpha_cutoff: None,
         }
     }
 

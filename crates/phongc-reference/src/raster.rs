@@ -3,12 +3,15 @@
 //! pixel (deferred, so that hidden surfaces cost nothing and one rasterization can be
 //! shaded under several models).
 
-use crate::coverage::{BACKGROUND, Coverage, Drawable, Visibility, rasterize_with};
+use crate::coverage::{
+    BACKGROUND, Coverage, Drawable, Fragment, FragmentTest, Visibility, rasterize_with,
+};
+use crate::cutout::CutoutTest;
 use crate::lighting::{Environment, SurfacePoint, shade, shade_object, shade_parts};
 use crate::lighting::{direction, mapped_normal};
 use crate::sampling::{
     Chain, Footprint, Pick, Textures, lod_candidates, sample_at_lod, sample_channel,
-    sample_channel_at_lod, sample_mipmapped,
+    sample_channel_at_lod, sample_mipmapped, uv_of,
 };
 use glam::{DMat3, DMat4, DVec2, DVec3};
 use phongc_check::program::Output;
@@ -89,6 +92,7 @@ pub struct SceneGeometry {
     objects: Vec<ObjectGeometry>,
 }
 
+/// One object's mesh and placement.
 struct ObjectGeometry {
     mesh: Arc<MeshData>,
     model: DMat4,
@@ -130,15 +134,11 @@ impl ObjectGeometry {
     /// The UV at pixel `p` of `coverage` (which shows this object there) and over its
     /// 2 × 2 quad.
     fn uv_at(&self, coverage: &Coverage, p: usize) -> (DVec2, Footprint) {
-        let t = coverage.triangle[p] as usize;
-        let tri = [0, 1, 2].map(|k| self.mesh.indices[3 * t + k] as usize);
-        let uv = |i: usize| glam::Vec2::from(self.mesh.uvs[tri[i]]).as_dvec2();
-        let at = |w: DVec3| w.x * uv(0) + w.y * uv(1) + w.z * uv(2);
-        (
-            at(coverage.weights[p]),
-            Footprint {
-                quad: coverage.quad_weights[p].map(at),
-            },
+        uv_of(
+            &self.mesh,
+            coverage.triangle[p],
+            coverage.weights[p],
+            &coverage.quad_weights[p],
         )
     }
 }
@@ -165,36 +165,47 @@ impl SceneGeometry {
     }
 }
 
-/// Which triangle each pixel of `scene` shows at `width` × `height`.
+/// Which triangle each pixel of `scene` shows at `width` × `height`, every triangle
+/// covering its whole area (a cut-out's alpha test, which needs its textures, is not
+/// made: [`render`] makes it).
 pub fn rasterize_scene(
     scene: &Scene,
     geometry: &SceneGeometry,
     width: u32,
     height: u32,
 ) -> Coverage {
-    rasterize_some(scene, geometry, (width, height), |_| true)
+    rasterize_picking(
+        scene,
+        geometry,
+        (width, height),
+        |_| true,
+        (Visibility::FrontMost, None),
+    )
 }
 
-/// [`rasterize_scene`] of the objects `drawn` selects (by index; the others draw nothing).
-fn rasterize_some(
-    scene: &Scene,
-    geometry: &SceneGeometry,
-    size: (u32, u32),
-    drawn: impl Fn(usize) -> bool,
-) -> Coverage {
-    rasterize_picking(scene, geometry, size, drawn, Visibility::FrontMost)
-}
-
-/// [`rasterize_some`], each pixel showing the triangle `visibility` picks.
+/// Which triangle each pixel of `scene` shows at `width` × `height` among the objects
+/// `drawn` selects (by index; the others draw nothing), each pixel showing the
+/// triangle `visibility` picks, the cut-outs' fragments tested against their maps in
+/// `textures` where given.
 fn rasterize_picking(
     scene: &Scene,
     geometry: &SceneGeometry,
     (width, height): (u32, u32),
     drawn: impl Fn(usize) -> bool,
-    visibility: Visibility<'_>,
+    (visibility, textures): (Visibility<'_>, Option<&Textures>),
 ) -> Coverage {
     let camera = camera_matrices(&scene.camera, width, height);
     let empty = MeshData::default();
+    let tests: Vec<Option<CutoutTest<'_>>> = scene
+        .objects
+        .iter()
+        .zip(&geometry.objects)
+        .map(|(o, g)| textures.and_then(|t| CutoutTest::new(o, &g.mesh, t)))
+        .collect();
+    let kept: Vec<_> = tests
+        .iter()
+        .map(|t| t.as_ref().map(|t| move |f: &Fragment| t.kept(f)))
+        .collect();
     let drawables: Vec<Drawable<'_>> = geometry
         .objects
         .iter()
@@ -204,6 +215,7 @@ fn rasterize_picking(
             object_to_clip: camera.view_projection * g.model,
             mirrored: g.mirrored,
             two_sided: g.two_sided,
+            alpha_test: kept[i].as_ref().map(|k| k as FragmentTest<'_>),
         })
         .collect();
     rasterize_with(&drawables, width, height, visibility)
@@ -222,7 +234,14 @@ pub fn render(scene: &Scene, width: u32, height: u32) -> Result<Frame, RenderErr
     // Decoded once, for the opaque pass and every translucent layer.
     let textures = Textures::for_scene(scene)?;
     let translucent = |i: usize| scene.objects[i].is_translucent();
-    let coverage = rasterize_some(scene, &geometry, (width, height), |i| !translucent(i));
+    let opaque = (Visibility::FrontMost, Some(&textures));
+    let coverage = rasterize_picking(
+        scene,
+        &geometry,
+        (width, height),
+        |i| !translucent(i),
+        opaque,
+    );
     let Shading {
         mut color,
         mut lod_undecided,
@@ -261,8 +280,13 @@ pub fn render(scene: &Scene, width: u32, height: u32) -> Result<Frame, RenderErr
         let mut from = vec![0u32; color.len()];
         loop {
             let visibility = Visibility::InOrderFrom(&from);
-            let layer =
-                rasterize_picking(scene, &geometry, (width, height), |i| i == t, visibility);
+            let layer = rasterize_picking(
+                scene,
+                &geometry,
+                (width, height),
+                |i| i == t,
+                (visibility, None),
+            );
             // Where no triangle is next but one is within rounding of it, a device may
             // blend one more fragment: the colour is not decided.
             for (p, &object) in layer.object.iter().enumerate() {

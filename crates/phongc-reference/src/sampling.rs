@@ -16,7 +16,7 @@
 use glam::{DVec2, DVec3, DVec4};
 use phongc_check::program::Output;
 use phongc_check::{Addressing, Channel, Coefficient, Scene};
-use phongc_scene::{Encoding, Texture, TextureError, load_texture, mip_chain};
+use phongc_scene::{Encoding, MeshData, Texture, TextureError, load_texture, mip_chain};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
@@ -102,6 +102,26 @@ impl Textures {
 pub struct Footprint {
     /// The UVs, row by row.
     pub quad: [DVec2; 4],
+}
+
+/// The UV of triangle `triangle` of `mesh` at `weights`, and over the 2 × 2 quad at
+/// `quad_weights` (perspective-correct weights of its three vertices, in index order).
+pub fn uv_of(
+    mesh: &MeshData,
+    triangle: u32,
+    weights: DVec3,
+    quad_weights: &[DVec3; 4],
+) -> (DVec2, Footprint) {
+    let t = triangle as usize;
+    let tri = [0, 1, 2].map(|k| mesh.indices[3 * t + k] as usize);
+    let uv = |i: usize| glam::Vec2::from(mesh.uvs[tri[i]]).as_dvec2();
+    let at = |w: DVec3| w.x * uv(0) + w.y * uv(1) + w.z * uv(2);
+    (
+        at(weights),
+        Footprint {
+            quad: quad_weights.map(at),
+        },
+    )
 }
 
 impl Footprint {

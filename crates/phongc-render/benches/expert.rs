@@ -79,6 +79,7 @@ fn main() {
                 name,
                 interface,
                 module,
+                alpha_test: None,
             };
             SceneRenderer::<Rgba8>::with_shaders(&gpu, scene, &[shader], SIZE, SIZE)
                 .expect("renderer")

@@ -62,11 +62,7 @@ fn main() {
         let [vb, fb] = sizes(&b.validated, &scratch);
         let identical = a.spirv().expect("SPIR-V") == b.spirv().expect("SPIR-V");
         let renderer = |scene, shader: &phongc::CompiledShader| {
-            let pipeline = PipelineShader {
-                name: shader.name(),
-                interface: shader.plan.interface(),
-                module: &shader.validated.module,
-            };
+            let pipeline = PipelineShader::from(shader);
             SceneRenderer::<Rgba8>::with_shaders(&gpu, scene, &[pipeline], SIZE, SIZE)
                 .expect("renderer")
         };

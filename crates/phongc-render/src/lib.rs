@@ -39,7 +39,7 @@ pub enum RenderError {
     /// shininess or opacity map, or it is flat-shaded with a map (the uber-shader applies
     /// a map per fragment to Gouraud's interpolated colours only).
     #[error(
-        "the uber-shader cannot draw object `{0}`: its emissive or specular coefficient is a texture or the vertex colour, a map clamps to its edge, it has a normal, bump, shininess or opacity map, it is flat-shaded with a map, or its scene's `output = srgb` decodes its maps (the uber-shader has repeating ka and kd maps, and no flat-interpolated parts for them)"
+        "the uber-shader cannot draw object `{0}`: its emissive or specular coefficient is a texture or the vertex colour, a map clamps to its edge, it has a normal, bump, shininess or opacity map, it is flat-shaded with a map or a cut-out, or its scene's `output = srgb` decodes its maps (the uber-shader has repeating ka and kd maps, no flat-interpolated parts for them and no alpha test)"
     )]
     UberUnsupported(String),
 }
@@ -143,6 +143,7 @@ pub fn uber_renderer<'g, F: TargetFormat>(
         let flat = object.model == phongc::program::Model::Flat;
         if object.materials().any(|m| {
             m.data_maps().next().is_some()
+                || m.alpha_cutoff.is_some()
                 || (srgb && (texture(&m.ambient) || texture(&m.diffuse)))
                 || !constant(&m.emissive)
                 || !constant(&m.specular)

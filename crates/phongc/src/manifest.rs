@@ -34,8 +34,10 @@ pub(crate) struct Entry {
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     two_sided: bool,
     /// For a translucent shader, its output alpha per face: the host draws it after the
-    /// opaque objects, blended src-alpha / one-minus-src-alpha, without writing depth;
-    /// absent for an opaque one.
+    /// opaque objects, blended src-alpha / one-minus-src-alpha, without writing depth.
+    /// For a cut-out (`cutoff` given), the alpha it tests: the host draws it with the
+    /// opaque objects, writing depth, unblended (the shader discards what fails the test).
+    /// Absent for an opaque one.
     #[serde(skip_serializing_if = "Option::is_none")]
     alpha: Option<AlphaRecord>,
     /// For a flat shader, the vertex of each triangle it is lit at (SPEC §6): WebGPU's
@@ -103,6 +105,9 @@ struct AlphaRecord {
     /// multiplied by: `"alpha"`, `"red"`, `"green"`, `"blue"` or `"luminance"`.
     #[serde(skip_serializing_if = "Option::is_none")]
     map_channel: Option<&'static str>,
+    /// A cut-out's threshold: fragments whose alpha is below it are discarded.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    cutoff: Option<f32>,
 }
 
 /// A written file as the manifest lists it.
@@ -305,6 +310,7 @@ pub(crate) fn entry(
             front: a.front,
             back: a.back,
             map_channel: a.map.map(|m| m.channel.keyword()),
+            cutoff: a.cutoff,
         }),
         provoking_vertex: (shader.plan.equation.color_interpolation
             == phongc_plan::VaryingInterpolation::Flat)

@@ -25,6 +25,9 @@ pub(super) struct Variant {
     /// The mesh attribute each vertex buffer slot takes, in slot order.
     pub attributes: Vec<VertexAttribute>,
     pub label: String,
+    /// For a cut-out, the primitive-id pass's fragment stage, which discards what the
+    /// colour pass does.
+    pub id_fragment: Option<String>,
     /// What its objects' bind groups hold.
     interface: Interface,
 }
@@ -416,6 +419,7 @@ impl Variant {
                 .map(|i| i.attribute)
                 .collect(),
             label: shader.name.to_string(),
+            id_fragment: shader.alpha_test.as_ref().map(super::ids::cutout_ids),
             interface: shader.interface.clone(),
         }
     }

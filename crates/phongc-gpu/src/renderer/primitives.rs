@@ -4,6 +4,7 @@
 //! colour pass, so the cross-check can compare shading only where both renderers drew
 //! the same triangle.
 
+use super::ids::ID_SHADER;
 use super::object::{DrawState, Variant};
 use super::{SceneRenderer, buffer_layouts, padded_row};
 use crate::GpuError;
@@ -12,19 +13,6 @@ use wgpu::util::DeviceExt;
 
 /// The id of a pixel no primitive covers (the clear value), in both components.
 pub const NO_PRIMITIVE: u32 = u32::MAX;
-
-/// The object's index comes from group 1 at a dynamic offset, so one pipeline per
-/// variant (and fixed-function state) serves every object.
-const ID_SHADER: &str = "
-enable primitive_index;
-
-@group(1) @binding(0) var<uniform> object_index: vec4<u32>;
-
-@fragment
-fn fs_ids(@builtin(primitive_index) primitive: u32) -> @location(0) vec2<u32> {
-    return vec2<u32>(object_index.x, primitive);
-}
-";
 
 impl<F: super::TargetFormat> SceneRenderer<'_, F> {
     /// Which object and which of its triangles each pixel shows, rows from the top;
@@ -51,11 +39,17 @@ impl<F: super::TargetFormat> SceneRenderer<'_, F> {
             let key = (variant, state.front_face, state.cull_mode);
             let index = keys.iter().position(|k| *k == key).unwrap_or_else(|| {
                 let shared = &self.scene.variants[variant];
+                let own = shared.id_fragment.as_ref().map(|wgsl| {
+                    device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                        label: Some("primitive ids of a cut-out"),
+                        source: wgpu::ShaderSource::Wgsl(Cow::Borrowed(wgsl)),
+                    })
+                });
                 pipelines.push(id_pipeline(
                     device,
                     shared,
                     state,
-                    (&ids, &index_layout),
+                    (own.as_ref().unwrap_or(&ids), &index_layout),
                     format,
                 ));
                 keys.push(key);

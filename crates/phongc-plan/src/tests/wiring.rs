@@ -498,6 +498,11 @@ fn materials() -> Vec<Option<Material>> {
                         normal_map: None,
                         shininess_map: None,
                         bump_map: None,
+                        // Half the opacity-mapped materials are cut-outs.
+                        alpha_cutoff: alpha_map
+                            .as_ref()
+                            .filter(|_| (ambient + diffuse) % 2 == 0)
+                            .map(|_| 0.5),
                         alpha_map,
                     }));
                 }
@@ -523,6 +528,7 @@ fn back_material() -> Material {
         shininess_map: None,
         bump_map: None,
         alpha_map: None,
+        alpha_cutoff: None,
     }
 }
 
