@@ -549,3 +549,6 @@ fn the_cycle_check_sees_cycles_through_reexports() {
     .unwrap();
     assert_eq!(module_cycles(src), [vec!["a".to_string(), "b".to_string()]]);
 }
+
+#[path = "architecture/names.rs"]
+mod names;

@@ -1,6 +1,6 @@
 //! The numerical cross-check: the generated lighting code (the same `shade` function the
 //! shaders call, in a compute entry point) evaluated on lavapipe for over a million
-//! samples, random and adversarial, against the f64 reference of SPEC §2.
+//! samples, random and adversarial, against the f64 reference of docs/language.md, "The lighting equation".
 //!
 //! Every output must be finite and, per channel, within a bound composed from the
 //! accuracy the WGSL and Vulkan specs promise for f32 (`inverseSqrt` 2 ULP, division 2.5
@@ -476,7 +476,7 @@ fn run(gpu: &Gpu, config: &Config, samples: &[[DVec3; 3]]) -> Vec<[f32; 4]> {
 
 /// NaN, ±∞, a subnormal and the largest f32 in one component of every input the
 /// interface can receive. Attributes (the world position, the normal, the vertex colour)
-/// are geometry, which SPEC §2's rules cover: the GPU gives the reference's result (NaN
+/// are geometry, which docs/language.md's "The lighting equation" rules cover: the GPU gives the reference's result (NaN
 /// and overflow vanish through the documented guards; a NaN channel is 0) within the
 /// derived bound. Uniforms are the host's: a non-finite one must still give a finite
 /// colour in [0, 1] (guards.rs leaves which one unspecified).

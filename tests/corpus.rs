@@ -174,7 +174,7 @@ fn hostile_variants_of_real_models_get_located_errors() {
     assert!(errors && text.contains("NUL byte"), "{text}");
 
     // Real files shipped broken: a NaN vertex colour (an error), and normal indices with
-    // no `vn` (a warning at the line: the normals are computed, SPEC §7).
+    // no `vn` (a warning at the line: the normals are computed, docs/language.md, "Scenes and the cross-check").
     let (errors, text) = check_with_mesh(&corpus(), "nancolor.obj");
     assert!(
         errors && text.contains("line 7:") && text.contains("`nan` is not finite"),

@@ -474,7 +474,7 @@ mod first_mistakes {
     }
 }
 
-/// SPEC §5's light properties, each checked at its value.
+/// docs/language.md's "A tour of the language" light properties, each checked at its value.
 mod fixed_function_lights {
     use super::*;
 
@@ -586,7 +586,7 @@ mod fixed_function_lights {
     }
 }
 
-/// SPEC §5's two-sided lighting, checked where it is written.
+/// docs/language.md's "A tour of the language" two-sided lighting, checked where it is written.
 mod two_sided {
     use super::*;
 

@@ -5,7 +5,7 @@
 //! interpolated), two-sided lighting with a back material, the separate specular
 //! colour, and translucent objects blended after the opaque ones; and GL's own texturing
 //! (`GL_MODULATE`, an sRGB texture) of a real asset's JPEG map, unlit and lit per vertex
-//! (with and without the separate specular colour). SPEC §5 holds phongc to
+//! (with and without the separate specular colour). docs/language.md, "A tour of the language" holds phongc to
 //! GL's image within one 8-bit level; the
 //! comparison is away from silhouettes, where both rasterize the same triangle.
 //!
@@ -320,7 +320,7 @@ fn draw(scene: &Scene) -> Vec<u8> {
         }
         (f.enable_client_state)(GL_VERTEX_ARRAY);
         (f.enable_client_state)(GL_NORMAL_ARRAY);
-        // SPEC §5's order: the opaque objects, then the translucent ones blended, in
+        // docs/language.md's "A tour of the language" order: the opaque objects, then the translucent ones blended, in
         // scene order, writing no depth.
         let opaque = scene.objects.iter().filter(|o| !o.is_translucent());
         let translucent = scene.objects.iter().filter(|o| o.is_translucent());
@@ -557,7 +557,7 @@ fn every_fragment_of_a_translucent_mesh_blends_in_primitive_order() {
     );
 }
 
-/// SPEC §8: a dynamic shader (the lights read at run time, per vertex from the object's
+/// docs/language.md, "Lights at run time": a dynamic shader (the lights read at run time, per vertex from the object's
 /// list) draws what OpenGL's fixed function draws for the same lights, within a level.
 #[test]
 fn dynamic_lights_give_opengl_fixed_function_image() {
@@ -764,7 +764,7 @@ fn texturing_bound(output: phongc::program::Output) -> phongc_render::Bound {
 
 /// OpenGL's lit texturing: the fuze's JPEG label modulating the colour GL lights per
 /// vertex (`GL_MODULATE`), with the specular sum added after texturing
-/// (`GL_SEPARATE_SPECULAR_COLOR`) and without (the highlight modulated too). SPEC §2's
+/// (`GL_SEPARATE_SPECULAR_COLOR`) and without (the highlight modulated too). docs/language.md's "The lighting equation"
 /// per-vertex models apply a map so: the vertex stage sums the terms the map multiplies
 /// apart, and the fragment multiplies them by the texel. Sampling the map per vertex
 /// instead (as phongc did) blurs the label to the mesh's vertex spacing: 87 levels off.

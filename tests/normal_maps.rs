@@ -1,4 +1,4 @@
-//! Tangent-space normal maps (SPEC §9): MikkTSpace tangents, the map read in the frame of
+//! Tangent-space normal maps (docs/language.md, "Real assets"): MikkTSpace tangents, the map read in the frame of
 //! tangent (red), bitangent (green, up the image) and normal (blue).
 //!
 //! The witness is the geometry itself: a flat quad whose normal map holds one tilted

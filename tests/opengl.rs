@@ -381,7 +381,7 @@ fn an_opengl_host_binding_by_manifest_names_matches_the_cpu_reference() {
     }
 }
 
-/// SPEC §6 on a host that takes flat varyings from the last vertex, as OpenGL ES and
+/// docs/language.md, "What a generated shader expects" on a host that takes flat varyings from the last vertex, as OpenGL ES and
 /// WebGL2 do: drawing each triangle (b, c, a) where the manifest says
 /// `provoking_vertex: first` gives the reference's image; the mesh drawn as given does not.
 #[test]

@@ -1,4 +1,4 @@
-//! `phongc serve` (SPEC §10): the authoring page's server, driven over real HTTP on
+//! `phongc serve` (docs/language.md, "The authoring page"): the authoring page's server, driven over real HTTP on
 //! 127.0.0.1 as a browser would, and the page itself in a real browser (Debian's
 //! Chromium, headless).
 //!

@@ -684,7 +684,7 @@ fn light_records(out: &mut String) {
     let layout = phongc::plan::light_record_layout();
     let _ = writeln!(
         out,
-        "\n/// The run-time lights of the dynamic shaders below (SPEC §8): one record per light,\n\
+        "\n/// The run-time lights of the dynamic shaders below (docs/language.md, Lights at run time): one record per light,\n\
          /// in a read-only storage buffer (WGSL, SPIR-V, MSL, HLSL) or, for GLSL, a uniform block\n\
          /// of [`lights::GLSL_CAPACITY`]. `phongc_host::LightRecord` builds the same records from a\n\
          /// light's position, attenuation, colours and cone (its `to_bytes` are these bytes), and\n\
@@ -1466,7 +1466,7 @@ mod tests {
         assert_eq!(raw_string("a \"# b"), "r##\"a \"# b\"##");
     }
 
-    /// SPEC §6: a flat shader says which vertex it is lit at, and the file carries the
+    /// docs/language.md, "What a generated shader expects": a flat shader says which vertex it is lit at, and the file carries the
     /// reordering a last-vertex host needs; a shader called `blocks` does not collide with
     /// the shared structs' module.
     #[test]

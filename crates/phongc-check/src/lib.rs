@@ -38,7 +38,7 @@ use std::path::Path;
 /// The most lights one shader may bake in (and so a scene whose objects bake them).
 pub const MAX_LIGHTS: usize = 8;
 
-/// The most lights one scene may hold, for shaders that read them at run time (SPEC §8).
+/// The most lights one scene may hold, for shaders that read them at run time (docs/language.md, "Lights at run time").
 pub const MAX_SCENE_LIGHTS: usize = 65_536;
 
 /// One parsed file to check.

@@ -1,5 +1,5 @@
 //! `light` blocks of a scene: directional, point and spot lights with their colours
-//! (SPEC §2 and §5).
+//! (docs/language.md, "The lighting equation" and "A tour of the language").
 
 use crate::bounds::{bounded_position, dot};
 use crate::program::{Light, LightColors, LightSource, Spot, Vec3};

@@ -159,7 +159,7 @@ pub(crate) fn resolve(
 }
 
 /// The materials that take part, each with its own properties. A user material shadows
-/// the built-in one of the same name (SPEC §3's example redefines `ruby`); two user
+/// the built-in one of the same name (docs/language.md's "A tour of the language" example redefines `ruby`); two user
 /// materials with one name are an error, and the second is left out.
 fn definitions<'b, 'a>(
     blocks: &'b [MaterialBlock<'a>],

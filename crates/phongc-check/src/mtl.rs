@@ -1,5 +1,5 @@
 //! `material = mtl`: an OBJ mesh drawn part by part with the materials of its `mtllib`
-//! (SPEC §9). Each `usemtl` material is one part, with its own material and shader; a
+//! (docs/language.md, "Real assets"). Each `usemtl` material is one part, with its own material and shader; a
 //! `.phong` material of the same name (one the program defines, not a built-in one) is
 //! used instead of the library's.
 

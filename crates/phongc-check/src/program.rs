@@ -97,7 +97,7 @@ pub struct Material {
     pub specular: Coefficient,
     /// n, ≥ 0.
     pub shininess: f64,
-    /// Opacity in [0, 1], 1 opaque (SPEC §5; OpenGL's diffuse alpha).
+    /// Opacity in [0, 1], 1 opaque (docs/language.md, "A tour of the language"; OpenGL's diffuse alpha).
     pub alpha: f64,
     /// The tangent-space normal map that perturbs the shading normal, if any: each texel
     /// a direction in the frame of the mesh's MikkTSpace tangent (red), bitangent (green,
@@ -117,7 +117,7 @@ pub struct Material {
     pub shininess_map: Option<ScalarMap>,
 }
 
-/// A map of one number per texel: an opacity map (SPEC §9, MTL's `map_d`) or a shininess
+/// A map of one number per texel: an opacity map (docs/language.md, "Real assets", MTL's `map_d`) or a shininess
 /// map (`map_Ns`), read from one channel of the image.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ScalarMap {
@@ -198,7 +198,7 @@ impl Channel {
     ];
 }
 
-/// A height map (SPEC §9, MTL's `bump` with `-bm`): one channel, linear, is a height
+/// A height map (docs/language.md, "Real assets", MTL's `bump` with `-bm`): one channel, linear, is a height
 /// along the normal; the normal tilts against its slope per unit of UV, times `scale`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BumpMap {
@@ -211,7 +211,7 @@ pub struct BumpMap {
     pub channel: Channel,
 }
 
-/// A data texture (SPEC §9): linear texels, not a colour.
+/// A data texture (docs/language.md, "Real assets"): linear texels, not a colour.
 #[derive(Clone, Debug, PartialEq)]
 pub struct DataMap {
     /// The image file.
@@ -288,7 +288,7 @@ impl Coefficient {
     }
 }
 
-/// The lighting models of SPEC §2.
+/// The lighting models of docs/language.md, "The lighting equation".
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Model {
     /// Once per triangle, at the provoking vertex.
@@ -382,7 +382,7 @@ impl LightKind {
 pub enum LightSet {
     /// Lights baked into the shader: these kinds, in order, at most [`crate::MAX_LIGHTS`].
     Baked(Vec<LightKind>),
-    /// Any number of lights of every kind, read from a buffer at run time (SPEC §8):
+    /// Any number of lights of every kind, read from a buffer at run time (docs/language.md, "Lights at run time"):
     /// the shader does not depend on them.
     Dynamic,
 }
@@ -402,7 +402,7 @@ impl LightSet {
     }
 }
 
-/// How a shader takes its lights' colours (SPEC §5).
+/// How a shader takes its lights' colours (docs/language.md, "A tour of the language").
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum LightColorForm {
     /// One colour per light, for diffuse and specular (the lecture's `color_l`).

@@ -64,7 +64,7 @@ pub(crate) const LIGHT_COLOR_FORMS: &[(&str, LightColorForm)] = &[
     ("separate", LightColorForm::Separate),
 ];
 
-/// SPEC §2: halfway for `blinn`, reflect for the others.
+/// docs/language.md, "The lighting equation": halfway for `blinn`, reflect for the others.
 pub(crate) fn default_specular(model: Model) -> SpecularForm {
     match model {
         Model::Blinn => SpecularForm::Halfway,

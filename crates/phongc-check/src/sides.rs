@@ -1,4 +1,4 @@
-//! `two_sided` and `back_material`, on shaders and scene objects (SPEC §5,
+//! `two_sided` and `back_material`, on shaders and scene objects (docs/language.md, "A tour of the language",
 //! GL_LIGHT_MODEL_TWO_SIDE).
 
 use crate::materials::Materials;

@@ -3,7 +3,7 @@
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 
-/// Compile .phong materials into validated lighting shaders (WGSL, GLSL, SPIR-V).
+/// Compile .phong materials into validated lighting shaders (WGSL, GLSL, SPIR-V, MSL, HLSL).
 #[derive(Parser)]
 #[command(
     name = "phongc",
@@ -30,7 +30,7 @@ pub enum Command {
         phongc check --deny-warnings a.phong b.phong\n  \
         cat a.phong | phongc check -      standard input")]
     Check(CheckArgs),
-    /// Write every shader and scene object as WGSL, GLSL and SPIR-V, with manifest.json.
+    /// Write every shader and scene object as WGSL, GLSL and SPIR-V (MSL and HLSL with -t), with manifest.json.
     #[command(after_help = "Examples:\n  \
         phongc build shaders -o out                       WGSL, GLSL 450 and SPIR-V\n  \
         phongc build a.phong -o out -t wgsl,spirv\n  \

@@ -266,7 +266,7 @@ impl<'g, F: TargetFormat> SceneRenderer<'g, F> {
         Ok(bytemuck::pod_collect_to_vec(&bytes))
     }
 
-    /// The objects in the order they are drawn (SPEC §5): the opaque ones in scene order,
+    /// The objects in the order they are drawn (docs/language.md, "A tour of the language"): the opaque ones in scene order,
     /// then the translucent ones in scene order.
     /// Each with its index in the scene.
     fn draw_order(&self) -> impl Iterator<Item = (usize, &ObjectDraw)> {

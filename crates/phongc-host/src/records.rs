@@ -1,4 +1,4 @@
-//! Lights as a dynamic shader reads them (SPEC §8): one 96-byte record per light, the
+//! Lights as a dynamic shader reads them (docs/language.md, "Lights at run time"): one 96-byte record per light, the
 //! layout of the manifest's `dynamic_lights.record`, written into a storage buffer (WGSL,
 //! SPIR-V, MSL, HLSL) or a uniform block of fixed capacity (GLSL).
 

@@ -303,7 +303,7 @@ pub(crate) fn fragment(
                 match interpolation {
                     // Interpolated colours leave [0, 1] where the rasterizer extrapolates: a
                     // pixel centre that snapping puts inside a sliver can lie outside the
-                    // unsnapped triangle, with barycentrics far from [0, 1]. SPEC §2 clamps
+                    // unsnapped triangle, with barycentrics far from [0, 1]. docs/language.md, "The lighting equation" clamps
                     // the output.
                     VaryingInterpolation::Perspective => f.math1(naga::MathFunction::Saturate, c),
                     VaryingInterpolation::Flat => c,
@@ -338,7 +338,7 @@ pub(crate) fn fragment(
                 sum = f.add(sum, part);
                 parts += 1;
             }
-            // And the sum clamped, as SPEC §2 clamps the output.
+            // And the sum clamped, as docs/language.md, "The lighting equation" clamps the output.
             if parts > 1 {
                 let one = f.float(1.0);
                 let one = f.splat3(one);

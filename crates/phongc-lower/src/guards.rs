@@ -1,4 +1,4 @@
-//! The defined results for degenerate input (SPEC §2), and the constants they use.
+//! The defined results for degenerate input (docs/language.md, "The lighting equation"), and the constants they use.
 //!
 //! - A vector is *unusable* when |v|², computed in f32, is below [`MIN_LENGTH_SQUARED`] or
 //!   above [`MAX_LENGTH_SQUARED`], or NaN; normalising it gives the zero vector. So a
@@ -12,7 +12,7 @@
 //!   |L + V|² ≤ 4, so only the lower bound is tested.
 //! - A point light's L and distance d come from one `inverseSqrt(d²)`. Where L is
 //!   unusable (at the light itself) the light gives nothing: N·L = 0 removes its diffuse
-//!   and specular terms, and its own ambient term (SPEC §5), which does not vanish with L,
+//!   and specular terms, and its own ambient term (docs/language.md, "A tour of the language"), which does not vanish with L,
 //!   is selected away by the same `usable` test (d there is `inverseSqrt(0)` times 0,
 //!   which SPIR-V leaves undefined).
 //! - A spot light's factor is 0 where −L·D < cos(cutoff), an ordered comparison (false for

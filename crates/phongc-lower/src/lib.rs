@@ -5,7 +5,7 @@
 //! `vs_main` and `fs_main`. It emits only what the plan asks for: a term the plan dropped
 //! has no code, an input it does not list is not declared.
 //!
-//! Degenerate input is handled here, as SPEC §2 requires; see [`guards`] for the defined
+//! Degenerate input is handled here, as docs/language.md, "The lighting equation" requires; see [`guards`] for the defined
 //! results.
 
 #![warn(missing_docs)]

@@ -1,4 +1,4 @@
-//! `fn shade(…) -> vec3<f32>`: SPEC §2's equation for the terms the plan keeps.
+//! `fn shade(…) -> vec3<f32>`: the equation of docs/language.md for the terms the plan keeps.
 
 use crate::builder::FunctionBuilder;
 use crate::module::ModuleContext;

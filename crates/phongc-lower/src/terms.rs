@@ -1,4 +1,4 @@
-//! Pieces of SPEC §2 shared by the specialised `shade` and the uber-shader: the guarded
+//! Pieces of the lighting equation (docs/language.md) shared by the specialised `shade` and the uber-shader: the guarded
 //! attenuation and the highlight with an exponent known only at run time.
 
 use crate::builder::FunctionBuilder;
@@ -172,7 +172,7 @@ pub(crate) fn runtime_highlight(
     spec_rules(f, exponent, power, lit)
 }
 
-/// SPEC §2's rules around xⁿ when n is only known at run time: 1 for n <= 0 (the limit of
+/// docs/language.md's "The lighting equation" rules around xⁿ when n is only known at run time: 1 for n <= 0 (the limit of
 /// xⁿ), and 0 where N·L <= 0 (`lit` false).
 fn spec_rules(f: &mut FunctionBuilder, n: Expr, power: Expr, lit: Expr) -> Expr {
     let zero = f.float(0.0);

@@ -1,4 +1,4 @@
-//! The uber-shader: SPEC §2 for every feature at once, chosen by run-time flags
+//! The uber-shader: the lighting equation (docs/language.md) for every feature at once, chosen by run-time flags
 //! (`phongc_plan::uber`). It is the baseline that specialisation is measured against, so
 //! it is written the way a good uber-shader is: uniform flags guard `if` blocks, so work
 //! for an absent light, an unused light kind or the other specular form is skipped rather

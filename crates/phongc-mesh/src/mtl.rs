@@ -1,4 +1,4 @@
-//! The Wavefront MTL reader (SPEC §9).
+//! The Wavefront MTL reader (docs/language.md, "Real assets").
 //!
 //! Every statement of Paul Bourke's MTL specification is read: `newmtl`, the colours
 //! `Ka`, `Kd`, `Ks`, `Tf` (as `r [g b]`; the `spectral` and `xyz` forms are read past

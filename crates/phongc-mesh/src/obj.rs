@@ -1,4 +1,4 @@
-//! The Wavefront OBJ reader (SPEC §7).
+//! The Wavefront OBJ reader (docs/language.md, "Scenes and the cross-check").
 //!
 //! Accepted: `v x y z [w]` and `v x y z r g b` (colours in 0..1), `vt u [v [w]]`, `vn`,
 //! `f` with `v`, `v/vt`, `v//vn` or `v/vt/vn` corners (1-based or negative, relative

@@ -194,7 +194,7 @@ fn bytes_that_are_not_utf8_are_allowed_in_names_and_comments() {
 }
 
 /// `read_obj` reads the OBJ file alone: its `mtllib` is for `material = mtl`, read by
-/// the checker (SPEC §7, §9). Reading the file from disk, the libraries named here would
+/// the checker (docs/language.md, "Scenes and the cross-check", "Real assets"). Reading the file from disk, the libraries named here would
 /// fail to open (a missing file, a directory, a path escaping upwards), so a reader that
 /// opened them would fail this test.
 #[test]
@@ -425,7 +425,7 @@ proptest::proptest! {
     }
 }
 
-/// SPEC §7: a face that names a `vt` or `vn` the file does not have loses it with a
+/// docs/language.md, "Scenes and the cross-check": a face that names a `vt` or `vn` the file does not have loses it with a
 /// warning at the face's line, and its normal is computed, as other readers do.
 #[test]
 fn a_face_naming_missing_vt_or_vn_loses_it_with_a_warning() {

@@ -300,7 +300,7 @@ pub enum LightEvaluation {
     Dynamic(DynamicLights),
 }
 
-/// The run-time lights' loop (SPEC §8), with what it reads.
+/// The run-time lights' loop (docs/language.md, "Lights at run time"), with what it reads.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct DynamicLights {
     /// The light records.

@@ -17,7 +17,7 @@ pub enum Field {
     LightRecord(LightRecordField),
 }
 
-/// The members of a run-time light's record, each a `vec4<f32>` (SPEC §8): 96 bytes, the
+/// The members of a run-time light's record, each a `vec4<f32>` (docs/language.md, "Lights at run time"): 96 bytes, the
 /// same in a storage buffer and in a uniform array.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum LightRecordField {

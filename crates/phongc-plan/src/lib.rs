@@ -1,4 +1,4 @@
-//! The lighting plan of phongc: for one checked shader, exactly which terms of SPEC §2's
+//! The lighting plan of phongc: for one checked shader, exactly which terms of the lighting equation (docs/language.md)
 //! equation it evaluates, where (vertex or fragment stage), with which inputs, varyings and
 //! uniform bindings. Zero terms are dropped here, so the code generator never emits them.
 //!
@@ -48,7 +48,7 @@ use phongc_check::{Coefficient as CheckedCoefficient, LightSet, Model, Shader};
 pub enum Lights {
     /// These kinds, in order, each with its own uniform members.
     Baked(Vec<LightKind>),
-    /// Every light of a buffer the host fills at run time (SPEC §8), held as `storage`
+    /// Every light of a buffer the host fills at run time (docs/language.md, "Lights at run time"), held as `storage`
     /// says.
     Dynamic(RecordStorage),
 }
@@ -230,7 +230,7 @@ impl MaterialMember {
 /// The specular exponent n.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Exponent {
-    /// n = 0: the highlight is 1 wherever N·L > 0 (SPEC §2), so no `pow` is emitted.
+    /// n = 0: the highlight is 1 wherever N·L > 0 (docs/language.md, "The lighting equation"), so no `pow` is emitted.
     Zero,
     /// A constant n > 0.
     Constant(f32),
@@ -264,7 +264,7 @@ pub enum Stage {
     Fragment,
 }
 
-/// What one shader computes: which terms of SPEC §2 it keeps and where it evaluates them.
+/// What one shader computes: which terms of the lighting equation (docs/language.md) it keeps and where it evaluates them.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Equation {
     /// Where the equation is evaluated.

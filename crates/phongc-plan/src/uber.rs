@@ -4,7 +4,7 @@
 //! Its interface is fixed: every vertex input, every varying, and uniforms for everything
 //! a scene object can vary: the model, the specular form, the viewer, the coefficient
 //! sources (constant, vertex colour, texture), the material; and the scene's lights, any
-//! number of any kind, from the same light records as the dynamic shaders (SPEC §8), each
+//! number of any kind, from the same light records as the dynamic shaders (docs/language.md, "Lights at run time"), each
 //! visited. Flags are `f32` members holding small integers.
 
 use crate::TextureSlot;

@@ -1,4 +1,4 @@
-//! The CPU reference of phongc: SPEC §2's lighting equation evaluated in f64, written from
+//! The CPU reference of phongc: the lighting equation of docs/language.md evaluated in f64, written from
 //! the formulas alone, and a rasterizer that applies it to a scene the way the GPU
 //! pipeline does (Vulkan's clipping, sub-pixel snapping and top-left rule,
 //! perspective-correct interpolation, depth test, back-face culling, the provoking vertex
@@ -6,7 +6,7 @@
 //!
 //! It shares no code with the code generator (`phongc-plan`, `phongc-lower`): it is the
 //! independent witness that the generated shaders compute the equation. The results it
-//! defines for degenerate input are SPEC's, restated in [`lighting`].
+//! defines for degenerate input are docs/language.md's, restated in [`lighting`].
 
 #![warn(missing_docs)]
 

@@ -1,4 +1,4 @@
-//! SPEC §2, in f64:
+//! docs/language.md, "The lighting equation", in f64:
 //!
 //! ```text
 //! I = ke + ka * ambient
@@ -10,7 +10,7 @@
 //! axis; I is clamped. `color = c` is diffuse_l = specular_l = c, ambient_l = 0.
 //! ```
 //!
-//! Degenerate input (SPEC §2 asks for a defined result, the same on GPU and CPU):
+//! Degenerate input (docs/language.md, "The lighting equation" asks for a defined result, the same on GPU and CPU):
 //! - a direction is unusable when its squared length is below f32's smallest normal
 //!   number or above 1e38 (as an f32), or NaN: it normalizes to zero, so an
 //!   unusable normal leaves emissive + ambient, and an unusable L or H contributes nothing;
@@ -104,7 +104,7 @@ fn coefficient(c: &Coefficient, point: &SurfacePoint, env: &Environment<'_>) -> 
     }
 }
 
-/// SPEC §9's normal from a map: the tangent-space normal `m` (a normal map's texel
+/// docs/language.md's "Real assets" normal from a map: the tangent-space normal `m` (a normal map's texel
 /// 2 · rgb − 1, or a height map's tilt) in the frame of the interpolated tangent,
 /// bitangent and normal, none of them normalized first (MikkTSpace's per-pixel rule);
 /// [`direction`] normalizes the sum where it is used.
@@ -113,7 +113,7 @@ pub fn mapped_normal(m: DVec3, tangent: DVec3, bitangent: DVec3, normal: DVec3) 
 }
 
 /// n at `point`, and the power form it is raised with: the material's shininess, or
-/// (SPEC §9, MTL's `map_Ns`) that times its shininess map's channel, read linearly,
+/// (docs/language.md, "Real assets", MTL's `map_Ns`) that times its shininess map's channel, read linearly,
 /// raised exactly where the form is repeated squaring (which needs n when the code is
 /// generated).
 fn exponent(

@@ -223,7 +223,7 @@ fn rasterize_picking(
 
 /// Renders `scene` at `width` × `height`: the opaque objects, then each translucent one
 /// in scene order, blended src-alpha / one-minus-src-alpha over what is drawn where the
-/// opaque objects do not hide it (SPEC §5). A translucent object writes no depth, so it
+/// opaque objects do not hide it (docs/language.md, "A tour of the language"). A translucent object writes no depth, so it
 /// hides nothing, not even itself: every one of its fragments in front of the opaque
 /// depth blends, in primitive order, as Vulkan orders blending. Its layers are
 /// rasterized one after another, each pixel's next fragment in triangle order, until
@@ -321,7 +321,7 @@ pub fn render(scene: &Scene, width: u32, height: u32) -> Result<Frame, RenderErr
                     (true, Some(back)) => back,
                     _ => &object.material,
                 };
-                // SPEC §9: an opacity map multiplies both faces' alpha, sampled at the pixel
+                // docs/language.md, "Real assets": an opacity map multiplies both faces' alpha, sampled at the pixel
                 // as a colour map is; the LOD choices bound it.
                 let opacity = |pick| match opacity_map {
                     None => 1.0,
@@ -472,7 +472,7 @@ fn shade_with(
                     let l = &lit[face.index()][object as usize];
                     // Flat: the provoking vertex's sums. Gouraud: each vertex's sums are
                     // in [0, 1], but the weights of a pixel that coverage puts in a sliver
-                    // may not be: SPEC §2 clamps the output. Each part (with separate
+                    // may not be: docs/language.md, "The lighting equation" clamps the output. Each part (with separate
                     // specular, its two sums) is interpolated and clamped apart.
                     let sums = |key: usize| -> DVec3 {
                         let [a, b] = match o.model {
@@ -616,7 +616,7 @@ struct NormalMapChain<'a> {
     height: Option<(f64, Channel)>,
 }
 
-/// SPEC §9's tangent-space normal of a height map at `uv`: (−s · ∂h/∂x, −s · ∂h/∂y, 1),
+/// docs/language.md's "Real assets" tangent-space normal of a height map at `uv`: (−s · ∂h/∂x, −s · ∂h/∂y, 1),
 /// the slopes per texel of level 0 by central differences of the height's channel (each
 /// sample at level of detail `lod`), y up the image.
 fn height_slope(
@@ -680,7 +680,7 @@ type ModulationKey = Option<(Arc<std::path::Path>, phongc_check::Addressing)>;
 
 /// The parts a flat or Gouraud `object`'s colour is summed in: the plain part first, then
 /// one per colour texture of its materials (OpenGL's `GL_MODULATE` applies a texture per
-/// fragment to a colour lit per vertex; SPEC §2's per-vertex models do so for each
+/// fragment to a colour lit per vertex; docs/language.md's "The lighting equation" per-vertex models do so for each
 /// texture a coefficient is). Every other model's colour is one part.
 fn modulation_keys(object: &Object) -> Vec<ModulationKey> {
     let mut keys: Vec<ModulationKey> = vec![None];

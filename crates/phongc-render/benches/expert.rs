@@ -1,5 +1,5 @@
 //! phongc's generated shaders against hand-written expert shaders with the same interface
-//! and the same SPEC §2 guarantees (`benches/expert/*.wgsl`), for the five configurations
+//! and the same docs/language.md, "The lighting equation" guarantees (`benches/expert/*.wgsl`), for the five configurations
 //! of `benches/expert/configs.phong`:
 //!
 //! - instructions per stage: SPIR-V instructions in function bodies of the stage's module

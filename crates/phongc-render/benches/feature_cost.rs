@@ -1,4 +1,4 @@
-//! What each SPEC §5 feature costs where it is used, and that it costs nothing where it is
+//! What each fixed-function feature (docs/language.md, "A tour of the language") costs where it is used, and that it costs nothing where it is
 //! not: pairs of one-ball scenes (`benches/features/configs.phong`) that differ by one
 //! feature, each against `base` (or `gouraud_base`):
 //!

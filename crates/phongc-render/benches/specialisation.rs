@@ -42,7 +42,7 @@ fn main() {
         for scene in &compilation.program().expect("valid").scenes {
             let shaders = phongc::compile_scene(scene).expect("compiles");
             let objects: Vec<_> = shaders.iter().collect();
-            let sizes: Vec<phongc::StageSize> = objects
+            let sizes: Vec<phongc::size::StageSize> = objects
                 .iter()
                 .map(|s| s.fragment_size().expect("size"))
                 .collect();

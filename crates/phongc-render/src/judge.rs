@@ -34,7 +34,7 @@ impl Bound {
     /// An image that must be the same as the reference's up to one rounding step: a
     /// witness evaluating the same equation in f32 with its own code (OpenGL's fixed
     /// function, a GL host drawing the generated GLSL, the uber-shader against the
-    /// specialised shaders), where SPEC §5 promises "within 1 level".
+    /// specialised shaders), where docs/language.md, "A tour of the language" promises "within 1 level".
     pub const SAME_IMAGE: Bound = Bound {
         max_levels: 1,
         min_share_within_one: 1.0,

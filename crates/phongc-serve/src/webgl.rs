@@ -192,7 +192,7 @@ pub fn draw_list(
             record,
         });
     }
-    // SPEC §5's order: the opaque objects, then the translucent ones, in scene order.
+    // docs/language.md's "A tour of the language" order: the opaque objects, then the translucent ones, in scene order.
     objects.sort_by_key(|o| o.translucent);
     Ok(DrawList {
         width,

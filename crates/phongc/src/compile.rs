@@ -365,7 +365,7 @@ impl CompiledShader {
     }
 
     /// The size of its fragment stage (for comparison with the uber-shader).
-    pub fn fragment_size(&self) -> Result<crate::StageSize, Error> {
+    pub fn fragment_size(&self) -> Result<crate::size::StageSize, Error> {
         crate::stats::fragment_size(&self.validated, &self.plan.name)
     }
 

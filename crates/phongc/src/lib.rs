@@ -40,9 +40,8 @@ pub use inputs::{load_sources, phong_files};
 pub use outputs::{
     BuildCache, BuildOptions, BuildReport, GlslOptions, OutputFile, Target, Targets,
 };
-/// The entry points every generated module has (SPEC §4).
+/// The entry points every generated module has (docs/language.md, "The command line").
 pub use phongc_lower::{FRAGMENT_ENTRY, VERTEX_ENTRY};
-pub use stats::StageSize;
 /// Sizes of generated code, for benchmarks.
 pub mod size {
     pub use crate::stats::{StageSize, spirv_function_instructions};

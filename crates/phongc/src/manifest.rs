@@ -22,7 +22,7 @@ pub(crate) struct Entry {
     source_hash: String,
     files: Vec<FileRecord>,
     /// The shader whose files these are, for a scene object whose shader an earlier
-    /// shader already wrote (SPEC §4: identical shaders share one set of files).
+    /// shader already wrote (docs/language.md, "The command line": identical shaders share one set of files).
     #[serde(skip_serializing_if = "Option::is_none")]
     files_of: Option<String>,
     entry_points: Vec<EntryPoint>,
@@ -40,12 +40,12 @@ pub(crate) struct Entry {
     /// Absent for an opaque one.
     #[serde(skip_serializing_if = "Option::is_none")]
     alpha: Option<AlphaRecord>,
-    /// For a flat shader, the vertex of each triangle it is lit at (SPEC §6): WebGPU's
+    /// For a flat shader, the vertex of each triangle it is lit at (docs/language.md, "What a generated shader expects"): WebGPU's
     /// and Vulkan's first. A host whose flat varyings take the last (OpenGL ES, WebGL2,
     /// OpenGL's default) draws each triangle (a, b, c) as (b, c, a).
     #[serde(skip_serializing_if = "Option::is_none")]
     provoking_vertex: Option<&'static str>,
-    /// For a shader with dynamic lights (SPEC §8), how the host gives them; absent
+    /// For a shader with dynamic lights (docs/language.md, "Lights at run time"), how the host gives them; absent
     /// for baked lights.
     #[serde(skip_serializing_if = "Option::is_none")]
     dynamic_lights: Option<DynamicLightsRecord>,

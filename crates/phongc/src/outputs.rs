@@ -179,7 +179,7 @@ pub struct BuildReport {
 }
 
 impl Compilation {
-    /// Builds the program into `dir` as SPEC §4 and §6 say: every `shader` block's files,
+    /// Builds the program into `dir` as docs/language.md, "The command line" and "What a generated shader expects" say: every `shader` block's files,
     /// one set of files per distinct scene-object shader (an object whose shader is the
     /// same as an earlier one's shares its files, and the manifest says which), and
     /// `manifest.json`.

@@ -1,4 +1,4 @@
-//! An output directory that a build owns (SPEC §6): files are staged in a hidden
+//! An output directory that a build owns (docs/language.md, "What a generated shader expects"): files are staged in a hidden
 //! directory inside it and moved into place only when the whole build succeeded and every
 //! destination was checked; then the files the previous manifest listed and this build
 //! did not write are removed. A build that fails anywhere leaves the directory exactly as

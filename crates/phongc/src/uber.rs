@@ -52,7 +52,7 @@ impl CompiledUber {
     }
 
     /// The size of its fragment stage.
-    pub fn fragment_size(&self) -> Result<crate::StageSize, Error> {
+    pub fn fragment_size(&self) -> Result<crate::size::StageSize, Error> {
         crate::stats::fragment_size(&self.validated, UBER_NAME)
     }
 

@@ -30,7 +30,7 @@ impl Outcome {
     pub fn exit_code(self) -> ExitCode {
         match self {
             Outcome::Success => ExitCode::SUCCESS,
-            // SPEC §4: errors and a failed comparison both exit 1.
+            // docs/language.md, "The command line": errors and a failed comparison both exit 1.
             Outcome::ProgramErrors | Outcome::OverTolerance => ExitCode::from(1),
         }
     }

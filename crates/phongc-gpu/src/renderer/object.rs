@@ -470,7 +470,7 @@ fn color_pipeline(
             compilation_options: Default::default(),
             targets: &[Some(wgpu::ColorTargetState {
                 format: format.wgpu(),
-                // SPEC §5: src-alpha / one-minus-src-alpha for a translucent object.
+                // docs/language.md, "A tour of the language": src-alpha / one-minus-src-alpha for a translucent object.
                 blend: state
                     .translucent
                     .then_some(wgpu::BlendState::ALPHA_BLENDING),

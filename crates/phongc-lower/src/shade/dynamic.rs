@@ -1,4 +1,4 @@
-//! The run-time lights' loop (SPEC §8): each light record the selection picks, read from
+//! The run-time lights' loop (docs/language.md, "Lights at run time"): each light record the selection picks, read from
 //! a buffer, lit by the same terms as a baked light of its kind.
 //!
 //! One formula serves every kind, so the loop has no branch on it: a directional light's

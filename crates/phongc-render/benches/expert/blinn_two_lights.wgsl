@@ -1,5 +1,5 @@
 // Written by hand: Blinn, a directional and a point light, ruby baked in, a local viewer.
-// The interface is phongc's for `blinn_two_lights.ball`; the guarantees are SPEC §2's as
+// The interface is phongc's for `blinn_two_lights.ball`; the guarantees are docs/language.md's "The lighting equation" as
 // phongc-lower/src/guards.rs states them.
 
 struct Camera {

@@ -72,6 +72,6 @@ fn vs_main(@location(0) position: vec3<f32>, @location(1) normal: vec3<f32>) -> 
 
 @fragment
 fn fs_main(in: Varyings) -> @location(0) vec4<f32> {
-    // Interpolation can leave [0, 1] on slivers; SPEC §2 clamps the output.
+    // Interpolation can leave [0, 1] on slivers; docs/language.md, "The lighting equation" clamps the output.
     return vec4(saturate(in.color), 1.0);
 }

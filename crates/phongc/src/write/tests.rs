@@ -1,4 +1,4 @@
-//! SPEC §6's output directory, file by file.
+//! docs/language.md's "What a generated shader expects" output directory, file by file.
 
 use super::*;
 use crate::OutputFile;
@@ -184,7 +184,7 @@ fn the_streamed_manifest_is_valid_json_with_every_entry() {
     }
 }
 
-/// SPEC §4: scene objects whose shaders are the same as an earlier shader's (a `shader`
+/// docs/language.md, "The command line": scene objects whose shaders are the same as an earlier shader's (a `shader`
 /// block's or an object's) share its files, which each object's manifest record lists,
 /// naming the shader that wrote them. A rebuild without the objects removes their files.
 #[test]
