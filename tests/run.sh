@@ -36,15 +36,16 @@ fi
 cargo build --release --locked -p phongc-cli --bin phongc
 
 # A bounded fuzzing run of every target (tests/fuzz), seeded with the shipped programs
-# and, for the OBJ reader, the real-model corpus. cargo-fuzz uses nightly-only compiler
+# and, for the OBJ and MTL readers, the real-model corpus. cargo-fuzz uses nightly-only compiler
 # flags; RUSTC_BOOTSTRAP lets the stable toolchain accept them. Long runs are recorded in
 # RELIABILITY.md.
 command -v cargo-fuzz >/dev/null || cargo install cargo-fuzz --locked
 fuzz_corpus=$(mktemp -d)
-for target in parse compile obj; do
+for target in parse compile obj mtl; do
   mkdir -p "$fuzz_corpus/$target"
   case $target in
     obj) seeds=(tests/corpus tests/data shaders/scenes) dict=tests/fuzz/obj.dict ;;
+    mtl) seeds=(tests/corpus tests/data) dict=tests/fuzz/mtl.dict ;;
     *) seeds=(shaders/examples shaders/scenes tests/data) dict=tests/fuzz/phong.dict ;;
   esac
   RUSTC_BOOTSTRAP=1 cargo fuzz run --fuzz-dir tests/fuzz -O "$target" "$fuzz_corpus/$target" \

@@ -1,6 +1,7 @@
 //! What is measured: the grid of models, power forms, tessellations and materials.
 
 use phongc::program::{Model, PowerForm, SpecularForm, Viewer};
+use phongc::vocabulary::Keyword as _;
 
 /// Where and how the equation is evaluated, as the benchmark varies it: the model, the
 /// specular form and the viewer.
@@ -37,37 +38,10 @@ impl Shading {
         }
     }
 
-    /// The model's keyword.
-    pub fn model_name(self) -> &'static str {
-        match self.model {
-            Model::Flat => "flat",
-            Model::Gouraud => "gouraud",
-            Model::Phong => "phong",
-            Model::Blinn => "blinn",
-            Model::Unlit => "unlit",
-        }
-    }
-
-    /// The specular form's keyword.
-    pub fn specular_name(self) -> &'static str {
-        match self.specular {
-            SpecularForm::Reflect => "reflect",
-            SpecularForm::Halfway => "halfway",
-        }
-    }
-
-    /// The viewer's keyword.
-    pub fn viewer_name(self) -> &'static str {
-        match self.viewer {
-            Viewer::Local => "local",
-            Viewer::Infinite => "infinite",
-        }
-    }
-
     /// A short label: the model, then the specular form where it is not the model's
     /// default, then `infinite` for an infinite viewer (`gouraud/halfway/infinite`).
     pub fn name(self) -> String {
-        let mut name = self.model_name().to_string();
+        let mut name = self.model.keyword().to_string();
         let default = if self.model == Model::Blinn {
             SpecularForm::Halfway
         } else {
@@ -75,21 +49,12 @@ impl Shading {
         };
         if self.specular != default {
             name.push('/');
-            name.push_str(self.specular_name());
+            name.push_str(self.specular.keyword());
         }
         if self.viewer == Viewer::Infinite {
             name.push_str("/infinite");
         }
         name
-    }
-}
-
-/// The name of a power form in tables and in the language.
-pub fn power_name(power: PowerForm) -> &'static str {
-    match power {
-        PowerForm::Exact => "exact",
-        PowerForm::Squaring => "squaring",
-        PowerForm::Schlick => "schlick",
     }
 }
 
@@ -116,7 +81,7 @@ impl Config {
     /// infinite viewer. Lit from the upper left so that the highlight sits inside the
     /// silhouette.
     pub fn scene_text(&self) -> String {
-        let viewer = self.shading.viewer_name();
+        let viewer = self.shading.viewer.keyword();
         format!(
             "scene bench {{\n ambient = rgb(0.2, 0.2, 0.2)\n viewer = {viewer}\n\
              camera {{ eye = (0, 0, 3.2); fov = 45 }}\n\
@@ -126,9 +91,9 @@ impl Config {
             self.slices,
             self.stacks,
             self.material,
-            self.shading.model_name(),
-            self.shading.specular_name(),
-            power_name(self.power)
+            self.shading.model.keyword(),
+            self.shading.specular.keyword(),
+            self.power.keyword()
         )
     }
 }

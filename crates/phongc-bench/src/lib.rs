@@ -15,7 +15,7 @@ mod plot;
 mod report;
 mod truth;
 
-pub use config::{Config, MATERIALS, Plan, Shading, plan, power_name};
+pub use config::{Config, MATERIALS, Plan, Shading, plan};
 pub use measure::Row;
 pub use plot::{FONT_PATH, plot};
 pub use report::{csv, markdown, on_front};

@@ -1,7 +1,7 @@
 //! The results as a markdown table, as CSV, and their Pareto front.
 
-use crate::config::power_name;
 use crate::measure::Row;
+use phongc::vocabulary::Keyword as _;
 use std::fmt::Write;
 
 /// Whether row `i` is on the Pareto front of `rows` with the same material: no other row
@@ -29,7 +29,7 @@ pub fn markdown(rows: &[Row]) -> String {
             "| {} | {} | {} | {}×{} | {:.3} | {:.1} | {:.2}% | {:.2} | {:.2} | {} |",
             c.material,
             c.shading.name(),
-            power_name(c.power),
+            c.power.keyword(),
             c.slices,
             c.stacks,
             r.rmse,
@@ -54,10 +54,10 @@ pub fn csv(rows: &[Row]) -> String {
             out,
             "{},{},{},{},{},{},{},{:.6},{:.3},{:.6},{},{:.4},{:.4},{}",
             c.material,
-            c.shading.model_name(),
-            c.shading.specular_name(),
-            c.shading.viewer_name(),
-            power_name(c.power),
+            c.shading.model.keyword(),
+            c.shading.specular.keyword(),
+            c.shading.viewer.keyword(),
+            c.power.keyword(),
             c.slices,
             c.stacks,
             r.rmse,

@@ -2,7 +2,6 @@
 
 use phongc::CompiledShader;
 use phongc::plan::{BindingKind, Coefficient, Exponent, MemberType, StructLayout};
-use std::collections::HashSet;
 use std::fmt::Write;
 
 /// The Rust type of a uniform member: WGSL's `mat3x3<f32>` columns are 16 bytes apart.
@@ -16,16 +15,10 @@ fn rust_type(ty: MemberType) -> &'static str {
     }
 }
 
-/// The shader's name as a Rust module name: `demo.ball` → `demo_ball`, unique in the file.
-fn module_name(name: &str, taken: &mut HashSet<String>) -> String {
-    let base = name.replace('.', "_");
-    let mut candidate = base.clone();
-    let mut n = 2;
-    while !taken.insert(candidate.clone()) {
-        candidate = format!("{base}_{n}");
-        n += 1;
-    }
-    candidate
+/// The shader's name as a Rust module name: `demo.ball` → `demo_ball`, unique in the file
+/// (a second `demo_ball` is `demo_ball_2`).
+fn module_name(name: &str, taken: &mut phongc::UniqueNames) -> String {
+    taken.claim(&name.replace('.', "_"))
 }
 
 fn uniform_struct(out: &mut String, name: &str, layout: &StructLayout) {
@@ -550,15 +543,9 @@ fn materials_module(out: &mut String, materials: &[phongc::program::Material]) {
         named.retain(|(_, earlier)| earlier.name != m.name);
         named.push((String::new(), m));
     }
-    let mut taken = HashSet::new();
+    let mut taken = phongc::UniqueNames::new();
     for (constant, m) in &mut named {
-        let base = m.name.to_uppercase();
-        *constant = base.clone();
-        let mut n = 2;
-        while !taken.insert(constant.clone()) {
-            *constant = format!("{base}_{n}");
-            n += 1;
-        }
+        *constant = taken.claim(&m.name.to_uppercase());
     }
     let rgb = |c: [f64; 3]| format!("[{:?}, {:?}, {:?}]", c[0] as f32, c[1] as f32, c[2] as f32);
     let texture = |c: &C| match c {
@@ -657,7 +644,8 @@ fn generate_shaders(shaders: &[CompiledShader], extras: Extras) -> Result<String
         light_records(&mut out);
     }
     // `blocks` is the shared structs' module: a shader of that name becomes `blocks_2`.
-    let mut taken = HashSet::from(["blocks".to_string()]);
+    let mut taken = phongc::UniqueNames::new();
+    taken.claim("blocks");
     for shader in shaders {
         let module = module_name(shader.name(), &mut taken);
         let _ = writeln!(out, "\n/// The shader `{}`.", shader.name());
@@ -851,11 +839,12 @@ impl<'a> Blocks<'a> {
 /// the value of its name (a light's from `lights[i]`, zero past the list's end).
 fn block_trait_impl(out: &mut String, name: &str, layout: &StructLayout) {
     use phongc::plan::{Field, LightsField};
-    let (trait_name, values) = match layout.type_name.as_str() {
-        "Camera" => ("CameraBlock", "CameraValues"),
-        "Lights" => ("LightsBlock", "LightsValues<'_>"),
-        "Material" => ("MaterialBlock", "MaterialValues"),
-        _ => return,
+    // A block's members are all of its uniform: the first says which one it is.
+    let (trait_name, values) = match layout.members.first().map(|m| m.field) {
+        Some(Field::Camera(_)) => ("CameraBlock", "CameraValues"),
+        Some(Field::Lights(_)) => ("LightsBlock", "LightsValues<'_>"),
+        Some(Field::Material(_)) => ("MaterialBlock", "MaterialValues"),
+        Some(Field::LightRecord(_)) | None => return,
     };
     let arguments: Vec<String> = layout
         .members

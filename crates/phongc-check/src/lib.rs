@@ -10,6 +10,7 @@
 mod bounds;
 pub mod confine;
 mod framing;
+mod keywords;
 mod library;
 mod lights;
 mod materials;
@@ -26,13 +27,13 @@ pub mod vocabulary;
 
 pub use confine::Confinement;
 pub use library::{LIBRARY_NAME, LIBRARY_SOURCE};
-pub use mtl::{Imported, import_mtl};
+pub use mtl::{Imported, import_mtl, import_mtl_file};
 pub use phongc_mesh::{MtlError, MtlErrorKind};
 pub use program::*;
 pub use scenes::{DEFAULT_LIGHT_BUDGET, DEFAULT_MAX_ERROR};
 
 use phongc_front::ast::{Block, File};
-use phongc_front::{Code, Diagnostic, FileId, closest_match};
+use phongc_front::{BlockKind, Code, Diagnostic, FileId, closest_match};
 use std::path::Path;
 
 /// The most lights one shader may bake in (and so a scene whose objects bake them).
@@ -76,26 +77,30 @@ pub fn check_within(
             let Some(name) = top_level_name(block, &mut diagnostics) else {
                 continue;
             };
-            match block.keyword.name.as_str() {
-                "material" => material_blocks.push(materials::MaterialBlock {
+            match block.kind() {
+                Some(BlockKind::Material) => material_blocks.push(materials::MaterialBlock {
                     block,
                     name,
                     builtin: source.builtin,
                     dir: source.dir,
                     root,
                 }),
-                "shader" => shader_blocks.push((block, name)),
-                "scene" => scene_blocks.push((block, name, source.dir)),
-                other => diagnostics.push(
+                Some(BlockKind::Shader) => shader_blocks.push((block, name)),
+                Some(BlockKind::Scene) => scene_blocks.push((block, name, source.dir)),
+                // `camera`, `light` and `object` stand only inside a scene.
+                _ => diagnostics.push(
                     Diagnostic::new(
                         Code::UnknownBlock,
-                        format!("unknown block `{other}`"),
+                        format!("unknown block `{}`", block.keyword.name),
                         block.keyword.span,
                         "expected `material`, `shader` or `scene`",
                     )
                     .with_optional_help(
-                        closest_match(other, ["material", "shader", "scene"])
-                            .map(|s| format!("did you mean `{s}`?")),
+                        closest_match(
+                            &block.keyword.name,
+                            BlockKind::TOP_LEVEL.map(BlockKind::keyword),
+                        )
+                        .map(|s| format!("did you mean `{s}`?")),
                     ),
                 ),
             }
@@ -145,7 +150,7 @@ fn top_level_name<'a>(
     diagnostics: &mut Vec<Diagnostic>,
 ) -> Option<&'a phongc_front::ast::Ident> {
     if let Some(parent) = &block.parent
-        && block.keyword.name != "material"
+        && block.kind() != Some(BlockKind::Material)
     {
         diagnostics.push(Diagnostic::new(
             Code::Syntax,
@@ -175,14 +180,14 @@ pub(crate) type Seen<'a> = std::collections::HashMap<&'a str, &'a phongc_front::
 fn check_unique<'a>(
     seen: &mut Seen<'a>,
     name: &'a phongc_front::ast::Ident,
-    what: &str,
+    kind: BlockKind,
     diagnostics: &mut Vec<Diagnostic>,
 ) -> bool {
     if let Some(first) = seen.get(name.name.as_str()) {
         diagnostics.push(
             Diagnostic::new(
                 Code::DuplicateDefinition,
-                format!("{what} `{}` is defined twice", name.name),
+                format!("{} `{}` is defined twice", kind.keyword(), name.name),
                 name.span,
                 "defined again here",
             )

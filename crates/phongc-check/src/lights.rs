@@ -6,22 +6,9 @@ use crate::program::{Light, LightColors, LightSource, Spot, Vec3};
 use crate::props::Props;
 use crate::report::{no_effect, out_of_range};
 use crate::value::Evaluator;
+use phongc_front::BlockKind;
 use phongc_front::ast::{Block, Expr, Ident};
 use phongc_front::{Code, Diagnostic};
-
-pub(crate) const PROPERTIES: &[&str] = &[
-    "direction",
-    "position",
-    "color",
-    "ambient",
-    "diffuse",
-    "specular",
-    "attenuation",
-    "spot_direction",
-    "spot_cutoff",
-    "spot_exponent",
-    "range",
-];
 
 /// The properties that make a point light a spot light.
 const SPOT_PROPERTIES: [&str; 3] = ["spot_direction", "spot_cutoff", "spot_exponent"];
@@ -36,7 +23,7 @@ const MAX_SPOT_EXPONENT: f64 = 128.0;
 const DEFAULT_SPOT_DIRECTION: Vec3 = [0.0, 0.0, -1.0];
 
 pub(crate) fn check_light(block: &Block, name: &Ident, eval: &mut Evaluator<'_>) -> Option<Light> {
-    let props = Props::collect(block, "light", PROPERTIES, &[], eval.diagnostics);
+    let props = Props::collect(block, BlockKind::Light, eval.diagnostics);
     let colors = colors(&props, eval);
     let direction = props.get("direction").map(|e| (eval.vector(e), e));
     let position = props

@@ -3,24 +3,13 @@
 use crate::program::{BumpMap, Channel, Coefficient, DataMap, Material, ScalarMap};
 use crate::props::Props;
 use crate::value::Evaluator;
+use phongc_front::BlockKind;
 use phongc_front::ast::{Block, Ident};
 use phongc_front::limits::MAX_INHERITANCE_DEPTH;
 use phongc_front::{Code, Diagnostic, closest_match};
 
 /// OpenGL's upper bound for the specular exponent; larger values are legal but suspicious.
 pub const OPENGL_MAX_SHININESS: f64 = 128.0;
-
-pub(crate) const PROPERTIES: &[&str] = &[
-    "emissive",
-    "ambient",
-    "diffuse",
-    "specular",
-    "shininess",
-    "alpha",
-    "alpha_cutoff",
-    "normal",
-    "bump",
-];
 
 pub(crate) struct MaterialBlock<'a> {
     pub block: &'a Block,
@@ -176,7 +165,7 @@ fn definitions<'b, 'a>(
         .iter()
         .filter(|d| !(d.builtin && user_names.contains(d.name.name.as_str())))
     {
-        if crate::check_unique(&mut seen, def.name, "material", diagnostics) {
+        if crate::check_unique(&mut seen, def.name, BlockKind::Material, diagnostics) {
             let own = own_properties(def, diagnostics);
             definitions.push((def, own));
         }
@@ -358,7 +347,7 @@ fn report_cycle(cycle: &[usize], defs: &[&MaterialBlock<'_>], diagnostics: &mut 
 }
 
 fn own_properties(def: &MaterialBlock<'_>, diagnostics: &mut Vec<Diagnostic>) -> Own {
-    let props = Props::collect(def.block, "material", PROPERTIES, &[], diagnostics);
+    let props = Props::collect(def.block, BlockKind::Material, diagnostics);
     let mut eval = Evaluator {
         diagnostics,
         dir: (!def.builtin).then_some(def.dir),

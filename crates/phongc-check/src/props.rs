@@ -1,7 +1,7 @@
 //! Gathering a block's properties by name, with the checks every block shares.
 
 use phongc_front::ast::{Block, Entry, Expr, Property};
-use phongc_front::{Code, Diagnostic, closest_match};
+use phongc_front::{BlockKind, Code, Diagnostic, closest_match};
 
 /// A block's properties and nested blocks, unknown and duplicate ones already reported.
 pub(crate) struct Props<'a> {
@@ -11,15 +11,15 @@ pub(crate) struct Props<'a> {
 }
 
 impl<'a> Props<'a> {
-    /// Collects `block`'s entries, reporting names outside `allowed` and nested blocks
-    /// whose keyword is outside `allowed_blocks`.
-    pub fn collect(
-        block: &'a Block,
-        what: &str,
-        allowed: &[&str],
-        allowed_blocks: &[&str],
-        diagnostics: &mut Vec<Diagnostic>,
-    ) -> Self {
+    /// Collects the entries of `block`, of `kind`, reporting names that kind does not
+    /// take and nested blocks it may not hold.
+    pub fn collect(block: &'a Block, kind: BlockKind, diagnostics: &mut Vec<Diagnostic>) -> Self {
+        let what = kind.keyword();
+        let allowed = crate::vocabulary::properties(kind);
+        let allowed_blocks: Vec<&str> = crate::vocabulary::blocks(kind)
+            .iter()
+            .map(|k| k.keyword())
+            .collect();
         let mut properties: Vec<&Property> = Vec::new();
         let mut seen: std::collections::HashMap<&str, &Property> = std::collections::HashMap::new();
         let mut blocks = Vec::new();

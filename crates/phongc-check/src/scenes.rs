@@ -8,30 +8,12 @@ use crate::program::{
 };
 use crate::props::Props;
 use crate::report::{no_effect, out_of_range};
-use crate::shaders::{
-    POWER_FORMS, SPECULAR_FORMS, VIEWERS, default_specular, too_many_lights, too_many_scene_lights,
-};
+use crate::shaders::{default_specular, too_many_lights, too_many_scene_lights};
 use crate::value::Evaluator;
+use phongc_front::BlockKind;
 use phongc_front::ast::{Block, ExprKind, Ident};
 use phongc_front::{Code, Diagnostic, Span};
 use std::path::Path;
-
-pub(crate) const SCENE_PROPERTIES: &[&str] =
-    &["ambient", "background", "viewer", "light_budget", "output"];
-
-/// The `output` options.
-pub(crate) const OUTPUTS: &[(&str, Output)] = &[("linear", Output::Linear), ("srgb", Output::Srgb)];
-pub(crate) const SCENE_BLOCKS: &[&str] = &["camera", "light", "object"];
-pub(crate) const CAMERA_PROPERTIES: &[&str] = &["eye", "target", "up", "fov", "near", "far"];
-/// An object's `model` options: [`MODELS`] and `auto` (`None`).
-pub(crate) const OBJECT_MODELS: &[(&str, Option<Model>)] = &[
-    ("flat", Some(Model::Flat)),
-    ("gouraud", Some(Model::Gouraud)),
-    ("phong", Some(Model::Phong)),
-    ("blinn", Some(Model::Blinn)),
-    ("unlit", Some(Model::Unlit)),
-    ("auto", None),
-];
 
 /// A scene's `light_budget` when none is given, in 8-bit levels: what a dynamic shader's
 /// light list may leave out of a pixel, summed over the lights without a range it leaves
@@ -46,22 +28,6 @@ const MAX_LIGHT_BUDGET: f64 = 255.0;
 /// (`phongc_render::Bound::CROSS_CHECK` takes its levels from here).
 pub const DEFAULT_MAX_ERROR: f64 = 2.0;
 
-pub(crate) const OBJECT_PROPERTIES: &[&str] = &[
-    "mesh",
-    "material",
-    "model",
-    "specular",
-    "power",
-    "max_error",
-    "two_sided",
-    "back_material",
-    "separate_specular",
-    "lights",
-    "translate",
-    "rotate",
-    "scale",
-];
-
 pub(crate) fn check_all(
     blocks: &[(&Block, &Ident, &Path)],
     materials: &Materials,
@@ -72,7 +38,7 @@ pub(crate) fn check_all(
     let mut scenes = Vec::new();
     let mut files = MeshFiles::confined_to(root);
     for &(block, name, dir) in blocks {
-        if crate::check_unique(&mut seen, name, "scene", diagnostics)
+        if crate::check_unique(&mut seen, name, BlockKind::Scene, diagnostics)
             && let Some(scene) = check_one(block, name, dir, materials, &mut files, diagnostics)
         {
             scenes.push(scene);
@@ -89,7 +55,7 @@ fn check_one(
     files: &mut MeshFiles,
     diagnostics: &mut Vec<Diagnostic>,
 ) -> Option<Scene> {
-    let props = Props::collect(block, "scene", SCENE_PROPERTIES, SCENE_BLOCKS, diagnostics);
+    let props = Props::collect(block, BlockKind::Scene, diagnostics);
     let mut eval = Evaluator {
         diagnostics,
         dir: None,
@@ -97,8 +63,8 @@ fn check_one(
     };
     let ambient = props.get("ambient").map(|e| eval.color(e));
     let background = props.get("background").map(|e| eval.color(e));
-    let viewer = props.get("viewer").map(|e| eval.choice(e, VIEWERS));
-    let output = props.get("output").map(|e| eval.choice(e, OUTPUTS));
+    let viewer = props.get("viewer").map(|e| eval.keyword::<Viewer>(e));
+    let output = props.get("output").map(|e| eval.keyword::<Output>(e));
     let light_budget = props.get("light_budget").map(|e| {
         let budget = eval.number(e)?;
         if (0.0..=MAX_LIGHT_BUDGET).contains(&budget) {
@@ -134,8 +100,8 @@ fn check_one(
                 None
             }
         };
-        match nested.keyword.name.as_str() {
-            "camera" => {
+        match nested.kind() {
+            Some(BlockKind::Camera) => {
                 if let Some(first) = first_camera {
                     eval.diagnostics.push(
                         Diagnostic::new(
@@ -153,13 +119,17 @@ fn check_one(
                 camera = check_camera(nested, &mut eval);
                 ok &= camera.is_some();
             }
-            "light" => {
+            Some(BlockKind::Light) => {
                 let Some(light_name) = named(&mut eval) else {
                     ok = false;
                     continue;
                 };
-                let unique =
-                    crate::check_unique(&mut light_names, light_name, "light", eval.diagnostics);
+                let unique = crate::check_unique(
+                    &mut light_names,
+                    light_name,
+                    BlockKind::Light,
+                    eval.diagnostics,
+                );
                 match crate::lights::check_light(nested, light_name, &mut eval) {
                     Some(light) if unique => lights.push((light, nested.span)),
                     _ => ok = false,
@@ -170,8 +140,12 @@ fn check_one(
                     ok = false;
                     continue;
                 };
-                let unique =
-                    crate::check_unique(&mut object_names, object_name, "object", eval.diagnostics);
+                let unique = crate::check_unique(
+                    &mut object_names,
+                    object_name,
+                    BlockKind::Object,
+                    eval.diagnostics,
+                );
                 match check_object(nested, object_name, dir, materials, files, &mut eval) {
                     Some((parts, lights)) if unique => {
                         let first = objects.len();
@@ -239,7 +213,7 @@ fn check_one(
 }
 
 fn check_camera(block: &Block, eval: &mut Evaluator<'_>) -> Option<Camera> {
-    let props = Props::collect(block, "camera", CAMERA_PROPERTIES, &[], eval.diagnostics);
+    let props = Props::collect(block, BlockKind::Camera, eval.diagnostics);
     let defaults = Camera::default();
     let mut ok = true;
     let mut vector = |eval: &mut Evaluator<'_>, name: &str, default: Vec3| match props.get(name) {
@@ -456,7 +430,7 @@ fn check_object(
     files: &mut MeshFiles,
     eval: &mut Evaluator<'_>,
 ) -> Option<(Vec<Object>, Option<LightsChoice>)> {
-    let props = Props::collect(block, "object", OBJECT_PROPERTIES, &[], eval.diagnostics);
+    let props = Props::collect(block, BlockKind::Object, eval.diagnostics);
     fn missing<T>(eval: &mut Evaluator<'_>, name: &Ident, property: &str, help: &str) -> Option<T> {
         eval.diagnostics.push(
             Diagnostic::new(
@@ -494,7 +468,7 @@ fn check_object(
     // `auto` is decided after checking (the compiler measures candidates on this object);
     // until then the object reads as Phong.
     let choice = match props.get("model") {
-        Some(e) => eval.choice(e, OBJECT_MODELS),
+        Some(e) => eval.keyword::<Option<Model>>(e),
         None => Some(Some(Model::Phong)),
     };
     let auto = choice == Some(None);
@@ -502,8 +476,8 @@ fn check_object(
     let max_error = max_error(&props, eval, auto)?;
     let specular = props
         .get("specular")
-        .map(|e| eval.choice(e, SPECULAR_FORMS));
-    let power = props.get("power").map(|e| eval.choice(e, POWER_FORMS));
+        .map(|e| eval.keyword::<crate::program::SpecularForm>(e));
+    let power = props.get("power").map(|e| eval.keyword::<PowerForm>(e));
     if model == Some(Model::Unlit) {
         for unused in ["specular", "power"] {
             if let Some(p) = props.property(unused) {

@@ -1,5 +1,6 @@
 //! `shader` blocks.
 
+use crate::keywords::Keyword;
 use crate::materials::Materials;
 use crate::program::{
     LightColorForm, LightKind, LightSet, Model, PowerForm, Shader, ShaderOrigin, SpecularForm,
@@ -8,61 +9,9 @@ use crate::program::{
 use crate::props::Props;
 use crate::report::no_effect;
 use crate::value::Evaluator;
+use phongc_front::BlockKind;
 use phongc_front::ast::{Block, Ident};
 use phongc_front::{Code, Diagnostic};
-
-pub(crate) const PROPERTIES: &[&str] = &[
-    "material",
-    "model",
-    "specular",
-    "power",
-    "lights",
-    "light_colors",
-    "viewer",
-    "two_sided",
-    "back_material",
-    "separate_specular",
-];
-
-/// The `model` options.
-pub(crate) const MODELS: &[(&str, Model)] = &[
-    ("flat", Model::Flat),
-    ("gouraud", Model::Gouraud),
-    ("phong", Model::Phong),
-    ("blinn", Model::Blinn),
-    ("unlit", Model::Unlit),
-];
-
-/// The `specular` options.
-pub(crate) const SPECULAR_FORMS: &[(&str, SpecularForm)] = &[
-    ("reflect", SpecularForm::Reflect),
-    ("halfway", SpecularForm::Halfway),
-];
-
-/// The `power` options.
-pub(crate) const POWER_FORMS: &[(&str, PowerForm)] = &[
-    ("exact", PowerForm::Exact),
-    ("squaring", PowerForm::Squaring),
-    ("schlick", PowerForm::Schlick),
-];
-
-/// The `viewer` options.
-pub(crate) const VIEWERS: &[(&str, Viewer)] =
-    &[("local", Viewer::Local), ("infinite", Viewer::Infinite)];
-
-pub(crate) const LIGHT_KINDS: &[(&str, LightKind)] = &[
-    ("directional", LightKind::Directional),
-    ("point", LightKind::POINT),
-    ("spot", LightKind::SPOT),
-    ("windowed_point", LightKind::Point { windowed: true }),
-    ("windowed_spot", LightKind::Spot { windowed: true }),
-];
-
-/// The `light_colors` options.
-pub(crate) const LIGHT_COLOR_FORMS: &[(&str, LightColorForm)] = &[
-    ("single", LightColorForm::Single),
-    ("separate", LightColorForm::Separate),
-];
 
 /// docs/language.md, "The lighting equation": halfway for `blinn`, reflect for the others.
 pub(crate) fn default_specular(model: Model) -> SpecularForm {
@@ -80,7 +29,7 @@ pub(crate) fn check_all(
     let mut seen = crate::Seen::new();
     let mut shaders = Vec::with_capacity(blocks.len());
     for &(block, name) in blocks {
-        if crate::check_unique(&mut seen, name, "shader", diagnostics)
+        if crate::check_unique(&mut seen, name, BlockKind::Shader, diagnostics)
             && let Some(shader) = check_one(block, name, materials, diagnostics)
         {
             shaders.push(shader);
@@ -95,7 +44,7 @@ fn check_one(
     materials: &Materials,
     diagnostics: &mut Vec<Diagnostic>,
 ) -> Option<Shader> {
-    let props = Props::collect(block, "shader", PROPERTIES, &[], diagnostics);
+    let props = Props::collect(block, BlockKind::Shader, diagnostics);
     let mut eval = Evaluator {
         diagnostics,
         dir: None,
@@ -114,7 +63,7 @@ fn check_one(
             );
             None
         }
-        Some(e) => eval.choice(e, MODELS),
+        Some(e) => eval.keyword::<Model>(e),
         None => {
             eval.diagnostics.push(
                 Diagnostic::new(
@@ -130,13 +79,13 @@ fn check_one(
     };
     let specular = props
         .get("specular")
-        .map(|e| eval.choice(e, SPECULAR_FORMS));
-    let power = props.get("power").map(|e| eval.choice(e, POWER_FORMS));
-    let viewer = props.get("viewer").map(|e| eval.choice(e, VIEWERS));
+        .map(|e| eval.keyword::<SpecularForm>(e));
+    let power = props.get("power").map(|e| eval.keyword::<PowerForm>(e));
+    let viewer = props.get("viewer").map(|e| eval.keyword::<Viewer>(e));
     let lights = props.get("lights").map(|e| light_list(&mut eval, e));
     let light_colors = props
         .get("light_colors")
-        .map(|e| eval.choice(e, LIGHT_COLOR_FORMS));
+        .map(|e| eval.keyword::<LightColorForm>(e));
     let material = match props.get("material") {
         Some(e) => match eval.name(e, "a material name") {
             Some(ident) => Some(materials.reference(&ident, eval.diagnostics)?),
@@ -217,13 +166,13 @@ fn check_one(
 fn light_list(eval: &mut Evaluator<'_>, expr: &phongc_front::ast::Expr) -> Option<LightSet> {
     // A bare light kind is a list written without brackets: the list's help says so.
     if let phongc_front::ast::ExprKind::Name(name) = &expr.kind
-        && !LIGHT_KINDS.iter().any(|(kind, _)| kind == name)
+        && LightKind::from_keyword(name).is_none()
     {
         return eval
-            .choice(expr, &[("dynamic", ())])
+            .choice(expr, &[(crate::keywords::DYNAMIC, ())])
             .map(|()| LightSet::Dynamic);
     }
-    let list = eval.choice_list(expr, LIGHT_KINDS)?;
+    let list = eval.choice_list(expr, &LightKind::table())?;
     if let Some((_, extra)) = list.get(crate::MAX_LIGHTS) {
         eval.diagnostics
             .push(too_many_lights(extra.span, list.len()));

@@ -8,9 +8,6 @@ use crate::report::no_effect;
 use crate::value::Evaluator;
 use phongc_front::{Code, Diagnostic};
 
-/// The values of a yes-or-no property.
-pub(crate) const BOOLEANS: &[(&str, bool)] = &[("true", true), ("false", false)];
-
 /// The two properties, as a shader or object has them.
 pub(crate) struct Sides {
     /// Back faces drawn and lit with N negated.
@@ -29,7 +26,7 @@ pub(crate) fn check(
     baked: bool,
 ) -> Option<Sides> {
     let two_sided = match props.get("two_sided") {
-        Some(e) => eval.choice(e, BOOLEANS)?,
+        Some(e) => eval.keyword::<bool>(e)?,
         None => false,
     };
     let back = props.property("back_material");
@@ -228,7 +225,7 @@ pub(crate) fn separate_specular(
     let Some(p) = props.property("separate_specular") else {
         return Some(false);
     };
-    let separate = eval.choice(&p.value, BOOLEANS)?;
+    let separate = eval.keyword::<bool>(&p.value)?;
     if separate && model.is_some_and(|m| m != Model::Gouraud) {
         eval.diagnostics.push(
             no_effect(

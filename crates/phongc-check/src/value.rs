@@ -627,6 +627,11 @@ impl Evaluator<'_> {
         None
     }
 
+    /// A value the language writes as a keyword ([`Keyword`](crate::keywords::Keyword)).
+    pub fn keyword<T: crate::keywords::Keyword>(&mut self, expr: &Expr) -> Option<T> {
+        self.choice(expr, &T::table())
+    }
+
     /// A list `[a, b, …]` of options.
     pub fn choice_list<T: Copy>(
         &mut self,

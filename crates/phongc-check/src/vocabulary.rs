@@ -1,86 +1,116 @@
-//! The language's vocabulary, for editors (`phongc lsp`'s completion): the properties and
-//! nested blocks each kind of block takes, and the names an enumerated property accepts.
-//! It is read from the lists the checker itself checks against, so the two cannot drift.
+//! The language's vocabulary, written once: the keyword of every enumerated value
+//! ([`Keyword`]), the properties and nested blocks each kind of block takes, and the
+//! names an enumerated property accepts. The checker checks against these, the editor's
+//! completion offers them and every writer of `.phong` text spells values with them, so
+//! none of them can drift.
 
-/// The properties a block of kind `block` (`material`, `shader`, `scene`, `camera`,
-/// `light`, `object`) takes.
-pub fn properties(block: &str) -> &'static [&'static str] {
-    match block {
-        "material" => crate::materials::PROPERTIES,
-        "shader" => crate::shaders::PROPERTIES,
-        "scene" => crate::scenes::SCENE_PROPERTIES,
-        "camera" => crate::scenes::CAMERA_PROPERTIES,
-        "light" => crate::lights::PROPERTIES,
-        "object" => crate::scenes::OBJECT_PROPERTIES,
-        _ => &[],
+pub use crate::keywords::Keyword;
+use crate::program::{LightColorForm, LightKind, Model, Output, PowerForm, SpecularForm, Viewer};
+use phongc_front::BlockKind;
+
+/// The properties of a `material` block.
+const MATERIAL_PROPERTIES: &[&str] = &[
+    "emissive",
+    "ambient",
+    "diffuse",
+    "specular",
+    "shininess",
+    "alpha",
+    "alpha_cutoff",
+    "normal",
+    "bump",
+];
+
+/// The properties of a `shader` block.
+const SHADER_PROPERTIES: &[&str] = &[
+    "material",
+    "model",
+    "specular",
+    "power",
+    "lights",
+    "light_colors",
+    "viewer",
+    "two_sided",
+    "back_material",
+    "separate_specular",
+];
+
+/// The properties of a `light` block.
+const LIGHT_PROPERTIES: &[&str] = &[
+    "direction",
+    "position",
+    "color",
+    "ambient",
+    "diffuse",
+    "specular",
+    "attenuation",
+    "spot_direction",
+    "spot_cutoff",
+    "spot_exponent",
+    "range",
+];
+
+/// The properties of a `scene` block.
+const SCENE_PROPERTIES: &[&str] = &["ambient", "background", "viewer", "light_budget", "output"];
+
+/// The properties of a `camera` block.
+const CAMERA_PROPERTIES: &[&str] = &["eye", "target", "up", "fov", "near", "far"];
+
+/// The properties of a `object` block.
+const OBJECT_PROPERTIES: &[&str] = &[
+    "mesh",
+    "material",
+    "model",
+    "specular",
+    "power",
+    "max_error",
+    "two_sided",
+    "back_material",
+    "separate_specular",
+    "lights",
+    "translate",
+    "rotate",
+    "scale",
+];
+
+/// The properties a block of `kind` takes.
+pub fn properties(kind: BlockKind) -> &'static [&'static str] {
+    match kind {
+        BlockKind::Material => MATERIAL_PROPERTIES,
+        BlockKind::Shader => SHADER_PROPERTIES,
+        BlockKind::Scene => SCENE_PROPERTIES,
+        BlockKind::Camera => CAMERA_PROPERTIES,
+        BlockKind::Light => LIGHT_PROPERTIES,
+        BlockKind::Object => OBJECT_PROPERTIES,
     }
 }
 
-/// The blocks a block of kind `block` may hold.
-pub fn blocks(block: &str) -> &'static [&'static str] {
-    match block {
-        "scene" => crate::scenes::SCENE_BLOCKS,
+/// The blocks a block of `kind` may hold.
+pub fn blocks(kind: BlockKind) -> &'static [BlockKind] {
+    match kind {
+        BlockKind::Scene => &BlockKind::IN_SCENE,
         _ => &[],
     }
 }
 
 /// The names `property` accepts as its value, where it takes one of a list.
 pub fn choices(property: &str) -> Vec<&'static str> {
-    fn names<T>(list: &'static [(&'static str, T)]) -> Vec<&'static str> {
-        list.iter().map(|(name, _)| *name).collect()
+    fn names<T: Keyword>() -> Vec<&'static str> {
+        T::ALL.iter().map(|v| v.keyword()).collect()
     }
     match property {
-        "model" => names(crate::scenes::OBJECT_MODELS),
-        "specular" => names(crate::shaders::SPECULAR_FORMS),
-        "power" => names(crate::shaders::POWER_FORMS),
-        "viewer" => names(crate::shaders::VIEWERS),
-        "light_colors" => names(crate::shaders::LIGHT_COLOR_FORMS),
-        "two_sided" | "separate_specular" => names(crate::sides::BOOLEANS),
+        "model" => names::<Option<Model>>(),
+        "specular" => names::<SpecularForm>(),
+        "power" => names::<PowerForm>(),
+        "viewer" => names::<Viewer>(),
+        "light_colors" => names::<LightColorForm>(),
+        "output" => names::<Output>(),
+        "two_sided" | "separate_specular" => names::<bool>(),
         "lights" => {
-            let mut kinds = names(crate::shaders::LIGHT_KINDS);
-            kinds.push("dynamic");
+            let mut kinds = names::<LightKind>();
+            kinds.push(crate::keywords::DYNAMIC);
             kinds
         }
         _ => Vec::new(),
     }
-}
-
-/// How the language writes `model`.
-pub fn model_name(model: crate::program::Model) -> &'static str {
-    crate::shaders::MODELS
-        .iter()
-        .find(|(_, m)| *m == model)
-        .map_or("?", |(name, _)| name)
-}
-
-/// How the language writes `form`.
-pub fn specular_name(form: crate::program::SpecularForm) -> &'static str {
-    crate::shaders::SPECULAR_FORMS
-        .iter()
-        .find(|(_, f)| *f == form)
-        .map_or("?", |(name, _)| name)
-}
-
-/// How the language writes `form`.
-pub fn power_name(form: crate::program::PowerForm) -> &'static str {
-    crate::shaders::POWER_FORMS
-        .iter()
-        .find(|(_, f)| *f == form)
-        .map_or("?", |(name, _)| name)
-}
-
-/// How the language writes `viewer`.
-pub fn viewer_name(viewer: crate::program::Viewer) -> &'static str {
-    crate::shaders::VIEWERS
-        .iter()
-        .find(|(_, v)| *v == viewer)
-        .map_or("?", |(name, _)| name)
-}
-
-/// How the language writes `kind`.
-pub fn light_kind_name(kind: crate::program::LightKind) -> &'static str {
-    crate::shaders::LIGHT_KINDS
-        .iter()
-        .find(|(_, k)| *k == kind)
-        .map_or("?", |(name, _)| name)
 }

@@ -9,16 +9,22 @@
 
 pub mod ast;
 mod diagnostic;
+pub mod keywords;
 mod lexer;
 pub mod limits;
+pub mod names;
 mod parser;
+pub mod print;
 mod source;
 mod suggest;
 mod token;
 
 pub use diagnostic::{Code, Diagnostic, Label, Severity};
+pub use keywords::BlockKind;
 pub use lexer::lex;
+pub use names::UniqueNames;
 pub use parser::parse;
+pub use print::{PrintError, Printer, print};
 pub use source::{FileId, SourceMap, Span};
 pub use suggest::closest_match;
 pub use token::{Token, TokenKind};

@@ -1,12 +1,9 @@
 use crate::ast::{BinaryOp, Block, Entry, Expr, ExprKind, File, Ident, Property};
 use crate::lexer::Lexer;
-use crate::{Code, Diagnostic, FileId, Span, Token, TokenKind};
+use crate::{BlockKind, Code, Diagnostic, FileId, Span, Token, TokenKind};
 use std::collections::VecDeque;
 
 use crate::limits::{MAX_NESTING, MAX_SOURCE_BYTES};
-
-/// The keywords of the blocks a file is made of; none of them nests inside another block.
-const TOP_LEVEL_KEYWORDS: &[&str] = &["material", "shader", "scene"];
 
 /// Parses one source file. Syntax errors are pushed to `diagnostics`; the parser skips to
 /// the next property or block and goes on, so the returned tree holds everything that
@@ -248,7 +245,7 @@ impl Parser<'_> {
         );
         // Top-level blocks never nest: one found inside is where the `}` was forgotten.
         let stray = entries.iter().find_map(|entry| match entry {
-            Entry::Block(block) if TOP_LEVEL_KEYWORDS.contains(&block.keyword.name.as_str()) => {
+            Entry::Block(block) if block.kind().is_some_and(BlockKind::is_top_level) => {
                 Some(block.keyword.span)
             }
             _ => None,

@@ -15,6 +15,14 @@ pub struct Span {
 }
 
 impl Span {
+    /// The span of a tree built in code rather than parsed: it points at nothing, and
+    /// nothing built so is reported.
+    pub const SYNTHETIC: Span = Span {
+        file: 0,
+        start: 0,
+        end: 0,
+    };
+
     /// A span covering `start..end` of `file`.
     pub fn new(file: FileId, start: usize, end: usize) -> Self {
         Span {

@@ -355,7 +355,7 @@ fn material_hover(analysis: &Analysis, material: &Material) -> String {
 }
 
 fn shader_hover(shader: &phongc::program::Shader) -> String {
-    use phongc::vocabulary as v;
+    use phongc::vocabulary::Keyword as _;
     let plan = phongc::plan::plan(shader);
     let e = &plan.equation;
     let terms = [
@@ -378,7 +378,7 @@ fn shader_hover(shader: &phongc::program::Shader) -> String {
     };
     let lights = match &shader.lights {
         phongc::program::LightSet::Baked(kinds) => {
-            let names: Vec<&str> = kinds.iter().map(|k| v::light_kind_name(*k)).collect();
+            let names: Vec<&str> = kinds.iter().map(|k| k.keyword()).collect();
             format!("[{}]", names.join(", "))
         }
         phongc::program::LightSet::Dynamic => "dynamic".into(),
@@ -401,10 +401,10 @@ fn shader_hover(shader: &phongc::program::Shader) -> String {
         "**shader {}**\n\nmodel {}, specular {}, power {}, viewer {}, lights {lights}\n\n\
          keeps: {}\n\nprunes: {}{modulated}\n\nvariant `{}`",
         shader.name,
-        v::model_name(shader.model),
-        v::specular_name(shader.specular),
-        v::power_name(shader.power),
-        v::viewer_name(shader.viewer),
+        shader.model.keyword(),
+        shader.specular.keyword(),
+        shader.power.keyword(),
+        shader.viewer.keyword(),
         list(true),
         list(false),
         plan.variant_key(),
@@ -614,26 +614,29 @@ pub fn completion(
         return Vec::new();
     }
     // `material name : ` — a parent.
-    if statement.trim_start().starts_with("material") && statement.contains(':') {
+    if statement.trim_start().starts_with(Kind::Material.keyword()) && statement.contains(':') {
         return material_names(analysis);
     }
     // Otherwise the properties and blocks of the enclosing block.
     let blocks = crate::index::blocks_at(&document.ast, offset);
     let Some(block) = blocks.last() else {
-        return ["material", "shader", "scene"]
+        return Kind::TOP_LEVEL
             .iter()
-            .map(|k| item(k, lsp::CompletionItemKind::KEYWORD, "block"))
+            .map(|k| item(k.keyword(), lsp::CompletionItemKind::KEYWORD, "block"))
             .collect();
     };
-    let kind = block.keyword.name.as_str();
+    let Some(kind) = block.kind() else {
+        return Vec::new();
+    };
+    let what = kind.keyword();
     let mut items: Vec<_> = phongc::vocabulary::properties(kind)
         .iter()
-        .map(|p| item(p, lsp::CompletionItemKind::PROPERTY, kind))
+        .map(|p| item(p, lsp::CompletionItemKind::PROPERTY, what))
         .collect();
     items.extend(
         phongc::vocabulary::blocks(kind)
             .iter()
-            .map(|b| item(b, lsp::CompletionItemKind::KEYWORD, kind)),
+            .map(|b| item(b.keyword(), lsp::CompletionItemKind::KEYWORD, what)),
     );
     items
 }

@@ -5,48 +5,8 @@
 use phongc_front::Span;
 use phongc_front::ast::{Block, Entry, Expr, ExprKind, File};
 
-/// What a definition defines.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Kind {
-    /// `material`.
-    Material,
-    /// `shader`.
-    Shader,
-    /// `scene`.
-    Scene,
-    /// A scene's `object`.
-    Object,
-    /// A scene's `light`.
-    Light,
-    /// A scene's `camera`.
-    Camera,
-}
-
-impl Kind {
-    fn of(keyword: &str) -> Option<Kind> {
-        Some(match keyword {
-            "material" => Kind::Material,
-            "shader" => Kind::Shader,
-            "scene" => Kind::Scene,
-            "object" => Kind::Object,
-            "light" => Kind::Light,
-            "camera" => Kind::Camera,
-            _ => return None,
-        })
-    }
-
-    /// The keyword.
-    pub fn keyword(self) -> &'static str {
-        match self {
-            Kind::Material => "material",
-            Kind::Shader => "shader",
-            Kind::Scene => "scene",
-            Kind::Object => "object",
-            Kind::Light => "light",
-            Kind::Camera => "camera",
-        }
-    }
-}
+/// What a definition defines: the kind of its block.
+pub use phongc_front::BlockKind as Kind;
 
 /// A named block.
 #[derive(Clone, Debug)]
@@ -162,7 +122,7 @@ fn files_in(expr: &Expr, out: &mut Vec<Reference>) {
 }
 
 fn definition(block: &Block, scene: Option<&str>) -> Option<Definition> {
-    let kind = Kind::of(&block.keyword.name)?;
+    let kind = block.kind()?;
     let (name, name_span) = match &block.name {
         Some(name) => (name.name.clone(), name.span),
         None => (String::new(), block.keyword.span),

@@ -118,7 +118,8 @@ impl From<ProgramError> for Refusal {
             | ProgramError::NoScene(_)
             | ProgramError::NoShader(_)
             | ProgramError::BadSize(..)
-            | ProgramError::BadImage(_) => StatusCode::UNPROCESSABLE_ENTITY,
+            | ProgramError::BadImage(_)
+            | ProgramError::BadCoefficients(_) => StatusCode::UNPROCESSABLE_ENTITY,
             ProgramError::Generate(_) => StatusCode::INTERNAL_SERVER_ERROR,
         };
         Refusal::new(status, serde_json::json!({ "error": e.to_string() }))

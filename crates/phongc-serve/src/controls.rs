@@ -3,6 +3,7 @@
 //! materials its objects are drawn with. A control edits the program's text at the
 //! value's span, so what the page shows is always a program that can be saved.
 
+use phongc_front::BlockKind;
 use phongc_front::ast::{Block, Entry, Expr, ExprKind, File};
 use serde::Serialize;
 
@@ -84,9 +85,9 @@ fn properties(block: &Block) -> impl Iterator<Item = (&str, &Expr)> {
     })
 }
 
-fn nested<'a>(block: &'a Block, keyword: &'a str) -> impl Iterator<Item = &'a Block> {
+fn nested(block: &Block, kind: BlockKind) -> impl Iterator<Item = &Block> {
     block.entries.iter().filter_map(move |e| match e {
-        Entry::Block(b) if b.keyword.name == keyword => Some(&**b),
+        Entry::Block(b) if b.kind() == Some(kind) => Some(&**b),
         _ => None,
     })
 }
@@ -98,9 +99,9 @@ pub fn controls(files: &[(String, File)], scene: &str, materials: &[String]) -> 
     for (path, ast) in files {
         for block in &ast.blocks {
             let Some(name) = &block.name else { continue };
-            match block.keyword.name.as_str() {
-                "material" if materials.contains(&name.name) => {
-                    let owner = format!("material {}", name.name);
+            match block.kind() {
+                Some(BlockKind::Material) if materials.contains(&name.name) => {
+                    let owner = format!("{} {}", BlockKind::Material.keyword(), name.name);
                     for (property, value) in properties(block) {
                         found.extend(control(
                             path,
@@ -113,8 +114,8 @@ pub fn controls(files: &[(String, File)], scene: &str, materials: &[String]) -> 
                         ));
                     }
                 }
-                "scene" if name.name == scene => {
-                    let owner = format!("scene {}", name.name);
+                Some(BlockKind::Scene) if name.name == scene => {
+                    let owner = format!("{} {}", BlockKind::Scene.keyword(), name.name);
                     for (property, value) in properties(block) {
                         found.extend(control(
                             path,
@@ -126,11 +127,11 @@ pub fn controls(files: &[(String, File)], scene: &str, materials: &[String]) -> 
                             &[],
                         ));
                     }
-                    for camera in nested(block, "camera") {
+                    for camera in nested(block, BlockKind::Camera) {
                         for (property, value) in properties(camera) {
                             found.extend(control(
                                 path,
-                                "camera",
+                                BlockKind::Camera.keyword(),
                                 property,
                                 value,
                                 &[],
@@ -139,9 +140,10 @@ pub fn controls(files: &[(String, File)], scene: &str, materials: &[String]) -> 
                             ));
                         }
                     }
-                    for light in nested(block, "light") {
+                    for light in nested(block, BlockKind::Light) {
                         let owner = format!(
-                            "light {}",
+                            "{} {}",
+                            BlockKind::Light.keyword(),
                             light.name.as_ref().map_or("", |n| n.name.as_str())
                         );
                         for (property, value) in properties(light) {

@@ -3,9 +3,10 @@
 //! under lights of the shader's kinds, drawn with the shader itself and the coefficients
 //! of the page's controls, beside the CPU reference of the same scene.
 
-use phongc::program::{
-    LightColorForm, LightKind, LightSet, Model, PowerForm, Shader, SpecularForm, Viewer,
-};
+use phongc::program::{LightColorForm, LightKind, LightSet, Shader};
+use phongc::vocabulary::Keyword as _;
+use phongc_front::ast::{Block, Expr, File};
+use phongc_front::{BlockKind, PrintError};
 use serde::Deserialize;
 
 /// The scene every preview is, by name.
@@ -64,90 +65,83 @@ fn default_coefficients() -> Coefficients {
     }
 }
 
-fn rgb(c: [f64; 3]) -> String {
-    // Written with every digit f64 has, so the reference reads exactly these values.
-    format!("rgb({:?}, {:?}, {:?})", c[0], c[1], c[2])
-}
-
 /// The lights of a preview: one of each kind the shader bakes, in its order (every kind
 /// for dynamic lights), placed so that each lights the sphere's front.
-fn lights(shader: &Shader) -> String {
+fn lights(shader: &Shader) -> Vec<Block> {
     let kinds = match &shader.lights {
         LightSet::Baked(kinds) => kinds.clone(),
         LightSet::Dynamic => vec![LightKind::Directional, LightKind::POINT, LightKind::SPOT],
     };
     let separate = shader.light_colors == LightColorForm::Separate;
-    let colors = |i: usize| {
-        let c = [[1.0, 0.95, 0.9], [0.5, 0.6, 0.9], [0.9, 0.8, 0.5]][i % 3];
-        if separate {
-            format!(
-                "ambient = rgb(0.05, 0.05, 0.05); diffuse = {}; specular = rgb(1, 1, 1)",
-                rgb(c)
-            )
-        } else {
-            format!("color = {}", rgb(c))
-        }
-    };
     kinds
         .iter()
         .enumerate()
         .map(|(i, kind)| {
-            let place = match kind {
-                LightKind::Directional => "direction = (-1, -1, -1)".to_string(),
-                LightKind::Point { .. } => format!(
-                    "position = ({}, 2, 3); attenuation = (1, 0.05, 0)",
-                    2.0 - i as f64
-                ),
-                LightKind::Spot { .. } => {
-                    "position = (0, 3, 2); spot_direction = (0, -3, -2); spot_cutoff = 35; spot_exponent = 6"
-                        .to_string()
-                }
+            let name = format!("l{i}");
+            let light = Block::new(BlockKind::Light, Some(&name));
+            let light = match kind {
+                LightKind::Directional => light.with("direction", Expr::vector([-1.0, -1.0, -1.0])),
+                LightKind::Point { .. } => light
+                    .with("position", Expr::vector([2.0 - i as f64, 2.0, 3.0]))
+                    .with("attenuation", Expr::vector([1.0, 0.05, 0.0])),
+                LightKind::Spot { .. } => light
+                    .with("position", Expr::vector([0.0, 3.0, 2.0]))
+                    .with("spot_direction", Expr::vector([0.0, -3.0, -2.0]))
+                    .with("spot_cutoff", Expr::number(35.0))
+                    .with("spot_exponent", Expr::number(6.0)),
             };
             // A windowed kind's light has a range, well past the sphere it lights.
-            let range = if kind.is_windowed() { "; range = 12" } else { "" };
-            format!("    light l{i} {{ {place}{range}; {} }}\n", colors(i))
+            let light = light.with_some("range", kind.is_windowed().then(|| Expr::number(12.0)));
+            let c = [[1.0, 0.95, 0.9], [0.5, 0.6, 0.9], [0.9, 0.8, 0.5]][i % 3];
+            if separate {
+                light
+                    .with("ambient", Expr::rgb([0.05; 3]))
+                    .with("diffuse", Expr::rgb(c))
+                    .with("specular", Expr::rgb([1.0; 3]))
+            } else {
+                light.with("color", Expr::rgb(c))
+            }
         })
         .collect()
 }
 
 /// The `.phong` text of `shader`'s preview scene with `c`: a material and a scene whose
-/// one object is lit by the equation the shader evaluates.
-pub fn source(shader: &Shader, c: &Coefficients) -> String {
-    let model = match shader.model {
-        Model::Flat => "flat",
-        Model::Gouraud => "gouraud",
-        Model::Phong => "phong",
-        Model::Blinn => "blinn",
-        Model::Unlit => "unlit",
-    };
-    let specular = match shader.specular {
-        SpecularForm::Reflect => "reflect",
-        SpecularForm::Halfway => "halfway",
-    };
-    let power = match shader.power {
-        PowerForm::Exact => "exact",
-        PowerForm::Squaring => "squaring",
-        PowerForm::Schlick => "schlick",
-    };
-    let viewer = match shader.viewer {
-        Viewer::Local => "local",
-        Viewer::Infinite => "infinite",
-    };
-    format!(
-        "material {SCENE}_material {{ emissive = {}; ambient = {}; diffuse = {}; specular = {}; shininess = {:?} }}\n\
-         scene {SCENE} {{\n    ambient = rgb(0.2, 0.2, 0.2); viewer = {viewer}\n    \
-         camera {{ eye = (0, 0, 3); target = (0, 0, 0); fov = 45 }}\n{}    \
-         object ball {{ mesh = sphere(48, 24); material = {SCENE}_material; model = {model}; \
-         specular = {specular}; power = {power}; two_sided = {}; separate_specular = {} }}\n}}\n",
-        rgb(c.emissive),
-        rgb(c.ambient),
-        rgb(c.diffuse),
-        rgb(c.specular),
-        c.shininess,
-        lights(shader),
-        shader.two_sided,
-        shader.separate_specular,
-    )
+/// one object is lit by the equation the shader evaluates. Coefficients the language
+/// cannot write (not finite) are an error.
+pub fn source(shader: &Shader, c: &Coefficients) -> Result<String, PrintError> {
+    let material_name = format!("{SCENE}_material");
+    // Numbers are written with every digit f64 has, so the reference reads exactly these.
+    let material = Block::new(BlockKind::Material, Some(&material_name))
+        .with("emissive", Expr::rgb(c.emissive))
+        .with("ambient", Expr::rgb(c.ambient))
+        .with("diffuse", Expr::rgb(c.diffuse))
+        .with("specular", Expr::rgb(c.specular))
+        .with("shininess", Expr::number(c.shininess));
+    let ball = Block::new(BlockKind::Object, Some("ball"))
+        .with(
+            "mesh",
+            Expr::call("sphere", vec![Expr::number(48.0), Expr::number(24.0)]),
+        )
+        .with("material", Expr::name(material_name))
+        .with("model", Expr::name(shader.model.keyword()))
+        .with("specular", Expr::name(shader.specular.keyword()))
+        .with("power", Expr::name(shader.power.keyword()))
+        .with("two_sided", Expr::boolean(shader.two_sided))
+        .with("separate_specular", Expr::boolean(shader.separate_specular));
+    let camera = Block::new(BlockKind::Camera, None)
+        .with("eye", Expr::vector([0.0, 0.0, 3.0]))
+        .with("target", Expr::vector([0.0; 3]))
+        .with("fov", Expr::number(45.0));
+    let scene = lights(shader).into_iter().fold(
+        Block::new(BlockKind::Scene, Some(SCENE))
+            .with("ambient", Expr::rgb([0.2; 3]))
+            .with("viewer", Expr::name(shader.viewer.keyword()))
+            .nest(camera),
+        Block::nest,
+    );
+    phongc_front::print(&File {
+        blocks: vec![material, scene.nest(ball)],
+    })
 }
 
 /// The declared shaders a preview can be drawn for: those without a material.

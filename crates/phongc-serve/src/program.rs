@@ -35,6 +35,9 @@ pub enum ProgramError {
         "no shader `{0}` whose coefficients are a uniform (a `shader` block without a material)"
     )]
     NoShader(String),
+    /// A preview's coefficients cannot be written as a program (not finite).
+    #[error("the coefficients: {0}")]
+    BadCoefficients(phongc_front::PrintError),
     /// The image asked for is empty or too large.
     #[error("{0}×{1} is not a size from 1×1 to {MAX_IMAGE_SIDE}×{MAX_IMAGE_SIDE}")]
     BadSize(u32, u32),
@@ -132,7 +135,8 @@ pub fn drawn(
         .ok_or_else(|| ProgramError::NoShader(preview.shader.clone()))?;
     sources.push(phongc::Source {
         name: "<preview>".into(),
-        text: crate::preview::source(shader, &preview.coefficients),
+        text: crate::preview::source(shader, &preview.coefficients)
+            .map_err(ProgramError::BadCoefficients)?,
         dir: root.dir().to_path_buf(),
     });
     Ok(Drawn {

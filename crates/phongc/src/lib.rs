@@ -55,10 +55,10 @@ pub use phongc_check::program;
 pub use phongc_check::vocabulary;
 pub use phongc_check::{
     Confinement, DEFAULT_LIGHT_BUDGET, DEFAULT_MAX_ERROR, Imported, LIBRARY_NAME, LIBRARY_SOURCE,
-    MAX_LIGHTS, MAX_SCENE_LIGHTS, MtlError, MtlErrorKind, Program, import_mtl,
+    MAX_LIGHTS, MAX_SCENE_LIGHTS, MtlError, MtlErrorKind, Program, import_mtl, import_mtl_file,
 };
 pub use phongc_emit::{GlslClipSpace, GlslNames, GlslStage, GlslVersion, Validated};
-pub use phongc_front::{Code, Diagnostic, Severity, SourceMap, Span, limits};
+pub use phongc_front::{Code, Diagnostic, Severity, SourceMap, Span, UniqueNames, limits};
 /// The lighting plan's types: what a shader needs from the host.
 pub use phongc_plan as plan;
 pub use phongc_plan::LightingPlan;

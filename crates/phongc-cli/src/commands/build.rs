@@ -88,35 +88,16 @@ pub fn build(
     Ok(Outcome::Success)
 }
 
-fn model_name(model: phongc::program::Model) -> &'static str {
-    use phongc::program::Model;
-    match model {
-        Model::Flat => "flat",
-        Model::Gouraud => "gouraud",
-        Model::Phong => "phong",
-        Model::Blinn => "blinn",
-        Model::Unlit => "unlit",
-    }
-}
-
-fn power_name(power: phongc::program::PowerForm) -> &'static str {
-    use phongc::program::PowerForm;
-    match power {
-        PowerForm::Exact => "exact",
-        PowerForm::Squaring => "squaring",
-        PowerForm::Schlick => "schlick",
-    }
-}
-
 /// Why `model = auto` picked what it did: every candidate, cheapest first.
 fn describe_choice(choice: &phongc::AutoChoice) -> String {
+    use phongc::vocabulary::Keyword as _;
     let picked = choice.picked();
     let mut out = format!(
         "  auto {}.{}: {} with {} power (max error {:.2} levels, budget {:.2}; {}); candidates, cheapest first:\n",
         choice.scene,
         choice.object,
-        model_name(picked.model),
-        power_name(picked.power),
+        picked.model.keyword(),
+        picked.power.keyword(),
         picked.max_error,
         choice.budget,
         if choice.from_cache {
@@ -135,8 +116,8 @@ fn describe_choice(choice: &phongc::AutoChoice) -> String {
         };
         out.push_str(&format!(
             "    {:<8} {:<9} cost {:>12.0}  max error {:>7.2}  {verdict}\n",
-            model_name(c.model),
-            power_name(c.power),
+            c.model.keyword(),
+            c.power.keyword(),
             c.cost,
             c.max_error
         ));
