@@ -667,25 +667,26 @@ fn generate_shaders(shaders: &[CompiledShader], extras: Extras) -> Result<String
     Ok(out)
 }
 
-/// The run-time lights' record and its writers, for a program with dynamic shaders.
+/// The run-time lights' record and its writers, for a program with dynamic shaders:
+/// phongc-host's, re-exported, with the shaders' layout of it checked at compile time.
 fn light_records(out: &mut String) {
     let layout = phongc::plan::light_record_layout();
     let _ = writeln!(
         out,
         "\n/// The run-time lights of the dynamic shaders below (docs/language.md, Lights at run time): one record per light,\n\
          /// in a read-only storage buffer (WGSL, SPIR-V, MSL, HLSL) or, for GLSL, a uniform block\n\
-         /// of [`lights::GLSL_CAPACITY`]. `phongc_host::LightRecord` builds the same records from a\n\
-         /// light's position, attenuation, colours and cone (its `to_bytes` are these bytes), and\n\
-         /// `phongc_host::ClusterGrid` the per-cluster lists."
+         /// of [`lights::GLSL_CAPACITY`]. The record and its writers are `phongc_host`'s (a crate\n\
+         /// whose program has dynamic shaders depends on phongc-host), so the records\n\
+         /// `LightRecord::{{directional, point}}` build are uploaded as they are, and\n\
+         /// `phongc_host::ClusterGrid` builds the per-cluster lists."
     );
     let _ = writeln!(out, "#[allow(dead_code, clippy::all)]");
     let _ = writeln!(out, "pub mod lights {{");
-    uniform_struct(out, "LightRecord", &layout);
+    let _ = writeln!(
+        out,
+        "    pub use phongc_host::{{LightRecord, OverCapacity, RECORD_SIZE, UNBOUNDED_RANGE, storage_bytes, uniform_bytes}};"
+    );
     let constants = [
-        (
-            "Bytes per record.",
-            format!("RECORD_SIZE: usize = {}", layout.size),
-        ),
         (
             "How many records a GLSL shader's uniform block holds (16 KiB).",
             format!(
@@ -705,50 +706,28 @@ fn light_records(out: &mut String) {
              indices, then each per-vertex object's list.",
             format!("LISTS_BINDING: u32 = {}", phongc::plan::LIGHT_LISTS_BINDING),
         ),
-        (
-            "What a record's range holds for a light that reaches everywhere.",
-            "UNBOUNDED_RANGE: f32 = f32::MAX".to_string(),
-        ),
     ];
     for (doc, item) in constants {
         let _ = writeln!(out, "    /// {doc}");
         let _ = writeln!(out, "    pub const {item};");
     }
-    out.push_str(LIGHT_WRITERS);
+    // The shaders were generated for this layout: a phongc-host whose record differs
+    // does not compile.
+    let _ = writeln!(
+        out,
+        "    const _: () = assert!(RECORD_SIZE == {} && GLSL_CAPACITY == phongc_host::UNIFORM_CAPACITY);",
+        layout.size
+    );
+    for m in &layout.members {
+        let _ = writeln!(
+            out,
+            "    const _: () = assert!(::core::mem::offset_of!(LightRecord, {}) == {});",
+            m.name(),
+            m.offset
+        );
+    }
     let _ = writeln!(out, "}}");
 }
-
-/// The typed writers of the `lights` module.
-const LIGHT_WRITERS: &str = r#"    /// More lights than a GLSL shader's uniform block holds.
-    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-    pub struct OverCapacity {
-        /// How many lights were given.
-        pub lights: usize,
-    }
-    impl ::core::fmt::Display for OverCapacity {
-        fn fmt(&self, f: &mut ::core::fmt::Formatter<'_>) -> ::core::fmt::Result {
-            write!(f, "{} lights, but a GLSL shader's uniform block holds {GLSL_CAPACITY}: use a storage target (WGSL, SPIR-V, MSL, HLSL) or fewer lights", self.lights)
-        }
-    }
-    impl ::std::error::Error for OverCapacity {}
-    /// The storage buffer's bytes: the records, at least one long (a binding may not be
-    /// empty; `light_count` says how many are lights).
-    pub fn storage_bytes(records: &[LightRecord]) -> Vec<u8> {
-        let mut bytes = bytemuck::cast_slice::<LightRecord, u8>(records).to_vec();
-        bytes.resize(bytes.len().max(RECORD_SIZE), 0);
-        bytes
-    }
-    /// A GLSL shader's uniform block: the records padded to [`GLSL_CAPACITY`]; an error,
-    /// not a truncation, past it.
-    pub fn uniform_bytes(records: &[LightRecord]) -> Result<Vec<u8>, OverCapacity> {
-        if records.len() > GLSL_CAPACITY {
-            return Err(OverCapacity { lights: records.len() });
-        }
-        let mut bytes = bytemuck::cast_slice::<LightRecord, u8>(records).to_vec();
-        bytes.resize(GLSL_CAPACITY * RECORD_SIZE, 0);
-        Ok(bytes)
-    }
-"#;
 
 /// The host helper for flat shaders on hosts whose flat varyings take the last vertex.
 const LAST_VERTEX_ORDER: &str = "

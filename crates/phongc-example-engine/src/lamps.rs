@@ -76,18 +76,6 @@ fn records(lamps: &[Lamp], eye: DVec3) -> (Vec<LightRecord>, Vec<ClusterLight>) 
     moon.chain(lamps).unzip()
 }
 
-/// A record as the generated module's `Pod` type (the same six `vec4`s).
-fn generated(r: &LightRecord) -> shaders::lights::LightRecord {
-    shaders::lights::LightRecord::new(
-        r.position,
-        r.ambient,
-        r.diffuse,
-        r.specular,
-        r.attenuation,
-        r.spot_direction,
-    )
-}
-
 /// An object of the lamps' scene, with what a frame rewrites.
 struct LampDraw {
     draw: Draw,
@@ -217,7 +205,6 @@ impl LampsRenderer {
             .grid
             .build(&self.frustum, &clustered, phongc_host::HALF_LEVEL)
             .shader_lists();
-        let records: Vec<_> = records.iter().map(generated).collect();
         let storage = |bytes: &[u8]| {
             self.device
                 .create_buffer_init(&wgpu::util::BufferInitDescriptor {

@@ -4,9 +4,12 @@
 
 use crate::frame;
 
-/// One light's record: six `vec4<f32>`s, in the shader's member order.
+/// One light's record: six `vec4<f32>`s, in the shader's member order. The one
+/// definition: phongc-plan lays out the shaders' `LightRecord` from its members
+/// (`LightRecordField`, each checked against this struct's offsets) and phongc-build's
+/// generated `lights` module re-exports this type and its writers.
 #[repr(C)]
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct LightRecord {
     /// xyz: where a point or spot light is, or a directional light's L; w: 1 for a light
     /// at a position, 0 for a directional one.
@@ -166,10 +169,11 @@ impl LightRecord {
 }
 
 /// Bytes per record.
-pub const RECORD_SIZE: usize = 96;
+pub const RECORD_SIZE: usize = std::mem::size_of::<LightRecord>();
 
 /// How many records a GLSL shader's uniform block holds (the manifest's
-/// `dynamic_lights.glsl.capacity`): what fits 16 KiB.
+/// `dynamic_lights.glsl.capacity`): what fits the 16 KiB that every GL and WebGL2
+/// implementation must allow a uniform block.
 pub const UNIFORM_CAPACITY: usize = 16 * 1024 / RECORD_SIZE;
 
 /// More lights than a GLSL shader's uniform block holds.

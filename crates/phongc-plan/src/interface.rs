@@ -34,9 +34,8 @@ pub const LIGHT_RECORDS_BINDING: u32 = 6;
 /// (per-vertex models) lists of light indices.
 pub const LIGHT_LISTS_BINDING: u32 = 7;
 
-/// How many light records a uniform array holds: as many as fit the 16 KiB that every
-/// GL and WebGL2 implementation must allow a uniform block.
-pub const UNIFORM_RECORD_CAPACITY: u32 = 16 * 1024 / 96;
+/// How many light records a uniform array holds (`phongc_host::UNIFORM_CAPACITY`).
+pub const UNIFORM_RECORD_CAPACITY: u32 = phongc_host::UNIFORM_CAPACITY as u32;
 
 /// How a dynamic shader holds its light records.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

@@ -209,3 +209,36 @@ fn a_clamped_texture_gets_the_clamping_sampler_and_only_it_does() {
         [(CLAMP_SAMPLER_BINDING, "clamp_sampler")]
     );
 }
+
+/// The shaders' record is laid out from `LightRecordField`; the host writes
+/// `phongc_host::LightRecord`. Each member sits where the host's struct puts it, so the
+/// bytes a host writes are the bytes a shader reads (a new member is a compile error
+/// in the match).
+#[test]
+fn the_shaders_light_record_is_the_hosts_byte_for_byte() {
+    use crate::LightRecordField as F;
+    use phongc_host::LightRecord as R;
+    use std::mem::offset_of;
+    let layout = crate::light_record_layout();
+    assert_eq!(layout.size as usize, phongc_host::RECORD_SIZE);
+    assert_eq!(layout.members.len(), F::ALL.len());
+    for member in &layout.members {
+        let Field::LightRecord(field) = member.field else {
+            panic!("a record's member is a record field")
+        };
+        let host = match field {
+            F::Position => offset_of!(R, position),
+            F::Ambient => offset_of!(R, ambient),
+            F::Diffuse => offset_of!(R, diffuse),
+            F::Specular => offset_of!(R, specular),
+            F::Attenuation => offset_of!(R, attenuation),
+            F::SpotDirection => offset_of!(R, spot_direction),
+        };
+        assert_eq!(member.offset as usize, host, "{field:?}");
+        assert_eq!(member.ty.size(), 16, "{field:?} is a vec4<f32>");
+    }
+    assert_eq!(
+        crate::UNIFORM_RECORD_CAPACITY as usize * phongc_host::RECORD_SIZE,
+        16 * 1024 - 16 * 1024 % phongc_host::RECORD_SIZE
+    );
+}
