@@ -23,10 +23,76 @@ fn rust_type(ty: MemberType) -> &'static str {
     }
 }
 
-/// The shader's name as a Rust module name: `demo.ball` → `demo_ball`, unique in the file
-/// (a second `demo_ball` is `demo_ball_2`).
-fn module_name(name: &str, taken: &mut phongc::UniqueNames) -> String {
-    taken.claim(&name.replace('.', "_"))
+/// What the generated code calls each shader: its module (`demo.ball` → `demo_ball`, a
+/// second `demo_ball` is `demo_ball_2`, and `blocks` is taken by the shared structs) and
+/// its variant of the `Shader` enum (`DemoBall`), each unique in the file.
+pub(crate) fn shader_names(shaders: &[CompiledShader]) -> Vec<(String, String)> {
+    let mut modules = phongc::UniqueNames::new();
+    modules.claim("blocks");
+    let mut variants = phongc::UniqueNames::new();
+    shaders
+        .iter()
+        .map(|s| {
+            let module = modules.claim(&s.name().replace('.', "_"));
+            let camel: String = module
+                .split('_')
+                .filter(|w| !w.is_empty())
+                .map(|w| {
+                    let mut c = w.chars();
+                    c.next()
+                        .map(|first| first.to_ascii_uppercase().to_string() + c.as_str())
+                        .unwrap_or_default()
+                })
+                .collect();
+            // A name that starts with a digit after its first `_` (`m_2`) stays a Rust name.
+            let camel = if camel.starts_with(|c: char| c.is_ascii_digit()) || camel.is_empty() {
+                format!("S{camel}")
+            } else {
+                camel
+            };
+            let variant = variants.claim(&camel);
+            (module, variant)
+        })
+        .collect()
+}
+
+/// The `Shader` enum: one variant per module, so that an engine picks a scene object's
+/// module with a `match` on its `shader`.
+fn shader_enum(out: &mut String, shaders: &[CompiledShader], names: &[(String, String)]) {
+    let _ = writeln!(
+        out,
+        "\n/// Every shader of the program, one variant per module: a scene object's `shader` is\n\
+         /// one, so an engine picks the module that draws it with a `match`."
+    );
+    let _ = writeln!(out, "#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]");
+    let _ = writeln!(out, "pub enum Shader {{");
+    for (shader, (module, variant)) in shaders.iter().zip(names) {
+        let _ = writeln!(out, "    /// `{}`: the module [`{module}`].", shader.name());
+        let _ = writeln!(out, "    {variant},");
+    }
+    let _ = writeln!(out, "}}");
+    let _ = writeln!(out, "#[allow(dead_code)]");
+    let _ = writeln!(out, "impl Shader {{");
+    let _ = writeln!(out, "    /// Every shader, in the modules' order.");
+    let all: Vec<String> = names.iter().map(|(_, v)| format!("Shader::{v}")).collect();
+    let _ = writeln!(
+        out,
+        "    pub const ALL: [Shader; {}] = [{}];",
+        names.len(),
+        all.join(", ")
+    );
+    let _ = writeln!(
+        out,
+        "    /// Its name in the program (`<scene>.<object>` for a scene object's): its module's `NAME`."
+    );
+    let _ = writeln!(out, "    pub const fn name(self) -> &'static str {{");
+    let _ = writeln!(out, "        match self {{");
+    for (module, variant) in names {
+        let _ = writeln!(out, "            Shader::{variant} => {module}::NAME,");
+    }
+    let _ = writeln!(out, "        }}");
+    let _ = writeln!(out, "    }}");
+    let _ = writeln!(out, "}}");
 }
 
 fn material_constants(out: &mut String, shader: &CompiledShader) {
@@ -137,7 +203,7 @@ pub fn generate_program(
     let mut source = generate_with_materials(shaders, &program.materials, extras)?;
     let mut mesh_files = Vec::new();
     if !program.scenes.is_empty() {
-        mesh_files = crate::scenes::scenes_module(&mut source, &program.scenes, shaders)
+        mesh_files = crate::scenes::scenes_module(&mut source, program, shaders)
             .into_iter()
             .map(|f| (f.name, f.bytes))
             .collect();
@@ -159,11 +225,8 @@ fn generate_shaders(shaders: &[CompiledShader], extras: Extras) -> Result<String
     {
         light_records(&mut out);
     }
-    // `blocks` is the shared structs' module: a shader of that name becomes `blocks_2`.
-    let mut taken = phongc::UniqueNames::new();
-    taken.claim("blocks");
-    for shader in shaders {
-        let module = module_name(shader.name(), &mut taken);
+    let names = shader_names(shaders);
+    for (shader, (module, _)) in shaders.iter().zip(&names) {
         let _ = writeln!(out, "\n/// The shader `{}`.", shader.name());
         let _ = writeln!(out, "#[allow(dead_code, clippy::all)]");
         let _ = writeln!(out, "pub mod {module} {{");
@@ -180,6 +243,7 @@ fn generate_shaders(shaders: &[CompiledShader], extras: Extras) -> Result<String
         }
         let _ = writeln!(out, "}}");
     }
+    shader_enum(&mut out, shaders, &names);
     Ok(out)
 }
 

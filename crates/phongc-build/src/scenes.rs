@@ -4,7 +4,7 @@
 
 use phongc::CompiledShader;
 use phongc::plan::BindingKind;
-use phongc::program::{LightSource, Object, Scene};
+use phongc::program::{LightSource, Object};
 use std::fmt::Write;
 
 /// A file the module includes: its name in the meshes directory and its bytes.
@@ -37,15 +37,21 @@ fn hash(bytes: &[u8]) -> u64 {
     })
 }
 
-/// Writes `scenes` as the `scenes` module into `out`; returns the mesh files it includes.
+/// Writes `program`'s scenes as the `scenes` module into `out`; returns the mesh files it
+/// includes. `shaders` are `program`'s, in its order (`Compilation::shaders`).
+///
+/// # Panics
+///
+/// If `shaders` are not `program`'s: an object's shader is taken by its index.
 pub(crate) fn scenes_module(
     out: &mut String,
-    scenes: &[Scene],
+    program: &phongc::program::Program,
     shaders: &[CompiledShader],
 ) -> Vec<MeshFile> {
     let mut files: Vec<MeshFile> = Vec::new();
+    let names = crate::generate::shader_names(shaders);
     out.push_str(SCENE_TYPES);
-    for scene in scenes {
+    for (s, scene) in program.scenes.iter().enumerate() {
         let _ = writeln!(out, "    /// The scene `{}`.", scene.name);
         let _ = writeln!(
             out,
@@ -83,10 +89,14 @@ pub(crate) fn scenes_module(
             scene.output == phongc::program::Output::Srgb
         );
         let _ = writeln!(out, "        objects: &[");
-        for object in &scene.objects {
+        for (o, object) in scene.objects.iter().enumerate() {
+            let index = program.object_shader_index(s, o);
             let name = phongc::program::object_shader_name(&scene.name, &object.name);
-            let shader = shaders.iter().find(|s| s.name() == name);
-            object_item(out, object, &name, shader, &mut files);
+            let shader = shaders
+                .get(index)
+                .filter(|shader| shader.name() == name)
+                .unwrap_or_else(|| panic!("`{name}` is not shader {index} of the shaders given"));
+            object_item(out, object, &names[index].1, shader, &mut files);
         }
         let _ = writeln!(out, "        ],");
         let _ = writeln!(out, "    }};");
@@ -137,14 +147,14 @@ fn light_item(out: &mut String, light: &phongc::program::Light) {
 fn object_item(
     out: &mut String,
     object: &Object,
-    shader_name: &str,
-    shader: Option<&CompiledShader>,
+    variant: &str,
+    shader: &CompiledShader,
     files: &mut Vec<MeshFile>,
 ) {
     let t = &object.transform;
     let _ = writeln!(out, "            Object {{");
     let _ = writeln!(out, "                name: {:?},", object.name);
-    let _ = writeln!(out, "                shader: {shader_name:?},");
+    let _ = writeln!(out, "                shader: super::Shader::{variant},");
     let _ = writeln!(
         out,
         "                transform: Transform {{ translate: {}, rotate_degrees: {}, scale: {} }},",
@@ -159,8 +169,9 @@ fn object_item(
         object.is_translucent()
     );
     let textures: Vec<String> = shader
-        .map(|s| s.plan.interface().bindings.as_slice())
-        .unwrap_or_default()
+        .plan
+        .interface()
+        .bindings
         .iter()
         .filter_map(|b| match b.kind {
             BindingKind::Texture(slot, _) => slot
@@ -341,8 +352,9 @@ pub mod scenes {
     pub struct Object {
         /// Its name in the scene.
         pub name: &'static str,
-        /// The `NAME` of the shader module that draws it (`<scene>.<object>`).
-        pub shader: &'static str,
+        /// The shader that draws it: match on it to pick its module (`Shader::name` is
+        /// the module's `NAME`, `<scene>.<object>`).
+        pub shader: super::Shader,
         /// Its placement.
         pub transform: Transform,
         /// Whether it is drawn blended, after the opaque objects (its module's

@@ -41,6 +41,13 @@ impl Program {
         self.declared_shaders.len() + self.scenes.iter().map(|s| s.objects.len()).sum::<usize>()
     }
 
+    /// The place of object `object` of scene `scene` (indices into `scenes` and its
+    /// `objects`) in [`Program::shaders`]' order.
+    pub fn object_shader_index(&self, scene: usize, object: usize) -> usize {
+        let before: usize = self.scenes[..scene].iter().map(|s| s.objects.len()).sum();
+        self.declared_shaders.len() + before + object
+    }
+
     /// Every shader the program generates, in program order: the `shader` blocks, then
     /// each scene's objects' shaders ([`Scene::object_shader`]).
     pub fn shaders(&self) -> impl Iterator<Item = Shader> + '_ {

@@ -7,7 +7,7 @@ use crate::{Draw, EngineError, shaders};
 use glam::DVec3;
 use phongc_host::{ClusterGrid, ClusterLight, FrustumCamera, LightColors, LightRecord};
 use shaders::blocks::{CameraBlock, LightsBlock};
-use shaders::scenes;
+use shaders::{Shader, scenes};
 use wgpu::util::DeviceExt;
 
 /// The scene the lamps light (its camera, objects and the moon), as `build.rs` generated it.
@@ -177,11 +177,12 @@ impl LampsRenderer {
         let mut draws = Vec::new();
         for object in SCENE.objects {
             draws.push(match object.shader {
-                "lamps.floor" => lamp_draw!(shaders::lamps_floor, &cx, object, uniforms)?,
-                "lamps.ball" => lamp_draw!(shaders::lamps_ball, &cx, object, uniforms)?,
+                Shader::LampsFloor => lamp_draw!(shaders::lamps_floor, &cx, object, uniforms)?,
+                Shader::LampsBall => lamp_draw!(shaders::lamps_ball, &cx, object, uniforms)?,
                 other => {
                     return Err(EngineError::Scene(format!(
-                        "no shader module for `{other}`"
+                        "the lamps' scene draws no `{}`",
+                        other.name()
                     )));
                 }
             });

@@ -5,7 +5,7 @@
 
 use phongc_host::matrices::{CameraMatrices, ShaderMatrices, relative_position};
 use shaders::blocks::{CameraBlock, LightsBlock};
-use shaders::scenes;
+use shaders::{Shader, scenes};
 use wgpu::util::DeviceExt;
 
 /// The generated modules: one per shader of `shaders/` (`gallery_ball`, `gallery_ring`, …),
@@ -322,12 +322,14 @@ fn object_draws(cx: &Context<'_>) -> Result<Vec<Draw>, EngineError> {
     let mut draws = Vec::new();
     for object in objects {
         draws.push(match object.shader {
-            "gallery.ball" => object_draw!(shaders::gallery_ball, cx, object)?,
-            "gallery.ring" => object_draw!(shaders::gallery_ring, cx, object)?,
-            "gallery.block" => object_draw!(shaders::gallery_block, cx, object)?,
+            Shader::GalleryBall => object_draw!(shaders::gallery_ball, cx, object)?,
+            Shader::GalleryRing => object_draw!(shaders::gallery_ring, cx, object)?,
+            Shader::GalleryBlock => object_draw!(shaders::gallery_block, cx, object)?,
+            // The lamps' objects and the declared shaders are drawn elsewhere or not at all.
             other => {
                 return Err(EngineError::Scene(format!(
-                    "no shader module for `{other}`"
+                    "the gallery draws no `{}`",
+                    other.name()
                 )));
             }
         });

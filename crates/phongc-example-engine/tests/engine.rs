@@ -123,7 +123,7 @@ fn the_generated_scenes_are_the_programs() {
         for (g, o) in generated.objects.iter().zip(&scene.objects) {
             let t = o.transform;
             assert_eq!(g.name, o.name);
-            assert_eq!(g.shader, format!("{}.{}", scene.name, o.name));
+            assert_eq!(g.shader.name(), format!("{}.{}", scene.name, o.name));
             assert_eq!(
                 g.transform,
                 scenes::Transform {
