@@ -25,6 +25,7 @@
 #![allow(clippy::needless_doctest_main)]
 
 mod generate;
+mod names;
 mod scenes;
 
 pub use generate::{Extras, Generated, generate, generate_program, generate_with_materials};

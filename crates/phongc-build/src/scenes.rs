@@ -49,7 +49,7 @@ pub(crate) fn scenes_module(
     shaders: &[CompiledShader],
 ) -> Vec<MeshFile> {
     let mut files: Vec<MeshFile> = Vec::new();
-    let names = crate::generate::shader_names(shaders);
+    let names = crate::names::shader_names(shaders);
     out.push_str(SCENE_TYPES);
     for (s, scene) in program.scenes.iter().enumerate() {
         let _ = writeln!(out, "    /// The scene `{}`.", scene.name);
