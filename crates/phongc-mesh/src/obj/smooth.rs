@@ -1,7 +1,6 @@
 //! Where each corner's smooth normal is summed: per position and smoothing group, and
 //! per orientation, so that the twin faces of a double-sided shell never cancel.
 
-use super::index::MixHasher;
 use super::*;
 
 /// Where a (position, smoothing group)'s normal sum is kept: indexed by position alone
