@@ -3,10 +3,15 @@
 //! for both together the halfway vector H. They follow the generated code's rules for
 //! degenerate input: a vector with no usable direction gives zero.
 
-/// The smallest |v|² of a usable direction (f32's smallest normal).
-const SMALLEST_SQUARED: f64 = f32::MIN_POSITIVE as f64;
-/// The largest |v|² of a usable direction.
-const LARGEST_SQUARED: f64 = 1e38_f32 as f64;
+/// The smallest |v|² of a usable vector: f32's smallest normal number, so a driver that
+/// flushes subnormals to zero and one that keeps them agree. The generated shaders'
+/// guards (`phongc_lower::guards`) and the host share it.
+pub const MIN_LENGTH_SQUARED: f32 = f32::MIN_POSITIVE;
+/// The largest |v|² of a usable vector.
+pub const MAX_LENGTH_SQUARED: f32 = 1e38;
+
+const SMALLEST_SQUARED: f64 = MIN_LENGTH_SQUARED as f64;
+const LARGEST_SQUARED: f64 = MAX_LENGTH_SQUARED as f64;
 
 /// `v` at unit length, or zero when it has no usable direction (|v|² outside
 /// [2⁻¹²⁶, 1e38], or NaN).

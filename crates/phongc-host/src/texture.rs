@@ -122,8 +122,10 @@ static SRGB_CODES: std::sync::LazyLock<([f32; 255], Vec<u8>)> = std::sync::LazyL
     (boundaries, step_codes)
 });
 
-/// IEC 61966-2-1's decoding of an sRGB-encoded value in [0, 1].
-fn srgb_to_linear(c: f64) -> f64 {
+/// IEC 61966-2-1's decoding of an sRGB-encoded value in [0, 1] (the transfer function
+/// Vulkan's `_SRGB` formats decode with): how the mip chain and the CPU reference read a
+/// colour map's texels.
+pub fn srgb_to_linear(c: f64) -> f64 {
     if c <= 0.04045 {
         c / 12.92
     } else {

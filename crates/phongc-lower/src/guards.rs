@@ -33,12 +33,10 @@
 //!   which one is not specified, because it may pass through `saturate`, whose result for
 //!   NaN is undefined.
 
-/// The smallest |v|² of a usable vector: f32's smallest normal number, so a driver that
-/// flushes subnormals to zero and one that keeps them agree.
-pub const MIN_LENGTH_SQUARED: f32 = f32::MIN_POSITIVE;
-
-/// The largest |v|² of a usable vector.
-pub const MAX_LENGTH_SQUARED: f32 = 1e38;
+/// The smallest and largest |v|² of a usable vector, the host's (`phongc_host::frame`),
+/// so that a vector the host computes per frame and one a shader computes per pixel are
+/// usable alike. The CPU reference keeps its own copy, as a witness does.
+pub use phongc_plan::frame::{MAX_LENGTH_SQUARED, MIN_LENGTH_SQUARED};
 
 /// The largest usable attenuation denominator. Not `f32::MAX`: naga prints that as a
 /// decimal slightly above it, which tint rejects ("value cannot be represented as

@@ -22,16 +22,9 @@ pub(crate) fn weighted_corners(a: P3, b: P3, c: P3) -> Option<(P3, [f64; 3])> {
     ))
 }
 
-/// `v` scaled to unit length; zero where it has none (an isolated or fully degenerate
-/// position, which the shaders treat as an unusable normal).
-pub(crate) fn unit_or_zero(v: P3) -> P3 {
-    let length = dot(v, v).sqrt();
-    if length > 0.0 && length.is_finite() {
-        v.map(|x| x / length)
-    } else {
-        [0.0; 3]
-    }
-}
+/// `v` scaled to unit length; zero where it has no usable direction (an isolated or fully
+/// degenerate position): the host's rule, which the shaders' guards share.
+pub(crate) use phongc_host::frame::unit_or_zero;
 
 #[cfg(test)]
 mod tests {

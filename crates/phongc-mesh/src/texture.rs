@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-pub use phongc_host::texture::{Encoding, Texture, mip_chain, mip_level_count};
+pub use phongc_host::texture::{Encoding, Texture, mip_chain, mip_level_count, srgb_to_linear};
 
 /// Why a texture could not be loaded.
 #[derive(Debug, thiserror::Error)]

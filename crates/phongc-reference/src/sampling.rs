@@ -153,15 +153,11 @@ pub enum Pick {
     Highest,
 }
 
-/// An 8-bit sRGB-encoded value as linear light (IEC 61966-2-1, the transfer function
-/// Vulkan's `_SRGB` formats decode with).
+/// An 8-bit sRGB-encoded value as linear light: the host's decoding, which its mip chain
+/// (the texels this samples) was averaged with. Not a witness's own copy: the reference
+/// samples the host's chain, so the two must decode alike.
 fn srgb_to_linear(encoded: u8) -> f64 {
-    let c = f64::from(encoded) / 255.0;
-    if c <= 0.04045 {
-        c / 12.92
-    } else {
-        ((c + 0.055) / 1.055).powf(2.4)
-    }
+    phongc_scene::texture::srgb_to_linear(f64::from(encoded) / 255.0)
 }
 
 fn texel(texture: &Texture, x: i64, y: i64, addressing: Addressing, encoding: Encoding) -> DVec4 {

@@ -18,4 +18,5 @@
 
 pub use phongc_mesh::texture::{
     Encoding, MAX_TEXTURE_SIZE, Texture, TextureError, load_texture, mip_chain, mip_level_count,
+    srgb_to_linear,
 };
