@@ -36,7 +36,7 @@ pub struct DrawObject {
     /// Its shader's name (`<scene>.<object>`).
     pub shader: String,
     /// Its manifest record.
-    pub record: serde_json::Value,
+    pub record: phongc::manifest::ShaderRecord,
     /// The GLSL ES 3.00 vertex stage.
     pub vertex: String,
     /// The fragment stage.
@@ -138,7 +138,7 @@ pub fn draw_list(
             .map(|f| String::from_utf8_lossy(&f.bytes).into_owned())
             .ok_or_else(|| ProgramError::Generate(format!("no file {name}")))
     };
-    let manifest: serde_json::Value =
+    let manifest: phongc::manifest::Manifest =
         serde_json::from_str(&text("manifest.json")?).map_err(|e| generate(&e))?;
     let shaders = match drawn_with {
         None => phongc::compile_scene(scene).map_err(|e| generate(&e))?,
@@ -156,33 +156,32 @@ pub fn draw_list(
     let mut objects = Vec::new();
     let lights = phongc_gpu::SceneLights::new(scene, width, height, DVec3::from(scene.camera.eye));
     for (index, (object, shader)) in scene.objects.iter().zip(&shaders).enumerate() {
-        let record = manifest["shaders"]
-            .as_array()
-            .and_then(|all| all.iter().find(|r| r["name"] == shader.name()))
+        let record = manifest
+            .shader(shader.name())
             .cloned()
             .ok_or_else(|| ProgramError::Generate(format!("no record {}", shader.name())))?;
-        let file = |extension: &str| -> Result<String, ProgramError> {
-            let names = record["files"].as_array().into_iter().flatten();
-            let name = names
-                .filter_map(|f| f["name"].as_str())
-                .find(|n| n.ends_with(extension))
-                .ok_or_else(|| ProgramError::Generate(format!("no {extension} file")))?;
-            text(name)
+        let file = |kind: phongc::FileKind| -> Result<String, ProgramError> {
+            let file = record
+                .file(kind)
+                .ok_or_else(|| ProgramError::Generate(format!("no .{} file", kind.extension())))?;
+            text(&file.name)
         };
+        // Built once: its attributes and its indices both go to the page.
+        let mesh = phongc_scene::object_mesh(object);
         objects.push(DrawObject {
             shader: shader.name().to_string(),
-            vertex: file(".vert")?,
-            fragment: file(".frag")?,
-            inputs: inputs(object, &record),
+            vertex: file(phongc::FileKind::GlslVertex)?,
+            fragment: file(phongc::FileKind::GlslFragment)?,
+            inputs: inputs(&mesh, shader),
             indices: base64(
-                &phongc_scene::object_mesh(object)
+                &mesh
                     .indices
                     .iter()
                     .flat_map(|i| i.to_le_bytes())
                     .collect::<Vec<_>>(),
             ),
-            uniforms: uniforms(scene, object, shader, &record, width, height),
-            wgsl: file(".wgsl")?,
+            uniforms: uniforms(scene, object, shader, width, height),
+            wgsl: file(phongc::FileKind::Wgsl)?,
             buffers: webgpu_buffers(scene, object, shader, &lights, index, (width, height)),
             samplers: samplers(shader),
             textures: textures(object, shader)?,
@@ -198,39 +197,39 @@ pub fn draw_list(
         width,
         height,
         background: scene.background,
-        output: match scene.output {
-            phongc::program::Output::Linear => "linear",
-            phongc::program::Output::Srgb => "srgb",
-        },
+        output: phongc::vocabulary::Keyword::keyword(scene.output),
         objects,
     })
 }
 
-fn inputs(object: &Object, record: &serde_json::Value) -> BTreeMap<String, String> {
-    let mesh = phongc_scene::object_mesh(object);
-    let mut inputs = BTreeMap::new();
-    for input in record["vertex_inputs"].as_array().into_iter().flatten() {
-        let Some(name) = input["name"].as_str() else {
-            continue;
-        };
-        let data = match name {
-            "position" => floats(&mesh.positions),
-            "normal" => floats(&mesh.normals),
-            "color" => floats(&mesh.colors),
-            "uv" => floats(&mesh.uvs),
-            "tangent" => floats(&mesh.tangents),
-            _ => continue,
-        };
-        inputs.insert(name.to_string(), data);
-    }
-    inputs
+/// Each vertex input the shader reads, by its name in the record, from `mesh`.
+fn inputs(
+    mesh: &phongc_scene::MeshData,
+    shader: &phongc::CompiledShader,
+) -> BTreeMap<String, String> {
+    use phongc::plan::VertexAttribute as A;
+    shader
+        .plan
+        .interface()
+        .vertex_inputs
+        .iter()
+        .map(|input| {
+            let data = match input.attribute {
+                A::Position => floats(&mesh.positions),
+                A::Normal => floats(&mesh.normals),
+                A::Color => floats(&mesh.colors),
+                A::Uv => floats(&mesh.uvs),
+                A::Tangent => floats(&mesh.tangents),
+            };
+            (input.name.to_string(), data)
+        })
+        .collect()
 }
 
 fn uniforms(
     scene: &Scene,
     object: &Object,
     shader: &phongc::CompiledShader,
-    record: &serde_json::Value,
     width: u32,
     height: u32,
 ) -> BTreeMap<u32, String> {
@@ -267,7 +266,8 @@ fn uniforms(
         }
     }
     // GLSL reads a dynamic shader's lights from a uniform block of records.
-    if let Some(number) = record["dynamic_lights"]["records_binding"].as_u64() {
+    if shader.plan.dynamic_lights().is_some() {
+        let number = phongc::plan::LIGHT_RECORDS_BINDING;
         let eye = DVec3::from(scene.camera.eye);
         let records: Vec<_> = scene
             .lights
@@ -275,7 +275,7 @@ fn uniforms(
             .map(|l| phongc_gpu::lights::light_record(l, eye))
             .collect();
         if let Ok(bytes) = phongc_host::uniform_bytes(&records) {
-            buffers.push((number as u32, bytes));
+            buffers.push((number, bytes));
         }
     }
     buffers

@@ -22,7 +22,8 @@ mod compile;
 pub mod compute;
 mod error;
 mod inputs;
-mod manifest;
+/// The types of `manifest.json`, serde both ways, for hosts and tools that read it.
+pub mod manifest;
 pub use manifest::texel_format;
 mod outputs;
 mod staging;
@@ -38,7 +39,7 @@ pub use compile::{
 pub use error::Error;
 pub use inputs::{load_sources, phong_files};
 pub use outputs::{
-    BuildCache, BuildOptions, BuildReport, GlslOptions, OutputFile, Target, Targets,
+    BuildCache, BuildOptions, BuildReport, FileKind, GlslOptions, OutputFile, Target, Targets,
 };
 /// The entry points every generated module has (docs/language.md, "The command line").
 pub use phongc_lower::{FRAGMENT_ENTRY, VERTEX_ENTRY};
