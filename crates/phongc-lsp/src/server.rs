@@ -170,7 +170,7 @@ impl<W: Write> Server<W> {
         {
             roots.push(root);
         }
-        self.workspace.roots = roots;
+        self.workspace.set_roots(roots);
     }
 
     fn notification(&mut self, method: &str, params: Value) -> std::io::Result<Option<i32>> {
@@ -209,8 +209,21 @@ impl<W: Write> Server<W> {
                     self.dirty = true;
                 }
             }
-            "textDocument/didSave" | "workspace/didChangeWatchedFiles" => {
-                self.workspace.changed_on_disk();
+            "textDocument/didSave" => {
+                let saved = document(&params).map(|path| vec![path]);
+                self.workspace.changed_on_disk(saved.as_deref());
+                self.dirty = true;
+            }
+            "workspace/didChangeWatchedFiles" => {
+                // Every changed file, or, where one cannot be named, any may have.
+                let changed: Option<Vec<PathBuf>> =
+                    params["changes"].as_array().and_then(|changes| {
+                        changes
+                            .iter()
+                            .map(|c| crate::uri::to_path(c["uri"].as_str()?))
+                            .collect()
+                    });
+                self.workspace.changed_on_disk(changed.as_deref());
                 self.dirty = true;
             }
             // `initialized`, `$/cancelRequest`, `$/setTrace`, …: nothing to do.

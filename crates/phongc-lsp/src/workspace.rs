@@ -34,8 +34,8 @@ pub struct Analysis {
     pub compilation: phongc::Compilation,
     /// Every file, in the order given to the compiler.
     pub documents: Vec<Document>,
-    /// Each document by the name the compiler knows it by.
-    by_name: HashMap<String, usize>,
+    /// Each document by the file id the compiler gave it.
+    by_file: HashMap<phongc_front::FileId, usize>,
     /// The built-in library's syntax tree and index, for materials no file defines.
     pub library: (File, FileIndex),
 }
@@ -43,8 +43,7 @@ pub struct Analysis {
 impl Analysis {
     /// The document a span's file is, if it is one of the program's files.
     pub fn document_of(&self, file: phongc_front::FileId) -> Option<&Document> {
-        let name = self.compilation.sources.name(file);
-        self.by_name.get(name).map(|&i| &self.documents[i])
+        self.by_file.get(&file).map(|&i| &self.documents[i])
     }
 
     /// The document at `path`.
@@ -57,17 +56,35 @@ impl Analysis {
 #[derive(Default)]
 pub struct Workspace {
     /// The folders whose `.phong` files make the program.
-    pub roots: Vec<PathBuf>,
+    roots: Vec<PathBuf>,
     open: BTreeMap<PathBuf, String>,
+    /// The texts of the files read from disk, kept until the editor says one changed
+    /// (`didSave`, `didChangeWatchedFiles`): an edit in one document reads no file.
+    disk: HashMap<PathBuf, Option<String>>,
+    /// The `.phong` files under the folders, listed once until a watched file changes (a
+    /// file made or removed is one).
+    listed: Option<Vec<PathBuf>>,
     analysis: Option<Analysis>,
 }
 
-fn parse(text: &str) -> File {
-    let mut ignored = Vec::new();
-    phongc_front::parse(0, text, &mut ignored)
+/// A syntax tree the compiler does not keep (the library itself, or a file identical to
+/// it), parsed once per process.
+fn library_syntax() -> &'static File {
+    static LIBRARY: std::sync::OnceLock<File> = std::sync::OnceLock::new();
+    LIBRARY.get_or_init(|| {
+        let mut ignored = Vec::new();
+        phongc_front::parse(0, phongc::LIBRARY_SOURCE, &mut ignored)
+    })
 }
 
 impl Workspace {
+    /// The folders whose `.phong` files make the program (the editor's workspace folders).
+    pub fn set_roots(&mut self, roots: Vec<PathBuf>) {
+        self.roots = roots;
+        self.listed = None;
+        self.analysis = None;
+    }
+
     /// The editor's text of `path` (opened or changed).
     pub fn set(&mut self, path: PathBuf, text: String) {
         self.open.insert(path, text);
@@ -80,9 +97,31 @@ impl Workspace {
         self.analysis = None;
     }
 
-    /// A file changed on disk.
-    pub fn changed_on_disk(&mut self) {
+    /// Files changed on disk (`None`: any may have): their texts are read again.
+    pub fn changed_on_disk(&mut self, paths: Option<&[PathBuf]>) {
+        match paths {
+            Some(paths) => {
+                for path in paths {
+                    self.disk.remove(path);
+                }
+            }
+            None => self.disk.clear(),
+        }
+        self.listed = None;
         self.analysis = None;
+    }
+
+    /// The text of `path` on disk, read once until it changes; `None` where it cannot be
+    /// read or is over the size limit.
+    fn disk_text(&mut self, path: &Path) -> Option<String> {
+        self.disk
+            .entry(path.to_path_buf())
+            .or_insert_with(|| {
+                std::fs::read_to_string(path)
+                    .ok()
+                    .filter(|text| text.len() <= phongc::limits::MAX_SOURCE_BYTES)
+            })
+            .clone()
     }
 
     /// The analysis of the program as it is now.
@@ -112,44 +151,40 @@ impl Workspace {
         phongc::Confinement::Workspace(dirs)
     }
 
-    fn analyse(&self) -> Analysis {
+    fn analyse(&mut self) -> Analysis {
+        let roots = &self.roots;
         let mut paths: Vec<PathBuf> = self
-            .roots
-            .iter()
-            .filter_map(|root| phongc::phong_files(std::slice::from_ref(root)).ok())
-            .flatten()
-            .collect();
+            .listed
+            .get_or_insert_with(|| {
+                roots
+                    .iter()
+                    .filter_map(|root| phongc::phong_files(std::slice::from_ref(root)).ok())
+                    .flatten()
+                    .collect()
+            })
+            .clone();
         for path in self.open.keys() {
             if !paths.contains(path) {
                 paths.push(path.clone());
             }
         }
-        let mut documents = Vec::new();
+        let mut texts = Vec::new();
         for path in paths {
             let text = match self.open.get(&path) {
                 Some(text) => text.clone(),
-                None => match std::fs::read_to_string(&path) {
-                    Ok(text) if text.len() <= phongc::limits::MAX_SOURCE_BYTES => text,
-                    _ => continue,
+                None => match self.disk_text(&path) {
+                    Some(text) => text,
+                    None => continue,
                 },
             };
-            let ast = parse(&text);
-            documents.push(Document {
-                uri: crate::uri::from_path(&path),
-                lines: Lines::new(&text),
-                index: index::index(&ast),
-                is_library: text == phongc::LIBRARY_SOURCE,
-                ast,
-                text,
-                path,
-            });
+            texts.push((path, text));
         }
-        let sources = documents
+        let sources = texts
             .iter()
-            .map(|d| phongc::Source {
-                name: d.path.display().to_string(),
-                text: d.text.clone(),
-                dir: d.path.parent().map(Path::to_path_buf).unwrap_or_default(),
+            .map(|(path, text)| phongc::Source {
+                name: path.display().to_string(),
+                text: text.clone(),
+                dir: path.parent().map(Path::to_path_buf).unwrap_or_default(),
             })
             .collect();
         // `model = auto` objects are not measured: they get the per-pixel model, and the
@@ -157,21 +192,84 @@ impl Workspace {
         let options = phongc::CompileOptions {
             auto_scenes: Some(Vec::new()),
             confinement: Some(self.confinement()),
+            // The documents take the compiler's trees: nothing is parsed twice.
+            keep_syntax: true,
             ..Default::default()
         };
-        let compilation = phongc::compile_with(sources, &options);
-        let by_name = documents
-            .iter()
-            .enumerate()
-            .map(|(i, d)| (d.path.display().to_string(), i))
-            .collect();
-        let library = parse(phongc::LIBRARY_SOURCE);
+        let mut compilation = phongc::compile_with(sources, &options);
+        let trees = compilation.take_syntax();
+        let mut by_file = HashMap::new();
+        let mut documents = Vec::with_capacity(texts.len());
+        for ((path, text), tree) in texts.into_iter().zip(trees) {
+            let (ast, is_library) = match tree {
+                Some((file, ast)) => {
+                    by_file.insert(file, documents.len());
+                    (ast, false)
+                }
+                // The library itself, which the compiler does not load twice.
+                None => (library_syntax().clone(), true),
+            };
+            documents.push(Document {
+                uri: crate::uri::from_path(&path),
+                lines: Lines::new(&text),
+                index: index::index(&ast),
+                is_library,
+                ast,
+                text,
+                path,
+            });
+        }
+        let library = library_syntax().clone();
         let library_index = index::index(&library);
         Analysis {
             compilation,
             documents,
-            by_name,
+            by_file,
             library: (library, library_index),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn material_names(analysis: &Analysis) -> Vec<String> {
+        analysis
+            .documents
+            .iter()
+            .flat_map(|d| d.ast.blocks.iter())
+            .filter_map(|b| b.name.as_ref().map(|n| n.name.clone()))
+            .collect()
+    }
+
+    /// An unopened file is read once: an edit elsewhere takes its kept text, and only the
+    /// watcher's word (or a save) reads it again. Its tree is the compiler's own (the
+    /// diagnostics' file ids find their documents).
+    #[test]
+    fn an_unopened_file_is_read_again_only_when_the_watcher_says_it_changed() {
+        let dir = tempfile::tempdir().unwrap();
+        let (a, b) = (dir.path().join("a.phong"), dir.path().join("b.phong"));
+        std::fs::write(&a, "material first : ruby { shininess = 10 }\n").unwrap();
+        std::fs::write(&b, "material other : jade { }\n").unwrap();
+        let mut workspace = Workspace::default();
+        workspace.set_roots(vec![dir.path().to_path_buf()]);
+        assert_eq!(material_names(workspace.analysis()), ["first", "other"]);
+
+        std::fs::write(&a, "material second : ruby { shininess = -1 }\n").unwrap();
+        workspace.set(b.clone(), "material edited : jade { }\n".into());
+        assert_eq!(material_names(workspace.analysis()), ["first", "edited"]);
+
+        workspace.changed_on_disk(Some(std::slice::from_ref(&a)));
+        let analysis = workspace.analysis();
+        assert_eq!(material_names(analysis), ["second", "edited"]);
+        let error = analysis
+            .compilation
+            .diagnostics
+            .iter()
+            .find(|d| d.code == phongc::Code::OutOfRange)
+            .expect("shininess = -1 is out of range");
+        let document = analysis.document_of(error.primary.span.file).unwrap();
+        assert_eq!(document.path, a);
     }
 }

@@ -43,6 +43,10 @@ pub struct CompileOptions {
     /// any file (the command line's). `phongc serve` confines its program to what it
     /// serves, `phongc lsp` to the editor's workspace folders.
     pub confinement: Option<phongc_check::Confinement>,
+    /// Keep each source's syntax tree in the compilation ([`crate::Compilation::syntax`]),
+    /// for a tool that reads the trees as well (the language server), so that nothing is
+    /// parsed twice. Off, the trees are dropped once checked.
+    pub keep_syntax: bool,
 }
 
 /// The side of the square image candidates are measured on.

@@ -32,6 +32,9 @@ pub struct Compilation {
     /// A candidate that `model = auto` generated and naga rejected: a bug in phongc,
     /// returned by [`Compilation::shaders`].
     auto_failure: Option<Error>,
+    /// With [`CompileOptions::keep_syntax`], each source's file id and syntax tree, in
+    /// the order given (`None` for a source that is the built-in library).
+    syntax: Vec<Option<(phongc_front::FileId, phongc_front::ast::File)>>,
 }
 
 /// Parses and checks `sources` together with the built-in material library.
@@ -62,15 +65,19 @@ pub fn compile_with(sources: Vec<Source>, options: &CompileOptions) -> Compilati
     let mut diagnostics = Vec::new();
     let library_id = map.add(LIBRARY_NAME, LIBRARY_SOURCE);
     let library = library_ast(library_id);
-    let parsed: Vec<_> = sources
-        .into_iter()
-        .filter(|source| source.text != LIBRARY_SOURCE)
-        .map(|source| {
-            let id = map.add(source.name, source.text);
-            let ast = phongc_front::parse(id, map.text(id), &mut diagnostics);
-            (id, ast, source.dir)
-        })
-        .collect();
+    // Each source's place among the parsed ones, or `None` for the library itself.
+    let mut places = Vec::with_capacity(sources.len());
+    let mut parsed: Vec<_> = Vec::with_capacity(sources.len());
+    for source in sources {
+        if source.text == LIBRARY_SOURCE {
+            places.push(None);
+            continue;
+        }
+        places.push(Some(parsed.len()));
+        let id = map.add(source.name, source.text);
+        let ast = phongc_front::parse(id, map.text(id), &mut diagnostics);
+        parsed.push((id, ast, source.dir));
+    }
     let builtin_dir = PathBuf::new();
     let mut files = vec![SourceFile {
         file: library_id,
@@ -93,12 +100,25 @@ pub fn compile_with(sources: Vec<Source>, options: &CompileOptions) -> Compilati
         crate::auto::resolve(&mut program, options, &mut diagnostics)
     };
     diagnostics.sort_by_key(|d| (d.primary.span.file, d.primary.span.start));
+    let syntax = if options.keep_syntax {
+        let mut trees: Vec<Option<_>> = parsed
+            .into_iter()
+            .map(|(id, ast, _)| Some((id, ast)))
+            .collect();
+        places
+            .into_iter()
+            .map(|place| place.and_then(|i| trees[i].take()))
+            .collect()
+    } else {
+        Vec::new()
+    };
     Compilation {
         sources: map,
         diagnostics,
         program,
         auto_choices,
         auto_failure,
+        syntax,
     }
 }
 
@@ -137,6 +157,13 @@ pub fn compile_str(name: &str, text: &str) -> Compilation {
 }
 
 impl Compilation {
+    /// Each source's file id and syntax tree, in the order given (`None` for a source
+    /// that is the built-in library), moved out of the compilation: what
+    /// [`CompileOptions::keep_syntax`] kept, empty without it.
+    pub fn take_syntax(&mut self) -> Vec<Option<(phongc_front::FileId, phongc_front::ast::File)>> {
+        std::mem::take(&mut self.syntax)
+    }
+
     /// Whether any diagnostic is an error.
     pub fn has_errors(&self) -> bool {
         self.error_count() > 0

@@ -79,6 +79,7 @@ fn compile(
         auto_scenes: scenes,
         auto_cache: input.auto.cache_dir(),
         confinement: None,
+        keep_syntax: false,
     };
     let compilation = phongc::compile_with(sources, &options);
     report::diagnostics(&compilation);
