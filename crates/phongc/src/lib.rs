@@ -24,7 +24,7 @@ mod error;
 mod inputs;
 /// The types of `manifest.json`, serde both ways, for hosts and tools that read it.
 pub mod manifest;
-pub use manifest::texel_format;
+pub use manifest::{FileKind, texel_format};
 mod outputs;
 mod staging;
 mod stats;
@@ -39,7 +39,7 @@ pub use compile::{
 pub use error::Error;
 pub use inputs::{load_sources, phong_files};
 pub use outputs::{
-    BuildCache, BuildOptions, BuildReport, FileKind, GlslOptions, OutputFile, Target, Targets,
+    BuildCache, BuildOptions, BuildReport, GlslOptions, OutputFile, Target, Targets,
 };
 /// The entry points every generated module has (docs/language.md, "The command line").
 pub use phongc_lower::{FRAGMENT_ENTRY, VERTEX_ENTRY};

@@ -5,6 +5,42 @@ use phongc_emit::GlslStage;
 use phongc_plan::{Binding, BindingKind, StructLayout};
 use serde::{Deserialize, Serialize};
 
+/// What one of a shader's files holds: its name is the shader's with this extension.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum FileKind {
+    /// `<name>.wgsl`
+    Wgsl,
+    /// `<name>.vert`
+    GlslVertex,
+    /// `<name>.frag`
+    GlslFragment,
+    /// `<name>.spv`
+    Spirv,
+    /// `<name>.metal`
+    Msl,
+    /// `<name>.hlsl`
+    Hlsl,
+}
+
+impl FileKind {
+    /// The extension of a file of this kind.
+    pub fn extension(self) -> &'static str {
+        match self {
+            FileKind::Wgsl => "wgsl",
+            FileKind::GlslVertex => "vert",
+            FileKind::GlslFragment => "frag",
+            FileKind::Spirv => "spv",
+            FileKind::Msl => "metal",
+            FileKind::Hlsl => "hlsl",
+        }
+    }
+
+    /// `shader`'s file of this kind.
+    pub fn file_name(self, shader: &str) -> String {
+        format!("{shader}.{}", self.extension())
+    }
+}
+
 /// `manifest.json` whole, as a host reads it (`serde_json::from_slice`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Manifest {
@@ -27,7 +63,7 @@ impl Manifest {
 
 impl ShaderRecord {
     /// Its file of `kind`, if one was written (by it, or by the shader `files_of` names).
-    pub fn file(&self, kind: crate::FileKind) -> Option<&FileRecord> {
+    pub fn file(&self, kind: FileKind) -> Option<&FileRecord> {
         let owner = self.files_of.as_deref().unwrap_or(&self.name);
         let name = kind.file_name(owner);
         self.files.iter().find(|f| f.name == name)
@@ -495,7 +531,7 @@ mod tests {
         let c = manifest.shader("s.c").unwrap();
         assert_eq!(c.files_of.as_deref(), Some("s.a"));
         assert_eq!(
-            c.file(crate::FileKind::GlslVertex).map(|f| f.name.as_str()),
+            c.file(FileKind::GlslVertex).map(|f| f.name.as_str()),
             Some("s.a.vert")
         );
         assert!(manifest.shader("s.b").unwrap().alpha.is_some());

@@ -6,42 +6,6 @@ use phongc_emit::GlslVersion;
 use std::collections::HashMap;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-/// What one of a shader's files holds: its name is the shader's with this extension.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum FileKind {
-    /// `<name>.wgsl`
-    Wgsl,
-    /// `<name>.vert`
-    GlslVertex,
-    /// `<name>.frag`
-    GlslFragment,
-    /// `<name>.spv`
-    Spirv,
-    /// `<name>.metal`
-    Msl,
-    /// `<name>.hlsl`
-    Hlsl,
-}
-
-impl FileKind {
-    /// The extension of a file of this kind.
-    pub fn extension(self) -> &'static str {
-        match self {
-            FileKind::Wgsl => "wgsl",
-            FileKind::GlslVertex => "vert",
-            FileKind::GlslFragment => "frag",
-            FileKind::Spirv => "spv",
-            FileKind::Msl => "metal",
-            FileKind::Hlsl => "hlsl",
-        }
-    }
-
-    /// `shader`'s file of this kind.
-    pub fn file_name(self, shader: &str) -> String {
-        format!("{shader}.{}", self.extension())
-    }
-}
-
 /// A kind of output file.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Target {
@@ -432,26 +396,38 @@ fn files(shader: &CompiledShader, t: &Texts, targets: Targets) -> Vec<OutputFile
     let mut written = Vec::new();
     let mut add = |name: String, bytes: Vec<u8>| written.push(OutputFile { name, bytes });
     if targets.wgsl {
-        add(FileKind::Wgsl.file_name(name), t.wgsl.clone().into_bytes());
+        add(
+            crate::manifest::FileKind::Wgsl.file_name(name),
+            t.wgsl.clone().into_bytes(),
+        );
     }
     if let Some([vert, frag]) = &t.glsl {
         add(
-            FileKind::GlslVertex.file_name(name),
+            crate::manifest::FileKind::GlslVertex.file_name(name),
             vert.source.clone().into_bytes(),
         );
         add(
-            FileKind::GlslFragment.file_name(name),
+            crate::manifest::FileKind::GlslFragment.file_name(name),
             frag.source.clone().into_bytes(),
         );
     }
     if let Some(spirv) = &t.spirv {
-        add(FileKind::Spirv.file_name(name), spirv.clone());
+        add(
+            crate::manifest::FileKind::Spirv.file_name(name),
+            spirv.clone(),
+        );
     }
     if let Some(msl) = &t.msl {
-        add(FileKind::Msl.file_name(name), msl.clone().into_bytes());
+        add(
+            crate::manifest::FileKind::Msl.file_name(name),
+            msl.clone().into_bytes(),
+        );
     }
     if let Some(hlsl) = &t.hlsl {
-        add(FileKind::Hlsl.file_name(name), hlsl.clone().into_bytes());
+        add(
+            crate::manifest::FileKind::Hlsl.file_name(name),
+            hlsl.clone().into_bytes(),
+        );
     }
     written
 }
