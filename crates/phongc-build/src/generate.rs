@@ -6,6 +6,7 @@ use std::fmt::Write;
 
 mod blocks;
 mod program;
+mod values;
 mod wgpu;
 
 use blocks::*;

@@ -134,7 +134,8 @@ impl<'a> Blocks<'a> {
             "#[allow(dead_code, non_camel_case_types, clippy::all)]"
         );
         let _ = writeln!(out, "pub mod blocks {{");
-        out.push_str(BLOCK_VALUES);
+        super::values::block_values(out);
+        out.push_str(BLOCK_TRAITS);
         for (name, layout) in &self.distinct {
             uniform_struct(out, name, layout);
             block_trait_impl(out, name, layout);
@@ -179,104 +180,7 @@ pub(super) fn block_trait_impl(out: &mut String, name: &str, layout: &StructLayo
 /// The values any shader's blocks are filled from, and the traits the blocks implement,
 /// so one function fills the `Camera` (or `Lights`, `Material`) of shaders of different
 /// shapes.
-pub(super) const BLOCK_VALUES: &str = r#"    /// Everything a `Camera` block of any shader may hold; each shader's `Camera` takes the
-    /// members it has ([`CameraBlock::from_values`]).
-    #[derive(Clone, Copy, Debug, Default, PartialEq)]
-    pub struct CameraValues {
-        /// World → clip.
-        pub view_proj: [[f32; 4]; 4],
-        /// Object → clip (`view_proj · model`), for shaders that read no world position.
-        pub model_view_proj: [[f32; 4]; 4],
-        /// Object → world.
-        pub model: [[f32; 4]; 4],
-        /// The inverse transpose of `model`'s 3×3 (`super::mat3_columns`).
-        pub normal_matrix: [[f32; 4]; 3],
-        /// The eye, for a local viewer.
-        pub eye_position: [f32; 3],
-        /// normalize(eye − target), for an infinite viewer.
-        pub view_direction: [f32; 3],
-        /// A per-vertex dynamic shader's object list: its start in the lists buffer.
-        pub light_list_start: f32,
-        /// Its length.
-        pub light_list_length: f32,
-    }
-    /// One baked light's values (`phongc_host::frame` computes L, H and the cone). The
-    /// default is zero everywhere but `range`, which is `f32::MAX`: no window.
-    #[derive(Clone, Copy, Debug, PartialEq)]
-    pub struct LightValues {
-        /// A directional light's L = −normalize(direction).
-        pub to_light: [f32; 3],
-        /// H = normalize(L + V), for a directional light, an infinite viewer and the halfway form.
-        pub halfway: [f32; 3],
-        /// Its one colour (diffuse and specular).
-        pub color: [f32; 3],
-        /// GL_AMBIENT.
-        pub ambient: [f32; 3],
-        /// GL_DIFFUSE.
-        pub diffuse: [f32; 3],
-        /// GL_SPECULAR.
-        pub specular: [f32; 3],
-        /// A point or spot light's position.
-        pub position: [f32; 3],
-        /// (constant, linear, quadratic).
-        pub attenuation: [f32; 3],
-        /// A spot light's unit axis.
-        pub spot_direction: [f32; 3],
-        /// cos(cutoff).
-        pub spot_cos_cutoff: f32,
-        /// The cone's exponent.
-        pub spot_exponent: f32,
-        /// A windowed light's range R: its attenuation is multiplied by
-        /// clamp(1 − (d/R)⁴, 0, 1)² (`f32::MAX`: a light without one, window 1).
-        pub range: f32,
-    }
-    impl Default for LightValues {
-        fn default() -> Self {
-            LightValues {
-                to_light: [0.0; 3],
-                halfway: [0.0; 3],
-                color: [0.0; 3],
-                ambient: [0.0; 3],
-                diffuse: [0.0; 3],
-                specular: [0.0; 3],
-                position: [0.0; 3],
-                attenuation: [0.0; 3],
-                spot_direction: [0.0; 3],
-                spot_cos_cutoff: 0.0,
-                spot_exponent: 0.0,
-                range: f32::MAX,
-            }
-        }
-    }
-    /// Everything a `Lights` block of any shader may hold.
-    #[derive(Clone, Copy, Debug, Default, PartialEq)]
-    pub struct LightsValues<'a> {
-        /// The scene's ambient colour.
-        pub ambient: [f32; 3],
-        /// The baked lights, in the shader's order.
-        pub lights: &'a [LightValues],
-        /// A dynamic shader's record count.
-        pub light_count: f32,
-        /// A per-pixel dynamic shader's `phongc_host::ClusterGrid::uniforms`.
-        pub cluster_grid: [f32; 3],
-        /// Its depth mapping.
-        pub cluster_depth: [f32; 3],
-    }
-    /// Everything a `Material` block holds (`super::materials` has every material's).
-    #[derive(Clone, Copy, Debug, Default, PartialEq)]
-    pub struct MaterialValues {
-        /// ke.
-        pub emissive: [f32; 3],
-        /// ka.
-        pub ambient: [f32; 3],
-        /// kd.
-        pub diffuse: [f32; 3],
-        /// ks.
-        pub specular: [f32; 3],
-        /// n.
-        pub shininess: f32,
-    }
-    /// A shader's `Camera` block, whatever its shape.
+pub(super) const BLOCK_TRAITS: &str = r#"    /// A shader's `Camera` block, whatever its shape.
     pub trait CameraBlock: bytemuck::Pod {
         /// The block with the members it has, from `v`.
         fn from_values(v: &CameraValues) -> Self;
