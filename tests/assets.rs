@@ -459,12 +459,13 @@ fn hostile_material_libraries_get_located_messages() {
         !found.iter().any(|(_, m, _)| m.contains("norm")),
         "{found:#?}"
     );
-    // So are `map_Ns` (times `Ns`) and `map_d` (times `d`; an image with transparency
-    // holds it in its alpha).
+    // So are `map_Ns` (times `Ns`, under a specular term) and `map_d` (times `d`; an
+    // image with transparency holds it in its alpha).
     let found = check_asset(
         d,
         TWO_PARTS,
-        format!("{good}Ns 50\nmap_Ns height.png\nd 0.8\nmap_d matte.png\n").as_bytes(),
+        format!("{good}Ks 0.5 0.5 0.5\nNs 50\nmap_Ns height.png\nd 0.8\nmap_d matte.png\n")
+            .as_bytes(),
         "",
     );
     assert!(
@@ -982,7 +983,8 @@ fn blenders_avocado_gets_its_maps_and_a_located_word_for_what_is_not_drawn() {
     assert_eq!(file(&shininess.map.path), "Avocado_roughnessMetallic.png");
     assert_eq!(shininess.channel, phongc::program::Channel::Green);
     assert_eq!(material.shininess, 250.0);
-    // What the library says of it: two W0005s per scene, at its lines 11 and 14.
+    // What the library says of it: three W0005s per scene, at its lines 11, 13 and 14
+    // (Blender's roughness map is read, but the material has no specular term to shape).
     let mtl = "avocado/avocado.mtl";
     let said: Vec<&str> = compilation
         .diagnostics
@@ -990,7 +992,13 @@ fn blenders_avocado_gets_its_maps_and_a_located_word_for_what_is_not_drawn() {
         .filter(|d| d.message.contains(mtl))
         .map(|d| d.message.as_str())
         .collect();
-    assert_eq!(said.len(), 4, "{said:#?}");
+    assert_eq!(said.len(), 6, "{said:#?}");
+    assert!(
+        said.iter().any(|m| m.contains(
+            "line 13: `map_Ns` has no effect: material `2256_Avocado_d` has no specular term"
+        )),
+        "{said:#?}"
+    );
     assert!(
         said.iter()
             .any(|m| m.contains("line 11: `map_Bump` names a tangent-space normal map")),

@@ -196,7 +196,9 @@ fn generate_shaders(shaders: &[CompiledShader], extras: Extras) -> Result<String
     let names = crate::names::shader_names(shaders);
     for (shader, (module, _)) in shaders.iter().zip(&names) {
         let _ = writeln!(out, "\n/// The shader `{}`.", shader.name());
-        let _ = writeln!(out, "#[allow(dead_code, clippy::all)]");
+        // The shader's own name, kept as written (`mill_Material` from an MTL): no warning
+        // in the crate that includes it.
+        let _ = writeln!(out, "#[allow(dead_code, non_snake_case, clippy::all)]");
         let _ = writeln!(out, "pub mod {module} {{");
         constants(&mut out, shader);
         sources(&mut out, shader, extras)?;

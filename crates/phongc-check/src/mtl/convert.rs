@@ -261,6 +261,22 @@ fn apply_map(
         );
         return true;
     }
+    // A shininess map shapes a highlight the material does not have: read (a `.phong`
+    // material of the part's name that gives it a specular term takes it), and said.
+    if matches!(target, Some((Slot::Shininess, _))) && ks == [0.0; 3] {
+        let why = if matches!(m.illum, Some((1, _))) {
+            "`illum 1` has no specular term".to_string()
+        } else {
+            format!(
+                "material `{}` has no specular term (`Ks` is 0 0 0), whose exponent it would scale",
+                m.name
+            )
+        };
+        warn(
+            diagnostics,
+            format!("{}: `{}` has no effect: {why}", at(map.line), map.statement),
+        );
+    }
     // One stored sRGB-encoded is neither a height map nor, read linearly, the normal
     // map it was: drawn as a height map, with a word on what to do.
     if bump_facts.is_some_and(|f| f.srgb_encoded_normal_map) {

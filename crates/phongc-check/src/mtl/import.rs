@@ -253,6 +253,38 @@ mod tests {
         );
     }
 
+    /// A shininess map under a material with no specular term scales nothing: said (it
+    /// is still read, for a `.phong` material that gives the part a specular term).
+    #[test]
+    fn a_shininess_map_without_a_specular_term_is_said_to_have_no_effect() {
+        let dir = tempfile::tempdir().unwrap();
+        let png = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shaders/scenes/bands.png");
+        std::fs::copy(&png, dir.path().join("rough.png")).unwrap();
+        let mtl = dir.path().join("dull.mtl");
+        std::fs::write(
+            &mtl,
+            "newmtl dull\nKd 0.5 0.5 0.5\nKs 0 0 0\nNs 20\nmap_Ns rough.png\n",
+        )
+        .unwrap();
+        let imported = import_mtl(&mtl).unwrap();
+        parses(&imported.text);
+        assert!(
+            imported
+                .notes
+                .iter()
+                .any(|n| n.contains("`map_Ns` has no effect: material `dull` has no specular term")),
+            "{:?}",
+            imported.notes
+        );
+        assert!(
+            imported
+                .text
+                .contains("    shininess = 20.0 * texture(\"rough.png\", luminance)\n"),
+            "{}",
+            imported.text
+        );
+    }
+
     /// Names that are not identifiers, twice the same once made one, and a library read
     /// from bytes: every material is written, and the text reads back.
     #[test]
