@@ -193,6 +193,9 @@ fn generate_shaders(shaders: &[CompiledShader], extras: Extras) -> Result<String
     {
         light_records(&mut out);
     }
+    if extras.wgpu {
+        vertex_types(&mut out, shaders);
+    }
     let names = crate::names::shader_names(shaders);
     for (shader, (module, _)) in shaders.iter().zip(&names) {
         let _ = writeln!(out, "\n/// The shader `{}`.", shader.name());
@@ -523,7 +526,9 @@ mod tests {
             "pub fn fragment_state<'a>(",
             "pub fn primitive_state(mirrors: bool) -> wgpu::PrimitiveState",
             "pub fn vertex_buffer_layouts() -> [Option<wgpu::VertexBufferLayout<'static>>; 2]",
-            "pub struct Vertex {\n        /// `@location(0)`.\n        pub position: [f32; 3],\n        /// `@location(1)`.\n        pub normal: [f32; 3],\n    }",
+            // One vertex type per input set, shared: each module names its own `Vertex`.
+            "pub struct PositionNormal {\n        /// `@location(0)`.\n        pub position: [f32; 3],\n        /// `@location(1)`.\n        pub normal: [f32; 3],\n    }",
+            "pub use super::vertices::PositionNormal as Vertex;",
             "pub fn interleaved_vertex_buffer_layouts()",
             // Every material, the library's and the program's.
             "pub const JADE: Coefficients = Coefficients { emissive: [0.0, 0.0, 0.0], ambient: [0.135, 0.2225, 0.1575]",
@@ -542,6 +547,16 @@ mod tests {
             assert!(text.contains(expected), "{expected} missing");
         }
         assert!(!text.contains("pub _pad"), "public padding");
+        // Every module of these inputs takes the one type.
+        assert_eq!(text.matches("pub struct PositionNormal {").count(), 1);
+        assert_eq!(
+            text.matches("pub use super::vertices::PositionNormal as Vertex;")
+                .count(),
+            shaders
+                .iter()
+                .filter(|s| super::wgpu::vertex_type_name(s) == "PositionNormal")
+                .count()
+        );
     }
 
     #[test]

@@ -46,43 +46,97 @@ pub(super) fn vertex_layouts(out: &mut String, shader: &CompiledShader) {
 
 /// The interleaved alternative to one buffer per input: a `Pod` vertex of exactly the
 /// inputs the shader reads, and its one-buffer layout.
-pub(super) fn interleaved_vertex(out: &mut String, shader: &CompiledShader) {
-    let inputs = &shader.plan.interface().vertex_inputs;
+/// The name of the shared vertex type of `shader`'s inputs: their names joined, in
+/// CamelCase (`PositionNormalUv`).
+pub(super) fn vertex_type_name(shader: &CompiledShader) -> String {
+    shader
+        .plan
+        .interface()
+        .vertex_inputs
+        .iter()
+        .map(|input| {
+            let mut c = input.name.chars();
+            c.next()
+                .map(|first| first.to_ascii_uppercase().to_string() + c.as_str())
+                .unwrap_or_default()
+        })
+        .collect()
+}
+
+/// The `vertices` module: one interleaved vertex type per distinct set of inputs, so one
+/// vertex buffer serves every shader that reads the same inputs.
+pub(super) fn vertex_types(out: &mut String, shaders: &[CompiledShader]) {
+    let mut written: Vec<String> = Vec::new();
     let _ = writeln!(
         out,
-        "    /// One vertex of the inputs this shader reads, interleaved in one buffer (the\n    \
-         /// alternative to one buffer per input): bind it with `interleaved_vertex_buffer_layouts()`."
+        "\n/// One interleaved vertex type per distinct set of inputs the shaders read: each shader's\n\
+         /// module re-exports its own as `Vertex`, so shaders of the same inputs share one type."
     );
-    let _ = writeln!(out, "    #[repr(C)]");
-    let _ = writeln!(
-        out,
-        "    #[derive(Clone, Copy, Debug, Default, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]"
-    );
-    let _ = writeln!(out, "    pub struct Vertex {{");
-    for input in inputs {
-        let _ = writeln!(out, "        /// `@location({})`.", input.location);
+    let _ = writeln!(out, "#[allow(dead_code, clippy::all)]");
+    let _ = writeln!(out, "pub mod vertices {{");
+    for shader in shaders {
+        let name = vertex_type_name(shader);
+        if written.contains(&name) {
+            continue;
+        }
+        let inputs = &shader.plan.interface().vertex_inputs;
         let _ = writeln!(
             out,
-            "        pub {}: [f32; {}],",
-            input.name,
-            input.format.components()
+            "    /// One vertex of these inputs, interleaved in one buffer (the alternative to one\n    \
+             /// buffer per input): bind it with a module's `interleaved_vertex_buffer_layouts()`."
         );
+        let _ = writeln!(out, "    #[repr(C)]");
+        let _ = writeln!(
+            out,
+            "    #[derive(Clone, Copy, Debug, Default, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]"
+        );
+        let _ = writeln!(out, "    pub struct {name} {{");
+        for input in inputs {
+            let _ = writeln!(out, "        /// `@location({})`.", input.location);
+            let _ = writeln!(
+                out,
+                "        pub {}: [f32; {}],",
+                input.name,
+                input.format.components()
+            );
+        }
+        let _ = writeln!(out, "    }}");
+        let _ = writeln!(out, "    impl {name} {{");
+        let _ = writeln!(out, "        /// Its attributes at their offsets.");
+        let _ = writeln!(
+            out,
+            "        pub const ATTRIBUTES: [wgpu::VertexAttribute; {}] = [",
+            inputs.len()
+        );
+        for input in inputs {
+            let _ = writeln!(
+                out,
+                "            wgpu::VertexAttribute {{ format: wgpu::VertexFormat::{:?}, offset: ::core::mem::offset_of!({name}, {}) as u64, shader_location: {} }},",
+                input.format, input.name, input.location
+            );
+        }
+        let _ = writeln!(out, "        ];");
+        let _ = writeln!(out, "    }}");
+        written.push(name);
     }
-    let _ = writeln!(out, "    }}");
+    let _ = writeln!(out, "}}");
+}
+
+/// A module's interleaved vertex: the shared type of its inputs, and its layout.
+pub(super) fn interleaved_vertex(out: &mut String, shader: &CompiledShader) {
+    let name = vertex_type_name(shader);
+    let _ = writeln!(
+        out,
+        "    /// One vertex of the inputs this shader reads, interleaved in one buffer (shared by every\n    \
+         /// shader of the same inputs): bind it with `interleaved_vertex_buffer_layouts()`."
+    );
+    let _ = writeln!(out, "    pub use super::vertices::{name} as Vertex;");
     let _ = writeln!(out, "    /// [`Vertex`]'s attributes at their offsets.");
     let _ = writeln!(
         out,
-        "    pub static INTERLEAVED_ATTRIBUTES: [wgpu::VertexAttribute; {}] = [",
-        inputs.len()
+        "    pub static INTERLEAVED_ATTRIBUTES: [wgpu::VertexAttribute; {}] = Vertex::ATTRIBUTES;",
+        shader.plan.interface().vertex_inputs.len()
     );
-    for input in inputs {
-        let _ = writeln!(
-            out,
-            "        wgpu::VertexAttribute {{ format: wgpu::VertexFormat::{:?}, offset: ::core::mem::offset_of!(Vertex, {}) as u64, shader_location: {} }},",
-            input.format, input.name, input.location
-        );
-    }
-    let _ = writeln!(out, "    ];");
     let _ = writeln!(
         out,
         "    /// One buffer of [`Vertex`]es: what `wgpu::VertexState::buffers` takes."
