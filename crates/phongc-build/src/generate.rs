@@ -400,6 +400,27 @@ fn bindings(out: &mut String, shader: &CompiledShader, blocks: &Blocks<'_>) {
             binding.name.to_uppercase(),
             binding.binding
         );
+        // A texture's format, as phongc's renderers upload it (the manifest's
+        // `texel_format`): what the host must create it in, with its full mip chain.
+        if let BindingKind::Texture(_, encoding) = binding.kind {
+            let _ = writeln!(
+                out,
+                "    /// The format `{}` is uploaded in, with its full mip chain (`phongc_host::texture::mip_chain`): {}.",
+                binding.name,
+                match encoding {
+                    phongc::plan::Encoding::Srgb =>
+                        "sRGB-encoded RGBA8, decoded to linear light by the sampler",
+                    phongc::plan::Encoding::Linear =>
+                        "linear half floats of the stored texels (c / 255)",
+                }
+            );
+            let _ = writeln!(
+                out,
+                "    pub const {}_FORMAT: &str = {:?};",
+                binding.name.to_uppercase(),
+                phongc::texel_format(encoding)
+            );
+        }
         if let Some(layout) = binding.layout() {
             let _ = writeln!(
                 out,

@@ -310,6 +310,9 @@ fn a_textured_module_names_its_sampler_its_texture_and_an_interleaved_vertex() {
         [0.8; 3],
         "the texture's scale"
     );
+    // A shader outside a scene is `output = linear`: its colour map is uploaded as
+    // stored, in half floats (the manifest's `texel_format`).
+    assert_eq!(m::DIFFUSE_TEXTURE_FORMAT, "rgba16float");
     assert_eq!(std::mem::size_of::<m::Vertex>(), 32);
     let [Some(layout)] = m::interleaved_vertex_buffer_layouts() else {
         panic!("one buffer");
