@@ -71,6 +71,12 @@ pub(super) fn uniform_struct(out: &mut String, name: &str, layout: &StructLayout
         "    const _: () = assert!(::core::mem::size_of::<{name}>() == {});",
         layout.size
     );
+    offset_asserts(out, name, layout);
+}
+
+/// Compile-time asserts that the Rust type `name` puts every member of `layout` where
+/// the shaders read it.
+pub(super) fn offset_asserts(out: &mut String, name: &str, layout: &StructLayout) {
     for member in &layout.members {
         let _ = writeln!(
             out,

@@ -149,14 +149,7 @@ pub(super) fn light_records(out: &mut String) {
         "    const _: () = assert!(RECORD_SIZE == {} && GLSL_CAPACITY == phongc_host::UNIFORM_CAPACITY);",
         layout.size
     );
-    for m in &layout.members {
-        let _ = writeln!(
-            out,
-            "    const _: () = assert!(::core::mem::offset_of!(LightRecord, {}) == {});",
-            m.name(),
-            m.offset
-        );
-    }
+    super::blocks::offset_asserts(out, "LightRecord", &layout);
     let _ = writeln!(out, "}}");
 }
 

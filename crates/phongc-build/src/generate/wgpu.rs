@@ -44,23 +44,17 @@ pub(super) fn vertex_layouts(out: &mut String, shader: &CompiledShader) {
     let _ = writeln!(out, "    }}");
 }
 
-/// The interleaved alternative to one buffer per input: a `Pod` vertex of exactly the
-/// inputs the shader reads, and its one-buffer layout.
 /// The name of the shared vertex type of `shader`'s inputs: their names joined, in
 /// CamelCase (`PositionNormalUv`).
 pub(super) fn vertex_type_name(shader: &CompiledShader) -> String {
-    shader
+    let inputs: Vec<&str> = shader
         .plan
         .interface()
         .vertex_inputs
         .iter()
-        .map(|input| {
-            let mut c = input.name.chars();
-            c.next()
-                .map(|first| first.to_ascii_uppercase().to_string() + c.as_str())
-                .unwrap_or_default()
-        })
-        .collect()
+        .map(|input| input.name)
+        .collect();
+    crate::names::upper_camel(&inputs.join("_"))
 }
 
 /// The `vertices` module: one interleaved vertex type per distinct set of inputs, so one
