@@ -170,9 +170,9 @@ pub struct SceneLights {
     pub object_lists: Vec<(u32, u32)>,
 }
 
-/// The lists buffer's length limit: per-object starts and lengths reach the shader as
-/// f32s, exact up to 2²⁴.
-pub const MAX_LIST_ENTRIES: usize = 1 << 24;
+/// The lists buffer's length limit (the host's: per-object starts and lengths reach the
+/// shader as f32s, exact up to 2²⁴).
+pub use phongc_host::MAX_LIST_ENTRIES;
 
 impl SceneLights {
     /// The records, cluster lists and per-object lists of `scene` drawn at `width` ×

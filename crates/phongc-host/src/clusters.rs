@@ -296,7 +296,18 @@ impl ClusterLists {
     }
 }
 
+/// The most entries a dynamic shader's lists buffer may hold: per-object starts and
+/// lengths reach the shader as f32s, exact up to 2²⁴.
+pub const MAX_LIST_ENTRIES: usize = 1 << 24;
+
 impl ClusterGrid {
+    /// The most `u32`s [`ClusterLists::shader_lists`] can hold for `lights` lights on this
+    /// grid (every cluster's start and the last end, and every light in every cluster):
+    /// what to size a lists buffer for; at most [`MAX_LIST_ENTRIES`] can be read.
+    pub fn max_list_entries(&self, lights: usize) -> usize {
+        (self.len() + 1).saturating_add(self.len().saturating_mul(lights))
+    }
+
     /// How many clusters there are.
     pub fn len(&self) -> usize {
         (self.tiles_x * self.tiles_y * self.slices) as usize

@@ -32,7 +32,8 @@ pub mod texture;
 
 pub use budget::{HALF_LEVEL, attenuated_bound};
 pub use clusters::{
-    ClusterGrid, ClusterLight, ClusterLists, FrustumCamera, Reach, object_list, surface_list,
+    ClusterGrid, ClusterLight, ClusterLists, FrustumCamera, MAX_LIST_ENTRIES, Reach, object_list,
+    surface_list,
 };
 pub use range::range;
 pub use records::{

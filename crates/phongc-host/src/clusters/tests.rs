@@ -370,3 +370,23 @@ fn lists_for_a_surface_leave_out_at_most_the_budget_at_its_points() {
         "only {empty} clusters without a list"
     );
 }
+
+/// The lists of lights that reach every cluster (directional ones, none left out) are as
+/// long as `max_list_entries` says a buffer must be; fewer lights, or windowed ones, need
+/// less.
+#[test]
+fn max_list_entries_is_the_longest_list_buffer() {
+    let grid = ClusterGrid::default();
+    let everywhere: Vec<ClusterLight> = (0..3)
+        .map(|i| ClusterLight::directional([f64::from(i), 1.0, 1.0], gray(1.0)))
+        .collect();
+    let lists = grid.build(&camera(), &everywhere, 0.0);
+    assert_eq!(lists.shader_lists().len(), grid.max_list_entries(3));
+    let windowed = [ClusterLight::at([0.0, 0.0, 0.0], 1.0)];
+    let lists = grid.build(&camera(), &windowed, 0.0);
+    assert!(lists.shader_lists().len() < grid.max_list_entries(1));
+    assert!(
+        grid.max_list_entries(usize::MAX) == usize::MAX,
+        "saturates, never wraps"
+    );
+}
