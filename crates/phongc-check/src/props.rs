@@ -57,7 +57,9 @@ impl<'a> Props<'a> {
                     }
                 }
                 Entry::Block(b) => {
-                    if allowed_blocks.contains(&b.keyword.name.as_str()) {
+                    if b.kind()
+                        .is_some_and(|k| crate::vocabulary::blocks(kind).contains(&k))
+                    {
                         blocks.push(&**b);
                     } else {
                         let help = closest_match(&b.keyword.name, allowed_blocks.iter().copied())

@@ -99,8 +99,7 @@ pub fn print(file: &File) -> Result<String, PrintError> {
     Ok(printer.finish())
 }
 
-fn name(ident: &Ident) -> Result<&str, PrintError> {
-    let n = ident.name.as_str();
+fn name(n: &str) -> Result<&str, PrintError> {
     let starts = n.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_');
     let rest = n.bytes().all(|b| b.is_ascii_alphanumeric() || b == b'_');
     if starts && rest && n.len() <= MAX_IDENTIFIER_BYTES {
@@ -112,18 +111,18 @@ fn name(ident: &Ident) -> Result<&str, PrintError> {
 
 fn write_block(out: &mut String, block: &Block, depth: usize) -> Result<(), PrintError> {
     let indent = "    ".repeat(depth);
-    let _ = write!(out, "{indent}{}", name(&block.keyword)?);
+    let _ = write!(out, "{indent}{}", name(&block.keyword.name)?);
     if let Some(n) = &block.name {
-        let _ = write!(out, " {}", name(n)?);
+        let _ = write!(out, " {}", name(&n.name)?);
     }
     if let Some(parent) = &block.parent {
-        let _ = write!(out, " : {}", name(parent)?);
+        let _ = write!(out, " : {}", name(&parent.name)?);
     }
     out.push_str(" {\n");
     for entry in &block.entries {
         match entry {
             Entry::Property(p) => {
-                let _ = write!(out, "{indent}    {} = ", name(&p.name)?);
+                let _ = write!(out, "{indent}    {} = ", name(&p.name.name)?);
                 write_expr(out, &p.value)?;
                 out.push('\n');
             }
@@ -174,7 +173,7 @@ fn write_expr(out: &mut String, e: &Expr) -> Result<(), PrintError> {
         ExprKind::Number(n) => {
             let _ = write!(out, "{n:?}");
         }
-        ExprKind::Name(n) => out.push_str(name(&Ident::new(n.clone()))?),
+        ExprKind::Name(n) => out.push_str(name(n)?),
         ExprKind::Str(s) => {
             if s.chars().any(|c| c == '"' || c.is_control()) {
                 return Err(PrintError::Text(s.clone()));
@@ -193,7 +192,7 @@ fn write_expr(out: &mut String, e: &Expr) -> Result<(), PrintError> {
             out.push(']');
         }
         ExprKind::Call { callee, args } => {
-            out.push_str(name(callee)?);
+            out.push_str(name(&callee.name)?);
             out.push('(');
             write_list(out, args)?;
             out.push(')');

@@ -292,7 +292,7 @@ fn chain(analysis: &Analysis, name: &str) -> Vec<(String, Vec<String>, bool)> {
             .flat_map(|d| d.ast.blocks.iter())
             .chain(analysis.library.0.blocks.iter())
             .find(|b| {
-                b.keyword.name == "material" && b.name.as_ref().is_some_and(|n| n.name == name)
+                b.kind() == Some(Kind::Material) && b.name.as_ref().is_some_and(|n| n.name == name)
             });
         let Some(block) = block else { break };
         let builtin = analysis

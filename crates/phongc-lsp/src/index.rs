@@ -60,7 +60,7 @@ fn properties(block: &Block) -> impl Iterator<Item = (&str, &Expr)> {
 }
 
 fn references_in(block: &Block, out: &mut Vec<Reference>) {
-    if let (Some(parent), "material") = (&block.parent, block.keyword.name.as_str()) {
+    if let (Some(parent), Some(Kind::Material)) = (&block.parent, block.kind()) {
         out.push(Reference {
             what: Use::Material(parent.name.clone()),
             span: parent.span,

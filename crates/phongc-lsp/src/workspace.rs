@@ -37,7 +37,7 @@ pub struct Analysis {
     /// Each document by the file id the compiler gave it.
     by_file: HashMap<phongc_front::FileId, usize>,
     /// The built-in library's syntax tree and index, for materials no file defines.
-    pub library: (File, FileIndex),
+    pub library: (&'static File, FileIndex),
 }
 
 impl Analysis {
@@ -219,8 +219,8 @@ impl Workspace {
                 path,
             });
         }
-        let library = library_syntax().clone();
-        let library_index = index::index(&library);
+        let library = library_syntax();
+        let library_index = index::index(library);
         Analysis {
             compilation,
             documents,

@@ -12,7 +12,7 @@ use phongc::plan::{BindingKind, CameraField, Field};
 use phongc::program::{Addressing, Object, Scene};
 use phongc_scene::Encoding;
 use serde::Serialize;
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashMap};
 
 /// A scene as the page draws it.
 #[derive(Debug, Serialize)]
@@ -131,15 +131,24 @@ pub fn draw_list(
     let files = compilation
         .build_outputs(&options)
         .map_err(|e| generate(&e))?;
+    // Each file and each record found by name once, not searched for per object.
+    let by_name: HashMap<&str, &[u8]> = files
+        .iter()
+        .map(|f| (f.name.as_str(), f.bytes.as_slice()))
+        .collect();
     let text = |name: &str| {
-        files
-            .iter()
-            .find(|f| f.name == name)
-            .map(|f| String::from_utf8_lossy(&f.bytes).into_owned())
+        by_name
+            .get(name)
+            .map(|bytes| String::from_utf8_lossy(bytes).into_owned())
             .ok_or_else(|| ProgramError::Generate(format!("no file {name}")))
     };
     let manifest: phongc::manifest::Manifest =
         serde_json::from_str(&text("manifest.json")?).map_err(|e| generate(&e))?;
+    let records: HashMap<&str, &phongc::manifest::ShaderRecord> = manifest
+        .shaders
+        .iter()
+        .map(|r| (r.name.as_str(), r))
+        .collect();
     let shaders = match drawn_with {
         None => phongc::compile_scene(scene).map_err(|e| generate(&e))?,
         Some(name) => {
@@ -156,9 +165,9 @@ pub fn draw_list(
     let mut objects = Vec::new();
     let lights = phongc_gpu::SceneLights::new(scene, width, height, DVec3::from(scene.camera.eye));
     for (index, (object, shader)) in scene.objects.iter().zip(&shaders).enumerate() {
-        let record = manifest
-            .shader(shader.name())
-            .cloned()
+        let record = records
+            .get(shader.name())
+            .map(|&r| r.clone())
             .ok_or_else(|| ProgramError::Generate(format!("no record {}", shader.name())))?;
         let file = |kind: phongc::FileKind| -> Result<String, ProgramError> {
             let file = record
