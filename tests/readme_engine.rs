@@ -44,8 +44,11 @@ fn the_readme_engine_builds_outside_the_workspace_and_draws_what_phongc_draws() 
     assert!(manifest.contains(&format!("{}/crates/phongc-build", root.display())));
     write(&dir.join("Cargo.toml"), &manifest);
     write(&dir.join("build.rs"), block(&readme, "// build.rs"));
-    let phong = block(&readme, "// shaders/demo.phong");
-    write(&dir.join("shaders/demo.phong"), phong);
+    // Its texture is a file of the checkout beside it, named from its shaders folder.
+    let phong = block(&readme, "// shaders/demo.phong")
+        .replace("../../phongc/", &format!("{}/", root.display()));
+    assert!(phong.contains(&format!("{}/shaders/", root.display())));
+    write(&dir.join("shaders/demo.phong"), &phong);
     write(
         &dir.join("src/main.rs"),
         block(
@@ -88,7 +91,7 @@ fn the_readme_engine_builds_outside_the_workspace_and_draws_what_phongc_draws() 
     let size = 256;
     let ours = ppm_rgb(&ours, size);
 
-    let compilation = phongc::compile_str("demo.phong", phong);
+    let compilation = phongc::compile_str("demo.phong", &phong);
     let scene = compilation
         .program()
         .and_then(|p| p.scene("demo"))

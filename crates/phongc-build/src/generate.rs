@@ -156,9 +156,12 @@ pub fn generate_with_materials(
 pub struct Generated {
     /// The Rust source.
     pub source: String,
-    /// The scenes' vertex data: `(file name, bytes)`, each to be written into
-    /// `$OUT_DIR/phongc_meshes/` before the source is compiled.
-    pub mesh_files: Vec<(String, Vec<u8>)>,
+    /// The scenes' vertex data and textures: `(file name, bytes)`, each to be written
+    /// into `$OUT_DIR/phongc_data/` before the source is compiled.
+    pub data_files: Vec<(String, Vec<u8>)>,
+    /// The files besides the `.phong` sources that the module was made from (each OBJ and
+    /// texture of a scene): a build script reruns when one changes.
+    pub inputs: Vec<std::path::PathBuf>,
 }
 
 /// [`generate_with_materials`] for `program`'s materials, with a `scenes` module holding
@@ -167,16 +170,21 @@ pub fn generate_program(
     shaders: &[CompiledShader],
     program: &phongc::program::Program,
     extras: Extras,
-) -> Result<Generated, phongc::Error> {
+) -> Result<Generated, crate::BuildError> {
     let mut source = generate_with_materials(shaders, &program.materials, extras)?;
-    let mut mesh_files = Vec::new();
+    let mut generated = Generated {
+        source: String::new(),
+        data_files: Vec::new(),
+        inputs: Vec::new(),
+    };
     if !program.scenes.is_empty() {
-        mesh_files = crate::scenes::scenes_module(&mut source, program, shaders)
-            .into_iter()
-            .map(|f| (f.name, f.bytes))
-            .collect();
+        let data = crate::scenes::scenes_module(&mut source, program, shaders, extras.wgpu)
+            .map_err(crate::BuildError::Texture)?;
+        generated.data_files = data.files.into_iter().map(|f| (f.name, f.bytes)).collect();
+        generated.inputs = data.inputs;
     }
-    Ok(Generated { source, mesh_files })
+    generated.source = source;
+    Ok(generated)
 }
 
 /// The shader modules and the shared blocks.

@@ -47,7 +47,9 @@ pub enum BuildError {
     },
     /// `OUT_DIR` is not set: not running inside a build script.
     NoOutDir,
-    /// The meshes' directory in `OUT_DIR` could not be made.
+    /// A scene's texture could not be read or decoded.
+    Texture(phongc_scene::TextureError),
+    /// The data directory in `OUT_DIR` could not be made.
     CreateDir {
         /// The directory.
         path: PathBuf,
@@ -60,6 +62,7 @@ impl std::fmt::Display for BuildError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             BuildError::Phongc(e) => write!(f, "{e}"),
+            BuildError::Texture(e) => write!(f, "{e}"),
             BuildError::Program { errors } => {
                 write!(f, "the .phong programs have {errors} error(s)")
             }
@@ -75,6 +78,7 @@ impl std::error::Error for BuildError {
     fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
         match self {
             BuildError::Phongc(e) => Some(e),
+            BuildError::Texture(e) => Some(e),
             BuildError::CreateDir { source, .. } => Some(source),
             BuildError::Program { .. } | BuildError::NoOutDir => None,
         }
@@ -145,19 +149,23 @@ pub fn compile_dir_into(
         )?,
         None => Generated {
             source: generate(&compilation.shaders()?, generate::Extras::from_features())?,
-            mesh_files: Vec::new(),
+            data_files: Vec::new(),
+            inputs: Vec::new(),
         },
     };
-    // The meshes first: the module that includes them never names a missing file.
-    let meshes = out_dir.join(scenes::MESH_DIR);
-    if !generated.mesh_files.is_empty() {
-        std::fs::create_dir_all(&meshes).map_err(|source| BuildError::CreateDir {
-            path: meshes.clone(),
+    for input in &generated.inputs {
+        let _ = writeln!(cargo, "cargo::rerun-if-changed={}", input.display());
+    }
+    // The data first: the module that includes it never names a missing file.
+    let data_dir = out_dir.join(scenes::DATA_DIR);
+    if !generated.data_files.is_empty() {
+        std::fs::create_dir_all(&data_dir).map_err(|source| BuildError::CreateDir {
+            path: data_dir.clone(),
             source,
         })?;
     }
-    for (name, bytes) in &generated.mesh_files {
-        write_if_changed(&meshes.join(name), bytes)?;
+    for (name, bytes) in &generated.data_files {
+        write_if_changed(&data_dir.join(name), bytes)?;
     }
     let path = out_dir.join(OUTPUT_FILE);
     write_if_changed(&path, generated.source.as_bytes())?;
@@ -238,9 +246,9 @@ mod tests {
         assert!(text.contains("pub const DEMO: Scene = Scene {"), "{text}");
         // Every file the module includes exists; the two spheres share theirs.
         let included: Vec<&str> = text
-            .match_indices("/phongc_meshes/")
+            .match_indices("/phongc_data/")
             .map(|(at, _)| {
-                let name = &text[at + "/phongc_meshes/".len()..];
+                let name = &text[at + "/phongc_data/".len()..];
                 &name[..name.find('"').unwrap()]
             })
             .collect();
@@ -250,17 +258,60 @@ mod tests {
             "five attributes for each of two objects"
         );
         for name in &included {
-            assert!(out.join(scenes::MESH_DIR).join(name).is_file(), "{name}");
+            assert!(out.join(scenes::DATA_DIR).join(name).is_file(), "{name}");
         }
         let mut distinct = included.clone();
         distinct.sort_unstable();
         distinct.dedup();
         assert_eq!(distinct.len(), 5, "one file per distinct attribute data");
         let positions = distinct.iter().find(|n| n.ends_with(".positions")).unwrap();
-        let bytes = std::fs::read(out.join(scenes::MESH_DIR).join(positions)).unwrap();
+        let bytes = std::fs::read(out.join(scenes::DATA_DIR).join(positions)).unwrap();
         let vertices = (8 + 1) * (4 + 1);
         assert_eq!(bytes.len(), vertices * 3 * 4);
         assert!(text.contains(&format!("vertex_count: {vertices},")));
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    #[test]
+    fn a_scene_s_textures_are_decoded_into_the_module_and_watched() {
+        let dir = std::env::temp_dir().join(format!("phongc-build-texture-{}", std::process::id()));
+        let (shaders, out) = (dir.join("shaders"), dir.join("out"));
+        std::fs::create_dir_all(&shaders).unwrap();
+        std::fs::create_dir_all(&out).unwrap();
+        let image = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shaders/scenes/bands.png");
+        std::fs::copy(&image, shaders.join("bands.png")).unwrap();
+        std::fs::write(
+            shaders.join("s.phong"),
+            "material banded : white_plastic { diffuse = texture(\"bands.png\") }\n\
+             scene demo {\n  light sun { direction = (0, -1, 0) }\n  \
+             object a { mesh = plane; material = banded; model = phong }\n}\n",
+        )
+        .unwrap();
+        let mut cargo = Vec::new();
+        let path = compile_dir_into(&shaders, &out, &mut cargo).unwrap();
+        let text = std::fs::read_to_string(&path).unwrap();
+        let cargo = String::from_utf8(cargo).unwrap();
+        assert!(
+            cargo.contains(&format!(
+                "cargo::rerun-if-changed={}",
+                shaders.join("bands.png").display()
+            )),
+            "{cargo}"
+        );
+        // The texels are the decoder's, as both renderers read the file.
+        let decoded = phongc_scene::load_texture(&image).unwrap();
+        let at = text.find(".rgba\"").expect("a texture is included");
+        let name_start = text[..at].rfind('/').unwrap() + 1;
+        let name = &text[name_start..at + ".rgba".len()];
+        let bytes = std::fs::read(out.join(scenes::DATA_DIR).join(name)).unwrap();
+        let texels: Vec<u8> = decoded.texels.iter().flatten().copied().collect();
+        assert_eq!(bytes, texels);
+        // Under the default `output = linear` a colour map is read as stored
+        // (docs/language.md, "Colour").
+        assert!(text.contains(&format!(
+            "width: {}, height: {}, encoding: Encoding::Linear",
+            decoded.width, decoded.height
+        )));
         std::fs::remove_dir_all(&dir).ok();
     }
 }

@@ -7,16 +7,26 @@ use phongc::plan::BindingKind;
 use phongc::program::{LightSource, Object};
 use std::fmt::Write;
 
-/// A file the module includes: its name in the meshes directory and its bytes.
-pub(crate) struct MeshFile {
-    /// `<hash>.<attribute>`: identical data is one file however many objects use it.
+/// A file the module includes: its name in the data directory and its bytes.
+pub(crate) struct DataFile {
+    /// `<hash>.<attribute>` (a mesh's) or `<hash>.rgba` (a texture's level 0): identical
+    /// data is one file however many objects use it.
     pub name: String,
-    /// The attribute's values, little-endian.
+    /// A vertex attribute's values, little-endian, or RGBA8 texels.
     pub bytes: Vec<u8>,
 }
 
-/// The directory of `OUT_DIR` the mesh files are written to.
-pub(crate) const MESH_DIR: &str = "phongc_meshes";
+/// What the `scenes` module includes: its data files, and the files it was made from
+/// besides the `.phong` sources (each OBJ and texture), for cargo to watch.
+pub(crate) struct SceneData {
+    /// The files to write into [`DATA_DIR`].
+    pub files: Vec<DataFile>,
+    /// The OBJ and texture files read, each once.
+    pub inputs: Vec<std::path::PathBuf>,
+}
+
+/// The directory of `OUT_DIR` the meshes' and textures' data are written to.
+pub(crate) const DATA_DIR: &str = "phongc_data";
 
 fn f64s(v: [f64; 3]) -> String {
     format!("[{:?}, {:?}, {:?}]", v[0], v[1], v[2])
@@ -37,8 +47,9 @@ fn hash(bytes: &[u8]) -> u64 {
     })
 }
 
-/// Writes `program`'s scenes as the `scenes` module into `out`; returns the mesh files it
-/// includes. `shaders` are `program`'s, in its order (`Compilation::shaders`).
+/// Writes `program`'s scenes as the `scenes` module into `out` (with each texture's
+/// `create_view` where `wgpu`); returns the data it includes. `shaders` are `program`'s,
+/// in its order (`Compilation::shaders`). Fails where a texture cannot be read.
 ///
 /// # Panics
 ///
@@ -47,10 +58,17 @@ pub(crate) fn scenes_module(
     out: &mut String,
     program: &phongc::program::Program,
     shaders: &[CompiledShader],
-) -> Vec<MeshFile> {
-    let mut files: Vec<MeshFile> = Vec::new();
+    wgpu: bool,
+) -> Result<SceneData, phongc_scene::TextureError> {
+    let mut data = SceneData {
+        files: Vec::new(),
+        inputs: Vec::new(),
+    };
     let names = crate::names::shader_names(shaders);
     out.push_str(SCENE_TYPES);
+    if wgpu {
+        out.push_str(TEXTURE_UPLOAD);
+    }
     for (s, scene) in program.scenes.iter().enumerate() {
         let _ = writeln!(out, "    /// The scene `{}`.", scene.name);
         let _ = writeln!(
@@ -96,13 +114,13 @@ pub(crate) fn scenes_module(
                 .get(index)
                 .filter(|shader| shader.name() == name)
                 .unwrap_or_else(|| panic!("`{name}` is not shader {index} of the shaders given"));
-            object_item(out, object, &names[index].1, shader, &mut files);
+            object_item(out, object, &names[index].1, shader, &mut data)?;
         }
         let _ = writeln!(out, "        ],");
         let _ = writeln!(out, "    }};");
     }
     let _ = writeln!(out, "}}");
-    files
+    Ok(data)
 }
 
 fn light_item(out: &mut String, light: &phongc::program::Light) {
@@ -125,7 +143,7 @@ fn light_item(out: &mut String, light: &phongc::program::Light) {
             match spot {
                 None => "None".to_string(),
                 Some(s) => format!(
-                    "Some(Spot {{ direction: {}, cutoff_degrees: {:?}, exponent: {:?} }})",
+                    "Some(Cone {{ direction: {}, cutoff_degrees: {:?}, exponent: {:?} }})",
                     f64s(s.direction),
                     s.cutoff_degrees,
                     s.exponent
@@ -149,8 +167,8 @@ fn object_item(
     object: &Object,
     variant: &str,
     shader: &CompiledShader,
-    files: &mut Vec<MeshFile>,
-) {
+    data: &mut SceneData,
+) -> Result<(), phongc_scene::TextureError> {
     let t = &object.transform;
     let _ = writeln!(out, "            Object {{");
     let _ = writeln!(out, "                name: {:?},", object.name);
@@ -168,19 +186,23 @@ fn object_item(
         "                translucent: {},",
         object.is_translucent()
     );
-    let textures: Vec<String> = shader
-        .plan
-        .interface()
-        .bindings
-        .iter()
-        .filter_map(|b| match b.kind {
-            BindingKind::Texture(slot, _) => slot
-                .file(&object.material)
-                .map(|path| format!("({}, {:?})", b.binding, path.display().to_string())),
-            _ => None,
-        })
-        .collect();
-    let _ = writeln!(out, "                textures: &[{}],", textures.join(", "));
+    let _ = writeln!(out, "                textures: &[");
+    for binding in &shader.plan.interface().bindings {
+        let BindingKind::Texture(slot, encoding) = binding.kind else {
+            continue;
+        };
+        texture_item(
+            out,
+            binding.binding,
+            slot.file(&object.material),
+            encoding,
+            data,
+        )?;
+    }
+    let _ = writeln!(out, "                ],");
+    if let phongc::program::Mesh::Obj(obj) = &object.mesh {
+        add_input(data, &obj.path);
+    }
     let mesh = phongc_scene::object_mesh(object);
     let attributes = [
         ("positions", bytes(&mesh.positions)),
@@ -194,20 +216,18 @@ fn object_item(
         ),
     ];
     let _ = writeln!(out, "                mesh: Mesh {{");
-    for (attribute, data) in attributes {
+    for (attribute, bytes) in attributes {
         // A mesh without tangents (no normal map is drawn on it) has none to include.
-        if data.is_empty() {
+        if bytes.is_empty() {
             let _ = writeln!(out, "                    {attribute}: &[],");
             continue;
         }
-        let name = format!("{:016x}.{attribute}", hash(&data));
+        let name = format!("{:016x}.{attribute}", hash(&bytes));
         let _ = writeln!(
             out,
-            "                    {attribute}: include_bytes!(concat!(env!(\"OUT_DIR\"), \"/{MESH_DIR}/{name}\")),"
+            "                    {attribute}: include_bytes!(concat!(env!(\"OUT_DIR\"), \"/{DATA_DIR}/{name}\")),"
         );
-        if !files.iter().any(|f| f.name == name) {
-            files.push(MeshFile { name, bytes: data });
-        }
+        include_once(&mut data.files, name, bytes);
     }
     let _ = writeln!(
         out,
@@ -221,7 +241,93 @@ fn object_item(
     );
     let _ = writeln!(out, "                }},");
     let _ = writeln!(out, "            }},");
+    Ok(())
 }
+
+/// One entry of an object's `textures`: the file decoded here, at build time, as both
+/// renderers decode it (white where the binding samples no file), so that the engine
+/// needs neither the file nor a decoder at run time.
+fn texture_item(
+    out: &mut String,
+    binding: u32,
+    path: Option<&std::path::Path>,
+    encoding: phongc::plan::Encoding,
+    data: &mut SceneData,
+) -> Result<(), phongc_scene::TextureError> {
+    let texture = match path {
+        Some(path) => {
+            add_input(data, path);
+            phongc_scene::load_texture(path)?
+        }
+        None => phongc_scene::Texture {
+            width: 1,
+            height: 1,
+            texels: vec![[255; 4]],
+        },
+    };
+    let bytes: Vec<u8> = texture.texels.iter().flatten().copied().collect();
+    let name = format!("{:016x}.rgba", hash(&bytes));
+    let _ = writeln!(
+        out,
+        "                    Texture {{ binding: {binding}, path: {:?}, width: {}, height: {}, encoding: Encoding::{encoding:?}, texels: include_bytes!(concat!(env!(\"OUT_DIR\"), \"/{DATA_DIR}/{name}\")) }},",
+        path.map(|p| p.display().to_string()),
+        texture.width,
+        texture.height,
+    );
+    include_once(&mut data.files, name, bytes);
+    Ok(())
+}
+
+fn include_once(files: &mut Vec<DataFile>, name: String, bytes: Vec<u8>) {
+    if !files.iter().any(|f| f.name == name) {
+        files.push(DataFile { name, bytes });
+    }
+}
+
+fn add_input(data: &mut SceneData, path: &std::path::Path) {
+    if !data.inputs.iter().any(|p| p == path) {
+        data.inputs.push(path.to_path_buf());
+    }
+}
+
+/// With the `wgpu` feature: each texture uploaded as the shaders read it.
+const TEXTURE_UPLOAD: &str = r#"
+    impl Texture {
+        /// The texture on `device`, with its full mip chain, in the format its binding
+        /// reads (`Rgba8UnormSrgb` for a colour map, `Rgba16Float` for the rest): the view
+        /// for the object's `BindGroupResources`.
+        pub fn create_view(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> wgpu::TextureView {
+            let levels = phongc_host::texture::upload_levels(&self.image(), self.encoding);
+            let extent = |width, height| wgpu::Extent3d { width, height, depth_or_array_layers: 1 };
+            let texture = device.create_texture(&wgpu::TextureDescriptor {
+                label: self.path,
+                size: extent(self.width, self.height),
+                mip_level_count: levels.len() as u32,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format: match self.encoding {
+                    Encoding::Srgb => wgpu::TextureFormat::Rgba8UnormSrgb,
+                    Encoding::Linear => wgpu::TextureFormat::Rgba16Float,
+                },
+                usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+                view_formats: &[],
+            });
+            for (mip_level, level) in (0..).zip(&levels) {
+                queue.write_texture(
+                    wgpu::TexelCopyTextureInfo { mip_level, ..texture.as_image_copy() },
+                    &level.bytes,
+                    wgpu::TexelCopyBufferLayout {
+                        offset: 0,
+                        bytes_per_row: Some(level.bytes_per_row),
+                        rows_per_image: Some(level.height),
+                    },
+                    extent(level.width, level.height),
+                );
+            }
+            texture.create_view(&Default::default())
+        }
+    }
+"#;
 
 const SCENE_TYPES: &str = r#"
 /// Every scene of the program as `phongc render` draws it: its camera, colours and lights,
@@ -278,46 +384,9 @@ pub mod scenes {
         pub far: f64,
     }
 
-    /// A light's colours (GL_AMBIENT, GL_DIFFUSE, GL_SPECULAR).
-    #[derive(Clone, Copy, Debug, PartialEq)]
-    pub struct LightColors {
-        /// Reflected by ka.
-        pub ambient: [f64; 3],
-        /// Reflected by kd (a one-colour light's `color`).
-        pub diffuse: [f64; 3],
-        /// Reflected by ks.
-        pub specular: [f64; 3],
-    }
-
-    /// A spot light's cone (`phongc_host::frame::spot_cone` and `spot_axis`).
-    #[derive(Clone, Copy, Debug, PartialEq)]
-    pub struct Spot {
-        /// The cone's axis (not necessarily unit).
-        pub direction: [f64; 3],
-        /// Half the cone's angle, in degrees.
-        pub cutoff_degrees: f64,
-        /// The falloff towards the cone's edge.
-        pub exponent: f64,
-    }
-
-    /// A light's geometry.
-    #[derive(Clone, Copy, Debug, PartialEq)]
-    pub enum LightSource {
-        /// Shines along `direction` everywhere (`phongc_host::frame::to_light`).
-        Directional {
-            /// The direction the light travels.
-            direction: [f64; 3],
-        },
-        /// Shines from `position`, attenuated, in a cone if it is a spot light.
-        Point {
-            /// Where it is.
-            position: [f64; 3],
-            /// (constant, linear, quadratic).
-            attenuation: [f64; 3],
-            /// The cone; `None` shines everywhere.
-            spot: Option<Spot>,
-        },
-    }
+    /// A light's colours, a spot light's cone and a light's geometry: phongc-host's, which
+    /// builds the records and lists from them (`Light::host`).
+    pub use phongc_host::{Cone, LightColors, LightSource};
 
     /// A light of a scene.
     #[derive(Clone, Copy, Debug, PartialEq)]
@@ -347,6 +416,14 @@ pub mod scenes {
         pub scale: [f64; 3],
     }
 
+    impl Light {
+        /// The light as phongc-host takes it (`phongc_host::FrameLights::build`,
+        /// `phongc_host::Light::record`).
+        pub fn host(&self) -> phongc_host::Light {
+            phongc_host::Light { colors: self.colors, source: self.source, range: self.range }
+        }
+    }
+
     /// An object of a scene.
     #[derive(Clone, Copy, Debug, PartialEq)]
     pub struct Object {
@@ -360,11 +437,43 @@ pub mod scenes {
         /// Whether it is drawn blended, after the opaque objects (its module's
         /// `TRANSLUCENT`).
         pub translucent: bool,
-        /// The file each texture binding of its shader samples: (binding, path as the
-        /// program resolved it).
-        pub textures: &'static [(u32, &'static str)],
+        /// What each texture binding of its shader samples, in binding order.
+        pub textures: &'static [Texture],
         /// Its triangles.
         pub mesh: Mesh,
+    }
+
+    /// How a texture's channels encode their values (phongc-host's).
+    pub use phongc_host::texture::Encoding;
+
+    /// A texture of an object, decoded when the program was built and included in the
+    /// binary (as its meshes are), so that it is found wherever the engine runs.
+    #[derive(Clone, Copy, Debug, PartialEq)]
+    pub struct Texture {
+        /// The binding that samples it (its module's `*_TEXTURE_BINDING`).
+        pub binding: u32,
+        /// The file, as the program named it (for messages); `None`: a white texel,
+        /// where the binding's coefficient is not a texture for this object's material.
+        pub path: Option<&'static str>,
+        /// Width in texels.
+        pub width: u32,
+        /// Height in texels.
+        pub height: u32,
+        /// How its channels are read: the binding's format (`*_FORMAT`) follows from it.
+        pub encoding: Encoding,
+        /// Level 0: RGBA8 texels, rows from the top, as the file holds them.
+        pub texels: &'static [u8],
+    }
+
+    impl Texture {
+        /// Level 0 as phongc-host's image, for `phongc_host::texture::upload_levels`.
+        pub fn image(&self) -> phongc_host::texture::Texture {
+            phongc_host::texture::Texture {
+                width: self.width,
+                height: self.height,
+                texels: self.texels.chunks_exact(4).map(|t| [t[0], t[1], t[2], t[3]]).collect(),
+            }
+        }
     }
 
     /// A mesh's vertex data: each attribute tightly packed, little-endian f32 (indices

@@ -5,7 +5,7 @@
 
 use crate::{Draw, EngineError, shaders};
 use glam::DVec3;
-use phongc_host::{ClusterGrid, ClusterLight, FrustumCamera, LightColors, LightRecord};
+use phongc_host::{ClusterGrid, FrameLights, FrustumCamera, LightColors};
 use shaders::blocks::{CameraBlock, LightsBlock};
 use shaders::{Shader, scenes};
 use wgpu::util::DeviceExt;
@@ -52,28 +52,20 @@ pub fn lamps_at(frame: u32, count: usize) -> Vec<Lamp> {
         .collect()
 }
 
-/// The lights of a frame as the shaders read them, the moon then the lamps, camera-relative
-/// (positions relative to `eye`, as phongc's renderers give them); and as the cluster grid
-/// sees them, in world space.
-fn records(lamps: &[Lamp], eye: DVec3) -> (Vec<LightRecord>, Vec<ClusterLight>) {
-    let moon = SCENE.lights.iter().filter_map(|l| match l.source {
-        scenes::LightSource::Directional { direction } => Some((
-            LightRecord::directional(direction, LightColors::single(l.colors.diffuse)),
-            ClusterLight::everywhere(),
-        )),
-        scenes::LightSource::Point { .. } => None,
+/// The lights of a frame in world space, as phongc-host takes them: the moon, then the
+/// lamps.
+fn lights(lamps: &[Lamp]) -> Vec<phongc_host::Light> {
+    let moon = SCENE.lights.iter().map(scenes::Light::host);
+    let lamps = lamps.iter().map(|lamp| phongc_host::Light {
+        colors: LightColors::single(lamp.color),
+        source: phongc_host::LightSource::Point {
+            position: lamp.position,
+            attenuation: lamp.attenuation,
+            spot: None,
+        },
+        range: Some(lamp.range),
     });
-    let lamps = lamps.iter().map(|lamp| {
-        let record = LightRecord::point(
-            (DVec3::from(lamp.position) - eye).to_array(),
-            lamp.attenuation,
-            LightColors::single(lamp.color),
-            None,
-            Some(lamp.range),
-        );
-        (record, ClusterLight::at(lamp.position, lamp.range))
-    });
-    moon.chain(lamps).unzip()
+    moon.chain(lamps).collect()
 }
 
 /// An object of the lamps' scene, with what a frame rewrites.
@@ -201,11 +193,14 @@ impl LampsRenderer {
     /// Draws a frame lit by the moon and `lamps`, and reads it back (RGBA8 rows from the
     /// top): the records and cluster lists are built here, on the host, for this frame.
     pub fn frame(&mut self, lamps: &[Lamp]) -> Result<Vec<u8>, EngineError> {
-        let (records, clustered) = records(lamps, self.eye);
-        let lists = self
-            .grid
-            .build(&self.frustum, &clustered, phongc_host::HALF_LEVEL)
-            .shader_lists();
+        let budget = SCENE.light_budget / 255.0;
+        let frame = FrameLights::build(
+            &self.grid,
+            &self.frustum,
+            self.eye.to_array(),
+            &lights(lamps),
+            budget,
+        );
         let storage = |bytes: &[u8]| {
             self.device
                 .create_buffer_init(&wgpu::util::BufferInitDescriptor {
@@ -214,9 +209,9 @@ impl LampsRenderer {
                     usage: wgpu::BufferUsages::STORAGE,
                 })
         };
-        let records_buffer = storage(&shaders::lights::storage_bytes(&records));
-        let lists_buffer = storage(bytemuck::cast_slice(&lists));
-        let count = records.len() as f32;
+        let records_buffer = storage(&frame.record_bytes());
+        let lists_buffer = storage(&frame.list_bytes());
+        let count = frame.records.len() as f32;
         for d in &mut self.draws {
             self.queue
                 .write_buffer(&d.lights, d.count_offset, bytemuck::bytes_of(&count));

@@ -3,7 +3,7 @@
 //! matrices and per-frame vectors from `phongc_host`; no compiler runs at run time. It
 //! draws through its own wgpu code, headless, and returns RGBA8.
 
-use phongc_host::matrices::{CameraMatrices, ShaderMatrices, relative_position};
+use phongc_host::matrices::{CameraMatrices, ShaderMatrices};
 use shaders::blocks::{CameraBlock, LightsBlock};
 use shaders::{Shader, scenes};
 use wgpu::util::DeviceExt;
@@ -126,10 +126,13 @@ impl<'a> Context<'a> {
             f64::from(w) / f64::from(h.max(1)),
             (c.near, c.far),
         );
+        // L, H and the cone are per-frame constants, computed here once; positions are
+        // camera-relative.
+        let view = phongc_host::frame::view_direction(scene.camera.eye, scene.camera.target);
         let lights = scene
             .lights
             .iter()
-            .map(|l| light_values(l, scene, &camera))
+            .map(|l| shaders::blocks::LightValues::of(&l.host(), camera.eye.to_array(), view))
             .collect();
         Context {
             device,
@@ -271,47 +274,6 @@ fn open_device() -> Result<(wgpu::Device, wgpu::Queue), EngineError> {
     let (device, queue) = pollster::block_on(adapter.request_device(&Default::default()))
         .map_err(|e| EngineError::Gpu(e.to_string()))?;
     Ok((device, queue))
-}
-
-/// What a baked shader's `Lights` takes of `light`: L, H and the cone are per-frame
-/// constants, computed here once; the position is camera-relative.
-fn light_values(
-    light: &scenes::Light,
-    scene: &scenes::Scene,
-    camera: &CameraMatrices,
-) -> shaders::blocks::LightValues {
-    use phongc_host::frame;
-    let c = light.colors;
-    let mut v = shaders::blocks::LightValues {
-        color: f3(c.diffuse),
-        ambient: f3(c.ambient),
-        diffuse: f3(c.diffuse),
-        specular: f3(c.specular),
-        ..Default::default()
-    };
-    match light.source {
-        scenes::LightSource::Directional { direction } => {
-            let to_light = frame::to_light(direction);
-            let view = frame::view_direction(scene.camera.eye, scene.camera.target);
-            v.to_light = f3(to_light);
-            v.halfway = f3(frame::halfway(to_light, view));
-        }
-        scenes::LightSource::Point {
-            position,
-            attenuation,
-            spot,
-        } => {
-            v.position = relative_position(position, camera.eye).to_array();
-            v.attenuation = f3(attenuation);
-            let (cos_cutoff, exponent) =
-                frame::spot_cone(spot.map(|s| (s.cutoff_degrees, s.exponent)));
-            v.spot_cos_cutoff = cos_cutoff as f32;
-            v.spot_exponent = exponent as f32;
-            v.spot_direction = f3(spot.map_or([0.0; 3], |s| frame::spot_axis(s.direction)));
-            v.range = light.range.map_or(f32::MAX, |r| r as f32);
-        }
-    }
-    v
 }
 
 /// Each object's pipeline and buffers, from the module generated for it: the opaque

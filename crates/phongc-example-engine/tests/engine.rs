@@ -95,29 +95,7 @@ fn the_generated_scenes_are_the_programs() {
         assert_eq!(generated.lights.len(), scene.lights.len());
         for (g, l) in generated.lights.iter().zip(&scene.lights) {
             assert_eq!((g.name, g.range), (l.name.as_str(), l.range));
-            assert_eq!(
-                [g.colors.ambient, g.colors.diffuse, g.colors.specular],
-                [l.colors.ambient, l.colors.diffuse, l.colors.specular]
-            );
-            let source = match l.source {
-                phongc::program::LightSource::Directional { direction } => {
-                    scenes::LightSource::Directional { direction }
-                }
-                phongc::program::LightSource::Point {
-                    position,
-                    attenuation,
-                    spot,
-                } => scenes::LightSource::Point {
-                    position,
-                    attenuation,
-                    spot: spot.map(|s| scenes::Spot {
-                        direction: s.direction,
-                        cutoff_degrees: s.cutoff_degrees,
-                        exponent: s.exponent,
-                    }),
-                },
-            };
-            assert_eq!(g.source, source);
+            assert_eq!(g.host(), phongc_gpu::lights::host_light(l));
         }
         assert_eq!(generated.objects.len(), scene.objects.len());
         for (g, o) in generated.objects.iter().zip(&scene.objects) {

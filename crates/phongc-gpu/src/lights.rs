@@ -9,41 +9,46 @@ use phongc::program::{
     Coefficient, Light, LightSource, Material, Model, Object, PowerForm, Scene, SpecularForm,
 };
 use phongc_host::{
-    Aabb, ClusterGrid, ClusterLight, Cone, FrustumCamera, Highlight, LightColors, LightRecord,
-    NormalCone, Power, Surface,
+    Aabb, ClusterGrid, Cone, FrustumCamera, Highlight, LightColors, LightRecord, NormalCone, Power,
+    Surface,
 };
 
-/// The record of `light`, its position relative to `origin` (the frame the shader's
-/// positions are in), windowed by its `range` where it has one.
-pub fn light_record(light: &Light, origin: DVec3) -> LightRecord {
-    let colors = colors(light);
-    match light.source {
-        LightSource::Directional { direction } => LightRecord::directional(direction, colors),
+/// `light` as phongc-host describes a light: what its records and lists are built from.
+pub fn host_light(light: &Light) -> phongc_host::Light {
+    let c = light.colors;
+    let source = match light.source {
+        LightSource::Directional { direction } => {
+            phongc_host::LightSource::Directional { direction }
+        }
         LightSource::Point {
             position,
             attenuation,
             spot,
-        } => LightRecord::point(
-            (DVec3::from(position) - origin).to_array(),
+        } => phongc_host::LightSource::Point {
+            position,
             attenuation,
-            colors,
-            spot.map(|s| Cone {
+            spot: spot.map(|s| Cone {
                 direction: s.direction,
                 cutoff_degrees: s.cutoff_degrees,
                 exponent: s.exponent,
             }),
-            light.range,
-        ),
+        },
+    };
+    phongc_host::Light {
+        colors: LightColors {
+            ambient: c.ambient,
+            diffuse: c.diffuse,
+            specular: c.specular,
+        },
+        source,
+        range: light.range,
     }
 }
 
-fn colors(light: &Light) -> LightColors {
-    let c = light.colors;
-    LightColors {
-        ambient: c.ambient,
-        diffuse: c.diffuse,
-        specular: c.specular,
-    }
+/// The record of `light`, its position relative to `origin` (the frame the shader's
+/// positions are in), windowed by its `range` where it has one.
+pub fn light_record(light: &Light, origin: DVec3) -> LightRecord {
+    host_light(light).record(origin.to_array())
 }
 
 /// The largest ka, kd and ks, per channel, of `materials`: a texture or the vertex colour
@@ -65,26 +70,6 @@ fn largest_coefficients<'m>(materials: impl Iterator<Item = &'m Material>) -> [[
         }
     }
     largest
-}
-
-/// `light` as the lists see it, in world space.
-fn cluster_light(light: &Light) -> ClusterLight {
-    let c = light.colors;
-    let colors = [c.ambient, c.diffuse, c.specular];
-    match (light.source, light.range) {
-        (LightSource::Point { position, .. }, Some(range)) => ClusterLight::at(position, range),
-        (
-            LightSource::Point {
-                position,
-                attenuation,
-                ..
-            },
-            None,
-        ) => ClusterLight::fading(position, attenuation, colors),
-        (LightSource::Directional { direction }, _) => {
-            ClusterLight::directional(phongc_host::frame::to_light(direction), colors)
-        }
-    }
 }
 
 /// `object` as the lists' bounds see it: a world box around its mesh, the cone of its
@@ -199,7 +184,11 @@ impl SceneLights {
         let eye = scene.camera.eye;
         // The grid works in world space: each light at its world position, bounded over
         // the per-pixel dynamic objects (the only ones that read the cluster lists).
-        let cluster_lights: Vec<_> = scene.lights.iter().map(cluster_light).collect();
+        let cluster_lights: Vec<_> = scene
+            .lights
+            .iter()
+            .map(|l| host_light(l).cluster_light())
+            .collect();
         let surfaces: Vec<Option<Surface>> = scene
             .objects
             .iter()

@@ -2,7 +2,7 @@
 
 use crate::GpuError;
 use phongc::plan::Addressing;
-use phongc_scene::{Encoding, Texture, load_texture, mip_chain};
+use phongc_scene::{Encoding, Texture, load_texture};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
@@ -49,7 +49,7 @@ impl TextureCache {
     }
 }
 
-/// Uploads `texture` with its full mip chain (`phongc_scene`'s): a colour map as
+/// Uploads `texture` with its full mip chain (`phongc_host::texture::upload_levels`): a colour map as
 /// `Rgba8UnormSrgb` (sRGB-encoded: the sampler decodes each texel to linear before it
 /// filters), a data map as `Rgba16Float` (`phongc_host::texture::half_float_texels`).
 fn upload(
@@ -58,10 +58,10 @@ fn upload(
     texture: &Texture,
     encoding: Encoding,
 ) -> wgpu::TextureView {
-    let levels = mip_chain(texture, encoding);
+    let levels = phongc_host::texture::upload_levels(texture, encoding);
     let gpu_texture = device.create_texture(&wgpu::TextureDescriptor {
         label: Some("material texture"),
-        size: extent(texture),
+        size: extent(texture.width, texture.height),
         mip_level_count: levels.len() as u32,
         sample_count: 1,
         dimension: wgpu::TextureDimension::D2,
@@ -73,35 +73,27 @@ fn upload(
         view_formats: &[],
     });
     for (mip_level, level) in (0..).zip(&levels) {
-        let halves;
-        let (data, texel_bytes): (&[u8], u32) = match encoding {
-            Encoding::Srgb => (bytemuck::cast_slice(&level.texels), 4),
-            Encoding::Linear => {
-                halves = phongc_host::texture::half_float_texels(level);
-                (bytemuck::cast_slice(&halves), 8)
-            }
-        };
         queue.write_texture(
             wgpu::TexelCopyTextureInfo {
                 mip_level,
                 ..gpu_texture.as_image_copy()
             },
-            data,
+            &level.bytes,
             wgpu::TexelCopyBufferLayout {
                 offset: 0,
-                bytes_per_row: Some(texel_bytes * level.width),
+                bytes_per_row: Some(level.bytes_per_row),
                 rows_per_image: Some(level.height),
             },
-            extent(level),
+            extent(level.width, level.height),
         );
     }
     gpu_texture.create_view(&Default::default())
 }
 
-fn extent(texture: &Texture) -> wgpu::Extent3d {
+fn extent(width: u32, height: u32) -> wgpu::Extent3d {
     wgpu::Extent3d {
-        width: texture.width,
-        height: texture.height,
+        width,
+        height,
         depth_or_array_layers: 1,
     }
 }

@@ -24,6 +24,7 @@
 mod budget;
 mod clusters;
 pub mod frame;
+mod lights;
 pub mod matrices;
 mod range;
 mod records;
@@ -35,6 +36,7 @@ pub use clusters::{
     ClusterGrid, ClusterLight, ClusterLists, FrustumCamera, MAX_LIST_ENTRIES, Reach, object_list,
     surface_list,
 };
+pub use lights::{FrameLights, Light, LightSource};
 pub use range::range;
 pub use records::{
     Cone, LightColors, LightRecord, OverCapacity, RECORD_SIZE, UNBOUNDED_RANGE, UNIFORM_CAPACITY,

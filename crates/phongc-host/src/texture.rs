@@ -106,6 +106,47 @@ pub fn half_float_texels(texture: &Texture) -> Vec<u16> {
         .collect()
 }
 
+/// One mip level as a host copies it into a GPU texture (wgpu's `Queue::write_texture`,
+/// `glTexImage2D`): rows from the top, tightly packed.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct UploadLevel {
+    /// Width in texels.
+    pub width: u32,
+    /// Height in texels.
+    pub height: u32,
+    /// Bytes per row: 4 per texel for RGBA8, 8 for half floats.
+    pub bytes_per_row: u32,
+    /// The texels.
+    pub bytes: Vec<u8>,
+}
+
+/// `texture`'s full mip chain ([`mip_chain`]) as phongc's shaders expect it uploaded: a
+/// colour map ([`Encoding::Srgb`]) as sRGB-encoded RGBA8 (`rgba8unorm-srgb`), a data map
+/// ([`Encoding::Linear`]) as RGBA half floats ([`half_float_texels`], `rgba16float`).
+pub fn upload_levels(texture: &Texture, encoding: Encoding) -> Vec<UploadLevel> {
+    mip_chain(texture, encoding)
+        .iter()
+        .map(|level| {
+            let (bytes, texel_bytes) = match encoding {
+                Encoding::Srgb => (level.texels.iter().flatten().copied().collect(), 4),
+                Encoding::Linear => (
+                    half_float_texels(level)
+                        .iter()
+                        .flat_map(|h| h.to_le_bytes())
+                        .collect(),
+                    8,
+                ),
+            };
+            UploadLevel {
+                width: level.width,
+                height: level.height,
+                bytes_per_row: texel_bytes * level.width,
+                bytes,
+            }
+        })
+        .collect()
+}
+
 /// The steps of [0, 1] [`SRGB_CODES`] divides linear light into.
 const STEPS: usize = 1 << 16;
 

@@ -101,6 +101,71 @@ fn light(field: LightField) -> Value {
     }
 }
 
+/// What each `LightValues` member is for a `phongc_host::Light`, in the locals that
+/// `LightValues::of` computes: the values phongc's renderers give a baked shader.
+fn light_value(field: LightField) -> &'static str {
+    match field {
+        LightField::ToLight => "to_light",
+        LightField::Halfway => "halfway",
+        LightField::Color | LightField::Diffuse => "f3(c.diffuse)",
+        LightField::Ambient => "f3(c.ambient)",
+        LightField::Specular => "f3(c.specular)",
+        LightField::Position => "position",
+        LightField::Attenuation => "attenuation",
+        LightField::SpotDirection => "spot_direction",
+        LightField::SpotCosCutoff => "spot_cos_cutoff",
+        LightField::SpotExponent => "spot_exponent",
+        // A light without a range in a windowed slot reaches everywhere: its window is 1.
+        LightField::Range => "light.range.map_or(phongc_host::UNBOUNDED_RANGE, |r| r as f32)",
+    }
+}
+
+fn light_values_of(out: &mut String) {
+    out.push_str(
+        r#"    impl LightValues {
+        /// `light`'s values in a baked shader's `Lights`: positions relative to `origin`
+        /// (the frame the shader's positions are in: the eye, as
+        /// `phongc_host::matrices::ShaderMatrices::new(.., origin)`), H from the camera's
+        /// `view_direction` (`phongc_host::frame::view_direction(eye, target)`).
+        pub fn of(light: &phongc_host::Light, origin: [f64; 3], view_direction: [f64; 3]) -> Self {
+            use phongc_host::{LightSource, frame};
+            let f3 = |v: [f64; 3]| v.map(|x| x as f32);
+            let c = light.colors;
+            let zero = [0.0f32; 3];
+            let (to_light, halfway, position, attenuation, spot_direction, spot_cos_cutoff, spot_exponent) =
+                match light.source {
+                    LightSource::Directional { direction } => {
+                        let l = frame::to_light(direction);
+                        (f3(l), f3(frame::halfway(l, view_direction)), zero, zero, zero, 0.0, 0.0)
+                    }
+                    LightSource::Point { position, attenuation, spot } => {
+                        // A point light is a spot light whose cone holds every direction.
+                        let (cos_cutoff, exponent) =
+                            frame::spot_cone(spot.map(|s| (s.cutoff_degrees, s.exponent)));
+                        let axis = spot.map_or([0.0; 3], |s| frame::spot_axis(s.direction));
+                        let relative = [0, 1, 2].map(|i| position[i] - origin[i]);
+                        (zero, zero, f3(relative), f3(attenuation), f3(axis), cos_cutoff as f32, exponent as f32)
+                    }
+                };
+            LightValues {
+"#,
+    );
+    for field in LIGHT {
+        let _ = writeln!(
+            out,
+            "                {}: {},",
+            field.name(),
+            light_value(field)
+        );
+    }
+    out.push_str(
+        "            }
+        }
+    }
+",
+    );
+}
+
 /// `LightsValues`' members, in their order (one `Light` stands for every baked light).
 const LIGHTS: [LightsField; 5] = [
     LightsField::Ambient,
@@ -209,6 +274,7 @@ pub(super) fn block_values(out: &mut String) {
         let _ = writeln!(out, "                {}: {zero},", v.name);
     }
     out.push_str("            }\n        }\n    }\n");
+    light_values_of(out);
     out.push_str(
         "    /// Everything a `Lights` block of any shader may hold.\n    #[derive(Clone, Copy, Debug, Default, PartialEq)]\n    pub struct LightsValues<'a> {\n",
     );
