@@ -12,7 +12,7 @@ use phongc::plan::{BindingKind, CameraField, Field};
 use phongc::program::{Addressing, Object, Scene};
 use phongc_scene::Encoding;
 use serde::Serialize;
-use std::collections::{BTreeMap, HashMap};
+use std::collections::BTreeMap;
 
 /// A scene as the page draws it.
 #[derive(Debug, Serialize)]
@@ -128,27 +128,6 @@ pub fn draw_list(
         phongc::Target::Wgsl,
     ]))
     .glsl(phongc::GlslVersion::Es300);
-    let files = compilation
-        .build_outputs(&options)
-        .map_err(|e| generate(&e))?;
-    // Each file and each record found by name once, not searched for per object.
-    let by_name: HashMap<&str, &[u8]> = files
-        .iter()
-        .map(|f| (f.name.as_str(), f.bytes.as_slice()))
-        .collect();
-    let text = |name: &str| {
-        by_name
-            .get(name)
-            .map(|bytes| String::from_utf8_lossy(bytes).into_owned())
-            .ok_or_else(|| ProgramError::Generate(format!("no file {name}")))
-    };
-    let manifest: phongc::manifest::Manifest =
-        serde_json::from_str(&text("manifest.json")?).map_err(|e| generate(&e))?;
-    let records: HashMap<&str, &phongc::manifest::ShaderRecord> = manifest
-        .shaders
-        .iter()
-        .map(|r| (r.name.as_str(), r))
-        .collect();
     let shaders = match drawn_with {
         None => phongc::compile_scene(scene).map_err(|e| generate(&e))?,
         Some(name) => {
@@ -165,15 +144,14 @@ pub fn draw_list(
     let mut objects = Vec::new();
     let lights = phongc_gpu::SceneLights::new(scene, width, height, DVec3::from(scene.camera.eye));
     for (index, (object, shader)) in scene.objects.iter().zip(&shaders).enumerate() {
-        let record = records
-            .get(shader.name())
-            .map(|&r| r.clone())
-            .ok_or_else(|| ProgramError::Generate(format!("no record {}", shader.name())))?;
+        // The shader's own files and record, taken from the compilation: nothing is
+        // written, read back or found by name.
+        let outputs = shader.outputs(&options).map_err(|e| generate(&e))?;
         let file = |kind: phongc::FileKind| -> Result<String, ProgramError> {
-            let file = record
+            let file = outputs
                 .file(kind)
                 .ok_or_else(|| ProgramError::Generate(format!("no .{} file", kind.extension())))?;
-            text(&file.name)
+            Ok(String::from_utf8_lossy(&file.bytes).into_owned())
         };
         // Built once: its attributes and its indices both go to the page.
         let mesh = phongc_scene::object_mesh(object);
@@ -197,7 +175,7 @@ pub fn draw_list(
             cull_back: !object.two_sided,
             front_clockwise: phongc_scene::mirrors(&object.transform),
             translucent: object.is_translucent(),
-            record,
+            record: outputs.record,
         });
     }
     // docs/language.md's "A tour of the language" order: the opaque objects, then the translucent ones, in scene order.

@@ -39,7 +39,7 @@ pub use compile::{
 pub use error::Error;
 pub use inputs::{load_sources, phong_files};
 pub use outputs::{
-    BuildCache, BuildOptions, BuildReport, GlslOptions, OutputFile, Target, Targets,
+    BuildCache, BuildOptions, BuildReport, GlslOptions, OutputFile, ShaderOutputs, Target, Targets,
 };
 /// The entry points every generated module has (docs/language.md, "The command line").
 pub use phongc_lower::{FRAGMENT_ENTRY, VERTEX_ENTRY};

@@ -113,6 +113,40 @@ pub struct OutputFile {
     pub bytes: Vec<u8>,
 }
 
+/// One shader's files and manifest record as a build with the same options writes them,
+/// the record naming its own files: for a host that draws what it compiled without
+/// writing a build (phongc serve).
+#[derive(Clone, Debug)]
+pub struct ShaderOutputs {
+    /// Its files, in the order a build writes them.
+    pub files: Vec<OutputFile>,
+    /// Its manifest record.
+    pub record: crate::manifest::ShaderRecord,
+}
+
+impl ShaderOutputs {
+    /// Its file of `kind`, where its targets include that one.
+    pub fn file(&self, kind: crate::manifest::FileKind) -> Option<&OutputFile> {
+        let name = kind.file_name(&self.record.name);
+        self.files.iter().find(|f| f.name == name)
+    }
+}
+
+impl CompiledShader {
+    /// The shader's files and record for `options`' targets (its cache and staging are
+    /// not used: nothing is written).
+    pub fn outputs(&self, options: &BuildOptions<'_>) -> Result<ShaderOutputs, Error> {
+        let t = texts(self, options.targets, options.glsl)?;
+        let files = files(self, &t, options.targets);
+        let records = files
+            .iter()
+            .map(|f| manifest::FileRecord::new(&f.name, &f.bytes))
+            .collect();
+        let record = manifest::entry(self, &t.wgsl, records, None, t.glsl.as_ref());
+        Ok(ShaderOutputs { files, record })
+    }
+}
+
 /// How a build writes its outputs.
 #[derive(Clone, Copy, Debug)]
 pub struct BuildOptions<'a> {
@@ -593,4 +627,32 @@ fn generate(
         cache.retain(variants);
     }
     Ok(generated.into_inner())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::manifest::{FileKind, Manifest};
+
+    #[test]
+    fn a_shaders_outputs_are_what_a_build_writes_for_it() {
+        let compilation = crate::compile_str(
+            "a.phong",
+            "shader s { material = ruby; model = blinn; lights = [point] }",
+        );
+        let options = BuildOptions::new(Targets::only(&[Target::Glsl, Target::Wgsl]));
+        let built = compilation.build_outputs(&options).unwrap();
+        let shaders = compilation.shaders().unwrap();
+        let outputs = shaders[0].outputs(&options).unwrap();
+        assert_eq!(outputs.files.len(), 3, "WGSL and two GLSL stages");
+        for file in &outputs.files {
+            let written = built.iter().find(|b| b.name == file.name).unwrap();
+            assert_eq!(written.bytes, file.bytes, "{}", file.name);
+        }
+        let manifest = built.iter().find(|b| b.name == "manifest.json").unwrap();
+        let manifest: Manifest = serde_json::from_slice(&manifest.bytes).unwrap();
+        assert_eq!(manifest.shaders, std::slice::from_ref(&outputs.record));
+        assert!(outputs.file(FileKind::GlslFragment).is_some());
+        assert!(outputs.file(FileKind::Spirv).is_none(), "not a target here");
+    }
 }

@@ -229,25 +229,25 @@ fn apply_map(
         .flatten();
     let bump_as_normal = bump_facts.is_some_and(|f| f.normal_map);
     let target = match map.kind {
-        MapKind::Diffuse => Some((Slot::Diffuse, kd)),
-        MapKind::Ambient => Some((Slot::Ambient, ka)),
-        MapKind::Emissive => Some((Slot::Emissive, ke)),
-        MapKind::Specular => Some((Slot::Specular, ks)),
-        MapKind::Normal => Some((Slot::Normal, [1.0; 3])),
-        MapKind::Shininess => Some((Slot::Shininess, [1.0; 3])),
-        MapKind::Dissolve => Some((Slot::Dissolve, [1.0; 3])),
-        MapKind::Bump if bump_as_normal => Some((Slot::Normal, [1.0; 3])),
-        MapKind::Bump => Some((Slot::Bump, [1.0; 3])),
+        MapKind::Diffuse => Some((MapTarget::Diffuse, kd)),
+        MapKind::Ambient => Some((MapTarget::Ambient, ka)),
+        MapKind::Emissive => Some((MapTarget::Emissive, ke)),
+        MapKind::Specular => Some((MapTarget::Specular, ks)),
+        MapKind::Normal => Some((MapTarget::Normal, [1.0; 3])),
+        MapKind::Shininess => Some((MapTarget::Shininess, [1.0; 3])),
+        MapKind::Dissolve => Some((MapTarget::Dissolve, [1.0; 3])),
+        MapKind::Bump if bump_as_normal => Some((MapTarget::Normal, [1.0; 3])),
+        MapKind::Bump => Some((MapTarget::Bump, [1.0; 3])),
         _ => None,
     };
     // MTL multiplies a colour map by its colour: under a colour of 0 0 0 (Blender
     // writes `Ks 0` beside a `map_Ks`; LearnOpenGL's models `Ka 0` beside a `map_Ka`)
     // or `illum 1`'s missing specular term it draws nothing, and is said not to.
-    if let Some((slot, colour)) = target
+    if let Some((target, colour)) = target
         && colour == [0.0; 3]
-        && let Some(name) = slot.colour_name()
+        && let Some(name) = target.colour_name()
     {
-        let why = if slot == Slot::Specular && matches!(m.illum, Some((1, _))) {
+        let why = if target == MapTarget::Specular && matches!(m.illum, Some((1, _))) {
             "`illum 1` has no specular term".to_string()
         } else {
             format!(
@@ -263,7 +263,7 @@ fn apply_map(
     }
     // A shininess map shapes a highlight the material does not have: read (a `.phong`
     // material of the part's name that gives it a specular term takes it), and said.
-    if matches!(target, Some((Slot::Shininess, _))) && ks == [0.0; 3] {
+    if matches!(target, Some((MapTarget::Shininess, _))) && ks == [0.0; 3] {
         let why = if matches!(m.illum, Some((1, _))) {
             "`illum 1` has no specular term".to_string()
         } else {
@@ -300,7 +300,7 @@ fn apply_map(
             ),
         );
     }
-    let Some((slot, scale)) = target else {
+    let Some((target, scale)) = target else {
         warn(
             diagnostics,
             format!(
@@ -324,11 +324,11 @@ fn apply_map(
     if other && o.scale[..2] != [1.0; 2] {
         unapplied.push("-s".into());
     }
-    if o.bump_multiplier.is_some() && slot != Slot::Bump {
+    if o.bump_multiplier.is_some() && target != MapTarget::Bump {
         unapplied.push("-bm".into());
     }
     if let Some(channel) = o.channel
-        && scalar_channel(channel, slot).is_none()
+        && scalar_channel(channel, target).is_none()
     {
         unapplied.push("-imfchan".into());
     }
@@ -382,21 +382,21 @@ fn apply_map(
         site,
         (library, m, map),
         material,
-        (slot, scale),
+        (target, scale),
         path,
         images,
     );
     true
 }
 
-/// The file `path` of `map` (applied to `slot`, a colour map times `scale`) set in
+/// The file `path` of `map` (applied to `target`, a colour map times `scale`) set in
 /// `material`.
 fn set_map(
     diagnostics: &mut Vec<Diagnostic>,
     site: Site,
     (library, m, map): (&Path, &MtlMaterial, &phongc_mesh::TextureMap),
     material: &mut Material,
-    (slot, scale): (Slot, Rgb),
+    (target, scale): (MapTarget, Rgb),
     path: std::path::PathBuf,
     images: &mut Images,
 ) {
@@ -410,12 +410,12 @@ fn set_map(
     } else {
         crate::program::Addressing::Repeat
     };
-    let coefficient = match slot {
-        Slot::Diffuse => &mut material.diffuse,
-        Slot::Ambient => &mut material.ambient,
-        Slot::Emissive => &mut material.emissive,
-        Slot::Specular => &mut material.specular,
-        Slot::Normal => {
+    let coefficient = match target {
+        MapTarget::Diffuse => &mut material.diffuse,
+        MapTarget::Ambient => &mut material.ambient,
+        MapTarget::Emissive => &mut material.emissive,
+        MapTarget::Specular => &mut material.specular,
+        MapTarget::Normal => {
             material.normal_map = Some(crate::program::DataMap {
                 path: path.into(),
                 addressing,
@@ -424,7 +424,7 @@ fn set_map(
         }
         // `-bm` scales the height (1 where not given), read from the channel
         // `-imfchan` names, else (Bourke's default) the luminance.
-        Slot::Bump => {
+        MapTarget::Bump => {
             material.bump_map = Some(crate::program::BumpMap {
                 map: crate::program::DataMap {
                     path: path.into(),
@@ -433,7 +433,7 @@ fn set_map(
                 scale: o.bump_multiplier.unwrap_or(1.0),
                 channel: o
                     .channel
-                    .and_then(|c| scalar_channel(c, slot))
+                    .and_then(|c| scalar_channel(c, target))
                     .unwrap_or(crate::program::Channel::Luminance),
             });
             return;
@@ -441,10 +441,10 @@ fn set_map(
         // MTL multiplies the map by `d`, read from the channel `-imfchan` names. Without
         // one, an image with transparency holds it in its alpha (a decal's matte, as
         // Bourke has it); an opaque mask in its luminance (his scalar default).
-        Slot::Dissolve => {
+        MapTarget::Dissolve => {
             let channel = o
                 .channel
-                .and_then(|c| scalar_channel(c, slot))
+                .and_then(|c| scalar_channel(c, target))
                 .unwrap_or_else(|| {
                     let transparent = images.facts(&path).is_some_and(|f| f.transparent);
                     if transparent {
@@ -484,7 +484,7 @@ fn set_map(
         // MTL multiplies the map by `Ns`, read from the channel `-imfchan` names (the
         // luminance without one). Blender writes a glTF roughness map so
         // (`map_Ns -imfchan g`): read as the MTL says, n = Ns × roughness.
-        Slot::Shininess => {
+        MapTarget::Shininess => {
             material.shininess_map = Some(crate::program::ScalarMap {
                 map: crate::program::DataMap {
                     path: path.into(),
@@ -492,7 +492,7 @@ fn set_map(
                 },
                 channel: o
                     .channel
-                    .and_then(|c| scalar_channel(c, slot))
+                    .and_then(|c| scalar_channel(c, target))
                     .unwrap_or(crate::program::Channel::Luminance),
             });
             return;
@@ -529,12 +529,15 @@ fn warn_if_black(diagnostics: &mut Vec<Diagnostic>, site: Site, at: &str, materi
     }
 }
 
-/// The channel `-imfchan` makes a map of `slot` read, where phongc reads that one: red,
+/// The channel `-imfchan` makes a map of `target` read, where phongc reads that one: red,
 /// green, blue, matte (alpha) or luminance for the scalar maps (`map_d`, `map_Ns`,
 /// `bump`). Colour and normal maps read every channel, and no map has a depth.
-fn scalar_channel(channel: MapChannel, slot: Slot) -> Option<crate::program::Channel> {
+fn scalar_channel(channel: MapChannel, target: MapTarget) -> Option<crate::program::Channel> {
     use crate::program::Channel as C;
-    if !matches!(slot, Slot::Dissolve | Slot::Shininess | Slot::Bump) {
+    if !matches!(
+        target,
+        MapTarget::Dissolve | MapTarget::Shininess | MapTarget::Bump
+    ) {
         return None;
     }
     match channel {
@@ -547,9 +550,12 @@ fn scalar_channel(channel: MapChannel, slot: Slot) -> Option<crate::program::Cha
     }
 }
 
-/// What a map of an MTL material is applied to.
+/// What a map of an MTL material is applied to: `phongc_mesh::MapKind` (every statement
+/// the format has, twelve) narrowed to the eight phongc draws, with a normal map written
+/// under `bump` resolved to `Normal`. Not the shader's binding (`phongc_plan::TextureSlot`),
+/// which the plan gives each distinct file once, however many coefficients share it.
 #[derive(Clone, Copy, PartialEq, Eq)]
-enum Slot {
+enum MapTarget {
     Diffuse,
     Ambient,
     Emissive,
@@ -560,14 +566,14 @@ enum Slot {
     Dissolve,
 }
 
-impl Slot {
-    /// The MTL colour a colour map of this slot is multiplied by; none for a data map.
+impl MapTarget {
+    /// The MTL colour a colour map of this target is multiplied by; none for a data map.
     fn colour_name(self) -> Option<&'static str> {
         match self {
-            Slot::Diffuse => Some("Kd"),
-            Slot::Ambient => Some("Ka"),
-            Slot::Emissive => Some("Ke"),
-            Slot::Specular => Some("Ks"),
+            MapTarget::Diffuse => Some("Kd"),
+            MapTarget::Ambient => Some("Ka"),
+            MapTarget::Emissive => Some("Ke"),
+            MapTarget::Specular => Some("Ks"),
             _ => None,
         }
     }
