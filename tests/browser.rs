@@ -91,34 +91,6 @@ fn scenes_under(dir: &Path) -> Vec<(String, String)> {
     scenes
 }
 
-#[test]
-fn webgl2_draws_every_shipped_scene_as_the_cpu_reference_does() {
-    let shaders = repo_root().join("shaders");
-    let server = serve(&shaders);
-    let scenes = scenes_under(&shaders);
-    assert!(scenes.len() >= 15, "{scenes:?}");
-    assert!(
-        scenes.iter().any(|(_, s)| s.starts_with("shader:")),
-        "{scenes:?}"
-    );
-    let mut failures = Vec::new();
-    for (file, scene) in &scenes {
-        let dom = page_dom(&server, &format!("file={file}&scene={scene}&size=256"));
-        let v = verdict(&dom);
-        println!(
-            "{scene:<16} compared {:>6} of {:>6}  worst {} level(s) (pixel for pixel {})",
-            v["compared"], v["covered"], v["max_levels"], v["max_levels_direct"]
-        );
-        assert_eq!(v["scene"], scene.as_str(), "{dom}");
-        if let Some(error) = v.get("error") {
-            failures.push(format!("{scene}: {error}"));
-        } else if !v["failures"].as_array().unwrap().is_empty() {
-            failures.push(format!("{scene}: {}", v["failures"]));
-        }
-    }
-    assert!(failures.is_empty(), "{}", failures.join("\n"));
-}
-
 /// The witness can fail: the flat sphere drawn as WebGL2 draws a mesh given as is (each
 /// triangle's last vertex for `flat` varyings) is far from the reference, as the issue
 /// that asked for `provoking_vertex` measured.
@@ -481,49 +453,76 @@ fn a_uniform_materials_coefficients_are_set_at_run_time() {
 
 /// WebGPU (Dawn and Tint on SwiftShader): every shipped scene from phongc's WGSL, bound
 /// by the manifest's binding numbers, judged as WebGL2's image is.
+/// One page, every shipped scene chosen in turn: each draw gives two verdicts, WebGL2's and
+/// WebGPU's, each against the CPU reference (one browser session for both witnesses: a
+/// browser started per scene cost a minute of the test command).
 #[test]
-fn webgpu_draws_every_shipped_scene_as_the_cpu_reference_does() {
+fn webgl2_and_webgpu_draw_every_shipped_scene_as_the_cpu_reference_does() {
     let shaders = repo_root().join("shaders");
     let server = serve(&shaders);
     let scenes = scenes_under(&shaders);
+    assert!(scenes.len() >= 15, "{scenes:?}");
+    assert!(
+        scenes.iter().any(|(_, s)| s.starts_with("shader:")),
+        "{scenes:?}"
+    );
     let (file, first) = &scenes[0];
     let mut page = Browser::open(&server.page(&format!("file={file}&scene={first}&size=256")));
-    let verdict = "document.getElementById('verdict-webgpu')";
+    let witnesses = [
+        ("WebGL2", "document.getElementById('verdict')"),
+        ("WebGPU", "document.getElementById('verdict-webgpu')"),
+    ];
+    let (_, webgpu) = witnesses[1];
     page.until(&format!(
-        "{verdict}.dataset.result || {verdict}.textContent.includes('no WebGPU')"
+        "{webgpu}.dataset.result || {webgpu}.textContent.includes('no WebGPU')"
     ));
-    let text = page.eval(&format!("{verdict}.textContent"));
+    let text = page.eval(&format!("{webgpu}.textContent"));
     assert!(
         !text.as_str().unwrap().contains("no WebGPU"),
         "Chromium offers no WebGPU adapter here (it runs on SwiftShader with --enable-unsafe-webgpu)"
     );
+    let frames = |page: &mut Browser, verdict: &str| {
+        page.eval(&format!("Number({verdict}.dataset.frames || 0)"))
+            .as_f64()
+            .unwrap()
+    };
     let mut failures = Vec::new();
     for (i, (_, scene)) in scenes.iter().enumerate() {
+        let drawn = |verdict: &str, before: f64| {
+            format!(
+                "Number({verdict}.dataset.frames || 0) > {before} && JSON.parse({verdict}.dataset.result).scene === {scene:?}"
+            )
+        };
         if i > 0 {
-            let frames = page.eval(&format!("{verdict}.dataset.frames"));
+            let before = witnesses.map(|(_, verdict)| frames(&mut page, verdict));
             page.eval(&format!(
                 "(() => {{ const s = document.getElementById('scene'); s.value = {scene:?}; \
                    s.dispatchEvent(new Event('change')); }})()"
             ));
-            page.until(&format!(
-                "Number({verdict}.dataset.frames) > {} && JSON.parse({verdict}.dataset.result).scene === {scene:?}",
-                frames.as_str().unwrap()
-            ));
+            for ((_, verdict), before) in witnesses.iter().zip(before) {
+                page.until(&drawn(verdict, before));
+            }
+        } else {
+            for (_, verdict) in &witnesses {
+                page.until(&drawn(verdict, 0.0));
+            }
         }
-        let v: serde_json::Value = serde_json::from_str(
-            page.eval(&format!("{verdict}.dataset.result"))
-                .as_str()
-                .unwrap(),
-        )
-        .unwrap();
-        println!(
-            "{scene:<20} compared {:>6} of {:>6}  worst {} level(s) (pixel for pixel {})",
-            v["compared"], v["covered"], v["max_levels"], v["max_levels_direct"]
-        );
-        if let Some(error) = v.get("error") {
-            failures.push(format!("{scene}: {error}"));
-        } else if !v["failures"].as_array().unwrap().is_empty() {
-            failures.push(format!("{scene}: {}", v["failures"]));
+        for (witness, verdict) in &witnesses {
+            let v: serde_json::Value = serde_json::from_str(
+                page.eval(&format!("{verdict}.dataset.result"))
+                    .as_str()
+                    .unwrap(),
+            )
+            .unwrap();
+            println!(
+                "{witness} {scene:<20} compared {:>6} of {:>6}  worst {} level(s) (pixel for pixel {})",
+                v["compared"], v["covered"], v["max_levels"], v["max_levels_direct"]
+            );
+            if let Some(error) = v.get("error") {
+                failures.push(format!("{witness} {scene}: {error}"));
+            } else if !v["failures"].as_array().unwrap().is_empty() {
+                failures.push(format!("{witness} {scene}: {}", v["failures"]));
+            }
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));

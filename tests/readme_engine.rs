@@ -60,13 +60,16 @@ fn the_readme_engine_builds_outside_the_workspace_and_draws_what_phongc_draws() 
     // versions (cargo drops what it does not use).
     std::fs::copy(root.join("Cargo.lock"), dir.join("Cargo.lock")).unwrap();
 
-    // Its own target directory, kept between runs: the first build compiles wgpu.
+    // Its own target directory, kept between runs: the first build compiles wgpu, without
+    // debug info, which the test does not need (80 s cold on the 2-core CI machine;
+    // BENCHMARKS.md, "CI").
     let target = root.join("target/readme-engine");
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
     let build = Command::new(&cargo)
         .args(["build", "--offline", "--quiet"])
         .current_dir(&dir)
         .env("CARGO_TARGET_DIR", &target)
+        .env("CARGO_PROFILE_DEV_DEBUG", "false")
         .env_remove("RUSTFLAGS")
         .output()
         .expect("cargo runs");

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The test command: installs what the tests need on Debian 12 (only what is missing),
-# then builds phongc (debug and release: the tests compare their outputs), fuzzes it for
-# a bounded time and runs every test.
+# then fuzzes phongc for a bounded time and runs every test. One build profile serves
+# the tests and every binary they run (BENCHMARKS.md, "CI").
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -32,13 +32,12 @@ if [ -z "${XDG_RUNTIME_DIR:-}" ]; then
   export XDG_RUNTIME_DIR
 fi
 
-# Only the binary: the CLI test compares its output with the debug build's.
-cargo build --release --locked -p phongc-cli --bin phongc
-
 # A bounded fuzzing run of every target (tests/fuzz), seeded with the shipped programs
 # and, for the OBJ and MTL readers, the real-model corpus. cargo-fuzz uses nightly-only compiler
-# flags; RUSTC_BOOTSTRAP lets the stable toolchain accept them. Long runs are recorded in
-# RELIABILITY.md.
+# flags; RUSTC_BOOTSTRAP lets the stable toolchain accept them. Without AddressSanitizer
+# (`-s none`): phongc's own code on these paths is safe Rust, where an out-of-bounds access
+# is a panic, which libFuzzer reports as a crash; the build is 30% shorter (BENCHMARKS.md, "CI"). Long runs,
+# with it, are recorded in RELIABILITY.md.
 command -v cargo-fuzz >/dev/null || cargo install cargo-fuzz --locked
 fuzz_corpus=$(mktemp -d)
 for target in parse compile obj mtl; do
@@ -48,7 +47,7 @@ for target in parse compile obj mtl; do
     mtl) seeds=(tests/corpus tests/data) dict=tests/fuzz/mtl.dict ;;
     *) seeds=(shaders/examples shaders/scenes tests/data) dict=tests/fuzz/phong.dict ;;
   esac
-  RUSTC_BOOTSTRAP=1 cargo fuzz run --fuzz-dir tests/fuzz -O "$target" "$fuzz_corpus/$target" \
+  RUSTC_BOOTSTRAP=1 cargo fuzz run --fuzz-dir tests/fuzz -O -s none "$target" "$fuzz_corpus/$target" \
     "${seeds[@]}" -- \
     -dict="$dict" -max_total_time="${PHONGC_FUZZ_SECONDS:-15}" -max_len=4096 -timeout=10 \
     2>&1 | tail -n 3

@@ -254,28 +254,35 @@ fn building_twice_gives_byte_identical_files() {
     assert_same_files(&first, &second);
 }
 
+/// The build compiles and writes shaders in parallel (rayon): one worker and many must
+/// give the same files, each process with its own hash seeds. (A debug build against a
+/// release one was the witness before; it needed a second cold build of the workspace in
+/// CI, and Rust's float arithmetic does not change with the optimisation level, so what
+/// it could catch is order and hashing, which this catches.)
 #[test]
-fn debug_and_release_builds_give_the_same_bytes() {
-    let release = PHONGC.replace(
-        &format!(
-            "{}debug{}",
-            std::path::MAIN_SEPARATOR,
-            std::path::MAIN_SEPARATOR
-        ),
-        &format!(
-            "{}release{}",
-            std::path::MAIN_SEPARATOR,
-            std::path::MAIN_SEPARATOR
-        ),
-    );
-    assert!(
-        Path::new(&release).is_file(),
-        "no release build at {release}: run `cargo build --release` first (the README's test command does)"
-    );
-    let (debug_out, release_out) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
-    assert!(build_into(PHONGC, debug_out.path()).status.success());
-    assert!(build_into(&release, release_out.path()).status.success());
-    assert_same_files(&tree(debug_out.path()), &tree(release_out.path()));
+fn one_worker_and_many_give_the_same_bytes() {
+    let build_with = |threads: &str, out: &Path| {
+        let shaders = shaders_dir();
+        let output = Command::new(PHONGC)
+            .arg("build")
+            .arg(&shaders)
+            .arg("-o")
+            .arg(out)
+            .env("RAYON_NUM_THREADS", threads)
+            .output()
+            .expect("phongc runs");
+        assert!(
+            output.status.success(),
+            "{}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+    };
+    let (one, many) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
+    build_with("1", one.path());
+    build_with("8", many.path());
+    let first = tree(one.path());
+    assert!(first.len() > 10);
+    assert_same_files(&first, &tree(many.path()));
 }
 
 /// The same file names with the same bytes; a failure names the first file that differs.
@@ -286,10 +293,7 @@ fn assert_same_files(a: &BTreeMap<String, Vec<u8>>, b: &BTreeMap<String, Vec<u8>
         "different files"
     );
     for (name, bytes) in a {
-        assert!(
-            bytes == &b[name],
-            "{name} differs (is the release build current? run `cargo build --release`)"
-        );
+        assert!(bytes == &b[name], "{name} differs");
     }
 }
 
