@@ -315,3 +315,34 @@ fn objects_share_pipelines_by_variant_and_buffers_by_mesh() {
         check.coverage
     );
 }
+
+/// The reference renders a large image a run of rows at a time, to bound its memory
+/// (`phongc_reference::render_in_runs`): every shipped scene gives the same frame, bit
+/// for bit and mark for mark, in runs of 8 rows (the rasterizer's band) as in one run,
+/// at a size whose last run is short and whose rows are not square, translucent layers,
+/// cut-outs, per-vertex models and maps included.
+#[test]
+fn the_reference_gives_the_same_frame_in_runs_of_rows_as_at_once() {
+    let files = phongc::phong_files(&[repo_root().join("shaders")]).unwrap();
+    let (width, height) = (120, 92);
+    let mut scenes = 0;
+    for file in files {
+        let compilation = phongc::compile(phongc::load_sources(&[file]).unwrap());
+        for scene in &compilation.program().unwrap().scenes {
+            let whole = phongc_reference::render_in_runs(scene, (width, height), height)
+                .unwrap_or_else(|e| panic!("{}: {e}", scene.name));
+            let runs = phongc_reference::render_in_runs(scene, (width, height), 8).unwrap();
+            assert!(
+                whole
+                    .object
+                    .iter()
+                    .any(|&o| o != phongc_reference::BACKGROUND),
+                "{}: nothing drawn",
+                scene.name
+            );
+            assert!(whole == runs, "{}: the runs differ", scene.name);
+            scenes += 1;
+        }
+    }
+    assert!(scenes >= 15, "{scenes} scenes");
+}

@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 const NOT_PATHS: &[&str] = &[
     ".phong",                       // the language's file extension
     "build.rs",                     // a user's build script
-    "OUT_DIR/phongc_meshes",        // a folder cargo makes in a user's build
+    "OUT_DIR/phongc_data",          // a folder cargo makes in a user's build
     "front/ → IR → valid/ → back/", // naga's layout, the model for ours
 ];
 

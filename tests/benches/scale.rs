@@ -6,8 +6,13 @@
 //! Each size runs in a child process of its own so that its peak resident memory is its
 //! own: the child prints one JSON line, and the parent prints a markdown table.
 //!
+//! And how the CPU reference scales with lights: a floor under `n` point lights on a grid
+//! (each windowed at 1.6 grid steps; and the same lights without a range, OpenGL's,
+//! which the reference evaluates at every pixel), at 256².
+//!
 //! Run: `cargo bench -p phongc-tests --bench scale` (sizes in triangles:
-//! `PHONGC_SCALE_SIZES=62500,250000,1000000`, the default).
+//! `PHONGC_SCALE_SIZES=62500,250000,1000000`, the default; light counts:
+//! `PHONGC_SCALE_LIGHTS=1024,65536`, the default).
 
 use std::process::Command;
 use std::time::Instant;
@@ -157,9 +162,73 @@ fn child(triangles: usize) {
     );
 }
 
+/// A 20 × 20 floor under `n` lights on a grid, `range` each (or none), as
+/// `crates/phongc-render/benches/lights.rs` lays them out. The lights are given as values:
+/// 65,536 of them are more `.phong` text than a source may be (4 MiB).
+fn lights_scene(n: usize, ranged: bool) -> phongc::program::Scene {
+    let compilation = phongc::compile_str(
+        "lights.phong",
+        "scene s { ambient = rgb(0.02, 0.02, 0.02)\n camera { eye = (0, 14, 9); target = (0, 0, 0); fov = 60; near = 0.5; far = 60 }\n light l { position = (0, 1, 0) }\n object floor { mesh = plane; material = white_plastic; model = phong; lights = dynamic; scale = (10, 1, 10) }\n}",
+    );
+    assert!(
+        !compilation.has_errors(),
+        "{}",
+        compilation.render_diagnostics()
+    );
+    let mut scene = compilation.program().expect("checked").scenes[0].clone();
+    let side = (n as f64).sqrt().ceil() as usize;
+    let step = 20.0 / side as f64;
+    scene.lights = (0..n)
+        .map(|i| phongc::program::Light {
+            name: format!("l{i}"),
+            colors: phongc::program::LightColors::single([0.9, 0.5, 0.3]),
+            source: phongc::program::LightSource::Point {
+                position: [
+                    -10.0 + step * ((i % side) as f64 + 0.5),
+                    (0.3 * step).min(0.6),
+                    -10.0 + step * ((i / side) as f64 + 0.5),
+                ],
+                attenuation: [1.0, 0.0, 4.0 / (step * step)],
+                spot: None,
+            },
+            range: ranged.then_some(1.6 * step),
+        })
+        .collect();
+    scene
+}
+
+/// One light count, in this process: prints a JSON line.
+fn lights_child(n: usize) {
+    const LIGHTS_SIDE: u32 = 256;
+    let mut result = Vec::new();
+    for ranged in [true, false] {
+        let scene = &lights_scene(n, ranged);
+        let times: Vec<f64> = (0..RUNS)
+            .map(|_| {
+                let start = Instant::now();
+                let frame =
+                    phongc_reference::render(scene, LIGHTS_SIDE, LIGHTS_SIDE).expect("renders");
+                std::hint::black_box(&frame);
+                start.elapsed().as_secs_f64()
+            })
+            .collect();
+        result.push(median(times));
+    }
+    println!(
+        "{{\"lights\":{n},\"windowed_s\":{:.3},\"unranged_s\":{:.3},\"peak_mib\":{:.0}}}",
+        result[0],
+        result[1],
+        peak_rss_mib()
+    );
+}
+
 fn main() {
     if let Ok(size) = std::env::var("PHONGC_SCALE_CHILD") {
         child(size.parse().expect("a triangle count"));
+        return;
+    }
+    if let Ok(n) = std::env::var("PHONGC_SCALE_LIGHTS_CHILD") {
+        lights_child(n.parse().expect("a light count"));
         return;
     }
     let sizes =
@@ -197,6 +266,27 @@ fn main() {
             v["check_mib"],
             v["render_mib"],
             v["peak_mib"]
+        );
+    }
+    let counts = std::env::var("PHONGC_SCALE_LIGHTS").unwrap_or_else(|_| "1024,65536".into());
+    println!(
+        "\nCPU reference at 256², median of {RUNS}, a floor under n lights; peak RSS of a process per count"
+    );
+    println!("| lights | windowed s | without a range s | peak MiB |");
+    println!("|---:|---:|---:|---:|");
+    for n in counts.split(',') {
+        let output = Command::new(&me)
+            .env("PHONGC_SCALE_LIGHTS_CHILD", n.trim())
+            .output()
+            .expect("runs the child");
+        let line = String::from_utf8_lossy(&output.stdout);
+        let Some(json) = line.lines().find(|l| l.starts_with('{')) else {
+            panic!("{n} lights: {}", String::from_utf8_lossy(&output.stderr));
+        };
+        let v: serde_json::Value = serde_json::from_str(json).expect("the child's JSON");
+        println!(
+            "| {} | {} | {} | {} |",
+            v["lights"], v["windowed_s"], v["unranged_s"], v["peak_mib"]
         );
     }
 }

@@ -44,8 +44,12 @@ const BAND_ROWS: usize = 8;
 pub struct Coverage {
     /// Width in pixels.
     pub width: u32,
-    /// Height in pixels.
+    /// Height in pixels: the rows covered, from `first_row`.
     pub height: u32,
+    /// The image row of the coverage's first row (0 for a whole image).
+    pub first_row: u32,
+    /// The height of the image the rows are of.
+    pub image_height: u32,
     /// The object index per pixel ([`BACKGROUND`] for none).
     pub object: Vec<u32>,
     /// The triangle of that object.
@@ -393,52 +397,97 @@ pub(crate) fn rasterize(objects: &[Drawable<'_>], width: u32, height: u32) -> Co
 }
 
 /// [`rasterize`], each pixel showing the triangle `visibility` picks.
+#[cfg(test)]
 pub(crate) fn rasterize_with(
     objects: &[Drawable<'_>],
     width: u32,
     height: u32,
     visibility: Visibility<'_>,
 ) -> Coverage {
-    let viewport = Viewport {
-        width: f64::from(width),
-        height: f64::from(height),
-        pixels: [i64::from(width), i64::from(height)],
-        band: GuardBand::around(width, height, GUARD_MARGIN),
-    };
-    let mut setups: Vec<Setup> = Vec::new();
-    for (index, drawable) in objects.iter().enumerate() {
-        let mesh = drawable.mesh;
-        let clip: Vec<DVec4> = mesh
-            .positions
-            .par_iter()
-            .map(|p| drawable.object_to_clip * glam::Vec3::from(*p).as_dvec3().extend(1.0))
-            .collect();
-        let chunks: Vec<Vec<Setup>> = mesh
-            .indices
-            .par_chunks(3 * 4096)
-            .enumerate()
-            .map(|(chunk, indices)| {
-                let mut out = Vec::new();
-                for (k, tri) in indices.chunks_exact(3).enumerate() {
-                    let triangle = (chunk * 4096 + k) as u32;
-                    let corners = [0, 1, 2].map(|i| clip[tri[i] as usize]);
-                    viewport.triangle(index as u32, triangle, corners, drawable, &mut out);
-                }
-                out
-            })
-            .collect();
-        setups.extend(chunks.into_iter().flatten());
+    Rasterizer::new(objects, width, height).rows(0..height, visibility)
+}
+
+/// Rows of the image at a time: every row a multiple of [`BAND_ROWS`] from the top
+/// starts a band, so a pixel's coverage is the same in whichever run of rows it is
+/// rasterized.
+pub(crate) const ROW_ALIGNMENT: u32 = BAND_ROWS as u32;
+
+/// `objects`' triangles set up once (clipped, snapped, bounded) for a `width` × `height`
+/// image, to rasterize any run of its rows: what bounds the reference's memory by a run
+/// of rows, not the image.
+pub(crate) struct Rasterizer<'a> {
+    objects: &'a [Drawable<'a>],
+    width: u32,
+    height: u32,
+    setups: Vec<Setup>,
+}
+
+impl<'a> Rasterizer<'a> {
+    pub(crate) fn new(objects: &'a [Drawable<'a>], width: u32, height: u32) -> Self {
+        let viewport = Viewport {
+            width: f64::from(width),
+            height: f64::from(height),
+            pixels: [i64::from(width), i64::from(height)],
+            band: GuardBand::around(width, height, GUARD_MARGIN),
+        };
+        let mut setups: Vec<Setup> = Vec::new();
+        for (index, drawable) in objects.iter().enumerate() {
+            let mesh = drawable.mesh;
+            let clip: Vec<DVec4> = mesh
+                .positions
+                .par_iter()
+                .map(|p| drawable.object_to_clip * glam::Vec3::from(*p).as_dvec3().extend(1.0))
+                .collect();
+            let chunks: Vec<Vec<Setup>> = mesh
+                .indices
+                .par_chunks(3 * 4096)
+                .enumerate()
+                .map(|(chunk, indices)| {
+                    let mut out = Vec::new();
+                    for (k, tri) in indices.chunks_exact(3).enumerate() {
+                        let triangle = (chunk * 4096 + k) as u32;
+                        let corners = [0, 1, 2].map(|i| clip[tri[i] as usize]);
+                        viewport.triangle(index as u32, triangle, corners, drawable, &mut out);
+                    }
+                    out
+                })
+                .collect();
+            setups.extend(chunks.into_iter().flatten());
+        }
+        Rasterizer {
+            objects,
+            width,
+            height,
+            setups,
+        }
     }
 
-    let rows = height as usize;
+    /// The coverage of image rows `rows` (starting at a multiple of [`ROW_ALIGNMENT`]),
+    /// each pixel showing the triangle `visibility` picks (its `InOrderFrom` indexed from
+    /// the first of these rows).
+    pub(crate) fn rows(&self, rows: std::ops::Range<u32>, visibility: Visibility<'_>) -> Coverage {
+        debug_assert!(rows.start.is_multiple_of(ROW_ALIGNMENT) && rows.end <= self.height);
+        rasterize_rows(self, rows, visibility)
+    }
+}
+
+fn rasterize_rows(
+    rasterizer: &Rasterizer<'_>,
+    image_rows: std::ops::Range<u32>,
+    visibility: Visibility<'_>,
+) -> Coverage {
+    let (objects, width, setups) = (rasterizer.objects, rasterizer.width, &rasterizer.setups);
+    let (first_image_row, rows) = (image_rows.start as usize, image_rows.len());
     let bands = rows.div_ceil(BAND_ROWS);
     let mut bins: Vec<Vec<u32>> = vec![Vec::new(); bands];
     for (i, s) in setups.iter().enumerate() {
-        let (top, bottom) = (
-            s.bounds[2] as usize / BAND_ROWS,
-            s.bounds[3] as usize / BAND_ROWS,
-        );
-        for bin in &mut bins[top..=bottom] {
+        let (top, bottom) = (s.bounds[2] as usize, s.bounds[3] as usize);
+        if rows == 0 || bottom < first_image_row || top >= first_image_row + rows {
+            continue;
+        }
+        let top = top.max(first_image_row) - first_image_row;
+        let bottom = bottom.min(first_image_row + rows - 1) - first_image_row;
+        for bin in &mut bins[top / BAND_ROWS..=bottom / BAND_ROWS] {
             bin.push(i as u32);
         }
     }
@@ -446,7 +495,9 @@ pub(crate) fn rasterize_with(
     let pixels = width as usize * rows;
     let mut coverage = Coverage {
         width,
-        height,
+        height: rows as u32,
+        first_row: image_rows.start,
+        image_height: rasterizer.height,
         object: vec![BACKGROUND; pixels],
         triangle: vec![BACKGROUND; pixels],
         weights: vec![DVec3::ZERO; pixels],
@@ -497,7 +548,7 @@ pub(crate) fn rasterize_with(
                     others: vec![f64::INFINITY; n],
                     winner_undecided: vec![false; n],
                 };
-                let first_row = (band * BAND_ROWS) as i64;
+                let first_row = (first_image_row + band * BAND_ROWS) as i64;
                 let last_row = first_row + (n / width as usize) as i64 - 1;
                 let mut out = BandOutput {
                     object,

@@ -20,6 +20,6 @@ pub mod sampling;
 pub use coverage::{BACKGROUND, Coverage};
 pub use cutout::ALPHA_SLACK;
 pub use raster::{
-    Frame, RenderError, SceneGeometry, Shading, encode, rasterize_scene, render, shade_scene,
-    shade_scene_marked,
+    Frame, RenderError, SceneGeometry, Shading, encode, rasterize_scene, render, render_in_runs,
+    shade_scene, shade_scene_marked,
 };

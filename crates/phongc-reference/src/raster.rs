@@ -4,7 +4,8 @@
 //! shaded under several models).
 
 use crate::coverage::{
-    BACKGROUND, Coverage, Drawable, Fragment, FragmentTest, Visibility, rasterize_with,
+    BACKGROUND, Coverage, Drawable, Fragment, FragmentTest, Kept, ROW_ALIGNMENT, Rasterizer,
+    Visibility,
 };
 use crate::cutout::CutoutTest;
 use crate::lighting::{Environment, SurfacePoint, shade, shade_object, shade_parts};
@@ -23,7 +24,7 @@ use rayon::prelude::*;
 use std::sync::Arc;
 
 /// A rendered reference image.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Frame {
     /// Width in pixels.
     pub width: u32,
@@ -195,30 +196,70 @@ fn rasterize_picking(
     (visibility, textures): (Visibility<'_>, Option<&Textures>),
 ) -> Coverage {
     let camera = camera_matrices(&scene.camera, width, height);
+    let tests = cutout_tests(scene, geometry, textures);
+    let kept = alpha_tests(&tests);
     let empty = MeshData::default();
-    let tests: Vec<Option<CutoutTest<'_>>> = scene
+    let drawables = drawables(geometry, &camera, &kept, drawn, &empty);
+    Rasterizer::new(&drawables, width, height).rows(0..height, visibility)
+}
+
+/// Each object's cut-out test, where `textures` (its maps) are given.
+fn cutout_tests<'a>(
+    scene: &'a Scene,
+    geometry: &'a SceneGeometry,
+    textures: Option<&'a Textures>,
+) -> Vec<Option<CutoutTest<'a>>> {
+    scene
         .objects
         .iter()
         .zip(&geometry.objects)
         .map(|(o, g)| textures.and_then(|t| CutoutTest::new(o, &g.mesh, t)))
-        .collect();
-    let kept: Vec<_> = tests
+        .collect()
+}
+
+/// `tests` as the rasterizer asks them, fragment by fragment.
+fn alpha_tests<'t>(
+    tests: &'t [Option<CutoutTest<'_>>],
+) -> Vec<Option<impl Fn(&Fragment) -> Kept + Sync + 't>> {
+    tests
         .iter()
         .map(|t| t.as_ref().map(|t| move |f: &Fragment| t.kept(f)))
-        .collect();
-    let drawables: Vec<Drawable<'_>> = geometry
+        .collect()
+}
+
+/// The objects `drawn` selects, as the rasterizer draws them at `camera` (the others
+/// draw `empty`, nothing), each fragment of an object with a test in `kept` tested.
+fn drawables<'a>(
+    geometry: &'a SceneGeometry,
+    camera: &CameraMatrices,
+    kept: &'a [Option<impl Fn(&Fragment) -> Kept + Sync>],
+    drawn: impl Fn(usize) -> bool,
+    empty: &'a MeshData,
+) -> Vec<Drawable<'a>> {
+    geometry
         .objects
         .iter()
         .enumerate()
         .map(|(i, g)| Drawable {
-            mesh: if drawn(i) { &g.mesh } else { &empty },
+            mesh: if drawn(i) { &g.mesh } else { empty },
             object_to_clip: camera.view_projection * g.model,
             mirrored: g.mirrored,
             two_sided: g.two_sided,
-            alpha_test: kept[i].as_ref().map(|k| k as FragmentTest<'_>),
+            alpha_test: kept
+                .get(i)
+                .and_then(Option::as_ref)
+                .map(|k| k as FragmentTest<'_>),
         })
-        .collect();
-    rasterize_with(&drawables, width, height, visibility)
+        .collect()
+}
+
+/// How many image rows the reference renders at a time: about a million pixels (one run
+/// for a 1024² image), so that its working memory (about 150 bytes a pixel: coverage,
+/// weights, shading, each translucent layer's) is bounded by a run, not the image.
+fn rows_per_run(width: u32) -> u32 {
+    const PIXELS: u32 = 1 << 20;
+    let rows = (PIXELS / width.max(1)).max(1);
+    rows.div_ceil(ROW_ALIGNMENT) * ROW_ALIGNMENT
 }
 
 /// Renders `scene` at `width` × `height`: the opaque objects, then each translucent one
@@ -230,141 +271,212 @@ fn rasterize_picking(
 /// none is left: a two-sided glass's back and front faces, a teapot's spout over its
 /// body.
 pub fn render(scene: &Scene, width: u32, height: u32) -> Result<Frame, RenderError> {
+    render_in_runs(scene, (width, height), rows_per_run(width))
+}
+
+/// [`render`], `rows` image rows at a time (rounded up to a multiple of 8, where the
+/// rasterizer's bands start), so that the working memory is that of `rows` rows: every
+/// run gives the same pixels as the whole image at once.
+pub fn render_in_runs(
+    scene: &Scene,
+    (width, height): (u32, u32),
+    rows: u32,
+) -> Result<Frame, RenderError> {
     let geometry = SceneGeometry::new(scene);
     // Decoded once, for the opaque pass and every translucent layer.
     let textures = Textures::for_scene(scene)?;
+    let camera = camera_matrices(&scene.camera, width, height);
     let translucent = |i: usize| scene.objects[i].is_translucent();
-    let opaque = (Visibility::FrontMost, Some(&textures));
-    let coverage = rasterize_picking(
-        scene,
-        &geometry,
-        (width, height),
-        |i| !translucent(i),
-        opaque,
-    );
-    let Shading {
-        mut color,
-        mut lod_undecided,
-    } = shade_with(scene, &geometry, &coverage, &textures);
-    // The opaque depth hides translucent surfaces; the front-most depth so far, translucent
-    // ones included, says which triangle a pixel shows.
-    let opaque_depth = coverage.depth;
-    let mut front_most = opaque_depth.clone();
-    // Whether what is in front at each pixel is fragile, and whether anything blended
-    // behind it is.
-    let mut front_fragile = coverage.fragile.clone();
-    let mut hidden_fragile = vec![false; opaque_depth.len()];
-    let opaque_slack = coverage.depth_slack;
-    let mut front_slack = opaque_slack.clone();
+    let empty = MeshData::default();
+    // Set up once for every run: the opaque objects, with their cut-outs' tests, and each
+    // translucent object alone (its layers are not alpha-tested).
+    let tests = cutout_tests(scene, &geometry, Some(&textures));
+    let kept = alpha_tests(&tests);
+    let opaque = drawables(&geometry, &camera, &kept, |i| !translucent(i), &empty);
+    let opaque = Rasterizer::new(&opaque, width, height);
+    let untested = alpha_tests(&[]);
+    let layers: Vec<(usize, Vec<Drawable<'_>>)> = (0..scene.objects.len())
+        .filter(|&i| translucent(i))
+        .map(|t| {
+            (
+                t,
+                drawables(&geometry, &camera, &untested, |i| i == t, &empty),
+            )
+        })
+        .collect();
+    let layers: Vec<(usize, Rasterizer<'_>)> = layers
+        .iter()
+        .map(|(t, drawables)| (*t, Rasterizer::new(drawables, width, height)))
+        .collect();
+    let pixels = width as usize * height as usize;
     let mut frame = Frame {
         width,
         height,
-        color: Vec::new(),
-        object: coverage.object,
-        triangle: coverage.triangle,
-        fragile: coverage.fragile,
-        ill_conditioned: coverage.ill_conditioned,
-        lod_undecided: Vec::new(),
-        blended: vec![false; opaque_depth.len()],
+        color: Vec::with_capacity(pixels),
+        object: Vec::with_capacity(pixels),
+        triangle: Vec::with_capacity(pixels),
+        fragile: Vec::with_capacity(pixels),
+        ill_conditioned: Vec::with_capacity(pixels),
+        lod_undecided: Vec::with_capacity(pixels),
+        blended: Vec::with_capacity(pixels),
         output: scene.output,
     };
-    for t in (0..scene.objects.len()).filter(|&i| translucent(i)) {
-        let object = &scene.objects[t];
-        let opacity_map = object
-            .material
-            .alpha_map
-            .as_ref()
-            .filter(|_| object.alpha_mapped())
-            .and_then(|a| Some((textures.get(&a.map.path, Encoding::Linear)?, a)));
-        // Each pixel's next fragment is its first triangle at or after this index.
-        let mut from = vec![0u32; color.len()];
-        loop {
-            let visibility = Visibility::InOrderFrom(&from);
-            let layer = rasterize_picking(
-                scene,
-                &geometry,
-                (width, height),
-                |i| i == t,
-                (visibility, None),
-            );
-            // Where no triangle is next but one is within rounding of it, a device may
-            // blend one more fragment: the colour is not decided.
-            for (p, &object) in layer.object.iter().enumerate() {
-                if object == BACKGROUND && layer.fragile[p] {
-                    frame.fragile[p] = true;
-                    hidden_fragile[p] = true;
-                }
-            }
-            if layer.object.iter().all(|&o| o == BACKGROUND) {
-                break;
-            }
-            let shaded = shade_with(scene, &geometry, &layer, &textures);
-            for p in 0..color.len() {
-                if layer.object[p] == BACKGROUND {
-                    continue;
-                }
-                from[p] = layer.triangle[p] + 1;
-                let within = |a: f64, b: f64, slack: f64| (a - b).abs() <= slack;
-                // Rounding could put it on either side of the opaque surface: whether it
-                // blends at all is not decided.
-                let slack = layer.depth_slack[p];
-                if within(layer.depth[p], opaque_depth[p], slack + opaque_slack[p]) {
-                    frame.fragile[p] = true;
-                    hidden_fragile[p] = true;
-                }
-                if layer.depth[p] >= opaque_depth[p] {
-                    continue;
-                }
-                // Or on either side of what is in front: which one the pixel shows.
-                frame.fragile[p] |= within(layer.depth[p], front_most[p], slack + front_slack[p]);
-                let material = match (layer.back_facing[p], &object.back_material) {
-                    (true, Some(back)) => back,
-                    _ => &object.material,
-                };
-                // docs/language.md, "Real assets": an opacity map multiplies both faces' alpha, sampled at the pixel
-                // as a colour map is; the LOD choices bound it.
-                let opacity = |pick| match opacity_map {
-                    None => 1.0,
-                    Some((chain, map)) => {
-                        let (uv, footprint) = geometry.objects[t].uv_at(&layer, p);
-                        let (addressing, channel) = (map.map.addressing, map.channel);
-                        sample_channel(chain, uv, addressing, Some(&footprint), pick, channel)
+    let step = rows.max(1).div_ceil(ROW_ALIGNMENT) * ROW_ALIGNMENT;
+    for start in (0..height).step_by(step as usize) {
+        let run = Run {
+            scene,
+            geometry: &geometry,
+            textures: &textures,
+        };
+        let part = run.render(&opaque, &layers, start..(start + step).min(height));
+        frame.color.extend(part.color);
+        frame.object.extend(part.object);
+        frame.triangle.extend(part.triangle);
+        frame.fragile.extend(part.fragile);
+        frame.ill_conditioned.extend(part.ill_conditioned);
+        frame.lod_undecided.extend(part.lod_undecided);
+        frame.blended.extend(part.blended);
+    }
+    Ok(frame)
+}
+
+/// What every run of rows of one render shares.
+struct Run<'a> {
+    scene: &'a Scene,
+    geometry: &'a SceneGeometry,
+    textures: &'a Textures,
+}
+
+impl Run<'_> {
+    /// The image rows `rows` of the render: the opaque pass, then each translucent
+    /// object's layers, as a frame of those rows.
+    fn render(
+        &self,
+        opaque: &Rasterizer<'_>,
+        layers: &[(usize, Rasterizer<'_>)],
+        rows: std::ops::Range<u32>,
+    ) -> Frame {
+        let (scene, geometry, textures) = (self.scene, self.geometry, self.textures);
+        let coverage = opaque.rows(rows.clone(), Visibility::FrontMost);
+        let Shading {
+            mut color,
+            mut lod_undecided,
+        } = shade_with(scene, geometry, &coverage, textures);
+        // The opaque depth hides translucent surfaces; the front-most depth so far, translucent
+        // ones included, says which triangle a pixel shows.
+        let opaque_depth = coverage.depth;
+        let mut front_most = opaque_depth.clone();
+        // Whether what is in front at each pixel is fragile, and whether anything blended
+        // behind it is.
+        let mut front_fragile = coverage.fragile.clone();
+        let mut hidden_fragile = vec![false; opaque_depth.len()];
+        let opaque_slack = coverage.depth_slack;
+        let mut front_slack = opaque_slack.clone();
+        let mut frame = Frame {
+            width: coverage.width,
+            height: coverage.height,
+            color: Vec::new(),
+            object: coverage.object,
+            triangle: coverage.triangle,
+            fragile: coverage.fragile,
+            ill_conditioned: coverage.ill_conditioned,
+            lod_undecided: Vec::new(),
+            blended: vec![false; opaque_depth.len()],
+            output: scene.output,
+        };
+        for (t, layer_rasterizer) in layers {
+            let t = *t;
+            let object = &scene.objects[t];
+            let opacity_map = object
+                .material
+                .alpha_map
+                .as_ref()
+                .filter(|_| object.alpha_mapped())
+                .and_then(|a| Some((textures.get(&a.map.path, Encoding::Linear)?, a)));
+            // Each pixel's next fragment is its first triangle at or after this index.
+            let mut from = vec![0u32; color.len()];
+            loop {
+                let layer = layer_rasterizer.rows(rows.clone(), Visibility::InOrderFrom(&from));
+                // Where no triangle is next but one is within rounding of it, a device may
+                // blend one more fragment: the colour is not decided.
+                for (p, &object) in layer.object.iter().enumerate() {
+                    if object == BACKGROUND && layer.fragile[p] {
+                        frame.fragile[p] = true;
+                        hidden_fragile[p] = true;
                     }
-                };
-                let alpha = material.alpha * opacity(Pick::Middle);
-                let blend = |alpha: f64| shaded.color[p] * alpha + color[p] * (1.0 - alpha);
-                let spread = stored_spread(
-                    scene.output,
-                    blend(material.alpha * opacity(Pick::Highest)),
-                    blend(material.alpha * opacity(Pick::Lowest)),
-                );
-                color[p] = blend(alpha);
-                frame.blended[p] = true;
-                lod_undecided[p] |= shaded.lod_undecided[p] || spread > LOD_DECIDED;
-                if layer.depth[p] < front_most[p] {
-                    front_most[p] = layer.depth[p];
-                    frame.object[p] = layer.object[p];
-                    frame.triangle[p] = layer.triangle[p];
-                    hidden_fragile[p] |= front_fragile[p];
-                    front_fragile[p] = layer.fragile[p];
-                    front_slack[p] = slack;
-                } else {
-                    hidden_fragile[p] |= layer.fragile[p];
                 }
-                // A thin triangle's colour is in the blend, whichever is in front.
-                frame.ill_conditioned[p] |= layer.ill_conditioned[p];
-                // Rounding could show or hide it (or, as marked already, the opaque
-                // surface behind it).
-                frame.fragile[p] |= layer.fragile[p];
+                if layer.object.iter().all(|&o| o == BACKGROUND) {
+                    break;
+                }
+                let shaded = shade_with(scene, geometry, &layer, textures);
+                for p in 0..color.len() {
+                    if layer.object[p] == BACKGROUND {
+                        continue;
+                    }
+                    from[p] = layer.triangle[p] + 1;
+                    let within = |a: f64, b: f64, slack: f64| (a - b).abs() <= slack;
+                    // Rounding could put it on either side of the opaque surface: whether it
+                    // blends at all is not decided.
+                    let slack = layer.depth_slack[p];
+                    if within(layer.depth[p], opaque_depth[p], slack + opaque_slack[p]) {
+                        frame.fragile[p] = true;
+                        hidden_fragile[p] = true;
+                    }
+                    if layer.depth[p] >= opaque_depth[p] {
+                        continue;
+                    }
+                    // Or on either side of what is in front: which one the pixel shows.
+                    frame.fragile[p] |=
+                        within(layer.depth[p], front_most[p], slack + front_slack[p]);
+                    let material = match (layer.back_facing[p], &object.back_material) {
+                        (true, Some(back)) => back,
+                        _ => &object.material,
+                    };
+                    // docs/language.md, "Real assets": an opacity map multiplies both faces' alpha, sampled at the pixel
+                    // as a colour map is; the LOD choices bound it.
+                    let opacity = |pick| match opacity_map {
+                        None => 1.0,
+                        Some((chain, map)) => {
+                            let (uv, footprint) = geometry.objects[t].uv_at(&layer, p);
+                            let (addressing, channel) = (map.map.addressing, map.channel);
+                            sample_channel(chain, uv, addressing, Some(&footprint), pick, channel)
+                        }
+                    };
+                    let alpha = material.alpha * opacity(Pick::Middle);
+                    let blend = |alpha: f64| shaded.color[p] * alpha + color[p] * (1.0 - alpha);
+                    let spread = stored_spread(
+                        scene.output,
+                        blend(material.alpha * opacity(Pick::Highest)),
+                        blend(material.alpha * opacity(Pick::Lowest)),
+                    );
+                    color[p] = blend(alpha);
+                    frame.blended[p] = true;
+                    lod_undecided[p] |= shaded.lod_undecided[p] || spread > LOD_DECIDED;
+                    if layer.depth[p] < front_most[p] {
+                        front_most[p] = layer.depth[p];
+                        frame.object[p] = layer.object[p];
+                        frame.triangle[p] = layer.triangle[p];
+                        hidden_fragile[p] |= front_fragile[p];
+                        front_fragile[p] = layer.fragile[p];
+                        front_slack[p] = slack;
+                    } else {
+                        hidden_fragile[p] |= layer.fragile[p];
+                    }
+                    // A thin triangle's colour is in the blend, whichever is in front.
+                    frame.ill_conditioned[p] |= layer.ill_conditioned[p];
+                    // Rounding could show or hide it (or, as marked already, the opaque
+                    // surface behind it).
+                    frame.fragile[p] |= layer.fragile[p];
+                }
             }
         }
+        for (ill, hidden) in frame.ill_conditioned.iter_mut().zip(hidden_fragile) {
+            *ill |= hidden;
+        }
+        frame.color = color;
+        frame.lod_undecided = lod_undecided;
+        frame
     }
-    for (ill, hidden) in frame.ill_conditioned.iter_mut().zip(hidden_fragile) {
-        *ill |= hidden;
-    }
-    frame.color = color;
-    frame.lod_undecided = lod_undecided;
-    Ok(frame)
 }
 
 /// A pixel's texel is decided when every level of detail the LOD rules allow gives a
@@ -414,7 +526,7 @@ fn shade_with(
     coverage: &Coverage,
     textures: &Textures,
 ) -> Shading {
-    let camera = camera_matrices(&scene.camera, coverage.width, coverage.height);
+    let camera = camera_matrices(&scene.camera, coverage.width, coverage.image_height);
     let env = environment(scene, &camera, textures);
     // Every pairing of the colour maps' and the shininess map's bounds.
     let bounds = [
