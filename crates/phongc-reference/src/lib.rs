@@ -15,11 +15,12 @@ pub mod coverage;
 mod cutout;
 pub mod lighting;
 mod raster;
+mod render;
 pub mod sampling;
 
 pub use coverage::{BACKGROUND, Coverage};
 pub use cutout::ALPHA_SLACK;
 pub use raster::{
-    Frame, RenderError, SceneGeometry, Shading, encode, rasterize_scene, render, render_in_runs,
-    shade_scene, shade_scene_marked,
+    RenderError, SceneGeometry, Shading, encode, rasterize_scene, shade_scene, shade_scene_marked,
 };
+pub use render::{Frame, render, render_in_runs};
