@@ -346,3 +346,98 @@ fn the_reference_gives_the_same_frame_in_runs_of_rows_as_at_once() {
     }
     assert!(scenes >= 15, "{scenes} scenes");
 }
+
+/// A probed pixel's terms add up to what the reference draws there, exactly
+/// (docs/language.md, "Why is this pixel this colour?"): at a grid of pixels of every
+/// shipped scene, each light's additions summed in order give the evaluation's two sums,
+/// the clamped sum (or, per vertex, the weighted and clamped parts) gives the pixel's
+/// colour, and that colour is the full render's at the pixel.
+#[test]
+fn a_probed_pixels_terms_sum_to_what_the_reference_draws() {
+    use phongc_reference::{Evaluated, lighting::Evaluation};
+    let files = phongc::phong_files(&[repo_root().join("shaders")]).unwrap();
+    let (width, height) = (64, 48);
+    let clamp = |c: f64| if c > 0.0 { c.min(1.0) } else { 0.0 };
+    let sums = |e: &Evaluation| {
+        let c = &e.coefficients;
+        let mut primary = [0, 1, 2].map(|i| c.ke[i] + c.scene_ambient[i]);
+        let mut specular = [0.0; 3];
+        for light in e.lights.iter().filter(|l| l.skipped.is_none()) {
+            for i in 0..3 {
+                primary[i] += light.added[i];
+                specular[i] += light.specular[i];
+            }
+        }
+        (primary, specular)
+    };
+    let (mut probed, mut per_vertex) = (0, 0);
+    for file in files {
+        let compilation = phongc::compile(phongc::load_sources(&[file]).unwrap());
+        for scene in &compilation.program().unwrap().scenes {
+            let frame = phongc_reference::render(scene, width, height).unwrap();
+            for (x, y) in (0..width)
+                .step_by(5)
+                .flat_map(|x| (0..height).step_by(5).map(move |y| (x, y)))
+            {
+                let probe = phongc_reference::probe(scene, (width, height), (x, y)).unwrap();
+                let p = (y * width + x) as usize;
+                let at = format!("{} ({x}, {y})", scene.name);
+                // Where a translucent object is blended over it, the frame shows that one.
+                if !probe.blended {
+                    assert_eq!(
+                        probe.surface.as_ref().map(|s| s.object_index as u32),
+                        (frame.object[p] != phongc_reference::BACKGROUND)
+                            .then_some(frame.object[p]),
+                        "{at}: the surface"
+                    );
+                    assert_eq!(probe.color, frame.color[p].to_array(), "{at}: the colour");
+                }
+                let Some(surface) = &probe.surface else {
+                    assert_eq!(probe.color, scene.background, "{at}: the background");
+                    continue;
+                };
+                probed += 1;
+                match &surface.evaluated {
+                    Evaluated::Pixel { evaluation, .. } if surface.model == "unlit" => {
+                        let c = &evaluation.coefficients;
+                        let color = [0, 1, 2].map(|i| clamp(c.ke[i] + c.kd[i]));
+                        assert_eq!(color, probe.color, "{at}: the unlit pixel");
+                    }
+                    Evaluated::Pixel { evaluation, .. } => {
+                        let (primary, specular) = sums(evaluation);
+                        assert_eq!(primary, evaluation.primary, "{at}: the first sum");
+                        assert_eq!(specular, evaluation.specular_sum, "{at}: the specular sum");
+                        let color = [0, 1, 2].map(|i| clamp(primary[i] + specular[i]));
+                        assert_eq!(color, evaluation.color, "{at}");
+                        assert_eq!(color, probe.color, "{at}: the pixel");
+                    }
+                    Evaluated::Vertices { vertices } => {
+                        per_vertex += 1;
+                        for v in vertices {
+                            let (primary, specular) = sums(&v.evaluation);
+                            assert_eq!(primary, v.evaluation.primary, "{at}");
+                            assert_eq!(specular, v.evaluation.specular_sum, "{at}");
+                        }
+                        let part = |k: usize, i: usize| match vertices.as_slice() {
+                            [only] => only.evaluation.parts[k][i],
+                            [a, b, c] => {
+                                let w = |v: &phongc_reference::VertexEvaluation| {
+                                    v.weight * v.evaluation.parts[k][i]
+                                };
+                                (w(a) + w(b) + w(c)).clamp(0.0, 1.0)
+                            }
+                            other => panic!("{at}: {} vertices", other.len()),
+                        };
+                        let color = [0, 1, 2].map(|i| (part(0, i) + part(1, i)).min(1.0));
+                        assert_eq!(color, probe.color, "{at}: the mixed vertices");
+                    }
+                    Evaluated::Modulated => {}
+                }
+            }
+        }
+    }
+    assert!(
+        probed > 500 && per_vertex > 50,
+        "{probed} surfaces, {per_vertex} per vertex"
+    );
+}

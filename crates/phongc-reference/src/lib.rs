@@ -14,12 +14,14 @@ mod clip;
 pub mod coverage;
 mod cutout;
 pub mod lighting;
+mod probe;
 mod raster;
 mod render;
 pub mod sampling;
 
 pub use coverage::{BACKGROUND, Coverage};
 pub use cutout::ALPHA_SLACK;
+pub use probe::{Evaluated, Probe, ProbeError, ProbedSurface, VertexEvaluation, probe};
 pub use raster::{
     RenderError, SceneGeometry, Shading, encode, rasterize_scene, shade_scene, shade_scene_marked,
 };

@@ -242,9 +242,58 @@ fn sums(
     env: &Environment<'_>,
     point: &SurfacePoint,
 ) -> [DVec3; 2] {
+    sums_traced(material, (model, specular, power), env, point, &mut NoTrace)
+}
+
+/// What [`sums_traced`] reports of its evaluation: nothing for a render, every term for
+/// [`explain`]. The closures are called only by a trace that keeps what they give.
+trait Trace {
+    fn coefficients(&mut self, terms: impl FnOnce() -> Coefficients);
+    fn light(&mut self, term: impl FnOnce() -> LightTerm);
+}
+
+struct NoTrace;
+
+impl Trace for NoTrace {
+    fn coefficients(&mut self, _: impl FnOnce() -> Coefficients) {}
+    fn light(&mut self, _: impl FnOnce() -> LightTerm) {}
+}
+
+#[derive(Default)]
+struct Recorder {
+    coefficients: Option<Coefficients>,
+    lights: Vec<LightTerm>,
+}
+
+impl Trace for Recorder {
+    fn coefficients(&mut self, terms: impl FnOnce() -> Coefficients) {
+        self.coefficients = Some(terms());
+    }
+    fn light(&mut self, term: impl FnOnce() -> LightTerm) {
+        self.lights.push(term());
+    }
+}
+
+fn rgb(v: DVec3) -> [f64; 3] {
+    v.to_array()
+}
+
+/// [`sums`], each term reported to `trace` as it is added.
+fn sums_traced(
+    material: &Material,
+    (model, specular, power): (Model, SpecularForm, PowerForm),
+    env: &Environment<'_>,
+    point: &SurfacePoint,
+    trace: &mut impl Trace,
+) -> [DVec3; 2] {
     let ke = coefficient(&material.emissive, point, env);
     let kd = coefficient(&material.diffuse, point, env);
     if model == Model::Unlit {
+        trace.coefficients(|| Coefficients {
+            ke: rgb(ke),
+            kd: rgb(kd),
+            ..Coefficients::default()
+        });
         return [ke + kd, DVec3::ZERO];
     }
     let ka = coefficient(&material.ambient, point, env);
@@ -256,10 +305,27 @@ fn sums(
         Viewer::Infinite => env.view_vector,
     });
     let mut total = ke + ka * env.ambient;
+    trace.coefficients(|| Coefficients {
+        ke: rgb(ke),
+        ka: rgb(ka),
+        kd: rgb(kd),
+        ks: rgb(ks),
+        shininess,
+        n: rgb(n),
+        v: rgb(v),
+        scene_ambient: rgb(ka * env.ambient),
+    });
     let mut specular_sum = DVec3::ZERO;
-    for light in env.lights {
-        let (l, attenuated) = match light.source {
-            LightSource::Directional { direction: d } => (direction(-DVec3::from(d)), 1.0),
+    for (index, light) in env.lights.iter().enumerate() {
+        let skipped = |why: Skipped| LightTerm {
+            light: index,
+            skipped: Some(why),
+            ..LightTerm::default()
+        };
+        let (l, attenuated, parts) = match light.source {
+            LightSource::Directional { direction: d } => {
+                (direction(-DVec3::from(d)), 1.0, (None, 1.0, 1.0, 1.0))
+            }
             LightSource::Point {
                 position,
                 attenuation: coefficients,
@@ -270,16 +336,23 @@ fn sums(
                 // From its range on a windowed light adds exactly nothing: skipped.
                 let windowed = light.range.map_or(1.0, |range| window(distance, range));
                 if windowed == 0.0 {
+                    trace.light(|| skipped(Skipped::PastItsRange));
                     continue;
                 }
                 let l = direction(to_light);
                 if l == DVec3::ZERO {
                     // At the light itself (or too far for a direction): no direction, so
                     // nothing from this light, its own ambient included.
+                    trace.light(|| skipped(Skipped::NoDirection));
                     continue;
                 }
                 let cone = spot.map_or(1.0, |spot| spot_factor(&spot, l));
-                (l, attenuation(coefficients, distance) * windowed * cone)
+                let falloff = attenuation(coefficients, distance);
+                (
+                    l,
+                    falloff * windowed * cone,
+                    (Some(distance), falloff, windowed, cone),
+                )
             }
         };
         let raw_n_dot_l = n.dot(l);
@@ -291,11 +364,149 @@ fn sums(
         .clamp(0.0, 1.0);
         let spec = highlight(n_dot_l, cosine, shininess, power);
         let colors = light.colors;
-        total += attenuated
+        let lit = attenuated
             * (ka * DVec3::from(colors.ambient) + kd * DVec3::from(colors.diffuse) * n_dot_l);
-        specular_sum += attenuated * ks * DVec3::from(colors.specular) * spec;
+        let highlit = attenuated * ks * DVec3::from(colors.specular) * spec;
+        total += lit;
+        specular_sum += highlit;
+        trace.light(|| {
+            let (distance, falloff, windowed, cone) = parts;
+            LightTerm {
+                light: index,
+                skipped: None,
+                l: rgb(l),
+                distance,
+                attenuation: falloff,
+                window: windowed,
+                cone,
+                n_dot_l,
+                cosine,
+                highlight: spec,
+                ambient: rgb(attenuated * ka * DVec3::from(colors.ambient)),
+                diffuse: rgb(attenuated * kd * DVec3::from(colors.diffuse) * n_dot_l),
+                specular: rgb(highlit),
+                added: rgb(lit),
+            }
+        });
     }
     [total, specular_sum]
+}
+
+/// The equation's inputs at a point, as [`explain`] reports them.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+pub struct Coefficients {
+    /// ke, sampled where it is a texture.
+    pub ke: [f64; 3],
+    /// ka.
+    pub ka: [f64; 3],
+    /// kd.
+    pub kd: [f64; 3],
+    /// ks.
+    pub ks: [f64; 3],
+    /// n (times a shininess map's texel where there is one).
+    pub shininess: f64,
+    /// N: the normal at unit length (zero where it has no direction).
+    pub n: [f64; 3],
+    /// V, towards the eye (or the camera's direction for an infinite viewer).
+    pub v: [f64; 3],
+    /// ka · the scene's ambient colour.
+    pub scene_ambient: [f64; 3],
+}
+
+/// Why a light adds nothing at a point without being evaluated.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+pub enum Skipped {
+    /// The point is at or past the light's range: its window is 0.
+    PastItsRange,
+    /// The point is where the light is: L has no direction.
+    NoDirection,
+}
+
+/// One light's part of the equation at a point (docs/language.md, "Why is this pixel
+/// this colour?").
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+pub struct LightTerm {
+    /// The light's index in the scene.
+    pub light: usize,
+    /// Why it was not evaluated, where it was not (every other field is then zero).
+    pub skipped: Option<Skipped>,
+    /// L, towards the light.
+    pub l: [f64; 3],
+    /// The distance to a point or spot light.
+    pub distance: Option<f64>,
+    /// 1 / (c + l·d + q·d²) (1 for a directional light).
+    pub attenuation: f64,
+    /// The range's window (1 without a range).
+    pub window: f64,
+    /// The spot cone's factor (1 without a cone).
+    pub cone: f64,
+    /// N·L, clamped to [0, 1].
+    pub n_dot_l: f64,
+    /// R·V or N·H, clamped to [0, 1].
+    pub cosine: f64,
+    /// spec_l: the cosine raised to n in the object's power form.
+    pub highlight: f64,
+    /// attenuation · window · cone · ka · ambient_l.
+    pub ambient: [f64; 3],
+    /// attenuation · window · cone · kd · diffuse_l · N·L.
+    pub diffuse: [f64; 3],
+    /// attenuation · window · cone · ks · specular_l · spec_l: what the specular sum gains.
+    pub specular: [f64; 3],
+    /// What the first sum gains: the ambient and diffuse terms, as the equation adds them
+    /// (its rounding, not the two above summed).
+    pub added: [f64; 3],
+}
+
+/// The equation evaluated at a point, every term as it was added: the reference's own
+/// evaluation ([`shade`] runs the same code), so the terms sum to its colour exactly.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Evaluation {
+    /// The coefficients, N and V.
+    pub coefficients: Coefficients,
+    /// Each light's terms, in scene order.
+    pub lights: Vec<LightTerm>,
+    /// ke + ka · ambient + each light's `added`, in that order, unclamped (unlit: ke + kd).
+    pub primary: [f64; 3],
+    /// Each light's `specular`, summed in order, unclamped.
+    pub specular_sum: [f64; 3],
+    /// I: the two sums added, clamped to [0, 1] per channel.
+    pub color: [f64; 3],
+    /// What a vertex stage passes on (docs/language.md, "The lighting equation"): with a
+    /// separate specular colour each sum clamped apart, else I and zero.
+    pub parts: [[f64; 3]; 2],
+}
+
+/// The evaluation [`shade`] makes at `point` (and [`shade_parts`], whose parts are
+/// `parts` with `separate_specular`), term by term.
+pub fn explain(
+    material: &Material,
+    (model, specular, power): (Model, SpecularForm, PowerForm),
+    separate_specular: bool,
+    env: &Environment<'_>,
+    point: &SurfacePoint,
+) -> Evaluation {
+    let mut recorder = Recorder::default();
+    let [primary, specular_sum] = sums_traced(
+        material,
+        (model, specular, power),
+        env,
+        point,
+        &mut recorder,
+    );
+    let color = output(primary + specular_sum);
+    let parts = if separate_specular {
+        [output(primary), output(specular_sum)]
+    } else {
+        [color, DVec3::ZERO]
+    };
+    Evaluation {
+        coefficients: recorder.coefficients.unwrap_or_default(),
+        lights: recorder.lights,
+        primary: rgb(primary),
+        specular_sum: rgb(specular_sum),
+        color: rgb(color),
+        parts: parts.map(rgb),
+    }
 }
 
 /// I clamped to [0, 1] per channel, NaN to 0.

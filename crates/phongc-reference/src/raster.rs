@@ -7,7 +7,7 @@ use crate::coverage::{
     BACKGROUND, Coverage, Drawable, Fragment, FragmentTest, Kept, Rasterizer, Visibility,
 };
 use crate::cutout::CutoutTest;
-use crate::lighting::{Environment, SurfacePoint, shade, shade_object, shade_parts};
+use crate::lighting::{Environment, SurfacePoint, shade, shade_parts};
 use crate::lighting::{direction, mapped_normal};
 use crate::sampling::{
     Chain, Footprint, Pick, Textures, lod_candidates, sample_at_lod, sample_channel_at_lod,
@@ -55,8 +55,8 @@ pub struct SceneGeometry {
 }
 
 /// One object's mesh and placement.
-struct ObjectGeometry {
-    mesh: Arc<MeshData>,
+pub(crate) struct ObjectGeometry {
+    pub(crate) mesh: Arc<MeshData>,
     model: DMat4,
     normals: DMat3,
     /// The transform mirrors, so front faces turn clockwise.
@@ -110,6 +110,11 @@ impl SceneGeometry {
     /// footprint over the pixel's quad.
     pub(crate) fn uv_at(&self, object: usize, coverage: &Coverage, p: usize) -> (DVec2, Footprint) {
         self.objects[object].uv_at(coverage, p)
+    }
+
+    /// Object `i`'s mesh and placement.
+    pub(crate) fn object(&self, i: usize) -> &ObjectGeometry {
+        &self.objects[i]
     }
 
     /// The geometry of every object of `scene`, in order.
@@ -282,26 +287,7 @@ pub(crate) fn shade_with(
         ..env
     });
     let textured: Vec<bool> = scene.objects.iter().map(Object::is_textured).collect();
-    let normal_maps: Vec<Option<NormalMapChain<'_>>> = scene
-        .objects
-        .iter()
-        .map(|o| {
-            if !o.normal_mapped() {
-                return None;
-            }
-            let m = &o.material;
-            let (map, height) = match (&m.normal_map, &m.bump_map) {
-                (Some(n), _) => (n, None),
-                (None, Some(b)) => (&b.map, Some((b.scale, b.channel))),
-                (None, None) => return None,
-            };
-            Some(NormalMapChain {
-                chain: textures.get(&map.path, Encoding::Linear)?,
-                addressing: map.addressing,
-                height,
-            })
-        })
-        .collect();
+    let normal_maps = normal_map_chains(scene, textures);
     let modulation: Vec<Vec<ModulationKey>> = scene.objects.iter().map(modulation_keys).collect();
     let lit = vertex_colours(scene, geometry, coverage, &env, &modulation);
     let background = DVec3::from(scene.background);
@@ -371,47 +357,8 @@ pub(crate) fn shade_with(
                     (color(Pick::Middle), undecided)
                 }
                 Model::Phong | Model::Blinn | Model::Unlit => {
-                    let mix3 = |a: &[[f32; 3]]| {
-                        let v = |i: usize| glam::Vec3::from(a[tri[i]]).as_dvec3();
-                        w.x * v(0) + w.y * v(1) + w.z * v(2)
-                    };
-                    let uv = |i: usize| glam::Vec2::from(g.mesh.uvs[tri[i]]).as_dvec2();
-                    let at = |w: DVec3| w.x * uv(0) + w.y * uv(1) + w.z * uv(2);
-                    let point = SurfacePoint {
-                        position: g.model.transform_point3(mix3(&g.mesh.positions)),
-                        normal: g.normals * mix3(&g.mesh.normals),
-                        vertex_color: mix3(&g.mesh.colors),
-                        uv: at(w),
-                        footprint: Some(Footprint {
-                            quad: coverage.quad_weights[p].map(at),
-                        }),
-                    };
-                    // A normal map's normal at each level of detail it is tried at (the
-                    // reference's own first); the unperturbed normal where there is none.
-                    let normals: Vec<DVec3> = match normal_maps[object as usize] {
-                        Some(map) => {
-                            let frame = g.tangent_frame(tri, w);
-                            lod_candidates(map.chain, point.footprint.as_ref())
-                                .into_iter()
-                                .flat_map(|lod| {
-                                    sub_texel_offsets(map.chain, lod).map(|offset| (lod, offset))
-                                })
-                                .map(|(lod, offset)| {
-                                    let uv = point.uv + offset;
-                                    let m = match map.height {
-                                        None => {
-                                            let texel =
-                                                sample_at_lod(map.chain, uv, map.addressing, lod);
-                                            2.0 * texel - DVec3::ONE
-                                        }
-                                        Some(height) => height_slope(&map, uv, lod, height),
-                                    };
-                                    mapped_normal(m, frame[0], frame[1], frame[2])
-                                })
-                                .collect()
-                        }
-                        None => vec![point.normal],
-                    };
+                    let (point, normals) =
+                        pixel_point(g, coverage, p, tri, normal_maps[object as usize]);
                     let with = |normal: DVec3| SurfacePoint { normal, ..point };
                     let color = shade_face(o, face, &env, &with(normals[0]));
                     let undecided = textured[object as usize] && {
@@ -434,6 +381,116 @@ pub(crate) fn shade_with(
         color,
         lod_undecided,
     }
+}
+
+/// Each object's normal or height map, loaded, where it draws one.
+pub(crate) fn normal_map_chains<'t>(
+    scene: &Scene,
+    textures: &'t Textures,
+) -> Vec<Option<NormalMapChain<'t>>> {
+    scene
+        .objects
+        .iter()
+        .map(|o| {
+            if !o.normal_mapped() {
+                return None;
+            }
+            let m = &o.material;
+            let (map, height) = match (&m.normal_map, &m.bump_map) {
+                (Some(n), _) => (n, None),
+                (None, Some(b)) => (&b.map, Some((b.scale, b.channel))),
+                (None, None) => return None,
+            };
+            Some(NormalMapChain {
+                chain: textures.get(&map.path, Encoding::Linear)?,
+                addressing: map.addressing,
+                height,
+            })
+        })
+        .collect()
+}
+
+/// Vertex `i` of `g` as the vertex stage lights it.
+pub(crate) fn vertex_point(g: &ObjectGeometry, i: usize) -> SurfacePoint {
+    let mesh = &g.mesh;
+    SurfacePoint {
+        position: g
+            .model
+            .transform_point3(glam::Vec3::from(mesh.positions[i]).as_dvec3()),
+        normal: g.normals * glam::Vec3::from(mesh.normals[i]).as_dvec3(),
+        vertex_color: glam::Vec3::from(mesh.colors[i]).as_dvec3(),
+        uv: glam::Vec2::from(mesh.uvs[i]).as_dvec2(),
+        footprint: None,
+    }
+}
+
+/// The material a face of `object` is lit with, and `point` as that face sees it (a back
+/// face's normal reversed).
+pub(crate) fn face_inputs<'o>(
+    object: &'o Object,
+    face: Face,
+    point: &SurfacePoint,
+) -> (&'o Material, SurfacePoint) {
+    match face {
+        Face::Front => (&object.material, *point),
+        Face::Back => (
+            object.back_material.as_ref().unwrap_or(&object.material),
+            back_of(point),
+        ),
+    }
+}
+
+/// The surface at pixel `p` of `coverage` (on triangle `tri` of `g`): the attributes
+/// interpolated with the pixel's weights, and the normals a normal map gives there at each
+/// level of detail and sub-texel rounding a device may take (the reference's own first;
+/// the interpolated normal alone where there is no map).
+pub(crate) fn pixel_point(
+    g: &ObjectGeometry,
+    coverage: &Coverage,
+    p: usize,
+    tri: [usize; 3],
+    normal_map: Option<NormalMapChain<'_>>,
+) -> (SurfacePoint, Vec<DVec3>) {
+    let w = coverage.weights[p];
+    let mix3 = |a: &[[f32; 3]]| {
+        let v = |i: usize| glam::Vec3::from(a[tri[i]]).as_dvec3();
+        w.x * v(0) + w.y * v(1) + w.z * v(2)
+    };
+    let uv = |i: usize| glam::Vec2::from(g.mesh.uvs[tri[i]]).as_dvec2();
+    let at = |w: DVec3| w.x * uv(0) + w.y * uv(1) + w.z * uv(2);
+    let point = SurfacePoint {
+        position: g.model.transform_point3(mix3(&g.mesh.positions)),
+        normal: g.normals * mix3(&g.mesh.normals),
+        vertex_color: mix3(&g.mesh.colors),
+        uv: at(w),
+        footprint: Some(Footprint {
+            quad: coverage.quad_weights[p].map(at),
+        }),
+    };
+    // A normal map's normal at each level of detail it is tried at (the
+    // reference's own first); the unperturbed normal where there is none.
+    let normals: Vec<DVec3> = match normal_map {
+        Some(map) => {
+            let frame = g.tangent_frame(tri, w);
+            lod_candidates(map.chain, point.footprint.as_ref())
+                .into_iter()
+                .flat_map(|lod| sub_texel_offsets(map.chain, lod).map(|offset| (lod, offset)))
+                .map(|(lod, offset)| {
+                    let uv = point.uv + offset;
+                    let m = match map.height {
+                        None => {
+                            let texel = sample_at_lod(map.chain, uv, map.addressing, lod);
+                            2.0 * texel - DVec3::ONE
+                        }
+                        Some(height) => height_slope(&map, uv, lod, height),
+                    };
+                    mapped_normal(m, frame[0], frame[1], frame[2])
+                })
+                .collect()
+        }
+        None => vec![point.normal],
+    };
+    (point, normals)
 }
 
 /// A device's bilinear weights have `subTexelPrecisionBits` (8 on lavapipe and the
@@ -462,7 +519,7 @@ fn sub_texel_offsets(chain: &Chain, lod: f64) -> [DVec2; 5] {
 
 /// An object's normal or height map, loaded.
 #[derive(Clone, Copy)]
-struct NormalMapChain<'a> {
+pub(crate) struct NormalMapChain<'a> {
     chain: &'a Chain,
     addressing: phongc_check::Addressing,
     /// `Some((s, c))` for a height map of scale s, its heights in channel c.
@@ -488,14 +545,14 @@ fn height_slope(
 
 /// Which side of a surface a pixel or vertex is lit for.
 #[derive(Clone, Copy, PartialEq, Eq)]
-enum Face {
+pub(crate) enum Face {
     Front,
     /// A two-sided object's back face (GL_LIGHT_MODEL_TWO_SIDE).
     Back,
 }
 
 impl Face {
-    fn of(back: bool) -> Self {
+    pub(crate) fn of(back: bool) -> Self {
         if back { Face::Back } else { Face::Front }
     }
 
@@ -507,17 +564,15 @@ impl Face {
 /// `object` shaded at `point` as its `face` is: a back face with its back material (the
 /// front one where it has none) and the normal negated.
 fn shade_face(object: &Object, face: Face, env: &Environment<'_>, point: &SurfacePoint) -> DVec3 {
-    match face {
-        Face::Front => shade_object(object, env, point),
-        Face::Back => shade(
-            object.back_material.as_ref().unwrap_or(&object.material),
-            object.model,
-            object.specular,
-            object.power,
-            env,
-            &back_of(point),
-        ),
-    }
+    let (material, point) = face_inputs(object, face, point);
+    shade(
+        material,
+        object.model,
+        object.specular,
+        object.power,
+        env,
+        &point,
+    )
 }
 
 fn back_of(point: &SurfacePoint) -> SurfacePoint {
@@ -529,13 +584,13 @@ fn back_of(point: &SurfacePoint) -> SurfacePoint {
 
 /// A part of a flat or Gouraud object's colour: the terms a colour texture (a file, as
 /// sampled) multiplies per fragment, or (`None`) the terms no texture multiplies.
-type ModulationKey = Option<(Arc<std::path::Path>, phongc_check::Addressing)>;
+pub(crate) type ModulationKey = Option<(Arc<std::path::Path>, phongc_check::Addressing)>;
 
 /// The parts a flat or Gouraud `object`'s colour is summed in: the plain part first, then
 /// one per colour texture of its materials (OpenGL's `GL_MODULATE` applies a texture per
 /// fragment to a colour lit per vertex; docs/language.md's "The lighting equation" per-vertex models do so for each
 /// texture a coefficient is). Every other model's colour is one part.
-fn modulation_keys(object: &Object) -> Vec<ModulationKey> {
+pub(crate) fn modulation_keys(object: &Object) -> Vec<ModulationKey> {
     let mut keys: Vec<ModulationKey> = vec![None];
     if matches!(object.model, Model::Flat | Model::Gouraud) {
         for m in object.materials() {
@@ -590,13 +645,7 @@ fn vertex_parts(
     point: &SurfacePoint,
     keys: &[ModulationKey],
 ) -> Vec<[DVec3; 2]> {
-    let (material, point) = match face {
-        Face::Front => (&object.material, *point),
-        Face::Back => (
-            object.back_material.as_ref().unwrap_or(&object.material),
-            back_of(point),
-        ),
-    };
+    let (material, point) = face_inputs(object, face, point);
     keys.iter()
         .map(|key| {
             let material = part_of(material, key);
@@ -613,7 +662,7 @@ fn vertex_parts(
         .collect()
 }
 
-fn environment<'a>(
+pub(crate) fn environment<'a>(
     scene: &'a Scene,
     camera: &CameraMatrices,
     textures: &'a Textures,
@@ -684,22 +733,7 @@ fn vertex_colours(
                         if !needed {
                             return vec![[DVec3::ZERO; 2]; keys.len()];
                         }
-                        let mesh = &g.mesh;
-                        vertex_parts(
-                            o,
-                            face,
-                            env,
-                            &SurfacePoint {
-                                position: g.model.transform_point3(
-                                    glam::Vec3::from(mesh.positions[i]).as_dvec3(),
-                                ),
-                                normal: g.normals * glam::Vec3::from(mesh.normals[i]).as_dvec3(),
-                                vertex_color: glam::Vec3::from(mesh.colors[i]).as_dvec3(),
-                                uv: glam::Vec2::from(mesh.uvs[i]).as_dvec2(),
-                                footprint: None,
-                            },
-                            keys,
-                        )
+                        vertex_parts(o, face, env, &vertex_point(g, i), keys)
                     })
                     .collect()
             })

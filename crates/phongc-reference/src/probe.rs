@@ -1,0 +1,232 @@
+//! One pixel explained (docs/language.md, "Why is this pixel this colour?"): the surface
+//! it shows, where the equation was evaluated for it (the pixel, or its triangle's
+//! vertices), and every term, from the reference's own evaluation. Only the pixel's band
+//! of rows is rasterized and shaded: a probe does not render the image.
+
+use crate::coverage::{BACKGROUND, ROW_ALIGNMENT, Rasterizer, Visibility};
+use crate::lighting::{Evaluation, SurfacePoint, explain};
+use crate::raster::{
+    Face, RenderError, SceneGeometry, alpha_tests, cutout_tests, drawables, encode, environment,
+    face_inputs, modulation_keys, normal_map_chains, pixel_point, shade_with, vertex_point,
+};
+use crate::sampling::Textures;
+use phongc_check::vocabulary::Keyword;
+use phongc_check::{Model, Scene};
+use phongc_scene::{MeshData, camera_matrices};
+
+/// What the reference says of one pixel.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Probe {
+    /// The pixel, (x, y) from the top left.
+    pub pixel: [u32; 2],
+    /// The image's width and height.
+    pub size: [u32; 2],
+    /// The surface the pixel shows; `None` for the background.
+    pub surface: Option<ProbedSurface>,
+    /// The pixel's linear colour as the reference shades it (the scene's background
+    /// colour where no surface is), before any translucent object is blended over it.
+    pub color: [f64; 3],
+    /// `color` as stored: `linear` as it is, `srgb` encoded; then quantized to 8 bits.
+    pub stored: [f64; 3],
+    /// The 8-bit levels of `stored`.
+    pub levels: [u8; 3],
+    /// The scene's `output`.
+    pub output: &'static str,
+    /// Whether a translucent object is drawn over the surface at this pixel: its stored
+    /// value is then the blend, which this probe does not take apart.
+    pub blended: bool,
+}
+
+/// The surface a pixel shows.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct ProbedSurface {
+    /// The object's name in the scene.
+    pub object: String,
+    /// Its index in the scene.
+    pub object_index: usize,
+    /// The triangle of its mesh.
+    pub triangle: u32,
+    /// The triangle's vertices, in mesh order.
+    pub vertices: [u32; 3],
+    /// The object's model.
+    pub model: &'static str,
+    /// Whether the pixel shows the triangle's back face (a two-sided object's).
+    pub back_face: bool,
+    /// The perspective-correct barycentric weights of `vertices` at the pixel centre.
+    pub weights: [f64; 3],
+    /// P, interpolated, in world space.
+    pub position: [f64; 3],
+    /// The interpolated world normal, before a normal map and normalization.
+    pub normal: [f64; 3],
+    /// The interpolated texture coordinates.
+    pub uv: [f64; 2],
+    /// Where and how the equation was evaluated.
+    pub evaluated: Evaluated,
+}
+
+/// Where the equation was evaluated for a pixel.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub enum Evaluated {
+    /// At the pixel (phong, blinn, unlit): with `normal` (a normal map's, where the
+    /// object has one) in place of the interpolated one.
+    Pixel {
+        /// The normal the equation was given.
+        normal: [f64; 3],
+        /// The evaluation; its `color` is the pixel's.
+        evaluation: Box<Evaluation>,
+    },
+    /// At the triangle's vertices (gouraud: all three, mixed with the weights and each
+    /// part clamped; flat: the provoking vertex, the first, alone).
+    Vertices {
+        /// Each vertex evaluated, with its weight in the mix (1 for a flat triangle's).
+        vertices: Vec<VertexEvaluation>,
+    },
+    /// A per-vertex model under a colour texture, whose parts are lit per vertex and
+    /// multiplied by the texture per pixel (`GL_MODULATE`): not taken apart here.
+    Modulated,
+}
+
+/// The equation at one vertex of a per-vertex object.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct VertexEvaluation {
+    /// The vertex's index in the mesh.
+    pub vertex: u32,
+    /// Its weight in the pixel's mix.
+    pub weight: f64,
+    /// The evaluation at the vertex.
+    pub evaluation: Evaluation,
+}
+
+/// Why a pixel cannot be probed.
+#[derive(Debug, thiserror::Error)]
+pub enum ProbeError {
+    /// The pixel is not in the image.
+    #[error("pixel ({x}, {y}) is outside the {width}×{height} image")]
+    Outside {
+        /// The pixel's x.
+        x: u32,
+        /// The pixel's y.
+        y: u32,
+        /// The image's width.
+        width: u32,
+        /// The image's height.
+        height: u32,
+    },
+    /// The scene's textures could not be read.
+    #[error(transparent)]
+    Render(#[from] RenderError),
+}
+
+/// Pixel (`x`, `y`) of `scene` drawn at `width` × `height`, explained.
+pub fn probe(
+    scene: &Scene,
+    (width, height): (u32, u32),
+    (x, y): (u32, u32),
+) -> Result<Probe, ProbeError> {
+    if x >= width || y >= height {
+        return Err(ProbeError::Outside {
+            x,
+            y,
+            width,
+            height,
+        });
+    }
+    let geometry = SceneGeometry::new(scene);
+    let textures = Textures::for_scene(scene).map_err(RenderError::from)?;
+    let camera = camera_matrices(&scene.camera, width, height);
+    let translucent = |i: usize| scene.objects[i].is_translucent();
+    let empty = MeshData::default();
+    let tests = cutout_tests(scene, &geometry, Some(&textures));
+    let kept = alpha_tests(&tests);
+    let opaque = drawables(&geometry, &camera, &kept, |i| !translucent(i), &empty);
+    // The pixel's band of rows alone: the rasterizer's bands start every ROW_ALIGNMENT rows.
+    let start = y / ROW_ALIGNMENT * ROW_ALIGNMENT;
+    let rows = start..(start + ROW_ALIGNMENT).min(height);
+    let coverage =
+        Rasterizer::new(&opaque, width, height).rows(rows.clone(), Visibility::FrontMost);
+    let p = ((y - start) * width + x) as usize;
+    let color = shade_with(scene, &geometry, &coverage, &textures).color[p];
+    let untested = alpha_tests(&[]);
+    let blended = (0..scene.objects.len())
+        .filter(|&t| translucent(t))
+        .any(|t| {
+            let layer = drawables(&geometry, &camera, &untested, |i| i == t, &empty);
+            let front =
+                Rasterizer::new(&layer, width, height).rows(rows.clone(), Visibility::FrontMost);
+            front.object[p] != BACKGROUND && front.depth[p] < coverage.depth[p]
+        });
+    let surface = (coverage.object[p] != BACKGROUND).then(|| {
+        let index = coverage.object[p] as usize;
+        let (object, g) = (&scene.objects[index], geometry.object(index));
+        let triangle = coverage.triangle[p];
+        let tri = [0, 1, 2].map(|k| g.mesh.indices[3 * triangle as usize + k] as usize);
+        let normal_map = normal_map_chains(scene, &textures)[index];
+        let (point, normals) = pixel_point(g, &coverage, p, tri, normal_map);
+        let env = environment(scene, &camera, &textures);
+        let face = Face::of(coverage.back_facing[p]);
+        let forms = (object.model, object.specular, object.power);
+        let w = coverage.weights[p].to_array();
+        let evaluated = match object.model {
+            Model::Phong | Model::Blinn | Model::Unlit => {
+                let with = SurfacePoint {
+                    normal: normals[0],
+                    ..point
+                };
+                let (material, at) = face_inputs(object, face, &with);
+                Evaluated::Pixel {
+                    normal: normals[0].to_array(),
+                    evaluation: Box::new(explain(material, forms, false, &env, &at)),
+                }
+            }
+            Model::Flat | Model::Gouraud if modulation_keys(object).len() > 1 => {
+                Evaluated::Modulated
+            }
+            Model::Flat | Model::Gouraud => {
+                let corners = if object.model == Model::Flat { 1 } else { 3 };
+                let vertices = (0..corners)
+                    .map(|k| {
+                        let (material, at) = face_inputs(object, face, &vertex_point(g, tri[k]));
+                        VertexEvaluation {
+                            vertex: tri[k] as u32,
+                            weight: if corners == 1 { 1.0 } else { w[k] },
+                            evaluation: explain(
+                                material,
+                                forms,
+                                object.separate_specular,
+                                &env,
+                                &at,
+                            ),
+                        }
+                    })
+                    .collect();
+                Evaluated::Vertices { vertices }
+            }
+        };
+        ProbedSurface {
+            object: object.name.clone(),
+            object_index: index,
+            triangle,
+            vertices: tri.map(|i| i as u32),
+            model: object.model.keyword(),
+            back_face: face == Face::Back,
+            weights: w,
+            position: point.position.to_array(),
+            normal: point.normal.to_array(),
+            uv: point.uv.to_array(),
+            evaluated,
+        }
+    });
+    let stored = color
+        .to_array()
+        .map(|c| encode(scene.output, c.clamp(0.0, 1.0)));
+    Ok(Probe {
+        pixel: [x, y],
+        size: [width, height],
+        surface,
+        color: color.to_array(),
+        stored,
+        levels: stored.map(|c| (c * 255.0).round() as u8),
+        output: scene.output.keyword(),
+        blended,
+    })
+}
