@@ -88,6 +88,14 @@ pub enum Command {
         phongc compare scenes.phong --json\n\n\
         Exits 1 when the images are further apart than the tolerance it prints.")]
     Compare(CompareArgs),
+    /// Explain one pixel: the surface it shows and the lighting equation with its numbers
+    /// filled in, from the CPU reference, beside the GPU's value there.
+    #[command(after_help = "Examples:\n  \
+        phongc explain shaders/scenes/stage.phong --pixel 256,300\n  \
+        phongc explain scenes.phong --scene gallery --size 640x480 --pixel 10,20 --json\n  \
+        phongc explain scenes.phong --pixel 0,0 --no-gpu     the reference alone\n\n\
+        Exits 1 for a pixel outside the image or a scene the file does not have.")]
+    Explain(ExplainArgs),
     /// Measure run time against error for every model, power form and tessellation.
     #[command(after_help = "Examples:\n  \
         phongc bench --quick              a smaller grid, under 30 s on 2 cores\n  \
@@ -331,6 +339,33 @@ pub struct RenderArgs {
     /// Where to render.
     #[arg(long, default_value = "gpu")]
     pub device: DeviceArg,
+}
+
+#[derive(Args)]
+pub struct ExplainArgs {
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// The pixel, X,Y from the top left.
+    #[arg(long, value_parser = parse_pixel)]
+    pub pixel: [u32; 2],
+    /// Print the record as JSON.
+    #[arg(long)]
+    pub json: bool,
+    /// Leave out the GPU's value (no Vulkan adapter needed).
+    #[arg(long)]
+    pub no_gpu: bool,
+}
+
+fn parse_pixel(text: &str) -> Result<[u32; 2], String> {
+    let (x, y) = text
+        .split_once(',')
+        .ok_or_else(|| format!("`{text}` is not X,Y, e.g. 256,300"))?;
+    let coordinate = |s: &str| {
+        s.trim()
+            .parse::<u32>()
+            .map_err(|_| format!("`{s}` is not a pixel coordinate (0 or more)"))
+    };
+    Ok([coordinate(x)?, coordinate(y)?])
 }
 
 #[derive(Args)]

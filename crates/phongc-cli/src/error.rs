@@ -26,6 +26,9 @@ pub enum CliError {
     /// Serving the authoring page.
     #[error(transparent)]
     Serve(#[from] phongc_serve::ServeError),
+    /// Probing a pixel.
+    #[error(transparent)]
+    Probe(#[from] phongc_reference::ProbeError),
     /// Reading a material library to import.
     #[error("{}: {source}", path.display())]
     Import {

@@ -38,6 +38,7 @@ fn main() -> ExitCode {
         cli::Command::Lsp(_) => commands::lsp::run(),
         cli::Command::Render(args) => commands::render::run(args),
         cli::Command::Compare(args) => commands::compare::run(args),
+        cli::Command::Explain(args) => commands::explain::run(args),
         cli::Command::Bench(args) => commands::bench::run(args),
     };
     match result {

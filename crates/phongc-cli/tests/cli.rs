@@ -500,6 +500,95 @@ fn compare_reports_json_within_tolerance_and_writes_a_heatmap() {
     assert!(u32::from_be_bytes([png[20], png[21], png[22], png[23]]) > 128);
 }
 
+/// `explain` gives the reference's own value at the pixel (the CPU render's level there)
+/// with the GPU's beside it, says a background pixel is background, and exits 1 for a
+/// pixel outside the image or a scene the file does not have.
+#[test]
+fn explain_gives_a_pixels_equation_beside_the_gpus_value() {
+    let file = example("blinn.phong");
+    let json = |pixel: &str, extra: &[&str]| {
+        let mut args = vec![
+            "explain",
+            file.as_str(),
+            "--size",
+            "64x48",
+            "--pixel",
+            pixel,
+            "--json",
+        ];
+        args.extend(extra);
+        let output = phongc(&args);
+        assert!(output.status.success(), "{pixel}: {}", stderr(&output));
+        serde_json::from_slice::<serde_json::Value>(&output.stdout).unwrap()
+    };
+    let centre = json("32,24", &[]);
+    let probe = &centre["probe"];
+    assert!(probe["surface"]["object"].is_string(), "{centre}");
+    assert_eq!(
+        probe["surface"]["evaluated"]["Pixel"]["evaluation"]["lights"]
+            .as_array()
+            .unwrap()
+            .len(),
+        1
+    );
+    // The levels are the whole CPU render's at that pixel, and the GPU's differ by at
+    // most the cross-check's bound.
+    let compilation = phongc::compile(phongc::load_sources(&[file.clone().into()]).unwrap());
+    let frame =
+        phongc_reference::render(&compilation.program().unwrap().scenes[0], 64, 48).unwrap();
+    let cpu = phongc_render::frame_rgba8(&frame).data;
+    let at = 4 * (24 * 64 + 32);
+    let levels: Vec<u64> = probe["levels"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_u64().unwrap())
+        .collect();
+    assert_eq!(
+        levels,
+        cpu[at..at + 3]
+            .iter()
+            .map(|&c| u64::from(c))
+            .collect::<Vec<_>>()
+    );
+    let bound = phongc_render::Bound::CROSS_CHECK.max_levels;
+    assert!(
+        centre["gpu"]["difference"].as_u64().unwrap() <= u64::from(bound),
+        "{centre}"
+    );
+
+    let corner = json("0,0", &["--no-gpu"]);
+    assert!(corner["probe"]["surface"].is_null(), "{corner}");
+    assert!(corner["gpu"].is_null());
+
+    let text = phongc(&["explain", &file, "--size", "64x48", "--pixel", "32,24"]);
+    assert!(text.status.success(), "{}", stderr(&text));
+    let text = String::from_utf8_lossy(&text.stdout);
+    assert!(
+        text.contains("evaluated at the pixel") && text.contains("GPU ("),
+        "{text}"
+    );
+
+    let outside = phongc(&[
+        "explain", &file, "--size", "64x48", "--pixel", "64,0", "--no-gpu",
+    ]);
+    assert_eq!(outside.status.code(), Some(1));
+    assert!(
+        stderr(&outside).contains("outside the 64×48 image"),
+        "{}",
+        stderr(&outside)
+    );
+    let no_scene = phongc(&[
+        "explain", &file, "--scene", "nope", "--pixel", "1,1", "--no-gpu",
+    ]);
+    assert_eq!(no_scene.status.code(), Some(1));
+    assert!(
+        stderr(&no_scene).contains("no scene `nope`"),
+        "{}",
+        stderr(&no_scene)
+    );
+}
+
 #[test]
 fn compare_fails_when_nothing_was_compared() {
     // The camera looks away from the only object: no pixel is covered, so nothing could

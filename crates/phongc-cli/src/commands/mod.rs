@@ -4,6 +4,7 @@ pub mod bench;
 pub mod build;
 pub mod check;
 pub mod compare;
+pub mod explain;
 pub mod import;
 pub mod lsp;
 pub mod materials;
