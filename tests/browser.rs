@@ -527,3 +527,73 @@ fn webgl2_and_webgpu_draw_every_shipped_scene_as_the_cpu_reference_does() {
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+/// docs/language.md, "Why is this pixel this colour?": a scripted click on the reference's
+/// image shows the probe of that pixel, whose object and levels are the CPU reference's
+/// there (its whole render's, made here).
+#[test]
+fn a_click_on_an_image_explains_that_pixel() {
+    let shaders = repo_root().join("shaders");
+    let server = serve(&shaders);
+    let (file, scene_name, size) = ("scenes/stage.phong", "stage", 256u32);
+    let mut page =
+        Browser::open(&server.page(&format!("file={file}&scene={scene_name}&size={size}")));
+    page.until("document.getElementById('verdict').dataset.result");
+    let compilation = phongc::compile(phongc::load_sources(&[shaders.join(file)]).unwrap());
+    let scene = compilation
+        .program()
+        .unwrap()
+        .scene(scene_name)
+        .unwrap()
+        .clone();
+    let frame = phongc_reference::render(&scene, size, size).unwrap();
+    let levels = phongc_render::frame_rgba8(&frame).data;
+    // A covered pixel and a background one.
+    let covered = (0..size * size)
+        .find(|&p| p % size > 20 && frame.object[p as usize] != phongc_reference::BACKGROUND)
+        .unwrap();
+    for p in [covered, 0] {
+        let (x, y) = (p % size, p / size);
+        page.eval(&format!(
+            "(() => {{ const i = document.getElementById('reference'); const b = i.getBoundingClientRect(); \
+               delete document.getElementById('probe').dataset.result; \
+               i.dispatchEvent(new MouseEvent('click', {{ clientX: b.left + ({x} + 0.5) * b.width / {size}, \
+                 clientY: b.top + ({y} + 0.5) * b.height / {size}, bubbles: true }})); }})()"
+        ));
+        page.until("document.getElementById('probe').dataset.result");
+        let shown: serde_json::Value = serde_json::from_str(
+            page.eval("document.getElementById('probe').dataset.result")
+                .as_str()
+                .unwrap(),
+        )
+        .unwrap();
+        assert_eq!(
+            (shown["x"].as_u64(), shown["y"].as_u64()),
+            (Some(x.into()), Some(y.into()))
+        );
+        let object = frame.object[p as usize];
+        let expected = (object != phongc_reference::BACKGROUND)
+            .then(|| scene.objects[object as usize].name.clone());
+        assert_eq!(
+            shown["object"].as_str().map(str::to_string),
+            expected,
+            "{shown}"
+        );
+        let at = 4 * p as usize;
+        let want: Vec<u64> = levels[at..at + 3].iter().map(|&c| c.into()).collect();
+        let got: Vec<u64> = shown["levels"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_u64().unwrap())
+            .collect();
+        assert_eq!(got, want, "({x}, {y})");
+        let text = page.eval("document.getElementById('probe').textContent");
+        assert!(
+            text.as_str()
+                .unwrap()
+                .contains(&format!("pixel ({x}, {y})")),
+            "{text}"
+        );
+    }
+}

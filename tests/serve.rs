@@ -286,6 +286,9 @@ fn malformed_requests_are_refused_and_the_server_goes_on() {
         ),
         ("POST", "/api/compare", serde_json::json!({ "scene": "s", "width": 8, "height": 8, "images": { "a": "", "b": "", "c": "", "d": "", "e": "" } }).to_string().into_bytes(), 422),
         ("POST", "/api/compare", serde_json::json!({ "scene": "s", "width": 8, "height": 8, "images": { "webgl2": "AAAA" } }).to_string().into_bytes(), 422),
+        // A pixel outside the image, and a scene the program does not have.
+        ("POST", "/api/probe", serde_json::json!({ "scene": "s", "width": 8, "height": 8, "x": 8, "y": 0 }).to_string().into_bytes(), 422),
+        ("POST", "/api/probe", serde_json::json!({ "scene": "none", "width": 8, "height": 8, "x": 0, "y": 0 }).to_string().into_bytes(), 422),
         ("GET", "/api/file", Vec::new(), 400),
         ("GET", "/api/file?path=missing.phong", Vec::new(), 404),
         ("DELETE", "/api/file?path=a.phong", Vec::new(), 405),
@@ -940,4 +943,41 @@ fn two_hundred_concurrent_images_are_answered_in_bounded_time_and_memory() {
     assert_eq!(ask("/api/reference", 64).status, 200);
     let _ = child.kill();
     let _ = child.wait();
+}
+
+/// `/api/probe` explains a pixel of the reference's image (what the page shows on a
+/// click): the ball at the centre, lit by `sun`, and no surface in a corner.
+#[test]
+fn the_probe_explains_a_pixel_and_names_its_lights() {
+    let (_outer, root) = served();
+    let server = start(&root);
+    let ask = |x: u32, y: u32| {
+        let (status, body) = post(
+            &server,
+            "/api/probe",
+            serde_json::json!({ "scene": "s", "width": 32, "height": 32, "x": x, "y": y }),
+        );
+        assert_eq!(status, 200, "{}", String::from_utf8_lossy(&body));
+        json(&body)
+    };
+    let centre = ask(16, 16);
+    assert_eq!(centre["lights"], serde_json::json!(["sun"]));
+    let surface = &centre["probe"]["surface"];
+    assert_eq!(surface["object"], "ball");
+    let evaluation = &surface["evaluated"]["Pixel"]["evaluation"];
+    assert_eq!(evaluation["lights"][0]["light"], 0);
+    assert_eq!(evaluation["color"], centre["probe"]["color"]);
+    assert!(ask(0, 0)["probe"]["surface"].is_null());
+    let (status, body) = post(
+        &server,
+        "/api/probe",
+        serde_json::json!({ "scene": "s", "width": 32, "height": 32, "x": 32, "y": 0 }),
+    );
+    assert_eq!(status, 422);
+    assert!(
+        json(&body)["error"]
+            .as_str()
+            .unwrap()
+            .contains("outside the 32×32 image")
+    );
 }

@@ -53,6 +53,7 @@ pub fn router(root: Root, access: Access, capacity: Capacity) -> axum::Router {
         .route("/api/reference", post(reference))
         .route("/api/draw", post(draw))
         .route("/api/compare", post(compare))
+        .route("/api/probe", post(probe))
         .layer(DefaultBodyLimit::max(MAX_BODY_BYTES))
         .with_state(served)
         .layer(axum::middleware::from_fn_with_state(access, guard::guard))
@@ -119,7 +120,13 @@ impl From<ProgramError> for Refusal {
             | ProgramError::NoShader(_)
             | ProgramError::BadSize(..)
             | ProgramError::BadImage(_)
-            | ProgramError::BadCoefficients(_) => StatusCode::UNPROCESSABLE_ENTITY,
+            | ProgramError::BadCoefficients(_)
+            | ProgramError::Probe(phongc_reference::ProbeError::Outside { .. }) => {
+                StatusCode::UNPROCESSABLE_ENTITY
+            }
+            ProgramError::Probe(phongc_reference::ProbeError::Render(_)) => {
+                StatusCode::INTERNAL_SERVER_ERROR
+            }
             ProgramError::Generate(_) => StatusCode::INTERNAL_SERVER_ERROR,
         };
         Refusal::new(status, serde_json::json!({ "error": e.to_string() }))
@@ -288,6 +295,44 @@ async fn draw(
             request.width,
             request.height,
             d.shader.as_deref(),
+        )?))
+    })
+    .await
+}
+
+#[derive(Deserialize)]
+struct ProbeRequest {
+    #[serde(default)]
+    edits: BTreeMap<String, String>,
+    #[serde(default)]
+    scene: String,
+    preview: Option<crate::preview::Preview>,
+    width: u32,
+    height: u32,
+    /// The pixel, from the top left.
+    x: u32,
+    y: u32,
+}
+
+/// One pixel of the reference's image explained: what `phongc explain` prints.
+async fn probe(
+    State(s): State<Served>,
+    request: Request,
+) -> Result<Json<program::Probed>, Refusal> {
+    let (ticket, request): (_, ProbeRequest) = admitted(&s, request).await?;
+    let root = s.root.clone();
+    in_turn(&s, ticket, move || {
+        let d = program::drawn(
+            &root,
+            &request.edits,
+            &request.scene,
+            request.preview.as_ref(),
+        )?;
+        Ok(Json(program::probe(
+            &d.compilation,
+            &d.scene,
+            (request.width, request.height),
+            (request.x, request.y),
         )?))
     })
     .await

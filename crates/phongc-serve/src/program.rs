@@ -44,6 +44,9 @@ pub enum ProgramError {
     /// The image the page sent is not one of the size it names.
     #[error("the image: {0}")]
     BadImage(String),
+    /// The pixel asked about is not in the image, or the scene's textures cannot be read.
+    #[error(transparent)]
+    Probe(#[from] phongc_reference::ProbeError),
     /// Generating or rendering failed.
     #[error("{0}")]
     Generate(String),
@@ -347,6 +350,34 @@ pub fn reference_png(
     phongc_render::frame_rgba8(&frame)
         .to_png()
         .map_err(|e| ProgramError::Generate(e.to_string()))
+}
+
+/// A pixel explained (docs/language.md, "Why is this pixel this colour?"), with the names
+/// of the scene's lights, which the record gives by index.
+#[derive(Debug, Serialize)]
+pub struct Probed {
+    /// The CPU reference's record of the pixel.
+    pub probe: phongc_reference::Probe,
+    /// Each light's name, in scene order.
+    pub lights: Vec<String>,
+}
+
+/// Pixel (`x`, `y`) of `scene` at `width` × `height`, explained by the CPU reference.
+pub fn probe(
+    compilation: &phongc::Compilation,
+    scene: &str,
+    (width, height): (u32, u32),
+    (x, y): (u32, u32),
+) -> Result<Probed, ProgramError> {
+    check_size(width, height)?;
+    let program = compilation.program().ok_or(ProgramError::HasErrors)?;
+    let scene = program
+        .scene(scene)
+        .ok_or_else(|| ProgramError::NoScene(scene.to_string()))?;
+    Ok(Probed {
+        probe: phongc_reference::probe(scene, (width, height), (x, y))?,
+        lights: scene.lights.iter().map(|l| l.name.clone()).collect(),
+    })
 }
 
 /// How far an image the page drew is from the CPU reference's, judged as an OpenGL host's

@@ -154,7 +154,8 @@ async function drawAll(seq) {
     verdict.dataset.result = JSON.stringify({ scene, error: e.message });
   };
   try {
-    images.webgl2 = toBase64(drawScene($("webgl"), list, { honourProvokingVertex: $("provoking").checked }));
+    state.drawn = { size, webgl2: drawScene($("webgl"), list, { honourProvokingVertex: $("provoking").checked }) };
+    images.webgl2 = toBase64(state.drawn.webgl2);
     $("webgl").style.width = $("webgl").style.height = size + "px";
   } catch (e) {
     failed($("verdict"), "WebGL2", e);
@@ -169,6 +170,7 @@ async function drawAll(seq) {
       canvas.getContext("2d").putImageData(new ImageData(new Uint8ClampedArray(pixels.buffer), list.width, list.height), 0, 0);
       canvas.style.width = canvas.style.height = list.width + "px";
       images.webgpu = toBase64(pixels);
+      if (state.drawn) state.drawn.webgpu = pixels;
     } else {
       $("verdict-webgpu").textContent = "this browser offers no WebGPU";
     }
@@ -346,6 +348,65 @@ async function poll() {
     setTimeout(poll, 400);
   }
 }
+
+// docs/language.md, "Why is this pixel this colour?": a click on any of the three images
+// asks the CPU reference to explain that pixel, shown beside what WebGL2 and WebGPU drew.
+const v3 = (v) => "(" + v.map((c) => c.toFixed(4)).join(", ") + ")";
+function describeEvaluation(e, lights) {
+  const c = e.coefficients;
+  const rows = [
+    `  ke ${v3(c.ke)}  ka ${v3(c.ka)}  kd ${v3(c.kd)}  ks ${v3(c.ks)}  n ${c.shininess.toFixed(3)}`,
+    `  N ${v3(c.n)}  V ${v3(c.v)}`,
+    `  ke + ka·ambient = ${v3(c.ke.map((k, i) => k + c.scene_ambient[i]))}`,
+  ];
+  for (const l of e.lights) {
+    const name = (lights[l.light] ?? "?").padEnd(12);
+    if (l.skipped) { rows.push(`  ${name} ${l.skipped === "PastItsRange" ? "past its range" : "at the point itself"}: adds nothing`); continue; }
+    rows.push(`  ${name} d ${l.distance === null ? "-" : l.distance.toFixed(4)}  att ${l.attenuation.toFixed(4)}  window ${l.window.toFixed(4)}  cone ${l.cone.toFixed(4)}  N·L ${l.n_dot_l.toFixed(4)}  cos ${l.cosine.toFixed(4)}  spec ${l.highlight.toFixed(5)}  + ${v3(l.added)}  specular + ${v3(l.specular)}`);
+  }
+  rows.push(`  first sum ${v3(e.primary)} + specular sum ${v3(e.specular_sum)} → clamped ${v3(e.color)}`);
+  return rows.join("\n");
+}
+
+function describeProbe(record, drawn) {
+  const { probe, lights } = record;
+  const [x, y] = probe.pixel;
+  const lines = [`pixel (${x}, ${y})`];
+  const s = probe.surface;
+  if (!s) lines.push(`background ${v3(probe.color)}`);
+  else {
+    lines.push(`object ${s.object}, triangle ${s.triangle}, ${s.model}, ${s.back_face ? "back" : "front"} face; weights ${v3(s.weights)}`);
+    lines.push(`P ${v3(s.position)}  normal ${v3(s.normal)}  uv (${s.uv.map((c) => c.toFixed(4)).join(", ")})`);
+    const at = s.evaluated;
+    if (at.Pixel) lines.push(`evaluated at the pixel, with the normal ${v3(at.Pixel.normal)}`, describeEvaluation(at.Pixel.evaluation, lights));
+    else if (at.Vertices) for (const v of at.Vertices.vertices) lines.push(`evaluated at vertex ${v.vertex} (weight ${v.weight.toFixed(4)})`, describeEvaluation(v.evaluation, lights));
+    else lines.push("lit per vertex and multiplied per pixel by a colour texture: not taken apart here");
+  }
+  lines.push(`stored (${probe.output}) ${v3(probe.stored)} = levels ${probe.levels.join(" ")}` + (probe.blended ? "; a translucent object is blended over it (not explained)" : ""));
+  for (const [witness, pixels] of [["WebGL2", drawn?.webgl2], ["WebGPU", drawn?.webgpu]]) {
+    if (!pixels) continue;
+    const at = 4 * (y * probe.size[0] + x);
+    const levels = [0, 1, 2].map((i) => pixels[at + i]);
+    const off = Math.max(...levels.map((l, i) => Math.abs(l - probe.levels[i])));
+    lines.push(`${witness}: levels ${levels.join(" ")}, ${off} level(s) from the reference`);
+  }
+  return lines.join("\n");
+}
+
+async function probePixel(event) {
+  const image = event.currentTarget;
+  const size = Number($("size").value);
+  const bounds = image.getBoundingClientRect();
+  const x = Math.min(size - 1, Math.floor(((event.clientX - bounds.left) / bounds.width) * size));
+  const y = Math.min(size - 1, Math.floor(((event.clientY - bounds.top) / bounds.height) * size));
+  const response = await api("POST", "/api/probe", { ...target(size), x, y });
+  const record = await response.json();
+  if (!response.ok) { $("probe").textContent = record.error; return; }
+  $("probe").textContent = describeProbe(record, state.drawn?.size === size ? state.drawn : null);
+  const s = record.probe.surface;
+  $("probe").dataset.result = JSON.stringify({ x, y, object: s ? s.object : null, levels: record.probe.levels });
+}
+for (const id of ["webgl", "reference", "webgpu"]) $(id).addEventListener("click", probePixel);
 
 $("editor").addEventListener("input", edited);
 $("save").onclick = () => save(state.version);
