@@ -62,6 +62,22 @@ pub struct ProbedSurface {
     pub uv: [f64; 2],
     /// Where and how the equation was evaluated.
     pub evaluated: Evaluated,
+    /// The equation's unit vectors at the pixel, as lines on the image (where the
+    /// equation was evaluated at the pixel): for drawing them over it.
+    pub arrows: Vec<Arrow>,
+}
+
+/// One of the equation's vectors drawn from P, projected onto the image: from P to
+/// P + s · vector, s a fifth of the distance to the eye.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Arrow {
+    /// `N`, `V`, `L <light>`, `R <light>` or `H <light>`.
+    pub label: String,
+    /// Where it starts and ends, in pixels from the image's top left (the end may be
+    /// off the image, or missing where it falls behind the eye).
+    pub from: [f64; 2],
+    /// Where it ends.
+    pub to: Option<[f64; 2]>,
 }
 
 /// Where the equation was evaluated for a pixel.
@@ -202,6 +218,13 @@ pub fn probe(
                 Evaluated::Vertices { vertices }
             }
         };
+        let arrows = match &evaluated {
+            Evaluated::Pixel { evaluation, .. } => {
+                let view = (&camera, (width, height), object.specular);
+                arrows(scene, view, point.position, evaluation)
+            }
+            _ => Vec::new(),
+        };
         ProbedSurface {
             object: object.name.clone(),
             object_index: index,
@@ -214,6 +237,7 @@ pub fn probe(
             normal: point.normal.to_array(),
             uv: point.uv.to_array(),
             evaluated,
+            arrows,
         }
     });
     let stored = color
@@ -229,4 +253,55 @@ pub fn probe(
         output: scene.output.keyword(),
         blended,
     })
+}
+
+/// N, V, and each evaluated light's L and R (or H, for the halfway form) at `p`, as
+/// lines on the image.
+fn arrows(
+    scene: &Scene,
+    (camera, (width, height), specular): (
+        &phongc_scene::CameraMatrices,
+        (u32, u32),
+        phongc_check::SpecularForm,
+    ),
+    p: glam::DVec3,
+    evaluation: &Evaluation,
+) -> Vec<Arrow> {
+    use glam::DVec3;
+    let pixel = |world: DVec3| {
+        let clip = camera.view_projection * world.extend(1.0);
+        (clip.w > 0.0).then(|| {
+            let ndc = clip.truncate() / clip.w;
+            [
+                (ndc.x + 1.0) * 0.5 * f64::from(width),
+                (1.0 - ndc.y) * 0.5 * f64::from(height),
+            ]
+        })
+    };
+    let Some(from) = pixel(p) else {
+        return Vec::new();
+    };
+    let length = 0.2 * (camera.eye - p).length();
+    let arrow = |label: String, d: DVec3| Arrow {
+        label,
+        from,
+        to: pixel(p + length * d),
+    };
+    let c = &evaluation.coefficients;
+    let (n, v) = (DVec3::from(c.n), DVec3::from(c.v));
+    let mut out = vec![arrow("N".into(), n), arrow("V".into(), v)];
+    for term in evaluation.lights.iter().filter(|t| t.skipped.is_none()) {
+        let name = scene
+            .lights
+            .get(term.light)
+            .map_or("?", |l| l.name.as_str());
+        let l = DVec3::from(term.l);
+        out.push(arrow(format!("L {name}"), l));
+        let (label, d) = match specular {
+            phongc_check::SpecularForm::Halfway => ("H", crate::lighting::direction(l + v)),
+            phongc_check::SpecularForm::Reflect => ("R", 2.0 * n.dot(l) * n - l),
+        };
+        out.push(arrow(format!("{label} {name}"), d));
+    }
+    out
 }

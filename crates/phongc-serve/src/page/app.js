@@ -188,6 +188,12 @@ async function drawAll(seq) {
     const [witness, verdict, heatmap] = witnesses[name];
     showVerdict(scene, size, agreement, witness, verdict, heatmap);
   }
+  // `?probe=x,y`: that pixel explained once the scene is drawn (a link to a question).
+  if (state.wantedProbe) {
+    const [x, y] = state.wantedProbe;
+    state.wantedProbe = null;
+    await probeAt($("reference"), size, x, y);
+  }
 }
 
 function showVerdict(scene, size, agreement, witness, verdict, heatmap) {
@@ -399,12 +405,45 @@ async function probePixel(event) {
   const bounds = image.getBoundingClientRect();
   const x = Math.min(size - 1, Math.floor(((event.clientX - bounds.left) / bounds.width) * size));
   const y = Math.min(size - 1, Math.floor(((event.clientY - bounds.top) / bounds.height) * size));
+  await probeAt(image, size, x, y);
+}
+
+async function probeAt(image, size, x, y) {
   const response = await api("POST", "/api/probe", { ...target(size), x, y });
   const record = await response.json();
   if (!response.ok) { $("probe").textContent = record.error; return; }
   $("probe").textContent = describeProbe(record, state.drawn?.size === size ? state.drawn : null);
+  drawArrows(image, size, record.probe.surface?.arrows ?? []);
   const s = record.probe.surface;
   $("probe").dataset.result = JSON.stringify({ x, y, object: s ? s.object : null, levels: record.probe.levels });
+}
+// N, V, L and R or H drawn from the probed pixel over the image clicked (an SVG in its
+// figure, in the image's pixels).
+const ARROW_COLOURS = { N: "#4af", V: "#4d4", L: "#fc3", R: "#f55", H: "#f55" };
+function drawArrows(image, size, arrows) {
+  for (const old of document.querySelectorAll("svg.arrows")) old.remove();
+  const ns = "http://www.w3.org/2000/svg";
+  const svg = document.createElementNS(ns, "svg");
+  svg.setAttribute("class", "arrows");
+  svg.setAttribute("viewBox", `0 0 ${size} ${size}`);
+  svg.style.width = image.style.width || image.clientWidth + "px";
+  svg.style.height = image.style.height || image.clientHeight + "px";
+  for (const a of arrows) {
+    if (!a.to) continue;
+    const colour = ARROW_COLOURS[a.label[0]] ?? "#fff";
+    const line = document.createElementNS(ns, "line");
+    for (const [k, v] of [["x1", a.from[0]], ["y1", a.from[1]], ["x2", a.to[0]], ["y2", a.to[1]]]) line.setAttribute(k, v);
+    line.setAttribute("stroke", colour);
+    line.setAttribute("stroke-width", Math.max(1, size / 256));
+    const label = document.createElementNS(ns, "text");
+    label.setAttribute("x", a.to[0] + 2);
+    label.setAttribute("y", a.to[1]);
+    label.setAttribute("fill", colour);
+    label.setAttribute("font-size", Math.max(8, size / 24));
+    label.textContent = a.label;
+    svg.append(line, label);
+  }
+  image.parentElement.append(svg);
 }
 for (const id of ["webgl", "reference", "webgpu"]) $(id).addEventListener("click", probePixel);
 
@@ -425,6 +464,8 @@ $("provoking").onchange = redraw;
   if (query.get("size")) $("size").value = query.get("size");
   if (query.get("provoking") === "ignore") $("provoking").checked = false;
   if (query.get("scene")) state.wantedScene = query.get("scene");
+  const probe = (query.get("probe") ?? "").split(",").map(Number);
+  if (probe.length === 2 && probe.every(Number.isInteger)) state.wantedProbe = probe;
   const files = await listFiles();
   const first = files.includes(query.get("file")) ? query.get("file") : files.find((f) => f.endsWith(".phong"));
   if (first) await open(first); else refresh();
