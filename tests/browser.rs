@@ -125,6 +125,64 @@ fn the_page_shows_a_files_diagnostics_in_a_real_browser() {
     );
     assert!(dom.contains("did you mean `phong`?"), "{dom}");
     assert!(dom.contains(r#"<li class="open">a.phong</li>"#), "{dom}");
+    // The code pane: the span underlined in the text, its message as its title, the
+    // tokens coloured, a number per line (five, and the empty one after the last newline).
+    assert!(
+        dom.contains(
+            r#"<span class="error" data-code="E0016" title="error[E0016]: unknown option `phogn`"#
+        ),
+        "{dom}"
+    );
+    assert!(
+        dom.contains(r#"<span class="word">phogn</span></span>"#),
+        "{dom}"
+    );
+    assert!(
+        dom.contains(r#"<span class="keyword">scene</span>"#),
+        "{dom}"
+    );
+    assert!(
+        dom.contains(
+            r#"<pre id="gutter" aria-hidden="true">1
+2
+3
+4
+5
+6
+</pre>"#
+        ),
+        "{dom}"
+    );
+}
+
+/// The message of a diagnostic shows where the pointer is over its underlined span: the
+/// layer under the text lines up with the text the textarea holds.
+#[test]
+fn hovering_a_diagnostics_span_shows_its_message() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = "scene s {\n    camera { eye = (0, 0, 3); target = (0, 0, 0); fov = 45 }\n    \
+        light sun { direction = (-1, -1, -1); color = rgb(1, 1, 1) }\n    \
+        object ball { mesh = sphere(24, 12); material = jade; model = phogn }\n}\n";
+    std::fs::write(dir.path().join("a.phong"), text).unwrap();
+    let server = serve(dir.path());
+    let mut page = Browser::open(&server.page(""));
+    page.until("document.querySelector('#highlight .error')");
+    let hover = |page: &mut Browser, target: &str| {
+        page.eval(&format!(
+            "(() => {{ const b = {target}.getBoundingClientRect(); \
+               document.getElementById('editor').dispatchEvent(new MouseEvent('mousemove', \
+                 {{ clientX: b.left + b.width / 2, clientY: b.top + b.height / 2, bubbles: true }})); \
+               return document.getElementById('editor').title; }})()"
+        ))
+    };
+    let over = hover(&mut page, "document.querySelector('#highlight .error')");
+    assert_eq!(
+        over.as_str(),
+        Some("error[E0016]: unknown option `phogn` (help: did you mean `phong`?)"),
+        "{over}"
+    );
+    let elsewhere = hover(&mut page, "document.querySelector('#highlight .keyword')");
+    assert_eq!(elsewhere.as_str(), Some(""), "{elsewhere}");
 }
 
 /// Chromium driven over the DevTools protocol on a pipe (`--remote-debugging-pipe`: the

@@ -62,6 +62,8 @@ async function open(path) {
   Object.assign(state, { path, version: body.version, text: body.text, dirty: false });
   $("editor").value = body.text;
   $("editor").disabled = false;
+  state.diagnostics = [];
+  paint();
   $("path").textContent = path;
   $("save").disabled = !(path.endsWith(".phong") || path.endsWith(".mtl"));
   $("conflict").hidden = true;
@@ -71,6 +73,7 @@ async function open(path) {
 
 let timer = null;
 function edited() {
+  paint();
   state.dirty = $("editor").value !== state.text;
   $("status").textContent = state.dirty ? "unsaved" : "saved";
   clearTimeout(timer);
@@ -86,6 +89,10 @@ async function refresh() {
   if (seq !== state.seq) return; // a newer edit is on its way
   if (!response.ok) { $("report").textContent = body.error; return; }
   $("report").textContent = body.report || "no diagnostics";
+  // Diagnostics of the open file are underlined at their spans (of the text they were
+  // made from: a newer edit is on its way otherwise).
+  state.diagnostics = body.diagnostics.filter((d) => d.file === state.path);
+  paint();
   $("report").className = body.diagnostics.some((d) => d.severity === "error") ? "errors" : "";
   state.outputs = body.outputs;
   // Two files side by side: by default one shader's WGSL and its GLSL fragment stage.
@@ -355,6 +362,97 @@ async function poll() {
   }
 }
 
+// The code pane: line numbers, the language's tokens coloured, each diagnostic of the
+// open file underlined at its span (its message on hover), in a layer under the
+// transparent textarea that is edited, scrolled with it.
+const KEYWORDS = new Set([
+  // blocks (docs/language.md, "A tour of the language")
+  "material", "shader", "scene", "light", "object", "camera",
+  // values
+  "flat", "gouraud", "phong", "blinn", "unlit", "auto", "baked", "dynamic", "reflect", "halfway",
+  "exact", "squaring", "schlick", "local", "infinite", "linear", "srgb", "repeat", "clamp",
+  "true", "false", "rgb", "texture", "sphere", "torus", "cube", "plane", "mtl",
+]);
+const TOKENS = /(\/\/[^\n]*)|("(?:[^"\\\n]|\\.)*"?)|(\b\d+(?:\.\d*)?(?:[eE][-+]?\d+)?\b|\.\d+)|([A-Za-z_][A-Za-z0-9_]*)/g;
+const escape = (t) => t.replace(/&/g, "&amp;").replace(/</g, "&lt;").replace(/>/g, "&gt;");
+
+// UTF-16 offsets of the text's UTF-8 byte offsets (diagnostics count bytes).
+function utf16Offsets(text) {
+  const offsets = [];
+  let bytes = 0;
+  for (let i = 0; i < text.length; i++) {
+    offsets[bytes] = i;
+    const c = text.codePointAt(i);
+    bytes += c < 0x80 ? 1 : c < 0x800 ? 2 : c < 0x10000 ? 3 : 4;
+    if (c >= 0x10000) i++;
+  }
+  offsets[bytes] = text.length;
+  return (b) => offsets[b] ?? text.length;
+}
+
+function highlighted(text) {
+  let html = "";
+  let at = 0;
+  for (const m of text.matchAll(TOKENS)) {
+    html += escape(text.slice(at, m.index));
+    const kind = m[1] ? "comment" : m[2] ? "string" : m[3] ? "number" : KEYWORDS.has(m[4]) ? "keyword" : "word";
+    html += `<span class="${kind}">${escape(m[0])}</span>`;
+    at = m.index + m[0].length;
+  }
+  return html + escape(text.slice(at));
+}
+
+function paint() {
+  const text = $("editor").value;
+  const at = utf16Offsets(text);
+  const spans = (state.diagnostics ?? [])
+    .map((d) => ({ d, start: at(d.start), end: Math.max(at(d.end), at(d.start) + 1) }))
+    .sort((a, b) => a.start - b.start);
+  let html = "";
+  let done = 0;
+  for (const { d, start, end } of spans) {
+    if (start < done) continue; // overlapping spans: the first is underlined
+    const title = escape(`${d.severity}[${d.code}]: ${d.message}` + (d.help ? ` (help: ${d.help})` : "")).replace(/"/g, "&quot;");
+    html += highlighted(text.slice(done, start));
+    html += `<span class="${d.severity === "error" ? "error" : "warning"}" data-code="${d.code}" title="${title}">${highlighted(text.slice(start, end))}</span>`;
+    done = end;
+  }
+  // A final newline keeps the layer as tall as the textarea's last line.
+  $("highlight").innerHTML = html + highlighted(text.slice(done)) + "\n";
+  const lines = text.split("\n").length;
+  $("gutter").textContent = Array.from({ length: lines }, (_, i) => i + 1).join("\n") + "\n";
+  scrolled();
+}
+
+function scrolled() {
+  $("highlight").scrollTop = $("gutter").scrollTop = $("editor").scrollTop;
+  $("highlight").scrollLeft = $("editor").scrollLeft;
+}
+
+// The textarea is on top: its title shows the message of a diagnostic under the pointer.
+function hovered(event) {
+  const editor = $("editor");
+  const style = getComputedStyle(editor);
+  const line = parseFloat(style.lineHeight);
+  const probe = document.createElement("span");
+  probe.textContent = "0".repeat(10);
+  probe.style.font = style.font;
+  document.body.append(probe);
+  const column = probe.getBoundingClientRect().width / 10;
+  probe.remove();
+  const bounds = editor.getBoundingClientRect();
+  const row = Math.floor((event.clientY - bounds.top - parseFloat(style.paddingTop) + editor.scrollTop) / line);
+  const col = Math.floor((event.clientX - bounds.left - parseFloat(style.paddingLeft) + editor.scrollLeft) / column);
+  const lines = editor.value.split("\n");
+  let offset = -1;
+  if (row >= 0 && row < lines.length && col >= 0 && col <= lines[row].length) {
+    offset = lines.slice(0, row).reduce((n, l) => n + l.length + 1, 0) + col;
+  }
+  const at = utf16Offsets(editor.value);
+  const under = (state.diagnostics ?? []).find((d) => offset >= at(d.start) && offset < Math.max(at(d.end), at(d.start) + 1));
+  editor.title = under ? `${under.severity}[${under.code}]: ${under.message}` + (under.help ? ` (help: ${under.help})` : "") : "";
+}
+
 // docs/language.md, "Why is this pixel this colour?": a click on any of the three images
 // asks the CPU reference to explain that pixel, shown beside what WebGL2 and WebGPU drew.
 const v3 = (v) => "(" + v.map((c) => c.toFixed(4)).join(", ") + ")";
@@ -448,6 +546,8 @@ function drawArrows(image, size, arrows) {
 for (const id of ["webgl", "reference", "webgpu"]) $(id).addEventListener("click", probePixel);
 
 $("editor").addEventListener("input", edited);
+$("editor").addEventListener("scroll", scrolled);
+$("editor").addEventListener("mousemove", hovered);
 $("save").onclick = () => save(state.version);
 $("overwrite").onclick = () => save(state.conflictCurrent ?? null);
 $("reload").onclick = () => open(state.path);
