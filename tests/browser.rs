@@ -655,3 +655,59 @@ fn a_click_on_an_image_explains_that_pixel() {
         );
     }
 }
+
+/// The term buttons show the reference's image term by term: the four images, read back
+/// in the browser, add up to the full image at every pixel where nothing is clamped,
+/// within their quantization (each term and the image are rounded to a level: 2.5 levels).
+#[test]
+fn the_term_buttons_show_terms_that_add_up_to_the_image() {
+    let shaders = repo_root().join("shaders");
+    let server = serve(&shaders);
+    let mut page = Browser::open(&server.page("file=scenes/stage.phong&scene=stage&size=128"));
+    page.until("document.getElementById('verdict').dataset.result");
+    let pixels = |page: &mut Browser, term: &str| -> Vec<u8> {
+        page.eval(&format!(
+            "document.querySelector('#terms button[data-term={term}]').click()"
+        ));
+        page.until(&format!(
+            "document.getElementById('reference').dataset.term === '{term}' && document.getElementById('reference').complete"
+        ));
+        let values = page.eval(
+            "(() => { const i = document.getElementById('reference'); const c = document.createElement('canvas'); \
+               c.width = i.naturalWidth; c.height = i.naturalHeight; const g = c.getContext('2d'); g.drawImage(i, 0, 0); \
+               return Array.from(g.getImageData(0, 0, c.width, c.height).data); })()",
+        );
+        values
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_u64().unwrap() as u8)
+            .collect()
+    };
+    let terms: Vec<Vec<u8>> = ["emissive", "ambient", "diffuse", "specular"]
+        .iter()
+        .map(|t| pixels(&mut page, t))
+        .collect();
+    let all = pixels(&mut page, "all");
+    assert_eq!(all.len(), 128 * 128 * 4);
+    let (mut compared, mut lit) = (0, 0);
+    for p in 0..128 * 128 {
+        for c in 0..3 {
+            let sum: u32 = terms.iter().map(|t| u32::from(t[4 * p + c])).sum();
+            if sum >= 250 {
+                continue;
+            }
+            let full = u32::from(all[4 * p + c]);
+            assert!(
+                sum.abs_diff(full) <= 2,
+                "pixel {p} channel {c}: terms {sum}, image {full}"
+            );
+            compared += 1;
+            lit += usize::from(terms[2][4 * p + c] > 0);
+        }
+    }
+    assert!(
+        compared > 20_000 && lit > 10_000,
+        "{compared} compared, {lit} lit"
+    );
+}

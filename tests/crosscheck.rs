@@ -441,3 +441,55 @@ fn a_probed_pixels_terms_sum_to_what_the_reference_draws() {
         "{probed} surfaces, {per_vertex} per vertex"
     );
 }
+
+/// The four term images (emissive, ambient, diffuse, specular) of every shipped scene add
+/// up to the reference's image wherever nothing is clamped (per-pixel models, where the
+/// sum is below 1, no translucent object over it): within the rounding of adding a
+/// light's ambient and diffuse terms apart, a few ULPs of 1 per light.
+#[test]
+fn the_term_images_add_up_to_the_reference_image() {
+    let files = phongc::phong_files(&[repo_root().join("shaders")]).unwrap();
+    let (width, height) = (64, 48);
+    let mut compared = 0;
+    for file in files {
+        let compilation = phongc::compile(phongc::load_sources(&[file]).unwrap());
+        for scene in &compilation.program().unwrap().scenes {
+            let frame = phongc_reference::render(scene, width, height).unwrap();
+            let terms = phongc_reference::term_images(scene, width, height).unwrap();
+            let tolerance = 8.0 * f64::EPSILON * (1 + scene.lights.len()) as f64;
+            for p in 0..frame.color.len() {
+                let object = frame.object[p];
+                if !terms.taken_apart[p]
+                    || frame.blended[p]
+                    || object == phongc_reference::BACKGROUND
+                {
+                    continue;
+                }
+                if !scene.objects[object as usize].model.is_per_pixel() {
+                    continue;
+                }
+                let sum =
+                    terms.emissive[p] + terms.ambient[p] + terms.diffuse[p] + terms.specular[p];
+                for t in [
+                    terms.emissive[p],
+                    terms.ambient[p],
+                    terms.diffuse[p],
+                    terms.specular[p],
+                ] {
+                    assert!(
+                        t.min_element() >= 0.0,
+                        "{}: a negative term at {p}",
+                        scene.name
+                    );
+                }
+                if sum.max_element() >= 1.0 {
+                    continue;
+                }
+                let off = (sum - frame.color[p]).abs().max_element();
+                assert!(off <= tolerance, "{}: pixel {p} off by {off:e}", scene.name);
+                compared += 1;
+            }
+        }
+    }
+    assert!(compared > 5000, "{compared} pixels compared");
+}

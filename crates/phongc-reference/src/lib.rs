@@ -18,6 +18,7 @@ mod probe;
 mod raster;
 mod render;
 pub mod sampling;
+mod terms;
 
 pub use coverage::{BACKGROUND, Coverage};
 pub use cutout::ALPHA_SLACK;
@@ -26,3 +27,4 @@ pub use raster::{
     RenderError, SceneGeometry, Shading, encode, rasterize_scene, shade_scene, shade_scene_marked,
 };
 pub use render::{Frame, render, render_in_runs};
+pub use terms::{TermImages, term_images};

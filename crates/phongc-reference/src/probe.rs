@@ -133,6 +133,80 @@ pub enum ProbeError {
     Render(#[from] RenderError),
 }
 
+/// What evaluating one covered pixel gives: the evaluation, the surface point, the
+/// triangle's vertices and the face lit.
+pub(crate) struct PixelEvaluation {
+    pub evaluated: Evaluated,
+    pub point: SurfacePoint,
+    pub tri: [usize; 3],
+    pub face: Face,
+}
+
+/// Evaluates the equation for covered pixels of a scene as its shading does, term by term.
+pub(crate) struct PixelEvaluator<'a> {
+    pub scene: &'a Scene,
+    pub geometry: &'a SceneGeometry,
+    pub env: crate::lighting::Environment<'a>,
+    pub normal_maps: &'a [Option<crate::raster::NormalMapChain<'a>>],
+}
+
+impl PixelEvaluator<'_> {
+    /// The covered pixel `p` of `coverage` evaluated.
+    pub fn evaluate(&self, coverage: &crate::Coverage, p: usize) -> PixelEvaluation {
+        let index = coverage.object[p] as usize;
+        let (object, g) = (&self.scene.objects[index], self.geometry.object(index));
+        let triangle = coverage.triangle[p];
+        let tri = [0, 1, 2].map(|k| g.mesh.indices[3 * triangle as usize + k] as usize);
+        let (point, normals) = pixel_point(g, coverage, p, tri, self.normal_maps[index]);
+        let env = &self.env;
+        let face = Face::of(coverage.back_facing[p]);
+        let forms = (object.model, object.specular, object.power);
+        let w = coverage.weights[p].to_array();
+        let evaluated = match object.model {
+            Model::Phong | Model::Blinn | Model::Unlit => {
+                let with = SurfacePoint {
+                    normal: normals[0],
+                    ..point
+                };
+                let (material, at) = face_inputs(object, face, &with);
+                Evaluated::Pixel {
+                    normal: normals[0].to_array(),
+                    evaluation: Box::new(explain(material, forms, false, env, &at)),
+                }
+            }
+            Model::Flat | Model::Gouraud if modulation_keys(object).len() > 1 => {
+                Evaluated::Modulated
+            }
+            Model::Flat | Model::Gouraud => {
+                let corners = if object.model == Model::Flat { 1 } else { 3 };
+                let vertices = (0..corners)
+                    .map(|k| {
+                        let (material, at) = face_inputs(object, face, &vertex_point(g, tri[k]));
+                        VertexEvaluation {
+                            vertex: tri[k] as u32,
+                            weight: if corners == 1 { 1.0 } else { w[k] },
+                            evaluation: explain(
+                                material,
+                                forms,
+                                object.separate_specular,
+                                env,
+                                &at,
+                            ),
+                        }
+                    })
+                    .collect();
+                Evaluated::Vertices { vertices }
+            }
+        };
+        PixelEvaluation {
+            evaluated,
+            point,
+            tri,
+            face,
+        }
+    }
+}
+
 /// Pixel (`x`, `y`) of `scene` drawn at `width` × `height`, explained.
 pub fn probe(
     scene: &Scene,
@@ -171,53 +245,24 @@ pub fn probe(
                 Rasterizer::new(&layer, width, height).rows(rows.clone(), Visibility::FrontMost);
             front.object[p] != BACKGROUND && front.depth[p] < coverage.depth[p]
         });
+    let normal_maps = normal_map_chains(scene, &textures);
+    let evaluator = PixelEvaluator {
+        scene,
+        geometry: &geometry,
+        env: environment(scene, &camera, &textures),
+        normal_maps: &normal_maps,
+    };
     let surface = (coverage.object[p] != BACKGROUND).then(|| {
         let index = coverage.object[p] as usize;
-        let (object, g) = (&scene.objects[index], geometry.object(index));
+        let object = &scene.objects[index];
         let triangle = coverage.triangle[p];
-        let tri = [0, 1, 2].map(|k| g.mesh.indices[3 * triangle as usize + k] as usize);
-        let normal_map = normal_map_chains(scene, &textures)[index];
-        let (point, normals) = pixel_point(g, &coverage, p, tri, normal_map);
-        let env = environment(scene, &camera, &textures);
-        let face = Face::of(coverage.back_facing[p]);
-        let forms = (object.model, object.specular, object.power);
         let w = coverage.weights[p].to_array();
-        let evaluated = match object.model {
-            Model::Phong | Model::Blinn | Model::Unlit => {
-                let with = SurfacePoint {
-                    normal: normals[0],
-                    ..point
-                };
-                let (material, at) = face_inputs(object, face, &with);
-                Evaluated::Pixel {
-                    normal: normals[0].to_array(),
-                    evaluation: Box::new(explain(material, forms, false, &env, &at)),
-                }
-            }
-            Model::Flat | Model::Gouraud if modulation_keys(object).len() > 1 => {
-                Evaluated::Modulated
-            }
-            Model::Flat | Model::Gouraud => {
-                let corners = if object.model == Model::Flat { 1 } else { 3 };
-                let vertices = (0..corners)
-                    .map(|k| {
-                        let (material, at) = face_inputs(object, face, &vertex_point(g, tri[k]));
-                        VertexEvaluation {
-                            vertex: tri[k] as u32,
-                            weight: if corners == 1 { 1.0 } else { w[k] },
-                            evaluation: explain(
-                                material,
-                                forms,
-                                object.separate_specular,
-                                &env,
-                                &at,
-                            ),
-                        }
-                    })
-                    .collect();
-                Evaluated::Vertices { vertices }
-            }
-        };
+        let PixelEvaluation {
+            evaluated,
+            point,
+            tri,
+            face,
+        } = evaluator.evaluate(&coverage, p);
         let arrows = match &evaluated {
             Evaluated::Pixel { evaluation, .. } => {
                 let view = (&camera, (width, height), object.specular);

@@ -54,6 +54,7 @@ pub fn router(root: Root, access: Access, capacity: Capacity) -> axum::Router {
         .route("/api/draw", post(draw))
         .route("/api/compare", post(compare))
         .route("/api/probe", post(probe))
+        .route("/api/terms", post(terms))
         .layer(DefaultBodyLimit::max(MAX_BODY_BYTES))
         .with_state(served)
         .layer(axum::middleware::from_fn_with_state(access, guard::guard))
@@ -333,6 +334,27 @@ async fn probe(
             &d.scene,
             (request.width, request.height),
             (request.x, request.y),
+        )?))
+    })
+    .await
+}
+
+/// The reference's image term by term, for the page's term buttons.
+async fn terms(State(s): State<Served>, request: Request) -> Result<Json<program::Terms>, Refusal> {
+    let (ticket, request): (_, ReferenceRequest) = admitted(&s, request).await?;
+    let root = s.root.clone();
+    in_turn(&s, ticket, move || {
+        let d = program::drawn(
+            &root,
+            &request.edits,
+            &request.scene,
+            request.preview.as_ref(),
+        )?;
+        Ok(Json(program::terms(
+            &d.compilation,
+            &d.scene,
+            request.width,
+            request.height,
         )?))
     })
     .await

@@ -380,6 +380,55 @@ pub fn probe(
     })
 }
 
+/// The four terms of the reference's image apart (emissive, ambient, diffuse, specular):
+/// each linear, clamped to [0, 1] and quantized, as PNG, base64.
+#[derive(Debug, Serialize)]
+pub struct Terms {
+    /// ke.
+    pub emissive: String,
+    /// ka · ambient and each light's ambient term.
+    pub ambient: String,
+    /// Each light's diffuse term.
+    pub diffuse: String,
+    /// Each light's specular term.
+    pub specular: String,
+}
+
+/// `scene`'s term images at `width` × `height` (phongc_reference::term_images).
+pub fn terms(
+    compilation: &phongc::Compilation,
+    scene: &str,
+    width: u32,
+    height: u32,
+) -> Result<Terms, ProgramError> {
+    use base64::Engine;
+    check_size(width, height)?;
+    let program = compilation.program().ok_or(ProgramError::HasErrors)?;
+    let scene = program
+        .scene(scene)
+        .ok_or_else(|| ProgramError::NoScene(scene.to_string()))?;
+    let images = phongc_reference::term_images(scene, width, height)
+        .map_err(|e| ProgramError::Generate(e.to_string()))?;
+    let png = |colors: &[glam::DVec3]| -> Result<String, ProgramError> {
+        let mut image = phongc_image::Rgba8Image::filled(width, height, [0, 0, 0, 255]);
+        for (p, c) in colors.iter().enumerate() {
+            let level = |v: f64| phongc_image::quantize(v);
+            let (x, y) = (p as u32 % width, p as u32 / width);
+            image.set(x, y, [level(c.x), level(c.y), level(c.z), 255]);
+        }
+        let bytes = image
+            .to_png()
+            .map_err(|e| ProgramError::Generate(e.to_string()))?;
+        Ok(base64::engine::general_purpose::STANDARD.encode(bytes))
+    };
+    Ok(Terms {
+        emissive: png(&images.emissive)?,
+        ambient: png(&images.ambient)?,
+        diffuse: png(&images.diffuse)?,
+        specular: png(&images.specular)?,
+    })
+}
+
 /// How far an image the page drew is from the CPU reference's, judged as an OpenGL host's
 /// image is (`phongc_render::Bound::SAME_IMAGE`, away from silhouettes: the page draws no
 /// primitive ids to tell which triangle a pixel shows).

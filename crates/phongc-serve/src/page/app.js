@@ -188,7 +188,9 @@ async function drawAll(seq) {
   const body = await judged.json();
   if (seq !== state.seq) return;
   if (!judged.ok) { $("verdict").textContent = body.error; return; }
-  $("reference").src = "data:image/png;base64," + body.reference;
+  state.referenceImage = "data:image/png;base64," + body.reference;
+  state.terms = null;
+  showTerm("all");
   $("reference").style.width = $("reference").style.height = size + "px";
   const witnesses = { webgl2: ["WebGL2", $("verdict"), $("heatmap")], webgpu: ["WebGPU", $("verdict-webgpu"), $("heatmap-webgpu")] };
   for (const [name, agreement] of Object.entries(body.agreements)) {
@@ -544,6 +546,22 @@ function drawArrows(image, size, arrows) {
   image.parentElement.append(svg);
 }
 for (const id of ["webgl", "reference", "webgpu"]) $(id).addEventListener("click", probePixel);
+
+// The reference's image term by term (emissive, ambient, diffuse, specular: linear, each
+// clamped), fetched once per drawing.
+async function showTerm(term) {
+  for (const b of document.querySelectorAll("#terms button")) b.classList.toggle("on", b.dataset.term === term);
+  if (term === "all") { $("reference").src = state.referenceImage ?? ""; $("reference").dataset.term = "all"; return; }
+  if (!state.terms) {
+    const response = await api("POST", "/api/terms", target(Number($("size").value)));
+    const body = await response.json();
+    if (!response.ok) { $("verdict").textContent = body.error; return; }
+    state.terms = body;
+  }
+  $("reference").src = "data:image/png;base64," + state.terms[term];
+  $("reference").dataset.term = term;
+}
+for (const b of document.querySelectorAll("#terms button")) b.addEventListener("click", () => showTerm(b.dataset.term));
 
 $("editor").addEventListener("input", edited);
 $("editor").addEventListener("scroll", scrolled);
