@@ -55,6 +55,7 @@ pub fn router(root: Root, access: Access, capacity: Capacity) -> axum::Router {
         .route("/api/compare", post(compare))
         .route("/api/probe", post(probe))
         .route("/api/terms", post(terms))
+        .route("/api/models", post(models))
         .layer(DefaultBodyLimit::max(MAX_BODY_BYTES))
         .with_state(served)
         .layer(axum::middleware::from_fn_with_state(access, guard::guard))
@@ -118,6 +119,7 @@ impl From<ProgramError> for Refusal {
             ProgramError::TooManyEdits(_) => StatusCode::PAYLOAD_TOO_LARGE,
             ProgramError::HasErrors
             | ProgramError::NoScene(_)
+            | ProgramError::NoObject(..)
             | ProgramError::NoShader(_)
             | ProgramError::BadSize(..)
             | ProgramError::BadImage(_)
@@ -334,6 +336,37 @@ async fn probe(
             &d.scene,
             (request.width, request.height),
             (request.x, request.y),
+        )?))
+    })
+    .await
+}
+
+#[derive(Deserialize)]
+struct ModelsRequest {
+    #[serde(default)]
+    edits: BTreeMap<String, String>,
+    #[serde(default)]
+    scene: String,
+    width: u32,
+    height: u32,
+    /// The object's index in the scene.
+    object: usize,
+}
+
+/// One object under the four models, for the page's side-by-side view.
+async fn models(
+    State(s): State<Served>,
+    request: Request,
+) -> Result<Json<Vec<program::ModelView>>, Refusal> {
+    let (ticket, request): (_, ModelsRequest) = admitted(&s, request).await?;
+    let root = s.root.clone();
+    in_turn(&s, ticket, move || {
+        let d = program::drawn(&root, &request.edits, &request.scene, None)?;
+        Ok(Json(program::models(
+            &d.compilation,
+            &d.scene,
+            (request.width, request.height),
+            request.object,
         )?))
     })
     .await

@@ -30,6 +30,9 @@ pub enum ProgramError {
     /// No scene of that name.
     #[error("no scene `{0}`")]
     NoScene(String),
+    /// No object of that index in the scene.
+    #[error("no object {1} in scene `{0}`")]
+    NoObject(String, usize),
     /// No `shader` block of that name without a material.
     #[error(
         "no shader `{0}` whose coefficients are a uniform (a `shader` block without a material)"
@@ -427,6 +430,95 @@ pub fn terms(
         diffuse: png(&images.diffuse)?,
         specular: png(&images.specular)?,
     })
+}
+
+/// One object of a scene drawn under one model, for the page's four models side by side.
+#[derive(Debug, Serialize)]
+pub struct ModelView {
+    /// The model.
+    pub model: &'static str,
+    /// The CPU reference's image of the scene with the object under this model, PNG,
+    /// base64.
+    pub image: String,
+    /// The largest difference from its Phong image, in 8-bit levels, over the pixels the
+    /// object covers in both.
+    pub max_levels: u8,
+    /// The mean difference there.
+    pub mean_levels: f64,
+    /// The median of five GPU frames of the scene (lavapipe here), drawn and read back, in
+    /// milliseconds; `None` without a Vulkan adapter.
+    pub gpu_ms: Option<f64>,
+}
+
+/// The scene with object `object` under each of flat, Gouraud, Phong and Blinn: the
+/// reference's image, its difference from Phong, and its GPU frame time.
+pub fn models(
+    compilation: &phongc::Compilation,
+    scene: &str,
+    (width, height): (u32, u32),
+    object: usize,
+) -> Result<Vec<ModelView>, ProgramError> {
+    use base64::Engine;
+    use phongc::program::Model;
+    check_size(width, height)?;
+    let program = compilation.program().ok_or(ProgramError::HasErrors)?;
+    let scene = program
+        .scene(scene)
+        .ok_or_else(|| ProgramError::NoScene(scene.to_string()))?;
+    if object >= scene.objects.len() {
+        return Err(ProgramError::NoObject(scene.name.clone(), object));
+    }
+    let generate = |e: &dyn std::fmt::Display| ProgramError::Generate(e.to_string());
+    let gpu = phongc_gpu::Gpu::new().ok();
+    let models = [Model::Flat, Model::Gouraud, Model::Phong, Model::Blinn];
+    let mut drawn = Vec::new();
+    for model in models {
+        let mut variant = scene.clone();
+        variant.objects[object].model = model;
+        let frame = phongc_reference::render(&variant, width, height).map_err(|e| generate(&e))?;
+        let gpu_ms = gpu.as_ref().and_then(|gpu| {
+            let renderer =
+                phongc_render::scene_renderer::<phongc_gpu::Rgba8>(gpu, &variant, width, height)
+                    .ok()?;
+            let mut times: Vec<f64> = (0..5)
+                .filter_map(|_| {
+                    let start = std::time::Instant::now();
+                    renderer.draw().ok()?;
+                    Some(start.elapsed().as_secs_f64() * 1e3)
+                })
+                .collect();
+            times.sort_by(f64::total_cmp);
+            times.get(times.len() / 2).copied()
+        });
+        drawn.push((model, frame, gpu_ms));
+    }
+    let phong = phongc_render::frame_rgba8(&drawn[2].1).data;
+    drawn
+        .iter()
+        .map(|(model, frame, gpu_ms)| {
+            let image = phongc_render::frame_rgba8(frame);
+            let (mut max, mut sum, mut count) = (0u8, 0u64, 0u64);
+            for p in 0..frame.object.len() {
+                if frame.object[p] != object as u32 || drawn[2].1.object[p] != object as u32 {
+                    continue;
+                }
+                for c in 0..3 {
+                    let d = image.data[4 * p + c].abs_diff(phong[4 * p + c]);
+                    max = max.max(d);
+                    sum += u64::from(d);
+                    count += 1;
+                }
+            }
+            let png = image.to_png().map_err(|e| generate(&e))?;
+            Ok(ModelView {
+                model: phongc::vocabulary::Keyword::keyword(*model),
+                image: base64::engine::general_purpose::STANDARD.encode(png),
+                max_levels: max,
+                mean_levels: sum as f64 / count.max(1) as f64,
+                gpu_ms: *gpu_ms,
+            })
+        })
+        .collect()
 }
 
 /// How far an image the page drew is from the CPU reference's, judged as an OpenGL host's

@@ -516,6 +516,30 @@ async function probeAt(image, size, x, y) {
   drawArrows(image, size, record.probe.surface?.arrows ?? []);
   const s = record.probe.surface;
   $("probe").dataset.result = JSON.stringify({ x, y, object: s ? s.object : null, levels: record.probe.levels });
+  await showModels(size, s && !$("scene").value.startsWith(PREVIEW) ? s.object_index : null);
+}
+
+// The probed object under flat, Gouraud, Phong and Blinn side by side: the run time
+// against error of one object, at a glance.
+async function showModels(size, object) {
+  const pane = $("models");
+  pane.replaceChildren();
+  delete pane.dataset.result;
+  if (object === null) return;
+  const response = await api("POST", "/api/models", { ...target(size), object });
+  const views = await response.json();
+  if (!response.ok) { pane.textContent = views.error; return; }
+  for (const v of views) {
+    const figure = document.createElement("figure");
+    const image = new Image();
+    image.src = "data:image/png;base64," + v.image;
+    const caption = document.createElement("figcaption");
+    caption.textContent = `${v.model}: ${v.model === "phong" ? "—" : `max ${v.max_levels}, mean ${v.mean_levels.toFixed(2)} levels from phong`}` +
+      (v.gpu_ms === null ? "" : `; GPU ${v.gpu_ms.toFixed(1)} ms`);
+    figure.append(image, caption);
+    pane.append(figure);
+  }
+  pane.dataset.result = JSON.stringify(views.map(({ image: _, ...v }) => v));
 }
 // N, V, L and R or H drawn from the probed pixel over the image clicked (an SVG in its
 // figure, in the image's pixels).
