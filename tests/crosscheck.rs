@@ -370,7 +370,7 @@ fn a_probed_pixels_terms_sum_to_what_the_reference_draws() {
         }
         (primary, specular)
     };
-    let (mut probed, mut per_vertex) = (0, 0);
+    let (mut probed, mut per_vertex, mut texels) = (0, 0, 0);
     for file in files {
         let compilation = phongc::compile(phongc::load_sources(&[file]).unwrap());
         for scene in &compilation.program().unwrap().scenes {
@@ -404,6 +404,14 @@ fn a_probed_pixels_terms_sum_to_what_the_reference_draws() {
                         assert_eq!(color, probe.color, "{at}: the unlit pixel");
                     }
                     Evaluated::Pixel { evaluation, .. } => {
+                        // Each texture sampled gives a filtered colour in [0, 1].
+                        for t in &evaluation.texels {
+                            assert!(
+                                t.value.iter().all(|v| (0.0..=1.0).contains(v)),
+                                "{at}: {t:?}"
+                            );
+                            texels += 1;
+                        }
                         let (primary, specular) = sums(evaluation);
                         assert_eq!(primary, evaluation.primary, "{at}: the first sum");
                         assert_eq!(specular, evaluation.specular_sum, "{at}: the specular sum");
@@ -437,8 +445,8 @@ fn a_probed_pixels_terms_sum_to_what_the_reference_draws() {
         }
     }
     assert!(
-        probed > 500 && per_vertex > 50,
-        "{probed} surfaces, {per_vertex} per vertex"
+        probed > 500 && per_vertex > 50 && texels > 20,
+        "{probed} surfaces, {per_vertex} per vertex, {texels} texels"
     );
 }
 

@@ -81,7 +81,12 @@ pub fn direction(v: DVec3) -> DVec3 {
     v / length2.sqrt()
 }
 
-fn coefficient(c: &Coefficient, point: &SurfacePoint, env: &Environment<'_>) -> DVec3 {
+fn coefficient(
+    (c, name): (&Coefficient, &'static str),
+    point: &SurfacePoint,
+    env: &Environment<'_>,
+    trace: &mut impl Trace,
+) -> DVec3 {
     match c {
         Coefficient::Constant(rgb) => DVec3::from(*rgb),
         Coefficient::VertexColor(rgb) => DVec3::from(*rgb) * point.vertex_color,
@@ -90,7 +95,8 @@ fn coefficient(c: &Coefficient, point: &SurfacePoint, env: &Environment<'_>) -> 
             scale,
             addressing,
         } => {
-            let texel = env.textures.colour(path).map_or(DVec3::ZERO, |chain| {
+            let chain = env.textures.colour(path);
+            let texel = chain.map_or(DVec3::ZERO, |chain| {
                 sample_mipmapped(
                     chain,
                     point.uv,
@@ -98,6 +104,15 @@ fn coefficient(c: &Coefficient, point: &SurfacePoint, env: &Environment<'_>) -> 
                     point.footprint.as_ref(),
                     env.pick,
                 )
+            });
+            trace.texel(|| TexelSample {
+                coefficient: name,
+                file: path.display().to_string(),
+                uv: point.uv.to_array(),
+                lod: chain.map_or(0.0, |chain| {
+                    crate::sampling::lod_candidates(chain, point.footprint.as_ref())[0]
+                }),
+                value: rgb(texel),
             });
             DVec3::from(*scale) * texel
         }
@@ -250,6 +265,7 @@ fn sums(
 trait Trace {
     fn coefficients(&mut self, terms: impl FnOnce() -> Coefficients);
     fn light(&mut self, term: impl FnOnce() -> LightTerm);
+    fn texel(&mut self, sample: impl FnOnce() -> TexelSample);
 }
 
 struct NoTrace;
@@ -257,12 +273,14 @@ struct NoTrace;
 impl Trace for NoTrace {
     fn coefficients(&mut self, _: impl FnOnce() -> Coefficients) {}
     fn light(&mut self, _: impl FnOnce() -> LightTerm) {}
+    fn texel(&mut self, _: impl FnOnce() -> TexelSample) {}
 }
 
 #[derive(Default)]
 struct Recorder {
     coefficients: Option<Coefficients>,
     lights: Vec<LightTerm>,
+    texels: Vec<TexelSample>,
 }
 
 impl Trace for Recorder {
@@ -272,6 +290,26 @@ impl Trace for Recorder {
     fn light(&mut self, term: impl FnOnce() -> LightTerm) {
         self.lights.push(term());
     }
+    fn texel(&mut self, sample: impl FnOnce() -> TexelSample) {
+        self.texels.push(sample());
+    }
+}
+
+/// A texture a coefficient was sampled from, at a point.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct TexelSample {
+    /// Which coefficient: `ke`, `ka`, `kd` or `ks`.
+    pub coefficient: &'static str,
+    /// The file, as the program resolved it.
+    pub file: String,
+    /// The texture coordinates.
+    pub uv: [f64; 2],
+    /// The level of detail λ the reference samples at (the middle of what the pixel's
+    /// quad allows; 0 in a vertex stage): trilinear between the levels on either side,
+    /// level 0 alone where λ ≤ 0 (the texture magnified).
+    pub lod: f64,
+    /// The filtered texel, linear (before the coefficient's scale).
+    pub value: [f64; 3],
 }
 
 fn rgb(v: DVec3) -> [f64; 3] {
@@ -286,8 +324,8 @@ fn sums_traced(
     point: &SurfacePoint,
     trace: &mut impl Trace,
 ) -> [DVec3; 2] {
-    let ke = coefficient(&material.emissive, point, env);
-    let kd = coefficient(&material.diffuse, point, env);
+    let ke = coefficient((&material.emissive, "ke"), point, env, trace);
+    let kd = coefficient((&material.diffuse, "kd"), point, env, trace);
     if model == Model::Unlit {
         trace.coefficients(|| Coefficients {
             ke: rgb(ke),
@@ -296,8 +334,8 @@ fn sums_traced(
         });
         return [ke + kd, DVec3::ZERO];
     }
-    let ka = coefficient(&material.ambient, point, env);
-    let ks = coefficient(&material.specular, point, env);
+    let ka = coefficient((&material.ambient, "ka"), point, env, trace);
+    let ks = coefficient((&material.specular, "ks"), point, env, trace);
     let (shininess, power) = exponent(material, power, point, env);
     let n = direction(point.normal);
     let v = direction(match env.viewer {
@@ -465,6 +503,8 @@ pub struct Evaluation {
     pub coefficients: Coefficients,
     /// Each light's terms, in scene order.
     pub lights: Vec<LightTerm>,
+    /// Each texture sampled for a coefficient.
+    pub texels: Vec<TexelSample>,
     /// ke + ka · ambient + each light's `added`, in that order, unclamped (unlit: ke + kd).
     pub primary: [f64; 3],
     /// Each light's `specular`, summed in order, unclamped.
@@ -502,6 +542,7 @@ pub fn explain(
     Evaluation {
         coefficients: recorder.coefficients.unwrap_or_default(),
         lights: recorder.lights,
+        texels: recorder.texels,
         primary: rgb(primary),
         specular_sum: rgb(specular_sum),
         color: rgb(color),

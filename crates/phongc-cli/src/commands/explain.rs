@@ -169,6 +169,18 @@ fn equation(out: &mut String, scene: &phongc::program::Scene, e: &Evaluation) {
         v3(c.ks),
         c.shininess
     );
+    for t in &e.texels {
+        let _ = writeln!(
+            out,
+            "  {} sampled from {} at uv ({:.4}, {:.4}), level of detail {:.3}: {}",
+            t.coefficient,
+            t.file,
+            t.uv[0],
+            t.uv[1],
+            t.lod,
+            v3(t.value)
+        );
+    }
     let _ = writeln!(out, "  N {}  V {}", v3(c.n), v3(c.v));
     let _ = writeln!(
         out,

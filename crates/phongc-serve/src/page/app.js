@@ -462,6 +462,7 @@ function describeEvaluation(e, lights) {
   const c = e.coefficients;
   const rows = [
     `  ke ${v3(c.ke)}  ka ${v3(c.ka)}  kd ${v3(c.kd)}  ks ${v3(c.ks)}  n ${c.shininess.toFixed(3)}`,
+    ...e.texels.map((t) => `  ${t.coefficient} sampled from ${t.file} at uv (${t.uv.map((u) => u.toFixed(4)).join(", ")}), level of detail ${t.lod.toFixed(3)}: ${v3(t.value)}`),
     `  N ${v3(c.n)}  V ${v3(c.v)}`,
     `  ke + ka·ambient = ${v3(c.ke.map((k, i) => k + c.scene_ambient[i]))}`,
   ];
