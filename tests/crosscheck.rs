@@ -370,7 +370,7 @@ fn a_probed_pixels_terms_sum_to_what_the_reference_draws() {
         }
         (primary, specular)
     };
-    let (mut probed, mut per_vertex, mut texels) = (0, 0, 0);
+    let (mut probed, mut per_vertex, mut texels, mut blends) = (0, 0, 0, 0);
     for file in files {
         let compilation = phongc::compile(phongc::load_sources(&[file]).unwrap());
         for scene in &compilation.program().unwrap().scenes {
@@ -382,6 +382,7 @@ fn a_probed_pixels_terms_sum_to_what_the_reference_draws() {
                 let probe = phongc_reference::probe(scene, (width, height), (x, y)).unwrap();
                 let p = (y * width + x) as usize;
                 let at = format!("{} ({x}, {y})", scene.name);
+                assert_eq!(probe.color, frame.color[p].to_array(), "{at}: the colour");
                 // Where a translucent object is blended over it, the frame shows that one.
                 if !probe.blended {
                     assert_eq!(
@@ -390,10 +391,37 @@ fn a_probed_pixels_terms_sum_to_what_the_reference_draws() {
                             .then_some(frame.object[p]),
                         "{at}: the surface"
                     );
-                    assert_eq!(probe.color, frame.color[p].to_array(), "{at}: the colour");
+                }
+                // Each blend is over the last one's result, the first over the surface (or
+                // the background), the last giving the pixel's colour.
+                let under =
+                    probe
+                        .surface
+                        .as_ref()
+                        .map_or(scene.background, |s| match &s.evaluated {
+                            Evaluated::Pixel { evaluation, .. } => evaluation.color,
+                            _ => probe.layers.first().map_or(probe.color, |l| l.over),
+                        });
+                let mut over = under;
+                for layer in &probe.layers {
+                    blends += 1;
+                    assert_eq!(layer.over, over, "{at}: blended over");
+                    let blended = [0, 1, 2].map(|i| {
+                        layer.shaded[i] * layer.alpha + layer.over[i] * (1.0 - layer.alpha)
+                    });
+                    assert_eq!(layer.result, blended, "{at}: the blend");
+                    if let Evaluated::Pixel { evaluation, .. } = &layer.evaluated {
+                        assert_eq!(evaluation.color, layer.shaded, "{at}: the layer's colour");
+                    }
+                    over = layer.result;
+                }
+                if !probe.layers.is_empty() {
+                    assert_eq!(over, probe.color, "{at}: the last blend");
                 }
                 let Some(surface) = &probe.surface else {
-                    assert_eq!(probe.color, scene.background, "{at}: the background");
+                    if probe.layers.is_empty() {
+                        assert_eq!(probe.color, scene.background, "{at}: the background");
+                    }
                     continue;
                 };
                 probed += 1;
@@ -401,7 +429,9 @@ fn a_probed_pixels_terms_sum_to_what_the_reference_draws() {
                     Evaluated::Pixel { evaluation, .. } if surface.model == "unlit" => {
                         let c = &evaluation.coefficients;
                         let color = [0, 1, 2].map(|i| clamp(c.ke[i] + c.kd[i]));
-                        assert_eq!(color, probe.color, "{at}: the unlit pixel");
+                        if !probe.blended {
+                            assert_eq!(color, probe.color, "{at}: the unlit pixel");
+                        }
                     }
                     Evaluated::Pixel { evaluation, .. } => {
                         // Each texture sampled gives a filtered colour in [0, 1].
@@ -417,7 +447,9 @@ fn a_probed_pixels_terms_sum_to_what_the_reference_draws() {
                         assert_eq!(specular, evaluation.specular_sum, "{at}: the specular sum");
                         let color = [0, 1, 2].map(|i| clamp(primary[i] + specular[i]));
                         assert_eq!(color, evaluation.color, "{at}");
-                        assert_eq!(color, probe.color, "{at}: the pixel");
+                        if !probe.blended {
+                            assert_eq!(color, probe.color, "{at}: the pixel");
+                        }
                     }
                     Evaluated::Vertices { vertices } => {
                         per_vertex += 1;
@@ -437,7 +469,9 @@ fn a_probed_pixels_terms_sum_to_what_the_reference_draws() {
                             other => panic!("{at}: {} vertices", other.len()),
                         };
                         let color = [0, 1, 2].map(|i| (part(0, i) + part(1, i)).min(1.0));
-                        assert_eq!(color, probe.color, "{at}: the mixed vertices");
+                        if !probe.blended {
+                            assert_eq!(color, probe.color, "{at}: the mixed vertices");
+                        }
                     }
                     Evaluated::Modulated => {}
                 }
@@ -445,8 +479,8 @@ fn a_probed_pixels_terms_sum_to_what_the_reference_draws() {
         }
     }
     assert!(
-        probed > 500 && per_vertex > 50 && texels > 20,
-        "{probed} surfaces, {per_vertex} per vertex, {texels} texels"
+        probed > 500 && per_vertex > 50 && texels > 20 && blends > 20,
+        "{probed} surfaces, {per_vertex} per vertex, {texels} texels, {blends} blends"
     );
 }
 

@@ -77,6 +77,28 @@ pub struct Coverage {
     pub depth_slack: Vec<f64>,
 }
 
+impl Coverage {
+    /// Pixel `p` alone, as a 1 × 1 coverage (its row is `first_row`'s: a fragment to
+    /// evaluate again).
+    pub(crate) fn pixel(&self, p: usize) -> Coverage {
+        Coverage {
+            width: 1,
+            height: 1,
+            first_row: self.first_row,
+            image_height: self.image_height,
+            object: vec![self.object[p]],
+            triangle: vec![self.triangle[p]],
+            weights: vec![self.weights[p]],
+            quad_weights: vec![self.quad_weights[p]],
+            fragile: vec![self.fragile[p]],
+            ill_conditioned: vec![self.ill_conditioned[p]],
+            back_facing: vec![self.back_facing[p]],
+            depth: vec![self.depth[p]],
+            depth_slack: vec![self.depth_slack[p]],
+        }
+    }
+}
+
 /// One object to rasterize: its triangles and object → clip matrix.
 pub(crate) struct Drawable<'a> {
     pub mesh: &'a MeshData,

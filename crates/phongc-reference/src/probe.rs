@@ -3,16 +3,16 @@
 //! vertices), and every term, from the reference's own evaluation. Only the pixel's band
 //! of rows is rasterized and shaded: a probe does not render the image.
 
-use crate::coverage::{BACKGROUND, ROW_ALIGNMENT, Rasterizer, Visibility};
+use crate::coverage::{BACKGROUND, ROW_ALIGNMENT, Visibility};
 use crate::lighting::{Evaluation, SurfacePoint, explain};
 use crate::raster::{
-    Face, RenderError, SceneGeometry, alpha_tests, cutout_tests, drawables, encode, environment,
-    face_inputs, modulation_keys, normal_map_chains, pixel_point, shade_with, vertex_point,
+    Face, RenderError, SceneGeometry, encode, environment, face_inputs, modulation_keys,
+    normal_map_chains, pixel_point, vertex_point,
 };
-use crate::sampling::Textures;
+use crate::render::with_setup;
 use phongc_check::vocabulary::Keyword;
 use phongc_check::{Model, Scene};
-use phongc_scene::{MeshData, camera_matrices};
+use phongc_scene::camera_matrices;
 
 /// What the reference says of one pixel.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
@@ -23,8 +23,8 @@ pub struct Probe {
     pub size: [u32; 2],
     /// The surface the pixel shows; `None` for the background.
     pub surface: Option<ProbedSurface>,
-    /// The pixel's linear colour as the reference shades it (the scene's background
-    /// colour where no surface is), before any translucent object is blended over it.
+    /// The pixel's linear colour as the reference draws it: the surface's (the scene's
+    /// background colour where no surface is), then each of `layers` blended over it.
     pub color: [f64; 3],
     /// `color` as stored: `linear` as it is, `srgb` encoded; then quantized to 8 bits.
     pub stored: [f64; 3],
@@ -32,9 +32,34 @@ pub struct Probe {
     pub levels: [u8; 3],
     /// The scene's `output`.
     pub output: &'static str,
-    /// Whether a translucent object is drawn over the surface at this pixel: its stored
-    /// value is then the blend, which this probe does not take apart.
+    /// Whether a translucent object is blended over the surface at this pixel.
     pub blended: bool,
+    /// Each translucent fragment blended at the pixel, in the order it is blended (by
+    /// object in scene order, then by triangle).
+    pub layers: Vec<ProbedLayer>,
+}
+
+/// One translucent fragment blended over a pixel.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct ProbedLayer {
+    /// The translucent object's name.
+    pub object: String,
+    /// Its index in the scene.
+    pub object_index: usize,
+    /// The triangle.
+    pub triangle: u32,
+    /// Whether it is the triangle's back face.
+    pub back_face: bool,
+    /// Its alpha: the material's, times an opacity map's texel.
+    pub alpha: f64,
+    /// The colour it is blended over.
+    pub over: [f64; 3],
+    /// Its own colour.
+    pub shaded: [f64; 3],
+    /// shaded · alpha + over · (1 − alpha).
+    pub result: [f64; 3],
+    /// How its own colour was evaluated.
+    pub evaluated: Evaluated,
 }
 
 /// The surface a pixel shows.
@@ -221,83 +246,103 @@ pub fn probe(
             height,
         });
     }
-    let geometry = SceneGeometry::new(scene);
-    let textures = Textures::for_scene(scene).map_err(RenderError::from)?;
-    let camera = camera_matrices(&scene.camera, width, height);
-    let translucent = |i: usize| scene.objects[i].is_translucent();
-    let empty = MeshData::default();
-    let tests = cutout_tests(scene, &geometry, Some(&textures));
-    let kept = alpha_tests(&tests);
-    let opaque = drawables(&geometry, &camera, &kept, |i| !translucent(i), &empty);
     // The pixel's band of rows alone: the rasterizer's bands start every ROW_ALIGNMENT rows.
     let start = y / ROW_ALIGNMENT * ROW_ALIGNMENT;
     let rows = start..(start + ROW_ALIGNMENT).min(height);
-    let coverage =
-        Rasterizer::new(&opaque, width, height).rows(rows.clone(), Visibility::FrontMost);
     let p = ((y - start) * width + x) as usize;
-    let color = shade_with(scene, &geometry, &coverage, &textures).color[p];
-    let untested = alpha_tests(&[]);
-    let blended = (0..scene.objects.len())
-        .filter(|&t| translucent(t))
-        .any(|t| {
-            let layer = drawables(&geometry, &camera, &untested, |i| i == t, &empty);
-            let front =
-                Rasterizer::new(&layer, width, height).rows(rows.clone(), Visibility::FrontMost);
-            front.object[p] != BACKGROUND && front.depth[p] < coverage.depth[p]
-        });
-    let normal_maps = normal_map_chains(scene, &textures);
-    let evaluator = PixelEvaluator {
-        scene,
-        geometry: &geometry,
-        env: environment(scene, &camera, &textures),
-        normal_maps: &normal_maps,
-    };
-    let surface = (coverage.object[p] != BACKGROUND).then(|| {
-        let index = coverage.object[p] as usize;
-        let object = &scene.objects[index];
-        let triangle = coverage.triangle[p];
-        let w = coverage.weights[p].to_array();
-        let PixelEvaluation {
-            evaluated,
-            point,
-            tri,
-            face,
-        } = evaluator.evaluate(&coverage, p);
-        let arrows = match &evaluated {
-            Evaluated::Pixel { evaluation, .. } => {
-                let view = (&camera, (width, height), object.specular);
-                arrows(scene, view, point.position, evaluation)
-            }
-            _ => Vec::new(),
+    let probe = with_setup(scene, (width, height), |run, opaque, layers| {
+        // The render's own run of these rows, watching the pixel's blends.
+        let (frame, blends) = run.render(opaque, layers, rows.clone(), Some(p));
+        let coverage = opaque.rows(rows.clone(), Visibility::FrontMost);
+        let camera = camera_matrices(&scene.camera, width, height);
+        let normal_maps = normal_map_chains(scene, run.textures);
+        let evaluator = PixelEvaluator {
+            scene,
+            geometry: run.geometry,
+            env: environment(scene, &camera, run.textures),
+            normal_maps: &normal_maps,
         };
-        ProbedSurface {
-            object: object.name.clone(),
-            object_index: index,
-            triangle,
-            vertices: tri.map(|i| i as u32),
-            model: object.model.keyword(),
-            back_face: face == Face::Back,
-            weights: w,
-            position: point.position.to_array(),
-            normal: point.normal.to_array(),
-            uv: point.uv.to_array(),
-            evaluated,
-            arrows,
+        let surface = (coverage.object[p] != BACKGROUND)
+            .then(|| surface(&evaluator, &coverage, p, (&camera, (width, height))));
+        let layers = blends
+            .into_iter()
+            .map(|b| {
+                let object = &scene.objects[b.object];
+                let PixelEvaluation { evaluated, .. } = evaluator.evaluate(&b.fragment, 0);
+                ProbedLayer {
+                    object: object.name.clone(),
+                    object_index: b.object,
+                    triangle: b.fragment.triangle[0],
+                    back_face: b.fragment.back_facing[0],
+                    alpha: b.alpha,
+                    over: b.over.to_array(),
+                    shaded: b.shaded.to_array(),
+                    result: b.result.to_array(),
+                    evaluated,
+                }
+            })
+            .collect::<Vec<_>>();
+        let color = frame.color[p];
+        let stored = color
+            .to_array()
+            .map(|c| encode(scene.output, c.clamp(0.0, 1.0)));
+        Probe {
+            pixel: [x, y],
+            size: [width, height],
+            surface,
+            color: color.to_array(),
+            stored,
+            levels: stored.map(|c| (c * 255.0).round() as u8),
+            output: scene.output.keyword(),
+            blended: !layers.is_empty(),
+            layers,
         }
-    });
-    let stored = color
-        .to_array()
-        .map(|c| encode(scene.output, c.clamp(0.0, 1.0)));
-    Ok(Probe {
-        pixel: [x, y],
-        size: [width, height],
-        surface,
-        color: color.to_array(),
-        stored,
-        levels: stored.map(|c| (c * 255.0).round() as u8),
-        output: scene.output.keyword(),
-        blended,
-    })
+    })?;
+    Ok(probe)
+}
+
+/// The opaque surface at covered pixel `p` of `coverage`, evaluated.
+fn surface(
+    evaluator: &PixelEvaluator<'_>,
+    coverage: &crate::Coverage,
+    p: usize,
+    view: (&phongc_scene::CameraMatrices, (u32, u32)),
+) -> ProbedSurface {
+    let scene = evaluator.scene;
+    let index = coverage.object[p] as usize;
+    let object = &scene.objects[index];
+    let PixelEvaluation {
+        evaluated,
+        point,
+        tri,
+        face,
+    } = evaluator.evaluate(coverage, p);
+    let arrows = match &evaluated {
+        Evaluated::Pixel { evaluation, .. } => {
+            let (camera, size) = view;
+            arrows(
+                scene,
+                (camera, size, object.specular),
+                point.position,
+                evaluation,
+            )
+        }
+        _ => Vec::new(),
+    };
+    ProbedSurface {
+        object: object.name.clone(),
+        object_index: index,
+        triangle: coverage.triangle[p],
+        vertices: tri.map(|i| i as u32),
+        model: object.model.keyword(),
+        back_face: face == Face::Back,
+        weights: coverage.weights[p].to_array(),
+        position: point.position.to_array(),
+        normal: point.normal.to_array(),
+        uv: point.uv.to_array(),
+        evaluated,
+        arrows,
+    }
 }
 
 /// N, V, and each evaluated light's L and R (or H, for the halfway form) at `p`, as

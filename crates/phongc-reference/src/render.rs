@@ -79,6 +79,19 @@ pub fn render_in_runs(
     (width, height): (u32, u32),
     rows: u32,
 ) -> Result<Frame, RenderError> {
+    with_setup(scene, (width, height), |run, opaque, layers| {
+        render_runs(run, opaque, layers, (width, height), rows)
+    })
+}
+
+/// What a render sets up once, for every run of rows: the scene's geometry and textures,
+/// the opaque objects' rasterizer, with their cut-outs' tests, and each translucent
+/// object's alone (its layers are not alpha-tested); handed to `f`.
+pub(crate) fn with_setup<R>(
+    scene: &Scene,
+    (width, height): (u32, u32),
+    f: impl FnOnce(&Run<'_>, &Rasterizer<'_>, &[(usize, Rasterizer<'_>)]) -> R,
+) -> Result<R, RenderError> {
     let geometry = SceneGeometry::new(scene);
     // Decoded once, for the opaque pass and every translucent layer.
     let textures = Textures::for_scene(scene)?;
@@ -105,6 +118,22 @@ pub fn render_in_runs(
         .iter()
         .map(|(t, drawables)| (*t, Rasterizer::new(drawables, width, height)))
         .collect();
+    let run = Run {
+        scene,
+        geometry: &geometry,
+        textures: &textures,
+    };
+    Ok(f(&run, &opaque, &layers))
+}
+
+fn render_runs(
+    run: &Run<'_>,
+    opaque: &Rasterizer<'_>,
+    layers: &[(usize, Rasterizer<'_>)],
+    (width, height): (u32, u32),
+    rows: u32,
+) -> Frame {
+    let scene = run.scene;
     let pixels = width as usize * height as usize;
     let mut frame = Frame {
         width,
@@ -120,12 +149,7 @@ pub fn render_in_runs(
     };
     let step = rows.max(1).div_ceil(ROW_ALIGNMENT) * ROW_ALIGNMENT;
     for start in (0..height).step_by(step as usize) {
-        let run = Run {
-            scene,
-            geometry: &geometry,
-            textures: &textures,
-        };
-        let part = run.render(&opaque, &layers, start..(start + step).min(height));
+        let (part, _) = run.render(opaque, layers, start..(start + step).min(height), None);
         frame.color.extend(part.color);
         frame.object.extend(part.object);
         frame.triangle.extend(part.triangle);
@@ -134,25 +158,44 @@ pub fn render_in_runs(
         frame.lod_undecided.extend(part.lod_undecided);
         frame.blended.extend(part.blended);
     }
-    Ok(frame)
+    frame
+}
+
+/// One translucent fragment blended at a watched pixel, as the render blends it.
+pub(crate) struct BlendedLayer {
+    /// The translucent object.
+    pub object: usize,
+    /// The fragment's coverage: the pixel alone (1 × 1), for evaluating it.
+    pub fragment: crate::Coverage,
+    /// Its alpha: the material's, times an opacity map's texel.
+    pub alpha: f64,
+    /// The colour it is blended over.
+    pub over: DVec3,
+    /// Its own colour, shaded.
+    pub shaded: DVec3,
+    /// The blend: shaded · alpha + over · (1 − alpha).
+    pub result: DVec3,
 }
 
 /// What every run of rows of one render shares.
-struct Run<'a> {
-    scene: &'a Scene,
-    geometry: &'a SceneGeometry,
-    textures: &'a Textures,
+pub(crate) struct Run<'a> {
+    pub scene: &'a Scene,
+    pub geometry: &'a SceneGeometry,
+    pub textures: &'a Textures,
 }
 
 impl Run<'_> {
     /// The image rows `rows` of the render: the opaque pass, then each translucent
-    /// object's layers, as a frame of those rows.
-    fn render(
+    /// object's layers, as a frame of those rows; and every fragment blended at the
+    /// pixel `watch` of those rows, in order.
+    pub(crate) fn render(
         &self,
         opaque: &Rasterizer<'_>,
         layers: &[(usize, Rasterizer<'_>)],
         rows: std::ops::Range<u32>,
-    ) -> Frame {
+        watch: Option<usize>,
+    ) -> (Frame, Vec<BlendedLayer>) {
+        let mut watched = Vec::new();
         let (scene, geometry, textures) = (self.scene, self.geometry, self.textures);
         let coverage = opaque.rows(rows.clone(), Visibility::FrontMost);
         let Shading {
@@ -246,6 +289,16 @@ impl Run<'_> {
                         blend(material.alpha * opacity(Pick::Highest)),
                         blend(material.alpha * opacity(Pick::Lowest)),
                     );
+                    if watch == Some(p) {
+                        watched.push(BlendedLayer {
+                            object: t,
+                            fragment: layer.pixel(p),
+                            alpha,
+                            over: color[p],
+                            shaded: shaded.color[p],
+                            result: blend(alpha),
+                        });
+                    }
                     color[p] = blend(alpha);
                     frame.blended[p] = true;
                     lod_undecided[p] |= shaded.lod_undecided[p] || spread > LOD_DECIDED;
@@ -272,6 +325,6 @@ impl Run<'_> {
         }
         frame.color = color;
         frame.lod_undecided = lod_undecided;
-        frame
+        (frame, watched)
     }
 }

@@ -94,37 +94,28 @@ fn describe(scene: &phongc::program::Scene, probe: &Probe, gpu: Option<&GpuPixel
                 s.uv[0],
                 s.uv[1]
             );
-            match &s.evaluated {
-                Evaluated::Pixel { normal, evaluation } => {
-                    let _ = writeln!(
-                        out,
-                        "\nevaluated at the pixel, with the normal {}",
-                        v3(*normal)
-                    );
-                    equation(&mut out, scene, evaluation);
-                }
-                Evaluated::Vertices { vertices } => {
-                    for v in vertices {
-                        let _ = writeln!(
-                            out,
-                            "\nevaluated at vertex {} (weight {:.4})",
-                            v.vertex, v.weight
-                        );
-                        equation(&mut out, scene, &v.evaluation);
-                    }
-                    let _ = writeln!(
-                        out,
-                        "\nthe pixel: the vertices' colours mixed with the weights, each part clamped"
-                    );
-                }
-                Evaluated::Modulated => {
-                    let _ = writeln!(
-                        out,
-                        "\nlit per vertex and multiplied per pixel by a colour texture: not taken apart here"
-                    );
-                }
-            }
+            evaluated(&mut out, scene, &s.evaluated);
         }
+    }
+    for layer in &probe.layers {
+        let _ = writeln!(
+            out,
+            "\nblended over it: object `{}`, triangle {}, {} face, alpha {:.4}",
+            layer.object,
+            layer.triangle,
+            if layer.back_face { "back" } else { "front" },
+            layer.alpha
+        );
+        evaluated(&mut out, scene, &layer.evaluated);
+        let _ = writeln!(
+            out,
+            "  {} · {:.4} + {} · {:.4} = {}",
+            v3(layer.shaded),
+            layer.alpha,
+            v3(layer.over),
+            1.0 - layer.alpha,
+            v3(layer.result)
+        );
     }
     let _ = writeln!(
         out,
@@ -136,12 +127,6 @@ fn describe(scene: &phongc::program::Scene, probe: &Probe, gpu: Option<&GpuPixel
         probe.levels[1],
         probe.levels[2]
     );
-    if probe.blended {
-        let _ = writeln!(
-            out,
-            "a translucent object is blended over it: the stored pixel is that blend, not explained here"
-        );
-    }
     match gpu {
         Some(g) => {
             let _ = writeln!(
@@ -155,6 +140,40 @@ fn describe(scene: &phongc::program::Scene, probe: &Probe, gpu: Option<&GpuPixel
         }
     }
     out
+}
+
+/// Where and how the equation was evaluated for a pixel or a blended fragment.
+fn evaluated(out: &mut String, scene: &phongc::program::Scene, evaluated_at: &Evaluated) {
+    match evaluated_at {
+        Evaluated::Pixel { normal, evaluation } => {
+            let _ = writeln!(
+                out,
+                "\nevaluated at the pixel, with the normal {}",
+                v3(*normal)
+            );
+            equation(out, scene, evaluation);
+        }
+        Evaluated::Vertices { vertices } => {
+            for v in vertices {
+                let _ = writeln!(
+                    out,
+                    "\nevaluated at vertex {} (weight {:.4})",
+                    v.vertex, v.weight
+                );
+                equation(out, scene, &v.evaluation);
+            }
+            let _ = writeln!(
+                out,
+                "\nthe pixel: the vertices' colours mixed with the weights, each part clamped"
+            );
+        }
+        Evaluated::Modulated => {
+            let _ = writeln!(
+                out,
+                "\nlit per vertex and multiplied per pixel by a colour texture: not taken apart here"
+            );
+        }
+    }
 }
 
 /// One evaluation: the coefficients, a row per light, the sums.

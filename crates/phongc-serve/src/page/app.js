@@ -489,7 +489,12 @@ function describeProbe(record, drawn) {
     else if (at.Vertices) for (const v of at.Vertices.vertices) lines.push(`evaluated at vertex ${v.vertex} (weight ${v.weight.toFixed(4)})`, describeEvaluation(v.evaluation, lights));
     else lines.push("lit per vertex and multiplied per pixel by a colour texture: not taken apart here");
   }
-  lines.push(`stored (${probe.output}) ${v3(probe.stored)} = levels ${probe.levels.join(" ")}` + (probe.blended ? "; a translucent object is blended over it (not explained)" : ""));
+  for (const layer of probe.layers) {
+    lines.push(`blended over it: ${layer.object}, triangle ${layer.triangle}, ${layer.back_face ? "back" : "front"} face, alpha ${layer.alpha.toFixed(4)}`);
+    if (layer.evaluated.Pixel) lines.push(describeEvaluation(layer.evaluated.Pixel.evaluation, lights));
+    lines.push(`  ${v3(layer.shaded)} · ${layer.alpha.toFixed(4)} + ${v3(layer.over)} · ${(1 - layer.alpha).toFixed(4)} = ${v3(layer.result)}`);
+  }
+  lines.push(`stored (${probe.output}) ${v3(probe.stored)} = levels ${probe.levels.join(" ")}`);
   for (const [witness, pixels] of [["WebGL2", drawn?.webgl2], ["WebGPU", drawn?.webgpu]]) {
     if (!pixels) continue;
     const at = 4 * (y * probe.size[0] + x);
