@@ -108,15 +108,17 @@ fn webgl2_ignoring_the_provoking_vertex_is_caught() {
         "{ignored}"
     );
 }
+/// A scene whose one object names the model `phogn`: E0016 at a known span.
+const MISSPELLED_MODEL: &str = "scene s {\n    camera { eye = (0, 0, 3); target = (0, 0, 0); fov = 45 }\n    \
+    light sun { direction = (-1, -1, -1); color = rgb(1, 1, 1) }\n    \
+    object ball { mesh = sphere(24, 12); material = jade; model = phogn }\n}\n";
+
 /// The page in Chromium (headless): it loads, opens the first program file, and shows
 /// that file's diagnostic as the terminal prints it, fetched and drawn by its own script.
 #[test]
 fn the_page_shows_a_files_diagnostics_in_a_real_browser() {
     let dir = tempfile::tempdir().unwrap();
-    let text = "scene s {\n    camera { eye = (0, 0, 3); target = (0, 0, 0); fov = 45 }\n    \
-        light sun { direction = (-1, -1, -1); color = rgb(1, 1, 1) }\n    \
-        object ball { mesh = sphere(24, 12); material = jade; model = phogn }\n}\n";
-    std::fs::write(dir.path().join("a.phong"), text).unwrap();
+    std::fs::write(dir.path().join("a.phong"), MISSPELLED_MODEL).unwrap();
     let server = serve(dir.path());
     let dom = page_dom(&server, "");
     assert!(
@@ -160,10 +162,7 @@ fn the_page_shows_a_files_diagnostics_in_a_real_browser() {
 #[test]
 fn hovering_a_diagnostics_span_shows_its_message() {
     let dir = tempfile::tempdir().unwrap();
-    let text = "scene s {\n    camera { eye = (0, 0, 3); target = (0, 0, 0); fov = 45 }\n    \
-        light sun { direction = (-1, -1, -1); color = rgb(1, 1, 1) }\n    \
-        object ball { mesh = sphere(24, 12); material = jade; model = phogn }\n}\n";
-    std::fs::write(dir.path().join("a.phong"), text).unwrap();
+    std::fs::write(dir.path().join("a.phong"), MISSPELLED_MODEL).unwrap();
     let server = serve(dir.path());
     let mut page = Browser::open(&server.page(""));
     page.until("document.querySelector('#highlight .error')");

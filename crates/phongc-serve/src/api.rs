@@ -246,8 +246,10 @@ async fn check(
     .await
 }
 
+/// What every drawing request names: the unsaved files, the scene (or a preview) and the
+/// image's size.
 #[derive(Deserialize)]
-struct ReferenceRequest {
+struct Target {
     #[serde(default)]
     edits: BTreeMap<String, String>,
     #[serde(default)]
@@ -258,22 +260,35 @@ struct ReferenceRequest {
     preview: Option<crate::preview::Preview>,
 }
 
-async fn reference(State(s): State<Served>, request: Request) -> Result<Response, Refusal> {
-    let (ticket, request): (_, ReferenceRequest) = admitted(&s, request).await?;
+impl AsRef<Target> for Target {
+    fn as_ref(&self) -> &Target {
+        self
+    }
+}
+
+/// `work` on the program drawn as the request's target says, in the request's turn.
+async fn drawing<R, T>(
+    s: &Served,
+    request: Request,
+    work: impl FnOnce(program::Drawn, &R) -> Result<T, ProgramError> + Send + 'static,
+) -> Result<T, Refusal>
+where
+    R: DeserializeOwned + AsRef<Target> + Send + 'static,
+    T: Send + 'static,
+{
+    let (ticket, request): (_, R) = admitted(s, request).await?;
     let root = s.root.clone();
-    let png = in_turn(&s, ticket, move || {
-        let d = program::drawn(
-            &root,
-            &request.edits,
-            &request.scene,
-            request.preview.as_ref(),
-        )?;
-        Ok(program::reference_png(
-            &d.compilation,
-            &d.scene,
-            request.width,
-            request.height,
-        )?)
+    in_turn(s, ticket, move || {
+        let t = request.as_ref();
+        let d = program::drawn(&root, &t.edits, &t.scene, t.preview.as_ref())?;
+        Ok(work(d, &request)?)
+    })
+    .await
+}
+
+async fn reference(State(s): State<Served>, request: Request) -> Result<Response, Refusal> {
+    let png = drawing(&s, request, |d, t: &Target| {
+        program::reference_png(&d.compilation, &d.scene, t.width, t.height)
     })
     .await?;
     Ok(([(header::CONTENT_TYPE, "image/png")], png).into_response())
@@ -283,38 +298,32 @@ async fn draw(
     State(s): State<Served>,
     request: Request,
 ) -> Result<Json<crate::webgl::DrawList>, Refusal> {
-    let (ticket, request): (_, ReferenceRequest) = admitted(&s, request).await?;
-    let root = s.root.clone();
-    in_turn(&s, ticket, move || {
-        let d = program::drawn(
-            &root,
-            &request.edits,
-            &request.scene,
-            request.preview.as_ref(),
-        )?;
-        Ok(Json(crate::webgl::draw_list(
+    drawing(&s, request, |d, t: &Target| {
+        let list = crate::webgl::draw_list(
             &d.compilation,
             &d.scene,
-            request.width,
-            request.height,
+            t.width,
+            t.height,
             d.shader.as_deref(),
-        )?))
+        )?;
+        Ok(Json(list))
     })
     .await
 }
 
 #[derive(Deserialize)]
 struct ProbeRequest {
-    #[serde(default)]
-    edits: BTreeMap<String, String>,
-    #[serde(default)]
-    scene: String,
-    preview: Option<crate::preview::Preview>,
-    width: u32,
-    height: u32,
+    #[serde(flatten)]
+    target: Target,
     /// The pixel, from the top left.
     x: u32,
     y: u32,
+}
+
+impl AsRef<Target> for ProbeRequest {
+    fn as_ref(&self) -> &Target {
+        &self.target
+    }
 }
 
 /// One pixel of the reference's image explained: what `phongc explain` prints.
@@ -322,20 +331,13 @@ async fn probe(
     State(s): State<Served>,
     request: Request,
 ) -> Result<Json<program::Probed>, Refusal> {
-    let (ticket, request): (_, ProbeRequest) = admitted(&s, request).await?;
-    let root = s.root.clone();
-    in_turn(&s, ticket, move || {
-        let d = program::drawn(
-            &root,
-            &request.edits,
-            &request.scene,
-            request.preview.as_ref(),
-        )?;
+    drawing(&s, request, |d, r: &ProbeRequest| {
+        let size = (r.target.width, r.target.height);
         Ok(Json(program::probe(
             &d.compilation,
             &d.scene,
-            (request.width, request.height),
-            (request.x, request.y),
+            size,
+            (r.x, r.y),
         )?))
     })
     .await
@@ -343,14 +345,16 @@ async fn probe(
 
 #[derive(Deserialize)]
 struct ModelsRequest {
-    #[serde(default)]
-    edits: BTreeMap<String, String>,
-    #[serde(default)]
-    scene: String,
-    width: u32,
-    height: u32,
+    #[serde(flatten)]
+    target: Target,
     /// The object's index in the scene.
     object: usize,
+}
+
+impl AsRef<Target> for ModelsRequest {
+    fn as_ref(&self) -> &Target {
+        &self.target
+    }
 }
 
 /// One object under the four models, for the page's side-by-side view.
@@ -358,15 +362,13 @@ async fn models(
     State(s): State<Served>,
     request: Request,
 ) -> Result<Json<Vec<program::ModelView>>, Refusal> {
-    let (ticket, request): (_, ModelsRequest) = admitted(&s, request).await?;
-    let root = s.root.clone();
-    in_turn(&s, ticket, move || {
-        let d = program::drawn(&root, &request.edits, &request.scene, None)?;
+    drawing(&s, request, |d, r: &ModelsRequest| {
+        let size = (r.target.width, r.target.height);
         Ok(Json(program::models(
             &d.compilation,
             &d.scene,
-            (request.width, request.height),
-            request.object,
+            size,
+            r.object,
         )?))
     })
     .await
@@ -374,20 +376,12 @@ async fn models(
 
 /// The reference's image term by term, for the page's term buttons.
 async fn terms(State(s): State<Served>, request: Request) -> Result<Json<program::Terms>, Refusal> {
-    let (ticket, request): (_, ReferenceRequest) = admitted(&s, request).await?;
-    let root = s.root.clone();
-    in_turn(&s, ticket, move || {
-        let d = program::drawn(
-            &root,
-            &request.edits,
-            &request.scene,
-            request.preview.as_ref(),
-        )?;
+    drawing(&s, request, |d, t: &Target| {
         Ok(Json(program::terms(
             &d.compilation,
             &d.scene,
-            request.width,
-            request.height,
+            t.width,
+            t.height,
         )?))
     })
     .await
@@ -395,38 +389,32 @@ async fn terms(State(s): State<Served>, request: Request) -> Result<Json<program
 
 #[derive(Deserialize)]
 struct CompareRequest {
-    #[serde(default)]
-    edits: BTreeMap<String, String>,
-    #[serde(default)]
-    scene: String,
-    preview: Option<crate::preview::Preview>,
-    width: u32,
-    height: u32,
+    #[serde(flatten)]
+    target: Target,
     /// The page's images by witness (`webgl2`, `webgpu`): RGBA8 rows from the top,
     /// base64. None: the reference's image alone.
     #[serde(default)]
     images: BTreeMap<String, String>,
 }
 
+impl AsRef<Target> for CompareRequest {
+    fn as_ref(&self) -> &Target {
+        &self.target
+    }
+}
+
 async fn compare(
     State(s): State<Served>,
     request: Request,
 ) -> Result<Json<program::Judged>, Refusal> {
-    let (ticket, request): (_, CompareRequest) = admitted(&s, request).await?;
-    let root = s.root.clone();
-    in_turn(&s, ticket, move || {
-        let d = program::drawn(
-            &root,
-            &request.edits,
-            &request.scene,
-            request.preview.as_ref(),
-        )?;
+    drawing(&s, request, |d, r: &CompareRequest| {
+        let t = &r.target;
         Ok(Json(program::compare(
             &d.compilation,
             &d.scene,
-            request.width,
-            request.height,
-            &request.images,
+            t.width,
+            t.height,
+            &r.images,
         )?))
     })
     .await
