@@ -222,6 +222,23 @@ fn lights_child(n: usize) {
     );
 }
 
+/// This benchmark run again as a child with `variable` = `value` (a process of its own, so
+/// that its peak memory is its own), and the JSON line it prints.
+fn in_child(me: &std::path::Path, variable: &str, value: &str) -> serde_json::Value {
+    let output = Command::new(me)
+        .env(variable, value)
+        .output()
+        .expect("runs the child");
+    let line = String::from_utf8_lossy(&output.stdout);
+    let Some(json) = line.lines().find(|l| l.starts_with('{')) else {
+        panic!(
+            "{variable}={value}: {}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+    };
+    serde_json::from_str(json).expect("the child's JSON")
+}
+
 fn main() {
     if let Ok(size) = std::env::var("PHONGC_SCALE_CHILD") {
         child(size.parse().expect("a triangle count"));
@@ -243,15 +260,7 @@ fn main() {
     );
     println!("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
     for size in sizes.split(',') {
-        let output = Command::new(&me)
-            .env("PHONGC_SCALE_CHILD", size.trim())
-            .output()
-            .expect("runs the child");
-        let line = String::from_utf8_lossy(&output.stdout);
-        let Some(json) = line.lines().find(|l| l.starts_with('{')) else {
-            panic!("size {size}: {}", String::from_utf8_lossy(&output.stderr));
-        };
-        let v: serde_json::Value = serde_json::from_str(json).expect("the child's JSON");
+        let v = in_child(&me, "PHONGC_SCALE_CHILD", size.trim());
         println!(
             "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
             v["triangles"],
@@ -275,15 +284,7 @@ fn main() {
     println!("| lights | windowed s | without a range s | peak MiB |");
     println!("|---:|---:|---:|---:|");
     for n in counts.split(',') {
-        let output = Command::new(&me)
-            .env("PHONGC_SCALE_LIGHTS_CHILD", n.trim())
-            .output()
-            .expect("runs the child");
-        let line = String::from_utf8_lossy(&output.stdout);
-        let Some(json) = line.lines().find(|l| l.starts_with('{')) else {
-            panic!("{n} lights: {}", String::from_utf8_lossy(&output.stderr));
-        };
-        let v: serde_json::Value = serde_json::from_str(json).expect("the child's JSON");
+        let v = in_child(&me, "PHONGC_SCALE_LIGHTS_CHILD", n.trim());
         println!(
             "| {} | {} | {} | {} |",
             v["lights"], v["windowed_s"], v["unranged_s"], v["peak_mib"]
