@@ -384,7 +384,7 @@ fn a_probed_pixels_terms_sum_to_what_the_reference_draws() {
                 let at = format!("{} ({x}, {y})", scene.name);
                 assert_eq!(probe.color, frame.color[p].to_array(), "{at}: the colour");
                 // Where a translucent object is blended over it, the frame shows that one.
-                if !probe.blended {
+                if !probe.blended() {
                     assert_eq!(
                         probe.surface.as_ref().map(|s| s.object_index as u32),
                         (frame.object[p] != phongc_reference::BACKGROUND)
@@ -429,7 +429,7 @@ fn a_probed_pixels_terms_sum_to_what_the_reference_draws() {
                     Evaluated::Pixel { evaluation, .. } if surface.model == "unlit" => {
                         let c = &evaluation.coefficients;
                         let color = [0, 1, 2].map(|i| clamp(c.ke[i] + c.kd[i]));
-                        if !probe.blended {
+                        if !probe.blended() {
                             assert_eq!(color, probe.color, "{at}: the unlit pixel");
                         }
                     }
@@ -447,7 +447,7 @@ fn a_probed_pixels_terms_sum_to_what_the_reference_draws() {
                         assert_eq!(specular, evaluation.specular_sum, "{at}: the specular sum");
                         let color = [0, 1, 2].map(|i| clamp(primary[i] + specular[i]));
                         assert_eq!(color, evaluation.color, "{at}");
-                        if !probe.blended {
+                        if !probe.blended() {
                             assert_eq!(color, probe.color, "{at}: the pixel");
                         }
                     }
@@ -469,7 +469,7 @@ fn a_probed_pixels_terms_sum_to_what_the_reference_draws() {
                             other => panic!("{at}: {} vertices", other.len()),
                         };
                         let color = [0, 1, 2].map(|i| (part(0, i) + part(1, i)).min(1.0));
-                        if !probe.blended {
+                        if !probe.blended() {
                             assert_eq!(color, probe.color, "{at}: the mixed vertices");
                         }
                     }

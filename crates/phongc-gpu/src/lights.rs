@@ -174,20 +174,17 @@ impl SceneLights {
         origin: DVec3,
         grid: ClusterGrid,
     ) -> Self {
-        let records: Vec<LightRecord> = scene
-            .lights
-            .iter()
-            .map(|l| light_record(l, origin))
-            .collect();
+        let lights: Vec<phongc_host::Light> = scene.lights.iter().map(host_light).collect();
+        let records: Vec<LightRecord> =
+            lights.iter().map(|l| l.record(origin.to_array())).collect();
         let camera = frustum(scene, width, height);
         let budget = scene.light_budget / 255.0;
         let eye = scene.camera.eye;
         // The grid works in world space: each light at its world position, bounded over
         // the per-pixel dynamic objects (the only ones that read the cluster lists).
-        let cluster_lights: Vec<_> = scene
-            .lights
+        let cluster_lights: Vec<_> = lights
             .iter()
-            .map(|l| host_light(l).cluster_light())
+            .map(phongc_host::Light::cluster_light)
             .collect();
         let surfaces: Vec<Option<Surface>> = scene
             .objects

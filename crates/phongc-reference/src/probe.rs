@@ -3,16 +3,15 @@
 //! vertices), and every term, from the reference's own evaluation. Only the pixel's band
 //! of rows is rasterized and shaded: a probe does not render the image.
 
-use crate::coverage::{BACKGROUND, ROW_ALIGNMENT, Visibility};
+use crate::coverage::ROW_ALIGNMENT;
 use crate::lighting::{Evaluation, SurfacePoint, explain};
 use crate::raster::{
     Face, RenderError, SceneGeometry, encode, environment, face_inputs, modulation_keys,
     normal_map_chains, pixel_point, vertex_point,
 };
-use crate::render::with_setup;
+use crate::render::{Run, with_setup};
 use phongc_check::vocabulary::Keyword;
 use phongc_check::{Model, Scene};
-use phongc_scene::camera_matrices;
 
 /// What the reference says of one pixel.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
@@ -32,11 +31,16 @@ pub struct Probe {
     pub levels: [u8; 3],
     /// The scene's `output`.
     pub output: &'static str,
-    /// Whether a translucent object is blended over the surface at this pixel.
-    pub blended: bool,
     /// Each translucent fragment blended at the pixel, in the order it is blended (by
     /// object in scene order, then by triangle).
     pub layers: Vec<ProbedLayer>,
+}
+
+impl Probe {
+    /// Whether a translucent object is blended over the surface at this pixel.
+    pub fn blended(&self) -> bool {
+        !self.layers.is_empty()
+    }
 }
 
 /// One translucent fragment blended over a pixel.
@@ -169,13 +173,23 @@ pub(crate) struct PixelEvaluation {
 
 /// Evaluates the equation for covered pixels of a scene as its shading does, term by term.
 pub(crate) struct PixelEvaluator<'a> {
-    pub scene: &'a Scene,
-    pub geometry: &'a SceneGeometry,
-    pub env: crate::lighting::Environment<'a>,
-    pub normal_maps: &'a [Option<crate::raster::NormalMapChain<'a>>],
+    scene: &'a Scene,
+    geometry: &'a SceneGeometry,
+    env: crate::lighting::Environment<'a>,
+    normal_maps: Vec<Option<crate::raster::NormalMapChain<'a>>>,
 }
 
-impl PixelEvaluator<'_> {
+impl<'a> PixelEvaluator<'a> {
+    /// The evaluator of `run`'s scene, seen by its camera.
+    pub fn new(run: &Run<'a>) -> Self {
+        PixelEvaluator {
+            scene: run.scene,
+            geometry: run.geometry,
+            env: environment(run.scene, &run.camera, run.textures),
+            normal_maps: normal_map_chains(run.scene, run.textures),
+        }
+    }
+
     /// The covered pixel `p` of `coverage` evaluated.
     pub fn evaluate(&self, coverage: &crate::Coverage, p: usize) -> PixelEvaluation {
         let index = coverage.object[p] as usize;
@@ -252,19 +266,13 @@ pub fn probe(
     let p = ((y - start) * width + x) as usize;
     let probe = with_setup(scene, (width, height), |run, opaque, layers| {
         // The render's own run of these rows, watching the pixel's blends.
-        let (frame, blends) = run.render(opaque, layers, rows.clone(), Some(p));
-        let coverage = opaque.rows(rows.clone(), Visibility::FrontMost);
-        let camera = camera_matrices(&scene.camera, width, height);
-        let normal_maps = normal_map_chains(scene, run.textures);
-        let evaluator = PixelEvaluator {
-            scene,
-            geometry: run.geometry,
-            env: environment(scene, &camera, run.textures),
-            normal_maps: &normal_maps,
-        };
-        let surface = (coverage.object[p] != BACKGROUND)
-            .then(|| surface(&evaluator, &coverage, p, (&camera, (width, height))));
-        let layers = blends
+        let (frame, watched) = run.render(opaque, layers, rows, Some(p));
+        let evaluator = PixelEvaluator::new(run);
+        let surface = watched
+            .surface
+            .map(|pixel| surface(&evaluator, &pixel, (&run.camera, (width, height))));
+        let layers = watched
+            .blends
             .into_iter()
             .map(|b| {
                 let object = &scene.objects[b.object];
@@ -294,20 +302,19 @@ pub fn probe(
             stored,
             levels: stored.map(|c| (c * 255.0).round() as u8),
             output: scene.output.keyword(),
-            blended: !layers.is_empty(),
             layers,
         }
     })?;
     Ok(probe)
 }
 
-/// The opaque surface at covered pixel `p` of `coverage`, evaluated.
+/// The opaque surface a pixel shows (`pixel`, its 1 × 1 coverage), evaluated.
 fn surface(
     evaluator: &PixelEvaluator<'_>,
-    coverage: &crate::Coverage,
-    p: usize,
+    pixel: &crate::Coverage,
     view: (&phongc_scene::CameraMatrices, (u32, u32)),
 ) -> ProbedSurface {
+    let (coverage, p) = (pixel, 0);
     let scene = evaluator.scene;
     let index = coverage.object[p] as usize;
     let object = &scene.objects[index];

@@ -55,8 +55,7 @@ impl Frame {
 /// weights, shading, each translucent layer's) is bounded by a run, not the image.
 fn rows_per_run(width: u32) -> u32 {
     const PIXELS: u32 = 1 << 20;
-    let rows = (PIXELS / width.max(1)).max(1);
-    rows.div_ceil(ROW_ALIGNMENT) * ROW_ALIGNMENT
+    (PIXELS / width.max(1)).max(1)
 }
 
 /// Renders `scene` at `width` × `height`: the opaque objects, then each translucent one
@@ -122,6 +121,7 @@ pub(crate) fn with_setup<R>(
         scene,
         geometry: &geometry,
         textures: &textures,
+        camera,
     };
     Ok(f(&run, &opaque, &layers))
 }
@@ -161,6 +161,14 @@ fn render_runs(
     frame
 }
 
+/// What the render did at a watched pixel: the opaque surface it shaded there (the pixel
+/// alone, as a 1 × 1 coverage; `None` for the background) and each fragment it blended.
+#[derive(Default)]
+pub(crate) struct Watched {
+    pub surface: Option<crate::Coverage>,
+    pub blends: Vec<BlendedLayer>,
+}
+
 /// One translucent fragment blended at a watched pixel, as the render blends it.
 pub(crate) struct BlendedLayer {
     /// The translucent object.
@@ -182,22 +190,29 @@ pub(crate) struct Run<'a> {
     pub scene: &'a Scene,
     pub geometry: &'a SceneGeometry,
     pub textures: &'a Textures,
+    /// The image's camera.
+    pub camera: phongc_scene::CameraMatrices,
 }
 
 impl Run<'_> {
     /// The image rows `rows` of the render: the opaque pass, then each translucent
-    /// object's layers, as a frame of those rows; and every fragment blended at the
-    /// pixel `watch` of those rows, in order.
+    /// object's layers, as a frame of those rows; and what it did at the pixel `watch` of
+    /// those rows.
     pub(crate) fn render(
         &self,
         opaque: &Rasterizer<'_>,
         layers: &[(usize, Rasterizer<'_>)],
         rows: std::ops::Range<u32>,
         watch: Option<usize>,
-    ) -> (Frame, Vec<BlendedLayer>) {
-        let mut watched = Vec::new();
+    ) -> (Frame, Watched) {
         let (scene, geometry, textures) = (self.scene, self.geometry, self.textures);
         let coverage = opaque.rows(rows.clone(), Visibility::FrontMost);
+        let mut watched = Watched {
+            surface: watch
+                .filter(|&p| coverage.object[p] != BACKGROUND)
+                .map(|p| coverage.pixel(p)),
+            blends: Vec::new(),
+        };
         let Shading {
             mut color,
             mut lod_undecided,
@@ -290,7 +305,7 @@ impl Run<'_> {
                         blend(material.alpha * opacity(Pick::Lowest)),
                     );
                     if watch == Some(p) {
-                        watched.push(BlendedLayer {
+                        watched.blends.push(BlendedLayer {
                             object: t,
                             fragment: layer.pixel(p),
                             alpha,

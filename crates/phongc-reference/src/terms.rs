@@ -2,17 +2,14 @@
 //! this colour?"): emissive, ambient, diffuse and specular, from the reference's own
 //! evaluation of every pixel, so that the four add up to its image before the clamp.
 
-use crate::coverage::{BACKGROUND, Rasterizer, Visibility};
+use crate::Coverage;
+use crate::coverage::{BACKGROUND, Visibility};
 use crate::lighting::Evaluation;
 use crate::probe::{Evaluated, PixelEvaluator};
-use crate::raster::{
-    RenderError, SceneGeometry, alpha_tests, cutout_tests, drawables, environment,
-    normal_map_chains,
-};
-use crate::sampling::Textures;
+use crate::raster::RenderError;
+use crate::render::with_setup;
 use glam::DVec3;
 use phongc_check::Scene;
-use phongc_scene::{MeshData, camera_matrices};
 use rayon::prelude::*;
 
 /// The four terms of every pixel, linear and unclamped, rows from the top.
@@ -64,28 +61,16 @@ fn terms(e: &Evaluation, unlit: bool) -> [DVec3; 4] {
 /// The opaque surfaces of `scene` at `width` × `height`, each term apart (a translucent
 /// object is not drawn: the terms are of what it is blended over).
 pub fn term_images(scene: &Scene, width: u32, height: u32) -> Result<TermImages, RenderError> {
-    let geometry = SceneGeometry::new(scene);
-    let textures = Textures::for_scene(scene)?;
-    let camera = camera_matrices(&scene.camera, width, height);
-    let empty = MeshData::default();
-    let tests = cutout_tests(scene, &geometry, Some(&textures));
-    let kept = alpha_tests(&tests);
-    let opaque = drawables(
-        &geometry,
-        &camera,
-        &kept,
-        |i| !scene.objects[i].is_translucent(),
-        &empty,
-    );
-    let rasterizer = Rasterizer::new(&opaque, width, height);
-    let normal_maps = normal_map_chains(scene, &textures);
-    let evaluator = PixelEvaluator {
-        scene,
-        geometry: &geometry,
-        env: environment(scene, &camera, &textures),
-        normal_maps: &normal_maps,
-    };
-    let coverage = rasterizer.rows(0..height, Visibility::FrontMost);
+    with_setup(scene, (width, height), |run, opaque, _| {
+        let evaluator = PixelEvaluator::new(run);
+        let coverage = opaque.rows(0..height, Visibility::FrontMost);
+        images(scene, &evaluator, &coverage)
+    })
+}
+
+/// Every covered pixel of `coverage` evaluated by `evaluator`, its terms apart.
+fn images(scene: &Scene, evaluator: &PixelEvaluator<'_>, coverage: &Coverage) -> TermImages {
+    let (width, height) = (coverage.width, coverage.height);
     let per_pixel: Vec<Option<[DVec3; 4]>> = (0..coverage.object.len())
         .into_par_iter()
         .map(|p| {
@@ -94,7 +79,7 @@ pub fn term_images(scene: &Scene, width: u32, height: u32) -> Result<TermImages,
             }
             let unlit =
                 scene.objects[coverage.object[p] as usize].model == phongc_check::Model::Unlit;
-            match evaluator.evaluate(&coverage, p).evaluated {
+            match evaluator.evaluate(coverage, p).evaluated {
                 Evaluated::Pixel { evaluation, .. } => Some(terms(&evaluation, unlit)),
                 Evaluated::Vertices { vertices } => {
                     let mut sum = [DVec3::ZERO; 4];
@@ -115,7 +100,7 @@ pub fn term_images(scene: &Scene, width: u32, height: u32) -> Result<TermImages,
             .map(|t| t.map_or(DVec3::ZERO, |t| t[k]))
             .collect()
     };
-    Ok(TermImages {
+    TermImages {
         width,
         height,
         emissive: image(0),
@@ -123,5 +108,5 @@ pub fn term_images(scene: &Scene, width: u32, height: u32) -> Result<TermImages,
         diffuse: image(2),
         specular: image(3),
         taken_apart: per_pixel.iter().map(Option::is_some).collect(),
-    })
+    }
 }
