@@ -23,6 +23,9 @@ pub(crate) struct SceneData {
     pub files: Vec<DataFile>,
     /// The OBJ and texture files read, each once.
     pub inputs: Vec<std::path::PathBuf>,
+    /// Each texture decoded so far (`None`: the white texel): its data file's name and
+    /// its size, so that a file several objects sample is decoded once.
+    decoded: std::collections::HashMap<Option<std::path::PathBuf>, (String, u32, u32)>,
 }
 
 /// The directory of `OUT_DIR` the meshes' and textures' data are written to.
@@ -63,6 +66,7 @@ pub(crate) fn scenes_module(
     let mut data = SceneData {
         files: Vec::new(),
         inputs: Vec::new(),
+        decoded: Default::default(),
     };
     let names = crate::names::shader_names(shaders);
     out.push_str(SCENE_TYPES);
@@ -254,27 +258,34 @@ fn texture_item(
     encoding: phongc::plan::Encoding,
     data: &mut SceneData,
 ) -> Result<(), phongc_scene::TextureError> {
-    let texture = match path {
-        Some(path) => {
-            add_input(data, path);
-            phongc_scene::load_texture(path)?
+    let key = path.map(std::path::Path::to_path_buf);
+    let (name, width, height) = match data.decoded.get(&key) {
+        Some(decoded) => decoded.clone(),
+        None => {
+            let texture = match path {
+                Some(path) => {
+                    add_input(data, path);
+                    phongc_scene::load_texture(path)?
+                }
+                None => phongc_scene::Texture {
+                    width: 1,
+                    height: 1,
+                    texels: vec![[255; 4]],
+                },
+            };
+            let bytes: Vec<u8> = texture.texels.iter().flatten().copied().collect();
+            let name = format!("{:016x}.rgba", hash(&bytes));
+            include_once(&mut data.files, name.clone(), bytes);
+            let decoded = (name, texture.width, texture.height);
+            data.decoded.insert(key, decoded.clone());
+            decoded
         }
-        None => phongc_scene::Texture {
-            width: 1,
-            height: 1,
-            texels: vec![[255; 4]],
-        },
     };
-    let bytes: Vec<u8> = texture.texels.iter().flatten().copied().collect();
-    let name = format!("{:016x}.rgba", hash(&bytes));
     let _ = writeln!(
         out,
-        "                    Texture {{ binding: {binding}, path: {:?}, width: {}, height: {}, encoding: Encoding::{encoding:?}, texels: include_bytes!(concat!(env!(\"OUT_DIR\"), \"/{DATA_DIR}/{name}\")) }},",
+        "                    Texture {{ binding: {binding}, path: {:?}, width: {width}, height: {height}, encoding: Encoding::{encoding:?}, texels: include_bytes!(concat!(env!(\"OUT_DIR\"), \"/{DATA_DIR}/{name}\")) }},",
         path.map(|p| p.display().to_string()),
-        texture.width,
-        texture.height,
     );
-    include_once(&mut data.files, name, bytes);
     Ok(())
 }
 
