@@ -627,3 +627,104 @@ fn a_light_past_its_range_adds_exactly_nothing() {
         );
     }
 }
+
+/// A probed pixel's light list (docs/language.md, "Why is this pixel this colour?") is the
+/// host's: every light it neither visits nor leaves out adds exactly nothing there by the
+/// reference (a windowed light past its range), and what it leaves out adds, by the
+/// reference, at most the bound it reports, which is within the scene's budget.
+#[test]
+fn a_probed_pixel_names_the_lights_its_list_visits_and_bounds_what_it_left_out() {
+    use phongc_reference::Evaluated;
+    let mut windowed = lights(300, 0x11575, true);
+    windowed.extend(lights(300, 0xfad1, false).into_iter().skip(5).map(|l| {
+        // Renamed: the two halves are one scene's lights.
+        l.replacen("light l", "light m", 1)
+    }));
+    let (mut per_pixel, mut per_vertex, mut left, mut unlisted) = (0, 0, 0, 0);
+    for budget in [0.5, 4.0] {
+        let text = scene_text(&windowed)
+            .replace("scene s {", &format!("scene s {{ light_budget = {budget};"));
+        let scene = checked_scene(&text);
+        for (x, y) in (8..SIZE)
+            .step_by(24)
+            .flat_map(|x| (8..SIZE).step_by(24).map(move |y| (x, y)))
+        {
+            let probe = phongc_reference::probe(&scene, (SIZE, SIZE), (x, y)).unwrap();
+            let Some(surface) = &probe.surface else {
+                continue;
+            };
+            let at = format!("budget {budget}, ({x}, {y}), {}", surface.object);
+            let probed = phongc_render::probed_lights(&scene, &probe).expect("dynamic lights");
+            let list = &probed.list;
+            assert_eq!(list.budget, budget / 255.0, "{at}");
+            assert!(
+                list.bound <= list.budget,
+                "{at}: {} over the budget",
+                list.bound
+            );
+            let evaluations: Vec<_> = match &surface.evaluated {
+                Evaluated::Pixel { evaluation, .. } => {
+                    assert!(
+                        list.cluster.is_some(),
+                        "{at}: a per-pixel object reads a cluster"
+                    );
+                    per_pixel += 1;
+                    vec![evaluation.as_ref()]
+                }
+                Evaluated::Vertices { vertices } => {
+                    assert_eq!(
+                        list.cluster, None,
+                        "{at}: a per-vertex object reads its own list"
+                    );
+                    per_vertex += 1;
+                    vertices.iter().map(|v| &v.evaluation).collect()
+                }
+                Evaluated::Modulated => continue,
+            };
+            assert_eq!(probed.left_out_adds.len(), evaluations.len(), "{at}");
+            for adds in &probed.left_out_adds {
+                // The reference's terms are f64, the bound's arithmetic too: a few ULPs.
+                assert!(
+                    *adds <= list.bound * (1.0 + 1e-12),
+                    "{at}: {adds} over {}",
+                    list.bound
+                );
+            }
+            left += list.left_out.len();
+            for (i, light) in scene.lights.iter().enumerate() {
+                let i = i as u32;
+                let (visited, left_out) = (
+                    list.visited.binary_search(&i).is_ok(),
+                    list.left_out.binary_search(&i).is_ok(),
+                );
+                assert!(
+                    !(visited && left_out),
+                    "{at}: light {i} both visited and left out"
+                );
+                if visited || left_out {
+                    continue;
+                }
+                unlisted += 1;
+                assert!(
+                    light.range.is_some(),
+                    "{at}: {} has no range but is in no list",
+                    light.name
+                );
+                for e in &evaluations {
+                    let term = &e.lights[i as usize];
+                    assert!(
+                        term.skipped.is_some()
+                            || (term.added == [0.0; 3] && term.specular == [0.0; 3]),
+                        "{at}: {} is not listed but adds {:?}",
+                        light.name,
+                        term
+                    );
+                }
+            }
+        }
+    }
+    assert!(
+        per_pixel > 20 && per_vertex > 2 && left > 100 && unlisted > 1000,
+        "{per_pixel} per-pixel and {per_vertex} per-vertex probes, {left} left out, {unlisted} not listed"
+    );
+}

@@ -763,3 +763,67 @@ fn assert_like(image: &[u8], like: &[u8], what: &str) {
     let levels = phongc_image::compare(image, like, &everywhere);
     assert!(levels.max_abs <= 1, "{what}: {} levels", levels.max_abs);
 }
+
+/// A probe of a normal-mapped asset (docs/language.md, "Why is this pixel this colour?")
+/// gives the texel and the tangent frame the normal came from, and they give the normal
+/// the equation was evaluated with, bit for bit; a shininess map's texel is the factor of
+/// the exponent.
+#[test]
+fn a_probe_shows_the_normal_maps_texel_and_frame_and_the_shininess_maps_texel() {
+    use phongc_reference::Evaluated;
+    let path = phongc_tests::repo_root().join("tests/corpus/mtl/assets.phong");
+    let compilation = phongc::compile(phongc::load_sources(&[path]).unwrap());
+    let program = compilation.program().expect("the corpus compiles");
+    let scene = program
+        .scene("avocado_mtl_phong")
+        .expect("the avocado scene");
+    let size = (96, 96);
+    let (mut mapped, mut exponents) = (0, 0);
+    for (x, y) in (4..96)
+        .step_by(8)
+        .flat_map(|x| (4..96).step_by(8).map(move |y| (x, y)))
+    {
+        let probe = phongc_reference::probe(scene, size, (x, y)).unwrap();
+        let Some(Evaluated::Pixel {
+            normal,
+            mapped: m,
+            evaluation,
+        }) = probe.surface.as_ref().map(|s| &s.evaluated)
+        else {
+            continue;
+        };
+        let m = m.as_ref().expect("the avocado has a normal map");
+        let texel = m.texel.expect("a normal map, not a height map");
+        assert_eq!(m.tangent_space, texel.map(|t| 2.0 * t - 1.0), "({x}, {y})");
+        let [t, b, n] = [m.tangent, m.bitangent, m.normal].map(glam::DVec3::from);
+        let [mx, my, mz] = m.tangent_space;
+        assert_eq!(
+            (mx * t + my * b + mz * n).to_array(),
+            m.mapped,
+            "({x}, {y})"
+        );
+        assert_eq!(&m.mapped, normal, "({x}, {y}): the normal shaded with");
+        let unit = glam::DVec3::from(m.mapped).normalize();
+        assert!(
+            (unit - glam::DVec3::from(evaluation.coefficients.n)).length() < 1e-12,
+            "({x}, {y}): N"
+        );
+        mapped += 1;
+        let object = &scene.objects[probe.surface.as_ref().unwrap().object_index];
+        for sample in evaluation.texels.iter().filter(|s| s.coefficient == "n") {
+            let shininess = evaluation.coefficients.shininess;
+            assert!(
+                object
+                    .materials()
+                    .any(|mat| mat.shininess * sample.value[0] == shininess),
+                "({x}, {y}): n {shininess} is no material's shininess times {}",
+                sample.value[0]
+            );
+            exponents += 1;
+        }
+    }
+    assert!(
+        mapped > 20 && exponents > 20,
+        "{mapped} mapped normals, {exponents} shininess texels"
+    );
+}

@@ -15,7 +15,7 @@ mod uniforms;
 
 pub use compute::run_samples;
 pub use device::{Gpu, GpuError};
-pub use lights::SceneLights;
+pub use lights::{SceneLights, VisitedLights, visited_lights};
 pub use renderer::primitives::NO_PRIMITIVE;
 pub use renderer::{ColorFormat, PipelineShader, Rgba8, Rgba32Float, SceneRenderer, TargetFormat};
 pub use uniforms::{

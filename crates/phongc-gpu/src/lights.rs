@@ -178,26 +178,13 @@ impl SceneLights {
         let records: Vec<LightRecord> =
             lights.iter().map(|l| l.record(origin.to_array())).collect();
         let camera = frustum(scene, width, height);
-        let budget = scene.light_budget / 255.0;
+        let ListInputs {
+            cluster_lights,
+            surfaces,
+            per_pixel,
+            budget,
+        } = ListInputs::of(scene, &lights);
         let eye = scene.camera.eye;
-        // The grid works in world space: each light at its world position, bounded over
-        // the per-pixel dynamic objects (the only ones that read the cluster lists).
-        let cluster_lights: Vec<_> = lights
-            .iter()
-            .map(phongc_host::Light::cluster_light)
-            .collect();
-        let surfaces: Vec<Option<Surface>> = scene
-            .objects
-            .iter()
-            .map(|o| (o.dynamic_lights && o.model != Model::Unlit).then(|| surface(o)))
-            .collect();
-        let per_pixel: Vec<Surface> = scene
-            .objects
-            .iter()
-            .zip(&surfaces)
-            .filter(|(o, _)| o.model.is_per_pixel())
-            .filter_map(|(_, s)| *s)
-            .collect();
         let mut lists = grid
             .build_for(&camera, &cluster_lights, &per_pixel, budget)
             .shader_lists();
@@ -223,4 +210,109 @@ impl SceneLights {
             object_lists,
         }
     }
+}
+
+/// What a scene's lists are built from: its lights as the grid sees them, the surface of
+/// each object that reads lists, and those of the per-pixel ones (the only ones that
+/// read the cluster lists).
+struct ListInputs {
+    cluster_lights: Vec<phongc_host::ClusterLight>,
+    surfaces: Vec<Option<Surface>>,
+    per_pixel: Vec<Surface>,
+    /// The scene's `light_budget`, in the [0, 1] output's units.
+    budget: f64,
+}
+
+impl ListInputs {
+    fn of(scene: &Scene, lights: &[phongc_host::Light]) -> Self {
+        // The grid works in world space: each light at its world position.
+        let cluster_lights = lights
+            .iter()
+            .map(phongc_host::Light::cluster_light)
+            .collect();
+        let surfaces: Vec<Option<Surface>> = scene
+            .objects
+            .iter()
+            .map(|o| (o.dynamic_lights && o.model != Model::Unlit).then(|| surface(o)))
+            .collect();
+        let per_pixel = scene
+            .objects
+            .iter()
+            .zip(&surfaces)
+            .filter(|(o, _)| o.model.is_per_pixel())
+            .filter_map(|(_, s)| *s)
+            .collect();
+        ListInputs {
+            cluster_lights,
+            surfaces,
+            per_pixel,
+            budget: scene.light_budget / 255.0,
+        }
+    }
+}
+
+/// The list of lights a dynamic object's shader visits at one of its points, and what the
+/// list leaves out (docs/language.md, "Why is this pixel this colour?").
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct VisitedLights {
+    /// The cluster a per-pixel object's point reads: (tile from the left, tile from the
+    /// bottom, slice from the near plane); `None` for a per-vertex object's own list.
+    pub cluster: Option<[u32; 3]>,
+    /// The lights the list visits, in increasing order.
+    pub visited: Vec<u32>,
+    /// The lights without a range it leaves out, in increasing order.
+    pub left_out: Vec<u32>,
+    /// The most those add together anywhere the list is read, in the [0, 1] output's
+    /// units: within `budget`.
+    pub bound: f64,
+    /// The scene's `light_budget`, in the same units.
+    pub budget: f64,
+}
+
+/// The list object `object` of `scene` drawn at `width` × `height` (on the default grid)
+/// visits at world point `p`, as [`SceneLights::new`] builds it; `None` where the object
+/// reads no list (its lights baked, or unlit).
+pub fn visited_lights(
+    scene: &Scene,
+    (width, height): (u32, u32),
+    object: usize,
+    p: DVec3,
+) -> Option<VisitedLights> {
+    let lights: Vec<phongc_host::Light> = scene.lights.iter().map(host_light).collect();
+    let inputs = ListInputs::of(scene, &lights);
+    let surface = (*inputs.surfaces.get(object)?)?;
+    let budget = inputs.budget;
+    if !scene.objects[object].model.is_per_pixel() {
+        let eye = scene.camera.eye;
+        let left = phongc_host::surface_left_out(&inputs.cluster_lights, &surface, eye, budget);
+        return Some(VisitedLights {
+            cluster: None,
+            visited: phongc_host::surface_list(&inputs.cluster_lights, &surface, eye, budget),
+            left_out: left.lights,
+            bound: left.bound,
+            budget,
+        });
+    }
+    let (grid, camera) = (ClusterGrid::default(), frustum(scene, width, height));
+    let lists = grid.build_for(&camera, &inputs.cluster_lights, &inputs.per_pixel, budget);
+    let c = grid.cluster_of_point(&camera, p.to_array());
+    let left = grid.left_out(
+        &camera,
+        &inputs.cluster_lights,
+        Some(&inputs.per_pixel),
+        budget,
+        c,
+    );
+    let c32 = c as u32;
+    Some(VisitedLights {
+        cluster: Some([
+            c32 % grid.tiles_x,
+            c32 / grid.tiles_x % grid.tiles_y,
+            c32 / (grid.tiles_x * grid.tiles_y),
+        ]),
+        visited: lists.lights_of(c).to_vec(),
+        left_out: left.lights,
+        bound: left.bound,
+        budget,
+    })
 }

@@ -211,6 +211,7 @@ pub fn object_list(
             )
         },
     )
+    .0
 }
 
 /// The list of the object `surface` is, seen from `eye` (per-vertex models read it): every
@@ -223,6 +224,25 @@ pub fn surface_list(
     eye: [f64; 3],
     budget: f64,
 ) -> Vec<u32> {
+    surface_selection(lights, surface, eye, budget).0
+}
+
+/// What [`surface_list`] leaves out.
+pub fn surface_left_out(
+    lights: &[ClusterLight],
+    surface: &Surface,
+    eye: [f64; 3],
+    budget: f64,
+) -> LeftOut {
+    surface_selection(lights, surface, eye, budget).1
+}
+
+fn surface_selection(
+    lights: &[ClusterLight],
+    surface: &Surface,
+    eye: [f64; 3],
+    budget: f64,
+) -> (Vec<u32>, LeftOut) {
     let (region, eye) = (surface.bounds.grown(MARGIN), DVec3::from(eye));
     select(
         lights,
@@ -239,13 +259,14 @@ pub fn surface_list(
 }
 
 /// The indices of `lights` a list keeps, in increasing order: the windowed ones
-/// `windowed_reaches`, and the others but those the budget leaves out by `bound`.
+/// `windowed_reaches`, and the others but those the budget leaves out by `bound`; and
+/// what it leaves out.
 fn select(
     lights: &[ClusterLight],
     budget: f64,
     windowed_reaches: impl Fn(&ClusterLight) -> bool,
     bound: impl Fn(&ClusterLight) -> f64,
-) -> Vec<u32> {
+) -> (Vec<u32>, LeftOut) {
     let mut list = Vec::new();
     let mut fading = Vec::new();
     let mut bounds = Vec::new();
@@ -262,9 +283,39 @@ fn select(
             }
         }
     }
-    crate::budget::Selector::default().select(&bounds, budget, |k| list.push(fading[k]));
+    let left_out = LeftOut::of(&fading, &bounds, budget);
+    list.extend(
+        fading
+            .iter()
+            .filter(|i| left_out.lights.binary_search(i).is_err()),
+    );
     list.sort_unstable();
-    list
+    (list, left_out)
+}
+
+/// The lights without a range a list leaves out within its budget.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct LeftOut {
+    /// Their indices, in increasing order.
+    pub lights: Vec<u32>,
+    /// The most they add together anywhere the list is read: the sum of their bounds,
+    /// within the budget.
+    pub bound: f64,
+}
+
+impl LeftOut {
+    /// What the budget leaves out of `fading` (light indices, increasing), each bounded
+    /// by the same element of `bounds`.
+    fn of(fading: &[u32], bounds: &[f64], budget: f64) -> LeftOut {
+        let mut kept = vec![false; fading.len()];
+        crate::budget::Selector::default().select(bounds, budget, |k| kept[k] = true);
+        let mut left_out = LeftOut::default();
+        for (k, _) in kept.iter().enumerate().filter(|(_, kept)| !**kept) {
+            left_out.lights.push(fading[k]);
+            left_out.bound += bounds[k];
+        }
+        left_out
+    }
 }
 
 /// Each cluster's lights, as flat arrays a GPU buffer takes: cluster `c`'s light indices
@@ -359,6 +410,25 @@ impl ClusterGrid {
         };
         let z = self.slice_of(camera, depth);
         Some(self.cluster(tile(ndc_x, self.tiles_x)?, tile(ndc_y, self.tiles_y)?, z))
+    }
+
+    /// The cluster whose list a per-pixel shader reads at world point `p`: the tile of
+    /// its projection and the slice of its depth, each clamped into the grid as the
+    /// shader clamps them (so a point on the frustum's edge reads the edge's cluster).
+    pub fn cluster_of_point(&self, camera: &FrustumCamera, p: [f64; 3]) -> usize {
+        let view = (camera.view * DVec4::from((DVec3::from(p), 1.0))).truncate();
+        let depth = -view.z;
+        let tile = |v: f64, scale: f64, n: u32| {
+            let t = tile_position(v / (depth * scale), n);
+            // NaN converts to 0: in the grid, as the shader keeps it.
+            (t.max(0.0) as u32).min(n - 1)
+        };
+        let (sx, sy) = (camera.tan_half_fov_y * camera.aspect, camera.tan_half_fov_y);
+        self.cluster(
+            tile(view.x, sx, self.tiles_x),
+            tile(view.y, sy, self.tiles_y),
+            self.slice_of(camera, depth),
+        )
     }
 
     /// The slice holding view depth `depth`, clamped into the grid.
@@ -527,54 +597,93 @@ impl ClusterGrid {
             }
             return;
         }
-        let camera = b.camera;
-        let eye = camera.view.inverse().transform_point3(DVec3::ZERO);
-        let in_view: Vec<(Option<DVec3>, ClusterLight)> = b
-            .fading
-            .iter()
-            .map(|&i| {
-                let light = b.lights[i as usize];
-                let position = light
-                    .position
-                    .map(|p| (camera.view * DVec4::from((DVec3::from(p), 1.0))).truncate());
-                (position, light)
-            })
-            .collect();
-        let (sx, sy) = (camera.tan_half_fov_y * camera.aspect, camera.tan_half_fov_y);
+        let in_view = b.in_view();
         let mut selector = crate::budget::Selector::default();
         let mut bounds = vec![0.0; b.fading.len()];
         for z in 0..self.slices {
-            let (z0, z1) = (self.slice_start(camera, z), self.slice_start(camera, z + 1));
-            // The point a shader shades may lie outside its cluster by f32 rounding of
-            // its cluster (see `MARGIN`): each box is taken that much nearer.
-            let slack = MARGIN * (1.0 + z1);
             for y in 0..self.tiles_y {
                 for x in 0..self.tiles_x {
-                    let c = self.cluster(x, y, z);
-                    match b.parts {
-                        None => {
-                            let (lo, hi) = self.cluster_box(x, y, (z0, z1), (sx, sy));
-                            for (bound, (position, light)) in bounds.iter_mut().zip(&in_view) {
-                                let distance = position.map_or(1.0, |p| {
-                                    (p.clamp(lo, hi).distance(p) - slack).max(0.0)
-                                });
-                                *bound = light.bound_at(distance);
-                            }
-                        }
-                        Some(parts) if parts[c].is_empty() => continue,
-                        Some(parts) => {
-                            for (bound, (_, light)) in bounds.iter_mut().zip(&in_view) {
-                                *bound = parts[c]
-                                    .iter()
-                                    .map(|(s, part)| light.bound_over(&b.surfaces[*s], part, eye))
-                                    .fold(0.0, f64::max);
-                            }
-                        }
+                    if self.cluster_bounds(b, &in_view, (x, y, z), &mut bounds) {
+                        let c = self.cluster(x, y, z);
+                        selector.select(&bounds, budget, |k| pairs.push((c as u32, b.fading[k])));
                     }
-                    selector.select(&bounds, budget, |k| pairs.push((c as u32, b.fading[k])));
                 }
             }
         }
+    }
+
+    /// Each fading light's bound over cluster (`x`, `y`, `z`), into `bounds`; false
+    /// where the cluster has no surface's part (no pixel reads its list).
+    fn cluster_bounds(
+        &self,
+        b: &FadingBounds<'_>,
+        in_view: &[(Option<DVec3>, ClusterLight)],
+        (x, y, z): (u32, u32, u32),
+        bounds: &mut [f64],
+    ) -> bool {
+        let camera = b.camera;
+        let (sx, sy) = (camera.tan_half_fov_y * camera.aspect, camera.tan_half_fov_y);
+        let (z0, z1) = (self.slice_start(camera, z), self.slice_start(camera, z + 1));
+        // The point a shader shades may lie outside its cluster by f32 rounding of its
+        // cluster (see `MARGIN`): each box is taken that much nearer.
+        let slack = MARGIN * (1.0 + z1);
+        let c = self.cluster(x, y, z);
+        match b.parts {
+            None => {
+                let (lo, hi) = self.cluster_box(x, y, (z0, z1), (sx, sy));
+                for (bound, (position, light)) in bounds.iter_mut().zip(in_view) {
+                    let distance =
+                        position.map_or(1.0, |p| (p.clamp(lo, hi).distance(p) - slack).max(0.0));
+                    *bound = light.bound_at(distance);
+                }
+                true
+            }
+            Some(parts) if parts[c].is_empty() => false,
+            Some(parts) => {
+                let eye = camera.view.inverse().transform_point3(DVec3::ZERO);
+                for (bound, (_, light)) in bounds.iter_mut().zip(in_view) {
+                    *bound = parts[c]
+                        .iter()
+                        .map(|(s, part)| light.bound_over(&b.surfaces[*s], part, eye))
+                        .fold(0.0, f64::max);
+                }
+                true
+            }
+        }
+    }
+
+    /// What the list of cluster `cluster` (see [`ClusterGrid::cluster`]) leaves out, as
+    /// [`ClusterGrid::build`] (`surfaces` `None`) or [`ClusterGrid::build_for`] builds it:
+    /// for saying what a pixel's list did not visit, and what that can cost.
+    pub fn left_out(
+        &self,
+        camera: &FrustumCamera,
+        lights: &[ClusterLight],
+        surfaces: Option<&[Surface]>,
+        budget: f64,
+        cluster: usize,
+    ) -> LeftOut {
+        let fading: Vec<u32> = (0..lights.len() as u32)
+            .filter(|&i| matches!(lights[i as usize].reach, Reach::Fading { .. }))
+            .collect();
+        let parts = surfaces.map(|s| self.surface_parts(camera, s));
+        let b = FadingBounds {
+            camera,
+            lights,
+            fading: &fading,
+            parts: parts.as_deref(),
+            surfaces: surfaces.unwrap_or_default(),
+        };
+        let (x, y, z) = (
+            cluster as u32 % self.tiles_x,
+            cluster as u32 / self.tiles_x % self.tiles_y,
+            cluster as u32 / (self.tiles_x * self.tiles_y),
+        );
+        let mut bounds = vec![0.0; fading.len()];
+        if cluster >= self.len() || !self.cluster_bounds(&b, &b.in_view(), (x, y, z), &mut bounds) {
+            return LeftOut::default();
+        }
+        LeftOut::of(&fading, &bounds, budget)
     }
 
     /// Calls `found` with each cluster whose box the sphere at `position` (world) of
@@ -726,6 +835,22 @@ struct FadingBounds<'a> {
     fading: &'a [u32],
     parts: Option<&'a [Vec<(usize, Aabb)>]>,
     surfaces: &'a [Surface],
+}
+
+impl FadingBounds<'_> {
+    /// Each fading light with its position in view space.
+    fn in_view(&self) -> Vec<(Option<DVec3>, ClusterLight)> {
+        self.fading
+            .iter()
+            .map(|&i| {
+                let light = self.lights[i as usize];
+                let position = light
+                    .position
+                    .map(|p| (self.camera.view * DVec4::from((DVec3::from(p), 1.0))).truncate());
+                (position, light)
+            })
+            .collect()
+    }
 }
 
 /// How much a light's sphere grows, relative to its range and depth, against the shader's

@@ -134,25 +134,34 @@ pub fn mapped_normal(m: DVec3, tangent: DVec3, bitangent: DVec3, normal: DVec3) 
 fn exponent(
     material: &Material,
     power: PowerForm,
-    point: &SurfacePoint,
-    env: &Environment<'_>,
+    (point, env): (&SurfacePoint, &Environment<'_>),
+    trace: &mut impl Trace,
 ) -> (f64, PowerForm) {
     let Some(map) = &material.shininess_map else {
         return (material.shininess, power);
     };
-    let number = env
+    let chain = env
         .textures
-        .get(&map.map.path, phongc_scene::Encoding::Linear)
-        .map_or(0.0, |chain| {
-            sample_channel(
-                chain,
-                point.uv,
-                map.map.addressing,
-                point.footprint.as_ref(),
-                env.exponent_pick,
-                map.channel,
-            )
-        });
+        .get(&map.map.path, phongc_scene::Encoding::Linear);
+    let number = chain.map_or(0.0, |chain| {
+        sample_channel(
+            chain,
+            point.uv,
+            map.map.addressing,
+            point.footprint.as_ref(),
+            env.exponent_pick,
+            map.channel,
+        )
+    });
+    trace.texel(|| TexelSample {
+        coefficient: "n",
+        file: map.map.path.display().to_string(),
+        uv: point.uv.to_array(),
+        lod: chain.map_or(0.0, |chain| {
+            crate::sampling::lod_candidates(chain, point.footprint.as_ref())[0]
+        }),
+        value: [number; 3],
+    });
     let power = match power {
         PowerForm::Squaring => PowerForm::Exact,
         other => other,
@@ -298,7 +307,7 @@ impl Trace for Recorder {
 /// A texture a coefficient was sampled from, at a point.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct TexelSample {
-    /// Which coefficient: `ke`, `ka`, `kd` or `ks`.
+    /// Which coefficient: `ke`, `ka`, `kd` or `ks`; `n` for a shininess map.
     pub coefficient: &'static str,
     /// The file, as the program resolved it.
     pub file: String,
@@ -308,7 +317,8 @@ pub struct TexelSample {
     /// quad allows; 0 in a vertex stage): trilinear between the levels on either side,
     /// level 0 alone where λ ≤ 0 (the texture magnified).
     pub lod: f64,
-    /// The filtered texel, linear (before the coefficient's scale).
+    /// The filtered texel, linear (before the coefficient's scale); a shininess map's
+    /// channel, the number n is multiplied by, in all three.
     pub value: [f64; 3],
 }
 
@@ -336,7 +346,7 @@ fn sums_traced(
     }
     let ka = coefficient((&material.ambient, "ka"), point, env, trace);
     let ks = coefficient((&material.specular, "ks"), point, env, trace);
-    let (shininess, power) = exponent(material, power, point, env);
+    let (shininess, power) = exponent(material, power, (point, env), trace);
     let n = direction(point.normal);
     let v = direction(match env.viewer {
         Viewer::Local => env.eye - point.position,

@@ -117,6 +117,8 @@ pub enum Evaluated {
     Pixel {
         /// The normal the equation was given.
         normal: [f64; 3],
+        /// What a normal or height map did to it, where the object has one.
+        mapped: Option<MappedNormal>,
         /// The evaluation; its `color` is the pixel's.
         evaluation: Box<Evaluation>,
     },
@@ -129,6 +131,52 @@ pub enum Evaluated {
     /// A per-vertex model under a colour texture, whose parts are lit per vertex and
     /// multiplied by the texture per pixel (`GL_MODULATE`): not taken apart here.
     Modulated,
+}
+
+/// What `map` did to the normal at `point` (of `coverage`'s pixel `p`, of triangle `tri`)
+/// as `pixel_point`'s first normal, the one the reference shades with, came from it.
+fn normal_map_record(
+    g: &crate::raster::ObjectGeometry,
+    coverage: &crate::Coverage,
+    (p, tri): (usize, [usize; 3]),
+    point: &SurfacePoint,
+    map: crate::raster::NormalMapChain<'_>,
+) -> MappedNormal {
+    let [tangent, bitangent, normal] = g.tangent_frame(tri, coverage.weights[p]);
+    let lod = crate::sampling::lod_candidates(map.chain, point.footprint.as_ref())[0];
+    let (m, texel) = map.tangent_space(point.uv, lod);
+    MappedNormal {
+        file: map.path.display().to_string(),
+        lod,
+        texel: texel.map(|t| t.to_array()),
+        tangent_space: m.to_array(),
+        tangent: tangent.to_array(),
+        bitangent: bitangent.to_array(),
+        normal: normal.to_array(),
+        mapped: crate::lighting::mapped_normal(m, tangent, bitangent, normal).to_array(),
+    }
+}
+
+/// What a normal or height map did to a pixel's normal (docs/language.md, "Real assets").
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct MappedNormal {
+    /// The map's file, as the program resolved it.
+    pub file: String,
+    /// The level of detail it was sampled at.
+    pub lod: f64,
+    /// A normal map's filtered texel (linear); `None` for a height map.
+    pub texel: Option<[f64; 3]>,
+    /// m, the normal in tangent space: 2 · texel − 1, or a height map's
+    /// (−s · ∂h/∂x, −s · ∂h/∂y, 1).
+    pub tangent_space: [f64; 3],
+    /// The interpolated tangent T (world space, not normalized).
+    pub tangent: [f64; 3],
+    /// The interpolated bitangent B.
+    pub bitangent: [f64; 3],
+    /// The interpolated normal N.
+    pub normal: [f64; 3],
+    /// m.x · T + m.y · B + m.z · N: the normal the equation is given.
+    pub mapped: [f64; 3],
 }
 
 /// The equation at one vertex of a per-vertex object.
@@ -210,6 +258,8 @@ impl<'a> PixelEvaluator<'a> {
                 let (material, at) = face_inputs(object, face, &with);
                 Evaluated::Pixel {
                     normal: normals[0].to_array(),
+                    mapped: self.normal_maps[index]
+                        .map(|map| normal_map_record(g, coverage, (p, tri), &point, map)),
                     evaluation: Box::new(explain(material, forms, false, env, &at)),
                 }
             }

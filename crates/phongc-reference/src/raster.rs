@@ -71,7 +71,7 @@ impl ObjectGeometry {
     /// with the model matrix (directions along the surface, mirrored where it mirrors),
     /// and its normal with the normal matrix, each then at unit length (as a baker has
     /// them, whatever the model matrix scales), interpolated without normalizing.
-    fn tangent_frame(&self, tri: [usize; 3], w: DVec3) -> [DVec3; 3] {
+    pub(crate) fn tangent_frame(&self, tri: [usize; 3], w: DVec3) -> [DVec3; 3] {
         let linear = DMat3::from_mat4(self.model);
         let weights = [w.x, w.y, w.z];
         let mut frame = [DVec3::ZERO; 3];
@@ -385,7 +385,7 @@ pub(crate) fn shade_with(
 
 /// Each object's normal or height map, loaded, where it draws one.
 pub(crate) fn normal_map_chains<'t>(
-    scene: &Scene,
+    scene: &'t Scene,
     textures: &'t Textures,
 ) -> Vec<Option<NormalMapChain<'t>>> {
     scene
@@ -402,6 +402,7 @@ pub(crate) fn normal_map_chains<'t>(
                 (None, None) => return None,
             };
             Some(NormalMapChain {
+                path: &map.path,
                 chain: textures.get(&map.path, Encoding::Linear)?,
                 addressing: map.addressing,
                 height,
@@ -476,14 +477,7 @@ pub(crate) fn pixel_point(
                 .into_iter()
                 .flat_map(|lod| sub_texel_offsets(map.chain, lod).map(|offset| (lod, offset)))
                 .map(|(lod, offset)| {
-                    let uv = point.uv + offset;
-                    let m = match map.height {
-                        None => {
-                            let texel = sample_at_lod(map.chain, uv, map.addressing, lod);
-                            2.0 * texel - DVec3::ONE
-                        }
-                        Some(height) => height_slope(&map, uv, lod, height),
-                    };
+                    let (m, _) = map.tangent_space(point.uv + offset, lod);
                     mapped_normal(m, frame[0], frame[1], frame[2])
                 })
                 .collect()
@@ -520,10 +514,25 @@ fn sub_texel_offsets(chain: &Chain, lod: f64) -> [DVec2; 5] {
 /// An object's normal or height map, loaded.
 #[derive(Clone, Copy)]
 pub(crate) struct NormalMapChain<'a> {
-    chain: &'a Chain,
+    pub(crate) path: &'a std::path::Path,
+    pub(crate) chain: &'a Chain,
     addressing: phongc_check::Addressing,
     /// `Some((s, c))` for a height map of scale s, its heights in channel c.
     height: Option<(f64, Channel)>,
+}
+
+impl NormalMapChain<'_> {
+    /// The tangent-space normal m at `uv` and level of detail `lod`, and the normal map's
+    /// texel it came from (none for a height map).
+    pub(crate) fn tangent_space(&self, uv: DVec2, lod: f64) -> (DVec3, Option<DVec3>) {
+        match self.height {
+            None => {
+                let texel = sample_at_lod(self.chain, uv, self.addressing, lod);
+                (2.0 * texel - DVec3::ONE, Some(texel))
+            }
+            Some(height) => (height_slope(self, uv, lod, height), None),
+        }
+    }
 }
 
 /// docs/language.md's "Real assets" tangent-space normal of a height map at `uv`: (−s · ∂h/∂x, −s · ∂h/∂y, 1),

@@ -4,9 +4,11 @@
 #![warn(missing_docs)]
 
 mod judge;
+mod lists;
 mod neighbourhood;
 
 pub use judge::{Bound, Failure, describe, difference, forgiven_darkening, judge};
+pub use lists::{ProbedLights, probed_lights};
 pub use neighbourhood::neighbourhood_comparison;
 
 use phongc::program::Scene;

@@ -363,6 +363,9 @@ pub struct Probed {
     pub probe: phongc_reference::Probe,
     /// Each light's name, in scene order.
     pub lights: Vec<String>,
+    /// The light list the pixel's dynamic shader reads, from phongc-host; `None` where
+    /// its object's lights are baked.
+    pub list: Option<phongc_render::ProbedLights>,
 }
 
 /// Pixel (`x`, `y`) of `scene` at `width` × `height`, explained by the CPU reference.
@@ -377,8 +380,10 @@ pub fn probe(
     let scene = program
         .scene(scene)
         .ok_or_else(|| ProgramError::NoScene(scene.to_string()))?;
+    let probe = phongc_reference::probe(scene, (width, height), (x, y))?;
     Ok(Probed {
-        probe: phongc_reference::probe(scene, (width, height), (x, y))?,
+        list: phongc_render::probed_lights(scene, &probe),
+        probe,
         lights: scene.lights.iter().map(|l| l.name.clone()).collect(),
     })
 }
@@ -432,6 +437,14 @@ pub fn terms(
     })
 }
 
+/// The server's one GPU device for timing frames, opened by the first request that times
+/// one (opening a device takes longer than the frames it times); `None` where there is
+/// no adapter.
+fn shared_gpu() -> Option<&'static phongc_gpu::Gpu> {
+    static GPU: std::sync::OnceLock<Option<phongc_gpu::Gpu>> = std::sync::OnceLock::new();
+    GPU.get_or_init(|| phongc_gpu::Gpu::new().ok()).as_ref()
+}
+
 /// One object of a scene drawn under one model, for the page's four models side by side.
 #[derive(Debug, Serialize)]
 pub struct ModelView {
@@ -469,14 +482,14 @@ pub fn models(
         return Err(ProgramError::NoObject(scene.name.clone(), object));
     }
     let generate = |e: &dyn std::fmt::Display| ProgramError::Generate(e.to_string());
-    let gpu = phongc_gpu::Gpu::new().ok();
+    let gpu = shared_gpu();
     let models = [Model::Flat, Model::Gouraud, Model::Phong, Model::Blinn];
     let mut drawn = Vec::new();
     for model in models {
         let mut variant = scene.clone();
         variant.objects[object].model = model;
         let frame = phongc_reference::render(&variant, width, height).map_err(|e| generate(&e))?;
-        let gpu_ms = gpu.as_ref().and_then(|gpu| {
+        let gpu_ms = gpu.and_then(|gpu| {
             let renderer =
                 phongc_render::scene_renderer::<phongc_gpu::Rgba8>(gpu, &variant, width, height)
                     .ok()?;

@@ -7,6 +7,7 @@ use crate::error::CliError;
 use phongc_gpu::{Gpu, Rgba8};
 use phongc_reference::lighting::{Evaluation, Skipped};
 use phongc_reference::{Evaluated, Probe};
+use phongc_render::ProbedLights;
 use std::fmt::Write;
 
 /// The GPU's value at the probed pixel.
@@ -25,6 +26,7 @@ pub fn run(args: ExplainArgs) -> Result<Outcome, CliError> {
     let (width, height) = (args.scene.size.width, args.scene.size.height);
     let [x, y] = args.pixel;
     let probe = phongc_reference::probe(scene, (width, height), (x, y))?;
+    let lights = phongc_render::probed_lights(scene, &probe);
     let gpu = if args.no_gpu {
         None
     } else {
@@ -46,10 +48,12 @@ pub fn run(args: ExplainArgs) -> Result<Outcome, CliError> {
         let gpu = gpu.as_ref().map(|g| {
             serde_json::json!({ "adapter": g.adapter, "levels": g.levels, "difference": g.difference })
         });
-        let record = serde_json::json!({ "scene": scene.name, "probe": probe, "gpu": gpu });
+        let record = serde_json::json!({
+            "scene": scene.name, "probe": probe, "lights": lights, "gpu": gpu
+        });
         serde_json::to_string_pretty(&record).unwrap_or_default() + "\n"
     } else {
-        describe(scene, &probe, gpu.as_ref())
+        describe(scene, &probe, lights.as_ref(), gpu.as_ref())
     };
     crate::report::stdout(&text);
     Ok(Outcome::Success)
@@ -60,7 +64,12 @@ fn v3(v: [f64; 3]) -> String {
 }
 
 /// The probe as a person reads it: the surface, then the equation with its numbers.
-fn describe(scene: &phongc::program::Scene, probe: &Probe, gpu: Option<&GpuPixel>) -> String {
+fn describe(
+    scene: &phongc::program::Scene,
+    probe: &Probe,
+    lights: Option<&ProbedLights>,
+    gpu: Option<&GpuPixel>,
+) -> String {
     let mut out = String::new();
     let [x, y] = probe.pixel;
     let [width, height] = probe.size;
@@ -95,6 +104,9 @@ fn describe(scene: &phongc::program::Scene, probe: &Probe, gpu: Option<&GpuPixel
                 s.uv[1]
             );
             evaluated(&mut out, scene, &s.evaluated);
+            if let Some(lights) = lights {
+                list(&mut out, scene, lights);
+            }
         }
     }
     for layer in &probe.layers {
@@ -145,12 +157,32 @@ fn describe(scene: &phongc::program::Scene, probe: &Probe, gpu: Option<&GpuPixel
 /// Where and how the equation was evaluated for a pixel or a blended fragment.
 fn evaluated(out: &mut String, scene: &phongc::program::Scene, evaluated_at: &Evaluated) {
     match evaluated_at {
-        Evaluated::Pixel { normal, evaluation } => {
+        Evaluated::Pixel {
+            normal,
+            mapped,
+            evaluation,
+        } => {
             let _ = writeln!(
                 out,
                 "\nevaluated at the pixel, with the normal {}",
                 v3(*normal)
             );
+            if let Some(m) = mapped {
+                let texel = m.texel.map_or("a height map's slopes".to_string(), |t| {
+                    format!("texel {}", v3(t))
+                });
+                let _ = writeln!(
+                    out,
+                    "  from {} at level of detail {:.3}: {texel}, m {}\n  T {}  B {}  N {}  m.x·T + m.y·B + m.z·N = {}",
+                    m.file,
+                    m.lod,
+                    v3(m.tangent_space),
+                    v3(m.tangent),
+                    v3(m.bitangent),
+                    v3(m.normal),
+                    v3(m.mapped)
+                );
+            }
             equation(out, scene, evaluation);
         }
         Evaluated::Vertices { vertices } => {
@@ -173,6 +205,54 @@ fn evaluated(out: &mut String, scene: &phongc::program::Scene, evaluated_at: &Ev
                 "\nlit per vertex and multiplied per pixel by a colour texture: not taken apart here"
             );
         }
+    }
+}
+
+/// The dynamic shader's light list at the pixel: what it visits and what it leaves out.
+fn list(out: &mut String, scene: &phongc::program::Scene, lights: &ProbedLights) {
+    let l = &lights.list;
+    let name = |i: &u32| {
+        scene
+            .lights
+            .get(*i as usize)
+            .map_or("?", |l| l.name.as_str())
+    };
+    let names = |list: &[u32]| {
+        let shown: Vec<&str> = list.iter().take(8).map(name).collect();
+        let more = list.len().saturating_sub(shown.len());
+        shown.join(", ")
+            + &if more > 0 {
+                format!(", … ({more} more)")
+            } else {
+                String::new()
+            }
+    };
+    let whose = match l.cluster {
+        Some([x, y, z]) => format!("cluster ({x}, {y}, {z}) of the default grid"),
+        None => "the object's own list".to_string(),
+    };
+    let _ = writeln!(
+        out,
+        "\nlights at run time, {whose}: visits {} of {} ({})",
+        l.visited.len(),
+        scene.lights.len(),
+        names(&l.visited)
+    );
+    if !l.left_out.is_empty() {
+        let adds: Vec<String> = lights
+            .left_out_adds
+            .iter()
+            .map(|a| format!("{a:.6}"))
+            .collect();
+        let _ = writeln!(
+            out,
+            "  leaves out {} without a range ({}): together at most {:.6} (budget {:.6}); the reference: they add {} here",
+            l.left_out.len(),
+            names(&l.left_out),
+            l.bound,
+            l.budget,
+            adds.join(", ")
+        );
     }
 }
 

@@ -348,6 +348,20 @@ fn lists_for_a_surface_leave_out_at_most_the_budget_at_its_points() {
             cut <= budget * (1.0 + 1e-9),
             "{cut} left out at {p} (cluster {c}), budget {budget}"
         );
+        // What the cluster's list leaves out, as a pixel's probe reports it: the rest of
+        // the lights, bounded within the budget, and above what they really add here.
+        if checked < 64 {
+            let left = grid.left_out(&cam, &lights, Some(std::slice::from_ref(&floor)), budget, c);
+            let mut all: Vec<u32> = listed.iter().chain(&left.lights).copied().collect();
+            all.sort_unstable();
+            assert_eq!(all, (0..lights.len() as u32).collect::<Vec<_>>());
+            assert!(left.bound <= budget, "{} over {budget}", left.bound);
+            assert!(
+                cut <= left.bound * (1.0 + 1e-9),
+                "{cut} over {}",
+                left.bound
+            );
+        }
     }
     assert!(checked > 2000, "only {checked} floor points in view");
     let listed: Vec<usize> = (0..grid.len()).map(|c| lists.lights_of(c).len()).collect();

@@ -485,9 +485,22 @@ function describeProbe(record, drawn) {
     lines.push(`object ${s.object}, triangle ${s.triangle}, ${s.model}, ${s.back_face ? "back" : "front"} face; weights ${v3(s.weights)}`);
     lines.push(`P ${v3(s.position)}  normal ${v3(s.normal)}  uv (${s.uv.map((c) => c.toFixed(4)).join(", ")})`);
     const at = s.evaluated;
-    if (at.Pixel) lines.push(`evaluated at the pixel, with the normal ${v3(at.Pixel.normal)}`, describeEvaluation(at.Pixel.evaluation, lights));
+    if (at.Pixel) {
+      lines.push(`evaluated at the pixel, with the normal ${v3(at.Pixel.normal)}`);
+      const m = at.Pixel.mapped;
+      if (m) lines.push(`  from ${m.file} at level of detail ${m.lod.toFixed(3)}: ${m.texel ? `texel ${v3(m.texel)}` : "a height map's slopes"}, m ${v3(m.tangent_space)}`,
+        `  T ${v3(m.tangent)}  B ${v3(m.bitangent)}  N ${v3(m.normal)}  m.x·T + m.y·B + m.z·N = ${v3(m.mapped)}`);
+      lines.push(describeEvaluation(at.Pixel.evaluation, lights));
+    }
     else if (at.Vertices) for (const v of at.Vertices.vertices) lines.push(`evaluated at vertex ${v.vertex} (weight ${v.weight.toFixed(4)})`, describeEvaluation(v.evaluation, lights));
     else lines.push("lit per vertex and multiplied per pixel by a colour texture: not taken apart here");
+  }
+  if (record.list) {
+    const { list, left_out_adds: adds } = record.list;
+    const names = (ids) => ids.slice(0, 8).map((i) => lights[i] ?? "?").join(", ") + (ids.length > 8 ? `, … (${ids.length - 8} more)` : "");
+    const whose = list.cluster ? `cluster (${list.cluster.join(", ")}) of the default grid` : "the object's own list";
+    lines.push(`lights at run time, ${whose}: visits ${list.visited.length} of ${lights.length} (${names(list.visited)})`);
+    if (list.left_out.length) lines.push(`  leaves out ${list.left_out.length} without a range (${names(list.left_out)}): together at most ${list.bound.toFixed(6)} (budget ${list.budget.toFixed(6)}); the reference: they add ${adds.map((a) => a.toFixed(6)).join(", ")} here`);
   }
   for (const layer of probe.layers) {
     lines.push(`blended over it: ${layer.object}, triangle ${layer.triangle}, ${layer.back_face ? "back" : "front"} face, alpha ${layer.alpha.toFixed(4)}`);
