@@ -655,6 +655,40 @@ fn a_click_on_an_image_explains_that_pixel() {
     }
 }
 
+/// A probed pixel of an object whose lights are dynamic names the host's list there (what
+/// it visits, what it leaves out and the bound), as `phongc explain` does.
+#[test]
+fn a_probe_of_dynamic_lights_shows_the_list_the_shader_visits() {
+    let shaders = repo_root().join("shaders");
+    let server = serve(&shaders);
+    let (x, y) = (64, 90);
+    let mut page = Browser::open(&server.page(&format!(
+        "file=scenes/lanterns.phong&scene=lanterns&size=128&probe={x},{y}"
+    )));
+    page.until("document.getElementById('probe').dataset.result");
+    let text = page.eval("document.getElementById('probe').textContent");
+    let text = text.as_str().unwrap();
+    let compilation =
+        phongc::compile(phongc::load_sources(&[shaders.join("scenes/lanterns.phong")]).unwrap());
+    let scene = compilation
+        .program()
+        .unwrap()
+        .scene("lanterns")
+        .unwrap()
+        .clone();
+    let probe = phongc_reference::probe(&scene, (128, 128), (x, y)).unwrap();
+    let list =
+        phongc_render::probed_lights(&scene, &probe).expect("the floor's lights are dynamic");
+    let expected = format!(
+        "visits {} of {} ({}",
+        list.list.visited.len(),
+        scene.lights.len(),
+        scene.lights[list.list.visited[0] as usize].name
+    );
+    assert!(text.contains("lights at run time, cluster ("), "{text}");
+    assert!(text.contains(&expected), "{expected} not in {text}");
+}
+
 /// The term buttons show the reference's image term by term: the four images, read back
 /// in the browser, add up to the full image at every pixel where nothing is clamped,
 /// within their quantization (each term and the image are rounded to a level: 2.5 levels).

@@ -967,6 +967,19 @@ fn the_probe_explains_a_pixel_and_names_its_lights() {
     let evaluation = &surface["evaluated"]["Pixel"]["evaluation"];
     assert_eq!(evaluation["lights"][0]["light"], 0);
     assert_eq!(evaluation["color"], centre["probe"]["color"]);
+    // Baked lights: no list. With the ball's lights at run time, the host's cluster list.
+    assert!(centre["list"].is_null());
+    let dynamic = SCENE.replace("model = phong", "model = phong; lights = dynamic");
+    let (status, body) = post(
+        &server,
+        "/api/probe",
+        serde_json::json!({ "scene": "s", "width": 32, "height": 32, "x": 16, "y": 16,
+            "edits": { "a.phong": dynamic } }),
+    );
+    assert_eq!(status, 200, "{}", String::from_utf8_lossy(&body));
+    let list = &json(&body)["list"]["list"];
+    assert_eq!(list["visited"], serde_json::json!([0]), "{list}");
+    assert_eq!(list["cluster"].as_array().map(Vec::len), Some(3), "{list}");
     assert!(ask(0, 0)["probe"]["surface"].is_null());
     let (status, body) = post(
         &server,

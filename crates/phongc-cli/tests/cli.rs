@@ -569,6 +569,23 @@ fn explain_gives_a_pixels_equation_beside_the_gpus_value() {
         "{text}"
     );
 
+    assert!(centre["lights"].is_null(), "baked lights have no list");
+    // Dynamic lights: the host's list at the pixel, its visits and what it leaves out.
+    let lanterns = shaders_dir()
+        .join("scenes/lanterns.phong")
+        .to_string_lossy()
+        .into_owned();
+    let dynamic = phongc(&[
+        "explain", &lanterns, "--size", "128x128", "--pixel", "64,90", "--no-gpu", "--json",
+    ]);
+    assert!(dynamic.status.success(), "{}", stderr(&dynamic));
+    let dynamic: serde_json::Value = serde_json::from_slice(&dynamic.stdout).unwrap();
+    let list = &dynamic["lights"]["list"];
+    let visited = list["visited"].as_array().map_or(0, Vec::len);
+    let left_out = list["left_out"].as_array().map_or(0, Vec::len);
+    assert!(visited > 0 && visited + left_out <= 24, "{list}");
+    assert!(list["bound"].as_f64().unwrap() <= list["budget"].as_f64().unwrap());
+
     let outside = phongc(&[
         "explain", &file, "--size", "64x48", "--pixel", "64,0", "--no-gpu",
     ]);
