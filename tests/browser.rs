@@ -656,9 +656,10 @@ fn a_click_on_an_image_explains_that_pixel() {
 }
 
 /// A probed pixel of an object whose lights are dynamic names the host's list there (what
-/// it visits, what it leaves out and the bound), as `phongc explain` does.
+/// it visits, what it leaves out and the bound), and one of a per-vertex object under a
+/// texture its modulated parts, as `phongc explain` does.
 #[test]
-fn a_probe_of_dynamic_lights_shows_the_list_the_shader_visits() {
+fn a_probe_shows_the_list_dynamic_lights_visit_and_the_parts_of_a_modulated_pixel() {
     let shaders = repo_root().join("shaders");
     let server = serve(&shaders);
     let (x, y) = (64, 90);
@@ -687,6 +688,21 @@ fn a_probe_of_dynamic_lights_shows_the_list_the_shader_visits() {
     );
     assert!(text.contains("lights at run time, cluster ("), "{text}");
     assert!(text.contains(&expected), "{expected} not in {text}");
+    // A Gouraud bead under a colour texture: its parts, each times its texel.
+    let mut page = Browser::open(
+        &server.page("file=scenes/textured.phong&scene=textured&size=256&probe=170,100"),
+    );
+    page.until("document.getElementById('probe').dataset.result");
+    let text = page.eval("document.getElementById('probe').textContent");
+    let text = text.as_str().unwrap();
+    for part in [
+        "object bead",
+        "the untextured coefficients, lit per vertex",
+        "the coefficients of",
+        "the pixel: the parts summed, clamped",
+    ] {
+        assert!(text.contains(part), "{part} not in {text}");
+    }
 }
 
 /// The term buttons show the reference's image term by term: the four images, read back

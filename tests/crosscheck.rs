@@ -370,7 +370,22 @@ fn a_probed_pixels_terms_sum_to_what_the_reference_draws() {
         }
         (primary, specular)
     };
+    // A per-vertex pixel's vertices mixed: flat, the provoking vertex's two parts; Gouraud,
+    // each part mixed with the weights and clamped; the two added.
+    let mixed = |vertices: &[phongc_reference::VertexEvaluation], at: &str| {
+        let part = |k: usize, i: usize| match vertices {
+            [only] => only.evaluation.parts[k][i],
+            [a, b, c] => {
+                let w =
+                    |v: &phongc_reference::VertexEvaluation| v.weight * v.evaluation.parts[k][i];
+                (w(a) + w(b) + w(c)).clamp(0.0, 1.0)
+            }
+            other => panic!("{at}: {} vertices", other.len()),
+        };
+        [0, 1, 2].map(|i| part(0, i) + part(1, i))
+    };
     let (mut probed, mut per_vertex, mut texels, mut blends) = (0, 0, 0, 0);
+    let mut modulated = 0;
     for file in files {
         let compilation = phongc::compile(phongc::load_sources(&[file]).unwrap());
         for scene in &compilation.program().unwrap().scenes {
@@ -458,29 +473,38 @@ fn a_probed_pixels_terms_sum_to_what_the_reference_draws() {
                             assert_eq!(primary, v.evaluation.primary, "{at}");
                             assert_eq!(specular, v.evaluation.specular_sum, "{at}");
                         }
-                        let part = |k: usize, i: usize| match vertices.as_slice() {
-                            [only] => only.evaluation.parts[k][i],
-                            [a, b, c] => {
-                                let w = |v: &phongc_reference::VertexEvaluation| {
-                                    v.weight * v.evaluation.parts[k][i]
-                                };
-                                (w(a) + w(b) + w(c)).clamp(0.0, 1.0)
-                            }
-                            other => panic!("{at}: {} vertices", other.len()),
-                        };
-                        let color = [0, 1, 2].map(|i| (part(0, i) + part(1, i)).min(1.0));
+                        let color = mixed(vertices, &at).map(|c| c.min(1.0));
                         if !probe.blended() {
                             assert_eq!(color, probe.color, "{at}: the mixed vertices");
                         }
                     }
-                    Evaluated::Modulated => {}
+                    Evaluated::Modulated { parts } => {
+                        modulated += 1;
+                        // Each part is its vertices mixed, times its texel; the pixel the
+                        // products summed, clamped.
+                        let mut sum = [0.0; 3];
+                        for part in parts {
+                            assert_eq!(part.mixed, mixed(&part.vertices, &at), "{at}: a part");
+                            let texel = part.texel.as_ref().map_or([1.0; 3], |t| t.value);
+                            let product = [0, 1, 2].map(|i| texel[i] * part.mixed[i]);
+                            assert_eq!(part.product, product, "{at}: a part's product");
+                            for i in 0..3 {
+                                sum[i] += product[i];
+                            }
+                        }
+                        assert!(parts.len() > 1 && parts[0].texel.is_none(), "{at}");
+                        if !probe.blended() {
+                            assert_eq!(sum.map(|c| c.min(1.0)), probe.color, "{at}: the parts");
+                        }
+                    }
                 }
             }
         }
     }
     assert!(
-        probed > 500 && per_vertex > 50 && texels > 20 && blends > 20,
-        "{probed} surfaces, {per_vertex} per vertex, {texels} texels, {blends} blends"
+        probed > 500 && per_vertex > 50 && texels > 20 && blends > 20 && modulated > 5,
+        "{probed} surfaces, {per_vertex} per vertex, {texels} texels, {blends} blends, \
+         {modulated} modulated"
     );
 }
 

@@ -679,7 +679,7 @@ fn a_probed_pixel_names_the_lights_its_list_visits_and_bounds_what_it_left_out()
                     per_vertex += 1;
                     vertices.iter().map(|v| &v.evaluation).collect()
                 }
-                Evaluated::Modulated => continue,
+                Evaluated::Modulated { .. } => panic!("{at}: the scene has no texture"),
             };
             assert_eq!(probed.left_out_adds.len(), evaluations.len(), "{at}");
             for adds in &probed.left_out_adds {

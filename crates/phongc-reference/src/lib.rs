@@ -23,7 +23,8 @@ mod terms;
 pub use coverage::{BACKGROUND, Coverage};
 pub use cutout::ALPHA_SLACK;
 pub use probe::{
-    Evaluated, MappedNormal, Probe, ProbeError, ProbedSurface, VertexEvaluation, probe,
+    Evaluated, MappedNormal, ModulatedPart, Probe, ProbeError, ProbedSurface, TextureFactor,
+    VertexEvaluation, probe,
 };
 pub use raster::{
     RenderError, SceneGeometry, Shading, encode, rasterize_scene, shade_scene, shade_scene_marked,

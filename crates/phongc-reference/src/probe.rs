@@ -6,10 +6,12 @@
 use crate::coverage::ROW_ALIGNMENT;
 use crate::lighting::{Evaluation, SurfacePoint, explain};
 use crate::raster::{
-    Face, RenderError, SceneGeometry, encode, environment, face_inputs, modulation_keys,
-    normal_map_chains, pixel_point, vertex_point,
+    Face, RenderError, SceneGeometry, encode, environment, face_inputs, mixed_part,
+    modulation_factor, modulation_keys, normal_map_chains, part_of, pixel_point, vertex_point,
 };
 use crate::render::{Run, with_setup};
+use crate::sampling::Pick;
+use glam::DVec3;
 use phongc_check::vocabulary::Keyword;
 use phongc_check::{Model, Scene};
 
@@ -128,9 +130,12 @@ pub enum Evaluated {
         /// Each vertex evaluated, with its weight in the mix (1 for a flat triangle's).
         vertices: Vec<VertexEvaluation>,
     },
-    /// A per-vertex model under a colour texture, whose parts are lit per vertex and
-    /// multiplied by the texture per pixel (`GL_MODULATE`): not taken apart here.
-    Modulated,
+    /// A per-vertex model under a colour texture: its parts lit per vertex and each
+    /// multiplied by its texture per pixel (`GL_MODULATE`).
+    Modulated {
+        /// Each part, the untextured one first.
+        parts: Vec<ModulatedPart>,
+    },
 }
 
 /// What `map` did to the normal at `point` (of `coverage`'s pixel `p`, of triangle `tri`)
@@ -264,7 +269,9 @@ impl<'a> PixelEvaluator<'a> {
                 }
             }
             Model::Flat | Model::Gouraud if modulation_keys(object).len() > 1 => {
-                Evaluated::Modulated
+                Evaluated::Modulated {
+                    parts: self.modulated_parts(index, coverage, p, tri),
+                }
             }
             Model::Flat | Model::Gouraud => {
                 let corners = if object.model == Model::Flat { 1 } else { 3 };
@@ -294,6 +301,95 @@ impl<'a> PixelEvaluator<'a> {
             face,
         }
     }
+}
+
+impl PixelEvaluator<'_> {
+    /// The parts of a flat or Gouraud pixel under a colour texture: each lit at the
+    /// triangle's vertices with the part's coefficients, mixed, and multiplied by its
+    /// texture's texel at the pixel, as the shading does.
+    fn modulated_parts(
+        &self,
+        index: usize,
+        coverage: &crate::Coverage,
+        p: usize,
+        tri: [usize; 3],
+    ) -> Vec<ModulatedPart> {
+        let (object, g) = (&self.scene.objects[index], self.geometry.object(index));
+        let face = Face::of(coverage.back_facing[p]);
+        let forms = (object.model, object.specular, object.power);
+        let corners = if object.model == Model::Flat { 1 } else { 3 };
+        let w = coverage.weights[p];
+        let footprint = g.uv_at(coverage, p);
+        modulation_keys(object)
+            .iter()
+            .map(|key| {
+                let vertices: Vec<VertexEvaluation> = (0..corners)
+                    .map(|k| {
+                        let (material, at) = face_inputs(object, face, &vertex_point(g, tri[k]));
+                        VertexEvaluation {
+                            vertex: tri[k] as u32,
+                            weight: if corners == 1 { 1.0 } else { w.to_array()[k] },
+                            evaluation: explain(
+                                &part_of(material, key),
+                                forms,
+                                object.separate_specular,
+                                &self.env,
+                                &at,
+                            ),
+                        }
+                    })
+                    .collect();
+                let corner = |k: usize| vertices[k].evaluation.parts.map(DVec3::from);
+                let mixed = mixed_part(object.model, corner, w);
+                let factor =
+                    modulation_factor(self.env.textures, key, Some(&footprint), Pick::Middle);
+                let texel = key.as_ref().map(|(path, _)| TextureFactor {
+                    file: path.display().to_string(),
+                    uv: footprint.0.to_array(),
+                    lod: self.env.textures.colour(path).map_or(0.0, |chain| {
+                        crate::sampling::lod_candidates(chain, Some(&footprint.1))[0]
+                    }),
+                    value: factor.to_array(),
+                });
+                ModulatedPart {
+                    texel,
+                    vertices,
+                    mixed: mixed.to_array(),
+                    product: (factor * mixed).to_array(),
+                }
+            })
+            .collect()
+    }
+}
+
+/// One part of a flat or Gouraud pixel under a colour texture (`GL_MODULATE`): the
+/// coefficients of one texture (or those of none), lit per vertex, times its texel.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct ModulatedPart {
+    /// The texture the part is multiplied by at the pixel; `None` for the untextured
+    /// coefficients, multiplied by 1.
+    pub texel: Option<TextureFactor>,
+    /// Each vertex lit with the part's coefficients (a texture's replaced by its scale,
+    /// the other parts' zero), with its weight.
+    pub vertices: Vec<VertexEvaluation>,
+    /// The part at the pixel: the vertices' sums mixed with the weights, each clamped,
+    /// added (flat: the provoking vertex's).
+    pub mixed: [f64; 3],
+    /// `mixed` times the texel: the pixel is the parts' products summed, clamped to 1.
+    pub product: [f64; 3],
+}
+
+/// A colour texture's texel at a pixel, which a modulated part is multiplied by.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct TextureFactor {
+    /// The file, as the program resolved it.
+    pub file: String,
+    /// The texture coordinates at the pixel.
+    pub uv: [f64; 2],
+    /// The level of detail sampled at.
+    pub lod: f64,
+    /// The filtered texel, linear.
+    pub value: [f64; 3],
 }
 
 /// Pixel (`x`, `y`) of `scene` drawn at `width` × `height`, explained.

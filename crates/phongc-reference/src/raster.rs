@@ -95,7 +95,7 @@ impl ObjectGeometry {
 impl ObjectGeometry {
     /// The UV at pixel `p` of `coverage` (which shows this object there) and over its
     /// 2 × 2 quad.
-    fn uv_at(&self, coverage: &Coverage, p: usize) -> (DVec2, Footprint) {
+    pub(crate) fn uv_at(&self, coverage: &Coverage, p: usize) -> (DVec2, Footprint) {
         uv_of(
             &self.mesh,
             coverage.triangle[p],
@@ -309,44 +309,15 @@ pub(crate) fn shade_with(
             match o.model {
                 Model::Flat | Model::Gouraud => {
                     let l = &lit[face.index()][object as usize];
-                    // Flat: the provoking vertex's sums. Gouraud: each vertex's sums are
-                    // in [0, 1], but the weights of a pixel that coverage puts in a sliver
-                    // may not be: docs/language.md, "The lighting equation" clamps the output. Each part (with separate
-                    // specular, its two sums) is interpolated and clamped apart.
-                    let sums = |key: usize| -> DVec3 {
-                        let [a, b] = match o.model {
-                            Model::Flat => l[tri[0]][key],
-                            _ => [0, 1].map(|k| {
-                                (w.x * l[tri[0]][key][k]
-                                    + w.y * l[tri[1]][key][k]
-                                    + w.z * l[tri[2]][key][k])
-                                    .clamp(DVec3::ZERO, DVec3::ONE)
-                            }),
-                        };
-                        a + b
-                    };
-                    // Each modulated part times its texture's texel at the pixel, at the
-                    // level of detail the pixel's quad gives (GL_MODULATE).
+                    let part = |key: usize| mixed_part(o.model, |k| l[tri[k]][key], w);
                     let keys = &modulation[object as usize];
                     let footprint = (keys.len() > 1).then(|| g.uv_at(coverage, p));
                     let color = |pick: Pick| {
                         let mut sum = DVec3::ZERO;
                         for (key, texture) in keys.iter().enumerate() {
-                            let factor = match (texture, &footprint) {
-                                (Some((path, addressing)), Some((uv, footprint))) => {
-                                    textures.colour(path).map_or(DVec3::ZERO, |chain| {
-                                        sample_mipmapped(
-                                            chain,
-                                            *uv,
-                                            *addressing,
-                                            Some(footprint),
-                                            pick,
-                                        )
-                                    })
-                                }
-                                _ => DVec3::ONE,
-                            };
-                            sum += factor * sums(key);
+                            let factor =
+                                modulation_factor(textures, texture, footprint.as_ref(), pick);
+                            sum += factor * part(key);
                         }
                         sum.min(DVec3::ONE)
                     };
@@ -380,6 +351,41 @@ pub(crate) fn shade_with(
     Shading {
         color,
         lod_undecided,
+    }
+}
+
+/// A flat or Gouraud pixel's part: flat, the provoking vertex's sums; Gouraud, each of
+/// the vertices' two sums interpolated with the weights `w` and clamped apart (each is
+/// in [0, 1], but the weights of a pixel that coverage puts in a sliver may not be:
+/// docs/language.md, "The lighting equation" clamps the output); the two added.
+/// `corner(k)` is corner k's two sums.
+pub(crate) fn mixed_part(model: Model, corner: impl Fn(usize) -> [DVec3; 2], w: DVec3) -> DVec3 {
+    let [a, b] = match model {
+        Model::Flat => corner(0),
+        _ => {
+            let [c0, c1, c2] = [0, 1, 2].map(&corner);
+            [0, 1].map(|k| (w.x * c0[k] + w.y * c1[k] + w.z * c2[k]).clamp(DVec3::ZERO, DVec3::ONE))
+        }
+    };
+    a + b
+}
+
+/// What a modulated part is multiplied by at a pixel (GL_MODULATE): its texture's texel
+/// at the pixel's `footprint` (its UV and quad), at the level of detail `pick` takes; 1
+/// for the untextured part.
+pub(crate) fn modulation_factor(
+    textures: &Textures,
+    key: &ModulationKey,
+    footprint: Option<&(DVec2, Footprint)>,
+    pick: Pick,
+) -> DVec3 {
+    match (key, footprint) {
+        (Some((path, addressing)), Some((uv, footprint))) => {
+            textures.colour(path).map_or(DVec3::ZERO, |chain| {
+                sample_mipmapped(chain, *uv, *addressing, Some(footprint), pick)
+            })
+        }
+        _ => DVec3::ONE,
     }
 }
 
@@ -622,7 +628,7 @@ pub(crate) fn modulation_keys(object: &Object) -> Vec<ModulationKey> {
 /// `material` with only the coefficients of part `key`: those that are its texture times
 /// a colour become that colour (the texel is applied per fragment), those of other parts
 /// zero.
-fn part_of(material: &Material, key: &ModulationKey) -> Material {
+pub(crate) fn part_of(material: &Material, key: &ModulationKey) -> Material {
     let keep = |c: &Coefficient| match (c, key) {
         (
             Coefficient::Texture {

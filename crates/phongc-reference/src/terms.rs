@@ -27,9 +27,7 @@ pub struct TermImages {
     pub diffuse: Vec<DVec3>,
     /// Each light's specular term.
     pub specular: Vec<DVec3>,
-    /// Whether the pixel's terms are taken apart: not where no opaque surface is, nor
-    /// under a per-vertex model with a colour texture (lit per vertex, multiplied per
-    /// pixel).
+    /// Whether the pixel's terms are taken apart: not where no opaque surface is.
     pub taken_apart: Vec<bool>,
 }
 
@@ -68,6 +66,20 @@ pub fn term_images(scene: &Scene, width: u32, height: u32) -> Result<TermImages,
     })
 }
 
+/// Adds each of `vertices`' terms, times its weight and `factor`, to `sum`.
+fn add_vertices(
+    sum: &mut [DVec3; 4],
+    vertices: &[crate::VertexEvaluation],
+    factor: DVec3,
+    unlit: bool,
+) {
+    for v in vertices {
+        for (s, t) in sum.iter_mut().zip(terms(&v.evaluation, unlit)) {
+            *s += factor * v.weight * t;
+        }
+    }
+}
+
 /// Every covered pixel of `coverage` evaluated by `evaluator`, its terms apart.
 fn images(scene: &Scene, evaluator: &PixelEvaluator<'_>, coverage: &Coverage) -> TermImages {
     let (width, height) = (coverage.width, coverage.height);
@@ -83,14 +95,17 @@ fn images(scene: &Scene, evaluator: &PixelEvaluator<'_>, coverage: &Coverage) ->
                 Evaluated::Pixel { evaluation, .. } => Some(terms(&evaluation, unlit)),
                 Evaluated::Vertices { vertices } => {
                     let mut sum = [DVec3::ZERO; 4];
-                    for v in &vertices {
-                        for (s, t) in sum.iter_mut().zip(terms(&v.evaluation, unlit)) {
-                            *s += v.weight * t;
-                        }
+                    add_vertices(&mut sum, &vertices, DVec3::ONE, unlit);
+                    Some(sum)
+                }
+                Evaluated::Modulated { parts } => {
+                    let mut sum = [DVec3::ZERO; 4];
+                    for part in &parts {
+                        let factor = part.texel.as_ref().map_or(DVec3::ONE, |t| t.value.into());
+                        add_vertices(&mut sum, &part.vertices, factor, unlit);
                     }
                     Some(sum)
                 }
-                Evaluated::Modulated => None,
             }
         })
         .collect();

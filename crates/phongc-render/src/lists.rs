@@ -14,8 +14,9 @@ pub struct ProbedLights {
     /// The list the shader reads, as the host builds it.
     pub list: VisitedLights,
     /// What the lights left out add, by the reference, at each point the equation was
-    /// evaluated for the pixel (the pixel, or each vertex): the largest channel of their
-    /// terms summed. Each is at most `list.bound`.
+    /// evaluated for the pixel (the pixel, or each vertex, its modulated parts together,
+    /// before their texels): the largest channel of their terms summed. Each is at most
+    /// `list.bound`.
     pub left_out_adds: Vec<f64>,
 }
 
@@ -35,7 +36,16 @@ pub fn probed_lights(scene: &Scene, probe: &Probe) -> Option<ProbedLights> {
             .iter()
             .map(|v| adds(&v.evaluation, &list.left_out))
             .collect(),
-        Evaluated::Modulated => Vec::new(),
+        // Each vertex's parts together are its coefficients with every texel 1: what the
+        // lights add there before the texels (each at most 1) multiply them.
+        Evaluated::Modulated { parts } => (0..parts.first().map_or(0, |p| p.vertices.len()))
+            .map(|k| {
+                parts
+                    .iter()
+                    .map(|part| adds(&part.vertices[k].evaluation, &list.left_out))
+                    .sum()
+            })
+            .collect(),
     };
     Some(ProbedLights {
         list,

@@ -185,26 +185,57 @@ fn evaluated(out: &mut String, scene: &phongc::program::Scene, evaluated_at: &Ev
             }
             equation(out, scene, evaluation);
         }
-        Evaluated::Vertices { vertices } => {
-            for v in vertices {
-                let _ = writeln!(
-                    out,
-                    "\nevaluated at vertex {} (weight {:.4})",
-                    v.vertex, v.weight
-                );
-                equation(out, scene, &v.evaluation);
-            }
+        Evaluated::Vertices { vertices: at } => {
+            vertices(out, scene, at);
             let _ = writeln!(
                 out,
                 "\nthe pixel: the vertices' colours mixed with the weights, each part clamped"
             );
         }
-        Evaluated::Modulated => {
-            let _ = writeln!(
-                out,
-                "\nlit per vertex and multiplied per pixel by a colour texture: not taken apart here"
-            );
+        Evaluated::Modulated { parts } => {
+            for part in parts {
+                match &part.texel {
+                    None => {
+                        let _ = writeln!(out, "\nthe untextured coefficients, lit per vertex");
+                    }
+                    Some(t) => {
+                        let _ = writeln!(
+                            out,
+                            "\nthe coefficients of {}, lit per vertex, times its texel at uv ({:.4}, {:.4}), level of detail {:.3}: {}",
+                            t.file,
+                            t.uv[0],
+                            t.uv[1],
+                            t.lod,
+                            v3(t.value)
+                        );
+                    }
+                }
+                vertices(out, scene, &part.vertices);
+                let _ = writeln!(
+                    out,
+                    "  mixed {}  × texel = {}",
+                    v3(part.mixed),
+                    v3(part.product)
+                );
+            }
+            let _ = writeln!(out, "\nthe pixel: the parts summed, clamped");
         }
+    }
+}
+
+/// Each vertex of a per-vertex pixel, evaluated.
+fn vertices(
+    out: &mut String,
+    scene: &phongc::program::Scene,
+    vertices: &[phongc_reference::VertexEvaluation],
+) {
+    for v in vertices {
+        let _ = writeln!(
+            out,
+            "\nevaluated at vertex {} (weight {:.4})",
+            v.vertex, v.weight
+        );
+        equation(out, scene, &v.evaluation);
     }
 }
 

@@ -475,6 +475,30 @@ function describeEvaluation(e, lights) {
   return rows.join("\n");
 }
 
+// Where and how the equation was evaluated: at the pixel, at the vertices, or per vertex
+// in parts each multiplied by a texture's texel.
+function describeEvaluated(at, lights) {
+  const lines = [];
+  const vertices = (list) => list.flatMap((v) => [`evaluated at vertex ${v.vertex} (weight ${v.weight.toFixed(4)})`, describeEvaluation(v.evaluation, lights)]);
+  if (at.Pixel) {
+    lines.push(`evaluated at the pixel, with the normal ${v3(at.Pixel.normal)}`);
+    const m = at.Pixel.mapped;
+    if (m) lines.push(`  from ${m.file} at level of detail ${m.lod.toFixed(3)}: ${m.texel ? `texel ${v3(m.texel)}` : "a height map's slopes"}, m ${v3(m.tangent_space)}`,
+      `  T ${v3(m.tangent)}  B ${v3(m.bitangent)}  N ${v3(m.normal)}  m.x·T + m.y·B + m.z·N = ${v3(m.mapped)}`);
+    lines.push(describeEvaluation(at.Pixel.evaluation, lights));
+  } else if (at.Vertices) {
+    lines.push(...vertices(at.Vertices.vertices), "the pixel: the vertices' colours mixed with the weights, each part clamped");
+  } else if (at.Modulated) {
+    for (const part of at.Modulated.parts) {
+      const t = part.texel;
+      lines.push(t ? `the coefficients of ${t.file}, lit per vertex, times its texel at uv (${t.uv.map((u) => u.toFixed(4)).join(", ")}), level of detail ${t.lod.toFixed(3)}: ${v3(t.value)}` : "the untextured coefficients, lit per vertex");
+      lines.push(...vertices(part.vertices), `  mixed ${v3(part.mixed)}  × texel = ${v3(part.product)}`);
+    }
+    lines.push("the pixel: the parts summed, clamped");
+  }
+  return lines.join("\n");
+}
+
 function describeProbe(record, drawn) {
   const { probe, lights } = record;
   const [x, y] = probe.pixel;
@@ -484,16 +508,7 @@ function describeProbe(record, drawn) {
   else {
     lines.push(`object ${s.object}, triangle ${s.triangle}, ${s.model}, ${s.back_face ? "back" : "front"} face; weights ${v3(s.weights)}`);
     lines.push(`P ${v3(s.position)}  normal ${v3(s.normal)}  uv (${s.uv.map((c) => c.toFixed(4)).join(", ")})`);
-    const at = s.evaluated;
-    if (at.Pixel) {
-      lines.push(`evaluated at the pixel, with the normal ${v3(at.Pixel.normal)}`);
-      const m = at.Pixel.mapped;
-      if (m) lines.push(`  from ${m.file} at level of detail ${m.lod.toFixed(3)}: ${m.texel ? `texel ${v3(m.texel)}` : "a height map's slopes"}, m ${v3(m.tangent_space)}`,
-        `  T ${v3(m.tangent)}  B ${v3(m.bitangent)}  N ${v3(m.normal)}  m.x·T + m.y·B + m.z·N = ${v3(m.mapped)}`);
-      lines.push(describeEvaluation(at.Pixel.evaluation, lights));
-    }
-    else if (at.Vertices) for (const v of at.Vertices.vertices) lines.push(`evaluated at vertex ${v.vertex} (weight ${v.weight.toFixed(4)})`, describeEvaluation(v.evaluation, lights));
-    else lines.push("lit per vertex and multiplied per pixel by a colour texture: not taken apart here");
+    lines.push(describeEvaluated(s.evaluated, lights));
   }
   if (record.list) {
     const { list, left_out_adds: adds } = record.list;
@@ -504,7 +519,7 @@ function describeProbe(record, drawn) {
   }
   for (const layer of probe.layers) {
     lines.push(`blended over it: ${layer.object}, triangle ${layer.triangle}, ${layer.back_face ? "back" : "front"} face, alpha ${layer.alpha.toFixed(4)}`);
-    if (layer.evaluated.Pixel) lines.push(describeEvaluation(layer.evaluated.Pixel.evaluation, lights));
+    lines.push(describeEvaluated(layer.evaluated, lights));
     lines.push(`  ${v3(layer.shaded)} · ${layer.alpha.toFixed(4)} + ${v3(layer.over)} · ${(1 - layer.alpha).toFixed(4)} = ${v3(layer.result)}`);
   }
   lines.push(`stored (${probe.output}) ${v3(probe.stored)} = levels ${probe.levels.join(" ")}`);
