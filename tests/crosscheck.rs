@@ -455,6 +455,11 @@ fn a_probed_pixels_terms_sum_to_what_the_reference_draws() {
                                 t.value.iter().all(|v| (0.0..=1.0).contains(v)),
                                 "{at}: {t:?}"
                             );
+                            // The level sampled is λ clamped to the chain's levels.
+                            assert!(
+                                t.level == t.lod.max(0.0) || (t.level < t.lod && t.level >= 0.0),
+                                "{at}: {t:?}"
+                            );
                             texels += 1;
                         }
                         let (primary, specular) = sums(evaluation);

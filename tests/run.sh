@@ -65,6 +65,6 @@ else
 fi
 
 # The facade without `model = auto` (what phongc-gpu and phongc-build users without it
-# get). Last: its dependencies build with other features, which a later workspace step
-# would build again.
+# get). Its dependencies are the workspace build's (crates/phongc-workspace-hack lists
+# the features a build of the facade alone would otherwise resolve apart).
 cargo test --locked -p phongc --no-default-features --lib

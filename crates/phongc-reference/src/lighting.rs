@@ -109,14 +109,27 @@ fn coefficient(
                 coefficient: name,
                 file: path.display().to_string(),
                 uv: point.uv.to_array(),
-                lod: chain.map_or(0.0, |chain| {
-                    crate::sampling::lod_candidates(chain, point.footprint.as_ref())[0]
-                }),
+                lod: lod_of(chain, point),
+                level: level_of(chain, point),
                 value: rgb(texel),
             });
             DVec3::from(*scale) * texel
         }
     }
+}
+
+/// The level of detail the reference samples `chain` at, at `point` (0 without a chain).
+fn lod_of(chain: Option<&crate::sampling::Chain>, point: &SurfacePoint) -> f64 {
+    chain.map_or(0.0, |chain| {
+        crate::sampling::lod_candidates(chain, point.footprint.as_ref())[0]
+    })
+}
+
+/// The level [`lod_of`] samples `chain` at, clamped to its levels.
+fn level_of(chain: Option<&crate::sampling::Chain>, point: &SurfacePoint) -> f64 {
+    chain.map_or(0.0, |c| {
+        crate::sampling::sampled_level(c, lod_of(chain, point))
+    })
 }
 
 /// docs/language.md's "Real assets" normal from a map: the tangent-space normal `m` (a normal map's texel
@@ -157,9 +170,8 @@ fn exponent(
         coefficient: "n",
         file: map.map.path.display().to_string(),
         uv: point.uv.to_array(),
-        lod: chain.map_or(0.0, |chain| {
-            crate::sampling::lod_candidates(chain, point.footprint.as_ref())[0]
-        }),
+        lod: lod_of(chain, point),
+        level: level_of(chain, point),
         value: [number; 3],
     });
     let power = match power {
@@ -317,6 +329,9 @@ pub struct TexelSample {
     /// quad allows; 0 in a vertex stage): trilinear between the levels on either side,
     /// level 0 alone where λ ≤ 0 (the texture magnified).
     pub lod: f64,
+    /// The level sampled: λ clamped to the texture's levels (see
+    /// [`crate::sampling::sampled_level`]).
+    pub level: f64,
     /// The filtered texel, linear (before the coefficient's scale); a shininess map's
     /// channel, the number n is multiplied by, in all three.
     pub value: [f64; 3],

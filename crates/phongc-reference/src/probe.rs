@@ -153,6 +153,7 @@ fn normal_map_record(
     MappedNormal {
         file: map.path.display().to_string(),
         lod,
+        level: crate::sampling::sampled_level(map.chain, lod),
         texel: texel.map(|t| t.to_array()),
         tangent_space: m.to_array(),
         tangent: tangent.to_array(),
@@ -169,6 +170,8 @@ pub struct MappedNormal {
     pub file: String,
     /// The level of detail it was sampled at.
     pub lod: f64,
+    /// The level sampled: `lod` clamped to the map's levels.
+    pub level: f64,
     /// A normal map's filtered texel (linear); `None` for a height map.
     pub texel: Option<[f64; 3]>,
     /// m, the normal in tangent space: 2 · texel − 1, or a height map's
@@ -343,13 +346,18 @@ impl PixelEvaluator<'_> {
                 let mixed = mixed_part(object.model, corner, w);
                 let factor =
                     modulation_factor(self.env.textures, key, Some(&footprint), Pick::Middle);
-                let texel = key.as_ref().map(|(path, _)| TextureFactor {
-                    file: path.display().to_string(),
-                    uv: footprint.0.to_array(),
-                    lod: self.env.textures.colour(path).map_or(0.0, |chain| {
-                        crate::sampling::lod_candidates(chain, Some(&footprint.1))[0]
-                    }),
-                    value: factor.to_array(),
+                let texel = key.as_ref().map(|(path, _)| {
+                    let chain = self.env.textures.colour(path);
+                    let lod = chain.map_or(0.0, |c| {
+                        crate::sampling::lod_candidates(c, Some(&footprint.1))[0]
+                    });
+                    TextureFactor {
+                        file: path.display().to_string(),
+                        uv: footprint.0.to_array(),
+                        lod,
+                        level: chain.map_or(0.0, |c| crate::sampling::sampled_level(c, lod)),
+                        value: factor.to_array(),
+                    }
                 });
                 ModulatedPart {
                     texel,
@@ -388,6 +396,8 @@ pub struct TextureFactor {
     pub uv: [f64; 2],
     /// The level of detail sampled at.
     pub lod: f64,
+    /// The level sampled: `lod` clamped to the texture's levels.
+    pub level: f64,
     /// The filtered texel, linear.
     pub value: [f64; 3],
 }

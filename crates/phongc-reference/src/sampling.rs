@@ -211,8 +211,7 @@ fn sample_rgba(texture: &Texture, uv: DVec2, addressing: Addressing, encoding: E
 /// The chain sampled at level of detail `lod`: level 0 at or below 0 (magnified, or a
 /// vertex stage's explicit level 0), else the two levels around it blended by its fraction.
 fn trilinear(chain: &Chain, uv: DVec2, addressing: Addressing, lod: f64) -> DVec4 {
-    let last = (chain.levels.len() - 1) as f64;
-    let lod = lod.clamp(0.0, last);
+    let lod = sampled_level(chain, lod);
     let lower = lod.floor();
     let fraction = lod - lower;
     let level = |l: f64| sample_rgba(&chain.levels[l as usize], uv, addressing, chain.encoding);
@@ -221,6 +220,14 @@ fn trilinear(chain: &Chain, uv: DVec2, addressing: Addressing, lod: f64) -> DVec
     } else {
         level(lower).lerp(level(lower + 1.0), fraction)
     }
+}
+
+/// The level the chain is sampled at for level of detail `lod`: `lod` clamped to the
+/// chain's levels; levels ⌊l⌋ and ⌊l⌋ + 1 are blended by its fraction (one level where it
+/// is whole).
+pub fn sampled_level(chain: &Chain, lod: f64) -> f64 {
+    let last = (chain.levels.len() - 1) as f64;
+    lod.clamp(0.0, last)
 }
 
 /// The RGB of `chain` at `uv` and level of detail `lod` (clamped to the chain).

@@ -173,9 +173,10 @@ fn evaluated(out: &mut String, scene: &phongc::program::Scene, evaluated_at: &Ev
                 });
                 let _ = writeln!(
                     out,
-                    "  from {} at level of detail {:.3}: {texel}, m {}\n  T {}  B {}  N {}  m.x·T + m.y·B + m.z·N = {}",
+                    "  from {} at level of detail {:.3} (level {:.3}): {texel}, m {}\n  T {}  B {}  N {}  m.x·T + m.y·B + m.z·N = {}",
                     m.file,
                     m.lod,
+                    m.level,
                     v3(m.tangent_space),
                     v3(m.tangent),
                     v3(m.bitangent),
@@ -201,11 +202,12 @@ fn evaluated(out: &mut String, scene: &phongc::program::Scene, evaluated_at: &Ev
                     Some(t) => {
                         let _ = writeln!(
                             out,
-                            "\nthe coefficients of {}, lit per vertex, times its texel at uv ({:.4}, {:.4}), level of detail {:.3}: {}",
+                            "\nthe coefficients of {}, lit per vertex, times its texel at uv ({:.4}, {:.4}), level of detail {:.3} (level {:.3}): {}",
                             t.file,
                             t.uv[0],
                             t.uv[1],
                             t.lod,
+                            t.level,
                             v3(t.value)
                         );
                     }
@@ -302,12 +304,13 @@ fn equation(out: &mut String, scene: &phongc::program::Scene, e: &Evaluation) {
     for t in &e.texels {
         let _ = writeln!(
             out,
-            "  {} sampled from {} at uv ({:.4}, {:.4}), level of detail {:.3}: {}",
+            "  {} sampled from {} at uv ({:.4}, {:.4}), level of detail {:.3} (level {:.3}): {}",
             t.coefficient,
             t.file,
             t.uv[0],
             t.uv[1],
             t.lod,
+            t.level,
             v3(t.value)
         );
     }

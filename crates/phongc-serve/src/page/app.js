@@ -462,7 +462,7 @@ function describeEvaluation(e, lights) {
   const c = e.coefficients;
   const rows = [
     `  ke ${v3(c.ke)}  ka ${v3(c.ka)}  kd ${v3(c.kd)}  ks ${v3(c.ks)}  n ${c.shininess.toFixed(3)}`,
-    ...e.texels.map((t) => `  ${t.coefficient} sampled from ${t.file} at uv (${t.uv.map((u) => u.toFixed(4)).join(", ")}), level of detail ${t.lod.toFixed(3)}: ${v3(t.value)}`),
+    ...e.texels.map((t) => `  ${t.coefficient} sampled from ${t.file} at uv (${t.uv.map((u) => u.toFixed(4)).join(", ")}), level of detail ${t.lod.toFixed(3)} (level ${t.level.toFixed(3)}): ${v3(t.value)}`),
     `  N ${v3(c.n)}  V ${v3(c.v)}`,
     `  ke + ka·ambient = ${v3(c.ke.map((k, i) => k + c.scene_ambient[i]))}`,
   ];
@@ -483,7 +483,7 @@ function describeEvaluated(at, lights) {
   if (at.Pixel) {
     lines.push(`evaluated at the pixel, with the normal ${v3(at.Pixel.normal)}`);
     const m = at.Pixel.mapped;
-    if (m) lines.push(`  from ${m.file} at level of detail ${m.lod.toFixed(3)}: ${m.texel ? `texel ${v3(m.texel)}` : "a height map's slopes"}, m ${v3(m.tangent_space)}`,
+    if (m) lines.push(`  from ${m.file} at level of detail ${m.lod.toFixed(3)} (level ${m.level.toFixed(3)}): ${m.texel ? `texel ${v3(m.texel)}` : "a height map's slopes"}, m ${v3(m.tangent_space)}`,
       `  T ${v3(m.tangent)}  B ${v3(m.bitangent)}  N ${v3(m.normal)}  m.x·T + m.y·B + m.z·N = ${v3(m.mapped)}`);
     lines.push(describeEvaluation(at.Pixel.evaluation, lights));
   } else if (at.Vertices) {
@@ -491,7 +491,7 @@ function describeEvaluated(at, lights) {
   } else if (at.Modulated) {
     for (const part of at.Modulated.parts) {
       const t = part.texel;
-      lines.push(t ? `the coefficients of ${t.file}, lit per vertex, times its texel at uv (${t.uv.map((u) => u.toFixed(4)).join(", ")}), level of detail ${t.lod.toFixed(3)}: ${v3(t.value)}` : "the untextured coefficients, lit per vertex");
+      lines.push(t ? `the coefficients of ${t.file}, lit per vertex, times its texel at uv (${t.uv.map((u) => u.toFixed(4)).join(", ")}), level of detail ${t.lod.toFixed(3)} (level ${t.level.toFixed(3)}): ${v3(t.value)}` : "the untextured coefficients, lit per vertex");
       lines.push(...vertices(part.vertices), `  mixed ${v3(part.mixed)}  × texel = ${v3(part.product)}`);
     }
     lines.push("the pixel: the parts summed, clamped");
