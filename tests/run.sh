@@ -39,8 +39,11 @@ fi
 # is a panic, which libFuzzer reports as a crash; the build is 30% shorter (BENCHMARKS.md, "CI"). Long runs,
 # with it, are recorded in RELIABILITY.md.
 command -v cargo-fuzz >/dev/null || cargo install cargo-fuzz --locked
+RUSTC_BOOTSTRAP=1 cargo fuzz build --fuzz-dir tests/fuzz -O -s none
 fuzz_corpus=$(mktemp -d)
-for target in parse compile obj mtl; do
+# One target's bounded run, its output in the corpus directory's <target>.log.
+fuzz() {
+  local target=$1 seeds dict
   mkdir -p "$fuzz_corpus/$target"
   case $target in
     obj) seeds=(tests/corpus tests/data shaders/scenes) dict=tests/fuzz/obj.dict ;;
@@ -50,9 +53,32 @@ for target in parse compile obj mtl; do
   RUSTC_BOOTSTRAP=1 cargo fuzz run --fuzz-dir tests/fuzz -O -s none "$target" "$fuzz_corpus/$target" \
     "${seeds[@]}" -- \
     -dict="$dict" -max_total_time="${PHONGC_FUZZ_SECONDS:-15}" -max_len=4096 -timeout=10 \
-    2>&1 | tail -n 3
+    >"$fuzz_corpus/$target.log" 2>&1
+}
+# libFuzzer runs on one core: two targets at a time.
+fuzz_failed=()
+for pair in "parse compile" "obj mtl"; do
+  pids=()
+  for target in $pair; do
+    fuzz "$target" &
+    pids+=($!)
+  done
+  set -- $pair
+  wait "${pids[0]}" || fuzz_failed+=("$1")
+  wait "${pids[1]}" || fuzz_failed+=("$2")
+done
+for target in parse compile obj mtl; do
+  echo "fuzz $target:"
+  tail -n 3 "$fuzz_corpus/$target.log"
+done
+for target in "${fuzz_failed[@]}"; do
+  echo "fuzz target $target failed; the end of its log:" >&2
+  tail -n 40 "$fuzz_corpus/$target.log" >&2
 done
 rm -rf "$fuzz_corpus"
+if ((${#fuzz_failed[@]})); then
+  exit 1
+fi
 
 cargo test --workspace --locked
 

@@ -184,58 +184,240 @@ pub struct Surface {
 /// A light's colours, as a bound needs them: ambient, diffuse, specular (RGB).
 pub type Colors = [[f64; 3]; 3];
 
-/// A cone of directions from the points of `region` to `target`: its axis and the cosine
-/// of its half-angle (the whole sphere where `target` is in the region).
-struct DirectionCone {
-    axis: DVec3,
+/// An angle in [0, π] as its cosine and sine (the sine never negative): the bounds below
+/// add and subtract angles with the angle-sum identities, where acos and cos per light
+/// and region were most of the host's time.
+#[derive(Clone, Copy, Debug)]
+struct Angle {
     cos: f64,
+    sin: f64,
 }
 
-impl DirectionCone {
-    fn towards(target: DVec3, region: &Aabb) -> DirectionCone {
-        let offset = target - region.centre();
-        let distance = offset.length();
-        let r = region.half_diagonal();
-        if distance.is_nan() || distance <= r {
-            return DirectionCone {
-                axis: DVec3::Z,
-                cos: -1.0,
-            };
+impl Angle {
+    const ZERO: Angle = Angle { cos: 1.0, sin: 0.0 };
+    const RIGHT: Angle = Angle { cos: 0.0, sin: 1.0 };
+    const STRAIGHT: Angle = Angle {
+        cos: -1.0,
+        sin: 0.0,
+    };
+
+    /// The angle whose cosine is `cos` (clamped to [−1, 1]; NaN gives 0: between N and L,
+    /// or R and V, the angle that bounds nothing away).
+    fn of_cos(cos: f64) -> Angle {
+        if cos.is_nan() {
+            return Angle::ZERO;
         }
-        let sin = r / distance;
-        DirectionCone {
-            axis: offset / distance,
+        let cos = cos.clamp(-1.0, 1.0);
+        Angle {
+            cos,
+            sin: (1.0 - cos * cos).max(0.0).sqrt(),
+        }
+    }
+
+    /// The angle between unit vectors `a` and `b`.
+    fn between(a: DVec3, b: DVec3) -> Angle {
+        Angle::of_cos(a.dot(b))
+    }
+
+    /// An angle of `radians`, clamped to [0, π].
+    fn of_radians(radians: f64) -> Angle {
+        let radians = radians.clamp(0.0, std::f64::consts::PI);
+        Angle {
+            cos: radians.cos(),
+            sin: radians.sin().max(0.0),
+        }
+    }
+
+    /// self − other where it is positive; `None` where it is not (self ≤ other).
+    fn less(self, other: Angle) -> Option<Angle> {
+        if self.cos >= other.cos {
+            return None;
+        }
+        Some(Angle {
+            cos: self.cos * other.cos + self.sin * other.sin,
+            sin: (self.sin * other.cos - self.cos * other.sin).max(0.0),
+        })
+    }
+
+    /// self + other, at most π.
+    fn plus(self, other: Angle) -> Angle {
+        // a + b ≥ π exactly where cos b ≤ cos(π − a) = −cos a.
+        if self.cos + other.cos <= 0.0 {
+            return Angle::STRAIGHT;
+        }
+        Angle {
+            cos: self.cos * other.cos - self.sin * other.sin,
+            sin: (self.sin * other.cos + self.cos * other.sin).max(0.0),
+        }
+    }
+}
+
+/// cos(max(0, x)), and 0 past π/2, of x = the difference `d` (`None`: not positive): the
+/// largest cosine of an angle of at least x, where a negative cosine counts as 0 (the
+/// equation saturates its dot products).
+fn cos_at_least(d: Option<Angle>) -> f64 {
+    d.map_or(1.0, |d| d.cos.max(0.0))
+}
+
+/// The half-angle of the cone of directions from the points of `region` (its centre
+/// and half diagonal) to `target`, and the cone's axis: asin(r / distance), the whole
+/// sphere where `target` is in the region.
+fn cone_towards(target: DVec3, (centre, r): (DVec3, f64)) -> (DVec3, Angle) {
+    let offset = target - centre;
+    let distance = offset.length();
+    if distance.is_nan() || distance <= r {
+        return (DVec3::Z, Angle::STRAIGHT);
+    }
+    let sin = r / distance;
+    (
+        offset / distance,
+        Angle {
             cos: (1.0 - sin * sin).sqrt(),
+            sin,
+        },
+    )
+}
+
+/// A surface over one region seen from one eye: what every light's bound there shares,
+/// computed once for all of them.
+#[derive(Clone, Copy, Debug)]
+pub struct RegionView<'s> {
+    surface: &'s Surface,
+    centre: DVec3,
+    radius: f64,
+    /// Whether the normal cone tells anything (its spread under π/2).
+    useful: bool,
+    axis: DVec3,
+    spread: Angle,
+    twice_spread: Angle,
+    /// The directions to the eye: their axis and half-angle.
+    v_axis: DVec3,
+    v_half: Angle,
+    n_dot_v: f64,
+    /// The viewer's axis reflected about the normal cone's.
+    reflected: DVec3,
+    /// The smallest axis · P over the region.
+    lowest: f64,
+}
+
+impl<'s> RegionView<'s> {
+    /// `surface` at the points of `region` (within its bounds) seen from `eye`.
+    pub fn new(surface: &'s Surface, region: &Aabb, eye: DVec3) -> Self {
+        let (centre, radius) = (region.centre(), region.half_diagonal());
+        let (v_axis, v_half) = cone_towards(eye, (centre, radius));
+        let cone = surface.normals;
+        let axis = DVec3::from(cone.axis);
+        let spread = Angle::of_radians(cone.spread);
+        let twice_spread = Angle::of_radians(2.0 * cone.spread);
+        let useful = cone.is_useful();
+        let n_dot_v = if useful {
+            cos_at_least(
+                Angle::between(axis, v_axis)
+                    .less(v_half)
+                    .and_then(|d| d.less(spread)),
+            )
+        } else {
+            1.0
+        };
+        RegionView {
+            surface,
+            centre,
+            radius,
+            useful,
+            axis,
+            spread,
+            twice_spread,
+            v_axis,
+            v_half,
+            n_dot_v,
+            reflected: 2.0 * axis.dot(v_axis) * axis - v_axis,
+            lowest: region.min_along(axis),
         }
     }
 
-    fn along(direction: DVec3) -> DirectionCone {
-        DirectionCone {
-            axis: direction,
-            cos: 1.0,
-        }
-    }
-
-    /// Its half-angle in radians.
-    fn angle(&self) -> f64 {
-        self.cos.clamp(-1.0, 1.0).acos()
-    }
-}
-
-/// The angle between unit vectors `a` and `b`.
-fn angle(a: DVec3, b: DVec3) -> f64 {
-    a.dot(b).clamp(-1.0, 1.0).acos()
-}
-
-/// cos(max(0, x)), and 0 past π/2: the largest cosine of an angle of at least x, where a
-/// negative cosine counts as 0 (the equation saturates its dot products).
-fn cos_at_least(x: f64) -> f64 {
-    if x <= 0.0 {
-        1.0
-    } else if x >= std::f64::consts::FRAC_PI_2 {
-        0.0
-    } else {
-        x.cos()
+    /// [`unattenuated_bound`] of a light at `position` (`None`: directional, along
+    /// `to_light`) with `colors`, `distance` its distance to the region (unused for a
+    /// directional light).
+    pub fn bound(&self, (position, to_light): (Option<DVec3>, DVec3), colors: &Colors, distance: f64) -> f64 {
+        let surface = self.surface;
+        let (l_axis, l_half) = match position {
+            Some(p) => cone_towards(p, (self.centre, self.radius)),
+            None => (to_light, Angle::ZERO),
+        };
+        let n_dot_l = if self.useful {
+            // From the cones: the angle between N and L is at least the axes' angle less
+            // the two spreads.
+            let mut a_dot_l = cos_at_least(Angle::between(self.axis, l_axis).less(l_half));
+            if let Some(p) = position {
+                // From the heights: axis·L = (axis·p − axis·P) / |p − P| ≤ h / d_min.
+                let h = self.axis.dot(p) - self.lowest;
+                let by_height = if h <= 0.0 {
+                    0.0
+                } else if distance > 0.0 {
+                    (h / distance).min(1.0)
+                } else {
+                    1.0
+                };
+                a_dot_l = a_dot_l.min(by_height);
+            }
+            let toward_l = if a_dot_l <= 0.0 {
+                Angle::RIGHT
+            } else {
+                Angle::of_cos(a_dot_l)
+            };
+            cos_at_least(toward_l.less(self.spread))
+        } else {
+            1.0
+        };
+        // No highlight where N·L ≤ 0; otherwise the largest cosine the highlight can raise.
+        let spec = if n_dot_l <= 0.0 {
+            0.0
+        } else {
+            match surface.highlight {
+                Highlight::Reflect(power) => {
+                    let cosine = if self.useful {
+                        // R·V = L·V', V' = V reflected about N: within the viewer's cone
+                        // reflected about the axis, widened by twice the normals' spread.
+                        cos_at_least(
+                            Angle::between(l_axis, self.reflected)
+                                .less(l_half)
+                                .and_then(|d| d.less(self.v_half))
+                                .and_then(|d| d.less(self.twice_spread)),
+                        )
+                    } else {
+                        1.0
+                    };
+                    power.at_most(cosine, surface.shininess)
+                }
+                Highlight::Halfway(power) => {
+                    // N·H = (N·L + N·V) / |L + V|, |L + V|² = 2 + 2 L·V.
+                    // The widest angle between L and V (π where it is not a number).
+                    let l_dot_v = l_axis.dot(self.v_axis);
+                    let between = if l_dot_v.is_nan() {
+                        Angle::STRAIGHT
+                    } else {
+                        Angle::of_cos(l_dot_v)
+                    };
+                    let widest = between.plus(l_half).plus(self.v_half);
+                    let sum2 = 2.0 + 2.0 * widest.cos;
+                    let cosine = if sum2 > 1e-12 {
+                        ((n_dot_l + self.n_dot_v) / sum2.sqrt()).min(1.0)
+                    } else {
+                        1.0
+                    };
+                    power.at_most(cosine, surface.shininess)
+                }
+            }
+        };
+        let [ka, kd, ks] = surface.coefficients;
+        let [ambient, diffuse, specular] = colors;
+        (0..3)
+            .map(|c| {
+                ka[c] * ambient[c].max(0.0)
+                    + kd[c] * diffuse[c].max(0.0) * n_dot_l
+                    + ks[c] * specular[c].max(0.0) * spec
+            })
+            .fold(0.0, f64::max)
     }
 }
 
@@ -250,85 +432,8 @@ pub fn unattenuated_bound(
     region: &Aabb,
     eye: DVec3,
 ) -> f64 {
-    let (position, to_light) = light;
-    let l = match position {
-        Some(p) => DirectionCone::towards(p, region),
-        None => DirectionCone::along(to_light),
-    };
-    let v = DirectionCone::towards(eye, region);
-    let cone = surface.normals;
-    let (n_dot_l, n_dot_v) = if cone.is_useful() {
-        let axis = DVec3::from(cone.axis);
-        // From the cones: the angle between N and L is at least the axes' angle less the
-        // two spreads.
-        let mut a_dot_l = cos_at_least(angle(axis, l.axis) - l.angle());
-        if let Some(p) = position {
-            // From the heights: axis·L = (axis·p − axis·P) / |p − P| ≤ h / d_min.
-            let h = axis.dot(p) - region.min_along(axis);
-            let d = region.distance(p);
-            let by_height = if h <= 0.0 {
-                0.0
-            } else if d > 0.0 {
-                (h / d).min(1.0)
-            } else {
-                1.0
-            };
-            a_dot_l = a_dot_l.min(by_height);
-        }
-        let toward_l = if a_dot_l <= 0.0 {
-            std::f64::consts::FRAC_PI_2
-        } else {
-            a_dot_l.acos()
-        };
-        (
-            cos_at_least(toward_l - cone.spread),
-            cos_at_least(angle(axis, v.axis) - v.angle() - cone.spread),
-        )
-    } else {
-        (1.0, 1.0)
-    };
-    // No highlight where N·L ≤ 0; otherwise the largest cosine the highlight can raise.
-    let spec = if n_dot_l <= 0.0 {
-        0.0
-    } else {
-        match surface.highlight {
-            Highlight::Reflect(power) => {
-                let cosine = if cone.is_useful() {
-                    // R·V = L·V', V' = V reflected about N: within the viewer's cone
-                    // reflected about the axis, widened by twice the normals' spread.
-                    let axis = DVec3::from(cone.axis);
-                    let reflected = 2.0 * axis.dot(v.axis) * axis - v.axis;
-                    cos_at_least(
-                        angle(l.axis, reflected) - l.angle() - v.angle() - 2.0 * cone.spread,
-                    )
-                } else {
-                    1.0
-                };
-                power.at_most(cosine, surface.shininess)
-            }
-            Highlight::Halfway(power) => {
-                // N·H = (N·L + N·V) / |L + V|, |L + V|² = 2 + 2 L·V.
-                let widest =
-                    (angle(l.axis, v.axis) + l.angle() + v.angle()).min(std::f64::consts::PI);
-                let sum2 = 2.0 + 2.0 * widest.cos();
-                let cosine = if sum2 > 1e-12 {
-                    ((n_dot_l + n_dot_v) / sum2.sqrt()).min(1.0)
-                } else {
-                    1.0
-                };
-                power.at_most(cosine, surface.shininess)
-            }
-        }
-    };
-    let [ka, kd, ks] = surface.coefficients;
-    let [ambient, diffuse, specular] = colors;
-    (0..3)
-        .map(|c| {
-            ka[c] * ambient[c].max(0.0)
-                + kd[c] * diffuse[c].max(0.0) * n_dot_l
-                + ks[c] * specular[c].max(0.0) * spec
-        })
-        .fold(0.0, f64::max)
+    let distance = light.0.map_or(0.0, |p| region.distance(p));
+    RegionView::new(surface, region, eye).bound(light, colors, distance)
 }
 
 #[cfg(test)]

@@ -328,11 +328,100 @@ fn budget_plot(rows: &[BudgetRow], baked_ms: f64) -> String {
     svg + "</svg>\n"
 }
 
+/// The cluster grid's resolution against what it costs: on the windowed floor (8 and
+/// 1,024 lights) and the bars' 1,024 lights at the default budget, each grid's frame
+/// (against 8 baked lights on the same floor, in the same run), the host's records and
+/// lists per frame, and the mean list over the clusters the floor reaches.
+fn grids(gpu: &Gpu, frames: usize) {
+    let grids = [(16, 8, 32), (32, 16, 32), (32, 16, 64), (32, 32, 64), (64, 32, 64)];
+    let cases = [
+        ("8 windowed", scene(8, "dynamic"), scene(8, "baked")),
+        ("1,024 windowed", scene(1024, "dynamic"), scene(8, "baked")),
+        (
+            "bars, budget 0.5",
+            bars(1024, "dynamic", 0.5),
+            bars(8, "baked", 0.5),
+        ),
+    ];
+    println!("\ncluster grids, {SIZE}x{SIZE}, medians of {frames} interleaved warm frames");
+    for (name, dynamic, baked) in cases {
+        let baked = phongc_render::scene_renderer::<Rgba8>(gpu, &baked, SIZE, SIZE).unwrap();
+        let renderers: Vec<SceneRenderer<'_, Rgba8>> = grids
+            .iter()
+            .map(|&(tiles_x, tiles_y, slices)| {
+                let mut r =
+                    phongc_render::scene_renderer::<Rgba8>(gpu, &dynamic, SIZE, SIZE).unwrap();
+                let grid = ClusterGrid {
+                    tiles_x,
+                    tiles_y,
+                    slices,
+                };
+                r.set_lights_on(&dynamic, grid).unwrap();
+                r
+            })
+            .collect();
+        let all: Vec<&SceneRenderer<'_, Rgba8>> =
+            std::iter::once(&baked).chain(renderers.iter()).collect();
+        for r in &all {
+            frame_ms(r);
+        }
+        let mut times = vec![Vec::new(); all.len()];
+        for _ in 0..frames {
+            for (t, r) in times.iter_mut().zip(&all) {
+                t.push(frame_ms(r));
+            }
+        }
+        let medians: Vec<f64> = times.into_iter().map(median).collect();
+        println!("{name}: 8 baked {:.2} ms", medians[0]);
+        println!(
+            "{:>12} {:>9} {:>7} {:>9} {:>10}",
+            "grid", "frame", "ratio", "host", "mean list"
+        );
+        for (&(x, y, z), &ms) in grids.iter().zip(&medians[1..]) {
+            let grid = ClusterGrid {
+                tiles_x: x,
+                tiles_y: y,
+                slices: z,
+            };
+            let origin = glam::DVec3::ZERO;
+            let host = median(
+                (0..frames.min(5))
+                    .map(|_| {
+                        let s = Instant::now();
+                        std::hint::black_box(SceneLights::on_grid(
+                            &dynamic,
+                            (SIZE, SIZE),
+                            origin,
+                            grid,
+                        ));
+                        s.elapsed().as_secs_f64() * 1e3
+                    })
+                    .collect(),
+            );
+            let lights = SceneLights::on_grid(&dynamic, (SIZE, SIZE), origin, grid);
+            let lengths: Vec<f64> = (0..grid.len())
+                .map(|c| f64::from(lights.lists[c + 1] - lights.lists[c]))
+                .filter(|&n| n > 0.0)
+                .collect();
+            let mean_list = lengths.iter().sum::<f64>() / lengths.len().max(1) as f64;
+            println!(
+                "{:>12} {ms:>7.2}ms {:>6.2}x {host:>7.2}ms {mean_list:>10.1}",
+                format!("{x}x{y}x{z}"),
+                ms / medians[0]
+            );
+        }
+    }
+}
+
 fn main() {
     let quick = std::env::args().any(|a| a == "quick");
     let budgets_only = std::env::args().any(|a| a == "budgets");
     let frames = if quick { 3 } else { 9 };
     let gpu = Gpu::new().expect("a Vulkan adapter (lavapipe: apt-get install mesa-vulkan-drivers)");
+    if std::env::args().any(|a| a == "grids") {
+        grids(&gpu, frames);
+        return;
+    }
     let compiled_uber = phongc::compile_uber().expect("the uber-shader compiles");
     println!(
         "adapter: {}\n{SIZE}x{SIZE}, medians of {frames} interleaved warm frames (ms)\n",

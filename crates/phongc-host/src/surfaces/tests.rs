@@ -224,3 +224,209 @@ fn a_light_just_above_a_floor_adds_little_to_it_and_nothing_from_below() {
     );
     assert_eq!(below, 0.0);
 }
+
+/// The bound as it was written first, with acos and cos (what `RegionView` computes with
+/// the angle-sum identities): the oracle of
+/// `the_angle_identities_give_the_bound_the_angles_gave`.
+mod by_angles {
+    use super::super::*;
+
+    /// A cone of directions from the points of `region` to `target`: its axis and the cosine
+    /// of its half-angle (the whole sphere where `target` is in the region).
+    struct AcosCone {
+        axis: DVec3,
+        cos: f64,
+    }
+
+    impl AcosCone {
+        fn towards(target: DVec3, region: &Aabb) -> AcosCone {
+            let offset = target - region.centre();
+            let distance = offset.length();
+            let r = region.half_diagonal();
+            if distance.is_nan() || distance <= r {
+                return AcosCone {
+                    axis: DVec3::Z,
+                    cos: -1.0,
+                };
+            }
+            let sin = r / distance;
+            AcosCone {
+                axis: offset / distance,
+                cos: (1.0 - sin * sin).sqrt(),
+            }
+        }
+
+        fn along(direction: DVec3) -> AcosCone {
+            AcosCone {
+                axis: direction,
+                cos: 1.0,
+            }
+        }
+
+        /// Its half-angle in radians.
+        fn angle(&self) -> f64 {
+            self.cos.clamp(-1.0, 1.0).acos()
+        }
+    }
+
+    /// The angle between unit vectors `a` and `b`.
+    fn acos_angle(a: DVec3, b: DVec3) -> f64 {
+        a.dot(b).clamp(-1.0, 1.0).acos()
+    }
+
+    /// cos(max(0, x)), and 0 past π/2: the largest cosine of an angle of at least x, where a
+    /// negative cosine counts as 0 (the equation saturates its dot products).
+    fn acos_cos_at_least(x: f64) -> f64 {
+        if x <= 0.0 {
+            1.0
+        } else if x >= std::f64::consts::FRAC_PI_2 {
+            0.0
+        } else {
+            x.cos()
+        }
+    }
+
+    /// The most a light at `position` (`None`: directional, along `to_light`) with `colors`
+    /// adds to `surface` at any point of `region` (within the surface's bounds), before its
+    /// attenuation and cone (each at most its value at the region's nearest point, and 1),
+    /// seen from `eye`: the largest channel of ka·ambient + kd·diffuse·N·L + ks·specular·spec.
+    pub(super) fn acos_bound(
+        light: (Option<DVec3>, DVec3),
+        colors: &Colors,
+        surface: &Surface,
+        region: &Aabb,
+        eye: DVec3,
+    ) -> f64 {
+        let (position, to_light) = light;
+        let l = match position {
+            Some(p) => AcosCone::towards(p, region),
+            None => AcosCone::along(to_light),
+        };
+        let v = AcosCone::towards(eye, region);
+        let cone = surface.normals;
+        let (n_dot_l, n_dot_v) = if cone.is_useful() {
+            let axis = DVec3::from(cone.axis);
+            // From the cones: the angle between N and L is at least the axes' angle less the
+            // two spreads.
+            let mut a_dot_l = acos_cos_at_least(acos_angle(axis, l.axis) - l.angle());
+            if let Some(p) = position {
+                // From the heights: axis·L = (axis·p − axis·P) / |p − P| ≤ h / d_min.
+                let h = axis.dot(p) - region.min_along(axis);
+                let d = region.distance(p);
+                let by_height = if h <= 0.0 {
+                    0.0
+                } else if d > 0.0 {
+                    (h / d).min(1.0)
+                } else {
+                    1.0
+                };
+                a_dot_l = a_dot_l.min(by_height);
+            }
+            let toward_l = if a_dot_l <= 0.0 {
+                std::f64::consts::FRAC_PI_2
+            } else {
+                a_dot_l.acos()
+            };
+            (
+                acos_cos_at_least(toward_l - cone.spread),
+                acos_cos_at_least(acos_angle(axis, v.axis) - v.angle() - cone.spread),
+            )
+        } else {
+            (1.0, 1.0)
+        };
+        // No highlight where N·L ≤ 0; otherwise the largest cosine the highlight can raise.
+        let spec = if n_dot_l <= 0.0 {
+            0.0
+        } else {
+            match surface.highlight {
+                Highlight::Reflect(power) => {
+                    let cosine = if cone.is_useful() {
+                        // R·V = L·V', V' = V reflected about N: within the viewer's cone
+                        // reflected about the axis, widened by twice the normals' spread.
+                        let axis = DVec3::from(cone.axis);
+                        let reflected = 2.0 * axis.dot(v.axis) * axis - v.axis;
+                        acos_cos_at_least(
+                            acos_angle(l.axis, reflected) - l.angle() - v.angle() - 2.0 * cone.spread,
+                        )
+                    } else {
+                        1.0
+                    };
+                    power.at_most(cosine, surface.shininess)
+                }
+                Highlight::Halfway(power) => {
+                    // N·H = (N·L + N·V) / |L + V|, |L + V|² = 2 + 2 L·V.
+                    let widest =
+                        (acos_angle(l.axis, v.axis) + l.angle() + v.angle()).min(std::f64::consts::PI);
+                    let sum2 = 2.0 + 2.0 * widest.cos();
+                    let cosine = if sum2 > 1e-12 {
+                        ((n_dot_l + n_dot_v) / sum2.sqrt()).min(1.0)
+                    } else {
+                        1.0
+                    };
+                    power.at_most(cosine, surface.shininess)
+                }
+            }
+        };
+        let [ka, kd, ks] = surface.coefficients;
+        let [ambient, diffuse, specular] = colors;
+        (0..3)
+            .map(|c| {
+                ka[c] * ambient[c].max(0.0)
+                    + kd[c] * diffuse[c].max(0.0) * n_dot_l
+                    + ks[c] * specular[c].max(0.0) * spec
+            })
+            .fold(0.0, f64::max)
+    }
+
+}
+
+/// The bound computed with the angle-sum identities is the one acos and cos gave, to
+/// rounding (a few ULPs of each of the half-dozen angles summed), on the same random
+/// regions, normal cones, lights and eyes as the sampled test above, and degenerate ones.
+#[test]
+fn the_angle_identities_give_the_bound_the_angles_gave() {
+    let mut rng = XorShift(0x0dd_ba11);
+    let mut compared = 0;
+    for case in 0..20_000 {
+        let centre = DVec3::new(rng.range(-5.0, 5.0), rng.range(-1.0, 1.0), rng.range(-5.0, 5.0));
+        let half = DVec3::new(
+            rng.range(0.0, 2.0),
+            rng.range(0.0, 0.3) * (case % 2) as f64,
+            rng.range(0.0, 2.0),
+        );
+        let region = Aabb {
+            lo: (centre - half).to_array(),
+            hi: (centre + half).to_array(),
+        };
+        let axis = if case % 3 == 0 { DVec3::Y } else { rng.unit() };
+        let power = [Power::Exact, Power::Squaring, Power::Schlick][case % 3];
+        let surface = Surface {
+            bounds: region,
+            normals: NormalCone {
+                axis: axis.to_array(),
+                spread: [0.0, 0.2, 0.8, 1.4, 1.56, 3.2][case % 6],
+            },
+            coefficients: [[rng.next(); 3], [rng.next(); 3], [rng.next(); 3]],
+            shininess: [0.0, 0.4, 1.0, 8.0, 32.0, 128.0][case % 6],
+            highlight: if case % 2 == 0 {
+                Highlight::Reflect(power)
+            } else {
+                Highlight::Halfway(power)
+            },
+        };
+        let colors = [[rng.next() * 0.2; 3], [rng.next(); 3], [rng.next(); 3]];
+        // Eyes and lights near, far, and inside the region.
+        let eye = centre + rng.unit() * rng.range(0.0, 30.0);
+        let light = centre + rng.unit() * rng.range(0.0, 20.0);
+        let position = (case % 7 != 0).then_some(light);
+        let to_light = rng.unit();
+        let new = unattenuated_bound((position, to_light), &colors, &surface, &region, eye);
+        let old = by_angles::acos_bound((position, to_light), &colors, &surface, &region, eye);
+        assert!(
+            (new - old).abs() <= 1e-9 * (1.0 + old),
+            "case {case}: {new} by the identities, {old} by the angles"
+        );
+        compared += usize::from(old > 0.0);
+    }
+    assert!(compared > 10_000, "only {compared} bounds above 0");
+}
