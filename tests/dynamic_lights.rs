@@ -641,8 +641,15 @@ fn a_probed_pixel_names_the_lights_its_list_visits_and_bounds_what_it_left_out()
         l.replacen("light l", "light m", 1)
     }));
     let (mut per_pixel, mut per_vertex, mut left, mut unlisted) = (0, 0, 0, 0);
-    for budget in [0.5, 4.0] {
-        let text = scene_text(&windowed)
+    // The mixed lights on the default grid at two budgets; 400 windowed lights (one
+    // directional) on the fine grid.
+    let only_windowed = lights(400, 0x0f1e, true);
+    for (lights, budget, grid) in [
+        (&windowed, 0.5, [16, 8, 32]),
+        (&windowed, 4.0, [16, 8, 32]),
+        (&only_windowed, 0.5, [32, 32, 64]),
+    ] {
+        let text = scene_text(lights)
             .replace("scene s {", &format!("scene s {{ light_budget = {budget};"));
         let scene = checked_scene(&text);
         for (x, y) in (8..SIZE)
@@ -657,6 +664,10 @@ fn a_probed_pixel_names_the_lights_its_list_visits_and_bounds_what_it_left_out()
             let probed = phongc_render::probed_lights(&scene, &probe).expect("dynamic lights");
             let list = &probed.list;
             assert_eq!(list.budget, budget / 255.0, "{at}");
+            assert_eq!(
+                list.grid, grid,
+                "{at}: the grid the frame's lists are built on"
+            );
             assert!(
                 list.bound <= list.budget,
                 "{at}: {} over the budget",

@@ -161,9 +161,9 @@ pub use phongc_host::MAX_LIST_ENTRIES;
 
 impl SceneLights {
     /// The records, cluster lists and per-object lists of `scene` drawn at `width` ×
-    /// `height`, for a shader origin at `origin`, on the default grid.
+    /// `height`, for a shader origin at `origin`, on [`scene_grid`]'s grid.
     pub fn new(scene: &Scene, width: u32, height: u32, origin: DVec3) -> Self {
-        Self::on_grid(scene, (width, height), origin, ClusterGrid::default())
+        Self::on_grid(scene, (width, height), origin, scene_grid(scene))
     }
 
     /// [`SceneLights::new`] on `grid` (1 × 1 × 1: every light in range of the frustum
@@ -212,6 +212,17 @@ impl SceneLights {
     }
 }
 
+/// The cluster grid `scene`'s lists are built on: `phongc_host::ClusterGrid::for_lights`
+/// of its lights.
+pub fn scene_grid(scene: &Scene) -> ClusterGrid {
+    let lights: Vec<_> = scene
+        .lights
+        .iter()
+        .map(|l| host_light(l).cluster_light())
+        .collect();
+    ClusterGrid::for_lights(&lights)
+}
+
 /// What a scene's lists are built from: its lights as the grid sees them, the surface of
 /// each object that reads lists, and those of the per-pixel ones (the only ones that
 /// read the cluster lists).
@@ -258,6 +269,8 @@ pub struct VisitedLights {
     /// The cluster a per-pixel object's point reads: (tile from the left, tile from the
     /// bottom, slice from the near plane); `None` for a per-vertex object's own list.
     pub cluster: Option<[u32; 3]>,
+    /// The grid's tiles across, tiles down and slices ([`scene_grid`]).
+    pub grid: [u32; 3],
     /// The lights the list visits, in increasing order.
     pub visited: Vec<u32>,
     /// The lights without a range it leaves out, in increasing order.
@@ -269,8 +282,8 @@ pub struct VisitedLights {
     pub budget: f64,
 }
 
-/// The list object `object` of `scene` drawn at `width` × `height` (on the default grid)
-/// visits at world point `p`, as [`SceneLights::new`] builds it; `None` where the object
+/// The list object `object` of `scene` drawn at `width` × `height` visits at world point
+/// `p`, as [`SceneLights::new`] builds it; `None` where the object
 /// reads no list (its lights baked, or unlit).
 pub fn visited_lights(
     scene: &Scene,
@@ -285,15 +298,17 @@ pub fn visited_lights(
     if !scene.objects[object].model.is_per_pixel() {
         let eye = scene.camera.eye;
         let left = phongc_host::surface_left_out(&inputs.cluster_lights, &surface, eye, budget);
+        let grid = scene_grid(scene);
         return Some(VisitedLights {
             cluster: None,
+            grid: [grid.tiles_x, grid.tiles_y, grid.slices],
             visited: phongc_host::surface_list(&inputs.cluster_lights, &surface, eye, budget),
             left_out: left.lights,
             bound: left.bound,
             budget,
         });
     }
-    let (grid, camera) = (ClusterGrid::default(), frustum(scene, width, height));
+    let (grid, camera) = (scene_grid(scene), frustum(scene, width, height));
     let lists = grid.build_for(&camera, &inputs.cluster_lights, &inputs.per_pixel, budget);
     let c = grid.cluster_of_point(&camera, p.to_array());
     let left = grid.left_out(
@@ -310,6 +325,7 @@ pub fn visited_lights(
             c32 / grid.tiles_x % grid.tiles_y,
             c32 / (grid.tiles_x * grid.tiles_y),
         ]),
+        grid: [grid.tiles_x, grid.tiles_y, grid.slices],
         visited: lists.lights_of(c).to_vec(),
         left_out: left.lights,
         bound: left.bound,

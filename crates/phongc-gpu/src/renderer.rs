@@ -230,7 +230,7 @@ impl<'g, F: TargetFormat> SceneRenderer<'g, F> {
     /// built for with its lights changed (count, kinds, places, colours). Nothing is
     /// recompiled; the light buffers and the uniforms indexing them are rewritten.
     pub fn set_lights(&mut self, scene: &Scene) -> Result<(), GpuError> {
-        self.set_lights_on(scene, phongc_host::ClusterGrid::default())
+        self.set_lights_on(scene, crate::lights::scene_grid(scene))
     }
 
     /// [`SceneRenderer::set_lights`] with the per-pixel lists built on `grid`.

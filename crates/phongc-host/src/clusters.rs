@@ -5,7 +5,7 @@
 //! per-pixel shader finds its cluster from its screen position and depth and loops over
 //! that list alone.
 
-use crate::{Aabb, Colors, Surface};
+use crate::{Aabb, Colors, RegionView, Surface};
 use glam::{DMat4, DVec3, DVec4};
 
 /// The view a frame is drawn from: a perspective camera, right-handed, looking down −Z
@@ -63,6 +63,34 @@ impl Default for ClusterGrid {
             tiles_x: 16,
             tiles_y: 8,
             slices: 32,
+        }
+    }
+}
+
+impl ClusterGrid {
+    /// The finer grid: 32 × 32 tiles × 64 slices, 65,536 clusters.
+    pub const FINE: ClusterGrid = ClusterGrid {
+        tiles_x: 32,
+        tiles_y: 32,
+        slices: 64,
+    };
+
+    /// The grid for a frame of `lights`: [`ClusterGrid::FINE`] for many windowed lights
+    /// (256 or more) and few without a range (64 or fewer), the default otherwise. A finer
+    /// grid gives each cluster's list fewer of the lights that miss its points (1,024
+    /// windowed lights on the benchmark's floor: a mean list of 14.3 against 28.1, the
+    /// frame 1.7× faster on lavapipe), and costs the host about 0.15 µs a cluster a frame
+    /// whatever the lights, and for each light without a range one bound per cluster
+    /// (BENCHMARKS.md, "Many lights").
+    pub fn for_lights(lights: &[ClusterLight]) -> ClusterGrid {
+        let fading = lights
+            .iter()
+            .filter(|l| matches!(l.reach, Reach::Fading { .. }))
+            .count();
+        if lights.len() - fading >= 256 && fading <= 64 {
+            ClusterGrid::FINE
+        } else {
+            ClusterGrid::default()
         }
     }
 }
@@ -162,6 +190,12 @@ impl ClusterLight {
     /// The most the light adds to `surface` at any point of `region` seen from `eye`
     /// (0 for a windowed light whose sphere does not touch the region).
     pub fn bound_over(&self, surface: &Surface, region: &Aabb, eye: DVec3) -> f64 {
+        self.bound_in(&RegionView::new(surface, region, eye), region)
+    }
+
+    /// [`ClusterLight::bound_over`] the region `view` is of (`region`), the view made once
+    /// for every light.
+    pub fn bound_in(&self, view: &RegionView<'_>, region: &Aabb) -> f64 {
         let distance = self
             .position
             .map_or(1.0, |p| region.distance(DVec3::from(p)));
@@ -174,7 +208,7 @@ impl ClusterLight {
                 to_light,
             } => {
                 let light = (self.position.map(DVec3::from), DVec3::from(to_light));
-                let term = crate::unattenuated_bound(light, &colors, surface, region, eye);
+                let term = view.bound(light, &colors, distance);
                 crate::attenuated_bound(attenuation, term, distance)
             }
         }
@@ -243,7 +277,8 @@ fn surface_selection(
     eye: [f64; 3],
     budget: f64,
 ) -> (Vec<u32>, LeftOut) {
-    let (region, eye) = (surface.bounds.grown(MARGIN), DVec3::from(eye));
+    let region = surface.bounds.grown(MARGIN);
+    let view = RegionView::new(surface, &region, DVec3::from(eye));
     select(
         lights,
         budget,
@@ -254,7 +289,7 @@ fn surface_selection(
             (Reach::Within(_), None) => true,
             (Reach::Fading { .. }, _) => false,
         },
-        |light| light.bound_over(surface, &region, eye),
+        |light| light.bound_in(&view, &region),
     )
 }
 
@@ -515,6 +550,7 @@ impl ClusterGrid {
                 fading: &fading,
                 parts: parts.as_deref(),
                 surfaces: surfaces.unwrap_or_default(),
+                eye: camera.view.inverse().transform_point3(DVec3::ZERO),
             };
             self.fading_pairs(&bounds, budget, &mut pairs);
         }
@@ -640,11 +676,14 @@ impl ClusterGrid {
             }
             Some(parts) if parts[c].is_empty() => false,
             Some(parts) => {
-                let eye = camera.view.inverse().transform_point3(DVec3::ZERO);
+                let views: Vec<(RegionView<'_>, &Aabb)> = parts[c]
+                    .iter()
+                    .map(|(s, part)| (RegionView::new(&b.surfaces[*s], part, b.eye), part))
+                    .collect();
                 for (bound, (_, light)) in bounds.iter_mut().zip(in_view) {
-                    *bound = parts[c]
+                    *bound = views
                         .iter()
-                        .map(|(s, part)| light.bound_over(&b.surfaces[*s], part, eye))
+                        .map(|(view, part)| light.bound_in(view, part))
                         .fold(0.0, f64::max);
                 }
                 true
@@ -673,6 +712,7 @@ impl ClusterGrid {
             fading: &fading,
             parts: parts.as_deref(),
             surfaces: surfaces.unwrap_or_default(),
+            eye: camera.view.inverse().transform_point3(DVec3::ZERO),
         };
         let (x, y, z) = (
             cluster as u32 % self.tiles_x,
@@ -835,6 +875,8 @@ struct FadingBounds<'a> {
     fading: &'a [u32],
     parts: Option<&'a [Vec<(usize, Aabb)>]>,
     surfaces: &'a [Surface],
+    /// The camera's position in world space.
+    eye: DVec3,
 }
 
 impl FadingBounds<'_> {

@@ -42,4 +42,6 @@ pub use records::{
     Cone, LightColors, LightRecord, OverCapacity, RECORD_SIZE, UNBOUNDED_RANGE, UNIFORM_CAPACITY,
     storage_bytes, uniform_bytes,
 };
-pub use surfaces::{Aabb, Colors, Highlight, NormalCone, Power, Surface, unattenuated_bound};
+pub use surfaces::{
+    Aabb, Colors, Highlight, NormalCone, Power, RegionView, Surface, unattenuated_bound,
+};

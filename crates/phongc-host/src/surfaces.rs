@@ -338,7 +338,12 @@ impl<'s> RegionView<'s> {
     /// [`unattenuated_bound`] of a light at `position` (`None`: directional, along
     /// `to_light`) with `colors`, `distance` its distance to the region (unused for a
     /// directional light).
-    pub fn bound(&self, (position, to_light): (Option<DVec3>, DVec3), colors: &Colors, distance: f64) -> f64 {
+    pub fn bound(
+        &self,
+        (position, to_light): (Option<DVec3>, DVec3),
+        colors: &Colors,
+        distance: f64,
+    ) -> f64 {
         let surface = self.surface;
         let (l_axis, l_half) = match position {
             Some(p) => cone_towards(p, (self.centre, self.radius)),

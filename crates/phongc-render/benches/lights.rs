@@ -333,7 +333,13 @@ fn budget_plot(rows: &[BudgetRow], baked_ms: f64) -> String {
 /// (against 8 baked lights on the same floor, in the same run), the host's records and
 /// lists per frame, and the mean list over the clusters the floor reaches.
 fn grids(gpu: &Gpu, frames: usize) {
-    let grids = [(16, 8, 32), (32, 16, 32), (32, 16, 64), (32, 32, 64), (64, 32, 64)];
+    let grids = [
+        (16, 8, 32),
+        (32, 16, 32),
+        (32, 16, 64),
+        (32, 32, 64),
+        (64, 32, 64),
+    ];
     let cases = [
         ("8 windowed", scene(8, "dynamic"), scene(8, "baked")),
         ("1,024 windowed", scene(1024, "dynamic"), scene(8, "baked")),

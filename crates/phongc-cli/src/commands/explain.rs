@@ -261,7 +261,10 @@ fn list(out: &mut String, scene: &phongc::program::Scene, lights: &ProbedLights)
             }
     };
     let whose = match l.cluster {
-        Some([x, y, z]) => format!("cluster ({x}, {y}, {z}) of the default grid"),
+        Some([x, y, z]) => {
+            let [across, down, slices] = l.grid;
+            format!("cluster ({x}, {y}, {z}) of the {across}×{down}×{slices} grid")
+        }
         None => "the object's own list".to_string(),
     };
     let _ = writeln!(

@@ -404,3 +404,24 @@ fn max_list_entries_is_the_longest_list_buffer() {
         "saturates, never wraps"
     );
 }
+
+/// Many windowed lights with few without a range get the fine grid; many without a range
+/// (each one bound per cluster) or few lights at all, the default.
+#[test]
+fn the_grid_is_fine_for_many_windowed_lights_and_few_without_a_range() {
+    let windowed = |n: usize| (0..n).map(|i| ClusterLight::at([i as f64, 0.0, 0.0], 1.0));
+    let fading = |n: usize| {
+        (0..n).map(|i| ClusterLight::fading([i as f64, 0.0, 0.0], [1.0, 0.0, 1.0], [[1.0; 3]; 3]))
+    };
+    let grid = |lights: Vec<ClusterLight>| ClusterGrid::for_lights(&lights);
+    assert_eq!(
+        grid(windowed(256).chain(fading(64)).collect()),
+        ClusterGrid::FINE
+    );
+    assert_eq!(grid(windowed(255).collect()), ClusterGrid::default());
+    assert_eq!(
+        grid(windowed(4096).chain(fading(65)).collect()),
+        ClusterGrid::default()
+    );
+    assert_eq!(grid(Vec::new()), ClusterGrid::default());
+}

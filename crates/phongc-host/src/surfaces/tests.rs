@@ -346,7 +346,10 @@ mod by_angles {
                         let axis = DVec3::from(cone.axis);
                         let reflected = 2.0 * axis.dot(v.axis) * axis - v.axis;
                         acos_cos_at_least(
-                            acos_angle(l.axis, reflected) - l.angle() - v.angle() - 2.0 * cone.spread,
+                            acos_angle(l.axis, reflected)
+                                - l.angle()
+                                - v.angle()
+                                - 2.0 * cone.spread,
                         )
                     } else {
                         1.0
@@ -355,8 +358,8 @@ mod by_angles {
                 }
                 Highlight::Halfway(power) => {
                     // N·H = (N·L + N·V) / |L + V|, |L + V|² = 2 + 2 L·V.
-                    let widest =
-                        (acos_angle(l.axis, v.axis) + l.angle() + v.angle()).min(std::f64::consts::PI);
+                    let widest = (acos_angle(l.axis, v.axis) + l.angle() + v.angle())
+                        .min(std::f64::consts::PI);
                     let sum2 = 2.0 + 2.0 * widest.cos();
                     let cosine = if sum2 > 1e-12 {
                         ((n_dot_l + n_dot_v) / sum2.sqrt()).min(1.0)
@@ -377,7 +380,6 @@ mod by_angles {
             })
             .fold(0.0, f64::max)
     }
-
 }
 
 /// The bound computed with the angle-sum identities is the one acos and cos gave, to
@@ -388,7 +390,11 @@ fn the_angle_identities_give_the_bound_the_angles_gave() {
     let mut rng = XorShift(0x0dd_ba11);
     let mut compared = 0;
     for case in 0..20_000 {
-        let centre = DVec3::new(rng.range(-5.0, 5.0), rng.range(-1.0, 1.0), rng.range(-5.0, 5.0));
+        let centre = DVec3::new(
+            rng.range(-5.0, 5.0),
+            rng.range(-1.0, 1.0),
+            rng.range(-5.0, 5.0),
+        );
         let half = DVec3::new(
             rng.range(0.0, 2.0),
             rng.range(0.0, 0.3) * (case % 2) as f64,

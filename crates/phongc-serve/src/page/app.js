@@ -513,7 +513,7 @@ function describeProbe(record, drawn) {
   if (record.list) {
     const { list, left_out_adds: adds } = record.list;
     const names = (ids) => ids.slice(0, 8).map((i) => lights[i] ?? "?").join(", ") + (ids.length > 8 ? `, … (${ids.length - 8} more)` : "");
-    const whose = list.cluster ? `cluster (${list.cluster.join(", ")}) of the default grid` : "the object's own list";
+    const whose = list.cluster ? `cluster (${list.cluster.join(", ")}) of the ${list.grid.join("×")} grid` : "the object's own list";
     lines.push(`lights at run time, ${whose}: visits ${list.visited.length} of ${lights.length} (${names(list.visited)})`);
     if (list.left_out.length) lines.push(`  leaves out ${list.left_out.length} without a range (${names(list.left_out)}): together at most ${list.bound.toFixed(6)} (budget ${list.budget.toFixed(6)}); the reference: they add ${adds.map((a) => a.toFixed(6)).join(", ")} here`);
   }
