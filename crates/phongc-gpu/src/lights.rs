@@ -318,13 +318,9 @@ pub fn visited_lights(
         budget,
         c,
     );
-    let c32 = c as u32;
+    let (x, y, z) = grid.coordinates(c);
     Some(VisitedLights {
-        cluster: Some([
-            c32 % grid.tiles_x,
-            c32 / grid.tiles_x % grid.tiles_y,
-            c32 / (grid.tiles_x * grid.tiles_y),
-        ]),
+        cluster: Some([x, y, z]),
         grid: [grid.tiles_x, grid.tiles_y, grid.slices],
         visited: lists.lights_of(c).to_vec(),
         left_out: left.lights,

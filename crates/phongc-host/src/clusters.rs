@@ -404,6 +404,17 @@ impl ClusterGrid {
         self.len() == 0
     }
 
+    /// The tile (x from the left, y from the bottom) and slice of cluster `cluster`: what
+    /// [`ClusterGrid::cluster`] takes.
+    pub fn coordinates(&self, cluster: usize) -> (u32, u32, u32) {
+        let c = cluster as u32;
+        (
+            c % self.tiles_x,
+            c / self.tiles_x % self.tiles_y,
+            c / (self.tiles_x * self.tiles_y),
+        )
+    }
+
     /// The index of the cluster at tile (`x`, `y`) (x from the left, y from the bottom)
     /// and slice `z` (from the near plane).
     pub fn cluster(&self, x: u32, y: u32, z: u32) -> usize {
@@ -544,14 +555,7 @@ impl ClusterGrid {
             }
         }
         if !fading.is_empty() {
-            let bounds = FadingBounds {
-                camera,
-                lights,
-                fading: &fading,
-                parts: parts.as_deref(),
-                surfaces: surfaces.unwrap_or_default(),
-                eye: camera.view.inverse().transform_point3(DVec3::ZERO),
-            };
+            let bounds = FadingBounds::new(camera, lights, &fading, (parts.as_deref(), surfaces));
             self.fading_pairs(&bounds, budget, &mut pairs);
         }
         let mut offsets = vec![0u32; clusters + 1];
@@ -581,11 +585,7 @@ impl ClusterGrid {
     /// For each cluster, the surfaces that may lie in it and the part of each in it: the
     /// world box of the cluster's frustum piece, grown by the shader's f32 rounding of
     /// its cluster (see `MARGIN`), met with the surface's box.
-    fn surface_parts(
-        &self,
-        camera: &FrustumCamera,
-        surfaces: &[Surface],
-    ) -> Vec<Vec<(usize, Aabb)>> {
+    fn surface_parts(&self, camera: &FrustumCamera, surfaces: &[Surface]) -> Vec<ClusterParts> {
         let to_world = camera.view.inverse();
         let (sx, sy) = (camera.tan_half_fov_y * camera.aspect, camera.tan_half_fov_y);
         let mut parts = vec![Vec::new(); self.len()];
@@ -706,19 +706,8 @@ impl ClusterGrid {
             .filter(|&i| matches!(lights[i as usize].reach, Reach::Fading { .. }))
             .collect();
         let parts = surfaces.map(|s| self.surface_parts(camera, s));
-        let b = FadingBounds {
-            camera,
-            lights,
-            fading: &fading,
-            parts: parts.as_deref(),
-            surfaces: surfaces.unwrap_or_default(),
-            eye: camera.view.inverse().transform_point3(DVec3::ZERO),
-        };
-        let (x, y, z) = (
-            cluster as u32 % self.tiles_x,
-            cluster as u32 / self.tiles_x % self.tiles_y,
-            cluster as u32 / (self.tiles_x * self.tiles_y),
-        );
+        let b = FadingBounds::new(camera, lights, &fading, (parts.as_deref(), surfaces));
+        let (x, y, z) = self.coordinates(cluster);
         let mut bounds = vec![0.0; fading.len()];
         if cluster >= self.len() || !self.cluster_bounds(&b, &b.in_view(), (x, y, z), &mut bounds) {
             return LeftOut::default();
@@ -867,19 +856,39 @@ fn plane_cut(corners: &[DVec3; 8], axis: usize, at: f64) -> Option<Aabb> {
     Aabb::around(crossings)
 }
 
+/// The surfaces that may lie in one cluster, each with its part there: (surface index,
+/// the part's box).
+type ClusterParts = Vec<(usize, Aabb)>;
+
 /// What bounding the lights without a range needs: the camera, every light, which of
 /// them fade, and the surfaces' parts per cluster (where surfaces are known).
 struct FadingBounds<'a> {
     camera: &'a FrustumCamera,
     lights: &'a [ClusterLight],
     fading: &'a [u32],
-    parts: Option<&'a [Vec<(usize, Aabb)>]>,
+    parts: Option<&'a [ClusterParts]>,
     surfaces: &'a [Surface],
     /// The camera's position in world space.
     eye: DVec3,
 }
 
-impl FadingBounds<'_> {
+impl<'a> FadingBounds<'a> {
+    fn new(
+        camera: &'a FrustumCamera,
+        lights: &'a [ClusterLight],
+        fading: &'a [u32],
+        (parts, surfaces): (Option<&'a [ClusterParts]>, Option<&'a [Surface]>),
+    ) -> Self {
+        FadingBounds {
+            camera,
+            lights,
+            fading,
+            parts,
+            surfaces: surfaces.unwrap_or_default(),
+            eye: camera.view.inverse().transform_point3(DVec3::ZERO),
+        }
+    }
+
     /// Each fading light with its position in view space.
     fn in_view(&self) -> Vec<(Option<DVec3>, ClusterLight)> {
         self.fading

@@ -37,6 +37,21 @@ fn median(mut v: Vec<f64>) -> f64 {
     v[v.len() / 2]
 }
 
+/// Each of `renderers`' frame times, `frames` of each taken in turn after one warm-up
+/// frame each (so that the machine's load falls on every column alike).
+fn interleaved(renderers: &[&SceneRenderer<'_, Rgba8>], frames: usize) -> Vec<Vec<f64>> {
+    for r in renderers {
+        frame_ms(r);
+    }
+    let mut times = vec![Vec::new(); renderers.len()];
+    for _ in 0..frames {
+        for (t, r) in times.iter_mut().zip(renderers) {
+            t.push(frame_ms(r));
+        }
+    }
+    times
+}
+
 fn frame_ms(r: &SceneRenderer<'_, Rgba8>) -> f64 {
     let s = Instant::now();
     r.draw().expect("draws");
@@ -144,15 +159,7 @@ fn budgets(gpu: &Gpu, frames: usize) {
         .collect();
     let all: Vec<&SceneRenderer<'_, Rgba8>> =
         std::iter::once(&baked).chain(renderers.iter()).collect();
-    for r in &all {
-        frame_ms(r);
-    }
-    let mut times = vec![Vec::new(); all.len()];
-    for _ in 0..frames {
-        for (t, r) in times.iter_mut().zip(&all) {
-            t.push(frame_ms(r));
-        }
-    }
+    let times = interleaved(&all, frames);
     let medians: Vec<f64> = times.into_iter().map(median).collect();
     let baked_ms = medians[0];
     println!(
@@ -368,15 +375,7 @@ fn grids(gpu: &Gpu, frames: usize) {
             .collect();
         let all: Vec<&SceneRenderer<'_, Rgba8>> =
             std::iter::once(&baked).chain(renderers.iter()).collect();
-        for r in &all {
-            frame_ms(r);
-        }
-        let mut times = vec![Vec::new(); all.len()];
-        for _ in 0..frames {
-            for (t, r) in times.iter_mut().zip(&all) {
-                t.push(frame_ms(r));
-            }
-        }
+        let times = interleaved(&all, frames);
         let medians: Vec<f64> = times.into_iter().map(median).collect();
         println!("{name}: 8 baked {:.2} ms", medians[0]);
         println!(
@@ -487,15 +486,7 @@ fn main() {
             Some(&clustered),
         ];
         let renderers: Vec<&SceneRenderer<'_, Rgba8>> = columns.iter().flatten().copied().collect();
-        for r in &renderers {
-            frame_ms(r);
-        }
-        let mut times = vec![Vec::new(); renderers.len()];
-        for _ in 0..frames {
-            for (t, r) in times.iter_mut().zip(&renderers) {
-                t.push(frame_ms(r));
-            }
-        }
+        let times = interleaved(&renderers, frames);
         let mut medians = times.into_iter().map(median);
         let ms: Vec<Option<f64>> = columns
             .iter()

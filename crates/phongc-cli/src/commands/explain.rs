@@ -59,6 +59,16 @@ pub fn run(args: ExplainArgs) -> Result<Outcome, CliError> {
     Ok(Outcome::Success)
 }
 
+/// Where and how a texture was sampled, and what it gave.
+fn sampled(uv: [f64; 2], (lod, level): (f64, f64), value: [f64; 3]) -> String {
+    format!(
+        "at uv ({:.4}, {:.4}), level of detail {lod:.3} (level {level:.3}): {}",
+        uv[0],
+        uv[1],
+        v3(value)
+    )
+}
+
 fn v3(v: [f64; 3]) -> String {
     format!("({:.4}, {:.4}, {:.4})", v[0], v[1], v[2])
 }
@@ -202,13 +212,9 @@ fn evaluated(out: &mut String, scene: &phongc::program::Scene, evaluated_at: &Ev
                     Some(t) => {
                         let _ = writeln!(
                             out,
-                            "\nthe coefficients of {}, lit per vertex, times its texel at uv ({:.4}, {:.4}), level of detail {:.3} (level {:.3}): {}",
+                            "\nthe coefficients of {}, lit per vertex, times its texel {}",
                             t.file,
-                            t.uv[0],
-                            t.uv[1],
-                            t.lod,
-                            t.level,
-                            v3(t.value)
+                            sampled(t.uv, (t.lod, t.level), t.value)
                         );
                     }
                 }
@@ -307,14 +313,10 @@ fn equation(out: &mut String, scene: &phongc::program::Scene, e: &Evaluation) {
     for t in &e.texels {
         let _ = writeln!(
             out,
-            "  {} sampled from {} at uv ({:.4}, {:.4}), level of detail {:.3} (level {:.3}): {}",
+            "  {} sampled from {} {}",
             t.coefficient,
             t.file,
-            t.uv[0],
-            t.uv[1],
-            t.lod,
-            t.level,
-            v3(t.value)
+            sampled(t.uv, (t.lod, t.level), t.value)
         );
     }
     let _ = writeln!(out, "  N {}  V {}", v3(c.n), v3(c.v));
