@@ -77,6 +77,81 @@ pub(crate) fn term(surface: &Surface, colors: &Colors, n: DVec3, l: DVec3, v: DV
         .fold(0.0, f64::max)
 }
 
+/// One random case of the bound's tests: a region (flat for every other case), a
+/// surface over it with a normal cone, coefficients and a highlight, a light's colours,
+/// an eye, and a light at a position (every seventh directional, along `to_light`).
+struct Case {
+    region: Aabb,
+    axis: DVec3,
+    spread: f64,
+    surface: Surface,
+    colors: Colors,
+    eye: DVec3,
+    position: Option<DVec3>,
+    to_light: DVec3,
+}
+
+fn random_case(rng: &mut XorShift, case: usize) -> Case {
+    let centre = DVec3::new(
+        rng.range(-5.0, 5.0),
+        rng.range(-1.0, 1.0),
+        rng.range(-5.0, 5.0),
+    );
+    let half = DVec3::new(
+        rng.range(0.0, 2.0),
+        rng.range(0.0, 0.3) * (case % 2) as f64,
+        rng.range(0.0, 2.0),
+    );
+    let region = Aabb {
+        lo: (centre - half).to_array(),
+        hi: (centre + half).to_array(),
+    };
+    let axis = if case.is_multiple_of(3) {
+        DVec3::Y
+    } else {
+        rng.unit()
+    };
+    let spread = [0.0, 0.2, 0.8, 1.4, 3.2][case % 5];
+    let power = [Power::Exact, Power::Squaring, Power::Schlick][case % 3];
+    let surface = Surface {
+        bounds: region,
+        normals: NormalCone {
+            axis: axis.to_array(),
+            spread,
+        },
+        coefficients: [
+            [rng.next(), rng.next(), rng.next()],
+            [rng.next(), rng.next(), rng.next()],
+            [rng.next(), rng.next(), rng.next()],
+        ],
+        shininess: [0.0, 0.4, 1.0, 8.0, 32.0, 128.0][case % 6],
+        highlight: if case.is_multiple_of(2) {
+            Highlight::Reflect(power)
+        } else {
+            Highlight::Halfway(power)
+        },
+    };
+    let colors = [
+        [rng.next() * 0.2, 0.0, rng.next() * 0.2],
+        [rng.next(), rng.next(), rng.next()],
+        [rng.next(), rng.next(), rng.next()],
+    ];
+    let eye = centre + rng.unit() * rng.range(0.5, 30.0);
+    let directional = case.is_multiple_of(7);
+    let light = centre + rng.unit() * rng.range(0.05, 20.0);
+    let to_light = rng.unit();
+    Case {
+        region,
+        axis,
+        spread,
+        surface,
+        colors,
+        eye,
+        position: (!directional).then_some(light),
+        to_light,
+    }
+}
+
 /// At random points of random regions, with random normals of the cone, random lights and
 /// eyes, every form of the highlight and exponents from 0 to 128: the term is never above
 /// the bound, and the bound is not always 1 (it uses what it knows).
@@ -86,51 +161,16 @@ fn the_bound_holds_at_every_sampled_point_normal_and_light() {
     let mut tighter = 0;
     let cases = 6000;
     for case in 0..cases {
-        let centre = DVec3::new(
-            rng.range(-5.0, 5.0),
-            rng.range(-1.0, 1.0),
-            rng.range(-5.0, 5.0),
-        );
-        let half = DVec3::new(
-            rng.range(0.0, 2.0),
-            rng.range(0.0, 0.3) * (case % 2) as f64,
-            rng.range(0.0, 2.0),
-        );
-        let region = Aabb {
-            lo: (centre - half).to_array(),
-            hi: (centre + half).to_array(),
-        };
-        let axis = if case % 3 == 0 { DVec3::Y } else { rng.unit() };
-        let spread = [0.0, 0.2, 0.8, 1.4, 3.2][case % 5];
-        let power = [Power::Exact, Power::Squaring, Power::Schlick][case % 3];
-        let surface = Surface {
-            bounds: region,
-            normals: NormalCone {
-                axis: axis.to_array(),
-                spread,
-            },
-            coefficients: [
-                [rng.next(), rng.next(), rng.next()],
-                [rng.next(), rng.next(), rng.next()],
-                [rng.next(), rng.next(), rng.next()],
-            ],
-            shininess: [0.0, 0.4, 1.0, 8.0, 32.0, 128.0][case % 6],
-            highlight: if case % 2 == 0 {
-                Highlight::Reflect(power)
-            } else {
-                Highlight::Halfway(power)
-            },
-        };
-        let colors = [
-            [rng.next() * 0.2, 0.0, rng.next() * 0.2],
-            [rng.next(), rng.next(), rng.next()],
-            [rng.next(), rng.next(), rng.next()],
-        ];
-        let eye = centre + rng.unit() * rng.range(0.5, 30.0);
-        let directional = case % 7 == 0;
-        let light = centre + rng.unit() * rng.range(0.05, 20.0);
-        let to_light = rng.unit();
-        let position = (!directional).then_some(light);
+        let Case {
+            region,
+            axis,
+            spread,
+            surface,
+            colors,
+            eye,
+            position,
+            to_light,
+        } = random_case(&mut rng, case);
         let bound = unattenuated_bound((position, to_light), &colors, &surface, &region, eye);
         tighter += usize::from(bound < 0.999 * term_ceiling(&surface, &colors));
         for sample in 0..60 {
@@ -390,42 +430,23 @@ fn the_angle_identities_give_the_bound_the_angles_gave() {
     let mut rng = XorShift(0x0dd_ba11);
     let mut compared = 0;
     for case in 0..20_000 {
-        let centre = DVec3::new(
-            rng.range(-5.0, 5.0),
-            rng.range(-1.0, 1.0),
-            rng.range(-5.0, 5.0),
-        );
-        let half = DVec3::new(
-            rng.range(0.0, 2.0),
-            rng.range(0.0, 0.3) * (case % 2) as f64,
-            rng.range(0.0, 2.0),
-        );
-        let region = Aabb {
-            lo: (centre - half).to_array(),
-            hi: (centre + half).to_array(),
-        };
-        let axis = if case % 3 == 0 { DVec3::Y } else { rng.unit() };
-        let power = [Power::Exact, Power::Squaring, Power::Schlick][case % 3];
-        let surface = Surface {
-            bounds: region,
-            normals: NormalCone {
-                axis: axis.to_array(),
-                spread: [0.0, 0.2, 0.8, 1.4, 1.56, 3.2][case % 6],
-            },
-            coefficients: [[rng.next(); 3], [rng.next(); 3], [rng.next(); 3]],
-            shininess: [0.0, 0.4, 1.0, 8.0, 32.0, 128.0][case % 6],
-            highlight: if case % 2 == 0 {
-                Highlight::Reflect(power)
-            } else {
-                Highlight::Halfway(power)
-            },
-        };
-        let colors = [[rng.next() * 0.2; 3], [rng.next(); 3], [rng.next(); 3]];
-        // Eyes and lights near, far, and inside the region.
-        let eye = centre + rng.unit() * rng.range(0.0, 30.0);
-        let light = centre + rng.unit() * rng.range(0.0, 20.0);
-        let position = (case % 7 != 0).then_some(light);
-        let to_light = rng.unit();
+        let Case {
+            region,
+            surface,
+            colors,
+            mut eye,
+            mut position,
+            to_light,
+            ..
+        } = random_case(&mut rng, case);
+        // And every so often the eye or the light inside the region: a cone of every
+        // direction.
+        let inside = DVec3::from(region.lo).lerp(DVec3::from(region.hi), 0.5);
+        match case % 11 {
+            3 => eye = inside,
+            5 => position = position.map(|_| inside),
+            _ => {}
+        }
         let new = unattenuated_bound((position, to_light), &colors, &surface, &region, eye);
         let old = by_angles::acos_bound((position, to_light), &colors, &surface, &region, eye);
         assert!(
