@@ -233,6 +233,8 @@ pub(crate) struct PixelEvaluator<'a> {
     geometry: &'a SceneGeometry,
     env: crate::lighting::Environment<'a>,
     normal_maps: Vec<Option<crate::raster::NormalMapChain<'a>>>,
+    /// Each object's modulated parts (one, `None`, where nothing is modulated).
+    modulation: Vec<Vec<crate::raster::ModulationKey>>,
 }
 
 impl<'a> PixelEvaluator<'a> {
@@ -243,6 +245,7 @@ impl<'a> PixelEvaluator<'a> {
             geometry: run.geometry,
             env: environment(run.scene, &run.camera, run.textures),
             normal_maps: normal_map_chains(run.scene, run.textures),
+            modulation: run.scene.objects.iter().map(modulation_keys).collect(),
         }
     }
 
@@ -271,7 +274,7 @@ impl<'a> PixelEvaluator<'a> {
                     evaluation: Box::new(explain(material, forms, false, env, &at)),
                 }
             }
-            Model::Flat | Model::Gouraud if modulation_keys(object).len() > 1 => {
+            Model::Flat | Model::Gouraud if self.modulation[index].len() > 1 => {
                 Evaluated::Modulated {
                     parts: self.modulated_parts(index, coverage, p, tri),
                 }
@@ -323,7 +326,7 @@ impl PixelEvaluator<'_> {
         let corners = if object.model == Model::Flat { 1 } else { 3 };
         let w = coverage.weights[p];
         let footprint = g.uv_at(coverage, p);
-        modulation_keys(object)
+        self.modulation[index]
             .iter()
             .map(|key| {
                 let vertices: Vec<VertexEvaluation> = (0..corners)
