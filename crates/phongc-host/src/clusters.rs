@@ -79,9 +79,9 @@ impl ClusterGrid {
     /// (256 or more) and few without a range (64 or fewer), the default otherwise. A finer
     /// grid gives each cluster's list fewer of the lights that miss its points (1,024
     /// windowed lights on the benchmark's floor: a mean list of 14.3 against 28.1, the
-    /// frame 1.7× faster on lavapipe), and costs the host about 0.15 µs a cluster a frame
-    /// whatever the lights, and for each light without a range one bound per cluster
-    /// (BENCHMARKS.md, "Many lights").
+    /// frame 1.7× faster on lavapipe), and costs the host time per cluster whatever the
+    /// lights, and for each light without a range one bound per cluster (BENCHMARKS.md,
+    /// "Many lights").
     pub fn for_lights(lights: &[ClusterLight]) -> ClusterGrid {
         let fading = lights
             .iter()
@@ -595,9 +595,28 @@ impl ClusterGrid {
         let to_world = camera.view.inverse();
         let (sx, sy) = (camera.tan_half_fov_y * camera.aspect, camera.tan_half_fov_y);
         let mut parts = vec![Vec::new(); self.len()];
+        let whole = ClusterGrid {
+            tiles_x: 1,
+            tiles_y: 1,
+            slices: self.slices,
+        };
         for z in 0..self.slices {
             let (z0, z1) = (self.slice_start(camera, z), self.slice_start(camera, z + 1));
             let slack = MARGIN * (1.0 + z1);
+            // Every piece of the slice, and so every part below, lies in the box around
+            // the whole slice: where no surface meets that box, no cluster of it has a part.
+            let slice = whole
+                .piece_corners(0, 0, (z0, z1), (sx, sy))
+                .map(|c| to_world.transform_point3(c).to_array());
+            let meets = Aabb::around(slice).is_some_and(|slice| {
+                let slice = slice.grown(2.0 * slack);
+                surfaces
+                    .iter()
+                    .any(|s| slice.intersection(&s.bounds.grown(slack)).is_some())
+            });
+            if !meets {
+                continue;
+            }
             for y in 0..self.tiles_y {
                 for x in 0..self.tiles_x {
                     let corners = self
