@@ -20,7 +20,7 @@
 //! - the attenuation denominator is raised to 2⁻¹⁶, and a denominator that is negative or
 //!   above 1e38 (or NaN) gives attenuation 0.
 
-use crate::sampling::{Footprint, Pick, Textures, sample_channel, sample_mipmapped};
+use crate::sampling::{Footprint, Pick, Textures, reported_lod, sample_channel, sample_mipmapped};
 use glam::{DVec2, DVec3};
 use phongc_check::{
     Coefficient, Light, LightSource, Material, Model, Object, PowerForm, SpecularForm, Spot, Viewer,
@@ -105,31 +105,20 @@ fn coefficient(
                     env.pick,
                 )
             });
-            trace.texel(|| TexelSample {
-                coefficient: name,
-                file: path.display().to_string(),
-                uv: point.uv.to_array(),
-                lod: lod_of(chain, point),
-                level: level_of(chain, point),
-                value: rgb(texel),
+            trace.texel(|| {
+                let (lod, level) = reported_lod(chain, point.footprint.as_ref());
+                TexelSample {
+                    coefficient: name,
+                    file: path.display().to_string(),
+                    uv: point.uv.to_array(),
+                    lod,
+                    level,
+                    value: rgb(texel),
+                }
             });
             DVec3::from(*scale) * texel
         }
     }
-}
-
-/// The level of detail the reference samples `chain` at, at `point` (0 without a chain).
-fn lod_of(chain: Option<&crate::sampling::Chain>, point: &SurfacePoint) -> f64 {
-    chain.map_or(0.0, |chain| {
-        crate::sampling::lod_candidates(chain, point.footprint.as_ref())[0]
-    })
-}
-
-/// The level [`lod_of`] samples `chain` at, clamped to its levels.
-fn level_of(chain: Option<&crate::sampling::Chain>, point: &SurfacePoint) -> f64 {
-    chain.map_or(0.0, |c| {
-        crate::sampling::sampled_level(c, lod_of(chain, point))
-    })
 }
 
 /// docs/language.md's "Real assets" normal from a map: the tangent-space normal `m` (a normal map's texel
@@ -166,13 +155,16 @@ fn exponent(
             map.channel,
         )
     });
-    trace.texel(|| TexelSample {
-        coefficient: "n",
-        file: map.map.path.display().to_string(),
-        uv: point.uv.to_array(),
-        lod: lod_of(chain, point),
-        level: level_of(chain, point),
-        value: [number; 3],
+    trace.texel(|| {
+        let (lod, level) = reported_lod(chain, point.footprint.as_ref());
+        TexelSample {
+            coefficient: "n",
+            file: map.map.path.display().to_string(),
+            uv: point.uv.to_array(),
+            lod,
+            level,
+            value: [number; 3],
+        }
     });
     let power = match power {
         PowerForm::Squaring => PowerForm::Exact,
@@ -330,7 +322,7 @@ pub struct TexelSample {
     /// level 0 alone where λ ≤ 0 (the texture magnified).
     pub lod: f64,
     /// The level sampled: λ clamped to the texture's levels (see
-    /// [`crate::sampling::sampled_level`]).
+    /// [`crate::sampling::reported_lod`]).
     pub level: f64,
     /// The filtered texel, linear (before the coefficient's scale); a shininess map's
     /// channel, the number n is multiplied by, in all three.

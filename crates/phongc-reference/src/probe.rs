@@ -148,12 +148,12 @@ fn normal_map_record(
     map: crate::raster::NormalMapChain<'_>,
 ) -> MappedNormal {
     let [tangent, bitangent, normal] = g.tangent_frame(tri, coverage.weights[p]);
-    let lod = crate::sampling::lod_candidates(map.chain, point.footprint.as_ref())[0];
+    let (lod, level) = crate::sampling::reported_lod(Some(map.chain), point.footprint.as_ref());
     let (m, texel) = map.tangent_space(point.uv, lod);
     MappedNormal {
         file: map.path.display().to_string(),
         lod,
-        level: crate::sampling::sampled_level(map.chain, lod),
+        level,
         texel: texel.map(|t| t.to_array()),
         tangent_space: m.to_array(),
         tangent: tangent.to_array(),
@@ -351,14 +351,12 @@ impl PixelEvaluator<'_> {
                     modulation_factor(self.env.textures, key, Some(&footprint), Pick::Middle);
                 let texel = key.as_ref().map(|(path, _)| {
                     let chain = self.env.textures.colour(path);
-                    let lod = chain.map_or(0.0, |c| {
-                        crate::sampling::lod_candidates(c, Some(&footprint.1))[0]
-                    });
+                    let (lod, level) = crate::sampling::reported_lod(chain, Some(&footprint.1));
                     TextureFactor {
                         file: path.display().to_string(),
                         uv: footprint.0.to_array(),
                         lod,
-                        level: chain.map_or(0.0, |c| crate::sampling::sampled_level(c, lod)),
+                        level,
                         value: factor.to_array(),
                     }
                 });

@@ -230,6 +230,17 @@ pub fn sampled_level(chain: &Chain, lod: f64) -> f64 {
     lod.clamp(0.0, last)
 }
 
+/// What a probe reports of a sample of `chain` (none: the texture is missing) over
+/// `footprint` at `Pick::Middle`, the reference's own pick: the level of detail λ it
+/// takes (the middle of what the pixel's quad allows; 0 in a vertex stage), and the level
+/// sampled ([`sampled_level`]).
+pub fn reported_lod(chain: Option<&Chain>, footprint: Option<&Footprint>) -> (f64, f64) {
+    chain.map_or((0.0, 0.0), |chain| {
+        let lod = lod_candidates(chain, footprint)[0];
+        (lod, sampled_level(chain, lod))
+    })
+}
+
 /// The RGB of `chain` at `uv` and level of detail `lod` (clamped to the chain).
 pub fn sample_at_lod(chain: &Chain, uv: DVec2, addressing: Addressing, lod: f64) -> DVec3 {
     trilinear(chain, uv, addressing, lod).truncate()
