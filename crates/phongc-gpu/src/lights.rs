@@ -295,20 +295,21 @@ pub fn visited_lights(
     let inputs = ListInputs::of(scene, &lights);
     let surface = (*inputs.surfaces.get(object)?)?;
     let budget = inputs.budget;
+    let grid = ClusterGrid::for_lights(&inputs.cluster_lights);
     if !scene.objects[object].model.is_per_pixel() {
         let eye = scene.camera.eye;
-        let left = phongc_host::surface_left_out(&inputs.cluster_lights, &surface, eye, budget);
-        let grid = scene_grid(scene);
+        let (visited, left) =
+            phongc_host::surface_selection(&inputs.cluster_lights, &surface, eye, budget);
         return Some(VisitedLights {
             cluster: None,
             grid: [grid.tiles_x, grid.tiles_y, grid.slices],
-            visited: phongc_host::surface_list(&inputs.cluster_lights, &surface, eye, budget),
+            visited,
             left_out: left.lights,
             bound: left.bound,
             budget,
         });
     }
-    let (grid, camera) = (scene_grid(scene), frustum(scene, width, height));
+    let camera = frustum(scene, width, height);
     let lists = grid.build_for(&camera, &inputs.cluster_lights, &inputs.per_pixel, budget);
     let c = grid.cluster_of_point(&camera, p.to_array());
     let left = grid.left_out(

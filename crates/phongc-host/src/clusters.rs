@@ -261,17 +261,9 @@ pub fn surface_list(
     surface_selection(lights, surface, eye, budget).0
 }
 
-/// What [`surface_list`] leaves out.
-pub fn surface_left_out(
-    lights: &[ClusterLight],
-    surface: &Surface,
-    eye: [f64; 3],
-    budget: f64,
-) -> LeftOut {
-    surface_selection(lights, surface, eye, budget).1
-}
-
-fn surface_selection(
+/// [`surface_list`], and what it leaves out (for saying what an object's list did not
+/// visit, and what that can cost).
+pub fn surface_selection(
     lights: &[ClusterLight],
     surface: &Surface,
     eye: [f64; 3],

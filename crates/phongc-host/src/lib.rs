@@ -34,7 +34,7 @@ pub mod texture;
 pub use budget::{HALF_LEVEL, attenuated_bound};
 pub use clusters::{
     ClusterGrid, ClusterLight, ClusterLists, FrustumCamera, LeftOut, MAX_LIST_ENTRIES, Reach,
-    object_list, surface_left_out, surface_list,
+    object_list, surface_list, surface_selection,
 };
 pub use lights::{FrameLights, Light, LightSource};
 pub use range::range;
